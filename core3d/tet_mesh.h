@@ -54,6 +54,18 @@ struct BoundaryFace {
   int local = -1;          // which face of that tetrahedron
 };
 
+/// The exact shape a boundary tag lies on (core3d/boundary_surface.h has the projections).
+enum class SurfaceKind { None, Plane, Sphere, Cylinder };
+struct SurfaceShape {
+  SurfaceKind kind = SurfaceKind::None;
+  Point3 point{0, 0, 0};  // Plane: a point of it; Sphere: the centre; Cylinder: a point of the axis
+  Point3 axis{0, 0, 1};   // Plane: the unit normal; Cylinder: the unit axis direction
+  double radius = 0.0;    // Sphere, Cylinder
+  static SurfaceShape plane(const Point3& p, const Point3& n) { SurfaceShape s; s.kind = SurfaceKind::Plane; s.point = p; s.axis = n; return s; }
+  static SurfaceShape sphere(const Point3& c, double r) { SurfaceShape s; s.kind = SurfaceKind::Sphere; s.point = c; s.radius = r; return s; }
+  static SurfaceShape cylinder(const Point3& p, const Point3& a, double r) { SurfaceShape s; s.kind = SurfaceKind::Cylinder; s.point = p; s.axis = a; s.radius = r; return s; }
+};
+
 struct BuildOptions {
   bool reorient = false;  // a consistently negative mesh is reversed instead of refused
 };
@@ -93,6 +105,15 @@ public:
   bool has_rho() const { return has_rho_; }
   void set_has_rho(bool h) { has_rho_ = h; }
   const std::map<int, std::string>& tag_names() const { return tag_names_; }
+  void set_tag_name(int tag, const std::string& name) { tag_names_[tag] = name; }
+  /// The exact shape of the boundary faces tagged `tag` (kind None when none was set). Shapes are
+  /// per tag, so they survive every operator and compaction; files do not carry them.
+  SurfaceShape surface(int tag) const {
+    auto it = surfaces_.find(tag);
+    return it == surfaces_.end() ? SurfaceShape{} : it->second;
+  }
+  void set_surface(int tag, const SurfaceShape& shape) { surfaces_[tag] = shape; }
+  const std::map<int, SurfaceShape>& surfaces() const { return surfaces_; }
 
   int n_fields() const { return static_cast<int>(fields_.size()); }
   const FieldInfo& field_info(int i) const { return fields_[static_cast<std::size_t>(i)]; }
@@ -164,6 +185,7 @@ private:
   std::vector<FieldInfo> fields_;
   std::vector<std::vector<double>> field_values_;
   std::map<int, std::string> tag_names_;
+  std::map<int, SurfaceShape> surfaces_;
   std::int64_t next_id_ = 0;
   bool has_rho_ = false;
 };
