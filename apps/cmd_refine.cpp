@@ -8,6 +8,8 @@
 #include "core2d/enrichment.h"
 #include "core2d/length_density.h"
 #include "core2d/mesh_info.h"
+#include "apps/static_3d.h"
+#include "core3d/mesh_info.h"
 
 #include <iostream>
 
@@ -15,10 +17,15 @@ namespace evomesh::app {
 
 namespace {
 
-AnyMesh load_2d(const Args& args, const std::string& command) {
+AnyMesh load_any(const Args& args) {
   AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet());
-  if (mesh.dim != 2) throw UsageError(command + ": 3D meshes are not supported yet by this command");
   format_from_path(args.positional()[1]);  // refuse an unknown output type before any work
+  return mesh;
+}
+
+AnyMesh load_2d(const Args& args, const std::string& command) {
+  AnyMesh mesh = load_any(args);
+  if (mesh.dim != 2) throw UsageError(command + ": 3D meshes are not supported yet by this command");
   return mesh;
 }
 
@@ -56,8 +63,9 @@ void finish(const Args& args, const AnyMesh& mesh, Report& report, const MeshInf
   save_mesh(args.positional()[1], mesh, args.has("msh22"));
   report.write(args.get("report"));
   if (!args.quiet())
-    std::cout << args.positional()[1] << ": " << final_info.elements << " triangles, " << final_info.vertices << " vertices, angles "
-              << final_info.min_angle_deg << " to " << final_info.max_angle_deg << " degrees\n";
+    std::cout << args.positional()[1] << ": " << final_info.elements << (mesh.dim == 3 ? " tetrahedra, " : " triangles, ") << final_info.vertices
+              << (mesh.dim == 3 ? " vertices, dihedral angles " : " vertices, angles ") << final_info.min_angle_deg << " to "
+              << final_info.max_angle_deg << " degrees\n";
 }
 
 const std::vector<OptionSpec> kCommonFileOptions = {
@@ -85,7 +93,11 @@ Command refine_command() {
       "triangle has circumradius <= 1.25 rho/sqrt(3) and angles >= 30 degrees (where the termination guard\n"
       "allows). rho: --size H (uniform), --size-field NAME (a vertex field of the file), or, by default, the\n"
       "paper's: the mean length of the boundary edges at each boundary vertex, spread inside by Laplace's\n"
-      "equation. The output is constrained Delaunay.";
+      "equation. The output is constrained Delaunay.\n"
+      "A tetrahedral mesh is refined the same way in 3D (circumcenter insertion through the constrained Delaunay\n"
+      "cavity, boundary edge splits, then sliver removal: edge removal, 2-3 face swaps, points inside the worst\n"
+      "ensembles); --method voronoi is planar only (exit 2). The report then has dihedral angles and the\n"
+      "counts before sliver removal.";
   spec.options = {{"size", true, "H  uniform target edge length"},
                   {"size-field", true, "NAME  target edge lengths from the vertex field NAME"},
                   {"method", true, "cpi|voronoi  point placement: circumcenters (default) or Rebay's Voronoi segments"},
@@ -93,9 +105,16 @@ Command refine_command() {
   spec.options.insert(spec.options.end(), kCommonFileOptions.begin(), kCommonFileOptions.end());
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
+            AnyMesh mesh = load_any(args);
+            if (mesh.dim == 3) {
+              Report report;
+              report.set_initial(core3d::mesh_info(mesh.tet));
+              refine_3d(args, mesh, report);
+              finish(args, mesh, report, core3d::mesh_info(mesh.tet));
+              return 0;
+            }
             core2d::EnrichmentOptions enrichment;
             enrichment.method = placement_method(args);
-            AnyMesh mesh = load_2d(args, "refine");
             core2d::TriMesh& m = mesh.tri;
             Report report;
             report.set_initial(core2d::mesh_info(m));
@@ -165,11 +184,20 @@ Command swap_command() {
   spec.summary =
       "Delaunay swaps only (paper section 2): swaps the diagonal of every convex quadrilateral whose fourth\n"
       "point lies strictly inside the circumcircle of the other three (exact incircle), until the mesh is the\n"
-      "constrained Delaunay triangulation of its vertices. Boundary edges are never swapped.";
+      "constrained Delaunay triangulation of its vertices. Boundary edges are never swapped.\n"
+      "On a tetrahedral mesh: sliver removal by swaps only (edge removal, 3-2 and 2-3), worst radius ratio\n"
+      "first, each swap done only when it raises the worst quality of the tetrahedra it replaces.";
   spec.options = kCommonFileOptions;
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
-            AnyMesh mesh = load_2d(args, "swap");
+            AnyMesh mesh = load_any(args);
+            if (mesh.dim == 3) {
+              Report report;
+              report.set_initial(core3d::mesh_info(mesh.tet));
+              swap_3d(args, mesh, report);
+              finish(args, mesh, report, core3d::mesh_info(mesh.tet));
+              return 0;
+            }
             core2d::TriMesh& m = mesh.tri;
             Report report;
             report.set_initial(core2d::mesh_info(m));

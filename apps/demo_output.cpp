@@ -26,6 +26,16 @@ void FrameWriter::write_frame(const core2d::TriMesh& mesh, double time) {
   frames_.emplace_back(time, file);
 }
 
+void FrameWriter::write_frame(const core3d::TetMesh& mesh, double time) {
+  char file[32];
+  std::snprintf(file, sizeof file, "frame_%04zu.vtu", frames_.size());
+  AnyMesh any;
+  any.dim = 3;
+  any.tet = mesh;
+  write_vtu(path(file), mesh_data_with_quality(any));
+  frames_.emplace_back(time, file);
+}
+
 void FrameWriter::write_series() const { write_pvd(path(name_ + ".pvd"), frames_); }
 
 }  // namespace evomesh::app

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core2d/tri_mesh.h"
+#include "core3d/tet_mesh.h"
 
 #include <string>
 #include <utility>
@@ -16,6 +17,8 @@ public:
   FrameWriter(std::string directory, std::string name);
   /// Writes DIR/frame_XXXX.vtu (quality as cell data, rho and fields as point data) at `time`.
   void write_frame(const core2d::TriMesh& mesh, double time);
+  /// The same for a tetrahedral mesh (dihedral angles as cell data).
+  void write_frame(const core3d::TetMesh& mesh, double time);
   /// Rewrites DIR/NAME.pvd listing every frame so far.
   void write_series() const;
   const std::string& directory() const { return directory_; }

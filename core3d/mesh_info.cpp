@@ -28,6 +28,8 @@ MeshInfo mesh_info(const TetMesh& mesh) {
     info.min_shape = std::min(info.min_shape, q.shape);
     info.max_radius_ratio = std::max(info.max_radius_ratio, q.radius_ratio);
     for (double a : q.dihedral_deg) info.histogram.add(a);
+    if (q.min_dihedral_deg < 10.0) ++info.tets_below_10_deg;
+    if (q.max_dihedral_deg > 170.0) ++info.tets_above_170_deg;
   }
   if (info.elements == 0) info.min_angle_deg = info.min_shape = 0.0;
   const CheckReport report = check_mesh(mesh);

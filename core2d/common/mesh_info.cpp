@@ -51,6 +51,10 @@ Json MeshInfo::to_json() const {
   j[what + "_histogram"] = h;
   j["min_shape"] = min_shape;
   j["max_radius_ratio"] = max_radius_ratio;
+  if (dim == 3) {
+    j["tets_below_10_deg"] = tets_below_10_deg;
+    j["tets_above_170_deg"] = tets_above_170_deg;
+  }
   return j;
 }
 
@@ -69,6 +73,10 @@ std::string MeshInfo::to_text() const {
   std::snprintf(buf, sizeof buf, "min %-12s %.4f deg\nmax %-12s %.4f deg\nmin shape        %.4f\nmax R/r          %.4f\n", what,
                 min_angle_deg, what, max_angle_deg, min_shape, max_radius_ratio);
   s += buf;
+  if (dim == 3) {
+    std::snprintf(buf, sizeof buf, "tets < 10 deg    %zu\ntets > 170 deg   %zu\n", tets_below_10_deg, tets_above_170_deg);
+    s += buf;
+  }
   const std::size_t peak = *std::max_element(histogram.counts.begin(), histogram.counts.end());
   s += std::string(what) + " histogram:\n";
   for (std::size_t k = 0; k < histogram.counts.size(); ++k) {

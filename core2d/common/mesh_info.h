@@ -4,7 +4,8 @@
 // JSON keys (stable; scripts and notebooks read them):
 //   dim, vertices, elements, boundary_facets, tags (tag -> boundary facet count), tag_names,
 //   valid, problems, and for dim 2 min_angle_deg, max_angle_deg, angle_histogram (10-degree bins of
-//   every triangle angle), for dim 3 min_dihedral_deg, max_dihedral_deg, dihedral_histogram;
+//   every triangle angle), for dim 3 min_dihedral_deg, max_dihedral_deg, dihedral_histogram, tets_below_10_deg,
+//   tets_above_170_deg;
 //   plus min_shape (the shape measure of section 8, 1 for equilateral) and max_radius_ratio (R/r).
 #pragma once
 
@@ -41,6 +42,10 @@ struct MeshInfo {
   AngleHistogram histogram;
   double min_shape = 0.0;
   double max_radius_ratio = 0.0;
+  // 3D only: tetrahedra with a dihedral angle below 10 degrees / above 170 (the sliver counts of
+  // issue 7; JSON keys tets_below_10_deg, tets_above_170_deg).
+  std::size_t tets_below_10_deg = 0;
+  std::size_t tets_above_170_deg = 0;
 
   Json to_json() const;
   /// A few lines for people: counts, angles, the histogram as a bar chart, validity.

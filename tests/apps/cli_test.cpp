@@ -902,3 +902,39 @@ TEST_CASE("demo runs", "[apps][cli]") {
   CHECK(j.num("dim") == 2);
   CHECK(box.files().empty());
 }
+
+TEST_CASE("refine and swap work on tetrahedral meshes; --method voronoi is planar only", "[apps][cli][3d]") {
+  Sandbox box;
+  const std::string tets = box.write("tets.msh", two_tets_msh());
+  RunResult r = box.run({"refine", tets, "fine.vtu", "--size", "0.25", "--report", "refine.json"});
+  INFO(r);
+  REQUIRE(r.status == 0);
+  const JsonValue j = info_json(box, "fine.vtu");
+  CHECK(j.num("dim") == 3);
+  CHECK(j.at("valid").boolean);
+  CHECK(j.num("elements") > 100);
+  const JsonValue report = parse_json(box.read("refine.json"));
+  CHECK(report.at("ok").boolean);
+  CHECK(report.at("initial").num("elements") == 2);
+  CHECK(report.at("final").num("elements") == j.num("elements"));
+  // The sliver counts before and after sliver removal are both in the report; removal never worsens.
+  const JsonValue& before = report.at("before_sliver_removal");
+  CHECK(report.at("final").num("min_dihedral_deg") >= before.num("min_dihedral_deg"));
+  CHECK(report.at("final").num("tets_below_10_deg") <= before.num("tets_below_10_deg"));
+  CHECK(report.at("final").num("max_dihedral_deg") < 180.0);
+  CHECK(report.at("counts").num("insertions") > 0);
+  // The surface keeps its tag.
+  CHECK(counts_of(j).tags.count("1"));
+
+  r = box.run({"swap", "fine.vtu", "swapped.vtu", "--report", "swap.json", "--quiet"});
+  REQUIRE(r.status == 0);
+  const JsonValue s = parse_json(box.read("swap.json"));
+  CHECK(s.at("final").num("min_dihedral_deg") >= s.at("initial").num("min_dihedral_deg") - 1e-9);
+  CHECK(s.at("final").num("vertices") == s.at("initial").num("vertices"));  // swaps insert nothing
+  CHECK(info_json(box, "swapped.vtu").at("valid").boolean);
+
+  r = box.run({"refine", tets, "v.vtu", "--method", "voronoi"});
+  CHECK(r.status == 2);
+  CHECK(r.err.find("planar only") != std::string::npos);
+  CHECK_FALSE(box.exists("v.vtu"));
+}
