@@ -40,25 +40,6 @@ HalfedgeHandle boundary_of(const TriMesh& m, HalfedgeHandle interior) { return m
 
 }  // namespace
 
-const char* to_string(CycleStage stage) {
-  switch (stage) {
-    case CycleStage::Move: return "move";
-    case CycleStage::Coarsen: return "coarsen";
-    case CycleStage::Swap: return "swap";
-    case CycleStage::Boundary: return "boundary";
-    case CycleStage::Rho: return "rho";
-    case CycleStage::Enrich: return "enrich";
-  }
-  return "?";
-}
-
-double CycleRecord::adaptation_share() const {
-  double all = 0;
-  for (double s : stage_seconds) all += s;
-  const double move = stage_seconds[static_cast<std::size_t>(CycleStage::Move)];
-  return all > 0 ? (all - move) / all : 0.0;
-}
-
 DynamicCycle::DynamicCycle(TriMesh& mesh, const BoundaryMotion& motion, int n_cycles, const DynamicCycleOptions& options,
                            OperationObserver* observer, CycleListener* listener)
     : mesh_(mesh), motion_(motion), n_cycles_(n_cycles), options_(options), observer_(observer), listener_(listener) {

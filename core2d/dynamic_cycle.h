@@ -28,6 +28,7 @@
 #pragma once
 
 #include "core2d/coarsening.h"
+#include "core2d/common/cycle_stage.h"
 #include "core2d/common/operation_log.h"
 #include "core2d/delaunay_swaps.h"
 #include "core2d/enrichment.h"
@@ -43,9 +44,10 @@
 
 namespace evomesh::core2d {
 
-enum class CycleStage { Move, Coarsen, Swap, Boundary, Rho, Enrich };
-constexpr int kCycleStages = 6;
-const char* to_string(CycleStage stage);
+using evomesh::CycleRecord;  // (core2d/common/cycle_stage.h)
+using evomesh::CycleStage;
+using evomesh::kCycleStages;
+using evomesh::to_string;
 
 struct DynamicCycleOptions {
   MeshMotionOptions motion;          // the scheme and the monitor (sigma_min >= 0.1, 10 halvings)
@@ -58,18 +60,6 @@ struct DynamicCycleOptions {
                                      // ran out after some progress) adapts and moves the rest again: at
                                      // most this many rounds of the six stages per cycle
   EnrichmentOptions enrichment;      // CPI by default
-};
-
-/// What one cycle did (the per-cycle entry of the report).
-struct CycleRecord {
-  int cycle = 0;
-  std::size_t collapses = 0, swaps = 0, insertions = 0, boundary_splits = 0, substeps = 0, refused = 0;
-  int rounds = 0;          // rounds of the six stages this cycle needed (1 when the move went all the way)
-  double sigma_min = 1.0;  // the smallest sigma_min of the move, against the stage start
-  std::array<double, kCycleStages> stage_seconds{};
-  bool move_failed = false;
-  /// (coarsen + swap + boundary + rho + enrich) / all: the paper's share of the cycle that adaptation takes.
-  double adaptation_share() const;
 };
 
 class CycleListener {
