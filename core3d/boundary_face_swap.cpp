@@ -1,0 +1,144 @@
+#include "core3d/boundary_face_swap.h"
+
+#include "core2d/common/element_quality.h"
+#include "core2d/common/error.h"
+#include "core2d/common/predicates.h"
+
+namespace evomesh::core3d {
+
+namespace {
+
+std::size_t at(int i) { return static_cast<std::size_t>(i); }
+
+int local_of(const std::array<int, 4>& tv, int v) {
+  for (int i = 0; i < 4; ++i)
+    if (tv[at(i)] == v) return i;
+  return -1;
+}
+
+std::array<int, 4> replaced(std::array<int, 4> tv, int from, int to) {
+  tv[at(local_of(tv, from))] = to;
+  return tv;
+}
+
+std::array<int, 3> replaced(std::array<int, 3> fv, int from, int to) {
+  for (int& x : fv)
+    if (x == from) x = to;
+  return fv;
+}
+
+// The face of neighbour n that faces t (n a tetrahedron).
+int back_of(const TetMesh& mesh, int n, int t) {
+  for (int j = 0; j < 4; ++j)
+    if (mesh.neighbours(n)[at(j)] == t) return j;
+  EVOMESH_ASSERT_MSG(false, "a neighbour does not name its tetrahedron back");
+  return -1;
+}
+
+// The configuration around the edge: t1 = (a b c x) with boundary face f1 on (a b c), t2 = (a b d x)
+// with boundary face f2 on (a b d), sharing (a b x). ok is false unless the edge is a boundary edge
+// held by exactly these two tetrahedra.
+struct Config {
+  bool ok = false;
+  int t1 = -1, t2 = -1;
+  int a = -1, b = -1, c = -1, d = -1, x = -1;
+  int f1 = -1, f2 = -1;
+};
+
+Config find(const TetMesh& mesh, int t, int edge) {
+  EVOMESH_ASSERT(t >= 0 && at(t) < mesh.n_tet_slots() && !mesh.is_deleted(t) && edge >= 0 && edge < 6);
+  Config s;
+  const auto& tv = mesh.tet(t);
+  s.a = tv[at(tet_edge_vertices[edge][0])];
+  s.b = tv[at(tet_edge_vertices[edge][1])];
+  const int p = tv[at(tet_edge_vertices[5 - edge][0])], q = tv[at(tet_edge_vertices[5 - edge][1])];
+  // The two faces of t holding a-b are the ones opposite p and q.
+  const int across_p = mesh.neighbours(t)[at(local_of(tv, p))], across_q = mesh.neighbours(t)[at(local_of(tv, q))];
+  int n = -1;
+  if (!is_tet(across_p) && is_tet(across_q)) {
+    s.c = q;
+    s.x = p;
+    s.f1 = boundary_face_of(across_p);
+    n = across_q;
+  } else if (is_tet(across_p) && !is_tet(across_q)) {
+    s.c = p;
+    s.x = q;
+    s.f1 = boundary_face_of(across_q);
+    n = across_p;
+  } else {
+    return s;
+  }
+  const auto& nv = mesh.tet(n);
+  for (int y : nv)
+    if (y != s.a && y != s.b && y != s.x) s.d = y;
+  const int across_x = mesh.neighbours(n)[at(local_of(nv, s.x))];  // n's other face holding a-b
+  if (is_tet(across_x)) return s;
+  s.f2 = boundary_face_of(across_x);
+  s.t1 = t;
+  s.t2 = n;
+  s.ok = true;
+  return s;
+}
+
+Refusal check(const TetMesh& mesh, const Config& s) {
+  if (!s.ok || mesh.region(s.t1) != mesh.region(s.t2)) return Refusal::Topology;
+  if (mesh.boundary_face(s.f1).tag != mesh.boundary_face(s.f2).tag) return Refusal::Boundary;
+  if (orient3d(mesh.point(s.a), mesh.point(s.b), mesh.point(s.c), mesh.point(s.d)) != Orientation::Zero) return Refusal::Boundary;
+  const auto& tv = mesh.tet(s.t1);
+  for (const auto& nv : {replaced(tv, s.b, s.d), replaced(tv, s.a, s.d)})
+    if (orient3d(mesh.point(nv[0]), mesh.point(nv[1]), mesh.point(nv[2]), mesh.point(nv[3])) != Orientation::Positive) return Refusal::NotConvex;
+  return Refusal::Applied;
+}
+
+}  // namespace
+
+Refusal can_swap_22(const TetMesh& mesh, int t, int edge) { return check(mesh, find(mesh, t, edge)); }
+
+BoundarySwap22 plan_swap_22(const TetMesh& mesh, int t, int edge) {
+  const Config s = find(mesh, t, edge);
+  EVOMESH_ASSERT_MSG(s.ok, "plan_swap_22: not a boundary edge held by exactly two tetrahedra");
+  BoundarySwap22 plan;
+  plan.corners = {s.a, s.b, s.c, s.d};
+  plan.old_tets = {mesh.tet(s.t1), mesh.tet(s.t2)};
+  plan.new_tets = {replaced(mesh.tet(s.t1), s.b, s.d), replaced(mesh.tet(s.t1), s.a, s.d)};
+  return plan;
+}
+
+std::array<int, 2> swap_22(TetMesh& mesh, int t, int edge) {
+  const Config s = find(mesh, t, edge);
+  EVOMESH_ASSERT_MSG(check(mesh, s) == Refusal::Applied, "swap_22 of an edge that cannot be swapped");
+  const std::array<int, 4> t1v = mesh.tet(s.t1), t2v = mesh.tet(s.t2);
+  // The four outer faces: t1 opposite b (a c x) and opposite a (b c x), t2 opposite b (a d x) and
+  // opposite a (b d x); their values and, for tetrahedra, the face that looks back.
+  struct Outer {
+    int value;
+    int back;
+  };
+  auto outer = [&](int tet, const std::array<int, 4>& tv, int opposite) {
+    const int value = mesh.neighbours(tet)[at(local_of(tv, opposite))];
+    return Outer{value, is_tet(value) ? back_of(mesh, value, tet) : -1};
+  };
+  const Outer t1_b = outer(s.t1, t1v, s.b), t1_a = outer(s.t1, t1v, s.a);
+  const Outer t2_b = outer(s.t2, t2v, s.b), t2_a = outer(s.t2, t2v, s.a);
+  const std::array<int, 3> f1v = mesh.boundary_face(s.f1).v;
+  const int region = mesh.region(s.t1);
+
+  const std::array<int, 4> av = replaced(t1v, s.b, s.d);  // (a d c x)
+  const std::array<int, 4> bv = replaced(t1v, s.a, s.d);  // (d b c x)
+  mesh.delete_tet(s.t1);
+  mesh.delete_tet(s.t2);
+  const int ta = mesh.add_tet(av, region);
+  const int tb = mesh.add_tet(bv, region);
+  mesh.attach(ta, local_of(av, s.d), t1_b.value, t1_b.back);  // (a c x)
+  mesh.attach(ta, local_of(av, s.c), t2_b.value, t2_b.back);  // (a d x)
+  mesh.attach(tb, local_of(bv, s.d), t1_a.value, t1_a.back);  // (b c x)
+  mesh.attach(tb, local_of(bv, s.c), t2_a.value, t2_a.back);  // (d b x)
+  mesh.link_faces(ta, local_of(av, s.a), tb, local_of(bv, s.b));  // (d c x)
+  mesh.set_boundary_face_vertices(s.f1, replaced(f1v, s.b, s.d));  // (a d c)
+  mesh.set_boundary_face_vertices(s.f2, replaced(f1v, s.a, s.d));  // (d b c)
+  mesh.set_boundary_face(ta, local_of(av, s.x), s.f1);
+  mesh.set_boundary_face(tb, local_of(bv, s.x), s.f2);
+  return {ta, tb};
+}
+
+}  // namespace evomesh::core3d

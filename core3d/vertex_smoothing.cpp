@@ -1,0 +1,299 @@
+#include "core3d/vertex_smoothing.h"
+
+#include "core2d/common/error.h"
+#include "core2d/common/predicates.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace evomesh::core3d {
+
+namespace {
+
+std::size_t at(int i) { return static_cast<std::size_t>(i); }
+
+constexpr double kRadiansToDegrees = 57.295779513082320876798154814105;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+Point3 sub(const Point3& a, const Point3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Point3 cross(const Point3& a, const Point3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+double dot(const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double norm(const Point3& a) { return std::sqrt(dot(a, a)); }
+Point3 scaled(const Point3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
+Point3 moved(const Point3& p, const Point3& d, double h) { return {p[0] + h * d[0], p[1] + h * d[1], p[2] + h * d[2]}; }
+
+// Constructed coordinates below this magnitude are snapped to 0: the exact predicates do not take
+// tiny nonzero values.
+Point3 snap_tiny(Point3 p) {
+  for (double& c : p)
+    if (std::abs(c) < 1e-30) c = 0.0;
+  return p;
+}
+
+}  // namespace
+
+double dihedral_score(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  // Interior dihedral at edge (i j) = 180 - the angle between the normals of the two faces holding
+  // it, the faces opposite the other two corners k, l: cos = -n_k . n_l (unit normals, all outward
+  // or all inward).
+  const Point3* p[4] = {&a, &b, &c, &d};
+  Point3 normal[4];
+  for (int m = 0; m < 4; ++m) {
+    const Point3& x0 = *p[kFaceVertices[m][0]];
+    normal[m] = cross(sub(*p[kFaceVertices[m][1]], x0), sub(*p[kFaceVertices[m][2]], x0));
+    const double length = norm(normal[m]);
+    if (!(length > 0)) return 0.0;
+    normal[m] = scaled(normal[m], 1.0 / length);
+  }
+  double cos_min_angle = -1.0, cos_max_angle = 1.0;  // cosines of the smallest and largest dihedral
+  for (int m = 0; m < 4; ++m)  // every pair of faces meets at one edge
+    for (int n = m + 1; n < 4; ++n) {
+      const double cosine = -dot(normal[m], normal[n]);
+      cos_min_angle = std::max(cos_min_angle, cosine);
+      cos_max_angle = std::min(cos_max_angle, cosine);
+    }
+  const double smallest = std::acos(std::min(1.0, std::max(-1.0, cos_min_angle))) * kRadiansToDegrees;
+  const double largest = std::acos(std::min(1.0, std::max(-1.0, cos_max_angle))) * kRadiansToDegrees;
+  return std::min(smallest, 0.5 * (180.0 - largest));
+}
+
+VertexSmoother::VertexSmoother(const SmoothingOptions& options) : options_(options) {
+  EVOMESH_ASSERT(options.max_iterations >= 0 && options.initial_step > 0 && options.final_step > 0 && options.min_improvement >= 0);
+}
+
+bool VertexSmoother::collect_star(const TetMesh& mesh, int v) {
+  star_.clear();
+  star_local_.clear();
+  link_.clear();
+  boundary_link_.clear();
+  const int seed = mesh.vertex_tet(v);
+  EVOMESH_ASSERT_MSG(seed >= 0 && !mesh.is_deleted(seed), "smoothing a vertex that belongs to no tetrahedron");
+  star_.push_back(seed);
+  int tag = 0;
+  tags_agree_ = true;
+  for (std::size_t k = 0; k < star_.size(); ++k) {
+    const int s = star_[k];
+    const auto& sv = mesh.tet(s);
+    int local = -1;
+    for (int i = 0; i < 4; ++i)
+      if (sv[at(i)] == v) local = i;
+    EVOMESH_ASSERT(local >= 0);
+    star_local_.push_back(local);
+    for (int i = 0; i < 4; ++i) {
+      if (i == local) continue;
+      const int x = sv[at(i)];
+      if (std::find(link_.begin(), link_.end(), x) == link_.end()) link_.push_back(x);
+      const int n = mesh.neighbours(s)[at(i)];  // face i holds v
+      if (is_tet(n)) {
+        if (std::find(star_.begin(), star_.end(), n) == star_.end()) {
+          if (star_.size() >= options_.max_star) return false;
+          star_.push_back(n);
+        }
+        continue;
+      }
+      const BoundaryFace& bf = mesh.boundary_face(boundary_face_of(n));
+      if (boundary_link_.empty()) {
+        tag = bf.tag;
+        plane_[0] = mesh.point(v);
+        int q = 1;
+        for (int y : bf.v)
+          if (y != v) plane_[q++] = mesh.point(y);
+      } else if (bf.tag != tag) {
+        tags_agree_ = false;
+      }
+      for (int y : bf.v)
+        if (y != v && std::find(boundary_link_.begin(), boundary_link_.end(), y) == boundary_link_.end()) boundary_link_.push_back(y);
+    }
+  }
+  return true;
+}
+
+bool VertexSmoother::classify_boundary(const TetMesh& mesh, int v) {
+  fixed_axis_ = -1;
+  if (boundary_link_.empty()) return true;
+  if (!options_.move_boundary || !tags_agree_) return false;
+  for (int y : boundary_link_) {
+    if (orient3d(plane_[0], plane_[1], plane_[2], mesh.point(y)) != Orientation::Zero) return false;
+  }
+  const Point3& p = mesh.point(v);
+  for (int axis = 0; axis < 3 && fixed_axis_ < 0; ++axis) {
+    bool same = true;
+    for (int y : boundary_link_) same = same && mesh.point(y)[at(axis)] == p[at(axis)];
+    if (same) fixed_axis_ = axis;
+  }
+  const Point3 u = sub(plane_[1], plane_[0]);
+  const Point3 w = cross(cross(u, sub(plane_[2], plane_[0])), u);
+  plane_u_ = scaled(u, 1.0 / norm(u));
+  plane_w_ = scaled(w, 1.0 / norm(w));
+  return true;
+}
+
+Point3 VertexSmoother::in_plane(const Point3& p) const {
+  Point3 q = snap_tiny(p);
+  if (result_.on_boundary && fixed_axis_ >= 0) q[at(fixed_axis_)] = plane_[0][at(fixed_axis_)];
+  return q;
+}
+
+double VertexSmoother::worst_score(const TetMesh& mesh, const Point3& p, double bound) const {
+  double worst = kInfinity;
+  for (std::size_t k = 0; k < star_.size(); ++k) {
+    auto x = mesh.tet_points(star_[k]);
+    x[at(star_local_[k])] = p;
+    worst = std::min(worst, dihedral_score(x[0], x[1], x[2], x[3]));
+    if (worst <= bound) return worst;
+  }
+  return worst;
+}
+
+bool VertexSmoother::admissible(const TetMesh& mesh, const Point3& p) const {
+  if (result_.on_boundary && fixed_axis_ < 0 && orient3d(plane_[0], plane_[1], plane_[2], p) != Orientation::Zero) return false;
+  for (std::size_t k = 0; k < star_.size(); ++k) {
+    auto x = mesh.tet_points(star_[k]);
+    x[at(star_local_[k])] = p;
+    if (orient3d(x[0], x[1], x[2], x[3]) != Orientation::Positive) return false;
+  }
+  return true;
+}
+
+const VertexSmoothing& VertexSmoother::find_position(const TetMesh& mesh, int v) {
+  EVOMESH_ASSERT(v >= 0 && at(v) < mesh.n_vertices());
+  result_ = VertexSmoothing{};
+  result_.vertex = v;
+  const Point3 start = mesh.point(v);
+  result_.point = start;
+  if (!collect_star(mesh, v)) {
+    result_.refusal = Refusal::Topology;
+    return result_;
+  }
+  result_.n_star = static_cast<int>(star_.size());
+  result_.on_boundary = !boundary_link_.empty();
+  if (!classify_boundary(mesh, v)) {
+    result_.refusal = Refusal::Boundary;
+    return result_;
+  }
+  double shortest = kInfinity;
+  Point3 centroid{0, 0, 0};
+  const std::vector<int>& ring = result_.on_boundary ? boundary_link_ : link_;
+  for (int y : link_) shortest = std::min(shortest, norm(sub(mesh.point(y), start)));
+  for (int y : ring)
+    for (int c = 0; c < 3; ++c) centroid[at(c)] += mesh.point(y)[at(c)] / static_cast<double>(ring.size());
+
+  const double old_quality = worst_score(mesh, start, -kInfinity);
+  result_.old_quality = old_quality;
+  double best = old_quality;
+  Point3 best_point = start;
+  auto consider = [&](const Point3& raw) {
+    const Point3 q = in_plane(raw);
+    if (q == best_point) return false;
+    const double score = worst_score(mesh, q, best);
+    if (!(score > best) || !admissible(mesh, q)) return false;
+    best = score;
+    best_point = q;
+    return true;
+  };
+  consider(centroid);
+
+  // The poll directions: in space the 6 axes and the 8 cube diagonals; in a plane 8 directions.
+  Point3 directions[14];
+  int n_directions = 0;
+  if (!result_.on_boundary) {
+    for (int axis = 0; axis < 3; ++axis)
+      for (double sign : {1.0, -1.0}) {
+        Point3 d{0, 0, 0};
+        d[at(axis)] = sign;
+        directions[n_directions++] = d;
+      }
+    const double s = 1.0 / std::sqrt(3.0);
+    for (double x : {s, -s})
+      for (double y : {s, -s})
+        for (double z : {s, -s}) directions[n_directions++] = {x, y, z};
+  } else {
+    Point3 u = plane_u_, w = plane_w_;
+    if (fixed_axis_ >= 0) {
+      u = {0, 0, 0};
+      w = {0, 0, 0};
+      u[at((fixed_axis_ + 1) % 3)] = 1;
+      w[at((fixed_axis_ + 2) % 3)] = 1;
+    }
+    const double s = 1.0 / std::sqrt(2.0);
+    for (double a : {1.0, -1.0}) {
+      directions[n_directions++] = scaled(u, a);
+      directions[n_directions++] = scaled(w, a);
+      directions[n_directions++] = {s * (a * u[0] + w[0]), s * (a * u[1] + w[1]), s * (a * u[2] + w[2])};
+      directions[n_directions++] = {s * (a * u[0] - w[0]), s * (a * u[1] - w[1]), s * (a * u[2] - w[2])};
+    }
+  }
+  double h = options_.initial_step * shortest;
+  const double h_end = options_.final_step * shortest;
+  for (int it = 0; it < options_.max_iterations && h >= h_end; ++it) {
+    const Point3 center = best_point;
+    bool improved = false;
+    for (int k = 0; k < n_directions; ++k) improved = consider(moved(center, directions[k], h)) || improved;
+    if (!improved) h *= 0.5;
+  }
+  result_.new_quality = best;
+  result_.point = best_point;
+  if (!(best > old_quality + options_.min_improvement)) result_.refusal = Refusal::Quality;
+  return result_;
+}
+
+void VertexSmoother::smooth(TetMesh& mesh, int v) {
+  EVOMESH_ASSERT_MSG(result_.vertex == v && result_.refusal == Refusal::Applied, "smooth of a vertex without a position found");
+  for (std::size_t k = 0; k < star_.size(); ++k)
+    EVOMESH_ASSERT(!mesh.is_deleted(star_[k]) && mesh.tet(star_[k])[at(star_local_[k])] == v);
+  EVOMESH_ASSERT_MSG(admissible(mesh, result_.point), "smooth: the star changed since the position was found");
+  const Point3 p = result_.point;
+
+  // rho and the Interpolate fields: linear in the old tetrahedron holding p (the one where the
+  // smallest barycentric coordinate is largest: p lies in the star, so that one is >= 0 up to
+  // rounding).
+  int holder = -1;
+  double holder_min = -kInfinity;
+  std::array<double, 4> holder_lambda{};
+  for (int s : star_) {
+    const auto x = mesh.tet_points(s);
+    const double volume = orient3d_value(x[0], x[1], x[2], x[3]);
+    std::array<double, 4> lambda{};
+    double least = kInfinity;
+    for (int m = 0; m < 4; ++m) {
+      auto y = x;
+      y[at(m)] = p;
+      lambda[at(m)] = orient3d_value(y[0], y[1], y[2], y[3]) / volume;
+      least = std::min(least, lambda[at(m)]);
+    }
+    if (least > holder_min) {
+      holder_min = least;
+      holder = s;
+      holder_lambda = lambda;
+    }
+  }
+  const auto& hv = mesh.tet(holder);
+  double rho = 0;
+  for (int m = 0; m < 4; ++m) rho += holder_lambda[at(m)] * mesh.rho(hv[at(m)]);
+  mesh.set_rho(v, rho);
+  for (int f = 0; f < mesh.n_fields(); ++f) {
+    if (mesh.field_info(f).rule != TransferRule::Interpolate) continue;
+    for (int c = 0; c < mesh.field_info(f).components; ++c) {
+      double value = 0;
+      for (int m = 0; m < 4; ++m) value += holder_lambda[at(m)] * mesh.field(hv[at(m)], f, c);
+      mesh.field(v, f, c) = value;
+    }
+  }
+  mesh.set_point(v, p);
+}
+
+VertexSmoothing can_smooth_vertex(const TetMesh& mesh, int v, const SmoothingOptions& options) {
+  VertexSmoother smoother(options);
+  return smoother.find_position(mesh, v);
+}
+
+VertexSmoothing smooth_vertex(TetMesh& mesh, int v, const SmoothingOptions& options) {
+  VertexSmoother smoother(options);
+  const VertexSmoothing plan = smoother.find_position(mesh, v);
+  EVOMESH_ASSERT_MSG(plan.refusal == Refusal::Applied, "smooth_vertex of a vertex that cannot be smoothed");
+  smoother.smooth(mesh, v);
+  return plan;
+}
+
+}  // namespace evomesh::core3d
