@@ -3,6 +3,7 @@
 #include "core2d/common/element_quality.h"
 #include "core2d/common/error.h"
 #include "core2d/common/predicates.h"
+#include "core3d/boundary_face_swap.h"
 #include "core3d/edge_split.h"
 #include "core3d/face_swap.h"
 
@@ -19,6 +20,10 @@ std::size_t at(int i) { return static_cast<std::size_t>(i); }
 TetrahedronQuality quality_of(const TetMesh& mesh, int t) {
   const auto x = mesh.tet_points(t);
   return tetrahedron_quality(x[0], x[1], x[2], x[3]);
+}
+
+double distance(const Point3& p, const Point3& q) {
+  return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
 }
 
 double shape_of(const TetMesh& mesh, const std::array<int, 4>& v) {
@@ -59,7 +64,7 @@ bool is_sliver_candidate(const TetMesh& mesh, int t, const SliverRemovalOptions&
 }
 
 SliverRemover::SliverRemover(TetMesh& mesh, const SliverRemovalOptions& options, OperationObserver* observer, const char* stage)
-    : mesh_(mesh), options_(options), observer_(observer), stage_(stage), inserter_(mesh) {
+    : mesh_(mesh), options_(options), observer_(observer), stage_(stage), inserter_(mesh), smoother_(options.smoothing) {
   EVOMESH_ASSERT(options.max_attempts > 0 && options.guard_fraction >= 0);
   for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t)
     if (!mesh.is_deleted(t)) push(t);
@@ -97,7 +102,26 @@ StepStatus SliverRemover::report(OperationKind kind, Refusal why, const std::arr
   return why == Refusal::Applied ? StepStatus::Applied : StepStatus::Refused;
 }
 
-bool SliverRemover::try_face_swap(int t, std::vector<int>& created) {
+bool SliverRemover::try_boundary_swap(int t, int edge) {
+  if (can_swap_22(mesh_, t, edge) != Refusal::Applied) return false;
+  const BoundarySwap22 plan = plan_swap_22(mesh_, t, edge);
+  const double old_worst = std::min(shape_of(mesh_, plan.old_tets[0]), shape_of(mesh_, plan.old_tets[1]));
+  const double new_worst = std::min(shape_of(mesh_, plan.new_tets[0]), shape_of(mesh_, plan.new_tets[1]));
+  if (!(new_worst > old_worst + options_.edge_removal.min_improvement)) return false;
+  ring_ids_.clear();
+  if (observer_)
+    for (const auto& old : plan.old_tets)
+      for (int v : old) ring_ids_.push_back(mesh_.id(v));
+  const std::array<std::int64_t, 4> ids = {mesh_.id(plan.corners[0]), mesh_.id(plan.corners[1]), mesh_.id(plan.corners[2]), mesh_.id(plan.corners[3])};
+  const auto made = swap_22(mesh_, t, edge);
+  touched_.assign(made.begin(), made.end());
+  ++n_boundary_swaps_;
+  report(OperationKind::Swap, Refusal::Applied, ids, {0, 0, 0}, &ring_ids_);
+  push_all(touched_);
+  return true;
+}
+
+bool SliverRemover::try_face_swap(int t) {
   for (int i = 0; i < 4; ++i) {
     const int n = mesh_.neighbours(t)[at(i)];
     if (!is_tet(n) || can_swap_23(mesh_, t, i) != Refusal::Applied) continue;
@@ -114,80 +138,41 @@ bool SliverRemover::try_face_swap(int t, std::vector<int>& created) {
     }
     if (!(new_worst > old_worst + options_.edge_removal.min_improvement)) continue;
     ring_ids_.clear();
-    for (int x : {t, n})
-      for (int v : mesh_.tet(x)) ring_ids_.push_back(mesh_.id(v));
+    if (observer_)
+      for (int x : {t, n})
+        for (int v : mesh_.tet(x)) ring_ids_.push_back(mesh_.id(v));
     const auto& tv = mesh_.tet(t);
     const std::array<std::int64_t, 4> ids = {mesh_.id(tv[at(kFaceVertices[i][0])]), mesh_.id(tv[at(kFaceVertices[i][1])]),
                                              mesh_.id(tv[at(kFaceVertices[i][2])]), mesh_.id(tv[at(i)])};
     const auto made = swap_23(mesh_, t, i);
-    created.assign(made.begin(), made.end());
+    touched_.assign(made.begin(), made.end());
     ++n_face_swaps_;
     report(OperationKind::Swap, Refusal::Applied, ids, {0, 0, 0}, &ring_ids_);
+    push_all(touched_);
     return true;
   }
   return false;
 }
 
-StepStatus SliverRemover::attempt(int t) {
-  const TetrahedronQuality q = quality_of(mesh_, t);
-  std::array<int, 6> order = {0, 1, 2, 3, 4, 5};
-  std::sort(order.begin(), order.end(), [&](int x, int y) { return q.dihedral_deg[at(x)] > q.dihedral_deg[at(y)]; });
+bool SliverRemover::try_insertion(int t, int worst_edge, Refusal* why, Point3* tried) {
   const std::array<int, 4> tv = mesh_.tet(t);
-  auto edge_ids = [&](int k) {
-    return std::array<std::int64_t, 4>{mesh_.id(tv[at(tet_edge_vertices[k][0])]), mesh_.id(tv[at(tet_edge_vertices[k][1])]), -1, -1};
-  };
-
-  // 1. Edge removal of the two edges with the largest dihedral angles.
-  Refusal first_refusal = Refusal::Applied;
-  for (int r = 0; r < 2; ++r) {
-    const int k = order[at(r)];
-    const EdgeRemoval removal = can_remove_edge(mesh_, t, k, options_.edge_removal);
-    if (removal.refusal != Refusal::Applied) {
-      if (r == 0) first_refusal = removal.refusal;
-      continue;
-    }
-    ring_ids_.clear();
-    if (observer_) {
-      std::vector<int> star;
-      edge_star(mesh_, t, k, star);
-      for (int s : star)
-        for (int v : mesh_.tet(s)) ring_ids_.push_back(mesh_.id(v));
-    }
-    const auto ids = edge_ids(k);
-    const std::vector<int> created = remove_edge(mesh_, t, k, options_.edge_removal);
-    ++n_edge_removals_;
-    report(OperationKind::Swap, Refusal::Applied, ids, {0, 0, 0}, &ring_ids_);
-    push_all(created);
-    return StepStatus::Applied;
-  }
-
-  // 2. A 2-3 face swap that raises the worst quality.
-  {
-    std::vector<int> created;
-    if (try_face_swap(t, created)) {
-      push_all(created);
-      return StepStatus::Applied;
-    }
-  }
-
-  // 3. A point inside the ensemble.
   const auto x = mesh_.tet_points(t);
   const Point3 centroid = {(x[0][0] + x[1][0] + x[2][0] + x[3][0]) / 4, (x[0][1] + x[1][1] + x[2][1] + x[3][1]) / 4,
                            (x[0][2] + x[1][2] + x[2][2] + x[3][2]) / 4};
-  if (!options_.insert_points) return report(OperationKind::Swap, first_refusal, edge_ids(order[0]), centroid, nullptr);
-  if (n_insertions_ >= options_.max_insertions) return report(OperationKind::Insertion, Refusal::Exhausted, edge_ids(order[0]), centroid, nullptr);
+  *tried = centroid;
+  if (n_insertions_ >= options_.max_insertions) {
+    *why = Refusal::Exhausted;
+    return false;
+  }
   Point3 p = centroid;
   int seed = t;
   {
     const Point3 center = tetrahedron_circumcenter(x[0], x[1], x[2], x[3]);
-    std::vector<int> star;
-    edge_star(mesh_, t, order[0], star);
+    edge_star(mesh_, t, worst_edge, star_);
     double longest = 0;
-    for (int i = 1; i < 4; ++i) longest = std::max(longest, std::sqrt((x[at(i)][0] - x[0][0]) * (x[at(i)][0] - x[0][0]) + (x[at(i)][1] - x[0][1]) * (x[at(i)][1] - x[0][1]) + (x[at(i)][2] - x[0][2]) * (x[at(i)][2] - x[0][2])));
-    const double far = std::sqrt((center[0] - centroid[0]) * (center[0] - centroid[0]) + (center[1] - centroid[1]) * (center[1] - centroid[1]) +
-                                 (center[2] - centroid[2]) * (center[2] - centroid[2]));
-    if (far <= 10 * longest)  // a far (or infinite) circumcenter is outside the star anyway
-      for (int s : star)
+    for (int i = 1; i < 4; ++i) longest = std::max(longest, distance(x[at(i)], x[0]));
+    if (distance(center, centroid) <= 10 * longest)  // a far (or infinite) circumcenter is outside the star anyway
+      for (int s : star_)
         if (holds(mesh_, s, center)) {
           p = center;
           seed = s;
@@ -195,20 +180,22 @@ StepStatus SliverRemover::attempt(int t) {
         }
   }
   p = snap_tiny(p);
-  const std::array<std::int64_t, 4> no_ids = {-1, -1, -1, -1};
-  const Refusal why = inserter_.find_cavity(p, seed);
-  if (why != Refusal::Applied) return report(OperationKind::Insertion, why, no_ids, p, nullptr);
+  *tried = p;
+  *why = inserter_.find_cavity(p, seed);
+  if (*why != Refusal::Applied) return false;
   double nearest = std::numeric_limits<double>::infinity(), rho = 0;
   for (int c : inserter_.cavity())
     for (int v : mesh_.tet(c)) {
-      const Point3& q2 = mesh_.point(v);
-      const double d = std::sqrt((q2[0] - p[0]) * (q2[0] - p[0]) + (q2[1] - p[1]) * (q2[1] - p[1]) + (q2[2] - p[2]) * (q2[2] - p[2]));
+      const double d = distance(mesh_.point(v), p);
       if (d < nearest) {
         nearest = d;
         rho = mesh_.rho(v);
       }
     }
-  if (nearest < options_.guard_fraction * rho) return report(OperationKind::Insertion, Refusal::TooSmall, no_ids, p, nullptr);
+  if (nearest < options_.guard_fraction * rho) {
+    *why = Refusal::TooSmall;
+    return false;
+  }
   {
     // Done only when the fan of p beats the cavity it replaces (worst mean ratio), like the swaps:
     // each new tetrahedron is a cavity tetrahedron with the corner opposite its boundary face replaced by p.
@@ -224,15 +211,113 @@ StepStatus SliverRemover::attempt(int t) {
         new_worst = std::min(new_worst, tetrahedron_shape(y[0], y[1], y[2], y[3]));
       }
     }
-    if (!(new_worst > old_worst)) return report(OperationKind::Insertion, Refusal::Quality, no_ids, p, nullptr);
+    if (!(new_worst > old_worst)) {
+      *why = Refusal::Quality;
+      return false;
+    }
   }
   if (observer_) ring_ids_ = inserter_.cavity_ids();
   const int v = inserter_.insert(p);
   ++n_insertions_;
+  touched_ = inserter_.new_tets();
   report(OperationKind::Insertion, Refusal::Applied, {mesh_.id(v), -1, -1, -1}, p, &ring_ids_);
-  push_all(inserter_.new_tets());
+  push_all(touched_);
   if (!mesh_.is_deleted(t) && mesh_.tet(t) == tv) push(t);  // the candidate survived: try again
-  return StepStatus::Applied;
+  return true;
+}
+
+bool SliverRemover::try_smoothing(int t, Refusal* why, Point3* tried) {
+  const std::array<int, 4> tv = mesh_.tet(t);
+  int best = -1;
+  double best_gain = 0;
+  *why = Refusal::Quality;
+  for (int v : tv) {
+    const VertexSmoothing& plan = smoother_.find_position(mesh_, v);
+    if (plan.refusal != Refusal::Applied) {
+      if (best < 0 && plan.refusal != Refusal::Quality) *why = plan.refusal;
+      continue;
+    }
+    const double gain = plan.new_quality - plan.old_quality;
+    if (best < 0 || gain > best_gain) {
+      best = v;
+      best_gain = gain;
+    }
+  }
+  *tried = mesh_.point(tv[0]);
+  if (best < 0) return false;
+  const VertexSmoothing& plan = smoother_.find_position(mesh_, best);  // the search is deterministic: the same plan
+  EVOMESH_ASSERT(plan.refusal == Refusal::Applied);
+  const Point3 p = plan.point;
+  touched_ = smoother_.star();
+  ring_ids_.clear();
+  if (observer_)
+    for (int s : touched_)
+      for (int v : mesh_.tet(s)) ring_ids_.push_back(mesh_.id(v));
+  smoother_.smooth(mesh_, best);
+  ++n_smoothings_;
+  report(OperationKind::Smooth, Refusal::Applied, {mesh_.id(best), -1, -1, -1}, p, &ring_ids_);
+  push_all(touched_);
+  return true;
+}
+
+StepStatus SliverRemover::attempt(int t) {
+  touched_.clear();
+  const TetrahedronQuality q = quality_of(mesh_, t);
+  std::array<int, 6> order = {0, 1, 2, 3, 4, 5};
+  std::sort(order.begin(), order.end(), [&](int x, int y) { return q.dihedral_deg[at(x)] > q.dihedral_deg[at(y)]; });
+  const std::array<int, 4> tv = mesh_.tet(t);
+  auto edge_ids = [&](int k) {
+    return std::array<std::int64_t, 4>{mesh_.id(tv[at(tet_edge_vertices[k][0])]), mesh_.id(tv[at(tet_edge_vertices[k][1])]), -1, -1};
+  };
+
+  // 1. The two edges with the largest dihedral angles: edge removal, or the 2-2 swap on the boundary.
+  OperationKind last_kind = OperationKind::Swap;
+  Refusal last_refusal = Refusal::Applied;
+  for (int r = 0; r < 2; ++r) {
+    const int k = order[at(r)];
+    const EdgeRemoval removal = can_remove_edge(mesh_, t, k, options_.edge_removal);
+    if (removal.refusal != Refusal::Applied) {
+      if (r == 0) last_refusal = removal.refusal;
+      if (removal.refusal == Refusal::Boundary && options_.boundary_swaps && try_boundary_swap(t, k)) return StepStatus::Applied;
+      continue;
+    }
+    ring_ids_.clear();
+    if (observer_) {
+      edge_star(mesh_, t, k, star_);
+      for (int s : star_)
+        for (int v : mesh_.tet(s)) ring_ids_.push_back(mesh_.id(v));
+    }
+    const auto ids = edge_ids(k);
+    touched_ = remove_edge(mesh_, t, k, options_.edge_removal);
+    ++n_edge_removals_;
+    report(OperationKind::Swap, Refusal::Applied, ids, {0, 0, 0}, &ring_ids_);
+    push_all(touched_);
+    return StepStatus::Applied;
+  }
+
+  // 2. A 2-3 face swap that raises the worst quality.
+  if (try_face_swap(t)) return StepStatus::Applied;
+
+  // 3. A point inside the ensemble.
+  std::array<std::int64_t, 4> last_ids = edge_ids(order[0]);
+  Point3 tried{0, 0, 0};
+  if (options_.insert_points) {
+    Refusal why = Refusal::Applied;
+    if (try_insertion(t, order[0], &why, &tried)) return StepStatus::Applied;
+    last_kind = OperationKind::Insertion;
+    last_refusal = why;
+    last_ids = {-1, -1, -1, -1};
+  }
+
+  // 4. A corner moved (smoothing) when the candidate is far out of bounds.
+  if (options_.smooth_vertices && dihedral_score(mesh_.point(tv[0]), mesh_.point(tv[1]), mesh_.point(tv[2]), mesh_.point(tv[3])) < options_.smooth_below_deg) {
+    Refusal why = Refusal::Applied;
+    if (try_smoothing(t, &why, &tried)) return StepStatus::Applied;
+    last_kind = OperationKind::Smooth;
+    last_refusal = why;
+    last_ids = {mesh_.id(tv[0]), mesh_.id(tv[1]), mesh_.id(tv[2]), mesh_.id(tv[3])};
+  }
+  return report(last_kind, last_refusal, last_ids, tried, nullptr);
 }
 
 StepStatus SliverRemover::step() {

@@ -4,32 +4,42 @@
 // topological changes, and where none applies, by a point inserted near them.
 //
 // The driver, worst first:
-//   - a candidate is a tetrahedron with a dihedral angle above max_dihedral_deg (default 120) or
-//     below min_dihedral_deg (default 10); candidates are ordered by circumradius / inradius
-//     (tetrahedron_quality().radius_ratio, 3 for the regular tetrahedron), largest first;
-//   - for a candidate, in turn: the edge removal (core3d/edge_swap.h; the 3-2 swap is its n = 3 case)
-//     of the edge with the largest dihedral angle, then of the second largest (can_remove_edge: done
-//     only when it raises the ring's worst mean ratio); then the 2-3 face swap (core3d/face_swap.h) on
-//     each interior face of the candidate, done only when the worst mean ratio of the three new
-//     tetrahedra exceeds that of the two old ones; the first that applies is done;
-//   - where nothing applies: a point is inserted inside the ensemble with the CavityInserter
-//     (core3d/vertex_insert.h): the candidate's circumcenter when it lies inside the union of the
-//     tetrahedra around the candidate's worst edge (the one with the largest dihedral angle), else the
-//     candidate's centroid; the insertion is done only when the worst mean ratio of the new
-//     tetrahedra exceeds that of the cavity they replace (Quality otherwise); the candidate, when it survives the insertion, is queued again ("try
-//     again"), at most max_attempts times.
+//   - a candidate is a tetrahedron with a dihedral angle above max_dihedral_deg (default 120, the
+//     paper's rule) or below min_dihedral_deg (default 10); candidates are ordered by circumradius /
+//     inradius (tetrahedron_quality().radius_ratio, 3 for the regular tetrahedron), largest first;
+//   - for a candidate, in turn (the first that applies is done):
+//     1. the two edges with the largest dihedral angles, the largest first: an interior edge by edge
+//        removal (core3d/edge_swap.h: 3-2 for a ring of three, 4-4 for four, n to 2n-4 in general;
+//        done only when it raises the ring's worst mean ratio), a boundary edge by the 2-2 swap of
+//        its two flat boundary faces (core3d/boundary_face_swap.h; done only when it raises the
+//        worst mean ratio of the two tetrahedra);
+//     2. the 2-3 face swap (core3d/face_swap.h) on each interior face of the candidate, done only
+//        when the worst mean ratio of the three new tetrahedra exceeds that of the two old ones;
+//     3. a point inside the ensemble with the CavityInserter (core3d/vertex_insert.h): the
+//        candidate's circumcenter when it lies inside the union of the tetrahedra around the
+//        candidate's worst edge (the one with the largest dihedral angle), else the candidate's
+//        centroid; done only when the worst mean ratio of the new tetrahedra exceeds that of the
+//        cavity they replace (Quality otherwise);
+//     4. (an extension of the paper, where swaps and insertion fail) vertex smoothing
+//        (core3d/vertex_smoothing.h) of the corner of the candidate whose move raises the worst
+//        dihedral score of its star the most, for a candidate whose own dihedral score is below
+//        smooth_below_deg (dihedral angles outside [smooth_below_deg, 180 - 2 smooth_below_deg]);
+//   - a candidate that survives its attempt (an insertion elsewhere, a smoothing) is queued again
+//     ("try again"), at most max_attempts times.
 // Termination: every tetrahedron is attempted at most max_attempts times (by its vertex set), no
-// point is inserted closer than guard_fraction * rho to a vertex of its cavity, and max_insertions
-// caps the insertions.
+// point is inserted closer than guard_fraction * rho to a vertex of its cavity, max_insertions caps
+// the insertions and every smoothing raises a star's worst score.
 //
-// step() makes one attempt on one candidate (an edge removal or face swap, OperationKind::Swap, or a
-// point insertion, OperationKind::Insertion, applied or refused) and reports it; run() loops.
+// step() makes one attempt on one candidate and reports it as one event: the operation done (an
+// edge removal, 2-2 or 2-3 swap: OperationKind::Swap; a point insertion: Insertion; a vertex move:
+// Smooth), or, when none applies, the refusal of the last one tried. run() loops.
 #pragma once
 
 #include "core2d/common/operation_log.h"
 #include "core3d/edge_swap.h"
 #include "core3d/tet_mesh.h"
 #include "core3d/vertex_insert.h"
+#include "core3d/vertex_smoothing.h"
 
 #include <cstdint>
 #include <map>
@@ -41,11 +51,15 @@ namespace evomesh::core3d {
 struct SliverRemovalOptions {
   double max_dihedral_deg = 120.0;  // a candidate has a dihedral angle above this ...
   double min_dihedral_deg = 10.0;   // ... or below this
+  bool boundary_swaps = true;       // 2-2 swaps of flat boundary faces on the candidate's worst edges
   bool insert_points = true;        // insert a point where no swap applies
+  bool smooth_vertices = true;      // move a corner where no swap or insertion applies
+  double smooth_below_deg = 10.0;   // ... for candidates of dihedral score below this (degrees)
   int max_attempts = 3;             // attempts per tetrahedron (by vertex set)
   double guard_fraction = 0.05;     // no point closer than guard_fraction * rho to a cavity vertex
   std::size_t max_insertions = 1000000;  // cap on point insertions
   EdgeRemovalOptions edge_removal;  // ring size bound and required improvement of edge removal
+  SmoothingOptions smoothing;       // the vertex search (boundary vertices move in flat faces)
 };
 
 /// Whether tetrahedron t is a sliver candidate under the options (a dihedral angle out of bounds).
@@ -58,9 +72,14 @@ public:
   StepStatus step();
   void run();
   std::size_t n_edge_removals() const { return n_edge_removals_; }
+  std::size_t n_boundary_swaps() const { return n_boundary_swaps_; }
   std::size_t n_face_swaps() const { return n_face_swaps_; }
   std::size_t n_insertions() const { return n_insertions_; }
+  std::size_t n_smoothings() const { return n_smoothings_; }
   std::size_t n_refused() const { return n_refused_; }
+  /// The tetrahedra the last applied step created or reshaped (for local checks; empty after a
+  /// refusal; valid until the next step).
+  const std::vector<int>& touched() const { return touched_; }
 
 private:
   struct Entry {
@@ -73,19 +92,27 @@ private:
   void push_all(const std::vector<int>& tets);
   StepStatus attempt(int t);
   StepStatus report(OperationKind kind, Refusal why, const std::array<std::int64_t, 4>& ids, const Point3& p, const std::vector<std::int64_t>* ring);
-  bool try_face_swap(int t, std::vector<int>& created);
+  bool try_boundary_swap(int t, int edge);
+  bool try_face_swap(int t);
+  bool try_insertion(int t, int worst_edge, Refusal* why, Point3* tried);
+  bool try_smoothing(int t, Refusal* why, Point3* tried);
 
   TetMesh& mesh_;
   SliverRemovalOptions options_;
   OperationObserver* observer_;
   const char* stage_;
   CavityInserter inserter_;
+  VertexSmoother smoother_;
   std::priority_queue<Entry> queue_;
   std::map<std::array<int, 4>, int> attempts_;  // sorted vertex set -> attempts so far
   std::vector<std::int64_t> ring_ids_;
+  std::vector<int> star_;
+  std::vector<int> touched_;
   std::size_t n_edge_removals_ = 0;
+  std::size_t n_boundary_swaps_ = 0;
   std::size_t n_face_swaps_ = 0;
   std::size_t n_insertions_ = 0;
+  std::size_t n_smoothings_ = 0;
   std::size_t n_refused_ = 0;
 };
 
