@@ -1,0 +1,697 @@
+// The sliver-removal family (paper section 2, ref [3]): each swap type on its own configuration
+// (2-3, 3-2, 4-4, general edge removal, 2-2 on flat boundary faces), vertex smoothing, and the
+// SliverRemover bringing refined boxes, perturbed Kuhn boxes and a Gmsh mesh within 5-170 degrees.
+#include "core2d/common/element_quality.h"
+#include "core2d/common/error.h"
+#include "core2d/common/mesh_io.h"
+#include "core2d/common/predicates.h"
+#include "core3d/boundary_face_swap.h"
+#include "core3d/box_mesh.h"
+#include "core3d/check.h"
+#include "core3d/edge_split.h"
+#include "core3d/edge_swap.h"
+#include "core3d/enrichment.h"
+#include "core3d/face_swap.h"
+#include "core3d/length_density.h"
+#include "core3d/sliver_removal.h"
+#include "core3d/tet_mesh.h"
+#include "core3d/vertex_smoothing.h"
+#include "tests/support/floating_point_trap.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <sstream>
+
+using namespace evomesh;
+using namespace evomesh::core3d;
+
+namespace {
+
+std::size_t at(int i) { return static_cast<std::size_t>(i); }
+
+double uniform(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1p-53; }
+
+double total_volume(const TetMesh& mesh) {
+  double v = 0;
+  for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t)
+    if (!mesh.is_deleted(t)) {
+      const auto x = mesh.tet_points(t);
+      v += orient3d_value(x[0], x[1], x[2], x[3]) / 6;
+    }
+  return v;
+}
+
+struct DihedralStats {
+  double min_deg = 180, max_deg = 0;
+  std::size_t under_10 = 0, under_5 = 0, over_170 = 0;
+  std::size_t n_tets = 0;
+};
+
+DihedralStats dihedral_stats(const TetMesh& mesh) {
+  DihedralStats s;
+  for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t) {
+    if (mesh.is_deleted(t)) continue;
+    ++s.n_tets;
+    const auto x = mesh.tet_points(t);
+    const TetrahedronQuality q = tetrahedron_quality(x[0], x[1], x[2], x[3]);
+    s.min_deg = std::min(s.min_deg, q.min_dihedral_deg);
+    s.max_deg = std::max(s.max_deg, q.max_dihedral_deg);
+    for (double d : q.dihedral_deg) {
+      if (d < 10) ++s.under_10;
+      if (d < 5) ++s.under_5;
+      if (d > 170) ++s.over_170;
+    }
+  }
+  return s;
+}
+
+std::string describe(const DihedralStats& s) {
+  std::ostringstream out;
+  out.precision(4);
+  out << s.n_tets << " tets, dihedral " << s.min_deg << "-" << s.max_deg << " deg, " << s.under_10 << " under 10, " << s.under_5
+      << " under 5, " << s.over_170 << " over 170";
+  return out.str();
+}
+
+std::string describe(const SliverRemover& r) {
+  std::ostringstream out;
+  out << r.n_edge_removals() << " edge removals, " << r.n_boundary_swaps() << " 2-2 swaps, " << r.n_face_swaps() << " 2-3 swaps, "
+      << r.n_insertions() << " insertions, " << r.n_smoothings() << " smoothings, " << r.n_refused() << " refused";
+  return out.str();
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+TetMesh unit_box(int n) {
+  BoxOptions box;
+  box.nx = box.ny = box.nz = n;
+  return make_box_mesh(box);
+}
+
+void require_valid(const TetMesh& mesh) {
+  const CheckReport report = check_mesh(mesh);
+  INFO(report.to_string());
+  REQUIRE(report.ok());
+}
+
+// Runs the remover step by step, checking the touched tetrahedra after every applied step and the
+// whole mesh every `full_every` steps and at the end. Returns the number of steps.
+std::size_t run_checked(SliverRemover& remover, const TetMesh& mesh, std::size_t full_every) {
+  std::size_t steps = 0;
+  for (StepStatus status; (status = remover.step()) != StepStatus::Done; ++steps) {
+    if (status == StepStatus::Applied) {
+      const CheckReport local = check_local(mesh, remover.touched());
+      INFO("step " << steps << ": " << local.to_string());
+      REQUIRE(local.ok());
+    }
+    if (full_every && steps % full_every == 0) require_valid(mesh);
+  }
+  require_valid(mesh);
+  return steps;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------------
+// Each swap type on its own configuration
+// ------------------------------------------------------------------------------------------------
+
+namespace {
+
+double shape(const TetMesh& mesh, const std::array<int, 4>& v) {
+  return tetrahedron_shape(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
+}
+
+double worst_shape(const TetMesh& mesh) {
+  double q = 1;
+  for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t)
+    if (!mesh.is_deleted(t)) q = std::min(q, shape(mesh, mesh.tet(t)));
+  return q;
+}
+
+std::array<int, 4> sorted(std::array<int, 4> v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+// The live tetrahedra as sorted vertex sets, sorted.
+std::vector<std::array<int, 4>> tet_sets(const TetMesh& mesh) {
+  std::vector<std::array<int, 4>> sets;
+  for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t)
+    if (!mesh.is_deleted(t)) sets.push_back(sorted(mesh.tet(t)));
+  std::sort(sets.begin(), sets.end());
+  return sets;
+}
+
+bool has_edge(const TetMesh& mesh, int u, int v) {
+  for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t)
+    if (!mesh.is_deleted(t) && local_edge(mesh, t, u, v) >= 0) return true;
+  return false;
+}
+
+int tet_with_edge(const TetMesh& mesh, int u, int v, int* edge) {
+  for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t)
+    if (!mesh.is_deleted(t) && (*edge = local_edge(mesh, t, u, v)) >= 0) return t;
+  return -1;
+}
+
+// Tetrahedra from vertex lists, each reordered to be positive; boundary faces untagged (tag 0).
+TetMesh build(const std::vector<Point3>& points, const std::vector<std::array<int, 4>>& tets,
+              const std::vector<std::array<int, 3>>& facets = {}, const std::vector<int>& facet_tags = {}) {
+  MeshData data;
+  data.dim = 3;
+  data.source = "sliver_test";
+  data.points = points;
+  for (auto v : tets) {
+    if (orient3d(points[at(v[0])], points[at(v[1])], points[at(v[2])], points[at(v[3])]) == Orientation::Negative) std::swap(v[2], v[3]);
+    data.elements.insert(data.elements.end(), v.begin(), v.end());
+  }
+  for (const auto& f : facets) data.facets.insert(data.facets.end(), f.begin(), f.end());
+  data.facet_tags = facet_tags;
+  std::vector<std::string> warnings;
+  return TetMesh::from_data(data, warnings);
+}
+
+// n tetrahedra around the edge a = 0 (0, 0, h), b = 1 (0, 0, -h); ring vertex 2 + i at angle 2 pi i / n
+// on the ellipse of semi-axes rx, ry in z = 0.
+TetMesh ring_mesh(int n, double rx, double ry, double h) {
+  std::vector<Point3> points = {{0, 0, h}, {0, 0, -h}};
+  std::vector<std::array<int, 4>> tets;
+  const double pi = std::acos(-1.0);
+  for (int i = 0; i < n; ++i) {
+    points.push_back({rx * std::cos(2 * pi * i / n), ry * std::sin(2 * pi * i / n), 0});
+    tets.push_back({0, 1, 2 + i, 2 + (i + 1) % n});
+  }
+  return build(points, tets);
+}
+
+}  // namespace
+
+TEST_CASE("2-3 face swap: two tetrahedra on a face become three around the new edge", "[core3d][sliver][swap]") {
+  evomesh_test::FloatingPointTrap trap;
+  const double s3 = std::sqrt(3.0);
+  for (const double h : {0.2, 1.0}) {
+    // Face (0 1 2) equilateral, apexes 3 above and 4 below its centroid at height h.
+    TetMesh mesh = build({{0, 0, 0}, {1, 0, 0}, {0.5, s3 / 2, 0}, {0.5, s3 / 6, h}, {0.5, s3 / 6, -h}}, {{0, 1, 2, 3}, {0, 2, 1, 4}});
+    const double old_worst = worst_shape(mesh);
+    const double volume = total_volume(mesh);
+    int t = 0, face = -1;
+    for (int i = 0; i < 4; ++i)
+      if (is_tet(mesh.neighbours(t)[at(i)])) face = i;
+    REQUIRE(can_swap_23(mesh, t, face) == Refusal::Applied);
+    const auto created = swap_23(mesh, t, face);
+    require_valid(mesh);
+    CHECK(mesh.n_tets() == 3);
+    CHECK(mesh.n_boundary_faces() == 6);
+    CHECK(tet_sets(mesh) == std::vector<std::array<int, 4>>{{0, 1, 3, 4}, {0, 2, 3, 4}, {1, 2, 3, 4}});
+    for (int c : created) CHECK(local_edge(mesh, c, 3, 4) >= 0);
+    int edge = -1;
+    const int around = tet_with_edge(mesh, 3, 4, &edge);
+    std::vector<int> ring_tets, ring_vertices;
+    REQUIRE(edge_ring(mesh, around, edge, ring_tets, ring_vertices));
+    CHECK(ring_tets.size() == 3);
+    CHECK(total_volume(mesh) == Approx(volume).epsilon(1e-14));
+    // Flat pair (h = 0.2): the swap raises the worst mean ratio, 0.570 -> 0.676; tall pair (h = 1):
+    // it lowers it, 0.981 -> 0.507 (the sliver remover would not do it).
+    const double new_worst = worst_shape(mesh);
+    if (h == 0.2) {
+      CHECK(old_worst == Approx(0.570).margin(1e-3));
+      CHECK(new_worst == Approx(0.676).margin(1e-3));
+    } else {
+      CHECK(old_worst == Approx(0.981).margin(1e-3));
+      CHECK(new_worst == Approx(0.507).margin(1e-3));
+    }
+  }
+  // The apexes not across the face's interior: refused, nothing changes.
+  TetMesh skew = build({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.2, 0.2, 1}, {1.5, 1.5, -0.2}}, {{0, 1, 2, 3}, {0, 2, 1, 4}});
+  for (int i = 0; i < 4; ++i) {
+    if (!is_tet(skew.neighbours(0)[at(i)])) {
+      CHECK(can_swap_23(skew, 0, i) == Refusal::Boundary);
+      continue;
+    }
+    CHECK(can_swap_23(skew, 0, i) == Refusal::NotConvex);
+  }
+}
+
+TEST_CASE("3-2 edge swap: three tetrahedra around an edge become two on its ring triangle", "[core3d][sliver][swap]") {
+  evomesh_test::FloatingPointTrap trap;
+  // A long edge (h = 2, length 4) through an equilateral ring of radius 1: removal raises the worst
+  // mean ratio 0.444 -> 0.945; a short one (h = 0.3) would lower it 0.633 -> 0.522: Quality.
+  for (const double h : {2.0, 0.3}) {
+    TetMesh mesh = ring_mesh(3, 1, 1, h);
+    const double volume = total_volume(mesh);
+    int edge = -1;
+    const int t = tet_with_edge(mesh, 0, 1, &edge);
+    REQUIRE(can_swap_32(mesh, t, edge) == Refusal::Applied);
+    const EdgeRemoval removal = can_remove_edge(mesh, t, edge);
+    CHECK(removal.n_ring == 3);
+    if (h == 0.3) {
+      CHECK(removal.refusal == Refusal::Quality);
+      CHECK(removal.old_quality == Approx(0.633).margin(1e-3));
+      CHECK(removal.new_quality == Approx(0.522).margin(1e-3));
+      continue;
+    }
+    REQUIRE(removal.refusal == Refusal::Applied);
+    CHECK(removal.old_quality == Approx(0.444).margin(1e-3));
+    CHECK(removal.new_quality == Approx(0.945).margin(1e-3));
+    const auto created = swap_32(mesh, t, edge);
+    require_valid(mesh);
+    CHECK(mesh.n_tets() == 2);
+    CHECK(tet_sets(mesh) == std::vector<std::array<int, 4>>{{0, 2, 3, 4}, {1, 2, 3, 4}});
+    CHECK(mesh.tet(created[0])[0] + mesh.tet(created[0])[1] + mesh.tet(created[0])[2] + mesh.tet(created[0])[3] == 0 + 2 + 3 + 4);
+    CHECK_FALSE(has_edge(mesh, 0, 1));
+    CHECK(worst_shape(mesh) == Approx(removal.new_quality));
+    CHECK(total_volume(mesh) == Approx(volume).epsilon(1e-14));
+  }
+  // Four around the edge: not a 3-2 (Topology); a boundary edge: Boundary.
+  TetMesh four = ring_mesh(4, 1, 1, 2);
+  int edge = -1;
+  const int t = tet_with_edge(four, 0, 1, &edge);
+  CHECK(can_swap_32(four, t, edge) == Refusal::Topology);
+  CHECK(can_swap_32(four, t, local_edge(four, t, 0, four.tet(t)[0] == 0 ? four.tet(t)[1] == 1 ? four.tet(t)[2] : four.tet(t)[1] : four.tet(t)[0])) == Refusal::Boundary);
+}
+
+TEST_CASE("4-4 swap: edge removal of a ring of four tries both diagonals and keeps the better", "[core3d][sliver][swap]") {
+  evomesh_test::FloatingPointTrap trap;
+  // A rhombus ring (semi-axes 1.6 and 0.6) round an edge of length 3: the short diagonal gives the
+  // worst mean ratio 0.884, the long one 0.541, the ring has 0.572. Turned by 90 degrees, the other
+  // diagonal wins.
+  for (const bool turned : {false, true}) {
+    TetMesh mesh = turned ? ring_mesh(4, 0.6, 1.6, 1.5) : ring_mesh(4, 1.6, 0.6, 1.5);
+    const double volume = total_volume(mesh);
+    auto worst_of = [&](int i, int j, int k, int l) {  // the triangulation by diagonal i-k of ring i j k l
+      return std::min({shape(mesh, {0, i, j, k}), shape(mesh, {0, i, k, l}), shape(mesh, {1, i, k, j}), shape(mesh, {1, i, l, k})});
+    };
+    const double diagonal_02 = std::abs(worst_of(2, 3, 4, 5)), diagonal_13 = std::abs(worst_of(3, 4, 5, 2));
+    int edge = -1;
+    const int t = tet_with_edge(mesh, 0, 1, &edge);
+    const EdgeRemoval removal = can_remove_edge(mesh, t, edge);
+    REQUIRE(removal.refusal == Refusal::Applied);
+    CHECK(removal.n_ring == 4);
+    CHECK(removal.old_quality == Approx(0.572).margin(1e-3));
+    CHECK(removal.new_quality == Approx(std::max(diagonal_02, diagonal_13)));
+    CHECK(removal.new_quality == Approx(0.884).margin(1e-3));
+    CHECK(std::min(diagonal_02, diagonal_13) == Approx(0.541).margin(1e-3));
+    const std::vector<int> created = remove_edge(mesh, t, edge);
+    require_valid(mesh);
+    CHECK(created.size() == 4);
+    CHECK(mesh.n_tets() == 4);
+    CHECK_FALSE(has_edge(mesh, 0, 1));
+    // Untouched: the short diagonal joins ring vertices 3 and 5 (on the 0.6 axis) unless turned.
+    CHECK(has_edge(mesh, 3, 5) == !turned);
+    CHECK(has_edge(mesh, 2, 4) == turned);
+    CHECK(worst_shape(mesh) == Approx(removal.new_quality));
+    CHECK(total_volume(mesh) == Approx(volume).epsilon(1e-14));
+  }
+}
+
+TEST_CASE("general edge removal: rings of 5 and 6 become 2(n-2) tetrahedra, larger rings are refused", "[core3d][sliver][swap]") {
+  evomesh_test::FloatingPointTrap trap;
+  for (const int n : {5, 6}) {
+    TetMesh mesh = ring_mesh(n, 1, 1, 2);
+    const double volume = total_volume(mesh);
+    const double old_worst = worst_shape(mesh);
+    int edge = -1;
+    const int t = tet_with_edge(mesh, 0, 1, &edge);
+    const EdgeRemoval removal = can_remove_edge(mesh, t, edge);
+    REQUIRE(removal.refusal == Refusal::Applied);
+    CHECK(removal.n_ring == n);
+    CHECK(removal.old_quality == Approx(old_worst));
+    CHECK(removal.new_quality > removal.old_quality + 0.05);
+    const std::vector<int> created = remove_edge(mesh, t, edge);
+    require_valid(mesh);
+    CHECK(created.size() == static_cast<std::size_t>(2 * (n - 2)));
+    CHECK(mesh.n_tets() == static_cast<std::size_t>(2 * (n - 2)));
+    CHECK_FALSE(has_edge(mesh, 0, 1));
+    CHECK(worst_shape(mesh) == Approx(removal.new_quality));
+    CHECK(total_volume(mesh) == Approx(volume).epsilon(1e-14));
+    // A short edge through the same ring: every triangulation is worse than the ring.
+    TetMesh short_edge = ring_mesh(n, 1, 1, 0.3);
+    const int s = tet_with_edge(short_edge, 0, 1, &edge);
+    CHECK(can_remove_edge(short_edge, s, edge).refusal == Refusal::Quality);
+  }
+  TetMesh eight = ring_mesh(8, 1, 1, 2);
+  int edge = -1;
+  const int t = tet_with_edge(eight, 0, 1, &edge);
+  CHECK(can_remove_edge(eight, t, edge).refusal == Refusal::Topology);  // max_ring 7
+  EdgeRemovalOptions wide;
+  wide.max_ring = 8;
+  const EdgeRemoval removal = can_remove_edge(eight, t, edge, wide);
+  CHECK(removal.n_ring == 8);
+  CHECK(removal.refusal == Refusal::Quality);  // searched: no triangulation of the octagon beats the ring here
+}
+
+namespace {
+
+// Two tetrahedra (a b c x) and (a b d x) on the quad a = 0, c = 2, b = 1, d = 3 of the plane z = 0
+// (the bottom, tag `tag_c` on (a b c), `tag_d` on (a b d)), apex x = 4; the four sides tagged 9.
+TetMesh quad_pair(const Point3& a, const Point3& b, const Point3& c, const Point3& d, const Point3& x, int tag_c = 1, int tag_d = 1) {
+  const std::vector<Point3> points = {a, b, c, d, x};
+  // Outward = the orientation of each face as its tetrahedron sees it; from_data only needs the
+  // vertex sets of the tagged triangles.
+  return build(points, {{0, 1, 2, 4}, {0, 1, 3, 4}}, {{0, 1, 2}, {0, 1, 3}, {0, 2, 4}, {1, 2, 4}, {0, 3, 4}, {1, 3, 4}}, {tag_c, tag_d, 9, 9, 9, 9});
+}
+
+int tag_of_face(const TetMesh& mesh, std::array<int, 3> v) {
+  std::sort(v.begin(), v.end());
+  for (const BoundaryFace& bf : mesh.boundary_faces()) {
+    std::array<int, 3> w = bf.v;
+    std::sort(w.begin(), w.end());
+    if (w == v) return bf.tag;
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("2-2 swap of two flat boundary faces: the quad's other diagonal, the tag kept", "[core3d][sliver][swap]") {
+  evomesh_test::FloatingPointTrap trap;
+  // The long diagonal a-b = (0,0,0)-(2,0,0) of the flat quad, c = (1,-0.3,0), d = (1,0.3,0), apex (1,0,0.5).
+  TetMesh mesh = quad_pair({0, 0, 0}, {2, 0, 0}, {1, -0.3, 0}, {1, 0.3, 0}, {1, 0, 0.5});
+  require_valid(mesh);
+  const double volume = total_volume(mesh);
+  const double old_worst = worst_shape(mesh);
+  int edge = -1;
+  const int t = tet_with_edge(mesh, 0, 1, &edge);
+  REQUIRE(is_boundary_edge(mesh, t, edge));
+  REQUIRE(can_swap_22(mesh, t, edge) == Refusal::Applied);
+  const BoundarySwap22 plan = plan_swap_22(mesh, t, edge);
+  CHECK(std::min(plan.corners[0], plan.corners[1]) == 0);
+  CHECK(std::max(plan.corners[0], plan.corners[1]) == 1);
+  CHECK(std::min(plan.corners[2], plan.corners[3]) == 2);
+  CHECK(std::max(plan.corners[2], plan.corners[3]) == 3);
+  const auto created = swap_22(mesh, t, edge);
+  require_valid(mesh);
+  CHECK(tet_sets(mesh) == std::vector<std::array<int, 4>>{{0, 2, 3, 4}, {1, 2, 3, 4}});
+  CHECK(sorted(mesh.tet(created[0])) == sorted(plan.new_tets[0]));
+  CHECK(sorted(mesh.tet(created[1])) == sorted(plan.new_tets[1]));
+  CHECK_FALSE(has_edge(mesh, 0, 1));
+  CHECK(has_edge(mesh, 2, 3));
+  CHECK(mesh.n_boundary_faces() == 6);
+  CHECK(tag_of_face(mesh, {0, 2, 3}) == 1);  // the bottom, still tag 1, on the new diagonal
+  CHECK(tag_of_face(mesh, {1, 2, 3}) == 1);
+  CHECK(tag_of_face(mesh, {0, 1, 2}) == -1);
+  CHECK(tag_of_face(mesh, {0, 2, 4}) == 9);
+  CHECK(old_worst == Approx(0.376).margin(1e-3));
+  CHECK(worst_shape(mesh) == Approx(0.758).margin(1e-3));
+  CHECK(total_volume(mesh) == Approx(volume).epsilon(1e-14));
+  // And back: the swap of c-d restores a-b.
+  const int u = tet_with_edge(mesh, 2, 3, &edge);
+  REQUIRE(can_swap_22(mesh, u, edge) == Refusal::Applied);
+  swap_22(mesh, u, edge);
+  require_valid(mesh);
+  CHECK(tet_sets(mesh) == std::vector<std::array<int, 4>>{{0, 1, 2, 4}, {0, 1, 3, 4}});
+
+  // Refusals, nothing changed: two tags, a crease (d off the plane by 1e-3), a non-convex quad, an
+  // edge held by one tetrahedron.
+  TetMesh tags = quad_pair({0, 0, 0}, {2, 0, 0}, {1, -0.3, 0}, {1, 0.3, 0}, {1, 0, 0.5}, 1, 2);
+  const int t2 = tet_with_edge(tags, 0, 1, &edge);
+  CHECK(can_swap_22(tags, t2, edge) == Refusal::Boundary);
+  TetMesh crease = quad_pair({0, 0, 0}, {2, 0, 0}, {1, -0.3, 0}, {1, 0.3, 1e-3}, {1, 0, 0.5});
+  const int t3 = tet_with_edge(crease, 0, 1, &edge);
+  CHECK(can_swap_22(crease, t3, edge) == Refusal::Boundary);
+  TetMesh reflex = quad_pair({0, 0, 0}, {2, 0, 0}, {1, -1, 0}, {2.5, 0.3, 0}, {1, 0, 0.5});
+  require_valid(reflex);
+  const int t4 = tet_with_edge(reflex, 0, 1, &edge);
+  CHECK(can_swap_22(reflex, t4, edge) == Refusal::NotConvex);
+  const int t5 = tet_with_edge(reflex, 2, 4, &edge);
+  CHECK(can_swap_22(reflex, t5, edge) == Refusal::Topology);
+  // An interior edge.
+  TetMesh ring = ring_mesh(4, 1, 1, 1);
+  const int t6 = tet_with_edge(ring, 0, 1, &edge);
+  CHECK(can_swap_22(ring, t6, edge) == Refusal::Topology);
+}
+
+TEST_CASE("2-2 swaps on the faces of a Kuhn box keep it valid and flat", "[core3d][sliver][swap]") {
+  evomesh_test::FloatingPointTrap trap;
+  TetMesh mesh = unit_box(3);
+  const double volume = total_volume(mesh);
+  std::map<int, std::size_t> faces_per_tag;
+  for (const BoundaryFace& bf : mesh.boundary_faces()) ++faces_per_tag[bf.tag];
+  std::size_t n_swaps = 0, n_refused = 0;
+  for (int round = 0; round < 2; ++round)
+    for (int f = 0; f < static_cast<int>(mesh.n_boundary_faces()); ++f)
+      for (int i = 0; i < 3; ++i) {
+        const BoundaryFace bf = mesh.boundary_face(f);
+        const int t = bf.tet, edge = local_edge(mesh, t, bf.v[at(i)], bf.v[at((i + 1) % 3)]);
+        REQUIRE(edge >= 0);
+        if (can_swap_22(mesh, t, edge) != Refusal::Applied) {
+          ++n_refused;
+          continue;
+        }
+        const auto created = swap_22(mesh, t, edge);
+        ++n_swaps;
+        std::vector<int> touched(created.begin(), created.end());
+        for (int c : created)
+          for (int n : mesh.neighbours(c))
+            if (is_tet(n)) touched.push_back(n);
+        const CheckReport local = check_local(mesh, touched);
+        INFO(local.to_string());
+        REQUIRE(local.ok());
+      }
+  require_valid(mesh);
+  // Every boundary face still lies on a side of the box and keeps the side's tag.
+  std::map<int, std::size_t> after;
+  for (const BoundaryFace& bf : mesh.boundary_faces()) {
+    ++after[bf.tag];
+    bool on_side = false;
+    for (int axis = 0; axis < 3; ++axis)
+      for (const double side : {0.0, 1.0})
+        on_side = on_side || (mesh.point(bf.v[0])[at(axis)] == side && mesh.point(bf.v[1])[at(axis)] == side && mesh.point(bf.v[2])[at(axis)] == side);
+    CHECK(on_side);
+  }
+  CHECK(after == faces_per_tag);
+  CHECK(total_volume(mesh) == Approx(volume).epsilon(1e-14));
+  CHECK(n_swaps > 0);  // 18 diagonals with this box: each side's face diagonals held by two tetrahedra
+  CHECK(n_refused > 0);
+  WARN("2-2 swaps on the 3x3x3 Kuhn box: " << n_swaps << " done, " << n_refused << " refused");
+}
+
+// ------------------------------------------------------------------------------------------------
+// Vertex smoothing
+// ------------------------------------------------------------------------------------------------
+
+TEST_CASE("dihedral_score is min(smallest dihedral, (180 - largest) / 2)", "[core3d][sliver][smoothing]") {
+  evomesh_test::FloatingPointTrap trap;
+  std::mt19937_64 rng(77);
+  for (int k = 0; k < 1000; ++k) {
+    Point3 p[4];
+    for (auto& x : p) x = {uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)};
+    const TetrahedronQuality q = tetrahedron_quality(p[0], p[1], p[2], p[3]);
+    CHECK(dihedral_score(p[0], p[1], p[2], p[3]) == Approx(std::min(q.min_dihedral_deg, 0.5 * (180 - q.max_dihedral_deg))).margin(1e-6));
+  }
+  const double s3 = std::sqrt(3.0);
+  // The regular tetrahedron: every dihedral acos(1/3) = 70.53 degrees, score (180 - 70.53) / 2.
+  CHECK(dihedral_score({0, 0, 0}, {1, 0, 0}, {0.5, s3 / 2, 0}, {0.5, s3 / 6, std::sqrt(2.0 / 3)}) == Approx(54.735610).margin(1e-5));
+  // A Kuhn tetrahedron (dihedrals 45, 60, 90): 45.
+  CHECK(dihedral_score({0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {1, 1, 1}) == Approx(45.0).margin(1e-9));
+  CHECK(dihedral_score({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}) == 0.0);  // flat
+}
+
+namespace {
+
+int vertex_at(const TetMesh& mesh, const Point3& p) {
+  for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v)
+    if (std::abs(mesh.point(v)[0] - p[0]) + std::abs(mesh.point(v)[1] - p[1]) + std::abs(mesh.point(v)[2] - p[2]) < 1e-12) return v;
+  return -1;
+}
+
+double star_worst_score(const TetMesh& mesh, int v) {
+  double worst = 180;
+  for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t) {
+    if (mesh.is_deleted(t)) continue;
+    const auto& tv = mesh.tet(t);
+    if (std::find(tv.begin(), tv.end(), v) == tv.end()) continue;
+    const auto x = mesh.tet_points(t);
+    const TetrahedronQuality q = tetrahedron_quality(x[0], x[1], x[2], x[3]);
+    worst = std::min(worst, std::min(q.min_dihedral_deg, 0.5 * (180 - q.max_dihedral_deg)));
+  }
+  return worst;
+}
+
+double linear(const Point3& p) { return 1 + 2 * p[0] - 3 * p[1] + 0.5 * p[2]; }
+
+}  // namespace
+
+TEST_CASE("vertex smoothing raises the worst dihedral of an interior vertex's star", "[core3d][sliver][smoothing]") {
+  evomesh_test::FloatingPointTrap trap;
+  TetMesh mesh = unit_box(3);
+  const int v = vertex_at(mesh, {1.0 / 3, 1.0 / 3, 1.0 / 3});
+  REQUIRE(v >= 0);
+  mesh.set_point(v, {1.0 / 3 + 0.14, 1.0 / 3 + 0.05, 1.0 / 3 - 0.03});  // towards the planes of its star
+  require_valid(mesh);
+  set_density(mesh, [](const Point3& p) { return 0.1 + p[0]; });
+  const int interpolated = mesh.add_field(FieldInfo{"u", 1, TransferRule::Interpolate});
+  const int material = mesh.add_field(FieldInfo{"m", 1, TransferRule::MoveWithVertex});
+  for (int x = 0; x < static_cast<int>(mesh.n_vertices()); ++x) {
+    mesh.field(x, interpolated, 0) = linear(mesh.point(x));
+    mesh.field(x, material, 0) = 7.0 + x;
+  }
+  const double before = star_worst_score(mesh, v);
+  const Point3 old_point = mesh.point(v);
+  const VertexSmoothing plan = can_smooth_vertex(mesh, v);
+  REQUIRE(plan.refusal == Refusal::Applied);
+  CHECK_FALSE(plan.on_boundary);
+  CHECK(plan.n_star == 24);  // the Kuhn vertex at (1,1,1)/3 is in 24 tetrahedra
+  CHECK(plan.old_quality == Approx(before).margin(1e-9));
+  CHECK(plan.new_quality > plan.old_quality + 10);
+  CHECK(mesh.point(v) == old_point);  // the check changes nothing
+  smooth_vertex(mesh, v);
+  require_valid(mesh);
+  CHECK(star_worst_score(mesh, v) == Approx(plan.new_quality).margin(1e-9));
+  CHECK(mesh.point(v) == plan.point);
+  CHECK(mesh.field(v, interpolated, 0) == Approx(linear(plan.point)).margin(1e-12));  // linear fields are reproduced
+  CHECK(mesh.rho(v) == Approx(0.1 + plan.point[0]).margin(1e-12));
+  CHECK(mesh.field(v, material, 0) == 7.0 + v);
+  CHECK(total_volume(mesh) == Approx(1.0).epsilon(1e-14));
+  WARN("smoothing an interior vertex: worst dihedral score of its star " << plan.old_quality << " -> " << plan.new_quality << " deg");
+  // At its optimum the vertex stays: a second search finds nothing better.
+  CHECK(can_smooth_vertex(mesh, v).refusal == Refusal::Quality);
+}
+
+TEST_CASE("vertex smoothing moves a boundary vertex within its flat face only", "[core3d][sliver][smoothing]") {
+  evomesh_test::FloatingPointTrap trap;
+  TetMesh mesh = unit_box(3);
+  set_uniform_density(mesh, 1.0 / 3);
+  const int v = vertex_at(mesh, {1.0 / 3, 2.0 / 3, 0});  // on the side z = 0, inside it
+  REQUIRE(v >= 0);
+  mesh.set_point(v, {1.0 / 3 + 0.13, 2.0 / 3 - 0.1, 0});
+  require_valid(mesh);
+  const VertexSmoothing plan = can_smooth_vertex(mesh, v);
+  REQUIRE(plan.refusal == Refusal::Applied);
+  CHECK(plan.on_boundary);
+  CHECK(plan.new_quality > plan.old_quality + 5);
+  CHECK(plan.point[2] == 0.0);  // exactly in the plane
+  smooth_vertex(mesh, v);
+  require_valid(mesh);
+  CHECK(mesh.point(v)[2] == 0.0);
+  CHECK(star_worst_score(mesh, v) == Approx(plan.new_quality).margin(1e-9));
+  CHECK(total_volume(mesh) == Approx(1.0).epsilon(1e-14));
+  WARN("smoothing a boundary vertex: " << plan.old_quality << " -> " << plan.new_quality << " deg");
+
+  // Not allowed to move: boundary vertices when move_boundary is off, on a box edge, at a corner.
+  SmoothingOptions fixed;
+  fixed.move_boundary = false;
+  mesh.set_point(v, {1.0 / 3 + 0.13, 2.0 / 3 - 0.1, 0});
+  CHECK(can_smooth_vertex(mesh, v, fixed).refusal == Refusal::Boundary);
+  const int on_edge = vertex_at(mesh, {1.0 / 3, 0, 0});
+  const int corner = vertex_at(mesh, {1, 1, 1});
+  REQUIRE(on_edge >= 0);
+  REQUIRE(corner >= 0);
+  CHECK(can_smooth_vertex(mesh, on_edge).refusal == Refusal::Boundary);
+  CHECK(can_smooth_vertex(mesh, corner).refusal == Refusal::Boundary);
+}
+
+// ------------------------------------------------------------------------------------------------
+// The SliverRemover on meshes with slivers
+// ------------------------------------------------------------------------------------------------
+
+namespace {
+
+struct SliverRun {
+  DihedralStats before, after;
+  double seconds = 0;
+};
+
+SliverRun remove_slivers_checked(TetMesh& mesh, std::size_t full_every, const SliverRemovalOptions& options = {}) {
+  SliverRun run;
+  run.before = dihedral_stats(mesh);
+  const double volume = total_volume(mesh);
+  OperationCounter counter;
+  const auto start = std::chrono::steady_clock::now();
+  SliverRemover remover(mesh, options, &counter);
+  run_checked(remover, mesh, full_every);
+  run.seconds = seconds_since(start);
+  run.after = dihedral_stats(mesh);
+  CHECK(total_volume(mesh) == Approx(volume).epsilon(1e-12));
+  CHECK(counter.applied(OperationKind::Swap) == remover.n_edge_removals() + remover.n_boundary_swaps() + remover.n_face_swaps());
+  CHECK(counter.applied(OperationKind::Insertion) == remover.n_insertions());
+  CHECK(counter.applied(OperationKind::Smooth) == remover.n_smoothings());
+  WARN("before: " << describe(run.before) << "; after (" << describe(remover) << ", " << run.seconds << " s): " << describe(run.after));
+  return run;
+}
+
+void refine_box_and_remove(double rho) {
+  TetMesh mesh = unit_box(2);
+  set_uniform_density(mesh, rho);
+  EnrichmentOptions options;
+  options.remove_slivers = false;
+  const auto start = std::chrono::steady_clock::now();
+  Enricher enricher(mesh, options);
+  enricher.run();
+  const double refine_seconds = seconds_since(start);
+  require_valid(mesh);
+  WARN("box rho " << rho << ": refined in " << refine_seconds << " s");
+  const SliverRun run = remove_slivers_checked(mesh, 0);
+  CHECK(run.before.under_5 > 0);
+  CHECK(run.after.min_deg >= 5.0);
+  CHECK(run.after.max_deg <= 170.0);
+  CHECK(run.after.under_10 < run.before.under_10);
+}
+
+}  // namespace
+
+TEST_CASE("sliver removal: the box refined at rho 0.1 ends within 5-170 degrees", "[core3d][sliver]") { refine_box_and_remove(0.1); }
+TEST_CASE("sliver removal: the box refined at rho 0.07 ends within 5-170 degrees", "[core3d][sliver]") { refine_box_and_remove(0.07); }
+TEST_CASE("sliver removal: the box refined at rho 0.05 ends within 5-170 degrees", "[core3d][sliver]") { refine_box_and_remove(0.05); }
+
+TEST_CASE("sliver removal: perturbed Kuhn boxes end within 5-170 degrees", "[core3d][sliver]") {
+  evomesh_test::FloatingPointTrap trap;
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    const int n = 6;
+    const double h = 1.0 / n;
+    TetMesh mesh = unit_box(n);
+    set_uniform_density(mesh, h);
+    std::mt19937_64 rng(seed);
+    // Interior vertices move up to 0.45 h in each coordinate, boundary vertices within their face
+    // (coordinates on a side kept exactly); a move that would invert a tetrahedron is halved.
+    std::vector<int> star;
+    for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {
+      const Point3 p = mesh.point(v);
+      Point3 d{0, 0, 0};
+      for (int c = 0; c < 3; ++c)
+        if (p[at(c)] != 0.0 && p[at(c)] != 1.0) d[at(c)] = uniform(rng, -0.45, 0.45) * h;
+      for (int halvings = 0; halvings < 8; ++halvings) {
+        mesh.set_point(v, {p[0] + d[0], p[1] + d[1], p[2] + d[2]});
+        bool positive = true;
+        for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()) && positive; ++t) {
+          const auto& tv = mesh.tet(t);
+          if (std::find(tv.begin(), tv.end(), v) == tv.end()) continue;
+          const auto x = mesh.tet_points(t);
+          positive = orient3d(x[0], x[1], x[2], x[3]) == Orientation::Positive;
+        }
+        if (positive) break;
+        d = {0.5 * d[0], 0.5 * d[1], 0.5 * d[2]};
+        mesh.set_point(v, p);
+      }
+    }
+    require_valid(mesh);
+    INFO("seed " << seed);
+    const SliverRun run = remove_slivers_checked(mesh, 50);
+    CHECK(run.before.under_5 > 0);
+    CHECK(run.after.min_deg >= 5.0);
+    CHECK(run.after.max_deg <= 170.0);
+  }
+}
+
+TEST_CASE("sliver removal: a Gmsh Delaunay mesh of the box ends within 5-170 degrees", "[core3d][sliver][gmsh]") {
+  evomesh_test::FloatingPointTrap trap;
+  std::vector<std::string> warnings;
+  const MeshData data = read_mesh(std::string(EVOMESH_TEST_DATA) + "/core3d/box_slivers.msh", warnings);
+  TetMesh mesh = TetMesh::from_data(data, warnings);
+  require_valid(mesh);
+  compute_boundary_density(mesh);
+  const SliverRun run = remove_slivers_checked(mesh, 1);
+  CHECK(run.before.under_5 > 0);
+  CHECK(run.after.min_deg >= 5.0);
+  CHECK(run.after.max_deg <= 170.0);
+}
+
