@@ -25,7 +25,9 @@
 // polygon's triangulations, Klincsek's O(n^3)), with quality the mean ratio
 // (tetrahedron_quality().shape, a construction used only to rank); every new tetrahedron must then
 // be Positive by the exact orient3d, and the removal is done only when it raises the worst quality of
-// the ring. For n = 3 the only triangulation is the 3-2 swap.
+// the ring. For n = 3 the only triangulation is the 3-2 swap; for n = 4 the two triangulations are
+// the two diagonals of the ring quadrilateral (the 4-4 swap), both tried, the better kept (the
+// boundary counterpart, two flat boundary faces, is the 2-2 swap of core3d/boundary_face_swap.h).
 #pragma once
 
 #include "core2d/common/operation_log.h"

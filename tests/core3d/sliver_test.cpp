@@ -598,28 +598,36 @@ namespace {
 
 struct SliverRun {
   DihedralStats before, after;
+  std::size_t n_smoothings = 0;
   double seconds = 0;
 };
 
-SliverRun remove_slivers_checked(TetMesh& mesh, std::size_t full_every, const SliverRemovalOptions& options = {}) {
+SliverRun remove_slivers_checked(const std::string& label, TetMesh& mesh, std::size_t full_every, const SliverRemovalOptions& options = {}) {
   SliverRun run;
   run.before = dihedral_stats(mesh);
   const double volume = total_volume(mesh);
   OperationCounter counter;
   const auto start = std::chrono::steady_clock::now();
   SliverRemover remover(mesh, options, &counter);
-  run_checked(remover, mesh, full_every);
+  const std::size_t steps = run_checked(remover, mesh, full_every);
   run.seconds = seconds_since(start);
   run.after = dihedral_stats(mesh);
+  run.n_smoothings = remover.n_smoothings();
   CHECK(total_volume(mesh) == Approx(volume).epsilon(1e-12));
+  // One event per step, applied or refused.
+  std::size_t events = 0;
+  for (const OperationKind kind : {OperationKind::Swap, OperationKind::Insertion, OperationKind::Smooth})
+    events += counter.applied(kind) + counter.refused(kind);
+  CHECK(events == steps);
   CHECK(counter.applied(OperationKind::Swap) == remover.n_edge_removals() + remover.n_boundary_swaps() + remover.n_face_swaps());
   CHECK(counter.applied(OperationKind::Insertion) == remover.n_insertions());
   CHECK(counter.applied(OperationKind::Smooth) == remover.n_smoothings());
-  WARN("before: " << describe(run.before) << "; after (" << describe(remover) << ", " << run.seconds << " s): " << describe(run.after));
+  WARN(label << ": before " << describe(run.before) << "; after (" << describe(remover) << ", " << run.seconds << " s): " << describe(run.after));
   return run;
 }
 
-void refine_box_and_remove(double rho) {
+// The unit box refined to a uniform rho by the Enricher without its sliver removal.
+TetMesh refined_box(double rho) {
   TetMesh mesh = unit_box(2);
   set_uniform_density(mesh, rho);
   EnrichmentOptions options;
@@ -627,71 +635,122 @@ void refine_box_and_remove(double rho) {
   const auto start = std::chrono::steady_clock::now();
   Enricher enricher(mesh, options);
   enricher.run();
-  const double refine_seconds = seconds_since(start);
+  WARN("box refined to rho " << rho << " in " << seconds_since(start) << " s");
   require_valid(mesh);
-  WARN("box rho " << rho << ": refined in " << refine_seconds << " s");
-  const SliverRun run = remove_slivers_checked(mesh, 0);
+  return mesh;
+}
+
+void refine_box_and_remove(double rho) {
+  TetMesh mesh = refined_box(rho);
+  std::ostringstream label;
+  label << "box rho " << rho;
+  const SliverRun run = remove_slivers_checked(label.str(), mesh, 0);
   CHECK(run.before.under_5 > 0);
   CHECK(run.after.min_deg >= 5.0);
   CHECK(run.after.max_deg <= 170.0);
   CHECK(run.after.under_10 < run.before.under_10);
 }
 
+// The n x n x n Kuhn box with every vertex moved at random (seed): interior ones up to 0.45 h in
+// each coordinate, boundary ones within their side (a coordinate on a side is kept exactly); a move
+// that would invert a tetrahedron is halved until it does not. rho = h.
+TetMesh perturbed_kuhn_box(int n, std::uint64_t seed) {
+  const double h = 1.0 / n;
+  TetMesh mesh = unit_box(n);
+  set_uniform_density(mesh, h);
+  std::mt19937_64 rng(seed);
+  for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {
+    const Point3 p = mesh.point(v);
+    Point3 d{0, 0, 0};
+    for (int c = 0; c < 3; ++c)
+      if (p[at(c)] != 0.0 && p[at(c)] != 1.0) d[at(c)] = uniform(rng, -0.45, 0.45) * h;
+    for (int halvings = 0; halvings < 8; ++halvings) {
+      mesh.set_point(v, {p[0] + d[0], p[1] + d[1], p[2] + d[2]});
+      bool positive = true;
+      for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()) && positive; ++t) {
+        const auto& tv = mesh.tet(t);
+        if (std::find(tv.begin(), tv.end(), v) == tv.end()) continue;
+        const auto x = mesh.tet_points(t);
+        positive = orient3d(x[0], x[1], x[2], x[3]) == Orientation::Positive;
+      }
+      if (positive) break;
+      d = {0.5 * d[0], 0.5 * d[1], 0.5 * d[2]};
+      mesh.set_point(v, p);
+    }
+  }
+  require_valid(mesh);
+  return mesh;
+}
+
 }  // namespace
 
 TEST_CASE("sliver removal: the box refined at rho 0.1 ends within 5-170 degrees", "[core3d][sliver]") { refine_box_and_remove(0.1); }
 TEST_CASE("sliver removal: the box refined at rho 0.07 ends within 5-170 degrees", "[core3d][sliver]") { refine_box_and_remove(0.07); }
-TEST_CASE("sliver removal: the box refined at rho 0.05 ends within 5-170 degrees", "[core3d][sliver]") { refine_box_and_remove(0.05); }
+
+TEST_CASE("sliver removal: the box refined at rho 0.05 ends within 5-170 degrees, which needs smoothing", "[core3d][sliver]") {
+  const TetMesh refined = refined_box(0.05);
+  // Swaps and insertion alone stop short of the bound here; vertex smoothing reaches it.
+  TetMesh without = refined;
+  SliverRemovalOptions swaps_and_insertion;
+  swaps_and_insertion.smooth_vertices = false;
+  const SliverRun partial = remove_slivers_checked("box rho 0.05 without smoothing", without, 0, swaps_and_insertion);
+  CHECK(partial.after.min_deg < 5.0);
+  TetMesh mesh = refined;
+  const SliverRun run = remove_slivers_checked("box rho 0.05", mesh, 0);
+  CHECK(run.before.under_5 > 0);
+  CHECK(run.n_smoothings > 0);
+  CHECK(run.after.min_deg >= 5.0);
+  CHECK(run.after.max_deg <= 170.0);
+  CHECK(run.after.under_10 < partial.after.under_10);
+}
 
 TEST_CASE("sliver removal: perturbed Kuhn boxes end within 5-170 degrees", "[core3d][sliver]") {
   evomesh_test::FloatingPointTrap trap;
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
-    const int n = 6;
-    const double h = 1.0 / n;
-    TetMesh mesh = unit_box(n);
-    set_uniform_density(mesh, h);
-    std::mt19937_64 rng(seed);
-    // Interior vertices move up to 0.45 h in each coordinate, boundary vertices within their face
-    // (coordinates on a side kept exactly); a move that would invert a tetrahedron is halved.
-    std::vector<int> star;
-    for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {
-      const Point3 p = mesh.point(v);
-      Point3 d{0, 0, 0};
-      for (int c = 0; c < 3; ++c)
-        if (p[at(c)] != 0.0 && p[at(c)] != 1.0) d[at(c)] = uniform(rng, -0.45, 0.45) * h;
-      for (int halvings = 0; halvings < 8; ++halvings) {
-        mesh.set_point(v, {p[0] + d[0], p[1] + d[1], p[2] + d[2]});
-        bool positive = true;
-        for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()) && positive; ++t) {
-          const auto& tv = mesh.tet(t);
-          if (std::find(tv.begin(), tv.end(), v) == tv.end()) continue;
-          const auto x = mesh.tet_points(t);
-          positive = orient3d(x[0], x[1], x[2], x[3]) == Orientation::Positive;
-        }
-        if (positive) break;
-        d = {0.5 * d[0], 0.5 * d[1], 0.5 * d[2]};
-        mesh.set_point(v, p);
-      }
-    }
-    require_valid(mesh);
-    INFO("seed " << seed);
-    const SliverRun run = remove_slivers_checked(mesh, 50);
+    TetMesh mesh = perturbed_kuhn_box(6, seed);
+    const SliverRun run = remove_slivers_checked("perturbed 6x6x6 Kuhn box, seed " + std::to_string(seed), mesh, 50);
     CHECK(run.before.under_5 > 0);
     CHECK(run.after.min_deg >= 5.0);
     CHECK(run.after.max_deg <= 170.0);
   }
 }
 
-TEST_CASE("sliver removal: a Gmsh Delaunay mesh of the box ends within 5-170 degrees", "[core3d][sliver][gmsh]") {
-  evomesh_test::FloatingPointTrap trap;
-  std::vector<std::string> warnings;
-  const MeshData data = read_mesh(std::string(EVOMESH_TEST_DATA) + "/core3d/box_slivers.msh", warnings);
-  TetMesh mesh = TetMesh::from_data(data, warnings);
-  require_valid(mesh);
-  compute_boundary_density(mesh);
-  const SliverRun run = remove_slivers_checked(mesh, 1);
-  CHECK(run.before.under_5 > 0);
-  CHECK(run.after.min_deg >= 5.0);
-  CHECK(run.after.max_deg <= 170.0);
+TEST_CASE("SliverRemover: stepping and running give the same mesh", "[core3d][sliver]") {
+  TetMesh a = perturbed_kuhn_box(4, 9), b = perturbed_kuhn_box(4, 9);
+  SliverRemover run_remover(a);
+  run_remover.run();
+  SliverRemover step_remover(b);
+  std::size_t steps = 0;
+  while (step_remover.step() != StepStatus::Done) ++steps;
+  CHECK(steps > 0);
+  REQUIRE(a.n_vertices() == b.n_vertices());
+  REQUIRE(a.n_tet_slots() == b.n_tet_slots());
+  for (int v = 0; v < static_cast<int>(a.n_vertices()); ++v) CHECK(a.point(v) == b.point(v));
+  for (int t = 0; t < static_cast<int>(a.n_tet_slots()); ++t) CHECK(a.tet(t) == b.tet(t));
+  CHECK(run_remover.n_smoothings() == step_remover.n_smoothings());
+  CHECK(run_remover.n_edge_removals() + run_remover.n_boundary_swaps() + run_remover.n_face_swaps() + run_remover.n_insertions() > 0);
+  CHECK(step_remover.step() == StepStatus::Done);  // and it stays done
 }
 
+TEST_CASE("sliver removal: Gmsh Delaunay meshes of a box and a cylinder end within 5-170 degrees", "[core3d][sliver][gmsh]") {
+  evomesh_test::FloatingPointTrap trap;
+  // Made by tests/data/core3d/*.geo with Gmsh 4.8 (default Delaunay, optimizer off): the box as
+  // Msh 4.1 (flat sides), the cylinder as Msh 2.2 (a curved wall, where no boundary vertex moves and
+  // no 2-2 swap applies).
+  for (const char* name : {"box_slivers.msh", "cylinder_slivers.msh"}) {
+    INFO(name);
+    std::vector<std::string> warnings;
+    const MeshData data = read_mesh(std::string(EVOMESH_TEST_DATA) + "/core3d/" + name, warnings);
+    TetMesh mesh = TetMesh::from_data(data, warnings);
+    CHECK(warnings.empty());
+    require_valid(mesh);
+    compute_boundary_density(mesh);
+    const std::size_t n_boundary_faces = mesh.n_boundary_faces();
+    const SliverRun run = remove_slivers_checked(name, mesh, 1);
+    CHECK(run.before.under_5 > 0);
+    CHECK(run.after.min_deg >= 5.0);
+    CHECK(run.after.max_deg <= 170.0);
+    CHECK(run.after.under_10 == 0);
+    CHECK(mesh.n_boundary_faces() == n_boundary_faces);
+  }
+}

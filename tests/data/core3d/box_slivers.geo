@@ -1,5 +1,6 @@
 // The unit box, meshed coarsely by Gmsh's default 3D Delaunay with its optimizer off, so that the
-// slivers Delaunay leaves stay in the mesh (the input of the sliver-removal test).
+// slivers Delaunay leaves stay in the mesh (the input of the sliver-removal test). Written as Msh 4.1:
+//     gmsh -3 box_slivers.geo -o box_slivers.msh
 h = 0.2;
 Point(1) = {0, 0, 0, h}; Point(2) = {1, 0, 0, h}; Point(3) = {1, 1, 0, h}; Point(4) = {0, 1, 0, h};
 Point(5) = {0, 0, 1, h}; Point(6) = {1, 0, 1, h}; Point(7) = {1, 1, 1, h}; Point(8) = {0, 1, 1, h};
