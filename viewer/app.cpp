@@ -11,6 +11,8 @@
 #include "core2d/mesh_info.h"
 #include "core2d/planar_domain.h"
 #include "core2d/static_adaptation.h"
+#include "core3d/mesh_info.h"
+#include "viewer/model3d.h"
 
 #include <algorithm>
 #include <cmath>
@@ -51,6 +53,18 @@ const char* to_string(ColorBy c) {
   return "?";
 }
 
+const char* to_string(ColorBy c, int dim) {
+  if (dim == 3 && c == ColorBy::MinAngle) return "minimum dihedral angle";
+  return to_string(c);
+}
+
+Rgb tag_color(int tag) {
+  static const Rgb palette[8] = {{0.80f, 0.80f, 0.72f}, {0.55f, 0.70f, 0.95f}, {0.60f, 0.85f, 0.55f}, {0.95f, 0.85f, 0.55f},
+                                 {0.95f, 0.60f, 0.45f}, {0.65f, 0.85f, 0.85f}, {0.80f, 0.65f, 0.90f}, {0.85f, 0.75f, 0.60f}};
+  const int i = ((tag % 8) + 8) % 8;
+  return palette[i];
+}
+
 const char* paper_section(OperationKind kind) {
   switch (kind) {
     case OperationKind::Swap: return "section 2";
@@ -82,6 +96,7 @@ void EventHistory::on_operation(const OperationEvent& e) {
   r.vertices = e.vertices;
   r.point = e.point;
   r.radius = e.radius;
+  r.cavity_stride = e.cavity_stride;
   if (e.cavity && e.n_cavity > 0) r.cavity.assign(e.cavity, e.cavity + e.n_cavity * static_cast<std::size_t>(e.cavity_stride));
   const auto k = static_cast<std::size_t>(e.kind);
   if (k < applied_.size()) (e.applied() ? applied_ : refused_)[k]++;
@@ -96,7 +111,7 @@ std::size_t EventHistory::n_refused() const {
 }
 
 const std::vector<std::string>& demo_names() {
-  static const std::vector<std::string> names = {"disk-in-duct", "rotating-ellipse", "cylinder-channel"};
+  static const std::vector<std::string> names = {"disk-in-duct", "rotating-ellipse", "cylinder-channel", "box3d"};
   return names;
 }
 
@@ -231,7 +246,9 @@ double channel_vorticity(const core2d::Vec3& p, int step) {
 
 bool App::load_demo(const std::string& name) {
   if (std::find(demo_names().begin(), demo_names().end(), name) == demo_names().end()) {
-    error = "unknown demo '" + name + "' (available: disk-in-duct, rotating-ellipse, cylinder-channel)";
+    std::string list;
+    for (const std::string& n : demo_names()) list += (list.empty() ? "" : ", ") + n;
+    error = "unknown demo '" + name + "' (available: " + list + ")";
     return false;
   }
   demo = name;
@@ -248,6 +265,10 @@ bool App::load_file(const std::string& path) {
 bool App::restart() {
   error.clear();
   driver.reset();
+  mesh.reset();
+  mesh3d.reset();
+  id2vertex3d_.clear();
+  vertices_mapped3d_ = 0;
   history = std::make_unique<EventHistory>();
   per_cycle.clear();
   done = false;
@@ -304,41 +325,53 @@ bool App::restart() {
       d->stages.push_back(swap_stage(mref, d->steppers, history.get()));
       d->stages.push_back(enrich_stage(mref, d->steppers, history.get()));
       driver = std::move(d);
+    } else if (demo == "box3d") {
+      mesh3d = std::make_unique<core3d::TetMesh>(make_box3d(params));
+      driver = std::make_unique<Enrichment3DDriver>(*this, *mesh3d, enrichment_options_3d(params), history.get());
     } else if (!file.empty()) {
       std::vector<std::string> warnings;
-      const MeshData data = read_mesh(file, warnings);
-      mesh = std::make_unique<TriMesh>(TriMesh::from_data(data, warnings));
-      const bool had_rho = mesh->has_rho();
-      auto d = std::make_unique<OwningStagedDriver>(*this, *mesh, 1);
-      TriMesh& mref = *mesh;
-      OwningStagedDriver* dp = d.get();
-      const double scale = params.file_rho_scale;
-      d->stages.push_back(swap_stage(mref, d->steppers, history.get()));
-      d->stages.push_back({"rho", [dp] { dp->rho_done = false; },
-                           [dp, &mref, had_rho, scale]() {
-                             if (dp->rho_done) return StepStatus::Done;
-                             dp->rho_done = true;
-                             if (!had_rho) {
-                               core2d::compute_boundary_density(mref);
-                               for (core2d::VertexHandle v : mref.vertices()) mref.set_rho(v, scale * mref.rho(v));
-                             }
-                             return StepStatus::Applied;
-                           },
-                           [] {}});
-      d->stages.push_back(enrich_stage(mref, d->steppers, history.get()));
-      driver = std::move(d);
+      MeshData data = read_mesh(file, warnings);
+      data.source = file;
+      if (data.dim == 3) {
+        mesh3d = std::make_unique<core3d::TetMesh>(core3d::TetMesh::from_data(data, warnings));
+        prepare_file_rho_3d(*mesh3d, params);
+        driver = std::make_unique<Enrichment3DDriver>(*this, *mesh3d, enrichment_options_3d(params), history.get());
+      } else {
+        mesh = std::make_unique<TriMesh>(TriMesh::from_data(data, warnings));
+        const bool had_rho = mesh->has_rho();
+        auto d = std::make_unique<OwningStagedDriver>(*this, *mesh, 1);
+        TriMesh& mref = *mesh;
+        OwningStagedDriver* dp = d.get();
+        const double scale = params.file_rho_scale;
+        d->stages.push_back(swap_stage(mref, d->steppers, history.get()));
+        d->stages.push_back({"rho", [dp] { dp->rho_done = false; },
+                             [dp, &mref, had_rho, scale]() {
+                               if (dp->rho_done) return StepStatus::Done;
+                               dp->rho_done = true;
+                               if (!had_rho) {
+                                 core2d::compute_boundary_density(mref);
+                                 for (core2d::VertexHandle v : mref.vertices()) mref.set_rho(v, scale * mref.rho(v));
+                               }
+                               return StepStatus::Applied;
+                             },
+                             [] {}});
+        d->stages.push_back(enrich_stage(mref, d->steppers, history.get()));
+        driver = std::move(d);
+      }
     } else {
       error = "nothing to show: give a demo name or a mesh file";
       return false;
     }
   } catch (const std::exception& e) {
     error = e.what();
-    mesh.reset();
     driver.reset();
+    mesh.reset();
+    mesh3d.reset();
     return false;
   }
   refresh_info();
-  record_cycle_stat(*mesh, 0);
+  if (mesh3d) record_cycle_stat(*mesh3d, 0);
+  else record_cycle_stat(*mesh, 0);
   return true;
 }
 
@@ -347,8 +380,32 @@ void App::record_cycle_stat(const TriMesh& m, int cycle) {
   per_cycle.push_back(CycleStat{cycle, i.min_angle_deg, i.max_angle_deg, i.elements});
 }
 
+void App::record_cycle_stat(const core3d::TetMesh& m, int cycle) {
+  const MeshInfo i = core3d::mesh_info(m);
+  per_cycle.push_back(CycleStat{cycle, i.min_angle_deg, i.max_angle_deg, i.elements});
+}
+
 void App::refresh_info() {
-  if (mesh) info = core2d::mesh_info(*mesh);
+  const double inf = std::numeric_limits<double>::infinity();
+  std::array<double, 3> lo{{inf, inf, inf}}, hi{{-inf, -inf, -inf}};
+  auto grow = [&](double x, double y, double z) {
+    const double p[3] = {x, y, z};
+    for (std::size_t k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], p[k]);
+      hi[k] = std::max(hi[k], p[k]);
+    }
+  };
+  if (mesh) {
+    info = core2d::mesh_info(*mesh);
+    for (core2d::VertexHandle v : mesh->vertices()) grow(mesh->point(v)[0], mesh->point(v)[1], 0.0);
+  } else if (mesh3d) {
+    info = core3d::mesh_info(*mesh3d);
+    for (const core3d::Point3& p : mesh3d->points()) grow(p[0], p[1], p[2]);
+  }
+  if (lo[0] <= hi[0]) {
+    bbox_lo = lo;
+    bbox_hi = hi;
+  }
 }
 
 StepStatus App::raw_step() {
@@ -372,8 +429,70 @@ StepStatus App::raw_step() {
   return s;
 }
 
+namespace {
+
+// The tetrahedra holding vertex v (a walk over the neighbours from its seed tetrahedron).
+void vertex_star(const core3d::TetMesh& m, int v, std::vector<int>& star) {
+  star.clear();
+  const int seed = m.vertex_tet(v);
+  if (seed < 0 || m.is_deleted(seed)) return;
+  star.push_back(seed);
+  for (std::size_t i = 0; i < star.size(); ++i) {
+    const std::array<int, 4>& tv = m.tet(star[i]);
+    for (int k = 0; k < 4; ++k) {
+      if (tv[static_cast<std::size_t>(k)] == v) continue;  // the face opposite v does not hold v
+      const int n = m.neighbours(star[i])[static_cast<std::size_t>(k)];
+      if (!core3d::is_tet(n) || std::find(star.begin(), star.end(), n) != star.end()) continue;
+      star.push_back(n);
+    }
+  }
+}
+
+}  // namespace
+
+void App::resolve_last_event_3d() {
+  RecordedEvent& e = history->events().back();
+  for (; vertices_mapped3d_ < mesh3d->n_vertices(); ++vertices_mapped3d_) {
+    const int v = static_cast<int>(vertices_mapped3d_);
+    id2vertex3d_[mesh3d->id(v)] = v;
+  }
+  auto find = [this](std::int64_t id) {
+    const auto it = id2vertex3d_.find(id);
+    return it == id2vertex3d_.end() ? -1 : it->second;
+  };
+  for (std::size_t k = 0; k < 4; ++k) {
+    const int v = e.vertices[k] >= 0 ? find(e.vertices[k]) : -1;
+    e.vertex_found[k] = v >= 0;
+    if (v >= 0) e.vertex_xyz[k] = mesh3d->point(v);
+  }
+  if (e.cavity_stride == 4)
+    for (std::size_t t = 0; t + 3 < e.cavity.size(); t += 4) {
+      const int a = find(e.cavity[t]), b = find(e.cavity[t + 1]), c = find(e.cavity[t + 2]), d = find(e.cavity[t + 3]);
+      if (a < 0 || b < 0 || c < 0 || d < 0) continue;
+      for (int v : {a, b, c, d}) e.cavity_xyz.push_back(mesh3d->point(v));
+    }
+  if (e.cavity_xyz.empty()) {
+    if (e.kind == OperationKind::BoundarySplit && e.applied() && e.vertex_found[2]) {
+      // the split's tetrahedra: those around the new vertex
+      std::vector<int> star;
+      vertex_star(*mesh3d, find(e.vertices[2]), star);
+      for (int t : star)
+        for (int v : mesh3d->tet(t)) e.cavity_xyz.push_back(mesh3d->point(v));
+    } else if (e.vertex_found[0] && e.vertex_found[1] && e.vertex_found[2] && e.vertex_found[3]) {
+      // a refused attempt on a tetrahedron (the enricher names its four corners)
+      for (const auto& p : e.vertex_xyz) e.cavity_xyz.push_back(p);
+    }
+  }
+  e.resolved = true;
+}
+
 void App::resolve_last_event() {
-  if (history->events().empty() || !mesh) return;
+  if (history->events().empty()) return;
+  if (mesh3d) {
+    resolve_last_event_3d();
+    return;
+  }
+  if (!mesh) return;
   RecordedEvent& e = history->events().back();
   std::unordered_map<std::int64_t, std::array<double, 2>> want;
   for (std::int64_t id : e.vertices)
@@ -490,7 +609,80 @@ std::vector<std::string> App::field_names() const {
   std::vector<std::string> names;
   if (mesh)
     for (int i = 0; i < mesh->n_fields(); ++i) names.push_back(mesh->field_info(i).name);
+  if (mesh3d)
+    for (int i = 0; i < mesh3d->n_fields(); ++i) names.push_back(mesh3d->field_info(i).name);
   return names;
+}
+
+double App::tet_value(int t) const {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!mesh3d || t < 0 || t >= static_cast<int>(mesh3d->n_tet_slots()) || mesh3d->is_deleted(t)) return nan;
+  const core3d::TetMesh& m = *mesh3d;
+  const auto p = m.tet_points(t);
+  const std::array<int, 4>& tv = m.tet(t);
+  switch (color_by) {
+    case ColorBy::MinAngle: return tetrahedron_quality(p[0], p[1], p[2], p[3]).min_dihedral_deg;
+    case ColorBy::Shape: return tetrahedron_shape(p[0], p[1], p[2], p[3]);
+    case ColorBy::SigmaMin: {
+      const std::vector<double>* sigma = driver ? driver->sigma_min() : nullptr;
+      const auto i = static_cast<std::size_t>(t);
+      return (sigma && i < sigma->size()) ? (*sigma)[i] : 1.0;
+    }
+    case ColorBy::Rho: return 0.25 * (m.rho(tv[0]) + m.rho(tv[1]) + m.rho(tv[2]) + m.rho(tv[3]));
+    case ColorBy::Field: {
+      if (field_index < 0 || field_index >= m.n_fields()) return nan;
+      double s = 0;
+      for (int v : tv) s += 0.25 * m.field(v, field_index, 0);
+      return s;
+    }
+  }
+  return nan;
+}
+
+std::vector<double> App::tet_values(double& lo, double& hi) const {
+  std::vector<double> values;
+  value_range(lo, hi);
+  if (!mesh3d) return values;
+  values.resize(mesh3d->n_tet_slots());
+  for (int t = 0; t < static_cast<int>(values.size()); ++t) values[static_cast<std::size_t>(t)] = tet_value(t);
+  return values;
+}
+
+void App::value_range(double& lo, double& hi) const {
+  lo = 0;
+  hi = 1;
+  if (mesh) {
+    face_values(lo, hi);
+    return;
+  }
+  if (!mesh3d) return;
+  switch (color_by) {
+    case ColorBy::MinAngle: hi = 70.5287793655; return;  // the regular tetrahedron's dihedral angle, acos(1/3)
+    case ColorBy::Shape:
+    case ColorBy::SigmaMin: return;
+    case ColorBy::Rho:
+    case ColorBy::Field: break;
+  }
+  // rho and fields: the range of the per-tetrahedron means lies within that of the vertex values
+  const core3d::TetMesh& m = *mesh3d;
+  const int field = (color_by == ColorBy::Field && field_index >= 0 && field_index < m.n_fields()) ? field_index : -1;
+  if (color_by == ColorBy::Field && field < 0) return;
+  double vmin = std::numeric_limits<double>::infinity(), vmax = -vmin;
+  for (int v = 0; v < static_cast<int>(m.n_vertices()); ++v) {
+    if (m.vertex_tet(v) < 0) continue;
+    const double x = field >= 0 ? m.field(v, field, 0) : m.rho(v);
+    vmin = std::min(vmin, x);
+    vmax = std::max(vmax, x);
+  }
+  if (vmin <= vmax) {
+    lo = vmin;
+    hi = vmax > vmin ? vmax : vmin + 1.0;
+  }
+}
+
+double App::clip_value() const {
+  const auto a = static_cast<std::size_t>(std::clamp(view3d.clip_axis, 0, 2));
+  return bbox_lo[a] + std::clamp(view3d.clip_fraction, 0.0, 1.0) * (bbox_hi[a] - bbox_lo[a]);
 }
 
 std::vector<double> App::face_values(double& lo, double& hi) const {

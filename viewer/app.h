@@ -1,12 +1,19 @@
 // The viewer's state and logic, without a window (STYLE rule 15): which mesh and driver are loaded,
 // stepping by operation / stage / cycle, the event history, colouring. The GL renderer and the ImGui
 // panels read it; tests drive it directly.
+//
+// The App holds either a 2D model (a core2d::TriMesh, `mesh`) or a 3D one (a core3d::TetMesh,
+// `mesh3d`), never both, and in either case a Driver: anything with a resumable step() that reports
+// its attempts to the App's EventHistory (an OperationObserver). Stepping, the history, the status
+// line and the per-cycle plots do not depend on the dimension; colouring, the resolution of an
+// event's vertices to positions and the drawing do.
 #pragma once
 
 #include "core2d/common/mesh_info.h"
 #include "core2d/common/operation_log.h"
 #include "core2d/mesh_motion.h"
 #include "core2d/tri_mesh.h"
+#include "core3d/tet_mesh.h"
 #include "viewer/step_script.h"
 
 #include <array>
@@ -14,6 +21,7 @@
 #include <deque>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace evomesh::viewer {
@@ -24,8 +32,15 @@ struct Rgb {
 /// The viridis colour map at t in [0, 1] (clamped; NaN gives grey). Never pure magenta.
 Rgb colormap(double t);
 
+/// What elements are coloured by. MinAngle is the minimum angle of a triangle in 2D and the minimum
+/// dihedral angle of a tetrahedron in 3D.
 enum class ColorBy { MinAngle, Shape, SigmaMin, Rho, Field };
 const char* to_string(ColorBy c);
+const char* to_string(ColorBy c, int dim);
+
+/// A colour per boundary tag for the 3D surface (soft, distinct for tags 0..7, then repeating;
+/// never grey, never magenta).
+Rgb tag_color(int tag);
 
 /// The paper's section for an operation kind ("§2", ...).
 const char* paper_section(OperationKind kind);
@@ -38,6 +53,21 @@ struct Parameters {
   double coarsen_sigma = 0.5;       // dynamic cycle: coarsen where sigma_min < this
   double coarsen_angle_deg = 20.0;  // ... or the minimum angle < this
   double file_rho_scale = 0.25;     // a file without rho: rho = this times the boundary density
+  // 3D
+  int box_cells = 4;                // box3d: the unit cube in box_cells^3 Kuhn cells (6 tetrahedra each)
+  double box_rho = 0.15;            // box3d: the uniform target edge length of the enrichment
+  double file_rho_scale_3d = 0.6;   // a tetrahedral file without rho: this times the boundary density
+  double max_radius_edge = 2.0;     // 3D enrichment: shape bound on circumradius / shortest edge
+  double sliver_max_dihedral = 120; // sliver removal: a candidate has a dihedral angle above this ...
+  double sliver_min_dihedral = 10;  // ... or below this
+};
+
+/// The 3D view's settings (the camera lives with the window: see camera.h).
+struct View3D {
+  bool clip = false;            // the clipping plane is on
+  int clip_axis = 0;            // its normal: 0 x, 1 y, 2 z
+  double clip_fraction = 0.5;   // its position along the mesh's bounding box, in [0, 1]
+  bool surface_by_tag = true;   // boundary faces coloured by tag (else by their tetrahedron's measure)
 };
 
 /// One event as recorded (the cavity copied; positions resolved for the newest event).
@@ -50,12 +80,18 @@ struct RecordedEvent {
   std::array<std::int64_t, 4> vertices{{-1, -1, -1, -1}};
   std::array<double, 3> point{{0, 0, 0}};
   double radius = 0.0;
-  std::vector<std::int64_t> cavity;  // 3 ids per triangle
-  // Resolved positions (x, y) at the time of the event; `resolved` false until done.
+  std::vector<std::int64_t> cavity;  // 3 ids per triangle (2D), 4 per tetrahedron (3D)
+  int cavity_stride = 3;
+  // Resolved positions at the time of the event; `resolved` false until done. 2D: vertex_xy and
+  // cavity_xy; 3D: vertex_xyz and cavity_xyz.
   bool resolved = false;
   std::array<std::array<double, 2>, 4> vertex_xy{};
   std::array<bool, 4> vertex_found{{false, false, false, false}};
   std::vector<std::array<double, 2>> cavity_xy;  // 3 per triangle; triangles with a lost vertex dropped
+  std::array<std::array<double, 3>, 4> vertex_xyz{};
+  /// 4 points per tetrahedron: the cavity (insertion), the ring (swap), the new vertex's star
+  /// (boundary split), or the tetrahedron a refused attempt was about.
+  std::vector<std::array<double, 3>> cavity_xyz;
   bool applied() const { return refusal == Refusal::Applied; }
   /// "swap applied (section 2)" / "insertion refused: encroachment (section 3)".
   std::string describe() const;
@@ -96,7 +132,7 @@ public:
 
 struct CycleStat {
   int cycle = 0;
-  double min_angle_deg = 0, max_angle_deg = 0;
+  double min_angle_deg = 0, max_angle_deg = 0;  // dihedral angles in 3D
   std::size_t elements = 0;
 };
 
@@ -107,11 +143,13 @@ struct App {
   std::string demo;       // a demo name, or empty when a file is shown
   std::string file;       // the mesh file, or empty
   Parameters params;
-  std::unique_ptr<core2d::TriMesh> mesh;
+  std::unique_ptr<core2d::TriMesh> mesh;      // the 2D model, or null
+  std::unique_ptr<core3d::TetMesh> mesh3d;    // the 3D model, or null
   std::unique_ptr<EventHistory> history;
   std::unique_ptr<Driver> driver;
   std::vector<CycleStat> per_cycle;  // entry 0: the initial mesh
   MeshInfo info;                     // of the current mesh, refreshed after steps
+  std::array<double, 3> bbox_lo{{0, 0, 0}}, bbox_hi{{1, 1, 1}};  // of the mesh's points, refreshed with info
   std::string error;                 // the last load error
   bool done = false;
   long steps = 0;                    // driver step() calls since restart
@@ -125,7 +163,10 @@ struct App {
   int ops_per_frame = 1;
   bool show_edges = true;
   bool show_highlight = true;
+  View3D view3d;
 
+  /// 2 or 3 for the model loaded, 0 when none is.
+  int dim() const { return mesh3d ? 3 : (mesh ? 2 : 0); }
   /// Loads a demo by name or a mesh file; false (and `error`) when it cannot.
   bool load_demo(const std::string& name);
   bool load_file(const std::string& path);
@@ -146,16 +187,28 @@ struct App {
   const RecordedEvent* last_event() const;
   /// The status (two lines): the last operation and its section; the cycle, the stage, the counts.
   std::string status_line() const;
-  /// Per live face (by face idx; deleted faces NaN) the value coloured, and the range of the bar.
+  /// Per live face (by face idx; deleted faces NaN) the value coloured, and the range of the bar (2D).
   std::vector<double> face_values(double& lo, double& hi) const;
+  /// The value coloured of tetrahedron t (NaN when it has none) and, per tetrahedron slot (deleted
+  /// ones NaN), all of them with the range of the bar (3D).
+  double tet_value(int t) const;
+  std::vector<double> tet_values(double& lo, double& hi) const;
+  /// The range of the colour bar, in either dimension.
+  void value_range(double& lo, double& hi) const;
+  /// The position of the clipping plane along its axis (3D).
+  double clip_value() const;
   /// Names of the user fields (for the Field colouring).
   std::vector<std::string> field_names() const;
   void refresh_info();
   void record_cycle_stat(const core2d::TriMesh& m, int cycle);
+  void record_cycle_stat(const core3d::TetMesh& m, int cycle);
 
 private:
   StepStatus raw_step();
   void resolve_last_event();
+  void resolve_last_event_3d();
+  std::unordered_map<std::int64_t, int> id2vertex3d_;  // stable id -> vertex index (3D; vertices are never removed)
+  std::size_t vertices_mapped3d_ = 0;
 };
 
 }  // namespace evomesh::viewer

@@ -2,6 +2,7 @@
 // panels and input in ui.h, the drawing in renderer.h.
 //
 //   evomesh-viewer [--demo NAME | FILE] [--steps SCRIPT --screenshot OUT.png] [--size WxH] [--color MODE]
+//                  [--clip AXIS:F | --clip none] [--orbit YAW,PITCH] [--surface tag|measure]   (3D)
 #define GL_GLEXT_PROTOTYPES 1
 #include <GLFW/glfw3.h>
 #include <GL/glext.h>
@@ -25,9 +26,12 @@ namespace {
 int usage(const char* msg) {
   std::fprintf(stderr, "evomesh-viewer: %s\n", msg);
   std::fprintf(stderr,
-               "usage: evomesh-viewer [--demo disk-in-duct|rotating-ellipse|cylinder-channel | MESHFILE]\n"
+               "usage: evomesh-viewer [--demo disk-in-duct|rotating-ellipse|cylinder-channel|box3d | MESHFILE]\n"
                "                      [--steps SCRIPT --screenshot OUT.png] [--size WxH] [--color angle|shape|sigma|rho|field]\n"
-               "  SCRIPT: comma-separated op, stage, cycle, each with an optional *N (e.g. cycle,stage,op*10)\n");
+               "                      [--clip x|y|z[:F] | --clip none] [--orbit YAW,PITCH] [--surface tag|measure]\n"
+               "  SCRIPT: comma-separated op, stage, cycle, each with an optional *N (e.g. cycle,stage,op*10)\n"
+               "  3D: --clip puts the clipping plane normal to an axis at fraction F (default 0.5) of the mesh's box;\n"
+               "      --orbit sets the camera's azimuth and elevation in degrees (default 35,25)\n");
   return 2;
 }
 
@@ -35,7 +39,7 @@ int usage(const char* msg) {
 
 int main(int argc, char** argv) {
   using namespace evomesh::viewer;
-  std::string demo, file, script, screenshot, color = "angle";
+  std::string demo, file, script, screenshot, color = "angle", clip = "none", orbit, surface = "tag";
   int width = 1280, height = 800;
   bool has_steps = false;
   for (int i = 1; i < argc; ++i) {
@@ -57,6 +61,12 @@ int main(int argc, char** argv) {
       if (!value(screenshot)) return usage("--screenshot needs a file name");
     } else if (a == "--color") {
       if (!value(color)) return usage("--color needs angle, shape, sigma, rho or field");
+    } else if (a == "--clip") {
+      if (!value(clip)) return usage("--clip needs x, y or z with an optional :F, or none");
+    } else if (a == "--orbit") {
+      if (!value(orbit)) return usage("--orbit needs YAW,PITCH in degrees");
+    } else if (a == "--surface") {
+      if (!value(surface)) return usage("--surface needs tag or measure");
     } else if (a == "--size") {
       std::string s;
       if (!value(s) || std::sscanf(s.c_str(), "%dx%d", &width, &height) != 2 || width < 64 || height < 64 || width > 8192 || height > 8192)
@@ -84,6 +94,26 @@ int main(int argc, char** argv) {
   else if (color == "rho") app.color_by = ColorBy::Rho;
   else if (color == "field") app.color_by = ColorBy::Field;
   else return usage(("unknown --color " + color + " (angle, shape, sigma, rho, field)").c_str());
+  if (clip != "none") {
+    const char axis = clip.empty() ? '?' : clip[0];
+    double f = 0.5;
+    char extra = 0;
+    const bool ok = (axis == 'x' || axis == 'y' || axis == 'z') &&
+                    (clip.size() == 1 || (clip[1] == ':' && std::sscanf(clip.c_str() + 2, "%lf%c", &f, &extra) == 1 && f >= 0 && f <= 1));
+    if (!ok) return usage(("bad --clip " + clip + " (x, y or z with an optional :F, 0 <= F <= 1, or none)").c_str());
+    app.view3d.clip = true;
+    app.view3d.clip_axis = axis - 'x';
+    app.view3d.clip_fraction = f;
+  }
+  double yaw = 35.0, pitch = 25.0;
+  if (!orbit.empty()) {
+    char extra = 0;
+    if (std::sscanf(orbit.c_str(), "%lf,%lf%c", &yaw, &pitch, &extra) != 2 || !(pitch >= -89 && pitch <= 89) || !(yaw >= -360 && yaw <= 360))
+      return usage(("bad --orbit " + orbit + " (YAW,PITCH in degrees, |PITCH| <= 89)").c_str());
+  }
+  if (surface == "tag") app.view3d.surface_by_tag = true;
+  else if (surface == "measure") app.view3d.surface_by_tag = false;
+  else return usage(("unknown --surface " + surface + " (tag, measure)").c_str());
   if (!(demo.empty() ? app.load_file(file) : app.load_demo(demo))) {
     std::fprintf(stderr, "evomesh-viewer: %s\n", app.error.c_str());
     return demo.empty() ? 1 : 2;
@@ -121,27 +151,32 @@ int main(int argc, char** argv) {
       if (headless)
         for (const ScriptWord& w : words) app.run_word(w);
       Camera2D cam;
+      Camera3D cam3;
+      cam3.yaw_deg = yaw;
+      cam3.pitch_deg = pitch;
       UiState ui;
       for (int frame = 0; !glfwWindowShouldClose(window); ++frame) {
         glfwPollEvents();
         int fw = 1, fh = 1;
         glfwGetFramebufferSize(window, &fw, &fh);
-        cam.width = fw;
-        cam.height = fh;
-        if (ui.fit_requested) {
+        cam.width = cam3.width = fw;
+        cam.height = cam3.height = fh;
+        if (ui.fit_requested || ui.reset_requested) {
           fit_camera(app, cam);
-          ui.fit_requested = false;
+          fit_camera_3d(app, cam3, ui.reset_requested);
+          ui.fit_requested = ui.reset_requested = false;
         }
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
         if (!headless) {
-          handle_input(window, app, cam, ui, ImGui::GetIO().MouseWheel);
+          handle_input(window, app, cam, cam3, ui, ImGui::GetIO().MouseWheel);
           app.frame();
         }
-        draw_panels(app, cam, ui);
+        draw_panels(app, ui);
         ImGui::Render();
-        renderer.draw(app, cam, fw, fh);
+        renderer.draw(app, cam, cam3, fw, fh);
+        ui.n_cut_tets = renderer.scene3d().n_cut_tets;
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         if (headless && frame >= 2) {
           if (!write_screenshot(screenshot, fw, fh)) {

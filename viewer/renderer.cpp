@@ -11,40 +11,6 @@
 
 namespace evomesh::viewer {
 
-void Batch::vertex(double x, double y, Rgb c) {
-  data.insert(data.end(), {static_cast<float>(x), static_cast<float>(y), c.r, c.g, c.b});
-}
-
-void Batch::triangle(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c, Rgb col) {
-  vertex(a[0], a[1], col);
-  vertex(b[0], b[1], col);
-  vertex(c[0], c[1], col);
-}
-
-void Batch::thick_line(const std::array<double, 2>& a, const std::array<double, 2>& b, double px, const Camera2D& cam, Rgb col) {
-  const double dx = b[0] - a[0], dy = b[1] - a[1], len = std::hypot(dx, dy);
-  if (!(len > 0)) return;
-  const double w = 0.5 * px / cam.zoom, nx = -dy / len * w, ny = dx / len * w;
-  const std::array<double, 2> p0{a[0] + nx, a[1] + ny}, p1{a[0] - nx, a[1] - ny}, p2{b[0] - nx, b[1] - ny}, p3{b[0] + nx, b[1] + ny};
-  triangle(p0, p1, p2, col);
-  triangle(p0, p2, p3, col);
-}
-
-void Batch::square(const std::array<double, 2>& p, double px, const Camera2D& cam, Rgb col) {
-  const double h = 0.5 * px / cam.zoom;
-  triangle({p[0] - h, p[1] - h}, {p[0] + h, p[1] - h}, {p[0] + h, p[1] + h}, col);
-  triangle({p[0] - h, p[1] - h}, {p[0] + h, p[1] + h}, {p[0] - h, p[1] + h}, col);
-}
-
-void Batch::circle(const std::array<double, 2>& c, double r, double px, const Camera2D& cam, Rgb col) {
-  if (!(r > 0)) return;
-  const int n = 96;
-  for (int i = 0; i < n; ++i) {
-    const double t0 = 2 * M_PI * i / n, t1 = 2 * M_PI * (i + 1) / n;
-    thick_line({c[0] + r * std::cos(t0), c[1] + r * std::sin(t0)}, {c[0] + r * std::cos(t1), c[1] + r * std::sin(t1)}, px, cam, col);
-  }
-}
-
 void build_batches(const App& app, const Camera2D& cam, Batch& faces, Batch& edges, Batch& highlight) {
   faces.data.clear();
   edges.data.clear();
@@ -142,6 +108,38 @@ out vec4 frag;
 void main() { frag = vec4(v_color, 1.0); }
 )";
 
+const char* kVertexShader3 = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec3 color;
+uniform mat4 world_to_clip;
+out vec3 v_world;
+out vec3 v_normal;
+out vec3 v_color;
+void main() {
+  v_world = position;
+  v_normal = normal;
+  v_color = color;
+  gl_Position = world_to_clip * vec4(position, 1.0);
+}
+)";
+
+// Flat shading with a head light: the light is at the eye; unlit batches (edges) keep their exact colour.
+const char* kFragmentShader3 = R"(#version 330 core
+in vec3 v_world;
+in vec3 v_normal;
+in vec3 v_color;
+uniform vec3 eye;
+uniform int lit;
+out vec4 frag;
+void main() {
+  if (lit == 0) { frag = vec4(v_color, 1.0); return; }
+  float n = length(v_normal);
+  float d = n > 0.0 ? abs(dot(v_normal / n, normalize(eye - v_world))) : 1.0;
+  frag = vec4(v_color * (0.3 + 0.7 * d), 1.0);
+}
+)";
+
 GLuint compile(GLenum type, const char* src, std::string& error) {
   const GLuint s = glCreateShader(type);
   glShaderSource(s, 1, &src, nullptr);
@@ -158,31 +156,51 @@ GLuint compile(GLenum type, const char* src, std::string& error) {
   return s;
 }
 
+GLuint link(const char* vertex_src, const char* fragment_src, std::string& error) {
+  const GLuint vs = compile(GL_VERTEX_SHADER, vertex_src, error);
+  if (!vs) return 0;
+  const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment_src, error);
+  if (!fs) {
+    glDeleteShader(vs);
+    return 0;
+  }
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, vs);
+  glAttachShader(program, fs);
+  glLinkProgram(program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    error = "shader program failed to link";
+    glDeleteProgram(program);
+    return 0;
+  }
+  return program;
+}
+
 }  // namespace
 
 Renderer::~Renderer() {
   if (vbo_) glDeleteBuffers(1, &vbo_);
   if (vao_) glDeleteVertexArrays(1, &vao_);
   if (program_) glDeleteProgram(program_);
+  if (vbo3_[0]) glDeleteBuffers(3, vbo3_);
+  if (vao3_) glDeleteVertexArrays(1, &vao3_);
+  if (program3_) glDeleteProgram(program3_);
 }
 
 bool Renderer::init(std::string& error) {
-  const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader, error);
-  if (!vs) return false;
-  const GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader, error);
-  if (!fs) return false;
-  program_ = glCreateProgram();
-  glAttachShader(program_, vs);
-  glAttachShader(program_, fs);
-  glLinkProgram(program_);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(program_, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    error = "shader program failed to link";
-    return false;
-  }
+  program_ = link(kVertexShader, kFragmentShader, error);
+  if (!program_) return false;
+  program3_ = link(kVertexShader3, kFragmentShader3, error);
+  if (!program3_) return false;
+  matrix3_location_ = glGetUniformLocation(program3_, "world_to_clip");
+  eye3_location_ = glGetUniformLocation(program3_, "eye");
+  lit3_location_ = glGetUniformLocation(program3_, "lit");
+  glGenVertexArrays(1, &vao3_);
+  glGenBuffers(3, vbo3_);
   matrix_location_ = glGetUniformLocation(program_, "world_to_clip");
   glGenVertexArrays(1, &vao_);
   glGenBuffers(1, &vbo_);
@@ -202,12 +220,79 @@ void Renderer::upload_and_draw(const Batch& b, unsigned mode) {
   glDrawArrays(mode, 0, static_cast<GLsizei>(b.n_vertices()));
 }
 
-void Renderer::draw(const App& app, const Camera2D& cam, int fb_w, int fb_h) {
+void Renderer::draw(const App& app, const Camera2D& cam, const Camera3D& cam3, int fb_w, int fb_h) {
   glViewport(0, 0, fb_w, fb_h);
   glClearColor(0.97f, 0.97f, 0.97f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_BLEND);
+  if (app.dim() == 3) draw_3d(app, cam3);
+  else draw_2d(app, cam);
+}
+
+void Renderer::draw_3d_batch(unsigned vbo, std::size_t n_vertices, unsigned mode, bool lit) {
+  if (n_vertices == 0) return;
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float), reinterpret_cast<void*>(0));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float), reinterpret_cast<void*>(6 * sizeof(float)));
+  glUniform1i(lit3_location_, lit ? 1 : 0);
+  glDrawArrays(mode, 0, static_cast<GLsizei>(n_vertices));
+}
+
+void Renderer::draw_3d(const App& app, const Camera3D& cam) {
+  // Rebuild and upload the world-space batches only when what they show changed.
+  const View3D& v = app.view3d;
+  const std::vector<double> key = {static_cast<double>(app.mesh_version), v.clip ? 1.0 : 0.0, static_cast<double>(v.clip_axis), v.clip_fraction,
+                                   v.surface_by_tag ? 1.0 : 0.0, static_cast<double>(app.color_by), static_cast<double>(app.field_index),
+                                   app.show_edges ? 1.0 : 0.0, app.show_highlight ? 1.0 : 0.0, static_cast<double>(app.history ? app.history->total() : 0)};
+  if (key != scene_key_) {
+    build_scene_3d(app, scene_);
+    const Batch3D* batches[3] = {&scene_.faces, &scene_.edges, &scene_.highlight};
+    for (int i = 0; i < 3; ++i) {
+      glBindBuffer(GL_ARRAY_BUFFER, vbo3_[i]);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(batches[i]->data.size() * sizeof(float)), batches[i]->data.data(), GL_STATIC_DRAW);
+      uploaded_[i] = batches[i]->n_vertices();
+    }
+    scene_key_ = key;
+  }
+  glUseProgram(program3_);
+  const std::array<float, 16> m = cam.matrix();
+  glUniformMatrix4fv(matrix3_location_, 1, GL_FALSE, m.data());
+  const Vec3d eye = cam.eye();
+  glUniform3f(eye3_location_, static_cast<float>(eye[0]), static_cast<float>(eye[1]), static_cast<float>(eye[2]));
+  glBindVertexArray(vao3_);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.0f, 1.0f);
+  draw_3d_batch(vbo3_[0], uploaded_[0], GL_TRIANGLES, true);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  draw_3d_batch(vbo3_[1], uploaded_[1], GL_LINES, false);
+  if (uploaded_[2] > 0) {
+    glClear(GL_DEPTH_BUFFER_BIT);
+    draw_3d_batch(vbo3_[2], uploaded_[2], GL_TRIANGLES, true);
+  }
+  glDisable(GL_DEPTH_TEST);
+  glBindVertexArray(0);
+
+  Batch overlay;
+  build_overlay_3d(app, cam, overlay);
+  glUseProgram(program_);
+  const std::array<float, 16> px = pixel_camera(cam.width, cam.height).matrix();
+  glUniformMatrix4fv(matrix_location_, 1, GL_FALSE, px.data());
+  glBindVertexArray(vao_);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  upload_and_draw(overlay, GL_TRIANGLES);
+  glBindVertexArray(0);
+  glUseProgram(0);
+}
+
+void Renderer::draw_2d(const App& app, const Camera2D& cam) {
   Batch faces, edges, highlight;
   build_batches(app, cam, faces, edges, highlight);
   glUseProgram(program_);

@@ -29,6 +29,19 @@ void fit_camera(const App& app, Camera2D& cam) {
   cam.cy -= 0.5 * 48.0 / cam.zoom;
 }
 
+void fit_camera_3d(const App& app, Camera3D& cam, bool reset) {
+  if (!app.mesh3d) return;
+  const double width = cam.width, height = cam.height;
+  const double left_px = std::min(360.0, 0.3 * width), bottom_px = 48.0;
+  cam.width = std::max(64.0, width - left_px);
+  cam.height = std::max(64.0, height - bottom_px);
+  if (reset) cam.reset(app.bbox_lo, app.bbox_hi);
+  else cam.fit(app.bbox_lo, app.bbox_hi);
+  cam.width = width;
+  cam.height = height;
+  cam.pan_pixels(0.5 * left_px, -0.5 * bottom_px);
+}
+
 static bool pressed(GLFWwindow* w, UiState& ui, int key) {
   const bool now = glfwGetKey(w, key) == GLFW_PRESS;
   const bool was = ui.keys_down[static_cast<std::size_t>(key)];
@@ -36,7 +49,7 @@ static bool pressed(GLFWwindow* w, UiState& ui, int key) {
   return now && !was;
 }
 
-void handle_input(GLFWwindow* window, App& app, Camera2D& cam, UiState& ui, double wheel) {
+void handle_input(GLFWwindow* window, App& app, Camera2D& cam, Camera3D& cam3, UiState& ui, double wheel) {
   const ImGuiIO& io = ImGui::GetIO();
   if (!io.WantCaptureKeyboard) {
     if (pressed(window, ui, GLFW_KEY_N)) app.step_op();
@@ -48,6 +61,12 @@ void handle_input(GLFWwindow* window, App& app, Camera2D& cam, UiState& ui, doub
       ui.fit_requested = true;
     }
     if (pressed(window, ui, GLFW_KEY_F)) ui.fit_requested = true;
+    if (app.dim() == 3) {
+      if (pressed(window, ui, GLFW_KEY_V)) ui.reset_requested = true;
+      if (pressed(window, ui, GLFW_KEY_P)) app.view3d.clip = !app.view3d.clip;
+      if (pressed(window, ui, GLFW_KEY_LEFT_BRACKET)) app.view3d.clip_fraction = std::max(0.0, app.view3d.clip_fraction - 0.05);
+      if (pressed(window, ui, GLFW_KEY_RIGHT_BRACKET)) app.view3d.clip_fraction = std::min(1.0, app.view3d.clip_fraction + 0.05);
+    }
   }
   int ww = 1, wh = 1, fw = 1, fh = 1;
   glfwGetWindowSize(window, &ww, &wh);
@@ -58,18 +77,31 @@ void handle_input(GLFWwindow* window, App& app, Camera2D& cam, UiState& ui, doub
   mx *= sx;
   my *= sy;
   if (io.WantCaptureMouse) {
-    ui.dragging = false;
+    ui.drag_button = -1;
     return;
   }
-  if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) {
-    if (ui.dragging) cam.pan_pixels(mx - ui.last_x, my - ui.last_y);
-    ui.dragging = true;
-  } else {
-    ui.dragging = false;
+  int button = -1;
+  for (int b : {GLFW_MOUSE_BUTTON_LEFT, GLFW_MOUSE_BUTTON_RIGHT, GLFW_MOUSE_BUTTON_MIDDLE})
+    if (glfwGetMouseButton(window, b) == GLFW_PRESS) {
+      button = b;
+      break;
+    }
+  if (button >= 0 && button == ui.drag_button) {
+    const double dx = mx - ui.last_x, dy = my - ui.last_y;
+    if (app.dim() == 3) {
+      if (button == GLFW_MOUSE_BUTTON_LEFT) cam3.orbit_pixels(dx, dy);
+      else cam3.pan_pixels(dx, dy);
+    } else {
+      cam.pan_pixels(dx, dy);
+    }
   }
+  ui.drag_button = button;
   ui.last_x = mx;
   ui.last_y = my;
-  if (wheel != 0) cam.zoom_at(mx, my, std::pow(1.15, wheel));
+  if (wheel != 0) {
+    if (app.dim() == 3) cam3.zoom(std::pow(1.15, wheel));
+    else cam.zoom_at(mx, my, std::pow(1.15, wheel));
+  }
 }
 
 static void color_bar(double lo, double hi) {
@@ -90,7 +122,8 @@ static void color_bar(double lo, double hi) {
   ImGui::TextUnformatted(buf);
 }
 
-void draw_panels(App& app, Camera2D& cam, UiState& ui) {
+void draw_panels(App& app, UiState& ui) {
+  const bool three = app.dim() == 3;
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
   ImGui::SetNextWindowSizeConstraints(ImVec2(300, 0), ImVec2(340, io.DisplaySize.y - 64));
@@ -118,9 +151,34 @@ void draw_panels(App& app, Camera2D& cam, UiState& ui) {
   ImGui::SliderInt("ops / frame", &app.ops_per_frame, 1, 500, "%d", ImGuiSliderFlags_Logarithmic);
   ImGui::Checkbox("skip refused attempts", &app.skip_refused);
   ImGui::TextDisabled("N op, S stage, C cycle, Space run, R restart");
-  ImGui::TextDisabled("drag pan, wheel zoom, F fit");
+  if (three) {
+    ImGui::TextDisabled("drag orbit, right drag pan, wheel zoom");
+    ImGui::TextDisabled("F fit, V reset view, P clip, [ ] move plane");
+  } else {
+    ImGui::TextDisabled("drag pan, wheel zoom, F fit");
+  }
 
-  if (ImGui::CollapsingHeader("Parameters (next restart)")) {
+  if (three && ImGui::CollapsingHeader("Parameters (next restart)")) {
+    ImGui::SliderInt("box3d cells", &app.params.box_cells, 1, 8);
+    float rho = static_cast<float>(app.params.box_rho), scale = static_cast<float>(app.params.file_rho_scale_3d);
+    float re = static_cast<float>(app.params.max_radius_edge), hi = static_cast<float>(app.params.sliver_max_dihedral),
+          lo = static_cast<float>(app.params.sliver_min_dihedral);
+    ImGui::SliderFloat("box3d rho", &rho, 0.05f, 0.5f, "%.3f", ImGuiSliderFlags_Logarithmic);
+    ImGui::SliderFloat("file rho scale", &scale, 0.2f, 2.0f);
+    ImGui::SliderFloat("max radius/edge", &re, 1.2f, 4.0f);
+    ImGui::SliderFloat("sliver above deg", &hi, 90.0f, 175.0f);
+    ImGui::SliderFloat("sliver below deg", &lo, 0.0f, 30.0f);
+    app.params.box_rho = rho;
+    app.params.file_rho_scale_3d = scale;
+    app.params.max_radius_edge = re;
+    app.params.sliver_max_dihedral = hi;
+    app.params.sliver_min_dihedral = lo;
+    if (ImGui::Button("Restart with these")) {
+      app.restart();
+      ui.fit_requested = true;
+    }
+  }
+  if (!three && ImGui::CollapsingHeader("Parameters (next restart)")) {
     int scheme = static_cast<int>(app.params.scheme);
     ImGui::Combo("scheme", &scheme, "jacobi\0laplace\0elastic\0");
     app.params.scheme = static_cast<core2d::MotionScheme>(scheme);
@@ -142,7 +200,8 @@ void draw_panels(App& app, Camera2D& cam, UiState& ui) {
 
   ImGui::Separator();
   int by = static_cast<int>(app.color_by);
-  ImGui::Combo("colour", &by, "minimum angle\0shape measure\0sigma_min (move)\0rho\0user field\0");
+  ImGui::Combo("colour", &by, three ? "minimum dihedral\0shape measure\0sigma_min (move)\0rho\0user field\0"
+                                     : "minimum angle\0shape measure\0sigma_min (move)\0rho\0user field\0");
   app.color_by = static_cast<ColorBy>(by);
   if (app.color_by == ColorBy::Field) {
     const std::vector<std::string> names = app.field_names();
@@ -157,26 +216,40 @@ void draw_panels(App& app, Camera2D& cam, UiState& ui) {
     }
   }
   double lo = 0, hi = 1;
-  app.face_values(lo, hi);
+  app.value_range(lo, hi);
   color_bar(lo, hi);
   ImGui::Checkbox("edges", &app.show_edges);
   ImGui::SameLine();
   ImGui::Checkbox("highlight", &app.show_highlight);
+  if (three) {
+    ImGui::Checkbox("surface by tag", &app.view3d.surface_by_tag);
+    ImGui::Checkbox("clipping plane (P)", &app.view3d.clip);
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(60);
+    ImGui::Combo("##axis", &app.view3d.clip_axis, "x\0y\0z\0");
+    float f = static_cast<float>(app.view3d.clip_fraction);
+    ImGui::SliderFloat("plane", &f, 0.0f, 1.0f, "%.2f");
+    app.view3d.clip_fraction = f;
+    if (app.view3d.clip) ImGui::Text("plane %c = %.3g cuts %zu tetrahedra", "xyz"[std::clamp(app.view3d.clip_axis, 0, 2)], app.clip_value(), ui.n_cut_tets);
+  }
 
   ImGui::Separator();
-  ImGui::Text("%zu triangles, %zu vertices", app.info.elements, app.info.vertices);
-  ImGui::Text("angles %.2f .. %.2f deg", app.info.min_angle_deg, app.info.max_angle_deg);
+  ImGui::Text("%zu %s, %zu vertices", app.info.elements, three ? "tetrahedra" : "triangles", app.info.vertices);
+  ImGui::Text("%s %.2f .. %.2f deg", three ? "dihedral angles" : "angles", app.info.min_angle_deg, app.info.max_angle_deg);
+  if (three) ImGui::Text("below 10 deg: %zu, above 170 deg: %zu", app.info.tets_below_10_deg, app.info.tets_above_170_deg);
   float hist[18];
   for (int i = 0; i < 18; ++i) hist[i] = static_cast<float>(app.info.histogram.counts[static_cast<std::size_t>(i)]);
-  ImGui::PlotHistogram("##angles", hist, 18, 0, "angles 0..180 deg", 0.0f, FLT_MAX, ImVec2(0, 60));
+  ImGui::PlotHistogram("##angles", hist, 18, 0, three ? "dihedral angles 0..180 deg" : "angles 0..180 deg", 0.0f, FLT_MAX, ImVec2(0, 60));
   if (app.per_cycle.size() >= 1) {
     std::vector<float> ang, cnt;
     for (const CycleStat& c : app.per_cycle) {
       ang.push_back(static_cast<float>(c.min_angle_deg));
       cnt.push_back(static_cast<float>(c.elements));
     }
-    ImGui::PlotLines("##minang", ang.data(), static_cast<int>(ang.size()), 0, "min angle per cycle", 0.0f, 60.0f, ImVec2(0, 45));
-    ImGui::PlotLines("##count", cnt.data(), static_cast<int>(cnt.size()), 0, "triangles per cycle", FLT_MAX, FLT_MAX, ImVec2(0, 45));
+    ImGui::PlotLines("##minang", ang.data(), static_cast<int>(ang.size()), 0, three ? "min dihedral per cycle" : "min angle per cycle", 0.0f,
+                     three ? 70.5f : 60.0f, ImVec2(0, 45));
+    ImGui::PlotLines("##count", cnt.data(), static_cast<int>(cnt.size()), 0, three ? "tetrahedra per cycle" : "triangles per cycle", FLT_MAX, FLT_MAX,
+                     ImVec2(0, 45));
   }
   if (ImGui::CollapsingHeader("Event history")) {
     ImGui::BeginChild("events", ImVec2(0, 160), true);
@@ -196,7 +269,6 @@ void draw_panels(App& app, Camera2D& cam, UiState& ui) {
   ImGui::Begin("status", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings);
   ImGui::TextUnformatted(app.status_line().c_str());
   ImGui::End();
-  (void)cam;
 }
 
 }  // namespace evomesh::viewer
