@@ -136,7 +136,7 @@ void main() {
   if (lit == 0) { frag = vec4(v_color, 1.0); return; }
   float n = length(v_normal);
   float d = n > 0.0 ? abs(dot(v_normal / n, normalize(eye - v_world))) : 1.0;
-  frag = vec4(v_color * (0.3 + 0.7 * d), 1.0);
+  frag = vec4(v_color * (0.4 + 0.6 * d), 1.0);
 }
 )";
 

@@ -2,7 +2,7 @@
 // and the highlight of the last operation (pure magenta, the colour tests look for). No ImGui here.
 //  - 2D: the batches of build_batches, flat colours, in world coordinates (Camera2D).
 //  - 3D: the batches of build_scene_3d (scene3d.h), flat-shaded with a head light (a point light
-//    at the eye: brightness 0.3 + 0.7 |n . l|, l towards the eye), edges unlit over the faces
+//    at the eye: brightness 0.4 + 0.6 |n . l|, l towards the eye), edges unlit over the faces
 //    (polygon offset), the last operation's tetrahedra over everything (the depth buffer cleared
 //    before them), then the screen-space overlay (build_overlay_3d). The 3D batches are rebuilt
 //    only when the mesh or the view settings change, not when the camera moves.

@@ -3,7 +3,7 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-add_executable(test_viewer test_viewer_logic.cpp)
+add_executable(test_viewer test_viewer_logic.cpp test_viewer_3d.cpp)
 target_link_libraries(test_viewer PRIVATE evomesh_viewer_logic Catch2::Catch2WithMain)
 target_compile_definitions(test_viewer PRIVATE EVOMESH_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 catch_discover_tests(test_viewer TEST_PREFIX "viewer: ")
@@ -22,7 +22,8 @@ endif()
 
 set(shots ${CMAKE_CURRENT_BINARY_DIR}/shots)
 file(MAKE_DIRECTORY ${shots})
-# viewer_shot(NAME SOURCE SCRIPT): SOURCE is a demo name or a mesh file
+# viewer_shot(NAME SOURCE SCRIPT [OPTIONS...]): SOURCE is a demo name or a mesh file; OPTIONS go to
+# the viewer (--clip, --orbit, ...)
 function(viewer_shot name source script)
   if(EXISTS ${source})
     set(what ${source})
@@ -31,7 +32,7 @@ function(viewer_shot name source script)
   endif()
   add_test(NAME "viewer: headless ${name}"
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:evomesh-viewer> ${what} --steps ${script}
-            --screenshot ${shots}/${name}.png --size 1000x600)
+            --screenshot ${shots}/${name}.png --size 1000x600 ${ARGN})
   set_tests_properties("viewer: headless ${name}" PROPERTIES FIXTURES_SETUP shot_${name} TIMEOUT 60)
 endfunction()
 function(viewer_check name)
@@ -53,7 +54,37 @@ set(fixtures shot_channel_step)
 viewer_check(channel_not_blank --distinct 50 ${shots}/channel_step.png)
 viewer_check(channel_highlight --magenta 20 ${shots}/channel_step.png)
 
+# 3D (box3d and a tetrahedral file): the shaded surface and its edges, the clipping plane changes
+# the image, the highlight appears after an operation and not before.
+viewer_shot(box_start box3d "op*0")
+viewer_shot(box_ops box3d "op*50")
+viewer_shot(box_ops_clip box3d "op*50" --clip x:0.5)
+viewer_shot(box_ops_clip_z box3d "op*50" --clip z:0.3 --orbit 120,30)
+viewer_shot(box_refined box3d "stage")
+viewer_shot(slab_file ${PROJECT_SOURCE_DIR}/tests/data/viewer/slab_tets.mesh "op*0")
+set(fixtures shot_box_start)
+viewer_check(box_not_blank --distinct 50 ${shots}/box_start.png)
+viewer_check(box_shaded --shaded 20000 ${shots}/box_start.png)
+viewer_check(box_edges --edges 1000 ${shots}/box_start.png)
+viewer_check(box_no_highlight_before --no-magenta ${shots}/box_start.png)
+set(fixtures shot_box_ops)
+viewer_check(box_highlight --magenta 20 ${shots}/box_ops.png)
+set(fixtures shot_box_ops shot_box_ops_clip shot_box_ops_clip_z)
+viewer_check(box_clip_changes_image --differ 5000 ${shots}/box_ops.png ${shots}/box_ops_clip.png)
+viewer_check(box_clip_moves --differ 5000 ${shots}/box_ops_clip.png ${shots}/box_ops_clip_z.png)
+viewer_check(box_clip_shaded --shaded 20000 ${shots}/box_ops_clip.png)
+viewer_check(box_clip_highlight --magenta 20 ${shots}/box_ops_clip.png)
+set(fixtures shot_box_start shot_box_refined)
+viewer_check(box_refinement --more-edges ${shots}/box_start.png ${shots}/box_refined.png)
+set(fixtures shot_slab_file)
+viewer_check(slab_file_shaded --shaded 20000 ${shots}/slab_file.png)
+viewer_check(slab_file_edges --edges 500 ${shots}/slab_file.png)
+
 # Bad arguments: exit 2 (no display needed); without a display: a clear error, non-zero.
+add_test(NAME "viewer: bad --clip exit 2"
+  COMMAND sh -c "\"$0\" --demo box3d --clip w:0.5 --screenshot x.png; test $? -eq 2" $<TARGET_FILE:evomesh-viewer>)
+add_test(NAME "viewer: bad --orbit exit 2"
+  COMMAND sh -c "\"$0\" --demo box3d --orbit 10,95 --screenshot x.png; test $? -eq 2" $<TARGET_FILE:evomesh-viewer>)
 add_test(NAME "viewer: bad arguments exit 2"
   COMMAND sh -c "\"$0\" --steps 'jump*3' --screenshot x.png; test $? -eq 2" $<TARGET_FILE:evomesh-viewer>)
 add_test(NAME "viewer: no display" COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY

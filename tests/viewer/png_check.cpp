@@ -2,8 +2,16 @@
 //   viewer_png_check --distinct N A.png       at least N distinct colours (not blank)
 //   viewer_png_check --magenta N A.png        at least N pure magenta pixels (the highlight)
 //   viewer_png_check --more-edges A.png B.png B has at least 10% more mesh-edge pixels (0,0,51) than A
+//   viewer_png_check --no-magenta A.png       no pure magenta pixel (no highlight)
+//   viewer_png_check --edges N A.png          at least N mesh-edge pixels (0,0,51)
+//   viewer_png_check --shaded N A.png         in the view (right of x = 360, above the 60 bottom rows:
+//                                             not the panels), at least N pixels of a shaded surface
+//                                             (coloured: not grey, not the edge colour, not magenta)
+//                                             in at least 32 distinct colours (shading varies them)
+//   viewer_png_check --differ N A.png B.png   at least N pixels differ between A and B (same size)
 #include <stb_image.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -58,6 +66,53 @@ int main(int argc, char** argv) {
     std::printf("edge pixels: %ld in %s, %ld in %s\n", na, argv[2], nb, argv[3]);
     return na > 0 && nb * 10 >= na * 11 ? 0 : 1;
   }
-  std::fprintf(stderr, "usage: viewer_png_check --distinct N A.png | --magenta N A.png | --more-edges A.png B.png\n");
+  if (argc == 3 && std::strcmp(argv[1], "--no-magenta") == 0) {
+    Image img;
+    if (!load(argv[2], img)) return 1;
+    const long n = count(img, 255, 0, 255);
+    std::printf("%s: %ld magenta pixels\n", argv[2], n);
+    return n == 0 ? 0 : 1;
+  }
+  if (argc == 4 && std::strcmp(argv[1], "--edges") == 0) {
+    Image img;
+    if (!load(argv[3], img)) return 1;
+    const long n = count(img, 0, 0, 51);
+    std::printf("%s: %ld edge pixels\n", argv[3], n);
+    return n >= std::atol(argv[2]) ? 0 : 1;
+  }
+  if (argc == 4 && std::strcmp(argv[1], "--shaded") == 0) {
+    Image img;
+    if (!load(argv[3], img)) return 1;
+    long n = 0;
+    std::set<long> colours;
+    for (int y = 0; y < img.h - 60; ++y)
+      for (int x = 360; x < img.w; ++x) {
+        const unsigned char* p = img.p + 3 * (static_cast<long>(y) * img.w + x);
+        const int lo = std::min({p[0], p[1], p[2]}), hi = std::max({p[0], p[1], p[2]});
+        if (hi - lo <= 8) continue;                                // grey: background, panels
+        if (p[0] == 0 && p[1] == 0 && p[2] == 51) continue;         // edges
+        if (p[0] == 255 && p[1] == 0 && p[2] == 255) continue;      // the highlight
+        ++n;
+        colours.insert((p[0] << 16) | (p[1] << 8) | p[2]);
+      }
+    std::printf("%s: %ld shaded pixels in %zu colours\n", argv[3], n, colours.size());
+    return n >= std::atol(argv[2]) && colours.size() >= 32 ? 0 : 1;
+  }
+  if (argc == 5 && std::strcmp(argv[1], "--differ") == 0) {
+    Image a, b;
+    if (!load(argv[3], a) || !load(argv[4], b)) return 1;
+    if (a.w != b.w || a.h != b.h) {
+      std::fprintf(stderr, "sizes differ\n");
+      return 1;
+    }
+    long n = 0;
+    for (long i = 0; i < static_cast<long>(a.w) * a.h; ++i)
+      if (a.p[3 * i] != b.p[3 * i] || a.p[3 * i + 1] != b.p[3 * i + 1] || a.p[3 * i + 2] != b.p[3 * i + 2]) ++n;
+    std::printf("%ld pixels differ between %s and %s\n", n, argv[3], argv[4]);
+    return n >= std::atol(argv[2]) ? 0 : 1;
+  }
+  std::fprintf(stderr,
+               "usage: viewer_png_check --distinct N A.png | --magenta N A.png | --no-magenta A.png | --edges N A.png |\n"
+               "                        --shaded N A.png | --more-edges A.png B.png | --differ N A.png B.png\n");
   return 2;
 }
