@@ -61,7 +61,11 @@ viewer_shot(box_ops box3d "op*50")
 viewer_shot(box_ops_clip box3d "op*50" --clip x:0.5)
 viewer_shot(box_ops_clip_z box3d "op*50" --clip z:0.3 --orbit 120,30)
 viewer_shot(box_refined box3d "stage")
-viewer_shot(slab_file ${PROJECT_SOURCE_DIR}/tests/data/viewer/slab_tets.mesh "op*0")
+# a tetrahedral file with no script at all: `evomesh-viewer FILE --screenshot OUT.png`
+add_test(NAME "viewer: headless slab_file"
+  COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:evomesh-viewer> ${PROJECT_SOURCE_DIR}/tests/data/viewer/slab_tets.mesh
+          --screenshot ${shots}/slab_file.png --size 1000x600)
+set_tests_properties("viewer: headless slab_file" PROPERTIES FIXTURES_SETUP shot_slab_file TIMEOUT 60)
 set(fixtures shot_box_start)
 viewer_check(box_not_blank --distinct 50 ${shots}/box_start.png)
 viewer_check(box_shaded --shaded 20000 ${shots}/box_start.png)
