@@ -170,13 +170,22 @@ MeshData sphere_in_box_data(const SolidDomain& d, double size, const std::map<in
 
 }  // namespace
 
+double target_size(const SolidDomain& domain, const MesherOptions& options) {
+  if (!(options.size >= 0 && std::isfinite(options.size))) throw UsageError("the target size must be positive and finite (0: the domain's default)");
+  return options.size > 0 ? options.size : domain.default_size;
+}
+
 std::map<int, double> tag_spacings(const SolidDomain& domain, const MesherOptions& options) {
-  const double size = options.size > 0 ? options.size : domain.default_size;
+  const double size = target_size(domain, options);
+  if (!(options.boundary_size >= 0 && std::isfinite(options.boundary_size)))
+    throw UsageError("the boundary size must be positive and finite (0: the target size)");
   const double boundary = options.boundary_size > 0 ? options.boundary_size : size;
   std::map<int, double> spacing;
-  for (const auto& [tag, name] : domain.tag_names) {
-    const auto it = options.tag_size.find(tag);
-    spacing[tag] = it != options.tag_size.end() && it->second > 0 ? it->second : boundary;
+  for (const auto& [tag, name] : domain.tag_names) spacing[tag] = boundary;
+  for (const auto& [tag, h] : options.tag_size) {
+    if (!(h > 0 && std::isfinite(h))) throw UsageError("the size of tag " + std::to_string(tag) + " must be positive and finite");
+    if (!domain.tag_names.count(tag)) throw UsageError("domain '" + domain.name + "' has no tag " + std::to_string(tag));
+    spacing[tag] = h;
   }
   return spacing;
 }
@@ -229,7 +238,7 @@ LaplaceReport set_mesher_density(TetMesh& mesh, double size, const std::map<int,
 }
 
 TetMesh mesh_domain(const SolidDomain& domain, const MesherOptions& options, OperationObserver* observer, MesherReport* report) {
-  const double size = options.size > 0 ? options.size : domain.default_size;
+  const double size = target_size(domain, options);
   const std::map<int, double> spacing = tag_spacings(domain, options);
   TetMesh mesh = build_initial_mesh(domain, size, spacing, options);
   MesherReport local;

@@ -48,8 +48,8 @@
 //    hexahedra sharing a face split it alike, whatever their frames: conforming. Each triangle, ordered
 //    outward from its hexahedron, makes a tetrahedron with the centre, asserted Positive by orient3d
 //    (the hexahedron is star-shaped from its centre); TetMesh::from_data then checks the whole mesh.
-//  - The walls and sphere-in-box's y/z faces of C carry the sphere's N x N grid: they start as fine
-//    as the sphere (a structured grid cannot coarsen away from it).
+//  - The cube's N x N face grid is also the y-z grid of the left and right blocks, so the walls start
+//    with the sphere's resolution across them (a structured grid cannot coarsen away from it).
 #pragma once
 
 #include "core2d/common/operation_log.h"
@@ -92,7 +92,13 @@ struct MesherReport {
   LaplaceReport laplace;               // the interior solve (empty without rho_from_boundary)
 };
 
+/// H: options.size, or the domain's default size when it is 0. Throws UsageError for a negative or
+/// non-finite size.
+double target_size(const SolidDomain& domain, const MesherOptions& options);
+
 /// The spacing of each tag of the domain under the options (tag_size, else boundary_size, else H).
+/// Throws UsageError for a negative or non-finite size and for a tag_size that is not positive and
+/// finite or names a tag the domain does not have.
 std::map<int, double> tag_spacings(const SolidDomain& domain, const MesherOptions& options);
 
 /// Steps 1-2: the coarse initial mesh of the domain, tagged, named, with its exact shapes; no rho.

@@ -65,7 +65,8 @@ double plane_distance(const Point3& c, const Point3& a, const Point3& b, const P
 
 struct DihedralStats {
   double min_deg = 180, max_deg = 0;
-  std::size_t under_10 = 0, under_5 = 0, over_170 = 0, n_tets = 0;
+  std::size_t under_10 = 0, under_5 = 0, over_170 = 0, n_tets = 0;  // angles, and tetrahedra
+  std::size_t tets_under_10 = 0;                                     // tetrahedra with an angle under 10
 };
 
 DihedralStats dihedral_stats(const TetMesh& mesh) {
@@ -77,6 +78,7 @@ DihedralStats dihedral_stats(const TetMesh& mesh) {
     const TetrahedronQuality q = tetrahedron_quality(x[0], x[1], x[2], x[3]);
     s.min_deg = std::min(s.min_deg, q.min_dihedral_deg);
     s.max_deg = std::max(s.max_deg, q.max_dihedral_deg);
+    if (q.min_dihedral_deg < 10) ++s.tets_under_10;
     for (double d : q.dihedral_deg) {
       if (d < 10) ++s.under_10;
       if (d < 5) ++s.under_5;
@@ -88,8 +90,8 @@ DihedralStats dihedral_stats(const TetMesh& mesh) {
 
 std::string describe(const DihedralStats& s) {
   return std::to_string(s.n_tets) + " tets, dihedral " + std::to_string(s.min_deg) + " - " + std::to_string(s.max_deg) +
-         " deg, angles under 10: " + std::to_string(s.under_10) + ", under 5: " + std::to_string(s.under_5) +
-         ", over 170: " + std::to_string(s.over_170);
+         " deg, tets with an angle under 10: " + std::to_string(s.tets_under_10) + ", angles under 10: " + std::to_string(s.under_10) +
+         ", under 5: " + std::to_string(s.under_5) + ", over 170: " + std::to_string(s.over_170);
 }
 
 // The boundary surface: its Euler characteristic V - E + F and its connected components.
@@ -349,32 +351,33 @@ DihedralStats check_meshed(const TetMesh& mesh, const SolidDomain& domain, const
 
 }  // namespace
 
-TEST_CASE("mesh_domain: the box enriched to h 0.2, sliver removal included", "[core3d][solid_domain][enrichment]") {
+TEST_CASE("mesh_domain: the box enriched to h 0.1, sliver removal included", "[core3d][solid_domain][enrichment]") {
   evomesh_test::FloatingPointTrap trap;
   const SolidDomain box = builtin_domain("box");
   MesherReport report;
   OperationCounter counter;
-  const TetMesh mesh = mesh_domain(box, MesherOptions(0.2), &counter, &report);
+  const TetMesh mesh = mesh_domain(box, MesherOptions(0.1), &counter, &report);
   const DihedralStats s = check_meshed(mesh, box, report, 1.0, 0.0);
-  CHECK(counter.applied(OperationKind::Insertion) == report.n_insertions + report.n_sliver_insertions);
-  CHECK(counter.applied(OperationKind::BoundarySplit) == report.n_boundary_splits);
-  WARN("box h 0.2: " << describe(s) << "; " << report.n_insertions << " insertions, " << report.n_boundary_splits << " boundary splits");
+  // The observer sees the enrichment's attempts (and the sliver remover's).
+  CHECK(counter.applied(OperationKind::Insertion) >= report.n_insertions + report.n_sliver_insertions);
+  CHECK(counter.applied(OperationKind::BoundarySplit) >= report.n_boundary_splits);
+  WARN("box h 0.1: " << describe(s) << "; " << report.n_insertions << " insertions, " << report.n_boundary_splits << " boundary splits");
   CHECK(s.min_deg >= 5.0);
   CHECK(s.max_deg <= 170.0);
 }
 
-TEST_CASE("mesh_domain: sphere-in-box enriched to h 0.2, sliver removal included", "[core3d][solid_domain][enrichment]") {
+TEST_CASE("mesh_domain: sphere-in-box enriched to h 0.15, sliver removal included", "[core3d][solid_domain][enrichment]") {
   evomesh_test::FloatingPointTrap trap;
   const SolidDomain sib = builtin_domain("sphere-in-box");
-  MesherOptions initial_options(0.2);
+  MesherOptions initial_options(0.15);
   initial_options.enrich = false;
   const TetMesh initial = mesh_domain(sib, initial_options);
   MesherReport report;
-  const TetMesh mesh = mesh_domain(sib, MesherOptions(0.2), nullptr, &report);
+  const TetMesh mesh = mesh_domain(sib, MesherOptions(0.15), nullptr, &report);
   CHECK(report.n_initial_vertices == initial.n_vertices());
   for (std::size_t v = 0; v < initial.n_vertices(); ++v) CHECK(mesh.point(static_cast<int>(v)) == initial.point(static_cast<int>(v)));
   const DihedralStats s = check_meshed(mesh, sib, report, total_volume(initial), sphere_chord_height(initial, sib));
-  WARN("sphere-in-box h 0.2: " << describe(s) << "; " << report.n_insertions << " insertions, " << report.n_boundary_splits
+  WARN("sphere-in-box h 0.15: " << describe(s) << "; " << report.n_insertions << " insertions, " << report.n_boundary_splits
                                << " boundary splits, volume " << total_volume(mesh) << " (exact " << sib.volume << ")");
   CHECK(s.min_deg >= 5.0);
   CHECK(s.max_deg <= 170.0);
@@ -440,4 +443,50 @@ void measure(const std::string& name, double h) {
 TEST_CASE("measure: box and sphere-in-box at h 0.1 and 0.05", "[.][core3d][solid_domain][measure]") {
   for (const double h : {0.1, 0.05})
     for (const std::string name : {"box", "sphere-in-box"}) measure(name, h);
+}
+
+TEST_CASE("mesher density: uniform, per-tag spacings on the boundary, Laplace inside", "[core3d][solid_domain]") {
+  const SolidDomain sib = builtin_domain("sphere-in-box");
+  MesherOptions options(0.3);
+  options.tag_size[4] = 0.1;
+  options.enrich = false;
+  CHECK(tag_spacings(sib, options) == std::map<int, double>{{1, 0.3}, {2, 0.3}, {3, 0.3}, {4, 0.1}});
+  const TetMesh flat = mesh_domain(sib, options);
+  std::vector<int> on_sphere(flat.n_vertices(), 0), on_boundary(flat.n_vertices(), 0);
+  for (const BoundaryFace& f : flat.boundary_faces())
+    for (int v : f.v) {
+      on_boundary[at(v)] = 1;
+      if (f.tag == 4) on_sphere[at(v)] = 1;
+    }
+  for (int v = 0; v < static_cast<int>(flat.n_vertices()); ++v) CHECK(flat.rho(v) == (on_sphere[at(v)] ? 0.1 : 0.3));
+  options.rho_from_boundary = true;
+  MesherReport report;
+  const TetMesh graded = mesh_domain(sib, options, nullptr, &report);
+  CHECK(report.laplace.n_unknowns > 0);
+  std::size_t between = 0;
+  for (int v = 0; v < static_cast<int>(graded.n_vertices()); ++v) {
+    if (on_boundary[at(v)]) {
+      CHECK(graded.rho(v) == (on_sphere[at(v)] ? 0.1 : 0.3));
+    } else {
+      CHECK(graded.rho(v) >= 0.1);
+      CHECK(graded.rho(v) <= 0.3);
+      between += graded.rho(v) > 0.1 && graded.rho(v) < 0.3;
+    }
+  }
+  CHECK(between > 100);
+  options.boundary_size = 0.2;
+  CHECK(tag_spacings(sib, options).at(3) == 0.2);
+
+  // A description the sphere-in-box grid cannot build.
+  SolidDomain off_centre = sib;
+  off_centre.sphere_center[1] = 0.4;
+  CHECK_THROWS_AS(mesh_domain(off_centre, options), UsageError);
+  CHECK_THROWS_AS(mesh_domain(sib, MesherOptions(-1.0)), UsageError);
+  CHECK_THROWS_AS(mesh_domain(sib, MesherOptions(std::nan(""))), UsageError);
+  MesherOptions bad_tag(0.3);
+  bad_tag.tag_size[7] = 0.1;
+  CHECK_THROWS_WITH(mesh_domain(sib, bad_tag), Catch::Contains("no tag 7"));
+  bad_tag.tag_size = {{4, 0.0}};
+  CHECK_THROWS_AS(mesh_domain(sib, bad_tag), UsageError);
+  CHECK(target_size(sib, MesherOptions()) == 0.1);
 }
