@@ -64,6 +64,45 @@ private:
   MeshData& data_;
 };
 
+// The gnomonic offsets of an N-cell axis of a cube of half-side a: a tan(-pi/4 + i pi / (2N)), exact
+// at the ends (+-a) and antisymmetric (0 in the middle for even N).
+std::vector<double> gnomonic_offsets(int n, double a) {
+  std::vector<double> g(at(n + 1));
+  for (int i = 0; 2 * i <= n; ++i) {
+    g[at(i)] = i == 0 ? -a : a * std::tan(-0.25 * M_PI + 0.5 * M_PI * i / n);
+    g[at(n - i)] = -g[at(i)];
+  }
+  if (n % 2 == 0) g[at(n / 2)] = 0.0;
+  return g;
+}
+
+// The longest side or diagonal of the quadrilaterals of the N x N equiangular grid of a sphere of
+// radius r (one cube face; the six are congruent).
+double longest_sphere_grid_edge(int n, double r) {
+  const std::vector<double> g = gnomonic_offsets(n, 1.0);
+  auto point = [&](int i, int j) {
+    const double length = std::sqrt(1.0 + g[at(i)] * g[at(i)] + g[at(j)] * g[at(j)]);
+    return Point3{r / length, r * g[at(i)] / length, r * g[at(j)] / length};
+  };
+  auto distance = [](const Point3& p, const Point3& q) {
+    return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+  };
+  double longest = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const Point3 p00 = point(i, j), p10 = point(i + 1, j), p01 = point(i, j + 1), p11 = point(i + 1, j + 1);
+      longest = std::max({longest, distance(p00, p10), distance(p00, p01), distance(p00, p11), distance(p10, p01)});
+    }
+  return longest;
+}
+
+// The smallest N >= 2 whose sphere grid has every quadrilateral side and diagonal at most `edge`.
+int sphere_grid_size(double r, double edge) {
+  int n = 2;
+  while (longest_sphere_grid_edge(n, r) > edge) ++n;
+  return n;
+}
+
 // The sphere-in-box multiblock grid (header essay).
 MeshData sphere_in_box_data(const SolidDomain& d, double size, const std::map<int, double>& spacing, const MesherOptions& options) {
   const Point3 &lo = d.lo, &hi = d.hi, &c = d.sphere_center;
@@ -77,19 +116,13 @@ MeshData sphere_in_box_data(const SolidDomain& d, double size, const std::map<in
     return it == spacing.end() ? size : it->second;
   };
   const double sphere_spacing = spacing_of(4);
-  const int n = std::max(2, cells_for(0.5 * M_PI * r, options.sphere_edge_factor * sphere_spacing));
-  const int layers = std::max(1, static_cast<int>(std::lround((a - r) / sphere_spacing)));
+  const int n = sphere_grid_size(r, options.sphere_edge_factor * sphere_spacing);
+  const int layers = options.sphere_layers > 0 ? options.sphere_layers : std::max(1, static_cast<int>(std::lround((a - r) / sphere_spacing)));
   const double box_cell = std::max(options.initial_cell_factor * size, 2 * a / n);
   const int n_left = cells_for(c[0] - a - lo[0], box_cell);
   const int n_right = cells_for(hi[0] - c[0] - a, box_cell);
 
-  // Gnomonic offsets, exact at the ends, antisymmetric.
-  std::vector<double> g(at(n + 1));
-  for (int i = 0; 2 * i <= n; ++i) {
-    g[at(i)] = i == 0 ? -a : a * std::tan(-0.25 * M_PI + 0.5 * M_PI * i / n);
-    g[at(n - i)] = -g[at(i)];
-  }
-  if (n % 2 == 0) g[at(n / 2)] = 0.0;
+  const std::vector<double> g = gnomonic_offsets(n, a);
   // Global x nodes: left block [0, n_left], cube [n_left, n_left + n], right block after.
   std::vector<double> xs;
   for (int i = 0; i < n_left; ++i) xs.push_back(i == 0 ? lo[0] : lo[0] + (c[0] - a - lo[0]) * i / n_left);
@@ -194,6 +227,8 @@ TetMesh build_initial_mesh(const SolidDomain& domain, double size, const std::ma
   if (!(size > 0 && std::isfinite(size))) throw UsageError("the target size must be positive and finite");
   for (const auto& [tag, h] : spacing)
     if (!(h > 0 && std::isfinite(h))) throw UsageError("the spacing of tag " + std::to_string(tag) + " must be positive and finite");
+  if (!(options.initial_cell_factor > 0 && options.sphere_edge_factor > 0 && options.sphere_layers >= 0))
+    throw UsageError("initial_cell_factor and sphere_edge_factor must be positive, sphere_layers not negative");
   MeshData data;
   if (domain.kind == SolidKind::Box) {
     BoxOptions box;

@@ -33,9 +33,11 @@
 //
 //  - Cube face grid: N x N, gnomonic: node i of an axis at offset a tan(-pi/4 + i pi / (2N)) from c,
 //    so the rays from c through the nodes meet the sphere on the equiangular cubed-sphere grid (its
-//    cells nearly equal; N is the smallest with a quarter great circle split into arcs of at most
-//    sphere_edge_factor times the sphere's spacing). End nodes are set exactly (a face of C at
-//    y0 is at y0 to the last bit), offsets are antisymmetric.
+//    cells nearly equal). N is the smallest (>= 2) for which every side and both diagonals of every
+//    sphere quadrilateral are at most sphere_edge_factor times the sphere's spacing: the sphere's
+//    resolution follows its spacing, and its chordal error (the largest gap between a triangle and
+//    the sphere) is below (longest edge)^2 / (8 r) times a small factor. End nodes are set exactly
+//    (a face of C at y0 is at y0 to the last bit), offsets are antisymmetric.
 //  - O-grid: L layers along each ray from the sphere point s = c + r u (u the ray's unit vector) to
 //    the cube point p: layer k at c + (r + (|p - c| - r) k / L) u, so layer 0 is exactly at distance
 //    r from c (to rounding) and layer L is p itself. The side faces between neighbouring rays are
@@ -75,7 +77,11 @@ struct MesherOptions {
                                    // (section 3) instead of H: a graded mesh
   LaplaceOptions laplace;          // that solve
   double initial_cell_factor = 3.0;  // initial box cells about this many H on a side
-  double sphere_edge_factor = 0.8;   // initial sphere grid arcs at most this times the sphere's spacing
+  double sphere_edge_factor = 1.15;  // every side and diagonal of the initial sphere grid at most this
+                                     // times the sphere's spacing (below enrichment's boundary_factor
+                                     // 1.35: no sphere edge needs a split for its length)
+  int sphere_layers = 0;             // O-grid layers between the sphere and the cube (0: the radial
+                                     // gap at a face centre over the sphere's spacing, rounded, >= 1)
 };
 
 /// What mesh_domain did.
