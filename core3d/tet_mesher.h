@@ -17,31 +17,34 @@
 //   4. Enrich to rho (core3d/enrichment.h: boundary edge splits, circumcenter insertion through the
 //      constrained cavity, then sliver removal as its last stage), and compact.
 //
-// The SphereInBox grid (the ball of radius r centred at c inside the box; requires the box's y and z
-// extents equal, 2a, with c at their middle, r < a, and the cube [cx - a, cx + a] strictly inside
-// the box's x extent):
+// The SphereInBox grid: the ball of radius r centred at c inside the box. It requires the box's y and
+// z extents equal (2a), c at their middle, r < a, and the cube [cx - a, cx + a] strictly inside the
+// box's x extent. A section at z = (z0 + z1) / 2 (the ball drawn as the cubed sphere it is meshed as):
 //
-//        y                              the cube C = [cx-a, cx+a] x [y0, y1] x [z0, z1] around the
-//        ^  +------+--------+-----------------------+   ball; its y and z faces are walls
-//        |  |      | \ O  / |                       |
-//        |  | left |  +--+  |        right          |  six O-grid blocks fill C minus the ball:
-//        |  | block|O |()| O|        block          |  block F joins the cube face F to the ball
-//        |  |      |  +--+  |                       |  along the rays from c
-//        |  |      | / O  \ |                       |
-//        +--+------+--------+-----------------------+--> x
-//          x0   cx-a       cx+a                     x1
+//   y1 +--------+-------------+------------------------------------+
+//      |        |\     O     /|                                    |
+//      |        | +---------+ |                                    |
+//      |  left  |O|  ball   |O|             right block            |
+//      |  block | +---------+ |                                    |
+//      |        |/     O     \|                                    |
+//   y0 +--------+-------------+------------------------------------+
+//      x0     cx-a     C     cx+a                                  x1
 //
+// C = [cx - a, cx + a] x [y0, y1] x [z0, z1] is the cube around the ball; six O-grid blocks (O) fill
+// C minus the ball, block F joining the cube face F to the ball along the rays from c; C's y and z
+// faces are walls, its x faces meet the left and right blocks.
 //  - Cube face grid: N x N, gnomonic: node i of an axis at offset a tan(-pi/4 + i pi / (2N)) from c,
 //    so the rays from c through the nodes meet the sphere on the equiangular cubed-sphere grid (its
 //    cells nearly equal). N is the smallest (>= 2) for which every side and both diagonals of every
 //    sphere quadrilateral are at most sphere_edge_factor times the sphere's spacing: the sphere's
-//    resolution follows its spacing, and its chordal error (the largest gap between a triangle and
-//    the sphere) is below (longest edge)^2 / (8 r) times a small factor. End nodes are set exactly
-//    (a face of C at y0 is at y0 to the last bit), offsets are antisymmetric.
-//  - O-grid: L layers along each ray from the sphere point s = c + r u (u the ray's unit vector) to
-//    the cube point p: layer k at c + (r + (|p - c| - r) k / L) u, so layer 0 is exactly at distance
-//    r from c (to rounding) and layer L is p itself. The side faces between neighbouring rays are
-//    planar (their four points lie in the plane of the two rays).
+//    resolution follows its spacing, and its chordal error (the largest gap between a triangle's
+//    plane and the sphere) is at most about (longest edge)^2 / (6 r), the equilateral case. End
+//    nodes are set exactly (a face of C at y0 is at y0 to the last bit); offsets are antisymmetric.
+//  - O-grid: L layers (sphere_layers, else round((a - r) / the sphere's spacing), at least 1) along
+//    each ray from the sphere point s = c + r u (u the ray's unit vector) to the cube point p: layer
+//    k at c + (r + (|p - c| - r) k / L) u, so layer 0 is at distance r from c (to rounding) and
+//    layer L is p itself. The side faces between neighbouring rays are planar (their four points lie
+//    in the plane of the two rays).
 //  - Left and right blocks: structured boxes on the same y-z grid, with x cells of about
 //    max(initial_cell_factor * H, 2a / N).
 //  - Every hexahedron has a right-handed local frame (u, v, w) (O-grid: u, v along the face, w

@@ -288,7 +288,7 @@ TEST_CASE("the initial sphere-in-box mesh: O-grid around the sphere, exact surfa
     CHECK(shortest >= 0.4 * h);
     // Volume: the polyhedron inscribed in the sphere leaves out at most the shell of the chord height.
     const double chord = sphere_chord_height(mesh, sib);
-    CHECK(chord <= longest * longest / (8 * 0.25) * 1.4);
+    CHECK(chord <= longest * longest / (6 * 0.25) * 1.05);
     const double excess = total_volume(mesh) - sib.volume;
     CHECK(excess > 0);
     CHECK(excess <= M_PI * 0.25 * 0.25 * 4 * chord);
