@@ -2,8 +2,14 @@
 #include "apps/mesh_file.h"
 #include "core2d/common/error.h"
 #include "core2d/common/io_support.h"
+#include "apps/report.h"
 #include "core2d/delaunay_mesher.h"
 #include "core2d/mesh_info.h"
+#include "apps/static_3d.h"
+#include "core3d/mesh_info.h"
+#include "core3d/tet_mesher.h"
+
+#include <algorithm>
 
 #include <chrono>
 #include <fstream>
@@ -11,24 +17,77 @@
 
 namespace evomesh::app {
 
+namespace {
+
+// A built-in 3D domain, with the sliver counts before and after sliver removal in the report.
+int mesh_3d(const Args& args) {
+  const core3d::SolidDomain domain = core3d::builtin_domain(args.positional()[0]);
+  const std::string out = args.positional()[1];
+  format_from_path(out);
+  if (args.get("method", "cpi") != "cpi")
+    throw UsageError("mesh: --method " + args.get("method") + " is planar only: tetrahedra are refined by circumcenter insertion (cpi)");
+  core3d::MesherOptions options;
+  options.size = args.get_double("size", domain.default_size);
+  if (!(options.size > 0)) throw UsageError("mesh: --size must be positive");
+  options.enrichment.remove_slivers = false;  // run below, to report before and after
+  const auto t0 = std::chrono::steady_clock::now();
+  AnyMesh mesh;
+  mesh.dim = 3;
+  core3d::MesherReport counts;
+  mesh.tet = core3d::mesh_domain(domain, options, nullptr, &counts);
+  const double enrich_seconds = seconds_since(t0);
+  Report report;
+  report.root()["domain"] = domain.name;
+  report.root()["size"] = options.size;
+  report.count("initial_vertices", counts.n_initial_vertices);
+  report.count("initial_tets", counts.n_initial_tets);
+  report.count("insertions", counts.n_insertions);
+  report.count("boundary_splits", counts.n_boundary_splits);
+  report.count("refused", counts.n_refused);
+  report.seconds("mesh", enrich_seconds);
+  remove_slivers_3d(mesh.tet, report, true);
+  mesh.tet.compact();
+  const double seconds = seconds_since(t0);
+  const MeshInfo info = core3d::mesh_info(mesh.tet);
+  if (!info.valid) throw InternalError("the mesher produced an invalid mesh: " + info.problems.front());
+  report.set_final(info);
+  save_mesh(out, mesh, args.has("msh22"));
+  report.write(args.get("report"));
+  if (!args.quiet())
+    std::cout << domain.name << " at H = " << options.size << ": " << info.elements << " tetrahedra, " << info.vertices << " vertices, dihedral angles "
+              << info.min_angle_deg << " to " << info.max_angle_deg << " degrees, " << seconds << " s -> " << out << "\n";
+  return 0;
+}
+
+}  // namespace
+
 Command mesh_command() {
   CommandSpec spec;
   spec.name = "mesh";
   spec.usage = "evomesh mesh DOMAIN OUT [--size H] [--method cpi|voronoi] [--report FILE] [--msh22]";
   std::string names;
   for (const std::string& n : core2d::builtin_domain_names()) names += (names.empty() ? "" : ", ") + n;
+  std::string names3;
+  for (const std::string& n : core3d::builtin_domain_names()) names3 += (names3.empty() ? "" : ", ") + n;
   spec.summary =
       "Meshes a built-in domain (" + names + ") with the constrained Delaunay mesher: the boundary is\n"
       "discretized at spacing H on its exact curves, triangulated, and enriched by circumcenter insertion\n"
       "(paper section 3) until every triangle has circumradius <= 1.25 H / sqrt(3) and every angle >= 30\n"
       "degrees where the termination guard allows. H is a target edge length; without --size, the domain's\n"
-      "default.";
+      "default.\n"
+      "3D domains (" + names3 + "): a coarse conforming tetrahedral mesh built in code (Kuhn cells; an O-grid\n"
+      "of hexahedra around the sphere, 12 tetrahedra each), enriched to H by circumcenter insertion through the\n"
+      "constrained Delaunay cavity with boundary splits on the exact surfaces, then sliver removal (edge\n"
+      "removal, face swaps, 2-2 boundary swaps, point insertion, vertex smoothing). --method voronoi is planar\n"
+      "only.";
   spec.options = {{"size", true, "H  target edge length (> 0)"},
                   {"report", true, "FILE  write a JSON report (initial/final INFO, counts, stage seconds)"},
                   {"method", true, "cpi|voronoi  point placement: circumcenters (default) or Rebay's Voronoi segments"},
                   {"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"}};
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
+            const std::vector<std::string> solids = core3d::builtin_domain_names();
+            if (std::find(solids.begin(), solids.end(), args.positional()[0]) != solids.end()) return mesh_3d(args);
             const core2d::PlanarDomain domain = core2d::builtin_domain(args.positional()[0]);
             const std::string out = args.positional()[1];
             format_from_path(out);

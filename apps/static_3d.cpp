@@ -49,10 +49,8 @@ Json dihedral_summary(const core3d::TetMesh& mesh) {
   return j;
 }
 
-namespace {
-
 // Sliver removal (swaps, then point insertion where allowed) with its counts in the report.
-void remove_slivers(core3d::TetMesh& m, Report& report, bool insert_points) {
+void remove_slivers_3d(core3d::TetMesh& m, Report& report, bool insert_points) {
   report.root()["before_sliver_removal"] = dihedral_summary(m);
   const auto t = std::chrono::steady_clock::now();
   core3d::SliverRemovalOptions options;
@@ -63,10 +61,10 @@ void remove_slivers(core3d::TetMesh& m, Report& report, bool insert_points) {
   report.count("edge_removals", slivers.n_edge_removals());
   report.count("face_swaps", slivers.n_face_swaps());
   report.count("sliver_insertions", slivers.n_insertions());
+  report.count("boundary_swaps", slivers.n_boundary_swaps());
+  report.count("smoothings", slivers.n_smoothings());
   report.count("sliver_refused", slivers.n_refused());
 }
-
-}  // namespace
 
 int refine_3d(const Args& args, AnyMesh& mesh, Report& report) {
   if (args.get("method", "cpi") != "cpi")
@@ -84,7 +82,7 @@ int refine_3d(const Args& args, AnyMesh& mesh, Report& report) {
   report.count("insertions", enricher.n_insertions());
   report.count("boundary_splits", enricher.n_boundary_splits());
   report.count("refused", enricher.n_refused());
-  remove_slivers(m, report, true);
+  remove_slivers_3d(m, report, true);
   m.compact();
   return 0;
 }
@@ -93,7 +91,7 @@ int swap_3d(const Args& args, AnyMesh& mesh, Report& report) {
   (void)args;
   core3d::TetMesh& m = mesh.tet;
   if (!m.has_rho()) core3d::compute_boundary_density(m);  // the insertion guard is not used: swaps only
-  remove_slivers(m, report, false);
+  remove_slivers_3d(m, report, false);
   m.compact();
   return 0;
 }

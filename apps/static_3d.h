@@ -15,6 +15,10 @@ std::string set_rho_3d(core3d::TetMesh& mesh, const Args& args);
 /// The dihedral summary of a mesh for the report's before-sliver-removal record.
 Json dihedral_summary(const core3d::TetMesh& mesh);
 
+/// Sliver removal (swaps; point insertion when insert_points; smoothing) with its counts and the
+/// dihedral summary before it (before_sliver_removal) in the report.
+void remove_slivers_3d(core3d::TetMesh& mesh, Report& report, bool insert_points);
+
 int refine_3d(const Args& args, AnyMesh& mesh, Report& report);
 int swap_3d(const Args& args, AnyMesh& mesh, Report& report);
 

@@ -938,3 +938,30 @@ TEST_CASE("refine and swap work on tetrahedral meshes; --method voronoi is plana
   CHECK(r.err.find("planar only") != std::string::npos);
   CHECK_FALSE(box.exists("v.vtu"));
 }
+
+TEST_CASE("mesh meshes the built-in 3D domains; before and after sliver removal in the report", "[apps][cli][3d]") {
+  Sandbox box;
+  for (const std::string domain : {"box", "sphere-in-box"}) {
+    INFO(domain);
+    const RunResult r = box.run({"mesh", domain, domain + ".vtu", "--size", "0.2", "--report", domain + ".json"});
+    INFO(r);
+    REQUIRE(r.status == 0);
+    const JsonValue j = info_json(box, domain + ".vtu");
+    CHECK(j.num("dim") == 3);
+    CHECK(j.at("valid").boolean);
+    const Counts c = counts_of(j);
+    CHECK(c.tags.count("1"));
+    CHECK(c.tags.count("2"));
+    CHECK(c.tags.count("3"));
+    CHECK(c.tags.count("4") == (domain == "sphere-in-box" ? 1u : 0u));
+    const JsonValue report = parse_json(box.read(domain + ".json"));
+    const JsonValue& final_info = report.at("final");
+    CHECK(final_info.num("min_dihedral_deg") >= 5.0);
+    CHECK(final_info.num("max_dihedral_deg") <= 170.0);
+    CHECK(final_info.num("tets_below_10_deg") <= report.at("before_sliver_removal").num("tets_below_10_deg"));
+    CHECK(final_info.num("elements") == j.num("elements"));
+  }
+  const RunResult r = box.run({"mesh", "box", "v.vtu", "--method", "voronoi"});
+  CHECK(r.status == 2);
+  CHECK_FALSE(box.exists("v.vtu"));
+}
