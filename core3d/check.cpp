@@ -48,6 +48,8 @@ void check_tet(const TetMesh& m, int t, CheckReport& report) {
   const int nv = static_cast<int>(m.n_vertices());
   for (int x : v)
     if (x < 0 || x >= nv) { add(report, "tetrahedron " + std::to_string(t) + " names vertex " + std::to_string(x) + " that does not exist"); return; }
+  for (int x : v)
+    if (m.is_vertex_deleted(x)) { add(report, tname(m, t) + " names the deleted vertex #" + std::to_string(m.id(x))); return; }
   for (int a = 0; a < 4; ++a)
     for (int b = a + 1; b < 4; ++b)
       if (v[static_cast<std::size_t>(a)] == v[static_cast<std::size_t>(b)]) { add(report, tname(m, t) + " repeats a vertex"); return; }
@@ -91,8 +93,14 @@ CheckReport check_mesh(const TetMesh& m) {
     if (b.tet < 0 || b.tet >= static_cast<int>(m.n_tet_slots()) || m.is_deleted(b.tet) ||
         m.neighbours(b.tet)[static_cast<std::size_t>(b.local)] != encode_boundary_face(static_cast<int>(f)))
       add(report, "boundary face " + std::to_string(f) + " is not attached to its tetrahedron");
+    for (int x : b.v)
+      if (x >= 0 && x < static_cast<int>(m.n_vertices()) && m.is_vertex_deleted(x))
+        add(report, "boundary face " + std::to_string(f) + " names the deleted vertex #" + std::to_string(m.id(x)));
   }
+  // Items 4 and 5 on the live vertices: a deleted vertex (a slot an edge collapse left until
+  // compaction) belongs to nothing.
   for (std::size_t v = 0; v < m.n_vertices(); ++v) {
+    if (m.is_vertex_deleted(static_cast<int>(v))) continue;
     for (double x : m.point(static_cast<int>(v)))
       if (!std::isfinite(x)) { add(report, "vertex #" + std::to_string(m.id(static_cast<int>(v))) + " has a coordinate that is not finite"); break; }
     if (!used[v]) add(report, "vertex #" + std::to_string(m.id(static_cast<int>(v))) + " belongs to no tetrahedron");
@@ -111,8 +119,10 @@ CheckReport check_mesh(const TetMesh& m) {
       add(report, "boundary edge #" + std::to_string(m.id(a)) + "-#" + std::to_string(m.id(b)) + " is not shared by exactly two consistently oriented boundary faces");
   }
 
-  std::vector<int> order(m.n_vertices());
-  std::iota(order.begin(), order.end(), 0);
+  std::vector<int> order;
+  order.reserve(m.n_live_vertices());
+  for (int v = 0; v < static_cast<int>(m.n_vertices()); ++v)
+    if (!m.is_vertex_deleted(v)) order.push_back(v);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return m.point(a) < m.point(b); });
   for (std::size_t i = 1; i < order.size(); ++i)
     if (m.point(order[i]) == m.point(order[i - 1]))

@@ -11,7 +11,7 @@ namespace evomesh::core3d {
 MeshInfo mesh_info(const TetMesh& mesh) {
   MeshInfo info;
   info.dim = 3;
-  info.vertices = mesh.n_vertices();
+  info.vertices = mesh.n_live_vertices();
   info.elements = mesh.n_tets();
   info.boundary_facets = mesh.n_boundary_faces();
   info.tag_names = mesh.tag_names();

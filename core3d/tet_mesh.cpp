@@ -93,6 +93,7 @@ TetMesh TetMesh::from_data(const MeshData& data, std::vector<std::string>& warni
   std::iota(mesh.vertex_id_.begin(), mesh.vertex_id_.end(), std::int64_t{0});
   mesh.next_id_ = static_cast<std::int64_t>(n_points);
   mesh.rho_.assign(n_points, 0.0);
+  mesh.vertex_deleted_.assign(n_points, 0);
   mesh.tet2vert_.resize(n_tets);
   mesh.tet2tet_.assign(n_tets, {0, 0, 0, 0});
   mesh.tet_region_.resize(n_tets);
@@ -260,8 +261,41 @@ int TetMesh::add_vertex(const Point3& p) {
   vertex_id_.push_back(next_id_++);
   rho_.push_back(0.0);
   vertex_tet_.push_back(-1);
+  vertex_deleted_.push_back(0);
   for (auto& values : field_values_) values.insert(values.end(), 3, 0.0);
   return v;
+}
+
+void TetMesh::delete_vertex(int v) {
+  EVOMESH_ASSERT(v >= 0 && static_cast<std::size_t>(v) < points_.size() && !is_vertex_deleted(v));
+  const int seed = vertex_tet_[static_cast<std::size_t>(v)];
+  if (seed >= 0 && !is_deleted(seed)) {
+    const auto& tv = tet(seed);
+    EVOMESH_ASSERT_MSG(std::find(tv.begin(), tv.end(), v) == tv.end(), "delete_vertex: a live tetrahedron still holds the vertex");
+  }
+  vertex_deleted_[static_cast<std::size_t>(v)] = 1;
+  vertex_tet_[static_cast<std::size_t>(v)] = -1;
+  ++n_deleted_vertices_;
+}
+
+void TetMesh::set_tet_vertex(int t, int local, int v) {
+  EVOMESH_ASSERT(t >= 0 && static_cast<std::size_t>(t) < tet2vert_.size() && !is_deleted(t) && local >= 0 && local < 4);
+  EVOMESH_ASSERT(v >= 0 && static_cast<std::size_t>(v) < points_.size() && !is_vertex_deleted(v));
+  tet2vert_[static_cast<std::size_t>(t)][static_cast<std::size_t>(local)] = v;
+  vertex_tet_[static_cast<std::size_t>(v)] = t;
+}
+
+void TetMesh::set_vertex_tet(int v, int t) {
+  EVOMESH_ASSERT(t >= 0 && static_cast<std::size_t>(t) < tet2vert_.size() && !is_deleted(t));
+  const auto& tv = tet(t);
+  EVOMESH_ASSERT(std::find(tv.begin(), tv.end(), v) != tv.end());
+  vertex_tet_[static_cast<std::size_t>(v)] = t;
+}
+
+void TetMesh::remove_field(int i) {
+  EVOMESH_ASSERT(i >= 0 && i < n_fields());
+  fields_.erase(fields_.begin() + i);
+  field_values_.erase(field_values_.begin() + i);
 }
 
 int TetMesh::add_tet(const std::array<int, 4>& v, int region) {
@@ -311,6 +345,19 @@ void TetMesh::set_boundary_face_vertices(int f, const std::array<int, 3>& v) {
   EVOMESH_ASSERT(f >= 0 && static_cast<std::size_t>(f) < boundary_faces_.size());
   for (int x : v) EVOMESH_ASSERT(x >= 0 && static_cast<std::size_t>(x) < points_.size());
   boundary_faces_[static_cast<std::size_t>(f)].v = v;
+}
+
+int TetMesh::remove_boundary_face(int f) {
+  EVOMESH_ASSERT(f >= 0 && static_cast<std::size_t>(f) < boundary_faces_.size());
+  const int last = static_cast<int>(boundary_faces_.size()) - 1;
+  if (f != last) {
+    const BoundaryFace moved = boundary_faces_.back();
+    boundary_faces_[static_cast<std::size_t>(f)] = moved;
+    if (moved.tet >= 0 && !is_deleted(moved.tet) && neighbours(moved.tet)[static_cast<std::size_t>(moved.local)] == encode_boundary_face(last))
+      set_neighbour(moved.tet, moved.local, encode_boundary_face(f));
+  }
+  boundary_faces_.pop_back();
+  return last;
 }
 
 void TetMesh::attach(int t, int local, int value, int back) {
@@ -377,7 +424,7 @@ void TetMesh::replace_tets(const int* old_tets, int n_old, const std::array<int,
   for (const Outer& o : outer) EVOMESH_ASSERT_MSG(o.used, "replace_tets: an outer face of the old tetrahedra is not covered");
 }
 
-std::vector<int> TetMesh::compact() {
+std::vector<int> TetMesh::compact(std::vector<int>* vertex_old2new) {
   std::vector<int> old2new(tet2vert_.size(), -1);
   int n = 0;
   for (std::size_t t = 0; t < tet2vert_.size(); ++t)
@@ -402,6 +449,37 @@ std::vector<int> TetMesh::compact() {
     if (bf.tet >= 0) bf.tet = old2new[static_cast<std::size_t>(bf.tet)];
   for (int& t : vertex_tet_)
     if (t >= 0) t = old2new[static_cast<std::size_t>(t)];
+
+  // Vertices: the live ones move down, in order; every array indexed by vertex follows.
+  std::vector<int> v_old2new(points_.size());
+  int nv = 0;
+  for (std::size_t v = 0; v < points_.size(); ++v) v_old2new[v] = vertex_deleted_[v] ? -1 : nv++;
+  if (n_deleted_vertices_ > 0) {
+    for (std::size_t v = 0; v < points_.size(); ++v) {
+      const int w = v_old2new[v];
+      if (w < 0 || static_cast<std::size_t>(w) == v) continue;
+      const std::size_t k = static_cast<std::size_t>(w);
+      points_[k] = points_[v];
+      vertex_id_[k] = vertex_id_[v];
+      rho_[k] = rho_[v];
+      vertex_tet_[k] = vertex_tet_[v];
+      for (auto& values : field_values_)
+        for (std::size_t c = 0; c < 3; ++c) values[3 * k + c] = values[3 * v + c];
+    }
+    const std::size_t live_vertices = static_cast<std::size_t>(nv);
+    points_.resize(live_vertices);
+    vertex_id_.resize(live_vertices);
+    rho_.resize(live_vertices);
+    vertex_tet_.resize(live_vertices);
+    for (auto& values : field_values_) values.resize(3 * live_vertices);
+    vertex_deleted_.assign(live_vertices, 0);
+    n_deleted_vertices_ = 0;
+    for (auto& tv : tet2vert_)
+      for (int& x : tv) x = v_old2new[static_cast<std::size_t>(x)];
+    for (BoundaryFace& bf : boundary_faces_)
+      for (int& x : bf.v) x = v_old2new[static_cast<std::size_t>(x)];
+  }
+  if (vertex_old2new) *vertex_old2new = std::move(v_old2new);
   return old2new;
 }
 
@@ -414,24 +492,39 @@ void TetMesh::rebuild_vertex_tets() {
 }
 
 MeshData TetMesh::to_data() const {
+  // Deleted vertices (slots an edge collapse left before compaction) are not written: the live ones
+  // are numbered in order.
+  std::vector<int> old2new(points_.size());
+  int nv = 0;
+  for (std::size_t v = 0; v < points_.size(); ++v) old2new[v] = vertex_deleted_[v] ? -1 : nv++;
+  auto live = [&](std::size_t v) { return !vertex_deleted_[v]; };
   MeshData data;
   data.dim = 3;
-  data.points = points_;
+  data.points.reserve(static_cast<std::size_t>(nv));
+  for (std::size_t v = 0; v < points_.size(); ++v)
+    if (live(v)) data.points.push_back(points_[v]);
   for (std::size_t t = 0; t < tet2vert_.size(); ++t) {
     if (tet2vert_[t][0] < 0) continue;
-    for (int v : tet2vert_[t]) data.elements.push_back(v);
+    for (int v : tet2vert_[t]) data.elements.push_back(old2new[static_cast<std::size_t>(v)]);
     data.element_tags.push_back(tet_region_[t]);
   }
   for (const BoundaryFace& bf : boundary_faces_) {
-    for (int v : bf.v) data.facets.push_back(v);
+    for (int v : bf.v) data.facets.push_back(old2new[static_cast<std::size_t>(v)]);
     data.facet_tags.push_back(bf.tag);
   }
   data.tag_names = tag_names_;
-  if (has_rho_) data.point_fields.push_back(PointField{"rho", 1, rho_});
+  if (has_rho_) {
+    PointField pf{"rho", 1, {}};
+    for (std::size_t v = 0; v < points_.size(); ++v)
+      if (live(v)) pf.values.push_back(rho_[v]);
+    data.point_fields.push_back(std::move(pf));
+  }
   for (std::size_t i = 0; i < fields_.size(); ++i) {
     PointField pf{fields_[i].name, fields_[i].components, {}};
-    for (std::size_t v = 0; v < points_.size(); ++v)
+    for (std::size_t v = 0; v < points_.size(); ++v) {
+      if (!live(v)) continue;
       for (int c = 0; c < fields_[i].components; ++c) pf.values.push_back(field_values_[i][3 * v + static_cast<std::size_t>(c)]);
+    }
     data.point_fields.push_back(std::move(pf));
   }
   return data;

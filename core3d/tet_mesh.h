@@ -16,9 +16,17 @@
 //    checker reports a face left so. Operators link faces with set_neighbour (one side) or
 //    link_faces (both sides), and boundary faces with set_boundary_face, which also updates the
 //    face's (tet, local) record: a boundary face always names the live tetrahedron it bounds.
-//  - vertex_tet(v) is a live tetrahedron holding v (a seed for walks and stars). add_tet makes each
-//    of its corners point at it, so an operator that replaces a set of tetrahedra by another set with
-//    the same vertices keeps every seed current; vertices are never deleted by the operators here.
+//  - vertex_tet(v) is a live tetrahedron holding v (a seed for walks and stars). add_tet and
+//    set_tet_vertex make each corner they name point at the tetrahedron, so an operator that replaces
+//    a set of tetrahedra by another set with the same vertices keeps every seed current; the edge
+//    collapse (core3d/edge_collapse.h) reseeds the vertices whose seed it removes.
+//  - Vertices are deleted only by the edge collapse: delete_vertex marks the slot (is_vertex_deleted),
+//    which keeps its index, coordinates and attributes until compact() removes it. n_vertices()
+//    counts slots, deleted ones included (as n_tet_slots() does for tetrahedra); n_live_vertices()
+//    counts the others. A deleted vertex belongs to no tetrahedron and no boundary face; new vertices
+//    are always appended (their slots are not reused), so a vertex index is stable until compact().
+//  - Boundary faces are kept dense: remove_boundary_face moves the last face into the hole (and
+//    relinks its tetrahedron), so it invalidates the index of the last face only.
 //
 // Attributes, as in 2D: per vertex rho (a target edge length), a stable id that survives compaction
 // and any number of named user fields (FieldInfo: name, components, transfer rule); per boundary
@@ -82,7 +90,8 @@ public:
   MeshData to_data() const;
 
   // --- counts -----------------------------------------------------------------------------------
-  std::size_t n_vertices() const { return points_.size(); }
+  std::size_t n_vertices() const { return points_.size(); }  // including deleted ones
+  std::size_t n_live_vertices() const { return points_.size() - n_deleted_vertices_; }
   std::size_t n_tet_slots() const { return tet2vert_.size(); }  // including deleted ones
   std::size_t n_tets() const { return tet2vert_.size() - free_tets_.size(); }
   std::size_t n_boundary_faces() const { return boundary_faces_.size(); }
@@ -94,6 +103,7 @@ public:
   const std::array<int, 4>& tet(int t) const { return tet2vert_[static_cast<std::size_t>(t)]; }
   const std::array<int, 4>& neighbours(int t) const { return tet2tet_[static_cast<std::size_t>(t)]; }
   bool is_deleted(int t) const { return tet2vert_[static_cast<std::size_t>(t)][0] < 0; }
+  bool is_vertex_deleted(int v) const { return vertex_deleted_[static_cast<std::size_t>(v)] != 0; }
   const BoundaryFace& boundary_face(int f) const { return boundary_faces_[static_cast<std::size_t>(f)]; }
   const std::vector<BoundaryFace>& boundary_faces() const { return boundary_faces_; }
   int region(int t) const { return tet_region_[static_cast<std::size_t>(t)]; }
@@ -119,6 +129,8 @@ public:
   const FieldInfo& field_info(int i) const { return fields_[static_cast<std::size_t>(i)]; }
   int add_field(const FieldInfo& info);
   int find_field(const std::string& name) const;
+  /// Removes field i (the indices of the fields after it shift down by one).
+  void remove_field(int i);
   /// Component c of field i at vertex v (fields are stored with 3 components per vertex).
   double field(int v, int i, int c) const { return field_values_[static_cast<std::size_t>(i)][3 * static_cast<std::size_t>(v) + static_cast<std::size_t>(c)]; }
   double& field(int v, int i, int c) { return field_values_[static_cast<std::size_t>(i)][3 * static_cast<std::size_t>(v) + static_cast<std::size_t>(c)]; }
@@ -126,7 +138,7 @@ public:
   /// The four corner points of tetrahedron t.
   std::array<Point3, 4> tet_points(int t) const;
 
-  // --- mutation (the operators of core3d: vertex_insert, face_swap, edge_swap) -------------------
+  // --- mutation (the operators of core3d: vertex_insert, face_swap, edge_swap, edge_collapse) -----
   /// A live tetrahedron holding vertex v, kept current by every operator (-1 before the vertex has
   /// a tetrahedron).
   int vertex_tet(int v) const { return vertex_tet_[static_cast<std::size_t>(v)]; }
@@ -138,6 +150,15 @@ public:
   /// Deletes tetrahedron t (its slot goes on the free list). Neighbours naming t and a boundary face
   /// recording t are the caller's to relink before the mesh is checked.
   void delete_tet(int t);
+  /// Replaces corner `local` of live tetrahedron t by vertex v in place (the edge collapse moves the
+  /// tetrahedra of the removed vertex onto the survivor this way): the neighbours stay, v's seed
+  /// becomes t. The caller decides the orientation (orient3d) and updates the boundary faces of t.
+  void set_tet_vertex(int t, int local, int v);
+  /// Makes live tetrahedron t, which holds v (asserted), the seed of vertex v.
+  void set_vertex_tet(int v, int t);
+  /// Marks vertex v deleted (precondition, asserted where cheap: no live tetrahedron holds it; its seed
+  /// is dropped). Its slot stays until compact().
+  void delete_vertex(int v);
   /// Sets the value across face `local` of t (a tetrahedron index, encode_boundary_face(f) or
   /// kNoNeighbour), on t's side only.
   void set_neighbour(int t, int local, int neighbour) { tet2tet_[static_cast<std::size_t>(t)][static_cast<std::size_t>(local)] = neighbour; }
@@ -156,6 +177,11 @@ public:
   /// Replaces the vertices of boundary face f (outward; its tag stays), e.g. when a split keeps one
   /// half of the face in the old slot. The caller reattaches it with set_boundary_face.
   void set_boundary_face_vertices(int f, const std::array<int, 3>& v);
+  /// Removes boundary face f (the edge collapse removes the two faces on a collapsed boundary edge):
+  /// the last face moves into slot f and its tetrahedron's neighbour value is rewritten to name it
+  /// there; the tetrahedron that face f bounded, if any, is the caller's to relink (or delete).
+  /// Returns the former index of the moved face (== f when f was the last one).
+  int remove_boundary_face(int f);
   /// Sets neighbour `value` across face `local` of t and, when it is a tetrahedron or a boundary
   /// face, makes it name t back: `back` is the face of that tetrahedron (ignored for a boundary face).
   void attach(int t, int local, int value, int back);
@@ -166,9 +192,12 @@ public:
   /// the region of old_tets[0]; their indices are written to `created`. For the small sets of the
   /// swaps (quadratic search; no hashing).
   void replace_tets(const int* old_tets, int n_old, const std::array<int, 4>* new_tets, int n_new, int* created);
-  /// Removes deleted tetrahedra, keeping the order of the live ones. Returns old2new for tetrahedra
-  /// (-1 for deleted slots); vertices are unchanged. Invalidates tetrahedron indices held elsewhere.
-  std::vector<int> compact();
+  /// Removes deleted tetrahedra and deleted vertices, keeping the order of the live ones. Returns
+  /// old2new for tetrahedra (-1 for deleted slots); when `vertex_old2new` is given it receives the
+  /// same map for vertices (-1 for deleted vertices; the identity when none was deleted). Stable ids,
+  /// rho, fields, seeds and boundary faces follow. Invalidates tetrahedron and vertex indices held
+  /// elsewhere (events name vertices by stable id, STYLE rule 11).
+  std::vector<int> compact(std::vector<int>* vertex_old2new = nullptr);
   /// Recomputes every vertex_tet from scratch (after an external edit of the arrays).
   void rebuild_vertex_tets();
 
@@ -181,6 +210,8 @@ private:
   std::vector<int> tet_region_;
   std::vector<int> free_tets_;
   std::vector<int> vertex_tet_;
+  std::vector<char> vertex_deleted_;
+  std::size_t n_deleted_vertices_ = 0;
   std::vector<BoundaryFace> boundary_faces_;
   std::vector<FieldInfo> fields_;
   std::vector<std::vector<double>> field_values_;
