@@ -1,0 +1,450 @@
+#include "core3d/edge_collapse.h"
+
+#include "core2d/common/element_quality.h"
+#include "core2d/common/error.h"
+#include "core2d/common/predicates.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace evomesh::core3d {
+
+namespace {
+
+constexpr int kGhost = -1;  // the vertex joined to every boundary face (the link condition's cone)
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+std::size_t at(int i) { return static_cast<std::size_t>(i); }
+
+int local_of(const std::array<int, 4>& tv, int v) {
+  for (int i = 0; i < 4; ++i)
+    if (tv[at(i)] == v) return i;
+  return -1;
+}
+
+bool holds(const std::array<int, 4>& tv, int v) { return local_of(tv, v) >= 0; }
+bool holds(const std::array<int, 3>& fv, int v) { return fv[0] == v || fv[1] == v || fv[2] == v; }
+
+unsigned next_stamp(const TetMesh& mesh, CollapseScratch& s) {
+  if (s.stamp.size() < mesh.n_tet_slots()) s.stamp.resize(mesh.n_tet_slots(), 0);
+  if (++s.current == 0) {
+    std::fill(s.stamp.begin(), s.stamp.end(), 0u);
+    s.current = 1;
+  }
+  return s.current;
+}
+
+std::uint64_t edge_key(int a, int b) {
+  std::uint32_t x = static_cast<std::uint32_t>(a + 1), y = static_cast<std::uint32_t>(b + 1);  // the ghost is 0
+  if (x > y) std::swap(x, y);
+  return (static_cast<std::uint64_t>(x) << 32) | y;
+}
+
+std::array<int, 3> sorted3(int a, int b, int c) {
+  std::array<int, 3> k{a, b, c};
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
+template <typename T>
+void sort_unique(std::vector<T>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+
+Point3 sub(const Point3& a, const Point3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double dot(const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Point3 cross(const Point3& a, const Point3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+double norm(const Point3& a) { return std::sqrt(dot(a, a)); }
+double distance(const Point3& a, const Point3& b) { return norm(sub(a, b)); }
+
+double angle_deg(const Point3& n, const Point3& m) { return std::atan2(norm(cross(n, m)), dot(n, m)) * 180.0 / M_PI; }
+
+double point_segment_distance(const Point3& p, const Point3& a, const Point3& b) {
+  const Point3 d = sub(b, a);
+  const double len2 = dot(d, d);
+  const double t = len2 > 0 ? std::clamp(dot(sub(p, a), d) / len2, 0.0, 1.0) : 0.0;
+  return distance(p, {a[0] + t * d[0], a[1] + t * d[1], a[2] + t * d[2]});
+}
+
+// The distance from p to triangle (a, b, c): the closest point by its Voronoi region (vertex, edge or
+// face), as in Ericson's "Real-Time Collision Detection" 5.1.5; a degenerate triangle falls back to
+// its edges.
+double point_triangle_distance(const Point3& p, const Point3& a, const Point3& b, const Point3& c) {
+  const Point3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return distance(p, a);
+  const Point3 bp = sub(p, b);
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return distance(p, b);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return point_segment_distance(p, a, b);
+  const Point3 cp = sub(p, c);
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return distance(p, c);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return point_segment_distance(p, a, c);
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return point_segment_distance(p, b, c);
+  const double denominator = va + vb + vc;
+  if (!(denominator > 0))
+    return std::min({point_segment_distance(p, a, b), point_segment_distance(p, a, c), point_segment_distance(p, b, c)});
+  const double v = vb / denominator, w = vc / denominator;
+  return distance(p, {a[0] + ab[0] * v + ac[0] * w, a[1] + ab[1] * v + ac[1] * w, a[2] + ab[2] * v + ac[2] * w});
+}
+
+// The feature neighbour of feature vertex v0 other than v1 (from its boundary faces), or -1.
+int other_feature_neighbour(const TetMesh& mesh, const BoundaryFeatures& features, int v0, int v1, const std::vector<int>& faces0) {
+  for (int f : faces0)
+    for (int x : mesh.boundary_face(f).v)
+      if (x != v0 && x != v1 && features.is_feature_edge(v0, x)) return x;
+  return -1;
+}
+
+// The link of v (with the ghost): vertices, edges and triangles, each sorted and unique.
+void build_link(const TetMesh& mesh, int v, const std::vector<int>& star, const std::vector<int>& faces, std::vector<int>& vertices,
+                std::vector<std::uint64_t>& edges, std::vector<std::array<int, 3>>& triangles) {
+  vertices.clear();
+  edges.clear();
+  triangles.clear();
+  for (int t : star) {
+    const auto& tv = mesh.tet(t);
+    int o[3], n = 0;
+    for (int x : tv)
+      if (x != v) o[n++] = x;
+    vertices.insert(vertices.end(), {o[0], o[1], o[2]});
+    edges.insert(edges.end(), {edge_key(o[0], o[1]), edge_key(o[1], o[2]), edge_key(o[0], o[2])});
+    triangles.push_back(sorted3(o[0], o[1], o[2]));
+  }
+  for (int f : faces) {
+    int o[2], n = 0;
+    for (int x : mesh.boundary_face(f).v)
+      if (x != v) o[n++] = x;
+    vertices.push_back(kGhost);
+    edges.insert(edges.end(), {edge_key(kGhost, o[0]), edge_key(kGhost, o[1])});
+    triangles.push_back(sorted3(kGhost, o[0], o[1]));
+  }
+  sort_unique(vertices);
+  sort_unique(edges);
+  sort_unique(triangles);
+}
+
+// The link condition (see the header) on the stars, ring and edge faces already in s.
+bool link_condition(const TetMesh& mesh, int v0, int v1, CollapseScratch& s) {
+  build_link(mesh, v0, s.star0, s.faces0, s.link_vertices0, s.link_edges0, s.link_triangles0);
+  build_link(mesh, v1, s.star1, s.faces1, s.link_vertices1, s.link_edges1, s.link_triangles1);
+  s.link_vertices_edge.clear();
+  s.link_edges_edge.clear();
+  for (int r : s.ring) {
+    int o[2], n = 0;
+    for (int x : mesh.tet(r))
+      if (x != v0 && x != v1) o[n++] = x;
+    s.link_vertices_edge.insert(s.link_vertices_edge.end(), {o[0], o[1]});
+    s.link_edges_edge.push_back(edge_key(o[0], o[1]));
+  }
+  for (int f : s.edge_faces)
+    for (int x : mesh.boundary_face(f).v)
+      if (x != v0 && x != v1) {
+        s.link_vertices_edge.insert(s.link_vertices_edge.end(), {kGhost, x});
+        s.link_edges_edge.push_back(edge_key(kGhost, x));
+      }
+  sort_unique(s.link_vertices_edge);
+  sort_unique(s.link_edges_edge);
+
+  s.common_vertices.clear();
+  std::set_intersection(s.link_vertices0.begin(), s.link_vertices0.end(), s.link_vertices1.begin(), s.link_vertices1.end(),
+                        std::back_inserter(s.common_vertices));
+  if (!std::includes(s.link_vertices_edge.begin(), s.link_vertices_edge.end(), s.common_vertices.begin(), s.common_vertices.end())) return false;
+  s.common_edges.clear();
+  std::set_intersection(s.link_edges0.begin(), s.link_edges0.end(), s.link_edges1.begin(), s.link_edges1.end(), std::back_inserter(s.common_edges));
+  if (!std::includes(s.link_edges_edge.begin(), s.link_edges_edge.end(), s.common_edges.begin(), s.common_edges.end())) return false;
+  s.common_triangles.clear();
+  std::set_intersection(s.link_triangles0.begin(), s.link_triangles0.end(), s.link_triangles1.begin(), s.link_triangles1.end(),
+                        std::back_inserter(s.common_triangles));
+  return s.common_triangles.empty();
+}
+
+std::array<Point3, 4> points_with(const TetMesh& mesh, const std::array<int, 4>& tv, int replaced, const Point3& p) {
+  std::array<Point3, 4> x = {mesh.point(tv[0]), mesh.point(tv[1]), mesh.point(tv[2]), mesh.point(tv[3])};
+  if (replaced >= 0) x[at(replaced)] = p;
+  return x;
+}
+
+void worsen(CollapseQuality& q, const std::array<Point3, 4>& x) {
+  const TetrahedronQuality m = tetrahedron_quality(x[0], x[1], x[2], x[3]);
+  q.min_dihedral_deg = std::min(q.min_dihedral_deg, m.min_dihedral_deg);
+  q.max_radius_ratio = std::max(q.max_radius_ratio, m.radius_ratio);
+}
+
+int back_face(const TetMesh& mesh, int n, int t) {
+  for (int j = 0; j < 4; ++j)
+    if (mesh.neighbours(n)[at(j)] == t) return j;
+  EVOMESH_ASSERT_MSG(false, "collapse_edge: a neighbour does not name the ring tetrahedron back");
+  return -1;
+}
+
+}  // namespace
+
+bool vertex_star(const TetMesh& mesh, int v, std::vector<int>& star, std::vector<int>* faces, CollapseScratch* scratch) {
+  CollapseScratch local;
+  CollapseScratch& s = scratch ? *scratch : local;
+  EVOMESH_ASSERT(v >= 0 && at(v) < mesh.n_vertices() && !mesh.is_vertex_deleted(v));
+  const int seed = mesh.vertex_tet(v);
+  EVOMESH_ASSERT_MSG(seed >= 0 && !mesh.is_deleted(seed) && holds(mesh.tet(seed), v), "vertex_star: the vertex seed is not current");
+  star.clear();
+  if (faces) faces->clear();
+  const unsigned mark = next_stamp(mesh, s);
+  star.push_back(seed);
+  s.stamp[at(seed)] = mark;
+  bool boundary = false;
+  for (std::size_t k = 0; k < star.size(); ++k) {
+    const int t = star[k];
+    const auto& tv = mesh.tet(t);
+    for (int i = 0; i < 4; ++i) {
+      if (tv[at(i)] == v) continue;  // the face opposite v does not hold it
+      const int n = mesh.neighbours(t)[at(i)];
+      if (is_tet(n)) {
+        if (s.stamp[at(n)] != mark) {
+          s.stamp[at(n)] = mark;
+          star.push_back(n);
+        }
+      } else {
+        boundary = true;
+        if (faces) faces->push_back(boundary_face_of(n));
+      }
+    }
+  }
+  return boundary;
+}
+
+Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features, int v0, int v1, const Point3& p, const CollapseOptions& options,
+                          CollapseQuality* after, CollapseScratch* scratch) {
+  CollapseScratch local;
+  CollapseScratch& s = scratch ? *scratch : local;
+  EVOMESH_ASSERT(v0 != v1 && v0 >= 0 && v1 >= 0 && at(v0) < mesh.n_vertices() && at(v1) < mesh.n_vertices());
+  EVOMESH_ASSERT(!mesh.is_vertex_deleted(v0) && !mesh.is_vertex_deleted(v1));
+  const VertexKind k0 = features.kind(v0), k1 = features.kind(v1);
+  const bool b0 = k0 != VertexKind::Interior, b1 = k1 != VertexKind::Interior;
+  const bool at_survivor = p == mesh.point(v1);
+
+  // Boundary rules that need no star: corners never go, boundary vertices never move.
+  if (k0 == VertexKind::Corner) return Refusal::Boundary;
+  if ((b0 || b1) && !at_survivor) return Refusal::Boundary;
+
+  vertex_star(mesh, v0, s.star0, &s.faces0, &s);
+  vertex_star(mesh, v1, s.star1, &s.faces1, &s);
+  s.ring.clear();
+  for (int t : s.star0)
+    if (holds(mesh.tet(t), v1)) s.ring.push_back(t);
+  if (s.ring.empty()) return Refusal::Topology;  // not an edge
+  s.edge_faces.clear();
+  for (int f : s.faces0)
+    if (holds(mesh.boundary_face(f).v, v1)) s.edge_faces.push_back(f);
+  const bool boundary_edge = !s.edge_faces.empty();
+
+  // A boundary vertex goes only along a boundary edge (of its surface, or its feature); an interior
+  // edge between two boundary vertices would pinch the domain.
+  if (b0 && !boundary_edge) return Refusal::Boundary;
+  if (b1 && b0 && !boundary_edge) return Refusal::Boundary;
+  int other = -1;
+  if (k0 == VertexKind::Feature) {
+    if (!features.is_feature_edge(v0, v1)) return Refusal::Boundary;
+    other = other_feature_neighbour(mesh, features, v0, v1, s.faces0);
+    if (other < 0 || features.is_feature_edge(v1, other)) return Refusal::Topology;
+  }
+  if (!link_condition(mesh, v0, v1, s)) return Refusal::Topology;
+
+  // Boundary shape: the changed boundary faces (those of v0 off the edge) get v1 for v0.
+  if (b0) {
+    const Point3& x0 = mesh.point(v0);
+    double nearest = kInfinity, longest = 0.0;
+    for (int f : s.faces0) {
+      const auto& fv = mesh.boundary_face(f).v;
+      if (holds(fv, v1)) continue;
+      Point3 x[3] = {mesh.point(fv[0]), mesh.point(fv[1]), mesh.point(fv[2])};
+      const Point3 old_normal = cross(sub(x[1], x[0]), sub(x[2], x[0]));
+      for (int i = 0; i < 3; ++i)
+        if (fv[at(i)] == v0) x[i] = p;
+      const Point3 new_normal = cross(sub(x[1], x[0]), sub(x[2], x[0]));
+      if (angle_deg(old_normal, new_normal) > options.max_normal_turn_deg) return Refusal::Boundary;
+      if (k0 == VertexKind::Surface) {
+        nearest = std::min(nearest, point_triangle_distance(x0, x[0], x[1], x[2]));
+        longest = std::max({longest, distance(x[0], x[1]), distance(x[1], x[2]), distance(x[2], x[0])});
+      }
+    }
+    if (std::isfinite(options.hausdorff)) {
+      if (k0 == VertexKind::Surface && nearest > options.hausdorff * longest) return Refusal::Boundary;
+      if (k0 == VertexKind::Feature &&
+          point_segment_distance(x0, mesh.point(other), mesh.point(v1)) > options.hausdorff * distance(mesh.point(other), mesh.point(v1)))
+        return Refusal::Boundary;
+    }
+  }
+
+  // Geometry: every tetrahedron that survives with v0 replaced by v1 at p, or with v1 moved to p.
+  for (int t : s.star0) {
+    const auto& tv = mesh.tet(t);
+    if (holds(tv, v1)) continue;
+    const auto x = points_with(mesh, tv, local_of(tv, v0), p);
+    if (orient3d(x[0], x[1], x[2], x[3]) != Orientation::Positive) return Refusal::Inversion;
+  }
+  if (!at_survivor)
+    for (int t : s.star1) {
+      const auto& tv = mesh.tet(t);
+      if (holds(tv, v0)) continue;
+      const auto x = points_with(mesh, tv, local_of(tv, v1), p);
+      if (orient3d(x[0], x[1], x[2], x[3]) != Orientation::Positive) return Refusal::Inversion;
+    }
+
+  // Quality: the changed tetrahedra after, against what they replace (themselves and the ring).
+  CollapseQuality before{180.0, 0.0}, result{180.0, 0.0};
+  for (int t : s.star0) {
+    const auto& tv = mesh.tet(t);
+    worsen(before, points_with(mesh, tv, -1, p));
+    if (!holds(tv, v1)) worsen(result, points_with(mesh, tv, local_of(tv, v0), p));
+  }
+  if (!at_survivor)
+    for (int t : s.star1) {
+      const auto& tv = mesh.tet(t);
+      if (holds(tv, v0)) continue;
+      worsen(before, points_with(mesh, tv, -1, p));
+      worsen(result, points_with(mesh, tv, local_of(tv, v1), p));
+    }
+  if (result.min_dihedral_deg < options.min_dihedral_deg && result.min_dihedral_deg < before.min_dihedral_deg) return Refusal::Quality;
+  if (result.max_radius_ratio > options.max_radius_ratio && result.max_radius_ratio > before.max_radius_ratio) return Refusal::Quality;
+  if (after) *after = result;
+  return Refusal::Applied;
+}
+
+Refusal plan_collapse(const TetMesh& mesh, const BoundaryFeatures& features, int t, int edge, const CollapseOptions& options, CollapsePlan* plan,
+                      CollapseScratch* scratch) {
+  CollapseScratch local;
+  CollapseScratch& s = scratch ? *scratch : local;
+  EVOMESH_ASSERT(t >= 0 && at(t) < mesh.n_tet_slots() && !mesh.is_deleted(t) && edge >= 0 && edge < 6);
+  const int a = mesh.tet(t)[at(tet_edge_vertices[edge][0])], b = mesh.tet(t)[at(tet_edge_vertices[edge][1])];
+  Refusal first = Refusal::Boundary;
+  bool found = false;
+  auto consider = [&](int removed, int survivor, const Point3& position) {
+    CollapseQuality q;
+    const Refusal why = can_collapse_edge(mesh, features, removed, survivor, position, options, &q, &s);
+    if (why != Refusal::Applied) {
+      if (!found && first == Refusal::Boundary) first = why;
+      return;
+    }
+    if (!found || q.min_dihedral_deg > plan->after.min_dihedral_deg) {
+      found = true;
+      plan->removed = removed;
+      plan->survivor = survivor;
+      plan->position = position;
+      plan->after = q;
+    }
+  };
+  const Point3 pa = mesh.point(a), pb = mesh.point(b);
+  consider(a, b, pb);
+  consider(b, a, pa);
+  if (options.allow_midpoint && features.kind(a) == VertexKind::Interior && features.kind(b) == VertexKind::Interior)
+    consider(a, b, {0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])});
+  return found ? Refusal::Applied : first;
+}
+
+int collapse_edge(TetMesh& mesh, BoundaryFeatures& features, const CollapsePlan& plan, std::vector<int>* changed, CollapseScratch* scratch) {
+  CollapseScratch local;
+  CollapseScratch& s = scratch ? *scratch : local;
+  const int v0 = plan.removed, v1 = plan.survivor;
+  const Point3 p = plan.position;
+  CollapseOptions relaxed;
+  relaxed.min_dihedral_deg = 0.0;
+  relaxed.max_radius_ratio = kInfinity;
+  relaxed.max_normal_turn_deg = 180.0;
+  relaxed.hausdorff = kInfinity;
+  EVOMESH_ASSERT(can_collapse_edge(mesh, features, v0, v1, p, relaxed, nullptr, &s) == Refusal::Applied);
+  // The check left v0's star, its boundary faces, the ring and the edge's boundary faces in s.
+  const int other = features.kind(v0) == VertexKind::Feature ? other_feature_neighbour(mesh, features, v0, v1, s.faces0) : -1;
+
+  // What each ring tetrahedron (v0 v1 x y) glues: the neighbour n0 across (v0 x y) and n1 across (v1 x y).
+  s.ring_links.clear();
+  for (int r : s.ring) {
+    const auto& tv = mesh.tet(r);
+    const int i0 = local_of(tv, v0), i1 = local_of(tv, v1);
+    CollapseScratch::RingLink link{};
+    int o[2], n = 0;
+    for (int x : tv)
+      if (x != v0 && x != v1) o[n++] = x;
+    link.x = o[0];
+    link.y = o[1];
+    link.n0 = mesh.neighbours(r)[at(i1)];
+    link.n1 = mesh.neighbours(r)[at(i0)];
+    link.back0 = is_tet(link.n0) ? back_face(mesh, link.n0, r) : -1;
+    link.back1 = is_tet(link.n1) ? back_face(mesh, link.n1, r) : -1;
+    s.ring_links.push_back(link);
+  }
+  for (const auto& link : s.ring_links) {
+    if (is_tet(link.n0) && is_tet(link.n1)) {
+      mesh.link_faces(link.n0, link.back0, link.n1, link.back1);
+    } else if (is_tet(link.n0)) {
+      // (v1 x y) was a boundary face of the ring: it now bounds n0, whose face (v0 x y) becomes it
+      // (the same cycle: the ring saw both faces outward, n0 saw (v0 x y) the other way).
+      mesh.set_boundary_face(link.n0, link.back0, boundary_face_of(link.n1));
+    } else {
+      EVOMESH_ASSERT_MSG(is_tet(link.n1), "collapse_edge: a ring tetrahedron with two boundary faces off the edge");
+      const int h = boundary_face_of(link.n0);
+      std::array<int, 3> fv = mesh.boundary_face(h).v;
+      for (int& x : fv)
+        if (x == v0) x = v1;
+      mesh.set_boundary_face_vertices(h, fv);
+      mesh.set_boundary_face(link.n1, link.back1, h);
+    }
+  }
+  // v0's other tetrahedra take v1 in place, with their boundary faces.
+  for (int t : s.star0) {
+    const auto& tv = mesh.tet(t);
+    if (holds(tv, v1)) continue;
+    const int i0 = local_of(tv, v0);
+    mesh.set_tet_vertex(t, i0, v1);
+    for (int i = 0; i < 4; ++i) {
+      const int n = mesh.neighbours(t)[at(i)];
+      if (i == i0 || is_tet(n) || n == kNoNeighbour) continue;
+      const int f = boundary_face_of(n);
+      std::array<int, 3> fv = mesh.boundary_face(f).v;
+      bool replaced = false;
+      for (int& x : fv)
+        if (x == v0) {
+          x = v1;
+          replaced = true;
+        }
+      if (replaced) mesh.set_boundary_face_vertices(f, fv);
+    }
+  }
+  // Seeds of the vertices whose seed may have been a ring tetrahedron.
+  for (const auto& link : s.ring_links) {
+    const int keep = is_tet(link.n0) ? link.n0 : link.n1;
+    mesh.set_vertex_tet(v1, keep);
+    mesh.set_vertex_tet(link.x, keep);
+    mesh.set_vertex_tet(link.y, keep);
+  }
+  for (int r : s.ring) mesh.delete_tet(r);
+  // The boundary faces on the edge go, the highest index first (each removal moves the last face).
+  std::sort(s.edge_faces.begin(), s.edge_faces.end(), std::greater<int>());
+  for (int f : s.edge_faces) mesh.remove_boundary_face(f);
+
+  // The survivor's place and attributes.
+  if (!(p == mesh.point(v1))) {
+    const Point3 &x0 = mesh.point(v0), &x1 = mesh.point(v1);
+    const Point3 d = sub(x1, x0);
+    const double length2 = dot(d, d);
+    const double w1 = length2 > 0 ? std::clamp(dot(sub(p, x0), d) / length2, 0.0, 1.0) : 0.5, w0 = 1.0 - w1;
+    mesh.set_rho(v1, w0 * mesh.rho(v0) + w1 * mesh.rho(v1));
+    for (int f = 0; f < mesh.n_fields(); ++f) {
+      const TransferRule rule = mesh.field_info(f).rule;
+      if (rule != TransferRule::Interpolate && rule != TransferRule::MoveWithVertex) continue;
+      for (int c = 0; c < 3; ++c) mesh.field(v1, f, c) = w0 * mesh.field(v0, f, c) + w1 * mesh.field(v1, f, c);
+    }
+    mesh.set_point(v1, p);
+  }
+  features.on_collapse(v0, v1, other);
+  mesh.delete_vertex(v0);
+  if (changed) vertex_star(mesh, v1, *changed, nullptr, &s);
+  return v1;
+}
+
+}  // namespace evomesh::core3d

@@ -1,0 +1,127 @@
+// Edge collapse in a tetrahedral mesh: the coarsening operation of paper section 2 ("the ring of
+// tetrahedra incident to the candidate edge ... disappears from the mesh"), the 3D counterpart of
+// core2d/edge_collapse.h, with the same names and API shape.
+//
+//   the edge v0-v1 seen end on, its ring r0..r3          after the collapse: v0 and the ring go;
+//   (tetrahedra (v0 v1 r_i r_i+1))                        every other tetrahedron of v0 now uses v1,
+//                                                          which sits at `position` (its own place,
+//          r1-------r2                 r1-------r2         or the edge's midpoint)
+//          / \     / \                 / \     / \ .
+//         /   \   /   \               /   \   /   \ .
+//       r0---v0-v1----r3            r0-----v1'-----r3
+//
+// The names: a collapse removes vertex `removed` (v0) and keeps `survivor` (v1). Each ring tetrahedron
+// (v0 v1 x y) goes; its two faces off the edge, (v0 x y) and (v1 x y), become one face (v1 x y), so
+// the neighbours across them (tetrahedra or boundary faces) are glued together. Every tetrahedron of
+// v0's star outside the ring keeps its slot and its neighbours, with v0 replaced by v1 in place
+// (TetMesh::set_tet_vertex). Boundary faces (v0 v1 x) on a collapsed boundary edge are removed.
+//
+// Validity (can_collapse_edge, which changes nothing; every decision exact or combinatorial):
+//   - boundary rules, on the classification of core3d/features.h: a corner never moves or goes; a
+//     surface vertex goes only along a boundary edge of its surface (onto a vertex of the same tag
+//     surface: its faces have one tag, and it has no feature edge to cross), a feature vertex only
+//     along one of its feature edges, and in both cases the survivor stays where it is; an interior
+//     vertex may go onto a boundary vertex, which stays; an interior edge joining two boundary
+//     vertices is never collapsed (it would pinch the domain). Refusal::Boundary.
+//   - topology: the link condition of Dey, Edelsbrunner et al. for 3-manifolds with boundary, with a
+//     "ghost" vertex joined to every boundary face (so the boundary is a closed link too): the
+//     vertices, edges and triangles common to the links of v0 and v1 must be exactly those of the
+//     link of the edge (the ring's vertices and edges, plus the ghost and its edges for a boundary
+//     edge; the edge's link has no triangles). This refuses collapses that would pinch the domain,
+//     glue two faces, or duplicate a tetrahedron. A feature vertex whose two feature neighbours are
+//     already joined by a feature edge (a feature loop of three) is refused too. Refusal::Topology.
+//   - boundary shape (curved surfaces): every changed boundary face's normal turns by at most
+//     max_normal_turn_deg, and the removed vertex lies within hausdorff times the longest new edge of
+//     the new surface (a surface vertex: of the new faces; a feature vertex: of the new feature edge
+//     u-v1, as the 2D curve rule). A flat face stays flat: both are 0. Refusal::Boundary.
+//   - geometry: every tetrahedron that survives with a moved or replaced corner is positive by the
+//     exact orient3d. Refusal::Inversion.
+//   - quality: the changed tetrahedra after the collapse must have every dihedral angle at least
+//     min_dihedral_deg and radius ratio R/r at most max_radius_ratio, unless the tetrahedra they
+//     replace (the changed ones and the ring) were already at least as bad in that measure.
+//     Refusal::Quality.
+//
+// Attributes (STYLE rule 9): at its own place the survivor keeps its rho and fields (every rule); at
+// the midpoint rho and the Interpolate and MoveWithVertex fields are the mean of the two ends (exact
+// for a linear field), KeepSurvivor and Recompute fields keep the survivor's. Regions stay with the
+// tetrahedra, tags with the boundary faces.
+//
+// Scratch: the functions take an optional CollapseScratch; a driver keeps one so that a collapse
+// allocates nothing once warm (without one, each call allocates its own).
+#pragma once
+
+#include "core2d/common/operation_log.h"
+#include "core3d/features.h"
+#include "core3d/tet_mesh.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace evomesh::core3d {
+
+struct CollapseOptions {
+  double min_dihedral_deg = 5.0;      // no changed tetrahedron gets a dihedral angle below this ...
+  double max_radius_ratio = 60.0;     // ... or a radius ratio R/r above this (3 is the regular one),
+                                      // unless the tetrahedra it replaces were already as bad
+  double max_normal_turn_deg = 20.0;  // a changed boundary face's normal turns by at most this
+  double hausdorff = 0.1;             // the removed boundary vertex's distance from the new surface,
+                                      // relative to the longest new boundary edge
+  bool allow_midpoint = true;         // two interior vertices may meet at the edge's midpoint
+};
+
+/// The worst measures of the tetrahedra a collapse changes, after it.
+struct CollapseQuality {
+  double min_dihedral_deg = 0.0;  // smallest dihedral angle
+  double max_radius_ratio = 0.0;  // largest R / r
+};
+
+/// One planned collapse: `removed` goes, `survivor` stays at `position`.
+struct CollapsePlan {
+  int removed = -1;
+  int survivor = -1;
+  Point3 position{0, 0, 0};
+  CollapseQuality after;  // the measures of the changed tetrahedra after the collapse
+};
+
+/// Reusable buffers of the collapse functions (contents are internal).
+struct CollapseScratch {
+  std::vector<int> star0, star1, ring, faces0, faces1, edge_faces;
+  std::vector<int> link_vertices0, link_vertices1, link_vertices_edge, common_vertices;
+  std::vector<std::uint64_t> link_edges0, link_edges1, link_edges_edge, common_edges;
+  std::vector<std::array<int, 3>> link_triangles0, link_triangles1, common_triangles;
+  std::vector<unsigned> stamp;
+  unsigned current = 0;
+  struct RingLink {
+    int n0, back0, n1, back1;  // across (v0 x y) and across (v1 x y); back: their face towards the ring
+    int x, y;
+  };
+  std::vector<RingLink> ring_links;
+};
+
+/// The tetrahedra holding vertex v (its star), found from its seed across the faces holding v; true
+/// when v is a boundary vertex (a face of the star holding v is a boundary face). `faces` (when given)
+/// receives those boundary faces.
+bool vertex_star(const TetMesh& mesh, int v, std::vector<int>& star, std::vector<int>* faces = nullptr, CollapseScratch* scratch = nullptr);
+
+/// The legality check for collapsing `removed` into `survivor` placed at `position` (changes
+/// nothing); the two must be joined by an edge (Topology otherwise). On success stores the measures
+/// of the changed tetrahedra in *after.
+Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features, int removed, int survivor, const Point3& position,
+                          const CollapseOptions& options, CollapseQuality* after = nullptr, CollapseScratch* scratch = nullptr);
+
+/// Chooses how to collapse edge k of tetrahedron t (corners tet_edge_vertices[k], as in
+/// core3d/edge_swap.h): both directions and (for two interior vertices) the midpoint, keeping the
+/// valid candidate whose changed tetrahedra have the largest smallest dihedral angle. Returns the
+/// refusal of the most telling candidate when none is valid (the first that is not Boundary).
+Refusal plan_collapse(const TetMesh& mesh, const BoundaryFeatures& features, int t, int edge, const CollapseOptions& options, CollapsePlan* plan,
+                      CollapseScratch* scratch = nullptr);
+
+/// Performs a plan made by plan_collapse or checked by can_collapse_edge (asserted, without the
+/// quality and boundary-shape bounds). Updates `features` (core3d/features.h), deletes the removed
+/// vertex (its slot stays until TetMesh::compact()) and returns the survivor; `changed`, when given,
+/// receives the tetrahedra holding the survivor afterwards (for check_local and the driver's queue).
+int collapse_edge(TetMesh& mesh, BoundaryFeatures& features, const CollapsePlan& plan, std::vector<int>* changed = nullptr,
+                  CollapseScratch* scratch = nullptr);
+
+}  // namespace evomesh::core3d
