@@ -29,32 +29,8 @@ ErrorStatistics error_statistics(const TriMesh& mesh, const std::vector<double>&
     const double third = triangle_area(mesh, f) / 3.0;
     for (VertexHandle v : mesh.fv_range(f)) dual[static_cast<std::size_t>(v.idx())] += third;
   }
-  double area = 0, sum = 0, sum2 = 0;
-  for (VertexHandle v : mesh.vertices()) {
-    const std::size_t i = static_cast<std::size_t>(v.idx());
-    area += dual[i];
-    sum += dual[i] * error[i];
-    sum2 += dual[i] * error[i] * error[i];
-  }
-  ErrorStatistics s;
-  if (!(area > 0)) return s;
-  s.mean = sum / area;
-  s.sigma = std::sqrt(std::max(0.0, sum2 / area - s.mean * s.mean));
-  return s;
-}
-
-double adapted_density(double base_rho, double error, const ErrorStatistics& stats, const AdaptationParameters& p) {
-  const double sigma = stats.sigma;
-  if (!(sigma > 0)) return base_rho;  // a uniform estimator: nothing to adapt to
-  if (error > stats.mean + p.lambda * sigma) {
-    const double e = (error - stats.mean - p.lambda * sigma) / sigma;  // eq (1)
-    return base_rho / (1.0 + p.alpha * std::min(e, 1.0));              // eq (2)
-  }
-  if (error < stats.mean - p.mu * sigma) {
-    const double e = (stats.mean - p.mu * sigma - error) / sigma;  // eq (3)
-    return base_rho * (1.0 + p.alpha * std::min(e, 1.0));          // eq (4)
-  }
-  return base_rho;
+  const std::vector<double> values(error.begin(), error.begin() + static_cast<std::ptrdiff_t>(mesh.n_vertices()));
+  return weighted_statistics(dual, values);
 }
 
 AdaptationCounts adapt_to_error(TriMesh& mesh, const ErrorSource& source, const StaticAdaptationOptions& options, OperationObserver* observer) {
