@@ -20,6 +20,12 @@ double squared_length(const Point3& a, const Point3& b) {
 
 }  // namespace
 
+CollapseOptions default_collapse() {
+  CollapseOptions options;
+  options.max_edge_factor = 1.3;
+  return options;
+}
+
 CoarseningMarker size_marker(double size_factor) {
   return [size_factor](const TetMesh& m, int t) {
     const auto& tv = m.tet(t);

@@ -9,6 +9,14 @@
 // own marker (a combined deformation and quality rule, paper section 8): any function of the mesh and
 // a tetrahedron returning a priority, > 0 when marked, larger first.
 //
+// What stops coarsening in 3D is the length bound of the collapse rather than the marker: no collapse
+// creates an edge longer than max_edge_factor = 1.3 rho (CollapseOptions), so the Enricher (which
+// splits boundary edges above 1.35 rho and refines tetrahedra larger than the regular one of edge
+// 1.2 rho) does not undo it. Without the bound (2D's rule alone, size_factor 0.9), coarsening the box
+// enriched at rho 0.25 to the same rho and enriching again took it from 1570 to 2366 tetrahedra; with
+// it, three such passes stay within 1384-1747. The marker is correspondingly wide (1.1): the box
+// refined at rho 0.1 coarsened to 0.25 ends with a mean edge of 0.218 (0.195 at size_factor 0.9).
+//
 // For each marked tetrahedron its six edges are tried shortest first (the paper takes the shortest;
 // when its collapse is invalid the next is tried), each edge in both directions and, for two interior
 // vertices, at its midpoint (plan_collapse chooses). The boundary classification (core3d/features.h)
@@ -33,9 +41,13 @@
 
 namespace evomesh::core3d {
 
+/// The collapse options of coarsening: CollapseOptions{} with max_edge_factor = 1.3 (see above).
+CollapseOptions default_collapse();
+
 struct CoarseningOptions {
-  double size_factor = 0.9;  // too small when the longest edge < size_factor * rho
-  CollapseOptions collapse;  // validity and quality of each collapse
+  double size_factor = 1.1;  // too small when the longest edge < size_factor * rho (see above)
+  CollapseOptions collapse = default_collapse();  // validity and quality of each collapse: the
+                             // defaults of edge_collapse.h with max_edge_factor 1.3
   FeatureOptions features;   // the boundary classification
   std::size_t max_collapses = static_cast<std::size_t>(-1);
 };

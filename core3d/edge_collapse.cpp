@@ -310,6 +310,25 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
       worsen(before, points_with(mesh, tv, -1, p));
       worsen(result, points_with(mesh, tv, local_of(tv, v1), p));
     }
+  if (options.max_edge_factor > 0.0 && mesh.has_rho()) {
+    // The survivor's rho after the collapse (as collapse_edge carries it), and its new or changed
+    // edges: to every vertex of v0's link it was not joined to, and, when it moves, to all.
+    double rho1 = mesh.rho(v1);
+    if (!at_survivor) {
+      const Point3 d = sub(mesh.point(v1), mesh.point(v0));
+      const double length2 = dot(d, d);
+      const double w1 = length2 > 0 ? std::clamp(dot(sub(p, mesh.point(v0)), d) / length2, 0.0, 1.0) : 0.5;
+      rho1 = (1.0 - w1) * mesh.rho(v0) + w1 * mesh.rho(v1);
+    }
+    auto too_long = [&](int x) {
+      return x != kGhost && x != v0 && x != v1 && distance(p, mesh.point(x)) > options.max_edge_factor * 0.5 * (rho1 + mesh.rho(x));
+    };
+    for (int x : s.link_vertices0)
+      if ((!at_survivor || !std::binary_search(s.link_vertices1.begin(), s.link_vertices1.end(), x)) && too_long(x)) return Refusal::Quality;
+    if (!at_survivor)
+      for (int x : s.link_vertices1)
+        if (too_long(x)) return Refusal::Quality;
+  }
   if (result.min_dihedral_deg < options.min_dihedral_deg && result.min_dihedral_deg < before.min_dihedral_deg) return Refusal::Quality;
   if (result.max_radius_ratio > options.max_radius_ratio && result.max_radius_ratio > before.max_radius_ratio) return Refusal::Quality;
   if (after) *after = result;

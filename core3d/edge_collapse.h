@@ -38,8 +38,9 @@
 //     exact orient3d. Refusal::Inversion.
 //   - quality: the changed tetrahedra after the collapse must have every dihedral angle at least
 //     min_dihedral_deg and radius ratio R/r at most max_radius_ratio, unless the tetrahedra they
-//     replace (the changed ones and the ring) were already at least as bad in that measure.
-//     Refusal::Quality.
+//     replace (the changed ones and the ring) were already at least as bad in that measure; with
+//     max_edge_factor, no edge of the survivor that the collapse creates or changes may be longer
+//     than max_edge_factor times the mean rho of its ends. Refusal::Quality.
 //
 // Attributes (STYLE rule 9): at its own place the survivor keeps its rho and fields (every rule); at
 // the midpoint rho and the Interpolate and MoveWithVertex fields are the mean of the two ends (exact
@@ -61,13 +62,20 @@
 namespace evomesh::core3d {
 
 struct CollapseOptions {
-  double min_dihedral_deg = 5.0;      // no changed tetrahedron gets a dihedral angle below this ...
-  double max_radius_ratio = 60.0;     // ... or a radius ratio R/r above this (3 is the regular one),
-                                      // unless the tetrahedra it replaces were already as bad
+  double min_dihedral_deg = 10.0;     // no changed tetrahedron gets a dihedral angle below this ...
+  double max_radius_ratio = 20.0;     // ... or a radius ratio R/r above this (3 is the regular one),
+                                      // unless the tetrahedra it replaces were already as bad (on the
+                                      // box coarsened 0.1 -> 0.25 these leave 11-157 degrees after
+                                      // the swaps, against 6-167 at 5 degrees and R/r 60, for the
+                                      // same count)
   double max_normal_turn_deg = 20.0;  // a changed boundary face's normal turns by at most this
   double hausdorff = 0.1;             // the removed boundary vertex's distance from the new surface,
                                       // relative to the longest new boundary edge
   bool allow_midpoint = true;         // two interior vertices may meet at the edge's midpoint
+  double max_edge_factor = 0.0;       // when > 0 and the mesh has rho: no edge the collapse creates
+                                      // or stretches is longer than this times the mean rho of its
+                                      // ends (so enrichment does not undo the coarsening; the
+                                      // Coarsener sets it, see coarsening.h); 0: no length bound
 };
 
 /// The worst measures of the tetrahedra a collapse changes, after it.

@@ -767,45 +767,58 @@ TEST_CASE("3D static adaptation to a Gaussian concentrates the vertices at its c
   const std::size_t before = mesh.n_tets();
   const Point3 centre = {0.5, 0.5, 0.5};
   auto d2 = [](const Point3& p, const Point3& q) { return (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]); };
+  // Vertices per unit volume, and the mean length of the edges whose midpoint is there: within 0.2 of
+  // the centre ("near", where rho is divided by 3), and farther than 0.45 from it ("far", where E is
+  // below 1e-3 of its peak and rho stays the base).
+  const double near_radius = 0.2, far_radius = 0.45;
+  const double near_volume = 4.0 / 3.0 * M_PI * std::pow(near_radius, 3), far_volume = 1.0 - 4.0 / 3.0 * M_PI * std::pow(far_radius, 3);
+  auto in_region = [&](const Point3& p, bool near) { return near ? d2(p, centre) < near_radius * near_radius : d2(p, centre) > far_radius * far_radius; };
+  auto density = [&](bool near) {
+    std::size_t n = 0;
+    for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) n += in_region(mesh.point(v), near);
+    return static_cast<double>(n) / (near ? near_volume : far_volume);
+  };
+  auto mean_edge = [&](bool near) {
+    double sum = 0;
+    std::size_t n = 0;
+    for (const auto& [a, b] : mesh_edges(mesh)) {
+      const Point3 &p = mesh.point(a), &q = mesh.point(b);
+      if (!in_region({0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]), 0.5 * (p[2] + q[2])}, near)) continue;
+      sum += std::sqrt(d2(p, q));
+      ++n;
+    }
+    return sum / static_cast<double>(n);
+  };
+  const double near_before = density(true), far_before = density(false);
+  const double edge_near_before = mean_edge(true), edge_far_before = mean_edge(false);
+
   ErrorSource source;
   source.function = [&](const Point3& p) { return std::exp(-d2(p, centre) / (0.15 * 0.15)); };
   StaticAdaptationOptions options;
-  options.parameters.alpha = 2.0;  // rho / 3 at the centre, where e >= 1 (within about 0.2 of it)
+  options.parameters.alpha = 2.0;  // rho / 3 where e >= 1 (within about 0.2 of the centre), the base far away
   options.passes = 2;
   const AdaptationCounts counts = adapt_to_error(mesh, source, options);
   require_ok(mesh);
   CHECK(mesh.find_field("evomesh:base_rho") < 0);
   CHECK(counts.insertions > 0);
   CHECK(counts.collapses > 0);
-  // Vertices per unit volume and mean edge length near the centre and in a region of base rho.
-  const Point3 far_centre = {0.2, 0.2, 0.2};
-  auto density = [&](const Point3& at_point, double radius) {
-    std::size_t n = 0;
-    for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) n += d2(mesh.point(v), at_point) < radius * radius;
-    return static_cast<double>(n) / (4.0 / 3.0 * M_PI * radius * radius * radius);
-  };
-  auto mean_edge = [&](const Point3& at_point, double radius) {
-    double sum = 0;
-    std::size_t n = 0;
-    for (const auto& [a, b] : mesh_edges(mesh)) {
-      const Point3 &p = mesh.point(a), &q = mesh.point(b);
-      if (d2({0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]), 0.5 * (p[2] + q[2])}, at_point) >= radius * radius) continue;
-      sum += std::sqrt(d2(p, q));
-      ++n;
-    }
-    return sum / static_cast<double>(n);
-  };
-  const double near = density(centre, 0.12), far = density(far_centre, 0.15);
-  const double edge_near = mean_edge(centre, 0.12), edge_far = mean_edge(far_centre, 0.15);
+  const double near = density(true), far = density(false);
+  const double edge_near = mean_edge(true), edge_far = mean_edge(false);
   double rho_centre = 0;
   for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v)
     if (d2(mesh.point(v), centre) < 0.05 * 0.05) rho_centre = std::max(rho_centre, mesh.rho(v));
   const MeshInfo info = mesh_info(mesh);
   WARN("static adaptation of the box (rho 0.25) to a Gaussian (alpha 2, 2 passes): " << before << " -> " << mesh.n_tets() << " tets; "
        << counts.collapses << " collapses, " << counts.insertions << " insertions, " << counts.boundary_splits << " boundary splits, " << counts.swaps
-       << " swaps; vertex density near " << near << ", far " << far << " (ratio " << near / far << "), mean edge near " << edge_near << ", far "
-       << edge_far << ", rho at the centre " << rho_centre << ", dihedral " << info.min_angle_deg << "-" << info.max_angle_deg);
-  CHECK(near >= 5.0 * far);
-  CHECK(edge_near < 0.6 * edge_far);
+       << " swaps; near the centre: vertex density " << near_before << " -> " << near << ", mean edge " << edge_near_before << " -> " << edge_near
+       << "; far from it: " << far_before << " -> " << far << ", mean edge " << edge_far_before << " -> " << edge_far
+       << "; rho at the centre " << rho_centre << ", dihedral " << info.min_angle_deg << "-" << info.max_angle_deg);
+  // rho / 3 at the centre: (up to) 27 times the vertex density there; far away rho stays the base.
+  CHECK(near >= 8.0 * near_before);
+  CHECK(edge_near < 0.6 * edge_near_before);
+  CHECK(far < 1.5 * far_before);
+  CHECK(far > 0.67 * far_before);
+  CHECK(edge_far == Approx(edge_far_before).epsilon(0.2));
+  CHECK(near >= 3.0 * far);  // (the far region holds the box's boundary, denser to start with: 2.9 times the centre)
   CHECK(rho_centre == Approx(0.25 / 3).epsilon(0.01));  // base / (1 + alpha), interpolated onto new vertices
 }
