@@ -48,8 +48,8 @@ struct CoarseningOptions {
   double size_factor = 1.1;  // too small when the longest edge < size_factor * rho (see above)
   CollapseOptions collapse = default_collapse();  // validity and quality of each collapse: the
                              // defaults of edge_collapse.h with max_edge_factor 1.3
-  FeatureOptions features;   // the boundary classification
-  std::size_t max_collapses = static_cast<std::size_t>(-1);
+  FeatureOptions features;   // the boundary classification (feature angle 30 degrees)
+  std::size_t max_collapses = static_cast<std::size_t>(-1);  // the driver stops after this many
 };
 
 /// A marker returns the priority of removing a tetrahedron (> 0: marked; larger first).

@@ -246,7 +246,6 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
   // A boundary vertex goes only along a boundary edge (of its surface, or its feature); an interior
   // edge between two boundary vertices would pinch the domain.
   if (b0 && !boundary_edge) return Refusal::Boundary;
-  if (b1 && b0 && !boundary_edge) return Refusal::Boundary;
   int other = -1;
   if (k0 == VertexKind::Feature) {
     if (!features.is_feature_edge(v0, v1)) return Refusal::Boundary;

@@ -31,7 +31,7 @@ using evomesh::adapted_density;
 ErrorStatistics error_statistics(const TetMesh& mesh, const std::vector<double>& error);
 
 struct StaticAdaptationOptions {
-  AdaptationParameters parameters;
+  AdaptationParameters parameters;  // lambda = mu = alpha = 1 (core2d/common/adaptation.h)
   int passes = 3;                // rho from E, coarsen (with its sliver swaps), enrich; repeated
   CoarseningOptions coarsening;  // defaults of coarsening.h
   EnrichmentOptions enrichment;  // defaults of enrichment.h

@@ -690,19 +690,31 @@ TEST_CASE("coarsening the box from rho 0.1 to 0.25 keeps corners, sides, tags an
   const auto tags_before = area_per_tag(mesh);
   set_uniform_density(mesh, 0.25);
 
+  // Checks the tetrahedra around each survivor after each collapse (indices are stable until
+  // compaction: the survivor is found by its stable id).
   struct Recorder : OperationObserver {
     TetMesh* mesh = nullptr;
-    std::size_t applied = 0, refused = 0, ring_tets = 0;
+    std::map<std::int64_t, int> index_of;
+    std::size_t applied = 0, refused = 0, ring_tets = 0, local_problems = 0;
+    std::vector<int> star;
     void on_operation(const OperationEvent& e) override {
       if (e.kind != OperationKind::Collapse) return;
-      if (!e.applied()) { ++refused; return; }
+      if (!e.applied()) {
+        ++refused;
+        return;
+      }
       ++applied;
       ring_tets += e.n_cavity;
       CHECK(e.cavity_stride == 4);
       CHECK(e.n_cavity >= 1);
+      const int survivor = index_of.at(e.vertices[1]);
+      CHECK(mesh->is_vertex_deleted(index_of.at(e.vertices[0])));
+      vertex_star(*mesh, survivor, star);
+      local_problems += check_local(*mesh, star).problems.size();
     }
   } recorder;
   recorder.mesh = &mesh;
+  for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) recorder.index_of[mesh.id(v)] = v;
   const std::size_t collapses = coarsen(mesh, CoarseningOptions{}, &recorder);
   mesh.compact();
   require_ok(mesh);
@@ -716,6 +728,7 @@ TEST_CASE("coarsening the box from rho 0.1 to 0.25 keeps corners, sides, tags an
                                                    << " collapses, " << recorder.refused << " refused, mean edge " << mean_before << " -> "
                                                    << mean_after << ", dihedral " << info.min_angle_deg << "-" << info.max_angle_deg);
   CHECK(collapses == recorder.applied);
+  CHECK(recorder.local_problems == 0);
   // The count falls by about (0.25 / 0.1)^3 = 15.6 (as in 2D, where 4x the size gives 14.6 of 16),
   // and ends near what enrichment to 0.25 makes directly.
   CHECK(ratio > 0.6 * 15.625);
