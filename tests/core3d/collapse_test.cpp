@@ -141,7 +141,7 @@ std::set<int> neighbours_of(const TetMesh& mesh, int v) {
 
 // --- vertex deletion and compaction -------------------------------------------------------------
 
-TEST_CASE("a collapse deletes a vertex; compaction removes it; to_data and mesh_info skip it", "[core3d][collapse][tet_mesh]") {
+TEST_CASE("a collapse deletes a vertex, compaction removes it, to_data and mesh_info skip it", "[core3d][collapse][tet_mesh]") {
   evomesh_test::FloatingPointTrap trap;
   TetMesh mesh = unit_box(4);
   set_uniform_density(mesh, 0.25);
