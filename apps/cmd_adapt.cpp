@@ -6,6 +6,9 @@
 #include "core2d/length_density.h"
 #include "core2d/mesh_info.h"
 #include "core2d/static_adaptation.h"
+#include "apps/static_3d.h"
+#include "core3d/mesh_info.h"
+#include "core3d/static_adaptation.h"
 
 #include <iostream>
 
@@ -44,8 +47,14 @@ Command adapt_command() {
             options.passes = static_cast<int>(passes);
             options.enrichment.method = placement_method(args);
             AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet());
-            if (mesh.dim != 2) throw UsageError("adapt: 3D meshes are not supported yet by this command");
             format_from_path(args.positional()[1]);
+            if (mesh.dim == 3) {
+              if (args.get("method", "cpi") != "cpi") throw UsageError("adapt: --method " + args.get("method") + " is planar only (3D: cpi)");
+              core3d::StaticAdaptationOptions options3;
+              options3.parameters = options.parameters;
+              options3.passes = options.passes;
+              return adapt_3d(args, mesh, options3);
+            }
             core2d::TriMesh& m = mesh.tri;
             const int field = m.find_field(args.get("error"));
             if (field < 0 || m.field_info(field).components != 1)

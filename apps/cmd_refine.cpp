@@ -23,12 +23,6 @@ AnyMesh load_any(const Args& args) {
   return mesh;
 }
 
-AnyMesh load_2d(const Args& args, const std::string& command) {
-  AnyMesh mesh = load_any(args);
-  if (mesh.dim != 2) throw UsageError(command + ": 3D meshes are not supported yet by this command");
-  return mesh;
-}
-
 // rho from the options: --size H (uniform), --size-field NAME (a vertex field of the file), or the
 // paper's rho from the boundary (mean boundary edge lengths, Laplace inside).
 std::string set_rho(core2d::TriMesh& mesh, const Args& args) {
@@ -150,13 +144,23 @@ Command coarsen_command() {
   spec.usage = "evomesh coarsen IN OUT --size H [--report FILE]";
   spec.summary =
       "Coarsening only (paper section 2), for teaching: every triangle whose longest edge is below 0.9 H loses\n"
-      "its shortest edge by collapse (validity, boundary and 20-degree quality rules), then Delaunay swaps.";
+      "its shortest edge by collapse (validity, boundary and 20-degree quality rules), then Delaunay swaps.\n"
+      "On a tetrahedral mesh: every tetrahedron whose longest edge is below 1.1 H loses its shortest edge by\n"
+      "collapse (exact positivity, link condition, corners and feature edges kept, surface deviation, a 10-degree\n"
+      "dihedral bound, no new edge above 1.3 H), then sliver removal by swaps.";
   spec.options = {{"size", true, "H  target edge length"}, {"no-swap", false, "skip the Delaunay swaps after the collapses"}, kHausdorffOption};
   spec.options.insert(spec.options.end(), kCommonFileOptions.begin(), kCommonFileOptions.end());
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
             if (!args.has("size")) throw UsageError("coarsen: --size H is required");
-            AnyMesh mesh = load_2d(args, "coarsen");
+            AnyMesh mesh = load_any(args);
+            if (mesh.dim == 3) {
+              Report report;
+              report.set_initial(core3d::mesh_info(mesh.tet));
+              coarsen_3d(args, mesh, report);
+              finish(args, mesh, report, core3d::mesh_info(mesh.tet));
+              return 0;
+            }
             core2d::TriMesh& m = mesh.tri;
             Report report;
             report.set_initial(core2d::mesh_info(m));

@@ -2,6 +2,7 @@
 
 #include "core2d/common/element_quality.h"
 #include "core2d/common/error.h"
+#include "core3d/coarsening.h"
 #include "core3d/enrichment.h"
 #include "core3d/length_density.h"
 #include "core3d/mesh_info.h"
@@ -84,6 +85,61 @@ int refine_3d(const Args& args, AnyMesh& mesh, Report& report) {
   report.count("refused", enricher.n_refused());
   remove_slivers_3d(m, report, true);
   m.compact();
+  return 0;
+}
+
+int coarsen_3d(const Args& args, AnyMesh& mesh, Report& report) {
+  core3d::TetMesh& m = mesh.tet;
+  set_rho_3d(m, args);
+  const auto t = std::chrono::steady_clock::now();
+  core3d::CoarseningOptions options;
+  options.collapse.hausdorff = args.get_double("hausdorff", options.collapse.hausdorff);
+  if (!(options.collapse.hausdorff >= 0)) throw UsageError("--hausdorff must be >= 0");
+  core3d::Coarsener coarsener(m, options);
+  coarsener.run();
+  report.seconds("coarsen", seconds_since(t));
+  report.count("collapses", coarsener.n_collapses());
+  report.count("refused", coarsener.n_refused());
+  if (!args.has("no-swap")) remove_slivers_3d(m, report, false);  // swaps only: no vertex comes back
+  m.compact();
+  return 0;
+}
+
+int adapt_3d(const Args& args, AnyMesh& mesh, const core3d::StaticAdaptationOptions& options) {
+  core3d::TetMesh& m = mesh.tet;
+  const int field = m.find_field(args.get("error"));
+  if (field < 0 || m.field_info(field).components != 1)
+    throw InputError(args.positional()[0], 0, "no scalar vertex field '" + args.get("error") + "' (the error estimator)");
+  Report report;
+  report.set_initial(core3d::mesh_info(m));
+  auto t = std::chrono::steady_clock::now();
+  if (args.has("size")) {
+    const double h = args.get_double("size", 0);
+    if (!(h > 0)) throw UsageError("adapt: --size must be positive");
+    core3d::set_uniform_density(m, h);
+  } else {
+    core3d::compute_boundary_density(m);
+  }
+  report.seconds("rho", seconds_since(t));
+  t = std::chrono::steady_clock::now();
+  core3d::ErrorSource source;
+  source.field = args.get("error");
+  const core3d::AdaptationCounts counts = core3d::adapt_to_error(m, source, options);
+  report.seconds("adapt", seconds_since(t));
+  report.count("collapses", counts.collapses);
+  report.count("swaps", counts.swaps);
+  report.count("insertions", counts.insertions);
+  report.count("boundary_splits", counts.boundary_splits);
+  report.count("refused", counts.refused);
+  m.compact();
+  const MeshInfo info = core3d::mesh_info(m);
+  if (!info.valid) throw InternalError("the result is not a valid mesh: " + info.problems.front());
+  report.set_final(info);
+  save_mesh(args.positional()[1], mesh, args.has("msh22"));
+  report.write(args.get("report"));
+  if (!args.quiet())
+    std::cout << args.positional()[1] << ": " << info.elements << " tetrahedra, dihedral angles " << info.min_angle_deg << " to "
+              << info.max_angle_deg << " degrees\n";
   return 0;
 }
 

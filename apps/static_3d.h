@@ -5,6 +5,7 @@
 #include "apps/args.h"
 #include "apps/mesh_file.h"
 #include "apps/report.h"
+#include "core3d/static_adaptation.h"
 
 namespace evomesh::app {
 
@@ -19,6 +20,8 @@ Json dihedral_summary(const core3d::TetMesh& mesh);
 /// dihedral summary before it (before_sliver_removal) in the report.
 void remove_slivers_3d(core3d::TetMesh& mesh, Report& report, bool insert_points);
 
+int coarsen_3d(const Args& args, AnyMesh& mesh, Report& report);
+int adapt_3d(const Args& args, AnyMesh& mesh, const core3d::StaticAdaptationOptions& options);
 int refine_3d(const Args& args, AnyMesh& mesh, Report& report);
 int swap_3d(const Args& args, AnyMesh& mesh, Report& report);
 

@@ -965,3 +965,92 @@ TEST_CASE("mesh meshes the built-in 3D domains; before and after sliver removal 
   CHECK(r.status == 2);
   CHECK_FALSE(box.exists("v.vtu"));
 }
+
+/// The unit cube in n^3 Kuhn cells (six tetrahedra each, positive), boundary triangles tagged 1 at x = 0,
+/// 2 at x = 1, 3 elsewhere, with the vertex field "err" = exp(-40 |x - c|^2), c the cube's centre, as
+/// Gmsh 2.2 $NodeData.
+std::string kuhn_box_msh(int n) {
+  auto id = [n](int i, int j, int k) { return i * (n + 1) * (n + 1) + j * (n + 1) + k + 1; };
+  std::vector<std::array<double, 3>> p;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j)
+      for (int k = 0; k <= n; ++k) p.push_back({double(i) / n, double(j) / n, double(k) / n});
+  std::vector<std::array<int, 4>> tets;
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        for (const auto& perm : perms) {
+          std::array<int, 3> c{i, j, k};
+          std::array<int, 4> t{id(c[0], c[1], c[2]), 0, 0, 0};
+          for (int s = 0; s < 3; ++s) {
+            ++c[static_cast<std::size_t>(perm[s])];
+            t[static_cast<std::size_t>(s + 1)] = id(c[0], c[1], c[2]);
+          }
+          // The sign of the permutation decides the orientation.
+          const bool odd = (perm[0] == 0 && perm[1] == 2) || (perm[0] == 1 && perm[1] == 0) || (perm[0] == 2 && perm[1] == 1);
+          if (odd) std::swap(t[1], t[2]);
+          tets.push_back(t);
+        }
+  std::map<std::array<int, 3>, std::pair<int, std::array<int, 3>>> faces;  // sorted -> (count, oriented)
+  const int fv[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+  for (const auto& t : tets)
+    for (const auto& f : fv) {
+      std::array<int, 3> o{t[static_cast<std::size_t>(f[0])], t[static_cast<std::size_t>(f[1])], t[static_cast<std::size_t>(f[2])]};
+      std::array<int, 3> key = o;
+      std::sort(key.begin(), key.end());
+      auto& e = faces[key];
+      ++e.first;
+      e.second = o;
+    }
+  std::vector<std::string> elements;
+  for (const auto& [key, e] : faces) {
+    if (e.first != 1) continue;
+    double xmin = 1, xmax = 0;
+    for (int v : e.second) {
+      xmin = std::min(xmin, p[static_cast<std::size_t>(v - 1)][0]);
+      xmax = std::max(xmax, p[static_cast<std::size_t>(v - 1)][0]);
+    }
+    const int tag = xmax == 0 ? 1 : (xmin == 1 ? 2 : 3);
+    elements.push_back("2 2 " + std::to_string(tag) + " " + std::to_string(tag) + " " + std::to_string(e.second[0]) + " " +
+                       std::to_string(e.second[1]) + " " + std::to_string(e.second[2]));
+  }
+  for (const auto& t : tets)
+    elements.push_back("4 2 10 10 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + " " + std::to_string(t[3]));
+  std::string s = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n" + std::to_string(p.size()) + "\n";
+  for (std::size_t v = 0; v < p.size(); ++v) s += std::to_string(v + 1) + " " + number(p[v][0]) + " " + number(p[v][1]) + " " + number(p[v][2]) + "\n";
+  s += "$EndNodes\n$Elements\n" + std::to_string(elements.size()) + "\n";
+  for (std::size_t e = 0; e < elements.size(); ++e) s += std::to_string(e + 1) + " " + elements[e] + "\n";
+  s += "$EndElements\n$NodeData\n1\n\"err\"\n1\n0.0\n3\n0\n1\n" + std::to_string(p.size()) + "\n";
+  for (std::size_t v = 0; v < p.size(); ++v) {
+    const double dx = p[v][0] - 0.5, dy = p[v][1] - 0.5, dz = p[v][2] - 0.5;
+    s += std::to_string(v + 1) + " " + number(std::exp(-40.0 * (dx * dx + dy * dy + dz * dz))) + "\n";
+  }
+  return s + "$EndNodeData\n";
+}
+
+TEST_CASE("coarsen and adapt work on tetrahedral meshes", "[apps][cli][3d]") {
+  Sandbox box;
+  const std::string cube = box.write("cube.msh", kuhn_box_msh(3));
+  RunResult r = box.run({"refine", cube, "fine.vtu", "--size", "0.12", "--quiet"});
+  INFO(r);
+  REQUIRE(r.status == 0);
+  r = box.run({"coarsen", "fine.vtu", "coarse.vtu", "--size", "0.3", "--report", "coarsen.json", "--quiet"});
+  REQUIRE(r.status == 0);
+  const JsonValue c = parse_json(box.read("coarsen.json"));
+  CHECK(c.at("final").num("elements") < c.at("initial").num("elements") / 4);
+  CHECK(c.at("counts").num("collapses") > 0);
+  CHECK(c.at("final").at("valid").boolean);
+  CHECK(counts_of(c.at("final")).tags == counts_of(info_json(box, "coarse.vtu")).tags);
+
+  // The error field peaks at the centre: adaptation refines there (eqs 1-2).
+  r = box.run({"adapt", cube, "adapted.vtu", "--error", "err", "--size", "0.25", "--passes", "2", "--report", "adapt.json", "--quiet"});
+  REQUIRE(r.status == 0);
+  const JsonValue a = parse_json(box.read("adapt.json"));
+  CHECK(a.at("final").at("valid").boolean);
+  CHECK(a.at("counts").num("insertions") > 0);
+  CHECK(a.at("final").num("min_dihedral_deg") >= 5.0);
+  r = box.run({"adapt", cube, "x.vtu", "--error", "nosuch", "--quiet"});
+  CHECK(r.status == 1);
+  CHECK_FALSE(box.exists("x.vtu"));
+}
