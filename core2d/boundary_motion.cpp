@@ -7,16 +7,6 @@
 
 namespace evomesh::core2d {
 
-const char* to_string(TagMotionKind kind) {
-  switch (kind) {
-    case TagMotionKind::Fixed: return "fixed";
-    case TagMotionKind::Rigid: return "rigid";
-    case TagMotionKind::Field: return "field";
-    case TagMotionKind::Callback: return "callback";
-  }
-  return "?";
-}
-
 TagMotion TagMotion::translation_by(double dx, double dy) { return rigid(0.0, Vec3(0, 0, 0), dx, dy); }
 
 TagMotion TagMotion::rotation_by(double angle, const Vec3& center) { return rigid(angle, center, 0.0, 0.0); }

@@ -7,11 +7,6 @@
 
 namespace evomesh::core2d {
 
-double lame_ratio(double poisson_ratio) {
-  EVOMESH_ASSERT_MSG(poisson_ratio >= 0.0 && poisson_ratio < 0.5, "Poisson's ratio must be in [0, 0.5)");
-  return 2.0 * poisson_ratio / (1.0 - 2.0 * poisson_ratio);  // eq (9) solved for lambda / mu
-}
-
 struct ElasticMotion::Impl {
   MotionTopology topology;
   ElasticMotionOptions options;

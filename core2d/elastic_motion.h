@@ -37,16 +37,8 @@
 
 namespace evomesh::core2d {
 
-struct ElasticMotionOptions {
-  double poisson_ratio = 0.3;        // nu of eq (9), in [0, 0.5): lambda / mu = 2 nu / (1 - 2 nu)
-  bool variable_diffusivity = true;  // lambda and mu multiplied per element by tau of eq (5); false: constant
-  MotionLinearSolver solver = MotionLinearSolver::Auto;  // see MotionLinearSolver
-  double tolerance = 1e-10;          // CG: relative residual
-  int max_iterations = 0;            // CG: iteration cap; 0 means Eigen's default (twice the unknowns)
-};
-
-/// lambda / mu for Poisson's ratio nu, from eq (9): 2 nu / (1 - 2 nu). Precondition: 0 <= nu < 0.5.
-double lame_ratio(double poisson_ratio);
+using evomesh::ElasticMotionOptions;  // (core2d/common/motion_common.h)
+using evomesh::lame_ratio;            // eq (9): lambda / mu for Poisson's ratio nu
 
 /// The elastic scheme for one movement stage (same protocol as LaplaceMotion).
 class ElasticMotion {

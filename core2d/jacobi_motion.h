@@ -62,20 +62,8 @@
 
 namespace evomesh::core2d {
 
-struct JacobiMotionOptions {
-  double relaxation = 1.0;          // eps of eq (11), in (0, 1]: see the header essay for the choice
-  double tolerance = 1e-6;          // stop when the residual is <= this times the largest boundary
-                                    // displacement component (relative; a length when scaled)
-  int max_sweeps = 500;             // sweep cap (>= 1): bounds the cost and the reach of the movement
-  bool variable_diffusivity = true; // tau of eq (5) in sigma_0k; false: tau = 1
-};
-
-struct JacobiMotionReport {
-  int sweeps = 0;          // sweeps done (0 when the boundary displacement is zero: u = 0 inside)
-  double residual = 0.0;   // the residual (eq 10, absolute) of the iterate the last sweep started from
-  double scale = 0.0;      // the largest boundary displacement component (the tolerance's unit)
-  bool converged = true;   // false when max_sweeps was reached before the tolerance
-};
+using evomesh::JacobiMotionOptions;  // (core2d/common/motion_common.h)
+using evomesh::JacobiMotionReport;
 
 /// The Jacobi scheme for one movement stage: built on the connectivity, `update_geometry` after the
 /// mesh moved (recomputes tau and the edge weights), `solve` any number of times.

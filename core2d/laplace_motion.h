@@ -39,9 +39,12 @@
 //  triangular solves, so the re-attempts after a halving are nearly free. On 4.9e5 unknowns (a
 //  1e6-triangle mesh): factorisation 4-8 s, solve 0.1-0.2 s; CG with incomplete Cholesky needs 10 s
 //  per solve at tolerance 1e-10. CG (incomplete Cholesky or diagonal, warm-started from the previous
-//  displacement) is there for meshes whose factor does not fit in memory. Details in the .cpp.
+//  displacement) is there for meshes whose factor does not fit in memory. Details in
+//  core2d/common/sparse_motion_solver.cpp (the solver is shared with core3d).
 #pragma once
 
+#include "core2d/common/motion_common.h"
+#include "core2d/common/sparse_motion_solver.h"
 #include "core2d/tri_mesh.h"
 
 #include <cstddef>
@@ -90,65 +93,16 @@ void element_diffusivity(const MotionTopology& topology, const Vec3* points, std
 /// eq (5) for every face of the mesh, indexed by face idx (0 for deleted faces).
 std::vector<double> element_diffusivity(const TriMesh& mesh);
 
-/// The sparse linear solver of the Laplace and elastic schemes (see the header essay).
-enum class MotionLinearSolver {
-  Auto,                                 // SparseCholesky (the fastest measured in 2D)
-  SparseCholesky,                       // SimplicialLDLT, AMD ordering, analysed once per stage
-  ConjugateGradientIncompleteCholesky,  // CG with Eigen's IncompleteCholesky, warm-started
-  ConjugateGradientDiagonal,            // CG with the diagonal preconditioner, warm-started
-};
-
-const char* to_string(MotionLinearSolver solver);
-
-/// What one Laplace or elastic solve did.
-struct LinearMotionReport {
-  std::size_t n_unknowns = 0;        // scalar unknowns (1 per interior vertex for Laplace, 2 for elasticity)
-  MotionLinearSolver solver = MotionLinearSolver::Auto;  // the solver used
-  int iterations = 0;                // solves done (the K of LaplaceMotionOptions::iterations)
-  int cg_iterations = 0;             // CG iterations of the last solve (0 for the direct solver)
-  double residual = 0.0;             // largest |b - K x| / |b| of the last solve's components
-  bool converged = true;             // false when CG hit its cap or a factorisation failed
-};
-
-/// A symmetric positive definite sparse matrix with a pattern fixed for a stage, and its solver:
-/// the pattern is analysed once (fill-reducing ordering), the values are set by the caller and
-/// factorised, then any number of right-hand sides are solved. Full (both triangles) compressed
-/// column storage with sorted rows.
-class SparseMotionSolver {
-public:
-  SparseMotionSolver();
-  ~SparseMotionSolver();
-  SparseMotionSolver(SparseMotionSolver&&) noexcept;
-  SparseMotionSolver& operator=(SparseMotionSolver&&) noexcept;
-
-  /// Sets the pattern (n columns; column c holds rows row_index[column_start[c] .. column_start[c+1]))
-  /// and analyses it. tolerance and max_iterations are CG's (relative residual; 0: Eigen's default).
-  void set_pattern(std::size_t n, const std::vector<int>& column_start, const std::vector<int>& row_index,
-                   MotionLinearSolver solver, double tolerance, int max_iterations);
-  std::size_t n() const;
-  /// The values, in the order of the pattern: write them, then factorize().
-  double* values();
-  /// Factorises (direct) or prepares the preconditioner (CG). Returns false when it fails (the
-  /// matrix is not positive definite); the next solve then falls back to diagonal CG.
-  bool factorize();
-  /// Solves K x = b for one right-hand side; x holds the first guess (used by CG) on entry. Updates
-  /// report.cg_iterations, residual (max with its current value), converged, solver.
-  void solve(const double* b, double* x, LinearMotionReport& report);
-
-private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
+// The dimension-free pieces (core2d/common/motion_common.h, sparse_motion_solver.h), named here as
+// they were before core3d shared them.
+using evomesh::LinearMotionReport;
+using evomesh::MotionLinearSolver;
+using evomesh::SparseMotionSolver;
+using evomesh::to_string;
 
 // --- the Laplace scheme --------------------------------------------------------------------------
 
-struct LaplaceMotionOptions {
-  bool variable_diffusivity = true;  // tau of eq (5); false: tau = 1 (plain Laplace, exact for linear u)
-  int iterations = 1;                // K >= 1 solves, tau recomputed on the moved mesh (header essay)
-  MotionLinearSolver solver = MotionLinearSolver::Auto;  // see MotionLinearSolver
-  double tolerance = 1e-10;          // CG: relative residual (a displacement needs no more)
-  int max_iterations = 0;            // CG: iteration cap; 0 means Eigen's default (twice the unknowns)
-};
+using evomesh::LaplaceMotionOptions;  // (core2d/common/motion_common.h)
 
 /// The Laplace scheme for one movement stage (see the header essay for the protocol).
 class LaplaceMotion {

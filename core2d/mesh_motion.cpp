@@ -12,15 +12,6 @@
 
 namespace evomesh::core2d {
 
-const char* to_string(MotionScheme scheme) {
-  switch (scheme) {
-    case MotionScheme::Jacobi: return "jacobi";
-    case MotionScheme::Laplace: return "laplace";
-    case MotionScheme::Elastic: return "elastic";
-  }
-  return "?";
-}
-
 MeshMover::MeshMover(TriMesh& mesh, const BoundaryMotion& motion, const MeshMotionOptions& options,
                      OperationObserver* observer)
     : mesh_(mesh), motion_(motion), resolved_(mesh, motion), options_(options), observer_(observer) {

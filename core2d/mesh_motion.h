@@ -66,25 +66,8 @@
 
 namespace evomesh::core2d {
 
-enum class MotionScheme {
-  Jacobi,   // eqs (10)-(11): cheap, limited deformation; the paper's choice inside the dynamic cycle
-  Laplace,  // eq (5), P1: exact for linear displacements (tau = 1), components independent
-  Elastic,  // eqs (6)-(9), P1 plane strain: components coupled, the most robust and expensive
-};
-
-const char* to_string(MotionScheme scheme);
-
-struct MeshMotionOptions {
-  MotionScheme scheme = MotionScheme::Jacobi;  // section 6: "the preferred mesh movement method for use
-                                               // in the dynamic adaptation procedure"
-  JacobiMotionOptions jacobi;                  // used when scheme == Jacobi
-  LaplaceMotionOptions laplace;                // used when scheme == Laplace
-  ElasticMotionOptions elastic;                // used when scheme == Elastic
-  double sigma_min_limit = 0.1;  // section 8: refuse a sub-step where some sigma_min(A) < this (> 0)
-  int max_halvings = 10;         // consecutive halvings before giving up: the smallest fraction tried
-                                 // is 2^-10 of the remaining displacement
-  bool move_curves = true;       // the exact curves of rigidly moving tags follow each accepted sub-step
-};
+using evomesh::MeshMotionOptions;  // (core2d/common/motion_common.h)
+using evomesh::MotionScheme;
 
 /// The resumable movement stage (see the header essay).
 class MeshMover {

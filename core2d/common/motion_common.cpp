@@ -1,0 +1,64 @@
+#include "core2d/common/motion_common.h"
+
+#include "core2d/common/error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace evomesh {
+
+const char* to_string(TagMotionKind kind) {
+  switch (kind) {
+    case TagMotionKind::Fixed: return "fixed";
+    case TagMotionKind::Rigid: return "rigid";
+    case TagMotionKind::Field: return "field";
+    case TagMotionKind::Callback: return "callback";
+  }
+  return "?";
+}
+
+const char* to_string(MotionScheme scheme) {
+  switch (scheme) {
+    case MotionScheme::Jacobi: return "jacobi";
+    case MotionScheme::Laplace: return "laplace";
+    case MotionScheme::Elastic: return "elastic";
+  }
+  return "?";
+}
+
+const char* to_string(MotionLinearSolver solver) {
+  switch (solver) {
+    case MotionLinearSolver::Auto: return "auto";
+    case MotionLinearSolver::SparseCholesky: return "sparse-cholesky";
+    case MotionLinearSolver::ConjugateGradientIncompleteCholesky: return "cg-incomplete-cholesky";
+    case MotionLinearSolver::ConjugateGradientDiagonal: return "cg-diagonal";
+  }
+  return "?";
+}
+
+double lame_ratio(double poisson_ratio) {
+  EVOMESH_ASSERT_MSG(poisson_ratio >= 0.0 && poisson_ratio < 0.5, "Poisson's ratio must be in [0, 0.5)");
+  return 2.0 * poisson_ratio / (1.0 - 2.0 * poisson_ratio);  // eq (9) solved for lambda / mu
+}
+
+void diffusivity_from_measures(std::vector<double>& measure) {
+  double smallest_positive = std::numeric_limits<double>::infinity();
+  for (double v : measure)
+    if (v > 0.0) smallest_positive = std::min(smallest_positive, v);
+  if (!std::isfinite(smallest_positive)) {  // no positive element at all: no scale to compare with
+    std::fill(measure.begin(), measure.end(), 1.0);
+    return;
+  }
+  const double floor = 0.01 * smallest_positive;
+  double v_min = std::numeric_limits<double>::infinity(), v_max = 0.0;
+  for (double& v : measure) {
+    if (!(v > 0.0)) v = floor;
+    v_min = std::min(v_min, v);
+    v_max = std::max(v_max, v);
+  }
+  const double spread = v_max - v_min;
+  for (double& v : measure) v = 1.0 + spread / v;  // eq (5)
+}
+
+}  // namespace evomesh

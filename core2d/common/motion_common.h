@@ -1,0 +1,103 @@
+// The dimension-free vocabulary of mesh movement (paper sections 6 and 8), shared by the planar and
+// the tetrahedral movement stages: the kinds of boundary motion, the schemes and their options, the
+// linear solver choice and its report, eq (5)'s diffusivity from element measures and eq (9)'s Lamé
+// ratio. One options struct drives both dimensions; the essays are in core2d/mesh_motion.h and
+// core3d/mesh_motion.h (the stage), core2d/jacobi_motion.h, laplace_motion.h, elastic_motion.h (the
+// schemes) and their core3d counterparts. core2d and core3d name every type here through `using`.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace evomesh {
+
+/// How the vertices of one boundary tag move (core2d/boundary_motion.h, core3d/boundary_motion.h).
+enum class TagMotionKind { Fixed, Rigid, Field, Callback };
+
+const char* to_string(TagMotionKind kind);
+
+enum class MotionScheme {
+  Jacobi,   // eqs (10)-(11): cheap, limited deformation; the paper's choice inside the dynamic cycle
+  Laplace,  // eq (5), P1: exact for linear displacements (tau = 1), components independent
+  Elastic,  // eqs (6)-(9), P1 (plane strain in 2D): components coupled, the most robust and expensive
+};
+
+const char* to_string(MotionScheme scheme);
+
+/// The sparse linear solver of the Laplace and elastic schemes (core2d/laplace_motion.h has the
+/// measurements behind the default).
+enum class MotionLinearSolver {
+  Auto,                                 // SparseCholesky (the fastest measured in 2D)
+  SparseCholesky,                       // SimplicialLDLT, AMD ordering, analysed once per stage
+  ConjugateGradientIncompleteCholesky,  // CG with Eigen's IncompleteCholesky, warm-started
+  ConjugateGradientDiagonal,            // CG with the diagonal preconditioner, warm-started
+};
+
+const char* to_string(MotionLinearSolver solver);
+
+struct JacobiMotionOptions {
+  double relaxation = 1.0;          // eps of eq (11), in (0, 1]: see core2d/jacobi_motion.h for the choice
+  double tolerance = 1e-6;          // stop when the residual is <= this times the largest boundary
+                                    // displacement component (relative; a length when scaled)
+  int max_sweeps = 500;             // sweep cap (>= 1): bounds the cost and the reach of the movement
+  bool variable_diffusivity = true; // tau of eq (5) in sigma_0k; false: tau = 1
+};
+
+struct JacobiMotionReport {
+  int sweeps = 0;          // sweeps done (0 when the boundary displacement is zero: u = 0 inside)
+  double residual = 0.0;   // the residual (eq 10, absolute) of the iterate the last sweep started from
+  double scale = 0.0;      // the largest boundary displacement component (the tolerance's unit)
+  bool converged = true;   // false when max_sweeps was reached before the tolerance
+};
+
+struct LaplaceMotionOptions {
+  bool variable_diffusivity = true;  // tau of eq (5); false: tau = 1 (plain Laplace, exact for linear u)
+  int iterations = 1;                // K >= 1 solves, tau recomputed on the moved mesh (section 6's iteration)
+  MotionLinearSolver solver = MotionLinearSolver::Auto;  // see MotionLinearSolver
+  double tolerance = 1e-10;          // CG: relative residual (a displacement needs no more)
+  int max_iterations = 0;            // CG: iteration cap; 0 means Eigen's default (twice the unknowns)
+};
+
+struct ElasticMotionOptions {
+  double poisson_ratio = 0.3;        // nu of eq (9), in [0, 0.5): lambda / mu = 2 nu / (1 - 2 nu)
+  bool variable_diffusivity = true;  // lambda and mu multiplied per element by tau of eq (5); false: constant
+  MotionLinearSolver solver = MotionLinearSolver::Auto;  // see MotionLinearSolver
+  double tolerance = 1e-10;          // CG: relative residual
+  int max_iterations = 0;            // CG: iteration cap; 0 means Eigen's default (twice the unknowns)
+};
+
+/// lambda / mu for Poisson's ratio nu, from eq (9): 2 nu / (1 - 2 nu). Precondition: 0 <= nu < 0.5.
+double lame_ratio(double poisson_ratio);
+
+/// What one Laplace or elastic solve did.
+struct LinearMotionReport {
+  std::size_t n_unknowns = 0;        // scalar unknowns (1 per interior vertex for Laplace, d for elasticity)
+  MotionLinearSolver solver = MotionLinearSolver::Auto;  // the solver used
+  int iterations = 0;                // solves done (the K of LaplaceMotionOptions::iterations)
+  int cg_iterations = 0;             // CG iterations of the last solve (0 for the direct solver)
+  double residual = 0.0;             // largest |b - K x| / |b| of the last solve's components
+  bool converged = true;             // false when CG hit its cap or a factorisation failed
+};
+
+/// The options of the movement stage (MeshMover in core2d/mesh_motion.h and core3d/mesh_motion.h).
+struct MeshMotionOptions {
+  MotionScheme scheme = MotionScheme::Jacobi;  // section 6: "the preferred mesh movement method for use
+                                               // in the dynamic adaptation procedure"
+  JacobiMotionOptions jacobi;                  // used when scheme == Jacobi
+  LaplaceMotionOptions laplace;                // used when scheme == Laplace
+  ElasticMotionOptions elastic;                // used when scheme == Elastic
+  double sigma_min_limit = 0.1;  // section 8: refuse a sub-step where some sigma_min(A) < this (> 0)
+  int max_halvings = 10;         // consecutive halvings before giving up: the smallest fraction tried
+                                 // is 2^-10 of the remaining displacement
+  bool move_curves = true;       // the exact shapes of rigidly moving tags follow each accepted sub-step
+                                 // (2D: the curves of TriMesh::curves(); 3D: TetMesh::surface(tag))
+};
+
+/// eq (5) from the element measures (areas in 2D, volumes in 3D): `measure` holds V per element on
+/// entry and tau = 1 + (V_max - V_min) / V on exit. An element whose measure is not positive (an
+/// element inverted by a previous solve of the iterated Laplace scheme) is given a hundredth of the
+/// smallest positive measure first, which makes it the stiffest; with no positive measure at all
+/// every tau is 1.
+void diffusivity_from_measures(std::vector<double>& measure);
+
+}  // namespace evomesh
