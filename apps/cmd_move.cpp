@@ -1,13 +1,29 @@
-// move: the dynamic cycle (paper sections 5-8) on a user's mesh: a tagged boundary is moved rigidly
-// or by a displacement field, in K cycles of move, coarsen, swap, boundary, rho, enrich.
+// move: mesh movement on a user's mesh (paper sections 5-8): a tagged boundary is moved rigidly or
+// by a displacement field, the motion split over K cycles.
+//   2D: the dynamic cycle (core2d/dynamic_cycle.h): move, coarsen, swap, boundary, rho, enrich.
+//   3D: per cycle the movement stage (core3d/mesh_motion.h: the scheme under the deformation monitor,
+//       sub-steps, halving, never an inverted mesh), each monitored against the cycle's start. No
+//       adaptation between cycles yet: without 3D coarsening, enrichment of a compressed region
+//       refines it without end, so a stage that stops short cannot be resumed after adaptation.
+// Exit 3 (no output mesh) when a movement stage exhausts its halvings before its motion is done.
 #include "apps/commands.h"
 #include "apps/mesh_file.h"
+#include "apps/report.h"
 #include "core2d/common/error.h"
+#include "core2d/common/io_vtu.h"
 #include "core2d/length_density.h"
+#include "core3d/boundary_motion.h"
+#include "core3d/mesh_info.h"
+#include "core3d/mesh_motion.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <memory>
+#include <utility>
 
 namespace evomesh::app {
 
@@ -32,13 +48,151 @@ std::vector<double> numbers(const std::string& option, const std::string& text, 
 }
 
 // A tag given by number or by name.
-int resolve_tag(const core2d::TriMesh& mesh, const std::string& text) {
+int resolve_tag(const std::map<int, std::string>& tag_names, const std::string& text) {
   int tag = 0;
   auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), tag);
   if (ec == std::errc() && end == text.data() + text.size()) return tag;
-  for (const auto& [t, name] : mesh.tag_names())
+  for (const auto& [t, name] : tag_names)
     if (name == text) return t;
   throw UsageError("no boundary tag named '" + text + "' in the mesh");
+}
+
+// The tags of --sliding (not the moving one).
+std::vector<int> sliding_tags(const Args& args, const std::map<int, std::string>& tag_names, int moving) {
+  std::vector<int> tags;
+  if (!args.has("sliding")) return tags;
+  const std::string list = args.get("sliding");
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = list.find(',', start);
+    const int t = resolve_tag(tag_names, list.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (t == moving) throw UsageError("move: the moving tag cannot also be sliding");
+    tags.push_back(t);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return tags;
+}
+
+void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
+  if (args.has("axis")) throw UsageError("move: --axis is for 3D meshes (a 2D rotation turns about z)");
+  core2d::TriMesh& m = mesh.tri;
+  const int tag = resolve_tag(m.tag_names(), args.get("tag"));
+  const double k = static_cast<double>(cycles);
+  core2d::TagMotion motion;
+  if (args.has("translate")) {
+    const auto d = numbers("translate", args.get("translate"), 2);
+    motion = core2d::TagMotion::translation_by(d[0] / k, d[1] / k);
+  } else if (args.has("rotate")) {
+    const double degrees = args.get_double("rotate", 0);
+    const auto c = numbers("about", args.get("about"), 2);
+    motion = core2d::TagMotion::rotation_by(degrees * M_PI / 180.0 / k, core2d::Vec3(c[0], c[1], 0));
+  } else {
+    const std::string field = args.get("displacement");
+    const int f = m.find_field(field);
+    if (f < 0 || m.field_info(f).components < 2)
+      throw InputError(args.positional()[0], 0, "no vector vertex field '" + field + "' for --displacement");
+    motion = core2d::TagMotion::from_field(field);
+    motion.scale = 1.0 / k;
+  }
+  core2d::BoundaryMotion boundary;
+  boundary.set(tag, motion);
+  // A sliding wall takes the tangential part of the same motion (core2d/boundary_motion.h, rule 2).
+  for (int t : sliding_tags(args, m.tag_names(), tag)) boundary.set(t, motion.slide());
+  core2d::DynamicCycleOptions options = cycle_options(args);
+  if (args.has("size")) {
+    const double h = args.get_double("size", 0);
+    if (!(h > 0)) throw UsageError("move: --size must be positive");
+    core2d::set_uniform_density(m, h);
+    options.rho_from_boundary = false;
+  }
+  run_cycles(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args);
+}
+
+void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
+  if (args.has("size") || args.has("method"))
+    throw UsageError("move: --size and --method adapt the mesh between cycles, which 3D does not do yet (no 3D coarsening)");
+  core3d::TetMesh& m = mesh.tet;
+  const int tag = resolve_tag(m.tag_names(), args.get("tag"));
+  if (std::none_of(m.boundary_faces().begin(), m.boundary_faces().end(), [&](const core3d::BoundaryFace& f) { return f.tag == tag; }))
+    throw UsageError("move: no boundary face is tagged " + std::to_string(tag));
+  if (args.has("axis") && !args.has("rotate")) throw UsageError("move: --axis goes with --rotate");
+  const double k = static_cast<double>(cycles);
+  core3d::TagMotion motion;
+  if (args.has("translate")) {
+    const auto d = numbers("translate", args.get("translate"), 3);
+    motion = core3d::TagMotion::translation_by(d[0] / k, d[1] / k, d[2] / k);
+  } else if (args.has("rotate")) {
+    const double degrees = args.get_double("rotate", 0);
+    const auto c = numbers("about", args.get("about"), 3);
+    const auto a = args.has("axis") ? numbers("axis", args.get("axis"), 3) : std::vector<double>{0, 0, 1};
+    if (a[0] == 0 && a[1] == 0 && a[2] == 0) throw UsageError("move: --axis must not be the zero vector");
+    motion = core3d::TagMotion::rotation_by(degrees * M_PI / 180.0 / k, {c[0], c[1], c[2]}, {a[0], a[1], a[2]});
+  } else {
+    const std::string field = args.get("displacement");
+    const int f = m.find_field(field);
+    if (f < 0 || m.field_info(f).components < 2 || m.field_info(f).components > 3)
+      throw InputError(args.positional()[0], 0, "no vector vertex field '" + field + "' for --displacement");
+    motion = core3d::TagMotion::from_field(field);
+    motion.scale = 1.0 / k;
+  }
+  core3d::BoundaryMotion boundary;
+  boundary.set(tag, motion);
+  // A sliding wall takes the tangential part of the same motion (core3d/boundary_motion.h, rule 2).
+  for (int t : sliding_tags(args, m.tag_names(), tag)) boundary.set(t, motion.slide());
+  const MeshMotionOptions motion_options = cycle_options(args).motion;
+
+  const std::string out = args.get("out");
+  std::string report_path = args.get("report");
+  std::vector<std::pair<double, std::string>> frames;
+  const auto write_frame = [&](double time) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04zu.vtu", frames.size());
+    save_mesh(out + "/" + name, mesh, false);
+    frames.emplace_back(time, name);
+  };
+  if (!out.empty()) {
+    std::filesystem::create_directories(out);
+    if (report_path.empty()) report_path = out + "/report.json";
+    write_frame(0.0);
+  }
+  Report report;
+  report.root()["command"] = "move";
+  report.root()["scheme"] = to_string(motion_options.scheme);
+  report.set_initial(core3d::mesh_info(m));
+  if (!args.quiet())
+    std::printf("%5s %9s %8s %8s %9s %9s %9s %9s\n", "cycle", "tets", "min dih", "max dih", "sigma_min", "reached", "substeps", "refused");
+  Json per_cycle = Json::array();
+  bool failed = false;
+  for (int cycle = 1; cycle <= cycles && !failed; ++cycle) {
+    // The movement stage of this cycle, monitored against the cycle's start (core3d/mesh_motion.h).
+    core3d::MeshMover mover(m, boundary, motion_options);
+    mover.run();
+    failed = mover.failed();
+    const MeshInfo info = core3d::mesh_info(m);
+    if (!out.empty()) write_frame(cycle - 1 + mover.reached());
+    Json j = info.to_json();
+    j["cycle"] = cycle;
+    Json counts = Json::object();
+    counts["substeps"] = mover.n_substeps();
+    counts["refused"] = mover.n_attempts() - mover.n_substeps();
+    j["counts"] = counts;
+    j["sigma_min"] = mover.min_sigma();
+    j["reached"] = mover.reached();
+    per_cycle.push_back(j);
+    if (!args.quiet())
+      std::printf("%5d %9zu %8.2f %8.2f %9.3f %9.4f %9zu %9zu%s\n", cycle, info.elements, info.min_angle_deg, info.max_angle_deg, mover.min_sigma(),
+                  mover.reached(), mover.n_substeps(), mover.n_attempts() - mover.n_substeps(), failed ? "  MOVE FAILED" : "");
+  }
+  if (!frames.empty()) write_pvd(out + "/move.pvd", frames);
+  report.root()["cycles"] = per_cycle;
+  report.root()["ok"] = !failed;
+  if (failed)
+    report.root()["why"] = "the movement stage exhausted its halvings (sigma_min < limit or inversion): the mesh is the last valid state";
+  report.set_final(core3d::mesh_info(m));
+  report.write(report_path);
+  if (!args.quiet() && !out.empty()) std::cout << "wrote " << frames.size() << " frames, move.pvd and report.json to " << out << "\n";
+  if (failed) throw Incomplete("the movement stage failed in cycle " + std::to_string(per_cycle.size()) + ": the mesh is the last valid state");
 }
 
 }  // namespace
@@ -47,26 +201,30 @@ Command move_command() {
   CommandSpec spec;
   spec.name = "move";
   spec.usage =
-      "evomesh move IN OUT --tag T (--translate DX,DY | --rotate DEG --about X,Y | --displacement FIELD) [--cycles K]\n"
-      "       [--scheme jacobi|laplace|elastic] [--sliding TAGS] [--size H] [--out DIR] [--report FILE]";
+      "evomesh move IN OUT --tag T (--translate DX,DY[,DZ] | --rotate DEG --about X,Y[,Z] [--axis AX,AY,AZ] | --displacement FIELD)\n"
+      "       [--cycles K] [--scheme jacobi|laplace|elastic] [--sliding TAGS] [--size H] [--out DIR] [--report FILE]";
   spec.summary =
       "Moves the boundary tagged T (a number or a name) with the dynamic adaptation cycle (paper sections 5-8):\n"
       "the motion is split evenly over K cycles (default 1), each cycle moving the mesh (the chosen scheme under\n"
-      "the deformation monitor: sub-steps, halving, never an inverted mesh), then coarsening, swapping,\n"
-      "enriching the boundary and the interior to rho (from the boundary, or --size H). --sliding lists tags whose\n"
-      "vertices may slide along their wall. --out writes frames, a .pvd and SVGs as the demos do. Exit 3 when a\n"
-      "movement stage fails (no output mesh).";
+      "the deformation monitor: sub-steps, halving, never an inverted mesh), then, in 2D, coarsening, swapping,\n"
+      "enriching the boundary and the interior to rho (from the boundary, or --size H). 3D meshes are moved only\n"
+      "(no adaptation between cycles yet); they take three numbers for --translate and --about, and --axis\n"
+      "(default 0,0,1) for --rotate. --sliding lists tags whose vertices take the tangential part of the same\n"
+      "motion along their walls (the corners, and in 3D the lines where a sliding wall meets a fixed one, stay).\n"
+      "--out writes frames and a .pvd (and SVGs in 2D).\n"
+      "Exit 3 when a movement stage fails (no output mesh).";
   spec.options = {{"tag", true, "T  the moving boundary (tag number or name)"},
-                  {"translate", true, "DX,DY  a translation (over all the cycles)"},
-                  {"rotate", true, "DEG  a rotation in degrees, counter-clockwise, about --about"},
-                  {"about", true, "X,Y  the centre of the rotation"},
+                  {"translate", true, "DX,DY[,DZ]  a translation (over all the cycles)"},
+                  {"rotate", true, "DEG  a rotation in degrees, counter-clockwise (right-handed about --axis in 3D), about --about"},
+                  {"about", true, "X,Y[,Z]  the centre of the rotation (a point of its axis in 3D)"},
+                  {"axis", true, "AX,AY,AZ  3D: the direction of the rotation axis (default 0,0,1)"},
                   {"displacement", true, "FIELD  a vector vertex field of the mesh: each vertex's displacement"},
                   {"cycles", true, "K  cycles to split the motion over (default 1)"},
                   {"scheme", true, "jacobi|laplace|elastic  the movement scheme (default jacobi)"},
                   {"sliding", true, "TAGS  comma-separated tags whose vertices slide along their walls"},
-                  {"size", true, "H  a uniform rho instead of rho from the boundary"},
-                  {"method", true, "cpi|voronoi  point placement"},
-                  {"out", true, "DIR  write frames, a .pvd and SVGs"},
+                  {"size", true, "H  a uniform rho instead of rho from the boundary (2D)"},
+                  {"method", true, "cpi|voronoi  point placement (2D)"},
+                  {"out", true, "DIR  write frames, a .pvd and (2D) SVGs"},
                   {"report", true, "FILE  write the cycle report (JSON)"},
                   {"msh22", false, "write .msh files as Gmsh 2.2"},
                   {"reorient", false, "reverse a consistently inverted input mesh"}};
@@ -79,49 +237,11 @@ Command move_command() {
             const long cycles = args.get_int("cycles", 1);
             if (cycles < 1 || cycles > 1000) throw UsageError("move: --cycles must be between 1 and 1000");
             AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet());
-            if (mesh.dim != 2) throw UsageError("move: 3D meshes are not supported yet by this command");
             format_from_path(args.positional()[1]);
-            core2d::TriMesh& m = mesh.tri;
-            const int tag = resolve_tag(m, args.get("tag"));
-            const double k = static_cast<double>(cycles);
-            core2d::TagMotion motion;
-            if (args.has("translate")) {
-              const auto d = numbers("translate", args.get("translate"), 2);
-              motion = core2d::TagMotion::translation_by(d[0] / k, d[1] / k);
-            } else if (args.has("rotate")) {
-              const double degrees = args.get_double("rotate", 0);
-              const auto c = numbers("about", args.get("about"), 2);
-              motion = core2d::TagMotion::rotation_by(degrees * M_PI / 180.0 / k, core2d::Vec3(c[0], c[1], 0));
-            } else {
-              const std::string field = args.get("displacement");
-              const int f = m.find_field(field);
-              if (f < 0 || m.field_info(f).components < 2)
-                throw InputError(args.positional()[0], 0, "no vector vertex field '" + field + "' for --displacement");
-              motion = core2d::TagMotion::from_field(field);
-              motion.scale = 1.0 / k;
-            }
-            core2d::BoundaryMotion boundary;
-            boundary.set(tag, motion);
-            if (args.has("sliding")) {
-              std::string list = args.get("sliding");
-              std::size_t start = 0;
-              while (start <= list.size()) {
-                const std::size_t comma = list.find(',', start);
-                const int t = resolve_tag(m, list.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-                if (t == tag) throw UsageError("move: the moving tag cannot also be sliding");
-                boundary.set(t, core2d::TagMotion::fixed().slide());
-                if (comma == std::string::npos) break;
-                start = comma + 1;
-              }
-            }
-            core2d::DynamicCycleOptions options = cycle_options(args);
-            if (args.has("size")) {
-              const double h = args.get_double("size", 0);
-              if (!(h > 0)) throw UsageError("move: --size must be positive");
-              core2d::set_uniform_density(m, h);
-              options.rho_from_boundary = false;
-            }
-            run_cycles(m, boundary, static_cast<int>(cycles), options, "move", args.get("out"), args.get("report"), args);
+            if (mesh.dim == 2)
+              move_2d(args, mesh, static_cast<int>(cycles));
+            else
+              move_3d(args, mesh, static_cast<int>(cycles));
             save_mesh(args.positional()[1], mesh, args.has("msh22"));
             return 0;
           }};

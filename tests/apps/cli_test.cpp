@@ -902,3 +902,220 @@ TEST_CASE("demo runs", "[apps][cli]") {
   CHECK(j.num("dim") == 2);
   CHECK(box.files().empty());
 }
+
+// ---- move in 3D ----------------------------------------------------------------------------------
+
+namespace {
+
+using Point = std::array<double, 3>;
+
+/// The unit cube of n^3 Kuhn cells (six tetrahedra each) without the cells [lo, hi)^3, as Gmsh 2.2:
+/// boundary triangles tagged 1 x0 (x = 0), 2 x1 (x = 1), 3 walls (the other four sides), 4 body (the
+/// hole), tetrahedra 10. `nodes` gets the coordinates by node (0-based), `node_tags` a bit per tag
+/// of the triangles each node lies on (bit t for tag t).
+std::string cube_with_hole_msh(int n, int lo, int hi, std::vector<Point>& nodes, std::vector<int>& node_tags) {
+  const auto lattice = [&](int i, int j, int k) { return (k * (n + 1) + j) * (n + 1) + i; };
+  std::vector<Point> points;
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) points.push_back({static_cast<double>(i) / n, static_cast<double>(j) / n, static_cast<double>(k) / n});
+  const auto det = [&](const std::array<int, 4>& v) {
+    const Point& a = points[static_cast<std::size_t>(v[0])];
+    double e[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) e[r][c] = points[static_cast<std::size_t>(v[static_cast<std::size_t>(r + 1)])][static_cast<std::size_t>(c)] - a[static_cast<std::size_t>(c)];
+    return e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) - e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+           e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+  };
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  std::vector<std::array<int, 4>> tets;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        if (lo <= i && i < hi && lo <= j && j < hi && lo <= k && k < hi) continue;
+        for (const auto& p : perms) {
+          int c[3] = {i, j, k};
+          std::array<int, 4> v{};
+          v[0] = lattice(c[0], c[1], c[2]);
+          for (int s = 0; s < 3; ++s) {
+            ++c[p[s]];
+            v[static_cast<std::size_t>(s + 1)] = lattice(c[0], c[1], c[2]);
+          }
+          if (det(v) < 0) std::swap(v[2], v[3]);
+          tets.push_back(v);
+        }
+      }
+  const int faces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};  // outward
+  std::map<std::array<int, 3>, int> face_count;
+  for (const auto& t : tets)
+    for (const auto& f : faces) {
+      std::array<int, 3> key = {t[static_cast<std::size_t>(f[0])], t[static_cast<std::size_t>(f[1])], t[static_cast<std::size_t>(f[2])]};
+      std::sort(key.begin(), key.end());
+      ++face_count[key];
+    }
+  std::vector<int> used(points.size(), 0);
+  for (const auto& t : tets)
+    for (int v : t) used[static_cast<std::size_t>(v)] = 1;
+  std::vector<int> id(points.size(), 0);
+  nodes.clear();
+  for (std::size_t p = 0; p < points.size(); ++p)
+    if (used[p]) {
+      id[p] = static_cast<int>(nodes.size()) + 1;
+      nodes.push_back(points[p]);
+    }
+  node_tags.assign(nodes.size(), 0);
+  std::vector<std::string> elements;
+  for (const auto& t : tets)
+    for (const auto& f : faces) {
+      const std::array<int, 3> tri = {t[static_cast<std::size_t>(f[0])], t[static_cast<std::size_t>(f[1])], t[static_cast<std::size_t>(f[2])]};
+      std::array<int, 3> key = tri;
+      std::sort(key.begin(), key.end());
+      if (face_count[key] != 1) continue;
+      const auto all = [&](int axis, double value) {
+        return std::all_of(tri.begin(), tri.end(), [&](int v) { return points[static_cast<std::size_t>(v)][static_cast<std::size_t>(axis)] == value; });
+      };
+      const int tag = all(0, 0.0) ? 1 : all(0, 1.0) ? 2 : (all(1, 0.0) || all(1, 1.0) || all(2, 0.0) || all(2, 1.0)) ? 3 : 4;
+      for (int v : tri) node_tags[static_cast<std::size_t>(id[static_cast<std::size_t>(v)] - 1)] |= 1 << tag;
+      elements.push_back("2 2 " + std::to_string(tag) + " 1 " + std::to_string(id[static_cast<std::size_t>(tri[0])]) + " " +
+                         std::to_string(id[static_cast<std::size_t>(tri[1])]) + " " + std::to_string(id[static_cast<std::size_t>(tri[2])]));
+    }
+  for (const auto& t : tets) {
+    std::string e = "4 2 10 1";
+    for (int v : t) e += " " + std::to_string(id[static_cast<std::size_t>(v)]);
+    elements.push_back(e);
+  }
+  std::string s = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$PhysicalNames\n5\n2 1 \"x0\"\n2 2 \"x1\"\n2 3 \"walls\"\n2 4 \"body\"\n3 10 \"solid\"\n"
+                  "$EndPhysicalNames\n$Nodes\n" + std::to_string(nodes.size()) + "\n";
+  for (std::size_t v = 0; v < nodes.size(); ++v)
+    s += std::to_string(v + 1) + " " + number(nodes[v][0]) + " " + number(nodes[v][1]) + " " + number(nodes[v][2]) + "\n";
+  s += "$EndNodes\n$Elements\n" + std::to_string(elements.size()) + "\n";
+  for (std::size_t e = 0; e < elements.size(); ++e) s += std::to_string(e + 1) + " " + elements[e] + "\n";
+  return s + "$EndElements\n";
+}
+
+/// The node coordinates of a Gmsh 2.2 file, in file order.
+std::vector<Point> msh22_nodes(const std::string& text) {
+  std::istringstream in(text.substr(text.find("$Nodes\n") + 7));
+  std::size_t count = 0;
+  in >> count;
+  std::vector<Point> nodes(count);
+  for (Point& p : nodes) {
+    long id = 0;
+    in >> id >> p[0] >> p[1] >> p[2];
+  }
+  return nodes;
+}
+
+}  // namespace
+
+TEST_CASE("move in 3D: translation, rotation, sliding walls, exit 3 past the wall, bad usage", "[apps][cli]") {
+  Sandbox box;
+  std::vector<Point> nodes;
+  std::vector<int> node_tags;
+  const std::string mesh = box.write("cube.msh", cube_with_hole_msh(6, 2, 4, nodes, node_tags));  // hole [1/3, 2/3]^3
+  const auto on = [&](std::size_t v, int tag) { return (node_tags[v] & (1 << tag)) != 0; };
+
+  SECTION("the body translated: its nodes exactly, the walls fixed, the mesh valid, the report") {
+    const RunResult r = box.run({"move", mesh, "moved.msh", "--msh22", "--tag", "body", "--translate", "0.05,0.02,0", "--scheme", "laplace",
+                                 "--report", "report.json", "--quiet"});
+    INFO(r);
+    REQUIRE(r.status == 0);
+    CHECK(r.out.empty());
+    const std::vector<Point> moved = msh22_nodes(box.read("moved.msh"));
+    REQUIRE(moved.size() == nodes.size());
+    std::size_t n_body = 0;
+    for (std::size_t v = 0; v < nodes.size(); ++v) {
+      if (on(v, 4)) {
+        CHECK(moved[v] == Point{nodes[v][0] + 0.05, nodes[v][1] + 0.02, nodes[v][2] + 0.0});
+        ++n_body;
+      } else if (node_tags[v] != 0) {
+        CHECK(moved[v] == nodes[v]);
+      }
+    }
+    CHECK(n_body == 26);
+    const JsonValue info = info_json(box, "moved.msh");
+    CHECK(info.at("valid").boolean);
+    CHECK(info.num("dim") == 3);
+    CHECK(info.num("elements") == 1248);
+    const JsonValue report = parse_json(box.read("report.json"));
+    CHECK(report.at("ok").boolean);
+    const JsonValue& cycle = report.at("cycles").items.at(0);
+    CHECK(cycle.num("reached") == 1.0);
+    CHECK(cycle.num("sigma_min") >= 0.1);
+    CHECK(cycle.at("counts").num("substeps") >= 1);
+  }
+
+  SECTION("the body turned about an axis over 3 cycles, with frames") {
+    const RunResult r = box.run({"move", mesh, "turned.msh", "--msh22", "--tag", "4", "--rotate", "10", "--about", "0.5,0.5,0.5", "--axis", "1,1,1",
+                                 "--cycles", "3", "--out", "frames"});
+    INFO(r);
+    REQUIRE(r.status == 0);
+    CHECK(contains(r.out, "wrote 4 frames"));
+    for (const char* file : {"frame_0000.vtu", "frame_0003.vtu", "move.pvd", "report.json"}) CHECK(box.exists(std::string("frames/") + file));
+    const std::vector<Point> turned = msh22_nodes(box.read("turned.msh"));
+    REQUIRE(turned.size() == nodes.size());
+    const double a = 10.0 * M_PI / 180.0, c = std::cos(a), s = std::sin(a), k = 1.0 / std::sqrt(3.0);
+    for (std::size_t v = 0; v < nodes.size(); ++v) {
+      if (!on(v, 4)) continue;
+      // Rodrigues about (1, 1, 1) / sqrt 3 through the centre.
+      const Point x = {nodes[v][0] - 0.5, nodes[v][1] - 0.5, nodes[v][2] - 0.5};
+      const double along = k * (x[0] + x[1] + x[2]);
+      const Point cross = {k * (x[2] - x[1]), k * (x[0] - x[2]), k * (x[1] - x[0])};
+      for (std::size_t i = 0; i < 3; ++i)
+        CHECK(turned[v][i] == Approx(0.5 + c * x[i] + s * cross[i] + (1 - c) * along * k).margin(1e-12));
+    }
+    CHECK(info_json(box, "turned.msh").at("valid").boolean);
+  }
+
+  SECTION("sliding walls keep the tangential part of the motion, exactly on their planes") {
+    const RunResult r = box.run({"move", mesh, "slid.msh", "--msh22", "--tag", "body", "--translate", "0.05,0.02,0.01", "--sliding", "walls", "--quiet"});
+    INFO(r);
+    REQUIRE(r.status == 0);
+    const std::vector<Point> slid = msh22_nodes(box.read("slid.msh"));
+    std::size_t n_sliding = 0;
+    for (std::size_t v = 0; v < nodes.size(); ++v) {
+      const Point& p = nodes[v];
+      if (!on(v, 3) || on(v, 1) || on(v, 2)) continue;  // where the walls meet x0 and x1 (fixed) they stay
+      const bool y_wall = p[1] == 0.0 || p[1] == 1.0, z_wall = p[2] == 0.0 || p[2] == 1.0;
+      const Point expected = {p[0] + 0.05, y_wall ? p[1] : p[1] + 0.02, z_wall ? p[2] : p[2] + 0.01};
+      CHECK(slid[v] == expected);
+      ++n_sliding;
+    }
+    CHECK(n_sliding == 5 * 24);  // the lattice points of the four walls with 0 < x < 1: 5 rings of 24
+  }
+
+  SECTION("pushed through the outer wall: exit 3, no output mesh, the report says why") {
+    const RunResult r = box.run({"move", mesh, "far.msh", "--tag", "body", "--translate", "0.5,0,0", "--report", "report.json"});
+    INFO(r);
+    CHECK(r.status == 3);
+    CHECK(contains(r.err, "movement stage failed"));
+    CHECK_FALSE(box.exists("far.msh"));
+    const JsonValue report = parse_json(box.read("report.json"));
+    CHECK_FALSE(report.at("ok").boolean);
+    const double reached = report.at("cycles").items.at(0).num("reached");
+    CHECK(reached > 0.0);
+    CHECK(reached < 2.0 / 3.0);  // the gap is 1/3 of the push
+  }
+
+  SECTION("bad usage exits 2 and writes nothing") {
+    const std::vector<std::vector<std::string>> cases = {
+        {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0"},
+        {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--axis", "0,0,1"},
+        {"move", mesh, "x.msh", "--tag", "body", "--rotate", "5", "--about", "0,0,0", "--axis", "0,0,0"},
+        {"move", mesh, "x.msh", "--tag", "body", "--rotate", "5", "--about", "0,0"},
+        {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--size", "0.1"},
+        {"move", mesh, "x.msh", "--tag", "nosuchtag", "--translate", "0.1,0,0"},
+        {"move", mesh, "x.msh", "--tag", "7", "--translate", "0.1,0,0"},
+        {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--sliding", "body"},
+    };
+    for (const auto& args : cases) {
+      const RunResult r = box.run(args);
+      std::string line;
+      for (const std::string& a : args) line += " " + a;
+      INFO("evomesh" << line << "\n" << r);
+      CHECK(r.status == 2);
+      CHECK(!r.err.empty());
+      CHECK(box.files() == std::vector<std::string>{"cube.msh"});
+    }
+  }
+}
