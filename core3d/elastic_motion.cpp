@@ -82,7 +82,7 @@ ElasticMotion::ElasticMotion(const TetMesh& mesh, const ElasticMotionOptions& op
       column_start[3 * r + static_cast<std::size_t>(a) + 1] = static_cast<int>(position);
     }
   }
-  s.solver.set_pattern(3 * n, column_start, row_index, options.solver, options.tolerance, options.max_iterations);
+  s.solver.set_pattern(3 * n, column_start, row_index, resolved_solver(options.solver), options.tolerance, options.max_iterations);
   s.dirichlet_block.assign(9 * t.dirichlet_vertex.size(), 0.0);
   s.rhs.assign(3 * n, 0.0);
   s.x.assign(3 * n, 0.0);
@@ -112,7 +112,7 @@ LinearMotionReport ElasticMotion::solve(std::vector<Point3>& displacement) {
   EVOMESH_ASSERT(displacement.size() == t.n_vertices);
   LinearMotionReport report;
   report.n_unknowns = 3 * t.n_unknowns();
-  report.solver = s.options.solver == MotionLinearSolver::Auto ? MotionLinearSolver::SparseCholesky : s.options.solver;
+  report.solver = resolved_solver(s.options.solver);
   if (t.n_unknowns() == 0) return report;
   for (std::size_t r = 0; r < t.n_unknowns(); ++r) {
     double b[3] = {0.0, 0.0, 0.0};

@@ -21,8 +21,9 @@
 //  vertices are eliminated. With constant coefficients (tau = 1) an affine displacement has constant
 //  strain and stress, and its discrete forces cancel at every interior vertex: it is reproduced
 //  exactly (tested to round-off). The matrix is symmetric positive definite (mu > 0 and a Dirichlet
-//  boundary); it is solved with the shared SparseMotionSolver, factorised once per geometry and
-//  reused by every re-attempt of the movement stage.
+//  boundary); it is solved with the shared SparseMotionSolver (by default CG with incomplete Cholesky,
+//  warm-started: laplace_motion.h has the measurements), prepared once per geometry and reused by
+//  every re-attempt of the movement stage.
 #pragma once
 
 #include "core2d/common/motion_common.h"

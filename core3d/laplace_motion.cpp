@@ -159,6 +159,10 @@ std::vector<double> element_diffusivity(const TetMesh& mesh) {
   return tau;
 }
 
+MotionLinearSolver resolved_solver(MotionLinearSolver solver) {
+  return solver == MotionLinearSolver::Auto ? MotionLinearSolver::ConjugateGradientIncompleteCholesky : solver;
+}
+
 // --- the Laplace scheme ------------------------------------------------------------------------------
 
 struct LaplaceMotion::Impl {
@@ -213,7 +217,7 @@ LaplaceMotion::LaplaceMotion(const TetMesh& mesh, const LaplaceMotionOptions& op
   Impl& s = *impl_;
   s.options = options;
   s.topology = build_motion_topology(mesh);
-  s.solver.set_pattern(s.topology.n_unknowns(), s.topology.coupled_start, s.topology.coupled_unknown, options.solver,
+  s.solver.set_pattern(s.topology.n_unknowns(), s.topology.coupled_start, s.topology.coupled_unknown, resolved_solver(options.solver),
                        options.tolerance, options.max_iterations);
   s.dirichlet_value.assign(s.topology.dirichlet_vertex.size(), 0.0);
   s.rhs.assign(s.topology.n_unknowns(), 0.0);
@@ -243,7 +247,7 @@ LinearMotionReport LaplaceMotion::solve(std::vector<Point3>& displacement) {
   EVOMESH_ASSERT(displacement.size() == t.n_vertices);
   LinearMotionReport report;
   report.n_unknowns = t.n_unknowns();
-  report.solver = s.options.solver == MotionLinearSolver::Auto ? MotionLinearSolver::SparseCholesky : s.options.solver;
+  report.solver = resolved_solver(s.options.solver);
   if (t.n_unknowns() == 0) return report;
   // With tau = 1 the coefficients do not depend on the moved mesh: one solve is the answer.
   const int iterations = s.options.variable_diffusivity ? s.options.iterations : 1;

@@ -13,9 +13,11 @@
 // The discretisation: P1 finite elements on the current mesh
 //        K_ij = sum over the tetrahedra e containing i and j of  tau_e |e| grad(lambda_i) . grad(lambda_j)
 //  with lambda_i the barycentric functions (constant gradients per tetrahedron). Linear functions are
-//  exact solutions of the discrete equations (every row of K sums to zero and K annihilates linear
-//  fields element by element), so with tau = 1 an affine boundary displacement is reproduced exactly
-//  inside, to round-off (section 6: inaccuracy there leads to premature breakdown). The Dirichlet rows
+//  exact solutions of the discrete equations: for an affine u, row i of K u is the sum over the star
+//  of i of tau |e| grad(lambda_i) . grad(u), and with tau constant that is grad(u) dotted with the
+//  integral of grad(lambda_i) over the star, which vanishes at an interior vertex. So with tau = 1 an
+//  affine boundary displacement is reproduced exactly inside, to round-off (section 6: inaccuracy
+//  there leads to premature breakdown). The Dirichlet rows
 //  are eliminated: K_II u_I = -K_IB u_B, symmetric positive definite, one matrix and three
 //  right-hand sides.
 //
@@ -31,10 +33,19 @@
 //    written.
 //  - A scheme object is built once per movement stage from the connectivity (which does not change
 //    while the mesh moves), `update_geometry` recomputes the coefficients on the current points
-//    (after every accepted sub-step), and `solve` may be called many times on one geometry: the
-//    direct solver reuses its factorisation, so a halved re-attempt costs triangular solves only.
-//  - The linear solver is the one 2D uses (core2d/common/sparse_motion_solver.h): SimplicialLDLT with
-//    AMD ordering by default, CG with incomplete Cholesky or diagonal preconditioning on request.
+//    (after every accepted sub-step), and `solve` may be called many times on one geometry (the
+//    preconditioner or factorisation is kept; CG starts from the previous displacement).
+//  - The linear solver is the one 2D uses (core2d/common/sparse_motion_solver.h), but Auto means CG
+//    with incomplete Cholesky, warm-started, to the relative residual `tolerance` (1e-10): in 3D the
+//    Cholesky factor fills in far more than in 2D. Measured on Kuhn boxes (Release, 2 shared cores):
+//        n^3 cells, tets / vertices    Laplace (setup + first solve)         elasticity
+//        20^3,  48,000 /  9,261        LDLT 0.94 + 0.03 s, CG-IC 0.13 + 0.07   LDLT 25.4 + 0.09 s, CG-IC 0.59 + 0.20
+//        32^3, 196,608 / 35,937        LDLT 34.0 + 0.32 s, CG-IC 0.44 + 0.44   CG-IC 2.6 + 1.3 (62 iterations)
+//        40^3, 384,000 / 68,921        CG-IC 0.91 + 0.93 (74 iterations)     CG-IC 2.9 + 1.8 (80 iterations)
+//    (diagonal CG: setup cheaper, about twice the iterations). SparseCholesky stays available: it is
+//    exact to round-off (the tests of affine reproduction use it) and cheap to re-solve once factorised.
+//  - Jacobi (jacobi_motion.h) on the same boxes: construction 0.09 s and 0.46 s, 500 sweeps 0.10 s and
+//    0.69 s (20^3, 32^3).
 #pragma once
 
 #include "core2d/common/motion_common.h"
@@ -96,6 +107,10 @@ void element_diffusivity(const MotionTopology& topology, const std::vector<Point
 
 /// eq (5) for every tetrahedron of the mesh, indexed by slot (0 for deleted slots).
 std::vector<double> element_diffusivity(const TetMesh& mesh);
+
+/// The solver the 3D schemes use for `solver`: Auto is ConjugateGradientIncompleteCholesky (see the
+/// header essay), any other choice is itself.
+MotionLinearSolver resolved_solver(MotionLinearSolver solver);
 
 // --- the Laplace scheme --------------------------------------------------------------------------
 

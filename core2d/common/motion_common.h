@@ -24,10 +24,11 @@ enum class MotionScheme {
 
 const char* to_string(MotionScheme scheme);
 
-/// The sparse linear solver of the Laplace and elastic schemes (core2d/laplace_motion.h has the
-/// measurements behind the default).
+/// The sparse linear solver of the Laplace and elastic schemes (core2d/laplace_motion.h and
+/// core3d/laplace_motion.h have the measurements behind the defaults).
 enum class MotionLinearSolver {
-  Auto,                                 // SparseCholesky (the fastest measured in 2D)
+  Auto,                                 // 2D: SparseCholesky; 3D: ConjugateGradientIncompleteCholesky
+                                        // (the fastest measured in each: 3D Cholesky fills in far more)
   SparseCholesky,                       // SimplicialLDLT, AMD ordering, analysed once per stage
   ConjugateGradientIncompleteCholesky,  // CG with Eigen's IncompleteCholesky, warm-started
   ConjugateGradientDiagonal,            // CG with the diagonal preconditioner, warm-started

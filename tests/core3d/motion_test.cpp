@@ -1,13 +1,16 @@
 // 3D mesh movement (paper sections 6 and 8): the prescribed boundary displacement, the Jacobi,
 // Laplace and elastic schemes on tetrahedra, and the movement stage with its deformation monitor.
+#include "core2d/common/element_quality.h"
 #include "core2d/common/error.h"
 #include "core2d/common/predicates.h"
 #include "core3d/boundary_motion.h"
 #include "core3d/boundary_surface.h"
 #include "core3d/box_mesh.h"
 #include "core3d/check.h"
+#include "core3d/edge_swap.h"
 #include "core3d/elastic_motion.h"
 #include "core3d/enrichment.h"
+#include "core3d/face_swap.h"
 #include "core3d/jacobi_motion.h"
 #include "core3d/laplace_motion.h"
 #include "core3d/length_density.h"
@@ -266,6 +269,7 @@ TEST_CASE("3D Laplace with tau = 1 reproduces an affine displacement exactly (P1
   for (const TetMesh* mesh : {static_cast<const TetMesh*>(&grid), &refined, &holed}) {
     LaplaceMotionOptions options;
     options.variable_diffusivity = false;
+    options.solver = MotionLinearSolver::SparseCholesky;  // exact to round-off (Auto is CG in 3D)
     std::vector<Point3> d = affine_boundary_data(*mesh);
     const LinearMotionReport report = solve_laplace_motion(*mesh, d, options);
     CHECK(report.converged);
@@ -283,6 +287,15 @@ TEST_CASE("3D Laplace with tau = 1 reproduces an affine displacement exactly (P1
       CHECK(r.cg_iterations > 0);
       CHECK(max_interior_error(*mesh, dc) < 1e-10);
     }
+    // The default in 3D: CG with incomplete Cholesky to a relative residual of 1e-10.
+    std::vector<Point3> da = affine_boundary_data(*mesh);
+    LaplaceMotionOptions by_default;
+    by_default.variable_diffusivity = false;
+    const LinearMotionReport r = solve_laplace_motion(*mesh, da, by_default);
+    CHECK(r.solver == MotionLinearSolver::ConjugateGradientIncompleteCholesky);
+    CHECK(r.converged);
+    CHECK(r.residual <= 1e-10);
+    CHECK(max_interior_error(*mesh, da) < 1e-8);
   }
   // With eq (5) on the jiggled grid tau varies: the affine field is no longer the discrete solution,
   // but the iterated scheme (tau on the moved mesh) still gives a valid mesh.
@@ -308,6 +321,7 @@ TEST_CASE("3D elasticity with constant coefficients reproduces an affine displac
       ElasticMotionOptions options;
       options.poisson_ratio = nu;
       options.variable_diffusivity = false;
+      options.solver = MotionLinearSolver::SparseCholesky;
       std::vector<Point3> d = affine_boundary_data(*mesh);
       const LinearMotionReport report = solve_elastic_motion(*mesh, d, options);
       CHECK(report.converged);
@@ -810,27 +824,54 @@ TEST_CASE("3D rotation of an inner body about an axis", "[core3d][motion]") {
   }
 }
 
-TEST_CASE("3D movement stage skips deleted tetrahedron slots (an enriched mesh before compaction)", "[core3d][motion]") {
+TEST_CASE("3D movement stage skips deleted tetrahedron slots (a mesh before compaction)", "[core3d][motion]") {
   FloatingPointTrap trap;
-  const TetMesh refined = refined_box();
-  REQUIRE(refined.n_tets() < refined.n_tet_slots());
-  for (MotionScheme scheme : kSchemes) {
-    INFO(to_string(scheme));
-    TetMesh mesh = refined;
-    BoundaryMotion motion;
-    motion.set(1, TagMotion::translation_by(0.05, 0.02, -0.03));
-    MeshMotionOptions options;
-    options.scheme = scheme;
-    MeshMover mover(mesh, motion, options);
-    CHECK(mover.run());
-    require_ok(mesh);
-    REQUIRE(mover.sigma_min().size() == mesh.n_tet_slots());
-    for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t) {
-      const double s = mover.sigma_min()[static_cast<std::size_t>(t)];
-      if (mesh.is_deleted(t))
-        CHECK(s == 1.0);
-      else
-        CHECK(s >= 0.1);
+  // A 2-3 face swap and the 3-2 swap back give the same tetrahedra and one free slot.
+  TetMesh mesh = make_box_mesh(BoxOptions{0, 0, 0, 1, 1, 1, 4, 4, 4});
+  jiggle_interior(mesh, 0.25, 0.2, 13);  // the Kuhn box itself has no convex pair: d-e meets an edge
+  bool freed = false;
+  for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()) && !freed; ++t)
+    for (int i = 0; i < 4 && !freed; ++i) {
+      if (can_swap_23(mesh, t, i) != Refusal::Applied) continue;
+      const int n = mesh.neighbours(t)[static_cast<std::size_t>(i)];
+      const int d = mesh.tet(t)[static_cast<std::size_t>(i)];
+      int e = -1;
+      for (int v : mesh.tet(n))
+        if (std::find(mesh.tet(t).begin(), mesh.tet(t).end(), v) == mesh.tet(t).end()) e = v;
+      const int created = swap_23(mesh, t, i)[0];
+      for (int k = 0; k < 6 && !freed; ++k) {
+        const int a = mesh.tet(created)[static_cast<std::size_t>(tet_edge_vertices[k][0])];
+        const int b = mesh.tet(created)[static_cast<std::size_t>(tet_edge_vertices[k][1])];
+        if (!((a == d && b == e) || (a == e && b == d))) continue;
+        REQUIRE(can_swap_32(mesh, created, k) == Refusal::Applied);
+        swap_32(mesh, created, k);
+        freed = true;
+      }
+    }
+  REQUIRE(freed);
+  require_ok(mesh);
+  REQUIRE(mesh.n_tets() + 1 == mesh.n_tet_slots());
+  const TetMesh holey = mesh;
+  for (const TetMesh* start : {&holey, static_cast<const TetMesh*>(nullptr)}) {
+    const TetMesh base = start != nullptr ? *start : refined_box();  // the Enricher's mesh, free slots or not
+    for (MotionScheme scheme : kSchemes) {
+      INFO(to_string(scheme));
+      TetMesh moved = base;
+      BoundaryMotion motion;
+      motion.set(1, TagMotion::translation_by(0.05, 0.02, -0.03));
+      MeshMotionOptions options;
+      options.scheme = scheme;
+      MeshMover mover(moved, motion, options);
+      CHECK(mover.run());
+      require_ok(moved);
+      REQUIRE(mover.sigma_min().size() == moved.n_tet_slots());
+      for (int t = 0; t < static_cast<int>(moved.n_tet_slots()); ++t) {
+        const double sigma = mover.sigma_min()[static_cast<std::size_t>(t)];
+        if (moved.is_deleted(t))
+          CHECK(sigma == 1.0);
+        else
+          CHECK(sigma >= 0.1);
+      }
     }
   }
 }
