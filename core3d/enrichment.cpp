@@ -116,17 +116,21 @@ StepStatus Enricher::split_boundary_edge(int face, int u, int v, const Point3* t
   const int t = mesh_.boundary_face(face).tet;
   const int k = local_edge(mesh_, t, u, v);
   EVOMESH_ASSERT(k >= 0);
-  const Refusal why = can_split_edge(mesh_, t, k);
+  // Section 7: the new point on the tag's exact shape, or by Hermite interpolation (eqs 12-13).
+  const SplitPoint sp = surface_split_point(mesh_, t, k, options_.surface);
+  const Refusal why = can_split_edge(mesh_, t, k, &sp.point);
   if (why != Refusal::Applied) return refuse(OperationKind::BoundarySplit, why, mid, tried_radius, ids);
-  const int m = split_edge(mesh_, t, k, nullptr, &new_tets_);
+  const int m = split_edge(mesh_, t, k, &sp.point, &new_tets_);
   ++n_boundary_splits_;
+  ++placed_[static_cast<std::size_t>(sp.placement)];
   if (observer_) {
     OperationEvent event;
     event.kind = OperationKind::BoundarySplit;
     event.vertices = {mesh_.id(u), mesh_.id(v), mesh_.id(m), -1};
-    event.point = mid;
+    event.point = sp.point;
     event.radius = tried_radius;
     event.stage = stage_;
+    event.detail = to_string(sp.placement);
     observer_->on_operation(event);
   }
   push_around(new_tets_);
@@ -275,6 +279,21 @@ StepStatus Enricher::step() {
 void Enricher::run() {
   while (step() != StepStatus::Done) {
   }
+}
+
+SurfaceThenVolumeReport enrich_surface_then_volume(TetMesh& mesh, const BoundaryEnrichmentOptions& boundary, const EnrichmentOptions& volume,
+                                                   OperationObserver* observer) {
+  SurfaceThenVolumeReport report;
+  BoundaryEnricher surface(mesh, boundary, observer, "boundary");
+  surface.run();
+  report.boundary_splits = surface.n_splits();
+  report.boundary_passes = surface.n_passes();
+  report.density = compute_boundary_density(mesh);
+  Enricher enricher(mesh, volume, observer, "enrich");
+  enricher.run();
+  report.insertions = enricher.n_insertions();
+  report.volume_boundary_splits = enricher.n_boundary_splits();
+  return report;
 }
 
 }  // namespace evomesh::core3d

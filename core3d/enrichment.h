@@ -4,8 +4,10 @@
 // core2d/enrichment.h.
 //
 // What is refined, worst first (a priority queue keyed by how far each element is from its target):
-//   - a boundary edge longer than boundary_factor * rho (rho the mean of its two ends) is split at
-//     its chord midpoint (before any tetrahedron);
+//   - a boundary edge longer than boundary_factor * rho (rho the mean of its two ends) is split
+//     (before any tetrahedron), the new point on the true surface: on the tag's exact shape where one
+//     is set, else by Hermite interpolation (section 7, eqs 12-13: surface_split_point in
+//     core3d/boundary_enrichment.h, whose placement each event's detail names);
 //   - a tetrahedron is too large when its circumradius exceeds size_factor * rho * sqrt(6) / 4
 //     (rho sqrt(6)/4 is the circumradius of the regular tetrahedron of edge rho; rho here is the mean
 //     of its four vertices);
@@ -38,7 +40,9 @@
 #pragma once
 
 #include "core2d/common/operation_log.h"
+#include "core3d/boundary_enrichment.h"
 #include "core3d/sliver_removal.h"
+#include "core3d/length_density.h"
 #include "core3d/tet_mesh.h"
 #include "core3d/vertex_insert.h"
 
@@ -64,6 +68,7 @@ struct EnrichmentOptions {
                                   // circumcenter is refused (outside, encroaching) gets its centroid
   bool remove_slivers = true;     // run the SliverRemover when refinement is done
   SliverRemovalOptions sliver;    // its options
+  SurfacePointOptions surface;    // where a boundary split puts its point (boundary_enrichment.h)
 };
 
 class Enricher {
@@ -77,6 +82,8 @@ public:
   std::size_t n_insertions() const { return n_insertions_; }
   std::size_t n_boundary_splits() const { return n_boundary_splits_; }
   std::size_t n_refused() const { return n_refused_; }
+  /// Boundary splits whose point was placed by `placement` (surface_split_point).
+  std::size_t n_placed(SplitPlacement placement) const { return placed_[static_cast<std::size_t>(placement)]; }
   /// The sliver remover (null before sliver removal began).
   const SliverRemover* sliver_remover() const { return slivers_.get(); }
   /// The size bound of tetrahedron t: size_factor * (mean rho) * sqrt(6) / 4.
@@ -112,6 +119,24 @@ private:
   std::size_t n_insertions_ = 0;
   std::size_t n_boundary_splits_ = 0;
   std::size_t n_refused_ = 0;
+  std::array<std::size_t, 8> placed_{};
 };
+
+/// What enrich_surface_then_volume did.
+struct SurfaceThenVolumeReport {
+  std::size_t boundary_splits = 0;  // by the BoundaryEnricher
+  int boundary_passes = 0;
+  LaplaceReport density;            // the rho solve
+  std::size_t insertions = 0;       // by the volume Enricher
+  std::size_t volume_boundary_splits = 0;
+};
+
+/// Section 7 in order: the boundary surface is enriched (BoundaryEnricher with `boundary`), rho is
+/// recomputed on the boundary and spread through the volume by the Laplace solve
+/// (compute_boundary_density: it replaces any rho the mesh had), then the volume is enriched (Enricher
+/// with `volume`, sliver removal included when volume.remove_slivers). Every attempt goes to the
+/// observer (stages "boundary", "enrich", "sliver").
+SurfaceThenVolumeReport enrich_surface_then_volume(TetMesh& mesh, const BoundaryEnrichmentOptions& boundary = {},
+                                                   const EnrichmentOptions& volume = {}, OperationObserver* observer = nullptr);
 
 }  // namespace evomesh::core3d

@@ -64,6 +64,10 @@ struct OperationEvent {
   int cavity_stride = 3;
   /// The stage the attempt belongs to ("swap", "enrich", "coarsen", "move", "boundary", ...).
   const char* stage = "";
+  /// How it was done, where an operator has a choice to report (a static string, "" otherwise): a
+  /// 3D boundary split's placement ("hermite", "exact surface", "chord: would invert", ...; see
+  /// core3d/boundary_enrichment.h).
+  const char* detail = "";
 };
 
 /// What one `step()` of a resumable driver did: one elementary attempt (Applied or Refused), or
