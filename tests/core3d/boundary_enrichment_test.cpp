@@ -811,3 +811,106 @@ TEST_CASE("enrich_surface_then_volume on a sphere with its shape", "[core3d][bou
                                                 << mesh.n_tets() << " tetrahedra; " << fallbacks << " fallbacks (" << details.applied["part way: would invert"]
                                                 << " part way), " << off << " boundary vertices off the sphere");
 }
+
+namespace {
+
+// The shell between the spheres of radius 1 (tag 1, concave seen from the domain) and 2 (tag 2): the
+// icosphere of `level` on both, each prism between them cut into three tetrahedra by the diagonals
+// through the smaller vertex index of each side (consistent across prisms).
+TetMesh spherical_shell(int level) {
+  const MeshData ball = icosphere_ball_data(level);
+  const int n = static_cast<int>(ball.points.size()) - 1;  // the centre, vertex 0 of the ball, is left out
+  MeshData data;
+  data.dim = 3;
+  for (int scale : {1, 2})
+    for (int v = 1; v <= n; ++v) {
+      const Point3& x = ball.points[static_cast<std::size_t>(v)];
+      data.points.push_back({scale * x[0], scale * x[1], scale * x[2]});
+    }
+  auto add_tet = [&](std::array<int, 4> t) {
+    const auto& x = data.points;
+    if (orient3d(x[static_cast<std::size_t>(t[0])], x[static_cast<std::size_t>(t[1])], x[static_cast<std::size_t>(t[2])], x[static_cast<std::size_t>(t[3])]) !=
+        Orientation::Positive)
+      std::swap(t[0], t[1]);
+    for (int v : t) data.elements.push_back(v);
+    data.element_tags.push_back(1);
+  };
+  for (std::size_t f = 0; f < ball.n_facets(); ++f) {
+    std::array<int, 3> b = {ball.facets[3 * f] - 1, ball.facets[3 * f + 1] - 1, ball.facets[3 * f + 2] - 1};
+    for (int v : b) data.facets.push_back(v);
+    data.facet_tags.push_back(1);
+    for (int v : b) data.facets.push_back(v + n);
+    data.facet_tags.push_back(2);
+    std::sort(b.begin(), b.end());  // p < q < r; the outer copies p' q' r' keep the order
+    const int p = b[0], q = b[1], r = b[2];
+    add_tet({p, q, r, r + n});
+    add_tet({p, q, q + n, r + n});
+    add_tet({p, p + n, q + n, r + n});
+  }
+  std::vector<std::string> warnings;
+  TetMesh mesh = TetMesh::from_data(data, warnings);
+  return mesh;
+}
+
+}  // namespace
+
+TEST_CASE("a spherical shell: new points on the concave inner sphere and the outer one", "[core3d][boundary_enrichment]") {
+  evomesh_test::FloatingPointTrap trap;
+  // Without shapes the inner sphere's Hermite points bulge into the domain, towards the centre.
+  {
+    TetMesh mesh = spherical_shell(2);
+    require_valid(mesh, "shell");
+    double chord = 0, hermite = 0;
+    std::size_t n_inner = 0;
+    for (const auto& e : boundary_edges(mesh)) {
+      const Point3 &p = mesh.point(e[1]), &q = mesh.point(e[2]);
+      const double radius = radius_of(p);
+      const int t = mesh.boundary_face(e[0]).tet, k = local_edge(mesh, t, e[1], e[2]);
+      const SplitPoint sp = surface_split_point(mesh, t, k);
+      CHECK(sp.placement == SplitPlacement::Hermite);
+      chord = std::max(chord, std::abs(radius_of(midpoint(p, q)) / radius - 1));
+      hermite = std::max(hermite, std::abs(radius_of(sp.point) / radius - 1));
+      if (radius < 1.5) ++n_inner;
+    }
+    CHECK(n_inner == 480);
+    CHECK(hermite < chord / 10);
+  }
+  // With the shapes: every new boundary point on its sphere, by the BoundaryEnricher and by the
+  // volume Enricher after it.
+  TetMesh mesh = spherical_shell(2);
+  mesh.set_surface(1, SurfaceShape::sphere({0, 0, 0}, 1.0));
+  mesh.set_surface(2, SurfaceShape::sphere({0, 0, 0}, 2.0));
+  set_uniform_density(mesh, 0.3);
+  DetailCounter details;
+  BoundaryEnricher surface(mesh, {}, &details);
+  step_checked(surface, mesh, "shell");
+  CHECK(surface.n_splits() > 300);
+  CHECK(surface.n_placed(SplitPlacement::ExactSurface) == surface.n_splits());
+  auto worst_off = [](const TetMesh& m, std::size_t* off) {
+    double worst = 0;
+    *off = 0;
+    for (int v : boundary_vertices(m)) {
+      const double r = radius_of(m.point(v));
+      const double d = std::min(std::abs(r - 1), std::abs(r / 2 - 1));
+      if (d > 1e-12) ++*off;
+      else worst = std::max(worst, d);
+    }
+    return worst;
+  };
+  std::size_t off = 0;
+  CHECK(worst_off(mesh, &off) < 1e-12);
+  CHECK(off == 0);
+  compute_boundary_density(mesh);
+  EnrichmentOptions options;
+  Enricher volume(mesh, options, &details);
+  volume.run();
+  require_valid(mesh, "shell after volume enrichment");
+  const double worst = worst_off(mesh, &off);
+  const std::size_t fallbacks = volume.n_placed(SplitPlacement::PartInversion) + volume.n_placed(SplitPlacement::ChordInversion);
+  CHECK(worst < 1e-12);
+  CHECK(off <= fallbacks);
+  CHECK(fallbacks * 100 <= volume.n_boundary_splits() + 1);
+  WARN("spherical shell 1-2 at level 2: " << surface.n_splits() << " surface splits at rho 0.3, then " << volume.n_insertions() << " insertions, "
+                                          << volume.n_boundary_splits() << " boundary splits (" << fallbacks << " fallbacks); " << mesh.n_tets()
+                                          << " tetrahedra, " << off << " boundary vertices off their sphere");
+}
