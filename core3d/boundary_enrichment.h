@@ -71,6 +71,7 @@
 #include "core3d/tet_mesh.h"
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -106,6 +107,7 @@ enum class SplitPlacement {
                       // from the chord midpoint to it, the largest that does not
   ChordInversion,     // even 1/8 of the way would: the chord midpoint
 };
+constexpr std::size_t kSplitPlacements = 8;  // the number of SplitPlacement values
 
 /// "exact surface", "shape intersection", "flat", "hermite", "hermite crease", "chord: tangent too
 /// steep", "part way: would invert", "chord: would invert" (static strings, for
@@ -162,7 +164,8 @@ SplitPoint hermite_edge_point(const TetMesh& mesh, int t, int edge, const Surfac
 Point3 shape_intersection_point(const SurfaceShape& a, const SurfaceShape& b, const Point3& near, bool* ok);
 
 /// Where the new vertex goes when boundary edge k of t is split (the header essay, cases 1-4). Changes
-/// nothing; the point is always a legal split point (can_split_edge == Applied). Precondition
+/// nothing. The point is a legal split point (can_split_edge == Applied) unless even the chord
+/// midpoint is not (a tetrahedron around the edge already flat to rounding): callers check. Precondition
 /// (asserted): a boundary edge.
 SplitPoint surface_split_point(const TetMesh& mesh, int t, int edge, const SurfacePointOptions& options = {});
 
@@ -220,7 +223,7 @@ private:
   int n_passes_ = 0;
   std::size_t n_splits_ = 0;
   std::size_t n_refused_ = 0;
-  std::array<std::size_t, 8> placed_{};
+  std::array<std::size_t, kSplitPlacements> placed_{};
   std::vector<int> new_tets_;
 };
 

@@ -15,9 +15,9 @@
 // Conventions: the edge is named as in core3d/edge_swap.h by a tetrahedron t and its local edge k
 // (corners tet_edge_vertices[k]); a = corner tet_edge_vertices[k][0] of t. New tetrahedron "a-half"
 // is the old one with b replaced by m, "b-half" with a replaced by m, so each keeps the old
-// orientation when m lies on the open segment a-b; for any other m (the Hermite placement of eqs
-// 12-13, a later issue, puts m off the chord on a curved boundary) can_split_edge decides with the
-// exact orient3d that every half is Positive.
+// orientation when m lies on the open segment a-b; for any other m (surface_split_point of
+// core3d/boundary_enrichment.h puts m off the chord on a curved boundary: eqs 12-13 or an exact
+// shape) can_split_edge decides with the exact orient3d that every half is Positive.
 //
 // Attributes of m (STYLE rule 9): with s the parameter of m's projection on the segment (clamped to
 // [0, 1]; 1/2 at the chord midpoint), rho = (1 - s) rho(a) + s rho(b); Interpolate and

@@ -119,7 +119,7 @@ private:
   std::size_t n_insertions_ = 0;
   std::size_t n_boundary_splits_ = 0;
   std::size_t n_refused_ = 0;
-  std::array<std::size_t, 8> placed_{};
+  std::array<std::size_t, kSplitPlacements> placed_{};
 };
 
 /// What enrich_surface_then_volume did.
