@@ -19,12 +19,16 @@ Command demo_command() {
       "  disk-in-duct      the dynamic cycle (move, coarsen, swap, boundary, rho, enrich; sections 5-8, figs 7-11):\n"
       "                    the disk moved one diameter (0.5) to the right per cycle, 7 cycles by default\n"
       "  rotating-ellipse  an ellipse turned 90 degrees in 6 cycles inside a box\n"
+      "  sphere-in-box     the 3D cycle: a sphere (radius 0.25) moved one diameter along x per cycle through the box\n"
+      "                    [0,4] x [0,1] x [0,1], 5 cycles by default (x = 0.75 to 3.25); --size H the box's edge length\n"
+      "                    (default 0.2; the sphere's 0.4 H)\n"
       "The dynamic demos write DIR/frame_XXXX.vtu (frame 0 the initial mesh, then one per stage of every cycle),\n"
       "DIR/NAME.pvd, DIR/cycle_XX.svg and DIR/report.json, print one row per cycle, and exit 3 if a movement\n"
       "stage fails (the mesh is never left inverted).";
   spec.options = {{"json", false, "sample: print the report as JSON"},
                   {"steps", true, "N  cylinder-channel: time steps (default 20)"},
-                  {"cycles", true, "N  dynamic demos: cycles (disk-in-duct 7, rotating-ellipse 6)"},
+                  {"cycles", true, "N  dynamic demos: cycles (disk-in-duct 7, rotating-ellipse 6, sphere-in-box 5)"},
+                  {"size", true, "H  sphere-in-box: the target edge length away from the sphere (default 0.2)"},
                   {"scheme", true, "jacobi|laplace|elastic  dynamic demos: the movement scheme (default jacobi)"},
                   {"method", true, "cpi|voronoi  point placement"},
                   {"out", true, "DIR  output directory (default out/NAME)"},
@@ -38,8 +42,9 @@ Command demo_command() {
             if (name == "cylinder-channel") return run_cylinder_channel_demo(args);
             if (name == "disk-in-duct") return run_disk_in_duct_demo(args);
             if (name == "rotating-ellipse") return run_rotating_ellipse_demo(args);
+            if (name == "sphere-in-box") return run_sphere_in_box_demo(args);
             if (name != "sample")
-              throw UsageError("demo: unknown demo '" + name + "' (available: sample, cylinder-channel, disk-in-duct, rotating-ellipse)");
+              throw UsageError("demo: unknown demo '" + name + "' (available: sample, cylinder-channel, disk-in-duct, rotating-ellipse, sphere-in-box)");
             const core2d::TriMesh mesh = core2d::make_rectangle_mesh();
             const MeshInfo info = core2d::mesh_info(mesh);
             if (args.json()) std::cout << info.to_json().dump() << "\n";

@@ -48,6 +48,7 @@ core2d::DynamicCycleOptions cycle_options(const Args& args);
 void run_cycles(core2d::TriMesh& mesh, const core2d::BoundaryMotion& motion, int cycles, const core2d::DynamicCycleOptions& options,
                 const std::string& name, const std::string& out, std::string report_path, const Args& args);
 int run_rotating_ellipse_demo(const Args& args);
+int run_sphere_in_box_demo(const Args& args);
 
 /// --method cpi|voronoi (UsageError otherwise).
 core2d::PlacementMethod placement_method(const Args& args);

@@ -16,6 +16,7 @@
 #include <memory>
 #include <cstdio>
 #include <iostream>
+#include <map>
 
 namespace evomesh::app {
 
@@ -39,7 +40,7 @@ public:
     if (stage != core2d::CycleStage::Enrich) return;
     const MeshInfo info = core2d::mesh_info(mesh);
     if (!info.valid) throw InternalError(name_ + ": invalid mesh after cycle " + std::to_string(cycle) + ": " + info.problems.front());
-    infos_.push_back(info);
+    infos_[cycle] = info;  // a further round of the same cycle overwrites
     if (!frames_) return;
     core2d::SvgOptions svg;
     svg.width_px = 1400;
@@ -52,13 +53,13 @@ public:
     core2d::write_svg(frames_->path(file), mesh, svg);
   }
 
-  /// The mesh's INFO after each completed cycle.
-  const std::vector<MeshInfo>& infos() const { return infos_; }
+  /// The mesh's INFO after each completed cycle (its last round), by cycle (1-based).
+  const std::map<int, MeshInfo>& infos() const { return infos_; }
 
 private:
   FrameWriter* frames_;
   std::string name_;
-  std::vector<MeshInfo> infos_;
+  std::map<int, MeshInfo> infos_;
 };
 
 Json record_json(const core2d::CycleRecord& r, const MeshInfo& info) {
@@ -119,7 +120,8 @@ void run_cycles(core2d::TriMesh& mesh, const core2d::BoundaryMotion& motion, int
     }
   for (std::size_t k = 0; k < cycle.records().size(); ++k) {
     const core2d::CycleRecord& r = cycle.records()[k];
-    const MeshInfo info = k < listener.infos().size() ? listener.infos()[k] : core2d::mesh_info(mesh);
+    const auto found = listener.infos().find(r.cycle);
+    const MeshInfo info = found != listener.infos().end() ? found->second : core2d::mesh_info(mesh);
     per_cycle.push_back(record_json(r, info));
     if (!args.quiet())
       std::printf("%5d %9zu %8.2f %8.2f %9.3f %9zu %10zu %9zu %9zu %8.1f%%%s\n", r.cycle, info.elements, info.min_angle_deg, info.max_angle_deg,

@@ -5,3 +5,6 @@ add_test(NAME "demos: cylinder-channel follows the vortices"
 add_test(NAME "demos: disk-in-duct, 7 cycles with each scheme"
          COMMAND ${CMAKE_COMMAND} -DEVOMESH=$<TARGET_FILE:evomesh> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/disk-in-duct
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_in_duct.cmake)
+add_test(NAME "demos: sphere-in-box, 5 cycles of the 3D cycle"
+         COMMAND ${CMAKE_COMMAND} -DEVOMESH=$<TARGET_FILE:evomesh> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sphere-in-box
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_sphere_in_box.cmake)

@@ -1,0 +1,144 @@
+// The 3D dynamic demo (paper sections 5-8 in three dimensions): the sphere of `sphere-in-box` moved
+// one diameter (0.5) along x per cycle, 5 cycles by default (from x = 0.75 to 3.25 in the box of
+// length 4), with the six stages of core3d/dynamic_cycle.h and the report schema of the 2D demos
+// (dihedral angles instead of triangle angles).
+#include "apps/commands.h"
+#include "apps/demo_output.h"
+#include "apps/report.h"
+#include "core2d/common/error.h"
+#include "core3d/dynamic_cycle.h"
+#include "core3d/mesh_info.h"
+#include "core3d/tet_mesher.h"
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+
+namespace evomesh::app {
+
+namespace {
+
+MotionScheme scheme_3d(const Args& args) {
+  const std::string s = args.get("scheme", "jacobi");
+  if (s == "jacobi") return MotionScheme::Jacobi;
+  if (s == "laplace") return MotionScheme::Laplace;
+  if (s == "elastic") return MotionScheme::Elastic;
+  throw UsageError("unknown --scheme '" + s + "' (available: jacobi, laplace, elastic)");
+}
+
+// Frames after every stage; the INFO after every cycle (and the check that it is valid).
+class FrameListener3 : public core3d::CycleListener {
+public:
+  FrameListener3(FrameWriter* frames, std::string name) : frames_(frames), name_(std::move(name)) {}
+  void on_stage_end(int cycle, CycleStage stage, const core3d::TetMesh& mesh) override {
+    if (frames_) frames_->write_frame(mesh, cycle - 1 + (static_cast<double>(stage) + 1.0) / kCycleStages);
+    if (stage != CycleStage::Enrich) return;
+    const MeshInfo info = core3d::mesh_info(mesh);
+    if (!info.valid) throw InternalError(name_ + ": invalid mesh after cycle " + std::to_string(cycle) + ": " + info.problems.front());
+    infos_[cycle] = info;  // a further round of the same cycle overwrites
+  }
+  /// The INFO after each cycle's last round, by cycle (1-based).
+  const std::map<int, MeshInfo>& infos() const { return infos_; }
+
+private:
+  FrameWriter* frames_;
+  std::string name_;
+  std::map<int, MeshInfo> infos_;
+};
+
+Json record_json_3d(const CycleRecord& r, const MeshInfo& info) {
+  Json j = info.to_json();
+  j["cycle"] = r.cycle;
+  Json c = Json::object();
+  c["collapses"] = r.collapses;
+  c["swaps"] = r.swaps;
+  c["insertions"] = r.insertions;
+  c["boundary_splits"] = r.boundary_splits;
+  c["substeps"] = r.substeps;
+  c["rounds"] = r.rounds;
+  c["refused"] = r.refused;
+  j["counts"] = c;
+  j["sigma_min"] = r.sigma_min;
+  Json st = Json::object();
+  for (int s = 0; s < kCycleStages; ++s) st[to_string(static_cast<CycleStage>(s))] = r.stage_seconds[static_cast<std::size_t>(s)];
+  j["stage_seconds"] = st;
+  j["adaptation_share"] = r.adaptation_share();
+  return j;
+}
+
+}  // namespace
+
+void run_cycles_3d(core3d::TetMesh& mesh, const core3d::BoundaryMotion& motion, int cycles, const core3d::DynamicCycleOptions& options,
+                   const std::string& name, const std::string& out, std::string report_path, const Args& args, Json extra) {
+  std::unique_ptr<FrameWriter> frames = out.empty() ? nullptr : std::make_unique<FrameWriter>(out, name);
+  if (frames) {
+    frames->write_frame(mesh, 0.0);
+    if (report_path.empty()) report_path = frames->path("report.json");
+  }
+  FrameListener3 listener(frames.get(), name);
+  Report report;
+  report.root()["demo"] = name;
+  report.root()["scheme"] = to_string(options.motion.scheme);
+  for (const auto& [key, value] : extra.members()) report.root()[key] = value;
+  report.set_initial(core3d::mesh_info(mesh));
+  core3d::DynamicCycle cycle(mesh, motion, cycles, options, nullptr, &listener);
+  if (!args.quiet())
+    std::printf("%5s %10s %8s %8s %9s %9s %10s %9s %9s %9s\n", "cycle", "tetrahedra", "min dih", "max dih", "sigma_min", "substeps", "collapses",
+                "inserts", "bsplits", "adapt %");
+  cycle.run();
+  Json per_cycle = Json::array();
+  double share_sum = 0;
+  std::size_t completed = 0;
+  for (std::size_t k = 0; k < cycle.records().size(); ++k) {
+    const CycleRecord& r = cycle.records()[k];
+    if (!r.move_failed) {
+      share_sum += r.adaptation_share();
+      ++completed;
+    }
+    const auto found = listener.infos().find(r.cycle);
+    const MeshInfo info = found != listener.infos().end() ? found->second : core3d::mesh_info(mesh);
+    per_cycle.push_back(record_json_3d(r, info));
+    if (!args.quiet())
+      std::printf("%5d %10zu %8.2f %8.2f %9.3f %9zu %10zu %9zu %9zu %8.1f%%%s\n", r.cycle, info.elements, info.min_angle_deg, info.max_angle_deg,
+                  r.sigma_min, r.substeps, r.collapses, r.insertions, r.boundary_splits, 100.0 * r.adaptation_share(), r.move_failed ? "  MOVE FAILED" : "");
+  }
+  if (frames) frames->write_series();
+  report.root()["cycles"] = per_cycle;
+  report.root()["adaptation_share"] = completed > 0 ? share_sum / static_cast<double>(completed) : 0.0;
+  report.root()["ok"] = !cycle.failed();
+  if (cycle.failed()) report.root()["why"] = "the movement stage exhausted its halvings (sigma_min < limit or inversion): the mesh is the last valid state";
+  report.set_final(core3d::mesh_info(mesh));
+  for (const auto& [tag, shape] : mesh.surfaces())
+    if (shape.kind == core3d::SurfaceKind::Sphere) report.root()["sphere_center_x"] = shape.point[0];
+  report.write(report_path);
+  if (!args.quiet() && frames) std::cout << "wrote " << frames->n_frames() << " frames, " << name << ".pvd and report.json to " << out << "\n";
+  if (cycle.failed()) throw Incomplete("the movement stage failed in cycle " + std::to_string(cycle.records().size()) + ": the mesh is the last valid state");
+}
+
+int run_sphere_in_box_demo(const Args& args) {
+  const long cycles = args.get_int("cycles", 5);
+  if (cycles < 0 || cycles > 5) throw UsageError("demo sphere-in-box: --cycles must be between 0 and 5 (the sphere reaches x = 3.25)");
+  const double h = args.get_double("size", 0.2);
+  if (!(h > 0)) throw UsageError("demo sphere-in-box: --size must be positive");
+  if (args.get("method", "cpi") != "cpi") throw UsageError("demo sphere-in-box: --method voronoi is planar only");
+  // As the paper's figure 7 in 3D: the sphere finely resolved, the box coarse, rho graded by Laplace.
+  core3d::MesherOptions mesher(h, h);
+  mesher.tag_size = {{4, 0.4 * h}};
+  mesher.rho_from_boundary = true;
+  core3d::TetMesh mesh = core3d::mesh_domain(core3d::builtin_domain("sphere-in-box"), mesher);
+  core3d::BoundaryMotion motion;
+  motion.set(4, core3d::TagMotion::translation_by(0.5, 0.0, 0.0));  // one diameter per cycle
+  core3d::DynamicCycleOptions options;
+  options.motion.scheme = scheme_3d(args);
+  options.size = h;  // rho: the sphere's spacing on it, H on the walls, Laplace between (as meshed)
+  options.tag_size = mesher.tag_size;
+  Json extra = Json::object();
+  extra["size"] = h;
+  extra["sphere_size"] = 0.4 * h;
+  extra["sphere_shift_per_cycle"] = 0.5;
+  run_cycles_3d(mesh, motion, static_cast<int>(cycles), options, "sphere-in-box", args.get("out", "out/sphere-in-box"), "", args, extra);
+  return 0;
+}
+
+}  // namespace evomesh::app

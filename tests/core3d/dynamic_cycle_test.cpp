@@ -1,0 +1,130 @@
+// The 3D dynamic adaptation cycle (paper sections 5-8): the sphere of sphere-in-box moved along x.
+#include "core3d/check.h"
+#include "core3d/dynamic_cycle.h"
+#include "core3d/mesh_info.h"
+#include "core3d/mesh_motion.h"
+#include "core3d/tet_mesher.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+
+using namespace evomesh;
+using namespace evomesh::core3d;
+
+namespace {
+
+constexpr double kSize = 0.3;  // coarse, for the test's time; the demo uses 0.2
+
+TetMesh sphere_in_box(DynamicCycleOptions* cycle) {
+  MesherOptions mesher(kSize, kSize);
+  mesher.tag_size = {{4, 0.4 * kSize}};
+  mesher.rho_from_boundary = true;
+  if (cycle) {
+    cycle->size = kSize;
+    cycle->tag_size = mesher.tag_size;
+  }
+  return mesh_domain(builtin_domain("sphere-in-box"), mesher);
+}
+
+// The full validity checker after every stage; the dihedral extremes at every cycle's end.
+struct ValidatingListener : CycleListener {
+  std::size_t stages = 0;
+  double min_dihedral_at_cycle_end = 180.0, max_dihedral_at_cycle_end = 0.0;
+  std::map<int, std::size_t> tets_at_cycle_end;  // by cycle: after its last round
+  void on_stage_end(int cycle, CycleStage stage, const TetMesh& mesh) override {
+    ++stages;
+    const CheckReport r = check_mesh(mesh);
+    INFO("after stage " << to_string(stage) << ": " << r.to_string());
+    REQUIRE(r.ok());
+    if (stage == CycleStage::Enrich) {
+      const MeshInfo info = mesh_info(mesh);
+      min_dihedral_at_cycle_end = std::min(min_dihedral_at_cycle_end, info.min_angle_deg);
+      max_dihedral_at_cycle_end = std::max(max_dihedral_at_cycle_end, info.max_angle_deg);
+      tets_at_cycle_end[cycle] = info.elements;
+    }
+  }
+};
+
+// The largest distance of a tag-4 vertex from the sphere of radius 0.25 about `center`; `off` counts
+// the vertices farther than 1e-9 (split points that fell back towards the chord where the exact point
+// would have inverted a tetrahedron, core3d/boundary_enrichment.h).
+double sphere_error(const TetMesh& mesh, const Point3& center, std::size_t* off = nullptr, std::size_t* all = nullptr) {
+  double worst = 0.0;
+  std::vector<char> seen(mesh.n_vertices(), 0);
+  for (const BoundaryFace& f : mesh.boundary_faces()) {
+    if (f.tag != 4) continue;
+    for (int v : f.v) {
+      if (seen[static_cast<std::size_t>(v)]) continue;
+      seen[static_cast<std::size_t>(v)] = 1;
+      const Point3& p = mesh.point(v);
+      const double r = std::sqrt((p[0] - center[0]) * (p[0] - center[0]) + (p[1] - center[1]) * (p[1] - center[1]) + (p[2] - center[2]) * (p[2] - center[2]));
+      worst = std::max(worst, std::fabs(r - 0.25));
+      if (all) ++*all;
+      if (off && std::fabs(r - 0.25) > 1e-9) ++*off;
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("five cycles move the sphere 2.5 with every state valid and the dihedral bounds kept", "[cycle3d]") {
+  DynamicCycleOptions options;
+  TetMesh mesh = sphere_in_box(&options);
+  const MeshInfo initial = mesh_info(mesh);
+  REQUIRE(sphere_error(mesh, {0.75, 0.5, 0.5}) < 1e-12);
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::translation_by(0.5, 0.0, 0.0));
+  ValidatingListener listener;
+  DynamicCycle cycle(mesh, motion, 5, options, nullptr, &listener);
+  REQUIRE(cycle.run());
+  REQUIRE(cycle.records().size() == 5);
+  CHECK(listener.stages >= 5u * kCycleStages);
+  const MeshInfo final_info = mesh_info(mesh);
+  INFO("initial dihedrals " << initial.min_angle_deg << ".." << initial.max_angle_deg << " (" << initial.elements << " tets), final "
+                            << final_info.min_angle_deg << ".." << final_info.max_angle_deg << " (" << final_info.elements << " tets)");
+  CHECK(final_info.min_angle_deg >= initial.min_angle_deg - 3.0);
+  CHECK(listener.min_dihedral_at_cycle_end >= 5.0);
+  CHECK(listener.max_dihedral_at_cycle_end <= 170.0);
+  // The sphere moved 2.5 (its centre from x = 0.75 to 3.25); its vertices on the exact sphere to
+  // rounding (the old ones moved rigidly, the new ones placed on the moved exact shape), but for the
+  // few split points that fell back towards the chord, within the chord's sagitta.
+  CHECK(mesh.surface(4).kind == SurfaceKind::Sphere);
+  CHECK(mesh.surface(4).point[0] == Approx(3.25).margin(1e-12));
+  std::size_t off = 0, all = 0;
+  const double sagitta = (0.4 * kSize) * (0.4 * kSize) / (8 * 0.25);
+  CHECK(sphere_error(mesh, {3.25, 0.5, 0.5}, &off, &all) < 1.5 * sagitta);
+  INFO(off << " of " << all << " sphere vertices off the sphere");
+  CHECK(off * 20 <= all);
+  // The mesh neither explodes nor vanishes: after the first cycle's coarsening (the initial walls are
+  // as fine as the sphere) the count stays within a factor 2.
+  REQUIRE(listener.tets_at_cycle_end.size() == 5);
+  for (const auto& [k, n] : listener.tets_at_cycle_end) {
+    INFO("cycle " << k);
+    CHECK(n < 2 * listener.tets_at_cycle_end[1]);
+    CHECK(2 * n > listener.tets_at_cycle_end[1]);
+  }
+  for (const CycleRecord& r : cycle.records()) {
+    CHECK(!r.move_failed);
+    CHECK(r.collapses > 0);    // behind the sphere
+    CHECK(r.insertions > 0);   // ahead of it
+    CHECK(r.adaptation_share() > 0.0);
+    CHECK(r.adaptation_share() < 1.0);
+  }
+}
+
+TEST_CASE("movement alone fails early; the cycle does not", "[cycle3d]") {
+  // The whole 2.5 at once, without adaptation: the monitor exhausts its halvings long before (the
+  // previous test case runs the cycle through the same 2.5, one diameter per cycle).
+  TetMesh moved = sphere_in_box(nullptr);
+  BoundaryMotion all;
+  all.set(4, TagMotion::translation_by(2.5, 0.0, 0.0));
+  MeshMover mover(moved, all);
+  mover.run();
+  CHECK(mover.failed());
+  CHECK(mover.reached() < 0.5);
+  CHECK(mover.min_sigma() >= 0.1);
+  CHECK(check_mesh(moved).ok());
+}
