@@ -2,6 +2,7 @@
 
 #include "core2d/common/error.h"
 #include "core2d/common/predicates.h"
+#include "core3d/boundary_surface.h"
 
 #include <algorithm>
 #include <cmath>
@@ -67,6 +68,7 @@ bool VertexSmoother::collect_star(const TetMesh& mesh, int v) {
   star_local_.clear();
   link_.clear();
   boundary_link_.clear();
+  boundary_faces_.clear();
   const int seed = mesh.vertex_tet(v);
   EVOMESH_ASSERT_MSG(seed >= 0 && !mesh.is_deleted(seed), "smoothing a vertex that belongs to no tetrahedron");
   star_.push_back(seed);
@@ -93,6 +95,7 @@ bool VertexSmoother::collect_star(const TetMesh& mesh, int v) {
         continue;
       }
       const BoundaryFace& bf = mesh.boundary_face(boundary_face_of(n));
+      boundary_faces_.push_back(bf.v);
       if (boundary_link_.empty()) {
         tag = bf.tag;
         plane_[0] = mesh.point(v);
@@ -106,17 +109,51 @@ bool VertexSmoother::collect_star(const TetMesh& mesh, int v) {
         if (y != v && std::find(boundary_link_.begin(), boundary_link_.end(), y) == boundary_link_.end()) boundary_link_.push_back(y);
     }
   }
+  boundary_tag_ = tag;
   return true;
 }
 
 bool VertexSmoother::classify_boundary(const TetMesh& mesh, int v) {
   fixed_axis_ = -1;
+  curved_ = false;
   if (boundary_link_.empty()) return true;
   if (!options_.move_boundary || !tags_agree_) return false;
+  const Point3& p = mesh.point(v);
+  const SurfaceShape shape = mesh.surface(boundary_tag_);
+  if (shape.kind == SurfaceKind::Sphere || shape.kind == SurfaceKind::Cylinder) {
+    // On a curved exact shape: positions are projected onto it; each boundary face at v must keep
+    // the side it sees the reference point on (the centre, or the axis point nearest v), exactly.
+    if (!options_.move_curved_boundary || !(std::abs(surface_distance(shape, p)) <= 1e-9 * shape.radius)) return false;
+    surface_ = shape;
+    Point3 normal = sub(p, shape.point);
+    reference_ = shape.point;
+    if (shape.kind == SurfaceKind::Cylinder) {
+      const double along = dot(normal, shape.axis);
+      reference_ = moved(shape.point, shape.axis, along);
+      normal = sub(p, reference_);
+    }
+    const double length = norm(normal);
+    if (!(length > 0)) return false;
+    normal = scaled(normal, 1.0 / length);
+    // Any unit vector orthogonal to the normal, then the third of the frame.
+    const int least = std::abs(normal[0]) <= std::abs(normal[1]) ? (std::abs(normal[0]) <= std::abs(normal[2]) ? 0 : 2) : (std::abs(normal[1]) <= std::abs(normal[2]) ? 1 : 2);
+    Point3 e{0, 0, 0};
+    e[at(least)] = 1;
+    const Point3 u = cross(normal, e);
+    plane_u_ = scaled(u, 1.0 / norm(u));
+    plane_w_ = cross(normal, plane_u_);
+    face_sides_.clear();
+    for (const auto& f : boundary_faces_) {
+      const Orientation o = orient3d(mesh.point(f[0]), mesh.point(f[1]), mesh.point(f[2]), reference_);
+      if (o == Orientation::Zero) return false;
+      face_sides_.push_back(o);
+    }
+    curved_ = true;
+    return true;
+  }
   for (int y : boundary_link_) {
     if (orient3d(plane_[0], plane_[1], plane_[2], mesh.point(y)) != Orientation::Zero) return false;
   }
-  const Point3& p = mesh.point(v);
   for (int axis = 0; axis < 3 && fixed_axis_ < 0; ++axis) {
     bool same = true;
     for (int y : boundary_link_) same = same && mesh.point(y)[at(axis)] == p[at(axis)];
@@ -130,6 +167,7 @@ bool VertexSmoother::classify_boundary(const TetMesh& mesh, int v) {
 }
 
 Point3 VertexSmoother::in_plane(const Point3& p) const {
+  if (result_.on_boundary && curved_) return snap_tiny(project_to_surface(surface_, p));
   Point3 q = snap_tiny(p);
   if (result_.on_boundary && fixed_axis_ >= 0) q[at(fixed_axis_)] = plane_[0][at(fixed_axis_)];
   return q;
@@ -147,12 +185,18 @@ double VertexSmoother::worst_score(const TetMesh& mesh, const Point3& p, double 
 }
 
 bool VertexSmoother::admissible(const TetMesh& mesh, const Point3& p) const {
-  if (result_.on_boundary && fixed_axis_ < 0 && orient3d(plane_[0], plane_[1], plane_[2], p) != Orientation::Zero) return false;
+  if (result_.on_boundary && !curved_ && fixed_axis_ < 0 && orient3d(plane_[0], plane_[1], plane_[2], p) != Orientation::Zero) return false;
   for (std::size_t k = 0; k < star_.size(); ++k) {
     auto x = mesh.tet_points(star_[k]);
     x[at(star_local_[k])] = p;
     if (orient3d(x[0], x[1], x[2], x[3]) != Orientation::Positive) return false;
   }
+  if (result_.on_boundary && curved_)
+    for (std::size_t k = 0; k < boundary_faces_.size(); ++k) {
+      Point3 y[3];
+      for (int i = 0; i < 3; ++i) y[i] = boundary_faces_[k][at(i)] == result_.vertex ? p : mesh.point(boundary_faces_[k][at(i)]);
+      if (orient3d(y[0], y[1], y[2], reference_) != face_sides_[k]) return false;
+    }
   return true;
 }
 

@@ -20,11 +20,21 @@
 //
 // Boundary vertices (options.move_boundary): a vertex on the boundary moves only when all its
 // boundary faces have one tag and lie in one plane (exact orient3d == Zero for every vertex of them
-// against one of them), and then only within that plane: when the plane is a coordinate plane (every
+// against one of them) or on one curved exact shape (below), and then only within that plane: when the plane is a coordinate plane (every
 // such vertex shares one coordinate exactly) that coordinate is kept, so every position is exactly
 // coplanar; on another plane a position counts only when orient3d says it is exactly coplanar (rare
 // in doubles: such vertices are in practice refused, Quality). A vertex on an edge or corner of the
 // boundary (faces of two planes or two tags) is refused (Boundary).
+//
+// Curved boundary vertices (options.move_curved_boundary): when the one tag of the boundary faces
+// at the vertex has an exact Sphere or Cylinder shape (TetMesh::surface) and the vertex lies on it
+// (|surface_distance| <= 1e-9 radius), the vertex moves on that surface: the 8 poll directions lie in
+// the tangent plane at the start, and every position (the link centroid too) is projected onto the
+// shape (project_to_surface) before it is scored. A position counts only when, besides the star's
+// exact orientation, every boundary face at the vertex sees the shape's reference point (the sphere's
+// centre; the cylinder's axis point nearest the vertex) on the same side as before, by the exact
+// orient3d: the boundary does not fold over. The surface stays the chordal triangulation of points on
+// the exact shape, as boundary enrichment makes it (core3d/boundary_surface.h).
 //
 // Attributes (STYLE rule 9): rho and the Interpolate fields are sampled at the new position, linear
 // in the tetrahedron of the old star that holds it (barycentric coordinates); KeepSurvivor,
@@ -36,7 +46,10 @@
 #pragma once
 
 #include "core2d/common/operation_log.h"
+#include "core2d/common/predicates.h"
 #include "core3d/tet_mesh.h"
+
+#include <array>
 
 #include <cstddef>
 #include <vector>
@@ -45,6 +58,7 @@ namespace evomesh::core3d {
 
 struct SmoothingOptions {
   bool move_boundary = true;      // a vertex on one flat boundary face (one tag, one plane) moves in it
+  bool move_curved_boundary = true;  // ... and a vertex on one Sphere or Cylinder tag moves on it
   int max_iterations = 60;        // compass-search polls at most
   double initial_step = 0.2;      // the first step, times the shortest edge at the vertex
   double final_step = 1e-3;       // the search ends below this step, times the shortest edge
@@ -64,7 +78,7 @@ struct VertexSmoothing {
   Refusal refusal = Refusal::Applied;
   int vertex = -1;
   int n_star = 0;            // tetrahedra around the vertex
-  bool on_boundary = false;  // the vertex moves within its boundary plane
+  bool on_boundary = false;  // the vertex moves within its boundary plane (or on its curved shape)
   double old_quality = 0.0;  // worst dihedral score of the star at the current position
   double new_quality = 0.0;  // at `point` (== old_quality when nothing better was found)
   Point3 point{0, 0, 0};     // the best position found
@@ -101,7 +115,13 @@ private:
   bool tags_agree_ = true;       // the boundary faces at the vertex have one tag
   int fixed_axis_ = -1;          // boundary vertex on a coordinate plane: the coordinate kept
   Point3 plane_[3]{};            // boundary vertex: three points of its plane (current position first)
-  Point3 plane_u_{0, 0, 0}, plane_w_{0, 0, 0};  // orthonormal directions in it
+  Point3 plane_u_{0, 0, 0}, plane_w_{0, 0, 0};  // orthonormal directions in it (curved: the tangent plane)
+  std::vector<std::array<int, 3>> boundary_faces_;  // the boundary faces at the vertex (outward)
+  int boundary_tag_ = 0;         // their tag (when tags_agree_)
+  bool curved_ = false;          // the vertex moves on a Sphere or Cylinder (surface_)
+  SurfaceShape surface_;         // that shape
+  Point3 reference_{0, 0, 0};    // its centre, or the axis point nearest the vertex
+  std::vector<Orientation> face_sides_;  // orient3d(boundary face k, reference_) at the start
 };
 
 /// can_X / X pair over a temporary smoother (allocates; the SliverRemover keeps a VertexSmoother).
