@@ -20,9 +20,9 @@
 //
 // Boundary vertices (options.move_boundary): a vertex on the boundary moves only when all its
 // boundary faces have one tag and lie in one plane (exact orient3d == Zero for every vertex of them
-// against one of them) or on one curved exact shape (below), and then only within that plane: when the plane is a coordinate plane (every
-// such vertex shares one coordinate exactly) that coordinate is kept, so every position is exactly
-// coplanar; on another plane a position counts only when orient3d says it is exactly coplanar (rare
+// against one of them) or on one curved exact shape (below), and then only within that plane or on
+// that shape. When the plane is a coordinate plane (every such vertex shares one coordinate exactly)
+// that coordinate is kept, so every position is exactly coplanar; on another plane a position counts only when orient3d says it is exactly coplanar (rare
 // in doubles: such vertices are in practice refused, Quality). A vertex on an edge or corner of the
 // boundary (faces of two planes or two tags) is refused (Boundary).
 //
