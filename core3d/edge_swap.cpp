@@ -47,34 +47,43 @@ Swap32 plan(const TetMesh& mesh, int t, int edge) {
 }
 
 double shape_of(const TetMesh& mesh, const std::array<int, 4>& v) {
-  return tetrahedron_quality(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3])).shape;
+  return tetrahedron_shape(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
 }
 
 constexpr int kMaxRing = 32;
 
-struct Removal {
-  EdgeRemoval result;
-  std::vector<int> old_tets;
-  std::vector<std::array<int, 4>> tets;
-};
+}  // namespace
+
+EdgeRemover::EdgeRemover(const EdgeRemovalOptions& options) : options_(options) {
+  EVOMESH_ASSERT(options.max_ring >= 3 && options.min_improvement >= 0);
+}
 
 // Klincsek's dynamic programme over the triangulations of the ring polygon.
-Removal plan_removal(const TetMesh& mesh, int t, int edge, const EdgeRemovalOptions& options) {
+const EdgeRemoval& EdgeRemover::plan(const TetMesh& mesh, int t, int edge) {
   EVOMESH_ASSERT(t >= 0 && static_cast<std::size_t>(t) < mesh.n_tet_slots() && !mesh.is_deleted(t) && edge >= 0 && edge < 6);
-  Removal r;
-  std::vector<int> ring_vertices;
-  if (!edge_ring(mesh, t, edge, r.old_tets, ring_vertices)) { r.result.refusal = Refusal::Boundary; return r; }
-  const int n = static_cast<int>(r.old_tets.size());
-  r.result.n_ring = n;
-  if (n > std::min(options.max_ring, kMaxRing) || n < 3) { r.result.refusal = Refusal::Topology; return r; }
+  result_ = EdgeRemoval{};
+  new_tets_.clear();
+  t_ = t;
+  edge_ = edge;
+  t_vertices_ = mesh.tet(t);
+  if (!edge_ring(mesh, t, edge, ring_tets_, ring_vertices_)) {
+    result_.refusal = Refusal::Boundary;
+    return result_;
+  }
+  const int n = static_cast<int>(ring_tets_.size());
+  result_.n_ring = n;
+  if (n > std::min(options_.max_ring, kMaxRing) || n < 3) {
+    result_.refusal = Refusal::Topology;
+    return result_;
+  }
   const auto& tv = mesh.tet(t);
   const int a = tv[static_cast<std::size_t>(tet_edge_vertices[edge][0])];
   const int b = tv[static_cast<std::size_t>(tet_edge_vertices[edge][1])];
   double old_quality = 1e300;
-  for (int x : r.old_tets) old_quality = std::min(old_quality, shape_of(mesh, mesh.tet(x)));
-  r.result.old_quality = old_quality;
+  for (int x : ring_tets_) old_quality = std::min(old_quality, shape_of(mesh, mesh.tet(x)));
+  result_.old_quality = old_quality;
 
-  auto ring = [&](int i) { return ring_vertices[static_cast<std::size_t>(i)]; };
+  auto ring = [&](int i) { return ring_vertices_[static_cast<std::size_t>(i)]; };
   // The ring is ordered so that (a, b, r_i, r_i+1) is positive: (a, ri, rj, rk) and (b, ri, rk, rj)
   // are then the positive orders for i < j < k.
   auto upper = [&](int i, int j, int k) { return std::array<int, 4>{a, ring(i), ring(j), ring(k)}; };
@@ -88,14 +97,20 @@ Removal plan_removal(const TetMesh& mesh, int t, int edge, const EdgeRemovalOpti
       best[i][j] = -1e300;
       split[i][j] = -1;
       for (int k = i + 1; k < j; ++k) {
-        const double q = std::min({best[i][k], best[k][j], shape_of(mesh, upper(i, k, j)), shape_of(mesh, lower(i, k, j))});
+        const double bound = std::min(best[i][k], best[k][j]);
+        if (!(bound > best[i][j])) continue;  // this split cannot beat the best one so far
+        const double q = std::min({bound, shape_of(mesh, upper(i, k, j)), shape_of(mesh, lower(i, k, j))});
         if (q > best[i][j]) {
           best[i][j] = q;
           split[i][j] = k;
         }
       }
     }
-  r.result.new_quality = best[0][n - 1];
+  result_.new_quality = best[0][n - 1];
+  if (split[0][n - 1] < 0 || !(result_.new_quality > old_quality + options_.min_improvement)) {
+    result_.refusal = Refusal::Quality;
+    return result_;
+  }
   int stack[2 * kMaxRing];
   int top = 0;
   stack[top++] = 0;
@@ -104,31 +119,40 @@ Removal plan_removal(const TetMesh& mesh, int t, int edge, const EdgeRemovalOpti
     const int j = stack[--top], i = stack[--top];
     if (j - i < 2) continue;
     const int k = split[i][j];
-    r.tets.push_back(upper(i, k, j));
-    r.tets.push_back(lower(i, k, j));
+    new_tets_.push_back(upper(i, k, j));
+    new_tets_.push_back(lower(i, k, j));
     stack[top++] = i;
     stack[top++] = k;
     stack[top++] = k;
     stack[top++] = j;
   }
-  for (const auto& x : r.tets)
-    if (orient(mesh, x) != Orientation::Positive) { r.result.refusal = Refusal::Inversion; return r; }
-  if (!(r.result.new_quality > old_quality + options.min_improvement)) { r.result.refusal = Refusal::Quality; return r; }
-  return r;
+  for (const auto& x : new_tets_)
+    if (orient(mesh, x) != Orientation::Positive) {
+      result_.refusal = Refusal::Inversion;
+      return result_;
+    }
+  return result_;
 }
 
-}  // namespace
+const std::vector<int>& EdgeRemover::remove(TetMesh& mesh) {
+  EVOMESH_ASSERT_MSG(result_.refusal == Refusal::Applied && !new_tets_.empty(), "remove_edge of an edge that cannot be removed");
+  EVOMESH_ASSERT_MSG(!mesh.is_deleted(t_) && mesh.tet(t_) == t_vertices_, "remove_edge: the mesh changed since the plan");
+  for (int x : ring_tets_) EVOMESH_ASSERT_MSG(!mesh.is_deleted(x), "remove_edge: the mesh changed since the plan");
+  created_.resize(new_tets_.size());
+  mesh.replace_tets(ring_tets_.data(), static_cast<int>(ring_tets_.size()), new_tets_.data(), static_cast<int>(new_tets_.size()), created_.data());
+  result_.refusal = Refusal::Exhausted;  // a plan is performed once
+  return created_;
+}
 
 EdgeRemoval can_remove_edge(const TetMesh& mesh, int t, int edge, const EdgeRemovalOptions& options) {
-  return plan_removal(mesh, t, edge, options).result;
+  EdgeRemover remover(options);
+  return remover.plan(mesh, t, edge);
 }
 
 std::vector<int> remove_edge(TetMesh& mesh, int t, int edge, const EdgeRemovalOptions& options) {
-  const Removal r = plan_removal(mesh, t, edge, options);
-  EVOMESH_ASSERT_MSG(r.result.refusal == Refusal::Applied, "remove_edge of an edge that cannot be removed");
-  std::vector<int> created(r.tets.size());
-  mesh.replace_tets(r.old_tets.data(), static_cast<int>(r.old_tets.size()), r.tets.data(), static_cast<int>(r.tets.size()), created.data());
-  return created;
+  EdgeRemover remover(options);
+  EVOMESH_ASSERT_MSG(remover.plan(mesh, t, edge).refusal == Refusal::Applied, "remove_edge of an edge that cannot be removed");
+  return remover.remove(mesh);
 }
 
 bool edge_ring(const TetMesh& mesh, int t, int edge, std::vector<int>& ring_tets, std::vector<int>& ring_vertices) {

@@ -58,8 +58,8 @@ struct EdgeRemovalOptions {
 };
 
 /// The outcome of can_remove_edge: Applied with the qualities, or why not (Boundary: a boundary edge;
-/// Topology: a ring larger than options.max_ring; Inversion: no triangulation makes every new
-/// tetrahedron positive; Quality: the best triangulation does not raise the worst quality).
+/// Topology: a ring larger than options.max_ring; Quality: the best triangulation does not raise the
+/// worst quality; Inversion: it does, but one of its tetrahedra is not Positive by the exact orient3d).
 struct EdgeRemoval {
   Refusal refusal = Refusal::Applied;
   int n_ring = 0;            // tetrahedra around the edge
@@ -67,8 +67,33 @@ struct EdgeRemoval {
   double new_quality = 0.0;  // worst mean ratio of the best replacement (when one was found)
 };
 
-EdgeRemoval can_remove_edge(const TetMesh& mesh, int t, int edge, const EdgeRemovalOptions& options = {});
+/// Edge removal with its scratch arrays (the ring, the new tetrahedra) kept between calls: once warm,
+/// a plan and a removal allocate nothing (the SliverRemover's; can_remove_edge and remove_edge wrap
+/// a temporary one).
+class EdgeRemover {
+public:
+  explicit EdgeRemover(const EdgeRemovalOptions& options = {});
+  /// The legality check and the best triangulation of edge k of t (changes nothing).
+  const EdgeRemoval& plan(const TetMesh& mesh, int t, int edge);
+  /// Performs the last plan (precondition: it was Applied and the mesh has not changed since;
+  /// asserted) and returns the 2 (n - 2) new tetrahedra (valid until the next call). They take t's
+  /// region. A plan is performed at most once.
+  const std::vector<int>& remove(TetMesh& mesh);
+  /// The tetrahedra around the edge of the last plan, and its ring vertices (see edge_ring).
+  const std::vector<int>& ring_tets() const { return ring_tets_; }
+  const std::vector<int>& ring_vertices() const { return ring_vertices_; }
+  const EdgeRemovalOptions& options() const { return options_; }
 
+private:
+  EdgeRemovalOptions options_;
+  EdgeRemoval result_;
+  int t_ = -1, edge_ = -1;
+  std::array<int, 4> t_vertices_{};
+  std::vector<int> ring_tets_, ring_vertices_, created_;
+  std::vector<std::array<int, 4>> new_tets_;
+};
+
+EdgeRemoval can_remove_edge(const TetMesh& mesh, int t, int edge, const EdgeRemovalOptions& options = {});
 /// Removes edge k of t (precondition: can_remove_edge(...).refusal == Applied with the same options,
 /// asserted) and returns the 2 (n - 2) new tetrahedra. They take t's region.
 std::vector<int> remove_edge(TetMesh& mesh, int t, int edge, const EdgeRemovalOptions& options = {});

@@ -56,26 +56,84 @@ Point3 snap_tiny(Point3 p) {
   return p;
 }
 
+Point3 sub(const Point3& a, const Point3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Point3 cross(const Point3& a, const Point3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+double dot(const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+constexpr double kDegreesToRadians = 0.017453292519943295769236907684886;
+
+// Whether a dihedral angle of the tetrahedron lies below the angle of cosine cos_min or above the
+// angle of cosine cos_max, from the cosines alone (no trigonometry: this runs on every tetrahedron):
+// the interior dihedral angle at the edge where faces k and l meet has cosine -n_k . n_l (unit
+// outward normals). A face of zero area counts as out of bounds (its dihedral angles are 0).
+bool dihedral_out_of_bounds(const std::array<Point3, 4>& x, double cos_min, double cos_max) {
+  Point3 normal[4];
+  for (int m = 0; m < 4; ++m) {
+    const Point3& x0 = x[at(kFaceVertices[m][0])];
+    normal[m] = cross(sub(x[at(kFaceVertices[m][1])], x0), sub(x[at(kFaceVertices[m][2])], x0));
+    const double length = std::sqrt(dot(normal[m], normal[m]));
+    if (!(length > 0)) return true;
+    for (double& c : normal[m]) c /= length;
+  }
+  for (int m = 0; m < 4; ++m)
+    for (int n = m + 1; n < 4; ++n) {
+      const double cosine = -dot(normal[m], normal[n]);
+      if (cosine > cos_min || cosine < cos_max) return true;
+    }
+  return false;
+}
+
 }  // namespace
 
 bool is_sliver_candidate(const TetMesh& mesh, int t, const SliverRemovalOptions& options) {
-  const TetrahedronQuality q = quality_of(mesh, t);
-  return q.max_dihedral_deg > options.max_dihedral_deg || q.min_dihedral_deg < options.min_dihedral_deg;
+  return dihedral_out_of_bounds(mesh.tet_points(t), std::cos(options.min_dihedral_deg * kDegreesToRadians),
+                                std::cos(options.max_dihedral_deg * kDegreesToRadians));
 }
 
 SliverRemover::SliverRemover(TetMesh& mesh, const SliverRemovalOptions& options, OperationObserver* observer, const char* stage)
-    : mesh_(mesh), options_(options), observer_(observer), stage_(stage), inserter_(mesh), smoother_(options.smoothing) {
+    : mesh_(mesh),
+      options_(options),
+      observer_(observer),
+      stage_(stage),
+      cos_min_(std::cos(options.min_dihedral_deg * kDegreesToRadians)),
+      cos_max_(std::cos(options.max_dihedral_deg * kDegreesToRadians)),
+      inserter_(mesh),
+      smoother_(options.smoothing),
+      edge_remover_(options.edge_removal) {
   EVOMESH_ASSERT(options.max_attempts > 0 && options.guard_fraction >= 0);
   for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t)
     if (!mesh.is_deleted(t)) push(t);
 }
 
 void SliverRemover::push(int t) {
-  if (mesh_.is_deleted(t)) return;
+  if (mesh_.is_deleted(t) || !dihedral_out_of_bounds(mesh_.tet_points(t), cos_min_, cos_max_)) return;
   const TetrahedronQuality q = quality_of(mesh_, t);
-  if (!(q.max_dihedral_deg > options_.max_dihedral_deg || q.min_dihedral_deg < options_.min_dihedral_deg)) return;
   const double priority = std::isfinite(q.radius_ratio) ? q.radius_ratio : std::numeric_limits<double>::max();
   queue_.push(Entry{priority, t, mesh_.tet(t)});
+}
+
+// The attempt table: open addressing with linear probing on the sorted vertex set, grown (doubled)
+// at half load, so an attempt allocates nothing but the occasional growth.
+int& SliverRemover::attempt_count(const std::array<int, 4>& key) {
+  if (2 * (attempts_used_ + 1) > attempts_.size()) {
+    std::vector<AttemptSlot> old(std::max<std::size_t>(1024, 2 * attempts_.size()));
+    old.swap(attempts_);
+    attempts_used_ = 0;
+    for (const AttemptSlot& slot : old)
+      if (slot.key[0] >= 0) attempt_count(slot.key) = slot.count;
+  }
+  const std::size_t mask = attempts_.size() - 1;
+  std::uint64_t h = 0x9E3779B97F4A7C15ull;
+  for (int v : key) h = (h ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(v))) * 0xBF58476D1CE4E5B9ull;
+  for (std::size_t i = (h ^ (h >> 31)) & mask;; i = (i + 1) & mask) {
+    AttemptSlot& slot = attempts_[i];
+    if (slot.key == key) return slot.count;
+    if (slot.key[0] < 0) {
+      slot.key = key;
+      ++attempts_used_;
+      return slot.count;
+    }
+  }
 }
 
 void SliverRemover::push_all(const std::vector<int>& tets) {
@@ -275,20 +333,18 @@ StepStatus SliverRemover::attempt(int t) {
   Refusal last_refusal = Refusal::Applied;
   for (int r = 0; r < 2; ++r) {
     const int k = order[at(r)];
-    const EdgeRemoval removal = can_remove_edge(mesh_, t, k, options_.edge_removal);
+    const EdgeRemoval& removal = edge_remover_.plan(mesh_, t, k);
     if (removal.refusal != Refusal::Applied) {
       if (r == 0) last_refusal = removal.refusal;
       if (removal.refusal == Refusal::Boundary && options_.boundary_swaps && try_boundary_swap(t, k)) return StepStatus::Applied;
       continue;
     }
     ring_ids_.clear();
-    if (observer_) {
-      edge_star(mesh_, t, k, star_);
-      for (int s : star_)
+    if (observer_)
+      for (int s : edge_remover_.ring_tets())
         for (int v : mesh_.tet(s)) ring_ids_.push_back(mesh_.id(v));
-    }
     const auto ids = edge_ids(k);
-    touched_ = remove_edge(mesh_, t, k, options_.edge_removal);
+    touched_ = edge_remover_.remove(mesh_);
     ++n_edge_removals_;
     report(OperationKind::Swap, Refusal::Applied, ids, {0, 0, 0}, &ring_ids_);
     push_all(touched_);
@@ -325,8 +381,8 @@ StepStatus SliverRemover::step() {
     const Entry entry = queue_.top();
     queue_.pop();
     if (mesh_.is_deleted(entry.tet) || mesh_.tet(entry.tet) != entry.v) continue;
-    if (!is_sliver_candidate(mesh_, entry.tet, options_)) continue;
-    int& count = attempts_[sorted(entry.v)];
+    if (!dihedral_out_of_bounds(mesh_.tet_points(entry.tet), cos_min_, cos_max_)) continue;
+    int& count = attempt_count(sorted(entry.v));
     if (count >= options_.max_attempts) continue;
     ++count;
     return attempt(entry.tet);

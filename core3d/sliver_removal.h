@@ -42,7 +42,6 @@
 #include "core3d/vertex_smoothing.h"
 
 #include <cstdint>
-#include <map>
 #include <queue>
 #include <vector>
 
@@ -101,10 +100,18 @@ private:
   SliverRemovalOptions options_;
   OperationObserver* observer_;
   const char* stage_;
+  double cos_min_, cos_max_;  // cosines of min_dihedral_deg and max_dihedral_deg
   CavityInserter inserter_;
   VertexSmoother smoother_;
+  EdgeRemover edge_remover_;
   std::priority_queue<Entry> queue_;
-  std::map<std::array<int, 4>, int> attempts_;  // sorted vertex set -> attempts so far
+  struct AttemptSlot {
+    std::array<int, 4> key{-1, -1, -1, -1};  // a sorted vertex set (-1: empty slot)
+    int count = 0;                           // attempts so far
+  };
+  int& attempt_count(const std::array<int, 4>& key);
+  std::vector<AttemptSlot> attempts_;  // hash table (size a power of 2) of the attempts per vertex set
+  std::size_t attempts_used_ = 0;
   std::vector<std::int64_t> ring_ids_;
   std::vector<int> star_;
   std::vector<int> touched_;
