@@ -6,6 +6,7 @@
 #include "core2d/common/mesh_io.h"
 #include "core2d/common/predicates.h"
 #include "core3d/boundary_face_swap.h"
+#include "core3d/boundary_surface.h"
 #include "core3d/box_mesh.h"
 #include "core3d/check.h"
 #include "core3d/edge_split.h"
@@ -14,7 +15,9 @@
 #include "core3d/face_swap.h"
 #include "core3d/length_density.h"
 #include "core3d/sliver_removal.h"
+#include "core3d/solid_domain.h"
 #include "core3d/tet_mesh.h"
+#include "core3d/tet_mesher.h"
 #include "core3d/vertex_smoothing.h"
 #include "tests/support/floating_point_trap.h"
 
@@ -26,6 +29,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <set>
 #include <sstream>
 
 using namespace evomesh;
@@ -349,6 +353,38 @@ TEST_CASE("general edge removal: rings of 5 and 6 become 2(n-2) tetrahedra, larg
   CHECK(removal.refusal == Refusal::Quality);  // searched: no triangulation of the octagon beats the ring here
 }
 
+TEST_CASE("EdgeRemover: one plan performed once, the same tetrahedra as remove_edge, its buffers reused", "[core3d][sliver][swap]") {
+  evomesh_test::FloatingPointTrap trap;
+  EdgeRemover remover;  // one remover for every ring below: its buffers are reused
+  for (const int n : {5, 6, 5}) {
+    TetMesh mesh = ring_mesh(n, 1, 1, 2);
+    TetMesh reference = mesh;
+    int edge = -1;
+    const int t = tet_with_edge(mesh, 0, 1, &edge);
+    const EdgeRemoval expected = can_remove_edge(reference, t, edge);
+    const EdgeRemoval plan = remover.plan(mesh, t, edge);
+    REQUIRE(plan.refusal == Refusal::Applied);
+    CHECK(plan.n_ring == expected.n_ring);
+    CHECK(plan.old_quality == expected.old_quality);
+    CHECK(plan.new_quality == expected.new_quality);
+    CHECK(remover.ring_tets().size() == static_cast<std::size_t>(n));
+    CHECK(remover.ring_vertices().size() == static_cast<std::size_t>(n));
+    const std::vector<int> created = remover.remove(mesh);
+    require_valid(mesh);
+    CHECK(check_local(mesh, created).ok());
+    const std::vector<int> reference_created = remove_edge(reference, t, edge);
+    CHECK(created.size() == reference_created.size());
+    CHECK(tet_sets(mesh) == tet_sets(reference));
+    CHECK_THROWS_AS(remover.remove(mesh), InternalError);  // a plan is performed once
+  }
+  // A refused plan cannot be performed.
+  TetMesh short_edge = ring_mesh(5, 1, 1, 0.3);
+  int edge = -1;
+  const int t = tet_with_edge(short_edge, 0, 1, &edge);
+  CHECK(remover.plan(short_edge, t, edge).refusal == Refusal::Quality);
+  CHECK_THROWS_AS(remover.remove(short_edge), InternalError);
+}
+
 namespace {
 
 // Two tetrahedra (a b c x) and (a b d x) on the quad a = 0, c = 2, b = 1, d = 3 of the plane z = 0
@@ -590,6 +626,73 @@ TEST_CASE("vertex smoothing moves a boundary vertex within its flat face only", 
   CHECK(can_smooth_vertex(mesh, corner).refusal == Refusal::Boundary);
 }
 
+namespace {
+
+// How many faces of tag `tag` see `p` on each side (orient3d of the face, outward, and p).
+std::map<Orientation, int> sides_seen(const TetMesh& mesh, int tag, const Point3& p) {
+  std::map<Orientation, int> sides;
+  for (const BoundaryFace& f : mesh.boundary_faces())
+    if (f.tag == tag) ++sides[orient3d(mesh.point(f.v[0]), mesh.point(f.v[1]), mesh.point(f.v[2]), p)];
+  return sides;
+}
+
+}  // namespace
+
+TEST_CASE("vertex smoothing moves a vertex of a sphere on the sphere, the boundary unfolded", "[core3d][sliver][smoothing]") {
+  evomesh_test::FloatingPointTrap trap;
+  const SolidDomain sib = builtin_domain("sphere-in-box");
+  MesherOptions options(0.1);
+  options.enrich = false;  // the initial O-grid mesh, rho set
+  TetMesh mesh = mesh_domain(sib, options);
+  const SurfaceShape sphere = mesh.surface(4);
+  REQUIRE(sphere.kind == SurfaceKind::Sphere);
+  const std::map<Orientation, int> sides = sides_seen(mesh, 4, sphere.point);
+  REQUIRE(sides.size() == 1);  // every face of the sphere sees its centre on one side (outward: the centre is outside the domain)
+  // A sphere vertex moved on the sphere a third of the way to a neighbour on it.
+  int v = -1, w = -1;
+  for (const BoundaryFace& f : mesh.boundary_faces())
+    if (f.tag == 4) {
+      v = f.v[0];
+      w = f.v[1];
+      break;
+    }
+  REQUIRE(v >= 0);
+  const Point3 p = mesh.point(v), q = mesh.point(w);
+  mesh.set_point(v, project_to_surface(sphere, {p[0] + (q[0] - p[0]) / 3, p[1] + (q[1] - p[1]) / 3, p[2] + (q[2] - p[2]) / 3}));
+  require_valid(mesh);
+  const double volume = total_volume(mesh);
+
+  const VertexSmoothing plan = can_smooth_vertex(mesh, v);
+  REQUIRE(plan.refusal == Refusal::Applied);
+  CHECK(plan.on_boundary);
+  CHECK(plan.old_quality == Approx(star_worst_score(mesh, v)).margin(1e-9));
+  CHECK(plan.new_quality > plan.old_quality + 5);
+  CHECK(std::abs(surface_distance(sphere, plan.point)) <= 1e-15);  // on the sphere, to rounding
+  smooth_vertex(mesh, v);
+  require_valid(mesh);
+  CHECK(mesh.point(v) == plan.point);
+  CHECK(star_worst_score(mesh, v) == Approx(plan.new_quality).margin(1e-9));
+  CHECK(sides_seen(mesh, 4, sphere.point) == sides);  // no face of the sphere folded over
+  CHECK(total_volume(mesh) == Approx(volume).epsilon(1e-3));  // the chordal polyhedron changes a little
+  WARN("smoothing a sphere vertex on the sphere: worst dihedral score of its star " << plan.old_quality << " -> " << plan.new_quality << " deg");
+
+  // Refused (Boundary): with move_curved_boundary off, on a tag without an exact shape (faces not
+  // coplanar), off the sphere.
+  mesh.set_point(v, project_to_surface(sphere, {p[0] + (q[0] - p[0]) / 3, p[1] + (q[1] - p[1]) / 3, p[2] + (q[2] - p[2]) / 3}));
+  SmoothingOptions flat_only;
+  flat_only.move_curved_boundary = false;
+  CHECK(can_smooth_vertex(mesh, v, flat_only).refusal == Refusal::Boundary);
+  CHECK(can_smooth_vertex(mesh, v).refusal == Refusal::Applied);
+  const Point3 on = mesh.point(v);
+  const double lift = 1 + 1e-6;
+  mesh.set_point(v, {sphere.point[0] + lift * (on[0] - sphere.point[0]), sphere.point[1] + lift * (on[1] - sphere.point[1]), sphere.point[2] + lift * (on[2] - sphere.point[2])});
+  require_valid(mesh);
+  CHECK(can_smooth_vertex(mesh, v).refusal == Refusal::Boundary);
+  mesh.set_point(v, on);
+  mesh.set_surface(4, SurfaceShape{});
+  CHECK(can_smooth_vertex(mesh, v).refusal == Refusal::Boundary);
+}
+
 // ------------------------------------------------------------------------------------------------
 // The SliverRemover on meshes with slivers
 // ------------------------------------------------------------------------------------------------
@@ -753,4 +856,86 @@ TEST_CASE("sliver removal: Gmsh Delaunay meshes of a box and a cylinder end with
     CHECK(run.after.under_10 == 0);
     CHECK(mesh.n_boundary_faces() == n_boundary_faces);
   }
+}
+
+namespace {
+
+// Records the stable ids of the vertices that applied Smooth events moved.
+struct SmoothRecorder : OperationObserver {
+  std::vector<std::int64_t> moved;
+  OperationCounter counter;
+  void on_operation(const OperationEvent& event) override {
+    counter.on_operation(event);
+    if (event.kind == OperationKind::Smooth && event.applied()) moved.push_back(event.vertices[0]);
+  }
+};
+
+// The vertices of the boundary faces of tag `tag`.
+std::set<int> tag_vertices(const TetMesh& mesh, int tag) {
+  std::set<int> vertices;
+  for (const BoundaryFace& f : mesh.boundary_faces())
+    if (f.tag == tag) vertices.insert(f.v.begin(), f.v.end());
+  return vertices;
+}
+
+}  // namespace
+
+TEST_CASE("sliver removal: sphere-in-box near the sphere at H 0.05 ends within 5-170 degrees, with moves on the sphere",
+          "[core3d][sliver][sphere]") {
+  // Regression: the full domain at H 0.05 kept one tetrahedron of 3.36-176.2 degrees, four sphere
+  // vertices nearly on one circle with two faces on the sphere, which no swap or insertion removes
+  // and which only a move of a sphere vertex on the sphere fixes. The box is cut at x = 1.5 (the
+  // sphere's cube is [0.25, 1.25]): the same near field in a third of the tetrahedra (about 368000).
+  SolidDomain sib = builtin_domain("sphere-in-box");
+  sib.hi[0] = 1.5;
+  sib.patches[1].shape.point = sib.hi;  // the outflow plane x = 1.5
+  sib.surfaces[2] = sib.patches[1].shape;
+  MesherOptions options(0.05);
+  options.enrichment.remove_slivers = false;
+  auto start = std::chrono::steady_clock::now();
+  TetMesh mesh = mesh_domain(sib, options);
+  WARN("sphere-in-box cut at x = 1.5, H 0.05: " << mesh.n_tets() << " tetrahedra in " << seconds_since(start) << " s");
+  const SurfaceShape sphere = mesh.surface(4);
+  REQUIRE(sphere.kind == SurfaceKind::Sphere);
+  const std::set<int> on_sphere = tag_vertices(mesh, 4);
+  std::map<int, Point3> sphere_points;
+  for (const int v : on_sphere) sphere_points[v] = mesh.point(v);
+  const std::map<Orientation, int> sides = sides_seen(mesh, 4, sphere.point);
+  REQUIRE(sides.size() == 1);
+
+  const DihedralStats before = dihedral_stats(mesh);
+  SmoothRecorder recorder;
+  start = std::chrono::steady_clock::now();
+  SliverRemover remover(mesh, {}, &recorder);
+  const std::size_t steps = run_checked(remover, mesh, 0);
+  const double seconds = seconds_since(start);
+  const DihedralStats after = dihedral_stats(mesh);
+  WARN("sphere-in-box cut at x = 1.5, H 0.05: before " << describe(before) << "; after (" << describe(remover) << ", " << seconds
+                                                        << " s): " << describe(after));
+  CHECK(before.under_5 > 0);
+  CHECK(after.min_deg >= 5.0);
+  CHECK(after.max_deg <= 170.0);
+  CHECK(after.under_10 < before.under_10 / 100);
+
+  // One event per step; smoothing moved vertices of the sphere, on it. (Boundary splits put their
+  // points at chord midpoints, up to 0.0015 off the sphere here: those stay where they are.)
+  std::size_t events = 0;
+  for (const OperationKind kind : {OperationKind::Swap, OperationKind::Insertion, OperationKind::Smooth})
+    events += recorder.counter.applied(kind) + recorder.counter.refused(kind);
+  CHECK(events == steps);
+  const std::set<std::int64_t> moved_ids(recorder.moved.begin(), recorder.moved.end());
+  std::size_t sphere_moves = 0;  // distinct sphere vertices smoothed
+  for (const int v : on_sphere) sphere_moves += moved_ids.count(mesh.id(v));
+  CHECK(sphere_moves > 0);
+  CHECK(tag_vertices(mesh, 4) == on_sphere);  // the sphere has the same vertices: swaps and insertions stay off it
+  std::size_t moved = 0;
+  double off = 0;
+  for (const int v : on_sphere) {
+    if (mesh.point(v) == sphere_points[v]) continue;
+    ++moved;
+    off = std::max(off, std::abs(surface_distance(sphere, mesh.point(v))));
+  }
+  CHECK(moved == sphere_moves);
+  CHECK(off <= 1e-15);
+  CHECK(sides_seen(mesh, 4, sphere.point) == sides);
 }
