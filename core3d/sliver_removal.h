@@ -24,11 +24,19 @@
 //        (core3d/vertex_smoothing.h) of the corner of the candidate whose move raises the worst
 //        dihedral score of its star the most, for a candidate whose own dihedral score is below
 //        smooth_below_deg (dihedral angles outside [smooth_below_deg, 180 - 2 smooth_below_deg]);
+//        boundary corners move in their flat face or on their tag's Sphere or Cylinder (the cap of
+//        four sphere vertices nearly on one circle, two of its faces on the sphere, that no swap or
+//        insertion removes: sphere-in-box at H 0.05 kept one of 3.36-176.2 degrees without it);
 //   - a candidate that survives its attempt (an insertion elsewhere, a smoothing) is queued again
 //     ("try again"), at most max_attempts times.
 // Termination: every tetrahedron is attempted at most max_attempts times (by its vertex set), no
 // point is inserted closer than guard_fraction * rho to a vertex of its cavity, max_insertions caps
 // the insertions and every smoothing raises a star's worst score.
+//
+// Cost: every tetrahedron is tested once when queued, by the cosines of its dihedral angles (no
+// trigonometry); the full quality (for the priority) only for candidates. Edge removal plans once
+// (core3d/edge_swap.h EdgeRemover) and the attempts are counted in an open-addressing table: once
+// the buffers are warm an attempt allocates nothing but the queue's growth and the table's doubling.
 //
 // step() makes one attempt on one candidate and reports it as one event: the operation done (an
 // edge removal, 2-2 or 2-3 swap: OperationKind::Swap; a point insertion: Insertion; a vertex move:
