@@ -939,3 +939,71 @@ TEST_CASE("sliver removal: sphere-in-box near the sphere at H 0.05 ends within 5
   CHECK(off <= 1e-15);
   CHECK(sides_seen(mesh, 4, sphere.point) == sides);
 }
+
+TEST_CASE("smoothing on the exact wall of the Gmsh cylinder: vertices move on the cylinder", "[core3d][sliver][gmsh]") {
+  evomesh_test::FloatingPointTrap trap;
+  std::vector<std::string> warnings;
+  TetMesh mesh = TetMesh::from_data(read_mesh(std::string(EVOMESH_TEST_DATA) + "/core3d/cylinder_slivers.msh", warnings), warnings);
+  compute_boundary_density(mesh);
+  const SurfaceShape wall = SurfaceShape::cylinder({0, 0, 0}, {0, 0, 1}, 0.5);  // tests/data/core3d/cylinder_slivers.geo
+  mesh.set_surface(1, wall);
+  // Every wall face sees the axis point at its centroid's height on one side (the axis is inside).
+  auto wall_sides = [&]() {
+    std::map<Orientation, int> sides;
+    for (const BoundaryFace& f : mesh.boundary_faces()) {
+      if (f.tag != 1) continue;
+      const double z = (mesh.point(f.v[0])[2] + mesh.point(f.v[1])[2] + mesh.point(f.v[2])[2]) / 3;
+      ++sides[orient3d(mesh.point(f.v[0]), mesh.point(f.v[1]), mesh.point(f.v[2]), {0, 0, z})];
+    }
+    return sides;
+  };
+  const std::map<Orientation, int> sides = wall_sides();
+  REQUIRE(sides.size() == 1);
+  const std::set<int> on_wall = tag_vertices(mesh, 1);
+  {
+    // A wall vertex off the rims moved on the cylinder a third of the way to a wall neighbour: the
+    // smoother brings it back up, on the cylinder.
+    const std::set<int> rims = [&] {
+      std::set<int> r = tag_vertices(mesh, 2), bottom = tag_vertices(mesh, 3);
+      r.insert(bottom.begin(), bottom.end());
+      return r;
+    }();
+    int v = -1, w = -1;
+    for (const BoundaryFace& f : mesh.boundary_faces())
+      if (f.tag == 1 && !rims.count(f.v[0]) && !rims.count(f.v[1])) {
+        v = f.v[0];
+        w = f.v[1];
+        break;
+      }
+    REQUIRE(v >= 0);
+    REQUIRE(can_smooth_vertex(mesh, v, {}).refusal != Refusal::Boundary);  // a wall vertex may move
+    const Point3 p = mesh.point(v), q = mesh.point(w);
+    mesh.set_point(v, project_to_surface(wall, {p[0] + (q[0] - p[0]) / 3, p[1] + (q[1] - p[1]) / 3, p[2] + (q[2] - p[2]) / 3}));
+    require_valid(mesh);
+    const VertexSmoothing plan = can_smooth_vertex(mesh, v);
+    REQUIRE(plan.refusal == Refusal::Applied);
+    CHECK(plan.on_boundary);
+    CHECK(plan.new_quality > plan.old_quality + 1);
+    CHECK(std::abs(surface_distance(wall, plan.point)) <= 1e-15);
+    smooth_vertex(mesh, v);
+    require_valid(mesh);
+    CHECK(wall_sides() == sides);
+    WARN("smoothing a cylinder vertex on the cylinder: " << plan.old_quality << " -> " << plan.new_quality << " deg");
+  }
+  std::map<int, Point3> wall_points;
+  for (const int v : on_wall) wall_points[v] = mesh.point(v);
+  const SliverRun run = remove_slivers_checked("cylinder_slivers.msh with the exact wall", mesh, 1);
+  CHECK(run.after.min_deg >= 5.0);
+  CHECK(run.after.max_deg <= 170.0);
+  CHECK(run.after.under_10 == 0);
+  std::size_t moved = 0;
+  double off = 0;
+  for (const int v : on_wall) {
+    if (mesh.point(v) == wall_points[v]) continue;
+    ++moved;
+    off = std::max(off, std::abs(surface_distance(wall, mesh.point(v))));
+  }
+  WARN("cylinder wall vertices moved on the cylinder: " << moved << ", farthest off it " << off);
+  CHECK(off <= 1e-15);
+  CHECK(wall_sides() == sides);
+}
