@@ -100,7 +100,7 @@ SliverRemover::SliverRemover(TetMesh& mesh, const SliverRemovalOptions& options,
       inserter_(mesh),
       smoother_(options.smoothing),
       edge_remover_(options.edge_removal) {
-  EVOMESH_ASSERT(options.max_attempts > 0 && options.guard_fraction >= 0);
+  EVOMESH_ASSERT(options.max_attempts > 0 && options.max_passes >= 1 && options.guard_fraction >= 0);
   for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t)
     if (!mesh.is_deleted(t)) push(t);
 }
@@ -114,24 +114,24 @@ void SliverRemover::push(int t) {
 
 // The attempt table: open addressing with linear probing on the sorted vertex set, grown (doubled)
 // at half load, so an attempt allocates nothing but the occasional growth.
-int& SliverRemover::attempt_count(const std::array<int, 4>& key) {
+SliverRemover::AttemptSlot& SliverRemover::attempt_slot(const std::array<int, 4>& key) {
   if (2 * (attempts_used_ + 1) > attempts_.size()) {
     std::vector<AttemptSlot> old(std::max<std::size_t>(1024, 2 * attempts_.size()));
     old.swap(attempts_);
     attempts_used_ = 0;
     for (const AttemptSlot& slot : old)
-      if (slot.key[0] >= 0) attempt_count(slot.key) = slot.count;
+      if (slot.key[0] >= 0) attempt_slot(slot.key) = slot;
   }
   const std::size_t mask = attempts_.size() - 1;
   std::uint64_t h = 0x9E3779B97F4A7C15ull;
   for (int v : key) h = (h ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(v))) * 0xBF58476D1CE4E5B9ull;
   for (std::size_t i = (h ^ (h >> 31)) & mask;; i = (i + 1) & mask) {
     AttemptSlot& slot = attempts_[i];
-    if (slot.key == key) return slot.count;
+    if (slot.key == key) return slot;
     if (slot.key[0] < 0) {
       slot.key = key;
       ++attempts_used_;
-      return slot.count;
+      return slot;
     }
   }
 }
@@ -376,15 +376,41 @@ StepStatus SliverRemover::attempt(int t) {
   return report(last_kind, last_refusal, last_ids, tried, nullptr);
 }
 
+// A further pass: the attempts are forgotten and the tetrahedra of dihedral score below
+// smooth_below_deg queued again (the swaps and moves of the pass before changed their neighbourhood:
+// a corner whose smoothing was refused may move now).
+void SliverRemover::start_pass() {
+  ++n_passes_;
+  applied_in_pass_ = 0;
+  std::fill(attempts_.begin(), attempts_.end(), AttemptSlot{});
+  attempts_used_ = 0;
+  const double cos_low = std::cos(options_.smooth_below_deg * kDegreesToRadians);
+  const double cos_high = std::cos((180.0 - 2.0 * options_.smooth_below_deg) * kDegreesToRadians);
+  for (int t = 0; t < static_cast<int>(mesh_.n_tet_slots()); ++t)
+    if (!mesh_.is_deleted(t) && dihedral_out_of_bounds(mesh_.tet_points(t), cos_low, cos_high)) push(t);
+}
+
 StepStatus SliverRemover::step() {
+  for (;;) {
+    const StepStatus status = next_attempt();
+    if (status != StepStatus::Done) {
+      if (status == StepStatus::Applied) ++applied_in_pass_;
+      return status;
+    }
+    if (applied_in_pass_ == 0 || n_passes_ >= options_.max_passes) return StepStatus::Done;
+    start_pass();
+  }
+}
+
+StepStatus SliverRemover::next_attempt() {
   while (!queue_.empty()) {
     const Entry entry = queue_.top();
     queue_.pop();
     if (mesh_.is_deleted(entry.tet) || mesh_.tet(entry.tet) != entry.v) continue;
     if (!dihedral_out_of_bounds(mesh_.tet_points(entry.tet), cos_min_, cos_max_)) continue;
-    int& count = attempt_count(sorted(entry.v));
-    if (count >= options_.max_attempts) continue;
-    ++count;
+    AttemptSlot& slot = attempt_slot(sorted(entry.v));
+    if (slot.count >= options_.max_attempts) continue;
+    ++slot.count;
     return attempt(entry.tet);
   }
   return StepStatus::Done;

@@ -28,15 +28,20 @@
 //        four sphere vertices nearly on one circle, two of its faces on the sphere, that no swap or
 //        insertion removes: sphere-in-box at H 0.05 kept one of 3.36-176.2 degrees without it);
 //   - a candidate that survives its attempt (an insertion elsewhere, a smoothing) is queued again
-//     ("try again"), at most max_attempts times.
-// Termination: every tetrahedron is attempted at most max_attempts times (by its vertex set), no
-// point is inserted closer than guard_fraction * rho to a vertex of its cavity, max_insertions caps
-// the insertions and every smoothing raises a star's worst score.
+//     ("try again"), at most max_attempts times;
+//   - when the queue is empty and the pass changed the mesh, a new pass (at most max_passes in all)
+//     forgets the attempts and queues the tetrahedra of dihedral score below smooth_below_deg
+//     again: the swaps and moves around them since their last attempt may let a corner move now.
+// Termination: in a pass every tetrahedron is attempted at most max_attempts times (by its vertex
+// set), there are at most max_passes passes, no point is inserted closer than
+// guard_fraction * rho to a vertex of its cavity, max_insertions caps the insertions and every
+// smoothing raises a star's worst score.
 //
 // Cost: every tetrahedron is tested once when queued, by the cosines of its dihedral angles (no
 // trigonometry); the full quality (for the priority) only for candidates. Edge removal plans once
 // (core3d/edge_swap.h EdgeRemover) and the attempts are counted in an open-addressing table: once
 // the buffers are warm an attempt allocates nothing but the queue's growth and the table's doubling.
+// A further pass scans every tetrahedron once more (by the cosines) and queues only the few bad ones.
 //
 // step() makes one attempt on one candidate and reports it as one event: the operation done (an
 // edge removal, 2-2 or 2-3 swap: OperationKind::Swap; a point insertion: Insertion; a vertex move:
@@ -63,6 +68,9 @@ struct SliverRemovalOptions {
   bool smooth_vertices = true;      // move a corner where no swap or insertion applies
   double smooth_below_deg = 10.0;   // ... for candidates of dihedral score below this (degrees)
   int max_attempts = 3;             // attempts per tetrahedron (by vertex set)
+  int max_passes = 4;               // passes: the first over every candidate, then re-scans for the
+                                    // tetrahedra of dihedral score below smooth_below_deg while the
+                                    // pass before changed the mesh
   double guard_fraction = 0.05;     // no point closer than guard_fraction * rho to a cavity vertex
   std::size_t max_insertions = 1000000;  // cap on point insertions
   EdgeRemovalOptions edge_removal;  // ring size bound and required improvement of edge removal
@@ -84,6 +92,8 @@ public:
   std::size_t n_insertions() const { return n_insertions_; }
   std::size_t n_smoothings() const { return n_smoothings_; }
   std::size_t n_refused() const { return n_refused_; }
+  /// Passes started so far (1 during the first; see SliverRemovalOptions::max_passes).
+  int n_passes() const { return n_passes_; }
   /// The tetrahedra the last applied step created or reshaped (for local checks; empty after a
   /// refusal; valid until the next step).
   const std::vector<int>& touched() const { return touched_; }
@@ -98,6 +108,8 @@ private:
   void push(int t);
   void push_all(const std::vector<int>& tets);
   StepStatus attempt(int t);
+  StepStatus next_attempt();
+  void start_pass();
   StepStatus report(OperationKind kind, Refusal why, const std::array<std::int64_t, 4>& ids, const Point3& p, const std::vector<std::int64_t>* ring);
   bool try_boundary_swap(int t, int edge);
   bool try_face_swap(int t);
@@ -117,7 +129,7 @@ private:
     std::array<int, 4> key{-1, -1, -1, -1};  // a sorted vertex set (-1: empty slot)
     int count = 0;                           // attempts so far
   };
-  int& attempt_count(const std::array<int, 4>& key);
+  AttemptSlot& attempt_slot(const std::array<int, 4>& key);
   std::vector<AttemptSlot> attempts_;  // hash table (size a power of 2) of the attempts per vertex set
   std::size_t attempts_used_ = 0;
   std::vector<std::int64_t> ring_ids_;
@@ -129,6 +141,8 @@ private:
   std::size_t n_insertions_ = 0;
   std::size_t n_smoothings_ = 0;
   std::size_t n_refused_ = 0;
+  int n_passes_ = 1;
+  std::size_t applied_in_pass_ = 0;
 };
 
 }  // namespace evomesh::core3d

@@ -916,6 +916,7 @@ TEST_CASE("sliver removal: sphere-in-box near the sphere at H 0.05 ends within 5
   CHECK(after.min_deg >= 5.0);
   CHECK(after.max_deg <= 170.0);
   CHECK(after.under_10 < before.under_10 / 100);
+  CHECK(remover.n_passes() >= 2);  // the first pass changed the mesh: its bad tetrahedra were queued again
 
   // One event per step; smoothing moved vertices of the sphere, on it. (Boundary splits put their
   // points at chord midpoints, up to 0.0015 off the sphere here: those stay where they are.)
