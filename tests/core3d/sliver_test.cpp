@@ -1,6 +1,8 @@
 // The sliver-removal family (paper section 2, ref [3]): each swap type on its own configuration
-// (2-3, 3-2, 4-4, general edge removal, 2-2 on flat boundary faces), vertex smoothing, and the
-// SliverRemover bringing refined boxes, perturbed Kuhn boxes and a Gmsh mesh within 5-170 degrees.
+// (2-3, 3-2, 4-4, general edge removal and its reusable EdgeRemover, 2-2 on flat boundary faces),
+// vertex smoothing (interior, in a flat face, on a sphere and on a cylinder), and the SliverRemover
+// bringing refined boxes, perturbed Kuhn boxes, Gmsh meshes and the near field of sphere-in-box at
+// H 0.05 within 5-170 degrees.
 #include "core2d/common/element_quality.h"
 #include "core2d/common/error.h"
 #include "core2d/common/mesh_io.h"
