@@ -903,7 +903,7 @@ TEST_CASE("demo runs", "[apps][cli]") {
   CHECK(box.files().empty());
 }
 
-TEST_CASE("refine and swap work on tetrahedral meshes; --method voronoi is planar only", "[apps][cli][3d]") {
+TEST_CASE("refine and swap work on tetrahedral meshes, and --method voronoi is planar only", "[apps][cli][3d]") {
   Sandbox box;
   const std::string tets = box.write("tets.msh", two_tets_msh());
   RunResult r = box.run({"refine", tets, "fine.vtu", "--size", "0.25", "--report", "refine.json"});
@@ -939,7 +939,7 @@ TEST_CASE("refine and swap work on tetrahedral meshes; --method voronoi is plana
   CHECK_FALSE(box.exists("v.vtu"));
 }
 
-TEST_CASE("mesh meshes the built-in 3D domains; before and after sliver removal in the report", "[apps][cli][3d]") {
+TEST_CASE("mesh meshes the built-in 3D domains, with before and after sliver removal in the report", "[apps][cli][3d]") {
   Sandbox box;
   for (const std::string domain : {"box", "sphere-in-box"}) {
     INFO(domain);

@@ -115,7 +115,7 @@ TEST_CASE("five cycles move the sphere 2.5 with every state valid and the dihedr
   }
 }
 
-TEST_CASE("movement alone fails early; the cycle does not", "[cycle3d]") {
+TEST_CASE("movement alone fails early, the cycle does not", "[cycle3d]") {
   // The whole 2.5 at once, without adaptation: the monitor exhausts its halvings long before (the
   // previous test case runs the cycle through the same 2.5, one diameter per cycle).
   TetMesh moved = sphere_in_box(nullptr);
