@@ -111,7 +111,7 @@ std::size_t EventHistory::n_refused() const {
 }
 
 const std::vector<std::string>& demo_names() {
-  static const std::vector<std::string> names = {"disk-in-duct", "rotating-ellipse", "cylinder-channel", "box3d"};
+  static const std::vector<std::string> names = {"disk-in-duct", "rotating-ellipse", "cylinder-channel", "box3d", "sphere-in-box"};
   return names;
 }
 
@@ -328,6 +328,14 @@ bool App::restart() {
     } else if (demo == "box3d") {
       mesh3d = std::make_unique<core3d::TetMesh>(make_box3d(params));
       driver = std::make_unique<Enrichment3DDriver>(*this, *mesh3d, enrichment_options_3d(params), history.get());
+    } else if (demo == "sphere-in-box") {
+      if (!(params.sphere_h >= 0.1 && params.sphere_h <= 1.0)) throw std::invalid_argument("sphere-in-box: H must be in [0.1, 1]");
+      if (params.sphere_cycles < 1 || params.sphere_cycles > 5) throw std::invalid_argument("sphere-in-box: 1 to 5 cycles (the sphere reaches x = 3.25)");
+      mesh3d = std::make_unique<core3d::TetMesh>(make_sphere_in_box(params));
+      core3d::BoundaryMotion motion;
+      motion.set(4, core3d::TagMotion::translation_by(0.5, 0.0, 0.0));  // one diameter per cycle
+      driver = std::make_unique<DynamicCycle3DDriver>(*this, *mesh3d, motion, params.sphere_cycles, params.sphere_h,
+                                                      sphere_in_box_tag_size(params), history.get());
     } else if (!file.empty()) {
       std::vector<std::string> warnings;
       MeshData data = read_mesh(file, warnings);
@@ -432,7 +440,7 @@ StepStatus App::raw_step() {
 namespace {
 
 // The tetrahedra holding vertex v (a walk over the neighbours from its seed tetrahedron).
-void vertex_star(const core3d::TetMesh& m, int v, std::vector<int>& star) {
+void tets_around_vertex(const core3d::TetMesh& m, int v, std::vector<int>& star) {
   star.clear();
   const int seed = m.vertex_tet(v);
   if (seed < 0 || m.is_deleted(seed)) return;
@@ -475,7 +483,7 @@ void App::resolve_last_event_3d() {
     if (e.kind == OperationKind::BoundarySplit && e.applied() && e.vertex_found[2]) {
       // the split's tetrahedra: those around the new vertex
       std::vector<int> star;
-      vertex_star(*mesh3d, find(e.vertices[2]), star);
+      tets_around_vertex(*mesh3d, find(e.vertices[2]), star);
       for (int t : star)
         for (int v : mesh3d->tet(t)) e.cavity_xyz.push_back(mesh3d->point(v));
     } else if (e.vertex_found[0] && e.vertex_found[1] && e.vertex_found[2] && e.vertex_found[3]) {

@@ -60,6 +60,11 @@ struct Parameters {
   double max_radius_edge = 2.0;     // 3D enrichment: shape bound on circumradius / shortest edge
   double sliver_max_dihedral = 120; // sliver removal: a candidate has a dihedral angle above this ...
   double sliver_min_dihedral = 10;  // ... or below this
+  // 3D dynamic cycle (sphere-in-box; scheme, jacobi_eps, elastic_nu and coarsen_sigma above apply too,
+  // from the next cycle on)
+  double sphere_h = 0.3;            // sphere-in-box: mesh size H on the walls, 0.4 H on the sphere (next restart)
+  int sphere_cycles = 5;            // sphere-in-box: cycles of 0.5 along x each, 1..5 (next restart)
+  double coarsen_dihedral_deg = 10; // 3D cycle: coarsen where the minimum dihedral angle fell below this
 };
 
 /// The 3D view's settings (the camera lives with the window: see camera.h).

@@ -311,3 +311,87 @@ TEST_CASE("a tetrahedral file: rho from the boundary, enriched, a 2D file still 
     CHECK_FALSE((c.r > 0.9f && c.g < 0.1f && c.b > 0.9f));
   }
 }
+
+// --- the 3D dynamic cycle (sphere-in-box) ------------------------------------------------------------
+
+namespace {
+
+double sphere_x(const core3d::TetMesh& m) {
+  for (const auto& [tag, shape] : m.surfaces())
+    if (tag == 4) return shape.point[0];
+  return -1.0;
+}
+
+// The middle of the x range of the corners of the boundary faces on tag 4 (the sphere).
+double sphere_vertices_x(const core3d::TetMesh& m) {
+  double lo = 1e300, hi = -1e300;
+  for (const core3d::BoundaryFace& f : m.boundary_faces()) {
+    if (f.tag != 4) continue;
+    for (int v : f.v) {
+      lo = std::min(lo, m.point(v)[0]);
+      hi = std::max(hi, m.point(v)[0]);
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+TEST_CASE("sphere-in-box: stage by stage the 3D cycle moves the sphere and stays valid", "[viewer][3d][cycle3d]") {
+  App app;
+  REQUIRE(app.load_demo("sphere-in-box"));
+  REQUIRE(app.dim() == 3);
+  const double x0 = sphere_x(*app.mesh3d);
+  const double v0 = sphere_vertices_x(*app.mesh3d);
+  CHECK(x0 == Approx(0.75));
+  CHECK(v0 == Approx(0.75).margin(0.02));
+  CHECK(app.driver->stage_name() == "move");
+  CHECK(app.driver->n_cycles() == 5);
+  CHECK(app.per_cycle.size() == 1);
+  app.step_stage();  // the move: on this coarse mesh it stops short, the rest in a further round
+  CHECK(app.driver->stages_ended() == 1);
+  CHECK(app.driver->stage_name() == "coarsen");
+  const double x1 = sphere_x(*app.mesh3d);
+  CHECK(x1 > x0 + 0.05);
+  CHECK(x1 <= 1.25 + 1e-12);
+  CHECK(sphere_vertices_x(*app.mesh3d) == Approx(v0 + (x1 - x0)).margin(1e-9));  // the sphere's vertices moved rigidly with it
+  CHECK(app.history->applied(OperationKind::MoveSubstep) >= 1);
+  CHECK(core3d::check_mesh(*app.mesh3d).ok());
+  // sigma_min of the move, kept by slot after the stage: below 1 somewhere, at least the monitor's limit
+  const std::vector<double>* sigma = app.driver->sigma_min();
+  REQUIRE(sigma != nullptr);
+  REQUIRE(sigma->size() == app.mesh3d->n_tet_slots());
+  const double smin = *std::min_element(sigma->begin(), sigma->end());
+  CHECK(smin < 1.0);
+  CHECK(smin >= 0.1);
+}
+
+TEST_CASE("sphere-in-box: by cycle, one plot entry per cycle, the scheme changes from the next cycle", "[viewer][3d][cycle3d]") {
+  App app;
+  app.params.sphere_h = 0.5;  // coarser than the default 0.3: the test stays fast
+  REQUIRE(app.load_demo("sphere-in-box"));
+  const double v0 = sphere_vertices_x(*app.mesh3d);
+  auto* d = dynamic_cast<DynamicCycle3DDriver*>(app.driver.get());
+  REQUIRE(d != nullptr);
+  app.step_cycle();
+  CHECK(app.driver->cycle() == 1);
+  CHECK(d->scheme() == MotionScheme::Jacobi);
+  CHECK(sphere_x(*app.mesh3d) == Approx(1.25).margin(1e-12));
+  CHECK(sphere_vertices_x(*app.mesh3d) == Approx(v0 + 0.5).margin(1e-9));  // the sphere's extreme vertices moved rigidly
+  CHECK(core3d::check_mesh(*app.mesh3d).ok());
+  REQUIRE(app.per_cycle.size() == 2);  // one entry per cycle, whatever the rounds
+  CHECK(app.per_cycle[1].cycle == 1);
+  CHECK(app.per_cycle[1].elements == app.mesh3d->n_tets());
+  CHECK(app.per_cycle[1].min_angle_deg > 0.0);
+  REQUIRE(d->records().size() == 1);
+  CHECK(d->records()[0].cycle == 1);
+  CHECK(d->records()[0].substeps == app.history->applied(OperationKind::MoveSubstep));
+  // the parameter panel: the next cycle moves by Laplace
+  app.params.scheme = MotionScheme::Laplace;
+  CHECK(d->scheme() == MotionScheme::Jacobi);
+  CHECK(app.driver->stage_name() == "move");
+  app.step_stage();
+  CHECK(d->scheme() == MotionScheme::Laplace);
+  CHECK(sphere_x(*app.mesh3d) > 1.25);
+  CHECK(core3d::check_mesh(*app.mesh3d).ok());
+}
