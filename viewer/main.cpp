@@ -3,6 +3,7 @@
 //
 //   evomesh-viewer [--demo NAME | FILE] [--steps SCRIPT --screenshot OUT.png] [--size WxH] [--color MODE]
 //                  [--clip AXIS:F | --clip none] [--orbit YAW,PITCH] [--surface tag|measure]   (3D)
+//                  [--scheme jacobi|laplace|elastic] [--H SIZE] [--cycles N]   (the dynamic demos)
 #define GL_GLEXT_PROTOTYPES 1
 #include <GLFW/glfw3.h>
 #include <GL/glext.h>
@@ -26,12 +27,14 @@ namespace {
 int usage(const char* msg) {
   std::fprintf(stderr, "evomesh-viewer: %s\n", msg);
   std::fprintf(stderr,
-               "usage: evomesh-viewer [--demo disk-in-duct|rotating-ellipse|cylinder-channel|box3d | MESHFILE]\n"
+               "usage: evomesh-viewer [--demo disk-in-duct|rotating-ellipse|cylinder-channel|box3d|sphere-in-box | MESHFILE]\n"
                "                      [--steps SCRIPT --screenshot OUT.png] [--size WxH] [--color angle|shape|sigma|rho|field]\n"
                "                      [--clip x|y|z[:F] | --clip none] [--orbit YAW,PITCH] [--surface tag|measure]\n"
                "  SCRIPT: comma-separated op, stage, cycle, each with an optional *N (e.g. cycle,stage,op*10)\n"
                "  3D: --clip puts the clipping plane normal to an axis at fraction F (default 0.5) of the mesh's box;\n"
-               "      --orbit sets the camera's azimuth and elevation in degrees (default 35,25)\n");
+               "      --orbit sets the camera's azimuth and elevation in degrees (default 35,25)\n"
+               "  --scheme: the movement scheme of the dynamic demos (default jacobi);\n"
+               "  sphere-in-box: --H the mesh size on the walls (default 0.3; 0.4 H on the sphere), --cycles 1..5 (default 5)\n");
   return 2;
 }
 
@@ -39,7 +42,9 @@ int usage(const char* msg) {
 
 int main(int argc, char** argv) {
   using namespace evomesh::viewer;
-  std::string demo, file, script, screenshot, color = "angle", clip = "none", orbit, surface = "tag";
+  std::string demo, file, script, screenshot, color = "angle", clip = "none", orbit, surface = "tag", scheme = "jacobi";
+  double sphere_h = 0.3;
+  int cycles = 5;
   int width = 1280, height = 800;
   bool has_steps = false;
   for (int i = 1; i < argc; ++i) {
@@ -67,6 +72,17 @@ int main(int argc, char** argv) {
       if (!value(orbit)) return usage("--orbit needs YAW,PITCH in degrees");
     } else if (a == "--surface") {
       if (!value(surface)) return usage("--surface needs tag or measure");
+    } else if (a == "--scheme") {
+      if (!value(scheme)) return usage("--scheme needs jacobi, laplace or elastic");
+    } else if (a == "--H") {
+      std::string s;
+      char extra = 0;
+      if (!value(s) || std::sscanf(s.c_str(), "%lf%c", &sphere_h, &extra) != 1 || !(sphere_h >= 0.1 && sphere_h <= 1.0))
+        return usage("--H needs a size in [0.1, 1]");
+    } else if (a == "--cycles") {
+      std::string s;
+      char extra = 0;
+      if (!value(s) || std::sscanf(s.c_str(), "%d%c", &cycles, &extra) != 1 || cycles < 1 || cycles > 5) return usage("--cycles needs 1..5");
     } else if (a == "--size") {
       std::string s;
       if (!value(s) || std::sscanf(s.c_str(), "%dx%d", &width, &height) != 2 || width < 64 || height < 64 || width > 8192 || height > 8192)
@@ -114,6 +130,12 @@ int main(int argc, char** argv) {
   if (surface == "tag") app.view3d.surface_by_tag = true;
   else if (surface == "measure") app.view3d.surface_by_tag = false;
   else return usage(("unknown --surface " + surface + " (tag, measure)").c_str());
+  if (scheme == "jacobi") app.params.scheme = evomesh::MotionScheme::Jacobi;
+  else if (scheme == "laplace") app.params.scheme = evomesh::MotionScheme::Laplace;
+  else if (scheme == "elastic") app.params.scheme = evomesh::MotionScheme::Elastic;
+  else return usage(("unknown --scheme " + scheme + " (jacobi, laplace, elastic)").c_str());
+  app.params.sphere_h = sphere_h;
+  app.params.sphere_cycles = cycles;
   if (!(demo.empty() ? app.load_file(file) : app.load_demo(demo))) {
     std::fprintf(stderr, "evomesh-viewer: %s\n", app.error.c_str());
     return demo.empty() ? 1 : 2;

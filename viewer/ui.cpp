@@ -158,7 +158,31 @@ void draw_panels(App& app, UiState& ui) {
     ImGui::TextDisabled("drag pan, wheel zoom, F fit");
   }
 
-  if (three && ImGui::CollapsingHeader("Parameters (next restart)")) {
+  const bool cycle3d = three && app.demo == "sphere-in-box";
+  if (cycle3d && ImGui::CollapsingHeader("3D cycle (next cycle)", ImGuiTreeNodeFlags_DefaultOpen)) {
+    int scheme = static_cast<int>(app.params.scheme);
+    ImGui::Combo("scheme", &scheme, "jacobi\0laplace\0elastic\0");
+    app.params.scheme = static_cast<evomesh::MotionScheme>(scheme);
+    float eps = static_cast<float>(app.params.jacobi_eps), nu = static_cast<float>(app.params.elastic_nu);
+    float cs = static_cast<float>(app.params.coarsen_sigma), cd = static_cast<float>(app.params.coarsen_dihedral_deg);
+    ImGui::SliderFloat("jacobi eps", &eps, 0.05f, 1.0f);
+    ImGui::SliderFloat("elastic nu", &nu, 0.0f, 0.49f);
+    ImGui::SliderFloat("coarsen_sigma", &cs, 0.0f, 1.0f);
+    ImGui::SliderFloat("coarsen dihedral deg", &cd, 0.0f, 30.0f);
+    app.params.jacobi_eps = eps;
+    app.params.elastic_nu = nu;
+    app.params.coarsen_sigma = cs;
+    app.params.coarsen_dihedral_deg = cd;
+    float h = static_cast<float>(app.params.sphere_h);
+    ImGui::SliderFloat("H (restart)", &h, 0.1f, 1.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+    ImGui::SliderInt("cycles (restart)", &app.params.sphere_cycles, 1, 5);
+    app.params.sphere_h = h;
+    if (ImGui::Button("Restart with H")) {
+      app.restart();
+      ui.fit_requested = true;
+    }
+  }
+  if (three && !cycle3d && ImGui::CollapsingHeader("Parameters (next restart)")) {
     ImGui::SliderInt("box3d cells", &app.params.box_cells, 1, 8);
     float rho = static_cast<float>(app.params.box_rho), scale = static_cast<float>(app.params.file_rho_scale_3d);
     float re = static_cast<float>(app.params.max_radius_edge), hi = static_cast<float>(app.params.sliver_max_dihedral),

@@ -94,3 +94,23 @@ add_test(NAME "viewer: bad arguments exit 2"
 add_test(NAME "viewer: no display" COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
          $<TARGET_FILE:evomesh-viewer> --demo disk-in-duct --steps op --screenshot ${shots}/none.png)
 set_tests_properties("viewer: no display" PROPERTIES WILL_FAIL TRUE)
+
+# The 3D dynamic cycle (sphere-in-box, H = 0.3): the image changes when the move stage has moved the
+# sphere, the highlight appears after an operation, the task's own script runs.
+viewer_shot(sphere_start sphere-in-box "op*0" --clip y:0.5 --orbit 55,20 --color sigma)
+viewer_shot(sphere_moved sphere-in-box "stage" --clip y:0.5 --orbit 55,20 --color sigma)
+viewer_shot(sphere_stages sphere-in-box "stage*3")
+set(fixtures shot_sphere_start)
+viewer_check(sphere_not_blank --distinct 50 ${shots}/sphere_start.png)
+viewer_check(sphere_shaded --shaded 20000 ${shots}/sphere_start.png)
+viewer_check(sphere_no_highlight_before --no-magenta ${shots}/sphere_start.png)
+set(fixtures shot_sphere_start shot_sphere_moved)
+viewer_check(sphere_move_changes_image --differ 5000 ${shots}/sphere_start.png ${shots}/sphere_moved.png)
+viewer_check(sphere_highlight --magenta 20 ${shots}/sphere_moved.png)
+set(fixtures shot_sphere_stages)
+viewer_check(sphere_stages_not_blank --distinct 50 ${shots}/sphere_stages.png)
+viewer_check(sphere_stages_highlight --magenta 20 ${shots}/sphere_stages.png)
+add_test(NAME "viewer: bad --H exit 2"
+  COMMAND sh -c "\"$0\" --demo sphere-in-box --H 0 --screenshot x.png; test $? -eq 2" $<TARGET_FILE:evomesh-viewer>)
+add_test(NAME "viewer: bad --scheme exit 2"
+  COMMAND sh -c "\"$0\" --demo sphere-in-box --scheme euler --screenshot x.png; test $? -eq 2" $<TARGET_FILE:evomesh-viewer>)
