@@ -550,6 +550,271 @@ print("ok")"""),
 ]
 
 
+# ---------------------------------------------------------------------------------------------------
+NOTEBOOKS["06-three-dimensions.ipynb"] = [
+    ("md", """\
+# 6. Three dimensions: slivers, and a sphere moved through a box
+
+Section 2 of the paper, in its three-dimensional form. A **sliver** is a tetrahedron whose four
+vertices lie close to one plane while no edge is short: its volume is zero or nearly so, yet the ratio
+of its circumradius R to its average edge length L is O(1) [2]. Typically two opposite edges carry
+dihedral angles near 180 degrees and the other four near 0.
+
+Why Delaunay refinement leaves slivers: four points spread around the equator of a sphere that holds no
+other point form a perfectly good Delaunay tetrahedron, however flat. In 2D the Delaunay triangulation
+maximises the minimum angle, in 3D it has no such property; and circumcenter insertion (CPI) removes
+the elements whose R is large against their *shortest* edge, which a sliver's is not. Slivers
+"are not necessarily removed during mesh enrichment", so the paper removes them by **edge/face swaps**
+[3]: the tetrahedra are sorted by the ratio of circumradius to inradius, every one with a maximum
+dihedral angle above 120 degrees is a candidate, and the two edges with the largest dihedral angles are
+tried in turn for removal (edge removal, n tetrahedra to 2n - 4; face swap, 2 to 3). Where the
+non-convexity of the ensemble blocks every swap, a new point is placed inside it and the swaps are
+tried again [3].
+
+Then the dynamic cycle of sections 5-8 in 3D: `evomesh demo sphere-in-box` moves a sphere of radius
+0.25 one diameter per cycle along the box [0,4] x [0,1] x [0,1], adapting the tetrahedral mesh after
+every move."""),
+    ("code", SETUP + "\nW = em.workdir('06')"),
+    ("md", """\
+## One sliver, by hand
+
+Four points on the equator of the unit sphere, alternately lifted and lowered by 0.05: a Delaunay
+tetrahedron (its circumsphere is empty, as nothing else is there), with R / L about 0.7, and almost no
+volume. The six dihedral angles (computed with numpy, `em.tet_dihedral_angles`) show the signature:
+two near 180 degrees at the opposite edges that cross, four near 0."""),
+    ("code", """\
+h = 0.05
+sliver = np.array([[1, 0, h], [0, 1, -h], [-1, 0, h], [0, -1, -h]], dtype=float)
+dihedrals = em.tet_dihedral_angles(sliver, [[0, 1, 2, 3]])[0]
+edges = [np.linalg.norm(sliver[i] - sliver[j]) for i, j, _, _ in em.TET_EDGES]
+center = np.array([0, 0, 0.0])                      # equidistant from all four: the circumcenter
+R = np.linalg.norm(sliver[0] - center)
+vol = abs(np.dot(sliver[1] - sliver[0], np.cross(sliver[2] - sliver[0], sliver[3] - sliver[0]))) / 6
+print("dihedral angles (deg):", dihedrals.round(1))
+print(f"R / L = {R / np.mean(edges):.2f}, volume {vol:.4f} (a regular tetrahedron with this R: "
+      f"{8 / (9 * np.sqrt(3)) * R**3:.3f})")
+ax = plt.figure(figsize=(4, 4)).add_subplot(projection="3d")
+for i, j, _, _ in em.TET_EDGES:
+    ax.plot(*sliver[[i, j]].T, "k-")
+ax.set_zlim(-1, 1); ax.set_title("a sliver: four nearly coplanar, well spaced points");"""),
+    ("md", """\
+## A Gmsh Delaunay mesh with slivers, before and after removal
+
+`tests/data/core3d/box_slivers.msh` is the unit cube meshed by Gmsh's Delaunay algorithm at h = 0.2
+with its optimizer off, so Delaunay's slivers stay in: dihedral angles from 1.35 to 177.8 degrees.
+`evomesh refine --size 0.3` asks for edges longer than the mesh already has, so no point is added for
+size: what the command does is the sliver removal alone (swaps first, point insertion where swaps are
+blocked). The report gives the dihedral extremes before the removal, the counts of each operation, and
+the final INFO with its `dihedral_histogram` (10-degree bins)."""),
+    ("code", """\
+gmsh_in = em.data_file("core3d/box_slivers.msh")
+before = em.info(gmsh_in)
+em.run("refine", gmsh_in, W / "gmsh_cleaned.vtu", "--size", 0.3, "--report", W / "gmsh.json")
+gmsh = em.read_report(W / "gmsh.json")
+after = gmsh["final"]
+print(em.summary3("Gmsh Delaunay", before))
+print(em.summary3("after sliver removal", after))
+c = gmsh["counts"]
+print(f"point insertions for size: {c['insertions']}; edge removals {c['edge_removals']}, face swaps "
+      f"{c['face_swaps']}, boundary swaps {c['boundary_swaps']}, sliver insertions {c['sliver_insertions']}")
+print("tetrahedra with a dihedral < 10 deg:", before["tets_below_10_deg"], "->", after["tets_below_10_deg"],
+      "; > 170 deg:", before["tets_above_170_deg"], "->", after["tets_above_170_deg"])"""),
+    ("md", """\
+The histograms, as fractions of all dihedral angles, on a logarithmic scale so that the tails show: the
+bins below 20 degrees and above 140 degrees, where the slivers' angles are, empty; the body of the
+distribution (around 70 degrees, the regular tetrahedron's 70.53) hardly moves. The numpy recount from
+the tetrahedra of each file must equal the command's histogram."""),
+    ("code", """\
+gmsh_before_mesh = em.read_tets(gmsh_in)
+gmsh_after_mesh = em.read_tets(W / "gmsh_cleaned.vtu")
+assert list(em.dihedral_counts(gmsh_before_mesh)) == before["dihedral_histogram"]["counts"]
+assert list(em.dihedral_counts(gmsh_after_mesh)) == after["dihedral_histogram"]["counts"]
+print("numpy dihedral histograms match the command's")
+em.plot_dihedral_histograms({"Gmsh Delaunay": before["dihedral_histogram"]["counts"],
+                             "after sliver removal": after["dihedral_histogram"]["counts"]},
+                            title="dihedral angles of the Gmsh mesh", log=True);"""),
+    ("md", """\
+A slice: every tetrahedron cut by the plane z = 0.5, drawn as its intersection polygon (a triangle or a
+quadrilateral) and coloured by its smallest dihedral angle. The red cells on the left are slivers cut
+through; on the right they are gone."""),
+    ("code", """\
+fig, axs = plt.subplots(1, 2, figsize=(11, 4.6))
+em.plot_slice(gmsh_before_mesh, axs[0], value=0.5, colorbar=False, title="Gmsh Delaunay, cut by z = 0.5")
+em.plot_slice(gmsh_after_mesh, axs[1], value=0.5, title="after sliver removal, z = 0.5")
+plt.tight_layout()"""),
+    ("md", """\
+## Slivers left by CPI refinement, and removed
+
+`evomesh mesh box --size 0.2`: 48 tetrahedra of the unit cube refined by circumcenter insertion to edge
+length 0.2. The report's `before_sliver_removal` is the mesh just after enrichment: CPI has left its
+slivers, as section 2 says it will. The final mesh is after the removal."""),
+    ("code", """\
+em.run("mesh", "box", W / "box.vtu", "--size", 0.2, "--report", W / "box.json")
+box = em.read_report(W / "box.json")
+b, f = box["before_sliver_removal"], box["final"]
+print(f"{'':>22} {'tetrahedra':>10} {'min dihedral':>13} {'max dihedral':>13} {'< 10 deg':>9} {'> 170 deg':>10}")
+for name, d in [("CPI, before removal", b), ("after sliver removal", f)]:
+    print(f"{name:>22} {d['elements']:10d} {d['min_dihedral_deg']:13.2f} {d['max_dihedral_deg']:13.2f} "
+          f"{d['tets_below_10_deg']:9d} {d['tets_above_170_deg']:10d}")
+c = box["counts"]
+print(f"CPI insertions {c['insertions']}, boundary splits {c['boundary_splits']}; edge removals "
+      f"{c['edge_removals']}, face swaps {c['face_swaps']}, boundary swaps {c['boundary_swaps']}, "
+      f"sliver insertions {c['sliver_insertions']}")
+box_mesh = em.read_tets(W / "box.vtu")
+fig, axs = plt.subplots(1, 2, figsize=(12, 4.2), gridspec_kw={"width_ratios": [1.4, 1]})
+em.plot_dihedral_histograms({"CPI + sliver removal": f["dihedral_histogram"]["counts"],
+                             "Gmsh, cleaned": after["dihedral_histogram"]["counts"]}, ax=axs[0],
+                            title="dihedral angles after sliver removal", log=True)
+em.plot_slice(box_mesh, axs[1], value=0.5, title="CPI box after removal, z = 0.5")
+plt.tight_layout()"""),
+    ("md", """\
+## The sphere moved through the box
+
+`evomesh demo sphere-in-box --size 0.3`: the sphere starts at x = 0.75 and moves 0.5 along x per cycle,
+5 cycles, to x = 3.25. Each cycle moves the mesh (Jacobi iterations on the edge springs, eqs 10-11,
+with the monitor halving the step when an element's sigma_min falls under 0.1, section 8; a move that
+needs several halvings is finished in further *rounds* of the same cycle), then coarsens (eqs 1-4 on
+dual volumes), swaps away slivers, splits the boundary (Hermite midpoints, eqs 12-13), recomputes rho
+and enriches by CPI. A frame is written after every stage: `sphere-in-box.pvd` lists them with their
+time, cycle - 1 + (stage + 1) / 6."""),
+    ("code", """\
+em.run("demo", "sphere-in-box", "--size", 0.3, "--out", W / "jacobi", "--scheme", "jacobi")
+rep = em.read_report(W / "jacobi" / "report.json")
+frames = em.pvd_frames(W / "jacobi" / "sphere-in-box.pvd")
+print(len(frames), "frames;", len(rep["cycles"]), "cycles; the sphere ends at x =", rep["sphere_center_x"])
+print(em.summary3("initial", rep["initial"]))
+print(em.summary3("final", rep["final"]))
+print(f"{'cycle':>5} {'tetrahedra':>10} {'min dih':>8} {'max dih':>8} {'rounds':>7} {'collapses':>10} "
+      f"{'swaps':>6} {'insertions':>11} {'sigma_min':>10}")
+for cy in rep["cycles"]:
+    k = cy["counts"]
+    print(f"{cy['cycle']:5d} {cy['elements']:10d} {cy['min_dihedral_deg']:8.2f} {cy['max_dihedral_deg']:8.2f} "
+          f"{k['rounds']:7d} {k['collapses']:10d} {k['swaps']:6d} {k['insertions']:11d} {cy['sigma_min']:10.3f}")"""),
+    ("md", """\
+The initial multiblock grid is finer than the size asked for (about 28,000 tetrahedra); the first
+cycle's coarsening brings it to the wanted density, after which the count stays nearly level while the
+sphere travels. The minimum dihedral angle stays at or above the initial mesh's (dashed), the maximum
+below it."""),
+    ("code", """\
+cyc = [c["cycle"] for c in rep["cycles"]]
+fig, axs = plt.subplots(1, 3, figsize=(14, 3))
+axs[0].plot([0] + cyc, [rep["initial"]["min_dihedral_deg"]] + [c["min_dihedral_deg"] for c in rep["cycles"]], "o-")
+axs[0].axhline(rep["initial"]["min_dihedral_deg"], ls="--", color="gray"); axs[0].set_title("minimum dihedral (deg)")
+axs[1].plot([0] + cyc, [rep["initial"]["max_dihedral_deg"]] + [c["max_dihedral_deg"] for c in rep["cycles"]], "o-", color="C3")
+axs[1].axhline(rep["initial"]["max_dihedral_deg"], ls="--", color="gray"); axs[1].set_title("maximum dihedral (deg)")
+axs[2].plot([0] + cyc, [rep["initial"]["elements"]] + [c["elements"] for c in rep["cycles"]], "o-", color="C2")
+axs[2].set_title("tetrahedra"); axs[2].set_yscale("log")
+for ax in axs:
+    ax.set_xlabel("cycle")
+plt.tight_layout()"""),
+    ("md", """\
+## Slices through the moving mesh
+
+The tetrahedra cut by the mid-plane z = 0.5 (which passes through the sphere's centre), coloured by
+their minimum dihedral angle, in the initial grid, after the first move (the elements ahead of the
+sphere compressed, those behind stretched, as in the paper's fig 8), at the end of the first cycle
+and at the end of the last. The circle is the sphere's section, centred where its surface vertices are."""),
+    ("code", """\
+def last_at(t):
+    return [p for s, p in frames if abs(s - t) < 1e-9][-1]
+
+def sphere_center(mesh):
+    ids = np.unique(mesh.tris[mesh.tri_tags == 4])
+    return mesh.points[ids].mean(axis=0)
+
+shown = [(frames[0][1], "initial"), (frames[1][1], "after the first move"),
+         (last_at(1.0), "end of cycle 1"), (last_at(5.0), "end of cycle 5")]
+fig, axs = plt.subplots(len(shown), 1, figsize=(13, 3.1 * len(shown)))
+for ax, (path, title) in zip(axs, shown):
+    m = em.read_tets(path)
+    cx = sphere_center(m)[0]
+    em.plot_slice(m, ax, value=0.5, lw=0.15, title=f"{path.name}, {title}: {len(m)} tetrahedra, sphere at x = {cx:.2f}")
+    ax.add_patch(plt.Circle((cx, 0.5), 0.25, fill=False, color="b", lw=1.5))
+plt.tight_layout()"""),
+    ("md", """\
+The sphere's surface triangles (tag 4, the boundary triangles of the frames) at the start and at the
+end: the surface mesh is carried along with the body, re-split where its edges grew (boundary
+enrichment), and its vertices stay on the exact sphere."""),
+    ("code", """\
+from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+fig = plt.figure(figsize=(10, 4))
+for k, (path, title) in enumerate([(frames[0][1], "initial"), (last_at(5.0), "after 5 cycles")]):
+    m = em.read_tets(path)
+    tri = m.tris[m.tri_tags == 4]
+    ax = fig.add_subplot(1, 2, k + 1, projection="3d")
+    ax.add_collection3d(Poly3DCollection(m.points[tri], facecolor="lightsteelblue", edgecolor="k", lw=0.3))
+    c = sphere_center(m)
+    for i, lim in enumerate([ax.set_xlim, ax.set_ylim, ax.set_zlim]):
+        lim(c[i] - 0.3, c[i] + 0.3)
+    ax.set_title(f"{title}: {len(tri)} surface triangles, centre x = {c[0]:.3f}")"""),
+    ("md", """\
+## The three movement schemes
+
+The same demo with `--scheme laplace` (eq 5) and `--scheme elastic` (eqs 6-9). sigma_min is the
+smallest singular value of any element's deformation during the move (section 8, eqs 14-18); the
+adaptation share is the fraction of each cycle's time spent adapting (coarsening, swaps, boundary,
+rho, enrichment) rather than moving. The shares are timings: they vary from run to run."""),
+    ("code", """\
+reports = {"jacobi": rep}
+for s in ["laplace", "elastic"]:
+    em.run("demo", "sphere-in-box", "--size", 0.3, "--out", W / s, "--scheme", s)
+    reports[s] = em.read_report(W / s / "report.json")
+fig, axs = plt.subplots(1, 3, figsize=(15, 3.2))
+for s, r in reports.items():
+    cy = [c["cycle"] for c in r["cycles"]]
+    axs[0].plot(cy, [c["adaptation_share"] for c in r["cycles"]], "o-", label=s)
+    axs[1].plot(cy, [c["sigma_min"] for c in r["cycles"]], "o-", label=s)
+    axs[2].plot(cy, [c["min_dihedral_deg"] for c in r["cycles"]], "o-", label=s)
+axs[1].axhline(0.1, color="r", ls="--", label="monitor limit")
+axs[0].set_title("adaptation share of the cycle"); axs[1].set_title("sigma_min of the move")
+axs[2].set_title("minimum dihedral (deg)")
+for ax in axs:
+    ax.set_xlabel("cycle"); ax.legend()
+plt.tight_layout(); plt.show()
+print(f"{'scheme':>8} {'initial dihedrals':>18} {'final dihedrals':>16} {'tetrahedra':>10} {'move s':>7} "
+      f"{'adapt s':>8} {'adaptation share':>17}")
+for s, r in reports.items():
+    move = sum(c["stage_seconds"]["move"] for c in r["cycles"])
+    adapt = sum(sum(v for k, v in c["stage_seconds"].items() if k != "move") for c in r["cycles"])
+    print(f"{s:>8} {r['initial']['min_dihedral_deg']:8.1f}-{r['initial']['max_dihedral_deg']:6.1f}    "
+          f"{r['final']['min_dihedral_deg']:7.1f}-{r['final']['max_dihedral_deg']:6.1f} "
+          f"{r['final']['elements']:10d} {move:7.2f} {adapt:8.2f} {r['adaptation_share']:17.0%}")"""),
+    ("md", """\
+In 3D the adaptation dominates each cycle (about nine tenths of the time at this size), most of it in
+the coarsening; the movement solve is cheap. The Jacobi and Laplace moves spend the monitor's limit
+(sigma_min at 0.1, reached by halving the step); elasticity keeps the elements a little less deformed
+but, at this coarse size, ends with a lower minimum dihedral angle than the other two (see the table).
+
+## What must hold
+
+After sliver removal every dihedral angle is within 5-170 degrees, in the cleaned Gmsh mesh and in the
+CPI box (from the reports and recomputed from the files); the sphere ends at x = 3.25 with its surface
+vertices on the exact sphere; with Jacobi movement the final minimum dihedral angle is at least the
+initial one minus 3 degrees; every mesh is valid."""),
+    ("code", """\
+for name, d, mesh in [("Gmsh", after, gmsh_after_mesh), ("CPI box", box["final"], box_mesh)]:
+    assert d["valid"] and not d["problems"], name
+    assert 5 <= d["min_dihedral_deg"] and d["max_dihedral_deg"] <= 170, (name, d["min_dihedral_deg"], d["max_dihedral_deg"])
+    a = mesh.dihedral_angles()
+    assert a.min() >= 5 and a.max() <= 170, (name, a.min(), a.max())
+    assert (mesh.volumes() > 0).all(), name
+    print(f"ok: {name}: dihedrals {a.min():.2f} .. {a.max():.2f} deg")
+assert before["min_dihedral_deg"] < 5 and before["max_dihedral_deg"] > 170     # there were slivers to remove
+assert box["before_sliver_removal"]["min_dihedral_deg"] < 5
+for s, r in reports.items():
+    assert r["ok"] and len(r["cycles"]) == 5 and r["final"]["valid"], s
+    assert abs(r["sphere_center_x"] - 3.25) < 1e-12, (s, r["sphere_center_x"])
+final = em.read_tets(last_at(5.0))
+ids = np.unique(final.tris[final.tri_tags == 4])
+dist = np.linalg.norm(final.points[ids] - [3.25, 0.5, 0.5], axis=1)
+assert np.abs(dist - 0.25).max() < 1e-9, np.abs(dist - 0.25).max()
+drop = rep["initial"]["min_dihedral_deg"] - rep["final"]["min_dihedral_deg"]
+assert drop <= 3, (rep["initial"]["min_dihedral_deg"], rep["final"]["min_dihedral_deg"])
+print(f"ok: the sphere ends at x = {rep['sphere_center_x']}, its {len(ids)} surface vertices within "
+      f"{np.abs(dist - 0.25).max():.1e} of the sphere; Jacobi min dihedral "
+      f"{rep['initial']['min_dihedral_deg']:.2f} -> {rep['final']['min_dihedral_deg']:.2f} deg")"""),
+]
+
 def build(cells):
     nb = new_notebook()
     nb.metadata["kernelspec"] = {"display_name": "Python 3", "language": "python", "name": "python3"}

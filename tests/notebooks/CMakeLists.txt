@@ -1,6 +1,8 @@
 # The teaching notebooks, executed headless (nbconvert --execute) on copies in the build folder, with
 # EVOMESH pointing at the command just built. A cell that raises (every notebook ends with asserts on
-# the paper's claims) makes nbconvert exit non-zero and the test fail.
+# the paper's claims) makes nbconvert exit non-zero and the test fail. Every NN-*.ipynb in notebooks/ is
+# picked up (01-05 in 2D, 06-three-dimensions in 3D); EVOMESH_DATA points at tests/data for the files
+# a notebook reads (06: core3d/box_slivers.msh).
 # Needs Debian's jupyter-nbconvert python3-nbformat python3-ipykernel python3-matplotlib python3-numpy
 # python3-meshio; without jupyter-nbconvert the tests are skipped with a message.
 find_program(EVOMESH_JUPYTER_NBCONVERT NAMES jupyter-nbconvert PATHS /usr/bin NO_DEFAULT_PATH)
@@ -13,6 +15,7 @@ endif()
 message(STATUS "notebooks: testing with ${EVOMESH_JUPYTER_NBCONVERT}")
 
 get_filename_component(src ${CMAKE_CURRENT_SOURCE_DIR}/../../notebooks ABSOLUTE)
+get_filename_component(data ${CMAKE_CURRENT_SOURCE_DIR}/../data ABSOLUTE)   # 06 reads core3d/box_slivers.msh
 set(work ${CMAKE_CURRENT_BINARY_DIR})
 configure_file(${src}/evomesh_helper.py ${work}/evomesh_helper.py COPYONLY)
 file(GLOB notebooks CONFIGURE_DEPENDS ${src}/[0-9][0-9]-*.ipynb)
@@ -24,6 +27,7 @@ foreach(nb ${notebooks})
            COMMAND ${CMAKE_COMMAND} -E env
                    EVOMESH=$<TARGET_FILE:evomesh>
                    EVOMESH_NB_WORK=${work}/work
+                   EVOMESH_DATA=${data}
                    MPLBACKEND=agg
                    MPLCONFIGDIR=${work}/mplconfig
                    PYDEVD_DISABLE_FILE_VALIDATION=1
