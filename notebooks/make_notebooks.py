@@ -578,12 +578,12 @@ every move."""),
     ("md", """\
 ## One sliver, by hand
 
-Four points on the equator of the unit sphere, alternately lifted and lowered by 0.05: a Delaunay
-tetrahedron (its circumsphere is empty, as nothing else is there), with R / L about 0.7, and almost no
-volume. The six dihedral angles (computed with numpy, `em.tet_dihedral_angles`) show the signature:
+Four points on the equator of the unit sphere, alternately lifted and lowered by 0.02: a Delaunay
+tetrahedron (its circumsphere is empty, as nothing else is there), with R / L about 0.6, and a
+small fraction of the volume of a regular tetrahedron with the same circumradius. The six dihedral angles (computed with numpy, `em.tet_dihedral_angles`) show the signature:
 two near 180 degrees at the opposite edges that cross, four near 0."""),
     ("code", """\
-h = 0.05
+h = 0.02
 sliver = np.array([[1, 0, h], [0, 1, -h], [-1, 0, h], [0, -1, -h]], dtype=float)
 dihedrals = em.tet_dihedral_angles(sliver, [[0, 1, 2, 3]])[0]
 edges = [np.linalg.norm(sliver[i] - sliver[j]) for i, j, _, _ in em.TET_EDGES]
@@ -711,9 +711,10 @@ plt.tight_layout()"""),
 ## Slices through the moving mesh
 
 The tetrahedra cut by the mid-plane z = 0.5 (which passes through the sphere's centre), coloured by
-their minimum dihedral angle, in the initial grid, after the first move (the elements ahead of the
-sphere compressed, those behind stretched, as in the paper's fig 8), at the end of the first cycle
-and at the end of the last. The circle is the sphere's section, centred where its surface vertices are."""),
+their minimum dihedral angle, in the initial grid, after the first move (only part of the
+cycle's 0.5: the monitor halved the step until every sigma_min stayed above 0.1, and the rest of the
+move is done in the cycle's later rounds; the connectivity is unchanged, only the points moved), at the
+end of the first cycle (coarsened to the wanted size, the sphere at 1.25) and at the end of the last. The circle is the sphere's section, centred where its surface vertices are."""),
     ("code", """\
 def last_at(t):
     return [p for s, p in frames if abs(s - t) < 1e-9][-1]
@@ -746,7 +747,7 @@ for k, (path, title) in enumerate([(frames[0][1], "initial"), (last_at(5.0), "af
     c = sphere_center(m)
     for i, lim in enumerate([ax.set_xlim, ax.set_ylim, ax.set_zlim]):
         lim(c[i] - 0.3, c[i] + 0.3)
-    ax.set_title(f"{title}: {len(tri)} surface triangles, centre x = {c[0]:.3f}")"""),
+    ax.set_title(f"{title}:\\n{len(tri)} surface triangles, centre x = {c[0]:.3f}")"""),
     ("md", """\
 ## The three movement schemes
 
@@ -769,7 +770,7 @@ axs[1].axhline(0.1, color="r", ls="--", label="monitor limit")
 axs[0].set_title("adaptation share of the cycle"); axs[1].set_title("sigma_min of the move")
 axs[2].set_title("minimum dihedral (deg)")
 for ax in axs:
-    ax.set_xlabel("cycle"); ax.legend()
+    ax.set_xlabel("cycle"); ax.set_xticks(cy); ax.legend()
 plt.tight_layout(); plt.show()
 print(f"{'scheme':>8} {'initial dihedrals':>18} {'final dihedrals':>16} {'tetrahedra':>10} {'move s':>7} "
       f"{'adapt s':>8} {'adaptation share':>17}")
@@ -781,9 +782,11 @@ for s, r in reports.items():
           f"{r['final']['elements']:10d} {move:7.2f} {adapt:8.2f} {r['adaptation_share']:17.0%}")"""),
     ("md", """\
 In 3D the adaptation dominates each cycle (about nine tenths of the time at this size), most of it in
-the coarsening; the movement solve is cheap. The Jacobi and Laplace moves spend the monitor's limit
-(sigma_min at 0.1, reached by halving the step); elasticity keeps the elements a little less deformed
-but, at this coarse size, ends with a lower minimum dihedral angle than the other two (see the table).
+the coarsening; the movement solve is cheap. The Jacobi and Laplace moves run down to the monitor's
+limit (sigma_min 0.1, where the step is halved); elasticity deforms the elements less (sigma_min up to
+0.13), yet at this coarse size its final mesh is larger and has a lower minimum dihedral angle than the
+other two (see the table), and Laplace dips to about 6 degrees in one cycle: only the Jacobi run is
+held to the 3-degree bound below.
 
 ## What must hold
 
