@@ -810,11 +810,16 @@ for s, r in reports.items():
 final = em.read_tets(last_at(5.0))
 ids = np.unique(final.tris[final.tri_tags == 4])
 dist = np.linalg.norm(final.points[ids] - [3.25, 0.5, 0.5], axis=1)
-assert np.abs(dist - 0.25).max() < 1e-9, np.abs(dist - 0.25).max()
+# Nearly all on the exact sphere; a split point whose exact position would have inverted a
+# tetrahedron falls back towards the chord (section 7's fallback), so at most the chord's sagitta off.
+sagitta = (0.4 * 0.3) ** 2 / (8 * 0.25)
+off = np.abs(dist - 0.25) > 1e-9
+assert np.abs(dist - 0.25).max() < sagitta, np.abs(dist - 0.25).max()
+assert off.sum() * 10 <= len(ids), (off.sum(), len(ids))
 drop = rep["initial"]["min_dihedral_deg"] - rep["final"]["min_dihedral_deg"]
 assert drop <= 3, (rep["initial"]["min_dihedral_deg"], rep["final"]["min_dihedral_deg"])
 print(f"ok: the sphere ends at x = {rep['sphere_center_x']}, its {len(ids)} surface vertices within "
-      f"{np.abs(dist - 0.25).max():.1e} of the sphere; Jacobi min dihedral "
+      f"{np.abs(dist - 0.25).max():.1e} of the sphere ({off.sum()} off it by more than 1e-9); Jacobi min dihedral "
       f"{rep['initial']['min_dihedral_deg']:.2f} -> {rep['final']['min_dihedral_deg']:.2f} deg")"""),
 ]
 
