@@ -154,6 +154,132 @@ const std::vector<std::int64_t>& CavityInserter::cavity_ids() {
   return cavity_ids_;
 }
 
+bool CavityInserter::on_perimeter(HalfedgeHandle h) const {
+  if (h == split_) return true;
+  const FaceHandle g = mesh_.face_handle(mesh_.opposite_halfedge_handle(h));
+  return !g.is_valid() || !in_cavity(g);
+}
+
+// The cavity is a disk of k faces whose m = k + 2 perimeter edges (the split edge included) hold every
+// one of its vertices (find_cavity made sure), so it has k - 1 interior edges (Euler: V = m,
+// E = m + k - 1, F = k). The fan has m spokes and m triangles (m - 1 in split mode): the k faces and
+// k - 1 interior edges (and the split edge) are relinked in place as fan elements, and only the
+// missing ones are appended (2 faces and 3 edges; split mode 1 face and 2 edges). Nothing is deleted.
+//
+//            u_{i+1}                 perimeter halfedge e_i = u_i -> u_{i+1}, triangle T_i:
+//            /  ^  \                   e_i -> in_i -> out_i, with in_i = u_{i+1} -> v
+//        in_i  e_i  ...                and out_i = v -> u_i; spoke_in_[i] is the halfedge u_i -> v
+//          v   |                       (out_i is its opposite).
+//        out_i |
+//            \ u_i
+void CavityInserter::retriangulate(VertexHandle v) {
+  const std::size_t k = cavity_.size();
+  // 1. The perimeter in order (ccw, the cavity on its left), from the split edge a->b in split mode;
+  //    the next perimeter halfedge after h is found by turning around h's end inside the cavity.
+  perimeter_.clear();
+  perimeter_vertices_.clear();
+  const HalfedgeHandle first = split_.is_valid() ? split_ : boundary_.front();
+  HalfedgeHandle h = first;
+  do {
+    perimeter_.push_back(h);
+    perimeter_vertices_.push_back(mesh_.from_vertex_handle(h));
+    EVOMESH_ASSERT_MSG(perimeter_.size() <= k + 2, "the cavity is not a disk with every vertex on its perimeter");
+    HalfedgeHandle n = mesh_.next_halfedge_handle(h);
+    while (!on_perimeter(n)) n = mesh_.next_halfedge_handle(mesh_.opposite_halfedge_handle(n));
+    h = n;
+  } while (h != first);
+  const std::size_t m = perimeter_.size();
+  EVOMESH_ASSERT_MSG(m == k + 2, "the cavity is not a disk with every vertex on its perimeter");
+  int split_tag = 0, split_curve = -1;
+  if (split_.is_valid()) {
+    split_tag = mesh_.tag(mesh_.edge_handle(split_));
+    split_curve = mesh_.curve(mesh_.edge_handle(split_));
+  }
+
+  // 2. The edges to reuse as spokes: the split edge, then the cavity's interior edges (once each).
+  spare_edges_.clear();
+  HalfedgeHandle outer_prev, outer_next;  // split mode: the domain boundary around the split edge
+  if (split_.is_valid()) {
+    const HalfedgeHandle outer = mesh_.opposite_halfedge_handle(split_);
+    outer_prev = mesh_.prev_halfedge_handle(outer);
+    outer_next = mesh_.next_halfedge_handle(outer);
+    spare_edges_.push_back(mesh_.edge_handle(split_));
+  }
+  for (FaceHandle f : cavity_) {
+    const HalfedgeHandle g0 = mesh_.halfedge_handle(f);
+    const HalfedgeHandle g1 = mesh_.next_halfedge_handle(g0);
+    const HalfedgeHandle g2 = mesh_.next_halfedge_handle(g1);
+    for (HalfedgeHandle g : {g0, g1, g2})
+      if ((g.idx() & 1) == 0 && !on_perimeter(g)) spare_edges_.push_back(mesh_.edge_handle(g));
+  }
+  EVOMESH_ASSERT(spare_edges_.size() == (split_.is_valid() ? k : k - 1));
+  for (FaceHandle f : cavity_) set_mark(f, false);
+
+  // 3. The spokes u_i -> v: reused edges get both ends rewritten, the rest are appended.
+  spoke_in_.resize(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    const VertexHandle u = perimeter_vertices_[i];
+    HalfedgeHandle in;
+    if (i < spare_edges_.size()) {
+      in = mesh_.halfedge_handle(spare_edges_[i], 0);
+      mesh_.set_vertex_handle(in, v);
+      mesh_.set_vertex_handle(mesh_.opposite_halfedge_handle(in), u);
+    } else {
+      in = mesh_.new_edge(u, v);
+    }
+    spoke_in_[i] = in;
+    const EdgeHandle e = mesh_.edge_handle(in);
+    const bool halves = split_.is_valid() && i < 2;  // a-v and b-v: the split edge's halves
+    mesh_.set_tag(e, halves ? split_tag : 0);
+    mesh_.set_curve(e, halves ? split_curve : -1);
+  }
+
+  // 4. The triangles T_i = (u_i, u_{i+1}, v): the cavity's faces first, then new ones. In split mode
+  //    the split edge a->b is e_0 and has no triangle: a-v and v-b become domain boundary edges.
+  new_faces_.clear();
+  const std::size_t i0 = split_.is_valid() ? 1 : 0;
+  for (std::size_t i = i0; i < m; ++i) {
+    const std::size_t slot = i - i0;
+    const FaceHandle f = slot < k ? cavity_[slot] : mesh_.new_face();
+    const HalfedgeHandle e = perimeter_[i];
+    const HalfedgeHandle in = spoke_in_[(i + 1) % m];
+    const HalfedgeHandle out = mesh_.opposite_halfedge_handle(spoke_in_[i]);
+    mesh_.set_next_halfedge_handle(e, in);
+    mesh_.set_next_halfedge_handle(in, out);
+    mesh_.set_next_halfedge_handle(out, e);
+    mesh_.set_face_handle(e, f);
+    mesh_.set_face_handle(in, f);
+    mesh_.set_face_handle(out, f);
+    mesh_.set_halfedge_handle(f, out);  // as OpenMesh's add_face(u_i, u_{i+1}, v) does
+    mesh_.set_region(f, 0);
+    new_faces_.push_back(f);
+  }
+  cavity_.clear();
+
+  // 5. The new vertex's outgoing halfedge (on the domain boundary in split mode: v -> a), the domain
+  //    boundary loop through b -> v -> a in split mode, and the perimeter vertices' outgoing
+  //    halfedges where theirs was relinked (a boundary vertex keeps its boundary halfedge).
+  if (split_.is_valid()) {
+    const HalfedgeHandle b_to_v = spoke_in_[1];
+    const HalfedgeHandle v_to_a = mesh_.opposite_halfedge_handle(spoke_in_[0]);
+    mesh_.set_boundary(b_to_v);
+    mesh_.set_boundary(v_to_a);
+    mesh_.set_next_halfedge_handle(outer_prev, b_to_v);
+    mesh_.set_next_halfedge_handle(b_to_v, v_to_a);
+    mesh_.set_next_halfedge_handle(v_to_a, outer_next);
+    mesh_.set_halfedge_handle(v, v_to_a);
+    mesh_.set_vertex_curve(v, split_curve);
+  } else {
+    mesh_.set_halfedge_handle(v, mesh_.opposite_halfedge_handle(spoke_in_[0]));
+  }
+  for (std::size_t i = 0; i < m; ++i) {
+    const VertexHandle u = perimeter_vertices_[i];
+    const HalfedgeHandle hu = mesh_.halfedge_handle(u);
+    if (!mesh_.face_handle(hu).is_valid() && mesh_.from_vertex_handle(hu) == u) continue;
+    mesh_.set_halfedge_handle(u, spoke_in_[i]);
+  }
+}
+
 VertexHandle CavityInserter::insert(const Vec3& p) {
   EVOMESH_ASSERT_MSG(found_ && p == point_, "insert() needs a successful find_cavity() for the same point");
   found_ = false;
@@ -205,76 +331,10 @@ VertexHandle CavityInserter::insert(const Vec3& p) {
     }
   }
 
-  // Record the loop (with the attributes of domain-boundary edges, which deletion removes).
-  loop_.clear();
-  for (HalfedgeHandle h : boundary_) {
-    LoopEdge le;
-    le.from = mesh_.from_vertex_handle(h);
-    le.to = mesh_.to_vertex_handle(h);
-    const EdgeHandle e = mesh_.edge_handle(h);
-    le.on_boundary = mesh_.is_boundary(e);
-    le.tag = mesh_.tag(e);
-    le.curve = mesh_.curve(e);
-    loop_.push_back(le);
-  }
-  // Order the loop into a chain (closed, or from the split edge's end b round to its start a).
-  {
-    std::size_t start = 0;
-    if (split_.is_valid()) {
-      const VertexHandle b = mesh_.to_vertex_handle(split_);
-      for (std::size_t i = 0; i < loop_.size(); ++i)
-        if (loop_[i].from == b) start = i;
-    }
-    std::swap(loop_[0], loop_[start]);
-    for (std::size_t i = 1; i < loop_.size(); ++i)
-      for (std::size_t j = i; j < loop_.size(); ++j)
-        if (loop_[j].from == loop_[i - 1].to) { std::swap(loop_[i], loop_[j]); break; }
-  }
-  int split_tag = 0, split_curve = -1;
-  VertexHandle split_a, split_b;
-  if (split_.is_valid()) {
-    split_tag = mesh_.tag(mesh_.edge_handle(split_));
-    split_curve = mesh_.curve(mesh_.edge_handle(split_));
-    split_a = mesh_.from_vertex_handle(split_);
-    split_b = mesh_.to_vertex_handle(split_);
-  }
-
-  for (FaceHandle f : cavity_) {
-    set_mark(f, false);
-    mesh_.delete_face(f, false);
-  }
-  cavity_.clear();
-
   const VertexHandle v = mesh_.new_vertex(p);
   mesh_.set_rho(v, rho);
   for (int i = 0; i < n_fields; ++i) mesh_.field(v, i) = field_values[i];
-  new_faces_.clear();
-  for (const LoopEdge& le : loop_) {
-    const FaceHandle f = mesh_.add_face(le.from, le.to, v);
-    EVOMESH_ASSERT_MSG(f.is_valid(), "the cavity fan could not be added");
-    mesh_.set_region(f, 0);
-    new_faces_.push_back(f);
-  }
-  // Edge attributes: spokes are interior, restored boundary edges get their tags back.
-  for (FaceHandle f : new_faces_)
-    for (HalfedgeHandle h : mesh_.fh_range(f)) {
-      const EdgeHandle e = mesh_.edge_handle(h);
-      if (!mesh_.is_boundary(e)) { mesh_.set_tag(e, 0); mesh_.set_curve(e, -1); }
-    }
-  for (const LoopEdge& le : loop_) {
-    if (!le.on_boundary) continue;
-    const EdgeHandle e = mesh_.edge_handle(mesh_.find_halfedge(le.from, le.to));
-    mesh_.set_tag(e, le.tag);
-    mesh_.set_curve(e, le.curve);
-  }
-  if (split_.is_valid()) {
-    for (VertexHandle end : {split_a, split_b}) {
-      const EdgeHandle e = mesh_.edge_handle(mesh_.find_halfedge(end, v));
-      mesh_.set_tag(e, split_tag);
-      mesh_.set_curve(e, split_curve);
-    }
-    mesh_.set_vertex_curve(v, split_curve);
-  }
+  retriangulate(v);
   split_ = HalfedgeHandle();
   return v;
 }

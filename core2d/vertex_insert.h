@@ -9,7 +9,11 @@
 //      lie inside it (it would be lost), and the boundary must be one simple loop. A face that breaks
 //      this is removed (never the seed), keeping the part connected to the seed. If the seed alone
 //      fails, there is no cavity (Refusal::NoCavity) and nothing changes.
-//   3. Retriangulate: the cavity's faces are deleted and p is joined to every boundary edge.
+//   3. Retriangulate: p is joined to every boundary edge. The cavity's own faces and interior edges
+//      are relinked in place as the fan (OpenMesh's low-level connectivity: next, face, vertex and
+//      outgoing halfedges set directly) and only the missing ones are appended: a cavity of k faces
+//      has k + 2 boundary edges, so the fan reuses its k faces and k - 1 interior edges and adds 2
+//      faces and 3 edges (a boundary split: 1 face and 2 edges). Nothing is deleted.
 //
 //        before: cavity (x) around p          after: the fan from p
 //           +-----+-----+                      +-----+-----+
@@ -27,8 +31,9 @@
 // KeepSurvivor takes the nearest vertex's value, Recompute gets 0).
 //
 // The inserter keeps its scratch arrays between calls, so an insertion allocates nothing once warm
-// (beyond OpenMesh's own growth of its element arrays, amortized). Handles of deleted faces stay
-// deleted until TriMesh::compact().
+// (beyond OpenMesh's own growth of its element arrays, amortized; TriMesh::reserve avoids it). The
+// handles of the cavity's faces and interior edges name fan elements afterwards: a caller that keeps
+// face handles across insertions must check what they hold (the enricher compares vertices).
 #pragma once
 
 #include "core2d/common/operation_log.h"
@@ -72,6 +77,8 @@ private:
   void reconnect_from_seed();
   void collect_boundary();
   bool remove_face(FaceHandle f);
+  bool on_perimeter(HalfedgeHandle h) const;
+  void retriangulate(VertexHandle v);
 
   TriMesh& mesh_;
   FaceHandle seed_;
@@ -87,12 +94,10 @@ private:
   std::vector<int> vertex_count_;
   std::vector<std::int64_t> cavity_ids_;
   std::vector<FaceHandle> new_faces_;
-  struct LoopEdge {
-    VertexHandle from, to;
-    int tag = 0, curve = -1;
-    bool on_boundary = false;
-  };
-  std::vector<LoopEdge> loop_;
+  std::vector<HalfedgeHandle> perimeter_;          // the cavity's perimeter in order (retriangulate)
+  std::vector<VertexHandle> perimeter_vertices_;   // perimeter_[i] starts at perimeter_vertices_[i]
+  std::vector<EdgeHandle> spare_edges_;            // the edges relinked as spokes
+  std::vector<HalfedgeHandle> spoke_in_;           // spoke_in_[i]: perimeter_vertices_[i] -> p
 };
 
 }  // namespace evomesh::core2d
