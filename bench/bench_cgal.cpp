@@ -70,7 +70,7 @@ Record refine(const std::string& workload, const Args& a, long rss0) {
   auto run = [&](bool measure) {
     CDT cdt;
     std::list<Point> seeds;
-    const double t0 = now_seconds();
+    const Timed t0 = Timed::now();
     if (!duct) {
       insert_polygon(cdt, {Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1)});
     } else {
@@ -83,7 +83,7 @@ Record refine(const std::string& workload, const Args& a, long rss0) {
       seeds.push_back(Point(1, 1));  // the hole
     }
     CGAL::refine_Delaunay_mesh_2(cdt, seeds.begin(), seeds.end(), Criteria(0.125, s), false);
-    const double t = now_seconds() - t0;
+    const Timed t = Timed::now() - t0;
     if (measure) {
       std::size_t n = 0;
       angles = Angles();
@@ -93,7 +93,7 @@ Record refine(const std::string& workload, const Args& a, long rss0) {
     }
     return t;
   };
-  std::vector<double> seconds;
+  std::vector<Timed> seconds;
   double s0 = s, n0 = 0;
   if (target > 0) {  // calibration run = the warm-up
     run(true);
@@ -123,9 +123,9 @@ Record delaunay_points(const Args& a, long rss0) {
   int left = runs + (a.has("no-warmup") ? 0 : 1);
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
     DT dt;
-    const double t0 = now_seconds();
+    const Timed t0 = Timed::now();
     dt.insert(pts.begin(), pts.end());  // spatial_sort (Hilbert, BRIO) inside
-    const double t = now_seconds() - t0;
+    const Timed t = Timed::now() - t0;
     if (--left == 0) {
       elements = static_cast<double>(dt.number_of_faces());
       for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) angles.add(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -34,6 +35,21 @@ inline long status_kb(const char* key) {
 inline double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+
+/// The process's CPU time (all threads): on a machine shared with other jobs it drifts much less than
+/// the wall clock, so both are reported.
+inline double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// A point in time on both clocks, and the span between two of them.
+struct Timed {
+  double wall = 0, cpu = 0;
+  static Timed now() { return {now_seconds(), cpu_seconds()}; }
+  Timed operator-(const Timed& start) const { return {wall - start.wall, cpu - start.cpu}; }
+};
 
 struct Args {
   std::string workload;
@@ -58,10 +74,10 @@ struct Args {
 };
 
 /// One warm-up (unless warmup is false) then `runs` timed runs of `run` (which returns its own
-/// measured seconds, so that setup inside it can be excluded); returns all timed seconds.
-inline std::vector<double> repeat(int runs, bool warmup, const std::function<double()>& run) {
+/// measured span, so that setup inside it can be excluded); returns all timed spans.
+inline std::vector<Timed> repeat(int runs, bool warmup, const std::function<Timed()>& run) {
   if (warmup) run();
-  std::vector<double> t;
+  std::vector<Timed> t;
   for (int i = 0; i < runs; ++i) t.push_back(run());
   return t;
 }
@@ -85,10 +101,17 @@ public:
     for (std::size_t i = 0; i < v.size(); ++i) { char b[64]; std::snprintf(b, sizeof b, "%s%.6g", i ? ", " : "", v[i]); s += b; }
     return raw(k, s + "]");
   }
-  /// The common keys: elements, seconds (median), elements_per_s, runs, memory.
-  Record& timing(double elements, const std::vector<double>& seconds, long rss_start_kb) {
+  /// The common keys: elements, seconds (median wall clock), elements_per_s, the runs, cpu_seconds
+  /// (median CPU time), memory.
+  Record& timing(double elements, const std::vector<Timed>& runs, long rss_start_kb) {
+    std::vector<double> seconds, cpu;
+    for (const Timed& t : runs) {
+      seconds.push_back(t.wall);
+      cpu.push_back(t.cpu);
+    }
     const double s = median(seconds);
     num("elements", elements).num("seconds", s).num("elements_per_s", s > 0 ? elements / s : 0.0).list("runs_seconds", seconds);
+    num("cpu_seconds", median(cpu)).list("runs_cpu_seconds", cpu);
     const long hwm = status_kb("VmHWM");
     num("peak_rss_mb", hwm / 1024.0).num("bytes_per_element", elements > 0 ? (hwm - rss_start_kb) * 1024.0 / elements : 0.0);
     return str("memory_method", "VmHWM minus start VmRSS, one process per workload");

@@ -41,7 +41,7 @@ Quality quality_of(const core2d::TriMesh& mesh) {
   return {static_cast<double>(info.elements), info.min_angle_deg, info.max_angle_deg, info.valid};
 }
 
-Record& finish(Record& r, const Quality& q, const std::vector<double>& seconds, long rss0) {
+Record& finish(Record& r, const Quality& q, const std::vector<Timed>& seconds, long rss0) {
   r.timing(q.elements, seconds, rss0).num("min_angle_deg", q.min_angle).num("max_angle_deg", q.max_angle).raw("valid", q.valid ? "true" : "false");
   return r;
 }
@@ -53,9 +53,9 @@ Record refine(const std::string& workload, const std::string& domain, const Args
   int left = runs + (a.has("no-warmup") ? 0 : 1);
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
     const core2d::PlanarDomain d = core2d::builtin_domain(domain);
-    const double t0 = now_seconds();
+    const Timed t0 = Timed::now();
     core2d::TriMesh mesh = core2d::mesh_domain(d, core2d::MesherOptions(h));
-    const double t = now_seconds() - t0;
+    const Timed t = Timed::now() - t0;
     if (--left == 0) q = quality_of(mesh);
     return t;
   });
@@ -74,11 +74,14 @@ Record delaunay_points(const Args& a, long rss0) {
   const auto points0 = uniform_points(n, 1);
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
     auto points = points0;
-    const double t0 = now_seconds();
+    const Timed t0 = Timed::now();
     hilbert_sort(points);
-    const double t1 = now_seconds();
-    // The unit square's 4 corners, triangulated (2 triangles), then every point through the cavity.
+    const Timed t1 = Timed::now();
+    // The unit square's 4 corners, triangulated (2 triangles), then every point through the cavity,
+    // the mesh's arrays reserved for the result (n + 4 vertices, 3n + 5 edges, 2n + 2 faces) as CGAL's
+    // range insertion does for its own.
     core2d::TriMesh mesh = core2d::triangulate_boundary(core2d::builtin_domain("square"), 1.0);
+    mesh.reserve(points.size() + 8, 3 * points.size() + 8, 2 * points.size() + 8);
     core2d::CavityInserter inserter(mesh);
     core2d::FaceHandle last = *mesh.faces_begin();
     std::size_t skip = 0, walk = 0;
@@ -94,11 +97,11 @@ Record delaunay_points(const Args& a, long rss0) {
       inserter.insert(p);
       last = inserter.new_faces().front();
     }
-    const double t = now_seconds() - t0;
+    const Timed t = Timed::now() - t0;
     if (--left == 0) {
       q = quality_of(mesh);
       skipped = skip;
-      sort_s = t1 - t0;
+      sort_s = (t1 - t0).wall;
       steps = static_cast<double>(walk) / static_cast<double>(points.size());
     }
     return t;
@@ -134,10 +137,10 @@ Record cycle_duct(const Args& a, long rss0) {
   int left = runs + (a.has("no-warmup") ? 0 : 1);
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
     core2d::TriMesh mesh = initial;
-    const double t0 = now_seconds();
+    const Timed t0 = Timed::now();
     core2d::DynamicCycle cycle(mesh, motion, 1, options);
     const bool ok = cycle.run();
-    const double t = now_seconds() - t0;
+    const Timed t = Timed::now() - t0;
     if (--left == 0) {
       q = quality_of(mesh);
       if (!cycle.records().empty()) rec = cycle.records().front();
@@ -172,24 +175,24 @@ Record motion(const std::string& kernel, const Args& a, long rss0) {
   double detail = 0;
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
     std::vector<core2d::Vec3> u = boundary;
-    const double t0 = now_seconds();
-    double t1 = t0;
+    const Timed t0 = Timed::now();
+    Timed t1 = t0;
     if (kernel == "jacobi") {
       core2d::JacobiMotionOptions o;
       o.max_sweeps = 1;
       o.tolerance = 0.0;
       core2d::JacobiMotion m(mesh, o);
-      t1 = now_seconds();
+      t1 = Timed::now();
       detail = m.solve(u).sweeps;
     } else {
       core2d::LaplaceMotionOptions o;  // variable diffusivity, 1 solve, sparse Cholesky
       core2d::LaplaceMotion m(mesh, o);
-      t1 = now_seconds();
+      t1 = Timed::now();
       detail = static_cast<double>(m.solve(u).n_unknowns);
     }
-    const double t2 = now_seconds();
-    setup = t1 - t0;
-    solve = t2 - t1;
+    const Timed t2 = Timed::now();
+    setup = (t1 - t0).wall;
+    solve = (t2 - t1).wall;
     return kernel == "jacobi" ? t2 - t1 : t2 - t0;
   });
   const Quality q = quality_of(mesh);

@@ -214,8 +214,9 @@ TriMesh mesh_domain(const PlanarDomain& domain, const MesherOptions& options, Op
   else
     for (VertexHandle v : mesh.vertices()) mesh.set_rho(v, size);
   if (options.enrich) {
-    // Reserve for the expected result (area / (sqrt(3)/4 H^2) triangles, and the deleted cavity
-    // elements that accumulate until compaction): growing OpenMesh's arrays costs page faults and copies.
+    // Reserve for the expected result (area / (sqrt(3)/4 H^2) triangles, about half as many vertices
+    // and 1.5 times as many edges; cavity insertion deletes nothing): growing OpenMesh's arrays costs
+    // page faults and copies.
     double area = 0;
     for (FaceHandle f : mesh.faces()) {
       const HalfedgeHandle h = mesh.halfedge_handle(f);
@@ -226,12 +227,17 @@ TriMesh mesh_domain(const PlanarDomain& domain, const MesherOptions& options, Op
     }
     const double expected = area / (std::sqrt(3.0) / 4.0 * size * size);
     if (expected < 5e7) {
-      const auto faces = static_cast<std::size_t>(3.0 * expected) + mesh.n_faces();
-      mesh.reserve(static_cast<std::size_t>(0.6 * expected) + mesh.n_vertices(), 2 * faces, faces);
+      const auto faces = static_cast<std::size_t>(1.2 * expected) + mesh.n_faces();
+      mesh.reserve(faces / 2 + mesh.n_vertices() + 16, faces + faces / 2 + mesh.n_edges() + 16, faces);
     }
     Enricher enricher(mesh, options.enrichment, observer);
     enricher.run();
-    mesh.compact();
+    // Enrichment deletes nothing: compaction (a full garbage collection) only when something was.
+    bool deleted = false;
+    for (std::size_t i = 0; i < mesh.n_faces() && !deleted; ++i) deleted = mesh.status(FaceHandle(static_cast<int>(i))).deleted();
+    for (std::size_t i = 0; i < mesh.n_edges() && !deleted; ++i) deleted = mesh.status(EdgeHandle(static_cast<int>(i))).deleted();
+    for (std::size_t i = 0; i < mesh.n_vertices() && !deleted; ++i) deleted = mesh.status(VertexHandle(static_cast<int>(i))).deleted();
+    if (deleted) mesh.compact();
   }
   return mesh;
 }

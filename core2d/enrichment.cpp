@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace evomesh::core2d {
 
@@ -28,7 +29,24 @@ Enricher::Enricher(TriMesh& mesh, const EnrichmentOptions& options, OperationObs
   EVOMESH_ASSERT(options.min_angle_deg > 0 && options.min_angle_deg < 60);
   EVOMESH_ASSERT(options.size_factor > 0 && options.boundary_factor > 0);
   shape_bound_ = 1.0 / (2.0 * std::sin(options.min_angle_deg * M_PI / 180.0));
-  for (VertexHandle v : mesh.vertices()) EVOMESH_ASSERT_MSG(mesh.rho(v) > 0, "enrichment needs rho > 0 at every vertex");
+  batch_ratio_ = options.method == PlacementMethod::VoronoiSegment ? 1.0 : std::max(1.0, options.batch_ratio);
+  if (batch_ratio_ > 1.0) {
+    inv_log_ratio_ = 1.0 / std::log(batch_ratio_);
+    buckets_.resize(2 * kLevels);
+  }
+  double hi[2] = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  box_lo_[0] = box_lo_[1] = std::numeric_limits<double>::infinity();
+  for (VertexHandle v : mesh.vertices()) {
+    EVOMESH_ASSERT_MSG(mesh.rho(v) > 0, "enrichment needs rho > 0 at every vertex");
+    for (int c = 0; c < 2; ++c) {
+      box_lo_[c] = std::min(box_lo_[c], mesh.point(v)[c]);
+      hi[c] = std::max(hi[c], mesh.point(v)[c]);
+    }
+  }
+  for (int c = 0; c < 2; ++c) {
+    if (!(hi[c] > box_lo_[c])) { box_lo_[c] = 0; hi[c] = 0; }
+    box_scale_[c] = hi[c] > box_lo_[c] ? 65535.0 / (hi[c] - box_lo_[c]) : 0.0;
+  }
   for (EdgeHandle e : mesh.edges())
     if (mesh.is_boundary(e)) push_boundary_edge(e);
   for (FaceHandle f : mesh.faces()) push_face(f);
@@ -75,15 +93,41 @@ bool Enricher::size_marked(FaceHandle f) const {
   return radius > options_.size_factor * rho / std::sqrt(3.0);
 }
 
+// The distance along the Hilbert curve of the cell holding p in a 2^16 x 2^16 grid over the bounding
+// box of the mesh at the start (points outside it are clamped to its cells): the classic iterative
+// xy -> d conversion, turning the quadrant at each level.
+std::uint32_t Enricher::hilbert_key(const Vec3& p) const {
+  constexpr std::uint32_t n = 1u << 16;
+  std::uint32_t xy[2];
+  for (int c = 0; c < 2; ++c) {
+    const double t = (p[c] - box_lo_[c]) * box_scale_[c];
+    xy[c] = t > 0.0 ? static_cast<std::uint32_t>(std::min(t, 65535.0)) : 0u;
+  }
+  std::uint32_t x = xy[0], y = xy[1], d = 0;
+  for (std::uint32_t s = n >> 1; s > 0; s >>= 1) {
+    const std::uint32_t rx = (x & s) ? 1u : 0u, ry = (y & s) ? 1u : 0u;
+    d += s * s * ((3u * rx) ^ ry);
+    if (ry == 0) {
+      if (rx == 1) {
+        x = n - 1 - x;
+        y = n - 1 - y;
+      }
+      std::swap(x, y);
+    }
+  }
+  return d;
+}
+
 void Enricher::push_face(FaceHandle f) {
   if (mesh_.status(f).deleted()) return;
   double radius, shortest;
   double priority = face_priority(f, &radius, &shortest);
   if (!(priority > 1.0)) return;
   if (options_.method == PlacementMethod::VoronoiSegment && size_marked(f) && front_edge(f).is_valid()) priority += kFrontFirst;
-  auto h = mesh_.halfedge_handle(f);
-  queue_.push(Entry{priority, f.idx(), false, mesh_.from_vertex_handle(h).idx(), mesh_.to_vertex_handle(h).idx(),
-                    mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h)).idx()});
+  const HalfedgeHandle h = mesh_.halfedge_handle(f);
+  const VertexHandle a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h), c = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
+  const Vec3 centroid = (mesh_.point(a) + mesh_.point(b) + mesh_.point(c)) / 3.0;
+  push(Entry{priority, f.idx(), a.idx(), b.idx(), c.idx(), hilbert_key(centroid), false});
 }
 
 void Enricher::push_boundary_edge(EdgeHandle e) {
@@ -94,7 +138,7 @@ void Enricher::push_boundary_edge(EdgeHandle e) {
   const double rho = 0.5 * (mesh_.rho(a) + mesh_.rho(b));
   const double ratio = length / (options_.boundary_factor * rho);
   if (!(ratio > 1.0)) return;
-  queue_.push(Entry{kBoundaryFirst + ratio, e.idx(), true, a.idx(), b.idx(), -1});
+  push(Entry{kBoundaryFirst + ratio, e.idx(), a.idx(), b.idx(), -1, hilbert_key(0.5 * (mesh_.point(a) + mesh_.point(b))), true});
 }
 
 void Enricher::push_around(const std::vector<FaceHandle>& faces) {
@@ -256,11 +300,74 @@ StepStatus Enricher::refine_face(FaceHandle f) {
   return StepStatus::Applied;
 }
 
+void Enricher::push(const Entry& entry) {
+  if (batch_ratio_ <= 1.0) {
+    queue_.push(entry);
+    return;
+  }
+  // Bucket of the priority without its class offset: floor(log_ratio(raw)), raw > 1; boundary edges
+  // above every triangle.
+  const double raw = entry.boundary_edge ? entry.priority - kBoundaryFirst : entry.priority;
+  const double x = std::log(raw) * inv_log_ratio_;
+  int level = x < static_cast<double>(kLevels - 1) ? std::max(0, static_cast<int>(x)) : kLevels - 1;
+  if (entry.boundary_edge) level += kLevels;
+  std::vector<Entry>& bucket = buckets_[static_cast<std::size_t>(level)];
+  if (bucket.capacity() == 0 && !spare_.empty()) {  // storage of a finished batch, not a fresh array
+    bucket.swap(spare_.back());
+    spare_.pop_back();
+  }
+  bucket.push_back(entry);
+  top_level_ = std::max(top_level_, level);
+}
+
+// The next element to try (see the header): one worse than the current batch first, else the batch's
+// next in Hilbert order; an empty batch is refilled from the worst bucket (or, strictly, from the
+// equally worst entries of the heap).
+bool Enricher::next_entry(Entry* entry) {
+  if (batch_ratio_ <= 1.0) {
+    if (!queue_.empty() && !batch_.empty() && queue_.top().priority > batch_worst_) {
+      *entry = queue_.top();
+      queue_.pop();
+      return true;
+    }
+    if (batch_.empty()) {
+      if (queue_.empty()) return false;
+      batch_worst_ = queue_.top().priority;
+      while (!queue_.empty() && queue_.top().priority == batch_worst_) {
+        batch_.push_back(queue_.top());
+        queue_.pop();
+      }
+    }
+  } else {
+    while (top_level_ >= 0 && buckets_[static_cast<std::size_t>(top_level_)].empty()) --top_level_;
+    if (!batch_.empty() && top_level_ > batch_level_) {
+      std::vector<Entry>& worse = buckets_[static_cast<std::size_t>(top_level_)];
+      *entry = worse.back();
+      worse.pop_back();
+      return true;
+    }
+    if (batch_.empty()) {
+      if (top_level_ < 0) return false;
+      if (batch_.capacity() > 0) spare_.push_back(std::move(batch_));
+      batch_ = std::move(buckets_[static_cast<std::size_t>(top_level_)]);
+      buckets_[static_cast<std::size_t>(top_level_)] = std::vector<Entry>();
+      batch_level_ = top_level_;
+    }
+  }
+  if (!batch_sorted_) {
+    if (batch_.size() > 1)
+      std::sort(batch_.begin(), batch_.end(), [](const Entry& x, const Entry& y) { return x.key != y.key ? x.key > y.key : x.element > y.element; });
+    batch_sorted_ = true;
+  }
+  *entry = batch_.back();
+  batch_.pop_back();
+  if (batch_.empty()) batch_sorted_ = false;
+  return true;
+}
+
 StepStatus Enricher::step() {
-  while (!queue_.empty()) {
-    if (n_insertions_ + n_boundary_splits_ >= options_.max_insertions) return StepStatus::Done;
-    const Entry entry = queue_.top();
-    queue_.pop();
+  Entry entry;
+  while (n_insertions_ + n_boundary_splits_ < options_.max_insertions && next_entry(&entry)) {
     if (entry.boundary_edge) {
       const EdgeHandle e(entry.element);
       if (mesh_.status(e).deleted() || !mesh_.is_boundary(e)) continue;

@@ -34,6 +34,16 @@
 // equilateral triangles. Triangles not on the front, and badly shaped small ones, are refined as in
 // CPI.
 //
+// Order and locality: worst first, by batches. Queued elements are kept in buckets by class
+// (boundary edges above triangles) and by priority, bucket k of a class holding the priorities in
+// [batch_ratio^k, batch_ratio^(k+1)). The worst non-empty bucket becomes the batch, which is refined
+// in the order of its elements' positions along a Hilbert curve over the mesh's bounding box:
+// consecutive insertions are then close in space and in memory, which is what makes refinement fast
+// on large meshes (a strict priority order jumps across the whole mesh at every step), and queueing
+// costs O(1). An element queued during a batch into a worse bucket goes first. With batch_ratio = 1
+// (and always for the Voronoi-segment method, whose front order matters) a priority queue keeps the
+// strict order: a batch is then the set of equally bad elements.
+//
 // The driver is resumable: step() makes exactly one elementary attempt (an insertion or a boundary
 // split, applied or refused) and reports it to the observer; run() loops over step().
 #pragma once
@@ -59,6 +69,9 @@ struct EnrichmentOptions {
   bool off_centers = true;       // Üngör's off-centers for badly shaped triangles
   double guard_fraction = 0.05;  // termination guard, relative to rho (see above)
   std::size_t max_insertions = 100000000;  // hard cap on insertions plus splits
+  double batch_ratio = 1.5;      // CPI: priorities within this factor share a batch, refined in Hilbert
+                                 // order (locality; 1 = strictly worst first). The Voronoi-segment
+                                 // method always goes strictly worst first.
 };
 
 class Enricher {
@@ -77,14 +90,18 @@ private:
   struct Entry {
     double priority;
     int element;           // face index, or edge index for a boundary edge
-    bool boundary_edge;
     int v0, v1, v2;        // the element's vertices when queued (staleness check)
+    std::uint32_t key;     // position along the Hilbert curve (batch order)
+    bool boundary_edge;
     bool operator<(const Entry& o) const { return priority < o.priority; }
   };
   void push_face(FaceHandle f);
   void push_boundary_edge(EdgeHandle e);
   void push_around(const std::vector<FaceHandle>& faces);
   double face_priority(FaceHandle f, double* circumradius, double* shortest) const;
+  std::uint32_t hilbert_key(const Vec3& p) const;
+  void push(const Entry& entry);
+  bool next_entry(Entry* entry);
   bool size_marked(FaceHandle f) const;
   HalfedgeHandle front_edge(FaceHandle f) const;
   StepStatus split_boundary_edge(HalfedgeHandle interior_halfedge, const Vec3* tried_point, double tried_radius);
@@ -99,7 +116,19 @@ private:
   double shape_bound_;  // 1 / (2 sin(min_angle))
   CavityInserter inserter_;
   DelaunaySwapper swapper_;
-  std::priority_queue<Entry> queue_;
+  static constexpr int kLevels = 1024;  // buckets per class (boundary edges, triangles)
+  double batch_ratio_ = 1.0;        // options_.batch_ratio, or 1 for the Voronoi-segment method
+  double inv_log_ratio_ = 0.0;      // 1 / log(batch_ratio_)
+  std::priority_queue<Entry> queue_;         // strict order (batch_ratio_ == 1)
+  std::vector<std::vector<Entry>> buckets_;  // by class and level (batch_ratio_ > 1)
+  std::vector<std::vector<Entry>> spare_;    // emptied batches: their storage is reused by buckets
+  int top_level_ = -1;              // no bucket above this one holds an entry
+  int batch_level_ = -1;            // the bucket the current batch came from
+  std::vector<Entry> batch_;        // the current batch, in reverse Hilbert order (taken from the back)
+  bool batch_sorted_ = false;
+  double batch_worst_ = 0.0;        // strict order: the priority of the batch's entries
+  double box_lo_[2] = {0, 0};       // the bounding box of the Hilbert keys
+  double box_scale_[2] = {0, 0};
   std::uint32_t walk_seed_ = 0;
   std::size_t n_insertions_ = 0;
   std::size_t n_boundary_splits_ = 0;
