@@ -7,6 +7,7 @@
 //   bench_evomesh cycle-duct      --size H --scheme S W4 (S: jacobi, laplace, elastic)
 //   bench_evomesh motion-jacobi   --size H            W5, one Jacobi sweep on the W1 mesh
 //   bench_evomesh motion-laplace  --size H            W5, one variable-diffusivity Laplace solve
+//   bench_evomesh refine-cube     --size H            W6, the built-in box (unit cube) to rho = H
 // Common: --runs N (timed runs, default 3), --no-warmup. Benchmarks, not tests: nothing is asserted.
 #include "bench/bench_common.h"
 #include "bench/hilbert_sort.h"
@@ -20,6 +21,10 @@
 #include "core2d/planar_domain.h"
 #include "core2d/point_location.h"
 #include "core2d/vertex_insert.h"
+#include "core3d/box_mesh.h"
+#include "core3d/enrichment.h"
+#include "core3d/length_density.h"
+#include "core3d/mesh_info.h"
 
 #include <cstdio>
 #include <exception>
@@ -206,6 +211,44 @@ Record motion(const std::string& kernel, const Args& a, long rss0) {
   return r;
 }
 
+// W6: the built-in box (the unit cube as 4 x 4 x 4 Kuhn cells, core3d/box_mesh.h) refined to the
+// uniform rho = H by core3d::Enricher with its defaults (Delaunay refinement, then sliver removal).
+// Timed: the box, rho, the enrichment and the sliver removal, and the compaction.
+Record refine_cube(const Args& a, long rss0) {
+  const double h = a.num("size", 0.022);
+  const int runs = static_cast<int>(a.num("runs", 3));
+  MeshInfo info;
+  double insertions = 0, splits = 0, refused = 0, refinement_seconds = 0;
+  int left = runs + (a.has("no-warmup") ? 0 : 1);
+  const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
+    const Timed t0 = Timed::now();
+    core3d::TetMesh mesh = core3d::make_box_mesh();
+    core3d::set_uniform_density(mesh, h);
+    core3d::Enricher enricher(mesh);
+    double t_slivers = 0;
+    while (enricher.step() != StepStatus::Done)
+      if (enricher.removing_slivers() && t_slivers == 0) t_slivers = now_seconds();
+    mesh.compact();
+    const Timed t = Timed::now() - t0;
+    if (--left == 0) {
+      info = core3d::mesh_info(mesh);
+      insertions = static_cast<double>(enricher.n_insertions());
+      splits = static_cast<double>(enricher.n_boundary_splits());
+      refused = static_cast<double>(enricher.n_refused());
+      refinement_seconds = t_slivers > 0 ? t_slivers - t0.wall : t.wall;
+    }
+    return t;
+  });
+  Record r;
+  r.str("workload", "refine-cube").str("tool", "evomesh").num("size", h);
+  r.timing(static_cast<double>(info.elements), seconds, rss0);
+  r.num("min_dihedral_deg", info.min_angle_deg).num("max_dihedral_deg", info.max_angle_deg).raw("valid", info.valid ? "true" : "false");
+  r.num("vertices", static_cast<double>(info.vertices)).num("insertions", insertions).num("boundary_splits", splits).num("refused", refused);
+  r.num("refinement_seconds", refinement_seconds).num("sliver_removal_seconds", (seconds.back().wall - refinement_seconds));
+  r.str("method", "core3d::make_box_mesh (4x4x4 Kuhn cells) + set_uniform_density(H) + core3d::Enricher (refinement, then sliver removal) + compact");
+  return r;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -219,8 +262,9 @@ int main(int argc, char** argv) {
     else if (a.workload == "cycle-duct") r = cycle_duct(a, rss0);
     else if (a.workload == "motion-jacobi") r = motion("jacobi", a, rss0);
     else if (a.workload == "motion-laplace") r = motion("laplace", a, rss0);
+    else if (a.workload == "refine-cube") r = refine_cube(a, rss0);
     else {
-      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|cycle-duct|motion-jacobi|motion-laplace [--size H] [--points N] [--scheme S] [--runs N] [--no-warmup]\n");
+      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|cycle-duct|motion-jacobi|motion-laplace|refine-cube [--size H] [--points N] [--scheme S] [--runs N] [--no-warmup]\n");
       return 2;
     }
     std::cout << r.json() << std::endl;

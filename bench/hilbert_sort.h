@@ -16,21 +16,21 @@
 
 namespace evomesh::bench {
 
-/// The distance along the Hilbert curve of cell (x, y) of a 2^order grid.
+/// The distance along the Hilbert curve of cell (x, y) of a 2^order grid: from the top level down,
+/// the pair of coordinate bits seen through the transform accumulated so far (a swap of x and y and a
+/// complement of both, which commute) gives the quadrant's rank and updates the transform (the
+/// classic xy -> d conversion, without data-dependent branches).
 inline std::uint64_t hilbert_index(std::uint32_t x, std::uint32_t y, int order) {
-  const std::uint32_t n = 1u << order;
   std::uint64_t d = 0;
-  for (std::uint32_t s = n >> 1; s > 0; s >>= 1) {
-    const std::uint32_t rx = (x & s) ? 1u : 0u;
-    const std::uint32_t ry = (y & s) ? 1u : 0u;
-    d += static_cast<std::uint64_t>(s) * s * ((3u * rx) ^ ry);
-    if (ry == 0) {  // rotate the quadrant (Wikipedia's xy2d)
-      if (rx == 1) {
-        x = n - 1 - x;
-        y = n - 1 - y;
-      }
-      std::swap(x, y);
-    }
+  std::uint32_t flip = 0, swap = 0;
+  for (int level = order - 1; level >= 0; --level) {
+    const std::uint32_t xb = (x >> level) & 1u, yb = (y >> level) & 1u;
+    const std::uint32_t swapped = (xb ^ yb) & swap;
+    const std::uint32_t rx = xb ^ swapped ^ flip, ry = yb ^ swapped ^ flip;
+    d = (d << 2) | ((3u * rx) ^ ry);
+    const std::uint32_t turn = ry ^ 1u;
+    flip ^= turn & rx;
+    swap ^= turn;
   }
   return d;
 }

@@ -4,7 +4,7 @@ VmHWM is the workload's own peak; collects the JSON objects, prints the table, w
 OUT/results.json (the list of records), OUT/summary.json (ratios, the scaling fit) and
 OUT/table.txt. Benchmarks, not tests: nothing is asserted, a failed workload is reported and skipped.
 
-usage: run_bench.py BUILD_BENCH_DIR OUT_DIR [--quick] [--only W1,W2,...]
+usage: run_bench.py BUILD_BENCH_DIR OUT_DIR [--quick] [--only W1,W2,...]   (W1 W2 W3 W4 W5 W6 scaling)
 """
 import json
 import math
@@ -20,7 +20,9 @@ if "--only" in sys.argv:
     only = set(sys.argv[sys.argv.index("--only") + 1].split(","))
 EVO = os.path.join(build, "bench", "bench_evomesh")
 CGAL = os.path.join(build, "bench", "bench_cgal")
+TETGEN = os.path.join(build, "bench", "bench_tetgen")
 have_cgal = os.path.exists(CGAL)
+have_tetgen = os.path.exists(TETGEN)
 os.makedirs(out, exist_ok=True)
 TIMING = ["--runs", "1", "--no-warmup"] if quick else ["--runs", "3"]
 # W4 at 1e6 triangles: one Jacobi cycle takes minutes (500 sweeps per attempt, several halvings), so
@@ -32,6 +34,8 @@ W4_FALLBACK = 0.012  # ~2.8e5 triangles
 W4_NOTE = "median of 3 after a warm-up" if W4_RUNS >= 3 else f"{W4_RUNS} run(s), no warm-up: one cycle at 1e6 takes minutes, the 40-minute budget allows no repeats"
 
 # Sizes. Triangles ~ 2.25 area / H^2 for the uniform H of the mesher.
+# W6: tetrahedra ~ 0.105 / H^3 for the unit cube (1.05e6 at H = 0.022).
+W6 = 0.05 if quick else 0.022
 if quick:
     W1, W2, W3, W4 = 0.005, 0.04, 100000, 0.03
     W4_ELASTIC = 0.03
@@ -83,6 +87,10 @@ if want("W3"):
     run("W3 evomesh", [EVO, "delaunay-points", "--points", str(W3)] + TIMING)
     if have_cgal:
         run("W3 cgal", [CGAL, "delaunay-points", "--points", str(W3)] + TIMING)
+if want("W6"):
+    e = run("W6 evomesh", [EVO, "refine-cube", "--size", str(W6)] + TIMING)
+    if have_tetgen:
+        run("W6 tetgen", [TETGEN, "refine-cube", "--size", str(W6), "--target", str(int(e["elements"]) if e else 0)] + TIMING)
 if want("W5"):
     run("W5 jacobi", [EVO, "motion-jacobi", "--size", str(W1)] + TIMING)
     run("W5 laplace", [EVO, "motion-laplace", "--size", str(W1)] + TIMING)
@@ -121,9 +129,12 @@ for r in records:
     for p in records:
         if p["workload"] == r["workload"] and p["tool"] != "evomesh" and p["workload"] != "refine-square-scaling":
             ratio = (r["seconds"] / r["elements"]) / (p["seconds"] / p["elements"])
+            cpu_ratio = (r["cpu_seconds"] / r["elements"]) / (p["cpu_seconds"] / p["elements"])
             r.setdefault("ratio_seconds_per_element", {})[p["tool"]] = ratio
+            r.setdefault("ratio_cpu_seconds_per_element", {})[p["tool"]] = cpu_ratio
             r.setdefault("ratio_seconds", {})[p["tool"]] = r["seconds"] / p["seconds"]
             summary["ratios"].append({"workload": r["workload"], "peer": p["tool"], "evomesh_over_peer_seconds_per_element": ratio,
+                                      "evomesh_over_peer_cpu_seconds_per_element": cpu_ratio,
                                       "evomesh_over_peer_seconds": r["seconds"] / p["seconds"],
                                       "evomesh_elements": r["elements"], "peer_elements": p["elements"]})
 
@@ -146,19 +157,26 @@ def fmt(v, spec):
     return format(v, spec) if isinstance(v, (int, float)) else "-"
 
 
-header = f"{'workload':<24} {'tool':<8} {'elements':>9} {'seconds':>9} {'elements/s':>11} {'bytes/el':>9} {'angles':>14} {'evomesh/peer':>13}"
+header = (f"{'workload':<24} {'tool':<8} {'elements':>9} {'seconds':>9} {'cpu s':>8} {'elements/s':>11} {'bytes/el':>9} "
+          f"{'angles':>14} {'evomesh/peer':>13} {'(cpu)':>6}")
 lines = [header, "-" * len(header)]
 for r in records:
     w = r["workload"] + (f" [{r['scheme']}]" if "scheme" in r else "") + (f" [{r['kernel']}]" if "kernel" in r else "")
     if r["workload"] == "refine-square-scaling":
         w += f" {r.get('nominal_elements', '')}"
-    ang = f"{r.get('min_angle_deg', 0):.1f}-{r.get('max_angle_deg', 0):.1f}"
-    ratio = ""
+    if "min_dihedral_deg" in r:  # 3D: dihedral angles
+        ang = f"{r['min_dihedral_deg']:.1f}-{r['max_dihedral_deg']:.1f}d"
+    else:
+        ang = f"{r.get('min_angle_deg', 0):.1f}-{r.get('max_angle_deg', 0):.1f}"
+    ratio = cpu_ratio = ""
     if "ratio_seconds_per_element" in r:
         ratio = " ".join(f"{v:.2f}" for v in r["ratio_seconds_per_element"].values())
-    lines.append(f"{w:<24} {r['tool']:<8} {r['elements']:>9.0f} {r['seconds']:>9.3f} {r['elements_per_s']:>11.0f} "
-                 f"{r['bytes_per_element']:>9.0f} {ang:>14} {ratio:>13}")
-notes = ["evomesh/peer: evomesh seconds per element over the peer's (above 1: evomesh slower); bytes/el: (VmHWM - start RSS) / elements, one process per workload",
+        cpu_ratio = " ".join(f"{v:.2f}" for v in r["ratio_cpu_seconds_per_element"].values())
+    lines.append(f"{w:<24} {r['tool']:<8} {r['elements']:>9.0f} {r['seconds']:>9.3f} {r.get('cpu_seconds', 0):>8.3f} {r['elements_per_s']:>11.0f} "
+                 f"{r['bytes_per_element']:>9.0f} {ang:>14} {ratio:>13} {cpu_ratio:>6}")
+notes = ["evomesh/peer: evomesh seconds per element over the peer's (above 1: evomesh slower), by the wall clock and (cpu) by CPU time, "
+         "which drifts less on a shared machine; bytes/el: (VmHWM - start RSS) / elements, one process per workload; angles: triangle "
+         "angles, or dihedral angles (d) in 3D",
          "seconds: " + ("ONE run, no warm-up (--quick)" if quick else "median of 3 runs after one warm-up")]
 for r in records:
     if r["workload"] == "cycle-duct":
@@ -168,6 +186,12 @@ for r in records:
                      + (f" ({r['size_note']})" if "size_note" in r else ""))
     if r["tool"] == "cgal" and r["workload"].startswith("refine"):
         notes.append(f"{r['workload']} cgal: S = {r['criteria_S']:.5g} = {r['criteria_S_over_H']:.3f} H (calibrated from S = 1.25 H, which gave {r['calibration_elements']:.0f} triangles)")
+    if r["workload"] == "refine-cube" and r["tool"] == "evomesh":
+        notes.append(f"refine-cube evomesh: {r['refinement_seconds']:.2f}s refinement + {r['sliver_removal_seconds']:.2f}s sliver removal "
+                     f"(last run), {r['insertions']:.0f} insertions, {r['boundary_splits']:.0f} boundary splits")
+    if r["workload"] == "refine-cube" and r["tool"] == "tetgen":
+        notes.append(f"refine-cube tetgen: volume bound {r['volume_bound']:.4g} (calibrated from {r['calibration_volume_bound']:.4g}, "
+                     f"which gave {r['calibration_elements']:.0f} tetrahedra)")
     if r["workload"] == "delaunay-points" and r["tool"] == "evomesh":
         notes.append(f"delaunay-points evomesh: Hilbert sort {r['sort_seconds']:.3f}s of the total, mean walk {r['mean_walk_steps']:.2f} steps, {r['skipped_points']:.0f} points skipped")
 if "scaling_fit" in summary:

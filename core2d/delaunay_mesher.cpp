@@ -5,9 +5,11 @@
 #include "core2d/edge_flip.h"
 #include "core2d/length_density.h"
 #include "core2d/point_location.h"
+#include "core2d/spatial_sort.h"
 #include "core2d/vertex_insert.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 
@@ -122,22 +124,32 @@ TriMesh triangulate_boundary(const PlanarDomain& domain, double h, const std::ma
   for (VertexHandle v : {s0, s1, s2}) mesh.set_rho(v, h);
   for (EdgeHandle e : mesh.edges()) { mesh.set_tag(e, 0); mesh.set_curve(e, -1); }
 
-  // Insert the boundary points (Delaunay), located by walks from the last insertion.
-  CavityInserter inserter(mesh);
-  std::vector<std::vector<VertexHandle>> loop_vertices;
-  for (const auto& loop : loops) {
-    loop_vertices.emplace_back();
-    for (const BoundaryPoint& bp : loop) {
-      const Location loc = locate_point(mesh, bp.p, last);
-      EVOMESH_ASSERT_MSG(loc.kind == LocationKind::InFace || loc.kind == LocationKind::OnEdge, "boundary points must be distinct and inside the enclosing triangle");
-      const Refusal why = inserter.find_cavity(bp.p, loc.face);
-      EVOMESH_ASSERT_MSG(why == Refusal::Applied, "Delaunay insertion of a boundary point failed");
-      const VertexHandle v = inserter.insert(bp.p);
-      mesh.set_corner(v, bp.corner);
-      mesh.set_vertex_curve(v, bp.corner ? -1 : bp.piece);
-      loop_vertices.back().push_back(v);
-      last = inserter.new_faces().front();
+  // Insert the boundary points (Delaunay) in the BRIO order (spatial_sort.h), each located by a walk
+  // from the last insertion: in boundary order the points of a straight side come in a line, and the
+  // cavity of each would reach back along the whole side (quadratic time).
+  std::vector<std::array<double, 2>> flat;
+  std::vector<std::pair<std::size_t, std::size_t>> flat2loop;
+  for (std::size_t l = 0; l < loops.size(); ++l)
+    for (std::size_t i = 0; i < loops[l].size(); ++i) {
+      flat.push_back({loops[l][i].p[0], loops[l][i].p[1]});
+      flat2loop.emplace_back(l, i);
     }
+  CavityInserter inserter(mesh);
+  mesh.reserve(flat.size() + 3, 3 * flat.size() + 3, 2 * flat.size() + 1);
+  std::vector<std::vector<VertexHandle>> loop_vertices(loops.size());
+  for (std::size_t l = 0; l < loops.size(); ++l) loop_vertices[l].resize(loops[l].size());
+  for (const std::size_t k : brio_order(flat)) {
+    const auto [l, i] = flat2loop[k];
+    const BoundaryPoint& bp = loops[l][i];
+    const Location loc = locate_point(mesh, bp.p, last);
+    EVOMESH_ASSERT_MSG(loc.kind == LocationKind::InFace || loc.kind == LocationKind::OnEdge, "boundary points must be distinct and inside the enclosing triangle");
+    const Refusal why = inserter.find_cavity(bp.p, loc.face);
+    EVOMESH_ASSERT_MSG(why == Refusal::Applied, "Delaunay insertion of a boundary point failed");
+    const VertexHandle v = inserter.insert(bp.p);
+    mesh.set_corner(v, bp.corner);
+    mesh.set_vertex_curve(v, bp.corner ? -1 : bp.piece);
+    loop_vertices[l][i] = v;
+    last = inserter.new_faces().front();
   }
 
   // Recover the boundary segments and mark them.

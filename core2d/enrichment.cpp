@@ -34,19 +34,16 @@ Enricher::Enricher(TriMesh& mesh, const EnrichmentOptions& options, OperationObs
     inv_log_ratio_ = 1.0 / std::log(batch_ratio_);
     buckets_.resize(2 * kLevels);
   }
-  double hi[2] = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-  box_lo_[0] = box_lo_[1] = std::numeric_limits<double>::infinity();
+  std::array<double, 2> lo = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  std::array<double, 2> hi = {-lo[0], -lo[1]};
   for (VertexHandle v : mesh.vertices()) {
     EVOMESH_ASSERT_MSG(mesh.rho(v) > 0, "enrichment needs rho > 0 at every vertex");
-    for (int c = 0; c < 2; ++c) {
-      box_lo_[c] = std::min(box_lo_[c], mesh.point(v)[c]);
-      hi[c] = std::max(hi[c], mesh.point(v)[c]);
+    for (std::size_t c = 0; c < 2; ++c) {
+      lo[c] = std::min(lo[c], mesh.point(v)[static_cast<int>(c)]);
+      hi[c] = std::max(hi[c], mesh.point(v)[static_cast<int>(c)]);
     }
   }
-  for (int c = 0; c < 2; ++c) {
-    if (!(hi[c] > box_lo_[c])) { box_lo_[c] = 0; hi[c] = 0; }
-    box_scale_[c] = hi[c] > box_lo_[c] ? 65535.0 / (hi[c] - box_lo_[c]) : 0.0;
-  }
+  if (lo[0] <= hi[0]) grid_ = HilbertGrid(lo, hi);
   for (EdgeHandle e : mesh.edges())
     if (mesh.is_boundary(e)) push_boundary_edge(e);
   for (FaceHandle f : mesh.faces()) push_face(f);
@@ -93,31 +90,6 @@ bool Enricher::size_marked(FaceHandle f) const {
   return radius > options_.size_factor * rho / std::sqrt(3.0);
 }
 
-// The distance along the Hilbert curve of the cell holding p in a 2^16 x 2^16 grid over the bounding
-// box of the mesh at the start (points outside it are clamped to its cells): the classic iterative
-// xy -> d conversion, turning the quadrant at each level.
-std::uint32_t Enricher::hilbert_key(const Vec3& p) const {
-  constexpr std::uint32_t n = 1u << 16;
-  std::uint32_t xy[2];
-  for (int c = 0; c < 2; ++c) {
-    const double t = (p[c] - box_lo_[c]) * box_scale_[c];
-    xy[c] = t > 0.0 ? static_cast<std::uint32_t>(std::min(t, 65535.0)) : 0u;
-  }
-  std::uint32_t x = xy[0], y = xy[1], d = 0;
-  for (std::uint32_t s = n >> 1; s > 0; s >>= 1) {
-    const std::uint32_t rx = (x & s) ? 1u : 0u, ry = (y & s) ? 1u : 0u;
-    d += s * s * ((3u * rx) ^ ry);
-    if (ry == 0) {
-      if (rx == 1) {
-        x = n - 1 - x;
-        y = n - 1 - y;
-      }
-      std::swap(x, y);
-    }
-  }
-  return d;
-}
-
 void Enricher::push_face(FaceHandle f) {
   if (mesh_.status(f).deleted()) return;
   double radius, shortest;
@@ -127,7 +99,7 @@ void Enricher::push_face(FaceHandle f) {
   const HalfedgeHandle h = mesh_.halfedge_handle(f);
   const VertexHandle a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h), c = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
   const Vec3 centroid = (mesh_.point(a) + mesh_.point(b) + mesh_.point(c)) / 3.0;
-  push(Entry{priority, f.idx(), a.idx(), b.idx(), c.idx(), hilbert_key(centroid), false});
+  push(Entry{priority, f.idx(), a.idx(), b.idx(), c.idx(), grid_.key(centroid[0], centroid[1]), false});
 }
 
 void Enricher::push_boundary_edge(EdgeHandle e) {
@@ -138,7 +110,7 @@ void Enricher::push_boundary_edge(EdgeHandle e) {
   const double rho = 0.5 * (mesh_.rho(a) + mesh_.rho(b));
   const double ratio = length / (options_.boundary_factor * rho);
   if (!(ratio > 1.0)) return;
-  push(Entry{kBoundaryFirst + ratio, e.idx(), a.idx(), b.idx(), -1, hilbert_key(0.5 * (mesh_.point(a) + mesh_.point(b))), true});
+  push(Entry{kBoundaryFirst + ratio, e.idx(), a.idx(), b.idx(), -1, grid_.key(0.5 * (mesh_.point(a)[0] + mesh_.point(b)[0]), 0.5 * (mesh_.point(a)[1] + mesh_.point(b)[1])), true});
 }
 
 void Enricher::push_around(const std::vector<FaceHandle>& faces) {
@@ -211,12 +183,10 @@ StepStatus Enricher::split_boundary_edge(HalfedgeHandle h, const Vec3* tried_poi
   return StepStatus::Applied;
 }
 
-StepStatus Enricher::refine_face(FaceHandle f) {
+StepStatus Enricher::refine_face(FaceHandle f, double radius, double shortest) {
   auto h0 = mesh_.halfedge_handle(f);
   const VertexHandle a = mesh_.from_vertex_handle(h0), b = mesh_.to_vertex_handle(h0), c = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h0));
   const Vec3 &pa = mesh_.point(a), &pb = mesh_.point(b), &pc = mesh_.point(c);
-  double radius, shortest;
-  face_priority(f, &radius, &shortest);
   Vec3 p = circumcenter(pa, pb, pc);
   const HalfedgeHandle front = options_.method == PlacementMethod::VoronoiSegment && size_marked(f) ? front_edge(f) : HalfedgeHandle();
   if (front.is_valid()) {
@@ -387,7 +357,7 @@ StepStatus Enricher::step() {
     if (!same) continue;
     double radius, shortest;
     if (!(face_priority(f, &radius, &shortest) > 1.0)) continue;
-    return refine_face(f);
+    return refine_face(f, radius, shortest);
   }
   return StepStatus::Done;
 }

@@ -50,6 +50,7 @@
 
 #include "core2d/common/operation_log.h"
 #include "core2d/delaunay_swaps.h"
+#include "core2d/spatial_sort.h"
 #include "core2d/tri_mesh.h"
 #include "core2d/vertex_insert.h"
 
@@ -99,13 +100,12 @@ private:
   void push_boundary_edge(EdgeHandle e);
   void push_around(const std::vector<FaceHandle>& faces);
   double face_priority(FaceHandle f, double* circumradius, double* shortest) const;
-  std::uint32_t hilbert_key(const Vec3& p) const;
   void push(const Entry& entry);
   bool next_entry(Entry* entry);
   bool size_marked(FaceHandle f) const;
   HalfedgeHandle front_edge(FaceHandle f) const;
   StepStatus split_boundary_edge(HalfedgeHandle interior_halfedge, const Vec3* tried_point, double tried_radius);
-  StepStatus refine_face(FaceHandle f);
+  StepStatus refine_face(FaceHandle f, double radius, double shortest);  // from face_priority(f)
   StepStatus refuse(OperationKind kind, Refusal why, const Vec3& p, double radius, std::int64_t a, std::int64_t b, std::int64_t c);
   void restore_delaunay_after_shrink(VertexHandle v);
 
@@ -127,8 +127,7 @@ private:
   std::vector<Entry> batch_;        // the current batch, in reverse Hilbert order (taken from the back)
   bool batch_sorted_ = false;
   double batch_worst_ = 0.0;        // strict order: the priority of the batch's entries
-  double box_lo_[2] = {0, 0};       // the bounding box of the Hilbert keys
-  double box_scale_[2] = {0, 0};
+  HilbertGrid grid_;                // over the mesh's bounding box at the start: the batch order
   std::uint32_t walk_seed_ = 0;
   std::size_t n_insertions_ = 0;
   std::size_t n_boundary_splits_ = 0;

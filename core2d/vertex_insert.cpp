@@ -47,12 +47,14 @@ void CavityInserter::reconnect_from_seed() {
 
 void CavityInserter::collect_boundary() {
   boundary_.clear();
-  for (FaceHandle f : cavity_)
-    for (HalfedgeHandle h : mesh_.fh_range(f)) {
+  for (FaceHandle f : cavity_) {
+    HalfedgeHandle h = mesh_.halfedge_handle(f);
+    for (int k = 0; k < 3; ++k, h = mesh_.next_halfedge_handle(h)) {
       if (h == split_) continue;
       const FaceHandle g = mesh_.face_handle(mesh_.opposite_halfedge_handle(h));
       if (!g.is_valid() || !in_cavity(g)) boundary_.push_back(h);
     }
+  }
 }
 
 bool CavityInserter::remove_face(FaceHandle f) {
@@ -75,18 +77,20 @@ Refusal CavityInserter::find_cavity(const Vec3& p, FaceHandle seed, HalfedgeHand
   EVOMESH_ASSERT(seed.is_valid() && !mesh_.status(seed).deleted());
   EVOMESH_ASSERT(!split.is_valid() || (mesh_.face_handle(split) == seed && mesh_.is_boundary(mesh_.edge_handle(split))));
 
-  // 1. Grow through interior edges while the neighbour's circumcircle holds p.
+  // 1. Grow through interior edges while the neighbour's circumcircle holds p. The neighbour across
+  //    h (u -> w) is (w, u, c) counter-clockwise, c the end of the halfedge after h's opposite.
+  if (mark_.size() < mesh_.n_faces()) mark_.resize(mesh_.n_faces() + mesh_.n_faces() / 2 + 64, 0);
   cavity_.push_back(seed);
   set_mark(seed, true);
   for (std::size_t i = 0; i < cavity_.size(); ++i) {
-    for (HalfedgeHandle h : mesh_.fh_range(cavity_[i])) {
+    HalfedgeHandle h = mesh_.halfedge_handle(cavity_[i]);
+    for (int k = 0; k < 3; ++k, h = mesh_.next_halfedge_handle(h)) {
       const HalfedgeHandle o = mesh_.opposite_halfedge_handle(h);
       const FaceHandle g = mesh_.face_handle(o);
       if (!g.is_valid() || in_cavity(g)) continue;
-      const HalfedgeHandle g0 = mesh_.halfedge_handle(g);
-      const HalfedgeHandle g1 = mesh_.next_halfedge_handle(g0);
-      const VertexHandle a = mesh_.from_vertex_handle(g0), b = mesh_.to_vertex_handle(g0), c = mesh_.to_vertex_handle(g1);
-      if (incircle(mesh_.point(a).data(), mesh_.point(b).data(), mesh_.point(c).data(), p.data()) == Orientation::Positive) {
+      const VertexHandle w = mesh_.to_vertex_handle(h), u = mesh_.to_vertex_handle(o);
+      const VertexHandle c = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(o));
+      if (incircle(mesh_.point(w).data(), mesh_.point(u).data(), mesh_.point(c).data(), p.data()) == Orientation::Positive) {
         set_mark(g, true);
         cavity_.push_back(g);
       }
@@ -120,10 +124,17 @@ Refusal CavityInserter::find_cavity(const Vec3& p, FaceHandle seed, HalfedgeHand
       ++vertex_count_[static_cast<std::size_t>(a.idx())];
       scratch_vertices_.push_back(a);
     }
-    if (!bad.is_valid()) {
-      for (FaceHandle f : cavity_)
-        for (VertexHandle v : mesh_.fv_range(f))
+    // p sees every loop edge, so the loops cannot surround a hole (the angles the edges subtend at
+    // p would sum to 0 or -2 pi, not more): the cavity is a disk, and Euler's formula gives
+    // loop vertices = faces + 2 - 2 (inner vertices). A loop of k + 2 vertices has none inside.
+    if (!bad.is_valid() && scratch_vertices_.size() != cavity_.size() + 2) {
+      for (FaceHandle f : cavity_) {
+        HalfedgeHandle h = mesh_.halfedge_handle(f);
+        for (int k = 0; k < 3; ++k, h = mesh_.next_halfedge_handle(h)) {
+          const VertexHandle v = mesh_.to_vertex_handle(h);
           if (vertex_count_[static_cast<std::size_t>(v.idx())] == 0 && !bad.is_valid()) bad = v;
+        }
+      }
     }
     for (VertexHandle v : scratch_vertices_) vertex_count_[static_cast<std::size_t>(v.idx())] = 0;
     if (!bad.is_valid()) break;
