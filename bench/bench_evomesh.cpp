@@ -8,6 +8,8 @@
 //   bench_evomesh motion-jacobi   --size H            W5, one Jacobi sweep on the W1 mesh
 //   bench_evomesh motion-laplace  --size H            W5, one variable-diffusivity Laplace solve
 //   bench_evomesh refine-cube     --size H            W6, the built-in box (unit cube) to rho = H
+//   bench_evomesh rho-duct        --size H --solver S  rho from the boundary (section 3) on the W2
+//                                 mesh at H (S: auto, ldlt, cg-ic, cg-diagonal, cg-multigrid)
 // Common: --runs N (timed runs, default 3), --no-warmup. Benchmarks, not tests: nothing is asserted.
 #include "bench/bench_common.h"
 #include "bench/hilbert_sort.h"
@@ -16,6 +18,7 @@
 #include "core2d/delaunay_mesher.h"
 #include "core2d/dynamic_cycle.h"
 #include "core2d/jacobi_motion.h"
+#include "core2d/length_density.h"
 #include "core2d/laplace_motion.h"
 #include "core2d/mesh_info.h"
 #include "core2d/planar_domain.h"
@@ -249,6 +252,34 @@ Record refine_cube(const Args& a, long rss0) {
   return r;
 }
 
+// The rho solve of section 3 alone (the dynamic cycle's Rho stage): boundary means, then the
+// interior Laplace problem, on the disk-in-duct mesh at H (meshing not timed). The mesher leaves
+// rho = H everywhere, which is CG's initial guess.
+Record rho_duct(const Args& a, long rss0) {
+  const double h = a.num("size", 0.006);
+  const int runs = static_cast<int>(a.num("runs", 3));
+  const std::string name = a.str("solver", "auto");
+  core2d::LaplaceOptions options;
+  if (name == "ldlt") options.solver = core2d::LaplaceSolver::SparseCholesky;
+  else if (name == "cg-ic") options.solver = core2d::LaplaceSolver::ConjugateGradientIncompleteCholesky;
+  else if (name == "cg-diagonal") options.solver = core2d::LaplaceSolver::ConjugateGradientDiagonal;
+  else if (name == "cg-multigrid") options.solver = core2d::LaplaceSolver::ConjugateGradientMultigrid;
+  const core2d::TriMesh mesh = core2d::mesh_domain(core2d::builtin_domain("disk-in-duct"), core2d::MesherOptions(h));
+  core2d::LaplaceReport report;
+  const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
+    core2d::TriMesh m = mesh;
+    const Timed t0 = Timed::now();
+    report = core2d::compute_boundary_density(m, options);
+    return Timed::now() - t0;
+  });
+  Record r;
+  r.str("workload", "rho-duct").str("tool", "evomesh").num("size", h).num("triangles", static_cast<double>(mesh.n_faces()));
+  r.timing(static_cast<double>(report.n_unknowns), seconds, rss0);
+  r.str("solver", core2d::to_string(report.solver)).num("iterations", report.iterations).num("residual", report.residual);
+  r.raw("converged", report.converged ? "true" : "false").num("n_clamped", static_cast<double>(report.n_clamped));
+  return r;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -263,8 +294,9 @@ int main(int argc, char** argv) {
     else if (a.workload == "motion-jacobi") r = motion("jacobi", a, rss0);
     else if (a.workload == "motion-laplace") r = motion("laplace", a, rss0);
     else if (a.workload == "refine-cube") r = refine_cube(a, rss0);
+    else if (a.workload == "rho-duct") r = rho_duct(a, rss0);
     else {
-      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|cycle-duct|motion-jacobi|motion-laplace|refine-cube [--size H] [--points N] [--scheme S] [--runs N] [--no-warmup]\n");
+      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|cycle-duct|motion-jacobi|motion-laplace|refine-cube|rho-duct [--size H] [--points N] [--scheme S] [--runs N] [--no-warmup]\n");
       return 2;
     }
     std::cout << r.json() << std::endl;

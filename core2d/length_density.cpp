@@ -23,6 +23,7 @@ const char* to_string(LaplaceSolver solver) {
     case LaplaceSolver::SparseCholesky: return "sparse-cholesky";
     case LaplaceSolver::ConjugateGradientIncompleteCholesky: return "cg-incomplete-cholesky";
     case LaplaceSolver::ConjugateGradientDiagonal: return "cg-diagonal";
+    case LaplaceSolver::ConjugateGradientMultigrid: return "cg-multigrid";
   }
   return "?";
 }
@@ -38,15 +39,248 @@ using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 //   2D rectangle 1e5 vertices: LDLT 0.5-0.9 s, CG+IC 0.8 s (282 it), CG+diagonal 0.65 s (1134 it)
 //                5e5 vertices: LDLT 5.2 s, CG+IC 19 s (618 it), CG+diagonal 10.6 s (2498 it)
 //                1e6 vertices: LDLT 13.6 s (1.3 GB peak), CG+diagonal 34 s (3496 it)
+//   2D disk-in-duct (bench_evomesh rho-duct, CPU seconds):
+//                1.2e4 unknowns: LDLT 0.07 s, CG+multigrid 0.06 s (12 it)
+//                5.1e4 unknowns: LDLT 0.19 s, CG+multigrid 0.24 s (14 it)
+//                1.4e5 unknowns: LDLT 1.17 s, CG+multigrid 0.86 s (12 it)
+//                5.7e5 unknowns: LDLT 7.4-8.4 s, CG+multigrid 3.2-3.5 s (14 it)
 //   3D box       1e5 vertices: LDLT 181 s, CG+IC 0.42 s (67 it), CG+diagonal 0.16 s (117 it)
 //                1e6 vertices: CG+IC 8.2 s (134 it), CG+diagonal 5.0 s (241 it; 1.5 s assembly)
-// In 2D the AMD-ordered factorization wins at every size; in 3D its fill grows like n^(4/3) and the
-// diagonal preconditioner wins: Eigen's incomplete Cholesky halves the iterations, but its two
-// triangular solves cost more than the iterations they save. It keeps the natural ordering (the
-// mesh's own): with AMD ordering it was five times slower in 2D.
-LaplaceSolver choose_solver(LaplaceSolver asked, int dimension) {
+// In 2D the AMD-ordered factorization wins up to about 1e5 unknowns; beyond, its fill (n log n) and
+// time (n^1.5) grow faster than multigrid's linear cost, whose iteration count stays flat. In 3D the
+// fill grows like n^(4/3) and the diagonal preconditioner wins: Eigen's incomplete Cholesky halves the
+// iterations, but its two triangular solves cost more than the iterations they save. It keeps the
+// natural ordering (the mesh's own): with AMD ordering it was five times slower in 2D.
+constexpr std::size_t kDirectLimit2d = 100000;  // unknowns: LDLT up to this, CG+multigrid above
+
+LaplaceSolver choose_solver(LaplaceSolver asked, int dimension, std::size_t n) {
   if (asked != LaplaceSolver::Auto) return asked;
-  return dimension == 2 ? LaplaceSolver::SparseCholesky : LaplaceSolver::ConjugateGradientDiagonal;
+  if (dimension == 3) return LaplaceSolver::ConjugateGradientDiagonal;
+  return n <= kDirectLimit2d ? LaplaceSolver::SparseCholesky : LaplaceSolver::ConjugateGradientMultigrid;
+}
+
+// --- CG preconditioned by smoothed aggregation multigrid ------------------------------------------
+//
+// Smoothed aggregation (Vanek, Mandel, Brezina 1996) builds a hierarchy from the matrix alone:
+//  - strength: j is a strong neighbour of i when |a_ij| >= theta sqrt(a_ii a_jj) (theta 0.08 on
+//    the finest level, halved on each coarser one);
+//  - aggregation (greedy, three passes): a node whose strong neighbours are all free becomes the root
+//    of an aggregate with them; a free node then joins the aggregate of a strong neighbour from the
+//    first pass; what is left makes aggregates with its free strong neighbours;
+//  - prolongation: the tentative T (1 where node i belongs to aggregate k: the constants, the
+//    Laplacian's near null space) smoothed by one damped Jacobi step, P = (I - omega D^-1 A) T with
+//    omega = 4 / (3 rho), rho the Gershgorin bound of D^-1 A;
+//  - coarse matrix A_c = P^T A P (Galerkin), until at most kCoarseSize unknowns, factorized (LDLT).
+// One V-cycle (a forward Gauss-Seidel sweep before the coarse correction, a backward one after: the
+// cycle is then a symmetric positive definite operator) preconditions CG. On the 2D Laplacian its
+// iteration count hardly grows with the mesh size, unlike the diagonal's (sqrt of the condition
+// number, ~ 1/h).
+constexpr Eigen::Index kCoarseSize = 1500;
+
+class MultigridPreconditioner {
+public:
+  bool setup(const SparseMatrix& a) {
+    levels_.clear();
+    levels_.push_back(Level{a, {}, {}, {}, {}, {}, {}});
+    double theta = 0.08;
+    while (levels_.back().a.rows() > kCoarseSize && levels_.size() < 25) {
+      Level& fine = levels_.back();
+      const Eigen::Index n = fine.a.rows();
+      fine.inverse_diagonal.resize(n);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double d = fine.a.coeff(i, i);
+        if (!(d > 0.0)) return false;
+        fine.inverse_diagonal[i] = 1.0 / d;
+      }
+      SparseMatrix r = restriction(fine.a, fine.inverse_diagonal, theta);
+      if (r.rows() == 0 || r.rows() > (9 * n) / 10) break;  // coarsening stalled: factorize this level
+      fine.p = r.transpose();
+      SparseMatrix ap = fine.a * fine.p;
+      SparseMatrix coarse = r * ap;
+      fine.r = std::move(r);
+      fine.x.resize(n);
+      fine.b.resize(n);
+      fine.residual.resize(n);
+      levels_.push_back(Level{std::move(coarse), {}, {}, {}, {}, {}, {}});
+      theta *= 0.5;
+    }
+    Level& last = levels_.back();
+    last.x.resize(last.a.rows());
+    last.b.resize(last.a.rows());
+    coarse_.compute(last.a);
+    return coarse_.info() == Eigen::Success;
+  }
+
+  std::size_t n_levels() const { return levels_.size(); }
+
+  /// z = M^-1 r: one V-cycle from a zero guess.
+  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+    levels_.front().b = r;
+    cycle(0);
+    z = levels_.front().x;
+  }
+
+private:
+  struct Level {
+    SparseMatrix a;            // this level's matrix (column i holds row i: symmetric)
+    SparseMatrix p, r;         // to and from the next coarser level (r = p^T); empty on the last
+    Eigen::VectorXd inverse_diagonal;
+    Eigen::VectorXd x, b, residual;
+  };
+
+  // The restriction R = P^T of the aggregation of a (see the essay above).
+  static SparseMatrix restriction(const SparseMatrix& a, const Eigen::VectorXd& inverse_diagonal, double theta) {
+    const Eigen::Index n = a.rows();
+    const int* start = a.outerIndexPtr();
+    const int* row = a.innerIndexPtr();
+    const double* value = a.valuePtr();
+    auto strong = [&](Eigen::Index i, int k) {
+      const Eigen::Index j = row[k];
+      return j != i && std::abs(value[k]) >= theta * std::sqrt(1.0 / (inverse_diagonal[i] * inverse_diagonal[j]));
+    };
+    constexpr int kFree = -1;
+    std::vector<int> aggregate(static_cast<std::size_t>(n), kFree);
+    int n_aggregates = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {  // pass 1: roots whose strong neighbours are all free
+      if (aggregate[static_cast<std::size_t>(i)] != kFree) continue;
+      bool all_free = true, any = false;
+      for (int k = start[i]; k < start[i + 1] && all_free; ++k)
+        if (strong(i, k)) {
+          any = true;
+          all_free = aggregate[static_cast<std::size_t>(row[k])] == kFree;
+        }
+      if (!all_free || !any) continue;
+      aggregate[static_cast<std::size_t>(i)] = n_aggregates;
+      for (int k = start[i]; k < start[i + 1]; ++k)
+        if (strong(i, k)) aggregate[static_cast<std::size_t>(row[k])] = n_aggregates;
+      ++n_aggregates;
+    }
+    std::vector<int> first_pass = aggregate;
+    for (Eigen::Index i = 0; i < n; ++i) {  // pass 2: join a strong neighbour's first-pass aggregate
+      if (aggregate[static_cast<std::size_t>(i)] != kFree) continue;
+      for (int k = start[i]; k < start[i + 1]; ++k)
+        if (strong(i, k) && first_pass[static_cast<std::size_t>(row[k])] != kFree) {
+          aggregate[static_cast<std::size_t>(i)] = first_pass[static_cast<std::size_t>(row[k])];
+          break;
+        }
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {  // pass 3: the rest, with their free strong neighbours
+      if (aggregate[static_cast<std::size_t>(i)] != kFree) continue;
+      aggregate[static_cast<std::size_t>(i)] = n_aggregates;
+      for (int k = start[i]; k < start[i + 1]; ++k)
+        if (strong(i, k) && aggregate[static_cast<std::size_t>(row[k])] == kFree) aggregate[static_cast<std::size_t>(row[k])] = n_aggregates;
+      ++n_aggregates;
+    }
+    // P = T - omega D^-1 A T, built as its transpose R = P^T in compressed columns: column i of R is
+    // row i of P, whose entries sum -omega a_ij / a_ii over the aggregates of the neighbours j (plus 1
+    // at i's own aggregate), so each column is assembled from column i of A alone.
+    double rho = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double sum = 0.0;
+      for (int k = start[i]; k < start[i + 1]; ++k) sum += std::abs(value[k]);
+      rho = std::max(rho, sum * inverse_diagonal[i]);
+    }
+    const double omega = 4.0 / (3.0 * rho);
+    SparseMatrix r(n_aggregates, n);
+    r.resizeNonZeros(a.nonZeros());
+    int* r_start = r.outerIndexPtr();
+    int* r_row = r.innerIndexPtr();
+    double* r_value = r.valuePtr();
+    std::vector<std::pair<int, double>> column;
+    int nnz = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      r_start[i] = nnz;
+      column.clear();
+      for (int k = start[i]; k < start[i + 1]; ++k) {
+        const double w = (row[k] == i ? 1.0 : 0.0) - omega * inverse_diagonal[i] * value[k];
+        column.emplace_back(aggregate[static_cast<std::size_t>(row[k])], w);
+      }
+      std::sort(column.begin(), column.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      for (std::size_t c = 0; c < column.size(); ++c) {
+        if (c > 0 && column[c].first == column[c - 1].first) {
+          r_value[nnz - 1] += column[c].second;
+        } else {
+          r_row[nnz] = column[c].first;
+          r_value[nnz] = column[c].second;
+          ++nnz;
+        }
+      }
+    }
+    r_start[n] = nnz;
+    r.resizeNonZeros(nnz);
+    return r;
+  }
+
+  // Gauss-Seidel on level l, forward or backward: x_i <- (b_i - sum_{j != i} a_ij x_j) / a_ii, the
+  // row of i read from its column (the matrix is symmetric).
+  void gauss_seidel(Level& level, bool forward) {
+    const Eigen::Index n = level.a.rows();
+    const int* start = level.a.outerIndexPtr();
+    const int* row = level.a.innerIndexPtr();
+    const double* value = level.a.valuePtr();
+    for (Eigen::Index step = 0; step < n; ++step) {
+      const Eigen::Index i = forward ? step : n - 1 - step;
+      double sum = level.b[i];
+      for (int k = start[i]; k < start[i + 1]; ++k)
+        if (row[k] != i) sum -= value[k] * level.x[row[k]];
+      level.x[i] = sum * level.inverse_diagonal[i];
+    }
+  }
+
+  void cycle(std::size_t l) {
+    Level& level = levels_[l];
+    if (l + 1 == levels_.size()) {
+      level.x = coarse_.solve(level.b);
+      return;
+    }
+    level.x.setZero();
+    gauss_seidel(level, true);
+    level.residual.noalias() = level.a * level.x;
+    level.residual = level.b - level.residual;
+    Level& coarse = levels_[l + 1];
+    coarse.b.noalias() = level.r * level.residual;
+    cycle(l + 1);
+    level.x.noalias() += level.p * coarse.x;
+    gauss_seidel(level, false);
+  }
+
+  std::vector<Level> levels_;
+  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> coarse_;
+};
+
+// Preconditioned CG (Hestenes-Stiefel): stops when |b - A x| <= tolerance |b| (Eigen's rule), from
+// the initial guess in x.
+bool run_multigrid_cg(const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, const LaplaceOptions& options,
+                      LaplaceReport& report) {
+  MultigridPreconditioner m;
+  if (!m.setup(a)) return false;
+  const double b_norm = b.norm();
+  const int max_iterations = options.max_iterations > 0 ? options.max_iterations : static_cast<int>(std::min<Eigen::Index>(2 * a.rows(), 1000));
+  Eigen::VectorXd r = b - a * x, z(a.rows()), q(a.rows()), d(a.rows());
+  report.iterations = 0;
+  report.converged = true;
+  if (b_norm == 0.0) {
+    x.setZero();
+    return true;
+  }
+  if (r.norm() <= options.tolerance * b_norm) return true;
+  m.apply(r, z);
+  d = z;
+  double rz = r.dot(z);
+  for (int it = 1; it <= max_iterations; ++it) {
+    q.noalias() = a * d;
+    const double alpha = rz / d.dot(q);
+    x += alpha * d;
+    r -= alpha * q;
+    report.iterations = it;
+    if (r.norm() <= options.tolerance * b_norm) return true;
+    m.apply(r, z);
+    const double rz_next = r.dot(z);
+    d = z + (rz_next / rz) * d;
+    rz = rz_next;
+  }
+  report.converged = false;
+  return true;
 }
 
 template <class Solver>
@@ -73,7 +307,7 @@ LaplaceReport solve_laplace_system(const LaplaceSystem& system, std::vector<doub
   LaplaceReport report;
   report.n_unknowns = system.n;
   if (system.n == 0) return report;
-  report.solver = choose_solver(options.solver, dimension);
+  report.solver = choose_solver(options.solver, dimension, system.n);
 
   const Eigen::Index n = static_cast<Eigen::Index>(system.n);
   const Eigen::Index nnz = static_cast<Eigen::Index>(system.row_index.size());
@@ -90,6 +324,10 @@ LaplaceReport solve_laplace_system(const LaplaceSystem& system, std::vector<doub
     Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(matrix);
     if (ldlt.info() == Eigen::Success) solution = ldlt.solve(b);
     else report.solver = LaplaceSolver::ConjugateGradientDiagonal;  // not SPD: a degenerate mesh
+  }
+  if (report.solver == LaplaceSolver::ConjugateGradientMultigrid) {
+    // A hierarchy that cannot be built (a zero diagonal, a singular coarse matrix): fall back.
+    if (!run_multigrid_cg(matrix, b, solution, options, report)) report.solver = LaplaceSolver::ConjugateGradientDiagonal;
   }
   if (report.solver == LaplaceSolver::ConjugateGradientIncompleteCholesky) {
     Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper,

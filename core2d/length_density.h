@@ -57,11 +57,14 @@ enum class DensitySource { Boundary, Uniform, Analytic, Field };
 
 /// The linear solver of the interior Laplace problem (Eigen).
 enum class LaplaceSolver {
-  Auto,                                // 2D: SparseCholesky; 3D: ConjugateGradientDiagonal (the
-                                       // fastest measured at 1e5 and 1e6 vertices, see the .cpp)
+  Auto,                                // 2D: SparseCholesky up to 1e5 unknowns, above it
+                                       // ConjugateGradientMultigrid; 3D: ConjugateGradientDiagonal
+                                       // (the fastest measured, see the .cpp)
   SparseCholesky,                      // SimplicialLDLT with AMD ordering: exact, memory grows fast in 3D
   ConjugateGradientIncompleteCholesky, // CG preconditioned by Eigen's IncompleteCholesky (IC(0))
   ConjugateGradientDiagonal,           // CG preconditioned by the diagonal (Jacobi)
+  ConjugateGradientMultigrid,          // CG preconditioned by one V-cycle of smoothed aggregation
+                                       // multigrid (iterations nearly independent of the size)
 };
 
 const char* to_string(LaplaceSolver solver);
@@ -70,6 +73,7 @@ struct LaplaceOptions {
   LaplaceSolver solver = LaplaceSolver::Auto;  // see LaplaceSolver
   double tolerance = 1e-10;  // CG: stop when |b - K x| <= tolerance |b| (a density needs no more)
   int max_iterations = 0;    // CG: iteration cap; 0 means Eigen's default, twice the unknowns
+                             // (CG+multigrid: twice the unknowns, at most 1000)
 };
 
 /// What a Laplace solve did. A CG that stops before its tolerance is a value here, not an error:

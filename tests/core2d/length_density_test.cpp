@@ -26,7 +26,8 @@ using evomesh_test::FloatingPointTrap;
 
 const LaplaceSolver kSolvers[] = {LaplaceSolver::Auto, LaplaceSolver::SparseCholesky,
                                   LaplaceSolver::ConjugateGradientIncompleteCholesky,
-                                  LaplaceSolver::ConjugateGradientDiagonal};
+                                  LaplaceSolver::ConjugateGradientDiagonal,
+                                  LaplaceSolver::ConjugateGradientMultigrid};
 
 LaplaceOptions tight(LaplaceSolver solver) {
   LaplaceOptions o;
@@ -182,6 +183,33 @@ TEST_CASE("the current rho is the CG initial guess", "[length_density]") {
   CHECK(cold.converged);
   CHECK(warm.converged);
   CHECK(cold.iterations > 0);
+  CHECK(warm.iterations < cold.iterations);
+}
+
+TEST_CASE("CG with the multigrid V-cycle agrees with the direct solve on a multilevel problem", "[length_density]") {
+  FloatingPointTrap trap;
+  // 240 x 80 cells, jiggled: 18881 unknowns, two levels of aggregation before the coarse LDLT;
+  // boundary spacing 0.0125 on the long sides and 0.0075 on the short ones: a graded rho.
+  TriMesh direct = make_rectangle_mesh(RectangleOptions{0.0, 0.0, 3.0, 0.6, 240, 80, true});
+  jiggle_interior(direct, 0.0075, 0.2, 7);
+  TriMesh multigrid = direct;
+  const LaplaceReport exact = compute_boundary_density(direct, tight(LaplaceSolver::SparseCholesky));
+  LaplaceOptions options;
+  options.solver = LaplaceSolver::ConjugateGradientMultigrid;
+  options.tolerance = 1e-12;
+  const LaplaceReport cold = compute_boundary_density(multigrid, options);
+  REQUIRE(exact.n_unknowns == 239u * 79u);
+  CHECK(cold.solver == LaplaceSolver::ConjugateGradientMultigrid);
+  CHECK(cold.converged);
+  CHECK(cold.residual <= 1e-12);
+  CHECK(cold.iterations > 1);
+  CHECK(cold.iterations <= 30);  // measured 17; CG with the diagonal needs hundreds here
+  double worst = 0.0;
+  for (VertexHandle v : direct.vertices()) worst = std::max(worst, std::abs(direct.rho(v) - multigrid.rho(v)));
+  CHECK(worst < 1e-9);
+  // The solution as the initial guess: converged at once.
+  const LaplaceReport warm = compute_boundary_density(multigrid, options);
+  CHECK(warm.converged);
   CHECK(warm.iterations < cold.iterations);
 }
 
