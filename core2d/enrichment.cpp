@@ -294,45 +294,66 @@ void Enricher::push(const Entry& entry) {
 // next in Hilbert order; an empty batch is refilled from the worst bucket (or, strictly, from the
 // equally worst entries of the heap).
 bool Enricher::next_entry(Entry* entry) {
+  const bool in_batch = batch_next_ < batch_.size();
   if (batch_ratio_ <= 1.0) {
-    if (!queue_.empty() && !batch_.empty() && queue_.top().priority > batch_worst_) {
+    if (in_batch && !queue_.empty() && queue_.top().priority > batch_worst_) {
       *entry = queue_.top();
       queue_.pop();
       return true;
     }
-    if (batch_.empty()) {
+    if (!in_batch) {
+      batch_.clear();
+      batch_next_ = 0;
       if (queue_.empty()) return false;
       batch_worst_ = queue_.top().priority;
       while (!queue_.empty() && queue_.top().priority == batch_worst_) {
         batch_.push_back(queue_.top());
         queue_.pop();
       }
+      sort_batch();
     }
   } else {
     while (top_level_ >= 0 && buckets_[static_cast<std::size_t>(top_level_)].empty()) --top_level_;
-    if (!batch_.empty() && top_level_ > batch_level_) {
+    if (in_batch && top_level_ > batch_level_) {
       std::vector<Entry>& worse = buckets_[static_cast<std::size_t>(top_level_)];
       *entry = worse.back();
       worse.pop_back();
       return true;
     }
-    if (batch_.empty()) {
+    if (!in_batch) {
+      batch_.clear();
+      batch_next_ = 0;
       if (top_level_ < 0) return false;
       if (batch_.capacity() > 0) spare_.push_back(std::move(batch_));
       batch_ = std::move(buckets_[static_cast<std::size_t>(top_level_)]);
       buckets_[static_cast<std::size_t>(top_level_)] = std::vector<Entry>();
       batch_level_ = top_level_;
+      sort_batch();
     }
   }
-  if (!batch_sorted_) {
-    if (batch_.size() > 1)
-      std::sort(batch_.begin(), batch_.end(), [](const Entry& x, const Entry& y) { return x.key != y.key ? x.key > y.key : x.element > y.element; });
-    batch_sorted_ = true;
-  }
-  *entry = batch_.back();
-  batch_.pop_back();
-  if (batch_.empty()) batch_sorted_ = false;
+  *entry = batch_[batch_next_++];
   return true;
+}
+
+// Stable sort of the batch by Hilbert key (ties keep the order they were queued in): insertion sort
+// for a few entries, else a least-significant-digit radix sort, 8 bits per pass, through a scratch
+// array kept between batches.
+void Enricher::sort_batch() {
+  const std::size_t n = batch_.size();
+  if (n < 32) {
+    for (std::size_t i = 1; i < n; ++i)
+      for (std::size_t j = i; j > 0 && batch_[j - 1].key > batch_[j].key; --j) std::swap(batch_[j - 1], batch_[j]);
+    return;
+  }
+  sort_scratch_.resize(n);
+  for (unsigned shift = 0; shift < 32; shift += 8) {
+    std::size_t start[257] = {};
+    for (const Entry& e : batch_) ++start[((e.key >> shift) & 255u) + 1];
+    if (*std::max_element(start + 1, start + 257) == n) continue;  // one digit for all: nothing to do
+    for (int d = 0; d < 256; ++d) start[d + 1] += start[d];
+    for (const Entry& e : batch_) sort_scratch_[start[(e.key >> shift) & 255u]++] = e;
+    batch_.swap(sort_scratch_);
+  }
 }
 
 StepStatus Enricher::step() {

@@ -102,6 +102,7 @@ private:
   double face_priority(FaceHandle f, double* circumradius, double* shortest) const;
   void push(const Entry& entry);
   bool next_entry(Entry* entry);
+  void sort_batch();
   bool size_marked(FaceHandle f) const;
   HalfedgeHandle front_edge(FaceHandle f) const;
   StepStatus split_boundary_edge(HalfedgeHandle interior_halfedge, const Vec3* tried_point, double tried_radius);
@@ -124,8 +125,9 @@ private:
   std::vector<std::vector<Entry>> spare_;    // emptied batches: their storage is reused by buckets
   int top_level_ = -1;              // no bucket above this one holds an entry
   int batch_level_ = -1;            // the bucket the current batch came from
-  std::vector<Entry> batch_;        // the current batch, in reverse Hilbert order (taken from the back)
-  bool batch_sorted_ = false;
+  std::vector<Entry> batch_;        // the current batch, in Hilbert order
+  std::size_t batch_next_ = 0;      // the batch's next entry
+  std::vector<Entry> sort_scratch_; // the radix sort's second array
   double batch_worst_ = 0.0;        // strict order: the priority of the batch's entries
   HilbertGrid grid_;                // over the mesh's bounding box at the start: the batch order
   std::uint32_t walk_seed_ = 0;
