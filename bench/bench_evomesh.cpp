@@ -7,6 +7,9 @@
 //   bench_evomesh cycle-duct      --size H --scheme S W4 (S: jacobi, laplace, elastic)
 //   bench_evomesh motion-jacobi   --size H            W5, one Jacobi sweep on the W1 mesh
 //   bench_evomesh motion-laplace  --size H            W5, one variable-diffusivity Laplace solve
+//   bench_evomesh refine-cube     --size H            W6, the built-in box (unit cube) to rho = H
+//   bench_evomesh rho-duct        --size H --solver S  rho from the boundary (section 3) on the W2
+//                                 mesh at H (S: auto, ldlt, cg-ic, cg-diagonal, cg-multigrid)
 // Common: --runs N (timed runs, default 3), --no-warmup. Benchmarks, not tests: nothing is asserted.
 #include "bench/bench_common.h"
 #include "bench/hilbert_sort.h"
@@ -15,11 +18,16 @@
 #include "core2d/delaunay_mesher.h"
 #include "core2d/dynamic_cycle.h"
 #include "core2d/jacobi_motion.h"
+#include "core2d/length_density.h"
 #include "core2d/laplace_motion.h"
 #include "core2d/mesh_info.h"
 #include "core2d/planar_domain.h"
 #include "core2d/point_location.h"
 #include "core2d/vertex_insert.h"
+#include "core3d/box_mesh.h"
+#include "core3d/enrichment.h"
+#include "core3d/length_density.h"
+#include "core3d/mesh_info.h"
 
 #include <cstdio>
 #include <exception>
@@ -41,7 +49,7 @@ Quality quality_of(const core2d::TriMesh& mesh) {
   return {static_cast<double>(info.elements), info.min_angle_deg, info.max_angle_deg, info.valid};
 }
 
-Record& finish(Record& r, const Quality& q, const std::vector<double>& seconds, long rss0) {
+Record& finish(Record& r, const Quality& q, const std::vector<Timed>& seconds, long rss0) {
   r.timing(q.elements, seconds, rss0).num("min_angle_deg", q.min_angle).num("max_angle_deg", q.max_angle).raw("valid", q.valid ? "true" : "false");
   return r;
 }
@@ -53,9 +61,9 @@ Record refine(const std::string& workload, const std::string& domain, const Args
   int left = runs + (a.has("no-warmup") ? 0 : 1);
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
     const core2d::PlanarDomain d = core2d::builtin_domain(domain);
-    const double t0 = now_seconds();
+    const Timed t0 = Timed::now();
     core2d::TriMesh mesh = core2d::mesh_domain(d, core2d::MesherOptions(h));
-    const double t = now_seconds() - t0;
+    const Timed t = Timed::now() - t0;
     if (--left == 0) q = quality_of(mesh);
     return t;
   });
@@ -74,11 +82,14 @@ Record delaunay_points(const Args& a, long rss0) {
   const auto points0 = uniform_points(n, 1);
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
     auto points = points0;
-    const double t0 = now_seconds();
+    const Timed t0 = Timed::now();
     hilbert_sort(points);
-    const double t1 = now_seconds();
-    // The unit square's 4 corners, triangulated (2 triangles), then every point through the cavity.
+    const Timed t1 = Timed::now();
+    // The unit square's 4 corners, triangulated (2 triangles), then every point through the cavity,
+    // the mesh's arrays reserved for the result (n + 4 vertices, 3n + 5 edges, 2n + 2 faces) as CGAL's
+    // range insertion does for its own.
     core2d::TriMesh mesh = core2d::triangulate_boundary(core2d::builtin_domain("square"), 1.0);
+    mesh.reserve(points.size() + 8, 3 * points.size() + 8, 2 * points.size() + 8);
     core2d::CavityInserter inserter(mesh);
     core2d::FaceHandle last = *mesh.faces_begin();
     std::size_t skip = 0, walk = 0;
@@ -94,11 +105,11 @@ Record delaunay_points(const Args& a, long rss0) {
       inserter.insert(p);
       last = inserter.new_faces().front();
     }
-    const double t = now_seconds() - t0;
+    const Timed t = Timed::now() - t0;
     if (--left == 0) {
       q = quality_of(mesh);
       skipped = skip;
-      sort_s = t1 - t0;
+      sort_s = (t1 - t0).wall;
       steps = static_cast<double>(walk) / static_cast<double>(points.size());
     }
     return t;
@@ -134,10 +145,10 @@ Record cycle_duct(const Args& a, long rss0) {
   int left = runs + (a.has("no-warmup") ? 0 : 1);
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
     core2d::TriMesh mesh = initial;
-    const double t0 = now_seconds();
+    const Timed t0 = Timed::now();
     core2d::DynamicCycle cycle(mesh, motion, 1, options);
     const bool ok = cycle.run();
-    const double t = now_seconds() - t0;
+    const Timed t = Timed::now() - t0;
     if (--left == 0) {
       q = quality_of(mesh);
       if (!cycle.records().empty()) rec = cycle.records().front();
@@ -172,24 +183,24 @@ Record motion(const std::string& kernel, const Args& a, long rss0) {
   double detail = 0;
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
     std::vector<core2d::Vec3> u = boundary;
-    const double t0 = now_seconds();
-    double t1 = t0;
+    const Timed t0 = Timed::now();
+    Timed t1 = t0;
     if (kernel == "jacobi") {
       core2d::JacobiMotionOptions o;
       o.max_sweeps = 1;
       o.tolerance = 0.0;
       core2d::JacobiMotion m(mesh, o);
-      t1 = now_seconds();
+      t1 = Timed::now();
       detail = m.solve(u).sweeps;
     } else {
       core2d::LaplaceMotionOptions o;  // variable diffusivity, 1 solve, sparse Cholesky
       core2d::LaplaceMotion m(mesh, o);
-      t1 = now_seconds();
+      t1 = Timed::now();
       detail = static_cast<double>(m.solve(u).n_unknowns);
     }
-    const double t2 = now_seconds();
-    setup = t1 - t0;
-    solve = t2 - t1;
+    const Timed t2 = Timed::now();
+    setup = (t1 - t0).wall;
+    solve = (t2 - t1).wall;
     return kernel == "jacobi" ? t2 - t1 : t2 - t0;
   });
   const Quality q = quality_of(mesh);
@@ -200,6 +211,72 @@ Record motion(const std::string& kernel, const Args& a, long rss0) {
   if (kernel == "jacobi") r.num("sweeps", detail).str("timed", "solve() with max_sweeps = 1 (construction excluded)");
   else r.num("unknowns", detail).str("timed", "construction (assembly + AMD + LDLT factorisation) + one solve");
   r.str("angles_of", "the W1 mesh (the solve writes a displacement, the mesh is unchanged)");
+  return r;
+}
+
+// W6: the built-in box (the unit cube as 4 x 4 x 4 Kuhn cells, core3d/box_mesh.h) refined to the
+// uniform rho = H by core3d::Enricher with its defaults (Delaunay refinement, then sliver removal).
+// Timed: the box, rho, the enrichment and the sliver removal, and the compaction.
+Record refine_cube(const Args& a, long rss0) {
+  const double h = a.num("size", 0.022);
+  const int runs = static_cast<int>(a.num("runs", 3));
+  MeshInfo info;
+  double insertions = 0, splits = 0, refused = 0, refinement_seconds = 0;
+  int left = runs + (a.has("no-warmup") ? 0 : 1);
+  const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
+    const Timed t0 = Timed::now();
+    core3d::TetMesh mesh = core3d::make_box_mesh();
+    core3d::set_uniform_density(mesh, h);
+    core3d::Enricher enricher(mesh);
+    double t_slivers = 0;
+    while (enricher.step() != StepStatus::Done)
+      if (enricher.removing_slivers() && t_slivers == 0) t_slivers = now_seconds();
+    mesh.compact();
+    const Timed t = Timed::now() - t0;
+    if (--left == 0) {
+      info = core3d::mesh_info(mesh);
+      insertions = static_cast<double>(enricher.n_insertions());
+      splits = static_cast<double>(enricher.n_boundary_splits());
+      refused = static_cast<double>(enricher.n_refused());
+      refinement_seconds = t_slivers > 0 ? t_slivers - t0.wall : t.wall;
+    }
+    return t;
+  });
+  Record r;
+  r.str("workload", "refine-cube").str("tool", "evomesh").num("size", h);
+  r.timing(static_cast<double>(info.elements), seconds, rss0);
+  r.num("min_dihedral_deg", info.min_angle_deg).num("max_dihedral_deg", info.max_angle_deg).raw("valid", info.valid ? "true" : "false");
+  r.num("vertices", static_cast<double>(info.vertices)).num("insertions", insertions).num("boundary_splits", splits).num("refused", refused);
+  r.num("refinement_seconds", refinement_seconds).num("sliver_removal_seconds", (seconds.back().wall - refinement_seconds));
+  r.str("method", "core3d::make_box_mesh (4x4x4 Kuhn cells) + set_uniform_density(H) + core3d::Enricher (refinement, then sliver removal) + compact");
+  return r;
+}
+
+// The rho solve of section 3 alone (the dynamic cycle's Rho stage): boundary means, then the
+// interior Laplace problem, on the disk-in-duct mesh at H (meshing not timed). The mesher leaves
+// rho = H everywhere, which is CG's initial guess.
+Record rho_duct(const Args& a, long rss0) {
+  const double h = a.num("size", 0.006);
+  const int runs = static_cast<int>(a.num("runs", 3));
+  const std::string name = a.str("solver", "auto");
+  core2d::LaplaceOptions options;
+  if (name == "ldlt") options.solver = core2d::LaplaceSolver::SparseCholesky;
+  else if (name == "cg-ic") options.solver = core2d::LaplaceSolver::ConjugateGradientIncompleteCholesky;
+  else if (name == "cg-diagonal") options.solver = core2d::LaplaceSolver::ConjugateGradientDiagonal;
+  else if (name == "cg-multigrid") options.solver = core2d::LaplaceSolver::ConjugateGradientMultigrid;
+  const core2d::TriMesh mesh = core2d::mesh_domain(core2d::builtin_domain("disk-in-duct"), core2d::MesherOptions(h));
+  core2d::LaplaceReport report;
+  const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
+    core2d::TriMesh m = mesh;
+    const Timed t0 = Timed::now();
+    report = core2d::compute_boundary_density(m, options);
+    return Timed::now() - t0;
+  });
+  Record r;
+  r.str("workload", "rho-duct").str("tool", "evomesh").num("size", h).num("triangles", static_cast<double>(mesh.n_faces()));
+  r.timing(static_cast<double>(report.n_unknowns), seconds, rss0);
+  r.str("solver", core2d::to_string(report.solver)).num("iterations", report.iterations).num("residual", report.residual);
+  r.raw("converged", report.converged ? "true" : "false").num("n_clamped", static_cast<double>(report.n_clamped));
   return r;
 }
 
@@ -216,8 +293,10 @@ int main(int argc, char** argv) {
     else if (a.workload == "cycle-duct") r = cycle_duct(a, rss0);
     else if (a.workload == "motion-jacobi") r = motion("jacobi", a, rss0);
     else if (a.workload == "motion-laplace") r = motion("laplace", a, rss0);
+    else if (a.workload == "refine-cube") r = refine_cube(a, rss0);
+    else if (a.workload == "rho-duct") r = rho_duct(a, rss0);
     else {
-      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|cycle-duct|motion-jacobi|motion-laplace [--size H] [--points N] [--scheme S] [--runs N] [--no-warmup]\n");
+      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|cycle-duct|motion-jacobi|motion-laplace|refine-cube|rho-duct [--size H] [--points N] [--scheme S] [--runs N] [--no-warmup]\n");
       return 2;
     }
     std::cout << r.json() << std::endl;

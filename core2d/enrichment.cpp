@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace evomesh::core2d {
 
@@ -28,7 +29,21 @@ Enricher::Enricher(TriMesh& mesh, const EnrichmentOptions& options, OperationObs
   EVOMESH_ASSERT(options.min_angle_deg > 0 && options.min_angle_deg < 60);
   EVOMESH_ASSERT(options.size_factor > 0 && options.boundary_factor > 0);
   shape_bound_ = 1.0 / (2.0 * std::sin(options.min_angle_deg * M_PI / 180.0));
-  for (VertexHandle v : mesh.vertices()) EVOMESH_ASSERT_MSG(mesh.rho(v) > 0, "enrichment needs rho > 0 at every vertex");
+  batch_ratio_ = options.method == PlacementMethod::VoronoiSegment ? 1.0 : std::max(1.0, options.batch_ratio);
+  if (batch_ratio_ > 1.0) {
+    inv_log_ratio_ = 1.0 / std::log(batch_ratio_);
+    buckets_.resize(2 * kLevels);
+  }
+  std::array<double, 2> lo = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  std::array<double, 2> hi = {-lo[0], -lo[1]};
+  for (VertexHandle v : mesh.vertices()) {
+    EVOMESH_ASSERT_MSG(mesh.rho(v) > 0, "enrichment needs rho > 0 at every vertex");
+    for (std::size_t c = 0; c < 2; ++c) {
+      lo[c] = std::min(lo[c], mesh.point(v)[static_cast<int>(c)]);
+      hi[c] = std::max(hi[c], mesh.point(v)[static_cast<int>(c)]);
+    }
+  }
+  if (lo[0] <= hi[0]) grid_ = HilbertGrid(lo, hi);
   for (EdgeHandle e : mesh.edges())
     if (mesh.is_boundary(e)) push_boundary_edge(e);
   for (FaceHandle f : mesh.faces()) push_face(f);
@@ -81,9 +96,10 @@ void Enricher::push_face(FaceHandle f) {
   double priority = face_priority(f, &radius, &shortest);
   if (!(priority > 1.0)) return;
   if (options_.method == PlacementMethod::VoronoiSegment && size_marked(f) && front_edge(f).is_valid()) priority += kFrontFirst;
-  auto h = mesh_.halfedge_handle(f);
-  queue_.push(Entry{priority, f.idx(), false, mesh_.from_vertex_handle(h).idx(), mesh_.to_vertex_handle(h).idx(),
-                    mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h)).idx()});
+  const HalfedgeHandle h = mesh_.halfedge_handle(f);
+  const VertexHandle a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h), c = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
+  const Vec3 centroid = (mesh_.point(a) + mesh_.point(b) + mesh_.point(c)) / 3.0;
+  push(Entry{priority, f.idx(), a.idx(), b.idx(), c.idx(), grid_.key(centroid[0], centroid[1]), false});
 }
 
 void Enricher::push_boundary_edge(EdgeHandle e) {
@@ -94,7 +110,7 @@ void Enricher::push_boundary_edge(EdgeHandle e) {
   const double rho = 0.5 * (mesh_.rho(a) + mesh_.rho(b));
   const double ratio = length / (options_.boundary_factor * rho);
   if (!(ratio > 1.0)) return;
-  queue_.push(Entry{kBoundaryFirst + ratio, e.idx(), true, a.idx(), b.idx(), -1});
+  push(Entry{kBoundaryFirst + ratio, e.idx(), a.idx(), b.idx(), -1, grid_.key(0.5 * (mesh_.point(a)[0] + mesh_.point(b)[0]), 0.5 * (mesh_.point(a)[1] + mesh_.point(b)[1])), true});
 }
 
 void Enricher::push_around(const std::vector<FaceHandle>& faces) {
@@ -167,12 +183,10 @@ StepStatus Enricher::split_boundary_edge(HalfedgeHandle h, const Vec3* tried_poi
   return StepStatus::Applied;
 }
 
-StepStatus Enricher::refine_face(FaceHandle f) {
+StepStatus Enricher::refine_face(FaceHandle f, double radius, double shortest) {
   auto h0 = mesh_.halfedge_handle(f);
   const VertexHandle a = mesh_.from_vertex_handle(h0), b = mesh_.to_vertex_handle(h0), c = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h0));
   const Vec3 &pa = mesh_.point(a), &pb = mesh_.point(b), &pc = mesh_.point(c);
-  double radius, shortest;
-  face_priority(f, &radius, &shortest);
   Vec3 p = circumcenter(pa, pb, pc);
   const HalfedgeHandle front = options_.method == PlacementMethod::VoronoiSegment && size_marked(f) ? front_edge(f) : HalfedgeHandle();
   if (front.is_valid()) {
@@ -256,11 +270,95 @@ StepStatus Enricher::refine_face(FaceHandle f) {
   return StepStatus::Applied;
 }
 
+void Enricher::push(const Entry& entry) {
+  if (batch_ratio_ <= 1.0) {
+    queue_.push(entry);
+    return;
+  }
+  // Bucket of the priority without its class offset: floor(log_ratio(raw)), raw > 1; boundary edges
+  // above every triangle.
+  const double raw = entry.boundary_edge ? entry.priority - kBoundaryFirst : entry.priority;
+  const double x = std::log(raw) * inv_log_ratio_;
+  int level = x < static_cast<double>(kLevels - 1) ? std::max(0, static_cast<int>(x)) : kLevels - 1;
+  if (entry.boundary_edge) level += kLevels;
+  std::vector<Entry>& bucket = buckets_[static_cast<std::size_t>(level)];
+  if (bucket.capacity() == 0 && !spare_.empty()) {  // storage of a finished batch, not a fresh array
+    bucket.swap(spare_.back());
+    spare_.pop_back();
+  }
+  bucket.push_back(entry);
+  top_level_ = std::max(top_level_, level);
+}
+
+// The next element to try (see the header): one worse than the current batch first, else the batch's
+// next in Hilbert order; an empty batch is refilled from the worst bucket (or, strictly, from the
+// equally worst entries of the heap).
+bool Enricher::next_entry(Entry* entry) {
+  const bool in_batch = batch_next_ < batch_.size();
+  if (batch_ratio_ <= 1.0) {
+    if (in_batch && !queue_.empty() && queue_.top().priority > batch_worst_) {
+      *entry = queue_.top();
+      queue_.pop();
+      return true;
+    }
+    if (!in_batch) {
+      batch_.clear();
+      batch_next_ = 0;
+      if (queue_.empty()) return false;
+      batch_worst_ = queue_.top().priority;
+      while (!queue_.empty() && queue_.top().priority == batch_worst_) {
+        batch_.push_back(queue_.top());
+        queue_.pop();
+      }
+      sort_batch();
+    }
+  } else {
+    while (top_level_ >= 0 && buckets_[static_cast<std::size_t>(top_level_)].empty()) --top_level_;
+    if (in_batch && top_level_ > batch_level_) {
+      std::vector<Entry>& worse = buckets_[static_cast<std::size_t>(top_level_)];
+      *entry = worse.back();
+      worse.pop_back();
+      return true;
+    }
+    if (!in_batch) {
+      batch_.clear();
+      batch_next_ = 0;
+      if (top_level_ < 0) return false;
+      if (batch_.capacity() > 0) spare_.push_back(std::move(batch_));
+      batch_ = std::move(buckets_[static_cast<std::size_t>(top_level_)]);
+      buckets_[static_cast<std::size_t>(top_level_)] = std::vector<Entry>();
+      batch_level_ = top_level_;
+      sort_batch();
+    }
+  }
+  *entry = batch_[batch_next_++];
+  return true;
+}
+
+// Stable sort of the batch by Hilbert key (ties keep the order they were queued in): insertion sort
+// for a few entries, else a least-significant-digit radix sort, 8 bits per pass, through a scratch
+// array kept between batches.
+void Enricher::sort_batch() {
+  const std::size_t n = batch_.size();
+  if (n < 32) {
+    for (std::size_t i = 1; i < n; ++i)
+      for (std::size_t j = i; j > 0 && batch_[j - 1].key > batch_[j].key; --j) std::swap(batch_[j - 1], batch_[j]);
+    return;
+  }
+  sort_scratch_.resize(n);
+  for (unsigned shift = 0; shift < 32; shift += 8) {
+    std::size_t start[257] = {};
+    for (const Entry& e : batch_) ++start[((e.key >> shift) & 255u) + 1];
+    if (*std::max_element(start + 1, start + 257) == n) continue;  // one digit for all: nothing to do
+    for (int d = 0; d < 256; ++d) start[d + 1] += start[d];
+    for (const Entry& e : batch_) sort_scratch_[start[(e.key >> shift) & 255u]++] = e;
+    batch_.swap(sort_scratch_);
+  }
+}
+
 StepStatus Enricher::step() {
-  while (!queue_.empty()) {
-    if (n_insertions_ + n_boundary_splits_ >= options_.max_insertions) return StepStatus::Done;
-    const Entry entry = queue_.top();
-    queue_.pop();
+  Entry entry;
+  while (n_insertions_ + n_boundary_splits_ < options_.max_insertions && next_entry(&entry)) {
     if (entry.boundary_edge) {
       const EdgeHandle e(entry.element);
       if (mesh_.status(e).deleted() || !mesh_.is_boundary(e)) continue;
@@ -280,7 +378,7 @@ StepStatus Enricher::step() {
     if (!same) continue;
     double radius, shortest;
     if (!(face_priority(f, &radius, &shortest) > 1.0)) continue;
-    return refine_face(f);
+    return refine_face(f, radius, shortest);
   }
   return StepStatus::Done;
 }
