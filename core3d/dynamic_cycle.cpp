@@ -35,7 +35,7 @@ double DynamicCycle::coarsen_priority(const TetMesh& m, int t) const {
     if (s < options_.coarsen_sigma) q = std::max(q, options_.coarsen_sigma / std::max(s, 1e-12));
   }
   const auto p = m.tet_points(t);
-  const double dihedral = tetrahedron_quality(p[0], p[1], p[2], p[3]).min_dihedral_deg;
+  const double dihedral = tetrahedron_worst(p[0], p[1], p[2], p[3]).min_dihedral_deg;
   if (dihedral < options_.coarsen_dihedral_deg) q = std::max(q, options_.coarsen_dihedral_deg / std::max(dihedral, 1e-9));
   q = std::max(q, size_marker(options_.coarsening.size_factor)(m, t));
   return q > 1.0 ? q : 0.0;

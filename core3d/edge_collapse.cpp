@@ -172,7 +172,7 @@ std::array<Point3, 4> points_with(const TetMesh& mesh, const std::array<int, 4>&
 }
 
 void worsen(CollapseQuality& q, const std::array<Point3, 4>& x) {
-  const TetrahedronQuality m = tetrahedron_quality(x[0], x[1], x[2], x[3]);
+  const TetrahedronWorst m = tetrahedron_worst(x[0], x[1], x[2], x[3]);
   q.min_dihedral_deg = std::min(q.min_dihedral_deg, m.min_dihedral_deg);
   q.max_radius_ratio = std::max(q.max_radius_ratio, m.radius_ratio);
 }

@@ -216,6 +216,59 @@ Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& 
           a[2] + s * (uu * vw.z + vv * wu.z + ww * uv.z)};
 }
 
+TetrahedronWorst tetrahedron_worst(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  TetrahedronWorst w;
+  const Point3* p[4] = {&a, &b, &c, &d};
+  const double det = dot(sub(b, a), cross(sub(c, a), sub(d, a)));
+  // (x, y) = (cos, sin) up to a positive factor for each edge, as in tetrahedron_quality; a degenerate
+  // face gives the angle 0 there.
+  double xs[6], ys[6];
+  bool zero = false;
+  for (int k = 0; k < 6; ++k) {
+    const int i = tet_edge_vertices[k][0], j = tet_edge_vertices[k][1];
+    const int others[2] = {tet_edge_vertices[5 - k][0], tet_edge_vertices[5 - k][1]};
+    const Vec e = sub(*p[j], *p[i]);
+    const Vec n1 = cross(e, sub(*p[others[0]], *p[i]));
+    const Vec n2 = cross(e, sub(*p[others[1]], *p[i]));
+    if (dot(n1, n1) == 0.0 || dot(n2, n2) == 0.0) zero = true;
+    xs[k] = dot(n1, n2);
+    ys[k] = std::sqrt(dot(e, e)) * std::fabs(det);
+  }
+  if (zero) {
+    w.min_dihedral_deg = 0.0;
+  } else {
+    // The smallest angle of vectors in the closed upper half-plane: (x_k, y_k) is counter-clockwise of
+    // the best so far when their cross product is negative.
+    int best = 0;
+    for (int k = 1; k < 6; ++k)
+      if (xs[best] * ys[k] - ys[best] * xs[k] < 0.0) best = k;
+    double smallest = std::atan2(ys[best], xs[best]);
+    for (int k = 0; k < 6; ++k) {
+      if (k == best) continue;
+      const double c = xs[best] * ys[k] - ys[best] * xs[k];
+      const double scale = std::fabs(xs[best] * ys[k]) + std::fabs(ys[best] * xs[k]);
+      if (c <= 1e-12 * scale) smallest = std::min(smallest, std::atan2(ys[k], xs[k]));  // within rounding
+    }
+    w.min_dihedral_deg = smallest * kRadiansToDegrees;
+  }
+  if (det == 0.0) {
+    w.radius_ratio = kInfinity;
+    return w;
+  }
+  const Point3 center = tetrahedron_circumcenter(a, b, c, d);
+  const double circumradius = norm(sub(center, a));
+  double face_area_sum = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const Point3& x0 = *p[(k + 1) % 4];
+    const Point3& x1 = *p[(k + 2) % 4];
+    const Point3& x2 = *p[(k + 3) % 4];
+    face_area_sum += 0.5 * norm(cross(sub(x1, x0), sub(x2, x0)));
+  }
+  const double inradius = 3.0 * std::fabs(det / 6.0) / face_area_sum;
+  w.radius_ratio = circumradius / inradius;
+  return w;
+}
+
 TetrahedronQuality tetrahedron_quality(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
   TetrahedronQuality q;
   const Point3* p[4] = {&a, &b, &c, &d};

@@ -173,6 +173,16 @@ struct TetrahedronQuality {
 /// All measures of tetrahedron (a, b, c, d); see the header essay for conventions and degenerate cases.
 TetrahedronQuality tetrahedron_quality(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
 
+/// The smallest dihedral angle and R/r of a tetrahedron, equal to tetrahedron_quality's
+/// min_dihedral_deg and radius_ratio, with one or two atan2 calls instead of six: the angles are
+/// ordered by the sign of a cross product of their (cos, sin) pairs, and only the smallest (and any
+/// within rounding of it) is evaluated. For the operators' inner loops (collapse validity).
+struct TetrahedronWorst {
+  double min_dihedral_deg = 0;
+  double radius_ratio = 0;
+};
+TetrahedronWorst tetrahedron_worst(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
+
 /// Just the shape of tetrahedron_quality (the closed form): cheap, for per-sub-step use.
 double tetrahedron_shape(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
 

@@ -608,3 +608,18 @@ TEST_CASE("singular values agree with Eigen's JacobiSVD", "[deformation]") {
     CHECK(t3.sigma_min == Approx(expected3(2)).epsilon(1e-9).margin(1e-13));
   }
 }
+
+TEST_CASE("tetrahedron_worst equals tetrahedron_quality's smallest dihedral and R/r", "[quality]") {
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int n = 0; n < 20000; ++n) {
+    Point3 p[4];
+    for (auto& x : p) x = {u(rng), u(rng), u(rng)};
+    if (n % 4 == 1) p[3] = {0.5 * (p[0][0] + p[1][0]) + 1e-9 * u(rng), 0.5 * (p[0][1] + p[1][1]), 0.5 * (p[0][2] + p[1][2])};  // a sliver
+    if (n % 4 == 2) p[3] = p[2];                                                                           // degenerate
+    const TetrahedronQuality q = tetrahedron_quality(p[0], p[1], p[2], p[3]);
+    const TetrahedronWorst w = tetrahedron_worst(p[0], p[1], p[2], p[3]);
+    REQUIRE(w.min_dihedral_deg == q.min_dihedral_deg);
+    REQUIRE(w.radius_ratio == q.radius_ratio);
+  }
+}
