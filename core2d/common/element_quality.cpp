@@ -216,6 +216,22 @@ Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& 
           a[2] + s * (uu * vw.z + vv * wu.z + ww * uv.z)};
 }
 
+namespace {
+
+// The sum of the four face areas of the tetrahedron p[0..3].
+double tetrahedron_face_area_sum(const Point3* const p[4]) {
+  double sum = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const Point3& x0 = *p[(k + 1) % 4];
+    const Point3& x1 = *p[(k + 2) % 4];
+    const Point3& x2 = *p[(k + 3) % 4];
+    sum += 0.5 * norm(cross(sub(x1, x0), sub(x2, x0)));
+  }
+  return sum;
+}
+
+}  // namespace
+
 TetrahedronWorst tetrahedron_worst(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
   TetrahedronWorst w;
   const Point3* p[4] = {&a, &b, &c, &d};
@@ -257,13 +273,7 @@ TetrahedronWorst tetrahedron_worst(const Point3& a, const Point3& b, const Point
   }
   const Point3 center = tetrahedron_circumcenter(a, b, c, d);
   const double circumradius = norm(sub(center, a));
-  double face_area_sum = 0.0;
-  for (int k = 0; k < 4; ++k) {
-    const Point3& x0 = *p[(k + 1) % 4];
-    const Point3& x1 = *p[(k + 2) % 4];
-    const Point3& x2 = *p[(k + 3) % 4];
-    face_area_sum += 0.5 * norm(cross(sub(x1, x0), sub(x2, x0)));
-  }
+  const double face_area_sum = tetrahedron_face_area_sum(p);
   const double inradius = 3.0 * std::fabs(det / 6.0) / face_area_sum;
   w.radius_ratio = circumradius / inradius;
   return w;
@@ -311,13 +321,7 @@ TetrahedronQuality tetrahedron_quality(const Point3& a, const Point3& b, const P
 
   const Point3 center = tetrahedron_circumcenter(a, b, c, d);
   q.circumradius = norm(sub(center, a));
-  double face_area_sum = 0.0;
-  for (int k = 0; k < 4; ++k) {
-    const Point3& x0 = *p[(k + 1) % 4];
-    const Point3& x1 = *p[(k + 2) % 4];
-    const Point3& x2 = *p[(k + 3) % 4];
-    face_area_sum += 0.5 * norm(cross(sub(x1, x0), sub(x2, x0)));
-  }
+  const double face_area_sum = tetrahedron_face_area_sum(p);
   q.inradius = 3.0 * std::fabs(q.signed_volume) / face_area_sum;
   q.radius_ratio = q.circumradius / q.inradius;
   double perimeter = 0.0;
