@@ -185,20 +185,26 @@ bool CavityInserter::on_perimeter(HalfedgeHandle h) const {
 //            \ u_i
 void CavityInserter::retriangulate(VertexHandle v) {
   const std::size_t k = cavity_.size();
-  // 1. The perimeter in order (ccw, the cavity on its left), from the split edge a->b in split mode;
-  //    the next perimeter halfedge after h is found by turning around h's end inside the cavity.
+  // 1. The perimeter in order (ccw, the cavity on its left), from the split edge a->b in split mode:
+  //    boundary_ holds it unordered, and the successor of a halfedge is the one starting where it
+  //    ends (every loop vertex starts one, find_cavity made sure; vertex_count_, all 0 between
+  //    calls, maps a vertex to 1 + the position of the halfedge it starts). In split mode the chain
+  //    ends at a, which starts no halfedge of boundary_: the split edge closes the loop.
   perimeter_.clear();
   perimeter_vertices_.clear();
+  for (std::size_t i = 0; i < boundary_.size(); ++i)
+    vertex_count_[static_cast<std::size_t>(mesh_.from_vertex_handle(boundary_[i]).idx())] = static_cast<int>(i + 1);
   const HalfedgeHandle first = split_.is_valid() ? split_ : boundary_.front();
   HalfedgeHandle h = first;
   do {
     perimeter_.push_back(h);
     perimeter_vertices_.push_back(mesh_.from_vertex_handle(h));
     EVOMESH_ASSERT_MSG(perimeter_.size() <= k + 2, "the cavity is not a disk with every vertex on its perimeter");
-    HalfedgeHandle n = mesh_.next_halfedge_handle(h);
-    while (!on_perimeter(n)) n = mesh_.next_halfedge_handle(mesh_.opposite_halfedge_handle(n));
-    h = n;
+    const int next = vertex_count_[static_cast<std::size_t>(mesh_.to_vertex_handle(h).idx())];
+    EVOMESH_ASSERT_MSG(next > 0 || split_.is_valid(), "the cavity's boundary is not a closed loop");
+    h = next > 0 ? boundary_[static_cast<std::size_t>(next - 1)] : split_;
   } while (h != first);
+  for (VertexHandle u : perimeter_vertices_) vertex_count_[static_cast<std::size_t>(u.idx())] = 0;
   const std::size_t m = perimeter_.size();
   EVOMESH_ASSERT_MSG(m == k + 2, "the cavity is not a disk with every vertex on its perimeter");
   int split_tag = 0, split_curve = -1;
@@ -224,7 +230,7 @@ void CavityInserter::retriangulate(VertexHandle v) {
       if ((g.idx() & 1) == 0 && !on_perimeter(g)) spare_edges_.push_back(mesh_.edge_handle(g));
   }
   EVOMESH_ASSERT(spare_edges_.size() == (split_.is_valid() ? k : k - 1));
-  for (FaceHandle f : cavity_) set_mark(f, false);
+  for (FaceHandle f : cavity_) mark_[static_cast<std::size_t>(f.idx())] = 0;
 
   // 3. The spokes u_i -> v: reused edges get both ends rewritten, the rest are appended.
   spoke_in_.resize(m);

@@ -11,6 +11,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -123,6 +124,56 @@ TEST_CASE("random cavity insertions keep the mesh valid and Delaunay", "[inserti
   CHECK(is_constrained_delaunay(mesh));
 }
 
+TEST_CASE("cavity insertion relinks the cavity in place: 2 faces and 3 edges more, nothing deleted", "[insertion]") {
+  // Euler: a cavity of k faces has k + 2 boundary edges and k - 1 inner ones; its fan has k + 2
+  // faces and k + 2 spokes. A boundary split replaces one boundary edge by two: 1 face, 2 edges.
+  TriMesh mesh = mesh_domain(builtin_domain("disk-in-duct"), MesherOptions{0.2, 0.2, false, {}});
+  require_ok(mesh);
+  CavityInserter inserter(mesh);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> x(0.0, 8.0), y(0.0, 2.0);
+  FaceHandle last = *mesh.faces_begin();
+  std::size_t inserted = 0, largest_cavity = 0;
+  for (int i = 0; i < 500; ++i) {
+    const Vec3 p(x(rng), y(rng), 0.0);
+    const Location loc = locate_point(mesh, p, last, static_cast<std::uint32_t>(i));
+    if (loc.kind != LocationKind::InFace) continue;
+    if (inserter.find_cavity(p, loc.face) != Refusal::Applied) continue;
+    const std::size_t k = inserter.cavity().size();
+    REQUIRE(inserter.cavity_boundary().size() == k + 2);
+    largest_cavity = std::max(largest_cavity, k);
+    const std::size_t nv = mesh.n_vertices(), ne = mesh.n_edges(), nf = mesh.n_faces();
+    inserter.insert(p);
+    CHECK(mesh.n_vertices() == nv + 1);
+    CHECK(mesh.n_edges() == ne + 3);
+    CHECK(mesh.n_faces() == nf + 2);
+    REQUIRE(inserter.new_faces().size() == k + 2);
+    require_local_ok(mesh, inserter.new_faces());
+    last = inserter.new_faces().front();
+    ++inserted;
+  }
+  CHECK(inserted > 300);
+  CHECK(largest_cavity >= 4);
+  // Split every boundary edge of the disk once.
+  std::vector<HalfedgeHandle> body;
+  for (HalfedgeHandle h : mesh.halfedges())
+    if (mesh.face_handle(h).is_valid() && mesh.is_boundary(mesh.edge_handle(h)) && mesh.tag(mesh.edge_handle(h)) == 4) body.push_back(h);
+  for (HalfedgeHandle h : body) {
+    const Vec3 p = 0.5 * (mesh.point(mesh.from_vertex_handle(h)) + mesh.point(mesh.to_vertex_handle(h)));
+    REQUIRE(inserter.find_cavity(p, mesh.face_handle(h), h) == Refusal::Applied);
+    const std::size_t k = inserter.cavity().size();
+    const std::size_t ne = mesh.n_edges(), nf = mesh.n_faces();
+    inserter.insert(p);
+    CHECK(mesh.n_edges() == ne + 2);
+    CHECK(mesh.n_faces() == nf + 1);
+    CHECK(inserter.new_faces().size() == k + 1);
+    require_local_ok(mesh, inserter.new_faces());
+  }
+  require_ok(mesh);
+  for (FaceHandle f : mesh.all_faces()) CHECK_FALSE(mesh.status(f).deleted());
+  for (EdgeHandle e : mesh.all_edges()) CHECK_FALSE(mesh.status(e).deleted());
+}
+
 TEST_CASE("a boundary split puts the new point on the exact curve and keeps tags", "[insertion]") {
   TriMesh mesh = mesh_domain(builtin_domain("disk-in-duct"), MesherOptions{0.4, 0.4, false, {}});
   require_ok(mesh);
@@ -183,6 +234,25 @@ TEST_CASE("stepping and running the enrichment give the same mesh", "[enrichment
   REQUIRE(a.n_vertices() == b.n_vertices());
   REQUIRE(a.n_faces() == b.n_faces());
   for (std::size_t i = 0; i < a.n_vertices(); ++i) CHECK(a.point(VertexHandle(static_cast<int>(i))) == b.point(VertexHandle(static_cast<int>(i))));
+}
+
+TEST_CASE("batches in Hilbert order and the strict worst-first order give meshes of the same quality", "[enrichment]") {
+  const PlanarDomain domain = builtin_domain("disk-in-duct");
+  MesherOptions batched{0.05};
+  MesherOptions strict{0.05};
+  strict.enrichment.batch_ratio = 1.0;
+  const TriMesh a = mesh_domain(domain, batched);
+  const TriMesh b = mesh_domain(domain, strict);
+  require_ok(a);
+  require_ok(b);
+  CHECK(is_constrained_delaunay(a));
+  CHECK(is_constrained_delaunay(b));
+  const MeshInfo ia = mesh_info(a), ib = mesh_info(b);
+  INFO("batched: " << ia.elements << " triangles, " << ia.min_angle_deg << "-" << ia.max_angle_deg << " deg; strict: " << ib.elements
+                   << " triangles, " << ib.min_angle_deg << "-" << ib.max_angle_deg << " deg");
+  CHECK(ia.min_angle_deg >= 28.0);
+  CHECK(ib.min_angle_deg >= 28.0);
+  CHECK(std::fabs(static_cast<double>(ia.elements) / static_cast<double>(ib.elements) - 1.0) < 0.05);
 }
 
 TEST_CASE("uniform refinement: mean edge length near H and triangle count near area / (sqrt(3)/4 H^2)", "[enrichment]") {
