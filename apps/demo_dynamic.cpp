@@ -22,14 +22,6 @@ namespace evomesh::app {
 
 namespace {
 
-core2d::MotionScheme scheme_of(const Args& args) {
-  const std::string s = args.get("scheme", "jacobi");
-  if (s == "jacobi") return core2d::MotionScheme::Jacobi;
-  if (s == "laplace") return core2d::MotionScheme::Laplace;
-  if (s == "elastic") return core2d::MotionScheme::Elastic;
-  throw UsageError("unknown --scheme '" + s + "' (available: jacobi, laplace, elastic)");
-}
-
 // Frames after every stage, and an SVG per cycle.
 class FrameListener : public core2d::CycleListener {
 public:
@@ -61,26 +53,6 @@ private:
   std::string name_;
   std::map<int, MeshInfo> infos_;
 };
-
-Json record_json(const core2d::CycleRecord& r, const MeshInfo& info) {
-  Json j = info.to_json();
-  j["cycle"] = r.cycle;
-  Json c = Json::object();
-  c["collapses"] = r.collapses;
-  c["swaps"] = r.swaps;
-  c["insertions"] = r.insertions;
-  c["boundary_splits"] = r.boundary_splits;
-  c["substeps"] = r.substeps;
-  c["rounds"] = r.rounds;
-  c["refused"] = r.refused;
-  j["counts"] = c;
-  j["sigma_min"] = r.sigma_min;
-  Json st = Json::object();
-  for (int s = 0; s < core2d::kCycleStages; ++s) st[core2d::to_string(static_cast<core2d::CycleStage>(s))] = r.stage_seconds[static_cast<std::size_t>(s)];
-  j["stage_seconds"] = st;
-  j["adaptation_share"] = r.adaptation_share();
-  return j;
-}
 
 }  // namespace
 
@@ -122,7 +94,7 @@ void run_cycles(core2d::TriMesh& mesh, const core2d::BoundaryMotion& motion, int
     const core2d::CycleRecord& r = cycle.records()[k];
     const auto found = listener.infos().find(r.cycle);
     const MeshInfo info = found != listener.infos().end() ? found->second : core2d::mesh_info(mesh);
-    per_cycle.push_back(record_json(r, info));
+    per_cycle.push_back(cycle_record_json(r, info));
     if (!args.quiet())
       std::printf("%5d %9zu %8.2f %8.2f %9.3f %9zu %10zu %9zu %9zu %8.1f%%%s\n", r.cycle, info.elements, info.min_angle_deg, info.max_angle_deg,
                   r.sigma_min, r.substeps, r.collapses, r.insertions, r.boundary_splits, 100.0 * r.adaptation_share(), r.move_failed ? "  MOVE FAILED" : "");
@@ -141,7 +113,7 @@ void run_cycles(core2d::TriMesh& mesh, const core2d::BoundaryMotion& motion, int
 
 core2d::DynamicCycleOptions cycle_options(const Args& args) {
   core2d::DynamicCycleOptions options;
-  options.motion.scheme = scheme_of(args);
+  options.motion.scheme = motion_scheme(args);
   options.enrichment.method = placement_method(args);
   return options;
 }

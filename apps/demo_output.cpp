@@ -10,6 +10,34 @@
 
 namespace evomesh::app {
 
+MotionScheme motion_scheme(const Args& args) {
+  const std::string s = args.get("scheme", "jacobi");
+  if (s == "jacobi") return MotionScheme::Jacobi;
+  if (s == "laplace") return MotionScheme::Laplace;
+  if (s == "elastic") return MotionScheme::Elastic;
+  throw UsageError("unknown --scheme '" + s + "' (available: jacobi, laplace, elastic)");
+}
+
+Json cycle_record_json(const CycleRecord& r, const MeshInfo& info) {
+  Json j = info.to_json();
+  j["cycle"] = r.cycle;
+  Json c = Json::object();
+  c["collapses"] = r.collapses;
+  c["swaps"] = r.swaps;
+  c["insertions"] = r.insertions;
+  c["boundary_splits"] = r.boundary_splits;
+  c["substeps"] = r.substeps;
+  c["rounds"] = r.rounds;
+  c["refused"] = r.refused;
+  j["counts"] = c;
+  j["sigma_min"] = r.sigma_min;
+  Json st = Json::object();
+  for (int s = 0; s < kCycleStages; ++s) st[to_string(static_cast<CycleStage>(s))] = r.stage_seconds[static_cast<std::size_t>(s)];
+  j["stage_seconds"] = st;
+  j["adaptation_share"] = r.adaptation_share();
+  return j;
+}
+
 FrameWriter::FrameWriter(std::string directory, std::string name) : directory_(std::move(directory)), name_(std::move(name)) {
   std::error_code ec;
   std::filesystem::create_directories(directory_, ec);

@@ -2,6 +2,11 @@
 // an output directory made on demand.
 #pragma once
 
+#include "apps/args.h"
+#include "core2d/common/cycle_stage.h"
+#include "core2d/common/json.h"
+#include "core2d/common/mesh_info.h"
+#include "core2d/common/motion_common.h"
 #include "core2d/tri_mesh.h"
 #include "core3d/tet_mesh.h"
 
@@ -10,6 +15,13 @@
 #include <vector>
 
 namespace evomesh::app {
+
+/// --scheme jacobi|laplace|elastic (default jacobi) of the dynamic demos and `move`; UsageError otherwise.
+MotionScheme motion_scheme(const Args& args);
+
+/// One cycle's entry of a dynamic demo's report (2D and 3D alike): the INFO after the cycle, its
+/// counts, sigma_min, the seconds of each stage and the adaptation share.
+Json cycle_record_json(const CycleRecord& record, const MeshInfo& info);
 
 class FrameWriter {
 public:

@@ -19,14 +19,6 @@ namespace evomesh::app {
 
 namespace {
 
-MotionScheme scheme_3d(const Args& args) {
-  const std::string s = args.get("scheme", "jacobi");
-  if (s == "jacobi") return MotionScheme::Jacobi;
-  if (s == "laplace") return MotionScheme::Laplace;
-  if (s == "elastic") return MotionScheme::Elastic;
-  throw UsageError("unknown --scheme '" + s + "' (available: jacobi, laplace, elastic)");
-}
-
 // Frames after every stage; the INFO after every cycle (and the check that it is valid).
 class FrameListener3 : public core3d::CycleListener {
 public:
@@ -46,26 +38,6 @@ private:
   std::string name_;
   std::map<int, MeshInfo> infos_;
 };
-
-Json record_json_3d(const CycleRecord& r, const MeshInfo& info) {
-  Json j = info.to_json();
-  j["cycle"] = r.cycle;
-  Json c = Json::object();
-  c["collapses"] = r.collapses;
-  c["swaps"] = r.swaps;
-  c["insertions"] = r.insertions;
-  c["boundary_splits"] = r.boundary_splits;
-  c["substeps"] = r.substeps;
-  c["rounds"] = r.rounds;
-  c["refused"] = r.refused;
-  j["counts"] = c;
-  j["sigma_min"] = r.sigma_min;
-  Json st = Json::object();
-  for (int s = 0; s < kCycleStages; ++s) st[to_string(static_cast<CycleStage>(s))] = r.stage_seconds[static_cast<std::size_t>(s)];
-  j["stage_seconds"] = st;
-  j["adaptation_share"] = r.adaptation_share();
-  return j;
-}
 
 }  // namespace
 
@@ -98,7 +70,7 @@ void run_cycles_3d(core3d::TetMesh& mesh, const core3d::BoundaryMotion& motion, 
     }
     const auto found = listener.infos().find(r.cycle);
     const MeshInfo info = found != listener.infos().end() ? found->second : core3d::mesh_info(mesh);
-    per_cycle.push_back(record_json_3d(r, info));
+    per_cycle.push_back(cycle_record_json(r, info));
     if (!args.quiet())
       std::printf("%5d %10zu %8.2f %8.2f %9.3f %9zu %10zu %9zu %9zu %8.1f%%%s\n", r.cycle, info.elements, info.min_angle_deg, info.max_angle_deg,
                   r.sigma_min, r.substeps, r.collapses, r.insertions, r.boundary_splits, 100.0 * r.adaptation_share(), r.move_failed ? "  MOVE FAILED" : "");
@@ -130,7 +102,7 @@ int run_sphere_in_box_demo(const Args& args) {
   core3d::BoundaryMotion motion;
   motion.set(4, core3d::TagMotion::translation_by(0.5, 0.0, 0.0));  // one diameter per cycle
   core3d::DynamicCycleOptions options;
-  options.motion.scheme = scheme_3d(args);
+  options.motion.scheme = motion_scheme(args);
   options.size = h;  // rho: the sphere's spacing on it, H on the walls, Laplace between (as meshed)
   options.tag_size = mesher.tag_size;
   Json extra = Json::object();
