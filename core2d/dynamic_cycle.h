@@ -50,7 +50,8 @@ using evomesh::kCycleStages;
 using evomesh::to_string;
 
 struct DynamicCycleOptions {
-  MeshMotionOptions motion;          // the scheme and the monitor (sigma_min >= 0.1, 10 halvings)
+  MeshMotionOptions motion = cycle_motion_options();  // the scheme and the monitor (sigma_min >= 0.1, 10
+                                     // halvings, a round stops at sigma_min 0.15)
   double coarsen_sigma = 0.5;        // coarsen where sigma_min of the move fell below this
   double coarsen_angle_deg = 20.0;   // ... or the minimum angle fell below this
   CoarseningOptions coarsening;      // ... or the triangle is smaller than rho (size_factor), and the collapse rules

@@ -49,9 +49,12 @@
 //  (s = 0.4524 of a 1.0 translation of the disk with eps = 0.7, 0.9 and 1).
 //
 // Performance: the edge graph is stored in compressed rows built once per stage (no OpenMesh
-// circulator in a sweep), the coefficients once per geometry, the iterates in two flat buffers that
-// are swapped (no allocation per sweep or per solve). On a 1e6-triangle mesh (4.9e5 vertices, 2
-// shared cores): construction 0.6-1 s, update_geometry 10-20 ms, one sweep 3-6 ms.
+// circulator in a sweep), the coefficients once per geometry. Each solve sweeps only the band of
+// rings around the moving boundary that changes (common/jacobi_sweeps.h: bit for bit point Jacobi
+// with active_drop = 0; the default drops updates below 1e-2 of the stopping threshold), renumbered
+// by ring so the band is contiguous in memory; no allocation per sweep or per solve. On a
+// 1e6-triangle mesh (4.9e5 vertices, 2 shared cores): construction 0.6-1 s, update_geometry 10-20
+// ms, one full sweep 3-6 ms; in the W4 cycle the band is 7-33% of the unknowns.
 #pragma once
 
 #include "core2d/laplace_motion.h"

@@ -14,9 +14,11 @@ namespace evomesh::core2d {
 
 MeshMover::MeshMover(TriMesh& mesh, const BoundaryMotion& motion, const MeshMotionOptions& options,
                      OperationObserver* observer)
-    : mesh_(mesh), motion_(motion), resolved_(mesh, motion), options_(options), observer_(observer) {
+    : mesh_(mesh), motion_(motion), resolved_(mesh, motion), options_(options), observer_(observer), control_(options) {
   EVOMESH_ASSERT_MSG(options.sigma_min_limit > 0.0, "sigma_min_limit must be positive");
   EVOMESH_ASSERT(options.max_halvings >= 0);
+  EVOMESH_ASSERT_MSG(options.budget_sigma == 0.0 || options.budget_sigma > options.sigma_min_limit,
+                     "budget_sigma is 0 or above sigma_min_limit");
   switch (options.scheme) {
     case MotionScheme::Jacobi:
       jacobi_ = std::make_unique<JacobiMotion>(mesh, options.jacobi);
@@ -101,13 +103,13 @@ MeshMover::Check MeshMover::check_attempt() {
   return check;
 }
 
-void MeshMover::emit(Refusal refusal, double s_try, const Check& check) {
+void MeshMover::emit(Refusal refusal, double fraction, double s_try, const Check& check) {
   if (observer_ == nullptr) return;
   OperationEvent event;
   event.kind = OperationKind::MoveSubstep;
   event.refusal = refusal;
   event.stage = "move";
-  event.point = {{fraction_, s_try, check.min_sigma}};
+  event.point = {{fraction, s_try, check.min_sigma}};
   if (refusal != Refusal::Applied && check.worst_face >= 0) {
     const std::size_t k = static_cast<std::size_t>(check.worst_face);
     for (std::size_t i = 0; i < 3; ++i) event.vertices[i] = mesh_.id(VertexHandle(topology_->face2vertex[3 * k + i]));
@@ -118,7 +120,8 @@ void MeshMover::emit(Refusal refusal, double s_try, const Check& check) {
 StepStatus MeshMover::step() {
   if (done_) return StepStatus::Done;
   const MotionTopology& t = *topology_;
-  const double s_try = fraction_ == 1.0 ? 1.0 : reached_ + fraction_ * (1.0 - reached_);
+  const double fraction = control_.fraction();
+  const double s_try = fraction == 1.0 ? 1.0 : reached_ + fraction * (1.0 - reached_);
   const double step = s_try - reached_;
   if (!(step > 0.0)) {  // no representable progress left: as good as exhausted
     done_ = failed_ = true;
@@ -153,13 +156,11 @@ StepStatus MeshMover::step() {
   const Check check = check_attempt();
   if (check.inverted || check.min_sigma < options_.sigma_min_limit) {
     last_refusal_ = check.inverted ? Refusal::Inversion : Refusal::Quality;
-    if (n_halvings_ >= options_.max_halvings) {
+    if (!control_.refused(check.inverted, min_sigma_, check.min_sigma)) {
       done_ = failed_ = true;
-      emit(Refusal::Exhausted, s_try, check);
+      emit(Refusal::Exhausted, fraction, s_try, check);
     } else {
-      emit(last_refusal_, s_try, check);
-      ++n_halvings_;
-      fraction_ *= 0.5;
+      emit(last_refusal_, fraction, s_try, check);
     }
     return StepStatus::Refused;
   }
@@ -181,11 +182,12 @@ StepStatus MeshMover::step() {
     for (std::size_t i = 0; i < start_curves_.size(); ++i)
       mesh_.curves()[i] = moved_curve(start_curves_[i], motion_.find(start_curves_[i].tag), reached_);
   }
-  emit(Refusal::Applied, s_try, check);
-  n_halvings_ = 0;
-  fraction_ = 1.0;
+  emit(Refusal::Applied, fraction, s_try, check);
+  control_.accepted();
   if (reached_ == 1.0) {
     done_ = true;
+  } else if (options_.budget_sigma > options_.sigma_min_limit && min_sigma_ < options_.budget_sigma) {
+    done_ = failed_ = budget_spent_ = true;  // the deformation budget is spent: stop here
   } else if (jacobi_) {
     jacobi_->update_geometry(mesh_);
   } else if (laplace_) {

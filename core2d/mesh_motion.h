@@ -21,13 +21,26 @@
 //                previous attempt's interior displacement scaled to the new step
 //                every element checked against the stage start
 //                (on candidate points: the mesh is written only when they pass)
-//      refused:  the mesh is untouched, f <- f / 2                       (Refusal Inversion/Quality)
-//                when f had already been halved max_halvings times in a row: the driver stops,
+//      refused:  the mesh is untouched (Refusal Inversion/Quality), f shrinks (SubstepControl in
+//                core2d/common/motion_common.h): f / 2 after an inversion; after a Quality refusal
+//                the secant of sigma_min along the step aimed at the limit plus a quarter of the
+//                margin left, clamped to [f / 16, f / 2]; never below 2^-max_halvings
+//                when the refused f was already that smallest fraction: the driver stops,
 //                failed() is true, the event carries Refusal::Exhausted, the mesh is the last
 //                accepted state
-//      applied:  s <- s', f <- 1 (the next attempt tries all the rest), the scheme recomputes its
+//      applied:  s <- s', f <- min(1, 2 f) (what just passed, twice), the scheme recomputes its
 //                coefficients on the moved mesh, the exact curves of rigidly moving tags are set to
 //                their position at s (when move_curves), sigma_min() is updated; done when s = 1
+//
+//      budget:   with budget_sigma > 0 (the dynamic cycles: 0.15) an applied sub-step whose smallest
+//                sigma_min is below budget_sigma also ends the stage (failed(), budget_spent()):
+//                the cycle coarsens and enriches and moves the rest in another round instead of
+//                creeping towards the limit in ever smaller sub-steps
+//  (options.adaptive_steps = false: the simplest control, f <- f / 2 on every refusal, Exhausted
+//  after max_halvings halvings in a row, f <- 1 after every applied sub-step.) Why: with a scheme of
+//  limited reach (Jacobi) the feasible step is a small fraction of the rest, and the simplest control
+//  paid log2(1/f) refused solves for every applied one: the W4 cycle at 1e6 triangles took 36 solves
+//  instead of several hundred (bench/README.md).
 //
 //  Every attempt emits one OperationEvent (kind MoveSubstep, stage "move") to the optional
 //  observer: refusal Applied, Inversion, Quality or Exhausted; point = {f, s', smallest sigma_min of
@@ -67,6 +80,7 @@
 namespace evomesh::core2d {
 
 using evomesh::MeshMotionOptions;  // (core2d/common/motion_common.h)
+using evomesh::cycle_motion_options;
 using evomesh::MotionScheme;
 
 /// The resumable movement stage (see the header essay).
@@ -97,10 +111,12 @@ public:
   /// The motion parameter s of the last accepted state (1: the whole prescribed displacement).
   double reached() const { return reached_; }
   /// The fraction of the remaining displacement the next attempt will try.
-  double fraction() const { return fraction_; }
+  double fraction() const { return control_.fraction(); }
   std::size_t n_substeps() const { return n_substeps_; }  // accepted attempts
   std::size_t n_attempts() const { return n_attempts_; }  // all attempts
-  int n_halvings() const { return n_halvings_; }          // consecutive halvings now
+  int n_halvings() const { return control_.n_halvings(); }  // consecutive refusals now
+  /// True when the stage stopped because budget_sigma was reached (failed() is true too).
+  bool budget_spent() const { return budget_spent_; }
 
   /// sigma_min of the deformation matrix of every face (by face idx) in the last accepted state,
   /// relative to the stage start (1 at the start, and for deleted faces).
@@ -125,13 +141,14 @@ private:
   };
   Check check_attempt();
   void solve_interior();
-  void emit(Refusal refusal, double s_try, const Check& check);
+  void emit(Refusal refusal, double fraction, double s_try, const Check& check);
 
   TriMesh& mesh_;
   BoundaryMotion motion_;
   ResolvedBoundaryMotion resolved_;       // the boundary rule, applied once per stage
   MeshMotionOptions options_;
   OperationObserver* observer_;
+  SubstepControl control_;
 
   std::unique_ptr<JacobiMotion> jacobi_;
   std::unique_ptr<LaplaceMotion> laplace_;
@@ -151,13 +168,12 @@ private:
   std::vector<double> attempt_sigma_min_, attempt_sigma_max_;  // by face k, the attempt
 
   double reached_ = 0.0;
-  double fraction_ = 1.0;
   double min_sigma_ = 1.0;
-  int n_halvings_ = 0;
   std::size_t n_substeps_ = 0;
   std::size_t n_attempts_ = 0;
   bool done_ = false;
   bool failed_ = false;
+  bool budget_spent_ = false;
   Refusal last_refusal_ = Refusal::Applied;
   JacobiMotionReport last_jacobi_;
   LinearMotionReport last_linear_;

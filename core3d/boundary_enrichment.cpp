@@ -4,7 +4,9 @@
 #include "core2d/common/error.h"
 #include "core2d/common/predicates.h"
 #include "core3d/boundary_surface.h"
+#include "core3d/edge_collapse.h"
 #include "core3d/edge_split.h"
+#include "core3d/vertex_smoothing.h"
 
 #include <algorithm>
 #include <cmath>
@@ -414,6 +416,47 @@ SplitPoint surface_split_point(const TetMesh& mesh, int t, int edge, const Surfa
     if (can_split_edge(mesh, t, edge, &q) == Refusal::Applied) return {q, SplitPlacement::PartInversion};
   }
   return {mid, SplitPlacement::ChordInversion};
+}
+
+std::size_t snap_to_exact_surfaces(TetMesh& mesh, double floor_deg) {
+  // The tag of each boundary vertex: -1 none, -2 more than one.
+  std::vector<int> tag(mesh.n_vertices(), -1);
+  for (const BoundaryFace& bf : mesh.boundary_faces())
+    for (int v : bf.v) {
+      int& t = tag[static_cast<std::size_t>(v)];
+      t = t == -1 || t == bf.tag ? bf.tag : -2;
+    }
+  std::size_t moved = 0;
+  std::vector<int> star;
+  CollapseScratch scratch;
+  for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {
+    const int t = tag[static_cast<std::size_t>(v)];
+    if (t < 0) continue;
+    const SurfaceShape& shape = mesh.surface(t);
+    if (shape.kind == SurfaceKind::None) continue;
+    const Point3 x = mesh.point(v);
+    const Point3 p = snap_tiny(project_to_surface(shape, x));
+    if (norm(sub(p, x)) <= 1e-12 * std::max(1.0, norm(x))) continue;
+    vertex_star(mesh, v, star, nullptr, &scratch);
+    double before = std::numeric_limits<double>::infinity(), after = before;
+    bool positive = true;
+    for (int k : star) {
+      std::array<Point3, 4> q;
+      for (int i = 0; i < 4; ++i) q[static_cast<std::size_t>(i)] = mesh.point(mesh.tet(k)[static_cast<std::size_t>(i)]);
+      before = std::min(before, dihedral_score(q[0], q[1], q[2], q[3]));
+      for (int i = 0; i < 4; ++i)
+        if (mesh.tet(k)[static_cast<std::size_t>(i)] == v) q[static_cast<std::size_t>(i)] = p;
+      if (orient3d(q[0], q[1], q[2], q[3]) != Orientation::Positive) {
+        positive = false;
+        break;
+      }
+      after = std::min(after, dihedral_score(q[0], q[1], q[2], q[3]));
+    }
+    if (!positive || after < std::min(before, floor_deg)) continue;
+    mesh.set_point(v, p);
+    ++moved;
+  }
+  return moved;
 }
 
 // --- the driver ----------------------------------------------------------------------------------

@@ -188,6 +188,16 @@ struct BoundaryEnrichmentOptions {
 /// false leaves the ratio rule out, as in the passes after ratio_passes).
 bool is_marked_face(const TetMesh& mesh, int f, const BoundaryEnrichmentOptions& options = {}, bool by_ratio = true);
 
+/// Puts back on its exact shape every boundary vertex of one tag that lies off it (a split point
+/// that fell back part way or to the chord because the exact point would have inverted a
+/// tetrahedron, PartInversion / ChordInversion): it moves to project_to_surface when every
+/// tetrahedron of its star stays Positive by the exact orient3d and the star's worst dihedral score
+/// (vertex_smoothing.h: min(smallest, (180 - largest) / 2)) stays at least min(before, floor_deg).
+/// Vertices on two tags, on tags without a shape, or within 1e-12 of the shape are left alone. Run
+/// after the volume around them was refined or reshaped (the 3D cycle does after its enrichment),
+/// when the move that was refused at the split may have become valid. Returns the vertices moved.
+std::size_t snap_to_exact_surfaces(TetMesh& mesh, double floor_deg = 10.0);
+
 class BoundaryEnricher {
 public:
   /// Marks the first pass. With use_rho and mesh.has_rho(), rho must be positive at every boundary

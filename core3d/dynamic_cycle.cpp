@@ -111,6 +111,8 @@ void DynamicCycle::end_stage() {
       r.refused += enricher_->n_refused();
       enricher_.reset();
       mesh_.compact();
+      // The split points that fell back towards the chord: onto the exact shape where valid now.
+      snap_to_exact_surfaces(mesh_);
       break;
   }
   r.stage_seconds[static_cast<std::size_t>(stage_)] += std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_clock_).count();

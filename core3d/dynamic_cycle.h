@@ -51,7 +51,8 @@ using evomesh::kCycleStages;
 using evomesh::to_string;
 
 struct DynamicCycleOptions {
-  MeshMotionOptions motion;            // the scheme and the monitor (sigma_min >= 0.1, 10 halvings)
+  MeshMotionOptions motion;  // the scheme and the monitor (sigma_min >= 0.1, 10
+                                       // halvings, a round stops at sigma_min 0.15)
   double coarsen_sigma = 0.5;          // coarsen where sigma_min of the move fell below this
   double coarsen_dihedral_deg = 10.0;  // ... or the minimum dihedral angle fell below this
   CoarseningOptions coarsening;        // ... or the tetrahedron is smaller than rho (size_factor), and the collapse rules

@@ -1,6 +1,7 @@
 #include "core3d/jacobi_motion.h"
 
 #include "core2d/common/error.h"
+#include "core2d/common/jacobi_sweeps.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,12 +18,15 @@ struct JacobiMotion::Impl {
   std::vector<int> tet_entry;         // 16 per tet k: the row entry of (i, j), -1 for none
   std::vector<double> weight;         // eps sigma_0k / S_0, per entry (eq 11)
   std::vector<double> tau;            // eq (5), per tet k
-  std::vector<double> current, next;  // x, y, z of every vertex, interleaved: the two iterates
+  std::vector<double> values;         // the iterate: x, y, z of every vertex, interleaved
+  JacobiWorkspace workspace;          // the rings (common/jacobi_sweeps.h)
+  std::vector<char> moving;           // per vertex: a Dirichlet vertex whose displacement is not zero
 };
 
 JacobiMotion::JacobiMotion(const TetMesh& mesh, const JacobiMotionOptions& options) : impl_(std::make_unique<Impl>()) {
   EVOMESH_ASSERT_MSG(options.relaxation > 0.0 && options.relaxation <= 1.0, "eq (11) needs 0 < eps <= 1");
   EVOMESH_ASSERT(options.tolerance >= 0.0 && options.max_sweeps >= 1);
+  EVOMESH_ASSERT_MSG(options.active_drop >= 0.0 && options.active_drop < 1.0, "the active-set drop is a fraction of the threshold");
   Impl& s = *impl_;
   s.options = options;
   s.topology = build_motion_topology(mesh);
@@ -55,8 +59,9 @@ JacobiMotion::JacobiMotion(const TetMesh& mesh, const JacobiMotionOptions& optio
     EVOMESH_ASSERT(s.tet_entry[k] >= 0);
   }
   s.weight.assign(s.neighbour.size(), 0.0);
-  s.current.assign(3 * t.n_vertices, 0.0);
-  s.next.assign(3 * t.n_vertices, 0.0);
+  s.values.assign(3 * t.n_vertices, 0.0);
+  s.workspace.resize(n_unknowns, s.neighbour.size(), t.n_vertices, 3);
+  s.moving.assign(t.n_vertices, 0);
   update_geometry(mesh);
 }
 
@@ -101,47 +106,15 @@ JacobiMotionReport JacobiMotion::solve(std::vector<Point3>& displacement) {
     for (int v : t.unknown2vertex) displacement[static_cast<std::size_t>(v)] = {0, 0, 0};
     return report;
   }
-  double* current = s.current.data();
-  double* next = s.next.data();
+  double* values = s.values.data();
   for (int v : t.boundary_vertices)
-    for (int c = 0; c < 3; ++c) current[3 * v + c] = next[3 * v + c] = displacement[static_cast<std::size_t>(v)][static_cast<std::size_t>(c)];
+    for (int c = 0; c < 3; ++c) values[3 * v + c] = displacement[static_cast<std::size_t>(v)][static_cast<std::size_t>(c)];
   for (int v : t.unknown2vertex)
-    for (int c = 0; c < 3; ++c) current[3 * v + c] = displacement[static_cast<std::size_t>(v)][static_cast<std::size_t>(c)];
-  const double threshold = s.options.tolerance * scale;
-  const double inverse_eps = 1.0 / s.options.relaxation;
-  const std::size_t n_unknowns = t.n_unknowns();
-  const int* row_start = s.row_start.data();
-  const int* neighbour = s.neighbour.data();
-  const double* weight = s.weight.data();
-  const int* unknown2vertex = t.unknown2vertex.data();
-  report.converged = false;
-  for (int sweep = 1; sweep <= s.options.max_sweeps; ++sweep) {
-    double largest = 0.0;
-    for (std::size_t r = 0; r < n_unknowns; ++r) {
-      const int v = unknown2vertex[r];
-      const double x0 = current[3 * v], y0 = current[3 * v + 1], z0 = current[3 * v + 2];
-      double dx = 0.0, dy = 0.0, dz = 0.0;
-      for (int e = row_start[r]; e < row_start[r + 1]; ++e) {
-        const int k = neighbour[e];
-        dx += weight[e] * (current[3 * k] - x0);  // eq (11): eps/S_0 sigma_0k (phi_k - phi_0)
-        dy += weight[e] * (current[3 * k + 1] - y0);
-        dz += weight[e] * (current[3 * k + 2] - z0);
-      }
-      next[3 * v] = x0 + dx;
-      next[3 * v + 1] = y0 + dy;
-      next[3 * v + 2] = z0 + dz;
-      largest = std::max(largest, std::max(std::abs(dx), std::max(std::abs(dy), std::abs(dz))));
-    }
-    std::swap(current, next);
-    report.sweeps = sweep;
-    report.residual = largest * inverse_eps;  // eq (10) without the relaxation
-    if (report.residual <= threshold) {
-      report.converged = true;
-      break;
-    }
-  }
+    for (int c = 0; c < 3; ++c) values[3 * v + c] = displacement[static_cast<std::size_t>(v)][static_cast<std::size_t>(c)];
+  const JacobiRows rows = jacobi_rows(s.row_start, s.neighbour, s.weight, t.unknown2vertex, t.vertex2unknown);
+  solve_jacobi_rows<3>(rows, t.boundary_vertices, s.options, scale, values, s.moving, s.workspace, report);
   for (int v : t.unknown2vertex)
-    displacement[static_cast<std::size_t>(v)] = {current[3 * v], current[3 * v + 1], current[3 * v + 2]};
+    displacement[static_cast<std::size_t>(v)] = {values[3 * v], values[3 * v + 1], values[3 * v + 2]};
   return report;
 }
 

@@ -27,7 +27,8 @@
 //  <= tolerance * (largest boundary displacement component).
 //
 // Performance: the edge graph in compressed rows built once per stage, the weights once per geometry,
-//  the iterates in two flat buffers that are swapped (no allocation per sweep or per solve).
+//  each solve sweeping only the band of rings around the moving boundary that changes, renumbered
+//  by ring (core2d/common/jacobi_sweeps.h, shared with 2D; no allocation per sweep or per solve).
 #pragma once
 
 #include "core2d/common/motion_common.h"

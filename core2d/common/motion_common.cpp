@@ -37,6 +37,41 @@ const char* to_string(MotionLinearSolver solver) {
   return "?";
 }
 
+MeshMotionOptions cycle_motion_options() {
+  MeshMotionOptions options;
+  options.budget_sigma = 0.15;
+  return options;
+}
+
+SubstepControl::SubstepControl(const MeshMotionOptions& options)
+    : limit_(options.sigma_min_limit),
+      max_halvings_(options.max_halvings),
+      adaptive_(options.adaptive_steps),
+      smallest_(std::ldexp(1.0, -options.max_halvings)) {}
+
+void SubstepControl::accepted() {
+  n_halvings_ = 0;
+  fraction_ = adaptive_ ? std::min(1.0, 2.0 * fraction_) : 1.0;
+}
+
+bool SubstepControl::refused(bool inverted, double sigma_now, double sigma_try) {
+  if (!adaptive_) {
+    if (n_halvings_ >= max_halvings_) return false;
+    ++n_halvings_;
+    fraction_ *= 0.5;
+    return true;
+  }
+  if (fraction_ <= smallest_) return false;
+  double theta = 0.5;
+  if (!inverted && sigma_try > 0.0 && sigma_now > limit_ && sigma_try < sigma_now) {
+    const double target = limit_ + 0.25 * (sigma_now - limit_);
+    theta = std::clamp((sigma_now - target) / (sigma_now - sigma_try), 1.0 / 16.0, 0.5);
+  }
+  ++n_halvings_;
+  fraction_ = std::max(fraction_ * theta, smallest_);
+  return true;
+}
+
 double lame_ratio(double poisson_ratio) {
   EVOMESH_ASSERT_MSG(poisson_ratio >= 0.0 && poisson_ratio < 0.5, "Poisson's ratio must be in [0, 0.5)");
   return 2.0 * poisson_ratio / (1.0 - 2.0 * poisson_ratio);  // eq (9) solved for lambda / mu

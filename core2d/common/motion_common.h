@@ -42,6 +42,9 @@ struct JacobiMotionOptions {
                                     // displacement component (relative; a length when scaled)
   int max_sweeps = 500;             // sweep cap (>= 1): bounds the cost and the reach of the movement
   bool variable_diffusivity = true; // tau of eq (5) in sigma_0k; false: tau = 1
+  double active_drop = 1e-2;        // in [0, 1): an update below this times the stopping threshold is not
+                                    // applied and wakes no neighbour (common/jacobi_sweeps.h); 0 makes the
+                                    // active-set sweeps bit-identical to full sweeps of eq (11)
 };
 
 struct JacobiMotionReport {
@@ -49,6 +52,7 @@ struct JacobiMotionReport {
   double residual = 0.0;   // the residual (eq 10, absolute) of the iterate the last sweep started from
   double scale = 0.0;      // the largest boundary displacement component (the tolerance's unit)
   bool converged = true;   // false when max_sweeps was reached before the tolerance
+  std::size_t evaluations = 0;  // vertex updates computed over all sweeps (full sweeps: sweeps x unknowns)
 };
 
 struct LaplaceMotionOptions {
@@ -92,6 +96,46 @@ struct MeshMotionOptions {
                                  // is 2^-10 of the remaining displacement
   bool move_curves = true;       // the exact shapes of rigidly moving tags follow each accepted sub-step
                                  // (2D: the curves of TriMesh::curves(); 3D: TetMesh::surface(tag))
+  bool adaptive_steps = true;    // the step control of SubstepControl; false: halve on refusal, try all
+                                 // the rest after each accepted sub-step (the simplest control)
+  double budget_sigma = 0.0;     // > sigma_min_limit: the stage also stops (Exhausted) once an accepted
+                                 // state's smallest sigma_min is below this, its deformation budget
+                                 // spent (the dynamic cycle's default: coarsening repairs, the next
+                                 // round moves on); 0: move until the halvings run out
+};
+
+/// The movement options of the dynamic cycles (core2d/dynamic_cycle.h, core3d/dynamic_cycle.h): the
+/// defaults with budget_sigma = 0.15, so that a round stops once the mesh has used most of what the
+/// monitor allows instead of creeping towards the limit in ever smaller sub-steps.
+MeshMotionOptions cycle_motion_options();
+
+/// The sub-step control of the movement stage (the essay in core2d/mesh_motion.h): the fraction f of
+/// the remaining displacement the next attempt tries.
+///  accepted:   f <- min(1, 2 f)                    (simplest control: f <- 1)
+///  refused:    f <- f theta, theta = 1/2 after an inversion; after a Quality refusal the secant of
+///              sigma_min along the step, aimed at the limit plus a quarter of the margin left:
+///                 theta = (sigma_now - target) / (sigma_now - sigma_try),  clamped to [1/16, 1/2],
+///                 target = limit + (sigma_now - limit) / 4
+///              never below 2^-max_halvings; a refusal AT that smallest fraction exhausts the stage.
+///  (simplest control: f <- f / 2, exhausted after max_halvings consecutive halvings)
+class SubstepControl {
+public:
+  explicit SubstepControl(const MeshMotionOptions& options);
+  double fraction() const { return fraction_; }
+  int n_halvings() const { return n_halvings_; }  // consecutive refusals now
+  /// An accepted attempt.
+  void accepted();
+  /// A refused attempt; sigma_now is the smallest sigma_min of the accepted state, sigma_try the
+  /// attempt's (0 when inverted). Returns false when the stage is exhausted (no attempt follows).
+  bool refused(bool inverted, double sigma_now, double sigma_try);
+
+private:
+  double limit_;
+  int max_halvings_;
+  bool adaptive_;
+  double smallest_;
+  double fraction_ = 1.0;
+  int n_halvings_ = 0;
 };
 
 /// eq (5) from the element measures (areas in 2D, volumes in 3D): `measure` holds V per element on

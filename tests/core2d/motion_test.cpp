@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cfenv>
 #include <cmath>
+#include <map>
 #include <random>
 #include <vector>
 
@@ -463,13 +464,16 @@ TEST_CASE("A translation of 7 diameters by movement alone exhausts the halvings 
           "[motion]") {
   FloatingPointTrap trap;
   const TriMesh start = disk_in_duct();
+  std::map<MotionScheme, std::size_t> simple_attempts;
+  for (bool adaptive : {false, true})
   for (MotionScheme scheme : kSchemes) {
-    INFO(to_string(scheme));
+    INFO(to_string(scheme) << (adaptive ? ", adaptive steps" : ", simplest step control"));
     TriMesh mesh = start;
     BoundaryMotion motion;
     motion.set(4, TagMotion::translation_by(3.5, 0.0));  // paper figure 11: seven cycles of one diameter
     MeshMotionOptions options;
     options.scheme = scheme;
+    options.adaptive_steps = adaptive;
     MoveRecorder recorder;
     MeshMover mover(mesh, motion, options, &recorder);
     std::vector<Vec3> last_good = vertex_positions(mesh);
@@ -490,15 +494,29 @@ TEST_CASE("A translation of 7 diameters by movement alone exhausts the halvings 
     CHECK(vertex_positions(mesh) == last_good);
     CHECK(n_inverted(mesh) == 0);
     require_ok(mesh);
-    // The last max_halvings + 1 attempts were refused, the fraction halving each time.
-    REQUIRE(recorder.events.size() >= static_cast<std::size_t>(options.max_halvings + 1));
+    REQUIRE(recorder.events.size() == mover.n_attempts());
     const std::size_t n = recorder.events.size();
     CHECK(recorder.events[n - 1].refusal == Refusal::Exhausted);
-    for (int k = 0; k <= options.max_halvings; ++k) {
-      const OperationEvent& e = recorder.events[n - 1 - static_cast<std::size_t>(k)];
-      CHECK(!e.applied());
-      CHECK(e.point[0] == std::ldexp(1.0, -(options.max_halvings - k)));
-      CHECK(e.vertices[0] >= 0);
+    if (!adaptive) {
+      // The last max_halvings + 1 attempts were refused, the fraction halving each time.
+      REQUIRE(n >= static_cast<std::size_t>(options.max_halvings + 1));
+      for (int k = 0; k <= options.max_halvings; ++k) {
+        const OperationEvent& e = recorder.events[n - 1 - static_cast<std::size_t>(k)];
+        CHECK(!e.applied());
+        CHECK(e.point[0] == std::ldexp(1.0, -(options.max_halvings - k)));
+        CHECK(e.vertices[0] >= 0);
+      }
+      simple_attempts[scheme] = mover.n_attempts();
+    } else {
+      // The last attempt tried the smallest fraction, 2^-max_halvings; the refusals before it at
+      // least halved the fraction each time (the secant may divide it by up to 16).
+      CHECK(recorder.events[n - 1].point[0] == std::ldexp(1.0, -options.max_halvings));
+      for (std::size_t k = n - 1; k > 0 && !recorder.events[k - 1].applied(); --k) {
+        const OperationEvent& e = recorder.events[k];
+        CHECK(e.vertices[0] >= 0);
+        CHECK((e.point[0] <= 0.5 * recorder.events[k - 1].point[0] || e.point[0] == std::ldexp(1.0, -options.max_halvings)));
+      }
+      CHECK(mover.n_attempts() < simple_attempts.at(scheme));  // the point of the control
     }
     // The body's curve sits where its vertices are: at the reached fraction of the motion.
     const BoundaryCurve& circle = curve_of_tag(mesh, 4);

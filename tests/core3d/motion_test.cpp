@@ -624,11 +624,14 @@ TEST_CASE("3D: a body pushed through the wall exhausts the halvings and keeps th
   FloatingPointTrap trap;
   const TetMesh start = box_with_hole(6, 2, 4);
   const BoundaryMotion motion = hole_motion(TagMotion::translation_by(0.5, 0, 0));  // the gap is 1/3
+  std::map<MotionScheme, std::size_t> simple_attempts;
+  for (bool adaptive : {false, true})
   for (MotionScheme scheme : kSchemes) {
-    INFO(to_string(scheme));
+    INFO(to_string(scheme) << (adaptive ? ", adaptive steps" : ", simplest step control"));
     TetMesh mesh = start;
     MeshMotionOptions options;
     options.scheme = scheme;
+    options.adaptive_steps = adaptive;
     MoveRecorder recorder;
     MeshMover mover(mesh, motion, options, &recorder);
     std::vector<Point3> last_good = mesh.points();
@@ -650,15 +653,29 @@ TEST_CASE("3D: a body pushed through the wall exhausts the halvings and keeps th
     CHECK(mesh.points() == last_good);
     CHECK(n_inverted(mesh) == 0);
     require_ok(mesh);
-    // The last max_halvings + 1 attempts were refused, the fraction halving each time.
-    REQUIRE(recorder.events.size() >= static_cast<std::size_t>(options.max_halvings + 1));
+    REQUIRE(recorder.events.size() == mover.n_attempts());
     const std::size_t n = recorder.events.size();
     CHECK(recorder.events[n - 1].refusal == Refusal::Exhausted);
-    for (int k = 0; k <= options.max_halvings; ++k) {
-      const OperationEvent& e = recorder.events[n - 1 - static_cast<std::size_t>(k)];
-      CHECK(!e.applied());
-      CHECK(e.point[0] == std::ldexp(1.0, -(options.max_halvings - k)));
-      for (std::int64_t id : e.vertices) CHECK(id >= 0);  // the four corners of the offending tetrahedron
+    if (!adaptive) {
+      // The last max_halvings + 1 attempts were refused, the fraction halving each time.
+      REQUIRE(n >= static_cast<std::size_t>(options.max_halvings + 1));
+      for (int k = 0; k <= options.max_halvings; ++k) {
+        const OperationEvent& e = recorder.events[n - 1 - static_cast<std::size_t>(k)];
+        CHECK(!e.applied());
+        CHECK(e.point[0] == std::ldexp(1.0, -(options.max_halvings - k)));
+        for (std::int64_t id : e.vertices) CHECK(id >= 0);  // the four corners of the offending tetrahedron
+      }
+      simple_attempts[scheme] = mover.n_attempts();
+    } else {
+      // The last attempt tried the smallest fraction, 2^-max_halvings; the refusals before it at
+      // least halved the fraction each time (the secant may divide it by up to 16).
+      CHECK(recorder.events[n - 1].point[0] == std::ldexp(1.0, -options.max_halvings));
+      for (std::size_t k = n - 1; k > 0 && !recorder.events[k - 1].applied(); --k) {
+        const OperationEvent& e = recorder.events[k];
+        for (std::int64_t id : e.vertices) CHECK(id >= 0);  // the four corners of the offending tetrahedron
+        CHECK((e.point[0] <= 0.5 * recorder.events[k - 1].point[0] || e.point[0] == std::ldexp(1.0, -options.max_halvings)));
+      }
+      CHECK(mover.n_attempts() < simple_attempts.at(scheme));  // the point of the control
     }
     // The first attempt (the whole push) inverts elements: the monitor saw it.
     CHECK(recorder.events.front().refusal == Refusal::Inversion);
