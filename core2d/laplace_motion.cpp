@@ -7,6 +7,17 @@
 
 namespace evomesh::core2d {
 
+namespace {
+// Auto: LDLT up to 1e5 unknowns, CG with the multigrid V-cycle above (W5, 5.8e5 unknowns: the
+// direct solve's analysis and factorisation took 20 s; bench/README.md has the measurement).
+constexpr std::size_t kDirectLimit = 100000;
+MotionLinearSolver resolved_solver(MotionLinearSolver solver, std::size_t n_unknowns) {
+  if (solver != MotionLinearSolver::Auto) return solver;
+  return n_unknowns <= kDirectLimit ? MotionLinearSolver::SparseCholesky : MotionLinearSolver::ConjugateGradientMultigrid;
+}
+}  // namespace
+
+
 // --- the connectivity --------------------------------------------------------------------------------
 
 MotionTopology build_motion_topology(const TriMesh& mesh) {
@@ -179,8 +190,8 @@ LaplaceMotion::LaplaceMotion(const TriMesh& mesh, const LaplaceMotionOptions& op
   Impl& s = *impl_;
   s.options = options;
   s.topology = build_motion_topology(mesh);
-  s.solver.set_pattern(s.topology.n_unknowns(), s.topology.coupled_start, s.topology.coupled_unknown, options.solver,
-                       options.tolerance, options.max_iterations);
+  s.solver.set_pattern(s.topology.n_unknowns(), s.topology.coupled_start, s.topology.coupled_unknown,
+                       resolved_solver(options.solver, s.topology.n_unknowns()), options.tolerance, options.max_iterations);
   s.dirichlet_value.assign(s.topology.dirichlet_vertex.size(), 0.0);
   s.rhs.assign(s.topology.n_unknowns(), 0.0);
   s.x.assign(s.topology.n_unknowns(), 0.0);
@@ -209,7 +220,7 @@ LinearMotionReport LaplaceMotion::solve(std::vector<Vec3>& displacement) {
   EVOMESH_ASSERT(displacement.size() == t.n_vertices);
   LinearMotionReport report;
   report.n_unknowns = t.n_unknowns();
-  report.solver = s.options.solver == MotionLinearSolver::Auto ? MotionLinearSolver::SparseCholesky : s.options.solver;
+  report.solver = resolved_solver(s.options.solver, t.n_unknowns());
   if (t.n_unknowns() == 0) return report;
   // With tau = 1 the coefficients do not depend on the moved mesh: one solve is the answer.
   const int iterations = s.options.variable_diffusivity ? s.options.iterations : 1;

@@ -34,12 +34,14 @@
 //    direct solver reuses its factorisation, so a halved re-attempt costs two triangular solves.
 //
 // Linear solver
-//  SimplicialLDLT with AMD ordering (the default, Auto): the ordering and the symbolic factorisation
-//  are done once per stage, the numeric factorisation once per geometry, and each solve is two
-//  triangular solves, so the re-attempts after a halving are nearly free. On 4.9e5 unknowns (a
-//  1e6-triangle mesh): factorisation 4-8 s, solve 0.1-0.2 s; CG with incomplete Cholesky needs 10 s
-//  per solve at tolerance 1e-10. CG (incomplete Cholesky or diagonal, warm-started from the previous
-//  displacement) is there for meshes whose factor does not fit in memory. Details in
+//  Auto: SimplicialLDLT with AMD ordering up to 1e5 unknowns: the ordering and the symbolic
+//  factorisation are done once per stage, the numeric factorisation once per geometry, and each
+//  solve is two triangular solves, so the re-attempts after a refusal are nearly free. Above 1e5
+//  unknowns CG preconditioned by a smoothed-aggregation V-cycle (common/multigrid.h; the hierarchy
+//  set up once per geometry, every solve warm-started), whose cost grows linearly where the factor's
+//  grows like n^1.5: W5 (5.8e5 unknowns, one solve from scratch) 13.6 s with LDLT, 4.8 s with it
+//  (setup 3.2 s, solve of both components 1.4 s). CG with incomplete Cholesky or the diagonal is
+//  there too (10 s per solve at tolerance 1e-10 on 4.9e5 unknowns). Details in
 //  core2d/common/sparse_motion_solver.cpp (the solver is shared with core3d).
 #pragma once
 

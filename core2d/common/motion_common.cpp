@@ -33,6 +33,7 @@ const char* to_string(MotionLinearSolver solver) {
     case MotionLinearSolver::SparseCholesky: return "sparse-cholesky";
     case MotionLinearSolver::ConjugateGradientIncompleteCholesky: return "cg-incomplete-cholesky";
     case MotionLinearSolver::ConjugateGradientDiagonal: return "cg-diagonal";
+    case MotionLinearSolver::ConjugateGradientMultigrid: return "cg-multigrid";
   }
   return "?";
 }

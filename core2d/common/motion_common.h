@@ -27,11 +27,14 @@ const char* to_string(MotionScheme scheme);
 /// The sparse linear solver of the Laplace and elastic schemes (core2d/laplace_motion.h and
 /// core3d/laplace_motion.h have the measurements behind the defaults).
 enum class MotionLinearSolver {
-  Auto,                                 // 2D: SparseCholesky; 3D: ConjugateGradientIncompleteCholesky
+  Auto,                                 // 2D: SparseCholesky (Laplace above 1e5 unknowns:
+                                        // ConjugateGradientMultigrid); 3D: ConjugateGradientIncompleteCholesky
                                         // (the fastest measured in each: 3D Cholesky fills in far more)
   SparseCholesky,                       // SimplicialLDLT, AMD ordering, analysed once per stage
   ConjugateGradientIncompleteCholesky,  // CG with Eigen's IncompleteCholesky, warm-started
   ConjugateGradientDiagonal,            // CG with the diagonal preconditioner, warm-started
+  ConjugateGradientMultigrid,           // CG with a smoothed-aggregation V-cycle (common/multigrid.h),
+                                        // set up once per geometry, warm-started
 };
 
 const char* to_string(MotionLinearSolver solver);

@@ -2,6 +2,7 @@
 #include "core2d/common/sparse_motion_solver.h"
 
 #include "core2d/common/error.h"
+#include "core2d/common/multigrid.h"
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
@@ -24,9 +25,11 @@ using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 //     component, 10-11 s per solve. CG + diagonal: 1357 iterations, 9.5-12 s.
 //   Elasticity (977,202 unknowns): SparseCholesky factorisation 80 s and 1.7 GB, solve 0.8 s;
 //     CG + IncompleteCholesky 1004 iterations, 56 s, 0.86 GB.
-// The movement stage solves several times per geometry (each halving re-solves on the same mesh),
-// which only the factorisation reuses, so the direct solver is the default (Auto); CG is there for
-// meshes whose factor does not fit in memory.
+// The movement stage solves several times per geometry (each refusal re-solves on the same mesh),
+// which only the factorisation reuses, so the direct solver is the default (Auto) up to 1e5 unknowns;
+// above, the 2D Laplace scheme takes CG with the multigrid V-cycle (common/multigrid.h), 4.8 s
+// against LDLT's 13.6 s for the first solve on 5.8e5 unknowns (W5). CG with incomplete Cholesky or
+// the diagonal is there for meshes whose factor does not fit in memory.
 struct SparseMotionSolver::Impl {
   SparseMatrix matrix;
   MotionLinearSolver kind = MotionLinearSolver::SparseCholesky;
@@ -40,6 +43,7 @@ struct SparseMotionSolver::Impl {
       cg_ic;
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>>
       cg_diagonal;
+  MultigridPreconditioner multigrid;
 };
 
 SparseMotionSolver::SparseMotionSolver() : impl_(std::make_unique<Impl>()) {}
@@ -69,6 +73,7 @@ void SparseMotionSolver::set_pattern(std::size_t n, const std::vector<int>& colu
   switch (s.kind) {
     case MotionLinearSolver::SparseCholesky: s.ldlt.analyzePattern(s.matrix); break;
     case MotionLinearSolver::ConjugateGradientIncompleteCholesky: s.cg_ic.analyzePattern(s.matrix); break;
+    case MotionLinearSolver::ConjugateGradientMultigrid: break;  // the hierarchy depends on the values
     default: s.cg_diagonal.analyzePattern(s.matrix); break;
   }
 }
@@ -90,6 +95,7 @@ bool SparseMotionSolver::factorize() {
       s.cg_ic.factorize(s.matrix);
       s.factor_ok = s.cg_ic.info() == Eigen::Success;
       break;
+    case MotionLinearSolver::ConjugateGradientMultigrid: s.factor_ok = s.multigrid.setup(s.matrix); break;
     default:
       s.cg_diagonal.factorize(s.matrix);
       s.factor_ok = s.cg_diagonal.info() == Eigen::Success;
@@ -139,6 +145,14 @@ void SparseMotionSolver::solve(const double* b_data, double* x_data, LinearMotio
     case MotionLinearSolver::ConjugateGradientIncompleteCholesky:
       run_cg(s.cg_ic, s.tolerance, s.max_iterations, b, x, report);
       break;
+    case MotionLinearSolver::ConjugateGradientMultigrid: {
+      Eigen::VectorXd guess = x;
+      const MultigridCgResult r = multigrid_cg(s.multigrid, s.matrix, Eigen::VectorXd(b), guess, s.tolerance, s.max_iterations);
+      x = guess;
+      report.cg_iterations = r.iterations;
+      if (!r.converged) report.converged = false;
+      break;
+    }
     default: run_cg(s.cg_diagonal, s.tolerance, s.max_iterations, b, x, report); break;
   }
   report.solver = used;

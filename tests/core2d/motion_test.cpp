@@ -193,7 +193,8 @@ TEST_CASE("Laplace with tau = 1 reproduces a linear displacement exactly (P1)", 
     CHECK(max_interior_error(*mesh, d) < 1e-10);
 
     for (MotionLinearSolver solver :
-         {MotionLinearSolver::ConjugateGradientIncompleteCholesky, MotionLinearSolver::ConjugateGradientDiagonal}) {
+         {MotionLinearSolver::ConjugateGradientIncompleteCholesky, MotionLinearSolver::ConjugateGradientDiagonal,
+          MotionLinearSolver::ConjugateGradientMultigrid}) {
       options.solver = solver;
       options.tolerance = 1e-13;
       std::vector<Vec3> dc = linear_boundary_data(*mesh);
@@ -202,6 +203,34 @@ TEST_CASE("Laplace with tau = 1 reproduces a linear displacement exactly (P1)", 
       CHECK(r.cg_iterations > 0);
       CHECK(max_interior_error(*mesh, dc) < 1e-10);
     }
+  }
+  // The multigrid V-cycle with more than one level (4,900 unknowns; the coarsest level is factorized
+  // at 1,500): exact for the linear field too, and with eq (5) the same answer as LDLT.
+  {
+    RectangleOptions big;
+    big.nx = big.ny = 71;
+    TriMesh fine = make_rectangle_mesh(big);
+    jiggle_interior(fine, 1.0 / 71, 0.2, 9);
+    LaplaceMotionOptions options;
+    options.variable_diffusivity = false;
+    options.solver = MotionLinearSolver::ConjugateGradientMultigrid;
+    options.tolerance = 1e-13;
+    std::vector<Vec3> dm = linear_boundary_data(fine);
+    const LinearMotionReport r = solve_laplace_motion(fine, dm, options);
+    CHECK(r.converged);
+    CHECK(r.solver == MotionLinearSolver::ConjugateGradientMultigrid);
+    CHECK(r.cg_iterations > 1);
+    CHECK(r.cg_iterations < 60);
+    CHECK(max_interior_error(fine, dm) < 1e-10);
+    LaplaceMotionOptions direct;
+    direct.solver = MotionLinearSolver::SparseCholesky;
+    options.variable_diffusivity = true;
+    std::vector<Vec3> a = linear_boundary_data(fine), b = a;
+    solve_laplace_motion(fine, a, direct);
+    solve_laplace_motion(fine, b, options);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
+    CHECK(worst < 1e-10);
   }
   // With eq (5) on the jiggled grid tau varies: the linear field is no longer the discrete solution,
   // but the iterated scheme (tau on the moved mesh) still gives a valid mesh.

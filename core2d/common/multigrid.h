@@ -1,0 +1,213 @@
+// CG preconditioned by smoothed aggregation multigrid: the solver of the large symmetric positive
+// definite Laplacians in 2D (rho from the boundary, core2d/length_density.h; the Laplace movement
+// scheme above 1e5 unknowns, core2d/laplace_motion.h through common/sparse_motion_solver.h).
+//
+// Smoothed aggregation (Vanek, Mandel, Brezina 1996) builds a hierarchy from the matrix alone:
+//  - strength: j is a strong neighbour of i when |a_ij| >= theta sqrt(a_ii a_jj) (theta 0.08 on
+//    the finest level, halved on each coarser one);
+//  - aggregation (greedy, three passes): a node whose strong neighbours are all free becomes the root
+//    of an aggregate with them; a free node then joins the aggregate of a strong neighbour from the
+//    first pass; what is left makes aggregates with its free strong neighbours;
+//  - prolongation: the tentative T (1 where node i belongs to aggregate k: the constants, the
+//    Laplacian's near null space) smoothed by one damped Jacobi step, P = (I - omega D^-1 A) T with
+//    omega = 4 / (3 rho), rho the Gershgorin bound of D^-1 A;
+//  - coarse matrix A_c = P^T A P (Galerkin), until at most kCoarseSize unknowns, factorized (LDLT).
+// One V-cycle (a forward Gauss-Seidel sweep before the coarse correction, a backward one after: the
+// cycle is then a symmetric positive definite operator) preconditions CG. On the 2D Laplacian its
+// iteration count hardly grows with the mesh size, unlike the diagonal's (sqrt of the condition
+// number, ~ 1/h).
+#pragma once
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include <cstddef>
+#include <vector>
+
+namespace evomesh {
+
+inline constexpr Eigen::Index kMultigridCoarseSize = 1500;  // unknowns of the factorized coarsest level
+
+/// The hierarchy of one matrix and its V-cycle (see the essay above).
+class MultigridPreconditioner {
+public:
+  bool setup(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& a) {
+    levels_.clear();
+    levels_.push_back(Level{a, {}, {}, {}, {}, {}, {}});
+    double theta = 0.08;
+    while (levels_.back().a.rows() > kMultigridCoarseSize && levels_.size() < 25) {
+      Level& fine = levels_.back();
+      const Eigen::Index n = fine.a.rows();
+      fine.inverse_diagonal.resize(n);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double d = fine.a.coeff(i, i);
+        if (!(d > 0.0)) return false;
+        fine.inverse_diagonal[i] = 1.0 / d;
+      }
+      Eigen::SparseMatrix<double, Eigen::ColMajor, int> r = restriction(fine.a, fine.inverse_diagonal, theta);
+      if (r.rows() == 0 || r.rows() > (9 * n) / 10) break;  // coarsening stalled: factorize this level
+      fine.p = r.transpose();
+      Eigen::SparseMatrix<double, Eigen::ColMajor, int> ap = fine.a * fine.p;
+      Eigen::SparseMatrix<double, Eigen::ColMajor, int> coarse = r * ap;
+      fine.r = std::move(r);
+      fine.x.resize(n);
+      fine.b.resize(n);
+      fine.residual.resize(n);
+      levels_.push_back(Level{std::move(coarse), {}, {}, {}, {}, {}, {}});
+      theta *= 0.5;
+    }
+    Level& last = levels_.back();
+    last.x.resize(last.a.rows());
+    last.b.resize(last.a.rows());
+    coarse_.compute(last.a);
+    return coarse_.info() == Eigen::Success;
+  }
+
+  std::size_t n_levels() const { return levels_.size(); }
+
+  /// z = M^-1 r: one V-cycle from a zero guess.
+  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+    levels_.front().b = r;
+    cycle(0);
+    z = levels_.front().x;
+  }
+
+private:
+  struct Level {
+    Eigen::SparseMatrix<double, Eigen::ColMajor, int> a;            // this level's matrix (column i holds row i: symmetric)
+    Eigen::SparseMatrix<double, Eigen::ColMajor, int> p, r;         // to and from the next coarser level (r = p^T); empty on the last
+    Eigen::VectorXd inverse_diagonal;
+    Eigen::VectorXd x, b, residual;
+  };
+
+  // The restriction R = P^T of the aggregation of a (see the essay above).
+  static Eigen::SparseMatrix<double, Eigen::ColMajor, int> restriction(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& a, const Eigen::VectorXd& inverse_diagonal, double theta) {
+    const Eigen::Index n = a.rows();
+    const int* start = a.outerIndexPtr();
+    const int* row = a.innerIndexPtr();
+    const double* value = a.valuePtr();
+    auto strong = [&](Eigen::Index i, int k) {
+      const Eigen::Index j = row[k];
+      return j != i && std::abs(value[k]) >= theta * std::sqrt(1.0 / (inverse_diagonal[i] * inverse_diagonal[j]));
+    };
+    constexpr int kFree = -1;
+    std::vector<int> aggregate(static_cast<std::size_t>(n), kFree);
+    int n_aggregates = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {  // pass 1: roots whose strong neighbours are all free
+      if (aggregate[static_cast<std::size_t>(i)] != kFree) continue;
+      bool all_free = true, any = false;
+      for (int k = start[i]; k < start[i + 1] && all_free; ++k)
+        if (strong(i, k)) {
+          any = true;
+          all_free = aggregate[static_cast<std::size_t>(row[k])] == kFree;
+        }
+      if (!all_free || !any) continue;
+      aggregate[static_cast<std::size_t>(i)] = n_aggregates;
+      for (int k = start[i]; k < start[i + 1]; ++k)
+        if (strong(i, k)) aggregate[static_cast<std::size_t>(row[k])] = n_aggregates;
+      ++n_aggregates;
+    }
+    std::vector<int> first_pass = aggregate;
+    for (Eigen::Index i = 0; i < n; ++i) {  // pass 2: join a strong neighbour's first-pass aggregate
+      if (aggregate[static_cast<std::size_t>(i)] != kFree) continue;
+      for (int k = start[i]; k < start[i + 1]; ++k)
+        if (strong(i, k) && first_pass[static_cast<std::size_t>(row[k])] != kFree) {
+          aggregate[static_cast<std::size_t>(i)] = first_pass[static_cast<std::size_t>(row[k])];
+          break;
+        }
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {  // pass 3: the rest, with their free strong neighbours
+      if (aggregate[static_cast<std::size_t>(i)] != kFree) continue;
+      aggregate[static_cast<std::size_t>(i)] = n_aggregates;
+      for (int k = start[i]; k < start[i + 1]; ++k)
+        if (strong(i, k) && aggregate[static_cast<std::size_t>(row[k])] == kFree) aggregate[static_cast<std::size_t>(row[k])] = n_aggregates;
+      ++n_aggregates;
+    }
+    // P = T - omega D^-1 A T, built as its transpose R = P^T in compressed columns: column i of R is
+    // row i of P, whose entries sum -omega a_ij / a_ii over the aggregates of the neighbours j (plus 1
+    // at i's own aggregate), so each column is assembled from column i of A alone.
+    double rho = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double sum = 0.0;
+      for (int k = start[i]; k < start[i + 1]; ++k) sum += std::abs(value[k]);
+      rho = std::max(rho, sum * inverse_diagonal[i]);
+    }
+    const double omega = 4.0 / (3.0 * rho);
+    Eigen::SparseMatrix<double, Eigen::ColMajor, int> r(n_aggregates, n);
+    r.resizeNonZeros(a.nonZeros());
+    int* r_start = r.outerIndexPtr();
+    int* r_row = r.innerIndexPtr();
+    double* r_value = r.valuePtr();
+    std::vector<std::pair<int, double>> column;
+    int nnz = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      r_start[i] = nnz;
+      column.clear();
+      for (int k = start[i]; k < start[i + 1]; ++k) {
+        const double w = (row[k] == i ? 1.0 : 0.0) - omega * inverse_diagonal[i] * value[k];
+        column.emplace_back(aggregate[static_cast<std::size_t>(row[k])], w);
+      }
+      std::sort(column.begin(), column.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      for (std::size_t c = 0; c < column.size(); ++c) {
+        if (c > 0 && column[c].first == column[c - 1].first) {
+          r_value[nnz - 1] += column[c].second;
+        } else {
+          r_row[nnz] = column[c].first;
+          r_value[nnz] = column[c].second;
+          ++nnz;
+        }
+      }
+    }
+    r_start[n] = nnz;
+    r.resizeNonZeros(nnz);
+    return r;
+  }
+
+  // Gauss-Seidel on level l, forward or backward: x_i <- (b_i - sum_{j != i} a_ij x_j) / a_ii, the
+  // row of i read from its column (the matrix is symmetric).
+  void gauss_seidel(Level& level, bool forward) {
+    const Eigen::Index n = level.a.rows();
+    const int* start = level.a.outerIndexPtr();
+    const int* row = level.a.innerIndexPtr();
+    const double* value = level.a.valuePtr();
+    for (Eigen::Index step = 0; step < n; ++step) {
+      const Eigen::Index i = forward ? step : n - 1 - step;
+      double sum = level.b[i];
+      for (int k = start[i]; k < start[i + 1]; ++k)
+        if (row[k] != i) sum -= value[k] * level.x[row[k]];
+      level.x[i] = sum * level.inverse_diagonal[i];
+    }
+  }
+
+  void cycle(std::size_t l) {
+    Level& level = levels_[l];
+    if (l + 1 == levels_.size()) {
+      level.x = coarse_.solve(level.b);
+      return;
+    }
+    level.x.setZero();
+    gauss_seidel(level, true);
+    level.residual.noalias() = level.a * level.x;
+    level.residual = level.b - level.residual;
+    Level& coarse = levels_[l + 1];
+    coarse.b.noalias() = level.r * level.residual;
+    cycle(l + 1);
+    level.x.noalias() += level.p * coarse.x;
+    gauss_seidel(level, false);
+  }
+
+  std::vector<Level> levels_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double, Eigen::ColMajor, int>, Eigen::Lower, Eigen::AMDOrdering<int>> coarse_;
+};
+
+struct MultigridCgResult {
+  int iterations = 0;
+  bool converged = true;
+};
+
+/// Preconditioned CG (Hestenes-Stiefel) with a hierarchy already set up for `a`: stops when |b - A x|
+/// <= tolerance |b| (Eigen's rule), from the initial guess in x; max_iterations 0 means min(2 n, 1000).
+MultigridCgResult multigrid_cg(MultigridPreconditioner& m, const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& a,
+                               const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance, int max_iterations);
+
+}  // namespace evomesh
