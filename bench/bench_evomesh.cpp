@@ -4,7 +4,8 @@
 //   bench_evomesh refine-square   --size H            W1 (and the scaling runs)
 //   bench_evomesh refine-duct     --size H            W2
 //   bench_evomesh delaunay-points --points N          W3 (Hilbert-sorted cavity insertion)
-//   bench_evomesh cycle-duct      --size H --scheme S W4 (S: jacobi, laplace, elastic)
+//   bench_evomesh cycle-duct      --size H --scheme S W4 (S: jacobi, laplace, elastic; for experiments:
+//                                 --max-sweeps N, --budget-sigma B, --solver auto|multigrid)
 //   bench_evomesh motion-jacobi   --size H            W5, one Jacobi sweep on the W1 mesh
 //   bench_evomesh motion-laplace  --size H            W5, one variable-diffusivity Laplace solve
 //   bench_evomesh refine-cube     --size H            W6, the built-in box (unit cube) to rho = H
@@ -139,6 +140,9 @@ Record cycle_duct(const Args& a, long rss0) {
   motion.set(4, core2d::TagMotion::translation_by(0.5, 0.0));  // the disk, one diameter
   core2d::DynamicCycleOptions options;
   options.motion.scheme = scheme_of(scheme);
+  if (a.has("max-sweeps")) options.motion.jacobi.max_sweeps = static_cast<int>(a.num("max-sweeps", 500));
+  if (a.has("budget-sigma")) options.motion.budget_sigma = a.num("budget-sigma", 0.15);
+  if (a.str("solver", "auto") == "multigrid") options.motion.elastic.solver = options.motion.laplace.solver = MotionLinearSolver::ConjugateGradientMultigrid;
   Quality q;
   core2d::CycleRecord rec;
   bool failed = false;
@@ -296,7 +300,7 @@ int main(int argc, char** argv) {
     else if (a.workload == "refine-cube") r = refine_cube(a, rss0);
     else if (a.workload == "rho-duct") r = rho_duct(a, rss0);
     else {
-      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|cycle-duct|motion-jacobi|motion-laplace|refine-cube|rho-duct [--size H] [--points N] [--scheme S] [--runs N] [--no-warmup]\n");
+      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|cycle-duct|motion-jacobi|motion-laplace|refine-cube|rho-duct [--size H] [--points N] [--scheme S] [--max-sweeps N] [--budget-sigma B] [--solver auto|multigrid] [--runs N] [--no-warmup]\n");
       return 2;
     }
     std::cout << r.json() << std::endl;

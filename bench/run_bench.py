@@ -25,13 +25,14 @@ have_cgal = os.path.exists(CGAL)
 have_tetgen = os.path.exists(TETGEN)
 os.makedirs(out, exist_ok=True)
 TIMING = ["--runs", "1", "--no-warmup"] if quick else ["--runs", "3"]
-# W4 at 1e6 triangles: one Jacobi cycle takes minutes (500 sweeps per attempt, several halvings), so
-# the full run times W4 ONCE without warm-up (EVOMESH_BENCH_W4_RUNS=3 for the median of 3 + warm-up).
-W4_RUNS = int(os.environ.get("EVOMESH_BENCH_W4_RUNS", "1"))
+# W4 at 1e6 triangles: one Jacobi cycle takes 80 s here (six rounds of move, coarsen, enrich), so the
+# full run's median of 3 after a warm-up is about 5.5 minutes of it (EVOMESH_BENCH_W4_RUNS=1: one run,
+# no warm-up). A scheme whose process exceeds EVOMESH_BENCH_W4_TIMEOUT is rerun at the fallback size.
+W4_RUNS = int(os.environ.get("EVOMESH_BENCH_W4_RUNS", "3"))
 W4_TIMING = TIMING if quick or W4_RUNS >= 3 else ["--runs", str(W4_RUNS), "--no-warmup"]
-W4_TIMEOUT = int(os.environ.get("EVOMESH_BENCH_W4_TIMEOUT", "600"))  # seconds per W4 process, then the fallback size
+W4_TIMEOUT = int(os.environ.get("EVOMESH_BENCH_W4_TIMEOUT", "900"))  # seconds per W4 process, then the fallback size
 W4_FALLBACK = 0.012  # ~2.8e5 triangles
-W4_NOTE = "median of 3 after a warm-up" if W4_RUNS >= 3 else f"{W4_RUNS} run(s), no warm-up: one cycle at 1e6 takes minutes, the 40-minute budget allows no repeats"
+W4_NOTE = "median of 3 after a warm-up" if W4_RUNS >= 3 else f"{W4_RUNS} run(s), no warm-up (EVOMESH_BENCH_W4_RUNS)"
 
 # Sizes. Triangles ~ 2.25 area / H^2 for the uniform H of the mesher.
 # W6: tetrahedra ~ 0.105 / H^3 for the unit cube (1.05e6 at H = 0.022).
@@ -42,7 +43,7 @@ if quick:
     SCALING = [(0.015, "1e4"), (0.00474, "1e5"), (0.0015, "1e6")]
 else:
     W1, W2, W3, W4 = 0.0015, 0.0135, 1000000, 0.006
-    W4_ELASTIC = float(os.environ.get("EVOMESH_BENCH_ELASTIC_SIZE", "0.012"))  # ~2.5e5: elasticity at 1e6 is ~80 s per factorisation
+    W4_ELASTIC = float(os.environ.get("EVOMESH_BENCH_ELASTIC_SIZE", "0.006"))  # 1e6 too: one factorisation, ~70 s and 2 GB
     SCALING = [(0.015, "1e4"), (0.00474, "1e5"), (0.0015, "1e6"), (0.00075, "4e6")]
 
 records, failures = [], []
@@ -112,14 +113,14 @@ if want("W4"):
         h = W4_ELASTIC if scheme == "elastic" else W4
         r = run(f"W4 {scheme}", [EVO, "cycle-duct", "--size", str(h), "--scheme", scheme] + W4_TIMING,
                 timeout=W4_TIMEOUT if not quick else 900)
-        if r is None and not quick and h != W4_FALLBACK:  # Jacobi at 1e6 ran out of time: the smaller size
+        if r is None and not quick and h != W4_FALLBACK:  # ran out of time (a loaded machine): the smaller size
             h = W4_FALLBACK
             r = run(f"W4 {scheme} (H = {h})", [EVO, "cycle-duct", "--size", str(h), "--scheme", scheme] + W4_TIMING, timeout=W4_TIMEOUT)
         if r and not quick:
             r["runs_note"] = W4_NOTE
         if r and h != W4:
-            r["size_note"] = (f"run at H = {h} instead of {W4}: " + ("elasticity at 1e6 triangles is far too slow (about 80 s per factorisation)"
-                              if scheme == "elastic" else f"the run at H = {W4} did not finish within {W4_TIMEOUT} s"))
+            r["size_note"] = (f"run at H = {h} instead of {W4}: " + ("EVOMESH_BENCH_ELASTIC_SIZE"
+                              if scheme == "elastic" and h == W4_ELASTIC else f"the run at H = {W4} did not finish within {W4_TIMEOUT} s"))
 
 # The ratios: evomesh against its peer on the same workload, per element (the counts differ a little).
 summary = {"quick": quick, "ratios": [], "failures": failures}

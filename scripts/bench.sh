@@ -9,7 +9,8 @@
 #   --quick          one run per workload, no warm-up, smaller sizes (a few minutes)
 #   --only W1,W3,..  a subset (W1 W2 W3 W4 W5 W6 scaling)
 # Environment: EVOMESH_BENCH_DIR (default build-bench), EVOMESH_BENCH_OUT (default out/bench),
-#   EVOMESH_BENCH_ELASTIC_SIZE (the H of the elastic W4 run, default 0.012).
+#   EVOMESH_BENCH_ELASTIC_SIZE (the H of the elastic W4 run, default 0.006),
+#   EVOMESH_BENCH_W4_RUNS (default 3: the median of 3 after a warm-up), EVOMESH_BENCH_W4_TIMEOUT (900 s).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
