@@ -49,11 +49,21 @@ else:
 records, failures = [], []
 
 
+# Every tool's process gets the same environment. By default malloc is asked for transparent huge
+# pages (GLIBC_TUNABLES=glibc.malloc.hugetlb=1; this kernel gives them on madvise only): on the
+# benchmark VM a first touch of a 4 KiB page costs about 20 microseconds, 0.24 s of evomesh's 0.39 s
+# first W2 run and 0.1-0.2 s of CGAL's. EVOMESH_BENCH_HUGEPAGES=0 runs with glibc's defaults.
+HUGEPAGES = os.environ.get("EVOMESH_BENCH_HUGEPAGES", "1") != "0"
+ENV = dict(os.environ)
+if HUGEPAGES:
+    ENV["GLIBC_TUNABLES"] = ":".join(t for t in [os.environ.get("GLIBC_TUNABLES", ""), "glibc.malloc.hugetlb=1"] if t)
+
+
 def run(label, cmd, timeout=1800):
     t0 = time.time()
     print(f"bench: {label}: {' '.join(os.path.basename(c) if i == 0 else c for i, c in enumerate(cmd))}", file=sys.stderr, flush=True)
     try:
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=ENV)
     except subprocess.TimeoutExpired:
         failures.append({"label": label, "error": f"timeout after {timeout} s"})
         print(f"bench: {label}: timeout", file=sys.stderr)
@@ -65,6 +75,7 @@ def run(label, cmd, timeout=1800):
         return None
     r = json.loads(lines[-1])
     r["wall_seconds_process"] = round(time.time() - t0, 3)
+    r["huge_pages"] = HUGEPAGES
     records.append(r)
     with open(os.path.join(out, "results.json"), "w") as fh:  # partial results, rewritten after every run
         json.dump(records, fh, indent=1)
@@ -123,7 +134,7 @@ if want("W4"):
                               if scheme == "elastic" and h == W4_ELASTIC else f"the run at H = {W4} did not finish within {W4_TIMEOUT} s"))
 
 # The ratios: evomesh against its peer on the same workload, per element (the counts differ a little).
-summary = {"quick": quick, "ratios": [], "failures": failures}
+summary = {"quick": quick, "huge_pages": HUGEPAGES, "ratios": [], "failures": failures}
 for r in records:
     if r["tool"] != "evomesh":
         continue
@@ -178,7 +189,8 @@ for r in records:
 notes = ["evomesh/peer: evomesh seconds per element over the peer's (above 1: evomesh slower), by the wall clock and (cpu) by CPU time, "
          "which drifts less on a shared machine; bytes/el: (VmHWM - start RSS) / elements, one process per workload; angles: triangle "
          "angles, or dihedral angles (d) in 3D",
-         "seconds: " + ("ONE run, no warm-up (--quick)" if quick else "median of 3 runs after one warm-up")]
+         "seconds: " + ("ONE run, no warm-up (--quick)" if quick else "median of 3 runs after one warm-up"),
+         "malloc: " + ("transparent huge pages for every tool (GLIBC_TUNABLES=glibc.malloc.hugetlb=1; EVOMESH_BENCH_HUGEPAGES=0: glibc defaults)" if HUGEPAGES else "glibc defaults (EVOMESH_BENCH_HUGEPAGES=0)")]
 for r in records:
     if r["workload"] == "cycle-duct":
         st = r["stage_seconds"]
