@@ -103,9 +103,20 @@ int other_feature_neighbour(const TetMesh& mesh, const BoundaryFeatures& feature
 }
 
 // The link of v (with the ghost): vertices, edges and triangles, each sorted and unique.
-void build_link(const TetMesh& mesh, int v, const std::vector<int>& star, const std::vector<int>& faces, std::vector<int>& vertices,
-                std::vector<std::uint64_t>& edges, std::vector<std::array<int, 3>>& triangles) {
+// The vertices of the link of v (the ghost for its boundary faces), sorted: what the length test
+// needs before the rest of the link is built.
+void build_link_vertices(const TetMesh& mesh, int v, const std::vector<int>& star, const std::vector<int>& faces, std::vector<int>& vertices) {
   vertices.clear();
+  for (int t : star)
+    for (int x : mesh.tet(t))
+      if (x != v) vertices.push_back(x);
+  if (!faces.empty()) vertices.push_back(kGhost);
+  sort_unique(vertices);
+}
+
+// The edges and triangles of the link of v.
+void build_link_simplices(const TetMesh& mesh, int v, const std::vector<int>& star, const std::vector<int>& faces,
+                          std::vector<std::uint64_t>& edges, std::vector<std::array<int, 3>>& triangles) {
   edges.clear();
   triangles.clear();
   for (int t : star) {
@@ -113,7 +124,6 @@ void build_link(const TetMesh& mesh, int v, const std::vector<int>& star, const 
     int o[3], n = 0;
     for (int x : tv)
       if (x != v) o[n++] = x;
-    vertices.insert(vertices.end(), {o[0], o[1], o[2]});
     edges.insert(edges.end(), {edge_key(o[0], o[1]), edge_key(o[1], o[2]), edge_key(o[0], o[2])});
     triangles.push_back(sorted3(o[0], o[1], o[2]));
   }
@@ -121,19 +131,17 @@ void build_link(const TetMesh& mesh, int v, const std::vector<int>& star, const 
     int o[2], n = 0;
     for (int x : mesh.boundary_face(f).v)
       if (x != v) o[n++] = x;
-    vertices.push_back(kGhost);
     edges.insert(edges.end(), {edge_key(kGhost, o[0]), edge_key(kGhost, o[1])});
     triangles.push_back(sorted3(kGhost, o[0], o[1]));
   }
-  sort_unique(vertices);
   sort_unique(edges);
   sort_unique(triangles);
 }
 
-// The link condition (see the header) on the stars, ring and edge faces already in s.
+// The link condition (see the header) on the stars, ring, edge faces and link vertices already in s.
 bool link_condition(const TetMesh& mesh, int v0, int v1, CollapseScratch& s) {
-  build_link(mesh, v0, s.star0, s.faces0, s.link_vertices0, s.link_edges0, s.link_triangles0);
-  build_link(mesh, v1, s.star1, s.faces1, s.link_vertices1, s.link_edges1, s.link_triangles1);
+  build_link_simplices(mesh, v0, s.star0, s.faces0, s.link_edges0, s.link_triangles0);
+  build_link_simplices(mesh, v1, s.star1, s.faces1, s.link_edges1, s.link_triangles1);
   s.link_vertices_edge.clear();
   s.link_edges_edge.clear();
   for (int r : s.ring) {
@@ -252,6 +260,28 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
     other = other_feature_neighbour(mesh, features, v0, v1, s.faces0);
     if (other < 0 || features.is_feature_edge(v1, other)) return Refusal::Topology;
   }
+  build_link_vertices(mesh, v0, s.star0, s.faces0, s.link_vertices0);
+  build_link_vertices(mesh, v1, s.star1, s.faces1, s.link_vertices1);
+  // Length first (the cheapest test, and what stops most collapses of coarsening, coarsening.h).
+  if (options.max_edge_factor > 0.0 && mesh.has_rho()) {
+    // The survivor's rho after the collapse (as collapse_edge carries it), and its new or changed
+    // edges: to every vertex of v0's link it was not joined to, and, when it moves, to all.
+    double rho1 = mesh.rho(v1);
+    if (!at_survivor) {
+      const Point3 d = sub(mesh.point(v1), mesh.point(v0));
+      const double length2 = dot(d, d);
+      const double w1 = length2 > 0 ? std::clamp(dot(sub(p, mesh.point(v0)), d) / length2, 0.0, 1.0) : 0.5;
+      rho1 = (1.0 - w1) * mesh.rho(v0) + w1 * mesh.rho(v1);
+    }
+    auto too_long = [&](int x) {
+      return x != kGhost && x != v0 && x != v1 && distance(p, mesh.point(x)) > options.max_edge_factor * 0.5 * (rho1 + mesh.rho(x));
+    };
+    for (int x : s.link_vertices0)
+      if ((!at_survivor || !std::binary_search(s.link_vertices1.begin(), s.link_vertices1.end(), x)) && too_long(x)) return Refusal::Quality;
+    if (!at_survivor)
+      for (int x : s.link_vertices1)
+        if (too_long(x)) return Refusal::Quality;
+  }
   if (!link_condition(mesh, v0, v1, s)) return Refusal::Topology;
 
   // Boundary shape: the changed boundary faces (those of v0 off the edge) get v1 for v0.
@@ -309,25 +339,6 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
       worsen(before, points_with(mesh, tv, -1, p));
       worsen(result, points_with(mesh, tv, local_of(tv, v1), p));
     }
-  if (options.max_edge_factor > 0.0 && mesh.has_rho()) {
-    // The survivor's rho after the collapse (as collapse_edge carries it), and its new or changed
-    // edges: to every vertex of v0's link it was not joined to, and, when it moves, to all.
-    double rho1 = mesh.rho(v1);
-    if (!at_survivor) {
-      const Point3 d = sub(mesh.point(v1), mesh.point(v0));
-      const double length2 = dot(d, d);
-      const double w1 = length2 > 0 ? std::clamp(dot(sub(p, mesh.point(v0)), d) / length2, 0.0, 1.0) : 0.5;
-      rho1 = (1.0 - w1) * mesh.rho(v0) + w1 * mesh.rho(v1);
-    }
-    auto too_long = [&](int x) {
-      return x != kGhost && x != v0 && x != v1 && distance(p, mesh.point(x)) > options.max_edge_factor * 0.5 * (rho1 + mesh.rho(x));
-    };
-    for (int x : s.link_vertices0)
-      if ((!at_survivor || !std::binary_search(s.link_vertices1.begin(), s.link_vertices1.end(), x)) && too_long(x)) return Refusal::Quality;
-    if (!at_survivor)
-      for (int x : s.link_vertices1)
-        if (too_long(x)) return Refusal::Quality;
-  }
   if (result.min_dihedral_deg < options.min_dihedral_deg && result.min_dihedral_deg < before.min_dihedral_deg) return Refusal::Quality;
   if (result.max_radius_ratio > options.max_radius_ratio && result.max_radius_ratio > before.max_radius_ratio) return Refusal::Quality;
   if (after) *after = result;
