@@ -12,7 +12,8 @@
 //  around it changes. The unknowns are put in rings by a breadth-first search from the Dirichlet
 //  vertices that move (ring 1 touches one of them), and each sweep evaluates the rings 1..F only:
 //
-//      sweep 1:  every unknown; F = 1 + the last ring with an update |d| > drop
+//      sweep 1:  every unknown, in the rows' order (a solve over after it searches nothing);
+//                F = 1 + the last ring with an update |d| > drop
 //      sweep n:  rings 1..F (all their updates applied, computed from phi^n: plain point Jacobi);
 //                F <- F + 1 when some update > drop reached ring F, or when the updates of ring F
 //                since it became the front add up to more than drop (the band never shrinks)
@@ -185,20 +186,58 @@ JacobiSweepResult jacobi_sweeps(const JacobiRows& rows, const std::vector<char>&
     result.converged = true;
     return result;
   }
+  // Sweep 1 over every unknown in the rows' own order, on the vertex numbering: a solve that is over
+  // after one sweep (a cap of 1, or a first guess already converged) pays no search.
+  double* update = ws.update.data();
+  {
+    double largest = 0.0;
+    for (std::size_t r = 0; r < rows.n_unknowns; ++r) {
+      const double* x0 = values + static_cast<std::ptrdiff_t>(D) * rows.unknown2vertex[r];
+      double d[D] = {};
+      for (int e = rows.row_start[r]; e < rows.row_start[r + 1]; ++e) {
+        const double* xk = values + static_cast<std::ptrdiff_t>(D) * rows.neighbour[e];
+        for (int c = 0; c < D; ++c) d[c] += rows.weight[e] * (xk[c] - x0[c]);  // eq (11)
+      }
+      double size = 0.0;
+      for (int c = 0; c < D; ++c) {
+        update[D * r + static_cast<std::size_t>(c)] = d[c];
+        size = std::max(size, std::abs(d[c]));
+      }
+      largest = std::max(largest, size);
+    }
+    for (std::size_t r = 0; r < rows.n_unknowns; ++r) {
+      double* x0 = values + static_cast<std::ptrdiff_t>(D) * rows.unknown2vertex[r];
+      for (int c = 0; c < D; ++c) x0[c] += update[D * r + static_cast<std::size_t>(c)];
+    }
+    result.evaluations = rows.n_unknowns;
+    result.sweeps = 1;
+    result.residual = largest * inverse_eps;  // eq (10) without the relaxation
+    if (result.residual <= threshold) {
+      result.converged = true;
+      return result;
+    }
+    if (max_sweeps <= 1) return result;
+  }
   jacobi_rings(rows, moving, ws);
+  // F after sweep 1: one ring beyond the last update > drop.
+  int front = 1;
+  for (std::size_t r = 0; r < rows.n_unknowns; ++r) {
+    double size = 0.0;
+    for (int c = 0; c < D; ++c) size = std::max(size, std::abs(update[D * r + static_cast<std::size_t>(c)]));
+    if (size > drop) front = std::max(front, ws.ring[r] + 1);
+  }
   jacobi_renumber<D>(rows, values, ws);
   const int n_rings = static_cast<int>(ws.ring_end.size()) - 1;
+  front = std::min(front, n_rings);
   const int* row_start = ws.row_start.data();
   const int* column = ws.column.data();
   const double* weight = ws.weight.data();
   double* x = ws.values.data();
-  double* update = ws.update.data();
   auto ring_of = [&](std::size_t i) {  // the ring of position i
     return static_cast<int>(std::upper_bound(ws.ring_end.begin(), ws.ring_end.end(), static_cast<int>(i)) - ws.ring_end.begin());
   };
-  int front = n_rings;     // F: the band is rings 1..F
   double front_sum = 0.0;  // the updates of ring F since it became the front
-  for (int sweep = 1; sweep <= max_sweeps; ++sweep) {
+  for (int sweep = 2; sweep <= max_sweeps; ++sweep) {
     const std::size_t n_band = static_cast<std::size_t>(ws.ring_end[static_cast<std::size_t>(front)]);
     const std::size_t front_begin = static_cast<std::size_t>(ws.ring_end[static_cast<std::size_t>(front - 1)]);
     double largest = 0.0, front_largest = 0.0;
@@ -227,16 +266,11 @@ JacobiSweepResult jacobi_sweeps(const JacobiRows& rows, const std::vector<char>&
       result.converged = true;
       break;
     }
-    if (sweep == 1) {
-      front = last_large == 0 ? 1 : std::min(n_rings, ring_of(last_large - 1) + 1);
+    front_sum += front_largest;
+    const int large_ring = last_large == 0 ? 0 : ring_of(last_large - 1);
+    if (front < n_rings && (large_ring >= front || front_sum > drop)) {
+      ++front;
       front_sum = 0.0;
-    } else {
-      front_sum += front_largest;
-      const int large_ring = last_large == 0 ? 0 : ring_of(last_large - 1);
-      if (front < n_rings && (large_ring >= front || front_sum > drop)) {
-        ++front;
-        front_sum = 0.0;
-      }
     }
   }
   // Back to the vertex numbering; the positions are cleared for the next solve.
