@@ -240,8 +240,22 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
   if (k0 == VertexKind::Corner) return Refusal::Boundary;
   if ((b0 || b1) && !at_survivor) return Refusal::Boundary;
 
-  vertex_star(mesh, v0, s.star0, &s.faces0, &s);
-  vertex_star(mesh, v1, s.star1, &s.faces1, &s);
+  const bool cached = s.cache_valid && ((s.cached0 == v0 && s.cached1 == v1) || (s.cached0 == v1 && s.cached1 == v0));
+  if (cached && s.cached0 == v1) {  // the same pair the other way round
+    std::swap(s.star0, s.star1);
+    std::swap(s.faces0, s.faces1);
+    std::swap(s.link_vertices0, s.link_vertices1);
+    std::swap(s.cached0, s.cached1);
+  } else if (!cached) {
+    vertex_star(mesh, v0, s.star0, &s.faces0, &s);
+    vertex_star(mesh, v1, s.star1, &s.faces1, &s);
+    build_link_vertices(mesh, v0, s.star0, s.faces0, s.link_vertices0);
+    build_link_vertices(mesh, v1, s.star1, s.faces1, s.link_vertices1);
+    if (s.cache_valid) {
+      s.cached0 = v0;
+      s.cached1 = v1;
+    }
+  }
   s.ring.clear();
   for (int t : s.star0)
     if (holds(mesh.tet(t), v1)) s.ring.push_back(t);
@@ -260,8 +274,6 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
     other = other_feature_neighbour(mesh, features, v0, v1, s.faces0);
     if (other < 0 || features.is_feature_edge(v1, other)) return Refusal::Topology;
   }
-  build_link_vertices(mesh, v0, s.star0, s.faces0, s.link_vertices0);
-  build_link_vertices(mesh, v1, s.star1, s.faces1, s.link_vertices1);
   // Length first (the cheapest test, and what stops most collapses of coarsening, coarsening.h).
   if (options.max_edge_factor > 0.0 && mesh.has_rho()) {
     // The survivor's rho after the collapse (as collapse_edge carries it), and its new or changed
@@ -369,10 +381,13 @@ Refusal plan_collapse(const TetMesh& mesh, const BoundaryFeatures& features, int
     }
   };
   const Point3 pa = mesh.point(a), pb = mesh.point(b);
+  s.cache_valid = true;  // the mesh does not change between the considerations
+  s.cached0 = s.cached1 = -1;
   consider(a, b, pb);
   consider(b, a, pa);
   if (options.allow_midpoint && features.kind(a) == VertexKind::Interior && features.kind(b) == VertexKind::Interior)
     consider(a, b, {0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])});
+  s.cache_valid = false;
   return found ? Refusal::Applied : first;
 }
 

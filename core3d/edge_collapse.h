@@ -105,6 +105,10 @@ struct CollapseScratch {
     int x, y;
   };
   std::vector<RingLink> ring_links;
+  // plan_collapse tries one edge up to three ways on an unchanged mesh: the stars and link vertices
+  // of the pair (cached0, cached1) stay valid while `cache_valid` (set and cleared there only).
+  bool cache_valid = false;
+  int cached0 = -1, cached1 = -1;
 };
 
 /// The tetrahedra holding vertex v (its star), found from its seed across the faces holding v; true
