@@ -68,7 +68,12 @@ BoundaryFeatures::BoundaryFeatures(const TetMesh& mesh, const FeatureOptions& op
       auto it = directed.find(directed_key(b, a));
       EVOMESH_ASSERT_MSG(it != directed.end(), "BoundaryFeatures: the boundary is not closed (run check_mesh)");
       const BoundaryFace& other = mesh.boundary_face(it->second);
-      const bool feature = bf.tag != other.tag || angle_deg(face_normal(mesh, bf), face_normal(mesh, other)) > options.feature_angle_deg;
+      // Within one tag whose exact shape is known (a plane, sphere or cylinder: smooth) the surface
+      // does not bend sharply, whatever its facets do: a cluster of badly shaped faces on a sphere
+      // must not pin its vertices as corners. The angle decides only for tags without a shape.
+      const bool smooth = bf.tag == other.tag && mesh.surface(bf.tag).kind != SurfaceKind::None;
+      const bool feature =
+          bf.tag != other.tag || (!smooth && angle_deg(face_normal(mesh, bf), face_normal(mesh, other)) > options.feature_angle_deg);
       if (!feature) continue;
       feature_edges_.insert(key(a, b));
       ++n_feature_[at(a)];

@@ -4,7 +4,9 @@
 //
 // Definitions (every boundary edge is shared by exactly two boundary faces on a valid mesh):
 //   feature edge     a boundary edge whose two faces have different tags, or whose outward normals
-//                    differ by more than feature_angle_deg (the surface bends sharply there);
+//                    differ by more than feature_angle_deg (the surface bends sharply there) on a
+//                    tag without an exact shape (TetMesh::surface: planes, spheres and cylinders
+//                    are smooth, so their facets' angles never make a feature);
 //   corner vertex    a boundary vertex with exactly 1 or at least 3 feature edges, or where at least
 //                    3 tags meet: it never moves and never goes;
 //   feature vertex   a boundary vertex with exactly 2 feature edges: it may move only along them;
