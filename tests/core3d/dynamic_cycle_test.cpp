@@ -137,3 +137,44 @@ TEST_CASE("movement alone fails early, the cycle does not", "[cycle3d]") {
   CHECK(mover.min_sigma() >= 0.1);
   CHECK(check_mesh(moved).ok());
 }
+
+TEST_CASE("Facets of a tag with an exact smooth shape make no feature edge and snapping puts points back on it", "[cycle3d]") {
+  TetMesh mesh = sphere_in_box(nullptr);
+  REQUIRE(mesh.surface(4).kind == SurfaceKind::Sphere);
+  // A sphere vertex pushed out radially by 0.05 (against a spacing of 0.12): its facets fold by more
+  // than 30 degrees.
+  int v = -1;
+  for (const BoundaryFace& f : mesh.boundary_faces())
+    if (f.tag == 4) {
+      v = f.v[0];
+      break;
+    }
+  REQUIRE(v >= 0);
+  const Point3 c = mesh.surface(4).point, p = mesh.point(v);
+  const Point3 out = {c[0] + (p[0] - c[0]) * 1.2, c[1] + (p[1] - c[1]) * 1.2, c[2] + (p[2] - c[2]) * 1.2};
+  TetMesh folded = mesh;
+  folded.set_point(v, out);
+  const BoundaryFeatures with_shape(folded);
+  CHECK(with_shape.kind(v) == VertexKind::Surface);  // the sphere is smooth: no corner, no feature
+  SurfaceShape none;
+  folded.set_surface(4, none);
+  const BoundaryFeatures without_shape(folded);
+  CHECK(without_shape.n_feature_edges(v) > 0);  // without the shape the fold is a feature
+  // The box's 12 edges stay feature edges either way (different tags meet there).
+  CHECK(with_shape.count(VertexKind::Corner) >= 8);
+
+  // Snapping: a sphere vertex moved inward by 0.00125, a sixth of the sagitta (the mesh stays valid), goes
+  // back onto the exact sphere; nothing else moves.
+  TetMesh inward = mesh;
+  const Point3 in = {c[0] + (p[0] - c[0]) * 0.995, c[1] + (p[1] - c[1]) * 0.995, c[2] + (p[2] - c[2]) * 0.995};
+  inward.set_point(v, in);
+  REQUIRE(check_mesh(inward).ok());
+  CHECK(snap_to_exact_surfaces(inward) == 1);
+  const Point3 q = inward.point(v);
+  const double r = std::sqrt((q[0] - c[0]) * (q[0] - c[0]) + (q[1] - c[1]) * (q[1] - c[1]) + (q[2] - c[2]) * (q[2] - c[2]));
+  CHECK(std::abs(r - 0.25) < 1e-12);
+  CHECK(check_mesh(inward).ok());
+  for (int u = 0; u < static_cast<int>(mesh.n_vertices()); ++u)
+    if (u != v) CHECK(inward.point(u) == mesh.point(u));
+  CHECK(snap_to_exact_surfaces(inward) == 0);  // nothing left off its shape
+}
