@@ -338,7 +338,8 @@ deformation, section 8) or too poor; swap; split the boundary; recompute rho; en
 The movement schemes (section 6): **jacobi**, Jacobi iterations on an edge-spring system (eqs 10-11);
 **laplace**, Laplace's equation for the displacement with a variable diffusivity (eq 5); **elastic**,
 linear elasticity (eqs 6-9). A monitor checks sigma_min of every element's deformation against 0.1
-and halves the move when it falls under.
+and cuts the step when it falls under (halving it, or following the secant of sigma_min; after a
+success the next step doubles).
 
 `evomesh demo disk-in-duct` moves the disk (diameter 0.5) one diameter per cycle, 7 cycles."""),
     ("code", SETUP + "\nW = em.workdir('04')"),
@@ -672,8 +673,9 @@ plt.tight_layout()"""),
 
 `evomesh demo sphere-in-box --size 0.3`: the sphere starts at x = 0.75 and moves 0.5 along x per cycle,
 5 cycles, to x = 3.25. Each cycle moves the mesh (Jacobi iterations on the edge springs, eqs 10-11,
-with the monitor halving the step when an element's sigma_min falls under 0.1, section 8; a move that
-needs several halvings is finished in further *rounds* of the same cycle), then coarsens (eqs 1-4 on
+with the monitor cutting the step when an element's sigma_min falls under 0.1, section 8; a round
+stops once the smallest sigma_min is below 0.15 and the rest of the move is finished in further
+*rounds* of the same cycle), then coarsens (eqs 1-4 on
 dual volumes), swaps away slivers, splits the boundary (Hermite midpoints, eqs 12-13), recomputes rho
 and enriches by CPI. A frame is written after every stage: `sphere-in-box.pvd` lists them with their
 time, cycle - 1 + (stage + 1) / 6."""),
@@ -712,7 +714,7 @@ plt.tight_layout()"""),
 
 The tetrahedra cut by the mid-plane z = 0.5 (which passes through the sphere's centre), coloured by
 their minimum dihedral angle, in the initial grid, after the first move (only part of the
-cycle's 0.5: the monitor halved the step until every sigma_min stayed above 0.1, and the rest of the
+cycle's 0.5: the monitor cut the step until every sigma_min stayed above 0.1, and the rest of the
 move is done in the cycle's later rounds; the connectivity is unchanged, only the points moved), at the
 end of the first cycle (coarsened to the wanted size, the sphere at 1.25) and at the end of the last. The circle is the sphere's section, centred where its surface vertices are."""),
     ("code", """\
@@ -781,12 +783,10 @@ for s, r in reports.items():
           f"{r['final']['min_dihedral_deg']:7.1f}-{r['final']['max_dihedral_deg']:6.1f} "
           f"{r['final']['elements']:10d} {move:7.2f} {adapt:8.2f} {r['adaptation_share']:17.0%}")"""),
     ("md", """\
-In 3D the adaptation dominates each cycle (about nine tenths of the time at this size), most of it in
-the coarsening; the movement solve is cheap. The Jacobi and Laplace moves run down to the monitor's
-limit (sigma_min 0.1, where the step is halved); elasticity deforms the elements less (sigma_min up to
-0.13), yet at this coarse size its final mesh is larger and has a lower minimum dihedral angle than the
-other two (see the table), and Laplace dips to about 6 degrees in one cycle: only the Jacobi run is
-held to the 3-degree bound below.
+In 3D the adaptation dominates each cycle (three quarters of the time or more at this size), most of
+it in the coarsening; the movement solve is cheap. The moves run down towards the monitor's limit
+(sigma_min 0.1; a round stops below 0.15). The table shows how the three schemes compare at this
+coarse size; only the Jacobi run is held to the 3-degree bound below.
 
 ## What must hold
 
