@@ -26,7 +26,8 @@ struct JacobiMotion::Impl {
 JacobiMotion::JacobiMotion(const TriMesh& mesh, const JacobiMotionOptions& options) : impl_(std::make_unique<Impl>()) {
   EVOMESH_ASSERT_MSG(options.relaxation > 0.0 && options.relaxation <= 1.0, "eq (11) needs 0 < eps <= 1");
   EVOMESH_ASSERT(options.tolerance >= 0.0 && options.max_sweeps >= 1);
-  EVOMESH_ASSERT_MSG(options.active_drop >= 0.0 && options.active_drop < 1.0, "the active-set drop is a fraction of the threshold");
+  EVOMESH_ASSERT_MSG(options.active_drop >= 0.0 && options.active_drop <= 1.0 / 3.0,
+                     "active_drop is at most a third of the stopping threshold (common/jacobi_sweeps.h)");
   Impl& s = *impl_;
   s.options = options;
   s.topology = build_motion_topology(mesh);
@@ -121,16 +122,12 @@ JacobiMotionReport JacobiMotion::solve(std::vector<Vec3>& displacement) {
     return report;
   }
   double* values = s.values.data();
-  for (int v : t.boundary_vertices) {
-    const Vec3& d = displacement[static_cast<std::size_t>(v)];
-    values[2 * v] = d[0];
-    values[2 * v + 1] = d[1];
-  }
-  for (int v : t.unknown2vertex) {
-    const Vec3& d = displacement[static_cast<std::size_t>(v)];
-    values[2 * v] = d[0];
-    values[2 * v + 1] = d[1];
-  }
+  for (const std::vector<int>* list : {&t.boundary_vertices, &t.unknown2vertex})
+    for (int v : *list) {
+      const Vec3& d = displacement[static_cast<std::size_t>(v)];
+      values[2 * v] = d[0];
+      values[2 * v + 1] = d[1];
+    }
   const JacobiRows rows = jacobi_rows(s.row_start, s.neighbour, s.weight, t.unknown2vertex, t.vertex2unknown);
   solve_jacobi_rows<2>(rows, t.boundary_vertices, s.options, scale, values, s.moving, s.workspace, report);
   for (int v : t.unknown2vertex)

@@ -15,10 +15,6 @@ namespace evomesh::core2d {
 MeshMover::MeshMover(TriMesh& mesh, const BoundaryMotion& motion, const MeshMotionOptions& options,
                      OperationObserver* observer)
     : mesh_(mesh), motion_(motion), resolved_(mesh, motion), options_(options), observer_(observer), control_(options) {
-  EVOMESH_ASSERT_MSG(options.sigma_min_limit > 0.0, "sigma_min_limit must be positive");
-  EVOMESH_ASSERT(options.max_halvings >= 0);
-  EVOMESH_ASSERT_MSG(options.budget_sigma == 0.0 || options.budget_sigma > options.sigma_min_limit,
-                     "budget_sigma is 0 or above sigma_min_limit");
   switch (options.scheme) {
     case MotionScheme::Jacobi:
       jacobi_ = std::make_unique<JacobiMotion>(mesh, options.jacobi);
@@ -186,7 +182,7 @@ StepStatus MeshMover::step() {
   control_.accepted();
   if (reached_ == 1.0) {
     done_ = true;
-  } else if (options_.budget_sigma > options_.sigma_min_limit && min_sigma_ < options_.budget_sigma) {
+  } else if (control_.over_budget(min_sigma_)) {
     done_ = failed_ = budget_spent_ = true;  // the deformation budget is spent: stop here
   } else if (jacobi_) {
     jacobi_->update_geometry(mesh_);

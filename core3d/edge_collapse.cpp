@@ -381,13 +381,17 @@ Refusal plan_collapse(const TetMesh& mesh, const BoundaryFeatures& features, int
     }
   };
   const Point3 pa = mesh.point(a), pb = mesh.point(b);
-  s.cache_valid = true;  // the mesh does not change between the considerations
+  // The mesh does not change between the considerations: they share the stars (cleared on every exit).
+  struct CacheScope {
+    CollapseScratch& s;
+    ~CacheScope() { s.cache_valid = false; }
+  } scope{s};
+  s.cache_valid = true;
   s.cached0 = s.cached1 = -1;
   consider(a, b, pb);
   consider(b, a, pa);
   if (options.allow_midpoint && features.kind(a) == VertexKind::Interior && features.kind(b) == VertexKind::Interior)
     consider(a, b, {0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])});
-  s.cache_valid = false;
   return found ? Refusal::Applied : first;
 }
 

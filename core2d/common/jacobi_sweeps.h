@@ -25,16 +25,15 @@
 //  instead of one ring further every sweep; beyond it every update stays below 3 drop, so the
 //  stopping test on the evaluated rings is sound for all when drop <= threshold / 3.
 //
-// Cost: the search (one pass over the edges) per solve, then per sweep one evaluation and one store
-//  per unknown of the band; the buffers live in JacobiWorkspace, sized once per stage (no allocation
-//  per sweep or per solve).
+// Cost: one full sweep, then (only when a second sweep is needed) the search and the renumbering, one
+//  pass over the edges each, then per sweep one evaluation and one store per unknown of the band; the
+//  buffers live in JacobiWorkspace, sized once per stage (no allocation per sweep or per solve).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <utility>
 #include <vector>
 
 #include "core2d/common/motion_common.h"

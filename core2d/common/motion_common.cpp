@@ -46,9 +46,15 @@ MeshMotionOptions cycle_motion_options() {
 
 SubstepControl::SubstepControl(const MeshMotionOptions& options)
     : limit_(options.sigma_min_limit),
+      budget_(options.budget_sigma),
       max_halvings_(options.max_halvings),
       adaptive_(options.adaptive_steps),
-      smallest_(std::ldexp(1.0, -options.max_halvings)) {}
+      smallest_(std::ldexp(1.0, -options.max_halvings)) {
+  EVOMESH_ASSERT_MSG(options.sigma_min_limit > 0.0, "sigma_min_limit must be positive");
+  EVOMESH_ASSERT(options.max_halvings >= 0);
+  EVOMESH_ASSERT_MSG(options.budget_sigma == 0.0 || options.budget_sigma > options.sigma_min_limit,
+                     "budget_sigma is 0 or above sigma_min_limit");
+}
 
 void SubstepControl::accepted() {
   n_halvings_ = 0;

@@ -45,9 +45,9 @@ struct JacobiMotionOptions {
                                     // displacement component (relative; a length when scaled)
   int max_sweeps = 500;             // sweep cap (>= 1): bounds the cost and the reach of the movement
   bool variable_diffusivity = true; // tau of eq (5) in sigma_0k; false: tau = 1
-  double active_drop = 1e-2;        // in [0, 1): an update below this times the stopping threshold is not
-                                    // applied and wakes no neighbour (common/jacobi_sweeps.h); 0 makes the
-                                    // active-set sweeps bit-identical to full sweeps of eq (11)
+  double active_drop = 1e-2;        // in [0, 1/3]: the band of swept rings stops where the updates stay
+                                    // below this times the stopping threshold (common/jacobi_sweeps.h); 0
+                                    // makes the banded sweeps bit-identical to full sweeps of eq (11)
 };
 
 struct JacobiMotionReport {
@@ -113,7 +113,8 @@ struct MeshMotionOptions {
 MeshMotionOptions cycle_motion_options();
 
 /// The sub-step control of the movement stage (the essay in core2d/mesh_motion.h): the fraction f of
-/// the remaining displacement the next attempt tries.
+/// the remaining displacement the next attempt tries, and the deformation budget. Asserts the
+/// options' limits (sigma_min_limit > 0, max_halvings >= 0, budget_sigma 0 or above the limit).
 ///  accepted:   f <- min(1, 2 f)                    (simplest control: f <- 1)
 ///  refused:    f <- f theta, theta = 1/2 after an inversion; after a Quality refusal the secant of
 ///              sigma_min along the step, aimed at the limit plus a quarter of the margin left:
@@ -131,9 +132,12 @@ public:
   /// A refused attempt; sigma_now is the smallest sigma_min of the accepted state, sigma_try the
   /// attempt's (0 when inverted). Returns false when the stage is exhausted (no attempt follows).
   bool refused(bool inverted, double sigma_now, double sigma_try);
+  /// True when budget_sigma is set and an accepted state's smallest sigma_min is below it.
+  bool over_budget(double sigma_now) const { return budget_ > 0.0 && sigma_now < budget_; }
 
 private:
   double limit_;
+  double budget_;
   int max_halvings_;
   bool adaptive_;
   double smallest_;

@@ -558,6 +558,41 @@ TEST_CASE("A translation of 7 diameters by movement alone exhausts the halvings 
   }
 }
 
+TEST_CASE("A deformation budget ends the stage at the first sub-step whose sigma_min falls below it", "[motion]") {
+  FloatingPointTrap trap;
+  const TriMesh start = disk_in_duct();
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::translation_by(3.5, 0.0));
+  MeshMotionOptions options;
+  options.budget_sigma = 0.5;
+  TriMesh mesh = start;
+  MoveRecorder recorder;
+  MeshMover mover(mesh, motion, options, &recorder);
+  double sigma_before = 1.0;
+  while (mover.step() != StepStatus::Done) {
+    require_ok(mesh);
+    if (!mover.done()) {
+      CHECK(mover.min_sigma() >= options.budget_sigma);  // the stage goes on only within the budget
+      sigma_before = mover.min_sigma();
+    }
+  }
+  CHECK(mover.failed());
+  CHECK(mover.budget_spent());
+  CHECK(mover.reached() > 0.0);
+  CHECK(mover.reached() < 1.0);
+  CHECK(mover.min_sigma() < options.budget_sigma);
+  CHECK(mover.min_sigma() >= options.sigma_min_limit);
+  CHECK(sigma_before >= options.budget_sigma);
+  CHECK(recorder.events.back().applied());  // it stopped on an accepted state, not on a refusal
+  CHECK(n_inverted(mesh) == 0);
+  // Without the budget the same stage goes on further.
+  TriMesh free_mesh = start;
+  MeshMover free_mover(free_mesh, motion, MeshMotionOptions{});
+  free_mover.run();
+  CHECK_FALSE(free_mover.budget_spent());
+  CHECK(free_mover.reached() > mover.reached());
+}
+
 TEST_CASE("Elasticity survives shears that invert the Laplace scheme's mesh", "[motion]") {
   FloatingPointTrap trap;
   SECTION("a unit square whose top slides by 1.5 relative to its bottom, the sides following y^3") {

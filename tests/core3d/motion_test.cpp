@@ -620,6 +620,26 @@ TEST_CASE("3D: step() and run() of the movement stage agree", "[core3d][motion]"
   }
 }
 
+TEST_CASE("3D: a deformation budget ends the stage on an accepted state below it", "[core3d][motion]") {
+  FloatingPointTrap trap;
+  const TetMesh start = box_with_hole(6, 2, 4);
+  const BoundaryMotion motion = hole_motion(TagMotion::translation_by(0.5, 0, 0));
+  MeshMotionOptions options;
+  options.budget_sigma = 0.6;
+  TetMesh mesh = start;
+  MoveRecorder recorder;
+  MeshMover mover(mesh, motion, options, &recorder);
+  while (mover.step() != StepStatus::Done) require_ok(mesh);
+  require_ok(mesh);
+  CHECK(mover.failed());
+  CHECK(mover.budget_spent());
+  CHECK(mover.reached() > 0.0);
+  CHECK(mover.min_sigma() < options.budget_sigma);
+  CHECK(mover.min_sigma() >= options.sigma_min_limit);
+  CHECK(recorder.events.back().applied());
+  CHECK(n_inverted(mesh) == 0);
+}
+
 TEST_CASE("3D: a body pushed through the wall exhausts the halvings and keeps the last good mesh", "[core3d][motion]") {
   FloatingPointTrap trap;
   const TetMesh start = box_with_hole(6, 2, 4);
