@@ -1,6 +1,6 @@
 #include "apps/args.h"
 
-#include "core2d/common/error.h"
+#include "common/error.h"
 
 #include <charconv>
 #include <cmath>

@@ -2,7 +2,7 @@
 #include "apps/commands.h"
 #include "apps/mesh_file.h"
 #include "apps/report.h"
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core2d/length_density.h"
 #include "core2d/mesh_info.h"
 #include "core2d/static_adaptation.h"

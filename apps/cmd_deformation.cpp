@@ -1,7 +1,7 @@
 #include "apps/commands.h"
 #include "apps/mesh_file.h"
-#include "core2d/common/deformation.h"
-#include "core2d/common/error.h"
+#include "common/deformation.h"
+#include "common/error.h"
 
 #include <algorithm>
 #include <cstdio>

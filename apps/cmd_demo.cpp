@@ -1,5 +1,5 @@
 #include "apps/commands.h"
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core2d/mesh_info.h"
 #include "core2d/rectangle_mesh.h"
 

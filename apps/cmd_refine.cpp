@@ -3,7 +3,7 @@
 #include "apps/mesh_file.h"
 #include "apps/report.h"
 #include "core2d/coarsening.h"
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core2d/delaunay_swaps.h"
 #include "core2d/enrichment.h"
 #include "core2d/length_density.h"

@@ -6,7 +6,7 @@
 #include "apps/commands.h"
 #include "apps/demo_output.h"
 #include "apps/report.h"
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core2d/delaunay_mesher.h"
 #include "core2d/mesh_info.h"
 #include "core2d/static_adaptation.h"

@@ -5,7 +5,7 @@
 #include "apps/demo_output.h"
 #include "apps/mesh_file.h"
 #include "apps/report.h"
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core2d/delaunay_mesher.h"
 #include "core2d/dynamic_cycle.h"
 #include "core2d/length_density.h"

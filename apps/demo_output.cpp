@@ -1,8 +1,8 @@
 #include "apps/demo_output.h"
 
 #include "apps/mesh_file.h"
-#include "core2d/common/error.h"
-#include "core2d/common/io_vtu.h"
+#include "common/error.h"
+#include "io/vtu.h"
 
 #include <cstdio>
 #include <filesystem>

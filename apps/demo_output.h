@@ -3,10 +3,10 @@
 #pragma once
 
 #include "apps/args.h"
-#include "core2d/common/cycle_stage.h"
-#include "core2d/common/json.h"
-#include "core2d/common/mesh_info.h"
-#include "core2d/common/motion_common.h"
+#include "common/cycle_stage.h"
+#include "io/json.h"
+#include "io/mesh_info.h"
+#include "common/motion_common.h"
 #include "core2d/tri_mesh.h"
 #include "core3d/tet_mesh.h"
 

@@ -5,7 +5,7 @@
 #include "apps/commands.h"
 #include "apps/demo_output.h"
 #include "apps/report.h"
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core3d/dynamic_cycle.h"
 #include "core3d/mesh_info.h"
 #include "core3d/tet_mesher.h"

@@ -1,7 +1,7 @@
 // evomesh: the command line. Parses the subcommand, runs it, and is the one place where errors
 // become messages and exit statuses (0 ok, 1 bad input, 2 bad usage, 3 incomplete, 4 internal error).
 #include "apps/commands.h"
-#include "core2d/common/error.h"
+#include "common/error.h"
 
 #include <iostream>
 

@@ -1,6 +1,6 @@
 #include "apps/mesh_file.h"
 
-#include "core2d/common/element_quality.h"
+#include "common/element_quality.h"
 #include "core2d/mesh_info.h"
 #include "core3d/mesh_info.h"
 

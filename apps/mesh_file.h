@@ -2,8 +2,8 @@
 // MeshData, and the core of its dimension builds the mesh (and so validates it).
 #pragma once
 
-#include "core2d/common/mesh_info.h"
-#include "core2d/common/mesh_io.h"
+#include "io/mesh_info.h"
+#include "io/mesh_io.h"
 #include "core2d/tri_mesh.h"
 #include "core3d/tet_mesh.h"
 

@@ -1,6 +1,6 @@
 #include "apps/report.h"
 
-#include "core2d/common/io_support.h"
+#include "io/format_support.h"
 
 namespace evomesh::app {
 

@@ -1,10 +1,10 @@
 // The JSON report every command writes with --report FILE:
 //   {"ok": true, "initial": INFO, "final": INFO, "counts": {...}, "stage_seconds": {...}}
-// INFO being the keys of `evomesh info --json` (core2d/common/mesh_info.h).
+// INFO being the keys of `evomesh info --json` (io/mesh_info.h).
 #pragma once
 
-#include "core2d/common/json.h"
-#include "core2d/common/mesh_info.h"
+#include "io/json.h"
+#include "io/mesh_info.h"
 
 #include <chrono>
 #include <string>

@@ -1,6 +1,6 @@
 #include "core2d/boundary_motion.h"
 
-#include "core2d/common/error.h"
+#include "common/error.h"
 
 #include <cmath>
 #include <utility>

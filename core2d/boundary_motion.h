@@ -43,7 +43,7 @@
 // Callback has no known exact image: it becomes a Polyline (Hermite reconstruction from then on).
 #pragma once
 
-#include "core2d/common/motion_common.h"
+#include "common/motion_common.h"
 #include "core2d/tri_mesh.h"
 
 #include <cstdint>
@@ -59,7 +59,7 @@ namespace evomesh::core2d {
 /// once per boundary vertex each time the boundary displacement is computed.
 using DisplacementCallback = std::function<Vec3(const Vec3& position, std::int64_t vertex_id)>;
 
-using evomesh::TagMotionKind;  // (core2d/common/motion_common.h)
+using evomesh::TagMotionKind;  // (common/motion_common.h)
 using evomesh::to_string;
 
 /// How the vertices of one tag move (see the header essay).

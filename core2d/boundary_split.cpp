@@ -1,6 +1,6 @@
 #include "core2d/boundary_split.h"
 
-#include "core2d/common/error.h"
+#include "common/error.h"
 
 namespace evomesh::core2d {
 

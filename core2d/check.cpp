@@ -1,6 +1,6 @@
 #include "core2d/check.h"
 
-#include "core2d/common/predicates.h"
+#include "common/predicates.h"
 
 #include <algorithm>
 #include <cmath>
@@ -93,12 +93,6 @@ void check_vertex(const TriMesh& m, VertexHandle v, Reporter& out) {
 }
 
 }  // namespace
-
-std::string CheckReport::to_string() const {
-  std::string s;
-  for (const std::string& p : problems) s += p + "\n";
-  return s;
-}
 
 CheckReport check_mesh(const TriMesh& m) {
   CheckReport report;

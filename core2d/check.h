@@ -16,6 +16,7 @@
 // wrong, and the report is empty for a valid mesh.
 #pragma once
 
+#include "common/check_report.h"
 #include "core2d/tri_mesh.h"
 
 #include <string>
@@ -23,12 +24,7 @@
 
 namespace evomesh::core2d {
 
-struct CheckReport {
-  std::vector<std::string> problems;
-  bool ok() const { return problems.empty(); }
-  /// All problems on one line each, for test failure messages.
-  std::string to_string() const;
-};
+using evomesh::CheckReport;
 
 /// Full check of the whole mesh (items 1-5 above).
 CheckReport check_mesh(const TriMesh& mesh);

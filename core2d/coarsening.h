@@ -16,7 +16,7 @@
 // one attempt (one marked triangle: a collapse applied, or refused with the shortest edge's reason).
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core2d/edge_collapse.h"
 #include "core2d/tri_mesh.h"
 

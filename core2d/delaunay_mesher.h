@@ -17,7 +17,7 @@
 //      the result is constrained Delaunay.
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core2d/enrichment.h"
 #include "core2d/planar_domain.h"
 #include "core2d/tri_mesh.h"

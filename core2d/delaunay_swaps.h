@@ -9,7 +9,7 @@
 // Delaunay to begin with, such as after a movement or collapse stage).
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core2d/tri_mesh.h"
 
 #include <vector>

@@ -1,7 +1,7 @@
 #include "core2d/dynamic_cycle.h"
 
 #include "core2d/boundary_split.h"
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core2d/length_density.h"
 
 #include <algorithm>

@@ -28,8 +28,8 @@
 #pragma once
 
 #include "core2d/coarsening.h"
-#include "core2d/common/cycle_stage.h"
-#include "core2d/common/operation_log.h"
+#include "common/cycle_stage.h"
+#include "common/operation_log.h"
 #include "core2d/delaunay_swaps.h"
 #include "core2d/enrichment.h"
 #include "core2d/mesh_motion.h"
@@ -44,7 +44,7 @@
 
 namespace evomesh::core2d {
 
-using evomesh::CycleRecord;  // (core2d/common/cycle_stage.h)
+using evomesh::CycleRecord;  // (common/cycle_stage.h)
 using evomesh::CycleStage;
 using evomesh::kCycleStages;
 using evomesh::to_string;

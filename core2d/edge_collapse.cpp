@@ -1,7 +1,7 @@
 #include "core2d/edge_collapse.h"
 
-#include "core2d/common/error.h"
-#include "core2d/common/predicates.h"
+#include "common/error.h"
+#include "common/predicates.h"
 
 #include <algorithm>
 #include <cmath>

@@ -27,7 +27,7 @@
 // collapse); boundary edges keep their tags and curves (re-attached after OpenMesh merges edges).
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core2d/tri_mesh.h"
 
 namespace evomesh::core2d {

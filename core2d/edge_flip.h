@@ -20,7 +20,7 @@
 // boundary edges as constraints, from any triangulation (paper ref [1]).
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core2d/tri_mesh.h"
 
 namespace evomesh::core2d {

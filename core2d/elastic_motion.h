@@ -37,7 +37,7 @@
 
 namespace evomesh::core2d {
 
-using evomesh::ElasticMotionOptions;  // (core2d/common/motion_common.h)
+using evomesh::ElasticMotionOptions;  // (common/motion_common.h)
 using evomesh::lame_ratio;            // eq (9): lambda / mu for Poisson's ratio nu
 
 /// The elastic scheme for one movement stage (same protocol as LaplaceMotion).

@@ -1,6 +1,6 @@
 #include "core2d/enrichment.h"
 
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core2d/boundary_split.h"
 #include "core2d/point_location.h"
 

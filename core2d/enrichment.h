@@ -48,7 +48,7 @@
 // split, applied or refused) and reports it to the observer; run() loops over step().
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core2d/delaunay_swaps.h"
 #include "core2d/spatial_sort.h"
 #include "core2d/tri_mesh.h"

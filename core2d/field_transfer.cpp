@@ -1,6 +1,6 @@
 #include "core2d/field_transfer.h"
 
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core2d/point_location.h"
 
 #include <algorithm>

@@ -65,7 +65,7 @@
 
 namespace evomesh::core2d {
 
-using evomesh::JacobiMotionOptions;  // (core2d/common/motion_common.h)
+using evomesh::JacobiMotionOptions;  // (common/motion_common.h)
 using evomesh::JacobiMotionReport;
 
 /// The Jacobi scheme for one movement stage: built on the connectivity, `update_geometry` after the

@@ -42,11 +42,11 @@
 //  grows like n^1.5: W5 (5.8e5 unknowns, one solve from scratch) 13.6 s with LDLT, 4.8 s with it
 //  (setup 3.2 s, solve of both components 1.4 s). CG with incomplete Cholesky or the diagonal is
 //  there too (10 s per solve at tolerance 1e-10 on 4.9e5 unknowns). Details in
-//  core2d/common/sparse_motion_solver.cpp (the solver is shared with core3d).
+//  common/sparse_motion_solver.cpp (the solver is shared with core3d).
 #pragma once
 
-#include "core2d/common/motion_common.h"
-#include "core2d/common/sparse_motion_solver.h"
+#include "common/motion_common.h"
+#include "common/sparse_motion_solver.h"
 #include "core2d/tri_mesh.h"
 
 #include <cstddef>
@@ -95,7 +95,7 @@ void element_diffusivity(const MotionTopology& topology, const Vec3* points, std
 /// eq (5) for every face of the mesh, indexed by face idx (0 for deleted faces).
 std::vector<double> element_diffusivity(const TriMesh& mesh);
 
-// The dimension-free pieces (core2d/common/motion_common.h, sparse_motion_solver.h), named here as
+// The dimension-free pieces (common/motion_common.h, sparse_motion_solver.h), named here as
 // they were before core3d shared them.
 using evomesh::LinearMotionReport;
 using evomesh::MotionLinearSolver;
@@ -104,7 +104,7 @@ using evomesh::to_string;
 
 // --- the Laplace scheme --------------------------------------------------------------------------
 
-using evomesh::LaplaceMotionOptions;  // (core2d/common/motion_common.h)
+using evomesh::LaplaceMotionOptions;  // (common/motion_common.h)
 
 /// The Laplace scheme for one movement stage (see the header essay for the protocol).
 class LaplaceMotion {

@@ -1,7 +1,7 @@
 #include "core2d/mesh_info.h"
 
 #include "core2d/check.h"
-#include "core2d/common/element_quality.h"
+#include "common/element_quality.h"
 
 #include <algorithm>
 #include <limits>

@@ -1,8 +1,8 @@
 // The 2D MeshInfo: counts, tags, triangle angles, shape and validity of a TriMesh (see
-// core2d/common/mesh_info.h for the keys).
+// io/mesh_info.h for the keys).
 #pragma once
 
-#include "core2d/common/mesh_info.h"
+#include "io/mesh_info.h"
 #include "core2d/tri_mesh.h"
 
 namespace evomesh::core2d {

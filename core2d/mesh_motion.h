@@ -22,7 +22,7 @@
 //                every element checked against the stage start
 //                (on candidate points: the mesh is written only when they pass)
 //      refused:  the mesh is untouched (Refusal Inversion/Quality), f shrinks (SubstepControl in
-//                core2d/common/motion_common.h): f / 2 after an inversion; after a Quality refusal
+//                common/motion_common.h): f / 2 after an inversion; after a Quality refusal
 //                the secant of sigma_min along the step aimed at the limit plus a quarter of the
 //                margin left, clamped to [f / 16, f / 2]; never below 2^-max_halvings
 //                when the refused f was already that smallest fraction: the driver stops,
@@ -66,7 +66,7 @@
 #pragma once
 
 #include "core2d/boundary_motion.h"
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core2d/elastic_motion.h"
 #include "core2d/jacobi_motion.h"
 #include "core2d/laplace_motion.h"
@@ -79,7 +79,7 @@
 
 namespace evomesh::core2d {
 
-using evomesh::MeshMotionOptions;  // (core2d/common/motion_common.h)
+using evomesh::MeshMotionOptions;  // (common/motion_common.h)
 using evomesh::cycle_motion_options;
 using evomesh::MotionScheme;
 

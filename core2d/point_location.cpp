@@ -1,7 +1,7 @@
 #include "core2d/point_location.h"
 
-#include "core2d/common/error.h"
-#include "core2d/common/predicates.h"
+#include "common/error.h"
+#include "common/predicates.h"
 
 namespace evomesh::core2d {
 

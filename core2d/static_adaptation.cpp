@@ -1,6 +1,6 @@
 #include "core2d/static_adaptation.h"
 
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core2d/delaunay_swaps.h"
 
 #include <algorithm>

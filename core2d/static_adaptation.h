@@ -1,7 +1,7 @@
 // Static adaptation (paper section 4): the length density rho is modified by an error estimator E,
 // then the mesh is coarsened and enriched to the new rho.
 //
-// Eqs (1)-(4) and the weighted statistics are dimension-free (core2d/common/adaptation.h, shared with
+// Eqs (1)-(4) and the weighted statistics are dimension-free (common/adaptation.h, shared with
 // core3d/static_adaptation.h); here E_bar and sigma are weighted by the vertices' dual areas (a third
 // of the area of each incident triangle: the barycentric dual, so the statistics are those of the
 // field over the domain, not of the vertex count, which adaptation itself changes). The formulas are
@@ -10,8 +10,8 @@
 #pragma once
 
 #include "core2d/coarsening.h"
-#include "core2d/common/adaptation.h"
-#include "core2d/common/operation_log.h"
+#include "common/adaptation.h"
+#include "common/operation_log.h"
 #include "core2d/enrichment.h"
 #include "core2d/tri_mesh.h"
 

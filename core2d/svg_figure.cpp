@@ -1,8 +1,8 @@
 #include "core2d/svg_figure.h"
 
-#include "core2d/common/element_quality.h"
-#include "core2d/common/error.h"
-#include "core2d/common/io_support.h"
+#include "common/element_quality.h"
+#include "common/error.h"
+#include "io/format_support.h"
 
 #include <algorithm>
 #include <cmath>

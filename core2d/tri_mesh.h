@@ -23,8 +23,8 @@
 #pragma once
 
 #include "core2d/boundary_curve.h"
-#include "core2d/common/field_set.h"
-#include "core2d/common/mesh_data.h"
+#include "common/field_set.h"
+#include "io/mesh_data.h"
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 

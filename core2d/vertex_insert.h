@@ -36,7 +36,7 @@
 // face handles across insertions must check what they hold (the enricher compares vertices).
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core2d/tri_mesh.h"
 
 #include <cstdint>

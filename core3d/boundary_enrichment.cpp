@@ -1,8 +1,8 @@
 #include "core3d/boundary_enrichment.h"
 
-#include "core2d/common/element_quality.h"
-#include "core2d/common/error.h"
-#include "core2d/common/predicates.h"
+#include "common/element_quality.h"
+#include "common/error.h"
+#include "common/predicates.h"
 #include "core3d/boundary_surface.h"
 #include "core3d/edge_collapse.h"
 #include "core3d/edge_split.h"

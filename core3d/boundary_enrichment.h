@@ -67,7 +67,7 @@
 // recomputed on the boundary and spread by the Laplace solve, and the volume is enriched.
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core3d/tet_mesh.h"
 
 #include <array>

@@ -14,7 +14,7 @@
 //                d                     d
 //
 // Conventions: the swap is named, like the edge operators (core3d/edge_swap.h), by a tetrahedron t
-// and its local edge k (corners tet_edge_vertices[k] of core2d/common/element_quality.h); a = t's
+// and its local edge k (corners tet_edge_vertices[k] of common/element_quality.h); a = t's
 // corner tet_edge_vertices[k][0], b the other end. The new tetrahedra are t1 = the tetrahedron
 // holding c with b replaced by d, and t1 with a replaced by d; they keep t1's orientation exactly
 // when both are Positive by the exact orient3d, i.e. when the quadrilateral is strictly convex (c and
@@ -24,7 +24,7 @@
 // field rule applies; the domain's surface shape per tag (TetMesh::surface) is unaffected.
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core3d/tet_mesh.h"
 
 #include <array>

@@ -53,7 +53,7 @@
 // known exact image: it becomes None (Hermite reconstruction from then on, paper section 7).
 #pragma once
 
-#include "core2d/common/motion_common.h"
+#include "common/motion_common.h"
 #include "core3d/tet_mesh.h"
 
 #include <array>
@@ -65,7 +65,7 @@
 
 namespace evomesh::core3d {
 
-using evomesh::TagMotionKind;  // (core2d/common/motion_common.h)
+using evomesh::TagMotionKind;  // (common/motion_common.h)
 using evomesh::to_string;
 
 /// A user displacement: the full (s = 1) displacement of the vertex with stable id `vertex_id` whose

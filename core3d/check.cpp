@@ -1,6 +1,6 @@
 #include "core3d/check.h"
 
-#include "core2d/common/predicates.h"
+#include "common/predicates.h"
 
 #include <algorithm>
 #include <cmath>

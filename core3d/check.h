@@ -15,12 +15,14 @@
 // `check_mesh` checks all; `check_local` items 1-2 on the tetrahedra an operation touched.
 #pragma once
 
-#include "core2d/check.h"  // CheckReport
+#include "common/check_report.h"
 #include "core3d/tet_mesh.h"
+
+#include <vector>
 
 namespace evomesh::core3d {
 
-using core2d::CheckReport;
+using evomesh::CheckReport;
 
 CheckReport check_mesh(const TetMesh& mesh);
 CheckReport check_local(const TetMesh& mesh, const std::vector<int>& tets);

@@ -1,7 +1,7 @@
 #include "core3d/coarsening.h"
 
-#include "core2d/common/element_quality.h"
-#include "core2d/common/error.h"
+#include "common/element_quality.h"
+#include "common/error.h"
 #include "core3d/edge_split.h"
 
 #include <algorithm>

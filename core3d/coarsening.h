@@ -27,7 +27,7 @@
 // Removed vertices and tetrahedra stay as deleted slots until TetMesh::compact().
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core3d/edge_collapse.h"
 #include "core3d/features.h"
 #include "core3d/sliver_removal.h"

@@ -1,7 +1,7 @@
 // The dynamic adaptation cycle in 3D (paper sections 5-8): move, coarsen, swap, boundary, rho,
 // enrich, repeated for any homotopic deformation of the domain; the counterpart of
 // core2d/dynamic_cycle.h, with the same stages, names, record and report schema
-// (core2d/common/cycle_stage.h). Every intermediate state is a valid mesh: each is obtained from the
+// (common/cycle_stage.h). Every intermediate state is a valid mesh: each is obtained from the
 // previous one by a movement sub-step, an edge collapse, a swap, a split or a point insertion.
 //
 // The stages of one cycle:
@@ -29,8 +29,8 @@
 // when one is finished; the rho stage is one attempt. A listener hears the end of every stage.
 #pragma once
 
-#include "core2d/common/cycle_stage.h"
-#include "core2d/common/operation_log.h"
+#include "common/cycle_stage.h"
+#include "common/operation_log.h"
 #include "core3d/boundary_enrichment.h"
 #include "core3d/coarsening.h"
 #include "core3d/enrichment.h"

@@ -51,7 +51,7 @@
 // allocates nothing once warm (without one, each call allocates its own).
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core3d/features.h"
 #include "core3d/tet_mesh.h"
 

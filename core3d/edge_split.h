@@ -25,7 +25,7 @@
 // gets 0. Both halves take the region of the old tetrahedron.
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core3d/tet_mesh.h"
 
 #include <vector>

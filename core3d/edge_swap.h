@@ -10,7 +10,7 @@
 //              b                              b
 //
 // Conventions: an edge is named by a tetrahedron t and its local edge k, with the corners
-// tet_edge_vertices[k] of core2d/common/element_quality.h ({0,1} {0,2} {0,3} {1,2} {1,3} {2,3}).
+// tet_edge_vertices[k] of common/element_quality.h ({0,1} {0,2} {0,3} {1,2} {1,3} {2,3}).
 // Its ring (edge_ring) lists the tetrahedra around it and the ring vertices r_i in the order of a walk
 // across faces, so that tetrahedron i of the ring holds a, b, r_i and r_{i+1} and (a, b, r_i, r_{i+1})
 // is positive (a = corner tet_edge_vertices[k][0] of t, b the other end). The 3-2 swap is valid
@@ -30,7 +30,7 @@
 // boundary counterpart, two flat boundary faces, is the 2-2 swap of core3d/boundary_face_swap.h).
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core3d/tet_mesh.h"
 
 #include <array>

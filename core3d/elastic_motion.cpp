@@ -1,6 +1,6 @@
 #include "core3d/elastic_motion.h"
 
-#include "core2d/common/error.h"
+#include "common/error.h"
 
 #include <algorithm>
 #include <string>

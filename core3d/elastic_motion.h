@@ -26,7 +26,7 @@
 //  every re-attempt of the movement stage.
 #pragma once
 
-#include "core2d/common/motion_common.h"
+#include "common/motion_common.h"
 #include "core3d/laplace_motion.h"
 #include "core3d/tet_mesh.h"
 
@@ -35,7 +35,7 @@
 
 namespace evomesh::core3d {
 
-using evomesh::ElasticMotionOptions;  // (core2d/common/motion_common.h)
+using evomesh::ElasticMotionOptions;  // (common/motion_common.h)
 using evomesh::lame_ratio;            // eq (9): lambda / mu for Poisson's ratio nu
 
 /// The elastic scheme for one movement stage (same protocol as LaplaceMotion).

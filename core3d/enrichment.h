@@ -39,7 +39,7 @@
 // loops over step(): enrichment, then sliver removal.
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core3d/boundary_enrichment.h"
 #include "core3d/sliver_removal.h"
 #include "core3d/length_density.h"

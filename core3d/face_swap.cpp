@@ -1,7 +1,7 @@
 #include "core3d/face_swap.h"
 
-#include "core2d/common/error.h"
-#include "core2d/common/predicates.h"
+#include "common/error.h"
+#include "common/predicates.h"
 
 namespace evomesh::core3d {
 

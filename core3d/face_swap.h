@@ -19,7 +19,7 @@
 // three tile it). The reverse is the 3-2 edge swap (core3d/edge_swap.h).
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core3d/tet_mesh.h"
 
 #include <array>

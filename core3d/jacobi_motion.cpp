@@ -1,7 +1,7 @@
 #include "core3d/jacobi_motion.h"
 
-#include "core2d/common/error.h"
-#include "core2d/common/jacobi_sweeps.h"
+#include "common/error.h"
+#include "common/jacobi_sweeps.h"
 
 #include <algorithm>
 #include <cmath>

@@ -28,10 +28,10 @@
 //
 // Performance: the edge graph in compressed rows built once per stage, the weights once per geometry,
 //  each solve sweeping only the band of rings around the moving boundary that changes, renumbered
-//  by ring (core2d/common/jacobi_sweeps.h, shared with 2D; no allocation per sweep or per solve).
+//  by ring (common/jacobi_sweeps.h, shared with 2D; no allocation per sweep or per solve).
 #pragma once
 
-#include "core2d/common/motion_common.h"
+#include "common/motion_common.h"
 #include "core3d/laplace_motion.h"
 #include "core3d/tet_mesh.h"
 
@@ -40,7 +40,7 @@
 
 namespace evomesh::core3d {
 
-using evomesh::JacobiMotionOptions;  // (core2d/common/motion_common.h)
+using evomesh::JacobiMotionOptions;  // (common/motion_common.h)
 using evomesh::JacobiMotionReport;
 
 /// The Jacobi scheme for one movement stage: built on the connectivity, `update_geometry` after the

@@ -35,7 +35,7 @@
 //    while the mesh moves), `update_geometry` recomputes the coefficients on the current points
 //    (after every accepted sub-step), and `solve` may be called many times on one geometry (the
 //    preconditioner or factorisation is kept; CG starts from the previous displacement).
-//  - The linear solver is the one 2D uses (core2d/common/sparse_motion_solver.h), but Auto means CG
+//  - The linear solver is the one 2D uses (common/sparse_motion_solver.h), but Auto means CG
 //    with incomplete Cholesky, warm-started, to the relative residual `tolerance` (1e-10): in 3D the
 //    Cholesky factor fills in far more than in 2D. Measured on Kuhn boxes (Release, 2 shared cores):
 //        n^3 cells, tets / vertices    Laplace (setup + first solve)         elasticity
@@ -48,8 +48,8 @@
 //    0.69 s (20^3, 32^3).
 #pragma once
 
-#include "core2d/common/motion_common.h"
-#include "core2d/common/sparse_motion_solver.h"
+#include "common/motion_common.h"
+#include "common/sparse_motion_solver.h"
 #include "core3d/tet_mesh.h"
 
 #include <cstddef>
@@ -58,7 +58,7 @@
 
 namespace evomesh::core3d {
 
-using evomesh::LaplaceMotionOptions;  // (core2d/common/motion_common.h)
+using evomesh::LaplaceMotionOptions;  // (common/motion_common.h)
 using evomesh::LinearMotionReport;
 using evomesh::MotionLinearSolver;
 using evomesh::SparseMotionSolver;

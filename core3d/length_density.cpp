@@ -1,6 +1,6 @@
 #include "core3d/length_density.h"
 
-#include "core2d/common/error.h"
+#include "common/error.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,7 +17,7 @@ namespace {
 
 constexpr int kNotUnknown = -1;
 
-using core2d::LaplaceSystem;
+using evomesh::LaplaceSystem;
 
 // Vertex index -> 1 for a vertex of a live tetrahedron.
 std::vector<std::uint8_t> live_vertices(const TetMesh& mesh) {
@@ -190,7 +190,7 @@ LaplaceReport solve_interior(TetMesh& mesh, const std::vector<std::uint8_t>& on_
     const double r = mesh.rho(unknown2vertex[c]);
     x[c] = warm && std::isfinite(r) ? std::clamp(r, low, high) : sum / static_cast<double>(n_boundary);
   }
-  const LaplaceReport report = core2d::solve_laplace_system(system, x, low, high, options, 3);
+  const LaplaceReport report = solve_laplace_system(system, x, low, high, options, 3);
   for (std::size_t c = 0; c < system.n; ++c) mesh.set_rho(unknown2vertex[c], x[c]);
   return report;
 }

@@ -15,7 +15,7 @@
 //    here (no equation holds it); every other vertex is.
 #pragma once
 
-#include "core2d/length_density.h"
+#include "common/length_density.h"
 #include "core3d/tet_mesh.h"
 
 #include <functional>
@@ -23,10 +23,10 @@
 
 namespace evomesh::core3d {
 
-using core2d::DensitySource;
-using core2d::LaplaceOptions;
-using core2d::LaplaceReport;
-using core2d::LaplaceSolver;
+using evomesh::DensitySource;
+using evomesh::LaplaceOptions;
+using evomesh::LaplaceReport;
+using evomesh::LaplaceSolver;
 
 /// Everything that selects and parameterizes a density source, for compute_density().
 struct LengthDensityOptions {

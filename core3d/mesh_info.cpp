@@ -1,6 +1,6 @@
 #include "core3d/mesh_info.h"
 
-#include "core2d/common/element_quality.h"
+#include "common/element_quality.h"
 #include "core3d/check.h"
 
 #include <algorithm>

@@ -1,8 +1,8 @@
 // The 3D MeshInfo: counts, tags, dihedral angles, shape and validity of a TetMesh (see
-// core2d/common/mesh_info.h for the keys).
+// io/mesh_info.h for the keys).
 #pragma once
 
-#include "core2d/common/mesh_info.h"
+#include "io/mesh_info.h"
 #include "core3d/tet_mesh.h"
 
 namespace evomesh::core3d {

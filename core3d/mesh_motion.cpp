@@ -1,8 +1,8 @@
 #include "core3d/mesh_motion.h"
 
-#include "core2d/common/deformation.h"
-#include "core2d/common/error.h"
-#include "core2d/common/predicates.h"
+#include "common/deformation.h"
+#include "common/error.h"
+#include "common/predicates.h"
 
 #include <Eigen/Core>
 

@@ -5,7 +5,7 @@
 //
 // The deformation monitor (section 8)
 //  Every tetrahedron is compared with ITSELF AT THE START OF THE STAGE through its deformation matrix
-//  A = T~ T^{-1} (eqs 14-18, core2d/common/deformation.h), T = (x1 - x0, x2 - x0, x3 - x0) the edge
+//  A = T~ T^{-1} (eqs 14-18, common/deformation.h), T = (x1 - x0, x2 - x0, x3 - x0) the edge
 //  matrix of eq (14) at the stage start (n = 0) and T~ the same of the moved tetrahedron: the three
 //  singular values of A are its principal stretches. A sub-step is refused when some tetrahedron is
 //  inverted or flat (exact orient3d of the moved corners not Positive) or when some sigma_min(A)
@@ -23,7 +23,7 @@
 //                every tetrahedron checked against the stage start, on candidate points (the mesh is
 //                written only when they pass)
 //      refused:  the mesh is untouched (Refusal Inversion/Quality), f shrinks (SubstepControl in
-//                core2d/common/motion_common.h): f / 2 after an inversion; after a Quality refusal
+//                common/motion_common.h): f / 2 after an inversion; after a Quality refusal
 //                the secant of sigma_min along the step aimed at the limit plus a quarter of the
 //                margin left, clamped to [f / 16, f / 2]; never below 2^-max_halvings
 //                when the refused f was already that smallest fraction: the driver stops,
@@ -61,8 +61,8 @@
 //  - User fields keep their values (movement creates and removes nothing).
 #pragma once
 
-#include "core2d/common/motion_common.h"
-#include "core2d/common/operation_log.h"
+#include "common/motion_common.h"
+#include "common/operation_log.h"
 #include "core3d/boundary_motion.h"
 #include "core3d/elastic_motion.h"
 #include "core3d/jacobi_motion.h"
@@ -77,7 +77,7 @@
 
 namespace evomesh::core3d {
 
-using evomesh::MeshMotionOptions;  // (core2d/common/motion_common.h)
+using evomesh::MeshMotionOptions;  // (common/motion_common.h)
 using evomesh::cycle_motion_options;
 using evomesh::MotionScheme;
 

@@ -48,7 +48,7 @@
 // Smooth), or, when none applies, the refusal of the last one tried. run() loops.
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core3d/edge_swap.h"
 #include "core3d/tet_mesh.h"
 #include "core3d/vertex_insert.h"

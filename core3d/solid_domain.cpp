@@ -1,6 +1,6 @@
 #include "core3d/solid_domain.h"
 
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core3d/boundary_surface.h"
 
 #include <algorithm>

@@ -1,7 +1,7 @@
 #include "core3d/static_adaptation.h"
 
-#include "core2d/common/element_quality.h"
-#include "core2d/common/error.h"
+#include "common/element_quality.h"
+#include "common/error.h"
 #include "core3d/sliver_removal.h"
 
 namespace evomesh::core3d {

@@ -1,6 +1,6 @@
 // Static adaptation of a tetrahedral mesh (paper section 4), the 3D counterpart of
 // core2d/static_adaptation.h: the length density rho is modified by an error estimator E (eqs 1-4,
-// core2d/common/adaptation.h, shared with 2D), then the mesh is coarsened (core3d/coarsening.h) and
+// common/adaptation.h, shared with 2D), then the mesh is coarsened (core3d/coarsening.h) and
 // enriched (core3d/enrichment.h) to the new rho.
 //
 // E_bar and sigma are weighted by the vertices' dual volumes: a quarter of the volume of each incident
@@ -10,8 +10,8 @@
 // hidden interpolated field "evomesh:base_rho" during the call.
 #pragma once
 
-#include "core2d/common/adaptation.h"
-#include "core2d/common/operation_log.h"
+#include "common/adaptation.h"
+#include "common/operation_log.h"
 #include "core3d/coarsening.h"
 #include "core3d/enrichment.h"
 #include "core3d/tet_mesh.h"
@@ -31,7 +31,7 @@ using evomesh::adapted_density;
 ErrorStatistics error_statistics(const TetMesh& mesh, const std::vector<double>& error);
 
 struct StaticAdaptationOptions {
-  AdaptationParameters parameters;  // lambda = mu = alpha = 1 (core2d/common/adaptation.h)
+  AdaptationParameters parameters;  // lambda = mu = alpha = 1 (common/adaptation.h)
   int passes = 3;                // rho from E, coarsen (with its sliver swaps), enrich; repeated
   CoarseningOptions coarsening;  // defaults of coarsening.h
   EnrichmentOptions enrichment;  // defaults of enrichment.h

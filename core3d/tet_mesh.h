@@ -33,8 +33,8 @@
 // face its tag; per tetrahedron its region (the element's physical tag).
 #pragma once
 
-#include "core2d/common/field_set.h"
-#include "core2d/common/mesh_data.h"
+#include "common/field_set.h"
+#include "io/mesh_data.h"
 
 #include <array>
 #include <cstdint>

@@ -1,7 +1,7 @@
 #include "core3d/tet_mesher.h"
 
-#include "core2d/common/error.h"
-#include "core2d/common/predicates.h"
+#include "common/error.h"
+#include "common/predicates.h"
 #include "core3d/box_mesh.h"
 
 #include <algorithm>

@@ -57,7 +57,7 @@
 //    with the sphere's resolution across them (a structured grid cannot coarsen away from it).
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core3d/enrichment.h"
 #include "core3d/length_density.h"
 #include "core3d/solid_domain.h"

@@ -37,7 +37,7 @@
 // later insertions and removed by TetMesh::compact().
 #pragma once
 
-#include "core2d/common/operation_log.h"
+#include "common/operation_log.h"
 #include "core3d/tet_mesh.h"
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 #include "core3d/vertex_smoothing.h"
 
-#include "core2d/common/error.h"
-#include "core2d/common/predicates.h"
+#include "common/error.h"
+#include "common/predicates.h"
 #include "core3d/boundary_surface.h"
 
 #include <algorithm>

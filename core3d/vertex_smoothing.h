@@ -45,8 +45,8 @@
 // nothing once warm.
 #pragma once
 
-#include "core2d/common/operation_log.h"
-#include "core2d/common/predicates.h"
+#include "common/operation_log.h"
+#include "common/predicates.h"
 #include "core3d/tet_mesh.h"
 
 #include <array>

@@ -8,8 +8,8 @@
 //   find_package(evomesh REQUIRED)
 //   target_link_libraries(my_solver PRIVATE evomesh::evomesh_core2d)
 #include "core2d/check.h"
-#include "core2d/common/error.h"
-#include "core2d/common/mesh_io.h"
+#include "common/error.h"
+#include "io/mesh_io.h"
 #include "core2d/dynamic_cycle.h"
 #include "core2d/length_density.h"
 #include "core2d/tri_mesh.h"

@@ -1,8 +1,8 @@
 #include "viewer/app.h"
 
 #include "core2d/coarsening.h"
-#include "core2d/common/element_quality.h"
-#include "core2d/common/mesh_io.h"
+#include "common/element_quality.h"
+#include "io/mesh_io.h"
 #include "core2d/delaunay_mesher.h"
 #include "core2d/delaunay_swaps.h"
 #include "core2d/dynamic_cycle.h"

@@ -9,8 +9,8 @@
 // event's vertices to positions and the drawing do.
 #pragma once
 
-#include "core2d/common/mesh_info.h"
-#include "core2d/common/operation_log.h"
+#include "io/mesh_info.h"
+#include "common/operation_log.h"
 #include "core2d/mesh_motion.h"
 #include "core2d/tri_mesh.h"
 #include "core3d/tet_mesh.h"

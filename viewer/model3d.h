@@ -78,7 +78,7 @@ public:
 
   /// The cycle being stepped (null between cycles and when done).
   const core3d::DynamicCycle* current() const { return current_.get(); }
-  /// The records of the cycles finished so far (one per cycle, core2d/common/cycle_stage.h).
+  /// The records of the cycles finished so far (one per cycle, common/cycle_stage.h).
   const std::vector<core3d::CycleRecord>& records() const { return records_; }
   /// The scheme the current (or last) cycle moves with.
   MotionScheme scheme() const { return scheme_; }

@@ -1,5 +1,5 @@
-// The sweeps of the Jacobi edge scheme on the band of rings (core2d/common/jacobi_sweeps.h) and the
-// sub-step control of the movement stage (core2d/common/motion_common.h).
+// The sweeps of the Jacobi edge scheme on the band of rings (common/jacobi_sweeps.h) and the
+// sub-step control of the movement stage (common/motion_common.h).
 #include <catch2/catch.hpp>
 
 #include "tests/support/floating_point_trap.h"
@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "core2d/common/jacobi_sweeps.h"
-#include "core2d/common/motion_common.h"
+#include "common/jacobi_sweeps.h"
+#include "common/motion_common.h"
 
 using namespace evomesh;
 

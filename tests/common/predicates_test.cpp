@@ -8,7 +8,7 @@
 // points (integer configurations scaled by a power of two), coordinates at both ends of the
 // supported range mixed with 0, and duplicated points. Swapping two arguments must flip the sign.
 // All seeds are fixed; random doubles are built from raw mt19937_64 bits (portable).
-#include "core2d/common/predicates.h"
+#include "common/predicates.h"
 
 #include <catch2/catch.hpp>
 #include <gmpxx.h>

@@ -13,8 +13,8 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
-#include "core2d/common/deformation.h"
-#include "core2d/common/element_quality.h"
+#include "common/deformation.h"
+#include "common/element_quality.h"
 
 using namespace evomesh;
 

@@ -1,6 +1,6 @@
 // The length density function rho (paper section 3): boundary means, the P1 Laplace interior, and the
 // uniform, analytic and field sources.
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core2d/length_density.h"
 #include "core2d/rectangle_mesh.h"
 #include "core2d/tri_mesh.h"

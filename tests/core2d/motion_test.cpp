@@ -2,8 +2,8 @@
 // and elastic schemes, and the movement stage with its deformation monitor.
 #include "core2d/boundary_motion.h"
 #include "core2d/check.h"
-#include "core2d/common/error.h"
-#include "core2d/common/predicates.h"
+#include "common/error.h"
+#include "common/predicates.h"
 #include "core2d/delaunay_mesher.h"
 #include "core2d/elastic_motion.h"
 #include "core2d/jacobi_motion.h"

@@ -1,6 +1,6 @@
 // SVG figures of a TriMesh (core2d/svg_figure.h): structure, determinism, colours, geometry.
-#include "core2d/common/element_quality.h"
-#include "core2d/common/error.h"
+#include "common/element_quality.h"
+#include "common/error.h"
 #include "core2d/rectangle_mesh.h"
 #include "core2d/svg_figure.h"
 #include "core2d/tri_mesh.h"

@@ -1,7 +1,7 @@
 // The 2D mesh, its attributes, the validity checker and the boundary geometry.
 #include "core2d/boundary_curve.h"
 #include "core2d/check.h"
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core2d/mesh_info.h"
 #include "core2d/rectangle_mesh.h"
 #include "core2d/tri_mesh.h"

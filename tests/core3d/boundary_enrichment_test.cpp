@@ -1,8 +1,8 @@
 // Boundary enrichment (paper section 7, eqs 12-13): vertex normals, the Hermite midpoint, the split
 // point on exact shapes and their intersections, the BoundaryEnricher, and the volume Enricher's
 // boundary splits on a curved domain.
-#include "core2d/common/element_quality.h"
-#include "core2d/common/predicates.h"
+#include "common/element_quality.h"
+#include "common/predicates.h"
 #include "core3d/boundary_enrichment.h"
 #include "core3d/boundary_surface.h"
 #include "core3d/box_mesh.h"

@@ -1,8 +1,8 @@
 // The 3D coarsening family: vertex deletion and compaction, the boundary classification, edge
 // collapse and its rules, coarsening to rho, static adaptation (paper sections 2 and 4, eqs 1-4).
-#include "core2d/common/element_quality.h"
-#include "core2d/common/error.h"
-#include "core2d/common/predicates.h"
+#include "common/element_quality.h"
+#include "common/error.h"
+#include "common/predicates.h"
 #include "core3d/box_mesh.h"
 #include "core3d/check.h"
 #include "core3d/coarsening.h"

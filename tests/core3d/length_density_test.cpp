@@ -1,6 +1,6 @@
 // The length density function rho on tetrahedra (paper section 3): boundary means on the boundary
 // surface, the P1 Laplace interior, and the uniform, analytic and field sources.
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core3d/box_mesh.h"
 #include "core3d/length_density.h"
 #include "core3d/tet_mesh.h"

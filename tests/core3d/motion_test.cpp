@@ -1,8 +1,8 @@
 // 3D mesh movement (paper sections 6 and 8): the prescribed boundary displacement, the Jacobi,
 // Laplace and elastic schemes on tetrahedra, and the movement stage with its deformation monitor.
-#include "core2d/common/element_quality.h"
-#include "core2d/common/error.h"
-#include "core2d/common/predicates.h"
+#include "common/element_quality.h"
+#include "common/error.h"
+#include "common/predicates.h"
 #include "core3d/boundary_motion.h"
 #include "core3d/boundary_surface.h"
 #include "core3d/box_mesh.h"

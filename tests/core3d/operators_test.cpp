@@ -1,7 +1,7 @@
 // The 3D elementary operators: Delaunay cavity insertion, point location, 2-3 and 3-2 swaps.
-#include "core2d/common/element_quality.h"
-#include "core2d/common/error.h"
-#include "core2d/common/predicates.h"
+#include "common/element_quality.h"
+#include "common/error.h"
+#include "common/predicates.h"
 #include "core3d/box_mesh.h"
 #include "core3d/check.h"
 #include "core3d/edge_swap.h"

@@ -3,10 +3,10 @@
 // vertex smoothing (interior, in a flat face, on a sphere and on a cylinder), and the SliverRemover
 // bringing refined boxes, perturbed Kuhn boxes, Gmsh meshes and the near field of sphere-in-box at
 // H 0.05 within 5-170 degrees.
-#include "core2d/common/element_quality.h"
-#include "core2d/common/error.h"
-#include "core2d/common/mesh_io.h"
-#include "core2d/common/predicates.h"
+#include "common/element_quality.h"
+#include "common/error.h"
+#include "io/mesh_io.h"
+#include "common/predicates.h"
 #include "core3d/boundary_face_swap.h"
 #include "core3d/boundary_surface.h"
 #include "core3d/box_mesh.h"

@@ -1,10 +1,10 @@
 // The built-in 3D domains and their mesher (core3d/solid_domain.h, core3d/tet_mesher.h): the
 // descriptions, the initial meshes built in code, and the meshes enriched to a size (paper sections
 // 3 and 7, sliver removal of section 2).
-#include "core2d/common/element_quality.h"
-#include "core2d/common/error.h"
-#include "core2d/common/operation_log.h"
-#include "core2d/common/predicates.h"
+#include "common/element_quality.h"
+#include "common/error.h"
+#include "common/operation_log.h"
+#include "common/predicates.h"
 #include "core3d/boundary_surface.h"
 #include "core3d/check.h"
 #include "core3d/enrichment.h"

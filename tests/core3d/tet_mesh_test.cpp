@@ -1,5 +1,5 @@
 // The tetrahedral container and its validity checker.
-#include "core2d/common/error.h"
+#include "common/error.h"
 #include "core3d/box_mesh.h"
 #include "core3d/check.h"
 #include "core3d/mesh_info.h"

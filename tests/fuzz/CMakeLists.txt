@@ -6,7 +6,7 @@ endif()
 
 set(EVOMESH_FUZZ_SANITIZERS address,undefined)
 # The readers live in the libraries: instrument them too (coverage for libFuzzer, checks for ASan/UBSan).
-foreach(library evomesh_core2d evomesh_core3d)
+foreach(library evomesh_common evomesh_io evomesh_core2d evomesh_core3d)
   target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link,${EVOMESH_FUZZ_SANITIZERS} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 endforeach()
 

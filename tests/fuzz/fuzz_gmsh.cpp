@@ -1,6 +1,6 @@
 // libFuzzer target: Gmsh .msh text (2.2 and 4.1) through read_gmsh, the mesh builders and a rewrite in
 // both versions (see fuzz_mesh_input.h for the oracles).
-#include "core2d/common/io_gmsh.h"
+#include "io/gmsh.h"
 #include "tests/fuzz/fuzz_mesh_input.h"
 
 namespace {

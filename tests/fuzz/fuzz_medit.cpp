@@ -1,6 +1,6 @@
 // libFuzzer target: Medit .mesh text through read_medit, the mesh builders and a rewrite (see
 // fuzz_mesh_input.h for the oracles).
-#include "core2d/common/io_medit.h"
+#include "io/medit.h"
 #include "tests/fuzz/fuzz_mesh_input.h"
 
 namespace {

@@ -13,9 +13,9 @@
 #pragma once
 
 #include "core2d/check.h"
-#include "core2d/common/error.h"
-#include "core2d/common/io_support.h"
-#include "core2d/common/mesh_data.h"
+#include "common/error.h"
+#include "io/format_support.h"
+#include "io/mesh_data.h"
 #include "core2d/tri_mesh.h"
 #include "core3d/check.h"
 #include "core3d/tet_mesh.h"

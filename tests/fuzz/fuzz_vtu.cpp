@@ -1,6 +1,6 @@
 // libFuzzer target: VTK XML .vtu text through read_vtu, the mesh builders and a rewrite (see
 // fuzz_mesh_input.h for the oracles).
-#include "core2d/common/io_vtu.h"
+#include "io/vtu.h"
 #include "tests/fuzz/fuzz_mesh_input.h"
 
 namespace {

@@ -14,8 +14,8 @@
 
 #include <unistd.h>
 
-#include "core2d/common/error.h"
-#include "core2d/common/mesh_data.h"
+#include "common/error.h"
+#include "io/mesh_data.h"
 
 #ifndef EVOMESH_TEST_DATA
 #define EVOMESH_TEST_DATA "tests/data"

@@ -1,9 +1,9 @@
 // Regressions found by the fuzzers (scripts/fuzz.sh): names that no writer can write back (a quote,
 // a line break or a NUL byte) were accepted by the readers, and the failure surfaced only at write
 // time without the input's file and line. The readers now refuse them, naming the line.
-#include "core2d/common/error.h"
-#include "core2d/common/io_gmsh.h"
-#include "core2d/common/io_vtu.h"
+#include "common/error.h"
+#include "io/gmsh.h"
+#include "io/vtu.h"
 
 #include <catch2/catch.hpp>
 

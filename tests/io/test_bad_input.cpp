@@ -3,10 +3,10 @@
 
 #include <random>
 
-#include "core2d/common/io_gmsh.h"
-#include "core2d/common/io_medit.h"
-#include "core2d/common/io_vtu.h"
-#include "core2d/common/mesh_io.h"
+#include "io/gmsh.h"
+#include "io/medit.h"
+#include "io/vtu.h"
+#include "io/mesh_io.h"
 
 using namespace evomesh;
 using namespace evomesh_test;

@@ -1,10 +1,10 @@
 // Round trips through every format: exact doubles, tags, names, fields; write(read(write(x))) == write(x).
 #include "io_test_helpers.h"
 
-#include "core2d/common/io_gmsh.h"
-#include "core2d/common/io_medit.h"
-#include "core2d/common/io_vtu.h"
-#include "core2d/common/mesh_io.h"
+#include "io/gmsh.h"
+#include "io/medit.h"
+#include "io/vtu.h"
+#include "io/mesh_io.h"
 
 using namespace evomesh;
 using namespace evomesh_test;

@@ -1,8 +1,8 @@
 // Files as other tools write them (hand-written samples in tests/data/io/).
 #include "io_test_helpers.h"
 
-#include "core2d/common/io_gmsh.h"
-#include "core2d/common/mesh_io.h"
+#include "io/gmsh.h"
+#include "io/mesh_io.h"
 
 using namespace evomesh;
 using namespace evomesh_test;

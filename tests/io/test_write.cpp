@@ -1,8 +1,8 @@
 // Writers: atomic replacement, nothing left behind on failure, refusal of inconsistent MeshData.
 #include "io_test_helpers.h"
 
-#include "core2d/common/io_gmsh.h"
-#include "core2d/common/mesh_io.h"
+#include "io/gmsh.h"
+#include "io/mesh_io.h"
 
 using namespace evomesh;
 using namespace evomesh_test;

@@ -1,0 +1,141 @@
+#include "common/length_density.h"
+
+#include "common/error.h"
+#include "common/multigrid.h"
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include <algorithm>
+#include <cmath>
+
+namespace evomesh {
+
+const char* to_string(LaplaceSolver solver) {
+  switch (solver) {
+    case LaplaceSolver::Auto: return "auto";
+    case LaplaceSolver::SparseCholesky: return "sparse-cholesky";
+    case LaplaceSolver::ConjugateGradientIncompleteCholesky: return "cg-incomplete-cholesky";
+    case LaplaceSolver::ConjugateGradientDiagonal: return "cg-diagonal";
+    case LaplaceSolver::ConjugateGradientMultigrid: return "cg-multigrid";
+  }
+  return "?";
+}
+
+// --- the shared solver -----------------------------------------------------------------------------
+
+namespace {
+
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+// Auto, from measurements on 2 shared cores (Release; the whole compute_boundary_density call,
+// assembly included; tolerance 1e-10; cold start):
+//   2D rectangle 1e5 vertices: LDLT 0.5-0.9 s, CG+IC 0.8 s (282 it), CG+diagonal 0.65 s (1134 it)
+//                5e5 vertices: LDLT 5.2 s, CG+IC 19 s (618 it), CG+diagonal 10.6 s (2498 it)
+//                1e6 vertices: LDLT 13.6 s (1.3 GB peak), CG+diagonal 34 s (3496 it)
+//   2D disk-in-duct (bench_evomesh rho-duct, CPU seconds):
+//                1.2e4 unknowns: LDLT 0.07 s, CG+multigrid 0.06 s (12 it)
+//                5.1e4 unknowns: LDLT 0.19 s, CG+multigrid 0.24 s (14 it)
+//                1.4e5 unknowns: LDLT 1.17 s, CG+multigrid 0.86 s (12 it)
+//                5.7e5 unknowns: LDLT 7.4-8.4 s, CG+multigrid 3.2-3.5 s (14 it)
+//   3D box       1e5 vertices: LDLT 181 s, CG+IC 0.42 s (67 it), CG+diagonal 0.16 s (117 it)
+//                1e6 vertices: CG+IC 8.2 s (134 it), CG+diagonal 5.0 s (241 it; 1.5 s assembly)
+// In 2D the AMD-ordered factorization wins up to about 1e5 unknowns; beyond, its fill (n log n) and
+// time (n^1.5) grow faster than multigrid's linear cost, whose iteration count stays flat. In 3D the
+// fill grows like n^(4/3) and the diagonal preconditioner wins: Eigen's incomplete Cholesky halves the
+// iterations, but its two triangular solves cost more than the iterations they save. It keeps the
+// natural ordering (the mesh's own): with AMD ordering it was five times slower in 2D.
+constexpr std::size_t kDirectLimit2d = 100000;  // unknowns: LDLT up to this, CG+multigrid above
+
+LaplaceSolver choose_solver(LaplaceSolver asked, int dimension, std::size_t n) {
+  if (asked != LaplaceSolver::Auto) return asked;
+  if (dimension == 3) return LaplaceSolver::ConjugateGradientDiagonal;
+  return n <= kDirectLimit2d ? LaplaceSolver::SparseCholesky : LaplaceSolver::ConjugateGradientMultigrid;
+}
+
+// The hierarchy, then preconditioned CG (common/multigrid.h).
+bool run_multigrid_cg(const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, const LaplaceOptions& options,
+                      LaplaceReport& report) {
+  MultigridPreconditioner m;
+  if (!m.setup(a)) return false;
+  const MultigridCgResult r = multigrid_cg(m, a, b, x, options.tolerance, options.max_iterations);
+  report.iterations = r.iterations;
+  report.converged = r.converged;
+  return true;
+}
+
+template <class Solver>
+bool run_cg(Solver& cg, const SparseMatrix& matrix, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+            const LaplaceOptions& options, LaplaceReport& report) {
+  cg.setTolerance(options.tolerance);
+  if (options.max_iterations > 0) cg.setMaxIterations(options.max_iterations);
+  cg.compute(matrix);
+  if (cg.info() != Eigen::Success) return false;
+  x = cg.solveWithGuess(b, x);
+  report.iterations = static_cast<int>(cg.iterations());
+  report.converged = cg.info() == Eigen::Success;
+  return true;
+}
+
+}  // namespace
+
+LaplaceReport solve_laplace_system(const LaplaceSystem& system, std::vector<double>& x, double low, double high,
+                                   const LaplaceOptions& options, int dimension) {
+  EVOMESH_ASSERT(dimension == 2 || dimension == 3);
+  EVOMESH_ASSERT(low <= high);
+  EVOMESH_ASSERT(system.column_start.size() == system.n + 1 && system.rhs.size() == system.n && x.size() == system.n);
+  EVOMESH_ASSERT(options.tolerance > 0.0);
+  LaplaceReport report;
+  report.n_unknowns = system.n;
+  if (system.n == 0) return report;
+  report.solver = choose_solver(options.solver, dimension, system.n);
+
+  const Eigen::Index n = static_cast<Eigen::Index>(system.n);
+  const Eigen::Index nnz = static_cast<Eigen::Index>(system.row_index.size());
+  SparseMatrix matrix(n, n);
+  matrix.resizeNonZeros(nnz);
+  std::copy(system.column_start.begin(), system.column_start.end(), matrix.outerIndexPtr());
+  std::copy(system.row_index.begin(), system.row_index.end(), matrix.innerIndexPtr());
+  std::copy(system.value.begin(), system.value.end(), matrix.valuePtr());
+
+  const Eigen::Map<const Eigen::VectorXd> b(system.rhs.data(), n);
+  Eigen::VectorXd solution = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
+
+  if (report.solver == LaplaceSolver::SparseCholesky) {
+    Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(matrix);
+    if (ldlt.info() == Eigen::Success) solution = ldlt.solve(b);
+    else report.solver = LaplaceSolver::ConjugateGradientDiagonal;  // not SPD: a degenerate mesh
+  }
+  if (report.solver == LaplaceSolver::ConjugateGradientMultigrid) {
+    // A hierarchy that cannot be built (a zero diagonal, a singular coarse matrix): fall back.
+    if (!run_multigrid_cg(matrix, b, solution, options, report)) report.solver = LaplaceSolver::ConjugateGradientDiagonal;
+  }
+  if (report.solver == LaplaceSolver::ConjugateGradientIncompleteCholesky) {
+    Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper,
+                             Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
+        cg;
+    // An incomplete factorization can break down where the complete one would not: fall back.
+    if (!run_cg(cg, matrix, b, solution, options, report)) report.solver = LaplaceSolver::ConjugateGradientDiagonal;
+  }
+  if (report.solver == LaplaceSolver::ConjugateGradientDiagonal) {
+    Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>> cg;
+    if (!run_cg(cg, matrix, b, solution, options, report)) report.converged = false;
+  }
+
+  const double b_norm = b.norm();
+  const double r_norm = (b - matrix * solution).norm();
+  report.residual = b_norm > 0.0 ? r_norm / b_norm : r_norm;
+  if (!std::isfinite(report.residual)) report.converged = false;
+  // Values within roundoff of the range are clamped silently; only real overshoots are counted.
+  const double roundoff = 1e-12 * std::max(std::abs(low), std::abs(high));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double r = solution[i];
+    const double clamped = std::isnan(r) ? 0.5 * (low + high) : std::clamp(r, low, high);
+    if (std::isnan(r) || std::abs(r - clamped) > roundoff) ++report.n_clamped;
+    x[static_cast<std::size_t>(i)] = clamped;
+  }
+  return report;
+}
+
+}  // namespace evomesh

@@ -1,0 +1,11 @@
+# evomesh_io: the neutral element list (MeshData) and the file formats that read and write it (Gmsh
+# .msh 2.2/4.1, VTK .vtu/.pvd, Medit .mesh), JSON, and the mesh summary (MeshInfo) and its renderings.
+# It knows neither TriMesh nor TetMesh: each core builds its own mesh from a MeshData.
+file(GLOB EVOMESH_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(evomesh_io ${EVOMESH_IO_SOURCES})
+add_library(evomesh::io ALIAS evomesh_io)
+target_link_libraries(evomesh_io PUBLIC evomesh_common)
+install(TARGETS evomesh_io EXPORT evomeshTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/evomesh/io
+  FILES_MATCHING PATTERN "*.h")

@@ -1,0 +1,368 @@
+// Shared reader/writer support: see format_support.h.
+#include "io/format_support.h"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+#include "common/error.h"
+
+namespace evomesh::io_detail {
+
+std::string warning_text(const std::string& file, std::int64_t line, const std::string& text) {
+  std::string s = file.empty() ? std::string("<input>") : file;
+  if (line > 0) s += ":" + std::to_string(line);
+  return s + ": " + text;
+}
+
+bool coordinate_in_range(double x) {
+  if (!std::isfinite(x)) return false;
+  if (x == 0) return true;
+  const double a = std::fabs(x);
+  return a >= 1e-40 && a <= 1e40;
+}
+
+std::string coordinate_range_problem(double x) {
+  return "coordinate " + number_text(x) + " outside the supported range [1e-40, 1e40]";
+}
+
+int repeated_entry(const std::int64_t* ids, int n) {
+  for (int i = 1; i < n; ++i)
+    for (int j = 0; j < i; ++j)
+      if (ids[i] == ids[j]) return i;
+  return -1;
+}
+
+const char* cell_word(int dim) {
+  switch (dim) {
+    case 0: return "point";
+    case 1: return "line";
+    case 2: return "triangle";
+    default: return "tetrahedron";
+  }
+}
+
+std::int32_t RawMesh::add_node(const TextReader& r, std::int64_t id, const std::array<double, 3>& xyz,
+                               std::int64_t line) {
+  for (double x : xyz)
+    if (!coordinate_in_range(x)) r.fail_at(line, "node " + std::to_string(id) + ": " + coordinate_range_problem(x));
+  if (coords.size() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+    r.fail_at(line, "too many nodes (evomesh indexes nodes with 32-bit integers)");
+  const auto index = static_cast<std::int32_t>(coords.size());
+  const auto ins = id_to_index.emplace(id, index);
+  if (!ins.second)
+    r.fail_at(line, "duplicate node id " + std::to_string(id) + " (first defined on line " +
+                        std::to_string(node_lines[static_cast<std::size_t>(ins.first->second)]) + ")");
+  coords.push_back(xyz);
+  node_ids.push_back(id);
+  node_lines.push_back(line);
+  return index;
+}
+
+std::int32_t RawMesh::find_node(std::int64_t id) const {
+  const auto it = id_to_index.find(id);
+  return it == id_to_index.end() ? -1 : it->second;
+}
+
+void RawMesh::add_cell(int dim, const std::int32_t* nodes, int tag, std::int64_t line) {
+  const std::int64_t rank = n_cells++;
+  if (dim == 0) {
+    if (n_points++ == 0) first_point_line = line;
+    return;
+  }
+  RawCells& c = cells[dim];
+  c.nodes.insert(c.nodes.end(), nodes, nodes + dim + 1);
+  c.tags.push_back(tag);
+  c.lines.push_back(line);
+  c.order.push_back(rank);
+}
+
+void RawMesh::add_point_field(RawPointField f, std::vector<std::string>& warnings) {
+  const auto ins = point_field_index.emplace(f.field.name, point_fields.size());
+  if (!ins.second) {
+    warnings.push_back(warning_text(source, f.line, "node field '" + f.field.name +
+                                                        "' appears more than once (time steps?); keeping the last"));
+    point_fields[ins.first->second] = std::move(f);
+    return;
+  }
+  point_fields.push_back(std::move(f));
+}
+
+MeshData assemble(RawMesh&& raw, std::vector<std::string>& warnings) {
+  const std::string& src = raw.source;
+  const int dim = !raw.cells[3].tags.empty() ? 3 : !raw.cells[2].tags.empty() ? 2 : 0;
+  if (dim == 0) {
+    const std::size_t n_lines = raw.cells[1].tags.size();
+    if (n_lines == 0 && raw.n_points == 0)
+      throw InputError(src, raw.end_line, "the mesh has no elements (no triangles or tetrahedra)");
+    throw InputError(src, raw.end_line,
+                     "the mesh has boundary elements only (" + std::to_string(n_lines) + " lines, " +
+                         std::to_string(raw.n_points) + " points) and no triangles or tetrahedra");
+  }
+  if (raw.n_points > 0)
+    warnings.push_back(warning_text(src, raw.first_point_line, std::to_string(raw.n_points) + " point elements ignored"));
+  if (dim == 3 && !raw.cells[1].tags.empty())
+    warnings.push_back(warning_text(src, raw.cells[1].lines.front(),
+                                    std::to_string(raw.cells[1].tags.size()) +
+                                        " line elements ignored (a tetrahedral mesh keeps triangles as boundary elements)"));
+
+  const RawCells& E = raw.cells[dim];
+  const RawCells& F = raw.cells[dim - 1];
+  const std::size_t n_nodes = raw.coords.size();
+  std::vector<std::int32_t> new_index(n_nodes, -1);
+  for (std::int32_t v : E.nodes) new_index[static_cast<std::size_t>(v)] = 0;
+
+  // Facets: keep those whose nodes all belong to elements.
+  std::vector<std::size_t> kept_facets;
+  kept_facets.reserve(F.tags.size());
+  std::size_t n_stray = 0;
+  std::int64_t first_stray_line = 0;
+  for (std::size_t f = 0; f < F.tags.size(); ++f) {
+    bool ok = true;
+    for (int k = 0; k < dim; ++k)
+      if (new_index[static_cast<std::size_t>(F.nodes[f * static_cast<std::size_t>(dim) + static_cast<std::size_t>(k)])] < 0) ok = false;
+    if (ok) {
+      kept_facets.push_back(f);
+    } else if (n_stray++ == 0) {
+      first_stray_line = F.lines[f];
+    }
+  }
+  if (n_stray > 0)
+    warnings.push_back(warning_text(src, first_stray_line,
+                                    std::to_string(n_stray) + " boundary elements use nodes of no " + cell_word(dim) +
+                                        " and are ignored"));
+
+  // Planar check, then renumbering in file order.
+  MeshData m;
+  m.dim = dim;
+  m.source = src;
+  std::size_t n_unused = 0;
+  std::int64_t first_unused_line = 0, first_unused_id = 0;
+  std::int32_t next = 0;
+  for (std::size_t i = 0; i < n_nodes; ++i) {
+    if (new_index[i] < 0) {
+      if (n_unused++ == 0) {
+        first_unused_line = raw.node_lines[i];
+        first_unused_id = raw.node_ids[i];
+      }
+      continue;
+    }
+    if (dim == 2 && raw.coords[i][2] != 0)
+      throw InputError(src, raw.node_lines[i],
+                       "node " + std::to_string(raw.node_ids[i]) + ": z = " + number_text(raw.coords[i][2]) +
+                           " in a triangle mesh (a 2D mesh must lie in the plane z = 0; evomesh never drops z)");
+    new_index[i] = next++;
+  }
+  if (n_unused > 0)
+    warnings.push_back(warning_text(src, first_unused_line,
+                                    std::to_string(n_unused) + " nodes used by no element dropped (the first is node " +
+                                        std::to_string(first_unused_id) + ")"));
+
+  const auto n_used = static_cast<std::size_t>(next);
+  m.points.reserve(n_used);
+  m.point_lines.reserve(n_used);
+  m.point_file_ids.reserve(n_used);
+  for (std::size_t i = 0; i < n_nodes; ++i) {
+    if (new_index[i] < 0) continue;
+    m.points.push_back(raw.coords[i]);
+    m.point_lines.push_back(raw.node_lines[i]);
+    m.point_file_ids.push_back(raw.node_ids[i]);
+  }
+
+  m.elements.reserve(E.nodes.size());
+  for (std::int32_t v : E.nodes) m.elements.push_back(new_index[static_cast<std::size_t>(v)]);
+  m.element_tags = E.tags;
+  m.element_lines = E.lines;
+
+  std::size_t n_untagged = 0;
+  std::int64_t first_untagged_line = 0;
+  m.facets.reserve(kept_facets.size() * static_cast<std::size_t>(dim));
+  m.facet_tags.reserve(kept_facets.size());
+  m.facet_lines.reserve(kept_facets.size());
+  for (std::size_t f : kept_facets) {
+    for (int k = 0; k < dim; ++k)
+      m.facets.push_back(new_index[static_cast<std::size_t>(F.nodes[f * static_cast<std::size_t>(dim) + static_cast<std::size_t>(k)])]);
+    m.facet_tags.push_back(F.tags[f]);
+    m.facet_lines.push_back(F.lines[f]);
+    if (F.tags[f] == 0 && n_untagged++ == 0) first_untagged_line = F.lines[f];
+  }
+  if (n_untagged > 0)
+    warnings.push_back(warning_text(src, first_untagged_line,
+                                    std::to_string(n_untagged) + " boundary elements have no physical tag (tag 0)"));
+
+  // Names: those of the element and facet dimensions; on a clash the facet name wins.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const RawName& n : raw.names) {
+      const bool facet_dim = n.dim == dim - 1;
+      const bool wanted = pass == 0 ? (n.dim == dim || n.dim == -1) : facet_dim;
+      if (!wanted) continue;
+      const auto it = m.tag_names.find(n.tag);
+      if (it != m.tag_names.end() && it->second != n.name)
+        warnings.push_back(warning_text(src, n.line,
+                                        "physical tag " + std::to_string(n.tag) + " is named both '" + it->second +
+                                            "' and '" + n.name + "'; keeping '" + n.name + "'"));
+      m.tag_names[n.tag] = n.name;
+    }
+  }
+
+  for (RawPointField& rf : raw.point_fields) {
+    PointField& f = rf.field;
+    const auto c = static_cast<std::size_t>(f.components);
+    PointField g;
+    g.name = std::move(f.name);
+    g.components = f.components;
+    if (!rf.sparse) {
+      g.values.reserve(n_used * c);
+      for (std::size_t i = 0; i < n_nodes; ++i)
+        if (new_index[i] >= 0)
+          g.values.insert(g.values.end(), f.values.begin() + static_cast<std::ptrdiff_t>(i * c),
+                          f.values.begin() + static_cast<std::ptrdiff_t>((i + 1) * c));
+    } else {
+      std::size_t covered = 0;
+      for (std::int32_t v : rf.nodes)
+        if (new_index[static_cast<std::size_t>(v)] >= 0) ++covered;
+      if (covered * 2 < n_used) {
+        warnings.push_back(warning_text(src, rf.line, "node field '" + g.name + "' has values at only " +
+                                                          std::to_string(covered) + " of the " + std::to_string(n_used) +
+                                                          " nodes; ignored"));
+        continue;
+      }
+      if (covered < n_used)
+        warnings.push_back(warning_text(src, rf.line, "node field '" + g.name + "' has no value at " +
+                                                          std::to_string(n_used - covered) + " nodes (set to 0)"));
+      g.values.assign(n_used * c, 0.0);
+      for (std::size_t t = 0; t < rf.nodes.size(); ++t) {
+        const std::int32_t ni = new_index[static_cast<std::size_t>(rf.nodes[t])];
+        if (ni < 0) continue;
+        for (std::size_t k = 0; k < c; ++k) g.values[static_cast<std::size_t>(ni) * c + k] = f.values[t * c + k];
+      }
+    }
+    m.point_fields.push_back(std::move(g));
+  }
+  for (CellField& f : raw.cell_fields) {
+    CellField g;
+    g.name = std::move(f.name);
+    g.components = f.components;
+    const auto c = static_cast<std::size_t>(f.components);
+    g.values.reserve(E.order.size() * c);
+    for (std::int64_t rank : E.order) {
+      const auto at = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(rank) * c);
+      g.values.insert(g.values.end(), f.values.begin() + at, f.values.begin() + at + static_cast<std::ptrdiff_t>(c));
+    }
+    m.cell_fields.push_back(std::move(g));
+  }
+  return m;
+}
+
+// ---- writing ----
+
+void check_writable(const MeshData& mesh, const std::string& path) {
+  auto bad = [&](const std::string& problem) {
+    throw std::invalid_argument(path + ": cannot write this mesh: " + problem);
+  };
+  if (mesh.dim != 2 && mesh.dim != 3) bad("dim is " + std::to_string(mesh.dim) + " (must be 2 or 3)");
+  const auto nv = static_cast<std::size_t>(mesh.dim + 1);
+  const auto nf = static_cast<std::size_t>(mesh.dim);
+  if (mesh.elements.size() % nv != 0) bad("elements size is not a multiple of " + std::to_string(nv));
+  if (mesh.facets.size() % nf != 0) bad("facets size is not a multiple of " + std::to_string(nf));
+  const std::size_t ne = mesh.n_elements(), nb = mesh.n_facets(), np = mesh.n_points();
+  if (ne == 0) bad("it has no elements");
+  if (!mesh.element_tags.empty() && mesh.element_tags.size() != ne) bad("element_tags size differs from the element count");
+  if (!mesh.facet_tags.empty() && mesh.facet_tags.size() != nb) bad("facet_tags size differs from the facet count");
+  for (std::int32_t v : mesh.elements)
+    if (v < 0 || static_cast<std::size_t>(v) >= np) bad("an element names point " + std::to_string(v));
+  for (std::int32_t v : mesh.facets)
+    if (v < 0 || static_cast<std::size_t>(v) >= np) bad("a facet names point " + std::to_string(v));
+  for (std::size_t i = 0; i < np; ++i) {
+    for (double x : mesh.points[i])
+      if (!std::isfinite(x)) bad("point " + std::to_string(i) + " has a non-finite coordinate");
+    if (mesh.dim == 2 && mesh.points[i][2] != 0) bad("point " + std::to_string(i) + " of a 2D mesh has z != 0");
+  }
+  for (const PointField& f : mesh.point_fields) {
+    if (f.components < 1 || f.components > 9) bad("point field '" + f.name + "' has " + std::to_string(f.components) + " components (1 to 9)");
+    if (f.values.size() != np * static_cast<std::size_t>(f.components)) bad("point field '" + f.name + "' has the wrong size");
+    for (double x : f.values)
+      if (!std::isfinite(x)) bad("point field '" + f.name + "' has a non-finite value");
+  }
+  for (const CellField& f : mesh.cell_fields) {
+    if (f.components < 1 || f.components > 9) bad("cell field '" + f.name + "' has " + std::to_string(f.components) + " components (1 to 9)");
+    if (f.values.size() != ne * static_cast<std::size_t>(f.components)) bad("cell field '" + f.name + "' has the wrong size");
+    for (double x : f.values)
+      if (!std::isfinite(x)) bad("cell field '" + f.name + "' has a non-finite value");
+  }
+  for (const auto& [tag, name] : mesh.tag_names)
+    if (name.find_first_of("\"\n\r") != std::string::npos)
+      bad("the name of tag " + std::to_string(tag) + " contains a quote or a line break");
+  for (const PointField& f : mesh.point_fields)
+    if (f.name.find_first_of("\"\n\r") != std::string::npos) bad("point field name '" + f.name + "' contains a quote or a line break");
+  for (const CellField& f : mesh.cell_fields)
+    if (f.name.find_first_of("\"\n\r") != std::string::npos) bad("cell field name '" + f.name + "' contains a quote or a line break");
+}
+
+void append_double(std::string& out, double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  out.append(buf, r.ptr);
+}
+
+void append_int(std::string& out, std::int64_t v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      case '\n': out += "&#10;"; break;
+      case '\r': out += "&#13;"; break;
+      case '\t': out += "&#9;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw InputError(path, 0, "cannot create " + tmp + ": " + std::strerror(errno));
+  const std::size_t written = std::fwrite(content.data(), 1, content.size(), f);
+  bool ok = written == content.size();
+  int err = ok ? 0 : errno;
+  if (std::fflush(f) != 0 && ok) {
+    ok = false;
+    err = errno;
+  }
+  if (std::ferror(f) && ok) {
+    ok = false;
+    err = errno;
+  }
+  if (std::fclose(f) != 0 && ok) {
+    ok = false;
+    err = errno;
+  }
+  if (ok && std::rename(tmp.c_str(), path.c_str()) != 0) {
+    ok = false;
+    err = errno;
+  }
+  if (!ok) {
+    std::remove(tmp.c_str());
+    throw InputError(path, 0, std::string("cannot write: ") + std::strerror(err));
+  }
+}
+
+int padded_components(int components) { return components == 2 ? 3 : components; }
+
+}  // namespace evomesh::io_detail

@@ -1,0 +1,117 @@
+// Support shared by the mesh file readers and writers (gmsh, vtu, medit); not a public API.
+//
+// Reading: a reader parses its format into a RawMesh (nodes in file order with their file ids,
+// points/lines/triangles/tetrahedra already resolved to node indices, per-dimension physical names,
+// node fields), then `assemble` applies the rules every format shares:
+//  - dim is 3 when there are tetrahedra (triangles are then the boundary facets), else 2 when there are
+//    triangles (lines are the facets); no triangle and no tetrahedron is an InputError.
+//  - cells of lower dimension than the facets (points; lines in 3D) are ignored with a warning;
+//  - facets whose nodes are not all used by elements are ignored with a warning;
+//  - in 2D every used node must lie in z = 0 (InputError naming the first node that does not);
+//  - nodes no element uses are dropped (renumbered) with a warning;
+//  - facets with tag 0 give the warning "N boundary elements have no physical tag (tag 0)";
+//  - a sparse node field (Gmsh $NodeData) gets 0 at the used nodes it does not list, with a warning;
+//    one that lists fewer than half of the used nodes is ignored with a warning (so that a file of
+//    many tiny $NodeData sections cannot make the reader allocate n_nodes values for each).
+// Warnings are "FILE:LINE: text", appended to the caller's vector.
+//
+// Writing: the writers build the whole file in a std::string (numbers with std::to_chars: locale
+// independent, doubles with 17 significant digits, the same bytes for the same mesh), then
+// `write_file_atomically` writes PATH.tmp and renames it over PATH, removing PATH.tmp on failure.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "io/mesh_data.h"
+#include "io/text_reader.h"
+
+namespace evomesh::io_detail {
+
+/// One list of cells of one dimension (1 = lines, 2 = triangles, 3 = tetrahedra).
+struct RawCells {
+  std::vector<std::int32_t> nodes;   // (dim+1) node indices per cell
+  std::vector<int> tags;
+  std::vector<std::int64_t> lines;
+  std::vector<std::int64_t> order;   // rank of the cell among all cells of the file (VTU cell data)
+};
+
+/// A node field as read: dense (one tuple per raw node) or sparse (tuples for the listed raw nodes).
+struct RawPointField {
+  PointField field;                 // name, components, values (dense or in the order of `nodes`)
+  bool sparse = false;
+  std::vector<std::int32_t> nodes;  // sparse: the raw node of each tuple
+  std::int64_t line = 0;
+};
+
+struct RawName {
+  int dim = -1;  // -1: the format has no dimension for names
+  int tag = 0;
+  std::string name;
+  std::int64_t line = 0;
+};
+
+struct RawMesh {
+  std::string source;
+  std::vector<std::array<double, 3>> coords;
+  std::vector<std::int64_t> node_ids;
+  std::vector<std::int64_t> node_lines;
+  std::unordered_map<std::int64_t, std::int32_t> id_to_index;
+  RawCells cells[4];  // [1] lines, [2] triangles, [3] tetrahedra ([0] unused)
+  std::int64_t n_points = 0, first_point_line = 0;  // point cells (always ignored)
+  std::int64_t n_cells = 0;                          // every cell read, in file order
+  std::vector<RawName> names;
+  std::vector<RawPointField> point_fields;
+  std::unordered_map<std::string, std::size_t> point_field_index;  // name -> index in point_fields
+  std::vector<CellField> cell_fields;    // values per raw cell, indexed by RawCells::order
+  std::int64_t end_line = 0;             // line for "no elements"
+
+  /// Adds a node; InputError (at `line`) for a duplicate id or a coordinate out of range.
+  std::int32_t add_node(const TextReader& r, std::int64_t id, const std::array<double, 3>& xyz, std::int64_t line);
+  /// Index of the node with file id `id`, or -1.
+  std::int32_t find_node(std::int64_t id) const;
+  /// Adds a cell of dimension `dim` (0..3); `nodes` holds dim+1 node indices.
+  void add_cell(int dim, const std::int32_t* nodes, int tag, std::int64_t line);
+  /// Adds a node field, replacing (with a warning) an earlier field of the same name.
+  void add_point_field(RawPointField f, std::vector<std::string>& warnings);
+};
+
+/// The checks and renumbering described above.
+MeshData assemble(RawMesh&& raw, std::vector<std::string>& warnings);
+
+/// "FILE:LINE: text" (or "FILE: text" when line is 0), like InputError::what().
+std::string warning_text(const std::string& file, std::int64_t line, const std::string& text);
+
+/// The range check on coordinates: finite and (x == 0 or 1e-40 <= |x| <= 1e40).
+bool coordinate_in_range(double x);
+/// "coordinate 1e+41 outside the supported range [1e-40, 1e40]".
+std::string coordinate_range_problem(double x);
+
+/// Index of the first entry of ids[0..n) that repeats an earlier one, or -1.
+int repeated_entry(const std::int64_t* ids, int n);
+
+/// Name of a cell dimension: "point", "line", "triangle", "tetrahedron".
+const char* cell_word(int dim);
+
+// ---- writing ----
+
+/// Checks sizes and indices of a MeshData before writing; std::invalid_argument naming `path`.
+void check_writable(const MeshData& mesh, const std::string& path);
+
+void append_double(std::string& out, double v);  // 17 significant digits (%.17g)
+void append_int(std::string& out, std::int64_t v);
+/// Escapes & < > " ' for an XML attribute value.
+std::string xml_escape(std::string_view s);
+
+/// Writes `content` to PATH.tmp, flushes, renames over PATH; removes PATH.tmp and throws InputError
+/// naming the path on any failure.
+void write_file_atomically(const std::string& path, const std::string& content);
+
+/// Components written for a field: 2 is padded to 3 (Gmsh views and ParaView want 3-vectors).
+int padded_components(int components);
+
+}  // namespace evomesh::io_detail

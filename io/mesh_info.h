@@ -1,0 +1,55 @@
+// MeshInfo: the summary of a mesh that `evomesh info --json` prints and that every later report
+// (`--report FILE`, the cycle's report) reuses under the keys "initial", "final", "cycles".
+//
+// JSON keys (stable; scripts and notebooks read them):
+//   dim, vertices, elements, boundary_facets, tags (tag -> boundary facet count), tag_names,
+//   valid, problems, and for dim 2 min_angle_deg, max_angle_deg, angle_histogram (10-degree bins of
+//   every triangle angle), for dim 3 min_dihedral_deg, max_dihedral_deg, dihedral_histogram, tets_below_10_deg,
+//   tets_above_170_deg;
+//   plus min_shape (the shape measure of section 8, 1 for equilateral) and max_radius_ratio (R/r).
+#pragma once
+
+#include "io/json.h"
+
+#include <array>
+#include <cstddef>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace evomesh {
+
+/// Counts of angles (degrees) in 18 bins of 10 degrees: bin k holds [10k, 10k+10).
+struct AngleHistogram {
+  std::array<std::size_t, 18> counts{};
+  void add(double angle_deg);
+  std::size_t total() const;
+  /// Number of angles below `limit_deg` (bins entirely below it).
+  std::size_t below(double limit_deg) const;
+};
+
+struct MeshInfo {
+  int dim = 0;
+  std::size_t vertices = 0;
+  std::size_t elements = 0;
+  std::size_t boundary_facets = 0;
+  std::map<int, std::size_t> tags;          // tag -> boundary facet count
+  std::map<int, std::string> tag_names;
+  bool valid = true;
+  std::vector<std::string> problems;
+  double min_angle_deg = 0.0;               // 2D: triangle angles; 3D: dihedral angles
+  double max_angle_deg = 0.0;
+  AngleHistogram histogram;
+  double min_shape = 0.0;
+  double max_radius_ratio = 0.0;
+  // 3D only: tetrahedra with a dihedral angle below 10 degrees / above 170 (the sliver counts of
+  // issue 7; JSON keys tets_below_10_deg, tets_above_170_deg).
+  std::size_t tets_below_10_deg = 0;
+  std::size_t tets_above_170_deg = 0;
+
+  Json to_json() const;
+  /// A few lines for people: counts, angles, the histogram as a bar chart, validity.
+  std::string to_text() const;
+};
+
+}  // namespace evomesh

@@ -1,0 +1,95 @@
+// Format dispatch: see mesh_io.h.
+#include "io/mesh_io.h"
+
+#include <cctype>
+#include <string_view>
+
+#include "common/error.h"
+#include "io/gmsh.h"
+#include "io/medit.h"
+#include "io/vtu.h"
+#include "io/text_reader.h"
+
+namespace evomesh {
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  const std::size_t slash = path.find_last_of("/\\");
+  const std::size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return std::string();
+  std::string ext = path.substr(dot);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// What the first bytes of a file look like: "msh", "vtu", "medit" or "" (unknown).
+const char* sniff(std::string_view text) {
+  std::size_t i = 0;
+  if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) i = 3;
+  while (i < text.size()) {
+    const char c = text[i];
+    if (c == ' ' || c == '\t' || c == '\r' || c == '\n') {
+      ++i;
+    } else if (c == '#') {  // Medit comment
+      while (i < text.size() && text[i] != '\n') ++i;
+    } else {
+      break;
+    }
+  }
+  const std::string_view rest = text.substr(i);
+  if (rest.compare(0, 11, "$MeshFormat") == 0) return "msh";
+  if (rest.compare(0, 1, "<") == 0) {
+    const std::string_view head = rest.substr(0, 4096);
+    if (head.find("<VTKFile") != std::string_view::npos) return "vtu";
+    return "xml";
+  }
+  std::string word;
+  for (std::size_t k = 0; k < rest.size() && k < 20 && std::isalpha(static_cast<unsigned char>(rest[k])); ++k)
+    word += static_cast<char>(std::tolower(static_cast<unsigned char>(rest[k])));
+  if (word == "meshversionformatted") return "medit";
+  return "";
+}
+
+const char* describe(const std::string& kind) {
+  if (kind == "msh") return "a Gmsh .msh file";
+  if (kind == "vtu") return "a VTK XML file";
+  if (kind == "xml") return "an XML file";
+  return "a Medit .mesh file";
+}
+
+}  // namespace
+
+MeshFormat format_from_path(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".msh") return MeshFormat::Msh41;
+  if (ext == ".vtu") return MeshFormat::Vtu;
+  if (ext == ".mesh") return MeshFormat::Medit;
+  throw InputError(path, 0,
+                   "unknown mesh file type '" + ext + "' (evomesh reads and writes .msh, .vtu and .mesh)");
+}
+
+MeshData read_mesh(const std::string& path, std::vector<std::string>& warnings, const ReadOptions&) {
+  const MeshFormat format = format_from_path(path);
+  const std::string text = read_text_file(path);
+  const std::string kind = sniff(text);
+  const std::string expected = format == MeshFormat::Vtu ? "vtu" : format == MeshFormat::Medit ? "medit" : "msh";
+  // Empty files and unrecognised content go to the reader, whose first check says what it expected.
+  if (!kind.empty() && kind != expected && !(expected == "vtu" && kind == "xml"))
+    throw InputError(path, 1, std::string("the file content is ") + describe(kind) + ", not what its extension says");
+  switch (format) {
+    case MeshFormat::Vtu: return read_vtu(text, path, warnings);
+    case MeshFormat::Medit: return read_medit(text, path, warnings);
+    default: return read_gmsh(text, path, warnings);
+  }
+}
+
+void write_mesh(const std::string& path, const MeshData& mesh, const WriteOptions& options) {
+  switch (format_from_path(path)) {
+    case MeshFormat::Vtu: write_vtu(path, mesh); break;
+    case MeshFormat::Medit: write_medit(path, mesh); break;
+    default: write_gmsh(path, mesh, options.msh22 ? GmshVersion::V22 : GmshVersion::V41); break;
+  }
+}
+
+}  // namespace evomesh

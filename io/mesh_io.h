@@ -1,0 +1,39 @@
+// Mesh file input/output: one entry point that picks the format.
+//
+//  - format_from_path: by extension, case-insensitive: ".msh" (Gmsh; Msh41, the default version to
+//    write), ".vtu" (VTK XML UnstructuredGrid), ".mesh" (Medit); anything else is an InputError.
+//  - read_mesh: by extension AND content: a .msh must start with $MeshFormat, a .vtu with an XML
+//    <VTKFile type="UnstructuredGrid">, a .mesh with MeshVersionFormatted; a mismatch is an InputError
+//    (it says which format the content looks like). The readers and what they accept are described in
+//    gmsh.h, vtu.h and medit.h; the rules they share (dimension, planar check, unused nodes,
+//    warnings) in format_support.h.
+//  - write_mesh: by extension; .msh is written as MSH 4.1 unless WriteOptions::msh22. Writers build the
+//    file in memory and write it atomically (PATH.tmp renamed over PATH); on failure nothing is left
+//    behind and an InputError names the path. The same MeshData always gives the same bytes.
+//
+// Warnings (unused nodes dropped, untagged boundary elements, point elements ignored...) are appended
+// to `warnings` as "FILE:LINE: text"; the caller decides where they go.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "io/mesh_data.h"
+
+namespace evomesh {
+
+enum class MeshFormat { Msh22, Msh41, Vtu, Medit };
+
+struct ReadOptions {};  // room for later
+
+struct WriteOptions {
+  bool msh22 = false;  // write .msh as 2.2 instead of 4.1
+};
+
+/// By extension (.msh -> Msh41, .vtu, .mesh); InputError(path, 0, ...) on an unknown extension.
+MeshFormat format_from_path(const std::string& path);
+
+MeshData read_mesh(const std::string& path, std::vector<std::string>& warnings, const ReadOptions& = {});
+void write_mesh(const std::string& path, const MeshData& mesh, const WriteOptions& = {});
+
+}  // namespace evomesh
