@@ -79,23 +79,23 @@ void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
   core2d::TriMesh& m = mesh.tri;
   const int tag = resolve_tag(m.tag_names(), args.get("tag"));
   const double k = static_cast<double>(cycles);
-  core2d::TagMotion motion;
+  TagMotion motion;
   if (args.has("translate")) {
     const auto d = numbers("translate", args.get("translate"), 2);
-    motion = core2d::TagMotion::translation_by(d[0] / k, d[1] / k);
+    motion = TagMotion::translation_by(d[0] / k, d[1] / k);
   } else if (args.has("rotate")) {
     const double degrees = args.get_double("rotate", 0);
     const auto c = numbers("about", args.get("about"), 2);
-    motion = core2d::TagMotion::rotation_by(degrees * M_PI / 180.0 / k, core2d::Vec3(c[0], c[1], 0));
+    motion = TagMotion::rotation_by(degrees * M_PI / 180.0 / k, {c[0], c[1], 0});
   } else {
     const std::string field = args.get("displacement");
     const int f = m.find_field(field);
     if (f < 0 || m.field_info(f).components < 2)
       throw InputError(args.positional()[0], 0, "no vector vertex field '" + field + "' for --displacement");
-    motion = core2d::TagMotion::from_field(field);
+    motion = TagMotion::from_field(field);
     motion.scale = 1.0 / k;
   }
-  core2d::BoundaryMotion boundary;
+  BoundaryMotion boundary;
   boundary.set(tag, motion);
   // A sliding wall takes the tangential part of the same motion (core2d/boundary_motion.h, rule 2).
   for (int t : sliding_tags(args, m.tag_names(), tag)) boundary.set(t, motion.slide());
@@ -118,25 +118,25 @@ void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
     throw UsageError("move: no boundary face is tagged " + std::to_string(tag));
   if (args.has("axis") && !args.has("rotate")) throw UsageError("move: --axis goes with --rotate");
   const double k = static_cast<double>(cycles);
-  core3d::TagMotion motion;
+  TagMotion motion;
   if (args.has("translate")) {
     const auto d = numbers("translate", args.get("translate"), 3);
-    motion = core3d::TagMotion::translation_by(d[0] / k, d[1] / k, d[2] / k);
+    motion = TagMotion::translation_by(d[0] / k, d[1] / k, d[2] / k);
   } else if (args.has("rotate")) {
     const double degrees = args.get_double("rotate", 0);
     const auto c = numbers("about", args.get("about"), 3);
     const auto a = args.has("axis") ? numbers("axis", args.get("axis"), 3) : std::vector<double>{0, 0, 1};
     if (a[0] == 0 && a[1] == 0 && a[2] == 0) throw UsageError("move: --axis must not be the zero vector");
-    motion = core3d::TagMotion::rotation_by(degrees * M_PI / 180.0 / k, {c[0], c[1], c[2]}, {a[0], a[1], a[2]});
+    motion = TagMotion::rotation_by(degrees * M_PI / 180.0 / k, {c[0], c[1], c[2]}, {a[0], a[1], a[2]});
   } else {
     const std::string field = args.get("displacement");
     const int f = m.find_field(field);
     if (f < 0 || m.field_info(f).components < 2 || m.field_info(f).components > 3)
       throw InputError(args.positional()[0], 0, "no vector vertex field '" + field + "' for --displacement");
-    motion = core3d::TagMotion::from_field(field);
+    motion = TagMotion::from_field(field);
     motion.scale = 1.0 / k;
   }
-  core3d::BoundaryMotion boundary;
+  BoundaryMotion boundary;
   boundary.set(tag, motion);
   // A sliding wall takes the tangential part of the same motion (core3d/boundary_motion.h, rule 2).
   for (int t : sliding_tags(args, m.tag_names(), tag)) boundary.set(t, motion.slide());
@@ -166,7 +166,7 @@ void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
   bool failed = false;
   for (int cycle = 1; cycle <= cycles && !failed; ++cycle) {
     // The movement stage of this cycle, monitored against the cycle's start (core3d/mesh_motion.h).
-    core3d::MeshMover mover(m, boundary, motion_options);
+    MeshMover mover(m, boundary, motion_options);
     mover.run();
     failed = mover.failed();
     const MeshInfo info = core3d::mesh_info(m);

@@ -45,7 +45,7 @@ Command move_command();
 core2d::DynamicCycleOptions cycle_options(const Args& args);
 /// Runs `cycles` dynamic cycles, printing a row per cycle; with `out`, frames, .pvd and SVGs there;
 /// the report to `report_path` (default OUT/report.json). Throws Incomplete when a move fails.
-void run_cycles(core2d::TriMesh& mesh, const core2d::BoundaryMotion& motion, int cycles, const core2d::DynamicCycleOptions& options,
+void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles, const core2d::DynamicCycleOptions& options,
                 const std::string& name, const std::string& out, std::string report_path, const Args& args);
 int run_rotating_ellipse_demo(const Args& args);
 int run_sphere_in_box_demo(const Args& args);

@@ -58,7 +58,7 @@ private:
 
 // Runs the cycle and prints one row per cycle; with `out`, writes frames, the .pvd and the SVGs
 // there; writes the report to `report_path` (default OUT/report.json when out is given).
-void run_cycles(core2d::TriMesh& mesh, const core2d::BoundaryMotion& motion, int cycles, const core2d::DynamicCycleOptions& options,
+void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles, const core2d::DynamicCycleOptions& options,
                 const std::string& name, const std::string& out, std::string report_path, const Args& args) {
   std::unique_ptr<FrameWriter> frames = out.empty() ? nullptr : std::make_unique<FrameWriter>(out, name);
   if (frames) {
@@ -126,8 +126,8 @@ int run_disk_in_duct_demo(const Args& args) {
   mesher.tag_size = {{4, 0.05}};
   mesher.rho_from_boundary = true;
   core2d::TriMesh mesh = core2d::mesh_domain(core2d::builtin_domain("disk-in-duct"), mesher);
-  core2d::BoundaryMotion motion;
-  motion.set(4, core2d::TagMotion::translation_by(0.5, 0.0));  // one diameter per cycle
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::translation_by(0.5, 0.0));  // one diameter per cycle
   run_cycles(mesh, motion, static_cast<int>(cycles), cycle_options(args), "disk-in-duct", args.get("out", "out/disk-in-duct"), "", args);
   return 0;
 }
@@ -139,8 +139,8 @@ int run_rotating_ellipse_demo(const Args& args) {
   mesher.tag_size = {{4, 0.04}};
   mesher.rho_from_boundary = true;
   core2d::TriMesh mesh = core2d::mesh_domain(core2d::builtin_domain("rotating-ellipse"), mesher);
-  core2d::BoundaryMotion motion;
-  motion.set(4, core2d::TagMotion::rotation_by(M_PI / 2.0 / static_cast<double>(cycles), core2d::Vec3(0, 0, 0)));
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::rotation_by(M_PI / 2.0 / static_cast<double>(cycles), {0, 0, 0}));
   run_cycles(mesh, motion, static_cast<int>(cycles), cycle_options(args), "rotating-ellipse", args.get("out", "out/rotating-ellipse"), "", args);
   return 0;
 }

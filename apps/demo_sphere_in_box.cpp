@@ -41,7 +41,7 @@ private:
 
 }  // namespace
 
-void run_cycles_3d(core3d::TetMesh& mesh, const core3d::BoundaryMotion& motion, int cycles, const core3d::DynamicCycleOptions& options,
+void run_cycles_3d(core3d::TetMesh& mesh, const BoundaryMotion& motion, int cycles, const core3d::DynamicCycleOptions& options,
                    const std::string& name, const std::string& out, std::string report_path, const Args& args, Json extra) {
   std::unique_ptr<FrameWriter> frames = out.empty() ? nullptr : std::make_unique<FrameWriter>(out, name);
   if (frames) {
@@ -99,8 +99,8 @@ int run_sphere_in_box_demo(const Args& args) {
   mesher.tag_size = {{4, 0.4 * h}};
   mesher.rho_from_boundary = true;
   core3d::TetMesh mesh = core3d::mesh_domain(core3d::builtin_domain("sphere-in-box"), mesher);
-  core3d::BoundaryMotion motion;
-  motion.set(4, core3d::TagMotion::translation_by(0.5, 0.0, 0.0));  // one diameter per cycle
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::translation_by(0.5, 0.0, 0.0));  // one diameter per cycle
   core3d::DynamicCycleOptions options;
   options.motion.scheme = motion_scheme(args);
   options.size = h;  // rho: the sphere's spacing on it, H on the walls, Laplace between (as meshed)

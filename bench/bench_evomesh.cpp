@@ -18,9 +18,8 @@
 #include "core2d/boundary_motion.h"
 #include "core2d/delaunay_mesher.h"
 #include "core2d/dynamic_cycle.h"
-#include "core2d/jacobi_motion.h"
+#include "core2d/mesh_motion.h"
 #include "core2d/length_density.h"
-#include "core2d/laplace_motion.h"
 #include "core2d/mesh_info.h"
 #include "core2d/planar_domain.h"
 #include "core2d/point_location.h"
@@ -122,10 +121,10 @@ Record delaunay_points(const Args& a, long rss0) {
   return r.num("skipped_points", static_cast<double>(skipped)).num("sort_seconds", sort_s).num("mean_walk_steps", steps);
 }
 
-core2d::MotionScheme scheme_of(const std::string& s) {
-  if (s == "laplace") return core2d::MotionScheme::Laplace;
-  if (s == "elastic") return core2d::MotionScheme::Elastic;
-  return core2d::MotionScheme::Jacobi;
+MotionScheme scheme_of(const std::string& s) {
+  if (s == "laplace") return MotionScheme::Laplace;
+  if (s == "elastic") return MotionScheme::Elastic;
+  return MotionScheme::Jacobi;
 }
 
 Record cycle_duct(const Args& a, long rss0) {
@@ -136,8 +135,8 @@ Record cycle_duct(const Args& a, long rss0) {
   const core2d::TriMesh initial = core2d::mesh_domain(core2d::builtin_domain("disk-in-duct"), core2d::MesherOptions(h));
   const double mesh_s = now_seconds() - t_mesh0;
   const double initial_elements = static_cast<double>(initial.n_live_faces());
-  core2d::BoundaryMotion motion;
-  motion.set(4, core2d::TagMotion::translation_by(0.5, 0.0));  // the disk, one diameter
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::translation_by(0.5, 0.0));  // the disk, one diameter
   core2d::DynamicCycleOptions options;
   options.motion.scheme = scheme_of(scheme);
   if (a.has("max-sweeps")) options.motion.jacobi.max_sweeps = static_cast<int>(a.num("max-sweeps", 500));
@@ -180,25 +179,25 @@ Record motion(const std::string& kernel, const Args& a, long rss0) {
   const double h = a.num("size", 0.0015);
   const int runs = static_cast<int>(a.num("runs", 3));
   const core2d::TriMesh mesh = core2d::mesh_domain(core2d::builtin_domain("square"), core2d::MesherOptions(h));
-  core2d::BoundaryMotion bm;
-  bm.set(2, core2d::TagMotion::translation_by(0.1, 0.0));  // the right wall pushed out by 0.1
-  const std::vector<core2d::Vec3> boundary = core2d::boundary_displacement(mesh, bm, 1.0);
+  BoundaryMotion bm;
+  bm.set(2, TagMotion::translation_by(0.1, 0.0));  // the right wall pushed out by 0.1
+  const std::vector<Point3> boundary = core2d::boundary_displacement(mesh, bm, 1.0);
   double setup = 0, solve = 0;
   double detail = 0;
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
-    std::vector<core2d::Vec3> u = boundary;
+    std::vector<Point3> u = boundary;
     const Timed t0 = Timed::now();
     Timed t1 = t0;
     if (kernel == "jacobi") {
-      core2d::JacobiMotionOptions o;
+      JacobiMotionOptions o;
       o.max_sweeps = 1;
       o.tolerance = 0.0;
-      core2d::JacobiMotion m(mesh, o);
+      JacobiMotion m(mesh, o);
       t1 = Timed::now();
       detail = m.solve(u).sweeps;
     } else {
-      core2d::LaplaceMotionOptions o;  // variable diffusivity, 1 solve, sparse Cholesky
-      core2d::LaplaceMotion m(mesh, o);
+      LaplaceMotionOptions o;  // variable diffusivity, 1 solve, sparse Cholesky
+      LaplaceMotion m(mesh, o);
       t1 = Timed::now();
       detail = static_cast<double>(m.solve(u).n_unknowns);
     }

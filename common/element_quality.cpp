@@ -18,7 +18,7 @@ struct Vec {
   double x, y, z;
 };
 
-Vec sub(const Point3& p, const Point3& q) { return {p[0] - q[0], p[1] - q[1], p[2] - q[2]}; }
+Vec difference(const Point3& p, const Point3& q) { return {p[0] - q[0], p[1] - q[1], p[2] - q[2]}; }
 double dot(const Vec& u, const Vec& v) { return u.x * v.x + u.y * v.y + u.z * v.z; }
 Vec cross(const Vec& u, const Vec& v) {
   return {u.y * v.z - u.z * v.y, u.z * v.x - u.x * v.z, u.x * v.y - u.y * v.x};
@@ -115,7 +115,7 @@ double triangle_signed_area(const Point3& a, const Point3& b, const Point3& c) {
 }
 
 double triangle_shape(const Point3& a, const Point3& b, const Point3& c) {
-  const Vec u = sub(b, a), v = sub(c, a), w = sub(c, b);
+  const Vec u = difference(b, a), v = difference(c, a), w = difference(c, b);
   const double area = 0.5 * norm(cross(u, v));
   if (area == 0.0) return 0.0;
   const double shape = 4.0 * std::sqrt(3.0) * area / (dot(u, u) + dot(v, v) + dot(w, w));
@@ -123,7 +123,7 @@ double triangle_shape(const Point3& a, const Point3& b, const Point3& c) {
 }
 
 Point3 triangle_circumcenter(const Point3& a, const Point3& b, const Point3& c) {
-  const Vec u = sub(b, a), v = sub(c, a);
+  const Vec u = difference(b, a), v = difference(c, a);
   const Vec n = cross(u, v);
   const double n2 = dot(n, n);
   if (n2 == 0.0) return {kInfinity, kInfinity, kInfinity};
@@ -141,11 +141,11 @@ TriangleQuality triangle_quality(const Point3& a, const Point3& b, const Point3&
   Vec edge[3];
   double length[3];
   for (int i = 0; i < 3; ++i) {
-    edge[i] = sub(*p[(i + 2) % 3], *p[(i + 1) % 3]);
+    edge[i] = difference(*p[(i + 2) % 3], *p[(i + 1) % 3]);
     length[i] = norm(edge[i]);
   }
   q.signed_area = triangle_signed_area(a, b, c);
-  q.area = 0.5 * norm(cross(sub(b, a), sub(c, a)));
+  q.area = 0.5 * norm(cross(difference(b, a), difference(c, a)));
   q.shortest_edge = std::min({length[0], length[1], length[2]});
   q.longest_edge = std::max({length[0], length[1], length[2]});
 
@@ -192,21 +192,21 @@ TriangleQuality triangle_quality(const Point3& a, const Point3& b, const Point3&
 // ---------------------------------------------------------------------------------------------------
 
 double tetrahedron_signed_volume(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
-  return dot(sub(b, a), cross(sub(c, a), sub(d, a))) / 6.0;
+  return dot(difference(b, a), cross(difference(c, a), difference(d, a))) / 6.0;
 }
 
 double tetrahedron_shape(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
-  const Vec u = sub(b, a), v = sub(c, a), w = sub(d, a);
+  const Vec u = difference(b, a), v = difference(c, a), w = difference(d, a);
   const double det = dot(u, cross(v, w));
   if (det == 0.0) return 0.0;
-  const Vec bc = sub(c, b), bd = sub(d, b), cd = sub(d, c);
+  const Vec bc = difference(c, b), bd = difference(d, b), cd = difference(d, c);
   const double sum_squares = dot(u, u) + dot(v, v) + dot(w, w) + dot(bc, bc) + dot(bd, bd) + dot(cd, cd);
   // 12 (3V)^(2/3) / sum l^2 with 3V = det / 2.
   return 12.0 * signed_two_thirds(det / 2.0) / sum_squares;
 }
 
 Point3 tetrahedron_circumcenter(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
-  const Vec u = sub(b, a), v = sub(c, a), w = sub(d, a);
+  const Vec u = difference(b, a), v = difference(c, a), w = difference(d, a);
   const Vec vw = cross(v, w), wu = cross(w, u), uv = cross(u, v);
   const double det = dot(u, vw);
   if (det == 0.0) return {kInfinity, kInfinity, kInfinity};
@@ -225,7 +225,7 @@ double tetrahedron_face_area_sum(const Point3* const p[4]) {
     const Point3& x0 = *p[(k + 1) % 4];
     const Point3& x1 = *p[(k + 2) % 4];
     const Point3& x2 = *p[(k + 3) % 4];
-    sum += 0.5 * norm(cross(sub(x1, x0), sub(x2, x0)));
+    sum += 0.5 * norm(cross(difference(x1, x0), difference(x2, x0)));
   }
   return sum;
 }
@@ -235,7 +235,7 @@ double tetrahedron_face_area_sum(const Point3* const p[4]) {
 TetrahedronWorst tetrahedron_worst(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
   TetrahedronWorst w;
   const Point3* p[4] = {&a, &b, &c, &d};
-  const double det = dot(sub(b, a), cross(sub(c, a), sub(d, a)));
+  const double det = dot(difference(b, a), cross(difference(c, a), difference(d, a)));
   // (x, y) = (cos, sin) up to a positive factor for each edge, as in tetrahedron_quality; a degenerate
   // face gives the angle 0 there.
   double xs[6], ys[6];
@@ -243,9 +243,9 @@ TetrahedronWorst tetrahedron_worst(const Point3& a, const Point3& b, const Point
   for (int k = 0; k < 6; ++k) {
     const int i = tet_edge_vertices[k][0], j = tet_edge_vertices[k][1];
     const int others[2] = {tet_edge_vertices[5 - k][0], tet_edge_vertices[5 - k][1]};
-    const Vec e = sub(*p[j], *p[i]);
-    const Vec n1 = cross(e, sub(*p[others[0]], *p[i]));
-    const Vec n2 = cross(e, sub(*p[others[1]], *p[i]));
+    const Vec e = difference(*p[j], *p[i]);
+    const Vec n1 = cross(e, difference(*p[others[0]], *p[i]));
+    const Vec n2 = cross(e, difference(*p[others[1]], *p[i]));
     if (dot(n1, n1) == 0.0 || dot(n2, n2) == 0.0) zero = true;
     xs[k] = dot(n1, n2);
     ys[k] = std::sqrt(dot(e, e)) * std::fabs(det);
@@ -272,7 +272,7 @@ TetrahedronWorst tetrahedron_worst(const Point3& a, const Point3& b, const Point
     return w;
   }
   const Point3 center = tetrahedron_circumcenter(a, b, c, d);
-  const double circumradius = norm(sub(center, a));
+  const double circumradius = norm(difference(center, a));
   const double face_area_sum = tetrahedron_face_area_sum(p);
   const double inradius = 3.0 * std::fabs(det / 6.0) / face_area_sum;
   w.radius_ratio = circumradius / inradius;
@@ -282,7 +282,7 @@ TetrahedronWorst tetrahedron_worst(const Point3& a, const Point3& b, const Point
 TetrahedronQuality tetrahedron_quality(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
   TetrahedronQuality q;
   const Point3* p[4] = {&a, &b, &c, &d};
-  const double det = dot(sub(b, a), cross(sub(c, a), sub(d, a)));  // 6V = det T_0
+  const double det = dot(difference(b, a), cross(difference(c, a), difference(d, a)));  // 6V = det T_0
   q.signed_volume = det / 6.0;
 
   double length[6];
@@ -290,14 +290,14 @@ TetrahedronQuality tetrahedron_quality(const Point3& a, const Point3& b, const P
   for (int k = 0; k < 6; ++k) {
     const int i = tet_edge_vertices[k][0], j = tet_edge_vertices[k][1];
     const int others[2] = {tet_edge_vertices[5 - k][0], tet_edge_vertices[5 - k][1]};
-    const Vec e = sub(*p[j], *p[i]);
+    const Vec e = difference(*p[j], *p[i]);
     const double e2 = dot(e, e);
     length[k] = std::sqrt(e2);
     sum_squares += e2;
     // The two face normals at the edge are both perpendicular to e, and the angle between them is the
     // dihedral angle; |n1 x n2| = |e| |det(e, x_k - x_i, x_l - x_i)| = |e| |6V|.
-    const Vec n1 = cross(e, sub(*p[others[0]], *p[i]));
-    const Vec n2 = cross(e, sub(*p[others[1]], *p[i]));
+    const Vec n1 = cross(e, difference(*p[others[0]], *p[i]));
+    const Vec n2 = cross(e, difference(*p[others[1]], *p[i]));
     if (dot(n1, n1) == 0.0 || dot(n2, n2) == 0.0) {
       q.dihedral_deg[k] = 0.0;
     } else {
@@ -320,7 +320,7 @@ TetrahedronQuality tetrahedron_quality(const Point3& a, const Point3& b, const P
   }
 
   const Point3 center = tetrahedron_circumcenter(a, b, c, d);
-  q.circumradius = norm(sub(center, a));
+  q.circumradius = norm(difference(center, a));
   const double face_area_sum = tetrahedron_face_area_sum(p);
   q.inradius = 3.0 * std::fabs(q.signed_volume) / face_area_sum;
   q.radius_ratio = q.circumradius / q.inradius;

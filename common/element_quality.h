@@ -49,13 +49,13 @@
 //    per field below.
 #pragma once
 
+#include "common/point.h"
+
 #include <array>
 
 #include <Eigen/Core>
 
 namespace evomesh {
-
-using Point3 = std::array<double, 3>;
 
 // ---------------------------------------------------------------------------------------------------
 // Edge matrices, eq (14)

@@ -1,5 +1,7 @@
 #include "core2d/boundary_motion.h"
 
+#include "core2d/mesh_traits.h"
+
 #include "common/error.h"
 
 #include <cmath>
@@ -7,64 +9,24 @@
 
 namespace evomesh::core2d {
 
-TagMotion TagMotion::translation_by(double dx, double dy) { return rigid(0.0, Vec3(0, 0, 0), dx, dy); }
-
-TagMotion TagMotion::rotation_by(double angle, const Vec3& center) { return rigid(angle, center, 0.0, 0.0); }
-
-TagMotion TagMotion::rigid(double angle, const Vec3& center, double dx, double dy) {
-  TagMotion m;
-  m.kind = TagMotionKind::Rigid;
-  m.angle = angle;
-  m.center = Vec3(center[0], center[1], 0.0);
-  m.translation = Vec3(dx, dy, 0.0);
-  return m;
-}
-
-TagMotion TagMotion::from_field(const std::string& name) {
-  TagMotion m;
-  m.kind = TagMotionKind::Field;
-  m.field_name = name;
-  return m;
-}
-
-TagMotion TagMotion::from_callback(DisplacementCallback callback) {
-  TagMotion m;
-  m.kind = TagMotionKind::Callback;
-  m.callback = std::move(callback);
-  return m;
-}
-
-const TagMotion* BoundaryMotion::find(int tag) const {
-  const auto it = tags.find(tag);
-  return it == tags.end() ? nullptr : &it->second;
-}
-
-BoundaryMotion remaining_motion(const BoundaryMotion& motion, double s) {
-  EVOMESH_ASSERT(s >= 0.0 && s <= 1.0);
-  BoundaryMotion rest = motion;
-  for (auto& [tag, m] : rest.tags) {
-    if (m.kind == TagMotionKind::Rigid) {
-      m.center = Vec3(m.center[0] + s * m.translation[0], m.center[1] + s * m.translation[1], 0.0);
-      m.angle *= 1.0 - s;
-      m.translation *= 1.0 - s;
-    } else if (m.kind == TagMotionKind::Field || m.kind == TagMotionKind::Callback) {
-      m.scale *= 1.0 - s;
-    }
-  }
-  return rest;
-}
-
-Vec3 rigid_map(const TagMotion& motion, const Vec3& p, double s) {
+Point3 rigid_map(const TagMotion& motion, const Point3& p, double s) {
   EVOMESH_ASSERT(motion.kind == TagMotionKind::Rigid);
   const double x = p[0] - motion.center[0];
   const double y = p[1] - motion.center[1];
   const double a = s * motion.angle;
   // Translations alone (the common case) stay exact: no rotation round-off when the angle is 0.
-  if (a == 0.0) return Vec3(p[0] + s * motion.translation[0], p[1] + s * motion.translation[1], 0.0);
+  if (a == 0.0) return {p[0] + s * motion.translation[0], p[1] + s * motion.translation[1], 0.0};
   const double c = std::cos(a), sn = std::sin(a);
-  return Vec3(motion.center[0] + c * x - sn * y + s * motion.translation[0],
-              motion.center[1] + sn * x + c * y + s * motion.translation[1], 0.0);
+  return {motion.center[0] + c * x - sn * y + s * motion.translation[0],
+          motion.center[1] + sn * x + c * y + s * motion.translation[1], 0.0};
 }
+
+namespace {
+
+Vec3 to_vec3(const Point3& p) { return Vec3(p[0], p[1], p[2]); }
+Point3 to_point3(const Vec3& p) { return {p[0], p[1], p[2]}; }
+
+}  // namespace
 
 namespace {
 
@@ -76,7 +38,7 @@ Vec3 motion_displacement(const TriMesh& mesh, const TagMotion& motion, int field
     case TagMotionKind::Rigid: {
       // A translation's displacement is s * translation exactly (no p + t - p round-off).
       if (motion.angle == 0.0) return Vec3(s * motion.translation[0], s * motion.translation[1], 0.0);
-      const Vec3 q = rigid_map(motion, p, s);
+      const Point3 q = rigid_map(motion, to_point3(p), s);
       return Vec3(q[0] - p[0], q[1] - p[1], 0.0);
     }
     case TagMotionKind::Field: {
@@ -85,7 +47,7 @@ Vec3 motion_displacement(const TriMesh& mesh, const TagMotion& motion, int field
       return Vec3(f * d[0], f * d[1], 0.0);
     }
     case TagMotionKind::Callback: {
-      const Vec3 d = motion.callback(p, mesh.id(v));
+      const Point3 d = motion.callback(to_point3(p), mesh.id(v));
       const double f = s * motion.scale;
       return Vec3(f * d[0], f * d[1], 0.0);
     }
@@ -172,44 +134,39 @@ ResolvedBoundaryMotion::ResolvedBoundaryMotion(const TriMesh& mesh, const Bounda
   }
 }
 
-void ResolvedBoundaryMotion::displacement(const TriMesh& mesh, double s, const std::vector<Vec3>& base,
-                                          std::vector<Vec3>& out) const {
+void ResolvedBoundaryMotion::displacement(const TriMesh& mesh, double s, const std::vector<Point3>& base,
+                                          std::vector<Point3>& out) const {
   EVOMESH_ASSERT(s >= 0.0 && s <= 1.0);
   EVOMESH_ASSERT(base.size() == mesh.n_vertices() && out.size() == mesh.n_vertices());
   for (std::size_t k = 0; k < vertex_.size(); ++k) {
     const std::size_t vi = static_cast<std::size_t>(vertex_[k]);
     const int m = vertex_motion_[k];
     if (m < 0) {
-      out[vi] = Vec3(0, 0, 0);
+      out[vi] = {0, 0, 0};
       continue;
     }
     const TagMotion& motion = motions_[static_cast<std::size_t>(m)];
-    const Vec3& p = base[vi];
+    const Vec3 p = to_vec3(base[vi]);
     const Vec3 d =
         motion_displacement(mesh, motion, motion_field_[static_cast<std::size_t>(m)], VertexHandle(vertex_[k]), p, s);
     const int c = vertex_curve_[k];
-    out[vi] = c < 0 ? d
-                    : slide_along(mesh.curves()[static_cast<std::size_t>(c)], p,
-                                  base[static_cast<std::size_t>(vertex_prev_[k])],
-                                  base[static_cast<std::size_t>(vertex_next_[k])], d);
+    out[vi] = to_point3(c < 0 ? d
+                              : slide_along(mesh.curves()[static_cast<std::size_t>(c)], p,
+                                            to_vec3(base[static_cast<std::size_t>(vertex_prev_[k])]),
+                                            to_vec3(base[static_cast<std::size_t>(vertex_next_[k])]), d));
   }
 }
 
-void boundary_displacement(const TriMesh& mesh, const BoundaryMotion& motion, double s, const std::vector<Vec3>& base,
-                           std::vector<Vec3>& out) {
+void boundary_displacement(const TriMesh& mesh, const BoundaryMotion& motion, double s, const std::vector<Point3>& base,
+                           std::vector<Point3>& out) {
   const ResolvedBoundaryMotion resolved(mesh, motion);
-  out.assign(mesh.n_vertices(), Vec3(0, 0, 0));
+  out.assign(mesh.n_vertices(), Point3{0, 0, 0});
   resolved.displacement(mesh, s, base, out);
 }
 
-std::vector<Vec3> vertex_positions(const TriMesh& mesh) {
-  const Vec3* points = mesh.points();
-  return std::vector<Vec3>(points, points + mesh.n_vertices());
-}
-
-std::vector<Vec3> boundary_displacement(const TriMesh& mesh, const BoundaryMotion& motion, double s) {
-  std::vector<Vec3> out;
-  boundary_displacement(mesh, motion, s, vertex_positions(mesh), out);
+std::vector<Point3> boundary_displacement(const TriMesh& mesh, const BoundaryMotion& motion, double s) {
+  std::vector<Point3> out;
+  boundary_displacement(mesh, motion, s, positions(mesh), out);
   return out;
 }
 
@@ -218,10 +175,10 @@ BoundaryCurve moved_curve(const BoundaryCurve& curve, const TagMotion* motion, d
   if (motion->kind != TagMotionKind::Rigid) return BoundaryCurve::polyline(curve.tag);
   BoundaryCurve moved = curve;
   if (curve.kind == CurveKind::Segment) {
-    moved.a = rigid_map(*motion, curve.a, s);
-    moved.b = rigid_map(*motion, curve.b, s);
+    moved.a = to_vec3(rigid_map(*motion, to_point3(curve.a), s));
+    moved.b = to_vec3(rigid_map(*motion, to_point3(curve.b), s));
   } else {
-    moved.center = rigid_map(*motion, curve.center, s);
+    moved.center = to_vec3(rigid_map(*motion, to_point3(curve.center), s));
   }
   return moved;
 }
@@ -231,3 +188,12 @@ void move_curves(TriMesh& mesh, const BoundaryMotion& motion, double s) {
 }
 
 }  // namespace evomesh::core2d
+
+namespace evomesh {
+
+void MeshTraits<core2d::TriMesh>::move_shapes(core2d::TriMesh& mesh, const Shapes& start, const BoundaryMotion& motion, double s) {
+  EVOMESH_ASSERT_MSG(mesh.curves().size() == start.size(), "the curves changed during a movement stage");
+  for (std::size_t i = 0; i < start.size(); ++i) mesh.curves()[i] = core2d::moved_curve(start[i], motion.find(start[i].tag), s);
+}
+
+}  // namespace evomesh

@@ -81,7 +81,7 @@ void DynamicCycle::begin_stage() {
         const HalfedgeHandle h = mesh_.halfedge_handle(e, 0);
         length_before_[pair_key(mesh_.id(mesh_.from_vertex_handle(h)), mesh_.id(mesh_.to_vertex_handle(h)))] = mesh_.calc_edge_length(e);
       }
-      mover_ = std::make_unique<MeshMover>(mesh_, round_motion_, options_.motion, observer_);
+      mover_ = std::make_unique<MeshMover<TriMesh>>(mesh_, round_motion_, options_.motion, observer_);
       break;
     }
     case CycleStage::Coarsen: {

@@ -86,7 +86,7 @@ public:
   CycleStage stage() const { return stage_; }
   const std::vector<CycleRecord>& records() const { return records_; }
   /// The current movement driver during the move stage (nullptr otherwise), for sigma_min views.
-  const MeshMover* mover() const { return mover_.get(); }
+  const MeshMover<TriMesh>* mover() const { return mover_.get(); }
 
 private:
   void begin_stage();
@@ -106,7 +106,7 @@ private:
   bool stage_started_ = false;
   bool failed_ = false;
   bool finished_ = false;
-  std::unique_ptr<MeshMover> mover_;
+  std::unique_ptr<MeshMover<TriMesh>> mover_;
   std::unique_ptr<Coarsener> coarsener_;
   std::unique_ptr<DelaunaySwapper> swapper_;
   std::unique_ptr<Enricher> enricher_;

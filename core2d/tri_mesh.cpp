@@ -80,6 +80,21 @@ std::size_t TriMesh::n_live_vertices() const {
   return n;
 }
 
+std::array<int, 3> TriMesh::element_vertices(int f) const {
+  std::array<int, 3> v{};
+  int k = 0;
+  for (VertexHandle w : fv_range(FaceHandle(f))) v[static_cast<std::size_t>(k++)] = w.idx();
+  return v;
+}
+
+double TriMesh::element_measure(int f) const {
+  const HalfedgeHandle h = halfedge_handle(FaceHandle(f));
+  const Vec3& a = point(from_vertex_handle(h));
+  const Vec3& b = point(to_vertex_handle(h));
+  const Vec3& c = point(to_vertex_handle(next_halfedge_handle(h)));
+  return 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+}
+
 std::size_t TriMesh::n_live_faces() const {
   std::size_t n = 0;
   for (FaceHandle f : faces()) { (void)f; ++n; }

@@ -22,12 +22,14 @@
 // is one BoundaryCurve, exact (segment, circle) or reconstructed (polyline with vertex normals).
 #pragma once
 
+#include "common/point.h"
 #include "core2d/boundary_curve.h"
 #include "common/field_set.h"
 #include "io/mesh_data.h"
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -123,6 +125,40 @@ public:
   void remove_field(int i);
   const Vec3& field(VertexHandle v, int i) const { return property(fields_[static_cast<std::size_t>(i)].handle, v); }
   Vec3& field(VertexHandle v, int i) { return property(fields_[static_cast<std::size_t>(i)].handle, v); }
+
+  // --- the interface of the generic drivers (common/simplex_mesh.h), the same as TetMesh's ----------
+  static constexpr int dim = 2;
+  std::size_t n_vertex_slots() const { return n_vertices(); }
+  std::size_t n_element_slots() const { return n_faces(); }
+  std::size_t n_elements() const { return n_live_faces(); }
+  bool is_vertex_live(int v) const { return !status(VertexHandle(v)).deleted(); }
+  bool is_element_live(int f) const { return !status(FaceHandle(f)).deleted(); }
+  /// The three vertices of face f, counter-clockwise, in OpenMesh's face-vertex order (the to-vertex
+  /// of halfedge_handle(f) first).
+  std::array<int, 3> element_vertices(int f) const;
+  /// The signed area of face f (positive on a valid mesh), from the origin of halfedge_handle(f).
+  double element_measure(int f) const;
+  int element_region(int f) const { return region(FaceHandle(f)); }
+  Point3 position(int v) const {
+    const Vec3& p = point(VertexHandle(v));
+    return {p[0], p[1], p[2]};
+  }
+  void set_position(int v, const Point3& p) { set_point(VertexHandle(v), Vec3(p[0], p[1], p[2])); }
+  std::int64_t id(int v) const { return id(VertexHandle(v)); }
+  double rho(int v) const { return rho(VertexHandle(v)); }
+  void set_rho(int v, double r) { set_rho(VertexHandle(v), r); }
+  double field(int v, int i, int c) const { return field(VertexHandle(v), i)[c]; }
+  double& field(int v, int i, int c) { return field(VertexHandle(v), i)[c]; }
+  /// visit(std::array<int, 2>{from, to}, tag) for every boundary edge, in edge order (from and to of
+  /// the edge's first halfedge).
+  template <class Visit>
+  void for_each_boundary_facet(Visit&& visit) const {
+    for (EdgeHandle e : edges()) {
+      if (!is_boundary(e)) continue;
+      const HalfedgeHandle h = halfedge_handle(e, 0);
+      visit(std::array<int, 2>{from_vertex_handle(h).idx(), to_vertex_handle(h).idx()}, tag(e));
+    }
+  }
 
   // --- counts and compaction ----------------------------------------------------------------------
   std::size_t n_live_vertices() const;

@@ -23,14 +23,8 @@ constexpr int kMaxWalk = 100000;
 // tangent of its own there (it fades out), the edge is treated as smooth.
 constexpr double kMinCreaseSine = 1e-3;
 
-std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
-Point3 add(const Point3& a, const Point3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-Point3 sub(const Point3& a, const Point3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 Point3 scale(double s, const Point3& a) { return {s * a[0], s * a[1], s * a[2]}; }
-double dot(const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Point3 cross(const Point3& a, const Point3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
-double norm(const Point3& a) { return std::sqrt(dot(a, a)); }
 Point3 normalized(const Point3& a) {
   const double n = norm(a);
   return n > 0 ? scale(1.0 / n, a) : Point3{0, 0, 0};

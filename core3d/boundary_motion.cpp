@@ -1,5 +1,7 @@
 #include "core3d/boundary_motion.h"
 
+#include "core3d/mesh_traits.h"
+
 #include "common/error.h"
 #include "common/predicates.h"
 #include "core3d/boundary_surface.h"
@@ -12,14 +14,6 @@ namespace evomesh::core3d {
 
 namespace {
 
-Point3 sub(const Point3& a, const Point3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Point3 add(const Point3& a, const Point3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-Point3 times(double f, const Point3& a) { return {f * a[0], f * a[1], f * a[2]}; }
-double dot(const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Point3 cross(const Point3& a, const Point3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double norm(const Point3& a) { return std::sqrt(dot(a, a)); }
 
 // a / |a|, or 0 for the zero vector. A vector along a coordinate axis becomes that unit axis exactly
 // (sqrt(x * x) == |x| in binary floating point).
@@ -46,62 +40,6 @@ Point3 shape_normal(const SurfaceShape& shape, const Point3& p) {
 }
 
 }  // namespace
-
-TagMotion TagMotion::translation_by(double dx, double dy, double dz) {
-  return rigid(0.0, Point3{0, 0, 0}, Point3{0, 0, 1}, Point3{dx, dy, dz});
-}
-
-TagMotion TagMotion::rotation_by(double angle, const Point3& center, const Point3& axis) {
-  return rigid(angle, center, axis, Point3{0, 0, 0});
-}
-
-TagMotion TagMotion::rigid(double angle, const Point3& center, const Point3& axis, const Point3& translation) {
-  const double length = norm(axis);
-  EVOMESH_ASSERT_MSG(length > 0.0 && std::isfinite(length), "a rotation axis must be a non-zero finite vector");
-  TagMotion m;
-  m.kind = TagMotionKind::Rigid;
-  m.angle = angle;
-  m.center = center;
-  m.axis = unit(axis);
-  m.translation = translation;
-  return m;
-}
-
-TagMotion TagMotion::from_field(const std::string& name) {
-  TagMotion m;
-  m.kind = TagMotionKind::Field;
-  m.field_name = name;
-  return m;
-}
-
-TagMotion TagMotion::from_callback(DisplacementCallback callback) {
-  TagMotion m;
-  m.kind = TagMotionKind::Callback;
-  m.callback = std::move(callback);
-  return m;
-}
-
-const TagMotion* BoundaryMotion::find(int tag) const {
-  const auto it = tags.find(tag);
-  return it == tags.end() ? nullptr : &it->second;
-}
-
-BoundaryMotion remaining_motion(const BoundaryMotion& motion, double s) {
-  EVOMESH_ASSERT(s >= 0.0 && s <= 1.0);
-  BoundaryMotion rest = motion;
-  for (auto& [tag, m] : rest.tags) {
-    if (m.kind == TagMotionKind::Rigid) {
-      // x1 = R(a)(x - c) + c + t and x_s = R(s a)(x - c) + c + s t give
-      // x1 = R((1 - s) a)(x_s - c') + c' + (1 - s) t with c' = c + s t (same axis).
-      m.center = add(m.center, times(s, m.translation));
-      m.angle *= 1.0 - s;
-      m.translation = times(1.0 - s, m.translation);
-    } else if (m.kind == TagMotionKind::Field || m.kind == TagMotionKind::Callback) {
-      m.scale *= 1.0 - s;
-    }
-  }
-  return rest;
-}
 
 std::array<double, 9> rotation_matrix(const TagMotion& motion, double s) {
   const double a = s * motion.angle;
@@ -368,3 +306,11 @@ void move_surfaces(TetMesh& mesh, const BoundaryMotion& motion, double s) {
 }
 
 }  // namespace evomesh::core3d
+
+namespace evomesh {
+
+void MeshTraits<core3d::TetMesh>::move_shapes(core3d::TetMesh& mesh, const Shapes& start, const BoundaryMotion& motion, double s) {
+  for (const auto& [tag, shape] : start) mesh.set_surface(tag, core3d::moved_surface(shape, motion.find(tag), s));
+}
+
+}  // namespace evomesh

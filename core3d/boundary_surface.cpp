@@ -6,8 +6,6 @@ namespace evomesh::core3d {
 
 namespace {
 
-Point3 sub(const Point3& a, const Point3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 // p's offset from the axis of a cylinder (the component orthogonal to the axis).
 Point3 radial(const SurfaceShape& s, const Point3& p) {

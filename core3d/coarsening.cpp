@@ -9,17 +9,6 @@
 
 namespace evomesh::core3d {
 
-namespace {
-
-std::size_t at(int i) { return static_cast<std::size_t>(i); }
-
-double squared_length(const Point3& a, const Point3& b) {
-  const double dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
-  return dx * dx + dy * dy + dz * dz;
-}
-
-}  // namespace
-
 CollapseOptions default_collapse() {
   CollapseOptions options;
   options.max_edge_factor = 1.3;
@@ -31,7 +20,7 @@ CoarseningMarker size_marker(double size_factor) {
     const auto& tv = m.tet(t);
     double longest2 = 0.0, rho = 0.0;
     for (int k = 0; k < 6; ++k)
-      longest2 = std::max(longest2, squared_length(m.point(tv[at(tet_edge_vertices[k][0])]), m.point(tv[at(tet_edge_vertices[k][1])])));
+      longest2 = std::max(longest2, squared_distance(m.point(tv[at(tet_edge_vertices[k][0])]), m.point(tv[at(tet_edge_vertices[k][1])])));
     for (int v : tv) rho += 0.25 * m.rho(v);
     if (!(longest2 > 0.0)) return 0.0;
     const double ratio = size_factor * rho / std::sqrt(longest2);
@@ -71,7 +60,7 @@ StepStatus Coarsener::step() {
     int order[6];
     for (int k = 0; k < 6; ++k) {
       order[k] = k;
-      length2[k] = squared_length(mesh_.point(tv[at(tet_edge_vertices[k][0])]), mesh_.point(tv[at(tet_edge_vertices[k][1])]));
+      length2[k] = squared_distance(mesh_.point(tv[at(tet_edge_vertices[k][0])]), mesh_.point(tv[at(tet_edge_vertices[k][1])]));
     }
     std::stable_sort(order, order + 6, [&](int a, int b) { return length2[a] < length2[b]; });
     Refusal first_refusal = Refusal::Applied;

@@ -51,7 +51,7 @@ void DynamicCycle::begin_stage() {
         round_motion_ = motion_;
       }
       ++records_.back().rounds;
-      mover_ = std::make_unique<MeshMover>(mesh_, round_motion_, options_.motion, observer_);
+      mover_ = std::make_unique<MeshMover<TetMesh>>(mesh_, round_motion_, options_.motion, observer_);
       break;
     case CycleStage::Coarsen: {
       CoarseningMarker marker = [this](const TetMesh& m, int t) { return coarsen_priority(m, t); };

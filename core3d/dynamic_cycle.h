@@ -91,7 +91,7 @@ public:
   CycleStage stage() const { return stage_; }
   const std::vector<CycleRecord>& records() const { return records_; }
   /// The current movement driver during the move stage (nullptr otherwise).
-  const MeshMover* mover() const { return mover_.get(); }
+  const MeshMover<TetMesh>* mover() const { return mover_.get(); }
 
 private:
   void begin_stage();
@@ -112,7 +112,7 @@ private:
   bool finished_ = false;
   bool partial_ = false;
   bool rho_done_ = false;
-  std::unique_ptr<MeshMover> mover_;
+  std::unique_ptr<MeshMover<TetMesh>> mover_;
   std::unique_ptr<Coarsener> coarsener_;
   std::unique_ptr<SliverRemover> swapper_;
   std::unique_ptr<BoundaryEnricher> boundary_;

@@ -15,7 +15,6 @@ namespace {
 constexpr int kGhost = -1;  // the vertex joined to every boundary face (the link condition's cone)
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
 int local_of(const std::array<int, 4>& tv, int v) {
   for (int i = 0; i < 4; ++i)
@@ -53,10 +52,6 @@ void sort_unique(std::vector<T>& v) {
   v.erase(std::unique(v.begin(), v.end()), v.end());
 }
 
-Point3 sub(const Point3& a, const Point3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Point3 cross(const Point3& a, const Point3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
-double norm(const Point3& a) { return std::sqrt(dot(a, a)); }
 double distance(const Point3& a, const Point3& b) { return norm(sub(a, b)); }
 
 double angle_deg(const Point3& n, const Point3& m) { return std::atan2(norm(cross(n, m)), dot(n, m)) * 180.0 / M_PI; }

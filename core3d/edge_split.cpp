@@ -10,7 +10,6 @@ namespace evomesh::core3d {
 
 namespace {
 
-std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
 int local_of(const std::array<int, 4>& tv, int v) {
   for (int i = 0; i < 4; ++i)

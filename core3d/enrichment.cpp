@@ -16,7 +16,6 @@ constexpr double kBoundaryFirst = 1e9;  // boundary edges are refined before tet
 constexpr double kFarCircumcenter = 1e4;  // a circumcenter farther than this many edge lengths is outside
 const double kRegularRadius = std::sqrt(6.0) / 4.0;  // circumradius of the regular tetrahedron of edge 1
 
-std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
 double distance(const Point3& p, const Point3& q) {
   return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));

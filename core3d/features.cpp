@@ -10,7 +10,6 @@ namespace evomesh::core3d {
 
 namespace {
 
-std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
 Point3 face_normal(const TetMesh& mesh, const BoundaryFace& f) {
   const Point3 &a = mesh.point(f.v[0]), &b = mesh.point(f.v[1]), &c = mesh.point(f.v[2]);

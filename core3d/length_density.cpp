@@ -41,10 +41,6 @@ double distance(const Point3& a, const Point3& b) {
 }
 
 Point3 minus(const Point3& a, const Point3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Point3 cross(const Point3& a, const Point3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 // The gradients of the four barycentric functions of tetrahedron t and its (unsigned) volume. With
 // e_k = p_k - p_0 the columns of the Jacobian J, the rows of J^-1 are grad lambda_1..3:

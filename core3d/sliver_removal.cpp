@@ -15,7 +15,6 @@ namespace evomesh::core3d {
 
 namespace {
 
-std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
 TetrahedronQuality quality_of(const TetMesh& mesh, int t) {
   const auto x = mesh.tet_points(t);
@@ -56,9 +55,6 @@ Point3 snap_tiny(Point3 p) {
   return p;
 }
 
-Point3 sub(const Point3& a, const Point3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Point3 cross(const Point3& a, const Point3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
-double dot(const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 constexpr double kDegreesToRadians = 0.017453292519943295769236907684886;
 

@@ -1,5 +1,6 @@
 #include "core3d/tet_mesh.h"
 
+#include "common/element_quality.h"
 #include "common/error.h"
 #include "common/predicates.h"
 
@@ -61,6 +62,11 @@ int TetMesh::find_field(const std::string& name) const {
 std::array<Point3, 4> TetMesh::tet_points(int t) const {
   const auto& v = tet(t);
   return {point(v[0]), point(v[1]), point(v[2]), point(v[3])};
+}
+
+double TetMesh::element_measure(int t) const {
+  const auto x = tet_points(t);
+  return tetrahedron_signed_volume(x[0], x[1], x[2], x[3]);
 }
 
 TetMesh TetMesh::from_data(const MeshData& data, std::vector<std::string>& warnings, const BuildOptions& options) {

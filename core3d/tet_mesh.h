@@ -34,6 +34,7 @@
 #pragma once
 
 #include "common/field_set.h"
+#include "common/point.h"
 #include "io/mesh_data.h"
 
 #include <array>
@@ -44,7 +45,7 @@
 
 namespace evomesh::core3d {
 
-using Point3 = std::array<double, 3>;
+using evomesh::Point3;  // (common/point.h)
 
 constexpr int kFaceVertices[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
 
@@ -137,6 +138,25 @@ public:
 
   /// The four corner points of tetrahedron t.
   std::array<Point3, 4> tet_points(int t) const;
+
+  // --- the interface of the generic drivers (common/simplex_mesh.h), the same as TriMesh's ----------
+  static constexpr int dim = 3;
+  std::size_t n_vertex_slots() const { return n_vertices(); }
+  std::size_t n_element_slots() const { return n_tet_slots(); }
+  std::size_t n_elements() const { return n_tets(); }
+  bool is_vertex_live(int v) const { return !is_vertex_deleted(v); }
+  bool is_element_live(int t) const { return !is_deleted(t); }
+  const std::array<int, 4>& element_vertices(int t) const { return tet(t); }
+  /// The signed volume of tetrahedron t (positive on a valid mesh).
+  double element_measure(int t) const;
+  int element_region(int t) const { return region(t); }
+  const Point3& position(int v) const { return point(v); }
+  void set_position(int v, const Point3& p) { set_point(v, p); }
+  /// visit(face.v, face.tag) for every boundary face, in order.
+  template <class Visit>
+  void for_each_boundary_facet(Visit&& visit) const {
+    for (const BoundaryFace& face : boundary_faces_) visit(face.v, face.tag);
+  }
 
   // --- mutation (the operators of core3d: vertex_insert, face_swap, edge_swap, edge_collapse) -----
   /// A live tetrahedron holding vertex v, kept current by every operator (-1 before the vertex has

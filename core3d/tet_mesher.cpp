@@ -14,7 +14,6 @@ namespace evomesh::core3d {
 
 namespace {
 
-std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
 int cells_for(double length, double cell) { return std::max(1, static_cast<int>(std::ceil(length / cell - 1e-9))); }
 

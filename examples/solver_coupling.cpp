@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
 
     // 3. Boundary displacement per vertex: the body (tag 4) moves on a small arc, per cycle.
     BoundaryMotion motion;
-    motion.set(4, TagMotion::from_callback([](const Vec3& p, std::int64_t) { return Vec3(0.2, 0.02 * std::sin(p[0]), 0.0); }));
+    motion.set(4, TagMotion::from_callback([](const Point3& p, std::int64_t) { return Point3{0.2, 0.02 * std::sin(p[0]), 0.0}; }));
 
     // 4. Step the cycle: each step is one elementary operation; the solver could interleave its own work.
     DynamicCycle cycle(mesh, motion, 2);

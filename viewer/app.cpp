@@ -121,12 +121,12 @@ namespace {
 
 class DynamicDriver : public Driver, public core2d::CycleListener {
 public:
-  DynamicDriver(App& app, TriMesh& mesh, const core2d::BoundaryMotion& motion, int n_cycles, const core2d::DynamicCycleOptions& o,
+  DynamicDriver(App& app, TriMesh& mesh, const BoundaryMotion& motion, int n_cycles, const core2d::DynamicCycleOptions& o,
                 OperationObserver* obs)
       : app_(app), n_cycles_(n_cycles), cycle_(mesh, motion, n_cycles, o, obs, this) {}
   StepStatus step() override {
     // Keep sigma_min of the move after the stage (the mover is dropped then), until coarsening compacts.
-    if (const core2d::MeshMover* m = cycle_.mover()) last_sigma_ = m->sigma_min();
+    if (const auto* m = cycle_.mover()) last_sigma_ = m->sigma_min();
     return cycle_.step();
   }
   std::string stage_name() const override { return cycle_.cycle() >= n_cycles_ ? "done" : core2d::to_string(cycle_.stage()); }
@@ -134,7 +134,7 @@ public:
   int n_cycles() const override { return n_cycles_; }
   long stages_ended() const override { return stages_ended_; }
   const std::vector<double>* sigma_min() const override {
-    if (const core2d::MeshMover* m = cycle_.mover()) last_sigma_ = m->sigma_min();
+    if (const auto* m = cycle_.mover()) last_sigma_ = m->sigma_min();
     return last_sigma_.empty() ? nullptr : &last_sigma_;
   }
   bool failed() const override { return cycle_.failed(); }
@@ -288,10 +288,10 @@ bool App::restart() {
       m.tag_size = {{4, duct ? 0.05 : 0.04}};
       m.rho_from_boundary = true;
       mesh = std::make_unique<TriMesh>(core2d::mesh_domain(core2d::builtin_domain(demo), m));
-      core2d::BoundaryMotion motion;
+      BoundaryMotion motion;
       const int n = duct ? 7 : 6;
-      if (duct) motion.set(4, core2d::TagMotion::translation_by(0.5, 0.0));
-      else motion.set(4, core2d::TagMotion::rotation_by(M_PI / 2.0 / n, core2d::Vec3(0, 0, 0)));
+      if (duct) motion.set(4, TagMotion::translation_by(0.5, 0.0));
+      else motion.set(4, TagMotion::rotation_by(M_PI / 2.0 / n, {0, 0, 0}));
       driver = std::make_unique<DynamicDriver>(*this, *mesh, motion, n, o, history.get());
     } else if (demo == "cylinder-channel") {
       mesh = std::make_unique<TriMesh>(
@@ -332,8 +332,8 @@ bool App::restart() {
       if (!(params.sphere_h >= 0.1 && params.sphere_h <= 1.0)) throw std::invalid_argument("sphere-in-box: H must be in [0.1, 1]");
       if (params.sphere_cycles < 1 || params.sphere_cycles > 5) throw std::invalid_argument("sphere-in-box: 1 to 5 cycles (the sphere reaches x = 3.25)");
       mesh3d = std::make_unique<core3d::TetMesh>(make_sphere_in_box(params));
-      core3d::BoundaryMotion motion;
-      motion.set(4, core3d::TagMotion::translation_by(0.5, 0.0, 0.0));  // one diameter per cycle
+      BoundaryMotion motion;
+      motion.set(4, TagMotion::translation_by(0.5, 0.0, 0.0));  // one diameter per cycle
       driver = std::make_unique<DynamicCycle3DDriver>(*this, *mesh3d, motion, params.sphere_cycles, params.sphere_h,
                                                       sphere_in_box_tag_size(params), history.get());
     } else if (!file.empty()) {

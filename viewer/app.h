@@ -47,7 +47,7 @@ const char* paper_section(OperationKind kind);
 
 /// Parameters used by the next restart (and by the next stage for the coarsening thresholds).
 struct Parameters {
-  core2d::MotionScheme scheme = core2d::MotionScheme::Jacobi;
+  MotionScheme scheme = MotionScheme::Jacobi;
   double jacobi_eps = 1.0;          // Jacobi relaxation eps, (0, 1]
   double elastic_nu = 0.3;          // Poisson's ratio, [0, 0.5)
   double coarsen_sigma = 0.5;       // dynamic cycle: coarsen where sigma_min < this

@@ -33,7 +33,7 @@ std::string Enrichment3DDriver::stage_name() const {
 
 // --- the 3D dynamic cycle -----------------------------------------------------------------------
 
-DynamicCycle3DDriver::DynamicCycle3DDriver(App& app, core3d::TetMesh& mesh, const core3d::BoundaryMotion& motion, int n_cycles, double size,
+DynamicCycle3DDriver::DynamicCycle3DDriver(App& app, core3d::TetMesh& mesh, const BoundaryMotion& motion, int n_cycles, double size,
                                            std::map<int, double> tag_size, OperationObserver* observer)
     : app_(app), mesh_(mesh), motion_(motion), n_cycles_(n_cycles), size_(size), tag_size_(std::move(tag_size)), observer_(observer),
       scheme_(app.params.scheme) {}
@@ -61,7 +61,7 @@ StepStatus DynamicCycle3DDriver::step() {
     }
     // The mover is dropped within the call that ends the move: keep its sigma_min before each step
     // (only sub-steps change it, and they are far dearer than this copy).
-    if (const core3d::MeshMover* m = current_->mover()) move_sigma_ = m->sigma_min();
+    if (const auto* m = current_->mover()) move_sigma_ = m->sigma_min();
     const StepStatus s = current_->step();
     if (s != StepStatus::Done) return s;
     records_.insert(records_.end(), current_->records().begin(), current_->records().end());

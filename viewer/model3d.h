@@ -65,7 +65,7 @@ private:
 /// move. The per-cycle statistics are recorded after the enrich stage of the cycle's last round.
 class DynamicCycle3DDriver : public Driver, public core3d::CycleListener {
 public:
-  DynamicCycle3DDriver(App& app, core3d::TetMesh& mesh, const core3d::BoundaryMotion& motion, int n_cycles, double size,
+  DynamicCycle3DDriver(App& app, core3d::TetMesh& mesh, const BoundaryMotion& motion, int n_cycles, double size,
                        std::map<int, double> tag_size, OperationObserver* observer);
   StepStatus step() override;
   std::string stage_name() const override;
@@ -91,7 +91,7 @@ private:
 
   App& app_;
   core3d::TetMesh& mesh_;
-  core3d::BoundaryMotion motion_;
+  BoundaryMotion motion_;
   int n_cycles_;
   double size_;
   std::map<int, double> tag_size_;

@@ -205,7 +205,7 @@ void draw_panels(App& app, UiState& ui) {
   if (!three && ImGui::CollapsingHeader("Parameters (next restart)")) {
     int scheme = static_cast<int>(app.params.scheme);
     ImGui::Combo("scheme", &scheme, "jacobi\0laplace\0elastic\0");
-    app.params.scheme = static_cast<core2d::MotionScheme>(scheme);
+    app.params.scheme = static_cast<MotionScheme>(scheme);
     float eps = static_cast<float>(app.params.jacobi_eps), nu = static_cast<float>(app.params.elastic_nu);
     float cs = static_cast<float>(app.params.coarsen_sigma), ca = static_cast<float>(app.params.coarsen_angle_deg);
     ImGui::SliderFloat("jacobi eps", &eps, 0.05f, 1.0f);

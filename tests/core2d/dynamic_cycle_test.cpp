@@ -94,7 +94,7 @@ TEST_CASE("the rotating ellipse turns 90 degrees with every state valid", "[cycl
   mesher.rho_from_boundary = true;
   TriMesh mesh = mesh_domain(builtin_domain("rotating-ellipse"), mesher);
   BoundaryMotion motion;
-  motion.set(4, TagMotion::rotation_by(M_PI / 12.0, Vec3(0, 0, 0)));
+  motion.set(4, TagMotion::rotation_by(M_PI / 12.0, {0, 0, 0}));
   ValidatingListener listener;
   DynamicCycle cycle(mesh, motion, 6, DynamicCycleOptions{}, nullptr, &listener);
   REQUIRE(cycle.run());

@@ -5,9 +5,6 @@
 #include "common/error.h"
 #include "common/predicates.h"
 #include "core2d/delaunay_mesher.h"
-#include "core2d/elastic_motion.h"
-#include "core2d/jacobi_motion.h"
-#include "core2d/laplace_motion.h"
 #include "core2d/mesh_motion.h"
 #include "core2d/rectangle_mesh.h"
 
@@ -48,33 +45,37 @@ void jiggle_interior(TriMesh& mesh, double h, double fraction, unsigned seed) {
   }
 }
 
+// Displacements are Point3 (common/point.h); the tests compute with OpenMesh's Vec3.
+Vec3 vec(const Point3& p) { return Vec3(p[0], p[1], p[2]); }
+Point3 pt(const Vec3& v) { return {v[0], v[1], v[2]}; }
+
 // u(x) = M x + t on every vertex (the exact answer for a linear displacement).
 Vec3 linear_displacement(const Vec3& p) {
   return Vec3(0.3 * p[0] - 0.2 * p[1] + 0.05, 0.1 * p[0] + 0.25 * p[1] - 0.02, 0.0);
 }
 
 // Boundary vertices get the linear displacement, interior vertices 0 (the solvers' input).
-std::vector<Vec3> linear_boundary_data(const TriMesh& mesh) {
-  std::vector<Vec3> d(mesh.n_vertices(), Vec3(0, 0, 0));
+std::vector<Point3> linear_boundary_data(const TriMesh& mesh) {
+  std::vector<Point3> d(mesh.n_vertices(), Point3{0, 0, 0});
   for (VertexHandle v : mesh.vertices())
-    if (mesh.is_boundary(v)) d[static_cast<std::size_t>(v.idx())] = linear_displacement(mesh.point(v));
+    if (mesh.is_boundary(v)) d[static_cast<std::size_t>(v.idx())] = pt(linear_displacement(mesh.point(v)));
   return d;
 }
 
-double max_interior_error(const TriMesh& mesh, const std::vector<Vec3>& d) {
+double max_interior_error(const TriMesh& mesh, const std::vector<Point3>& d) {
   double error = 0.0;
   for (VertexHandle v : mesh.vertices()) {
     if (mesh.is_boundary(v)) continue;
-    const Vec3 e = d[static_cast<std::size_t>(v.idx())] - linear_displacement(mesh.point(v));
+    const Vec3 e = vec(d[static_cast<std::size_t>(v.idx())]) - linear_displacement(mesh.point(v));
     error = std::max(error, std::max(std::abs(e[0]), std::abs(e[1])));
   }
   return error;
 }
 
 // The mesh with `d` added to its points.
-TriMesh displaced(const TriMesh& mesh, const std::vector<Vec3>& d) {
+TriMesh displaced(const TriMesh& mesh, const std::vector<Point3>& d) {
   TriMesh moved = mesh;
-  for (VertexHandle v : moved.vertices()) moved.set_point(v, moved.point(v) + d[static_cast<std::size_t>(v.idx())]);
+  for (VertexHandle v : moved.vertices()) moved.set_point(v, moved.point(v) + vec(d[static_cast<std::size_t>(v.idx())]));
   return moved;
 }
 
@@ -185,7 +186,7 @@ TEST_CASE("Laplace with tau = 1 reproduces a linear displacement exactly (P1)", 
   for (const TriMesh* mesh : {static_cast<const TriMesh*>(&grid), &disk}) {
     LaplaceMotionOptions options;
     options.variable_diffusivity = false;
-    std::vector<Vec3> d = linear_boundary_data(*mesh);
+    std::vector<Point3> d = linear_boundary_data(*mesh);
     const LinearMotionReport report = solve_laplace_motion(*mesh, d, options);
     CHECK(report.converged);
     CHECK(report.solver == MotionLinearSolver::SparseCholesky);
@@ -197,7 +198,7 @@ TEST_CASE("Laplace with tau = 1 reproduces a linear displacement exactly (P1)", 
           MotionLinearSolver::ConjugateGradientMultigrid}) {
       options.solver = solver;
       options.tolerance = 1e-13;
-      std::vector<Vec3> dc = linear_boundary_data(*mesh);
+      std::vector<Point3> dc = linear_boundary_data(*mesh);
       const LinearMotionReport r = solve_laplace_motion(*mesh, dc, options);
       CHECK(r.converged);
       CHECK(r.cg_iterations > 0);
@@ -215,7 +216,7 @@ TEST_CASE("Laplace with tau = 1 reproduces a linear displacement exactly (P1)", 
     options.variable_diffusivity = false;
     options.solver = MotionLinearSolver::ConjugateGradientMultigrid;
     options.tolerance = 1e-13;
-    std::vector<Vec3> dm = linear_boundary_data(fine);
+    std::vector<Point3> dm = linear_boundary_data(fine);
     const LinearMotionReport r = solve_laplace_motion(fine, dm, options);
     CHECK(r.converged);
     CHECK(r.solver == MotionLinearSolver::ConjugateGradientMultigrid);
@@ -225,18 +226,18 @@ TEST_CASE("Laplace with tau = 1 reproduces a linear displacement exactly (P1)", 
     LaplaceMotionOptions direct;
     direct.solver = MotionLinearSolver::SparseCholesky;
     options.variable_diffusivity = true;
-    std::vector<Vec3> a = linear_boundary_data(fine), b = a;
+    std::vector<Point3> a = linear_boundary_data(fine), b = a;
     solve_laplace_motion(fine, a, direct);
     solve_laplace_motion(fine, b, options);
     double worst = 0.0;
-    for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
+    for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, norm(sub(a[i], b[i])));
     CHECK(worst < 1e-10);
   }
   // With eq (5) on the jiggled grid tau varies: the linear field is no longer the discrete solution,
   // but the iterated scheme (tau on the moved mesh) still gives a valid mesh.
   LaplaceMotionOptions variable;
   variable.iterations = 3;
-  std::vector<Vec3> d = linear_boundary_data(grid);
+  std::vector<Point3> d = linear_boundary_data(grid);
   const LinearMotionReport report = solve_laplace_motion(grid, d, variable);
   CHECK(report.iterations == 3);
   CHECK(max_interior_error(grid, d) > 1e-6);
@@ -258,7 +259,7 @@ TEST_CASE("Elasticity with constant coefficients reproduces a linear displacemen
       ElasticMotionOptions options;
       options.poisson_ratio = nu;
       options.variable_diffusivity = false;
-      std::vector<Vec3> d = linear_boundary_data(*mesh);
+      std::vector<Point3> d = linear_boundary_data(*mesh);
       const LinearMotionReport report = solve_elastic_motion(*mesh, d, options);
       CHECK(report.converged);
       CHECK(report.n_unknowns == 2 * build_motion_topology(*mesh).n_unknowns());
@@ -278,7 +279,7 @@ TEST_CASE("Jacobi reaches its tolerance, is exact for a translation but not for 
   SECTION("a linear displacement on a uniform grid: the residual falls below the tolerance") {
     JacobiMotionOptions options;
     options.max_sweeps = 20000;
-    std::vector<Vec3> d = linear_boundary_data(grid);
+    std::vector<Point3> d = linear_boundary_data(grid);
     const JacobiMotionReport report = solve_jacobi_motion(grid, d, options);
     CHECK(report.converged);
     CHECK(report.sweeps > 1);
@@ -295,14 +296,14 @@ TEST_CASE("Jacobi reaches its tolerance, is exact for a translation but not for 
       options.variable_diffusivity = variable;
       options.tolerance = 1e-13;
       options.max_sweeps = 100000;
-      std::vector<Vec3> d = linear_boundary_data(jiggled);
+      std::vector<Point3> d = linear_boundary_data(jiggled);
       const JacobiMotionReport report = solve_jacobi_motion(jiggled, d, options);
       CHECK(report.converged);
       CHECK(max_interior_error(jiggled, d) > 1e-4);  // converged, and still not the linear field
       // Laplace (P1, tau = 1) on the same mesh is exact: the difference is Jacobi's, not the mesh's.
       LaplaceMotionOptions laplace;
       laplace.variable_diffusivity = false;
-      std::vector<Vec3> dl = linear_boundary_data(jiggled);
+      std::vector<Point3> dl = linear_boundary_data(jiggled);
       solve_laplace_motion(jiggled, dl, laplace);
       CHECK(max_interior_error(jiggled, dl) < 1e-10);
     }
@@ -311,35 +312,35 @@ TEST_CASE("Jacobi reaches its tolerance, is exact for a translation but not for 
   SECTION("a rigid translation of the whole boundary is exactly the translation") {
     TriMesh jiggled = grid;
     jiggle_interior(jiggled, 1.0 / 16, 0.25, 5);
-    const Vec3 t(0.125, -0.0625, 0.0);
-    std::vector<Vec3> d(jiggled.n_vertices(), Vec3(0, 0, 0));
+    const Point3 t{0.125, -0.0625, 0.0};
+    std::vector<Point3> d(jiggled.n_vertices(), Point3{0, 0, 0});
     for (VertexHandle v : jiggled.vertices())
       if (jiggled.is_boundary(v)) d[static_cast<std::size_t>(v.idx())] = t;
     // From a zero guess: the fixed point, to the tolerance.
     JacobiMotionOptions options;
     options.tolerance = 1e-14;
     options.max_sweeps = 100000;
-    std::vector<Vec3> from_zero = d;
+    std::vector<Point3> from_zero = d;
     CHECK(solve_jacobi_motion(jiggled, from_zero, options).converged);
     // From the translation (what the stage passes once a sub-step was accepted): bit for bit.
-    std::vector<Vec3> from_translation(jiggled.n_vertices(), t);
+    std::vector<Point3> from_translation(jiggled.n_vertices(), t);
     const JacobiMotionReport report = solve_jacobi_motion(jiggled, from_translation, options);
     CHECK(report.sweeps == 1);
     CHECK(report.residual == 0.0);
     for (VertexHandle v : jiggled.vertices()) {
       const std::size_t i = static_cast<std::size_t>(v.idx());
-      CHECK((from_zero[i] - t).norm() < 1e-12);
+      CHECK(norm(sub(from_zero[i], t)) < 1e-12);
       CHECK(from_translation[i] == t);
     }
   }
 
   SECTION("a zero boundary displacement gives zero without a sweep") {
-    std::vector<Vec3> d(grid.n_vertices(), Vec3(1, 1, 0));
+    std::vector<Point3> d(grid.n_vertices(), Point3{1, 1, 0});
     for (VertexHandle v : grid.vertices())
-      if (grid.is_boundary(v)) d[static_cast<std::size_t>(v.idx())] = Vec3(0, 0, 0);
+      if (grid.is_boundary(v)) d[static_cast<std::size_t>(v.idx())] = Point3{0, 0, 0};
     const JacobiMotionReport report = solve_jacobi_motion(grid, d, {});
     CHECK(report.sweeps == 0);
-    for (const Vec3& u : d) CHECK(u == Vec3(0, 0, 0));
+    for (const Point3& u : d) CHECK(u == Point3{0, 0, 0});
   }
 }
 
@@ -352,9 +353,9 @@ TEST_CASE("Boundary displacement: per-tag motions, the corner rule, fields, call
   o.ny = 4;
   o.x1 = 2.0;
   TriMesh mesh = make_rectangle_mesh(o);  // tags: 1 left, 2 right, 3 bottom and top
-  const auto at = [&](const std::vector<Vec3>& d, double x, double y) {
+  const auto at = [&](const std::vector<Point3>& d, double x, double y) {
     for (VertexHandle v : mesh.vertices())
-      if (mesh.point(v) == Vec3(x, y, 0)) return d[static_cast<std::size_t>(v.idx())];
+      if (mesh.point(v) == Vec3(x, y, 0)) return vec(d[static_cast<std::size_t>(v.idx())]);
     FAIL("no vertex at " << x << ", " << y);
     return Vec3(0, 0, 0);
   };
@@ -362,7 +363,7 @@ TEST_CASE("Boundary displacement: per-tag motions, the corner rule, fields, call
   SECTION("a moving tag owns its corners; tags not named are fixed") {
     BoundaryMotion motion;
     motion.set(1, TagMotion::translation_by(0.1, 0.05));
-    const std::vector<Vec3> d = boundary_displacement(mesh, motion);
+    const std::vector<Point3> d = boundary_displacement(mesh, motion);
     CHECK(at(d, 0.0, 0.5) == Vec3(0.1, 0.05, 0));
     CHECK(at(d, 0.0, 0.0) == Vec3(0.1, 0.05, 0));  // corner of left (moving) and bottom (fixed)
     CHECK(at(d, 0.0, 1.0) == Vec3(0.1, 0.05, 0));
@@ -374,7 +375,7 @@ TEST_CASE("Boundary displacement: per-tag motions, the corner rule, fields, call
   SECTION("two moving tags at a corner: the smaller tag number wins") {
     BoundaryMotion motion;
     motion.set(1, TagMotion::translation_by(0.1, 0.0)).set(3, TagMotion::translation_by(0.0, 0.2));
-    const std::vector<Vec3> d = boundary_displacement(mesh, motion);
+    const std::vector<Point3> d = boundary_displacement(mesh, motion);
     CHECK(at(d, 0.0, 0.0) == Vec3(0.1, 0.0, 0));
     CHECK(at(d, 2.0, 0.0) == Vec3(0.0, 0.2, 0));  // right (2) is fixed: tag 3 moves it
     CHECK(at(d, 1.0, 0.0) == Vec3(0.0, 0.2, 0));
@@ -383,7 +384,7 @@ TEST_CASE("Boundary displacement: per-tag motions, the corner rule, fields, call
   SECTION("a sliding wall keeps the tangential part; its corners stay fixed") {
     BoundaryMotion motion;
     motion.set(3, TagMotion::translation_by(0.3, 0.2).slide());
-    const std::vector<Vec3> d = boundary_displacement(mesh, motion);
+    const std::vector<Point3> d = boundary_displacement(mesh, motion);
     CHECK(at(d, 0.75, 0.0) == Vec3(0.3, 0.0, 0));
     CHECK(at(d, 1.25, 1.0) == Vec3(0.3, 0.0, 0));
     CHECK(at(d, 0.0, 0.0) == Vec3(0, 0, 0));
@@ -396,8 +397,8 @@ TEST_CASE("Boundary displacement: per-tag motions, the corner rule, fields, call
     for (VertexHandle v : mesh.vertices()) mesh.field(v, f) = Vec3(0.01 * mesh.point(v)[1], 0.02, 0);
     BoundaryMotion motion;
     motion.set(1, TagMotion::from_field("u"));
-    motion.set(2, TagMotion::from_callback([](const Vec3& p, std::int64_t) { return Vec3(0.0, 0.1 * p[1], 0); }));
-    const std::vector<Vec3> half = boundary_displacement(mesh, motion, 0.5);
+    motion.set(2, TagMotion::from_callback([](const Point3& p, std::int64_t) { return Point3{0.0, 0.1 * p[1], 0}; }));
+    const std::vector<Point3> half = boundary_displacement(mesh, motion, 0.5);
     CHECK(at(half, 0.0, 0.5)[0] == Approx(0.5 * 0.005));
     CHECK(at(half, 0.0, 0.5)[1] == Approx(0.01));
     CHECK(at(half, 2.0, 0.75)[1] == Approx(0.5 * 0.075));
@@ -411,13 +412,13 @@ TEST_CASE("Boundary displacement: per-tag motions, the corner rule, fields, call
     CHECK(curve_of_tag(moved, 3).kind == CurveKind::Segment);
     // The rest of a rigid motion after s takes the state at s to the end state.
     BoundaryMotion rigid;
-    rigid.set(4, TagMotion::rigid(0.7, Vec3(0.3, -0.2, 0), 0.5, 0.25));
+    rigid.set(4, TagMotion::rigid(0.7, {0.3, -0.2, 0}, 0.5, 0.25));
     const BoundaryMotion rest = remaining_motion(rigid, 0.375);
-    const Vec3 p(1.25, 0.5, 0);
-    const Vec3 mid = rigid_map(rigid.tags.at(4), p, 0.375);
-    const Vec3 end = rigid_map(rest.tags.at(4), mid, 1.0);
-    const Vec3 direct = rigid_map(rigid.tags.at(4), p, 1.0);
-    CHECK((end - direct).norm() < 1e-14);
+    const Point3 p{1.25, 0.5, 0};
+    const Point3 mid = rigid_map(rigid.tags.at(4), p, 0.375);
+    const Point3 end = rigid_map(rest.tags.at(4), mid, 1.0);
+    const Point3 direct = rigid_map(rigid.tags.at(4), p, 1.0);
+    CHECK(norm(sub(end, direct)) < 1e-14);
   }
 }
 
@@ -505,14 +506,14 @@ TEST_CASE("A translation of 7 diameters by movement alone exhausts the halvings 
     options.adaptive_steps = adaptive;
     MoveRecorder recorder;
     MeshMover mover(mesh, motion, options, &recorder);
-    std::vector<Vec3> last_good = vertex_positions(mesh);
+    std::vector<Point3> last_good = positions(mesh);
     StepStatus status;
     while ((status = mover.step()) != StepStatus::Done) {
       require_ok(mesh);
       if (status == StepStatus::Applied)
-        last_good = vertex_positions(mesh);
+        last_good = positions(mesh);
       else
-        CHECK(vertex_positions(mesh) == last_good);  // a refused sub-step is undone bit for bit
+        CHECK(positions(mesh) == last_good);  // a refused sub-step is undone bit for bit
     }
     CHECK(mover.failed());
     CHECK(mover.failure() == Refusal::Exhausted);
@@ -520,7 +521,7 @@ TEST_CASE("A translation of 7 diameters by movement alone exhausts the halvings 
     CHECK(mover.reached() > 0.0);
     CHECK(mover.reached() < 0.5);
     CHECK(mover.min_sigma() >= options.sigma_min_limit);
-    CHECK(vertex_positions(mesh) == last_good);
+    CHECK(positions(mesh) == last_good);
     CHECK(n_inverted(mesh) == 0);
     require_ok(mesh);
     REQUIRE(recorder.events.size() == mover.n_attempts());
@@ -600,10 +601,10 @@ TEST_CASE("Elasticity survives shears that invert the Laplace scheme's mesh", "[
     o.nx = o.ny = 20;
     const TriMesh mesh = make_rectangle_mesh(o);
     BoundaryMotion motion;
-    const DisplacementCallback shear = [](const Vec3& p, std::int64_t) { return Vec3(1.5 * p[1] * p[1] * p[1], 0, 0); };
+    const DisplacementCallback shear = [](const Point3& p, std::int64_t) { return Point3{1.5 * p[1] * p[1] * p[1], 0, 0}; };
     for (int tag : {1, 2, 3}) motion.set(tag, TagMotion::from_callback(shear));
-    const std::vector<Vec3> boundary = boundary_displacement(mesh, motion);
-    std::vector<Vec3> laplace = boundary, elastic = boundary;
+    const std::vector<Point3> boundary = boundary_displacement(mesh, motion);
+    std::vector<Point3> laplace = boundary, elastic = boundary;
     solve_laplace_motion(mesh, laplace);
     solve_elastic_motion(mesh, elastic);  // nu = 0.3, tau of eq (5)
     // Laplace moves x alone (u_y = 0 on the boundary, so everywhere): det = 1 + du_x/dx, and the
@@ -611,14 +612,14 @@ TEST_CASE("Elasticity survives shears that invert the Laplace scheme's mesh", "[
     CHECK(n_inverted(displaced(mesh, laplace)) > 10);
     CHECK(n_inverted(displaced(mesh, elastic)) == 0);
     require_ok(displaced(mesh, elastic));
-    for (const Vec3& u : laplace) CHECK(u[1] == 0.0);
+    for (const Point3& u : laplace) CHECK(u[1] == 0.0);
   }
   SECTION("the disk pushed 0.6 (more than a diameter) along the duct") {
     const TriMesh mesh = disk_in_duct();
     BoundaryMotion motion;
     motion.set(4, TagMotion::translation_by(0.6, 0.0));
-    const std::vector<Vec3> boundary = boundary_displacement(mesh, motion);
-    std::vector<Vec3> laplace = boundary, elastic = boundary;
+    const std::vector<Point3> boundary = boundary_displacement(mesh, motion);
+    std::vector<Point3> laplace = boundary, elastic = boundary;
     solve_laplace_motion(mesh, laplace);
     solve_elastic_motion(mesh, elastic);
     CHECK(n_inverted(displaced(mesh, laplace)) > 0);
@@ -675,7 +676,7 @@ TEST_CASE("Sliding walls keep their vertices on the wall exactly", "[motion]") {
     const TriMesh start = disk_in_duct();
     TriMesh mesh = start;
     BoundaryMotion motion;
-    motion.set(4, TagMotion::rotation_by(0.15, Vec3(1.0, 1.0, 0)).slide());
+    motion.set(4, TagMotion::rotation_by(0.15, {1.0, 1.0, 0}).slide());
     MeshMotionOptions options;
     options.scheme = MotionScheme::Laplace;
     MeshMover mover(mesh, motion, options);
@@ -695,7 +696,7 @@ TEST_CASE("Sliding walls keep their vertices on the wall exactly", "[motion]") {
 TEST_CASE("Rotation of a body about a point", "[motion]") {
   FloatingPointTrap trap;
   const TriMesh start = disk_in_duct();
-  const Vec3 pivot(1.2, 1.0, 0);
+  const Point3 pivot{1.2, 1.0, 0};
   const double angle = M_PI / 6;
   for (MotionScheme scheme : kSchemes) {
     INFO(to_string(scheme));
@@ -714,7 +715,7 @@ TEST_CASE("Rotation of a body about a point", "[motion]") {
     CHECK((circle.center - centre).norm() < 1e-14);
     for (VertexHandle v : tagged_vertices(start, 4)) {
       CHECK((mesh.point(v) - circle.center).norm() == Approx(0.25).epsilon(1e-12));
-      CHECK((mesh.point(v) - rigid_map(motion.tags.at(4), start.point(v), 1.0)).norm() < 1e-15);
+      CHECK((mesh.point(v) - vec(rigid_map(motion.tags.at(4), pt(start.point(v)), 1.0))).norm() < 1e-15);
     }
   }
 }

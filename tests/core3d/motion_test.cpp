@@ -8,11 +8,9 @@
 #include "core3d/box_mesh.h"
 #include "core3d/check.h"
 #include "core3d/edge_swap.h"
-#include "core3d/elastic_motion.h"
+#include "core3d/mesh_motion.h"
 #include "core3d/enrichment.h"
 #include "core3d/face_swap.h"
-#include "core3d/jacobi_motion.h"
-#include "core3d/laplace_motion.h"
 #include "core3d/length_density.h"
 #include "core3d/mesh_motion.h"
 #include "core3d/tet_mesh.h"
@@ -41,9 +39,6 @@ void require_ok(const TetMesh& mesh) {
   REQUIRE(r.ok());
 }
 
-Point3 add(const Point3& a, const Point3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-Point3 sub(const Point3& a, const Point3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double norm(const Point3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
 
 // Vertex -> on a boundary face.
 std::vector<char> boundary_flags(const TetMesh& mesh) {

@@ -39,7 +39,6 @@ using namespace evomesh::core3d;
 
 namespace {
 
-std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
 double uniform(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1p-53; }
 

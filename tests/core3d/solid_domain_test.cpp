@@ -33,7 +33,6 @@ using namespace evomesh::core3d;
 
 namespace {
 
-std::size_t at(int i) { return static_cast<std::size_t>(i); }
 
 double total_volume(const TetMesh& mesh) {
   double v = 0;

@@ -9,8 +9,9 @@
 //  with sigma_0k = sum of tau_j over the (one or two) elements incident to the edge P_0 P_k and
 //  S_0 = sum_k sigma_0k. Point Jacobi with relaxation eps, 0 < eps <= 1:
 //        phi_0^{n+1} = phi_0^n + eps/S_0 sum_k sigma_0k (phi_k^n - phi_0^n)                      (11)
-//  applied to both displacement components at every interior vertex; the boundary vertices carry the
-//  prescribed displacement (Dirichlet). tau is eq (5)'s variable diffusivity (laplace_motion.h) or 1.
+//  applied to every displacement component at every interior vertex; the boundary vertices carry the
+//  prescribed displacement (Dirichlet). In 3D sigma_0k sums the whole ring of tetrahedra around the
+//  edge (one to many). tau is eq (5)'s variable diffusivity (common/motion_topology.h) or 1.
 //
 //           P_3 ------ P_2            sigma_01 = tau(A) + tau(B)  (the two triangles at edge P_0 P_1)
 //           /  \   B  /   \           S_0 = sigma_01 + ... + sigma_06
@@ -24,15 +25,17 @@
 //  - A constant (a rigid translation of the whole boundary) is a fixed point, exactly: every
 //    difference phi_k - phi_0 is 0, so a vertex that has the translation keeps it bit for bit.
 //  - A linearly varying displacement is NOT a solution of (10) in general (the weights are not the
-//    cotangent weights of P1, section 6): on a symmetric grid it happens to be, on a general mesh it
-//    is not, and the scheme "will permit only a limited deformation of the mesh before element
-//    inversion occurs". The monitor of section 8 (mesh_motion.h) catches that.
+//    P1 stiffness, section 6): on a symmetric grid it happens to be (on the Kuhn box every edge
+//    P_0 P_k has a translate P_0 - (P_k - P_0) -> P_0 with the same ring, so the differences cancel
+//    in pairs), on a general mesh it is not, and the scheme "will permit only a limited deformation
+//    of the mesh before element inversion occurs". The monitor of section 8 (mesh_motion.h) catches
+//    that.
 //  - Each sweep moves information one edge: convergence needs O(diameter^2) sweeps. With the sweep
 //    cap, a displacement on a large mesh is spread over a band of about sqrt(max_sweeps) elements
 //    around the moving boundary and is zero beyond: a cheap, local movement, which is what the
 //    dynamic cycle wants. `converged` is then false, but the field is still a valid Jacobi iterate.
 //
-// Residual: r = max over interior vertices and both components of |1/S_0 sum_k sigma_0k (phi_k -
+// Residual: r = max over interior vertices and every component of |1/S_0 sum_k sigma_0k (phi_k -
 //  phi_0)| (eq 10, in length units) on the iterate a sweep starts from; the iteration stops after the
 //  first sweep whose r is <= tolerance * (largest boundary displacement component).
 //
@@ -48,50 +51,70 @@
 //  half their size every sweep. Within the movement stage eps made no difference to the reach
 //  (s = 0.4524 of a 1.0 translation of the disk with eps = 0.7, 0.9 and 1).
 //
-// Performance: the edge graph is stored in compressed rows built once per stage (no OpenMesh
-// circulator in a sweep), the coefficients once per geometry. Each solve sweeps only the band of
+// Performance: the edge graph is stored in compressed rows built once per stage (no circulator in a
+// sweep), the coefficients once per geometry. Each solve sweeps only the band of
 // rings around the moving boundary that changes (common/jacobi_sweeps.h: bit for bit point Jacobi
 // with active_drop = 0; the default drops updates below 1e-2 of the stopping threshold), renumbered
 // by ring so the band is contiguous in memory; no allocation per sweep or per solve. On a
 // 1e6-triangle mesh (4.9e5 vertices, 2 shared cores): construction 0.6-1 s, update_geometry 10-20
-// ms, one full sweep 3-6 ms; in the W4 cycle the band is 7-33% of the unknowns.
+// ms, one full sweep 3-6 ms; in the W4 cycle the band is 7-33% of the unknowns. 3D Kuhn boxes: 20^3
+// and 32^3 cells, construction 0.09 s and 0.46 s, 500 sweeps 0.10 s and 0.69 s.
 #pragma once
 
-#include "core2d/laplace_motion.h"
-#include "core2d/tri_mesh.h"
+#include "common/motion_common.h"
+#include "common/motion_topology.h"
+#include "common/point.h"
+#include "common/simplex_mesh.h"
 
 #include <memory>
 #include <vector>
 
-namespace evomesh::core2d {
+namespace evomesh {
 
-using evomesh::JacobiMotionOptions;  // (common/motion_common.h)
-using evomesh::JacobiMotionReport;
-
-/// The Jacobi scheme for one movement stage: built on the connectivity, `update_geometry` after the
-/// mesh moved (recomputes tau and the edge weights), `solve` any number of times.
+/// The Jacobi scheme for one movement stage, Dim = 2 (triangles) or 3 (tetrahedra): built on the
+/// connectivity, `update_geometry` after the mesh moved (recomputes tau and the edge weights),
+/// `solve` any number of times.
+template <int Dim>
 class JacobiMotion {
 public:
-  explicit JacobiMotion(const TriMesh& mesh, const JacobiMotionOptions& options = {});
+  JacobiMotion(MotionTopology<Dim> topology, const std::vector<Point3>& points, const JacobiMotionOptions& options = {});
+  /// On the connectivity and points of `mesh` (any mesh of common/simplex_mesh.h of dimension Dim).
+  template <class Mesh>
+  explicit JacobiMotion(const Mesh& mesh, const JacobiMotionOptions& options = {})
+      : JacobiMotion(build_motion_topology(mesh), positions(mesh), options) {}
   ~JacobiMotion();
   JacobiMotion(JacobiMotion&&) noexcept;
   JacobiMotion& operator=(JacobiMotion&&) noexcept;
 
-  /// Recomputes tau (eq 5) and sigma_0k / S_0 on the current points of `mesh` (same connectivity).
-  void update_geometry(const TriMesh& mesh);
+  /// Recomputes tau (eq 5) and sigma_0k / S_0 on `points` (indexed by vertex; same connectivity).
+  void update_geometry(const std::vector<Point3>& points);
+  template <class Mesh>
+  void update_geometry(const Mesh& mesh) { update_geometry(positions(mesh)); }
   /// Iterates eq (11) from the interior values of `displacement` (the first guess: pass the previous
   /// displacement) with its boundary values as Dirichlet data, and writes the result inside.
-  /// Precondition: displacement.size() == mesh.n_vertices() at construction.
-  JacobiMotionReport solve(std::vector<Vec3>& displacement);
-  const MotionTopology& topology() const;
+  /// Precondition: displacement.size() == the mesh's vertex slots at construction.
+  JacobiMotionReport solve(std::vector<Point3>& displacement);
+  const MotionTopology<Dim>& topology() const;
 
 private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
-/// One-shot convenience: JacobiMotion(mesh, options).solve(displacement).
-JacobiMotionReport solve_jacobi_motion(const TriMesh& mesh, std::vector<Vec3>& displacement,
-                                       const JacobiMotionOptions& options = {});
+/// The dimension from the mesh: JacobiMotion scheme(mesh) is JacobiMotion<Mesh::dim>.
+template <class Mesh>
+JacobiMotion(const Mesh&) -> JacobiMotion<Mesh::dim>;
+template <class Mesh>
+JacobiMotion(const Mesh&, const JacobiMotionOptions&) -> JacobiMotion<Mesh::dim>;
 
-}  // namespace evomesh::core2d
+extern template class JacobiMotion<2>;
+extern template class JacobiMotion<3>;
+
+/// One-shot convenience: JacobiMotion(mesh, options).solve(displacement).
+template <class Mesh>
+JacobiMotionReport solve_jacobi_motion(const Mesh& mesh, std::vector<Point3>& displacement, const JacobiMotionOptions& options = {}) {
+  JacobiMotion<Mesh::dim> scheme(mesh, options);
+  return scheme.solve(displacement);
+}
+
+}  // namespace evomesh

@@ -1,0 +1,166 @@
+#include "common/elastic_motion.h"
+
+#include "common/error.h"
+#include "common/sparse_motion_solver.h"
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+namespace evomesh {
+
+template <>
+MotionLinearSolver resolved_elastic_solver<2>(MotionLinearSolver solver) {
+  return solver == MotionLinearSolver::Auto ? MotionLinearSolver::SparseCholesky : solver;
+}
+
+template <>
+MotionLinearSolver resolved_elastic_solver<3>(MotionLinearSolver solver) {
+  return solver == MotionLinearSolver::Auto ? MotionLinearSolver::ConjugateGradientIncompleteCholesky : solver;
+}
+
+template <int Dim>
+struct ElasticMotion<Dim>::Impl {
+  static constexpr int kNodes = Dim + 1;
+  static constexpr int kBlock = Dim * Dim;
+  MotionTopology<Dim> topology;
+  ElasticMotionOptions options;
+  double lambda = 0.0;  // lambda / mu (mu = 1)
+  SparseMotionSolver solver;
+  std::vector<double> dirichlet_block;  // Dim^2 per Dirichlet entry: K_IB blocks, row-major (a, c)
+  std::vector<double> tau;
+  std::vector<double> rhs, x;  // Dim per unknown, interleaved
+
+  // The value index of K[Dim r + a][Dim u + c] for coupled entry e of row r: column Dim r + a of the
+  // (symmetric) matrix holds, for each coupled entry of row r in order, the rows Dim u .. Dim u + Dim - 1.
+  std::size_t value_index(std::size_t r, int e, int a, int c) const {
+    const int start = topology.coupled_start[r];
+    const int m = topology.coupled_start[r + 1] - start;
+    return static_cast<std::size_t>(kBlock * start + Dim * m * a + Dim * (e - start) + c);
+  }
+
+  void assemble(const std::vector<Point3>& points) {
+    const MotionTopology<Dim>& t = topology;
+    double* value = solver.values();
+    std::fill(value, value + kBlock * t.coupled_unknown.size(), 0.0);
+    std::fill(dirichlet_block.begin(), dirichlet_block.end(), 0.0);
+    const Point3* p[kNodes];
+    double block[kNodes][kNodes][kBlock];
+    for (std::size_t k = 0; k < t.n_elements(); ++k) {
+      t.corners(points, k, p);
+      EVOMESH_ASSERT_MSG(Simplex<Dim>::elastic_stiffness(p, tau[k], lambda, block),
+                         "degenerate or inverted element " + std::to_string(t.elements[k]));
+      const int* entry = &t.element2entry[kNodes * kNodes * k];
+      for (int i = 0; i < kNodes; ++i) {
+        if (entry[kNodes * i] == -1) continue;
+        const std::size_t r = static_cast<std::size_t>(t.vertex2unknown[static_cast<std::size_t>(t.element2vertex[kNodes * k + static_cast<std::size_t>(i)])]);
+        for (int j = 0; j < kNodes; ++j) {
+          const int e = entry[kNodes * i + j];
+          if (e >= 0) {
+            for (int a = 0; a < Dim; ++a)
+              for (int c = 0; c < Dim; ++c) value[value_index(r, e, a, c)] += block[i][j][Dim * a + c];
+          } else {
+            double* d = &dirichlet_block[kBlock * static_cast<std::size_t>(-2 - e)];
+            for (int q = 0; q < kBlock; ++q) d[q] += block[i][j][q];
+          }
+        }
+      }
+    }
+  }
+};
+
+template <int Dim>
+ElasticMotion<Dim>::ElasticMotion(MotionTopology<Dim> topology, const std::vector<Point3>& points, const ElasticMotionOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  constexpr int kBlock = Impl::kBlock;
+  Impl& s = *impl_;
+  s.options = options;
+  s.lambda = lame_ratio(options.poisson_ratio);
+  s.topology = std::move(topology);
+  const MotionTopology<Dim>& t = s.topology;
+  const std::size_t n = t.n_unknowns();
+  std::vector<int> column_start(Dim * n + 1, 0), row_index(kBlock * t.coupled_unknown.size());
+  for (std::size_t r = 0; r < n; ++r) {
+    const int start = t.coupled_start[r], end = t.coupled_start[r + 1];
+    for (int a = 0; a < Dim; ++a) {
+      std::size_t position = s.value_index(r, start, a, 0);
+      for (int e = start; e < end; ++e) {
+        const int u = t.coupled_unknown[static_cast<std::size_t>(e)];
+        for (int c = 0; c < Dim; ++c) row_index[position++] = Dim * u + c;
+      }
+      column_start[Dim * r + static_cast<std::size_t>(a) + 1] = static_cast<int>(position);
+    }
+  }
+  s.solver.set_pattern(Dim * n, column_start, row_index, resolved_elastic_solver<Dim>(options.solver), options.tolerance,
+                       options.max_iterations);
+  s.dirichlet_block.assign(kBlock * t.dirichlet_vertex.size(), 0.0);
+  s.rhs.assign(Dim * n, 0.0);
+  s.x.assign(Dim * n, 0.0);
+  update_geometry(points);
+}
+
+template <int Dim>
+ElasticMotion<Dim>::~ElasticMotion() = default;
+template <int Dim>
+ElasticMotion<Dim>::ElasticMotion(ElasticMotion&&) noexcept = default;
+template <int Dim>
+ElasticMotion<Dim>& ElasticMotion<Dim>::operator=(ElasticMotion&&) noexcept = default;
+
+template <int Dim>
+const MotionTopology<Dim>& ElasticMotion<Dim>::topology() const {
+  return impl_->topology;
+}
+
+template <int Dim>
+void ElasticMotion<Dim>::update_geometry(const std::vector<Point3>& points) {
+  Impl& s = *impl_;
+  EVOMESH_ASSERT(points.size() == s.topology.n_vertices);
+  if (s.options.variable_diffusivity)
+    element_diffusivity(s.topology, points, s.tau);
+  else
+    s.tau.assign(s.topology.n_elements(), 1.0);
+  s.assemble(points);
+  s.solver.factorize();
+}
+
+template <int Dim>
+LinearMotionReport ElasticMotion<Dim>::solve(std::vector<Point3>& displacement) {
+  constexpr int kBlock = Impl::kBlock;
+  Impl& s = *impl_;
+  const MotionTopology<Dim>& t = s.topology;
+  EVOMESH_ASSERT(displacement.size() == t.n_vertices);
+  LinearMotionReport report;
+  report.n_unknowns = Dim * t.n_unknowns();
+  report.solver = resolved_elastic_solver<Dim>(s.options.solver);
+  if (t.n_unknowns() == 0) return report;
+  for (std::size_t r = 0; r < t.n_unknowns(); ++r) {
+    double b[Dim] = {};
+    for (int e = t.dirichlet_start[r]; e < t.dirichlet_start[r + 1]; ++e) {
+      const Point3& ub = displacement[static_cast<std::size_t>(t.dirichlet_vertex[static_cast<std::size_t>(e)])];
+      const double* block = &s.dirichlet_block[kBlock * static_cast<std::size_t>(e)];
+      for (int a = 0; a < Dim; ++a) {
+        double force = block[Dim * a] * ub[0];
+        for (int c = 1; c < Dim; ++c) force += block[Dim * a + c] * ub[static_cast<std::size_t>(c)];
+        b[a] -= force;
+      }
+    }
+    const Point3& guess = displacement[static_cast<std::size_t>(t.unknown2vertex[r])];
+    for (std::size_t a = 0; a < static_cast<std::size_t>(Dim); ++a) {
+      s.rhs[Dim * r + a] = b[a];
+      s.x[Dim * r + a] = guess[a];
+    }
+  }
+  s.solver.solve(s.rhs.data(), s.x.data(), report);
+  report.iterations = 1;
+  for (std::size_t r = 0; r < t.n_unknowns(); ++r) {
+    Point3& d = displacement[static_cast<std::size_t>(t.unknown2vertex[r])];
+    d = {0, 0, 0};
+    for (std::size_t a = 0; a < static_cast<std::size_t>(Dim); ++a) d[a] = s.x[Dim * r + a];
+  }
+  return report;
+}
+
+template class ElasticMotion<2>;
+template class ElasticMotion<3>;
+
+}  // namespace evomesh

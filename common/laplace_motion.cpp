@@ -1,0 +1,163 @@
+#include "common/laplace_motion.h"
+
+#include "common/error.h"
+#include "common/sparse_motion_solver.h"
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+namespace evomesh {
+
+namespace {
+// 2D Auto: LDLT up to 1e5 unknowns, CG with the multigrid V-cycle above (W5, 5.8e5 unknowns: the
+// direct solve's analysis and factorisation took 20 s; bench/README.md has the measurement).
+constexpr std::size_t kDirectLimit2d = 100000;
+}  // namespace
+
+template <>
+MotionLinearSolver resolved_laplace_solver<2>(MotionLinearSolver solver, std::size_t n_unknowns) {
+  if (solver != MotionLinearSolver::Auto) return solver;
+  return n_unknowns <= kDirectLimit2d ? MotionLinearSolver::SparseCholesky : MotionLinearSolver::ConjugateGradientMultigrid;
+}
+
+template <>
+MotionLinearSolver resolved_laplace_solver<3>(MotionLinearSolver solver, std::size_t) {
+  return solver == MotionLinearSolver::Auto ? MotionLinearSolver::ConjugateGradientIncompleteCholesky : solver;
+}
+
+template <int Dim>
+struct LaplaceMotion<Dim>::Impl {
+  static constexpr int kNodes = Dim + 1;
+  MotionTopology<Dim> topology;
+  LaplaceMotionOptions options;
+  SparseMotionSolver solver;
+  std::vector<double> dirichlet_value;  // K_IB, by Dirichlet entry
+  std::vector<Point3> reference;        // the points of the last update_geometry
+  std::vector<Point3> moved;            // reference + displacement (iterations > 1)
+  std::vector<double> tau, tau_moved;
+  std::vector<double> rhs, x;
+  bool factor_is_reference = false;  // the factorisation is that of update_geometry's tau
+
+  // P1 stiffness on `points`, eq (5) tau per element (common/simplex.h has the element matrices).
+  void assemble(const std::vector<Point3>& points, const std::vector<double>& element_tau) {
+    const MotionTopology<Dim>& t = topology;
+    double* value = solver.values();
+    std::fill(value, value + t.coupled_unknown.size(), 0.0);
+    std::fill(dirichlet_value.begin(), dirichlet_value.end(), 0.0);
+    const Point3* p[kNodes];
+    double k_element[kNodes][kNodes];
+    for (std::size_t k = 0; k < t.n_elements(); ++k) {
+      t.corners(points, k, p);
+      EVOMESH_ASSERT_MSG(Simplex<Dim>::laplace_stiffness(p, element_tau[k], k_element),
+                         "degenerate or inverted element " + std::to_string(t.elements[k]));
+      const int* entry = &t.element2entry[kNodes * kNodes * k];
+      for (int i = 0; i < kNodes; ++i) {
+        if (entry[kNodes * i] == -1) continue;  // vertex i is not an unknown
+        for (int j = 0; j < kNodes; ++j) {
+          const int e = entry[kNodes * i + j];
+          if (e >= 0)
+            value[e] += k_element[i][j];
+          else
+            dirichlet_value[static_cast<std::size_t>(-2 - e)] += k_element[i][j];
+        }
+      }
+    }
+  }
+
+  void reference_tau() {
+    if (options.variable_diffusivity)
+      element_diffusivity(topology, reference, tau);
+    else
+      tau.assign(topology.n_elements(), 1.0);
+  }
+};
+
+template <int Dim>
+LaplaceMotion<Dim>::LaplaceMotion(MotionTopology<Dim> topology, const std::vector<Point3>& points, const LaplaceMotionOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  EVOMESH_ASSERT(options.iterations >= 1);
+  Impl& s = *impl_;
+  s.options = options;
+  s.topology = std::move(topology);
+  s.solver.set_pattern(s.topology.n_unknowns(), s.topology.coupled_start, s.topology.coupled_unknown,
+                       resolved_laplace_solver<Dim>(options.solver, s.topology.n_unknowns()), options.tolerance,
+                       options.max_iterations);
+  s.dirichlet_value.assign(s.topology.dirichlet_vertex.size(), 0.0);
+  s.rhs.assign(s.topology.n_unknowns(), 0.0);
+  s.x.assign(s.topology.n_unknowns(), 0.0);
+  update_geometry(points);
+}
+
+template <int Dim>
+LaplaceMotion<Dim>::~LaplaceMotion() = default;
+template <int Dim>
+LaplaceMotion<Dim>::LaplaceMotion(LaplaceMotion&&) noexcept = default;
+template <int Dim>
+LaplaceMotion<Dim>& LaplaceMotion<Dim>::operator=(LaplaceMotion&&) noexcept = default;
+
+template <int Dim>
+const MotionTopology<Dim>& LaplaceMotion<Dim>::topology() const {
+  return impl_->topology;
+}
+
+template <int Dim>
+void LaplaceMotion<Dim>::update_geometry(const std::vector<Point3>& points) {
+  Impl& s = *impl_;
+  EVOMESH_ASSERT(points.size() == s.topology.n_vertices);
+  s.reference = points;
+  s.reference_tau();
+  s.assemble(s.reference, s.tau);
+  s.solver.factorize();
+  s.factor_is_reference = true;
+}
+
+template <int Dim>
+LinearMotionReport LaplaceMotion<Dim>::solve(std::vector<Point3>& displacement) {
+  Impl& s = *impl_;
+  const MotionTopology<Dim>& t = s.topology;
+  EVOMESH_ASSERT(displacement.size() == t.n_vertices);
+  LinearMotionReport report;
+  report.n_unknowns = t.n_unknowns();
+  report.solver = resolved_laplace_solver<Dim>(s.options.solver, t.n_unknowns());
+  if (t.n_unknowns() == 0) return report;
+  // With tau = 1 the coefficients do not depend on the moved mesh: one solve is the answer.
+  const int iterations = s.options.variable_diffusivity ? s.options.iterations : 1;
+  for (int iteration = 0; iteration < iterations; ++iteration) {
+    if (iteration == 0 && !s.factor_is_reference) {
+      s.assemble(s.reference, s.tau);
+      s.solver.factorize();
+      s.factor_is_reference = true;
+    }
+    report.residual = 0.0;
+    for (std::size_t c = 0; c < static_cast<std::size_t>(Dim); ++c) {
+      for (std::size_t r = 0; r < t.n_unknowns(); ++r) {
+        double b = 0.0;
+        for (int e = t.dirichlet_start[r]; e < t.dirichlet_start[r + 1]; ++e)
+          b -= s.dirichlet_value[static_cast<std::size_t>(e)] *
+               displacement[static_cast<std::size_t>(t.dirichlet_vertex[static_cast<std::size_t>(e)])][c];
+        s.rhs[r] = b;
+        s.x[r] = displacement[static_cast<std::size_t>(t.unknown2vertex[r])][c];
+      }
+      s.solver.solve(s.rhs.data(), s.x.data(), report);
+      for (std::size_t r = 0; r < t.n_unknowns(); ++r) displacement[static_cast<std::size_t>(t.unknown2vertex[r])][c] = s.x[r];
+    }
+    report.iterations = iteration + 1;
+    if (iteration + 1 < iterations) {
+      // Section 6's iteration: tau of eq (5) on the moved mesh, stiffness on the unmoved one.
+      s.moved.resize(t.n_vertices);
+      for (std::size_t v = 0; v < t.n_vertices; ++v)
+        for (std::size_t c = 0; c < 3; ++c) s.moved[v][c] = s.reference[v][c] + displacement[v][c];
+      element_diffusivity(t, s.moved, s.tau_moved);
+      s.assemble(s.reference, s.tau_moved);
+      s.solver.factorize();
+      s.factor_is_reference = false;
+    }
+  }
+  return report;
+}
+
+template class LaplaceMotion<2>;
+template class LaplaceMotion<3>;
+
+}  // namespace evomesh
