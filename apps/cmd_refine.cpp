@@ -119,7 +119,7 @@ Command refine_command() {
             report.root()["rho"] = set_rho(m, args);
             report.seconds("rho", seconds_since(t));
             t = std::chrono::steady_clock::now();
-            core2d::Coarsener coarsener(m, coarsening_options(args));
+            Coarsener coarsener(m, coarsening_options(args));
             coarsener.run();
             swaps += core2d::make_delaunay(m);
             report.seconds("coarsen", seconds_since(t));
@@ -166,7 +166,7 @@ Command coarsen_command() {
             report.set_initial(core2d::mesh_info(m));
             set_rho(m, args);
             auto t = std::chrono::steady_clock::now();
-            core2d::Coarsener coarsener(m, coarsening_options(args));
+            Coarsener coarsener(m, coarsening_options(args));
             coarsener.run();
             report.seconds("coarsen", seconds_since(t));
             t = std::chrono::steady_clock::now();

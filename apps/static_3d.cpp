@@ -95,7 +95,7 @@ int coarsen_3d(const Args& args, AnyMesh& mesh, Report& report) {
   core3d::CoarseningOptions options;
   options.collapse.hausdorff = args.get_double("hausdorff", options.collapse.hausdorff);
   if (!(options.collapse.hausdorff >= 0)) throw UsageError("--hausdorff must be >= 0");
-  core3d::Coarsener coarsener(m, options);
+  Coarsener coarsener(m, options);
   coarsener.run();
   report.seconds("coarsen", seconds_since(t));
   report.count("collapses", coarsener.n_collapses());

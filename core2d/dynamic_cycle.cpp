@@ -61,7 +61,7 @@ double DynamicCycle::coarsen_priority(const TriMesh& m, FaceHandle f) const {
   }
   const double angle = face_min_angle_deg(m, f);
   if (angle < options_.coarsen_angle_deg) q = std::max(q, options_.coarsen_angle_deg / std::max(angle, 1e-9));
-  q = std::max(q, size_marker(options_.coarsening.size_factor)(m, f));
+  q = std::max(q, size_marker(options_.coarsening.size_factor)(m, f.idx()));
   return q > 1.0 ? q : 0.0;
 }
 
@@ -86,8 +86,8 @@ void DynamicCycle::begin_stage() {
     }
     case CycleStage::Coarsen: {
       // (sigma_min_ and area_after_move_ were taken at the end of the move)
-      CoarseningMarker marker = [this](const TriMesh& m, FaceHandle f) { return coarsen_priority(m, f); };
-      coarsener_ = std::make_unique<Coarsener>(mesh_, options_.coarsening, observer_, "coarsen", marker);
+      CoarseningMarker<TriMesh> marker = [this](const TriMesh& m, int f) { return coarsen_priority(m, FaceHandle(f)); };
+      coarsener_ = std::make_unique<Coarsener<TriMesh>>(mesh_, options_.coarsening, observer_, "coarsen", marker);
       break;
     }
     case CycleStage::Swap: swapper_ = std::make_unique<DelaunaySwapper>(mesh_, observer_, "swap"); break;

@@ -107,7 +107,7 @@ private:
   bool failed_ = false;
   bool finished_ = false;
   std::unique_ptr<MeshMover<TriMesh>> mover_;
-  std::unique_ptr<Coarsener> coarsener_;
+  std::unique_ptr<Coarsener<TriMesh>> coarsener_;
   std::unique_ptr<DelaunaySwapper> swapper_;
   std::unique_ptr<Enricher> enricher_;
   std::unique_ptr<CavityInserter> inserter_;

@@ -157,4 +157,24 @@ VertexHandle collapse_edge(TriMesh& mesh, const CollapsePlan& plan) {
   return v1;
 }
 
+HalfedgeHandle EdgeCollapser::halfedge(int f, int k) const {
+  HalfedgeHandle h = mesh_.halfedge_handle(FaceHandle(f));
+  for (int i = 0; i < k; ++i) h = mesh_.next_halfedge_handle(h);
+  return h;
+}
+
+std::array<int, 2> EdgeCollapser::edge(int f, int k) const {
+  const HalfedgeHandle h = halfedge(f, k);
+  return {mesh_.from_vertex_handle(h).idx(), mesh_.to_vertex_handle(h).idx()};
+}
+
+Refusal EdgeCollapser::plan(int f, int k, Plan* plan) const { return plan_collapse(mesh_, mesh_.edge_handle(halfedge(f, k)), options_, plan); }
+
+void EdgeCollapser::apply(int, int, const Plan& plan, std::vector<int>& changed, std::vector<std::int64_t>* ring_ids) {
+  if (ring_ids) ring_ids->clear();
+  const VertexHandle survivor = collapse_edge(mesh_, plan);
+  changed.clear();
+  for (FaceHandle g : mesh_.vf_range(survivor)) changed.push_back(g.idx());
+}
+
 }  // namespace evomesh::core2d

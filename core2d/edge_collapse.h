@@ -30,6 +30,10 @@
 #include "common/operation_log.h"
 #include "core2d/tri_mesh.h"
 
+#include <array>
+#include <cstdint>
+#include <vector>
+
 namespace evomesh::core2d {
 
 struct CollapseOptions {
@@ -58,5 +62,30 @@ Refusal plan_collapse(const TriMesh& mesh, EdgeHandle e, const CollapseOptions& 
 /// Performs a plan made by plan_collapse or checked by can_collapse_edge (asserted).
 /// Returns the survivor.
 VertexHandle collapse_edge(TriMesh& mesh, const CollapsePlan& plan);
+
+/// The edge collapse as the coarsening driver (common/coarsening.h) uses it: the three edges of a
+/// triangle, local edge k being halfedge k of the face (halfedge_handle(f), then next, then next),
+/// planned by plan_collapse and applied by collapse_edge.
+class EdgeCollapser {
+public:
+  using Plan = CollapsePlan;
+  static constexpr int kEdgesPerElement = 3;
+  template <class CoarseningOptions>
+  EdgeCollapser(TriMesh& mesh, const CoarseningOptions& options) : mesh_(mesh), options_(options.collapse) {}
+  /// The end vertices of local edge k of face f: (from, to) of its halfedge.
+  std::array<int, 2> edge(int f, int k) const;
+  Refusal plan(int f, int k, Plan* plan) const;
+  int removed(const Plan& plan) const { return mesh_.from_vertex_handle(plan.halfedge).idx(); }
+  int survivor(const Plan& plan) const { return mesh_.to_vertex_handle(plan.halfedge).idx(); }
+  Point3 position(const Plan& plan) const { return {plan.position[0], plan.position[1], 0.0}; }
+  /// Collapses; `changed` receives the faces around the survivor (to be judged again); a triangle
+  /// collapse reports no ring (`ring_ids` is cleared).
+  void apply(int f, int k, const Plan& plan, std::vector<int>& changed, std::vector<std::int64_t>* ring_ids);
+
+private:
+  HalfedgeHandle halfedge(int f, int k) const;
+  TriMesh& mesh_;
+  CollapseOptions options_;
+};
 
 }  // namespace evomesh::core2d

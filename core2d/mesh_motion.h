@@ -9,7 +9,3 @@
 #include "core2d/boundary_motion.h"
 #include "core2d/mesh_traits.h"
 #include "core2d/tri_mesh.h"
-
-namespace evomesh {
-extern template class MeshMover<core2d::TriMesh>;
-}  // namespace evomesh

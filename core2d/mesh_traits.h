@@ -3,10 +3,14 @@
 #pragma once
 
 #include "common/boundary_motion.h"
+#include "common/coarsening.h"
+#include "common/mesh_motion.h"
 #include "common/simplex_mesh.h"
 #include "core2d/boundary_motion.h"
+#include "core2d/coarsening.h"
 #include "core2d/tri_mesh.h"
 
+#include <array>
 #include <vector>
 
 namespace evomesh {
@@ -21,6 +25,22 @@ struct MeshTraits<core2d::TriMesh> {
   static Shapes shapes(const core2d::TriMesh& mesh) { return mesh.curves(); }
   /// The curves of the stage start carried to parameter s (core2d::moved_curve).
   static void move_shapes(core2d::TriMesh& mesh, const Shapes& start, const BoundaryMotion& motion, double s);
+
+  // --- coarsening (common/coarsening.h) ---
+  using CoarseningOptions = core2d::CoarseningOptions;
+  using EdgeCollapser = core2d::EdgeCollapser;
+  static CoarseningMarker<core2d::TriMesh> size_marker(double size_factor) { return core2d::size_marker(size_factor); }
+  /// A queued triangle is the same when its vertices are, in the same cyclic order (OpenMesh may
+  /// start a face at another halfedge after a collapse nearby).
+  static bool same_element(const std::array<int, 3>& a, const std::array<int, 3>& b) {
+    for (int s = 0; s < 3; ++s)
+      if (a[0] == b[s] && a[1] == b[(s + 1) % 3] && a[2] == b[(s + 2) % 3]) return true;
+    return false;
+  }
 };
+
+// The drivers are compiled once each for TriMesh (core2d/mesh_motion.cpp, core2d/coarsening.cpp).
+extern template class MeshMover<core2d::TriMesh>;
+extern template class Coarsener<core2d::TriMesh>;
 
 }  // namespace evomesh

@@ -1,8 +1,8 @@
-// Coarsening of a tetrahedral mesh (paper section 2), the 3D counterpart of core2d/coarsening.h:
-// tetrahedra marked for removal are removed by collapsing their shortest edge (core3d/edge_collapse.h),
-// worst first; then the coarsened mesh is optimized by swaps before enrichment ("slivers, which may
-// have been created in the coarsened tetrahedral mesh, are not necessarily removed during mesh
-// enrichment": coarsen() runs the SliverRemover's edge removals and face swaps, without insertions).
+// Coarsening of a tetrahedral mesh (paper section 2): the driver is common/coarsening.h (written once
+// for both dimensions); here are the 3D options and the size marker. The coarsened mesh is then
+// optimized by swaps before enrichment ("slivers, which may have been created in the coarsened
+// tetrahedral mesh, are not necessarily removed during mesh enrichment": coarsen() runs the
+// SliverRemover's edge removals and face swaps, without insertions).
 //
 // Marking (the default, "coarsening to rho"): a tetrahedron is too small when even its longest edge
 // is shorter than size_factor * rho, rho the mean of its four vertices'. The dynamic cycle passes its
@@ -17,27 +17,18 @@
 // it, three such passes stay within 1384-1747. The marker is correspondingly wide (1.1): the box
 // refined at rho 0.1 coarsened to 0.25 ends with a mean edge of 0.218 (0.195 at size_factor 0.9).
 //
-// For each marked tetrahedron its six edges are tried shortest first (the paper takes the shortest;
-// when its collapse is invalid the next is tried), each edge in both directions and, for two interior
-// vertices, at its midpoint (plan_collapse chooses). The boundary classification (core3d/features.h)
-// is computed when the driver starts and kept current by every collapse. The driver is resumable:
-// step() makes exactly one attempt (one marked tetrahedron: a collapse applied, or refused with the
-// shortest edge's reason) and reports it (OperationKind::Collapse: the removed and surviving
-// vertices, the survivor's place, the ring of tetrahedra that went); run() loops over step().
-// Removed vertices and tetrahedra stay as deleted slots until TetMesh::compact().
+// The collapse of each edge (both directions and, for two interior vertices, the midpoint), its
+// legality and the boundary classification it keeps (core3d/features.h) are core3d/edge_collapse.h.
 #pragma once
 
+#include "common/coarsening.h"
 #include "common/operation_log.h"
 #include "core3d/edge_collapse.h"
 #include "core3d/features.h"
 #include "core3d/sliver_removal.h"
 #include "core3d/tet_mesh.h"
 
-#include <array>
-#include <cstdint>
-#include <functional>
-#include <queue>
-#include <vector>
+#include <cstddef>
 
 namespace evomesh::core3d {
 
@@ -52,47 +43,8 @@ struct CoarseningOptions {
   std::size_t max_collapses = static_cast<std::size_t>(-1);  // the driver stops after this many
 };
 
-/// A marker returns the priority of removing a tetrahedron (> 0: marked; larger first).
-using CoarseningMarker = std::function<double(const TetMesh&, int)>;
-
 /// The default marker: size_factor * rho / (longest edge) when that exceeds 1.
-CoarseningMarker size_marker(double size_factor);
-
-class Coarsener {
-public:
-  /// rho must be set (positive) on every vertex of a live tetrahedron for the default marker.
-  Coarsener(TetMesh& mesh, const CoarseningOptions& options = {}, OperationObserver* observer = nullptr, const char* stage = "coarsen",
-            CoarseningMarker marker = {});
-  StepStatus step();
-  void run();
-  std::size_t n_collapses() const { return n_collapses_; }
-  std::size_t n_refused() const { return n_refused_; }
-  /// The boundary classification, as kept by the collapses so far.
-  const BoundaryFeatures& features() const { return features_; }
-
-private:
-  struct Entry {
-    double priority;
-    int tet;
-    std::array<int, 4> v;  // the vertices when queued (staleness check)
-    bool operator<(const Entry& o) const { return priority < o.priority; }
-  };
-  void push(int t);
-
-  TetMesh& mesh_;
-  CoarseningOptions options_;
-  OperationObserver* observer_;
-  const char* stage_;
-  CoarseningMarker marker_;
-  BoundaryFeatures features_;
-  CollapseScratch scratch_;
-  std::priority_queue<Entry> queue_;
-  std::vector<int> changed_;
-  std::vector<int> ring_;
-  std::vector<std::int64_t> ring_ids_;
-  std::size_t n_collapses_ = 0;
-  std::size_t n_refused_ = 0;
-};
+CoarseningMarker<TetMesh> size_marker(double size_factor);
 
 /// Coarsens to the mesh's rho with `options`, then removes the slivers the collapses left by edge
 /// removals and face swaps (a SliverRemover with default options but insert_points off, so that no
@@ -100,3 +52,6 @@ private:
 std::size_t coarsen(TetMesh& mesh, const CoarseningOptions& options = {}, OperationObserver* observer = nullptr);
 
 }  // namespace evomesh::core3d
+
+// The driver's hooks for TetMesh (after the declarations above, which they name).
+#include "core3d/mesh_traits.h"

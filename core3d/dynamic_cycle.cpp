@@ -54,8 +54,8 @@ void DynamicCycle::begin_stage() {
       mover_ = std::make_unique<MeshMover<TetMesh>>(mesh_, round_motion_, options_.motion, observer_);
       break;
     case CycleStage::Coarsen: {
-      CoarseningMarker marker = [this](const TetMesh& m, int t) { return coarsen_priority(m, t); };
-      coarsener_ = std::make_unique<Coarsener>(mesh_, options_.coarsening, observer_, "coarsen", marker);
+      CoarseningMarker<TetMesh> marker = [this](const TetMesh& m, int t) { return coarsen_priority(m, t); };
+      coarsener_ = std::make_unique<Coarsener<TetMesh>>(mesh_, options_.coarsening, observer_, "coarsen", marker);
       break;
     }
     case CycleStage::Swap: swapper_ = std::make_unique<SliverRemover>(mesh_, options_.swaps, observer_, "swap"); break;

@@ -113,7 +113,7 @@ private:
   bool partial_ = false;
   bool rho_done_ = false;
   std::unique_ptr<MeshMover<TetMesh>> mover_;
-  std::unique_ptr<Coarsener> coarsener_;
+  std::unique_ptr<Coarsener<TetMesh>> coarsener_;
   std::unique_ptr<SliverRemover> swapper_;
   std::unique_ptr<BoundaryEnricher> boundary_;
   std::unique_ptr<Enricher> enricher_;

@@ -1,5 +1,7 @@
 #include "core3d/edge_collapse.h"
 
+#include "core3d/edge_split.h"
+
 #include "common/element_quality.h"
 #include "common/error.h"
 #include "common/predicates.h"
@@ -488,6 +490,21 @@ int collapse_edge(TetMesh& mesh, BoundaryFeatures& features, const CollapsePlan&
   mesh.delete_vertex(v0);
   if (changed) vertex_star(mesh, v1, *changed, nullptr, &s);
   return v1;
+}
+
+std::array<int, 2> EdgeCollapser::edge(int t, int k) const {
+  const auto& tv = mesh_.tet(t);
+  return {tv[at(tet_edge_vertices[k][0])], tv[at(tet_edge_vertices[k][1])]};
+}
+
+void EdgeCollapser::apply(int t, int k, const Plan& plan, std::vector<int>& changed, std::vector<std::int64_t>* ring_ids) {
+  if (ring_ids) {
+    edge_star(mesh_, t, k, ring_);
+    ring_ids->clear();
+    for (int r : ring_)
+      for (int v : mesh_.tet(r)) ring_ids->push_back(mesh_.id(v));
+  }
+  collapse_edge(mesh_, features_, plan, &changed, &scratch_);
 }
 
 }  // namespace evomesh::core3d

@@ -136,4 +136,34 @@ Refusal plan_collapse(const TetMesh& mesh, const BoundaryFeatures& features, int
 int collapse_edge(TetMesh& mesh, BoundaryFeatures& features, const CollapsePlan& plan, std::vector<int>* changed = nullptr,
                   CollapseScratch* scratch = nullptr);
 
+/// The edge collapse as the coarsening driver (common/coarsening.h) uses it: the six edges of a
+/// tetrahedron (local edge k: corners tet_edge_vertices[k]), planned by plan_collapse and applied by
+/// collapse_edge, with the boundary classification (computed once, kept current by every collapse)
+/// and the scratch buffers they share.
+class EdgeCollapser {
+public:
+  using Plan = CollapsePlan;
+  static constexpr int kEdgesPerElement = 6;
+  template <class CoarseningOptions>
+  EdgeCollapser(TetMesh& mesh, const CoarseningOptions& options)
+      : mesh_(mesh), options_(options.collapse), features_(mesh, options.features) {}
+  std::array<int, 2> edge(int t, int k) const;
+  Refusal plan(int t, int k, Plan* plan) { return plan_collapse(mesh_, features_, t, k, options_, plan, &scratch_); }
+  int removed(const Plan& plan) const { return plan.removed; }
+  int survivor(const Plan& plan) const { return plan.survivor; }
+  Point3 position(const Plan& plan) const { return plan.position; }
+  /// Collapses; `changed` receives the tetrahedra holding the survivor afterwards; `ring_ids` (when
+  /// given) the vertex ids of the ring of tetrahedra around the edge, 4 per tetrahedron, taken before.
+  void apply(int t, int k, const Plan& plan, std::vector<int>& changed, std::vector<std::int64_t>* ring_ids);
+  /// The boundary classification, as kept by the collapses so far.
+  const BoundaryFeatures& features() const { return features_; }
+
+private:
+  TetMesh& mesh_;
+  CollapseOptions options_;
+  BoundaryFeatures features_;
+  CollapseScratch scratch_;
+  std::vector<int> ring_;
+};
+
 }  // namespace evomesh::core3d

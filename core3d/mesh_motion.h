@@ -9,7 +9,3 @@
 #include "core3d/boundary_motion.h"
 #include "core3d/mesh_traits.h"
 #include "core3d/tet_mesh.h"
-
-namespace evomesh {
-extern template class MeshMover<core3d::TetMesh>;
-}  // namespace evomesh

@@ -3,10 +3,14 @@
 #pragma once
 
 #include "common/boundary_motion.h"
+#include "common/coarsening.h"
+#include "common/mesh_motion.h"
 #include "common/simplex_mesh.h"
 #include "core3d/boundary_motion.h"
+#include "core3d/coarsening.h"
 #include "core3d/tet_mesh.h"
 
+#include <array>
 #include <map>
 
 namespace evomesh {
@@ -21,6 +25,17 @@ struct MeshTraits<core3d::TetMesh> {
   static Shapes shapes(const core3d::TetMesh& mesh) { return mesh.surfaces(); }
   /// The surfaces of the stage start carried to parameter s (core3d::moved_surface).
   static void move_shapes(core3d::TetMesh& mesh, const Shapes& start, const BoundaryMotion& motion, double s);
+
+  // --- coarsening (common/coarsening.h) ---
+  using CoarseningOptions = core3d::CoarseningOptions;
+  using EdgeCollapser = core3d::EdgeCollapser;
+  static CoarseningMarker<core3d::TetMesh> size_marker(double size_factor) { return core3d::size_marker(size_factor); }
+  /// A queued tetrahedron is the same when its slot holds the same four vertices in the same order.
+  static bool same_element(const std::array<int, 4>& a, const std::array<int, 4>& b) { return a == b; }
 };
+
+// The drivers are compiled once each for TetMesh (core3d/mesh_motion.cpp, core3d/coarsening.cpp).
+extern template class MeshMover<core3d::TetMesh>;
+extern template class Coarsener<core3d::TetMesh>;
 
 }  // namespace evomesh

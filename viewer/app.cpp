@@ -204,13 +204,13 @@ private:
 
 // Coarsen / swap / enrich stages driving the core's resumable drivers.
 struct Steppers {
-  std::unique_ptr<core2d::Coarsener> coarsener;
+  std::unique_ptr<Coarsener<core2d::TriMesh>> coarsener;
   std::unique_ptr<core2d::DelaunaySwapper> swapper;
   std::unique_ptr<core2d::Enricher> enricher;
 };
 
 Stage coarsen_stage(TriMesh& mesh, Steppers& s, OperationObserver* obs) {
-  return {"coarsen", [&mesh, &s, obs] { s.coarsener = std::make_unique<core2d::Coarsener>(mesh, core2d::CoarseningOptions{}, obs, "coarsen"); },
+  return {"coarsen", [&mesh, &s, obs] { s.coarsener = std::make_unique<Coarsener<core2d::TriMesh>>(mesh, core2d::CoarseningOptions{}, obs, "coarsen"); },
           [&s] { return s.coarsener->step(); }, [&s] { s.coarsener.reset(); }};
 }
 Stage swap_stage(TriMesh& mesh, Steppers& s, OperationObserver* obs) {

@@ -1,0 +1,83 @@
+// Coarsening (paper section 2), written once for triangles and tetrahedra: the elements a marker
+// chooses are removed by collapsing their shortest edge, worst first. "Given a triangle that is a
+// candidate for removal, take its shortest edge and allow the two endpoints of this edge to collapse
+// to a single point"; in 3D "the ring of tetrahedra incident to the candidate edge" goes with it.
+// The swaps that follow (Delaunay swaps in 2D, the sliver swaps in 3D) are the caller's (refine,
+// static adaptation, the dynamic cycle: common/mesh_pipelines.h, common/dynamic_cycle.h).
+//
+// The driver
+//  - A priority queue of marked elements: the marker returns the priority of removing an element
+//    (> 0: marked; larger first). The default marker is the size marker of each dimension ("coarsening
+//    to rho": an element too small for rho, core2d/coarsening.h and core3d/coarsening.h say how
+//    small); the dynamic cycle passes the combined deformation, quality and size marker of section 8
+//    (common/coarsening_marker.h).
+//  - step() pops the worst element still alive, unchanged since it was queued (the same vertices,
+//    MeshTraits<Mesh>::same_element) and still marked, and tries its edges shortest first (the paper
+//    takes the shortest; when its collapse is invalid the next is tried). Each edge is planned by the
+//    dimension's collapse operator (MeshTraits<Mesh>::EdgeCollapser: both directions and, for two
+//    interior vertices, the midpoint; the legality rules are core2d/edge_collapse.h and
+//    core3d/edge_collapse.h). The first valid plan is applied and the elements it changed are queued
+//    again; when no edge can go, the attempt is refused with the shortest edge's reason.
+//  - Resumable (STYLE rule 8): step() makes exactly one attempt and reports it to the observer
+//    (OperationKind::Collapse: the removed and surviving vertices by stable id, the survivor's place,
+//    in 3D the ring of tetrahedra that went; a refusal names the shortest edge and its midpoint);
+//    run() loops over step(). Removed vertices and elements stay as deleted slots until the mesh is
+//    compacted.
+#pragma once
+
+#include "common/operation_log.h"
+#include "common/point.h"
+#include "common/simplex_mesh.h"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <queue>
+#include <vector>
+
+namespace evomesh {
+
+/// A marker returns the priority of removing an element (> 0: marked; larger first).
+template <class Mesh>
+using CoarseningMarker = std::function<double(const Mesh&, int element)>;
+
+template <class Mesh>
+class Coarsener {
+public:
+  using Traits = MeshTraits<Mesh>;
+  using Options = typename Traits::CoarseningOptions;
+
+  /// Queues every live element the marker marks (the default marker: the dimension's size marker
+  /// with options.size_factor; rho must then be set on every vertex of a live element).
+  Coarsener(Mesh& mesh, const Options& options = {}, OperationObserver* observer = nullptr, const char* stage = "coarsen",
+            CoarseningMarker<Mesh> marker = {});
+  StepStatus step();
+  void run();
+  std::size_t n_collapses() const { return n_collapses_; }
+  std::size_t n_refused() const { return n_refused_; }
+
+private:
+  static constexpr int kNodes = Mesh::dim + 1;
+  struct Entry {
+    double priority;
+    int element;
+    std::array<int, kNodes> vertices;  // when queued (staleness check)
+    bool operator<(const Entry& o) const { return priority < o.priority; }
+  };
+  void push(int element);
+
+  Mesh& mesh_;
+  Options options_;
+  OperationObserver* observer_;
+  const char* stage_;
+  CoarseningMarker<Mesh> marker_;
+  typename Traits::EdgeCollapser collapser_;
+  std::priority_queue<Entry> queue_;
+  std::vector<int> changed_;
+  std::vector<std::int64_t> ring_ids_;
+  std::size_t n_collapses_ = 0;
+  std::size_t n_refused_ = 0;
+};
+
+}  // namespace evomesh
