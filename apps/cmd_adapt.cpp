@@ -65,9 +65,9 @@ Command adapt_command() {
             if (args.has("size")) {
               const double h = args.get_double("size", 0);
               if (!(h > 0)) throw UsageError("adapt: --size must be positive");
-              core2d::set_uniform_density(m, h);
+              set_uniform_density(m, h);
             } else {
-              core2d::compute_boundary_density(m);
+              compute_boundary_density(m);
             }
             report.seconds("rho", seconds_since(t));
             t = std::chrono::steady_clock::now();

@@ -103,7 +103,7 @@ void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
   if (args.has("size")) {
     const double h = args.get_double("size", 0);
     if (!(h > 0)) throw UsageError("move: --size must be positive");
-    core2d::set_uniform_density(m, h);
+    set_uniform_density(m, h);
     options.rho_from_boundary = false;
   }
   run_cycles(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args);

@@ -30,14 +30,14 @@ std::string set_rho(core2d::TriMesh& mesh, const Args& args) {
   if (args.has("size")) {
     const double h = args.get_double("size", 0);
     if (!(h > 0)) throw UsageError("--size must be positive");
-    core2d::set_uniform_density(mesh, h);
+    set_uniform_density(mesh, h);
     return "uniform";
   }
   if (args.has("size-field")) {
-    core2d::set_density_from_field(mesh, args.get("size-field"));
+    set_density_from_field(mesh, args.get("size-field"));
     return "field";
   }
-  core2d::compute_boundary_density(mesh);
+  compute_boundary_density(mesh);
   return "boundary";
 }
 

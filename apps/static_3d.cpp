@@ -18,14 +18,14 @@ std::string set_rho_3d(core3d::TetMesh& mesh, const Args& args) {
   if (args.has("size")) {
     const double h = args.get_double("size", 0);
     if (!(h > 0)) throw UsageError("--size must be positive");
-    core3d::set_uniform_density(mesh, h);
+    set_uniform_density(mesh, h);
     return "uniform";
   }
   if (args.has("size-field")) {
-    core3d::set_density_from_field(mesh, args.get("size-field"));
+    set_density_from_field(mesh, args.get("size-field"));
     return "field";
   }
-  core3d::compute_boundary_density(mesh);
+  compute_boundary_density(mesh);
   return "boundary";
 }
 
@@ -116,9 +116,9 @@ int adapt_3d(const Args& args, AnyMesh& mesh, const core3d::StaticAdaptationOpti
   if (args.has("size")) {
     const double h = args.get_double("size", 0);
     if (!(h > 0)) throw UsageError("adapt: --size must be positive");
-    core3d::set_uniform_density(m, h);
+    set_uniform_density(m, h);
   } else {
-    core3d::compute_boundary_density(m);
+    compute_boundary_density(m);
   }
   report.seconds("rho", seconds_since(t));
   t = std::chrono::steady_clock::now();
@@ -146,7 +146,7 @@ int adapt_3d(const Args& args, AnyMesh& mesh, const core3d::StaticAdaptationOpti
 int swap_3d(const Args& args, AnyMesh& mesh, Report& report) {
   (void)args;
   core3d::TetMesh& m = mesh.tet;
-  if (!m.has_rho()) core3d::compute_boundary_density(m);  // the insertion guard is not used: swaps only
+  if (!m.has_rho()) compute_boundary_density(m);  // the insertion guard is not used: swaps only
   remove_slivers_3d(m, report, false);
   m.compact();
   return 0;

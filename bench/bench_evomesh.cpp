@@ -229,7 +229,7 @@ Record refine_cube(const Args& a, long rss0) {
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
     const Timed t0 = Timed::now();
     core3d::TetMesh mesh = core3d::make_box_mesh();
-    core3d::set_uniform_density(mesh, h);
+    set_uniform_density(mesh, h);
     core3d::Enricher enricher(mesh);
     double t_slivers = 0;
     while (enricher.step() != StepStatus::Done)
@@ -262,17 +262,17 @@ Record rho_duct(const Args& a, long rss0) {
   const double h = a.num("size", 0.006);
   const int runs = static_cast<int>(a.num("runs", 3));
   const std::string name = a.str("solver", "auto");
-  core2d::LaplaceOptions options;
-  if (name == "ldlt") options.solver = core2d::LaplaceSolver::SparseCholesky;
-  else if (name == "cg-ic") options.solver = core2d::LaplaceSolver::ConjugateGradientIncompleteCholesky;
-  else if (name == "cg-diagonal") options.solver = core2d::LaplaceSolver::ConjugateGradientDiagonal;
-  else if (name == "cg-multigrid") options.solver = core2d::LaplaceSolver::ConjugateGradientMultigrid;
+  LaplaceOptions options;
+  if (name == "ldlt") options.solver = LaplaceSolver::SparseCholesky;
+  else if (name == "cg-ic") options.solver = LaplaceSolver::ConjugateGradientIncompleteCholesky;
+  else if (name == "cg-diagonal") options.solver = LaplaceSolver::ConjugateGradientDiagonal;
+  else if (name == "cg-multigrid") options.solver = LaplaceSolver::ConjugateGradientMultigrid;
   const core2d::TriMesh mesh = core2d::mesh_domain(core2d::builtin_domain("disk-in-duct"), core2d::MesherOptions(h));
-  core2d::LaplaceReport report;
+  LaplaceReport report;
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
     core2d::TriMesh m = mesh;
     const Timed t0 = Timed::now();
-    report = core2d::compute_boundary_density(m, options);
+    report = compute_boundary_density(m, options);
     return Timed::now() - t0;
   });
   Record r;

@@ -12,6 +12,23 @@
 
 namespace evomesh {
 
+namespace detail {
+
+std::string format_density_value(double value) {
+  std::ostringstream s;
+  s.precision(10);
+  s << value;
+  return s.str();
+}
+
+std::string format_density_point(const Point3& p, int dim) {
+  std::string s = "(" + format_density_value(p[0]) + ", " + format_density_value(p[1]);
+  if (dim == 3) s += ", " + format_density_value(p[2]);
+  return s + ")";
+}
+
+}  // namespace detail
+
 const char* to_string(LaplaceSolver solver) {
   switch (solver) {
     case LaplaceSolver::Auto: return "auto";

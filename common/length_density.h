@@ -1,10 +1,62 @@
-// The dimension-free vocabulary of the length density function rho (paper section 3): where rho
-// comes from, the options and report of the interior Laplace solve, and the sparse solver both
-// dimensions use for it. The essay on rho and its Laplace problem is in core2d/length_density.h;
-// core3d/length_density.h adds the 3D conventions.
+// The length density function rho of paper section 3, for both dimensions: at every vertex, the
+// edge length the mesh should have there.
+//
+// What rho is
+//  - Every size in evomesh is an edge length: rho(v) is the target length of the edges around v, in
+//    the units of the coordinates. It is always positive and finite. Adaptation compares it with
+//    the actual local length scale h of an element (section 3: the circumradius) and refines where
+//    rho < h, coarsens where rho is larger; the error estimators of section 4 rescale it.
+//  - It lives on vertices (TriMesh::rho, TetMesh::rho) and is linear on each element.
+//
+// Where it comes from (DensitySource)
+//  - Boundary: the paper's default. At a boundary vertex rho is the mean length of the boundary
+//    edges incident to it (ref [4]: in 3D the edges of the boundary faces, each counted once); every
+//    other vertex solves Laplace's equation with these values as Dirichlet data, so the volume
+//    grades smoothly between boundary sizes:
+//
+//          0.1   0.1   0.1          boundary vertex: mean of its boundary edges
+//         +-----+-----+----+        interior vertex: solves  sum_j K_ij rho_j = 0
+//         |  .     .    .  |
+//     0.1 +    ~0.15       + 0.2
+//         |  .     .    .  |
+//         +-----+-----+----+
+//
+//  - Spacing (set_spacing_density): a boundary vertex takes the smallest spacing of the tags of its
+//    boundary facets (a per-tag size, else a default), then the same Laplace solve inside: rho
+//    follows a moving boundary without drifting, where the mean edge lengths shrink with every
+//    boundary split.
+//  - Uniform: one length everywhere. Analytic: a callback of the position. Field: a scalar user field
+//    of the mesh (read from a file).
+//
+// The discrete Laplace problem
+//  - P1 finite elements on the current mesh: K is the stiffness matrix of linear elements (in 2D the
+//    cotangent matrix, K_ij = -(cot a_ij + cot b_ij) / 2 for the two angles opposite edge ij; in 3D
+//    K_ab += |T| grad lambda_a . grad lambda_b). Linear functions are exact solutions of the discrete
+//    equations (the paper's section 6 argument): linear boundary data is reproduced exactly inside.
+//    The assembly is each dimension's (core2d/length_density.cpp, core3d/length_density.cpp).
+//  - Boundary rows are Dirichlet; they are eliminated, so the system solved is the symmetric positive
+//    definite block K_II rho_I = -K_IB rho_B over the interior vertices.
+//  - With obtuse angles (2D) or dihedral angles above 90 degrees (3D) some weights are negative and
+//    the discrete maximum principle is lost: the solution can overshoot the boundary data. A density
+//    outside the range of the boundary values is meaningless, so interior values are CLAMPED to
+//    [min, max] of the Dirichlet values (LaplaceReport::n_clamped counts them).
+//  - Deleted elements are skipped; a vertex of no live element is not touched (no equation holds
+//    it). A mesh with no interior vertex only gets the boundary means.
 #pragma once
 
+#include "common/error.h"
+#include "common/point.h"
+#include "common/simplex_mesh.h"
+
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace evomesh {
@@ -60,5 +112,152 @@ struct LaplaceSystem {
 /// CG) on entry and the clamped solution on exit.
 LaplaceReport solve_laplace_system(const LaplaceSystem& system, std::vector<double>& x, double low, double high,
                                    const LaplaceOptions& options, int dimension);
+
+/// Everything that selects and parameterizes a density source, for compute_density().
+struct LengthDensityOptions {
+  DensitySource source = DensitySource::Boundary;  // where rho comes from
+  double uniform_length = 0.0;                     // Uniform: the edge length (> 0, finite)
+  std::function<double(const Point3&)> analytic;   // Analytic: rho of a point (must be set)
+  std::string field_name;                          // Field: the scalar user field holding rho
+  LaplaceOptions laplace;                          // Boundary: the interior solve
+};
+
+namespace detail {
+std::string format_density_value(double value);
+std::string format_density_point(const Point3& p, int dim);
+/// Vertex -> 1 for a vertex of a live element.
+template <class Mesh>
+std::vector<std::uint8_t> element_vertices_mask(const Mesh& mesh) {
+  std::vector<std::uint8_t> live(mesh.n_vertex_slots(), 0);
+  for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e)
+    if (mesh.is_element_live(e))
+      for (int v : mesh.element_vertices(e)) live[static_cast<std::size_t>(v)] = 1;
+  return live;
+}
+}  // namespace detail
+
+/// The interior solve alone: the vertices of boundary facets keep the rho they have (the Dirichlet
+/// data; any positive values, e.g. a linear function in tests) and every other vertex of a live
+/// element gets the P1 Laplace solution, clamped to [min, max] of the boundary values. Sets has_rho.
+/// When the mesh already has rho, it is the CG initial guess.
+template <class Mesh>
+LaplaceReport solve_laplace_interior(Mesh& mesh, const LaplaceOptions& options = {}) {
+  std::vector<std::uint8_t> on_boundary(mesh.n_vertex_slots(), 0);
+  mesh.for_each_boundary_facet([&](const auto& facet, int) {
+    for (int v : facet) on_boundary[static_cast<std::size_t>(v)] = 1;
+  });
+  return MeshTraits<Mesh>::solve_density_interior(mesh, on_boundary, options);
+}
+
+/// rho from the boundary (section 3): boundary vertices get the mean length of their incident
+/// boundary edges, interior vertices the P1 Laplace solution with those Dirichlet values, clamped to
+/// the boundary range. Sets has_rho. When the mesh already has rho, it is the CG initial guess.
+template <class Mesh>
+LaplaceReport compute_boundary_density(Mesh& mesh, const LaplaceOptions& options = {}) {
+  const std::size_t n = mesh.n_vertex_slots();
+  std::vector<double> length_sum(n, 0.0);
+  std::vector<int> n_edges(n, 0);
+  MeshTraits<Mesh>::for_each_boundary_edge(mesh, [&](int a, int b) {
+    const double length = norm(sub(mesh.position(b), mesh.position(a)));
+    for (int v : {a, b}) {
+      length_sum[static_cast<std::size_t>(v)] += length;
+      ++n_edges[static_cast<std::size_t>(v)];
+    }
+  });
+  std::vector<std::uint8_t> on_boundary(n, 0);
+  for (std::size_t v = 0; v < n; ++v) {
+    if (n_edges[v] == 0) continue;
+    on_boundary[v] = 1;
+    mesh.set_rho(static_cast<int>(v), length_sum[v] / n_edges[v]);
+  }
+  return MeshTraits<Mesh>::solve_density_interior(mesh, on_boundary, options);
+}
+
+/// rho = h at every vertex of a live element. Precondition (asserted): h > 0 and finite.
+template <class Mesh>
+void set_uniform_density(Mesh& mesh, double h) {
+  EVOMESH_ASSERT_MSG(h > 0.0 && std::isfinite(h), "a uniform length density must be positive and finite");
+  const std::vector<std::uint8_t> live = detail::element_vertices_mask(mesh);
+  for (std::size_t v = 0; v < live.size(); ++v)
+    if (live[v]) mesh.set_rho(static_cast<int>(v), h);
+  mesh.set_has_rho(true);
+}
+
+/// rho = rho_of_point(p) at every vertex of a live element. Throws std::invalid_argument naming the
+/// point when the callback returns a non-positive or non-finite value; the mesh is then unchanged.
+template <class Mesh>
+void set_density(Mesh& mesh, const std::function<double(const Point3&)>& rho_of_point) {
+  EVOMESH_ASSERT(static_cast<bool>(rho_of_point));
+  const std::vector<std::uint8_t> live = detail::element_vertices_mask(mesh);
+  std::vector<double> values(live.size(), 0.0);
+  for (std::size_t v = 0; v < live.size(); ++v) {
+    if (!live[v]) continue;
+    const Point3 p = mesh.position(static_cast<int>(v));
+    const double r = rho_of_point(p);
+    if (!(r > 0.0 && std::isfinite(r)))
+      throw std::invalid_argument("length density at " + detail::format_density_point(p, Mesh::dim) + " is " +
+                                  detail::format_density_value(r) + ": it must be positive and finite");
+    values[v] = r;
+  }
+  for (std::size_t v = 0; v < live.size(); ++v)
+    if (live[v]) mesh.set_rho(static_cast<int>(v), values[v]);
+  mesh.set_has_rho(true);
+}
+
+/// rho = the scalar user field `field_name` at every vertex of a live element. Throws InputError("",
+/// 0, "no scalar field 'X'") when there is no such field or it has more than one component, and an
+/// InputError naming the vertex (stable id) for a non-positive or non-finite value; the mesh is then
+/// unchanged.
+template <class Mesh>
+void set_density_from_field(Mesh& mesh, const std::string& field_name) {
+  const int field = mesh.find_field(field_name);
+  if (field < 0 || mesh.field_info(field).components != 1) throw InputError("", 0, "no scalar field '" + field_name + "'");
+  const std::vector<std::uint8_t> live = detail::element_vertices_mask(mesh);
+  for (std::size_t v = 0; v < live.size(); ++v) {
+    if (!live[v]) continue;
+    const double r = mesh.field(static_cast<int>(v), field, 0);
+    if (!(r > 0.0 && std::isfinite(r)))
+      throw InputError("", 0, "field '" + field_name + "' is " + detail::format_density_value(r) + " at vertex " +
+                                  std::to_string(mesh.id(static_cast<int>(v))) + ": a length density must be positive and finite");
+  }
+  for (std::size_t v = 0; v < live.size(); ++v)
+    if (live[v]) mesh.set_rho(static_cast<int>(v), mesh.field(static_cast<int>(v), field, 0));
+  mesh.set_has_rho(true);
+}
+
+/// rho from per-tag boundary spacings: `size` everywhere, then every vertex of a boundary facet the
+/// smallest spacing of its facets' tags (`spacing`, else `size`), and with `laplace_inside` the P1
+/// Laplace solution inside (section 3 with prescribed boundary values). Without spacings that differ
+/// from `size` and without laplace_inside, rho is `size` everywhere.
+template <class Mesh>
+LaplaceReport set_spacing_density(Mesh& mesh, double size, const std::map<int, double>& spacing, bool laplace_inside,
+                                  const LaplaceOptions& options = {}) {
+  bool uniform = !laplace_inside;
+  for (const auto& [tag, h] : spacing) uniform = uniform && h == size;
+  set_uniform_density(mesh, size);
+  if (uniform) return LaplaceReport{};
+  std::vector<double> boundary_rho(mesh.n_vertex_slots(), std::numeric_limits<double>::infinity());
+  mesh.for_each_boundary_facet([&](const auto& facet, int tag) {
+    const auto it = spacing.find(tag);
+    const double h = it == spacing.end() ? size : it->second;
+    for (int v : facet) boundary_rho[static_cast<std::size_t>(v)] = std::min(boundary_rho[static_cast<std::size_t>(v)], h);
+  });
+  for (std::size_t v = 0; v < boundary_rho.size(); ++v)
+    if (std::isfinite(boundary_rho[v])) mesh.set_rho(static_cast<int>(v), boundary_rho[v]);
+  if (!laplace_inside) return LaplaceReport{};
+  return solve_laplace_interior(mesh, options);
+}
+
+/// Dispatches on options.source. The report is empty (no unknowns) for the sources that solve nothing.
+template <class Mesh>
+LaplaceReport compute_density(Mesh& mesh, const LengthDensityOptions& options) {
+  switch (options.source) {
+    case DensitySource::Boundary: return compute_boundary_density(mesh, options.laplace);
+    case DensitySource::Uniform: set_uniform_density(mesh, options.uniform_length); break;
+    case DensitySource::Analytic: set_density(mesh, options.analytic); break;
+    case DensitySource::Field: set_density_from_field(mesh, options.field_name); break;
+  }
+  return LaplaceReport{};
+}
 
 }  // namespace evomesh

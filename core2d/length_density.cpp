@@ -7,8 +7,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <sstream>
-#include <stdexcept>
 #include <utility>
 
 namespace evomesh::core2d {
@@ -30,18 +28,6 @@ double half_cotangent(const TriMesh& mesh, HalfedgeHandle h) {
   const double twice_area = std::abs(u[0] * w[1] - u[1] * w[0]);
   EVOMESH_ASSERT_MSG(twice_area > 0.0, "degenerate triangle " + std::to_string(f.idx()));
   return 0.5 * (u[0] * w[0] + u[1] * w[1]) / twice_area;
-}
-
-// Vertex index -> 1 for a vertex on a live boundary edge.
-std::vector<std::uint8_t> boundary_vertices(const TriMesh& mesh) {
-  std::vector<std::uint8_t> on_boundary(mesh.n_vertices(), 0);
-  for (EdgeHandle e : mesh.edges()) {
-    if (!mesh.is_boundary(e)) continue;
-    const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
-    on_boundary[static_cast<std::size_t>(mesh.from_vertex_handle(h).idx())] = 1;
-    on_boundary[static_cast<std::size_t>(mesh.to_vertex_handle(h).idx())] = 1;
-  }
-  return on_boundary;
 }
 
 // Solves for every live vertex not on the boundary, with the rho of the boundary vertices as
@@ -121,92 +107,10 @@ LaplaceReport solve_interior(TriMesh& mesh, const std::vector<std::uint8_t>& on_
   return report;
 }
 
-std::string format_point(const Vec3& p) {
-  std::ostringstream s;
-  s.precision(10);
-  s << "(" << p[0] << ", " << p[1] << ")";
-  return s.str();
-}
-
-std::string format_value(double value) {
-  std::ostringstream s;
-  s.precision(10);
-  s << value;
-  return s.str();
-}
-
 }  // namespace
 
-LaplaceReport compute_boundary_density(TriMesh& mesh, const LaplaceOptions& options) {
-  std::vector<double> length_sum(mesh.n_vertices(), 0.0);
-  std::vector<int> n_edges(mesh.n_vertices(), 0);
-  for (EdgeHandle e : mesh.edges()) {
-    if (!mesh.is_boundary(e)) continue;
-    const double length = mesh.calc_edge_length(e);
-    const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
-    for (VertexHandle v : {mesh.from_vertex_handle(h), mesh.to_vertex_handle(h)}) {
-      length_sum[static_cast<std::size_t>(v.idx())] += length;
-      ++n_edges[static_cast<std::size_t>(v.idx())];
-    }
-  }
-  std::vector<std::uint8_t> on_boundary(mesh.n_vertices(), 0);
-  for (VertexHandle v : mesh.vertices()) {
-    const std::size_t i = static_cast<std::size_t>(v.idx());
-    if (n_edges[i] == 0) continue;
-    on_boundary[i] = 1;
-    mesh.set_rho(v, length_sum[i] / n_edges[i]);
-  }
+LaplaceReport solve_density_interior(TriMesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options) {
   return solve_interior(mesh, on_boundary, options);
-}
-
-LaplaceReport solve_laplace_interior(TriMesh& mesh, const LaplaceOptions& options) {
-  return solve_interior(mesh, boundary_vertices(mesh), options);
-}
-
-void set_uniform_density(TriMesh& mesh, double h) {
-  EVOMESH_ASSERT_MSG(h > 0.0 && std::isfinite(h), "a uniform length density must be positive and finite");
-  for (VertexHandle v : mesh.vertices()) mesh.set_rho(v, h);
-  mesh.set_has_rho(true);
-}
-
-void set_density(TriMesh& mesh, const std::function<double(const Vec3&)>& rho_of_point) {
-  EVOMESH_ASSERT(static_cast<bool>(rho_of_point));
-  std::vector<double> values;
-  values.reserve(mesh.n_vertices());
-  for (VertexHandle v : mesh.vertices()) {
-    const double r = rho_of_point(mesh.point(v));
-    if (!(r > 0.0 && std::isfinite(r)))
-      throw std::invalid_argument("length density at " + format_point(mesh.point(v)) + " is " + format_value(r) +
-                                  ": it must be positive and finite");
-    values.push_back(r);
-  }
-  std::size_t k = 0;
-  for (VertexHandle v : mesh.vertices()) mesh.set_rho(v, values[k++]);
-  mesh.set_has_rho(true);
-}
-
-void set_density_from_field(TriMesh& mesh, const std::string& field_name) {
-  const int field = mesh.find_field(field_name);
-  if (field < 0 || mesh.field_info(field).components != 1)
-    throw InputError("", 0, "no scalar field '" + field_name + "'");
-  for (VertexHandle v : mesh.vertices()) {
-    const double r = mesh.field(v, field)[0];
-    if (!(r > 0.0 && std::isfinite(r)))
-      throw InputError("", 0, "field '" + field_name + "' is " + format_value(r) + " at vertex " +
-                                  std::to_string(mesh.id(v)) + ": a length density must be positive and finite");
-  }
-  for (VertexHandle v : mesh.vertices()) mesh.set_rho(v, mesh.field(v, field)[0]);
-  mesh.set_has_rho(true);
-}
-
-LaplaceReport compute_density(TriMesh& mesh, const LengthDensityOptions& options) {
-  switch (options.source) {
-    case DensitySource::Boundary: return compute_boundary_density(mesh, options.laplace);
-    case DensitySource::Uniform: set_uniform_density(mesh, options.uniform_length); break;
-    case DensitySource::Analytic: set_density(mesh, options.analytic); break;
-    case DensitySource::Field: set_density_from_field(mesh, options.field_name); break;
-  }
-  return LaplaceReport{};
 }
 
 }  // namespace evomesh::core2d

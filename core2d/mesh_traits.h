@@ -8,9 +8,11 @@
 #include "common/simplex_mesh.h"
 #include "core2d/boundary_motion.h"
 #include "core2d/coarsening.h"
+#include "core2d/length_density.h"
 #include "core2d/tri_mesh.h"
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 namespace evomesh {
@@ -25,6 +27,19 @@ struct MeshTraits<core2d::TriMesh> {
   static Shapes shapes(const core2d::TriMesh& mesh) { return mesh.curves(); }
   /// The curves of the stage start carried to parameter s (core2d::moved_curve).
   static void move_shapes(core2d::TriMesh& mesh, const Shapes& start, const BoundaryMotion& motion, double s);
+
+  // --- the length density (common/length_density.h) ---
+  /// visit(a, b) once for every boundary edge (2D: the boundary edges in edge order; 3D: the edges of
+  /// the boundary faces, each once, in increasing vertex order).
+  template <class Visit>
+  static void for_each_boundary_edge(const core2d::TriMesh& mesh, Visit&& visit) {
+    mesh.for_each_boundary_facet([&](const std::array<int, 2>& edge, int) { visit(edge[0], edge[1]); });
+  }
+  /// The P1 Laplace solve of rho inside, with the rho of `on_boundary` vertices as Dirichlet data.
+  static LaplaceReport solve_density_interior(core2d::TriMesh& mesh, const std::vector<std::uint8_t>& on_boundary,
+                                              const LaplaceOptions& options) {
+    return core2d::solve_density_interior(mesh, on_boundary, options);
+  }
 
   // --- coarsening (common/coarsening.h) ---
   using CoarseningOptions = core2d::CoarseningOptions;

@@ -6,8 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <sstream>
-#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -27,17 +25,6 @@ std::vector<std::uint8_t> live_vertices(const TetMesh& mesh) {
     for (int v : mesh.tet(t)) live[static_cast<std::size_t>(v)] = 1;
   }
   return live;
-}
-
-std::vector<std::uint8_t> boundary_vertices(const TetMesh& mesh) {
-  std::vector<std::uint8_t> on_boundary(mesh.n_vertices(), 0);
-  for (const BoundaryFace& face : mesh.boundary_faces())
-    for (int v : face.v) on_boundary[static_cast<std::size_t>(v)] = 1;
-  return on_boundary;
-}
-
-double distance(const Point3& a, const Point3& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
 }
 
 Point3 minus(const Point3& a, const Point3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
@@ -191,108 +178,10 @@ LaplaceReport solve_interior(TetMesh& mesh, const std::vector<std::uint8_t>& on_
   return report;
 }
 
-std::string format_value(double value) {
-  std::ostringstream s;
-  s.precision(10);
-  s << value;
-  return s.str();
-}
-
-std::string format_point(const Point3& p) {
-  return "(" + format_value(p[0]) + ", " + format_value(p[1]) + ", " + format_value(p[2]) + ")";
-}
-
 }  // namespace
 
-LaplaceReport compute_boundary_density(TetMesh& mesh, const LaplaceOptions& options) {
-  // Each boundary edge once, as (smaller vertex, larger vertex) packed in 64 bits.
-  std::vector<std::uint64_t> edges;
-  edges.reserve(3 * mesh.n_boundary_faces());
-  for (const BoundaryFace& face : mesh.boundary_faces())
-    for (int i = 0; i < 3; ++i) {
-      const auto a = static_cast<std::uint32_t>(face.v[static_cast<std::size_t>(i)]);
-      const auto b = static_cast<std::uint32_t>(face.v[static_cast<std::size_t>((i + 1) % 3)]);
-      edges.push_back((static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b));
-    }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-
-  std::vector<double> length_sum(mesh.n_vertices(), 0.0);
-  std::vector<int> n_edges(mesh.n_vertices(), 0);
-  for (std::uint64_t key : edges) {
-    const int a = static_cast<int>(key >> 32);
-    const int b = static_cast<int>(key & 0xffffffffu);
-    const double length = distance(mesh.point(a), mesh.point(b));
-    for (int v : {a, b}) {
-      length_sum[static_cast<std::size_t>(v)] += length;
-      ++n_edges[static_cast<std::size_t>(v)];
-    }
-  }
-  std::vector<std::uint8_t> on_boundary(mesh.n_vertices(), 0);
-  for (std::size_t v = 0; v < mesh.n_vertices(); ++v) {
-    if (n_edges[v] == 0) continue;
-    on_boundary[v] = 1;
-    mesh.set_rho(static_cast<int>(v), length_sum[v] / n_edges[v]);
-  }
+LaplaceReport solve_density_interior(TetMesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options) {
   return solve_interior(mesh, on_boundary, options);
-}
-
-LaplaceReport solve_laplace_interior(TetMesh& mesh, const LaplaceOptions& options) {
-  return solve_interior(mesh, boundary_vertices(mesh), options);
-}
-
-void set_uniform_density(TetMesh& mesh, double h) {
-  EVOMESH_ASSERT_MSG(h > 0.0 && std::isfinite(h), "a uniform length density must be positive and finite");
-  const std::vector<std::uint8_t> live = live_vertices(mesh);
-  for (std::size_t v = 0; v < mesh.n_vertices(); ++v)
-    if (live[v]) mesh.set_rho(static_cast<int>(v), h);
-  mesh.set_has_rho(true);
-}
-
-void set_density(TetMesh& mesh, const std::function<double(const Point3&)>& rho_of_point) {
-  EVOMESH_ASSERT(static_cast<bool>(rho_of_point));
-  const std::vector<std::uint8_t> live = live_vertices(mesh);
-  std::vector<double> values(mesh.n_vertices(), 0.0);
-  for (std::size_t v = 0; v < mesh.n_vertices(); ++v) {
-    if (!live[v]) continue;
-    const Point3& p = mesh.point(static_cast<int>(v));
-    const double r = rho_of_point(p);
-    if (!(r > 0.0 && std::isfinite(r)))
-      throw std::invalid_argument("length density at " + format_point(p) + " is " + format_value(r) +
-                                  ": it must be positive and finite");
-    values[v] = r;
-  }
-  for (std::size_t v = 0; v < mesh.n_vertices(); ++v)
-    if (live[v]) mesh.set_rho(static_cast<int>(v), values[v]);
-  mesh.set_has_rho(true);
-}
-
-void set_density_from_field(TetMesh& mesh, const std::string& field_name) {
-  const int field = mesh.find_field(field_name);
-  if (field < 0 || mesh.field_info(field).components != 1)
-    throw InputError("", 0, "no scalar field '" + field_name + "'");
-  const std::vector<std::uint8_t> live = live_vertices(mesh);
-  for (std::size_t v = 0; v < mesh.n_vertices(); ++v) {
-    if (!live[v]) continue;
-    const double r = mesh.field(static_cast<int>(v), field, 0);
-    if (!(r > 0.0 && std::isfinite(r)))
-      throw InputError("", 0, "field '" + field_name + "' is " + format_value(r) + " at vertex " +
-                                  std::to_string(mesh.id(static_cast<int>(v))) +
-                                  ": a length density must be positive and finite");
-  }
-  for (std::size_t v = 0; v < mesh.n_vertices(); ++v)
-    if (live[v]) mesh.set_rho(static_cast<int>(v), mesh.field(static_cast<int>(v), field, 0));
-  mesh.set_has_rho(true);
-}
-
-LaplaceReport compute_density(TetMesh& mesh, const LengthDensityOptions& options) {
-  switch (options.source) {
-    case DensitySource::Boundary: return compute_boundary_density(mesh, options.laplace);
-    case DensitySource::Uniform: set_uniform_density(mesh, options.uniform_length); break;
-    case DensitySource::Analytic: set_density(mesh, options.analytic); break;
-    case DensitySource::Field: set_density_from_field(mesh, options.field_name); break;
-  }
-  return LaplaceReport{};
 }
 
 }  // namespace evomesh::core3d

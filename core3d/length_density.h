@@ -1,7 +1,6 @@
-// The length density function rho of paper section 3 on a tetrahedral mesh: at every vertex, the
-// edge length the mesh should have there. The same API shape as core2d/length_density.h, whose
-// essay (what rho is, the sources, the discrete Laplace problem, the clamping) holds here too; the
-// options, the report and the sparse solver are shared with it.
+// The length density function rho of paper section 3 on a tetrahedral mesh: the functions are
+// written once for both dimensions (common/length_density.h, whose essay says what rho is, where it
+// comes from and how the Laplace problem is posed and clamped); here is the 3D assembly they call.
 //
 // 3D conventions
 //  - A boundary vertex is a vertex of a boundary face; a boundary edge is an edge of a boundary face
@@ -18,50 +17,34 @@
 #include "common/length_density.h"
 #include "core3d/tet_mesh.h"
 
-#include <functional>
-#include <string>
+#include <algorithm>
+#include <cstdint>
+#include <vector>
 
 namespace evomesh::core3d {
 
-using evomesh::DensitySource;
-using evomesh::LaplaceOptions;
-using evomesh::LaplaceReport;
-using evomesh::LaplaceSolver;
+/// The Laplace solve of common/length_density.h on a tetrahedral mesh: every vertex of a live
+/// tetrahedron that is not `on_boundary` is an unknown; the others keep their rho.
+LaplaceReport solve_density_interior(TetMesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options);
 
-/// Everything that selects and parameterizes a density source, for compute_density().
-struct LengthDensityOptions {
-  DensitySource source = DensitySource::Boundary;  // where rho comes from
-  double uniform_length = 0.0;                     // Uniform: the edge length (> 0, finite)
-  std::function<double(const Point3&)> analytic;   // Analytic: rho of a point (must be set)
-  std::string field_name;                          // Field: the scalar user field holding rho
-  LaplaceOptions laplace;                          // Boundary: the interior solve
-};
-
-/// rho from the boundary (section 3): boundary vertices get the mean length of their incident
-/// boundary edges, interior vertices the P1 Laplace solution with those Dirichlet values, clamped to
-/// the boundary range. Sets has_rho. When the mesh already has rho, it is the CG initial guess.
-LaplaceReport compute_boundary_density(TetMesh& mesh, const LaplaceOptions& options = {});
-
-/// The interior solve alone: boundary vertices keep the rho they have (the Dirichlet data) and every
-/// interior vertex gets the P1 Laplace solution, clamped to [min, max] of the boundary values. Sets
-/// has_rho.
-LaplaceReport solve_laplace_interior(TetMesh& mesh, const LaplaceOptions& options = {});
-
-/// rho = h at every vertex of a live tetrahedron. Precondition (asserted): h > 0 and finite.
-void set_uniform_density(TetMesh& mesh, double h);
-
-/// rho = rho_of_point(p) at every vertex of a live tetrahedron. Throws std::invalid_argument naming
-/// the point when the callback returns a non-positive or non-finite value; the mesh is then unchanged.
-void set_density(TetMesh& mesh, const std::function<double(const Point3&)>& rho_of_point);
-
-/// rho = the scalar user field `field_name` at every vertex of a live tetrahedron. Throws
-/// InputError("", 0, "no scalar field 'X'") when there is no such field or it has more than one
-/// component, and an InputError naming the vertex (stable id) for a non-positive or non-finite value;
-/// the mesh is then unchanged.
-void set_density_from_field(TetMesh& mesh, const std::string& field_name);
-
-/// Dispatches on options.source to one of the four functions above. The report is empty (no
-/// unknowns) for the sources that solve nothing.
-LaplaceReport compute_density(TetMesh& mesh, const LengthDensityOptions& options);
+/// visit(a, b) for every edge of a boundary face, once, a < b, in increasing (a, b) order.
+template <class Visit>
+void for_each_boundary_edge(const TetMesh& mesh, Visit&& visit) {
+  // Each boundary edge once, as (smaller vertex, larger vertex) packed in 64 bits.
+  std::vector<std::uint64_t> edges;
+  edges.reserve(3 * mesh.n_boundary_faces());
+  for (const BoundaryFace& face : mesh.boundary_faces())
+    for (int i = 0; i < 3; ++i) {
+      const auto a = static_cast<std::uint32_t>(face.v[static_cast<std::size_t>(i)]);
+      const auto b = static_cast<std::uint32_t>(face.v[static_cast<std::size_t>((i + 1) % 3)]);
+      edges.push_back((static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  for (std::uint64_t key : edges) visit(static_cast<int>(key >> 32), static_cast<int>(key & 0xffffffffu));
+}
 
 }  // namespace evomesh::core3d
+
+// The generic functions above reach the assembly through MeshTraits (after the declarations above).
+#include "core3d/mesh_traits.h"

@@ -8,9 +8,11 @@
 #include "common/simplex_mesh.h"
 #include "core3d/boundary_motion.h"
 #include "core3d/coarsening.h"
+#include "core3d/length_density.h"
 #include "core3d/tet_mesh.h"
 
 #include <array>
+#include <cstdint>
 #include <map>
 
 namespace evomesh {
@@ -25,6 +27,19 @@ struct MeshTraits<core3d::TetMesh> {
   static Shapes shapes(const core3d::TetMesh& mesh) { return mesh.surfaces(); }
   /// The surfaces of the stage start carried to parameter s (core3d::moved_surface).
   static void move_shapes(core3d::TetMesh& mesh, const Shapes& start, const BoundaryMotion& motion, double s);
+
+  // --- the length density (common/length_density.h) ---
+  /// visit(a, b) once for every boundary edge (2D: the boundary edges in edge order; 3D: the edges of
+  /// the boundary faces, each once, in increasing vertex order).
+  template <class Visit>
+  static void for_each_boundary_edge(const core3d::TetMesh& mesh, Visit&& visit) {
+    core3d::for_each_boundary_edge(mesh, visit);
+  }
+  /// The P1 Laplace solve of rho inside, with the rho of `on_boundary` vertices as Dirichlet data.
+  static LaplaceReport solve_density_interior(core3d::TetMesh& mesh, const std::vector<std::uint8_t>& on_boundary,
+                                              const LaplaceOptions& options) {
+    return core3d::solve_density_interior(mesh, on_boundary, options);
+  }
 
   // --- coarsening (common/coarsening.h) ---
   using CoarseningOptions = core3d::CoarseningOptions;

@@ -254,21 +254,7 @@ TetMesh build_initial_mesh(const SolidDomain& domain, double size, const std::ma
 }
 
 LaplaceReport set_mesher_density(TetMesh& mesh, double size, const std::map<int, double>& spacing, const MesherOptions& options) {
-  bool uniform = !options.rho_from_boundary;
-  for (const auto& [tag, h] : spacing) uniform = uniform && h == size;
-  set_uniform_density(mesh, size);
-  if (uniform) return LaplaceReport{};
-  // Every boundary vertex: the smallest spacing of its faces' tags.
-  std::vector<double> boundary_rho(mesh.n_vertices(), std::numeric_limits<double>::infinity());
-  for (const BoundaryFace& face : mesh.boundary_faces()) {
-    const auto it = spacing.find(face.tag);
-    const double h = it == spacing.end() ? size : it->second;
-    for (int v : face.v) boundary_rho[at(v)] = std::min(boundary_rho[at(v)], h);
-  }
-  for (std::size_t v = 0; v < mesh.n_vertices(); ++v)
-    if (std::isfinite(boundary_rho[v])) mesh.set_rho(static_cast<int>(v), boundary_rho[v]);
-  if (!options.rho_from_boundary) return LaplaceReport{};
-  return solve_laplace_interior(mesh, options.laplace);
+  return set_spacing_density(mesh, size, spacing, options.rho_from_boundary, options.laplace);
 }
 
 TetMesh mesh_domain(const SolidDomain& domain, const MesherOptions& options, OperationObserver* observer, MesherReport* report) {

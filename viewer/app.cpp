@@ -357,7 +357,7 @@ bool App::restart() {
                                if (dp->rho_done) return StepStatus::Done;
                                dp->rho_done = true;
                                if (!had_rho) {
-                                 core2d::compute_boundary_density(mref);
+                                 compute_boundary_density(mref);
                                  for (core2d::VertexHandle v : mref.vertices()) mref.set_rho(v, scale * mref.rho(v));
                                }
                                return StepStatus::Applied;

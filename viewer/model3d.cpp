@@ -148,13 +148,13 @@ core3d::TetMesh make_box3d(const Parameters& params) {
   core3d::BoxOptions box;
   box.nx = box.ny = box.nz = params.box_cells;
   core3d::TetMesh mesh = core3d::make_box_mesh(box);
-  core3d::set_uniform_density(mesh, params.box_rho);
+  set_uniform_density(mesh, params.box_rho);
   return mesh;
 }
 
 void prepare_file_rho_3d(core3d::TetMesh& mesh, const Parameters& params) {
   if (mesh.has_rho()) return;
-  core3d::compute_boundary_density(mesh);
+  compute_boundary_density(mesh);
   for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) mesh.set_rho(v, params.file_rho_scale_3d * mesh.rho(v));
 }
 

@@ -226,13 +226,13 @@ TEST_CASE("uniform density", "[length_density]") {
 
 TEST_CASE("analytic density", "[length_density]") {
   TriMesh mesh = make_rectangle_mesh(RectangleOptions{0.0, 0.0, 1.0, 1.0, 4, 4, true});
-  set_density(mesh, [](const Vec3& p) { return 0.1 + p[0] * p[1]; });
+  set_density(mesh, [](const Point3& p) { return 0.1 + p[0] * p[1]; });
   CHECK(mesh.has_rho());
   for (VertexHandle v : mesh.vertices()) CHECK(mesh.rho(v) == 0.1 + mesh.point(v)[0] * mesh.point(v)[1]);
 
   SECTION("a non-positive value is refused, naming the point, and the mesh is unchanged") {
     try {
-      set_density(mesh, [](const Vec3& p) { return p[0] == 0.75 && p[1] == 0.5 ? -2.0 : 1.0; });
+      set_density(mesh, [](const Point3& p) { return p[0] == 0.75 && p[1] == 0.5 ? -2.0 : 1.0; });
       FAIL("no exception");
     } catch (const std::invalid_argument& e) {
       CHECK_THAT(e.what(), Catch::Contains("(0.75, 0.5)") && Catch::Contains("-2"));
@@ -240,9 +240,9 @@ TEST_CASE("analytic density", "[length_density]") {
     for (VertexHandle v : mesh.vertices()) CHECK(mesh.rho(v) == 0.1 + mesh.point(v)[0] * mesh.point(v)[1]);
   }
   SECTION("so is a non-finite one") {
-    CHECK_THROWS_AS(set_density(mesh, [](const Vec3&) { return std::numeric_limits<double>::quiet_NaN(); }),
+    CHECK_THROWS_AS(set_density(mesh, [](const Point3&) { return std::numeric_limits<double>::quiet_NaN(); }),
                     std::invalid_argument);
-    CHECK_THROWS_AS(set_density(mesh, [](const Vec3&) { return std::numeric_limits<double>::infinity(); }),
+    CHECK_THROWS_AS(set_density(mesh, [](const Point3&) { return std::numeric_limits<double>::infinity(); }),
                     std::invalid_argument);
   }
 }
@@ -287,7 +287,7 @@ TEST_CASE("compute_density dispatches on the source", "[length_density]") {
   CHECK(mesh.rho(mesh.vertex_handle(0)) == 0.3);
 
   options.source = DensitySource::Analytic;
-  options.analytic = [](const Vec3& p) { return 1.0 + p[1]; };
+  options.analytic = [](const Point3& p) { return 1.0 + p[1]; };
   compute_density(mesh, options);
   CHECK(mesh.rho(mesh.vertex_handle(24)) == 2.0);
 
