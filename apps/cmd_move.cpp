@@ -99,7 +99,7 @@ void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
   boundary.set(tag, motion);
   // A sliding wall takes the tangential part of the same motion (core2d/boundary_motion.h, rule 2).
   for (int t : sliding_tags(args, m.tag_names(), tag)) boundary.set(t, motion.slide());
-  core2d::DynamicCycleOptions options = cycle_options(args);
+  DynamicCycleOptions<core2d::TriMesh> options = cycle_options(args);
   if (args.has("size")) {
     const double h = args.get_double("size", 0);
     if (!(h > 0)) throw UsageError("move: --size must be positive");

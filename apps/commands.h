@@ -42,10 +42,10 @@ int run_disk_in_duct_demo(const Args& args);
 Command move_command();
 
 /// The dynamic cycle's options from --scheme and --method.
-core2d::DynamicCycleOptions cycle_options(const Args& args);
+DynamicCycleOptions<core2d::TriMesh> cycle_options(const Args& args);
 /// Runs `cycles` dynamic cycles, printing a row per cycle; with `out`, frames, .pvd and SVGs there;
 /// the report to `report_path` (default OUT/report.json). Throws Incomplete when a move fails.
-void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles, const core2d::DynamicCycleOptions& options,
+void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles, const DynamicCycleOptions<core2d::TriMesh>& options,
                 const std::string& name, const std::string& out, std::string report_path, const Args& args);
 int run_rotating_ellipse_demo(const Args& args);
 int run_sphere_in_box_demo(const Args& args);

@@ -23,13 +23,13 @@ namespace evomesh::app {
 namespace {
 
 // Frames after every stage, and an SVG per cycle.
-class FrameListener : public core2d::CycleListener {
+class FrameListener : public CycleListener<core2d::TriMesh> {
 public:
   /// `frames` may be null: then only the per-cycle INFO is kept.
   FrameListener(FrameWriter* frames, std::string name) : frames_(frames), name_(std::move(name)) {}
-  void on_stage_end(int cycle, core2d::CycleStage stage, const core2d::TriMesh& mesh) override {
-    if (frames_) frames_->write_frame(mesh, cycle - 1 + (static_cast<double>(stage) + 1.0) / core2d::kCycleStages);
-    if (stage != core2d::CycleStage::Enrich) return;
+  void on_stage_end(int cycle, CycleStage stage, const core2d::TriMesh& mesh) override {
+    if (frames_) frames_->write_frame(mesh, cycle - 1 + (static_cast<double>(stage) + 1.0) / kCycleStages);
+    if (stage != CycleStage::Enrich) return;
     const MeshInfo info = core2d::mesh_info(mesh);
     if (!info.valid) throw InternalError(name_ + ": invalid mesh after cycle " + std::to_string(cycle) + ": " + info.problems.front());
     infos_[cycle] = info;  // a further round of the same cycle overwrites
@@ -58,7 +58,7 @@ private:
 
 // Runs the cycle and prints one row per cycle; with `out`, writes frames, the .pvd and the SVGs
 // there; writes the report to `report_path` (default OUT/report.json when out is given).
-void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles, const core2d::DynamicCycleOptions& options,
+void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles, const DynamicCycleOptions<core2d::TriMesh>& options,
                 const std::string& name, const std::string& out, std::string report_path, const Args& args) {
   std::unique_ptr<FrameWriter> frames = out.empty() ? nullptr : std::make_unique<FrameWriter>(out, name);
   if (frames) {
@@ -68,7 +68,7 @@ void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles,
   FrameListener listener(frames.get(), name);
   Report report;
   report.root()["demo"] = name;
-  report.root()["scheme"] = core2d::to_string(options.motion.scheme);
+  report.root()["scheme"] = to_string(options.motion.scheme);
   Json motion_options = Json::object();
   motion_options["jacobi_eps"] = options.motion.jacobi.relaxation;
   motion_options["jacobi_max_sweeps"] = options.motion.jacobi.max_sweeps;
@@ -77,7 +77,7 @@ void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles,
   motion_options["max_halvings"] = options.motion.max_halvings;
   report.root()["motion"] = motion_options;
   report.set_initial(core2d::mesh_info(mesh));
-  core2d::DynamicCycle cycle(mesh, motion, cycles, options, nullptr, &listener);
+  DynamicCycle<core2d::TriMesh> cycle(mesh, motion, cycles, options, nullptr, &listener);
   if (!args.quiet())
     std::printf("%5s %9s %8s %8s %9s %9s %10s %9s %9s %9s\n", "cycle", "triangles", "min ang", "max ang", "sigma_min", "substeps", "collapses",
                 "inserts", "bsplits", "adapt %");
@@ -85,13 +85,13 @@ void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles,
   cycle.run();
   double share_sum = 0;
   std::size_t completed = 0;
-  for (const core2d::CycleRecord& r : cycle.records())
+  for (const CycleRecord& r : cycle.records())
     if (!r.move_failed) {
       share_sum += r.adaptation_share();
       ++completed;
     }
   for (std::size_t k = 0; k < cycle.records().size(); ++k) {
-    const core2d::CycleRecord& r = cycle.records()[k];
+    const CycleRecord& r = cycle.records()[k];
     const auto found = listener.infos().find(r.cycle);
     const MeshInfo info = found != listener.infos().end() ? found->second : core2d::mesh_info(mesh);
     per_cycle.push_back(cycle_record_json(r, info));
@@ -111,8 +111,8 @@ void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles,
   if (cycle.failed()) throw Incomplete("the movement stage failed in cycle " + std::to_string(cycle.records().size()) + ": the mesh is the last valid state");
 }
 
-core2d::DynamicCycleOptions cycle_options(const Args& args) {
-  core2d::DynamicCycleOptions options;
+DynamicCycleOptions<core2d::TriMesh> cycle_options(const Args& args) {
+  DynamicCycleOptions<core2d::TriMesh> options;
   options.motion.scheme = motion_scheme(args);
   options.enrichment.method = placement_method(args);
   return options;

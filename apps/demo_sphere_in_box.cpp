@@ -20,7 +20,7 @@ namespace evomesh::app {
 namespace {
 
 // Frames after every stage; the INFO after every cycle (and the check that it is valid).
-class FrameListener3 : public core3d::CycleListener {
+class FrameListener3 : public CycleListener<core3d::TetMesh> {
 public:
   FrameListener3(FrameWriter* frames, std::string name) : frames_(frames), name_(std::move(name)) {}
   void on_stage_end(int cycle, CycleStage stage, const core3d::TetMesh& mesh) override {
@@ -41,7 +41,7 @@ private:
 
 }  // namespace
 
-void run_cycles_3d(core3d::TetMesh& mesh, const BoundaryMotion& motion, int cycles, const core3d::DynamicCycleOptions& options,
+void run_cycles_3d(core3d::TetMesh& mesh, const BoundaryMotion& motion, int cycles, const DynamicCycleOptions<core3d::TetMesh>& options,
                    const std::string& name, const std::string& out, std::string report_path, const Args& args, Json extra) {
   std::unique_ptr<FrameWriter> frames = out.empty() ? nullptr : std::make_unique<FrameWriter>(out, name);
   if (frames) {
@@ -54,7 +54,7 @@ void run_cycles_3d(core3d::TetMesh& mesh, const BoundaryMotion& motion, int cycl
   report.root()["scheme"] = to_string(options.motion.scheme);
   for (const auto& [key, value] : extra.members()) report.root()[key] = value;
   report.set_initial(core3d::mesh_info(mesh));
-  core3d::DynamicCycle cycle(mesh, motion, cycles, options, nullptr, &listener);
+  DynamicCycle<core3d::TetMesh> cycle(mesh, motion, cycles, options, nullptr, &listener);
   if (!args.quiet())
     std::printf("%5s %10s %8s %8s %9s %9s %10s %9s %9s %9s\n", "cycle", "tetrahedra", "min dih", "max dih", "sigma_min", "substeps", "collapses",
                 "inserts", "bsplits", "adapt %");
@@ -101,7 +101,7 @@ int run_sphere_in_box_demo(const Args& args) {
   core3d::TetMesh mesh = core3d::mesh_domain(core3d::builtin_domain("sphere-in-box"), mesher);
   BoundaryMotion motion;
   motion.set(4, TagMotion::translation_by(0.5, 0.0, 0.0));  // one diameter per cycle
-  core3d::DynamicCycleOptions options;
+  DynamicCycleOptions<core3d::TetMesh> options;
   options.motion.scheme = motion_scheme(args);
   options.size = h;  // rho: the sphere's spacing on it, H on the walls, Laplace between (as meshed)
   options.tag_size = mesher.tag_size;

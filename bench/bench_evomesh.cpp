@@ -137,19 +137,19 @@ Record cycle_duct(const Args& a, long rss0) {
   const double initial_elements = static_cast<double>(initial.n_live_faces());
   BoundaryMotion motion;
   motion.set(4, TagMotion::translation_by(0.5, 0.0));  // the disk, one diameter
-  core2d::DynamicCycleOptions options;
+  DynamicCycleOptions<core2d::TriMesh> options;
   options.motion.scheme = scheme_of(scheme);
   if (a.has("max-sweeps")) options.motion.jacobi.max_sweeps = static_cast<int>(a.num("max-sweeps", 500));
   if (a.has("budget-sigma")) options.motion.budget_sigma = a.num("budget-sigma", 0.15);
   if (a.str("solver", "auto") == "multigrid") options.motion.elastic.solver = options.motion.laplace.solver = MotionLinearSolver::ConjugateGradientMultigrid;
   Quality q;
-  core2d::CycleRecord rec;
+  CycleRecord rec;
   bool failed = false;
   int left = runs + (a.has("no-warmup") ? 0 : 1);
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
     core2d::TriMesh mesh = initial;
     const Timed t0 = Timed::now();
-    core2d::DynamicCycle cycle(mesh, motion, 1, options);
+    DynamicCycle<core2d::TriMesh> cycle(mesh, motion, 1, options);
     const bool ok = cycle.run();
     const Timed t = Timed::now() - t0;
     if (--left == 0) {
@@ -163,9 +163,9 @@ Record cycle_duct(const Args& a, long rss0) {
   r.str("workload", "cycle-duct").str("tool", "evomesh").str("scheme", scheme).num("size", h);
   finish(r, q, seconds, rss0);
   std::string st = "{";
-  for (int s = 0; s < core2d::kCycleStages; ++s) {
+  for (int s = 0; s < kCycleStages; ++s) {
     char b[96];
-    std::snprintf(b, sizeof b, "%s\"%s\": %.6g", s ? ", " : "", core2d::to_string(static_cast<core2d::CycleStage>(s)), rec.stage_seconds[static_cast<std::size_t>(s)]);
+    std::snprintf(b, sizeof b, "%s\"%s\": %.6g", s ? ", " : "", to_string(static_cast<CycleStage>(s)), rec.stage_seconds[static_cast<std::size_t>(s)]);
     st += b;
   }
   r.raw("stage_seconds", st + "}").num("adaptation_share", rec.adaptation_share());
@@ -278,7 +278,7 @@ Record rho_duct(const Args& a, long rss0) {
   Record r;
   r.str("workload", "rho-duct").str("tool", "evomesh").num("size", h).num("triangles", static_cast<double>(mesh.n_faces()));
   r.timing(static_cast<double>(report.n_unknowns), seconds, rss0);
-  r.str("solver", core2d::to_string(report.solver)).num("iterations", report.iterations).num("residual", report.residual);
+  r.str("solver", to_string(report.solver)).num("iterations", report.iterations).num("residual", report.residual);
   r.raw("converged", report.converged ? "true" : "false").num("n_clamped", static_cast<double>(report.n_clamped));
   return r;
 }

@@ -11,6 +11,12 @@ enum class CycleStage { Move, Coarsen, Swap, Boundary, Rho, Enrich };
 constexpr int kCycleStages = 6;
 const char* to_string(CycleStage stage);
 
+/// What an enrichment stage did, counted the same way in both dimensions (3D: with the sliver
+/// removal that ends it: its swaps, its insertions and its refusals).
+struct EnrichmentCounts {
+  std::size_t insertions = 0, boundary_splits = 0, swaps = 0, refused = 0;
+};
+
 /// What one cycle did (the per-cycle entry of the report).
 struct CycleRecord {
   int cycle = 0;

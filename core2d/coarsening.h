@@ -35,5 +35,8 @@ std::size_t coarsen(TriMesh& mesh, const CoarseningOptions& options = {}, Operat
 
 }  // namespace evomesh::core2d
 
-// The driver's hooks for TriMesh (after the declarations above, which they name).
 #include "core2d/mesh_traits.h"
+
+namespace evomesh {
+extern template class Coarsener<core2d::TriMesh>;  // core2d/coarsening.cpp
+}  // namespace evomesh

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "common/length_density.h"
+#include "core2d/mesh_traits.h"
 #include "core2d/tri_mesh.h"
 
 #include <cstdint>
@@ -23,6 +24,3 @@ namespace evomesh::core2d {
 LaplaceReport solve_density_interior(TriMesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options);
 
 }  // namespace evomesh::core2d
-
-// The generic functions above reach the assembly through MeshTraits (after the declarations above).
-#include "core2d/mesh_traits.h"

@@ -9,3 +9,7 @@
 #include "core2d/boundary_motion.h"
 #include "core2d/mesh_traits.h"
 #include "core2d/tri_mesh.h"
+
+namespace evomesh {
+extern template class MeshMover<core2d::TriMesh>;  // core2d/mesh_motion.cpp
+}  // namespace evomesh

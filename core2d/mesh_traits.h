@@ -1,50 +1,62 @@
 // What the generic drivers of common/ reach for a TriMesh beyond the simplex-mesh interface
-// (common/simplex_mesh.h): the planar operators and hooks, one entry per need.
+// (common/simplex_mesh.h): the planar operators and hooks, one entry per need. Only declarations
+// here (the operators' own headers include this one); core2d/mesh_traits.cpp defines the hooks.
 #pragma once
 
 #include "common/boundary_motion.h"
 #include "common/coarsening.h"
-#include "common/mesh_motion.h"
+#include "common/coarsening_marker.h"
+#include "common/cycle_stage.h"
+#include "common/length_density.h"
+#include "common/operation_log.h"
 #include "common/simplex_mesh.h"
-#include "core2d/boundary_motion.h"
-#include "core2d/coarsening.h"
-#include "core2d/length_density.h"
+#include "core2d/boundary_curve.h"
 #include "core2d/tri_mesh.h"
 
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <memory>
+#include <unordered_map>
 #include <vector>
+
+namespace evomesh::core2d {
+class ResolvedBoundaryMotion;  // core2d/boundary_motion.h
+struct CoarseningOptions;      // core2d/coarsening.h
+class EdgeCollapser;           // core2d/edge_collapse.h
+class DelaunaySwapper;         // core2d/delaunay_swaps.h
+struct BoundaryEnrichmentOptions;  // core2d/boundary_enrichment.h
+class BoundaryEnricher;
+struct EnrichmentOptions;      // core2d/enrichment.h
+class Enricher;
+}  // namespace evomesh::core2d
 
 namespace evomesh {
 
 template <>
 struct MeshTraits<core2d::TriMesh> {
+  using Mesh = core2d::TriMesh;
+
   // --- movement (common/mesh_motion.h) ---
   /// Which boundary vertex takes which motion and slides along which curve (core2d/boundary_motion.h).
   using ResolvedBoundaryMotion = core2d::ResolvedBoundaryMotion;
   /// The exact boundary shapes that follow rigid motions: the mesh's curves.
   using Shapes = std::vector<core2d::BoundaryCurve>;
-  static Shapes shapes(const core2d::TriMesh& mesh) { return mesh.curves(); }
+  static Shapes shapes(const Mesh& mesh) { return mesh.curves(); }
   /// The curves of the stage start carried to parameter s (core2d::moved_curve).
-  static void move_shapes(core2d::TriMesh& mesh, const Shapes& start, const BoundaryMotion& motion, double s);
+  static void move_shapes(Mesh& mesh, const Shapes& start, const BoundaryMotion& motion, double s);
 
   // --- the length density (common/length_density.h) ---
-  /// visit(a, b) once for every boundary edge (2D: the boundary edges in edge order; 3D: the edges of
-  /// the boundary faces, each once, in increasing vertex order).
-  template <class Visit>
-  static void for_each_boundary_edge(const core2d::TriMesh& mesh, Visit&& visit) {
-    mesh.for_each_boundary_facet([&](const std::array<int, 2>& edge, int) { visit(edge[0], edge[1]); });
-  }
-  /// The P1 Laplace solve of rho inside, with the rho of `on_boundary` vertices as Dirichlet data.
-  static LaplaceReport solve_density_interior(core2d::TriMesh& mesh, const std::vector<std::uint8_t>& on_boundary,
-                                              const LaplaceOptions& options) {
-    return core2d::solve_density_interior(mesh, on_boundary, options);
-  }
+  /// visit(a, b) once for every boundary edge, in edge order (from, to of its first halfedge).
+  static void for_each_boundary_edge(const Mesh& mesh, const std::function<void(int, int)>& visit);
+  /// The P1 Laplace solve of rho inside (the cotangent matrix), the rho of `on_boundary` vertices the
+  /// Dirichlet data.
+  static LaplaceReport solve_density_interior(Mesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options);
 
   // --- coarsening (common/coarsening.h) ---
   using CoarseningOptions = core2d::CoarseningOptions;
   using EdgeCollapser = core2d::EdgeCollapser;
-  static CoarseningMarker<core2d::TriMesh> size_marker(double size_factor) { return core2d::size_marker(size_factor); }
+  static CoarseningMarker<Mesh> size_marker(double size_factor);
   /// A queued triangle is the same when its vertices are, in the same cyclic order (OpenMesh may
   /// start a face at another halfedge after a collapse nearby).
   static bool same_element(const std::array<int, 3>& a, const std::array<int, 3>& b) {
@@ -52,10 +64,37 @@ struct MeshTraits<core2d::TriMesh> {
       if (a[0] == b[s] && a[1] == b[(s + 1) % 3] && a[2] == b[(s + 2) % 3]) return true;
     return false;
   }
-};
 
-// The drivers are compiled once each for TriMesh (core2d/mesh_motion.cpp, core2d/coarsening.cpp).
-extern template class MeshMover<core2d::TriMesh>;
-extern template class Coarsener<core2d::TriMesh>;
+  // --- the dynamic cycle (common/dynamic_cycle.h) and static adaptation (common/static_adaptation.h) ---
+  static constexpr double kCoarsenAngleDeg = 20.0;  // the marker's quality bound: the smallest angle
+  /// Where the drivers compact (see common/dynamic_cycle.h): the cycle after coarsening (and after
+  /// enrichment), static adaptation after each pass only.
+  static constexpr bool kCycleCompactsAfterCoarsening = true;
+  static constexpr bool kAdaptationCompactsBeforeEnrichment = false;
+  /// The swap stage: Delaunay swaps (nothing to choose).
+  struct SwapOptions {};
+  using Swapper = core2d::DelaunaySwapper;
+  static std::unique_ptr<Swapper> make_swapper(Mesh& mesh, const SwapOptions& options, OperationObserver* observer, const char* stage);
+  /// The boundary stage: stretched boundary edges split (core2d/boundary_enrichment.h), judged
+  /// against the boundary edge lengths when the move began (by the stable ids of their vertices).
+  using BoundaryEnrichmentOptions = core2d::BoundaryEnrichmentOptions;
+  using BoundaryEnricher = core2d::BoundaryEnricher;
+  using BoundaryReference = std::unordered_map<std::uint64_t, double>;
+  static BoundaryReference boundary_reference(const Mesh& mesh);
+  static std::unique_ptr<BoundaryEnricher> make_boundary_enricher(Mesh& mesh, const BoundaryEnrichmentOptions& options,
+                                                                  const BoundaryReference& before, OperationObserver* observer,
+                                                                  const char* stage);
+  /// The enrich stage: CPI or Voronoi-segment insertion (core2d/enrichment.h).
+  using EnrichmentOptions = core2d::EnrichmentOptions;
+  using Enricher = core2d::Enricher;
+  static std::unique_ptr<Enricher> make_enricher(Mesh& mesh, const EnrichmentOptions& options, OperationObserver* observer, const char* stage);
+  static EnrichmentCounts enrichment_counts(const Enricher& enricher);
+  static void after_enrichment(Mesh&) {}
+  /// The cycle's marker (common/coarsening_marker.h): a triangle is unchanged since the move while
+  /// its area is (to 1e-12); its quality is its smallest angle.
+  static ElementSnapshot<2> snapshot(const Mesh& mesh, int f);
+  static bool unchanged_since_move(const ElementSnapshot<2>& moved, const Mesh& mesh, int f);
+  static double min_angle_deg(const Mesh& mesh, int f);
+};
 
 }  // namespace evomesh

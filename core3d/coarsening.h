@@ -53,5 +53,8 @@ std::size_t coarsen(TetMesh& mesh, const CoarseningOptions& options = {}, Operat
 
 }  // namespace evomesh::core3d
 
-// The driver's hooks for TetMesh (after the declarations above, which they name).
 #include "core3d/mesh_traits.h"
+
+namespace evomesh {
+extern template class Coarsener<core3d::TetMesh>;  // core3d/coarsening.cpp
+}  // namespace evomesh

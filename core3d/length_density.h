@@ -15,6 +15,7 @@
 #pragma once
 
 #include "common/length_density.h"
+#include "core3d/mesh_traits.h"
 #include "core3d/tet_mesh.h"
 
 #include <algorithm>
@@ -45,6 +46,3 @@ void for_each_boundary_edge(const TetMesh& mesh, Visit&& visit) {
 }
 
 }  // namespace evomesh::core3d
-
-// The generic functions above reach the assembly through MeshTraits (after the declarations above).
-#include "core3d/mesh_traits.h"

@@ -9,3 +9,7 @@
 #include "core3d/boundary_motion.h"
 #include "core3d/mesh_traits.h"
 #include "core3d/tet_mesh.h"
+
+namespace evomesh {
+extern template class MeshMover<core3d::TetMesh>;  // core3d/mesh_motion.cpp
+}  // namespace evomesh

@@ -1,56 +1,99 @@
 // What the generic drivers of common/ reach for a TetMesh beyond the simplex-mesh interface
-// (common/simplex_mesh.h): the tetrahedral operators and hooks, one entry per need.
+// (common/simplex_mesh.h): the tetrahedral operators and hooks, one entry per need. Only
+// declarations here (the operators' own headers include this one); core3d/mesh_traits.cpp defines
+// the hooks.
 #pragma once
 
 #include "common/boundary_motion.h"
 #include "common/coarsening.h"
-#include "common/mesh_motion.h"
+#include "common/coarsening_marker.h"
+#include "common/cycle_stage.h"
+#include "common/length_density.h"
+#include "common/operation_log.h"
 #include "common/simplex_mesh.h"
-#include "core3d/boundary_motion.h"
-#include "core3d/coarsening.h"
-#include "core3d/length_density.h"
 #include "core3d/tet_mesh.h"
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <map>
+#include <memory>
+#include <vector>
+
+namespace evomesh::core3d {
+class ResolvedBoundaryMotion;      // core3d/boundary_motion.h
+struct CoarseningOptions;          // core3d/coarsening.h
+class EdgeCollapser;               // core3d/edge_collapse.h
+struct SliverRemovalOptions;       // core3d/sliver_removal.h
+class SliverRemover;
+struct BoundaryEnrichmentOptions;  // core3d/boundary_enrichment.h
+class BoundaryEnricher;
+struct EnrichmentOptions;          // core3d/enrichment.h
+class Enricher;
+}  // namespace evomesh::core3d
 
 namespace evomesh {
 
 template <>
 struct MeshTraits<core3d::TetMesh> {
+  using Mesh = core3d::TetMesh;
+
   // --- movement (common/mesh_motion.h) ---
   /// Which boundary vertex takes which motion and slides along which wall (core3d/boundary_motion.h).
   using ResolvedBoundaryMotion = core3d::ResolvedBoundaryMotion;
   /// The exact boundary shapes that follow rigid motions: the mesh's surfaces, by tag.
   using Shapes = std::map<int, core3d::SurfaceShape>;
-  static Shapes shapes(const core3d::TetMesh& mesh) { return mesh.surfaces(); }
+  static Shapes shapes(const Mesh& mesh) { return mesh.surfaces(); }
   /// The surfaces of the stage start carried to parameter s (core3d::moved_surface).
-  static void move_shapes(core3d::TetMesh& mesh, const Shapes& start, const BoundaryMotion& motion, double s);
+  static void move_shapes(Mesh& mesh, const Shapes& start, const BoundaryMotion& motion, double s);
 
   // --- the length density (common/length_density.h) ---
-  /// visit(a, b) once for every boundary edge (2D: the boundary edges in edge order; 3D: the edges of
-  /// the boundary faces, each once, in increasing vertex order).
-  template <class Visit>
-  static void for_each_boundary_edge(const core3d::TetMesh& mesh, Visit&& visit) {
-    core3d::for_each_boundary_edge(mesh, visit);
-  }
-  /// The P1 Laplace solve of rho inside, with the rho of `on_boundary` vertices as Dirichlet data.
-  static LaplaceReport solve_density_interior(core3d::TetMesh& mesh, const std::vector<std::uint8_t>& on_boundary,
-                                              const LaplaceOptions& options) {
-    return core3d::solve_density_interior(mesh, on_boundary, options);
-  }
+  /// visit(a, b) once for every edge of a boundary face, a < b, in increasing (a, b) order.
+  static void for_each_boundary_edge(const Mesh& mesh, const std::function<void(int, int)>& visit);
+  /// The P1 Laplace solve of rho inside (barycentric gradients), the rho of `on_boundary` vertices
+  /// the Dirichlet data.
+  static LaplaceReport solve_density_interior(Mesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options);
 
   // --- coarsening (common/coarsening.h) ---
   using CoarseningOptions = core3d::CoarseningOptions;
   using EdgeCollapser = core3d::EdgeCollapser;
-  static CoarseningMarker<core3d::TetMesh> size_marker(double size_factor) { return core3d::size_marker(size_factor); }
+  static CoarseningMarker<Mesh> size_marker(double size_factor);
   /// A queued tetrahedron is the same when its slot holds the same four vertices in the same order.
   static bool same_element(const std::array<int, 4>& a, const std::array<int, 4>& b) { return a == b; }
-};
 
-// The drivers are compiled once each for TetMesh (core3d/mesh_motion.cpp, core3d/coarsening.cpp).
-extern template class MeshMover<core3d::TetMesh>;
-extern template class Coarsener<core3d::TetMesh>;
+  // --- the dynamic cycle (common/dynamic_cycle.h) and static adaptation (common/static_adaptation.h) ---
+  static constexpr double kCoarsenAngleDeg = 10.0;  // the marker's quality bound: the smallest dihedral angle
+  /// Where the drivers compact (see common/dynamic_cycle.h): the cycle after the swaps (and after
+  /// enrichment), static adaptation at its start and before enrichment (the enricher needs every
+  /// slot live) and after each pass.
+  static constexpr bool kCycleCompactsAfterCoarsening = false;
+  static constexpr bool kAdaptationCompactsBeforeEnrichment = true;
+  /// The swap stage: sliver removal by swaps only (core3d/sliver_removal.h; insertion forced off).
+  using SwapOptions = core3d::SliverRemovalOptions;
+  using Swapper = core3d::SliverRemover;
+  static std::unique_ptr<Swapper> make_swapper(Mesh& mesh, const SwapOptions& options, OperationObserver* observer, const char* stage);
+  /// The boundary stage: boundary faces bisected (core3d/boundary_enrichment.h); it needs nothing
+  /// of the boundary before the move.
+  using BoundaryEnrichmentOptions = core3d::BoundaryEnrichmentOptions;
+  using BoundaryEnricher = core3d::BoundaryEnricher;
+  struct BoundaryReference {};
+  static BoundaryReference boundary_reference(const Mesh&) { return {}; }
+  static std::unique_ptr<BoundaryEnricher> make_boundary_enricher(Mesh& mesh, const BoundaryEnrichmentOptions& options,
+                                                                  const BoundaryReference& before, OperationObserver* observer,
+                                                                  const char* stage);
+  /// The enrich stage: circumcenter insertion, then sliver removal (core3d/enrichment.h).
+  using EnrichmentOptions = core3d::EnrichmentOptions;
+  using Enricher = core3d::Enricher;
+  static std::unique_ptr<Enricher> make_enricher(Mesh& mesh, const EnrichmentOptions& options, OperationObserver* observer, const char* stage);
+  /// The enrichment's counts with those of the sliver removal that ends it.
+  static EnrichmentCounts enrichment_counts(const Enricher& enricher);
+  /// The split points that fell back towards the chord: onto their exact shape where valid now.
+  static void after_enrichment(Mesh& mesh);
+  /// The cycle's marker (common/coarsening_marker.h): a tetrahedron is unchanged since the move while
+  /// its slot holds the same four vertices; its quality is its smallest dihedral angle.
+  static ElementSnapshot<3> snapshot(const Mesh& mesh, int t);
+  static bool unchanged_since_move(const ElementSnapshot<3>& moved, const Mesh& mesh, int t) { return moved.vertices == mesh.tet(t); }
+  static double min_angle_deg(const Mesh& mesh, int t);
+};
 
 }  // namespace evomesh

@@ -89,6 +89,8 @@ public:
   std::size_t n_edge_removals() const { return n_edge_removals_; }
   std::size_t n_boundary_swaps() const { return n_boundary_swaps_; }
   std::size_t n_face_swaps() const { return n_face_swaps_; }
+  /// Edge removals and face swaps: what the cycle and the reports count as swaps.
+  std::size_t n_swaps() const { return n_edge_removals_ + n_face_swaps_; }
   std::size_t n_insertions() const { return n_insertions_; }
   std::size_t n_smoothings() const { return n_smoothings_; }
   std::size_t n_refused() const { return n_refused_; }

@@ -119,9 +119,9 @@ namespace {
 
 // --- the dynamic cycle --------------------------------------------------------------------------
 
-class DynamicDriver : public Driver, public core2d::CycleListener {
+class DynamicDriver : public Driver, public CycleListener<core2d::TriMesh> {
 public:
-  DynamicDriver(App& app, TriMesh& mesh, const BoundaryMotion& motion, int n_cycles, const core2d::DynamicCycleOptions& o,
+  DynamicDriver(App& app, TriMesh& mesh, const BoundaryMotion& motion, int n_cycles, const DynamicCycleOptions<core2d::TriMesh>& o,
                 OperationObserver* obs)
       : app_(app), n_cycles_(n_cycles), cycle_(mesh, motion, n_cycles, o, obs, this) {}
   StepStatus step() override {
@@ -129,7 +129,7 @@ public:
     if (const auto* m = cycle_.mover()) last_sigma_ = m->sigma_min();
     return cycle_.step();
   }
-  std::string stage_name() const override { return cycle_.cycle() >= n_cycles_ ? "done" : core2d::to_string(cycle_.stage()); }
+  std::string stage_name() const override { return cycle_.cycle() >= n_cycles_ ? "done" : to_string(cycle_.stage()); }
   int cycle() const override { return cycle_.cycle(); }
   int n_cycles() const override { return n_cycles_; }
   long stages_ended() const override { return stages_ended_; }
@@ -138,16 +138,16 @@ public:
     return last_sigma_.empty() ? nullptr : &last_sigma_;
   }
   bool failed() const override { return cycle_.failed(); }
-  void on_stage_end(int cycle, core2d::CycleStage stage, const TriMesh& mesh) override {
+  void on_stage_end(int cycle, CycleStage stage, const TriMesh& mesh) override {
     ++stages_ended_;
-    if (stage == core2d::CycleStage::Coarsen) last_sigma_.clear();  // compacted: face indices changed
-    if (stage == core2d::CycleStage::Enrich) app_.record_cycle_stat(mesh, cycle);
+    if (stage == CycleStage::Coarsen) last_sigma_.clear();  // compacted: face indices changed
+    if (stage == CycleStage::Enrich) app_.record_cycle_stat(mesh, cycle);
   }
 
 private:
   App& app_;
   int n_cycles_;
-  core2d::DynamicCycle cycle_;
+  DynamicCycle<core2d::TriMesh> cycle_;
   long stages_ended_ = 0;
   mutable std::vector<double> last_sigma_;
 };
@@ -276,7 +276,7 @@ bool App::restart() {
   steps = 0;
   ++mesh_version;
   try {
-    core2d::DynamicCycleOptions o;
+    DynamicCycleOptions<core2d::TriMesh> o;
     o.motion.scheme = params.scheme;
     o.motion.jacobi.relaxation = params.jacobi_eps;
     o.motion.elastic.poisson_ratio = params.elastic_nu;

@@ -55,9 +55,9 @@ StepStatus DynamicCycle3DDriver::step() {
   ++version_;
   while (!failed_ && cycle_ < n_cycles_) {
     if (!current_) {
-      const core3d::DynamicCycleOptions o = dynamic_cycle_options_3d(app_.params, size_, tag_size_);
+      const DynamicCycleOptions<core3d::TetMesh> o = dynamic_cycle_options_3d(app_.params, size_, tag_size_);
       scheme_ = o.motion.scheme;
-      current_ = std::make_unique<core3d::DynamicCycle>(mesh_, motion_, 1, o, observer_, this);
+      current_ = std::make_unique<DynamicCycle<core3d::TetMesh>>(mesh_, motion_, 1, o, observer_, this);
     }
     // The mover is dropped within the call that ends the move: keep its sigma_min before each step
     // (only sub-steps change it, and they are far dearer than this copy).
@@ -81,19 +81,19 @@ StepStatus DynamicCycle3DDriver::step() {
 std::string DynamicCycle3DDriver::stage_name() const {
   if (failed_) return "failed";
   if (cycle_ >= n_cycles_) return "done";
-  return current_ ? core3d::to_string(current_->stage()) : core3d::to_string(core3d::CycleStage::Move);
+  return current_ ? to_string(current_->stage()) : to_string(CycleStage::Move);
 }
 
-void DynamicCycle3DDriver::on_stage_end(int, core3d::CycleStage stage, const core3d::TetMesh& mesh) {
+void DynamicCycle3DDriver::on_stage_end(int, CycleStage stage, const core3d::TetMesh& mesh) {
   ++stages_ended_;
-  if (stage == core3d::CycleStage::Move) {
+  if (stage == CycleStage::Move) {
     // the connectivity is still the move's: slot t of move_sigma_ is tetrahedron t
     kept_sigma_.clear();
     for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()) && t < static_cast<int>(move_sigma_.size()); ++t)
       if (!mesh.is_deleted(t)) kept_sigma_[key(t)] = move_sigma_[static_cast<std::size_t>(t)];
     slot_version_ = -1;
   }
-  if (stage == core3d::CycleStage::Enrich) {
+  if (stage == CycleStage::Enrich) {
     // a further round of the same cycle replaces the entry of its previous round
     if (!app_.per_cycle.empty() && app_.per_cycle.back().cycle == cycle_ + 1) app_.per_cycle.pop_back();
     app_.record_cycle_stat(mesh, cycle_ + 1);
@@ -115,13 +115,13 @@ const std::vector<double>* DynamicCycle3DDriver::sigma_min() const {
   return &slot_sigma_;
 }
 
-core3d::DynamicCycleOptions dynamic_cycle_options_3d(const Parameters& params, double size, const std::map<int, double>& tag_size) {
-  core3d::DynamicCycleOptions o;
+DynamicCycleOptions<core3d::TetMesh> dynamic_cycle_options_3d(const Parameters& params, double size, const std::map<int, double>& tag_size) {
+  DynamicCycleOptions<core3d::TetMesh> o;
   o.motion.scheme = params.scheme;
   o.motion.jacobi.relaxation = params.jacobi_eps;
   o.motion.elastic.poisson_ratio = params.elastic_nu;
   o.coarsen_sigma = params.coarsen_sigma;
-  o.coarsen_dihedral_deg = params.coarsen_dihedral_deg;
+  o.coarsen_angle_deg = params.coarsen_dihedral_deg;
   o.size = size;
   o.tag_size = tag_size;
   return o;

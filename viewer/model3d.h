@@ -4,7 +4,7 @@
 // A Driver (app.h) is the viewer's whole view of an algorithm: step() makes one elementary attempt
 // and reports it to the App's EventHistory (an OperationObserver); stage_name(), cycle(),
 // n_cycles() and stages_ended() place it; sigma_min() and failed() are optional. The App never
-// looks inside. So the 3D dynamic cycle (core3d::DynamicCycle, the API of core2d/dynamic_cycle.h)
+// looks inside. So the 3D dynamic cycle (DynamicCycle<core3d::TetMesh>, the API of core2d/dynamic_cycle.h)
 // drops in as one more Driver beside Enrichment3DDriver: step() forwards to the cycle's step(),
 // stage_name() names its stage, cycle() is its cycle, and its CycleListener::on_stage_end counts the
 // stages and, after the enrich stage, calls App::record_cycle_stat(mesh, cycle + 1) for the
@@ -50,7 +50,7 @@ private:
 };
 
 /// The 3D dynamic cycle of core3d/dynamic_cycle.h (paper sections 5-8: move, coarsen, swap,
-/// boundary, rho, enrich) stepped one attempt at a time. Each cycle is one core3d::DynamicCycle of
+/// boundary, rho, enrich) stepped one attempt at a time. Each cycle is one DynamicCycle<core3d::TetMesh> of
 /// one cycle (its further rounds for a partial move included), built when the cycle starts with the
 /// options of dynamic_cycle_options_3d(app.params) at that moment: the parameter panel's scheme,
 /// Jacobi eps, Poisson's ratio and coarsening thresholds apply from the next cycle on. The size H and
@@ -63,7 +63,7 @@ private:
 /// the move kept for every tetrahedron that still has the same four vertices (stable ids, so that it
 /// survives compaction), 1 for a tetrahedron made since (the move did not deform it), until the next
 /// move. The per-cycle statistics are recorded after the enrich stage of the cycle's last round.
-class DynamicCycle3DDriver : public Driver, public core3d::CycleListener {
+class DynamicCycle3DDriver : public Driver, public CycleListener<core3d::TetMesh> {
 public:
   DynamicCycle3DDriver(App& app, core3d::TetMesh& mesh, const BoundaryMotion& motion, int n_cycles, double size,
                        std::map<int, double> tag_size, OperationObserver* observer);
@@ -74,12 +74,12 @@ public:
   long stages_ended() const override { return stages_ended_; }
   const std::vector<double>* sigma_min() const override;
   bool failed() const override { return failed_; }
-  void on_stage_end(int cycle, core3d::CycleStage stage, const core3d::TetMesh& mesh) override;
+  void on_stage_end(int cycle, CycleStage stage, const core3d::TetMesh& mesh) override;
 
   /// The cycle being stepped (null between cycles and when done).
-  const core3d::DynamicCycle* current() const { return current_.get(); }
+  const DynamicCycle<core3d::TetMesh>* current() const { return current_.get(); }
   /// The records of the cycles finished so far (one per cycle, common/cycle_stage.h).
-  const std::vector<core3d::CycleRecord>& records() const { return records_; }
+  const std::vector<CycleRecord>& records() const { return records_; }
   /// The scheme the current (or last) cycle moves with.
   MotionScheme scheme() const { return scheme_; }
 
@@ -96,8 +96,8 @@ private:
   double size_;
   std::map<int, double> tag_size_;
   OperationObserver* observer_;
-  std::unique_ptr<core3d::DynamicCycle> current_;
-  std::vector<core3d::CycleRecord> records_;
+  std::unique_ptr<DynamicCycle<core3d::TetMesh>> current_;
+  std::vector<CycleRecord> records_;
   MotionScheme scheme_ = MotionScheme::Jacobi;
   int cycle_ = 0;
   bool failed_ = false;
@@ -111,7 +111,7 @@ private:
 
 /// The 3D dynamic cycle's options from the viewer's parameters: the scheme and its parameters, the
 /// coarsening thresholds, the rho stage's spacings (`size` on every tag, `tag_size` where given).
-core3d::DynamicCycleOptions dynamic_cycle_options_3d(const Parameters& params, double size, const std::map<int, double>& tag_size);
+DynamicCycleOptions<core3d::TetMesh> dynamic_cycle_options_3d(const Parameters& params, double size, const std::map<int, double>& tag_size);
 
 /// The sphere-in-box demo (as apps/demo_sphere_in_box.cpp): the built-in domain meshed with size
 /// H = params.sphere_h on the walls and 0.4 H on the sphere (tag 4), rho from the boundary. Its

@@ -22,7 +22,7 @@ TriMesh disk_in_duct() {
 }
 
 // Runs the full validity checker after every stage and keeps the worst angles seen at cycle ends.
-struct ValidatingListener : CycleListener {
+struct ValidatingListener : CycleListener<TriMesh> {
   std::size_t stages = 0;
   double min_angle_at_cycle_end = 180.0;
   void on_stage_end(int, CycleStage stage, const TriMesh& mesh) override {
@@ -43,7 +43,7 @@ TEST_CASE("seven cycles move the disk 3.5 with every state valid and the quality
       const MeshInfo initial = mesh_info(mesh);
       BoundaryMotion motion;
       motion.set(4, TagMotion::translation_by(0.5, 0.0));
-      DynamicCycleOptions options;
+      DynamicCycleOptions<TriMesh> options;
       options.motion.scheme = scheme;
       ValidatingListener listener;
       DynamicCycle cycle(mesh, motion, 7, options, nullptr, &listener);
@@ -96,7 +96,7 @@ TEST_CASE("the rotating ellipse turns 90 degrees with every state valid", "[cycl
   BoundaryMotion motion;
   motion.set(4, TagMotion::rotation_by(M_PI / 12.0, {0, 0, 0}));
   ValidatingListener listener;
-  DynamicCycle cycle(mesh, motion, 6, DynamicCycleOptions{}, nullptr, &listener);
+  DynamicCycle cycle(mesh, motion, 6, DynamicCycleOptions<TriMesh>{}, nullptr, &listener);
   REQUIRE(cycle.run());
   // The ellipse's long axis is now along y: its vertices satisfy (x/0.2)^2 + (y/0.6)^2 = 1.
   double worst = 0;

@@ -17,7 +17,7 @@ namespace {
 
 constexpr double kSize = 0.3;  // coarse, for the test's time; the demo uses 0.2
 
-TetMesh sphere_in_box(DynamicCycleOptions* cycle) {
+TetMesh sphere_in_box(DynamicCycleOptions<TetMesh>* cycle) {
   MesherOptions mesher(kSize, kSize);
   mesher.tag_size = {{4, 0.4 * kSize}};
   mesher.rho_from_boundary = true;
@@ -30,7 +30,7 @@ TetMesh sphere_in_box(DynamicCycleOptions* cycle) {
 
 double sphere_error_dbg(const TetMesh& mesh, const Point3& center, std::size_t* off, std::size_t* all);
 // The full validity checker after every stage; the dihedral extremes at every cycle's end.
-struct ValidatingListener : CycleListener {
+struct ValidatingListener : CycleListener<TetMesh> {
   std::size_t last_off = 0;
   std::size_t stages = 0;
   double min_dihedral_at_cycle_end = 180.0, max_dihedral_at_cycle_end = 0.0;
@@ -80,7 +80,7 @@ double sphere_error_dbg(const TetMesh& mesh, const Point3& center, std::size_t* 
 }  // namespace
 
 TEST_CASE("five cycles move the sphere 2.5 with every state valid and the dihedral bounds kept", "[cycle3d]") {
-  DynamicCycleOptions options;
+  DynamicCycleOptions<TetMesh> options;
   TetMesh mesh = sphere_in_box(&options);
   const MeshInfo initial = mesh_info(mesh);
   REQUIRE(sphere_error(mesh, {0.75, 0.5, 0.5}) < 1e-12);

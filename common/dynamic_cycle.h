@@ -1,0 +1,143 @@
+// The dynamic adaptation cycle (paper sections 5-8), written once for triangles and tetrahedra: move,
+// coarsen, enrich, repeated for any homotopic deformation of the domain. "At each stage one is
+// operating on a valid (i.e., conforming, space filling and non-overlapping) mesh ... each state
+// being obtained from its predecessor by either mesh movement, an edge collapse operation or
+// enrichment by point insertion."
+//
+// The stages of one cycle, in this order and with these names everywhere (reports, frames, viewer;
+// common/cycle_stage.h):
+//   move      the boundary takes its displacement for this cycle; the interior follows by the chosen
+//             scheme (Jacobi eqs 10-11, Laplace eq 5, elasticity eqs 6-9) under the deformation
+//             monitor of section 8 (common/mesh_motion.h): sub-steps, never an inverted mesh; a
+//             round stops once its smallest sigma_min is below motion.budget_sigma (0.15);
+//   coarsen   edge collapse (common/coarsening.h) of the elements the combined deformation, quality
+//             and size marker of section 8 chooses (common/coarsening_marker.h);
+//   swap      2D: Delaunay swaps (the constrained Delaunay triangulation of the coarsened points);
+//             3D: sliver removal by swaps only (edge removal, 3-2, 2-3, 2-2 on flat boundary faces),
+//             "it is advantageous to optimize the coarsened mesh prior to the enrichment stage";
+//   boundary  boundary enrichment (section 7; core2d/boundary_enrichment.h: stretched boundary edges
+//             split on the true curve or at the Hermite midpoint of planar eq 13;
+//             core3d/boundary_enrichment.h: faces whose longest edge exceeds twice their shortest,
+//             or too long for rho, bisected at the Hermite midpoint of eqs 12-13 or on the exact
+//             surface);
+//   rho       the length density (common/length_density.h): per-tag spacings and Laplace when a
+//             size is given (rho follows the moving boundary without drifting), else the means of
+//             the boundary edges and Laplace, or the user's rho carried;
+//   enrich    CPI (or, in 2D, Voronoi-segment) insertion to rho through the constrained Delaunay
+//             cavity; in 3D followed by sliver removal.
+// A move that cannot go all the way (the monitor's smallest step refused after some progress, or the
+// deformation budget spent) keeps what it reached; the cycle then coarsens, swaps and enriches as
+// usual and moves the rest in a further round of the six stages (at most max_rounds per cycle). A
+// move that makes no progress at all fails the cycle (failed(): the mesh is the last valid state).
+//
+// The driver is resumable (STYLE rule 8): step() makes exactly one elementary attempt (a movement
+// sub-step, a collapse, a swap, a split, an insertion), crossing into the next stage when one is
+// finished; the rho stage is one attempt. A listener hears the end of every stage (to write frames).
+//
+// What each dimension supplies (MeshTraits<Mesh>): the swap, boundary and enrichment operators and
+// their options, the element measures of the marker, and where the cycle compacts the mesh (the
+// element numbering decides the order in which ties are taken, so these points are part of each
+// dimension's measured behaviour: 2D compacts after coarsening and after enrichment, 3D after the
+// swaps and after enrichment, then puts split points that fell towards the chord onto the exact
+// surfaces).
+#pragma once
+
+#include "common/boundary_motion.h"
+#include "common/coarsening.h"
+#include "common/coarsening_marker.h"
+#include "common/cycle_stage.h"
+#include "common/mesh_motion.h"
+#include "common/motion_common.h"
+#include "common/operation_log.h"
+#include "common/simplex_mesh.h"
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <vector>
+
+namespace evomesh {
+
+template <class Mesh>
+struct DynamicCycleOptions {
+  using Traits = MeshTraits<Mesh>;
+  MeshMotionOptions motion = cycle_motion_options();  // the scheme and the monitor (sigma_min >= 0.1,
+                                     // smallest step 2^-10, a round stops at sigma_min 0.15)
+  double coarsen_sigma = 0.5;        // coarsen where sigma_min of the move fell below this
+  double coarsen_angle_deg = Traits::kCoarsenAngleDeg;  // ... or the smallest angle (2D, 20) or
+                                     // dihedral angle (3D, 10) fell below this
+  typename Traits::CoarseningOptions coarsening;  // ... or the element is smaller than rho
+                                     // (size_factor), and the collapse rules
+  typename Traits::SwapOptions swaps;  // the swap stage (3D: sliver removal, insertion forced off)
+  typename Traits::BoundaryEnrichmentOptions boundary;  // the boundary stage
+  bool rho_from_boundary = true;     // recompute rho each cycle (false: keep the user's rho)
+  double size = 0.0;                 // > 0: the rho stage gives every boundary vertex the spacing of its
+  std::map<int, double> tag_size;    //   tags (tag_size, else size) and solves Laplace inside
+                                     //   (common/length_density.h, set_spacing_density); 0: the means
+                                     //   of the boundary edges
+  int max_rounds = 8;                // rounds of the six stages per cycle when a move stops short
+  typename Traits::EnrichmentOptions enrichment;  // the enrich stage (CPI by default)
+};
+
+/// Hears the end of every stage of every cycle (the mesh may hold deleted elements).
+template <class Mesh>
+class CycleListener {
+public:
+  virtual ~CycleListener() = default;
+  virtual void on_stage_end(int cycle, CycleStage stage, const Mesh& mesh) = 0;
+};
+
+template <class Mesh>
+class DynamicCycle {
+public:
+  using Traits = MeshTraits<Mesh>;
+  using Options = DynamicCycleOptions<Mesh>;
+
+  /// `motion` is the boundary displacement of ONE cycle; `n_cycles` cycles are run. rho must be set
+  /// (positive at every vertex of a live element) when rho_from_boundary is false.
+  DynamicCycle(Mesh& mesh, const BoundaryMotion& motion, int n_cycles, const Options& options = {},
+               OperationObserver* observer = nullptr, CycleListener<Mesh>* listener = nullptr);
+  ~DynamicCycle();
+  /// One elementary attempt; Done when every cycle is over, or the move failed (failed()).
+  StepStatus step();
+  /// Runs everything; false when a move failed (the mesh is valid, as it was before that sub-step).
+  bool run();
+  bool failed() const { return failed_; }
+  int cycle() const { return cycle_; }
+  CycleStage stage() const { return stage_; }
+  const std::vector<CycleRecord>& records() const { return records_; }
+  const Options& options() const { return options_; }
+  /// The current movement driver during the move stage (nullptr otherwise), for sigma_min views.
+  const MeshMover<Mesh>* mover() const { return mover_.get(); }
+
+private:
+  void begin_stage();
+  void end_stage();
+  StepStatus step_stage();
+
+  Mesh& mesh_;
+  BoundaryMotion motion_;          // one cycle's motion
+  BoundaryMotion round_motion_;    // what the current round still has to move
+  int n_cycles_;
+  Options options_;
+  OperationObserver* observer_;
+  CycleListener<Mesh>* listener_;
+  int cycle_ = 0;
+  CycleStage stage_ = CycleStage::Move;
+  bool stage_started_ = false;
+  bool failed_ = false;
+  bool finished_ = false;
+  bool partial_ = false;  // the current round's move stopped short: another round follows
+  bool rho_done_ = false;
+  CycleCoarseningMarker<Mesh> marker_;
+  typename Traits::BoundaryReference boundary_reference_;  // the boundary when the move began
+  std::unique_ptr<MeshMover<Mesh>> mover_;
+  std::unique_ptr<Coarsener<Mesh>> coarsener_;
+  std::unique_ptr<typename Traits::Swapper> swapper_;
+  std::unique_ptr<typename Traits::BoundaryEnricher> boundary_;
+  std::unique_ptr<typename Traits::Enricher> enricher_;
+  std::vector<CycleRecord> records_;
+  std::chrono::steady_clock::time_point stage_clock_;
+};
+
+}  // namespace evomesh

@@ -1,0 +1,169 @@
+// The definitions of DynamicCycle<Mesh> (common/dynamic_cycle.h), included by the one translation
+// unit of each dimension that instantiates it (core2d/dynamic_cycle.cpp, core3d/dynamic_cycle.cpp).
+#pragma once
+
+#include "common/dynamic_cycle.h"
+#include "common/error.h"
+#include "common/length_density.h"
+
+#include <algorithm>
+
+namespace evomesh {
+
+template <class Mesh>
+DynamicCycle<Mesh>::DynamicCycle(Mesh& mesh, const BoundaryMotion& motion, int n_cycles, const Options& options,
+                                 OperationObserver* observer, CycleListener<Mesh>* listener)
+    : mesh_(mesh),
+      motion_(motion),
+      n_cycles_(n_cycles),
+      options_(options),
+      observer_(observer),
+      listener_(listener),
+      marker_(options.coarsen_sigma, options.coarsen_angle_deg, options.coarsening.size_factor) {
+  EVOMESH_ASSERT(n_cycles >= 0);
+  finished_ = n_cycles == 0;
+  if (!options_.rho_from_boundary && !(options_.size > 0.0))
+    for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e)
+      if (mesh.is_element_live(e))
+        for (int v : mesh.element_vertices(e))
+          EVOMESH_ASSERT_MSG(mesh.rho(v) > 0, "the cycle needs rho > 0 when rho_from_boundary is false");
+}
+
+template <class Mesh>
+DynamicCycle<Mesh>::~DynamicCycle() = default;
+
+template <class Mesh>
+void DynamicCycle<Mesh>::begin_stage() {
+  stage_clock_ = std::chrono::steady_clock::now();
+  switch (stage_) {
+    case CycleStage::Move:
+      if (records_.empty() || records_.back().cycle != cycle_ + 1) {  // a new cycle, not a further round
+        records_.push_back(CycleRecord{});
+        records_.back().cycle = cycle_ + 1;
+        round_motion_ = motion_;
+      }
+      ++records_.back().rounds;
+      boundary_reference_ = Traits::boundary_reference(mesh_);
+      mover_ = std::make_unique<MeshMover<Mesh>>(mesh_, round_motion_, options_.motion, observer_);
+      break;
+    case CycleStage::Coarsen:
+      coarsener_ = std::make_unique<Coarsener<Mesh>>(mesh_, options_.coarsening, observer_, "coarsen",
+                                                     [this](const Mesh& m, int e) { return marker_(m, e); });
+      break;
+    case CycleStage::Swap: swapper_ = Traits::make_swapper(mesh_, options_.swaps, observer_, "swap"); break;
+    case CycleStage::Boundary:
+      boundary_ = Traits::make_boundary_enricher(mesh_, options_.boundary, boundary_reference_, observer_, "boundary");
+      break;
+    case CycleStage::Rho: rho_done_ = false; break;
+    case CycleStage::Enrich: enricher_ = Traits::make_enricher(mesh_, options_.enrichment, observer_, "enrich"); break;
+  }
+}
+
+template <class Mesh>
+void DynamicCycle<Mesh>::end_stage() {
+  CycleRecord& r = records_.back();
+  switch (stage_) {
+    case CycleStage::Move:
+      r.substeps += mover_->n_substeps();
+      r.sigma_min = std::min(r.sigma_min, mover_->min_sigma());
+      // Partial progress: the rest is moved in another round; no progress at all fails the cycle.
+      if (mover_->failed() && mover_->reached() > 0.0 && r.rounds < options_.max_rounds) {
+        round_motion_ = remaining_motion(round_motion_, mover_->reached());
+        partial_ = true;
+      } else {
+        r.move_failed = mover_->failed();
+        partial_ = false;
+      }
+      marker_.record_move(mesh_, mover_->sigma_min());
+      mover_.reset();
+      break;
+    case CycleStage::Coarsen:
+      r.collapses += coarsener_->n_collapses();
+      r.refused += coarsener_->n_refused();
+      coarsener_.reset();
+      if (Traits::kCycleCompactsAfterCoarsening) mesh_.compact();
+      break;
+    case CycleStage::Swap:
+      r.swaps += swapper_->n_swaps();
+      r.refused += swapper_->n_refused();
+      swapper_.reset();
+      if (!Traits::kCycleCompactsAfterCoarsening) mesh_.compact();
+      break;
+    case CycleStage::Boundary:
+      r.boundary_splits += boundary_->n_splits();
+      r.refused += boundary_->n_refused();
+      boundary_.reset();
+      break;
+    case CycleStage::Rho: break;
+    case CycleStage::Enrich: {
+      const EnrichmentCounts counts = Traits::enrichment_counts(*enricher_);
+      r.insertions += counts.insertions;
+      r.boundary_splits += counts.boundary_splits;
+      r.swaps += counts.swaps;
+      r.refused += counts.refused;
+      enricher_.reset();
+      mesh_.compact();
+      Traits::after_enrichment(mesh_);
+      break;
+    }
+  }
+  r.stage_seconds[static_cast<std::size_t>(stage_)] += std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_clock_).count();
+  if (listener_) listener_->on_stage_end(cycle_ + 1, stage_, mesh_);
+}
+
+template <class Mesh>
+StepStatus DynamicCycle<Mesh>::step_stage() {
+  switch (stage_) {
+    case CycleStage::Move: return mover_->step();
+    case CycleStage::Coarsen: return coarsener_->step();
+    case CycleStage::Swap: return swapper_->step();
+    case CycleStage::Boundary: return boundary_->step();
+    case CycleStage::Rho:
+      if (rho_done_) return StepStatus::Done;
+      if (options_.size > 0.0)
+        set_spacing_density(mesh_, options_.size, options_.tag_size, true);
+      else if (options_.rho_from_boundary)
+        compute_boundary_density(mesh_);
+      rho_done_ = true;
+      return StepStatus::Applied;
+    case CycleStage::Enrich: return enricher_->step();
+  }
+  return StepStatus::Done;
+}
+
+template <class Mesh>
+StepStatus DynamicCycle<Mesh>::step() {
+  while (!finished_) {
+    if (!stage_started_) {
+      begin_stage();
+      stage_started_ = true;
+    }
+    const StepStatus s = step_stage();
+    if (s != StepStatus::Done) return s;
+    end_stage();
+    const bool move_failed = stage_ == CycleStage::Move && records_.back().move_failed;
+    stage_started_ = false;
+    if (move_failed) {
+      failed_ = true;
+      finished_ = true;
+      break;
+    }
+    if (stage_ == CycleStage::Enrich) {
+      stage_ = CycleStage::Move;
+      if (partial_) continue;  // another round of this cycle moves the rest
+      if (++cycle_ >= n_cycles_) finished_ = true;
+    } else {
+      stage_ = static_cast<CycleStage>(static_cast<int>(stage_) + 1);
+    }
+  }
+  return StepStatus::Done;
+}
+
+template <class Mesh>
+bool DynamicCycle<Mesh>::run() {
+  while (step() != StepStatus::Done) {
+  }
+  return !failed_;
+}
+
+}  // namespace evomesh

@@ -1,0 +1,65 @@
+#include "core3d/mesh_traits.h"
+
+#include "common/element_quality.h"
+#include "core3d/boundary_enrichment.h"
+#include "core3d/coarsening.h"
+#include "core3d/enrichment.h"
+#include "core3d/length_density.h"
+#include "core3d/sliver_removal.h"
+
+namespace evomesh {
+
+using Traits3 = MeshTraits<core3d::TetMesh>;
+
+void Traits3::for_each_boundary_edge(const Mesh& mesh, const std::function<void(int, int)>& visit) {
+  core3d::for_each_boundary_edge(mesh, visit);
+}
+
+LaplaceReport Traits3::solve_density_interior(Mesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options) {
+  return core3d::solve_density_interior(mesh, on_boundary, options);
+}
+
+CoarseningMarker<core3d::TetMesh> Traits3::size_marker(double size_factor) { return core3d::size_marker(size_factor); }
+
+std::unique_ptr<Traits3::Swapper> Traits3::make_swapper(Mesh& mesh, const SwapOptions& options, OperationObserver* observer,
+                                                        const char* stage) {
+  SwapOptions swaps = options;
+  swaps.insert_points = false;
+  return std::make_unique<Swapper>(mesh, swaps, observer, stage);
+}
+
+std::unique_ptr<Traits3::BoundaryEnricher> Traits3::make_boundary_enricher(Mesh& mesh, const BoundaryEnrichmentOptions& options,
+                                                                           const BoundaryReference&, OperationObserver* observer,
+                                                                           const char* stage) {
+  return std::make_unique<BoundaryEnricher>(mesh, options, observer, stage);
+}
+
+std::unique_ptr<Traits3::Enricher> Traits3::make_enricher(Mesh& mesh, const EnrichmentOptions& options, OperationObserver* observer,
+                                                          const char* stage) {
+  return std::make_unique<Enricher>(mesh, options, observer, stage);
+}
+
+EnrichmentCounts Traits3::enrichment_counts(const Enricher& enricher) {
+  EnrichmentCounts counts{enricher.n_insertions(), enricher.n_boundary_splits(), 0, enricher.n_refused()};
+  if (const core3d::SliverRemover* slivers = enricher.sliver_remover()) {
+    counts.insertions += slivers->n_insertions();
+    counts.swaps += slivers->n_swaps();
+    counts.refused += slivers->n_refused();
+  }
+  return counts;
+}
+
+void Traits3::after_enrichment(Mesh& mesh) { core3d::snap_to_exact_surfaces(mesh); }
+
+ElementSnapshot<3> Traits3::snapshot(const Mesh& mesh, int t) {
+  ElementSnapshot<3> s;
+  s.vertices = mesh.tet(t);
+  return s;
+}
+
+double Traits3::min_angle_deg(const Mesh& mesh, int t) {
+  const auto p = mesh.tet_points(t);
+  return tetrahedron_worst(p[0], p[1], p[2], p[3]).min_dihedral_deg;
+}
+
+}  // namespace evomesh
