@@ -1,7 +1,5 @@
 #include "apps/args.h"
 
-#include "common/error.h"
-
 #include <charconv>
 #include <cmath>
 #include <cstdlib>

@@ -2,12 +2,22 @@
 // positional arguments; `--name value` or `--name=value`; flags take no value.
 #pragma once
 
+#include "common/error.h"
+
 #include <map>
 #include <set>
 #include <string>
 #include <vector>
 
 namespace evomesh::app {
+
+/// The command was called wrongly: an unknown command or option, a missing or malformed value, options
+/// that exclude each other. The command's own kind of the library's RequestError (a request that
+/// cannot be honoured), so main reports both alike (exit status 2).
+class UsageError : public RequestError {
+public:
+  using RequestError::RequestError;
+};
 
 struct OptionSpec {
   std::string name;   // without the leading dashes

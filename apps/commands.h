@@ -1,6 +1,7 @@
 // The subcommands of `evomesh`. Each returns the exit status: 0 success, 1 bad input, 2 bad usage,
-// 3 the algorithm could not complete what was asked. Errors are thrown (InputError, UsageError,
-// Incomplete) and turned into messages and statuses by main's single handler.
+// 3 the algorithm could not complete what was asked. Errors are thrown (the library's InputError and
+// RequestError, the command's UsageError and Incomplete) and turned into messages and statuses by
+// main's single handler.
 #pragma once
 
 #include "apps/args.h"
@@ -14,7 +15,8 @@
 
 namespace evomesh::app {
 
-/// The algorithm could not complete what was asked (exit status 3).
+/// The algorithm could not complete what was asked (exit status 3). The library reports that as a value
+/// (a failed cycle, a refused stage); the command throws this when the run cannot go on without it.
 class Incomplete : public std::runtime_error {
 public:
   using std::runtime_error::runtime_error;

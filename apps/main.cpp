@@ -1,5 +1,8 @@
 // evomesh: the command line. Parses the subcommand, runs it, and is the one place where errors
-// become messages and exit statuses (0 ok, 1 bad input, 2 bad usage, 3 incomplete, 4 internal error).
+// become messages and exit statuses: 0 ok; 1 bad input (the library's InputError); 2 bad usage (the
+// library's RequestError, of which the command's own UsageError is one kind); 3 incomplete (the
+// command's Incomplete, thrown when a driver reports that it could not complete); 4 internal error
+// (the library's InternalError, a bug).
 #include "apps/commands.h"
 #include "common/error.h"
 
@@ -59,7 +62,7 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return 1;
-  } catch (const UsageError& e) {
+  } catch (const RequestError& e) {
     std::cerr << "evomesh: " << e.what() << "\n";
     return 2;
   } catch (const Incomplete& e) {

@@ -1,12 +1,38 @@
-// Errors and assertions shared by every evomesh library.
+// The errors evomesh throws, and its assertion.
 //
-// Conventions (STYLE rule 3):
-//  - A refusal that an algorithm can meet in normal use is a value (a status enum), never an exception.
-//  - Bad user input (a malformed file, NaN, an inverted element, an impossible option) is an
-//    `InputError`: it names the file, the line (0 when none applies) and the problem. Readers throw it;
-//    the command's single top-level handler prints `what()` and exits 1.
-//  - A broken invariant inside the library is a bug: `EVOMESH_ASSERT` throws `InternalError` with the
-//    source file and line. Library code never calls exit() or abort() and never prints.
+// The library serves front ends it does not know (a command line, a viewer, a Python module, a solver
+// that links it). Each catches these types and turns them into its own messages, exit statuses or
+// exceptions; the library names no command-line flag and no exit status, and prints nothing (STYLE
+// rule 3).
+//
+//   std::runtime_error
+//    └─ Error            everything evomesh throws: catch it to catch them all (bugs too)
+//        ├─ InputError     the user's data is bad: a malformed or unsupported file (or one that cannot
+//        │                 be read or written), a value out of range, an inverted or non-manifold
+//        │                 element, a missing or non-positive field. It names the file (empty when the
+//        │                 data did not come from one), the line (0 when none applies) and the problem,
+//        │                 which names the element ("triangle 3 (nodes 4 7 9)"). Thrown by the readers and writers (io/), by the mesh
+//        │                 builders that validate (TriMesh/TetMesh::from_data) and by the functions that
+//        │                 take a field by name. A caller reports it to whoever supplied the data.
+//        ├─ RequestError   the request cannot be honoured whatever the data: an unknown built-in
+//        │                 domain, a negative or non-finite size, a tag the domain does not have.
+//        │                 Thrown where names and sizes are taken (builtin_domain in 2D and 3D,
+//        │                 the 3D mesher's sizes). A caller reports it to whoever chose them.
+//        └─ InternalError  a bug in evomesh: a broken invariant, never the user's fault. Thrown by
+//                          EVOMESH_ASSERT with the source file and line. A caller may report it and
+//                          carry on with other work, but not trust the mesh it was working on.
+//
+// To treat bugs apart, catch InternalError before Error.
+//
+// An algorithm that cannot complete what was asked (a movement stage whose elements would invert, a
+// collapse that would break the boundary) does not throw: the refusal is a value, a status enum or a
+// report that says why (STYLE rules 2 and 3), and the caller decides whether that is a failure. So
+// there is no error type for it here: a front end that needs the result turns the refusal into its
+// own failure.
+//
+// Not yet in this hierarchy: std::invalid_argument is still thrown by the exact predicates for a
+// coordinate outside their range, by the mesh writers for a MeshData whose sizes and indices
+// disagree, and by the length densities for a density function that is not positive and finite.
 #pragma once
 
 #include <cstdint>
@@ -16,12 +42,18 @@
 
 namespace evomesh {
 
-/// Bad input: `what()` is "FILE:LINE: problem" (or "FILE: problem" when line is 0).
-class InputError : public std::runtime_error {
+/// The base of every error evomesh throws; `what()` is the whole message.
+class Error : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Bad input: `what()` is "FILE:LINE: problem" (or "FILE: problem" when line is 0, "<input>" for an
+/// empty file name).
+class InputError : public Error {
 public:
   InputError(std::string file, std::int64_t line, const std::string& problem)
-      : std::runtime_error(format(file, line, problem)),
-        file_(std::move(file)), line_(line), problem_(problem) {}
+      : Error(format(file, line, problem)), file_(std::move(file)), line_(line), problem_(problem) {}
   const std::string& file() const { return file_; }
   std::int64_t line() const { return line_; }
   const std::string& problem() const { return problem_; }
@@ -37,16 +69,17 @@ private:
   std::string problem_;
 };
 
-/// An option or argument that makes no sense (exit status 2 in the command).
-class UsageError : public std::runtime_error {
+/// A request the library cannot honour (an unknown name, a size out of range); `what()` says which
+/// and, for a name, lists the known ones.
+class RequestError : public Error {
 public:
-  using std::runtime_error::runtime_error;
+  using Error::Error;
 };
 
 /// A broken internal invariant: a bug in evomesh, never the user's fault.
-class InternalError : public std::logic_error {
+class InternalError : public Error {
 public:
-  using std::logic_error::logic_error;
+  using Error::Error;
 };
 
 [[noreturn]] inline void assertion_failed(const char* expr, const char* file, int line, const std::string& msg) {

@@ -47,8 +47,8 @@
 //     2^-1022 .. 2^1023, and nonoverlapping components occupy disjoint positions: at most 2046
 //     components, in any expansion the sum or compress produces (both keep the nonoverlapping
 //     property: Shewchuk's Theorems 12 and 23; scale_expansion: Theorem 19). Capacity 2048.
-//     Every write is still checked; an overflow would throw evomesh::InternalError (a
-//     std::logic_error), never return a silently wrong sign.
+//     Every write is still checked; an overflow would throw evomesh::InternalError (a bug),
+//     never return a silently wrong sign.
 //     Stack use: about 45 KB for insphere, 25 KB for incircle, less than 4 KB for the orientations.
 // (d) Exactness of the value never depends on the nonoverlapping property: every step is an
 //     error-free transformation (two_sum is used even where Shewchuk's proofs allow fast_two_sum), so

@@ -118,7 +118,7 @@ PlanarDomain builtin_domain(const std::string& name) {
   } else {
     std::string known;
     for (const std::string& n : builtin_domain_names()) known += (known.empty() ? "" : ", ") + n;
-    throw UsageError("unknown domain '" + name + "' (built-in domains: " + known + ")");
+    throw RequestError("unknown domain '" + name + "' (built-in domains: " + known + ")");
   }
   return d;
 }

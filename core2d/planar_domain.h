@@ -48,7 +48,7 @@ struct PlanarDomain {
 
 /// The names of the built-in domains, in a stable order.
 std::vector<std::string> builtin_domain_names();
-/// The built-in domain of that name; throws UsageError for an unknown name (listing the known ones).
+/// The built-in domain of that name; throws RequestError for an unknown name (listing the known ones).
 PlanarDomain builtin_domain(const std::string& name);
 
 }  // namespace evomesh::core2d

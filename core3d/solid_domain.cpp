@@ -60,7 +60,7 @@ SolidDomain builtin_domain(const std::string& name) {
   } else {
     std::string known;
     for (const std::string& n : builtin_domain_names()) known += (known.empty() ? "" : ", ") + n;
-    throw UsageError("unknown 3D domain '" + name + "' (built-in 3D domains: " + known + ")");
+    throw RequestError("unknown 3D domain '" + name + "' (built-in 3D domains: " + known + ")");
   }
   return d;
 }

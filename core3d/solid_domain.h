@@ -57,7 +57,7 @@ struct SolidDomain {
 
 /// The names of the built-in 3D domains, in a stable order.
 std::vector<std::string> builtin_domain_names();
-/// The built-in 3D domain of that name; throws UsageError for an unknown name (listing the known ones).
+/// The built-in 3D domain of that name; throws RequestError for an unknown name (listing the known ones).
 SolidDomain builtin_domain(const std::string& name);
 
 /// The distance of p from the nearest patch tagged `tag` (|surface_distance|; +infinity when the

@@ -108,7 +108,7 @@ MeshData sphere_in_box_data(const SolidDomain& d, double size, const std::map<in
   const double r = d.sphere_radius;
   const double a = 0.5 * (hi[1] - lo[1]);
   if (!(hi[2] - lo[2] == 2 * a && c[1] == lo[1] + a && c[2] == lo[2] + a && r > 0 && r < a && c[0] - a > lo[0] && c[0] + a < hi[0]))
-    throw UsageError("domain '" + d.name + "': the sphere-in-box grid needs equal y and z extents, the ball centred in them, "
+    throw RequestError("domain '" + d.name + "': the sphere-in-box grid needs equal y and z extents, the ball centred in them, "
                      "and the cube around the ball strictly inside the box");
   auto spacing_of = [&](int tag) {
     const auto it = spacing.find(tag);
@@ -203,31 +203,31 @@ MeshData sphere_in_box_data(const SolidDomain& d, double size, const std::map<in
 }  // namespace
 
 double target_size(const SolidDomain& domain, const MesherOptions& options) {
-  if (!(options.size >= 0 && std::isfinite(options.size))) throw UsageError("the target size must be positive and finite (0: the domain's default)");
+  if (!(options.size >= 0 && std::isfinite(options.size))) throw RequestError("the target size must be positive and finite (0: the domain's default)");
   return options.size > 0 ? options.size : domain.default_size;
 }
 
 std::map<int, double> tag_spacings(const SolidDomain& domain, const MesherOptions& options) {
   const double size = target_size(domain, options);
   if (!(options.boundary_size >= 0 && std::isfinite(options.boundary_size)))
-    throw UsageError("the boundary size must be positive and finite (0: the target size)");
+    throw RequestError("the boundary size must be positive and finite (0: the target size)");
   const double boundary = options.boundary_size > 0 ? options.boundary_size : size;
   std::map<int, double> spacing;
   for (const auto& [tag, name] : domain.tag_names) spacing[tag] = boundary;
   for (const auto& [tag, h] : options.tag_size) {
-    if (!(h > 0 && std::isfinite(h))) throw UsageError("the size of tag " + std::to_string(tag) + " must be positive and finite");
-    if (!domain.tag_names.count(tag)) throw UsageError("domain '" + domain.name + "' has no tag " + std::to_string(tag));
+    if (!(h > 0 && std::isfinite(h))) throw RequestError("the size of tag " + std::to_string(tag) + " must be positive and finite");
+    if (!domain.tag_names.count(tag)) throw RequestError("domain '" + domain.name + "' has no tag " + std::to_string(tag));
     spacing[tag] = h;
   }
   return spacing;
 }
 
 TetMesh build_initial_mesh(const SolidDomain& domain, double size, const std::map<int, double>& spacing, const MesherOptions& options) {
-  if (!(size > 0 && std::isfinite(size))) throw UsageError("the target size must be positive and finite");
+  if (!(size > 0 && std::isfinite(size))) throw RequestError("the target size must be positive and finite");
   for (const auto& [tag, h] : spacing)
-    if (!(h > 0 && std::isfinite(h))) throw UsageError("the spacing of tag " + std::to_string(tag) + " must be positive and finite");
+    if (!(h > 0 && std::isfinite(h))) throw RequestError("the spacing of tag " + std::to_string(tag) + " must be positive and finite");
   if (!(options.initial_cell_factor > 0 && options.sphere_edge_factor > 0 && options.sphere_layers >= 0))
-    throw UsageError("initial_cell_factor and sphere_edge_factor must be positive, sphere_layers not negative");
+    throw RequestError("initial_cell_factor and sphere_edge_factor must be positive, sphere_layers not negative");
   MeshData data;
   if (domain.kind == SolidKind::Box) {
     BoxOptions box;

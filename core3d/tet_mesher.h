@@ -101,12 +101,12 @@ struct MesherReport {
   LaplaceReport laplace;               // the interior solve (empty without rho_from_boundary)
 };
 
-/// H: options.size, or the domain's default size when it is 0. Throws UsageError for a negative or
+/// H: options.size, or the domain's default size when it is 0. Throws RequestError for a negative or
 /// non-finite size.
 double target_size(const SolidDomain& domain, const MesherOptions& options);
 
 /// The spacing of each tag of the domain under the options (tag_size, else boundary_size, else H).
-/// Throws UsageError for a negative or non-finite size and for a tag_size that is not positive and
+/// Throws RequestError for a negative or non-finite size and for a tag_size that is not positive and
 /// finite or names a tag the domain does not have.
 std::map<int, double> tag_spacings(const SolidDomain& domain, const MesherOptions& options);
 

@@ -878,7 +878,8 @@ TEST_CASE("mesh meshes a built-in domain into a valid file", "[apps][cli]") {
   CHECK(box.read("again.msh") == box.read("out.msh"));
 
   r = box.run({"mesh", "nosuchdomain", "x.vtu"});
-  CHECK(r.status == 2);
+  CHECK(r.status == 2);  // the library's RequestError, reported like a usage error
+  CHECK(contains(r.err, "evomesh: unknown domain 'nosuchdomain' (built-in domains: "));
   CHECK_FALSE(box.exists("x.vtu"));
   r = box.run({"mesh", "square", "x.stl"});
   CHECK(r.status == 1);

@@ -3,6 +3,7 @@
 #include "core2d/check.h"
 #include "common/error.h"
 #include "core2d/mesh_info.h"
+#include "core2d/planar_domain.h"
 #include "core2d/rectangle_mesh.h"
 #include "core2d/tri_mesh.h"
 
@@ -267,4 +268,10 @@ TEST_CASE("exact curves and the planar Hermite midpoint (eq 13)", "[boundary_cur
     previous_hermite = err_hermite;
     previous_chord = err_chord;
   }
+}
+
+TEST_CASE("an unknown built-in domain is a request the library cannot honour", "[planar_domain]") {
+  CHECK_THROWS_AS(builtin_domain("cube"), RequestError);  // the library's own type: no command's usage error
+  CHECK_THROWS_WITH(builtin_domain("cube"), Catch::Contains("unknown domain 'cube'") && Catch::Contains("square, disk-in-duct"));
+  for (const std::string& name : builtin_domain_names()) CHECK_NOTHROW(builtin_domain(name));
 }

@@ -190,7 +190,7 @@ void require_valid(const TetMesh& mesh) {
 
 TEST_CASE("builtin 3D domains: names, tags, exact shapes, volumes", "[core3d][solid_domain]") {
   CHECK(builtin_domain_names() == std::vector<std::string>{"box", "sphere-in-box"});
-  CHECK_THROWS_AS(builtin_domain("cube"), UsageError);
+  CHECK_THROWS_AS(builtin_domain("cube"), RequestError);  // the library's own type: no command's usage error
   CHECK_THROWS_WITH(builtin_domain("cube"), Catch::Contains("box, sphere-in-box"));
 
   const SolidDomain box = builtin_domain("box");
@@ -480,13 +480,13 @@ TEST_CASE("mesher density: uniform, per-tag spacings on the boundary, Laplace in
   // A description the sphere-in-box grid cannot build.
   SolidDomain off_centre = sib;
   off_centre.sphere_center[1] = 0.4;
-  CHECK_THROWS_AS(mesh_domain(off_centre, options), UsageError);
-  CHECK_THROWS_AS(mesh_domain(sib, MesherOptions(-1.0)), UsageError);
-  CHECK_THROWS_AS(mesh_domain(sib, MesherOptions(std::nan(""))), UsageError);
+  CHECK_THROWS_AS(mesh_domain(off_centre, options), RequestError);
+  CHECK_THROWS_AS(mesh_domain(sib, MesherOptions(-1.0)), RequestError);
+  CHECK_THROWS_AS(mesh_domain(sib, MesherOptions(std::nan(""))), RequestError);
   MesherOptions bad_tag(0.3);
   bad_tag.tag_size[7] = 0.1;
   CHECK_THROWS_WITH(mesh_domain(sib, bad_tag), Catch::Contains("no tag 7"));
   bad_tag.tag_size = {{4, 0.0}};
-  CHECK_THROWS_AS(mesh_domain(sib, bad_tag), UsageError);
+  CHECK_THROWS_AS(mesh_domain(sib, bad_tag), RequestError);
   CHECK(target_size(sib, MesherOptions()) == 0.1);
 }
