@@ -1,6 +1,7 @@
 #include "apps/mesh_file.h"
 
 #include "common/element_quality.h"
+#include "common/error.h"
 #include "core2d/mesh_info.h"
 #include "core3d/mesh_info.h"
 
@@ -19,14 +20,20 @@ AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet) {
   data.source = path;
   AnyMesh mesh;
   mesh.dim = data.dim;
-  if (data.dim == 2) {
-    core2d::BuildOptions options;
-    options.reorient = reorient;
-    mesh.tri = core2d::TriMesh::from_data(data, warnings, options);
-  } else {
-    core3d::BuildOptions options;
-    options.reorient = reorient;
-    mesh.tet = core3d::TetMesh::from_data(data, warnings, options);
+  try {
+    if (data.dim == 2) {
+      core2d::BuildOptions options;
+      options.reorient = reorient;
+      mesh.tri = core2d::TriMesh::from_data(data, warnings, options);
+    } else {
+      core3d::BuildOptions options;
+      options.reorient = reorient;
+      mesh.tet = core3d::TetMesh::from_data(data, warnings, options);
+    }
+  } catch (const InputError& e) {
+    // The library says the mesh could be reversed; the remedy it means is this command's flag.
+    if (e.reason() != InputError::Reason::ConsistentlyReversed) throw;
+    throw InputError(e.file(), e.line(), e.problem() + " (--reorient reverses it)", e.reason());
   }
   print_warnings(warnings, quiet);
   return mesh;

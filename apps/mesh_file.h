@@ -18,7 +18,8 @@ struct AnyMesh {
   core3d::TetMesh tet;   // when dim == 3
 };
 
-/// Reads and builds the mesh; warnings go to stderr unless quiet. Throws InputError.
+/// Reads and builds the mesh; warnings go to stderr unless quiet. Throws InputError; for a consistently
+/// reversed mesh its problem ends by naming --reorient.
 AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet);
 
 /// The neutral data of the mesh with the quality measures as cell data (for .vtu).

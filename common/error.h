@@ -11,7 +11,8 @@
 //        │                 be read or written), a value out of range, an inverted or non-manifold
 //        │                 element, a missing or non-positive field. It names the file (empty when the
 //        │                 data did not come from one), the line (0 when none applies) and the problem,
-//        │                 which names the element ("triangle 3 (nodes 4 7 9)"). Thrown by the readers and writers (io/), by the mesh
+//        │                 which names the element ("triangle 3 (nodes 4 7 9)"); reason() says why in a
+//        │                 form a program can test. Thrown by the readers and writers (io/), by the mesh
 //        │                 builders that validate (TriMesh/TetMesh::from_data) and by the functions that
 //        │                 take a field by name. A caller reports it to whoever supplied the data.
 //        ├─ RequestError   the request cannot be honoured whatever the data: an unknown built-in
@@ -52,11 +53,18 @@ public:
 /// empty file name).
 class InputError : public Error {
 public:
-  InputError(std::string file, std::int64_t line, const std::string& problem)
-      : Error(format(file, line, problem)), file_(std::move(file)), line_(line), problem_(problem) {}
+  /// Why, for a program that offers a remedy; most problems have none and are Other.
+  enum class Reason {
+    Other,
+    ConsistentlyReversed,  // every element is inverted: BuildOptions::reorient reverses the mesh
+  };
+
+  InputError(std::string file, std::int64_t line, const std::string& problem, Reason reason = Reason::Other)
+      : Error(format(file, line, problem)), file_(std::move(file)), line_(line), problem_(problem), reason_(reason) {}
   const std::string& file() const { return file_; }
   std::int64_t line() const { return line_; }
   const std::string& problem() const { return problem_; }
+  Reason reason() const { return reason_; }
 
 private:
   static std::string format(const std::string& file, std::int64_t line, const std::string& problem) {
@@ -67,6 +75,7 @@ private:
   std::string file_;
   std::int64_t line_;
   std::string problem_;
+  Reason reason_;
 };
 
 /// A request the library cannot honour (an unknown name, a size out of range); `what()` says which

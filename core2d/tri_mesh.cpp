@@ -267,14 +267,19 @@ TriMesh TriMesh::from_data(const MeshData& data, std::vector<std::string>& warni
     }
     at_line(data.element_lines, t, &line);
     std::string hint;
-    if (n_negative == n_tri) hint = " (every triangle is clockwise: --reorient reverses the whole mesh)";
-    else if (options.reorient) hint = " (" + std::to_string(n_negative) + " of " + std::to_string(n_tri) + " triangles are clockwise: the mesh is not consistently reversed, --reorient cannot fix it)";
+    InputError::Reason reason = InputError::Reason::Other;
+    if (n_negative == n_tri) {
+      hint = ", and so is every triangle: the mesh is consistently reversed";
+      reason = InputError::Reason::ConsistentlyReversed;
+    } else if (options.reorient) {
+      hint = " (" + std::to_string(n_negative) + " of " + std::to_string(n_tri) + " triangles are clockwise: the mesh is not consistently reversed, so reorienting cannot fix it)";
+    }
     throw InputError(file, line, "triangle " + std::to_string(t + 1) + " (nodes " + node_name(data, tris[t][0]) + " " +
-                                     node_name(data, tris[t][1]) + " " + node_name(data, tris[t][2]) + ") is clockwise" + hint);
+                                     node_name(data, tris[t][1]) + " " + node_name(data, tris[t][2]) + ") is clockwise" + hint, reason);
   }
   if (reverse) {
     for (auto& tri : tris) std::swap(tri[1], tri[2]);
-    warnings.push_back(file + ": every triangle was clockwise; reversed (--reorient)");
+    warnings.push_back(file + ": every triangle was clockwise; reversed as requested");
   }
 
   // Edges: at most two triangles, used once in each direction (two positive triangles sharing a

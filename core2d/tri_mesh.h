@@ -70,8 +70,9 @@ public:
   /// element for anything that is not a valid planar triangulation: a node off the plane z = 0, a
   /// zero-area or clockwise triangle (unless options.reorient and every triangle is clockwise), a
   /// non-manifold edge or vertex, overlapping triangles, duplicate vertices, a boundary element
-  /// that is not a boundary edge. Warnings (untagged boundary edges, ignored interior lines) are
-  /// appended to `warnings`.
+  /// that is not a boundary edge. When every triangle is clockwise the error's reason() is
+  /// ConsistentlyReversed (options.reorient would have reversed the mesh). Warnings (untagged
+  /// boundary edges, ignored interior lines, a reversal) are appended to `warnings`.
   static TriMesh from_data(const MeshData& data, std::vector<std::string>& warnings,
                            const BuildOptions& options = {});
   /// The neutral element list of the current mesh (deleted elements skipped): triangles, boundary

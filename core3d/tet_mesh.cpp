@@ -125,13 +125,15 @@ TetMesh TetMesh::from_data(const MeshData& data, std::vector<std::string>& warni
   if (n_negative > 0) {
     if (n_negative == n_tets && options.reorient) {
       for (auto& tv : mesh.tet2vert_) std::swap(tv[2], tv[3]);
-      warnings.push_back(file + ": every tetrahedron was negatively oriented; reversed (--reorient)");
+      warnings.push_back(file + ": every tetrahedron was negatively oriented; reversed as requested");
     } else {
-      std::string hint = n_negative == n_tets ? " (every tetrahedron is inverted: --reorient reverses the whole mesh)"
-                         : options.reorient ? " (" + std::to_string(n_negative) + " of " + std::to_string(n_tets) + " are inverted: not consistently reversed, --reorient cannot fix it)"
+      const bool consistently = n_negative == n_tets;
+      std::string hint = consistently ? ", and so is every tetrahedron: the mesh is consistently reversed"
+                         : options.reorient ? " (" + std::to_string(n_negative) + " of " + std::to_string(n_tets) + " are inverted: not consistently reversed, so reorienting cannot fix it)"
                                             : "";
       throw InputError(file, line_of(data.element_lines, first_negative),
-                       "tetrahedron " + std::to_string(first_negative + 1) + " is inverted (negative volume)" + hint);
+                       "tetrahedron " + std::to_string(first_negative + 1) + " is inverted (negative volume)" + hint,
+                       consistently ? InputError::Reason::ConsistentlyReversed : InputError::Reason::Other);
     }
   }
 

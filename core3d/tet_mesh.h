@@ -85,8 +85,10 @@ public:
   /// for anything that is not a valid tetrahedral mesh: invalid or repeated nodes, a zero-volume or
   /// negative tetrahedron (unless options.reorient and every one is negative), a face shared by more
   /// than two tetrahedra, overlapping tetrahedra, a boundary edge not shared by exactly two boundary
-  /// faces, duplicate vertices, a boundary triangle that is not a face of the mesh. Warnings
-  /// (untagged boundary faces, interior triangles ignored) are appended to `warnings`.
+  /// faces, duplicate vertices, a boundary triangle that is not a face of the mesh. When every
+  /// tetrahedron is negative the error's reason() is ConsistentlyReversed (options.reorient would
+  /// have reversed the mesh). Warnings (untagged boundary faces, interior triangles ignored, a
+  /// reversal) are appended to `warnings`.
   static TetMesh from_data(const MeshData& data, std::vector<std::string>& warnings, const BuildOptions& options = {});
   MeshData to_data() const;
 

@@ -743,6 +743,7 @@ TEST_CASE("info and convert with --reorient reverse a consistently clockwise mes
   CHECK(r.status == 1);
   CHECK(names_file_and_line(r.err, in));
   CHECK(contains(r.err, "--reorient"));  // the message suggests the option
+  CHECK(contains(r.err, "consistently reversed (--reorient reverses it)"));  // the library's reason, the command's flag
   r = box.run({"convert", in, "out.msh"});
   CHECK(r.status == 1);
   CHECK_FALSE(box.exists("out.msh"));

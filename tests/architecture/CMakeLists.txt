@@ -1,6 +1,7 @@
 # The layers of the house (STYLE.md): core2d -> common, io, OpenMesh; core3d -> common, io;
 # io -> common; common -> Eigen. Two tests keep the arrows true: one over the link closure CMake
 # computes (written here at configure time), one over the source includes (followed recursively).
+# A third keeps the library's messages free of the command: no flag names, no UsageError.
 
 # The transitive link closure of a target, as a list of target and library names.
 function(evomesh_link_closure target out)
@@ -37,3 +38,5 @@ add_test(NAME "architecture: the link arrows (core3d, io and common never link O
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_links.cmake)
 add_test(NAME "architecture: the include arrows (core3d, io and common never include OpenMesh or core2d)"
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
+add_test(NAME "architecture: the library's messages name no command-line flag"
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_messages.cmake)

@@ -48,9 +48,14 @@ TEST_CASE("InputError names the file and the line", "[error]") {
   CHECK(e.file() == "mesh.msh");
   CHECK(e.line() == 12);
   CHECK(e.problem() == "triangle 3 (nodes 4 7 9) is clockwise");
+  CHECK(e.reason() == InputError::Reason::Other);
 
   CHECK(std::string(InputError("mesh.msh", 0, "the mesh has no triangles").what()) == "mesh.msh: the mesh has no triangles");
   CHECK(std::string(InputError("", 0, "no field 'rho'").what()) == "<input>: no field 'rho'");
+
+  const InputError reversed("a.vtu", 5, "tetrahedron 1 is inverted", InputError::Reason::ConsistentlyReversed);
+  CHECK(reversed.reason() == InputError::Reason::ConsistentlyReversed);
+  CHECK(std::string(reversed.what()) == "a.vtu:5: tetrahedron 1 is inverted");
 }
 
 TEST_CASE("every error is an evomesh::Error, and a handler can tell them apart", "[error]") {

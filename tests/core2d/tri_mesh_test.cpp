@@ -28,13 +28,15 @@ MeshData two_triangles() {
   return d;
 }
 
-std::string build_error(const MeshData& d, bool reorient = false) {
+// The message of the InputError that building `d` throws ("" when it builds); its reason in `reason`.
+std::string build_error(const MeshData& d, bool reorient = false, InputError::Reason* reason = nullptr) {
   std::vector<std::string> warnings;
   BuildOptions options;
   options.reorient = reorient;
   try {
     TriMesh::from_data(d, warnings, options);
   } catch (const InputError& e) {
+    if (reason) *reason = e.reason();
     return e.what();
   }
   return "";
@@ -124,12 +126,25 @@ TEST_CASE("bad triangulations are refused with file, line and element", "[tri_me
     MeshData d = two_triangles();
     std::swap(d.elements[1], d.elements[2]);
     std::swap(d.elements[4], d.elements[5]);
-    CHECK(build_error(d).find("--reorient") != std::string::npos);
+    InputError::Reason reason = InputError::Reason::Other;
+    const std::string e = build_error(d, false, &reason);
+    CHECK(reason == InputError::Reason::ConsistentlyReversed);
+    CHECK(e.find("consistently reversed") != std::string::npos);
+    CHECK(e.find("--") == std::string::npos);  // the library names no command-line flag
     CHECK(build_error(d, true).empty());
     std::vector<std::string> warnings;
     BuildOptions o;
     o.reorient = true;
     CHECK(check_mesh(TriMesh::from_data(d, warnings, o)).ok());
+    REQUIRE(warnings.size() == 1);
+    CHECK(warnings[0] == "two.msh: every triangle was clockwise; reversed as requested");
+  }
+  SECTION("a partly reversed mesh cannot be reoriented, and says so") {
+    MeshData d = two_triangles();
+    std::swap(d.elements[4], d.elements[5]);
+    const std::string e = build_error(d, true);
+    CHECK(e.find("1 of 2 triangles are clockwise: the mesh is not consistently reversed") != std::string::npos);
+    CHECK(e.find("--") == std::string::npos);
   }
   SECTION("zero area") {
     MeshData d = two_triangles();

@@ -24,13 +24,15 @@ MeshData one_tet() {
   return d;
 }
 
-std::string build_error(const MeshData& d, bool reorient = false) {
+// The message of the InputError that building `d` throws ("" when it builds); its reason in `reason`.
+std::string build_error(const MeshData& d, bool reorient = false, InputError::Reason* reason = nullptr) {
   std::vector<std::string> warnings;
   BuildOptions o;
   o.reorient = reorient;
   try {
     TetMesh::from_data(d, warnings, o);
   } catch (const InputError& e) {
+    if (reason) *reason = e.reason();
     return e.what();
   }
   return "";
@@ -97,8 +99,12 @@ TEST_CASE("bad tetrahedral meshes are refused with file, line and element", "[te
   SECTION("inverted") {
     MeshData d = one_tet();
     std::swap(d.elements[2], d.elements[3]);
-    const std::string e = build_error(d);
+    InputError::Reason reason = InputError::Reason::Other;
+    const std::string e = build_error(d, false, &reason);
     CHECK(e.find("tet.msh:7: tetrahedron 1 is inverted") != std::string::npos);
+    CHECK(reason == InputError::Reason::ConsistentlyReversed);
+    CHECK(e.find("consistently reversed") != std::string::npos);
+    CHECK(e.find("--") == std::string::npos);  // the library names no command-line flag
     CHECK(build_error(d, true).empty());
   }
   SECTION("zero volume") {
