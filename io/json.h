@@ -1,4 +1,4 @@
-// A small JSON value for reports (`info --json`, `--report FILE`): objects keep their keys in
+// A small JSON value for reports (a mesh's summary, a run's report): objects keep their keys in
 // insertion order, so the same run gives the same bytes. Numbers are written with 17 significant
 // digits (they read back as the same doubles); non-finite numbers are written as null.
 #pragma once

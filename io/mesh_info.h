@@ -1,5 +1,6 @@
-// MeshInfo: the summary of a mesh that `evomesh info --json` prints and that every later report
-// (`--report FILE`, the cycle's report) reuses under the keys "initial", "final", "cycles".
+// MeshInfo: the summary of a mesh in either dimension: counts, boundary tags, angles and shape
+// measures, validity. core2d::mesh_info and core3d::mesh_info fill it; to_json() gives it as one
+// JSON object, and a report that summarises a mesh before and after a run embeds that object.
 //
 // JSON keys (stable; scripts and notebooks read them):
 //   dim, vertices, elements, boundary_facets, tags (tag -> boundary facet count), tag_names,
@@ -42,8 +43,8 @@ struct MeshInfo {
   AngleHistogram histogram;
   double min_shape = 0.0;
   double max_radius_ratio = 0.0;
-  // 3D only: tetrahedra with a dihedral angle below 10 degrees / above 170 (the sliver counts of
-  // issue 7; JSON keys tets_below_10_deg, tets_above_170_deg).
+  // 3D only: tetrahedra with a dihedral angle below 10 degrees / above 170, the sliver counts
+  // (JSON keys tets_below_10_deg, tets_above_170_deg).
   std::size_t tets_below_10_deg = 0;
   std::size_t tets_above_170_deg = 0;
 
