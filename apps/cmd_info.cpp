@@ -7,6 +7,8 @@ namespace evomesh::app {
 
 const char* version() { return "0.1.0"; }
 
+// `info --json` prints MeshInfo::to_json() as it is: its keys are the stable ones io/mesh_info.h lists,
+// which scripts and notebooks read; every --report embeds the same object ("initial", "final", "cycles").
 Command info_command() {
   CommandSpec spec;
   spec.name = "info";
