@@ -743,6 +743,7 @@ TEST_CASE("info and convert with --reorient reverse a consistently clockwise mes
   CHECK(r.status == 1);
   CHECK(names_file_and_line(r.err, in));
   CHECK(contains(r.err, "--reorient"));  // the message suggests the option
+  CHECK(contains(r.err, "consistently reversed (--reorient reverses it)"));  // the library's reason, the command's flag
   r = box.run({"convert", in, "out.msh"});
   CHECK(r.status == 1);
   CHECK_FALSE(box.exists("out.msh"));
@@ -878,7 +879,8 @@ TEST_CASE("mesh meshes a built-in domain into a valid file", "[apps][cli]") {
   CHECK(box.read("again.msh") == box.read("out.msh"));
 
   r = box.run({"mesh", "nosuchdomain", "x.vtu"});
-  CHECK(r.status == 2);
+  CHECK(r.status == 2);  // the library's RequestError, reported like a usage error
+  CHECK(contains(r.err, "evomesh: unknown domain 'nosuchdomain' (built-in domains: "));
   CHECK_FALSE(box.exists("x.vtu"));
   r = box.run({"mesh", "square", "x.stl"});
   CHECK(r.status == 1);
