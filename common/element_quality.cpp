@@ -134,6 +134,14 @@ Point3 triangle_circumcenter(const Point3& a, const Point3& b, const Point3& c) 
   return {a[0] + s * offset.x, a[1] + s * offset.y, a[2] + s * offset.z};
 }
 
+Point3 triangle_circumcenter_2d(const Point3& a, const Point3& b, const Point3& c) {
+  const double bx = b[0] - a[0], by = b[1] - a[1], cx = c[0] - a[0], cy = c[1] - a[1];
+  const double d = 2.0 * (bx * cy - by * cx);
+  if (d == 0.0) return {kInfinity, kInfinity, 0.0};
+  const double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
+  return {a[0] + (cy * b2 - by * c2) / d, a[1] + (bx * c2 - cx * b2) / d, 0.0};
+}
+
 TriangleQuality triangle_quality(const Point3& a, const Point3& b, const Point3& c) {
   TriangleQuality q;
   const Point3* p[3] = {&a, &b, &c};

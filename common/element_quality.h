@@ -139,6 +139,15 @@ double triangle_signed_area(const Point3& a, const Point3& b, const Point3& c);
 /// no circumcenter and every coordinate is +infinity.
 Point3 triangle_circumcenter(const Point3& a, const Point3& b, const Point3& c);
 
+/// Circumcenter of triangle (a, b, c) in the xy-plane (z ignored; the result has z = 0), computed
+/// relative to a with the planar arithmetic: with (bx, by) = b - a, (cx, cy) = c - a,
+///     d = 2 (bx cy - by cx),   o = a + ((cy |b-a|^2 - by |c-a|^2) / d, (bx |c-a|^2 - cx |b-a|^2) / d).
+/// The circumcenter of the 2D core (core2d/point_placement.h). triangle_circumcenter of the same
+/// points with z = 0 is the same point but rounds differently (its cross products), so each core
+/// keeps the arithmetic its meshes are made with. When d == 0 (collinear or coincident points)
+/// there is no circumcenter and x and y are +infinity.
+Point3 triangle_circumcenter_2d(const Point3& a, const Point3& b, const Point3& c);
+
 // ---------------------------------------------------------------------------------------------------
 // Tetrahedra
 // ---------------------------------------------------------------------------------------------------

@@ -1,5 +1,6 @@
 #include "core2d/enrichment.h"
 
+#include "common/element_quality.h"
 #include "common/error.h"
 #include "core2d/boundary_split.h"
 #include "core2d/point_location.h"
@@ -16,10 +17,8 @@ constexpr double kBoundaryFirst = 1e9;  // boundary edges are refined before tri
 constexpr double kFrontFirst = 1e6;     // Voronoi-segment method: front triangles before the others
 
 Vec3 circumcenter(const Vec3& a, const Vec3& b, const Vec3& c) {
-  const double bx = b[0] - a[0], by = b[1] - a[1], cx = c[0] - a[0], cy = c[1] - a[1];
-  const double d = 2.0 * (bx * cy - by * cx);
-  const double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
-  return Vec3(a[0] + (cy * b2 - by * c2) / d, a[1] + (bx * c2 - cx * b2) / d, 0.0);
+  const Point3 o = triangle_circumcenter_2d({a[0], a[1], a[2]}, {b[0], b[1], b[2]}, {c[0], c[1], c[2]});
+  return Vec3(o[0], o[1], o[2]);
 }
 
 }  // namespace

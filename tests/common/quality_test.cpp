@@ -182,10 +182,14 @@ TEST_CASE("degenerate triangles give no NaN", "[quality][degenerate]") {
     CHECK(o[0] == std::numeric_limits<double>::infinity());
     CHECK(o[1] == std::numeric_limits<double>::infinity());
     CHECK(o[2] == std::numeric_limits<double>::infinity());
+    const Point3 planar = triangle_circumcenter_2d({0, 0, 0}, {1, 1, 0}, {2, 2, 0});
+    CHECK(planar[0] == std::numeric_limits<double>::infinity());
+    CHECK(planar[1] == std::numeric_limits<double>::infinity());
+    CHECK(planar[2] == 0.0);
   }
 }
 
-TEST_CASE("random triangles: bounds on angles, R/r and shape; the circumcenter is equidistant", "[quality]") {
+TEST_CASE("random triangles: bounds on angles, R/r and shape; both circumcenters are equidistant", "[quality]") {
   FloatingPointTrap trap;
   Random random;
   for (int trial = 0; trial < 200; ++trial) {
@@ -205,6 +209,12 @@ TEST_CASE("random triangles: bounds on angles, R/r and shape; the circumcenter i
     const Point3 o = triangle_circumcenter(v[0], v[1], v[2]);
     for (const Point3& p : v)
       CHECK((to_vector(p) - to_vector(o)).norm() == Approx(q.circumradius).epsilon(1e-11));
+    // The planar arithmetic: the same point up to rounding, in the plane.
+    const Point3 planar = triangle_circumcenter_2d(v[0], v[1], v[2]);
+    CHECK(planar[2] == 0.0);
+    CHECK((to_vector(planar) - to_vector(o)).norm() <= 1e-12 * (1.0 + q.circumradius));
+    for (const Point3& p : v)
+      CHECK((to_vector(p) - to_vector(planar)).norm() == Approx(q.circumradius).epsilon(1e-11));
   }
 }
 
