@@ -1,9 +1,9 @@
 #include "core2d/enrichment.h"
 
-#include "common/element_quality.h"
 #include "common/error.h"
 #include "core2d/boundary_split.h"
 #include "core2d/point_location.h"
+#include "core2d/point_placement.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,11 +15,6 @@ namespace {
 
 constexpr double kBoundaryFirst = 1e9;  // boundary edges are refined before triangles
 constexpr double kFrontFirst = 1e6;     // Voronoi-segment method: front triangles before the others
-
-Vec3 circumcenter(const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Point3 o = triangle_circumcenter_2d({a[0], a[1], a[2]}, {b[0], b[1], b[2]}, {c[0], c[1], c[2]});
-  return Vec3(o[0], o[1], o[2]);
-}
 
 }  // namespace
 
@@ -185,37 +180,8 @@ StepStatus Enricher::split_boundary_edge(HalfedgeHandle h, const Vec3* tried_poi
 StepStatus Enricher::refine_face(FaceHandle f, double radius, double shortest) {
   auto h0 = mesh_.halfedge_handle(f);
   const VertexHandle a = mesh_.from_vertex_handle(h0), b = mesh_.to_vertex_handle(h0), c = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h0));
-  const Vec3 &pa = mesh_.point(a), &pb = mesh_.point(b), &pc = mesh_.point(c);
-  Vec3 p = circumcenter(pa, pb, pc);
   const HalfedgeHandle front = options_.method == PlacementMethod::VoronoiSegment && size_marked(f) ? front_edge(f) : HalfedgeHandle();
-  if (front.is_valid()) {
-    // Rebay's Voronoi-segment point: on the bisector of the front edge (the Voronoi segment towards
-    // this triangle's circumcenter), at the distance that gives the new triangle on the front edge the
-    // circumradius rho/sqrt(3) of the equilateral triangle of edge rho, clamped between the half edge
-    // (the smallest circle through the edge) and the circle through the edge and the circumcenter.
-    const Vec3 e0 = mesh_.point(mesh_.from_vertex_handle(front)), e1 = mesh_.point(mesh_.to_vertex_handle(front));
-    const Vec3 m = 0.5 * (e0 + e1);
-    const Vec3 d = e1 - e0;
-    Vec3 inward(-d[1], d[0], 0.0);  // left of the face's own halfedge: into the triangle
-    inward /= inward.norm();
-    const double half = 0.5 * d.norm();
-    const double q = (p - m) | inward;  // signed distance of the circumcenter from the edge
-    const double rho_m = 0.5 * (mesh_.rho(mesh_.from_vertex_handle(front)) + mesh_.rho(mesh_.to_vertex_handle(front)));
-    double target = std::max(rho_m / std::sqrt(3.0), half);
-    if (q > 0) target = std::min(target, (half * half + q * q) / (2.0 * q));
-    const double distance = target + std::sqrt(std::max(0.0, target * target - half * half));
-    p = m + distance * inward;
-  } else if (options_.off_centers && radius / shortest > shape_bound_) {
-    // Üngör's off-center on the bisector of the shortest edge.
-    const Vec3* e0 = &pa;
-    const Vec3* e1 = &pb;
-    if ((pc - pb).norm() == shortest) { e0 = &pb; e1 = &pc; }
-    else if ((pa - pc).norm() == shortest) { e0 = &pc; e1 = &pa; }
-    const Vec3 m = 0.5 * (*e0 + *e1);
-    const double to_center = (p - m).norm();
-    const double off = shortest * (shape_bound_ + std::sqrt(shape_bound_ * shape_bound_ - 0.25));
-    if (to_center > off) p = m + (off / to_center) * (p - m);
-  }
+  const Vec3 p = refinement_point(mesh_, f, front, options_.off_centers && radius / shortest > shape_bound_, shape_bound_);
   const Location loc = locate_point(mesh_, p, f, walk_seed_++);
   if (loc.kind == LocationKind::Outside) {
     if (!loc.halfedge.is_valid()) return refuse(OperationKind::Insertion, Refusal::OutsideDomain, p, radius, mesh_.id(a), mesh_.id(b), mesh_.id(c));

@@ -10,13 +10,12 @@
 //     triangle's three vertices): the paper's marking, h proportional to the circumradius;
 //   - a triangle is badly shaped when circumradius / shortest edge exceeds 1 / (2 sin(min_angle))
 //     (Ruppert's test: the ratio of an isoceles triangle with that apex angle).
-// How a triangle is refined (CPI, the circumcenter point insertion of the paper): its circumcenter c
-// is located by a walk from the triangle. If c lies beyond a boundary edge (outside the domain, or
-// hidden behind a boundary curve), or inside the diametral circle of a boundary edge of c's cavity,
-// that boundary edge is split instead (Ruppert). Otherwise c is inserted. With `off_centers`, a badly
-// shaped triangle gets Üngör's off-center instead of its circumcenter when that is closer to its
-// shortest edge: the point on the shortest edge's bisector that makes the new triangle on that edge
-// exactly meet the shape bound (fewer points for the same angle).
+// How a triangle is refined (CPI, the circumcenter point insertion of the paper): its new point c is
+// placed by core2d/point_placement.h (the circumcenter; with `off_centers`, a badly shaped triangle
+// gets Üngör's off-center, on its shortest edge's bisector, when that is closer than the
+// circumcenter) and located by a walk from the triangle. If c lies beyond a boundary edge (outside
+// the domain, or hidden behind a boundary curve), or inside the diametral circle of a boundary edge
+// of c's cavity, that boundary edge is split instead (Ruppert). Otherwise c is inserted.
 //
 // Guarantees (see README): Ruppert's analysis gives termination with every angle >= 20.7 degrees
 // (min_angle_deg <= 20.7) for inputs whose boundary angles are at least 60 degrees; evomesh runs with
@@ -28,11 +27,10 @@
 //
 // The Voronoi-segment method (Rebay; paper section 3, refs [7, 8]): a too-large triangle next to the
 // boundary or to an accepted triangle (a front triangle: those go first) gets its new point on the
-// perpendicular bisector of that front edge, which is the Voronoi segment joining the two triangles'
-// circumcenters, at the distance that makes the new triangle on the front edge the right size for rho
-// (circumradius rho/sqrt(3)); the points advance as a front from the boundary and form nearly
-// equilateral triangles. Triangles not on the front, and badly shaped small ones, are refined as in
-// CPI.
+// Voronoi segment of that front edge (the longest such edge), at the distance that makes the new
+// triangle on the front edge the right size for rho (core2d/point_placement.h); the points advance as
+// a front from the boundary and form nearly equilateral triangles. Triangles not on the front, and
+// badly shaped small ones, are refined as in CPI.
 //
 // Order and locality: worst first, by batches. Queued elements are kept in buckets by class
 // (boundary edges above triangles) and by priority, bucket k of a class holding the priorities in
@@ -50,6 +48,7 @@
 
 #include "common/operation_log.h"
 #include "core2d/delaunay_swaps.h"
+#include "core2d/point_placement.h"
 #include "core2d/spatial_sort.h"
 #include "core2d/tri_mesh.h"
 #include "core2d/vertex_insert.h"
@@ -59,8 +58,6 @@
 #include <vector>
 
 namespace evomesh::core2d {
-
-enum class PlacementMethod { Circumcenter, VoronoiSegment };
 
 struct EnrichmentOptions {
   PlacementMethod method = PlacementMethod::Circumcenter;  // CPI (Voronoi-segment: section 3, Rebay)

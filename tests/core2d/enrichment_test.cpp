@@ -1,4 +1,6 @@
-// Delaunay swaps, cavity insertion, enrichment (CPI) and the constrained Delaunay mesher.
+// Delaunay swaps, cavity insertion, point placement, enrichment (CPI) and the constrained Delaunay
+// mesher.
+#include "common/element_quality.h"
 #include "core2d/check.h"
 #include "core2d/delaunay_mesher.h"
 #include "core2d/delaunay_swaps.h"
@@ -6,8 +8,10 @@
 #include "core2d/enrichment.h"
 #include "core2d/mesh_info.h"
 #include "core2d/point_location.h"
+#include "core2d/point_placement.h"
 #include "core2d/rectangle_mesh.h"
 #include "core2d/vertex_insert.h"
+#include "tests/support/floating_point_trap.h"
 
 #include <catch2/catch.hpp>
 
@@ -200,6 +204,60 @@ TEST_CASE("a boundary split puts the new point on the exact curve and keeps tags
   for (EdgeHandle e : mesh.edges())
     if (mesh.is_boundary(e) && mesh.tag(e) == 4) ++n_after;
   CHECK(n_after == 2 * n_body);
+}
+
+TEST_CASE("point placement: the off-center meets the shape bound, Rebay's point the size", "[insertion][placement]") {
+  evomesh_test::FloatingPointTrap trap;
+  auto circumcenter = [](const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Point3 o = triangle_circumcenter_2d({a[0], a[1], 0.0}, {b[0], b[1], 0.0}, {c[0], c[1], 0.0});
+    return Vec3(o[0], o[1], o[2]);
+  };
+  auto circumradius = [&](const Vec3& a, const Vec3& b, const Vec3& c) { return (circumcenter(a, b, c) - a).norm(); };
+  const double beta = 1.0 / (2.0 * std::sin(30.0 * M_PI / 180.0));  // min_angle 30 degrees: beta = 1
+  const Vec3 e0(0, 0, 0), e1(1, 0, 0);
+  SECTION("a needle's off-center: on its shortest edge's bisector, the new triangle has R / l = beta") {
+    const Vec3 c(0.5, 10.0, 0.0);
+    const Vec3 x = off_center(e0, e1, c, circumcenter(e0, e1, c), beta);
+    CHECK(x[0] == Approx(0.5).epsilon(1e-15));
+    CHECK(x[1] == Approx(beta + std::sqrt(beta * beta - 0.25)).epsilon(1e-15));
+    CHECK(circumradius(e0, e1, x) / (e1 - e0).norm() == Approx(beta).epsilon(1e-12));
+    // The shortest edge is found in any vertex order.
+    const Vec3 y = off_center(c, e0, e1, circumcenter(c, e0, e1), beta);
+    CHECK((y - x).norm() < 1e-12);
+  }
+  SECTION("a circumcenter closer than the off-center is kept") {
+    const Vec3 c(0.5, std::sqrt(3.0) / 2, 0.0);
+    const Vec3 center = circumcenter(e0, e1, c);
+    CHECK(off_center(e0, e1, c, center, beta) == center);
+  }
+  SECTION("Rebay's point gives the triangle on the front edge the circumradius rho / sqrt(3)") {
+    const double rho = 0.8 * std::sqrt(3.0);
+    const Vec3 x = voronoi_segment_point(e0, e1, rho, Vec3(0.5, 10.0, 0.0));
+    CHECK(x[0] == Approx(0.5).epsilon(1e-15));
+    CHECK(x[1] > 0.5);  // into the triangle: left of e0 -> e1
+    CHECK(circumradius(e0, e1, x) == Approx(rho / std::sqrt(3.0)).epsilon(1e-12));
+  }
+  SECTION("Rebay's point is clamped to the circumcenter and to the smallest circle through the edge") {
+    const Vec3 center(0.5, 0.6, 0.0);
+    CHECK((voronoi_segment_point(e0, e1, 0.8 * std::sqrt(3.0), center) - center).norm() < 1e-12);
+    const Vec3 x = voronoi_segment_point(e0, e1, 0.01, Vec3(0.5, 10.0, 0.0));
+    CHECK((x - Vec3(0.5, 0.5, 0.0)).norm() < 1e-12);
+  }
+  SECTION("on a mesh: the circumcenter, the off-center or Rebay's point of a face") {
+    TriMesh mesh = make_rectangle_mesh();
+    for (VertexHandle v : mesh.vertices()) mesh.set_rho(v, 0.1);
+    const FaceHandle f = *mesh.faces_begin();
+    const HalfedgeHandle h = mesh.halfedge_handle(f);
+    const Vec3 &a = mesh.point(mesh.from_vertex_handle(h)), &b = mesh.point(mesh.to_vertex_handle(h));
+    const Vec3& c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
+    const Vec3 center = face_circumcenter(mesh, f);
+    CHECK(center == circumcenter(a, b, c));
+    CHECK((a - center).norm() == Approx((b - center).norm()).epsilon(1e-14));
+    CHECK((a - center).norm() == Approx((c - center).norm()).epsilon(1e-14));
+    CHECK(refinement_point(mesh, f, HalfedgeHandle(), false, beta) == center);
+    CHECK(refinement_point(mesh, f, HalfedgeHandle(), true, beta) == off_center(a, b, c, center, beta));
+    CHECK(refinement_point(mesh, f, h, true, beta) == voronoi_segment_point(a, b, 0.1, center));
+  }
 }
 
 TEST_CASE("the mesher and CPI enrichment on every built-in domain", "[mesher][enrichment]") {
