@@ -6,6 +6,7 @@
 #include "core3d/boundary_surface.h"
 #include "core3d/edge_collapse.h"
 #include "core3d/edge_split.h"
+#include "core3d/point_placement.h"
 #include "core3d/vertex_smoothing.h"
 
 #include <algorithm>
@@ -31,14 +32,6 @@ Point3 normalized(const Point3& a) {
 }
 double distance(const Point3& a, const Point3& b) { return norm(sub(a, b)); }
 Point3 midpoint(const Point3& a, const Point3& b) { return {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])}; }
-
-// Constructed coordinates below this magnitude are snapped to 0: the exact predicates do not take
-// tiny nonzero values (as in enrichment.cpp).
-Point3 snap_tiny(Point3 p) {
-  for (double& c : p)
-    if (std::abs(c) < 1e-30) c = 0.0;
-  return p;
-}
 
 int index_in_face(const BoundaryFace& bf, int v) {
   for (int i = 0; i < 3; ++i)

@@ -3,6 +3,7 @@
 #include "common/element_quality.h"
 #include "common/error.h"
 #include "core3d/edge_split.h"
+#include "core3d/point_placement.h"
 
 #include <algorithm>
 #include <cmath>
@@ -19,14 +20,6 @@ const double kRegularRadius = std::sqrt(6.0) / 4.0;  // circumradius of the regu
 
 double distance(const Point3& p, const Point3& q) {
   return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
-}
-
-// Constructed coordinates below this magnitude are snapped to 0: the exact predicates do not take
-// tiny nonzero values (a circumcenter on a coordinate plane comes out as 1e-120 rather than 0).
-Point3 snap_tiny(Point3 p) {
-  for (double& c : p)
-    if (std::abs(c) < 1e-30) c = 0.0;
-  return p;
 }
 
 }  // namespace
@@ -162,7 +155,7 @@ StepStatus Enricher::centroid_or_refuse(int t, bool centroid, Refusal why, const
   const TetrahedronQuality q = tetrahedron_quality(x[0], x[1], x[2], x[3]);
   const double rho = size_bound(t) / (options_.size_factor * kRegularRadius);
   if (centroid || !options_.centroid_fallback || !(q.longest_edge > options_.size_factor * rho)) return refuse(OperationKind::Insertion, why, p, radius, ids);
-  return refine_at(t, {(x[0][0] + x[1][0] + x[2][0] + x[3][0]) / 4, (x[0][1] + x[1][1] + x[2][1] + x[3][1]) / 4, (x[0][2] + x[1][2] + x[2][2] + x[3][2]) / 4}, true);
+  return refine_at(t, tetrahedron_centroid(x), true);
 }
 
 StepStatus Enricher::refine_at(int t, const Point3& p_in, bool centroid) {

@@ -13,23 +13,23 @@
 //     of its four vertices);
 //   - a tetrahedron is badly shaped when circumradius / shortest edge exceeds max_radius_edge
 //     (default 2, Shewchuk's bound for 3D Delaunay refinement).
-// How a tetrahedron is refined: its circumcenter c is located by a walk from it (locate_point). When
-// the walk leaves the domain (Outside, through a boundary face), the longest edge of that boundary
-// face is split instead, when that edge is longer than outside_split_fraction * rho (else the
-// attempt is refused, OutsideDomain: a flat tetrahedron on the boundary has a far circumcenter and
-// splitting for it cascades along the boundary); a point on a vertex
-// is refused (TooSmall). Otherwise the cavity of c is
-// found; when c lies in the diametral ball of a boundary face of its cavity (it encroaches on it,
-// Shewchuk), that face's longest edge is split instead (same length rule, else Encroachment); else
-// c is inserted, unless it would be closer than guard_fraction * rho to a vertex of its cavity (the
-// termination guard, refused as TooSmall). A too-large tetrahedron whose circumcenter
-// is refused as OutsideDomain or Encroachment gets its centroid instead (centroid_fallback) when its
-// longest edge exceeds size_factor * rho (a flat one, large only by its circumradius, is left to
-// sliver removal: its centroid would make flatter ones). A circumcenter farther than 1e4 edge
-// lengths from its tetrahedron is taken as outside without a walk. The centroid, a quarter of the
-// height from each face, is not tested for encroachment. Like the 2D guard, a tetrahedron whose
-// shortest edge is below guard_fraction * rho is not refined for shape, and no boundary edge shorter
-// than 2 guard_fraction * rho is split. max_insertions caps insertions plus splits.
+// How a tetrahedron is refined (the placements: core3d/point_placement.h): its circumcenter c is
+// located by a walk from it (locate_point). When the walk leaves the domain (Outside, through a
+// boundary face), the longest edge of that boundary face is split instead, when that edge is longer
+// than outside_split_fraction * rho (else the attempt is refused, OutsideDomain: a flat tetrahedron
+// on the boundary has a far circumcenter and splitting for it cascades along the boundary); a point
+// on a vertex is refused (TooSmall). Otherwise the cavity of c is found; when c lies in the
+// diametral ball of a boundary face of its cavity (it encroaches on it, Shewchuk), that face's
+// longest edge is split instead (same length rule, else Encroachment); else c is inserted, unless
+// it would be closer than guard_fraction * rho to a vertex of its cavity (the termination guard,
+// refused as TooSmall). A too-large tetrahedron whose circumcenter is refused as OutsideDomain or
+// Encroachment gets its centroid instead (centroid_fallback) when its longest edge exceeds
+// size_factor * rho (a flat one, large only by its circumradius, is left to sliver removal: its
+// centroid would make flatter ones). A circumcenter farther than 1e4 edge lengths from its
+// tetrahedron is taken as outside without a walk. The centroid, a quarter of the height from each
+// face, is not tested for encroachment. Like the 2D guard, a tetrahedron whose shortest edge is
+// below guard_fraction * rho is not refined for shape, and no boundary edge shorter than 2
+// guard_fraction * rho is split. max_insertions caps insertions plus splits.
 //
 // Delaunay refinement leaves slivers (flat tetrahedra of good radius-edge ratio); when the queue is
 // empty the driver runs a SliverRemover on the mesh (unless remove_slivers is false).

@@ -6,6 +6,7 @@
 #include "core3d/boundary_face_swap.h"
 #include "core3d/edge_split.h"
 #include "core3d/face_swap.h"
+#include "core3d/point_placement.h"
 
 #include <algorithm>
 #include <cmath>
@@ -46,15 +47,6 @@ std::array<int, 4> sorted(std::array<int, 4> v) {
   std::sort(v.begin(), v.end());
   return v;
 }
-
-// Constructed coordinates below this magnitude are snapped to 0: the exact predicates do not take
-// tiny nonzero values (a circumcenter on a coordinate plane comes out as 1e-120 rather than 0).
-Point3 snap_tiny(Point3 p) {
-  for (double& c : p)
-    if (std::abs(c) < 1e-30) c = 0.0;
-  return p;
-}
-
 
 constexpr double kDegreesToRadians = 0.017453292519943295769236907684886;
 
@@ -211,8 +203,7 @@ bool SliverRemover::try_face_swap(int t) {
 bool SliverRemover::try_insertion(int t, int worst_edge, Refusal* why, Point3* tried) {
   const std::array<int, 4> tv = mesh_.tet(t);
   const auto x = mesh_.tet_points(t);
-  const Point3 centroid = {(x[0][0] + x[1][0] + x[2][0] + x[3][0]) / 4, (x[0][1] + x[1][1] + x[2][1] + x[3][1]) / 4,
-                           (x[0][2] + x[1][2] + x[2][2] + x[3][2]) / 4};
+  const Point3 centroid = tetrahedron_centroid(x);
   *tried = centroid;
   if (n_insertions_ >= options_.max_insertions) {
     *why = Refusal::Exhausted;

@@ -3,6 +3,7 @@
 #include "common/error.h"
 #include "common/predicates.h"
 #include "core3d/boundary_surface.h"
+#include "core3d/point_placement.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,14 +19,6 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 Point3 scaled(const Point3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
 Point3 moved(const Point3& p, const Point3& d, double h) { return {p[0] + h * d[0], p[1] + h * d[1], p[2] + h * d[2]}; }
-
-// Constructed coordinates below this magnitude are snapped to 0: the exact predicates do not take
-// tiny nonzero values.
-Point3 snap_tiny(Point3 p) {
-  for (double& c : p)
-    if (std::abs(c) < 1e-30) c = 0.0;
-  return p;
-}
 
 }  // namespace
 

@@ -7,6 +7,7 @@
 #include "core3d/edge_split.h"
 #include "core3d/enrichment.h"
 #include "core3d/length_density.h"
+#include "core3d/point_placement.h"
 #include "core3d/sliver_removal.h"
 #include "core3d/tet_mesh.h"
 #include "core3d/vertex_insert.h"
@@ -73,6 +74,14 @@ TetMesh unit_box(int n) {
 }
 
 }  // namespace
+
+TEST_CASE("point placement in a tetrahedron: the centroid, and tiny coordinates snapped to 0", "[core3d][placement]") {
+  evomesh_test::FloatingPointTrap trap;
+  const std::array<Point3, 4> x = {Point3{0, 0, 0}, Point3{1, 0, 0}, Point3{0, 2, 0}, Point3{0, 0, 4}};
+  CHECK(tetrahedron_centroid(x) == Point3{0.25, 0.5, 1.0});
+  const Point3 snapped = snap_tiny({1e-120, -1e-31, 1e-29});
+  CHECK(snapped == Point3{0.0, 0.0, 1e-29});
+}
 
 TEST_CASE("split_edge bisects a boundary edge, its two boundary faces and its star", "[core3d][edge_split]") {
   evomesh_test::FloatingPointTrap trap;
