@@ -331,26 +331,25 @@ VertexHandle CavityInserter::insert(const Vec3& p) {
     if (w[k] > w[nearest]) nearest = k;
   double rho = 0;
   for (int k = 0; k < n_w; ++k) rho += w[k] * mesh_.rho(wv[k]);
-  const int n_fields = mesh_.n_fields();
-  Vec3 field_values[16];
-  EVOMESH_ASSERT(n_fields <= 16);
-  for (int i = 0; i < n_fields; ++i) {
+
+  // The new vertex's fields are written in place, any number of them: the old vertices' values are
+  // read through their handles, which new_vertex does not invalidate (it may move the property
+  // arrays, so no reference into them is held across it).
+  const VertexHandle v = mesh_.new_vertex(p);
+  mesh_.set_rho(v, rho);
+  for (int i = 0; i < mesh_.n_fields(); ++i) {
     switch (mesh_.field_info(i).rule) {
       case TransferRule::Interpolate:
       case TransferRule::MoveWithVertex: {
         Vec3 x(0, 0, 0);
         for (int k = 0; k < n_w; ++k) x += w[k] * mesh_.field(wv[k], i);
-        field_values[i] = x;
+        mesh_.field(v, i) = x;
         break;
       }
-      case TransferRule::KeepSurvivor: field_values[i] = mesh_.field(wv[nearest], i); break;
-      case TransferRule::Recompute: field_values[i] = Vec3(0, 0, 0); break;
+      case TransferRule::KeepSurvivor: mesh_.field(v, i) = mesh_.field(wv[nearest], i); break;
+      case TransferRule::Recompute: mesh_.field(v, i) = Vec3(0, 0, 0); break;
     }
   }
-
-  const VertexHandle v = mesh_.new_vertex(p);
-  mesh_.set_rho(v, rho);
-  for (int i = 0; i < n_fields; ++i) mesh_.field(v, i) = field_values[i];
   retriangulate(v);
   split_ = HalfedgeHandle();
   return v;

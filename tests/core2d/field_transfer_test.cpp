@@ -5,10 +5,13 @@
 #include "core2d/enrichment.h"
 #include "core2d/field_transfer.h"
 #include "core2d/rectangle_mesh.h"
+#include "tests/support/floating_point_trap.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 using namespace evomesh;
 using namespace evomesh::core2d;
@@ -56,6 +59,35 @@ TEST_CASE("insertion interpolates linearly; collapse keeps the survivor's values
     REQUIRE(it != before.end());
     CHECK(mesh.field(v, keep)[0] == it->second);
   }
+}
+
+// Regression: CavityInserter::insert copied the fields through a fixed array of 16 and asserted
+// n_fields <= 16, so a mesh carrying more fields threw in the middle of its refinement.
+TEST_CASE("refinement with more than 16 fields interpolates every one exactly", "[fields][insertion]") {
+  evomesh_test::FloatingPointTrap trap;
+  TriMesh mesh = mesh_domain(builtin_domain("square"), MesherOptions{0.2, 0, true, {}});
+  constexpr int kFields = 20;
+  auto value = [](int i, const Vec3& p) { return 0.5 * i + (1.0 + 0.1 * i) * p[0] - 0.3 * i * p[1]; };
+  std::vector<int> fields;
+  for (int i = 0; i < kFields; ++i) fields.push_back(mesh.add_field(FieldInfo{"f" + std::to_string(i), 1, TransferRule::Interpolate}));
+  for (VertexHandle v : mesh.vertices())
+    for (int i = 0; i < kFields; ++i) mesh.field(v, fields[static_cast<std::size_t>(i)])[0] = value(i, mesh.point(v));
+  const std::int64_t first_new = mesh.next_id();
+  for (VertexHandle v : mesh.vertices()) mesh.set_rho(v, 0.05);
+  const auto [insertions, splits] = enrich(mesh);
+  CHECK(insertions > 100);
+  CHECK(splits > 0);
+  const CheckReport report = check_mesh(mesh);
+  INFO(report.to_string());
+  REQUIRE(report.ok());
+  std::size_t checked = 0;
+  for (VertexHandle v : mesh.vertices()) {
+    if (mesh.id(v) < first_new) continue;
+    ++checked;
+    // A linear field is reproduced exactly by linear interpolation (on the straight walls too).
+    for (int i = 0; i < kFields; ++i) CHECK(mesh.field(v, fields[static_cast<std::size_t>(i)])[0] == Approx(value(i, mesh.point(v))).margin(1e-12));
+  }
+  CHECK(checked == insertions + splits);
 }
 
 TEST_CASE("transfer between two meshes reproduces a linear field", "[fields]") {

@@ -20,6 +20,8 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <string>
+#include <vector>
 
 using namespace evomesh;
 using namespace evomesh::core3d;
@@ -237,6 +239,35 @@ TEST_CASE("Enricher: stepping and running give the same mesh", "[core3d][enrichm
   CHECK(check_mesh(a).ok());
   CHECK(run_enricher.n_insertions() > 0);
   CHECK(run_enricher.n_boundary_splits() > 0);
+}
+
+// Regression, as in 2D: insertion and boundary split carry any number of fields (the 2D inserter
+// had a cap of 16 that threw mid-refinement).
+TEST_CASE("Enricher: refinement with more than 16 fields interpolates every one exactly", "[core3d][enrichment][fields]") {
+  evomesh_test::FloatingPointTrap trap;
+  TetMesh mesh = unit_box(2);
+  set_uniform_density(mesh, 0.3);
+  constexpr int kFields = 20;
+  auto value = [](int i, const Point3& p) { return 0.5 * i + (1.0 + 0.1 * i) * p[0] - 0.3 * i * p[1] + 0.2 * p[2]; };
+  std::vector<int> fields;
+  for (int i = 0; i < kFields; ++i) fields.push_back(mesh.add_field(FieldInfo{"f" + std::to_string(i), 1, TransferRule::Interpolate}));
+  const int n_old = static_cast<int>(mesh.n_vertices());
+  for (int v = 0; v < n_old; ++v)
+    for (int i = 0; i < kFields; ++i) mesh.field(v, fields[at(i)], 0) = value(i, mesh.point(v));
+  EnrichmentOptions options;
+  options.remove_slivers = false;  // vertex smoothing moves vertices: only insertions and splits here
+  Enricher enricher(mesh, options);
+  enricher.run();
+  CHECK(enricher.n_insertions() > 0);
+  CHECK(enricher.n_boundary_splits() > 0);
+  const CheckReport report = check_mesh(mesh);
+  INFO(report.to_string());
+  REQUIRE(report.ok());
+  // A linear field is reproduced exactly by linear interpolation (the box's faces are flat: the
+  // boundary points are chord midpoints).
+  for (int v = n_old; v < static_cast<int>(mesh.n_vertices()); ++v)
+    for (int i = 0; i < kFields; ++i) CHECK(mesh.field(v, fields[at(i)], 0) == Approx(value(i, mesh.point(v))).margin(1e-12));
+  CHECK(mesh.n_vertices() == static_cast<std::size_t>(n_old) + enricher.n_insertions() + enricher.n_boundary_splits());
 }
 
 namespace {
