@@ -129,15 +129,17 @@ VertexHandle collapse_edge(TriMesh& mesh, const CollapsePlan& plan) {
                  Refusal::Applied);
   const VertexHandle v0 = mesh.from_vertex_handle(h), v1 = mesh.to_vertex_handle(h);
   // Boundary edges at v0 and v1 (other than the collapsed one), by their far end: OpenMesh merges
-  // the edges of the two removed triangles and may keep either handle.
+  // the edges of the two removed triangles and may keep either handle. A manifold vertex (which
+  // check.h requires of every vertex) has at most two boundary edges, so there are at most four.
   struct Saved { VertexHandle far; int tag, curve; };
-  Saved saved[8];
+  Saved saved[4];
   int n_saved = 0;
   for (VertexHandle centre : {v0, v1})
     for (HalfedgeHandle g : mesh.voh_range(centre)) {
       const EdgeHandle e = mesh.edge_handle(g);
       if (!mesh.is_boundary(e) || mesh.to_vertex_handle(g) == v0 || mesh.to_vertex_handle(g) == v1) continue;
-      if (n_saved < 8) saved[n_saved++] = {mesh.to_vertex_handle(g), mesh.tag(e), mesh.curve(e)};
+      EVOMESH_ASSERT_MSG(n_saved < 4, "collapse_edge: a vertex with more than two boundary edges (not manifold)");
+      saved[n_saved++] = {mesh.to_vertex_handle(g), mesh.tag(e), mesh.curve(e)};
     }
   mesh.collapse(h);
   mesh.set_point(v1, plan.position);

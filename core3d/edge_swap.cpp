@@ -50,8 +50,6 @@ double shape_of(const TetMesh& mesh, const std::array<int, 4>& v) {
   return tetrahedron_shape(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
 }
 
-constexpr int kMaxRing = 32;
-
 }  // namespace
 
 EdgeRemover::EdgeRemover(const EdgeRemovalOptions& options) : options_(options) {
@@ -72,7 +70,7 @@ const EdgeRemoval& EdgeRemover::plan(const TetMesh& mesh, int t, int edge) {
   }
   const int n = static_cast<int>(ring_tets_.size());
   result_.n_ring = n;
-  if (n > std::min(options_.max_ring, kMaxRing) || n < 3) {
+  if (n > options_.max_ring || n < 3) {
     result_.refusal = Refusal::Topology;
     return result_;
   }
@@ -88,43 +86,53 @@ const EdgeRemoval& EdgeRemover::plan(const TetMesh& mesh, int t, int edge) {
   // are then the positive orders for i < j < k.
   auto upper = [&](int i, int j, int k) { return std::array<int, 4>{a, ring(i), ring(j), ring(k)}; };
   auto lower = [&](int i, int j, int k) { return std::array<int, 4>{b, ring(i), ring(k), ring(j)}; };
-  double best[kMaxRing][kMaxRing];
-  int split[kMaxRing][kMaxRing];
-  for (int i = 0; i + 1 < n; ++i) best[i][i + 1] = 1e300;
+  // The programme's tables, n x n by rows, in arrays kept between plans and grown to the largest
+  // ring met: no ring size but options_.max_ring's is refused.
+  const std::size_t cells = at(n) * at(n);
+  if (best_.size() < cells) {
+    best_.resize(cells);
+    split_.resize(cells);
+  }
+  auto best = [&](int i, int j) -> double& { return best_[at(i * n + j)]; };
+  auto split = [&](int i, int j) -> int& { return split_[at(i * n + j)]; };
+  for (int i = 0; i + 1 < n; ++i) best(i, i + 1) = 1e300;
   for (int length = 2; length < n; ++length)
     for (int i = 0; i + length < n; ++i) {
       const int j = i + length;
-      best[i][j] = -1e300;
-      split[i][j] = -1;
+      best(i, j) = -1e300;
+      split(i, j) = -1;
       for (int k = i + 1; k < j; ++k) {
-        const double bound = std::min(best[i][k], best[k][j]);
-        if (!(bound > best[i][j])) continue;  // this split cannot beat the best one so far
+        const double bound = std::min(best(i, k), best(k, j));
+        if (!(bound > best(i, j))) continue;  // this split cannot beat the best one so far
         const double q = std::min({bound, shape_of(mesh, upper(i, k, j)), shape_of(mesh, lower(i, k, j))});
-        if (q > best[i][j]) {
-          best[i][j] = q;
-          split[i][j] = k;
+        if (q > best(i, j)) {
+          best(i, j) = q;
+          split(i, j) = k;
         }
       }
     }
-  result_.new_quality = best[0][n - 1];
-  if (split[0][n - 1] < 0 || !(result_.new_quality > old_quality + options_.min_improvement)) {
+  result_.new_quality = best(0, n - 1);
+  if (split(0, n - 1) < 0 || !(result_.new_quality > old_quality + options_.min_improvement)) {
     result_.refusal = Refusal::Quality;
     return result_;
   }
-  int stack[2 * kMaxRing];
-  int top = 0;
-  stack[top++] = 0;
-  stack[top++] = n - 1;
-  while (top > 0) {
-    const int j = stack[--top], i = stack[--top];
+  // The chosen triangulation, from the interval (0, n - 1) down: a stack of (i, j) pairs.
+  stack_.clear();
+  stack_.push_back(0);
+  stack_.push_back(n - 1);
+  while (!stack_.empty()) {
+    const int j = stack_.back();
+    stack_.pop_back();
+    const int i = stack_.back();
+    stack_.pop_back();
     if (j - i < 2) continue;
-    const int k = split[i][j];
+    const int k = split(i, j);
     new_tets_.push_back(upper(i, k, j));
     new_tets_.push_back(lower(i, k, j));
-    stack[top++] = i;
-    stack[top++] = k;
-    stack[top++] = k;
-    stack[top++] = j;
+    stack_.push_back(i);
+    stack_.push_back(k);
+    stack_.push_back(k);
+    stack_.push_back(j);
   }
   for (const auto& x : new_tets_)
     if (orient(mesh, x) != Orientation::Positive) {

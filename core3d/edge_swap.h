@@ -91,6 +91,9 @@ private:
   std::array<int, 4> t_vertices_{};
   std::vector<int> ring_tets_, ring_vertices_, created_;
   std::vector<std::array<int, 4>> new_tets_;
+  std::vector<double> best_;  // Klincsek's programme: the best worst quality of each sub-polygon
+  std::vector<int> split_;    // and its best apex, n x n by rows
+  std::vector<int> stack_;    // the intervals still to triangulate, as (i, j) pairs
 };
 
 EdgeRemoval can_remove_edge(const TetMesh& mesh, int t, int edge, const EdgeRemovalOptions& options = {});

@@ -318,7 +318,7 @@ TEST_CASE("4-4 swap: edge removal of a ring of four tries both diagonals and kee
   }
 }
 
-TEST_CASE("general edge removal: rings of 5 and 6 become 2(n-2) tetrahedra, larger rings are refused", "[core3d][sliver][swap]") {
+TEST_CASE("general edge removal: rings of 5 and 6 become 2(n-2) tetrahedra, larger rings only when max_ring allows", "[core3d][sliver][swap]") {
   evomesh_test::FloatingPointTrap trap;
   for (const int n : {5, 6}) {
     TetMesh mesh = ring_mesh(n, 1, 1, 2);
@@ -343,15 +343,22 @@ TEST_CASE("general edge removal: rings of 5 and 6 become 2(n-2) tetrahedra, larg
     const int s = tet_with_edge(short_edge, 0, 1, &edge);
     CHECK(can_remove_edge(short_edge, s, edge).refusal == Refusal::Quality);
   }
-  TetMesh eight = ring_mesh(8, 1, 1, 2);
-  int edge = -1;
-  const int t = tet_with_edge(eight, 0, 1, &edge);
-  CHECK(can_remove_edge(eight, t, edge).refusal == Refusal::Topology);  // max_ring 7
-  EdgeRemovalOptions wide;
-  wide.max_ring = 8;
-  const EdgeRemoval removal = can_remove_edge(eight, t, edge, wide);
-  CHECK(removal.n_ring == 8);
-  CHECK(removal.refusal == Refusal::Quality);  // searched: no triangulation of the octagon beats the ring here
+  // Larger rings are refused under the default max_ring and searched when it allows them. The ring
+  // of 40 is a regression: Klincsek's tables were fixed arrays of 32 x 32, and a larger max_ring was
+  // silently cut to 32.
+  for (const int n : {8, 40}) {
+    TetMesh large = ring_mesh(n, 1, 1, 2);
+    int edge = -1;
+    const int t = tet_with_edge(large, 0, 1, &edge);
+    CHECK(can_remove_edge(large, t, edge).refusal == Refusal::Topology);  // max_ring 7
+    EdgeRemovalOptions wide;
+    wide.max_ring = n;
+    const EdgeRemoval removal = can_remove_edge(large, t, edge, wide);
+    CHECK(removal.n_ring == n);
+    // Searched: the best triangulation of the polygon is found, but none beats the ring here.
+    CHECK(removal.refusal == Refusal::Quality);
+    CHECK(removal.new_quality > 0.0);
+  }
 }
 
 TEST_CASE("EdgeRemover: one plan performed once, the same tetrahedra as remove_edge, its buffers reused", "[core3d][sliver][swap]") {
