@@ -41,20 +41,26 @@ Vec3 hermite_midpoint(const Vec3& x0, const Vec3& x1, const Vec3& n0, const Vec3
   const double length = e.norm();
   if (length == 0.0) return mid;
   const Vec3 e_hat = e / length;
-  const Vec3 p_hat(e_hat[1], -e_hat[0], 0.0);  // perp(x1 - x0) / |x1 - x0|
-  // eq (12) in the plane: the tangent at x_i is perpendicular to n_i, oriented along the chord.
-  auto slope = [&](const Vec3& n, double* m) {
-    Vec3 t(-n[1], n[0], 0.0);
-    double along = t | e_hat;
-    if (along < 0) { t = -t; along = -along; }
-    const double across = t | p_hat;
-    if (!(along > 0) || std::fabs(across) > along) return false;  // corner: tangent far off the chord
-    *m = across / along;
+  // The plane Gamma of section 7 is the plane of the mesh; its unit normal is taken as n = -e_z, so
+  // that n x (x1 - x0) = length * p_hat with p_hat = e_hat x e_z, the chord's direction turned a
+  // quarter turn clockwise. (With n = +e_z both p_hat and every m_i change sign, and c does not.)
+  const Vec3 p_hat(e_hat[1], -e_hat[0], 0.0);  // n x (x1 - x0) / |x1 - x0|
+  // eq (12): t_i = n_i x n / |n_i x n| = (-n_i[1], n_i[0], 0) for n = -e_z (|n_i x n| = 1: n_i is a
+  // unit vector of the plane); t_i is flipped to point along the chord, which leaves m_i unchanged.
+  // m_i = tan(alpha_i), alpha_i the angle from the chord to t_i counted towards p_hat:
+  // m_i = (t_i . p_hat) / (t_i . e_hat) = across / along.
+  auto slope = [&](const Vec3& n_i, double* m_i) {
+    Vec3 t_i(-n_i[1], n_i[0], 0.0);
+    double along = t_i | e_hat;
+    if (along < 0) { t_i = -t_i; along = -along; }
+    const double across = t_i | p_hat;
+    if (!(along > 0) || std::fabs(across) > along) return false;  // |m_i| > 1: a corner
+    *m_i = across / along;
     return true;
   };
   double m0 = 0.0, m1 = 0.0;
   if (!slope(n0, &m0) || !slope(n1, &m1)) return mid;
-  // eq (13): c = (m0 - m1)/8 * n x (x1 - x0), n the normal of the plane Gamma (here e_z).
+  // eq (13): the point Q = q = mid + c,  c = (m0 - m1) / 8 * n x (x1 - x0) = (m0 - m1) / 8 * length * p_hat.
   Vec3 q = mid + ((m0 - m1) / 8.0 * length) * p_hat;
   q[2] = 0.0;
   return q;

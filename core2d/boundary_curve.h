@@ -9,7 +9,7 @@
 //             on the circle, on the side of the chord the two end points bulge towards.
 //   Polyline  no exact shape is known (a mesh read from a file): the curve is its own vertices with
 //             their normals, and a new point at an edge's midpoint is placed by cubic Hermite
-//             interpolation, the planar form of the paper's eq (13) (section 7).
+//             interpolation, the planar form of the paper's eqs (12)-(13) (section 7).
 //
 // Conventions: 2D points are OpenMesh::Vec3d with z = 0; normals are unit outward normals of the
 // domain (pointing out of the meshed region).
@@ -48,13 +48,14 @@ const char* to_string(CurveKind kind);
 /// radial projection). For a Polyline, p itself.
 Vec3 project_to_curve(const BoundaryCurve& curve, const Vec3& p);
 
-/// Planar Hermite interpolation at the midpoint of the boundary edge x0-x1 (paper eq 13 with the
-/// plane Gamma the plane of the mesh): the cubic through x0 and x1 whose tangents at the ends are
-/// perpendicular to the vertex normals n0, n1 is evaluated half way, giving the chord midpoint plus
-///     c = (m0 - m1) / 8 * perp(x1 - x0),
-/// m_i = tan of the angle between the tangent at x_i and the chord. Where a tangent is nearly
-/// perpendicular to the chord (|m| > 1, a turn of more than 45 degrees: a corner), the chord midpoint
-/// is returned. Exact to O(h^4) on smooth curves.
+/// Planar Hermite interpolation at the midpoint of the boundary edge x0-x1 (paper eqs 12-13 with the
+/// plane Gamma the plane of the mesh, unit normal n = -e_z): the cubic through x0 and x1 whose
+/// tangents at the ends are t_i = n_i x n (eq 12), perpendicular to the unit vertex normals n0, n1,
+/// is evaluated half way, giving the chord midpoint plus (eq 13)
+///     c = (m0 - m1) / 8 * n x (x1 - x0),   n x (x1 - x0): the chord turned a quarter turn clockwise,
+/// m_i = tan of the angle from the chord to t_i, counted towards n x (x1 - x0). Where a tangent is
+/// more than 45 degrees off the chord (|m_i| > 1: a corner), the chord midpoint is returned. Exact
+/// to O(h^4) on smooth curves.
 Vec3 hermite_midpoint(const Vec3& x0, const Vec3& x1, const Vec3& n0, const Vec3& n1);
 
 /// Where a new boundary point goes when the edge x0-x1 of `curve` is split at its middle: on the

@@ -4,10 +4,10 @@
 // edges inherit the edge's tag and curve.
 //
 // Where the point goes: on the exact curve (segment: the chord midpoint; circle: its radial
-// projection) when the curve is known; else the planar Hermite midpoint of eq (13) with the vertex
-// normals (at a corner, the edge's own normal: the curve has no tangent there). When that point
-// cannot be reached from the edge's triangles (no valid cavity: a strongly curved reconstruction on a
-// coarse mesh), the chord midpoint is used instead.
+// projection) when the curve is known; else the planar Hermite midpoint of eqs (12)-(13) with the
+// vertex normals (at a corner, the edge's own normal: the curve has no tangent there). When that
+// point cannot be reached from the edge's triangles (no valid cavity: a strongly curved
+// reconstruction on a coarse mesh), the chord midpoint is used instead.
 #pragma once
 
 #include "core2d/tri_mesh.h"

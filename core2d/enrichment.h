@@ -3,8 +3,8 @@
 //
 // What is refined, worst first (a priority queue keyed by how far each element is from its target):
 //   - a boundary edge longer than boundary_factor * rho (rho the mean of its two ends) is split at
-//     its midpoint on the true curve (exact where the curve is known, else Hermite, eq 13's planar
-//     form);
+//     its midpoint on the true curve (exact where the curve is known, else Hermite, eqs 12-13 in
+//     the plane: core2d/boundary_curve.h);
 //   - a triangle is too large when its circumradius exceeds size_factor * rho / sqrt(3) (rho / sqrt 3
 //     is the circumradius of the equilateral triangle of edge rho; rho here is the mean of the
 //     triangle's three vertices): the paper's marking, h proportional to the circumradius;

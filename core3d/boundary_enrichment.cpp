@@ -140,8 +140,10 @@ Sector sector_of(const TetMesh& mesh, int f, int v, const SurfacePointOptions& o
   return s;
 }
 
-// The tangent's slope against the chord in Gamma: across / along, false when steeper than max_slope
-// or degenerate. The sense of t does not matter (tan is pi-periodic).
+// The slope m = tan(alpha) of the tangent t against the chord in Gamma (eq 13's m_i): alpha is the
+// angle from e_hat to t counted towards p_hat, m = (t . p_hat) / (t . e_hat) = across / along
+// (t's component off Gamma does not enter: t is projected on Gamma). False when steeper than
+// max_slope or degenerate. The sense and length of t do not matter (tan is pi-periodic).
 bool slope(const Point3& t, const Point3& e_hat, const Point3& p_hat, double max_slope, double* m) {
   const double along = dot(t, e_hat), across = dot(t, p_hat);
   if (!(std::abs(along) > 0) || !(std::abs(across) <= max_slope * std::abs(along))) return false;
@@ -253,19 +255,22 @@ Point3 hermite_midpoint_from_tangents(const Point3& x0, const Point3& x1, const 
   const double length = norm(e);
   if (!(length > 0)) return mid;
   const Point3 e_hat = scale(1.0 / length, e);
-  const Point3 n_gamma = normalized(sub(n, scale(dot(n, e_hat), e_hat)));  // Gamma holds the chord
+  // n_gamma: the unit normal n of Gamma, made orthogonal to the chord so that Gamma holds the chord.
+  const Point3 n_gamma = normalized(sub(n, scale(dot(n, e_hat), e_hat)));
   if (!(norm(n_gamma) > 0)) return mid;
   const Point3 p_hat = cross(n_gamma, e_hat);  // n x (x1 - x0) / |x1 - x0|, in Gamma
+  // m_i = tan(alpha_i), alpha_i the angle between t_i and x1 - x0 in Gamma.
   double m0 = 0, m1 = 0;
   if (!slope(t0, e_hat, p_hat, max_slope, &m0) || !slope(t1, e_hat, p_hat, max_slope, &m1)) return mid;
   *ok = true;
-  // eq (13): c = (m0 - m1) / 8 * n x (x1 - x0)
+  // eq (13): Q = mid + c,  c = (m0 - m1) / 8 * n x (x1 - x0) = (m0 - m1) / 8 * length * p_hat.
   return add(mid, scale((m0 - m1) / 8.0 * length, p_hat));
 }
 
 Point3 hermite_midpoint(const Point3& x0, const Point3& x1, const Point3& n0, const Point3& n1, const Point3& n, double max_slope,
                         bool* ok) {
-  // eq (12): the tangents in Gamma, perpendicular to the vertex normals.
+  // eq (12): t0 = n0 x n / |n0 x n|, t1 = n1 x n / |n1 x n|, the tangents in Gamma perpendicular to
+  // the vertex normals; left unnormalized, since m_i does not depend on the length of t_i.
   return hermite_midpoint_from_tangents(x0, x1, cross(n0, n), cross(n1, n), n, max_slope, ok);
 }
 
