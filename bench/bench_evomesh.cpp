@@ -98,7 +98,7 @@ Record delaunay_points(const Args& a, long rss0) {
       const core2d::Location loc = core2d::locate_point(mesh, p, last);
       walk += loc.steps;
       if (loc.kind == core2d::LocationKind::OnVertex || loc.kind == core2d::LocationKind::Outside ||
-          inserter.find_cavity(p, loc.face) != Refusal::Applied) {
+          inserter.find_cavity(p, loc.face) != Refusal::None) {
         ++skip;
         continue;
       }

@@ -49,12 +49,12 @@ StepStatus Coarsener<Mesh>::step() {
       length2[k] = squared_distance(mesh_.position(ends[0]), mesh_.position(ends[1]));
     }
     std::stable_sort(order, order + kEdges, [&](int a, int b) { return length2[a] < length2[b]; });
-    Refusal first_refusal = Refusal::Applied;
+    Refusal first_refusal = Refusal::None;
     for (int k : order) {
       typename Traits::EdgeCollapser::Plan plan;
       const Refusal why = collapser_.plan(e, k, &plan);
-      if (why != Refusal::Applied) {
-        if (first_refusal == Refusal::Applied) first_refusal = why;
+      if (why != Refusal::None) {
+        if (first_refusal == Refusal::None) first_refusal = why;
         continue;
       }
       const std::int64_t removed_id = mesh_.id(collapser_.removed(plan)), survivor_id = mesh_.id(collapser_.survivor(plan));

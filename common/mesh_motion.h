@@ -46,7 +46,7 @@
 //  instead of several hundred (bench/README.md).
 //
 //  Every attempt emits one OperationEvent (kind MoveSubstep, stage "move") to the optional
-//  observer: refusal Applied, Inversion, Quality or Exhausted; point = {f, s', smallest sigma_min of
+//  observer: refusal None (applied), Inversion, Quality or Exhausted; point = {f, s', smallest sigma_min of
 //  the attempt (0 when inverted)}; vertices = the stable ids of the corners of the offending element
 //  of a refused attempt (the first inverted one, else the one with the smallest sigma_min), -1
 //  otherwise.
@@ -113,9 +113,9 @@ public:
   bool done() const { return done_; }
   /// True when the driver gave up (the smallest fraction refused, or the budget spent).
   bool failed() const { return failed_; }
-  /// Refusal::Exhausted when failed(), Applied otherwise.
-  Refusal failure() const { return failed_ ? Refusal::Exhausted : Refusal::Applied; }
-  /// Why the last refused attempt was refused (Inversion or Quality; Applied when none was).
+  /// Refusal::Exhausted when failed(), None otherwise.
+  Refusal failure() const { return failed_ ? Refusal::Exhausted : Refusal::None; }
+  /// Why the last refused attempt was refused (Inversion or Quality; None when none was).
   Refusal last_refusal() const { return last_refusal_; }
 
   /// The motion parameter s of the last accepted state (1: the whole prescribed displacement).
@@ -187,7 +187,7 @@ private:
   bool done_ = false;
   bool failed_ = false;
   bool budget_spent_ = false;
-  Refusal last_refusal_ = Refusal::Applied;
+  Refusal last_refusal_ = Refusal::None;
   JacobiMotionReport last_jacobi_;
   LinearMotionReport last_linear_;
 };

@@ -107,7 +107,7 @@ void MeshMover<Mesh>::emit(Refusal refusal, double fraction, double s_try, const
   event.refusal = refusal;
   event.stage = "move";
   event.point = {{fraction, s_try, check.min_sigma}};
-  if (refusal != Refusal::Applied && check.worst_element >= 0) {
+  if (refusal != Refusal::None && check.worst_element >= 0) {
     const std::size_t k = static_cast<std::size_t>(check.worst_element);
     for (std::size_t i = 0; i < dim + 1; ++i) event.vertices[i] = mesh_.id(topology().element2vertex[(dim + 1) * k + i]);
   }
@@ -176,7 +176,7 @@ StepStatus MeshMover<Mesh>::step() {
   }
   min_sigma_ = check.min_sigma;
   if (options_.move_curves) Traits::move_shapes(mesh_, start_shapes_, motion_, reached_);
-  emit(Refusal::Applied, fraction, s_try, check);
+  emit(Refusal::None, fraction, s_try, check);
   control_.accepted();
   if (reached_ == 1.0) {
     done_ = true;

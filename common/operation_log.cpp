@@ -16,7 +16,7 @@ const char* to_string(OperationKind kind) {
 
 const char* to_string(Refusal refusal) {
   switch (refusal) {
-    case Refusal::Applied: return "applied";
+    case Refusal::None: return "none";
     case Refusal::Boundary: return "boundary";
     case Refusal::NotConvex: return "not convex";
     case Refusal::AlreadyDelaunay: return "already Delaunay";

@@ -25,9 +25,10 @@ enum class OperationKind {
 
 const char* to_string(OperationKind kind);
 
-/// Why an attempt was refused (Applied when it was not).
+/// Why an operation was refused. A legality check (can_X, plan_X, find_X) returns None when nothing
+/// refuses the operation; an event's refusal is None when the operation was applied.
 enum class Refusal {
-  Applied = 0,
+  None = 0,        // nothing refuses it: a check passed, an event's operation was applied
   Boundary,        // the edge is a boundary edge (never swapped), or a boundary rule forbids it
   NotConvex,       // the quadrilateral of a swap is not strictly convex
   AlreadyDelaunay, // the swap test (incircle) says the edge is locally Delaunay
@@ -46,8 +47,8 @@ const char* to_string(Refusal refusal);
 
 struct OperationEvent {
   OperationKind kind = OperationKind::Swap;
-  Refusal refusal = Refusal::Applied;
-  bool applied() const { return refusal == Refusal::Applied; }
+  Refusal refusal = Refusal::None;
+  bool applied() const { return refusal == Refusal::None; }
 
   /// Vertices involved (stable ids): a swap's four quad corners (the old diagonal first), a
   /// collapse's edge (removed vertex first), a boundary split's edge ends and the new vertex, an

@@ -61,7 +61,7 @@ StepStatus BoundaryEnricher::step() {
     event.refusal = why;
     event.stage = stage_;
     event.point = {p[0], p[1], 0.0};
-    if (why != Refusal::Applied) {
+    if (why != Refusal::None) {
       ++n_refused_;
       if (observer_) {
         event.vertices = {ia, ib, -1, -1};

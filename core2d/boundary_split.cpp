@@ -32,7 +32,7 @@ Refusal find_boundary_split(const TriMesh& mesh, CavityInserter& inserter, Halfe
   const Vec3 chord_mid = 0.5 * (mesh.point(mesh.from_vertex_handle(h)) + mesh.point(mesh.to_vertex_handle(h)));
   *point = boundary_split_point(mesh, h);
   Refusal why = inserter.find_cavity(*point, mesh.face_handle(h), h);
-  if (why != Refusal::Applied && !(*point == chord_mid)) {
+  if (why != Refusal::None && !(*point == chord_mid)) {
     *point = chord_mid;
     why = inserter.find_cavity(*point, mesh.face_handle(h), h);
   }

@@ -69,7 +69,7 @@ bool recover_edge(TriMesh& mesh, VertexHandle u, VertexHandle v) {
     const EdgeHandle e = crossing.front();
     crossing.pop_front();
     if (!crosses(mesh, e, pu, pv)) continue;
-    if (can_flip_edge(mesh, e) != Refusal::Applied) {
+    if (can_flip_edge(mesh, e) != Refusal::None) {
       crossing.push_back(e);
       continue;
     }
@@ -144,7 +144,7 @@ TriMesh triangulate_boundary(const PlanarDomain& domain, double h, const std::ma
     const Location loc = locate_point(mesh, bp.p, last);
     EVOMESH_ASSERT_MSG(loc.kind == LocationKind::InFace || loc.kind == LocationKind::OnEdge, "boundary points must be distinct and inside the enclosing triangle");
     const Refusal why = inserter.find_cavity(bp.p, loc.face);
-    EVOMESH_ASSERT_MSG(why == Refusal::Applied, "Delaunay insertion of a boundary point failed");
+    EVOMESH_ASSERT_MSG(why == Refusal::None, "Delaunay insertion of a boundary point failed");
     const VertexHandle v = inserter.insert(bp.p);
     mesh.set_corner(v, bp.corner);
     mesh.set_vertex_curve(v, bp.corner ? -1 : bp.piece);

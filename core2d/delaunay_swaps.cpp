@@ -39,15 +39,15 @@ StepStatus DelaunaySwapper::step() {
       event.refusal = why;
       event.vertices = {mesh_.id(a), mesh_.id(b), mesh_.id(c), mesh_.id(d)};
       event.stage = stage_;
-      if (why != Refusal::Applied) observer_->on_operation(event);
+      if (why != Refusal::None) observer_->on_operation(event);
       else {
         flip_edge(mesh_, e);
         observer_->on_operation(event);
       }
-    } else if (why == Refusal::Applied) {
+    } else if (why == Refusal::None) {
       flip_edge(mesh_, e);
     }
-    if (why != Refusal::Applied) {
+    if (why != Refusal::None) {
       ++n_refused_;
       return StepStatus::Refused;
     }

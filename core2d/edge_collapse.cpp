@@ -91,7 +91,7 @@ Refusal can_collapse_edge(const TriMesh& mesh, HalfedgeHandle h, const Vec3& pos
   }
   if (worst_after < options.min_angle_deg && worst_after < worst_before) return Refusal::Quality;
   if (min_angle_after) *min_angle_after = worst_after;
-  return Refusal::Applied;
+  return Refusal::None;
 }
 
 Refusal plan_collapse(const TriMesh& mesh, EdgeHandle e, const CollapseOptions& options, CollapsePlan* plan) {
@@ -101,7 +101,7 @@ Refusal plan_collapse(const TriMesh& mesh, EdgeHandle e, const CollapseOptions& 
   auto consider = [&](HalfedgeHandle h, const Vec3& position) {
     double after = 0.0;
     const Refusal why = can_collapse_edge(mesh, h, position, options, &after);
-    if (why != Refusal::Applied) {
+    if (why != Refusal::None) {
       if (!found && first == Refusal::Boundary) first = why;
       return;
     }
@@ -120,13 +120,13 @@ Refusal plan_collapse(const TriMesh& mesh, EdgeHandle e, const CollapseOptions& 
   const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
   if (options.allow_midpoint && !mesh.is_boundary(mesh.from_vertex_handle(h)) && !mesh.is_boundary(mesh.to_vertex_handle(h)))
     consider(h, 0.5 * (mesh.point(mesh.from_vertex_handle(h)) + mesh.point(mesh.to_vertex_handle(h))));
-  return found ? Refusal::Applied : first;
+  return found ? Refusal::None : first;
 }
 
 VertexHandle collapse_edge(TriMesh& mesh, const CollapsePlan& plan) {
   const HalfedgeHandle h = plan.halfedge;
   EVOMESH_ASSERT(can_collapse_edge(mesh, h, plan.position, CollapseOptions{0.0, std::numeric_limits<double>::infinity(), true}) ==
-                 Refusal::Applied);
+                 Refusal::None);
   const VertexHandle v0 = mesh.from_vertex_handle(h), v1 = mesh.to_vertex_handle(h);
   // Boundary edges at v0 and v1 (other than the collapsed one), by their far end: OpenMesh merges
   // the edges of the two removed triangles and may keep either handle. A manifold vertex (which

@@ -29,7 +29,7 @@ Refusal can_flip_edge(const TriMesh& mesh, EdgeHandle e) {
   const double* c = mesh.point(q.c).data();
   const double* d = mesh.point(q.d).data();
   if (orient2d(a, d, c) != Orientation::Positive || orient2d(d, b, c) != Orientation::Positive) return Refusal::NotConvex;
-  return Refusal::Applied;
+  return Refusal::None;
 }
 
 bool violates_delaunay(const TriMesh& mesh, EdgeHandle e) {
@@ -40,7 +40,7 @@ bool violates_delaunay(const TriMesh& mesh, EdgeHandle e) {
 }
 
 void flip_edge(TriMesh& mesh, EdgeHandle e) {
-  EVOMESH_ASSERT(can_flip_edge(mesh, e) == Refusal::Applied);
+  EVOMESH_ASSERT(can_flip_edge(mesh, e) == Refusal::None);
   mesh.flip(e);
 }
 

@@ -27,14 +27,14 @@ namespace evomesh::core2d {
 
 /// Whether e can be flipped at all: not a boundary edge (never swapped), topologically flippable
 /// (OpenMesh's is_flip_ok: the new diagonal c-d is not an edge already) and a strictly convex
-/// quadrilateral. Returns Refusal::Applied when it can.
+/// quadrilateral. Returns Refusal::None when it can.
 Refusal can_flip_edge(const TriMesh& mesh, EdgeHandle e);
 
 /// Whether the Delaunay criterion asks for the flip: d strictly inside the circumcircle of (a, b, c).
 /// False for boundary edges.
 bool violates_delaunay(const TriMesh& mesh, EdgeHandle e);
 
-/// Flips e (precondition: can_flip_edge(mesh, e) == Applied, asserted). The edge keeps its handle
+/// Flips e (precondition: can_flip_edge(mesh, e) == None, asserted). The edge keeps its handle
 /// and now joins c and d.
 void flip_edge(TriMesh& mesh, EdgeHandle e);
 

@@ -153,7 +153,7 @@ StepStatus Enricher::split_boundary_edge(HalfedgeHandle h, const Vec3* tried_poi
     return refuse(OperationKind::BoundarySplit, Refusal::TooSmall, tried_point ? *tried_point : chord_mid, tried_radius, mesh_.id(a), mesh_.id(b), -1);
   Vec3 p;
   const Refusal why = find_boundary_split(mesh_, inserter_, h, &p);
-  if (why != Refusal::Applied) return refuse(OperationKind::BoundarySplit, why, p, tried_radius, mesh_.id(a), mesh_.id(b), -1);
+  if (why != Refusal::None) return refuse(OperationKind::BoundarySplit, why, p, tried_radius, mesh_.id(a), mesh_.id(b), -1);
   OperationEvent event;
   if (observer_) {
     const auto& ids = inserter_.cavity_ids();
@@ -196,7 +196,7 @@ StepStatus Enricher::refine_face(FaceHandle f, double radius, double shortest) {
     return s;
   }
   const Refusal why = inserter_.find_cavity(p, loc.face);
-  if (why != Refusal::Applied) return refuse(OperationKind::Insertion, why, p, radius, mesh_.id(a), mesh_.id(b), mesh_.id(c));
+  if (why != Refusal::None) return refuse(OperationKind::Insertion, why, p, radius, mesh_.id(a), mesh_.id(b), mesh_.id(c));
   const HalfedgeHandle encroached = inserter_.encroached_boundary_edge(p);
   if (encroached.is_valid()) {
     const StepStatus s = split_boundary_edge(encroached, &p, radius);

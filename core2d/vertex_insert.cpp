@@ -145,7 +145,7 @@ Refusal CavityInserter::find_cavity(const Vec3& p, FaceHandle seed, HalfedgeHand
     if (!victim.is_valid() || !remove_face(victim)) return Refusal::NoCavity;
   }
   found_ = true;
-  return Refusal::Applied;
+  return Refusal::None;
 }
 
 HalfedgeHandle CavityInserter::encroached_boundary_edge(const Vec3& p) const {

@@ -50,7 +50,7 @@ public:
 
   /// The legality check (changes nothing): finds the cavity of p seeded at `seed`, which must hold p
   /// (inside or on its boundary). With `split` (a halfedge of `seed` on the domain boundary), the
-  /// cavity replaces that boundary edge. Returns Applied when a cavity exists.
+  /// cavity replaces that boundary edge. Returns None when a cavity exists.
   Refusal find_cavity(const Vec3& p, FaceHandle seed, HalfedgeHandle split = HalfedgeHandle());
 
   /// The faces and the boundary loop of the last cavity found (valid until the next call).

@@ -401,11 +401,11 @@ SplitPoint surface_split_point(const TetMesh& mesh, int t, int edge, const Surfa
     sp = hermite_edge_point(mesh, t, edge, options, prefer);
     if (tag_a != tag_b && known_a != known_b) sp.point = snap_tiny(project_to_surface(known_a ? shape_a : shape_b, sp.point));
   }
-  if (sp.point == mid || can_split_edge(mesh, t, edge, &sp.point) == Refusal::Applied) return sp;
+  if (sp.point == mid || can_split_edge(mesh, t, edge, &sp.point) == Refusal::None) return sp;
   const Point3 full = sub(sp.point, mid);
   for (double fraction : {0.5, 0.25, 0.125}) {
     const Point3 q = snap_tiny(add(mid, scale(fraction, full)));
-    if (can_split_edge(mesh, t, edge, &q) == Refusal::Applied) return {q, SplitPlacement::PartInversion};
+    if (can_split_edge(mesh, t, edge, &q) == Refusal::None) return {q, SplitPlacement::PartInversion};
   }
   return {mid, SplitPlacement::ChordInversion};
 }
@@ -534,17 +534,17 @@ StepStatus BoundaryEnricher::split(int f, int u, int w) {
   event.vertices = {mesh_.id(u), mesh_.id(w), -1, -1};
   event.point = midpoint(pu, pw);
   const bool rho = options_.use_rho && mesh_.has_rho();
-  Refusal why = Refusal::Applied;
+  Refusal why = Refusal::None;
   if (rho && distance(pu, pw) < 2.0 * options_.guard_fraction * 0.5 * (mesh_.rho(u) + mesh_.rho(w))) why = Refusal::TooSmall;
   const int t = mesh_.boundary_face(f).tet;
   const int k = local_edge(mesh_, t, u, w);
   EVOMESH_ASSERT(k >= 0);
   SplitPoint sp;
-  if (why == Refusal::Applied) {
+  if (why == Refusal::None) {
     sp = surface_split_point(mesh_, t, k, options_.surface);
     why = can_split_edge(mesh_, t, k, &sp.point);  // only a nearly flat tetrahedron refuses the chord
   }
-  if (why != Refusal::Applied) {
+  if (why != Refusal::None) {
     ++n_refused_;
     if (observer_) {
       event.refusal = why;

@@ -164,7 +164,7 @@ SplitPoint hermite_edge_point(const TetMesh& mesh, int t, int edge, const Surfac
 Point3 shape_intersection_point(const SurfaceShape& a, const SurfaceShape& b, const Point3& near, bool* ok);
 
 /// Where the new vertex goes when boundary edge k of t is split (the header essay, cases 1-4). Changes
-/// nothing. The point is a legal split point (can_split_edge == Applied) unless even the chord
+/// nothing. The point is a legal split point (can_split_edge == None) unless even the chord
 /// midpoint is not (a tetrahedron around the edge already flat to rounding): callers check. Precondition
 /// (asserted): a boundary edge.
 SplitPoint surface_split_point(const TetMesh& mesh, int t, int edge, const SurfacePointOptions& options = {});

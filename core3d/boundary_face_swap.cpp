@@ -86,7 +86,7 @@ Refusal check(const TetMesh& mesh, const Config& s) {
   const auto& tv = mesh.tet(s.t1);
   for (const auto& nv : {replaced(tv, s.b, s.d), replaced(tv, s.a, s.d)})
     if (orient3d(mesh.point(nv[0]), mesh.point(nv[1]), mesh.point(nv[2]), mesh.point(nv[3])) != Orientation::Positive) return Refusal::NotConvex;
-  return Refusal::Applied;
+  return Refusal::None;
 }
 
 }  // namespace
@@ -105,7 +105,7 @@ BoundarySwap22 plan_swap_22(const TetMesh& mesh, int t, int edge) {
 
 std::array<int, 2> swap_22(TetMesh& mesh, int t, int edge) {
   const Config s = find(mesh, t, edge);
-  EVOMESH_ASSERT_MSG(check(mesh, s) == Refusal::Applied, "swap_22 of an edge that cannot be swapped");
+  EVOMESH_ASSERT_MSG(check(mesh, s) == Refusal::None, "swap_22 of an edge that cannot be swapped");
   const std::array<int, 4> t1v = mesh.tet(s.t1), t2v = mesh.tet(s.t2);
   // The four outer faces: t1 opposite b (a c x) and opposite a (b c x), t2 opposite b (a d x) and
   // opposite a (b d x); their values and, for tetrahedra, the face that looks back.

@@ -35,10 +35,10 @@ namespace evomesh::core3d {
 /// Topology when the edge is not a boundary edge held by exactly two tetrahedra, or when these lie
 /// in different regions; Boundary when its two boundary faces have different tags or are not
 /// exactly coplanar; NotConvex when the quadrilateral is not strictly convex (a new tetrahedron would
-/// be flat or inverted). Applied when it can.
+/// be flat or inverted). None when it can.
 Refusal can_swap_22(const TetMesh& mesh, int t, int edge);
 
-/// The two tetrahedra the swap would create (vertex lists, positive when can_swap_22 == Applied) and
+/// The two tetrahedra the swap would create (vertex lists, positive when can_swap_22 == None) and
 /// the quad's corners {a, b, c, d} (old diagonal a-b first). For ranking a swap before doing it.
 /// Precondition: the edge is a boundary edge held by exactly two tetrahedra (asserted).
 struct BoundarySwap22 {
@@ -48,7 +48,7 @@ struct BoundarySwap22 {
 };
 BoundarySwap22 plan_swap_22(const TetMesh& mesh, int t, int edge);
 
-/// Performs the swap (precondition: can_swap_22 == Applied, asserted) and returns the two new
+/// Performs the swap (precondition: can_swap_22 == None, asserted) and returns the two new
 /// tetrahedra, (a d c x) first. They take the old region; the outside neighbours, the two boundary
 /// faces (relabelled in place) and the vertex seeds are relinked.
 std::array<int, 2> swap_22(TetMesh& mesh, int t, int edge);

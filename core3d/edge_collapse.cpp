@@ -351,7 +351,7 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
   if (result.min_dihedral_deg < options.min_dihedral_deg && result.min_dihedral_deg < before.min_dihedral_deg) return Refusal::Quality;
   if (result.max_radius_ratio > options.max_radius_ratio && result.max_radius_ratio > before.max_radius_ratio) return Refusal::Quality;
   if (after) *after = result;
-  return Refusal::Applied;
+  return Refusal::None;
 }
 
 Refusal plan_collapse(const TetMesh& mesh, const BoundaryFeatures& features, int t, int edge, const CollapseOptions& options, CollapsePlan* plan,
@@ -365,7 +365,7 @@ Refusal plan_collapse(const TetMesh& mesh, const BoundaryFeatures& features, int
   auto consider = [&](int removed, int survivor, const Point3& position) {
     CollapseQuality q;
     const Refusal why = can_collapse_edge(mesh, features, removed, survivor, position, options, &q, &s);
-    if (why != Refusal::Applied) {
+    if (why != Refusal::None) {
       if (!found && first == Refusal::Boundary) first = why;
       return;
     }
@@ -389,7 +389,7 @@ Refusal plan_collapse(const TetMesh& mesh, const BoundaryFeatures& features, int
   consider(b, a, pa);
   if (options.allow_midpoint && features.kind(a) == VertexKind::Interior && features.kind(b) == VertexKind::Interior)
     consider(a, b, {0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])});
-  return found ? Refusal::Applied : first;
+  return found ? Refusal::None : first;
 }
 
 int collapse_edge(TetMesh& mesh, BoundaryFeatures& features, const CollapsePlan& plan, std::vector<int>* changed, CollapseScratch* scratch) {
@@ -402,7 +402,7 @@ int collapse_edge(TetMesh& mesh, BoundaryFeatures& features, const CollapsePlan&
   relaxed.max_radius_ratio = kInfinity;
   relaxed.max_normal_turn_deg = 180.0;
   relaxed.hausdorff = kInfinity;
-  EVOMESH_ASSERT(can_collapse_edge(mesh, features, v0, v1, p, relaxed, nullptr, &s) == Refusal::Applied);
+  EVOMESH_ASSERT(can_collapse_edge(mesh, features, v0, v1, p, relaxed, nullptr, &s) == Refusal::None);
   // The check left v0's star, its boundary faces, the ring and the edge's boundary faces in s.
   const int other = features.kind(v0) == VertexKind::Feature ? other_feature_neighbour(mesh, features, v0, v1, s.faces0) : -1;
 

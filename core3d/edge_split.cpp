@@ -77,11 +77,11 @@ Refusal can_split_edge(const TetMesh& mesh, int t, int edge, const Point3* point
     const auto& sv = mesh.tet(s);
     if (!positive_with(mesh, sv, local_of(sv, b), p) || !positive_with(mesh, sv, local_of(sv, a), p)) return Refusal::Inversion;
   }
-  return Refusal::Applied;
+  return Refusal::None;
 }
 
 int split_edge(TetMesh& mesh, int t, int edge, const Point3* point, std::vector<int>* new_tets) {
-  EVOMESH_ASSERT(can_split_edge(mesh, t, edge, point) == Refusal::Applied);
+  EVOMESH_ASSERT(can_split_edge(mesh, t, edge, point) == Refusal::None);
   std::vector<int> star;
   edge_star(mesh, t, edge, star);
   const int a = mesh.tet(t)[at(tet_edge_vertices[edge][0])], b = mesh.tet(t)[at(tet_edge_vertices[edge][1])];

@@ -48,7 +48,7 @@ int local_edge(const TetMesh& mesh, int t, int u, int v);
 Refusal can_split_edge(const TetMesh& mesh, int t, int edge, const Point3* point = nullptr);
 
 /// Splits edge k of t at `point` (the chord midpoint when null); precondition (asserted):
-/// can_split_edge == Applied. Returns the new vertex; `new_tets`, when given, receives the 2n new
+/// can_split_edge == None. Returns the new vertex; `new_tets`, when given, receives the 2n new
 /// tetrahedra. Neighbours, boundary faces (the two split ones and the outside ones) and vertex seeds
 /// are relinked.
 int split_edge(TetMesh& mesh, int t, int edge, const Point3* point = nullptr, std::vector<int>* new_tets = nullptr);

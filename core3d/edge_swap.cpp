@@ -22,7 +22,7 @@ Orientation orient(const TetMesh& mesh, const std::array<int, 4>& v) {
 }
 
 struct Swap32 {
-  Refusal refusal = Refusal::Applied;
+  Refusal refusal = Refusal::None;
   std::array<int, 3> old_tets{};
   std::array<std::array<int, 4>, 2> tets{};
 };
@@ -143,7 +143,7 @@ const EdgeRemoval& EdgeRemover::plan(const TetMesh& mesh, int t, int edge) {
 }
 
 const std::vector<int>& EdgeRemover::remove(TetMesh& mesh) {
-  EVOMESH_ASSERT_MSG(result_.refusal == Refusal::Applied && !new_tets_.empty(), "remove_edge of an edge that cannot be removed");
+  EVOMESH_ASSERT_MSG(result_.refusal == Refusal::None && !new_tets_.empty(), "remove_edge of an edge that cannot be removed");
   EVOMESH_ASSERT_MSG(!mesh.is_deleted(t_) && mesh.tet(t_) == t_vertices_, "remove_edge: the mesh changed since the plan");
   for (int x : ring_tets_) EVOMESH_ASSERT_MSG(!mesh.is_deleted(x), "remove_edge: the mesh changed since the plan");
   created_.resize(new_tets_.size());
@@ -159,7 +159,7 @@ EdgeRemoval can_remove_edge(const TetMesh& mesh, int t, int edge, const EdgeRemo
 
 std::vector<int> remove_edge(TetMesh& mesh, int t, int edge, const EdgeRemovalOptions& options) {
   EdgeRemover remover(options);
-  EVOMESH_ASSERT_MSG(remover.plan(mesh, t, edge).refusal == Refusal::Applied, "remove_edge of an edge that cannot be removed");
+  EVOMESH_ASSERT_MSG(remover.plan(mesh, t, edge).refusal == Refusal::None, "remove_edge of an edge that cannot be removed");
   return remover.remove(mesh);
 }
 
@@ -201,7 +201,7 @@ Refusal can_swap_32(const TetMesh& mesh, int t, int edge) { return plan(mesh, t,
 
 std::array<int, 2> swap_32(TetMesh& mesh, int t, int edge) {
   const Swap32 s = plan(mesh, t, edge);
-  EVOMESH_ASSERT_MSG(s.refusal == Refusal::Applied, "swap_32 of an edge that cannot be swapped");
+  EVOMESH_ASSERT_MSG(s.refusal == Refusal::None, "swap_32 of an edge that cannot be swapped");
   std::array<int, 2> created{};
   mesh.replace_tets(s.old_tets.data(), 3, s.tets.data(), 2, created.data());
   return created;

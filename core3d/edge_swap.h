@@ -44,10 +44,10 @@ bool edge_ring(const TetMesh& mesh, int t, int edge, std::vector<int>& ring_tets
 
 /// Whether edge k of t can be swapped 3-2 (changes nothing): Boundary for a boundary edge, Topology
 /// when the edge is not surrounded by exactly three tetrahedra, NotConvex when the edge does not
-/// pierce the triangle of its ring. Applied when it can.
+/// pierce the triangle of its ring. None when it can.
 Refusal can_swap_32(const TetMesh& mesh, int t, int edge);
 
-/// Performs the swap (precondition: can_swap_32 == Applied, asserted) and returns the two new
+/// Performs the swap (precondition: can_swap_32 == None, asserted) and returns the two new
 /// tetrahedra, the one holding a = t's corner tet_edge_vertices[k][0] first. They take t's region;
 /// neighbours and boundary faces are relinked, vertex seeds updated.
 std::array<int, 2> swap_32(TetMesh& mesh, int t, int edge);
@@ -57,11 +57,11 @@ struct EdgeRemovalOptions {
   double min_improvement = 0.0;  // the new worst quality must exceed the old one by more than this
 };
 
-/// The outcome of can_remove_edge: Applied with the qualities, or why not (Boundary: a boundary edge;
+/// The outcome of can_remove_edge: None with the qualities, or why not (Boundary: a boundary edge;
 /// Topology: a ring larger than options.max_ring; Quality: the best triangulation does not raise the
 /// worst quality; Inversion: it does, but one of its tetrahedra is not Positive by the exact orient3d).
 struct EdgeRemoval {
-  Refusal refusal = Refusal::Applied;
+  Refusal refusal = Refusal::None;
   int n_ring = 0;            // tetrahedra around the edge
   double old_quality = 0.0;  // worst mean ratio of the ring's tetrahedra
   double new_quality = 0.0;  // worst mean ratio of the best replacement (when one was found)
@@ -75,7 +75,7 @@ public:
   explicit EdgeRemover(const EdgeRemovalOptions& options = {});
   /// The legality check and the best triangulation of edge k of t (changes nothing).
   const EdgeRemoval& plan(const TetMesh& mesh, int t, int edge);
-  /// Performs the last plan (precondition: it was Applied and the mesh has not changed since;
+  /// Performs the last plan (precondition: it was None (legal) and the mesh has not changed since;
   /// asserted) and returns the 2 (n - 2) new tetrahedra (valid until the next call). They take t's
   /// region. A plan is performed at most once.
   const std::vector<int>& remove(TetMesh& mesh);
@@ -97,7 +97,7 @@ private:
 };
 
 EdgeRemoval can_remove_edge(const TetMesh& mesh, int t, int edge, const EdgeRemovalOptions& options = {});
-/// Removes edge k of t (precondition: can_remove_edge(...).refusal == Applied with the same options,
+/// Removes edge k of t (precondition: can_remove_edge(...).refusal == None with the same options,
 /// asserted) and returns the 2 (n - 2) new tetrahedra. They take t's region.
 std::vector<int> remove_edge(TetMesh& mesh, int t, int edge, const EdgeRemovalOptions& options = {});
 

@@ -111,7 +111,7 @@ StepStatus Enricher::split_boundary_edge(int face, int u, int v, const Point3* t
   // Section 7: the new point on the tag's exact shape, or by Hermite interpolation (eqs 12-13).
   const SplitPoint sp = surface_split_point(mesh_, t, k, options_.surface);
   const Refusal why = can_split_edge(mesh_, t, k, &sp.point);
-  if (why != Refusal::Applied) return refuse(OperationKind::BoundarySplit, why, mid, tried_radius, ids);
+  if (why != Refusal::None) return refuse(OperationKind::BoundarySplit, why, mid, tried_radius, ids);
   const int m = split_edge(mesh_, t, k, &sp.point, &new_tets_);
   ++n_boundary_splits_;
   ++placed_[static_cast<std::size_t>(sp.placement)];
@@ -190,7 +190,7 @@ StepStatus Enricher::refine_at(int t, const Point3& p_in, bool centroid) {
   }
   if (loc.where == Location::OnVertex) return refuse(OperationKind::Insertion, Refusal::TooSmall, p, radius, ids);
   const Refusal why = inserter_.find_cavity(p, loc.tet);
-  if (why != Refusal::Applied) return refuse(OperationKind::Insertion, why, p, radius, ids);
+  if (why != Refusal::None) return refuse(OperationKind::Insertion, why, p, radius, ids);
   // Encroachment (Shewchuk): p inside the diametral ball of a boundary face of its cavity would make
   // a flat tetrahedron on that face; the face's longest edge is split instead when it is long enough.
   if (options_.split_encroached && !centroid) {  // the centroid is a quarter height from each face

@@ -38,11 +38,11 @@ Refusal can_swap_23(const TetMesh& mesh, int t, int face) {
   if (!is_tet(s.n)) return Refusal::Boundary;
   for (const auto& v : s.tets)
     if (orient3d(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3])) != Orientation::Positive) return Refusal::NotConvex;
-  return Refusal::Applied;
+  return Refusal::None;
 }
 
 std::array<int, 3> swap_23(TetMesh& mesh, int t, int face) {
-  EVOMESH_ASSERT_MSG(can_swap_23(mesh, t, face) == Refusal::Applied, "swap_23 of a face that cannot be swapped");
+  EVOMESH_ASSERT_MSG(can_swap_23(mesh, t, face) == Refusal::None, "swap_23 of a face that cannot be swapped");
   const Swap23 s = plan(mesh, t, face);
   const int old_tets[2] = {t, s.n};
   std::array<int, 3> created{};

@@ -28,10 +28,10 @@ namespace evomesh::core3d {
 
 /// Whether face `face` of tetrahedron t can be swapped 2-3 (changes nothing): Boundary when the face
 /// is a boundary face, NotConvex when the segment between the opposite vertices does not cross the
-/// face's interior (some new tetrahedron would be flat or inverted). Applied when it can.
+/// face's interior (some new tetrahedron would be flat or inverted). None when it can.
 Refusal can_swap_23(const TetMesh& mesh, int t, int face);
 
-/// Performs the swap (precondition: can_swap_23 == Applied, asserted) and returns the three new
+/// Performs the swap (precondition: can_swap_23 == None, asserted) and returns the three new
 /// tetrahedra, in the order of the face's corners kFaceVertices[face] (new k lacks corner k). They take
 /// t's region; neighbours and boundary faces are relinked, vertex seeds updated.
 std::array<int, 3> swap_23(TetMesh& mesh, int t, int face);

@@ -130,7 +130,7 @@ void SliverRemover::push_all(const std::vector<int>& tets) {
 
 StepStatus SliverRemover::report(OperationKind kind, Refusal why, const std::array<std::int64_t, 4>& ids, const Point3& p,
                                  const std::vector<std::int64_t>* ring) {
-  if (why != Refusal::Applied) ++n_refused_;
+  if (why != Refusal::None) ++n_refused_;
   if (observer_) {
     OperationEvent event;
     event.kind = kind;
@@ -145,11 +145,11 @@ StepStatus SliverRemover::report(OperationKind kind, Refusal why, const std::arr
     }
     observer_->on_operation(event);
   }
-  return why == Refusal::Applied ? StepStatus::Applied : StepStatus::Refused;
+  return why == Refusal::None ? StepStatus::Applied : StepStatus::Refused;
 }
 
 bool SliverRemover::try_boundary_swap(int t, int edge) {
-  if (can_swap_22(mesh_, t, edge) != Refusal::Applied) return false;
+  if (can_swap_22(mesh_, t, edge) != Refusal::None) return false;
   const BoundarySwap22 plan = plan_swap_22(mesh_, t, edge);
   const double old_worst = std::min(shape_of(mesh_, plan.old_tets[0]), shape_of(mesh_, plan.old_tets[1]));
   const double new_worst = std::min(shape_of(mesh_, plan.new_tets[0]), shape_of(mesh_, plan.new_tets[1]));
@@ -162,7 +162,7 @@ bool SliverRemover::try_boundary_swap(int t, int edge) {
   const auto made = swap_22(mesh_, t, edge);
   touched_.assign(made.begin(), made.end());
   ++n_boundary_swaps_;
-  report(OperationKind::Swap, Refusal::Applied, ids, {0, 0, 0}, &ring_ids_);
+  report(OperationKind::Swap, Refusal::None, ids, {0, 0, 0}, &ring_ids_);
   push_all(touched_);
   return true;
 }
@@ -170,7 +170,7 @@ bool SliverRemover::try_boundary_swap(int t, int edge) {
 bool SliverRemover::try_face_swap(int t) {
   for (int i = 0; i < 4; ++i) {
     const int n = mesh_.neighbours(t)[at(i)];
-    if (!is_tet(n) || can_swap_23(mesh_, t, i) != Refusal::Applied) continue;
+    if (!is_tet(n) || can_swap_23(mesh_, t, i) != Refusal::None) continue;
     int e = -1;
     for (int j = 0; j < 4; ++j)
       if (mesh_.neighbours(n)[at(j)] == t) e = mesh_.tet(n)[at(j)];
@@ -193,7 +193,7 @@ bool SliverRemover::try_face_swap(int t) {
     const auto made = swap_23(mesh_, t, i);
     touched_.assign(made.begin(), made.end());
     ++n_face_swaps_;
-    report(OperationKind::Swap, Refusal::Applied, ids, {0, 0, 0}, &ring_ids_);
+    report(OperationKind::Swap, Refusal::None, ids, {0, 0, 0}, &ring_ids_);
     push_all(touched_);
     return true;
   }
@@ -227,7 +227,7 @@ bool SliverRemover::try_insertion(int t, int worst_edge, Refusal* why, Point3* t
   p = snap_tiny(p);
   *tried = p;
   *why = inserter_.find_cavity(p, seed);
-  if (*why != Refusal::Applied) return false;
+  if (*why != Refusal::None) return false;
   double nearest = std::numeric_limits<double>::infinity(), rho = 0;
   for (int c : inserter_.cavity())
     for (int v : mesh_.tet(c)) {
@@ -265,7 +265,7 @@ bool SliverRemover::try_insertion(int t, int worst_edge, Refusal* why, Point3* t
   const int v = inserter_.insert(p);
   ++n_insertions_;
   touched_ = inserter_.new_tets();
-  report(OperationKind::Insertion, Refusal::Applied, {mesh_.id(v), -1, -1, -1}, p, &ring_ids_);
+  report(OperationKind::Insertion, Refusal::None, {mesh_.id(v), -1, -1, -1}, p, &ring_ids_);
   push_all(touched_);
   if (!mesh_.is_deleted(t) && mesh_.tet(t) == tv) push(t);  // the candidate survived: try again
   return true;
@@ -278,7 +278,7 @@ bool SliverRemover::try_smoothing(int t, Refusal* why, Point3* tried) {
   *why = Refusal::Quality;
   for (int v : tv) {
     const VertexSmoothing& plan = smoother_.find_position(mesh_, v);
-    if (plan.refusal != Refusal::Applied) {
+    if (plan.refusal != Refusal::None) {
       if (best < 0 && plan.refusal != Refusal::Quality) *why = plan.refusal;
       continue;
     }
@@ -291,7 +291,7 @@ bool SliverRemover::try_smoothing(int t, Refusal* why, Point3* tried) {
   *tried = mesh_.point(tv[0]);
   if (best < 0) return false;
   const VertexSmoothing& plan = smoother_.find_position(mesh_, best);  // the search is deterministic: the same plan
-  EVOMESH_ASSERT(plan.refusal == Refusal::Applied);
+  EVOMESH_ASSERT(plan.refusal == Refusal::None);
   const Point3 p = plan.point;
   touched_ = smoother_.star();
   ring_ids_.clear();
@@ -300,7 +300,7 @@ bool SliverRemover::try_smoothing(int t, Refusal* why, Point3* tried) {
       for (int v : mesh_.tet(s)) ring_ids_.push_back(mesh_.id(v));
   smoother_.smooth(mesh_, best);
   ++n_smoothings_;
-  report(OperationKind::Smooth, Refusal::Applied, {mesh_.id(best), -1, -1, -1}, p, &ring_ids_);
+  report(OperationKind::Smooth, Refusal::None, {mesh_.id(best), -1, -1, -1}, p, &ring_ids_);
   push_all(touched_);
   return true;
 }
@@ -317,11 +317,11 @@ StepStatus SliverRemover::attempt(int t) {
 
   // 1. The two edges with the largest dihedral angles: edge removal, or the 2-2 swap on the boundary.
   OperationKind last_kind = OperationKind::Swap;
-  Refusal last_refusal = Refusal::Applied;
+  Refusal last_refusal = Refusal::None;
   for (int r = 0; r < 2; ++r) {
     const int k = order[at(r)];
     const EdgeRemoval& removal = edge_remover_.plan(mesh_, t, k);
-    if (removal.refusal != Refusal::Applied) {
+    if (removal.refusal != Refusal::None) {
       if (r == 0) last_refusal = removal.refusal;
       if (removal.refusal == Refusal::Boundary && options_.boundary_swaps && try_boundary_swap(t, k)) return StepStatus::Applied;
       continue;
@@ -333,7 +333,7 @@ StepStatus SliverRemover::attempt(int t) {
     const auto ids = edge_ids(k);
     touched_ = edge_remover_.remove(mesh_);
     ++n_edge_removals_;
-    report(OperationKind::Swap, Refusal::Applied, ids, {0, 0, 0}, &ring_ids_);
+    report(OperationKind::Swap, Refusal::None, ids, {0, 0, 0}, &ring_ids_);
     push_all(touched_);
     return StepStatus::Applied;
   }
@@ -345,7 +345,7 @@ StepStatus SliverRemover::attempt(int t) {
   std::array<std::int64_t, 4> last_ids = edge_ids(order[0]);
   Point3 tried{0, 0, 0};
   if (options_.insert_points) {
-    Refusal why = Refusal::Applied;
+    Refusal why = Refusal::None;
     if (try_insertion(t, order[0], &why, &tried)) return StepStatus::Applied;
     last_kind = OperationKind::Insertion;
     last_refusal = why;
@@ -354,7 +354,7 @@ StepStatus SliverRemover::attempt(int t) {
 
   // 4. A corner moved (smoothing) when the candidate is far out of bounds.
   if (options_.smooth_vertices && dihedral_score(mesh_.point(tv[0]), mesh_.point(tv[1]), mesh_.point(tv[2]), mesh_.point(tv[3])) < options_.smooth_below_deg) {
-    Refusal why = Refusal::Applied;
+    Refusal why = Refusal::None;
     if (try_smoothing(t, &why, &tried)) return StepStatus::Applied;
     last_kind = OperationKind::Smooth;
     last_refusal = why;

@@ -225,7 +225,7 @@ Refusal CavityInserter::find_cavity(const Point3& p, int seed_tet) {
     reconnect_from_seed();
   }
   found_ = true;
-  return Refusal::Applied;
+  return Refusal::None;
 }
 
 const std::vector<std::int64_t>& CavityInserter::cavity_ids() {

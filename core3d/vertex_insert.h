@@ -77,7 +77,7 @@ public:
   explicit CavityInserter(TetMesh& mesh);
 
   /// The legality check (changes nothing in the mesh): finds the cavity of p seeded at `seed_tet`,
-  /// which must hold p (locate_point: Inside, or OnFace of an interior face). Returns Applied when a
+  /// which must hold p (locate_point: Inside, or OnFace of an interior face). Returns None when a
   /// cavity exists, NoCavity when the seed alone does not make one (p on a boundary face, at a
   /// vertex, or outside the seed).
   Refusal find_cavity(const Point3& p, int seed_tet);

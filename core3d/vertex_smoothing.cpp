@@ -271,7 +271,7 @@ const VertexSmoothing& VertexSmoother::find_position(const TetMesh& mesh, int v)
 }
 
 void VertexSmoother::smooth(TetMesh& mesh, int v) {
-  EVOMESH_ASSERT_MSG(result_.vertex == v && result_.refusal == Refusal::Applied, "smooth of a vertex without a position found");
+  EVOMESH_ASSERT_MSG(result_.vertex == v && result_.refusal == Refusal::None, "smooth of a vertex without a position found");
   for (std::size_t k = 0; k < star_.size(); ++k)
     EVOMESH_ASSERT(!mesh.is_deleted(star_[k]) && mesh.tet(star_[k])[at(star_local_[k])] == v);
   EVOMESH_ASSERT_MSG(admissible(mesh, result_.point), "smooth: the star changed since the position was found");
@@ -323,7 +323,7 @@ VertexSmoothing can_smooth_vertex(const TetMesh& mesh, int v, const SmoothingOpt
 VertexSmoothing smooth_vertex(TetMesh& mesh, int v, const SmoothingOptions& options) {
   VertexSmoother smoother(options);
   const VertexSmoothing plan = smoother.find_position(mesh, v);
-  EVOMESH_ASSERT_MSG(plan.refusal == Refusal::Applied, "smooth_vertex of a vertex that cannot be smoothed");
+  EVOMESH_ASSERT_MSG(plan.refusal == Refusal::None, "smooth_vertex of a vertex that cannot be smoothed");
   smoother.smooth(mesh, v);
   return plan;
 }

@@ -71,11 +71,11 @@ struct SmoothingOptions {
 /// shapes (orientation is not looked at: decide validity with orient3d).
 double dihedral_score(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
 
-/// The outcome of a search: Applied with the position found, or why not (Boundary: a boundary vertex
+/// The outcome of a search: None with the position found, or why not (Boundary: a boundary vertex
 /// that may not move, see the header; Topology: a star larger than options.max_star; Quality: no
 /// position raises the worst score).
 struct VertexSmoothing {
-  Refusal refusal = Refusal::Applied;
+  Refusal refusal = Refusal::None;
   int vertex = -1;
   int n_star = 0;            // tetrahedra around the vertex
   bool on_boundary = false;  // the vertex moves within its boundary plane (or on its curved shape)
@@ -91,7 +91,7 @@ public:
   /// The legality check and the search (changes nothing in the mesh). v must be a vertex of a live
   /// tetrahedron.
   const VertexSmoothing& find_position(const TetMesh& mesh, int v);
-  /// Moves v to the position of the last find_position(mesh, v) (precondition: it was Applied and
+  /// Moves v to the position of the last find_position(mesh, v) (precondition: it was None (legal) and
   /// the mesh has not changed since; asserted, the star's orientation exactly re-checked) and
   /// transfers its attributes.
   void smooth(TetMesh& mesh, int v);
@@ -126,7 +126,7 @@ private:
 
 /// can_X / X pair over a temporary smoother (allocates; the SliverRemover keeps a VertexSmoother).
 VertexSmoothing can_smooth_vertex(const TetMesh& mesh, int v, const SmoothingOptions& options = {});
-/// Precondition (asserted): can_smooth_vertex(mesh, v, options).refusal == Applied. Returns the plan.
+/// Precondition (asserted): can_smooth_vertex(mesh, v, options).refusal == None. Returns the plan.
 VertexSmoothing smooth_vertex(TetMesh& mesh, int v, const SmoothingOptions& options = {});
 
 }  // namespace evomesh::core3d

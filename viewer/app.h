@@ -80,7 +80,7 @@ struct RecordedEvent {
   long index = 0;  // 1-based count of events so far
   int cycle = 0;   // 1-based cycle of the driver when it happened
   OperationKind kind = OperationKind::Swap;
-  Refusal refusal = Refusal::Applied;
+  Refusal refusal = Refusal::None;
   std::string stage;
   std::array<std::int64_t, 4> vertices{{-1, -1, -1, -1}};
   std::array<double, 3> point{{0, 0, 0}};
@@ -97,7 +97,7 @@ struct RecordedEvent {
   /// 4 points per tetrahedron: the cavity (insertion), the ring (swap), the new vertex's star
   /// (boundary split), or the tetrahedron a refused attempt was about.
   std::vector<std::array<double, 3>> cavity_xyz;
-  bool applied() const { return refusal == Refusal::Applied; }
+  bool applied() const { return refusal == Refusal::None; }
   /// "swap applied (section 2)" / "insertion refused: encroachment (section 3)".
   std::string describe() const;
 };

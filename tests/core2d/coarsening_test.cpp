@@ -97,7 +97,7 @@ TEST_CASE("thousands of random collapses and swaps keep the mesh valid", "[colla
     const EdgeHandle e(pick(rng));
     if (mesh.status(e).deleted()) continue;
     CollapsePlan plan;
-    if (plan_collapse(mesh, e, options, &plan) != Refusal::Applied) continue;
+    if (plan_collapse(mesh, e, options, &plan) != Refusal::None) continue;
     const VertexHandle survivor = collapse_edge(mesh, plan);
     std::vector<FaceHandle> faces(mesh.vf_begin(survivor), mesh.vf_end(survivor));
     const CheckReport r = check_local(mesh, faces);

@@ -117,7 +117,7 @@ TEST_CASE("random cavity insertions keep the mesh valid and Delaunay", "[inserti
     const Location loc = locate_point(mesh, p, last, static_cast<std::uint32_t>(i));
     if (loc.kind != LocationKind::InFace && loc.kind != LocationKind::OnEdge) continue;
     if (loc.kind == LocationKind::OnEdge && mesh.is_boundary(mesh.edge_handle(loc.halfedge))) continue;
-    REQUIRE(inserter.find_cavity(p, loc.face) == Refusal::Applied);
+    REQUIRE(inserter.find_cavity(p, loc.face) == Refusal::None);
     inserter.insert(p);
     require_local_ok(mesh, inserter.new_faces());
     last = inserter.new_faces().front();
@@ -142,7 +142,7 @@ TEST_CASE("cavity insertion relinks the cavity in place: 2 faces and 3 edges mor
     const Vec3 p(x(rng), y(rng), 0.0);
     const Location loc = locate_point(mesh, p, last, static_cast<std::uint32_t>(i));
     if (loc.kind != LocationKind::InFace) continue;
-    if (inserter.find_cavity(p, loc.face) != Refusal::Applied) continue;
+    if (inserter.find_cavity(p, loc.face) != Refusal::None) continue;
     const std::size_t k = inserter.cavity().size();
     REQUIRE(inserter.cavity_boundary().size() == k + 2);
     largest_cavity = std::max(largest_cavity, k);
@@ -164,7 +164,7 @@ TEST_CASE("cavity insertion relinks the cavity in place: 2 faces and 3 edges mor
     if (mesh.face_handle(h).is_valid() && mesh.is_boundary(mesh.edge_handle(h)) && mesh.tag(mesh.edge_handle(h)) == 4) body.push_back(h);
   for (HalfedgeHandle h : body) {
     const Vec3 p = 0.5 * (mesh.point(mesh.from_vertex_handle(h)) + mesh.point(mesh.to_vertex_handle(h)));
-    REQUIRE(inserter.find_cavity(p, mesh.face_handle(h), h) == Refusal::Applied);
+    REQUIRE(inserter.find_cavity(p, mesh.face_handle(h), h) == Refusal::None);
     const std::size_t k = inserter.cavity().size();
     const std::size_t ne = mesh.n_edges(), nf = mesh.n_faces();
     inserter.insert(p);
@@ -193,7 +193,7 @@ TEST_CASE("a boundary split puts the new point on the exact curve and keeps tags
     REQUIRE(curve.kind == CurveKind::Circle);
     const Vec3 a = mesh.point(mesh.from_vertex_handle(h)), b = mesh.point(mesh.to_vertex_handle(h));
     const Vec3 p = curve_midpoint(curve, a, b, Vec3(0, 0, 0), Vec3(0, 0, 0));
-    REQUIRE(inserter.find_cavity(p, mesh.face_handle(h), h) == Refusal::Applied);
+    REQUIRE(inserter.find_cavity(p, mesh.face_handle(h), h) == Refusal::None);
     const VertexHandle v = inserter.insert(p);
     require_local_ok(mesh, inserter.new_faces());
     CHECK(std::fabs((mesh.point(v) - curve.center).norm() - 0.25) < 1e-15);

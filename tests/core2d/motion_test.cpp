@@ -441,7 +441,7 @@ TEST_CASE("A translation of the disk by 0.1 keeps the mesh valid with every sche
     StepStatus status;
     while ((status = mover.step()) != StepStatus::Done) require_ok(mesh);
     CHECK(!mover.failed());
-    CHECK(mover.failure() == Refusal::Applied);
+    CHECK(mover.failure() == Refusal::None);
     CHECK(mover.reached() == 1.0);
     CHECK(mover.n_substeps() == 1);
     CHECK(mover.min_sigma() > 0.1);

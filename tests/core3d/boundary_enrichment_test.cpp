@@ -704,7 +704,7 @@ TEST_CASE("a surface point that would invert a tetrahedron moves part way, or st
     const Point3 target = project_to_surface(concave, mid);
     REQUIRE(can_split_edge(mesh, t, k, &target) == Refusal::Inversion);
     const SplitPoint sp = surface_split_point(mesh, t, k);
-    CHECK(can_split_edge(mesh, t, k, &sp.point) == Refusal::Applied);
+    CHECK(can_split_edge(mesh, t, k, &sp.point) == Refusal::None);
     if (push == 0.995) {
       CHECK(sp.placement == SplitPlacement::PartInversion);
       const double fraction = distance(sp.point, mid) / distance(target, mid);

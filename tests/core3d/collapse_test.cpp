@@ -156,7 +156,7 @@ TEST_CASE("a collapse deletes a vertex, compaction removes it, to_data and mesh_
   std::vector<int> ring;
   edge_star(mesh, t, k, ring);
   CollapsePlan plan;
-  REQUIRE(plan_collapse(mesh, features, t, k, CollapseOptions{}, &plan) == Refusal::Applied);
+  REQUIRE(plan_collapse(mesh, features, t, k, CollapseOptions{}, &plan) == Refusal::None);
   // Along a face diagonal of the Kuhn box either end would flatten tetrahedra: the midpoint is chosen.
   CHECK(plan.position == Point3{0.625, 0.625, 0.5});
   const std::int64_t removed_id = mesh.id(plan.removed), survivor_id = mesh.id(plan.survivor);
@@ -319,7 +319,7 @@ TEST_CASE("collapse rules: a feature vertex slides along its feature, a surface 
           CHECK(why == Refusal::Boundary);
           continue;
         }
-        if (why != Refusal::Applied) continue;
+        if (why != Refusal::None) continue;
         CHECK(q.min_dihedral_deg > 0.0);
         const std::int64_t survivor_id = mesh.id(v1);
         const Point3 before = mesh.point(v1);
@@ -341,7 +341,7 @@ TEST_CASE("collapse rules: a feature vertex slides along its feature, a surface 
     for (int k = 0; k < 6 && !mesh.is_deleted(t); ++k) {
       const int a = mesh.tet(t)[at(tet_edge_vertices[k][0])], b = mesh.tet(t)[at(tet_edge_vertices[k][1])];
       if (features.kind(a) != VertexKind::Interior || features.kind(b) == VertexKind::Interior) continue;
-      if (can_collapse_edge(mesh, features, a, b, mesh.point(b), options) != Refusal::Applied) continue;
+      if (can_collapse_edge(mesh, features, a, b, mesh.point(b), options) != Refusal::None) continue;
       std::vector<int> changed;
       collapse_edge(mesh, features, CollapsePlan{a, b, mesh.point(b), {}}, &changed);
       REQUIRE(check_local(mesh, changed).ok());
@@ -396,7 +396,7 @@ TEST_CASE("a collapse that would flatten or invert a tetrahedron is refused", "[
   }
   CHECK(flat == 4);
   CollapseQuality q;
-  CHECK(can_collapse_edge(mesh, features, a, b, {0.625, 0.625, 0.5}, options, &q) == Refusal::Applied);
+  CHECK(can_collapse_edge(mesh, features, a, b, {0.625, 0.625, 0.5}, options, &q) == Refusal::None);
   CHECK(q.min_dihedral_deg > 0.0);
 }
 
@@ -406,7 +406,7 @@ TEST_CASE("the quality bound refuses a collapse that makes its tetrahedra worse 
   const int a = find_vertex(mesh, {0.5, 0.5, 0.5}), b = find_vertex(mesh, {0.75, 0.5, 0.5});
   const Point3 mid = {0.625, 0.5, 0.5};
   CollapseQuality q;
-  REQUIRE(can_collapse_edge(mesh, features, a, b, mid, CollapseOptions{}, &q) == Refusal::Applied);
+  REQUIRE(can_collapse_edge(mesh, features, a, b, mid, CollapseOptions{}, &q) == Refusal::None);
   // The stretched tetrahedra are worse than the Kuhn ones on both counts.
   const auto kuhn_points = mesh.tet_points(0);
   const TetrahedronQuality kuhn = tetrahedron_quality(kuhn_points[0], kuhn_points[1], kuhn_points[2], kuhn_points[3]);
@@ -424,7 +424,7 @@ TEST_CASE("the quality bound refuses a collapse that makes its tetrahedra worse 
   strict = CollapseOptions{};
   strict.min_dihedral_deg = q.min_dihedral_deg;
   strict.max_radius_ratio = q.max_radius_ratio;
-  CHECK(can_collapse_edge(mesh, features, a, b, mid, strict) == Refusal::Applied);
+  CHECK(can_collapse_edge(mesh, features, a, b, mid, strict) == Refusal::None);
   // plan_collapse reports the refusal when no candidate passes.
   CollapsePlan plan;
   strict.min_dihedral_deg = 80.0;
@@ -467,7 +467,7 @@ TEST_CASE("the surface deviation bound: normals turn and the removed vertex's di
     const Point3& x0 = mesh.point(v0);
     if (x0[0] < 0.25 || x0[0] > 0.75 || x0[1] < 0.25 || x0[1] > 0.75) continue;
     const Refusal loose_why = can_collapse_edge(mesh, features, v0, v1, mesh.point(v1), loose);
-    if (loose_why != Refusal::Applied) continue;
+    if (loose_why != Refusal::None) continue;
     ++tried;
     turned += can_collapse_edge(mesh, features, v0, v1, mesh.point(v1), no_turn) == Refusal::Boundary;
     // The crest: every neighbour lies lower, so the removed vertex is far above any new face.
@@ -476,8 +476,8 @@ TEST_CASE("the surface deviation bound: normals turn and the removed vertex's di
       distant += can_collapse_edge(mesh, features, v0, v1, mesh.point(v1), no_distance) == Refusal::Boundary;
     }
     // The same collapse on the flat box passes the zero bounds (when its geometry allows it).
-    if (can_collapse_edge(flat, flat_features, v0, v1, flat.point(v1), loose) == Refusal::Applied) {
-      CHECK(can_collapse_edge(flat, flat_features, v0, v1, flat.point(v1), exact) == Refusal::Applied);
+    if (can_collapse_edge(flat, flat_features, v0, v1, flat.point(v1), loose) == Refusal::None) {
+      CHECK(can_collapse_edge(flat, flat_features, v0, v1, flat.point(v1), exact) == Refusal::None);
       ++flat_kept;
     }
   }
@@ -510,7 +510,7 @@ TEST_CASE("a collapse carries fields by their rules and rho", "[core3d][collapse
   const int a = find_vertex(mesh, {0.5, 0.5, 0.5}), b = find_vertex(mesh, {0.75, 0.5, 0.5});
   const Point3 mid = {0.625, 0.5, 0.5};
   CollapseQuality q;
-  REQUIRE(can_collapse_edge(mesh, features, a, b, mid, CollapseOptions{}, &q) == Refusal::Applied);
+  REQUIRE(can_collapse_edge(mesh, features, a, b, mid, CollapseOptions{}, &q) == Refusal::None);
   const double id_b = static_cast<double>(mesh.id(b));
   collapse_edge(mesh, features, CollapsePlan{a, b, mid, q});
   CHECK(mesh.point(b) == mid);
@@ -533,7 +533,7 @@ TEST_CASE("at the survivor's own place a collapse keeps every value of the survi
     if (mesh.is_deleted(t)) continue;
     const int a = mesh.tet(t)[0], b = mesh.tet(t)[1];
     CollapseQuality q;
-    if (can_collapse_edge(mesh, features, a, b, mesh.point(b), CollapseOptions{}, &q) != Refusal::Applied) continue;
+    if (can_collapse_edge(mesh, features, a, b, mesh.point(b), CollapseOptions{}, &q) != Refusal::None) continue;
     const double rho = mesh.rho(b), u = mesh.field(b, interp, 0);
     const Point3 p = mesh.point(b);
     collapse_edge(mesh, features, CollapsePlan{a, b, p, q});
@@ -593,7 +593,7 @@ TEST_CASE("hundreds of random collapses, insertions, splits and swaps keep the c
       CollapsePlan plan;
       const Refusal why = plan_collapse(mesh, features, t, k, options, &plan, &scratch);
       ++refusals[why];
-      if (why != Refusal::Applied) continue;
+      if (why != Refusal::None) continue;
       collapse_edge(mesh, features, plan, &touched, &scratch);
       ++collapses;
     } else if (op < 7) {
@@ -606,7 +606,7 @@ TEST_CASE("hundreds of random collapses, insertions, splits and swaps keep the c
         for (int c = 0; c < 3; ++c) p[at(c)] += w[i] / sum * x[at(i)][at(c)];
       const PointLocation loc = locate_point(mesh, p, t);
       if (loc.where == Location::Outside || loc.where == Location::OnVertex) continue;
-      if (inserter.find_cavity(p, loc.tet) != Refusal::Applied) continue;
+      if (inserter.find_cavity(p, loc.tet) != Refusal::None) continue;
       inserter.insert(p);
       touched = inserter.new_tets();
       ++insertions;
@@ -617,17 +617,17 @@ TEST_CASE("hundreds of random collapses, insertions, splits and swaps keep the c
       const int i = static_cast<int>(rng() % 3);
       const int kt = local_edge(mesh, bf.tet, bf.v[at(i)], bf.v[at((i + 1) % 3)]);
       REQUIRE(kt >= 0);
-      if (can_split_edge(mesh, bf.tet, kt) != Refusal::Applied) continue;
+      if (can_split_edge(mesh, bf.tet, kt) != Refusal::None) continue;
       split_edge(mesh, bf.tet, kt, nullptr, &touched);
       ++splits;
       features = BoundaryFeatures(mesh);
     } else if (op < 9) {
-      if (can_remove_edge(mesh, t, k).refusal != Refusal::Applied) continue;
+      if (can_remove_edge(mesh, t, k).refusal != Refusal::None) continue;
       touched = remove_edge(mesh, t, k);
       ++swaps;
     } else {
       const int face = static_cast<int>(rng() % 4);
-      if (can_swap_23(mesh, t, face) != Refusal::Applied) continue;
+      if (can_swap_23(mesh, t, face) != Refusal::None) continue;
       const auto created = swap_23(mesh, t, face);
       touched.assign(created.begin(), created.end());
       ++swaps;

@@ -101,7 +101,7 @@ TEST_CASE("split_edge bisects a boundary edge, its two boundary faces and its st
   REQUIRE(edge_star(mesh, t, k, star));
   const std::size_t n_tets = mesh.n_tets(), n_faces = mesh.n_boundary_faces();
   const double volume = total_volume(mesh);
-  REQUIRE(can_split_edge(mesh, t, k) == Refusal::Applied);
+  REQUIRE(can_split_edge(mesh, t, k) == Refusal::None);
   std::vector<int> created;
   const int m = split_edge(mesh, t, k, nullptr, &created);
   CHECK(created.size() == 2 * star.size());
@@ -128,7 +128,7 @@ TEST_CASE("split_edge bisects a boundary edge, its two boundary faces and its st
   // A point slightly off the chord, towards the inside (where a Hermite placement may put it): split.
   const Point3 near = {0.5 * (p0[0] + p1[0]) + 0.01 * (0.5 - p0[0]), 0.5 * (p0[1] + p1[1]) + 0.01 * (0.5 - p0[1]),
                        0.5 * (p0[2] + p1[2]) + 0.01 * (0.5 - p0[2])};
-  REQUIRE(can_split_edge(mesh, t2, k2, &near) == Refusal::Applied);
+  REQUIRE(can_split_edge(mesh, t2, k2, &near) == Refusal::None);
   const int m2 = split_edge(mesh, t2, k2, &near, &created);
   CHECK(mesh.point(m2) == near);
   const CheckReport off = check_mesh(mesh);
@@ -152,7 +152,7 @@ TEST_CASE("random boundary splits and insertions keep the mesh valid", "[core3d]
       const int t = bf.tet, k = local_edge(mesh, t, bf.v[static_cast<std::size_t>(i)], bf.v[static_cast<std::size_t>((i + 1) % 3)]);
       REQUIRE(k >= 0);
       REQUIRE(is_boundary_edge(mesh, t, k));
-      if (can_split_edge(mesh, t, k) != Refusal::Applied) continue;
+      if (can_split_edge(mesh, t, k) != Refusal::None) continue;
       split_edge(mesh, t, k, nullptr, &touched);
       ++n_splits;
     } else {
@@ -161,7 +161,7 @@ TEST_CASE("random boundary splits and insertions keep the mesh valid", "[core3d]
       while (mesh.is_deleted(start)) ++start;
       const PointLocation loc = locate_point(mesh, p, start);
       if (loc.where == Location::Outside || loc.where == Location::OnVertex) continue;
-      if (inserter.find_cavity(p, loc.tet) != Refusal::Applied) continue;
+      if (inserter.find_cavity(p, loc.tet) != Refusal::None) continue;
       inserter.insert(p);
       touched = inserter.new_tets();
       ++n_insertions;

@@ -566,7 +566,7 @@ TEST_CASE("3D: a translation of an inner body keeps the mesh valid with every sc
     MeshMover mover(mesh, hole_motion(TagMotion::translation_by(t[0], t[1], t[2])), options, &recorder);
     while (mover.step() != StepStatus::Done) require_ok(mesh);
     CHECK(!mover.failed());
-    CHECK(mover.failure() == Refusal::Applied);
+    CHECK(mover.failure() == Refusal::None);
     CHECK(mover.reached() == 1.0);
     CHECK(mover.n_substeps() == 1);
     CHECK(mover.min_sigma() > 0.1);
@@ -864,7 +864,7 @@ TEST_CASE("3D movement stage skips deleted tetrahedron slots (a mesh before comp
   bool freed = false;
   for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()) && !freed; ++t)
     for (int i = 0; i < 4 && !freed; ++i) {
-      if (can_swap_23(mesh, t, i) != Refusal::Applied) continue;
+      if (can_swap_23(mesh, t, i) != Refusal::None) continue;
       const int n = mesh.neighbours(t)[static_cast<std::size_t>(i)];
       const int d = mesh.tet(t)[static_cast<std::size_t>(i)];
       int e = -1;
@@ -875,7 +875,7 @@ TEST_CASE("3D movement stage skips deleted tetrahedron slots (a mesh before comp
         const int a = mesh.tet(created)[static_cast<std::size_t>(tet_edge_vertices[k][0])];
         const int b = mesh.tet(created)[static_cast<std::size_t>(tet_edge_vertices[k][1])];
         if (!((a == d && b == e) || (a == e && b == d))) continue;
-        REQUIRE(can_swap_32(mesh, created, k) == Refusal::Applied);
+        REQUIRE(can_swap_32(mesh, created, k) == Refusal::None);
         swap_32(mesh, created, k);
         freed = true;
       }

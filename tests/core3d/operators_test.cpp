@@ -111,7 +111,7 @@ TEST_CASE("random insertions into the box keep it valid and Delaunay", "[inserti
     const PointLocation where = locate_point(mesh, p, start);
     total_steps += static_cast<std::size_t>(where.steps);
     REQUIRE((where.where == Location::Inside || where.where == Location::OnFace));
-    REQUIRE(inserter.find_cavity(p, where.tet) == Refusal::Applied);
+    REQUIRE(inserter.find_cavity(p, where.tet) == Refusal::None);
     const std::size_t n_cavity = inserter.cavity().size();
     REQUIRE(n_cavity >= 1);
     REQUIRE(inserter.cavity_ids().size() == 4 * n_cavity);
@@ -191,7 +191,7 @@ TEST_CASE("a 2-3 swap and its 3-2 reverse", "[swap]") {
   const double volume = total_volume(mesh);
   const int face = shared_face(mesh, 0);
   REQUIRE(face == 3);  // opposite d
-  REQUIRE(can_swap_23(mesh, 0, face) == Refusal::Applied);
+  REQUIRE(can_swap_23(mesh, 0, face) == Refusal::None);
   CHECK(can_swap_32(mesh, 0, 0) == Refusal::Boundary);
 
   const std::array<int, 3> created = swap_23(mesh, 0, face);
@@ -219,7 +219,7 @@ TEST_CASE("a 2-3 swap and its 3-2 reverse", "[swap]") {
   std::vector<int> sorted = ring_vertices;
   std::sort(sorted.begin(), sorted.end());
   CHECK(sorted == std::vector<int>{0, 1, 2});
-  REQUIRE(can_swap_32(mesh, created[1], edge) == Refusal::Applied);
+  REQUIRE(can_swap_32(mesh, created[1], edge) == Refusal::None);
   const std::array<int, 2> back = swap_32(mesh, created[1], edge);
   CHECK(mesh.n_tets() == 2);
   const CheckReport again = check_mesh(mesh);
@@ -269,7 +269,7 @@ TEST_CASE("2-3 then 3-2 swaps over a Delaunay mesh round-trip and stay valid", "
   for (int k = 0; k < 200; ++k) {
     const Point3 p{uniform(rng, 0.05, 0.95), uniform(rng, 0.05, 0.95), uniform(rng, 0.05, 0.95)};
     const PointLocation where = locate_point(mesh, p, 0);
-    REQUIRE(inserter.find_cavity(p, where.tet) == Refusal::Applied);
+    REQUIRE(inserter.find_cavity(p, where.tet) == Refusal::None);
     inserter.insert(p);
   }
   REQUIRE(check_mesh(mesh).ok());
@@ -279,7 +279,7 @@ TEST_CASE("2-3 then 3-2 swaps over a Delaunay mesh round-trip and stay valid", "
   for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()) && n_swapped < 300; ++t) {
     if (mesh.is_deleted(t)) continue;
     for (int i = 0; i < 4; ++i) {
-      if (can_swap_23(mesh, t, i) != Refusal::Applied) { ++n_refused; continue; }
+      if (can_swap_23(mesh, t, i) != Refusal::None) { ++n_refused; continue; }
       const int n = mesh.neighbours(t)[static_cast<std::size_t>(i)];
       const int d = mesh.tet(t)[static_cast<std::size_t>(i)];
       int e = -1;
@@ -297,7 +297,7 @@ TEST_CASE("2-3 then 3-2 swaps over a Delaunay mesh round-trip and stay valid", "
       REQUIRE(local.ok());
       REQUIRE(mesh.n_tets() == n_tets + 1);
       const int edge = local_edge(mesh, created[0], d, e);
-      REQUIRE(can_swap_32(mesh, created[0], edge) == Refusal::Applied);
+      REQUIRE(can_swap_32(mesh, created[0], edge) == Refusal::None);
       swap_32(mesh, created[0], edge);
       REQUIRE(mesh.n_tets() == n_tets);
       ++n_swapped;
@@ -367,7 +367,7 @@ TEST_CASE("insertions into a non-convex domain shrink the cavity to what the poi
     }
     REQUIRE(where.where != Location::Outside);
     if (where.where != Location::Inside) continue;
-    REQUIRE(inserter.find_cavity(p, where.tet) == Refusal::Applied);
+    REQUIRE(inserter.find_cavity(p, where.tet) == Refusal::None);
     if (inserter.shrunk()) ++n_shrunk;
     inserter.insert(p);
     ++n_inserted;
@@ -397,7 +397,7 @@ TEST_CASE("edge removal raises the worst quality of the ring and keeps the mesh 
   for (int k = 0; k < 300; ++k) {
     const Point3 p{uniform(rng, 0.02, 0.98), uniform(rng, 0.02, 0.98), uniform(rng, 0.02, 0.98)};
     const PointLocation where = locate_point(mesh, p, 0);
-    REQUIRE(inserter.find_cavity(p, where.tet) == Refusal::Applied);
+    REQUIRE(inserter.find_cavity(p, where.tet) == Refusal::None);
     inserter.insert(p);
   }
   const double volume = total_volume(mesh);
@@ -414,7 +414,7 @@ TEST_CASE("edge removal raises the worst quality of the ring and keeps the mesh 
       const EdgeRemoval r = can_remove_edge(mesh, t, k);
       if (r.refusal == Refusal::Boundary) ++n_boundary;
       if (r.refusal == Refusal::Quality) ++n_quality;
-      if (r.refusal != Refusal::Applied) continue;
+      if (r.refusal != Refusal::None) continue;
       REQUIRE(r.new_quality > r.old_quality);
       const std::size_t before = mesh.n_tets();
       const std::vector<int> created = remove_edge(mesh, t, k);

@@ -211,7 +211,7 @@ TEST_CASE("2-3 face swap: two tetrahedra on a face become three around the new e
     int t = 0, face = -1;
     for (int i = 0; i < 4; ++i)
       if (is_tet(mesh.neighbours(t)[at(i)])) face = i;
-    REQUIRE(can_swap_23(mesh, t, face) == Refusal::Applied);
+    REQUIRE(can_swap_23(mesh, t, face) == Refusal::None);
     const auto created = swap_23(mesh, t, face);
     require_valid(mesh);
     CHECK(mesh.n_tets() == 3);
@@ -255,7 +255,7 @@ TEST_CASE("3-2 edge swap: three tetrahedra around an edge become two on its ring
     const double volume = total_volume(mesh);
     int edge = -1;
     const int t = tet_with_edge(mesh, 0, 1, &edge);
-    REQUIRE(can_swap_32(mesh, t, edge) == Refusal::Applied);
+    REQUIRE(can_swap_32(mesh, t, edge) == Refusal::None);
     const EdgeRemoval removal = can_remove_edge(mesh, t, edge);
     CHECK(removal.n_ring == 3);
     if (h == 0.3) {
@@ -264,7 +264,7 @@ TEST_CASE("3-2 edge swap: three tetrahedra around an edge become two on its ring
       CHECK(removal.new_quality == Approx(0.522).margin(1e-3));
       continue;
     }
-    REQUIRE(removal.refusal == Refusal::Applied);
+    REQUIRE(removal.refusal == Refusal::None);
     CHECK(removal.old_quality == Approx(0.444).margin(1e-3));
     CHECK(removal.new_quality == Approx(0.945).margin(1e-3));
     const auto created = swap_32(mesh, t, edge);
@@ -299,7 +299,7 @@ TEST_CASE("4-4 swap: edge removal of a ring of four tries both diagonals and kee
     int edge = -1;
     const int t = tet_with_edge(mesh, 0, 1, &edge);
     const EdgeRemoval removal = can_remove_edge(mesh, t, edge);
-    REQUIRE(removal.refusal == Refusal::Applied);
+    REQUIRE(removal.refusal == Refusal::None);
     CHECK(removal.n_ring == 4);
     CHECK(removal.old_quality == Approx(0.572).margin(1e-3));
     CHECK(removal.new_quality == Approx(std::max(diagonal_02, diagonal_13)));
@@ -327,7 +327,7 @@ TEST_CASE("general edge removal: rings of 5 and 6 become 2(n-2) tetrahedra, larg
     int edge = -1;
     const int t = tet_with_edge(mesh, 0, 1, &edge);
     const EdgeRemoval removal = can_remove_edge(mesh, t, edge);
-    REQUIRE(removal.refusal == Refusal::Applied);
+    REQUIRE(removal.refusal == Refusal::None);
     CHECK(removal.n_ring == n);
     CHECK(removal.old_quality == Approx(old_worst));
     CHECK(removal.new_quality > removal.old_quality + 0.05);
@@ -371,7 +371,7 @@ TEST_CASE("EdgeRemover: one plan performed once, the same tetrahedra as remove_e
     const int t = tet_with_edge(mesh, 0, 1, &edge);
     const EdgeRemoval expected = can_remove_edge(reference, t, edge);
     const EdgeRemoval plan = remover.plan(mesh, t, edge);
-    REQUIRE(plan.refusal == Refusal::Applied);
+    REQUIRE(plan.refusal == Refusal::None);
     CHECK(plan.n_ring == expected.n_ring);
     CHECK(plan.old_quality == expected.old_quality);
     CHECK(plan.new_quality == expected.new_quality);
@@ -426,7 +426,7 @@ TEST_CASE("2-2 swap of two flat boundary faces: the quad's other diagonal, the t
   int edge = -1;
   const int t = tet_with_edge(mesh, 0, 1, &edge);
   REQUIRE(is_boundary_edge(mesh, t, edge));
-  REQUIRE(can_swap_22(mesh, t, edge) == Refusal::Applied);
+  REQUIRE(can_swap_22(mesh, t, edge) == Refusal::None);
   const BoundarySwap22 plan = plan_swap_22(mesh, t, edge);
   CHECK(std::min(plan.corners[0], plan.corners[1]) == 0);
   CHECK(std::max(plan.corners[0], plan.corners[1]) == 1);
@@ -449,7 +449,7 @@ TEST_CASE("2-2 swap of two flat boundary faces: the quad's other diagonal, the t
   CHECK(total_volume(mesh) == Approx(volume).epsilon(1e-14));
   // And back: the swap of c-d restores a-b.
   const int u = tet_with_edge(mesh, 2, 3, &edge);
-  REQUIRE(can_swap_22(mesh, u, edge) == Refusal::Applied);
+  REQUIRE(can_swap_22(mesh, u, edge) == Refusal::None);
   swap_22(mesh, u, edge);
   require_valid(mesh);
   CHECK(tet_sets(mesh) == std::vector<std::array<int, 4>>{{0, 1, 2, 4}, {0, 1, 3, 4}});
@@ -487,7 +487,7 @@ TEST_CASE("2-2 swaps on the faces of a Kuhn box keep it valid and flat", "[core3
         const BoundaryFace bf = mesh.boundary_face(f);
         const int t = bf.tet, edge = local_edge(mesh, t, bf.v[at(i)], bf.v[at((i + 1) % 3)]);
         REQUIRE(edge >= 0);
-        if (can_swap_22(mesh, t, edge) != Refusal::Applied) {
+        if (can_swap_22(mesh, t, edge) != Refusal::None) {
           ++n_refused;
           continue;
         }
@@ -582,7 +582,7 @@ TEST_CASE("vertex smoothing raises the worst dihedral of an interior vertex's st
   const double before = star_worst_score(mesh, v);
   const Point3 old_point = mesh.point(v);
   const VertexSmoothing plan = can_smooth_vertex(mesh, v);
-  REQUIRE(plan.refusal == Refusal::Applied);
+  REQUIRE(plan.refusal == Refusal::None);
   CHECK_FALSE(plan.on_boundary);
   CHECK(plan.n_star == 24);  // the Kuhn vertex at (1,1,1)/3 is in 24 tetrahedra
   CHECK(plan.old_quality == Approx(before).margin(1e-9));
@@ -610,7 +610,7 @@ TEST_CASE("vertex smoothing moves a boundary vertex within its flat face only", 
   mesh.set_point(v, {1.0 / 3 + 0.13, 2.0 / 3 - 0.1, 0});
   require_valid(mesh);
   const VertexSmoothing plan = can_smooth_vertex(mesh, v);
-  REQUIRE(plan.refusal == Refusal::Applied);
+  REQUIRE(plan.refusal == Refusal::None);
   CHECK(plan.on_boundary);
   CHECK(plan.new_quality > plan.old_quality + 5);
   CHECK(plan.point[2] == 0.0);  // exactly in the plane
@@ -671,7 +671,7 @@ TEST_CASE("vertex smoothing moves a vertex of a sphere on the sphere, the bounda
   const double volume = total_volume(mesh);
 
   const VertexSmoothing plan = can_smooth_vertex(mesh, v);
-  REQUIRE(plan.refusal == Refusal::Applied);
+  REQUIRE(plan.refusal == Refusal::None);
   CHECK(plan.on_boundary);
   CHECK(plan.old_quality == Approx(star_worst_score(mesh, v)).margin(1e-9));
   CHECK(plan.new_quality > plan.old_quality + 5);
@@ -690,7 +690,7 @@ TEST_CASE("vertex smoothing moves a vertex of a sphere on the sphere, the bounda
   SmoothingOptions flat_only;
   flat_only.move_curved_boundary = false;
   CHECK(can_smooth_vertex(mesh, v, flat_only).refusal == Refusal::Boundary);
-  CHECK(can_smooth_vertex(mesh, v).refusal == Refusal::Applied);
+  CHECK(can_smooth_vertex(mesh, v).refusal == Refusal::None);
   const Point3 on = mesh.point(v);
   const double lift = 1 + 1e-6;
   mesh.set_point(v, {sphere.point[0] + lift * (on[0] - sphere.point[0]), sphere.point[1] + lift * (on[1] - sphere.point[1]), sphere.point[2] + lift * (on[2] - sphere.point[2])});
@@ -990,7 +990,7 @@ TEST_CASE("smoothing on the exact wall of the Gmsh cylinder: vertices move on th
     mesh.set_point(v, project_to_surface(wall, {p[0] + (q[0] - p[0]) / 3, p[1] + (q[1] - p[1]) / 3, p[2] + (q[2] - p[2]) / 3}));
     require_valid(mesh);
     const VertexSmoothing plan = can_smooth_vertex(mesh, v);
-    REQUIRE(plan.refusal == Refusal::Applied);
+    REQUIRE(plan.refusal == Refusal::None);
     CHECK(plan.on_boundary);
     CHECK(plan.new_quality > plan.old_quality + 1);
     CHECK(std::abs(surface_distance(wall, plan.point)) <= 1e-15);
