@@ -37,7 +37,7 @@ Command adapt_command() {
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
             if (!args.has("error")) throw UsageError("adapt: --error NAME is required");
-            core2d::StaticAdaptationOptions options;
+            StaticAdaptationOptions<core2d::TriMesh> options;
             options.parameters.lambda = args.get_double("lambda", 1.0);
             options.parameters.mu = args.get_double("mu", 1.0);
             options.parameters.alpha = args.get_double("alpha", 1.0);
@@ -50,7 +50,7 @@ Command adapt_command() {
             format_from_path(args.positional()[1]);
             if (mesh.dim == 3) {
               if (args.get("method", "cpi") != "cpi") throw UsageError("adapt: --method " + args.get("method") + " is planar only (3D: cpi)");
-              core3d::StaticAdaptationOptions options3;
+              StaticAdaptationOptions<core3d::TetMesh> options3;
               options3.parameters = options.parameters;
               options3.passes = options.passes;
               return adapt_3d(args, mesh, options3);
@@ -71,9 +71,9 @@ Command adapt_command() {
             }
             report.seconds("rho", seconds_since(t));
             t = std::chrono::steady_clock::now();
-            core2d::ErrorSource source;
+            ErrorSource source;
             source.field = args.get("error");
-            const core2d::AdaptationCounts counts = core2d::adapt_to_error(m, source, options);
+            const AdaptationCounts counts = adapt_to_error(m, source, options);
             report.seconds("adapt", seconds_since(t));
             report.count("collapses", counts.collapses);
             report.count("swaps", counts.swaps);

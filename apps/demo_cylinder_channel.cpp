@@ -45,7 +45,7 @@ int run_cylinder_channel_demo(const Args& args) {
   const long steps = args.get_int("steps", 20);
   if (steps < 1 || steps > 1000) throw UsageError("demo cylinder-channel: --steps must be between 1 and 1000");
   const std::string out = args.get("out", "out/cylinder-channel");
-  core2d::StaticAdaptationOptions options;
+  StaticAdaptationOptions<core2d::TriMesh> options;
   options.parameters.lambda = args.get_double("lambda", 1.0);
   options.parameters.mu = args.get_double("mu", 1.0);
   options.parameters.alpha = args.get_double("alpha", 1.0);
@@ -74,10 +74,10 @@ int run_cylinder_channel_demo(const Args& args) {
       return std::exp(-(p - a).sqrnorm() / (kCore * kCore)) + std::exp(-(p - b).sqrnorm() / (kCore * kCore));
     };
     for (core2d::VertexHandle v : mesh.vertices()) mesh.set_rho(v, kBaseSize);
-    core2d::ErrorSource source;
-    source.function = vorticity;
+    ErrorSource source;
+    source.function = [&](const Point3& p) { return vorticity(core2d::Vec3(p[0], p[1], p[2])); };
     const auto t0 = std::chrono::steady_clock::now();
-    const core2d::AdaptationCounts counts = core2d::adapt_to_error(mesh, source, options);
+    const AdaptationCounts counts = adapt_to_error(mesh, source, options);
     const double seconds = seconds_since(t0);
     for (core2d::VertexHandle v : mesh.vertices()) mesh.field(v, error_field)[0] = vorticity(mesh.point(v));
     const MeshInfo info = core2d::mesh_info(mesh);

@@ -105,7 +105,7 @@ int coarsen_3d(const Args& args, AnyMesh& mesh, Report& report) {
   return 0;
 }
 
-int adapt_3d(const Args& args, AnyMesh& mesh, const core3d::StaticAdaptationOptions& options) {
+int adapt_3d(const Args& args, AnyMesh& mesh, const StaticAdaptationOptions<core3d::TetMesh>& options) {
   core3d::TetMesh& m = mesh.tet;
   const int field = m.find_field(args.get("error"));
   if (field < 0 || m.field_info(field).components != 1)
@@ -122,9 +122,9 @@ int adapt_3d(const Args& args, AnyMesh& mesh, const core3d::StaticAdaptationOpti
   }
   report.seconds("rho", seconds_since(t));
   t = std::chrono::steady_clock::now();
-  core3d::ErrorSource source;
+  ErrorSource source;
   source.field = args.get("error");
-  const core3d::AdaptationCounts counts = core3d::adapt_to_error(m, source, options);
+  const AdaptationCounts counts = adapt_to_error(m, source, options);
   report.seconds("adapt", seconds_since(t));
   report.count("collapses", counts.collapses);
   report.count("swaps", counts.swaps);

@@ -21,7 +21,7 @@ Json dihedral_summary(const core3d::TetMesh& mesh);
 void remove_slivers_3d(core3d::TetMesh& mesh, Report& report, bool insert_points);
 
 int coarsen_3d(const Args& args, AnyMesh& mesh, Report& report);
-int adapt_3d(const Args& args, AnyMesh& mesh, const core3d::StaticAdaptationOptions& options);
+int adapt_3d(const Args& args, AnyMesh& mesh, const StaticAdaptationOptions<core3d::TetMesh>& options);
 int refine_3d(const Args& args, AnyMesh& mesh, Report& report);
 int swap_3d(const Args& args, AnyMesh& mesh, Report& report);
 

@@ -313,10 +313,10 @@ bool App::restart() {
                                e[static_cast<std::size_t>(v.idx())] = channel_vorticity(mref.point(v), step);
                                mref.field(v, field)[0] = e[static_cast<std::size_t>(v.idx())];
                              }
-                             const core2d::ErrorStatistics st = core2d::error_statistics(mref, e);
-                             const core2d::AdaptationParameters par;
+                             const ErrorStatistics st = error_statistics(mref, e);
+                             const AdaptationParameters par;
                              for (core2d::VertexHandle v : mref.vertices())
-                               mref.set_rho(v, core2d::adapted_density(kChannelBase, e[static_cast<std::size_t>(v.idx())], st, par));
+                               mref.set_rho(v, adapted_density(kChannelBase, e[static_cast<std::size_t>(v.idx())], st, par));
                              mref.set_has_rho(true);
                              return StepStatus::Applied;
                            },

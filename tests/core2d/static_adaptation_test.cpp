@@ -49,7 +49,7 @@ TEST_CASE("adaptation to a Gaussian refines its core at least 3x, keeps quality 
   TriMesh mesh = mesh_domain(builtin_domain("square"), MesherOptions{0.05, 0, true, {}});
   const Vec3 centre(0.5, 0.5, 0);
   ErrorSource source;
-  source.function = [&](const Vec3& p) { return std::exp(-(p - centre).sqrnorm() / (0.1 * 0.1)); };
+  source.function = [&](const Point3& p) { return std::exp(-(Vec3(p[0], p[1], p[2]) - centre).sqrnorm() / (0.1 * 0.1)); };
   const AdaptationCounts counts = adapt_to_error(mesh, source);
   const CheckReport r = check_mesh(mesh);
   INFO(r.to_string());

@@ -808,7 +808,7 @@ TEST_CASE("3D static adaptation to a Gaussian concentrates the vertices at its c
 
   ErrorSource source;
   source.function = [&](const Point3& p) { return std::exp(-d2(p, centre) / (0.15 * 0.15)); };
-  StaticAdaptationOptions options;
+  StaticAdaptationOptions<TetMesh> options;
   options.parameters.alpha = 2.0;  // rho / 3 where e >= 1 (within about 0.2 of the centre), the base far away
   options.passes = 2;
   const AdaptationCounts counts = adapt_to_error(mesh, source, options);
