@@ -41,8 +41,8 @@ std::string set_rho(core2d::TriMesh& mesh, const Args& args) {
   return "boundary";
 }
 
-core2d::CoarseningOptions coarsening_options(const Args& args) {
-  core2d::CoarseningOptions options;
+CoarseningOptions<core2d::TriMesh> coarsening_options(const Args& args) {
+  CoarseningOptions<core2d::TriMesh> options;
   options.collapse.hausdorff = args.get_double("hausdorff", options.collapse.hausdorff);
   if (!(options.collapse.hausdorff >= 0)) throw UsageError("--hausdorff must be >= 0");
   return options;

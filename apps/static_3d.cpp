@@ -92,7 +92,7 @@ int coarsen_3d(const Args& args, AnyMesh& mesh, Report& report) {
   core3d::TetMesh& m = mesh.tet;
   set_rho_3d(m, args);
   const auto t = std::chrono::steady_clock::now();
-  core3d::CoarseningOptions options;
+  CoarseningOptions<core3d::TetMesh> options;
   options.collapse.hausdorff = args.get_double("hausdorff", options.collapse.hausdorff);
   if (!(options.collapse.hausdorff >= 0)) throw UsageError("--hausdorff must be >= 0");
   Coarsener coarsener(m, options);

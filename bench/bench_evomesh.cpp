@@ -181,7 +181,7 @@ Record motion(const std::string& kernel, const Args& a, long rss0) {
   const core2d::TriMesh mesh = core2d::mesh_domain(core2d::builtin_domain("square"), core2d::MesherOptions(h));
   BoundaryMotion bm;
   bm.set(2, TagMotion::translation_by(0.1, 0.0));  // the right wall pushed out by 0.1
-  const std::vector<Point3> boundary = core2d::boundary_displacement(mesh, bm, 1.0);
+  const std::vector<Point3> boundary = boundary_displacement(mesh, bm, 1.0);
   double setup = 0, solve = 0;
   double detail = 0;
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {

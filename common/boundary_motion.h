@@ -28,13 +28,16 @@
 //  then sliding reduces d(s). s = 1 is the whole prescribed displacement.
 #pragma once
 
+#include "common/error.h"
 #include "common/motion_common.h"
 #include "common/point.h"
+#include "common/simplex_mesh.h"
 
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace evomesh {
 
@@ -85,6 +88,63 @@ struct BoundaryMotion {
   /// The motion of `tag`, or nullptr when the tag is not named (fixed).
   const TagMotion* find(int tag) const;
 };
+
+/// The named motions of a BoundaryMotion checked against a mesh (the part of resolving a motion that
+/// is the same in both dimensions): a Field motion must name a user field of 2 or 3 components, a
+/// Callback motion must have its callback (InputError("", 0, ...) otherwise).
+struct NamedMotions {
+  std::vector<TagMotion> motions;  // the named motions, copied, in tag order
+  std::vector<int> field;          // per motion: its field index (Field), else -1
+  std::map<int, int> tag2motion;   // tag -> index in motions
+  /// The index of the motion of `tag`, or -1 when the tag is not named (fixed).
+  int find(int tag) const {
+    const auto it = tag2motion.find(tag);
+    return it == tag2motion.end() ? -1 : it->second;
+  }
+  const TagMotion& operator[](int m) const { return motions[static_cast<std::size_t>(m)]; }
+  /// A moving, non-sliding motion (rule 1 of both dimensions: it pushes the vertices it owns).
+  bool pushes(int m) const { return m >= 0 && (*this)[m].moves() && !(*this)[m].sliding; }
+};
+
+template <class Mesh>
+NamedMotions named_motions(const Mesh& mesh, const BoundaryMotion& motion) {
+  NamedMotions named;
+  for (const auto& [tag, m] : motion.tags) {
+    int field = -1;
+    if (m.kind == TagMotionKind::Field) {
+      field = mesh.find_field(m.field_name);
+      if (field < 0 || mesh.field_info(field).components < 2 || mesh.field_info(field).components > 3)
+        throw InputError("", 0, "no vector field '" + m.field_name + "' for the motion of tag " + std::to_string(tag));
+    } else if (m.kind == TagMotionKind::Callback && !m.callback) {
+      throw InputError("", 0, "the motion of tag " + std::to_string(tag) + " has no callback");
+    }
+    named.tag2motion[tag] = static_cast<int>(named.motions.size());
+    named.motions.push_back(m);
+    named.field.push_back(field);
+  }
+  return named;
+}
+
+/// The boundary displacement d(s) of every vertex, indexed by vertex, relative to the base positions
+/// `base` (pass the stage-start positions): zero for interior, isolated and deleted vertices and for
+/// fixed boundary vertices. `out` is resized to the vertex slots. Which vertex moves how is the
+/// dimension's rule (MeshTraits<Mesh>::ResolvedBoundaryMotion). Precondition: 0 <= s <= 1,
+/// base.size() == the vertex slots.
+template <class Mesh>
+void boundary_displacement(const Mesh& mesh, const BoundaryMotion& motion, double s, const std::vector<Point3>& base,
+                           std::vector<Point3>& out) {
+  const typename MeshTraits<Mesh>::ResolvedBoundaryMotion resolved(mesh, motion);
+  out.assign(mesh.n_vertex_slots(), Point3{0, 0, 0});
+  resolved.displacement(mesh, s, base, out);
+}
+
+/// The same with the mesh's current positions as the base.
+template <class Mesh>
+std::vector<Point3> boundary_displacement(const Mesh& mesh, const BoundaryMotion& motion, double s = 1.0) {
+  std::vector<Point3> out;
+  boundary_displacement(mesh, motion, s, positions(mesh), out);
+  return out;
+}
 
 /// What remains of `motion` once the boundary is at parameter s: the motion that takes x0 + d(s) to
 /// x0 + d(1), for the next movement stage (whose base positions are x0 + d(s)). Rigid: rotation by

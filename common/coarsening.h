@@ -43,10 +43,23 @@ template <class Mesh>
 using CoarseningMarker = std::function<double(const Mesh&, int element)>;
 
 template <class Mesh>
+struct CoarseningOptions {
+  using Traits = MeshTraits<Mesh>;
+  double size_factor = Traits::kCoarseningSizeFactor;  // the size marker: too small when the longest
+                               // edge < size_factor * rho (2D 0.9, 3D 1.1: core2d/coarsening.h and
+                               // core3d/coarsening.h say why)
+  typename Traits::CollapseOptions collapse = Traits::default_collapse();  // validity and quality of
+                               // each collapse (core2d/edge_collapse.h, core3d/edge_collapse.h)
+  typename Traits::FeatureOptions features;  // 3D: the boundary classification the collapses keep
+                               // (feature angle 30 degrees); 2D: the mesh's corners and curves
+  std::size_t max_collapses = static_cast<std::size_t>(-1);  // the driver stops after this many
+};
+
+template <class Mesh>
 class Coarsener {
 public:
   using Traits = MeshTraits<Mesh>;
-  using Options = typename Traits::CoarseningOptions;
+  using Options = CoarseningOptions<Mesh>;
 
   /// Queues every live element the marker marks (the default marker: the dimension's size marker
   /// with options.size_factor; rho must then be set on every vertex of a live element).
@@ -79,5 +92,18 @@ private:
   std::size_t n_collapses_ = 0;
   std::size_t n_refused_ = 0;
 };
+
+/// Coarsens to the mesh's rho (the default size marker), then swaps (2D: Delaunay swaps; 3D: the
+/// sliver swaps, no insertion, so that no vertex comes back); returns the collapses. The mesh is not
+/// compacted.
+template <class Mesh>
+std::size_t coarsen(Mesh& mesh, const CoarseningOptions<Mesh>& options = {}, OperationObserver* observer = nullptr) {
+  Coarsener<Mesh> coarsener(mesh, options, observer);
+  coarsener.run();
+  const auto swapper = MeshTraits<Mesh>::make_swapper(mesh, typename MeshTraits<Mesh>::SwapOptions{}, observer, "swap");
+  while (swapper->step() != StepStatus::Done) {
+  }
+  return coarsener.n_collapses();
+}
 
 }  // namespace evomesh

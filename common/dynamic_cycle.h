@@ -66,7 +66,7 @@ struct DynamicCycleOptions {
   double coarsen_sigma = 0.5;        // coarsen where sigma_min of the move fell below this
   double coarsen_angle_deg = Traits::kCoarsenAngleDeg;  // ... or the smallest angle (2D, 20) or
                                      // dihedral angle (3D, 10) fell below this
-  typename Traits::CoarseningOptions coarsening;  // ... or the element is smaller than rho
+  CoarseningOptions<Mesh> coarsening;  // ... or the element is smaller than rho
                                      // (size_factor), and the collapse rules
   typename Traits::SwapOptions swaps;  // the swap stage (3D: sliver removal, insertion forced off)
   typename Traits::BoundaryEnrichmentOptions boundary;  // the boundary stage

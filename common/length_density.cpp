@@ -27,6 +27,17 @@ std::string format_density_point(const Point3& p, int dim) {
   return s + ")";
 }
 
+void store_laplace_column(LaplaceSystem& system, std::size_t c, std::vector<std::pair<int, double>>& column, double rhs) {
+  std::sort(column.begin(), column.end());
+  std::size_t k = static_cast<std::size_t>(system.column_start[c]);
+  for (const auto& [row, value] : column) {
+    system.row_index[k] = row;
+    system.value[k] = value;
+    ++k;
+  }
+  system.rhs[c] = rhs;
+}
+
 }  // namespace detail
 
 const char* to_string(LaplaceSolver solver) {

@@ -48,6 +48,7 @@
 #include "common/point.h"
 #include "common/simplex_mesh.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -57,6 +58,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace evomesh {
@@ -125,6 +127,24 @@ struct LengthDensityOptions {
 namespace detail {
 std::string format_density_value(double value);
 std::string format_density_point(const Point3& p, int dim);
+/// Column c of `system` from its (row, value) entries (sorted here, the diagonal among them) and its
+/// right-hand side.
+void store_laplace_column(LaplaceSystem& system, std::size_t c, std::vector<std::pair<int, double>>& column, double rhs);
+/// Solves the assembled `system` for the rho of its unknowns (unknown c is vertex unknown2vertex[c])
+/// and writes it back: CG's first guess is their current rho clamped to [low, high] (`fallback`, the
+/// boundary mean, where it is not finite); the result is clamped as solve_laplace_system says.
+template <class Mesh>
+LaplaceReport solve_density_unknowns(Mesh& mesh, const LaplaceSystem& system, const std::vector<int>& unknown2vertex, double low,
+                                     double high, double fallback, const LaplaceOptions& options) {
+  std::vector<double> x(system.n);
+  for (std::size_t c = 0; c < system.n; ++c) {
+    const double r = mesh.rho(unknown2vertex[c]);
+    x[c] = std::isfinite(r) ? std::clamp(r, low, high) : fallback;
+  }
+  const LaplaceReport report = solve_laplace_system(system, x, low, high, options, Mesh::dim);
+  for (std::size_t c = 0; c < system.n; ++c) mesh.set_rho(unknown2vertex[c], x[c]);
+  return report;
+}
 /// Vertex -> 1 for a vertex of a live element.
 template <class Mesh>
 std::vector<std::uint8_t> element_vertices_mask(const Mesh& mesh) {

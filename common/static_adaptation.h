@@ -46,7 +46,7 @@ struct StaticAdaptationOptions {
   using Traits = MeshTraits<Mesh>;
   AdaptationParameters parameters;                // lambda = mu = alpha = 1 (common/adaptation.h)
   int passes = 3;                                 // estimate, coarsen, swap, enrich; repeated
-  typename Traits::CoarseningOptions coarsening;  // the dimension's defaults
+  CoarseningOptions<Mesh> coarsening;  // the dimension's defaults
   typename Traits::SwapOptions swaps;             // 3D: the sliver swaps after coarsening
   typename Traits::EnrichmentOptions enrichment;  // CPI by default
 };

@@ -81,27 +81,10 @@ Vec3 slide_along(const BoundaryCurve& curve, const Vec3& p, const Vec3& prev, co
 }  // namespace
 
 ResolvedBoundaryMotion::ResolvedBoundaryMotion(const TriMesh& mesh, const BoundaryMotion& motion) {
-  std::map<int, int> tag2motion;
-  for (const auto& [tag, m] : motion.tags) {
-    int field = -1;
-    if (m.kind == TagMotionKind::Field) {
-      field = mesh.find_field(m.field_name);
-      if (field < 0 || mesh.field_info(field).components < 2)
-        throw InputError("", 0, "no vector field '" + m.field_name + "' for the motion of tag " + std::to_string(tag));
-    } else if (m.kind == TagMotionKind::Callback && !m.callback) {
-      throw InputError("", 0, "the motion of tag " + std::to_string(tag) + " has no callback");
-    }
-    tag2motion[tag] = static_cast<int>(motions_.size());
-    motions_.push_back(m);
-    motion_field_.push_back(field);
-  }
-  const auto find = [&](int tag) {
-    const auto it = tag2motion.find(tag);
-    return it == tag2motion.end() ? -1 : it->second;
-  };
-  const auto pushes = [&](int m) {
-    return m >= 0 && motions_[static_cast<std::size_t>(m)].moves() && !motions_[static_cast<std::size_t>(m)].sliding;
-  };
+  motions_ = named_motions(mesh, motion);
+  const auto find = [&](int tag) { return motions_.find(tag); };
+
+  const auto pushes = [&](int m) { return motions_.pushes(m); };
 
   for (HalfedgeHandle in : mesh.halfedges()) {
     if (!mesh.is_boundary(in)) continue;
@@ -117,7 +100,7 @@ ResolvedBoundaryMotion::ResolvedBoundaryMotion(const TriMesh& mesh, const Bounda
     if (pushes(m_out) && (chosen < 0 || tag_out < tag_in)) chosen = m_out;
     // Rule 2: a non-corner vertex inside one sliding wall.
     if (chosen < 0 && !mesh.is_corner(v) && tag_in == tag_out && m_in >= 0 &&
-        motions_[static_cast<std::size_t>(m_in)].moves()) {
+        motions_[m_in].moves()) {
       curve = mesh.vertex_curve(v);
       if (curve < 0) curve = mesh.curve(e_in);
       if (curve >= 0 && curve < static_cast<int>(mesh.curves().size()))
@@ -145,29 +128,16 @@ void ResolvedBoundaryMotion::displacement(const TriMesh& mesh, double s, const s
       out[vi] = {0, 0, 0};
       continue;
     }
-    const TagMotion& motion = motions_[static_cast<std::size_t>(m)];
+    const TagMotion& motion = motions_[m];
     const Vec3 p = to_vec3(base[vi]);
     const Vec3 d =
-        motion_displacement(mesh, motion, motion_field_[static_cast<std::size_t>(m)], VertexHandle(vertex_[k]), p, s);
+        motion_displacement(mesh, motion, motions_.field[static_cast<std::size_t>(m)], VertexHandle(vertex_[k]), p, s);
     const int c = vertex_curve_[k];
     out[vi] = to_point3(c < 0 ? d
                               : slide_along(mesh.curves()[static_cast<std::size_t>(c)], p,
                                             to_vec3(base[static_cast<std::size_t>(vertex_prev_[k])]),
                                             to_vec3(base[static_cast<std::size_t>(vertex_next_[k])]), d));
   }
-}
-
-void boundary_displacement(const TriMesh& mesh, const BoundaryMotion& motion, double s, const std::vector<Point3>& base,
-                           std::vector<Point3>& out) {
-  const ResolvedBoundaryMotion resolved(mesh, motion);
-  out.assign(mesh.n_vertices(), Point3{0, 0, 0});
-  resolved.displacement(mesh, s, base, out);
-}
-
-std::vector<Point3> boundary_displacement(const TriMesh& mesh, const BoundaryMotion& motion, double s) {
-  std::vector<Point3> out;
-  boundary_displacement(mesh, motion, s, positions(mesh), out);
-  return out;
 }
 
 BoundaryCurve moved_curve(const BoundaryCurve& curve, const TagMotion* motion, double s) {

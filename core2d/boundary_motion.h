@@ -56,24 +56,12 @@ public:
   const std::vector<int>& boundary_vertices() const { return vertex_; }
 
 private:
-  std::vector<TagMotion> motions_;  // the named motions, copied
-  std::vector<int> motion_field_;   // per motion: its field index (Field), else -1
+  NamedMotions motions_;            // the named motions, checked
   std::vector<int> vertex_;         // per boundary vertex: its idx
   std::vector<int> vertex_motion_;  // its motion (index in motions_), -1 when fixed
   std::vector<int> vertex_curve_;   // the curve it slides on, -1 when it does not slide
   std::vector<int> vertex_prev_, vertex_next_;  // its two boundary neighbours (Polyline tangent)
 };
-
-/// The boundary displacement d(s) of every vertex, indexed by vertex idx, relative to the base
-/// positions `base` (indexed by vertex idx; pass the stage-start positions): zero for interior,
-/// isolated and deleted vertices and for fixed boundary vertices. `out` is resized to
-/// mesh.n_vertices(). The tags and corners are read from the mesh, the positions only from `base`.
-/// Throws as ResolvedBoundaryMotion. Precondition: 0 <= s <= 1, base.size() == mesh.n_vertices().
-void boundary_displacement(const TriMesh& mesh, const BoundaryMotion& motion, double s, const std::vector<Point3>& base,
-                           std::vector<Point3>& out);
-
-/// The same with the mesh's current positions as the base.
-std::vector<Point3> boundary_displacement(const TriMesh& mesh, const BoundaryMotion& motion, double s = 1.0);
 
 /// `curve` carried by `motion` to parameter s (see the header essay): moved by a non-sliding Rigid
 /// motion, unchanged for Fixed or sliding motions and for Polylines, a Polyline for a non-sliding

@@ -2,6 +2,7 @@
 
 #include "common/coarsening_impl.h"
 #include "core2d/delaunay_swaps.h"
+#include "core2d/dynamic_cycle.h"
 
 #include <algorithm>
 
@@ -20,13 +21,6 @@ CoarseningMarker<TriMesh> size_marker(double size_factor) {
     const double ratio = size_factor * rho / longest;
     return ratio > 1.0 ? ratio : 0.0;
   };
-}
-
-std::size_t coarsen(TriMesh& mesh, const CoarseningOptions& options, OperationObserver* observer) {
-  Coarsener coarsener(mesh, options, observer);
-  coarsener.run();
-  make_delaunay(mesh, observer);
-  return coarsener.n_collapses();
 }
 
 }  // namespace evomesh::core2d

@@ -1,5 +1,5 @@
-// Coarsening of a triangle mesh (paper section 2): the driver is common/coarsening.h (written once
-// for both dimensions); here are the planar options and the size marker.
+// Coarsening of a triangle mesh (paper section 2): the driver and its options are common/coarsening.h
+// (written once for both dimensions); here is the planar size marker.
 //
 // Marking (the default, "coarsening to rho"): a triangle is too small when even its longest edge is
 // shorter than size_factor * rho, rho the mean of its vertices'. With size_factor = 0.9, a mesh four
@@ -21,17 +21,8 @@
 
 namespace evomesh::core2d {
 
-struct CoarseningOptions {
-  double size_factor = 0.9;  // too small when the longest edge < size_factor * rho
-  CollapseOptions collapse;  // validity and quality of each collapse
-  std::size_t max_collapses = static_cast<std::size_t>(-1);  // the driver stops after this many
-};
-
 /// The default marker: size_factor * rho / (longest edge) when that exceeds 1.
 CoarseningMarker<TriMesh> size_marker(double size_factor);
-
-/// Coarsens to the mesh's rho with `options`, then swaps to Delaunay; returns the collapses.
-std::size_t coarsen(TriMesh& mesh, const CoarseningOptions& options = {}, OperationObserver* observer = nullptr);
 
 }  // namespace evomesh::core2d
 

@@ -32,13 +32,15 @@ double half_cotangent(const TriMesh& mesh, HalfedgeHandle h) {
 
 // Solves for every live vertex not on the boundary, with the rho of the boundary vertices as
 // Dirichlet data, and writes the clamped result.
-LaplaceReport solve_interior(TriMesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options) {
+}  // namespace
+
+LaplaceReport solve_density_interior(TriMesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options) {
   double low = std::numeric_limits<double>::infinity();
   double high = -low;
   double sum = 0.0;
   std::size_t n_boundary = 0;
   std::vector<int> vertex2unknown(mesh.n_vertices(), kNotUnknown);
-  std::vector<VertexHandle> unknown2vertex;
+  std::vector<int> unknown2vertex;
   for (VertexHandle v : mesh.vertices()) {
     if (on_boundary[static_cast<std::size_t>(v.idx())]) {
       const double r = mesh.rho(v);
@@ -49,7 +51,7 @@ LaplaceReport solve_interior(TriMesh& mesh, const std::vector<std::uint8_t>& on_
       ++n_boundary;
     } else if (!mesh.is_isolated(v)) {
       vertex2unknown[static_cast<std::size_t>(v.idx())] = static_cast<int>(unknown2vertex.size());
-      unknown2vertex.push_back(v);
+      unknown2vertex.push_back(v.idx());
     }
   }
   mesh.set_has_rho(true);
@@ -62,7 +64,7 @@ LaplaceReport solve_interior(TriMesh& mesh, const std::vector<std::uint8_t>& on_
   system.column_start.assign(system.n + 1, 0);
   for (std::size_t c = 0; c < system.n; ++c) {
     int size = 1;
-    for (VertexHandle w : mesh.vv_range(unknown2vertex[c]))
+    for (VertexHandle w : mesh.vv_range(VertexHandle(unknown2vertex[c])))
       if (vertex2unknown[static_cast<std::size_t>(w.idx())] != kNotUnknown) ++size;
     system.column_start[c + 1] = system.column_start[c] + size;
   }
@@ -76,7 +78,7 @@ LaplaceReport solve_interior(TriMesh& mesh, const std::vector<std::uint8_t>& on_
     column.clear();
     double diagonal = 0.0;
     double rhs = 0.0;
-    for (HalfedgeHandle h : mesh.voh_range(unknown2vertex[c])) {
+    for (HalfedgeHandle h : mesh.voh_range(VertexHandle(unknown2vertex[c]))) {
       const double weight = half_cotangent(mesh, h) + half_cotangent(mesh, mesh.opposite_halfedge_handle(h));
       const VertexHandle w = mesh.to_vertex_handle(h);
       diagonal += weight;
@@ -85,32 +87,11 @@ LaplaceReport solve_interior(TriMesh& mesh, const std::vector<std::uint8_t>& on_
       else rhs += weight * mesh.rho(w);
     }
     column.emplace_back(static_cast<int>(c), diagonal);
-    std::sort(column.begin(), column.end());
-    std::size_t k = static_cast<std::size_t>(system.column_start[c]);
-    for (const auto& [row, value] : column) {
-      system.row_index[k] = row;
-      system.value[k] = value;
-      ++k;
-    }
-    system.rhs[c] = rhs;
+    detail::store_laplace_column(system, c, column, rhs);
   }
 
-  // Initial guess for CG: the current rho when there is one, else the boundary mean.
-  const bool warm = mesh.has_rho();
-  std::vector<double> x(system.n);
-  for (std::size_t c = 0; c < system.n; ++c) {
-    const double r = mesh.rho(unknown2vertex[c]);
-    x[c] = warm && std::isfinite(r) ? std::clamp(r, low, high) : sum / static_cast<double>(n_boundary);
-  }
-  const LaplaceReport report = solve_laplace_system(system, x, low, high, options, 2);
-  for (std::size_t c = 0; c < system.n; ++c) mesh.set_rho(unknown2vertex[c], x[c]);
-  return report;
+  return detail::solve_density_unknowns(mesh, system, unknown2vertex, low, high, sum / static_cast<double>(n_boundary), options);
 }
 
-}  // namespace
-
-LaplaceReport solve_density_interior(TriMesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options) {
-  return solve_interior(mesh, on_boundary, options);
-}
 
 }  // namespace evomesh::core2d

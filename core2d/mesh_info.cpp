@@ -9,16 +9,7 @@
 namespace evomesh::core2d {
 
 MeshInfo mesh_info(const TriMesh& mesh) {
-  MeshInfo info;
-  info.dim = 2;
-  info.vertices = mesh.n_live_vertices();
-  info.elements = mesh.n_live_faces();
-  info.tag_names = mesh.tag_names();
-  for (EdgeHandle e : mesh.edges()) {
-    if (!mesh.is_boundary(e)) continue;
-    ++info.boundary_facets;
-    ++info.tags[mesh.tag(e)];
-  }
+  MeshInfo info = mesh_counts(mesh);
   info.min_angle_deg = std::numeric_limits<double>::infinity();
   info.max_angle_deg = 0.0;
   info.min_shape = std::numeric_limits<double>::infinity();
@@ -37,10 +28,7 @@ MeshInfo mesh_info(const TriMesh& mesh) {
     info.max_radius_ratio = std::max(info.max_radius_ratio, q.radius_ratio);
     for (double a : q.angle_deg) info.histogram.add(a);
   }
-  if (info.elements == 0) info.min_angle_deg = info.min_shape = 0.0;
-  const CheckReport report = check_mesh(mesh);
-  info.valid = report.ok();
-  info.problems = report.problems;
+  finish_mesh_info(info, check_mesh(mesh));
   return info;
 }
 

@@ -22,7 +22,7 @@
 
 namespace evomesh::core2d {
 class ResolvedBoundaryMotion;  // core2d/boundary_motion.h
-struct CoarseningOptions;      // core2d/coarsening.h
+struct CollapseOptions;        // core2d/edge_collapse.h
 class EdgeCollapser;           // core2d/edge_collapse.h
 class DelaunaySwapper;         // core2d/delaunay_swaps.h
 struct BoundaryEnrichmentOptions;  // core2d/boundary_enrichment.h
@@ -54,7 +54,10 @@ struct MeshTraits<core2d::TriMesh> {
   static LaplaceReport solve_density_interior(Mesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options);
 
   // --- coarsening (common/coarsening.h) ---
-  using CoarseningOptions = core2d::CoarseningOptions;
+  using CollapseOptions = core2d::CollapseOptions;
+  static CollapseOptions default_collapse();
+  struct FeatureOptions {};  // the planar boundary classification is the mesh's own (corners, curves)
+  static constexpr double kCoarseningSizeFactor = 0.9;
   using EdgeCollapser = core2d::EdgeCollapser;
   static CoarseningMarker<Mesh> size_marker(double size_factor);
   /// A queued triangle is the same when its vertices are, in the same cyclic order (OpenMesh may

@@ -96,25 +96,10 @@ struct Wall {
 }  // namespace
 
 ResolvedBoundaryMotion::ResolvedBoundaryMotion(const TetMesh& mesh, const BoundaryMotion& motion) {
-  std::map<int, int> tag2motion;
-  for (const auto& [tag, m] : motion.tags) {
-    int field = -1;
-    if (m.kind == TagMotionKind::Field) {
-      field = mesh.find_field(m.field_name);
-      if (field < 0 || mesh.field_info(field).components < 2 || mesh.field_info(field).components > 3)
-        throw InputError("", 0, "no vector field '" + m.field_name + "' for the motion of tag " + std::to_string(tag));
-    } else if (m.kind == TagMotionKind::Callback && !m.callback) {
-      throw InputError("", 0, "the motion of tag " + std::to_string(tag) + " has no callback");
-    }
-    tag2motion[tag] = static_cast<int>(motions_.size());
-    motions_.push_back(m);
-    motion_field_.push_back(field);
-  }
-  const auto find = [&](int tag) {
-    const auto it = tag2motion.find(tag);
-    return it == tag2motion.end() ? -1 : it->second;
-  };
-  const auto motion_of = [&](int m) -> const TagMotion& { return motions_[static_cast<std::size_t>(m)]; };
+  motions_ = named_motions(mesh, motion);
+  const auto find = [&](int tag) { return motions_.find(tag); };
+
+  const auto motion_of = [&](int m) -> const TagMotion& { return motions_[m]; };
 
   // vertex -> boundary faces, compressed rows.
   const std::size_t n = mesh.n_vertices();
@@ -256,7 +241,7 @@ void ResolvedBoundaryMotion::displacement(const TetMesh& mesh, double s, const s
       continue;
     }
     const Point3& p = base[vi];
-    const Point3 d = motion_displacement(mesh, motions_[static_cast<std::size_t>(m)], motion_field_[static_cast<std::size_t>(m)], v, p, s);
+    const Point3 d = motion_displacement(mesh, motions_[m], motions_.field[static_cast<std::size_t>(m)], v, p, s);
     const Point3& n = vertex_direction_[k];
     switch (vertex_constraint_[k]) {
       case Constraint::Fixed: out[vi] = {0, 0, 0}; break;
@@ -268,19 +253,6 @@ void ResolvedBoundaryMotion::displacement(const TetMesh& mesh, double s, const s
         break;
     }
   }
-}
-
-void boundary_displacement(const TetMesh& mesh, const BoundaryMotion& motion, double s, const std::vector<Point3>& base,
-                           std::vector<Point3>& out) {
-  const ResolvedBoundaryMotion resolved(mesh, motion);
-  out.assign(mesh.n_vertices(), Point3{0, 0, 0});
-  resolved.displacement(mesh, s, base, out);
-}
-
-std::vector<Point3> boundary_displacement(const TetMesh& mesh, const BoundaryMotion& motion, double s) {
-  std::vector<Point3> out;
-  boundary_displacement(mesh, motion, s, mesh.points(), out);
-  return out;
 }
 
 SurfaceShape moved_surface(const SurfaceShape& shape, const TagMotion* motion, double s) {

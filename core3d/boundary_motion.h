@@ -74,8 +74,7 @@ public:
   Constraint constraint(std::size_t k) const { return vertex_constraint_[k]; }
 
 private:
-  std::vector<TagMotion> motions_;      // the named motions, copied
-  std::vector<int> motion_field_;       // per motion: its field index (Field), else -1
+  NamedMotions motions_;            // the named motions, checked
   std::vector<SurfaceShape> shapes_;    // the curved shapes sliding vertices are projected on
   std::vector<int> vertex_;             // per boundary vertex: its index
   std::vector<int> vertex_motion_;      // its motion (index in motions_), -1 when fixed
@@ -83,16 +82,6 @@ private:
   std::vector<Point3> vertex_direction_;  // Plane: the unit normal; Line: the unit direction
   std::vector<int> vertex_shape_;       // Surface: index in shapes_
 };
-
-/// The boundary displacement d(s) of every vertex, indexed by vertex, relative to the base positions
-/// `base` (pass the stage-start positions): zero for interior and isolated vertices and for fixed
-/// boundary vertices. `out` is resized to mesh.n_vertices(). Throws as ResolvedBoundaryMotion.
-/// Precondition: 0 <= s <= 1, base.size() == mesh.n_vertices().
-void boundary_displacement(const TetMesh& mesh, const BoundaryMotion& motion, double s, const std::vector<Point3>& base,
-                           std::vector<Point3>& out);
-
-/// The same with the mesh's current positions as the base.
-std::vector<Point3> boundary_displacement(const TetMesh& mesh, const BoundaryMotion& motion, double s = 1.0);
 
 /// `shape` carried by `motion` to parameter s (see the header essay): moved by a non-sliding Rigid
 /// motion, unchanged for Fixed or sliding motions and for None, None for a non-sliding Field or

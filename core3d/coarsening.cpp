@@ -5,6 +5,7 @@
 #include "common/element_quality.h"
 #include "common/error.h"
 #include "core3d/edge_split.h"
+#include "core3d/sliver_removal.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,16 +33,6 @@ CoarseningMarker<TetMesh> size_marker(double size_factor) {
     const double ratio = size_factor * rho / std::sqrt(longest2);
     return ratio > 1.0 ? ratio : 0.0;
   };
-}
-
-std::size_t coarsen(TetMesh& mesh, const CoarseningOptions& options, OperationObserver* observer) {
-  Coarsener coarsener(mesh, options, observer);
-  coarsener.run();
-  SliverRemovalOptions sliver;
-  sliver.insert_points = false;
-  SliverRemover remover(mesh, sliver, observer);
-  remover.run();
-  return coarsener.n_collapses();
 }
 
 }  // namespace evomesh::core3d

@@ -1,5 +1,6 @@
-// Coarsening of a tetrahedral mesh (paper section 2): the driver is common/coarsening.h (written once
-// for both dimensions); here are the 3D options and the size marker. The coarsened mesh is then
+// Coarsening of a tetrahedral mesh (paper section 2): the driver and its options are
+// common/coarsening.h (written once for both dimensions); here are the 3D collapse bound and the
+// size marker. The coarsened mesh is then
 // optimized by swaps before enrichment ("slivers, which may have been created in the coarsened
 // tetrahedral mesh, are not necessarily removed during mesh enrichment": coarsen() runs the
 // SliverRemover's edge removals and face swaps, without insertions).
@@ -35,21 +36,8 @@ namespace evomesh::core3d {
 /// The collapse options of coarsening: CollapseOptions{} with max_edge_factor = 1.3 (see above).
 CollapseOptions default_collapse();
 
-struct CoarseningOptions {
-  double size_factor = 1.1;  // too small when the longest edge < size_factor * rho (see above)
-  CollapseOptions collapse = default_collapse();  // validity and quality of each collapse: the
-                             // defaults of edge_collapse.h with max_edge_factor 1.3
-  FeatureOptions features;   // the boundary classification (feature angle 30 degrees)
-  std::size_t max_collapses = static_cast<std::size_t>(-1);  // the driver stops after this many
-};
-
 /// The default marker: size_factor * rho / (longest edge) when that exceeds 1.
 CoarseningMarker<TetMesh> size_marker(double size_factor);
-
-/// Coarsens to the mesh's rho with `options`, then removes the slivers the collapses left by edge
-/// removals and face swaps (a SliverRemover with default options but insert_points off, so that no
-/// vertex comes back); returns the collapses. The mesh is not compacted.
-std::size_t coarsen(TetMesh& mesh, const CoarseningOptions& options = {}, OperationObserver* observer = nullptr);
 
 }  // namespace evomesh::core3d
 

@@ -49,7 +49,9 @@ double barycentric_gradients(const TetMesh& mesh, int t, Point3 gradient[4]) {
   return std::abs(det) / 6.0;
 }
 
-LaplaceReport solve_interior(TetMesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options) {
+}  // namespace
+
+LaplaceReport solve_density_interior(TetMesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options) {
   const std::vector<std::uint8_t> live = live_vertices(mesh);
   const std::size_t n_vertices = mesh.n_vertices();
   double low = std::numeric_limits<double>::infinity();
@@ -157,31 +159,11 @@ LaplaceReport solve_interior(TetMesh& mesh, const std::vector<std::uint8_t>& on_
     column[0].second = diagonal;
     for (const auto& entry : column) slot[static_cast<std::size_t>(entry.first)] = -1;
     EVOMESH_ASSERT(static_cast<int>(column.size()) == system.column_start[c + 1] - system.column_start[c]);
-    std::sort(column.begin(), column.end());
-    std::size_t k = static_cast<std::size_t>(system.column_start[c]);
-    for (const auto& [row, value] : column) {
-      system.row_index[k] = row;
-      system.value[k] = value;
-      ++k;
-    }
-    system.rhs[c] = rhs;
+    detail::store_laplace_column(system, c, column, rhs);
   }
 
-  const bool warm = mesh.has_rho();
-  std::vector<double> x(system.n);
-  for (std::size_t c = 0; c < system.n; ++c) {
-    const double r = mesh.rho(unknown2vertex[c]);
-    x[c] = warm && std::isfinite(r) ? std::clamp(r, low, high) : sum / static_cast<double>(n_boundary);
-  }
-  const LaplaceReport report = solve_laplace_system(system, x, low, high, options, 3);
-  for (std::size_t c = 0; c < system.n; ++c) mesh.set_rho(unknown2vertex[c], x[c]);
-  return report;
+  return detail::solve_density_unknowns(mesh, system, unknown2vertex, low, high, sum / static_cast<double>(n_boundary), options);
 }
 
-}  // namespace
-
-LaplaceReport solve_density_interior(TetMesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options) {
-  return solve_interior(mesh, on_boundary, options);
-}
 
 }  // namespace evomesh::core3d

@@ -9,13 +9,7 @@
 namespace evomesh::core3d {
 
 MeshInfo mesh_info(const TetMesh& mesh) {
-  MeshInfo info;
-  info.dim = 3;
-  info.vertices = mesh.n_live_vertices();
-  info.elements = mesh.n_tets();
-  info.boundary_facets = mesh.n_boundary_faces();
-  info.tag_names = mesh.tag_names();
-  for (const BoundaryFace& b : mesh.boundary_faces()) ++info.tags[b.tag];
+  MeshInfo info = mesh_counts(mesh);
   info.min_angle_deg = std::numeric_limits<double>::infinity();
   info.max_angle_deg = 0.0;
   info.min_shape = std::numeric_limits<double>::infinity();
@@ -31,10 +25,7 @@ MeshInfo mesh_info(const TetMesh& mesh) {
     if (q.min_dihedral_deg < 10.0) ++info.tets_below_10_deg;
     if (q.max_dihedral_deg > 170.0) ++info.tets_above_170_deg;
   }
-  if (info.elements == 0) info.min_angle_deg = info.min_shape = 0.0;
-  const CheckReport report = check_mesh(mesh);
-  info.valid = report.ok();
-  info.problems = report.problems;
+  finish_mesh_info(info, check_mesh(mesh));
   return info;
 }
 

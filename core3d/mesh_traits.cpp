@@ -19,6 +19,8 @@ LaplaceReport Traits3::solve_density_interior(Mesh& mesh, const std::vector<std:
   return core3d::solve_density_interior(mesh, on_boundary, options);
 }
 
+Traits3::CollapseOptions Traits3::default_collapse() { return core3d::default_collapse(); }
+
 CoarseningMarker<core3d::TetMesh> Traits3::size_marker(double size_factor) { return core3d::size_marker(size_factor); }
 
 std::unique_ptr<Traits3::Swapper> Traits3::make_swapper(Mesh& mesh, const SwapOptions& options, OperationObserver* observer,

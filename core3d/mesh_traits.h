@@ -22,7 +22,8 @@
 
 namespace evomesh::core3d {
 class ResolvedBoundaryMotion;      // core3d/boundary_motion.h
-struct CoarseningOptions;          // core3d/coarsening.h
+struct CollapseOptions;            // core3d/edge_collapse.h
+struct FeatureOptions;             // core3d/features.h
 class EdgeCollapser;               // core3d/edge_collapse.h
 struct SliverRemovalOptions;       // core3d/sliver_removal.h
 class SliverRemover;
@@ -55,7 +56,10 @@ struct MeshTraits<core3d::TetMesh> {
   static LaplaceReport solve_density_interior(Mesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options);
 
   // --- coarsening (common/coarsening.h) ---
-  using CoarseningOptions = core3d::CoarseningOptions;
+  using CollapseOptions = core3d::CollapseOptions;
+  static CollapseOptions default_collapse();
+  using FeatureOptions = core3d::FeatureOptions;
+  static constexpr double kCoarseningSizeFactor = 1.1;
   using EdgeCollapser = core3d::EdgeCollapser;
   static CoarseningMarker<Mesh> size_marker(double size_factor);
   /// A queued tetrahedron is the same when its slot holds the same four vertices in the same order.

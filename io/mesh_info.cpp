@@ -90,4 +90,10 @@ std::string MeshInfo::to_text() const {
   return s;
 }
 
+void finish_mesh_info(MeshInfo& info, const CheckReport& report) {
+  if (info.elements == 0) info.min_angle_deg = info.min_shape = 0.0;
+  info.valid = report.ok();
+  info.problems = report.problems;
+}
+
 }  // namespace evomesh

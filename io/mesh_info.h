@@ -10,6 +10,7 @@
 //   plus min_shape (the shape measure of section 8, 1 for equilateral) and max_radius_ratio (R/r).
 #pragma once
 
+#include "common/check_report.h"
 #include "io/json.h"
 
 #include <array>
@@ -52,5 +53,26 @@ struct MeshInfo {
   /// A few lines for people: counts, angles, the histogram as a bar chart, validity.
   std::string to_text() const;
 };
+
+/// Closes a summary the dimension has filled: an empty mesh has angles and shape 0; `report` (the
+/// full validity check) gives valid and problems.
+void finish_mesh_info(MeshInfo& info, const CheckReport& report);
+
+/// The counts of a mesh of the simplex-mesh interface (common/simplex_mesh.h, whatever its dimension):
+/// dim, live vertices and elements, boundary facets per tag, tag names; the angles, shape and
+/// validity are the dimension's to fill (core2d::mesh_info, core3d::mesh_info).
+template <class Mesh>
+MeshInfo mesh_counts(const Mesh& mesh) {
+  MeshInfo info;
+  info.dim = Mesh::dim;
+  for (int v = 0; v < static_cast<int>(mesh.n_vertex_slots()); ++v) info.vertices += mesh.is_vertex_live(v) ? 1 : 0;
+  info.elements = mesh.n_elements();
+  info.tag_names = mesh.tag_names();
+  mesh.for_each_boundary_facet([&](const auto&, int tag) {
+    ++info.boundary_facets;
+    ++info.tags[tag];
+  });
+  return info;
+}
 
 }  // namespace evomesh

@@ -210,7 +210,7 @@ struct Steppers {
 };
 
 Stage coarsen_stage(TriMesh& mesh, Steppers& s, OperationObserver* obs) {
-  return {"coarsen", [&mesh, &s, obs] { s.coarsener = std::make_unique<Coarsener<core2d::TriMesh>>(mesh, core2d::CoarseningOptions{}, obs, "coarsen"); },
+  return {"coarsen", [&mesh, &s, obs] { s.coarsener = std::make_unique<Coarsener<core2d::TriMesh>>(mesh, CoarseningOptions<core2d::TriMesh>{}, obs, "coarsen"); },
           [&s] { return s.coarsener->step(); }, [&s] { s.coarsener.reset(); }};
 }
 Stage swap_stage(TriMesh& mesh, Steppers& s, OperationObserver* obs) {

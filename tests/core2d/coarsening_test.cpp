@@ -125,7 +125,7 @@ TEST_CASE("coarsening to 4x the size divides the triangle count by about 16, kee
   for (VertexHandle v : mesh.vertices()) mesh.set_rho(v, 4 * h);
   LocalChecker checker;
   checker.mesh = &mesh;
-  Coarsener coarsener(mesh, CoarseningOptions{}, &checker);
+  Coarsener coarsener(mesh, CoarseningOptions<TriMesh>{}, &checker);
   coarsener.run();
   make_delaunay(mesh);
   mesh.compact();

@@ -716,7 +716,7 @@ TEST_CASE("coarsening the box from rho 0.1 to 0.25 keeps corners, sides, tags an
   } recorder;
   recorder.mesh = &mesh;
   for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) recorder.index_of[mesh.id(v)] = v;
-  const std::size_t collapses = coarsen(mesh, CoarseningOptions{}, &recorder);
+  const std::size_t collapses = coarsen(mesh, CoarseningOptions<TetMesh>{}, &recorder);
   mesh.compact();
   require_ok(mesh);
   const std::size_t after = mesh.n_tets();
