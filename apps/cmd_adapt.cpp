@@ -1,18 +1,57 @@
-// adapt: static adaptation of a mesh to a vertex field (paper section 4).
+// adapt: static adaptation of a mesh to a vertex field (paper section 4), run by the core
+// (common/static_adaptation.h) in either dimension.
 #include "apps/commands.h"
 #include "apps/mesh_file.h"
+#include "apps/pipeline_report.h"
 #include "apps/report.h"
 #include "common/error.h"
-#include "core2d/length_density.h"
-#include "core2d/mesh_info.h"
 #include "core2d/static_adaptation.h"
-#include "apps/static_3d.h"
-#include "core3d/mesh_info.h"
 #include "core3d/static_adaptation.h"
 
 #include <iostream>
 
 namespace evomesh::app {
+
+namespace {
+
+template <class Mesh>
+int adapt(const Args& args, AnyMesh& any, Mesh& m, const StaticAdaptationOptions<Mesh>& options) {
+  const int field = m.find_field(args.get("error"));
+  if (field < 0 || m.field_info(field).components != 1)
+    throw InputError(args.positional()[0], 0, "no scalar vertex field '" + args.get("error") + "' (the error estimator)");
+  Report report;
+  report.set_initial(mesh_info_of(m));
+  auto t = std::chrono::steady_clock::now();
+  if (args.has("size")) {
+    const double h = args.get_double("size", 0);
+    if (!(h > 0)) throw UsageError("adapt: --size must be positive");
+    set_uniform_density(m, h);
+  } else {
+    compute_boundary_density(m);
+  }
+  report.seconds("rho", seconds_since(t));
+  t = std::chrono::steady_clock::now();
+  ErrorSource source;
+  source.field = args.get("error");
+  const AdaptationCounts counts = adapt_to_error(m, source, options);
+  report.seconds("adapt", seconds_since(t));
+  report.count("collapses", counts.collapses);
+  report.count("swaps", counts.swaps);
+  report.count("insertions", counts.insertions);
+  report.count("boundary_splits", counts.boundary_splits);
+  report.count("refused", counts.refused);
+  const MeshInfo info = mesh_info_of(m);
+  if (!info.valid) throw InternalError("the result is not a valid mesh: " + info.problems.front());
+  report.set_final(info);
+  save_mesh(args.positional()[1], any, args.has("msh22"));
+  report.write(args.get("report"));
+  if (!args.quiet())
+    std::cout << args.positional()[1] << ": " << info.elements << (Mesh::dim == 3 ? " tetrahedra, dihedral angles " : " triangles, angles ")
+              << info.min_angle_deg << " to " << info.max_angle_deg << " degrees\n";
+  return 0;
+}
+
+}  // namespace
 
 Command adapt_command() {
   CommandSpec spec;
@@ -53,42 +92,9 @@ Command adapt_command() {
               StaticAdaptationOptions<core3d::TetMesh> options3;
               options3.parameters = options.parameters;
               options3.passes = options.passes;
-              return adapt_3d(args, mesh, options3);
+              return adapt(args, mesh, mesh.tet, options3);
             }
-            core2d::TriMesh& m = mesh.tri;
-            const int field = m.find_field(args.get("error"));
-            if (field < 0 || m.field_info(field).components != 1)
-              throw InputError(args.positional()[0], 0, "no scalar vertex field '" + args.get("error") + "' (the error estimator)");
-            Report report;
-            report.set_initial(core2d::mesh_info(m));
-            auto t = std::chrono::steady_clock::now();
-            if (args.has("size")) {
-              const double h = args.get_double("size", 0);
-              if (!(h > 0)) throw UsageError("adapt: --size must be positive");
-              set_uniform_density(m, h);
-            } else {
-              compute_boundary_density(m);
-            }
-            report.seconds("rho", seconds_since(t));
-            t = std::chrono::steady_clock::now();
-            ErrorSource source;
-            source.field = args.get("error");
-            const AdaptationCounts counts = adapt_to_error(m, source, options);
-            report.seconds("adapt", seconds_since(t));
-            report.count("collapses", counts.collapses);
-            report.count("swaps", counts.swaps);
-            report.count("insertions", counts.insertions);
-            report.count("boundary_splits", counts.boundary_splits);
-            report.count("refused", counts.refused);
-            const MeshInfo info = core2d::mesh_info(m);
-            if (!info.valid) throw InternalError("the result is not a valid mesh: " + info.problems.front());
-            report.set_final(info);
-            save_mesh(args.positional()[1], mesh, args.has("msh22"));
-            report.write(args.get("report"));
-            if (!args.quiet())
-              std::cout << args.positional()[1] << ": " << info.elements << " triangles, angles " << info.min_angle_deg << " to "
-                        << info.max_angle_deg << " degrees\n";
-            return 0;
+            return adapt(args, mesh, mesh.tri, options);
           }};
 }
 

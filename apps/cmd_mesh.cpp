@@ -5,7 +5,8 @@
 #include "apps/report.h"
 #include "core2d/delaunay_mesher.h"
 #include "core2d/mesh_info.h"
-#include "apps/static_3d.h"
+#include "apps/pipeline_report.h"
+#include "core3d/pipeline.h"
 #include "core3d/mesh_info.h"
 #include "core3d/tet_mesher.h"
 
@@ -45,8 +46,13 @@ int mesh_3d(const Args& args) {
   report.count("boundary_splits", counts.n_boundary_splits);
   report.count("refused", counts.n_refused);
   report.seconds("mesh", enrich_seconds);
-  remove_slivers_3d(mesh.tet, report, true);
-  mesh.tet.compact();
+  // Sliver removal as the refine pipeline's last stage (core3d/pipeline.h), reported before and after.
+  PipelineOptions<core3d::TetMesh> slivers;
+  slivers.stages = {PipelineStage::Slivers};
+  PipelineReport<core3d::TetMesh> listener(report);
+  Pipeline<core3d::TetMesh> pipeline(mesh.tet, slivers, nullptr, &listener);
+  pipeline.run();
+  listener.write_counts(false, false);
   const double seconds = seconds_since(t0);
   const MeshInfo info = core3d::mesh_info(mesh.tet);
   if (!info.valid) throw InternalError("the mesher produced an invalid mesh: " + info.problems.front());

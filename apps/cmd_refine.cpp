@@ -1,15 +1,14 @@
-// refine, coarsen and swap: the static operators of the paper's sections 2 and 3 on a mesh file.
+// refine, coarsen and swap: the static pipelines of the paper's sections 2 and 3 on a mesh file, run
+// by the core (common/pipeline.h) in either dimension; here only the options and the report.
 #include "apps/commands.h"
 #include "apps/mesh_file.h"
+#include "apps/pipeline_report.h"
 #include "apps/report.h"
-#include "core2d/coarsening.h"
 #include "common/error.h"
-#include "core2d/delaunay_swaps.h"
-#include "core2d/enrichment.h"
-#include "core2d/length_density.h"
 #include "core2d/mesh_info.h"
-#include "apps/static_3d.h"
+#include "core2d/pipeline.h"
 #include "core3d/mesh_info.h"
+#include "core3d/pipeline.h"
 
 #include <iostream>
 
@@ -24,48 +23,57 @@ AnyMesh load_any(const Args& args) {
 }
 
 // rho from the options: --size H (uniform), --size-field NAME (a vertex field of the file), or the
-// paper's rho from the boundary (mean boundary edge lengths, Laplace inside).
-std::string set_rho(core2d::TriMesh& mesh, const Args& args) {
+// paper's rho from the boundary (mean boundary edge lengths, Laplace inside). Returns its name for
+// the report.
+std::string density_options(const Args& args, LengthDensityOptions& rho) {
   if (args.has("size") && args.has("size-field")) throw UsageError("--size and --size-field exclude each other");
   if (args.has("size")) {
-    const double h = args.get_double("size", 0);
-    if (!(h > 0)) throw UsageError("--size must be positive");
-    set_uniform_density(mesh, h);
+    rho.source = DensitySource::Uniform;
+    rho.uniform_length = args.get_double("size", 0);
+    if (!(rho.uniform_length > 0)) throw UsageError("--size must be positive");
     return "uniform";
   }
   if (args.has("size-field")) {
-    set_density_from_field(mesh, args.get("size-field"));
+    rho.source = DensitySource::Field;
+    rho.field_name = args.get("size-field");
     return "field";
   }
-  compute_boundary_density(mesh);
+  rho.source = DensitySource::Boundary;
   return "boundary";
-}
-
-CoarseningOptions<core2d::TriMesh> coarsening_options(const Args& args) {
-  CoarseningOptions<core2d::TriMesh> options;
-  options.collapse.hausdorff = args.get_double("hausdorff", options.collapse.hausdorff);
-  if (!(options.collapse.hausdorff >= 0)) throw UsageError("--hausdorff must be >= 0");
-  return options;
 }
 
 const OptionSpec kHausdorffOption = {"hausdorff", true,
                                      "D  a collapse may move the boundary by at most D times the new boundary edge's length (default 0.1; 0: only straight runs)"};
 
-void finish(const Args& args, const AnyMesh& mesh, Report& report, const MeshInfo& final_info) {
-  if (!final_info.valid) throw InternalError("the result is not a valid mesh: " + final_info.problems.front());
-  report.set_final(final_info);
-  save_mesh(args.positional()[1], mesh, args.has("msh22"));
-  report.write(args.get("report"));
-  if (!args.quiet())
-    std::cout << args.positional()[1] << ": " << final_info.elements << (mesh.dim == 3 ? " tetrahedra, " : " triangles, ") << final_info.vertices
-              << (mesh.dim == 3 ? " vertices, dihedral angles " : " vertices, angles ") << final_info.min_angle_deg << " to "
-              << final_info.max_angle_deg << " degrees\n";
-}
-
 const std::vector<OptionSpec> kCommonFileOptions = {
     {"report", true, "FILE  write a JSON report (initial/final INFO, counts, stage seconds)"},
     {"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"},
     {"reorient", false, "reverse a consistently inverted input mesh instead of refusing it"}};
+
+// Runs the pipeline on the mesh of either dimension, writes the output and the report.
+template <class Mesh>
+int run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Mesh> options, bool collapses, bool insertions) {
+  Report report;
+  report.set_initial(mesh_info_of(mesh));
+  options.coarsening.collapse.hausdorff = args.get_double("hausdorff", options.coarsening.collapse.hausdorff);
+  if (!(options.coarsening.collapse.hausdorff >= 0)) throw UsageError("--hausdorff must be >= 0");
+  const std::string rho = density_options(args, options.rho);
+  if (insertions) report.root()["rho"] = rho;
+  PipelineReport<Mesh> listener(report);
+  Pipeline<Mesh> pipeline(mesh, options, nullptr, &listener);
+  pipeline.run();
+  listener.write_counts(collapses, insertions);
+  const MeshInfo info = mesh_info_of(mesh);
+  if (!info.valid) throw InternalError("the result is not a valid mesh: " + info.problems.front());
+  report.set_final(info);
+  save_mesh(args.positional()[1], any, args.has("msh22"));
+  report.write(args.get("report"));
+  if (!args.quiet())
+    std::cout << args.positional()[1] << ": " << info.elements << (Mesh::dim == 3 ? " tetrahedra, " : " triangles, ") << info.vertices
+              << (Mesh::dim == 3 ? " vertices, dihedral angles " : " vertices, angles ") << info.min_angle_deg << " to "
+              << info.max_angle_deg << " degrees\n";
+  return 0;
+}
 
 }  // namespace
 
@@ -101,40 +109,13 @@ Command refine_command() {
   return {spec, [](const Args& args) {
             AnyMesh mesh = load_any(args);
             if (mesh.dim == 3) {
-              Report report;
-              report.set_initial(core3d::mesh_info(mesh.tet));
-              refine_3d(args, mesh, report);
-              finish(args, mesh, report, core3d::mesh_info(mesh.tet));
-              return 0;
+              if (args.get("method", "cpi") != "cpi")
+                throw UsageError("refine: --method " + args.get("method") + " is planar only: tetrahedra are refined by circumcenter insertion (cpi)");
+              return run_pipeline(args, mesh, mesh.tet, refine_pipeline<core3d::TetMesh>(), false, true);
             }
-            core2d::EnrichmentOptions enrichment;
-            enrichment.method = placement_method(args);
-            core2d::TriMesh& m = mesh.tri;
-            Report report;
-            report.set_initial(core2d::mesh_info(m));
-            auto t = std::chrono::steady_clock::now();
-            std::size_t swaps = core2d::make_delaunay(m);
-            report.seconds("swap", seconds_since(t));
-            t = std::chrono::steady_clock::now();
-            report.root()["rho"] = set_rho(m, args);
-            report.seconds("rho", seconds_since(t));
-            t = std::chrono::steady_clock::now();
-            Coarsener coarsener(m, coarsening_options(args));
-            coarsener.run();
-            swaps += core2d::make_delaunay(m);
-            report.seconds("coarsen", seconds_since(t));
-            t = std::chrono::steady_clock::now();
-            core2d::Enricher enricher(m, enrichment);
-            enricher.run();
-            m.compact();
-            report.seconds("enrich", seconds_since(t));
-            report.count("swaps", swaps + enricher.n_swaps());
-            report.count("collapses", coarsener.n_collapses());
-            report.count("insertions", enricher.n_insertions());
-            report.count("boundary_splits", enricher.n_boundary_splits());
-            report.count("refused", coarsener.n_refused() + enricher.n_refused());
-            finish(args, mesh, report, core2d::mesh_info(m));
-            return 0;
+            PipelineOptions<core2d::TriMesh> options = refine_pipeline<core2d::TriMesh>();
+            options.enrichment.method = placement_method(args);
+            return run_pipeline(args, mesh, mesh.tri, options, true, true);
           }};
 }
 
@@ -154,30 +135,12 @@ Command coarsen_command() {
   return {spec, [](const Args& args) {
             if (!args.has("size")) throw UsageError("coarsen: --size H is required");
             AnyMesh mesh = load_any(args);
-            if (mesh.dim == 3) {
-              Report report;
-              report.set_initial(core3d::mesh_info(mesh.tet));
-              coarsen_3d(args, mesh, report);
-              finish(args, mesh, report, core3d::mesh_info(mesh.tet));
-              return 0;
-            }
-            core2d::TriMesh& m = mesh.tri;
-            Report report;
-            report.set_initial(core2d::mesh_info(m));
-            set_rho(m, args);
-            auto t = std::chrono::steady_clock::now();
-            Coarsener coarsener(m, coarsening_options(args));
-            coarsener.run();
-            report.seconds("coarsen", seconds_since(t));
-            t = std::chrono::steady_clock::now();
-            const std::size_t swaps = args.has("no-swap") ? 0 : core2d::make_delaunay(m);
-            report.seconds("swap", seconds_since(t));
-            m.compact();
-            report.count("collapses", coarsener.n_collapses());
-            report.count("refused", coarsener.n_refused());
-            report.count("swaps", swaps);
-            finish(args, mesh, report, core2d::mesh_info(m));
-            return 0;
+            const auto without_swaps = [&](auto options) {
+              if (args.has("no-swap")) options.stages.pop_back();
+              return options;
+            };
+            if (mesh.dim == 3) return run_pipeline(args, mesh, mesh.tet, without_swaps(coarsen_pipeline<core3d::TetMesh>()), true, false);
+            return run_pipeline(args, mesh, mesh.tri, without_swaps(coarsen_pipeline<core2d::TriMesh>()), true, false);
           }};
 }
 
@@ -195,22 +158,8 @@ Command swap_command() {
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
             AnyMesh mesh = load_any(args);
-            if (mesh.dim == 3) {
-              Report report;
-              report.set_initial(core3d::mesh_info(mesh.tet));
-              swap_3d(args, mesh, report);
-              finish(args, mesh, report, core3d::mesh_info(mesh.tet));
-              return 0;
-            }
-            core2d::TriMesh& m = mesh.tri;
-            Report report;
-            report.set_initial(core2d::mesh_info(m));
-            auto t = std::chrono::steady_clock::now();
-            const std::size_t swaps = core2d::make_delaunay(m);
-            report.seconds("swap", seconds_since(t));
-            report.count("swaps", swaps);
-            finish(args, mesh, report, core2d::mesh_info(m));
-            return 0;
+            if (mesh.dim == 3) return run_pipeline(args, mesh, mesh.tet, swap_pipeline<core3d::TetMesh>(), false, false);
+            return run_pipeline(args, mesh, mesh.tri, swap_pipeline<core2d::TriMesh>(), false, false);
           }};
 }
 

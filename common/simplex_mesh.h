@@ -54,4 +54,7 @@ std::vector<Point3> positions(const Mesh& mesh) {
 template <class Mesh>
 struct MeshTraits;
 
+template <class Mesh>
+struct PipelineOptions;  // common/pipeline.h (the traits name it in their recipes)
+
 }  // namespace evomesh

@@ -1,5 +1,7 @@
 #include "core2d/mesh_traits.h"
 
+#include "common/pipeline.h"
+
 #include "core2d/boundary_enrichment.h"
 #include "core2d/coarsening.h"
 #include "core2d/delaunay_swaps.h"
@@ -25,9 +27,20 @@ Traits2::CollapseOptions Traits2::default_collapse() { return {}; }
 
 CoarseningMarker<core2d::TriMesh> Traits2::size_marker(double size_factor) { return core2d::size_marker(size_factor); }
 
-std::unique_ptr<Traits2::Swapper> Traits2::make_swapper(Mesh& mesh, const SwapOptions&, OperationObserver* observer, const char* stage) {
+std::unique_ptr<Traits2::Swapper> Traits2::make_swapper(Mesh& mesh, const SwapOptions&, OperationObserver* observer, const char* stage,
+                                                        bool) {
   return std::make_unique<Swapper>(mesh, observer, stage);
 }
+
+std::size_t Traits2::swap_insertions(const Swapper&) { return 0; }
+
+std::vector<std::pair<std::string, std::size_t>> Traits2::swap_details(const Swapper&) { return {}; }
+
+void Traits2::refine_recipe(PipelineOptions<Mesh>& options) {
+  options.stages = {PipelineStage::Swap, PipelineStage::Rho, PipelineStage::Coarsen, PipelineStage::Swap, PipelineStage::Enrich};
+}
+
+void Traits2::swap_recipe(PipelineOptions<Mesh>& options) { options.stages = {PipelineStage::Swap}; }
 
 Traits2::BoundaryReference Traits2::boundary_reference(const Mesh& mesh) { return BoundaryEnricher::reference(mesh); }
 

@@ -17,6 +17,8 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
+#include <utility>
 #include <unordered_map>
 #include <vector>
 
@@ -77,7 +79,16 @@ struct MeshTraits<core2d::TriMesh> {
   /// The swap stage: Delaunay swaps (nothing to choose).
   struct SwapOptions {};
   using Swapper = core2d::DelaunaySwapper;
-  static std::unique_ptr<Swapper> make_swapper(Mesh& mesh, const SwapOptions& options, OperationObserver* observer, const char* stage);
+  /// allow_insertion: the pipelines' slivers stage (3D: sliver removal inserts and smooths as its
+  /// options say); otherwise swaps only.
+  static std::unique_ptr<Swapper> make_swapper(Mesh& mesh, const SwapOptions& options, OperationObserver* observer, const char* stage,
+                                               bool allow_insertion = false);
+  /// What a swap stage reports besides its swaps and refusals (common/pipeline.h).
+  static std::size_t swap_insertions(const Swapper& swapper);
+  static std::vector<std::pair<std::string, std::size_t>> swap_details(const Swapper& swapper);
+  /// The pipelines' recipes (common/pipeline.h).
+  static void refine_recipe(PipelineOptions<Mesh>& options);
+  static void swap_recipe(PipelineOptions<Mesh>& options);
   /// The boundary stage: stretched boundary edges split (core2d/boundary_enrichment.h), judged
   /// against the boundary edge lengths when the move began (by the stable ids of their vertices).
   using BoundaryEnrichmentOptions = core2d::BoundaryEnrichmentOptions;

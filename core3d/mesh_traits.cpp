@@ -1,5 +1,7 @@
 #include "core3d/mesh_traits.h"
 
+#include "common/pipeline.h"
+
 #include "common/element_quality.h"
 #include "core3d/boundary_enrichment.h"
 #include "core3d/coarsening.h"
@@ -24,10 +26,28 @@ Traits3::CollapseOptions Traits3::default_collapse() { return core3d::default_co
 CoarseningMarker<core3d::TetMesh> Traits3::size_marker(double size_factor) { return core3d::size_marker(size_factor); }
 
 std::unique_ptr<Traits3::Swapper> Traits3::make_swapper(Mesh& mesh, const SwapOptions& options, OperationObserver* observer,
-                                                        const char* stage) {
+                                                        const char* stage, bool allow_insertion) {
   SwapOptions swaps = options;
-  swaps.insert_points = false;
+  if (!allow_insertion) swaps.insert_points = false;
   return std::make_unique<Swapper>(mesh, swaps, observer, stage);
+}
+
+std::size_t Traits3::swap_insertions(const Swapper& swapper) { return swapper.n_insertions(); }
+
+std::vector<std::pair<std::string, std::size_t>> Traits3::swap_details(const Swapper& swapper) {
+  return {{"edge_removals", swapper.n_edge_removals()}, {"face_swaps", swapper.n_face_swaps()},
+          {"sliver_insertions", swapper.n_insertions()}, {"boundary_swaps", swapper.n_boundary_swaps()},
+          {"smoothings", swapper.n_smoothings()},        {"sliver_refused", swapper.n_refused()}};
+}
+
+void Traits3::refine_recipe(PipelineOptions<Mesh>& options) {
+  options.stages = {PipelineStage::Rho, PipelineStage::Enrich, PipelineStage::Slivers};
+  options.enrichment.remove_slivers = false;  // the slivers stage does it, after the mesh is reported
+}
+
+void Traits3::swap_recipe(PipelineOptions<Mesh>& options) {
+  options.stages = {PipelineStage::Rho, PipelineStage::Swap};
+  options.keep_rho = true;  // the insertion guard is not used: swaps only
 }
 
 std::unique_ptr<Traits3::BoundaryEnricher> Traits3::make_boundary_enricher(Mesh& mesh, const BoundaryEnrichmentOptions& options,

@@ -18,6 +18,8 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace evomesh::core3d {
@@ -75,7 +77,16 @@ struct MeshTraits<core3d::TetMesh> {
   /// The swap stage: sliver removal by swaps only (core3d/sliver_removal.h; insertion forced off).
   using SwapOptions = core3d::SliverRemovalOptions;
   using Swapper = core3d::SliverRemover;
-  static std::unique_ptr<Swapper> make_swapper(Mesh& mesh, const SwapOptions& options, OperationObserver* observer, const char* stage);
+  /// allow_insertion: the pipelines' slivers stage (3D: sliver removal inserts and smooths as its
+  /// options say); otherwise swaps only.
+  static std::unique_ptr<Swapper> make_swapper(Mesh& mesh, const SwapOptions& options, OperationObserver* observer, const char* stage,
+                                               bool allow_insertion = false);
+  /// What a swap stage reports besides its swaps and refusals (common/pipeline.h).
+  static std::size_t swap_insertions(const Swapper& swapper);
+  static std::vector<std::pair<std::string, std::size_t>> swap_details(const Swapper& swapper);
+  /// The pipelines' recipes (common/pipeline.h).
+  static void refine_recipe(PipelineOptions<Mesh>& options);
+  static void swap_recipe(PipelineOptions<Mesh>& options);
   /// The boundary stage: boundary faces bisected (core3d/boundary_enrichment.h); it needs nothing
   /// of the boundary before the move.
   using BoundaryEnrichmentOptions = core3d::BoundaryEnrichmentOptions;
