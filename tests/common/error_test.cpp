@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "common/error.h"
+#include "tests/support/floating_point_trap.h"
 
 #include <stdexcept>
 #include <string>
@@ -43,6 +44,7 @@ void failing_check(int value) { EVOMESH_ASSERT_MSG(value > 0, "value must be pos
 }  // namespace
 
 TEST_CASE("InputError names the file and the line", "[error]") {
+  evomesh_test::FloatingPointTrap trap;
   const InputError e("mesh.msh", 12, "triangle 3 (nodes 4 7 9) is clockwise");
   CHECK(std::string(e.what()) == "mesh.msh:12: triangle 3 (nodes 4 7 9) is clockwise");
   CHECK(e.file() == "mesh.msh");
@@ -59,6 +61,7 @@ TEST_CASE("InputError names the file and the line", "[error]") {
 }
 
 TEST_CASE("every error is an evomesh::Error, and a handler can tell them apart", "[error]") {
+  evomesh_test::FloatingPointTrap trap;
   CHECK(handled_as([] { throw InputError("f", 1, "bad"); }) == "input");
   CHECK(handled_as([] { throw RequestError("unknown domain 'cube'"); }) == "request");
   CHECK(handled_as([] { throw InternalError("broken"); }) == "bug");
@@ -72,6 +75,7 @@ TEST_CASE("every error is an evomesh::Error, and a handler can tell them apart",
 }
 
 TEST_CASE("EVOMESH_ASSERT names the source file, the line, the expression and the message", "[error]") {
+  evomesh_test::FloatingPointTrap trap;
   const int line = __LINE__ + 2;
   try {
     EVOMESH_ASSERT(1 + 1 == 3);

@@ -159,6 +159,7 @@ TEST_CASE("Jacobi on the rings of the moving boundary: point Jacobi bit for bit 
 }
 
 TEST_CASE("The sub-step control: doubling after a success, halving or the secant after a refusal, a floor", "[motion]") {
+  evomesh_test::FloatingPointTrap trap;
   MeshMotionOptions options;  // limit 0.1, 10 halvings
   SECTION("the adaptive control") {
     SubstepControl c(options);

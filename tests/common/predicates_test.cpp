@@ -9,6 +9,7 @@
 // supported range mixed with 0, and duplicated points. Swapping two arguments must flip the sign.
 // All seeds are fixed; random doubles are built from raw mt19937_64 bits (portable).
 #include "common/predicates.h"
+#include "tests/support/floating_point_trap.h"
 
 #include <catch2/catch.hpp>
 #include <gmpxx.h>
@@ -323,6 +324,7 @@ std::array<double, N> scaled(const std::array<double, N>& p, const std::array<do
 // ---- orient2d -----------------------------------------------------------------------------------
 
 TEST_CASE("orient2d matches the rational oracle", "[predicates]") {
+  evomesh_test::FloatingPointTrap trap;
   Random rng(0x5eed0001);
   Tally uniform, near, exact_degenerate, extremes, duplicates;
   long out_of_range = 0;  // generated points must stay in the supported range
@@ -375,6 +377,7 @@ TEST_CASE("orient2d matches the rational oracle", "[predicates]") {
 }
 
 TEST_CASE("orient2d on the 256x256 ulp grid near (0.5, 0.5) against (12, 12) and (24, 24)", "[predicates]") {
+  evomesh_test::FloatingPointTrap trap;
   // The classic failure of the naive determinant (Kettner et al., "Classroom examples of robustness
   // problems in geometric computations"): a = (0.5 + i ulp, 0.5 + j ulp) is almost on the line.
   const P2 b{12.0, 12.0}, c{24.0, 24.0};
@@ -406,6 +409,7 @@ TEST_CASE("orient2d on the 256x256 ulp grid near (0.5, 0.5) against (12, 12) and
 // ---- orient3d -----------------------------------------------------------------------------------
 
 TEST_CASE("orient3d matches the rational oracle", "[predicates]") {
+  evomesh_test::FloatingPointTrap trap;
   Random rng(0x5eed0002);
   Tally uniform, near, exact_degenerate, extremes, duplicates;
   long out_of_range = 0;  // generated points must stay in the supported range
@@ -462,6 +466,7 @@ TEST_CASE("orient3d matches the rational oracle", "[predicates]") {
 // ---- incircle -----------------------------------------------------------------------------------
 
 TEST_CASE("incircle matches the rational oracle", "[predicates]") {
+  evomesh_test::FloatingPointTrap trap;
   Random rng(0x5eed0003);
   Tally uniform, near, exact_degenerate, extremes, duplicates;
   long out_of_range = 0;  // generated points must stay in the supported range
@@ -517,6 +522,7 @@ TEST_CASE("incircle matches the rational oracle", "[predicates]") {
 // ---- insphere -----------------------------------------------------------------------------------
 
 TEST_CASE("insphere matches the rational oracle", "[predicates]") {
+  evomesh_test::FloatingPointTrap trap;
   Random rng(0x5eed0004);
   Tally uniform, near, exact_degenerate, extremes, duplicates;
   long out_of_range = 0;  // generated points must stay in the supported range
@@ -574,6 +580,7 @@ TEST_CASE("insphere matches the rational oracle", "[predicates]") {
 // ---- Conventions, values, range -----------------------------------------------------------------
 
 TEST_CASE("predicate sign conventions", "[predicates]") {
+  evomesh_test::FloatingPointTrap trap;
   const P2 o{0, 0}, x{1, 0}, y{0, 1};
   CHECK(pred::orient2d(o, x, y) == Orientation::Positive);  // counter-clockwise
   CHECK(pred::orient2d(o, y, x) == Orientation::Negative);
@@ -604,32 +611,41 @@ TEST_CASE("predicate sign conventions", "[predicates]") {
 }
 
 TEST_CASE("coordinate_in_range and its check", "[predicates]") {
+  evomesh_test::FloatingPointTrap trap;
   for (double x : {0.0, -0.0, 1e-40, -1e-40, 1e40, -1e40, 1.0, -3.5, 12345.678}) {
     CHECK(pred::coordinate_in_range(x));
     CHECK_NOTHROW(pred::check_coordinate_in_range(x));
   }
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (double x : {nan, kInf, -kInf, 1e-41, -1e-41, 2e40, -2e40, 1e-310, std::nextafter(1e-40, 0.0),
-                   std::nextafter(1e40, kInf)}) {
+  for (double x : {1e-41, -1e-41, 2e40, -2e40, 1e-310, std::nextafter(1e-40, 0.0), std::nextafter(1e40, kInf)}) {
     CHECK_FALSE(pred::coordinate_in_range(x));
     CHECK_THROWS_AS(pred::check_coordinate_in_range(x), std::invalid_argument);
   }
   CHECK_THROWS_WITH(pred::check_coordinate_in_range(1e-41), Catch::Contains("1e-41"));
   CHECK_THROWS_WITH(pred::check_coordinate_in_range(2e40), Catch::Contains("2e+40"));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const evomesh_test::NonFiniteInput non_finite;
+  for (double x : {nan, kInf, -kInf}) {
+    CHECK_FALSE(pred::coordinate_in_range(x));
+    CHECK_THROWS_AS(pred::check_coordinate_in_range(x), std::invalid_argument);
+  }
   CHECK_THROWS_WITH(pred::check_coordinate_in_range(nan), Catch::Contains("nan"));
 }
 
 TEST_CASE("predicates outside the supported range: a correct sign or an exception, never a wrong sign", "[predicates]") {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  // Non-finite input always reaches the exact stage, which refuses it.
-  CHECK_THROWS_AS(pred::orient2d(P2{nan, 0}, P2{1, 0}, P2{0, 1}), std::invalid_argument);
-  CHECK_THROWS_AS(pred::orient3d(P3{0, 0, 0}, P3{1, 0, 0}, P3{0, kInf, 0}, P3{0, 0, 1}), std::invalid_argument);
-  CHECK_THROWS_AS(pred::incircle(P2{1, 0}, P2{0, 1}, P2{-1, 0}, P2{nan, nan}), std::invalid_argument);
-  CHECK_THROWS_AS(pred::insphere(P3{0, 0, 0}, P3{1, 0, 0}, P3{0, 1, 0}, P3{0, 0, 1}, P3{-kInf, 0, 0}),
-                  std::invalid_argument);
-  // Overflow (products beyond the double range) never decides in the filter.
-  CHECK_THROWS_AS(pred::orient2d(P2{1e200, 1e200}, P2{2e200, 2e200}, P2{3e200, 3e200}), std::invalid_argument);
-  CHECK_THROWS_WITH(pred::orient2d(P2{1e200, 1e200}, P2{2e200, 2e200}, P2{3e200, 3e200}), Catch::Contains("1e+200"));
+  evomesh_test::FloatingPointTrap trap;
+  {
+    const evomesh_test::NonFiniteInput non_finite_and_overflow;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    // Non-finite input always reaches the exact stage, which refuses it.
+    CHECK_THROWS_AS(pred::orient2d(P2{nan, 0}, P2{1, 0}, P2{0, 1}), std::invalid_argument);
+    CHECK_THROWS_AS(pred::orient3d(P3{0, 0, 0}, P3{1, 0, 0}, P3{0, kInf, 0}, P3{0, 0, 1}), std::invalid_argument);
+    CHECK_THROWS_AS(pred::incircle(P2{1, 0}, P2{0, 1}, P2{-1, 0}, P2{nan, nan}), std::invalid_argument);
+    CHECK_THROWS_AS(pred::insphere(P3{0, 0, 0}, P3{1, 0, 0}, P3{0, 1, 0}, P3{0, 0, 1}, P3{-kInf, 0, 0}),
+                    std::invalid_argument);
+    // Overflow (products beyond the double range) never decides in the filter.
+    CHECK_THROWS_AS(pred::orient2d(P2{1e200, 1e200}, P2{2e200, 2e200}, P2{3e200, 3e200}), std::invalid_argument);
+    CHECK_THROWS_WITH(pred::orient2d(P2{1e200, 1e200}, P2{2e200, 2e200}, P2{3e200, 3e200}), Catch::Contains("1e+200"));
+  }
   // Underflow: everything tiny goes to the exact stage, which refuses subnormal-prone input.
   CHECK_THROWS_AS(pred::orient2d(P2{1e-300, 1e-300}, P2{2e-300, 2e-300}, P2{3e-300, 3e-300}), std::invalid_argument);
   CHECK_THROWS_AS(pred::insphere(P3{0, 0, 0}, P3{1e-50, 0, 0}, P3{0, 1e-50, 0}, P3{0, 0, 1e-50}, P3{1e-50, 1e-50, 1e-50}),

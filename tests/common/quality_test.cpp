@@ -620,6 +620,7 @@ TEST_CASE("singular values agree with Eigen's JacobiSVD", "[deformation]") {
 }
 
 TEST_CASE("tetrahedron_worst equals tetrahedron_quality's smallest dihedral and R/r", "[quality]") {
+  FloatingPointTrap trap;
   std::mt19937 rng(20261214);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int n = 0; n < 20000; ++n) {

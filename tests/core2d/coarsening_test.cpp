@@ -6,6 +6,7 @@
 #include "core2d/edge_collapse.h"
 #include "core2d/mesh_info.h"
 #include "core2d/rectangle_mesh.h"
+#include "tests/support/floating_point_trap.h"
 
 #include <catch2/catch.hpp>
 
@@ -50,6 +51,7 @@ bool on_segment_line(const BoundaryCurve& c, const Vec3& p) {
 }  // namespace
 
 TEST_CASE("collapse rules: corners stay, boundary vertices move only along their curve", "[collapse]") {
+  evomesh_test::FloatingPointTrap trap;
   RectangleOptions o;
   o.nx = o.ny = 4;
   TriMesh mesh = make_rectangle_mesh(o);
@@ -71,6 +73,7 @@ TEST_CASE("collapse rules: corners stay, boundary vertices move only along their
 }
 
 TEST_CASE("a collapse that would invert a triangle is refused", "[collapse]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = make_rectangle_mesh();
   // Move an interior vertex next to a neighbour, then try collapsing a far vertex onto it across.
   std::size_t refused_inversion = 0;
@@ -86,6 +89,7 @@ TEST_CASE("a collapse that would invert a triangle is refused", "[collapse]") {
 }
 
 TEST_CASE("thousands of random collapses and swaps keep the mesh valid", "[collapse][property]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = mesh_domain(builtin_domain("disk-in-duct"), MesherOptions{0.05, 0, true, {}});
   require_ok(mesh);
   std::mt19937_64 rng(12345);
@@ -117,6 +121,7 @@ TEST_CASE("thousands of random collapses and swaps keep the mesh valid", "[colla
 }
 
 TEST_CASE("coarsening to 4x the size divides the triangle count by about 16, keeping the geometry", "[coarsening]") {
+  evomesh_test::FloatingPointTrap trap;
   const PlanarDomain domain = builtin_domain("disk-in-duct");
   const double h = 0.025;
   TriMesh mesh = mesh_domain(domain, MesherOptions{h, 0, true, {}});

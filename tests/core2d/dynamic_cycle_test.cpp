@@ -4,6 +4,7 @@
 #include "core2d/dynamic_cycle.h"
 #include "core2d/mesh_info.h"
 #include "core2d/mesh_motion.h"
+#include "tests/support/floating_point_trap.h"
 
 #include <catch2/catch.hpp>
 
@@ -37,6 +38,7 @@ struct ValidatingListener : CycleListener<TriMesh> {
 }  // namespace
 
 TEST_CASE("seven cycles move the disk 3.5 with every state valid and the quality kept, for each scheme", "[cycle]") {
+  evomesh_test::FloatingPointTrap trap;
   for (MotionScheme scheme : {MotionScheme::Jacobi, MotionScheme::Laplace, MotionScheme::Elastic}) {
     DYNAMIC_SECTION(to_string(scheme)) {
       TriMesh mesh = disk_in_duct();
@@ -75,6 +77,7 @@ TEST_CASE("seven cycles move the disk 3.5 with every state valid and the quality
 }
 
 TEST_CASE("movement alone over the same 3.5 fails, leaving a valid mesh; the cycle does not", "[cycle]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = disk_in_duct();
   BoundaryMotion motion;
   motion.set(4, TagMotion::translation_by(3.5, 0.0));
@@ -89,6 +92,7 @@ TEST_CASE("movement alone over the same 3.5 fails, leaving a valid mesh; the cyc
 }
 
 TEST_CASE("the rotating ellipse turns 90 degrees with every state valid", "[cycle]") {
+  evomesh_test::FloatingPointTrap trap;
   MesherOptions mesher(0.2, 0.2);
   mesher.tag_size = {{4, 0.04}};
   mesher.rho_from_boundary = true;
@@ -110,6 +114,7 @@ TEST_CASE("the rotating ellipse turns 90 degrees with every state valid", "[cycl
 }
 
 TEST_CASE("stepping the cycle and running it give the same mesh", "[cycle]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh a = disk_in_duct();
   TriMesh b = a;
   BoundaryMotion motion;

@@ -60,6 +60,7 @@ double mean_edge_length(const TriMesh& mesh) {
 }  // namespace
 
 TEST_CASE("Delaunay swaps turn any triangulation of a grid into a constrained Delaunay one", "[swap]") {
+  evomesh_test::FloatingPointTrap trap;
   RectangleOptions o;
   o.nx = 12;
   o.ny = 9;
@@ -89,6 +90,7 @@ TEST_CASE("Delaunay swaps turn any triangulation of a grid into a constrained De
 }
 
 TEST_CASE("the minimum angle never falls under Delaunay swapping", "[swap]") {
+  evomesh_test::FloatingPointTrap trap;
   RectangleOptions o;
   o.nx = 10;
   o.ny = 10;
@@ -105,6 +107,7 @@ TEST_CASE("the minimum angle never falls under Delaunay swapping", "[swap]") {
 }
 
 TEST_CASE("random cavity insertions keep the mesh valid and Delaunay", "[insertion]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = make_rectangle_mesh();
   make_delaunay(mesh);
   CavityInserter inserter(mesh);
@@ -129,6 +132,7 @@ TEST_CASE("random cavity insertions keep the mesh valid and Delaunay", "[inserti
 }
 
 TEST_CASE("cavity insertion relinks the cavity in place: 2 faces and 3 edges more, nothing deleted", "[insertion]") {
+  evomesh_test::FloatingPointTrap trap;
   // Euler: a cavity of k faces has k + 2 boundary edges and k - 1 inner ones; its fan has k + 2
   // faces and k + 2 spokes. A boundary split replaces one boundary edge by two: 1 face, 2 edges.
   TriMesh mesh = mesh_domain(builtin_domain("disk-in-duct"), MesherOptions{0.2, 0.2, false, {}});
@@ -179,6 +183,7 @@ TEST_CASE("cavity insertion relinks the cavity in place: 2 faces and 3 edges mor
 }
 
 TEST_CASE("a boundary split puts the new point on the exact curve and keeps tags", "[insertion]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = mesh_domain(builtin_domain("disk-in-duct"), MesherOptions{0.4, 0.4, false, {}});
   require_ok(mesh);
   CavityInserter inserter(mesh);
@@ -261,6 +266,7 @@ TEST_CASE("point placement: the off-center meets the shape bound, Rebay's point 
 }
 
 TEST_CASE("the mesher and CPI enrichment on every built-in domain", "[mesher][enrichment]") {
+  evomesh_test::FloatingPointTrap trap;
   for (const std::string& name : builtin_domain_names()) {
     DYNAMIC_SECTION(name) {
       const PlanarDomain domain = builtin_domain(name);
@@ -278,6 +284,7 @@ TEST_CASE("the mesher and CPI enrichment on every built-in domain", "[mesher][en
 }
 
 TEST_CASE("stepping and running the enrichment give the same mesh", "[enrichment]") {
+  evomesh_test::FloatingPointTrap trap;
   const PlanarDomain domain = builtin_domain("cylinder-channel");
   TriMesh a = triangulate_boundary(domain, 0.03);
   TriMesh b = a;
@@ -295,6 +302,7 @@ TEST_CASE("stepping and running the enrichment give the same mesh", "[enrichment
 }
 
 TEST_CASE("batches in Hilbert order and the strict worst-first order give meshes of the same quality", "[enrichment]") {
+  evomesh_test::FloatingPointTrap trap;
   const PlanarDomain domain = builtin_domain("disk-in-duct");
   MesherOptions batched{0.05};
   MesherOptions strict{0.05};
@@ -314,6 +322,7 @@ TEST_CASE("batches in Hilbert order and the strict worst-first order give meshes
 }
 
 TEST_CASE("uniform refinement: mean edge length near H and triangle count near area / (sqrt(3)/4 H^2)", "[enrichment]") {
+  evomesh_test::FloatingPointTrap trap;
   const double H = 0.025;
   const TriMesh mesh = mesh_domain(builtin_domain("square"), MesherOptions{H, 0, true, {}});
   require_ok(mesh);
@@ -328,6 +337,7 @@ TEST_CASE("uniform refinement: mean edge length near H and triangle count near a
 }
 
 TEST_CASE("Voronoi-segment insertion against CPI on the same domain", "[enrichment][voronoi]") {
+  evomesh_test::FloatingPointTrap trap;
   // The comparison the README quotes: counts and angle histograms of both methods.
   for (const std::string& name : {std::string("square"), std::string("disk-in-duct"), std::string("cylinder-channel")}) {
     DYNAMIC_SECTION(name) {
@@ -353,6 +363,7 @@ TEST_CASE("Voronoi-segment insertion against CPI on the same domain", "[enrichme
 }
 
 TEST_CASE("a mesh read from a file (curves reconstructed, Hermite midpoints) refines to at least 28 degrees", "[enrichment]") {
+  evomesh_test::FloatingPointTrap trap;
   // Every boundary angle of disk-in-duct is at least 90 degrees; at H = 0.1 the disk has 16 edges (a
   // turn of 22.5 degrees per vertex, under the 30-degree corner angle, so it is one smooth curve).
   const TriMesh coarse = mesh_domain(builtin_domain("disk-in-duct"), MesherOptions{0.1, 0, true, {}});
@@ -383,6 +394,7 @@ TEST_CASE("a mesh read from a file (curves reconstructed, Hermite midpoints) ref
 }
 
 TEST_CASE("refining every built-in domain to a fine size: counts near area / (sqrt(3)/4 H^2)", "[enrichment]") {
+  evomesh_test::FloatingPointTrap trap;
   struct Case { std::string name; double h, area; };
   const Case cases[] = {{"square", 0.02, 1.0},
                         {"disk-in-duct", 0.04, 16.0 - M_PI * 0.0625},

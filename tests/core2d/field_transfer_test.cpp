@@ -21,6 +21,7 @@ double linear(const Vec3& p) { return 1.0 + 2.0 * p[0] - 3.0 * p[1]; }
 }
 
 TEST_CASE("insertion interpolates linearly; collapse keeps the survivor's values", "[fields]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = mesh_domain(builtin_domain("square"), MesherOptions{0.2, 0, true, {}});
   const int lin = mesh.add_field(FieldInfo{"linear", 1, TransferRule::Interpolate});
   const int keep = mesh.add_field(FieldInfo{"keep", 1, TransferRule::KeepSurvivor});
@@ -91,6 +92,7 @@ TEST_CASE("refinement with more than 16 fields interpolates every one exactly", 
 }
 
 TEST_CASE("transfer between two meshes reproduces a linear field", "[fields]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh coarse = mesh_domain(builtin_domain("disk-in-duct"), MesherOptions{0.3, 0, true, {}});
   const int f = coarse.add_field(FieldInfo{"u", 3, TransferRule::Interpolate});
   for (VertexHandle v : coarse.vertices()) coarse.field(v, f) = Vec3(linear(coarse.point(v)), -linear(coarse.point(v)), 0);

@@ -23,6 +23,7 @@ using namespace evomesh::core2d;
 namespace {
 
 using evomesh_test::FloatingPointTrap;
+using evomesh_test::NonFiniteInput;
 
 const LaplaceSolver kSolvers[] = {LaplaceSolver::Auto, LaplaceSolver::SparseCholesky,
                                   LaplaceSolver::ConjugateGradientIncompleteCholesky,
@@ -225,6 +226,7 @@ TEST_CASE("uniform density", "[length_density]") {
 }
 
 TEST_CASE("analytic density", "[length_density]") {
+  FloatingPointTrap trap;
   TriMesh mesh = make_rectangle_mesh(RectangleOptions{0.0, 0.0, 1.0, 1.0, 4, 4, true});
   set_density(mesh, [](const Point3& p) { return 0.1 + p[0] * p[1]; });
   CHECK(mesh.has_rho());
@@ -240,6 +242,7 @@ TEST_CASE("analytic density", "[length_density]") {
     for (VertexHandle v : mesh.vertices()) CHECK(mesh.rho(v) == 0.1 + mesh.point(v)[0] * mesh.point(v)[1]);
   }
   SECTION("so is a non-finite one") {
+    const NonFiniteInput nan_and_infinity;
     CHECK_THROWS_AS(set_density(mesh, [](const Point3&) { return std::numeric_limits<double>::quiet_NaN(); }),
                     std::invalid_argument);
     CHECK_THROWS_AS(set_density(mesh, [](const Point3&) { return std::numeric_limits<double>::infinity(); }),
@@ -248,6 +251,7 @@ TEST_CASE("analytic density", "[length_density]") {
 }
 
 TEST_CASE("density from a scalar field", "[length_density]") {
+  FloatingPointTrap trap;
   TriMesh mesh = make_rectangle_mesh(RectangleOptions{0.0, 0.0, 1.0, 1.0, 4, 4, true});
   const int size = mesh.add_field(FieldInfo{"size", 1, TransferRule::Interpolate});
   mesh.add_field(FieldInfo{"velocity", 2, TransferRule::MoveWithVertex});
@@ -279,6 +283,7 @@ TEST_CASE("density from a scalar field", "[length_density]") {
 }
 
 TEST_CASE("compute_density dispatches on the source", "[length_density]") {
+  FloatingPointTrap trap;
   TriMesh mesh = make_rectangle_mesh(RectangleOptions{0.0, 0.0, 1.0, 1.0, 4, 4, true});
   LengthDensityOptions options;
   options.source = DensitySource::Uniform;

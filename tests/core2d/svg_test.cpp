@@ -4,6 +4,7 @@
 #include "core2d/rectangle_mesh.h"
 #include "core2d/svg_figure.h"
 #include "core2d/tri_mesh.h"
+#include "tests/support/floating_point_trap.h"
 
 #include <catch2/catch.hpp>
 
@@ -95,6 +96,7 @@ std::string slurp(const std::string& path) {
 }  // namespace
 
 TEST_CASE("an SVG figure has one polygon per triangle and is well formed", "[svg]") {
+  evomesh_test::FloatingPointTrap trap;
   RectangleOptions o;
   o.nx = 5;
   o.ny = 3;
@@ -133,6 +135,7 @@ TEST_CASE("an SVG figure has one polygon per triangle and is well formed", "[svg
 }
 
 TEST_CASE("SVG output is deterministic and written atomically", "[svg]") {
+  evomesh_test::FloatingPointTrap trap;
   const TriMesh mesh = make_rectangle_mesh();
   const TriMesh copy = mesh;
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("evomesh_svg_test_" + std::to_string(::getpid()));
@@ -149,6 +152,7 @@ TEST_CASE("SVG output is deterministic and written atomically", "[svg]") {
 }
 
 TEST_CASE("SVG colours: min angle on 0..60 degrees and face fields", "[svg]") {
+  evomesh_test::FloatingPointTrap trap;
   const double h = std::sqrt(3.0) / 2;
   const TriMesh equilateral = one_triangle({0, 0, 0}, {1, 0, 0}, {0.5, h, 0});
   const std::string svg = svg_text(equilateral);
@@ -165,7 +169,10 @@ TEST_CASE("SVG colours: min angle on 0..60 degrees and face fields", "[svg]") {
   CHECK(viridis_hex(0.0) == "#440154");
   CHECK(viridis_hex(-1.0) == "#440154");
   CHECK(viridis_hex(2.0) == "#fde725");
-  CHECK(viridis_hex(std::nan("")) == "#440154");
+  {
+    const evomesh_test::NonFiniteInput nan_value;
+    CHECK(viridis_hex(std::nan("")) == "#440154");
+  }
 
   // A face field: the lowest value is the bottom colour, the highest the top one, NaN grey.
   const TriMesh mesh = make_rectangle_mesh();
@@ -175,6 +182,7 @@ TEST_CASE("SVG colours: min angle on 0..60 degrees and face fields", "[svg]") {
   options.face_field.resize(mesh.n_faces());
   for (FaceHandle f : mesh.faces()) options.face_field[static_cast<std::size_t>(f.idx())] = f.idx();
   options.face_field[5] = std::nan("");
+  const evomesh_test::NonFiniteInput nan_face;  // every figure below has the NaN face
   const std::vector<std::string> fills = polygon_fills(svg_text(mesh, options));
   REQUIRE(fills.size() == mesh.n_faces());
   CHECK(fills.front() == "#440154");
@@ -190,6 +198,7 @@ TEST_CASE("SVG colours: min angle on 0..60 degrees and face fields", "[svg]") {
 }
 
 TEST_CASE("SVG geometry: one scale for x and y and y pointing up", "[svg]") {
+  evomesh_test::FloatingPointTrap trap;
   RectangleOptions o;
   o.x1 = 2.0;
   o.nx = 4;

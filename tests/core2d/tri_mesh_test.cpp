@@ -6,6 +6,7 @@
 #include "core2d/planar_domain.h"
 #include "core2d/rectangle_mesh.h"
 #include "core2d/tri_mesh.h"
+#include "tests/support/floating_point_trap.h"
 
 #include <catch2/catch.hpp>
 
@@ -45,6 +46,7 @@ std::string build_error(const MeshData& d, bool reorient = false, InputError::Re
 }  // namespace
 
 TEST_CASE("the rectangle sample mesh is valid and tagged", "[tri_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
   RectangleOptions o;
   o.nx = 6;
   o.ny = 4;
@@ -68,6 +70,7 @@ TEST_CASE("the rectangle sample mesh is valid and tagged", "[tri_mesh]") {
 }
 
 TEST_CASE("boundary normals point out of the domain", "[tri_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
   const TriMesh mesh = make_rectangle_mesh();
   for (VertexHandle v : mesh.vertices()) {
     if (!mesh.is_boundary(v) || mesh.is_corner(v)) continue;
@@ -79,6 +82,7 @@ TEST_CASE("boundary normals point out of the domain", "[tri_mesh]") {
 }
 
 TEST_CASE("from_data builds tags, names and fields, and to_data gives them back", "[tri_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
   MeshData d = two_triangles();
   d.tag_names = {{1, "left"}};
   d.point_fields.push_back({"pressure", 1, {1, 2, 3, 4}});
@@ -103,6 +107,7 @@ TEST_CASE("from_data builds tags, names and fields, and to_data gives them back"
 }
 
 TEST_CASE("untagged boundary edges get tag 0 with a warning", "[tri_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
   MeshData d = two_triangles();
   d.facets = {0, 1};
   d.facet_tags = {3};
@@ -115,6 +120,7 @@ TEST_CASE("untagged boundary edges get tag 0 with a warning", "[tri_mesh]") {
 }
 
 TEST_CASE("bad triangulations are refused with file, line and element", "[tri_mesh][bad-input]") {
+  evomesh_test::FloatingPointTrap trap;
   SECTION("clockwise triangle") {
     MeshData d = two_triangles();
     std::swap(d.elements[4], d.elements[5]);
@@ -160,7 +166,10 @@ TEST_CASE("bad triangulations are refused with file, line and element", "[tri_me
   SECTION("NaN and out-of-range coordinates") {
     MeshData d = two_triangles();
     d.points[1][0] = std::nan("");
-    CHECK(build_error(d).find("supported range") != std::string::npos);
+    {
+      const evomesh_test::NonFiniteInput nan_coordinate;
+      CHECK(build_error(d).find("supported range") != std::string::npos);
+    }
     d.points[1][0] = 1e41;
     CHECK(build_error(d).find("supported range") != std::string::npos);
   }
@@ -216,6 +225,7 @@ TEST_CASE("bad triangulations are refused with file, line and element", "[tri_me
 }
 
 TEST_CASE("the checker finds an inverted triangle, locally and fully", "[check]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = make_rectangle_mesh();
   REQUIRE(check_mesh(mesh).ok());
   // Push an interior vertex across its neighbours.
@@ -232,6 +242,7 @@ TEST_CASE("the checker finds an inverted triangle, locally and fully", "[check]"
 }
 
 TEST_CASE("the checker finds duplicate vertices and wrong tags", "[check]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = make_rectangle_mesh();
   for (EdgeHandle e : mesh.edges())
     if (!mesh.is_boundary(e)) { mesh.set_tag(e, 7); break; }
@@ -239,6 +250,7 @@ TEST_CASE("the checker finds duplicate vertices and wrong tags", "[check]") {
 }
 
 TEST_CASE("stable ids and fields survive compaction", "[tri_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = make_rectangle_mesh();
   const int f = mesh.add_field(FieldInfo{"x", 1, TransferRule::Interpolate});
   for (VertexHandle v : mesh.vertices()) mesh.field(v, f)[0] = mesh.point(v)[0] + 10 * mesh.point(v)[1];
@@ -261,6 +273,7 @@ TEST_CASE("stable ids and fields survive compaction", "[tri_mesh]") {
 }
 
 TEST_CASE("exact curves and the planar Hermite midpoint (eq 13)", "[boundary_curve]") {
+  evomesh_test::FloatingPointTrap trap;
   const BoundaryCurve circle = BoundaryCurve::circle(4, Vec3(1, 1, 0), 0.25);
   const Vec3 a(1.25, 1, 0), b(1, 1.25, 0);
   const Vec3 m = curve_midpoint(circle, a, b, Vec3(1, 0, 0), Vec3(0, 1, 0));
@@ -286,6 +299,7 @@ TEST_CASE("exact curves and the planar Hermite midpoint (eq 13)", "[boundary_cur
 }
 
 TEST_CASE("an unknown built-in domain is a request the library cannot honour", "[planar_domain]") {
+  evomesh_test::FloatingPointTrap trap;
   CHECK_THROWS_AS(builtin_domain("cube"), RequestError);  // the library's own type: no command's usage error
   CHECK_THROWS_WITH(builtin_domain("cube"), Catch::Contains("unknown domain 'cube'") && Catch::Contains("square, disk-in-duct"));
   for (const std::string& name : builtin_domain_names()) CHECK_NOTHROW(builtin_domain(name));

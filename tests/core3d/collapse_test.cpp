@@ -211,6 +211,7 @@ TEST_CASE("a collapse deletes a vertex, compaction removes it, to_data and mesh_
 // --- the boundary classification --------------------------------------------------------------
 
 TEST_CASE("features of the box: 12 feature edges, 8 corners, feature vertices on its edges", "[core3d][features]") {
+  evomesh_test::FloatingPointTrap trap;
   const TetMesh mesh = unit_box(3);
   const BoundaryFeatures features(mesh);
   CHECK(features.count(VertexKind::Corner) == 8);
@@ -254,6 +255,7 @@ TEST_CASE("features of the box: 12 feature edges, 8 corners, feature vertices on
 // --- the rules of the collapse, one configuration each ------------------------------------------
 
 TEST_CASE("collapse rules: corners stay, feature and surface vertices move only along the boundary", "[core3d][collapse]") {
+  evomesh_test::FloatingPointTrap trap;
   const TetMesh mesh = unit_box(2);
   const BoundaryFeatures features(mesh);
   const CollapseOptions options;
@@ -373,6 +375,7 @@ TEST_CASE("collapse rules: a feature vertex slides along its feature, a surface 
 }
 
 TEST_CASE("a collapse that would flatten or invert a tetrahedron is refused", "[core3d][collapse]") {
+  evomesh_test::FloatingPointTrap trap;
   // In the Kuhn box, moving the centre onto its neighbour across a face diagonal (or that neighbour
   // onto the centre) makes four tetrahedra of its star flat; beyond the neighbour, they invert. The
   // midpoint is valid.
@@ -401,6 +404,7 @@ TEST_CASE("a collapse that would flatten or invert a tetrahedron is refused", "[
 }
 
 TEST_CASE("the quality bound refuses a collapse that makes its tetrahedra worse than the bound", "[core3d][collapse]") {
+  evomesh_test::FloatingPointTrap trap;
   const TetMesh mesh = unit_box(4);
   const BoundaryFeatures features(mesh);
   const int a = find_vertex(mesh, {0.5, 0.5, 0.5}), b = find_vertex(mesh, {0.75, 0.5, 0.5});
@@ -433,6 +437,7 @@ TEST_CASE("the quality bound refuses a collapse that makes its tetrahedra worse 
 }
 
 TEST_CASE("the surface deviation bound: normals turn and the removed vertex's distance", "[core3d][collapse]") {
+  evomesh_test::FloatingPointTrap trap;
   // The side z = 1 of a refined box bent into a bump z = 1 + h sin(pi x) sin(pi y): a surface vertex
   // of the bump collapsing along it moves the surface.
   TetMesh mesh = refined_box(0.3);
@@ -660,6 +665,7 @@ TEST_CASE("hundreds of random collapses, insertions, splits and swaps keep the c
 // --- the Coarsener -------------------------------------------------------------------------------
 
 TEST_CASE("Coarsener: stepping and running give the same mesh", "[core3d][coarsening]") {
+  evomesh_test::FloatingPointTrap trap;
   TetMesh a = refined_box(0.25), b = a;
   set_uniform_density(a, 0.5);
   set_uniform_density(b, 0.5);
@@ -759,6 +765,7 @@ TEST_CASE("coarsening the box from rho 0.1 to 0.25 keeps corners, sides, tags an
 // --- static adaptation ----------------------------------------------------------------------------
 
 TEST_CASE("3D: the statistics are weighted by dual volumes", "[core3d][static]") {
+  evomesh_test::FloatingPointTrap trap;
   const TetMesh mesh = unit_box(5);
   std::vector<double> x(mesh.n_vertices()), c(mesh.n_vertices(), 2.5), q(mesh.n_vertices());
   for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {

@@ -4,6 +4,7 @@
 #include "core3d/mesh_info.h"
 #include "core3d/mesh_motion.h"
 #include "core3d/tet_mesher.h"
+#include "tests/support/floating_point_trap.h"
 
 #include <catch2/catch.hpp>
 
@@ -80,6 +81,7 @@ double sphere_error_dbg(const TetMesh& mesh, const Point3& center, std::size_t* 
 }  // namespace
 
 TEST_CASE("five cycles move the sphere 2.5 with every state valid and the dihedral bounds kept", "[cycle3d]") {
+  evomesh_test::FloatingPointTrap trap;
   DynamicCycleOptions<TetMesh> options;
   TetMesh mesh = sphere_in_box(&options);
   const MeshInfo initial = mesh_info(mesh);
@@ -125,6 +127,7 @@ TEST_CASE("five cycles move the sphere 2.5 with every state valid and the dihedr
 }
 
 TEST_CASE("movement alone fails early, the cycle does not", "[cycle3d]") {
+  evomesh_test::FloatingPointTrap trap;
   // The whole 2.5 at once, without adaptation: the monitor exhausts its halvings long before (the
   // previous test case runs the cycle through the same 2.5, one diameter per cycle).
   TetMesh moved = sphere_in_box(nullptr);
@@ -139,6 +142,7 @@ TEST_CASE("movement alone fails early, the cycle does not", "[cycle3d]") {
 }
 
 TEST_CASE("Facets of a tag with an exact smooth shape make no feature edge and snapping puts points back on it", "[cycle3d]") {
+  evomesh_test::FloatingPointTrap trap;
   TetMesh mesh = sphere_in_box(nullptr);
   REQUIRE(mesh.surface(4).kind == SurfaceKind::Sphere);
   // A sphere vertex pushed out radially by 0.05 (against a spacing of 0.12): its facets fold by more

@@ -179,6 +179,7 @@ TEST_CASE("random boundary splits and insertions keep the mesh valid", "[core3d]
 }
 
 TEST_CASE("SliverRemover removes hand-made slivers", "[core3d][sliver]") {
+  evomesh_test::FloatingPointTrap trap;
   // A 3x3x3 Kuhn box whose interior vertices are pushed towards planes of their neighbours: the
   // tetrahedra around them become flat.
   TetMesh mesh = unit_box(3);
@@ -221,6 +222,7 @@ TEST_CASE("SliverRemover removes hand-made slivers", "[core3d][sliver]") {
 }
 
 TEST_CASE("Enricher: stepping and running give the same mesh", "[core3d][enrichment]") {
+  evomesh_test::FloatingPointTrap trap;
   TetMesh a = unit_box(2), b = unit_box(2);
   set_uniform_density(a, 0.3);
   set_uniform_density(b, 0.3);
@@ -321,6 +323,12 @@ void refine_box(double rho, bool assert_targets) {
 
 }  // namespace
 
-TEST_CASE("Enricher refines the box to a uniform rho 0.1", "[core3d][enrichment]") { refine_box(0.1, true); }
+TEST_CASE("Enricher refines the box to a uniform rho 0.1", "[core3d][enrichment]") {
+  evomesh_test::FloatingPointTrap trap;
+  refine_box(0.1, true);
+}
 
-TEST_CASE("Enricher refines the box to a uniform rho 0.05", "[.][core3d][enrichment][slow]") { refine_box(0.05, false); }
+TEST_CASE("Enricher refines the box to a uniform rho 0.05", "[.][core3d][enrichment][slow]") {
+  evomesh_test::FloatingPointTrap trap;
+  refine_box(0.05, false);
+}

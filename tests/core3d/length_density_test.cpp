@@ -24,6 +24,7 @@ using namespace evomesh::core3d;
 namespace {
 
 using evomesh_test::FloatingPointTrap;
+using evomesh_test::NonFiniteInput;
 
 const LaplaceSolver kSolvers[] = {LaplaceSolver::Auto, LaplaceSolver::SparseCholesky,
                                   LaplaceSolver::ConjugateGradientIncompleteCholesky,
@@ -160,6 +161,7 @@ TEST_CASE("3D: uniform density", "[length_density]") {
 }
 
 TEST_CASE("3D: analytic density", "[length_density]") {
+  FloatingPointTrap trap;
   TetMesh mesh = make_box_mesh(BoxOptions{0, 0, 0, 1, 1, 1, 2, 2, 2});
   auto expected = [](const Point3& p) { return 0.1 + p[0] + p[1] * p[2]; };
   set_density(mesh, expected);
@@ -173,11 +175,13 @@ TEST_CASE("3D: analytic density", "[length_density]") {
     CHECK_THAT(e.what(), Catch::Contains("(0.5, 1, 0)") && Catch::Contains("-3"));
   }
   for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) CHECK(mesh.rho(v) == expected(mesh.point(v)));
+  const NonFiniteInput nan_rho;
   CHECK_THROWS_AS(set_density(mesh, [](const Point3&) { return std::numeric_limits<double>::quiet_NaN(); }),
                   std::invalid_argument);
 }
 
 TEST_CASE("3D: density from a scalar field", "[length_density]") {
+  FloatingPointTrap trap;
   TetMesh mesh = make_box_mesh(BoxOptions{0, 0, 0, 1, 1, 1, 2, 2, 2});
   const int size = mesh.add_field(FieldInfo{"size", 1, TransferRule::Interpolate});
   mesh.add_field(FieldInfo{"displacement", 3, TransferRule::MoveWithVertex});
@@ -205,6 +209,7 @@ TEST_CASE("3D: density from a scalar field", "[length_density]") {
 }
 
 TEST_CASE("3D: compute_density dispatches on the source", "[length_density]") {
+  FloatingPointTrap trap;
   TetMesh mesh = make_box_mesh(BoxOptions{0, 0, 0, 1, 1, 1, 2, 2, 2});
   LengthDensityOptions options;
   options.source = DensitySource::Uniform;

@@ -160,6 +160,7 @@ TEST_CASE("random insertions into the box keep it valid and Delaunay", "[inserti
 }
 
 TEST_CASE("point location and refused insertions", "[insertion]") {
+  evomesh_test::FloatingPointTrap trap;
   TetMesh mesh = make_box_mesh();
   const PointLocation outside = locate_point(mesh, {2.0, 0.5, 0.5}, 0);
   CHECK(outside.where == Location::Outside);
@@ -237,6 +238,7 @@ TEST_CASE("a 2-3 swap and its 3-2 reverse", "[swap]") {
 }
 
 TEST_CASE("refused swaps: not convex, boundary, topology", "[swap]") {
+  evomesh_test::FloatingPointTrap trap;
   // The segment d-e misses the shared triangle: the union is not convex there.
   TetMesh mesh = two_tets({0.3, 0.3, 1}, {2, 2, -1});
   REQUIRE(check_mesh(mesh).ok());
@@ -261,6 +263,7 @@ TEST_CASE("refused swaps: not convex, boundary, topology", "[swap]") {
 }
 
 TEST_CASE("2-3 then 3-2 swaps over a Delaunay mesh round-trip and stay valid", "[swap]") {
+  evomesh_test::FloatingPointTrap trap;
   BoxOptions o;
   o.nx = o.ny = o.nz = 2;
   TetMesh mesh = make_box_mesh(o);
@@ -314,6 +317,7 @@ TEST_CASE("2-3 then 3-2 swaps over a Delaunay mesh round-trip and stay valid", "
 }
 
 TEST_CASE("insertions into a non-convex domain shrink the cavity to what the point sees", "[insertion]") {
+  evomesh_test::FloatingPointTrap trap;
   // An L-shaped prism: the box without the cells of the corner x > 0.5, y > 0.5 (re-entrant edge at
   // x = y = 0.5). Points near the re-entrant edge have Delaunay cavities that reach round it.
   BoxOptions o;

@@ -795,10 +795,17 @@ TetMesh perturbed_kuhn_box(int n, std::uint64_t seed) {
 
 }  // namespace
 
-TEST_CASE("sliver removal: the box refined at rho 0.1 ends within 5-170 degrees", "[core3d][sliver]") { refine_box_and_remove(0.1); }
-TEST_CASE("sliver removal: the box refined at rho 0.07 ends within 5-170 degrees", "[core3d][sliver]") { refine_box_and_remove(0.07); }
+TEST_CASE("sliver removal: the box refined at rho 0.1 ends within 5-170 degrees", "[core3d][sliver]") {
+  evomesh_test::FloatingPointTrap trap;
+  refine_box_and_remove(0.1);
+}
+TEST_CASE("sliver removal: the box refined at rho 0.07 ends within 5-170 degrees", "[core3d][sliver]") {
+  evomesh_test::FloatingPointTrap trap;
+  refine_box_and_remove(0.07);
+}
 
 TEST_CASE("sliver removal: the box refined at rho 0.05 ends within 5-170 degrees, which needs smoothing", "[core3d][sliver]") {
+  evomesh_test::FloatingPointTrap trap;
   const TetMesh refined = refined_box(0.05);
   // Swaps and insertion alone stop short of the bound here; vertex smoothing reaches it.
   TetMesh without = refined;
@@ -827,6 +834,7 @@ TEST_CASE("sliver removal: perturbed Kuhn boxes end within 5-170 degrees", "[cor
 }
 
 TEST_CASE("SliverRemover: stepping and running give the same mesh", "[core3d][sliver]") {
+  evomesh_test::FloatingPointTrap trap;
   TetMesh a = perturbed_kuhn_box(4, 9), b = perturbed_kuhn_box(4, 9);
   SliverRemover run_remover(a);
   run_remover.run();
@@ -890,6 +898,7 @@ std::set<int> tag_vertices(const TetMesh& mesh, int tag) {
 
 TEST_CASE("sliver removal: sphere-in-box near the sphere at H 0.05 ends within 5-170 degrees, with moves on the sphere",
           "[core3d][sliver][sphere]") {
+  evomesh_test::FloatingPointTrap trap;
   // Regression: the full domain at H 0.05 kept one tetrahedron of 3.36-176.2 degrees, four sphere
   // vertices nearly on one circle with two faces on the sphere, which no swap or insertion removes
   // and which only a move of a sphere vertex on the sphere fixes. The box is cut at x = 1.5 (the

@@ -189,6 +189,7 @@ void require_valid(const TetMesh& mesh) {
 }  // namespace
 
 TEST_CASE("builtin 3D domains: names, tags, exact shapes, volumes", "[core3d][solid_domain]") {
+  evomesh_test::FloatingPointTrap trap;
   CHECK(builtin_domain_names() == std::vector<std::string>{"box", "sphere-in-box"});
   CHECK_THROWS_AS(builtin_domain("cube"), RequestError);  // the library's own type: no command's usage error
   CHECK_THROWS_WITH(builtin_domain("cube"), Catch::Contains("box, sphere-in-box"));
@@ -441,11 +442,13 @@ void measure(const std::string& name, double h) {
 }  // namespace
 
 TEST_CASE("measure: box and sphere-in-box at h 0.1 and 0.05", "[.][core3d][solid_domain][measure]") {
+  evomesh_test::FloatingPointTrap trap;
   for (const double h : {0.1, 0.05})
     for (const std::string name : {"box", "sphere-in-box"}) measure(name, h);
 }
 
 TEST_CASE("mesher density: uniform, per-tag spacings on the boundary, Laplace inside", "[core3d][solid_domain]") {
+  evomesh_test::FloatingPointTrap trap;
   const SolidDomain sib = builtin_domain("sphere-in-box");
   MesherOptions options(0.3);
   options.tag_size[4] = 0.1;
@@ -482,7 +485,10 @@ TEST_CASE("mesher density: uniform, per-tag spacings on the boundary, Laplace in
   off_centre.sphere_center[1] = 0.4;
   CHECK_THROWS_AS(mesh_domain(off_centre, options), RequestError);
   CHECK_THROWS_AS(mesh_domain(sib, MesherOptions(-1.0)), RequestError);
-  CHECK_THROWS_AS(mesh_domain(sib, MesherOptions(std::nan(""))), RequestError);
+  {
+    const evomesh_test::NonFiniteInput nan_size;
+    CHECK_THROWS_AS(mesh_domain(sib, MesherOptions(std::nan(""))), RequestError);
+  }
   MesherOptions bad_tag(0.3);
   bad_tag.tag_size[7] = 0.1;
   CHECK_THROWS_WITH(mesh_domain(sib, bad_tag), Catch::Contains("no tag 7"));

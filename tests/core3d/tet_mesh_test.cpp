@@ -4,6 +4,7 @@
 #include "core3d/check.h"
 #include "core3d/mesh_info.h"
 #include "core3d/tet_mesh.h"
+#include "tests/support/floating_point_trap.h"
 
 #include <catch2/catch.hpp>
 
@@ -41,6 +42,7 @@ std::string build_error(const MeshData& d, bool reorient = false, InputError::Re
 }  // namespace
 
 TEST_CASE("the structured box is a valid tetrahedral mesh with tagged sides", "[tet_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
   BoxOptions o;
   o.nx = 3;
   o.ny = 2;
@@ -64,6 +66,7 @@ TEST_CASE("the structured box is a valid tetrahedral mesh with tagged sides", "[
 }
 
 TEST_CASE("neighbours are symmetric and boundary faces point out", "[tet_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
   const TetMesh mesh = make_box_mesh();
   for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t)
     for (int i = 0; i < 4; ++i) {
@@ -82,6 +85,7 @@ TEST_CASE("neighbours are symmetric and boundary faces point out", "[tet_mesh]")
 }
 
 TEST_CASE("a single tetrahedron: untagged faces warn, to_data round-trips", "[tet_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
   std::vector<std::string> warnings;
   MeshData d = one_tet();
   d.point_fields.push_back({"u", 3, {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}});
@@ -96,6 +100,7 @@ TEST_CASE("a single tetrahedron: untagged faces warn, to_data round-trips", "[te
 }
 
 TEST_CASE("bad tetrahedral meshes are refused with file, line and element", "[tet_mesh][bad-input]") {
+  evomesh_test::FloatingPointTrap trap;
   SECTION("inverted") {
     MeshData d = one_tet();
     std::swap(d.elements[2], d.elements[3]);
@@ -144,6 +149,7 @@ TEST_CASE("bad tetrahedral meshes are refused with file, line and element", "[te
 }
 
 TEST_CASE("the 3D checker finds an inverted tetrahedron", "[check]") {
+  evomesh_test::FloatingPointTrap trap;
   MeshData d = make_box_data();
   // Move an interior vertex far away: some tetrahedra around it invert. The data builder refuses it,
   // so move it after building through a copy of the points.

@@ -4,6 +4,7 @@
 #include "common/error.h"
 #include "io/gmsh.h"
 #include "io/vtu.h"
+#include "tests/support/floating_point_trap.h"
 
 #include <catch2/catch.hpp>
 
@@ -29,6 +30,7 @@ std::string error_of(const std::function<void()>& f) {
 }  // namespace
 
 TEST_CASE("fuzz regression: a quote in a Gmsh physical name is refused with its line", "[io][regression]") {
+  evomesh_test::FloatingPointTrap trap;
   std::vector<std::string> warnings;
   const std::string e = error_of([&] { read_gmsh(kSquare22, "names.msh", warnings); });
   INFO(e);
@@ -37,6 +39,7 @@ TEST_CASE("fuzz regression: a quote in a Gmsh physical name is refused with its 
 }
 
 TEST_CASE("fuzz regression: a quote in a $NodeData name is refused", "[io][regression]") {
+  evomesh_test::FloatingPointTrap trap;
   const std::string text = std::string(
                                "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n"
                                "$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n"
@@ -48,6 +51,7 @@ TEST_CASE("fuzz regression: a quote in a $NodeData name is refused", "[io][regre
 }
 
 TEST_CASE("fuzz regression: a line break in a VTU DataArray name is refused", "[io][regression]") {
+  evomesh_test::FloatingPointTrap trap;
   const std::string text =
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\">\n<UnstructuredGrid>\n"
       "<Piece NumberOfPoints=\"3\" NumberOfCells=\"1\">\n"

@@ -7,6 +7,7 @@
 #include "io/medit.h"
 #include "io/vtu.h"
 #include "io/mesh_io.h"
+#include "tests/support/floating_point_trap.h"
 
 using namespace evomesh;
 using namespace evomesh_test;
@@ -86,6 +87,7 @@ std::string medit(const std::string& vertices = "0 0 0\n1 0 0\n0 1 0\n", const s
 }  // namespace
 
 TEST_CASE("the helper files are valid") {
+  FloatingPointTrap trap;
   std::vector<std::string> w;
   REQUIRE(read_gmsh(msh22(kNodes, kElements), "ok.msh", w).n_elements() == 1);
   REQUIRE(read_vtu(vtu(), "ok.vtu", w).n_elements() == 1);
@@ -93,6 +95,7 @@ TEST_CASE("the helper files are valid") {
 }
 
 TEST_CASE("bad .msh: truncated files") {
+  FloatingPointTrap trap;
   gmsh_error(kHeader22 + "$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1\n", 8, "unexpected end of file (expected node z coordinate)");
   gmsh_error(kHeader22 + "$Nodes\n3\n1 0 0 0\n2 1 0 0\n", 5, "number of nodes 3 is absurd: only 17 bytes remain");
   gmsh_error(kHeader22 + "$Nodes\n" + kNodes, 8, "missing $EndNodes (the file ends after this line)");
@@ -107,6 +110,7 @@ TEST_CASE("bad .msh: truncated files") {
 }
 
 TEST_CASE("bad .msh: wrong or unknown header and version") {
+  FloatingPointTrap trap;
   gmsh_error("", 1, "empty file");
   gmsh_error("\n\n$Nodes\n", 3, "not a Gmsh .msh file: expected $MeshFormat, found '$Nodes'");
   gmsh_error("$MeshFormat\n4.0 0 8\n$EndMeshFormat\n", 2, "MSH version 4.0 is not supported");
@@ -126,6 +130,7 @@ TEST_CASE("bad .msh: wrong or unknown header and version") {
 }
 
 TEST_CASE("bad .msh: an element naming a node that does not exist") {
+  FloatingPointTrap trap;
   gmsh_error(msh22(kNodes, "2\n1 1 2 1 1 1 2\n2 2 2 7 1 1 2 30\n"), 13, "element 2 names node 30, which does not exist");
   const std::string v41 =
       "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 3 1 3\n2 1 0 3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n$EndNodes\n"
@@ -134,6 +139,7 @@ TEST_CASE("bad .msh: an element naming a node that does not exist") {
 }
 
 TEST_CASE("bad .msh: NaN, Inf, out-of-range coordinates, trailing junk") {
+  FloatingPointTrap trap;
   gmsh_error(msh22("3\n1 0 0 0\n2 nan 0 0\n3 0 1 0\n", kElements), 7, "'nan' is not a finite number");
   gmsh_error(msh22("3\n1 0 0 0\n2 1 -inf 0\n3 0 1 0\n", kElements), 7, "'-inf' is not a finite number");
   gmsh_error(msh22("3\n1 0 0 0\n2 1 0 0\n3 0 1e41 0\n", kElements), 8,
@@ -147,18 +153,21 @@ TEST_CASE("bad .msh: NaN, Inf, out-of-range coordinates, trailing junk") {
 }
 
 TEST_CASE("bad .msh: duplicate node ids, an element repeating a node, negative ids") {
+  FloatingPointTrap trap;
   gmsh_error(msh22("3\n1 0 0 0\n2 1 0 0\n1 0 1 0\n", kElements), 8, "duplicate node id 1 (first defined on line 6)");
   gmsh_error(msh22(kNodes, "2\n1 1 2 1 1 1 2\n2 2 2 7 1 1 2 1\n"), 13, "element 2 repeats node 1");
   gmsh_error(msh22("3\n1 0 0 0\n-2 1 0 0\n3 0 1 0\n", kElements), 7, "negative node id -2");
 }
 
 TEST_CASE("bad .msh: empty mesh, boundary elements only") {
+  FloatingPointTrap trap;
   gmsh_error(msh22(kNodes, "0\n"), 12, "no elements");
   gmsh_error(msh22(kNodes, "1\n1 1 2 1 1 1 2\n"), 13, "boundary elements only (1 lines, 0 points)");
   gmsh_error(kHeader22 + "$Elements\n0\n$EndElements\n", 4, "$Elements before $Nodes");
 }
 
 TEST_CASE("bad .msh: absurd and negative counts") {
+  FloatingPointTrap trap;
   gmsh_error(kHeader22 + "$Nodes\n1000000000000000\n1 0 0 0\n$EndNodes\n", 5, "number of nodes 1000000000000000 is absurd");
   gmsh_error(kHeader22 + "$Nodes\n-3\n$EndNodes\n", 5, "number of nodes -3 is negative");
   gmsh_error(msh22(kNodes, "1\n1 2 999999999999 1 2 3\n"), 12, "number of element tags 999999999999 is absurd");
@@ -167,6 +176,7 @@ TEST_CASE("bad .msh: absurd and negative counts") {
 }
 
 TEST_CASE("bad .msh: node and element count mismatches") {
+  FloatingPointTrap trap;
   gmsh_error(kHeader22 + "$Nodes\n2\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n", 8,
              "count mismatch: more records than the 2 declared");
   const std::string head = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n";  // lines 1-4
@@ -179,6 +189,7 @@ TEST_CASE("bad .msh: node and element count mismatches") {
 }
 
 TEST_CASE("bad .msh: unsupported element types") {
+  FloatingPointTrap trap;
   gmsh_error(msh22("4\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n", "1\n7 3 2 1 1 1 2 3 4\n"), 13,
              "element 7: type 3 (4-node quadrangle) is not supported");
   gmsh_error(msh22(kNodes, "1\n8 9 0 1 2 3 1 2 3\n"), 12, "element 8: type 9 (6-node second order triangle) is not supported");
@@ -191,10 +202,12 @@ TEST_CASE("bad .msh: unsupported element types") {
 }
 
 TEST_CASE("bad .msh: a triangle mesh leaving the plane z = 0") {
+  FloatingPointTrap trap;
   gmsh_error(msh22("3\n1 0 0 0\n2 1 0 0\n3 0 1 0.5\n", kElements), 8, "node 3: z = 0.5 in a triangle mesh");
 }
 
 TEST_CASE("bad .msh: 4.1 element block on an entity that $Entities does not list") {
+  FloatingPointTrap trap;
   const std::string v41 =
       "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Entities\n0 0 1 0\n1 0 0 0 1 1 0 1 5 0\n$EndEntities\n"
       "$Nodes\n1 3 1 3\n2 1 0 3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n$EndNodes\n"
@@ -203,6 +216,7 @@ TEST_CASE("bad .msh: 4.1 element block on an entity that $Entities does not list
 }
 
 TEST_CASE("bad .msh: $NodeData problems") {
+  FloatingPointTrap trap;
   const std::string base = msh22(kNodes, kElements);  // lines 1-14
   gmsh_error(base + "$NodeData\n1\n\"u\"\n0\n3\n0\n1\n1\n9 1.0\n$EndNodeData\n", 23, "node data 'u': node 9 does not exist");
   gmsh_error(base + "$NodeData\n1\n\"u\"\n0\n3\n0\n1\n2\n1 1.0\n1 2.0\n$EndNodeData\n", 24, "node 1 listed twice");
@@ -214,6 +228,7 @@ TEST_CASE("bad .msh: $NodeData problems") {
 }
 
 TEST_CASE("bad .vtu input") {
+  FloatingPointTrap trap;
   vtu_error("", 1, "empty file");
   vtu_error("hello", 1, "not an XML file");
   vtu_error("<VTKFile type=\"PolyData\"></VTKFile>", 1, "VTKFile type=\"PolyData\" is not supported");
@@ -246,6 +261,7 @@ TEST_CASE("bad .vtu input") {
 }
 
 TEST_CASE("bad .mesh input") {
+  FloatingPointTrap trap;
   medit_error("", 1, "empty file");
   medit_error("Vertices\n3\n", 1, "not a Medit .mesh file: expected MeshVersionFormatted, found 'Vertices'");
   medit_error("MeshVersionFormatted 4\nDimension 2\n", 1, "MeshVersionFormatted 4 is not supported");
@@ -272,6 +288,7 @@ TEST_CASE("bad .mesh input") {
 }
 
 TEST_CASE("read_mesh checks the content against the extension") {
+  FloatingPointTrap trap;
   TempDir dir;
   require_input_error([&] { std::vector<std::string> w; read_mesh(dir.write("a.msh", vtu()), w); }, dir.file("a.msh"), 1,
                       "the file content is a VTK XML file, not what its extension says");
@@ -291,6 +308,7 @@ TEST_CASE("read_mesh checks the content against the extension") {
 
 // Readers must only ever succeed or throw InputError: every prefix and random byte damage of valid files.
 TEST_CASE("readers survive truncation and random damage") {
+  FloatingPointTrap trap;
   TempDir dir;
   const MeshData m2 = square_2d(), m3 = two_tets_3d();
   std::vector<std::pair<std::string, std::string>> texts = {

@@ -5,6 +5,7 @@
 #include "io/medit.h"
 #include "io/vtu.h"
 #include "io/mesh_io.h"
+#include "tests/support/floating_point_trap.h"
 
 using namespace evomesh;
 using namespace evomesh_test;
@@ -55,11 +56,18 @@ void round_trip(const MeshData& original) {
 
 }  // namespace
 
-TEST_CASE("2D mesh round trips exactly through .msh 4.1, .msh 2.2, .vtu and .mesh") { round_trip(square_2d()); }
+TEST_CASE("2D mesh round trips exactly through .msh 4.1, .msh 2.2, .vtu and .mesh") {
+  FloatingPointTrap trap;
+  round_trip(square_2d());
+}
 
-TEST_CASE("3D mesh round trips exactly through .msh 4.1, .msh 2.2, .vtu and .mesh") { round_trip(two_tets_3d()); }
+TEST_CASE("3D mesh round trips exactly through .msh 4.1, .msh 2.2, .vtu and .mesh") {
+  FloatingPointTrap trap;
+  round_trip(two_tets_3d());
+}
 
 TEST_CASE("interleaved tags keep the element order (4.1 blocks are runs of equal tags)") {
+  FloatingPointTrap trap;
   MeshData m = square_2d();
   m.element_tags = {7, 8, 7, 0};
   m.facet_tags = {0, 2, 0, 2};
@@ -80,6 +88,7 @@ TEST_CASE("interleaved tags keep the element order (4.1 blocks are runs of equal
 }
 
 TEST_CASE("writers are deterministic and in-memory text equals the written file") {
+  FloatingPointTrap trap;
   const MeshData m = square_2d();
   REQUIRE(gmsh_text(m, GmshVersion::V41) == gmsh_text(m, GmshVersion::V41));
   REQUIRE(vtu_text(m) == vtu_text(m));
@@ -91,6 +100,7 @@ TEST_CASE("writers are deterministic and in-memory text equals the written file"
 }
 
 TEST_CASE("numbers are written with 17 significant digits") {
+  FloatingPointTrap trap;
   MeshData m = square_2d();
   const std::string text = medit_text(m);
   REQUIRE(text.find("0.44879895051282759") != std::string::npos);  // pi / 7
@@ -101,6 +111,7 @@ TEST_CASE("numbers are written with 17 significant digits") {
 }
 
 TEST_CASE("a 2-component point field is written with 3 components and reads back with 3") {
+  FloatingPointTrap trap;
   MeshData m = square_2d();
   PointField f;
   f.name = "uv";
@@ -126,6 +137,7 @@ TEST_CASE("a 2-component point field is written with 3 components and reads back
 }
 
 TEST_CASE("the .vtu writer gives facet cells 0 for cell fields and a tag for every cell") {
+  FloatingPointTrap trap;
   const MeshData m = square_2d();
   const std::string text = vtu_text(m);
   REQUIRE(text.find("Name=\"tag\"") != std::string::npos);
@@ -137,6 +149,7 @@ TEST_CASE("the .vtu writer gives facet cells 0 for cell fields and a tag for eve
 }
 
 TEST_CASE("format_from_path") {
+  FloatingPointTrap trap;
   REQUIRE(format_from_path("a/b.msh") == MeshFormat::Msh41);
   REQUIRE(format_from_path("B.MSH") == MeshFormat::Msh41);
   REQUIRE(format_from_path("x.vtu") == MeshFormat::Vtu);
@@ -146,6 +159,7 @@ TEST_CASE("format_from_path") {
 }
 
 TEST_CASE("write_pvd writes a ParaView collection") {
+  FloatingPointTrap trap;
   TempDir dir;
   const std::string p = dir.file("series.pvd");
   write_pvd(p, {{0.0, "step_0.vtu"}, {0.1, "step_1.vtu"}, {0.25, "a&b.vtu"}});

@@ -3,11 +3,13 @@
 
 #include "io/gmsh.h"
 #include "io/mesh_io.h"
+#include "tests/support/floating_point_trap.h"
 
 using namespace evomesh;
 using namespace evomesh_test;
 
 TEST_CASE("gmsh 4.1: $Entities, parametric node blocks, point elements, unused node") {
+  FloatingPointTrap trap;
   std::vector<std::string> w;
   const std::string path = data_path("gmsh41_square_parametric.msh");
   const MeshData m = read_mesh(path, w);
@@ -34,6 +36,7 @@ TEST_CASE("gmsh 4.1: $Entities, parametric node blocks, point elements, unused n
 }
 
 TEST_CASE("gmsh 2.2: sparse shuffled 64-bit ids, CRLF, unknown section, $NodeData, point element") {
+  FloatingPointTrap trap;
   std::vector<std::string> w;
   const std::string path = data_path("gmsh22_sparse_crlf.msh");
   const MeshData m = read_mesh(path, w);
@@ -61,6 +64,7 @@ TEST_CASE("gmsh 2.2: sparse shuffled 64-bit ids, CRLF, unknown section, $NodeDat
 }
 
 TEST_CASE("gmsh 4.1 tetrahedra: triangles are facets, lines ignored") {
+  FloatingPointTrap trap;
   std::vector<std::string> w;
   const std::string path = data_path("gmsh41_two_tets.msh");
   const MeshData m = read_mesh(path, w);
@@ -77,6 +81,7 @@ TEST_CASE("gmsh 4.1 tetrahedra: triangles are facets, lines ignored") {
 }
 
 TEST_CASE("medit 2D with comments and skippable blocks") {
+  FloatingPointTrap trap;
   std::vector<std::string> w;
   const std::string path = data_path("medit_square.mesh");
   const MeshData m = read_mesh(path, w);
@@ -94,6 +99,7 @@ TEST_CASE("medit 2D with comments and skippable blocks") {
 }
 
 TEST_CASE("medit 3D: Dimension on its own line, version 1, edges ignored, unused vertex dropped") {
+  FloatingPointTrap trap;
   std::vector<std::string> w;
   const std::string path = data_path("medit_tets.mesh");
   const MeshData m = read_mesh(path, w);
@@ -107,6 +113,7 @@ TEST_CASE("medit 3D: Dimension on its own line, version 1, edges ignored, unused
 }
 
 TEST_CASE("vtu in ParaView's style: InformationKey, Float32, comments, FieldData, vertices") {
+  FloatingPointTrap trap;
   std::vector<std::string> w;
   const std::string path = data_path("paraview_like.vtu");
   const MeshData m = read_mesh(path, w);
@@ -131,6 +138,7 @@ TEST_CASE("vtu in ParaView's style: InformationKey, Float32, comments, FieldData
 }
 
 TEST_CASE("meshio-style .vtu: gmsh:physical cell data gives the tags") {
+  FloatingPointTrap trap;
   const std::string text = R"(<?xml version="1.0"?>
 <VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">
 <UnstructuredGrid>
@@ -172,6 +180,7 @@ TEST_CASE("meshio-style .vtu: gmsh:physical cell data gives the tags") {
 }
 
 TEST_CASE("gmsh 4.1 without $Entities: tags are 0") {
+  FloatingPointTrap trap;
   const std::string text =
       "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 3 1 3\n2 1 0 3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n$EndNodes\n"
       "$Elements\n1 1 1 1\n2 1 2 1\n1 1 2 3\n$EndElements\n";
@@ -182,6 +191,7 @@ TEST_CASE("gmsh 4.1 without $Entities: tags are 0") {
 }
 
 TEST_CASE("a physical tag named in both the element and the facet dimension keeps the facet name") {
+  FloatingPointTrap trap;
   const std::string text =
       "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$PhysicalNames\n2\n2 1 \"domain\"\n1 1 \"wall\"\n$EndPhysicalNames\n"
       "$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n$Elements\n2\n1 1 2 1 1 1 2\n2 2 2 1 1 1 2 3\n$EndElements\n";
@@ -192,6 +202,7 @@ TEST_CASE("a physical tag named in both the element and the facet dimension keep
 }
 
 TEST_CASE("$NodeData seen twice keeps the last, missing nodes get 0 with a warning") {
+  FloatingPointTrap trap;
   const std::string text =
       "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n"
       "$Elements\n1\n1 2 0 1 2 3\n$EndElements\n"
@@ -206,6 +217,7 @@ TEST_CASE("$NodeData seen twice keeps the last, missing nodes get 0 with a warni
 }
 
 TEST_CASE("$NodeData listing fewer than half of the used nodes is ignored") {
+  FloatingPointTrap trap;
   const std::string text =
       "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n"
       "$Elements\n1\n1 2 0 1 2 3\n$EndElements\n"
@@ -217,6 +229,7 @@ TEST_CASE("$NodeData listing fewer than half of the used nodes is ignored") {
 }
 
 TEST_CASE("huge sparse node ids do not allocate by the largest id") {
+  FloatingPointTrap trap;
   const std::string text =
       "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n9000000000000000000 0 0 0\n3 1 0 0\n77 0 1 0\n$EndNodes\n"
       "$Elements\n1\n5 2 1 4 77 9000000000000000000 3\n$EndElements\n";
@@ -227,6 +240,7 @@ TEST_CASE("huge sparse node ids do not allocate by the largest id") {
 }
 
 TEST_CASE("CRLF line endings and a UTF-8 byte-order mark read like LF files in every format") {
+  FloatingPointTrap trap;
   TempDir dir;
   for (const char* name : {"gmsh41_square_parametric.msh", "gmsh41_two_tets.msh", "medit_square.mesh", "medit_tets.mesh",
                            "paraview_like.vtu"}) {

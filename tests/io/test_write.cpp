@@ -3,11 +3,13 @@
 
 #include "io/gmsh.h"
 #include "io/mesh_io.h"
+#include "tests/support/floating_point_trap.h"
 
 using namespace evomesh;
 using namespace evomesh_test;
 
 TEST_CASE("a failed write leaves no file") {
+  FloatingPointTrap trap;
   TempDir dir;
   const MeshData m = square_2d();
   for (const char* name : {"x.msh", "x.vtu", "x.mesh"}) {
@@ -30,6 +32,7 @@ TEST_CASE("a failed write leaves no file") {
 }
 
 TEST_CASE("writing replaces an existing file; an inconsistent mesh leaves it untouched") {
+  FloatingPointTrap trap;
   TempDir dir;
   const std::string p = dir.write("old.msh", "old content");
   write_mesh(p, square_2d());
@@ -46,6 +49,7 @@ TEST_CASE("writing replaces an existing file; an inconsistent mesh leaves it unt
 }
 
 TEST_CASE("writers refuse inconsistent MeshData") {
+  FloatingPointTrap trap;
   TempDir dir;
   const std::string p = dir.file("x.vtu");
   auto refuses = [&](MeshData m, const std::string& word) {
@@ -87,6 +91,7 @@ TEST_CASE("writers refuse inconsistent MeshData") {
 }
 
 TEST_CASE("empty tag vectors mean tag 0") {
+  FloatingPointTrap trap;
   MeshData m = square_2d();
   m.element_tags.clear();
   m.facet_tags.clear();
