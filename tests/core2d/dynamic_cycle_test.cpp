@@ -5,6 +5,7 @@
 #include "core2d/mesh_info.h"
 #include "core2d/mesh_motion.h"
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 
 #include <catch2/catch.hpp>
 
@@ -125,6 +126,5 @@ TEST_CASE("stepping the cycle and running it give the same mesh", "[cycle]") {
   std::size_t steps = 0;
   while (stepper.step() != StepStatus::Done) ++steps;
   CHECK(steps > 10);
-  REQUIRE(a.n_vertices() == b.n_vertices());
-  for (std::size_t i = 0; i < a.n_vertices(); ++i) CHECK(a.point(VertexHandle(static_cast<int>(i))) == b.point(VertexHandle(static_cast<int>(i))));
+  CHECK(evomesh_test::mesh_difference(a, b) == "");
 }

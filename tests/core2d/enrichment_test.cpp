@@ -12,6 +12,7 @@
 #include "core2d/rectangle_mesh.h"
 #include "core2d/vertex_insert.h"
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 
 #include <catch2/catch.hpp>
 
@@ -296,9 +297,7 @@ TEST_CASE("stepping and running the enrichment give the same mesh", "[enrichment
   std::size_t steps = 0;
   while (eb.step() != StepStatus::Done) ++steps;
   CHECK(steps == eb.n_insertions() + eb.n_boundary_splits() + eb.n_refused());
-  REQUIRE(a.n_vertices() == b.n_vertices());
-  REQUIRE(a.n_faces() == b.n_faces());
-  for (std::size_t i = 0; i < a.n_vertices(); ++i) CHECK(a.point(VertexHandle(static_cast<int>(i))) == b.point(VertexHandle(static_cast<int>(i))));
+  CHECK(evomesh_test::mesh_difference(a, b) == "");
 }
 
 TEST_CASE("batches in Hilbert order and the strict worst-first order give meshes of the same quality", "[enrichment]") {

@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 
 #include <algorithm>
 #include <cfenv>
@@ -485,7 +486,7 @@ TEST_CASE("step() and run() of the movement stage agree", "[motion]") {
     CHECK(run_mover.n_attempts() == step_mover.n_attempts());
     CHECK(run_mover.reached() == step_mover.reached());
     CHECK(run_mover.failed() == step_mover.failed());
-    for (VertexHandle v : by_run.vertices()) CHECK(by_run.point(v) == by_step.point(v));
+    CHECK(evomesh_test::mesh_difference(by_run, by_step) == "");
     require_ok(by_run);
   }
 }

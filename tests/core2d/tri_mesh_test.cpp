@@ -7,6 +7,7 @@
 #include "core2d/rectangle_mesh.h"
 #include "core2d/tri_mesh.h"
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 
 #include <catch2/catch.hpp>
 
@@ -270,6 +271,41 @@ TEST_CASE("stable ids and fields survive compaction", "[tri_mesh]") {
   CHECK(check_mesh(mesh).ok());
   const VertexHandle fresh = mesh.new_vertex(Vec3(2, 2, 0));
   CHECK(mesh.id(fresh) == 81);  // 9 x 9 vertices had ids 0..80
+}
+
+// The helper of the "same mesh" tests (tests/support/same_mesh.h) must see what it claims to.
+TEST_CASE("mesh_difference names the first difference of two triangle meshes", "[tri_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
+  using evomesh_test::mesh_difference;
+  TriMesh a = make_rectangle_mesh();
+  for (VertexHandle v : a.vertices()) a.set_rho(v, 0.5);
+  a.set_has_rho(true);
+  const int f = a.add_field(FieldInfo{"u", 2, TransferRule::Interpolate});
+  CHECK(mesh_difference(a, TriMesh(a)) == "");
+  TriMesh b = a;
+  b.set_point(VertexHandle(7), b.point(VertexHandle(7)) + Vec3(1e-16, 0, 0));
+  CHECK(mesh_difference(a, b).find("vertex 7 (id 7): position") == 0);
+  b = a;
+  b.set_rho(VertexHandle(3), 0.25);
+  CHECK(mesh_difference(a, b).find("vertex 3 (id 3): rho 0.5 against 0.25") == 0);
+  b = a;
+  b.field(VertexHandle(4), f)[1] = 1.0;
+  CHECK(mesh_difference(a, b).find("vertex 4 (id 4): field u[1]") == 0);
+  b = a;
+  for (EdgeHandle e : b.edges())
+    if (b.is_boundary(e)) {
+      b.set_tag(e, 99);
+      break;
+    }
+  CHECK(mesh_difference(a, b).find("tag") != std::string::npos);
+  b = a;
+  b.new_vertex(Vec3(2, 2, 0));
+  CHECK(mesh_difference(a, b) == "vertex slots 81 against 82");
+  // A triangle is the same under a rotation of its vertices, not under a reflection.
+  using evomesh_test::detail::same_up_to_even_permutation;
+  CHECK(same_up_to_even_permutation<3>({1, 2, 3}, {2, 3, 1}));
+  CHECK_FALSE(same_up_to_even_permutation<3>({1, 2, 3}, {2, 1, 3}));
+  CHECK_FALSE(same_up_to_even_permutation<3>({1, 2, 3}, {1, 2, 4}));
 }
 
 TEST_CASE("exact curves and the planar Hermite midpoint (eq 13)", "[boundary_curve]") {

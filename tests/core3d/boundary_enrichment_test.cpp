@@ -12,6 +12,7 @@
 #include "core3d/length_density.h"
 #include "core3d/tet_mesh.h"
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 
 #include <catch2/catch.hpp>
 
@@ -739,9 +740,7 @@ TEST_CASE("BoundaryEnricher: stepping and running give the same mesh; the ratio 
   std::size_t steps = 0;
   while (rb.step() != StepStatus::Done) ++steps;
   CHECK(steps == ra.n_splits() + ra.n_refused());
-  REQUIRE(a.n_vertices() == b.n_vertices());
-  for (int v = 0; v < static_cast<int>(a.n_vertices()); ++v) CHECK(a.point(v) == b.point(v));
-  for (int t = 0; t < static_cast<int>(a.n_tet_slots()); ++t) CHECK(a.tet(t) == b.tet(t));
+  CHECK(evomesh_test::mesh_difference(a, b) == "");
   CHECK(ca.applied(OperationKind::BoundarySplit) == ra.n_splits());
   CHECK(cb.applied(OperationKind::BoundarySplit) == rb.n_splits());
   require_valid(a, "run");

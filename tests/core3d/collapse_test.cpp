@@ -18,6 +18,7 @@
 #include "core3d/tet_mesh.h"
 #include "core3d/vertex_insert.h"
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 
 #include <catch2/catch.hpp>
 
@@ -677,9 +678,7 @@ TEST_CASE("Coarsener: stepping and running give the same mesh", "[core3d][coarse
   while (step_coarsener.step() != StepStatus::Done) ++steps;
   CHECK(steps == run_coarsener.n_collapses() + run_coarsener.n_refused());
   CHECK(run_coarsener.n_collapses() > 0);
-  REQUIRE(a.n_tet_slots() == b.n_tet_slots());
-  for (int t = 0; t < static_cast<int>(a.n_tet_slots()); ++t) CHECK(a.tet(t) == b.tet(t));
-  for (int v = 0; v < static_cast<int>(a.n_vertices()); ++v) CHECK(a.point(v) == b.point(v));
+  CHECK(evomesh_test::mesh_difference(a, b) == "");
   CHECK(counter_a.applied(OperationKind::Collapse) == run_coarsener.n_collapses());
   CHECK(counter_a.refused(OperationKind::Collapse) == run_coarsener.n_refused());
   CHECK(counter_b.applied(OperationKind::Collapse) == counter_a.applied(OperationKind::Collapse));

@@ -12,6 +12,7 @@
 #include "core3d/tet_mesh.h"
 #include "core3d/vertex_insert.h"
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 
 #include <catch2/catch.hpp>
 
@@ -233,10 +234,7 @@ TEST_CASE("Enricher: stepping and running give the same mesh", "[core3d][enrichm
   std::size_t steps = 0;
   while (step_enricher.step() != StepStatus::Done) ++steps;
   CHECK(steps > 0);
-  REQUIRE(a.n_vertices() == b.n_vertices());
-  REQUIRE(a.n_tet_slots() == b.n_tet_slots());
-  for (int v = 0; v < static_cast<int>(a.n_vertices()); ++v) CHECK(a.point(v) == b.point(v));
-  for (int t = 0; t < static_cast<int>(a.n_tet_slots()); ++t) CHECK(a.tet(t) == b.tet(t));
+  CHECK(evomesh_test::mesh_difference(a, b) == "");
   CHECK(counter_a.applied(OperationKind::Insertion) == counter_b.applied(OperationKind::Insertion));
   CHECK(check_mesh(a).ok());
   CHECK(run_enricher.n_insertions() > 0);

@@ -15,6 +15,7 @@
 #include "core3d/mesh_motion.h"
 #include "core3d/tet_mesh.h"
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 
 #include <catch2/catch.hpp>
 
@@ -610,7 +611,7 @@ TEST_CASE("3D: step() and run() of the movement stage agree", "[core3d][motion]"
     CHECK(run_mover.n_attempts() == step_mover.n_attempts());
     CHECK(run_mover.reached() == step_mover.reached());
     CHECK(run_mover.failed() == step_mover.failed());
-    CHECK(by_run.points() == by_step.points());
+    CHECK(evomesh_test::mesh_difference(by_run, by_step) == "");
     require_ok(by_run);
   }
 }

@@ -22,6 +22,7 @@
 #include "core3d/tet_mesher.h"
 #include "core3d/vertex_smoothing.h"
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 
 #include <catch2/catch.hpp>
 
@@ -842,10 +843,7 @@ TEST_CASE("SliverRemover: stepping and running give the same mesh", "[core3d][sl
   std::size_t steps = 0;
   while (step_remover.step() != StepStatus::Done) ++steps;
   CHECK(steps > 0);
-  REQUIRE(a.n_vertices() == b.n_vertices());
-  REQUIRE(a.n_tet_slots() == b.n_tet_slots());
-  for (int v = 0; v < static_cast<int>(a.n_vertices()); ++v) CHECK(a.point(v) == b.point(v));
-  for (int t = 0; t < static_cast<int>(a.n_tet_slots()); ++t) CHECK(a.tet(t) == b.tet(t));
+  CHECK(evomesh_test::mesh_difference(a, b) == "");
   CHECK(run_remover.n_smoothings() == step_remover.n_smoothings());
   CHECK(run_remover.n_edge_removals() + run_remover.n_boundary_swaps() + run_remover.n_face_swaps() + run_remover.n_insertions() > 0);
   CHECK(step_remover.step() == StepStatus::Done);  // and it stays done

@@ -5,6 +5,7 @@
 #include "core3d/mesh_info.h"
 #include "core3d/tet_mesh.h"
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 
 #include <catch2/catch.hpp>
 
@@ -165,4 +166,34 @@ TEST_CASE("the 3D checker finds an inverted tetrahedron", "[check]") {
   p[0] += 0.6;
   mesh.set_point(interior, p);
   CHECK(check_mesh(mesh).to_string().find("inverted") != std::string::npos);
+}
+
+// The helper of the "same mesh" tests (tests/support/same_mesh.h) must see what it claims to.
+TEST_CASE("mesh_difference names the first difference of two tetrahedral meshes", "[tet_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
+  using evomesh_test::mesh_difference;
+  TetMesh a = make_box_mesh();
+  for (int v = 0; v < static_cast<int>(a.n_vertices()); ++v) a.set_rho(v, 0.5);
+  a.set_has_rho(true);
+  CHECK(mesh_difference(a, TetMesh(a)) == "");
+  TetMesh b = a;
+  Point3 p = b.point(5);
+  p[2] += 1e-16;
+  b.set_point(5, p);
+  CHECK(mesh_difference(a, b).find("vertex 5 (id 5): position") == 0);
+  b = a;
+  b.set_rho(6, 0.25);
+  CHECK(mesh_difference(a, b).find("vertex 6 (id 6): rho 0.5 against 0.25") == 0);
+  b = a;
+  b.add_vertex({2, 2, 2});
+  CHECK(mesh_difference(a, b).find("vertex slots") == 0);
+  // A tetrahedron is the same under an even permutation of its vertices (its orientation kept), not
+  // under an odd one.
+  using evomesh_test::detail::same_up_to_even_permutation;
+  CHECK(same_up_to_even_permutation<4>({1, 2, 3, 4}, {2, 3, 1, 4}));
+  CHECK(same_up_to_even_permutation<4>({1, 2, 3, 4}, {2, 1, 4, 3}));
+  CHECK_FALSE(same_up_to_even_permutation<4>({1, 2, 3, 4}, {2, 1, 3, 4}));
+  CHECK_FALSE(same_up_to_even_permutation<4>({1, 2, 3, 4}, {1, 2, 3, 5}));
+  CHECK(same_up_to_even_permutation<2>({1, 2}, {1, 2}));
+  CHECK_FALSE(same_up_to_even_permutation<2>({1, 2}, {2, 1}));
 }
