@@ -38,16 +38,6 @@ void require_ok(const TriMesh& mesh) {
   REQUIRE(r.ok());
 }
 
-// Records every event (applied or refused) of a driver, and checks the mesh after each one.
-struct CheckingObserver : OperationObserver {
-  const TriMesh* mesh = nullptr;
-  std::size_t applied = 0, refused = 0;
-  void on_operation(const OperationEvent& e) override {
-    if (e.applied()) ++applied;
-    else ++refused;
-  }
-};
-
 double mean_edge_length(const TriMesh& mesh) {
   double sum = 0;
   std::size_t n = 0;

@@ -29,10 +29,8 @@ TetMesh sphere_in_box(DynamicCycleOptions<TetMesh>* cycle) {
   return mesh_domain(builtin_domain("sphere-in-box"), mesher);
 }
 
-double sphere_error_dbg(const TetMesh& mesh, const Point3& center, std::size_t* off, std::size_t* all);
 // The full validity checker after every stage; the dihedral extremes at every cycle's end.
 struct ValidatingListener : CycleListener<TetMesh> {
-  std::size_t last_off = 0;
   std::size_t stages = 0;
   double min_dihedral_at_cycle_end = 180.0, max_dihedral_at_cycle_end = 0.0;
   std::map<int, std::size_t> tets_at_cycle_end;  // by cycle: after its last round
@@ -41,12 +39,6 @@ struct ValidatingListener : CycleListener<TetMesh> {
     const CheckReport r = check_mesh(mesh);
     INFO("after stage " << to_string(stage) << ": " << r.to_string());
     REQUIRE(r.ok());
-    {
-      std::size_t off = 0, all = 0;
-      const double e = sphere_error_dbg(mesh, mesh.surface(4).point, &off, &all);
-      if (off != last_off) std::fprintf(stderr, "cycle %d stage %s: off %zu of %zu worst %g\n", cycle, to_string(stage), off, all, e);
-      last_off = off;
-    }
     if (stage == CycleStage::Enrich) {
       const MeshInfo info = mesh_info(mesh);
       min_dihedral_at_cycle_end = std::min(min_dihedral_at_cycle_end, info.min_angle_deg);
@@ -77,7 +69,6 @@ double sphere_error(const TetMesh& mesh, const Point3& center, std::size_t* off 
   return worst;
 }
 
-double sphere_error_dbg(const TetMesh& mesh, const Point3& center, std::size_t* off, std::size_t* all) { return sphere_error(mesh, center, off, all); }
 }  // namespace
 
 TEST_CASE("five cycles move the sphere 2.5 with every state valid and the dihedral bounds kept", "[cycle3d]") {

@@ -152,8 +152,8 @@ TEST_CASE("bad tetrahedral meshes are refused with file, line and element", "[te
 TEST_CASE("the 3D checker finds an inverted tetrahedron", "[check]") {
   evomesh_test::FloatingPointTrap trap;
   MeshData d = make_box_data();
-  // Move an interior vertex far away: some tetrahedra around it invert. The data builder refuses it,
-  // so move it after building through a copy of the points.
+  // Move an interior vertex far away: some tetrahedra around it invert. The data builder refuses such
+  // a mesh, so the vertex is moved after building.
   std::vector<std::string> warnings;
   TetMesh mesh = TetMesh::from_data(d, warnings);
   int interior = -1;
