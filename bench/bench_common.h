@@ -49,6 +49,7 @@ struct Timed {
   double wall = 0, cpu = 0;
   static Timed now() { return {now_seconds(), cpu_seconds()}; }
   Timed operator-(const Timed& start) const { return {wall - start.wall, cpu - start.cpu}; }
+  Timed operator+(const Timed& span) const { return {wall + span.wall, cpu + span.cpu}; }
 };
 
 struct Args {

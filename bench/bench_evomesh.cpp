@@ -11,10 +11,14 @@
 //   bench_evomesh refine-cube     --size H            W6, the built-in box (unit cube) to rho = H
 //   bench_evomesh rho-duct        --size H --solver S  rho from the boundary (section 3) on the W2
 //                                 mesh at H (S: auto, ldlt, cg-ic, cg-diagonal, cg-multigrid)
+//   bench_evomesh sliver-removal  --domain D --size H [--x1 X]  a built-in 3D domain (box,
+//                                 sphere-in-box; cut at x = X) refined to H, then the SliverRemover,
+//                                 each timed, the dihedral angles before and after
 // Common: --runs N (timed runs, default 3), --no-warmup. Benchmarks, not tests: nothing is asserted.
 #include "bench/bench_common.h"
 #include "bench/hilbert_sort.h"
 
+#include "common/element_quality.h"
 #include "core2d/boundary_motion.h"
 #include "core2d/delaunay_mesher.h"
 #include "core2d/dynamic_cycle.h"
@@ -28,7 +32,11 @@
 #include "core3d/enrichment.h"
 #include "core3d/length_density.h"
 #include "core3d/mesh_info.h"
+#include "core3d/sliver_removal.h"
+#include "core3d/solid_domain.h"
+#include "core3d/tet_mesher.h"
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -283,6 +291,95 @@ Record rho_duct(const Args& a, long rss0) {
   return r;
 }
 
+// The 3D refinement and sliver removal measured apart (what the 3D tests printed before they only
+// asserted): the domain's initial mesh and rho (mesh_domain without enrichment), the Enricher without
+// its sliver removal, compaction, then the SliverRemover. Timed: the refinement (with the
+// compaction) and the sliver removal; the initial mesh is not. `--x1 X` moves the domain's x = 1
+// face (the box's, or sphere-in-box's outflow at 4) to x = X, as the sliver test keeps only the
+// sphere's near field.
+Record sliver_removal(const Args& a, long rss0) {
+  const std::string name = a.str("domain", "box");
+  const double h = a.num("size", 0.05);
+  const int runs = static_cast<int>(a.num("runs", 3));
+  core3d::SolidDomain domain = core3d::builtin_domain(name);
+  if (a.has("x1")) {
+    domain.hi[0] = a.num("x1", domain.hi[0]);
+    domain.patches[1].shape.point = domain.hi;  // the x = hi plane, tag 2
+    domain.surfaces[2] = domain.patches[1].shape;
+  }
+  const double sphere = domain.kind == core3d::SolidKind::SphereInBox ? 4.0 / 3.0 * M_PI * std::pow(domain.sphere_radius, 3) : 0.0;
+  const double exact_volume = (domain.hi[0] - domain.lo[0]) * (domain.hi[1] - domain.lo[1]) * (domain.hi[2] - domain.lo[2]) - sphere;
+  core3d::MesherOptions initial_options(h);
+  initial_options.enrich = false;
+  const core3d::TetMesh initial = core3d::mesh_domain(domain, initial_options);
+  MeshInfo before, after;
+  double refinement_seconds = 0, sliver_seconds = 0, volume = 0;
+  std::size_t insertions = 0, splits = 0, refused = 0, over_size_bound = 0;
+  std::size_t edge_removals = 0, boundary_swaps = 0, face_swaps = 0, sliver_insertions = 0, smoothings = 0, sliver_refused = 0;
+  int passes = 0;
+  int left = runs + (a.has("no-warmup") ? 0 : 1);
+  const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
+    core3d::TetMesh mesh = initial;
+    const Timed t0 = Timed::now();
+    core3d::EnrichmentOptions options;
+    options.remove_slivers = false;
+    core3d::Enricher enricher(mesh, options);
+    enricher.run();
+    const Timed t1 = Timed::now();
+    std::size_t over = 0;  // tetrahedra whose circumradius is still above the size bound
+    for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t)
+      if (!mesh.is_deleted(t)) {
+        const auto x = mesh.tet_points(t);
+        over += tetrahedron_quality(x[0], x[1], x[2], x[3]).circumradius > enricher.size_bound(t) * (1 + 1e-12);
+      }
+    const Timed t2 = Timed::now();
+    mesh.compact();
+    const Timed refined = (t1 - t0) + (Timed::now() - t2);
+    const bool last = --left == 0;
+    if (last) before = core3d::mesh_info(mesh);
+    const Timed t3 = Timed::now();
+    core3d::SliverRemover remover(mesh);
+    remover.run();
+    const Timed removed = Timed::now() - t3;
+    if (last) {
+      after = core3d::mesh_info(mesh);
+      refinement_seconds = refined.wall;
+      sliver_seconds = removed.wall;
+      insertions = enricher.n_insertions();
+      splits = enricher.n_boundary_splits();
+      refused = enricher.n_refused();
+      over_size_bound = over;
+      edge_removals = remover.n_edge_removals();
+      boundary_swaps = remover.n_boundary_swaps();
+      face_swaps = remover.n_face_swaps();
+      sliver_insertions = remover.n_insertions();
+      smoothings = remover.n_smoothings();
+      sliver_refused = remover.n_refused();
+      passes = remover.n_passes();
+      volume = 0;
+      for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t)
+        if (!mesh.is_deleted(t)) volume += mesh.element_measure(t);
+    }
+    return refined + removed;
+  });
+  Record r;
+  r.str("workload", "sliver-removal").str("tool", "evomesh").str("domain", name).num("size", h).num("x1", domain.hi[0]);
+  r.timing(static_cast<double>(after.elements), seconds, rss0);
+  r.num("refinement_seconds", refinement_seconds).num("sliver_removal_seconds", sliver_seconds);
+  r.num("initial_vertices", static_cast<double>(initial.n_vertices())).num("initial_tets", static_cast<double>(initial.n_tets()));
+  r.num("insertions", static_cast<double>(insertions)).num("boundary_splits", static_cast<double>(splits)).num("refused", static_cast<double>(refused));
+  r.num("tets_over_size_bound", static_cast<double>(over_size_bound));
+  r.num("tets_before", static_cast<double>(before.elements)).num("min_dihedral_before_deg", before.min_angle_deg).num("max_dihedral_before_deg", before.max_angle_deg);
+  r.num("tets_below_10_deg_before", static_cast<double>(before.tets_below_10_deg)).num("tets_above_170_deg_before", static_cast<double>(before.tets_above_170_deg));
+  r.num("min_dihedral_deg", after.min_angle_deg).num("max_dihedral_deg", after.max_angle_deg);
+  r.num("tets_below_10_deg", static_cast<double>(after.tets_below_10_deg)).num("tets_above_170_deg", static_cast<double>(after.tets_above_170_deg));
+  r.num("edge_removals", static_cast<double>(edge_removals)).num("boundary_swaps", static_cast<double>(boundary_swaps)).num("face_swaps", static_cast<double>(face_swaps));
+  r.num("sliver_insertions", static_cast<double>(sliver_insertions)).num("smoothings", static_cast<double>(smoothings)).num("sliver_refused", static_cast<double>(sliver_refused));
+  r.num("sliver_passes", passes).num("volume", volume).num("exact_volume", exact_volume).raw("valid", after.valid ? "true" : "false");
+  r.str("method", "mesh_domain(enrich = false) + core3d::Enricher (remove_slivers = false) + compact, then core3d::SliverRemover");
+  return r;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -298,8 +395,9 @@ int main(int argc, char** argv) {
     else if (a.workload == "motion-laplace") r = motion("laplace", a, rss0);
     else if (a.workload == "refine-cube") r = refine_cube(a, rss0);
     else if (a.workload == "rho-duct") r = rho_duct(a, rss0);
+    else if (a.workload == "sliver-removal") r = sliver_removal(a, rss0);
     else {
-      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|cycle-duct|motion-jacobi|motion-laplace|refine-cube|rho-duct [--size H] [--points N] [--scheme S] [--max-sweeps N] [--budget-sigma B] [--solver auto|multigrid] [--runs N] [--no-warmup]\n");
+      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|cycle-duct|motion-jacobi|motion-laplace|refine-cube|rho-duct|sliver-removal [--size H] [--points N] [--scheme S] [--max-sweeps N] [--budget-sigma B] [--solver auto|multigrid] [--domain D] [--x1 X] [--runs N] [--no-warmup]\n");
       return 2;
     }
     std::cout << r.json() << std::endl;
