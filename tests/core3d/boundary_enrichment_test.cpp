@@ -344,7 +344,7 @@ TEST_CASE("Hermite midpoints on refined icosahedra converge faster than chord mi
     order[w] = fitted_order(levels_1_to_4(m.h), levels_1_to_4(m.hermite.at(w)));
     text << ", " << to_string(w) << " " << order[w];
   }
-  WARN(text.str());
+  INFO(text.str());
   CHECK(chord_order == Approx(2.0).margin(0.05));
   const auto& best = m.hermite.at(NormalWeighting::Max);
   const auto& angle = m.hermite.at(NormalWeighting::Angle);
@@ -356,6 +356,8 @@ TEST_CASE("Hermite midpoints on refined icosahedra converge faster than chord mi
   for (std::size_t level = 0; level < m.h.size(); ++level) {
     CHECK(angle[level] < m.chord[level] / 10);
     CHECK(best[level] <= angle[level] * (1 + 1e-9));
+    // Every weighting well below the chord at every level (measured: 7.6 times at worst, area at level 4).
+    for (NormalWeighting w : kWeightings) CHECK(m.hermite.at(w)[level] < m.chord[level] / 5);
   }
   CHECK(best.back() < m.chord.back() / 1000);
 }
@@ -372,12 +374,13 @@ TEST_CASE("Hermite midpoints on refined ellipsoids", "[core3d][boundary_enrichme
     order[w] = fitted_order(levels_1_to_4(m.h), levels_1_to_4(m.hermite.at(w)));
     text << ", " << to_string(w) << " " << order[w];
   }
-  WARN(text.str());
+  INFO(text.str());
   CHECK(chord_order == Approx(2.0).margin(0.1));
   // No weighting is exact here: every one keeps order 2 (the normals err by O(h)), the angle
   // weighting with the smallest constant at level 4, 15 times below the chord's.
   const auto& angle = m.hermite.at(NormalWeighting::Angle);
   CHECK(order[NormalWeighting::Angle] > 1.8);
+  for (NormalWeighting w : kWeightings) CHECK(order[w] > 1.5);  // measured: area 1.59, the others 2.1 - 2.5
   for (std::size_t level = 2; level < m.h.size(); ++level) CHECK(angle[level] < m.chord[level] / 8);
   for (NormalWeighting w : kWeightings) CHECK(angle.back() <= m.hermite.at(w).back());
 }
@@ -440,8 +443,6 @@ TEST_CASE("flat faces stay exactly flat and a cube's creases straight under the 
   }
   CHECK(n_creases == on_cube_edges + 12);  // each cube edge: its interior vertices plus one
   CHECK(mesh.n_vertices() > n0);
-  WARN("box at rho 0.2 without shapes: " << enricher.n_splits() << " boundary splits in " << enricher.n_passes() << " passes, all flat; "
-                                           << on_cube_edges << " vertices on the cube's edges");
 }
 
 TEST_CASE("a rotated cube stays flat and straight to rounding", "[core3d][boundary_enrichment]") {
@@ -478,7 +479,7 @@ TEST_CASE("a rotated cube stays flat and straight to rounding", "[core3d][bounda
     off_plane = std::max(off_plane, d[0]);
     if (d[1] < 1e-6) off_line = std::max(off_line, d[1]);  // a vertex on a cube edge
   }
-  WARN("rotated box: " << enricher.n_splits() << " splits (" << enricher.n_placed(SplitPlacement::Flat) << " flat, "
+  INFO("rotated box: " << enricher.n_splits() << " splits (" << enricher.n_placed(SplitPlacement::Flat) << " flat, "
                        << enricher.n_placed(SplitPlacement::Hermite) << " hermite, " << enricher.n_placed(SplitPlacement::HermiteCrease)
                        << " hermite crease); farthest from a face plane " << off_plane << ", from an edge line " << off_line);
   CHECK(off_plane < 1e-14);
@@ -512,15 +513,14 @@ TEST_CASE("a sphere with its exact shape: every new boundary point on it", "[cor
   Enricher volume(ball, options, &details);
   volume.run();
   require_valid(ball, "ball after volume enrichment");
+  INFO("BoundaryEnricher " << enricher.n_splits() << " splits; Enricher at rho 0.3 " << volume.n_boundary_splits() << " boundary splits, "
+                           << volume.n_insertions() << " insertions");
   CHECK(volume.n_boundary_splits() > 50);
   CHECK(volume.n_placed(SplitPlacement::ExactSurface) == volume.n_boundary_splits());
   CHECK(details.applied["exact surface"] == volume.n_boundary_splits());
   worst = 0;
   for (int v : boundary_vertices(ball)) worst = std::max(worst, std::abs(radius_of(ball.point(v)) - 1));
   CHECK(worst < 1e-12);
-  WARN("sphere with its shape: BoundaryEnricher " << enricher.n_splits() << " splits; Enricher at rho 0.3 " << volume.n_boundary_splits()
-                                                  << " boundary splits, " << volume.n_insertions() << " insertions; farthest boundary vertex "
-                                                  << worst << " from the sphere");
 }
 
 TEST_CASE("the BoundaryEnricher on a sphere without its shape: Hermite points", "[core3d][boundary_enrichment]") {
@@ -550,8 +550,12 @@ TEST_CASE("the BoundaryEnricher on a sphere without its shape: Hermite points", 
     for (int v = static_cast<int>(n0); v < static_cast<int>(mesh.n_vertices()); ++v) worst[w] = std::max(worst[w], std::abs(radius_of(mesh.point(v)) - 1));
     text << " " << worst[w] << " (" << to_string(w) << ", " << enricher.n_splits() << " splits in " << enricher.n_passes() << " passes)";
   }
-  WARN(text.str());
+  INFO(text.str());
   CHECK(worst[NormalWeighting::Angle] < chord / 5);
+  // Every weighting well inside the chord's sagitta (measured: area 0.30 of it, the worst); Max's
+  // weights, exact on a sphere, 19 times closer than the angle weighting's.
+  for (NormalWeighting w : kWeightings) CHECK(worst[w] < chord / 3);
+  CHECK(worst[NormalWeighting::Max] < worst[NormalWeighting::Angle] / 10);
 }
 
 namespace {
@@ -643,7 +647,7 @@ TEST_CASE("where two tags meet: the shapes' intersection, or Hermite in the plan
     hermite_error.push_back(hermite);
   }
   const double chord_order = fitted_order(h, chord_error), hermite_order = fitted_order(h, hermite_error);
-  WARN("crease z = 0 of the spherical cone, n = 8..64: chord errors " << chord_error[0] << " .. " << chord_error[3] << " (order " << chord_order
+  INFO("crease z = 0 of the spherical cone, n = 8..64: chord errors " << chord_error[0] << " .. " << chord_error[3] << " (order " << chord_order
                                                                        << "), hermite crease " << hermite_error[0] << " .. " << hermite_error[3]
                                                                        << " (order " << hermite_order << ")");
   CHECK(chord_order == Approx(2.0).margin(0.05));
@@ -709,8 +713,8 @@ TEST_CASE("a surface point that would invert a tetrahedron moves part way, or st
     if (push == 0.995) {
       CHECK(sp.placement == SplitPlacement::PartInversion);
       const double fraction = distance(sp.point, mid) / distance(target, mid);
+      INFO("the point went " << fraction << " of the way to the surface");
       CHECK((fraction == Approx(0.5) || fraction == Approx(0.25) || fraction == Approx(0.125)));
-      WARN("pushed centre " << push << ": the point went " << fraction << " of the way to the surface");
     } else {
       CHECK(sp.placement == SplitPlacement::ChordInversion);
       CHECK(sp.point == mid);
@@ -773,7 +777,7 @@ TEST_CASE("BoundaryEnricher: stepping and running give the same mesh; the ratio 
   CHECK(stretched.n_splits() > 0);
   CHECK(mesh.n_vertices() == n0 + stretched.n_splits());
   const std::size_t marked_after = ratio_marked(mesh);
-  WARN("icosphere level 1 stretched 4x in z, ratio rule alone: " << marked_before << " of " << faces_before << " faces marked; one pass, "
+  INFO("icosphere level 1 stretched 4x in z, ratio rule alone: " << marked_before << " of " << faces_before << " faces marked; one pass, "
                                                                  << stretched.n_splits() << " splits: " << marked_after << " of "
                                                                  << mesh.n_boundary_faces() << " marked");
   CHECK(marked_after * faces_before < marked_before * mesh.n_boundary_faces());  // a smaller share
@@ -801,15 +805,15 @@ TEST_CASE("enrich_surface_then_volume on a sphere with its shape", "[core3d][bou
   const std::size_t fallbacks = details.applied["part way: would invert"] + details.applied["chord: would invert"];
   std::size_t splits = 0;
   for (const auto& entry : details.applied) splits += entry.second;
+  INFO(report.boundary_splits << " surface splits in " << report.boundary_passes << " passes, then " << report.insertions << " insertions and "
+                              << report.volume_boundary_splits << " boundary splits; " << mesh.n_tets() << " tetrahedra; " << fallbacks
+                              << " fallbacks (" << details.applied["part way: would invert"] << " part way), " << off
+                              << " boundary vertices off the sphere");
   CHECK(splits == report.boundary_splits + report.volume_boundary_splits);
   CHECK(details.applied["exact surface"] + fallbacks == splits);
   CHECK(off <= fallbacks);
   CHECK(fallbacks * 100 <= splits);
   CHECK(worst < 1e-12);
-  WARN("surface then volume, sphere, rho 0.3: " << report.boundary_splits << " surface splits in " << report.boundary_passes << " passes, then "
-                                                << report.insertions << " insertions and " << report.volume_boundary_splits << " boundary splits; "
-                                                << mesh.n_tets() << " tetrahedra; " << fallbacks << " fallbacks (" << details.applied["part way: would invert"]
-                                                << " part way), " << off << " boundary vertices off the sphere");
 }
 
 namespace {
@@ -907,10 +911,10 @@ TEST_CASE("a spherical shell: new points on the concave inner sphere and the out
   require_valid(mesh, "shell after volume enrichment");
   const double worst = worst_off(mesh, &off);
   const std::size_t fallbacks = volume.n_placed(SplitPlacement::PartInversion) + volume.n_placed(SplitPlacement::ChordInversion);
+  INFO(surface.n_splits() << " surface splits at rho 0.3, then " << volume.n_insertions() << " insertions, " << volume.n_boundary_splits()
+                          << " boundary splits (" << fallbacks << " fallbacks); " << mesh.n_tets() << " tetrahedra, " << off
+                          << " boundary vertices off their sphere");
   CHECK(worst < 1e-12);
   CHECK(off <= fallbacks);
   CHECK(fallbacks * 100 <= volume.n_boundary_splits() + 1);
-  WARN("spherical shell 1-2 at level 2: " << surface.n_splits() << " surface splits at rho 0.3, then " << volume.n_insertions() << " insertions, "
-                                          << volume.n_boundary_splits() << " boundary splits (" << fallbacks << " fallbacks); " << mesh.n_tets()
-                                          << " tetrahedra, " << off << " boundary vertices off their sphere");
 }

@@ -643,14 +643,10 @@ TEST_CASE("hundreds of random collapses, insertions, splits and swaps keep the c
     REQUIRE(local.ok());
     if (it % 100 == 99) require_ok(mesh);
   }
-  INFO("collapses " << collapses << ", insertions " << insertions << ", splits " << splits << ", swaps " << swaps << "; refused: boundary "
-                    << refusals[Refusal::Boundary] << ", topology " << refusals[Refusal::Topology] << ", inversion " << refusals[Refusal::Inversion]
-                    << ", quality " << refusals[Refusal::Quality] << "; link condition cross-checked " << link_checked);
-  WARN("random operations on the box at rho 0.2 (" << initial_tets << " tets -> " << mesh.n_tets() << "): collapses " << collapses << ", insertions "
-                                                    << insertions << ", splits " << splits << ", swaps " << swaps << "; refused: boundary "
-                                                    << refusals[Refusal::Boundary] << ", topology " << refusals[Refusal::Topology] << ", inversion "
-                                                    << refusals[Refusal::Inversion] << ", quality " << refusals[Refusal::Quality]
-                                                    << "; link condition cross-checked " << link_checked);
+  INFO(initial_tets << " -> " << mesh.n_tets() << " tets; collapses " << collapses << ", insertions " << insertions << ", splits " << splits
+                    << ", swaps " << swaps << "; refused: boundary " << refusals[Refusal::Boundary] << ", topology " << refusals[Refusal::Topology]
+                    << ", inversion " << refusals[Refusal::Inversion] << ", quality " << refusals[Refusal::Quality]
+                    << "; link condition cross-checked " << link_checked);
   CHECK(collapses >= 300);
   CHECK(insertions >= 50);
   CHECK(splits >= 50);
@@ -729,7 +725,7 @@ TEST_CASE("coarsening the box from rho 0.1 to 0.25 keeps corners, sides, tags an
   const double expected = static_cast<double>(before) / static_cast<double>(reference.n_tets());
   const double mean_after = mean_edge_length(mesh);
   const MeshInfo info = mesh_info(mesh);
-  WARN("coarsening the box from rho 0.1 to 0.25: " << before << " -> " << after << " tets (ratio " << ratio << "; enrichment to 0.25 gives "
+  INFO("coarsening the box from rho 0.1 to 0.25: " << before << " -> " << after << " tets (ratio " << ratio << "; enrichment to 0.25 gives "
                                                    << reference.n_tets() << ", ratio " << expected << "; (0.25/0.1)^3 = 15.6), " << collapses
                                                    << " collapses, " << recorder.refused << " refused, mean edge " << mean_before << " -> "
                                                    << mean_after << ", dihedral " << info.min_angle_deg << "-" << info.max_angle_deg);
@@ -828,7 +824,7 @@ TEST_CASE("3D static adaptation to a Gaussian concentrates the vertices at its c
   for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v)
     if (d2(mesh.point(v), centre) < 0.05 * 0.05) rho_centre = std::max(rho_centre, mesh.rho(v));
   const MeshInfo info = mesh_info(mesh);
-  WARN("static adaptation of the box (rho 0.25) to a Gaussian (alpha 2, 2 passes): " << before << " -> " << mesh.n_tets() << " tets; "
+  INFO("static adaptation of the box (rho 0.25) to a Gaussian (alpha 2, 2 passes): " << before << " -> " << mesh.n_tets() << " tets; "
        << counts.collapses << " collapses, " << counts.insertions << " insertions, " << counts.boundary_splits << " boundary splits, " << counts.swaps
        << " swaps; near the centre: vertex density " << near_before << " -> " << near << ", mean edge " << edge_near_before << " -> " << edge_near
        << "; far from it: " << far_before << " -> " << far << ", mean edge " << edge_far_before << " -> " << edge_far

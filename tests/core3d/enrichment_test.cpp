@@ -17,7 +17,6 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -219,7 +218,6 @@ TEST_CASE("SliverRemover removes hand-made slivers", "[core3d][sliver]") {
   CHECK(after.min_deg > before.min_deg);
   CHECK(after.under_10 < before.under_10);
   CHECK(total_volume(mesh) == Approx(1.0));
-  WARN("hand-made slivers: before " << describe(before) << "; after " << describe(after));
 }
 
 TEST_CASE("Enricher: stepping and running give the same mesh", "[core3d][enrichment]") {
@@ -270,17 +268,15 @@ TEST_CASE("Enricher: refinement with more than 16 fields interpolates every one 
   CHECK(mesh.n_vertices() == static_cast<std::size_t>(n_old) + enricher.n_insertions() + enricher.n_boundary_splits());
 }
 
-namespace {
-
-void refine_box(double rho, bool assert_targets) {
+// Refinement and sliver removal timed apart: bench_evomesh sliver-removal (bench/README.md).
+TEST_CASE("Enricher refines the box to a uniform rho 0.1", "[core3d][enrichment]") {
+  evomesh_test::FloatingPointTrap trap;
   TetMesh mesh = unit_box(2);
-  set_uniform_density(mesh, rho);
+  set_uniform_density(mesh, 0.1);
   EnrichmentOptions options;
   options.remove_slivers = false;
-  const auto start = std::chrono::steady_clock::now();
   Enricher enricher(mesh, options);
   enricher.run();
-  const double refine_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   {
     const CheckReport full = check_mesh(mesh);
     INFO(full.to_string());
@@ -293,40 +289,23 @@ void refine_box(double rho, bool assert_targets) {
     if (tetrahedron_quality(x[0], x[1], x[2], x[3]).circumradius > enricher.size_bound(t) * (1 + 1e-12)) ++over;
   }
   const DihedralStats before = dihedral_stats(mesh);
+  INFO(enricher.n_insertions() << " insertions, " << enricher.n_boundary_splits() << " boundary splits, " << enricher.n_refused()
+                               << " refused; before sliver removal: " << describe(before));
   // The size bound holds except where every placement was refused (a circumcenter outside or
   // encroaching on a short boundary face, on a tetrahedron too small by its edges for the centroid
   // fallback): a handful at the box's boundary.
   INFO(over << " of " << before.n_tets << " tetrahedra above the size bound");
   CHECK(over * 200 < before.n_tets);
-  const auto start_slivers = std::chrono::steady_clock::now();
   SliverRemover remover(mesh);
   remover.run();
-  const double sliver_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_slivers).count();
   const CheckReport full = check_mesh(mesh);
   INFO(full.to_string());
   REQUIRE(full.ok());
   CHECK(total_volume(mesh) == Approx(1.0));
   const DihedralStats after = dihedral_stats(mesh);
-  WARN("box rho " << rho << ": " << enricher.n_insertions() << " insertions, " << enricher.n_boundary_splits() << " boundary splits, "
-                  << enricher.n_refused() << " refused, " << over << " tets above the size bound, " << refine_seconds << " s; before sliver removal: " << describe(before)
-                  << "; after (" << remover.n_edge_removals() << " edge removals, " << remover.n_face_swaps() << " face swaps, "
-                  << remover.n_insertions() << " insertions, " << remover.n_refused() << " refused, " << sliver_seconds
-                  << " s): " << describe(after));
+  INFO("after (" << remover.n_edge_removals() << " edge removals, " << remover.n_face_swaps() << " face swaps, " << remover.n_insertions()
+                 << " insertions, " << remover.n_refused() << " refused): " << describe(after));
   CHECK(after.under_10 <= before.under_10);
-  if (assert_targets) {
-    CHECK(after.min_deg >= 5.0);
-    CHECK(after.max_deg <= 170.0);
-  }
-}
-
-}  // namespace
-
-TEST_CASE("Enricher refines the box to a uniform rho 0.1", "[core3d][enrichment]") {
-  evomesh_test::FloatingPointTrap trap;
-  refine_box(0.1, true);
-}
-
-TEST_CASE("Enricher refines the box to a uniform rho 0.05", "[.][core3d][enrichment][slow]") {
-  evomesh_test::FloatingPointTrap trap;
-  refine_box(0.05, false);
+  CHECK(after.min_deg >= 5.0);
+  CHECK(after.max_deg <= 170.0);
 }

@@ -27,7 +27,6 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <map>
 #include <cmath>
 #include <cstdint>
@@ -90,10 +89,6 @@ std::string describe(const SliverRemover& r) {
   out << r.n_edge_removals() << " edge removals, " << r.n_boundary_swaps() << " 2-2 swaps, " << r.n_face_swaps() << " 2-3 swaps, "
       << r.n_insertions() << " insertions, " << r.n_smoothings() << " smoothings, " << r.n_refused() << " refused";
   return out.str();
-}
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 TetMesh unit_box(int n) {
@@ -517,7 +512,6 @@ TEST_CASE("2-2 swaps on the faces of a Kuhn box keep it valid and flat", "[core3
   CHECK(total_volume(mesh) == Approx(volume).epsilon(1e-14));
   CHECK(n_swaps > 0);  // 18 diagonals with this box: each side's face diagonals held by two tetrahedra
   CHECK(n_refused > 0);
-  WARN("2-2 swaps on the 3x3x3 Kuhn box: " << n_swaps << " done, " << n_refused << " refused");
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -597,7 +591,6 @@ TEST_CASE("vertex smoothing raises the worst dihedral of an interior vertex's st
   CHECK(mesh.rho(v) == Approx(0.1 + plan.point[0]).margin(1e-12));
   CHECK(mesh.field(v, material, 0) == 7.0 + v);
   CHECK(total_volume(mesh) == Approx(1.0).epsilon(1e-14));
-  WARN("smoothing an interior vertex: worst dihedral score of its star " << plan.old_quality << " -> " << plan.new_quality << " deg");
   // At its optimum the vertex stays: a second search finds nothing better.
   CHECK(can_smooth_vertex(mesh, v).refusal == Refusal::Quality);
 }
@@ -620,7 +613,6 @@ TEST_CASE("vertex smoothing moves a boundary vertex within its flat face only", 
   CHECK(mesh.point(v)[2] == 0.0);
   CHECK(star_worst_score(mesh, v) == Approx(plan.new_quality).margin(1e-9));
   CHECK(total_volume(mesh) == Approx(1.0).epsilon(1e-14));
-  WARN("smoothing a boundary vertex: " << plan.old_quality << " -> " << plan.new_quality << " deg");
 
   // Not allowed to move: boundary vertices when move_boundary is off, on a box edge, at a corner.
   SmoothingOptions fixed;
@@ -683,7 +675,6 @@ TEST_CASE("vertex smoothing moves a vertex of a sphere on the sphere, the bounda
   CHECK(star_worst_score(mesh, v) == Approx(plan.new_quality).margin(1e-9));
   CHECK(sides_seen(mesh, 4, sphere.point) == sides);  // no face of the sphere folded over
   CHECK(total_volume(mesh) == Approx(volume).epsilon(1e-3));  // the chordal polyhedron changes a little
-  WARN("smoothing a sphere vertex on the sphere: worst dihedral score of its star " << plan.old_quality << " -> " << plan.new_quality << " deg");
 
   // Refused (Boundary): with move_curved_boundary off, on a tag without an exact shape (faces not
   // coplanar), off the sphere.
@@ -711,7 +702,7 @@ namespace {
 struct SliverRun {
   DihedralStats before, after;
   std::size_t n_smoothings = 0;
-  double seconds = 0;
+  std::string report;  // the statistics and the remover's counts, for the caller's INFO
 };
 
 SliverRun remove_slivers_checked(const std::string& label, TetMesh& mesh, std::size_t full_every, const SliverRemovalOptions& options = {}) {
@@ -719,11 +710,11 @@ SliverRun remove_slivers_checked(const std::string& label, TetMesh& mesh, std::s
   run.before = dihedral_stats(mesh);
   const double volume = total_volume(mesh);
   OperationCounter counter;
-  const auto start = std::chrono::steady_clock::now();
   SliverRemover remover(mesh, options, &counter);
   const std::size_t steps = run_checked(remover, mesh, full_every);
-  run.seconds = seconds_since(start);
   run.after = dihedral_stats(mesh);
+  run.report = label + ": before " + describe(run.before) + "; after (" + describe(remover) + "): " + describe(run.after);
+  INFO(run.report);
   run.n_smoothings = remover.n_smoothings();
   CHECK(total_volume(mesh) == Approx(volume).epsilon(1e-12));
   // One event per step, applied or refused.
@@ -734,20 +725,18 @@ SliverRun remove_slivers_checked(const std::string& label, TetMesh& mesh, std::s
   CHECK(counter.applied(OperationKind::Swap) == remover.n_edge_removals() + remover.n_boundary_swaps() + remover.n_face_swaps());
   CHECK(counter.applied(OperationKind::Insertion) == remover.n_insertions());
   CHECK(counter.applied(OperationKind::Smooth) == remover.n_smoothings());
-  WARN(label << ": before " << describe(run.before) << "; after (" << describe(remover) << ", " << run.seconds << " s): " << describe(run.after));
   return run;
 }
 
-// The unit box refined to a uniform rho by the Enricher without its sliver removal.
+// The unit box refined to a uniform rho by the Enricher without its sliver removal (timed apart from
+// the removal by bench_evomesh sliver-removal, bench/README.md).
 TetMesh refined_box(double rho) {
   TetMesh mesh = unit_box(2);
   set_uniform_density(mesh, rho);
   EnrichmentOptions options;
   options.remove_slivers = false;
-  const auto start = std::chrono::steady_clock::now();
   Enricher enricher(mesh, options);
   enricher.run();
-  WARN("box refined to rho " << rho << " in " << seconds_since(start) << " s");
   require_valid(mesh);
   return mesh;
 }
@@ -757,6 +746,7 @@ void refine_box_and_remove(double rho) {
   std::ostringstream label;
   label << "box rho " << rho;
   const SliverRun run = remove_slivers_checked(label.str(), mesh, 0);
+  INFO(run.report);
   CHECK(run.before.under_5 > 0);
   CHECK(run.after.min_deg >= 5.0);
   CHECK(run.after.max_deg <= 170.0);
@@ -813,9 +803,11 @@ TEST_CASE("sliver removal: the box refined at rho 0.05 ends within 5-170 degrees
   SliverRemovalOptions swaps_and_insertion;
   swaps_and_insertion.smooth_vertices = false;
   const SliverRun partial = remove_slivers_checked("box rho 0.05 without smoothing", without, 0, swaps_and_insertion);
+  INFO(partial.report);
   CHECK(partial.after.min_deg < 5.0);
   TetMesh mesh = refined;
   const SliverRun run = remove_slivers_checked("box rho 0.05", mesh, 0);
+  INFO(run.report);
   CHECK(run.before.under_5 > 0);
   CHECK(run.n_smoothings > 0);
   CHECK(run.after.min_deg >= 5.0);
@@ -828,6 +820,7 @@ TEST_CASE("sliver removal: perturbed Kuhn boxes end within 5-170 degrees", "[cor
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
     TetMesh mesh = perturbed_kuhn_box(6, seed);
     const SliverRun run = remove_slivers_checked("perturbed 6x6x6 Kuhn box, seed " + std::to_string(seed), mesh, 50);
+    INFO(run.report);
     CHECK(run.before.under_5 > 0);
     CHECK(run.after.min_deg >= 5.0);
     CHECK(run.after.max_deg <= 170.0);
@@ -864,6 +857,7 @@ TEST_CASE("sliver removal: Gmsh Delaunay meshes of a box and a cylinder end with
     compute_boundary_density(mesh);
     const std::size_t n_boundary_faces = mesh.n_boundary_faces();
     const SliverRun run = remove_slivers_checked(name, mesh, 1);
+    INFO(run.report);
     CHECK(run.before.under_5 > 0);
     CHECK(run.after.min_deg >= 5.0);
     CHECK(run.after.max_deg <= 170.0);
@@ -905,11 +899,11 @@ TEST_CASE("sliver removal: sphere-in-box near the sphere at H 0.05 ends within 5
   sib.hi[0] = 1.5;
   sib.patches[1].shape.point = sib.hi;  // the outflow plane x = 1.5
   sib.surfaces[2] = sib.patches[1].shape;
+  // (Its refinement and sliver removal are timed by bench_evomesh sliver-removal --domain sphere-in-box
+  // --size 0.05 --x1 1.5, bench/README.md.)
   MesherOptions options(0.05);
   options.enrichment.remove_slivers = false;
-  auto start = std::chrono::steady_clock::now();
   TetMesh mesh = mesh_domain(sib, options);
-  WARN("sphere-in-box cut at x = 1.5, H 0.05: " << mesh.n_tets() << " tetrahedra in " << seconds_since(start) << " s");
   const SurfaceShape sphere = mesh.surface(4);
   REQUIRE(sphere.kind == SurfaceKind::Sphere);
   const std::set<int> on_sphere = tag_vertices(mesh, 4);
@@ -920,13 +914,10 @@ TEST_CASE("sliver removal: sphere-in-box near the sphere at H 0.05 ends within 5
 
   const DihedralStats before = dihedral_stats(mesh);
   SmoothRecorder recorder;
-  start = std::chrono::steady_clock::now();
   SliverRemover remover(mesh, {}, &recorder);
   const std::size_t steps = run_checked(remover, mesh, 0);
-  const double seconds = seconds_since(start);
   const DihedralStats after = dihedral_stats(mesh);
-  WARN("sphere-in-box cut at x = 1.5, H 0.05: before " << describe(before) << "; after (" << describe(remover) << ", " << seconds
-                                                        << " s): " << describe(after));
+  INFO("before " << describe(before) << "; after (" << describe(remover) << "): " << describe(after));
   CHECK(before.under_5 > 0);
   CHECK(after.min_deg >= 5.0);
   CHECK(after.max_deg <= 170.0);
@@ -1004,11 +995,11 @@ TEST_CASE("smoothing on the exact wall of the Gmsh cylinder: vertices move on th
     smooth_vertex(mesh, v);
     require_valid(mesh);
     CHECK(wall_sides() == sides);
-    WARN("smoothing a cylinder vertex on the cylinder: " << plan.old_quality << " -> " << plan.new_quality << " deg");
   }
   std::map<int, Point3> wall_points;
   for (const int v : on_wall) wall_points[v] = mesh.point(v);
   const SliverRun run = remove_slivers_checked("cylinder_slivers.msh with the exact wall", mesh, 1);
+  INFO(run.report);
   CHECK(run.after.min_deg >= 5.0);
   CHECK(run.after.max_deg <= 170.0);
   CHECK(run.after.under_10 == 0);
@@ -1019,7 +1010,9 @@ TEST_CASE("smoothing on the exact wall of the Gmsh cylinder: vertices move on th
     ++moved;
     off = std::max(off, std::abs(surface_distance(wall, mesh.point(v))));
   }
-  WARN("cylinder wall vertices moved on the cylinder: " << moved << ", farthest off it " << off);
+  // The remover needs no smoothing on this mesh (none measured: its swaps and insertions suffice), so
+  // no wall vertex moves here; the check holds any move it would make to the cylinder.
+  INFO(moved << " wall vertices moved by the remover, farthest off the cylinder " << off);
   CHECK(off <= 1e-15);
   CHECK(wall_sides() == sides);
 }

@@ -9,7 +9,6 @@
 #include "core3d/check.h"
 #include "core3d/enrichment.h"
 #include "core3d/length_density.h"
-#include "core3d/sliver_removal.h"
 #include "core3d/solid_domain.h"
 #include "core3d/tet_mesh.h"
 #include "core3d/tet_mesher.h"
@@ -18,7 +17,6 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -296,9 +294,12 @@ TEST_CASE("the initial sphere-in-box mesh: O-grid around the sphere, exact surfa
     CHECK(topology.components == 2);
     CHECK(topology.euler == 4);
     CHECK(mesh.surface(4).kind == SurfaceKind::Sphere);
-    WARN("sphere-in-box initial mesh at h " << h << ": N " << n << ", layers " << layers << ", " << mesh.n_vertices() << " vertices, "
-                                            << mesh.n_tets() << " tets, sphere edges " << shortest << " - " << longest << ", chord height "
-                                            << chord << ", volume excess " << excess << "; " << describe(dihedral_stats(mesh)));
+    // The O-grid's dihedral angles, measured 15.6 - 152.0 degrees at h 0.05, 16.1 - 145.7 at 0.2.
+    const DihedralStats s = dihedral_stats(mesh);
+    INFO("N " << n << ", layers " << layers << ", " << mesh.n_vertices() << " vertices, sphere edges " << shortest << " - " << longest
+              << ", chord height " << chord << ", volume excess " << excess << "; " << describe(s));
+    CHECK(s.min_deg >= 15.0);
+    CHECK(s.max_deg <= 155.0);
   }
 }
 
@@ -362,7 +363,7 @@ TEST_CASE("mesh_domain: the box enriched to h 0.1, sliver removal included", "[c
   // The observer sees the enrichment's attempts (and the sliver remover's).
   CHECK(counter.applied(OperationKind::Insertion) >= report.n_insertions + report.n_sliver_insertions);
   CHECK(counter.applied(OperationKind::BoundarySplit) >= report.n_boundary_splits);
-  WARN("box h 0.1: " << describe(s) << "; " << report.n_insertions << " insertions, " << report.n_boundary_splits << " boundary splits");
+  INFO(describe(s) << "; " << report.n_insertions << " insertions, " << report.n_boundary_splits << " boundary splits");
   CHECK(s.min_deg >= 5.0);
   CHECK(s.max_deg <= 170.0);
 }
@@ -378,8 +379,8 @@ TEST_CASE("mesh_domain: sphere-in-box enriched to h 0.15, sliver removal include
   CHECK(report.n_initial_vertices == initial.n_vertices());
   for (std::size_t v = 0; v < initial.n_vertices(); ++v) CHECK(mesh.point(static_cast<int>(v)) == initial.point(static_cast<int>(v)));
   const DihedralStats s = check_meshed(mesh, sib, report, total_volume(initial), sphere_chord_height(initial, sib));
-  WARN("sphere-in-box h 0.15: " << describe(s) << "; " << report.n_insertions << " insertions, " << report.n_boundary_splits
-                               << " boundary splits, volume " << total_volume(mesh) << " (exact " << sib.volume << ")");
+  INFO(describe(s) << "; " << report.n_insertions << " insertions, " << report.n_boundary_splits << " boundary splits, volume "
+                   << total_volume(mesh) << " (exact " << sib.volume << ")");
   CHECK(s.min_deg >= 5.0);
   CHECK(s.max_deg <= 170.0);
 }
@@ -403,48 +404,18 @@ TEST_CASE("mesh_domain: per-tag sizes, graded by the Laplace solve", "[core3d][s
       count[f.tag] += 1;
     }
   const double sphere_mean = sum[4] / count[4], outflow_mean = sum[2] / count[2];
-  WARN("graded sphere-in-box (H 0.3, sphere 0.1): " << describe(dihedral_stats(mesh)) << "; mean edge sphere " << sphere_mean << ", outflow "
-                                                    << outflow_mean);
+  const DihedralStats s = dihedral_stats(mesh);
+  INFO(describe(s) << "; mean edge sphere " << sphere_mean << ", outflow " << outflow_mean);
   CHECK(sphere_mean < 0.1 * 1.35);
   CHECK(outflow_mean > 2 * sphere_mean);
+  // Sliver removal holds the graded mesh to the same bounds as the uniform ones (measured 10.1 - 159.8).
+  CHECK(s.min_deg >= 5.0);
+  CHECK(s.max_deg <= 170.0);
   // rho: the sphere spacing on the sphere, H on the faces far from it, in between inside.
   for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {
     CHECK(mesh.rho(v) >= 0.1 - 1e-12);
     CHECK(mesh.rho(v) <= 0.3 + 1e-12);
   }
-}
-
-namespace {
-
-void measure(const std::string& name, double h) {
-  const SolidDomain domain = builtin_domain(name);
-  MesherOptions options(h);
-  options.enrichment.remove_slivers = false;
-  MesherReport report;
-  const auto start = std::chrono::steady_clock::now();
-  TetMesh mesh = mesh_domain(domain, options, nullptr, &report);
-  const double refine_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  require_valid(mesh);
-  const DihedralStats before = dihedral_stats(mesh);
-  const auto start_slivers = std::chrono::steady_clock::now();
-  SliverRemover remover(mesh);
-  remover.run();
-  const double sliver_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_slivers).count();
-  require_valid(mesh);
-  const DihedralStats after = dihedral_stats(mesh);
-  WARN(name << " h " << h << ": initial " << report.n_initial_vertices << " vertices, " << report.n_initial_tets << " tets; "
-            << report.n_insertions << " insertions, " << report.n_boundary_splits << " boundary splits, " << refine_seconds
-            << " s; before sliver removal: " << describe(before) << "; after (" << remover.n_edge_removals() << " edge removals, "
-            << remover.n_face_swaps() << " face swaps, " << remover.n_insertions() << " insertions, " << sliver_seconds
-            << " s): " << describe(after) << "; volume " << total_volume(mesh) << " (exact " << domain.volume << ")");
-}
-
-}  // namespace
-
-TEST_CASE("measure: box and sphere-in-box at h 0.1 and 0.05", "[.][core3d][solid_domain][measure]") {
-  evomesh_test::FloatingPointTrap trap;
-  for (const double h : {0.1, 0.05})
-    for (const std::string name : {"box", "sphere-in-box"}) measure(name, h);
 }
 
 TEST_CASE("mesher density: uniform, per-tag spacings on the boundary, Laplace inside", "[core3d][solid_domain]") {
