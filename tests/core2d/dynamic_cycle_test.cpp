@@ -5,6 +5,7 @@
 #include "core2d/mesh_info.h"
 #include "core2d/mesh_motion.h"
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/move_rounds.h"
 #include "tests/support/same_mesh.h"
 
 #include <catch2/catch.hpp>
@@ -75,6 +76,21 @@ TEST_CASE("seven cycles move the disk 3.5 with every state valid and the quality
       }
     }
   }
+}
+
+TEST_CASE("the 2D cycle spends the deformation budget: a round that stops short ends at sigma_min below 0.15", "[cycle]") {
+  evomesh_test::FloatingPointTrap trap;
+  // The rule of the 3D cycle (core3d dynamic_cycle_test), from the same driver: a round's move stops
+  // once an accepted sub-step's smallest sigma_min falls below motion.budget_sigma, above the
+  // monitor's limit, and the rest of the cycle's motion goes to a further round.
+  const DynamicCycleOptions<TriMesh> options;
+  CHECK(options.motion.budget_sigma == 0.15);
+  CHECK(options.motion.sigma_min_limit == 0.1);
+  TriMesh mesh = disk_in_duct();
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::translation_by(1.0, 0.0));  // two diameters a cycle: on this coarse mesh one stays within the budget
+  ValidatingListener validating;
+  evomesh_test::check_cycle_spends_budget(mesh, motion, 2, options, &validating);
 }
 
 TEST_CASE("movement alone over the same 3.5 fails, leaving a valid mesh; the cycle does not", "[cycle]") {

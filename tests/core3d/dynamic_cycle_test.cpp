@@ -5,6 +5,7 @@
 #include "core3d/mesh_motion.h"
 #include "core3d/tet_mesher.h"
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/move_rounds.h"
 
 #include <catch2/catch.hpp>
 
@@ -115,6 +116,21 @@ TEST_CASE("five cycles move the sphere 2.5 with every state valid and the dihedr
     CHECK(r.adaptation_share() > 0.0);
     CHECK(r.adaptation_share() < 1.0);
   }
+}
+
+TEST_CASE("the 3D cycle spends the deformation budget: a round that stops short ends at sigma_min below 0.15", "[cycle3d]") {
+  evomesh_test::FloatingPointTrap trap;
+  // The rule of the 2D cycle (core2d dynamic_cycle_test), from the same driver: a round's move stops
+  // once an accepted sub-step's smallest sigma_min falls below motion.budget_sigma, above the
+  // monitor's limit, and the rest of the cycle's motion goes to a further round.
+  DynamicCycleOptions<TetMesh> options;
+  CHECK(options.motion.budget_sigma == 0.15);
+  CHECK(options.motion.sigma_min_limit == 0.1);
+  TetMesh mesh = sphere_in_box(&options);
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::translation_by(0.5, 0.0, 0.0));
+  ValidatingListener validating;
+  evomesh_test::check_cycle_spends_budget(mesh, motion, 2, options, &validating);
 }
 
 TEST_CASE("movement alone fails early, the cycle does not", "[cycle3d]") {
