@@ -4,6 +4,9 @@
 #include "core2d/dynamic_cycle.h"
 #include "core2d/mesh_info.h"
 #include "core2d/mesh_motion.h"
+#include "tests/support/floating_point_trap.h"
+#include "tests/support/move_rounds.h"
+#include "tests/support/same_mesh.h"
 
 #include <catch2/catch.hpp>
 
@@ -37,6 +40,7 @@ struct ValidatingListener : CycleListener<TriMesh> {
 }  // namespace
 
 TEST_CASE("seven cycles move the disk 3.5 with every state valid and the quality kept, for each scheme", "[cycle]") {
+  evomesh_test::FloatingPointTrap trap;
   for (MotionScheme scheme : {MotionScheme::Jacobi, MotionScheme::Laplace, MotionScheme::Elastic}) {
     DYNAMIC_SECTION(to_string(scheme)) {
       TriMesh mesh = disk_in_duct();
@@ -74,7 +78,23 @@ TEST_CASE("seven cycles move the disk 3.5 with every state valid and the quality
   }
 }
 
+TEST_CASE("the 2D cycle spends the deformation budget: a round that stops short ends at sigma_min below 0.15", "[cycle]") {
+  evomesh_test::FloatingPointTrap trap;
+  // The rule of the 3D cycle (core3d dynamic_cycle_test), from the same driver: a round's move stops
+  // once an accepted sub-step's smallest sigma_min falls below motion.budget_sigma, above the
+  // monitor's limit, and the rest of the cycle's motion goes to a further round.
+  const DynamicCycleOptions<TriMesh> options;
+  CHECK(options.motion.budget_sigma == 0.15);
+  CHECK(options.motion.sigma_min_limit == 0.1);
+  TriMesh mesh = disk_in_duct();
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::translation_by(1.0, 0.0));  // two diameters a cycle: on this coarse mesh one stays within the budget
+  ValidatingListener validating;
+  evomesh_test::check_cycle_spends_budget(mesh, motion, 2, options, &validating);
+}
+
 TEST_CASE("movement alone over the same 3.5 fails, leaving a valid mesh; the cycle does not", "[cycle]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = disk_in_duct();
   BoundaryMotion motion;
   motion.set(4, TagMotion::translation_by(3.5, 0.0));
@@ -89,6 +109,7 @@ TEST_CASE("movement alone over the same 3.5 fails, leaving a valid mesh; the cyc
 }
 
 TEST_CASE("the rotating ellipse turns 90 degrees with every state valid", "[cycle]") {
+  evomesh_test::FloatingPointTrap trap;
   MesherOptions mesher(0.2, 0.2);
   mesher.tag_size = {{4, 0.04}};
   mesher.rho_from_boundary = true;
@@ -110,6 +131,7 @@ TEST_CASE("the rotating ellipse turns 90 degrees with every state valid", "[cycl
 }
 
 TEST_CASE("stepping the cycle and running it give the same mesh", "[cycle]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh a = disk_in_duct();
   TriMesh b = a;
   BoundaryMotion motion;
@@ -120,6 +142,5 @@ TEST_CASE("stepping the cycle and running it give the same mesh", "[cycle]") {
   std::size_t steps = 0;
   while (stepper.step() != StepStatus::Done) ++steps;
   CHECK(steps > 10);
-  REQUIRE(a.n_vertices() == b.n_vertices());
-  for (std::size_t i = 0; i < a.n_vertices(); ++i) CHECK(a.point(VertexHandle(static_cast<int>(i))) == b.point(VertexHandle(static_cast<int>(i))));
+  CHECK(evomesh_test::mesh_difference(a, b) == "");
 }

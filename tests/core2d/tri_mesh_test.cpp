@@ -6,6 +6,8 @@
 #include "core2d/planar_domain.h"
 #include "core2d/rectangle_mesh.h"
 #include "core2d/tri_mesh.h"
+#include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 
 #include <catch2/catch.hpp>
 
@@ -45,6 +47,7 @@ std::string build_error(const MeshData& d, bool reorient = false, InputError::Re
 }  // namespace
 
 TEST_CASE("the rectangle sample mesh is valid and tagged", "[tri_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
   RectangleOptions o;
   o.nx = 6;
   o.ny = 4;
@@ -68,6 +71,7 @@ TEST_CASE("the rectangle sample mesh is valid and tagged", "[tri_mesh]") {
 }
 
 TEST_CASE("boundary normals point out of the domain", "[tri_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
   const TriMesh mesh = make_rectangle_mesh();
   for (VertexHandle v : mesh.vertices()) {
     if (!mesh.is_boundary(v) || mesh.is_corner(v)) continue;
@@ -79,6 +83,7 @@ TEST_CASE("boundary normals point out of the domain", "[tri_mesh]") {
 }
 
 TEST_CASE("from_data builds tags, names and fields, and to_data gives them back", "[tri_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
   MeshData d = two_triangles();
   d.tag_names = {{1, "left"}};
   d.point_fields.push_back({"pressure", 1, {1, 2, 3, 4}});
@@ -103,6 +108,7 @@ TEST_CASE("from_data builds tags, names and fields, and to_data gives them back"
 }
 
 TEST_CASE("untagged boundary edges get tag 0 with a warning", "[tri_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
   MeshData d = two_triangles();
   d.facets = {0, 1};
   d.facet_tags = {3};
@@ -115,6 +121,7 @@ TEST_CASE("untagged boundary edges get tag 0 with a warning", "[tri_mesh]") {
 }
 
 TEST_CASE("bad triangulations are refused with file, line and element", "[tri_mesh][bad-input]") {
+  evomesh_test::FloatingPointTrap trap;
   SECTION("clockwise triangle") {
     MeshData d = two_triangles();
     std::swap(d.elements[4], d.elements[5]);
@@ -160,7 +167,10 @@ TEST_CASE("bad triangulations are refused with file, line and element", "[tri_me
   SECTION("NaN and out-of-range coordinates") {
     MeshData d = two_triangles();
     d.points[1][0] = std::nan("");
-    CHECK(build_error(d).find("supported range") != std::string::npos);
+    {
+      const evomesh_test::NonFiniteInput nan_coordinate;
+      CHECK(build_error(d).find("supported range") != std::string::npos);
+    }
     d.points[1][0] = 1e41;
     CHECK(build_error(d).find("supported range") != std::string::npos);
   }
@@ -216,6 +226,7 @@ TEST_CASE("bad triangulations are refused with file, line and element", "[tri_me
 }
 
 TEST_CASE("the checker finds an inverted triangle, locally and fully", "[check]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = make_rectangle_mesh();
   REQUIRE(check_mesh(mesh).ok());
   // Push an interior vertex across its neighbours.
@@ -232,6 +243,7 @@ TEST_CASE("the checker finds an inverted triangle, locally and fully", "[check]"
 }
 
 TEST_CASE("the checker finds duplicate vertices and wrong tags", "[check]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = make_rectangle_mesh();
   for (EdgeHandle e : mesh.edges())
     if (!mesh.is_boundary(e)) { mesh.set_tag(e, 7); break; }
@@ -239,6 +251,7 @@ TEST_CASE("the checker finds duplicate vertices and wrong tags", "[check]") {
 }
 
 TEST_CASE("stable ids and fields survive compaction", "[tri_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = make_rectangle_mesh();
   const int f = mesh.add_field(FieldInfo{"x", 1, TransferRule::Interpolate});
   for (VertexHandle v : mesh.vertices()) mesh.field(v, f)[0] = mesh.point(v)[0] + 10 * mesh.point(v)[1];
@@ -260,7 +273,43 @@ TEST_CASE("stable ids and fields survive compaction", "[tri_mesh]") {
   CHECK(mesh.id(fresh) == 81);  // 9 x 9 vertices had ids 0..80
 }
 
+// The helper of the "same mesh" tests (tests/support/same_mesh.h) must see what it claims to.
+TEST_CASE("mesh_difference names the first difference of two triangle meshes", "[tri_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
+  using evomesh_test::mesh_difference;
+  TriMesh a = make_rectangle_mesh();
+  for (VertexHandle v : a.vertices()) a.set_rho(v, 0.5);
+  a.set_has_rho(true);
+  const int f = a.add_field(FieldInfo{"u", 2, TransferRule::Interpolate});
+  CHECK(mesh_difference(a, TriMesh(a)) == "");
+  TriMesh b = a;
+  b.set_point(VertexHandle(7), b.point(VertexHandle(7)) + Vec3(1e-16, 0, 0));
+  CHECK(mesh_difference(a, b).find("vertex 7 (id 7): position") == 0);
+  b = a;
+  b.set_rho(VertexHandle(3), 0.25);
+  CHECK(mesh_difference(a, b).find("vertex 3 (id 3): rho 0.5 against 0.25") == 0);
+  b = a;
+  b.field(VertexHandle(4), f)[1] = 1.0;
+  CHECK(mesh_difference(a, b).find("vertex 4 (id 4): field u[1]") == 0);
+  b = a;
+  for (EdgeHandle e : b.edges())
+    if (b.is_boundary(e)) {
+      b.set_tag(e, 99);
+      break;
+    }
+  CHECK(mesh_difference(a, b).find("tag") != std::string::npos);
+  b = a;
+  b.new_vertex(Vec3(2, 2, 0));
+  CHECK(mesh_difference(a, b) == "vertex slots 81 against 82");
+  // A triangle is the same under a rotation of its vertices, not under a reflection.
+  using evomesh_test::detail::same_up_to_even_permutation;
+  CHECK(same_up_to_even_permutation<3>({1, 2, 3}, {2, 3, 1}));
+  CHECK_FALSE(same_up_to_even_permutation<3>({1, 2, 3}, {2, 1, 3}));
+  CHECK_FALSE(same_up_to_even_permutation<3>({1, 2, 3}, {1, 2, 4}));
+}
+
 TEST_CASE("exact curves and the planar Hermite midpoint (eq 13)", "[boundary_curve]") {
+  evomesh_test::FloatingPointTrap trap;
   const BoundaryCurve circle = BoundaryCurve::circle(4, Vec3(1, 1, 0), 0.25);
   const Vec3 a(1.25, 1, 0), b(1, 1.25, 0);
   const Vec3 m = curve_midpoint(circle, a, b, Vec3(1, 0, 0), Vec3(0, 1, 0));
@@ -286,6 +335,7 @@ TEST_CASE("exact curves and the planar Hermite midpoint (eq 13)", "[boundary_cur
 }
 
 TEST_CASE("an unknown built-in domain is a request the library cannot honour", "[planar_domain]") {
+  evomesh_test::FloatingPointTrap trap;
   CHECK_THROWS_AS(builtin_domain("cube"), RequestError);  // the library's own type: no command's usage error
   CHECK_THROWS_WITH(builtin_domain("cube"), Catch::Contains("unknown domain 'cube'") && Catch::Contains("square, disk-in-duct"));
   for (const std::string& name : builtin_domain_names()) CHECK_NOTHROW(builtin_domain(name));

@@ -18,6 +18,7 @@
 #include "core3d/tet_mesh.h"
 #include "core3d/vertex_insert.h"
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 
 #include <catch2/catch.hpp>
 
@@ -211,6 +212,7 @@ TEST_CASE("a collapse deletes a vertex, compaction removes it, to_data and mesh_
 // --- the boundary classification --------------------------------------------------------------
 
 TEST_CASE("features of the box: 12 feature edges, 8 corners, feature vertices on its edges", "[core3d][features]") {
+  evomesh_test::FloatingPointTrap trap;
   const TetMesh mesh = unit_box(3);
   const BoundaryFeatures features(mesh);
   CHECK(features.count(VertexKind::Corner) == 8);
@@ -254,6 +256,7 @@ TEST_CASE("features of the box: 12 feature edges, 8 corners, feature vertices on
 // --- the rules of the collapse, one configuration each ------------------------------------------
 
 TEST_CASE("collapse rules: corners stay, feature and surface vertices move only along the boundary", "[core3d][collapse]") {
+  evomesh_test::FloatingPointTrap trap;
   const TetMesh mesh = unit_box(2);
   const BoundaryFeatures features(mesh);
   const CollapseOptions options;
@@ -373,6 +376,7 @@ TEST_CASE("collapse rules: a feature vertex slides along its feature, a surface 
 }
 
 TEST_CASE("a collapse that would flatten or invert a tetrahedron is refused", "[core3d][collapse]") {
+  evomesh_test::FloatingPointTrap trap;
   // In the Kuhn box, moving the centre onto its neighbour across a face diagonal (or that neighbour
   // onto the centre) makes four tetrahedra of its star flat; beyond the neighbour, they invert. The
   // midpoint is valid.
@@ -401,6 +405,7 @@ TEST_CASE("a collapse that would flatten or invert a tetrahedron is refused", "[
 }
 
 TEST_CASE("the quality bound refuses a collapse that makes its tetrahedra worse than the bound", "[core3d][collapse]") {
+  evomesh_test::FloatingPointTrap trap;
   const TetMesh mesh = unit_box(4);
   const BoundaryFeatures features(mesh);
   const int a = find_vertex(mesh, {0.5, 0.5, 0.5}), b = find_vertex(mesh, {0.75, 0.5, 0.5});
@@ -433,6 +438,7 @@ TEST_CASE("the quality bound refuses a collapse that makes its tetrahedra worse 
 }
 
 TEST_CASE("the surface deviation bound: normals turn and the removed vertex's distance", "[core3d][collapse]") {
+  evomesh_test::FloatingPointTrap trap;
   // The side z = 1 of a refined box bent into a bump z = 1 + h sin(pi x) sin(pi y): a surface vertex
   // of the bump collapsing along it moves the surface.
   TetMesh mesh = refined_box(0.3);
@@ -637,14 +643,10 @@ TEST_CASE("hundreds of random collapses, insertions, splits and swaps keep the c
     REQUIRE(local.ok());
     if (it % 100 == 99) require_ok(mesh);
   }
-  INFO("collapses " << collapses << ", insertions " << insertions << ", splits " << splits << ", swaps " << swaps << "; refused: boundary "
-                    << refusals[Refusal::Boundary] << ", topology " << refusals[Refusal::Topology] << ", inversion " << refusals[Refusal::Inversion]
-                    << ", quality " << refusals[Refusal::Quality] << "; link condition cross-checked " << link_checked);
-  WARN("random operations on the box at rho 0.2 (" << initial_tets << " tets -> " << mesh.n_tets() << "): collapses " << collapses << ", insertions "
-                                                    << insertions << ", splits " << splits << ", swaps " << swaps << "; refused: boundary "
-                                                    << refusals[Refusal::Boundary] << ", topology " << refusals[Refusal::Topology] << ", inversion "
-                                                    << refusals[Refusal::Inversion] << ", quality " << refusals[Refusal::Quality]
-                                                    << "; link condition cross-checked " << link_checked);
+  INFO(initial_tets << " -> " << mesh.n_tets() << " tets; collapses " << collapses << ", insertions " << insertions << ", splits " << splits
+                    << ", swaps " << swaps << "; refused: boundary " << refusals[Refusal::Boundary] << ", topology " << refusals[Refusal::Topology]
+                    << ", inversion " << refusals[Refusal::Inversion] << ", quality " << refusals[Refusal::Quality]
+                    << "; link condition cross-checked " << link_checked);
   CHECK(collapses >= 300);
   CHECK(insertions >= 50);
   CHECK(splits >= 50);
@@ -660,6 +662,7 @@ TEST_CASE("hundreds of random collapses, insertions, splits and swaps keep the c
 // --- the Coarsener -------------------------------------------------------------------------------
 
 TEST_CASE("Coarsener: stepping and running give the same mesh", "[core3d][coarsening]") {
+  evomesh_test::FloatingPointTrap trap;
   TetMesh a = refined_box(0.25), b = a;
   set_uniform_density(a, 0.5);
   set_uniform_density(b, 0.5);
@@ -671,9 +674,7 @@ TEST_CASE("Coarsener: stepping and running give the same mesh", "[core3d][coarse
   while (step_coarsener.step() != StepStatus::Done) ++steps;
   CHECK(steps == run_coarsener.n_collapses() + run_coarsener.n_refused());
   CHECK(run_coarsener.n_collapses() > 0);
-  REQUIRE(a.n_tet_slots() == b.n_tet_slots());
-  for (int t = 0; t < static_cast<int>(a.n_tet_slots()); ++t) CHECK(a.tet(t) == b.tet(t));
-  for (int v = 0; v < static_cast<int>(a.n_vertices()); ++v) CHECK(a.point(v) == b.point(v));
+  CHECK(evomesh_test::mesh_difference(a, b) == "");
   CHECK(counter_a.applied(OperationKind::Collapse) == run_coarsener.n_collapses());
   CHECK(counter_a.refused(OperationKind::Collapse) == run_coarsener.n_refused());
   CHECK(counter_b.applied(OperationKind::Collapse) == counter_a.applied(OperationKind::Collapse));
@@ -724,7 +725,7 @@ TEST_CASE("coarsening the box from rho 0.1 to 0.25 keeps corners, sides, tags an
   const double expected = static_cast<double>(before) / static_cast<double>(reference.n_tets());
   const double mean_after = mean_edge_length(mesh);
   const MeshInfo info = mesh_info(mesh);
-  WARN("coarsening the box from rho 0.1 to 0.25: " << before << " -> " << after << " tets (ratio " << ratio << "; enrichment to 0.25 gives "
+  INFO("coarsening the box from rho 0.1 to 0.25: " << before << " -> " << after << " tets (ratio " << ratio << "; enrichment to 0.25 gives "
                                                    << reference.n_tets() << ", ratio " << expected << "; (0.25/0.1)^3 = 15.6), " << collapses
                                                    << " collapses, " << recorder.refused << " refused, mean edge " << mean_before << " -> "
                                                    << mean_after << ", dihedral " << info.min_angle_deg << "-" << info.max_angle_deg);
@@ -759,6 +760,7 @@ TEST_CASE("coarsening the box from rho 0.1 to 0.25 keeps corners, sides, tags an
 // --- static adaptation ----------------------------------------------------------------------------
 
 TEST_CASE("3D: the statistics are weighted by dual volumes", "[core3d][static]") {
+  evomesh_test::FloatingPointTrap trap;
   const TetMesh mesh = unit_box(5);
   std::vector<double> x(mesh.n_vertices()), c(mesh.n_vertices(), 2.5), q(mesh.n_vertices());
   for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {
@@ -822,7 +824,7 @@ TEST_CASE("3D static adaptation to a Gaussian concentrates the vertices at its c
   for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v)
     if (d2(mesh.point(v), centre) < 0.05 * 0.05) rho_centre = std::max(rho_centre, mesh.rho(v));
   const MeshInfo info = mesh_info(mesh);
-  WARN("static adaptation of the box (rho 0.25) to a Gaussian (alpha 2, 2 passes): " << before << " -> " << mesh.n_tets() << " tets; "
+  INFO("static adaptation of the box (rho 0.25) to a Gaussian (alpha 2, 2 passes): " << before << " -> " << mesh.n_tets() << " tets; "
        << counts.collapses << " collapses, " << counts.insertions << " insertions, " << counts.boundary_splits << " boundary splits, " << counts.swaps
        << " swaps; near the centre: vertex density " << near_before << " -> " << near << ", mean edge " << edge_near_before << " -> " << edge_near
        << "; far from it: " << far_before << " -> " << far << ", mean edge " << edge_far_before << " -> " << edge_far

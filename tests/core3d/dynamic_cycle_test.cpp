@@ -4,6 +4,8 @@
 #include "core3d/mesh_info.h"
 #include "core3d/mesh_motion.h"
 #include "core3d/tet_mesher.h"
+#include "tests/support/floating_point_trap.h"
+#include "tests/support/move_rounds.h"
 
 #include <catch2/catch.hpp>
 
@@ -28,10 +30,8 @@ TetMesh sphere_in_box(DynamicCycleOptions<TetMesh>* cycle) {
   return mesh_domain(builtin_domain("sphere-in-box"), mesher);
 }
 
-double sphere_error_dbg(const TetMesh& mesh, const Point3& center, std::size_t* off, std::size_t* all);
 // The full validity checker after every stage; the dihedral extremes at every cycle's end.
 struct ValidatingListener : CycleListener<TetMesh> {
-  std::size_t last_off = 0;
   std::size_t stages = 0;
   double min_dihedral_at_cycle_end = 180.0, max_dihedral_at_cycle_end = 0.0;
   std::map<int, std::size_t> tets_at_cycle_end;  // by cycle: after its last round
@@ -40,12 +40,6 @@ struct ValidatingListener : CycleListener<TetMesh> {
     const CheckReport r = check_mesh(mesh);
     INFO("after stage " << to_string(stage) << ": " << r.to_string());
     REQUIRE(r.ok());
-    {
-      std::size_t off = 0, all = 0;
-      const double e = sphere_error_dbg(mesh, mesh.surface(4).point, &off, &all);
-      if (off != last_off) std::fprintf(stderr, "cycle %d stage %s: off %zu of %zu worst %g\n", cycle, to_string(stage), off, all, e);
-      last_off = off;
-    }
     if (stage == CycleStage::Enrich) {
       const MeshInfo info = mesh_info(mesh);
       min_dihedral_at_cycle_end = std::min(min_dihedral_at_cycle_end, info.min_angle_deg);
@@ -76,10 +70,10 @@ double sphere_error(const TetMesh& mesh, const Point3& center, std::size_t* off 
   return worst;
 }
 
-double sphere_error_dbg(const TetMesh& mesh, const Point3& center, std::size_t* off, std::size_t* all) { return sphere_error(mesh, center, off, all); }
 }  // namespace
 
 TEST_CASE("five cycles move the sphere 2.5 with every state valid and the dihedral bounds kept", "[cycle3d]") {
+  evomesh_test::FloatingPointTrap trap;
   DynamicCycleOptions<TetMesh> options;
   TetMesh mesh = sphere_in_box(&options);
   const MeshInfo initial = mesh_info(mesh);
@@ -124,7 +118,23 @@ TEST_CASE("five cycles move the sphere 2.5 with every state valid and the dihedr
   }
 }
 
+TEST_CASE("the 3D cycle spends the deformation budget: a round that stops short ends at sigma_min below 0.15", "[cycle3d]") {
+  evomesh_test::FloatingPointTrap trap;
+  // The rule of the 2D cycle (core2d dynamic_cycle_test), from the same driver: a round's move stops
+  // once an accepted sub-step's smallest sigma_min falls below motion.budget_sigma, above the
+  // monitor's limit, and the rest of the cycle's motion goes to a further round.
+  DynamicCycleOptions<TetMesh> options;
+  CHECK(options.motion.budget_sigma == 0.15);
+  CHECK(options.motion.sigma_min_limit == 0.1);
+  TetMesh mesh = sphere_in_box(&options);
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::translation_by(0.5, 0.0, 0.0));
+  ValidatingListener validating;
+  evomesh_test::check_cycle_spends_budget(mesh, motion, 2, options, &validating);
+}
+
 TEST_CASE("movement alone fails early, the cycle does not", "[cycle3d]") {
+  evomesh_test::FloatingPointTrap trap;
   // The whole 2.5 at once, without adaptation: the monitor exhausts its halvings long before (the
   // previous test case runs the cycle through the same 2.5, one diameter per cycle).
   TetMesh moved = sphere_in_box(nullptr);
@@ -139,6 +149,7 @@ TEST_CASE("movement alone fails early, the cycle does not", "[cycle3d]") {
 }
 
 TEST_CASE("Facets of a tag with an exact smooth shape make no feature edge and snapping puts points back on it", "[cycle3d]") {
+  evomesh_test::FloatingPointTrap trap;
   TetMesh mesh = sphere_in_box(nullptr);
   REQUIRE(mesh.surface(4).kind == SurfaceKind::Sphere);
   // A sphere vertex pushed out radially by 0.05 (against a spacing of 0.12): its facets fold by more

@@ -12,11 +12,11 @@
 #include "core3d/tet_mesh.h"
 #include "core3d/vertex_insert.h"
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -179,6 +179,7 @@ TEST_CASE("random boundary splits and insertions keep the mesh valid", "[core3d]
 }
 
 TEST_CASE("SliverRemover removes hand-made slivers", "[core3d][sliver]") {
+  evomesh_test::FloatingPointTrap trap;
   // A 3x3x3 Kuhn box whose interior vertices are pushed towards planes of their neighbours: the
   // tetrahedra around them become flat.
   TetMesh mesh = unit_box(3);
@@ -217,10 +218,10 @@ TEST_CASE("SliverRemover removes hand-made slivers", "[core3d][sliver]") {
   CHECK(after.min_deg > before.min_deg);
   CHECK(after.under_10 < before.under_10);
   CHECK(total_volume(mesh) == Approx(1.0));
-  WARN("hand-made slivers: before " << describe(before) << "; after " << describe(after));
 }
 
 TEST_CASE("Enricher: stepping and running give the same mesh", "[core3d][enrichment]") {
+  evomesh_test::FloatingPointTrap trap;
   TetMesh a = unit_box(2), b = unit_box(2);
   set_uniform_density(a, 0.3);
   set_uniform_density(b, 0.3);
@@ -231,10 +232,7 @@ TEST_CASE("Enricher: stepping and running give the same mesh", "[core3d][enrichm
   std::size_t steps = 0;
   while (step_enricher.step() != StepStatus::Done) ++steps;
   CHECK(steps > 0);
-  REQUIRE(a.n_vertices() == b.n_vertices());
-  REQUIRE(a.n_tet_slots() == b.n_tet_slots());
-  for (int v = 0; v < static_cast<int>(a.n_vertices()); ++v) CHECK(a.point(v) == b.point(v));
-  for (int t = 0; t < static_cast<int>(a.n_tet_slots()); ++t) CHECK(a.tet(t) == b.tet(t));
+  CHECK(evomesh_test::mesh_difference(a, b) == "");
   CHECK(counter_a.applied(OperationKind::Insertion) == counter_b.applied(OperationKind::Insertion));
   CHECK(check_mesh(a).ok());
   CHECK(run_enricher.n_insertions() > 0);
@@ -270,17 +268,15 @@ TEST_CASE("Enricher: refinement with more than 16 fields interpolates every one 
   CHECK(mesh.n_vertices() == static_cast<std::size_t>(n_old) + enricher.n_insertions() + enricher.n_boundary_splits());
 }
 
-namespace {
-
-void refine_box(double rho, bool assert_targets) {
+// Refinement and sliver removal timed apart: bench_evomesh sliver-removal (bench/README.md).
+TEST_CASE("Enricher refines the box to a uniform rho 0.1", "[core3d][enrichment]") {
+  evomesh_test::FloatingPointTrap trap;
   TetMesh mesh = unit_box(2);
-  set_uniform_density(mesh, rho);
+  set_uniform_density(mesh, 0.1);
   EnrichmentOptions options;
   options.remove_slivers = false;
-  const auto start = std::chrono::steady_clock::now();
   Enricher enricher(mesh, options);
   enricher.run();
-  const double refine_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   {
     const CheckReport full = check_mesh(mesh);
     INFO(full.to_string());
@@ -293,34 +289,23 @@ void refine_box(double rho, bool assert_targets) {
     if (tetrahedron_quality(x[0], x[1], x[2], x[3]).circumradius > enricher.size_bound(t) * (1 + 1e-12)) ++over;
   }
   const DihedralStats before = dihedral_stats(mesh);
+  INFO(enricher.n_insertions() << " insertions, " << enricher.n_boundary_splits() << " boundary splits, " << enricher.n_refused()
+                               << " refused; before sliver removal: " << describe(before));
   // The size bound holds except where every placement was refused (a circumcenter outside or
   // encroaching on a short boundary face, on a tetrahedron too small by its edges for the centroid
   // fallback): a handful at the box's boundary.
   INFO(over << " of " << before.n_tets << " tetrahedra above the size bound");
   CHECK(over * 200 < before.n_tets);
-  const auto start_slivers = std::chrono::steady_clock::now();
   SliverRemover remover(mesh);
   remover.run();
-  const double sliver_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_slivers).count();
   const CheckReport full = check_mesh(mesh);
   INFO(full.to_string());
   REQUIRE(full.ok());
   CHECK(total_volume(mesh) == Approx(1.0));
   const DihedralStats after = dihedral_stats(mesh);
-  WARN("box rho " << rho << ": " << enricher.n_insertions() << " insertions, " << enricher.n_boundary_splits() << " boundary splits, "
-                  << enricher.n_refused() << " refused, " << over << " tets above the size bound, " << refine_seconds << " s; before sliver removal: " << describe(before)
-                  << "; after (" << remover.n_edge_removals() << " edge removals, " << remover.n_face_swaps() << " face swaps, "
-                  << remover.n_insertions() << " insertions, " << remover.n_refused() << " refused, " << sliver_seconds
-                  << " s): " << describe(after));
+  INFO("after (" << remover.n_edge_removals() << " edge removals, " << remover.n_face_swaps() << " face swaps, " << remover.n_insertions()
+                 << " insertions, " << remover.n_refused() << " refused): " << describe(after));
   CHECK(after.under_10 <= before.under_10);
-  if (assert_targets) {
-    CHECK(after.min_deg >= 5.0);
-    CHECK(after.max_deg <= 170.0);
-  }
+  CHECK(after.min_deg >= 5.0);
+  CHECK(after.max_deg <= 170.0);
 }
-
-}  // namespace
-
-TEST_CASE("Enricher refines the box to a uniform rho 0.1", "[core3d][enrichment]") { refine_box(0.1, true); }
-
-TEST_CASE("Enricher refines the box to a uniform rho 0.05", "[.][core3d][enrichment][slow]") { refine_box(0.05, false); }
