@@ -34,12 +34,16 @@ if(EVOMESH_BUILD_TESTS)
   enable_testing()
 endif()
 
-# The arrows (target_link_libraries): apps, viewer, examples, bench, tests -> core2d, core3d;
+# The arrows (target_link_libraries): apps, viewer -> demos -> core2d, core3d; examples, bench, tests
+# -> core2d, core3d;
 # core2d -> common, io, OpenMesh; core3d -> common, io; io -> common; common -> Eigen.
 add_subdirectory(common)
 add_subdirectory(io)
 add_subdirectory(core2d)
 add_subdirectory(core3d)
+if(EVOMESH_BUILD_APPS OR EVOMESH_BUILD_VIEWER)
+  add_subdirectory(demos)
+endif()
 if(EVOMESH_BUILD_APPS)
   add_subdirectory(apps)
 endif()

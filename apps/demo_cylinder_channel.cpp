@@ -7,9 +7,8 @@
 #include "apps/demo_output.h"
 #include "apps/report.h"
 #include "common/error.h"
-#include "core2d/delaunay_mesher.h"
 #include "core2d/mesh_info.h"
-#include "core2d/static_adaptation.h"
+#include "demos/demos.h"
 #include "core2d/svg_figure.h"
 
 #include <cmath>
@@ -20,13 +19,10 @@ namespace evomesh::app {
 
 namespace {
 
-constexpr double kBaseSize = 0.02;     // the channel's base edge length
-constexpr double kCore = 0.03;         // vortex core radius (Gaussian width)
+constexpr double kBaseSize = demos::CylinderChannel::kBaseSize;
+constexpr double kCore = demos::CylinderChannel::kCore;
 
-struct Vortex {
-  double x0, y, speed;
-  core2d::Vec3 at(int step) const { return core2d::Vec3(x0 + speed * step, y, 0.0); }
-};
+core2d::Vec3 to_vec3(const Point3& p) { return core2d::Vec3(p[0], p[1], p[2]); }
 
 // Triangles per unit area with centroids within `radius` of `at`.
 double element_density(const core2d::TriMesh& mesh, const core2d::Vec3& at, double radius) {
@@ -45,18 +41,15 @@ int run_cylinder_channel_demo(const Args& args) {
   const long steps = args.get_int("steps", 20);
   if (steps < 1 || steps > 1000) throw UsageError("demo cylinder-channel: --steps must be between 1 and 1000");
   const std::string out = args.get("out", "out/cylinder-channel");
-  StaticAdaptationOptions<core2d::TriMesh> options;
-  options.parameters.lambda = args.get_double("lambda", 1.0);
-  options.parameters.mu = args.get_double("mu", 1.0);
-  options.parameters.alpha = args.get_double("alpha", 1.0);
-  options.passes = 2;
-  if (!(options.parameters.alpha > 0)) throw UsageError("demo cylinder-channel: --alpha must be positive");
+  AdaptationParameters parameters;
+  parameters.lambda = args.get_double("lambda", 1.0);
+  parameters.mu = args.get_double("mu", 1.0);
+  parameters.alpha = args.get_double("alpha", 1.0);
+  if (!(parameters.alpha > 0)) throw UsageError("demo cylinder-channel: --alpha must be positive");
 
-  // A vortex pair of the street: the upper one shed first, the lower one a little behind; both
-  // travel 1.4 downstream over the run.
-  const double speed = 1.4 / static_cast<double>(std::max(1L, steps - 1));
-  const Vortex vortices[2] = {{0.40, 0.25, speed}, {0.25, 0.15, speed}};
-  core2d::TriMesh mesh = core2d::mesh_domain(core2d::builtin_domain("cylinder-channel"), core2d::MesherOptions{kBaseSize, 0, true, {}});
+  // The demo's definition (demos/demos.h): the channel, the vortex pair, two passes per step.
+  const demos::CylinderChannel demo(static_cast<int>(steps));
+  core2d::TriMesh mesh = demo.initial_mesh();
   const int error_field = mesh.add_field(FieldInfo{"vorticity", 1, TransferRule::Recompute});
   FrameWriter frames(out, "cylinder-channel");
   Report report;
@@ -69,22 +62,16 @@ int run_cylinder_channel_demo(const Args& args) {
   Json per_step = Json::array();
   if (!args.quiet()) std::printf("%5s %9s %8s %8s %10s %10s %10s\n", "step", "triangles", "min ang", "max ang", "near A/far", "near B/far", "left/far");
   for (int step = 0; step < steps; ++step) {
-    const core2d::Vec3 a = vortices[0].at(step), b = vortices[1].at(step);
-    auto vorticity = [&](const core2d::Vec3& p) {
-      return std::exp(-(p - a).sqrnorm() / (kCore * kCore)) + std::exp(-(p - b).sqrnorm() / (kCore * kCore));
-    };
-    for (core2d::VertexHandle v : mesh.vertices()) mesh.set_rho(v, kBaseSize);
-    ErrorSource source;
-    source.function = [&](const Point3& p) { return vorticity(core2d::Vec3(p[0], p[1], p[2])); };
+    const core2d::Vec3 a = to_vec3(demo.vortex(0, step)), b = to_vec3(demo.vortex(1, step));
     const auto t0 = std::chrono::steady_clock::now();
-    const AdaptationCounts counts = adapt_to_error(mesh, source, options);
+    const AdaptationCounts counts = demo.adaptation(mesh, step, parameters).run();
     const double seconds = seconds_since(t0);
-    for (core2d::VertexHandle v : mesh.vertices()) mesh.field(v, error_field)[0] = vorticity(mesh.point(v));
+    demo.record_vorticity(mesh, error_field, step);
     const MeshInfo info = core2d::mesh_info(mesh);
     if (!info.valid) throw InternalError("demo cylinder-channel: invalid mesh at step " + std::to_string(step) + ": " + info.problems.front());
     const double near_a = element_density(mesh, a, kCore), near_b = element_density(mesh, b, kCore);
     // Where the upper vortex was 8 steps ago (vacated once it has moved on).
-    const core2d::Vec3 left = vortices[0].at(std::max(0, step - 8));
+    const core2d::Vec3 left = to_vec3(demo.vortex(0, std::max(0, step - 8)));
     const double left_density = step >= 8 ? element_density(mesh, left, kCore) : 0.0;
     frames.write_frame(mesh, static_cast<double>(step));
     core2d::SvgOptions svg;

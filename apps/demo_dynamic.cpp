@@ -11,6 +11,7 @@
 #include "core2d/length_density.h"
 #include "core2d/mesh_info.h"
 #include "core2d/svg_figure.h"
+#include "demos/demos.h"
 
 #include <cmath>
 #include <memory>
@@ -121,27 +122,16 @@ DynamicCycleOptions<core2d::TriMesh> cycle_options(const Args& args) {
 int run_disk_in_duct_demo(const Args& args) {
   const long cycles = args.get_int("cycles", 7);
   if (cycles < 0 || cycles > 100) throw UsageError("demo disk-in-duct: --cycles must be between 0 and 100");
-  // Paper figure 7: the disk finely resolved, the duct coarse, rho graded between them by Laplace.
-  core2d::MesherOptions mesher(0.2, 0.2);
-  mesher.tag_size = {{4, 0.05}};
-  mesher.rho_from_boundary = true;
-  core2d::TriMesh mesh = core2d::mesh_domain(core2d::builtin_domain("disk-in-duct"), mesher);
-  BoundaryMotion motion;
-  motion.set(4, TagMotion::translation_by(0.5, 0.0));  // one diameter per cycle
-  run_cycles(mesh, motion, static_cast<int>(cycles), cycle_options(args), "disk-in-duct", args.get("out", "out/disk-in-duct"), "", args);
+  demos::DynamicDemo<core2d::TriMesh> demo = demos::disk_in_duct();  // paper figures 7-11 (demos/demos.h)
+  run_cycles(demo.mesh, demo.motion, static_cast<int>(cycles), cycle_options(args), "disk-in-duct", args.get("out", "out/disk-in-duct"), "", args);
   return 0;
 }
 
 int run_rotating_ellipse_demo(const Args& args) {
   const long cycles = args.get_int("cycles", 6);
   if (cycles < 1 || cycles > 100) throw UsageError("demo rotating-ellipse: --cycles must be between 1 and 100");
-  core2d::MesherOptions mesher(0.2, 0.2);
-  mesher.tag_size = {{4, 0.04}};
-  mesher.rho_from_boundary = true;
-  core2d::TriMesh mesh = core2d::mesh_domain(core2d::builtin_domain("rotating-ellipse"), mesher);
-  BoundaryMotion motion;
-  motion.set(4, TagMotion::rotation_by(M_PI / 2.0 / static_cast<double>(cycles), {0, 0, 0}));
-  run_cycles(mesh, motion, static_cast<int>(cycles), cycle_options(args), "rotating-ellipse", args.get("out", "out/rotating-ellipse"), "", args);
+  demos::DynamicDemo<core2d::TriMesh> demo = demos::rotating_ellipse(static_cast<int>(cycles));  // demos/demos.h
+  run_cycles(demo.mesh, demo.motion, static_cast<int>(cycles), cycle_options(args), "rotating-ellipse", args.get("out", "out/rotating-ellipse"), "", args);
   return 0;
 }
 

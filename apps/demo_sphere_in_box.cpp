@@ -3,6 +3,7 @@
 // length 4), with the six stages of core3d/dynamic_cycle.h and the report schema of the 2D demos
 // (dihedral angles instead of triangle angles).
 #include "apps/commands.h"
+#include "demos/demos.h"
 #include "apps/demo_output.h"
 #include "apps/report.h"
 #include "common/error.h"
@@ -94,22 +95,13 @@ int run_sphere_in_box_demo(const Args& args) {
   const double h = args.get_double("size", 0.2);
   if (!(h > 0)) throw UsageError("demo sphere-in-box: --size must be positive");
   if (args.get("method", "cpi") != "cpi") throw UsageError("demo sphere-in-box: --method voronoi is planar only");
-  // As the paper's figure 7 in 3D: the sphere finely resolved, the box coarse, rho graded by Laplace.
-  core3d::MesherOptions mesher(h, h);
-  mesher.tag_size = {{4, 0.4 * h}};
-  mesher.rho_from_boundary = true;
-  core3d::TetMesh mesh = core3d::mesh_domain(core3d::builtin_domain("sphere-in-box"), mesher);
-  BoundaryMotion motion;
-  motion.set(4, TagMotion::translation_by(0.5, 0.0, 0.0));  // one diameter per cycle
-  DynamicCycleOptions<core3d::TetMesh> options;
-  options.motion.scheme = motion_scheme(args);
-  options.size = h;  // rho: the sphere's spacing on it, H on the walls, Laplace between (as meshed)
-  options.tag_size = mesher.tag_size;
+  demos::DynamicDemo<core3d::TetMesh> demo = demos::sphere_in_box(h);  // demos/demos.h
+  demo.options.motion.scheme = motion_scheme(args);
   Json extra = Json::object();
   extra["size"] = h;
   extra["sphere_size"] = 0.4 * h;
   extra["sphere_shift_per_cycle"] = 0.5;
-  run_cycles_3d(mesh, motion, static_cast<int>(cycles), options, "sphere-in-box", args.get("out", "out/sphere-in-box"), "", args, extra);
+  run_cycles_3d(demo.mesh, demo.motion, static_cast<int>(cycles), demo.options, "sphere-in-box", args.get("out", "out/sphere-in-box"), "", args, extra);
   return 0;
 }
 

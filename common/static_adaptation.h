@@ -90,6 +90,7 @@ public:
   /// The mesh must have rho > 0 at every vertex of a live element (the base rho). Throws
   /// InputError when source.field names no scalar vertex field.
   StaticAdaptation(Mesh& mesh, ErrorSource source, const Options& options = {}, OperationObserver* observer = nullptr);
+  StaticAdaptation(StaticAdaptation&&) noexcept;
   ~StaticAdaptation();
   /// One elementary attempt; Done when every pass is over (the hidden base field is then removed).
   StepStatus step();

@@ -40,6 +40,9 @@ StaticAdaptation<Mesh>::StaticAdaptation(Mesh& mesh, ErrorSource source, const O
 }
 
 template <class Mesh>
+StaticAdaptation<Mesh>::StaticAdaptation(StaticAdaptation&&) noexcept = default;
+
+template <class Mesh>
 StaticAdaptation<Mesh>::~StaticAdaptation() = default;
 
 template <class Mesh>
