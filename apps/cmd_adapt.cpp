@@ -47,7 +47,7 @@ int adapt(const Args& args, AnyMesh& any, Mesh& m, const StaticAdaptationOptions
   report.write(args.get("report"));
   if (!args.quiet())
     std::cout << args.positional()[1] << ": " << info.elements << (Mesh::dim == 3 ? " tetrahedra, dihedral angles " : " triangles, angles ")
-              << info.min_angle_deg << " to " << info.max_angle_deg << " degrees\n";
+              << info.smallest_angle_deg() << " to " << info.largest_angle_deg() << " degrees\n";
   return 0;
 }
 

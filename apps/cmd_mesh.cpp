@@ -61,7 +61,7 @@ int mesh_3d(const Args& args) {
   report.write(args.get("report"));
   if (!args.quiet())
     std::cout << domain.name << " at H = " << options.size << ": " << info.elements << " tetrahedra, " << info.vertices << " vertices, dihedral angles "
-              << info.min_angle_deg << " to " << info.max_angle_deg << " degrees, " << seconds << " s -> " << out << "\n";
+              << info.min_dihedral_deg << " to " << info.max_dihedral_deg << " degrees, " << seconds << " s -> " << out << "\n";
   return 0;
 }
 

@@ -181,7 +181,7 @@ void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
     j["reached"] = mover.reached();
     per_cycle.push_back(j);
     if (!args.quiet())
-      std::printf("%5d %9zu %8.2f %8.2f %9.3f %9.4f %9zu %9zu%s\n", cycle, info.elements, info.min_angle_deg, info.max_angle_deg, mover.min_sigma(),
+      std::printf("%5d %9zu %8.2f %8.2f %9.3f %9.4f %9zu %9zu%s\n", cycle, info.elements, info.min_dihedral_deg, info.max_dihedral_deg, mover.min_sigma(),
                   mover.reached(), mover.n_substeps(), mover.n_attempts() - mover.n_substeps(), failed ? "  MOVE FAILED" : "");
   }
   if (!frames.empty()) write_pvd(out + "/move.pvd", frames);

@@ -70,8 +70,8 @@ int run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Mes
   report.write(args.get("report"));
   if (!args.quiet())
     std::cout << args.positional()[1] << ": " << info.elements << (Mesh::dim == 3 ? " tetrahedra, " : " triangles, ") << info.vertices
-              << (Mesh::dim == 3 ? " vertices, dihedral angles " : " vertices, angles ") << info.min_angle_deg << " to "
-              << info.max_angle_deg << " degrees\n";
+              << (Mesh::dim == 3 ? " vertices, dihedral angles " : " vertices, angles ") << info.smallest_angle_deg() << " to "
+              << info.largest_angle_deg() << " degrees\n";
   return 0;
 }
 

@@ -73,7 +73,7 @@ void run_cycles_3d(core3d::TetMesh& mesh, const BoundaryMotion& motion, int cycl
     const MeshInfo info = found != listener.infos().end() ? found->second : core3d::mesh_info(mesh);
     per_cycle.push_back(cycle_record_json(r, info));
     if (!args.quiet())
-      std::printf("%5d %10zu %8.2f %8.2f %9.3f %9zu %10zu %9zu %9zu %8.1f%%%s\n", r.cycle, info.elements, info.min_angle_deg, info.max_angle_deg,
+      std::printf("%5d %10zu %8.2f %8.2f %9.3f %9zu %10zu %9zu %9zu %8.1f%%%s\n", r.cycle, info.elements, info.min_dihedral_deg, info.max_dihedral_deg,
                   r.sigma_min, r.substeps, r.collapses, r.insertions, r.boundary_splits, 100.0 * r.adaptation_share(), r.move_failed ? "  MOVE FAILED" : "");
   }
   if (frames) frames->write_series();

@@ -256,7 +256,7 @@ Record refine_cube(const Args& a, long rss0) {
   Record r;
   r.str("workload", "refine-cube").str("tool", "evomesh").num("size", h);
   r.timing(static_cast<double>(info.elements), seconds, rss0);
-  r.num("min_dihedral_deg", info.min_angle_deg).num("max_dihedral_deg", info.max_angle_deg).raw("valid", info.valid ? "true" : "false");
+  r.num("min_dihedral_deg", info.min_dihedral_deg).num("max_dihedral_deg", info.max_dihedral_deg).raw("valid", info.valid ? "true" : "false");
   r.num("vertices", static_cast<double>(info.vertices)).num("insertions", insertions).num("boundary_splits", splits).num("refused", refused);
   r.num("refinement_seconds", refinement_seconds).num("sliver_removal_seconds", (seconds.back().wall - refinement_seconds));
   r.str("method", "core3d::make_box_mesh (4x4x4 Kuhn cells) + set_uniform_density(H) + core3d::Enricher (refinement, then sliver removal) + compact");
@@ -369,7 +369,7 @@ Record sliver_removal(const Args& a, long rss0) {
   r.num("initial_vertices", static_cast<double>(initial.n_vertices())).num("initial_tets", static_cast<double>(initial.n_tets()));
   r.num("insertions", static_cast<double>(insertions)).num("boundary_splits", static_cast<double>(splits)).num("refused", static_cast<double>(refused));
   r.num("tets_over_size_bound", static_cast<double>(over_size_bound));
-  r.num("tets_before", static_cast<double>(before.elements)).num("min_dihedral_before_deg", before.min_angle_deg).num("max_dihedral_before_deg", before.max_angle_deg);
+  r.num("tets_before", static_cast<double>(before.elements)).num("min_dihedral_before_deg", before.min_dihedral_deg).num("max_dihedral_before_deg", before.max_dihedral_deg);
   r.num("tets_below_10_deg_before", static_cast<double>(before.tets_below_10_deg)).num("tets_above_170_deg_before", static_cast<double>(before.tets_above_170_deg));
   r.num("min_dihedral_deg", after.min_angle_deg).num("max_dihedral_deg", after.max_angle_deg);
   r.num("tets_below_10_deg", static_cast<double>(after.tets_below_10_deg)).num("tets_above_170_deg", static_cast<double>(after.tets_above_170_deg));

@@ -10,15 +10,15 @@ namespace evomesh::core3d {
 
 MeshInfo mesh_info(const TetMesh& mesh) {
   MeshInfo info = mesh_counts(mesh);
-  info.min_angle_deg = std::numeric_limits<double>::infinity();
-  info.max_angle_deg = 0.0;
+  info.min_dihedral_deg = std::numeric_limits<double>::infinity();
+  info.max_dihedral_deg = 0.0;
   info.min_shape = std::numeric_limits<double>::infinity();
   for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t) {
     if (mesh.is_deleted(t)) continue;
     const auto p = mesh.tet_points(t);
     const TetrahedronQuality q = tetrahedron_quality(p[0], p[1], p[2], p[3]);
-    info.min_angle_deg = std::min(info.min_angle_deg, q.min_dihedral_deg);
-    info.max_angle_deg = std::max(info.max_angle_deg, q.max_dihedral_deg);
+    info.min_dihedral_deg = std::min(info.min_dihedral_deg, q.min_dihedral_deg);
+    info.max_dihedral_deg = std::max(info.max_dihedral_deg, q.max_dihedral_deg);
     info.min_shape = std::min(info.min_shape, q.shape);
     info.max_radius_ratio = std::max(info.max_radius_ratio, q.radius_ratio);
     for (double a : q.dihedral_deg) info.histogram.add(a);

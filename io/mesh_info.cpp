@@ -41,8 +41,8 @@ Json MeshInfo::to_json() const {
   for (const std::string& s : problems) p.push_back(s);
   j["problems"] = p;
   const std::string what = dim == 3 ? "dihedral" : "angle";
-  j["min_" + what + "_deg"] = min_angle_deg;
-  j["max_" + what + "_deg"] = max_angle_deg;
+  j["min_" + what + "_deg"] = smallest_angle_deg();
+  j["max_" + what + "_deg"] = largest_angle_deg();
   Json h = Json::object();
   h["bin_deg"] = 10;
   Json counts = Json::array();
@@ -71,7 +71,7 @@ std::string MeshInfo::to_text() const {
   }
   const char* what = dim == 3 ? "dihedral" : "angle";
   std::snprintf(buf, sizeof buf, "min %-12s %.4f deg\nmax %-12s %.4f deg\nmin shape        %.4f\nmax R/r          %.4f\n", what,
-                min_angle_deg, what, max_angle_deg, min_shape, max_radius_ratio);
+                smallest_angle_deg(), what, largest_angle_deg(), min_shape, max_radius_ratio);
   s += buf;
   if (dim == 3) {
     std::snprintf(buf, sizeof buf, "tets < 10 deg    %zu\ntets > 170 deg   %zu\n", tets_below_10_deg, tets_above_170_deg);
@@ -91,7 +91,7 @@ std::string MeshInfo::to_text() const {
 }
 
 void finish_mesh_info(MeshInfo& info, const CheckReport& report) {
-  if (info.elements == 0) info.min_angle_deg = info.min_shape = 0.0;
+  if (info.elements == 0) info.min_angle_deg = info.min_dihedral_deg = info.min_shape = 0.0;
   info.valid = report.ok();
   info.problems = report.problems;
 }

@@ -39,15 +39,21 @@ struct MeshInfo {
   std::map<int, std::string> tag_names;
   bool valid = true;
   std::vector<std::string> problems;
-  double min_angle_deg = 0.0;               // 2D: triangle angles; 3D: dihedral angles
-  double max_angle_deg = 0.0;
-  AngleHistogram histogram;
+  double min_angle_deg = 0.0;               // 2D: the smallest triangle angle (0 in 3D)
+  double max_angle_deg = 0.0;               // 2D: the largest triangle angle
+  double min_dihedral_deg = 0.0;            // 3D: the smallest dihedral angle (0 in 2D)
+  double max_dihedral_deg = 0.0;            // 3D: the largest dihedral angle
+  AngleHistogram histogram;                 // 2D: every triangle angle; 3D: every dihedral angle
   double min_shape = 0.0;
   double max_radius_ratio = 0.0;
   // 3D only: tetrahedra with a dihedral angle below 10 degrees / above 170, the sliver counts
   // (JSON keys tets_below_10_deg, tets_above_170_deg).
   std::size_t tets_below_10_deg = 0;
   std::size_t tets_above_170_deg = 0;
+
+  /// Whatever the dimension: the smallest (largest) triangle angle in 2D, dihedral angle in 3D.
+  double smallest_angle_deg() const { return dim == 3 ? min_dihedral_deg : min_angle_deg; }
+  double largest_angle_deg() const { return dim == 3 ? max_dihedral_deg : max_angle_deg; }
 
   Json to_json() const;
   /// A few lines for people: counts, angles, the histogram as a bar chart, validity.

@@ -390,7 +390,7 @@ void App::record_cycle_stat(const TriMesh& m, int cycle) {
 
 void App::record_cycle_stat(const core3d::TetMesh& m, int cycle) {
   const MeshInfo i = core3d::mesh_info(m);
-  per_cycle.push_back(CycleStat{cycle, i.min_angle_deg, i.max_angle_deg, i.elements});
+  per_cycle.push_back(CycleStat{cycle, i.min_dihedral_deg, i.max_dihedral_deg, i.elements});
 }
 
 void App::refresh_info() {

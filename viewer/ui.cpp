@@ -259,7 +259,7 @@ void draw_panels(App& app, UiState& ui) {
 
   ImGui::Separator();
   ImGui::Text("%zu %s, %zu vertices", app.info.elements, three ? "tetrahedra" : "triangles", app.info.vertices);
-  ImGui::Text("%s %.2f .. %.2f deg", three ? "dihedral angles" : "angles", app.info.min_angle_deg, app.info.max_angle_deg);
+  ImGui::Text("%s %.2f .. %.2f deg", three ? "dihedral angles" : "angles", app.info.smallest_angle_deg(), app.info.largest_angle_deg());
   if (three) ImGui::Text("below 10 deg: %zu, above 170 deg: %zu", app.info.tets_below_10_deg, app.info.tets_above_170_deg);
   float hist[18];
   for (int i = 0; i < 18; ++i) hist[i] = static_cast<float>(app.info.histogram.counts[static_cast<std::size_t>(i)]);

@@ -728,7 +728,7 @@ TEST_CASE("coarsening the box from rho 0.1 to 0.25 keeps corners, sides, tags an
   INFO("coarsening the box from rho 0.1 to 0.25: " << before << " -> " << after << " tets (ratio " << ratio << "; enrichment to 0.25 gives "
                                                    << reference.n_tets() << ", ratio " << expected << "; (0.25/0.1)^3 = 15.6), " << collapses
                                                    << " collapses, " << recorder.refused << " refused, mean edge " << mean_before << " -> "
-                                                   << mean_after << ", dihedral " << info.min_angle_deg << "-" << info.max_angle_deg);
+                                                   << mean_after << ", dihedral " << info.min_dihedral_deg << "-" << info.max_dihedral_deg);
   CHECK(collapses == recorder.applied);
   CHECK(recorder.local_problems == 0);
   // The count falls by about (0.25 / 0.1)^3 = 15.6 (as in 2D, where 4x the size gives 14.6 of 16),
@@ -828,7 +828,7 @@ TEST_CASE("3D static adaptation to a Gaussian concentrates the vertices at its c
        << counts.collapses << " collapses, " << counts.insertions << " insertions, " << counts.boundary_splits << " boundary splits, " << counts.swaps
        << " swaps; near the centre: vertex density " << near_before << " -> " << near << ", mean edge " << edge_near_before << " -> " << edge_near
        << "; far from it: " << far_before << " -> " << far << ", mean edge " << edge_far_before << " -> " << edge_far
-       << "; rho at the centre " << rho_centre << ", dihedral " << info.min_angle_deg << "-" << info.max_angle_deg);
+       << "; rho at the centre " << rho_centre << ", dihedral " << info.min_dihedral_deg << "-" << info.max_dihedral_deg);
   // rho / 3 at the centre: (up to) 27 times the vertex density there; far away rho stays the base.
   CHECK(near >= 8.0 * near_before);
   CHECK(edge_near < 0.6 * edge_near_before);

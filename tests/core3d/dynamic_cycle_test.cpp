@@ -42,8 +42,8 @@ struct ValidatingListener : CycleListener<TetMesh> {
     REQUIRE(r.ok());
     if (stage == CycleStage::Enrich) {
       const MeshInfo info = mesh_info(mesh);
-      min_dihedral_at_cycle_end = std::min(min_dihedral_at_cycle_end, info.min_angle_deg);
-      max_dihedral_at_cycle_end = std::max(max_dihedral_at_cycle_end, info.max_angle_deg);
+      min_dihedral_at_cycle_end = std::min(min_dihedral_at_cycle_end, info.min_dihedral_deg);
+      max_dihedral_at_cycle_end = std::max(max_dihedral_at_cycle_end, info.max_dihedral_deg);
       tets_at_cycle_end[cycle] = info.elements;
     }
   }
@@ -86,9 +86,9 @@ TEST_CASE("five cycles move the sphere 2.5 with every state valid and the dihedr
   REQUIRE(cycle.records().size() == 5);
   CHECK(listener.stages >= 5u * kCycleStages);
   const MeshInfo final_info = mesh_info(mesh);
-  INFO("initial dihedrals " << initial.min_angle_deg << ".." << initial.max_angle_deg << " (" << initial.elements << " tets), final "
-                            << final_info.min_angle_deg << ".." << final_info.max_angle_deg << " (" << final_info.elements << " tets)");
-  CHECK(final_info.min_angle_deg >= initial.min_angle_deg - 3.0);
+  INFO("initial dihedrals " << initial.min_dihedral_deg << ".." << initial.max_dihedral_deg << " (" << initial.elements << " tets), final "
+                            << final_info.min_dihedral_deg << ".." << final_info.max_dihedral_deg << " (" << final_info.elements << " tets)");
+  CHECK(final_info.min_dihedral_deg >= initial.min_dihedral_deg - 3.0);
   CHECK(listener.min_dihedral_at_cycle_end >= 5.0);
   CHECK(listener.max_dihedral_at_cycle_end <= 170.0);
   // The sphere moved 2.5 (its centre from x = 0.75 to 3.25); its vertices on the exact sphere to

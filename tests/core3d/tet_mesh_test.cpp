@@ -62,8 +62,8 @@ TEST_CASE("the structured box is a valid tetrahedral mesh with tagged sides", "[
   CHECK(info.valid);
   // Kuhn tetrahedra of a cube: dihedral angles of 45, 60 and 90 degrees (cells here are not cubes,
   // so just the range).
-  CHECK(info.min_angle_deg > 30);
-  CHECK(info.max_angle_deg < 130);
+  CHECK(info.min_dihedral_deg > 30);
+  CHECK(info.max_dihedral_deg < 130);
 }
 
 TEST_CASE("neighbours are symmetric and boundary faces point out", "[tet_mesh]") {

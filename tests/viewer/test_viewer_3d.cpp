@@ -151,7 +151,7 @@ TEST_CASE("box3d: stage enrich then sliver; the cycle ends valid, finer and with
   CHECK(app.driver->stages_ended() == 1);
   CHECK(app.driver->stage_name() == "sliver");
   CHECK(app.last_event()->stage == "sliver");  // the call that ended the stage made the first sliver attempt
-  const double before_slivers = app.info.min_angle_deg;
+  const double before_slivers = app.info.min_dihedral_deg;
   const std::size_t tets_enriched = app.info.elements;
   CHECK(tets_enriched > 3 * 384);
   CHECK(app.info.valid);
@@ -164,13 +164,13 @@ TEST_CASE("box3d: stage enrich then sliver; the cycle ends valid, finer and with
   CHECK(app.per_cycle[1].elements == app.info.elements);
   CHECK(app.info.valid);
   CHECK(app.mesh3d->n_tet_slots() == app.mesh3d->n_tets());  // compacted
-  CHECK(app.info.min_angle_deg > before_slivers);
-  CHECK(app.info.min_angle_deg > 5.0);
+  CHECK(app.info.min_dihedral_deg > before_slivers);
+  CHECK(app.info.min_dihedral_deg > 5.0);
   CHECK(app.history->applied(OperationKind::Insertion) > 0);
   CHECK(app.history->applied(OperationKind::BoundarySplit) > 0);
   CHECK(app.history->applied(OperationKind::Swap) > 0);
   CHECK(app.step_op() == StepStatus::Done);
-  WARN("box3d: " << app.info.elements << " tetrahedra, dihedrals " << app.info.min_angle_deg << " - " << app.info.max_angle_deg << " (before sliver removal "
+  WARN("box3d: " << app.info.elements << " tetrahedra, dihedrals " << app.info.min_dihedral_deg << " - " << app.info.max_dihedral_deg << " (before sliver removal "
                  << before_slivers << "), " << app.history->total() << " attempts");
 }
 
