@@ -5,7 +5,12 @@
 #include "core2d/rectangle_mesh.h"
 #include "core2d/static_adaptation.h"
 
+#include "core2d/pipeline.h"
+
 #include <catch2/catch.hpp>
+
+#include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 
 #include <cmath>
 
@@ -13,6 +18,7 @@ using namespace evomesh;
 using namespace evomesh::core2d;
 
 TEST_CASE("eqs 1-4 on hand-computed values", "[static]") {
+  evomesh_test::FloatingPointTrap trap;
   const ErrorStatistics s{1.0, 2.0};
   const AdaptationParameters p{1.0, 1.0, 1.0};
   // Refinement threshold E_bar + lambda sigma = 3.
@@ -32,6 +38,7 @@ TEST_CASE("eqs 1-4 on hand-computed values", "[static]") {
 }
 
 TEST_CASE("the statistics are weighted by dual areas", "[static]") {
+  evomesh_test::FloatingPointTrap trap;
   RectangleOptions o;
   o.nx = 10;
   o.ny = 7;
@@ -46,6 +53,7 @@ TEST_CASE("the statistics are weighted by dual areas", "[static]") {
 }
 
 TEST_CASE("adaptation to a Gaussian refines its core at least 3x, keeps quality and validity", "[static]") {
+  evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = mesh_domain(builtin_domain("square"), MesherOptions{0.05, 0, true, {}});
   const Vec3 centre(0.5, 0.5, 0);
   ErrorSource source;
@@ -73,3 +81,64 @@ TEST_CASE("adaptation to a Gaussian refines its core at least 3x, keeps quality 
   INFO("density near " << near << " far " << far);
   CHECK(near >= 3.0 * far);
 }
+
+// STYLE rule 8: step() makes one elementary attempt, run() loops over it, and the two give the same mesh.
+TEST_CASE("static adaptation: stepping and running give the same mesh, through every stage of every pass", "[static]") {
+  evomesh_test::FloatingPointTrap trap;
+  const TriMesh start = mesh_domain(builtin_domain("square"), MesherOptions{0.08, 0, true, {}});
+  ErrorSource source;
+  source.function = [](const Point3& p) { return std::exp(-((p[0] - 0.3) * (p[0] - 0.3) + (p[1] - 0.6) * (p[1] - 0.6)) / 0.01); };
+  StaticAdaptationOptions<TriMesh> options;
+  options.passes = 2;
+  TriMesh ran = start, stepped = start;
+  const AdaptationCounts counts = adapt_to_error(ran, source, options);
+  StaticAdaptation adaptation(stepped, source, options);
+  std::size_t attempts = 0;
+  std::vector<AdaptationStage> stages_seen;
+  while (adaptation.step() != StepStatus::Done) {
+    ++attempts;
+    if (stages_seen.empty() || stages_seen.back() != adaptation.stage()) stages_seen.push_back(adaptation.stage());
+  }
+  CHECK(adaptation.done());
+  CHECK(adaptation.pass() == 2);
+  CHECK(evomesh_test::mesh_difference(ran, stepped) == "");
+  CHECK(adaptation.counts().insertions == counts.insertions);
+  CHECK(adaptation.counts().collapses == counts.collapses);
+  CHECK(attempts >= counts.insertions + counts.collapses + 2);  // at least: every operation and one estimate per pass
+  CHECK(stages_seen.front() == AdaptationStage::Estimate);
+  CHECK(stepped.find_field("evomesh:base_rho") < 0);
+  const CheckReport r = check_mesh(stepped);
+  INFO(r.to_string());
+  CHECK(r.ok());
+}
+
+TEST_CASE("the refine pipeline: swap, rho, coarsen, swap, enrich, and stepping and running agree", "[static][pipeline]") {
+  evomesh_test::FloatingPointTrap trap;
+  TriMesh start = mesh_domain(builtin_domain("disk-in-duct"), MesherOptions{0.1});
+  PipelineOptions<TriMesh> options = refine_pipeline<TriMesh>();
+  REQUIRE(options.stages == std::vector<PipelineStage>{PipelineStage::Swap, PipelineStage::Rho, PipelineStage::Coarsen, PipelineStage::Swap,
+                                                       PipelineStage::Enrich});
+  options.rho.source = DensitySource::Uniform;
+  options.rho.uniform_length = 0.06;
+  TriMesh ran = start, stepped = start;
+  Pipeline pipeline(ran, options);
+  pipeline.run();
+  REQUIRE(pipeline.records().size() == 5);
+  CHECK(pipeline.records()[4].insertions > 0);
+  Pipeline stepper(stepped, options);
+  while (stepper.step() != StepStatus::Done) {
+  }
+  CHECK(evomesh_test::mesh_difference(ran, stepped) == "");
+  const CheckReport r = check_mesh(stepped);
+  INFO(r.to_string());
+  CHECK(r.ok());
+  // To rho: a mean edge within 15% of 0.06 (as refine to H promises).
+  double sum = 0;
+  std::size_t n = 0;
+  for (EdgeHandle e : stepped.edges()) {
+    sum += stepped.calc_edge_length(e);
+    ++n;
+  }
+  CHECK(sum / static_cast<double>(n) == Approx(0.06).epsilon(0.15));
+}
+

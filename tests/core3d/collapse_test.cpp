@@ -14,6 +14,7 @@
 #include "core3d/features.h"
 #include "core3d/length_density.h"
 #include "core3d/mesh_info.h"
+#include "core3d/pipeline.h"
 #include "core3d/static_adaptation.h"
 #include "core3d/tet_mesh.h"
 #include "core3d/vertex_insert.h"
@@ -838,3 +839,40 @@ TEST_CASE("3D static adaptation to a Gaussian concentrates the vertices at its c
   CHECK(near >= 3.0 * far);  // (the far region holds the box's boundary, denser to start with: 2.9 times the centre)
   CHECK(rho_centre == Approx(0.25 / 3).epsilon(0.01));  // base / (1 + alpha), interpolated onto new vertices
 }
+
+// STYLE rule 8 for the 3D drivers of common/: step() and run() give the same mesh.
+TEST_CASE("3D static adaptation and the refine pipeline: stepping and running give the same mesh", "[core3d][static][pipeline]") {
+  evomesh_test::FloatingPointTrap trap;
+  const TetMesh start = refined_box(0.3);
+  {
+    ErrorSource source;
+    source.function = [](const Point3& p) { return std::exp(-((p[0] - 0.5) * (p[0] - 0.5) + (p[1] - 0.5) * (p[1] - 0.5) + (p[2] - 0.5) * (p[2] - 0.5)) / 0.04); };
+    StaticAdaptationOptions<TetMesh> options;
+    options.passes = 1;
+    TetMesh ran = start, stepped = start;
+    adapt_to_error(ran, source, options);
+    StaticAdaptation adaptation(stepped, source, options);
+    while (adaptation.step() != StepStatus::Done) {
+    }
+    CHECK(evomesh_test::mesh_difference(ran, stepped) == "");
+    require_ok(stepped);
+  }
+  {
+    PipelineOptions<TetMesh> options = refine_pipeline<TetMesh>();
+    REQUIRE(options.stages == std::vector<PipelineStage>{PipelineStage::Rho, PipelineStage::Enrich, PipelineStage::Slivers});
+    CHECK_FALSE(options.enrichment.remove_slivers);  // the slivers stage does it
+    options.rho.source = DensitySource::Uniform;
+    options.rho.uniform_length = 0.2;
+    TetMesh ran = start, stepped = start;
+    Pipeline pipeline(ran, options);
+    pipeline.run();
+    Pipeline stepper(stepped, options);
+    while (stepper.step() != StepStatus::Done) {
+    }
+    CHECK(evomesh_test::mesh_difference(ran, stepped) == "");
+    require_ok(stepped);
+    CHECK(mesh_info(stepped).min_dihedral_deg >= 5.0);
+    CHECK(pipeline.records()[1].insertions > 0);
+  }
+}
+
