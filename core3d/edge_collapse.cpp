@@ -473,19 +473,8 @@ int collapse_edge(TetMesh& mesh, BoundaryFeatures& features, const CollapsePlan&
   for (int f : s.edge_faces) mesh.remove_boundary_face(f);
 
   // The survivor's place and attributes.
-  if (!(p == mesh.point(v1))) {
-    const Point3 &x0 = mesh.point(v0), &x1 = mesh.point(v1);
-    const Point3 d = sub(x1, x0);
-    const double length2 = dot(d, d);
-    const double w1 = length2 > 0 ? std::clamp(dot(sub(p, x0), d) / length2, 0.0, 1.0) : 0.5, w0 = 1.0 - w1;
-    mesh.set_rho(v1, w0 * mesh.rho(v0) + w1 * mesh.rho(v1));
-    for (int f = 0; f < mesh.n_fields(); ++f) {
-      const TransferRule rule = mesh.field_info(f).rule;
-      if (rule != TransferRule::Interpolate && rule != TransferRule::MoveWithVertex) continue;
-      for (int c = 0; c < 3; ++c) mesh.field(v1, f, c) = w0 * mesh.field(v0, f, c) + w1 * mesh.field(v1, f, c);
-    }
-    mesh.set_point(v1, p);
-  }
+  transfer_on_collapse(mesh, v0, v1, p);  // rho and the fields by their rules (common/field_set.h)
+  mesh.set_point(v1, p);
   features.on_collapse(v0, v1, other);
   mesh.delete_vertex(v0);
   if (changed) vertex_star(mesh, v1, *changed, nullptr, &s);

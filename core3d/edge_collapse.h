@@ -42,10 +42,11 @@
 //     max_edge_factor, no edge of the survivor that the collapse creates or changes may be longer
 //     than max_edge_factor times the mean rho of its ends. Refusal::Quality.
 //
-// Attributes (STYLE rule 9): at its own place the survivor keeps its rho and fields (every rule); at
-// the midpoint rho and the Interpolate and MoveWithVertex fields are the mean of the two ends (exact
-// for a linear field), KeepSurvivor and Recompute fields keep the survivor's. Regions stay with the
-// tetrahedra, tags with the boundary faces.
+// Attributes (STYLE rule 9, common/field_set.h's transfer_on_collapse, shared with 2D): at its own
+// place the survivor keeps its rho and fields; at the midpoint rho and the Interpolate fields are
+// the mean of the two ends (exact for a linear field), the other rules keep the survivor's value
+// (a MoveWithVertex value moves with its vertex). Regions stay with the tetrahedra, tags with the
+// boundary faces.
 //
 // Scratch: the functions take an optional CollapseScratch; a driver keeps one so that a collapse
 // allocates nothing once warm (without one, each call allocates its own).
