@@ -5,6 +5,7 @@
 #include "common/error.h"
 #include "common/predicates.h"
 #include "core2d/delaunay_mesher.h"
+#include "core2d/edge_collapse.h"
 #include "core2d/mesh_motion.h"
 #include "core2d/rectangle_mesh.h"
 
@@ -726,13 +727,15 @@ TEST_CASE("The movement stage skips deleted elements (a mesh collapsed but not c
   RectangleOptions o;
   o.nx = o.ny = 10;
   TriMesh mesh = make_rectangle_mesh(o);
-  // Collapse one interior edge with OpenMesh (no garbage collection), keeping the mesh valid.
+  // Collapse one interior edge with the core's collapse (which leaves compaction to the caller: none
+  // here), keeping the mesh valid.
   bool collapsed = false;
   for (HalfedgeHandle h : mesh.halfedges()) {
     if (mesh.is_boundary(mesh.edge_handle(h)) || mesh.is_boundary(mesh.from_vertex_handle(h))) continue;
-    if (mesh.is_boundary(mesh.to_vertex_handle(h)) || !mesh.is_collapse_ok(h)) continue;
+    const Vec3 survivor = mesh.point(mesh.to_vertex_handle(h));
+    if (mesh.is_boundary(mesh.to_vertex_handle(h)) || can_collapse_edge(mesh, h, survivor, CollapseOptions{}) != Refusal::None) continue;
     TriMesh trial = mesh;
-    trial.collapse(h);
+    collapse_edge(trial, CollapsePlan{h, survivor});
     if (!check_mesh(trial).ok()) continue;
     mesh = trial;
     collapsed = true;

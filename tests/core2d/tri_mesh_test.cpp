@@ -1,6 +1,7 @@
 // The 2D mesh, its attributes, the validity checker and the boundary geometry.
 #include "core2d/boundary_curve.h"
 #include "core2d/check.h"
+#include "core2d/edge_collapse.h"
 #include "common/error.h"
 #include "core2d/mesh_info.h"
 #include "core2d/planar_domain.h"
@@ -255,13 +256,15 @@ TEST_CASE("stable ids and fields survive compaction", "[tri_mesh]") {
   TriMesh mesh = make_rectangle_mesh();
   const int f = mesh.add_field(FieldInfo{"x", 1, TransferRule::Interpolate});
   for (VertexHandle v : mesh.vertices()) mesh.field(v, f)[0] = mesh.point(v)[0] + 10 * mesh.point(v)[1];
-  // Collapse one interior edge (topologically legal, geometry fine on the union-jack grid).
+  // Collapse one interior edge into its to-vertex, which stays put (so its field still matches its
+  // position): the first one the core's collapse accepts.
   HalfedgeHandle h;
   for (HalfedgeHandle g : mesh.halfedges())
-    if (!mesh.is_boundary(mesh.from_vertex_handle(g)) && !mesh.is_boundary(mesh.to_vertex_handle(g)) && mesh.is_collapse_ok(g)) { h = g; break; }
+    if (!mesh.is_boundary(mesh.from_vertex_handle(g)) && !mesh.is_boundary(mesh.to_vertex_handle(g)) &&
+        can_collapse_edge(mesh, g, mesh.point(mesh.to_vertex_handle(g)), CollapseOptions{}) == Refusal::None) { h = g; break; }
   REQUIRE(h.is_valid());
   const std::int64_t gone = mesh.id(mesh.from_vertex_handle(h));
-  mesh.collapse(h);
+  collapse_edge(mesh, CollapsePlan{h, mesh.point(mesh.to_vertex_handle(h))});
   const std::vector<int> old2new = mesh.compact();
   CHECK(std::count(old2new.begin(), old2new.end(), -1) == 1);
   for (VertexHandle v : mesh.vertices()) {
