@@ -6,6 +6,7 @@
 #include "core2d/length_density.h"
 #include "core2d/point_location.h"
 #include "core2d/spatial_sort.h"
+#include "core2d/tri_mesh_editor.h"
 #include "core2d/vertex_insert.h"
 
 #include <algorithm>
@@ -120,7 +121,7 @@ TriMesh triangulate_boundary(const PlanarDomain& domain, double h, const std::ma
   const VertexHandle s0 = mesh.new_vertex(Vec3(cx - s, cy - s, 0));
   const VertexHandle s1 = mesh.new_vertex(Vec3(cx + s, cy - s, 0));
   const VertexHandle s2 = mesh.new_vertex(Vec3(cx, cy + s, 0));
-  FaceHandle last = mesh.add_face(s0, s1, s2);
+  FaceHandle last = TriMeshEditor(mesh).add_face(s0, s1, s2);
   for (VertexHandle v : {s0, s1, s2}) mesh.set_rho(v, h);
   for (EdgeHandle e : mesh.edges()) { mesh.set_tag(e, 0); mesh.set_curve(e, -1); }
 
@@ -201,7 +202,8 @@ TriMesh triangulate_boundary(const PlanarDomain& domain, double h, const std::ma
       }
     }
   }
-  for (FaceHandle f : outside) mesh.delete_face(f, true);
+  TriMeshEditor edit(mesh);
+  for (FaceHandle f : outside) edit.delete_face(f, true);
   mesh.compact();
 
   mesh.curves().clear();

@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "common/predicates.h"
+#include "core2d/tri_mesh_editor.h"
 
 #include <algorithm>
 #include <cmath>
@@ -141,7 +142,7 @@ VertexHandle collapse_edge(TriMesh& mesh, const CollapsePlan& plan) {
       EVOMESH_ASSERT_MSG(n_saved < 4, "collapse_edge: a vertex with more than two boundary edges (not manifold)");
       saved[n_saved++] = {mesh.to_vertex_handle(g), mesh.tag(e), mesh.curve(e)};
     }
-  mesh.collapse(h);
+  TriMeshEditor(mesh).collapse(h);
   mesh.set_point(v1, plan.position);
   for (HalfedgeHandle g : mesh.voh_range(v1)) {
     const EdgeHandle e = mesh.edge_handle(g);

@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "common/predicates.h"
+#include "core2d/tri_mesh_editor.h"
 
 namespace evomesh::core2d {
 
@@ -41,7 +42,7 @@ bool violates_delaunay(const TriMesh& mesh, EdgeHandle e) {
 
 void flip_edge(TriMesh& mesh, EdgeHandle e) {
   EVOMESH_ASSERT(can_flip_edge(mesh, e) == Refusal::None);
-  mesh.flip(e);
+  TriMeshEditor(mesh).flip(e);
 }
 
 }  // namespace evomesh::core2d

@@ -1,6 +1,7 @@
 #include "core2d/rectangle_mesh.h"
 
 #include "common/error.h"
+#include "core2d/tri_mesh_editor.h"
 
 #include <vector>
 
@@ -21,16 +22,17 @@ TriMesh make_rectangle_mesh(const RectangleOptions& o) {
       const double y = j == ny ? o.y1 : o.y0 + (o.y1 - o.y0) * j / ny;
       at(i, j) = mesh.new_vertex(Vec3(x, y, 0.0));
     }
+  TriMeshEditor edit(mesh);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const VertexHandle a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
       const bool flip = o.alternate && ((i + j) % 2 == 1);
       if (!flip) {
-        mesh.add_face(a, b, c);
-        mesh.add_face(a, c, d);
+        edit.add_face(a, b, c);
+        edit.add_face(a, c, d);
       } else {
-        mesh.add_face(a, b, d);
-        mesh.add_face(b, c, d);
+        edit.add_face(a, b, d);
+        edit.add_face(b, c, d);
       }
     }
   for (FaceHandle f : mesh.faces()) mesh.set_region(f, 0);

@@ -20,6 +20,19 @@
 //
 // Boundary curves: a maximal chain of boundary edges between corners (or a closed loop without one)
 // is one BoundaryCurve, exact (segment, circle) or reconstructed (polyline with vertex normals).
+//
+// The public API, and where mutation happens. TriMesh inherits OpenMesh privately, because
+// OpenMesh's mutators know nothing of the attributes above (add_vertex gives no id, garbage_collection
+// no old2new map: tri_mesh_editor.h lists what each one would break). Public are:
+//  - OpenMesh's read API, re-exposed by name below: counts, handles, navigation, ranges and
+//    circulators, points and edge geometry, status (read only), the legality checks is_flip_ok and
+//    is_collapse_ok, reserve; and set_point, since moving a vertex bypasses no attribute;
+//  - the attributes' own accessors, new_vertex (the only way to add a vertex) and compact (the only
+//    garbage collection: it returns old2new, STYLE rule 11).
+// Connectivity changes only in from_data and through the operators of core2d (edge_flip.h,
+// edge_collapse.h, vertex_insert.h and what builds on them, the mesh builders rectangle_mesh.h and
+// delaunay_mesher.h), which reach OpenMesh's mutators through the door of tri_mesh_editor.h and keep
+// every attribute consistent; that header says how each one does it.
 #pragma once
 
 #include "common/point.h"
@@ -58,13 +71,88 @@ struct BuildOptions {
   double corner_angle_deg = 30.0; // a boundary turn sharper than this makes a corner
 };
 
-class TriMesh : public OpenMeshTriMesh {
+class TriMesh : private OpenMeshTriMesh {
 public:
   TriMesh();
   // Copies keep every attribute: OpenMesh copies its property containers index for index, so the
   // property handles stored here stay valid in the copy.
   TriMesh(const TriMesh& other) = default;
   TriMesh& operator=(const TriMesh& other) = default;
+
+  // --- OpenMesh's read API (and set_point), re-exposed from the private base ----------------------
+  // Moving a point bypasses no attribute, so set_point (and point's writable overload) stay public.
+  // Everything here reads: OpenMesh's handles, iterators, ranges and circulators work unchanged.
+  using OpenMeshTriMesh::Point;
+  using OpenMeshTriMesh::n_vertices;
+  using OpenMeshTriMesh::n_edges;
+  using OpenMeshTriMesh::n_halfedges;
+  using OpenMeshTriMesh::n_faces;
+  using OpenMeshTriMesh::reserve;  // capacity only: no element is added
+  using OpenMeshTriMesh::vertex_handle;
+  using OpenMeshTriMesh::halfedge_handle;
+  using OpenMeshTriMesh::edge_handle;
+  using OpenMeshTriMesh::face_handle;
+  using OpenMeshTriMesh::is_valid_handle;
+  using OpenMeshTriMesh::next_halfedge_handle;
+  using OpenMeshTriMesh::prev_halfedge_handle;
+  using OpenMeshTriMesh::opposite_halfedge_handle;
+  using OpenMeshTriMesh::ccw_rotated_halfedge_handle;
+  using OpenMeshTriMesh::cw_rotated_halfedge_handle;
+  using OpenMeshTriMesh::from_vertex_handle;
+  using OpenMeshTriMesh::to_vertex_handle;
+  using OpenMeshTriMesh::opposite_face_handle;
+  using OpenMeshTriMesh::opposite_vh;
+  using OpenMeshTriMesh::opposite_he_opposite_vh;
+  using OpenMeshTriMesh::find_halfedge;
+  using OpenMeshTriMesh::is_boundary;
+  using OpenMeshTriMesh::is_isolated;
+  using OpenMeshTriMesh::is_manifold;
+  using OpenMeshTriMesh::valence;
+  using OpenMeshTriMesh::is_flip_ok;
+  // Not const in OpenMesh (it tags vertices as scratch, and clears them): it changes no
+  // connectivity, geometry or attribute.
+  using OpenMeshTriMesh::is_collapse_ok;
+  using OpenMeshTriMesh::vertices;
+  using OpenMeshTriMesh::halfedges;
+  using OpenMeshTriMesh::edges;
+  using OpenMeshTriMesh::faces;
+  using OpenMeshTriMesh::all_vertices;
+  using OpenMeshTriMesh::all_halfedges;
+  using OpenMeshTriMesh::all_edges;
+  using OpenMeshTriMesh::all_faces;
+  using OpenMeshTriMesh::vertices_begin;
+  using OpenMeshTriMesh::vertices_end;
+  using OpenMeshTriMesh::halfedges_begin;
+  using OpenMeshTriMesh::halfedges_end;
+  using OpenMeshTriMesh::edges_begin;
+  using OpenMeshTriMesh::edges_end;
+  using OpenMeshTriMesh::faces_begin;
+  using OpenMeshTriMesh::faces_end;
+  using OpenMeshTriMesh::vv_range;
+  using OpenMeshTriMesh::voh_range;
+  using OpenMeshTriMesh::vih_range;
+  using OpenMeshTriMesh::ve_range;
+  using OpenMeshTriMesh::vf_range;
+  using OpenMeshTriMesh::fv_range;
+  using OpenMeshTriMesh::fh_range;
+  using OpenMeshTriMesh::fe_range;
+  using OpenMeshTriMesh::ff_range;
+  using OpenMeshTriMesh::hl_range;
+  using OpenMeshTriMesh::vf_begin;
+  using OpenMeshTriMesh::vf_end;
+  using OpenMeshTriMesh::point;
+  using OpenMeshTriMesh::points;
+  using OpenMeshTriMesh::set_point;
+  using OpenMeshTriMesh::calc_edge_length;
+  using OpenMeshTriMesh::calc_edge_sqr_length;
+  using OpenMeshTriMesh::calc_edge_vector;
+  using OpenMeshTriMesh::calc_edge_midpoint;
+  using OpenMeshTriMesh::calc_face_centroid;
+  /// Status, read only: deleting an element is an operator's work (tri_mesh_editor.h).
+  const OpenMesh::Attributes::StatusInfo& status(VertexHandle v) const { return OpenMeshTriMesh::status(v); }
+  const OpenMesh::Attributes::StatusInfo& status(HalfedgeHandle h) const { return OpenMeshTriMesh::status(h); }
+  const OpenMesh::Attributes::StatusInfo& status(EdgeHandle e) const { return OpenMeshTriMesh::status(e); }
+  const OpenMesh::Attributes::StatusInfo& status(FaceHandle f) const { return OpenMeshTriMesh::status(f); }
 
   /// Builds the mesh from a neutral element list. Throws InputError naming the file, the line and the
   /// element for anything that is not a valid planar triangulation: a node off the plane z = 0, a
@@ -170,6 +258,9 @@ public:
   std::vector<int> compact();
 
 private:
+  // The operators of core2d mutate the connectivity through this door (tri_mesh_editor.h).
+  friend class TriMeshEditor;
+
   struct Field {
     FieldInfo info;
     OpenMesh::VPropHandleT<Vec3> handle;

@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "common/predicates.h"
+#include "core2d/tri_mesh_editor.h"
 
 #include <algorithm>
 #include <cmath>
@@ -184,6 +185,7 @@ bool CavityInserter::on_perimeter(HalfedgeHandle h) const {
 //        out_i |
 //            \ u_i
 void CavityInserter::retriangulate(VertexHandle v) {
+  TriMeshEditor edit(mesh_);
   const std::size_t k = cavity_.size();
   // 1. The perimeter in order (ccw, the cavity on its left), from the split edge a->b in split mode:
   //    boundary_ holds it unordered, and the successor of a halfedge is the one starting where it
@@ -239,10 +241,10 @@ void CavityInserter::retriangulate(VertexHandle v) {
     HalfedgeHandle in;
     if (i < spare_edges_.size()) {
       in = mesh_.halfedge_handle(spare_edges_[i], 0);
-      mesh_.set_vertex_handle(in, v);
-      mesh_.set_vertex_handle(mesh_.opposite_halfedge_handle(in), u);
+      edit.set_vertex_handle(in, v);
+      edit.set_vertex_handle(mesh_.opposite_halfedge_handle(in), u);
     } else {
-      in = mesh_.new_edge(u, v);
+      in = edit.new_edge(u, v);
     }
     spoke_in_[i] = in;
     const EdgeHandle e = mesh_.edge_handle(in);
@@ -257,17 +259,17 @@ void CavityInserter::retriangulate(VertexHandle v) {
   const std::size_t i0 = split_.is_valid() ? 1 : 0;
   for (std::size_t i = i0; i < m; ++i) {
     const std::size_t slot = i - i0;
-    const FaceHandle f = slot < k ? cavity_[slot] : mesh_.new_face();
+    const FaceHandle f = slot < k ? cavity_[slot] : edit.new_face();
     const HalfedgeHandle e = perimeter_[i];
     const HalfedgeHandle in = spoke_in_[(i + 1) % m];
     const HalfedgeHandle out = mesh_.opposite_halfedge_handle(spoke_in_[i]);
-    mesh_.set_next_halfedge_handle(e, in);
-    mesh_.set_next_halfedge_handle(in, out);
-    mesh_.set_next_halfedge_handle(out, e);
-    mesh_.set_face_handle(e, f);
-    mesh_.set_face_handle(in, f);
-    mesh_.set_face_handle(out, f);
-    mesh_.set_halfedge_handle(f, out);  // as OpenMesh's add_face(u_i, u_{i+1}, v) does
+    edit.set_next_halfedge_handle(e, in);
+    edit.set_next_halfedge_handle(in, out);
+    edit.set_next_halfedge_handle(out, e);
+    edit.set_face_handle(e, f);
+    edit.set_face_handle(in, f);
+    edit.set_face_handle(out, f);
+    edit.set_halfedge_handle(f, out);  // as OpenMesh's add_face(u_i, u_{i+1}, v) does
     mesh_.set_region(f, 0);
     new_faces_.push_back(f);
   }
@@ -279,21 +281,21 @@ void CavityInserter::retriangulate(VertexHandle v) {
   if (split_.is_valid()) {
     const HalfedgeHandle b_to_v = spoke_in_[1];
     const HalfedgeHandle v_to_a = mesh_.opposite_halfedge_handle(spoke_in_[0]);
-    mesh_.set_boundary(b_to_v);
-    mesh_.set_boundary(v_to_a);
-    mesh_.set_next_halfedge_handle(outer_prev, b_to_v);
-    mesh_.set_next_halfedge_handle(b_to_v, v_to_a);
-    mesh_.set_next_halfedge_handle(v_to_a, outer_next);
-    mesh_.set_halfedge_handle(v, v_to_a);
+    edit.set_boundary(b_to_v);
+    edit.set_boundary(v_to_a);
+    edit.set_next_halfedge_handle(outer_prev, b_to_v);
+    edit.set_next_halfedge_handle(b_to_v, v_to_a);
+    edit.set_next_halfedge_handle(v_to_a, outer_next);
+    edit.set_halfedge_handle(v, v_to_a);
     mesh_.set_vertex_curve(v, split_curve);
   } else {
-    mesh_.set_halfedge_handle(v, mesh_.opposite_halfedge_handle(spoke_in_[0]));
+    edit.set_halfedge_handle(v, mesh_.opposite_halfedge_handle(spoke_in_[0]));
   }
   for (std::size_t i = 0; i < m; ++i) {
     const VertexHandle u = perimeter_vertices_[i];
     const HalfedgeHandle hu = mesh_.halfedge_handle(u);
     if (!mesh_.face_handle(hu).is_valid() && mesh_.from_vertex_handle(hu) == u) continue;
-    mesh_.set_halfedge_handle(u, spoke_in_[i]);
+    edit.set_halfedge_handle(u, spoke_in_[i]);
   }
 }
 

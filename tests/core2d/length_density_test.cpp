@@ -4,6 +4,7 @@
 #include "core2d/length_density.h"
 #include "core2d/rectangle_mesh.h"
 #include "core2d/tri_mesh.h"
+#include "core2d/tri_mesh_editor.h"
 
 #include <catch2/catch.hpp>
 
@@ -155,7 +156,9 @@ TEST_CASE("deleted faces open a hole whose edges are boundary edges", "[length_d
   FaceHandle hole = *mesh.faces_begin();
   for (FaceHandle f : mesh.faces())
     if ((mesh.calc_face_centroid(f) - target).norm() < (mesh.calc_face_centroid(hole) - target).norm()) hole = f;
-  mesh.delete_face(hole, false);
+  // Through the editor door (core2d/tri_mesh_editor.h): no operator of the core deletes a lone face
+  // and leaves it uncompacted, with untagged hole edges; this test builds that state on purpose.
+  TriMeshEditor(mesh).delete_face(hole, false);
   const LaplaceReport report = compute_boundary_density(mesh);
   CHECK(report.n_unknowns == 5u * 5u - 3u);
   for (HalfedgeHandle h : mesh.halfedges()) {
