@@ -13,11 +13,74 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <type_traits>
+#include <utility>
 
 using namespace evomesh;
 using namespace evomesh::core2d;
 
 namespace {
+
+// TriMesh hides OpenMesh's mutators, which bypass ids, tags, curves, rho and fields (the operators of
+// core2d reach them through core2d/tri_mesh_editor.h), and keeps OpenMesh's read API and set_point.
+// Each probe is true when its call compiles on a mesh of type M; a hidden call is also probed on
+// OpenMesh's own mesh, so that a misspelt probe cannot pass by never compiling.
+#define EVOMESH_PROBE(name, call)                                                                    \
+  template <class M, class = void>                                                                   \
+  struct name : std::false_type {};                                                                  \
+  template <class M>                                                                                 \
+  struct name<M, std::void_t<decltype(std::declval<M&>().call)>> : std::true_type {};
+#define EVOMESH_HIDDEN(name, call)                                                                   \
+  EVOMESH_PROBE(name, call)                                                                          \
+  static_assert(name<OpenMeshTriMesh>::value, "OpenMesh has " #call);                                \
+  static_assert(!name<TriMesh>::value, "TriMesh hides " #call);
+#define EVOMESH_PUBLIC(name, call) \
+  EVOMESH_PROBE(name, call)        \
+  static_assert(name<TriMesh>::value, "TriMesh offers " #call);
+
+EVOMESH_HIDDEN(has_add_vertex, add_vertex(Vec3()))
+EVOMESH_HIDDEN(has_add_face, add_face(VertexHandle(), VertexHandle(), VertexHandle()))
+EVOMESH_HIDDEN(has_split_edge_at, split(EdgeHandle(), Vec3()))
+EVOMESH_HIDDEN(has_split_face_at, split(FaceHandle(), Vec3()))
+EVOMESH_HIDDEN(has_split_copy, split_copy(FaceHandle(), Vec3()))
+EVOMESH_HIDDEN(has_split_edge, split_edge(EdgeHandle(), VertexHandle()))
+EVOMESH_HIDDEN(has_collapse, collapse(HalfedgeHandle()))
+EVOMESH_HIDDEN(has_flip, flip(EdgeHandle()))
+EVOMESH_HIDDEN(has_delete_face, delete_face(FaceHandle(), false))
+EVOMESH_HIDDEN(has_delete_vertex, delete_vertex(VertexHandle(), false))
+EVOMESH_HIDDEN(has_delete_edge, delete_edge(EdgeHandle(), false))
+EVOMESH_HIDDEN(has_garbage_collection, garbage_collection())
+EVOMESH_HIDDEN(has_set_next_halfedge_handle, set_next_halfedge_handle(HalfedgeHandle(), HalfedgeHandle()))
+EVOMESH_HIDDEN(has_set_vertex_handle, set_vertex_handle(HalfedgeHandle(), VertexHandle()))
+EVOMESH_HIDDEN(has_set_face_handle, set_face_handle(HalfedgeHandle(), FaceHandle()))
+EVOMESH_HIDDEN(has_set_halfedge_handle, set_halfedge_handle(VertexHandle(), HalfedgeHandle()))
+EVOMESH_HIDDEN(has_new_edge, new_edge(VertexHandle(), VertexHandle()))
+EVOMESH_HIDDEN(has_new_face, new_face())
+EVOMESH_HIDDEN(has_add_property, add_property(std::declval<OpenMesh::VPropHandleT<int>&>()))
+EVOMESH_HIDDEN(has_remove_property, remove_property(std::declval<OpenMesh::VPropHandleT<int>&>()))
+EVOMESH_HIDDEN(has_property, property(OpenMesh::VPropHandleT<int>(), VertexHandle()))
+EVOMESH_HIDDEN(has_request_vertex_normals, request_vertex_normals())
+EVOMESH_HIDDEN(has_release_face_status, release_face_status())
+EVOMESH_HIDDEN(has_assign_connectivity, assign_connectivity(std::declval<const OpenMeshTriMesh&>()))
+EVOMESH_HIDDEN(has_clear, clear())
+EVOMESH_HIDDEN(has_writable_status, status(FaceHandle()).set_deleted(true))
+
+EVOMESH_PUBLIC(has_halfedge_handle, halfedge_handle(FaceHandle()))
+EVOMESH_PUBLIC(has_next_halfedge_handle, next_halfedge_handle(HalfedgeHandle()))
+EVOMESH_PUBLIC(has_is_boundary, is_boundary(EdgeHandle()))
+EVOMESH_PUBLIC(has_vertices, vertices())
+EVOMESH_PUBLIC(has_fv_range, fv_range(FaceHandle()))
+EVOMESH_PUBLIC(has_voh_range, voh_range(VertexHandle()))
+EVOMESH_PUBLIC(has_point, point(VertexHandle()))
+EVOMESH_PUBLIC(has_set_point, set_point(VertexHandle(), Vec3()))
+EVOMESH_PUBLIC(has_calc_edge_length, calc_edge_length(HalfedgeHandle()))
+EVOMESH_PUBLIC(has_status, status(FaceHandle()).deleted())
+EVOMESH_PUBLIC(has_new_vertex, new_vertex(Vec3()))
+EVOMESH_PUBLIC(has_compact, compact())
+
+#undef EVOMESH_PUBLIC
+#undef EVOMESH_HIDDEN
+#undef EVOMESH_PROBE
 
 MeshData two_triangles() {
   MeshData d;
