@@ -143,6 +143,9 @@ VertexHandle collapse_edge(TriMesh& mesh, const CollapsePlan& plan) {
       saved[n_saved++] = {mesh.to_vertex_handle(g), mesh.tag(e), mesh.curve(e)};
     }
   TriMeshEditor(mesh).collapse(h);
+  // rho and the fields by their rules (common/field_set.h): the removed vertex keeps its values
+  // until compaction, so the interpolation along the edge can still read them.
+  transfer_on_collapse(mesh, v0.idx(), v1.idx(), Point3{plan.position[0], plan.position[1], plan.position[2]});
   mesh.set_point(v1, plan.position);
   for (HalfedgeHandle g : mesh.voh_range(v1)) {
     const EdgeHandle e = mesh.edge_handle(g);

@@ -23,8 +23,10 @@
 //     already had a smaller angle before and the collapse does not make the worst of them worse.
 // OpenMesh's collapse checks topology only: the geometry is evomesh's.
 //
-// Attributes: the survivor keeps its own rho and fields (the KeepSurvivor rule of every field on
-// collapse); boundary edges keep their tags and curves (re-attached after OpenMesh merges edges).
+// Attributes (STYLE rule 9, common/field_set.h's transfer_on_collapse, shared with 3D): at its own
+// place the survivor keeps its rho and fields; at the midpoint rho and the Interpolate fields are
+// the mean of the two ends (exact for a linear field), the other rules keep the survivor's value.
+// Boundary edges keep their tags and curves (re-attached after OpenMesh merges edges).
 #pragma once
 
 #include "common/operation_log.h"
