@@ -1,10 +1,11 @@
 // move: mesh movement on a user's mesh (paper sections 5-8): a tagged boundary is moved rigidly or
 // by a displacement field, the motion split over K cycles.
 //   2D: the dynamic cycle (core2d/dynamic_cycle.h): move, coarsen, swap, boundary, rho, enrich.
-//   3D: per cycle the movement stage (core3d/mesh_motion.h: the scheme under the deformation monitor,
-//       sub-steps, halving, never an inverted mesh), each monitored against the cycle's start. No
-//       adaptation between cycles yet: without 3D coarsening, enrichment of a compressed region
-//       refines it without end, so a stage that stops short cannot be resumed after adaptation.
+//   3D: per cycle the movement stage only (common/mesh_motion.h: the scheme under the deformation
+//       monitor, sub-steps, never an inverted mesh), each monitored against the cycle's start: the
+//       mesh keeps its vertices, so a user can follow them by index. The 3D dynamic cycle
+//       (common/dynamic_cycle.h, as `evomesh demo sphere-in-box` runs it) is not yet offered for a
+//       user's mesh here.
 // Exit 3 (no output mesh) when a movement stage exhausts its halvings before its motion is done.
 #include "apps/commands.h"
 #include "apps/mesh_file.h"
