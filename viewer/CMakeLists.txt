@@ -6,7 +6,7 @@ find_package(glfw3 REQUIRED)
 find_package(OpenGL REQUIRED)
 
 # The logic, testable without a window: stepping, colouring, the event history, camera, script.
-add_library(evomesh_viewer_logic STATIC app.cpp batch.cpp camera.cpp model3d.cpp scene3d.cpp step_script.cpp)
+add_library(evomesh_viewer_logic STATIC app.cpp batch.cpp camera.cpp drivers.cpp runs.cpp scene3d.cpp step_script.cpp)
 target_include_directories(evomesh_viewer_logic PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evomesh_viewer_logic PUBLIC evomesh_demos evomesh_core2d evomesh_core3d)
 

@@ -1,25 +1,14 @@
 #include "viewer/app.h"
 
-#include "core2d/coarsening.h"
 #include "common/element_quality.h"
-#include "io/mesh_io.h"
-#include "core2d/delaunay_mesher.h"
-#include "core2d/delaunay_swaps.h"
-#include "core2d/dynamic_cycle.h"
-#include "core2d/enrichment.h"
-#include "core2d/length_density.h"
 #include "core2d/mesh_info.h"
-#include "core2d/planar_domain.h"
-#include "core2d/static_adaptation.h"
 #include "core3d/mesh_info.h"
-#include "viewer/model3d.h"
+#include "viewer/runs.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <limits>
-#include <stdexcept>
 #include <unordered_map>
 
 namespace evomesh::viewer {
@@ -115,135 +104,6 @@ const std::vector<std::string>& demo_names() {
   return names;
 }
 
-namespace {
-
-// --- the dynamic cycle --------------------------------------------------------------------------
-
-class DynamicDriver : public Driver, public CycleListener<core2d::TriMesh> {
-public:
-  DynamicDriver(App& app, TriMesh& mesh, const BoundaryMotion& motion, int n_cycles, const DynamicCycleOptions<core2d::TriMesh>& o,
-                OperationObserver* obs)
-      : app_(app), n_cycles_(n_cycles), cycle_(mesh, motion, n_cycles, o, obs, this) {}
-  StepStatus step() override {
-    // Keep sigma_min of the move after the stage (the mover is dropped then), until coarsening compacts.
-    if (const auto* m = cycle_.mover()) last_sigma_ = m->sigma_min();
-    return cycle_.step();
-  }
-  std::string stage_name() const override { return cycle_.cycle() >= n_cycles_ ? "done" : to_string(cycle_.stage()); }
-  int cycle() const override { return cycle_.cycle(); }
-  int n_cycles() const override { return n_cycles_; }
-  long stages_ended() const override { return stages_ended_; }
-  const std::vector<double>* sigma_min() const override {
-    if (const auto* m = cycle_.mover()) last_sigma_ = m->sigma_min();
-    return last_sigma_.empty() ? nullptr : &last_sigma_;
-  }
-  bool failed() const override { return cycle_.failed(); }
-  void on_stage_end(int cycle, CycleStage stage, const TriMesh& mesh) override {
-    ++stages_ended_;
-    if (stage == CycleStage::Coarsen) last_sigma_.clear();  // compacted: face indices changed
-    if (stage == CycleStage::Enrich) app_.record_cycle_stat(mesh, cycle);
-  }
-
-private:
-  App& app_;
-  int n_cycles_;
-  DynamicCycle<core2d::TriMesh> cycle_;
-  long stages_ended_ = 0;
-  mutable std::vector<double> last_sigma_;
-};
-
-// --- a sequence of named stages, repeated n_cycles times (static adaptation, file stepping) ---------
-
-struct Stage {
-  std::string name;
-  std::function<void()> begin;              // builds the stage's stepper
-  std::function<StepStatus()> step;         // one attempt, Done when over
-  std::function<void()> end;                // drops the stepper (then the mesh is compacted)
-};
-
-class StagedDriver : public Driver {
-public:
-  StagedDriver(App& app, TriMesh& mesh, int n_cycles) : app_(app), mesh_(mesh), n_cycles_(n_cycles) {}
-  std::vector<Stage> stages;
-  std::function<void(int)> begin_cycle;  // before the first stage of cycle k (0-based)
-  StepStatus step() override {
-    while (cycle_ < n_cycles_) {
-      if (!started_) {
-        if (stage_ == 0 && begin_cycle) begin_cycle(cycle_);
-        stages[stage_].begin();
-        started_ = true;
-      }
-      const StepStatus s = stages[stage_].step();
-      if (s != StepStatus::Done) return s;
-      stages[stage_].end();
-      mesh_.compact();
-      started_ = false;
-      ++stages_ended_;
-      if (++stage_ == stages.size()) {
-        stage_ = 0;
-        ++cycle_;
-        app_.record_cycle_stat(mesh_, cycle_);
-      }
-    }
-    return StepStatus::Done;
-  }
-  std::string stage_name() const override { return cycle_ >= n_cycles_ ? "done" : stages[stage_].name; }
-  int cycle() const override { return cycle_; }
-  int n_cycles() const override { return n_cycles_; }
-  long stages_ended() const override { return stages_ended_; }
-
-private:
-  App& app_;
-  TriMesh& mesh_;
-  int n_cycles_;
-  int cycle_ = 0;
-  std::size_t stage_ = 0;
-  bool started_ = false;
-  long stages_ended_ = 0;
-};
-
-// Coarsen / swap / enrich stages driving the core's resumable drivers.
-struct Steppers {
-  std::unique_ptr<Coarsener<core2d::TriMesh>> coarsener;
-  std::unique_ptr<core2d::DelaunaySwapper> swapper;
-  std::unique_ptr<core2d::Enricher> enricher;
-};
-
-Stage coarsen_stage(TriMesh& mesh, Steppers& s, OperationObserver* obs) {
-  return {"coarsen", [&mesh, &s, obs] { s.coarsener = std::make_unique<Coarsener<core2d::TriMesh>>(mesh, CoarseningOptions<core2d::TriMesh>{}, obs, "coarsen"); },
-          [&s] { return s.coarsener->step(); }, [&s] { s.coarsener.reset(); }};
-}
-Stage swap_stage(TriMesh& mesh, Steppers& s, OperationObserver* obs) {
-  return {"swap", [&mesh, &s, obs] { s.swapper = std::make_unique<core2d::DelaunaySwapper>(mesh, obs, "swap"); },
-          [&s] { return s.swapper->step(); }, [&s] { s.swapper.reset(); }};
-}
-Stage enrich_stage(TriMesh& mesh, Steppers& s, OperationObserver* obs) {
-  return {"enrich", [&mesh, &s, obs] { s.enricher = std::make_unique<core2d::Enricher>(mesh, core2d::EnrichmentOptions{}, obs, "enrich"); },
-          [&s] { return s.enricher->step(); }, [&s] { s.enricher.reset(); }};
-}
-
-// Owns the steppers together with the staged driver.
-class OwningStagedDriver : public StagedDriver {
-public:
-  using StagedDriver::StagedDriver;
-  Steppers steppers;
-  std::function<double(const core2d::Vec3&, int)> error;  // cylinder-channel: E at a point, time step
-  bool rho_done = false;
-};
-
-// The cylinder-channel demo (paper section 4, figures 2-6): two Gaussian vortices advected
-// downstream; per time step rho from eqs 1-4, then coarsen, swap, enrich (one pass).
-constexpr double kChannelBase = 0.02, kChannelCore = 0.03;
-constexpr int kChannelSteps = 20;
-
-double channel_vorticity(const core2d::Vec3& p, int step) {
-  const double speed = 1.4 / (kChannelSteps - 1);
-  const core2d::Vec3 a(0.40 + speed * step, 0.25, 0.0), b(0.25 + speed * step, 0.15, 0.0);
-  return std::exp(-(p - a).sqrnorm() / (kChannelCore * kChannelCore)) + std::exp(-(p - b).sqrnorm() / (kChannelCore * kChannelCore));
-}
-
-}  // namespace
-
 bool App::load_demo(const std::string& name) {
   if (std::find(demo_names().begin(), demo_names().end(), name) == demo_names().end()) {
     std::string list;
@@ -276,100 +136,7 @@ bool App::restart() {
   steps = 0;
   ++mesh_version;
   try {
-    DynamicCycleOptions<core2d::TriMesh> o;
-    o.motion.scheme = params.scheme;
-    o.motion.jacobi.relaxation = params.jacobi_eps;
-    o.motion.elastic.poisson_ratio = params.elastic_nu;
-    o.coarsen_sigma = params.coarsen_sigma;
-    o.coarsen_angle_deg = params.coarsen_angle_deg;
-    if (demo == "disk-in-duct" || demo == "rotating-ellipse") {
-      const bool duct = demo == "disk-in-duct";
-      core2d::MesherOptions m(0.2, 0.2);
-      m.tag_size = {{4, duct ? 0.05 : 0.04}};
-      m.rho_from_boundary = true;
-      mesh = std::make_unique<TriMesh>(core2d::mesh_domain(core2d::builtin_domain(demo), m));
-      BoundaryMotion motion;
-      const int n = duct ? 7 : 6;
-      if (duct) motion.set(4, TagMotion::translation_by(0.5, 0.0));
-      else motion.set(4, TagMotion::rotation_by(M_PI / 2.0 / n, {0, 0, 0}));
-      driver = std::make_unique<DynamicDriver>(*this, *mesh, motion, n, o, history.get());
-    } else if (demo == "cylinder-channel") {
-      mesh = std::make_unique<TriMesh>(
-          core2d::mesh_domain(core2d::builtin_domain(demo), core2d::MesherOptions{kChannelBase, 0, true, {}}));
-      const int field = mesh->add_field(FieldInfo{"vorticity", 1, TransferRule::Recompute});
-      for (core2d::VertexHandle v : mesh->vertices()) mesh->field(v, field)[0] = channel_vorticity(mesh->point(v), 0);
-      auto d = std::make_unique<OwningStagedDriver>(*this, *mesh, kChannelSteps);
-      TriMesh& mref = *mesh;
-      OwningStagedDriver* dp = d.get();
-      d->begin_cycle = [dp](int) { dp->rho_done = false; };
-      d->stages.push_back({"rho",
-                           [] {},
-                           [dp, &mref, field]() {
-                             if (dp->rho_done) return StepStatus::Done;
-                             dp->rho_done = true;
-                             const int step = dp->cycle();
-                             std::vector<double> e(mref.n_vertices(), 0.0);
-                             for (core2d::VertexHandle v : mref.vertices()) {
-                               e[static_cast<std::size_t>(v.idx())] = channel_vorticity(mref.point(v), step);
-                               mref.field(v, field)[0] = e[static_cast<std::size_t>(v.idx())];
-                             }
-                             const ErrorStatistics st = error_statistics(mref, e);
-                             const AdaptationParameters par;
-                             for (core2d::VertexHandle v : mref.vertices())
-                               mref.set_rho(v, adapted_density(kChannelBase, e[static_cast<std::size_t>(v.idx())], st, par));
-                             mref.set_has_rho(true);
-                             return StepStatus::Applied;
-                           },
-                           [] {}});
-      d->stages.push_back(coarsen_stage(mref, d->steppers, history.get()));
-      d->stages.push_back(swap_stage(mref, d->steppers, history.get()));
-      d->stages.push_back(enrich_stage(mref, d->steppers, history.get()));
-      driver = std::move(d);
-    } else if (demo == "box3d") {
-      mesh3d = std::make_unique<core3d::TetMesh>(make_box3d(params));
-      driver = std::make_unique<Enrichment3DDriver>(*this, *mesh3d, enrichment_options_3d(params), history.get());
-    } else if (demo == "sphere-in-box") {
-      if (!(params.sphere_h >= 0.1 && params.sphere_h <= 1.0)) throw std::invalid_argument("sphere-in-box: H must be in [0.1, 1]");
-      if (params.sphere_cycles < 1 || params.sphere_cycles > 5) throw std::invalid_argument("sphere-in-box: 1 to 5 cycles (the sphere reaches x = 3.25)");
-      mesh3d = std::make_unique<core3d::TetMesh>(make_sphere_in_box(params));
-      BoundaryMotion motion;
-      motion.set(4, TagMotion::translation_by(0.5, 0.0, 0.0));  // one diameter per cycle
-      driver = std::make_unique<DynamicCycle3DDriver>(*this, *mesh3d, motion, params.sphere_cycles, params.sphere_h,
-                                                      sphere_in_box_tag_size(params), history.get());
-    } else if (!file.empty()) {
-      std::vector<std::string> warnings;
-      MeshData data = read_mesh(file, warnings);
-      data.source = file;
-      if (data.dim == 3) {
-        mesh3d = std::make_unique<core3d::TetMesh>(core3d::TetMesh::from_data(data, warnings));
-        prepare_file_rho_3d(*mesh3d, params);
-        driver = std::make_unique<Enrichment3DDriver>(*this, *mesh3d, enrichment_options_3d(params), history.get());
-      } else {
-        mesh = std::make_unique<TriMesh>(TriMesh::from_data(data, warnings));
-        const bool had_rho = mesh->has_rho();
-        auto d = std::make_unique<OwningStagedDriver>(*this, *mesh, 1);
-        TriMesh& mref = *mesh;
-        OwningStagedDriver* dp = d.get();
-        const double scale = params.file_rho_scale;
-        d->stages.push_back(swap_stage(mref, d->steppers, history.get()));
-        d->stages.push_back({"rho", [dp] { dp->rho_done = false; },
-                             [dp, &mref, had_rho, scale]() {
-                               if (dp->rho_done) return StepStatus::Done;
-                               dp->rho_done = true;
-                               if (!had_rho) {
-                                 compute_boundary_density(mref);
-                                 for (core2d::VertexHandle v : mref.vertices()) mref.set_rho(v, scale * mref.rho(v));
-                               }
-                               return StepStatus::Applied;
-                             },
-                             [] {}});
-        d->stages.push_back(enrich_stage(mref, d->steppers, history.get()));
-        driver = std::move(d);
-      }
-    } else {
-      error = "nothing to show: give a demo name or a mesh file";
-      return false;
-    }
+    build_run(*this);
   } catch (const std::exception& e) {
     error = e.what();
     driver.reset();

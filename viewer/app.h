@@ -122,7 +122,7 @@ private:
   std::array<std::size_t, 6> applied_{}, refused_{};
 };
 
-/// A resumable driver the viewer steps (the dynamic cycle, the static adaptation steps, file stepping).
+/// A resumable driver the viewer steps: an adapter over one of the core's drivers (viewer/drivers.h).
 class Driver {
 public:
   virtual ~Driver() = default;

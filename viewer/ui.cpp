@@ -202,7 +202,7 @@ void draw_panels(App& app, UiState& ui) {
       ui.fit_requested = true;
     }
   }
-  if (!three && ImGui::CollapsingHeader("Parameters (next restart)")) {
+  if (!three && ImGui::CollapsingHeader("Parameters (next cycle)")) {
     int scheme = static_cast<int>(app.params.scheme);
     ImGui::Combo("scheme", &scheme, "jacobi\0laplace\0elastic\0");
     app.params.scheme = static_cast<MotionScheme>(scheme);

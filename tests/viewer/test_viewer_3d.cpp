@@ -4,7 +4,7 @@
 #include "viewer/app.h"
 #include "viewer/batch.h"
 #include "viewer/camera.h"
-#include "viewer/model3d.h"
+#include "viewer/drivers.h"
 #include "viewer/scene3d.h"
 
 #include <catch2/catch.hpp>
@@ -290,7 +290,11 @@ TEST_CASE("a tetrahedral file: rho from the boundary, enriched, a 2D file still 
   REQUIRE(app.load_file(std::string(EVOMESH_TEST_DATA) + "/viewer/slab_tets.mesh"));
   CHECK(app.dim() == 3);
   CHECK(app.mesh3d->n_tets() == 6u * 4 * 2 * 2);
-  CHECK(app.mesh3d->has_rho());
+  CHECK_FALSE(app.mesh3d->has_rho());
+  CHECK(app.driver->stage_name() == "rho");
+  app.step_op();  // the refine pipeline's rho stage: one attempt, no event
+  CHECK(app.history->total() == 0);
+  REQUIRE(app.mesh3d->has_rho());
   const double rho = app.mesh3d->rho(0);
   CHECK(rho > 0.2);
   CHECK(rho < 0.6);
@@ -371,7 +375,7 @@ TEST_CASE("sphere-in-box: by cycle, one plot entry per cycle, the scheme changes
   app.params.sphere_h = 0.5;  // coarser than the default 0.3: the test stays fast
   REQUIRE(app.load_demo("sphere-in-box"));
   const double v0 = sphere_vertices_x(*app.mesh3d);
-  auto* d = dynamic_cast<DynamicCycle3DDriver*>(app.driver.get());
+  auto* d = dynamic_cast<DynamicCycleDriver<core3d::TetMesh>*>(app.driver.get());
   REQUIRE(d != nullptr);
   app.step_cycle();
   CHECK(app.driver->cycle() == 1);

@@ -147,7 +147,7 @@ TEST_CASE("cylinder-channel steps the static adaptation and refines at the vorti
   App app;
   REQUIRE(app.load_demo("cylinder-channel"));
   const std::size_t before = app.mesh->n_live_faces();
-  CHECK(app.driver->stage_name() == "rho");
+  CHECK(app.driver->stage_name() == "estimate");
   app.step_cycle();
   CHECK(app.driver->cycle() == 1);
   CHECK(app.mesh->n_live_faces() > before);
