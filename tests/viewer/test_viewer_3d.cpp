@@ -1,6 +1,9 @@
 // The 3D view's logic without a window: the orbit camera, stepping a tetrahedral mesh through the
 // 3D enrichment, the events' resolution, the clipping plane's cut and the highlight.
 #include "core3d/check.h"
+#include "io/mesh_io.h"
+#include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 #include "viewer/app.h"
 #include "viewer/batch.h"
 #include "viewer/camera.h"
@@ -15,6 +18,7 @@
 
 using namespace evomesh;
 using namespace evomesh::viewer;
+using evomesh_test::mesh_difference;
 
 namespace {
 
@@ -97,6 +101,7 @@ TEST_CASE("orbit camera: fit, projection, orbit, pan and zoom", "[viewer][3d]") 
 }
 
 TEST_CASE("box3d: one op is one attempt of the 3D enricher, events resolved to positions", "[viewer][3d]") {
+  evomesh_test::FloatingPointTrap trap;
   App app;
   REQUIRE(app.load_demo("box3d"));
   CHECK(app.dim() == 3);
@@ -145,6 +150,7 @@ TEST_CASE("box3d: one op is one attempt of the 3D enricher, events resolved to p
 }
 
 TEST_CASE("box3d: stage enrich then sliver; the cycle ends valid, finer and with better dihedrals", "[viewer][3d]") {
+  evomesh_test::FloatingPointTrap trap;
   App app;
   REQUIRE(app.load_demo("box3d"));
   app.step_stage();
@@ -175,6 +181,7 @@ TEST_CASE("box3d: stage enrich then sliver; the cycle ends valid, finer and with
 }
 
 TEST_CASE("box3d: stepping by op and by cycle give the same mesh", "[viewer][3d]") {
+  evomesh_test::FloatingPointTrap trap;
   App a, b;
   a.params.box_cells = b.params.box_cells = 2;
   a.params.box_rho = b.params.box_rho = 0.25;
@@ -183,10 +190,8 @@ TEST_CASE("box3d: stepping by op and by cycle give the same mesh", "[viewer][3d]
   a.step_cycle();
   while (!b.done) b.step_op();
   CHECK(a.steps == b.steps);
-  CHECK(a.mesh3d->n_tets() == b.mesh3d->n_tets());
-  CHECK(a.mesh3d->n_vertices() == b.mesh3d->n_vertices());
   CHECK(a.history->total() == b.history->total());
-  for (int v = 0; v < static_cast<int>(a.mesh3d->n_vertices()); ++v) CHECK(a.mesh3d->point(v) == b.mesh3d->point(v));
+  CHECK(mesh_difference(*a.mesh3d, *b.mesh3d) == "");
 }
 
 TEST_CASE("clipping plane: the cut tetrahedra and the surface behind, exactly on the Kuhn box", "[viewer][3d]") {
@@ -254,6 +259,7 @@ TEST_CASE("clipping plane: the cut tetrahedra and the surface behind, exactly on
 }
 
 TEST_CASE("3D highlight: the operation's tetrahedra in the scene, magenta in the overlay", "[viewer][3d]") {
+  evomesh_test::FloatingPointTrap trap;
   App app;
   REQUIRE(app.load_demo("box3d"));
   Camera3D cam;
@@ -285,7 +291,30 @@ TEST_CASE("3D highlight: the operation's tetrahedra in the scene, magenta in the
   CHECK(m[5] * 0 + m[13] == Approx(-1.0));
 }
 
+TEST_CASE("a tetrahedral file: the viewer, op by op, makes the mesh of the 3D refine pipeline", "[viewer][3d]") {
+  evomesh_test::FloatingPointTrap trap;
+  const std::string path = std::string(EVOMESH_TEST_DATA) + "/viewer/slab_tets.mesh";
+  App app;
+  REQUIRE(app.load_file(path));
+  while (!app.done) app.step_op();
+  const auto* driver = dynamic_cast<const PipelineDriver<core3d::TetMesh>*>(app.driver.get());
+  REQUIRE(driver != nullptr);
+  std::vector<PipelineStage> stages;
+  for (const PipelineRecord& r : driver->pipeline().records()) stages.push_back(r.stage);
+  CHECK(stages == std::vector<PipelineStage>{PipelineStage::Rho, PipelineStage::Enrich, PipelineStage::Slivers});
+  // evomesh refine FILE, with the panel's rho scale (0.6) and its enrichment and sliver bounds (the defaults)
+  std::vector<std::string> warnings;
+  core3d::TetMesh mesh = core3d::TetMesh::from_data(read_mesh(path, warnings), warnings);
+  PipelineOptions<core3d::TetMesh> options = refine_pipeline<core3d::TetMesh>();
+  options.keep_rho = true;
+  options.rho_scale = 0.6;
+  Pipeline<core3d::TetMesh>(mesh, options).run();
+  CHECK(mesh_difference(*app.mesh3d, mesh) == "");
+  CHECK(app.info.valid);
+}
+
 TEST_CASE("a tetrahedral file: rho from the boundary, enriched, a 2D file still 2D", "[viewer][3d]") {
+  evomesh_test::FloatingPointTrap trap;
   App app;
   REQUIRE(app.load_file(std::string(EVOMESH_TEST_DATA) + "/viewer/slab_tets.mesh"));
   CHECK(app.dim() == 3);
@@ -342,6 +371,7 @@ double sphere_vertices_x(const core3d::TetMesh& m) {
 }  // namespace
 
 TEST_CASE("sphere-in-box: stage by stage the 3D cycle moves the sphere and stays valid", "[viewer][3d][cycle3d]") {
+  evomesh_test::FloatingPointTrap trap;
   App app;
   REQUIRE(app.load_demo("sphere-in-box"));
   REQUIRE(app.dim() == 3);
@@ -371,6 +401,7 @@ TEST_CASE("sphere-in-box: stage by stage the 3D cycle moves the sphere and stays
 }
 
 TEST_CASE("sphere-in-box: by cycle, one plot entry per cycle, the scheme changes from the next cycle", "[viewer][3d][cycle3d]") {
+  evomesh_test::FloatingPointTrap trap;
   App app;
   app.params.sphere_h = 0.5;  // coarser than the default 0.3: the test stays fast
   REQUIRE(app.load_demo("sphere-in-box"));

@@ -1,14 +1,25 @@
-// The viewer's logic without a window: the step script, the camera, the colour map, stepping.
+// The viewer's logic without a window: the step script, the camera, the colour map, stepping; and
+// that what the viewer steps is what the command runs (the same mesh, vertex by vertex).
+#include "core2d/pipeline.h"
+#include "core2d/rectangle_mesh.h"
+#include "demos/demos.h"
+#include "io/mesh_io.h"
+#include "tests/support/floating_point_trap.h"
+#include "tests/support/same_mesh.h"
 #include "viewer/app.h"
 #include "viewer/camera.h"
+#include "viewer/drivers.h"
 #include "viewer/step_script.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <set>
 
 using namespace evomesh;
 using namespace evomesh::viewer;
+using evomesh_test::mesh_difference;
 
 TEST_CASE("step script parses words with repeats") {
   std::vector<ScriptWord> w;
@@ -81,6 +92,7 @@ TEST_CASE("colour map is viridis, clamped, grey for NaN, never magenta") {
 }
 
 TEST_CASE("stepping the disk in the duct: one op is one attempt, stage and cycle end where they should") {
+  evomesh_test::FloatingPointTrap trap;
   App app;
   REQUIRE(app.load_demo("disk-in-duct"));
   REQUIRE(app.mesh);
@@ -121,18 +133,34 @@ TEST_CASE("stepping the disk in the duct: one op is one attempt, stage and cycle
 }
 
 TEST_CASE("stepping by op and by cycle give the same mesh") {
+  evomesh_test::FloatingPointTrap trap;
   App a, b;
   REQUIRE(a.load_demo("rotating-ellipse"));
   REQUIRE(b.load_demo("rotating-ellipse"));
   a.step_cycle();
   while (b.driver->cycle() == 0 && !b.done) b.step_op();
   CHECK(a.steps == b.steps);
-  CHECK(a.mesh->n_live_faces() == b.mesh->n_live_faces());
   CHECK(a.history->total() == b.history->total());
   CHECK(a.history->applied(OperationKind::Collapse) == b.history->applied(OperationKind::Collapse));
+  CHECK(mesh_difference(*a.mesh, *b.mesh) == "");
+}
+
+TEST_CASE("rotating-ellipse: the viewer's cycles are the command's (the demo's mesh, motion and options)") {
+  evomesh_test::FloatingPointTrap trap;
+  constexpr int kCycles = 2;
+  App app;
+  REQUIRE(app.load_demo("rotating-ellipse"));
+  for (int c = 0; c < kCycles; ++c) app.step_cycle();
+  REQUIRE(app.driver->cycle() == kCycles);
+  // apps/demo_dynamic.cpp: one DynamicCycle over the cycles (here the first two of the demo's six)
+  demos::DynamicDemo<core2d::TriMesh> demo = demos::rotating_ellipse();
+  DynamicCycle<core2d::TriMesh> cycle(demo.mesh, demo.motion, kCycles, demo.options);
+  REQUIRE(cycle.run());
+  CHECK(mesh_difference(*app.mesh, demo.mesh) == "");
 }
 
 TEST_CASE("skip refused: every op is applied") {
+  evomesh_test::FloatingPointTrap trap;
   App app;
   REQUIRE(app.load_demo("disk-in-duct"));
   app.step_stage();  // the move
@@ -144,19 +172,27 @@ TEST_CASE("skip refused: every op is applied") {
 }
 
 TEST_CASE("cylinder-channel steps the static adaptation and refines at the vortices") {
+  evomesh_test::FloatingPointTrap trap;
   App app;
   REQUIRE(app.load_demo("cylinder-channel"));
   const std::size_t before = app.mesh->n_live_faces();
   CHECK(app.driver->stage_name() == "estimate");
+  CHECK(app.driver->n_cycles() == 20);
   app.step_cycle();
   CHECK(app.driver->cycle() == 1);
+  CHECK(app.driver->stages_ended() == 2 * 4);  // two passes of estimate, coarsen, swap, enrich
+  CHECK(app.driver->stage_name() == "estimate");
+  std::set<std::string> stages;
+  for (const RecordedEvent& e : app.history->events()) stages.insert(e.stage);
+  CHECK(stages == std::set<std::string>{"coarsen", "swap", "enrich"});  // the estimate makes no event
   CHECK(app.mesh->n_live_faces() > before);
   CHECK(app.history->applied(OperationKind::Insertion) > 0);
   CHECK(app.info.valid);
   CHECK(app.field_names().size() == 1);
 }
 
-TEST_CASE("a mesh file: swap and enrichment stepping, insertion events with cavity and circle") {
+TEST_CASE("a mesh file: the refine pipeline stepped, insertion events with cavity and circle") {
+  evomesh_test::FloatingPointTrap trap;
   App app;
   REQUIRE(app.load_file(std::string(EVOMESH_TEST_DATA) + "/io/medit_square.mesh"));
   const std::size_t before = app.mesh->n_live_faces();
@@ -180,6 +216,7 @@ TEST_CASE("bad sources are refused with a message") {
 }
 
 TEST_CASE("running: ops_per_frame attempts per frame; colour by sigma_min of the last move") {
+  evomesh_test::FloatingPointTrap trap;
   App app;
   REQUIRE(app.load_demo("rotating-ellipse"));
   app.frame();
@@ -202,4 +239,89 @@ TEST_CASE("running: ops_per_frame attempts per frame; colour by sigma_min of the
   const long before = app.steps;
   app.frame();
   CHECK(app.steps == before + 5);
+}
+
+// --- what the viewer steps is what the command runs ------------------------------------------------
+
+TEST_CASE("cylinder-channel: the viewer, op by op, makes the mesh of evomesh demo cylinder-channel") {
+  evomesh_test::FloatingPointTrap trap;
+  constexpr int kSteps = 3;
+  App app;
+  REQUIRE(app.load_demo("cylinder-channel"));
+  while (app.driver->cycle() < kSteps && !app.done) app.step_op();
+  REQUIRE(app.driver->cycle() == kSteps);
+  // apps/demo_cylinder_channel.cpp: the demo of 20 steps, its adaptation run per step, then the
+  // vorticity recorded
+  const demos::CylinderChannel demo;
+  core2d::TriMesh mesh = demo.initial_mesh();
+  const int field = mesh.add_field(FieldInfo{"vorticity", 1, TransferRule::Recompute});
+  for (int step = 0; step < kSteps; ++step) {
+    demo.adaptation(mesh, step).run();
+    demo.record_vorticity(mesh, field, step);
+  }
+  CHECK(mesh_difference(*app.mesh, mesh) == "");
+  CHECK(app.info.valid);
+}
+
+namespace {
+
+std::string temporary_path(const std::string& name) { return (std::filesystem::temp_directory_path() / name).string(); }
+
+// A fine square (16 x 16 cells), written as .vtu; with rho = `rho` at every vertex when positive.
+std::string write_fine_square(const std::string& name, double rho) {
+  core2d::RectangleOptions rectangle;
+  rectangle.nx = rectangle.ny = 16;
+  core2d::TriMesh mesh = core2d::make_rectangle_mesh(rectangle);
+  if (rho > 0) set_uniform_density(mesh, rho);
+  const std::string path = temporary_path(name);
+  write_mesh(path, mesh.to_data());
+  return path;
+}
+
+core2d::TriMesh read_tri_mesh(const std::string& path) {
+  std::vector<std::string> warnings;
+  return core2d::TriMesh::from_data(read_mesh(path, warnings), warnings);
+}
+
+}  // namespace
+
+TEST_CASE("a 2D mesh file: the viewer, op by op, makes the mesh of the refine pipeline (evomesh refine FILE)") {
+  evomesh_test::FloatingPointTrap trap;
+  struct Case {
+    std::string path;
+    double scale;  // the panel's file rho scale
+  };
+  const std::vector<Case> cases = {
+      {std::string(EVOMESH_TEST_DATA) + "/io/medit_square.mesh", 0.25},    // rho a quarter of the boundary's: refined
+      {write_fine_square("evomesh_viewer_fine_square.vtu", 0.0), 3.0},      // three times: coarsened, then enriched
+      {write_fine_square("evomesh_viewer_fine_square_rho.vtu", 0.2), 3.0}};  // the file's rho kept (not scaled)
+  for (const Case& c : cases) {
+    INFO(c.path << ", rho scale " << c.scale);
+    App app;
+    app.params.file_rho_scale = c.scale;
+    REQUIRE(app.load_file(c.path));
+    const std::size_t before = app.mesh->n_live_faces();
+    while (!app.done) app.step_op();
+    const auto* driver = dynamic_cast<const PipelineDriver<core2d::TriMesh>*>(app.driver.get());
+    REQUIRE(driver != nullptr);
+    std::vector<PipelineStage> stages;
+    for (const PipelineRecord& r : driver->pipeline().records()) stages.push_back(r.stage);
+    CHECK(stages == std::vector<PipelineStage>{PipelineStage::Swap, PipelineStage::Rho, PipelineStage::Coarsen, PipelineStage::Swap,
+                                               PipelineStage::Enrich});
+    // the same pipeline, run directly
+    core2d::TriMesh mesh = read_tri_mesh(c.path);
+    PipelineOptions<core2d::TriMesh> options = refine_pipeline<core2d::TriMesh>();
+    options.keep_rho = true;
+    options.rho_scale = c.scale;
+    const bool had_rho = mesh.has_rho();
+    Pipeline<core2d::TriMesh>(mesh, options).run();
+    CHECK(mesh_difference(*app.mesh, mesh) == "");
+    CHECK(app.info.valid);
+    if (c.scale > 1 && !had_rho) {
+      CHECK(app.history->applied(OperationKind::Collapse) > 0);
+      CHECK(app.mesh->n_live_faces() < before);
+    }
+    if (had_rho)
+      for (core2d::VertexHandle v : app.mesh->vertices()) CHECK(app.mesh->rho(v) == Approx(0.2));
+  }
 }
