@@ -104,6 +104,15 @@ void handle_input(GLFWwindow* window, App& app, Camera2D& cam, Camera3D& cam3, U
   }
 }
 
+// A float slider over a double parameter that writes it back only when moved, so that a default
+// such as 0.3 stays the value the command uses rather than becoming its nearest float.
+static bool slider_double(const char* label, double& value, float lo, float hi, const char* format = "%.3f", ImGuiSliderFlags flags = 0) {
+  float f = static_cast<float>(value);
+  if (!ImGui::SliderFloat(label, &f, lo, hi, format, flags)) return false;
+  value = f;
+  return true;
+}
+
 static void color_bar(double lo, double hi) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 p = ImGui::GetCursorScreenPos();
@@ -163,20 +172,12 @@ void draw_panels(App& app, UiState& ui) {
     int scheme = static_cast<int>(app.params.scheme);
     ImGui::Combo("scheme", &scheme, "jacobi\0laplace\0elastic\0");
     app.params.scheme = static_cast<evomesh::MotionScheme>(scheme);
-    float eps = static_cast<float>(app.params.jacobi_eps), nu = static_cast<float>(app.params.elastic_nu);
-    float cs = static_cast<float>(app.params.coarsen_sigma), cd = static_cast<float>(app.params.coarsen_dihedral_deg);
-    ImGui::SliderFloat("jacobi eps", &eps, 0.05f, 1.0f);
-    ImGui::SliderFloat("elastic nu", &nu, 0.0f, 0.49f);
-    ImGui::SliderFloat("coarsen_sigma", &cs, 0.0f, 1.0f);
-    ImGui::SliderFloat("coarsen dihedral deg", &cd, 0.0f, 30.0f);
-    app.params.jacobi_eps = eps;
-    app.params.elastic_nu = nu;
-    app.params.coarsen_sigma = cs;
-    app.params.coarsen_dihedral_deg = cd;
-    float h = static_cast<float>(app.params.sphere_h);
-    ImGui::SliderFloat("H (restart)", &h, 0.1f, 1.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+    slider_double("jacobi eps", app.params.jacobi_eps, 0.05f, 1.0f);
+    slider_double("elastic nu", app.params.elastic_nu, 0.0f, 0.49f);
+    slider_double("coarsen_sigma", app.params.coarsen_sigma, 0.0f, 1.0f);
+    slider_double("coarsen dihedral deg", app.params.coarsen_dihedral_deg, 0.0f, 30.0f);
+    slider_double("H (restart)", app.params.sphere_h, 0.1f, 1.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
     ImGui::SliderInt("cycles (restart)", &app.params.sphere_cycles, 1, 5);
-    app.params.sphere_h = h;
     if (ImGui::Button("Restart with H")) {
       app.restart();
       ui.fit_requested = true;
@@ -184,19 +185,11 @@ void draw_panels(App& app, UiState& ui) {
   }
   if (three && !cycle3d && ImGui::CollapsingHeader("Parameters (next restart)")) {
     ImGui::SliderInt("box3d cells", &app.params.box_cells, 1, 8);
-    float rho = static_cast<float>(app.params.box_rho), scale = static_cast<float>(app.params.file_rho_scale_3d);
-    float re = static_cast<float>(app.params.max_radius_edge), hi = static_cast<float>(app.params.sliver_max_dihedral),
-          lo = static_cast<float>(app.params.sliver_min_dihedral);
-    ImGui::SliderFloat("box3d rho", &rho, 0.05f, 0.5f, "%.3f", ImGuiSliderFlags_Logarithmic);
-    ImGui::SliderFloat("file rho scale", &scale, 0.2f, 2.0f);
-    ImGui::SliderFloat("max radius/edge", &re, 1.2f, 4.0f);
-    ImGui::SliderFloat("sliver above deg", &hi, 90.0f, 175.0f);
-    ImGui::SliderFloat("sliver below deg", &lo, 0.0f, 30.0f);
-    app.params.box_rho = rho;
-    app.params.file_rho_scale_3d = scale;
-    app.params.max_radius_edge = re;
-    app.params.sliver_max_dihedral = hi;
-    app.params.sliver_min_dihedral = lo;
+    slider_double("box3d rho", app.params.box_rho, 0.05f, 0.5f, "%.3f", ImGuiSliderFlags_Logarithmic);
+    slider_double("file rho scale", app.params.file_rho_scale_3d, 0.2f, 2.0f);
+    slider_double("max radius/edge", app.params.max_radius_edge, 1.2f, 4.0f);
+    slider_double("sliver above deg", app.params.sliver_max_dihedral, 90.0f, 175.0f);
+    slider_double("sliver below deg", app.params.sliver_min_dihedral, 0.0f, 30.0f);
     if (ImGui::Button("Restart with these")) {
       app.restart();
       ui.fit_requested = true;
@@ -206,16 +199,11 @@ void draw_panels(App& app, UiState& ui) {
     int scheme = static_cast<int>(app.params.scheme);
     ImGui::Combo("scheme", &scheme, "jacobi\0laplace\0elastic\0");
     app.params.scheme = static_cast<MotionScheme>(scheme);
-    float eps = static_cast<float>(app.params.jacobi_eps), nu = static_cast<float>(app.params.elastic_nu);
-    float cs = static_cast<float>(app.params.coarsen_sigma), ca = static_cast<float>(app.params.coarsen_angle_deg);
-    ImGui::SliderFloat("jacobi eps", &eps, 0.05f, 1.0f);
-    ImGui::SliderFloat("elastic nu", &nu, 0.0f, 0.49f);
-    ImGui::SliderFloat("coarsen_sigma", &cs, 0.0f, 1.0f);
-    ImGui::SliderFloat("coarsen_angle_deg", &ca, 0.0f, 40.0f);
-    app.params.jacobi_eps = eps;
-    app.params.elastic_nu = nu;
-    app.params.coarsen_sigma = cs;
-    app.params.coarsen_angle_deg = ca;
+    slider_double("jacobi eps", app.params.jacobi_eps, 0.05f, 1.0f);
+    slider_double("elastic nu", app.params.elastic_nu, 0.0f, 0.49f);
+    slider_double("coarsen_sigma", app.params.coarsen_sigma, 0.0f, 1.0f);
+    slider_double("coarsen_angle_deg", app.params.coarsen_angle_deg, 0.0f, 40.0f);
+    slider_double("file rho scale (restart)", app.params.file_rho_scale, 0.1f, 4.0f);
     if (ImGui::Button("Restart with these")) {
       app.restart();
       ui.fit_requested = true;
