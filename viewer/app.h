@@ -45,7 +45,9 @@ Rgb tag_color(int tag);
 /// The paper's section for an operation kind ("§2", ...).
 const char* paper_section(OperationKind kind);
 
-/// Parameters used by the next restart (and by the next stage for the coarsening thresholds).
+/// The parameter panel's values, put on top of a demo's or mode's own options (viewer/runs.h): the
+/// dynamic cycle's (scheme to the coarsening thresholds) from the next cycle on, the rest from the
+/// next restart. The movement and coarsening defaults are the command's (its rho scale is 1, its H 0.2).
 struct Parameters {
   MotionScheme scheme = MotionScheme::Jacobi;
   double jacobi_eps = 1.0;          // Jacobi relaxation eps, (0, 1]
