@@ -81,6 +81,14 @@ ErrorStatistics error_statistics(const Mesh& mesh, const std::vector<double>& er
   return weighted_statistics(dual, values);
 }
 
+/// Hears the end of every stage of every pass (the mesh may hold deleted elements).
+template <class Mesh>
+class AdaptationListener {
+public:
+  virtual ~AdaptationListener() = default;
+  virtual void on_stage_end(int pass, AdaptationStage stage, const Mesh& mesh) = 0;
+};
+
 template <class Mesh>
 class StaticAdaptation {
 public:
@@ -89,7 +97,8 @@ public:
 
   /// The mesh must have rho > 0 at every vertex of a live element (the base rho). Throws
   /// InputError when source.field names no scalar vertex field.
-  StaticAdaptation(Mesh& mesh, ErrorSource source, const Options& options = {}, OperationObserver* observer = nullptr);
+  StaticAdaptation(Mesh& mesh, ErrorSource source, const Options& options = {}, OperationObserver* observer = nullptr,
+                   AdaptationListener<Mesh>* listener = nullptr);
   StaticAdaptation(StaticAdaptation&&) noexcept;
   ~StaticAdaptation();
   /// One elementary attempt; Done when every pass is over (the hidden base field is then removed).
@@ -97,7 +106,8 @@ public:
   /// Runs every pass; returns the counts.
   AdaptationCounts run();
   bool done() const { return done_; }
-  int pass() const { return pass_; }                 // 0-based, == options.passes when done
+  int pass() const { return pass_; }                 // 0-based, == passes() when done
+  int passes() const { return options_.passes; }
   AdaptationStage stage() const { return stage_; }
   const AdaptationCounts& counts() const { return counts_; }
 
@@ -110,6 +120,7 @@ private:
   ErrorSource source_;
   Options options_;
   OperationObserver* observer_;
+  AdaptationListener<Mesh>* listener_;
   int error_field_ = -1;
   int base_field_ = -1;
   int pass_ = 0;

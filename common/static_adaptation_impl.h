@@ -16,8 +16,9 @@ inline const char* const kBaseRho = "evomesh:base_rho";
 }  // namespace detail
 
 template <class Mesh>
-StaticAdaptation<Mesh>::StaticAdaptation(Mesh& mesh, ErrorSource source, const Options& options, OperationObserver* observer)
-    : mesh_(mesh), source_(std::move(source)), options_(options), observer_(observer) {
+StaticAdaptation<Mesh>::StaticAdaptation(Mesh& mesh, ErrorSource source, const Options& options, OperationObserver* observer,
+                                         AdaptationListener<Mesh>* listener)
+    : mesh_(mesh), source_(std::move(source)), options_(options), observer_(observer), listener_(listener) {
   if (!source_.field.empty()) {
     error_field_ = mesh.find_field(source_.field);
     if (error_field_ < 0 || mesh.field_info(error_field_).components != 1)
@@ -120,6 +121,7 @@ StepStatus StaticAdaptation<Mesh>::step() {
     }
     if (s != StepStatus::Done) return s;
     end_stage();
+    if (listener_) listener_->on_stage_end(pass_, stage_, mesh_);
     stage_started_ = false;
     if (stage_ == AdaptationStage::Enrich) {
       stage_ = AdaptationStage::Estimate;

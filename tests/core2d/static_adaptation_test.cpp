@@ -13,6 +13,9 @@
 #include "tests/support/same_mesh.h"
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 using namespace evomesh;
 using namespace evomesh::core2d;
@@ -92,7 +95,16 @@ TEST_CASE("static adaptation: stepping and running give the same mesh, through e
   options.passes = 2;
   TriMesh ran = start, stepped = start;
   const AdaptationCounts counts = adapt_to_error(ran, source, options);
-  StaticAdaptation adaptation(stepped, source, options);
+  struct StageLog : AdaptationListener<TriMesh> {
+    std::vector<std::pair<int, AdaptationStage>> ends;
+    std::vector<std::string> problems;
+    void on_stage_end(int pass, AdaptationStage stage, const TriMesh& mesh) override {
+      ends.emplace_back(pass, stage);
+      const CheckReport r = check_mesh(mesh);
+      if (!r.ok()) problems.push_back(r.to_string());
+    }
+  } log;
+  StaticAdaptation adaptation(stepped, source, options, nullptr, &log);
   std::size_t attempts = 0;
   std::vector<AdaptationStage> stages_seen;
   while (adaptation.step() != StepStatus::Done) {
@@ -107,6 +119,15 @@ TEST_CASE("static adaptation: stepping and running give the same mesh, through e
   CHECK(attempts >= counts.insertions + counts.collapses + 2);  // at least: every operation and one estimate per pass
   CHECK(stages_seen.front() == AdaptationStage::Estimate);
   CHECK(stepped.find_field("evomesh:base_rho") < 0);
+  // The listener hears each stage of each pass end once, in order, on a valid mesh.
+  const AdaptationStage order[] = {AdaptationStage::Estimate, AdaptationStage::Coarsen, AdaptationStage::Swap,
+                                   AdaptationStage::Enrich};
+  REQUIRE(log.ends.size() == 8);
+  for (std::size_t i = 0; i < log.ends.size(); ++i) {
+    CHECK(log.ends[i].first == int(i / 4));
+    CHECK(log.ends[i].second == order[i % 4]);
+  }
+  CHECK(log.problems.empty());
   const CheckReport r = check_mesh(stepped);
   INFO(r.to_string());
   CHECK(r.ok());
