@@ -112,7 +112,7 @@ void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
 
 void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
   if (args.has("size") || args.has("method"))
-    throw UsageError("move: --size and --method adapt the mesh between cycles, which 3D does not do yet (no 3D coarsening)");
+    throw UsageError("move: --size and --method adapt the mesh between cycles, which `evomesh move` does not offer for 3D meshes yet (it moves them only; the 3D cycle runs in `evomesh demo sphere-in-box`)");
   core3d::TetMesh& m = mesh.tet;
   const int tag = resolve_tag(m.tag_names(), args.get("tag"));
   if (std::none_of(m.boundary_faces().begin(), m.boundary_faces().end(), [&](const core3d::BoundaryFace& f) { return f.tag == tag; }))
