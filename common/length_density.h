@@ -21,6 +21,8 @@
 //         |  .     .    .  |
 //         +-----+-----+----+
 //
+//    "The boundary" here is every constrained facet (common/simplex_mesh.h): an interface between
+//    regions, or a tagged internal curve, gives rho like the boundary and is Dirichlet data too.
 //  - Spacing (set_spacing_density): a boundary vertex takes the smallest spacing of the tags of its
 //    boundary facets (a per-tag size, else a default), then the same Laplace solve inside: rho
 //    follows a moving boundary without drifting, where the mean edge lengths shrink with every
@@ -163,7 +165,7 @@ std::vector<std::uint8_t> element_vertices_mask(const Mesh& mesh) {
 template <class Mesh>
 LaplaceReport solve_laplace_interior(Mesh& mesh, const LaplaceOptions& options = {}) {
   std::vector<std::uint8_t> on_boundary(mesh.n_vertex_slots(), 0);
-  mesh.for_each_boundary_facet([&](const auto& facet, int) {
+  mesh.for_each_constrained_facet([&](const auto& facet, int) {
     for (int v : facet) on_boundary[static_cast<std::size_t>(v)] = 1;
   });
   return MeshTraits<Mesh>::solve_density_interior(mesh, on_boundary, options);
@@ -177,7 +179,7 @@ LaplaceReport compute_boundary_density(Mesh& mesh, const LaplaceOptions& options
   const std::size_t n = mesh.n_vertex_slots();
   std::vector<double> length_sum(n, 0.0);
   std::vector<int> n_edges(n, 0);
-  MeshTraits<Mesh>::for_each_boundary_edge(mesh, [&](int a, int b) {
+  MeshTraits<Mesh>::for_each_constrained_edge(mesh, [&](int a, int b) {
     const double length = norm(sub(mesh.position(b), mesh.position(a)));
     for (int v : {a, b}) {
       length_sum[static_cast<std::size_t>(v)] += length;
@@ -257,7 +259,7 @@ LaplaceReport set_spacing_density(Mesh& mesh, double size, const std::map<int, d
   set_uniform_density(mesh, size);
   if (uniform) return LaplaceReport{};
   std::vector<double> boundary_rho(mesh.n_vertex_slots(), std::numeric_limits<double>::infinity());
-  mesh.for_each_boundary_facet([&](const auto& facet, int tag) {
+  mesh.for_each_constrained_facet([&](const auto& facet, int tag) {
     const auto it = spacing.find(tag);
     const double h = it == spacing.end() ? size : it->second;
     for (int v : facet) boundary_rho[static_cast<std::size_t>(v)] = std::min(boundary_rho[static_cast<std::size_t>(v)], h);

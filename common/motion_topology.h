@@ -71,7 +71,7 @@ MotionTopology<Mesh::dim> build_motion_topology(const Mesh& mesh) {
       ++element_start[static_cast<std::size_t>(v) + 1];
     }
   }
-  mesh.for_each_boundary_facet([&](const auto& facet, int) {
+  mesh.for_each_constrained_facet([&](const auto& facet, int) {
     for (int v : facet) on_boundary[static_cast<std::size_t>(v)] = 1;
   });
   t.vertex2unknown.assign(n, -1);

@@ -19,6 +19,11 @@
 //    int element_region(int e)           the element's physical tag (0 when none)
 //    void for_each_boundary_facet(F)     F(const std::array<int, dim>& vertices, int tag) for every
 //                                        boundary edge (2D) / face (3D), in the mesh's order
+//    void for_each_constrained_facet(F)  the same for every facet the operators hold as a
+//                                        constraint: the boundary and the interfaces between
+//                                        regions or along tagged internal curves (the drivers
+//                                        treat both alike: Dirichlet data of the movement and of
+//                                        rho, split and coarsened along themselves)
 //    compact()                           removes deleted slots (indices held elsewhere go stale)
 //
 // Attributes (a vertex by its index; events and reports name it by its stable id)

@@ -19,7 +19,7 @@ std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
 BoundaryEnricher::Reference BoundaryEnricher::reference(const TriMesh& mesh) {
   Reference lengths;
   for (EdgeHandle e : mesh.edges()) {
-    if (!mesh.is_boundary(e)) continue;
+    if (!mesh.is_constrained(e)) continue;
     const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
     lengths[pair_key(mesh.id(mesh.from_vertex_handle(h)), mesh.id(mesh.to_vertex_handle(h)))] = mesh.calc_edge_length(e);
   }
@@ -30,23 +30,24 @@ BoundaryEnricher::BoundaryEnricher(TriMesh& mesh, const BoundaryEnrichmentOption
                                    OperationObserver* observer, const char* stage)
     : mesh_(mesh), options_(options), before_(before), observer_(observer), stage_(stage), inserter_(mesh) {
   for (EdgeHandle e : mesh.edges())
-    if (mesh.is_boundary(e)) queue_.push_back(e);
+    if (mesh.is_constrained(e)) queue_.push_back(e);
 }
 
 StepStatus BoundaryEnricher::step() {
   while (!queue_.empty()) {
     const EdgeHandle e = queue_.back();
     queue_.pop_back();
-    if (mesh_.status(e).deleted() || !mesh_.is_boundary(e)) continue;
+    if (mesh_.status(e).deleted() || !mesh_.is_constrained(e)) continue;
     HalfedgeHandle h = mesh_.halfedge_handle(e, 0);
     if (!mesh_.face_handle(h).is_valid()) h = mesh_.opposite_halfedge_handle(h);
     const double length = mesh_.calc_edge_length(e);
-    // The neighbours on the same curve, along the boundary loop (b: the boundary halfedge, no face).
-    const HalfedgeHandle b = mesh_.opposite_halfedge_handle(h);
-    const HalfedgeHandle next = mesh_.next_halfedge_handle(b), prev = mesh_.prev_halfedge_handle(b);
+    // The neighbours on the same curve: the other constrained edges of its two ends on its curve.
     double shorter = std::numeric_limits<double>::infinity();
-    for (HalfedgeHandle n : {next, prev})
-      if (mesh_.curve(mesh_.edge_handle(n)) == mesh_.curve(e)) shorter = std::min(shorter, mesh_.calc_edge_length(mesh_.edge_handle(n)));
+    for (VertexHandle end : {mesh_.from_vertex_handle(h), mesh_.to_vertex_handle(h)})
+      for (HalfedgeHandle g : mesh_.voh_range(end)) {
+        const EdgeHandle n = mesh_.edge_handle(g);
+        if (n != e && mesh_.is_constrained(n) && mesh_.curve(n) == mesh_.curve(e)) shorter = std::min(shorter, mesh_.calc_edge_length(n));
+      }
     const std::int64_t ia = mesh_.id(mesh_.from_vertex_handle(h)), ib = mesh_.id(mesh_.to_vertex_handle(h));
     bool stretched = false;
     if (before_) {
@@ -81,7 +82,7 @@ StepStatus BoundaryEnricher::step() {
       observer_->on_operation(event);
     }
     for (HalfedgeHandle g : mesh_.voh_range(v))
-      if (mesh_.is_boundary(mesh_.edge_handle(g))) queue_.push_back(mesh_.edge_handle(g));
+      if (mesh_.is_constrained(mesh_.edge_handle(g))) queue_.push_back(mesh_.edge_handle(g));
     return StepStatus::Applied;
   }
   return StepStatus::Done;

@@ -5,8 +5,9 @@
 // necessary to enrich the surface prior to enrichment of the volume mesh."
 //
 // Marking (the planar counterpart of the paper's "maximum edge length is more than twice the
-// minimum edge length" of a boundary face): a boundary edge is split when it is longer than twice
-// the shorter of its two neighbours on the same boundary curve, or when the move stretched it to
+// minimum edge length" of a boundary face): a constrained edge (the boundary and the interfaces are
+// enriched alike) is split when it is longer than twice the shorter of its neighbours on the same
+// curve, or when the move stretched it to
 // more than `stretch` times the length it had before (Reference, taken when the move began: by the
 // stable ids of its two vertices, so only edges that existed then are judged by it).
 //
@@ -39,11 +40,11 @@ struct BoundaryEnrichmentOptions {
 
 class BoundaryEnricher {
 public:
-  /// The lengths of the boundary edges, by the stable ids of their vertices (what the move started from).
+  /// The lengths of the constrained edges, by the stable ids of their vertices (what the move started from).
   using Reference = std::unordered_map<std::uint64_t, double>;
   static Reference reference(const TriMesh& mesh);
 
-  /// Queues every boundary edge. `before` (may be null: only the neighbour rule applies) is the
+  /// Queues every constrained edge. `before` (may be null: only the neighbour rule applies) is the
   /// Reference taken when the move began.
   BoundaryEnricher(TriMesh& mesh, const BoundaryEnrichmentOptions& options = {}, const Reference* before = nullptr,
                    OperationObserver* observer = nullptr, const char* stage = "boundary");

@@ -85,6 +85,13 @@ ResolvedBoundaryMotion::ResolvedBoundaryMotion(const TriMesh& mesh, const Bounda
   const auto find = [&](int tag) { return motions_.find(tag); };
 
   const auto pushes = [&](int m) { return motions_.pushes(m); };
+  const auto record = [&](VertexHandle v, int chosen, int curve, int prev, int next) {
+    vertex_.push_back(v.idx());
+    vertex_motion_.push_back(chosen);
+    vertex_curve_.push_back(curve);
+    vertex_prev_.push_back(prev);
+    vertex_next_.push_back(next);
+  };
 
   for (HalfedgeHandle in : mesh.halfedges()) {
     if (!mesh.is_boundary(in)) continue;
@@ -109,11 +116,36 @@ ResolvedBoundaryMotion::ResolvedBoundaryMotion(const TriMesh& mesh, const Bounda
         curve = -1;
     }
     // Rule 3: otherwise fixed (chosen = -1).
-    vertex_.push_back(v.idx());
-    vertex_motion_.push_back(chosen);
-    vertex_curve_.push_back(curve);
-    vertex_prev_.push_back(mesh.from_vertex_handle(in).idx());
-    vertex_next_.push_back(mesh.to_vertex_handle(outgoing).idx());
+    record(v, chosen, curve, mesh.from_vertex_handle(in).idx(), mesh.to_vertex_handle(outgoing).idx());
+  }
+  // The vertices of the interfaces inside the domain, by the same rule on their interface edges (a
+  // junction or the end of an internal curve is a corner: it moves only with a moving tag).
+  for (VertexHandle v : mesh.vertices()) {
+    if (mesh.is_boundary(v) || !mesh.is_constrained(v)) continue;
+    int chosen = -1, chosen_tag = 0, curve = -1, n = 0;
+    int tags[2] = {0, 0};
+    VertexHandle ends[2];
+    for (HalfedgeHandle h : mesh.voh_range(v)) {
+      const EdgeHandle e = mesh.edge_handle(h);
+      if (!mesh.is_interface(e)) continue;
+      const int t = mesh.tag(e), m = find(t);
+      if (pushes(m) && (chosen < 0 || t < chosen_tag)) {  // rule 1
+        chosen = m;
+        chosen_tag = t;
+      }
+      if (n < 2) {
+        tags[n] = t;
+        ends[n] = mesh.to_vertex_handle(h);
+      }
+      ++n;
+    }
+    const int m = find(tags[0]);
+    if (chosen < 0 && !mesh.is_corner(v) && n == 2 && tags[0] == tags[1] && m >= 0 && motions_[m].moves() &&
+        mesh.vertex_curve(v) >= 0) {  // rule 2 (check.h: a non-corner vertex is on a curve)
+      chosen = m;
+      curve = mesh.vertex_curve(v);
+    }
+    record(v, chosen, curve, n == 2 ? ends[1].idx() : v.idx(), n >= 1 ? ends[0].idx() : v.idx());
   }
 }
 

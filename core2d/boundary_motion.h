@@ -18,6 +18,10 @@
 //      (the projection above, on the curve the vertex lies on).
 //   3. Otherwise the vertex is fixed. In particular the corners of a sliding wall stay where they are
 //      unless a moving tag owns them: a corner cannot slide along two walls at once.
+// The vertices of an interface inside the domain (tri_mesh.h) follow the same rule on the tags of
+// their interface edges: an interface is held like the boundary, fixed unless its tag is moved (a
+// moving inclusion), sliding along itself when its tag slides. An untagged interface (regions only)
+// is fixed. A vertex where an interface reaches the boundary follows the boundary's rule.
 //
 // The exact curves (boundary_curve.h) follow rigid motions: a Segment's two points and a Circle's
 // centre are moved by the same rigid map, so a later boundary split puts its point on the moved body.
@@ -52,7 +56,8 @@ public:
   /// the mesh into out[vertex idx], and nothing else (fixed ones get 0). Precondition: 0 <= s <= 1,
   /// base.size() == out.size() == mesh.n_vertices().
   void displacement(const TriMesh& mesh, double s, const std::vector<Point3>& base, std::vector<Point3>& out) const;
-  /// The live boundary vertices (vertex idx), in the order of the boundary halfedges.
+  /// The live constrained vertices (vertex idx): the boundary's in the order of the boundary
+  /// halfedges, then the interfaces' inside the domain.
   const std::vector<int>& boundary_vertices() const { return vertex_; }
 
 private:

@@ -6,13 +6,14 @@ namespace evomesh::core2d {
 
 namespace {
 
-// The outward normal at v for Hermite interpolation along the edge (v, other): at a corner the
-// edge's own normal, else the averaged vertex normal. The interior halfedge runs from -> to; the
-// boundary halfedge (the domain on its right) runs to -> from, and its left perpendicular points out.
+// The normal at v for Hermite interpolation along the edge (v, other): at a corner the edge's own
+// normal, else the averaged vertex normal of its curve on the same side. The halfedge with the face
+// runs from -> to; on the boundary the one without (the domain on its right) runs to -> from, and
+// its left perpendicular points out; on an interface the normals point away from that face.
 Vec3 hermite_normal(const TriMesh& mesh, VertexHandle v, VertexHandle other, bool v_is_from) {
-  if (!mesh.is_corner(v)) return mesh.boundary_normal(v);
   const Vec3 d = v_is_from ? mesh.point(v) - mesh.point(other) : mesh.point(other) - mesh.point(v);
   Vec3 n(-d[1], d[0], 0.0);
+  if (!mesh.is_corner(v)) return mesh.curve_normal(v, n);
   return n / n.norm();
 }
 
@@ -20,7 +21,7 @@ Vec3 hermite_normal(const TriMesh& mesh, VertexHandle v, VertexHandle other, boo
 
 Vec3 boundary_split_point(const TriMesh& mesh, HalfedgeHandle h) {
   const EdgeHandle e = mesh.edge_handle(h);
-  EVOMESH_ASSERT(mesh.is_boundary(e) && mesh.face_handle(h).is_valid());
+  EVOMESH_ASSERT(mesh.is_constrained(e) && mesh.face_handle(h).is_valid());
   const VertexHandle a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
   const int curve = mesh.curve(e);
   EVOMESH_ASSERT(curve >= 0 && curve < static_cast<int>(mesh.curves().size()));

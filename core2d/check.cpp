@@ -64,15 +64,15 @@ void check_edge(const TriMesh& m, EdgeHandle e, Reporter& out) {
   const std::string name = "edge " + vname(m, m.from_vertex_handle(h0)) + "-" + vname(m, m.to_vertex_handle(h0));
   if (b0 && b1) { out.add(name + " has no triangle"); return; }
   if (m.is_boundary(e) != (b0 || b1)) out.add(name + ": boundary status inconsistent");
-  if (b0 || b1) {
+  if (m.is_constrained(e)) {
     const int c = m.curve(e);
-    if (c < 0 || c >= static_cast<int>(m.curves().size())) out.add(name + " is on the boundary but has no boundary curve");
+    const char* what = b0 || b1 ? " is on the boundary but has no curve" : " is on an interface but has no curve";
+    if (c < 0 || c >= static_cast<int>(m.curves().size())) out.add(name + what);
     else if (m.curves()[static_cast<std::size_t>(c)].tag != m.tag(e))
       out.add(name + ": its tag " + std::to_string(m.tag(e)) + " differs from its curve's tag " +
               std::to_string(m.curves()[static_cast<std::size_t>(c)].tag));
-  } else {
-    if (m.tag(e) != 0) out.add(name + " is interior but carries boundary tag " + std::to_string(m.tag(e)));
-    if (m.curve(e) != -1) out.add(name + " is interior but carries a boundary curve");
+  } else if (m.curve(e) != -1) {
+    out.add(name + " is interior (same region on both sides, no tag) but carries a curve");
   }
 }
 
@@ -82,13 +82,15 @@ void check_vertex(const TriMesh& m, VertexHandle v, Reporter& out) {
   if (p[2] != 0.0) out.add("vertex " + vname(m, v) + " is off the plane z = 0");
   if (m.is_isolated(v)) { out.add("vertex " + vname(m, v) + " belongs to no triangle"); return; }
   if (!m.is_manifold(v)) out.add("vertex " + vname(m, v) + " is not manifold");
-  if (m.is_boundary(v)) {
+  if (m.is_constrained(v)) {
     if (!m.is_corner(v)) {
       const int c = m.vertex_curve(v);
-      if (c < 0 || c >= static_cast<int>(m.curves().size())) out.add("boundary vertex " + vname(m, v) + " is neither a corner nor on a curve");
+      const char* what = m.is_boundary(v) ? "boundary vertex " : "interface vertex ";
+      if (c < 0 || c >= static_cast<int>(m.curves().size())) out.add(what + vname(m, v) + " is neither a corner nor on a curve");
+      else if (m.n_constrained_edges(v) != 2) out.add(what + vname(m, v) + " is on " + std::to_string(m.n_constrained_edges(v)) + " constrained edges but not a corner");
     }
   } else if (m.is_corner(v) || m.vertex_curve(v) != -1) {
-    out.add("interior vertex " + vname(m, v) + " is marked as a corner or as on a boundary curve");
+    out.add("interior vertex " + vname(m, v) + " is marked as a corner or as on a curve");
   }
 }
 

@@ -16,7 +16,7 @@ DelaunaySwapper::DelaunaySwapper(TriMesh& mesh, OperationObserver* observer, con
 void DelaunaySwapper::push(EdgeHandle e) {
   const std::size_t i = static_cast<std::size_t>(e.idx());
   if (i >= queued_.size()) queued_.resize(mesh_.n_edges(), 0);
-  if (queued_[i] || mesh_.status(e).deleted() || mesh_.is_boundary(e)) return;
+  if (queued_[i] || mesh_.status(e).deleted() || mesh_.is_constrained(e)) return;
   queued_[i] = 1;
   queue_.push_back(e);
 }

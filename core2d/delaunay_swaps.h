@@ -1,6 +1,6 @@
 // Delaunay swaps (paper section 2): queue-driven diagonal swapping until every interior edge is
 // locally Delaunay, which makes the mesh the constrained Delaunay triangulation of its vertices with
-// its boundary edges as constraints (boundary edges are never swapped).
+// its constrained edges as constraints (the boundary and the interfaces are never swapped).
 //
 // The driver is resumable (STYLE rule 8): `step()` makes exactly one attempt at a swap (popping
 // edges off the queue until one violates the Delaunay criterion, then trying it), `run()` loops over
@@ -20,7 +20,7 @@ class DelaunaySwapper {
 public:
   /// Queues every interior edge of the mesh (queue_all), or none (the caller pushes what changed).
   explicit DelaunaySwapper(TriMesh& mesh, OperationObserver* observer = nullptr, const char* stage = "swap", bool queue_all = true);
-  /// Queues one edge (ignored when already queued, deleted, or on the boundary).
+  /// Queues one edge (ignored when already queued, deleted, or constrained).
   void push(EdgeHandle e);
   StepStatus step();
   /// Runs to the end; returns the number of swaps applied by this call.
@@ -46,8 +46,8 @@ private:
 /// Swaps until the mesh is constrained Delaunay; returns the number of swaps.
 std::size_t make_delaunay(TriMesh& mesh, OperationObserver* observer = nullptr);
 
-/// True when every interior edge is locally Delaunay (exact incircle), i.e. the mesh is the
-/// constrained Delaunay triangulation of its vertices and boundary edges.
+/// True when every unconstrained edge is locally Delaunay (exact incircle), i.e. the mesh is the
+/// constrained Delaunay triangulation of its vertices and constrained edges.
 bool is_constrained_delaunay(const TriMesh& mesh);
 
 }  // namespace evomesh::core2d

@@ -20,14 +20,15 @@ double min_angle_deg(const Vec3& a, const Vec3& b, const Vec3& c) {
   return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)}) * 180.0 / M_PI;
 }
 
-// The boundary halfedge (no face) leaving v and the one arriving at v.
-void boundary_neighbours(const TriMesh& m, VertexHandle v, VertexHandle* next, VertexHandle* prev) {
-  for (HalfedgeHandle h : m.voh_range(v))
-    if (m.is_boundary(h)) {
-      *next = m.to_vertex_handle(h);
-      *prev = m.from_vertex_handle(m.prev_halfedge_handle(h));
-      return;
-    }
+// The far ends of the two constrained edges at a non-corner constrained vertex v (its neighbours
+// along its curve).
+void curve_neighbours(const TriMesh& m, VertexHandle v, VertexHandle* next, VertexHandle* prev) {
+  int k = 0;
+  for (HalfedgeHandle h : m.voh_range(v)) {
+    if (!m.is_constrained(m.edge_handle(h))) continue;
+    *(k++ == 0 ? next : prev) = m.to_vertex_handle(h);
+    if (k == 2) return;
+  }
 }
 
 double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
@@ -43,19 +44,20 @@ Refusal can_collapse_edge(const TriMesh& mesh, HalfedgeHandle h, const Vec3& pos
                           double* min_angle_after) {
   const VertexHandle v0 = mesh.from_vertex_handle(h), v1 = mesh.to_vertex_handle(h);
   const EdgeHandle e = mesh.edge_handle(h);
-  const bool b0 = mesh.is_boundary(v0), b1 = mesh.is_boundary(v1);
-  const bool boundary_edge = mesh.is_boundary(e);
+  // Constrained vertices and edges: the boundary and the interfaces (tri_mesh.h).
+  const bool b0 = mesh.is_constrained(v0), b1 = mesh.is_constrained(v1);
+  const bool boundary_edge = mesh.is_constrained(e);
 
-  // Boundary rules.
+  // Boundary rules (the same for interfaces).
   if (b0) {
     if (mesh.is_corner(v0)) return Refusal::Boundary;                     // a corner never goes
     if (!boundary_edge) return Refusal::Boundary;                         // only along its curve
     if (mesh.curve(e) != mesh.vertex_curve(v0)) return Refusal::Boundary;
     if (!(position == mesh.point(v1))) return Refusal::Boundary;          // the survivor stays
   } else if (b1) {
-    if (!(position == mesh.point(v1))) return Refusal::Boundary;          // boundary vertices stay put
+    if (!(position == mesh.point(v1))) return Refusal::Boundary;          // constrained vertices stay put
   }
-  if (!b0 && boundary_edge) return Refusal::Boundary;  // (cannot happen: a boundary edge has boundary ends)
+  if (!b0 && boundary_edge) return Refusal::Boundary;  // (cannot happen: a constrained edge has constrained ends)
   if (b0 && b1 && !boundary_edge) return Refusal::Boundary;
   // OpenMesh's is_collapse_ok is not const (it tags vertices as scratch, and clears them): it
   // changes no connectivity or geometry.
@@ -64,9 +66,9 @@ Refusal can_collapse_edge(const TriMesh& mesh, HalfedgeHandle h, const Vec3& pos
   // Boundary shape: the path u - v0 - v1 becomes u - v1.
   if (b0) {
     VertexHandle next, prev;
-    boundary_neighbours(mesh, v0, &next, &prev);
+    curve_neighbours(mesh, v0, &next, &prev);
     const VertexHandle u = next == v1 ? prev : next;
-    if (u == v1) return Refusal::Topology;  // a boundary loop of two edges would remain
+    if (u == v1) return Refusal::Topology;  // a loop of two edges would remain
     const double deviation = point_segment_distance(mesh.point(v0), mesh.point(u), mesh.point(v1));
     if (deviation > options.hausdorff * (mesh.point(v1) - mesh.point(u)).norm()) return Refusal::Boundary;
   }
@@ -119,7 +121,7 @@ Refusal plan_collapse(const TriMesh& mesh, EdgeHandle e, const CollapseOptions& 
     consider(h, mesh.point(mesh.to_vertex_handle(h)));
   }
   const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
-  if (options.allow_midpoint && !mesh.is_boundary(mesh.from_vertex_handle(h)) && !mesh.is_boundary(mesh.to_vertex_handle(h)))
+  if (options.allow_midpoint && !mesh.is_constrained(mesh.from_vertex_handle(h)) && !mesh.is_constrained(mesh.to_vertex_handle(h)))
     consider(h, 0.5 * (mesh.point(mesh.from_vertex_handle(h)) + mesh.point(mesh.to_vertex_handle(h))));
   return found ? Refusal::None : first;
 }
@@ -129,18 +131,18 @@ VertexHandle collapse_edge(TriMesh& mesh, const CollapsePlan& plan) {
   EVOMESH_ASSERT(can_collapse_edge(mesh, h, plan.position, CollapseOptions{0.0, std::numeric_limits<double>::infinity(), true}) ==
                  Refusal::None);
   const VertexHandle v0 = mesh.from_vertex_handle(h), v1 = mesh.to_vertex_handle(h);
-  // Boundary edges at v0 and v1 (other than the collapsed one), by their far end: OpenMesh merges
-  // the edges of the two removed triangles and may keep either handle. A manifold vertex (which
-  // check.h requires of every vertex) has at most two boundary edges, so there are at most four.
+  // Constrained edges at v0 and v1 (other than the collapsed one), by their far end: OpenMesh merges
+  // the edges of the two removed triangles and may keep either handle. v0 has at most two (it is
+  // not a corner when constrained); v1 may be a junction of any number of them, so the list is a
+  // scratch array that keeps its capacity between calls.
   struct Saved { VertexHandle far; int tag, curve; };
-  Saved saved[4];
-  int n_saved = 0;
+  thread_local std::vector<Saved> saved;
+  saved.clear();
   for (VertexHandle centre : {v0, v1})
     for (HalfedgeHandle g : mesh.voh_range(centre)) {
       const EdgeHandle e = mesh.edge_handle(g);
-      if (!mesh.is_boundary(e) || mesh.to_vertex_handle(g) == v0 || mesh.to_vertex_handle(g) == v1) continue;
-      EVOMESH_ASSERT_MSG(n_saved < 4, "collapse_edge: a vertex with more than two boundary edges (not manifold)");
-      saved[n_saved++] = {mesh.to_vertex_handle(g), mesh.tag(e), mesh.curve(e)};
+      if (!mesh.is_constrained(e) || mesh.to_vertex_handle(g) == v0 || mesh.to_vertex_handle(g) == v1) continue;
+      saved.push_back({mesh.to_vertex_handle(g), mesh.tag(e), mesh.curve(e)});
     }
   TriMeshEditor(mesh).collapse(h);
   // rho and the fields by their rules (common/field_set.h): the removed vertex keeps its values
@@ -149,16 +151,14 @@ VertexHandle collapse_edge(TriMesh& mesh, const CollapsePlan& plan) {
   mesh.set_point(v1, plan.position);
   for (HalfedgeHandle g : mesh.voh_range(v1)) {
     const EdgeHandle e = mesh.edge_handle(g);
-    if (!mesh.is_boundary(e)) {
-      mesh.set_tag(e, 0);
-      mesh.set_curve(e, -1);
-      continue;
-    }
-    for (int i = 0; i < n_saved; ++i)
-      if (saved[i].far == mesh.to_vertex_handle(g)) {
-        mesh.set_tag(e, saved[i].tag);
-        mesh.set_curve(e, saved[i].curve);
+    int tag = 0, curve = -1;
+    for (const Saved& s : saved)
+      if (s.far == mesh.to_vertex_handle(g)) {
+        tag = s.tag;
+        curve = s.curve;
       }
+    mesh.set_tag(e, tag);
+    mesh.set_curve(e, curve);
   }
   return v1;
 }

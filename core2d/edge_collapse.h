@@ -11,12 +11,15 @@
 // Validity (checked by can_collapse_edge, which changes nothing):
 //   - topology: OpenMesh's is_collapse_ok (the link condition: the edge's end vertices share exactly
 //     the two opposite vertices, no fold-over of the connectivity);
-//   - boundary rules: an interior vertex may move onto a boundary vertex; a boundary vertex only
-//     along its own curve, onto a neighbour on that curve (the collapsed edge is a boundary edge of
-//     that curve), and the survivor stays where it is; a corner never moves or goes; an interior
-//     edge joining two boundary vertices is never collapsed (it would pinch the domain);
-//   - boundary shape: removing a boundary vertex v0 replaces the boundary path u - v0 - v1 by u - v1;
-//     the distance of v0 from the new edge u-v1 must not exceed hausdorff times that edge's length;
+//   - boundary rules, the same for the boundary and the interfaces (the constrained vertices and
+//     edges of tri_mesh.h): an unconstrained vertex may move onto a constrained vertex; a
+//     constrained vertex only along its own curve, onto a neighbour on that curve (the collapsed
+//     edge is a constrained edge of that curve), and the survivor stays where it is; a corner never
+//     moves or goes; an unconstrained edge joining two constrained vertices is never collapsed (it
+//     would pinch the domain or a region);
+//   - boundary shape: removing a constrained vertex v0 replaces the curve's path u - v0 - v1 by
+//     u - v1; the distance of v0 from the new edge u-v1 must not exceed hausdorff times that edge's
+//     length;
 //   - geometry: every triangle that survives with a moved corner stays positively oriented (exact
 //     orient2d);
 //   - quality: no changed triangle gets an angle under min_angle_deg, unless the changed triangles
@@ -26,7 +29,8 @@
 // Attributes (STYLE rule 9, common/field_set.h's transfer_on_collapse, shared with 3D): at its own
 // place the survivor keeps its rho and fields; at the midpoint rho and the Interpolate fields are
 // the mean of the two ends (exact for a linear field), the other rules keep the survivor's value.
-// Boundary edges keep their tags and curves (re-attached after OpenMesh merges edges).
+// Constrained edges keep their tags and curves (re-attached after OpenMesh merges edges); the
+// triangles that survive keep their regions (an unconstrained v0 lies inside one region).
 #pragma once
 
 #include "common/operation_log.h"

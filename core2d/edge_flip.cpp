@@ -22,7 +22,7 @@ Quad quad_of(const TriMesh& mesh, EdgeHandle e) {
 }  // namespace
 
 Refusal can_flip_edge(const TriMesh& mesh, EdgeHandle e) {
-  if (mesh.is_boundary(e)) return Refusal::Boundary;
+  if (mesh.is_constrained(e)) return Refusal::Boundary;  // the boundary and the interfaces
   if (!mesh.is_flip_ok(e)) return Refusal::Topology;
   const Quad q = quad_of(mesh, e);
   const double* a = mesh.point(q.a).data();
@@ -34,7 +34,7 @@ Refusal can_flip_edge(const TriMesh& mesh, EdgeHandle e) {
 }
 
 bool violates_delaunay(const TriMesh& mesh, EdgeHandle e) {
-  if (mesh.is_boundary(e)) return false;
+  if (mesh.is_constrained(e)) return false;
   const Quad q = quad_of(mesh, e);
   return incircle(mesh.point(q.a).data(), mesh.point(q.b).data(), mesh.point(q.c).data(), mesh.point(q.d).data()) ==
          Orientation::Positive;

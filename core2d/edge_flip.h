@@ -17,7 +17,8 @@
 // (incircle Positive). For a convex quadrilateral this is exactly when the swap raises the minimum of
 // its six angles (Lawson); cocircular points (incircle Zero) are never swapped, so swapping cannot
 // cycle. Repeated swapping gives the constrained Delaunay triangulation of the points with the
-// boundary edges as constraints, from any triangulation (paper ref [1]).
+// constrained edges (the boundary and the interfaces, tri_mesh.h) as constraints, from any
+// triangulation (paper ref [1]).
 #pragma once
 
 #include "common/operation_log.h"
@@ -25,13 +26,13 @@
 
 namespace evomesh::core2d {
 
-/// Whether e can be flipped at all: not a boundary edge (never swapped), topologically flippable
+/// Whether e can be flipped at all: not a constrained edge (boundary or interface: never swapped), topologically flippable
 /// (OpenMesh's is_flip_ok: the new diagonal c-d is not an edge already) and a strictly convex
 /// quadrilateral. Returns Refusal::None when it can.
 Refusal can_flip_edge(const TriMesh& mesh, EdgeHandle e);
 
 /// Whether the Delaunay criterion asks for the flip: d strictly inside the circumcircle of (a, b, c).
-/// False for boundary edges.
+/// False for constrained edges.
 bool violates_delaunay(const TriMesh& mesh, EdgeHandle e);
 
 /// Flips e (precondition: can_flip_edge(mesh, e) == None, asserted). The edge keeps its handle

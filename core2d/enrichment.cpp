@@ -39,7 +39,7 @@ Enricher::Enricher(TriMesh& mesh, const EnrichmentOptions& options, OperationObs
   }
   if (lo[0] <= hi[0]) grid_ = HilbertGrid(lo, hi);
   for (EdgeHandle e : mesh.edges())
-    if (mesh.is_boundary(e)) push_boundary_edge(e);
+    if (mesh.is_constrained(e)) push_boundary_edge(e);
   for (FaceHandle f : mesh.faces()) push_face(f);
 }
 
@@ -97,7 +97,7 @@ void Enricher::push_face(FaceHandle f) {
 }
 
 void Enricher::push_boundary_edge(EdgeHandle e) {
-  if (mesh_.status(e).deleted() || !mesh_.is_boundary(e)) return;
+  if (mesh_.status(e).deleted() || !mesh_.is_constrained(e)) return;
   const HalfedgeHandle h = mesh_.halfedge_handle(e, 0);
   const VertexHandle a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h);
   const double length = (mesh_.point(b) - mesh_.point(a)).norm();
@@ -111,7 +111,7 @@ void Enricher::push_around(const std::vector<FaceHandle>& faces) {
   for (FaceHandle f : faces) {
     push_face(f);
     for (HalfedgeHandle h : mesh_.fh_range(f)) {
-      if (mesh_.is_boundary(mesh_.edge_handle(h))) push_boundary_edge(mesh_.edge_handle(h));
+      if (mesh_.is_constrained(mesh_.edge_handle(h))) push_boundary_edge(mesh_.edge_handle(h));
       else if (options_.method == PlacementMethod::VoronoiSegment) push_face(mesh_.face_handle(mesh_.opposite_halfedge_handle(h)));
     }
   }
@@ -182,7 +182,7 @@ StepStatus Enricher::refine_face(FaceHandle f, double radius, double shortest) {
   const VertexHandle a = mesh_.from_vertex_handle(h0), b = mesh_.to_vertex_handle(h0), c = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h0));
   const HalfedgeHandle front = options_.method == PlacementMethod::VoronoiSegment && size_marked(f) ? front_edge(f) : HalfedgeHandle();
   const Vec3 p = refinement_point(mesh_, f, front, options_.off_centers && radius / shortest > shape_bound_, shape_bound_);
-  const Location loc = locate_point(mesh_, p, f, walk_seed_++);
+  const Location loc = locate_point(mesh_, p, f, walk_seed_++, WalkLimit::Constraints);
   if (loc.kind == LocationKind::Outside) {
     if (!loc.halfedge.is_valid()) return refuse(OperationKind::Insertion, Refusal::OutsideDomain, p, radius, mesh_.id(a), mesh_.id(b), mesh_.id(c));
     const StepStatus s = split_boundary_edge(loc.halfedge, &p, radius);
@@ -190,7 +190,7 @@ StepStatus Enricher::refine_face(FaceHandle f, double radius, double shortest) {
     return s;
   }
   if (loc.kind == LocationKind::OnVertex) return refuse(OperationKind::Insertion, Refusal::TooSmall, p, radius, mesh_.id(a), mesh_.id(b), mesh_.id(c));
-  if (loc.kind == LocationKind::OnEdge && mesh_.is_boundary(mesh_.edge_handle(loc.halfedge))) {
+  if (loc.kind == LocationKind::OnEdge && mesh_.is_constrained(mesh_.edge_handle(loc.halfedge))) {
     const StepStatus s = split_boundary_edge(loc.halfedge, &p, radius);
     push_face(f);
     return s;
@@ -326,7 +326,7 @@ StepStatus Enricher::step() {
   while (n_insertions_ + n_boundary_splits_ < options_.max_insertions && next_entry(&entry)) {
     if (entry.boundary_edge) {
       const EdgeHandle e(entry.element);
-      if (mesh_.status(e).deleted() || !mesh_.is_boundary(e)) continue;
+      if (mesh_.status(e).deleted() || !mesh_.is_constrained(e)) continue;
       HalfedgeHandle h = mesh_.halfedge_handle(e, 0);
       if (mesh_.is_boundary(h)) h = mesh_.opposite_halfedge_handle(h);
       const int a = mesh_.from_vertex_handle(h).idx(), b = mesh_.to_vertex_handle(h).idx();

@@ -2,9 +2,9 @@
 // through the constrained cavity (vertex_insert.h).
 //
 // What is refined, worst first (a priority queue keyed by how far each element is from its target):
-//   - a boundary edge longer than boundary_factor * rho (rho the mean of its two ends) is split at
-//     its midpoint on the true curve (exact where the curve is known, else Hermite, eqs 12-13 in
-//     the plane: core2d/boundary_curve.h);
+//   - a constrained edge (boundary or interface, tri_mesh.h) longer than boundary_factor * rho (rho
+//     the mean of its two ends) is split at its midpoint on the true curve (exact where the curve is
+//     known, else Hermite, eqs 12-13 in the plane: core2d/boundary_curve.h);
 //   - a triangle is too large when its circumradius exceeds size_factor * rho / sqrt(3) (rho / sqrt 3
 //     is the circumradius of the equilateral triangle of edge rho; rho here is the mean of the
 //     triangle's three vertices): the paper's marking, h proportional to the circumradius;
@@ -13,9 +13,10 @@
 // How a triangle is refined (CPI, the circumcenter point insertion of the paper): its new point c is
 // placed by core2d/point_placement.h (the circumcenter; with `off_centers`, a badly shaped triangle
 // gets Üngör's off-center, on its shortest edge's bisector, when that is closer than the
-// circumcenter) and located by a walk from the triangle. If c lies beyond a boundary edge (outside
-// the domain, or hidden behind a boundary curve), or inside the diametral circle of a boundary edge
-// of c's cavity, that boundary edge is split instead (Ruppert). Otherwise c is inserted.
+// circumcenter) and located by a walk from the triangle that stops at constrained edges. If c lies
+// beyond a constrained edge (outside the domain, in another region, or hidden behind a curve), or
+// inside the diametral circle of a constrained edge of c's cavity, that edge is split instead
+// (Ruppert). Otherwise c is inserted, in the triangle's own region.
 //
 // Guarantees (see README): Ruppert's analysis gives termination with every angle >= 20.7 degrees
 // (min_angle_deg <= 20.7) for inputs whose boundary angles are at least 60 degrees; evomesh runs with

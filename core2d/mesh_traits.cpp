@@ -15,8 +15,8 @@ namespace evomesh {
 
 using Traits2 = MeshTraits<core2d::TriMesh>;
 
-void Traits2::for_each_boundary_edge(const Mesh& mesh, const std::function<void(int, int)>& visit) {
-  mesh.for_each_boundary_facet([&](const std::array<int, 2>& edge, int) { visit(edge[0], edge[1]); });
+void Traits2::for_each_constrained_edge(const Mesh& mesh, const std::function<void(int, int)>& visit) {
+  mesh.for_each_constrained_facet([&](const std::array<int, 2>& edge, int) { visit(edge[0], edge[1]); });
 }
 
 LaplaceReport Traits2::solve_density_interior(Mesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options) {

@@ -49,8 +49,9 @@ struct MeshTraits<core2d::TriMesh> {
   static void move_shapes(Mesh& mesh, const Shapes& start, const BoundaryMotion& motion, double s);
 
   // --- the length density (common/length_density.h) ---
-  /// visit(a, b) once for every boundary edge, in edge order (from, to of its first halfedge).
-  static void for_each_boundary_edge(const Mesh& mesh, const std::function<void(int, int)>& visit);
+  /// visit(a, b) once for every constrained edge (boundary and interfaces), in edge order (from, to
+  /// of its first halfedge).
+  static void for_each_constrained_edge(const Mesh& mesh, const std::function<void(int, int)>& visit);
   /// The P1 Laplace solve of rho inside (the cotangent matrix), the rho of `on_boundary` vertices the
   /// Dirichlet data.
   static LaplaceReport solve_density_interior(Mesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options);

@@ -45,7 +45,7 @@ bool finish_inside(const TriMesh& mesh, const Vec3& p, HalfedgeHandle (&h)[3], O
 
 }  // namespace
 
-Location locate_point(const TriMesh& mesh, const Vec3& p, FaceHandle start, std::uint32_t seed) {
+Location locate_point(const TriMesh& mesh, const Vec3& p, FaceHandle start, std::uint32_t seed, WalkLimit limit_at) {
   EVOMESH_ASSERT(start.is_valid() && !mesh.status(start).deleted());
   HalfedgeHandle h[3];
   Orientation o[3];
@@ -66,7 +66,7 @@ Location locate_point(const TriMesh& mesh, const Vec3& p, FaceHandle start, std:
       if (o[k] == Orientation::Negative) { cross = h[k]; break; }
     }
     const HalfedgeHandle opposite = mesh.opposite_halfedge_handle(cross);
-    if (mesh.is_boundary(opposite)) {
+    if (mesh.is_boundary(opposite) || (limit_at == WalkLimit::Constraints && mesh.is_interface(mesh.edge_handle(cross)))) {
       loc.kind = LocationKind::Outside;
       loc.halfedge = cross;
       return loc;

@@ -108,6 +108,42 @@ std::size_t TriMesh::n_boundary_edges() const {
   return n;
 }
 
+std::size_t TriMesh::n_interface_edges() const {
+  std::size_t n = 0;
+  for (EdgeHandle e : edges())
+    if (is_interface(e)) ++n;
+  return n;
+}
+
+bool TriMesh::is_constrained(VertexHandle v) const {
+  for (HalfedgeHandle h : voh_range(v))
+    if (is_constrained(edge_handle(h))) return true;
+  return false;
+}
+
+int TriMesh::n_constrained_edges(VertexHandle v) const {
+  int n = 0;
+  for (HalfedgeHandle h : voh_range(v))
+    if (is_constrained(edge_handle(h))) ++n;
+  return n;
+}
+
+Vec3 TriMesh::curve_normal(VertexHandle v, const Vec3& side) const {
+  if (is_boundary(v)) return boundary_normal(v);
+  Vec3 n(0, 0, 0);
+  for (HalfedgeHandle h : voh_range(v)) {
+    if (!is_interface(edge_handle(h))) continue;
+    const Vec3 d = point(to_vertex_handle(h)) - point(v);
+    Vec3 e(-d[1], d[0], 0.0);
+    const double len = e.norm();
+    if (!(len > 0)) continue;
+    if ((e | side) < 0) e = -e;
+    n += e / len;
+  }
+  const double len = n.norm();
+  return len > 0 ? n / len : n;
+}
+
 std::vector<int> TriMesh::compact() {
   // Stable ids survive garbage collection: map old index -> id before, id -> new index after.
   std::vector<std::int64_t> old_ids(n_vertices(), -1);
@@ -169,6 +205,28 @@ void TriMesh::detect_corners_and_curves(double corner_angle_deg) {
     const double cos_turn = denom > 0 ? (d_out | d_in) / denom : -1.0;
     if (t_out != t_in || cos_turn < cos_limit) set_corner(v, true);
   }
+  // Interfaces: a vertex where other than two constrained edges meet (an interface reaching the
+  // boundary, a junction, the end of an internal curve) is a corner; so is one where the two
+  // interface edges differ in tag or turn by more than the angle.
+  bool any_interface = false;
+  for (EdgeHandle e : edges())
+    if (is_interface(e)) { any_interface = true; break; }
+  if (any_interface) {
+    for (VertexHandle v : vertices()) {
+      const int n = n_constrained_edges(v);
+      if (n == 0 || (is_boundary(v) && n == 2)) continue;
+      if (n != 2) { set_corner(v, true); continue; }
+      HalfedgeHandle ends[2];
+      int k = 0;
+      for (HalfedgeHandle h : voh_range(v))
+        if (is_constrained(edge_handle(h))) ends[k++] = h;
+      const Vec3 d_out = point(to_vertex_handle(ends[0])) - point(v);
+      const Vec3 d_in = point(v) - point(to_vertex_handle(ends[1]));
+      const double denom = d_out.norm() * d_in.norm();
+      const double cos_turn = denom > 0 ? (d_out | d_in) / denom : -1.0;
+      if (tag(edge_handle(ends[0])) != tag(edge_handle(ends[1])) || cos_turn < cos_limit) set_corner(v, true);
+    }
+  }
   // Curves: walk each boundary loop; a chain starts after a corner.
   std::vector<char> seen(n_halfedges(), 0);
   for (HalfedgeHandle h0 : halfedges()) {
@@ -193,6 +251,38 @@ void TriMesh::detect_corners_and_curves(double corner_angle_deg) {
       if (!is_corner(to)) set_vertex_curve(to, current);
       h = next_halfedge_handle(h);
     } while (h != start);
+  }
+  if (!any_interface) return;
+  // Interface curves: each chain of interface edges between corners (or a closed loop), walked from
+  // its first edge after a corner. Through a non-corner vertex a chain goes on by its other
+  // constrained edge (it has exactly two).
+  const auto next_along = [&](HalfedgeHandle h) {  // the chain's halfedge leaving to_vertex(h)
+    const VertexHandle v = to_vertex_handle(h);
+    for (HalfedgeHandle g : voh_range(v))
+      if (edge_handle(g) != edge_handle(h) && is_interface(edge_handle(g))) return g;
+    return HalfedgeHandle();
+  };
+  for (EdgeHandle e0 : edges()) {
+    if (!is_interface(e0) || curve(e0) >= 0) continue;
+    // Back to the chain's start: the first halfedge leaving a corner, or e0 itself on a loop.
+    HalfedgeHandle start = halfedge_handle(e0, 0);
+    for (HalfedgeHandle h = start;;) {
+      if (is_corner(from_vertex_handle(h))) { start = h; break; }
+      const HalfedgeHandle back = next_along(opposite_halfedge_handle(h));
+      if (!back.is_valid()) { start = h; break; }
+      h = opposite_halfedge_handle(back);
+      if (edge_handle(h) == e0) break;
+    }
+    curves_.push_back(BoundaryCurve::polyline(tag(edge_handle(start))));
+    const int current = static_cast<int>(curves_.size()) - 1;
+    HalfedgeHandle h = start;
+    do {
+      set_curve(edge_handle(h), current);
+      const VertexHandle to = to_vertex_handle(h);
+      if (is_corner(to)) break;
+      set_vertex_curve(to, current);
+      h = next_along(h);
+    } while (h.is_valid() && edge_handle(h) != edge_handle(start));
   }
 }
 
@@ -359,12 +449,19 @@ TriMesh TriMesh::from_data(const MeshData& data, std::vector<std::string>& warni
     if (!h.is_valid())
       throw InputError(file, line, "boundary edge " + std::to_string(k + 1) + " (nodes " + node_name(data, a) + " " + node_name(data, b) + ") is not an edge of any triangle");
     const EdgeHandle e = mesh.edge_handle(h);
-    if (!mesh.is_boundary(e)) { ++n_interior_lines; continue; }
-    mesh.set_tag(e, k < data.facet_tags.size() ? data.facet_tags[k] : 0);
+    const int t = k < data.facet_tags.size() ? data.facet_tags[k] : 0;
+    // A line element inside is an internal curve (a constraint) when it has a tag; an untagged one
+    // adds nothing (an edge between two regions is an interface whether a line names it or not).
+    if (!mesh.is_boundary(e)) {
+      if (t == 0) ++n_interior_lines;
+      else mesh.set_tag(e, t);
+      continue;
+    }
+    mesh.set_tag(e, t);
     tagged[static_cast<std::size_t>(e.idx())] = 1;
   }
   if (n_interior_lines > 0)
-    warnings.push_back(file + ": " + std::to_string(n_interior_lines) + " line elements lie inside the domain: ignored");
+    warnings.push_back(file + ": " + std::to_string(n_interior_lines) + " untagged line elements lie inside the domain: ignored");
   std::size_t n_untagged = 0;
   for (EdgeHandle e : mesh.edges())
     if (mesh.is_boundary(e) && !tagged[static_cast<std::size_t>(e.idx())]) ++n_untagged;
@@ -419,6 +516,15 @@ MeshData TriMesh::to_data() const {
     data.facets.push_back(index[static_cast<std::size_t>(from_vertex_handle(inner).idx())]);
     data.facets.push_back(index[static_cast<std::size_t>(to_vertex_handle(inner).idx())]);
     data.facet_tags.push_back(tag(edge_handle(h)));
+  }
+  for (EdgeHandle e : edges()) {
+    // One facet per tagged interface edge (an internal curve); an untagged interface is implied by
+    // the regions on its two sides.
+    if (is_boundary(e) || tag(e) == 0) continue;
+    const HalfedgeHandle h = halfedge_handle(e, 0);
+    data.facets.push_back(index[static_cast<std::size_t>(from_vertex_handle(h).idx())]);
+    data.facets.push_back(index[static_cast<std::size_t>(to_vertex_handle(h).idx())]);
+    data.facet_tags.push_back(tag(e));
   }
   data.tag_names = tag_names_;
   if (has_rho_) {

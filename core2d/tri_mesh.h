@@ -9,17 +9,26 @@
 //    and `compact()` (OpenMesh's garbage collection) removes them between passes.
 //
 // Attributes (OpenMesh properties, so they follow the elements through garbage collection):
-//  - per edge: `tag` (the file's physical tag of a boundary edge; 0 = untagged; always 0 inside) and
-//    `curve` (index into curves() of the boundary curve the edge lies on; -1 inside);
-//  - per vertex: `is_corner` (the boundary turns sharper than a set angle, or two tags meet: such a
-//    vertex never moves along the boundary), `vertex_curve` (the curve a non-corner boundary vertex
-//    lies on; -1 for interior vertices and corners), `rho` (the length density function of the
+//  - per edge: `tag` (the file's physical tag of a boundary edge or of an internal curve; 0 =
+//    untagged) and `curve` (index into curves() of the curve a constrained edge lies on; -1 for the
+//    other edges);
+//  - per vertex: `is_corner` (the curve turns sharper than a set angle, two tags meet, or more than
+//    two constrained edges meet: such a vertex never moves along a curve), `vertex_curve` (the curve
+//    a non-corner constrained vertex lies on; -1 for the other vertices and corners), `rho` (the length density function of the
 //    paper's section 3: a target edge length), `id` (a stable identity that survives compaction:
 //    events and reports name vertices by it, never by handle), and any number of named user fields;
 //  - per face: `region` (the element's own physical tag, 0 when none).
 //
-// Boundary curves: a maximal chain of boundary edges between corners (or a closed loop without one)
-// is one BoundaryCurve, exact (segment, circle) or reconstructed (polyline with vertex normals).
+// Constraints: every operator holds the boundary edges and the interface edges as constraints. An
+// interface edge is an interior edge between two regions, or an interior edge the file tagged (an
+// internal curve: a material line, a crack path). A constrained edge is never swapped, never crossed
+// by an insertion cavity, split on its curve (exact or Hermite) and collapsed only along itself, so
+// every triangle keeps its region and every region its shape. A new triangle takes the region of the
+// triangle it replaces.
+//
+// Curves: a maximal chain of constrained edges between corners (or a closed loop without one) is one
+// BoundaryCurve, exact (segment, circle) or reconstructed (polyline with vertex normals). The
+// boundary's curves come first (in the order of its loops), then the interfaces'.
 //
 // The public API, and where mutation happens. TriMesh inherits OpenMesh privately, because
 // OpenMesh's mutators know nothing of the attributes above (add_vertex gives no id, garbage_collection
@@ -158,13 +167,16 @@ public:
   /// element for anything that is not a valid planar triangulation: a node off the plane z = 0, a
   /// zero-area or clockwise triangle (unless options.reorient and every triangle is clockwise), a
   /// non-manifold edge or vertex, overlapping triangles, duplicate vertices, a boundary element
-  /// that is not a boundary edge. When every triangle is clockwise the error's reason() is
-  /// ConsistentlyReversed (options.reorient would have reversed the mesh). Warnings (untagged
-  /// boundary edges, ignored interior lines, a reversal) are appended to `warnings`.
+  /// that is not an edge. A tagged line element inside the domain makes its edge an internal curve
+  /// (an interface, a constraint); the element tags are the triangles' regions. When every
+  /// triangle is clockwise the error's reason() is ConsistentlyReversed (options.reorient would
+  /// have reversed the mesh). Warnings (untagged boundary edges, ignored untagged interior lines, a
+  /// reversal) are appended to `warnings`.
   static TriMesh from_data(const MeshData& data, std::vector<std::string>& warnings,
                            const BuildOptions& options = {});
-  /// The neutral element list of the current mesh (deleted elements skipped): triangles, boundary
-  /// edges with their tags, tag names, rho (as the point field "rho" when set) and the user fields.
+  /// The neutral element list of the current mesh (deleted elements skipped): triangles with their
+  /// regions, boundary edges and tagged interface edges with their tags, tag names, rho (as the
+  /// point field "rho" when set) and the user fields.
   MeshData to_data() const;
 
   // --- vertices with stable identity -------------------------------------------------------------
@@ -190,13 +202,33 @@ public:
   const std::map<int, std::string>& tag_names() const { return tag_names_; }
   std::map<int, std::string>& tag_names() { return tag_names_; }
 
-  /// Recomputes corners and curves from the tags and the geometry: a vertex is a corner where two
-  /// tags meet or the boundary turns by more than corner_angle_deg; each chain between corners
-  /// becomes a Polyline curve (exact descriptions are lost: built-in domains set their own).
+  /// An interior edge between two regions, or an interior edge with a tag (an internal curve).
+  bool is_interface(EdgeHandle e) const {
+    if (is_boundary(e)) return false;
+    if (tag(e) != 0) return true;
+    return region(face_handle(halfedge_handle(e, 0))) != region(face_handle(halfedge_handle(e, 1)));
+  }
+  /// A constraint of every operator: a boundary edge or an interface edge.
+  bool is_constrained(EdgeHandle e) const { return is_boundary(e) || is_interface(e); }
+  bool is_constrained(HalfedgeHandle h) const { return is_constrained(edge_handle(h)); }
+  /// A vertex on a constrained edge (the boundary or an interface).
+  bool is_constrained(VertexHandle v) const;
+  /// How many constrained edges meet at v.
+  int n_constrained_edges(VertexHandle v) const;
+
+  /// Recomputes corners and curves from the tags, the regions and the geometry: a constrained vertex
+  /// is a corner where two tags meet, where other than two constrained edges meet (an interface
+  /// reaching the boundary, the end of an internal curve), or where its curve turns by more than
+  /// corner_angle_deg; each chain between corners becomes a Polyline curve (exact descriptions are
+  /// lost: built-in domains set their own).
   void detect_corners_and_curves(double corner_angle_deg = 30.0);
   /// Unit outward normal of the boundary at a boundary vertex: the average of the normals of its
   /// two boundary edges (the discrete normal used by Hermite interpolation, paper section 7).
   Vec3 boundary_normal(VertexHandle v) const;
+  /// The unit normal of the curve at a non-corner constrained vertex, on the side of `side` (any
+  /// vector not along the curve): boundary_normal on the boundary; on an interface the average of
+  /// its two interface edges' normals, each turned towards `side`.
+  Vec3 curve_normal(VertexHandle v, const Vec3& side) const;
 
   // --- length density rho (paper section 3) -----------------------------------------------------
   double rho(VertexHandle v) const { return property(rho_, v); }
@@ -248,11 +280,21 @@ public:
       visit(std::array<int, 2>{from_vertex_handle(h).idx(), to_vertex_handle(h).idx()}, tag(e));
     }
   }
+  /// The same for every constrained edge: the boundary and the interfaces, in edge order.
+  template <class Visit>
+  void for_each_constrained_facet(Visit&& visit) const {
+    for (EdgeHandle e : edges()) {
+      if (!is_constrained(e)) continue;
+      const HalfedgeHandle h = halfedge_handle(e, 0);
+      visit(std::array<int, 2>{from_vertex_handle(h).idx(), to_vertex_handle(h).idx()}, tag(e));
+    }
+  }
 
   // --- counts and compaction ----------------------------------------------------------------------
   std::size_t n_live_vertices() const;
   std::size_t n_live_faces() const;
   std::size_t n_boundary_edges() const;
+  std::size_t n_interface_edges() const;
   /// Removes deleted elements (OpenMesh garbage collection) and returns old2new: for each old vertex
   /// index its new index, or -1 for a deleted vertex. Every handle kept elsewhere is stale afterwards.
   std::vector<int> compact();

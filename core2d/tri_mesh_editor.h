@@ -16,12 +16,15 @@
 //   vertex_insert.cpp      relinks the cavity in place as the fan (new_edge, new_face, the next,
 //                          face, vertex and outgoing halfedges, set_boundary); the new vertex comes
 //                          from new_vertex with rho and fields interpolated, every spoke gets its tag
-//                          and curve, every fan face region 0 (STYLE rule 9).
-//   edge_flip.cpp          flip of an interior edge: the edge stays interior (tag 0, curve -1), the
-//                          vertices and their attributes are untouched.
+//                          and curve, every fan face the region of the old face it replaces
+//                          (STYLE rule 9).
+//   edge_flip.cpp          flip of an unconstrained edge (same region on both sides, no tag): the
+//                          edge stays unconstrained (tag 0, curve -1), the vertices and their
+//                          attributes are untouched.
 //   edge_collapse.cpp      collapse, after can_collapse_edge; the survivor keeps its id, rho and
-//                          fields (KeepSurvivor) and moves to the plan's position; the boundary edges
-//                          around it get back the tags and curves saved before OpenMesh merged them.
+//                          fields (KeepSurvivor) and moves to the plan's position; the constrained
+//                          edges around it (boundary and interfaces) get back the tags and curves
+//                          saved before OpenMesh merged them.
 //
 // A test may use the door only to build a state that the operators refuse on purpose (for example
 // a hole left uncompacted, to show that a driver skips deleted elements), and says so where it does.

@@ -59,7 +59,7 @@ void CavityInserter::collect_boundary() {
 }
 
 bool CavityInserter::remove_face(FaceHandle f) {
-  if (f == seed_) return false;
+  if (f == seed_ || f == partner_) return false;
   set_mark(f, false);
   cavity_.erase(std::find(cavity_.begin(), cavity_.end(), f));
   shrunk_ = true;
@@ -73,22 +73,36 @@ Refusal CavityInserter::find_cavity(const Vec3& p, FaceHandle seed, HalfedgeHand
   found_ = false;
   shrunk_ = false;
   seed_ = seed;
-  split_ = split;
+  split_ = HalfedgeHandle();
+  interface_split_ = HalfedgeHandle();
+  partner_ = FaceHandle();
   point_ = p;
   EVOMESH_ASSERT(seed.is_valid() && !mesh_.status(seed).deleted());
-  EVOMESH_ASSERT(!split.is_valid() || (mesh_.face_handle(split) == seed && mesh_.is_boundary(mesh_.edge_handle(split))));
+  EVOMESH_ASSERT(!split.is_valid() || (mesh_.face_handle(split) == seed && mesh_.is_constrained(mesh_.edge_handle(split))));
+  if (split.is_valid()) {
+    if (mesh_.is_boundary(mesh_.edge_handle(split))) {
+      split_ = split;
+    } else {  // an interface edge: the face beyond it belongs to the cavity too
+      interface_split_ = split;
+      partner_ = mesh_.face_handle(mesh_.opposite_halfedge_handle(split));
+    }
+  }
 
   // 1. Grow through interior edges while the neighbour's circumcircle holds p. The neighbour across
   //    h (u -> w) is (w, u, c) counter-clockwise, c the end of the halfedge after h's opposite.
   if (mark_.size() < mesh_.n_faces()) mark_.resize(mesh_.n_faces() + mesh_.n_faces() / 2 + 64, 0);
   cavity_.push_back(seed);
   set_mark(seed, true);
+  if (partner_.is_valid()) {
+    cavity_.push_back(partner_);
+    set_mark(partner_, true);
+  }
   for (std::size_t i = 0; i < cavity_.size(); ++i) {
     HalfedgeHandle h = mesh_.halfedge_handle(cavity_[i]);
     for (int k = 0; k < 3; ++k, h = mesh_.next_halfedge_handle(h)) {
       const HalfedgeHandle o = mesh_.opposite_halfedge_handle(h);
       const FaceHandle g = mesh_.face_handle(o);
-      if (!g.is_valid() || in_cavity(g)) continue;
+      if (!g.is_valid() || in_cavity(g) || mesh_.is_interface(mesh_.edge_handle(h))) continue;
       const VertexHandle w = mesh_.to_vertex_handle(h), u = mesh_.to_vertex_handle(o);
       const VertexHandle c = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(o));
       if (incircle(mesh_.point(w).data(), mesh_.point(u).data(), mesh_.point(c).data(), p.data()) == Orientation::Positive) {
@@ -142,7 +156,7 @@ Refusal CavityInserter::find_cavity(const Vec3& p, FaceHandle seed, HalfedgeHand
     // Remove a non-seed cavity face at the offending vertex.
     FaceHandle victim;
     for (FaceHandle f : mesh_.vf_range(bad))
-      if (in_cavity(f) && f != seed_) { victim = f; break; }
+      if (in_cavity(f) && f != seed_ && f != partner_) { victim = f; break; }
     if (!victim.is_valid() || !remove_face(victim)) return Refusal::NoCavity;
   }
   found_ = true;
@@ -151,7 +165,7 @@ Refusal CavityInserter::find_cavity(const Vec3& p, FaceHandle seed, HalfedgeHand
 
 HalfedgeHandle CavityInserter::encroached_boundary_edge(const Vec3& p) const {
   for (HalfedgeHandle h : boundary_) {
-    if (!mesh_.is_boundary(mesh_.edge_handle(h))) continue;
+    if (!mesh_.is_constrained(mesh_.edge_handle(h))) continue;
     const Vec3& a = mesh_.point(mesh_.from_vertex_handle(h));
     const Vec3& b = mesh_.point(mesh_.to_vertex_handle(h));
     if (in_diametral_circle(a.data(), b.data(), p.data()) == Orientation::Positive) return h;
@@ -194,6 +208,7 @@ void CavityInserter::retriangulate(VertexHandle v) {
   //    ends at a, which starts no halfedge of boundary_: the split edge closes the loop.
   perimeter_.clear();
   perimeter_vertices_.clear();
+  perimeter_regions_.clear();
   for (std::size_t i = 0; i < boundary_.size(); ++i)
     vertex_count_[static_cast<std::size_t>(mesh_.from_vertex_handle(boundary_[i]).idx())] = static_cast<int>(i + 1);
   const HalfedgeHandle first = split_.is_valid() ? split_ : boundary_.front();
@@ -201,6 +216,7 @@ void CavityInserter::retriangulate(VertexHandle v) {
   do {
     perimeter_.push_back(h);
     perimeter_vertices_.push_back(mesh_.from_vertex_handle(h));
+    perimeter_regions_.push_back(mesh_.region(mesh_.face_handle(h)));  // the region of T_i (step 4)
     EVOMESH_ASSERT_MSG(perimeter_.size() <= k + 2, "the cavity is not a disk with every vertex on its perimeter");
     const int next = vertex_count_[static_cast<std::size_t>(mesh_.to_vertex_handle(h).idx())];
     EVOMESH_ASSERT_MSG(next > 0 || split_.is_valid(), "the cavity's boundary is not a closed loop");
@@ -210,9 +226,15 @@ void CavityInserter::retriangulate(VertexHandle v) {
   const std::size_t m = perimeter_.size();
   EVOMESH_ASSERT_MSG(m == k + 2, "the cavity is not a disk with every vertex on its perimeter");
   int split_tag = 0, split_curve = -1;
-  if (split_.is_valid()) {
-    split_tag = mesh_.tag(mesh_.edge_handle(split_));
-    split_curve = mesh_.curve(mesh_.edge_handle(split_));
+  const HalfedgeHandle along = split_.is_valid() ? split_ : interface_split_;
+  VertexHandle split_a, split_b;  // an interface split: the ends of the edge, whose spokes are its halves
+  if (along.is_valid()) {
+    split_tag = mesh_.tag(mesh_.edge_handle(along));
+    split_curve = mesh_.curve(mesh_.edge_handle(along));
+  }
+  if (interface_split_.is_valid()) {
+    split_a = mesh_.from_vertex_handle(interface_split_);
+    split_b = mesh_.to_vertex_handle(interface_split_);
   }
 
   // 2. The edges to reuse as spokes: the split edge, then the cavity's interior edges (once each).
@@ -248,7 +270,8 @@ void CavityInserter::retriangulate(VertexHandle v) {
     }
     spoke_in_[i] = in;
     const EdgeHandle e = mesh_.edge_handle(in);
-    const bool halves = split_.is_valid() && i < 2;  // a-v and b-v: the split edge's halves
+    // a-v and b-v: the split edge's halves (in split mode the first two spokes)
+    const bool halves = split_.is_valid() ? i < 2 : (interface_split_.is_valid() && (u == split_a || u == split_b));
     mesh_.set_tag(e, halves ? split_tag : 0);
     mesh_.set_curve(e, halves ? split_curve : -1);
   }
@@ -270,7 +293,7 @@ void CavityInserter::retriangulate(VertexHandle v) {
     edit.set_face_handle(in, f);
     edit.set_face_handle(out, f);
     edit.set_halfedge_handle(f, out);  // as OpenMesh's add_face(u_i, u_{i+1}, v) does
-    mesh_.set_region(f, 0);
+    mesh_.set_region(f, perimeter_regions_[i]);
     new_faces_.push_back(f);
   }
   cavity_.clear();
@@ -290,6 +313,7 @@ void CavityInserter::retriangulate(VertexHandle v) {
     mesh_.set_vertex_curve(v, split_curve);
   } else {
     edit.set_halfedge_handle(v, mesh_.opposite_halfedge_handle(spoke_in_[0]));
+    if (interface_split_.is_valid()) mesh_.set_vertex_curve(v, split_curve);
   }
   for (std::size_t i = 0; i < m; ++i) {
     const VertexHandle u = perimeter_vertices_[i];
@@ -307,9 +331,10 @@ VertexHandle CavityInserter::insert(const Vec3& p) {
   VertexHandle wv[3];
   double w[3] = {0, 0, 0};
   int n_w = 0;
-  if (split_.is_valid()) {
-    wv[0] = mesh_.from_vertex_handle(split_);
-    wv[1] = mesh_.to_vertex_handle(split_);
+  const HalfedgeHandle along = split_.is_valid() ? split_ : interface_split_;
+  if (along.is_valid()) {
+    wv[0] = mesh_.from_vertex_handle(along);
+    wv[1] = mesh_.to_vertex_handle(along);
     const Vec3 d = mesh_.point(wv[1]) - mesh_.point(wv[0]);
     const double t = std::clamp(((p - mesh_.point(wv[0])) | d) / (d | d), 0.0, 1.0);
     w[0] = 1 - t;
@@ -354,6 +379,8 @@ VertexHandle CavityInserter::insert(const Vec3& p) {
   }
   retriangulate(v);
   split_ = HalfedgeHandle();
+  interface_split_ = HalfedgeHandle();
+  partner_ = FaceHandle();
   return v;
 }
 

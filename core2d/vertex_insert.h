@@ -2,8 +2,9 @@
 // shared by CPI and Voronoi-segment enrichment, the mesher and the boundary split).
 //
 // The cavity of a new point p, seeded at the face that holds it:
-//   1. Grow: starting from the seed, add each neighbour across an interior edge whose circumcircle
-//      holds p strictly (exact incircle). Boundary edges are constraints and are never crossed.
+//   1. Grow: starting from the seed, add each neighbour across an unconstrained edge whose
+//      circumcircle holds p strictly (exact incircle). Constrained edges (the boundary and the
+//      interfaces, tri_mesh.h) are never crossed, so a cavity lies in one region.
 //   2. Shrink until valid: p must see every edge of the cavity's boundary (exact orient2d Positive
 //      for the new triangle (u, w, p) of each boundary halfedge u->w), no vertex of the cavity may
 //      lie inside it (it would be lost), and the boundary must be one simple loop. A face that breaks
@@ -25,6 +26,12 @@
 // Boundary split mode: when p replaces a boundary edge a-b (the point on the true curve near the
 // edge's midpoint), the seed is that edge's face and the edge itself is not part of the cavity's
 // boundary: the new boundary edges a-p and p-b inherit its tag and curve, and p lies on the curve.
+// Interface split mode: when p replaces an interface edge a-b, the faces on both sides belong to the
+// cavity (neither is ever removed by the shrink), the cavity grows on each side up to the
+// constraints, and the spokes a-p and p-b inherit the edge's tag and curve.
+//
+// Regions: each new triangle takes the region of the old triangle that held its cavity-boundary
+// edge, so an interface split keeps the two sides' regions.
 //
 // Attributes of p (STYLE rule 9): rho is interpolated linearly in the seed face (along the edge in
 // split mode); each user field follows its rule (Interpolate and MoveWithVertex interpolate,
@@ -49,8 +56,8 @@ public:
   explicit CavityInserter(TriMesh& mesh);
 
   /// The legality check (changes nothing): finds the cavity of p seeded at `seed`, which must hold p
-  /// (inside or on its boundary). With `split` (a halfedge of `seed` on the domain boundary), the
-  /// cavity replaces that boundary edge. Returns None when a cavity exists.
+  /// (inside or on its boundary). With `split` (a constrained halfedge of `seed`: on the domain
+  /// boundary or on an interface), the cavity replaces that edge. Returns None when a cavity exists.
   Refusal find_cavity(const Vec3& p, FaceHandle seed, HalfedgeHandle split = HalfedgeHandle());
 
   /// The faces and the boundary loop of the last cavity found (valid until the next call).
@@ -59,8 +66,9 @@ public:
   /// Whether the last find_cavity had to shrink the Delaunay cavity to make it valid (the fan may
   /// then leave edges that are not locally Delaunay; the caller swaps them).
   bool shrunk() const { return shrunk_; }
-  /// The first domain-boundary edge (a halfedge of the cavity's boundary) whose diametral circle
-  /// holds p strictly, or an invalid handle. Delaunay refinement splits it instead of inserting p.
+  /// The first constrained edge (a halfedge of the cavity's boundary, on the domain boundary or an
+  /// interface) whose diametral circle holds p strictly, or an invalid handle. Delaunay refinement
+  /// splits it instead of inserting p.
   HalfedgeHandle encroached_boundary_edge(const Vec3& p) const;
   /// The cavity's faces as stable vertex ids, 3 per face (for the operation log).
   const std::vector<std::int64_t>& cavity_ids();
@@ -82,7 +90,9 @@ private:
 
   TriMesh& mesh_;
   FaceHandle seed_;
-  HalfedgeHandle split_;
+  HalfedgeHandle split_;            // boundary split mode: the boundary edge's interior halfedge
+  HalfedgeHandle interface_split_;  // interface split mode: the seed's halfedge on the interface
+  FaceHandle partner_;              // interface split mode: the face beyond it
   bool found_ = false;
   bool shrunk_ = false;
   Vec3 point_{0, 0, 0};
@@ -96,6 +106,7 @@ private:
   std::vector<FaceHandle> new_faces_;
   std::vector<HalfedgeHandle> perimeter_;          // the cavity's perimeter in order (retriangulate)
   std::vector<VertexHandle> perimeter_vertices_;   // perimeter_[i] starts at perimeter_vertices_[i]
+  std::vector<int> perimeter_regions_;             // the region of perimeter_[i]'s old triangle
   std::vector<EdgeHandle> spare_edges_;            // the edges relinked as spokes
   std::vector<HalfedgeHandle> spoke_in_;           // spoke_in_[i]: perimeter_vertices_[i] -> p
 };

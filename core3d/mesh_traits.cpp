@@ -13,7 +13,7 @@ namespace evomesh {
 
 using Traits3 = MeshTraits<core3d::TetMesh>;
 
-void Traits3::for_each_boundary_edge(const Mesh& mesh, const std::function<void(int, int)>& visit) {
+void Traits3::for_each_constrained_edge(const Mesh& mesh, const std::function<void(int, int)>& visit) {
   core3d::for_each_boundary_edge(mesh, visit);
 }
 

@@ -51,8 +51,9 @@ struct MeshTraits<core3d::TetMesh> {
   static void move_shapes(Mesh& mesh, const Shapes& start, const BoundaryMotion& motion, double s);
 
   // --- the length density (common/length_density.h) ---
-  /// visit(a, b) once for every edge of a boundary face, a < b, in increasing (a, b) order.
-  static void for_each_boundary_edge(const Mesh& mesh, const std::function<void(int, int)>& visit);
+  /// visit(a, b) once for every edge of a constrained (so far: boundary) face, a < b, in increasing
+  /// (a, b) order.
+  static void for_each_constrained_edge(const Mesh& mesh, const std::function<void(int, int)>& visit);
   /// The P1 Laplace solve of rho inside (barycentric gradients), the rho of `on_boundary` vertices
   /// the Dirichlet data.
   static LaplaceReport solve_density_interior(Mesh& mesh, const std::vector<std::uint8_t>& on_boundary, const LaplaceOptions& options);

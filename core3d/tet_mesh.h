@@ -159,6 +159,11 @@ public:
   void for_each_boundary_facet(Visit&& visit) const {
     for (const BoundaryFace& face : boundary_faces_) visit(face.v, face.tag);
   }
+  /// The same for every constrained face: the boundary faces (3D interfaces are not held yet).
+  template <class Visit>
+  void for_each_constrained_facet(Visit&& visit) const {
+    for_each_boundary_facet(visit);
+  }
 
   // --- mutation (the operators of core3d: vertex_insert, face_swap, edge_swap, edge_collapse) -----
   /// A live tetrahedron holding vertex v, kept current by every operator (-1 before the vertex has

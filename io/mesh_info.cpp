@@ -36,6 +36,18 @@ Json MeshInfo::to_json() const {
   Json names = Json::object();
   for (const auto& [tag, name] : tag_names) names[std::to_string(tag)] = name;
   j["tag_names"] = names;
+  Json r = Json::object(), rnames = Json::object();
+  for (const auto& [region, count] : regions) {
+    r[std::to_string(region)] = count;
+    const auto it = tag_names.find(region);
+    if (it != tag_names.end()) rnames[std::to_string(region)] = it->second;
+  }
+  j["regions"] = r;
+  j["region_names"] = rnames;
+  j["interface_facets"] = interface_facets;
+  Json it = Json::object();
+  for (const auto& [tag, count] : interface_tags) it[std::to_string(tag)] = count;
+  j["interface_tags"] = it;
   j["valid"] = valid;
   Json p = Json::array();
   for (const std::string& s : problems) p.push_back(s);
@@ -67,6 +79,22 @@ std::string MeshInfo::to_text() const {
   for (const auto& [tag, count] : tags) {
     auto name = tag_names.find(tag);
     std::snprintf(buf, sizeof buf, "  tag %-4d %-12s %zu\n", tag, name != tag_names.end() ? name->second.c_str() : "", count);
+    s += buf;
+  }
+  if (interface_facets > 0) {
+    std::snprintf(buf, sizeof buf, "interface facets %zu\n", interface_facets);
+    s += buf;
+    for (const auto& [tag, count] : interface_tags) {
+      auto name = tag_names.find(tag);
+      std::snprintf(buf, sizeof buf, "  tag %-4d %-12s %zu\n", tag, name != tag_names.end() ? name->second.c_str() : "", count);
+      s += buf;
+    }
+  }
+  std::snprintf(buf, sizeof buf, "regions          %zu\n", regions.size());
+  s += buf;
+  for (const auto& [region, count] : regions) {
+    auto name = tag_names.find(region);
+    std::snprintf(buf, sizeof buf, "  region %-4d %-12s %zu\n", region, name != tag_names.end() ? name->second.c_str() : "", count);
     s += buf;
   }
   const char* what = dim == 3 ? "dihedral" : "angle";

@@ -4,7 +4,9 @@
 //
 // JSON keys (stable; scripts and notebooks read them):
 //   dim, vertices, elements, boundary_facets, tags (tag -> boundary facet count), tag_names,
-//   valid, problems, and for dim 2 min_angle_deg, max_angle_deg, angle_histogram (10-degree bins of
+//   regions (region -> element count), region_names (the names of those regions that have one),
+//   interface_facets (constrained facets inside: between regions or on a tagged internal curve),
+//   interface_tags (tag -> interface facet count), valid, problems, and for dim 2 min_angle_deg, max_angle_deg, angle_histogram (10-degree bins of
 //   every triangle angle), for dim 3 min_dihedral_deg, max_dihedral_deg, dihedral_histogram, tets_below_10_deg,
 //   tets_above_170_deg;
 //   plus min_shape (the shape measure of section 8, 1 for equilateral) and max_radius_ratio (R/r).
@@ -36,7 +38,10 @@ struct MeshInfo {
   std::size_t elements = 0;
   std::size_t boundary_facets = 0;
   std::map<int, std::size_t> tags;          // tag -> boundary facet count
-  std::map<int, std::string> tag_names;
+  std::map<int, std::string> tag_names;     // every tag's name (boundary, interface and region tags)
+  std::map<int, std::size_t> regions;       // region -> element count
+  std::size_t interface_facets = 0;         // constrained facets inside the domain
+  std::map<int, std::size_t> interface_tags;  // tag -> interface facet count
   bool valid = true;
   std::vector<std::string> problems;
   double min_angle_deg = 0.0;               // 2D: the smallest triangle angle (0 in 3D)
@@ -65,7 +70,8 @@ struct MeshInfo {
 void finish_mesh_info(MeshInfo& info, const CheckReport& report);
 
 /// The counts of a mesh of the simplex-mesh interface (common/simplex_mesh.h, whatever its dimension):
-/// dim, live vertices and elements, boundary facets per tag, tag names; the angles, shape and
+/// dim, live vertices and elements, boundary and interface facets per tag, elements per region, tag
+/// names; the angles, shape and
 /// validity are the dimension's to fill (core2d::mesh_info, core3d::mesh_info).
 template <class Mesh>
 MeshInfo mesh_counts(const Mesh& mesh) {
@@ -78,6 +84,17 @@ MeshInfo mesh_counts(const Mesh& mesh) {
     ++info.boundary_facets;
     ++info.tags[tag];
   });
+  std::map<int, std::size_t> constrained;
+  mesh.for_each_constrained_facet([&](const auto&, int tag) { ++constrained[tag]; });
+  for (const auto& [tag, n] : constrained) {
+    const auto b = info.tags.find(tag);
+    const std::size_t inside = n - (b == info.tags.end() ? 0 : b->second);
+    if (inside == 0) continue;
+    info.interface_tags[tag] = inside;
+    info.interface_facets += inside;
+  }
+  for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e)
+    if (mesh.is_element_live(e)) ++info.regions[mesh.element_region(e)];
   return info;
 }
 

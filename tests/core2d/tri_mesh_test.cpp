@@ -311,7 +311,11 @@ TEST_CASE("the checker finds duplicate vertices and wrong tags", "[check]") {
   TriMesh mesh = make_rectangle_mesh();
   for (EdgeHandle e : mesh.edges())
     if (!mesh.is_boundary(e)) { mesh.set_tag(e, 7); break; }
-  CHECK(check_mesh(mesh).to_string().find("interior but carries boundary tag 7") != std::string::npos);
+  // A tag inside makes the edge an internal curve: a constraint, which must lie on a curve.
+  CHECK(check_mesh(mesh).to_string().find("is on an interface but has no curve") != std::string::npos);
+  mesh.detect_corners_and_curves();
+  CHECK(check_mesh(mesh).ok());
+  CHECK(mesh.n_interface_edges() == 1);
 }
 
 TEST_CASE("stable ids and fields survive compaction", "[tri_mesh]") {
