@@ -129,19 +129,25 @@ int TriMesh::n_constrained_edges(VertexHandle v) const {
 }
 
 Vec3 TriMesh::curve_normal(VertexHandle v, const Vec3& side) const {
-  if (is_boundary(v)) return boundary_normal(v);
-  Vec3 n(0, 0, 0);
+  // The tangent at v of the circle through v and its two neighbours a, b along the curve:
+  // t = |v - a|^2 (b - v) + |b - v|^2 (v - a) (each edge's direction weighted by the other's length;
+  // exact on a circle whatever the spacing, where the mean of the two edge normals is exact only
+  // for equal edges), turned a quarter and towards `side`.
+  VertexHandle ends[2];
+  int n = 0;
   for (HalfedgeHandle h : voh_range(v)) {
-    if (!is_interface(edge_handle(h))) continue;
-    const Vec3 d = point(to_vertex_handle(h)) - point(v);
-    Vec3 e(-d[1], d[0], 0.0);
-    const double len = e.norm();
-    if (!(len > 0)) continue;
-    if ((e | side) < 0) e = -e;
-    n += e / len;
+    if (!is_constrained(edge_handle(h))) continue;
+    if (n < 2) ends[n] = to_vertex_handle(h);
+    ++n;
   }
-  const double len = n.norm();
-  return len > 0 ? n / len : n;
+  if (n != 2) return Vec3(0, 0, 0);
+  const Vec3 va = point(v) - point(ends[0]), bv = point(ends[1]) - point(v);
+  const Vec3 t = va.sqrnorm() * bv + bv.sqrnorm() * va;
+  Vec3 normal(-t[1], t[0], 0.0);
+  const double len = normal.norm();
+  if (!(len > 0)) return Vec3(0, 0, 0);
+  if ((normal | side) < 0) normal = -normal;
+  return normal / len;
 }
 
 std::vector<int> TriMesh::compact() {
@@ -159,28 +165,6 @@ std::vector<int> TriMesh::compact() {
   for (std::size_t i = 0; i < old_ids.size(); ++i)
     if (old_ids[i] >= 0) old2new[i] = id2new.at(old_ids[i]);
   return old2new;
-}
-
-Vec3 TriMesh::boundary_normal(VertexHandle v) const {
-  // OpenMesh's boundary halfedges (those without a face) run clockwise around the domain when the
-  // triangles are counter-clockwise, so the domain lies on their right and the outward normal of a
-  // boundary halfedge with direction d is its left perpendicular (-d_y, d_x).
-  Vec3 n(0, 0, 0);
-  for (HalfedgeHandle h : voh_range(v)) {
-    if (!is_boundary(h)) continue;
-    const Vec3 d = point(to_vertex_handle(h)) - point(v);
-    Vec3 e(-d[1], d[0], 0.0);
-    const double len = e.norm();
-    if (len > 0) n += e / len;
-    const HalfedgeHandle in = prev_halfedge_handle(h);
-    const Vec3 d2 = point(v) - point(from_vertex_handle(in));
-    Vec3 e2(-d2[1], d2[0], 0.0);
-    const double len2 = e2.norm();
-    if (len2 > 0) n += e2 / len2;
-    break;
-  }
-  const double len = n.norm();
-  return len > 0 ? n / len : n;
 }
 
 void TriMesh::detect_corners_and_curves(double corner_angle_deg) {

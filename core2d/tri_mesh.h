@@ -222,12 +222,11 @@ public:
   /// corner_angle_deg; each chain between corners becomes a Polyline curve (exact descriptions are
   /// lost: built-in domains set their own).
   void detect_corners_and_curves(double corner_angle_deg = 30.0);
-  /// Unit outward normal of the boundary at a boundary vertex: the average of the normals of its
-  /// two boundary edges (the discrete normal used by Hermite interpolation, paper section 7).
-  Vec3 boundary_normal(VertexHandle v) const;
-  /// The unit normal of the curve at a non-corner constrained vertex, on the side of `side` (any
-  /// vector not along the curve): boundary_normal on the boundary; on an interface the average of
-  /// its two interface edges' normals, each turned towards `side`.
+  /// The unit normal of the curve at a non-corner constrained vertex (the boundary or an
+  /// interface), on the side of `side` (any vector not along the curve): the normal at v of the
+  /// circle through v and its two neighbours on the curve, exact on a circle whatever the spacing
+  /// (the discrete normal of Hermite interpolation, paper section 7; 0 at a vertex of other than
+  /// two constrained edges).
   Vec3 curve_normal(VertexHandle v, const Vec3& side) const;
 
   // --- length density rho (paper section 3) -----------------------------------------------------

@@ -177,7 +177,7 @@ TEST_CASE("a circular inclusion: refine and coarsen keep it on its circle and ea
     CHECK(distance < 2e-3);
     if (std::string(recipe) == "refine") {
       CHECK(n > 2 * 21);
-      CHECK(distance < 1e-3);  // Hermite on the reconstructed circle
+      CHECK(distance < 1e-4);  // Hermite on the reconstructed circle, with circle-exact normals
     } else {
       CHECK(n < 21);
     }
@@ -209,9 +209,9 @@ TEST_CASE("the inclusion moved by its interface's tag for 5 cycles stays a circl
   INFO(r.to_string());
   CHECK(r.ok());
   CHECK(region_counts(mesh).size() == 2);
-  CHECK(interface_distance(mesh, 5, 1.1, 0.5, 0.2) < 3e-3);
+  CHECK(interface_distance(mesh, 5, 1.1, 0.5, 0.2) < 2e-3);
   const std::map<int, double> a = region_areas(mesh);
-  CHECK(std::fabs(a.at(11) - exact_inclusion) / exact_inclusion <= input_error + 5e-3);
+  CHECK(std::fabs(a.at(11) - exact_inclusion) / exact_inclusion <= input_error + 2e-3);
   CHECK(a.at(10) + a.at(11) == Approx(2.0).epsilon(1e-12));
   const MeshInfo info = mesh_info(mesh);
   CHECK(info.min_angle_deg >= 25.0);

@@ -134,16 +134,41 @@ TEST_CASE("the rectangle sample mesh is valid and tagged", "[tri_mesh]") {
   for (const BoundaryCurve& c : mesh.curves()) CHECK(c.kind == CurveKind::Segment);
 }
 
-TEST_CASE("boundary normals point out of the domain", "[tri_mesh]") {
+TEST_CASE("curve normals point to the side asked for, out of the domain on the boundary", "[tri_mesh]") {
   evomesh_test::FloatingPointTrap trap;
   const TriMesh mesh = make_rectangle_mesh();
   for (VertexHandle v : mesh.vertices()) {
     if (!mesh.is_boundary(v) || mesh.is_corner(v)) continue;
-    const Vec3 n = mesh.boundary_normal(v);
     const Vec3& p = mesh.point(v);
     const Vec3 expected = p[0] == 0 ? Vec3(-1, 0, 0) : p[0] == 1 ? Vec3(1, 0, 0) : p[1] == 0 ? Vec3(0, -1, 0) : Vec3(0, 1, 0);
-    CHECK((n - expected).norm() < 1e-14);
+    CHECK((mesh.curve_normal(v, expected) - expected).norm() < 1e-14);
+    CHECK((mesh.curve_normal(v, -expected) + expected).norm() < 1e-14);
   }
+}
+
+TEST_CASE("the curve normal is exact on a circle however unevenly its vertices are spaced", "[tri_mesh]") {
+  evomesh_test::FloatingPointTrap trap;
+  // A fan of triangles from the centre of the unit circle to 12 boundary points at uneven angles:
+  // the normal at each boundary vertex is the radial direction (the mean of the two edge normals
+  // would be off by a quarter of the difference of the two edges' angles).
+  MeshData d;
+  d.dim = 2;
+  d.points.push_back({0, 0, 0});
+  const double angles[12] = {0.0, 0.3, 0.45, 1.1, 1.5, 2.4, 2.6, 3.5, 4.1, 4.4, 5.3, 5.9};
+  for (double a : angles) d.points.push_back({std::cos(a), std::sin(a), 0});
+  for (int k = 0; k < 12; ++k) d.elements.insert(d.elements.end(), {0, 1 + k, 1 + (k + 1) % 12});
+  std::vector<std::string> warnings;
+  TriMesh mesh = TriMesh::from_data(d, warnings, BuildOptions{false, 60.0});
+  REQUIRE(check_mesh(mesh).ok());
+  int n = 0;
+  for (VertexHandle v : mesh.vertices()) {
+    if (!mesh.is_boundary(v)) continue;
+    REQUIRE_FALSE(mesh.is_corner(v));
+    const Vec3& p = mesh.point(v);
+    CHECK((mesh.curve_normal(v, p) - p).norm() < 1e-14);
+    ++n;
+  }
+  CHECK(n == 12);
 }
 
 TEST_CASE("from_data builds tags, names and fields, and to_data gives them back", "[tri_mesh]") {
