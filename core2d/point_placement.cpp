@@ -39,6 +39,10 @@ Vec3 voronoi_segment_point(const Vec3& e0, const Vec3& e1, double rho, const Vec
   double target = std::max(rho / std::sqrt(3.0), half);
   if (q > 0) target = std::min(target, (half * half + q * q) / (2.0 * q));
   const double distance = target + std::sqrt(std::max(0.0, target * target - half * half));
+  // Inside the triangle's circumcircle (radius R, its far point along the bisector at q + R), or the
+  // circumcenter: a point outside would leave the triangle in place.
+  const double radius = (center - e0).norm();
+  if (!(distance < q + radius)) return center;
   return m + distance * inward;
 }
 

@@ -49,12 +49,15 @@
 //    e1's). With half = |e1 - e0| / 2, inward the unit normal of the edge into the triangle, and
 //    q = (o - m) . inward the signed distance of the circumcenter from the edge:
 //        target = max(rho / sqrt(3), half),   and when q > 0:  target = min(target, (half^2 + q^2) / (2 q)),
-//        x = m + (target + sqrt(target^2 - half^2)) inward.
+//        x = m + (target + sqrt(target^2 - half^2)) inward,
+//    and x = o when that x is not strictly inside the triangle's circumcircle.
 //    x is the far point of the circle of radius target through e0 and e1. The lower clamp is the
-//    smallest such circle (the square root stays real); the upper one is the circle through e0, e1
-//    and o, which keeps x no farther along the bisector than the circumcenter (for q >= half), inside
-//    the triangle's circumcircle, so the insertion destroys the triangle. The points form nearly
-//    equilateral triangles behind the front.
+//    smallest such circle (the square root stays real); the upper one is Rebay's circle through e0,
+//    e1 and o, whose far point is o when q >= half. When q < half (the angle opposite the edge above
+//    45 degrees), and always when q <= 0 (above 90), the far point can lie beyond the circumcircle,
+//    where the insertion would leave the triangle in place (it was seen to stall refinement at 23
+//    degrees): the circumcenter is taken there. So x always lies inside the circumcircle and the
+//    insertion destroys the triangle. The points form nearly equilateral triangles behind the front.
 #pragma once
 
 #include "core2d/tri_mesh.h"

@@ -238,6 +238,11 @@ TEST_CASE("point placement: the off-center meets the shape bound, Rebay's point 
     CHECK((voronoi_segment_point(e0, e1, 0.8 * std::sqrt(3.0), center) - center).norm() < 1e-12);
     const Vec3 x = voronoi_segment_point(e0, e1, 0.01, Vec3(0.5, 10.0, 0.0));
     CHECK((x - Vec3(0.5, 0.5, 0.0)).norm() < 1e-12);
+    // A circumcenter close to the edge (q = 0.1 < half = 0.5: the angle opposite the edge near 90
+    // degrees) with a target above Rebay's bound: the circumcenter, not the far point of the circle
+    // through e0, e1 and o (at 2.5 along the bisector, far outside the circumcircle of radius 0.51).
+    const Vec3 near(0.5, 0.1, 0.0);
+    CHECK(voronoi_segment_point(e0, e1, 2.0, near) == near);
   }
   SECTION("on a mesh: the circumcenter, the off-center or Rebay's point of a face") {
     TriMesh mesh = make_rectangle_mesh();
