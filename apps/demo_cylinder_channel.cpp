@@ -70,9 +70,10 @@ int run_cylinder_channel_demo(const Args& args) {
     const MeshInfo info = core2d::mesh_info(mesh);
     if (!info.valid) throw InternalError("demo cylinder-channel: invalid mesh at step " + std::to_string(step) + ": " + info.problems.front());
     const double near_a = element_density(mesh, a, kCore), near_b = element_density(mesh, b, kCore);
-    // Where the upper vortex was 8 steps ago (vacated once it has moved on).
+    // Where the upper vortex was 8 steps ago (vacated once it has moved on), counted over the
+    // base's radius: a core radius holds some 17 base triangles, too few to tell 1.4x from noise.
     const core2d::Vec3 left = to_vec3(demo.vortex(0, std::max(0, step - 8)));
-    const double left_density = step >= 8 ? element_density(mesh, left, kCore) : 0.0;
+    const double left_density = step >= 8 ? element_density(mesh, left, 0.05) : 0.0;
     frames.write_frame(mesh, static_cast<double>(step));
     core2d::SvgOptions svg;
     svg.width_px = 1400;

@@ -29,10 +29,13 @@
 #include "common/point.h"
 #include "common/simplex_mesh.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <queue>
 #include <vector>
 
@@ -53,7 +56,32 @@ struct CoarseningOptions {
   typename Traits::FeatureOptions features;  // 3D: the boundary classification the collapses keep
                                // (feature angle 30 degrees); 2D: the mesh's corners and curves
   std::size_t max_collapses = static_cast<std::size_t>(-1);  // the driver stops after this many
+  double hausdorff_fraction = 1e-3;  // when collapse.hausdorff (the absolute bound on how far a
+                               // collapse moves the boundary or an interface) is infinite, the
+                               // driver sets it to this fraction of the diagonal of the mesh's
+                               // bounding box, as MMG's default hausd of 0.01 on a unit domain
+                               // (the relative bound, collapse.hausdorff_ratio, alone lets a circle
+                               // of 21 edges lose half of them and 5% of its area); 0: no bound
 };
+
+/// The options a Coarsener runs with: collapse.hausdorff resolved from hausdorff_fraction (above).
+template <class Mesh>
+CoarseningOptions<Mesh> resolve_coarsening_options(const Mesh& mesh, CoarseningOptions<Mesh> options) {
+  if (std::isinf(options.collapse.hausdorff) && options.hausdorff_fraction > 0.0) {
+    const double inf = std::numeric_limits<double>::infinity();
+    Point3 low{inf, inf, inf}, high{-inf, -inf, -inf};
+    for (int v = 0; v < static_cast<int>(mesh.n_vertex_slots()); ++v) {
+      if (!mesh.is_vertex_live(v)) continue;
+      const Point3 p = mesh.position(v);
+      for (int i = 0; i < 3; ++i) {
+        low[at(i)] = std::min(low[at(i)], p[at(i)]);
+        high[at(i)] = std::max(high[at(i)], p[at(i)]);
+      }
+    }
+    if (low[0] <= high[0]) options.collapse.hausdorff = options.hausdorff_fraction * norm(sub(high, low));
+  }
+  return options;
+}
 
 template <class Mesh>
 class Coarsener {

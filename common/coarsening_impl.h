@@ -13,11 +13,11 @@ template <class Mesh>
 Coarsener<Mesh>::Coarsener(Mesh& mesh, const Options& options, OperationObserver* observer, const char* stage,
                            CoarseningMarker<Mesh> marker)
     : mesh_(mesh),
-      options_(options),
+      options_(resolve_coarsening_options(mesh, options)),
       observer_(observer),
       stage_(stage),
       marker_(marker ? std::move(marker) : Traits::size_marker(options.size_factor)),
-      collapser_(mesh, options) {
+      collapser_(mesh, options_) {
   for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e) push(e);
 }
 

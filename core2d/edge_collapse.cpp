@@ -70,7 +70,8 @@ Refusal can_collapse_edge(const TriMesh& mesh, HalfedgeHandle h, const Vec3& pos
     const VertexHandle u = next == v1 ? prev : next;
     if (u == v1) return Refusal::Topology;  // a loop of two edges would remain
     const double deviation = point_segment_distance(mesh.point(v0), mesh.point(u), mesh.point(v1));
-    if (deviation > options.hausdorff * (mesh.point(v1) - mesh.point(u)).norm()) return Refusal::Boundary;
+    if (deviation > options.hausdorff || deviation > options.hausdorff_ratio * (mesh.point(v1) - mesh.point(u)).norm())
+      return Refusal::Boundary;
   }
 
   // Geometry and quality of the triangles that survive with a moved or replaced corner.

@@ -18,8 +18,10 @@
 //     moves or goes; an unconstrained edge joining two constrained vertices is never collapsed (it
 //     would pinch the domain or a region);
 //   - boundary shape: removing a constrained vertex v0 replaces the curve's path u - v0 - v1 by
-//     u - v1; the distance of v0 from the new edge u-v1 must not exceed hausdorff times that edge's
-//     length;
+//     u - v1; the distance of v0 from the new edge u-v1 must not exceed hausdorff (an absolute
+//     distance) nor hausdorff_ratio times that edge's length (the check is local: each collapse
+//     compares with the curve as it is, so the drivers keep hausdorff a small fraction of the domain,
+//     common/coarsening.h);
 //   - geometry: every triangle that survives with a moved corner stays positively oriented (exact
 //     orient2d);
 //   - quality: no changed triangle gets an angle under min_angle_deg, unless the changed triangles
@@ -38,13 +40,16 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace evomesh::core2d {
 
 struct CollapseOptions {
   double min_angle_deg = 20.0;  // no changed triangle gets an angle below this (see above)
-  double hausdorff = 0.1;       // boundary deviation allowed, relative to the new boundary edge's length
+  double hausdorff = std::numeric_limits<double>::infinity();  // boundary deviation allowed, a distance
+                                // (the Coarsener sets 1e-3 of the domain's diagonal when this is infinite)
+  double hausdorff_ratio = 0.1;  // ... and relative to the new boundary edge's length
   bool allow_midpoint = true;   // two interior vertices may meet at the edge's midpoint
 };
 

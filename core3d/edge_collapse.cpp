@@ -311,12 +311,11 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
         longest = std::max({longest, distance(x[0], x[1]), distance(x[1], x[2]), distance(x[2], x[0])});
       }
     }
-    if (std::isfinite(options.hausdorff)) {
-      if (k0 == VertexKind::Surface && nearest > options.hausdorff * longest) return Refusal::Boundary;
-      if (k0 == VertexKind::Feature &&
-          point_segment_distance(x0, mesh.point(other), mesh.point(v1)) > options.hausdorff * distance(mesh.point(other), mesh.point(v1)))
-        return Refusal::Boundary;
-    }
+    const auto too_far = [&](double d, double length) { return d > options.hausdorff || d > options.hausdorff_ratio * length; };
+    if (k0 == VertexKind::Surface && too_far(nearest, longest)) return Refusal::Boundary;
+    if (k0 == VertexKind::Feature &&
+        too_far(point_segment_distance(x0, mesh.point(other), mesh.point(v1)), distance(mesh.point(other), mesh.point(v1))))
+      return Refusal::Boundary;
   }
 
   // Geometry: every tetrahedron that survives with v0 replaced by v1 at p, or with v1 moved to p.
@@ -402,6 +401,7 @@ int collapse_edge(TetMesh& mesh, BoundaryFeatures& features, const CollapsePlan&
   relaxed.max_radius_ratio = kInfinity;
   relaxed.max_normal_turn_deg = 180.0;
   relaxed.hausdorff = kInfinity;
+  relaxed.hausdorff_ratio = kInfinity;
   EVOMESH_ASSERT(can_collapse_edge(mesh, features, v0, v1, p, relaxed, nullptr, &s) == Refusal::None);
   // The check left v0's star, its boundary faces, the ring and the edge's boundary faces in s.
   const int other = features.kind(v0) == VertexKind::Feature ? other_feature_neighbour(mesh, features, v0, v1, s.faces0) : -1;

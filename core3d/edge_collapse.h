@@ -31,9 +31,9 @@
 //     glue two faces, or duplicate a tetrahedron. A feature vertex whose two feature neighbours are
 //     already joined by a feature edge (a feature loop of three) is refused too. Refusal::Topology.
 //   - boundary shape (curved surfaces): every changed boundary face's normal turns by at most
-//     max_normal_turn_deg, and the removed vertex lies within hausdorff times the longest new edge of
-//     the new surface (a surface vertex: of the new faces; a feature vertex: of the new feature edge
-//     u-v1, as the 2D curve rule). A flat face stays flat: both are 0. Refusal::Boundary.
+//     max_normal_turn_deg, and the removed vertex lies within hausdorff (a distance) and within
+//     hausdorff_ratio times the longest new edge of the new surface (a surface vertex: of the new
+//     faces; a feature vertex: of the new feature edge u-v1, as the 2D curve rule). A flat face stays flat: both are 0. Refusal::Boundary.
 //   - geometry: every tetrahedron that survives with a moved or replaced corner is positive by the
 //     exact orient3d. Refusal::Inversion.
 //   - quality: the changed tetrahedra after the collapse must have every dihedral angle at least
@@ -58,6 +58,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace evomesh::core3d {
@@ -70,8 +71,10 @@ struct CollapseOptions {
                                       // the swaps, against 6-167 at 5 degrees and R/r 60, for the
                                       // same count)
   double max_normal_turn_deg = 20.0;  // a changed boundary face's normal turns by at most this
-  double hausdorff = 0.1;             // the removed boundary vertex's distance from the new surface,
-                                      // relative to the longest new boundary edge
+  double hausdorff = std::numeric_limits<double>::infinity();  // the removed boundary vertex's
+                                      // distance from the new surface, at most this (the Coarsener
+                                      // sets 1e-3 of the domain's diagonal when this is infinite) ...
+  double hausdorff_ratio = 0.1;       // ... and at most this times the longest new boundary edge
   bool allow_midpoint = true;         // two interior vertices may meet at the edge's midpoint
   double max_edge_factor = 0.0;       // when > 0 and the mesh has rho: no edge the collapse creates
                                       // or stretches is longer than this times the mean rho of its

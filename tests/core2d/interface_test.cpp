@@ -159,15 +159,20 @@ TEST_CASE("a circular inclusion: refine and coarsen keep it on its circle and ea
   const std::map<int, double> a0 = region_areas(input);
   const double input_error = std::fabs(a0.at(11) - exact_inclusion) / exact_inclusion;
   REQUIRE(interface_distance(input, 5, 0.7, 0.5, 0.2) < 1e-12);
-  for (const char* recipe : {"refine", "coarsen"}) {
+  // "loose coarsen": an absolute Hausdorff bound of 0.01 lets the 21 interface edges of 0.06 go to
+  // chords of 0.12 (each removed vertex 9e-3 off its new chord, 0.4% of the inclusion's area); the
+  // default, 1e-3 of the diagonal (2.2e-3), keeps them.
+  for (const char* recipe : {"refine", "coarsen", "loose coarsen"}) {
     INFO(recipe);
+    const bool refine = std::string(recipe) == "refine", loose = std::string(recipe) == "loose coarsen";
     TriMesh mesh = input;
     EveryOperation check;
     check.mesh = &mesh;
     check.regions = {10, 11};
-    PipelineOptions<TriMesh> options = std::string(recipe) == "refine" ? refine_pipeline<TriMesh>() : coarsen_pipeline<TriMesh>();
+    PipelineOptions<TriMesh> options = refine ? refine_pipeline<TriMesh>() : coarsen_pipeline<TriMesh>();
     options.rho.source = DensitySource::Uniform;
-    options.rho.uniform_length = std::string(recipe) == "refine" ? 0.025 : 0.12;
+    options.rho.uniform_length = refine ? 0.025 : 0.12;
+    if (loose) options.coarsening.collapse.hausdorff = 0.01;
     Pipeline pipeline(mesh, options, &check);
     pipeline.run();
     CHECK(check.problems.empty());
@@ -175,17 +180,23 @@ TEST_CASE("a circular inclusion: refine and coarsen keep it on its circle and ea
     std::size_t n = 0;
     const double distance = interface_distance(mesh, 5, 0.7, 0.5, 0.2, &n);
     CHECK(distance < 2e-3);
-    if (std::string(recipe) == "refine") {
+    const std::map<int, double> a = region_areas(mesh);
+    CHECK(a.at(10) + a.at(11) == Approx(2.0).epsilon(1e-12));
+    const double inclusion_error = std::fabs(a.at(11) - exact_inclusion) / exact_inclusion;
+    const double matrix_error = std::fabs(a.at(10) - exact_matrix) / exact_matrix;
+    if (refine) {
       CHECK(n > 2 * 21);
       CHECK(distance < 1e-4);  // Hermite on the reconstructed circle, with circle-exact normals
     } else {
-      CHECK(n < 21);
+      CHECK(mesh.n_faces() < input.n_faces() / 2);  // the plate is coarsened ...
     }
-    const std::map<int, double> a = region_areas(mesh);
-    CHECK(a.at(10) + a.at(11) == Approx(2.0).epsilon(1e-12));
-    if (std::string(recipe) == "refine") {
-      CHECK(std::fabs(a.at(11) - exact_inclusion) / exact_inclusion <= input_error + 2e-3);
-      CHECK(std::fabs(a.at(10) - exact_matrix) / exact_matrix <= input_error + 2e-3);
+    if (loose) {
+      CHECK(n < 21);  // ... and, under the loose bound, the interface too, losing area
+      CHECK(inclusion_error > input_error + 2e-3);
+    } else {
+      if (!refine) CHECK(n == 21);  // ... but not the interface, which keeps its shape
+      CHECK(inclusion_error <= input_error + 2e-3);
+      CHECK(matrix_error <= input_error + 2e-3);
     }
   }
 }

@@ -456,13 +456,13 @@ TEST_CASE("the surface deviation bound: normals turn and the removed vertex's di
   const BoundaryFeatures features(mesh, smooth), flat_features(flat, smooth);
   CollapseOptions loose;
   loose.max_normal_turn_deg = 180.0;
-  loose.hausdorff = std::numeric_limits<double>::infinity();
+  loose.hausdorff_ratio = std::numeric_limits<double>::infinity();
   CollapseOptions no_turn = loose, no_distance = loose;
   no_turn.max_normal_turn_deg = 0.5;
-  no_distance.hausdorff = 1e-3;
+  no_distance.hausdorff_ratio = 1e-3;
   CollapseOptions exact;  // zero turn and (almost) zero distance
   exact.max_normal_turn_deg = 0.0;
-  exact.hausdorff = 1e-9;
+  exact.hausdorff_ratio = 1e-9;
   std::size_t tried = 0, turned = 0, crest = 0, distant = 0, flat_kept = 0;
   for (int f = 0; f < static_cast<int>(mesh.n_boundary_faces()) * 3; ++f) {
     const BoundaryFace& bf = mesh.boundary_face(f / 3);
