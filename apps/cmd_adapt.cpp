@@ -4,6 +4,7 @@
 #include "apps/mesh_file.h"
 #include "apps/pipeline_report.h"
 #include "apps/report.h"
+#include "apps/size_options.h"
 #include "common/error.h"
 #include "core2d/static_adaptation.h"
 #include "core3d/static_adaptation.h"
@@ -22,13 +23,9 @@ int adapt(const Args& args, AnyMesh& any, Mesh& m, const StaticAdaptationOptions
   Report report;
   report.set_initial(mesh_info_of(m));
   auto t = std::chrono::steady_clock::now();
-  if (args.has("size")) {
-    const double h = args.get_double("size", 0);
-    if (!(h > 0)) throw UsageError("adapt: --size must be positive");
-    set_uniform_density(m, h);
-  } else {
-    compute_boundary_density(m);
-  }
+  const LengthDensityOptions rho = size_options(args, m.tag_names(), DensitySource::Input);
+  compute_density(m, rho);
+  report.root()["rho"] = to_string(rho.source);
   report.seconds("rho", seconds_since(t));
   t = std::chrono::steady_clock::now();
   ErrorSource source;
@@ -56,23 +53,26 @@ int adapt(const Args& args, AnyMesh& any, Mesh& m, const StaticAdaptationOptions
 Command adapt_command() {
   CommandSpec spec;
   spec.name = "adapt";
-  spec.usage = "evomesh adapt IN OUT --error NAME [--lambda L] [--mu M] [--alpha A] [--passes K] [--size H] [--report FILE]";
+  spec.usage =
+      "evomesh adapt IN OUT --error NAME [--lambda L] [--mu M] [--alpha A] [--passes K] [--report FILE]\n"
+      "       [--size H | --size-field NAME | --size-from input|boundary] [--tag-size T=H,...] [--hmin H] [--hmax H] [--hgrad G]";
   spec.summary =
       "Static adaptation (paper section 4) to the vertex field NAME as error estimator E: with E's mean and\n"
       "standard deviation (weighted by the vertices' dual areas), rho is divided by 1 + alpha min(e, 1) where E\n"
       "exceeds mean + lambda sigma (eqs 1-2) and multiplied by it where E is below mean - mu sigma (eqs 3-4),\n"
-      "applied to the base rho (--size H, or the paper's rho from the boundary) at every pass; each pass then\n"
-      "coarsens, swaps and enriches. Defaults lambda = 1, mu = 1, alpha = 1, passes = 3.";
+      "applied to the base rho at every pass; each pass then coarsens, swaps and enriches. The base rho is the\n"
+      "input's own grading by default (--size H uniform, --size-field NAME, --size-from boundary the paper's;\n"
+      "--tag-size, --hmin, --hmax, --hgrad bound it). Defaults lambda = 1, mu = 1, alpha = 1, passes = 3.";
   spec.options = {{"error", true, "NAME  the scalar vertex field to adapt to"},
                   {"lambda", true, "L  refinement threshold, in standard deviations above the mean (default 1)"},
                   {"mu", true, "M  coarsening threshold, in standard deviations below the mean (default 1)"},
                   {"alpha", true, "A  rho changes by at most a factor 1 + A (default 1)"},
                   {"passes", true, "K  adaptation passes (default 3)"},
-                  {"size", true, "H  uniform base rho (default: rho from the boundary)"},
                   {"method", true, "cpi|voronoi  point placement"},
                   {"report", true, "FILE  write a JSON report"},
                   {"msh22", false, "write .msh files as Gmsh 2.2"},
                   {"reorient", false, "reverse a consistently inverted input mesh"}};
+  for (const auto& specs : {size_option_specs(), hausdorff_option_specs()}) spec.options.insert(spec.options.end(), specs.begin(), specs.end());
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
             if (!args.has("error")) throw UsageError("adapt: --error NAME is required");
@@ -85,6 +85,7 @@ Command adapt_command() {
             if (!(options.parameters.alpha > 0)) throw UsageError("adapt: --alpha must be positive");
             options.passes = static_cast<int>(passes);
             options.enrichment.method = placement_method(args);
+            set_hausdorff_options(args, options.coarsening.collapse);
             AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet());
             format_from_path(args.positional()[1]);
             if (mesh.dim == 3) {
@@ -92,6 +93,7 @@ Command adapt_command() {
               StaticAdaptationOptions<core3d::TetMesh> options3;
               options3.parameters = options.parameters;
               options3.passes = options.passes;
+              set_hausdorff_options(args, options3.coarsening.collapse);
               return adapt(args, mesh, mesh.tet, options3);
             }
             return adapt(args, mesh, mesh.tri, options);

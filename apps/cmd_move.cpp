@@ -1,15 +1,14 @@
 // move: mesh movement on a user's mesh (paper sections 5-8): a tagged boundary is moved rigidly or
-// by a displacement field, the motion split over K cycles.
-//   2D: the dynamic cycle (core2d/dynamic_cycle.h): move, coarsen, swap, boundary, rho, enrich.
-//   3D: per cycle the movement stage only (common/mesh_motion.h: the scheme under the deformation
-//       monitor, sub-steps, never an inverted mesh), each monitored against the cycle's start: the
-//       mesh keeps its vertices, so a user can follow them by index. The 3D dynamic cycle
-//       (common/dynamic_cycle.h, as `evomesh demo sphere-in-box` runs it) is not yet offered for a
-//       user's mesh here.
+// by a displacement field, the motion split over K cycles, each a dynamic cycle
+// (common/dynamic_cycle.h) in either dimension: move, coarsen, swap, boundary, rho, enrich, with
+// further rounds when a move stops short. rho is the input's own grading by default, carried with
+// the vertices (apps/size_options.h for the others).
 // Exit 3 (no output mesh) when a movement stage exhausts its halvings before its motion is done.
 #include "apps/commands.h"
 #include "apps/mesh_file.h"
+#include "apps/pipeline_report.h"
 #include "apps/report.h"
+#include "apps/size_options.h"
 #include "common/error.h"
 #include "io/vtu.h"
 #include "core2d/length_density.h"
@@ -48,16 +47,6 @@ std::vector<double> numbers(const std::string& option, const std::string& text, 
   return out;
 }
 
-// A tag given by number or by name.
-int resolve_tag(const std::map<int, std::string>& tag_names, const std::string& text) {
-  int tag = 0;
-  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), tag);
-  if (ec == std::errc() && end == text.data() + text.size()) return tag;
-  for (const auto& [t, name] : tag_names)
-    if (name == text) return t;
-  throw UsageError("no boundary tag named '" + text + "' in the mesh");
-}
-
 // The tags of --sliding (not the moving one).
 std::vector<int> sliding_tags(const Args& args, const std::map<int, std::string>& tag_names, int moving) {
   std::vector<int> tags;
@@ -73,6 +62,65 @@ std::vector<int> sliding_tags(const Args& args, const std::map<int, std::string>
     start = comma + 1;
   }
   return tags;
+}
+
+// --move-only: per cycle the movement stage alone (common/mesh_motion.h: the scheme under the
+// deformation monitor, sub-steps, never an inverted mesh), each monitored against the cycle's start:
+// the mesh keeps its vertices and elements, so a user can follow them by index.
+template <class Mesh>
+void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& boundary, int cycles) {
+  const MeshMotionOptions motion_options = cycle_options(args).motion;
+  const std::string out = args.get("out");
+  std::string report_path = args.get("report");
+  std::vector<std::pair<double, std::string>> frames;
+  const auto write_frame = [&](double time) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04zu.vtu", frames.size());
+    save_mesh(out + "/" + name, mesh, false);
+    frames.emplace_back(time, name);
+  };
+  if (!out.empty()) {
+    std::filesystem::create_directories(out);
+    if (report_path.empty()) report_path = out + "/report.json";
+    write_frame(0.0);
+  }
+  Report report;
+  report.root()["command"] = "move";
+  report.root()["scheme"] = to_string(motion_options.scheme);
+  report.set_initial(mesh_info_of(m));
+  if (!args.quiet())
+    std::printf("%5s %9s %8s %8s %9s %9s %9s %9s\n", "cycle", Mesh::dim == 3 ? "tets" : "triangles", Mesh::dim == 3 ? "min dih" : "min ang", Mesh::dim == 3 ? "max dih" : "max ang", "sigma_min", "reached", "substeps", "refused");
+  Json per_cycle = Json::array();
+  bool failed = false;
+  for (int cycle = 1; cycle <= cycles && !failed; ++cycle) {
+    // The movement stage of this cycle, monitored against the cycle's start (common/mesh_motion.h).
+    MeshMover<Mesh> mover(m, boundary, motion_options);
+    mover.run();
+    failed = mover.failed();
+    const MeshInfo info = mesh_info_of(m);
+    if (!out.empty()) write_frame(cycle - 1 + mover.reached());
+    Json j = info.to_json();
+    j["cycle"] = cycle;
+    Json counts = Json::object();
+    counts["substeps"] = mover.n_substeps();
+    counts["refused"] = mover.n_attempts() - mover.n_substeps();
+    j["counts"] = counts;
+    j["sigma_min"] = mover.min_sigma();
+    j["reached"] = mover.reached();
+    per_cycle.push_back(j);
+    if (!args.quiet())
+      std::printf("%5d %9zu %8.2f %8.2f %9.3f %9.4f %9zu %9zu%s\n", cycle, info.elements, info.smallest_angle_deg(), info.largest_angle_deg(), mover.min_sigma(),
+                  mover.reached(), mover.n_substeps(), mover.n_attempts() - mover.n_substeps(), failed ? "  MOVE FAILED" : "");
+  }
+  if (!frames.empty()) write_pvd(out + "/move.pvd", frames);
+  report.root()["cycles"] = per_cycle;
+  report.root()["ok"] = !failed;
+  if (failed)
+    report.root()["why"] = "the movement stage exhausted its halvings (sigma_min < limit or inversion): the mesh is the last valid state";
+  report.set_final(mesh_info_of(m));
+  report.write(report_path);
+  if (!args.quiet() && !out.empty()) std::cout << "wrote " << frames.size() << " frames, move.pvd and report.json to " << out << "\n";
+  if (failed) throw Incomplete("the movement stage failed in cycle " + std::to_string(per_cycle.size()) + ": the mesh is the last valid state");
 }
 
 void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
@@ -100,19 +148,15 @@ void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
   boundary.set(tag, motion);
   // A sliding wall takes the tangential part of the same motion (core2d/boundary_motion.h, rule 2).
   for (int t : sliding_tags(args, m.tag_names(), tag)) boundary.set(t, motion.slide());
+  if (args.has("move-only")) return move_only(args, mesh, m, boundary, cycles);
   DynamicCycleOptions<core2d::TriMesh> options = cycle_options(args);
-  if (args.has("size")) {
-    const double h = args.get_double("size", 0);
-    if (!(h > 0)) throw UsageError("move: --size must be positive");
-    set_uniform_density(m, h);
-    options.rho_from_boundary = false;
-  }
+  options.rho = size_options(args, m.tag_names(), DensitySource::Input);
+  set_hausdorff_options(args, options.coarsening.collapse);
   run_cycles(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args);
 }
 
 void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
-  if (args.has("size") || args.has("method"))
-    throw UsageError("move: --size and --method adapt the mesh between cycles, which `evomesh move` does not offer for 3D meshes yet (it moves them only; the 3D cycle runs in `evomesh demo sphere-in-box`)");
+  if (args.get("method", "cpi") != "cpi") throw UsageError("move: --method " + args.get("method") + " is planar only (3D: cpi)");
   core3d::TetMesh& m = mesh.tet;
   const int tag = resolve_tag(m.tag_names(), args.get("tag"));
   if (std::none_of(m.boundary_faces().begin(), m.boundary_faces().end(), [&](const core3d::BoundaryFace& f) { return f.tag == tag; }))
@@ -141,59 +185,12 @@ void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
   boundary.set(tag, motion);
   // A sliding wall takes the tangential part of the same motion (core3d/boundary_motion.h, rule 2).
   for (int t : sliding_tags(args, m.tag_names(), tag)) boundary.set(t, motion.slide());
-  const MeshMotionOptions motion_options = cycle_options(args).motion;
-
-  const std::string out = args.get("out");
-  std::string report_path = args.get("report");
-  std::vector<std::pair<double, std::string>> frames;
-  const auto write_frame = [&](double time) {
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%04zu.vtu", frames.size());
-    save_mesh(out + "/" + name, mesh, false);
-    frames.emplace_back(time, name);
-  };
-  if (!out.empty()) {
-    std::filesystem::create_directories(out);
-    if (report_path.empty()) report_path = out + "/report.json";
-    write_frame(0.0);
-  }
-  Report report;
-  report.root()["command"] = "move";
-  report.root()["scheme"] = to_string(motion_options.scheme);
-  report.set_initial(core3d::mesh_info(m));
-  if (!args.quiet())
-    std::printf("%5s %9s %8s %8s %9s %9s %9s %9s\n", "cycle", "tets", "min dih", "max dih", "sigma_min", "reached", "substeps", "refused");
-  Json per_cycle = Json::array();
-  bool failed = false;
-  for (int cycle = 1; cycle <= cycles && !failed; ++cycle) {
-    // The movement stage of this cycle, monitored against the cycle's start (core3d/mesh_motion.h).
-    MeshMover mover(m, boundary, motion_options);
-    mover.run();
-    failed = mover.failed();
-    const MeshInfo info = core3d::mesh_info(m);
-    if (!out.empty()) write_frame(cycle - 1 + mover.reached());
-    Json j = info.to_json();
-    j["cycle"] = cycle;
-    Json counts = Json::object();
-    counts["substeps"] = mover.n_substeps();
-    counts["refused"] = mover.n_attempts() - mover.n_substeps();
-    j["counts"] = counts;
-    j["sigma_min"] = mover.min_sigma();
-    j["reached"] = mover.reached();
-    per_cycle.push_back(j);
-    if (!args.quiet())
-      std::printf("%5d %9zu %8.2f %8.2f %9.3f %9.4f %9zu %9zu%s\n", cycle, info.elements, info.min_dihedral_deg, info.max_dihedral_deg, mover.min_sigma(),
-                  mover.reached(), mover.n_substeps(), mover.n_attempts() - mover.n_substeps(), failed ? "  MOVE FAILED" : "");
-  }
-  if (!frames.empty()) write_pvd(out + "/move.pvd", frames);
-  report.root()["cycles"] = per_cycle;
-  report.root()["ok"] = !failed;
-  if (failed)
-    report.root()["why"] = "the movement stage exhausted its halvings (sigma_min < limit or inversion): the mesh is the last valid state";
-  report.set_final(core3d::mesh_info(m));
-  report.write(report_path);
-  if (!args.quiet() && !out.empty()) std::cout << "wrote " << frames.size() << " frames, move.pvd and report.json to " << out << "\n";
-  if (failed) throw Incomplete("the movement stage failed in cycle " + std::to_string(per_cycle.size()) + ": the mesh is the last valid state");
+  if (args.has("move-only")) return move_only(args, mesh, m, boundary, cycles);
+  DynamicCycleOptions<core3d::TetMesh> options;
+  options.motion = cycle_options(args).motion;
+  options.rho = size_options(args, m.tag_names(), DensitySource::Input);
+  set_hausdorff_options(args, options.coarsening.collapse);
+  run_cycles_3d(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args, Json::object());
 }
 
 }  // namespace
@@ -203,14 +200,19 @@ Command move_command() {
   spec.name = "move";
   spec.usage =
       "evomesh move IN OUT --tag T (--translate DX,DY[,DZ] | --rotate DEG --about X,Y[,Z] [--axis AX,AY,AZ] | --displacement FIELD)\n"
-      "       [--cycles K] [--scheme jacobi|laplace|elastic] [--sliding TAGS] [--size H] [--out DIR] [--report FILE]";
+      "       [--cycles K] [--scheme jacobi|laplace|elastic] [--sliding TAGS] [--move-only] [--out DIR] [--report FILE]\n"
+      "       [--size H | --size-field NAME | --size-from input|boundary] [--tag-size T=H,...] [--hmin H] [--hmax H] [--hgrad G]\n"
+      "       [--hausdorff D] [--hausdorff-ratio R]";
   spec.summary =
       "Moves the boundary tagged T (a number or a name) with the dynamic adaptation cycle (paper sections 5-8):\n"
       "the motion is split evenly over K cycles (default 1), each cycle moving the mesh (the chosen scheme under\n"
-      "the deformation monitor: sub-steps, halving, never an inverted mesh), then, in 2D, coarsening, swapping,\n"
-      "enriching the boundary and the interior to rho (from the boundary, or --size H). 3D meshes are moved only\n"
-      "(no adaptation between cycles yet); they take three numbers for --translate and --about, and --axis\n"
-      "(default 0,0,1) for --rotate. --sliding lists tags whose vertices take the tangential part of the same\n"
+      "the deformation monitor: sub-steps, halving, never an inverted mesh), then coarsening, swapping (3D:\n"
+      "sliver removal), enriching the boundary and the interior to rho, in triangles or tetrahedra alike. rho is\n"
+      "by default the input's own grading (the mean length of the edges at each vertex, carried with the\n"
+      "vertices); --size-from boundary takes the paper's (the boundary's spacing, carried with it, Laplace inside,\n"
+      "best when a body travels far), --size H a uniform one; --tag-size, --hmin, --hmax, --hgrad bound it.\n"
+      "--move-only runs the movement stages alone (the mesh keeps its vertices and elements, in their order).\n"
+      "3D meshes take three numbers for --translate and --about, and --axis (default 0,0,1) for --rotate. --sliding lists tags whose vertices take the tangential part of the same\n"
       "motion along their walls (the corners, and in 3D the lines where a sliding wall meets a fixed one, stay).\n"
       "--out writes frames and a .pvd (and SVGs in 2D).\n"
       "Exit 3 when a movement stage fails (no output mesh).";
@@ -223,12 +225,13 @@ Command move_command() {
                   {"cycles", true, "K  cycles to split the motion over (default 1)"},
                   {"scheme", true, "jacobi|laplace|elastic  the movement scheme (default jacobi)"},
                   {"sliding", true, "TAGS  comma-separated tags whose vertices slide along their walls"},
-                  {"size", true, "H  a uniform rho instead of rho from the boundary (2D)"},
                   {"method", true, "cpi|voronoi  point placement (2D)"},
+                  {"move-only", false, "movement only, no adaptation: the mesh keeps its vertices and elements (followed by index)"},
                   {"out", true, "DIR  write frames, a .pvd and (2D) SVGs"},
                   {"report", true, "FILE  write the cycle report (JSON)"},
                   {"msh22", false, "write .msh files as Gmsh 2.2"},
                   {"reorient", false, "reverse a consistently inverted input mesh"}};
+  for (const auto& specs : {size_option_specs(), hausdorff_option_specs()}) spec.options.insert(spec.options.end(), specs.begin(), specs.end());
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
             if (!args.has("tag")) throw UsageError("move: --tag T is required");

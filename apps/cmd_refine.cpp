@@ -4,6 +4,7 @@
 #include "apps/mesh_file.h"
 #include "apps/pipeline_report.h"
 #include "apps/report.h"
+#include "apps/size_options.h"
 #include "common/error.h"
 #include "core2d/mesh_info.h"
 #include "core2d/pipeline.h"
@@ -22,29 +23,6 @@ AnyMesh load_any(const Args& args) {
   return mesh;
 }
 
-// rho from the options: --size H (uniform), --size-field NAME (a vertex field of the file), or the
-// paper's rho from the boundary (mean boundary edge lengths, Laplace inside). Returns its name for
-// the report.
-std::string density_options(const Args& args, LengthDensityOptions& rho) {
-  if (args.has("size") && args.has("size-field")) throw UsageError("--size and --size-field exclude each other");
-  if (args.has("size")) {
-    rho.source = DensitySource::Uniform;
-    rho.uniform_length = args.get_double("size", 0);
-    if (!(rho.uniform_length > 0)) throw UsageError("--size must be positive");
-    return "uniform";
-  }
-  if (args.has("size-field")) {
-    rho.source = DensitySource::Field;
-    rho.field_name = args.get("size-field");
-    return "field";
-  }
-  rho.source = DensitySource::Boundary;
-  return "boundary";
-}
-
-const OptionSpec kHausdorffOption = {"hausdorff", true,
-                                     "D  a collapse may move the boundary by at most D times the new boundary edge's length (default 0.1; 0: only straight runs)"};
-
 const std::vector<OptionSpec> kCommonFileOptions = {
     {"report", true, "FILE  write a JSON report (initial/final INFO, counts, stage seconds)"},
     {"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"},
@@ -55,10 +33,9 @@ template <class Mesh>
 int run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Mesh> options, bool collapses, bool insertions) {
   Report report;
   report.set_initial(mesh_info_of(mesh));
-  options.coarsening.collapse.hausdorff = args.get_double("hausdorff", options.coarsening.collapse.hausdorff);
-  if (!(options.coarsening.collapse.hausdorff >= 0)) throw UsageError("--hausdorff must be >= 0");
-  const std::string rho = density_options(args, options.rho);
-  if (insertions) report.root()["rho"] = rho;
+  set_hausdorff_options(args, options.coarsening.collapse);
+  options.rho = size_options(args, mesh.tag_names(), DensitySource::Input);
+  if (insertions) report.root()["rho"] = to_string(options.rho.source);
   PipelineReport<Mesh> listener(report);
   Pipeline<Mesh> pipeline(mesh, options, nullptr, &listener);
   pipeline.run();
@@ -87,23 +64,25 @@ core2d::PlacementMethod placement_method(const Args& args) {
 Command refine_command() {
   CommandSpec spec;
   spec.name = "refine";
-  spec.usage = "evomesh refine IN OUT [--size H | --size-field NAME] [--method cpi|voronoi] [--report FILE]";
+  spec.usage =
+      "evomesh refine IN OUT [--size H | --size-field NAME | --size-from input|boundary] [--tag-size T=H,...]\n"
+      "       [--hmin H] [--hmax H] [--hgrad G] [--hausdorff D] [--method cpi|voronoi] [--report FILE]";
   spec.summary =
       "Adapts a triangle mesh to a length density rho (paper sections 2-3): a Delaunay swap pass, coarsening by\n"
       "edge collapse where the mesh is finer than rho (a triangle whose longest edge is below 0.9 rho), swaps,\n"
       "then enrichment by circumcenter insertion (CPI) through the constrained Delaunay cavity until every\n"
       "triangle has circumradius <= 1.25 rho/sqrt(3) and angles >= 30 degrees (where the termination guard\n"
-      "allows). rho: --size H (uniform), --size-field NAME (a vertex field of the file), or, by default, the\n"
-      "paper's: the mean length of the boundary edges at each boundary vertex, spread inside by Laplace's\n"
-      "equation. The output is constrained Delaunay.\n"
+      "allows). rho: by default the input's own grading (the mean length of the edges at each vertex), or\n"
+      "--size H (uniform), --size-field NAME (a vertex field of the file), --size-from boundary (the paper's:\n"
+      "the mean length of the boundary edges at each boundary vertex, spread inside by Laplace's equation);\n"
+      "then --tag-size, --hmin, --hmax and the gradation bound --hgrad. The output is constrained Delaunay.\n"
       "A tetrahedral mesh is refined the same way in 3D (circumcenter insertion through the constrained Delaunay\n"
       "cavity, boundary edge splits, then sliver removal: edge removal, 2-3 face swaps, points inside the worst\n"
       "ensembles); --method voronoi is planar only (exit 2). The report then has dihedral angles and the\n"
       "counts before sliver removal.";
-  spec.options = {{"size", true, "H  uniform target edge length"},
-                  {"size-field", true, "NAME  target edge lengths from the vertex field NAME"},
-                  {"method", true, "cpi|voronoi  point placement: circumcenters (default) or Rebay's Voronoi segments"},
-                  kHausdorffOption};
+  spec.options = size_option_specs();
+  spec.options.push_back({"method", true, "cpi|voronoi  point placement: circumcenters (default) or Rebay's Voronoi segments"});
+  for (const OptionSpec& o : hausdorff_option_specs()) spec.options.push_back(o);
   spec.options.insert(spec.options.end(), kCommonFileOptions.begin(), kCommonFileOptions.end());
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
@@ -122,18 +101,22 @@ Command refine_command() {
 Command coarsen_command() {
   CommandSpec spec;
   spec.name = "coarsen";
-  spec.usage = "evomesh coarsen IN OUT --size H [--report FILE]";
+  spec.usage = "evomesh coarsen IN OUT (--size H | --size-field NAME) [--tag-size T=H,...] [--hmin H] [--hmax H] [--hgrad G] [--hausdorff D] [--report FILE]";
   spec.summary =
       "Coarsening only (paper section 2), for teaching: every triangle whose longest edge is below 0.9 H loses\n"
       "its shortest edge by collapse (validity, boundary and 20-degree quality rules), then Delaunay swaps.\n"
       "On a tetrahedral mesh: every tetrahedron whose longest edge is below 1.1 H loses its shortest edge by\n"
       "collapse (exact positivity, link condition, corners and feature edges kept, surface deviation, a 10-degree\n"
-      "dihedral bound, no new edge above 1.3 H), then sliver removal by swaps.";
-  spec.options = {{"size", true, "H  target edge length"}, {"no-swap", false, "skip the Delaunay swaps after the collapses"}, kHausdorffOption};
+      "dihedral bound, no new edge above 1.3 H), then sliver removal by swaps.\n"
+      "A collapse moves the boundary or an interface by at most --hausdorff D (default 1e-3 of the domain's\n"
+      "diagonal) and at most --hausdorff-ratio R times the new boundary edge (default 0.1).";
+  spec.options = size_option_specs();
+  spec.options.push_back({"no-swap", false, "skip the Delaunay swaps after the collapses"});
+  for (const OptionSpec& o : hausdorff_option_specs()) spec.options.push_back(o);
   spec.options.insert(spec.options.end(), kCommonFileOptions.begin(), kCommonFileOptions.end());
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
-            if (!args.has("size")) throw UsageError("coarsen: --size H is required");
+            if (!args.has("size") && !args.has("size-field")) throw UsageError("coarsen: --size H or --size-field NAME is required");
             AnyMesh mesh = load_any(args);
             const auto without_swaps = [&](auto options) {
               if (args.has("no-swap")) options.stages.pop_back();

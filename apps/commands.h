@@ -7,6 +7,8 @@
 #include "apps/args.h"
 #include "core2d/dynamic_cycle.h"
 #include "core2d/enrichment.h"
+#include "core3d/dynamic_cycle.h"
+#include "io/json.h"
 
 #include <functional>
 #include <stdexcept>
@@ -51,6 +53,9 @@ void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles,
                 const std::string& name, const std::string& out, std::string report_path, const Args& args);
 int run_rotating_ellipse_demo(const Args& args);
 int run_sphere_in_box_demo(const Args& args);
+/// The 3D run_cycles (apps/demo_sphere_in_box.cpp): `extra` members go into the report's root.
+void run_cycles_3d(core3d::TetMesh& mesh, const BoundaryMotion& motion, int cycles, const DynamicCycleOptions<core3d::TetMesh>& options,
+                   const std::string& name, const std::string& out, std::string report_path, const Args& args, Json extra);
 
 /// --method cpi|voronoi (UsageError otherwise).
 core2d::PlacementMethod placement_method(const Args& args);

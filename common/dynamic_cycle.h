@@ -20,9 +20,11 @@
 //             core3d/boundary_enrichment.h: faces whose longest edge exceeds twice their shortest,
 //             or too long for rho, bisected at the Hermite midpoint of eqs 12-13 or on the exact
 //             surface);
-//   rho       the length density (common/length_density.h): per-tag spacings and Laplace when a
-//             size is given (rho follows the moving boundary without drifting), else the means of
-//             the boundary edges and Laplace, or the user's rho carried;
+//   rho       the length density (common/length_density.h, options.rho): the paper's (the means of
+//             the boundary edges, taken when the cycle starts and carried with the boundary, Laplace
+//             inside again at each rho stage), the input mesh's own grading carried with the
+//             vertices, a uniform size with per-tag spacings, a field, or the caller's rho; then the
+//             user's hmin, hmax and gradation bound;
 //   enrich    CPI (or, in 2D, Voronoi-segment) insertion to rho through the constrained Delaunay
 //             cavity; in 3D followed by sliver removal.
 // A move that cannot go all the way (the monitor's smallest step refused after some progress, or the
@@ -45,6 +47,7 @@
 #include "common/boundary_motion.h"
 #include "common/coarsening.h"
 #include "common/coarsening_marker.h"
+#include "common/length_density.h"
 #include "common/cycle_stage.h"
 #include "common/mesh_motion.h"
 #include "common/motion_common.h"
@@ -70,11 +73,16 @@ struct DynamicCycleOptions {
                                      // (size_factor), and the collapse rules
   typename Traits::SwapOptions swaps;  // the swap stage (3D: sliver removal, insertion forced off)
   typename Traits::BoundaryEnrichmentOptions boundary;  // the boundary stage
-  bool rho_from_boundary = true;     // recompute rho each cycle (false: keep the user's rho)
-  double size = 0.0;                 // > 0: the rho stage gives every boundary vertex the spacing of its
-  std::map<int, double> tag_size;    //   tags (tag_size, else size) and solves Laplace inside
-                                     //   (common/length_density.h, set_spacing_density); 0: the means
-                                     //   of the boundary edges
+  LengthDensityOptions rho;          // the rho stage (common/length_density.h): the source and the
+                                     // user's controls (tag_size, hmin, hmax, hgrad). Boundary and
+                                     // Input are taken once, from the mesh the cycle starts with,
+                                     // and carried (Boundary: on the constrained vertices, Laplace
+                                     // inside at every rho stage), so rho does not drift; Uniform,
+                                     // Analytic and Field are evaluated at every rho stage; Carried
+                                     // is the caller's rho. The default is the paper's, Boundary.
+  bool rho_continues = false;        // true: this cycle continues another on the same mesh (a viewer
+                                     // stepping one cycle at a time): the mesh's rho is already the
+                                     // carried reference, not taken again from the mesh as it is now
   int max_rounds = 8;                // rounds of the six stages per cycle when a move stops short
   typename Traits::EnrichmentOptions enrichment;  // the enrich stage (CPI by default)
 };
@@ -93,8 +101,10 @@ public:
   using Traits = MeshTraits<Mesh>;
   using Options = DynamicCycleOptions<Mesh>;
 
-  /// `motion` is the boundary displacement of ONE cycle; `n_cycles` cycles are run. rho must be set
-  /// (positive at every vertex of a live element) when rho_from_boundary is false.
+  /// `motion` is the boundary displacement of ONE cycle; `n_cycles` cycles are run. rho is computed
+  /// here from options.rho (for Carried it must be set: positive at every vertex of a live element).
+  /// Throws std::invalid_argument for impossible size controls (validate_density_options), and
+  /// what compute_density throws (a missing or non-positive field).
   DynamicCycle(Mesh& mesh, const BoundaryMotion& motion, int n_cycles, const Options& options = {},
                OperationObserver* observer = nullptr, CycleListener<Mesh>* listener = nullptr);
   ~DynamicCycle();

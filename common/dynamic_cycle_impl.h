@@ -22,11 +22,13 @@ DynamicCycle<Mesh>::DynamicCycle(Mesh& mesh, const BoundaryMotion& motion, int n
       marker_(options.coarsen_sigma, options.coarsen_angle_deg, options.coarsening.size_factor) {
   EVOMESH_ASSERT(n_cycles >= 0);
   finished_ = n_cycles == 0;
-  if (!options_.rho_from_boundary && !(options_.size > 0.0))
+  validate_density_options(options_.rho);
+  if (options_.rho.source == DensitySource::Carried || options_.rho_continues)
     for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e)
       if (mesh.is_element_live(e))
         for (int v : mesh.element_vertices(e))
-          EVOMESH_ASSERT_MSG(mesh.rho(v) > 0, "the cycle needs rho > 0 when rho_from_boundary is false");
+          EVOMESH_ASSERT_MSG(mesh.rho(v) > 0, "the cycle needs rho > 0 with DensitySource::Carried");
+  if (!options_.rho_continues) compute_density(mesh_, options_.rho);  // Boundary, Input: the reference carried
 }
 
 template <class Mesh>
@@ -120,10 +122,21 @@ StepStatus DynamicCycle<Mesh>::step_stage() {
     case CycleStage::Boundary: return boundary_->step();
     case CycleStage::Rho:
       if (rho_done_) return StepStatus::Done;
-      if (options_.size > 0.0)
-        set_spacing_density(mesh_, options_.size, options_.tag_size, true);
-      else if (options_.rho_from_boundary)
-        compute_boundary_density(mesh_);
+      switch (options_.rho.source) {
+        case DensitySource::Boundary:  // the carried boundary reference, Laplace inside
+          apply_tag_sizes(mesh_, options_.rho.tag_size);
+          solve_laplace_interior(mesh_, options_.rho.laplace);
+          apply_size_bounds(mesh_, options_.rho);
+          break;
+        case DensitySource::Input:  // carried everywhere
+        case DensitySource::Carried:
+          apply_tag_sizes(mesh_, options_.rho.tag_size);
+          apply_size_bounds(mesh_, options_.rho);
+          break;
+        case DensitySource::Uniform:
+        case DensitySource::Analytic:
+        case DensitySource::Field: compute_density(mesh_, options_.rho); break;
+      }
       rho_done_ = true;
       return StepStatus::Applied;
     case CycleStage::Enrich: return enricher_->step();

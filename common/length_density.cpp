@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <queue>
 
 namespace evomesh {
 
@@ -38,7 +40,75 @@ void store_laplace_column(LaplaceSystem& system, std::size_t c, std::vector<std:
   system.rhs[c] = rhs;
 }
 
+void limit_gradation(std::vector<double>& rho, const std::vector<std::pair<int, int>>& edges, const std::vector<double>& length, double hgrad) {
+  // The neighbours of each vertex (compressed rows), then Dijkstra from every vertex at once: the
+  // smallest unsettled rho is final, and bounds its neighbours by rho + (G - 1) |ab|.
+  const std::size_t n = rho.size();
+  std::vector<int> start(n + 1, 0);
+  for (const auto& [a, b] : edges) {
+    ++start[static_cast<std::size_t>(a) + 1];
+    ++start[static_cast<std::size_t>(b) + 1];
+  }
+  for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+  std::vector<int> fill(start.begin(), start.end() - 1), neighbour(static_cast<std::size_t>(start[n]));
+  std::vector<double> edge_length(static_cast<std::size_t>(start[n]));
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const auto [a, b] = edges[i];
+    neighbour[static_cast<std::size_t>(fill[static_cast<std::size_t>(a)])] = b;
+    edge_length[static_cast<std::size_t>(fill[static_cast<std::size_t>(a)]++)] = length[i];
+    neighbour[static_cast<std::size_t>(fill[static_cast<std::size_t>(b)])] = a;
+    edge_length[static_cast<std::size_t>(fill[static_cast<std::size_t>(b)]++)] = length[i];
+  }
+  const double slope = hgrad - 1.0;
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> front;
+  for (std::size_t v = 0; v < n; ++v)
+    if (std::isfinite(rho[v]) && start[v] < start[v + 1]) front.emplace(rho[v], static_cast<int>(v));
+  std::vector<std::uint8_t> settled(n, 0);
+  while (!front.empty()) {
+    const auto [r, v] = front.top();
+    front.pop();
+    const std::size_t sv = static_cast<std::size_t>(v);
+    if (settled[sv] || r != rho[sv]) continue;
+    settled[sv] = 1;
+    for (int k = start[sv]; k < start[sv + 1]; ++k) {
+      const std::size_t u = static_cast<std::size_t>(neighbour[static_cast<std::size_t>(k)]);
+      const double bound = r + slope * edge_length[static_cast<std::size_t>(k)];
+      if (!settled[u] && bound < rho[u]) {
+        rho[u] = bound;
+        front.emplace(bound, static_cast<int>(u));
+      }
+    }
+  }
+}
+
 }  // namespace detail
+
+const char* to_string(DensitySource source) {
+  switch (source) {
+    case DensitySource::Boundary: return "boundary";
+    case DensitySource::Input: return "input";
+    case DensitySource::Uniform: return "uniform";
+    case DensitySource::Analytic: return "analytic";
+    case DensitySource::Field: return "field";
+    case DensitySource::Carried: return "carried";
+  }
+  return "?";
+}
+
+void validate_density_options(const LengthDensityOptions& options) {
+  const auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
+  if (options.source == DensitySource::Uniform && !(options.uniform_length > 0.0 && std::isfinite(options.uniform_length)))
+    fail("the uniform size must be positive and finite, not " + detail::format_density_value(options.uniform_length));
+  if (!(options.hmin >= 0.0 && std::isfinite(options.hmin))) fail("hmin must be >= 0 and finite, not " + detail::format_density_value(options.hmin));
+  if (!(options.hmax > 0.0)) fail("hmax must be positive, not " + detail::format_density_value(options.hmax));
+  if (options.hmax < options.hmin)
+    fail("hmax " + detail::format_density_value(options.hmax) + " is below hmin " + detail::format_density_value(options.hmin));
+  if (!(options.hgrad == 0.0 || (options.hgrad > 1.0 && std::isfinite(options.hgrad))))
+    fail("hgrad must be above 1 (or 0 for none), not " + detail::format_density_value(options.hgrad));
+  for (const auto& [tag, h] : options.tag_size)
+    if (!(h > 0.0 && std::isfinite(h))) fail("the size of tag " + std::to_string(tag) + " must be positive and finite, not " + detail::format_density_value(h));
+}
 
 const char* to_string(LaplaceSolver solver) {
   switch (solver) {

@@ -27,8 +27,31 @@
 //    boundary facets (a per-tag size, else a default), then the same Laplace solve inside: rho
 //    follows a moving boundary without drifting, where the mean edge lengths shrink with every
 //    boundary split.
+//  - Input (set_input_density): the mesh's own grading, as its author made it: rho(v) is the mean
+//    length of the edges at v (each edge once). MMG derives its size map from the input the same
+//    way when none is given. The drivers take it once, from the mesh they start with, and carry it
+//    with the vertices (interpolated where a vertex is inserted, kept by a collapse's survivor).
 //  - Uniform: one length everywhere. Analytic: a callback of the position. Field: a scalar user field
-//    of the mesh (read from a file).
+//    of the mesh (read from a file). Carried: the rho the mesh already has (set by the caller).
+//
+// What a user puts on top of any source (LengthDensityOptions, applied by compute_density in this
+// order; apply_size_controls does the last three alone)
+//  - tag_size: the vertices of the constrained facets of tag T get spacing tag_size[T] (the smallest
+//    where tags meet); with the Boundary and Uniform sources they are the Dirichlet data of the
+//    Laplace solve, with the others they are set as they are;
+//  - hmin, hmax: rho is clamped to [hmin, hmax];
+//  - hgrad G > 1: the gradation bound. Along every edge ab, rho(b) <= rho(a) + (G - 1) |ab|, so
+//    that where the edges are rho long, neighbouring edge lengths differ by at most the factor G
+//    (MMG's -hgrad, in its additive form, which does not depend on the mesh's own spacing). Only
+//    decreases: processed as a shortest-path front from the smallest rho (Dijkstra's order, each
+//    vertex settled once), it gives the largest rho below the input that satisfies the bound.
+//
+// Drift (the dynamic cycle, common/dynamic_cycle.h). A rho taken from the current edge lengths at
+// every cycle ratchets: a boundary split by a passing body lowers the mean of its edges, so rho
+// there falls, and nothing ever raises it. So the cycle takes Input and Boundary ONCE, from the mesh
+// it starts with, and then carries them: Input everywhere; Boundary on the constrained vertices only
+// (the reference spacing, moved with them and interpolated along a split facet), with the interior
+// solved again by Laplace in every rho stage, where the boundary has moved.
 //
 // The discrete Laplace problem
 //  - P1 finite elements on the current mesh: K is the stiffness matrix of linear elements (in 2D the
@@ -65,7 +88,9 @@
 
 namespace evomesh {
 
-enum class DensitySource { Boundary, Uniform, Analytic, Field };
+enum class DensitySource { Boundary, Input, Uniform, Analytic, Field, Carried };
+
+const char* to_string(DensitySource source);
 
 /// The linear solver of the interior Laplace problem (Eigen).
 enum class LaplaceSolver {
@@ -124,7 +149,16 @@ struct LengthDensityOptions {
   std::function<double(const Point3&)> analytic;   // Analytic: rho of a point (must be set)
   std::string field_name;                          // Field: the scalar user field holding rho
   LaplaceOptions laplace;                          // Boundary: the interior solve
+  std::map<int, double> tag_size;                  // constrained facets of these tags: this spacing
+  double hmin = 0.0;                               // rho >= hmin
+  double hmax = std::numeric_limits<double>::infinity();  // rho <= hmax
+  double hgrad = 0.0;                              // > 1: the gradation bound (above); 0: none
 };
+
+/// Throws std::invalid_argument naming the option when a size control is impossible (a negative or
+/// non-finite hmin, hmax < hmin, hgrad in (0, 1], a tag size that is not positive and finite, a
+/// uniform length that is not).
+void validate_density_options(const LengthDensityOptions& options);
 
 namespace detail {
 std::string format_density_value(double value);
@@ -156,6 +190,23 @@ std::vector<std::uint8_t> element_vertices_mask(const Mesh& mesh) {
       for (int v : mesh.element_vertices(e)) live[static_cast<std::size_t>(v)] = 1;
   return live;
 }
+/// Every edge of a live element once, as (a, b) with a < b, sorted.
+template <class Mesh>
+std::vector<std::pair<int, int>> unique_edges(const Mesh& mesh) {
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(mesh.n_element_slots() * (Mesh::dim == 2 ? 3 : 6));
+  for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e) {
+    if (!mesh.is_element_live(e)) continue;
+    const auto vs = mesh.element_vertices(e);
+    for (std::size_t i = 0; i < vs.size(); ++i)
+      for (std::size_t j = i + 1; j < vs.size(); ++j) edges.emplace_back(std::min(vs[i], vs[j]), std::max(vs[i], vs[j]));
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+/// The gradation bound (hgrad) on the given edges; rho[v] for every vertex slot, changed in place.
+void limit_gradation(std::vector<double>& rho, const std::vector<std::pair<int, int>>& edges, const std::vector<double>& length, double hgrad);
 }  // namespace detail
 
 /// The interior solve alone: the vertices of boundary facets keep the rho they have (the Dirichlet
@@ -270,16 +321,102 @@ LaplaceReport set_spacing_density(Mesh& mesh, double size, const std::map<int, d
   return solve_laplace_interior(mesh, options);
 }
 
-/// Dispatches on options.source. The report is empty (no unknowns) for the sources that solve nothing.
+/// rho = the mean length of the edges at each vertex of a live element (each edge once): the
+/// mesh's own grading. Sets has_rho.
+template <class Mesh>
+void set_input_density(Mesh& mesh) {
+  const std::size_t n = mesh.n_vertex_slots();
+  std::vector<double> sum(n, 0.0);
+  std::vector<int> count(n, 0);
+  for (const auto& [a, b] : detail::unique_edges(mesh)) {
+    const double length = norm(sub(mesh.position(b), mesh.position(a)));
+    for (int v : {a, b}) {
+      sum[static_cast<std::size_t>(v)] += length;
+      ++count[static_cast<std::size_t>(v)];
+    }
+  }
+  for (std::size_t v = 0; v < n; ++v)
+    if (count[v] > 0) mesh.set_rho(static_cast<int>(v), sum[v] / count[v] / MeshTraits<Mesh>::kMeanEdgePerRho);
+  mesh.set_has_rho(true);
+}
+
+/// The vertices of the constrained facets of the tags in `tag_size` take that spacing (the
+/// smallest where several meet). Returns the mask of the vertices it set.
+template <class Mesh>
+std::vector<std::uint8_t> apply_tag_sizes(Mesh& mesh, const std::map<int, double>& tag_size) {
+  std::vector<std::uint8_t> set(mesh.n_vertex_slots(), 0);
+  if (tag_size.empty()) return set;
+  std::vector<double> h(mesh.n_vertex_slots(), std::numeric_limits<double>::infinity());
+  mesh.for_each_constrained_facet([&](const auto& facet, int tag) {
+    const auto it = tag_size.find(tag);
+    if (it == tag_size.end()) return;
+    for (int v : facet) h[static_cast<std::size_t>(v)] = std::min(h[static_cast<std::size_t>(v)], it->second);
+  });
+  for (std::size_t v = 0; v < h.size(); ++v)
+    if (std::isfinite(h[v])) {
+      mesh.set_rho(static_cast<int>(v), h[v]);
+      set[v] = 1;
+    }
+  return set;
+}
+
+/// hmin, hmax and hgrad of `options` on the mesh's rho (every vertex of a live element).
+template <class Mesh>
+void apply_size_bounds(Mesh& mesh, const LengthDensityOptions& options) {
+  const bool clamp = options.hmin > 0.0 || std::isfinite(options.hmax);
+  if (!clamp && !(options.hgrad > 1.0)) return;
+  const std::vector<std::uint8_t> live = detail::element_vertices_mask(mesh);
+  std::vector<double> rho(live.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t v = 0; v < live.size(); ++v)
+    if (live[v]) rho[v] = std::clamp(mesh.rho(static_cast<int>(v)), options.hmin, options.hmax);
+  if (options.hgrad > 1.0) {
+    const std::vector<std::pair<int, int>> edges = detail::unique_edges(mesh);
+    std::vector<double> length(edges.size());
+    for (std::size_t i = 0; i < edges.size(); ++i)
+      length[i] = norm(sub(mesh.position(edges[i].second), mesh.position(edges[i].first)));
+    detail::limit_gradation(rho, edges, length, options.hgrad);
+  }
+  for (std::size_t v = 0; v < live.size(); ++v)
+    if (live[v]) mesh.set_rho(static_cast<int>(v), rho[v]);
+}
+
+/// Dispatches on options.source, then applies tag_size, hmin, hmax and hgrad (the file comment).
+/// The report is empty (no unknowns) for the sources that solve nothing.
 template <class Mesh>
 LaplaceReport compute_density(Mesh& mesh, const LengthDensityOptions& options) {
+  LaplaceReport report;
   switch (options.source) {
-    case DensitySource::Boundary: return compute_boundary_density(mesh, options.laplace);
-    case DensitySource::Uniform: set_uniform_density(mesh, options.uniform_length); break;
-    case DensitySource::Analytic: set_density(mesh, options.analytic); break;
-    case DensitySource::Field: set_density_from_field(mesh, options.field_name); break;
+    case DensitySource::Boundary:
+      if (options.tag_size.empty()) {
+        report = compute_boundary_density(mesh, options.laplace);
+      } else {
+        compute_boundary_density(mesh, options.laplace);  // the means on every constrained vertex ...
+        apply_tag_sizes(mesh, options.tag_size);           // ... those of the sized tags replaced
+        report = solve_laplace_interior(mesh, options.laplace);
+      }
+      break;
+    case DensitySource::Input:
+      set_input_density(mesh);
+      apply_tag_sizes(mesh, options.tag_size);
+      break;
+    case DensitySource::Uniform:
+      report = set_spacing_density(mesh, options.uniform_length, options.tag_size, !options.tag_size.empty(), options.laplace);
+      break;
+    case DensitySource::Analytic:
+      set_density(mesh, options.analytic);
+      apply_tag_sizes(mesh, options.tag_size);
+      break;
+    case DensitySource::Field:
+      set_density_from_field(mesh, options.field_name);
+      apply_tag_sizes(mesh, options.tag_size);
+      break;
+    case DensitySource::Carried:
+      EVOMESH_ASSERT_MSG(mesh.has_rho(), "DensitySource::Carried needs a mesh that has rho");
+      apply_tag_sizes(mesh, options.tag_size);
+      break;
   }
-  return LaplaceReport{};
+  apply_size_bounds(mesh, options);
+  return report;
 }
 
 }  // namespace evomesh

@@ -61,6 +61,9 @@ struct MeshTraits<core2d::TriMesh> {
   static CollapseOptions default_collapse();
   struct FeatureOptions {};  // the planar boundary classification is the mesh's own (corners, curves)
   static constexpr double kCoarseningSizeFactor = 0.9;
+  // DensitySource::Input: rho = (mean length of a vertex's edges) / this, so that a mesh made to rho
+  // reads back as rho: a triangle mesh refined to a uniform rho has a mean edge length of 0.98 rho (the square at 0.05).
+  static constexpr double kMeanEdgePerRho = 1.0;
   using EdgeCollapser = core2d::EdgeCollapser;
   static CoarseningMarker<Mesh> size_marker(double size_factor);
   /// A queued triangle is the same when its vertices are, in the same cyclic order (OpenMesh may

@@ -40,8 +40,9 @@ DynamicDemo<core3d::TetMesh> sphere_in_box(double h) {
   mesher.rho_from_boundary = true;
   DynamicDemo<core3d::TetMesh> demo{core3d::mesh_domain(core3d::builtin_domain("sphere-in-box"), mesher), {}, 5, {}};
   demo.motion.set(4, TagMotion::translation_by(0.5, 0.0, 0.0));  // one diameter per cycle
-  demo.options.size = h;  // rho: the sphere's spacing on it, H on the walls, Laplace between (as meshed)
-  demo.options.tag_size = mesher.tag_size;
+  demo.options.rho.source = DensitySource::Uniform;  // rho: the sphere's spacing on it, H on the walls,
+  demo.options.rho.uniform_length = h;               // Laplace between (as meshed)
+  demo.options.rho.tag_size = mesher.tag_size;
   return demo;
 }
 

@@ -43,9 +43,11 @@ StepStatus DynamicCycleDriver<Mesh>::step() {
   ++version_;
   while (!failed_ && cycle_ < n_cycles_) {
     if (!current_) {
-      // One cycle of the core's driver: the same mesh as one DynamicCycle of n_cycles (it carries
-      // nothing from one cycle to the next), with the panel read at each cycle's start.
-      const DynamicCycleOptions<Mesh> o = dynamic_cycle_options(demo_options_, app_.params);
+      // One cycle of the core's driver: the same mesh as one DynamicCycle of n_cycles (what it
+      // carries from one cycle to the next is the mesh's rho: rho_continues after the first), with
+      // the panel read at each cycle's start.
+      DynamicCycleOptions<Mesh> o = dynamic_cycle_options(demo_options_, app_.params);
+      o.rho_continues = cycle_ > 0;
       scheme_ = o.motion.scheme;
       current_ = std::make_unique<DynamicCycle<Mesh>>(mesh_, motion_, 1, o, observer_, this);
     }

@@ -1170,7 +1170,7 @@ TEST_CASE("move in 3D: translation, rotation, sliding walls, exit 3 past the wal
   const auto on = [&](std::size_t v, int tag) { return (node_tags[v] & (1 << tag)) != 0; };
 
   SECTION("the body translated: its nodes exactly, the walls fixed, the mesh valid, the report") {
-    const RunResult r = box.run({"move", mesh, "moved.msh", "--msh22", "--tag", "body", "--translate", "0.05,0.02,0", "--scheme", "laplace",
+    const RunResult r = box.run({"move", mesh, "moved.msh", "--msh22", "--tag", "body", "--translate", "0.05,0.02,0", "--scheme", "laplace", "--move-only",
                                  "--report", "report.json", "--quiet"});
     INFO(r);
     REQUIRE(r.status == 0);
@@ -1201,7 +1201,7 @@ TEST_CASE("move in 3D: translation, rotation, sliding walls, exit 3 past the wal
 
   SECTION("the body turned about an axis over 3 cycles, with frames") {
     const RunResult r = box.run({"move", mesh, "turned.msh", "--msh22", "--tag", "4", "--rotate", "10", "--about", "0.5,0.5,0.5", "--axis", "1,1,1",
-                                 "--cycles", "3", "--out", "frames"});
+                                 "--cycles", "3", "--out", "frames", "--move-only"});
     INFO(r);
     REQUIRE(r.status == 0);
     CHECK(contains(r.out, "wrote 4 frames"));
@@ -1222,7 +1222,7 @@ TEST_CASE("move in 3D: translation, rotation, sliding walls, exit 3 past the wal
   }
 
   SECTION("sliding walls keep the tangential part of the motion, exactly on their planes") {
-    const RunResult r = box.run({"move", mesh, "slid.msh", "--msh22", "--tag", "body", "--translate", "0.05,0.02,0.01", "--sliding", "walls", "--quiet"});
+    const RunResult r = box.run({"move", mesh, "slid.msh", "--msh22", "--tag", "body", "--translate", "0.05,0.02,0.01", "--sliding", "walls", "--quiet", "--move-only"});
     INFO(r);
     REQUIRE(r.status == 0);
     const std::vector<Point> slid = msh22_nodes(box.read("slid.msh"));
@@ -1238,8 +1238,30 @@ TEST_CASE("move in 3D: translation, rotation, sliding walls, exit 3 past the wal
     CHECK(n_sliding == 5 * 24);  // the lattice points of the four walls with 0 < x < 1: 5 rings of 24
   }
 
+  SECTION("by default the cycle adapts between the moves: coarsen, swap, enrich, the input's sizes kept") {
+    const RunResult r = box.run({"move", mesh, "adapted.msh", "--tag", "body", "--translate", "0.1,0,0", "--cycles", "2", "--report", "report.json", "--quiet"});
+    INFO(r);
+    REQUIRE(r.status == 0);
+    const JsonValue info = info_json(box, "adapted.msh");
+    CHECK(info.at("valid").boolean);
+    const double before = 1248, after = info.num("elements");
+    CHECK(after > 0.75 * before);
+    CHECK(after < 1.25 * before);
+    CHECK(info.num("min_dihedral_deg") >= 5.0);
+    const JsonValue report = parse_json(box.read("report.json"));
+    CHECK(report.at("ok").boolean);
+    REQUIRE(report.at("cycles").items.size() >= 2);
+    double collapses = 0, insertions = 0;
+    for (const JsonValue& c : report.at("cycles").items) {
+      collapses += c.at("counts").num("collapses");
+      insertions += c.at("counts").num("insertions");
+    }
+    CHECK(collapses > 0);
+    CHECK(insertions > 0);
+  }
+
   SECTION("pushed through the outer wall: exit 3, no output mesh, the report says why") {
-    const RunResult r = box.run({"move", mesh, "far.msh", "--tag", "body", "--translate", "0.5,0,0", "--report", "report.json"});
+    const RunResult r = box.run({"move", mesh, "far.msh", "--tag", "body", "--translate", "0.5,0,0", "--report", "report.json", "--move-only"});
     INFO(r);
     CHECK(r.status == 3);
     CHECK(contains(r.err, "movement stage failed"));
@@ -1257,7 +1279,15 @@ TEST_CASE("move in 3D: translation, rotation, sliding walls, exit 3 past the wal
         {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--axis", "0,0,1"},
         {"move", mesh, "x.msh", "--tag", "body", "--rotate", "5", "--about", "0,0,0", "--axis", "0,0,0"},
         {"move", mesh, "x.msh", "--tag", "body", "--rotate", "5", "--about", "0,0"},
-        {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--size", "0.1"},
+        {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--size", "-0.1"},
+        {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--size-from", "nowhere"},
+        {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--hgrad", "0.5"},
+        {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--hmin", "0.2", "--hmax", "0.1"},
+        {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--tag-size", "body=0"},
+        {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--tag-size", "nosuchtag=0.1"},
+        {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--size", "0.1", "--size-from", "input"},
+        {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--method", "voronoi"},
+        {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--hausdorff", "-1"},
         {"move", mesh, "x.msh", "--tag", "nosuchtag", "--translate", "0.1,0,0"},
         {"move", mesh, "x.msh", "--tag", "7", "--translate", "0.1,0,0"},
         {"move", mesh, "x.msh", "--tag", "body", "--translate", "0.1,0,0", "--sliding", "body"},

@@ -24,8 +24,9 @@ TetMesh sphere_in_box(DynamicCycleOptions<TetMesh>* cycle) {
   mesher.tag_size = {{4, 0.4 * kSize}};
   mesher.rho_from_boundary = true;
   if (cycle) {
-    cycle->size = kSize;
-    cycle->tag_size = mesher.tag_size;
+    cycle->rho.source = DensitySource::Uniform;
+    cycle->rho.uniform_length = kSize;
+    cycle->rho.tag_size = mesher.tag_size;
   }
   return mesh_domain(builtin_domain("sphere-in-box"), mesher);
 }

@@ -1,0 +1,95 @@
+#include "apps/size_options.h"
+
+#include <charconv>
+#include <stdexcept>
+
+namespace evomesh::app {
+
+std::vector<OptionSpec> size_option_specs() {
+  return {{"size", true, "H  a uniform target edge length (with --tag-size: the walls' spacing, Laplace between)"},
+          {"size-field", true, "NAME  target edge lengths from the scalar vertex field NAME"},
+          {"size-from", true, "input|boundary  rho from the input's own edge lengths (default), or the paper's from the boundary"},
+          {"tag-size", true, "T=H,...  spacing H on the boundary or interface tagged T (number or name)"},
+          {"hmin", true, "H  no target edge length below H"},
+          {"hmax", true, "H  no target edge length above H"},
+          {"hgrad", true, "G  gradation: neighbouring target lengths differ by at most the factor G (> 1)"}};
+}
+
+std::vector<OptionSpec> hausdorff_option_specs() {
+  return {{"hausdorff", true, "D  a collapse moves the boundary or an interface by at most D (default 1e-3 of the domain's diagonal)"},
+          {"hausdorff-ratio", true, "R  ... and by at most R times the new boundary edge's length (default 0.1; 0: straight runs only)"}};
+}
+
+int resolve_tag(const std::map<int, std::string>& tag_names, const std::string& text) {
+  int tag = 0;
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), tag);
+  if (ec == std::errc() && end == text.data() + text.size()) return tag;
+  for (const auto& [t, name] : tag_names)
+    if (name == text) return t;
+  throw UsageError("no boundary tag named '" + text + "' in the mesh");
+}
+
+namespace {
+
+std::map<int, double> parse_tag_sizes(const std::string& list, const std::map<int, std::string>& tag_names) {
+  std::map<int, double> sizes;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = list.find(',', start);
+    const std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+      throw UsageError("--tag-size: '" + item + "' is not TAG=SIZE");
+    const int tag = resolve_tag(tag_names, item.substr(0, eq));
+    const std::string value = item.substr(eq + 1);
+    double h = 0;
+    auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), h);
+    if (ec != std::errc() || end != value.data() + value.size() || !(h > 0) || !std::isfinite(h))
+      throw UsageError("--tag-size: the size of tag " + item.substr(0, eq) + " is '" + value + "', not a positive number");
+    sizes[tag] = h;
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return sizes;
+}
+
+}  // namespace
+
+LengthDensityOptions size_options(const Args& args, const std::map<int, std::string>& tag_names, DensitySource fallback) {
+  const int sources = args.has("size") + args.has("size-field") + args.has("size-from");
+  if (sources > 1) throw UsageError("--size, --size-field and --size-from exclude each other");
+  LengthDensityOptions rho;
+  rho.source = fallback;
+  if (args.has("size")) {
+    rho.source = DensitySource::Uniform;
+    rho.uniform_length = args.get_double("size", 0);
+    if (!(rho.uniform_length > 0)) throw UsageError("--size must be positive");
+  } else if (args.has("size-field")) {
+    rho.source = DensitySource::Field;
+    rho.field_name = args.get("size-field");
+  } else if (args.has("size-from")) {
+    const std::string from = args.get("size-from");
+    if (from == "input")
+      rho.source = DensitySource::Input;
+    else if (from == "boundary")
+      rho.source = DensitySource::Boundary;
+    else
+      throw UsageError("unknown --size-from '" + from + "' (available: input, boundary)");
+  }
+  if (args.has("tag-size")) rho.tag_size = parse_tag_sizes(args.get("tag-size"), tag_names);
+  rho.hmin = args.get_double("hmin", 0.0);
+  rho.hmax = args.has("hmax") ? args.get_double("hmax", 0.0) : rho.hmax;
+  rho.hgrad = args.get_double("hgrad", 0.0);
+  if (args.has("hmin") && !(rho.hmin > 0)) throw UsageError("--hmin must be positive");
+  if (args.has("hmax") && !(rho.hmax > 0)) throw UsageError("--hmax must be positive");
+  if (rho.hmax < rho.hmin) throw UsageError("--hmax is below --hmin");
+  if (args.has("hgrad") && !(rho.hgrad > 1)) throw UsageError("--hgrad must be above 1");
+  try {
+    validate_density_options(rho);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  return rho;
+}
+
+}  // namespace evomesh::app

@@ -1,0 +1,54 @@
+// The size options of the commands that adapt a mesh (refine, coarsen, adapt, move), in one place so
+// that they read and behave alike: where rho comes from and what a user puts on top of it
+// (common/length_density.h), and the Hausdorff bounds of the collapses (core2d/edge_collapse.h,
+// core3d/edge_collapse.h).
+//
+//   --size H               a uniform rho (with --tag-size: the boundary's spacings, Laplace between)
+//   --size-field NAME      rho from a scalar vertex field of the file
+//   --size-from input|boundary
+//                          input: the mesh's own grading (the mean length of the edges at each
+//                          vertex, carried with the vertices), the default for a user's file;
+//                          boundary: the paper's (the means of the boundary edges, Laplace inside)
+//   --tag-size T=H,...     the vertices of the boundary (or interface) facets of tag T, a number or
+//                          a name, get spacing H
+//   --hmin H, --hmax H     rho clamped to [hmin, hmax]
+//   --hgrad G              the gradation bound: rho(b) <= rho(a) + (G - 1) |ab| along every edge
+//   --hausdorff D          a collapse moves the boundary or an interface by at most D (a distance;
+//                          default 1e-3 of the domain's diagonal)
+//   --hausdorff-ratio R    ... and by at most R times the new boundary edge's length (default 0.1)
+#pragma once
+
+#include "apps/args.h"
+#include "common/length_density.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace evomesh::app {
+
+/// The OptionSpecs of the size options above (without --hausdorff*), and of the two Hausdorff bounds.
+std::vector<OptionSpec> size_option_specs();
+std::vector<OptionSpec> hausdorff_option_specs();
+
+/// The size options of `args` (UsageError for an impossible one, naming it): the source from
+/// --size, --size-field, --size-from (`fallback` when none is given), then the controls.
+LengthDensityOptions size_options(const Args& args, const std::map<int, std::string>& tag_names, DensitySource fallback);
+
+/// A tag given by number or by name (UsageError when no tag has that name).
+int resolve_tag(const std::map<int, std::string>& tag_names, const std::string& text);
+
+/// --hausdorff and --hausdorff-ratio into a collapse's options (either dimension's).
+template <class CollapseOptions>
+void set_hausdorff_options(const Args& args, CollapseOptions& collapse) {
+  if (args.has("hausdorff")) {
+    collapse.hausdorff = args.get_double("hausdorff", 0);
+    if (!(collapse.hausdorff >= 0)) throw UsageError("--hausdorff must be a distance >= 0");
+  }
+  if (args.has("hausdorff-ratio")) {
+    collapse.hausdorff_ratio = args.get_double("hausdorff-ratio", 0);
+    if (!(collapse.hausdorff_ratio >= 0)) throw UsageError("--hausdorff-ratio must be >= 0");
+  }
+}
+
+}  // namespace evomesh::app
