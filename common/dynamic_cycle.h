@@ -123,6 +123,7 @@ public:
 private:
   void begin_stage();
   void end_stage();
+  void update_rho();  // the rho stage's work (options.rho)
   StepStatus step_stage();
 
   Mesh& mesh_;

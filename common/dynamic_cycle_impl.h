@@ -35,6 +35,25 @@ template <class Mesh>
 DynamicCycle<Mesh>::~DynamicCycle() = default;
 
 template <class Mesh>
+void DynamicCycle<Mesh>::update_rho() {
+  switch (options_.rho.source) {
+    case DensitySource::Boundary:  // the carried boundary reference, Laplace inside
+      apply_tag_sizes(mesh_, options_.rho.tag_size);
+      solve_laplace_interior(mesh_, options_.rho.laplace);
+      apply_size_bounds(mesh_, options_.rho);
+      break;
+    case DensitySource::Input:  // carried everywhere
+    case DensitySource::Carried:
+      apply_tag_sizes(mesh_, options_.rho.tag_size);
+      apply_size_bounds(mesh_, options_.rho);
+      break;
+    case DensitySource::Uniform:
+    case DensitySource::Analytic:
+    case DensitySource::Field: compute_density(mesh_, options_.rho); break;
+  }
+}
+
+template <class Mesh>
 void DynamicCycle<Mesh>::begin_stage() {
   stage_clock_ = std::chrono::steady_clock::now();
   switch (stage_) {
@@ -122,21 +141,7 @@ StepStatus DynamicCycle<Mesh>::step_stage() {
     case CycleStage::Boundary: return boundary_->step();
     case CycleStage::Rho:
       if (rho_done_) return StepStatus::Done;
-      switch (options_.rho.source) {
-        case DensitySource::Boundary:  // the carried boundary reference, Laplace inside
-          apply_tag_sizes(mesh_, options_.rho.tag_size);
-          solve_laplace_interior(mesh_, options_.rho.laplace);
-          apply_size_bounds(mesh_, options_.rho);
-          break;
-        case DensitySource::Input:  // carried everywhere
-        case DensitySource::Carried:
-          apply_tag_sizes(mesh_, options_.rho.tag_size);
-          apply_size_bounds(mesh_, options_.rho);
-          break;
-        case DensitySource::Uniform:
-        case DensitySource::Analytic:
-        case DensitySource::Field: compute_density(mesh_, options_.rho); break;
-      }
+      update_rho();
       rho_done_ = true;
       return StepStatus::Applied;
     case CycleStage::Enrich: return enricher_->step();

@@ -6,7 +6,10 @@
 // times finer than rho loses about 15 of every 16 triangles and ends with a mean edge length within a
 // few percent of rho, while a mesh already at rho (edges spread about rho, as enrichment leaves them)
 // is left nearly alone; enrichment refines only above 1.25 rho / sqrt(3) in circumradius, so the two
-// never undo each other. The dynamic cycle passes its own marker (common/coarsening_marker.h).
+// never undo each other. A triangle with a constrained edge shorter than 0.8 rho (the mean of that
+// edge's ends) is too small as well: the boundary and the interfaces coarsen back to rho after a
+// passing body or an encroaching insertion split them (their triangles are not small by their
+// longest edge). The dynamic cycle passes its own marker (common/coarsening_marker.h).
 //
 // The collapse of each edge (both directions and, for two interior vertices, the midpoint) and its
 // legality are core2d/edge_collapse.h; the Delaunay swaps that follow are core2d/delaunay_swaps.h.

@@ -4,6 +4,7 @@
 #include "common/predicates.h"
 #include "core2d/edge_flip.h"
 #include "core2d/length_density.h"
+#include "core2d/pipeline.h"
 #include "core2d/point_location.h"
 #include "core2d/spatial_sort.h"
 #include "core2d/tri_mesh_editor.h"
@@ -220,6 +221,28 @@ TriMesh triangulate_boundary(const PlanarDomain& domain, double h, const std::ma
   return mesh;
 }
 
+namespace {
+
+// rho from the boundary was solved on the triangulation of the boundary alone, which has no interior
+// vertex: inside it is the linear interpolation across triangles that span the domain, finer than
+// Laplace's solution (which rises like a logarithm away from a small body). Solved again on the
+// enriched mesh and the mesh coarsened and enriched to it (twice: the second solve is on a mesh at
+// the first's sizes), the result is at the paper's rho, which the dynamic cycle keeps: the rotating
+// ellipse meshed by the boundary-only rho lost 18% of its triangles in its first cycle.
+void settle_to_laplace(TriMesh& mesh, const MesherOptions& options, OperationObserver* observer) {
+  for (int pass = 0; pass < 2; ++pass) {
+    solve_laplace_interior(mesh);
+    PipelineOptions<TriMesh> settle = refine_pipeline<TriMesh>();
+    settle.stages = {PipelineStage::Coarsen, PipelineStage::Swap, PipelineStage::Enrich};
+    settle.rho.source = DensitySource::Carried;
+    settle.enrichment = options.enrichment;
+    Pipeline<TriMesh>(mesh, settle, observer).run();
+    mesh.compact();
+  }
+}
+
+}  // namespace
+
 TriMesh mesh_domain(const PlanarDomain& domain, const MesherOptions& options, OperationObserver* observer) {
   const double size = options.size > 0 ? options.size : domain.default_size;
   const double boundary_size = options.boundary_size > 0 ? options.boundary_size : size;
@@ -252,6 +275,7 @@ TriMesh mesh_domain(const PlanarDomain& domain, const MesherOptions& options, Op
     for (std::size_t i = 0; i < mesh.n_edges() && !deleted; ++i) deleted = mesh.status(EdgeHandle(static_cast<int>(i))).deleted();
     for (std::size_t i = 0; i < mesh.n_vertices() && !deleted; ++i) deleted = mesh.status(VertexHandle(static_cast<int>(i))).deleted();
     if (deleted) mesh.compact();
+    if (options.rho_from_boundary) settle_to_laplace(mesh, options, observer);
   }
   return mesh;
 }

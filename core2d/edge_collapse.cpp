@@ -129,8 +129,10 @@ Refusal plan_collapse(const TriMesh& mesh, EdgeHandle e, const CollapseOptions& 
 
 VertexHandle collapse_edge(TriMesh& mesh, const CollapsePlan& plan) {
   const HalfedgeHandle h = plan.halfedge;
-  EVOMESH_ASSERT(can_collapse_edge(mesh, h, plan.position, CollapseOptions{0.0, std::numeric_limits<double>::infinity(), true}) ==
-                 Refusal::None);
+  CollapseOptions relaxed;
+  relaxed.min_angle_deg = 0.0;
+  relaxed.hausdorff = relaxed.hausdorff_ratio = std::numeric_limits<double>::infinity();
+  EVOMESH_ASSERT(can_collapse_edge(mesh, h, plan.position, relaxed) == Refusal::None);
   const VertexHandle v0 = mesh.from_vertex_handle(h), v1 = mesh.to_vertex_handle(h);
   // Constrained edges at v0 and v1 (other than the collapsed one), by their far end: OpenMesh merges
   // the edges of the two removed triangles and may keep either handle. v0 has at most two (it is

@@ -88,7 +88,7 @@ TEST_CASE("the 2D cycle spends the deformation budget: a round that stops short 
   CHECK(options.motion.sigma_min_limit == 0.1);
   TriMesh mesh = disk_in_duct();
   BoundaryMotion motion;
-  motion.set(4, TagMotion::translation_by(1.0, 0.0));  // two diameters a cycle: on this coarse mesh one stays within the budget
+  motion.set(4, TagMotion::translation_by(1.5, 0.0));  // three diameters a cycle: on this coarse mesh less stays within the budget
   ValidatingListener validating;
   evomesh_test::check_cycle_spends_budget(mesh, motion, 2, options, &validating);
 }

@@ -8,3 +8,6 @@ add_test(NAME "demos: disk-in-duct, 7 cycles with each scheme"
 add_test(NAME "demos: sphere-in-box, 5 cycles of the 3D cycle"
          COMMAND ${CMAKE_COMMAND} -DEVOMESH=$<TARGET_FILE:evomesh> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sphere-in-box
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_sphere_in_box.cmake)
+add_test(NAME "demos: no drift: rotating-ellipse 30 cycles, disk-in-duct 7"
+         COMMAND ${CMAKE_COMMAND} -DEVOMESH=$<TARGET_FILE:evomesh> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/no-drift
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_drift.cmake)
