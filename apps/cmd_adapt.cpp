@@ -23,7 +23,7 @@ int adapt(const Args& args, AnyMesh& any, Mesh& m, const StaticAdaptationOptions
   Report report;
   report.set_initial(mesh_info_of(m));
   auto t = std::chrono::steady_clock::now();
-  const LengthDensityOptions rho = size_options(args, m.tag_names(), DensitySource::Input);
+  const LengthDensityOptions rho = size_options(args, m.tag_names(), m.has_rho());
   compute_density(m, rho);
   report.root()["rho"] = to_string(rho.source);
   report.seconds("rho", seconds_since(t));
@@ -55,7 +55,7 @@ Command adapt_command() {
   spec.name = "adapt";
   spec.usage =
       "evomesh adapt IN OUT --error NAME [--lambda L] [--mu M] [--alpha A] [--passes K] [--report FILE]\n"
-      "       [--size H | --size-field NAME | --size-from input|boundary] [--tag-size T=H,...] [--hmin H] [--hmax H] [--hgrad G]";
+      "       [--size H | --size-field NAME | --size-from input|edges|boundary] [--tag-size T=H,...] [--hmin H] [--hmax H] [--hgrad G]";
   spec.summary =
       "Static adaptation (paper section 4) to the vertex field NAME as error estimator E: with E's mean and\n"
       "standard deviation (weighted by the vertices' dual areas), rho is divided by 1 + alpha min(e, 1) where E\n"

@@ -2,7 +2,7 @@
 // by a displacement field, the motion split over K cycles, each a dynamic cycle
 // (common/dynamic_cycle.h) in either dimension: move, coarsen, swap, boundary, rho, enrich, with
 // further rounds when a move stops short. rho is the input's own grading by default, carried with
-// the vertices (apps/size_options.h for the others).
+// the vertices: the file's rho when it has one, else from its edges (apps/size_options.h).
 // Exit 3 (no output mesh) when a movement stage exhausts its halvings before its motion is done.
 #include "apps/commands.h"
 #include "apps/mesh_file.h"
@@ -150,7 +150,7 @@ void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
   for (int t : sliding_tags(args, m.tag_names(), tag)) boundary.set(t, motion.slide());
   if (args.has("move-only")) return move_only(args, mesh, m, boundary, cycles);
   DynamicCycleOptions<core2d::TriMesh> options = cycle_options(args);
-  options.rho = size_options(args, m.tag_names(), DensitySource::Input);
+  options.rho = size_options(args, m.tag_names(), m.has_rho());
   set_hausdorff_options(args, options.coarsening.collapse);
   run_cycles(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args);
 }
@@ -188,7 +188,7 @@ void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
   if (args.has("move-only")) return move_only(args, mesh, m, boundary, cycles);
   DynamicCycleOptions<core3d::TetMesh> options;
   options.motion = cycle_options(args).motion;
-  options.rho = size_options(args, m.tag_names(), DensitySource::Input);
+  options.rho = size_options(args, m.tag_names(), m.has_rho());
   set_hausdorff_options(args, options.coarsening.collapse);
   run_cycles_3d(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args, Json::object());
 }
@@ -201,19 +201,21 @@ Command move_command() {
   spec.usage =
       "evomesh move IN OUT --tag T (--translate DX,DY[,DZ] | --rotate DEG --about X,Y[,Z] [--axis AX,AY,AZ] | --displacement FIELD)\n"
       "       [--cycles K] [--scheme jacobi|laplace|elastic] [--sliding TAGS] [--move-only] [--out DIR] [--report FILE]\n"
-      "       [--size H | --size-field NAME | --size-from input|boundary] [--tag-size T=H,...] [--hmin H] [--hmax H] [--hgrad G]\n"
+      "       [--size H | --size-field NAME | --size-from input|edges|boundary] [--tag-size T=H,...] [--hmin H] [--hmax H] [--hgrad G]\n"
       "       [--hausdorff D] [--hausdorff-ratio R]";
   spec.summary =
       "Moves the boundary tagged T (a number or a name) with the dynamic adaptation cycle (paper sections 5-8):\n"
       "the motion is split evenly over K cycles (default 1), each cycle moving the mesh (the chosen scheme under\n"
       "the deformation monitor: sub-steps, halving, never an inverted mesh), then coarsening, swapping (3D:\n"
-      "sliver removal), enriching the boundary and the interior to rho, in triangles or tetrahedra alike. rho is\n"
-      "by default the input's own grading (the mean length of the edges at each vertex, carried with the\n"
-      "vertices); --size-from boundary takes the paper's (the boundary's spacing, carried with it, Laplace inside,\n"
-      "best when a body travels far), --size H a uniform one; --tag-size, --hmin, --hmax, --hgrad bound it.\n"
-      "--move-only runs the movement stages alone (the mesh keeps its vertices and elements, in their order).\n"
-      "3D meshes take three numbers for --translate and --about, and --axis (default 0,0,1) for --rotate. --sliding lists tags whose vertices take the tangential part of the same\n"
-      "motion along their walls (the corners, and in 3D the lines where a sliding wall meets a fixed one, stay).\n"
+      "sliver removal), enriching the boundary and the interior to rho, in triangles or tetrahedra alike.\n"
+      "rho is by default the input's own grading, carried with the vertices: the rho the file carries (as\n"
+      "evomesh writes it), else the mean length of the edges at each vertex (--size-from edges). --size-from\n"
+      "boundary takes the paper's (the boundary's spacing, carried with it, Laplace inside: best when a body\n"
+      "travels far), --size H a uniform one; --tag-size, --hmin, --hmax, --hgrad bound it. --move-only runs\n"
+      "the movement stages alone (the mesh keeps its vertices and elements, in their order). 3D meshes take\n"
+      "three numbers for --translate and --about, and --axis (default 0,0,1) for --rotate. --sliding lists\n"
+      "tags whose vertices take the tangential part of the same motion along their walls (the corners, and in\n"
+      "3D the lines where a sliding wall meets a fixed one, stay).\n"
       "--out writes frames and a .pvd (and SVGs in 2D).\n"
       "Exit 3 when a movement stage fails (no output mesh).";
   spec.options = {{"tag", true, "T  the moving boundary (tag number or name)"},

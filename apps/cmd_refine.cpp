@@ -34,7 +34,7 @@ int run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Mes
   Report report;
   report.set_initial(mesh_info_of(mesh));
   set_hausdorff_options(args, options.coarsening.collapse);
-  options.rho = size_options(args, mesh.tag_names(), DensitySource::Input);
+  options.rho = size_options(args, mesh.tag_names(), mesh.has_rho());
   if (insertions) report.root()["rho"] = to_string(options.rho.source);
   PipelineReport<Mesh> listener(report);
   Pipeline<Mesh> pipeline(mesh, options, nullptr, &listener);
@@ -65,17 +65,18 @@ Command refine_command() {
   CommandSpec spec;
   spec.name = "refine";
   spec.usage =
-      "evomesh refine IN OUT [--size H | --size-field NAME | --size-from input|boundary] [--tag-size T=H,...]\n"
+      "evomesh refine IN OUT [--size H | --size-field NAME | --size-from input|edges|boundary] [--tag-size T=H,...]\n"
       "       [--hmin H] [--hmax H] [--hgrad G] [--hausdorff D] [--method cpi|voronoi] [--report FILE]";
   spec.summary =
       "Adapts a triangle mesh to a length density rho (paper sections 2-3): a Delaunay swap pass, coarsening by\n"
       "edge collapse where the mesh is finer than rho (a triangle whose longest edge is below 0.9 rho), swaps,\n"
       "then enrichment by circumcenter insertion (CPI) through the constrained Delaunay cavity until every\n"
       "triangle has circumradius <= 1.25 rho/sqrt(3) and angles >= 30 degrees (where the termination guard\n"
-      "allows). rho: by default the input's own grading (the mean length of the edges at each vertex), or\n"
-      "--size H (uniform), --size-field NAME (a vertex field of the file), --size-from boundary (the paper's:\n"
-      "the mean length of the boundary edges at each boundary vertex, spread inside by Laplace's equation);\n"
-      "then --tag-size, --hmin, --hmax and the gradation bound --hgrad. The output is constrained Delaunay.\n"
+      "allows). rho: by default the input's own grading (the rho the file carries, else the mean length of\n"
+      "the edges at each vertex: --size-from edges), or --size H (uniform), --size-field NAME (a vertex field of\n"
+      "the file), --size-from boundary (the paper's: the mean length of the boundary edges at each boundary\n"
+      "vertex, spread inside by Laplace's equation); then --tag-size, --hmin, --hmax and the gradation bound\n"
+      "--hgrad. The output is constrained Delaunay.\n"
       "A tetrahedral mesh is refined the same way in 3D (circumcenter insertion through the constrained Delaunay\n"
       "cavity, boundary edge splits, then sliver removal: edge removal, 2-3 face swaps, points inside the worst\n"
       "ensembles); --method voronoi is planar only (exit 2). The report then has dihedral angles and the\n"

@@ -8,7 +8,7 @@ namespace evomesh::app {
 std::vector<OptionSpec> size_option_specs() {
   return {{"size", true, "H  a uniform target edge length (with --tag-size: the walls' spacing, Laplace between)"},
           {"size-field", true, "NAME  target edge lengths from the scalar vertex field NAME"},
-          {"size-from", true, "input|boundary  rho from the input's own edge lengths (default), or the paper's from the boundary"},
+          {"size-from", true, "input|edges|boundary  the input's grading (default: the file's rho, else its edge lengths), its edge lengths, or the paper's from the boundary"},
           {"tag-size", true, "T=H,...  spacing H on the boundary or interface tagged T (number or name)"},
           {"hmin", true, "H  no target edge length below H"},
           {"hmax", true, "H  no target edge length above H"},
@@ -55,11 +55,12 @@ std::map<int, double> parse_tag_sizes(const std::string& list, const std::map<in
 
 }  // namespace
 
-LengthDensityOptions size_options(const Args& args, const std::map<int, std::string>& tag_names, DensitySource fallback) {
+LengthDensityOptions size_options(const Args& args, const std::map<int, std::string>& tag_names, bool mesh_has_rho) {
   const int sources = args.has("size") + args.has("size-field") + args.has("size-from");
   if (sources > 1) throw UsageError("--size, --size-field and --size-from exclude each other");
   LengthDensityOptions rho;
-  rho.source = fallback;
+  const DensitySource input = mesh_has_rho ? DensitySource::Carried : DensitySource::Input;
+  rho.source = input;
   if (args.has("size")) {
     rho.source = DensitySource::Uniform;
     rho.uniform_length = args.get_double("size", 0);
@@ -70,11 +71,13 @@ LengthDensityOptions size_options(const Args& args, const std::map<int, std::str
   } else if (args.has("size-from")) {
     const std::string from = args.get("size-from");
     if (from == "input")
+      rho.source = input;
+    else if (from == "edges")
       rho.source = DensitySource::Input;
     else if (from == "boundary")
       rho.source = DensitySource::Boundary;
     else
-      throw UsageError("unknown --size-from '" + from + "' (available: input, boundary)");
+      throw UsageError("unknown --size-from '" + from + "' (available: input, edges, boundary)");
   }
   if (args.has("tag-size")) rho.tag_size = parse_tag_sizes(args.get("tag-size"), tag_names);
   rho.hmin = args.get_double("hmin", 0.0);

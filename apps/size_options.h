@@ -5,10 +5,13 @@
 //
 //   --size H               a uniform rho (with --tag-size: the boundary's spacings, Laplace between)
 //   --size-field NAME      rho from a scalar vertex field of the file
-//   --size-from input|boundary
-//                          input: the mesh's own grading (the mean length of the edges at each
-//                          vertex, carried with the vertices), the default for a user's file;
-//                          boundary: the paper's (the means of the boundary edges, Laplace inside)
+//   --size-from input|edges|boundary
+//                          input (the default for a user's file): the mesh's own grading, carried
+//                          with the vertices: the rho the file carries when it has one (a previous
+//                          evomesh run wrote it, so chained runs do not re-derive it and drift),
+//                          else as `edges`; edges: the mean length of the edges at each vertex,
+//                          taken again from the mesh as it is; boundary: the paper's (the means of
+//                          the boundary edges, carried with the boundary, Laplace inside)
 //   --tag-size T=H,...     the vertices of the boundary (or interface) facets of tag T, a number or
 //                          a name, get spacing H
 //   --hmin H, --hmax H     rho clamped to [hmin, hmax]
@@ -32,8 +35,9 @@ std::vector<OptionSpec> size_option_specs();
 std::vector<OptionSpec> hausdorff_option_specs();
 
 /// The size options of `args` (UsageError for an impossible one, naming it): the source from
-/// --size, --size-field, --size-from (`fallback` when none is given), then the controls.
-LengthDensityOptions size_options(const Args& args, const std::map<int, std::string>& tag_names, DensitySource fallback);
+/// --size, --size-field, --size-from (input when none is given: Carried when `mesh_has_rho`, else
+/// Input), then the controls.
+LengthDensityOptions size_options(const Args& args, const std::map<int, std::string>& tag_names, bool mesh_has_rho);
 
 /// A tag given by number or by name (UsageError when no tag has that name).
 int resolve_tag(const std::map<int, std::string>& tag_names, const std::string& text);

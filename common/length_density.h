@@ -28,8 +28,10 @@
 //    follows a moving boundary without drifting, where the mean edge lengths shrink with every
 //    boundary split.
 //  - Input (set_input_density): the mesh's own grading, as its author made it: rho(v) is the mean
-//    length of the edges at v (each edge once). MMG derives its size map from the input the same
-//    way when none is given. The drivers take it once, from the mesh they start with, and carry it
+//    length of the edges at v (each edge once), divided by MeshTraits<Mesh>::kMeanEdgePerRho, the
+//    mean edge a mesh refined to rho has (2D 1.0; 3D 0.75, see core3d/mesh_traits.h), so that a
+//    mesh at rho reads back as rho. MMG derives its size map from the input the same way when none
+//    is given. The drivers take it once, from the mesh they start with, and carry it
 //    with the vertices (interpolated where a vertex is inserted, kept by a collapse's survivor).
 //  - Uniform: one length everywhere. Analytic: a callback of the position. Field: a scalar user field
 //    of the mesh (read from a file). Carried: the rho the mesh already has (set by the caller).
@@ -321,8 +323,8 @@ LaplaceReport set_spacing_density(Mesh& mesh, double size, const std::map<int, d
   return solve_laplace_interior(mesh, options);
 }
 
-/// rho = the mean length of the edges at each vertex of a live element (each edge once): the
-/// mesh's own grading. Sets has_rho.
+/// rho = the mean length of the edges at each vertex of a live element (each edge once), divided by
+/// MeshTraits<Mesh>::kMeanEdgePerRho: the mesh's own grading. Sets has_rho.
 template <class Mesh>
 void set_input_density(Mesh& mesh) {
   const std::size_t n = mesh.n_vertex_slots();

@@ -64,12 +64,14 @@ struct MeshTraits<core3d::TetMesh> {
   using FeatureOptions = core3d::FeatureOptions;
   static constexpr double kCoarseningSizeFactor = 1.1;
   // DensitySource::Input: rho = (mean length of a vertex's edges) / this, so that a mesh made to rho
-  // reads back as rho, or near: a tetrahedral mesh refined to a uniform rho has a mean edge length
-  // of 0.84 rho (the box at 0.2), but the cycle also refines for shape where the mesher's sliver
-  // removal left poor tetrahedra (a still sphere-in-box file at 0.85 gains 30% in one cycle); at
-  // 0.75 sphere-in-box files at H = 0.25, 0.3, 0.4 stay within 17% of their count over 5 cycles
-  // of `evomesh move` (0.25 per cycle). The mean edge itself (1.0) would ask for 2.5 times.
-  static constexpr double kMeanEdgePerRho = 0.75;
+  // reads back as rho, or near. A tetrahedral mesh refined to a uniform rho has a mean edge of
+  // 0.84 rho (evomesh's box at 0.2), but what the 3D cycle keeps depends on more than the mean: it
+  // also refines for shape and splits the boundary, so the value is the one at which a user's
+  // gmsh mesh keeps its count under the cycle: tests/data/core3d/sphere_hole.msh (5753 tetrahedra)
+  // moved 0.25 a cycle has 6707 after 3 cycles and 6417 after 5 (at 0.75: +36% and +46%; the mean
+  // edge itself would ask for 3 times the tetrahedra). evomesh's own meshes carry their rho in the
+  // file, which the commands keep (`--size-from edges` re-derives it: 30% fewer after a cycle).
+  static constexpr double kMeanEdgePerRho = 0.68;
   using EdgeCollapser = core3d::EdgeCollapser;
   static CoarseningMarker<Mesh> size_marker(double size_factor);
   /// A queued tetrahedron is the same when its slot holds the same four vertices in the same order.

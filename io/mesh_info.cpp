@@ -44,6 +44,9 @@ Json MeshInfo::to_json() const {
   }
   j["regions"] = r;
   j["region_names"] = rnames;
+  Json measures = Json::object();
+  for (const auto& [region, measure] : region_measures) measures[std::to_string(region)] = measure;
+  j["region_measures"] = measures;
   j["interface_facets"] = interface_facets;
   Json it = Json::object();
   for (const auto& [tag, count] : interface_tags) it[std::to_string(tag)] = count;
@@ -94,7 +97,9 @@ std::string MeshInfo::to_text() const {
   s += buf;
   for (const auto& [region, count] : regions) {
     auto name = tag_names.find(region);
-    std::snprintf(buf, sizeof buf, "  region %-4d %-12s %zu\n", region, name != tag_names.end() ? name->second.c_str() : "", count);
+    const auto measure = region_measures.find(region);
+    std::snprintf(buf, sizeof buf, "  region %-4d %-12s %zu  (%s %.10g)\n", region, name != tag_names.end() ? name->second.c_str() : "", count,
+                  dim == 3 ? "volume" : "area", measure != region_measures.end() ? measure->second : 0.0);
     s += buf;
   }
   const char* what = dim == 3 ? "dihedral" : "angle";

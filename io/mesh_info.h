@@ -5,6 +5,7 @@
 // JSON keys (stable; scripts and notebooks read them):
 //   dim, vertices, elements, boundary_facets, tags (tag -> boundary facet count), tag_names,
 //   regions (region -> element count), region_names (the names of those regions that have one),
+//   region_measures (region -> total area in 2D, volume in 3D),
 //   interface_facets (constrained facets inside: between regions or on a tagged internal curve),
 //   interface_tags (tag -> interface facet count), valid, problems, and for dim 2 min_angle_deg, max_angle_deg, angle_histogram (10-degree bins of
 //   every triangle angle), for dim 3 min_dihedral_deg, max_dihedral_deg, dihedral_histogram, tets_below_10_deg,
@@ -40,6 +41,7 @@ struct MeshInfo {
   std::map<int, std::size_t> tags;          // tag -> boundary facet count
   std::map<int, std::string> tag_names;     // every tag's name (boundary, interface and region tags)
   std::map<int, std::size_t> regions;       // region -> element count
+  std::map<int, double> region_measures;    // region -> total area (2D) or volume (3D)
   std::size_t interface_facets = 0;         // constrained facets inside the domain
   std::map<int, std::size_t> interface_tags;  // tag -> interface facet count
   bool valid = true;
@@ -94,7 +96,10 @@ MeshInfo mesh_counts(const Mesh& mesh) {
     info.interface_facets += inside;
   }
   for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e)
-    if (mesh.is_element_live(e)) ++info.regions[mesh.element_region(e)];
+    if (mesh.is_element_live(e)) {
+      ++info.regions[mesh.element_region(e)];
+      info.region_measures[mesh.element_region(e)] += mesh.element_measure(e);
+    }
   return info;
 }
 

@@ -1244,9 +1244,12 @@ TEST_CASE("move in 3D: translation, rotation, sliding walls, exit 3 past the wal
     REQUIRE(r.status == 0);
     const JsonValue info = info_json(box, "adapted.msh");
     CHECK(info.at("valid").boolean);
+    // No explosion (the 3D library's old defaults gave 100 times the input in 5 cycles); this Kuhn
+    // lattice is far from what the cycle keeps (its 90-degree dihedrals are refined away), so the
+    // count moves more than a user's mesh does (the sphere_hole test below: within 25%).
     const double before = 1248, after = info.num("elements");
-    CHECK(after > 0.75 * before);
-    CHECK(after < 1.25 * before);
+    CHECK(after > 0.5 * before);
+    CHECK(after < 1.5 * before);
     CHECK(info.num("min_dihedral_deg") >= 5.0);
     const JsonValue report = parse_json(box.read("report.json"));
     CHECK(report.at("ok").boolean);
@@ -1301,5 +1304,74 @@ TEST_CASE("move in 3D: translation, rotation, sliding walls, exit 3 past the wal
       CHECK(!r.err.empty());
       CHECK(box.files() == std::vector<std::string>{"cube.msh"});
     }
+  }
+}
+
+// ---- a user's mesh through chained runs ---------------------------------------------------------
+
+TEST_CASE("a body pitched +-20 degrees by 20 chained move runs of 5 cycles: no drift", "[apps][cli][user]") {
+  // tests/data/core2d/graded.msh (gmsh; graded.geo beside it): an ellipse of semi-axes 0.3 and 0.1
+  // at (1.5, 1) in the channel [0,4] x [0,2], graded by its author. Each run reads the previous
+  // run's output (which carries rho, so the grading is not re-derived from edges run after run).
+  Sandbox box;
+  const std::string input = std::string(EVOMESH_TEST_DATA) + "/core2d/graded.msh";
+  const double exact_body = M_PI * 0.3 * 0.1;
+  const auto body_error = [&](const JsonValue& info) { return std::fabs(8.0 - info.at("region_measures").num("10") - exact_body) / exact_body; };
+  const JsonValue first_info = info_json(box, input);
+  const double input_error = body_error(first_info), input_body_edges = first_info.at("tags").num("4");
+  std::string previous = input;
+  double first_run = 0;
+  for (int run = 1; run <= 20; ++run) {
+    const std::string out = "pitch_" + std::to_string(run) + ".msh";
+    const RunResult r = box.run({"move", previous, out, "--tag", "body", "--rotate", run % 2 == 1 ? "20" : "-20", "--about", "1.5,1", "--cycles", "5", "--quiet"});
+    INFO("run " << run << "\n" << r);
+    REQUIRE(r.status == 0);
+    const JsonValue info = info_json(box, out);
+    REQUIRE(info.at("valid").boolean);
+    if (run == 1) first_run = info.num("elements");
+    CHECK(info.num("elements") >= 0.9 * first_run);
+    CHECK(info.num("elements") <= 1.1 * first_run);
+    // The body's edges: within 10% of the input's after the 100 cycles (below); on the way, a split
+    // for an encroaching insertion near the tips may stand for a run before it is coarsened back.
+    CHECK(info.at("tags").num("4") <= (run == 20 ? 1.1 : 1.15) * input_body_edges);
+    CHECK(info.at("tags").num("4") >= 0.9 * input_body_edges);
+    CHECK(body_error(info) <= input_error + 2e-3);
+    CHECK(info.num("min_angle_deg") >= 30.0);
+    CHECK(info.at("regions").members.size() == 1);  // every triangle still "fluid" (10)
+    previous = box.path(out);
+  }
+}
+
+TEST_CASE("a 3D sphere-in-box read from a file: move adapts and keeps its count", "[apps][cli][user]") {
+  // tests/data/core3d/sphere_hole.msh (gmsh; sphere_hole.geo beside it): the box [0,4] x [0,1]^2
+  // with a spherical hole of radius 0.25, 0.06 on the sphere growing to 0.25, 5753 tetrahedra.
+  Sandbox box;
+  const std::string input = std::string(EVOMESH_TEST_DATA) + "/core3d/sphere_hole.msh";
+  const double n0 = info_json(box, input).num("elements");
+  REQUIRE(n0 == 5753);
+  for (const char* cycles : {"3", "5"}) {
+    INFO(cycles << " cycles");
+    const std::string out = std::string("moved_") + cycles + ".msh";
+    // Half the sphere's diameter each cycle (0.25), towards x = 4.
+    const std::string shift = std::string(cycles) == "3" ? "0.75,0,0" : "1.25,0,0";
+    const RunResult r = box.run({"move", input, out, "--tag", "body", "--translate", shift, "--cycles", cycles, "--report", "r.json", "--quiet"});
+    INFO(r);
+    REQUIRE(r.status == 0);
+    const JsonValue info = info_json(box, out);
+    CHECK(info.at("valid").boolean);
+    CHECK(info.num("min_dihedral_deg") >= 5.0);
+    CHECK(info.num("max_dihedral_deg") <= 175.0);
+    CHECK(info.num("elements") >= 0.75 * n0);
+    CHECK(info.num("elements") <= 1.25 * n0);
+    const JsonValue report = parse_json(box.read("r.json"));
+    CHECK(report.at("ok").boolean);
+    double collapses = 0, insertions = 0;
+    for (const JsonValue& c : report.at("cycles").items) {
+      collapses += c.at("counts").num("collapses");
+      insertions += c.at("counts").num("insertions");
+      CHECK(c.num("min_dihedral_deg") >= 5.0);
+    }
+    CHECK(collapses > 0);  // it adapted: coarsened and enriched between the moves
+    CHECK(insertions > 0);
   }
 }

@@ -17,6 +17,7 @@
 #include <catch2/catch.hpp>
 
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/user_mesh_2d.h"
 
 #include <cmath>
 #include <map>
@@ -26,14 +27,11 @@
 
 using namespace evomesh;
 using namespace evomesh::core2d;
+using evomesh_test::EveryOperation;
+using evomesh_test::read_test_mesh;
 
 namespace {
 
-TriMesh read_test_mesh(const std::string& name) {
-  std::vector<std::string> warnings;
-  const MeshData data = read_mesh(std::string(EVOMESH_TEST_DATA) + "/core2d/" + name, warnings);
-  return TriMesh::from_data(data, warnings);
-}
 
 std::map<int, double> region_areas(const TriMesh& mesh) {
   std::map<int, double> area;
@@ -64,25 +62,6 @@ double interface_distance(const TriMesh& mesh, int tag, double cx, double cy, do
   return worst;
 }
 
-// Checks the mesh after every applied operation: valid, and no triangle outside the regions it
-// started with (a new triangle takes the region of the ones it replaces).
-struct EveryOperation : OperationObserver {
-  const TriMesh* mesh = nullptr;
-  std::set<int> regions;
-  std::size_t applied = 0;
-  std::vector<std::string> problems;
-  void on_operation(const OperationEvent& event) override {
-    if (!event.applied() || event.kind == OperationKind::MoveSubstep || problems.size() > 3) return;
-    ++applied;
-    const CheckReport r = check_mesh(*mesh);
-    if (!r.ok()) problems.push_back(std::string(event.stage) + ": " + r.to_string());
-    for (FaceHandle f : mesh->faces())
-      if (!regions.count(mesh->region(f))) {
-        problems.push_back(std::string(event.stage) + ": a triangle of region " + std::to_string(mesh->region(f)));
-        break;
-      }
-  }
-};
 
 constexpr double kPi = 3.14159265358979323846;
 

@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/jiggle_2d.h"
 
 #include <cfenv>
 #include <cmath>
@@ -20,6 +21,7 @@
 
 using namespace evomesh;
 using namespace evomesh::core2d;
+using evomesh_test::jiggle_interior;
 
 namespace {
 
@@ -38,19 +40,6 @@ LaplaceOptions tight(LaplaceSolver solver) {
   return o;
 }
 
-// Moves every interior vertex by up to `fraction` of the spacing h, reproducibly: the mesh stays
-// valid for fraction < 0.25 and is no longer structured.
-void jiggle_interior(TriMesh& mesh, double h, double fraction, unsigned seed) {
-  std::mt19937 random(seed);
-  std::uniform_real_distribution<double> offset(-fraction * h, fraction * h);
-  for (VertexHandle v : mesh.vertices()) {
-    if (mesh.is_boundary(v)) continue;
-    Vec3 p = mesh.point(v);
-    p[0] += offset(random);
-    p[1] += offset(random);
-    mesh.set_point(v, p);
-  }
-}
 
 double linear(const Vec3& p) { return 1.0 + 0.5 * p[0] - 0.25 * p[1]; }
 

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include "tests/support/floating_point_trap.h"
+#include "tests/support/jiggle_3d.h"
 
 #include <algorithm>
 #include <cfenv>
@@ -20,6 +21,8 @@
 
 using namespace evomesh;
 using namespace evomesh::core3d;
+using evomesh_test::jiggle_interior;
+using evomesh_test::on_boundary;
 
 namespace {
 
@@ -37,26 +40,7 @@ LaplaceOptions tight(LaplaceSolver solver) {
   return o;
 }
 
-std::vector<bool> on_boundary(const TetMesh& mesh) {
-  std::vector<bool> b(mesh.n_vertices(), false);
-  for (const BoundaryFace& f : mesh.boundary_faces())
-    for (int v : f.v) b[static_cast<std::size_t>(v)] = true;
-  return b;
-}
 
-// Moves every interior vertex by up to `fraction` of the spacing h, reproducibly (valid for small
-// fractions; the Kuhn tetrahedra of a cube of side h survive 0.1 h).
-void jiggle_interior(TetMesh& mesh, double h, double fraction, unsigned seed) {
-  std::mt19937 random(seed);
-  std::uniform_real_distribution<double> offset(-fraction * h, fraction * h);
-  const std::vector<bool> boundary = on_boundary(mesh);
-  for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {
-    if (boundary[static_cast<std::size_t>(v)]) continue;
-    Point3 p = mesh.point(v);
-    for (double& c : p) c += offset(random);
-    mesh.set_point(v, p);
-  }
-}
 
 double linear(const Point3& p) { return 1.0 + 0.5 * p[0] - 0.25 * p[1] + 0.125 * p[2]; }
 
