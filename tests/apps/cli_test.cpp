@@ -1375,3 +1375,30 @@ TEST_CASE("a 3D sphere-in-box read from a file: move adapts and keeps its count"
     CHECK(insertions > 0);
   }
 }
+
+TEST_CASE("a tetrahedral mesh of two volumes: read and written, not adapted (3D interfaces not kept yet)", "[apps][cli][3d]") {
+  // tests/data/core3d/two_volumes.msh (gmsh; two_volumes.geo beside it): a box and a spherical
+  // inclusion, regions 10 "matrix" and 11 "inclusion".
+  Sandbox box;
+  const std::string input = std::string(EVOMESH_TEST_DATA) + "/core3d/two_volumes.msh";
+  const JsonValue info = info_json(box, input);
+  CHECK(info.at("regions").num("10") == 6208);
+  CHECK(info.at("regions").num("11") == 246);
+  CHECK(info.at("region_names").at("11").text == "inclusion");
+  REQUIRE(box.run({"convert", input, "copy.vtu", "--quiet"}).status == 0);
+  CHECK(info_json(box, "copy.vtu").at("regions").num("11") == 246);
+  const std::vector<std::vector<std::string>> refused = {
+      {"refine", input, "out.msh", "--size", "0.08"},
+      {"coarsen", input, "out.msh", "--size", "0.3"},
+      {"swap", input, "out.msh"},
+      {"move", input, "out.msh", "--tag", "outer", "--translate", "0.01,0,0"},
+  };
+  for (const auto& args : refused) {
+    const RunResult r = box.run(args);
+    INFO(args[0] << "\n" << r);
+    CHECK(r.status == 2);
+    CHECK(contains(r.err, "2 regions (10 matrix, 11 inclusion)"));
+    CHECK(contains(r.err, "two_volumes.msh"));
+    CHECK_FALSE(box.exists("out.msh"));
+  }
+}

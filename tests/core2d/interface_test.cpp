@@ -5,6 +5,9 @@
 #include "common/dynamic_cycle.h"
 #include "common/error.h"
 #include "common/pipeline.h"
+#include "common/static_adaptation.h"
+#include "common/length_density.h"
+#include "core2d/static_adaptation.h"
 #include "core2d/check.h"
 #include "core2d/delaunay_swaps.h"
 #include "core2d/dynamic_cycle.h"
@@ -178,6 +181,35 @@ TEST_CASE("a circular inclusion: refine and coarsen keep it on its circle and ea
       CHECK(matrix_error <= input_error + 2e-3);
     }
   }
+}
+
+TEST_CASE("static adaptation to a front across the inclusion keeps regions, circle and areas", "[interface]") {
+  evomesh_test::FloatingPointTrap trap;
+  // An error estimator peaked along the line x = 0.7 through the inclusion's centre (eqs 1-4):
+  // refinement crosses the interface, coarsening happens far from it.
+  TriMesh mesh = read_test_mesh("inclusion.msh");
+  const double exact_inclusion = kPi * 0.2 * 0.2, exact_matrix = 2.0 - exact_inclusion;
+  const std::map<int, double> a0 = region_areas(mesh);
+  const double input_error = std::fabs(a0.at(11) - exact_inclusion) / exact_inclusion;
+  set_input_density(mesh);
+  const std::size_t n0 = mesh.n_faces();
+  ErrorSource source;
+  source.function = [](const Point3& p) { return std::exp(-std::pow((p[0] - 0.7) / 0.05, 2)); };
+  EveryOperation check;
+  check.mesh = &mesh;
+  check.regions = {10, 11};
+  adapt_to_error(mesh, source, StaticAdaptationOptions<TriMesh>{}, &check);
+  CHECK(check.problems.empty());
+  for (const std::string& p : check.problems) UNSCOPED_INFO(p);
+  CHECK(check_mesh(mesh).ok());
+  CHECK(mesh.n_faces() > n0);  // the front refined
+  CHECK(region_counts(mesh).size() == 2);
+  CHECK(interface_distance(mesh, 5, 0.7, 0.5, 0.2) < 2e-3);
+  const std::map<int, double> a = region_areas(mesh);
+  CHECK(std::fabs(a.at(11) - exact_inclusion) / exact_inclusion <= input_error + 2e-3);
+  CHECK(std::fabs(a.at(10) - exact_matrix) / exact_matrix <= input_error + 2e-3);
+  CHECK(a.at(10) + a.at(11) == Approx(2.0).epsilon(1e-12));
+  CHECK(mesh_info(mesh).min_angle_deg >= 30.0);
 }
 
 TEST_CASE("the inclusion moved by its interface's tag for 5 cycles stays a circle of its regions", "[interface][cycle]") {
