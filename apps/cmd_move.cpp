@@ -5,6 +5,7 @@
 // the vertices: the file's rho when it has one, else from its edges (apps/size_options.h).
 // Exit 3 (no output mesh) when a movement stage exhausts its halvings before its motion is done.
 #include "apps/commands.h"
+#include "apps/demo_output.h"
 #include "apps/mesh_file.h"
 #include "apps/pipeline_report.h"
 #include "apps/report.h"
@@ -189,6 +190,7 @@ void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
   require_single_region_3d(mesh, args.positional()[0], "move (without --move-only)");
   DynamicCycleOptions<core3d::TetMesh> options;
   options.motion = cycle_options(args).motion;
+  options.settle_rounds = settle_rounds(args);
   options.rho = size_options(args, m.tag_names(), m.has_rho());
   set_hausdorff_options(args, options.coarsening.collapse);
   run_cycles_3d(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args, Json::object());
@@ -201,7 +203,7 @@ Command move_command() {
   spec.name = "move";
   spec.usage =
       "evomesh move IN OUT --tag T (--translate DX,DY[,DZ] | --rotate DEG --about X,Y[,Z] [--axis AX,AY,AZ] | --displacement FIELD)\n"
-      "       [--cycles K] [--scheme jacobi|laplace|elastic] [--sliding TAGS] [--move-only] [--out DIR] [--report FILE]\n"
+      "       [--cycles K] [--scheme jacobi|laplace|elastic] [--sliding TAGS] [--settle K] [--move-only] [--out DIR] [--report FILE]\n"
       "       [--size H | --size-field NAME | --size-from input|edges|boundary] [--tag-size T=H,...] [--hmin H] [--hmax H] [--hgrad G]\n"
       "       [--hausdorff D] [--hausdorff-ratio R]";
   spec.summary =
@@ -229,6 +231,7 @@ Command move_command() {
                   {"scheme", true, "jacobi|laplace|elastic  the movement scheme (default jacobi)"},
                   {"sliding", true, "TAGS  comma-separated tags whose vertices slide along their walls"},
                   {"method", true, "cpi|voronoi  point placement (2D)"},
+                  {"settle", true, "K  settling rounds per cycle: coarsen and enrich again with nothing moved (default 0)"},
                   {"move-only", false, "movement only, no adaptation: the mesh keeps its vertices and elements (followed by index)"},
                   {"out", true, "DIR  write frames, a .pvd and (2D) SVGs"},
                   {"report", true, "FILE  write the cycle report (JSON)"},

@@ -116,6 +116,7 @@ DynamicCycleOptions<core2d::TriMesh> cycle_options(const Args& args) {
   DynamicCycleOptions<core2d::TriMesh> options;
   options.motion.scheme = motion_scheme(args);
   options.enrichment.method = placement_method(args);
+  options.settle_rounds = settle_rounds(args);
   return options;
 }
 

@@ -2,6 +2,7 @@
 
 #include "apps/mesh_file.h"
 #include "common/error.h"
+#include "core2d/dynamic_cycle.h"
 #include "io/vtu.h"
 
 #include <cstdio>
@@ -9,6 +10,12 @@
 #include <system_error>
 
 namespace evomesh::app {
+
+int settle_rounds(const Args& args) {
+  const long k = args.get_int("settle", DynamicCycleOptions<core2d::TriMesh>{}.settle_rounds);
+  if (k < 0 || k > 10) throw UsageError("--settle must be between 0 and 10");
+  return static_cast<int>(k);
+}
 
 MotionScheme motion_scheme(const Args& args) {
   const std::string s = args.get("scheme", "jacobi");
@@ -28,6 +35,7 @@ Json cycle_record_json(const CycleRecord& r, const MeshInfo& info) {
   c["boundary_splits"] = r.boundary_splits;
   c["substeps"] = r.substeps;
   c["rounds"] = r.rounds;
+  c["settle_rounds"] = r.settle_rounds;
   c["refused"] = r.refused;
   j["counts"] = c;
   j["sigma_min"] = r.sigma_min;

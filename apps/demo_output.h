@@ -18,6 +18,8 @@ namespace evomesh::app {
 
 /// --scheme jacobi|laplace|elastic (default jacobi) of the dynamic demos and `move`; UsageError otherwise.
 MotionScheme motion_scheme(const Args& args);
+/// --settle K: the dynamic cycle's settling rounds per cycle (0-10; UsageError otherwise).
+int settle_rounds(const Args& args);
 
 /// One cycle's entry of a dynamic demo's report (2D and 3D alike): the INFO after the cycle, its
 /// counts, sigma_min, the seconds of each stage and the adaptation share.

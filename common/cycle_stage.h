@@ -22,6 +22,7 @@ struct CycleRecord {
   int cycle = 0;
   std::size_t collapses = 0, swaps = 0, insertions = 0, boundary_splits = 0, substeps = 0, refused = 0;
   int rounds = 0;          // rounds of the six stages this cycle needed (1 when the move went all the way)
+  int settle_rounds = 0;   // rounds of the five stages after the move with nothing moved (settle_rounds)
   double sigma_min = 1.0;  // the smallest sigma_min of the move, against the stage start
   std::array<double, kCycleStages> stage_seconds{};
   bool move_failed = false;

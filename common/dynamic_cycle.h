@@ -84,6 +84,12 @@ struct DynamicCycleOptions {
                                      // stepping one cycle at a time): the mesh's rho is already the
                                      // carried reference, not taken again from the mesh as it is now
   int max_rounds = 8;                // rounds of the six stages per cycle when a move stops short
+  int settle_rounds = 2;             // after the cycle's motion is done, rounds of the five stages
+                                     // after the move with nothing moved: each brings the region a
+                                     // body has left nearer to rho (one coarsen-enrich pass leaves
+                                     // it at the fine end of what enrichment accepts; disk-in-duct
+                                     // after 7 cycles: 1602 triangles, 1502 with 1, 1439 with 2,
+                                     // 1413 meshed there from scratch), at that much more work
   typename Traits::EnrichmentOptions enrichment;  // the enrich stage (CPI by default)
 };
 
@@ -139,6 +145,7 @@ private:
   bool failed_ = false;
   bool finished_ = false;
   bool partial_ = false;  // the current round's move stopped short: another round follows
+  int settled_ = 0;       // settling rounds done in this cycle
   bool rho_done_ = false;
   CycleCoarseningMarker<Mesh> marker_;
   typename Traits::BoundaryReference boundary_reference_;  // the boundary when the move began

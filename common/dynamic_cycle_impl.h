@@ -169,6 +169,16 @@ StepStatus DynamicCycle<Mesh>::step() {
     if (stage_ == CycleStage::Enrich) {
       stage_ = CycleStage::Move;
       if (partial_) continue;  // another round of this cycle moves the rest
+      if (settled_ < options_.settle_rounds) {
+        // A settling round: coarsen, swap, boundary, rho, enrich again, with nothing moved (the
+        // marker judges quality and size alone).
+        ++settled_;
+        ++records_.back().settle_rounds;
+        marker_.record_move(mesh_, {});
+        stage_ = CycleStage::Coarsen;
+        continue;
+      }
+      settled_ = 0;
       if (++cycle_ >= n_cycles_) finished_ = true;
     } else {
       stage_ = static_cast<CycleStage>(static_cast<int>(stage_) + 1);

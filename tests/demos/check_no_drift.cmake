@@ -1,9 +1,8 @@
 # No drift in the dynamic cycle (rho from the boundary taken once and carried with it, the boundary
-# coarsened back to rho): the rotating ellipse turned 90 degrees in 30 cycles keeps its triangle
-# count, its walls' and its body's boundary edges within 10% of the initial; disk-in-duct after 7
-# cycles (the disk moved from x = 1 to 4.5) keeps its walls' and its body's edges within 10%, and its
-# triangle count within 20% (the disk's fine zone is larger in the open duct than near the inflow
-# where it starts: 1357 -> 1602 triangles, not a ratchet: the same run at 0.9 coarsening was 1652).
+# coarsened back to rho, two settling rounds per cycle): the rotating ellipse turned 90 degrees in
+# 30 cycles and disk-in-duct after 7 cycles (the disk moved from x = 1 to 4.5) keep their triangle
+# counts, their walls' and their bodies' boundary edges within 10% of the initial. (Meshed from
+# scratch with the disk at 4.5 the duct has 1413 triangles, at 1: 1357.)
 function(check_within report key tag percent label)
   if(tag STREQUAL "")
     string(JSON a GET "${report}" initial ${key})
@@ -36,6 +35,6 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "demo disk-in-duct exited ${rc}")
 endif()
 file(READ ${WORK}/duct/report.json report)
-check_within("${report}" elements "" 20 "disk-in-duct triangles")
+check_within("${report}" elements "" 10 "disk-in-duct triangles")
 check_within("${report}" tags 3 10 "disk-in-duct wall edges")
 check_within("${report}" tags 4 10 "disk-in-duct body edges")
