@@ -45,8 +45,9 @@ int run_cylinder_channel_demo(const Args& args);
 int run_disk_in_duct_demo(const Args& args);
 Command move_command();
 
-/// The dynamic cycle's options from --scheme and --method.
-DynamicCycleOptions<core2d::TriMesh> cycle_options(const Args& args);
+/// The dynamic cycle's options: `options` (a demo's, or the library's defaults) with --scheme,
+/// --method and --settle applied.
+DynamicCycleOptions<core2d::TriMesh> cycle_options(const Args& args, DynamicCycleOptions<core2d::TriMesh> options = {});
 /// Runs `cycles` dynamic cycles, printing a row per cycle; with `out`, frames, .pvd and SVGs there;
 /// the report to `report_path` (default OUT/report.json). Throws Incomplete when a move fails.
 void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles, const DynamicCycleOptions<core2d::TriMesh>& options,

@@ -112,8 +112,7 @@ void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles,
   if (cycle.failed()) throw Incomplete("the movement stage failed in cycle " + std::to_string(cycle.records().size()) + ": the mesh is the last valid state");
 }
 
-DynamicCycleOptions<core2d::TriMesh> cycle_options(const Args& args) {
-  DynamicCycleOptions<core2d::TriMesh> options;
+DynamicCycleOptions<core2d::TriMesh> cycle_options(const Args& args, DynamicCycleOptions<core2d::TriMesh> options) {
   options.motion.scheme = motion_scheme(args);
   options.enrichment.method = placement_method(args);
   options.settle_rounds = settle_rounds(args);
@@ -124,7 +123,7 @@ int run_disk_in_duct_demo(const Args& args) {
   const long cycles = args.get_int("cycles", 7);
   if (cycles < 0 || cycles > 100) throw UsageError("demo disk-in-duct: --cycles must be between 0 and 100");
   demos::DynamicDemo<core2d::TriMesh> demo = demos::disk_in_duct();  // paper figures 7-11 (demos/demos.h)
-  run_cycles(demo.mesh, demo.motion, static_cast<int>(cycles), cycle_options(args), "disk-in-duct", args.get("out", "out/disk-in-duct"), "", args);
+  run_cycles(demo.mesh, demo.motion, static_cast<int>(cycles), cycle_options(args, demo.options), "disk-in-duct", args.get("out", "out/disk-in-duct"), "", args);
   return 0;
 }
 
@@ -132,7 +131,7 @@ int run_rotating_ellipse_demo(const Args& args) {
   const long cycles = args.get_int("cycles", 6);
   if (cycles < 1 || cycles > 100) throw UsageError("demo rotating-ellipse: --cycles must be between 1 and 100");
   demos::DynamicDemo<core2d::TriMesh> demo = demos::rotating_ellipse(static_cast<int>(cycles));  // demos/demos.h
-  run_cycles(demo.mesh, demo.motion, static_cast<int>(cycles), cycle_options(args), "rotating-ellipse", args.get("out", "out/rotating-ellipse"), "", args);
+  run_cycles(demo.mesh, demo.motion, static_cast<int>(cycles), cycle_options(args, demo.options), "rotating-ellipse", args.get("out", "out/rotating-ellipse"), "", args);
   return 0;
 }
 

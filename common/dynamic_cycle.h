@@ -61,6 +61,13 @@
 
 namespace evomesh {
 
+/// The cycle's default rho: the input's own grading (DensitySource::Input).
+inline LengthDensityOptions input_grading() {
+  LengthDensityOptions options;
+  options.source = DensitySource::Input;
+  return options;
+}
+
 template <class Mesh>
 struct DynamicCycleOptions {
   using Traits = MeshTraits<Mesh>;
@@ -73,13 +80,15 @@ struct DynamicCycleOptions {
                                      // (size_factor), and the collapse rules
   typename Traits::SwapOptions swaps;  // the swap stage (3D: sliver removal, insertion forced off)
   typename Traits::BoundaryEnrichmentOptions boundary;  // the boundary stage
-  LengthDensityOptions rho;          // the rho stage (common/length_density.h): the source and the
-                                     // user's controls (tag_size, hmin, hmax, hgrad). Boundary and
-                                     // Input are taken once, from the mesh the cycle starts with,
-                                     // and carried (Boundary: on the constrained vertices, Laplace
-                                     // inside at every rho stage), so rho does not drift; Uniform,
-                                     // Analytic and Field are evaluated at every rho stage; Carried
-                                     // is the caller's rho. The default is the paper's, Boundary.
+  LengthDensityOptions rho = input_grading();  // the rho stage (common/length_density.h): the
+                                     // source and the user's controls (tag_size, hmin, hmax, hgrad).
+                                     // Input (the default: the mesh's own grading, from its edges)
+                                     // and Boundary (the paper's) are taken once, from the mesh the
+                                     // cycle starts with, and carried (Boundary: on the constrained
+                                     // vertices, Laplace inside at every rho stage, best when a body
+                                     // travels far; the built-in demos use it), so rho does not
+                                     // drift; Uniform, Analytic and Field are evaluated at every rho
+                                     // stage; Carried is the caller's rho.
   bool rho_continues = false;        // true: this cycle continues another on the same mesh (a viewer
                                      // stepping one cycle at a time): the mesh's rho is already the
                                      // carried reference, not taken again from the mesh as it is now

@@ -18,6 +18,7 @@ DynamicDemo<core2d::TriMesh> disk_in_duct() {
   mesher.rho_from_boundary = true;
   DynamicDemo<core2d::TriMesh> demo{core2d::mesh_domain(core2d::builtin_domain("disk-in-duct"), mesher), {}, 7, {}};
   demo.motion.set(4, TagMotion::translation_by(0.5, 0.0));  // one diameter per cycle
+  demo.options.rho.source = DensitySource::Boundary;         // the paper's rho, carried with the boundary
   return demo;
 }
 
@@ -28,6 +29,7 @@ DynamicDemo<core2d::TriMesh> rotating_ellipse(int cycles) {
   mesher.rho_from_boundary = true;
   DynamicDemo<core2d::TriMesh> demo{core2d::mesh_domain(core2d::builtin_domain("rotating-ellipse"), mesher), {}, cycles, {}};
   demo.motion.set(4, TagMotion::rotation_by(M_PI / 2.0 / static_cast<double>(cycles), {0, 0, 0}));
+  demo.options.rho.source = DensitySource::Boundary;  // the paper's rho, carried with the boundary
   return demo;
 }
 

@@ -48,7 +48,7 @@ TEST_CASE("a graded user mesh rotated 10 degrees in 5 cycles keeps its count and
   BoundaryMotion motion;
   motion.set(4, TagMotion::rotation_by(2.0 * M_PI / 180.0, {1.5, 1.0, 0.0}));
   DynamicCycleOptions<TriMesh> options;
-  options.rho.source = DensitySource::Input;
+  REQUIRE(options.rho.source == DensitySource::Input);  // the library's default
   evomesh_test::EveryOperation check;
   check.mesh = &mesh;
   check.regions = {10};
@@ -90,7 +90,9 @@ TEST_CASE("the same mesh under the paper's rho from the boundary loses its autho
   const std::size_t n0 = mesh.n_faces();
   BoundaryMotion motion;
   motion.set(4, TagMotion::rotation_by(2.0 * M_PI / 180.0, {1.5, 1.0, 0.0}));
-  DynamicCycle<TriMesh> cycle(mesh, motion, 1);  // options.rho.source: Boundary
+  DynamicCycleOptions<TriMesh> paper;
+  paper.rho.source = DensitySource::Boundary;
+  DynamicCycle<TriMesh> cycle(mesh, motion, 1, paper);
   REQUIRE(cycle.run());
   CHECK(static_cast<double>(mesh.n_faces()) < 0.7 * static_cast<double>(n0));
 }

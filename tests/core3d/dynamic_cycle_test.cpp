@@ -4,6 +4,7 @@
 #include "core3d/mesh_info.h"
 #include "core3d/mesh_motion.h"
 #include "core3d/tet_mesher.h"
+#include "io/mesh_io.h"
 #include "tests/support/floating_point_trap.h"
 #include "tests/support/move_rounds.h"
 
@@ -189,4 +190,26 @@ TEST_CASE("Facets of a tag with an exact smooth shape make no feature edge and s
   for (int u = 0; u < static_cast<int>(mesh.n_vertices()); ++u)
     if (u != v) CHECK(inward.point(u) == mesh.point(u));
   CHECK(snap_to_exact_surfaces(inward) == 0);  // nothing left off its shape
+}
+
+TEST_CASE("the 3D cycle with default options on a user's gmsh mesh keeps sizes near the input's", "[cycle][user]") {
+  evomesh_test::FloatingPointTrap trap;
+  // tests/data/core3d/sphere_hole.msh (gmsh; sphere_hole.geo beside it): 5753 tetrahedra, graded
+  // from 0.06 on the sphere to 0.25. The old default (rho from the boundary, taken again each
+  // cycle) gave more than three times the tetrahedra in the first cycle.
+  std::vector<std::string> warnings;
+  TetMesh mesh = TetMesh::from_data(read_mesh(std::string(EVOMESH_TEST_DATA) + "/core3d/sphere_hole.msh", warnings), warnings);
+  const double n0 = static_cast<double>(mesh_info(mesh).elements);
+  REQUIRE(n0 == 5753);
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::translation_by(0.25, 0.0, 0.0));
+  ValidatingListener listener;
+  DynamicCycle<TetMesh> cycle(mesh, motion, 3, {}, nullptr, &listener);
+  REQUIRE(cycle.run());
+  const MeshInfo info = mesh_info(mesh);
+  CHECK(info.valid);
+  CHECK(static_cast<double>(info.elements) > 0.75 * n0);
+  CHECK(static_cast<double>(info.elements) < 1.25 * n0);
+  CHECK(info.min_dihedral_deg >= 5.0);
+  CHECK(info.max_dihedral_deg <= 170.0);
 }
