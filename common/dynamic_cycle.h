@@ -31,6 +31,9 @@
 // deformation budget spent) keeps what it reached; the cycle then coarsens, swaps and enriches as
 // usual and moves the rest in a further round of the six stages (at most max_rounds per cycle). A
 // move that makes no progress at all fails the cycle (failed(): the mesh is the last valid state).
+// Once the cycle's motion is done, settle_rounds further rounds (default 2) run the five stages
+// after the move with nothing moved: coarsening and enrichment again bring the region a body has
+// left back to rho (CycleRecord::settle_rounds counts them).
 //
 // The driver is resumable (STYLE rule 8): step() makes exactly one elementary attempt (a movement
 // sub-step, a collapse, a swap, a split, an insertion), crossing into the next stage when one is
