@@ -1402,3 +1402,36 @@ TEST_CASE("a tetrahedral mesh of two volumes: read and written, not adapted (3D 
     CHECK_FALSE(box.exists("out.msh"));
   }
 }
+
+TEST_CASE("refine's size options on a graded gmsh mesh: input grading by default, hmax, tag sizes, hgrad", "[apps][cli][user]") {
+  Sandbox box;
+  const std::string input = std::string(EVOMESH_TEST_DATA) + "/core2d/graded.msh";
+  const double n0 = info_json(box, input).num("elements");  // 2611
+  const auto refined = [&](const std::vector<std::string>& options) {
+    std::vector<std::string> args = {"refine", input, "out.msh", "--report", "r.json", "--quiet"};
+    args.insert(args.end(), options.begin(), options.end());
+    const RunResult r = box.run(args);
+    INFO(r);
+    REQUIRE(r.status == 0);
+    const JsonValue info = info_json(box, "out.msh");
+    CHECK(info.at("valid").boolean);
+    CHECK(info.num("min_angle_deg") >= 30.0);
+    return info;
+  };
+  // The default keeps the author's grading: the mesh is already at it.
+  const JsonValue same = refined({});
+  CHECK(same.num("elements") >= 0.95 * n0);
+  CHECK(same.num("elements") <= 1.05 * n0);
+  CHECK(parse_json(box.read("r.json")).at("rho").text == "input");
+  // hmax 0.1 refines the far field (0.2 there), nothing else.
+  const JsonValue capped = refined({"--hmax", "0.1"});
+  CHECK(capped.num("elements") > 1.2 * n0);
+  // A finer body (0.01 on its 65 edges of 0.02) with a gradation bound: the body's edges double.
+  const JsonValue body = refined({"--tag-size", "body=0.01", "--hgrad", "1.2"});
+  CHECK(body.at("tags").num("4") >= 2 * 65 - 5);
+  CHECK(body.num("elements") > capped.num("elements"));
+  // The paper's rho from the boundary forgets the wake box and the grading inside: far fewer.
+  const JsonValue paper = refined({"--size-from", "boundary"});
+  CHECK(paper.num("elements") < 0.7 * n0);
+  CHECK(parse_json(box.read("r.json")).at("rho").text == "boundary");
+}
