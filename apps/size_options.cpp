@@ -85,7 +85,6 @@ LengthDensityOptions size_options(const Args& args, const std::map<int, std::str
   rho.hgrad = args.get_double("hgrad", 0.0);
   if (args.has("hmin") && !(rho.hmin > 0)) throw UsageError("--hmin must be positive");
   if (args.has("hmax") && !(rho.hmax > 0)) throw UsageError("--hmax must be positive");
-  if (rho.hmax < rho.hmin) throw UsageError("--hmax is below --hmin");
   if (args.has("hgrad") && !(rho.hgrad > 1)) throw UsageError("--hgrad must be above 1");
   try {
     validate_density_options(rho);

@@ -224,11 +224,32 @@ LaplaceReport solve_laplace_interior(Mesh& mesh, const LaplaceOptions& options =
   return MeshTraits<Mesh>::solve_density_interior(mesh, on_boundary, options);
 }
 
+/// The vertices of the constrained facets of the tags in `tag_size` take that spacing (the
+/// smallest where several meet). Returns the mask of the vertices it set.
+template <class Mesh>
+std::vector<std::uint8_t> apply_tag_sizes(Mesh& mesh, const std::map<int, double>& tag_size) {
+  std::vector<std::uint8_t> set(mesh.n_vertex_slots(), 0);
+  if (tag_size.empty()) return set;
+  std::vector<double> h(mesh.n_vertex_slots(), std::numeric_limits<double>::infinity());
+  mesh.for_each_constrained_facet([&](const auto& facet, int tag) {
+    const auto it = tag_size.find(tag);
+    if (it == tag_size.end()) return;
+    for (int v : facet) h[static_cast<std::size_t>(v)] = std::min(h[static_cast<std::size_t>(v)], it->second);
+  });
+  for (std::size_t v = 0; v < h.size(); ++v)
+    if (std::isfinite(h[v])) {
+      mesh.set_rho(static_cast<int>(v), h[v]);
+      set[v] = 1;
+    }
+  return set;
+}
+
 /// rho from the boundary (section 3): boundary vertices get the mean length of their incident
 /// boundary edges, interior vertices the P1 Laplace solution with those Dirichlet values, clamped to
-/// the boundary range. Sets has_rho. When the mesh already has rho, it is the CG initial guess.
+/// the boundary range. Sets has_rho. When the mesh already has rho, it is the CG initial guess. The
+/// vertices of the tags in `tag_size` take those spacings instead of the means (apply_tag_sizes).
 template <class Mesh>
-LaplaceReport compute_boundary_density(Mesh& mesh, const LaplaceOptions& options = {}) {
+LaplaceReport compute_boundary_density(Mesh& mesh, const LaplaceOptions& options = {}, const std::map<int, double>& tag_size = {}) {
   const std::size_t n = mesh.n_vertex_slots();
   std::vector<double> length_sum(n, 0.0);
   std::vector<int> n_edges(n, 0);
@@ -245,6 +266,7 @@ LaplaceReport compute_boundary_density(Mesh& mesh, const LaplaceOptions& options
     on_boundary[v] = 1;
     mesh.set_rho(static_cast<int>(v), length_sum[v] / n_edges[v]);
   }
+  apply_tag_sizes(mesh, tag_size);
   return MeshTraits<Mesh>::solve_density_interior(mesh, on_boundary, options);
 }
 
@@ -342,26 +364,6 @@ void set_input_density(Mesh& mesh) {
   mesh.set_has_rho(true);
 }
 
-/// The vertices of the constrained facets of the tags in `tag_size` take that spacing (the
-/// smallest where several meet). Returns the mask of the vertices it set.
-template <class Mesh>
-std::vector<std::uint8_t> apply_tag_sizes(Mesh& mesh, const std::map<int, double>& tag_size) {
-  std::vector<std::uint8_t> set(mesh.n_vertex_slots(), 0);
-  if (tag_size.empty()) return set;
-  std::vector<double> h(mesh.n_vertex_slots(), std::numeric_limits<double>::infinity());
-  mesh.for_each_constrained_facet([&](const auto& facet, int tag) {
-    const auto it = tag_size.find(tag);
-    if (it == tag_size.end()) return;
-    for (int v : facet) h[static_cast<std::size_t>(v)] = std::min(h[static_cast<std::size_t>(v)], it->second);
-  });
-  for (std::size_t v = 0; v < h.size(); ++v)
-    if (std::isfinite(h[v])) {
-      mesh.set_rho(static_cast<int>(v), h[v]);
-      set[v] = 1;
-    }
-  return set;
-}
-
 /// hmin, hmax and hgrad of `options` on the mesh's rho (every vertex of a live element).
 template <class Mesh>
 void apply_size_bounds(Mesh& mesh, const LengthDensityOptions& options) {
@@ -388,15 +390,7 @@ template <class Mesh>
 LaplaceReport compute_density(Mesh& mesh, const LengthDensityOptions& options) {
   LaplaceReport report;
   switch (options.source) {
-    case DensitySource::Boundary:
-      if (options.tag_size.empty()) {
-        report = compute_boundary_density(mesh, options.laplace);
-      } else {
-        compute_boundary_density(mesh, options.laplace);  // the means on every constrained vertex ...
-        apply_tag_sizes(mesh, options.tag_size);           // ... those of the sized tags replaced
-        report = solve_laplace_interior(mesh, options.laplace);
-      }
-      break;
+    case DensitySource::Boundary: report = compute_boundary_density(mesh, options.laplace, options.tag_size); break;
     case DensitySource::Input:
       set_input_density(mesh);
       apply_tag_sizes(mesh, options.tag_size);
