@@ -87,7 +87,6 @@ Command adapt_command() {
             options.enrichment.method = placement_method(args);
             set_hausdorff_options(args, options.coarsening.collapse);
             AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet());
-            require_single_region_3d(mesh, args.positional()[0], "adapt");
             format_from_path(args.positional()[1]);
             if (mesh.dim == 3) {
               if (args.get("method", "cpi") != "cpi") throw UsageError("adapt: --method " + args.get("method") + " is planar only (3D: cpi)");

@@ -187,7 +187,6 @@ void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
   // A sliding wall takes the tangential part of the same motion (core3d/boundary_motion.h, rule 2).
   for (int t : sliding_tags(args, m.tag_names(), tag)) boundary.set(t, motion.slide());
   if (args.has("move-only")) return move_only(args, mesh, m, boundary, cycles);
-  require_single_region_3d(mesh, args.positional()[0], "move (without --move-only)");
   DynamicCycleOptions<core3d::TetMesh> options;
   options.motion = cycle_options(args).motion;
   options.settle_rounds = settle_rounds(args);

@@ -17,9 +17,8 @@ namespace evomesh::app {
 
 namespace {
 
-AnyMesh load_any(const Args& args, const std::string& command) {
+AnyMesh load_any(const Args& args) {
   AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet());
-  require_single_region_3d(mesh, args.positional()[0], command);
   format_from_path(args.positional()[1]);  // refuse an unknown output type before any work
   return mesh;
 }
@@ -88,7 +87,7 @@ Command refine_command() {
   spec.options.insert(spec.options.end(), kCommonFileOptions.begin(), kCommonFileOptions.end());
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
-            AnyMesh mesh = load_any(args, "refine");
+            AnyMesh mesh = load_any(args);
             if (mesh.dim == 3) {
               if (args.get("method", "cpi") != "cpi")
                 throw UsageError("refine: --method " + args.get("method") + " is planar only: tetrahedra are refined by circumcenter insertion (cpi)");
@@ -119,7 +118,7 @@ Command coarsen_command() {
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
             if (!args.has("size") && !args.has("size-field")) throw UsageError("coarsen: --size H or --size-field NAME is required");
-            AnyMesh mesh = load_any(args, "coarsen");
+            AnyMesh mesh = load_any(args);
             const auto without_swaps = [&](auto options) {
               if (args.has("no-swap")) options.stages.pop_back();
               return options;
@@ -142,7 +141,7 @@ Command swap_command() {
   spec.options = kCommonFileOptions;
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
-            AnyMesh mesh = load_any(args, "swap");
+            AnyMesh mesh = load_any(args);
             if (mesh.dim == 3) return run_pipeline(args, mesh, mesh.tet, swap_pipeline<core3d::TetMesh>(), false, false);
             return run_pipeline(args, mesh, mesh.tri, swap_pipeline<core2d::TriMesh>(), false, false);
           }};

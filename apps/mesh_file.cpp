@@ -40,22 +40,6 @@ AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet) {
   return mesh;
 }
 
-void require_single_region_3d(const AnyMesh& mesh, const std::string& path, const std::string& command) {
-  if (mesh.dim != 3) return;
-  std::map<int, std::size_t> regions;
-  for (int t = 0; t < static_cast<int>(mesh.tet.n_element_slots()); ++t)
-    if (mesh.tet.is_element_live(t)) ++regions[mesh.tet.element_region(t)];
-  if (regions.size() <= 1) return;
-  std::string list;
-  for (const auto& [region, count] : regions) {
-    const auto name = mesh.tet.tag_names().find(region);
-    list += (list.empty() ? "" : ", ") + std::to_string(region) + (name != mesh.tet.tag_names().end() ? " " + name->second : "");
-  }
-  throw RequestError(command + ": " + path + " has " + std::to_string(regions.size()) + " regions (" + list +
-                     "): the 3D operators do not keep the interfaces between volumes yet and would move them; "
-                     "info and convert work on this mesh, and 2D meshes of several regions adapt");
-}
-
 MeshData mesh_data_with_quality(const AnyMesh& mesh) {
   if (mesh.dim == 2) {
     MeshData data = mesh.tri.to_data();

@@ -22,11 +22,6 @@ struct AnyMesh {
 /// reversed mesh its problem ends by naming --reorient.
 AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet);
 
-/// Refuses (RequestError, exit 2) to adapt a tetrahedral mesh of several regions: the 3D operators
-/// keep each tetrahedron's region but not yet the interfaces between volumes (a cavity, a swap or a
-/// collapse would move them). `command` names the refusing command in the message.
-void require_single_region_3d(const AnyMesh& mesh, const std::string& path, const std::string& command);
-
 /// The neutral data of the mesh with the quality measures as cell data (for .vtu).
 MeshData mesh_data_with_quality(const AnyMesh& mesh);
 

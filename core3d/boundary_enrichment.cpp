@@ -98,6 +98,56 @@ Point3 corner_normal(const TetMesh& mesh, int f, int v, NormalWeighting weightin
   return {0, 0, 0};
 }
 
+// The normal at x of the sphere (or plane) through x that best fits the points q[0..n): near n0 (a
+// unit vector), in the frame (t1, t2, n0) at x each q - x = (a, b, h), and a sphere through x with
+// unit normal (n0 + alpha t1 + beta t2) / |.| and radius R holds it when
+//     h + alpha a + beta b + kappa (a^2 + b^2 + h^2) / 2 = 0,  kappa = |n0 + alpha t1 + beta t2| / R,
+// linear in (alpha, beta, kappa) and exact for a plane (kappa = 0) as for a sphere: least squares.
+// False (n0 stays) for fewer than 3 points, a singular fit or a tilt above 30 degrees.
+bool fitted_normal(const Point3& x, const Point3* q, int n, const Point3& n0, Point3* out) {
+  if (n < 3 || !(norm(n0) > 0)) return false;
+  const int least = std::abs(n0[0]) <= std::abs(n0[1]) ? (std::abs(n0[0]) <= std::abs(n0[2]) ? 0 : 2) : (std::abs(n0[1]) <= std::abs(n0[2]) ? 1 : 2);
+  Point3 e{0, 0, 0};
+  e[at(least)] = 1;
+  const Point3 t1 = normalized(cross(n0, e)), t2 = cross(n0, t1);
+  double m[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, r[3] = {0, 0, 0}, scale2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const Point3 d = sub(q[i], x);
+    const double row[3] = {dot(d, t1), dot(d, t2), 0.5 * dot(d, d)}, h = dot(d, n0);
+    scale2 = std::max(scale2, dot(d, d));
+    for (int j = 0; j < 3; ++j) {
+      r[j] -= row[j] * h;
+      for (int k = 0; k < 3; ++k) m[j][k] += row[j] * row[k];
+    }
+  }
+  // Cramer's rule on the 3 x 3 normal equations, the kappa column scaled by the fan's size so that
+  // the determinant test does not depend on units.
+  const double s = std::sqrt(scale2);
+  if (!(s > 0)) return false;
+  for (int j = 0; j < 3; ++j) {
+    m[j][2] *= s;
+    m[2][j] *= s;
+  }
+  r[2] *= s;
+  auto det3 = [](const double a[3][3]) {
+    return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+           a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+  };
+  const double det = det3(m);
+  const double size = std::pow(s, 6);  // each entry is O(s^2) once kappa is scaled
+  if (!(std::abs(det) > 1e-10 * size)) return false;
+  double solution[2];
+  for (int c = 0; c < 2; ++c) {
+    double a[3][3];
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) a[j][k] = k == c ? r[j] : m[j][k];
+    solution[c] = det3(a) / det;
+  }
+  if (!(std::hypot(solution[0], solution[1]) <= std::tan(30.0 * kPi / 180.0))) return false;
+  *out = normalized(add(n0, add(scale(solution[0], t1), scale(solution[1], t2))));
+  return true;
+}
+
 // One sector of v's fan: the faces reached from f without crossing a crease.
 struct Sector {
   Point3 normal{0, 0, 0};  // unit (0 when every face is degenerate)
@@ -109,10 +159,15 @@ Sector sector_of(const TetMesh& mesh, int f, int v, const SurfacePointOptions& o
   const BoundaryFace& ref = mesh.boundary_face(reference);
   const Point3 &r0 = mesh.point(ref.v[0]), &r1 = mesh.point(ref.v[1]), &r2 = mesh.point(ref.v[2]);
   Point3 sum{0, 0, 0};
+  constexpr int kMaxFan = 48;  // the fan's vertices for the fit (two per face: inner ones twice)
+  Point3 fan[kMaxFan];
+  int n_fan = 0;
   auto take = [&](int g) {
     sum = add(sum, corner_normal(mesh, g, v, options.weighting));
+    const BoundaryFace& bg = mesh.boundary_face(g);
+    for (int k = 1; k <= 2 && n_fan < kMaxFan; ++k) fan[n_fan++] = mesh.point(bg.v[at((index_in_face(bg, v) + k) % 3)]);
     if (s.flat)
-      for (int u : mesh.boundary_face(g).v)
+      for (int u : bg.v)
         if (orient3d(r0, r1, r2, mesh.point(u)) != Orientation::Zero) s.flat = false;
   };
   take(f);
@@ -137,6 +192,8 @@ Sector sector_of(const TetMesh& mesh, int f, int v, const SurfacePointOptions& o
     }
   }
   s.normal = normalized(sum);
+  Point3 fitted;
+  if (options.fit_normals && !s.flat && fitted_normal(mesh.point(v), fan, n_fan, s.normal, &fitted)) s.normal = fitted;
   return s;
 }
 

@@ -90,6 +90,10 @@ struct SurfacePointOptions {
   double salient_angle_deg = 45.0;  // an edge whose face normals differ by more is a crease (a cube's
                                     // edges: 90; the icosahedron's: 41.8, smooth)
   NormalWeighting weighting = NormalWeighting::Angle;  // how vertex normals average face normals
+  bool fit_normals = true;  // then tilted to the sphere through the vertex that best fits its
+                            // fan's vertices (least squares: exact on a sphere and on a plane; a
+                            // user's gmsh sphere r = 0.25 refined to 0.08 has its interface within
+                            // 1.9e-3 of the sphere with the mean normals alone); false: the mean
   double max_slope = 1.0;  // a Hermite tangent more than atan(max_slope) off the chord (45 degrees):
                            // the chord midpoint instead
 };

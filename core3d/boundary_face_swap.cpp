@@ -81,6 +81,9 @@ Config find(const TetMesh& mesh, int t, int edge) {
 
 Refusal check(const TetMesh& mesh, const Config& s) {
   if (!s.ok || mesh.region(s.t1) != mesh.region(s.t2)) return Refusal::Topology;
+  // An interface face is the same triangle on the other side: swapping one side alone would leave the
+  // two sides nonconforming.
+  if (mesh.is_interface_face(s.f1) || mesh.is_interface_face(s.f2)) return Refusal::Boundary;
   if (mesh.boundary_face(s.f1).tag != mesh.boundary_face(s.f2).tag) return Refusal::Boundary;
   if (orient3d(mesh.point(s.a), mesh.point(s.b), mesh.point(s.c), mesh.point(s.d)) != Orientation::Zero) return Refusal::Boundary;
   const auto& tv = mesh.tet(s.t1);

@@ -33,8 +33,8 @@ namespace evomesh::core3d {
 
 /// Whether edge k of t can be swapped 2-2 on the boundary (changes nothing, allocates nothing):
 /// Topology when the edge is not a boundary edge held by exactly two tetrahedra, or when these lie
-/// in different regions; Boundary when its two boundary faces have different tags or are not
-/// exactly coplanar; NotConvex when the quadrilateral is not strictly convex (a new tetrahedron would
+/// in different regions; Boundary when its two boundary faces have different tags, are not exactly
+/// coplanar or lie on an interface (a swap would change one side only); NotConvex when the quadrilateral is not strictly convex (a new tetrahedron would
 /// be flat or inverted). None when it can.
 Refusal can_swap_22(const TetMesh& mesh, int t, int edge);
 

@@ -104,14 +104,17 @@ ResolvedBoundaryMotion::ResolvedBoundaryMotion(const TetMesh& mesh, const Bounda
   // vertex -> boundary faces, compressed rows.
   const std::size_t n = mesh.n_vertices();
   std::vector<int> face_start(n + 1, 0);
-  for (const BoundaryFace& face : mesh.boundary_faces())
-    for (int v : face.v) ++face_start[static_cast<std::size_t>(v) + 1];
+  // (An interface face once: its twin is the same triangle, seen from the other side.)
+  for (int f = 0; f < static_cast<int>(mesh.n_boundary_faces()); ++f)
+    if (mesh.is_primary_face(f))
+      for (int v : mesh.boundary_face(f).v) ++face_start[static_cast<std::size_t>(v) + 1];
   for (std::size_t v = 0; v < n; ++v) face_start[v + 1] += face_start[v];
   std::vector<int> vertex2face(static_cast<std::size_t>(face_start[n]));
   {
     std::vector<int> fill(face_start.begin(), face_start.end() - 1);
     for (int f = 0; f < static_cast<int>(mesh.n_boundary_faces()); ++f)
-      for (int v : mesh.boundary_face(f).v) vertex2face[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] = f;
+      if (mesh.is_primary_face(f))
+        for (int v : mesh.boundary_face(f).v) vertex2face[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] = f;
   }
 
   const double cos_feature = std::cos(motion.feature_angle);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <unordered_map>
 
@@ -67,6 +68,9 @@ void check_tet(const TetMesh& m, int t, CheckReport& report) {
       const auto g = face_of(m, n, back);
       if (!same_set(f, g)) add(report, tname(m, t) + " and tetrahedron " + std::to_string(n) + " do not share the face between them");
       else if (same_cycle(f, g)) add(report, tname(m, t) + " and tetrahedron " + std::to_string(n) + " lie on the same side of their common face");
+      else if (m.region(t) != m.region(n))
+        add(report, tname(m, t) + " (region " + std::to_string(m.region(t)) + ") and tetrahedron " + std::to_string(n) + " (region " +
+                        std::to_string(m.region(n)) + ") are neighbours: the interface between them is not held");
     } else {
       const int bf = boundary_face_of(n);
       if (bf < 0 || bf >= static_cast<int>(m.n_boundary_faces())) { add(report, tname(m, t) + ": face " + std::to_string(i) + " has no neighbour and no boundary face"); continue; }
@@ -96,6 +100,17 @@ CheckReport check_mesh(const TetMesh& m) {
     for (int x : b.v)
       if (x >= 0 && x < static_cast<int>(m.n_vertices()) && m.is_vertex_deleted(x))
         add(report, "boundary face " + std::to_string(f) + " names the deleted vertex #" + std::to_string(m.id(x)));
+    if (b.twin < 0) continue;
+    if (b.twin >= static_cast<int>(m.n_boundary_faces()) || m.twin(b.twin) != static_cast<int>(f)) {
+      add(report, "interface face " + std::to_string(f) + ": its twin " + std::to_string(b.twin) + " does not name it back");
+      continue;
+    }
+    const BoundaryFace& o = m.boundary_face(b.twin);
+    if (!same_set(b.v, o.v) || same_cycle(b.v, o.v) || o.tag != b.tag)
+      add(report, "interface face " + std::to_string(f) + " and its twin " + std::to_string(b.twin) + " are not one triangle seen from its two sides with one tag");
+    else if (b.tet >= 0 && o.tet >= 0 && b.tet < static_cast<int>(m.n_tet_slots()) && o.tet < static_cast<int>(m.n_tet_slots()) && !m.is_deleted(b.tet) &&
+             !m.is_deleted(o.tet) && m.region(b.tet) == m.region(o.tet))
+      add(report, "interface face " + std::to_string(f) + " has region " + std::to_string(m.region(b.tet)) + " on both sides");
   }
   // Items 4 and 5 on the live vertices: a deleted vertex (a slot an edge collapse left until
   // compaction) belongs to nothing.
@@ -107,17 +122,22 @@ CheckReport check_mesh(const TetMesh& m) {
   }
   if (!report.ok()) return report;
 
-  // Closed, consistently oriented boundary surface.
-  std::unordered_map<std::uint64_t, int> directed;
+  // Each region's boundary: a closed, consistently oriented surface.
+  std::map<int, std::unordered_map<std::uint64_t, int>> directed;
   auto key = [](int a, int b) { return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b); };
-  for (const BoundaryFace& b : m.boundary_faces())
-    for (int k = 0; k < 3; ++k) ++directed[key(b.v[static_cast<std::size_t>(k)], b.v[static_cast<std::size_t>((k + 1) % 3)])];
-  for (const auto& [k, count] : directed) {
-    const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
-    auto it = directed.find(key(b, a));
-    if (count != 1 || it == directed.end() || it->second != 1)
-      add(report, "boundary edge #" + std::to_string(m.id(a)) + "-#" + std::to_string(m.id(b)) + " is not shared by exactly two consistently oriented boundary faces");
+  for (const BoundaryFace& b : m.boundary_faces()) {
+    auto& edges = directed[m.region(b.tet)];
+    for (int k = 0; k < 3; ++k) ++edges[key(b.v[static_cast<std::size_t>(k)], b.v[static_cast<std::size_t>((k + 1) % 3)])];
   }
+  for (const auto& [region, edges] : directed)
+    for (const auto& [k, count] : edges) {
+      const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
+      auto it = edges.find(key(b, a));
+      if (count != 1 || it == edges.end() || it->second != 1)
+        add(report, "boundary edge #" + std::to_string(m.id(a)) + "-#" + std::to_string(m.id(b)) +
+                        (directed.size() > 1 ? " of region " + std::to_string(region) : std::string()) +
+                        " is not shared by exactly two consistently oriented boundary faces");
+    }
 
   std::vector<int> order;
   order.reserve(m.n_live_vertices());

@@ -6,9 +6,12 @@
 //      across face i either is a tetrahedron that names it back across the same three vertices, or is
 //      a boundary face that names it back (tet, local face) with the same three vertices;
 //   2. every tetrahedron is positive, decided by the exact orient3d;
-//   3. the boundary is a closed, consistently oriented surface: every boundary face is outward for its
-//      tetrahedron, and every directed boundary edge has its reverse in exactly one other face (no
-//      non-manifold edge);
+//   3. the boundary of each region is a closed, consistently oriented surface: every boundary face is
+//      outward for its tetrahedron, and every directed boundary edge of a region has its reverse in
+//      exactly one other face of that region (no non-manifold edge); an interface face has a twin
+//      that names it back, with the same vertices in the opposite order and the same tag, bounding
+//      a tetrahedron of another region, and two tetrahedra of different regions are never
+//      neighbours (the interface between them is cut, core3d/tet_mesh.h);
 //   4. no two live vertices have the same coordinates, every coordinate is finite;
 //   5. every live vertex belongs to a tetrahedron (deleted vertices, slots an edge collapse leaves
 //      until TetMesh::compact(), are skipped).

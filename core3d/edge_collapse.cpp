@@ -216,7 +216,16 @@ bool vertex_star(const TetMesh& mesh, int v, std::vector<int>& star, std::vector
         }
       } else {
         boundary = true;
-        if (faces) faces->push_back(boundary_face_of(n));
+        const int f = boundary_face_of(n);
+        if (faces) faces->push_back(f);
+        const int g = mesh.twin(f);  // an interface face: the star goes on on the other side
+        if (g >= 0) {
+          const int u = mesh.boundary_face(g).tet;
+          if (s.stamp[at(u)] != mark) {
+            s.stamp[at(u)] = mark;
+            star.push_back(u);
+          }
+        }
       }
     }
   }

@@ -14,7 +14,9 @@
 // (v0 v1 x y) goes; its two faces off the edge, (v0 x y) and (v1 x y), become one face (v1 x y), so
 // the neighbours across them (tetrahedra or boundary faces) are glued together. Every tetrahedron of
 // v0's star outside the ring keeps its slot and its neighbours, with v0 replaced by v1 in place
-// (TetMesh::set_tet_vertex). Boundary faces (v0 v1 x) on a collapsed boundary edge are removed.
+// (TetMesh::set_tet_vertex). Boundary faces (v0 v1 x) on a collapsed boundary edge are removed. On an
+// interface the stars hold both sides (vertex_star steps across), so an interface edge collapses on
+// both sides at once and both faces of each pair on it go; its vertices obey the boundary rules.
 //
 // Validity (can_collapse_edge, which changes nothing; every decision exact or combinatorial):
 //   - boundary rules, on the classification of core3d/features.h: a corner never moves or goes; a
@@ -115,9 +117,10 @@ struct CollapseScratch {
   int cached0 = -1, cached1 = -1;
 };
 
-/// The tetrahedra holding vertex v (its star), found from its seed across the faces holding v; true
-/// when v is a boundary vertex (a face of the star holding v is a boundary face). `faces` (when given)
-/// receives those boundary faces.
+/// The tetrahedra holding vertex v (its star), found from its seed across the faces holding v and
+/// across the interfaces at v (to the twin's tetrahedron: the star of an interface vertex holds both
+/// sides); true when v is a boundary or interface vertex (a face of the star holding v is a boundary
+/// face). `faces` (when given) receives those boundary faces, both faces of an interface pair.
 bool vertex_star(const TetMesh& mesh, int v, std::vector<int>& star, std::vector<int>* faces = nullptr, CollapseScratch* scratch = nullptr);
 
 /// The legality check for collapsing `removed` into `survivor` placed at `position` (changes

@@ -51,10 +51,12 @@ bool edge_star(const TetMesh& mesh, int t, int edge, std::vector<int>& star) {
     const auto& sv = mesh.tet(star[k]);
     for (int i = 0; i < 4; ++i) {
       if (sv[at(i)] == a || sv[at(i)] == b) continue;  // the faces holding a and b are opposite the others
-      const int n = mesh.neighbours(star[k])[at(i)];
+      int n = mesh.neighbours(star[k])[at(i)];
       if (!is_tet(n)) {
         boundary = true;
-        continue;
+        const int g = mesh.twin(boundary_face_of(n));  // an interface face: go on on the other side
+        if (g < 0) continue;
+        n = mesh.boundary_face(g).tet;
       }
       if (std::find(star.begin(), star.end(), n) == star.end()) star.push_back(n);
     }
@@ -124,6 +126,7 @@ int split_edge(TetMesh& mesh, int t, int edge, const Point3* point, std::vector<
   }
   for (int x : star) mesh.delete_tet(x);
   std::vector<int> half_a(n), half_b(n);
+  std::vector<std::pair<int, int>> split_faces;  // (the old face, now the a-half; its new b-half)
   for (std::size_t k = 0; k < n; ++k) {
     std::array<int, 4> va = old_v[k], vb = old_v[k];
     va[at(local_of(va, b))] = m;
@@ -167,8 +170,17 @@ int split_edge(TetMesh& mesh, int t, int edge, const Point3* point, std::vector<
         mesh.set_boundary_face(half_a[k], i, f);
         const int g = mesh.add_boundary_face(fb, bf.tag);
         mesh.set_boundary_face(half_b[k], i, g);
+        split_faces.push_back({f, g});
       }
     }
+  }
+  // An interface face was split on both sides (edge_star crossed it): the a-halves stay twins in
+  // their old slots, the new b-halves become twins.
+  for (const auto& [f, g] : split_faces) {
+    const int f_twin = mesh.twin(f);
+    if (f_twin < 0 || f_twin < f) continue;
+    for (const auto& [h, h_new] : split_faces)
+      if (h == f_twin) mesh.set_twins(g, h_new);
   }
   if (new_tets) {
     new_tets->clear();

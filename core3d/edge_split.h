@@ -32,8 +32,9 @@
 
 namespace evomesh::core3d {
 
-/// The tetrahedra around edge k of t (t first), found across the faces that hold the edge; true when
-/// the edge is a boundary edge (the walk met a boundary face on each side).
+/// The tetrahedra around edge k of t (t first), found across the faces that hold the edge and across
+/// the interfaces on it (to the twin's tetrahedron); true when the edge is a boundary or interface
+/// edge (the walk met a boundary face).
 bool edge_star(const TetMesh& mesh, int t, int edge, std::vector<int>& star);
 
 /// Whether edge k of t is an edge of a boundary face.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <unordered_map>
 
 namespace evomesh::core3d {
@@ -43,11 +44,13 @@ BoundaryFeatures::BoundaryFeatures(const TetMesh& mesh, const FeatureOptions& op
   // Tags met at each vertex: the first three distinct ones are enough to tell "three or more".
   std::vector<std::array<int, 3>> tags(n);
   std::vector<int> n_tags(n, 0);
-  std::unordered_map<std::uint64_t, int> directed;  // directed boundary edge (a -> b) -> its face
-  directed.reserve(3 * mesh.n_boundary_faces());
+  // Directed boundary edge (a -> b) -> its face, per region: each region's boundary (its outer faces
+  // and its side of the interfaces) is a closed surface of its own (core3d/tet_mesh.h).
+  std::map<int, std::unordered_map<std::uint64_t, int>> directed_of;
   auto directed_key = [](int a, int b) { return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b); };
   for (int f = 0; f < static_cast<int>(mesh.n_boundary_faces()); ++f) {
     const BoundaryFace& bf = mesh.boundary_face(f);
+    auto& directed = directed_of[mesh.region(bf.tet)];
     for (int i = 0; i < 3; ++i) {
       const int v = bf.v[at(i)];
       kind_[at(v)] = VertexKind::Surface;
@@ -61,9 +64,10 @@ BoundaryFeatures::BoundaryFeatures(const TetMesh& mesh, const FeatureOptions& op
   }
   for (int f = 0; f < static_cast<int>(mesh.n_boundary_faces()); ++f) {
     const BoundaryFace& bf = mesh.boundary_face(f);
+    const auto& directed = directed_of[mesh.region(bf.tet)];
     for (int i = 0; i < 3; ++i) {
       const int a = bf.v[at(i)], b = bf.v[at((i + 1) % 3)];
-      if (a > b) continue;  // each edge once, from the face holding it as a -> b with a < b
+      if (a > b) continue;  // each edge once per region, from the face holding it as a -> b with a < b
       auto it = directed.find(directed_key(b, a));
       EVOMESH_ASSERT_MSG(it != directed.end(), "BoundaryFeatures: the boundary is not closed (run check_mesh)");
       const BoundaryFace& other = mesh.boundary_face(it->second);
@@ -73,8 +77,7 @@ BoundaryFeatures::BoundaryFeatures(const TetMesh& mesh, const FeatureOptions& op
       const bool smooth = bf.tag == other.tag && mesh.surface(bf.tag).kind != SurfaceKind::None;
       const bool feature =
           bf.tag != other.tag || (!smooth && angle_deg(face_normal(mesh, bf), face_normal(mesh, other)) > options.feature_angle_deg);
-      if (!feature) continue;
-      feature_edges_.insert(key(a, b));
+      if (!feature || !feature_edges_.insert(key(a, b)).second) continue;  // an interface edge: once for both sides
       ++n_feature_[at(a)];
       ++n_feature_[at(b)];
     }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <unordered_map>
 
@@ -29,6 +30,14 @@ FaceKey sorted_key(int a, int b, int c) {
   FaceKey k{{a, b, c}};
   std::sort(k.v.begin(), k.v.end());
   return k;
+}
+// Whether y is the triangle x with the opposite orientation (the same vertices, the other cycle).
+bool same_set_reversed(const std::array<int, 3>& x, const std::array<int, 3>& y) {
+  const std::array<int, 3> r{y[0], y[2], y[1]};
+  for (int s = 0; s < 3; ++s)
+    if (x[0] == r[static_cast<std::size_t>(s)] && x[1] == r[static_cast<std::size_t>((s + 1) % 3)] && x[2] == r[static_cast<std::size_t>((s + 2) % 3)])
+      return true;
+  return false;
 }
 // Parity of the cyclic order: (a b c) and its sorted form have the same orientation iff even.
 bool same_cycle(const std::array<int, 3>& x, const std::array<int, 3>& y) {
@@ -174,19 +183,33 @@ TetMesh TetMesh::from_data(const MeshData& data, std::vector<std::string>& warni
   }
 
   // Boundary faces: the faces used once, outward as the tetrahedron sees them; tags from the file.
-  std::unordered_map<FaceKey, int, FaceKeyHash> bface_of;
-  for (std::size_t t = 0; t < n_tets; ++t) {
+  // A face between two regions is cut into a twin pair, one face outward for each side.
+  std::unordered_map<FaceKey, int, FaceKeyHash> bface_of;  // the (primary) face on each triangle
+  auto add_face = [&](std::size_t t, int i) {
     const auto& tv = mesh.tet2vert_[t];
+    BoundaryFace bf;
+    bf.v = {tv[static_cast<std::size_t>(kFaceVertices[i][0])], tv[static_cast<std::size_t>(kFaceVertices[i][1])], tv[static_cast<std::size_t>(kFaceVertices[i][2])]};
+    bf.tet = static_cast<int>(t);
+    bf.local = i;
+    const int index = static_cast<int>(mesh.boundary_faces_.size());
+    mesh.tet2tet_[t][static_cast<std::size_t>(i)] = encode_boundary_face(index);
+    bface_of.emplace(sorted_key(bf.v[0], bf.v[1], bf.v[2]), index);
+    mesh.boundary_faces_.push_back(bf);
+    return index;
+  };
+  for (std::size_t t = 0; t < n_tets; ++t) {
     for (int i = 0; i < 4; ++i) {
-      if (closed[4 * t + static_cast<std::size_t>(i)]) continue;
-      BoundaryFace bf;
-      bf.v = {tv[static_cast<std::size_t>(kFaceVertices[i][0])], tv[static_cast<std::size_t>(kFaceVertices[i][1])], tv[static_cast<std::size_t>(kFaceVertices[i][2])]};
-      bf.tet = static_cast<int>(t);
-      bf.local = i;
-      const int index = static_cast<int>(mesh.boundary_faces_.size());
-      mesh.tet2tet_[t][static_cast<std::size_t>(i)] = encode_boundary_face(index);
-      bface_of.emplace(sorted_key(bf.v[0], bf.v[1], bf.v[2]), index);
-      mesh.boundary_faces_.push_back(bf);
+      if (!closed[4 * t + static_cast<std::size_t>(i)]) {
+        add_face(t, i);
+        continue;
+      }
+      const int n = mesh.tet2tet_[t][static_cast<std::size_t>(i)];
+      if (!is_tet(n) || static_cast<std::size_t>(n) < t || mesh.tet_region_[static_cast<std::size_t>(n)] == mesh.tet_region_[t]) continue;
+      int back = 0;
+      while (mesh.tet2tet_[static_cast<std::size_t>(n)][static_cast<std::size_t>(back)] != static_cast<int>(t)) ++back;
+      const int f = add_face(t, i), g = add_face(static_cast<std::size_t>(n), back);
+      mesh.boundary_faces_[static_cast<std::size_t>(f)].twin = g;
+      mesh.boundary_faces_[static_cast<std::size_t>(g)].twin = f;
     }
   }
   std::vector<char> tagged(mesh.boundary_faces_.size(), 0);
@@ -203,34 +226,43 @@ TetMesh TetMesh::from_data(const MeshData& data, std::vector<std::string>& warni
       throw InputError(file, line, "boundary triangle " + std::to_string(k + 1) + " (nodes " + node_name(data, a) + " " + node_name(data, b) + " " +
                                        node_name(data, c) + ") is not a face of any tetrahedron");
     }
-    mesh.boundary_faces_[static_cast<std::size_t>(it->second)].tag = k < data.facet_tags.size() ? data.facet_tags[k] : 0;
-    tagged[static_cast<std::size_t>(it->second)] = 1;
+    const int tag = k < data.facet_tags.size() ? data.facet_tags[k] : 0;
+    for (int f : {it->second, mesh.boundary_faces_[static_cast<std::size_t>(it->second)].twin}) {
+      if (f < 0) continue;
+      mesh.boundary_faces_[static_cast<std::size_t>(f)].tag = tag;
+      tagged[static_cast<std::size_t>(f)] = 1;
+    }
   }
-  if (n_interior) warnings.push_back(file + ": " + std::to_string(n_interior) + " triangles lie inside the domain: ignored");
-  std::size_t n_untagged = 0;
+  if (n_interior) warnings.push_back(file + ": " + std::to_string(n_interior) + " triangles lie inside a region: ignored");
+  std::size_t n_untagged = 0, n_untagged_interface = 0;
   for (std::size_t f = 0; f < mesh.boundary_faces_.size(); ++f)
-    if (!tagged[f]) ++n_untagged;
+    if (!tagged[f] && mesh.is_primary_face(static_cast<int>(f))) ++(mesh.is_interface_face(static_cast<int>(f)) ? n_untagged_interface : n_untagged);
   if (n_untagged) warnings.push_back(file + ": " + std::to_string(n_untagged) + " boundary faces have no boundary element: tag 0");
+  if (n_untagged_interface)
+    warnings.push_back(file + ": " + std::to_string(n_untagged_interface) + " faces between two regions have no boundary element: interface tag 0");
 
-  // The boundary is a closed, consistently oriented surface: each directed boundary edge once, and
-  // its reverse once.
+  // The boundary of each region (its outer faces and its side of the interfaces) is a closed,
+  // consistently oriented surface: each directed boundary edge once, and its reverse once.
   {
-    std::unordered_map<std::uint64_t, int> directed;
-    directed.reserve(3 * mesh.boundary_faces_.size());
+    std::map<int, std::unordered_map<std::uint64_t, int>> directed;  // per region
     auto key = [](int a, int b) { return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b); };
-    for (const BoundaryFace& bf : mesh.boundary_faces_)
+    for (const BoundaryFace& bf : mesh.boundary_faces_) {
+      auto& edges = directed[mesh.tet_region_[static_cast<std::size_t>(bf.tet)]];
       for (int k = 0; k < 3; ++k) {
         const int a = bf.v[static_cast<std::size_t>(k)], b = bf.v[static_cast<std::size_t>((k + 1) % 3)];
-        if (++directed[key(a, b)] > 1)
+        if (++edges[key(a, b)] > 1)
           throw InputError(file, line_of(data.element_lines, static_cast<std::size_t>(bf.tet)),
                            "boundary edge " + node_name(data, a) + "-" + node_name(data, b) + " is shared by more than two boundary faces (non-manifold)");
       }
-    for (const auto& [k, count] : directed) {
-      (void)count;
-      const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
-      if (!directed.count(key(b, a)))
-        throw InputError(file, 0, "the boundary surface is not closed at edge " + node_name(data, a) + "-" + node_name(data, b));
     }
+    for (const auto& [region, edges] : directed)
+      for (const auto& [k, count] : edges) {
+        (void)count;
+        const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
+        if (!edges.count(key(b, a)))
+          throw InputError(file, 0, "the boundary surface " + (directed.size() > 1 ? "of region " + std::to_string(region) + " " : std::string()) +
+                                        "is not closed at edge " + node_name(data, a) + "-" + node_name(data, b));
+      }
   }
 
   std::vector<char> used(n_points, 0);
@@ -349,6 +381,21 @@ int TetMesh::add_boundary_face(const std::array<int, 3>& v, int tag) {
   return static_cast<int>(boundary_faces_.size()) - 1;
 }
 
+void TetMesh::set_twins(int f, int g) {
+  EVOMESH_ASSERT(f >= 0 && g >= 0 && f != g && static_cast<std::size_t>(std::max(f, g)) < boundary_faces_.size());
+  BoundaryFace &a = boundary_faces_[static_cast<std::size_t>(f)], &b = boundary_faces_[static_cast<std::size_t>(g)];
+  EVOMESH_ASSERT_MSG(a.tag == b.tag && same_set_reversed(a.v, b.v),
+                     "set_twins: the faces are not one triangle seen from its two sides");
+  a.twin = g;
+  b.twin = f;
+}
+
+std::size_t TetMesh::n_interface_faces() const {
+  std::size_t n = 0;
+  for (const BoundaryFace& bf : boundary_faces_) n += bf.twin >= 0 ? 1 : 0;
+  return n / 2;
+}
+
 void TetMesh::set_boundary_face_vertices(int f, const std::array<int, 3>& v) {
   EVOMESH_ASSERT(f >= 0 && static_cast<std::size_t>(f) < boundary_faces_.size());
   for (int x : v) EVOMESH_ASSERT(x >= 0 && static_cast<std::size_t>(x) < points_.size());
@@ -363,6 +410,7 @@ int TetMesh::remove_boundary_face(int f) {
     boundary_faces_[static_cast<std::size_t>(f)] = moved;
     if (moved.tet >= 0 && !is_deleted(moved.tet) && neighbours(moved.tet)[static_cast<std::size_t>(moved.local)] == encode_boundary_face(last))
       set_neighbour(moved.tet, moved.local, encode_boundary_face(f));
+    if (moved.twin >= 0 && moved.twin != f) boundary_faces_[static_cast<std::size_t>(moved.twin)].twin = f;
   }
   boundary_faces_.pop_back();
   return last;
@@ -516,7 +564,9 @@ MeshData TetMesh::to_data() const {
     for (int v : tet2vert_[t]) data.elements.push_back(old2new[static_cast<std::size_t>(v)]);
     data.element_tags.push_back(tet_region_[t]);
   }
-  for (const BoundaryFace& bf : boundary_faces_) {
+  for (std::size_t f = 0; f < boundary_faces_.size(); ++f) {
+    if (!is_primary_face(static_cast<int>(f))) continue;  // an interface face once
+    const BoundaryFace& bf = boundary_faces_[f];
     for (int v : bf.v) data.facets.push_back(old2new[static_cast<std::size_t>(v)]);
     data.facet_tags.push_back(bf.tag);
   }

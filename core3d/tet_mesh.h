@@ -27,6 +27,16 @@
 //    are always appended (their slots are not reused), so a vertex index is stable until compact().
 //  - Boundary faces are kept dense: remove_boundary_face moves the last face into the hole (and
 //    relinks its tetrahedron), so it invalidates the index of the last face only.
+//  - Interfaces (issue 17): where two regions meet the mesh is cut. The two tetrahedra on a face
+//    between regions are not neighbours: each sees a boundary face of its own, outward for it, and
+//    the two faces are twins (BoundaryFace::twin names the other, with the same vertices in the
+//    opposite order and the same tag). So every operator that stops at the boundary stops at an
+//    interface: a cavity, a swap and a walk never cross it, and each region's boundary (its outer
+//    faces and its side of the interfaces) is a closed surface. The walks that gather the star of a
+//    vertex or an edge (vertex_star, edge_star) step across a twin to the other side, so the
+//    operators that change an interface vertex or edge (split, collapse) change both sides alike.
+//    A face is an interface face when twin >= 0; of a pair, the one with the smaller index is its
+//    "primary" face (written to files, counted once).
 //
 // Attributes, as in 2D: per vertex rho (a target edge length), a stable id that survives compaction
 // and any number of named user fields (FieldInfo: name, components, transfer rule); per boundary
@@ -61,6 +71,7 @@ struct BoundaryFace {
   int tag = 0;
   int tet = -1;            // the tetrahedron it bounds
   int local = -1;          // which face of that tetrahedron
+  int twin = -1;           // on an interface: the other side's face (-1 on the outer boundary)
 };
 
 /// The exact shape a boundary tag lies on (core3d/boundary_surface.h has the projections).
@@ -84,11 +95,13 @@ public:
   /// Builds the mesh from a neutral element list. Throws InputError naming the file, line and element
   /// for anything that is not a valid tetrahedral mesh: invalid or repeated nodes, a zero-volume or
   /// negative tetrahedron (unless options.reorient and every one is negative), a face shared by more
-  /// than two tetrahedra, overlapping tetrahedra, a boundary edge not shared by exactly two boundary
-  /// faces, duplicate vertices, a boundary triangle that is not a face of the mesh. When every
-  /// tetrahedron is negative the error's reason() is ConsistentlyReversed (options.reorient would
-  /// have reversed the mesh). Warnings (untagged boundary faces, interior triangles ignored, a
-  /// reversal) are appended to `warnings`.
+  /// than two tetrahedra, overlapping tetrahedra, a boundary edge of a region not shared by exactly
+  /// two of its boundary faces, duplicate vertices, a boundary triangle that is not a face of the
+  /// mesh. When every tetrahedron is negative the error's reason() is ConsistentlyReversed
+  /// (options.reorient would have reversed the mesh). Every face between tetrahedra of two regions
+  /// becomes an interface (a twin pair, tagged by the file's triangle on it). Warnings (untagged
+  /// boundary or interface faces, triangles inside a region ignored, a reversal) are appended to
+  /// `warnings`.
   static TetMesh from_data(const MeshData& data, std::vector<std::string>& warnings, const BuildOptions& options = {});
   MeshData to_data() const;
 
@@ -110,6 +123,13 @@ public:
   const BoundaryFace& boundary_face(int f) const { return boundary_faces_[static_cast<std::size_t>(f)]; }
   const std::vector<BoundaryFace>& boundary_faces() const { return boundary_faces_; }
   int region(int t) const { return tet_region_[static_cast<std::size_t>(t)]; }
+  /// The other side's face of interface face f (-1 for a face of the outer boundary).
+  int twin(int f) const { return boundary_faces_[static_cast<std::size_t>(f)].twin; }
+  bool is_interface_face(int f) const { return twin(f) >= 0; }
+  /// Whether face f is the one of its pair written and counted (an outer face always is).
+  bool is_primary_face(int f) const { return twin(f) < 0 || f < twin(f); }
+  /// The number of interface face pairs.
+  std::size_t n_interface_faces() const;
 
   // --- attributes -------------------------------------------------------------------------------
   std::int64_t id(int v) const { return vertex_id_[static_cast<std::size_t>(v)]; }
@@ -154,15 +174,17 @@ public:
   int element_region(int t) const { return region(t); }
   const Point3& position(int v) const { return point(v); }
   void set_position(int v, const Point3& p) { set_point(v, p); }
-  /// visit(face.v, face.tag) for every boundary face, in order.
+  /// visit(face.v, face.tag) for every face of the outer boundary, in order.
   template <class Visit>
   void for_each_boundary_facet(Visit&& visit) const {
-    for (const BoundaryFace& face : boundary_faces_) visit(face.v, face.tag);
+    for (const BoundaryFace& face : boundary_faces_)
+      if (face.twin < 0) visit(face.v, face.tag);
   }
-  /// The same for every constrained face: the boundary faces (3D interfaces are not held yet).
+  /// The same for every constrained face: the outer boundary and, once per pair, the interfaces.
   template <class Visit>
   void for_each_constrained_facet(Visit&& visit) const {
-    for_each_boundary_facet(visit);
+    for (std::size_t f = 0; f < boundary_faces_.size(); ++f)
+      if (boundary_faces_[f].twin < 0 || static_cast<int>(f) < boundary_faces_[f].twin) visit(boundary_faces_[f].v, boundary_faces_[f].tag);
   }
 
   // --- mutation (the operators of core3d: vertex_insert, face_swap, edge_swap, edge_collapse) -----
@@ -201,12 +223,16 @@ public:
   /// (tet = local = -1): the operator attaches it with set_boundary_face before the mesh is checked.
   /// Returns its index (the boundary split of core3d/edge_split.h adds one per split face).
   int add_boundary_face(const std::array<int, 3>& v, int tag);
+  /// Makes boundary faces f and g twins (the two sides of one interface face: the same vertices in
+  /// the opposite order, the same tag; asserted).
+  void set_twins(int f, int g);
   /// Replaces the vertices of boundary face f (outward; its tag stays), e.g. when a split keeps one
   /// half of the face in the old slot. The caller reattaches it with set_boundary_face.
   void set_boundary_face_vertices(int f, const std::array<int, 3>& v);
   /// Removes boundary face f (the edge collapse removes the two faces on a collapsed boundary edge):
-  /// the last face moves into slot f and its tetrahedron's neighbour value is rewritten to name it
-  /// there; the tetrahedron that face f bounded, if any, is the caller's to relink (or delete).
+  /// the last face moves into slot f and its tetrahedron's neighbour value (and its twin's twin) is
+  /// rewritten to name it there; the tetrahedron that face f bounded, if any, is the caller's to
+  /// relink (or delete), and so is f's twin (the collapse removes both sides of an interface edge).
   /// Returns the former index of the moved face (== f when f was the last one).
   int remove_boundary_face(int f);
   /// Sets neighbour `value` across face `local` of t and, when it is a tetrahedron or a boundary

@@ -83,6 +83,13 @@ bool VertexSmoother::collect_star(const TetMesh& mesh, int v) {
         continue;
       }
       const BoundaryFace& bf = mesh.boundary_face(boundary_face_of(n));
+      if (bf.twin >= 0) {  // an interface: the star goes on on the other side
+        const int u = mesh.boundary_face(bf.twin).tet;
+        if (std::find(star_.begin(), star_.end(), u) == star_.end()) {
+          if (star_.size() >= options_.max_star) return false;
+          star_.push_back(u);
+        }
+      }
       boundary_faces_.push_back(bf.v);
       if (boundary_link_.empty()) {
         tag = bf.tag;

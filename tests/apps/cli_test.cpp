@@ -1376,30 +1376,44 @@ TEST_CASE("a 3D sphere-in-box read from a file: move adapts and keeps its count"
   }
 }
 
-TEST_CASE("a tetrahedral mesh of two volumes: read and written, not adapted (3D interfaces not kept yet)", "[apps][cli][3d]") {
+TEST_CASE("a tetrahedral mesh of two volumes through refine, coarsen, swap and move: regions and interface kept", "[apps][cli][3d][user]") {
   // tests/data/core3d/two_volumes.msh (gmsh; two_volumes.geo beside it): a box and a spherical
-  // inclusion, regions 10 "matrix" and 11 "inclusion".
+  // inclusion, regions 10 "matrix" and 11 "inclusion", the sphere tagged 5 "interface" (154
+  // triangles). The interface is held like the boundary (tests/core3d/interface_test.cpp).
   Sandbox box;
   const std::string input = std::string(EVOMESH_TEST_DATA) + "/core3d/two_volumes.msh";
   const JsonValue info = info_json(box, input);
   CHECK(info.at("regions").num("10") == 6208);
   CHECK(info.at("regions").num("11") == 246);
   CHECK(info.at("region_names").at("11").text == "inclusion");
+  CHECK(info.num("interface_facets") == 154);
+  CHECK(info.at("interface_tags").num("5") == 154);
   REQUIRE(box.run({"convert", input, "copy.vtu", "--quiet"}).status == 0);
   CHECK(info_json(box, "copy.vtu").at("regions").num("11") == 246);
-  const std::vector<std::vector<std::string>> refused = {
-      {"refine", input, "out.msh", "--size", "0.08"},
+  const std::vector<std::vector<std::string>> runs = {
+      {"refine", input, "out.msh", "--size", "0.1"},
       {"coarsen", input, "out.msh", "--size", "0.3"},
       {"swap", input, "out.msh"},
-      {"move", input, "out.msh", "--tag", "outer", "--translate", "0.01,0,0"},
+      {"move", input, "out.msh", "--tag", "interface", "--translate", "0.5,0,0", "--cycles", "5"},
   };
-  for (const auto& args : refused) {
-    const RunResult r = box.run(args);
+  for (const auto& args : runs) {
+    std::vector<std::string> quiet = args;
+    quiet.push_back("--quiet");
+    const RunResult r = box.run(quiet);
     INFO(args[0] << "\n" << r);
-    CHECK(r.status == 2);
-    CHECK(contains(r.err, "2 regions (10 matrix, 11 inclusion)"));
-    CHECK(contains(r.err, "two_volumes.msh"));
-    CHECK_FALSE(box.exists("out.msh"));
+    REQUIRE(r.status == 0);
+    const JsonValue out = info_json(box, "out.msh");
+    CHECK(out.at("valid").boolean);
+    CHECK(out.at("regions").members.size() == 2);
+    CHECK(out.at("regions").num("10") > 0);
+    CHECK(out.at("regions").num("11") > 0);
+    CHECK(out.num("interface_facets") >= 154);  // never coarsened under the default Hausdorff bound
+    CHECK(out.at("interface_tags").num("5") == out.num("interface_facets"));
+    CHECK(out.num("min_dihedral_deg") >= 5.0);
+    CHECK(out.num("max_dihedral_deg") <= 170.0);
+    const double inclusion = out.at("region_measures").num("11");
+    CHECK(inclusion >= 0.0607);  // the input's 0.06076 (the exact sphere's 0.06545) or closer
+    CHECK(inclusion <= 0.06545);
   }
 }
 

@@ -532,13 +532,15 @@ TEST_CASE("the BoundaryEnricher on a sphere without its shape: Hermite points", 
   }
   std::ostringstream text;
   text << "icosphere level 2 without its shape refined to rho 0.12 (chord sagitta of its edges " << chord << "): new points within";
-  std::map<NormalWeighting, double> worst;
-  for (NormalWeighting w : kWeightings) {
+  std::map<NormalWeighting, double> worst, fitted;
+  for (NormalWeighting w : kWeightings)
+  for (bool fit : {false, true}) {
     TetMesh mesh = icosphere_ball(2);
     set_uniform_density(mesh, 0.12);  // level 2 edges are 0.27 to 0.35
     const std::size_t n0 = mesh.n_vertices();
     BoundaryEnrichmentOptions options;
     options.surface.weighting = w;
+    options.surface.fit_normals = fit;
     DetailCounter details;
     BoundaryEnricher enricher(mesh, options, &details);
     if (w == SurfacePointOptions{}.weighting) step_checked(enricher, mesh, "sphere without shape");
@@ -547,15 +549,19 @@ TEST_CASE("the BoundaryEnricher on a sphere without its shape: Hermite points", 
     CHECK(enricher.n_splits() > 500);
     CHECK(enricher.n_placed(SplitPlacement::Hermite) == enricher.n_splits());
     CHECK(details.applied["hermite"] == enricher.n_splits());
-    for (int v = static_cast<int>(n0); v < static_cast<int>(mesh.n_vertices()); ++v) worst[w] = std::max(worst[w], std::abs(radius_of(mesh.point(v)) - 1));
-    text << " " << worst[w] << " (" << to_string(w) << ", " << enricher.n_splits() << " splits in " << enricher.n_passes() << " passes)";
+    double& error = fit ? fitted[w] : worst[w];
+    for (int v = static_cast<int>(n0); v < static_cast<int>(mesh.n_vertices()); ++v) error = std::max(error, std::abs(radius_of(mesh.point(v)) - 1));
+    text << " " << error << " (" << to_string(w) << (fit ? " + fit" : "") << ", " << enricher.n_splits() << " splits in " << enricher.n_passes() << " passes)";
   }
   INFO(text.str());
   CHECK(worst[NormalWeighting::Angle] < chord / 5);
-  // Every weighting well inside the chord's sagitta (measured: area 0.30 of it, the worst); Max's
+  // Every mean weighting well inside the chord's sagitta (measured: area 0.30 of it, the worst); Max's
   // weights, exact on a sphere, 19 times closer than the angle weighting's.
   for (NormalWeighting w : kWeightings) CHECK(worst[w] < chord / 3);
   CHECK(worst[NormalWeighting::Max] < worst[NormalWeighting::Angle] / 10);
+  // The fitted normals (the default) are exact on a sphere whatever the weighting: each as close as
+  // Max's (what remains is the Hermite cubic's own error, eq 13).
+  for (NormalWeighting w : kWeightings) CHECK(fitted[w] <= worst[NormalWeighting::Max] * 1.01);
 }
 
 namespace {

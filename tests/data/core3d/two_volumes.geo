@@ -1,6 +1,6 @@
 // A box [0,2] x [0,1] x [0,1] (region 10 "matrix") with a spherical inclusion of radius 0.25 at
 // (0.75, 0.5, 0.5) (region 11 "inclusion"), two volumes sharing the sphere (tag 5 "interface").
-// evomesh refuses to adapt it (the 3D operators do not keep interfaces yet): tests/apps/cli_test.cpp.
+// The interface is held through every operator: tests/core3d/interface_test.cpp, tests/apps/cli_test.cpp.
 //     gmsh -3 two_volumes.geo -o two_volumes.msh -format msh41
 SetFactory("OpenCASCADE");
 Box(1) = {0, 0, 0, 2, 1, 1};
