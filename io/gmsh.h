@@ -1,32 +1,61 @@
-// Gmsh .msh files, ASCII only, versions 2.2 and 4.1: read and write.
+// Gmsh .msh files, versions 2.2 and 4.1, ASCII and binary: read and write.
 //
-// Reading (both versions):
+// Reading (both versions, both file types):
 //  - $MeshFormat: version 2, 2.0, 2.1 or 2.2 (read as 2.2) or 4.1; any other version (3.0, 4.0...) is an
-//    InputError naming it; file-type 1 (binary) is refused ("binary .msh is not supported; ...").
+//    InputError naming it. File-type 0 is ASCII, 1 binary: binary needs data-size 8 and the int 1
+//    right after the line (a big-endian file or another value is an InputError).
+//  - Binary: $Entities, $Nodes, $Elements (4.1) and the values of $NodeData/$ElementData are read from
+//    the bytes with bounds checks; every count is checked against the bytes that remain before any
+//    allocation; truncated data, lying counts and non-finite doubles are InputErrors at the line of
+//    the section header ("FILE:LINE: $Nodes: truncated binary data ..."). Unknown sections of a
+//    binary file are skipped up to a line that starts with their $EndXxx.
 //  - $PhysicalNames: "dim tag "name"" entries; names of the element and facet dimensions are kept
 //    (on a clash between the two, the facet name wins, with a warning).
-//  - $Nodes: 2.2 "id x y z" lines; 4.1 entity blocks (tags first, then coordinates; the parametric
-//    coordinates of parametric=1 blocks are read and discarded). Node ids may be sparse and in any order
-//    (they are looked up through a hash map); duplicates are refused. 4.1 counts are cross-checked.
+//  - $Nodes: 2.2 "id x y z" records; 4.1 entity blocks (tags first, then coordinates; the parametric
+//    coordinates of parametric=1 blocks are read and discarded). Node ids may be sparse; duplicates are
+//    refused. 4.1: the nodes are put in the order of their tags (gmsh regroups evomesh's node blocks by
+//    entity when it re-saves a file; the tags bring back evomesh's order). A 4.1 header that declares
+//    more nodes than the blocks hold is a warning (gmsh 4.8 writes such headers when it saves only
+//    physical groups); more nodes than declared is an InputError.
 //  - $Elements: 2-node lines (1), 3-node triangles (2), 4-node tetrahedra (4) and points (15, ignored);
-//    every other type (quadrangles, hexahedra, prisms, pyramids, high order) is an InputError naming it.
-//    Physical tag: 2.2 takes the first tag (0 without tags); 4.1 takes the first physical tag of the
-//    block's entity in $Entities (0 when the entity has none, or when the file has no $Entities).
-//  - $Entities (4.1): entity (dim, tag) -> physical tags; bounding boxes and bounding entities skipped.
-//  - $NodeData: the first string tag is the name, integer tags are (time step, components, count);
-//    1 to 9 components are accepted (Gmsh writes 1, 3 or 9; a 3-vector stays a 3-vector in 2D).
-//    Nodes without a value get 0 (with a warning); a name seen twice (time steps) keeps the last.
-//  - Every other section ($Comments, $Periodic, $ElementData, $PartitionedEntities...) is skipped up to
-//    its $EndXxx. 2.x files that gmsh wrote once per physical group repeat elements; they are not merged.
+//    every other type is an InputError naming it. Physical tag: 2.2 takes the first tag (0 without
+//    tags); 4.1 takes the first physical tag of the block's entity in $Entities (0 when the entity has
+//    none, or when the file has no $Entities; an entity missing from $Entities is an InputError). 4.1:
+//    the cells of each dimension are put in the order of their element tags (this restores evomesh's
+//    element order, see Writing). 2.x files that gmsh wrote once per physical group repeat elements;
+//    they are not merged.
+//  - $NodeData -> point_fields: the first string tag is the name, integer tags are (time step,
+//    components, count); 1 to 9 components. Nodes without a value get 0 (with a warning); a name seen
+//    twice (time steps) keeps the last.
+//  - $ElementData -> cell_fields, the same way: values of the elements of the mesh's element dimension
+//    (tetrahedra in 3D, triangles in 2D) are kept, values of facets/lines/points are ignored; an
+//    element tag that names no element is an InputError; elements without a value get 0 (warning),
+//    a field with values at fewer than half of the elements is ignored (warning).
+//  - Every other section ($Comments, $Periodic, $PartitionedEntities...) is skipped.
 //  Then the shared rules of format_support.h (dimension, planar check, unused nodes...).
 //
-// Writing: nodes numbered 1..n in MeshData order, facets then elements numbered from 1. Physical
-// names are written for the dimension(s) where each tag is used (unused names at the facet dimension;
-// tag 0 has no name in Gmsh and is skipped). 4.1: $Entities holds one entity per (dimension, tag),
-// numbered 1.. in increasing tag order, with its physical tag (none for tag 0) and bounding box; all
-// nodes go in one block on the first element entity; elements are written in MeshData order, a new
-// block starting whenever the tag changes. 2.2: elements carry two tags (physical, entity).
-// Point fields become $NodeData (time 0, step 0); 2-component fields are padded to 3 components.
+// Writing (GmshWriteOptions: version, binary): nodes are tagged 1..n in MeshData order; facets are
+// tagged 1..nf and elements nf+1..nf+ne in MeshData order. Physical names are written at the
+// dimension(s) where each tag is used (unused names at the facet dimension; tag 0 gets no name).
+// ASCII doubles have 17 significant digits; binary doubles are the exact bits (little-endian hosts).
+//  - 4.1: $Entities holds one entity per (dimension, tag): curves and surfaces in 2D, surfaces and
+//    volumes in 3D, numbered 1.. in increasing tag order per dimension, with a bounding box. An entity
+//    of tag t != 0 has the physical tag t. An entity of tag 0 has no physical tag when no cell of the
+//    mesh has a tag; otherwise it gets the physical tag 0, because meshio 7.0 builds its
+//    'gmsh:physical' cell data only from entities that have one and refuses a file where some blocks
+//    have none ("Incompatible cell data"); gmsh keeps such cells when it re-saves. $Elements has one
+//    block per entity, facets first, cells in MeshData order inside a block (so element tags are not
+//    increasing through the file when tags interleave; the 4.1 reader sorts them back). $Nodes holds
+//    the nodes in MeshData order, cut into blocks: each block is on an element entity that uses all of
+//    its nodes (the previous block's entity while possible), so each node is written once, in an
+//    entity it belongs to, and node tags increase through the file.
+//  - 2.2: cells in MeshData order, facets first, each with two tags (physical, entity). Binary 2.2
+//    writes one element block for the facets and one for the elements.
+//  - Point fields become $NodeData, cell fields $ElementData (time 0, step 0); 2-component fields are
+//    padded to 3 components. $ElementData lists every cell in file order, facets with the value 0, so
+//    that readers that split the values by cell block (meshio) find one value per cell. Known limit:
+//    meshio 7.0's binary reader wants the tags of $ElementData to be 1..N in file order, which a 4.1
+//    file has only when the facet tags and the element tags are each sorted in the MeshData.
 #pragma once
 
 #include <string>
@@ -39,6 +68,12 @@ namespace evomesh {
 
 enum class GmshVersion { V22, V41 };
 
+/// How write_gmsh and gmsh_text write: MSH version, ASCII (default) or binary (little-endian).
+struct GmshWriteOptions {
+  GmshVersion version = GmshVersion::V41;
+  bool binary = false;
+};
+
 /// Parses the text of a .msh file; `source` names it in messages.
 MeshData read_gmsh(std::string_view text, const std::string& source, std::vector<std::string>& warnings);
 /// Reads a .msh file.
@@ -46,7 +81,13 @@ MeshData read_gmsh_file(const std::string& path, std::vector<std::string>& warni
 
 /// The text of a .msh file for `mesh` (std::invalid_argument if the MeshData is inconsistent).
 std::string gmsh_text(const MeshData& mesh, GmshVersion version, const std::string& path_for_messages = "<gmsh>");
-/// Writes `path` atomically (through path + ".tmp").
+/// Writes `path` atomically (through path + ".tmp"), ASCII.
 void write_gmsh(const std::string& path, const MeshData& mesh, GmshVersion version);
+
+/// The bytes of a .msh file for `mesh` (binary when options.binary; a std::string holds them).
+std::string gmsh_text(const MeshData& mesh, const GmshWriteOptions& options,
+                      const std::string& path_for_messages = "<gmsh>");
+/// Writes `path` atomically (through path + ".tmp").
+void write_gmsh(const std::string& path, const MeshData& mesh, const GmshWriteOptions& options);
 
 }  // namespace evomesh

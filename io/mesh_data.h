@@ -45,6 +45,7 @@ struct MeshData {
   std::vector<int> element_tags;       // one per element (0 = none)
   std::vector<std::int32_t> facets;    // dim per boundary facet
   std::vector<int> facet_tags;         // one per facet (0 = untagged)
+  std::vector<int> point_tags;         // one per point, or empty (Medit vertex references)
   std::map<int, std::string> tag_names;  // $PhysicalNames: tag -> name
   std::vector<PointField> point_fields;
   std::vector<CellField> cell_fields;

@@ -86,9 +86,29 @@ MeshData read_mesh(const std::string& path, std::vector<std::string>& warnings, 
 
 void write_mesh(const std::string& path, const MeshData& mesh, const WriteOptions& options) {
   switch (format_from_path(path)) {
-    case MeshFormat::Vtu: write_vtu(path, mesh); break;
-    case MeshFormat::Medit: write_medit(path, mesh); break;
-    default: write_gmsh(path, mesh, options.msh22 ? GmshVersion::V22 : GmshVersion::V41); break;
+    case MeshFormat::Vtu: {
+      const bool binary = options.encoding == Encoding::Binary ||
+                          (options.encoding == Encoding::Auto && mesh.n_elements() + mesh.n_facets() >= kBinaryVtuCells);
+      VtuWriteOptions vtu;
+      if (binary) {
+        vtu.encoding = VtuEncoding::Appended;
+        vtu.compress = true;
+      }
+      write_vtu(path, mesh, vtu);
+      break;
+    }
+    case MeshFormat::Medit:
+      if (options.encoding == Encoding::Binary)
+        throw RequestError(path + ": a Medit .mesh is written in ASCII only (the binary .meshb is not supported)");
+      write_medit(path, mesh);
+      break;
+    default: {
+      GmshWriteOptions gmsh;
+      gmsh.version = options.msh22 ? GmshVersion::V22 : GmshVersion::V41;
+      gmsh.binary = options.encoding == Encoding::Binary;
+      write_gmsh(path, mesh, gmsh);
+      break;
+    }
   }
 }
 

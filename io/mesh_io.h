@@ -7,7 +7,8 @@
 //    (it says which format the content looks like). The readers and what they accept are described in
 //    gmsh.h, vtu.h and medit.h; the rules they share (dimension, planar check, unused nodes,
 //    warnings) in format_support.h.
-//  - write_mesh: by extension; .msh is written as MSH 4.1 unless WriteOptions::msh22. Writers build the
+//  - write_mesh: by extension; .msh is written as MSH 4.1 unless WriteOptions::msh22; the encoding
+//    by WriteOptions::encoding. Writers build the
 //    file in memory and write it atomically (PATH.tmp renamed over PATH); on failure nothing is left
 //    behind and an InputError names the path. The same MeshData always gives the same bytes.
 //
@@ -26,8 +27,15 @@ enum class MeshFormat { Msh22, Msh41, Vtu, Medit };
 
 struct ReadOptions {};  // room for later
 
+/// How a file is encoded: Auto is ASCII for .msh and .mesh, and for .vtu ASCII below kBinaryVtuCells
+/// cells, appended raw zlib-compressed binary from there on (a tenth of the size: io/vtu.h).
+enum class Encoding { Auto, Ascii, Binary };
+constexpr std::size_t kBinaryVtuCells = 100000;
+
 struct WriteOptions {
-  bool msh22 = false;  // write .msh as 2.2 instead of 4.1
+  bool msh22 = false;                 // write .msh as 2.2 instead of 4.1
+  Encoding encoding = Encoding::Auto;  // Binary: .msh binary, .vtu appended raw + zlib; .mesh has
+                                       // no binary form here (MMG's .meshb): a RequestError
 };
 
 /// By extension (.msh -> Msh41, .vtu, .mesh); InputError(path, 0, ...) on an unknown extension.

@@ -1,11 +1,17 @@
 // VTK XML UnstructuredGrid (.vtu, ASCII) reader and writer, .pvd writer: see vtu.h.
 #include "io/vtu.h"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
+#include <cstring>
+#include <map>
+#include <set>
+#include <type_traits>
 #include <stdexcept>
 
 #include "common/error.h"
+#include "io/binary_codec.h"
 #include "io/format_support.h"
 #include "io/text_reader.h"
 
@@ -134,24 +140,18 @@ private:
     return out;
   }
 
-  XmlNode element(int depth) {
-    if (depth > 64) fail(line_, "XML nested too deeply");
-    XmlNode n;
-    n.line = line_;
-    advance(1);  // '<'
-    n.name = name();
-    if (n.name == "AppendedData")
-      fail(n.line, "appended data is not supported; write the .vtu with ASCII data arrays (ParaView: Data Mode Ascii)");
+  // Attributes up to '>' or "/>"; true when the element is self-closing.
+  bool attributes(XmlNode& n) {
     for (;;) {
       skip_ws();
       if (pos_ >= s_.size()) fail(n.line, "malformed XML: tag <" + n.name + " is not closed");
       if (starts("/>")) {
         advance(2);
-        return n;
+        return true;
       }
       if (s_[pos_] == '>') {
         advance(1);
-        break;
+        return false;
       }
       const std::string key = name();
       skip_ws();
@@ -169,6 +169,50 @@ private:
       if (raw.find('<') != std::string_view::npos) fail(line, "malformed XML: '<' in the value of attribute " + key);
       advance(e + 1 - pos_);
       n.attrs.emplace_back(key, decode(raw, line));
+    }
+  }
+
+  // <AppendedData>: after its '_' come bytes that need not be XML (encoding="raw"); they run to the
+  // last "</AppendedData>" of the file.
+  void appended_data(XmlNode& n) {
+    if (appended_.found) fail(n.line, "more than one <AppendedData> element");
+    appended_.found = true;
+    appended_.line = n.line;
+    const std::string* enc = n.attr("encoding");
+    appended_.encoding = enc ? *enc : std::string();
+    skip_ws();
+    if (pos_ >= s_.size() || s_[pos_] != '_')
+      fail(line_, "the content of <AppendedData> must start with '_'");
+    appended_.begin = pos_ + 1;
+    const std::size_t close = s_.rfind("</AppendedData");
+    if (close == std::string_view::npos || close < appended_.begin)
+      fail(n.line, "malformed XML: <AppendedData> is not closed (the file ends)");
+    appended_.end = close;
+    advance(close + 2 - pos_);
+    const std::string end = name();
+    if (end != "AppendedData") fail(line_, "malformed XML: <AppendedData> is not closed");
+    skip_ws();
+    if (pos_ >= s_.size() || s_[pos_] != '>') fail(line_, "malformed XML: expected '>' after </AppendedData");
+    advance(1);
+  }
+
+  XmlNode element(int depth) {
+    if (depth > 64) fail(line_, "XML nested too deeply");
+    XmlNode n;
+    n.line = line_;
+    advance(1);  // '<'
+    n.name = name();
+    if (attributes(n)) {
+      if (n.name == "AppendedData") {
+        if (appended_.found) fail(n.line, "more than one <AppendedData> element");
+        appended_.found = true;
+        appended_.line = n.line;
+      }
+      return n;
+    }
+    if (n.name == "AppendedData") {
+      appended_data(n);
+      return n;
     }
     for (;;) {
       const std::size_t b = pos_;
@@ -198,9 +242,110 @@ private:
   std::string source_;
   std::size_t pos_ = 0;
   std::int64_t line_ = 1;
+
+public:
+  struct Appended {
+    bool found = false;
+    std::size_t begin = 0, end = 0;  // the bytes after '_' up to "</AppendedData"
+    std::int64_t line = 0;
+    std::string encoding;
+  } appended_;
 };
 
 // ---- interpretation ----
+
+// A binary DataArray, decoded: little-endian values of one type.
+struct TypeInfo {
+  int size = 0;  // bytes per value; 0 = unknown type
+  bool is_signed = false, is_float = false;
+};
+
+TypeInfo type_info(const std::string& t) {
+  if (t == "Float32") return {4, true, true};
+  if (t == "Float64") return {8, true, true};
+  if (t == "Int8" || t == "Char") return {1, true, false};
+  if (t == "UInt8" || t == "UChar") return {1, false, false};
+  if (t == "Int16") return {2, true, false};
+  if (t == "UInt16") return {2, false, false};
+  if (t == "Int32") return {4, true, false};
+  if (t == "UInt32") return {4, false, false};
+  if (t == "Int64") return {8, true, false};
+  if (t == "UInt64") return {8, false, false};
+  return {};
+}
+
+struct Decoded {
+  TypeInfo type;
+  std::vector<unsigned char> bytes;
+  std::size_t count() const { return bytes.size() / static_cast<std::size_t>(type.size); }
+  std::uint64_t bits(std::size_t k) const {
+    std::uint64_t v = 0;
+    const unsigned char* p = bytes.data() + k * static_cast<std::size_t>(type.size);
+    for (int i = type.size - 1; i >= 0; --i) v = (v << 8) | p[i];
+    return v;
+  }
+  double as_double(std::size_t k) const {
+    const std::uint64_t b = bits(k);
+    if (type.is_float) {
+      if (type.size == 8) {
+        double d;
+        std::memcpy(&d, &b, 8);
+        return d;
+      }
+      const auto b32 = static_cast<std::uint32_t>(b);
+      float f;
+      std::memcpy(&f, &b32, 4);
+      return static_cast<double>(f);
+    }
+    if (!type.is_signed) return static_cast<double>(b);
+    return static_cast<double>(as_signed(b));
+  }
+  std::int64_t as_signed(std::uint64_t b) const {
+    const int shift = 64 - 8 * type.size;
+    return static_cast<std::int64_t>(b << shift) >> shift;
+  }
+};
+
+// The value k of a decoded array, with the interface of TextReader that the array callbacks use.
+class BinValue {
+public:
+  BinValue(const Decoded& d, const std::string& source, const std::string& array, std::int64_t line)
+      : d_(d), array_(array), reader_(source, std::string_view(), line), line_(line) {}
+  std::size_t k = 0;
+
+  double real(const char* what) const {
+    const double x = d_.as_double(k);
+    if (!std::isfinite(x)) fail(std::string(what) + " " + std::to_string(k) + " is " + number_text(x) + ", not a finite number");
+    return x;
+  }
+  std::int64_t integer(const char* what) const {
+    if (d_.type.is_float) fail(std::string(what) + " " + std::to_string(k) + " is not an integer");
+    const std::uint64_t b = d_.bits(k);
+    if (d_.type.is_signed) return d_.as_signed(b);
+    if (b > static_cast<std::uint64_t>(INT64_MAX)) fail(std::string(what) + " " + std::to_string(b) + " is too large");
+    return static_cast<std::int64_t>(b);
+  }
+  std::int64_t integer_in(const char* what, std::int64_t lo, std::int64_t hi) const {
+    const std::int64_t v = integer(what);
+    if (v < lo || v > hi)
+      fail(std::string(what) + " " + std::to_string(v) + " out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  }
+  [[noreturn]] void fail(const std::string& problem) const {
+    reader_.fail_at(line_, "DataArray '" + array_ + "' (binary): " + problem);
+  }
+  std::int64_t line() const { return line_; }
+  const TextReader& reader() const { return reader_; }
+
+private:
+  const Decoded& d_;
+  const std::string& array_;
+  TextReader reader_;
+  std::int64_t line_;
+};
+
+const TextReader& as_reader(const TextReader& r) { return r; }
+const TextReader& as_reader(const BinValue& v) { return v.reader(); }
 
 class VtuReader {
 public:
@@ -213,11 +358,13 @@ public:
     if (text_.find_first_not_of(" \t\r\n") == std::string_view::npos) throw InputError(source_, 1, "empty file (expected an XML VTKFile)");
     XmlParser parser(text_, source_);
     const XmlNode root = parser.document();
+    appended_ = parser.appended_;
     if (root.name != "VTKFile") fail(root.line, "not a VTK XML file (root element <" + root.name + ">)");
     const std::string* type = root.attr("type");
     if (!type) fail(root.line, "VTKFile has no type attribute");
     if (*type != "UnstructuredGrid")
       fail(root.line, "VTKFile type=\"" + *type + "\" is not supported (evomesh reads UnstructuredGrid .vtu files)");
+    root_ = &root;
     const XmlNode* grid = child(root, "UnstructuredGrid");
     if (!grid) fail(root.line, "VTKFile has no <UnstructuredGrid>");
     const XmlNode* piece = nullptr;
@@ -228,6 +375,14 @@ public:
     }
     if (!piece) fail(grid->line, "<UnstructuredGrid> has no <Piece>");
     raw_.end_line = piece->line;
+
+    // Decode every binary array first: the counts in the XML are then checked against data present.
+    for (const XmlNode& c : grid->children)
+      if (c.name == "FieldData") decode_all(c, true);
+    for (const XmlNode& c : piece->children) decode_all(c, c.name == "FieldData");
+    check_extents();
+    budget_ = decoded_.empty() ? text_.size() / 2 : text_.size() + decoded_bytes_;
+
     n_points_ = attr_count(*piece, "NumberOfPoints", 3);
     n_cells_ = attr_count(*piece, "NumberOfCells", 2);  // an offset and a type at least
 
@@ -241,6 +396,10 @@ public:
     read_cells(*cells);
     const XmlNode* point_data = child(*piece, "PointData");
     if (point_data) read_point_data(*point_data);
+    for (const XmlNode& c : grid->children)
+      if (c.name == "FieldData") read_field_data(c);
+    const XmlNode* piece_fd = child(*piece, "FieldData");
+    if (piece_fd) read_field_data(*piece_fd);
     return io_detail::assemble(std::move(raw_), warnings_);
   }
 
@@ -258,7 +417,7 @@ private:
     if (!v) fail(n.line, "<" + n.name + "> has no " + key + " attribute");
     std::int64_t c = 0;
     if (!TextReader::parse_integer(*v, c) || c < 0) fail(n.line, std::string(key) + "=\"" + *v + "\" is not a count");
-    if (c > static_cast<std::int64_t>(text_.size() / 2) / min_tokens)
+    if (c > static_cast<std::int64_t>(budget_) / min_tokens)
       fail(n.line, std::string(key) + "=\"" + *v + "\" is absurd for a file of " + std::to_string(text_.size()) + " bytes");
     if (c >= INT_MAX) fail(n.line, std::string(key) + "=\"" + *v + "\" is too large (32-bit indices)");
     return c;
@@ -280,31 +439,136 @@ private:
     return static_cast<int>(c);
   }
 
+  static bool is_ascii(const XmlNode& a) {
+    const std::string* format = a.attr("format");
+    return !format || *format == "ascii";
+  }
+
   // Checks format and type; true for integer types.
   bool check_array(const XmlNode& a) const {
     if (a.name != "DataArray") fail(a.line, "expected <DataArray>, found <" + a.name + ">");
     const std::string* format = a.attr("format");
-    if (format && *format != "ascii") {
-      if (*format == "binary")
-        fail(a.line, "DataArray '" + array_name(a) +
-                         "' is inline binary (base64), which is not supported; write the .vtu with ASCII data arrays");
-      if (*format == "appended")
-        fail(a.line, "DataArray '" + array_name(a) +
-                         "' uses appended data, which is not supported; write the .vtu with ASCII data arrays");
+    if (format && *format != "ascii" && *format != "binary" && *format != "appended")
       fail(a.line, "DataArray '" + array_name(a) + "' has unknown format \"" + *format + "\"");
-    }
     const std::string* type = a.attr("type");
     if (!type) fail(a.line, "DataArray '" + array_name(a) + "' has no type");
-    static const char* ints[] = {"Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64", "Char", "UChar"};
-    for (const char* t : ints)
-      if (*type == t) return true;
-    if (*type == "Float32" || *type == "Float64") return false;
-    fail(a.line, "DataArray '" + array_name(a) + "' has unsupported type \"" + *type + "\"");
+    const TypeInfo t = type_info(*type);
+    if (t.size == 0) fail(a.line, "DataArray '" + array_name(a) + "' has unsupported type \"" + *type + "\"");
+    return !t.is_float;
+  }
+
+  // ---- binary arrays ----
+
+  [[noreturn]] void fail_array(const XmlNode& a, const std::string& problem) const {
+    fail(a.line, "DataArray '" + array_name(a) + "': " + problem);
+  }
+
+  int header_bytes(const XmlNode& a) const {
+    const std::string* h = root_->attr("header_type");
+    if (!h || *h == "UInt32") return 4;
+    if (*h == "UInt64") return 8;
+    fail_array(a, "header_type=\"" + *h + "\" is not supported (UInt32 or UInt64)");
+  }
+
+  bool compressed(const XmlNode& a) const {
+    const std::string* c = root_->attr("compressor");
+    if (!c || c->empty()) return false;
+    if (*c == "vtkZLibDataCompressor") return true;
+    fail_array(a, "compressor=\"" + *c + "\" is not supported (evomesh reads vtkZLibDataCompressor or uncompressed data)");
+  }
+
+  void decode_all(const XmlNode& section, bool field_data) {
+    for (const XmlNode& a : section.children) {
+      if (a.name != "DataArray" || is_ascii(a)) continue;
+      if (field_data) {
+        const std::string* type = a.attr("type");
+        if (!type || type_info(*type).size == 0) continue;  // e.g. String field data: skipped
+      }
+      decode(a);
+    }
+  }
+
+  void decode(const XmlNode& a) {
+    check_array(a);
+    const std::string* bo = root_->attr("byte_order");
+    if (bo && *bo == "BigEndian")
+      fail_array(a, "byte_order=\"BigEndian\" binary data is not supported (evomesh reads LittleEndian data; "
+                    "rewrite the file on a little-endian machine or with ASCII data arrays)");
+    if (bo && *bo != "LittleEndian") fail_array(a, "unknown byte_order=\"" + *bo + "\"");
+    const int hb = header_bytes(a);
+    const bool z = compressed(a);
+    Decoded d;
+    d.type = type_info(*a.attr("type"));
+    const std::string& format = *a.attr("format");
+    try {
+      if (format == "binary") {
+        std::string text;
+        for (const XmlText& t : a.text) text.append(text_.substr(t.begin, t.end - t.begin));
+        io_detail::Base64ByteSource src(text);
+        d.bytes = io_detail::vtk_decode(src, z, hb);
+        if (!src.at_end()) fail_array(a, "inline base64 data continues after the end of the array");
+      } else {
+        if (!appended_.found) fail_array(a, "format=\"appended\" but the file has no <AppendedData>");
+        const std::string* off = a.attr("offset");
+        if (!off) fail_array(a, "format=\"appended\" without an offset attribute");
+        std::int64_t o = 0;
+        if (!TextReader::parse_integer(*off, o) || o < 0) fail_array(a, "offset=\"" + *off + "\" is not an offset");
+        const std::size_t size = appended_.end - appended_.begin;
+        if (static_cast<std::uint64_t>(o) >= size)
+          fail_array(a, "offset " + *off + " is past the end of the appended data (" + std::to_string(size) + " bytes)");
+        const std::string_view data = text_.substr(appended_.begin + static_cast<std::size_t>(o), size - static_cast<std::size_t>(o));
+        std::size_t used = 0;
+        if (appended_.encoding == "raw") {
+          io_detail::RawByteSource src(data);
+          d.bytes = io_detail::vtk_decode(src, z, hb);
+          used = src.position();
+        } else if (appended_.encoding == "base64") {
+          io_detail::Base64ByteSource src(data);
+          d.bytes = io_detail::vtk_decode(src, z, hb);
+          used = src.position();
+        } else {
+          fail(appended_.line, "<AppendedData> encoding=\"" + appended_.encoding + "\" is not supported (raw or base64)");
+        }
+        extents_.push_back({static_cast<std::size_t>(o), static_cast<std::size_t>(o) + used, &a});
+      }
+    } catch (const io_detail::CodecError& e) {
+      fail_array(a, std::string(format == "binary" ? "inline binary data: " : "appended data: ") + e.what());
+    }
+    if (d.bytes.size() % static_cast<std::size_t>(d.type.size) != 0)
+      fail_array(a, std::to_string(d.bytes.size()) + " bytes of data is not a whole number of " + *a.attr("type") + " values");
+    decoded_bytes_ += d.bytes.size();
+    decoded_.emplace(&a, std::move(d));
+  }
+
+  // Appended arrays may not overlap.
+  void check_extents() {
+    std::sort(extents_.begin(), extents_.end(), [](const Extent& x, const Extent& y) { return x.begin < y.begin; });
+    for (std::size_t i = 1; i < extents_.size(); ++i)
+      if (extents_[i].begin < extents_[i - 1].end)
+        fail_array(*extents_[i].node, "its appended data (offset " + std::to_string(extents_[i].begin) +
+                                          ") overlaps that of DataArray '" + array_name(*extents_[i - 1].node) +
+                                          "' (offsets " + std::to_string(extents_[i - 1].begin) + " to " +
+                                          std::to_string(extents_[i - 1].end) + ")");
   }
 
   // Calls value(k, reader) for each of the `expected` values of array `a`; exactly `expected` must be there.
   template <class F>
   void read_values(const XmlNode& a, std::size_t expected, F&& value) {
+    if (!is_ascii(a)) {
+      const auto it = decoded_.find(&a);
+      if (it == decoded_.end()) fail_array(a, "binary data in an unexpected place");
+      const Decoded& d = it->second;
+      if (d.count() != expected)
+        fail(a.line, "DataArray '" + array_name(a) + "' has " + std::to_string(d.count()) + " values, expected " +
+                         std::to_string(expected));
+      const std::string name = array_name(a);
+      BinValue v(d, source_, name, a.line);
+      for (std::size_t k = 0; k < expected; ++k) {
+        v.k = k;
+        value(k, v);
+      }
+      return;
+    }
     std::size_t k = 0;
     for (const XmlText& t : a.text) {
       TextReader r(source_, text_.substr(t.begin, t.end - t.begin), t.line);
@@ -319,6 +583,20 @@ private:
     }
     if (k < expected)
       fail(a.line, "DataArray '" + array_name(a) + "' has " + std::to_string(k) + " values, expected " + std::to_string(expected));
+  }
+
+  // The number of values of an array whose size the XML does not give.
+  std::size_t value_count(const XmlNode& a) const {
+    if (!is_ascii(a)) return decoded_.at(&a).count();
+    std::size_t k = 0;
+    for (const XmlText& t : a.text) {
+      TextReader r(source_, text_.substr(t.begin, t.end - t.begin), t.line);
+      while (!r.at_end()) {
+        r.token("a value");
+        ++k;
+      }
+    }
+    return k;
   }
 
   void read_points(const XmlNode& points) {
@@ -336,10 +614,10 @@ private:
     raw_.id_to_index.reserve(np);
     std::array<double, 3> p{};
     std::int64_t line = 0;
-    read_values(*a, np * 3, [&](std::size_t k, TextReader& r) {
+    read_values(*a, np * 3, [&](std::size_t k, auto& r) {
       p[k % 3] = r.real("point coordinate");
       if (k % 3 == 0) line = r.line();
-      if (k % 3 == 2) raw_.add_node(r, static_cast<std::int64_t>(k / 3), p, line);
+      if (k % 3 == 2) raw_.add_node(as_reader(r), static_cast<std::int64_t>(k / 3), p, line);
     });
   }
 
@@ -359,7 +637,7 @@ private:
         if (!is_int) fail(c.line, "cell data '" + array_name(c) + "' must have an integer type");
         if (comps != 1) fail(c.line, "cell data '" + array_name(c) + "' must have one component");
         tags_.resize(nc);
-        read_values(c, nc, [&](std::size_t k, TextReader& r) {
+        read_values(c, nc, [&](std::size_t k, auto& r) {
           tags_[k] = static_cast<int>(r.integer_in("cell tag", INT_MIN, INT_MAX));
         });
         continue;
@@ -368,7 +646,7 @@ private:
       f.name = array_name(c);
       f.components = comps;
       f.values.resize(nc * static_cast<std::size_t>(comps));
-      read_values(c, f.values.size(), [&](std::size_t k, TextReader& r) { f.values[k] = r.real("cell data value"); });
+      read_values(c, f.values.size(), [&](std::size_t k, auto& r) { f.values[k] = r.real("cell data value"); });
       raw_.cell_fields.push_back(std::move(f));
     }
   }
@@ -388,20 +666,20 @@ private:
     const XmlNode& off_a = cells_array(cells, "offsets");
     const XmlNode& type_a = cells_array(cells, "types");
     std::vector<std::int64_t> offsets(nc), types(nc);
-    read_values(off_a, nc, [&](std::size_t k, TextReader& r) {
+    read_values(off_a, nc, [&](std::size_t k, auto& r) {
       offsets[k] = r.integer("cell offset");
       const std::int64_t prev = k == 0 ? 0 : offsets[k - 1];
       if (offsets[k] < prev) r.fail("cell " + std::to_string(k) + ": offset " + std::to_string(offsets[k]) + " is smaller than the previous one");
     });
-    read_values(type_a, nc, [&](std::size_t k, TextReader& r) { types[k] = r.integer("cell type"); });
+    read_values(type_a, nc, [&](std::size_t k, auto& r) { types[k] = r.integer("cell type"); });
     const std::int64_t n_conn = nc == 0 ? 0 : offsets.back();
-    if (n_conn > static_cast<std::int64_t>(text_.size() / 2))
+    if (n_conn > static_cast<std::int64_t>(budget_))
       fail(off_a.line, "the last offset " + std::to_string(n_conn) + " is absurd for a file of " +
                            std::to_string(text_.size()) + " bytes");
     std::vector<std::int64_t> conn(static_cast<std::size_t>(n_conn));
     std::vector<std::int64_t> lines(nc, conn_a.line);
     std::size_t cell = 0;
-    read_values(conn_a, conn.size(), [&](std::size_t k, TextReader& r) {
+    read_values(conn_a, conn.size(), [&](std::size_t k, auto& r) {
       conn[k] = r.integer("cell connectivity");
       while (cell < nc && static_cast<std::size_t>(cell == 0 ? 0 : offsets[cell - 1]) <= k) {
         if (static_cast<std::size_t>(cell == 0 ? 0 : offsets[cell - 1]) == k) lines[cell] = r.line();
@@ -482,8 +760,35 @@ private:
       f.field.components = components(c);
       std::vector<double>& v = f.field.values;
       v.resize(np * static_cast<std::size_t>(f.field.components));
-      read_values(c, v.size(), [&](std::size_t k, TextReader& r) { v[k] = r.real("point data value"); });
+      read_values(c, v.size(), [&](std::size_t k, auto& r) { v[k] = r.real("point data value"); });
       raw_.add_point_field(std::move(f), warnings_);
+    }
+  }
+
+  // Tag names: an integer array named after the tag, holding (tag, dimension) pairs, one component
+  // (meshio's field_data) or two; any other field data is skipped.
+  void read_field_data(const XmlNode& fd) {
+    for (const XmlNode& c : fd.children) {
+      if (c.name != "DataArray") continue;
+      const std::string* type = c.attr("type");
+      if (!type) continue;
+      const TypeInfo t = type_info(*type);
+      if (t.size == 0 || t.is_float) continue;
+      const std::string* nc = c.attr("NumberOfComponents");
+      std::int64_t comps = 1;
+      if (nc && (!TextReader::parse_integer(*nc, comps) || (comps != 1 && comps != 2))) continue;
+      const std::size_t n = value_count(c);
+      if (n == 0 || n % 2 != 0 || (comps == 1 && n != 2 && !c.attr("NumberOfTuples"))) continue;
+      std::vector<std::int64_t> v;
+      v.reserve(n);
+      read_values(c, n, [&](std::size_t, auto& r) { v.push_back(r.integer("field data value")); });
+      bool names = true;
+      for (std::size_t i = 0; i < n; i += 2)
+        if (v[i] < INT_MIN || v[i] > INT_MAX || v[i + 1] < 0 || v[i + 1] > 3) names = false;
+      if (!names) continue;
+      const std::string name = array_name(c);
+      for (std::size_t i = 0; i < n; i += 2)
+        raw_.names.push_back({static_cast<int>(v[i + 1]), static_cast<int>(v[i]), name, c.line});
     }
   }
 
@@ -493,6 +798,16 @@ private:
   RawMesh raw_;
   std::int64_t n_points_ = 0, n_cells_ = 0;
   std::vector<int> tags_;
+  const XmlNode* root_ = nullptr;
+  XmlParser::Appended appended_;
+  std::map<const XmlNode*, Decoded> decoded_;
+  std::size_t decoded_bytes_ = 0;
+  std::size_t budget_ = 0;  // bytes that bound every count (see attr_count)
+  struct Extent {
+    std::size_t begin, end;
+    const XmlNode* node;
+  };
+  std::vector<Extent> extents_;
 };
 
 void append_array_open(std::string& out, const char* type, const std::string& name, int comps) {
@@ -509,6 +824,212 @@ void append_array_open(std::string& out, const char* type, const std::string& na
 
 const char* const array_close = "        </DataArray>\n";
 
+// Tag names as field data: one Int32 array per distinct name holding (tag, dimension) pairs.
+std::vector<std::pair<std::string, std::vector<std::int32_t>>> name_arrays(const MeshData& m) {
+  std::vector<std::pair<std::string, std::vector<std::int32_t>>> out;
+  if (m.tag_names.empty()) return out;
+  std::set<int> elem(m.element_tags.begin(), m.element_tags.end()), facet(m.facet_tags.begin(), m.facet_tags.end());
+  if (m.element_tags.empty() && m.n_elements() > 0) elem.insert(0);
+  if (m.facet_tags.empty() && m.n_facets() > 0) facet.insert(0);
+  for (const auto& [tag, name] : m.tag_names) {
+    std::vector<std::int32_t>* v = nullptr;
+    for (auto& p : out)
+      if (p.first == name) v = &p.second;
+    if (!v) {
+      out.emplace_back(name, std::vector<std::int32_t>());
+      v = &out.back().second;
+    }
+    const bool e = elem.count(tag) > 0, f = facet.count(tag) > 0;
+    if (e || !f) v->insert(v->end(), {tag, m.dim});
+    if (f) v->insert(v->end(), {tag, m.dim - 1});
+  }
+  return out;
+}
+
+void append_field_data_ascii(std::string& out, const MeshData& m) {
+  const auto arrays = name_arrays(m);
+  if (arrays.empty()) return;
+  out += "    <FieldData>\n";
+  for (const auto& [name, v] : arrays) {
+    out += "      <DataArray type=\"Int32\" Name=\"" + io_detail::xml_escape(name) + "\" NumberOfTuples=\"";
+    io_detail::append_int(out, static_cast<std::int64_t>(v.size()));
+    out += "\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < v.size(); i += 2) {
+      out += "          ";
+      io_detail::append_int(out, v[i]);
+      out += ' ';
+      io_detail::append_int(out, v[i + 1]);
+      out += '\n';
+    }
+    out += "        </DataArray>\n";
+  }
+  out += "    </FieldData>\n";
+}
+
+// Little-endian bytes of a value (whatever the host's byte order).
+template <class T>
+void put_le(std::string& out, T v) {
+  static_assert(std::is_trivially_copyable_v<T> && (sizeof(T) == 1 || sizeof(T) == 2 || sizeof(T) == 4 || sizeof(T) == 8));
+  using U = std::conditional_t<sizeof(T) == 8, std::uint64_t,
+                               std::conditional_t<sizeof(T) == 4, std::uint32_t,
+                                                  std::conditional_t<sizeof(T) == 2, std::uint16_t, std::uint8_t>>>;
+  U u;
+  std::memcpy(&u, &v, sizeof u);
+  for (std::size_t i = 0; i < sizeof u; ++i) out += static_cast<char>((static_cast<std::uint64_t>(u) >> (8 * i)) & 0xff);
+}
+
+class BinaryVtuWriter {
+public:
+  BinaryVtuWriter(const MeshData& m, const VtuWriteOptions& o) : m_(m), o_(o) {}
+
+  std::string text() {
+    const int nv = m_.dim + 1, nf = m_.dim;
+    const std::size_t ne = m_.n_elements(), nb = m_.n_facets(), np = m_.n_points();
+    out_ += "<?xml version=\"1.0\"?>\n";
+    out_ += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\"";
+    if (o_.compress) out_ += " compressor=\"vtkZLibDataCompressor\"";
+    out_ += ">\n  <UnstructuredGrid>\n";
+    const auto arrays = name_arrays(m_);
+    if (!arrays.empty()) {
+      out_ += "    <FieldData>\n";
+      for (const auto& [name, v] : arrays) {
+        std::string b;
+        for (std::int32_t x : v) put_le(b, x);
+        array("      ", "Int32", name, 1, static_cast<std::int64_t>(v.size()), b);
+      }
+      out_ += "    </FieldData>\n";
+    }
+    out_ += "    <Piece NumberOfPoints=\"";
+    io_detail::append_int(out_, static_cast<std::int64_t>(np));
+    out_ += "\" NumberOfCells=\"";
+    io_detail::append_int(out_, static_cast<std::int64_t>(ne + nb));
+    out_ += "\">\n";
+
+    out_ += "      <PointData>\n";
+    for (const PointField& f : m_.point_fields) {
+      const int c = io_detail::padded_components(f.components);
+      std::string b;
+      b.reserve(np * static_cast<std::size_t>(c) * 8);
+      for (std::size_t i = 0; i < np; ++i)
+        for (int k = 0; k < c; ++k)
+          put_le(b, k < f.components ? f.values[i * static_cast<std::size_t>(f.components) + static_cast<std::size_t>(k)] : 0.0);
+      array("        ", "Float64", f.name, c, -1, b);
+    }
+    out_ += "      </PointData>\n";
+
+    out_ += "      <CellData>\n";
+    {
+      std::string b;
+      b.reserve((ne + nb) * 4);
+      for (std::size_t e = 0; e < ne; ++e) put_le<std::int32_t>(b, m_.element_tags.empty() ? 0 : m_.element_tags[e]);
+      for (std::size_t f = 0; f < nb; ++f) put_le<std::int32_t>(b, m_.facet_tags.empty() ? 0 : m_.facet_tags[f]);
+      array("        ", "Int32", "tag", 1, -1, b);
+    }
+    for (const CellField& f : m_.cell_fields) {
+      const auto c = static_cast<std::size_t>(f.components);
+      std::string b;
+      b.reserve((ne + nb) * c * 8);
+      for (std::size_t i = 0; i < ne * c; ++i) put_le(b, f.values[i]);
+      for (std::size_t i = 0; i < nb * c; ++i) put_le(b, 0.0);
+      array("        ", "Float64", f.name, f.components, -1, b);
+    }
+    out_ += "      </CellData>\n";
+
+    out_ += "      <Points>\n";
+    {
+      std::string b;
+      b.reserve(np * 24);
+      for (const auto& p : m_.points)
+        for (double x : p) put_le(b, x);
+      array("        ", "Float64", "Points", 3, -1, b);
+    }
+    out_ += "      </Points>\n";
+
+    out_ += "      <Cells>\n";
+    {
+      std::string b;
+      b.reserve((m_.elements.size() + m_.facets.size()) * 8);
+      for (std::int32_t v : m_.elements) put_le<std::int64_t>(b, v);
+      for (std::int32_t v : m_.facets) put_le<std::int64_t>(b, v);
+      array("        ", "Int64", "connectivity", 1, -1, b);
+      b.clear();
+      std::int64_t offset = 0;
+      for (std::size_t c = 0; c < ne + nb; ++c) {
+        offset += c < ne ? nv : nf;
+        put_le(b, offset);
+      }
+      array("        ", "Int64", "offsets", 1, -1, b);
+      b.assign(ne, static_cast<char>(m_.dim == 2 ? 5 : 10));
+      b.append(nb, static_cast<char>(m_.dim == 2 ? 3 : 5));
+      array("        ", "UInt8", "types", 1, -1, b);
+    }
+    out_ += "      </Cells>\n";
+    out_ += "    </Piece>\n  </UnstructuredGrid>\n";
+    if (o_.encoding == VtuEncoding::Appended) {
+      // The data of the last array first: meshio 7.0 looks arrays up by offset while it renumbers
+      // them, and finds a renumbered earlier array when its new offset equals a later raw one; in
+      // reverse order the array it wants always comes first in the document.
+      std::string appended;
+      std::vector<std::size_t> offsets(blobs_.size());
+      for (std::size_t k = blobs_.size(); k-- > 0;) {
+        offsets[k] = appended.size();
+        appended += blobs_[k].second;
+      }
+      for (std::size_t k = blobs_.size(); k-- > 0;) {
+        std::string digits;
+        io_detail::append_int(digits, static_cast<std::int64_t>(offsets[k]));
+        out_.insert(blobs_[k].first, digits);
+      }
+      out_ += "  <AppendedData encoding=\"raw\">\n   _";
+      out_ += appended;
+      out_ += "\n  </AppendedData>\n";
+    }
+    out_ += "</VTKFile>\n";
+    return std::move(out_);
+  }
+
+private:
+  void array(const char* indent, const char* type, const std::string& name, int comps, std::int64_t tuples,
+             const std::string& bytes) {
+    out_ += indent;
+    out_ += "<DataArray type=\"";
+    out_ += type;
+    out_ += "\" Name=\"" + io_detail::xml_escape(name) + "\"";
+    if (comps != 1) {
+      out_ += " NumberOfComponents=\"";
+      io_detail::append_int(out_, comps);
+      out_ += "\"";
+    }
+    if (tuples >= 0) {
+      out_ += " NumberOfTuples=\"";
+      io_detail::append_int(out_, tuples);
+      out_ += "\"";
+    }
+    std::string header, body;
+    io_detail::vtk_encode_parts(bytes.data(), bytes.size(), o_.compress, 8, header, body);
+    if (o_.encoding == VtuEncoding::Appended) {
+      out_ += " format=\"appended\" offset=\"";
+      blobs_.push_back({out_.size(), header + body});
+      out_ += "\"/>\n";
+      return;
+    }
+    out_ += " format=\"binary\">\n";
+    out_ += indent;
+    out_ += "  ";
+    io_detail::append_base64(out_, header.data(), header.size());
+    io_detail::append_base64(out_, body.data(), body.size());
+    out_ += '\n';
+    out_ += indent;
+    out_ += "</DataArray>\n";
+  }
+
+  const MeshData& m_;
+  const VtuWriteOptions& o_;
+  std::string out_;
+  std::vector<std::pair<std::size_t, std::string>> blobs_;  // appended: where the offset goes, the bytes
+};
+
+
 }  // namespace
 
 MeshData read_vtu(std::string_view text, const std::string& source, std::vector<std::string>& warnings) {
@@ -522,17 +1043,24 @@ MeshData read_vtu_file(const std::string& path, std::vector<std::string>& warnin
 }
 
 std::string vtu_text(const MeshData& m, const std::string& path_for_messages) {
+  return vtu_text(m, VtuWriteOptions{}, path_for_messages);
+}
+
+std::string vtu_text(const MeshData& m, const VtuWriteOptions& options, const std::string& path_for_messages) {
   io_detail::check_writable(m, path_for_messages);
   for (const CellField& f : m.cell_fields)
     if (f.name == "tag")
       throw std::invalid_argument(path_for_messages + ": cannot write this mesh: a cell field may not be called 'tag'");
+  if (options.encoding != VtuEncoding::Ascii) return BinaryVtuWriter(m, options).text();
   const int nv = m.dim + 1, nf = m.dim;
   const std::size_t ne = m.n_elements(), nb = m.n_facets(), np = m.n_points();
   std::string out;
   out.reserve(np * 64 + (ne + nb) * 48 + 1024);
   out += "<?xml version=\"1.0\"?>\n";
   out += "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
-  out += "  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"";
+  out += "  <UnstructuredGrid>\n";
+  append_field_data_ascii(out, m);
+  out += "    <Piece NumberOfPoints=\"";
   io_detail::append_int(out, static_cast<std::int64_t>(np));
   out += "\" NumberOfCells=\"";
   io_detail::append_int(out, static_cast<std::int64_t>(ne + nb));
@@ -639,6 +1167,10 @@ std::string vtu_text(const MeshData& m, const std::string& path_for_messages) {
 
 void write_vtu(const std::string& path, const MeshData& mesh) {
   io_detail::write_file_atomically(path, vtu_text(mesh, path));
+}
+
+void write_vtu(const std::string& path, const MeshData& mesh, const VtuWriteOptions& options) {
+  io_detail::write_file_atomically(path, vtu_text(mesh, options, path));
 }
 
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& time_and_file) {

@@ -1,4 +1,5 @@
-// libFuzzer target: Gmsh .msh text (2.2 and 4.1) through read_gmsh, the mesh builders and a rewrite in
+// libFuzzer target: Gmsh .msh, ASCII and binary (2.2 and 4.1; the binary decoder is reached through
+// "4.1 1 8" / "2.2 1 8" headers, see gmsh.dict) through read_gmsh, the mesh builders and a rewrite in
 // both versions (see fuzz_mesh_input.h for the oracles).
 #include "io/gmsh.h"
 #include "tests/fuzz/fuzz_mesh_input.h"

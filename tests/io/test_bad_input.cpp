@@ -117,9 +117,9 @@ TEST_CASE("bad .msh: wrong or unknown header and version") {
   gmsh_error("$MeshFormat\n3.0 0 8\n$EndMeshFormat\n", 2, "MSH version 3.0 is not supported");
   gmsh_error("$MeshFormat\n2.3 0 8\n$EndMeshFormat\n", 2, "MSH version 2.3 is not supported");
   gmsh_error("$MeshFormat\nfour 0 8\n$EndMeshFormat\n", 2, "bad MSH version 'four'");
-  gmsh_error("$MeshFormat\n4.1 1 8\n\x01\x00\x00\x00\n$EndMeshFormat\n", 2,
-             "binary .msh is not supported; write ASCII (gmsh -format msh41 or -bin 0)");
-  gmsh_error("$MeshFormat\n2.2 1 8\n", 2, "binary .msh is not supported");
+  // Binary files are read (tests/io/test_gmsh_formats.cpp); a header without its data is truncated.
+  gmsh_error("$MeshFormat\n4.1 1 8\n", 2, "truncated binary data (expected the endianness check integer 1");
+  gmsh_error("$MeshFormat\n2.2 1 8\n", 2, "truncated binary data");
   gmsh_error("$MeshFormat\n2.2 2 8\n$EndMeshFormat\n", 2, "unknown MSH file-type 2");
   gmsh_error(kHeader22 + "hello\n", 4, "unexpected 'hello' between sections");
   gmsh_error("$NOD\n3\n", 1, "MSH version 1 ($NOD) is not supported");
@@ -180,8 +180,7 @@ TEST_CASE("bad .msh: node and element count mismatches") {
   gmsh_error(kHeader22 + "$Nodes\n2\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n", 8,
              "count mismatch: more records than the 2 declared");
   const std::string head = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n";  // lines 1-4
-  gmsh_error(head + "1 4 1 4\n2 1 0 3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n$EndNodes\n", 5,
-             "$Nodes count mismatch: 4 nodes declared, the blocks hold 3");
+  // Fewer nodes than declared is a warning (gmsh 4.8 writes such headers: tests/io/test_gmsh_formats.cpp).
   gmsh_error(head + "1 2 1 3\n2 1 0 3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n$EndNodes\n", 6,
              "the blocks hold more than the 2 nodes declared");
   gmsh_error(head + "1 3 1 3\n2 1 0 3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n$EndNodes\n$Elements\n1 2 1 1\n2 1 2 1\n1 1 2 3\n$EndElements\n",
@@ -233,10 +232,10 @@ TEST_CASE("bad .vtu input") {
   vtu_error("hello", 1, "not an XML file");
   vtu_error("<VTKFile type=\"PolyData\"></VTKFile>", 1, "VTKFile type=\"PolyData\" is not supported");
   vtu_error("<?xml version=\"1.0\"?>\n<Other/>", 2, "not a VTK XML file");
-  vtu_error(vtu("0 0 0 1 0 0 0 1 0", "0 1 2 0 1", "5 3", "binary"), 6, "inline binary (base64), which is not supported");
-  vtu_error(vtu("0 0 0 1 0 0 0 1 0", "0 1 2 0 1", "5 3", "appended"), 6, "appended data, which is not supported");
+  vtu_error(vtu("0 0 0 1 0 0 0 1 0", "0 1 2 0 1", "5 3", "binary"), 6, "inline binary data: ");
+  vtu_error(vtu("0 0 0 1 0 0 0 1 0", "0 1 2 0 1", "5 3", "appended"), 6, "format=\"appended\" but the file has no <AppendedData>");
   vtu_error("<VTKFile type=\"UnstructuredGrid\">\n<UnstructuredGrid>\n<AppendedData encoding=\"raw\">\n_\x01\x02<\x03",
-            3, "appended data is not supported");
+            3, "<AppendedData> is not closed");
   vtu_error(vtu("0 0 0 1 0 0 0 1 0", "0 1 2 0 1", "9 3"), 12, "cell 0: VTK type 9 (quad) is not supported");
   vtu_error(vtu("0 0 0 1 0 0 0 1 0", "0 1 2 0 1", "5 12"), 12, "VTK type 12 (hexahedron)");
   vtu_error(vtu("0 0 0 1 0 0 0 1 0", "0 1 2 0 1", "5 99"), 12, "cell 1: unknown VTK cell type 99");

@@ -1,0 +1,282 @@
+// Base64, zlib and VTK's data-array layout: see binary_codec.h.
+#include "io/binary_codec.h"
+
+#include <cstring>
+#include <limits>
+
+#include <zlib.h>
+
+namespace evomesh::io_detail {
+
+namespace {
+
+const char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+int base64_value(unsigned char c) {
+  if (c >= 'A' && c <= 'Z') return c - 'A';
+  if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+  if (c >= '0' && c <= '9') return c - '0' + 52;
+  if (c == '+') return 62;
+  if (c == '/') return 63;
+  return -1;
+}
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+
+std::string char_text(unsigned char c) {
+  if (c >= 0x21 && c < 0x7f) return std::string("'") + static_cast<char>(c) + "'";
+  const char* hex = "0123456789abcdef";
+  return std::string("byte 0x") + hex[c >> 4] + hex[c & 15];
+}
+
+void put_uint(std::string& out, std::uint64_t v, int bytes) {
+  for (int i = 0; i < bytes; ++i) out += static_cast<char>((v >> (8 * i)) & 0xff);
+}
+
+std::uint64_t get_uint(ByteSource& src, int bytes) {
+  unsigned char b[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  src.read(b, static_cast<std::size_t>(bytes));
+  std::uint64_t v = 0;
+  for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | b[i];
+  return v;
+}
+
+}  // namespace
+
+void append_base64(std::string& out, const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  out.reserve(out.size() + (n + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 3 <= n; i += 3) {
+    const std::uint32_t v = (std::uint32_t(p[i]) << 16) | (std::uint32_t(p[i + 1]) << 8) | p[i + 2];
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += kAlphabet[v & 63];
+  }
+  if (i < n) {
+    const std::uint32_t v = (std::uint32_t(p[i]) << 16) | (i + 1 < n ? std::uint32_t(p[i + 1]) << 8 : 0);
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += i + 1 < n ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+}
+
+void RawByteSource::read(void* dst, std::size_t n) {
+  if (n > s_.size() - pos_)
+    throw CodecError("truncated data: " + std::to_string(n) + " bytes wanted at byte " + std::to_string(pos_) + ", " +
+                     std::to_string(s_.size() - pos_) + " present");
+  if (n > 0) std::memcpy(dst, s_.data() + pos_, n);
+  pos_ += n;
+}
+
+bool Base64ByteSource::next_group() {
+  int vals[4] = {0, 0, 0, 0};
+  int got = 0, pads = 0;
+  std::size_t first = std::string::npos;
+  while (got + pads < 4) {
+    while (pos_ < s_.size() && is_space(s_[pos_])) ++pos_;
+    if (pos_ >= s_.size()) break;
+    const auto c = static_cast<unsigned char>(s_[pos_]);
+    if (first == std::string::npos) first = pos_;
+    if (c == '=') {
+      if (got < 2) throw CodecError("invalid base64: misplaced '=' at character " + std::to_string(pos_));
+      ++pads;
+      ++pos_;
+      continue;
+    }
+    const int v = base64_value(c);
+    if (v < 0) throw CodecError("invalid base64: " + char_text(c) + " at character " + std::to_string(pos_));
+    if (pads > 0) throw CodecError("invalid base64: data after '=' padding at character " + std::to_string(pos_));
+    vals[got++] = v;
+    ++pos_;
+  }
+  if (got + pads == 0) return false;
+  if (got + pads < 4 && got < 2)
+    throw CodecError("truncated base64: a lone character at the end (character " + std::to_string(first) + ")");
+  // An unpadded last group of 2 or 3 characters is accepted.
+  const std::uint32_t v = (std::uint32_t(vals[0]) << 18) | (std::uint32_t(vals[1]) << 12) | (std::uint32_t(vals[2]) << 6) |
+                          std::uint32_t(vals[3]);
+  buf_[0] = static_cast<unsigned char>(v >> 16);
+  buf_[1] = static_cast<unsigned char>(v >> 8);
+  buf_[2] = static_cast<unsigned char>(v);
+  have_ = static_cast<std::size_t>(got - 1);
+  used_ = 0;
+  return true;
+}
+
+void Base64ByteSource::read(void* dst, std::size_t n) {
+  auto* out = static_cast<unsigned char*>(dst);
+  std::size_t done = 0;
+  while (done < n) {
+    if (used_ == have_) {
+      // Fast path: whole groups of four plain characters straight into dst.
+      while (n - done >= 3 && pos_ + 4 <= s_.size()) {
+        const int a = base64_value(static_cast<unsigned char>(s_[pos_])), b = base64_value(static_cast<unsigned char>(s_[pos_ + 1])),
+                  c = base64_value(static_cast<unsigned char>(s_[pos_ + 2])), d = base64_value(static_cast<unsigned char>(s_[pos_ + 3]));
+        if ((a | b | c | d) < 0) break;
+        const std::uint32_t v = (std::uint32_t(a) << 18) | (std::uint32_t(b) << 12) | (std::uint32_t(c) << 6) | std::uint32_t(d);
+        out[done] = static_cast<unsigned char>(v >> 16);
+        out[done + 1] = static_cast<unsigned char>(v >> 8);
+        out[done + 2] = static_cast<unsigned char>(v);
+        done += 3;
+        pos_ += 4;
+      }
+      if (done == n) break;
+      if (!next_group())
+        throw CodecError("truncated base64 data: " + std::to_string(n) + " bytes wanted, " + std::to_string(done) +
+                         " present");
+      continue;
+    }
+    out[done++] = buf_[used_++];
+  }
+}
+
+bool Base64ByteSource::at_end() {
+  if (used_ < have_) return false;
+  while (pos_ < s_.size() && is_space(s_[pos_])) ++pos_;
+  return pos_ >= s_.size();
+}
+
+std::string zlib_compress(const void* data, std::size_t n) {
+  uLongf len = compressBound(static_cast<uLong>(n));
+  std::string out(len, '\0');
+  const int rc = compress2(reinterpret_cast<Bytef*>(out.data()), &len, static_cast<const Bytef*>(data), static_cast<uLong>(n),
+                           Z_DEFAULT_COMPRESSION);
+  if (rc != Z_OK) throw CodecError("zlib compression failed (code " + std::to_string(rc) + ")");
+  out.resize(len);
+  return out;
+}
+
+void zlib_decompress(const void* src, std::size_t n, void* dst, std::size_t expected) {
+  z_stream z;
+  std::memset(&z, 0, sizeof z);
+  if (inflateInit(&z) != Z_OK) throw CodecError("zlib initialisation failed");
+  unsigned char spare = 0;
+  z.next_in = const_cast<Bytef*>(static_cast<const Bytef*>(src));
+  z.avail_in = static_cast<uInt>(n);
+  z.next_out = expected > 0 ? static_cast<Bytef*>(dst) : &spare;
+  z.avail_out = static_cast<uInt>(expected > 0 ? expected : 0);
+  int rc = inflate(&z, Z_FINISH);
+  // An output too short leaves Z_BUF_ERROR with input left; try one more byte to tell "longer".
+  std::size_t produced = expected - z.avail_out;
+  bool longer = false;
+  if (rc == Z_BUF_ERROR && z.avail_out == 0 && z.avail_in > 0) {
+    z.next_out = &spare;
+    z.avail_out = 1;
+    rc = inflate(&z, Z_FINISH);
+    longer = z.avail_out == 0;
+  }
+  const std::size_t left_in = z.avail_in;
+  const char* msg = z.msg;
+  const std::string detail = msg ? std::string(": ") + msg : std::string();
+  inflateEnd(&z);
+  if (longer) throw CodecError("compressed block inflates to more than the " + std::to_string(expected) + " bytes its header says");
+  if (rc == Z_DATA_ERROR || rc == Z_NEED_DICT || rc == Z_STREAM_ERROR || rc == Z_MEM_ERROR)
+    throw CodecError("corrupt zlib data" + detail);
+  if (rc != Z_STREAM_END) {
+    if (produced < expected && left_in == 0)
+      throw CodecError("truncated zlib data: the block ends after " + std::to_string(produced) + " of " +
+                       std::to_string(expected) + " bytes");
+    throw CodecError("corrupt zlib data" + detail);
+  }
+  if (produced != expected)
+    throw CodecError("compressed block inflates to " + std::to_string(produced) + " bytes, its header says " +
+                     std::to_string(expected));
+  if (left_in != 0) throw CodecError(std::to_string(left_in) + " bytes after the end of a zlib block");
+}
+
+void vtk_encode_parts(const void* data, std::size_t n, bool compress, int header_bytes, std::string& header,
+                      std::string& body, std::size_t block_size) {
+  header.clear();
+  body.clear();
+  const auto* p = static_cast<const unsigned char*>(data);
+  if (!compress) {
+    put_uint(header, n, header_bytes);
+    body.assign(reinterpret_cast<const char*>(p), n);
+    return;
+  }
+  const std::size_t nb = n == 0 ? 0 : (n + block_size - 1) / block_size;
+  const std::size_t last = n == 0 ? 0 : n - (nb - 1) * block_size;
+  put_uint(header, nb, header_bytes);
+  put_uint(header, block_size, header_bytes);
+  put_uint(header, last == block_size ? 0 : last, header_bytes);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const std::size_t len = b + 1 == nb ? last : block_size;
+    const std::string z = zlib_compress(p + b * block_size, len);
+    put_uint(header, z.size(), header_bytes);
+    body += z;
+  }
+}
+
+std::string vtk_encode(const void* data, std::size_t n, bool compress, int header_bytes, std::size_t block_size) {
+  std::string header, body;
+  vtk_encode_parts(data, n, compress, header_bytes, header, body, block_size);
+  return header + body;
+}
+
+std::vector<unsigned char> vtk_decode(ByteSource& src, bool compressed, int header_bytes) {
+  const auto h = static_cast<std::uint64_t>(header_bytes);
+  if (!compressed) {
+    const std::uint64_t n = get_uint(src, header_bytes);
+    if (n > src.remaining_bound())
+      throw CodecError("the header claims " + std::to_string(n) + " bytes of data, only " +
+                       std::to_string(src.remaining_bound()) + " are present");
+    if (n > kMaxArrayBytes) throw CodecError("the header claims " + std::to_string(n) + " bytes (more than evomesh accepts)");
+    std::vector<unsigned char> out(static_cast<std::size_t>(n));
+    src.read(out.data(), out.size());
+    return out;
+  }
+  const std::uint64_t nb = get_uint(src, header_bytes);
+  if (nb > src.remaining_bound() / h)
+    throw CodecError("the compression header claims " + std::to_string(nb) + " blocks, more than the " +
+                     std::to_string(src.remaining_bound()) + " bytes present can hold");
+  const std::uint64_t block = get_uint(src, header_bytes);
+  const std::uint64_t last_raw = get_uint(src, header_bytes);
+  std::vector<std::uint64_t> csize(static_cast<std::size_t>(nb));
+  for (auto& c : csize) c = get_uint(src, header_bytes);
+  if (nb == 0) return {};
+  if (last_raw > block)
+    throw CodecError("the compression header says the last block has " + std::to_string(last_raw) +
+                     " bytes, more than the block size " + std::to_string(block));
+  if (block == 0) throw CodecError("the compression header says the block size is 0");
+  if (block > kMaxArrayBytes) throw CodecError("the compression header claims blocks of " + std::to_string(block) + " bytes");
+  const std::uint64_t last = last_raw == 0 ? block : last_raw;
+  std::uint64_t total_c = 0;
+  for (std::uint64_t c : csize) {
+    total_c += c;
+    if (c > kMaxArrayBytes || total_c > src.remaining_bound())
+      throw CodecError("the compression header claims " + std::to_string(total_c) + "+ compressed bytes, only " +
+                       std::to_string(src.remaining_bound()) + " are present");
+  }
+  if ((nb - 1) > kMaxArrayBytes / block) throw CodecError("the compression header claims too much data");
+  const std::uint64_t total = (nb - 1) * block + last;
+  if (total > kMaxArrayBytes) throw CodecError("the compression header claims " + std::to_string(total) + " bytes (more than evomesh accepts)");
+  for (std::size_t b = 0; b < csize.size(); ++b) {
+    const std::uint64_t raw = b + 1 == csize.size() ? last : block;
+    if (csize[b] > std::numeric_limits<uInt>::max() || raw > std::numeric_limits<uInt>::max())
+      throw CodecError("compressed block " + std::to_string(b) + " is too large (" + std::to_string(csize[b]) + " -> " +
+                       std::to_string(raw) + " bytes)");
+    if (raw > csize[b] * kMaxZlibRatio)
+      throw CodecError("compressed block " + std::to_string(b) + " claims " + std::to_string(raw) + " bytes from " +
+                       std::to_string(csize[b]) + " compressed bytes (more than zlib can produce)");
+  }
+  std::vector<unsigned char> out;
+  std::vector<unsigned char> cbuf;
+  for (std::size_t b = 0; b < csize.size(); ++b) {
+    const auto raw = static_cast<std::size_t>(b + 1 == csize.size() ? last : block);
+    cbuf.resize(static_cast<std::size_t>(csize[b]));
+    src.read(cbuf.data(), cbuf.size());
+    const std::size_t at = out.size();
+    out.resize(at + raw);
+    try {
+      zlib_decompress(cbuf.data(), cbuf.size(), out.data() + at, raw);
+    } catch (const CodecError& e) {
+      throw CodecError("block " + std::to_string(b) + " of " + std::to_string(nb) + ": " + e.what());
+    }
+  }
+  return out;
+}
+
+}  // namespace evomesh::io_detail
