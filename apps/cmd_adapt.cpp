@@ -6,6 +6,7 @@
 #include "apps/report.h"
 #include "apps/size_options.h"
 #include "common/error.h"
+#include "common/field_set.h"
 #include "core2d/static_adaptation.h"
 #include "core3d/static_adaptation.h"
 
@@ -19,12 +20,13 @@ template <class Mesh>
 int adapt(const Args& args, AnyMesh& any, Mesh& m, const StaticAdaptationOptions<Mesh>& options) {
   const int field = m.find_field(args.get("error"));
   if (field < 0 || m.field_info(field).components != 1)
-    throw InputError(args.positional()[0], 0, "no scalar vertex field '" + args.get("error") + "' (the error estimator)");
+    throw InputError(args.positional()[0], 0, "no scalar vertex field '" + args.get("error") + "' for the error estimator" + field_list(m));
   Report report;
   report.set_initial(mesh_info_of(m));
   auto t = std::chrono::steady_clock::now();
   const LengthDensityOptions rho = size_options(args, m.tag_names(), m.has_rho());
   compute_density(m, rho);
+  guard_size(args, m);  // on the base rho (each pass then divides it by at most 1 + alpha)
   report.root()["rho"] = to_string(rho.source);
   report.seconds("rho", seconds_since(t));
   t = std::chrono::steady_clock::now();
@@ -40,7 +42,7 @@ int adapt(const Args& args, AnyMesh& any, Mesh& m, const StaticAdaptationOptions
   const MeshInfo info = mesh_info_of(m);
   if (!info.valid) throw InternalError("the result is not a valid mesh: " + info.problems.front());
   report.set_final(info);
-  save_mesh(args.positional()[1], any, args.has("msh22"));
+  save_mesh(args.positional()[1], any, args);
   report.write(args.get("report"));
   if (!args.quiet())
     std::cout << args.positional()[1] << ": " << info.elements << (Mesh::dim == 3 ? " tetrahedra, dihedral angles " : " triangles, angles ")
@@ -70,7 +72,7 @@ Command adapt_command() {
                   {"passes", true, "K  adaptation passes (default 3)"},
                   {"method", true, "cpi|voronoi  point placement"},
                   {"report", true, "FILE  write a JSON report"},
-                  {"msh22", false, "write .msh files as Gmsh 2.2"},
+                  {"msh22", false, "write .msh files as Gmsh 2.2"}, {"binary", false, "write binary files: .msh binary, .vtu appended raw zlib-compressed data (the default above 100000 cells)"}, {"ascii", false, "write ASCII files whatever the size"},
                   {"reorient", false, "reverse a consistently inverted input mesh"}};
   for (const auto& specs : {size_option_specs(), hausdorff_option_specs()}) spec.options.insert(spec.options.end(), specs.begin(), specs.end());
   spec.min_positional = spec.max_positional = 2;

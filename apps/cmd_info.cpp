@@ -37,7 +37,7 @@ Command convert_command() {
       "Converts between .msh (Gmsh 4.1, or 2.2 with --msh22), .vtu (VTK XML, with quality measures as cell\n"
       "data) and .mesh (Medit), by extension. Tags, tag names, rho and user fields travel. An invalid mesh is\n"
       "refused (exit 1) unless --reorient makes it valid.";
-  spec.options = {{"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"},
+  spec.options = {{"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"}, {"binary", false, "write binary files: .msh binary, .vtu appended raw zlib-compressed data (the default above 100000 cells)"}, {"ascii", false, "write ASCII files whatever the size"},
                   {"reorient", false, "reverse a consistently inverted mesh instead of refusing it"}};
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
@@ -49,7 +49,7 @@ Command convert_command() {
               for (const std::string& p : info.problems) std::cerr << "  " << p << "\n";
               return 1;
             }
-            save_mesh(args.positional()[1], mesh, args.has("msh22"));
+            save_mesh(args.positional()[1], mesh, args);
             if (args.verbose()) std::cerr << "wrote " << args.positional()[1] << "\n";
             return 0;
           }};

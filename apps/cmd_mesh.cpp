@@ -57,7 +57,7 @@ int mesh_3d(const Args& args) {
   const MeshInfo info = core3d::mesh_info(mesh.tet);
   if (!info.valid) throw InternalError("the mesher produced an invalid mesh: " + info.problems.front());
   report.set_final(info);
-  save_mesh(out, mesh, args.has("msh22"));
+  save_mesh(out, mesh, args);
   report.write(args.get("report"));
   if (!args.quiet())
     std::cout << domain.name << " at H = " << options.size << ": " << info.elements << " tetrahedra, " << info.vertices << " vertices, dihedral angles "
@@ -89,7 +89,7 @@ Command mesh_command() {
   spec.options = {{"size", true, "H  target edge length (> 0)"},
                   {"report", true, "FILE  write a JSON report (initial/final INFO, counts, stage seconds)"},
                   {"method", true, "cpi|voronoi  point placement: circumcenters (default) or Rebay's Voronoi segments"},
-                  {"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"}};
+                  {"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"}, {"binary", false, "write binary files: .msh binary, .vtu appended raw zlib-compressed data (the default above 100000 cells)"}, {"ascii", false, "write ASCII files whatever the size"}};
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
             const std::vector<std::string> solids = core3d::builtin_domain_names();
@@ -109,7 +109,7 @@ Command mesh_command() {
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             const MeshInfo info = core2d::mesh_info(mesh.tri);
             if (!info.valid) throw InternalError("the mesher produced an invalid mesh: " + info.problems.front());
-            save_mesh(out, mesh, args.has("msh22"));
+            save_mesh(out, mesh, args);
             if (args.has("report")) {
               Json report = Json::object();
               report["ok"] = true;
@@ -124,7 +124,7 @@ Command mesh_command() {
               Json stages = Json::object();
               stages["mesh"] = seconds;
               report["stage_seconds"] = stages;
-              io_detail::write_file_atomically(args.get("report"), report.dump() + "\n");
+              write_report_text(args.get("report"), report.dump() + "\n");
             }
             if (!args.quiet())
               std::cout << domain.name << " at H = " << options.size << ": " << info.elements << " triangles, " << info.vertices

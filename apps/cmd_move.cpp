@@ -11,6 +11,7 @@
 #include "apps/report.h"
 #include "apps/size_options.h"
 #include "common/error.h"
+#include "common/field_set.h"
 #include "io/vtu.h"
 #include "core2d/length_density.h"
 #include "core3d/boundary_motion.h"
@@ -29,6 +30,14 @@
 namespace evomesh::app {
 
 namespace {
+
+// The size guard on the cycle's first rho (taken on a copy: the cycle takes its own).
+template <class Mesh>
+void guard_cycle_sizes(const Args& args, const Mesh& mesh, const LengthDensityOptions& rho) {
+  Mesh copy = mesh;
+  compute_density(copy, rho);
+  guard_size(args, copy);
+}
 
 std::vector<double> numbers(const std::string& option, const std::string& text, std::size_t count) {
   std::vector<double> out;
@@ -77,7 +86,7 @@ void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& b
   const auto write_frame = [&](double time) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%04zu.vtu", frames.size());
-    save_mesh(out + "/" + name, mesh, false);
+    save_mesh(out + "/" + name, mesh, WriteOptions{});
     frames.emplace_back(time, name);
   };
   if (!out.empty()) {
@@ -141,7 +150,7 @@ void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
     const std::string field = args.get("displacement");
     const int f = m.find_field(field);
     if (f < 0 || m.field_info(f).components < 2)
-      throw InputError(args.positional()[0], 0, "no vector vertex field '" + field + "' for --displacement");
+      throw InputError(args.positional()[0], 0, "no vector vertex field '" + field + "' for --displacement" + field_list(m));
     motion = TagMotion::from_field(field);
     motion.scale = 1.0 / k;
   }
@@ -152,6 +161,7 @@ void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
   if (args.has("move-only")) return move_only(args, mesh, m, boundary, cycles);
   DynamicCycleOptions<core2d::TriMesh> options = cycle_options(args);
   options.rho = size_options(args, m.tag_names(), m.has_rho());
+  guard_cycle_sizes(args, m, options.rho);
   set_hausdorff_options(args, options.coarsening.collapse);
   run_cycles(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args);
 }
@@ -178,7 +188,7 @@ void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
     const std::string field = args.get("displacement");
     const int f = m.find_field(field);
     if (f < 0 || m.field_info(f).components < 2 || m.field_info(f).components > 3)
-      throw InputError(args.positional()[0], 0, "no vector vertex field '" + field + "' for --displacement");
+      throw InputError(args.positional()[0], 0, "no vector vertex field '" + field + "' for --displacement" + field_list(m));
     motion = TagMotion::from_field(field);
     motion.scale = 1.0 / k;
   }
@@ -191,6 +201,7 @@ void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
   options.motion = cycle_options(args).motion;
   options.settle_rounds = settle_rounds(args);
   options.rho = size_options(args, m.tag_names(), m.has_rho());
+  guard_cycle_sizes(args, m, options.rho);
   set_hausdorff_options(args, options.coarsening.collapse);
   run_cycles_3d(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args, Json::object());
 }
@@ -234,7 +245,7 @@ Command move_command() {
                   {"move-only", false, "movement only, no adaptation: the mesh keeps its vertices and elements (followed by index)"},
                   {"out", true, "DIR  write frames, a .pvd and (2D) SVGs"},
                   {"report", true, "FILE  write the cycle report (JSON)"},
-                  {"msh22", false, "write .msh files as Gmsh 2.2"},
+                  {"msh22", false, "write .msh files as Gmsh 2.2"}, {"binary", false, "write binary files: .msh binary, .vtu appended raw zlib-compressed data (the default above 100000 cells)"}, {"ascii", false, "write ASCII files whatever the size"},
                   {"reorient", false, "reverse a consistently inverted input mesh"}};
   for (const auto& specs : {size_option_specs(), hausdorff_option_specs()}) spec.options.insert(spec.options.end(), specs.begin(), specs.end());
   spec.min_positional = spec.max_positional = 2;
@@ -251,7 +262,7 @@ Command move_command() {
               move_2d(args, mesh, static_cast<int>(cycles));
             else
               move_3d(args, mesh, static_cast<int>(cycles));
-            save_mesh(args.positional()[1], mesh, args.has("msh22"));
+            save_mesh(args.positional()[1], mesh, args);
             return 0;
           }};
 }

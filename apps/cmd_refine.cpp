@@ -25,7 +25,7 @@ AnyMesh load_any(const Args& args) {
 
 const std::vector<OptionSpec> kCommonFileOptions = {
     {"report", true, "FILE  write a JSON report (initial/final INFO, counts, stage seconds)"},
-    {"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"},
+    {"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"}, {"binary", false, "write binary files: .msh binary, .vtu appended raw zlib-compressed data (the default above 100000 cells)"}, {"ascii", false, "write ASCII files whatever the size"},
     {"reorient", false, "reverse a consistently inverted input mesh instead of refusing it"}};
 
 // Runs the pipeline on the mesh of either dimension, writes the output and the report.
@@ -35,15 +35,22 @@ int run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Mes
   report.set_initial(mesh_info_of(mesh));
   set_hausdorff_options(args, options.coarsening.collapse);
   options.rho = size_options(args, mesh.tag_names(), mesh.has_rho());
-  if (insertions) report.root()["rho"] = to_string(options.rho.source);
+  if (insertions) {
+    report.root()["rho"] = to_string(options.rho.source);
+    options.max_elements = max_elements(args, Mesh::dim);
+  }
   PipelineReport<Mesh> listener(report);
   Pipeline<Mesh> pipeline(mesh, options, nullptr, &listener);
-  pipeline.run();
+  try {
+    pipeline.run();
+  } catch (const RequestError& e) {  // the size guard, before any insertion
+    throw_size_refusal(e);
+  }
   listener.write_counts(collapses, insertions);
   const MeshInfo info = mesh_info_of(mesh);
   if (!info.valid) throw InternalError("the result is not a valid mesh: " + info.problems.front());
   report.set_final(info);
-  save_mesh(args.positional()[1], any, args.has("msh22"));
+  save_mesh(args.positional()[1], any, args);
   report.write(args.get("report"));
   if (!args.quiet())
     std::cout << args.positional()[1] << ": " << info.elements << (Mesh::dim == 3 ? " tetrahedra, " : " triangles, ") << info.vertices

@@ -58,7 +58,7 @@ void FrameWriter::write_frame(const core2d::TriMesh& mesh, double time) {
   AnyMesh any;
   any.dim = 2;
   any.tri = mesh;
-  write_vtu(path(file), mesh_data_with_quality(any));
+  write_mesh(path(file), mesh_data_with_quality(any), WriteOptions{});
   frames_.emplace_back(time, file);
 }
 
@@ -68,7 +68,7 @@ void FrameWriter::write_frame(const core3d::TetMesh& mesh, double time) {
   AnyMesh any;
   any.dim = 3;
   any.tet = mesh;
-  write_vtu(path(file), mesh_data_with_quality(any));
+  write_mesh(path(file), mesh_data_with_quality(any), WriteOptions{});
   frames_.emplace_back(time, file);
 }
 

@@ -4,6 +4,7 @@
 // command's Incomplete, thrown when a driver reports that it could not complete); 4 internal error
 // (the library's InternalError, a bug).
 #include "apps/commands.h"
+#include "apps/report.h"
 #include "common/error.h"
 
 #include <iostream>
@@ -56,7 +57,15 @@ int main(int argc, char** argv) {
         std::cout << "evomesh " << version() << "\n";
         return 0;
       }
-      return c.run(args);
+      if (args.has("report") && args.get("report") == "-") reserve_stdout_for_report();
+      try {
+        return c.run(args);
+      } catch (const InputError& e) {
+        // The library names no file for what it finds in a mesh (a missing field, a bad value):
+        // the command's input is the file it came from.
+        if (!e.file().empty() || args.positional().empty()) throw;
+        throw InputError(args.positional()[0], e.line(), e.problem(), e.reason());
+      }
     }
     throw UsageError("unknown command '" + name + "' (evomesh --help lists them)");
   } catch (const InputError& e) {

@@ -72,9 +72,17 @@ MeshData mesh_data_with_quality(const AnyMesh& mesh) {
   return data;
 }
 
-void save_mesh(const std::string& path, const AnyMesh& mesh, bool msh22) {
+WriteOptions write_options(const Args& args) {
+  if (args.has("binary") && args.has("ascii")) throw UsageError("--binary and --ascii exclude each other");
   WriteOptions options;
-  options.msh22 = msh22;
+  options.msh22 = args.has("msh22");
+  options.encoding = args.has("binary") ? Encoding::Binary : args.has("ascii") ? Encoding::Ascii : Encoding::Auto;
+  return options;
+}
+
+void save_mesh(const std::string& path, const AnyMesh& mesh, const Args& args) { save_mesh(path, mesh, write_options(args)); }
+
+void save_mesh(const std::string& path, const AnyMesh& mesh, const WriteOptions& options) {
   const bool vtu = format_from_path(path) == MeshFormat::Vtu;
   const MeshData data = vtu ? mesh_data_with_quality(mesh) : (mesh.dim == 2 ? mesh.tri.to_data() : mesh.tet.to_data());
   write_mesh(path, data, options);

@@ -2,6 +2,7 @@
 // MeshData, and the core of its dimension builds the mesh (and so validates it).
 #pragma once
 
+#include "apps/args.h"
 #include "io/mesh_info.h"
 #include "io/mesh_io.h"
 #include "core2d/tri_mesh.h"
@@ -25,8 +26,11 @@ AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet);
 /// The neutral data of the mesh with the quality measures as cell data (for .vtu).
 MeshData mesh_data_with_quality(const AnyMesh& mesh);
 
-/// Writes by extension; --msh22 chooses Gmsh 2.2 for .msh.
-void save_mesh(const std::string& path, const AnyMesh& mesh, bool msh22);
+/// The file options of a command: --msh22, --binary, --ascii (UsageError for both of the last two).
+WriteOptions write_options(const Args& args);
+/// Writes by extension, with the command's file options (write_options).
+void save_mesh(const std::string& path, const AnyMesh& mesh, const Args& args);
+void save_mesh(const std::string& path, const AnyMesh& mesh, const WriteOptions& options);
 
 MeshInfo info_of(const AnyMesh& mesh);
 

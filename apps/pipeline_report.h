@@ -3,6 +3,7 @@
 #pragma once
 
 #include "apps/report.h"
+#include "common/length_density.h"
 #include "common/pipeline.h"
 #include "core2d/mesh_info.h"
 #include "core2d/tri_mesh.h"
@@ -31,7 +32,8 @@ public:
     if constexpr (Mesh::dim == 3)
       if (stage == PipelineStage::Swap || stage == PipelineStage::Slivers) report_.root()["before_sliver_removal"] = dihedral_summary(mesh);
   }
-  void on_stage_end(const PipelineRecord& r, const Mesh&) override {
+  void on_stage_end(const PipelineRecord& r, const Mesh& mesh) override {
+    if (r.stage == PipelineStage::Rho && mesh.has_rho()) report_.root()["estimated_elements"] = estimated_elements(mesh);
     const bool sliver = Mesh::dim == 3 && (r.stage == PipelineStage::Swap || r.stage == PipelineStage::Slivers);
     seconds_[sliver ? "sliver" : to_string(r.stage)] += r.seconds;
     totals_.collapses += r.collapses;

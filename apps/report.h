@@ -1,6 +1,8 @@
 // The JSON report every command writes with --report FILE:
 //   {"ok": true, "initial": INFO, "final": INFO, "counts": {...}, "stage_seconds": {...}}
-// INFO being the keys of `evomesh info --json` (io/mesh_info.h).
+// INFO being the keys of `evomesh info --json` (io/mesh_info.h). `--report -` writes it to standard
+// output: main() then sends everything else the command prints there to standard error
+// (reserve_stdout_for_report), so that `evomesh refine a.msh b.msh --report - | jq .` works.
 #pragma once
 
 #include "io/json.h"
@@ -19,12 +21,18 @@ public:
   void count(const std::string& name, std::size_t n) { root_["counts"][name] = n; }
   void seconds(const std::string& stage, double s) { root_["stage_seconds"][stage] = s; }
   Json& root() { return root_; }
-  /// Writes the report (temporary + rename) when `path` is not empty.
+  /// Writes the report (temporary + rename) when `path` is not empty; "-": standard output.
   void write(const std::string& path) const;
 
 private:
   Json root_;
 };
+
+/// From here on, what the command prints on standard output goes to standard error, and "-" in
+/// write_report_text names the original standard output.
+void reserve_stdout_for_report();
+/// `text` to `path` (temporary + rename), or to standard output for "-".
+void write_report_text(const std::string& path, const std::string& text);
 
 /// Seconds since `start`.
 inline double seconds_since(std::chrono::steady_clock::time_point start) {

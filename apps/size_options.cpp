@@ -1,7 +1,10 @@
 #include "apps/size_options.h"
 
 #include <charconv>
+#include <cmath>
 #include <stdexcept>
+
+#include <unistd.h>
 
 namespace evomesh::app {
 
@@ -12,7 +15,27 @@ std::vector<OptionSpec> size_option_specs() {
           {"tag-size", true, "T=H,...  spacing H on the boundary or interface tagged T (number or name)"},
           {"hmin", true, "H  no target edge length below H"},
           {"hmax", true, "H  no target edge length above H"},
-          {"hgrad", true, "G  gradation: neighbouring target lengths differ by at most the factor G (> 1)"}};
+          {"hgrad", true, "G  gradation: neighbouring target lengths differ by at most the factor G (> 1)"},
+          {"max-elements", true, "N  refuse (exit 2, before any insertion) when the sizes ask for more elements (default: half the memory, see the README)"}};
+}
+
+double default_max_elements(int dim) {
+  // Half the machine's memory at the peak bytes per element measured (README, "Sizes and memory").
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  const double memory = pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 8.0 * (1ull << 30);
+  return 0.5 * memory / (dim == 3 ? kBytesPerTetrahedron : kBytesPerTriangle);
+}
+
+void throw_size_refusal(const RequestError& e) { throw RequestError(std::string(e.what()) + " (--max-elements N raises the limit)"); }
+
+double max_elements(const Args& args, int dim) {
+  if (!args.has("max-elements")) return default_max_elements(dim);
+  const std::string text = args.get("max-elements");
+  double n = 0;
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+  if (ec != std::errc() || end != text.data() + text.size() || !(n >= 1) || !std::isfinite(n))
+    throw UsageError("--max-elements must be a positive count, not '" + text + "'");
+  return n;
 }
 
 std::vector<OptionSpec> hausdorff_option_specs() {
@@ -26,7 +49,9 @@ int resolve_tag(const std::map<int, std::string>& tag_names, const std::string& 
   if (ec == std::errc() && end == text.data() + text.size()) return tag;
   for (const auto& [t, name] : tag_names)
     if (name == text) return t;
-  throw UsageError("no boundary tag named '" + text + "' in the mesh");
+  std::string known;
+  for (const auto& [t, name] : tag_names) known += (known.empty() ? "" : ", ") + std::to_string(t) + " " + name;
+  throw UsageError("no boundary tag named '" + text + "' in the mesh (" + (known.empty() ? std::string("it has no tag names") : "tags: " + known) + ")");
 }
 
 namespace {

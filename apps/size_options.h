@@ -19,6 +19,8 @@
 //   --hausdorff D          a collapse moves the boundary or an interface by at most D (a distance;
 //                          default 1e-3 of the domain's diagonal)
 //   --hausdorff-ratio R    ... and by at most R times the new boundary edge's length (default 0.1)
+//   --max-elements N       the size guard: refuse (exit 2) before any insertion when the sizes ask
+//                          for more elements (estimated_elements, common/length_density.h)
 #pragma once
 
 #include "apps/args.h"
@@ -38,6 +40,25 @@ std::vector<OptionSpec> hausdorff_option_specs();
 /// --size, --size-field, --size-from (input when none is given: Carried when `mesh_has_rho`, else
 /// Input), then the controls.
 LengthDensityOptions size_options(const Args& args, const std::map<int, std::string>& tag_names, bool mesh_has_rho);
+
+/// The size guard's limit: --max-elements N, else half the machine's memory at the peak bytes per
+/// element evomesh was measured to need (refine to 1.25e6 triangles: 309 MB, 1.5e6 tetrahedra: 223
+/// MB, the output file's text included).
+constexpr double kBytesPerTriangle = 250.0, kBytesPerTetrahedron = 150.0;
+double default_max_elements(int dim);
+double max_elements(const Args& args, int dim);
+/// The guard's RequestError again, naming the option that raises the limit.
+[[noreturn]] void throw_size_refusal(const RequestError& e);
+
+/// The size guard on a mesh whose rho is set (common/length_density.h, require_size_within).
+template <class Mesh>
+void guard_size(const Args& args, const Mesh& mesh) {
+  try {
+    require_size_within(mesh, max_elements(args, Mesh::dim));
+  } catch (const RequestError& e) {
+    throw_size_refusal(e);
+  }
+}
 
 /// A tag given by number or by name (UsageError when no tag has that name).
 int resolve_tag(const std::map<int, std::string>& tag_names, const std::string& text);

@@ -29,6 +29,7 @@
 #pragma once
 
 #include "common/error.h"
+#include "common/field_set.h"
 #include "common/motion_common.h"
 #include "common/point.h"
 #include "common/simplex_mesh.h"
@@ -114,7 +115,7 @@ NamedMotions named_motions(const Mesh& mesh, const BoundaryMotion& motion) {
     if (m.kind == TagMotionKind::Field) {
       field = mesh.find_field(m.field_name);
       if (field < 0 || mesh.field_info(field).components < 2 || mesh.field_info(field).components > 3)
-        throw InputError("", 0, "no vector field '" + m.field_name + "' for the motion of tag " + std::to_string(tag));
+        throw InputError("", 0, "no vector field '" + m.field_name + "' for the motion of tag " + std::to_string(tag) + field_list(mesh));
     } else if (m.kind == TagMotionKind::Callback && !m.callback) {
       throw InputError("", 0, "the motion of tag " + std::to_string(tag) + " has no callback");
     }

@@ -72,12 +72,14 @@
 #pragma once
 
 #include "common/error.h"
+#include "common/field_set.h"
 #include "common/point.h"
 #include "common/simplex_mesh.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -301,6 +303,35 @@ void set_density(Mesh& mesh, const std::function<double(const Point3&)>& rho_of_
   mesh.set_has_rho(true);
 }
 
+/// About how many elements enrichment to the mesh's rho makes: the integral over the live elements
+/// of MeshTraits<Mesh>::kElementsPerDensityUnit / rho^dim (rho on each element the mean of its
+/// vertices'), measured on meshes refined to their rho (within a factor 1.5 of what refine makes).
+/// The size guard of the commands and of PipelineOptions::max_elements. Precondition: has_rho.
+template <class Mesh>
+double estimated_elements(const Mesh& mesh) {
+  double n = 0.0;
+  for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e) {
+    if (!mesh.is_element_live(e)) continue;
+    double rho = 0.0;
+    for (int v : mesh.element_vertices(e)) rho += mesh.rho(v) / (Mesh::dim + 1);
+    n += std::fabs(mesh.element_measure(e)) / std::pow(rho, Mesh::dim);
+  }
+  return MeshTraits<Mesh>::kElementsPerDensityUnit * n;
+}
+
+/// The size guard: RequestError ("rho asks for about N elements, more than the limit M ...") when
+/// estimated_elements(mesh) exceeds max_elements.
+template <class Mesh>
+void require_size_within(const Mesh& mesh, double max_elements) {
+  const double n = estimated_elements(mesh);
+  if (!(n <= max_elements)) {
+    char text[160];
+    std::snprintf(text, sizeof text, "the sizes ask for about %.3g %s, more than the limit of %.3g", n,
+                  Mesh::dim == 3 ? "tetrahedra" : "triangles", max_elements);
+    throw RequestError(text);
+  }
+}
+
 /// rho = the scalar user field `field_name` at every vertex of a live element. Throws InputError("",
 /// 0, "no scalar field 'X'") when there is no such field or it has more than one component, and an
 /// InputError naming the vertex (stable id) for a non-positive or non-finite value; the mesh is then
@@ -308,7 +339,7 @@ void set_density(Mesh& mesh, const std::function<double(const Point3&)>& rho_of_
 template <class Mesh>
 void set_density_from_field(Mesh& mesh, const std::string& field_name) {
   const int field = mesh.find_field(field_name);
-  if (field < 0 || mesh.field_info(field).components != 1) throw InputError("", 0, "no scalar field '" + field_name + "'");
+  if (field < 0 || mesh.field_info(field).components != 1) throw InputError("", 0, "no scalar field '" + field_name + "'" + field_list(mesh));
   const std::vector<std::uint8_t> live = detail::element_vertices_mask(mesh);
   for (std::size_t v = 0; v < live.size(); ++v) {
     if (!live[v]) continue;

@@ -8,7 +8,7 @@
 //            swaps only (edge removal, 3-2, 2-3, 2-2 on flat boundary faces);
 //   rho      the length density (common/length_density.h: options.rho, a uniform size, a vertex
 //            field, or the paper's rho from the boundary), times rho_scale; with keep_rho a mesh
-//            that already has rho keeps it;
+//            that already has rho keeps it; then the size guard (options.max_elements);
 //   coarsen  edge collapse where the mesh is finer than rho (common/coarsening.h);
 //   enrich   insertion to rho through the constrained Delaunay cavity (2D: CPI or Voronoi
 //            segments; 3D: circumcenters, then sliver removal unless enrichment.remove_slivers is
@@ -56,6 +56,10 @@ struct PipelineOptions {
   CoarseningOptions<Mesh> coarsening;             // the coarsen stage
   typename Traits::SwapOptions swaps;             // the swap and slivers stages (3D)
   typename Traits::EnrichmentOptions enrichment;  // the enrich stage
+  double max_elements = 0.0;                      // > 0: the size guard: right after the rho stage,
+                                                  // a RequestError (nothing inserted) when
+                                                  // estimated_elements (common/length_density.h)
+                                                  // exceeds it
 };
 
 /// What one stage did.

@@ -86,6 +86,7 @@ StepStatus Pipeline<Mesh>::step() {
               for (int v = 0; v < static_cast<int>(mesh_.n_vertex_slots()); ++v)
                 if (mesh_.is_vertex_live(v)) mesh_.set_rho(v, options_.rho_scale * mesh_.rho(v));
           }
+          if (options_.max_elements > 0.0 && mesh_.has_rho()) require_size_within(mesh_, options_.max_elements);
           s = StepStatus::Applied;
         }
         break;

@@ -5,6 +5,7 @@
 
 #include "common/coarsening_impl.h"
 #include "common/error.h"
+#include "common/field_set.h"
 #include "common/static_adaptation.h"
 
 #include <utility>
@@ -22,7 +23,7 @@ StaticAdaptation<Mesh>::StaticAdaptation(Mesh& mesh, ErrorSource source, const O
   if (!source_.field.empty()) {
     error_field_ = mesh.find_field(source_.field);
     if (error_field_ < 0 || mesh.field_info(error_field_).components != 1)
-      throw InputError("", 0, "no scalar vertex field '" + source_.field + "' for the error estimator");
+      throw InputError("", 0, "no scalar vertex field '" + source_.field + "' for the error estimator" + field_list(mesh));
   } else {
     EVOMESH_ASSERT_MSG(static_cast<bool>(source_.function), "an error source needs a field or a function");
   }

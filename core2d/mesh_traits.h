@@ -64,6 +64,10 @@ struct MeshTraits<core2d::TriMesh> {
   // DensitySource::Input: rho = (mean length of a vertex's edges) / this, so that a mesh made to rho
   // reads back as rho: a triangle mesh refined to a uniform rho has a mean edge length of 0.98 rho (the square at 0.05).
   static constexpr double kMeanEdgePerRho = 1.0;
+  // estimated_elements (common/length_density.h): triangles per unit of area / rho^2 in a mesh
+  // refined to rho (the equilateral triangle's 4 / sqrt(3) = 2.31 would be an exact tiling; refine
+  // makes 2.4-2.7: gmsh's graded channel at its own rho and at 0.02, the inclusion at 0.01).
+  static constexpr double kElementsPerDensityUnit = 2.5;
   using EdgeCollapser = core2d::EdgeCollapser;
   static CoarseningMarker<Mesh> size_marker(double size_factor);
   /// A queued triangle is the same when its vertices are, in the same cyclic order (OpenMesh may

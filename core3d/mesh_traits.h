@@ -72,6 +72,11 @@ struct MeshTraits<core3d::TetMesh> {
   // edge itself would ask for 3 times the tetrahedra). evomesh's own meshes carry their rho in the
   // file, which the commands keep (`--size-from edges` re-derives it: 30% fewer after a cycle).
   static constexpr double kMeanEdgePerRho = 0.68;
+  // estimated_elements (common/length_density.h): tetrahedra per unit of volume / rho^3 in a mesh
+  // refined to rho (the regular tetrahedron's 6 sqrt(2) = 8.5 would be an exact tiling; refine makes
+  // 11.9-15.6 at uniform sizes: gmsh's two volumes at 0.1 and 0.06, sphere_hole at 0.1, the two
+  // halves at 0.05).
+  static constexpr double kElementsPerDensityUnit = 14.0;
   using EdgeCollapser = core3d::EdgeCollapser;
   static CoarseningMarker<Mesh> size_marker(double size_factor);
   /// A queued tetrahedron is the same when its slot holds the same four vertices in the same order.

@@ -257,7 +257,7 @@ TEST_CASE("density from a scalar field", "[length_density]") {
       set_density_from_field(mesh, "nope");
       FAIL("no exception");
     } catch (const InputError& e) {
-      CHECK(e.problem() == "no scalar field 'nope'");
+      CHECK(e.problem() == "no scalar field 'nope' (fields: size (1), velocity (2), and rho)");
     }
     CHECK_THROWS_WITH(set_density_from_field(mesh, "velocity"), Catch::Contains("no scalar field 'velocity'"));
   }

@@ -178,7 +178,7 @@ TEST_CASE("3D: density from a scalar field", "[length_density]") {
     set_density_from_field(mesh, "nope");
     FAIL("no exception");
   } catch (const InputError& e) {
-    CHECK(e.problem() == "no scalar field 'nope'");
+    CHECK(e.problem() == "no scalar field 'nope' (fields: size (1), displacement (3), and rho)");
   }
   CHECK_THROWS_WITH(set_density_from_field(mesh, "displacement"), Catch::Contains("no scalar field 'displacement'"));
 
