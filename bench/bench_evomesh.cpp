@@ -14,6 +14,9 @@
 //   bench_evomesh sliver-removal  --domain D --size H [--x1 X]  a built-in 3D domain (box,
 //                                 sphere-in-box; cut at x = X) refined to H, then the SliverRemover,
 //                                 each timed, the dihedral angles before and after
+//   bench_evomesh read-vtu        --size H            the W1 mesh at H written as .vtu in ASCII and in
+//                                 appended raw + zlib (write_mesh with Encoding::Binary), then
+//                                 read_vtu_file timed on each (the files in the page cache)
 // Common: --runs N (timed runs, default 3), --no-warmup. Benchmarks, not tests: nothing is asserted.
 #include "bench/bench_common.h"
 #include "bench/hilbert_sort.h"
@@ -35,12 +38,17 @@
 #include "core3d/sliver_removal.h"
 #include "core3d/solid_domain.h"
 #include "core3d/tet_mesher.h"
+#include "io/mesh_io.h"
+#include "io/vtu.h"
 
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <optional>
+
+#include <unistd.h>
 
 using namespace evomesh;
 using namespace evomesh::bench;
@@ -380,6 +388,74 @@ Record sliver_removal(const Args& a, long rss0) {
   return r;
 }
 
+// The .vtu decode alone: the W1 mesh at H (meshing and writing not timed) written to a temporary
+// directory as ASCII (write_vtu, 17 significant digits) and as appended raw + zlib (write_mesh with
+// Encoding::Binary: what `evomesh convert IN OUT --binary` writes), each read once to fill the page
+// cache (the warm-up), then `runs` timed read_vtu_file calls per file, alternating; medians.
+Record read_vtu(const Args& a, long rss0) {
+  namespace fs = std::filesystem;
+  const double h = a.num("size", 0.0015);
+  const int runs = static_cast<int>(a.num("runs", 3));
+  const double t_mesh0 = now_seconds();
+  const MeshData mesh = core2d::mesh_domain(core2d::builtin_domain("square"), core2d::MesherOptions(h)).to_data();
+  const double mesh_s = now_seconds() - t_mesh0;
+  const fs::path dir = fs::temp_directory_path() / ("evomesh-bench-read-vtu-" + std::to_string(static_cast<long>(::getpid())));
+  fs::create_directories(dir);
+  const std::string ascii = (dir / "ascii.vtu").string(), binary = (dir / "binary.vtu").string();
+  double ascii_bytes = 0, binary_bytes = 0, elements = 0;
+  std::vector<Timed> ta, tb;
+  try {
+    WriteOptions wa, wb;
+    wa.encoding = Encoding::Ascii;
+    wb.encoding = Encoding::Binary;
+    write_mesh(ascii, mesh, wa);
+    write_mesh(binary, mesh, wb);
+    ascii_bytes = static_cast<double>(fs::file_size(ascii));
+    binary_bytes = static_cast<double>(fs::file_size(binary));
+    auto once = [&](const std::string& path) {
+      std::vector<std::string> warnings;
+      const Timed t0 = Timed::now();
+      const MeshData m = read_vtu_file(path, warnings);
+      const Timed t = Timed::now() - t0;
+      elements = static_cast<double>(m.n_elements());
+      return t;
+    };
+    if (!a.has("no-warmup")) {
+      once(ascii);
+      once(binary);
+    }
+    for (int i = 0; i < runs; ++i) {
+      ta.push_back(once(ascii));
+      tb.push_back(once(binary));
+    }
+  } catch (...) {
+    fs::remove_all(dir);
+    throw;
+  }
+  fs::remove_all(dir);
+  auto walls = [](const std::vector<Timed>& t) {
+    std::vector<double> v;
+    for (const Timed& x : t) v.push_back(x.wall);
+    return v;
+  };
+  auto cpus = [](const std::vector<Timed>& t) {
+    std::vector<double> v;
+    for (const Timed& x : t) v.push_back(x.cpu);
+    return v;
+  };
+  const double as = median(walls(ta)), bs = median(walls(tb));
+  Record r;
+  r.str("workload", "read-vtu").str("tool", "evomesh").str("domain", "square").num("size", h);
+  r.timing(elements, tb, rss0);  // seconds, cpu_seconds: the binary read
+  r.num("ascii_seconds", as).num("binary_seconds", bs).num("binary_over_ascii", as > 0 ? bs / as : 0.0);
+  r.num("ascii_cpu_seconds", median(cpus(ta))).num("binary_cpu_seconds", median(cpus(tb)));
+  r.list("ascii_runs_seconds", walls(ta)).list("binary_runs_seconds", walls(tb));
+  r.num("ascii_bytes", ascii_bytes).num("binary_bytes", binary_bytes).num("points", static_cast<double>(mesh.n_points()));
+  r.num("mesh_seconds", mesh_s);
+  r.str("method", "read_vtu_file (file read + XML + decode + assemble) of write_mesh's ASCII and Encoding::Binary (appended raw + zlib) files, in the page cache; seconds = binary");
+  return r;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -396,8 +472,9 @@ int main(int argc, char** argv) {
     else if (a.workload == "refine-cube") r = refine_cube(a, rss0);
     else if (a.workload == "rho-duct") r = rho_duct(a, rss0);
     else if (a.workload == "sliver-removal") r = sliver_removal(a, rss0);
+    else if (a.workload == "read-vtu") r = read_vtu(a, rss0);
     else {
-      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|cycle-duct|motion-jacobi|motion-laplace|refine-cube|rho-duct|sliver-removal [--size H] [--points N] [--scheme S] [--max-sweeps N] [--budget-sigma B] [--solver auto|multigrid] [--domain D] [--x1 X] [--runs N] [--no-warmup]\n");
+      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|cycle-duct|motion-jacobi|motion-laplace|refine-cube|rho-duct|sliver-removal|read-vtu [--size H] [--points N] [--scheme S] [--max-sweeps N] [--budget-sigma B] [--solver auto|multigrid] [--domain D] [--x1 X] [--runs N] [--no-warmup]\n");
       return 2;
     }
     std::cout << r.json() << std::endl;

@@ -4,7 +4,7 @@ VmHWM is the workload's own peak; collects the JSON objects, prints the table, w
 OUT/results.json (the list of records), OUT/summary.json (ratios, the scaling fit) and
 OUT/table.txt. Benchmarks, not tests: nothing is asserted, a failed workload is reported and skipped.
 
-usage: run_bench.py BUILD_BENCH_DIR OUT_DIR [--quick] [--only W1,W2,...]   (W1 W2 W3 W4 W5 W6 scaling)
+usage: run_bench.py BUILD_BENCH_DIR OUT_DIR [--quick] [--only W1,W2,...]   (W1 W2 W3 W4 W5 W6 scaling read-vtu)
 """
 import json
 import math
@@ -33,6 +33,10 @@ W4_TIMING = TIMING if quick or W4_RUNS >= 3 else ["--runs", str(W4_RUNS), "--no-
 W4_TIMEOUT = int(os.environ.get("EVOMESH_BENCH_W4_TIMEOUT", "900"))  # seconds per W4 process, then the fallback size
 W4_FALLBACK = 0.012  # ~2.8e5 triangles
 W4_NOTE = "median of 3 after a warm-up" if W4_RUNS >= 3 else f"{W4_RUNS} run(s), no warm-up (EVOMESH_BENCH_W4_RUNS)"
+
+# read-vtu: the W1 mesh (~1.16e6 triangles at H = 0.0015; ~2.2e5 at 0.0034 in --quick) read back from
+# ASCII and appended raw + zlib .vtu files; about 10 s in all (meshing, writing, 2 x 4 reads).
+READ_VTU = 0.0034 if quick else 0.0015
 
 # Sizes. Triangles ~ 2.25 area / H^2 for the uniform H of the mesher.
 # W6: tetrahedra ~ 0.105 / H^3 for the unit cube (1.05e6 at H = 0.022).
@@ -106,6 +110,10 @@ if want("W6"):
 if want("W5"):
     run("W5 jacobi", [EVO, "motion-jacobi", "--size", str(W1)] + TIMING)
     run("W5 laplace", [EVO, "motion-laplace", "--size", str(W1)] + TIMING)
+if want("read-vtu"):
+    # The file reads are short: always a warm-up (it also puts the files in the page cache) and the
+    # median of 3, even in --quick.
+    run("read-vtu", [EVO, "read-vtu", "--size", str(READ_VTU), "--runs", "3"], timeout=600)
 scaling = []
 if want("scaling"):
     for h, nominal in SCALING:
@@ -205,6 +213,9 @@ for r in records:
     if r["workload"] == "refine-cube" and r["tool"] == "tetgen":
         notes.append(f"refine-cube tetgen: volume bound {r['volume_bound']:.4g} (calibrated from {r['calibration_volume_bound']:.4g}, "
                      f"which gave {r['calibration_elements']:.0f} tetrahedra)")
+    if r["workload"] == "read-vtu":
+        notes.append(f"read-vtu: read_vtu_file of {r['elements']:.0f} triangles: ASCII {r['ascii_seconds']:.3f}s ({r['ascii_bytes'] / 1e6:.0f} MB), "
+                     f"appended raw + zlib {r['binary_seconds']:.3f}s ({r['binary_bytes'] / 1e6:.0f} MB): binary/ASCII {r['binary_over_ascii']:.2f} (seconds = binary)")
     if r["workload"] == "delaunay-points" and r["tool"] == "evomesh":
         notes.append(f"delaunay-points evomesh: Hilbert sort {r['sort_seconds']:.3f}s of the total, mean walk {r['mean_walk_steps']:.2f} steps, {r['skipped_points']:.0f} points skipped")
 if "scaling_fit" in summary:

@@ -5,7 +5,8 @@ file(GLOB EVOMESH_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 add_library(evomesh_io ${EVOMESH_IO_SOURCES})
 add_library(evomesh::io ALIAS evomesh_io)
 find_package(ZLIB REQUIRED)  # compressed .vtu data (Debian's zlib1g-dev)
-target_link_libraries(evomesh_io PUBLIC evomesh_common PRIVATE ZLIB::ZLIB)
+find_package(Threads REQUIRED)  # large compressed arrays inflate on two threads (io/binary_codec.cpp)
+target_link_libraries(evomesh_io PUBLIC evomesh_common PRIVATE ZLIB::ZLIB Threads::Threads)
 install(TARGETS evomesh_io EXPORT evomeshTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/evomesh/io

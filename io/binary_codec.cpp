@@ -1,8 +1,13 @@
 // Base64, zlib and VTK's data-array layout: see binary_codec.h.
 #include "io/binary_codec.h"
 
+#include <cstdint>
 #include <cstring>
+#include <exception>
+#include <functional>
 #include <limits>
+#include <system_error>
+#include <thread>
 
 #include <zlib.h>
 
@@ -69,6 +74,13 @@ void RawByteSource::read(void* dst, std::size_t n) {
                      std::to_string(s_.size() - pos_) + " present");
   if (n > 0) std::memcpy(dst, s_.data() + pos_, n);
   pos_ += n;
+}
+
+const unsigned char* RawByteSource::take(std::size_t n) {
+  if (n > s_.size() - pos_) return nullptr;
+  const auto* p = reinterpret_cast<const unsigned char*>(s_.data()) + pos_;
+  pos_ += n;
+  return p;
 }
 
 bool Base64ByteSource::next_group() {
@@ -216,17 +228,24 @@ std::string vtk_encode(const void* data, std::size_t n, bool compress, int heade
   return header + body;
 }
 
-std::vector<unsigned char> vtk_decode(ByteSource& src, bool compressed, int header_bytes) {
+DecodedBytes vtk_decode_bytes(ByteSource& src, bool compressed, int header_bytes) {
   const auto h = static_cast<std::uint64_t>(header_bytes);
+  DecodedBytes d;
   if (!compressed) {
     const std::uint64_t n = get_uint(src, header_bytes);
     if (n > src.remaining_bound())
       throw CodecError("the header claims " + std::to_string(n) + " bytes of data, only " +
                        std::to_string(src.remaining_bound()) + " are present");
     if (n > kMaxArrayBytes) throw CodecError("the header claims " + std::to_string(n) + " bytes (more than evomesh accepts)");
-    std::vector<unsigned char> out(static_cast<std::size_t>(n));
-    src.read(out.data(), out.size());
-    return out;
+    d.size = static_cast<std::size_t>(n);
+    if (const unsigned char* p = src.take(d.size)) {
+      d.data = p;
+      return d;
+    }
+    d.owned.reset(new unsigned char[d.size > 0 ? d.size : 1]);
+    src.read(d.owned.get(), d.size);
+    d.data = d.owned.get();
+    return d;
   }
   const std::uint64_t nb = get_uint(src, header_bytes);
   if (nb > src.remaining_bound() / h)
@@ -236,7 +255,7 @@ std::vector<unsigned char> vtk_decode(ByteSource& src, bool compressed, int head
   const std::uint64_t last_raw = get_uint(src, header_bytes);
   std::vector<std::uint64_t> csize(static_cast<std::size_t>(nb));
   for (auto& c : csize) c = get_uint(src, header_bytes);
-  if (nb == 0) return {};
+  if (nb == 0) return d;
   if (last_raw > block)
     throw CodecError("the compression header says the last block has " + std::to_string(last_raw) +
                      " bytes, more than the block size " + std::to_string(block));
@@ -262,21 +281,85 @@ std::vector<unsigned char> vtk_decode(ByteSource& src, bool compressed, int head
       throw CodecError("compressed block " + std::to_string(b) + " claims " + std::to_string(raw) + " bytes from " +
                        std::to_string(csize[b]) + " compressed bytes (more than zlib can produce)");
   }
-  std::vector<unsigned char> out;
+  // Every block is bounded above by its compressed size, and the compressed sizes by the bytes
+  // present, so the total is safe to allocate at once.
+  d.size = static_cast<std::size_t>(total);
+  d.owned.reset(new unsigned char[d.size]);
+  d.data = d.owned.get();
+  // Blocks in place (raw bytes) and a large array: inflated by two threads, each a contiguous half
+  // of the blocks; the error of the first failing block wins, as in the sequential loop.
+  if (total >= kParallelInflateBytes && csize.size() >= 8) {
+    std::vector<const unsigned char*> in(csize.size());
+    in[0] = src.take(static_cast<std::size_t>(csize[0]));
+    if (in[0]) {
+      for (std::size_t b = 1; b < csize.size(); ++b)
+        if (!(in[b] = src.take(static_cast<std::size_t>(csize[b])))) {
+          std::vector<unsigned char> rest(static_cast<std::size_t>(csize[b]));
+          src.read(rest.data(), rest.size());  // the truncation error (the header check excludes it)
+        }
+      struct Failure {
+        std::size_t block = SIZE_MAX;
+        std::string what;
+        std::exception_ptr other;  // not a CodecError (bad_alloc): rethrown as it is
+      };
+      auto inflate_range = [&](std::size_t b0, std::size_t b1, Failure& f) {
+        for (std::size_t b = b0; b < b1; ++b) {
+          const auto raw = static_cast<std::size_t>(b + 1 == csize.size() ? last : block);
+          try {
+            zlib_decompress(in[b], static_cast<std::size_t>(csize[b]), d.owned.get() + b * static_cast<std::size_t>(block), raw);
+          } catch (const CodecError& e) {
+            f.block = b;
+            f.what = e.what();
+            return;
+          } catch (...) {
+            f.block = b;
+            f.other = std::current_exception();
+            return;
+          }
+        }
+      };
+      const std::size_t half = csize.size() / 2;
+      Failure f0, f1;
+      bool threaded = true;
+      std::thread worker;
+      try {
+        worker = std::thread(inflate_range, half, csize.size(), std::ref(f1));
+      } catch (const std::system_error&) {
+        threaded = false;  // no thread: the second half here too
+      }
+      inflate_range(0, half, f0);
+      if (threaded) worker.join();
+      else if (f0.block == SIZE_MAX) inflate_range(half, csize.size(), f1);
+      const Failure& f = f0.block != SIZE_MAX ? f0 : f1;
+      if (f.other) std::rethrow_exception(f.other);
+      if (f.block != SIZE_MAX) throw CodecError("block " + std::to_string(f.block) + " of " + std::to_string(nb) + ": " + f.what);
+      return d;
+    }
+  }
   std::vector<unsigned char> cbuf;
+  std::size_t at = 0;
   for (std::size_t b = 0; b < csize.size(); ++b) {
     const auto raw = static_cast<std::size_t>(b + 1 == csize.size() ? last : block);
-    cbuf.resize(static_cast<std::size_t>(csize[b]));
-    src.read(cbuf.data(), cbuf.size());
-    const std::size_t at = out.size();
-    out.resize(at + raw);
+    const auto n = static_cast<std::size_t>(csize[b]);
+    const unsigned char* in = src.take(n);
+    if (!in) {
+      cbuf.resize(n);
+      src.read(cbuf.data(), cbuf.size());
+      in = cbuf.data();
+    }
     try {
-      zlib_decompress(cbuf.data(), cbuf.size(), out.data() + at, raw);
+      zlib_decompress(in, n, d.owned.get() + at, raw);
     } catch (const CodecError& e) {
       throw CodecError("block " + std::to_string(b) + " of " + std::to_string(nb) + ": " + e.what());
     }
+    at += raw;
   }
-  return out;
+  return d;
+}
+
+std::vector<unsigned char> vtk_decode(ByteSource& src, bool compressed, int header_bytes) {
+  const DecodedBytes d = vtk_decode_bytes(src, compressed, header_bytes);
+  return std::vector<unsigned char>(d.data, d.data + d.size);
 }
 
 }  // namespace evomesh::io_detail

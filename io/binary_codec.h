@@ -20,6 +20,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -35,6 +36,8 @@ struct CodecError : std::runtime_error {
 constexpr std::uint64_t kMaxZlibRatio = 1032;
 /// The largest data array a reader accepts (16 GiB).
 constexpr std::uint64_t kMaxArrayBytes = std::uint64_t(1) << 34;
+/// Compressed arrays from this size on are inflated by two threads when their blocks are in place.
+constexpr std::uint64_t kParallelInflateBytes = std::uint64_t(4) << 20;
 
 /// Appends the base64 text of `n` bytes (padded with '=').
 void append_base64(std::string& out, const void* data, std::size_t n);
@@ -48,6 +51,9 @@ public:
   virtual std::size_t remaining_bound() const = 0;
   /// Position in the underlying text or bytes (characters for base64), for extents and messages.
   virtual std::size_t position() const = 0;
+  /// The next `n` bytes in place, consumed, when the source holds them contiguously (raw bytes);
+  /// nullptr (nothing consumed) otherwise or when fewer remain, and the caller falls back to read().
+  virtual const unsigned char* take(std::size_t n) { (void)n; return nullptr; }
 };
 
 class RawByteSource final : public ByteSource {
@@ -56,6 +62,7 @@ public:
   void read(void* dst, std::size_t n) override;
   std::size_t remaining_bound() const override { return s_.size() - pos_; }
   std::size_t position() const override { return pos_; }
+  const unsigned char* take(std::size_t n) override;
 
 private:
   std::string_view s_;
@@ -96,5 +103,17 @@ void vtk_encode_parts(const void* data, std::size_t n, bool compress, int header
                       std::string& body, std::size_t block_size = 32768);
 /// Reads one array in VTK's layout from `src`: the data bytes.
 std::vector<unsigned char> vtk_decode(ByteSource& src, bool compressed, int header_bytes);
+
+/// The bytes of one decoded array: in place in the source (uncompressed raw data: no copy) or owned.
+struct DecodedBytes {
+  const unsigned char* data = nullptr;
+  std::size_t size = 0;
+  std::unique_ptr<unsigned char[]> owned;  // data == owned.get() when the bytes are not in place
+                                           // (not zero-filled: every byte is written before use)
+};
+/// vtk_decode with the same checks and messages; the bytes stay in place when `src` can `take` them
+/// and they are not compressed (they then live as long as the source's bytes). Compressed blocks are
+/// inflated straight into one buffer of the total size.
+DecodedBytes vtk_decode_bytes(ByteSource& src, bool compressed, int header_bytes);
 
 }  // namespace evomesh::io_detail

@@ -1,6 +1,7 @@
 // Shared reader/writer support: see format_support.h.
 #include "io/format_support.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "common/error.h"
 
@@ -53,10 +55,18 @@ std::int32_t RawMesh::add_node(const TextReader& r, std::int64_t id, const std::
   if (coords.size() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
     r.fail_at(line, "too many nodes (evomesh indexes nodes with 32-bit integers)");
   const auto index = static_cast<std::int32_t>(coords.size());
-  const auto ins = id_to_index.emplace(id, index);
-  if (!ins.second)
-    r.fail_at(line, "duplicate node id " + std::to_string(id) + " (first defined on line " +
-                        std::to_string(node_lines[static_cast<std::size_t>(ins.first->second)]) + ")");
+  if (dense_ids && id - dense_first_id != static_cast<std::int64_t>(index)) {
+    // Leaves the dense numbering: the map of the nodes so far, then the general path.
+    dense_ids = false;
+    id_to_index.reserve(coords.capacity());
+    for (std::size_t i = 0; i < node_ids.size(); ++i) id_to_index.emplace(node_ids[i], static_cast<std::int32_t>(i));
+  }
+  if (!dense_ids) {
+    const auto ins = id_to_index.emplace(id, index);
+    if (!ins.second)
+      r.fail_at(line, "duplicate node id " + std::to_string(id) + " (first defined on line " +
+                          std::to_string(node_lines[static_cast<std::size_t>(ins.first->second)]) + ")");
+  }
   coords.push_back(xyz);
   node_ids.push_back(id);
   node_lines.push_back(line);
@@ -64,8 +74,19 @@ std::int32_t RawMesh::add_node(const TextReader& r, std::int64_t id, const std::
 }
 
 std::int32_t RawMesh::find_node(std::int64_t id) const {
+  if (dense_ids) {
+    const std::int64_t i = id - dense_first_id;
+    return i >= 0 && i < static_cast<std::int64_t>(coords.size()) ? static_cast<std::int32_t>(i) : -1;
+  }
   const auto it = id_to_index.find(id);
   return it == id_to_index.end() ? -1 : it->second;
+}
+
+void RawMesh::reserve_nodes(std::size_t n) {
+  coords.reserve(coords.size() + n);
+  node_ids.reserve(node_ids.size() + n);
+  node_lines.reserve(node_lines.size() + n);
+  if (!dense_ids) id_to_index.reserve(id_to_index.size() + n);
 }
 
 void RawMesh::add_cell(int dim, const std::int32_t* nodes, int tag, std::int64_t line) {
@@ -110,7 +131,7 @@ MeshData assemble(RawMesh&& raw, std::vector<std::string>& warnings) {
                                     std::to_string(raw.cells[1].tags.size()) +
                                         " line elements ignored (a tetrahedral mesh keeps triangles as boundary elements)"));
 
-  const RawCells& E = raw.cells[dim];
+  RawCells& E = raw.cells[dim];
   const RawCells& F = raw.cells[dim - 1];
   const std::size_t n_nodes = raw.coords.size();
   std::vector<std::int32_t> new_index(n_nodes, -1);
@@ -163,20 +184,27 @@ MeshData assemble(RawMesh&& raw, std::vector<std::string>& warnings) {
                                         std::to_string(first_unused_id) + ")"));
 
   const auto n_used = static_cast<std::size_t>(next);
-  m.points.reserve(n_used);
-  m.point_lines.reserve(n_used);
-  m.point_file_ids.reserve(n_used);
-  for (std::size_t i = 0; i < n_nodes; ++i) {
-    if (new_index[i] < 0) continue;
-    m.points.push_back(raw.coords[i]);
-    m.point_lines.push_back(raw.node_lines[i]);
-    m.point_file_ids.push_back(raw.node_ids[i]);
+  if (n_used == n_nodes) {
+    // Every node used: the numbering is the identity, the arrays move as they are.
+    m.points = std::move(raw.coords);
+    m.point_lines = std::move(raw.node_lines);
+    m.point_file_ids = std::move(raw.node_ids);
+    m.elements = std::move(E.nodes);
+  } else {
+    m.points.reserve(n_used);
+    m.point_lines.reserve(n_used);
+    m.point_file_ids.reserve(n_used);
+    for (std::size_t i = 0; i < n_nodes; ++i) {
+      if (new_index[i] < 0) continue;
+      m.points.push_back(raw.coords[i]);
+      m.point_lines.push_back(raw.node_lines[i]);
+      m.point_file_ids.push_back(raw.node_ids[i]);
+    }
+    m.elements.reserve(E.nodes.size());
+    for (std::int32_t v : E.nodes) m.elements.push_back(new_index[static_cast<std::size_t>(v)]);
   }
-
-  m.elements.reserve(E.nodes.size());
-  for (std::int32_t v : E.nodes) m.elements.push_back(new_index[static_cast<std::size_t>(v)]);
-  m.element_tags = E.tags;
-  m.element_lines = E.lines;
+  m.element_tags = std::move(E.tags);
+  m.element_lines = std::move(E.lines);
 
   std::size_t n_untagged = 0;
   std::int64_t first_untagged_line = 0;
@@ -215,12 +243,14 @@ MeshData assemble(RawMesh&& raw, std::vector<std::string>& warnings) {
     PointField g;
     g.name = std::move(f.name);
     g.components = f.components;
-    if (!rf.sparse) {
-      g.values.reserve(n_used * c);
+    if (!rf.sparse && n_used == n_nodes && f.values.size() == n_nodes * c) {
+      g.values = std::move(f.values);  // every node used: the values as they are
+    } else if (!rf.sparse) {
+      g.values.resize(n_used * c);
       for (std::size_t i = 0; i < n_nodes; ++i)
         if (new_index[i] >= 0)
-          g.values.insert(g.values.end(), f.values.begin() + static_cast<std::ptrdiff_t>(i * c),
-                          f.values.begin() + static_cast<std::ptrdiff_t>((i + 1) * c));
+          std::copy(f.values.begin() + static_cast<std::ptrdiff_t>(i * c), f.values.begin() + static_cast<std::ptrdiff_t>((i + 1) * c),
+                    g.values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(new_index[i]) * c));
     } else {
       std::size_t covered = 0;
       for (std::int32_t v : rf.nodes)
@@ -248,10 +278,19 @@ MeshData assemble(RawMesh&& raw, std::vector<std::string>& warnings) {
     g.name = std::move(f.name);
     g.components = f.components;
     const auto c = static_cast<std::size_t>(f.components);
-    g.values.reserve(E.order.size() * c);
-    for (std::int64_t rank : E.order) {
-      const auto at = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(rank) * c);
-      g.values.insert(g.values.end(), f.values.begin() + at, f.values.begin() + at + static_cast<std::ptrdiff_t>(c));
+    // Elements that are the first cells of the file, in order (what evomesh writes): a prefix.
+    bool prefix = true;
+    for (std::size_t e = 0; e < E.order.size() && prefix; ++e) prefix = E.order[e] == static_cast<std::int64_t>(e);
+    if (prefix && f.values.size() >= E.order.size() * c) {
+      g.values = std::move(f.values);
+      g.values.resize(E.order.size() * c);  // drops the facets' values (the capacity stays)
+    } else {
+      g.values.resize(E.order.size() * c);
+      for (std::size_t e = 0; e < E.order.size(); ++e) {
+        const auto at = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(E.order[e]) * c);
+        std::copy(f.values.begin() + at, f.values.begin() + at + static_cast<std::ptrdiff_t>(c),
+                  g.values.begin() + static_cast<std::ptrdiff_t>(e * c));
+      }
     }
     m.cell_fields.push_back(std::move(g));
   }

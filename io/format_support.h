@@ -69,11 +69,18 @@ struct RawMesh {
   std::unordered_map<std::string, std::size_t> point_field_index;  // name -> index in point_fields
   std::vector<CellField> cell_fields;    // values per raw cell, indexed by RawCells::order
   std::int64_t end_line = 0;             // line for "no elements"
+  /// Dense node ids (a fast path for formats that number nodes implicitly, VTU's 0..n-1): while true,
+  /// node i has id dense_first_id + i and id_to_index stays empty (find_node computes the index). A
+  /// node added with another id turns it off (id_to_index is then filled), so every check holds.
+  bool dense_ids = false;
+  std::int64_t dense_first_id = 0;
 
   /// Adds a node; InputError (at `line`) for a duplicate id or a coordinate out of range.
   std::int32_t add_node(const TextReader& r, std::int64_t id, const std::array<double, 3>& xyz, std::int64_t line);
   /// Index of the node with file id `id`, or -1.
   std::int32_t find_node(std::int64_t id) const;
+  /// Reserves room for `n` more nodes (coords, ids, lines; the id map unless ids are dense).
+  void reserve_nodes(std::size_t n);
   /// Adds a cell of dimension `dim` (0..3); `nodes` holds dim+1 node indices.
   void add_cell(int dim, const std::int32_t* nodes, int tag, std::int64_t line);
   /// Adds a node field, replacing (with a warning) an earlier field of the same name.

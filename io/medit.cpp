@@ -3,6 +3,9 @@
 
 #include <cctype>
 #include <climits>
+#include <cmath>
+#include <set>
+#include <stdexcept>
 
 #include "common/error.h"
 #include "io/format_support.h"
@@ -26,7 +29,7 @@ public:
     r_.set_comment_char('#');
   }
 
-  MeshData read() {
+  MeshData read(std::string_view text) {
     if (r_.at_end()) r_.fail_at(1, "empty file (expected MeshVersionFormatted)");
     const std::string_view first = r_.token("MeshVersionFormatted");
     if (lower(first) != "meshversionformatted")
@@ -75,7 +78,17 @@ public:
     }
     if (!ended) r_.fail("missing End (the file is truncated?)");
     if (!have_vertices_) r_.fail_at(raw_.end_line, "no Vertices");
-    return io_detail::assemble(std::move(raw_), warnings_);
+    read_name_comments(text);
+    MeshData m = io_detail::assemble(std::move(raw_), warnings_);
+    // Vertex refs follow the points that assemble kept: a Medit vertex's file id is its 1-based rank.
+    bool any = false;
+    for (std::int64_t id : m.point_file_ids)
+      if (vertex_refs_[static_cast<std::size_t>(id - 1)] != 0) any = true;
+    if (any) {
+      m.point_tags.reserve(m.n_points());
+      for (std::int64_t id : m.point_file_ids) m.point_tags.push_back(vertex_refs_[static_cast<std::size_t>(id - 1)]);
+    }
+    return m;
   }
 
 private:
@@ -85,13 +98,14 @@ private:
     const std::int64_t n = r_.count("number of vertices", dim_ + 1);
     raw_.coords.reserve(static_cast<std::size_t>(n));
     raw_.id_to_index.reserve(static_cast<std::size_t>(n));
+    vertex_refs_.reserve(static_cast<std::size_t>(n));
     for (std::int64_t i = 0; i < n; ++i) {
       std::array<double, 3> p{0, 0, 0};
       p[0] = r_.real("vertex x coordinate");
       const std::int64_t line = r_.line();
       p[1] = r_.real("vertex y coordinate");
       if (dim_ == 3) p[2] = r_.real("vertex z coordinate");
-      r_.integer("vertex ref");
+      vertex_refs_.push_back(static_cast<int>(r_.integer_in("vertex ref", INT_MIN, INT_MAX)));
       raw_.add_node(r_, i + 1, p, line);
     }
   }
@@ -130,9 +144,61 @@ private:
     }
   }
 
+  // Tag names: whole-line comments "# evomesh-name DIM TAG NAME" anywhere in the file (the tokenizer
+  // skips them as comments, so they are found by a scan of the lines). NAME is the rest of the line
+  // after one blank, verbatim (a CR before the LF excepted).
+  void read_name_comments(std::string_view text) {
+    std::size_t pos = text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+    std::int64_t line = 1;
+    while (pos < text.size()) {
+      std::size_t eol = text.find('\n', pos);
+      if (eol == std::string_view::npos) eol = text.size();
+      name_comment(text.substr(pos, eol - pos), line);
+      pos = eol + 1;
+      ++line;
+    }
+  }
+
+  void name_comment(std::string_view l, std::int64_t line) {
+    auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; };
+    std::size_t i = 0;
+    while (i < l.size() && blank(l[i])) ++i;
+    if (i >= l.size() || l[i] != '#') return;
+    ++i;
+    while (i < l.size() && (l[i] == ' ' || l[i] == '\t')) ++i;
+    constexpr std::string_view key = "evomesh-name";
+    if (l.substr(i, key.size()) != key) return;
+    i += key.size();
+    if (i < l.size() && !blank(l[i])) return;  // "# evomesh-names ..." is some other comment
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    auto word = [&](std::string_view& out) {
+      while (i < l.size() && (l[i] == ' ' || l[i] == '\t')) ++i;
+      const std::size_t b = i;
+      while (i < l.size() && l[i] != ' ' && l[i] != '\t') ++i;
+      out = l.substr(b, i - b);
+      return !out.empty();
+    };
+    std::string_view d, t;
+    std::int64_t dim = -1, tag = 0;
+    if (!word(d) || !word(t) || !TextReader::parse_integer(d, dim) || dim < 0 || dim > 3 ||
+        !TextReader::parse_integer(t, tag) || tag < INT_MIN || tag > INT_MAX) {
+      warnings_.push_back(io_detail::warning_text(raw_.source, line,
+                                                  "malformed evomesh-name comment ignored (expected '# evomesh-name DIM TAG NAME')"));
+      return;
+    }
+    if (i < l.size()) ++i;  // the one blank between TAG and NAME
+    io_detail::RawName n;
+    n.dim = static_cast<int>(dim);
+    n.tag = static_cast<int>(tag);
+    n.name = std::string(l.substr(i));
+    n.line = line;
+    raw_.names.push_back(std::move(n));
+  }
+
   TextReader r_;
   std::vector<std::string>& warnings_;
   io_detail::RawMesh raw_;
+  std::vector<int> vertex_refs_;  // one per vertex of the file
   int dim_ = 3;
   bool have_vertices_ = false;
 };
@@ -156,11 +222,34 @@ void append_block(std::string& out, const char* keyword, const std::vector<std::
   }
 }
 
+// "# evomesh-name DIM TAG NAME" per name, at the dimension(s) where the tag is used: the element
+// dimension, the facet dimension, both, or the facet dimension for a tag nothing uses. check_writable
+// has refused names with a line break.
+void append_name_comments(std::string& out, const MeshData& m) {
+  if (m.tag_names.empty()) return;
+  const std::set<int> elem_tags(m.element_tags.begin(), m.element_tags.end());
+  const std::set<int> facet_tags(m.facet_tags.begin(), m.facet_tags.end());
+  out += "\n# Tag names (evomesh): DIM TAG NAME; MMG and Medit skip comments.\n";
+  for (const auto& [tag, name] : m.tag_names) {
+    const bool in_elems = elem_tags.count(tag) > 0, in_facets = facet_tags.count(tag) > 0;
+    for (int d : {m.dim, m.dim - 1}) {
+      if (d == m.dim ? !in_elems : (in_elems && !in_facets)) continue;
+      out += "# evomesh-name ";
+      io_detail::append_int(out, d);
+      out += ' ';
+      io_detail::append_int(out, tag);
+      out += ' ';
+      out += name;
+      out += '\n';
+    }
+  }
+}
+
 }  // namespace
 
 MeshData read_medit(std::string_view text, const std::string& source, std::vector<std::string>& warnings) {
   MeditReader reader(text, source, warnings);
-  return reader.read();
+  return reader.read(text);
 }
 
 MeshData read_medit_file(const std::string& path, std::vector<std::string>& warnings) {
@@ -170,14 +259,19 @@ MeshData read_medit_file(const std::string& path, std::vector<std::string>& warn
 
 std::string medit_text(const MeshData& m, const std::string& path_for_messages) {
   io_detail::check_writable(m, path_for_messages);
+  if (!m.point_tags.empty() && m.point_tags.size() != m.n_points())
+    throw std::invalid_argument(path_for_messages + ": cannot write this mesh: point_tags size differs from the point count");
   std::string out;
   out.reserve(m.n_points() * 64 + (m.n_elements() + m.n_facets()) * 32 + 128);
   out += "MeshVersionFormatted 2\n\nDimension ";
   io_detail::append_int(out, m.dim);
-  out += "\n\nVertices\n";
+  out += '\n';
+  append_name_comments(out, m);
+  out += "\nVertices\n";
   io_detail::append_int(out, static_cast<std::int64_t>(m.n_points()));
   out += '\n';
-  for (const auto& p : m.points) {
+  for (std::size_t i = 0; i < m.n_points(); ++i) {
+    const auto& p = m.points[i];
     io_detail::append_double(out, p[0]);
     out += ' ';
     io_detail::append_double(out, p[1]);
@@ -186,7 +280,8 @@ std::string medit_text(const MeshData& m, const std::string& path_for_messages) 
       io_detail::append_double(out, p[2]);
       out += ' ';
     }
-    out += "0\n";
+    io_detail::append_int(out, m.point_tags.empty() ? 0 : m.point_tags[i]);
+    out += '\n';
   }
   if (m.dim == 2) {
     append_block(out, "Edges", m.facets, m.facet_tags, 2);
@@ -201,6 +296,139 @@ std::string medit_text(const MeshData& m, const std::string& path_for_messages) 
 
 void write_medit(const std::string& path, const MeshData& mesh) {
   io_detail::write_file_atomically(path, medit_text(mesh, path));
+}
+
+}  // namespace evomesh
+
+// ---- MMG .sol: an isotropic size map ----
+
+namespace evomesh {
+
+namespace {
+
+bool is_keyword_like(std::string_view t) {
+  return !t.empty() && std::isalpha(static_cast<unsigned char>(t[0]));
+}
+
+class SolReader {
+public:
+  SolReader(std::string_view text, const std::string& source) : r_(source, text) { r_.set_comment_char('#'); }
+
+  std::vector<double> read() {
+    if (r_.at_end()) r_.fail_at(1, "empty file (expected MeshVersionFormatted)");
+    const std::string_view first = r_.token("MeshVersionFormatted");
+    if (lower(first) != "meshversionformatted")
+      r_.fail("not a Medit .sol file: expected MeshVersionFormatted, found " + quote_token(first));
+    const std::string_view version = r_.token("the file version");
+    std::int64_t v = 0;
+    if (!TextReader::parse_integer(version, v) || v < 1 || v > 3)
+      r_.fail("MeshVersionFormatted " + std::string(version) + " is not supported (1, 2 or 3)");
+    r_.expect("Dimension", true);
+    r_.integer_in("Dimension", 2, 3);
+    bool ended = false, have_sol = false;
+    std::int64_t end_line = 0;
+    while (!r_.at_end()) {
+      const std::string_view kw = r_.token("a keyword");
+      const std::string k = lower(kw);
+      if (k == "end") {
+        ended = true;
+        end_line = r_.line();
+        break;
+      }
+      if (k == "solatvertices") {
+        if (have_sol) r_.fail("second SolAtVertices block");
+        have_sol = true;
+        sol_at_vertices();
+      } else if (k.compare(0, 5, "solat") == 0) {
+        r_.fail(std::string(kw) + " is not supported (evomesh reads a size map at the vertices: SolAtVertices)");
+      } else if (double x; TextReader::parse_real(kw, x)) {
+        if (have_sol)
+          r_.fail("more values than the " + std::to_string(values_.size()) + " that SolAtVertices declares");
+        r_.fail("a number where a keyword was expected: " + quote_token(kw));
+      } else {
+        r_.fail("unknown keyword " + quote_token(kw) + " (a size map has SolAtVertices and End)");
+      }
+    }
+    if (!ended) r_.fail("missing End (the file is truncated?)");
+    if (!have_sol) r_.fail_at(end_line, "no SolAtVertices");
+    return std::move(values_);
+  }
+
+private:
+  void sol_at_vertices() {
+    const std::int64_t n = r_.count("number of vertices", 1);
+    const std::int64_t n_sol = r_.integer("number of solutions per vertex");
+    if (n_sol != 1)
+      r_.fail(std::to_string(n_sol) + " solutions per vertex: evomesh reads one, an isotropic size (1 1)");
+    const std::int64_t type = r_.integer("solution type");
+    if (type == 3 || type == 4)
+      r_.fail("anisotropic metric not supported (solution type " + std::to_string(type) +
+              "): evomesh reads an isotropic size map (type 1, one scalar per vertex)");
+    if (type == 2)
+      r_.fail("vector solution (type 2) not supported: evomesh reads an isotropic size map (type 1)");
+    if (type != 1)
+      r_.fail("unknown solution type " + std::to_string(type) + " (1 scalar, 2 vector, 3 symmetric tensor)");
+    values_.reserve(static_cast<std::size_t>(n));
+    auto declared = [n] { return "SolAtVertices declares " + std::to_string(n) + " values, "; };
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (r_.at_end()) r_.fail(declared() + "the file ends after " + std::to_string(i) + " (truncated?)");
+      const std::string_view t = r_.token("a size");
+      double x = 0;
+      if (!TextReader::parse_real(t, x)) {
+        if (is_keyword_like(t) && lower(t) != "nan" && lower(t) != "inf" && lower(t) != "infinity")
+          r_.fail(declared() + "found " + std::to_string(i) + " before " + quote_token(t));
+        r_.fail("vertex " + std::to_string(i + 1) + ": expected a size, found " + quote_token(t));
+      }
+      if (!std::isfinite(x))
+        r_.fail("vertex " + std::to_string(i + 1) + ": size " + quote_token(t) + " is not a finite number");
+      if (!(x > 0)) r_.fail("vertex " + std::to_string(i + 1) + ": size " + number_text(x) + " is not positive");
+      values_.push_back(x);
+    }
+  }
+
+  TextReader r_;
+  std::vector<double> values_;
+};
+
+std::string sol_text(int dim, const std::vector<double>& values, const std::string& path) {
+  auto bad = [&](const std::string& problem) {
+    throw std::invalid_argument(path + ": cannot write this size map: " + problem);
+  };
+  if (dim != 2 && dim != 3) bad("dim is " + std::to_string(dim) + " (must be 2 or 3)");
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i]) || !(values[i] > 0))
+      bad("the size at point " + std::to_string(i) + " is " + number_text(values[i]) + " (must be positive and finite)");
+  std::string out;
+  out.reserve(values.size() * 24 + 96);
+  out += "MeshVersionFormatted 2\n\nDimension ";
+  io_detail::append_int(out, dim);
+  out += "\n\nSolAtVertices\n";
+  io_detail::append_int(out, static_cast<std::int64_t>(values.size()));
+  out += "\n1 1\n\n";
+  for (double v : values) {
+    io_detail::append_double(out, v);
+    out += '\n';
+  }
+  out += "\nEnd\n";
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> read_medit_sol(std::string_view text, const std::string& source) {
+  SolReader reader(text, source);
+  return reader.read();
+}
+
+std::vector<double> read_medit_sol_file(const std::string& path) {
+  const std::string text = read_text_file(path);
+  return read_medit_sol(text, path);
+}
+
+std::string medit_sol_text(int dim, const std::vector<double>& values) { return sol_text(dim, values, "<medit sol>"); }
+
+void write_medit_sol(const std::string& path, int dim, const std::vector<double>& values) {
+  io_detail::write_file_atomically(path, sol_text(dim, values, path));
 }
 
 }  // namespace evomesh

@@ -2,10 +2,13 @@
 #include "io/vtu.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <set>
 #include <type_traits>
 #include <stdexcept>
@@ -20,6 +23,20 @@ namespace evomesh {
 using io_detail::RawMesh;
 
 namespace {
+
+// '\n' in [b, e): blocks of 255 bytes counted in one byte each, which compilers vectorize (the
+// appended data of a large file and its ASCII arrays are hundreds of megabytes).
+std::int64_t count_newlines(const char* b, const char* e) {
+  std::int64_t n = 0;
+  while (e - b >= 255) {
+    unsigned char c = 0;
+    for (int k = 0; k < 255; ++k) c = static_cast<unsigned char>(c + (b[k] == '\n'));
+    n += c;
+    b += 255;
+  }
+  for (; b < e; ++b) n += *b == '\n';
+  return n;
+}
 
 // ---- a minimal XML tree ----
 
@@ -63,8 +80,9 @@ private:
   bool starts(std::string_view w) const { return s_.compare(pos_, w.size(), w) == 0; }
 
   void advance(std::size_t n) {
-    for (std::size_t i = 0; i < n && pos_ < s_.size(); ++i, ++pos_)
-      if (s_[pos_] == '\n') ++line_;
+    const std::size_t end = std::min(s_.size(), pos_ + n);
+    line_ += count_newlines(s_.data() + pos_, s_.data() + end);
+    pos_ = end;
   }
 
   void skip_ws() {
@@ -217,7 +235,10 @@ private:
     for (;;) {
       const std::size_t b = pos_;
       const std::int64_t line = line_;
-      while (pos_ < s_.size() && s_[pos_] != '<') advance(1);
+      {
+        const void* lt = pos_ < s_.size() ? std::memchr(s_.data() + pos_, '<', s_.size() - pos_) : nullptr;
+        advance(lt ? static_cast<std::size_t>(static_cast<const char*>(lt) - s_.data()) - pos_ : s_.size() - pos_);
+      }
       if (pos_ > b) n.text.push_back({b, pos_, line});
       if (pos_ >= s_.size()) fail(n.line, "malformed XML: <" + n.name + "> is not closed (the file ends)");
       if (starts("</")) {
@@ -276,13 +297,27 @@ TypeInfo type_info(const std::string& t) {
 
 struct Decoded {
   TypeInfo type;
-  std::vector<unsigned char> bytes;
-  std::size_t count() const { return bytes.size() / static_cast<std::size_t>(type.size); }
+  io_detail::DecodedBytes bytes;  // in place in the file text (raw uncompressed) or owned
+  std::size_t count() const { return bytes.size / static_cast<std::size_t>(type.size); }
   std::uint64_t bits(std::size_t k) const {
+    const unsigned char* p = bytes.data + k * static_cast<std::size_t>(type.size);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    switch (type.size) {
+      case 8: { std::uint64_t v; std::memcpy(&v, p, 8); return v; }
+      case 4: { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
+      case 2: { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
+      default: return p[0];
+    }
+#else
     std::uint64_t v = 0;
-    const unsigned char* p = bytes.data() + k * static_cast<std::size_t>(type.size);
     for (int i = type.size - 1; i >= 0; --i) v = (v << 8) | p[i];
     return v;
+#endif
+  }
+  /// Value k of an integer array already checked by BinValue::integer (no UInt64 above INT64_MAX).
+  std::int64_t as_int(std::size_t k) const {
+    const std::uint64_t b = bits(k);
+    return type.is_signed ? as_signed(b) : static_cast<std::int64_t>(b);
   }
   double as_double(std::size_t k) const {
     const std::uint64_t b = bits(k);
@@ -505,7 +540,7 @@ private:
         std::string text;
         for (const XmlText& t : a.text) text.append(text_.substr(t.begin, t.end - t.begin));
         io_detail::Base64ByteSource src(text);
-        d.bytes = io_detail::vtk_decode(src, z, hb);
+        d.bytes = io_detail::vtk_decode_bytes(src, z, hb);
         if (!src.at_end()) fail_array(a, "inline base64 data continues after the end of the array");
       } else {
         if (!appended_.found) fail_array(a, "format=\"appended\" but the file has no <AppendedData>");
@@ -520,11 +555,11 @@ private:
         std::size_t used = 0;
         if (appended_.encoding == "raw") {
           io_detail::RawByteSource src(data);
-          d.bytes = io_detail::vtk_decode(src, z, hb);
+          d.bytes = io_detail::vtk_decode_bytes(src, z, hb);
           used = src.position();
         } else if (appended_.encoding == "base64") {
           io_detail::Base64ByteSource src(data);
-          d.bytes = io_detail::vtk_decode(src, z, hb);
+          d.bytes = io_detail::vtk_decode_bytes(src, z, hb);
           used = src.position();
         } else {
           fail(appended_.line, "<AppendedData> encoding=\"" + appended_.encoding + "\" is not supported (raw or base64)");
@@ -534,9 +569,9 @@ private:
     } catch (const io_detail::CodecError& e) {
       fail_array(a, std::string(format == "binary" ? "inline binary data: " : "appended data: ") + e.what());
     }
-    if (d.bytes.size() % static_cast<std::size_t>(d.type.size) != 0)
-      fail_array(a, std::to_string(d.bytes.size()) + " bytes of data is not a whole number of " + *a.attr("type") + " values");
-    decoded_bytes_ += d.bytes.size();
+    if (d.bytes.size % static_cast<std::size_t>(d.type.size) != 0)
+      fail_array(a, std::to_string(d.bytes.size) + " bytes of data is not a whole number of " + *a.attr("type") + " values");
+    decoded_bytes_ += d.bytes.size;
     decoded_.emplace(&a, std::move(d));
   }
 
@@ -610,8 +645,9 @@ private:
     check_array(*a);
     if (components(*a) != 3) fail(a->line, "the Points DataArray must have NumberOfComponents=\"3\"");
     const auto np = static_cast<std::size_t>(n_points_);
-    raw_.coords.reserve(np);
-    raw_.id_to_index.reserve(np);
+    raw_.dense_ids = true;  // node k has id k: no id map
+    raw_.dense_first_id = 0;
+    raw_.reserve_nodes(np);
     std::array<double, 3> p{};
     std::int64_t line = 0;
     read_values(*a, np * 3, [&](std::size_t k, auto& r) {
@@ -660,55 +696,98 @@ private:
     fail(cells.line, std::string("<Cells> has no DataArray named ") + name);
   }
 
+  // An integer array of <Cells>: the values in memory (ASCII), or read in place from the decoded
+  // bytes (binary, once read_values has checked every value).
+  struct IntValues {
+    std::vector<std::int64_t> vec;
+    const Decoded* d = nullptr;
+    std::int64_t operator[](std::size_t k) const { return d ? d->as_int(k) : vec[k]; }
+  };
+
   void read_cells(const XmlNode& cells) {
     const auto nc = static_cast<std::size_t>(n_cells_);
     const XmlNode& conn_a = cells_array(cells, "connectivity");
     const XmlNode& off_a = cells_array(cells, "offsets");
     const XmlNode& type_a = cells_array(cells, "types");
-    std::vector<std::int64_t> offsets(nc), types(nc);
+    IntValues offsets, types, conn;
+    const bool off_bin = !is_ascii(off_a), type_bin = !is_ascii(type_a), conn_bin = !is_ascii(conn_a);
+    if (!off_bin) offsets.vec.resize(nc);
+    if (!type_bin) types.vec.resize(nc);
+    std::int64_t prev = 0;
     read_values(off_a, nc, [&](std::size_t k, auto& r) {
-      offsets[k] = r.integer("cell offset");
-      const std::int64_t prev = k == 0 ? 0 : offsets[k - 1];
-      if (offsets[k] < prev) r.fail("cell " + std::to_string(k) + ": offset " + std::to_string(offsets[k]) + " is smaller than the previous one");
+      const std::int64_t o = r.integer("cell offset");
+      if (o < prev) r.fail("cell " + std::to_string(k) + ": offset " + std::to_string(o) + " is smaller than the previous one");
+      prev = o;
+      if (!off_bin) offsets.vec[k] = o;
     });
-    read_values(type_a, nc, [&](std::size_t k, auto& r) { types[k] = r.integer("cell type"); });
-    const std::int64_t n_conn = nc == 0 ? 0 : offsets.back();
+    if (off_bin) offsets.d = &decoded_.at(&off_a);
+    read_values(type_a, nc, [&](std::size_t k, auto& r) {
+      const std::int64_t t = r.integer("cell type");
+      if (!type_bin) types.vec[k] = t;
+    });
+    if (type_bin) types.d = &decoded_.at(&type_a);
+    const std::int64_t n_conn = nc == 0 ? 0 : offsets[nc - 1];
     if (n_conn > static_cast<std::int64_t>(budget_))
       fail(off_a.line, "the last offset " + std::to_string(n_conn) + " is absurd for a file of " +
                            std::to_string(text_.size()) + " bytes");
-    std::vector<std::int64_t> conn(static_cast<std::size_t>(n_conn));
-    std::vector<std::int64_t> lines(nc, conn_a.line);
+    // Lines: binary data has the line of its DataArray; ASCII cells the line of their first point.
+    std::vector<std::int64_t> lines;
+    if (!conn_bin) {
+      conn.vec.resize(static_cast<std::size_t>(n_conn));
+      lines.assign(nc, conn_a.line);
+    }
     std::size_t cell = 0;
-    read_values(conn_a, conn.size(), [&](std::size_t k, auto& r) {
-      conn[k] = r.integer("cell connectivity");
+    read_values(conn_a, static_cast<std::size_t>(n_conn), [&](std::size_t k, auto& r) {
+      const std::int64_t p = r.integer("cell connectivity");
+      if (conn_bin) return;
+      conn.vec[k] = p;
       while (cell < nc && static_cast<std::size_t>(cell == 0 ? 0 : offsets[cell - 1]) <= k) {
         if (static_cast<std::size_t>(cell == 0 ? 0 : offsets[cell - 1]) == k) lines[cell] = r.line();
         ++cell;
       }
     });
+    if (conn_bin) conn.d = &decoded_.at(&conn_a);
+    auto line_of = [&](std::size_t c) { return conn_bin ? conn_a.line : lines[c]; };
     if (!tags_.empty() && tags_.size() != nc) fail(cells.line, "cell tags do not match NumberOfCells");
+    {
+      std::size_t per_dim[4] = {0, 0, 0, 0};
+      for (std::size_t c = 0; c < nc; ++c) {
+        const std::int64_t t = types[c];
+        if (t == 3) ++per_dim[1];
+        else if (t == 5) ++per_dim[2];
+        else if (t == 10) ++per_dim[3];
+      }
+      for (int d = 1; d <= 3; ++d) {
+        io_detail::RawCells& rc = raw_.cells[d];
+        rc.nodes.reserve(rc.nodes.size() + per_dim[d] * static_cast<std::size_t>(d + 1));
+        rc.tags.reserve(rc.tags.size() + per_dim[d]);
+        rc.lines.reserve(rc.lines.size() + per_dim[d]);
+        rc.order.reserve(rc.order.size() + per_dim[d]);
+      }
+    }
     for (std::size_t c = 0; c < nc; ++c) {
       const std::int64_t begin = c == 0 ? 0 : offsets[c - 1];
       const std::int64_t n = offsets[c] - begin;
+      const std::int64_t type = types[c];
       int dim;
       std::int64_t want;
-      switch (types[c]) {
+      switch (type) {
         case 1: dim = 0; want = 1; break;
         case 2: dim = 0; want = -1; break;
         case 3: dim = 1; want = 2; break;
         case 5: dim = 2; want = 3; break;
         case 10: dim = 3; want = 4; break;
-        default: unsupported(c, types[c], lines[c]);
+        default: unsupported(c, type, line_of(c));
       }
       if (want > 0 && n != want)
-        fail(lines[c], "cell " + std::to_string(c) + ": a " + (dim == 0 ? "vertex" : io_detail::cell_word(dim)) + " has " +
+        fail(line_of(c), "cell " + std::to_string(c) + ": a " + (dim == 0 ? "vertex" : io_detail::cell_word(dim)) + " has " +
                            std::to_string(want) + " points, not " + std::to_string(n));
       std::int64_t ids[4] = {0, 0, 0, 0};
       std::int32_t idx[4] = {0, 0, 0, 0};
       for (std::int64_t k = 0; k < n; ++k) {
         const std::int64_t p = conn[static_cast<std::size_t>(begin + k)];
         if (p < 0 || p >= n_points_)
-          fail(lines[c], "cell " + std::to_string(c) + " names point " + std::to_string(p) + ", which does not exist (" +
+          fail(line_of(c), "cell " + std::to_string(c) + " names point " + std::to_string(p) + ", which does not exist (" +
                              std::to_string(n_points_) + " points)");
         if (k < 4) {
           ids[k] = p;
@@ -717,9 +796,9 @@ private:
       }
       if (dim > 0) {
         const int rep = io_detail::repeated_entry(ids, dim + 1);
-        if (rep >= 0) fail(lines[c], "cell " + std::to_string(c) + " repeats point " + std::to_string(ids[rep]));
+        if (rep >= 0) fail(line_of(c), "cell " + std::to_string(c) + " repeats point " + std::to_string(ids[rep]));
       }
-      raw_.add_cell(dim, idx, tags_.empty() ? 0 : tags_[c], lines[c]);
+      raw_.add_cell(dim, idx, tags_.empty() ? 0 : tags_[c], line_of(c));
     }
   }
 
@@ -1038,8 +1117,32 @@ MeshData read_vtu(std::string_view text, const std::string& source, std::vector<
 }
 
 MeshData read_vtu_file(const std::string& path, std::vector<std::string>& warnings) {
-  const std::string text = read_text_file(path);
-  return read_vtu(text, path, warnings);
+  // read_text_file's messages, but one buffer of the file's size, never zero-filled nor grown: a
+  // large file is not copied again as the string doubles (the reader only needs a view).
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!f) throw InputError(path, 0, std::string("cannot open: ") + std::strerror(errno));
+  long size = -1;
+  if (std::fseek(f.get(), 0, SEEK_END) == 0) size = std::ftell(f.get());
+  if (size < 0 || size > (long(1) << 40) || std::fseek(f.get(), 0, SEEK_SET) != 0) {  // not a plain file: as before
+    std::clearerr(f.get());
+    f.reset();
+    const std::string text = read_text_file(path);
+    return read_vtu(text, path, warnings);
+  }
+  std::size_t capacity = static_cast<std::size_t>(size) + 1;  // + 1: a file that grew is seen growing
+  std::unique_ptr<char[]> buffer(new char[capacity]);
+  std::size_t got = 0;
+  for (;;) {
+    got += std::fread(buffer.get() + got, 1, capacity - got, f.get());
+    if (got < capacity || std::ferror(f.get())) break;
+    std::unique_ptr<char[]> bigger(new char[capacity * 2]);
+    std::memcpy(bigger.get(), buffer.get(), got);
+    buffer = std::move(bigger);
+    capacity *= 2;
+  }
+  if (std::ferror(f.get())) throw InputError(path, 0, std::string("cannot read: ") + std::strerror(errno));
+  f.reset();
+  return read_vtu(std::string_view(buffer.get(), got), path, warnings);
 }
 
 std::string vtu_text(const MeshData& m, const std::string& path_for_messages) {
