@@ -9,8 +9,9 @@ namespace evomesh::app {
 std::vector<OptionSpec> common_options() {
   return {{"help", false, "show this help and exit"},
           {"version", false, "print the version and exit"},
-          {"quiet", false, "print nothing but errors"},
-          {"verbose", false, "print more detail"}};
+          {"quiet", false, "print nothing but errors (no progress line)"},
+          {"verbose", false, "print more detail: each stage's seconds and counts on standard error"},
+          {"progress", false, "print progress on standard error even when it is not a terminal (long runs: stage, counts, rate, elapsed)"}};
 }
 
 Args Args::parse(const CommandSpec& spec, int argc, char** argv, int first) {

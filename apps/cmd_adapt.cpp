@@ -2,6 +2,7 @@
 // (common/static_adaptation.h) in either dimension.
 #include "apps/commands.h"
 #include "apps/mesh_file.h"
+#include "apps/progress.h"
 #include "apps/pipeline_report.h"
 #include "apps/report.h"
 #include "apps/size_options.h"
@@ -32,7 +33,9 @@ int adapt(const Args& args, AnyMesh& any, Mesh& m, const StaticAdaptationOptions
   t = std::chrono::steady_clock::now();
   ErrorSource source;
   source.field = args.get("error");
-  const AdaptationCounts counts = adapt_to_error(m, source, options);
+  Progress progress(args, "adapt");
+  const AdaptationCounts counts = adapt_to_error(m, source, options, progress.observer());
+  progress.finish();
   report.seconds("adapt", seconds_since(t));
   report.count("collapses", counts.collapses);
   report.count("swaps", counts.swaps);

@@ -3,6 +3,7 @@
 #include "apps/commands.h"
 #include "apps/mesh_file.h"
 #include "apps/pipeline_report.h"
+#include "apps/progress.h"
 #include "apps/report.h"
 #include "apps/size_options.h"
 #include "common/error.h"
@@ -39,13 +40,16 @@ int run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Mes
     report.root()["rho"] = to_string(options.rho.source);
     options.max_elements = max_elements(args, Mesh::dim);
   }
-  PipelineReport<Mesh> listener(report);
-  Pipeline<Mesh> pipeline(mesh, options, nullptr, &listener);
+  PipelineReport<Mesh> listener(report, args.verbose() && !args.quiet());
+  Progress progress(args, insertions ? "refine" : collapses ? "coarsen" : "swap");
+  Pipeline<Mesh> pipeline(mesh, options, progress.observer(), &listener);
   try {
     pipeline.run();
   } catch (const RequestError& e) {  // the size guard, before any insertion
+    progress.finish();
     throw_size_refusal(e);
   }
+  progress.finish();
   listener.write_counts(collapses, insertions);
   const MeshInfo info = mesh_info_of(mesh);
   if (!info.valid) throw InternalError("the result is not a valid mesh: " + info.problems.front());

@@ -26,7 +26,7 @@ void print_overview(std::ostream& out) {
     name.resize(16, ' ');
     out << name << c.spec.usage << "\n";
   }
-  out << "\n`evomesh COMMAND --help` tells more. Exit status: 0 ok, 1 bad input, 2 bad usage, 3 incomplete.\n";
+  out << "\n`evomesh help COMMAND` (or `evomesh COMMAND --help`) tells more. Exit status: 0 ok, 1 bad input, 2 bad usage, 3 incomplete.\n";
 }
 
 }  // namespace
@@ -39,6 +39,15 @@ int main(int argc, char** argv) {
     }
     const std::string name = argv[1];
     if (name == "--help" || name == "-h" || name == "help") {
+      // `evomesh help COMMAND`: the same text as `evomesh COMMAND --help` (one source: the spec).
+      if (name == "help" && argc >= 3) {
+        for (const Command& c : all_commands())
+          if (c.spec.name == argv[2]) {
+            std::cout << help_text(c.spec);
+            return 0;
+          }
+        throw UsageError(std::string("help: unknown command '") + argv[2] + "' (evomesh help lists them)");
+      }
       print_overview(std::cout);
       return 0;
     }

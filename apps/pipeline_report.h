@@ -11,6 +11,7 @@
 #include "core3d/tet_mesh.h"
 #include "io/json.h"
 
+#include <cstdio>
 #include <map>
 #include <string>
 
@@ -27,13 +28,18 @@ Json dihedral_summary(const core3d::TetMesh& mesh);
 template <class Mesh>
 class PipelineReport : public PipelineListener<Mesh> {
 public:
-  explicit PipelineReport(Report& report) : report_(report) {}
+  /// With `verbose`, each stage's figures are printed on standard error as it ends.
+  explicit PipelineReport(Report& report, bool verbose = false) : report_(report), verbose_(verbose) {}
   void on_stage_begin(PipelineStage stage, const Mesh& mesh) override {
     if constexpr (Mesh::dim == 3)
       if (stage == PipelineStage::Swap || stage == PipelineStage::Slivers) report_.root()["before_sliver_removal"] = dihedral_summary(mesh);
   }
   void on_stage_end(const PipelineRecord& r, const Mesh& mesh) override {
     if (r.stage == PipelineStage::Rho && mesh.has_rho()) report_.root()["estimated_elements"] = estimated_elements(mesh);
+    if (verbose_)
+      std::fprintf(stderr, "  stage %-8s %8.3f s  %zu %s, %zu collapses, %zu swaps, %zu insertions, %zu boundary splits, %zu refused\n",
+                   to_string(r.stage), r.seconds, mesh.n_elements(), Mesh::dim == 3 ? "tetrahedra" : "triangles", r.collapses, r.swaps,
+                   r.insertions, r.boundary_splits, r.refused);
     const bool sliver = Mesh::dim == 3 && (r.stage == PipelineStage::Swap || r.stage == PipelineStage::Slivers);
     seconds_[sliver ? "sliver" : to_string(r.stage)] += r.seconds;
     totals_.collapses += r.collapses;
@@ -59,6 +65,7 @@ public:
 
 private:
   Report& report_;
+  bool verbose_ = false;
   std::map<std::string, double> seconds_;
   PipelineRecord totals_;
   std::map<std::string, std::size_t> details_;

@@ -1449,3 +1449,139 @@ TEST_CASE("refine's size options on a graded gmsh mesh: input grading by default
   CHECK(paper.num("elements") < 0.7 * n0);
   CHECK(parse_json(box.read("r.json")).at("rho").text == "boundary");
 }
+
+namespace {
+
+// Runs a shell command line in the sandbox's work/ directory; its exit status (-1: not run).
+int shell(const Sandbox& box, const std::string& line) {
+  const std::string full = "cd '" + box.path("") + "' && " + line + " > shell.out 2>&1";
+  const int status = std::system(full.c_str());
+  return status == -1 ? -1 : WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+bool have_gmsh() { return std::system("command -v gmsh > /dev/null 2>&1") == 0; }
+bool have_meshio() { return std::system("/usr/bin/python3 -c 'import meshio' > /dev/null 2>&1") == 0; }
+
+}  // namespace
+
+TEST_CASE("a user's files after adaptation, in every encoding, read back in evomesh, gmsh and meshio", "[apps][cli][formats]") {
+  // The inclusion moved 2 cycles (2D, two regions, an interface) and the two-volume sphere-in-box
+  // refined (3D): each output in ASCII and binary .msh 4.1 and 2.2 and .vtu, checked in evomesh
+  // (counts, regions, tags and names), in meshio (cell counts) and in gmsh (a re-save that evomesh
+  // reads again with the same counts).
+  Sandbox box;
+  const std::string data = std::string(EVOMESH_TEST_DATA);
+  struct Case {
+    std::vector<std::string> run;
+    std::size_t dim;
+  };
+  const std::vector<Case> cases = {
+      {{"move", data + "/core2d/inclusion.msh", "OUT", "--tag", "interface", "--translate", "0.1,0", "--cycles", "2"}, 2},
+      {{"refine", data + "/core3d/two_volumes.msh", "OUT", "--size", "0.12"}, 3},
+  };
+  const std::vector<std::vector<std::string>> encodings = {{"--ascii"}, {"--binary"}, {"--msh22"}, {"--msh22", "--binary"}};
+  const bool gmsh = have_gmsh(), meshio = have_meshio();
+  if (!gmsh) WARN("gmsh not found: the gmsh re-saves are not checked");
+  if (!meshio) WARN("meshio not importable by /usr/bin/python3: the meshio reads are not checked");
+  for (const Case& c : cases) {
+    JsonValue reference;
+    bool first = true;
+    for (const std::string ext : {".msh", ".vtu"})
+      for (const auto& encoding : encodings) {
+        if (ext == std::string(".vtu") && encoding.size() == 2) continue;  // --msh22 means nothing for .vtu
+        if (ext == std::string(".vtu") && encoding[0] == "--msh22") continue;
+        const std::string out = "out" + ext;
+        std::vector<std::string> args = c.run;
+        for (std::string& a : args)
+          if (a == "OUT") a = out;
+        args.insert(args.end(), encoding.begin(), encoding.end());
+        args.push_back("--quiet");
+        INFO(args[0] << " " << ext << " " << encoding[0] << (encoding.size() > 1 ? " " + encoding[1] : ""));
+        const RunResult r = box.run(args);
+        INFO(r);
+        REQUIRE(r.status == 0);
+        const JsonValue info = info_json(box, out);
+        CHECK(info.at("valid").boolean);
+        CHECK(info.num("dim") == static_cast<double>(c.dim));
+        CHECK(info.at("regions").members.size() == 2);
+        CHECK(info.num("interface_facets") > 0);
+        CHECK(info.at("tag_names").members.size() == 4);
+        if (first) {
+          reference = info;
+          first = false;
+        } else if (c.run[0] == "refine") {  // refine is deterministic: every encoding the same mesh
+          CHECK(info.num("elements") == reference.num("elements"));
+          CHECK(info.num("vertices") == reference.num("vertices"));
+        }
+        if (meshio) {
+          const std::string script =
+              "import meshio, sys\n"
+              "m = meshio.read(sys.argv[1])\n"
+              "n = {}\n"
+              "for b in m.cells: n[b.type] = n.get(b.type, 0) + len(b.data)\n"
+              "print(n.get('triangle', 0), n.get('tetra', 0), len(m.points))\n";
+          box.write("count.py", script);
+          REQUIRE(shell(box, "/usr/bin/python3 count.py " + out) == 0);
+          std::istringstream counts(box.read("shell.out"));
+          double triangles = 0, tetrahedra = 0, points = 0;
+          counts >> triangles >> tetrahedra >> points;
+          INFO("meshio: " << box.read("shell.out"));
+          CHECK(points == info.num("vertices"));
+          CHECK((c.dim == 3 ? tetrahedra : triangles) == info.num("elements"));
+        }
+        if (gmsh && ext == std::string(".msh")) {
+          REQUIRE(shell(box, "gmsh " + out + " -0 -o resaved.msh -format msh41 -save_all") == 0);
+          const JsonValue again = info_json(box, "resaved.msh");
+          CHECK(again.num("elements") == info.num("elements"));
+          CHECK(again.num("vertices") == info.num("vertices"));
+          CHECK(again.at("regions").members.size() == 2);
+        }
+      }
+  }
+}
+
+TEST_CASE("the size guard: refine refuses sizes that would not fit before inserting anything", "[apps][cli]") {
+  Sandbox box;
+  const std::string input = std::string(EVOMESH_TEST_DATA) + "/core2d/inclusion.msh";
+  const RunResult r = box.run({"refine", input, "out.msh", "--size", "0.0001", "--report", "r.json"});
+  INFO(r);
+  CHECK(r.status == 2);
+  CHECK(contains(r.err, "the sizes ask for about 5e+08 triangles, more than the limit of"));
+  CHECK(contains(r.err, "--max-elements"));
+  CHECK_FALSE(box.exists("out.msh"));
+  CHECK_FALSE(box.exists("r.json"));
+  const RunResult small = box.run({"refine", input, "out.msh", "--size", "0.05", "--max-elements", "100"});
+  CHECK(small.status == 2);
+  CHECK(contains(small.err, "more than the limit of 100"));
+  CHECK(box.run({"refine", input, "out.msh", "--max-elements", "lots"}).status == 2);
+  const RunResult fits = box.run({"refine", input, "out.msh", "--size", "0.05", "--max-elements", "100000", "--quiet"});
+  CHECK(fits.status == 0);
+  CHECK(box.exists("out.msh"));
+  const RunResult moved = box.run({"move", input, "m.msh", "--tag", "interface", "--translate", "0.1,0", "--size", "0.0001"});
+  CHECK(moved.status == 2);
+  CHECK_FALSE(box.exists("m.msh"));
+}
+
+TEST_CASE("a report on stdout (--report -), the rest on stderr; help COMMAND; messages list what exists", "[apps][cli]") {
+  Sandbox box;
+  const std::string input = std::string(EVOMESH_TEST_DATA) + "/core2d/inclusion.msh";
+  const RunResult r = box.run({"refine", input, "out.msh", "--size", "0.1", "--report", "-"});
+  INFO(r);
+  REQUIRE(r.status == 0);
+  const JsonValue report = parse_json(r.out);
+  CHECK(report.at("ok").boolean);
+  CHECK(report.num("estimated_elements") > 0);
+  CHECK(contains(r.err, "out.msh: "));  // the summary line
+  CHECK_FALSE(box.exists("-"));
+  const RunResult help = box.run({"help", "refine"});
+  CHECK(help.status == 0);
+  CHECK(help.out == box.run({"refine", "--help"}).out);
+  CHECK(box.run({"help", "nosuch"}).status == 2);
+  const RunResult field = box.run({"refine", input, "out.msh", "--size-field", "sol"});
+  CHECK(field.status == 1);
+  CHECK(contains(field.err, "inclusion.msh: no scalar field 'sol' (the mesh has no vertex fields)"));
+  const RunResult tag = box.run({"move", input, "out.msh", "--tag", "nosuch", "--translate", "0.1,0"});
+  CHECK(tag.status == 2);
+  CHECK(contains(tag.err, "(tags: 1 outer, 5 interface, 10 matrix, 11 inclusion)"));
+  CHECK(box.run({"convert", input, "x.vtu", "--binary", "--ascii"}).status == 2);
+}

@@ -4,7 +4,10 @@
 // Boundary with tag_size) and validate_density_options. Every expectation is computed here again,
 // from OpenMesh's own edge list, not from detail::unique_edges.
 #include "common/error.h"
+#include "common/pipeline.h"
 #include "core2d/length_density.h"
+#include "core2d/pipeline.h"
+#include "tests/support/user_mesh_2d.h"
 #include "core2d/mesh_traits.h"
 #include "core2d/rectangle_mesh.h"
 #include "core2d/tri_mesh.h"
@@ -150,7 +153,7 @@ TEST_CASE("2D unique_edges: every edge of a live triangle once, (a < b), sorted"
   std::vector<std::pair<int, int>> expected;
   for (const Edge& e : mesh_edges(mesh)) expected.emplace_back(std::min(e.a, e.b), std::max(e.a, e.b));
   std::sort(expected.begin(), expected.end());
-  const std::vector<std::pair<int, int>> edges = detail::unique_edges(mesh);
+  const std::vector<std::pair<int, int>> edges = evomesh::detail::unique_edges(mesh);
   CHECK(edges.size() == static_cast<std::size_t>(nx * (ny + 1) + (nx + 1) * ny + nx * ny));
   CHECK(edges == expected);
 }
@@ -164,7 +167,7 @@ TEST_CASE("limit_gradation on a small graph, by hand", "[size]") {
 
   SECTION("one small value spreads along the path with slope G - 1") {
     std::vector<double> rho = {5.0, 5.0, 0.1, 5.0, 0.001};
-    detail::limit_gradation(rho, edges, length, 2.0);
+    evomesh::detail::limit_gradation(rho, edges, length, 2.0);
     CHECK(rho[2] == 0.1);
     CHECK(rho[1] == 0.1 + 2.0);
     CHECK(rho[0] == (0.1 + 2.0) + 1.0);
@@ -173,7 +176,7 @@ TEST_CASE("limit_gradation on a small graph, by hand", "[size]") {
   }
   SECTION("two small values: each vertex takes the lower bound, the small ones stay") {
     std::vector<double> rho = {0.05, 5.0, 0.1, 5.0, 7.0};
-    detail::limit_gradation(rho, edges, length, 1.5);
+    evomesh::detail::limit_gradation(rho, edges, length, 1.5);
     CHECK(rho[0] == 0.05);
     CHECK(rho[1] == 0.05 + 0.5 * 1.0);  // below 0.1 + 0.5 * 2.0
     CHECK(rho[2] == 0.1);
@@ -182,7 +185,7 @@ TEST_CASE("limit_gradation on a small graph, by hand", "[size]") {
   }
   SECTION("an infinite value (a slot of no live element in apply_size_bounds) is bounded like any other") {
     std::vector<double> rho = {infinity, 5.0, 0.1, infinity, infinity};
-    detail::limit_gradation(rho, edges, length, 2.0);
+    evomesh::detail::limit_gradation(rho, edges, length, 2.0);
     CHECK(rho[0] == (0.1 + 2.0) + 1.0);
     CHECK(rho[3] == 0.1 + 0.5);
     CHECK(rho[4] == infinity);
@@ -568,4 +571,35 @@ TEST_CASE("validate_density_options refuses impossible size controls", "[size]")
                       Catch::Contains("the size of tag 7 must be positive and finite"));
     CHECK_THROWS_AS(validate_density_options(with([&](LengthDensityOptions& o) { o.hgrad = not_a_number; })), std::invalid_argument);
   }
+}
+
+TEST_CASE("the size guard: the estimate is within 1.5x of refine's count, and a refusal inserts nothing", "[sizes][guard]") {
+  FloatingPointTrap trap;
+  // gmsh's inclusion in a plate (tests/data/core2d/inclusion.msh) refined to uniform sizes: the
+  // estimate (common/length_density.h) taken on the rho stage's result against what refine makes.
+  for (double h : {0.05, 0.02}) {
+    TriMesh mesh = evomesh_test::read_test_mesh("inclusion.msh");
+    set_uniform_density(mesh, h);
+    const double estimate = estimated_elements(mesh);
+    PipelineOptions<TriMesh> options = refine_pipeline<TriMesh>();
+    options.rho.source = DensitySource::Uniform;
+    options.rho.uniform_length = h;
+    Pipeline<TriMesh> pipeline(mesh, options);
+    pipeline.run();
+    INFO("h " << h << ": estimate " << estimate << ", refine " << mesh.n_faces());
+    CHECK(estimate > static_cast<double>(mesh.n_faces()) / 1.5);
+    CHECK(estimate < static_cast<double>(mesh.n_faces()) * 1.5);
+  }
+  TriMesh mesh = evomesh_test::read_test_mesh("inclusion.msh");
+  const std::size_t n0 = mesh.n_faces();
+  PipelineOptions<TriMesh> options = refine_pipeline<TriMesh>();
+  options.rho.source = DensitySource::Uniform;
+  options.rho.uniform_length = 1e-4;  // about 5e8 triangles
+  options.max_elements = 1e6;
+  OperationCounter counter;
+  Pipeline<TriMesh> pipeline(mesh, options, &counter);
+  CHECK_THROWS_AS(pipeline.run(), RequestError);
+  CHECK(counter.applied(OperationKind::Insertion) == 0);
+  CHECK(counter.applied(OperationKind::BoundarySplit) == 0);
+  CHECK(mesh.n_faces() <= n0);  // the first swap pass may have run; nothing was inserted
 }
