@@ -91,7 +91,7 @@ Command adapt_command() {
             options.passes = static_cast<int>(passes);
             options.enrichment.method = placement_method(args);
             set_hausdorff_options(args, options.coarsening.collapse);
-            AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet());
+            AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet(), args.get("size-file"));
             format_from_path(args.positional()[1]);
             if (mesh.dim == 3) {
               if (args.get("method", "cpi") != "cpi") throw UsageError("adapt: --method " + args.get("method") + " is planar only (3D: cpi)");

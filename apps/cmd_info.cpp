@@ -32,11 +32,13 @@ Command info_command() {
 Command convert_command() {
   CommandSpec spec;
   spec.name = "convert";
-  spec.usage = "evomesh convert IN OUT [--msh22] [--reorient]";
+  spec.usage = "evomesh convert IN OUT [--msh22] [--binary | --ascii] [--reorient]";
   spec.summary =
-      "Converts between .msh (Gmsh 4.1, or 2.2 with --msh22), .vtu (VTK XML, with quality measures as cell\n"
-      "data) and .mesh (Medit), by extension. Tags, tag names, rho and user fields travel. An invalid mesh is\n"
-      "refused (exit 1) unless --reorient makes it valid.";
+      "Converts between .msh (Gmsh 4.1, or 2.2 with --msh22; ASCII or binary), .vtu (VTK XML: ASCII, base64 or\n"
+      "appended, zlib-compressed; with quality measures as cell data) and .mesh (Medit, rho in the .sol beside\n"
+      "it), by extension and content. Tags, tag names, rho and user fields travel. Output is ASCII unless\n"
+      "--binary, or a .vtu of 100000 cells or more. An invalid mesh is refused (exit 1) unless --reorient\n"
+      "makes it valid.";
   spec.options = {{"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"}, {"binary", false, "write binary files: .msh binary, .vtu appended raw zlib-compressed data (the default above 100000 cells)"}, {"ascii", false, "write ASCII files whatever the size"},
                   {"reorient", false, "reverse a consistently inverted mesh instead of refusing it"}};
   spec.min_positional = spec.max_positional = 2;

@@ -256,7 +256,7 @@ Command move_command() {
             if (args.has("rotate") != args.has("about")) throw UsageError("move: --rotate and --about go together");
             const long cycles = args.get_int("cycles", 1);
             if (cycles < 1 || cycles > 1000) throw UsageError("move: --cycles must be between 1 and 1000");
-            AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet());
+            AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet(), args.get("size-file"));
             format_from_path(args.positional()[1]);
             if (mesh.dim == 2)
               move_2d(args, mesh, static_cast<int>(cycles));

@@ -19,7 +19,7 @@ namespace evomesh::app {
 namespace {
 
 AnyMesh load_any(const Args& args) {
-  AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet());
+  AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet(), args.get("size-file"));
   format_from_path(args.positional()[1]);  // refuse an unknown output type before any work
   return mesh;
 }

@@ -4,9 +4,11 @@
 #include "common/error.h"
 #include "core2d/mesh_info.h"
 #include "core3d/mesh_info.h"
+#include "io/medit.h"
 
-#include <map>
+#include <fstream>
 #include <iostream>
+#include <map>
 
 namespace evomesh::app {
 
@@ -15,10 +17,40 @@ void print_warnings(const std::vector<std::string>& warnings, bool quiet) {
   for (const std::string& w : warnings) std::cerr << "evomesh: warning: " << w << "\n";
 }
 
-AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet) {
+namespace {
+
+// PATH with its extension replaced by `ext` (".sol").
+std::string with_extension(const std::string& path, const std::string& ext) {
+  const std::size_t slash = path.find_last_of('/'), dot = path.find_last_of('.');
+  return (dot == std::string::npos || (slash != std::string::npos && dot < slash) ? path : path.substr(0, dot)) + ext;
+}
+
+// The sizes of an MMG .sol as the mesh's rho (a "rho" point field, which from_data makes its rho).
+void take_sizes(MeshData& data, const std::string& sol) {
+  std::vector<double> sizes = read_medit_sol_file(sol);
+  if (sizes.size() != data.n_points())
+    throw InputError(sol, 0, std::to_string(sizes.size()) + " sizes for the " + std::to_string(data.n_points()) + " vertices of " + data.source);
+  for (auto it = data.point_fields.begin(); it != data.point_fields.end();)
+    it = it->name == "rho" ? data.point_fields.erase(it) : it + 1;
+  data.point_fields.push_back(PointField{"rho", 1, std::move(sizes)});
+}
+
+}  // namespace
+
+AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet, const std::string& size_file) {
   std::vector<std::string> warnings;
   MeshData data = read_mesh(path, warnings);
   data.source = path;
+  if (!size_file.empty()) {
+    take_sizes(data, size_file);
+  } else if (format_from_path(path) == MeshFormat::Medit) {
+    // MMG's convention: IN.sol beside IN.mesh is its size map.
+    const std::string sol = with_extension(path, ".sol");
+    if (std::ifstream(sol).good()) {
+      take_sizes(data, sol);
+      if (!quiet) std::cerr << "evomesh: the sizes of " << sol << " are the mesh's rho\n";
+    }
+  }
   AnyMesh mesh;
   mesh.dim = data.dim;
   try {
@@ -86,6 +118,9 @@ void save_mesh(const std::string& path, const AnyMesh& mesh, const WriteOptions&
   const bool vtu = format_from_path(path) == MeshFormat::Vtu;
   const MeshData data = vtu ? mesh_data_with_quality(mesh) : (mesh.dim == 2 ? mesh.tri.to_data() : mesh.tet.to_data());
   write_mesh(path, data, options);
+  if (format_from_path(path) == MeshFormat::Medit)  // rho goes to OUT.sol beside it (MMG's convention)
+    for (const PointField& f : data.point_fields)
+      if (f.name == "rho" && f.components == 1) write_medit_sol(with_extension(path, ".sol"), data.dim, f.values);
 }
 
 MeshInfo info_of(const AnyMesh& mesh) { return mesh.dim == 2 ? core2d::mesh_info(mesh.tri) : core3d::mesh_info(mesh.tet); }

@@ -21,14 +21,17 @@ struct AnyMesh {
 
 /// Reads and builds the mesh; warnings go to stderr unless quiet. Throws InputError; for a consistently
 /// reversed mesh its problem ends by naming --reorient.
-AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet);
+/// With `size_file` (an MMG .sol), its sizes become the mesh's rho; a .mesh without one takes the
+/// .sol of the same name beside it when there is one (MMG's convention), saying so unless quiet.
+AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet, const std::string& size_file = "");
 
 /// The neutral data of the mesh with the quality measures as cell data (for .vtu).
 MeshData mesh_data_with_quality(const AnyMesh& mesh);
 
 /// The file options of a command: --msh22, --binary, --ascii (UsageError for both of the last two).
 WriteOptions write_options(const Args& args);
-/// Writes by extension, with the command's file options (write_options).
+/// Writes by extension, with the command's file options (write_options); a .mesh gets its rho in
+/// the .sol of the same name beside it.
 void save_mesh(const std::string& path, const AnyMesh& mesh, const Args& args);
 void save_mesh(const std::string& path, const AnyMesh& mesh, const WriteOptions& options);
 

@@ -11,6 +11,7 @@ namespace evomesh::app {
 std::vector<OptionSpec> size_option_specs() {
   return {{"size", true, "H  a uniform target edge length (with --tag-size: the walls' spacing, Laplace between)"},
           {"size-field", true, "NAME  target edge lengths from the scalar vertex field NAME"},
+          {"size-file", true, "F.sol  target edge lengths from an MMG .sol file (one size per vertex; IN.mesh reads IN.sol beside it by itself)"},
           {"size-from", true, "input|edges|boundary  the input's grading (default: the file's rho, else its edge lengths), its edge lengths, or the paper's from the boundary"},
           {"tag-size", true, "T=H,...  spacing H on the boundary or interface tagged T (number or name)"},
           {"hmin", true, "H  no target edge length below H"},
@@ -81,8 +82,10 @@ std::map<int, double> parse_tag_sizes(const std::string& list, const std::map<in
 }  // namespace
 
 LengthDensityOptions size_options(const Args& args, const std::map<int, std::string>& tag_names, bool mesh_has_rho) {
-  const int sources = args.has("size") + args.has("size-field") + args.has("size-from");
-  if (sources > 1) throw UsageError("--size, --size-field and --size-from exclude each other");
+  const int sources = args.has("size") + args.has("size-field") + args.has("size-from") + args.has("size-file");
+  if (sources > 1) throw UsageError("--size, --size-field, --size-file and --size-from exclude each other");
+  // --size-file: load_mesh put the file's sizes in the mesh as its rho (Carried, below).
+  if (args.has("size-file") && !mesh_has_rho) throw UsageError("--size-file: the sizes were not loaded");
   LengthDensityOptions rho;
   const DensitySource input = mesh_has_rho ? DensitySource::Carried : DensitySource::Input;
   rho.source = input;

@@ -1585,3 +1585,34 @@ TEST_CASE("a report on stdout (--report -), the rest on stderr; help COMMAND; me
   CHECK(contains(tag.err, "(tags: 1 outer, 5 interface, 10 matrix, 11 inclusion)"));
   CHECK(box.run({"convert", input, "x.vtu", "--binary", "--ascii"}).status == 2);
 }
+
+TEST_CASE("Medit files with MMG's .sol: rho written beside OUT.mesh, read back beside IN.mesh, --size-file", "[apps][cli][formats]") {
+  Sandbox box;
+  const std::string input = std::string(EVOMESH_TEST_DATA) + "/core2d/inclusion.msh";
+  REQUIRE(box.run({"refine", input, "a.mesh", "--size", "0.05", "--quiet"}).status == 0);
+  REQUIRE(box.exists("a.sol"));  // rho, one size per vertex
+  const JsonValue a = info_json(box, "a.mesh");
+  CHECK(a.at("tag_names").at("11").text == "inclusion");  // names travel in the comment block
+  CHECK(a.num("interface_facets") == 27);
+  // Refining a.mesh again keeps its rho (from a.sol): the same mesh, give or take a few triangles.
+  const RunResult again = box.run({"refine", "a.mesh", "b.msh", "--report", "r.json"});
+  INFO(again);
+  REQUIRE(again.status == 0);
+  CHECK(contains(again.err, "the sizes of a.sol are the mesh's rho"));
+  CHECK(std::fabs(info_json(box, "b.msh").num("elements") - a.num("elements")) < 0.02 * a.num("elements"));
+  CHECK(parse_json(box.read("r.json")).at("rho").text == "carried");
+  // An explicit size file: uniform 0.03 from a hand-written .sol.
+  const double n = a.num("vertices");
+  std::string sol = "MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n" + std::to_string(static_cast<long>(n)) + "\n1 1\n";
+  for (long i = 0; i < static_cast<long>(n); ++i) sol += "0.03\n";
+  box.write("u.sol", sol + "End\n");
+  REQUIRE(box.run({"refine", "a.mesh", "c.msh", "--size-file", "u.sol", "--quiet"}).status == 0);
+  CHECK(info_json(box, "c.msh").num("elements") > 2 * a.num("elements"));
+  box.write("short.sol", "MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n3\n1 1\n0.1\n0.1\n0.1\nEnd\n");
+  const RunResult bad = box.run({"refine", "a.mesh", "d.msh", "--size-file", "short.sol"});
+  CHECK(bad.status == 1);
+  CHECK(contains(bad.err, "short.sol: 3 sizes for the"));
+  CHECK_FALSE(box.exists("d.msh"));
+  CHECK(box.run({"refine", "a.mesh", "d.msh", "--size-file", "u.sol", "--size", "0.1"}).status == 2);
+  CHECK(box.run({"convert", "a.mesh", "d.mesh", "--binary"}).status == 2);  // no binary Medit here
+}

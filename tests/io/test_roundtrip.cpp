@@ -19,10 +19,13 @@ struct Case {
 };
 
 const Case cases[] = {
-    {"m41.msh", WriteOptions{}, true, true, false},
-    {"m22.msh", WriteOptions{true}, true, true, false},
-    {"m.vtu", WriteOptions{}, false, true, true},
-    {"m.mesh", WriteOptions{}, false, false, false},
+    {"m41.msh", WriteOptions{}, true, true, true},
+    {"m22.msh", WriteOptions{true}, true, true, true},
+    {"b41.msh", WriteOptions{false, Encoding::Binary}, true, true, true},
+    {"b22.msh", WriteOptions{true, Encoding::Binary}, true, true, true},
+    {"m.vtu", WriteOptions{}, true, true, true},
+    {"b.vtu", WriteOptions{false, Encoding::Binary}, true, true, true},
+    {"m.mesh", WriteOptions{}, true, false, false},
 };
 
 void round_trip(const MeshData& original) {
