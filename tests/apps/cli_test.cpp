@@ -1616,3 +1616,27 @@ TEST_CASE("Medit files with MMG's .sol: rho written beside OUT.mesh, read back b
   CHECK(box.run({"refine", "a.mesh", "d.msh", "--size-file", "u.sol", "--size", "0.1"}).status == 2);
   CHECK(box.run({"convert", "a.mesh", "d.mesh", "--binary"}).status == 2);  // no binary Medit here
 }
+
+TEST_CASE("broken binary files through the command: exit 1 naming the file, nothing written", "[apps][cli][formats]") {
+  Sandbox box;
+  const std::string input = std::string(EVOMESH_TEST_DATA) + "/core2d/inclusion.msh";
+  for (const std::string name : {"b.msh", "b.vtu"}) {
+    REQUIRE(box.run({"convert", input, name, "--binary", "--quiet"}).status == 0);
+    const std::string whole = box.read(name);
+    // Cut at a third and at two thirds, and flip a byte in the middle of the data.
+    std::vector<std::string> broken = {whole.substr(0, whole.size() / 3), whole.substr(0, 2 * whole.size() / 3)};
+    std::string flipped = whole;
+    flipped[whole.size() / 2] = static_cast<char>(flipped[whole.size() / 2] ^ 0x5a);
+    broken.push_back(flipped);
+    for (std::size_t k = 0; k < broken.size(); ++k) {
+      const std::string bad = "bad" + std::to_string(k) + name;
+      box.write(bad, broken[k]);
+      const RunResult r = box.run({"refine", bad, "out.vtu"});
+      INFO(bad << "\n" << r);
+      if (k == 2 && r.status == 0) continue;  // a flipped coordinate bit may still be a valid mesh
+      CHECK(r.status == 1);
+      CHECK(contains(r.err, bad + ":"));
+      CHECK_FALSE(box.exists("out.vtu"));
+    }
+  }
+}
