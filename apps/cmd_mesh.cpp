@@ -3,7 +3,10 @@
 #include "common/error.h"
 #include "io/format_support.h"
 #include "apps/report.h"
+#include "apps/size_options.h"
 #include "core2d/delaunay_mesher.h"
+#include "core2d/mesh_traits.h"
+#include "core3d/mesh_traits.h"
 #include "core2d/mesh_info.h"
 #include "apps/pipeline_report.h"
 #include "core3d/pipeline.h"
@@ -13,12 +16,40 @@
 #include <algorithm>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 
 namespace evomesh::app {
 
 namespace {
+
+// The size guard of `mesh` (apps/size_options.h): the domain's measure at uniform rho H, the
+// constants of estimated_elements (common/length_density.h).
+void guard_domain_size(const Args& args, double measure, double size, int dim) {
+  const double n = (dim == 3 ? core3d::kElementsPerDensityUnit3 : core2d::kElementsPerDensityUnit2) * measure / std::pow(size, dim);
+  const double limit = max_elements(args, dim);
+  if (n > limit) {
+    char text[160];
+    std::snprintf(text, sizeof text, "mesh: H = %g asks for about %.3g %s, more than the limit of %.3g (--max-elements N raises the limit)", size, n,
+                  dim == 3 ? "tetrahedra" : "triangles", limit);
+    throw UsageError(text);
+  }
+}
+
+// The area of a planar domain: its loops sampled (256 points a piece; arcs and polylines are convex
+// enough at that for the guard's estimate).
+double domain_area(const core2d::PlanarDomain& domain) {
+  double area = 0;
+  for (const auto& loop : domain.loops)
+    for (const auto& piece : loop)
+      for (int k = 0; k < 256; ++k) {
+        const auto p = piece.at(k / 256.0), q = piece.at((k + 1) / 256.0);
+        area += 0.5 * (p[0] * q[1] - q[0] * p[1]);
+      }
+  return std::fabs(area);
+}
 
 // A built-in 3D domain, with the sliver counts before and after sliver removal in the report.
 int mesh_3d(const Args& args) {
@@ -30,6 +61,7 @@ int mesh_3d(const Args& args) {
   core3d::MesherOptions options;
   options.size = args.get_double("size", domain.default_size);
   if (!(options.size > 0)) throw UsageError("mesh: --size must be positive");
+  guard_domain_size(args, domain.volume, options.size, 3);
   options.enrichment.remove_slivers = false;  // run below, to report before and after
   const auto t0 = std::chrono::steady_clock::now();
   AnyMesh mesh;
@@ -89,6 +121,7 @@ Command mesh_command() {
   spec.options = {{"size", true, "H  target edge length (> 0)"},
                   {"report", true, "FILE  write a JSON report (initial/final INFO, counts, stage seconds)"},
                   {"method", true, "cpi|voronoi  point placement: circumcenters (default) or Rebay's Voronoi segments"},
+                  {"max-elements", true, "N  refuse (exit 2) when H asks for more elements (default: half the memory, see the README)"},
                   {"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"}, {"binary", false, "write binary files: .msh binary, .vtu appended raw zlib-compressed data (the default above 100000 cells)"}, {"ascii", false, "write ASCII files whatever the size"}};
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
@@ -100,6 +133,7 @@ Command mesh_command() {
             core2d::MesherOptions options;
             options.size = args.get_double("size", domain.default_size);
             if (!(options.size > 0)) throw UsageError("mesh: --size must be positive");
+            guard_domain_size(args, domain_area(domain), options.size, 2);
             options.enrichment.method = placement_method(args);
             OperationCounter counter;
             const auto t0 = std::chrono::steady_clock::now();

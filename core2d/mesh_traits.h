@@ -23,6 +23,9 @@
 #include <vector>
 
 namespace evomesh::core2d {
+
+/// Elements per unit of measure / rho^dim in a mesh refined to rho (MeshTraits::kElementsPerDensityUnit).
+inline constexpr double kElementsPerDensityUnit2 = 2.5;
 class ResolvedBoundaryMotion;  // core2d/boundary_motion.h
 struct CollapseOptions;        // core2d/edge_collapse.h
 class EdgeCollapser;           // core2d/edge_collapse.h
@@ -67,7 +70,7 @@ struct MeshTraits<core2d::TriMesh> {
   // estimated_elements (common/length_density.h): triangles per unit of area / rho^2 in a mesh
   // refined to rho (the equilateral triangle's 4 / sqrt(3) = 2.31 would be an exact tiling; refine
   // makes 2.4-2.7: gmsh's graded channel at its own rho and at 0.02, the inclusion at 0.01).
-  static constexpr double kElementsPerDensityUnit = 2.5;
+  static constexpr double kElementsPerDensityUnit = core2d::kElementsPerDensityUnit2;
   using EdgeCollapser = core2d::EdgeCollapser;
   static CoarseningMarker<Mesh> size_marker(double size_factor);
   /// A queued triangle is the same when its vertices are, in the same cyclic order (OpenMesh may

@@ -23,6 +23,9 @@
 #include <vector>
 
 namespace evomesh::core3d {
+
+/// Elements per unit of measure / rho^dim in a mesh refined to rho (MeshTraits::kElementsPerDensityUnit).
+inline constexpr double kElementsPerDensityUnit3 = 14.0;
 class ResolvedBoundaryMotion;      // core3d/boundary_motion.h
 struct CollapseOptions;            // core3d/edge_collapse.h
 struct FeatureOptions;             // core3d/features.h
@@ -76,7 +79,7 @@ struct MeshTraits<core3d::TetMesh> {
   // refined to rho (the regular tetrahedron's 6 sqrt(2) = 8.5 would be an exact tiling; refine makes
   // 11.9-15.6 at uniform sizes: gmsh's two volumes at 0.1 and 0.06, sphere_hole at 0.1, the two
   // halves at 0.05).
-  static constexpr double kElementsPerDensityUnit = 14.0;
+  static constexpr double kElementsPerDensityUnit = core3d::kElementsPerDensityUnit3;
   using EdgeCollapser = core3d::EdgeCollapser;
   static CoarseningMarker<Mesh> size_marker(double size_factor);
   /// A queued tetrahedron is the same when its slot holds the same four vertices in the same order.
