@@ -3,6 +3,7 @@
 // and the `move` command, which runs the same cycle on a user's mesh.
 #include "apps/commands.h"
 #include "apps/demo_output.h"
+#include "apps/progress.h"
 #include "apps/mesh_file.h"
 #include "apps/report.h"
 #include "common/error.h"
@@ -78,12 +79,14 @@ void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles,
   motion_options["max_halvings"] = options.motion.max_halvings;
   report.root()["motion"] = motion_options;
   report.set_initial(core2d::mesh_info(mesh));
-  DynamicCycle<core2d::TriMesh> cycle(mesh, motion, cycles, options, nullptr, &listener);
+  Progress progress(args, name);  // the rows print after the run: a long one shows its progress
+  DynamicCycle<core2d::TriMesh> cycle(mesh, motion, cycles, options, progress.observer(), &listener);
   if (!args.quiet())
     std::printf("%5s %9s %8s %8s %9s %9s %10s %9s %9s %9s\n", "cycle", "triangles", "min ang", "max ang", "sigma_min", "substeps", "collapses",
                 "inserts", "bsplits", "adapt %");
   Json per_cycle = Json::array();
   cycle.run();
+  progress.finish();
   double share_sum = 0;
   std::size_t completed = 0;
   for (const CycleRecord& r : cycle.records())

@@ -5,6 +5,7 @@
 #include "apps/commands.h"
 #include "demos/demos.h"
 #include "apps/demo_output.h"
+#include "apps/progress.h"
 #include "apps/report.h"
 #include "common/error.h"
 #include "core3d/dynamic_cycle.h"
@@ -55,11 +56,13 @@ void run_cycles_3d(core3d::TetMesh& mesh, const BoundaryMotion& motion, int cycl
   report.root()["scheme"] = to_string(options.motion.scheme);
   for (const auto& [key, value] : extra.members()) report.root()[key] = value;
   report.set_initial(core3d::mesh_info(mesh));
-  DynamicCycle<core3d::TetMesh> cycle(mesh, motion, cycles, options, nullptr, &listener);
+  Progress progress(args, name);  // the rows print after the run: a long one shows its progress
+  DynamicCycle<core3d::TetMesh> cycle(mesh, motion, cycles, options, progress.observer(), &listener);
   if (!args.quiet())
     std::printf("%5s %10s %8s %8s %9s %9s %10s %9s %9s %9s\n", "cycle", "tetrahedra", "min dih", "max dih", "sigma_min", "substeps", "collapses",
                 "inserts", "bsplits", "adapt %");
   cycle.run();
+  progress.finish();
   Json per_cycle = Json::array();
   double share_sum = 0;
   std::size_t completed = 0;
