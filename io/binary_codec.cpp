@@ -1,6 +1,7 @@
 // Base64, zlib and VTK's data-array layout: see binary_codec.h.
 #include "io/binary_codec.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <exception>
@@ -10,6 +11,9 @@
 #include <thread>
 
 #include <zlib.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace evomesh::io_detail {
 
@@ -151,23 +155,81 @@ bool Base64ByteSource::at_end() {
   return pos_ >= s_.size();
 }
 
-std::string zlib_compress(const void* data, std::size_t n) {
+std::string zlib_compress(const void* data, std::size_t n, int level) {
   uLongf len = compressBound(static_cast<uLong>(n));
   std::string out(len, '\0');
   const int rc = compress2(reinterpret_cast<Bytef*>(out.data()), &len, static_cast<const Bytef*>(data), static_cast<uLong>(n),
-                           Z_DEFAULT_COMPRESSION);
+                           level);
   if (rc != Z_OK) throw CodecError("zlib compression failed (code " + std::to_string(rc) + ")");
   out.resize(len);
   return out;
 }
 
+std::uint32_t adler32_of(const unsigned char* p, std::size_t n) {
+  // zlib's adler32 is byte-serial: it was a quarter of the inflate time of stored blocks and an
+  // eighth of that of deflated ones. Here runs of K blocks of 16 bytes (16 K <= 5552, zlib's NMAX:
+  // no overflow) go through SSE2 (every x86-64): per block k of bytes x_j, a gains X_k = sum x_j and
+  // b gains 16 a + sum (16 - j) x_j, i.e. over the run b += 16 K a0 + 16 sum_k (X_0 + .. + X_{k-1})
+  // + sum_k sum_j (16 - j) x_j.
+  constexpr std::uint32_t kMod = 65521;
+  constexpr std::size_t kRun = 5552 / 16;
+  std::uint32_t a = 1, b = 0;
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i w_lo = _mm_setr_epi16(16, 15, 14, 13, 12, 11, 10, 9), w_hi = _mm_setr_epi16(8, 7, 6, 5, 4, 3, 2, 1);
+  while (n >= 16) {
+    const std::size_t k_blocks = std::min(n / 16, kRun);
+    __m128i va = zero, vprefix = zero, vw = zero;
+    for (std::size_t k = 0; k < k_blocks; ++k, p += 16) {
+      const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+      vprefix = _mm_add_epi64(vprefix, va);
+      va = _mm_add_epi64(va, _mm_sad_epu8(x, zero));
+      vw = _mm_add_epi32(vw, _mm_madd_epi16(_mm_unpacklo_epi8(x, zero), w_lo));
+      vw = _mm_add_epi32(vw, _mm_madd_epi16(_mm_unpackhi_epi8(x, zero), w_hi));
+    }
+    alignas(16) std::uint64_t sa[2], sp[2];
+    alignas(16) std::uint32_t sw[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(sa), va);
+    _mm_store_si128(reinterpret_cast<__m128i*>(sp), vprefix);
+    _mm_store_si128(reinterpret_cast<__m128i*>(sw), vw);
+    const std::uint64_t len = 16 * k_blocks;
+    const std::uint64_t weighted = std::uint64_t(sw[0]) + sw[1] + sw[2] + sw[3];
+    b = static_cast<std::uint32_t>((b + len * a + 16 * (sp[0] + sp[1]) + weighted) % kMod);
+    a = static_cast<std::uint32_t>((a + sa[0] + sa[1]) % kMod);
+    n -= len;
+  }
+#endif
+  while (n > 0) {
+    const std::size_t len = std::min(n, std::size_t(5552));
+    for (std::size_t i = 0; i < len; ++i) {
+      a += p[i];
+      b += a;
+    }
+    a %= kMod;
+    b %= kMod;
+    p += len;
+    n -= len;
+  }
+  return (b << 16) | a;
+}
+
 void zlib_decompress(const void* src, std::size_t n, void* dst, std::size_t expected) {
+  // The zlib wrapper is read here and the deflate data inflated raw, so that the Adler-32 of the
+  // output is computed by adler32_of, not by zlib's byte-serial loop; the checks and messages are
+  // zlib's.
+  const auto* in = static_cast<const unsigned char*>(src);
+  if (n < 2) throw CodecError("truncated zlib data: the block ends after 0 of " + std::to_string(expected) + " bytes");
+  const unsigned cmf = in[0], flg = in[1];
+  if (((cmf << 8) | flg) % 31 != 0) throw CodecError("corrupt zlib data: incorrect header check");
+  if ((cmf & 0x0f) != Z_DEFLATED) throw CodecError("corrupt zlib data: unknown compression method");
+  if ((cmf >> 4) + 8 > 15) throw CodecError("corrupt zlib data: invalid window size");
+  if (flg & 0x20) throw CodecError("corrupt zlib data: a preset dictionary is needed");
   z_stream z;
   std::memset(&z, 0, sizeof z);
-  if (inflateInit(&z) != Z_OK) throw CodecError("zlib initialisation failed");
+  if (inflateInit2(&z, -static_cast<int>((cmf >> 4) + 8)) != Z_OK) throw CodecError("zlib initialisation failed");
   unsigned char spare = 0;
-  z.next_in = const_cast<Bytef*>(static_cast<const Bytef*>(src));
-  z.avail_in = static_cast<uInt>(n);
+  z.next_in = const_cast<Bytef*>(in + 2);
+  z.avail_in = static_cast<uInt>(n - 2);
   z.next_out = expected > 0 ? static_cast<Bytef*>(dst) : &spare;
   z.avail_out = static_cast<uInt>(expected > 0 ? expected : 0);
   int rc = inflate(&z, Z_FINISH);
@@ -180,7 +242,8 @@ void zlib_decompress(const void* src, std::size_t n, void* dst, std::size_t expe
     rc = inflate(&z, Z_FINISH);
     longer = z.avail_out == 0;
   }
-  const std::size_t left_in = z.avail_in;
+  std::size_t left_in = z.avail_in;
+  const unsigned char* trailer = z.next_in;
   const char* msg = z.msg;
   const std::string detail = msg ? std::string(": ") + msg : std::string();
   inflateEnd(&z);
@@ -196,11 +259,17 @@ void zlib_decompress(const void* src, std::size_t n, void* dst, std::size_t expe
   if (produced != expected)
     throw CodecError("compressed block inflates to " + std::to_string(produced) + " bytes, its header says " +
                      std::to_string(expected));
+  if (left_in < 4) throw CodecError("truncated zlib data: the block ends before its Adler-32 check value");
+  const std::uint32_t check = (std::uint32_t(trailer[0]) << 24) | (std::uint32_t(trailer[1]) << 16) |
+                              (std::uint32_t(trailer[2]) << 8) | trailer[3];
+  if (check != adler32_of(static_cast<const unsigned char*>(dst), expected))
+    throw CodecError("corrupt zlib data: incorrect data check");
+  left_in -= 4;
   if (left_in != 0) throw CodecError(std::to_string(left_in) + " bytes after the end of a zlib block");
 }
 
 void vtk_encode_parts(const void* data, std::size_t n, bool compress, int header_bytes, std::string& header,
-                      std::string& body, std::size_t block_size) {
+                      std::string& body, std::size_t block_size, int level, bool store_poor_blocks) {
   header.clear();
   body.clear();
   const auto* p = static_cast<const unsigned char*>(data);
@@ -216,19 +285,36 @@ void vtk_encode_parts(const void* data, std::size_t n, bool compress, int header
   put_uint(header, last == block_size ? 0 : last, header_bytes);
   for (std::size_t b = 0; b < nb; ++b) {
     const std::size_t len = b + 1 == nb ? last : block_size;
-    const std::string z = zlib_compress(p + b * block_size, len);
+    std::string z = zlib_compress(p + b * block_size, len, level);
+    if (store_poor_blocks && level != 0 && z.size() * 2 > len) z = zlib_compress(p + b * block_size, len, 0);
     put_uint(header, z.size(), header_bytes);
     body += z;
   }
 }
 
-std::string vtk_encode(const void* data, std::size_t n, bool compress, int header_bytes, std::size_t block_size) {
+std::string vtk_encode(const void* data, std::size_t n, bool compress, int header_bytes, std::size_t block_size,
+                       int level) {
   std::string header, body;
-  vtk_encode_parts(data, n, compress, header_bytes, header, body, block_size);
+  vtk_encode_parts(data, n, compress, header_bytes, header, body, block_size, level);
   return header + body;
 }
 
 DecodedBytes vtk_decode_bytes(ByteSource& src, bool compressed, int header_bytes) {
+  return vtk_decode_bytes(src, compressed, header_bytes, nullptr, nullptr);
+}
+
+DecodedBytes vtk_decode_bytes(ByteSource& src, bool compressed, int header_bytes, DecodeAllocator allocate,
+                              void* context) {
+  // The destination of bytes that are not in place: the caller's, or owned.
+  auto room = [&](DecodedBytes& d) {
+    if (allocate && d.size > 0) {
+      d.data = allocate(context, d.size);
+    } else {
+      d.owned.reset(new unsigned char[d.size > 0 ? d.size : 1]);
+      d.data = d.owned.get();
+    }
+    return const_cast<unsigned char*>(d.data);
+  };
   const auto h = static_cast<std::uint64_t>(header_bytes);
   DecodedBytes d;
   if (!compressed) {
@@ -242,9 +328,7 @@ DecodedBytes vtk_decode_bytes(ByteSource& src, bool compressed, int header_bytes
       d.data = p;
       return d;
     }
-    d.owned.reset(new unsigned char[d.size > 0 ? d.size : 1]);
-    src.read(d.owned.get(), d.size);
-    d.data = d.owned.get();
+    src.read(room(d), d.size);
     return d;
   }
   const std::uint64_t nb = get_uint(src, header_bytes);
@@ -284,8 +368,7 @@ DecodedBytes vtk_decode_bytes(ByteSource& src, bool compressed, int header_bytes
   // Every block is bounded above by its compressed size, and the compressed sizes by the bytes
   // present, so the total is safe to allocate at once.
   d.size = static_cast<std::size_t>(total);
-  d.owned.reset(new unsigned char[d.size]);
-  d.data = d.owned.get();
+  unsigned char* const out = room(d);
   // Blocks in place (raw bytes) and a large array: inflated by two threads, each a contiguous half
   // of the blocks; the error of the first failing block wins, as in the sequential loop.
   if (total >= kParallelInflateBytes && csize.size() >= 8) {
@@ -306,7 +389,7 @@ DecodedBytes vtk_decode_bytes(ByteSource& src, bool compressed, int header_bytes
         for (std::size_t b = b0; b < b1; ++b) {
           const auto raw = static_cast<std::size_t>(b + 1 == csize.size() ? last : block);
           try {
-            zlib_decompress(in[b], static_cast<std::size_t>(csize[b]), d.owned.get() + b * static_cast<std::size_t>(block), raw);
+            zlib_decompress(in[b], static_cast<std::size_t>(csize[b]), out + b * static_cast<std::size_t>(block), raw);
           } catch (const CodecError& e) {
             f.block = b;
             f.what = e.what();
@@ -348,7 +431,7 @@ DecodedBytes vtk_decode_bytes(ByteSource& src, bool compressed, int header_bytes
       in = cbuf.data();
     }
     try {
-      zlib_decompress(in, n, d.owned.get() + at, raw);
+      zlib_decompress(in, n, out + at, raw);
     } catch (const CodecError& e) {
       throw CodecError("block " + std::to_string(b) + " of " + std::to_string(nb) + ": " + e.what());
     }

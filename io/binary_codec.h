@@ -16,6 +16,8 @@
 //                     streams, each inflating to its block.
 //    vtk_decode checks the header against the bytes present and refuses a block that claims more than
 //    kMaxZlibRatio times its compressed size or an array over kMaxArrayBytes before allocating.
+//  - zlib streams are inflated raw (zlib reads the deflate data only) and their 2-byte header and
+//    Adler-32 trailer checked here, with zlib's messages: adler32_of is SSE2, 6x zlib's byte loop.
 #pragma once
 
 #include <cstddef>
@@ -88,32 +90,54 @@ private:
   std::size_t have_ = 0, used_ = 0;
 };
 
-/// A zlib stream of `n` bytes (default compression level).
-std::string zlib_compress(const void* data, std::size_t n);
+/// The Adler-32 checksum of `n` bytes (zlib's adler32, vectorisable).
+std::uint32_t adler32_of(const unsigned char* p, std::size_t n);
+
+/// zlib's default compression level (6).
+constexpr int kZlibDefaultLevel = -1;
+/// The level evomesh writes .vtu blocks with: level 1 deflates evomesh's arrays (Int32 indices,
+/// offsets and tags, Float64 coordinates) about as small as level 6 or 9 (within 1%, often smaller),
+/// 2-5x faster, and its streams inflate as fast or faster (runs of equal values 6x faster).
+constexpr int kZlibWriteLevel = 1;
+/// A zlib stream of `n` bytes at `level` (0 stored .. 9, or -1 for zlib's default).
+std::string zlib_compress(const void* data, std::size_t n, int level = kZlibDefaultLevel);
 /// Inflates exactly one zlib stream of `n` bytes into exactly `expected` bytes at `dst`; CodecError
 /// when the stream is corrupt, shorter or longer, or followed by other bytes.
 void zlib_decompress(const void* src, std::size_t n, void* dst, std::size_t expected);
 
 /// Header followed by data in VTK's layout (see above); `header_bytes` is 4 or 8.
 std::string vtk_encode(const void* data, std::size_t n, bool compress, int header_bytes,
-                       std::size_t block_size = 32768);
+                       std::size_t block_size = 32768, int level = kZlibDefaultLevel);
 /// The header of a compressed array encoded separately from the blocks (as VTK and meshio do in
 /// base64): `header` receives the header bytes, `blocks` the concatenated zlib streams.
+/// `store_poor_blocks`: a block that deflate does not halve is written as a stored zlib stream
+/// (level 0, a valid stream for every reader) instead: inflating it is a copy (~0.3 ns per byte
+/// against ~2.7 for deflated Float64 coordinates), for a file that grows by less than the block's
+/// deflated size.
 void vtk_encode_parts(const void* data, std::size_t n, bool compress, int header_bytes, std::string& header,
-                      std::string& body, std::size_t block_size = 32768);
+                      std::string& body, std::size_t block_size = 32768, int level = kZlibDefaultLevel,
+                      bool store_poor_blocks = false);
 /// Reads one array in VTK's layout from `src`: the data bytes.
 std::vector<unsigned char> vtk_decode(ByteSource& src, bool compressed, int header_bytes);
 
-/// The bytes of one decoded array: in place in the source (uncompressed raw data: no copy) or owned.
+/// The bytes of one decoded array: in place in the source (uncompressed raw data: no copy), in the
+/// caller's storage (a DecodeAllocator) or owned.
 struct DecodedBytes {
   const unsigned char* data = nullptr;
   std::size_t size = 0;
-  std::unique_ptr<unsigned char[]> owned;  // data == owned.get() when the bytes are not in place
-                                           // (not zero-filled: every byte is written before use)
+  std::unique_ptr<unsigned char[]> owned;  // data == owned.get() when the bytes are neither in place
+                                           // nor the caller's (not zero-filled: every byte is
+                                           // written before use)
 };
 /// vtk_decode with the same checks and messages; the bytes stay in place when `src` can `take` them
 /// and they are not compressed (they then live as long as the source's bytes). Compressed blocks are
 /// inflated straight into one buffer of the total size.
 DecodedBytes vtk_decode_bytes(ByteSource& src, bool compressed, int header_bytes);
+/// Where vtk_decode_bytes puts bytes that are not in place: `allocate(n)` returns room for n bytes
+/// (n > 0), owned by the caller (e.g. the storage of the typed array the reader will keep, so that
+/// the data is inflated straight into it); called at most once, after the header checks.
+using DecodeAllocator = unsigned char* (*)(void* context, std::size_t n);
+DecodedBytes vtk_decode_bytes(ByteSource& src, bool compressed, int header_bytes, DecodeAllocator allocate,
+                              void* context);
 
 }  // namespace evomesh::io_detail

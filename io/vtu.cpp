@@ -1,4 +1,4 @@
-// VTK XML UnstructuredGrid (.vtu, ASCII) reader and writer, .pvd writer: see vtu.h.
+// VTK XML UnstructuredGrid (.vtu: ASCII, base64, appended) reader and writer, .pvd writer: see vtu.h.
 #include "io/vtu.h"
 
 #include <algorithm>
@@ -297,7 +297,31 @@ TypeInfo type_info(const std::string& t) {
 
 struct Decoded {
   TypeInfo type;
-  io_detail::DecodedBytes bytes;  // in place in the file text (raw uncompressed) or owned
+  io_detail::DecodedBytes bytes;  // in place in the file text (raw uncompressed), in one of the
+                                  // vectors below, or owned
+  // The typed arrays the reader keeps, decoded straight into (bytes.data is theirs; the reader may
+  // move them out, after which the bytes are not read again): the Points array when Float64 with 3
+  // components, connectivity and the tag array when Int32.
+  enum class Into { bytes, points, int32 } into = Into::bytes;
+  std::vector<std::array<double, 3>> points;
+  std::vector<std::int32_t> int32;
+  static unsigned char* allocate(void* context, std::size_t n) {
+    auto* d = static_cast<Decoded*>(context);
+    if (d->into == Into::points) {
+      d->points.resize((n + 23) / 24);
+      return reinterpret_cast<unsigned char*>(d->points.data());
+    }
+    d->int32.resize((n + 3) / 4);
+    return reinterpret_cast<unsigned char*>(d->int32.data());
+  }
+  /// The values when they are in `int32` (Int32 data not in place); nullptr otherwise.
+  const std::int32_t* int32_values() const {
+    return into == Into::int32 && !int32.empty() && bytes.data == reinterpret_cast<const unsigned char*>(int32.data())
+               ? int32.data() : nullptr;
+  }
+  bool points_in_vector() const {
+    return into == Into::points && !points.empty() && bytes.data == reinterpret_cast<const unsigned char*>(points.data());
+  }
   std::size_t count() const { return bytes.size / static_cast<std::size_t>(type.size); }
   std::uint64_t bits(std::size_t k) const {
     const unsigned char* p = bytes.data + k * static_cast<std::size_t>(type.size);
@@ -519,11 +543,21 @@ private:
         const std::string* type = a.attr("type");
         if (!type || type_info(*type).size == 0) continue;  // e.g. String field data: skipped
       }
-      decode(a);
+      // The arrays the reader keeps as they are: decoded straight into their final storage.
+      Decoded::Into into = Decoded::Into::bytes;
+      const std::string* type = a.attr("type");
+      const std::string* nc = a.attr("NumberOfComponents");
+      const std::string* name = a.attr("Name");
+      if (type && *type == "Float64" && section.name == "Points" && nc && *nc == "3") into = Decoded::Into::points;
+      if (type && *type == "Int32" && name && (!nc || *nc == "1") &&
+          ((section.name == "Cells" && *name == "connectivity") ||
+           (section.name == "CellData" && (*name == "tag" || *name == "gmsh:physical"))))
+        into = Decoded::Into::int32;
+      decode(a, into);
     }
   }
 
-  void decode(const XmlNode& a) {
+  void decode(const XmlNode& a, Decoded::Into into) {
     check_array(a);
     const std::string* bo = root_->attr("byte_order");
     if (bo && *bo == "BigEndian")
@@ -534,13 +568,15 @@ private:
     const bool z = compressed(a);
     Decoded d;
     d.type = type_info(*a.attr("type"));
+    d.into = into;
+    const io_detail::DecodeAllocator alloc = into == Decoded::Into::bytes ? nullptr : &Decoded::allocate;
     const std::string& format = *a.attr("format");
     try {
       if (format == "binary") {
         std::string text;
         for (const XmlText& t : a.text) text.append(text_.substr(t.begin, t.end - t.begin));
         io_detail::Base64ByteSource src(text);
-        d.bytes = io_detail::vtk_decode_bytes(src, z, hb);
+        d.bytes = io_detail::vtk_decode_bytes(src, z, hb, alloc, &d);
         if (!src.at_end()) fail_array(a, "inline base64 data continues after the end of the array");
       } else {
         if (!appended_.found) fail_array(a, "format=\"appended\" but the file has no <AppendedData>");
@@ -555,11 +591,11 @@ private:
         std::size_t used = 0;
         if (appended_.encoding == "raw") {
           io_detail::RawByteSource src(data);
-          d.bytes = io_detail::vtk_decode_bytes(src, z, hb);
+          d.bytes = io_detail::vtk_decode_bytes(src, z, hb, alloc, &d);
           used = src.position();
         } else if (appended_.encoding == "base64") {
           io_detail::Base64ByteSource src(data);
-          d.bytes = io_detail::vtk_decode_bytes(src, z, hb);
+          d.bytes = io_detail::vtk_decode_bytes(src, z, hb, alloc, &d);
           used = src.position();
         } else {
           fail(appended_.line, "<AppendedData> encoding=\"" + appended_.encoding + "\" is not supported (raw or base64)");
@@ -647,6 +683,7 @@ private:
     const auto np = static_cast<std::size_t>(n_points_);
     raw_.dense_ids = true;  // node k has id k: no id map
     raw_.dense_first_id = 0;
+    if (read_points_binary(*a, np)) return;
     raw_.reserve_nodes(np);
     std::array<double, 3> p{};
     std::int64_t line = 0;
@@ -655,6 +692,37 @@ private:
       if (k % 3 == 0) line = r.line();
       if (k % 3 == 2) raw_.add_node(as_reader(r), static_cast<std::int64_t>(k / 3), p, line);
     });
+  }
+
+  // Binary Float64 points: one pass checks every coordinate (what add_node checks), then the array
+  // is kept as it is (moved when it was inflated into its vector). False when the generic path must
+  // run (another type, a wrong count, a bad coordinate: its message is the generic path's).
+  bool read_points_binary(const XmlNode& a, std::size_t np) {
+    if (is_ascii(a)) return false;
+    const auto it = decoded_.find(&a);
+    if (it == decoded_.end()) return false;
+    Decoded& d = it->second;
+    if (!d.type.is_float || d.type.size != 8 || d.count() != np * 3) return false;
+    const unsigned char* bytes = d.bytes.data;
+    bool ok = true;
+    for (std::size_t i = 0; i < np * 3; ++i) {
+      double x;
+      std::memcpy(&x, bytes + i * 8, 8);
+      const double ax = std::fabs(x);
+      ok &= (ax >= 1e-40 && ax <= 1e40) || x == 0;  // io_detail::coordinate_in_range (false for NaN)
+    }
+    if (!ok) return false;
+    if (d.points_in_vector() && d.points.size() == np) {
+      raw_.coords = std::move(d.points);
+      d.bytes.data = nullptr;
+    } else {
+      raw_.coords.resize(np);
+      if (np > 0) std::memcpy(raw_.coords.data(), bytes, np * 24);
+    }
+    raw_.node_ids.reserve(np);
+    for (std::size_t i = 0; i < np; ++i) raw_.node_ids.push_back(static_cast<std::int64_t>(i));
+    raw_.node_lines.assign(np, a.line);
+    return true;
   }
 
   void read_cell_data(const XmlNode& cd) {
@@ -672,6 +740,16 @@ private:
       if (&c == tag_array) {
         if (!is_int) fail(c.line, "cell data '" + array_name(c) + "' must have an integer type");
         if (comps != 1) fail(c.line, "cell data '" + array_name(c) + "' must have one component");
+        if (!is_ascii(c)) {
+          // Int32 tags inflated into their vector: kept as they are (every value is an int).
+          const auto it = decoded_.find(&c);
+          if (it != decoded_.end() && it->second.int32_values() && it->second.count() == nc) {
+            tags_ = std::move(it->second.int32);
+            it->second.bytes.data = nullptr;
+            tags_.resize(nc);
+            continue;
+          }
+        }
         tags_.resize(nc);
         read_values(c, nc, [&](std::size_t k, auto& r) {
           tags_[k] = static_cast<int>(r.integer_in("cell tag", INT_MIN, INT_MAX));
@@ -704,11 +782,183 @@ private:
     std::int64_t operator[](std::size_t k) const { return d ? d->as_int(k) : vec[k]; }
   };
 
+  // read_values' check of the number of values of a binary array.
+  void check_count(const XmlNode& a, const Decoded& d, std::size_t expected) const {
+    if (d.count() != expected)
+      fail(a.line, "DataArray '" + array_name(a) + "' has " + std::to_string(d.count()) + " values, expected " +
+                       std::to_string(expected));
+  }
+
+  template <class T>
+  static std::int64_t load(const unsigned char* p, std::size_t k) {
+    T v;
+    std::memcpy(&v, p + k * sizeof(T), sizeof(T));
+    return static_cast<std::int64_t>(v);
+  }
+
+  // Binary cells with Int32 or Int64 offsets and connectivity and UInt8 types (what evomesh, VTK,
+  // ParaView and meshio write): read_cells' checks, messages and result, in typed loops that read
+  // each value once (the offsets twice). False when the generic path must run.
+  bool read_cells_binary(const XmlNode& cells, const XmlNode& conn_a, const XmlNode& off_a, const XmlNode& type_a) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    if (is_ascii(conn_a) || is_ascii(off_a) || is_ascii(type_a)) return false;
+    auto find = [&](const XmlNode& a) -> Decoded* {
+      const auto it = decoded_.find(&a);
+      return it == decoded_.end() ? nullptr : &it->second;
+    };
+    Decoded* cd = find(conn_a);
+    const Decoded* od = find(off_a);
+    const Decoded* td = find(type_a);
+    if (!cd || !od || !td) return false;
+    auto signed_int = [](const TypeInfo& t) { return !t.is_float && t.is_signed && (t.size == 4 || t.size == 8); };
+    if (!signed_int(cd->type) || !signed_int(od->type) || td->type.is_float || td->type.is_signed || td->type.size != 1)
+      return false;
+    if (od->type.size == 4) {
+      if (cd->type.size == 4) cells_typed<std::int32_t, std::int32_t>(cells, conn_a, off_a, type_a, *cd, *od, *td);
+      else cells_typed<std::int32_t, std::int64_t>(cells, conn_a, off_a, type_a, *cd, *od, *td);
+    } else {
+      if (cd->type.size == 4) cells_typed<std::int64_t, std::int32_t>(cells, conn_a, off_a, type_a, *cd, *od, *td);
+      else cells_typed<std::int64_t, std::int64_t>(cells, conn_a, off_a, type_a, *cd, *od, *td);
+    }
+    return true;
+#else
+    (void)cells, (void)conn_a, (void)off_a, (void)type_a;
+    return false;
+#endif
+  }
+
+  // O: the offsets' type, C: the connectivity's. When every cell of the highest dimension comes
+  // first in the file (as evomesh writes them), those cells are not added one by one: their nodes are
+  // the start of the connectivity (the Int32 array inflated for it is moved, not copied), their tags
+  // the start of the tag array, their lines that of the connectivity DataArray.
+  template <class O, class C>
+  void cells_typed(const XmlNode& cells, const XmlNode& conn_a, const XmlNode& off_a, const XmlNode& type_a,
+                   Decoded& cd, const Decoded& od, const Decoded& td) {
+    const auto nc = static_cast<std::size_t>(n_cells_);
+    check_count(off_a, od, nc);
+    const unsigned char* ob = od.bytes.data;
+    const unsigned char* tb = td.bytes.data;
+    const unsigned char* cb = cd.bytes.data;
+    {
+      bool monotone = true;
+      for (std::size_t k = 1; k < nc; ++k) monotone &= load<O>(ob, k) >= load<O>(ob, k - 1);
+      if (nc > 0) monotone &= load<O>(ob, 0) >= 0;
+      if (!monotone) {
+        const std::string name = array_name(off_a);
+        const BinValue v(od, source_, name, off_a.line);
+        std::int64_t prev = 0;
+        for (std::size_t k = 0; k < nc; ++k) {
+          const std::int64_t o = load<O>(ob, k);
+          if (o < prev)
+            v.fail("cell " + std::to_string(k) + ": offset " + std::to_string(o) + " is smaller than the previous one");
+          prev = o;
+        }
+      }
+    }
+    check_count(type_a, td, nc);
+    const std::int64_t n_conn = nc == 0 ? 0 : load<O>(ob, nc - 1);
+    if (n_conn > static_cast<std::int64_t>(budget_))
+      fail(off_a.line, "the last offset " + std::to_string(n_conn) + " is absurd for a file of " +
+                           std::to_string(text_.size()) + " bytes");
+    check_count(conn_a, cd, static_cast<std::size_t>(n_conn));
+    if (!tags_.empty() && tags_.size() != nc) fail(cells.line, "cell tags do not match NumberOfCells");
+    std::size_t per_dim[4] = {0, 0, 0, 0};
+    for (std::size_t c = 0; c < nc; ++c) {
+      const unsigned char t = tb[c];
+      per_dim[1] += t == 3;
+      per_dim[2] += t == 5;
+      per_dim[3] += t == 10;
+    }
+    const int top = per_dim[3] > 0 ? 3 : per_dim[2] > 0 ? 2 : 0;
+    std::size_t prefix = 0;
+    if (top > 0) {
+      const unsigned char code = top == 3 ? 10 : 5;
+      while (prefix < nc && tb[prefix] == code) ++prefix;
+      if (prefix != per_dim[top]) prefix = 0;
+    }
+    for (int d = 1; d <= 3; ++d) {
+      if (d == top && prefix > 0) continue;
+      io_detail::RawCells& rc = raw_.cells[d];
+      rc.nodes.reserve(rc.nodes.size() + per_dim[d] * static_cast<std::size_t>(d + 1));
+      rc.tags.reserve(rc.tags.size() + per_dim[d]);
+      rc.lines.reserve(rc.lines.size() + per_dim[d]);
+      rc.order.reserve(rc.order.size() + per_dim[d]);
+    }
+    const std::int64_t line = conn_a.line;
+    const std::int64_t first_rank = raw_.n_cells;
+    raw_.n_cells += static_cast<std::int64_t>(prefix);  // the prefix's ranks; add_cell numbers the others
+    const auto n_points = static_cast<std::uint64_t>(n_points_);
+    std::int64_t begin = 0;
+    for (std::size_t c = 0; c < nc; ++c) {
+      const std::int64_t end = load<O>(ob, c);
+      const std::int64_t n = end - begin;
+      const int type = tb[c];
+      int dim;
+      std::int64_t want;
+      switch (type) {
+        case 1: dim = 0; want = 1; break;
+        case 2: dim = 0; want = -1; break;
+        case 3: dim = 1; want = 2; break;
+        case 5: dim = 2; want = 3; break;
+        case 10: dim = 3; want = 4; break;
+        default: unsupported(c, type, line);
+      }
+      if (want > 0 && n != want)
+        fail(line, "cell " + std::to_string(c) + ": a " + (dim == 0 ? "vertex" : io_detail::cell_word(dim)) + " has " +
+                       std::to_string(want) + " points, not " + std::to_string(n));
+      std::int64_t ids[4] = {0, 0, 0, 0};
+      std::int32_t idx[4] = {0, 0, 0, 0};
+      for (std::int64_t k = 0; k < n; ++k) {
+        const std::int64_t p = load<C>(cb, static_cast<std::size_t>(begin + k));
+        if (static_cast<std::uint64_t>(p) >= n_points)
+          fail(line, "cell " + std::to_string(c) + " names point " + std::to_string(p) + ", which does not exist (" +
+                         std::to_string(n_points_) + " points)");
+        if (k < 4) {
+          ids[k] = p;
+          idx[k] = static_cast<std::int32_t>(p);
+        }
+      }
+      if (dim > 0) {
+        bool repeated = false;
+        for (int i = 1; i <= dim; ++i)
+          for (int j = 0; j < i; ++j) repeated |= ids[i] == ids[j];
+        if (repeated) {
+          const int rep = io_detail::repeated_entry(ids, dim + 1);
+          fail(line, "cell " + std::to_string(c) + " repeats point " + std::to_string(ids[rep]));
+        }
+      }
+      if (c >= prefix) raw_.add_cell(dim, idx, tags_.empty() ? 0 : tags_[c], line);
+      begin = end;
+    }
+    if (prefix == 0) return;
+    io_detail::RawCells& rc = raw_.cells[top];
+    const std::size_t nn = prefix * static_cast<std::size_t>(top + 1);
+    if (sizeof(C) == 4 && cd.int32_values()) {
+      rc.nodes = std::move(cd.int32);  // inflated into this vector: no copy
+      cd.bytes.data = nullptr;
+      rc.nodes.resize(nn);
+    } else {
+      rc.nodes.resize(nn);
+      for (std::size_t i = 0; i < nn; ++i) rc.nodes[i] = static_cast<std::int32_t>(load<C>(cb, i));
+    }
+    if (tags_.empty()) {
+      rc.tags.assign(prefix, 0);
+    } else {
+      rc.tags = std::move(tags_);
+      rc.tags.resize(prefix);
+      tags_.clear();
+    }
+    rc.lines.assign(prefix, line);
+    rc.order.resize(prefix);
+    for (std::size_t i = 0; i < prefix; ++i) rc.order[i] = first_rank + static_cast<std::int64_t>(i);
+  }
+
   void read_cells(const XmlNode& cells) {
     const auto nc = static_cast<std::size_t>(n_cells_);
     const XmlNode& conn_a = cells_array(cells, "connectivity");
     const XmlNode& off_a = cells_array(cells, "offsets");
     const XmlNode& type_a = cells_array(cells, "types");
+    if (read_cells_binary(cells, conn_a, off_a, type_a)) return;
     IntValues offsets, types, conn;
     const bool off_bin = !is_ascii(off_a), type_bin = !is_ascii(type_a), conn_bin = !is_ascii(conn_a);
     if (!off_bin) offsets.vec.resize(nc);
@@ -877,6 +1127,7 @@ private:
   RawMesh raw_;
   std::int64_t n_points_ = 0, n_cells_ = 0;
   std::vector<int> tags_;
+  static_assert(std::is_same_v<int, std::int32_t>, "tags are decoded as Int32 straight into tags_");
   const XmlNode* root_ = nullptr;
   XmlParser::Appended appended_;
   std::map<const XmlNode*, Decoded> decoded_;
@@ -1026,18 +1277,24 @@ public:
 
     out_ += "      <Cells>\n";
     {
+      // Point indices are 32-bit: Int32 connectivity (half the bytes to inflate of Int64); Int32
+      // offsets while the last one fits, else Int64.
       std::string b;
-      b.reserve((m_.elements.size() + m_.facets.size()) * 8);
-      for (std::int32_t v : m_.elements) put_le<std::int64_t>(b, v);
-      for (std::int32_t v : m_.facets) put_le<std::int64_t>(b, v);
-      array("        ", "Int64", "connectivity", 1, -1, b);
+      b.reserve((m_.elements.size() + m_.facets.size()) * 4);
+      for (std::int32_t v : m_.elements) put_le<std::int32_t>(b, v);
+      for (std::int32_t v : m_.facets) put_le<std::int32_t>(b, v);
+      array("        ", "Int32", "connectivity", 1, -1, b);
       b.clear();
+      const std::uint64_t n_conn = m_.elements.size() + m_.facets.size();
+      const bool off32 = n_conn <= static_cast<std::uint64_t>(INT32_MAX);
+      b.reserve((ne + nb) * (off32 ? 4 : 8));
       std::int64_t offset = 0;
       for (std::size_t c = 0; c < ne + nb; ++c) {
         offset += c < ne ? nv : nf;
-        put_le(b, offset);
+        if (off32) put_le(b, static_cast<std::int32_t>(offset));
+        else put_le(b, offset);
       }
-      array("        ", "Int64", "offsets", 1, -1, b);
+      array("        ", off32 ? "Int32" : "Int64", "offsets", 1, -1, b);
       b.assign(ne, static_cast<char>(m_.dim == 2 ? 5 : 10));
       b.append(nb, static_cast<char>(m_.dim == 2 ? 3 : 5));
       array("        ", "UInt8", "types", 1, -1, b);
@@ -1085,7 +1342,8 @@ private:
       out_ += "\"";
     }
     std::string header, body;
-    io_detail::vtk_encode_parts(bytes.data(), bytes.size(), o_.compress, 8, header, body);
+    io_detail::vtk_encode_parts(bytes.data(), bytes.size(), o_.compress, 8, header, body, 32768, io_detail::kZlibWriteLevel,
+                                true);
     if (o_.encoding == VtuEncoding::Appended) {
       out_ += " format=\"appended\" offset=\"";
       blobs_.push_back({out_.size(), header + body});

@@ -37,8 +37,10 @@
 //  Then the shared rules of format_support.h: the cells of the highest dimension are the elements, those
 //  one dimension lower the facets.
 //
-// Writing: elements first, then facets, as cells of one grid; points as Float64; connectivity and
-// offsets Int64, types UInt8; cell data "tag" (Int32) for every cell (element tags, then facet tags);
+// Writing: elements first, then facets, as cells of one grid; points as Float64; in the binary
+// encodings connectivity Int32 (point indices are 32-bit) and offsets Int32 (Int64 when the last
+// offset exceeds INT32_MAX), in ASCII both Int64 (the ASCII bytes are those of earlier versions);
+// types UInt8; cell data "tag" (Int32) for every cell (element tags, then facet tags);
 // every CellField as Float64 cell data with 0 on the facet cells (they read back as the same
 // CellField, bit for bit); every PointField as Float64 point data, 2-component fields padded to 3
 // components (what ParaView wants for vectors; they read back with 3). Tag names go to <FieldData> in
@@ -51,9 +53,15 @@
 //    apart, as VTK does.
 //  - Appended: format="appended" arrays, then <AppendedData encoding="raw"> after the grid, the data of
 //    the last array first (meshio 7.0 mis-reads some files in document order).
-//  `compress` adds compressor="vtkZLibDataCompressor" to the binary encodings (32 KiB blocks). Coordinates
-//  and fields are bit-exact through them. meshio 7.0 reads all five (its field_data then holds the
-//  names); the binary layouts are VTK's own.
+//  `compress` adds compressor="vtkZLibDataCompressor" to the binary encodings (32 KiB blocks, zlib
+//  level 1; a block that deflate does not halve, typically Float64 coordinates at ~63%, is written as a
+//  stored zlib stream, which every zlib reader inflates as a copy: on a 1.16e6-triangle mesh the file
+//  is 19% of the ASCII one instead of 14%, and its coordinates inflate in 4 ms instead of 37). Coordinates and fields are
+//  bit-exact through them. meshio 7.0 reads all five (its field_data then holds the names); the binary
+//  layouts are VTK's own.
+//  Reading them back, the arrays evomesh keeps are inflated straight into their final storage (Float64
+//  points, Int32 connectivity and tags) and checked in typed loops; when the elements are the first
+//  cells (as written here) their nodes and tags are the start of those arrays, moved, not copied.
 #pragma once
 
 #include <string>
