@@ -65,8 +65,10 @@
 //  - A failed stage leaves the boundary at x0 + d(s) with s = reached() < 1: the rest of the motion
 //    is still to be done (after coarsening and enrichment, by a new stage with
 //    remaining_motion(motion, reached()), common/boundary_motion.h; exact for rigid motions).
-//  - User fields keep their values: a moved vertex keeps what it had, which is the MoveWithVertex
-//    rule and, for every other rule, the value at the vertex (movement creates and removes nothing).
+//  - User fields follow their rules when the stage ends (done, failed or not): an Interpolate field
+//    (a field of space) takes at each moved vertex its value at the new position in the mesh as it
+//    was at the stage start (common/moved_fields.h: exact for a linear field); MoveWithVertex,
+//    KeepSurvivor and Recompute fields keep the vertex's value; rho is carried with the vertex.
 //
 // Per dimension (MeshTraits<Mesh>, core2d/mesh_traits.h and core3d/mesh_traits.h): which boundary
 // vertex takes which motion (ResolvedBoundaryMotion) and the exact shapes that follow rigid motions.

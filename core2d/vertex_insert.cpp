@@ -362,6 +362,33 @@ VertexHandle CavityInserter::insert(const Vec3& p) {
   // The new vertex's fields are written in place, any number of them: the old vertices' values are
   // read through their handles, which new_vertex does not invalidate (it may move the property
   // arrays, so no reference into them is held across it).
+  // The fields of space on a split: a point on the true curve lies off the chord, so the linear
+  // extension of the triangle beside the edge (unclamped barycentric weights) gives the value a
+  // linear field has there; rho and KeepSurvivor keep the weights along the chord.
+  VertexHandle fv[3] = {wv[0], wv[1], wv[2]};
+  double fw[3] = {w[0], w[1], w[2]};
+  int n_fw = n_w;
+  if (along.is_valid()) {
+    FaceHandle beside = mesh_.face_handle(along);
+    if (!beside.is_valid()) beside = mesh_.face_handle(mesh_.opposite_halfedge_handle(along));
+    if (beside.is_valid()) {
+      int k = 0;
+      for (VertexHandle x : mesh_.fv_range(beside)) fv[k++] = x;
+      const Vec3 &a = mesh_.point(fv[0]), &b = mesh_.point(fv[1]), &c = mesh_.point(fv[2]);
+      const double area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+      if (area != 0.0) {
+        fw[0] = ((b[0] - p[0]) * (c[1] - p[1]) - (b[1] - p[1]) * (c[0] - p[0])) / area;
+        fw[1] = ((c[0] - p[0]) * (a[1] - p[1]) - (c[1] - p[1]) * (a[0] - p[0])) / area;
+        fw[2] = 1.0 - fw[0] - fw[1];
+        n_fw = 3;
+      } else {
+        for (int j = 0; j < 3; ++j) {
+          fv[j] = wv[j];
+          fw[j] = w[j];
+        }
+      }
+    }
+  }
   const VertexHandle v = mesh_.new_vertex(p);
   mesh_.set_rho(v, rho);
   for (int i = 0; i < mesh_.n_fields(); ++i) {
@@ -369,7 +396,7 @@ VertexHandle CavityInserter::insert(const Vec3& p) {
       case TransferRule::Interpolate:
       case TransferRule::MoveWithVertex: {
         Vec3 x(0, 0, 0);
-        for (int k = 0; k < n_w; ++k) x += w[k] * mesh_.field(wv[k], i);
+        for (int k = 0; k < n_fw; ++k) x += fw[k] * mesh_.field(fv[k], i);
         mesh_.field(v, i) = x;
         break;
       }

@@ -242,3 +242,35 @@ TEST_CASE("the inclusion moved by its interface's tag for 5 cycles stays a spher
   CHECK(static_cast<double>(mesh.n_tets()) > 0.75 * static_cast<double>(n0));
   CHECK(static_cast<double>(mesh.n_tets()) < 1.25 * static_cast<double>(n0));
 }
+
+TEST_CASE("a linear Interpolate field stays exact through 3 cycles of the moving inclusion; MoveWithVertex survivors keep theirs", "[interface][fields]") {
+  evomesh_test::FloatingPointTrap trap;
+  TetMesh mesh = two_volumes();
+  const int u = mesh.add_field(FieldInfo{"u", 1, TransferRule::Interpolate});
+  const int m = mesh.add_field(FieldInfo{"m", 1, TransferRule::MoveWithVertex});
+  auto linear = [](const Point3& p) { return 0.1 * p[0] - 0.3 * p[1] + 0.2 * p[2] + 0.7; };
+  std::map<std::int64_t, double> original;  // by stable id
+  for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {
+    mesh.field(v, u, 0) = linear(mesh.point(v));
+    mesh.field(v, m, 0) = linear(mesh.point(v));
+    original[mesh.id(v)] = linear(mesh.point(v));
+  }
+  BoundaryMotion motion;
+  motion.set(5, TagMotion::translation_by(0.1, 0.0, 0.0));
+  DynamicCycle<TetMesh> cycle(mesh, motion, 3);
+  REQUIRE(cycle.run());
+  double worst = 0;
+  std::size_t survivors = 0, kept = 0;
+  for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {
+    if (mesh.is_vertex_deleted(v)) continue;
+    worst = std::max(worst, std::fabs(mesh.field(v, u, 0) - linear(mesh.point(v))));
+    const auto it = original.find(mesh.id(v));
+    if (it == original.end()) continue;
+    ++survivors;
+    kept += mesh.field(v, m, 0) == it->second;
+  }
+  INFO("worst Interpolate error " << worst << "; " << kept << " of " << survivors << " survivors kept their MoveWithVertex value");
+  CHECK(worst < 1e-12);
+  CHECK(survivors > 100);  // the 3D cycle replaces most vertices (its churn: the README)
+  CHECK(kept == survivors);
+}
