@@ -31,7 +31,7 @@ Command demo_command() {
                   {"size", true, "H  sphere-in-box: the target edge length away from the sphere (default 0.2)"},
                   {"scheme", true, "jacobi|laplace|elastic  dynamic demos: the movement scheme (default jacobi)"},
                   {"method", true, "cpi|voronoi  point placement"},
-                  {"settle", true, "K  dynamic demos: settling rounds per cycle (coarsen and enrich again, nothing moved; default 0)"},
+                  {"settle", true, "K  dynamic demos: settling rounds per cycle (coarsen and enrich again, nothing moved; default 2)"},
                   {"out", true, "DIR  output directory (default out/NAME)"},
                   {"lambda", true, "L  eq (1) threshold (default 1)"},
                   {"mu", true, "M  eq (3) threshold (default 1)"},

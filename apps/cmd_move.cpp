@@ -31,6 +31,15 @@ namespace evomesh::app {
 
 namespace {
 
+// --mesh-velocity NAME [--time-step DT]: the cycle's mesh velocity as a vertex field of the output.
+template <class Options>
+void set_velocity_options(const Args& args, Options& options) {
+  if (args.has("time-step") && !args.has("mesh-velocity")) throw UsageError("move: --time-step needs --mesh-velocity NAME");
+  options.velocity_field = args.get("mesh-velocity");
+  options.time_step = args.get_double("time-step", 1.0);
+  if (!(options.time_step > 0) || !std::isfinite(options.time_step)) throw UsageError("move: --time-step must be positive");
+}
+
 // The size guard on the cycle's first rho (taken on a copy: the cycle takes its own).
 template <class Mesh>
 void guard_cycle_sizes(const Args& args, const Mesh& mesh, const LengthDensityOptions& rho) {
@@ -160,6 +169,7 @@ void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
   for (int t : sliding_tags(args, m.tag_names(), tag)) boundary.set(t, motion.slide());
   if (args.has("move-only")) return move_only(args, mesh, m, boundary, cycles);
   DynamicCycleOptions<core2d::TriMesh> options = cycle_options(args);
+  set_velocity_options(args, options);
   options.rho = size_options(args, m.tag_names(), m.has_rho());
   guard_cycle_sizes(args, m, options.rho);
   set_hausdorff_options(args, options.coarsening.collapse);
@@ -200,6 +210,7 @@ void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
   DynamicCycleOptions<core3d::TetMesh> options;
   options.motion = cycle_options(args).motion;
   options.settle_rounds = settle_rounds(args);
+  set_velocity_options(args, options);
   options.rho = size_options(args, m.tag_names(), m.has_rho());
   guard_cycle_sizes(args, m, options.rho);
   set_hausdorff_options(args, options.coarsening.collapse);
@@ -241,7 +252,9 @@ Command move_command() {
                   {"scheme", true, "jacobi|laplace|elastic  the movement scheme (default jacobi)"},
                   {"sliding", true, "TAGS  comma-separated tags whose vertices slide along their walls"},
                   {"method", true, "cpi|voronoi  point placement (2D)"},
-                  {"settle", true, "K  settling rounds per cycle: coarsen and enrich again with nothing moved (default 0)"},
+                  {"settle", true, "K  settling rounds per cycle: coarsen and enrich again with nothing moved (default 2)"},
+                  {"mesh-velocity", true, "NAME  write each cycle's mesh velocity (displacement / --time-step) as the vertex field NAME (the last cycle's in OUT)"},
+                  {"time-step", true, "DT  the time one cycle's motion spans, for --mesh-velocity (default 1)"},
                   {"move-only", false, "movement only, no adaptation: the mesh keeps its vertices and elements (followed by index)"},
                   {"out", true, "DIR  write frames, a .pvd and (2D) SVGs"},
                   {"report", true, "FILE  write the cycle report (JSON)"},

@@ -60,6 +60,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace evomesh {
@@ -103,6 +104,13 @@ struct DynamicCycleOptions {
                                      // after 7 cycles: 1602 triangles, 1502 with 1, 1439 with 2,
                                      // 1413 meshed there from scratch), at that much more work
   typename Traits::EnrichmentOptions enrichment;  // the enrich stage (CPI by default)
+  std::string velocity_field;        // not empty: the mesh velocity of each cycle, a vertex field of
+                                     // this name (dim components, MoveWithVertex: it travels with
+                                     // the vertices through coarsening and enrichment, new vertices
+                                     // interpolate): the displacement of every move round of the
+                                     // cycle divided by time_step, reset at each cycle's start. An
+                                     // ALE solver reads it after the cycle.
+  double time_step = 1.0;            // the solver's time step that the cycle's motion spans (> 0)
 };
 
 /// Hears the end of every stage of every cycle (the mesh may hold deleted elements).
@@ -141,6 +149,8 @@ public:
 private:
   void begin_stage();
   void end_stage();
+  void reset_velocity();                              // options.velocity_field = 0 (created if absent)
+  void add_velocity(const std::vector<Point3>& start);  // += (position - start) / time_step
   void update_rho();  // the rho stage's work (options.rho)
   StepStatus step_stage();
 

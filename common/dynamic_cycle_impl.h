@@ -7,6 +7,8 @@
 #include "common/length_density.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <cmath>
 
 namespace evomesh {
 
@@ -23,6 +25,8 @@ DynamicCycle<Mesh>::DynamicCycle(Mesh& mesh, const BoundaryMotion& motion, int n
   EVOMESH_ASSERT(n_cycles >= 0);
   finished_ = n_cycles == 0;
   validate_density_options(options_.rho);
+  if (!(options_.time_step > 0.0) || !std::isfinite(options_.time_step))
+    throw std::invalid_argument("the cycle's time_step must be positive and finite");
   if (options_.rho.source == DensitySource::Carried || options_.rho_continues)
     for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e)
       if (mesh.is_element_live(e))
@@ -62,6 +66,7 @@ void DynamicCycle<Mesh>::begin_stage() {
         records_.push_back(CycleRecord{});
         records_.back().cycle = cycle_ + 1;
         round_motion_ = motion_;
+        if (!options_.velocity_field.empty()) reset_velocity();
       }
       ++records_.back().rounds;
       boundary_reference_ = Traits::boundary_reference(mesh_);
@@ -96,6 +101,7 @@ void DynamicCycle<Mesh>::end_stage() {
         partial_ = false;
       }
       marker_.record_move(mesh_, mover_->sigma_min());
+      if (!options_.velocity_field.empty()) add_velocity(mover_->start_positions());
       mover_.reset();
       break;
     case CycleStage::Coarsen:
@@ -192,6 +198,26 @@ bool DynamicCycle<Mesh>::run() {
   while (step() != StepStatus::Done) {
   }
   return !failed_;
+}
+
+template <class Mesh>
+void DynamicCycle<Mesh>::reset_velocity() {
+  int f = mesh_.find_field(options_.velocity_field);
+  if (f < 0) f = mesh_.add_field(FieldInfo{options_.velocity_field, Mesh::dim, TransferRule::MoveWithVertex});
+  for (int v = 0; v < static_cast<int>(mesh_.n_vertex_slots()); ++v)
+    if (mesh_.is_vertex_live(v))
+      for (int c = 0; c < 3; ++c) mesh_.field(v, f, c) = 0.0;
+}
+
+template <class Mesh>
+void DynamicCycle<Mesh>::add_velocity(const std::vector<Point3>& start) {
+  const int f = mesh_.find_field(options_.velocity_field);
+  EVOMESH_ASSERT(f >= 0);
+  for (int v = 0; v < static_cast<int>(mesh_.n_vertex_slots()) && static_cast<std::size_t>(v) < start.size(); ++v) {
+    if (!mesh_.is_vertex_live(v)) continue;
+    const Point3& p = mesh_.position(v);
+    for (int c = 0; c < Mesh::dim; ++c) mesh_.field(v, f, c) += (p[static_cast<std::size_t>(c)] - start[static_cast<std::size_t>(v)][static_cast<std::size_t>(c)]) / options_.time_step;
+  }
 }
 
 }  // namespace evomesh

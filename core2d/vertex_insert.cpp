@@ -364,7 +364,8 @@ VertexHandle CavityInserter::insert(const Vec3& p) {
   // arrays, so no reference into them is held across it).
   // The fields of space on a split: a point on the true curve lies off the chord, so the linear
   // extension of the triangle beside the edge (unclamped barycentric weights) gives the value a
-  // linear field has there; rho and KeepSurvivor keep the weights along the chord.
+  // linear field has there; rho, MoveWithVertex (a material quantity of the edge: a rigidly moved
+  // body's velocity stays exact) and KeepSurvivor keep the weights along the chord.
   VertexHandle fv[3] = {wv[0], wv[1], wv[2]};
   double fw[3] = {w[0], w[1], w[2]};
   int n_fw = n_w;
@@ -393,10 +394,15 @@ VertexHandle CavityInserter::insert(const Vec3& p) {
   mesh_.set_rho(v, rho);
   for (int i = 0; i < mesh_.n_fields(); ++i) {
     switch (mesh_.field_info(i).rule) {
-      case TransferRule::Interpolate:
-      case TransferRule::MoveWithVertex: {
+      case TransferRule::Interpolate: {  // a field of space: its value at p
         Vec3 x(0, 0, 0);
         for (int k = 0; k < n_fw; ++k) x += fw[k] * mesh_.field(fv[k], i);
+        mesh_.field(v, i) = x;
+        break;
+      }
+      case TransferRule::MoveWithVertex: {  // a material quantity: from the split edge's ends
+        Vec3 x(0, 0, 0);
+        for (int k = 0; k < n_w; ++k) x += w[k] * mesh_.field(wv[k], i);
         mesh_.field(v, i) = x;
         break;
       }

@@ -35,9 +35,10 @@
 //
 // Attributes of p (STYLE rule 9): rho is interpolated linearly in the seed face (along the edge in
 // split mode); each user field follows its rule (Interpolate and MoveWithVertex interpolate in the
-// seed face, and in split mode take the linear extension of the triangle beside the edge: the point
-// on the true curve lies off the chord, and a linear field stays exact; KeepSurvivor takes the
-// nearest vertex's value, Recompute gets 0).
+// seed face; in split mode an Interpolate field takes the linear extension of the triangle beside
+// the edge, since the point on the true curve lies off the chord and a linear field stays exact,
+// and a MoveWithVertex field interpolates along the edge; KeepSurvivor takes the nearest vertex's
+// value, Recompute gets 0).
 //
 // The inserter keeps its scratch arrays between calls, so an insertion allocates nothing once warm
 // (beyond OpenMesh's own growth of its element arrays, amortized; TriMesh::reserve avoids it). The

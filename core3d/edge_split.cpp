@@ -121,8 +121,10 @@ int split_edge(TetMesh& mesh, int t, int edge, const Point3* point, std::vector<
     const TransferRule rule = mesh.field_info(f).rule;
     for (int c = 0; c < 3; ++c) {
       double value = 0;
-      if (rule == TransferRule::Interpolate || rule == TransferRule::MoveWithVertex)
+      if (rule == TransferRule::Interpolate)
         for (int i = 0; i < 4; ++i) value += lambda[at(i)] * mesh.field(tv[at(i)], f, c);
+      else if (rule == TransferRule::MoveWithVertex)  // a material quantity of the edge
+        value = (1 - s) * mesh.field(a, f, c) + s * mesh.field(b, f, c);
       else if (rule == TransferRule::KeepSurvivor) value = mesh.field(s <= 0.5 ? a : b, f, c);
       mesh.field(m, f, c) = value;
     }

@@ -20,10 +20,10 @@
 // shape) can_split_edge decides with the exact orient3d that every half is Positive.
 //
 // Attributes of m (STYLE rule 9): with s the parameter of m's projection on the segment (clamped to
-// [0, 1]; 1/2 at the chord midpoint), rho = (1 - s) rho(a) + s rho(b); Interpolate and
-// MoveWithVertex fields take the linear extension of tetrahedron t at m (exact for a linear field
-// also where m lies off the chord, on a curved boundary), KeepSurvivor takes the nearer end's value,
-// Recompute gets 0. Both halves take the region of the old tetrahedron.
+// [0, 1]; 1/2 at the chord midpoint), rho = (1 - s) rho(a) + s rho(b); Interpolate fields take the
+// linear extension of tetrahedron t at m (exact for a linear field also where m lies off the chord,
+// on a curved boundary), MoveWithVertex fields (1 - s) f(a) + s f(b), KeepSurvivor the nearer end's
+// value, Recompute 0. Both halves take the region of the old tetrahedron.
 #pragma once
 
 #include "common/operation_log.h"

@@ -87,3 +87,40 @@ TEST_CASE("resample_moved_fields: a vertex moved outside the old mesh takes the 
   CHECK(outside > 10);
   CHECK(linear_error(mesh, u) < 1e-13);
 }
+
+TEST_CASE("the mesh velocity of each cycle: a rigidly moved body's vertices have its velocity, fixed walls 0", "[fields][cycle]") {
+  evomesh_test::FloatingPointTrap trap;
+  TriMesh mesh = evomesh_test::read_test_mesh("inclusion.msh");
+  BoundaryMotion motion;
+  motion.set(5, TagMotion::translation_by(0.05, 0.02));  // per cycle
+  DynamicCycleOptions<TriMesh> options;
+  options.velocity_field = "mesh_velocity";
+  options.time_step = 0.01;  // so the inclusion moves at (5, 2)
+  DynamicCycle<TriMesh> cycle(mesh, motion, 2, options);
+  REQUIRE(cycle.run());
+  const int f = mesh.find_field("mesh_velocity");
+  REQUIRE(f >= 0);
+  CHECK(mesh.field_info(f).components == 2);
+  std::size_t on_body = 0, on_walls = 0;
+  for (EdgeHandle e : mesh.edges()) {
+    if (!mesh.is_constrained(e)) continue;
+    const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
+    for (VertexHandle v : {mesh.from_vertex_handle(h), mesh.to_vertex_handle(h)}) {
+      const double vx = mesh.field(v.idx(), f, 0), vy = mesh.field(v.idx(), f, 1);
+      if (mesh.tag(e) == 5) {
+        ++on_body;
+        CHECK(vx == Approx(5.0).epsilon(1e-9));
+        CHECK(vy == Approx(2.0).epsilon(1e-9));
+      } else {
+        ++on_walls;
+        CHECK(vx == 0.0);
+        CHECK(vy == 0.0);
+      }
+    }
+  }
+  CHECK(on_body > 20);
+  CHECK(on_walls > 50);
+  DynamicCycleOptions<TriMesh> bad;
+  bad.time_step = 0;
+  CHECK_THROWS_AS(DynamicCycle<TriMesh>(mesh, motion, 1, bad), std::invalid_argument);
+}
