@@ -92,6 +92,8 @@ Command adapt_command() {
             options.enrichment.method = placement_method(args);
             set_hausdorff_options(args, options.coarsening.collapse);
             AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet(), args.get("size-file"));
+            drop_element_fields(mesh, args.positional()[0], args.quiet());
+            set_field_rules(mesh, args.get("field"), args.positional()[0]);
             format_from_path(args.positional()[1]);
             if (mesh.dim == 3) {
               if (args.get("method", "cpi") != "cpi") throw UsageError("adapt: --method " + args.get("method") + " is planar only (3D: cpi)");

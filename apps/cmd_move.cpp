@@ -270,6 +270,8 @@ Command move_command() {
             const long cycles = args.get_int("cycles", 1);
             if (cycles < 1 || cycles > 1000) throw UsageError("move: --cycles must be between 1 and 1000");
             AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet(), args.get("size-file"));
+            drop_element_fields(mesh, args.positional()[0], args.quiet());
+            set_field_rules(mesh, args.get("field"), args.positional()[0]);
             format_from_path(args.positional()[1]);
             if (mesh.dim == 2)
               move_2d(args, mesh, static_cast<int>(cycles));

@@ -20,6 +20,8 @@ namespace {
 
 AnyMesh load_any(const Args& args) {
   AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet(), args.get("size-file"));
+  drop_element_fields(mesh, args.positional()[0], args.quiet());
+  set_field_rules(mesh, args.get("field"), args.positional()[0]);
   format_from_path(args.positional()[1]);  // refuse an unknown output type before any work
   return mesh;
 }

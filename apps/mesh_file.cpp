@@ -2,6 +2,7 @@
 
 #include "common/element_quality.h"
 #include "common/error.h"
+#include "common/field_set.h"
 #include "core2d/mesh_info.h"
 #include "core3d/mesh_info.h"
 #include "io/medit.h"
@@ -37,6 +38,15 @@ void take_sizes(MeshData& data, const std::string& sol) {
 
 }  // namespace
 
+namespace {
+// The cell data mesh_data_with_quality writes into .vtu (recomputed on every write, never a user's).
+bool is_quality_measure(const std::string& name) {
+  for (const char* q : {"min_angle_deg", "max_angle_deg", "min_dihedral_deg", "max_dihedral_deg", "shape", "radius_ratio"})
+    if (name == q) return true;
+  return false;
+}
+}  // namespace
+
 AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet, const std::string& size_file) {
   std::vector<std::string> warnings;
   MeshData data = read_mesh(path, warnings);
@@ -69,7 +79,49 @@ AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet, const std:
     throw InputError(e.file(), e.line(), e.problem() + " (--reorient reverses it)", e.reason());
   }
   print_warnings(warnings, quiet);
+  for (CellField& f : data.cell_fields)
+    if (!is_quality_measure(f.name)) mesh.element_fields.push_back(std::move(f));
   return mesh;
+}
+
+namespace {
+template <class Mesh>
+void set_rules(Mesh& mesh, const std::string& list, const std::string& path) {
+  std::size_t start = 0;
+  while (start < list.size()) {
+    const std::size_t comma = list.find(',', start);
+    const std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) throw UsageError("--field: '" + item + "' is not NAME=RULE");
+    const std::string name = item.substr(0, eq), rule = item.substr(eq + 1);
+    TransferRule r;
+    if (rule == "interpolate") r = TransferRule::Interpolate;
+    else if (rule == "move-with-vertex") r = TransferRule::MoveWithVertex;
+    else if (rule == "keep-survivor") r = TransferRule::KeepSurvivor;
+    else if (rule == "recompute") r = TransferRule::Recompute;
+    else throw UsageError("--field " + name + ": unknown rule '" + rule + "' (vertex fields: interpolate, move-with-vertex, keep-survivor, recompute)");
+    const int f = mesh.find_field(name);
+    if (f < 0) throw InputError(path, 0, "--field: no vertex field '" + name + "'" + field_list(mesh));
+    mesh.set_field_rule(f, r);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+}
+}  // namespace
+
+void set_field_rules(AnyMesh& mesh, const std::string& list, const std::string& path) {
+  if (mesh.dim == 2) set_rules(mesh.tri, list, path);
+  else set_rules(mesh.tet, list, path);
+}
+
+void drop_element_fields(AnyMesh& mesh, const std::string& path, bool quiet) {
+  if (mesh.element_fields.empty()) return;
+  std::string names;
+  for (const CellField& f : mesh.element_fields) names += (names.empty() ? "" : ", ") + f.name;
+  if (!quiet)
+    std::cerr << "evomesh: warning: " << path << ": element fields (" << names
+              << ") are not carried through the operators yet: the output does not have them (convert keeps them)\n";
+  mesh.element_fields.clear();
 }
 
 MeshData mesh_data_with_quality(const AnyMesh& mesh) {
@@ -116,7 +168,9 @@ void save_mesh(const std::string& path, const AnyMesh& mesh, const Args& args) {
 
 void save_mesh(const std::string& path, const AnyMesh& mesh, const WriteOptions& options) {
   const bool vtu = format_from_path(path) == MeshFormat::Vtu;
-  const MeshData data = vtu ? mesh_data_with_quality(mesh) : (mesh.dim == 2 ? mesh.tri.to_data() : mesh.tet.to_data());
+  MeshData data = vtu ? mesh_data_with_quality(mesh) : (mesh.dim == 2 ? mesh.tri.to_data() : mesh.tet.to_data());
+  for (const CellField& f : mesh.element_fields)  // kept only by a command that keeps the elements
+    if (f.values.size() == data.n_elements() * static_cast<std::size_t>(f.components)) data.cell_fields.push_back(f);
   write_mesh(path, data, options);
   if (format_from_path(path) == MeshFormat::Medit)  // rho goes to OUT.sol beside it (MMG's convention)
     for (const PointField& f : data.point_fields)

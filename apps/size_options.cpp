@@ -17,6 +17,7 @@ std::vector<OptionSpec> size_option_specs() {
           {"hmin", true, "H  no target edge length below H"},
           {"hmax", true, "H  no target edge length above H"},
           {"hgrad", true, "G  gradation: neighbouring target lengths differ by at most the factor G (> 1)"},
+          {"field", true, "NAME=RULE,...  how a vertex field travels: interpolate (a field of space: the default), move-with-vertex (a material quantity), keep-survivor, recompute"},
           {"max-elements", true, "N  refuse (exit 2, before any insertion) when the sizes ask for more elements (default: half the memory, see the README)"}};
 }
 

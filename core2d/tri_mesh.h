@@ -238,6 +238,8 @@ public:
   // --- named user fields (per vertex) -------------------------------------------------------------
   int n_fields() const { return static_cast<int>(fields_.size()); }
   const FieldInfo& field_info(int i) const { return fields_[static_cast<std::size_t>(i)].info; }
+  /// How field i travels from now on (a field read from a file starts as Interpolate).
+  void set_field_rule(int i, TransferRule rule) { fields_[static_cast<std::size_t>(i)].info.rule = rule; }
   /// Adds a field (values 0); returns its index. A field of that name must not exist yet.
   int add_field(const FieldInfo& info);
   /// The index of the field called `name`, or -1.

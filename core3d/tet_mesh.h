@@ -150,6 +150,8 @@ public:
 
   int n_fields() const { return static_cast<int>(fields_.size()); }
   const FieldInfo& field_info(int i) const { return fields_[static_cast<std::size_t>(i)]; }
+  /// How field i travels from now on (a field read from a file starts as Interpolate).
+  void set_field_rule(int i, TransferRule rule) { fields_[static_cast<std::size_t>(i)].rule = rule; }
   int add_field(const FieldInfo& info);
   int find_field(const std::string& name) const;
   /// Removes field i (the indices of the fields after it shift down by one).

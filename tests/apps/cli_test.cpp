@@ -1591,6 +1591,15 @@ TEST_CASE("a report on stdout (--report -), the rest on stderr; help COMMAND; me
   CHECK(tag.status == 2);
   CHECK(contains(tag.err, "(tags: 1 outer, 5 interface, 10 matrix, 11 inclusion)"));
   CHECK(box.run({"convert", input, "x.vtu", "--binary", "--ascii"}).status == 2);
+  // --field NAME=RULE: an unknown field names the file and lists the fields; an unknown rule is usage.
+  const RunResult no_field = box.run({"move", input, "out.msh", "--tag", "interface", "--translate", "0.1,0", "--field", "u=move-with-vertex"});
+  CHECK(no_field.status == 1);
+  CHECK(contains(no_field.err, "inclusion.msh: --field: no vertex field 'u' (the mesh has no vertex fields)"));
+  REQUIRE(box.run({"move", input, "v.vtu", "--tag", "interface", "--translate", "0.1,0", "--mesh-velocity", "w", "--quiet"}).status == 0);
+  const RunResult rule = box.run({"refine", "v.vtu", "out.msh", "--field", "w=conserve"});
+  CHECK(rule.status == 2);
+  CHECK(contains(rule.err, "unknown rule 'conserve'"));
+  CHECK(box.run({"refine", "v.vtu", "out.msh", "--field", "w=move-with-vertex", "--quiet"}).status == 0);
 }
 
 TEST_CASE("Medit files with MMG's .sol: rho written beside OUT.mesh, read back beside IN.mesh, --size-file", "[apps][cli][formats]") {
@@ -1646,4 +1655,37 @@ TEST_CASE("broken binary files through the command: exit 1 naming the file, noth
       CHECK_FALSE(box.exists("out.vtu"));
     }
   }
+}
+
+TEST_CASE("element fields: convert keeps them in order, the commands that change the elements say they drop them", "[apps][cli][formats]") {
+  if (!have_meshio()) {
+    WARN("meshio not importable by /usr/bin/python3: skipped");
+    return;
+  }
+  Sandbox box;
+  const std::string input = std::string(EVOMESH_TEST_DATA) + "/core2d/inclusion.msh";
+  box.write("make.py",
+            "import meshio, numpy as np\n"
+            "m = meshio.read('" + input + "')\n"
+            "cells = [(c.type, c.data) for c in m.cells]\n"
+            "data = {'gmsh:physical': m.cell_data['gmsh:physical'], 'density': [np.arange(len(c.data), dtype=float) for c in m.cells]}\n"
+            "meshio.write('cf.vtu', meshio.Mesh(m.points, cells, cell_data=data))\n");
+  REQUIRE(shell(box, "/usr/bin/python3 make.py") == 0);
+  REQUIRE(box.run({"convert", "cf.vtu", "kept.msh", "--quiet"}).status == 0);
+  box.write("check.py",
+            "import meshio, numpy as np\n"
+            "m = meshio.read('kept.msh')\n"
+            "d = [x for c, x in zip(m.cells, m.cell_data['density']) if c.type == 'triangle'][0]\n"
+            "print(int((d == np.arange(len(d))).all()), len(d))\n");
+  REQUIRE(shell(box, "/usr/bin/python3 check.py") == 0);
+  INFO(box.read("shell.out"));
+  std::istringstream words(box.read("shell.out"));
+  std::vector<std::string> tokens;
+  for (std::string w; words >> w;) tokens.push_back(w);
+  REQUIRE(tokens.size() >= 2);
+  CHECK(tokens[tokens.size() - 2] == "1");  // every element's value where it was
+  CHECK(tokens.back() == "1305");
+  const RunResult r = box.run({"refine", "cf.vtu", "out.vtu", "--size", "0.1"});
+  CHECK(r.status == 0);
+  CHECK(contains(r.err, "cf.vtu: element fields (density) are not carried through the operators yet"));
 }
