@@ -187,6 +187,10 @@ private:
       return;
     }
     if (i < l.size()) ++i;  // the one blank between TAG and NAME
+    if (l.substr(i).find('"') != std::string_view::npos) {  // no format evomesh writes can hold it
+      warnings_.push_back(io_detail::warning_text(raw_.source, line, "evomesh-name comment ignored: a tag name may not contain a quote"));
+      return;
+    }
     io_detail::RawName n;
     n.dim = static_cast<int>(dim);
     n.tag = static_cast<int>(tag);

@@ -3,6 +3,7 @@
 // time without the input's file and line. The readers now refuse them, naming the line.
 #include "common/error.h"
 #include "io/gmsh.h"
+#include "io/medit.h"
 #include "io/vtu.h"
 #include "tests/support/floating_point_trap.h"
 
@@ -65,4 +66,19 @@ TEST_CASE("fuzz regression: a line break in a VTU DataArray name is refused", "[
   const std::string e = error_of([&] { read_vtu(text, "names.vtu", warnings); });
   CHECK(e.find("names.vtu:") != std::string::npos);
   CHECK(e.find("Name") != std::string::npos);
+}
+
+TEST_CASE("fuzz regression: a quote in a Medit evomesh-name comment is ignored with a warning, and the mesh writes back", "[io][regression]") {
+  evomesh_test::FloatingPointTrap trap;
+  // Found by scripts/fuzz.sh medit: the name was read, and no writer could write the result.
+  const std::string text =
+      "MeshVersionFormatted 2\nDimension 2\n# evomesh-name 2 1 a\"b\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
+      "Triangles\n1\n1 2 3 1\nEnd\n";
+  std::vector<std::string> warnings;
+  const MeshData m = read_medit(text, "names.mesh", warnings);
+  CHECK(m.tag_names.count(1) == 0);
+  bool warned = false;
+  for (const std::string& w : warnings) warned = warned || (w.find("names.mesh:3:") != std::string::npos && w.find("quote") != std::string::npos);
+  CHECK(warned);
+  CHECK_NOTHROW(medit_text(m));
 }
