@@ -13,16 +13,20 @@
 // not touched (it is carried with the vertices, common/length_density.h).
 //
 // Cost: one incidence build (linear) and, per moved vertex, a walk whose length is the number of
-// elements the vertex crossed; no allocation per vertex.
+// elements the vertex crossed; no allocation per vertex. The same walker (IncidenceWalker) carries
+// vertex fields from one mesh to another of the same domain (transfer_vertex_fields).
 #pragma once
 
 #include "common/field_set.h"
 #include "common/point.h"
 #include "common/simplex_mesh.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace evomesh {
@@ -55,6 +59,91 @@ std::array<double, Dim + 1> barycentric(const std::array<Point3, Dim + 1>& x, co
 
 }  // namespace detail
 
+/// Point location by a walk over a mesh's vertex -> element incidence, on positions given by vertex
+/// slot (the mesh's own, or the stage-start ones of a move): built once, then each locate() walks
+/// from a start element across the facet of the most negative barycentric coordinate. Where the
+/// point lies outside, the walk ends at a boundary facet and the weights are the linear extension of
+/// the last element (outside() says so). Allocates only at construction.
+template <class Mesh>
+class IncidenceWalker {
+public:
+  static constexpr int kNodes = Mesh::dim + 1;
+  IncidenceWalker(const Mesh& mesh, const std::vector<Point3>& positions) : mesh_(mesh), positions_(positions) {
+    const std::size_t n = mesh.n_vertex_slots();
+    start_of_.assign(n + 1, 0);
+    for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e)
+      if (mesh.is_element_live(e))
+        for (int v : mesh.element_vertices(e)) ++start_of_[static_cast<std::size_t>(v) + 1];
+    for (std::size_t v = 0; v < n; ++v) start_of_[v + 1] += start_of_[v];
+    incident_.resize(static_cast<std::size_t>(start_of_[n]));
+    std::vector<int> fill(start_of_.begin(), start_of_.end() - 1);
+    for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e)
+      if (mesh.is_element_live(e)) {
+        if (any_element_ < 0) any_element_ = e;
+        for (int v : mesh.element_vertices(e)) incident_[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] = e;
+      }
+    max_steps_ = 4 * static_cast<int>(mesh.n_elements()) + 16;
+  }
+  /// A live element holding vertex v, or -1 when none does.
+  int element_of(int v) const {
+    const std::size_t i = static_cast<std::size_t>(v);
+    return start_of_[i] == start_of_[i + 1] ? -1 : incident_[static_cast<std::size_t>(start_of_[i])];
+  }
+  /// Some live element (-1 for an empty mesh).
+  int any_element() const { return any_element_; }
+  /// The element the walk from `start` ends in for p, with p's barycentric weights in it.
+  int locate(const Point3& p, int start, std::array<double, kNodes>& lambda) {
+    int e = start;
+    outside_ = false;
+    for (int step = 0; step < max_steps_; ++step) {
+      const auto& ev = mesh_.element_vertices(e);
+      std::array<Point3, kNodes> x;
+      for (int i = 0; i < kNodes; ++i) x[static_cast<std::size_t>(i)] = positions_[static_cast<std::size_t>(ev[static_cast<std::size_t>(i)])];
+      lambda = detail::barycentric<Mesh::dim>(x, p);
+      int worst = 0;
+      for (int i = 1; i < kNodes; ++i)
+        if (lambda[static_cast<std::size_t>(i)] < lambda[static_cast<std::size_t>(worst)]) worst = i;
+      if (!(lambda[static_cast<std::size_t>(worst)] < -1e-12)) return e;
+      const int next = across(e, worst);
+      if (next < 0) {
+        outside_ = true;
+        return e;
+      }
+      e = next;
+    }
+    return e;
+  }
+  /// Whether the last locate() ended outside the mesh.
+  bool outside() const { return outside_; }
+
+private:
+  // The element across the facet of e opposite its corner i (-1 on the boundary).
+  int across(int e, int i) const {
+    const auto& ev = mesh_.element_vertices(e);
+    const int a = ev[static_cast<std::size_t>((i + 1) % kNodes)];
+    for (int k = start_of_[static_cast<std::size_t>(a)]; k < start_of_[static_cast<std::size_t>(a) + 1]; ++k) {
+      const int g = incident_[static_cast<std::size_t>(k)];
+      if (g == e) continue;
+      const auto& gv = mesh_.element_vertices(g);
+      bool shares = true;
+      for (int j = 0; j < kNodes && shares; ++j) {
+        if (j == i) continue;
+        const int x = ev[static_cast<std::size_t>(j)];
+        shares = false;
+        for (int y : gv) shares = shares || y == x;
+      }
+      if (shares) return g;
+    }
+    return -1;
+  }
+  const Mesh& mesh_;
+  const std::vector<Point3>& positions_;
+  std::vector<int> start_of_, incident_;
+  int any_element_ = -1;
+  int max_steps_ = 16;
+  bool outside_ = false;
+};
+
 /// The Interpolate fields of `mesh` resampled at the vertices' current positions in the mesh at
 /// `start` (the positions before the move, by vertex slot; the connectivity unchanged). Returns the
 /// number of vertices whose new position lay outside the old mesh (linear extension used).
@@ -66,66 +155,19 @@ std::size_t resample_moved_fields(Mesh& mesh, const std::vector<Point3>& start) 
     if (mesh.field_info(f).rule == TransferRule::Interpolate) fields.push_back(f);
   if (fields.empty()) return 0;
   const std::size_t n = mesh.n_vertex_slots();
-  // vertex -> live elements, compressed rows.
-  std::vector<int> start_of(n + 1, 0), incident;
-  for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e)
-    if (mesh.is_element_live(e))
-      for (int v : mesh.element_vertices(e)) ++start_of[static_cast<std::size_t>(v) + 1];
-  for (std::size_t v = 0; v < n; ++v) start_of[v + 1] += start_of[v];
-  incident.resize(static_cast<std::size_t>(start_of[n]));
-  {
-    std::vector<int> fill(start_of.begin(), start_of.end() - 1);
-    for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e)
-      if (mesh.is_element_live(e))
-        for (int v : mesh.element_vertices(e)) incident[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] = e;
-  }
-  // The element across the facet of e opposite its corner i (-1 on the boundary).
-  auto across = [&](int e, int i) {
-    const auto& ev = mesh.element_vertices(e);
-    const int a = ev[static_cast<std::size_t>((i + 1) % kNodes)];
-    for (int k = start_of[static_cast<std::size_t>(a)]; k < start_of[static_cast<std::size_t>(a) + 1]; ++k) {
-      const int g = incident[static_cast<std::size_t>(k)];
-      if (g == e) continue;
-      const auto& gv = mesh.element_vertices(g);
-      bool shares = true;
-      for (int j = 0; j < kNodes && shares; ++j) {
-        if (j == i) continue;
-        const int x = ev[static_cast<std::size_t>(j)];
-        shares = false;
-        for (int y : gv) shares = shares || y == x;
-      }
-      if (shares) return g;
-    }
-    return -1;
-  };
-  std::vector<double> values;  // the new values, per (vertex, field, component)
+  IncidenceWalker<Mesh> walker(mesh, start);
+  std::vector<double> values(n * fields.size() * 3, 0.0);  // the new values, per (vertex, field, component)
   std::vector<char> moved(n, 0);
-  values.assign(n * fields.size() * 3, 0.0);
   std::size_t outside = 0;
-  const int max_steps = 4 * static_cast<int>(mesh.n_elements()) + 16;
   for (std::size_t v = 0; v < n; ++v) {
-    if (!mesh.is_vertex_live(static_cast<int>(v)) || start_of[v] == start_of[v + 1]) continue;
+    const int seed = walker.element_of(static_cast<int>(v));
+    if (!mesh.is_vertex_live(static_cast<int>(v)) || seed < 0) continue;
     const Point3& p = mesh.position(static_cast<int>(v));
     if (p == start[v]) continue;
     moved[v] = 1;
-    int e = incident[static_cast<std::size_t>(start_of[v])];
     std::array<double, kNodes> lambda{};
-    for (int step = 0; step < max_steps; ++step) {
-      const auto& ev = mesh.element_vertices(e);
-      std::array<Point3, kNodes> x;
-      for (int i = 0; i < kNodes; ++i) x[static_cast<std::size_t>(i)] = start[static_cast<std::size_t>(ev[static_cast<std::size_t>(i)])];
-      lambda = detail::barycentric<Mesh::dim>(x, p);
-      int worst = 0;
-      for (int i = 1; i < kNodes; ++i)
-        if (lambda[static_cast<std::size_t>(i)] < lambda[static_cast<std::size_t>(worst)]) worst = i;
-      if (!(lambda[static_cast<std::size_t>(worst)] < -1e-12)) break;
-      const int next = across(e, worst);
-      if (next < 0) {  // outside the old mesh: the linear extension of e
-        ++outside;
-        break;
-      }
-      e = next;
-    }
+    const int e = walker.locate(p, seed, lambda);
+    outside += walker.outside() ? 1 : 0;
     const auto& ev = mesh.element_vertices(e);
     for (std::size_t k = 0; k < fields.size(); ++k)
       for (int c = 0; c < 3; ++c) {
@@ -138,6 +180,66 @@ std::size_t resample_moved_fields(Mesh& mesh, const std::vector<Point3>& start) 
     if (moved[v])
       for (std::size_t k = 0; k < fields.size(); ++k)
         for (int c = 0; c < 3; ++c) mesh.field(static_cast<int>(v), fields[k], c) = values[(v * fields.size() + k) * 3 + static_cast<std::size_t>(c)];
+  return outside;
+}
+
+/// Mesh-to-mesh transfer of vertex fields, either dimension: every live vertex of `to` gets the
+/// fields `names` of `from` (all of them when empty; added to `to` with from's rules when absent),
+/// interpolated linearly in the element of `from` that holds it (the linear extension of the nearest
+/// element where it lies outside `from`: exact for a linear field either way). The vertices of `to`
+/// are located by walks that start where the previous vertex was found, so a mesh in a coherent
+/// vertex order costs about one walk step per vertex. Returns the number found outside `from`.
+/// Throws std::invalid_argument for a name `from` does not have.
+template <class Mesh>
+std::size_t transfer_vertex_fields(const Mesh& from, Mesh& to, const std::vector<std::string>& names = {}) {
+  constexpr int kNodes = Mesh::dim + 1;
+  std::vector<int> source, target;
+  for (int f = 0; f < from.n_fields(); ++f)
+    if (names.empty() || std::find(names.begin(), names.end(), from.field_info(f).name) != names.end()) source.push_back(f);
+  for (const std::string& name : names)
+    if (from.find_field(name) < 0) throw std::invalid_argument("transfer_vertex_fields: no vertex field '" + name + "'" + field_list(from));
+  for (int f : source) {
+    int g = to.find_field(from.field_info(f).name);
+    if (g < 0) g = to.add_field(from.field_info(f));
+    target.push_back(g);
+  }
+  std::vector<Point3> positions(from.n_vertex_slots());
+  for (int v = 0; v < static_cast<int>(from.n_vertex_slots()); ++v)
+    if (from.is_vertex_live(v)) positions[static_cast<std::size_t>(v)] = from.position(v);
+  IncidenceWalker<Mesh> walker(from, positions);
+  if (walker.any_element() < 0 || source.empty()) return 0;
+  int e = walker.any_element();
+  std::size_t outside = 0;
+  std::array<double, kNodes> lambda{};
+  for (int v = 0; v < static_cast<int>(to.n_vertex_slots()); ++v) {
+    if (!to.is_vertex_live(v)) continue;
+    e = walker.locate(to.position(v), e, lambda);
+    if (walker.outside()) {
+      // A walk can end on a hole's boundary short of the point: look for an element that holds it
+      // (only for such vertices; none holds one truly outside, and the walk's extension stays).
+      bool found = false;
+      for (int g = 0; g < static_cast<int>(from.n_element_slots()) && !found; ++g) {
+        if (!from.is_element_live(g)) continue;
+        const auto& gv = from.element_vertices(g);
+        std::array<Point3, kNodes> x;
+        for (int i = 0; i < kNodes; ++i) x[static_cast<std::size_t>(i)] = positions[static_cast<std::size_t>(gv[static_cast<std::size_t>(i)])];
+        const auto other = detail::barycentric<Mesh::dim>(x, to.position(v));
+        if (*std::min_element(other.begin(), other.end()) >= -1e-12) {
+          e = g;
+          lambda = other;
+          found = true;
+        }
+      }
+      outside += found ? 0 : 1;
+    }
+    const auto& ev = from.element_vertices(e);
+    for (std::size_t k = 0; k < source.size(); ++k)
+      for (int c = 0; c < 3; ++c) {
+        double sum = 0;
+        for (int i = 0; i < kNodes; ++i) sum += lambda[static_cast<std::size_t>(i)] * from.field(ev[static_cast<std::size_t>(i)], source[k], c);
+        to.field(v, target[k], c) = sum;
+      }
+  }
   return outside;
 }
 

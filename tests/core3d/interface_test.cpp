@@ -8,6 +8,7 @@
 // as close to the exact one as the input's was, give or take 0.5% (issue 17).
 #include "common/dynamic_cycle.h"
 #include "common/length_density.h"
+#include "common/moved_fields.h"
 #include "common/pipeline.h"
 #include "common/static_adaptation.h"
 #include "core3d/check.h"
@@ -273,4 +274,28 @@ TEST_CASE("a linear Interpolate field stays exact through 3 cycles of the moving
   CHECK(worst < 1e-12);
   CHECK(survivors > 100);  // the 3D cycle replaces most vertices (its churn: the README)
   CHECK(kept == survivors);
+}
+
+TEST_CASE("transfer_vertex_fields between two tetrahedral meshes: linear fields exact", "[fields]") {
+  evomesh_test::FloatingPointTrap trap;
+  TetMesh coarse = two_volumes();
+  const int u = coarse.add_field(FieldInfo{"u", 3, TransferRule::Interpolate});
+  auto linear = [](const Point3& p, int c) { return (c + 1) * 0.1 * p[0] - 0.3 * p[1] + 0.2 * c * p[2] + 0.7; };
+  for (int v = 0; v < static_cast<int>(coarse.n_vertices()); ++v)
+    for (int c = 0; c < 3; ++c) coarse.field(v, u, c) = linear(coarse.point(v), c);
+  TetMesh fine = two_volumes();
+  PipelineOptions<TetMesh> options = refine_pipeline<TetMesh>();
+  options.rho.source = DensitySource::Uniform;
+  options.rho.uniform_length = 0.1;
+  Pipeline<TetMesh>(fine, options).run();
+  REQUIRE(fine.find_field("u") < 0);
+  const std::size_t outside = transfer_vertex_fields(coarse, fine);
+  const int g = fine.find_field("u");
+  REQUIRE(g >= 0);
+  double worst = 0;
+  for (int v = 0; v < static_cast<int>(fine.n_vertices()); ++v)
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(fine.field(v, g, c) - linear(fine.point(v), c)));
+  CHECK(worst < 1e-12);
+  CHECK(outside == 0);  // the box's faces are flat: every refined vertex lies in the coarse mesh
+  CHECK_THROWS_AS(transfer_vertex_fields(coarse, fine, {"nosuch"}), std::invalid_argument);
 }
