@@ -14,11 +14,14 @@
 #include "core2d/svg_figure.h"
 #include "demos/demos.h"
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <cstdio>
 #include <iostream>
 #include <map>
+
+#include <unistd.h>
 
 namespace evomesh::app {
 
@@ -30,6 +33,12 @@ public:
   /// `frames` may be null: then only the per-cycle INFO is kept.
   FrameListener(FrameWriter* frames, std::string name) : frames_(frames), name_(std::move(name)) {}
   void on_stage_end(int cycle, CycleStage stage, const core2d::TriMesh& mesh) override {
+    if (verbose) {  // each stage's figures on stderr (over the progress line when it is a terminal)
+      const auto now = std::chrono::steady_clock::now();
+      std::fprintf(stderr, "%s  cycle %d %-9s %8.3f s  %zu triangles\n", isatty(2) == 1 ? "\r\033[K" : "", cycle, to_string(stage),
+                   std::chrono::duration<double>(now - last_).count(), mesh.n_elements());
+      last_ = now;
+    }
     if (frames_) frames_->write_frame(mesh, cycle - 1 + (static_cast<double>(stage) + 1.0) / kCycleStages);
     if (stage != CycleStage::Enrich) return;
     const MeshInfo info = core2d::mesh_info(mesh);
@@ -50,7 +59,10 @@ public:
   /// The mesh's INFO after each completed cycle (its last round), by cycle (1-based).
   const std::map<int, MeshInfo>& infos() const { return infos_; }
 
+  bool verbose = false;  // --verbose: each stage's seconds and element count on stderr
+
 private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
   FrameWriter* frames_;
   std::string name_;
   std::map<int, MeshInfo> infos_;
@@ -68,6 +80,7 @@ void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles,
     if (report_path.empty()) report_path = frames->path("report.json");
   }
   FrameListener listener(frames.get(), name);
+  listener.verbose = args.verbose() && !args.quiet();
   Report report;
   report.root()["demo"] = name;
   report.root()["scheme"] = to_string(options.motion.scheme);

@@ -12,10 +12,13 @@
 #include "core3d/mesh_info.h"
 #include "core3d/tet_mesher.h"
 
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <map>
 #include <memory>
+
+#include <unistd.h>
 
 namespace evomesh::app {
 
@@ -26,6 +29,12 @@ class FrameListener3 : public CycleListener<core3d::TetMesh> {
 public:
   FrameListener3(FrameWriter* frames, std::string name) : frames_(frames), name_(std::move(name)) {}
   void on_stage_end(int cycle, CycleStage stage, const core3d::TetMesh& mesh) override {
+    if (verbose) {  // each stage's figures on stderr (over the progress line when it is a terminal)
+      const auto now = std::chrono::steady_clock::now();
+      std::fprintf(stderr, "%s  cycle %d %-9s %8.3f s  %zu tetrahedra\n", isatty(2) == 1 ? "\r\033[K" : "", cycle, to_string(stage),
+                   std::chrono::duration<double>(now - last_).count(), mesh.n_elements());
+      last_ = now;
+    }
     if (frames_) frames_->write_frame(mesh, cycle - 1 + (static_cast<double>(stage) + 1.0) / kCycleStages);
     if (stage != CycleStage::Enrich) return;
     const MeshInfo info = core3d::mesh_info(mesh);
@@ -35,7 +44,10 @@ public:
   /// The INFO after each cycle's last round, by cycle (1-based).
   const std::map<int, MeshInfo>& infos() const { return infos_; }
 
+  bool verbose = false;  // --verbose: each stage's seconds and element count on stderr
+
 private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
   FrameWriter* frames_;
   std::string name_;
   std::map<int, MeshInfo> infos_;
@@ -51,6 +63,7 @@ void run_cycles_3d(core3d::TetMesh& mesh, const BoundaryMotion& motion, int cycl
     if (report_path.empty()) report_path = frames->path("report.json");
   }
   FrameListener3 listener(frames.get(), name);
+  listener.verbose = args.verbose() && !args.quiet();
   Report report;
   report.root()["demo"] = name;
   report.root()["scheme"] = to_string(options.motion.scheme);
