@@ -4,6 +4,8 @@
 #include "common/error.h"
 #include "common/predicates.h"
 
+#include <algorithm>
+
 namespace evomesh::core3d {
 
 namespace {
@@ -79,17 +81,46 @@ Config find(const TetMesh& mesh, int t, int edge) {
   return s;
 }
 
-Refusal check(const TetMesh& mesh, const Config& s) {
+// On an interface the same quadrilateral bounds the other side: its configuration there, found from
+// the twin of f1 (ok false when that side is not two tetrahedra on the twins of f1 and f2).
+Config other_side(const TetMesh& mesh, const Config& s) {
+  Config none;
+  const int g1 = mesh.twin(s.f1), g2 = mesh.twin(s.f2);
+  if (g1 < 0 || g2 < 0) return none;
+  const int u = mesh.boundary_face(g1).tet;
+  const auto& uv = mesh.tet(u);
+  int k = -1;
+  for (int e = 0; e < 6; ++e) {
+    const int x = uv[at(tet_edge_vertices[e][0])], y = uv[at(tet_edge_vertices[e][1])];
+    if ((x == s.a && y == s.b) || (x == s.b && y == s.a)) k = e;
+  }
+  if (k < 0) return none;
+  Config o = find(mesh, u, k);
+  if (!o.ok || !((o.f1 == g1 && o.f2 == g2) || (o.f1 == g2 && o.f2 == g1))) return none;
+  return o;
+}
+
+Refusal check_one(const TetMesh& mesh, const Config& s) {
   if (!s.ok || mesh.region(s.t1) != mesh.region(s.t2)) return Refusal::Topology;
-  // An interface face is the same triangle on the other side: swapping one side alone would leave the
-  // two sides nonconforming.
-  if (mesh.is_interface_face(s.f1) || mesh.is_interface_face(s.f2)) return Refusal::Boundary;
   if (mesh.boundary_face(s.f1).tag != mesh.boundary_face(s.f2).tag) return Refusal::Boundary;
   if (orient3d(mesh.point(s.a), mesh.point(s.b), mesh.point(s.c), mesh.point(s.d)) != Orientation::Zero) return Refusal::Boundary;
   const auto& tv = mesh.tet(s.t1);
   for (const auto& nv : {replaced(tv, s.b, s.d), replaced(tv, s.a, s.d)})
     if (orient3d(mesh.point(nv[0]), mesh.point(nv[1]), mesh.point(nv[2]), mesh.point(nv[3])) != Orientation::Positive) return Refusal::NotConvex;
   return Refusal::None;
+}
+
+// An interface quadrilateral is swapped on both sides at once (the two sides stay conforming); one
+// face on an interface and the other not is a junction of surfaces, never swapped.
+Refusal check(const TetMesh& mesh, const Config& s) {
+  const Refusal here = check_one(mesh, s);
+  if (here != Refusal::None) return here;
+  const bool i1 = mesh.is_interface_face(s.f1), i2 = mesh.is_interface_face(s.f2);
+  if (!i1 && !i2) return Refusal::None;
+  if (i1 != i2) return Refusal::Boundary;
+  const Config o = other_side(mesh, s);
+  if (!o.ok) return Refusal::Topology;
+  return check_one(mesh, o);
 }
 
 }  // namespace
@@ -103,12 +134,42 @@ BoundarySwap22 plan_swap_22(const TetMesh& mesh, int t, int edge) {
   plan.corners = {s.a, s.b, s.c, s.d};
   plan.old_tets = {mesh.tet(s.t1), mesh.tet(s.t2)};
   plan.new_tets = {replaced(mesh.tet(s.t1), s.b, s.d), replaced(mesh.tet(s.t1), s.a, s.d)};
+  if (mesh.is_interface_face(s.f1) && mesh.is_interface_face(s.f2)) {
+    const Config o = other_side(mesh, s);
+    if (o.ok) {
+      plan.both_sides = true;
+      plan.other_old_tets = {mesh.tet(o.t1), mesh.tet(o.t2)};
+      plan.other_new_tets = {replaced(mesh.tet(o.t1), o.b, o.d), replaced(mesh.tet(o.t1), o.a, o.d)};
+    }
+  }
   return plan;
 }
 
-std::array<int, 2> swap_22(TetMesh& mesh, int t, int edge) {
+namespace {
+std::array<int, 2> swap_one(TetMesh& mesh, const Config& s);
+std::array<int, 3> sorted_face(std::array<int, 3> v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+}  // namespace
+
+std::array<int, 2> swap_22(TetMesh& mesh, int t, int edge, std::array<int, 2>* other) {
   const Config s = find(mesh, t, edge);
   EVOMESH_ASSERT_MSG(check(mesh, s) == Refusal::None, "swap_22 of an edge that cannot be swapped");
+  if (!mesh.is_interface_face(s.f1)) return swap_one(mesh, s);
+  // Both sides (the other side's configuration taken before this side changes anything).
+  const Config o = other_side(mesh, s);
+  const std::array<int, 2> here = swap_one(mesh, s), there = swap_one(mesh, o);
+  if (other) *other = there;
+  for (int f : {s.f1, s.f2})
+    for (int g : {o.f1, o.f2})
+      if (sorted_face(mesh.boundary_face(f).v) == sorted_face(mesh.boundary_face(g).v)) mesh.set_twins(f, g);
+  return here;
+}
+
+namespace {
+
+std::array<int, 2> swap_one(TetMesh& mesh, const Config& s) {
   const std::array<int, 4> t1v = mesh.tet(s.t1), t2v = mesh.tet(s.t2);
   // The four outer faces: t1 opposite b (a c x) and opposite a (b c x), t2 opposite b (a d x) and
   // opposite a (b d x); their values and, for tetrahedra, the face that looks back.
@@ -142,5 +203,7 @@ std::array<int, 2> swap_22(TetMesh& mesh, int t, int edge) {
   mesh.set_boundary_face(tb, local_of(bv, s.x), s.f2);
   return {ta, tb};
 }
+
+}  // namespace
 
 }  // namespace evomesh::core3d

@@ -34,8 +34,10 @@ namespace evomesh::core3d {
 /// Whether edge k of t can be swapped 2-2 on the boundary (changes nothing, allocates nothing):
 /// Topology when the edge is not a boundary edge held by exactly two tetrahedra, or when these lie
 /// in different regions; Boundary when its two boundary faces have different tags, are not exactly
-/// coplanar or lie on an interface (a swap would change one side only); NotConvex when the quadrilateral is not strictly convex (a new tetrahedron would
-/// be flat or inverted). None when it can.
+/// coplanar, or one lies on an interface and the other not; NotConvex when the quadrilateral is not
+/// strictly convex (a new tetrahedron would be flat or inverted). None when it can. On an interface
+/// the quadrilateral is swapped on both sides at once, so the other side must allow it too (two
+/// tetrahedra on the twin faces, convex there as well; Topology otherwise).
 Refusal can_swap_22(const TetMesh& mesh, int t, int edge);
 
 /// The two tetrahedra the swap would create (vertex lists, positive when can_swap_22 == None) and
@@ -45,12 +47,15 @@ struct BoundarySwap22 {
   std::array<int, 4> corners{};                // a, b (the old diagonal), c, d (the new one)
   std::array<std::array<int, 4>, 2> old_tets{};  // (a b c x) and (a b d x) as stored
   std::array<std::array<int, 4>, 2> new_tets{};  // (a d c x) and (d b c x) in t1's orientation
+  bool both_sides = false;                       // an interface quadrilateral: the other side too
+  std::array<std::array<int, 4>, 2> other_old_tets{}, other_new_tets{};
 };
 BoundarySwap22 plan_swap_22(const TetMesh& mesh, int t, int edge);
 
 /// Performs the swap (precondition: can_swap_22 == None, asserted) and returns the two new
 /// tetrahedra, (a d c x) first. They take the old region; the outside neighbours, the two boundary
-/// faces (relabelled in place) and the vertex seeds are relinked.
-std::array<int, 2> swap_22(TetMesh& mesh, int t, int edge);
+/// faces (relabelled in place) and the vertex seeds are relinked. On an interface the other side is
+/// swapped too (its two new tetrahedra in `other` when given) and the four faces paired as twins.
+std::array<int, 2> swap_22(TetMesh& mesh, int t, int edge, std::array<int, 2>* other = nullptr);
 
 }  // namespace evomesh::core3d

@@ -151,16 +151,22 @@ StepStatus SliverRemover::report(OperationKind kind, Refusal why, const std::arr
 bool SliverRemover::try_boundary_swap(int t, int edge) {
   if (can_swap_22(mesh_, t, edge) != Refusal::None) return false;
   const BoundarySwap22 plan = plan_swap_22(mesh_, t, edge);
-  const double old_worst = std::min(shape_of(mesh_, plan.old_tets[0]), shape_of(mesh_, plan.old_tets[1]));
-  const double new_worst = std::min(shape_of(mesh_, plan.new_tets[0]), shape_of(mesh_, plan.new_tets[1]));
+  double old_worst = std::min(shape_of(mesh_, plan.old_tets[0]), shape_of(mesh_, plan.old_tets[1]));
+  double new_worst = std::min(shape_of(mesh_, plan.new_tets[0]), shape_of(mesh_, plan.new_tets[1]));
+  if (plan.both_sides) {  // an interface: both sides change, and both count
+    old_worst = std::min({old_worst, shape_of(mesh_, plan.other_old_tets[0]), shape_of(mesh_, plan.other_old_tets[1])});
+    new_worst = std::min({new_worst, shape_of(mesh_, plan.other_new_tets[0]), shape_of(mesh_, plan.other_new_tets[1])});
+  }
   if (!(new_worst > old_worst + options_.edge_removal.min_improvement)) return false;
   ring_ids_.clear();
   if (observer_)
     for (const auto& old : plan.old_tets)
       for (int v : old) ring_ids_.push_back(mesh_.id(v));
   const std::array<std::int64_t, 4> ids = {mesh_.id(plan.corners[0]), mesh_.id(plan.corners[1]), mesh_.id(plan.corners[2]), mesh_.id(plan.corners[3])};
-  const auto made = swap_22(mesh_, t, edge);
+  std::array<int, 2> other{-1, -1};
+  const auto made = swap_22(mesh_, t, edge, plan.both_sides ? &other : nullptr);
   touched_.assign(made.begin(), made.end());
+  if (plan.both_sides) touched_.insert(touched_.end(), other.begin(), other.end());
   ++n_boundary_swaps_;
   report(OperationKind::Swap, Refusal::None, ids, {0, 0, 0}, &ring_ids_);
   push_all(touched_);

@@ -11,6 +11,7 @@
 #include "common/moved_fields.h"
 #include "common/pipeline.h"
 #include "common/static_adaptation.h"
+#include "core3d/boundary_face_swap.h"
 #include "core3d/check.h"
 #include "core3d/dynamic_cycle.h"
 #include "core3d/mesh_info.h"
@@ -298,4 +299,43 @@ TEST_CASE("transfer_vertex_fields between two tetrahedral meshes: linear fields 
   CHECK(worst < 1e-12);
   CHECK(outside == 0);  // the box's faces are flat: every refined vertex lies in the coarse mesh
   CHECK_THROWS_AS(transfer_vertex_fields(coarse, fine, {"nosuch"}), std::invalid_argument);
+}
+
+TEST_CASE("a flat interface's 2-2 swap changes both sides at once; a curved or mixed one is refused", "[interface]") {
+  evomesh_test::FloatingPointTrap trap;
+  // tests/data/core3d/two_halves.msh (gmsh; two_halves.geo beside it): the box cut at x = 1.
+  std::vector<std::string> warnings;
+  TetMesh mesh = TetMesh::from_data(read_mesh(std::string(EVOMESH_TEST_DATA) + "/core3d/two_halves.msh", warnings), warnings);
+  REQUIRE(check_mesh(mesh).ok());
+  const std::size_t pairs = mesh.n_interface_faces();
+  REQUIRE(pairs == 118);
+  std::size_t swapped = 0, refused = 0;
+  for (int f = 0; f < static_cast<int>(mesh.n_boundary_faces()) && swapped < 10; ++f) {
+    if (!mesh.is_interface_face(f) || !mesh.is_primary_face(f)) continue;
+    const int t = mesh.boundary_face(f).tet;
+    for (int k = 0; k < 6 && swapped < 10; ++k) {
+      if (can_swap_22(mesh, t, k) != Refusal::None) {
+        ++refused;
+        continue;
+      }
+      const BoundarySwap22 plan = plan_swap_22(mesh, t, k);
+      CHECK(plan.both_sides);
+      std::array<int, 2> other{-1, -1};
+      swap_22(mesh, t, k, &other);
+      ++swapped;
+      const CheckReport r = check_mesh(mesh);
+      INFO(r.to_string());
+      REQUIRE(r.ok());  // both sides conforming, twins paired, each side's region kept
+      CHECK(mesh.region(other[0]) != mesh.region(t));
+      break;  // t is gone
+    }
+  }
+  CHECK(swapped == 10);
+  CHECK(refused > 0);
+  CHECK(mesh.n_interface_faces() == pairs);
+  double left = 0, right = 0;
+  for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t)
+    if (!mesh.is_deleted(t)) (mesh.region(t) == 21 ? left : right) += mesh.element_measure(t);
+  CHECK(left == Approx(1.0).epsilon(1e-14));
+  CHECK(right == Approx(1.0).epsilon(1e-14));
 }
