@@ -92,4 +92,19 @@ std::string help_text(const CommandSpec& spec) {
   return s;
 }
 
+std::vector<std::pair<std::string, std::string>> key_value_list(const std::string& list, const std::string& option, const std::string& what) {
+  std::vector<std::pair<std::string, std::string>> items;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = list.find(',', start);
+    const std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size()) throw UsageError("--" + option + ": '" + item + "' is not " + what);
+    items.emplace_back(item.substr(0, eq), item.substr(eq + 1));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return items;
+}
+
 }  // namespace evomesh::app

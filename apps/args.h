@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace evomesh::app {
@@ -61,5 +62,9 @@ private:
 
 /// The help text of a command: usage, summary, options.
 std::string help_text(const CommandSpec& spec);
+
+/// An option's "KEY=VALUE,KEY=VALUE" list (--tag-size, --field), in order; UsageError naming
+/// `option` and `what` ("TAG=SIZE") for an item without a key or a value.
+std::vector<std::pair<std::string, std::string>> key_value_list(const std::string& list, const std::string& option, const std::string& what);
 
 }  // namespace evomesh::app

@@ -29,12 +29,10 @@ namespace {
 // constants of estimated_elements (common/length_density.h).
 void guard_domain_size(const Args& args, double measure, double size, int dim) {
   const double n = (dim == 3 ? core3d::kElementsPerDensityUnit3 : core2d::kElementsPerDensityUnit2) * measure / std::pow(size, dim);
-  const double limit = max_elements(args, dim);
-  if (n > limit) {
-    char text[160];
-    std::snprintf(text, sizeof text, "mesh: H = %g asks for about %.3g %s, more than the limit of %.3g (--max-elements N raises the limit)", size, n,
-                  dim == 3 ? "tetrahedra" : "triangles", limit);
-    throw UsageError(text);
+  try {
+    require_estimate_within(n, max_elements(args, dim), dim);
+  } catch (const RequestError& e) {
+    throw_size_refusal(e);
   }
 }
 

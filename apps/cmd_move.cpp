@@ -40,14 +40,6 @@ void set_velocity_options(const Args& args, Options& options) {
   if (!(options.time_step > 0) || !std::isfinite(options.time_step)) throw UsageError("move: --time-step must be positive");
 }
 
-// The size guard on the cycle's first rho (taken on a copy: the cycle takes its own).
-template <class Mesh>
-void guard_cycle_sizes(const Args& args, const Mesh& mesh, const LengthDensityOptions& rho) {
-  Mesh copy = mesh;
-  compute_density(copy, rho);
-  guard_size(args, copy);
-}
-
 std::vector<double> numbers(const std::string& option, const std::string& text, std::size_t count) {
   std::vector<double> out;
   std::size_t start = 0;
@@ -171,9 +163,13 @@ void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
   DynamicCycleOptions<core2d::TriMesh> options = cycle_options(args);
   set_velocity_options(args, options);
   options.rho = size_options(args, m.tag_names(), m.has_rho());
-  guard_cycle_sizes(args, m, options.rho);
+  options.max_elements = max_elements(args, 2);  // the size guard, inside the cycle
   set_hausdorff_options(args, options.coarsening.collapse);
-  run_cycles(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args);
+  try {
+    run_cycles(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args);
+  } catch (const RequestError& e) {  // the size guard (no other request of the cycle is refused)
+    throw_size_refusal(e);
+  }
 }
 
 void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
@@ -212,9 +208,13 @@ void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
   options.settle_rounds = settle_rounds(args);
   set_velocity_options(args, options);
   options.rho = size_options(args, m.tag_names(), m.has_rho());
-  guard_cycle_sizes(args, m, options.rho);
+  options.max_elements = max_elements(args, 3);
   set_hausdorff_options(args, options.coarsening.collapse);
-  run_cycles_3d(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args, Json::object());
+  try {
+    run_cycles_3d(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args, Json::object());
+  } catch (const RequestError& e) {  // the size guard
+    throw_size_refusal(e);
+  }
 }
 
 }  // namespace

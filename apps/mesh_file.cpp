@@ -87,13 +87,8 @@ AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet, const std:
 namespace {
 template <class Mesh>
 void set_rules(Mesh& mesh, const std::string& list, const std::string& path) {
-  std::size_t start = 0;
-  while (start < list.size()) {
-    const std::size_t comma = list.find(',', start);
-    const std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const std::size_t eq = item.find('=');
-    if (eq == std::string::npos || eq == 0) throw UsageError("--field: '" + item + "' is not NAME=RULE");
-    const std::string name = item.substr(0, eq), rule = item.substr(eq + 1);
+  if (list.empty()) return;
+  for (const auto& [name, rule] : key_value_list(list, "field", "NAME=RULE")) {
     TransferRule r;
     if (rule == "interpolate") r = TransferRule::Interpolate;
     else if (rule == "move-with-vertex") r = TransferRule::MoveWithVertex;
@@ -103,8 +98,6 @@ void set_rules(Mesh& mesh, const std::string& list, const std::string& path) {
     const int f = mesh.find_field(name);
     if (f < 0) throw InputError(path, 0, "--field: no vertex field '" + name + "'" + field_list(mesh));
     mesh.set_field_rule(f, r);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
 }
 }  // namespace

@@ -60,22 +60,13 @@ namespace {
 
 std::map<int, double> parse_tag_sizes(const std::string& list, const std::map<int, std::string>& tag_names) {
   std::map<int, double> sizes;
-  std::size_t start = 0;
-  while (start <= list.size()) {
-    const std::size_t comma = list.find(',', start);
-    const std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const std::size_t eq = item.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
-      throw UsageError("--tag-size: '" + item + "' is not TAG=SIZE");
-    const int tag = resolve_tag(tag_names, item.substr(0, eq));
-    const std::string value = item.substr(eq + 1);
+  for (const auto& [key, value] : key_value_list(list, "tag-size", "TAG=SIZE")) {
+    const int tag = resolve_tag(tag_names, key);
     double h = 0;
     auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), h);
     if (ec != std::errc() || end != value.data() + value.size() || !(h > 0) || !std::isfinite(h))
-      throw UsageError("--tag-size: the size of tag " + item.substr(0, eq) + " is '" + value + "', not a positive number");
+      throw UsageError("--tag-size: the size of tag " + key + " is '" + value + "', not a positive number");
     sizes[tag] = h;
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
   return sizes;
 }

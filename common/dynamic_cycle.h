@@ -111,6 +111,10 @@ struct DynamicCycleOptions {
                                      // cycle divided by time_step, reset at each cycle's start. An
                                      // ALE solver reads it after the cycle.
   double time_step = 1.0;            // the solver's time step that the cycle's motion spans (> 0)
+  double max_elements = 0.0;         // > 0: the size guard (common/length_density.h,
+                                     // require_size_within) on the cycle's first rho, in the
+                                     // constructor, and at every rho stage, before enrichment: a
+                                     // RequestError when the estimate exceeds it
 };
 
 /// Hears the end of every stage of every cycle (the mesh may hold deleted elements).

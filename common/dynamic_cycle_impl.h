@@ -33,6 +33,7 @@ DynamicCycle<Mesh>::DynamicCycle(Mesh& mesh, const BoundaryMotion& motion, int n
         for (int v : mesh.element_vertices(e))
           EVOMESH_ASSERT_MSG(mesh.rho(v) > 0, "the cycle needs rho > 0 with DensitySource::Carried");
   if (!options_.rho_continues) compute_density(mesh_, options_.rho);  // Boundary, Input: the reference carried
+  if (options_.max_elements > 0.0) require_size_within(mesh_, options_.max_elements);
 }
 
 template <class Mesh>
@@ -148,6 +149,7 @@ StepStatus DynamicCycle<Mesh>::step_stage() {
     case CycleStage::Rho:
       if (rho_done_) return StepStatus::Done;
       update_rho();
+      if (options_.max_elements > 0.0) require_size_within(mesh_, options_.max_elements);
       rho_done_ = true;
       return StepStatus::Applied;
     case CycleStage::Enrich: return enricher_->step();

@@ -319,17 +319,20 @@ double estimated_elements(const Mesh& mesh) {
   return MeshTraits<Mesh>::kElementsPerDensityUnit * n;
 }
 
-/// The size guard: RequestError ("rho asks for about N elements, more than the limit M ...") when
-/// estimated_elements(mesh) exceeds max_elements.
+/// The size guard on an estimate of `dim`-simplices: RequestError ("the sizes ask for about N
+/// triangles, more than the limit of M") when it exceeds max_elements.
+inline void require_estimate_within(double n, double max_elements, int dim) {
+  if (n <= max_elements) return;
+  char text[160];
+  std::snprintf(text, sizeof text, "the sizes ask for about %.3g %s, more than the limit of %.3g", n, dim == 3 ? "tetrahedra" : "triangles",
+                max_elements);
+  throw RequestError(text);
+}
+
+/// The size guard on the mesh's rho: require_estimate_within(estimated_elements(mesh), ...).
 template <class Mesh>
 void require_size_within(const Mesh& mesh, double max_elements) {
-  const double n = estimated_elements(mesh);
-  if (!(n <= max_elements)) {
-    char text[160];
-    std::snprintf(text, sizeof text, "the sizes ask for about %.3g %s, more than the limit of %.3g", n,
-                  Mesh::dim == 3 ? "tetrahedra" : "triangles", max_elements);
-    throw RequestError(text);
-  }
+  require_estimate_within(estimated_elements(mesh), max_elements, Mesh::dim);
 }
 
 /// rho = the scalar user field `field_name` at every vertex of a live element. Throws InputError("",

@@ -19,6 +19,7 @@
 
 #include "common/field_set.h"
 #include "common/point.h"
+#include "common/simplex.h"
 #include "common/simplex_mesh.h"
 
 #include <algorithm>
@@ -34,25 +35,17 @@ namespace evomesh {
 namespace detail {
 
 // The barycentric coordinates of p in the simplex `x` (dim + 1 corners): each the measure of the
-// simplex with that corner replaced by p, over the simplex's measure.
+// simplex with that corner replaced by p, over the simplex's measure (Simplex<Dim>::signed_measure).
 template <int Dim>
 std::array<double, Dim + 1> barycentric(const std::array<Point3, Dim + 1>& x, const Point3& p) {
-  auto measure = [](const std::array<Point3, Dim + 1>& y) {
-    if constexpr (Dim == 2) {
-      return (y[1][0] - y[0][0]) * (y[2][1] - y[0][1]) - (y[2][0] - y[0][0]) * (y[1][1] - y[0][1]);
-    } else {
-      const double a[3] = {y[1][0] - y[0][0], y[1][1] - y[0][1], y[1][2] - y[0][2]};
-      const double b[3] = {y[2][0] - y[0][0], y[2][1] - y[0][1], y[2][2] - y[0][2]};
-      const double c[3] = {y[3][0] - y[0][0], y[3][1] - y[0][1], y[3][2] - y[0][2]};
-      return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
-    }
-  };
-  const double whole = measure(x);
+  const Point3* corners[Dim + 1];
+  for (int i = 0; i <= Dim; ++i) corners[i] = &x[static_cast<std::size_t>(i)];
+  const double whole = Simplex<Dim>::signed_measure(corners);
   std::array<double, Dim + 1> lambda{};
   for (int i = 0; i <= Dim; ++i) {
-    std::array<Point3, Dim + 1> y = x;
-    y[static_cast<std::size_t>(i)] = p;
-    lambda[static_cast<std::size_t>(i)] = measure(y) / whole;
+    corners[i] = &p;
+    lambda[static_cast<std::size_t>(i)] = Simplex<Dim>::signed_measure(corners) / whole;
+    corners[i] = &x[static_cast<std::size_t>(i)];
   }
   return lambda;
 }

@@ -327,6 +327,20 @@ VertexHandle CavityInserter::insert(const Vec3& p) {
   EVOMESH_ASSERT_MSG(found_ && p == point_, "insert() needs a successful find_cavity() for the same point");
   found_ = false;
 
+  // The barycentric weights of p in face f (unclamped: outside f, its linear extension); false for
+  // a degenerate face.
+  auto weights_in = [&](FaceHandle f, VertexHandle (&vs)[3], double (&ws)[3]) {
+    int k = 0;
+    for (VertexHandle x : mesh_.fv_range(f)) vs[k++] = x;
+    const Vec3 &a = mesh_.point(vs[0]), &b = mesh_.point(vs[1]), &c = mesh_.point(vs[2]);
+    const double area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    if (area == 0.0) return false;
+    ws[0] = ((b[0] - p[0]) * (c[1] - p[1]) - (b[1] - p[1]) * (c[0] - p[0])) / area;
+    ws[1] = ((c[0] - p[0]) * (a[1] - p[1]) - (c[1] - p[1]) * (a[0] - p[0])) / area;
+    ws[2] = 1.0 - ws[0] - ws[1];
+    return true;
+  };
+
   // Interpolation weights of p: barycentric in the seed (split mode: along the split edge).
   VertexHandle wv[3];
   double w[3] = {0, 0, 0};
@@ -341,13 +355,7 @@ VertexHandle CavityInserter::insert(const Vec3& p) {
     w[1] = t;
     n_w = 2;
   } else {
-    int k = 0;
-    for (VertexHandle v : mesh_.fv_range(seed_)) wv[k++] = v;
-    const Vec3 &a = mesh_.point(wv[0]), &b = mesh_.point(wv[1]), &c = mesh_.point(wv[2]);
-    const double area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-    w[0] = ((b[0] - p[0]) * (c[1] - p[1]) - (b[1] - p[1]) * (c[0] - p[0])) / area;
-    w[1] = ((c[0] - p[0]) * (a[1] - p[1]) - (c[1] - p[1]) * (a[0] - p[0])) / area;
-    w[2] = 1.0 - w[0] - w[1];
+    weights_in(seed_, wv, w);
     double sum = 0;
     for (double& x : w) { x = std::max(0.0, x); sum += x; }
     for (double& x : w) x /= sum;
@@ -359,37 +367,30 @@ VertexHandle CavityInserter::insert(const Vec3& p) {
   double rho = 0;
   for (int k = 0; k < n_w; ++k) rho += w[k] * mesh_.rho(wv[k]);
 
-  // The new vertex's fields are written in place, any number of them: the old vertices' values are
-  // read through their handles, which new_vertex does not invalidate (it may move the property
-  // arrays, so no reference into them is held across it).
   // The fields of space on a split: a point on the true curve lies off the chord, so the linear
-  // extension of the triangle beside the edge (unclamped barycentric weights) gives the value a
-  // linear field has there; rho, MoveWithVertex (a material quantity of the edge: a rigidly moved
-  // body's velocity stays exact) and KeepSurvivor keep the weights along the chord.
+  // extension of the triangle beside the edge gives the value a linear field has there; rho,
+  // MoveWithVertex (a material quantity of the edge: a rigidly moved body's velocity stays exact)
+  // and KeepSurvivor keep the weights along the chord.
   VertexHandle fv[3] = {wv[0], wv[1], wv[2]};
   double fw[3] = {w[0], w[1], w[2]};
   int n_fw = n_w;
   if (along.is_valid()) {
     FaceHandle beside = mesh_.face_handle(along);
     if (!beside.is_valid()) beside = mesh_.face_handle(mesh_.opposite_halfedge_handle(along));
-    if (beside.is_valid()) {
-      int k = 0;
-      for (VertexHandle x : mesh_.fv_range(beside)) fv[k++] = x;
-      const Vec3 &a = mesh_.point(fv[0]), &b = mesh_.point(fv[1]), &c = mesh_.point(fv[2]);
-      const double area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-      if (area != 0.0) {
-        fw[0] = ((b[0] - p[0]) * (c[1] - p[1]) - (b[1] - p[1]) * (c[0] - p[0])) / area;
-        fw[1] = ((c[0] - p[0]) * (a[1] - p[1]) - (c[1] - p[1]) * (a[0] - p[0])) / area;
-        fw[2] = 1.0 - fw[0] - fw[1];
-        n_fw = 3;
-      } else {
-        for (int j = 0; j < 3; ++j) {
-          fv[j] = wv[j];
-          fw[j] = w[j];
-        }
+    VertexHandle bv[3];
+    double bw[3];
+    if (beside.is_valid() && weights_in(beside, bv, bw)) {
+      for (int k = 0; k < 3; ++k) {
+        fv[k] = bv[k];
+        fw[k] = bw[k];
       }
+      n_fw = 3;
     }
   }
+
+  // The new vertex's fields are written in place, any number of them: the old vertices' values are
+  // read through their handles, which new_vertex does not invalidate (it may move the property
+  // arrays, so no reference into them is held across it).
   const VertexHandle v = mesh_.new_vertex(p);
   mesh_.set_rho(v, rho);
   for (int i = 0; i < mesh_.n_fields(); ++i) {

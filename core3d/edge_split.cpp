@@ -23,13 +23,6 @@ Point3 split_point(const TetMesh& mesh, int a, int b, const Point3* point) {
   return {0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])};
 }
 
-// Six times the signed volume of (a, b, c, d), in floating point (for interpolation weights).
-double orient3d_value(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
-  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]},
-               w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-  return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
-}
-
 bool positive_with(const TetMesh& mesh, const std::array<int, 4>& tv, int replaced, const Point3& p) {
   std::array<Point3, 4> x = {mesh.point(tv[0]), mesh.point(tv[1]), mesh.point(tv[2]), mesh.point(tv[3])};
   x[at(replaced)] = p;
@@ -110,11 +103,11 @@ int split_edge(TetMesh& mesh, int t, int edge, const Point3* point, std::vector<
   const std::array<int, 4> tv = mesh.tet(t);
   {
     const auto x = mesh.tet_points(t);
-    const double whole = orient3d_value(x[0], x[1], x[2], x[3]);
+    const double whole = tetrahedron_signed_volume(x[0], x[1], x[2], x[3]);
     for (int i = 0; i < 4; ++i) {
       auto y = x;
       y[at(i)] = p;
-      lambda[at(i)] = whole != 0.0 ? orient3d_value(y[0], y[1], y[2], y[3]) / whole : (tv[at(i)] == a ? 1 - s : tv[at(i)] == b ? s : 0.0);
+      lambda[at(i)] = whole != 0.0 ? tetrahedron_signed_volume(y[0], y[1], y[2], y[3]) / whole : (tv[at(i)] == a ? 1 - s : tv[at(i)] == b ? s : 0.0);
     }
   }
   for (int f = 0; f < mesh.n_fields(); ++f) {

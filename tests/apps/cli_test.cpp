@@ -1563,7 +1563,7 @@ TEST_CASE("the size guard: refine refuses sizes that would not fit before insert
   // mesh: the built-in domain's area or volume at H (this one would be killed at 24 GB).
   const RunResult meshed = box.run({"mesh", "disk-in-duct", "d.msh", "--size", "0.0001"});
   CHECK(meshed.status == 2);
-  CHECK(contains(meshed.err, "asks for about 3.95e+09 triangles"));
+  CHECK(contains(meshed.err, "ask for about 3.95e+09 triangles"));
   CHECK(box.run({"mesh", "sphere-in-box", "s.msh", "--size", "0.001"}).status == 2);
   CHECK_FALSE(box.exists("d.msh"));
   CHECK_FALSE(box.exists("s.msh"));
