@@ -152,6 +152,7 @@ Command swap_command() {
       "On a tetrahedral mesh: sliver removal by swaps only (edge removal, 3-2 and 2-3), worst radius ratio\n"
       "first, each swap done only when it raises the worst quality of the tetrahedra it replaces.";
   spec.options = kCommonFileOptions;
+  spec.options.push_back(field_option_spec());
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
             AnyMesh mesh = load_any(args);

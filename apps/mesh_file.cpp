@@ -63,6 +63,15 @@ AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet, const std:
   }
   AnyMesh mesh;
   mesh.dim = data.dim;
+  // The element fields go into the mesh (carried by every operator), but for the quality measures
+  // (recomputed on every write) and those of more than three components, which only convert keeps.
+  std::vector<CellField> carried;
+  for (CellField& f : data.cell_fields) {
+    if (is_quality_measure(f.name)) continue;
+    if (f.components >= 1 && f.components <= 3) carried.push_back(std::move(f));
+    else mesh.element_fields.push_back(std::move(f));
+  }
+  data.cell_fields = std::move(carried);
   try {
     if (data.dim == 2) {
       core2d::BuildOptions options;
@@ -79,8 +88,6 @@ AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet, const std:
     throw InputError(e.file(), e.line(), e.problem() + " (--reorient reverses it)", e.reason());
   }
   print_warnings(warnings, quiet);
-  for (CellField& f : data.cell_fields)
-    if (!is_quality_measure(f.name)) mesh.element_fields.push_back(std::move(f));
   return mesh;
 }
 
@@ -89,15 +96,19 @@ template <class Mesh>
 void set_rules(Mesh& mesh, const std::string& list, const std::string& path) {
   if (list.empty()) return;
   for (const auto& [name, rule] : key_value_list(list, "field", "NAME=RULE")) {
-    TransferRule r;
-    if (rule == "interpolate") r = TransferRule::Interpolate;
-    else if (rule == "move-with-vertex") r = TransferRule::MoveWithVertex;
-    else if (rule == "keep-survivor") r = TransferRule::KeepSurvivor;
-    else if (rule == "recompute") r = TransferRule::Recompute;
-    else throw UsageError("--field " + name + ": unknown rule '" + rule + "' (vertex fields: interpolate, move-with-vertex, keep-survivor, recompute)");
-    const int f = mesh.find_field(name);
-    if (f < 0) throw InputError(path, 0, "--field: no vertex field '" + name + "'" + field_list(mesh));
-    mesh.set_field_rule(f, r);
+    const int f = mesh.find_field(name), g = mesh.find_element_field(name);
+    if (f < 0 && g < 0)
+      throw InputError(path, 0, "--field: no vertex or element field '" + name + "'" + field_list(mesh) + element_field_list(mesh));
+    if (f >= 0) {
+      TransferRule r;
+      if (!parse_rule(rule, r)) throw UsageError("--field " + name + ": unknown rule '" + rule + "' for a vertex field (interpolate, move-with-vertex, keep-survivor, recompute)");
+      mesh.set_field_rule(f, r);
+    }
+    if (g >= 0) {
+      ElementRule r;
+      if (!parse_rule(rule, r)) throw UsageError("--field " + name + ": unknown rule '" + rule + "' for an element field (conserve, conserve-linear, inject, recompute)");
+      mesh.set_element_field_rule(g, r);
+    }
   }
 }
 }  // namespace
@@ -113,7 +124,7 @@ void drop_element_fields(AnyMesh& mesh, const std::string& path, bool quiet) {
   for (const CellField& f : mesh.element_fields) names += (names.empty() ? "" : ", ") + f.name;
   if (!quiet)
     std::cerr << "evomesh: warning: " << path << ": element fields (" << names
-              << ") are not carried through the operators yet: the output does not have them (convert keeps them)\n";
+              << ") have more than three components and are not carried through the operators: the output does not have them (convert keeps them)\n";
   mesh.element_fields.clear();
 }
 
@@ -131,7 +142,7 @@ MeshData mesh_data_with_quality(const AnyMesh& mesh) {
       shape.values.push_back(q.shape);
       ratio.values.push_back(q.radius_ratio);
     }
-    data.cell_fields = {min_angle, max_angle, shape, ratio};
+    for (CellField* f : {&min_angle, &max_angle, &shape, &ratio}) data.cell_fields.push_back(std::move(*f));
     return data;
   }
   MeshData data = mesh.tet.to_data();
@@ -145,7 +156,7 @@ MeshData mesh_data_with_quality(const AnyMesh& mesh) {
     shape.values.push_back(q.shape);
     ratio.values.push_back(q.radius_ratio);
   }
-  data.cell_fields = {min_d, max_d, shape, ratio};
+  for (CellField* f : {&min_d, &max_d, &shape, &ratio}) data.cell_fields.push_back(std::move(*f));
   return data;
 }
 

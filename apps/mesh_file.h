@@ -17,18 +17,20 @@ struct AnyMesh {
   int dim = 0;
   core2d::TriMesh tri;   // when dim == 2
   core3d::TetMesh tet;   // when dim == 3
-  /// The file's element fields (not the quality measures evomesh writes into .vtu): the meshes do
-  /// not carry element fields yet, so only a command that keeps the elements as read (convert)
-  /// writes them back; the others drop them with a warning (drop_element_fields).
+  /// The file's element fields of more than three components (a stress tensor): the meshes carry
+  /// element fields of 1 to 3 components (the others are in tri / tet), so only a command that keeps
+  /// the elements as read (convert) writes these back; the others drop them with a warning
+  /// (drop_element_fields).
   std::vector<CellField> element_fields;
 };
 
-/// For a command that changes the elements: the file's element fields are dropped, with a warning
+/// For a command that changes the elements: the file's element fields of more than three components
+/// (AnyMesh::element_fields) are dropped, with a warning
 /// naming them (unless quiet).
 void drop_element_fields(AnyMesh& mesh, const std::string& path, bool quiet);
 
 /// --field NAME=RULE,...: the rule of each named vertex field (interpolate, move-with-vertex,
-/// keep-survivor, recompute). UsageError for an unknown rule, InputError (naming `path` and the
+/// keep-survivor, recompute) or element field (conserve, conserve-linear, inject, recompute). UsageError for an unknown rule, InputError (naming `path` and the
 /// fields there are) for an unknown field.
 void set_field_rules(AnyMesh& mesh, const std::string& list, const std::string& path);
 

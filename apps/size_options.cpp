@@ -8,6 +8,10 @@
 
 namespace evomesh::app {
 
+OptionSpec field_option_spec() {
+  return {"field", true, "NAME=RULE,...  how a field travels; vertex fields: interpolate (a field of space: the default), move-with-vertex (a material quantity), keep-survivor, recompute; element fields: conserve (the default: the integral is kept), conserve-linear (second order, bounded), inject, recompute"};
+}
+
 std::vector<OptionSpec> size_option_specs() {
   return {{"size", true, "H  a uniform target edge length (with --tag-size: the walls' spacing, Laplace between)"},
           {"size-field", true, "NAME  target edge lengths from the scalar vertex field NAME"},
@@ -17,7 +21,7 @@ std::vector<OptionSpec> size_option_specs() {
           {"hmin", true, "H  no target edge length below H"},
           {"hmax", true, "H  no target edge length above H"},
           {"hgrad", true, "G  gradation: neighbouring target lengths differ by at most the factor G (> 1)"},
-          {"field", true, "NAME=RULE,...  how a vertex field travels: interpolate (a field of space: the default), move-with-vertex (a material quantity), keep-survivor, recompute"},
+          field_option_spec(),
           {"max-elements", true, "N  refuse (exit 2, before any insertion) when the sizes ask for more elements (default: half the memory, see the README)"}};
 }
 

@@ -33,6 +33,8 @@
 namespace evomesh::app {
 
 /// The OptionSpecs of the size options above (without --hausdorff*), and of the two Hausdorff bounds.
+/// --field NAME=RULE,...: the rules of the fields (part of size_option_specs; swap has it alone).
+OptionSpec field_option_spec();
 std::vector<OptionSpec> size_option_specs();
 std::vector<OptionSpec> hausdorff_option_specs();
 

@@ -42,6 +42,59 @@ struct FieldInfo {
   TransferRule rule = TransferRule::Interpolate;
 };
 
+/// How an element (cell) field travels through an operator that replaces a patch of elements (a
+/// cavity, a collapse star, a swap ring, a split shell, a smoothed star) by new ones covering the
+/// same region (common/element_transfer.h does it, once for both dimensions):
+///   Conserve        first order: each new element takes the mean of the old values over its exact
+///                   overlap with the old elements (polygon clipping in 2D, tetrahedron clipping in
+///                   3D), so the patch's integral (value times measure) is kept; where the patch's
+///                   measure changes (a boundary point lands on a curved boundary) the integral is
+///                   kept and the density adjusts.
+///   ConserveLinear  second order: the same with a limited linear reconstruction in each old element
+///                   (least squares over the elements around its corners, Barth-Jespersen limited to
+///                   their [min, max]): a linear field is reproduced exactly away from limiting, and
+///                   no value leaves the old [min, max].
+///   Inject          the value of the old element that holds the new element's centroid (a label, a
+///                   state variable: nothing is averaged).
+///   Recompute       the owner recomputes it after the operation: new elements get 0.
+/// Through a movement stage an element keeps its integral for Conserve and ConserveLinear (its
+/// content moves with it, its density changes with its measure), so a conserved total is exact
+/// through whole cycles; Inject and Recompute keep their values.
+enum class ElementRule { Conserve, ConserveLinear, Inject, Recompute };
+
+inline const char* to_string(ElementRule rule) {
+  switch (rule) {
+    case ElementRule::Conserve: return "conserve";
+    case ElementRule::ConserveLinear: return "conserve-linear";
+    case ElementRule::Inject: return "inject";
+    case ElementRule::Recompute: return "recompute";
+  }
+  return "?";
+}
+
+/// The vertex rule spelled `name` (the command's and the reports' spelling); false when none is.
+inline bool parse_rule(const std::string& name, TransferRule& rule) {
+  for (TransferRule r : {TransferRule::Interpolate, TransferRule::KeepSurvivor, TransferRule::Recompute, TransferRule::MoveWithVertex})
+    if (name == to_string(r)) { rule = r; return true; }
+  return false;
+}
+/// The element rule spelled `name`; false when none is.
+inline bool parse_rule(const std::string& name, ElementRule& rule) {
+  for (ElementRule r : {ElementRule::Conserve, ElementRule::ConserveLinear, ElementRule::Inject, ElementRule::Recompute})
+    if (name == to_string(r)) { rule = r; return true; }
+  return false;
+}
+
+/// Description of one element field (values per element, 1 to 3 components, stored with 3).
+struct ElementFieldInfo {
+  std::string name;
+  int components = 1;
+  ElementRule rule = ElementRule::Conserve;
+};
+
+/// Whether an element field's total (value times measure) is kept by its rule.
+inline bool is_conserved(ElementRule rule) { return rule == ElementRule::Conserve || rule == ElementRule::ConserveLinear; }
+
 /// The attributes of a collapse's survivor (both dimensions' edge collapse): when it moves to
 /// `place` (the midpoint of the edge), rho and every Interpolate field take the linear interpolation
 /// along the edge at the projection of `place` (exact for a linear field); every other rule keeps the
@@ -69,6 +122,16 @@ std::string field_list(const Mesh& mesh) {
   for (int i = 0; i < mesh.n_fields(); ++i)
     list += (i ? ", " : "") + mesh.field_info(i).name + " (" + std::to_string(mesh.field_info(i).components) + ")";
   return " (fields: " + list + (mesh.has_rho() ? ", and rho" : "") + ")";
+}
+
+/// The same for element fields: " (element fields: d (1))", or "" when there are none.
+template <class Mesh>
+std::string element_field_list(const Mesh& mesh) {
+  if (mesh.n_element_fields() == 0) return "";
+  std::string list;
+  for (int i = 0; i < mesh.n_element_fields(); ++i)
+    list += (i ? ", " : "") + mesh.element_field_info(i).name + " (" + std::to_string(mesh.element_field_info(i).components) + ")";
+  return " (element fields: " + list + ")";
 }
 
 }  // namespace evomesh

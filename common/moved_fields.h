@@ -17,6 +17,7 @@
 // vertex fields from one mesh to another of the same domain (transfer_vertex_fields).
 #pragma once
 
+#include "common/element_transfer.h"
 #include "common/field_set.h"
 #include "common/point.h"
 #include "common/simplex.h"
@@ -108,6 +109,8 @@ public:
   }
   /// Whether the last locate() ended outside the mesh.
   bool outside() const { return outside_; }
+  /// The element across the facet of e opposite its corner i, or -1 on the boundary.
+  int neighbour(int e, int i) const { return across(e, i); }
 
 private:
   // The element across the facet of e opposite its corner i (-1 on the boundary).
@@ -234,6 +237,159 @@ std::size_t transfer_vertex_fields(const Mesh& from, Mesh& to, const std::vector
       }
   }
   return outside;
+}
+
+/// What transfer_element_fields found.
+struct ElementTransferReport {
+  std::size_t elements = 0;       // of `to` given values
+  std::size_t partly_outside = 0; // of them, covered by `from` over less than all of their measure
+};
+
+/// Mesh-to-mesh transfer of element fields, either dimension: every live element of `to` gets the
+/// fields `names` of `from` (all of them when empty; added to `to` with from's rules when absent) by
+/// the rule of from's field: Conserve and ConserveLinear, the mean over the exact overlaps with the
+/// elements of `from` (of the constant, or of the limited linear reconstruction: common/
+/// element_transfer.h), so that where both meshes cover the same domain the totals agree to rounding;
+/// Inject, the value of the element of `from` holding the centroid; Recompute, 0. The overlapping
+/// elements are found by a walk to the centroid (from where the previous one was found) and a flood
+/// over facets while the overlap is not empty: work proportional to the overlaps, not to all pairs.
+/// Where an element of `to` is partly outside `from` (curved boundaries discretised differently) its
+/// value is the mean over the part inside. Throws std::invalid_argument for a name `from` does not
+/// have.
+template <class Mesh>
+ElementTransferReport transfer_element_fields(const Mesh& from, Mesh& to, const std::vector<std::string>& names = {}) {
+  constexpr int kNodes = Mesh::dim + 1;
+  constexpr int kDim = Mesh::dim;
+  std::vector<int> source, target;
+  for (int f = 0; f < from.n_element_fields(); ++f)
+    if (names.empty() || std::find(names.begin(), names.end(), from.element_field_info(f).name) != names.end()) source.push_back(f);
+  for (const std::string& name : names)
+    if (from.find_element_field(name) < 0) throw std::invalid_argument("transfer_element_fields: no element field '" + name + "'" + element_field_list(from));
+  for (int f : source) {
+    int g = to.find_element_field(from.element_field_info(f).name);
+    if (g < 0) g = to.add_element_field(from.element_field_info(f));
+    target.push_back(g);
+  }
+  ElementTransferReport report;
+  std::vector<Point3> positions(from.n_vertex_slots());
+  for (int v = 0; v < static_cast<int>(from.n_vertex_slots()); ++v)
+    if (from.is_vertex_live(v)) positions[at(v)] = from.position(v);
+  IncidenceWalker<Mesh> walker(from, positions);
+  if (walker.any_element() < 0 || source.empty()) return report;
+
+  auto corners = [](const Mesh& mesh, int e) {
+    std::array<Point3, kNodes> x;
+    const auto& ev = mesh.element_vertices(e);
+    for (int i = 0; i < kNodes; ++i) x[at(i)] = mesh.position(ev[at(i)]);
+    return x;
+  };
+  // The limited gradients of from's ConserveLinear fields, per element, computed when first needed.
+  const std::size_t n_slots = from.n_element_slots();
+  std::vector<double> gradients;
+  std::vector<char> have_gradient;
+  bool any_linear = false;
+  for (int f : source) any_linear = any_linear || from.element_field_info(f).rule == ElementRule::ConserveLinear;
+  if (any_linear) {
+    gradients.assign(n_slots * source.size() * 9, 0.0);
+    have_gradient.assign(n_slots, 0);
+  }
+  LimitedGradient<Mesh> reconstruction;
+  auto gradient_of = [&](int g, std::size_t k, int c) -> const double* {
+    if (!have_gradient[at(g)]) {
+      have_gradient[at(g)] = 1;
+      if (reconstruction.gather(from, g))
+        for (std::size_t j = 0; j < source.size(); ++j)
+          if (from.element_field_info(source[j]).rule == ElementRule::ConserveLinear)
+            for (int cc = 0; cc < 3; ++cc) reconstruction.gradient(from, g, source[j], cc, &gradients[((at(g) * source.size() + j) * 3 + at(cc)) * 3]);
+    }
+    return &gradients[((at(g) * source.size() + k) * 3 + at(c)) * 3];
+  };
+
+  std::vector<unsigned> stamp(n_slots, 0);
+  unsigned current = 0;
+  struct Piece {
+    int element;
+    Overlap overlap;
+  };
+  std::vector<Piece> pieces;
+  std::vector<int> queue;
+  int e = walker.any_element();
+  std::array<double, kNodes> lambda{};
+  for (int t = 0; t < static_cast<int>(to.n_element_slots()); ++t) {
+    if (!to.is_element_live(t)) continue;
+    ++report.elements;
+    const std::array<Point3, kNodes> x = corners(to, t);
+    const Point3 c = detail::centroid_of<kDim>(x);
+    e = walker.locate(c, e, lambda);
+    if (walker.outside()) {  // a walk may stop at a hole short of the point: look for a holder
+      for (int g = 0; g < static_cast<int>(n_slots); ++g) {
+        if (!from.is_element_live(g)) continue;
+        const auto other = detail::barycentric<kDim>(corners(from, g), c);
+        if (*std::min_element(other.begin(), other.end()) >= -1e-12) {
+          e = g;
+          break;
+        }
+      }
+    }
+    const int holder = e;
+    // The flood: every element of `from` whose overlap with t is not empty.
+    pieces.clear();
+    queue.assign(1, holder);
+    ++current;
+    stamp[at(holder)] = current;
+    double covered = 0;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const int g = queue[q];
+      const Overlap ov = simplex_overlap<kDim>(corners(from, g), x);
+      if (!(ov.measure > 0) && g != holder) continue;
+      if (ov.measure > 0) {
+        pieces.push_back({g, ov});
+        covered += ov.measure;
+      }
+      for (int i = 0; i < kNodes; ++i) {
+        const int n = walker.neighbour(g, i);
+        if (n < 0 || stamp[at(n)] == current) continue;
+        stamp[at(n)] = current;
+        queue.push_back(n);
+      }
+    }
+    const double measure = to.element_measure(t);
+    if (covered < measure * (1 - 1e-9)) ++report.partly_outside;
+    for (std::size_t k = 0; k < source.size(); ++k) {
+      const int f = source[k];
+      const ElementRule rule = from.element_field_info(f).rule;
+      for (int cc = 0; cc < 3; ++cc) {
+        double value = 0;
+        if (rule == ElementRule::Inject) {
+          value = from.element_field(holder, f, cc);
+        } else if (is_conserved(rule) && !pieces.empty()) {
+          const double ref = from.element_field(pieces.front().element, f, cc);
+          double sum = 0, weight = 0;
+          for (const Piece& p : pieces) {
+            sum += p.overlap.measure * (from.element_field(p.element, f, cc) - ref);
+            if (rule == ElementRule::ConserveLinear) {
+              const double* g = gradient_of(p.element, k, cc);
+              const Point3 cg = detail::centroid_of<kDim>(corners(from, p.element));
+              for (int d = 0; d < kDim; ++d) sum += g[d] * (p.overlap.moment[at(d)] - p.overlap.measure * cg[at(d)]);
+            }
+            weight += p.overlap.measure;
+          }
+          value = ref + sum / weight;
+        }
+        to.element_field(t, target[k], cc) = value;
+      }
+    }
+  }
+  return report;
+}
+
+/// Every field after a movement stage: the Interpolate vertex fields resampled at the new positions
+/// (resample_moved_fields), the conserved element fields keeping each element's integral
+/// (keep_moved_element_integrals, common/element_transfer.h).
+template <class Mesh>
+void carry_fields_through_move(Mesh& mesh, const std::vector<Point3>& start) {
+  resample_moved_fields(mesh, start);
+  keep_moved_element_integrals(mesh, start);
 }
 
 }  // namespace evomesh

@@ -1,5 +1,6 @@
 #include "core2d/edge_collapse.h"
 
+#include "common/element_transfer.h"
 #include "common/error.h"
 #include "common/predicates.h"
 #include "core2d/tri_mesh_editor.h"
@@ -147,6 +148,21 @@ VertexHandle collapse_edge(TriMesh& mesh, const CollapsePlan& plan) {
       if (!mesh.is_constrained(e) || mesh.to_vertex_handle(g) == v0 || mesh.to_vertex_handle(g) == v1) continue;
       saved.push_back({mesh.to_vertex_handle(g), mesh.tag(e), mesh.curve(e)});
     }
+  // The element fields: the triangles of v0 change (two vanish, the others take v1), and so do v1's
+  // when v1 moves; OpenMesh keeps the handles of the ones that stay.
+  thread_local std::vector<int> changed;
+  changed.clear();
+  const FaceHandle gone[2] = {mesh.face_handle(h), mesh.face_handle(mesh.opposite_halfedge_handle(h))};
+  const bool moves = plan.position != mesh.point(v1);
+  ElementPatch<TriMesh> patch(mesh);
+  for (VertexHandle centre : {v0, v1}) {
+    if (centre == v1 && !moves) break;
+    for (FaceHandle f : mesh.vf_range(centre)) {
+      if (std::find(changed.begin(), changed.end(), f.idx()) != changed.end()) continue;
+      patch.add_old(f.idx());
+      changed.push_back(f.idx());
+    }
+  }
   TriMeshEditor(mesh).collapse(h);
   // rho and the fields by their rules (common/field_set.h): the removed vertex keeps its values
   // until compaction, so the interpolation along the edge can still read them.
@@ -163,6 +179,8 @@ VertexHandle collapse_edge(TriMesh& mesh, const CollapsePlan& plan) {
     mesh.set_tag(e, tag);
     mesh.set_curve(e, curve);
   }
+  changed.erase(std::remove_if(changed.begin(), changed.end(), [&](int f) { return f == gone[0].idx() || f == gone[1].idx(); }), changed.end());
+  patch.finish(changed.data(), static_cast<int>(changed.size()));
   return v1;
 }
 

@@ -1,5 +1,6 @@
 #include "core2d/edge_flip.h"
 
+#include "common/element_transfer.h"
 #include "common/error.h"
 #include "common/predicates.h"
 #include "core2d/tri_mesh_editor.h"
@@ -42,7 +43,14 @@ bool violates_delaunay(const TriMesh& mesh, EdgeHandle e) {
 
 void flip_edge(TriMesh& mesh, EdgeHandle e) {
   EVOMESH_ASSERT(can_flip_edge(mesh, e) == Refusal::None);
+  // The two triangles keep their handles (OpenMesh relinks them) and take the element fields of the
+  // quadrilateral they share (common/element_transfer.h).
+  const int faces[2] = {mesh.face_handle(mesh.halfedge_handle(e, 0)).idx(), mesh.face_handle(mesh.halfedge_handle(e, 1)).idx()};
+  ElementPatch<TriMesh> patch(mesh);
+  patch.add_old(faces[0]);
+  patch.add_old(faces[1]);
   TriMeshEditor(mesh).flip(e);
+  patch.finish(faces, 2);
 }
 
 }  // namespace evomesh::core2d

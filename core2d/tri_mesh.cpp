@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "common/predicates.h"
+#include "io/field_checks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -39,6 +40,7 @@ TriMesh::TriMesh() {
   add_property(rho_, "evomesh:rho");
   add_property(id_, "evomesh:id");
   add_property(region_, "evomesh:region");
+  add_property(element_id_, "evomesh:element_id");
 }
 
 VertexHandle TriMesh::new_vertex(const Vec3& p) {
@@ -60,6 +62,37 @@ int TriMesh::add_field(const FieldInfo& info) {
   for (VertexHandle v : vertices()) property(f.handle, v) = Vec3(0, 0, 0);
   fields_.push_back(f);
   return n_fields() - 1;
+}
+
+int TriMesh::add_element_field(const ElementFieldInfo& info) {
+  EVOMESH_ASSERT_MSG(find_element_field(info.name) < 0, "element field '" + info.name + "' exists already");
+  EVOMESH_ASSERT(info.components >= 1 && info.components <= 3);
+  ElementField f;
+  f.info = info;
+  add_property(f.handle, "evomesh:element_field:" + info.name);
+  for (FaceHandle face : all_faces()) property(f.handle, face) = Vec3(0, 0, 0);
+  element_fields_.push_back(f);
+  return n_element_fields() - 1;
+}
+
+int TriMesh::find_element_field(const std::string& name) const {
+  for (std::size_t i = 0; i < element_fields_.size(); ++i)
+    if (element_fields_[i].info.name == name) return static_cast<int>(i);
+  return -1;
+}
+
+void TriMesh::remove_element_field(int i) {
+  EVOMESH_ASSERT(i >= 0 && i < n_element_fields());
+  remove_property(element_fields_[at(i)].handle);
+  element_fields_.erase(element_fields_.begin() + i);
+}
+
+void TriMesh::elements_touching(int e, std::vector<int>& out) const {
+  out.clear();
+  out.push_back(e);
+  for (VertexHandle v : fv_range(FaceHandle(e)))
+    for (FaceHandle f : vf_range(v))
+      if (std::find(out.begin(), out.end(), f.idx()) == out.end()) out.push_back(f.idx());  // a dozen at most
 }
 
 int TriMesh::find_field(const std::string& name) const {
@@ -414,6 +447,7 @@ TriMesh TriMesh::from_data(const MeshData& data, std::vector<std::string>& warni
       throw InputError(file, line, "triangle " + std::to_string(t + 1) + " cannot be added: the triangulation is not manifold there");
     }
     mesh.set_region(f, t < data.element_tags.size() ? data.element_tags[t] : 0);
+    mesh.assign_element_id(f.idx());
   }
   for (EdgeHandle e : mesh.edges()) {
     mesh.set_tag(e, 0);
@@ -476,6 +510,16 @@ TriMesh TriMesh::from_data(const MeshData& data, std::vector<std::string>& warni
       mesh.field(vh[i], fi) = value;
     }
   }
+  for (const CellField& cf : data.cell_fields) {
+    check_element_field(cf, n_tri, file);
+    if (mesh.find_element_field(cf.name) >= 0) throw InputError(file, 0, "element field '" + cf.name + "' appears twice");
+    const int fi = mesh.add_element_field(ElementFieldInfo{cf.name, cf.components, ElementRule::Conserve});
+    int e = 0;
+    for (FaceHandle f : mesh.faces()) {  // the faces in file order (none deleted yet)
+      for (int c = 0; c < cf.components; ++c) mesh.element_field(f.idx(), fi, c) = cf.values[at(e) * at(cf.components) + at(c)];
+      ++e;
+    }
+  }
   mesh.detect_corners_and_curves(options.corner_angle_deg);
   return mesh;
 }
@@ -522,6 +566,13 @@ MeshData TriMesh::to_data() const {
     for (VertexHandle v : vertices())
       for (int c = 0; c < f.info.components; ++c) pf.values.push_back(property(f.handle, v)[c]);
     data.point_fields.push_back(std::move(pf));
+  }
+  for (const ElementField& f : element_fields_) {
+    CellField cf{f.info.name, f.info.components, {}};
+    cf.values.reserve(data.n_elements() * at(f.info.components));
+    for (FaceHandle face : faces())
+      for (int c = 0; c < f.info.components; ++c) cf.values.push_back(property(f.handle, face)[c]);
+    data.cell_fields.push_back(std::move(cf));
   }
   return data;
 }

@@ -271,6 +271,30 @@ public:
   void set_rho(int v, double r) { set_rho(VertexHandle(v), r); }
   double field(int v, int i, int c) const { return field(VertexHandle(v), i)[c]; }
   double& field(int v, int i, int c) { return field(VertexHandle(v), i)[c]; }
+
+  // --- named element fields (per face) and stable element ids ---------------------------------------
+  // The same shape as the vertex fields; the values of element field i live in a face property, so
+  // they follow the faces through compaction. How they travel: ElementRule (common/field_set.h),
+  // applied by common/element_transfer.h in every operator.
+  int n_element_fields() const { return static_cast<int>(element_fields_.size()); }
+  const ElementFieldInfo& element_field_info(int i) const { return element_fields_[at(i)].info; }
+  void set_element_field_rule(int i, ElementRule rule) { element_fields_[at(i)].info.rule = rule; }
+  /// Adds an element field (values 0); returns its index. A field of that name must not exist yet.
+  int add_element_field(const ElementFieldInfo& info);
+  int find_element_field(const std::string& name) const;
+  void remove_element_field(int i);
+  double element_field(int e, int i, int c) const { return property(element_fields_[at(i)].handle, FaceHandle(e))[c]; }
+  double& element_field(int e, int i, int c) { return property(element_fields_[at(i)].handle, FaceHandle(e))[c]; }
+  /// A stable identity of element e: it survives compaction and movement; an operator that creates
+  /// or reshapes an element gives it a fresh one (common/element_transfer.h), so a solver maps its
+  /// old elements to the new mesh by id.
+  std::int64_t element_id(int e) const { return property(element_id_, FaceHandle(e)); }
+  std::int64_t next_element_id() const { return next_element_id_; }
+  /// Gives element e a fresh id (the operators and builders, through common/element_transfer.h).
+  void assign_element_id(int e) { property(element_id_, FaceHandle(e)) = next_element_id_++; }
+  /// The live faces that share a vertex with face e, e first, written to `out` (the stencil of a
+  /// reconstruction, common/element_transfer.h).
+  void elements_touching(int e, std::vector<int>& out) const;
   /// visit(std::array<int, 2>{from, to}, tag) for every boundary edge, in edge order (from and to of
   /// the edge's first halfedge).
   template <class Visit>
@@ -308,6 +332,10 @@ private:
     FieldInfo info;
     OpenMesh::VPropHandleT<Vec3> handle;
   };
+  struct ElementField {
+    ElementFieldInfo info;
+    OpenMesh::FPropHandleT<Vec3> handle;
+  };
 
   OpenMesh::EPropHandleT<int> tag_;
   OpenMesh::EPropHandleT<int> curve_;
@@ -317,6 +345,9 @@ private:
   OpenMesh::VPropHandleT<std::int64_t> id_;
   OpenMesh::FPropHandleT<int> region_;
   std::vector<Field> fields_;
+  OpenMesh::FPropHandleT<std::int64_t> element_id_;
+  std::vector<ElementField> element_fields_;
+  std::int64_t next_element_id_ = 0;
   std::vector<BoundaryCurve> curves_;
   std::map<int, std::string> tag_names_;
   std::int64_t next_id_ = 0;

@@ -40,17 +40,26 @@ namespace evomesh::core2d {
 
 class TriMeshEditor {
 public:
-  explicit TriMeshEditor(TriMesh& mesh) : kernel_(mesh) {}
+  explicit TriMeshEditor(TriMesh& mesh) : mesh_(mesh), kernel_(mesh) {}
 
   // --- whole elements -------------------------------------------------------------------------------
-  FaceHandle add_face(VertexHandle a, VertexHandle b, VertexHandle c) { return kernel_.add_face(a, b, c); }
+  // A new face gets a fresh element id at once (its element fields are the operator's to set).
+  FaceHandle add_face(VertexHandle a, VertexHandle b, VertexHandle c) {
+    const FaceHandle f = kernel_.add_face(a, b, c);
+    if (f.is_valid()) mesh_.assign_element_id(f.idx());
+    return f;
+  }
   void delete_face(FaceHandle f, bool delete_isolated_vertices) { kernel_.delete_face(f, delete_isolated_vertices); }
   void flip(EdgeHandle e) { kernel_.flip(e); }
   void collapse(HalfedgeHandle h) { kernel_.collapse(h); }
 
   // --- low-level relinking (vertex_insert.cpp) ------------------------------------------------------
   HalfedgeHandle new_edge(VertexHandle from, VertexHandle to) { return kernel_.new_edge(from, to); }
-  FaceHandle new_face() { return kernel_.new_face(); }
+  FaceHandle new_face() {
+    const FaceHandle f = kernel_.new_face();
+    mesh_.assign_element_id(f.idx());
+    return f;
+  }
   void set_vertex_handle(HalfedgeHandle h, VertexHandle to) { kernel_.set_vertex_handle(h, to); }
   void set_next_halfedge_handle(HalfedgeHandle h, HalfedgeHandle next) { kernel_.set_next_halfedge_handle(h, next); }
   void set_face_handle(HalfedgeHandle h, FaceHandle f) { kernel_.set_face_handle(h, f); }
@@ -59,6 +68,7 @@ public:
   void set_boundary(HalfedgeHandle h) { kernel_.set_boundary(h); }
 
 private:
+  TriMesh& mesh_;
   OpenMeshTriMesh& kernel_;  // the private base of the mesh: reachable because TriMesh befriends us
 };
 

@@ -1,5 +1,6 @@
 #include "core2d/vertex_insert.h"
 
+#include "common/element_transfer.h"
 #include "common/error.h"
 #include "common/predicates.h"
 #include "core2d/tri_mesh_editor.h"
@@ -201,6 +202,8 @@ bool CavityInserter::on_perimeter(HalfedgeHandle h) const {
 void CavityInserter::retriangulate(VertexHandle v) {
   TriMeshEditor edit(mesh_);
   const std::size_t k = cavity_.size();
+  ElementPatch<TriMesh> patch(mesh_);  // the element fields: the cavity's triangles become the fan's
+  for (FaceHandle f : cavity_) patch.add_old(f.idx());
   // 1. The perimeter in order (ccw, the cavity on its left), from the split edge a->b in split mode:
   //    boundary_ holds it unordered, and the successor of a halfedge is the one starting where it
   //    ends (every loop vertex starts one, find_cavity made sure; vertex_count_, all 0 between
@@ -297,6 +300,9 @@ void CavityInserter::retriangulate(VertexHandle v) {
     new_faces_.push_back(f);
   }
   cavity_.clear();
+  fan_ids_.clear();
+  for (FaceHandle f : new_faces_) fan_ids_.push_back(f.idx());
+  patch.finish(fan_ids_.data(), static_cast<int>(fan_ids_.size()));
 
   // 5. The new vertex's outgoing halfedge (on the domain boundary in split mode: v -> a), the domain
   //    boundary loop through b -> v -> a in split mode, and the perimeter vertices' outgoing

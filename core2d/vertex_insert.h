@@ -109,6 +109,7 @@ private:
   std::vector<FaceHandle> new_faces_;
   std::vector<HalfedgeHandle> perimeter_;          // the cavity's perimeter in order (retriangulate)
   std::vector<VertexHandle> perimeter_vertices_;   // perimeter_[i] starts at perimeter_vertices_[i]
+  std::vector<int> fan_ids_;                      // new_faces_ by index (the element fields' patch)
   std::vector<int> perimeter_regions_;             // the region of perimeter_[i]'s old triangle
   std::vector<EdgeHandle> spare_edges_;            // the edges relinked as spokes
   std::vector<HalfedgeHandle> spoke_in_;           // spoke_in_[i]: perimeter_vertices_[i] -> p

@@ -1,6 +1,7 @@
 #include "core3d/boundary_enrichment.h"
 
 #include "common/element_quality.h"
+#include "common/element_transfer.h"
 #include "common/error.h"
 #include "common/predicates.h"
 #include "core3d/boundary_surface.h"
@@ -502,7 +503,10 @@ std::size_t snap_to_exact_surfaces(TetMesh& mesh, double floor_deg) {
       after = std::min(after, dihedral_score(q[0], q[1], q[2], q[3]));
     }
     if (!positive || after < std::min(before, floor_deg)) continue;
+    ElementPatch<TetMesh> patch(mesh);  // the star's element fields (its measure changes: kept)
+    patch.add_old_range(star);
     mesh.set_point(v, p);
+    patch.finish(star.data(), static_cast<int>(star.size()));
     ++moved;
   }
   return moved;

@@ -1,6 +1,7 @@
 #include "core3d/boundary_face_swap.h"
 
 #include "common/element_quality.h"
+#include "common/element_transfer.h"
 #include "common/error.h"
 #include "common/predicates.h"
 
@@ -188,6 +189,9 @@ std::array<int, 2> swap_one(TetMesh& mesh, const Config& s) {
 
   const std::array<int, 4> av = replaced(t1v, s.b, s.d);  // (a d c x)
   const std::array<int, 4> bv = replaced(t1v, s.a, s.d);  // (d b c x)
+  ElementPatch<TetMesh> patch(mesh);  // the element fields of the pair go to the new pair
+  patch.add_old(s.t1);
+  patch.add_old(s.t2);
   mesh.delete_tet(s.t1);
   mesh.delete_tet(s.t2);
   const int ta = mesh.add_tet(av, region);
@@ -201,6 +205,8 @@ std::array<int, 2> swap_one(TetMesh& mesh, const Config& s) {
   mesh.set_boundary_face_vertices(s.f2, replaced(f1v, s.a, s.d));  // (d b c)
   mesh.set_boundary_face(ta, local_of(av, s.x), s.f1);
   mesh.set_boundary_face(tb, local_of(bv, s.x), s.f2);
+  const int created[2] = {ta, tb};
+  patch.finish(created, 2);
   return {ta, tb};
 }
 

@@ -3,6 +3,7 @@
 #include "core3d/edge_split.h"
 
 #include "common/element_quality.h"
+#include "common/element_transfer.h"
 #include "common/error.h"
 #include "common/predicates.h"
 
@@ -414,6 +415,23 @@ int collapse_edge(TetMesh& mesh, BoundaryFeatures& features, const CollapsePlan&
   EVOMESH_ASSERT(can_collapse_edge(mesh, features, v0, v1, p, relaxed, nullptr, &s) == Refusal::None);
   // The check left v0's star, its boundary faces, the ring and the edge's boundary faces in s.
   const int other = features.kind(v0) == VertexKind::Feature ? other_feature_neighbour(mesh, features, v0, v1, s.faces0) : -1;
+  // The element fields: v0's tetrahedra change (the ring vanishes, the others take v1), and so do
+  // v1's when v1 moves.
+  ElementPatch<TetMesh> patch(mesh);
+  const bool moves = p != mesh.point(v1);
+  s.changed_tets.clear();
+  for (int t : s.star0) {
+    patch.add_old(t);
+    if (!holds(mesh.tet(t), v1)) s.changed_tets.push_back(t);
+  }
+  if (moves) {
+    vertex_star(mesh, v1, s.star_survivor);
+    for (int t : s.star_survivor)
+      if (!holds(mesh.tet(t), v0)) {
+        patch.add_old(t);
+        s.changed_tets.push_back(t);
+      }
+  }
 
   // What each ring tetrahedron (v0 v1 x y) glues: the neighbour n0 across (v0 x y) and n1 across (v1 x y).
   s.ring_links.clear();
@@ -486,6 +504,7 @@ int collapse_edge(TetMesh& mesh, BoundaryFeatures& features, const CollapsePlan&
   mesh.set_point(v1, p);
   features.on_collapse(v0, v1, other);
   mesh.delete_vertex(v0);
+  patch.finish(s.changed_tets.data(), static_cast<int>(s.changed_tets.size()));
   if (changed) vertex_star(mesh, v1, *changed, nullptr, &s);
   return v1;
 }

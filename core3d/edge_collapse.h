@@ -111,6 +111,7 @@ struct CollapseScratch {
     int x, y;
   };
   std::vector<RingLink> ring_links;
+  std::vector<int> changed_tets, star_survivor;  // the element fields' patch (collapse_edge)
   // plan_collapse tries one edge up to three ways on an unchanged mesh: the stars and link vertices
   // of the pair (cached0, cached1) stay valid while `cache_valid` (set and cleared there only).
   bool cache_valid = false;

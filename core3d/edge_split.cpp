@@ -1,6 +1,7 @@
 #include "core3d/edge_split.h"
 
 #include "common/element_quality.h"
+#include "common/element_transfer.h"
 #include "common/error.h"
 #include "common/predicates.h"
 
@@ -140,6 +141,8 @@ int split_edge(TetMesh& mesh, int t, int edge, const Point3* point, std::vector<
           if (mesh.neighbours(nb)[at(j)] == star[k]) back[k][at(i)] = j;
     }
   }
+  ElementPatch<TetMesh> patch(mesh);  // the element fields: the shell becomes its halves
+  for (int x : star) patch.add_old(x);
   for (int x : star) mesh.delete_tet(x);
   std::vector<int> half_a(n), half_b(n);
   std::vector<std::pair<int, int>> split_faces;  // (the old face, now the a-half; its new b-half)
@@ -198,11 +201,13 @@ int split_edge(TetMesh& mesh, int t, int edge, const Point3* point, std::vector<
     for (const auto& [h, h_new] : split_faces)
       if (h == f_twin) mesh.set_twins(g, h_new);
   }
+  half_a.insert(half_a.end(), half_b.begin(), half_b.end());  // every new tetrahedron, a-halves first
+  patch.finish(half_a.data(), static_cast<int>(half_a.size()));
   if (new_tets) {
     new_tets->clear();
     for (std::size_t k = 0; k < n; ++k) {
       new_tets->push_back(half_a[k]);
-      new_tets->push_back(half_b[k]);
+      new_tets->push_back(half_a[n + k]);
     }
   }
   return m;

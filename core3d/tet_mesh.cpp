@@ -1,8 +1,10 @@
 #include "core3d/tet_mesh.h"
 
 #include "common/element_quality.h"
+#include "common/element_transfer.h"
 #include "common/error.h"
 #include "common/predicates.h"
+#include "io/field_checks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -112,6 +114,9 @@ TetMesh TetMesh::from_data(const MeshData& data, std::vector<std::string>& warni
   mesh.tet2vert_.resize(n_tets);
   mesh.tet2tet_.assign(n_tets, {0, 0, 0, 0});
   mesh.tet_region_.resize(n_tets);
+  mesh.element_id_.resize(n_tets);
+  std::iota(mesh.element_id_.begin(), mesh.element_id_.end(), std::int64_t{0});
+  mesh.next_element_id_ = static_cast<std::int64_t>(n_tets);
 
   std::size_t n_negative = 0;
   std::size_t first_negative = n_tets;
@@ -291,6 +296,13 @@ TetMesh TetMesh::from_data(const MeshData& data, std::vector<std::string>& warni
       for (int c = 0; c < pf.components; ++c)
         mesh.field(static_cast<int>(i), fi, c) = pf.values[i * static_cast<std::size_t>(pf.components) + static_cast<std::size_t>(c)];
   }
+  for (const CellField& cf : data.cell_fields) {
+    check_element_field(cf, n_tets, file);
+    if (mesh.find_element_field(cf.name) >= 0) throw InputError(file, 0, "element field '" + cf.name + "' appears twice");
+    const int fi = mesh.add_element_field(ElementFieldInfo{cf.name, cf.components, ElementRule::Conserve});
+    for (std::size_t t = 0; t < n_tets; ++t)
+      for (int c = 0; c < cf.components; ++c) mesh.element_field(static_cast<int>(t), fi, c) = cf.values[t * at(cf.components) + at(c)];
+  }
   mesh.rebuild_vertex_tets();
   return mesh;
 }
@@ -332,6 +344,56 @@ void TetMesh::set_vertex_tet(int v, int t) {
   vertex_tet_[static_cast<std::size_t>(v)] = t;
 }
 
+int TetMesh::add_element_field(const ElementFieldInfo& info) {
+  EVOMESH_ASSERT_MSG(find_element_field(info.name) < 0, "element field '" + info.name + "' exists already");
+  EVOMESH_ASSERT(info.components >= 1 && info.components <= 3);
+  element_fields_.push_back(info);
+  element_values_.emplace_back(3 * tet2vert_.size(), 0.0);
+  return n_element_fields() - 1;
+}
+
+int TetMesh::find_element_field(const std::string& name) const {
+  for (std::size_t i = 0; i < element_fields_.size(); ++i)
+    if (element_fields_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+void TetMesh::remove_element_field(int i) {
+  EVOMESH_ASSERT(i >= 0 && i < n_element_fields());
+  element_fields_.erase(element_fields_.begin() + i);
+  element_values_.erase(element_values_.begin() + i);
+}
+
+void TetMesh::elements_touching(int e, std::vector<int>& out) const {
+  // A walk over face neighbours from e through the tetrahedra holding one of e's corners: it stays
+  // on e's side of an interface (the mesh is cut there). Visited tetrahedra carry the walk's stamp (a
+  // scratch of the thread, grown with the mesh).
+  thread_local std::vector<unsigned> stamp;
+  thread_local unsigned current = 0;
+  if (stamp.size() < tet2vert_.size()) stamp.resize(tet2vert_.size() + tet2vert_.size() / 2 + 16, 0);
+  if (++current == 0) {
+    std::fill(stamp.begin(), stamp.end(), 0u);
+    current = 1;
+  }
+  const std::array<int, 4> corners = tet(e);
+  auto touches = [&](int t) {
+    for (int x : tet(t))
+      if (x == corners[0] || x == corners[1] || x == corners[2] || x == corners[3]) return true;
+    return false;
+  };
+  out.clear();
+  out.push_back(e);
+  stamp[at(e)] = current;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const int t = out[k];
+    for (int n : neighbours(t)) {
+      if (!is_tet(n) || stamp[at(n)] == current) continue;
+      stamp[at(n)] = current;
+      if (touches(n)) out.push_back(n);
+    }
+  }
+}
+
 void TetMesh::remove_field(int i) {
   EVOMESH_ASSERT(i >= 0 && i < n_fields());
   fields_.erase(fields_.begin() + i);
@@ -347,11 +409,15 @@ int TetMesh::add_tet(const std::array<int, 4>& v, int region) {
     tet2vert_[static_cast<std::size_t>(t)] = v;
     tet2tet_[static_cast<std::size_t>(t)] = {kNoNeighbour, kNoNeighbour, kNoNeighbour, kNoNeighbour};
     tet_region_[static_cast<std::size_t>(t)] = region;
+    element_id_[at(t)] = next_element_id_++;
+    for (auto& values : element_values_) std::fill_n(values.begin() + 3 * static_cast<std::ptrdiff_t>(t), 3, 0.0);
   } else {
     t = static_cast<int>(tet2vert_.size());
     tet2vert_.push_back(v);
     tet2tet_.push_back({kNoNeighbour, kNoNeighbour, kNoNeighbour, kNoNeighbour});
     tet_region_.push_back(region);
+    element_id_.push_back(next_element_id_++);
+    for (auto& values : element_values_) values.insert(values.end(), 3, 0.0);
   }
   for (int x : v) vertex_tet_[static_cast<std::size_t>(x)] = t;
   return t;
@@ -430,7 +496,10 @@ void TetMesh::replace_tets(const int* old_tets, int n_old, const std::array<int,
     int back;
     bool used;
   };
-  std::vector<Outer> outer;
+  thread_local std::vector<Outer> outer;  // scratch that keeps its capacity (a swap allocates nothing)
+  outer.clear();
+  ElementPatch<TetMesh> patch(*this);  // the element fields of the old set go to the new one
+  for (int k = 0; k < n_old; ++k) patch.add_old(old_tets[k]);
   auto is_old = [&](int t) { return std::find(old_tets, old_tets + n_old, t) != old_tets + n_old; };
   for (int k = 0; k < n_old; ++k) {
     const int t = old_tets[k];
@@ -478,6 +547,7 @@ void TetMesh::replace_tets(const int* old_tets, int n_old, const std::array<int,
     }
   }
   for (const Outer& o : outer) EVOMESH_ASSERT_MSG(o.used, "replace_tets: an outer face of the old tetrahedra is not covered");
+  patch.finish(created, n_new);
 }
 
 std::vector<int> TetMesh::compact(std::vector<int>* vertex_old2new) {
@@ -491,6 +561,9 @@ std::vector<int> TetMesh::compact(std::vector<int>* vertex_old2new) {
     const std::size_t k = static_cast<std::size_t>(nt);
     tet2vert_[k] = tet2vert_[t];
     tet_region_[k] = tet_region_[t];
+    element_id_[k] = element_id_[t];
+    for (auto& values : element_values_)
+      for (std::size_t c = 0; c < 3; ++c) values[3 * k + c] = values[3 * t + c];
     auto nb = tet2tet_[t];
     for (int& x : nb)
       if (is_tet(x)) x = old2new[static_cast<std::size_t>(x)];
@@ -500,6 +573,8 @@ std::vector<int> TetMesh::compact(std::vector<int>* vertex_old2new) {
   tet2vert_.resize(live);
   tet2tet_.resize(live);
   tet_region_.resize(live);
+  element_id_.resize(live);
+  for (auto& values : element_values_) values.resize(3 * live);
   free_tets_.clear();
   for (BoundaryFace& bf : boundary_faces_)
     if (bf.tet >= 0) bf.tet = old2new[static_cast<std::size_t>(bf.tet)];
@@ -584,6 +659,14 @@ MeshData TetMesh::to_data() const {
       for (int c = 0; c < fields_[i].components; ++c) pf.values.push_back(field_values_[i][3 * v + static_cast<std::size_t>(c)]);
     }
     data.point_fields.push_back(std::move(pf));
+  }
+  for (std::size_t i = 0; i < element_fields_.size(); ++i) {
+    CellField cf{element_fields_[i].name, element_fields_[i].components, {}};
+    for (std::size_t t = 0; t < tet2vert_.size(); ++t) {
+      if (tet2vert_[t][0] < 0) continue;
+      for (int c = 0; c < element_fields_[i].components; ++c) cf.values.push_back(element_values_[i][3 * t + static_cast<std::size_t>(c)]);
+    }
+    data.cell_fields.push_back(std::move(cf));
   }
   return data;
 }

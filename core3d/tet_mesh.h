@@ -160,6 +160,27 @@ public:
   double field(int v, int i, int c) const { return field_values_[static_cast<std::size_t>(i)][3 * static_cast<std::size_t>(v) + static_cast<std::size_t>(c)]; }
   double& field(int v, int i, int c) { return field_values_[static_cast<std::size_t>(i)][3 * static_cast<std::size_t>(v) + static_cast<std::size_t>(c)]; }
 
+  // Element fields and stable element ids (as TriMesh's): values per tetrahedron slot, moved by
+  // compact(); how they travel is ElementRule (common/field_set.h), applied by
+  // common/element_transfer.h in every operator.
+  int n_element_fields() const { return static_cast<int>(element_fields_.size()); }
+  const ElementFieldInfo& element_field_info(int i) const { return element_fields_[at(i)]; }
+  void set_element_field_rule(int i, ElementRule rule) { element_fields_[at(i)].rule = rule; }
+  int add_element_field(const ElementFieldInfo& info);
+  int find_element_field(const std::string& name) const;
+  void remove_element_field(int i);
+  double element_field(int t, int i, int c) const { return element_values_[at(i)][3 * at(t) + at(c)]; }
+  double& element_field(int t, int i, int c) { return element_values_[at(i)][3 * at(t) + at(c)]; }
+  /// The stable identity of tetrahedron t (survives compaction and movement; add_tet and an operator
+  /// that reshapes a tetrahedron give a fresh one).
+  std::int64_t element_id(int t) const { return element_id_[at(t)]; }
+  std::int64_t next_element_id() const { return next_element_id_; }
+  void assign_element_id(int t) { element_id_[at(t)] = next_element_id_++; }
+  /// The live tetrahedra that share a vertex with tetrahedron e and are reachable from it through
+  /// such tetrahedra without crossing a boundary or interface face (e's side of an interface), e
+  /// first, written to `out` (the stencil of a reconstruction, common/element_transfer.h).
+  void elements_touching(int e, std::vector<int>& out) const;
+
   /// The four corner points of tetrahedron t.
   std::array<Point3, 4> tet_points(int t) const;
 
@@ -270,6 +291,10 @@ private:
   std::vector<BoundaryFace> boundary_faces_;
   std::vector<FieldInfo> fields_;
   std::vector<std::vector<double>> field_values_;
+  std::vector<std::int64_t> element_id_;
+  std::vector<ElementFieldInfo> element_fields_;
+  std::vector<std::vector<double>> element_values_;
+  std::int64_t next_element_id_ = 0;
   std::map<int, std::string> tag_names_;
   std::map<int, SurfaceShape> surfaces_;
   std::int64_t next_id_ = 0;

@@ -1,5 +1,6 @@
 #include "core3d/vertex_insert.h"
 
+#include "common/element_transfer.h"
 #include "common/error.h"
 #include "common/predicates.h"
 
@@ -278,6 +279,8 @@ int CavityInserter::insert(const Point3& p) {
     fan_.push_back(tv);
   }
   clear_marks();
+  ElementPatch<TetMesh> patch(mesh_);  // the element fields: the cavity's tetrahedra become the ball's
+  for (int t : cavity_) patch.add_old(t);
   for (int t : cavity_) mesh_.delete_tet(t);
 
   std::size_t size = 16;
@@ -306,6 +309,7 @@ int CavityInserter::insert(const Point3& p) {
       else edges_[h] = EdgeSlot{key, nt, j};
     }
   }
+  patch.finish(new_tets_.data(), static_cast<int>(new_tets_.size()));
   cavity_.clear();
   boundary_.clear();
   return v;

@@ -1,5 +1,6 @@
 #include "core3d/vertex_smoothing.h"
 
+#include "common/element_transfer.h"
 #include "common/error.h"
 #include "common/predicates.h"
 #include "core3d/boundary_surface.h"
@@ -283,6 +284,8 @@ void VertexSmoother::smooth(TetMesh& mesh, int v) {
     EVOMESH_ASSERT(!mesh.is_deleted(star_[k]) && mesh.tet(star_[k])[at(star_local_[k])] == v);
   EVOMESH_ASSERT_MSG(admissible(mesh, result_.point), "smooth: the star changed since the position was found");
   const Point3 p = result_.point;
+  ElementPatch<TetMesh> patch(mesh);  // the element fields of the star, remapped onto its new shape
+  patch.add_old_range(star_);
 
   // rho and the Interpolate fields: linear in the old tetrahedron holding p (the one where the
   // smallest barycentric coordinate is largest: p lies in the star, so that one is >= 0 up to
@@ -320,6 +323,7 @@ void VertexSmoother::smooth(TetMesh& mesh, int v) {
     }
   }
   mesh.set_point(v, p);
+  patch.finish(star_.data(), static_cast<int>(star_.size()));
 }
 
 VertexSmoothing can_smooth_vertex(const TetMesh& mesh, int v, const SmoothingOptions& options) {

@@ -1657,7 +1657,7 @@ TEST_CASE("broken binary files through the command: exit 1 naming the file, noth
   }
 }
 
-TEST_CASE("element fields: convert keeps them in order, the commands that change the elements say they drop them", "[apps][cli][formats]") {
+TEST_CASE("element fields: convert keeps them in order, the commands that change the elements carry them by their rules", "[apps][cli][formats]") {
   if (!have_meshio()) {
     WARN("meshio not importable by /usr/bin/python3: skipped");
     return;
@@ -1685,7 +1685,45 @@ TEST_CASE("element fields: convert keeps them in order, the commands that change
   REQUIRE(tokens.size() >= 2);
   CHECK(tokens[tokens.size() - 2] == "1");  // every element's value where it was
   CHECK(tokens.back() == "1305");
-  const RunResult r = box.run({"refine", "cf.vtu", "out.vtu", "--size", "0.1"});
-  CHECK(r.status == 0);
-  CHECK(contains(r.err, "cf.vtu: element fields (density) are not carried through the operators yet"));
+  // The commands that change the elements carry them: conserve by default (the total of density
+  // times area is kept), inject on request (every value is one of the old ones).
+  box.write("total.py",
+            "import meshio, numpy as np, sys\n"
+            "def total(path):\n"
+            "    m = meshio.read(path)\n"
+            "    t, n, values = 0.0, 0, set()\n"
+            "    for c, d in zip(m.cells, m.cell_data['density']):\n"
+            "        if c.type != 'triangle': continue\n"
+            "        p = m.points[c.data]\n"
+            "        a = 0.5 * ((p[:,1,0]-p[:,0,0])*(p[:,2,1]-p[:,0,1]) - (p[:,1,1]-p[:,0,1])*(p[:,2,0]-p[:,0,0]))\n"
+            "        t += (d * a).sum(); n += len(d); values |= set(np.unique(d))\n"
+            "    return t, n, values <= set(range(1305))\n"
+            "t0, n0, _ = total('cf.vtu'); t1, n1, _ = total('out.vtu'); t2, n2, injected = total('inj.msh')\n"
+            "print('%.17g %.17g %d %d %d' % (t0, t1, n0, n1, int(injected)))\n");
+  for (const std::vector<std::string>& how : std::vector<std::vector<std::string>>{{"refine", "--size", "0.05"}, {"coarsen", "--size", "0.2"}, {"swap"}}) {
+    INFO(how[0]);
+    std::vector<std::string> conserve = {how[0], "cf.vtu", "out.vtu", "--quiet"}, inject = {how[0], "cf.vtu", "inj.msh", "--quiet", "--field", "density=inject"};
+    conserve.insert(conserve.end(), how.begin() + 1, how.end());
+    inject.insert(inject.end(), how.begin() + 1, how.end());
+    REQUIRE(box.run(conserve).status == 0);
+    REQUIRE(box.run(inject).status == 0);
+    REQUIRE(shell(box, "/usr/bin/python3 total.py") == 0);
+    std::istringstream out(box.read("shell.out"));
+    double t0 = 0, t1 = 0;
+    int n0 = 0, n1 = 0, injected = 0;
+    out >> t0 >> t1 >> n0 >> n1 >> injected;
+    INFO(box.read("shell.out"));
+    CHECK(t1 == Approx(t0).epsilon(1e-12));
+    CHECK(n0 == 1404);  // 1305 + 99 in two regions
+    if (how[0] != "swap") CHECK(n1 != n0);
+    CHECK(injected == 1);
+  }
+  const RunResult bad_rule = box.run({"refine", "cf.vtu", "out2.vtu", "--field", "density=interpolate"});
+  CHECK(bad_rule.status == 2);
+  CHECK(contains(bad_rule.err, "unknown rule 'interpolate' for an element field (conserve, conserve-linear, inject, recompute)"));
+  CHECK_FALSE(box.exists("out2.vtu"));
+  const RunResult no_field = box.run({"refine", "cf.vtu", "out2.vtu", "--field", "mass=conserve"});
+  CHECK(no_field.status == 1);
+  CHECK(contains(no_field.err, "no vertex or element field 'mass'"));
+  CHECK(contains(no_field.err, "(element fields: density (1))"));
 }
