@@ -1718,6 +1718,19 @@ TEST_CASE("element fields: convert keeps them in order, the commands that change
     if (how[0] != "swap") CHECK(n1 != n0);
     CHECK(injected == 1);
   }
+  // move: the inclusion (tag 5) moved in 3 cycles; the content moves with the elements.
+  REQUIRE(box.run({"move", "cf.vtu", "out.vtu", "--tag", "5", "--translate", "0.15,0.05", "--cycles", "3", "--quiet"}).status == 0);
+  REQUIRE(box.run({"move", "cf.vtu", "inj.msh", "--tag", "5", "--translate", "0.15,0.05", "--cycles", "3", "--field", "density=inject", "--quiet"}).status == 0);
+  REQUIRE(shell(box, "/usr/bin/python3 total.py") == 0);
+  {
+    INFO(box.read("shell.out"));
+    std::istringstream out(box.read("shell.out"));
+    double t0 = 0, t1 = 0;
+    int n0 = 0, n1 = 0, injected = 0;
+    out >> t0 >> t1 >> n0 >> n1 >> injected;
+    CHECK(t1 == Approx(t0).epsilon(1e-12));
+    CHECK(injected == 1);
+  }
   const RunResult bad_rule = box.run({"refine", "cf.vtu", "out2.vtu", "--field", "density=interpolate"});
   CHECK(bad_rule.status == 2);
   CHECK(contains(bad_rule.err, "unknown rule 'interpolate' for an element field (conserve, conserve-linear, inject, recompute)"));

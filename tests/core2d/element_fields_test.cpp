@@ -6,7 +6,9 @@
 //    keeps a step inside its [min, max], Inject gives only old values;
 //  - over 20 cycles of a moving body (gmsh's circular inclusion, whose interface is curved) the
 //    total of a conserved field stays equal to its initial value within 1e-12 relative: the
-//    movement keeps each element's integral, the operators each patch's.
+//    movement keeps each element's integral, the operators each patch's;
+//  - mesh-to-mesh transfer keeps totals and linear fields, and its measured order is 1 for conserve
+//    and 2 for conserve-linear (L1, a smooth field between two non-nested meshes of the square).
 #include "common/dynamic_cycle.h"
 #include "common/element_transfer.h"
 #include "common/moved_fields.h"
@@ -16,6 +18,7 @@
 #include "core2d/dynamic_cycle.h"
 #include "core2d/mesh_motion.h"
 #include "core2d/pipeline.h"
+#include "core2d/rectangle_mesh.h"
 #include "core2d/tri_mesh.h"
 
 #include <catch2/catch.hpp>
@@ -267,4 +270,65 @@ TEST_CASE("transfer_element_fields between two meshes of the same domain: totals
   CHECK(back.find_element_field("linear") < 0);
   CHECK(total_change(totals(coarse, mass, 0), totals(back, back.find_element_field("mass"), 0)) < 1e-13);
   CHECK_THROWS_WITH(transfer_element_fields(fine, back, {"nothing"}), Catch::Contains("no element field 'nothing'") && Catch::Contains("(element fields: constant (1)"));
+}
+
+namespace {
+
+// The mean of f over the triangle x (Dunavant's degree-4 rule: exact for quartics).
+template <class F>
+double triangle_mean(const std::array<Point3, 3>& x, F f) {
+  const double a[2] = {0.445948490915965, 0.091576213509771}, w[2] = {0.223381589678011, 0.109951743655322};
+  double sum = 0;
+  for (int k = 0; k < 2; ++k) {
+    const double b = 1 - 2 * a[k];
+    const double l[3][3] = {{a[k], a[k], b}, {a[k], b, a[k]}, {b, a[k], a[k]}};
+    for (const auto& li : l) {
+      Point3 p{0, 0, 0};
+      for (int i = 0; i < 3; ++i) p = add(p, times(li[i], x[static_cast<std::size_t>(i)]));
+      sum += w[k] * f(p);
+    }
+  }
+  return sum;
+}
+
+// The L1 error of the transfer of f's cell means from an n x n union-jack mesh of the unit square to
+// a (3n/2 + 1)^2 mesh of one-way diagonals (the two never nest), under `rule`.
+double transfer_error(int n, ElementRule rule) {
+  auto f = [](const Point3& p) { return std::sin(2 * p[0]) * std::cos(3 * p[1]) + p[0] * p[1]; };
+  auto corners = [](const TriMesh& mesh, FaceHandle t) {
+    std::array<Point3, 3> x;
+    const auto v = mesh.element_vertices(t.idx());
+    for (int i = 0; i < 3; ++i) x[static_cast<std::size_t>(i)] = mesh.position(v[static_cast<std::size_t>(i)]);
+    return x;
+  };
+  RectangleOptions source_options;
+  source_options.nx = source_options.ny = n;
+  TriMesh source = make_rectangle_mesh(source_options);
+  const int u = source.add_element_field({"u", 1, rule});
+  for (FaceHandle t : source.faces()) source.element_field(t.idx(), u, 0) = triangle_mean(corners(source, t), f);
+  RectangleOptions target_options;
+  target_options.nx = target_options.ny = 3 * n / 2 + 1;
+  target_options.alternate = false;
+  TriMesh target = make_rectangle_mesh(target_options);
+  transfer_element_fields(source, target);
+  const int g = target.find_element_field("u");
+  double error = 0;
+  for (FaceHandle t : target.faces())
+    error += std::fabs(target.element_field(t.idx(), g, 0) - triangle_mean(corners(target, t), f)) * target.element_measure(t.idx());
+  return error;
+}
+
+}  // namespace
+
+TEST_CASE("the measured accuracy order of the element rules: conserve first, conserve-linear second", "[fields][elements]") {
+  evomesh_test::FloatingPointTrap trap;
+  for (ElementRule rule : {ElementRule::Conserve, ElementRule::ConserveLinear}) {
+    std::vector<double> errors;
+    for (int n : {8, 16, 32, 64}) errors.push_back(transfer_error(n, rule));
+    const double order = std::log2(errors[2] / errors[3]);
+    INFO(to_string(rule) << ": L1 errors " << errors[0] << " " << errors[1] << " " << errors[2] << " " << errors[3] << ", order "
+                         << std::log2(errors[0] / errors[1]) << " " << std::log2(errors[1] / errors[2]) << " " << order);
+    CHECK(order > (rule == ElementRule::Conserve ? 0.9 : 1.8));
+    CHECK(order < (rule == ElementRule::Conserve ? 1.3 : 2.4));
+  }
 }
