@@ -54,6 +54,7 @@ struct PatchScratch {
   static constexpr int kNodes = Dim + 1;
   struct Old {
     std::array<Point3, kNodes> x;
+    PreparedSimplex<Dim> prepared;  // for its overlaps with every new element
     int region = 0;
     double measure = 0.0;
     Point3 centroid{0, 0, 0};
@@ -92,8 +93,9 @@ Point3 centroid_of(const std::array<Point3, Dim + 1>& x) {
 }  // namespace detail
 
 /// The limited linear reconstruction of element fields (ElementRule::ConserveLinear): in element e
-/// the gradient g of u by least squares over the elements of its region that share a vertex with it
-/// (centroid values), kept as it is where the data are exactly linear (the fit's residual is
+/// the gradient g of u by least squares over the elements of its region near it (Mesh::elements_near:
+/// those sharing a vertex in 2D, the face neighbours and theirs in 3D, and where those are flat all
+/// those sharing a vertex; centroid values), kept as it is where the data are exactly linear (the fit's residual is
 /// rounding: a linear field is reproduced everywhere, up to the boundary, where its value lies
 /// beyond the centroids' range), and otherwise limited by Barth and Jespersen so that
 /// u + g . (x - c) at every corner of e stays within the [min, max] of the stencil: no value built
@@ -104,7 +106,10 @@ public:
   static constexpr int kDim = Mesh::dim;
   /// Gathers the stencil of element e; false when it is degenerate (fewer than Dim elements or all
   /// their centroids in a hyperplane): the reconstruction is then first order (g = 0).
-  bool gather(const Mesh& mesh, int e) {
+  bool gather(const Mesh& mesh, int e) { return gather(mesh, e, false) || gather(mesh, e, true); }
+
+private:
+  bool gather(const Mesh& mesh, int e, bool wide) {
     const auto& ev = mesh.element_vertices(e);
     corners_n_ = 0;
     centroid_ = {0, 0, 0};
@@ -116,7 +121,7 @@ public:
     const int region = mesh.element_region(e);
     stencil_.clear();
     offsets_.clear();
-    mesh.elements_touching(e, around_);
+    mesh.elements_near(e, around_, wide);
     for (int g : around_) {
       if (g == e || mesh.element_region(g) != region) continue;
       Point3 c{0, 0, 0};
@@ -156,6 +161,7 @@ public:
     return true;
   }
 
+public:
   /// The limited gradient of component c of element field f in the element last gathered (e), in g.
   void gradient(const Mesh& mesh, int e, int f, int c, double g[3]) const {
     g[0] = g[1] = g[2] = 0.0;
@@ -230,6 +236,7 @@ public:
     if (!active_) return;
     typename detail::PatchScratch<Mesh>::Old o;
     o.x = corners(e);
+    o.prepared = prepare_simplex<kDim>(o.x);
     o.region = mesh_.element_region(e);
     o.measure = mesh_.element_measure(e);
     o.centroid = detail::centroid_of<kDim>(o.x);
@@ -290,12 +297,11 @@ private:
     const int n_fields = mesh_.n_element_fields();
     s_->overlaps.assign(n_old * n_new, Overlap{});
     s_->new_values.assign(n_new * at(n_fields) * 3, 0.0);
-    std::array<Point3, kNodes> x;
     for (std::size_t j = 0; j < n_new; ++j) {
-      x = corners(created[j]);
+      const PreparedSimplex<kDim> x = prepare_simplex<kDim>(corners(created[j]));
       const int region = mesh_.element_region(created[j]);
       for (std::size_t i = 0; i < n_old; ++i)
-        if (old[i].region == region) s_->overlaps[j * n_old + i] = simplex_overlap<kDim>(old[i].x, x);
+        if (old[i].region == region) s_->overlaps[j * n_old + i] = prepared_overlap<kDim>(old[i].prepared, x);
     }
     for (int f = 0; f < n_fields; ++f) {
       const ElementRule rule = mesh_.element_field_info(f).rule;

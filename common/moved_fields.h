@@ -319,6 +319,7 @@ ElementTransferReport transfer_element_fields(const Mesh& from, Mesh& to, const 
     if (!to.is_element_live(t)) continue;
     ++report.elements;
     const std::array<Point3, kNodes> x = corners(to, t);
+    const PreparedSimplex<kDim> prepared = prepare_simplex<kDim>(x);
     const Point3 c = detail::centroid_of<kDim>(x);
     e = walker.locate(c, e, lambda);
     if (walker.outside()) {  // a walk may stop at a hole short of the point: look for a holder
@@ -340,7 +341,7 @@ ElementTransferReport transfer_element_fields(const Mesh& from, Mesh& to, const 
     double covered = 0;
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const int g = queue[q];
-      const Overlap ov = simplex_overlap<kDim>(corners(from, g), x);
+      const Overlap ov = prepared_overlap<kDim>(prepare_simplex<kDim>(corners(from, g)), prepared);
       if (!(ov.measure > 0) && g != holder) continue;
       if (ov.measure > 0) {
         pieces.push_back({g, ov});

@@ -14,6 +14,9 @@ namespace {
 constexpr double kOnPlaneRelativeTolerance = 1e-14;
 
 enum class Side : unsigned char { Inside, On, Outside };
+static_assert(static_cast<int>(Side::Inside) == 0 && static_cast<int>(Side::On) == 1 &&
+                  static_cast<int>(Side::Outside) == 2,
+              "classify_pair computes a Side as 1 + outside - inside");
 
 Side classify(double distance, double tolerance) {
   if (distance > tolerance) return Side::Outside;
@@ -128,7 +131,7 @@ ClipResult clip_polygon(const Polygon& in, const HalfSpace& line, const double* 
     out.source[out.n_vertices++] = source;
   };
   for (int i = 0; i < in.n_vertices; ++i) {
-    const int j = (i + 1) % in.n_vertices;
+    const int j = i + 1 == in.n_vertices ? 0 : i + 1;
     if (side[i] != Side::Outside) push(in.vertex[i], in.source[i]);
     if (side[i] == Side::Inside && side[j] == Side::Outside)
       push(crossing(in.vertex[i], distance[i], in.vertex[j], distance[j]), -1);
@@ -293,32 +296,37 @@ ClipResult clip_polyhedron(const Polyhedron& in, const HalfSpace& plane, const d
     const int size = in.face_begin[f + 1] - begin;
     const int* face = in.corner2vertex + begin;
     // Start the walk at a kept corner, so that every outside run is entered and left within it.
-    int start = -1;
-    for (int c = 0; c < size && start < 0; ++c)
-      if (side[face[c]] != Side::Outside) start = c;
-    if (start < 0) continue;  // the whole face is outside
+    int start = 0;
+    while (start < size && side[face[start]] == Side::Outside) ++start;
+    if (start == size) continue;  // the whole face is outside
 
     const int first_corner = n_corners;
     int cut_after[kMaxFaceCuts];  // output positions followed by a cut edge
     int n_cuts = 0;
+    // The corners from start around the cycle (walked without a division: this loop is the hot one).
+    int c = start, v = face[c];
+    Side side_v = side[v];
     for (int step = 0; step < size; ++step) {
-      const int v = face[(start + step) % size];
-      const int w = face[(start + step + 1) % size];
-      if (side[v] != Side::Outside) push_corner(kept_vertex(v));
-      if (side[v] == Side::Inside && side[w] == Side::Outside)
+      c = c + 1 == size ? 0 : c + 1;
+      const int w = face[c];
+      const Side side_w = side[w];
+      if (side_v != Side::Outside) push_corner(kept_vertex(v));
+      if (side_v == Side::Inside && side_w == Side::Outside)
         push_corner(crossing_vertex(v, w));
-      else if (side[v] == Side::Outside && side[w] == Side::Inside)
+      else if (side_v == Side::Outside && side_w == Side::Inside)
         push_corner(crossing_vertex(w, v));
-      if (side[v] != Side::Outside && side[w] == Side::Outside) {
+      if (side_v != Side::Outside && side_w == Side::Outside) {
         EVOMESH_ASSERT(n_cuts < kMaxFaceCuts);
         cut_after[n_cuts++] = n_corners - 1;
       }
+      v = w;
+      side_v = side_w;
     }
     const int n_face_corners = n_corners - first_corner;
-    for (int c = 0; c < n_cuts; ++c) {
-      const int from = out.corner2vertex[cut_after[c]];
-      const int next = cut_after[c] + 1 - first_corner;
-      const int to = out.corner2vertex[first_corner + next % n_face_corners];
+    for (int k = 0; k < n_cuts; ++k) {
+      const int from = out.corner2vertex[cut_after[k]];
+      const int next = cut_after[k] + 1 - first_corner;  // at most n_face_corners
+      const int to = out.corner2vertex[first_corner + (next == n_face_corners ? 0 : next)];
       if (from == to) continue;
       EVOMESH_ASSERT(n_cap_edges < kMaxCapEdges);
       cap_from[n_cap_edges] = to;
@@ -396,9 +404,8 @@ PreparedSimplex<Dim> prepare(const std::array<Point3, Dim + 1>& x) {
   for (int i = 0; i < N; ++i) s.local[i] = sub(s.vertex[i], s.vertex[0]);
   box_and_tolerance<Dim>(s.vertex, s.low, s.high, s.tolerance);
 
-  // The signed measure (times 2 or 6) in the given order, from the local frame: the same numbers as
-  // triangle_integrals / tetrahedron_integrals (sub(t[i], t[0]) is local[i], and local[i] - local[0]
-  // is local[i] exactly).
+  // The signed measure (times 2 or 6) in the given order, from the local frame: the very numbers
+  // triangle_integrals / tetrahedron_integrals compute (their sub(t[i], t[0]) is local[i]).
   double signed_measure = 0.0;
   if constexpr (Dim == 2) {
     signed_measure = cross_2d(s.local[1], s.local[2]);
@@ -440,14 +447,29 @@ PreparedSimplex<Dim> prepare(const std::array<Point3, Dim + 1>& x) {
 template <int Dim>
 struct PairClassification {
   static constexpr int N = Dim + 1;
-  double distance[N][N];  // [plane k of b][vertex i of a]; 0 for a vertex On it by sharing
-  Side side[N][N];
-  bool cuts[N] = {};    // plane k of b has a vertex of a Outside
-  bool a_in_b = true;   // no vertex of a Outside a plane of b
-  bool b_in_a = true;   // no vertex of b Outside a plane of a
+  double distance[2 * N][N];  // [plane k of b][vertex i of a], then [N + plane k of a][vertex j of b]
+  Side side[N][N];            // [plane k of b][vertex i of a]
+  bool cuts[N];               // plane k of b has a vertex of a Outside
+  bool a_in_b;                // no vertex of a Outside a plane of b
+  bool b_in_a;                // no vertex of b Outside a plane of a
 };
 
-constexpr unsigned char kBitCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+/// The points against one plane, as bit masks: bit i of `inside` (`outside`) when point i is Inside
+/// (Outside). The points in `on` (equal to a vertex of the plane's face) are On whatever their computed
+/// distance. Written without a branch: the sides of a patch's pairs follow no pattern a predictor learns.
+template <std::size_t N>
+void test_plane(const Point3& normal, const Point3& origin, const std::array<Point3, N>& points, unsigned on,
+                double tolerance, double* distance, unsigned& inside, unsigned& outside) {
+  unsigned in = 0, out = 0;
+  for (std::size_t i = 0; i < N; ++i) {
+    const double d = dot(normal, sub(points[i], origin));  // signed_distance
+    distance[i] = d;
+    in |= static_cast<unsigned>(d < -tolerance) << i;     // classify
+    out |= static_cast<unsigned>(d > tolerance) << i;
+  }
+  inside = in & ~on;
+  outside = out & ~on;
+}
 
 /// The classification of the header's step 2, with b_local the vertices of b in a's frame. False as
 /// soon as a plane separates a from b (the rest of `c` is then meaningless).
@@ -455,61 +477,69 @@ template <int Dim>
 bool classify_pair(const PreparedSimplex<Dim>& a, const PreparedSimplex<Dim>& b,
                    const std::array<Point3, Dim + 1>& b_local, double tolerance, PairClassification<Dim>& c) {
   constexpr int N = Dim + 1;
-  // Exactly shared vertices. A simplex that is not degenerate has distinct vertices (two equal ones
-  // would give a face normal of zero length), so the correspondence is one to one.
-  int a2b[N], b2a[N];
-  for (int i = 0; i < N; ++i) a2b[i] = b2a[i] = -1;
-  for (int i = 0; i < N; ++i)
+  // Exactly shared vertices: bit j of equal[i] (bit i of equal_t[j]) when vertex i of a is vertex j
+  // of b. A simplex that is not degenerate has distinct vertices (two equal ones give a face normal of
+  // zero length), so each row and column has at most one bit. The x coordinates are compared first,
+  // all 16 (or 9) pairs without a branch; y and z only where x is equal.
+  unsigned equal[N] = {}, equal_t[N] = {};
+  for (int i = 0; i < N; ++i) {
+    unsigned candidates = 0;
+    for (int j = 0; j < N; ++j) candidates |= static_cast<unsigned>(a.vertex[i][0] == b.vertex[j][0]) << j;
+    if (candidates == 0) continue;
     for (int j = 0; j < N; ++j)
-      if (a.vertex[i] == b.vertex[j]) {
-        a2b[i] = j;
-        b2a[j] = i;
-        break;
+      if ((candidates >> j & 1u) && a.vertex[i][1] == b.vertex[j][1] && a.vertex[i][2] == b.vertex[j][2]) {
+        equal[i] = 1u << j;
+        equal_t[j] = 1u << i;
       }
-  // on_b[k]: the vertices of a exactly on plane k of b (equal to one of its vertices); on_a likewise.
-  unsigned on_b[N] = {}, on_a[N] = {};
-  for (int i = 0; i < N; ++i)
-    for (int k = 0; k < N; ++k) {
-      if (a2b[i] >= 0 && a2b[i] != off_face<Dim>(k)) on_b[k] |= 1u << i;
-      if (b2a[i] >= 0 && b2a[i] != off_face<Dim>(k)) on_a[k] |= 1u << i;
-    }
-
-  for (int shared = Dim; shared >= 0; --shared) {
-    for (int k = 0; k < N; ++k) {  // the planes of b against the vertices of a, recorded
-      if (kBitCount[on_b[k]] != shared) continue;
-      const Point3& origin = b_local[face_origin<Dim>(k)];
-      bool any_inside = false, any_outside = false;
-      for (int i = 0; i < N; ++i) {
-        if (on_b[k] >> i & 1u) {
-          c.distance[k][i] = 0.0;
-          c.side[k][i] = Side::On;
-          continue;
-        }
-        const double distance = dot(b.normal[k], sub(a.local[i], origin));
-        const Side side = classify(distance, tolerance);
-        c.distance[k][i] = distance;
-        c.side[k][i] = side;
-        any_inside = any_inside || side == Side::Inside;
-        any_outside = any_outside || side == Side::Outside;
-      }
-      if (!any_inside) return false;
-      c.cuts[k] = any_outside;
-      if (any_outside) c.a_in_b = false;
-    }
-    for (int k = 0; k < N; ++k) {  // the planes of a against the vertices of b
-      if (kBitCount[on_a[k]] != shared) continue;
-      const Point3& origin = a.local[face_origin<Dim>(k)];
-      bool any_inside = false, any_outside = false;
-      for (int j = 0; j < N; ++j) {
-        if (on_a[k] >> j & 1u) continue;
-        const Side side = classify(dot(a.normal[k], sub(b_local[j], origin)), tolerance);
-        any_inside = any_inside || side == Side::Inside;
-        any_outside = any_outside || side == Side::Outside;
-      }
-      if (!any_inside) return false;
-      if (any_outside) c.b_in_a = false;
-    }
   }
+  unsigned shared_a = 0, shared_b = 0;
+  for (int i = 0; i < N; ++i) {
+    shared_a |= equal_t[i];
+    shared_b |= equal[i];
+  }
+  // on[k], k < N: the vertices of a equal to a vertex of face k of b (all shared ones but the one
+  // equal to the vertex off the face); on[N + k]: those of b equal to a vertex of face k of a.
+  unsigned on[2 * N];
+  for (int k = 0; k < N; ++k) {
+    on[k] = shared_a & ~equal_t[off_face<Dim>(k)];
+    on[N + k] = shared_b & ~equal[off_face<Dim>(k)];
+  }
+  // The planes through the most shared vertices first: the count of face k is that of its simplex,
+  // less one when the vertex off the face is shared.
+  int order[2 * N];
+  int front = 0, back = 2 * N;
+  for (int p = 0; p < 2 * N; ++p) {
+    const unsigned shared = p < N ? shared_b : shared_a;
+    if (shared >> off_face<Dim>(p < N ? p : p - N) & 1u)
+      order[--back] = p;
+    else
+      order[front++] = p;
+  }
+
+  unsigned outside[2 * N];
+  for (int n = 0; n < 2 * N; ++n) {
+    const int p = order[n];
+    const bool of_b = p < N;
+    const int k = of_b ? p : p - N;
+    const PreparedSimplex<Dim>& owner = of_b ? b : a;
+    const Point3& origin = of_b ? b_local[face_origin<Dim>(k)] : a.local[face_origin<Dim>(k)];
+    unsigned inside;
+    test_plane(owner.normal[k], origin, of_b ? a.local : b_local, on[p], tolerance, c.distance[p], inside,
+               outside[p]);
+    if (inside == 0) return false;
+    if (of_b)
+      for (int i = 0; i < N; ++i)
+        c.side[k][i] = static_cast<Side>(1 + static_cast<int>(outside[p] >> i & 1u) -
+                                         static_cast<int>(inside >> i & 1u));  // Inside 0, On 1, Outside 2
+  }
+  unsigned any_b = 0, any_a = 0;
+  for (int k = 0; k < N; ++k) {
+    c.cuts[k] = outside[k] != 0;
+    any_b |= outside[k];
+    any_a |= outside[N + k];
+  }
+  c.a_in_b = any_b == 0;
+  c.b_in_a = any_a == 0;
   return true;
 }
 
@@ -602,7 +632,9 @@ Overlap triangle_integrals(const std::array<Point3, 3>& a) {
   return flat_triangle_integrals(t, cross_2d(sub(t[1], t[0]), sub(t[2], t[0])));
 }
 
-Overlap tetrahedron_integrals(const std::array<Point3, 4>& a) { return tetrahedron_integrals_of(a, six_signed_volume(a)); }
+Overlap tetrahedron_integrals(const std::array<Point3, 4>& a) {
+  return tetrahedron_integrals_of(a, six_signed_volume(a));
+}
 
 // ---- Overlaps of simplices given by their corners --------------------------------------------------
 

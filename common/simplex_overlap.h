@@ -28,21 +28,24 @@
 //     integrals. Exactly zero signed measure (or a face normal of zero length) marks it degenerate.
 //     prepared_overlap(a, b) then costs no square root and no division until the clipping.
 //  1. Rejection: a degenerate simplex overlaps nothing; the boxes must overlap by more than the
-//     tolerance along every axis (inline in the header: most pairs of a patch stop there).
+//     tolerance along every axis (inline in the header; a quarter of a patch's pairs stop there).
 //  2. Each vertex of either simplex is classified once against each face plane of the other, as
-//     Inside, On (|signed distance| <= tolerance) or Outside. A vertex of one simplex bitwise equal to
-//     a vertex of the other is On every face plane through that vertex without any arithmetic: that
-//     is the exact truth, which the computed distance (a rounding error, at most some tens of eps L,
-//     more for a needle face whose normal is ill-conditioned) only approximates. A plane with no
+//     Inside, On (|signed distance| <= tolerance) or Outside. A vertex of one simplex equal to a
+//     vertex of the other (==, coordinate by coordinate) is On every face plane through that vertex
+//     whatever its computed distance: that is the exact truth, which the distance (a rounding error,
+//     some eps L, but many tolerances for a needle face, whose computed normal is ill-conditioned)
+//     only approximates; the test "vertices shared exactly" has a pair of tetrahedra on either side
+//     of a shared needle face, which the tolerance alone found overlapping by a sliver. A plane with no
 //     vertex of the other simplex strictly Inside separates them: overlap 0. When no vertex of a is
 //     Outside any plane of b, a lies in b and its own integrals are returned (and symmetrically for b
 //     in a): identical elements, and an element inside another with coplanar faces, never reach the
 //     clipping.
-//     The planes are examined in decreasing order of their exactly shared vertices and the first
-//     separating one ends the test. That is the full classification's answer (one separating plane
-//     means 0 whatever the others say; when none separates all are examined), only cheaper: two
-//     tetrahedra sharing a face with their fourth vertices on opposite sides cost one signed distance,
-//     two triangles sharing an edge likewise.
+//     The planes are examined in decreasing order of their shared vertices (those through the vertex
+//     off the face first) and the first separating one ends the test. That is the full
+//     classification's answer (one separating plane means 0 whatever the others say; when none
+//     separates, all are examined), only cheaper: two tetrahedra sharing a face with their fourth
+//     vertices on opposite sides cost one signed distance (the shared face's plane, whose other three
+//     vertices are On by the rule above), two triangles sharing an edge likewise.
 //  3. Clipping: a is clipped by the half-spaces of b, one plane at a time. A vertex of a kept by the
 //     clipping is classified against the next plane by the table of step 2 (so the classification
 //     and the clipping agree, shared vertices included); only the crossing points are measured anew.
@@ -70,15 +73,25 @@
 //  moment being shifted back at the end: the crossing points are then rounded to the elements' size,
 //  not to their distance from the origin (in absolute coordinates an element of size 1e-2 at 1e3 lost
 //  1e-10 of relative accuracy). The subtraction of a nearby coordinate is exact, so shared vertices
-//  stay shared. b's normals come from b's own frame: a unit normal is a direction, it does not
-//  depend on where the frame's origin is beyond rounding.
+//  stay shared. b's normals come from b's own frame (a direction does not depend on the frame's
+//  origin, but its rounding does: before prepared simplices existed they were computed in a's frame,
+//  and about 1 pair in 100 of a patch differed from today's result in the last bits, < 2e-15 of the
+//  smaller measure). The box test runs on absolute coordinates.
+//
+// Use
+//  simplex_overlap<Dim>(a, b) prepares both simplices for the one pair (after a rejection by boxes
+//  that prepares nothing). A caller that meets each simplex in many pairs prepares it once:
+//      std::vector<PreparedSimplex<3>> old_prepared;     // prepare_simplex<3>(x) of each old element
+//      const PreparedSimplex<3> t = prepare_simplex<3>(x_new);
+//      for (const auto& o : old_prepared) use(prepared_overlap(o, t));
+//  and gets the same bits as simplex_overlap<3>(o.corners, x_new) for each pair.
 //
 // Tolerance and accuracy
 //  A vertex within 1e-14 * L of a plane is On it, with L the largest extent of the two boxes; that is
-//  some tens of rounding errors of a distance, so exactly shared vertices and exactly coplanar faces
-//  are recognised, while a vertex that is truly off a plane by more than that is clipped. Choosing
-//  On instead of Outside changes the result by at most a slab of that thickness (relative error
-//  about 1e-14 * L * area / volume). Since the surface is closed for every classification, the
+//  some tens of rounding errors of a distance, so exactly coplanar faces are recognised (and shared
+//  vertices, which step 2 recognises by equality first), while a vertex that is truly off a plane by
+//  more than that is clipped. Choosing On instead of Outside changes the result by at most a slab of
+//  that thickness (relative error about 1e-14 * L * area / volume). Since the surface is closed for every classification, the
 //  overlaps of one element with a partition of the domain sum to its integrals to about 1e-15
 //  relative for well-shaped elements of comparable sizes (measured: < 2e-15 on perturbed Kuhn grids,
 //  near the origin or at 1e3; <= 2e-13 on random pairs of shape >= 0.1 whose vertices nearly
@@ -87,7 +100,12 @@
 //  centroid moment / measure carries the rounding eps * |x| of the coordinates themselves.
 //
 // Cost: no heap allocation (fixed-size stack buffers, checked by EVOMESH_ASSERT), no state: reentrant
-// and thread-safe. A buffer overflow would be a bug (the bounds above have wide margins).
+// and thread-safe (a PreparedSimplex is only read). A buffer overflow would be a bug (the bounds
+// above have wide margins). Measured (Release, one core) on the insertion cavities of a perturbed
+// grid, 30 old x 32 new tetrahedra a patch, 22% of the pairs overlapping: 130 ns a pair with
+// prepared simplices (prepare_simplex 40 ns, once per simplex), 210 by simplex_overlap; 3 ns when
+// the boxes are apart, 25 to 35 for touching neighbours (a shared face, edge or vertex), 430 for a
+// pair that is clipped.
 #pragma once
 
 #include "common/point.h"
@@ -114,7 +132,7 @@ struct PreparedSimplex {
   std::array<Point3, Dim + 1> corners{};
   /// The corners in positive order (2D counter-clockwise, corners 1 and 2 swapped when the given
   /// order is clockwise; 3D right-handed, corners 2 and 3 swapped when left-handed), z = 0 in 2D.
-  /// vertex[0] == corners[0].
+  /// vertex[0] is corners[0] (with z = 0 in 2D).
   std::array<Point3, Dim + 1> vertex{};
   /// vertex[i] - vertex[0]: the simplex's local frame, where it is clipped.
   std::array<Point3, Dim + 1> local{};

@@ -87,7 +87,8 @@ void TriMesh::remove_element_field(int i) {
   element_fields_.erase(element_fields_.begin() + i);
 }
 
-void TriMesh::elements_touching(int e, std::vector<int>& out) const {
+void TriMesh::elements_near(int e, std::vector<int>& out, bool wide) const {
+  (void)wide;
   out.clear();
   out.push_back(e);
   for (VertexHandle v : fv_range(FaceHandle(e)))

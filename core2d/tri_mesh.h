@@ -292,9 +292,10 @@ public:
   std::int64_t next_element_id() const { return next_element_id_; }
   /// Gives element e a fresh id (the operators and builders, through common/element_transfer.h).
   void assign_element_id(int e) { property(element_id_, FaceHandle(e)) = next_element_id_++; }
-  /// The live faces that share a vertex with face e, e first, written to `out` (the stencil of a
-  /// reconstruction, common/element_transfer.h).
-  void elements_touching(int e, std::vector<int>& out) const;
+  /// The live faces that share a vertex with face e, e first, each once, written to `out`: the
+  /// stencil of a reconstruction (common/element_transfer.h), a dozen faces or so (`wide` is
+  /// TetMesh's; in 2D this stencil is already the wide one).
+  void elements_near(int e, std::vector<int>& out, bool wide = false) const;
   /// visit(std::array<int, 2>{from, to}, tag) for every boundary edge, in edge order (from and to of
   /// the edge's first halfedge).
   template <class Visit>

@@ -364,10 +364,17 @@ void TetMesh::remove_element_field(int i) {
   element_values_.erase(element_values_.begin() + i);
 }
 
-void TetMesh::elements_touching(int e, std::vector<int>& out) const {
-  // A walk over face neighbours from e through the tetrahedra holding one of e's corners: it stays
-  // on e's side of an interface (the mesh is cut there). Visited tetrahedra carry the walk's stamp (a
-  // scratch of the thread, grown with the mesh).
+void TetMesh::elements_near(int e, std::vector<int>& out, bool wide) const {
+  out.clear();
+  out.push_back(e);
+  if (!wide) {
+    for (std::size_t k = 0; k < out.size() && k < 5; ++k)  // e, then its (up to four) neighbours
+      for (int n : neighbours(out[k]))
+        if (is_tet(n) && std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+    return;
+  }
+  // A walk over face neighbours from e through the tetrahedra holding one of e's corners. Visited
+  // tetrahedra carry the walk's stamp (a scratch of the thread, grown with the mesh).
   thread_local std::vector<unsigned> stamp;
   thread_local unsigned current = 0;
   if (stamp.size() < tet2vert_.size()) stamp.resize(tet2vert_.size() + tet2vert_.size() / 2 + 16, 0);
@@ -381,17 +388,13 @@ void TetMesh::elements_touching(int e, std::vector<int>& out) const {
       if (x == corners[0] || x == corners[1] || x == corners[2] || x == corners[3]) return true;
     return false;
   };
-  out.clear();
-  out.push_back(e);
   stamp[at(e)] = current;
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    const int t = out[k];
-    for (int n : neighbours(t)) {
+  for (std::size_t k = 0; k < out.size(); ++k)
+    for (int n : neighbours(out[k])) {
       if (!is_tet(n) || stamp[at(n)] == current) continue;
       stamp[at(n)] = current;
       if (touches(n)) out.push_back(n);
     }
-  }
 }
 
 void TetMesh::remove_field(int i) {

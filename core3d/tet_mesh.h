@@ -176,10 +176,12 @@ public:
   std::int64_t element_id(int t) const { return element_id_[at(t)]; }
   std::int64_t next_element_id() const { return next_element_id_; }
   void assign_element_id(int t) { element_id_[at(t)] = next_element_id_++; }
-  /// The live tetrahedra that share a vertex with tetrahedron e and are reachable from it through
-  /// such tetrahedra without crossing a boundary or interface face (e's side of an interface), e
-  /// first, written to `out` (the stencil of a reconstruction, common/element_transfer.h).
-  void elements_touching(int e, std::vector<int>& out) const;
+  /// The neighbours of tetrahedron e and theirs (across faces, never across a boundary or interface
+  /// face: e's side of an interface), e first, each once, written to `out`: the stencil of a
+  /// reconstruction (common/element_transfer.h), at most 17 tetrahedra. With `wide`, every
+  /// tetrahedron of e's side that shares a vertex with e (some 50 to 100: where the narrow stencil
+  /// is flat, at a corner of the boundary).
+  void elements_near(int e, std::vector<int>& out, bool wide = false) const;
 
   /// The four corner points of tetrahedron t.
   std::array<Point3, 4> tet_points(int t) const;

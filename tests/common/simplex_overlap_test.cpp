@@ -3,6 +3,12 @@
 // nested, shared and coplanar faces), conservation over pairs of partitions of one domain (every row
 // and column of the overlap matrix sums to the element's own integrals), and a randomized stress test
 // checked against symmetry, bounds and a Monte-Carlo estimate. All seeds are fixed.
+//
+// Every overlap of those tests is computed by overlap(a, b), which asks the three entries for it
+// (triangle_overlap / tetrahedron_overlap, simplex_overlap<Dim>, and prepared_overlap of freshly
+// prepared simplices) and requires the same bits from all three: the prepared kernel is checked on
+// every configuration here. The tests of PreparedSimplex itself, of simplices prepared once and
+// reused over many pairs, and of exactly shared vertices follow them.
 #include "common/simplex_overlap.h"
 
 #include "common/predicates.h"
@@ -14,6 +20,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
 #include <string>
 #include <vector>
@@ -52,6 +59,28 @@ std::string describe(const Overlap& o) {
 }
 
 Overlap expected(double measure, const Point3& centroid) { return Overlap{measure, times(measure, centroid)}; }
+
+// The same bits (not only ==, which would take -0 for 0).
+bool same_bits(const Overlap& a, const Overlap& b) {
+  return std::memcmp(&a.measure, &b.measure, sizeof(double)) == 0 &&
+         std::memcmp(a.moment.data(), b.moment.data(), sizeof(Point3)) == 0;
+}
+
+// The overlap by each entry of the API, which must agree to the bit.
+template <int Dim>
+Overlap checked_overlap(const SimplexPoints<Dim>& a, const SimplexPoints<Dim>& b, const Overlap& by_name) {
+  const Overlap generic = simplex_overlap<Dim>(a, b);
+  const Overlap prepared = prepared_overlap(prepare_simplex<Dim>(a), prepare_simplex<Dim>(b));
+  INFO("by name " << describe(by_name) << ", simplex_overlap " << describe(generic) << ", prepared "
+                  << describe(prepared));
+  REQUIRE(same_bits(generic, by_name));
+  REQUIRE(same_bits(prepared, by_name));
+  return by_name;
+}
+Overlap overlap(const Triangle& a, const Triangle& b) { return checked_overlap<2>(a, b, triangle_overlap(a, b)); }
+Overlap overlap(const Tetrahedron& a, const Tetrahedron& b) {
+  return checked_overlap<3>(a, b, tetrahedron_overlap(a, b));
+}
 
 Point3 p2(double x, double y) { return {x, y, 0.0}; }
 
@@ -222,7 +251,7 @@ void check_conservation(const std::vector<SimplexPoints<Dim>>& first, const std:
   Overlap total;
   for (std::size_t i = 0; i < first.size(); ++i)
     for (std::size_t j = 0; j < second.size(); ++j) {
-      const Overlap o = simplex_overlap<Dim>(first[i], second[j]);
+      const Overlap o = overlap(first[i], second[j]);
       REQUIRE(o.measure >= 0.0);
       REQUIRE(o.measure <= std::min(integrals(first[i]).measure, integrals(second[j]).measure) * (1 + 1e-12));
       row_sum[i] += o;
@@ -330,13 +359,13 @@ Tetrahedron translated(Tetrahedron t, const Point3& shift) {
 TEST_CASE("simplex_overlap: identical simplices give their whole integrals", "[simplex_overlap]") {
   FloatingPointTrap trap;
   const Triangle triangle = {p2(0.1, 0.2), p2(1.3, 0.4), p2(0.5, 1.1)};
-  const Overlap area = triangle_overlap(triangle, triangle);
+  const Overlap area = overlap(triangle, triangle);
   CHECK(area.measure == triangle_integrals(triangle).measure);
   CHECK(area.moment == triangle_integrals(triangle).moment);
   CHECK(area.measure == Approx(0.5 * (1.2 * 0.9 - 0.2 * 0.4)).epsilon(1e-15));
 
   const Tetrahedron tetrahedron = {{{0.1, 0.2, 0.05}, {1.1, 0.1, 0.2}, {0.3, 1.2, 0.1}, {0.2, 0.3, 0.9}}};
-  const Overlap volume = tetrahedron_overlap(tetrahedron, tetrahedron);
+  const Overlap volume = overlap(tetrahedron, tetrahedron);
   CHECK(volume.measure == tetrahedron_integrals(tetrahedron).measure);
   CHECK(volume.moment == tetrahedron_integrals(tetrahedron).moment);
   CHECK(tetrahedron_integrals(kUnitTetrahedron).measure == Approx(1.0 / 6.0).epsilon(1e-15));
@@ -344,9 +373,9 @@ TEST_CASE("simplex_overlap: identical simplices give their whole integrals", "[s
 
   // The same simplex with its vertices listed in another order (and orientation).
   const Triangle triangle_permuted = {triangle[2], triangle[1], triangle[0]};
-  CHECK(agrees(triangle_overlap(triangle, triangle_permuted), triangle_integrals(triangle), 1e-14));
+  CHECK(agrees(overlap(triangle, triangle_permuted), triangle_integrals(triangle), 1e-14));
   const Tetrahedron tetrahedron_permuted = {tetrahedron[3], tetrahedron[0], tetrahedron[2], tetrahedron[1]};
-  CHECK(agrees(tetrahedron_overlap(tetrahedron_permuted, tetrahedron), tetrahedron_integrals(tetrahedron), 1e-14));
+  CHECK(agrees(overlap(tetrahedron_permuted, tetrahedron), tetrahedron_integrals(tetrahedron), 1e-14));
 }
 
 TEST_CASE("simplex_overlap: disjoint and touching simplices overlap by nothing", "[simplex_overlap]") {
@@ -357,8 +386,8 @@ TEST_CASE("simplex_overlap: disjoint and touching simplices overlap by nothing",
   const Triangle at_vertex = {p2(1, 0), p2(2, 0), p2(1.5, 1)};
   const Triangle below_edge = {p2(0.25, 0), p2(0.5, -1), p2(2, 0)};
   for (const Triangle& other : {far, across_hypotenuse, at_vertex, below_edge}) {
-    CHECK(triangle_overlap(kUnitTriangle, other).measure == 0.0);
-    CHECK(triangle_overlap(other, kUnitTriangle).measure == 0.0);
+    CHECK(overlap(kUnitTriangle, other).measure == 0.0);
+    CHECK(overlap(other, kUnitTriangle).measure == 0.0);
   }
 
   // 3D: far apart; across the face x + y + z = 1; along an edge; at a vertex; below the face z = 0
@@ -371,16 +400,16 @@ TEST_CASE("simplex_overlap: disjoint and touching simplices overlap by nothing",
   const Tetrahedron below_face = {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.2, 0.2, -1}}};
   const Tetrahedron crossing_edges = {{{0.5, 0.5, -1}, {0.5, 0.5, 1}, {1, 1, 0}, {1.2, 0.8, 0.1}}};
   for (const Tetrahedron& other : {far3, across_face, along_edge, at_vertex3, below_face}) {
-    CHECK(tetrahedron_overlap(kUnitTetrahedron, other).measure == 0.0);
-    CHECK(tetrahedron_overlap(other, kUnitTetrahedron).measure == 0.0);
+    CHECK(overlap(kUnitTetrahedron, other).measure == 0.0);
+    CHECK(overlap(other, kUnitTetrahedron).measure == 0.0);
   }
-  CHECK(tetrahedron_overlap(kUnitTetrahedron, crossing_edges).measure <= 1e-15);
-  CHECK(tetrahedron_overlap(crossing_edges, kUnitTetrahedron).measure <= 1e-15);
+  CHECK(overlap(kUnitTetrahedron, crossing_edges).measure <= 1e-15);
+  CHECK(overlap(crossing_edges, kUnitTetrahedron).measure <= 1e-15);
 
   // Flat input overlaps nothing.
   const Tetrahedron flat = {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}};
-  CHECK(tetrahedron_overlap(kUnitTetrahedron, flat).measure == 0.0);
-  CHECK(triangle_overlap(kUnitTriangle, {p2(0, 0), p2(1, 1), p2(2, 2)}).measure == 0.0);
+  CHECK(overlap(kUnitTetrahedron, flat).measure == 0.0);
+  CHECK(overlap(kUnitTriangle, {p2(0, 0), p2(1, 1), p2(2, 2)}).measure == 0.0);
 }
 
 TEST_CASE("simplex_overlap: a simplex inside another gives the inner one's integrals", "[simplex_overlap]") {
@@ -390,74 +419,74 @@ TEST_CASE("simplex_overlap: a simplex inside another gives the inner one's integ
   const Triangle inner = {p2(0.1, 0.1), p2(0.5, 0.2), p2(0.2, 0.6)};
   const Triangle corner_half = {p2(0, 0), p2(0.5, 0), p2(0, 0.5)};
   for (const Triangle& t : {inner, corner_half}) {
-    CHECK(triangle_overlap(kUnitTriangle, t).measure == triangle_integrals(t).measure);
-    CHECK(triangle_overlap(t, kUnitTriangle).moment == triangle_integrals(t).moment);
+    CHECK(overlap(kUnitTriangle, t).measure == triangle_integrals(t).measure);
+    CHECK(overlap(t, kUnitTriangle).moment == triangle_integrals(t).moment);
   }
-  CHECK(agrees(triangle_overlap(kUnitTriangle, corner_half), expected(0.125, {1.0 / 6, 1.0 / 6, 0}), 1e-15));
+  CHECK(agrees(overlap(kUnitTriangle, corner_half), expected(0.125, {1.0 / 6, 1.0 / 6, 0}), 1e-15));
 
   const Tetrahedron inner3 = {{{0.1, 0.1, 0.1}, {0.5, 0.1, 0.1}, {0.1, 0.5, 0.1}, {0.1, 0.1, 0.5}}};
   const Tetrahedron corner_half3 = {{{0, 0, 0}, {0.5, 0, 0}, {0, 0.5, 0}, {0, 0, 0.5}}};
   for (const Tetrahedron& t : {inner3, corner_half3}) {
-    CHECK(tetrahedron_overlap(kUnitTetrahedron, t).measure == tetrahedron_integrals(t).measure);
-    CHECK(tetrahedron_overlap(t, kUnitTetrahedron).moment == tetrahedron_integrals(t).moment);
+    CHECK(overlap(kUnitTetrahedron, t).measure == tetrahedron_integrals(t).measure);
+    CHECK(overlap(t, kUnitTetrahedron).moment == tetrahedron_integrals(t).moment);
   }
-  CHECK(agrees(tetrahedron_overlap(corner_half3, kUnitTetrahedron), expected(1.0 / 48, {0.125, 0.125, 0.125}), 1e-15));
+  CHECK(agrees(overlap(corner_half3, kUnitTetrahedron), expected(1.0 / 48, {0.125, 0.125, 0.125}), 1e-15));
 }
 
 TEST_CASE("simplex_overlap: hand-computed triangle overlaps", "[simplex_overlap]") {
   FloatingPointTrap trap;
   // The mirror image in x = 1/2: the triangle (0,0) (1,0) (1/2,1/2).
   const Triangle mirror = {p2(1, 0), p2(0, 0), p2(1, 1)};
-  CHECK(agrees(triangle_overlap(kUnitTriangle, mirror), expected(0.25, {0.5, 1.0 / 6, 0}), 1e-15));
+  CHECK(agrees(overlap(kUnitTriangle, mirror), expected(0.25, {0.5, 1.0 / 6, 0}), 1e-15));
   // A large triangle whose top edge is y = 1/2: the trapezoid (0,0) (1,0) (1/2,1/2) (0,1/2), the unit
   // triangle less its top corner (area 1/8, centroid (1/6, 2/3)).
   const Triangle below_half = {p2(-10, 0.5), p2(-10, -10), p2(10, 0.5)};
   const Overlap trapezoid{0.375, {1.0 / 6 - 1.0 / 48, 1.0 / 6 - 1.0 / 12, 0}};
-  CHECK(agrees(triangle_overlap(kUnitTriangle, below_half), trapezoid, 1e-15));
+  CHECK(agrees(overlap(kUnitTriangle, below_half), trapezoid, 1e-15));
   // The point reflection through the centroid: a hexagon of 2/3 of the area, same centroid.
   const Triangle reflected = {p2(2.0 / 3, 2.0 / 3), p2(-1.0 / 3, 2.0 / 3), p2(2.0 / 3, -1.0 / 3)};
-  CHECK(agrees(triangle_overlap(kUnitTriangle, reflected), expected(1.0 / 3, {1.0 / 3, 1.0 / 3, 0}), 1e-15));
+  CHECK(agrees(overlap(kUnitTriangle, reflected), expected(1.0 / 3, {1.0 / 3, 1.0 / 3, 0}), 1e-15));
 
   // The orientation of either argument does not matter, nor does their order.
   for (const Triangle& b : {mirror, below_half, reflected}) {
-    const Overlap reference = triangle_overlap(kUnitTriangle, b);
+    const Overlap reference = overlap(kUnitTriangle, b);
     const Triangle a_reversed = {kUnitTriangle[0], kUnitTriangle[2], kUnitTriangle[1]};
     const Triangle b_reversed = {b[1], b[0], b[2]};
-    CHECK(agrees(triangle_overlap(a_reversed, b), reference, 1e-14));
-    CHECK(agrees(triangle_overlap(kUnitTriangle, b_reversed), reference, 1e-14));
-    CHECK(agrees(triangle_overlap(a_reversed, b_reversed), reference, 1e-14));
+    CHECK(agrees(overlap(a_reversed, b), reference, 1e-14));
+    CHECK(agrees(overlap(kUnitTriangle, b_reversed), reference, 1e-14));
+    CHECK(agrees(overlap(a_reversed, b_reversed), reference, 1e-14));
     // Swapped, the large triangle is the one clipped: its crossings are rounded to its size, 20.
-    CHECK(agrees(triangle_overlap(b, kUnitTriangle), reference, 1e-14));
+    CHECK(agrees(overlap(b, kUnitTriangle), reference, 1e-14));
   }
   // z is ignored.
   const Triangle lifted = {Point3{1, 0, 5}, Point3{0, 0, -3}, Point3{1, 1, 2}};
-  CHECK(agrees(triangle_overlap(kUnitTriangle, lifted), expected(0.25, {0.5, 1.0 / 6, 0}), 1e-15));
+  CHECK(agrees(overlap(kUnitTriangle, lifted), expected(0.25, {0.5, 1.0 / 6, 0}), 1e-15));
 }
 
 TEST_CASE("simplex_overlap: hand-computed tetrahedron overlaps", "[simplex_overlap]") {
   FloatingPointTrap trap;
   // Shifted by 1/2 along x: the corner tetrahedron x >= 1/2 of the unit one, of volume (1/2)^3 / 6.
   const Tetrahedron shifted = translated(kUnitTetrahedron, {0.5, 0, 0});
-  CHECK(agrees(tetrahedron_overlap(kUnitTetrahedron, shifted), expected(1.0 / 48, {0.625, 0.125, 0.125}), 1e-15));
+  CHECK(agrees(overlap(kUnitTetrahedron, shifted), expected(1.0 / 48, {0.625, 0.125, 0.125}), 1e-15));
   // A large tetrahedron whose top face is z = 1/2: the unit one less its top corner (volume 1/48,
   // centroid (1/8, 1/8, 5/8)).
   const Tetrahedron below_half = {{{-10, -10, 0.5}, {30, -10, 0.5}, {-10, 30, 0.5}, {-10, -10, -40}}};
   const Overlap truncated{7.0 / 48, {1.0 / 24 - 0.125 / 48, 1.0 / 24 - 0.125 / 48, 1.0 / 24 - 0.625 / 48}};
-  CHECK(agrees(tetrahedron_overlap(kUnitTetrahedron, below_half), truncated, 1e-14));
+  CHECK(agrees(overlap(kUnitTetrahedron, below_half), truncated, 1e-14));
   // The point reflection through the centroid: [0,1/2]^3 between the planes x + y + z = 1/2 and 1,
   // 8 faces (the most two tetrahedra can make), half the volume, the same centroid.
   Tetrahedron reflected;
   for (int i = 0; i < 4; ++i) reflected[at(i)] = sub({0.5, 0.5, 0.5}, kUnitTetrahedron[at(i)]);
-  CHECK(agrees(tetrahedron_overlap(kUnitTetrahedron, reflected), expected(1.0 / 12, {0.25, 0.25, 0.25}), 1e-15));
+  CHECK(agrees(overlap(kUnitTetrahedron, reflected), expected(1.0 / 12, {0.25, 0.25, 0.25}), 1e-15));
 
   for (const Tetrahedron& b : {shifted, below_half, reflected}) {
-    const Overlap reference = tetrahedron_overlap(kUnitTetrahedron, b);
+    const Overlap reference = overlap(kUnitTetrahedron, b);
     const Tetrahedron a_reversed = {kUnitTetrahedron[1], kUnitTetrahedron[0], kUnitTetrahedron[2], kUnitTetrahedron[3]};
     const Tetrahedron b_reversed = {b[0], b[1], b[3], b[2]};
-    CHECK(agrees(tetrahedron_overlap(a_reversed, b), reference, 1e-14));
-    CHECK(agrees(tetrahedron_overlap(kUnitTetrahedron, b_reversed), reference, 1e-14));
-    CHECK(agrees(tetrahedron_overlap(a_reversed, b_reversed), reference, 1e-14));
-    CHECK(agrees(tetrahedron_overlap(b, kUnitTetrahedron), reference, 1e-14));
+    CHECK(agrees(overlap(a_reversed, b), reference, 1e-14));
+    CHECK(agrees(overlap(kUnitTetrahedron, b_reversed), reference, 1e-14));
+    CHECK(agrees(overlap(a_reversed, b_reversed), reference, 1e-14));
+    CHECK(agrees(overlap(b, kUnitTetrahedron), reference, 1e-14));
   }
 }
 
@@ -471,7 +500,7 @@ TEST_CASE("simplex_overlap: two triangulations of the square conserve area and m
   check_conservation<2>(other_diagonal, main_diagonal, 1.0, 1e-12);
   // Each pair of the two diagonal splits overlaps in a quarter of the square.
   for (const auto& a : main_diagonal)
-    for (const auto& b : other_diagonal) CHECK(triangle_overlap(a, b).measure == Approx(0.25).epsilon(1e-15));
+    for (const auto& b : other_diagonal) CHECK(overlap(a, b).measure == Approx(0.25).epsilon(1e-15));
 
   const auto grid = regular_grid(4);
   const auto perturbed = perturbed_delaunay_grid(5, 2024);
@@ -563,18 +592,18 @@ TEST_CASE("simplex_overlap: the pieces of a split tetrahedron add up to it", "[s
     Overlap sum;
     for (std::size_t k = 0; k < pieces.size(); ++k) {
       const Overlap piece = tetrahedron_integrals(pieces[k]);
-      sum += tetrahedron_overlap(whole, pieces[k]);
-      CHECK(agrees(tetrahedron_overlap(pieces[k], whole), piece, 1e-14));
+      sum += overlap(whole, pieces[k]);
+      CHECK(agrees(overlap(pieces[k], whole), piece, 1e-14));
       for (std::size_t l = 0; l < pieces.size(); ++l)
-        if (l != k) CHECK(tetrahedron_overlap(pieces[k], pieces[l]).measure <= 1e-15 * piece.measure);
+        if (l != k) CHECK(overlap(pieces[k], pieces[l]).measure <= 1e-15 * piece.measure);
     }
     CHECK(agrees(sum, whole_integrals, 1e-12));
     for (const Tetrahedron& other : others) {
       // Relative to the smaller element, since the overlap itself may be small or empty.
-      const Overlap reference = tetrahedron_overlap(other, whole);
+      const Overlap reference = overlap(other, whole);
       const double smaller = std::min(tetrahedron_integrals(other).measure, whole_integrals.measure);
       Overlap pieces_sum;
-      for (const Tetrahedron& piece : pieces) pieces_sum += tetrahedron_overlap(other, piece);
+      for (const Tetrahedron& piece : pieces) pieces_sum += overlap(other, piece);
       INFO(describe(pieces_sum) << " expected " << describe(reference));
       CHECK(std::fabs(pieces_sum.measure - reference.measure) <= 1e-12 * smaller);
       CHECK(norm(sub(pieces_sum.moment, reference.moment)) <= 1e-12 * smaller);
@@ -619,8 +648,8 @@ TEST_CASE("simplex_overlap: random pairs are bounded, symmetric and additive", "
     }
     const double a_measure = tetrahedron_integrals(a).measure, b_measure = tetrahedron_integrals(b).measure;
     const double smaller = std::min(a_measure, b_measure);
-    const Overlap ab = tetrahedron_overlap(a, b);
-    const Overlap ba = tetrahedron_overlap(b, a);
+    const Overlap ab = overlap(a, b);
+    const Overlap ba = overlap(b, a);
     INFO("pair " << n << " kind " << kind << ": " << describe(ab) << " / " << describe(ba));
     REQUIRE(std::isfinite(ab.measure));
     REQUIRE(ab.measure >= 0.0);
@@ -644,7 +673,7 @@ TEST_CASE("simplex_overlap: random pairs are bounded, symmetric and additive", "
     if (n % 5 == 0) {
       const Point3 p = random.point_in(b);
       Overlap pieces_sum;
-      for (int k = 0; k < 4; ++k) pieces_sum += tetrahedron_overlap(a, replace_vertex(b, k, p));
+      for (int k = 0; k < 4; ++k) pieces_sum += overlap(a, replace_vertex(b, k, p));
       REQUIRE(std::fabs(pieces_sum.measure - ab.measure) <= 1e-12 * smaller);
       REQUIRE(norm(sub(pieces_sum.moment, ab.moment)) <= 1e-12 * smaller);
     }
@@ -677,7 +706,7 @@ TEST_CASE("simplex_overlap: random triangle pairs are bounded and symmetric", "[
       }
     } while (!decent(b));
     const double smaller = std::min(triangle_integrals(a).measure, triangle_integrals(b).measure);
-    const Overlap ab = triangle_overlap(a, b), ba = triangle_overlap(b, a);
+    const Overlap ab = overlap(a, b), ba = overlap(b, a);
     INFO("pair " << n << ": " << describe(ab) << " / " << describe(ba));
     REQUIRE(ab.measure >= 0.0);
     REQUIRE(ab.measure <= smaller * (1 + 1e-12));
@@ -693,7 +722,7 @@ TEST_CASE("simplex_overlap: random overlaps agree with a Monte-Carlo estimate", 
   int n_pairs = 0;
   while (n_pairs < 5) {
     const Tetrahedron a = random.any(), b = random.any();
-    const Overlap exact = tetrahedron_overlap(a, b);
+    const Overlap exact = overlap(a, b);
     const double a_measure = tetrahedron_integrals(a).measure;
     if (exact.measure < 0.1 * std::min(a_measure, tetrahedron_integrals(b).measure)) continue;
     ++n_pairs;
@@ -712,7 +741,7 @@ TEST_CASE("simplex_overlap: random overlaps agree with a Monte-Carlo estimate", 
   const Triangle a = {p2(0.1, 0.1), p2(0.9, 0.3), p2(0.3, 0.8)};
   const Triangle bs[] = {{p2(0.5, 0.0), p2(0.7, 0.9), p2(0.0, 0.5)}, {p2(0.2, 0.6), p2(0.4, 0.1), p2(1.0, 0.7)}};
   for (const Triangle& b : bs) {
-    const Overlap exact = triangle_overlap(a, b);
+    const Overlap exact = overlap(a, b);
     int hits = 0;
     for (int s = 0; s < n_samples; ++s) {
       double u = unit(random_2d), v = unit(random_2d);
@@ -730,4 +759,184 @@ TEST_CASE("simplex_overlap: random overlaps agree with a Monte-Carlo estimate", 
     REQUIRE(fraction > 0.05);
     CHECK(std::fabs(exact.measure - a_measure * fraction) <= 3 * standard_error);
   }
+}
+
+// ---- Prepared simplices ------------------------------------------------------------------------------
+
+TEST_CASE("simplex_overlap: a prepared simplex holds its frame, planes, box and integrals", "[simplex_overlap]") {
+  FloatingPointTrap trap;
+  const Tetrahedron t = {{{0.1, 0.2, 0.05}, {1.1, 0.1, 0.2}, {0.3, 1.2, 0.1}, {0.2, 0.3, 0.9}}};
+  for (const Tetrahedron& x : {t, Tetrahedron{t[0], t[1], t[3], t[2]}, Tetrahedron{t[2], t[0], t[3], t[1]}}) {
+    INFO("corners " << x[0][0] << " " << x[1][0] << " " << x[2][0] << " " << x[3][0]);
+    const PreparedSimplex<3> s = prepare_simplex<3>(x);
+    REQUIRE_FALSE(s.degenerate);
+    CHECK(s.corners == x);
+    CHECK(s.vertex[0] == x[0]);
+    CHECK(same_bits(s.integrals, tetrahedron_integrals(x)));
+    CHECK(orientation(s.vertex) == Orientation::Positive);
+    for (int i = 0; i < 4; ++i) {
+      CHECK(std::count(x.begin(), x.end(), s.vertex[at(i)]) == 1);  // a permutation of the corners
+      CHECK(s.local[at(i)] == sub(s.vertex[at(i)], s.vertex[0]));
+      for (int d = 0; d < 3; ++d) {
+        CHECK(s.low[at(d)] <= s.vertex[at(i)][at(d)]);
+        CHECK(s.vertex[at(i)][at(d)] <= s.high[at(d)]);
+      }
+    }
+    // Normal k: of unit length, through the face opposite vertex k, pointing away from that vertex.
+    for (int k = 0; k < 4; ++k) {
+      CHECK(norm(s.normal[at(k)]) == Approx(1.0).epsilon(1e-15));
+      const Point3& through = s.local[k == 0 ? 1 : 0];
+      for (int i = 0; i < 4; ++i) {
+        const double d = dot(s.normal[at(k)], sub(s.local[at(i)], through));
+        if (i == k)
+          CHECK(d < -0.1);
+        else
+          CHECK(std::fabs(d) <= 1e-15);
+      }
+    }
+    CHECK(s.tolerance == 1e-14 * std::max({1.1 - 0.1, 1.2 - 0.1, 0.9 - 0.05}));
+  }
+
+  // 2D: z is kept in the corners and dropped everywhere else; edge k runs from vertex k to k + 1.
+  const Triangle triangle = {Point3{0.1, 0.2, 7.0}, Point3{1.3, 0.4, -2.0}, Point3{0.5, 1.1, 0.5}};
+  for (const Triangle& x : {triangle, Triangle{triangle[0], triangle[2], triangle[1]}}) {
+    const PreparedSimplex<2> s = prepare_simplex<2>(x);
+    REQUIRE_FALSE(s.degenerate);
+    CHECK(s.corners == x);
+    CHECK(s.vertex[0] == p2(x[0][0], x[0][1]));
+    CHECK(same_bits(s.integrals, triangle_integrals(x)));
+    CHECK(orient2d(s.vertex[0].data(), s.vertex[1].data(), s.vertex[2].data()) == Orientation::Positive);
+    CHECK(s.low[2] == 0.0);
+    CHECK(s.high[2] == 0.0);
+    for (int k = 0; k < 3; ++k) {
+      CHECK(s.vertex[at(k)][2] == 0.0);
+      CHECK(s.normal[at(k)][2] == 0.0);
+      CHECK(norm(s.normal[at(k)]) == Approx(1.0).epsilon(1e-15));
+      const Point3& from = s.local[at(k)];
+      CHECK(std::fabs(dot(s.normal[at(k)], sub(s.local[at((k + 1) % 3)], from))) <= 1e-15);
+      CHECK(dot(s.normal[at(k)], sub(s.local[at((k + 2) % 3)], from)) < -0.1);
+    }
+    CHECK(s.tolerance == 1e-14 * std::max(1.3 - 0.1, 1.1 - 0.2));
+  }
+
+  // Degenerate: flat, or two corners equal; such a simplex overlaps nothing, not even itself.
+  const Tetrahedron flat = {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}};
+  const Tetrahedron repeated = {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}}};
+  for (const Tetrahedron& x : {flat, repeated}) {
+    const PreparedSimplex<3> s = prepare_simplex<3>(x);
+    CHECK(s.degenerate);
+    CHECK(s.integrals.measure == 0.0);
+    CHECK(prepared_overlap(s, s).measure == 0.0);
+    CHECK(prepared_overlap(s, prepare_simplex<3>(kUnitTetrahedron)).measure == 0.0);
+    CHECK(prepared_overlap(prepare_simplex<3>(kUnitTetrahedron), s).measure == 0.0);
+  }
+  for (const Triangle& x : {Triangle{p2(0, 0), p2(1, 1), p2(2, 2)}, Triangle{p2(0, 0), p2(1, 0), p2(0, 0)}}) {
+    const PreparedSimplex<2> s = prepare_simplex<2>(x);
+    CHECK(s.degenerate);
+    CHECK(prepared_overlap(s, prepare_simplex<2>(kUnitTriangle)).measure == 0.0);
+  }
+}
+
+// The use the API is made for (common/element_transfer.h): every element of two partitions prepared
+// once, then every pair evaluated from the prepared data, in any order.
+template <int Dim>
+void check_prepared_reuse(const std::vector<SimplexPoints<Dim>>& first, const std::vector<SimplexPoints<Dim>>& second,
+                          double rel) {
+  std::vector<PreparedSimplex<Dim>> prepared_first, prepared_second;
+  for (const auto& e : first) prepared_first.push_back(prepare_simplex<Dim>(e));
+  for (const auto& e : second) prepared_second.push_back(prepare_simplex<Dim>(e));
+  const std::size_t n = first.size(), m = second.size();
+  std::vector<Overlap> forward(n * m);
+  std::vector<Overlap> row_sum(n), column_sum(m);
+  for (std::size_t j = 0; j < m; ++j)  // as element_transfer.h runs: new elements outside, old inside
+    for (std::size_t i = 0; i < n; ++i) {
+      forward[i * m + j] = prepared_overlap(prepared_first[i], prepared_second[j]);
+      row_sum[i] += forward[i * m + j];
+      column_sum[j] += forward[i * m + j];
+    }
+  int n_positive = 0, n_mismatches = 0;
+  for (std::size_t i = n; i-- > 0;)  // backwards, and against the unprepared kernel
+    for (std::size_t j = m; j-- > 0;) {
+      const Overlap again = prepared_overlap(prepared_first[i], prepared_second[j]);
+      const Overlap unprepared = simplex_overlap<Dim>(first[i], second[j]);
+      n_mismatches += !same_bits(again, forward[i * m + j]) || !same_bits(unprepared, forward[i * m + j]);
+      n_positive += forward[i * m + j].measure > 0.0;
+    }
+  CHECK(n_mismatches == 0);
+  CHECK(n_positive > 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    INFO("element " << i << " of the first partition: " << describe(row_sum[i]));
+    CHECK(agrees(row_sum[i], prepared_first[i].integrals, rel));
+  }
+  for (std::size_t j = 0; j < m; ++j) {
+    INFO("element " << j << " of the second partition: " << describe(column_sum[j]));
+    CHECK(agrees(column_sum[j], prepared_second[j].integrals, rel));
+  }
+}
+
+TEST_CASE("simplex_overlap: simplices prepared once serve every pair of two partitions", "[simplex_overlap]") {
+  FloatingPointTrap trap;
+  const auto grid = regular_grid(4);
+  const auto perturbed = perturbed_delaunay_grid(5, 2024);
+  check_prepared_reuse<2>(grid, perturbed, 1e-12);
+  check_prepared_reuse<2>(perturbed, perturbed_delaunay_grid(7, 7), 1e-12);
+  const auto kuhn = perturbed_kuhn_grid(3, 0.15, 99);
+  check_prepared_reuse<3>(kuhn, perturbed_kuhn_grid(2, 0.2, 5), 1e-12);
+  check_prepared_reuse<3>(cube_coned_to_centre(), kuhn, 1e-12);
+  // Far from the origin, and a partition against itself (identical, face-, edge- and vertex-sharing
+  // pairs: the exact-sharing paths of the classification).
+  const Point3 offset{1000.0, -2000.0, 500.0};
+  const auto far_kuhn = moved(kuhn, offset, 1e-2);
+  check_prepared_reuse<3>(far_kuhn, moved(cube_five(), offset, 1e-2), 1e-12);
+  check_prepared_reuse<3>(far_kuhn, far_kuhn, 1e-12);
+  check_prepared_reuse<2>(perturbed, perturbed, 1e-12);
+}
+
+// A vertex of one simplex equal to a vertex of the other is On each face plane through it, by
+// construction rather than by the tolerance (the header's step 2).
+TEST_CASE("simplex_overlap: vertices shared exactly lie on the faces through them", "[simplex_overlap]") {
+  FloatingPointTrap trap;
+  // A needle face p q r (r within 4e-4 of the line pq, beyond p) shared by two tetrahedra whose fourth
+  // vertices lie on opposite sides. The normal of such a face is ill-conditioned: the distance of its
+  // own vertices to its computed plane exceeds the On tolerance, which alone let the former kernel
+  // find a sliver of 5.6e-20 between the two (found by a random search).
+  const Point3 p{0.10621128546507733, 0.28068479150603942, 0.77621462637353544};
+  const Point3 q{0.89016630428503318, 0.51059930696989575, 0.71570793397614596};
+  const Point3 r{-0.49470151670969265, 0.10448552439187146, 0.82262192928756495};
+  const Tetrahedron a = {p, q, r, {0.86118964152176747, 0.74532151192219986, 0.26454931258498698}};
+  const Tetrahedron b = {p, q, r, {1.0966029813187059, 0.13600790706523597, 0.99278433442281766}};
+  REQUIRE(orientation(a) == -orientation(b));  // opposite sides
+  const PreparedSimplex<3> prepared_a = prepare_simplex<3>(a), prepared_b = prepare_simplex<3>(b);
+  double worst = 0.0;  // the largest distance of a vertex of the shared face to its plane in b
+  for (int k = 0; k < 4; ++k) {
+    if (!(prepared_b.vertex[at(k)] == b[3])) continue;  // the shared face is the one opposite b[3]
+    for (int i = 0; i < 4; ++i)
+      if (i != k)
+        worst = std::max(worst, std::fabs(dot(prepared_b.normal[at(k)],
+                                              sub(prepared_b.local[at(i)], prepared_b.local[k == 0 ? 1 : 0]))));
+  }
+  CHECK(worst > std::max(prepared_a.tolerance, prepared_b.tolerance));
+  CHECK(overlap(a, b).measure == 0.0);
+  CHECK(overlap(b, a).measure == 0.0);
+  // The same needle tetrahedron, listed otherwise: the whole of it, exactly.
+  const Tetrahedron a_permuted = {a[3], a[2], a[0], a[1]};
+  CHECK(same_bits(overlap(a, a_permuted), tetrahedron_integrals(a)));
+  CHECK(same_bits(overlap(a_permuted, a), tetrahedron_integrals(a_permuted)));
+
+  // A shared face with the fourth vertices on one side: the one inside the other, exactly.
+  const Tetrahedron cone = {kUnitTetrahedron[1], kUnitTetrahedron[2], kUnitTetrahedron[3], {0.25, 0.25, 0.25}};
+  CHECK(same_bits(overlap(kUnitTetrahedron, cone), tetrahedron_integrals(cone)));
+  CHECK(same_bits(overlap(cone, kUnitTetrahedron), tetrahedron_integrals(cone)));
+  // ... on opposite sides: nothing.
+  const Tetrahedron mirrored_cone = {kUnitTetrahedron[1], kUnitTetrahedron[2], kUnitTetrahedron[3], {0.6, 0.6, 0.6}};
+  CHECK(overlap(kUnitTetrahedron, mirrored_cone).measure == 0.0);
+  CHECK(overlap(mirrored_cone, kUnitTetrahedron).measure == 0.0);
+
+  // 2D: an edge shared, the third vertices on one side (nested) or on opposite sides (nothing).
+  const Triangle nested = {kUnitTriangle[1], kUnitTriangle[2], p2(0.2, 0.3)};
+  const Triangle across = {kUnitTriangle[2], kUnitTriangle[1], p2(0.9, 0.8)};
+  CHECK(same_bits(overlap(kUnitTriangle, nested), triangle_integrals(nested)));
+  CHECK(same_bits(overlap(nested, kUnitTriangle), triangle_integrals(nested)));
+  CHECK(overlap(kUnitTriangle, across).measure == 0.0);
+  CHECK(overlap(across, kUnitTriangle).measure == 0.0);
 }
