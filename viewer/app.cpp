@@ -380,13 +380,73 @@ std::string App::status_line() const {
   return buf;
 }
 
+namespace {
+
+// What a field shows at one vertex or element: its value, or the magnitude of a vector (2D vectors
+// are stored with z = 0, so their magnitude is that of their two components).
+template <class Get>
+double shown_value(int components, Get get) {
+  if (components <= 1) return get(0);
+  double s = 0;
+  for (int c = 0; c < std::min(components, 3); ++c) s += get(c) * get(c);
+  return std::sqrt(s);
+}
+
+template <class Mesh>
+double vertex_field_value(const Mesh& m, int v, const FieldChoice& f) {
+  return shown_value(f.components, [&](int c) { return m.field(v, f.index, c); });
+}
+
+template <class Mesh>
+double element_field_value(const Mesh& m, int e, const FieldChoice& f) {
+  return shown_value(f.components, [&](int c) { return m.element_field(e, f.index, c); });
+}
+
+template <class Mesh>
+void append_field_names(const Mesh& m, std::vector<std::string>& names) {
+  for (int i = 0; i < m.n_fields(); ++i) names.push_back(m.field_info(i).name);
+  for (int i = 0; i < m.n_element_fields(); ++i) names.push_back(m.element_field_info(i).name + kElementFieldMark);
+}
+
+template <class Mesh>
+FieldChoice field_choice(const Mesh& m, int entry) {
+  FieldChoice f;
+  const int n_vertex = m.n_fields(), n_element = m.n_element_fields();
+  if (entry >= 0 && entry < n_vertex) {
+    f.index = entry;
+    f.components = m.field_info(entry).components;
+  } else if (entry >= n_vertex && entry < n_vertex + n_element) {
+    f.element = true;
+    f.index = entry - n_vertex;
+    f.components = m.element_field_info(f.index).components;
+  }
+  return f;
+}
+
+}  // namespace
+
 std::vector<std::string> App::field_names() const {
   std::vector<std::string> names;
-  if (mesh)
-    for (int i = 0; i < mesh->n_fields(); ++i) names.push_back(mesh->field_info(i).name);
-  if (mesh3d)
-    for (int i = 0; i < mesh3d->n_fields(); ++i) names.push_back(mesh3d->field_info(i).name);
+  if (mesh) append_field_names(*mesh, names);
+  if (mesh3d) append_field_names(*mesh3d, names);
   return names;
+}
+
+FieldChoice App::chosen_field() const {
+  if (mesh) return field_choice(*mesh, field_index);
+  if (mesh3d) return field_choice(*mesh3d, field_index);
+  return {};
+}
+
+bool App::select_field(const std::string& name) {
+  const std::vector<std::string> names = field_names();
+  for (const std::string& want : {name, name + kElementFieldMark}) {
+    const auto it = std::find(names.begin(), names.end(), want);
+    if (it == names.end()) continue;
+    field_index = static_cast<int>(it - names.begin());
+    return true;
+  }
+  return false;
 }
 
 double App::tet_value(int t) const {
@@ -405,9 +465,11 @@ double App::tet_value(int t) const {
     }
     case ColorBy::Rho: return 0.25 * (m.rho(tv[0]) + m.rho(tv[1]) + m.rho(tv[2]) + m.rho(tv[3]));
     case ColorBy::Field: {
-      if (field_index < 0 || field_index >= m.n_fields()) return nan;
+      const FieldChoice f = chosen_field();
+      if (!f.valid()) return nan;
+      if (f.element) return element_field_value(m, t, f);
       double s = 0;
-      for (int v : tv) s += 0.25 * m.field(v, field_index, 0);
+      for (int v : tv) s += 0.25 * vertex_field_value(m, v, f);
       return s;
     }
   }
@@ -438,16 +500,22 @@ void App::value_range(double& lo, double& hi) const {
     case ColorBy::Rho:
     case ColorBy::Field: break;
   }
-  // rho and fields: the range of the per-tetrahedron means lies within that of the vertex values
+  // rho and vertex fields: the range of the per-tetrahedron means lies within that of the vertex
+  // values; an element field: the range of its values over the live tetrahedra
   const core3d::TetMesh& m = *mesh3d;
-  const int field = (color_by == ColorBy::Field && field_index >= 0 && field_index < m.n_fields()) ? field_index : -1;
-  if (color_by == ColorBy::Field && field < 0) return;
+  const FieldChoice field = color_by == ColorBy::Field ? chosen_field() : FieldChoice{};
+  if (color_by == ColorBy::Field && !field.valid()) return;
   double vmin = std::numeric_limits<double>::infinity(), vmax = -vmin;
-  for (int v = 0; v < static_cast<int>(m.n_vertices()); ++v) {
-    if (m.vertex_tet(v) < 0) continue;
-    const double x = field >= 0 ? m.field(v, field, 0) : m.rho(v);
+  auto grow = [&](double x) {
     vmin = std::min(vmin, x);
     vmax = std::max(vmax, x);
+  };
+  if (field.valid() && field.element) {
+    for (int t = 0; t < static_cast<int>(m.n_tet_slots()); ++t)
+      if (!m.is_deleted(t)) grow(element_field_value(m, t, field));
+  } else {
+    for (int v = 0; v < static_cast<int>(m.n_vertices()); ++v)
+      if (m.vertex_tet(v) >= 0) grow(field.valid() ? vertex_field_value(m, v, field) : m.rho(v));
   }
   if (vmin <= vmax) {
     lo = vmin;
@@ -468,7 +536,8 @@ std::vector<double> App::face_values(double& lo, double& hi) const {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   values.assign(mesh->n_faces(), nan);
   const std::vector<double>* sigma = (color_by == ColorBy::SigmaMin && driver) ? driver->sigma_min() : nullptr;
-  const int field = (color_by == ColorBy::Field && field_index >= 0 && field_index < mesh->n_fields()) ? field_index : -1;
+  const FieldChoice field = color_by == ColorBy::Field ? chosen_field() : FieldChoice{};
+  const bool vertex_field = field.valid() && !field.element;
   double vmin = std::numeric_limits<double>::infinity(), vmax = -vmin;
   for (core2d::FaceHandle f : mesh->faces()) {
     Point3 p[3];
@@ -478,7 +547,7 @@ std::vector<double> App::face_values(double& lo, double& hi) const {
       const auto& q = mesh->point(v);
       p[k++] = {q[0], q[1], q[2]};
       rho += mesh->rho(v) / 3.0;
-      if (field >= 0) fv += mesh->field(v, field)[0] / 3.0;
+      if (vertex_field) fv += vertex_field_value(*mesh, v.idx(), field) / 3.0;
     }
     double value = nan;
     switch (color_by) {
@@ -490,7 +559,7 @@ std::vector<double> App::face_values(double& lo, double& hi) const {
         break;
       }
       case ColorBy::Rho: value = rho; break;
-      case ColorBy::Field: value = field >= 0 ? fv : nan; break;
+      case ColorBy::Field: value = !field.valid() ? nan : field.element ? element_field_value(*mesh, f.idx(), field) : fv; break;
     }
     values[static_cast<std::size_t>(f.idx())] = value;
     if (value == value) {

@@ -33,7 +33,11 @@ struct Rgb {
 Rgb colormap(double t);
 
 /// What elements are coloured by. MinAngle is the minimum angle of a triangle in 2D and the minimum
-/// dihedral angle of a tetrahedron in 3D.
+/// dihedral angle of a tetrahedron in 3D. Field is a user field (App::field_index): a vertex field
+/// gives each element the mean of its corners' values, an element field (per triangle, per
+/// tetrahedron) each element its own value; a vector field (2 or 3 components) is shown by its
+/// magnitude. Either way the colour is constant per element (the renderer draws every element
+/// with its own copies of its corners).
 enum class ColorBy { MinAngle, Shape, SigmaMin, Rho, Field };
 const char* to_string(ColorBy c);
 const char* to_string(ColorBy c, int dim);
@@ -44,6 +48,18 @@ Rgb tag_color(int tag);
 
 /// The paper's section for an operation kind ("§2", ...).
 const char* paper_section(OperationKind kind);
+
+/// A user field as the Field colouring names it: a vertex field or an element field, by its index
+/// among the mesh's fields of that kind (TriMesh / TetMesh field_info(i) or element_field_info(i)).
+struct FieldChoice {
+  bool element = false;  // an element field (per triangle / tetrahedron), else a vertex field
+  int index = -1;        // -1: no field
+  int components = 1;    // 1 scalar; 2, 3 a vector (coloured by its magnitude)
+  bool valid() const { return index >= 0; }
+};
+
+/// The suffix that marks an element field among the Field colouring's entries: "density (element)".
+constexpr const char* kElementFieldMark = " (element)";
 
 /// The parameter panel's values, put on top of a demo's or mode's own options (viewer/runs.h): the
 /// dynamic cycle's (scheme to the coarsening thresholds) from the next cycle on, the rest from the
@@ -164,7 +180,7 @@ struct App {
 
   // --- interaction state --------------------------------------------------------------------------
   ColorBy color_by = ColorBy::MinAngle;
-  int field_index = 0;
+  int field_index = 0;  // the Field colouring's entry: an index into field_names()
   bool skip_refused = false;
   bool running = false;
   int ops_per_frame = 1;
@@ -204,8 +220,15 @@ struct App {
   void value_range(double& lo, double& hi) const;
   /// The position of the clipping plane along its axis (3D).
   double clip_value() const;
-  /// Names of the user fields (for the Field colouring).
+  /// The entries of the Field colouring: the vertex fields by name, then the element fields marked
+  /// (kElementFieldMark: "density (element)").
   std::vector<std::string> field_names() const;
+  /// The field that field_index names (invalid when it names none, or nothing is loaded).
+  FieldChoice chosen_field() const;
+  /// Sets field_index to the entry called `name`: an entry of field_names() ("density (element)"),
+  /// or a bare field name (the vertex field when both kinds have it). False, and nothing changed,
+  /// when there is none.
+  bool select_field(const std::string& name);
   void refresh_info();
   void record_cycle_stat(const core2d::TriMesh& m, int cycle);
   void record_cycle_stat(const core3d::TetMesh& m, int cycle);

@@ -2,6 +2,7 @@
 //   Batch:   x, y, r, g, b per vertex (the 2D view, and the screen-space overlay of the 3D view)
 //   Batch3D: x, y, z, nx, ny, nz, r, g, b per vertex (the 3D view: world positions, the flat normal
 //            of the face each vertex belongs to, the colour before lighting)
+// and the 2D view's batches (build_batches; the 3D view's are in scene3d.h).
 #pragma once
 
 #include "viewer/app.h"
@@ -38,5 +39,12 @@ struct Batch3D {
   std::size_t n_vertices() const { return data.size() / 9; }
   void clear() { data.clear(); }
 };
+
+/// The 2D view: `faces` holds every live triangle as three vertices of its own, all of one colour,
+/// the colour map at the App's face_values() over the bar's range (so a per-element quantity, an
+/// element field included, is drawn flat; a vertex field is shown by its mean over the corners);
+/// `edges` (GL_LINES) every edge in kEdgeColor when show_edges; `highlight` (triangles) the last
+/// operation when show_highlight. Empty without a 2D mesh.
+void build_batches(const App& app, const Camera2D& cam, Batch& faces, Batch& edges, Batch& highlight);
 
 }  // namespace evomesh::viewer

@@ -2,6 +2,7 @@
 // panels and input in ui.h, the drawing in renderer.h.
 //
 //   evomesh-viewer [--demo NAME | FILE] [--steps SCRIPT --screenshot OUT.png] [--size WxH] [--color MODE]
+//                  [--field NAME]   (a vertex or element field of the mesh; implies --color field)
 //                  [--clip AXIS:F | --clip none] [--orbit YAW,PITCH] [--surface tag|measure]   (3D)
 //                  [--scheme jacobi|laplace|elastic] [--H SIZE] [--cycles N]   (the dynamic demos)
 #define GL_GLEXT_PROTOTYPES 1
@@ -29,8 +30,12 @@ int usage(const char* msg) {
   std::fprintf(stderr,
                "usage: evomesh-viewer [--demo disk-in-duct|rotating-ellipse|cylinder-channel|box3d|sphere-in-box | MESHFILE]\n"
                "                      [--steps SCRIPT --screenshot OUT.png] [--size WxH] [--color angle|shape|sigma|rho|field]\n"
+               "                      [--field NAME]\n"
                "                      [--clip x|y|z[:F] | --clip none] [--orbit YAW,PITCH] [--surface tag|measure]\n"
                "  SCRIPT: comma-separated op, stage, cycle, each with an optional *N (e.g. cycle,stage,op*10)\n"
+               "  --field: colour by the mesh's vertex or element field NAME (an element field flat per element,\n"
+               "      a vector by its magnitude; \"NAME (element)\" when both kinds have NAME); --color field alone: the\n"
+               "      first field (the vertex fields first)\n"
                "  3D: --clip puts the clipping plane normal to an axis at fraction F (default 0.5) of the mesh's box;\n"
                "      --orbit sets the camera's azimuth and elevation in degrees (default 35,25)\n"
                "  --scheme: the movement scheme of the dynamic demos (default jacobi);\n"
@@ -42,7 +47,7 @@ int usage(const char* msg) {
 
 int main(int argc, char** argv) {
   using namespace evomesh::viewer;
-  std::string demo, file, script, screenshot, color = "angle", clip = "none", orbit, surface = "tag", scheme = "jacobi";
+  std::string demo, file, script, screenshot, color, field, clip = "none", orbit, surface = "tag", scheme = "jacobi";
   double sphere_h = 0.3;
   int cycles = 5;
   int width = 1280, height = 800;
@@ -66,6 +71,8 @@ int main(int argc, char** argv) {
       if (!value(screenshot)) return usage("--screenshot needs a file name");
     } else if (a == "--color") {
       if (!value(color)) return usage("--color needs angle, shape, sigma, rho or field");
+    } else if (a == "--field") {
+      if (!value(field) || field.empty()) return usage("--field needs a field name");
     } else if (a == "--clip") {
       if (!value(clip)) return usage("--clip needs x, y or z with an optional :F, or none");
     } else if (a == "--orbit") {
@@ -104,6 +111,8 @@ int main(int argc, char** argv) {
   const bool headless = !screenshot.empty();
 
   App app;
+  if (color.empty()) color = field.empty() ? "angle" : "field";
+  if (!field.empty() && color != "field") return usage(("--field " + field + " colours by a field, not by --color " + color).c_str());
   if (color == "angle") app.color_by = ColorBy::MinAngle;
   else if (color == "shape") app.color_by = ColorBy::Shape;
   else if (color == "sigma") app.color_by = ColorBy::SigmaMin;
@@ -139,6 +148,11 @@ int main(int argc, char** argv) {
   if (!(demo.empty() ? app.load_file(file) : app.load_demo(demo))) {
     std::fprintf(stderr, "evomesh-viewer: %s\n", app.error.c_str());
     return demo.empty() ? 1 : 2;
+  }
+  if (!field.empty() && !app.select_field(field)) {
+    std::string list;
+    for (const std::string& n : app.field_names()) list += (list.empty() ? "" : ", ") + n;
+    return usage(("no field '" + field + "' in the mesh (fields: " + (list.empty() ? "none" : list) + ")").c_str());
   }
 
   if (!glfwInit()) {

@@ -1,6 +1,6 @@
 // OpenGL 3.3 core rendering of the App's mesh: faces coloured by the App's chosen quantity, edges,
 // and the highlight of the last operation (pure magenta, the colour tests look for). No ImGui here.
-//  - 2D: the batches of build_batches, flat colours, in world coordinates (Camera2D).
+//  - 2D: the batches of build_batches (batch.h), flat colours, in world coordinates (Camera2D).
 //  - 3D: the batches of build_scene_3d (scene3d.h), flat-shaded with a head light (a point light
 //    at the eye: brightness 0.4 + 0.6 |n . l|, l towards the eye), edges unlit over the faces
 //    (polygon offset), the last operation's tetrahedra over everything (the depth buffer cleared
@@ -17,9 +17,6 @@
 #include <vector>
 
 namespace evomesh::viewer {
-
-/// Builds the faces (triangles), edges (lines) and highlight (triangles) batches for the App.
-void build_batches(const App& app, const Camera2D& cam, Batch& faces, Batch& edges, Batch& highlight);
 
 class Renderer {
 public:

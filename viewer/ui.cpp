@@ -225,6 +225,10 @@ void draw_panels(App& app, UiState& ui) {
           if (ImGui::Selectable(names[static_cast<std::size_t>(i)].c_str(), i == app.field_index)) app.field_index = i;
         ImGui::EndCombo();
       }
+      const FieldChoice f = app.chosen_field();
+      if (f.valid())
+        ImGui::TextDisabled("%s%s", f.element ? (three ? "per tetrahedron, flat" : "per triangle, flat") : "per vertex, mean over the corners",
+                            f.components > 1 ? "; vector: its magnitude" : "");
     }
   }
   double lo = 0, hi = 1;

@@ -14,6 +14,10 @@ find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 target_include_directories(viewer_png_check PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(viewer_png_check PRIVATE ${STB_LIBRARY})
 
+# A mesh file with element fields (region, x, centroid) for the screenshots of the Field colouring.
+add_executable(viewer_write_element_fields write_element_fields.cpp)
+target_link_libraries(viewer_write_element_fields PRIVATE evomesh_io)
+
 find_program(XVFB_RUN xvfb-run)
 if(NOT XVFB_RUN)
   message(STATUS "xvfb-run not found: the viewer's headless screenshot tests are skipped")
@@ -112,5 +116,39 @@ viewer_check(sphere_stages_not_blank --distinct 50 ${shots}/sphere_stages.png)
 viewer_check(sphere_stages_highlight --magenta 20 ${shots}/sphere_stages.png)
 add_test(NAME "viewer: bad --H exit 2"
   COMMAND sh -c "\"$0\" --demo sphere-in-box --H 0 --screenshot x.png; test $? -eq 2" $<TARGET_FILE:evomesh-viewer>)
+# The Field colouring by an element field. two_squares.msh with the element fields of
+# viewer_write_element_fields: "region" (1 left, 2 right) colours the left square with the colour
+# map's low end (viridis 0: 68,1,84) and the right one with its high end (253,231,37), each
+# triangle flat; "x" (the centroid's) varies across the mesh. 3D: slab_tets.mesh cut and its
+# surface coloured by x per tetrahedron.
+add_test(NAME "viewer: element fields file 2d"
+  COMMAND viewer_write_element_fields ${PROJECT_SOURCE_DIR}/tests/data/core2d/two_squares.msh ${shots}/two_squares_fields.vtu)
+set_tests_properties("viewer: element fields file 2d" PROPERTIES FIXTURES_SETUP element_fields_2d TIMEOUT 20)
+add_test(NAME "viewer: element fields file 3d"
+  COMMAND viewer_write_element_fields ${PROJECT_SOURCE_DIR}/tests/data/viewer/slab_tets.mesh ${shots}/slab_fields.vtu)
+set_tests_properties("viewer: element fields file 3d" PROPERTIES FIXTURES_SETUP element_fields_3d TIMEOUT 20)
+# viewer_field_shot(NAME FILE FIXTURE [OPTIONS...]): a generated file, no steps
+function(viewer_field_shot name file fixture)
+  add_test(NAME "viewer: headless ${name}"
+    COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:evomesh-viewer> ${file} --steps "op*0"
+            --screenshot ${shots}/${name}.png --size 1000x600 ${ARGN})
+  set_tests_properties("viewer: headless ${name}" PROPERTIES FIXTURES_REQUIRED ${fixture} FIXTURES_SETUP shot_${name} TIMEOUT 60)
+endfunction()
+viewer_field_shot(squares_region ${shots}/two_squares_fields.vtu element_fields_2d --field region)
+viewer_field_shot(squares_x ${shots}/two_squares_fields.vtu element_fields_2d --field x)
+viewer_field_shot(slab_x ${shots}/slab_fields.vtu element_fields_3d --field x --surface measure --clip y:0.5)
+set(fixtures shot_squares_region)
+viewer_check(element_field_low_end --near 68,1,84 20000 ${shots}/squares_region.png)
+viewer_check(element_field_high_end --near 253,231,37 20000 ${shots}/squares_region.png)
+set(fixtures shot_squares_region shot_squares_x)
+viewer_check(element_field_x_differs --differ 20000 ${shots}/squares_region.png ${shots}/squares_x.png)
+set(fixtures shot_slab_x)
+viewer_check(element_field_3d_shaded --shaded 20000 ${shots}/slab_x.png)
+add_test(NAME "viewer: unknown --field exit 2"
+  COMMAND sh -c "\"$0\" \"$1\" --field pressure --screenshot x.png; test $? -eq 2" $<TARGET_FILE:evomesh-viewer>
+          ${PROJECT_SOURCE_DIR}/tests/data/io/medit_square.mesh)
+add_test(NAME "viewer: --field with another --color exit 2"
+  COMMAND sh -c "\"$0\" --demo cylinder-channel --color rho --field vorticity --screenshot x.png; test $? -eq 2" $<TARGET_FILE:evomesh-viewer>)
+
 add_test(NAME "viewer: bad --scheme exit 2"
   COMMAND sh -c "\"$0\" --demo sphere-in-box --scheme euler --screenshot x.png; test $? -eq 2" $<TARGET_FILE:evomesh-viewer>)

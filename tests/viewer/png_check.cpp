@@ -9,6 +9,8 @@
 //                                             (coloured: not grey, not the edge colour, not magenta)
 //                                             in at least 32 distinct colours (shading varies them)
 //   viewer_png_check --differ N A.png B.png   at least N pixels differ between A and B (same size)
+//   viewer_png_check --near R,G,B N A.png     at least N pixels within 2 of (R, G, B) in each channel
+//                                             (a colour of the colour map, drawn flat and unlit)
 #include <stb_image.h>
 
 #include <algorithm>
@@ -111,8 +113,24 @@ int main(int argc, char** argv) {
     std::printf("%ld pixels differ between %s and %s\n", n, argv[3], argv[4]);
     return n >= std::atol(argv[2]) ? 0 : 1;
   }
+  if (argc == 5 && std::strcmp(argv[1], "--near") == 0) {
+    int r = 0, g = 0, b = 0;
+    char extra = 0;
+    if (std::sscanf(argv[2], "%d,%d,%d%c", &r, &g, &b, &extra) != 3) {
+      std::fprintf(stderr, "--near needs R,G,B\n");
+      return 2;
+    }
+    Image img;
+    if (!load(argv[4], img)) return 1;
+    long n = 0;
+    for (long i = 0; i < static_cast<long>(img.w) * img.h; ++i)
+      if (std::abs(img.p[3 * i] - r) <= 2 && std::abs(img.p[3 * i + 1] - g) <= 2 && std::abs(img.p[3 * i + 2] - b) <= 2) ++n;
+    std::printf("%s: %ld pixels near (%d, %d, %d)\n", argv[4], n, r, g, b);
+    return n >= std::atol(argv[3]) ? 0 : 1;
+  }
   std::fprintf(stderr,
                "usage: viewer_png_check --distinct N A.png | --magenta N A.png | --no-magenta A.png | --edges N A.png |\n"
-               "                        --shaded N A.png | --more-edges A.png B.png | --differ N A.png B.png\n");
+               "                        --shaded N A.png | --more-edges A.png B.png | --differ N A.png B.png |\n"
+               "                        --near R,G,B N A.png\n");
   return 2;
 }

@@ -1,5 +1,6 @@
 // The 3D view's logic without a window: the orbit camera, stepping a tetrahedral mesh through the
-// 3D enrichment, the events' resolution, the clipping plane's cut and the highlight.
+// 3D enrichment, the events' resolution, the clipping plane's cut and the highlight, element fields
+// coloured per tetrahedron.
 #include "core3d/check.h"
 #include "io/mesh_io.h"
 #include "tests/support/floating_point_trap.h"
@@ -12,6 +13,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <utility>
@@ -429,4 +431,79 @@ TEST_CASE("sphere-in-box: by cycle, one plot entry per cycle, the scheme changes
   CHECK(d->scheme() == MotionScheme::Laplace);
   CHECK(sphere_x(*app.mesh3d) > 1.25);
   CHECK(core3d::check_mesh(*app.mesh3d).ok());
+}
+
+// --- element fields (per tetrahedron) in the Field colouring --------------------------------------------
+
+TEST_CASE("element fields in 3D: listed, and each tetrahedron's visible faces coloured by its value", "[3d]") {
+  App app;
+  REQUIRE(app.load_demo("box3d"));
+  core3d::TetMesh& m = *app.mesh3d;
+  const int slots = static_cast<int>(m.n_tet_slots());
+  REQUIRE(slots == 384);
+  // "slot": the tetrahedron's slot; "dir": a vector (slot, 0, 0), shown by its magnitude (the same)
+  const int slot = m.add_element_field(ElementFieldInfo{"slot", 1, ElementRule::Conserve});
+  const int dir = m.add_element_field(ElementFieldInfo{"dir", 3, ElementRule::Conserve});
+  for (int t = 0; t < slots; ++t) {
+    m.element_field(t, slot, 0) = t;
+    m.element_field(t, dir, 0) = -t;
+  }
+  const std::vector<std::string> names = app.field_names();
+  CHECK(std::find(names.begin(), names.end(), "slot (element)") != names.end());
+  CHECK(std::find(names.begin(), names.end(), "dir (element)") != names.end());
+  REQUIRE(app.select_field("slot"));
+  app.color_by = ColorBy::Field;
+  for (int t : {0, 7, 383}) CHECK(app.tet_value(t) == t);
+  double lo = -1, hi = -1;
+  app.value_range(lo, hi);
+  CHECK(lo == 0);
+  CHECK(hi == 383);
+  REQUIRE(app.select_field("dir (element)"));
+  CHECK(app.chosen_field().components == 3);
+  CHECK(app.tet_value(7) == 7);  // |(-7, 0, 0)|
+  REQUIRE(app.select_field("slot"));
+
+  auto colour = [](const Batch3D& b, std::size_t j) { return std::array<float, 3>{b.data[9 * j + 6], b.data[9 * j + 7], b.data[9 * j + 8]}; };
+  auto expected = [&](int t) {
+    const Rgb c = colormap((t - lo) / (hi - lo));
+    return std::array<float, 3>{c.r, c.g, c.b};
+  };
+  // The surface by measure: each boundary face the colour of the tetrahedron behind it.
+  app.view3d.surface_by_tag = false;
+  Scene3D scene;
+  build_scene_3d(app, scene);
+  REQUIRE(scene.n_surface_faces == m.n_boundary_faces());
+  for (std::size_t k = 0; k < m.n_boundary_faces(); ++k)
+    for (std::size_t j = 0; j < 3; ++j) CHECK(colour(scene.faces, 3 * k + j) == expected(m.boundary_faces()[k].tet));
+  // The cut (x = 0.5): every face drawn is flat, and the faces of the cut show the colours of the
+  // cut tetrahedra that have a face outside the slab (those inside it show none), each its own.
+  app.view3d.clip = true;
+  app.view3d.clip_axis = 0;
+  app.view3d.clip_fraction = 0.5;
+  build_scene_3d(app, scene);
+  REQUIRE(scene.n_cut_tets == 96);
+  std::set<std::array<float, 3>> cut_colours;
+  for (std::size_t k = 0; k < scene.n_surface_faces + scene.n_cut_faces; ++k) {
+    CHECK(colour(scene.faces, 3 * k + 1) == colour(scene.faces, 3 * k));
+    CHECK(colour(scene.faces, 3 * k + 2) == colour(scene.faces, 3 * k));
+    if (k >= scene.n_surface_faces) cut_colours.insert(colour(scene.faces, 3 * k));
+  }
+  auto cut = [&](int t) {
+    if (!core3d::is_tet(t) || m.is_deleted(t)) return false;
+    double a = 1e300, b = -1e300;
+    for (int v : m.tet(t)) {
+      a = std::min(a, m.point(v)[0]);
+      b = std::max(b, m.point(v)[0]);
+    }
+    return a <= 0.5 && 0.5 < b;
+  };
+  std::set<std::array<float, 3>> want;
+  for (int t = 0; t < slots; ++t) {
+    if (!cut(t)) continue;
+    bool shown = false;
+    for (int n : m.neighbours(t)) shown = shown || !cut(n);
+    if (shown) want.insert(expected(t));
+  }
+  CHECK(want.size() > 48);
+  CHECK(cut_colours == want);
 }

@@ -1,5 +1,6 @@
 // The viewer's logic without a window: the step script, the camera, the colour map, stepping; and
-// that what the viewer steps is what the command runs (the same mesh, vertex by vertex).
+// that what the viewer steps is what the command runs (the same mesh, vertex by vertex); element
+// fields in the Field colouring (flat per triangle).
 #include "core2d/pipeline.h"
 #include "core2d/rectangle_mesh.h"
 #include "demos/demos.h"
@@ -7,12 +8,14 @@
 #include "tests/support/floating_point_trap.h"
 #include "tests/support/same_mesh.h"
 #include "viewer/app.h"
+#include "viewer/batch.h"
 #include "viewer/camera.h"
 #include "viewer/drivers.h"
 #include "viewer/step_script.h"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -323,5 +326,128 @@ TEST_CASE("a 2D mesh file: the viewer, op by op, makes the mesh of the refine pi
     }
     if (had_rho)
       for (core2d::VertexHandle v : app.mesh->vertices()) CHECK(app.mesh->rho(v) == Approx(0.2));
+  }
+}
+
+// --- element fields (per triangle) in the Field colouring ---------------------------------------------
+
+namespace {
+
+// The colour of vertex j of the 2D batch `b` (x, y, r, g, b per vertex).
+std::array<float, 3> batch_color(const Batch& b, std::size_t j) { return {b.data[5 * j + 2], b.data[5 * j + 3], b.data[5 * j + 4]}; }
+
+std::array<float, 3> rgb(const Rgb& c) { return {c.r, c.g, c.b}; }
+
+}  // namespace
+
+TEST_CASE("element fields: listed beside the vertex fields, each triangle coloured flat by its value") {
+  evomesh_test::FloatingPointTrap trap;
+  // The unit square as two triangles, written to a file and loaded as a user's mesh: a vertex field
+  // "t", element fields "density" (0 and 1) and "flux" (a vector: (3, 4) and (0, 0.5)).
+  core2d::RectangleOptions rectangle;
+  rectangle.nx = rectangle.ny = 1;
+  core2d::TriMesh source = core2d::make_rectangle_mesh(rectangle);
+  REQUIRE(source.n_live_faces() == 2);
+  const int t = source.add_field(FieldInfo{"t", 1, TransferRule::Interpolate});
+  const int density = source.add_element_field(ElementFieldInfo{"density", 1, ElementRule::Conserve});
+  const int flux = source.add_element_field(ElementFieldInfo{"flux", 2, ElementRule::Conserve});
+  for (core2d::VertexHandle v : source.vertices()) source.field(v, t)[0] = source.point(v)[0];
+  int k = 0;
+  for (core2d::FaceHandle f : source.faces()) {
+    source.element_field(f.idx(), density, 0) = k;
+    source.element_field(f.idx(), flux, 0) = k == 0 ? 3.0 : 0.0;
+    source.element_field(f.idx(), flux, 1) = k == 0 ? 4.0 : 0.5;
+    ++k;
+  }
+  const std::string path = temporary_path("evomesh_viewer_element_fields.vtu");
+  write_mesh(path, source.to_data());
+
+  App app;
+  REQUIRE(app.load_file(path));
+  CHECK(app.field_names() == std::vector<std::string>{"t", "density (element)", "flux (element)"});
+  CHECK_FALSE(app.select_field("pressure"));
+  CHECK(app.field_index == 0);
+  CHECK_FALSE(app.chosen_field().element);  // entry 0: the vertex field t
+  REQUIRE(app.select_field("density"));     // a bare element field's name
+  CHECK(app.field_index == 1);
+  const FieldChoice chosen = app.chosen_field();
+  CHECK(chosen.element);
+  CHECK(chosen.index == app.mesh->find_element_field("density"));
+  CHECK(chosen.components == 1);
+
+  app.color_by = ColorBy::Field;
+  double lo = -1, hi = -1;
+  std::vector<double> v = app.face_values(lo, hi);
+  CHECK(lo == 0.0);
+  CHECK(hi == 1.0);
+  std::vector<double> seen;
+  for (core2d::FaceHandle f : app.mesh->faces()) {
+    CHECK(v[static_cast<std::size_t>(f.idx())] == app.mesh->element_field(f.idx(), chosen.index, 0));
+    seen.push_back(v[static_cast<std::size_t>(f.idx())]);
+  }
+  std::sort(seen.begin(), seen.end());
+  CHECK(seen == std::vector<double>{0.0, 1.0});
+
+  // The draw buffer: three vertices of its own per triangle, all of the triangle's colour, the two
+  // ends of the colour map.
+  Camera2D cam;
+  cam.width = 400;
+  cam.height = 400;
+  cam.fit(0, 0, 1, 1);
+  Batch faces, edges, highlight;
+  build_batches(app, cam, faces, edges, highlight);
+  REQUIRE(faces.n_vertices() == 6);
+  std::vector<std::array<float, 3>> colours;
+  k = 0;
+  for (core2d::FaceHandle f : app.mesh->faces()) {
+    const std::size_t first = 3 * static_cast<std::size_t>(k++);
+    CHECK(batch_color(faces, first + 1) == batch_color(faces, first));
+    CHECK(batch_color(faces, first + 2) == batch_color(faces, first));
+    const double value = app.mesh->element_field(f.idx(), chosen.index, 0);
+    CHECK(batch_color(faces, first) == rgb(colormap(value)));
+    colours.push_back(batch_color(faces, first));
+  }
+  std::sort(colours.begin(), colours.end());
+  std::vector<std::array<float, 3>> ends = {rgb(colormap(0.0)), rgb(colormap(1.0))};
+  std::sort(ends.begin(), ends.end());
+  CHECK(colours == ends);
+
+  // A vector element field: its magnitude (5 and 0.5), the bar over that range.
+  REQUIRE(app.select_field("flux (element)"));
+  CHECK(app.chosen_field().components == 2);
+  v = app.face_values(lo, hi);
+  CHECK(lo == Approx(0.5));
+  CHECK(hi == Approx(5.0));
+  const int flux_read = app.mesh->find_element_field("flux");
+  for (core2d::FaceHandle f : app.mesh->faces())
+    CHECK(v[static_cast<std::size_t>(f.idx())] ==
+          Approx(std::hypot(app.mesh->element_field(f.idx(), flux_read, 0), app.mesh->element_field(f.idx(), flux_read, 1))));
+  double bar_lo = 0, bar_hi = 0;
+  app.value_range(bar_lo, bar_hi);
+  CHECK(bar_lo == lo);
+  CHECK(bar_hi == hi);
+
+  // The vertex field still: the mean over the corners (t = x: 1/3 and 2/3 on the two triangles).
+  REQUIRE(app.select_field("t"));
+  v = app.face_values(lo, hi);
+  seen.clear();
+  for (core2d::FaceHandle f : app.mesh->faces()) seen.push_back(v[static_cast<std::size_t>(f.idx())]);
+  std::sort(seen.begin(), seen.end());
+  REQUIRE(seen.size() == 2);
+  CHECK(seen[0] == Approx(1.0 / 3));
+  CHECK(seen[1] == Approx(2.0 / 3));
+
+  // Through the pipeline the element field is carried (common/element_transfer.h) and still coloured.
+  REQUIRE(app.select_field("density"));
+  app.step_cycle();
+  REQUIRE(app.done);
+  CHECK(app.mesh->n_live_faces() > 2);
+  CHECK(app.field_names() == std::vector<std::string>{"t", "density (element)", "flux (element)"});
+  v = app.face_values(lo, hi);
+  for (core2d::FaceHandle f : app.mesh->faces()) {
+    const double x = v[static_cast<std::size_t>(f.idx())];
+    CHECK(x == app.mesh->element_field(f.idx(), app.chosen_field().index, 0));
+    CHECK(x >= lo);
+    CHECK(x <= hi);
   }
 }
