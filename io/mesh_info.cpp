@@ -47,6 +47,24 @@ Json MeshInfo::to_json() const {
   Json measures = Json::object();
   for (const auto& [region, measure] : region_measures) measures[std::to_string(region)] = measure;
   j["region_measures"] = measures;
+  Json fs = Json::array();
+  for (const FieldSummary& f : fields) {
+    Json o = Json::object();
+    o["name"] = f.name;
+    o["on"] = f.on_elements ? "element" : "vertex";
+    o["components"] = f.components;
+    o["rule"] = f.rule;
+    auto list = [](const std::vector<double>& x) {
+      Json a = Json::array();
+      for (double v : x) a.push_back(v);
+      return a;
+    };
+    o["min"] = list(f.min);
+    o["max"] = list(f.max);
+    if (f.on_elements) o["integral"] = list(f.integral);
+    fs.push_back(o);
+  }
+  j["fields"] = fs;
   j["interface_facets"] = interface_facets;
   Json it = Json::object();
   for (const auto& [tag, count] : interface_tags) it[std::to_string(tag)] = count;
@@ -117,6 +135,20 @@ std::string MeshInfo::to_text() const {
     const int bar = peak ? static_cast<int>(40.0 * static_cast<double>(histogram.counts[k]) / static_cast<double>(peak) + 0.5) : 0;
     std::snprintf(buf, sizeof buf, "  %3zu-%3zu %9zu %s\n", 10 * k, 10 * k + 10, histogram.counts[k], std::string(static_cast<std::size_t>(bar), '#').c_str());
     s += buf;
+  }
+  if (!fields.empty()) s += "fields\n";
+  for (const FieldSummary& f : fields) {
+    std::snprintf(buf, sizeof buf, "  %-18s %-7s %-16s", f.name.c_str(), f.on_elements ? "element" : "vertex", f.rule.c_str());
+    s += buf;
+    for (int c = 0; c < f.components; ++c) {
+      std::snprintf(buf, sizeof buf, " [%.6g, %.6g]", f.min[static_cast<std::size_t>(c)], f.max[static_cast<std::size_t>(c)]);
+      s += buf;
+      if (f.on_elements) {
+        std::snprintf(buf, sizeof buf, " total %.12g", f.integral[static_cast<std::size_t>(c)]);
+        s += buf;
+      }
+    }
+    s += "\n";
   }
   s += std::string("valid            ") + (valid ? "yes" : "NO") + "\n";
   for (const std::string& p : problems) s += "  problem: " + p + "\n";

@@ -10,12 +10,17 @@
 //   interface_tags (tag -> interface facet count), valid, problems, and for dim 2 min_angle_deg, max_angle_deg, angle_histogram (10-degree bins of
 //   every triangle angle), for dim 3 min_dihedral_deg, max_dihedral_deg, dihedral_histogram, tets_below_10_deg,
 //   tets_above_170_deg;
-//   plus min_shape (the shape measure of section 8, 1 for equilateral) and max_radius_ratio (R/r).
+//   plus min_shape (the shape measure of section 8, 1 for equilateral) and max_radius_ratio (R/r);
+//   fields: one object per vertex and element field, {name, on ("vertex" or "element"),
+//   components, rule (the spelling of common/field_set.h), min, max, and for an element field
+//   integral (the sum of value times measure), each a list of one number per component}.
 #pragma once
 
 #include "common/check_report.h"
+#include "common/field_set.h"
 #include "io/json.h"
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <map>
@@ -31,6 +36,15 @@ struct AngleHistogram {
   std::size_t total() const;
   /// Number of angles below `limit_deg` (bins entirely below it).
   std::size_t below(double limit_deg) const;
+};
+
+/// One field of the mesh, summarised (MeshInfo::fields).
+struct FieldSummary {
+  std::string name;
+  bool on_elements = false;
+  int components = 1;
+  std::string rule;
+  std::vector<double> min, max, integral;  // per component; integral for element fields only
 };
 
 struct MeshInfo {
@@ -57,6 +71,7 @@ struct MeshInfo {
   // (JSON keys tets_below_10_deg, tets_above_170_deg).
   std::size_t tets_below_10_deg = 0;
   std::size_t tets_above_170_deg = 0;
+  std::vector<FieldSummary> fields;         // the vertex fields, then the element fields
 
   /// Whatever the dimension: the smallest (largest) triangle angle in 2D, dihedral angle in 3D.
   double smallest_angle_deg() const { return dim == 3 ? min_dihedral_deg : min_angle_deg; }
@@ -100,6 +115,36 @@ MeshInfo mesh_counts(const Mesh& mesh) {
       ++info.regions[mesh.element_region(e)];
       info.region_measures[mesh.element_region(e)] += mesh.element_measure(e);
     }
+  auto summary = [](const std::string& name, bool on_elements, int components, const char* rule) {
+    FieldSummary s{name, on_elements, components, rule, {}, {}, {}};
+    s.min.assign(static_cast<std::size_t>(components), 1e300);
+    s.max.assign(static_cast<std::size_t>(components), -1e300);
+    if (on_elements) s.integral.assign(static_cast<std::size_t>(components), 0.0);
+    return s;
+  };
+  for (int f = 0; f < mesh.n_fields(); ++f) {
+    FieldSummary s = summary(mesh.field_info(f).name, false, mesh.field_info(f).components, to_string(mesh.field_info(f).rule));
+    for (int v = 0; v < static_cast<int>(mesh.n_vertex_slots()); ++v)
+      if (mesh.is_vertex_live(v))
+        for (int c = 0; c < s.components; ++c) {
+          s.min[static_cast<std::size_t>(c)] = std::min(s.min[static_cast<std::size_t>(c)], mesh.field(v, f, c));
+          s.max[static_cast<std::size_t>(c)] = std::max(s.max[static_cast<std::size_t>(c)], mesh.field(v, f, c));
+        }
+    info.fields.push_back(std::move(s));
+  }
+  for (int f = 0; f < mesh.n_element_fields(); ++f) {
+    const auto& fi = mesh.element_field_info(f);
+    FieldSummary s = summary(fi.name, true, fi.components, to_string(fi.rule));
+    for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e)
+      if (mesh.is_element_live(e))
+        for (int c = 0; c < s.components; ++c) {
+          const double u = mesh.element_field(e, f, c);
+          s.min[static_cast<std::size_t>(c)] = std::min(s.min[static_cast<std::size_t>(c)], u);
+          s.max[static_cast<std::size_t>(c)] = std::max(s.max[static_cast<std::size_t>(c)], u);
+          s.integral[static_cast<std::size_t>(c)] += u * mesh.element_measure(e);
+        }
+    info.fields.push_back(std::move(s));
+  }
   return info;
 }
 

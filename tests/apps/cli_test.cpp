@@ -1731,6 +1731,27 @@ TEST_CASE("element fields: convert keeps them in order, the commands that change
     CHECK(t1 == Approx(t0).epsilon(1e-12));
     CHECK(injected == 1);
   }
+  // The report names each field's rule and its total before and after, as info does.
+  REQUIRE(box.run({"refine", "cf.vtu", "out.vtu", "--size", "0.05", "--field", "density=conserve-linear", "--report", "r.json", "--quiet"}).status == 0);
+  box.write("report.py",
+            "import json\n"
+            "r = json.load(open('r.json'))\n"
+            "a = [f for f in r['initial']['fields'] if f['name'] == 'density'][0]\n"
+            "b = [f for f in r['final']['fields'] if f['name'] == 'density'][0]\n"
+            "print(a['on'], a['rule'], '%.17g %.17g' % (a['integral'][0], b['integral'][0]))\n");
+  REQUIRE(shell(box, "/usr/bin/python3 report.py") == 0);
+  {
+    std::istringstream out(box.read("shell.out"));
+    std::string on, rule;
+    double before = 0, after = 0;
+    out >> on >> rule >> before >> after;
+    CHECK(on == "element");
+    CHECK(rule == "conserve-linear");
+    CHECK(after == Approx(before).epsilon(1e-12));
+    CHECK(before > 100);
+  }
+  const RunResult info = box.run({"info", "cf.vtu"});
+  CHECK(contains(info.out, "density            element conserve"));
   const RunResult bad_rule = box.run({"refine", "cf.vtu", "out2.vtu", "--field", "density=interpolate"});
   CHECK(bad_rule.status == 2);
   CHECK(contains(bad_rule.err, "unknown rule 'interpolate' for an element field (conserve, conserve-linear, inject, recompute)"));
