@@ -1,5 +1,11 @@
-# The evomesh command: parse arguments, fill options, call the libraries, write files.
+# The evomesh command: parse arguments, fill options, call the libraries, write files. Everything but
+# main is the library evomesh_cli, which the Python module links too (apps/in_place.h: the commands
+# that change a mesh, run on a mesh in memory).
 file(GLOB EVOMESH_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(evomesh ${EVOMESH_APP_SOURCES})
-target_link_libraries(evomesh PRIVATE evomesh_demos evomesh_core3d evomesh_core2d)
+list(REMOVE_ITEM EVOMESH_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+add_library(evomesh_cli STATIC ${EVOMESH_APP_SOURCES})
+set_target_properties(evomesh_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(evomesh_cli PUBLIC evomesh_demos evomesh_core3d evomesh_core2d)
+add_executable(evomesh main.cpp)
+target_link_libraries(evomesh PRIVATE evomesh_cli)
 install(TARGETS evomesh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

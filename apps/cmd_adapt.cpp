@@ -18,7 +18,7 @@ namespace evomesh::app {
 namespace {
 
 template <class Mesh>
-int adapt(const Args& args, AnyMesh& any, Mesh& m, const StaticAdaptationOptions<Mesh>& options) {
+void adapt(const Args& args, Mesh& m, const StaticAdaptationOptions<Mesh>& options) {
   const int field = m.find_field(args.get("error"));
   if (field < 0 || m.field_info(field).components != 1)
     throw InputError(args.positional()[0], 0, "no scalar vertex field '" + args.get("error") + "' for the error estimator" + field_list(m));
@@ -45,12 +45,7 @@ int adapt(const Args& args, AnyMesh& any, Mesh& m, const StaticAdaptationOptions
   const MeshInfo info = mesh_info_of(m);
   if (!info.valid) throw InternalError("the result is not a valid mesh: " + info.problems.front());
   report.set_final(info);
-  save_mesh(args.positional()[1], any, args);
   report.write(args.get("report"));
-  if (!args.quiet())
-    std::cout << args.positional()[1] << ": " << info.elements << (Mesh::dim == 3 ? " tetrahedra, dihedral angles " : " triangles, angles ")
-              << info.smallest_angle_deg() << " to " << info.largest_angle_deg() << " degrees\n";
-  return 0;
 }
 
 }  // namespace
@@ -79,7 +74,7 @@ Command adapt_command() {
                   {"reorient", false, "reverse a consistently inverted input mesh"}};
   for (const auto& specs : {size_option_specs(), hausdorff_option_specs()}) spec.options.insert(spec.options.end(), specs.begin(), specs.end());
   spec.min_positional = spec.max_positional = 2;
-  return {spec, [](const Args& args) {
+  const auto apply = [](const Args& args, AnyMesh& mesh) {
             if (!args.has("error")) throw UsageError("adapt: --error NAME is required");
             StaticAdaptationOptions<core2d::TriMesh> options;
             options.parameters.lambda = args.get_double("lambda", 1.0);
@@ -91,20 +86,19 @@ Command adapt_command() {
             options.passes = static_cast<int>(passes);
             options.enrichment.method = placement_method(args);
             set_hausdorff_options(args, options.coarsening.collapse);
-            AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet(), args.get("size-file"));
             drop_element_fields(mesh, args.positional()[0], args.quiet());
             set_field_rules(mesh, args.get("field"), args.positional()[0]);
-            format_from_path(args.positional()[1]);
             if (mesh.dim == 3) {
               if (args.get("method", "cpi") != "cpi") throw UsageError("adapt: --method " + args.get("method") + " is planar only (3D: cpi)");
               StaticAdaptationOptions<core3d::TetMesh> options3;
               options3.parameters = options.parameters;
               options3.passes = options.passes;
               set_hausdorff_options(args, options3.coarsening.collapse);
-              return adapt(args, mesh, mesh.tet, options3);
+              return adapt(args, mesh.tet, options3);
             }
-            return adapt(args, mesh, mesh.tri, options);
-          }};
+            adapt(args, mesh.tri, options);
+          };
+  return {spec, file_command(apply), apply};
 }
 
 }  // namespace evomesh::app

@@ -262,24 +262,21 @@ Command move_command() {
                   {"reorient", false, "reverse a consistently inverted input mesh"}};
   for (const auto& specs : {size_option_specs(), hausdorff_option_specs()}) spec.options.insert(spec.options.end(), specs.begin(), specs.end());
   spec.min_positional = spec.max_positional = 2;
-  return {spec, [](const Args& args) {
+  const auto apply = [](const Args& args, AnyMesh& mesh) {
             if (!args.has("tag")) throw UsageError("move: --tag T is required");
             const int kinds = args.has("translate") + args.has("rotate") + args.has("displacement");
             if (kinds != 1) throw UsageError("move: give exactly one of --translate, --rotate, --displacement");
             if (args.has("rotate") != args.has("about")) throw UsageError("move: --rotate and --about go together");
             const long cycles = args.get_int("cycles", 1);
             if (cycles < 1 || cycles > 1000) throw UsageError("move: --cycles must be between 1 and 1000");
-            AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet(), args.get("size-file"));
             drop_element_fields(mesh, args.positional()[0], args.quiet());
             set_field_rules(mesh, args.get("field"), args.positional()[0]);
-            format_from_path(args.positional()[1]);
             if (mesh.dim == 2)
               move_2d(args, mesh, static_cast<int>(cycles));
             else
               move_3d(args, mesh, static_cast<int>(cycles));
-            save_mesh(args.positional()[1], mesh, args);
-            return 0;
-          }};
+          };
+  return {spec, file_command(apply, false), apply};
 }
 
 }  // namespace evomesh::app

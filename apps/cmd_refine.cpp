@@ -18,22 +18,17 @@ namespace evomesh::app {
 
 namespace {
 
-AnyMesh load_any(const Args& args) {
-  AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet(), args.get("size-file"));
-  drop_element_fields(mesh, args.positional()[0], args.quiet());
-  set_field_rules(mesh, args.get("field"), args.positional()[0]);
-  format_from_path(args.positional()[1]);  // refuse an unknown output type before any work
-  return mesh;
-}
 
 const std::vector<OptionSpec> kCommonFileOptions = {
     {"report", true, "FILE  write a JSON report (initial/final INFO, counts, stage seconds)"},
     {"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"}, {"binary", false, "write binary files: .msh binary, .vtu appended raw zlib-compressed data (the default above 100000 cells)"}, {"ascii", false, "write ASCII files whatever the size"},
     {"reorient", false, "reverse a consistently inverted input mesh instead of refusing it"}};
 
-// Runs the pipeline on the mesh of either dimension, writes the output and the report.
+// Runs the pipeline on the mesh of either dimension and writes the report.
 template <class Mesh>
-int run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Mesh> options, bool collapses, bool insertions) {
+void run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Mesh> options, bool collapses, bool insertions) {
+  drop_element_fields(any, args.positional()[0], args.quiet());
+  set_field_rules(any, args.get("field"), args.positional()[0]);
   Report report;
   report.set_initial(mesh_info_of(mesh));
   set_hausdorff_options(args, options.coarsening.collapse);
@@ -56,13 +51,7 @@ int run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Mes
   const MeshInfo info = mesh_info_of(mesh);
   if (!info.valid) throw InternalError("the result is not a valid mesh: " + info.problems.front());
   report.set_final(info);
-  save_mesh(args.positional()[1], any, args);
   report.write(args.get("report"));
-  if (!args.quiet())
-    std::cout << args.positional()[1] << ": " << info.elements << (Mesh::dim == 3 ? " tetrahedra, " : " triangles, ") << info.vertices
-              << (Mesh::dim == 3 ? " vertices, dihedral angles " : " vertices, angles ") << info.smallest_angle_deg() << " to "
-              << info.largest_angle_deg() << " degrees\n";
-  return 0;
 }
 
 }  // namespace
@@ -99,17 +88,17 @@ Command refine_command() {
   for (const OptionSpec& o : hausdorff_option_specs()) spec.options.push_back(o);
   spec.options.insert(spec.options.end(), kCommonFileOptions.begin(), kCommonFileOptions.end());
   spec.min_positional = spec.max_positional = 2;
-  return {spec, [](const Args& args) {
-            AnyMesh mesh = load_any(args);
-            if (mesh.dim == 3) {
-              if (args.get("method", "cpi") != "cpi")
-                throw UsageError("refine: --method " + args.get("method") + " is planar only: tetrahedra are refined by circumcenter insertion (cpi)");
-              return run_pipeline(args, mesh, mesh.tet, refine_pipeline<core3d::TetMesh>(), false, true);
-            }
-            PipelineOptions<core2d::TriMesh> options = refine_pipeline<core2d::TriMesh>();
-            options.enrichment.method = placement_method(args);
-            return run_pipeline(args, mesh, mesh.tri, options, true, true);
-          }};
+  const auto apply = [](const Args& args, AnyMesh& mesh) {
+    if (mesh.dim == 3) {
+      if (args.get("method", "cpi") != "cpi")
+        throw UsageError("refine: --method " + args.get("method") + " is planar only: tetrahedra are refined by circumcenter insertion (cpi)");
+      return run_pipeline(args, mesh, mesh.tet, refine_pipeline<core3d::TetMesh>(), false, true);
+    }
+    PipelineOptions<core2d::TriMesh> options = refine_pipeline<core2d::TriMesh>();
+    options.enrichment.method = placement_method(args);
+    run_pipeline(args, mesh, mesh.tri, options, true, true);
+  };
+  return {spec, file_command(apply), apply};
 }
 
 Command coarsen_command() {
@@ -129,16 +118,16 @@ Command coarsen_command() {
   for (const OptionSpec& o : hausdorff_option_specs()) spec.options.push_back(o);
   spec.options.insert(spec.options.end(), kCommonFileOptions.begin(), kCommonFileOptions.end());
   spec.min_positional = spec.max_positional = 2;
-  return {spec, [](const Args& args) {
-            if (!args.has("size") && !args.has("size-field")) throw UsageError("coarsen: --size H or --size-field NAME is required");
-            AnyMesh mesh = load_any(args);
-            const auto without_swaps = [&](auto options) {
-              if (args.has("no-swap")) options.stages.pop_back();
-              return options;
-            };
-            if (mesh.dim == 3) return run_pipeline(args, mesh, mesh.tet, without_swaps(coarsen_pipeline<core3d::TetMesh>()), true, false);
-            return run_pipeline(args, mesh, mesh.tri, without_swaps(coarsen_pipeline<core2d::TriMesh>()), true, false);
-          }};
+  const auto apply = [](const Args& args, AnyMesh& mesh) {
+    if (!args.has("size") && !args.has("size-field")) throw UsageError("coarsen: --size H or --size-field NAME is required");
+    const auto without_swaps = [&](auto options) {
+      if (args.has("no-swap")) options.stages.pop_back();
+      return options;
+    };
+    if (mesh.dim == 3) return run_pipeline(args, mesh, mesh.tet, without_swaps(coarsen_pipeline<core3d::TetMesh>()), true, false);
+    run_pipeline(args, mesh, mesh.tri, without_swaps(coarsen_pipeline<core2d::TriMesh>()), true, false);
+  };
+  return {spec, file_command(apply), apply};
 }
 
 Command swap_command() {
@@ -154,11 +143,11 @@ Command swap_command() {
   spec.options = kCommonFileOptions;
   spec.options.push_back(field_option_spec());
   spec.min_positional = spec.max_positional = 2;
-  return {spec, [](const Args& args) {
-            AnyMesh mesh = load_any(args);
-            if (mesh.dim == 3) return run_pipeline(args, mesh, mesh.tet, swap_pipeline<core3d::TetMesh>(), false, false);
-            return run_pipeline(args, mesh, mesh.tri, swap_pipeline<core2d::TriMesh>(), false, false);
-          }};
+  const auto apply = [](const Args& args, AnyMesh& mesh) {
+    if (mesh.dim == 3) return run_pipeline(args, mesh, mesh.tet, swap_pipeline<core3d::TetMesh>(), false, false);
+    run_pipeline(args, mesh, mesh.tri, swap_pipeline<core2d::TriMesh>(), false, false);
+  };
+  return {spec, file_command(apply), apply};
 }
 
 }  // namespace evomesh::app

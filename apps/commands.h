@@ -24,10 +24,21 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+struct AnyMesh;  // apps/mesh_file.h
+
 struct Command {
   CommandSpec spec;
   std::function<int(const Args&)> run;
+  /// For the commands that change a mesh (refine, coarsen, swap, adapt, move): the work on a mesh in
+  /// memory, everything but reading IN and writing OUT (the field rules, the run, the report to
+  /// --report). `run` is then file_command(apply): read, apply, write. The Python module calls it
+  /// (apps/in_place.h).
+  std::function<void(const Args&, AnyMesh&)> apply;
 };
+
+/// The `run` of a command that changes a mesh: reads IN (refusing an unknown OUT type before any
+/// work), applies, writes OUT, and prints a line about it unless --quiet.
+std::function<int(const Args&)> file_command(std::function<void(const Args&, AnyMesh&)> apply, bool summary = true);
 
 Command info_command();
 Command convert_command();

@@ -1,5 +1,7 @@
 #include "apps/mesh_file.h"
 
+#include "apps/commands.h"
+
 #include "common/element_quality.h"
 #include "common/error.h"
 #include "common/field_set.h"
@@ -47,6 +49,30 @@ bool is_quality_measure(const std::string& name) {
 }
 }  // namespace
 
+AnyMesh build_mesh(MeshData data, bool reorient, std::vector<std::string>& warnings) {
+  AnyMesh mesh;
+  mesh.dim = data.dim;
+  // The element fields go into the mesh (carried by every operator), but for the quality measures
+  // (recomputed on every write) and those of more than three components, which only convert keeps.
+  std::vector<CellField> carried;
+  for (CellField& f : data.cell_fields) {
+    if (is_quality_measure(f.name)) continue;
+    if (f.components >= 1 && f.components <= 3) carried.push_back(std::move(f));
+    else mesh.element_fields.push_back(std::move(f));
+  }
+  data.cell_fields = std::move(carried);
+  if (data.dim == 2) {
+    core2d::BuildOptions options;
+    options.reorient = reorient;
+    mesh.tri = core2d::TriMesh::from_data(data, warnings, options);
+  } else {
+    core3d::BuildOptions options;
+    options.reorient = reorient;
+    mesh.tet = core3d::TetMesh::from_data(data, warnings, options);
+  }
+  return mesh;
+}
+
 AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet, const std::string& size_file) {
   std::vector<std::string> warnings;
   MeshData data = read_mesh(path, warnings);
@@ -62,26 +88,8 @@ AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet, const std:
     }
   }
   AnyMesh mesh;
-  mesh.dim = data.dim;
-  // The element fields go into the mesh (carried by every operator), but for the quality measures
-  // (recomputed on every write) and those of more than three components, which only convert keeps.
-  std::vector<CellField> carried;
-  for (CellField& f : data.cell_fields) {
-    if (is_quality_measure(f.name)) continue;
-    if (f.components >= 1 && f.components <= 3) carried.push_back(std::move(f));
-    else mesh.element_fields.push_back(std::move(f));
-  }
-  data.cell_fields = std::move(carried);
   try {
-    if (data.dim == 2) {
-      core2d::BuildOptions options;
-      options.reorient = reorient;
-      mesh.tri = core2d::TriMesh::from_data(data, warnings, options);
-    } else {
-      core3d::BuildOptions options;
-      options.reorient = reorient;
-      mesh.tet = core3d::TetMesh::from_data(data, warnings, options);
-    }
+    mesh = build_mesh(std::move(data), reorient, warnings);
   } catch (const InputError& e) {
     // The library says the mesh could be reversed; the remedy it means is this command's flag.
     if (e.reason() != InputError::Reason::ConsistentlyReversed) throw;
@@ -182,5 +190,21 @@ void save_mesh(const std::string& path, const AnyMesh& mesh, const WriteOptions&
 }
 
 MeshInfo info_of(const AnyMesh& mesh) { return mesh.dim == 2 ? core2d::mesh_info(mesh.tri) : core3d::mesh_info(mesh.tet); }
+
+std::function<int(const Args&)> file_command(std::function<void(const Args&, AnyMesh&)> apply, bool summary) {
+  return [apply, summary](const Args& args) {
+    AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet(), args.get("size-file"));
+    format_from_path(args.positional()[1]);  // refuse an unknown output type before any work
+    apply(args, mesh);
+    save_mesh(args.positional()[1], mesh, args);
+    if (summary && !args.quiet()) {
+      const MeshInfo info = info_of(mesh);
+      std::cout << args.positional()[1] << ": " << info.elements << (mesh.dim == 3 ? " tetrahedra, " : " triangles, ") << info.vertices
+                << (mesh.dim == 3 ? " vertices, dihedral angles " : " vertices, angles ") << info.smallest_angle_deg() << " to "
+                << info.largest_angle_deg() << " degrees\n";
+    }
+    return 0;
+  };
+}
 
 }  // namespace evomesh::app

@@ -34,6 +34,11 @@ void drop_element_fields(AnyMesh& mesh, const std::string& path, bool quiet);
 /// fields there are) for an unknown field.
 void set_field_rules(AnyMesh& mesh, const std::string& list, const std::string& path);
 
+/// Builds the mesh of either dimension from the neutral data (the core's from_data: InputError for
+/// anything invalid), the element fields of 1 to 3 components into it, the quality measures evomesh
+/// writes dropped, wider element fields kept aside (AnyMesh::element_fields). Warnings are appended.
+AnyMesh build_mesh(MeshData data, bool reorient, std::vector<std::string>& warnings);
+
 /// Reads and builds the mesh; warnings go to stderr unless quiet. Throws InputError; for a consistently
 /// reversed mesh its problem ends by naming --reorient.
 /// With `size_file` (an MMG .sol), its sizes become the mesh's rho; a .mesh without one takes the

@@ -1,0 +1,179 @@
+"""The Python module over the library: arrays in and out, files, fields, the operators in memory
+(the same as the command, vertex for vertex), errors as Python exceptions, meshio interop."""
+import os
+import re
+import subprocess
+
+import numpy as np
+import pytest
+
+import evomesh
+from conftest import COMMAND, DATA
+
+
+def square(n=6):
+    """An n x n grid of the unit square, two triangles per cell, the boundary tagged 1..4."""
+    x, y = np.meshgrid(np.linspace(0, 1, n + 1), np.linspace(0, 1, n + 1))
+    points = np.column_stack([x.ravel(), y.ravel()])
+    index = lambda i, j: j * (n + 1) + i
+    elements = []
+    for j in range(n):
+        for i in range(n):
+            a, b, c, d = index(i, j), index(i + 1, j), index(i + 1, j + 1), index(i, j + 1)
+            elements += [[a, b, c], [a, c, d]]
+    facets, tags = [], []
+    for i in range(n):
+        facets += [[index(i, 0), index(i + 1, 0)], [index(n, i), index(n, i + 1)], [index(i + 1, n), index(i, n)], [index(0, i + 1), index(0, i)]]
+        tags += [1, 2, 3, 4]
+    return points, np.array(elements), np.array(facets), np.array(tags)
+
+
+def test_arrays_round_trip_exactly():
+    points, elements, facets, tags = square()
+    regions = np.where(points[elements].mean(axis=1)[:, 0] < 0.5, 10, 11)
+    mesh = evomesh.TriMesh(points, elements, facets, tags, regions)
+    assert mesh.dim == 2 and len(mesh) == len(elements)
+    assert np.array_equal(mesh.points, points)
+    assert np.array_equal(mesh.elements, elements)
+    assert np.array_equal(mesh.regions, regions)
+    got = {tuple(sorted(f)): t for f, t in zip(mesh.facets.tolist(), mesh.facet_tags.tolist())}
+    assert got == {tuple(sorted(f)): t for f, t in zip(facets.tolist(), tags.tolist())}
+    assert mesh.check() == []
+    info = mesh.info()
+    assert info["elements"] == len(elements) and info["regions"] == {"10": 36, "11": 36} and info["valid"]
+
+
+def test_a_mesh_without_facets_finds_its_boundary():
+    points, elements, _, _ = square(3)
+    with pytest.warns(UserWarning, match="tag 0"):
+        mesh = evomesh.TriMesh(points, elements)
+    assert len(mesh.facets) == 12 and set(mesh.facet_tags.tolist()) == {0}
+
+
+def test_a_tetrahedral_mesh_from_arrays():
+    points = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1.0]])
+    elements = np.array([[0, 1, 2, 3], [1, 2, 3, 4]])
+    with pytest.warns(UserWarning):
+        mesh = evomesh.TetMesh(points, elements)
+    assert mesh.dim == 3 and len(mesh) == 2 and np.array_equal(mesh.points, points)
+    assert mesh.check() == []
+    mesh.refine(size=0.3)
+    assert len(mesh) > 20 and mesh.check() == []
+
+
+@pytest.mark.parametrize("change, problem", [
+    (lambda p, e: (p[:, :1], e), "points must have shape (n, 2)"),
+    (lambda p, e: (p, e.astype(float)), "elements must be an integer array"),
+    (lambda p, e: (p, e[:, :2]), "elements must have shape (m, 3)"),
+    (lambda p, e: (p, np.where(e == 5, 99, e)), "names vertex 99, which does not exist"),
+    (lambda p, e: (p.__setitem__((7, 1), np.nan) or p, e), "points[7] is not finite"),
+    (lambda p, e: (p, e[:, ::-1]), "clockwise"),
+])
+def test_bad_arrays_raise_input_error_naming_the_problem(change, problem):
+    points, elements, facets, tags = square(3)
+    p, e = change(points.copy(), elements.copy())
+    with pytest.raises(evomesh.InputError, match=re.escape(problem)):
+        evomesh.TriMesh(p, e)
+
+
+def test_fields_in_and_out_and_their_rules():
+    points, elements, facets, tags = square(8)
+    mesh = evomesh.TriMesh(points, elements, facets, tags)
+    u = 0.1 * points[:, 0] - 0.3 * points[:, 1] + 0.7
+    mesh.vertex_fields["u"] = u
+    mesh.vertex_fields["v"] = (np.column_stack([points[:, 1], -points[:, 0]]), "move-with-vertex")
+    centroids = points[elements].mean(axis=1)
+    mesh.element_fields["density"] = 1 + centroids[:, 0]
+    mesh.element_fields["label"] = (np.arange(len(elements), dtype=float), "inject")
+    assert np.array_equal(mesh.vertex_fields["u"], u)
+    assert mesh.vertex_fields.rule("v") == "move-with-vertex" and mesh.vertex_fields["v"].shape == (len(points), 2)
+    assert sorted(mesh.element_fields) == ["density", "label"]
+    mass = mesh.info()["fields"][2]["integral"][0]
+    report = mesh.refine(size=0.05, field={"density": "conserve-linear"})
+    assert mesh.element_fields.rule("density") == "conserve-linear"
+    after = [f for f in report["final"]["fields"] if f["name"] == "density"][0]
+    assert after["integral"][0] == pytest.approx(mass, rel=1e-12)
+    # a linear vertex field stays exact, the centroids' linear density too
+    p = mesh.points
+    assert np.max(np.abs(mesh.vertex_fields["u"] - (0.1 * p[:, 0] - 0.3 * p[:, 1] + 0.7))) < 1e-12
+    c = p[mesh.elements].mean(axis=1)
+    assert np.max(np.abs(mesh.element_fields["density"] - (1 + c[:, 0]))) < 1e-12
+    assert set(mesh.element_fields["label"].tolist()) <= set(range(len(elements)))
+    with pytest.raises(evomesh.InputError, match="one row per vertex"):
+        mesh.vertex_fields["w"] = np.zeros(3)
+    with pytest.raises(evomesh.InputError, match="not finite"):
+        mesh.element_fields["w"] = np.full(len(mesh), np.nan)
+    with pytest.raises(evomesh.UsageError, match="unknown element field rule"):
+        mesh.element_fields["w"] = (np.zeros(len(mesh)), "interpolate")
+    with pytest.raises(KeyError):
+        mesh.vertex_fields["nothing"]
+
+
+def test_the_operators_in_memory_equal_the_command_vertex_for_vertex(tmp_path):
+    """refine, then 5 cycles of a moving inclusion, in Python and by the command (through a binary
+    file between the two, as the command must; a file numbers the mesh afresh, so Python does the
+    same): the same points and elements, bit for bit."""
+    source = os.path.join(DATA, "core2d", "inclusion.msh")
+    mesh = evomesh.read(source)
+    mesh.refine(size=0.04)
+    mesh.write(tmp_path / "p.msh", binary=True)
+    mesh = evomesh.read(tmp_path / "p.msh")
+    report = mesh.move(tag=5, translate=(0.15, 0.05), cycles=5)
+    assert len(report["cycles"]) == 5 and report["ok"]
+    subprocess.run([COMMAND, "refine", source, str(tmp_path / "a.msh"), "--size", "0.04", "--binary", "--quiet"], check=True)
+    subprocess.run([COMMAND, "move", str(tmp_path / "a.msh"), str(tmp_path / "b.msh"), "--tag", "5", "--translate", "0.15,0.05",
+                    "--cycles", "5", "--binary", "--quiet"], check=True)
+    command = evomesh.read(tmp_path / "b.msh")
+    assert np.array_equal(mesh.points, command.points)
+    assert np.array_equal(mesh.elements, command.elements)
+
+
+def test_errors_are_python_exceptions(tmp_path):
+    mesh = evomesh.read(os.path.join(DATA, "core2d", "inclusion.msh"))
+    with pytest.raises(evomesh.UsageError, match="unknown option --sise"):
+        mesh.refine(sise=0.1)
+    with pytest.raises(evomesh.UsageError, match="--size H or --size-field NAME is required"):
+        mesh.coarsen()
+    with pytest.raises(evomesh.UsageError, match="give exactly one of"):
+        mesh.move(tag=5)
+    bad = tmp_path / "bad.msh"
+    bad.write_text("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 2 1 2\n")
+    with pytest.raises(evomesh.InputError, match="bad.msh"):
+        evomesh.read(bad)
+    with pytest.raises(evomesh.InputError):
+        evomesh.read(tmp_path / "missing.msh")
+
+
+@pytest.mark.parametrize("name", ["core2d/inclusion.msh", "core3d/two_volumes.msh"])
+def test_meshio_round_trip_with_tags_and_fields(name, tmp_path):
+    meshio = pytest.importorskip("meshio")
+    mesh = evomesh.read(os.path.join(DATA, name))
+    mesh.vertex_fields["u"] = mesh.points[:, 0] * 2
+    mesh.element_fields["density"] = np.linspace(1, 2, len(mesh))
+    m = mesh.to_meshio()
+    meshio.write(tmp_path / "m.vtu", m)
+    back = evomesh.from_meshio(meshio.read(tmp_path / "m.vtu"))
+    assert type(back) is type(mesh)
+    assert np.array_equal(back.points, mesh.points)
+    assert np.array_equal(back.elements, mesh.elements)
+    assert np.array_equal(back.regions, mesh.regions)
+    assert np.array_equal(back.vertex_fields["u"], mesh.vertex_fields["u"])
+    assert np.array_equal(back.element_fields["density"], mesh.element_fields["density"])
+    assert back.info()["interface_facets"] == mesh.info()["interface_facets"]
+    assert back.info()["tags"] == mesh.info()["tags"]
+
+
+def test_write_and_read_back_every_format(tmp_path):
+    mesh = evomesh.read(os.path.join(DATA, "core2d", "two_squares.msh"))
+    mesh.element_fields["density"] = np.arange(len(mesh), dtype=float)
+    for name, options in [("a.msh", {}), ("b.msh", {"binary": True}), ("c.vtu", {"binary": True}), ("d.vtu", {"ascii": True}), ("e.mesh", {})]:
+        mesh.write(tmp_path / name, **options)
+        back = evomesh.read(tmp_path / name)
+        assert np.array_equal(back.points, mesh.points), name
+        if not name.endswith(".mesh"):
+            assert np.array_equal(back.element_fields["density"], mesh.element_fields["density"]), name
+
+
+def test_help_says_what_the_command_does():
+    assert "length density rho" in evomesh.TriMesh.refine.__doc__
+    assert "conserve" in evomesh.TriMesh.element_fields.__doc__
