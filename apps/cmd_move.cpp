@@ -134,9 +134,20 @@ void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& b
   if (failed) throw Incomplete("the movement stage failed in cycle " + std::to_string(per_cycle.size()) + ": the mesh is the last valid state");
 }
 
-void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
+}  // namespace
+
+int move_cycles(const Args& args) {
+  if (!args.has("tag")) throw UsageError("move: --tag T is required");
+  const int kinds = args.has("translate") + args.has("rotate") + args.has("displacement");
+  if (kinds != 1) throw UsageError("move: give exactly one of --translate, --rotate, --displacement");
+  if (args.has("rotate") != args.has("about")) throw UsageError("move: --rotate and --about go together");
+  const long cycles = args.get_int("cycles", 1);
+  if (cycles < 1 || cycles > 1000) throw UsageError("move: --cycles must be between 1 and 1000");
+  return static_cast<int>(cycles);
+}
+
+CycleRequest<core2d::TriMesh> move_request(const Args& args, core2d::TriMesh& m, int cycles) {
   if (args.has("axis")) throw UsageError("move: --axis is for 3D meshes (a 2D rotation turns about z)");
-  core2d::TriMesh& m = mesh.tri;
   const int tag = resolve_tag(m.tag_names(), args.get("tag"));
   const double k = static_cast<double>(cycles);
   TagMotion motion;
@@ -159,22 +170,33 @@ void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
   boundary.set(tag, motion);
   // A sliding wall takes the tangential part of the same motion (core2d/boundary_motion.h, rule 2).
   for (int t : sliding_tags(args, m.tag_names(), tag)) boundary.set(t, motion.slide());
-  if (args.has("move-only")) return move_only(args, mesh, m, boundary, cycles);
-  DynamicCycleOptions<core2d::TriMesh> options = cycle_options(args);
-  set_velocity_options(args, options);
-  options.rho = size_options(args, m.tag_names(), m.has_rho());
-  options.max_elements = max_elements(args, 2);  // the size guard, inside the cycle
-  set_hausdorff_options(args, options.coarsening.collapse);
+  CycleRequest<core2d::TriMesh> request{boundary, {}, cycles};
+  if (args.has("move-only")) return request;
+  request.options = cycle_options(args);
+  set_velocity_options(args, request.options);
+  request.options.rho = size_options(args, m.tag_names(), m.has_rho());
+  request.options.max_elements = max_elements(args, 2);  // the size guard, inside the cycle
+  set_hausdorff_options(args, request.options.coarsening.collapse);
+  return request;
+}
+
+namespace {
+
+void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
+  core2d::TriMesh& m = mesh.tri;
+  const CycleRequest<core2d::TriMesh> request = move_request(args, m, cycles);
+  if (args.has("move-only")) return move_only(args, mesh, m, request.motion, cycles);
   try {
-    run_cycles(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args);
+    run_cycles(m, request.motion, cycles, request.options, "move", args.get("out"), args.get("report"), args);
   } catch (const RequestError& e) {  // the size guard (no other request of the cycle is refused)
     throw_size_refusal(e);
   }
 }
 
-void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
+}  // namespace
+
+CycleRequest<core3d::TetMesh> move_request(const Args& args, core3d::TetMesh& m, int cycles) {
   if (args.get("method", "cpi") != "cpi") throw UsageError("move: --method " + args.get("method") + " is planar only (3D: cpi)");
-  core3d::TetMesh& m = mesh.tet;
   const int tag = resolve_tag(m.tag_names(), args.get("tag"));
   if (std::none_of(m.boundary_faces().begin(), m.boundary_faces().end(), [&](const core3d::BoundaryFace& f) { return f.tag == tag; }))
     throw UsageError("move: no boundary face is tagged " + std::to_string(tag));
@@ -202,16 +224,25 @@ void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
   boundary.set(tag, motion);
   // A sliding wall takes the tangential part of the same motion (core3d/boundary_motion.h, rule 2).
   for (int t : sliding_tags(args, m.tag_names(), tag)) boundary.set(t, motion.slide());
-  if (args.has("move-only")) return move_only(args, mesh, m, boundary, cycles);
-  DynamicCycleOptions<core3d::TetMesh> options;
-  options.motion = cycle_options(args).motion;
-  options.settle_rounds = settle_rounds(args);
-  set_velocity_options(args, options);
-  options.rho = size_options(args, m.tag_names(), m.has_rho());
-  options.max_elements = max_elements(args, 3);
-  set_hausdorff_options(args, options.coarsening.collapse);
+  CycleRequest<core3d::TetMesh> request{boundary, {}, cycles};
+  if (args.has("move-only")) return request;
+  request.options.motion = cycle_options(args).motion;
+  request.options.settle_rounds = settle_rounds(args);
+  set_velocity_options(args, request.options);
+  request.options.rho = size_options(args, m.tag_names(), m.has_rho());
+  request.options.max_elements = max_elements(args, 3);
+  set_hausdorff_options(args, request.options.coarsening.collapse);
+  return request;
+}
+
+namespace {
+
+void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
+  core3d::TetMesh& m = mesh.tet;
+  const CycleRequest<core3d::TetMesh> request = move_request(args, m, cycles);
+  if (args.has("move-only")) return move_only(args, mesh, m, request.motion, cycles);
   try {
-    run_cycles_3d(m, boundary, cycles, options, "move", args.get("out"), args.get("report"), args, Json::object());
+    run_cycles_3d(m, request.motion, cycles, request.options, "move", args.get("out"), args.get("report"), args, Json::object());
   } catch (const RequestError& e) {  // the size guard
     throw_size_refusal(e);
   }
@@ -263,18 +294,13 @@ Command move_command() {
   for (const auto& specs : {size_option_specs(), hausdorff_option_specs()}) spec.options.insert(spec.options.end(), specs.begin(), specs.end());
   spec.min_positional = spec.max_positional = 2;
   const auto apply = [](const Args& args, AnyMesh& mesh) {
-            if (!args.has("tag")) throw UsageError("move: --tag T is required");
-            const int kinds = args.has("translate") + args.has("rotate") + args.has("displacement");
-            if (kinds != 1) throw UsageError("move: give exactly one of --translate, --rotate, --displacement");
-            if (args.has("rotate") != args.has("about")) throw UsageError("move: --rotate and --about go together");
-            const long cycles = args.get_int("cycles", 1);
-            if (cycles < 1 || cycles > 1000) throw UsageError("move: --cycles must be between 1 and 1000");
+            const int cycles = move_cycles(args);
             drop_element_fields(mesh, args.positional()[0], args.quiet());
             set_field_rules(mesh, args.get("field"), args.positional()[0]);
             if (mesh.dim == 2)
-              move_2d(args, mesh, static_cast<int>(cycles));
+              move_2d(args, mesh, cycles);
             else
-              move_3d(args, mesh, static_cast<int>(cycles));
+              move_3d(args, mesh, cycles);
           };
   return {spec, file_command(apply, false), apply};
 }

@@ -56,6 +56,20 @@ int run_cylinder_channel_demo(const Args& args);
 int run_disk_in_duct_demo(const Args& args);
 Command move_command();
 
+/// What `evomesh move` would run on a mesh: the boundary motion of one cycle, the cycle's options,
+/// the number of cycles (from --tag, --translate / --rotate / --displacement, --cycles and the rest;
+/// UsageError as the command's). For the Python module's cycle object (apps/in_place.h).
+template <class Mesh>
+struct CycleRequest {
+  BoundaryMotion motion;
+  DynamicCycleOptions<Mesh> options;
+  int cycles = 1;
+};
+/// move's checks of --tag, the kind of motion and --cycles; the number of cycles.
+int move_cycles(const Args& args);
+CycleRequest<core2d::TriMesh> move_request(const Args& args, core2d::TriMesh& mesh, int cycles);
+CycleRequest<core3d::TetMesh> move_request(const Args& args, core3d::TetMesh& mesh, int cycles);
+
 /// The dynamic cycle's options: `options` (a demo's, or the library's defaults) with --scheme,
 /// --method and --settle applied.
 DynamicCycleOptions<core2d::TriMesh> cycle_options(const Args& args, DynamicCycleOptions<core2d::TriMesh> options = {});

@@ -15,6 +15,8 @@
 #include "core2d/mesh_info.h"
 #include "core3d/check.h"
 #include "core3d/mesh_info.h"
+#include "core2d/dynamic_cycle.h"
+#include "core3d/dynamic_cycle.h"
 #include "io/mesh_io.h"
 
 #include <pybind11/numpy.h>
@@ -354,6 +356,101 @@ void bind_mesh(py::module_& m, const char* name, const char* doc) {
       });
 }
 
+// The dynamic cycle of `evomesh move` as an object: step() makes one elementary attempt (a collapse,
+// a swap, an insertion, a movement sub-step), run() all of them; an observer, when given, is called
+// with each attempt as a dict. If it raises, the attempt in progress completes (the mesh stays valid)
+// and the exception propagates from step() or run().
+template <int Dim>
+class PyCycle : public OperationObserver {
+public:
+  using Mesh = std::conditional_t<Dim == 2, core2d::TriMesh, core3d::TetMesh>;
+  PyCycle(PyMesh<Dim>& mesh, const std::vector<std::string>& options, py::object observer)
+      : request_(evomesh::app::cycle_request(core(mesh), options)), observer_(std::move(observer)) {
+    cycle_ = std::make_unique<DynamicCycle<Mesh>>(core(mesh), request_.motion, request_.cycles, request_.options,
+                                                  observer_.is_none() ? nullptr : this);
+  }
+  std::string step() {
+    const StepStatus status = cycle_->step();
+    rethrow();
+    return status == StepStatus::Done ? "done" : status == StepStatus::Applied ? "applied" : "refused";
+  }
+  bool run() {
+    if (observer_.is_none()) {
+      py::gil_scoped_release release;
+      return cycle_->run();
+    }
+    while (cycle_->step() != StepStatus::Done) rethrow();
+    rethrow();
+    return !cycle_->failed();
+  }
+  std::string stage() const { return to_string(cycle_->stage()); }
+  int cycle() const { return cycle_->cycle(); }
+  bool failed() const { return cycle_->failed(); }
+  int cycles() const { return request_.cycles; }
+  py::list records() const {
+    py::list out;
+    for (const CycleRecord& r : cycle_->records()) {
+      py::dict d;
+      d["cycle"] = r.cycle;
+      d["collapses"] = r.collapses;
+      d["swaps"] = r.swaps;
+      d["insertions"] = r.insertions;
+      d["boundary_splits"] = r.boundary_splits;
+      d["substeps"] = r.substeps;
+      d["refused"] = r.refused;
+      d["rounds"] = r.rounds;
+      d["sigma_min"] = r.sigma_min;
+      d["move_failed"] = r.move_failed;
+      d["adaptation_share"] = r.adaptation_share();
+      out.append(d);
+    }
+    return out;
+  }
+  void on_operation(const OperationEvent& event) override {
+    if (error_) return;  // the observer failed: no more calls until the exception is raised
+    py::dict d;
+    d["kind"] = to_string(event.kind);
+    d["applied"] = event.applied();
+    d["refusal"] = to_string(event.refusal);
+    d["stage"] = event.stage;
+    d["vertices"] = py::make_tuple(event.vertices[0], event.vertices[1], event.vertices[2], event.vertices[3]);
+    d["point"] = py::make_tuple(event.point[0], event.point[1], event.point[2]);
+    d["radius"] = event.radius;
+    d["detail"] = event.detail;
+    try {
+      observer_(d);
+    } catch (py::error_already_set& e) {
+      error_ = std::make_unique<py::error_already_set>(std::move(e));
+    }
+  }
+
+private:
+  void rethrow() {
+    if (!error_) return;
+    std::unique_ptr<py::error_already_set> e = std::move(error_);
+    throw std::move(*e);
+  }
+  evomesh::app::CycleRequest<Mesh> request_;
+  py::object observer_;
+  std::unique_ptr<DynamicCycle<Mesh>> cycle_;
+  std::unique_ptr<py::error_already_set> error_;
+};
+
+template <int Dim>
+void bind_cycle(py::module_& m, const char* name) {
+  using C = PyCycle<Dim>;
+  py::class_<C>(m, name)
+      .def(py::init<PyMesh<Dim>&, const std::vector<std::string>&, py::object>(), py::keep_alive<1, 2>(), py::arg("mesh"), py::arg("options"),
+           py::arg("observer") = py::none())
+      .def("step", &C::step, "one elementary attempt: 'applied', 'refused', or 'done' when every cycle is over")
+      .def("run", &C::run, "every attempt; False when a movement stage failed (the mesh is the last valid state)")
+      .def_property_readonly("stage", &C::stage, "the current stage: move, coarsen, swap, boundary, rho, enrich")
+      .def_property_readonly("cycle", &C::cycle, "the current cycle (0-based)")
+      .def_property_readonly("cycles", &C::cycles)
+      .def_property_readonly("failed", &C::failed)
+      .def_property_readonly("records", &C::records, "a dict per finished cycle: counts, sub-steps, sigma_min, the adaptation share");
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_evomesh, m) {
@@ -376,6 +473,8 @@ PYBIND11_MODULE(_evomesh, m) {
   });
   bind_mesh<2>(m, "TriMesh", "A triangle mesh (core2d::TriMesh: OpenMesh half-edges) with its tags, regions, rho and fields.");
   bind_mesh<3>(m, "TetMesh", "A tetrahedral mesh (core3d::TetMesh) with its tags, regions, rho and fields.");
+  bind_cycle<2>(m, "_TriCycle");
+  bind_cycle<3>(m, "_TetCycle");
   m.def("_read", [](const std::string& path, bool reorient) -> py::object {
     AnyMesh any;
     {
@@ -386,5 +485,9 @@ PYBIND11_MODULE(_evomesh, m) {
     return py::cast(PyMesh<3>{std::move(any)});
   }, py::arg("path"), py::arg("reorient") = false);
   m.def("_commands", &evomesh::app::in_place_commands);
+  m.def("_run_command", [](const std::vector<std::string>& words) {
+    py::gil_scoped_release release;
+    return evomesh::app::run_command(words);
+  });
   m.attr("__version__") = evomesh::app::version();
 }

@@ -26,7 +26,7 @@ from collections.abc import MutableMapping
 from ._evomesh import AlgorithmError, InputError, TetMesh, TriMesh, UsageError, __version__  # noqa: F401
 from . import _evomesh
 
-__all__ = ["TriMesh", "TetMesh", "read", "from_meshio", "InputError", "UsageError", "AlgorithmError", "__version__"]
+__all__ = ["TriMesh", "TetMesh", "Cycle", "read", "command", "mesh_domain", "from_meshio", "InputError", "UsageError", "AlgorithmError", "__version__"]
 
 
 def read(path, reorient=False):
@@ -97,6 +97,23 @@ _DOCS = {
             "settle, mesh_velocity='NAME' with time_step, move_only, and the size options. Returns the report with "
             "a row per cycle; AlgorithmError when a movement stage fails.",
 }
+
+
+def command(name, *arguments, **options):
+    """Runs `evomesh NAME ARGUMENTS... OPTIONS...` in this process (no subprocess): keyword options as
+    the operators take them (evomesh.command("mesh", "disk-in-duct", "duct.msh", size=0.1)). Returns
+    the exit status (0); the errors are raised as for the operators. What the command prints goes to
+    the process's standard output."""
+    return _evomesh._run_command([name] + [os.fspath(a) if hasattr(a, "__fspath__") else str(a) for a in arguments] + _option_words(options))
+
+
+def mesh_domain(name, size=None, **options):
+    """A mesh of a built-in domain (`evomesh mesh NAME`: square, disk-in-duct, cylinder-channel, ...,
+    box, sphere-in-box) at target edge length `size` (the domain's default when None)."""
+    with tempfile.TemporaryDirectory(prefix="evomesh-") as work:
+        path = os.path.join(work, "mesh.msh")
+        command("mesh", name, path, size=size, binary=True, quiet=True, **options)
+        return read(path)
 
 
 class FieldMap(MutableMapping):
@@ -204,6 +221,42 @@ for _cls in (TriMesh, TetMesh):
     _cls.element_fields = property(lambda self: FieldMap(self, "element"), doc=FieldMap.__doc__)
     _cls.vertex_ids = property(_vertex_ids)
     _cls.element_ids = property(_element_ids)
+
+
+class Cycle:
+    """The dynamic cycle of `evomesh move` (section 6: move, coarsen, swap, boundary, rho, enrich) on a
+    mesh, one elementary operation at a time. The keyword options are move's (tag, translate, rotate,
+    about, axis, displacement, cycles, scheme, sliding, settle, mesh_velocity, time_step, field, size
+    options). observer, when given, is called with each attempt as a dict (kind, applied, refusal,
+    stage, vertices (stable ids), point, radius, detail); if it raises, the run stops after that
+    attempt (the mesh valid) and the exception propagates.
+
+        cycle = evomesh.Cycle(mesh, tag=5, translate=(0.2, 0), cycles=4)
+        while cycle.step() != "done":
+            if cycle.stage == "enrich": ...
+    """
+
+    def __init__(self, mesh, observer=None, **options):
+        fields = options.pop("field", None) or {}
+        for name, rule in fields.items():
+            (mesh.vertex_fields if name in mesh.vertex_fields else mesh.element_fields).set_rule(name, rule)
+        cls = _evomesh._TriCycle if isinstance(mesh, TriMesh) else _evomesh._TetCycle
+        self._cycle = cls(mesh, _option_words(options), observer)
+        self.mesh = mesh
+
+    def step(self):
+        """One elementary attempt: "applied", "refused", or "done" when every cycle is over."""
+        return self._cycle.step()
+
+    def run(self):
+        """Every remaining attempt; False when a movement stage failed (the mesh is its last valid state)."""
+        return self._cycle.run()
+
+    stage = property(lambda self: self._cycle.stage, doc="the current stage: move, coarsen, swap, boundary, rho, enrich")
+    cycle = property(lambda self: self._cycle.cycle, doc="the current cycle, from 0")
+    cycles = property(lambda self: self._cycle.cycles, doc="how many cycles the motion is split over")
+    failed = property(lambda self: self._cycle.failed, doc="whether a movement stage failed")
+    records = property(lambda self: self._cycle.records, doc="a dict per finished cycle (counts, sigma_min, adaptation share)")
 
 
 def from_meshio(m, reorient=False):

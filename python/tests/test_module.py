@@ -177,3 +177,65 @@ def test_write_and_read_back_every_format(tmp_path):
 def test_help_says_what_the_command_does():
     assert "length density rho" in evomesh.TriMesh.refine.__doc__
     assert "conserve" in evomesh.TriMesh.element_fields.__doc__
+
+
+def test_the_cycle_object_steps_the_same_run_and_reports_each_operation():
+    source = os.path.join(DATA, "core2d", "inclusion.msh")
+    a, b = evomesh.read(source), evomesh.read(source)
+    a.move(tag=5, translate=(0.1, 0.02), cycles=2)
+    events = []
+    cycle = evomesh.Cycle(b, tag=5, translate=(0.1, 0.02), cycles=2, observer=events.append)
+    stages, steps = set(), 0
+    while cycle.step() != "done":
+        stages.add(cycle.stage)
+        steps += 1
+    assert not cycle.failed and len(cycle.records) == 2
+    assert np.array_equal(a.points, b.points) and np.array_equal(a.elements, b.elements)
+    assert {"move", "coarsen", "enrich"} <= stages
+    kinds = {e["kind"] for e in events if e["applied"]}
+    assert {"collapse", "insertion"} <= kinds, kinds
+    assert all(isinstance(e["vertices"], tuple) and len(e["point"]) == 3 for e in events)
+    assert sum(r["insertions"] for r in cycle.records) == sum(1 for e in events if e["applied"] and e["kind"] == "insertion")
+
+
+def test_an_observer_that_raises_stops_the_run_with_its_exception():
+    mesh = evomesh.read(os.path.join(DATA, "core2d", "inclusion.msh"))
+    seen = []
+
+    def observer(event):
+        seen.append(event)
+        if len(seen) == 25:
+            raise KeyboardInterrupt("stop here")
+
+    cycle = evomesh.Cycle(mesh, tag=5, translate=(0.1, 0.0), cycles=3, observer=observer)
+    with pytest.raises(KeyboardInterrupt, match="stop here"):
+        cycle.run()
+    assert len(seen) == 25
+    assert mesh.check() == []  # the attempt in progress completed: the mesh is valid
+    with pytest.raises(evomesh.UsageError, match="--tag T is required"):
+        evomesh.Cycle(mesh, translate=(0.1, 0))
+    with pytest.raises(evomesh.UsageError, match="which is the command's"):
+        evomesh.Cycle(mesh, tag=5, translate=(0.1, 0), move_only=True)
+
+
+def test_a_tetrahedral_cycle():
+    mesh = evomesh.read(os.path.join(DATA, "core3d", "two_volumes.msh"))
+    mesh.element_fields["density"] = np.ones(len(mesh))
+    total = mesh.info()["fields"][0]["integral"][0]
+    cycle = evomesh.Cycle(mesh, tag=5, translate=(0.1, 0, 0), cycles=1)
+    assert cycle.run()
+    assert mesh.check() == []
+    assert mesh.info()["fields"][0]["integral"][0] == pytest.approx(total, rel=1e-12)
+
+
+def test_built_in_domains_and_the_command_in_process(tmp_path):
+    duct = evomesh.mesh_domain("disk-in-duct", size=0.1)
+    assert isinstance(duct, evomesh.TriMesh) and duct.check() == [] and len(duct) > 500
+    box = evomesh.mesh_domain("box", size=0.4)
+    assert isinstance(box, evomesh.TetMesh) and box.check() == []
+    assert evomesh.command("convert", os.path.join(DATA, "core2d", "inclusion.msh"), tmp_path / "i.vtu", quiet=True) == 0
+    assert len(evomesh.read(tmp_path / "i.vtu")) == 1404
+    with pytest.raises(evomesh.UsageError, match="unknown command"):
+        evomesh.command("nothing")
+    with pytest.raises(evomesh.UsageError):
+        evomesh.mesh_domain("no-such-domain")
