@@ -40,6 +40,9 @@ struct Command {
 /// work), applies, writes OUT, and prints a line about it unless --quiet.
 std::function<int(const Args&)> file_command(std::function<void(const Args&, AnyMesh&)> apply, bool summary = true);
 
+/// Every command, in the order of `evomesh`'s overview.
+std::vector<Command> all_commands();
+
 Command info_command();
 Command convert_command();
 Command deformation_command();

@@ -4,7 +4,13 @@
 
 namespace evomesh::app {
 
+std::vector<Command> all_commands() {
+  return {info_command(), convert_command(), deformation_command(), mesh_command(), refine_command(), coarsen_command(),
+          swap_command(), adapt_command(), move_command(), demo_command()};
+}
+
 namespace {
+
 Command command_named(const std::string& name) {
   for (Command c : {refine_command(), coarsen_command(), swap_command(), adapt_command(), move_command()})
     if (c.spec.name == name) return c;
@@ -34,10 +40,15 @@ CycleRequest<Mesh> request_of(Mesh& mesh, const std::vector<std::string>& option
 CycleRequest<core2d::TriMesh> cycle_request(core2d::TriMesh& mesh, const std::vector<std::string>& options) { return request_of(mesh, options); }
 CycleRequest<core3d::TetMesh> cycle_request(core3d::TetMesh& mesh, const std::vector<std::string>& options) { return request_of(mesh, options); }
 
+std::string command_help(const std::string& name) {
+  for (const Command& c : all_commands())
+    if (c.spec.name == name) return help_text(c.spec);
+  throw UsageError("unknown command '" + name + "'");
+}
+
 int run_command(const std::vector<std::string>& words) {
   if (words.empty()) throw UsageError("no command");
-  for (Command c : {info_command(), convert_command(), deformation_command(), mesh_command(), refine_command(), coarsen_command(),
-                    swap_command(), adapt_command(), move_command(), demo_command()}) {
+  for (Command c : all_commands()) {
     if (c.spec.name != words[0]) continue;
     std::vector<std::string> all = {"evomesh"};
     all.insert(all.end(), words.begin(), words.end());

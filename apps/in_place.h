@@ -19,6 +19,9 @@ std::vector<std::string> in_place_commands();
 /// command or a bad option, and whatever the command throws (InputError, RequestError, Incomplete).
 void apply_command(const std::string& name, AnyMesh& mesh, const std::vector<std::string>& options, const std::string& source = "mesh");
 
+/// The help text of command `name` (`evomesh help NAME`); UsageError for an unknown command.
+std::string command_help(const std::string& name);
+
 /// Runs `evomesh WORDS...` in this process (words[0] the command: info, convert, mesh, demo, refine,
 /// ...), as main would but for the message and exit status: the error types are thrown. Returns the
 /// command's exit status (0, or 3 where a command reports an incomplete run by status).

@@ -14,10 +14,6 @@ using namespace evomesh::app;
 
 namespace {
 
-std::vector<Command> all_commands() {
-  return {info_command(), convert_command(), deformation_command(), mesh_command(), refine_command(), coarsen_command(), swap_command(), adapt_command(), move_command(), demo_command()};
-}
-
 void print_overview(std::ostream& out) {
   out << "evomesh " << version() << ": adaptive modification of time-evolving triangle and tetrahedral meshes\n"
       << "(T. J. Baker, Adaptive modification for time evolving meshes, 2003)\n\nusage: evomesh COMMAND [ARGS] [OPTIONS]\n\ncommands:\n";

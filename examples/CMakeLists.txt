@@ -6,3 +6,8 @@ if(EVOMESH_BUILD_TESTS AND TARGET evomesh)
            COMMAND ${CMAKE_COMMAND} -DEVOMESH=$<TARGET_FILE:evomesh> -DEXAMPLE=$<TARGET_FILE:solver_coupling> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_example.cmake)
 endif()
+# The Python twin (examples/solver_coupling.py), with the module of this build.
+if(EVOMESH_BUILD_TESTS AND TARGET _evomesh)
+  add_test(NAME "examples: solver_coupling.py" COMMAND ${EVOMESH_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/solver_coupling.py)
+  set_tests_properties("examples: solver_coupling.py" PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+endif()

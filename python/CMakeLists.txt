@@ -4,6 +4,7 @@
 # puts it into the interpreter's site-packages (EVOMESH_PYTHON_DIR to choose another place).
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
+set(EVOMESH_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "the interpreter the module is built for")
 pybind11_add_module(_evomesh evomesh_module.cpp)
 target_link_libraries(_evomesh PRIVATE evomesh_cli)
 set(EVOMESH_PYTHON_PACKAGE ${CMAKE_BINARY_DIR}/python/evomesh)

@@ -485,6 +485,7 @@ PYBIND11_MODULE(_evomesh, m) {
     return py::cast(PyMesh<3>{std::move(any)});
   }, py::arg("path"), py::arg("reorient") = false);
   m.def("_commands", &evomesh::app::in_place_commands);
+  m.def("_command_help", &evomesh::app::command_help);
   m.def("_run_command", [](const std::vector<std::string>& words) {
     py::gil_scoped_release release;
     return evomesh::app::run_command(words);

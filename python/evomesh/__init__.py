@@ -77,7 +77,8 @@ def _operator(command, doc):
         return _run(self, command, options)
 
     run.__name__ = command
-    run.__doc__ = doc
+    # What `evomesh help COMMAND` says: the options are the keywords ('_' for '-').
+    run.__doc__ = doc + "\n\nThe command's own help (its options are this method's keywords, '_' for '-'):\n\n" + _evomesh._command_help(command)
     return run
 
 
