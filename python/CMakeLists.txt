@@ -1,7 +1,8 @@
 # The Python module `evomesh` (pybind11): python/evomesh/__init__.py over the compiled _evomesh,
 # which links the command's library (apps/in_place.h runs the commands on meshes in memory). In the
 # build tree the package is build/python/evomesh (PYTHONPATH=build/python); `cmake --install`
-# puts it into the interpreter's site-packages (EVOMESH_PYTHON_DIR to choose another place).
+# puts it into PREFIX/lib/python3.X/dist-packages (EVOMESH_PYTHON_DIR, relative to the prefix or
+# absolute, to choose another place).
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 set(EVOMESH_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "the interpreter the module is built for")
@@ -11,9 +12,12 @@ set(EVOMESH_PYTHON_PACKAGE ${CMAKE_BINARY_DIR}/python/evomesh)
 set_target_properties(_evomesh PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${EVOMESH_PYTHON_PACKAGE})
 add_custom_command(TARGET _evomesh POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/evomesh/__init__.py ${EVOMESH_PYTHON_PACKAGE}/__init__.py)
+# Installed under the prefix, where this interpreter looks: PREFIX/lib/python3.X/dist-packages on
+# Debian (/usr/local/lib/... for the default prefix), site-packages elsewhere.
 if(NOT EVOMESH_PYTHON_DIR)
-  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
-                  OUTPUT_VARIABLE EVOMESH_PYTHON_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c
+    "import sys; v = '%d.%d' % sys.version_info[:2]; print(('lib/python%s/dist-packages' if any(p.endswith('dist-packages') for p in sys.path) else 'lib/python%s/site-packages') % v)"
+    OUTPUT_VARIABLE EVOMESH_PYTHON_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
 endif()
 install(TARGETS _evomesh LIBRARY DESTINATION ${EVOMESH_PYTHON_DIR}/evomesh)
 install(FILES evomesh/__init__.py DESTINATION ${EVOMESH_PYTHON_DIR}/evomesh)
