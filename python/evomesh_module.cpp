@@ -255,8 +255,16 @@ void bind_mesh(py::module_& m, const char* name, const char* doc) {
         evomesh::app::save_mesh(path, self.any, options);
       })
       .def("_apply", [](M& self, const std::string& command, const std::vector<std::string>& options) {
+        // All or nothing: a command that throws (a refused size, a bad option found late, a failed
+        // movement stage) leaves the mesh as it was, rho and fields included.
         py::gil_scoped_release release;
-        evomesh::app::apply_command(command, self.any, options);
+        AnyMesh before = self.any;
+        try {
+          evomesh::app::apply_command(command, self.any, options);
+        } catch (...) {
+          self.any = std::move(before);
+          throw;
+        }
       })
       .def("copy", [](const M& self) { return M{self.any}; }, "an independent copy of the mesh, fields included")
       // --- fields ---

@@ -136,6 +136,13 @@ def test_errors_are_python_exceptions(tmp_path):
         mesh.coarsen()
     with pytest.raises(evomesh.UsageError, match="give exactly one of"):
         mesh.move(tag=5)
+    # a refused request leaves the mesh as it was (the size guard refuses after rho was computed)
+    before = mesh.info()
+    with pytest.raises(evomesh.UsageError, match="more than the limit"):
+        mesh.refine(size=1e-9)
+    assert mesh.info() == before
+    mesh.refine()  # the input's own grading, not the refused request's
+    assert mesh.check() == [] and len(mesh) < 3 * before["elements"]
     bad = tmp_path / "bad.msh"
     bad.write_text("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 2 1 2\n")
     with pytest.raises(evomesh.InputError, match="bad.msh"):
