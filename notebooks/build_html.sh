@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
 # Executes every teaching notebook headless and writes it as HTML, with its outputs, to
-# out/notebooks/ (or $1). The notebooks find the command through $EVOMESH, else `evomesh` on PATH,
-# else build/apps/evomesh. Exits non-zero as soon as a notebook fails (a cell raises).
+# out/notebooks/ (or $1). The notebooks use the Python module `evomesh` of the build tree
+# ${EVOMESH_BUILD_DIR:-build}/python (the target _evomesh; `./run build` makes it), put first on
+# PYTHONPATH here. Exits non-zero as soon as a notebook fails (a cell raises).
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(dirname "$HERE")
 OUT=${1:-$ROOT/out/notebooks}
-mkdir -p "$OUT"
-if [ -z "${EVOMESH:-}" ] && ! command -v evomesh >/dev/null 2>&1; then
-  export EVOMESH="${EVOMESH_BUILD_DIR:-$ROOT/build}/apps/evomesh"
+BUILD=${EVOMESH_BUILD_DIR:-$ROOT/build}
+if [ ! -f "$BUILD/python/evomesh/__init__.py" ]; then
+  echo "notebooks: no Python module in $BUILD/python (build it: ./run build, or set EVOMESH_BUILD_DIR)" >&2
+  exit 1
 fi
+mkdir -p "$OUT"
+export PYTHONPATH="$BUILD/python${PYTHONPATH:+:$PYTHONPATH}"
 export PATH=/usr/bin:$PATH PYDEVD_DISABLE_FILE_VALIDATION=1 MPLBACKEND=agg PYTHONDONTWRITEBYTECODE=1
 for nb in "$HERE"/[0-9][0-9]-*.ipynb; do
   echo "notebooks: $(basename "$nb")" >&2

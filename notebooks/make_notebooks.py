@@ -10,10 +10,12 @@ HERE = Path(__file__).resolve().parent
 
 SETUP = """\
 %matplotlib inline
+import json
 import numpy as np
 import matplotlib.pyplot as plt
-import evomesh_helper as em
-print("evomesh:", em.find_evomesh())"""
+import evomesh_helper as em      # plotting; it also finds the module in build/python when needed
+import evomesh
+print("evomesh", evomesh.__version__, "from", evomesh.__file__)"""
 
 NOTEBOOKS = {}
 
@@ -28,88 +30,90 @@ mesh is finer than wanted, **enrichment** adds points where it is coarser. Coars
 triangles sharing it disappear. Collapses alone leave poor triangles behind; a pass of **Delaunay
 edge swaps** repairs much of that damage before any point is added.
 
-This notebook drives the `evomesh` command: mesh the duct with its disk finely, collapse edges only
-(`evomesh coarsen --no-swap`), look at what the collapses did to the angles, then swap back to a
-Delaunay mesh (`evomesh swap`)."""),
-    ("code", SETUP + "\nW = em.workdir('01')"),
+This notebook uses the Python module `evomesh`, which runs the command's own code on meshes in
+memory: mesh the duct with its disk finely (`evomesh.mesh_domain`), collapse edges only
+(`mesh.coarsen(..., no_swap=True)`, the command's `evomesh coarsen --no-swap`), look at what the
+collapses did to the angles, then swap back to a Delaunay mesh (`mesh.swap()`, `evomesh swap`). The
+operators change the mesh in place and return the command's report as a dict; `mesh.info()` is the
+dict of `evomesh info --json`."""),
+    ("code", SETUP),
     ("md", """\
 ## A fine mesh of the duct
 
-`evomesh mesh disk-in-duct` builds a constrained Delaunay mesh of the duct [0,8] x [0,2] with a disk of
-diameter 0.5 at (1,1), enriched by circumcenter insertion to edge length H. Every triangle is coloured
-by its smallest angle: green is good (towards 60 degrees), red is poor."""),
+`evomesh.mesh_domain("disk-in-duct", size=H)` (the command's `evomesh mesh disk-in-duct --size H`)
+builds a constrained Delaunay mesh of the duct [0,8] x [0,2] with a disk of diameter 0.5 at (1,1),
+enriched by circumcenter insertion to edge length H. Every triangle is coloured by its smallest
+angle: green is good (towards 60 degrees), red is poor."""),
     ("code", """\
-em.run("mesh", "disk-in-duct", W / "fine.vtu", "--size", 0.06)
-fine = em.info(W / "fine.vtu")
+fine_mesh = evomesh.mesh_domain("disk-in-duct", size=0.06)
+fine = fine_mesh.info()
 print(em.summary("fine", fine))
 fig, ax = plt.subplots(figsize=(11, 3.2))
-em.plot_mesh(W / "fine.vtu", ax, lw=0.15, title="fine mesh, H = 0.06, coloured by minimum angle")"""),
+em.plot_mesh(fine_mesh, ax, lw=0.15, title="fine mesh, H = 0.06, coloured by minimum angle")"""),
     ("md", """\
 ## Collapse only
 
-`evomesh coarsen --size 0.25 --no-swap` collapses the shortest edge of every triangle whose longest
+`mesh.coarsen(size=0.25, no_swap=True)` (`evomesh coarsen --size 0.25 --no-swap`) collapses the shortest edge of every triangle whose longest
 edge is below 0.9 H, worst first. A collapse is refused when it would invert a triangle, break the link
 condition, move a corner or a boundary too far, or create an angle under 20 degrees. Without the swaps
 the surviving connectivity is whatever the collapses left: long thin triangles appear."""),
     ("code", """\
-em.run("coarsen", W / "fine.vtu", W / "collapsed.vtu", "--size", 0.25, "--no-swap",
-       "--report", W / "collapse.json")
-collapse = em.read_report(W / "collapse.json")
-collapsed = em.info(W / "collapsed.vtu")
+collapsed_mesh = fine_mesh.copy()        # the operators work in place: keep the fine mesh
+collapse = collapsed_mesh.coarsen(size=0.25, no_swap=True)
+collapsed = collapsed_mesh.info()
 print("counts:", collapse["counts"])
 print(em.summary("fine", fine))
 print(em.summary("collapsed (no swaps)", collapsed))
 fig, ax = plt.subplots(figsize=(11, 3.2))
-em.plot_mesh(W / "collapsed.vtu", ax, title="after the collapses, before any swap")"""),
+em.plot_mesh(collapsed_mesh, ax, title="after the collapses, before any swap")"""),
     ("md", """\
 Near the disk (zoom below) the collapses have left fans of needle-like triangles: the minimum angle
 has fallen from about 30 degrees to the 20-degree floor the collapse rule allows, and the maximum
 angle has risen well above 120."""),
     ("code", """\
 fig, axs = plt.subplots(1, 2, figsize=(11, 4))
-em.plot_mesh(W / "fine.vtu", axs[0], xlim=(0, 2.5), ylim=(0, 2), title="fine", lw=0.2)
-em.plot_mesh(W / "collapsed.vtu", axs[1], xlim=(0, 2.5), ylim=(0, 2), title="collapsed")"""),
+em.plot_mesh(fine_mesh, axs[0], xlim=(0, 2.5), ylim=(0, 2), title="fine", lw=0.2)
+em.plot_mesh(collapsed_mesh, axs[1], xlim=(0, 2.5), ylim=(0, 2), title="collapsed")"""),
     ("md", """\
 ## Swap back to Delaunay
 
-`evomesh swap` applies Delaunay edge swaps (exact in-circle test, queue driven) until every interior
+`mesh.swap()` (`evomesh swap`) applies Delaunay edge swaps (exact in-circle test, queue driven) until every interior
 edge is locally Delaunay. In 2D the Delaunay triangulation maximises the minimum angle over all
 triangulations of the same points, so swapping can only raise the smallest angle; in practice it also
 lowers the largest one."""),
     ("code", """\
-em.run("swap", W / "collapsed.vtu", W / "swapped.vtu", "--report", W / "swap.json")
-swap = em.read_report(W / "swap.json")
-swapped = em.info(W / "swapped.vtu")
+swapped_mesh = collapsed_mesh.copy()
+swap = swapped_mesh.swap()
+swapped = swapped_mesh.info()
 print("swaps:", swap["counts"]["swaps"])
 for name, d in [("fine", fine), ("collapsed", collapsed), ("collapsed + swaps", swapped)]:
     print(em.summary(name, d))
 fig, axs = plt.subplots(1, 2, figsize=(11, 4))
-em.plot_mesh(W / "collapsed.vtu", axs[0], xlim=(0, 2.5), ylim=(0, 2), title="collapsed")
-em.plot_mesh(W / "swapped.vtu", axs[1], xlim=(0, 2.5), ylim=(0, 2), title="collapsed, then swapped")"""),
+em.plot_mesh(collapsed_mesh, axs[0], xlim=(0, 2.5), ylim=(0, 2), title="collapsed")
+em.plot_mesh(swapped_mesh, axs[1], xlim=(0, 2.5), ylim=(0, 2), title="collapsed, then swapped")"""),
     ("md", """\
 ## Angle histograms
 
-The histograms come straight from `evomesh info --json` (`angle_histogram.counts`, 10-degree bins),
-shown as fractions of all angles. The collapses spread the angles towards both ends; the swaps pull
-them back towards 60 degrees. The last line recomputes the swapped mesh's histogram from its triangles
-with numpy as a check."""),
+The histograms come straight from `mesh.info()` (`angle_histogram["counts"]`, 10-degree bins, as
+`evomesh info --json` gives them), shown as fractions of all angles. The collapses spread the angles
+towards both ends; the swaps pull them back towards 60 degrees. The last line recomputes the swapped
+mesh's histogram with numpy from its arrays (`mesh.points`, `mesh.elements`) as a check."""),
     ("code", """\
 em.plot_histograms({"fine": fine["angle_histogram"]["counts"],
                     "collapsed": collapsed["angle_histogram"]["counts"],
                     "swapped": swapped["angle_histogram"]["counts"]}, title="all angles of each mesh")
 plt.show()
-mesh = em.read_mesh(W / "swapped.vtu")
-assert list(em.histogram_counts(mesh)) == swapped["angle_histogram"]["counts"]
-print("numpy histogram of the swapped mesh matches info --json")"""),
+assert list(em.histogram_counts(swapped_mesh)) == swapped["angle_histogram"]["counts"]
+print("numpy histogram of the swapped mesh matches info()")"""),
     ("md", """\
 ## What must hold
 
 The swaps never lower the minimum angle, and the swapped mesh is valid (every triangle positively
-oriented, the boundary and tags intact, as `info` checks)."""),
+oriented, the boundary and tags intact, as `info()` and the checker `mesh.check()` say)."""),
     ("code", """\
 assert swapped["min_angle_deg"] >= collapsed["min_angle_deg"], (swapped["min_angle_deg"], collapsed["min_angle_deg"])
 assert swapped["max_angle_deg"] <= collapsed["max_angle_deg"]
-assert swapped["valid"] and not swapped["problems"]
+assert swapped["valid"] and not swapped["problems"] and swapped_mesh.check() == []
 assert swapped["elements"] == collapsed["elements"]      # a swap changes connectivity, not counts
 print("ok: min angle", round(collapsed["min_angle_deg"], 2), "->", round(swapped["min_angle_deg"], 2),
       "; max angle", round(collapsed["max_angle_deg"], 2), "->", round(swapped["max_angle_deg"], 2))"""),
@@ -129,33 +133,35 @@ finely resolved body to a coarse outer boundary.
 The mesh is then **enriched** until every triangle is small enough for rho and well shaped, by
 inserting points through a constrained Delaunay cavity. Two placements: **CPI**, the circumcenter of
 the bad triangle (with off-centers and encroachment splits, as in Ruppert's method), and Rebay's
-**Voronoi-segment** insertion, a point on the Voronoi edge that gives a new triangle of the wanted size."""),
-    ("code", SETUP + "\nW = em.workdir('02')"),
+**Voronoi-segment** insertion, a point on the Voronoi edge that gives a new triangle of the wanted size.
+
+Everything runs through the Python module `evomesh` (the command's code, in memory): `mesh.coarsen`,
+`mesh.refine(method=...)`, `evomesh.mesh_domain`; the keywords are the command's options."""),
+    ("code", SETUP),
     ("md", """\
 ## A mesh with a graded boundary
 
 To get a graded boundary: mesh the duct finely, then coarsen to H = 0.3. The collapses keep the
 curved disk boundary fine (a collapse may move the boundary by at most 0.1 of the new edge length)
-while the straight walls coarsen freely. The interior is then refined by `evomesh refine` **without
-`--size`**: rho is the paper's, from the boundary by Laplace."""),
+while the straight walls coarsen freely. The interior is then refined by `mesh.refine` with
+**`size_from="boundary"`** and no size: rho is the paper's, from the boundary by Laplace. (With no
+size option at all, `refine` keeps the grading the mesh carries, here the coarsening's uniform 0.3.)"""),
     ("code", """\
-em.run("mesh", "disk-in-duct", W / "fine.vtu", "--size", 0.06)
-em.run("coarsen", W / "fine.vtu", W / "graded.vtu", "--size", 0.3)
-graded = em.read_mesh(W / "graded.vtu")
-print(em.summary("graded boundary", em.info(W / "graded.vtu")))
+graded = evomesh.mesh_domain("disk-in-duct", size=0.06)
+graded.coarsen(size=0.3)                  # in place: the fine mesh becomes the graded one
+print(em.summary("graded boundary", graded.info()))
 fig, ax = plt.subplots(figsize=(11, 3.2))
 em.plot_mesh(graded, ax, title="coarsened: fine on the disk, coarse on the walls")"""),
     ("code", """\
-em.run("refine", W / "graded.vtu", W / "cpi.vtu", "--method", "cpi", "--report", W / "cpi.json")
-cpi_report = em.read_report(W / "cpi.json")
+cpi = graded.copy()
+cpi_report = cpi.refine(method="cpi", size_from="boundary")
 print("rho from:", cpi_report["rho"], "; counts:", cpi_report["counts"])
-cpi = em.read_mesh(W / "cpi.vtu")
-rho = cpi.point_data["rho"]
+rho = em.rho(cpi)                         # carried with the mesh; written as the point data "rho"
 print(f"rho ranges {rho.min():.3f} .. {rho.max():.3f}")
 fig, axs = plt.subplots(2, 1, figsize=(11, 6.5))
-em.plot_mesh(cpi, axs[0], color="rho", edges=False, shading="gouraud", cmap="viridis",
-             title="rho (point data of the refined .vtu): Laplace from the boundary edge lengths")
-axs[0].tricontour(cpi.triangulation, rho, levels=10, colors="w", linewidths=0.5)
+em.plot_mesh(cpi, axs[0], color=rho, edges=False, shading="gouraud", cmap="viridis",
+             title="rho (carried with the refined mesh): Laplace from the boundary edge lengths")
+axs[0].tricontour(em.triangulation(cpi), rho, levels=10, colors="w", linewidths=0.5)
 em.plot_mesh(cpi, axs[1], title="CPI-refined mesh, coloured by minimum angle")"""),
     ("md", """\
 The contours of rho are those of a harmonic function: rho is smallest on the disk (its edges are
@@ -164,9 +170,9 @@ disk, growing smoothly towards the walls and the outflow.
 
 ## CPI against Voronoi-segment insertion, same input, same rho"""),
     ("code", """\
-em.run("refine", W / "graded.vtu", W / "voronoi.vtu", "--method", "voronoi", "--report", W / "voronoi.json")
-vor = em.read_mesh(W / "voronoi.vtu")
-results = {"cpi": em.info(W / "cpi.vtu"), "voronoi": em.info(W / "voronoi.vtu")}
+vor = graded.copy()
+vor.refine(method="voronoi", size_from="boundary")
+results = {"cpi": cpi.info(), "voronoi": vor.info()}
 for k, d in results.items():
     print(em.summary(k, d))
 fig, axs = plt.subplots(1, 2, figsize=(12, 4))
@@ -177,7 +183,7 @@ em.plot_histograms({k: d["angle_histogram"]["counts"] for k, d in results.items(
                    title="angles, graded rho")
 plt.show()
 def share_50_70(mesh):
-    a = mesh.angles().ravel()
+    a = em.angles(mesh).ravel()
     return np.mean((a >= 50) & (a <= 70))
 print(f"angles within 50-70 deg: CPI {share_50_70(cpi):.0%}, Voronoi {share_50_70(vor):.0%}")
 ratio = results["voronoi"]["elements"] / results["cpi"]["elements"]
@@ -188,24 +194,23 @@ size and a near-equilateral shape; CPI puts it at the circumcenter of the bad tr
 same 30-degree shape bound. On this small, strongly graded mesh the two histograms are close, and the
 Voronoi-segment mesh has noticeably more triangles than CPI's (the numbers above): each of its points
 makes one triangle of the local size, and where rho changes quickly (from about 0.1 on the disk to
-about 0.45 on the walls within one or two rows) the frontal placement packs the transition more
-densely. The count comparison below is therefore made where the two should agree, on a uniform rho,
+about 0.6 at the walls) the frontal placement packs the transition more densely. The count comparison below is therefore made where the two should agree, on a uniform rho,
 where the Voronoi-segment mesh is also the more regular one (compare the 50-70 degree shares).
 
 ## The same comparison on a uniform rho
 
-`evomesh mesh disk-in-duct --size 0.15 --method cpi|voronoi`: the same domain, the same target edge
-length everywhere."""),
+`evomesh.mesh_domain("disk-in-duct", size=0.15, method="cpi"|"voronoi")` (`evomesh mesh disk-in-duct
+--size 0.15 --method cpi|voronoi`): the same domain, the same target edge length everywhere."""),
     ("code", """\
-uniform = {}
+uniform, uniform_mesh = {}, {}
 for m in ["cpi", "voronoi"]:
-    em.run("mesh", "disk-in-duct", W / f"uniform_{m}.vtu", "--size", 0.15, "--method", m)
-    uniform[m] = em.info(W / f"uniform_{m}.vtu")
+    uniform_mesh[m] = evomesh.mesh_domain("disk-in-duct", size=0.15, method=m)
+    uniform[m] = uniform_mesh[m].info()
     print(em.summary(f"uniform, {m}", uniform[m]),
-          f"; angles in 50-70 deg: {share_50_70(em.read_mesh(W / f'uniform_{m}.vtu')):.0%}")
+          f"; angles in 50-70 deg: {share_50_70(uniform_mesh[m]):.0%}")
 fig, axs = plt.subplots(2, 1, figsize=(11, 6.5))
 for ax, m in zip(axs, uniform):
-    em.plot_mesh(W / f"uniform_{m}.vtu", ax, title=f"H = 0.15, {m}")
+    em.plot_mesh(uniform_mesh[m], ax, title=f"H = 0.15, {m}")
 plt.show()
 em.plot_histograms({m: d["angle_histogram"]["counts"] for m, d in uniform.items()}, title="angles, uniform rho");"""),
     ("md", """\
@@ -241,11 +246,14 @@ Then the mesh is coarsened where it is finer than rho_new, swapped, and enriched
 lambda and mu set the thresholds, alpha the strength (at most a factor 1 + alpha per adaptation).
 
 `evomesh demo cylinder-channel` moves two vortices through the Schäfer-Turek channel and adapts the mesh
-at every time step (the paper's figures 2-6)."""),
+at every time step (the paper's figures 2-6). A demo has no operator of its own in the Python module:
+`evomesh.command("demo", "cylinder-channel", out=DIR, ...)` runs the command in this process (no
+subprocess), writing its frames and `report.json`; the frames are read back with `evomesh.read`. The
+operator itself, `mesh.adapt(error=...)`, is used on a mesh of our own further down."""),
     ("code", SETUP + "\nW = em.workdir('03')\nSTEPS = 6"),
     ("code", """\
-em.run("demo", "cylinder-channel", "--out", W / "base", "--steps", STEPS)
-rep = em.read_report(W / "base" / "report.json")
+evomesh.command("demo", "cylinder-channel", out=W / "base", steps=STEPS, quiet=True)
+rep = json.loads((W / "base" / "report.json").read_text())
 print("base edge length", rep["base_size"], "; base density", round(rep["base_density"], 1),
       "(vertices per unit area of the base mesh)")
 print(em.summary("initial", rep["initial"]))
@@ -264,7 +272,7 @@ frames = sorted((W / "base").glob("frame_*.vtu"))
 show = [0, len(frames) // 2, len(frames) - 1]
 fig, axs = plt.subplots(len(show), 1, figsize=(11, 2.6 * len(show)))
 for ax, i in zip(axs, show):
-    mesh = em.read_mesh(frames[i])
+    mesh = evomesh.read(frames[i])             # a TriMesh with the vertex field "vorticity"
     em.plot_mesh(mesh, ax, color="vorticity", cmap="coolwarm", lw=0.1, title=f"step {i}: {len(mesh)} triangles")
     for v in rep["steps"][i]["vortices"]:
         ax.plot(v["x"], v["y"], "k+", ms=12, mew=2)
@@ -277,9 +285,41 @@ for k in range(len(rep["steps"][0]["vortices"])):
 ax.axhline(3, color="r", ls="--", label="3x base")
 ax.set_xlabel("time step"); ax.set_ylabel("density near centre / base"); ax.legend(); ax.set_ylim(0, None);"""),
     ("md", """\
+## The same adaptation on a mesh of our own: `mesh.adapt`
+
+The operator behind each step is `mesh.adapt(error="E", lambda_=..., mu=..., alpha=..., passes=...)`
+(`evomesh adapt --error E`; `lambda_` because `lambda` is Python's): eqs 1-4 applied to a base rho,
+then coarsening, swaps and enrichment, `passes` times. Here: the channel meshed at the demo's base
+edge length (`evomesh.mesh_domain("cylinder-channel", size=...)`), the estimator E the sum of two
+Gaussian vortices of core radius 0.03 (the demo's analytic vorticity) at the centres of step 0, set
+as a vertex field with numpy, and `size=` for a uniform base rho. E travels with the rule
+"interpolate": new vertices take it from their neighbours (the demo recomputes its analytic field
+instead)."""),
+    ("code", """\
+channel = evomesh.mesh_domain("cylinder-channel", size=rep["base_size"])
+base_channel = channel.copy()
+centres = np.array([(v["x"], v["y"]) for v in rep["steps"][0]["vortices"]])
+
+def vorticity(points, core=0.03):
+    return sum(np.exp(-((points - c) ** 2).sum(axis=1) / core**2) for c in centres)
+
+channel.vertex_fields["E"] = vorticity(channel.points)
+adapt_report = channel.adapt(error="E", size=rep["base_size"])     # lambda = mu = alpha = 1, 3 passes
+print("counts:", adapt_report["counts"], "; E's rule:", channel.vertex_fields.rule("E"))
+print(em.summary("base", base_channel.info()))
+print(em.summary("adapted to E", channel.info()))
+fig, axs = plt.subplots(1, 2, figsize=(13, 3.6))
+zoom = dict(xlim=(centres[:, 0].min() - 0.15, centres[:, 0].max() + 0.15), ylim=(0, 0.41))
+em.plot_mesh(base_channel, axs[0], lw=0.15, colorbar=False, title=f"base: {len(base_channel)} triangles", **zoom)
+em.plot_mesh(channel, axs[1], color="E", cmap="coolwarm", lw=0.15,
+             title=f"mesh.adapt(error='E'): {len(channel)} triangles", **zoom)
+for ax in axs:
+    ax.plot(centres[:, 0], centres[:, 1], "k+", ms=12, mew=2)
+plt.tight_layout()"""),
+    ("md", """\
 ## lambda, mu and alpha side by side
 
-Three short runs per parameter (`--steps 2`), everything else at its default (1); each panel is the
+Three short runs of the demo per parameter (`steps=2`), everything else at its default (1); each panel is the
 last frame coloured by its rho (dark: small target length), the crosses the vortex centres (with
 2 steps the vortices cross the channel in two jumps, so they sit near the outflow). Larger **lambda**
 raises the threshold of eq 1: fewer vertices qualify, the refined patch shrinks. Larger **mu** lowers
@@ -297,10 +337,10 @@ table = []
 for row, (name, values) in enumerate(variants.items()):
     for col, value in enumerate(values):
         out = W / f"{name}_{value}"
-        em.run("demo", "cylinder-channel", "--out", out, "--steps", 2, f"--{name}", value)
-        r = em.read_report(out / "report.json")
+        evomesh.command("demo", "cylinder-channel", out=out, steps=2, quiet=True, **{name: value})
+        r = json.loads((out / "report.json").read_text())
         last = r["steps"][-1]
-        mesh = em.read_mesh(sorted(out.glob("frame_*.vtu"))[-1])
+        mesh = evomesh.read(sorted(out.glob("frame_*.vtu"))[-1])
         em.plot_mesh(mesh, axs[row, col], color="rho", cmap="magma", vmin=0.005, vmax=0.035, lw=0.05,
                      shading="gouraud", colorbar=False,
                      title=f"{name} = {value}: {last['elements']} triangles")
@@ -341,11 +381,14 @@ linear elasticity (eqs 6-9). A monitor checks sigma_min of every element's defor
 and cuts the step when it falls under (halving it, or following the secant of sigma_min; after a
 success the next step doubles).
 
-`evomesh demo disk-in-duct` moves the disk (diameter 0.5) one diameter per cycle, 7 cycles."""),
+`evomesh demo disk-in-duct` moves the disk (diameter 0.5) one diameter per cycle, 7 cycles. The
+Python module runs it in this process with `evomesh.command("demo", "disk-in-duct", out=DIR, ...)`
+(the demo's own settings, its frames and `report.json` in DIR); further down, `evomesh.Cycle` steps
+the same kind of cycle one elementary operation at a time on a module mesh."""),
     ("code", SETUP + "\nW = em.workdir('04')"),
     ("code", """\
-em.run("demo", "disk-in-duct", "--out", W / "jacobi", "--scheme", "jacobi")
-rep = em.read_report(W / "jacobi" / "report.json")
+evomesh.command("demo", "disk-in-duct", out=W / "jacobi", scheme="jacobi", quiet=True)
+rep = json.loads((W / "jacobi" / "report.json").read_text())
 frames = sorted((W / "jacobi").glob("frame_*.vtu"))
 print(len(frames), "frames;", len(rep["cycles"]), "cycles")
 print(em.summary("initial", rep["initial"]))
@@ -363,7 +406,7 @@ figs = [(0, "fig 7: initial"), (1, "fig 8: after the first move"), (2, "fig 9: a
         (6, "fig 10: after the first cycle"), (len(frames) - 1, "fig 11: after 7 cycles")]
 fig, axs = plt.subplots(len(figs), 2, figsize=(14, 2.9 * len(figs)), gridspec_kw={"width_ratios": [3, 1]})
 for (i, title), (a, b) in zip(figs, axs):
-    mesh = em.read_mesh(frames[i])
+    mesh = evomesh.read(frames[i])
     em.plot_mesh(mesh, a, lw=0.15, colorbar=False, title=f"frame {i}, {title}: {len(mesh)} triangles")
     cx = 1.0 + 0.5 * min(i // 6 + (1 if i % 6 else 0), 7) if i else 1.0
     em.plot_mesh(mesh, b, lw=0.3, xlim=(cx - 0.8, cx + 0.8), ylim=(0.2, 1.8), colorbar=False)
@@ -386,9 +429,62 @@ axs[1].set_title("maximum angle (deg)")
 for ax in axs:
     ax.set_xlabel("cycle")"""),
     ("md", """\
+## One operation at a time: `evomesh.Cycle`
+
+`evomesh.Cycle(mesh, observer=f, tag=..., translate=..., cycles=...)` is the cycle of `mesh.move` (and
+of `evomesh move`) on a module mesh, held open: every `step()` makes one elementary attempt (a
+movement sub-step, a collapse, a swap, a boundary split, an insertion) and returns "applied",
+"refused" or "done"; `cycle.stage` is the stage it is in, and the observer is called with every
+attempt as a dict (its kind, stage, whether it was applied and, if not, why). A refused attempt
+teaches as much as an applied one: a movement sub-step refused because it would invert an element is
+the monitor of section 8 at work, and the next sub-step is shorter.
+
+Here a fresh mesh of the duct at the default size, the disk (boundary tag "body") moved one diameter in
+one cycle with `move`'s defaults (not the demo's settings, so the counts differ from the demo's first
+cycle), and a copy of the mesh kept at the end of every stage. A move that stops short (the monitor's
+sigma_min close to its limit) is finished in a further round of the same cycle, and the cycle ends
+with settling rounds that coarsen and enrich again with nothing moved (`settle`, default 2)."""),
+    ("code", """\
+from collections import Counter
+mesh = evomesh.mesh_domain("disk-in-duct")
+start = mesh.copy()
+events = []
+cycle = evomesh.Cycle(mesh, observer=events.append, tag="body", translate=(0.5, 0), cycles=1)
+snapshots = []                                 # (stage, copy of the mesh when the stage ended)
+while True:
+    stage = cycle.stage
+    status = cycle.step()
+    if status == "done" or cycle.stage != stage:
+        snapshots.append((stage, mesh.copy()))
+    if status == "done":
+        break
+print("stages in the order they ran:", " ".join(s for s, _ in snapshots))
+print(len(events), "attempts; the cycle's record:", {k: round(v, 3) if isinstance(v, float) else v
+                                                     for k, v in cycle.records[0].items()})
+tally = Counter((e["stage"], e["kind"], "applied" if e["applied"] else "refused: " + e["refusal"]) for e in events)
+for (stage, kind, what), n in sorted(tally.items()):
+    print(f"{stage:>8} {kind:>15} {n:5d}  {what}")"""),
+    ("md", """\
+The mesh after the first move, after the first coarsening and at the end of the cycle, around the disk
+(it started at x = 1 and ends at 1.5). Stepping changes nothing in what is done: `mesh.move` with the
+same options on a copy of the starting mesh gives the same points and triangles, bit for bit."""),
+    ("code", """\
+first = {s: m for s, m in reversed(snapshots)}          # the first snapshot of each stage
+shown = [(start, "start"), (first["move"], "after the first move"), (first["coarsen"], "after the first coarsening"),
+         (mesh, "end of the cycle")]
+fig, axs = plt.subplots(1, len(shown), figsize=(16, 3.4))
+for ax, (m, title) in zip(axs, shown):
+    em.plot_mesh(m, ax, lw=0.3, colorbar=False, xlim=(0.4, 2.1), ylim=(0.3, 1.7), title=f"{title}: {len(m)} triangles")
+plt.tight_layout(); plt.show()
+moved = start.copy()
+moved.move(tag="body", translate=(0.5, 0), cycles=1)
+assert np.array_equal(moved.points, mesh.points) and np.array_equal(moved.elements, mesh.elements)
+assert mesh.check() == []
+print("mesh.move gives the stepped cycle's mesh; the mesh is valid")"""),
+    ("md", """\
 ## The three movement schemes
 
-The same demo with `--scheme laplace` and `--scheme elastic`. Compared per cycle: **sigma_min**, the
+The same demo with `scheme="laplace"` and `scheme="elastic"` (`--scheme laplace|elastic`). Compared per cycle: **sigma_min**, the
 smallest singular value of any element's deformation matrix during the move (section 8; 1 is a rigid
 motion, 0 a collapsed element), and the **adaptation share**, the fraction of the cycle's time spent
 adapting rather than moving. A stiffer scheme (elasticity) deforms the elements less (larger
@@ -396,8 +492,8 @@ sigma_min) at a higher movement cost (smaller adaptation share)."""),
     ("code", """\
 reports = {"jacobi": rep}
 for s in ["laplace", "elastic"]:
-    em.run("demo", "disk-in-duct", "--out", W / s, "--scheme", s)
-    reports[s] = em.read_report(W / s / "report.json")
+    evomesh.command("demo", "disk-in-duct", out=W / s, scheme=s, quiet=True)
+    reports[s] = json.loads((W / s / "report.json").read_text())
 fig, axs = plt.subplots(1, 2, figsize=(11, 3))
 for s, r in reports.items():
     axs[0].plot([c["cycle"] for c in r["cycles"]], [c["sigma_min"] for c in r["cycles"]], "o-", label=s)
@@ -445,24 +541,40 @@ A rotation has sigma_min = sigma_max = 1; a uniform scaling by s has both equal 
 approaching 0 means the element is collapsing, and the paper repeats a move with a smaller step when
 any sigma falls below 0.1.
 
-`evomesh deformation REF MOVED --json --out F.vtu` computes A for every element and reports the
-extreme singular values; the .vtu carries `sigma_min`, `sigma_max` and `det_A` per element."""),
+`evomesh deformation REF MOVED --out F.vtu` computes A for every element; the .vtu carries
+`sigma_min`, `sigma_max` and `det_A` per element. The Python module has no operator for it (it compares
+two meshes, it changes none): `evomesh.command("deformation", REF, MOVED, out=F)` runs the command in
+this process, on files, and `evomesh.read(F).element_fields` gives the three arrays, from which the
+summary (the extreme singular values, the inverted elements) is taken."""),
     ("code", SETUP + "\nW = em.workdir('05')"),
     ("md", """\
 ## A small reference mesh and its transformed copies
 
-`evomesh mesh square --size 0.25` gives a small mesh of the unit square. Each copy keeps the
+`evomesh.mesh_domain("square", size=0.25)` gives a small mesh of the unit square. Each copy keeps the
 connectivity and maps every point by a 2x2 matrix M; since the map is linear, A = M for every element.
-The copies are written with meshio as ASCII VTU (evomesh reads VTU ASCII only)."""),
+A copy is a module mesh built from arrays, `evomesh.TriMesh(points, elements, facets, facet_tags,
+regions)`, written for the command with `mesh.write` (17 significant digits)."""),
     ("code", """\
-em.run("mesh", "square", W / "ref.vtu", "--size", 0.25)
-ref = em.read_mesh(W / "ref.vtu")
+ref = evomesh.mesh_domain("square", size=0.25)
+ref.write(W / "ref.vtu")
 print(len(ref), "triangles")
 
-def transformed(name, M, point_map=None):
-    p = ref.points @ np.asarray(M, dtype=float).T if point_map is None else point_map(ref.points)
-    em.write_vtu(W / f"{name}.vtu", p, ref.tris)
-    return W / f"{name}.vtu"
+def copy_with_points(mesh, points):
+    \"\"\"The mesh's connectivity, boundary tags and regions on other points.\"\"\"
+    return evomesh.TriMesh(points, mesh.elements, mesh.facets, mesh.facet_tags, mesh.regions)
+
+def deformation(ref_path, moved_path, out, threshold=0.1):
+    \"\"\"`evomesh deformation REF MOVED --out OUT`, in this process, and its summary from OUT's cell data.\"\"\"
+    evomesh.command("deformation", ref_path, moved_path, out=out, quiet=True)
+    sig = evomesh.read(out)
+    smin, smax, det = (sig.element_fields[k] for k in ("sigma_min", "sigma_max", "det_A"))
+    return {"elements": len(sig), "sigma_min": smin.min(), "sigma_max": smax.max(),
+            "inverted": int((det <= 0).sum()), "below_threshold": int((smin < threshold).sum()), "mesh": sig}
+
+def transformed(name, M):
+    moved = copy_with_points(ref, ref.points @ np.asarray(M, dtype=float).T)
+    moved.write(W / f"{name}.vtu")
+    return moved, W / f"{name}.vtu"
 
 t = np.radians(30)
 s = 0.75
@@ -474,11 +586,9 @@ cases = {
 }
 results = {}
 for name, M in cases.items():
-    path = transformed(name.replace(" ", "_").replace("=", ""), M)
-    out = W / ("sigma_" + path.name)
-    results[name] = em.run_json("deformation", W / "ref.vtu", path, "--out", out)
-    results[name]["mesh"] = em.read_mesh(out)
-    results[name]["moved"] = path
+    moved, path = transformed(name.replace(" ", "_").replace("=", ""), M)
+    results[name] = deformation(W / "ref.vtu", path, W / ("sigma_" + path.name))
+    results[name]["moved"] = moved
     print(f"{name:>18}: sigma_min {results[name]['sigma_min']:.12f}, sigma_max {results[name]['sigma_max']:.12f}")"""),
     ("code", """\
 fig, axs = plt.subplots(1, len(cases) + 1, figsize=(16, 3.6))
@@ -499,8 +609,8 @@ def edge_matrix(p, tri):
     x0, x1, x2 = p[tri]
     return np.column_stack([x1 - x0, x2 - x0])      # eq 14 in 2D
 
-moved = em.read_mesh(results[f"shear s = {s}"]["moved"])
-tri = ref.tris[0]
+moved = results[f"shear s = {s}"]["moved"]
+tri = ref.elements[0]
 T, Tt = edge_matrix(ref.points, tri), edge_matrix(moved.points, tri)
 A = Tt @ np.linalg.inv(T)                            # eq 17
 print("A =\\n", A.round(12))
@@ -518,14 +628,14 @@ A map that is not linear, x -> (x + 0.25 sin(pi y), y + 0.2 x^2), on a finer squ
 from element to element. sigma_min (left) shows where elements are compressed, sigma_max (right)
 where they are stretched."""),
     ("code", """\
-em.run("mesh", "square", W / "ref_fine.vtu", "--size", 0.06)
-fine = em.read_mesh(W / "ref_fine.vtu")
+fine = evomesh.mesh_domain("square", size=0.06)
+fine.write(W / "ref_fine.vtu")
 x, y = fine.points[:, 0], fine.points[:, 1]
 p = np.column_stack([x + 0.25 * np.sin(np.pi * y), y + 0.2 * x**2])
-em.write_vtu(W / "wavy.vtu", p, fine.tris)
-wavy = em.run_json("deformation", W / "ref_fine.vtu", W / "wavy.vtu", "--out", W / "sigma_wavy.vtu")
+copy_with_points(fine, p).write(W / "wavy.vtu")
+wavy = deformation(W / "ref_fine.vtu", W / "wavy.vtu", W / "sigma_wavy.vtu")
 print({k: wavy[k] for k in ["elements", "sigma_min", "sigma_max", "inverted", "below_threshold"]})
-sig = em.read_mesh(W / "sigma_wavy.vtu")
+sig = wavy["mesh"]
 fig, axs = plt.subplots(1, 2, figsize=(12, 4.5))
 em.plot_mesh(sig, axs[0], color="sigma_min", cmap="plasma", lw=0.1, title="sigma_min")
 em.plot_mesh(sig, axs[1], color="sigma_max", cmap="plasma", lw=0.1, title="sigma_max")"""),
@@ -533,15 +643,16 @@ em.plot_mesh(sig, axs[1], color="sigma_max", cmap="plasma", lw=0.1, title="sigma
 ## What must hold
 
 Rotation: sigma_min = sigma_max = 1; uniform scaling by 2: both 2; shear [[1, s], [0, 1]]:
-(sqrt(s^2 + 4) +- s) / 2; all to 1e-9, in the JSON summary and in every element of the .vtu. (The
-values above differ from the exact ones by about 1e-11, not 1e-16: meshio's ASCII writer rounds the
-moved coordinates to about 11 significant digits, while evomesh writes 17.)"""),
+(sqrt(s^2 + 4) +- s) / 2; all to 1e-9, in the summary and in every element of the .vtu. (The values
+above agree with the exact ones to about 1e-15: `mesh.write` keeps 17 significant digits of the moved
+coordinates, so only the arithmetic of T~ T^-1 and of the singular values rounds. Written with
+meshio's ASCII writer, which keeps about 11, they were some 1e-11 off.)"""),
     ("code", """\
 def check(name, lo, hi, tol=1e-9):
     r = results[name]
     assert abs(r["sigma_min"] - lo) <= tol and abs(r["sigma_max"] - hi) <= tol, (name, r["sigma_min"], r["sigma_max"])
-    assert np.allclose(r["mesh"].cell_data["sigma_min"], lo, atol=tol, rtol=0), name
-    assert np.allclose(r["mesh"].cell_data["sigma_max"], hi, atol=tol, rtol=0), name
+    assert np.allclose(r["mesh"].element_fields["sigma_min"], lo, atol=tol, rtol=0), name
+    assert np.allclose(r["mesh"].element_fields["sigma_max"], hi, atol=tol, rtol=0), name
     assert r["inverted"] == 0
 check("rotation 30 deg", 1, 1)
 check("uniform scaling 2", 2, 2)
@@ -574,7 +685,12 @@ tried again [3].
 
 Then the dynamic cycle of sections 5-8 in 3D: `evomesh demo sphere-in-box` moves a sphere of radius
 0.25 one diameter per cycle along the box [0,4] x [0,1] x [0,1], adapting the tetrahedral mesh after
-every move."""),
+every move.
+
+Everything goes through the Python module `evomesh`: `evomesh.read` gives a TetMesh (`.points`,
+`.elements` the tetrahedra, `.facets` / `.facet_tags` the boundary triangles), `mesh.refine` and
+`evomesh.mesh_domain` run the command's code in memory, and the demo, which has no operator of its
+own, runs in this process through `evomesh.command("demo", ...)`."""),
     ("code", SETUP + "\nW = em.workdir('06')"),
     ("md", """\
 ## One sliver, by hand
@@ -603,15 +719,16 @@ ax.set_zlim(-1, 1); ax.set_title("a sliver: four nearly coplanar, well spaced po
 
 `tests/data/core3d/box_slivers.msh` is the unit cube meshed by Gmsh's Delaunay algorithm at h = 0.2
 with its optimizer off, so Delaunay's slivers stay in: dihedral angles from 1.35 to 177.8 degrees.
-`evomesh refine --size 0.3` asks for edges longer than the mesh already has, so no point is added for
-size: what the command does is the sliver removal alone (swaps first, point insertion where swaps are
+`mesh.refine(size=0.3)` (`evomesh refine --size 0.3`) asks for edges longer than the mesh already has,
+so no point is added for size: what the operator does is the sliver removal alone (swaps first, point insertion where swaps are
 blocked). The report gives the dihedral extremes before the removal, the counts of each operation, and
 the final INFO with its `dihedral_histogram` (10-degree bins)."""),
     ("code", """\
 gmsh_in = em.data_file("core3d/box_slivers.msh")
-before = em.info(gmsh_in)
-em.run("refine", gmsh_in, W / "gmsh_cleaned.vtu", "--size", 0.3, "--report", W / "gmsh.json")
-gmsh = em.read_report(W / "gmsh.json")
+gmsh_before_mesh = evomesh.read(gmsh_in)
+before = gmsh_before_mesh.info()
+gmsh_after_mesh = gmsh_before_mesh.copy()          # refine works in place: keep the Gmsh mesh
+gmsh = gmsh_after_mesh.refine(size=0.3)
 after = gmsh["final"]
 print(em.summary3("Gmsh Delaunay", before))
 print(em.summary3("after sliver removal", after))
@@ -624,10 +741,8 @@ print("tetrahedra with a dihedral < 10 deg:", before["tets_below_10_deg"], "->",
 The histograms, as fractions of all dihedral angles, on a logarithmic scale so that the tails show: the
 bins below 20 degrees and above 140 degrees, where the slivers' angles are, empty; the body of the
 distribution (around 70 degrees, the regular tetrahedron's 70.53) hardly moves. The numpy recount from
-the tetrahedra of each file must equal the command's histogram."""),
+the tetrahedra of each mesh (its `.points` and `.elements`) must equal the command's histogram."""),
     ("code", """\
-gmsh_before_mesh = em.read_tets(gmsh_in)
-gmsh_after_mesh = em.read_tets(W / "gmsh_cleaned.vtu")
 assert list(em.dihedral_counts(gmsh_before_mesh)) == before["dihedral_histogram"]["counts"]
 assert list(em.dihedral_counts(gmsh_after_mesh)) == after["dihedral_histogram"]["counts"]
 print("numpy dihedral histograms match the command's")
@@ -646,12 +761,13 @@ plt.tight_layout()"""),
     ("md", """\
 ## Slivers left by CPI refinement, and removed
 
-`evomesh mesh box --size 0.2`: 48 tetrahedra of the unit cube refined by circumcenter insertion to edge
-length 0.2. The report's `before_sliver_removal` is the mesh just after enrichment: CPI has left its
-slivers, as section 2 says it will. The final mesh is after the removal."""),
+`evomesh.mesh_domain("box", size=0.2)` (`evomesh mesh box --size 0.2`): 48 tetrahedra of the unit cube
+refined by circumcenter insertion to edge length 0.2. The command's report (asked for with
+`report=FILE`, as the command's `--report`) has `before_sliver_removal`, the mesh just after
+enrichment: CPI has left its slivers, as section 2 says it will. The final mesh is after the removal."""),
     ("code", """\
-em.run("mesh", "box", W / "box.vtu", "--size", 0.2, "--report", W / "box.json")
-box = em.read_report(W / "box.json")
+box_mesh = evomesh.mesh_domain("box", size=0.2, report=W / "box.json")
+box = json.loads((W / "box.json").read_text())
 b, f = box["before_sliver_removal"], box["final"]
 print(f"{'':>22} {'tetrahedra':>10} {'min dihedral':>13} {'max dihedral':>13} {'< 10 deg':>9} {'> 170 deg':>10}")
 for name, d in [("CPI, before removal", b), ("after sliver removal", f)]:
@@ -661,7 +777,6 @@ c = box["counts"]
 print(f"CPI insertions {c['insertions']}, boundary splits {c['boundary_splits']}; edge removals "
       f"{c['edge_removals']}, face swaps {c['face_swaps']}, boundary swaps {c['boundary_swaps']}, "
       f"sliver insertions {c['sliver_insertions']}")
-box_mesh = em.read_tets(W / "box.vtu")
 fig, axs = plt.subplots(1, 2, figsize=(12, 4.2), gridspec_kw={"width_ratios": [1.4, 1]})
 em.plot_dihedral_histograms({"CPI + sliver removal": f["dihedral_histogram"]["counts"],
                              "Gmsh, cleaned": after["dihedral_histogram"]["counts"]}, ax=axs[0],
@@ -678,10 +793,11 @@ stops once the smallest sigma_min is below 0.15 and the rest of the move is fini
 *rounds* of the same cycle), then coarsens (eqs 1-4 on
 dual volumes), swaps away slivers, splits the boundary (Hermite midpoints, eqs 12-13), recomputes rho
 and enriches by CPI. A frame is written after every stage: `sphere-in-box.pvd` lists them with their
-time, cycle - 1 + (stage + 1) / 6."""),
+time, cycle - 1 + (stage + 1) / 6. The demo runs in this process through `evomesh.command`; its frames
+are read back with `evomesh.read`."""),
     ("code", """\
-em.run("demo", "sphere-in-box", "--size", 0.3, "--out", W / "jacobi", "--scheme", "jacobi")
-rep = em.read_report(W / "jacobi" / "report.json")
+evomesh.command("demo", "sphere-in-box", size=0.3, out=W / "jacobi", scheme="jacobi", quiet=True)
+rep = json.loads((W / "jacobi" / "report.json").read_text())
 frames = em.pvd_frames(W / "jacobi" / "sphere-in-box.pvd")
 print(len(frames), "frames;", len(rep["cycles"]), "cycles; the sphere ends at x =", rep["sphere_center_x"])
 print(em.summary3("initial", rep["initial"]))
@@ -722,28 +838,28 @@ def last_at(t):
     return [p for s, p in frames if abs(s - t) < 1e-9][-1]
 
 def sphere_center(mesh):
-    ids = np.unique(mesh.tris[mesh.tri_tags == 4])
+    ids = np.unique(mesh.facets[mesh.facet_tags == 4])     # the sphere's surface: boundary tag 4
     return mesh.points[ids].mean(axis=0)
 
 shown = [(frames[0][1], "initial"), (frames[1][1], "after the first move"),
          (last_at(1.0), "end of cycle 1"), (last_at(5.0), "end of cycle 5")]
 fig, axs = plt.subplots(len(shown), 1, figsize=(13, 3.1 * len(shown)))
 for ax, (path, title) in zip(axs, shown):
-    m = em.read_tets(path)
+    m = evomesh.read(path)
     cx = sphere_center(m)[0]
     em.plot_slice(m, ax, value=0.5, lw=0.15, title=f"{path.name}, {title}: {len(m)} tetrahedra, sphere at x = {cx:.2f}")
     ax.add_patch(plt.Circle((cx, 0.5), 0.25, fill=False, color="b", lw=1.5))
 plt.tight_layout()"""),
     ("md", """\
-The sphere's surface triangles (tag 4, the boundary triangles of the frames) at the start and at the
+The sphere's surface triangles (tag 4 among the frames' boundary triangles, `mesh.facets`) at the start and at the
 end: the surface mesh is carried along with the body, re-split where its edges grew (boundary
 enrichment), and its vertices stay on the exact sphere."""),
     ("code", """\
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 fig = plt.figure(figsize=(10, 4))
 for k, (path, title) in enumerate([(frames[0][1], "initial"), (last_at(5.0), "after 5 cycles")]):
-    m = em.read_tets(path)
-    tri = m.tris[m.tri_tags == 4]
+    m = evomesh.read(path)
+    tri = m.facets[m.facet_tags == 4]
     ax = fig.add_subplot(1, 2, k + 1, projection="3d")
     ax.add_collection3d(Poly3DCollection(m.points[tri], facecolor="lightsteelblue", edgecolor="k", lw=0.3))
     c = sphere_center(m)
@@ -753,15 +869,15 @@ for k, (path, title) in enumerate([(frames[0][1], "initial"), (last_at(5.0), "af
     ("md", """\
 ## The three movement schemes
 
-The same demo with `--scheme laplace` (eq 5) and `--scheme elastic` (eqs 6-9). sigma_min is the
+The same demo with `scheme="laplace"` (eq 5) and `scheme="elastic"` (eqs 6-9). sigma_min is the
 smallest singular value of any element's deformation during the move (section 8, eqs 14-18); the
 adaptation share is the fraction of each cycle's time spent adapting (coarsening, swaps, boundary,
 rho, enrichment) rather than moving. The shares are timings: they vary from run to run."""),
     ("code", """\
 reports = {"jacobi": rep}
 for s in ["laplace", "elastic"]:
-    em.run("demo", "sphere-in-box", "--size", 0.3, "--out", W / s, "--scheme", s)
-    reports[s] = em.read_report(W / s / "report.json")
+    evomesh.command("demo", "sphere-in-box", size=0.3, out=W / s, scheme=s, quiet=True)
+    reports[s] = json.loads((W / s / "report.json").read_text())
 fig, axs = plt.subplots(1, 3, figsize=(15, 3.2))
 for s, r in reports.items():
     cy = [c["cycle"] for c in r["cycles"]]
@@ -791,24 +907,24 @@ coarse size; only the Jacobi run is held to the 3-degree bound below.
 ## What must hold
 
 After sliver removal every dihedral angle is within 5-170 degrees, in the cleaned Gmsh mesh and in the
-CPI box (from the reports and recomputed from the files); the sphere ends at x = 3.25 with its surface
+CPI box (from the reports and recomputed from the meshes' arrays); the sphere ends at x = 3.25 with its surface
 vertices on the exact sphere; with Jacobi movement the final minimum dihedral angle is at least the
 initial one minus 3 degrees; every mesh is valid."""),
     ("code", """\
 for name, d, mesh in [("Gmsh", after, gmsh_after_mesh), ("CPI box", box["final"], box_mesh)]:
-    assert d["valid"] and not d["problems"], name
+    assert d["valid"] and not d["problems"] and mesh.check() == [], name
     assert 5 <= d["min_dihedral_deg"] and d["max_dihedral_deg"] <= 170, (name, d["min_dihedral_deg"], d["max_dihedral_deg"])
-    a = mesh.dihedral_angles()
+    a = em.dihedral_angles(mesh)
     assert a.min() >= 5 and a.max() <= 170, (name, a.min(), a.max())
-    assert (mesh.volumes() > 0).all(), name
+    assert (em.tet_volumes(mesh) > 0).all(), name
     print(f"ok: {name}: dihedrals {a.min():.2f} .. {a.max():.2f} deg")
 assert before["min_dihedral_deg"] < 5 and before["max_dihedral_deg"] > 170     # there were slivers to remove
 assert box["before_sliver_removal"]["min_dihedral_deg"] < 5
 for s, r in reports.items():
     assert r["ok"] and len(r["cycles"]) == 5 and r["final"]["valid"], s
     assert abs(r["sphere_center_x"] - 3.25) < 1e-12, (s, r["sphere_center_x"])
-final = em.read_tets(last_at(5.0))
-ids = np.unique(final.tris[final.tri_tags == 4])
+final = evomesh.read(last_at(5.0))
+ids = np.unique(final.facets[final.facet_tags == 4])
 dist = np.linalg.norm(final.points[ids] - [3.25, 0.5, 0.5], axis=1)
 # Nearly all on the exact sphere; a split point whose exact position would have inverted a
 # tetrahedron falls back towards the chord (section 7's fallback), so at most the chord's sagitta off.

@@ -239,6 +239,14 @@ void bind_mesh(py::module_& m, const char* name, const char* doc) {
       .def_property_readonly("facet_tags", [](const M& self) { return column(data_of(self).facet_tags); }, "the facets' tags (a copy)")
       .def_property_readonly("regions", [](const M& self) { return column(data_of(self).element_tags); }, "the elements' regions (a copy)")
       .def_property_readonly("tag_names", [](const M& self) { return core(self).tag_names(); })
+      .def_property_readonly("rho", [](const M& self) -> py::object {
+        const auto& mesh = core(self);
+        if (!mesh.has_rho()) return py::none();
+        std::vector<double> values;
+        for (int v = 0; v < static_cast<int>(mesh.n_vertex_slots()); ++v)
+          if (mesh.is_vertex_live(v)) values.push_back(mesh.rho(v));
+        return values_array(values, 1);
+      }, "the length density rho (section 3: a target edge length) at the live vertices, or None before any sizes")
       .def("__len__", [](const M& self) { return core(self).n_elements(); })
       .def("_info_json", [](const M& self) { return evomesh::app::info_of(self.any).to_json().dump(2); })
       .def("_info_text", [](const M& self) { return evomesh::app::info_of(self.any).to_text(); })

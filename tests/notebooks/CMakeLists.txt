@@ -1,15 +1,22 @@
-# The teaching notebooks, executed headless (nbconvert --execute) on copies in the build folder, with
-# EVOMESH pointing at the command just built. A cell that raises (every notebook ends with asserts on
-# the paper's claims) makes nbconvert exit non-zero and the test fail. Every NN-*.ipynb in notebooks/ is
-# picked up (01-05 in 2D, 06-three-dimensions in 3D); EVOMESH_DATA points at tests/data for the files
+# The teaching notebooks, executed headless (nbconvert --execute) on copies in the build folder. They
+# use the Python module `evomesh` (no subprocess): PYTHONPATH points at the package the target
+# _evomesh builds, ${CMAKE_BINARY_DIR}/python/evomesh (python/CMakeLists.txt), which a plain build
+# (`ninja`, `./run build`) makes before ctest runs. A cell that raises (every notebook ends with asserts
+# on the paper's claims) makes nbconvert exit non-zero and the test fail. Every NN-*.ipynb in notebooks/
+# is picked up (01-05 in 2D, 06-three-dimensions in 3D); EVOMESH_DATA points at tests/data for the files
 # a notebook reads (06: core3d/box_slivers.msh).
 # Needs Debian's jupyter-nbconvert python3-nbformat python3-ipykernel python3-matplotlib python3-numpy
-# python3-meshio; without jupyter-nbconvert the tests are skipped with a message.
+# python3-meshio; without jupyter-nbconvert, or without the module (EVOMESH_BUILD_PYTHON off), the tests
+# are skipped with a message.
 find_program(EVOMESH_JUPYTER_NBCONVERT NAMES jupyter-nbconvert PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(EVOMESH_JUPYTER_NBCONVERT NAMES jupyter-nbconvert)
 if(NOT EVOMESH_JUPYTER_NBCONVERT)
   message(STATUS "notebooks: jupyter-nbconvert not found, the notebook tests are skipped "
                  "(apt-get install jupyter-nbconvert python3-nbformat python3-ipykernel python3-matplotlib python3-numpy python3-meshio)")
+  return()
+endif()
+if(NOT TARGET _evomesh)
+  message(STATUS "notebooks: the Python module is not built (EVOMESH_BUILD_PYTHON, pybind11-dev), the notebook tests are skipped")
   return()
 endif()
 message(STATUS "notebooks: testing with ${EVOMESH_JUPYTER_NBCONVERT}")
@@ -25,7 +32,7 @@ foreach(nb ${notebooks})
   configure_file(${nb} ${work}/${name} COPYONLY)
   add_test(NAME "notebooks: ${stem}"
            COMMAND ${CMAKE_COMMAND} -E env
-                   EVOMESH=$<TARGET_FILE:evomesh>
+                   PYTHONPATH=${CMAKE_BINARY_DIR}/python
                    EVOMESH_NB_WORK=${work}/work
                    EVOMESH_DATA=${data}
                    MPLBACKEND=agg
