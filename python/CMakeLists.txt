@@ -10,8 +10,13 @@ pybind11_add_module(_evomesh evomesh_module.cpp)
 target_link_libraries(_evomesh PRIVATE evomesh_cli)
 set(EVOMESH_PYTHON_PACKAGE ${CMAKE_BINARY_DIR}/python/evomesh)
 set_target_properties(_evomesh PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${EVOMESH_PYTHON_PACKAGE})
-add_custom_command(TARGET _evomesh POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/evomesh/__init__.py ${EVOMESH_PYTHON_PACKAGE}/__init__.py)
+# The pure-Python half, copied beside the extension whenever it changes (a build step of its own, so
+# that editing __init__.py alone is enough).
+add_custom_command(OUTPUT ${EVOMESH_PYTHON_PACKAGE}/__init__.py
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/evomesh/__init__.py ${EVOMESH_PYTHON_PACKAGE}/__init__.py
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/evomesh/__init__.py)
+add_custom_target(evomesh_python_sources ALL DEPENDS ${EVOMESH_PYTHON_PACKAGE}/__init__.py)
+add_dependencies(_evomesh evomesh_python_sources)
 # Installed under the prefix, where this interpreter looks: PREFIX/lib/python3.X/dist-packages on
 # Debian (/usr/local/lib/... for the default prefix), site-packages elsewhere.
 if(NOT EVOMESH_PYTHON_DIR)

@@ -57,10 +57,41 @@ def _option_words(kwargs):
     return words
 
 
+_DISPLACEMENT = "_evomesh_displacement"
+
+
+def _displacement_field(mesh, options):
+    """move(displacement=...) takes a vertex field's name, as the command does, or an array (n, dim) of
+    displacements at the vertices, or a callable of the points (n, dim) returning one: an array or a
+    callable becomes a temporary vertex field (removed afterwards; True when one was made)."""
+    value = options.get("displacement")
+    if value is None or isinstance(value, str):
+        return False
+    import numpy as np
+
+    values = value(mesh.points) if callable(value) else value
+    values = np.asarray(values, dtype=float)
+    if values.shape != (len(mesh.points), mesh.dim):
+        raise InputError("displacement must have shape (%d, %d) (one row per vertex), not %s" % (len(mesh.points), mesh.dim, values.shape))
+    mesh.vertex_fields[_DISPLACEMENT] = (values, "move-with-vertex")
+    options["displacement"] = _DISPLACEMENT
+    return True
+
+
 def _run(mesh, command, kwargs):
     for key in ("report", "out", "quiet", "verbose", "progress"):
         if key in kwargs:
             raise UsageError("%s: '%s' is the command's; in Python the report is returned" % (command, key))
+    kwargs = dict(kwargs)
+    made = command == "move" and _displacement_field(mesh, kwargs)
+    try:
+        return _run_words(mesh, command, kwargs)
+    finally:
+        if made and _DISPLACEMENT in mesh.vertex_fields:
+            del mesh.vertex_fields[_DISPLACEMENT]
+
+
+def _run_words(mesh, command, kwargs):
     fd, path = tempfile.mkstemp(prefix="evomesh-report-", suffix=".json")
     os.close(fd)
     try:
@@ -93,7 +124,8 @@ _DOCS = {
     "adapt": "Static adaptation (section 4, eqs 1-4) to the scalar vertex field error=NAME: lambda_, mu, alpha, "
              "passes, and the size options of refine. (Write lambda_=... : 'lambda' is Python's.)",
     "move": "The dynamic cycle (section 6): the boundary tagged tag moves by translate=(dx, dy[, dz]) or "
-            "rotate=DEG about=(x, y[, z]) (axis=(ax, ay, az) in 3D) or displacement='FIELD', over cycles=K, each "
+            "rotate=DEG about=(x, y[, z]) (axis=(ax, ay, az) in 3D) or displacement= a vector vertex field's name, an "
+            "array (n, dim) or a callable of the points (n, dim) giving one, over cycles=K, each "
             "cycle move / coarsen / swap / boundary / rho / enrich; scheme='jacobi'|'laplace'|'elastic', sliding, "
             "settle, mesh_velocity='NAME' with time_step, move_only, and the size options. Returns the report with "
             "a row per cycle; AlgorithmError when a movement stage fails.",
@@ -242,6 +274,7 @@ class Cycle:
         for name, rule in fields.items():
             (mesh.vertex_fields if name in mesh.vertex_fields else mesh.element_fields).set_rule(name, rule)
         cls = _evomesh._TriCycle if isinstance(mesh, TriMesh) else _evomesh._TetCycle
+        _displacement_field(mesh, options)  # (kept while the cycle runs: it reads it every cycle)
         self._cycle = cls(mesh, _option_words(options), observer)
         self.mesh = mesh
 

@@ -246,3 +246,18 @@ def test_built_in_domains_and_the_command_in_process(tmp_path):
         evomesh.command("nothing")
     with pytest.raises(evomesh.UsageError):
         evomesh.mesh_domain("no-such-domain")
+
+
+def test_move_by_a_displacement_array_or_callable():
+    source = os.path.join(DATA, "core2d", "inclusion.msh")
+    a, b, c = evomesh.read(source), evomesh.read(source), evomesh.read(source)
+    shift = lambda p: np.tile([0.1, 0.02], (len(p), 1))
+    a.move(tag=5, translate=(0.1, 0.02), cycles=2)
+    b.move(tag=5, displacement=shift(b.points), cycles=2)
+    c.move(tag=5, displacement=shift, cycles=2)
+    assert np.array_equal(b.points, c.points)
+    assert "_evomesh_displacement" not in b.vertex_fields
+    # the same motion as the translation, up to the rounding of a field against a rigid motion
+    assert len(b) == pytest.approx(len(a), rel=0.05) and b.check() == []
+    with pytest.raises(evomesh.InputError, match="displacement must have shape"):
+        c.move(tag=5, displacement=np.zeros((3, 2)))
