@@ -295,9 +295,24 @@ private:
     const auto& created = s_->created;
     const std::size_t n_old = old.size(), n_new = created.size();
     const int n_fields = mesh_.n_element_fields();
-    s_->overlaps.assign(n_old * n_new, Overlap{});
     s_->new_values.assign(n_new * at(n_fields) * 3, 0.0);
-    for (std::size_t j = 0; j < n_new; ++j) {
+    // A conserved component whose old values are all equal and flat (a plateau: the free stream, a
+    // material of constant density) keeps that value without overlaps; the overlaps are computed only when
+    // some conserved component varies over the patch.
+    auto uniform = [&](int f, int c) {
+      for (std::size_t i = 0; i < n_old; ++i) {
+        if (s_->values[value_index(i, f, c)] != s_->values[value_index(0, f, c)]) return false;
+        const double* g = &s_->gradients[value_index(i, f, c) * 3];  // a reconstruction's slope
+        if (g[0] != 0.0 || g[1] != 0.0 || g[2] != 0.0) return false;
+      }
+      return true;
+    };
+    bool need_overlaps = false;
+    for (int f = 0; f < n_fields && !need_overlaps; ++f)
+      if (is_conserved(mesh_.element_field_info(f).rule))
+        for (int c = 0; c < 3 && !need_overlaps; ++c) need_overlaps = !uniform(f, c);
+    s_->overlaps.assign(need_overlaps ? n_old * n_new : 0, Overlap{});
+    for (std::size_t j = 0; j < n_new && need_overlaps; ++j) {
       const PreparedSimplex<kDim> x = prepare_simplex<kDim>(corners(created[j]));
       const int region = mesh_.element_region(created[j]);
       for (std::size_t i = 0; i < n_old; ++i)
@@ -315,6 +330,10 @@ private:
           continue;
         }
         for (int c = 0; c < 3; ++c) {
+          if (uniform(f, c)) {
+            s_->new_values[(j * at(n_fields) + at(f)) * 3 + at(c)] = s_->values[value_index(0, f, c)];
+            continue;
+          }
           // The mean over the overlaps, relative to the first old value of the region, so that a
           // constant field stays exactly constant.
           double ref = 0, sum = 0, weight = 0;
