@@ -5,7 +5,9 @@ file(GLOB EVOMESH_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 list(REMOVE_ITEM EVOMESH_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(evomesh_cli STATIC ${EVOMESH_APP_SOURCES})
 set_target_properties(evomesh_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(evomesh_cli PUBLIC evomesh_demos evomesh_core3d evomesh_core2d)
+# evomesh_physics: the crack nucleation demo and `evomesh validate` (it is outside the core; the
+# command may use it, the core never does).
+target_link_libraries(evomesh_cli PUBLIC evomesh_demos evomesh_physics evomesh_core3d evomesh_core2d)
 add_executable(evomesh main.cpp)
 target_link_libraries(evomesh PRIVATE evomesh_cli)
 install(TARGETS evomesh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

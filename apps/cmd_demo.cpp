@@ -10,7 +10,7 @@ namespace evomesh::app {
 Command demo_command() {
   CommandSpec spec;
   spec.name = "demo";
-  spec.usage = "evomesh demo [NAME] [--cycles N] [--scheme jacobi|laplace|elastic] [--steps N] [--out DIR]";
+  spec.usage = "evomesh demo [NAME] [--cycles N] [--scheme jacobi|laplace|elastic] [--steps N] [--time T] [--out DIR]";
   spec.summary =
       "Runs a built-in demonstration:\n"
       "  sample            the quality report of a small sample mesh built in code (the default)\n"
@@ -22,11 +22,24 @@ Command demo_command() {
       "  sphere-in-box     the 3D cycle: a sphere (radius 0.25) moved one diameter along x per cycle through the box\n"
       "                    [0,4] x [0,1] x [0,1], 5 cycles by default (x = 0.75 to 3.25); --size H the box's edge length\n"
       "                    (default 0.2; the sphere's 0.4 H)\n"
+      "  crack-nucleation  section 9, figs 14-15, driven by its physics: a bar [0,32] x [0,8] under lateral tension\n"
+      "                    (plane strain, E 1, nu 0.3, sigma 0.741: k_c = 1) with a Gaussian dip (depth 0.1, width 2) in\n"
+      "                    its top; per time step the P2 elasticity, one Mullins surface diffusion step of the top moved by\n"
+      "                    the dynamic cycle (the sides sliding), sizes from the strain energy (eqs 1-4); until --time T\n"
+      "                    (default 60), --steps N (default 5000) or the tip's radius below 4 of its edges:\n"
+      "                    DIR/frame_XXXX.vtu (every 0.5 in time or 5% of depth), crack-nucleation.pvd, step_XXXX.svg and\n"
+      "                    tip_XXXX.svg (every 5 frames), report.json\n"
       "The dynamic demos write DIR/frame_XXXX.vtu (frame 0 the initial mesh, then one per stage of every cycle),\n"
       "DIR/NAME.pvd, DIR/cycle_XX.svg and DIR/report.json, print one row per cycle, and exit 3 if a movement\n"
       "stage fails (the mesh is never left inverted).";
   spec.options = {{"json", false, "sample: print the report as JSON"},
-                  {"steps", true, "N  cylinder-channel: time steps (default 20)"},
+                  {"steps", true, "N  cylinder-channel: time steps (default 20); crack-nucleation: at most N time steps (default 5000)"},
+                  {"time", true, "T  crack-nucleation: the end time (default 60, in 1 / (B gamma k_c^4))"},
+                  {"resolution", true, "R  crack-nucleation: every mesh size divided by R (default 1)"},
+                  {"dt", true, "DT  crack-nucleation: the longest time step (default 0.1)"},
+                  {"step-ratio", true, "S  crack-nucleation: the largest surface move per step over its edge (default 0.1)"},
+                  {"frame-time", true, "T  crack-nucleation: a frame whenever the time has advanced by T (default 0.5) or the depth by 5%"},
+                  {"svg-every", true, "N  crack-nucleation: an SVG pair (the bar, the tip) every N frames (default 5)"},
                   {"cycles", true, "N  dynamic demos: cycles (disk-in-duct 7, rotating-ellipse 6, sphere-in-box 5)"},
                   {"size", true, "H  sphere-in-box: the target edge length away from the sphere (default 0.2)"},
                   {"scheme", true, "jacobi|laplace|elastic  dynamic demos: the movement scheme (default jacobi)"},
@@ -44,8 +57,9 @@ Command demo_command() {
             if (name == "disk-in-duct") return run_disk_in_duct_demo(args);
             if (name == "rotating-ellipse") return run_rotating_ellipse_demo(args);
             if (name == "sphere-in-box") return run_sphere_in_box_demo(args);
+            if (name == "crack-nucleation") return run_crack_nucleation_demo(args);
             if (name != "sample")
-              throw UsageError("demo: unknown demo '" + name + "' (available: sample, cylinder-channel, disk-in-duct, rotating-ellipse, sphere-in-box)");
+              throw UsageError("demo: unknown demo '" + name + "' (available: sample, cylinder-channel, disk-in-duct, rotating-ellipse, sphere-in-box, crack-nucleation)");
             const core2d::TriMesh mesh = core2d::make_rectangle_mesh();
             const MeshInfo info = core2d::mesh_info(mesh);
             if (args.json()) std::cout << info.to_json().dump() << "\n";

@@ -57,6 +57,10 @@ const char* version();
 
 int run_cylinder_channel_demo(const Args& args);
 int run_disk_in_duct_demo(const Args& args);
+/// demo crack-nucleation (apps/demo_crack_nucleation.cpp, physics/crack_nucleation.h).
+int run_crack_nucleation_demo(const Args& args);
+/// `evomesh validate NAME`: the physics measured against its theory (apps/cmd_validate.cpp).
+Command validate_command();
 Command move_command();
 
 /// What `evomesh move` would run on a mesh: the boundary motion of one cycle, the cycle's options,

@@ -6,7 +6,7 @@ namespace evomesh::app {
 
 std::vector<Command> all_commands() {
   return {info_command(), convert_command(), deformation_command(), mesh_command(), refine_command(), coarsen_command(),
-          swap_command(), adapt_command(), move_command(), demo_command()};
+          swap_command(), adapt_command(), move_command(), demo_command(), validate_command()};
 }
 
 namespace {
