@@ -21,6 +21,8 @@ int run_surface_diffusion(const Args& args) {
   const auto start = std::chrono::steady_clock::now();
   const SurfaceDiffusionValidationOptions options = args.has("quick") ? SurfaceDiffusionValidationOptions::quick() : SurfaceDiffusionValidationOptions::full();
   const physics::SurfaceDiffusionValidation v = physics::validate_surface_diffusion(options);
+  const std::string report = args.get("report", "");
+  if (!report.empty()) write_report_text(report, physics::to_json(v).dump() + "\n");
   if (args.json()) {
     std::cout << physics::to_json(v).dump() << "\n";
     return 0;
@@ -43,7 +45,7 @@ int run_surface_diffusion(const Args& args) {
 Command validate_command() {
   CommandSpec spec;
   spec.name = "validate";
-  spec.usage = "evomesh validate surface-diffusion [--json] [--quick]";
+  spec.usage = "evomesh validate surface-diffusion [--json] [--quick] [--report FILE]";
   spec.summary =
       "Measures the physics of the paper's examples against its theory:\n"
       "  surface-diffusion  Mullins decay of a cosine surface without stress (rate -B gamma k^4, 4 wavenumbers) and the\n"
@@ -51,8 +53,10 @@ Command validate_command() {
       "                     B k^3 (2 (1 - nu^2) sigma^2 / E - gamma k), 8 wavenumbers from k_c/4 to 2 k_c), and k_c fitted\n"
       "                     to them; about 10 s (--quick: 3 and 4 wavenumbers at a coarser size, under 1 s)\n"
       "--json prints exactly {\"params\": {\"B\", \"gamma\", \"E\", \"nu\", \"sigma\"}, \"mullins\": [{\"k\", \"measured\", \"analytic\"}, ...],\n"
-      "\"atg\": [...], \"k_c\": {\"measured\", \"analytic\"}} (rates are growth rates of the amplitude, negative for decay).";
-  spec.options = {{"json", false, "print the result as one JSON object"}, {"quick", false, "a short run at a coarser size"}};
+      "\"atg\": [...], \"k_c\": {\"measured\", \"analytic\"}} (rates are growth rates of the amplitude, negative for decay);\n"
+      "--report FILE writes the same object to FILE (\"-\": standard output).";
+  spec.options = {{"json", false, "print the result as one JSON object"}, {"quick", false, "a short run at a coarser size"},
+                  {"report", true, "write the JSON object to this file"}};
   spec.min_positional = 1;
   spec.max_positional = 1;
   return {spec,

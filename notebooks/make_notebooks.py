@@ -939,6 +939,171 @@ print(f"ok: the sphere ends at x = {rep['sphere_center_x']}, its {len(ids)} surf
       f"{rep['initial']['min_dihedral_deg']:.2f} -> {rep['final']['min_dihedral_deg']:.2f} deg")"""),
 ]
 
+# ---------------------------------------------------------------------------------------------------
+NOTEBOOKS["07-crack-nucleation.ipynb"] = [
+    ("md", """\
+# 7. Crack nucleation: a surface that diffuses under stress (section 9, figures 14-15)
+
+The paper's dynamic example is a solid under lateral tension with a small depression in its upper
+surface. The stress concentrates at the bottom of the depression; material migrates along the surface
+away from the high strain energy there, the depression deepens, the concentration grows, and the defect
+evolves into a crack. Two kinds of adaptation serve it: **static** adaptation refines where the strain
+energy is high (eqs 1-4 with the estimator E = w), **dynamic** adaptation follows the moving surface
+(the move / coarsen / enrich cycle of sections 5-8).
+
+evomesh computes this example; the physics lives in `physics/` (a library beside the adaptation core,
+which knows nothing of it):
+
+- **Elasticity**: plane strain, isotropic, Young's modulus E and Poisson's ratio nu, quadratic (P2)
+  triangles; the sides are rollers pulled apart (far-field stress sigma along x), the bottom a roller,
+  the top free. From the solution, the strain energy density w at the surface vertices.
+- **Surface diffusion** (Mullins): the chemical potential mu = w + gamma kappa (gamma the surface
+  energy, kappa the curvature, positive where the solid is convex) drives a flux along the surface; the
+  surface moves along its outward normal at v_n = B d^2 mu / ds^2 (B the mobility, s the arc length).
+  The curvature term is implicit (a fourth-order operator: explicit steps would need dt ~ h^4), the
+  strain energy explicit.
+
+The notebook first checks the physics against the linear theory, then runs the example."""),
+    ("code", SETUP),
+    ("md", """\
+## The linear theory (Asaro-Tiller, Grinfeld)
+
+A surface h = A cos(k x) on a thick solid under the stress sigma grows or decays at the rate
+
+  omega(k) = B k^3 (2 (1 - nu^2) sigma^2 / E - gamma k):
+
+the strain energy destabilises long waves, the surface energy stabilises short ones. The rate is zero
+at the critical wavenumber k_c = 2 (1 - nu^2) sigma^2 / (E gamma), largest at k = 3 k_c / 4. Without
+stress it is Mullins' decay, omega = -B gamma k^4.
+
+`evomesh validate surface-diffusion` measures these rates: a chain of surface vertices alone for the
+decay, and a slab (rollers on its sides make a mirror-periodic cosine exact, its depth several
+wavelengths) with the P2 elasticity solved at every step for the instability. It fits the amplitude's
+growth over a short time (A k = 0.01 at the start) and the critical wavenumber from the measured
+rates. `--quick` runs a coarser size in under a second; `./run validate` runs the fine one (about 10 s)."""),
+    ("code", """\
+W = em.workdir("07")
+evomesh.command("validate", "surface-diffusion", quick=True, report=W / "validate.json")
+v = json.loads((W / "validate.json").read_text())
+print("parameters:", v["params"])
+print("k_c: measured %.5f, analytic %.5f" % (v["k_c"]["measured"], v["k_c"]["analytic"]))
+
+p = v["params"]
+kc = v["k_c"]["analytic"]
+k = np.linspace(0.05, 2.1, 300) * kc
+omega = p["B"] * k**3 * (2 * (1 - p["nu"]**2) * p["sigma"]**2 / p["E"] - p["gamma"] * k)
+fig, axs = plt.subplots(1, 2, figsize=(11, 3.6))
+axs[0].plot(k / kc, omega, "k-", lw=1, label="omega(k), Asaro-Tiller-Grinfeld")
+axs[0].plot([r["k"] / kc for r in v["atg"]], [r["measured"] for r in v["atg"]], "o", color="C3", label="measured (P2 elasticity + surface)")
+axs[0].axhline(0, color="0.7", lw=0.7)
+axs[0].axvline(v["k_c"]["measured"] / kc, color="C3", ls=":", lw=1, label="measured k_c")
+axs[0].set_xlabel("k / k_c"); axs[0].set_ylabel("growth rate of the amplitude"); axs[0].legend(fontsize=8)
+axs[0].set_title("under stress")
+km = np.array([r["k"] for r in v["mullins"]])
+kk = np.linspace(0.8 * km.min(), 1.1 * km.max(), 200)
+axs[1].plot(kk, -p["B"] * p["gamma"] * kk**4, "k-", lw=1, label="-B gamma k^4 (Mullins)")
+axs[1].plot(km, [r["measured"] for r in v["mullins"]], "o", color="C0", label="measured (sigma = 0)")
+axs[1].set_xlabel("k"); axs[1].set_ylabel("growth rate"); axs[1].legend(fontsize=8); axs[1].set_title("without stress")
+plt.tight_layout()"""),
+    ("md", """\
+The measured points sit on the curves: the decay within 2% of B gamma k^4 and the growth within 5% of
+omega(k) even at this coarse size (the fine run: a few tenths of a percent)."""),
+    ("code", """\
+for r in v["mullins"]:
+    assert abs(r["measured"] / r["analytic"] - 1) < 0.02, r
+for r in v["atg"]:
+    assert abs(r["measured"] / r["analytic"] - 1) < 0.05, r
+assert sum(r["k"] < kc for r in v["atg"]) >= 2 and sum(r["k"] > kc for r in v["atg"]) >= 2
+assert abs(v["k_c"]["measured"] / kc - 1) < 0.05
+print("ok: %d Mullins rates within 2%%, %d ATG rates within 5%%, k_c within %.2f%%" %
+      (len(v["mullins"]), len(v["atg"]), 100 * abs(v["k_c"]["measured"] / kc - 1)))"""),
+    ("md", """\
+## The bar and its depression
+
+`evomesh demo crack-nucleation` runs the example. In units where k_c = 1 and B = gamma = 1 (lengths in
+1/k_c, times in 1/(B gamma k_c^4)), the bar is 32 x 8 with a Gaussian dip y = H - d exp(-((x - L/2)/W)^2)
+of depth d = 0.1 and width W = 2 (W k_c = 2: most of its spectrum lies in the unstable band). E = 1,
+nu = 0.3 and sigma = 0.741 give k_c = 1.
+
+Each time step: solve the elasticity; move the surface by surface diffusion (two half steps and a full
+one combined by Richardson extrapolation, second order in time; the step shortened until no surface
+vertex moves more than a tenth of its edge); size the mesh (on the surface by its curvature, in the
+bulk by eqs 1-4 on w: refined around the tip, coarsened in the shielded region beside the groove,
+graded from the surface); one dynamic cycle moves the interior with the surface and adapts the mesh to
+those sizes. The run stops when the tip's radius of curvature falls below 4 edges of the mesh there:
+the crack has nucleated, and a smooth-surface model stops describing it.
+
+Here it runs at half the default resolution (`resolution=0.5`, about 20 s; the default run takes about
+two minutes and ends with the same figures to a few percent)."""),
+    ("code", """\
+out = W / "crack"
+evomesh.command("demo", "crack-nucleation", out=out, resolution=0.5, quiet=True)
+rep = json.loads((out / "report.json").read_text())
+steps = rep["steps"]
+print("parameters:", {k: rep["parameters"][k] for k in ("E", "nu", "sigma", "gamma", "B", "k_c", "depth", "width", "width_k_c")})
+print("stopped: %s after %d steps at t = %.3f; depth %.4f -> %.4f (x%.2f)" %
+      (rep["stop"], len(steps) - 1, steps[-1]["time"], steps[0]["depth"], steps[-1]["depth"], rep["depth_growth"]))
+t = np.array([s["time"] for s in steps])
+fig, axs = plt.subplots(1, 4, figsize=(13, 3))
+for ax, key, label in zip(axs, ("depth", "tip_curvature", "elements", "tip_density_ratio"),
+                          ("depth", "tip curvature", "triangles", "tip density / far field")):
+    ax.plot(t, [s[key] for s in steps], "-", lw=1.2)
+    ax.set_xlabel("time"); ax.set_title(label)
+axs[1].set_yscale("symlog", linthresh=0.1)
+plt.tight_layout()"""),
+    ("md", """\
+The depth first falls by about 1% (the dip's short waves, above k_c, decay), then grows: slowly while
+the dip is shallow (the linear rates, about 0.1), then faster and faster as the stress concentration
+at its bottom grows with its depth, a finite-time sharpening. The tip's curvature follows it, and the
+triangle count rises as the mesh enriches around the tip.
+
+## The paper's two instants
+
+Figure 14 is the initial domain and mesh; figure 15 the deformed domain after the crack has formed,
+with the mesh enriched at the tip. The frames are the demo's `.vtu` files (its `.pvd` for ParaView),
+coloured here by the strain energy density w, the estimator of the static adaptation."""),
+    ("code", """\
+frames = em.pvd_frames(out / "crack-nucleation.pvd")
+first, last = evomesh.read(frames[0][1]), evomesh.read(frames[-1][1])
+wmax = float(np.max(first.vertex_fields["energy_density"])) * 1.5
+fig, axs = plt.subplots(2, 1, figsize=(12, 6.5))
+em.plot_mesh(first, axs[0], color="energy_density", vmin=0, vmax=wmax, lw=0.2, cmap="magma",
+             title="figure 14: t = 0, %d triangles, coloured by the strain energy density w" % len(first.elements))
+em.plot_mesh(last, axs[1], color="energy_density", vmin=0, vmax=wmax, lw=0.2, cmap="magma",
+             title="figure 15: t = %.2f, %d triangles (w above %.2f saturates)" % (frames[-1][0], len(last.elements), wmax))
+plt.tight_layout()"""),
+    ("code", """\
+tip = steps[-1]["tip_x"], steps[-1]["tip_y"]
+fig, axs = plt.subplots(1, 3, figsize=(13, 4.2))
+em.plot_mesh(first, axs[0], xlim=(12, 20), ylim=(4.5, 8.3), lw=0.3, title="t = 0, around the dip (min angle)")
+em.plot_mesh(last, axs[1], xlim=(12, 20), ylim=(4.5, 8.3), lw=0.3, title="t = %.2f, the groove" % frames[-1][0])
+h = 0.25
+w_last = np.asarray(last.vertex_fields["energy_density"])
+em.plot_mesh(last, axs[2], color=np.log10(np.maximum(w_last, 1e-3)), cmap="magma", shading="gouraud",
+             xlim=(tip[0] - h, tip[0] + h), ylim=(tip[1] - 0.6 * h, tip[1] + 1.4 * h), lw=0.15,
+             title="the tip, 0.5 x 0.5 window: log10 w")
+plt.tight_layout()"""),
+    ("md", """\
+Around the tip the triangles are tens of times smaller than in the far field, while the bulk beside
+the groove, which the groove shields from the tension, has been coarsened. The checks below are the
+issue's: the depth grows at least fivefold, monotonically once the first fill is over, every state
+valid with angles in the CPI bounds, and the element density within one dip width of the tip at least
+ten times the far field's at the end."""),
+    ("code", """\
+depth = np.array([s["depth"] for s in steps])
+late = t >= 0.5
+assert rep["depth_growth"] >= 5, rep["depth_growth"]
+assert np.all(np.diff(depth[late]) >= -1e-9), "the depth fell after the first fill"
+assert all(s["valid"] for s in steps)
+assert min(s["min_angle_deg"] for s in steps) >= 29.9 and max(s["max_angle_deg"] for s in steps) <= 121
+assert steps[-1]["tip_density_ratio"] >= 10, steps[-1]["tip_density_ratio"]
+assert rep["stop"] in ("tip radius below the mesh's resolution", "end time")
+print("ok: depth x%.2f, tip density %.1fx the far field, angles %.2f-%.2f over %d states" %
+      (rep["depth_growth"], steps[-1]["tip_density_ratio"], min(s["min_angle_deg"] for s in steps),
+       max(s["max_angle_deg"] for s in steps), len(steps)))"""),
+]
+
+
 def build(cells):
     nb = new_notebook()
     nb.metadata["kernelspec"] = {"display_name": "Python 3", "language": "python", "name": "python3"}

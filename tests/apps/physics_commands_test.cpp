@@ -209,6 +209,11 @@ TEST_CASE("validate surface-diffusion --quick --json: exactly the documented obj
   CHECK(above >= 2);
   CHECK(j.at("k_c").num("analytic") == Approx(k_c));
   CHECK(j.at("k_c").num("measured") == Approx(k_c).epsilon(0.05));
+  // --report FILE: the same object in a file (the run is deterministic), nothing else on stdout's JSON.
+  const Run rep = run(dir, "validate surface-diffusion --quick --json --report v.json");
+  REQUIRE(rep.status == 0);
+  CHECK(slurp(dir / "v.json") == r.out);
+  CHECK(rep.out == r.out);
   fs::remove_all(dir);
 }
 
