@@ -175,6 +175,14 @@ def plot_mesh(mesh, ax=None, color="min_angle", edges=True, title=None, cmap=Non
     return ax
 
 
+def shared_colorbar(fig, axs, cmap="RdYlGn", vmin=0, vmax=60, label="min angle (deg)"):
+    """One colour bar for a grid of panels drawn with the same colour scale (plot_mesh(...,
+    colorbar=False)): the default is plot_mesh's minimum-angle scale."""
+    import matplotlib as mpl
+    mappable = mpl.cm.ScalarMappable(norm=mpl.colors.Normalize(vmin=vmin, vmax=vmax), cmap=cmap)
+    return fig.colorbar(mappable, ax=np.ravel(axs).tolist(), shrink=0.85, label=label)
+
+
 def plot_histograms(series, ax=None, bin_deg=10, title="angle histogram"):
     """series: {label: counts (list, as info()'s angle_histogram["counts"]) or a triangle mesh}. Bars
     side by side, as fractions of all angles."""

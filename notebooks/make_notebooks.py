@@ -310,7 +310,7 @@ print(em.summary("base", base_channel.info()))
 print(em.summary("adapted to E", channel.info()))
 fig, axs = plt.subplots(1, 2, figsize=(13, 3.6))
 zoom = dict(xlim=(centres[:, 0].min() - 0.15, centres[:, 0].max() + 0.15), ylim=(0, 0.41))
-em.plot_mesh(base_channel, axs[0], lw=0.15, colorbar=False, title=f"base: {len(base_channel)} triangles", **zoom)
+em.plot_mesh(base_channel, axs[0], lw=0.15, title=f"base: {len(base_channel)} triangles", **zoom)
 em.plot_mesh(channel, axs[1], color="E", cmap="coolwarm", lw=0.15,
              title=f"mesh.adapt(error='E'): {len(channel)} triangles", **zoom)
 for ax in axs:
@@ -348,7 +348,7 @@ for row, (name, values) in enumerate(variants.items()):
             axs[row, col].plot(v["x"], v["y"], "c+", ms=8)
         peak = max(v["density"] for v in last["vortices"]) / r["base_density"]
         table.append((name, value, last["elements"], peak))
-plt.tight_layout(); plt.show()
+em.shared_colorbar(fig, axs, cmap="magma", vmin=0.005, vmax=0.035, label="rho (target edge length)"); plt.show()
 print(f"{'parameter':>10} {'value':>6} {'triangles':>10} {'peak density / base':>20}")
 for name, value, n, peak in table:
     print(f"{name:>10} {value:>6} {n:>10} {peak:>20.1f}")"""),
@@ -410,7 +410,7 @@ for (i, title), (a, b) in zip(figs, axs):
     em.plot_mesh(mesh, a, lw=0.15, colorbar=False, title=f"frame {i}, {title}: {len(mesh)} triangles")
     cx = 1.0 + 0.5 * min(i // 6 + (1 if i % 6 else 0), 7) if i else 1.0
     em.plot_mesh(mesh, b, lw=0.3, xlim=(cx - 0.8, cx + 0.8), ylim=(0.2, 1.8), colorbar=False)
-plt.tight_layout()"""),
+em.shared_colorbar(fig, axs)     # every panel coloured by its triangles' minimum angle"""),
     ("md", """\
 ## Quality per cycle
 
@@ -475,7 +475,7 @@ shown = [(start, "start"), (first["move"], "after the first move"), (first["coar
 fig, axs = plt.subplots(1, len(shown), figsize=(16, 3.4))
 for ax, (m, title) in zip(axs, shown):
     em.plot_mesh(m, ax, lw=0.3, colorbar=False, xlim=(0.4, 2.1), ylim=(0.3, 1.7), title=f"{title}: {len(m)} triangles")
-plt.tight_layout(); plt.show()
+em.shared_colorbar(fig, axs); plt.show()
 moved = start.copy()
 moved.move(tag="body", translate=(0.5, 0), cycles=1)
 assert np.array_equal(moved.points, mesh.points) and np.array_equal(moved.elements, mesh.elements)
@@ -487,8 +487,9 @@ print("mesh.move gives the stepped cycle's mesh; the mesh is valid")"""),
 The same demo with `scheme="laplace"` and `scheme="elastic"` (`--scheme laplace|elastic`). Compared per cycle: **sigma_min**, the
 smallest singular value of any element's deformation matrix during the move (section 8; 1 is a rigid
 motion, 0 a collapsed element), and the **adaptation share**, the fraction of the cycle's time spent
-adapting rather than moving. A stiffer scheme (elasticity) deforms the elements less (larger
-sigma_min) at a higher movement cost (smaller adaptation share)."""),
+adapting rather than moving. The smoother schemes deform the elements less than Jacobi's edge
+springs (a larger sigma_min: Laplace and elasticity solve a global problem per round, Jacobi sweeps a
+band around the body), which the assert below checks."""),
     ("code", """\
 reports = {"jacobi": rep}
 for s in ["laplace", "elastic"]:
@@ -509,14 +510,18 @@ for s, r in reports.items():
           f"{r['final']['min_angle_deg']:7.1f}-{r['final']['max_angle_deg']:6.1f}  "
           f"{min(c['sigma_min'] for c in r['cycles']):14.2f} {r['adaptation_share']:17.0%}")"""),
     ("md", """\
-The adaptation shares are timings, so they vary from run to run and machine to machine; on this small
-mesh (about 1500 triangles) moving is so cheap that adaptation takes a large share.
+The adaptation shares are timings, so they vary from run to run and machine to machine, and on this
+small mesh (about 1500 triangles) they do not order the schemes: moving is so cheap with every scheme
+that adaptation takes most of each cycle (a timing: not asserted). On a large mesh the movement's cost separates
+them (the README's speed section: the share at 1.1e6 triangles).
 
 ## What must hold
 
 With every scheme, 7 cycles complete, the final mesh is valid, and its minimum angle is within 3 degrees
-of the initial mesh's."""),
+of the initial mesh's; Laplace and elasticity keep a larger sigma_min than Jacobi."""),
     ("code", """\
+smallest = {s: min(c["sigma_min"] for c in r["cycles"]) for s, r in reports.items()}
+assert smallest["laplace"] > smallest["jacobi"] and smallest["elastic"] > smallest["jacobi"], smallest
 for s, r in reports.items():
     assert r["ok"] and len(r["cycles"]) == 7, s
     assert r["final"]["valid"], s
@@ -596,7 +601,7 @@ em.plot_mesh(ref, axs[0], color=None, title="reference")
 for ax, (name, r) in zip(axs[1:], results.items()):
     em.plot_mesh(r["mesh"], ax, color="sigma_min", vmin=0, vmax=2, cmap="plasma", colorbar=False,
                  title=f"{name}\\nsigma {r['sigma_min']:.3f}, {r['sigma_max']:.3f}")
-plt.tight_layout()"""),
+em.shared_colorbar(fig, axs[1:], cmap="plasma", vmin=0, vmax=2, label="sigma_min of the element")"""),
     ("md", """\
 ## The same numbers by hand (eq 17)
 
@@ -756,8 +761,8 @@ through; on the right they are gone."""),
     ("code", """\
 fig, axs = plt.subplots(1, 2, figsize=(11, 4.6))
 em.plot_slice(gmsh_before_mesh, axs[0], value=0.5, colorbar=False, title="Gmsh Delaunay, cut by z = 0.5")
-em.plot_slice(gmsh_after_mesh, axs[1], value=0.5, title="after sliver removal, z = 0.5")
-plt.tight_layout()"""),
+em.plot_slice(gmsh_after_mesh, axs[1], value=0.5, colorbar=False, title="after sliver removal, z = 0.5")
+em.shared_colorbar(fig, axs, vmax=70.53, label="min dihedral (deg)")"""),
     ("md", """\
 ## Slivers left by CPI refinement, and removed
 
@@ -1102,6 +1107,111 @@ print("ok: depth x%.2f, tip density %.1fx the far field, angles %.2f-%.2f over %
       (rep["depth_growth"], steps[-1]["tip_density_ratio"], min(s["min_angle_deg"] for s in steps),
        max(s["max_angle_deg"] for s in steps), len(steps)))"""),
 ]
+
+# ---------------------------------------------------------------------------------------------------
+# "Try it on your mesh": the last cells of each notebook, the same operation on a file of the user's.
+# They run on a mesh of tests/data when EVOMESH_MY_MESH is not set (so the tests execute them too).
+
+def try_it(intro, code, default="core2d/graded.msh"):
+    return [("md", "## Try it on your mesh\n\n" + intro + """
+
+Set `MY_MESH` to your own file (Gmsh `.msh` 2.2 or 4.1, VTK `.vtu`, Medit `.mesh`; with several regions
+and named boundary tags if you like), or the environment variable `EVOMESH_MY_MESH` before starting
+Jupyter. Without one, the cell uses `tests/data/""" + default + "`."),
+            ("code", "import os\nMY_MESH = os.environ.get(\"EVOMESH_MY_MESH\") or em.data_file(\"" + default + "\")\n"
+                     "mine = evomesh.read(MY_MESH)\nprint(MY_MESH)\n" + code)]
+
+NOTEBOOKS["01-coarsening-and-swaps.ipynb"] += try_it(
+    "Collapse edges of your mesh to twice its median edge length without swaps, then swap: the swaps "
+    "give back the angles the collapses took.", """\
+edges = np.concatenate([np.linalg.norm(mine.points[mine.elements[:, i]] - mine.points[mine.elements[:, (i + 1) % 3]], axis=1) for i in range(3)])
+H = 2 * float(np.median(edges))
+collapsed = mine.copy(); collapsed.coarsen(size=H, no_swap=True)
+swapped = collapsed.copy(); swapped.swap()
+fig, axs = plt.subplots(1, 3, figsize=(15, 3.4))
+for ax, (m, t) in zip(axs, [(mine, "yours"), (collapsed, f"collapsed to H = {H:.3g}"), (swapped, "then swapped")]):
+    em.plot_mesh(m, ax, lw=0.15, colorbar=False, title=f"{t}: {len(m)} triangles, min angle {m.info()['min_angle_deg']:.1f}")
+em.shared_colorbar(fig, axs)
+assert swapped.info()["min_angle_deg"] >= collapsed.info()["min_angle_deg"] - 1e-9 and swapped.check() == []""")
+
+NOTEBOOKS["02-length-density-and-enrichment.ipynb"] += try_it(
+    "Refine your mesh to the paper's length density from its boundary (`size_from=\"boundary\"`), by "
+    "circumcenters and by Voronoi segments.", """\
+runs = {m: mine.copy() for m in ("cpi", "voronoi")}
+for m, mesh in runs.items():
+    mesh.refine(size_from="boundary", method=m)
+fig, axs = plt.subplots(1, 3, figsize=(15, 3.4))
+em.plot_mesh(mine, axs[0], lw=0.15, colorbar=False, title=f"yours: {len(mine)} triangles")
+for ax, (m, mesh) in zip(axs[1:], runs.items()):
+    em.plot_mesh(mesh, ax, lw=0.15, colorbar=False, title=f"{m}: {len(mesh)} triangles, min angle {mesh.info()['min_angle_deg']:.1f}")
+em.shared_colorbar(fig, axs)
+assert all(mesh.check() == [] for mesh in runs.values())""")
+
+NOTEBOOKS["03-static-adaptation.ipynb"] += try_it(
+    "Adapt your mesh to an estimator of your choice set as a vertex field (here a ring around the "
+    "domain's centre: replace `E` by your solver's quantity), eqs 1-4 with lambda = mu = alpha = 1.", """\
+centre = mine.points[:, :2].mean(axis=0)
+radius = 0.25 * np.ptp(mine.points[:, :2], axis=0).min()
+r = np.linalg.norm(mine.points[:, :2] - centre, axis=1)
+mine.vertex_fields["E"] = np.exp(-((r - radius) / (0.2 * radius)) ** 2)
+before = mine.copy()
+mine.adapt(error="E")
+fig, axs = plt.subplots(1, 2, figsize=(13, 3.6))
+em.plot_mesh(before, axs[0], color="E", cmap="coolwarm", lw=0.15, title=f"yours and E: {len(before)} triangles")
+em.plot_mesh(mine, axs[1], color="E", cmap="coolwarm", lw=0.15, title=f"adapted to E: {len(mine)} triangles")
+assert mine.check() == []""")
+
+NOTEBOOKS["04-dynamic-adaptation.ipynb"] += try_it(
+    "Move one boundary tag of your mesh (a body, an inclusion's interface) through the dynamic cycle: "
+    "set `TAG` to its name or number and the motion to what your body does.", """\
+TAG = "body"            # the default mesh's disk; for yours: a tag that bounds a body or an interface
+before = mine.copy()
+report = mine.move(tag=TAG, translate=(0.5, 0.0), cycles=2)
+print("per cycle:", [(c["elements"], round(c["min_angle_deg"], 1)) for c in report["cycles"]])
+fig, axs = plt.subplots(1, 2, figsize=(14, 3.2))
+em.plot_mesh(before, axs[0], lw=0.15, colorbar=False, title=f"yours: {len(before)} triangles")
+em.plot_mesh(mine, axs[1], lw=0.15, colorbar=False, title=f"{TAG} moved 0.5 in x in 2 cycles: {len(mine)} triangles")
+em.shared_colorbar(fig, axs)
+assert mine.check() == []""")
+
+NOTEBOOKS["05-deformation-measures.ipynb"] += try_it(
+    "The deformation of your mesh under a map of your choice (here a shear and a rotation of its "
+    "points): sigma_min and sigma_max per element, eq 17.", """\
+theta, shear = np.radians(20), 0.3
+M = np.array([[np.cos(theta), -np.sin(theta)], [np.sin(theta), np.cos(theta)]]) @ np.array([[1, shear], [0, 1]])
+W5 = em.workdir("05-yours")
+moved_points = np.array(mine.points, dtype=float)
+moved_points[:, :2] = mine.points[:, :2] @ M.T
+moved = copy_with_points(mine, moved_points)
+mine.write(W5 / "ref.vtu"); moved.write(W5 / "moved.vtu")
+res = deformation(W5 / "ref.vtu", W5 / "moved.vtu", W5 / "sigma.vtu")
+s = np.linalg.svd(M, compute_uv=False)
+print(f"sigma_min {res['sigma_min']:.6f} (the map's {s.min():.6f}), sigma_max {res['sigma_max']:.6f} ({s.max():.6f})")
+assert abs(res["sigma_min"] - s.min()) < 1e-9 and abs(res["sigma_max"] - s.max()) < 1e-9""")
+
+NOTEBOOKS["06-three-dimensions.ipynb"] += try_it(
+    "Refine your tetrahedral mesh to its own grading, with sliver removal: the dihedral angles before "
+    "and after.", """\
+before = mine.copy()
+mine.refine()
+fig, ax = plt.subplots(figsize=(7, 3))
+em.plot_dihedral_histograms({f"yours ({len(before)} tets)": before, f"refined ({len(mine)} tets)": mine}, ax)
+print(em.summary3("yours", before.info())); print(em.summary3("refined", mine.info()))
+assert mine.check() == []
+assert mine.info()["min_dihedral_deg"] >= 5""", default="core3d/two_volumes.msh")
+
+NOTEBOOKS["07-crack-nucleation.ipynb"] += [("md", """\
+## Try it with your parameters
+
+The example's options are the command's: `resolution` (the mesh sizes divided by it), `time` (the end
+time), `steps`, `dt`, `scheme` (the interior's movement: jacobi, laplace, elastic). The cell runs the
+first 40 steps at a coarse resolution with the elasticity scheme; raise them to see the groove form."""),
+    ("code", """\
+out2 = W / "yours"
+evomesh.command("demo", "crack-nucleation", out=out2, resolution=0.5, steps=40, scheme="elastic", quiet=True)
+r2 = json.loads((out2 / "report.json").read_text())
+print(r2["stop"], "at t = %.2f: depth %.4f -> %.4f" % (r2["steps"][-1]["time"], r2["steps"][0]["depth"], r2["steps"][-1]["depth"]))
+assert all(s["valid"] for s in r2["steps"])""")]
 
 
 def build(cells):
