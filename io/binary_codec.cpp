@@ -303,6 +303,75 @@ DecodedBytes vtk_decode_bytes(ByteSource& src, bool compressed, int header_bytes
   return vtk_decode_bytes(src, compressed, header_bytes, nullptr, nullptr);
 }
 
+namespace {
+
+// A VTK data-array header, checked against the bytes that remain: the decoded size and, compressed,
+// the blocks.
+struct VtkHeader {
+  std::uint64_t size = 0;
+  std::uint64_t nb = 0, block = 0, last = 0;
+  std::vector<std::uint64_t> csize;
+};
+
+VtkHeader read_vtk_header(ByteSource& src, bool compressed, int header_bytes) {
+  const auto h = static_cast<std::uint64_t>(header_bytes);
+  VtkHeader hd;
+  if (!compressed) {
+    const std::uint64_t n = get_uint(src, header_bytes);
+    if (n > src.remaining_bound())
+      throw CodecError("the header claims " + std::to_string(n) + " bytes of data, only " +
+                       std::to_string(src.remaining_bound()) + " are present");
+    if (n > kMaxArrayBytes) throw CodecError("the header claims " + std::to_string(n) + " bytes (more than evomesh accepts)");
+    hd.size = n;
+    return hd;
+  }
+  const std::uint64_t nb = get_uint(src, header_bytes);
+  if (nb > src.remaining_bound() / h)
+    throw CodecError("the compression header claims " + std::to_string(nb) + " blocks, more than the " +
+                     std::to_string(src.remaining_bound()) + " bytes present can hold");
+  const std::uint64_t block = get_uint(src, header_bytes);
+  const std::uint64_t last_raw = get_uint(src, header_bytes);
+  hd.nb = nb;
+  hd.csize.resize(static_cast<std::size_t>(nb));
+  for (auto& c : hd.csize) c = get_uint(src, header_bytes);
+  if (nb == 0) return hd;
+  if (last_raw > block)
+    throw CodecError("the compression header says the last block has " + std::to_string(last_raw) +
+                     " bytes, more than the block size " + std::to_string(block));
+  if (block == 0) throw CodecError("the compression header says the block size is 0");
+  if (block > kMaxArrayBytes) throw CodecError("the compression header claims blocks of " + std::to_string(block) + " bytes");
+  const std::uint64_t last = last_raw == 0 ? block : last_raw;
+  std::uint64_t total_c = 0;
+  for (std::uint64_t c : hd.csize) {
+    total_c += c;
+    if (c > kMaxArrayBytes || total_c > src.remaining_bound())
+      throw CodecError("the compression header claims " + std::to_string(total_c) + "+ compressed bytes, only " +
+                       std::to_string(src.remaining_bound()) + " are present");
+  }
+  if ((nb - 1) > kMaxArrayBytes / block) throw CodecError("the compression header claims too much data");
+  const std::uint64_t total = (nb - 1) * block + last;
+  if (total > kMaxArrayBytes) throw CodecError("the compression header claims " + std::to_string(total) + " bytes (more than evomesh accepts)");
+  for (std::size_t b = 0; b < hd.csize.size(); ++b) {
+    const std::uint64_t raw = b + 1 == hd.csize.size() ? last : block;
+    if (hd.csize[b] > std::numeric_limits<uInt>::max() || raw > std::numeric_limits<uInt>::max())
+      throw CodecError("compressed block " + std::to_string(b) + " is too large (" + std::to_string(hd.csize[b]) + " -> " +
+                       std::to_string(raw) + " bytes)");
+    if (raw > hd.csize[b] * kMaxZlibRatio)
+      throw CodecError("compressed block " + std::to_string(b) + " claims " + std::to_string(raw) + " bytes from " +
+                       std::to_string(hd.csize[b]) + " compressed bytes (more than zlib can produce)");
+  }
+  hd.block = block;
+  hd.last = last;
+  hd.size = total;
+  return hd;
+}
+
+}  // namespace
+
+std::uint64_t vtk_declared_bytes(ByteSource& src, bool compressed, int header_bytes) {
+  return read_vtk_header(src, compressed, header_bytes).size;
+}
+
 DecodedBytes vtk_decode_bytes(ByteSource& src, bool compressed, int header_bytes, DecodeAllocator allocate,
                               void* context) {
   // The destination of bytes that are not in place: the caller's, or owned.
@@ -315,15 +384,10 @@ DecodedBytes vtk_decode_bytes(ByteSource& src, bool compressed, int header_bytes
     }
     return const_cast<unsigned char*>(d.data);
   };
-  const auto h = static_cast<std::uint64_t>(header_bytes);
   DecodedBytes d;
+  VtkHeader hd = read_vtk_header(src, compressed, header_bytes);
   if (!compressed) {
-    const std::uint64_t n = get_uint(src, header_bytes);
-    if (n > src.remaining_bound())
-      throw CodecError("the header claims " + std::to_string(n) + " bytes of data, only " +
-                       std::to_string(src.remaining_bound()) + " are present");
-    if (n > kMaxArrayBytes) throw CodecError("the header claims " + std::to_string(n) + " bytes (more than evomesh accepts)");
-    d.size = static_cast<std::size_t>(n);
+    d.size = static_cast<std::size_t>(hd.size);
     if (const unsigned char* p = src.take(d.size)) {
       d.data = p;
       return d;
@@ -331,40 +395,9 @@ DecodedBytes vtk_decode_bytes(ByteSource& src, bool compressed, int header_bytes
     src.read(room(d), d.size);
     return d;
   }
-  const std::uint64_t nb = get_uint(src, header_bytes);
-  if (nb > src.remaining_bound() / h)
-    throw CodecError("the compression header claims " + std::to_string(nb) + " blocks, more than the " +
-                     std::to_string(src.remaining_bound()) + " bytes present can hold");
-  const std::uint64_t block = get_uint(src, header_bytes);
-  const std::uint64_t last_raw = get_uint(src, header_bytes);
-  std::vector<std::uint64_t> csize(static_cast<std::size_t>(nb));
-  for (auto& c : csize) c = get_uint(src, header_bytes);
-  if (nb == 0) return d;
-  if (last_raw > block)
-    throw CodecError("the compression header says the last block has " + std::to_string(last_raw) +
-                     " bytes, more than the block size " + std::to_string(block));
-  if (block == 0) throw CodecError("the compression header says the block size is 0");
-  if (block > kMaxArrayBytes) throw CodecError("the compression header claims blocks of " + std::to_string(block) + " bytes");
-  const std::uint64_t last = last_raw == 0 ? block : last_raw;
-  std::uint64_t total_c = 0;
-  for (std::uint64_t c : csize) {
-    total_c += c;
-    if (c > kMaxArrayBytes || total_c > src.remaining_bound())
-      throw CodecError("the compression header claims " + std::to_string(total_c) + "+ compressed bytes, only " +
-                       std::to_string(src.remaining_bound()) + " are present");
-  }
-  if ((nb - 1) > kMaxArrayBytes / block) throw CodecError("the compression header claims too much data");
-  const std::uint64_t total = (nb - 1) * block + last;
-  if (total > kMaxArrayBytes) throw CodecError("the compression header claims " + std::to_string(total) + " bytes (more than evomesh accepts)");
-  for (std::size_t b = 0; b < csize.size(); ++b) {
-    const std::uint64_t raw = b + 1 == csize.size() ? last : block;
-    if (csize[b] > std::numeric_limits<uInt>::max() || raw > std::numeric_limits<uInt>::max())
-      throw CodecError("compressed block " + std::to_string(b) + " is too large (" + std::to_string(csize[b]) + " -> " +
-                       std::to_string(raw) + " bytes)");
-    if (raw > csize[b] * kMaxZlibRatio)
-      throw CodecError("compressed block " + std::to_string(b) + " claims " + std::to_string(raw) + " bytes from " +
-                       std::to_string(csize[b]) + " compressed bytes (more than zlib can produce)");
-  }
+  if (hd.nb == 0) return d;
+  const std::uint64_t nb = hd.nb, block = hd.block, last = hd.last, total = hd.size;
+  const std::vector<std::uint64_t>& csize = hd.csize;
   // Every block is bounded above by its compressed size, and the compressed sizes by the bytes
   // present, so the total is safe to allocate at once.
   d.size = static_cast<std::size_t>(total);

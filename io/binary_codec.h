@@ -38,6 +38,12 @@ struct CodecError : std::runtime_error {
 constexpr std::uint64_t kMaxZlibRatio = 1032;
 /// The largest data array a reader accepts (16 GiB).
 constexpr std::uint64_t kMaxArrayBytes = std::uint64_t(1) << 34;
+/// The decoded bytes a .vtu's binary arrays may declare in all, per byte of the file: a mesh's
+/// arrays (coordinates, connectivity, tags, fields) deflate at most a few times; a file that
+/// declares more is refused before anything is inflated. Files up to kMinDecodedLimit decoded are
+/// always accepted.
+constexpr std::uint64_t kMaxDecodedRatio = 32;
+constexpr std::uint64_t kMinDecodedLimit = std::uint64_t(64) << 20;
 /// Compressed arrays from this size on are inflated by two threads when their blocks are in place.
 constexpr std::uint64_t kParallelInflateBytes = std::uint64_t(4) << 20;
 
@@ -117,6 +123,9 @@ std::string vtk_encode(const void* data, std::size_t n, bool compress, int heade
 void vtk_encode_parts(const void* data, std::size_t n, bool compress, int header_bytes, std::string& header,
                       std::string& body, std::size_t block_size = 32768, int level = kZlibDefaultLevel,
                       bool store_poor_blocks = false);
+/// Reads only the header of one array in VTK's layout (with vtk_decode_bytes' checks and messages):
+/// the decoded size it declares.
+std::uint64_t vtk_declared_bytes(ByteSource& src, bool compressed, int header_bytes);
 /// Reads one array in VTK's layout from `src`: the data bytes.
 std::vector<unsigned char> vtk_decode(ByteSource& src, bool compressed, int header_bytes);
 

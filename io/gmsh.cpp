@@ -173,7 +173,11 @@ public:
       if (t == "$PhysicalNames") {
         physical_names();
       } else if (t == "$Entities" && v41_) {
+        if (have_entities_) r_.fail("second $Entities section");
         if (binary_) entities41_bin(); else entities();
+      } else if (t == "$PartitionedEntities" && v41_) {
+        if (have_partitions_) r_.fail("second $PartitionedEntities section");
+        if (binary_) partitioned_entities_bin(); else partitioned_entities();
       } else if (t == "$Nodes") {
         if (have_nodes_) r_.fail("second $Nodes section");
         have_nodes_ = true;
@@ -193,6 +197,7 @@ public:
         } else {
           if (binary_) elements22_bin(); else elements22();
         }
+        check_element_ids();
         raw_.end_line = r_.line();
       } else if (t == "$NodeData") {
         data_section(false);
@@ -334,9 +339,115 @@ private:
     end_of("$EndPhysicalNames", "$PhysicalNames", n);
   }
 
+  static std::string entity_text(int dim, std::int64_t tag) {
+    return "entity (dimension " + std::to_string(dim) + ", tag " + std::to_string(tag) + ")";
+  }
+
   void add_entity(int dim, std::int64_t tag, int physical, std::int64_t line) {
     if (!entity_tags_.emplace(std::make_pair(dim, tag), physical).second)
-      r_.fail_at(line, "entity (dimension " + std::to_string(dim) + ", tag " + std::to_string(tag) + ") listed twice");
+      r_.fail_at(line, entity_text(dim, tag) + " listed twice");
+    if (partitioned_.count(std::make_pair(dim, tag)))
+      r_.fail_at(line, entity_text(dim, tag) + " is listed in both $Entities and $PartitionedEntities");
+  }
+
+  // A partitioned entity (gmsh -part): a piece of its parent entity in one partition, or, when the
+  // parent's dimension is higher, a piece of the boundary between partitions.
+  void add_partitioned(int dim, std::int64_t tag, int parent_dim, std::int64_t parent_tag, std::int64_t line) {
+    if (parent_dim < dim)
+      r_.fail_at(line, "partitioned " + entity_text(dim, tag) + " has a parent of lower dimension " + std::to_string(parent_dim));
+    if (!partitioned_.emplace(std::make_pair(dim, tag), std::make_pair(parent_dim, parent_tag)).second)
+      r_.fail_at(line, "partitioned " + entity_text(dim, tag) + " listed twice");
+    if (entity_tags_.count(std::make_pair(dim, tag)))
+      r_.fail_at(line, entity_text(dim, tag) + " is listed in both $Entities and $PartitionedEntities");
+  }
+
+  // $PartitionedEntities (MSH 4.1, what gmsh -part writes in one file): ghost entities, then per
+  // dimension "tag parentDim parentTag numPartitions partitionTags... box numPhysicals physicals...
+  // [numBounding bounding...]".
+  void partitioned_entities() {
+    have_partitions_ = true;
+    const std::int64_t line = r_.line();
+    const std::int64_t n_parts = r_.integer("number of partitions");
+    if (n_parts < 0) r_.fail("number of partitions " + std::to_string(n_parts) + " is negative");
+    const std::int64_t n_ghosts = r_.count("number of ghost entities", 2);
+    for (std::int64_t i = 0; i < n_ghosts; ++i) {
+      no_section_end("$PartitionedEntities ghost entities", n_ghosts, i);
+      ghost_tags_.push_back(r_.integer("ghost entity tag"));
+      r_.integer("ghost entity partition");
+    }
+    std::int64_t n[4];
+    n[0] = r_.count("number of partitioned point entities", 8);
+    n[1] = r_.count("number of partitioned curve entities", 13);
+    n[2] = r_.count("number of partitioned surface entities", 13);
+    n[3] = r_.count("number of partitioned volume entities", 13);
+    const std::int64_t all = n[0] + n[1] + n[2] + n[3];
+    std::int64_t found = 0;
+    for (int dim = 0; dim < 4; ++dim) {
+      for (std::int64_t i = 0; i < n[dim]; ++i, ++found) {
+        no_section_end("$PartitionedEntities", all, found);
+        const std::int64_t tag = r_.integer("entity tag");
+        const std::int64_t entity_line = r_.line();
+        const int parent_dim = static_cast<int>(r_.integer_in("parent dimension", 0, 3));
+        const std::int64_t parent_tag = r_.integer("parent tag");
+        const std::int64_t n_in = r_.count("number of partitions of the entity", 1);
+        for (std::int64_t k = 0; k < n_in; ++k) r_.integer("partition tag");
+        for (int k = 0; k < (dim == 0 ? 3 : 6); ++k) {
+          const std::string_view t = r_.token("entity bounding box");
+          double x;
+          if (!TextReader::parse_real(t, x)) r_.fail("bad entity bounding box value " + quote_token(t));
+        }
+        const std::int64_t n_phys = r_.count("number of physical tags", 1);
+        for (std::int64_t k = 0; k < n_phys; ++k) tag_value("physical tag");
+        if (dim > 0) {
+          const std::int64_t n_bound = r_.count("number of bounding entities", 1);
+          for (std::int64_t k = 0; k < n_bound; ++k) r_.integer("bounding entity tag");
+        }
+        add_partitioned(dim, tag, parent_dim, parent_tag, entity_line);
+      }
+    }
+    (void)line;
+    end_of("$EndPartitionedEntities", "$PartitionedEntities", all);
+    std::sort(ghost_tags_.begin(), ghost_tags_.end());
+  }
+
+  void partitioned_entities_bin() {
+    have_partitions_ = true;
+    const std::int64_t line = r_.line();
+    const std::size_t start = binary_start("$PartitionedEntities");
+    Bytes b(r_, text_, start, line, size_bytes_, "$PartitionedEntities");
+    const std::size_t S = static_cast<std::size_t>(size_bytes_);
+    b.size("number of partitions");
+    const std::int64_t n_ghosts = b.count("number of ghost entities", 8);
+    for (std::int64_t i = 0; i < n_ghosts; ++i) {
+      ghost_tags_.push_back(b.i32("ghost entity tag"));
+      b.i32("ghost entity partition");
+    }
+    std::int64_t n[4];
+    n[0] = b.count("number of partitioned point entities", 12 + 24 + 2 * S);
+    n[1] = b.count("number of partitioned curve entities", 12 + 48 + 3 * S);
+    n[2] = b.count("number of partitioned surface entities", 12 + 48 + 3 * S);
+    n[3] = b.count("number of partitioned volume entities", 12 + 48 + 3 * S);
+    for (int dim = 0; dim < 4; ++dim) {
+      for (std::int64_t i = 0; i < n[dim]; ++i) {
+        const std::int32_t tag = b.i32("entity tag");
+        const std::int32_t parent_dim = b.i32("parent dimension");
+        if (parent_dim < 0 || parent_dim > 3) b.fail("parent dimension " + std::to_string(parent_dim) + " (0 to 3)");
+        const std::int32_t parent_tag = b.i32("parent tag");
+        const std::int64_t n_in = b.count("number of partitions of the entity", 4);
+        b.skip(static_cast<std::size_t>(n_in) * 4, "partition tags");
+        b.skip(dim == 0 ? 24 : 48, "entity bounding box");
+        const std::int64_t n_phys = b.count("number of physical tags", 4);
+        b.skip(static_cast<std::size_t>(n_phys) * 4, "physical tags");
+        if (dim > 0) {
+          const std::int64_t n_bound = b.count("number of bounding entities", 4);
+          b.skip(static_cast<std::size_t>(n_bound) * 4, "bounding entity tags");
+        }
+        add_partitioned(dim, tag, parent_dim, parent_tag, line);
+      }
+    }
+    resume_text(start, b.pos());
+    r_.expect("$EndPartitionedEntities");
+    std::sort(ghost_tags_.begin(), ghost_tags_.end());
   }
 
   void entities() {
@@ -421,13 +532,12 @@ private:
 
   void nodes22() {
     const std::int64_t n = r_.count("number of nodes", 4);
-    raw_.coords.reserve(static_cast<std::size_t>(n));
-    raw_.id_to_index.reserve(static_cast<std::size_t>(n));
+    start_nodes(n);
     for (std::int64_t i = 0; i < n; ++i) {
       no_section_end("$Nodes", n, i);
       const std::int64_t id = node_id();
       const std::int64_t line = r_.line();
-      raw_.add_node(r_, id, xyz(), line);
+      add_node(id, xyz(), line);
     }
     end_of("$EndNodes", "$Nodes", n);
   }
@@ -439,17 +549,28 @@ private:
     const std::size_t start = binary_start("$Nodes");
     Bytes b(r_, text_, start, line, size_bytes_, "$Nodes");
     b.check_count("number of nodes", static_cast<std::uint64_t>(n), 28);
-    raw_.coords.reserve(static_cast<std::size_t>(n));
-    raw_.id_to_index.reserve(static_cast<std::size_t>(n));
+    start_nodes(n);
     for (std::int64_t i = 0; i < n; ++i) {
       const std::int32_t id = b.i32("node id");
       if (id < 0) b.fail("negative node id " + std::to_string(id));
       std::array<double, 3> p;
       for (double& x : p) x = b.f64("node coordinates");
-      raw_.add_node(r_, id, p, line);
+      add_node(id, p, line);
     }
     resume_text(start, b.pos());
     end_of("$EndNodes", "$Nodes", n);
+  }
+
+  // Node ids numbered consecutively in file order (what gmsh and evomesh write) need no id map:
+  // RawMesh's dense numbering from the first id, which builds the map at the first node out of
+  // sequence. `n` has been checked against the bytes that remain.
+  void start_nodes(std::int64_t n) {
+    raw_.dense_ids = true;
+    raw_.reserve_nodes(static_cast<std::size_t>(n));
+  }
+  void add_node(std::int64_t id, const std::array<double, 3>& p, std::int64_t line) {
+    if (raw_.dense_ids && raw_.coords.empty()) raw_.dense_first_id = id;
+    raw_.add_node(r_, id, p, line);
   }
 
   // Gmsh 4.8 declares more nodes than its blocks hold when it saves only physical groups: a warning.
@@ -467,8 +588,7 @@ private:
     const std::int64_t header_line = r_.line();
     r_.integer("minimum node tag");
     r_.integer("maximum node tag");
-    raw_.coords.reserve(static_cast<std::size_t>(total));
-    raw_.id_to_index.reserve(static_cast<std::size_t>(total));
+    start_nodes(total);
     std::int64_t seen = 0;
     std::vector<std::int64_t> ids;
     for (std::int64_t b = 0; b < n_blocks; ++b) {
@@ -490,7 +610,7 @@ private:
         const std::array<double, 3> p = xyz();
         const std::int64_t line = r_.line();
         for (int k = 0; k < n_param; ++k) r_.real("parametric coordinate");
-        raw_.add_node(r_, ids[static_cast<std::size_t>(i)], p, line);
+        add_node(ids[static_cast<std::size_t>(i)], p, line);
       }
       seen += n;
     }
@@ -507,8 +627,7 @@ private:
     const std::int64_t total = b.count("number of nodes", S + 24);
     b.size("minimum node tag");
     b.size("maximum node tag");
-    raw_.coords.reserve(static_cast<std::size_t>(total));
-    raw_.id_to_index.reserve(static_cast<std::size_t>(total));
+    start_nodes(total);
     std::int64_t seen = 0;
     std::vector<std::int64_t> ids;
     for (std::int64_t k = 0; k < n_blocks; ++k) {
@@ -527,7 +646,7 @@ private:
         std::array<double, 3> p;
         for (double& x : p) x = b.f64("node coordinates");
         b.skip(8 * static_cast<std::size_t>(n_param), "parametric coordinates");
-        raw_.add_node(r_, ids[static_cast<std::size_t>(i)], p, line);
+        add_node(ids[static_cast<std::size_t>(i)], p, line);
       }
       seen += n;
     }
@@ -563,8 +682,7 @@ private:
     for (int k = 0; k <= dim; ++k) {
       idx[k] = raw_.find_node(ids[k]);
       if (idx[k] < 0) {
-        const std::string p = "element " + std::to_string(element) + " names node " + std::to_string(ids[k]) +
-                              ", which does not exist";
+        const std::string p = missing_node(element, ids[k]);
         if (at_token) r_.fail(p);
         r_.fail_at(line, p);
       }
@@ -575,8 +693,81 @@ private:
       if (at_token) r_.fail(p);
       r_.fail_at(line, p);
     }
+    if (dim == 0) {
+      point_ranks_.push_back(raw_.n_cells);
+      point_lines_.push_back(line);
+    }
     raw_.add_cell(dim, idx, tag, line);
-    if (dim > 0) elem_ids_[dim].push_back(element);
+    elem_ids_[dim].push_back(element);
+  }
+
+  static std::string missing_node(std::int64_t element, std::int64_t node) {
+    return "element " + std::to_string(element) + " names node " + std::to_string(node) + ", which does not exist";
+  }
+
+  // Room for n more cells of dimension dim (n checked against the bytes that remain), growing
+  // geometrically so that many small blocks do not copy the arrays again and again.
+  template <class T>
+  static void reserve_more(std::vector<T>& v, std::size_t n) {
+    if (v.capacity() - v.size() < n) v.reserve(std::max(v.size() + n, v.size() + v.size() / 2));
+  }
+  void reserve_cells(int dim, std::int64_t n) {
+    if (n <= 0) return;
+    const auto k = static_cast<std::size_t>(n);
+    reserve_more(elem_ids_[dim], k);
+    if (dim == 0) return;
+    io_detail::RawCells& c = raw_.cells[dim];
+    reserve_more(c.nodes, k * static_cast<std::size_t>(dim + 1));
+    reserve_more(c.tags, k);
+    reserve_more(c.lines, k);
+    reserve_more(c.order, k);
+  }
+
+  // Element ids are unique across the file (every dimension). Cheap when, as gmsh and evomesh write
+  // them, the ids of each dimension increase and the dimensions' ranges do not overlap; otherwise a
+  // sorted copy finds the first repeated id, reported at its second appearance in the file.
+  void check_element_ids() {
+    bool simple = true;
+    std::vector<std::pair<std::int64_t, std::int64_t>> ranges;
+    std::size_t total = 0;
+    for (int d = 0; d <= 3; ++d) {
+      const std::vector<std::int64_t>& ids = elem_ids_[d];
+      total += ids.size();
+      if (ids.empty()) continue;
+      for (std::size_t i = 1; i < ids.size() && simple; ++i) simple = ids[i] > ids[i - 1];
+      ranges.emplace_back(ids.front(), ids.back());
+    }
+    std::sort(ranges.begin(), ranges.end());
+    for (std::size_t i = 1; i < ranges.size() && simple; ++i) simple = ranges[i].first > ranges[i - 1].second;
+    if (simple) return;
+    std::vector<std::int64_t> all;
+    all.reserve(total);
+    for (int d = 0; d <= 3; ++d) all.insert(all.end(), elem_ids_[d].begin(), elem_ids_[d].end());
+    std::sort(all.begin(), all.end());
+    const auto dup = std::adjacent_find(all.begin(), all.end());
+    if (dup == all.end()) return;
+    const std::int64_t id = *dup;
+    all = std::vector<std::int64_t>();
+    // The first two appearances in file order (rank), with their lines.
+    std::int64_t rank[2] = {INT64_MAX, INT64_MAX}, line[2] = {0, 0};
+    for (int d = 0; d <= 3; ++d) {
+      const std::vector<std::int64_t>& ids = elem_ids_[d];
+      for (std::size_t i = 0; i < ids.size(); ++i) {
+        if (ids[i] != id) continue;
+        const std::int64_t r = d == 0 ? point_ranks_[i] : raw_.cells[d].order[i];
+        const std::int64_t l = d == 0 ? point_lines_[i] : raw_.cells[d].lines[i];
+        if (r < rank[0]) {
+          rank[1] = rank[0];
+          line[1] = line[0];
+          rank[0] = r;
+          line[0] = l;
+        } else if (r < rank[1]) {
+          rank[1] = r;
+          line[1] = l;
+        }
+      }
+    }
+    r_.fail_at(line[1], "duplicate element id " + std::to_string(id) + " (first used on line " + std::to_string(line[0]) + ")");
   }
 
   // Reads the dim+1 node ids of element `element` and adds it.
@@ -584,9 +775,7 @@ private:
     std::int64_t ids[4];
     for (int k = 0; k <= dim; ++k) {
       ids[k] = r_.integer("element node id");
-      if (raw_.find_node(ids[k]) < 0)
-        r_.fail("element " + std::to_string(element) + " names node " + std::to_string(ids[k]) +
-                ", which does not exist");
+      if (raw_.find_node(ids[k]) < 0) r_.fail(missing_node(element, ids[k]));
     }
     add_element(dim, element, ids, tag, line, true);
   }
@@ -648,13 +837,34 @@ private:
     end_of("$EndElements", "$Elements", n);
   }
 
-  int block_tag(int entity_dim, std::int64_t entity, std::int64_t block_line) {
-    if (!have_entities_) return 0;
+  // The physical tag of the cells of a block on `entity` (the first physical tag of the entity, of
+  // its parent for a partitioned entity); false when the cells are not part of the mesh: a block on
+  // a boundary between partitions (the partitioner's lines, triangles or points, whose parent has a
+  // higher dimension) or on a ghost entity (copies of cells of another partition).
+  bool block_tag(int entity_dim, std::int64_t entity, std::int64_t block_line, int& tag) {
+    tag = 0;
+    const auto p = partitioned_.find(std::make_pair(entity_dim, entity));
+    if (p != partitioned_.end()) {
+      if (p->second.first != entity_dim) return false;
+      if (!have_entities_) return true;
+      const auto it = entity_tags_.find(p->second);
+      if (it == entity_tags_.end())
+        r_.fail_at(block_line, "element block refers to partitioned " + entity_text(entity_dim, entity) +
+                                   ", whose parent " + entity_text(p->second.first, p->second.second) +
+                                   " $Entities does not list");
+      tag = it->second;
+      return true;
+    }
+    const bool ghost = have_partitions_ && std::binary_search(ghost_tags_.begin(), ghost_tags_.end(), entity);
+    if (!have_entities_) return !ghost;
     const auto it = entity_tags_.find(std::make_pair(entity_dim, entity));
-    if (it == entity_tags_.end())
-      r_.fail_at(block_line, "element block refers to entity (dimension " + std::to_string(entity_dim) + ", tag " +
-                                 std::to_string(entity) + "), which $Entities does not list");
-    return it->second;
+    if (it == entity_tags_.end()) {
+      if (ghost) return false;
+      r_.fail_at(block_line, "element block refers to " + entity_text(entity_dim, entity) + ", which $Entities " +
+                                 (have_partitions_ ? "and $PartitionedEntities do" : "does") + " not list");
+    }
+    tag = it->second;
+    return true;
   }
 
   void elements41() {
@@ -679,11 +889,20 @@ private:
         const std::int64_t id = r_.integer("element id");
         unsupported_type(r_, r_.line(), id, type);
       }
-      const int tag = block_tag(entity_dim, entity, block_line);
+      int tag = 0;
+      const bool keep = block_tag(entity_dim, entity, block_line, tag);
+      if (keep) reserve_cells(t.dim, n);
       for (std::int64_t i = 0; i < n; ++i) {
         no_section_end("$Elements block", n, i);
         const std::int64_t id = r_.integer("element id");
-        element_nodes(t.dim, id, tag, r_.line());
+        if (keep) {
+          element_nodes(t.dim, id, tag, r_.line());
+        } else {
+          for (int k = 0; k <= t.dim; ++k) {
+            const std::int64_t node = r_.integer("element node id");
+            if (raw_.find_node(node) < 0) r_.fail(missing_node(id, node));
+          }
+        }
       }
       seen += n;
     }
@@ -715,12 +934,19 @@ private:
       if (seen + n > total)
         b.fail("count mismatch: the blocks hold more than the " + std::to_string(total) + " elements declared");
       if (t.dim < 0 && n > 0) unsupported_type(r_, line, b.tag("element id"), type);
-      const int tag = block_tag(entity_dim, entity, line);
+      int tag = 0;
+      const bool keep = block_tag(entity_dim, entity, line, tag);
+      if (keep) reserve_cells(t.dim, n);
       for (std::int64_t i = 0; i < n; ++i) {
         const std::int64_t id = b.tag("element id");
         std::int64_t ids[4];
         for (int j = 0; j <= t.dim; ++j) ids[j] = b.tag("element node tag");
-        add_element(t.dim, id, ids, tag, line, false);
+        if (keep) {
+          add_element(t.dim, id, ids, tag, line, false);
+        } else {
+          for (int j = 0; j <= t.dim; ++j)
+            if (raw_.find_node(ids[j]) < 0) r_.fail_at(line, missing_node(id, ids[j]));
+        }
       }
       seen += n;
     }
@@ -741,22 +967,27 @@ private:
       std::vector<std::size_t> perm(n);
       for (std::size_t i = 0; i < n; ++i) perm[i] = i;
       std::stable_sort(perm.begin(), perm.end(), [&](std::size_t a, std::size_t b) { return ids[a] < ids[b]; });
-      io_detail::RawCells s;
-      std::vector<std::int64_t> sorted_ids(n);
+      // One array at a time: the peak is one copy of the largest, not of all.
       const auto nv = static_cast<std::size_t>(d + 1);
-      s.nodes.reserve(c.nodes.size());
-      for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t j = perm[i];
-        s.nodes.insert(s.nodes.end(), c.nodes.begin() + static_cast<std::ptrdiff_t>(j * nv),
-                       c.nodes.begin() + static_cast<std::ptrdiff_t>((j + 1) * nv));
-        s.tags.push_back(c.tags[j]);
-        s.lines.push_back(c.lines[j]);
-        s.order.push_back(c.order[j]);
-        sorted_ids[i] = ids[j];
+      {
+        std::vector<std::int32_t> nodes(c.nodes.size());
+        for (std::size_t i = 0; i < n; ++i)
+          std::copy_n(c.nodes.begin() + static_cast<std::ptrdiff_t>(perm[i] * nv), nv,
+                      nodes.begin() + static_cast<std::ptrdiff_t>(i * nv));
+        c.nodes = std::move(nodes);
       }
-      c = std::move(s);
-      ids = std::move(sorted_ids);
+      permute(c.tags, perm);
+      permute(c.lines, perm);
+      permute(c.order, perm);
+      permute(ids, perm);
     }
+  }
+
+  template <class T>
+  static void permute(std::vector<T>& v, const std::vector<std::size_t>& perm) {
+    std::vector<T> out(v.size());
+    for (std::size_t i = 0; i < perm.size(); ++i) out[i] = v[perm[i]];
+    v = std::move(out);
   }
 
   // $NodeData (node tags) or $ElementData (element tags of the element dimension; others are ignored).
@@ -907,9 +1138,12 @@ private:
   RawMesh raw_;
   bool v41_ = false, binary_ = false;
   int size_bytes_ = 8;
-  bool have_nodes_ = false, have_elements_ = false, have_entities_ = false;
+  bool have_nodes_ = false, have_elements_ = false, have_entities_ = false, have_partitions_ = false;
   std::map<std::pair<int, std::int64_t>, int> entity_tags_;  // (dim, entity) -> first physical tag
+  std::map<std::pair<int, std::int64_t>, std::pair<int, std::int64_t>> partitioned_;  // (dim, entity) -> parent
+  std::vector<std::int64_t> ghost_tags_;                    // ghost entities of $PartitionedEntities, sorted
   std::vector<std::int64_t> elem_ids_[4];                   // file element id of each raw cell, per dimension
+  std::vector<std::int64_t> point_ranks_, point_lines_;     // rank and line of each point element
   std::unordered_map<std::int64_t, std::pair<int, std::size_t>> cell_index_;  // $ElementData: id -> (dim, index)
   int cell_index_dim_ = -1;
   std::vector<char> seen_;  // $NodeData: nodes listed in the current section
@@ -1333,8 +1567,8 @@ MeshData read_gmsh(std::string_view text, const std::string& source, std::vector
 }
 
 MeshData read_gmsh_file(const std::string& path, std::vector<std::string>& warnings) {
-  const std::string text = read_text_file(path);
-  return read_gmsh(text, path, warnings);
+  const FileText text = read_file_text(path);
+  return read_gmsh(text.view(), path, warnings);
 }
 
 std::string gmsh_text(const MeshData& mesh, const GmshWriteOptions& options, const std::string& path_for_messages) {

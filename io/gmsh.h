@@ -22,8 +22,17 @@
 //    tags); 4.1 takes the first physical tag of the block's entity in $Entities (0 when the entity has
 //    none, or when the file has no $Entities; an entity missing from $Entities is an InputError). 4.1:
 //    the cells of each dimension are put in the order of their element tags (this restores evomesh's
-//    element order, see Writing). 2.x files that gmsh wrote once per physical group repeat elements;
-//    they are not merged.
+//    element order, see Writing). 2.x files that gmsh wrote once per physical group repeat elements
+//    under new ids; they are not merged. Element ids are unique across the file, every dimension
+//    included (a repeated id is an InputError naming both lines).
+//  - $PartitionedEntities (4.1, what `gmsh -part N` writes in one file, ASCII or binary): the
+//    partitions are merged back into one mesh. A block on a partitioned entity whose parent has its
+//    dimension takes the parent's first physical tag from $Entities; a block on a partitioned entity
+//    whose parent has a higher dimension holds the partitioner's boundary between partitions (lines,
+//    triangles, points that the unpartitioned mesh does not have) and is skipped, as is a block on a
+//    ghost entity. Nodes are listed once in such files, so nodes shared by partitions are one node.
+//    $GhostElements and the partitions' $PhysicalNames additions need nothing. (-part_split files,
+//    one per partition, are each read as their own mesh.)
 //  - $NodeData -> point_fields: the first string tag is the name, integer tags are (time step,
 //    components, count); 1 to 9 components. Nodes without a value get 0 (with a warning); a name seen
 //    twice (time steps) keeps the last.
@@ -31,7 +40,11 @@
 //    (tetrahedra in 3D, triangles in 2D) are kept, values of facets/lines/points are ignored; an
 //    element tag that names no element is an InputError; elements without a value get 0 (warning),
 //    a field with values at fewer than half of the elements is ignored (warning).
-//  - Every other section ($Comments, $Periodic, $PartitionedEntities...) is skipped.
+//  - Every other section ($Comments, $Periodic, $GhostElements...) is skipped.
+//  - Memory: every count is checked against the bytes that remain before anything is reserved;
+//    nodes numbered consecutively need no id map. Nodes and elements peak at about 6 times the file
+//    size, the text included (2e6 shuffled nodes "id 0 0 0": 5.5; 2e6 triangles in reverse id
+//    order: 5.6; files gmsh and evomesh write: 2.6-3.5); a field adds at most 8 bytes per value.
 //  Then the shared rules of format_support.h (dimension, planar check, unused nodes...).
 //
 // Writing (GmshWriteOptions: version, binary): nodes are tagged 1..n in MeshData order; facets are

@@ -3,6 +3,7 @@
 
 #include <cctype>
 #include <climits>
+#include <initializer_list>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -59,15 +60,24 @@ public:
       } else if (k == "tetrahedra") {
         if (dim_ != 3) r_.fail("Tetrahedra in a Dimension 2 file");
         cells(3, "Tetrahedra", line);
-      } else if (k == "corners" || k == "requiredvertices" || k == "ridges" || k == "requirededges" ||
-                 k == "requiredtriangles" || k == "requiredtetrahedra") {
-        skip_block(kw, 1);
-      } else if (k == "normalatvertices" || k == "tangentatvertices") {
-        skip_block(kw, 2);
+      } else if (k == "corners" || k == "requiredvertices") {
+        reference_block(kw, {Target::Vertex});
+      } else if (k == "ridges" || k == "requirededges") {
+        reference_block(kw, {Target::Edge});
+      } else if (k == "requiredtriangles") {
+        reference_block(kw, {Target::Triangle});
+      } else if (k == "requiredtetrahedra") {
+        reference_block(kw, {Target::Tetrahedron});
+      } else if (k == "normalatvertices") {
+        reference_block(kw, {Target::Vertex, Target::Normal});
+      } else if (k == "tangentatvertices") {
+        reference_block(kw, {Target::Vertex, Target::Tangent});
       } else if (k == "normalattrianglevertices") {
-        skip_block(kw, 3);
+        reference_block(kw, {Target::Triangle, Target::Corner, Target::Normal});
       } else if (k == "normals" || k == "tangents") {
-        skip_block(kw, dim_);
+        const Target t = k == "normals" ? Target::Normal : Target::Tangent;
+        once(t, kw);
+        count_[static_cast<int>(t)] = skip_block(kw, dim_);
       } else if (k == "quadrilaterals" || k == "hexahedra" || k == "prisms" || k == "pyramids" ||
                  k == "edgesp2" || k == "trianglesp2" || k == "tetrahedrap2" || k == "quadrilateralsq2" ||
                  k == "hexahedraq2") {
@@ -78,6 +88,7 @@ public:
     }
     if (!ended) r_.fail("missing End (the file is truncated?)");
     if (!have_vertices_) r_.fail_at(raw_.end_line, "no Vertices");
+    check_deferred_references();
     read_name_comments(text);
     MeshData m = io_detail::assemble(std::move(raw_), warnings_);
     // Vertex refs follow the points that assemble kept: a Medit vertex's file id is its 1-based rank.
@@ -95,9 +106,11 @@ private:
   void vertices() {
     if (have_vertices_) r_.fail("second Vertices block");
     have_vertices_ = true;
+    seen_[static_cast<int>(Target::Vertex)] = true;
     const std::int64_t n = r_.count("number of vertices", dim_ + 1);
-    raw_.coords.reserve(static_cast<std::size_t>(n));
-    raw_.id_to_index.reserve(static_cast<std::size_t>(n));
+    raw_.dense_ids = true;  // vertex i has id i + 1: no id map
+    raw_.dense_first_id = 1;
+    raw_.reserve_nodes(static_cast<std::size_t>(n));
     vertex_refs_.reserve(static_cast<std::size_t>(n));
     for (std::int64_t i = 0; i < n; ++i) {
       std::array<double, 3> p{0, 0, 0};
@@ -108,11 +121,15 @@ private:
       vertex_refs_.push_back(static_cast<int>(r_.integer_in("vertex ref", INT_MIN, INT_MAX)));
       raw_.add_node(r_, i + 1, p, line);
     }
+    count_[static_cast<int>(Target::Vertex)] = n;
   }
 
   void cells(int dim, const char* what, std::int64_t keyword_line) {
     if (!have_vertices_) r_.fail_at(keyword_line, std::string(what) + " before Vertices");
+    const Target target = dim == 1 ? Target::Edge : dim == 2 ? Target::Triangle : Target::Tetrahedron;
+    once(target, what);
     const std::int64_t n = r_.count("number of items", dim + 2);
+    count_[static_cast<int>(target)] = n;
     const char* word = io_detail::cell_word(dim);
     const auto nv = static_cast<std::int64_t>(raw_.coords.size());
     for (std::int64_t i = 0; i < n; ++i) {
@@ -135,12 +152,79 @@ private:
     }
   }
 
-  void skip_block(std::string_view kw, int tokens_per_item) {
+  // Blocks that other blocks refer to by 1-based index; Corner is a vertex of a triangle (1 to 3).
+  enum class Target { Vertex, Edge, Triangle, Tetrahedron, Normal, Tangent, Corner };
+  static const char* target_word(Target t) {
+    switch (t) {
+      case Target::Vertex: return "vertex";
+      case Target::Edge: return "edge";
+      case Target::Triangle: return "triangle";
+      case Target::Tetrahedron: return "tetrahedron";
+      case Target::Normal: return "normal";
+      case Target::Tangent: return "tangent";
+      default: return "triangle vertex";
+    }
+  }
+  static const char* target_block(Target t) {
+    switch (t) {
+      case Target::Vertex: return "Vertices";
+      case Target::Edge: return "Edges";
+      case Target::Triangle: return "Triangles";
+      case Target::Tetrahedron: return "Tetrahedra";
+      case Target::Normal: return "Normals";
+      default: return "Tangents";
+    }
+  }
+
+  // Each block at most once (a second one would be a second numbering).
+  void once(Target t, std::string_view kw) {
+    bool& seen = seen_[static_cast<int>(t)];
+    if (seen) r_.fail("second " + std::string(kw) + " block");
+    seen = true;
+  }
+
+  std::int64_t skip_block(std::string_view kw, int tokens_per_item) {
     const std::int64_t n = r_.count((std::string("number of ") + std::string(kw)).c_str(), tokens_per_item);
     for (std::int64_t i = 0; i < n * tokens_per_item; ++i) {
       const std::string_view t = r_.token(std::string(kw).c_str());
       double x;
       if (!TextReader::parse_real(t, x)) r_.fail(std::string(kw) + ": expected a number, found " + quote_token(t));
+    }
+    return n;
+  }
+
+  // Corners, Ridges, Required*, NormalAt*, TangentAtVertices: items of 1-based indices into other
+  // blocks. An index is checked at once when its block has been read, else at End against the
+  // largest index seen (blocks may come in any order).
+  void reference_block(std::string_view kw, std::initializer_list<Target> fields) {
+    const std::string what = std::string(kw);
+    const std::int64_t n = r_.count(("number of " + what).c_str(), static_cast<std::int64_t>(fields.size()));
+    for (std::int64_t i = 0; i < n; ++i) {
+      for (const Target f : fields) {
+        const std::int64_t v = r_.integer((what + " index").c_str());
+        if (f == Target::Corner) {
+          if (v < 1 || v > 3)
+            r_.fail(what + " " + std::to_string(i + 1) + ": triangle vertex " + std::to_string(v) + " (1 to 3)");
+          continue;
+        }
+        const int t = static_cast<int>(f);
+        if (v < 1 || (seen_[t] && v > count_[t]))
+          r_.fail(what + " " + std::to_string(i + 1) + " names " + target_word(f) + " " + std::to_string(v) +
+                  ", which does not exist (" + std::to_string(seen_[t] ? count_[t] : 0) + " in " + target_block(f) + ")");
+        if (!seen_[t] && v > deferred_[t].index) deferred_[t] = {v, r_.line(), i + 1, what};
+      }
+    }
+  }
+
+  void check_deferred_references() {
+    for (int t = 0; t < 6; ++t) {
+      const Deferred& d = deferred_[t];
+      if (d.index == 0) continue;
+      const std::int64_t have = seen_[t] ? count_[t] : 0;
+      if (d.index > have)
+        r_.fail_at(d.line, d.block + " " + std::to_string(d.item) + " names " + target_word(static_cast<Target>(t)) + " " +
+                               std::to_string(d.index) + ", which does not exist (" + std::to_string(have) + " in " +
+                               target_block(static_cast<Target>(t)) + ")");
     }
   }
 
@@ -203,6 +287,12 @@ private:
   std::vector<std::string>& warnings_;
   io_detail::RawMesh raw_;
   std::vector<int> vertex_refs_;  // one per vertex of the file
+  bool seen_[6] = {false, false, false, false, false, false};  // per Target: the block was read
+  std::int64_t count_[6] = {0, 0, 0, 0, 0, 0};                 // its item count
+  struct Deferred {
+    std::int64_t index = 0, line = 0, item = 0;  // the largest index into a block not yet read
+    std::string block;
+  } deferred_[6];
   int dim_ = 3;
   bool have_vertices_ = false;
 };
@@ -257,8 +347,8 @@ MeshData read_medit(std::string_view text, const std::string& source, std::vecto
 }
 
 MeshData read_medit_file(const std::string& path, std::vector<std::string>& warnings) {
-  const std::string text = read_text_file(path);
-  return read_medit(text, path, warnings);
+  const FileText text = read_file_text(path);
+  return read_medit(text.view(), path, warnings);
 }
 
 std::string medit_text(const MeshData& m, const std::string& path_for_messages) {
@@ -425,8 +515,8 @@ std::vector<double> read_medit_sol(std::string_view text, const std::string& sou
 }
 
 std::vector<double> read_medit_sol_file(const std::string& path) {
-  const std::string text = read_text_file(path);
-  return read_medit_sol(text, path);
+  const FileText text = read_file_text(path);
+  return read_medit_sol(text.view(), path);
 }
 
 std::string medit_sol_text(int dim, const std::vector<double>& values) { return sol_text(dim, values, "<medit sol>"); }

@@ -12,12 +12,18 @@
 //    (a CR before the LF is dropped). DIM is the dimension of the entities the tag is on; names at the
 //    element and facet dimensions are kept as for Gmsh (on a clash the facet name wins), others are
 //    dropped. A malformed evomesh-name comment is ignored with a warning; other comments are ignored.
-//  - Blocks whose item size is known are skipped: Corners, RequiredVertices, Ridges, RequiredEdges,
-//    RequiredTriangles, RequiredTetrahedra (1 integer each), NormalAtVertices, TangentAtVertices (2),
-//    NormalAtTriangleVertices (3), Normals, Tangents (Dimension reals).
+//  - Blocks that refer to others are checked and skipped: Corners, RequiredVertices (a vertex),
+//    Ridges, RequiredEdges (an edge), RequiredTriangles, RequiredTetrahedra, NormalAtVertices (vertex,
+//    normal), TangentAtVertices (vertex, tangent), NormalAtTriangleVertices (triangle, 1 to 3,
+//    normal): every index is an integer naming an existing item (checked at End when its block comes
+//    later), else an InputError at its line. Normals and Tangents (Dimension reals) are skipped.
+//    Each of Vertices, Edges, Triangles, Tetrahedra, Normals, Tangents may appear once.
 //  - Quadrilaterals, Hexahedra, Prisms, Pyramids and high-order blocks are InputErrors naming the block;
 //    any other keyword is an InputError naming it (its block cannot be skipped safely).
 //  - End is required (a file without it is reported as truncated).
+//  - Memory: counts are checked against the bytes that remain before anything is reserved; a vertex
+//    costs 44 bytes while it is read, so the densest possible file (5e6 vertices "0 0 0") peaks at 9
+//    times its size, the text included, and files evomesh writes at about 3.
 //  Then the shared rules of format_support.h.
 //
 // Writing a .mesh: MeshVersionFormatted 2; Dimension 2 (x y ref) for a triangle mesh, 3 for a

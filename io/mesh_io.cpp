@@ -71,7 +71,8 @@ MeshFormat format_from_path(const std::string& path) {
 
 MeshData read_mesh(const std::string& path, std::vector<std::string>& warnings, const ReadOptions&) {
   const MeshFormat format = format_from_path(path);
-  const std::string text = read_text_file(path);
+  const FileText file = read_file_text(path);
+  const std::string_view text = file.view();
   const std::string kind = sniff(text);
   const std::string expected = format == MeshFormat::Vtu ? "vtu" : format == MeshFormat::Medit ? "medit" : "msh";
   // Empty files and unrecognised content go to the reader, whose first check says what it expected.

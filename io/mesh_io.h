@@ -2,7 +2,9 @@
 //
 //  - format_from_path: by extension, case-insensitive: ".msh" (Gmsh; Msh41, the default version to
 //    write), ".vtu" (VTK XML UnstructuredGrid), ".mesh" (Medit); anything else is an InputError.
-//  - read_mesh: by extension AND content: a .msh must start with $MeshFormat, a .vtu with an XML
+//  - read_mesh: only regular files (a directory, FIFO, socket or device is an InputError "is not a
+//    regular file", refused before it is opened for reading); by extension AND content: a .msh must
+//    start with $MeshFormat, a .vtu with an XML
 //    <VTKFile type="UnstructuredGrid">, a .mesh with MeshVersionFormatted; a mismatch is an InputError
 //    (it says which format the content looks like). The readers and what they accept are described in
 //    gmsh.h, vtu.h and medit.h; the rules they share (dimension, planar check, unused nodes,

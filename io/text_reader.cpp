@@ -9,22 +9,76 @@
 #include <limits>
 #include <memory>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "common/error.h"
 
 namespace evomesh {
 
-std::string read_text_file(const std::string& path) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw InputError(path, 0, std::string("cannot open: ") + std::strerror(errno));
-  std::string text;
-  char buffer[1 << 16];
-  for (;;) {
-    const std::size_t n = std::fread(buffer, 1, sizeof buffer, f.get());
-    text.append(buffer, n);
-    if (n < sizeof buffer) break;
+namespace {
+
+const char* file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  return "not a regular file";
+}
+
+[[noreturn]] void not_regular(const std::string& path, mode_t mode) {
+  throw InputError(path, 0, std::string("is not a regular file (") + file_kind(mode) + "); evomesh reads mesh files only");
+}
+
+struct Fd {
+  int fd = -1;
+  ~Fd() {
+    if (fd >= 0) ::close(fd);
   }
-  if (std::ferror(f.get())) throw InputError(path, 0, std::string("cannot read: ") + std::strerror(errno));
-  return text;
+};
+
+}  // namespace
+
+FileText read_file_text(const std::string& path) {
+  // The kind is checked before opening (open() of a FIFO blocks, /dev/zero never ends), and again
+  // on the descriptor, opened without blocking, in case the path changed in between.
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) throw InputError(path, 0, std::string("cannot open: ") + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) not_regular(path, st.st_mode);
+  Fd f;
+  f.fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (f.fd < 0) throw InputError(path, 0, std::string("cannot open: ") + std::strerror(errno));
+  if (::fstat(f.fd, &st) != 0) throw InputError(path, 0, std::string("cannot read: ") + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) not_regular(path, st.st_mode);
+  // One buffer of the file's size, not zero-filled; + 1 byte shows a file that grew since fstat.
+  FileText out;
+  std::size_t capacity = static_cast<std::size_t>(st.st_size > 0 ? st.st_size : 0) + 1;
+  out.data_.reset(new char[capacity]);
+  std::size_t have = 0;
+  for (;;) {
+    if (have == capacity) {
+      std::unique_ptr<char[]> bigger(new char[capacity * 2]);
+      std::memcpy(bigger.get(), out.data_.get(), have);
+      out.data_ = std::move(bigger);
+      capacity *= 2;
+    }
+    const ssize_t n = ::read(f.fd, out.data_.get() + have, capacity - have);
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(path, 0, std::string("cannot read: ") + std::strerror(errno));
+    }
+    have += static_cast<std::size_t>(n);
+  }
+  out.size_ = have;
+  return out;
+}
+
+std::string read_text_file(const std::string& path) {
+  const FileText t = read_file_text(path);
+  return std::string(t.view());
 }
 
 std::string number_text(double v) {

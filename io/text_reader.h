@@ -1,8 +1,8 @@
 // TextReader: the whitespace tokenizer shared by the mesh file readers (Gmsh .msh, VTK .vtu data
 // arrays, Medit .mesh).
 //
-//  - Works on text already in memory (a std::string_view the caller keeps alive); `read_text_file`
-//    loads a whole file.
+//  - Works on text already in memory (a std::string_view the caller keeps alive); `read_file_text`
+//    loads a whole file (regular files only).
 //  - Tokens are separated by spaces, tabs, '\r', '\n', '\f', '\v', so CRLF files read like LF files.
 //    A UTF-8 byte-order mark at the very start is skipped. An optional comment character (Medit's '#')
 //    makes the rest of a line whitespace.
@@ -16,12 +16,29 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 
 namespace evomesh {
 
-/// Reads the whole file `path` into a string; InputError(path, 0, ...) when it cannot be opened or read.
+/// The bytes of a whole file, in one buffer of the file's size.
+class FileText {
+public:
+  std::string_view view() const { return std::string_view(data_.get(), size_); }
+  std::size_t size() const { return size_; }
+
+private:
+  friend FileText read_file_text(const std::string& path);
+  std::unique_ptr<char[]> data_;
+  std::size_t size_ = 0;
+};
+
+/// Reads the whole file `path`. InputError(path, 0, ...) when it cannot be opened or read, and
+/// "is not a regular file (a FIFO)" for a directory, FIFO, socket or device, refused before it is
+/// opened for reading (a FIFO would block, /dev/zero would never end).
+FileText read_file_text(const std::string& path);
+/// The same into a string (a copy of the text: read_file_text is the one the readers use).
 std::string read_text_file(const std::string& path);
 
 class TextReader {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <map>
 #include <memory>
 #include <set>
@@ -39,39 +40,127 @@ std::int64_t count_newlines(const char* b, const char* e) {
 }
 
 // ---- a minimal XML tree ----
+//
+// Only the elements the reader interprets are stored (VTKFile > UnstructuredGrid > Piece / FieldData
+// > Points, Cells, CellData, PointData, FieldData > DataArray), with only the attributes it reads and,
+// for a DataArray, the ranges of its character data; every other element is parsed (so that the
+// file is checked to be well-formed) and dropped. Nodes, attributes and text ranges live in three
+// deques (stable addresses, no reallocation peak), linked by index: a stored node costs about 64
+// bytes and an attribute 48, against at least 12 bytes of text ("<DataArray/>"), so the tree is
+// bounded by a few times the file size whatever the file holds.
+
+struct XmlStore;
 
 struct XmlText {
   std::size_t begin = 0, end = 0;
   std::int64_t line = 0;
+  std::int32_t next = -1;
+};
+
+struct XmlAttr {
+  std::string_view key;  // in the file text
+  std::string value;     // entities decoded
+};
+
+template <class T>
+class XmlRange {
+public:
+  class iterator {
+  public:
+    iterator(const std::deque<T>* store, std::int32_t i) : store_(store), i_(i) {}
+    const T& operator*() const { return (*store_)[static_cast<std::size_t>(i_)]; }
+    const T* operator->() const { return &**this; }
+    iterator& operator++() {
+      i_ = (**this).next;
+      return *this;
+    }
+    bool operator!=(const iterator& o) const { return i_ != o.i_; }
+
+  private:
+    const std::deque<T>* store_;
+    std::int32_t i_;
+  };
+  XmlRange(const std::deque<T>* store, std::int32_t first) : store_(store), first_(first) {}
+  iterator begin() const { return iterator(store_, first_); }
+  iterator end() const { return iterator(store_, -1); }
+
+private:
+  const std::deque<T>* store_;
+  std::int32_t first_;
 };
 
 struct XmlNode {
-  std::string name;
+  std::string_view name;  // in the file text
   std::int64_t line = 0;
-  std::vector<std::pair<std::string, std::string>> attrs;
-  std::vector<XmlNode> children;
-  std::vector<XmlText> text;  // character data between the children
+  const XmlStore* store = nullptr;
+  std::uint32_t attr_first = 0, attr_count = 0;
+  std::int32_t first_child = -1, last_child = -1, next = -1;  // next: the next sibling
+  std::int32_t text_first = -1, text_last = -1;
 
-  const std::string* attr(std::string_view key) const {
-    for (const auto& a : attrs)
-      if (a.first == key) return &a.second;
-    return nullptr;
-  }
+  inline const std::string* attr(std::string_view key) const;
+  inline XmlRange<XmlNode> children() const;
+  inline XmlRange<XmlText> text() const;
 };
+
+struct XmlStore {
+  std::deque<XmlNode> nodes;
+  std::deque<XmlAttr> attrs;
+  std::deque<XmlText> texts;
+};
+
+const std::string* XmlNode::attr(std::string_view key) const {
+  for (std::uint32_t i = 0; i < attr_count; ++i) {
+    const XmlAttr& a = store->attrs[attr_first + i];
+    if (a.key == key) return &a.value;
+  }
+  return nullptr;
+}
+XmlRange<XmlNode> XmlNode::children() const { return XmlRange<XmlNode>(&store->nodes, first_child); }
+XmlRange<XmlText> XmlNode::text() const { return XmlRange<XmlText>(&store->texts, text_first); }
+
+// Whether an element named `name` under `parent` (nullptr for the root) is stored, and whether
+// its parent may hold only one of it.
+bool stored_element(const XmlNode* parent, std::string_view name, bool& single) {
+  single = false;
+  if (!parent) return true;
+  const std::string_view p = parent->name;
+  if (p == "VTKFile") return single = name == "UnstructuredGrid";
+  if (p == "UnstructuredGrid") {
+    single = true;
+    return name == "Piece" || name == "FieldData";
+  }
+  if (p == "Piece") {
+    single = true;
+    return name == "Points" || name == "Cells" || name == "CellData" || name == "PointData" || name == "FieldData";
+  }
+  if (p == "Points" || p == "Cells" || p == "CellData" || p == "PointData" || p == "FieldData") return name == "DataArray";
+  return false;
+}
+
+// The attributes the reader reads; the others are checked and dropped.
+bool stored_attribute(std::string_view key) {
+  static constexpr std::string_view kKeys[] = {"type", "Name", "NumberOfComponents", "format", "offset",
+                                               "NumberOfTuples", "NumberOfPoints", "NumberOfCells", "header_type",
+                                               "compressor", "byte_order", "encoding"};
+  for (std::string_view k : kKeys)
+    if (k == key) return true;
+  return false;
+}
 
 class XmlParser {
 public:
   XmlParser(std::string_view text, const std::string& source) : s_(text), source_(source) {}
 
-  XmlNode document() {
+  const XmlNode& document() {
     if (s_.size() >= 3 && s_.compare(0, 3, "\xEF\xBB\xBF") == 0) pos_ = 3;
     skip_misc();
     if (pos_ >= s_.size()) fail(line_, "empty file (expected an XML VTKFile)");
     if (s_[pos_] != '<') fail(line_, "not an XML file (expected '<')");
-    XmlNode root = element(0);
+    const std::int32_t root = element(0, -1);
+    const XmlNode& r = store_.nodes[static_cast<std::size_t>(root)];
     skip_misc();
-    if (pos_ < s_.size()) fail(line_, "unexpected content after the root element </" + root.name + ">");
-    return root;
+    if (pos_ < s_.size()) fail(line_, "unexpected content after the root element </" + std::string(r.name) + ">");
+    return r;
   }
 
 private:
@@ -113,15 +202,16 @@ private:
            c == '-' || c == '.';
   }
 
-  std::string name() {
+  std::string_view name() {
     const std::size_t b = pos_;
     while (pos_ < s_.size() && name_char(s_[pos_])) ++pos_;
     if (pos_ == b) fail(line_, "malformed XML: expected a name");
-    return std::string(s_.substr(b, pos_ - b));
+    return s_.substr(b, pos_ - b);
   }
 
-  std::string decode(std::string_view v, std::int64_t line) const {
-    std::string out;
+  // The attribute value `v` with its entities decoded, into `out`.
+  void decode(std::string_view v, std::int64_t line, std::string& out) const {
+    out.clear();
     for (std::size_t i = 0; i < v.size(); ++i) {
       if (v[i] != '&') {
         out += v[i];
@@ -155,49 +245,71 @@ private:
       }
       i = semi;
     }
-    return out;
   }
 
-  // Attributes up to '>' or "/>"; true when the element is self-closing.
-  bool attributes(XmlNode& n) {
+  // An attribute name used twice in one element (not well-formed XML).
+  [[noreturn]] void repeated_attribute(std::string_view element, std::string_view key, std::int64_t line) const {
+    fail(line, "malformed XML: attribute " + std::string(key) + " appears twice in <" + std::string(element) + ">");
+  }
+
+  // Attributes up to '>' or "/>" (stored in `n` when `keep`); true when the element is self-closing.
+  // The names are checked to be distinct: pairwise for a few, sorted for many.
+  bool attributes(XmlNode& n, bool keep) {
+    keys_.clear();
     for (;;) {
       skip_ws();
-      if (pos_ >= s_.size()) fail(n.line, "malformed XML: tag <" + n.name + " is not closed");
-      if (starts("/>")) {
-        advance(2);
-        return true;
+      if (pos_ >= s_.size()) fail(n.line, "malformed XML: tag <" + std::string(n.name) + " is not closed");
+      if (starts("/>") || s_[pos_] == '>') {
+        const bool closed = s_[pos_] == '/';
+        advance(closed ? 2 : 1);
+        if (keys_.size() > 8) {
+          std::sort(keys_.begin(), keys_.end());
+          for (std::size_t i = 1; i < keys_.size(); ++i)
+            if (keys_[i].first == keys_[i - 1].first) repeated_attribute(n.name, keys_[i].first, keys_[i].second);
+        }
+        return closed;
       }
-      if (s_[pos_] == '>') {
-        advance(1);
-        return false;
+      const std::int64_t key_line = line_;
+      const std::string_view key = name();
+      if (keys_.size() < 8) {
+        for (const auto& k : keys_)
+          if (k.first == key) repeated_attribute(n.name, key, key_line);
       }
-      const std::string key = name();
+      keys_.emplace_back(key, key_line);
       skip_ws();
-      if (pos_ >= s_.size() || s_[pos_] != '=') fail(line_, "malformed XML: expected '=' after attribute " + key);
+      if (pos_ >= s_.size() || s_[pos_] != '=') fail(line_, "malformed XML: expected '=' after attribute " + std::string(key));
       advance(1);
       skip_ws();
-      if (pos_ >= s_.size() || (s_[pos_] != '"' && s_[pos_] != '\'')) fail(line_, "malformed XML: attribute " + key + " is not quoted");
+      if (pos_ >= s_.size() || (s_[pos_] != '"' && s_[pos_] != '\''))
+        fail(line_, "malformed XML: attribute " + std::string(key) + " is not quoted");
       const char q = s_[pos_];
       const std::int64_t line = line_;
       advance(1);
       const std::size_t b = pos_;
       const std::size_t e = s_.find(q, pos_);
-      if (e == std::string_view::npos) fail(line, "malformed XML: unterminated value of attribute " + key);
+      if (e == std::string_view::npos) fail(line, "malformed XML: unterminated value of attribute " + std::string(key));
       const std::string_view raw = s_.substr(b, e - b);
-      if (raw.find('<') != std::string_view::npos) fail(line, "malformed XML: '<' in the value of attribute " + key);
+      if (raw.find('<') != std::string_view::npos) fail(line, "malformed XML: '<' in the value of attribute " + std::string(key));
       advance(e + 1 - pos_);
-      n.attrs.emplace_back(key, decode(raw, line));
+      const bool appended_encoding = n.name == "AppendedData" && key == "encoding";
+      if ((keep && stored_attribute(key)) || appended_encoding) {
+        decode(raw, line, value_);
+        if (appended_encoding) appended_.encoding = value_;
+        if (keep) {
+          if (n.attr_count == 0) n.attr_first = static_cast<std::uint32_t>(store_.attrs.size());
+          store_.attrs.push_back({key, value_});
+          ++n.attr_count;
+        }
+      } else if (raw.find('&') != std::string_view::npos) {
+        decode(raw, line, value_);  // checks the entities
+      }
     }
   }
 
   // <AppendedData>: after its '_' come bytes that need not be XML (encoding="raw"); they run to the
   // last "</AppendedData>" of the file.
-  void appended_data(XmlNode& n) {
-    if (appended_.found) fail(n.line, "more than one <AppendedData> element");
-    appended_.found = true;
+  void appended_data(const XmlNode& n) {
     appended_.line = n.line;
-    const std::string* enc = n.attr("encoding");
-    appended_.encoding = enc ? *enc : std::string();
     skip_ws();
     if (pos_ >= s_.size() || s_[pos_] != '_')
       fail(line_, "the content of <AppendedData> must start with '_'");
@@ -207,31 +319,64 @@ private:
       fail(n.line, "malformed XML: <AppendedData> is not closed (the file ends)");
     appended_.end = close;
     advance(close + 2 - pos_);
-    const std::string end = name();
+    const std::string_view end = name();
     if (end != "AppendedData") fail(line_, "malformed XML: <AppendedData> is not closed");
     skip_ws();
     if (pos_ >= s_.size() || s_[pos_] != '>') fail(line_, "malformed XML: expected '>' after </AppendedData");
     advance(1);
   }
 
-  XmlNode element(int depth) {
+  std::int32_t new_index(std::size_t size) const {
+    if (size >= static_cast<std::size_t>(INT32_MAX)) fail(line_, "too many XML elements");
+    return static_cast<std::int32_t>(size);
+  }
+
+  // Parses the element at '<'; returns its index in the store when it is stored (under `parent`,
+  // -1 for the root), -1 when it is dropped (parent -2: an ancestor was dropped).
+  std::int32_t element(int depth, std::int32_t parent) {
     if (depth > 64) fail(line_, "XML nested too deeply");
-    XmlNode n;
-    n.line = line_;
+    XmlNode scratch;
+    scratch.line = line_;
     advance(1);  // '<'
-    n.name = name();
-    if (attributes(n)) {
-      if (n.name == "AppendedData") {
-        if (appended_.found) fail(n.line, "more than one <AppendedData> element");
-        appended_.found = true;
-        appended_.line = n.line;
+    scratch.name = name();
+    XmlNode* parent_node = parent >= 0 ? &store_.nodes[static_cast<std::size_t>(parent)] : nullptr;
+    bool single = false;
+    const bool keep = parent != -2 && stored_element(parent_node, scratch.name, single);
+    std::int32_t self = -1;
+    XmlNode* n = &scratch;
+    if (keep) {
+      if (parent_node && single) {
+        for (const XmlNode& c : parent_node->children())
+          if (c.name == scratch.name) {
+            if (scratch.name == "Piece") fail(scratch.line, "several <Piece> elements are not supported");
+            fail(scratch.line, "a second <" + std::string(scratch.name) + "> in <" + std::string(parent_node->name) +
+                                   "> (the first is on line " + std::to_string(c.line) + ")");
+          }
       }
-      return n;
+      self = new_index(store_.nodes.size());
+      scratch.store = &store_;
+      store_.nodes.push_back(scratch);
+      n = &store_.nodes.back();
+      if (parent_node) {
+        if (parent_node->last_child < 0) parent_node->first_child = self;
+        else store_.nodes[static_cast<std::size_t>(parent_node->last_child)].next = self;
+        parent_node->last_child = self;
+      }
     }
-    if (n.name == "AppendedData") {
-      appended_data(n);
-      return n;
+    const bool is_appended = n->name == "AppendedData";
+    if (is_appended) {
+      if (appended_.found) fail(n->line, "more than one <AppendedData> element");
+      appended_.found = true;
+      appended_.line = n->line;
+      appended_.encoding.clear();
     }
+    if (attributes(*n, keep)) return self;
+    if (is_appended) {
+      appended_data(*n);
+      return self;
+    }
+    const bool keep_text = keep && n->name == "DataArray";
+    const std::int32_t child_parent = keep ? self : -2;
     for (;;) {
       const std::size_t b = pos_;
       const std::int64_t line = line_;
@@ -239,23 +384,35 @@ private:
         const void* lt = pos_ < s_.size() ? std::memchr(s_.data() + pos_, '<', s_.size() - pos_) : nullptr;
         advance(lt ? static_cast<std::size_t>(static_cast<const char*>(lt) - s_.data()) - pos_ : s_.size() - pos_);
       }
-      if (pos_ > b) n.text.push_back({b, pos_, line});
-      if (pos_ >= s_.size()) fail(n.line, "malformed XML: <" + n.name + "> is not closed (the file ends)");
+      if (keep_text && pos_ > b) {
+        // Character data that is not only whitespace (n may have moved: the deque keeps it in place).
+        std::size_t k = b;
+        while (k < pos_ && (s_[k] == ' ' || s_[k] == '\t' || s_[k] == '\r' || s_[k] == '\n')) ++k;
+        if (k < pos_) {
+          const std::int32_t t = new_index(store_.texts.size());
+          store_.texts.push_back({b, pos_, line, -1});
+          if (n->text_last < 0) n->text_first = t;
+          else store_.texts[static_cast<std::size_t>(n->text_last)].next = t;
+          n->text_last = t;
+        }
+      }
+      if (pos_ >= s_.size()) fail(n->line, "malformed XML: <" + std::string(n->name) + "> is not closed (the file ends)");
       if (starts("</")) {
         const std::int64_t close_line = line_;
         advance(2);
-        const std::string end = name();
-        if (end != n.name)
-          fail(close_line, "malformed XML: </" + end + "> closes <" + n.name + "> of line " + std::to_string(n.line));
+        const std::string_view end = name();
+        if (end != n->name)
+          fail(close_line, "malformed XML: </" + std::string(end) + "> closes <" + std::string(n->name) + "> of line " +
+                               std::to_string(n->line));
         skip_ws();
-        if (pos_ >= s_.size() || s_[pos_] != '>') fail(line_, "malformed XML: expected '>' after </" + end);
+        if (pos_ >= s_.size() || s_[pos_] != '>') fail(line_, "malformed XML: expected '>' after </" + std::string(end));
         advance(1);
-        return n;
+        return self;
       }
       if (starts("<!--")) skip_to("-->", "comment");
       else if (starts("<![CDATA[")) fail(line_, "CDATA sections are not supported");
       else if (starts("<?")) skip_to("?>", "processing instruction");
-      else n.children.push_back(element(depth + 1));
+      else element(depth + 1, child_parent);
     }
   }
 
@@ -263,6 +420,9 @@ private:
   std::string source_;
   std::size_t pos_ = 0;
   std::int64_t line_ = 1;
+  XmlStore store_;
+  std::vector<std::pair<std::string_view, std::int64_t>> keys_;  // the attribute names of one element
+  std::string value_;                                            // one decoded attribute value
 
 public:
   struct Appended {
@@ -416,9 +576,9 @@ public:
   MeshData read() {
     if (text_.find_first_not_of(" \t\r\n") == std::string_view::npos) throw InputError(source_, 1, "empty file (expected an XML VTKFile)");
     XmlParser parser(text_, source_);
-    const XmlNode root = parser.document();
+    const XmlNode& root = parser.document();
     appended_ = parser.appended_;
-    if (root.name != "VTKFile") fail(root.line, "not a VTK XML file (root element <" + root.name + ">)");
+    if (root.name != "VTKFile") fail(root.line, "not a VTK XML file (root element <" + std::string(root.name) + ">)");
     const std::string* type = root.attr("type");
     if (!type) fail(root.line, "VTKFile has no type attribute");
     if (*type != "UnstructuredGrid")
@@ -427,7 +587,7 @@ public:
     const XmlNode* grid = child(root, "UnstructuredGrid");
     if (!grid) fail(root.line, "VTKFile has no <UnstructuredGrid>");
     const XmlNode* piece = nullptr;
-    for (const XmlNode& c : grid->children) {
+    for (const XmlNode& c : grid->children()) {
       if (c.name != "Piece") continue;
       if (piece) fail(c.line, "several <Piece> elements are not supported");
       piece = &c;
@@ -436,9 +596,13 @@ public:
     raw_.end_line = piece->line;
 
     // Decode every binary array first: the counts in the XML are then checked against data present.
-    for (const XmlNode& c : grid->children)
-      if (c.name == "FieldData") decode_all(c, true);
-    for (const XmlNode& c : piece->children) decode_all(c, c.name == "FieldData");
+    // Before anything is inflated, the sizes the headers declare are bounded against the file's.
+    for (bool scan : {true, false}) {
+      for (const XmlNode& c : grid->children())
+        if (c.name == "FieldData") decode_all(c, true, scan);
+      for (const XmlNode& c : piece->children()) decode_all(c, c.name == "FieldData", scan);
+      if (scan) check_declared_bytes(*piece);
+    }
     check_extents();
     budget_ = decoded_.empty() ? text_.size() / 2 : text_.size() + decoded_bytes_;
 
@@ -455,7 +619,7 @@ public:
     read_cells(*cells);
     const XmlNode* point_data = child(*piece, "PointData");
     if (point_data) read_point_data(*point_data);
-    for (const XmlNode& c : grid->children)
+    for (const XmlNode& c : grid->children())
       if (c.name == "FieldData") read_field_data(c);
     const XmlNode* piece_fd = child(*piece, "FieldData");
     if (piece_fd) read_field_data(*piece_fd);
@@ -466,14 +630,14 @@ private:
   [[noreturn]] void fail(std::int64_t line, const std::string& problem) const { throw InputError(source_, line, problem); }
 
   static const XmlNode* child(const XmlNode& n, std::string_view name) {
-    for (const XmlNode& c : n.children)
+    for (const XmlNode& c : n.children())
       if (c.name == name) return &c;
     return nullptr;
   }
 
   std::int64_t attr_count(const XmlNode& n, const char* key, std::int64_t min_tokens) const {
     const std::string* v = n.attr(key);
-    if (!v) fail(n.line, "<" + n.name + "> has no " + key + " attribute");
+    if (!v) fail(n.line, "<" + std::string(n.name) + "> has no " + key + " attribute");
     std::int64_t c = 0;
     if (!TextReader::parse_integer(*v, c) || c < 0) fail(n.line, std::string(key) + "=\"" + *v + "\" is not a count");
     if (c > static_cast<std::int64_t>(budget_) / min_tokens)
@@ -505,7 +669,7 @@ private:
 
   // Checks format and type; true for integer types.
   bool check_array(const XmlNode& a) const {
-    if (a.name != "DataArray") fail(a.line, "expected <DataArray>, found <" + a.name + ">");
+    if (a.name != "DataArray") fail(a.line, "expected <DataArray>, found <" + std::string(a.name) + ">");
     const std::string* format = a.attr("format");
     if (format && *format != "ascii" && *format != "binary" && *format != "appended")
       fail(a.line, "DataArray '" + array_name(a) + "' has unknown format \"" + *format + "\"");
@@ -536,8 +700,9 @@ private:
     fail_array(a, "compressor=\"" + *c + "\" is not supported (evomesh reads vtkZLibDataCompressor or uncompressed data)");
   }
 
-  void decode_all(const XmlNode& section, bool field_data) {
-    for (const XmlNode& a : section.children) {
+  // scan: only the headers, adding the decoded sizes they declare to declared_bytes_.
+  void decode_all(const XmlNode& section, bool field_data, bool scan) {
+    for (const XmlNode& a : section.children()) {
       if (a.name != "DataArray" || is_ascii(a)) continue;
       if (field_data) {
         const std::string* type = a.attr("type");
@@ -553,11 +718,11 @@ private:
           ((section.name == "Cells" && *name == "connectivity") ||
            (section.name == "CellData" && (*name == "tag" || *name == "gmsh:physical"))))
         into = Decoded::Into::int32;
-      decode(a, into);
+      decode(a, into, scan);
     }
   }
 
-  void decode(const XmlNode& a, Decoded::Into into) {
+  void decode(const XmlNode& a, Decoded::Into into, bool scan) {
     check_array(a);
     const std::string* bo = root_->attr("byte_order");
     if (bo && *bo == "BigEndian")
@@ -571,12 +736,31 @@ private:
     d.into = into;
     const io_detail::DecodeAllocator alloc = into == Decoded::Into::bytes ? nullptr : &Decoded::allocate;
     const std::string& format = *a.attr("format");
+    // Decodes from src, or (scan) reads the header only; false when scanned.
+    auto run = [&](io_detail::ByteSource& src) {
+      if (scan) {
+        declared_bytes_ += io_detail::vtk_declared_bytes(src, z, hb);
+        return false;
+      }
+      d.bytes = io_detail::vtk_decode_bytes(src, z, hb, alloc, &d);
+      return true;
+    };
     try {
       if (format == "binary") {
-        std::string text;
-        for (const XmlText& t : a.text) text.append(text_.substr(t.begin, t.end - t.begin));
+        // One range of text (the usual case) is decoded in place; several are joined.
+        std::string joined;
+        std::string_view text;
+        for (const XmlText& t : a.text()) {
+          if (text.empty() && joined.empty()) {
+            text = text_.substr(t.begin, t.end - t.begin);
+            continue;
+          }
+          if (joined.empty()) joined.assign(text);
+          joined.append(text_.substr(t.begin, t.end - t.begin));
+        }
+        if (!joined.empty()) text = joined;
         io_detail::Base64ByteSource src(text);
-        d.bytes = io_detail::vtk_decode_bytes(src, z, hb, alloc, &d);
+        if (!run(src)) return;
         if (!src.at_end()) fail_array(a, "inline base64 data continues after the end of the array");
       } else {
         if (!appended_.found) fail_array(a, "format=\"appended\" but the file has no <AppendedData>");
@@ -591,11 +775,11 @@ private:
         std::size_t used = 0;
         if (appended_.encoding == "raw") {
           io_detail::RawByteSource src(data);
-          d.bytes = io_detail::vtk_decode_bytes(src, z, hb, alloc, &d);
+          if (!run(src)) return;
           used = src.position();
         } else if (appended_.encoding == "base64") {
           io_detail::Base64ByteSource src(data);
-          d.bytes = io_detail::vtk_decode_bytes(src, z, hb, alloc, &d);
+          if (!run(src)) return;
           used = src.position();
         } else {
           fail(appended_.line, "<AppendedData> encoding=\"" + appended_.encoding + "\" is not supported (raw or base64)");
@@ -609,6 +793,18 @@ private:
       fail_array(a, std::to_string(d.bytes.size) + " bytes of data is not a whole number of " + *a.attr("type") + " values");
     decoded_bytes_ += d.bytes.size;
     decoded_.emplace(&a, std::move(d));
+  }
+
+  // The decoded data a file may hold: kMaxDecodedRatio times its size (compressed arrays of a mesh
+  // inflate far less; zlib alone would allow 1032), and kMinDecodedLimit for any file.
+  void check_declared_bytes(const XmlNode& piece) const {
+    const std::uint64_t limit = std::max<std::uint64_t>(io_detail::kMinDecodedLimit,
+                                                        io_detail::kMaxDecodedRatio * static_cast<std::uint64_t>(text_.size()));
+    if (declared_bytes_ > limit)
+      fail(piece.line, "the binary arrays declare " + std::to_string(declared_bytes_) +
+                           " bytes of data, more than evomesh accepts from a file of " + std::to_string(text_.size()) +
+                           " bytes (" + std::to_string(io_detail::kMaxDecodedRatio) + " times its size, at least " +
+                           std::to_string(io_detail::kMinDecodedLimit >> 20) + " MiB)");
   }
 
   // Appended arrays may not overlap.
@@ -641,7 +837,7 @@ private:
       return;
     }
     std::size_t k = 0;
-    for (const XmlText& t : a.text) {
+    for (const XmlText& t : a.text()) {
       TextReader r(source_, text_.substr(t.begin, t.end - t.begin), t.line);
       while (!r.at_end()) {
         if (k >= expected) {
@@ -656,11 +852,28 @@ private:
       fail(a.line, "DataArray '" + array_name(a) + "' has " + std::to_string(k) + " values, expected " + std::to_string(expected));
   }
 
+  // Called before room for `expected` values of array `a` is allocated, so that what is allocated is
+  // in proportion to the array's data, not to a count in the XML: a binary array holds exactly its
+  // decoded count, an ASCII one at most one value per two bytes of its text. Fails with
+  // read_values' message otherwise.
+  void require_values(const XmlNode& a, std::size_t expected) const {
+    if (!is_ascii(a)) {
+      const auto it = decoded_.find(&a);
+      if (it != decoded_.end()) check_count(a, it->second, expected);
+      return;
+    }
+    std::size_t bytes = 0;
+    for (const XmlText& t : a.text()) bytes += t.end - t.begin;
+    if (expected > (bytes + 1) / 2)
+      fail(a.line, "DataArray '" + array_name(a) + "' has " + std::to_string(value_count(a)) + " values, expected " +
+                       std::to_string(expected));
+  }
+
   // The number of values of an array whose size the XML does not give.
   std::size_t value_count(const XmlNode& a) const {
     if (!is_ascii(a)) return decoded_.at(&a).count();
     std::size_t k = 0;
-    for (const XmlText& t : a.text) {
+    for (const XmlText& t : a.text()) {
       TextReader r(source_, text_.substr(t.begin, t.end - t.begin), t.line);
       while (!r.at_end()) {
         r.token("a value");
@@ -672,7 +885,7 @@ private:
 
   void read_points(const XmlNode& points) {
     const XmlNode* a = nullptr;
-    for (const XmlNode& c : points.children)
+    for (const XmlNode& c : points.children())
       if (c.name == "DataArray") {
         if (a) fail(c.line, "<Points> has more than one DataArray");
         a = &c;
@@ -684,6 +897,7 @@ private:
     raw_.dense_ids = true;  // node k has id k: no id map
     raw_.dense_first_id = 0;
     if (read_points_binary(*a, np)) return;
+    require_values(*a, np * 3);
     raw_.reserve_nodes(np);
     std::array<double, 3> p{};
     std::int64_t line = 0;
@@ -727,13 +941,13 @@ private:
 
   void read_cell_data(const XmlNode& cd) {
     const XmlNode* tag_array = nullptr;
-    for (const XmlNode& c : cd.children)
+    for (const XmlNode& c : cd.children())
       if (c.name == "DataArray" && array_name(c) == "tag") tag_array = &c;
     if (!tag_array)
-      for (const XmlNode& c : cd.children)
+      for (const XmlNode& c : cd.children())
         if (c.name == "DataArray" && array_name(c) == "gmsh:physical") tag_array = &c;
     const auto nc = static_cast<std::size_t>(n_cells_);
-    for (const XmlNode& c : cd.children) {
+    for (const XmlNode& c : cd.children()) {
       if (c.name != "DataArray") continue;
       const bool is_int = check_array(c);
       const int comps = components(c);
@@ -750,6 +964,7 @@ private:
             continue;
           }
         }
+        require_values(c, nc);
         tags_.resize(nc);
         read_values(c, nc, [&](std::size_t k, auto& r) {
           tags_[k] = static_cast<int>(r.integer_in("cell tag", INT_MIN, INT_MAX));
@@ -759,6 +974,7 @@ private:
       CellField f;
       f.name = array_name(c);
       f.components = comps;
+      require_values(c, nc * static_cast<std::size_t>(comps));
       f.values.resize(nc * static_cast<std::size_t>(comps));
       read_values(c, f.values.size(), [&](std::size_t k, auto& r) { f.values[k] = r.real("cell data value"); });
       raw_.cell_fields.push_back(std::move(f));
@@ -766,7 +982,7 @@ private:
   }
 
   const XmlNode& cells_array(const XmlNode& cells, const char* name) const {
-    for (const XmlNode& c : cells.children)
+    for (const XmlNode& c : cells.children())
       if (c.name == "DataArray" && array_name(c) == name) {
         if (!check_array(c)) fail(c.line, std::string("the ") + name + " DataArray must have an integer type");
         return c;
@@ -961,6 +1177,8 @@ private:
     if (read_cells_binary(cells, conn_a, off_a, type_a)) return;
     IntValues offsets, types, conn;
     const bool off_bin = !is_ascii(off_a), type_bin = !is_ascii(type_a), conn_bin = !is_ascii(conn_a);
+    require_values(off_a, nc);
+    require_values(type_a, nc);
     if (!off_bin) offsets.vec.resize(nc);
     if (!type_bin) types.vec.resize(nc);
     std::int64_t prev = 0;
@@ -982,6 +1200,7 @@ private:
                            std::to_string(text_.size()) + " bytes");
     // Lines: binary data has the line of its DataArray; ASCII cells the line of their first point.
     std::vector<std::int64_t> lines;
+    require_values(conn_a, static_cast<std::size_t>(n_conn));
     if (!conn_bin) {
       conn.vec.resize(static_cast<std::size_t>(n_conn));
       lines.assign(nc, conn_a.line);
@@ -1079,7 +1298,7 @@ private:
 
   void read_point_data(const XmlNode& pd) {
     const auto np = static_cast<std::size_t>(n_points_);
-    for (const XmlNode& c : pd.children) {
+    for (const XmlNode& c : pd.children()) {
       if (c.name != "DataArray") continue;
       check_array(c);
       io_detail::RawPointField f;
@@ -1088,6 +1307,7 @@ private:
       if (f.field.name.empty()) f.field.name = "field" + std::to_string(raw_.point_fields.size() + 1);
       f.field.components = components(c);
       std::vector<double>& v = f.field.values;
+      require_values(c, np * static_cast<std::size_t>(f.field.components));
       v.resize(np * static_cast<std::size_t>(f.field.components));
       read_values(c, v.size(), [&](std::size_t k, auto& r) { v[k] = r.real("point data value"); });
       raw_.add_point_field(std::move(f), warnings_);
@@ -1097,7 +1317,7 @@ private:
   // Tag names: an integer array named after the tag, holding (tag, dimension) pairs, one component
   // (meshio's field_data) or two; any other field data is skipped.
   void read_field_data(const XmlNode& fd) {
-    for (const XmlNode& c : fd.children) {
+    for (const XmlNode& c : fd.children()) {
       if (c.name != "DataArray") continue;
       const std::string* type = c.attr("type");
       if (!type) continue;
@@ -1132,6 +1352,7 @@ private:
   XmlParser::Appended appended_;
   std::map<const XmlNode*, Decoded> decoded_;
   std::size_t decoded_bytes_ = 0;
+  std::uint64_t declared_bytes_ = 0;  // the decoded sizes the binary headers declare
   std::size_t budget_ = 0;  // bytes that bound every count (see attr_count)
   struct Extent {
     std::size_t begin, end;
@@ -1375,32 +1596,8 @@ MeshData read_vtu(std::string_view text, const std::string& source, std::vector<
 }
 
 MeshData read_vtu_file(const std::string& path, std::vector<std::string>& warnings) {
-  // read_text_file's messages, but one buffer of the file's size, never zero-filled nor grown: a
-  // large file is not copied again as the string doubles (the reader only needs a view).
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw InputError(path, 0, std::string("cannot open: ") + std::strerror(errno));
-  long size = -1;
-  if (std::fseek(f.get(), 0, SEEK_END) == 0) size = std::ftell(f.get());
-  if (size < 0 || size > (long(1) << 40) || std::fseek(f.get(), 0, SEEK_SET) != 0) {  // not a plain file: as before
-    std::clearerr(f.get());
-    f.reset();
-    const std::string text = read_text_file(path);
-    return read_vtu(text, path, warnings);
-  }
-  std::size_t capacity = static_cast<std::size_t>(size) + 1;  // + 1: a file that grew is seen growing
-  std::unique_ptr<char[]> buffer(new char[capacity]);
-  std::size_t got = 0;
-  for (;;) {
-    got += std::fread(buffer.get() + got, 1, capacity - got, f.get());
-    if (got < capacity || std::ferror(f.get())) break;
-    std::unique_ptr<char[]> bigger(new char[capacity * 2]);
-    std::memcpy(bigger.get(), buffer.get(), got);
-    buffer = std::move(bigger);
-    capacity *= 2;
-  }
-  if (std::ferror(f.get())) throw InputError(path, 0, std::string("cannot read: ") + std::strerror(errno));
-  f.reset();
-  return read_vtu(std::string_view(buffer.get(), got), path, warnings);
+  const FileText text = read_file_text(path);
+  return read_vtu(text.view(), path, warnings);
 }
 
 std::string vtu_text(const MeshData& m, const std::string& path_for_messages) {

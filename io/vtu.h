@@ -4,6 +4,12 @@
 // Reading: a small XML parser (elements, attributes with the five predefined entities and numeric
 // character references, comments, processing instructions; no DTD, no CDATA) builds a tree whose data
 // arrays stay in the file text. ASCII arrays are tokenized by TextReader, so every error names a line.
+//  - Only the elements the reader interprets are kept (VTKFile, UnstructuredGrid, Piece, FieldData,
+//    Points, Cells, CellData, PointData, DataArray where they belong) with the attributes it reads;
+//    the others are checked to be well-formed and dropped, so the tree stays within a few times the
+//    file size whatever it holds (60 MB of "<a/>" took 1.9 GB, now the file's size). An attribute
+//    named twice in one element is an InputError; so are a second UnstructuredGrid, Piece, Points,
+//    Cells, CellData, PointData or FieldData where one is allowed.
 //  - The root must be <VTKFile type="UnstructuredGrid"> with exactly one <Piece>.
 //  - DataArray format="ascii" (the default when absent), "binary" (inline base64) or "appended"
 //    (offset="N" into the one <AppendedData encoding="raw"> or encoding="base64" element; N counts
@@ -21,7 +27,12 @@
 //    present, a block that would inflate more than 1032 times its compressed size (zlib's limit) or an
 //    array over 16 GiB, a corrupt zlib stream or one that inflates to another size than its header
 //    says, an offset past the end, appended arrays that overlap, a character outside the base64
-//    alphabet: each is an InputError naming the file, the line of the DataArray and its Name.
+//    alphabet: each is an InputError naming the file, the line of the DataArray and its Name. Before
+//    any array is decoded, the decoded sizes all headers declare are added up: more than 32 times
+//    the file's size (64 MiB at least; kMaxDecodedRatio in binary_codec.h) is an InputError. Room for
+//    an array's values is allocated only once its data is known to hold them (an ASCII array at most
+//    one value per two bytes of its text), never from a count in the XML alone. Peak memory is then
+//    at most about 5 times the file size plus 3 times the decoded data.
 //  - <Points>: one 3-component array. <Cells>: connectivity, offsets, types; cell types VTK_VERTEX (1)
 //    and VTK_POLY_VERTEX (2) are ignored like Gmsh points, VTK_LINE (3), VTK_TRIANGLE (5) and VTK_TETRA
 //    (10) are read; any other type is an InputError naming it.

@@ -302,7 +302,8 @@ TEST_CASE("read_mesh checks the content against the extension") {
   require_input_error([&] { std::vector<std::string> w; read_mesh(dir.file("missing.msh"), w); }, dir.file("missing.msh"), 0,
                       "cannot open");
   std::filesystem::create_directories(dir.file("d.msh"));
-  require_input_error([&] { std::vector<std::string> w; read_mesh(dir.file("d.msh"), w); }, dir.file("d.msh"), 0, "cannot");
+  require_input_error([&] { std::vector<std::string> w; read_mesh(dir.file("d.msh"), w); }, dir.file("d.msh"), 0,
+                      "is not a regular file (a directory)");
 }
 
 // Readers must only ever succeed or throw InputError: every prefix and random byte damage of valid files.
