@@ -12,10 +12,63 @@
 //      that names it back, with the same vertices in the opposite order and the same tag, bounding
 //      a tetrahedron of another region, and two tetrahedra of different regions are never
 //      neighbours (the interface between them is cut, core3d/tet_mesh.h);
-//   4. no two live vertices have the same coordinates, every coordinate is finite;
+//   4. no two live vertices have the same coordinates, every coordinate is finite. Two vertices of
+//      the outer boundary at the same coordinates are reported as a slit: a zero-width crack whose
+//      two sides are meshed with duplicated nodes. evomesh does not support it (its boundary
+//      touches itself); what does the same job is an interface, here between two regions that
+//      share the crack's nodes (3D holds interfaces between regions only; README, "A user's mesh:
+//      regions, interfaces, sizes");
 //   5. every live vertex belongs to a tetrahedron (deleted vertices, slots an edge collapse leaves
-//      until TetMesh::compact(), are skipped).
-// `check_mesh` checks all; `check_local` items 1-2 on the tetrahedra an operation touched.
+//      until TetMesh::compact(), are skipped);
+//   6. (on input: CheckOptions::input(), a mesh read from a file) every tetrahedron is usable by
+//      the operators' floating-point arithmetic: six times its volume as they compute it, the
+//      double triple product of its three edge vectors from a corner, is positive from each corner
+//      (mesh_motion.cpp asserts it and divides by it), and its normalised volume 6V / l_max^3
+//      (l_max its longest edge; 0.707 for a regular tetrahedron) is at least
+//      kMinNormalizedVolume = 1e-10, for the reasons given in 2D (core2d/check.h, item 6): a
+//      constructed point is rounded by eps |x|, which moves a tetrahedron of size l by eps |x| / l
+//      relative to its size, and the floor keeps a margin of about 50 for |x| / l up to 1e4. A
+//      boundary layer tetrahedron of aspect ratio 1e6 (edges 1, 1, 1e-6: 6V / l_max^3 about
+//      3.5e-7) is 3500 times above it. Why only on input: the operators leave such elements
+//      today, and the tests check the whole mesh after them: the insertion of enrichment leaves
+//      a sliver of 6V / l_max^3 = 2e-16 inside the moving-inclusion cycle of
+//      tests/core3d/element_fields_test.cpp (the sliver removal takes it away), and the 2-2 swaps
+//      on the faces of a Kuhn box of side 1/3 (tests/core3d/sliver_test.cpp) make a tetrahedron
+//      whose exact volume is positive only through the rounding of 1/3 and whose double triple
+//      product is 0, which stays to the end; a file's mesh has no later step to fix it;
+//   7. every vertex is manifold: (a) the tetrahedra holding it are connected through the faces
+//      around it, an interface pair counting as a face (the star walks of the operators cross
+//      interfaces the same way), so two tetrahedra touching at one vertex only, the 3D bow-tie, are
+//      refused; (b) the faces of the outer boundary around it (interface faces are inside the
+//      mesh) form one closed fan, so the boundary does not touch itself at a vertex (a cavity
+//      touching the outer surface at a point, two parts meeting along an edge only). A region may
+//      still be pinched at a vertex inside the mesh (two balls of one region touching at a point
+//      inside another): the mesh is manifold there, as in 2D;
+//   8. the outer boundary is a disjoint union of embedded closed surfaces: no two of its faces
+//      cross, overlap or touch except along the vertex or edge they share (a boundary vertex on
+//      another boundary face is touching and refused), decided exactly with orient3d, coplanar
+//      contacts included (common/facet_intersection.h);
+//   9. no part of the mesh lies on another: the number of tetrahedra covering a point is the winding
+//      number there of the outer boundary (interface pairs and inner faces cancel), so with items
+//      7-8 the mesh covers space at most once exactly when, beside every shell (connected surface)
+//      of the outer boundary, the covering on the mesh side is 1. That is checked at the
+//      lexicographically largest vertex v of each shell: the exact winding number of the other
+//      shells at v (a perturbed ray, common/facet_winding.h), plus the shell's own share there, 1
+//      when it bounds the mesh from outside (its normals point to the unbounded side) and 0 when it
+//      bounds a cavity. The own share is decided from the fan of v alone, exactly: seen from v
+//      along -d*, d* = (1, e, e^2) (e infinitesimal: the direction in which v is the largest vertex),
+//      the fan's link vertices lie in the open half-space below v, so their central projection on a
+//      plane across -d* is a simple polygon bounding the shell's inside, and its orientation is the
+//      turn orient3d(v, previous, a, next) at its extreme vertex a (the largest in the projection,
+//      compared exactly: gnomonic_compare in check.cpp), Negative for an outward shell.
+// `check_mesh` checks all (item 6 with CheckOptions::input()); `check_local` items 1-2 on the
+// tetrahedra an operation touched.
+// Cost of items 7-9 (check_mesh, Release, CPU time of one core): on the 998250 tetrahedra of a
+// 55^3 Kuhn box (36300 boundary faces), 93 ms before them and 172 ms with them: the union-find over
+// the tetrahedra's corners of item 7a (about 30 ms, linear in the tetrahedra) and the pair search
+// of item 8 (about 40 ms: a box's sides are flat, so most neighbouring faces are exactly
+// coplanar and take the planar tests) are most of it; items 7b and 9 see only the outer boundary
+// (a sort of its corners, a (y, z) bucketing). Item 6, on input, adds about 20 ms.
 #pragma once
 
 #include "common/check_report.h"
@@ -27,7 +80,18 @@ namespace evomesh::core3d {
 
 using evomesh::CheckReport;
 
-CheckReport check_mesh(const TetMesh& mesh);
+/// Item 6: the smallest normalised volume 6V / l_max^3 of a tetrahedron of an input mesh.
+constexpr double kMinNormalizedVolume = 1e-10;
+
+struct CheckOptions {
+  /// Item 6: below 0 not checked; 0: the double-precision volume must be positive; above 0: and
+  /// 6V / l_max^3 must reach this floor.
+  double min_normalized_volume = -1.0;
+  /// The check of a mesh read from a file: the floor kMinNormalizedVolume.
+  static CheckOptions input() { return CheckOptions{kMinNormalizedVolume}; }
+};
+
+CheckReport check_mesh(const TetMesh& mesh, const CheckOptions& options = {});
 CheckReport check_local(const TetMesh& mesh, const std::vector<int>& tets);
 
 }  // namespace evomesh::core3d
