@@ -2,6 +2,8 @@
 
 #include "common/error.h"
 
+#include <cmath>
+
 namespace evomesh::core2d {
 
 namespace {
@@ -30,14 +32,41 @@ Vec3 boundary_split_point(const TriMesh& mesh, HalfedgeHandle h) {
 }
 
 Refusal find_boundary_split(const TriMesh& mesh, CavityInserter& inserter, HalfedgeHandle h, Vec3* point) {
+  return find_boundary_split(mesh, inserter, h, point, nullptr);
+}
+
+Refusal find_boundary_split(const TriMesh& mesh, CavityInserter& inserter, HalfedgeHandle h, Vec3* point, const Vec3* at) {
   const Vec3 chord_mid = 0.5 * (mesh.point(mesh.from_vertex_handle(h)) + mesh.point(mesh.to_vertex_handle(h)));
-  *point = boundary_split_point(mesh, h);
+  *point = at ? *at : boundary_split_point(mesh, h);
   Refusal why = inserter.find_cavity(*point, mesh.face_handle(h), h);
   if (why != Refusal::None && !(*point == chord_mid)) {
     *point = chord_mid;
     why = inserter.find_cavity(*point, mesh.face_handle(h), h);
   }
   return why;
+}
+
+double shell_split_distance(double length, double unit) {
+  EVOMESH_ASSERT(length > 0.0 && unit > 0.0);
+  return unit * std::exp2(std::round(std::log2(0.5 * length / unit)));
+}
+
+bool shell_split_point(const TriMesh& mesh, HalfedgeHandle h, bool apex_is_from, Vec3* point) {
+  const EdgeHandle e = mesh.edge_handle(h);
+  const int c = mesh.curve(e);
+  EVOMESH_ASSERT(c >= 0 && c < static_cast<int>(mesh.curves().size()));
+  const BoundaryCurve& curve = mesh.curves()[static_cast<std::size_t>(c)];
+  const Vec3 &pa = mesh.point(mesh.from_vertex_handle(h)), &pb = mesh.point(mesh.to_vertex_handle(h));
+  if (curve.kind == CurveKind::Circle) return false;
+  if (curve.kind == CurveKind::Polyline && (boundary_split_point(mesh, h) - 0.5 * (pa + pb)).norm() > 1e-9 * (pb - pa).norm()) return false;
+  const Vec3& apex = apex_is_from ? pa : pb;
+  const Vec3& other = apex_is_from ? pb : pa;
+  const double length = (other - apex).norm();
+  const double d = shell_split_distance(length);
+  Vec3 p = apex + (d / length) * (other - apex);
+  if (curve.kind == CurveKind::Segment) p = project_to_curve(curve, p);
+  *point = p;
+  return true;
 }
 
 }  // namespace evomesh::core2d

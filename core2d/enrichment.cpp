@@ -15,6 +15,7 @@ namespace {
 
 constexpr double kBoundaryFirst = 1e9;  // boundary edges are refined before triangles
 constexpr double kFrontFirst = 1e6;     // Voronoi-segment method: front triangles before the others
+constexpr double kFeatureCounts = 0.5;  // lfs is kept only where it is below this times rho (header)
 
 }  // namespace
 
@@ -38,9 +39,156 @@ Enricher::Enricher(TriMesh& mesh, const EnrichmentOptions& options, OperationObs
     }
   }
   if (lo[0] <= hi[0]) grid_ = HilbertGrid(lo, hi);
+  features_ = FeatureSize(mesh);
+  const std::size_t nv = mesh.n_vertices();
+  lfs_.assign(nv, std::numeric_limits<double>::infinity());
+  apex_angle_.assign(nv, 0.0);
+  apex_of_.assign(nv, -1);
+  side_of_.assign(nv, -1);
+  edge2input_.assign(mesh.n_edges(), -1);
+  for (EdgeHandle e : mesh.edges()) edge2input_[static_cast<std::size_t>(e.idx())] = features_.input_edge(e);
+  for (std::size_t i = 0; i < features_.n_input_edges(); ++i)
+    for (int v : {features_.edge_from(static_cast<int>(i)), features_.edge_to(static_cast<int>(i))}) {
+      double& l = lfs_[static_cast<std::size_t>(v)];
+      if (l == std::numeric_limits<double>::infinity()) l = features_.at_vertex(VertexHandle(v), mesh.point(VertexHandle(v)), l);
+    }
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (!(lfs_[v] < kFeatureCounts * mesh.rho(VertexHandle(static_cast<int>(v))))) lfs_[v] = std::numeric_limits<double>::infinity();
+    else track_lfs_ = true;
+  }
+  find_apexes();
+  compute_work_bound();
   for (EdgeHandle e : mesh.edges())
     if (mesh.is_constrained(e)) push_boundary_edge(e);
   for (FaceHandle f : mesh.faces()) push_face(f);
+}
+
+// The apexes: a constrained vertex where two consecutive constrained edges (around it, through its
+// triangles) make an angle below small_angle_deg inside the domain. Each constrained edge at an apex
+// starts a side (an id); the edge's other end lies on it.
+void Enricher::find_apexes() {
+  const double limit = options_.small_angle_deg * M_PI / 180.0;
+  for (std::size_t i = 0; i < features_.n_input_edges(); ++i)
+    for (int vi : {features_.edge_from(static_cast<int>(i)), features_.edge_to(static_cast<int>(i))}) {
+      const VertexHandle v(vi);
+      if (apex_angle_[static_cast<std::size_t>(vi)] != 0.0) continue;
+      apex_angle_[static_cast<std::size_t>(vi)] = -1.0;  // visited, not an apex (for now)
+      // Walk the fan counter-clockwise from each constrained outgoing halfedge to the next one.
+      double smallest = std::numeric_limits<double>::infinity();
+      for (HalfedgeHandle start : mesh_.voh_range(v)) {
+        if (!mesh_.is_constrained(mesh_.edge_handle(start)) || !mesh_.face_handle(start).is_valid()) continue;
+        double sector = 0.0;
+        HalfedgeHandle h = start;
+        for (std::size_t guard = 0; guard < 1024; ++guard) {
+          const FaceHandle f = mesh_.face_handle(h);
+          if (!f.is_valid()) { sector = std::numeric_limits<double>::infinity(); break; }
+          const HalfedgeHandle back = mesh_.prev_halfedge_handle(h);  // ends at v
+          const Vec3 d0 = mesh_.point(mesh_.to_vertex_handle(h)) - mesh_.point(v);
+          const Vec3 d1 = mesh_.point(mesh_.from_vertex_handle(back)) - mesh_.point(v);
+          sector += std::atan2(d0[0] * d1[1] - d0[1] * d1[0], d0[0] * d1[0] + d0[1] * d1[1]);
+          h = mesh_.opposite_halfedge_handle(back);
+          if (mesh_.is_constrained(mesh_.edge_handle(h)) || h == start) break;
+        }
+        smallest = std::min(smallest, sector);
+      }
+      if (smallest < limit) apex_angle_[static_cast<std::size_t>(vi)] = smallest;
+    }
+  for (double& a : apex_angle_)
+    if (a < 0.0) a = 0.0;
+  for (VertexHandle x : mesh_.vertices()) {
+    if (!(apex_angle_[static_cast<std::size_t>(x.idx())] > 0.0)) continue;
+    for (HalfedgeHandle h : mesh_.voh_range(x)) {
+      if (!mesh_.is_constrained(mesh_.edge_handle(h))) continue;
+      const std::size_t u = static_cast<std::size_t>(mesh_.to_vertex_handle(h).idx());
+      if (apex_angle_[u] > 0.0 || apex_of_[u] >= 0) continue;  // another apex, or another apex's side
+      apex_of_[u] = x.idx();
+      side_of_[u] = n_sides_++;
+    }
+  }
+}
+
+// The work bound of the header: the integral along each input edge of 1 / h_e, h_e the tent of the
+// ends' lfs clamped to [lo, rho], lo = min(rho, max(lfs over the edge, feature_fraction * rho)),
+// in closed form: G below is the integral of 1 / clamp(x, lo, hi) from 0 to x.
+void Enricher::compute_work_bound() {
+  const auto integral = [](double x, double lo, double hi) {
+    if (x <= lo) return x / lo;
+    if (x <= hi) return 1.0 + std::log(x / lo);
+    return 1.0 + std::log(hi / lo) + (x - hi) / hi;
+  };
+  double boundary = 0.0;
+  for (std::size_t i = 0; i < features_.n_input_edges(); ++i) {
+    const VertexHandle a(features_.edge_from(static_cast<int>(i))), b(features_.edge_to(static_cast<int>(i)));
+    const double length = (mesh_.point(b) - mesh_.point(a)).norm();
+    const double rho = 0.5 * (mesh_.rho(a) + mesh_.rho(b));
+    const double hi = rho;
+    const double lo = std::min(rho, std::max(features_.over_edge(static_cast<int>(i), rho), options_.feature_fraction * rho));
+    const double la = std::min(lfs_[static_cast<std::size_t>(a.idx())], rho), lb = std::min(lfs_[static_cast<std::size_t>(b.idx())], rho);
+    const double peak = std::clamp(0.5 * (lb + length - la), 0.0, length);  // where la + t = lb + length - t
+    boundary += integral(la + peak, lo, hi) - integral(la, lo, hi) + integral(lb + length - peak, lo, hi) - integral(lb, lo, hi);
+  }
+  const double estimate = estimated_elements(mesh_);
+  const double bound = options_.work_factor * (static_cast<double>(mesh_.n_faces()) + estimate + boundary) + 1000.0;
+  work_bound_ = bound < static_cast<double>(options_.max_insertions) ? static_cast<std::size_t>(bound) : options_.max_insertions;
+}
+
+void Enricher::grow_vertex_arrays(VertexHandle v) {
+  const std::size_t n = static_cast<std::size_t>(v.idx()) + 1;
+  if (lfs_.size() >= n) return;
+  const std::size_t capacity = std::max(n, lfs_.size() + lfs_.size() / 2);
+  lfs_.resize(capacity, std::numeric_limits<double>::infinity());
+  apex_angle_.resize(capacity, 0.0);
+  apex_of_.resize(capacity, -1);
+  side_of_.resize(capacity, -1);
+}
+
+// A split point v of the constrained edge a-b on input edge i: its lfs (on the input edge, and
+// 1-Lipschitz from a and b), its apex side (the side of a and b, when they are on one), and the
+// input edge of its two constrained edges.
+void Enricher::after_split(VertexHandle v, VertexHandle a, VertexHandle b, int input_edge) {
+  grow_vertex_arrays(v);
+  const std::size_t iv = static_cast<std::size_t>(v.idx()), ia = static_cast<std::size_t>(a.idx()), ib = static_cast<std::size_t>(b.idx());
+  const Vec3& p = mesh_.point(v);
+  if (track_lfs_) {
+    double l = std::min(lfs_[ia] + (p - mesh_.point(a)).norm(), lfs_[ib] + (p - mesh_.point(b)).norm());
+    const double cutoff = kFeatureCounts * mesh_.rho(v);
+    if (input_edge >= 0) l = std::min(l, features_.on_edge(input_edge, p, std::min(l, cutoff)));
+    lfs_[iv] = l < cutoff ? l : std::numeric_limits<double>::infinity();
+  }
+  const bool apex_a = apex_angle_[ia] > 0.0, apex_b = apex_angle_[ib] > 0.0;
+  if (apex_a && apex_b) {  // an edge between two apexes: the nearer one's, on a side of its own
+    apex_of_[iv] = (p - mesh_.point(a)).sqrnorm() <= (p - mesh_.point(b)).sqrnorm() ? a.idx() : b.idx();
+    side_of_[iv] = n_sides_++;
+  } else if (apex_a || apex_b) {
+    const std::size_t x = apex_a ? ia : ib, other = apex_a ? ib : ia;
+    if (apex_of_[other] == static_cast<int>(x)) {
+      apex_of_[iv] = static_cast<int>(x);
+      side_of_[iv] = side_of_[other];
+    }
+  } else if (apex_of_[ia] >= 0 && apex_of_[ia] == apex_of_[ib] && side_of_[ia] == side_of_[ib]) {
+    apex_of_[iv] = apex_of_[ia];
+    side_of_[iv] = side_of_[ia];
+  }
+  if (edge2input_.size() < mesh_.n_edges()) edge2input_.resize(mesh_.n_edges() + mesh_.n_edges() / 2, -1);
+  for (HalfedgeHandle h : mesh_.voh_range(v))
+    if (mesh_.is_constrained(mesh_.edge_handle(h))) edge2input_[static_cast<std::size_t>(mesh_.edge_handle(h).idx())] = input_edge;
+}
+
+// The shortest edge u-w of a skinny triangle joins two sides of one apex at about the same distance
+// from it (cluster rule 3 of the header).
+bool Enricher::across_apex(VertexHandle u, VertexHandle w) const {
+  const std::size_t iu = static_cast<std::size_t>(u.idx()), iw = static_cast<std::size_t>(w.idx());
+  const int x = apex_of_[iu];
+  if (x < 0 || apex_of_[iw] != x || side_of_[iu] == side_of_[iw]) return false;
+  const Vec3& px = mesh_.point(VertexHandle(x));
+  const double du = (mesh_.point(u) - px).norm(), dw = (mesh_.point(w) - px).norm();
+  return std::max(du, dw) <= 1.5 * std::min(du, dw);
+}
+
+// The constrained edge a-b lies on a side of an apex (an end is the apex, or both are on one side).
+bool Enricher::on_apex_side(VertexHandle a, VertexHandle b) const {
+  const int xa = apex_of(a.idx()), xb = apex_of(b.idx());
+  return xa >= 0 && xa == xb;
 }
 
 double Enricher::face_priority(FaceHandle f, double* circumradius, double* shortest) const {
@@ -56,7 +204,11 @@ double Enricher::face_priority(FaceHandle f, double* circumradius, double* short
   *shortest = lmin;
   const double size_ratio = radius / (options_.size_factor * rho / std::sqrt(3.0));
   double shape_ratio = radius / lmin / shape_bound_;
-  if (lmin < options_.guard_fraction * rho) shape_ratio = 0.0;  // termination guard
+  if (shape_ratio > 1.0) {
+    const double lfs = std::min({lfs_[static_cast<std::size_t>(a.idx())], lfs_[static_cast<std::size_t>(b.idx())], lfs_[static_cast<std::size_t>(c.idx())]});
+    if (lmin < floor_length(rho, lfs)) shape_ratio = 0.0;  // the floor (protection 1)
+    else if (lmin == lab ? across_apex(a, b) : lmin == lbc ? across_apex(b, c) : across_apex(c, a)) shape_ratio = 0.0;  // rule 3
+  }
   return std::max(size_ratio, shape_ratio);
 }
 
@@ -119,6 +271,7 @@ void Enricher::push_around(const std::vector<FaceHandle>& faces) {
 
 StepStatus Enricher::refuse(OperationKind kind, Refusal why, const Vec3& p, double radius, std::int64_t a, std::int64_t b, std::int64_t c) {
   ++n_refused_;
+  last_refusal_ = why;
   if (observer_) {
     OperationEvent event;
     event.kind = kind;
@@ -149,10 +302,15 @@ StepStatus Enricher::split_boundary_edge(HalfedgeHandle h, const Vec3* tried_poi
   const Vec3 &pa = mesh_.point(a), &pb = mesh_.point(b);
   const double rho = 0.5 * (mesh_.rho(a) + mesh_.rho(b));
   const Vec3 chord_mid = 0.5 * (pa + pb);
-  if ((pb - pa).norm() < 2.0 * options_.guard_fraction * rho)
+  const double lfs = std::min(lfs_[static_cast<std::size_t>(a.idx())], lfs_[static_cast<std::size_t>(b.idx())]);
+  if ((pb - pa).norm() < 2.0 * floor_length(rho, lfs))
     return refuse(OperationKind::BoundarySplit, Refusal::TooSmall, tried_point ? *tried_point : chord_mid, tried_radius, mesh_.id(a), mesh_.id(b), -1);
+  // Concentric shells (protection 2) when exactly one end is an apex.
+  const bool apex_a = is_apex(a), apex_b = is_apex(b);
+  Vec3 shell;
+  const bool shelled = apex_a != apex_b && shell_split_point(mesh_, h, apex_a, &shell);
   Vec3 p;
-  const Refusal why = find_boundary_split(mesh_, inserter_, h, &p);
+  const Refusal why = find_boundary_split(mesh_, inserter_, h, &p, shelled ? &shell : nullptr);
   if (why != Refusal::None) return refuse(OperationKind::BoundarySplit, why, p, tried_radius, mesh_.id(a), mesh_.id(b), -1);
   OperationEvent event;
   if (observer_) {
@@ -161,9 +319,11 @@ StepStatus Enricher::split_boundary_edge(HalfedgeHandle h, const Vec3* tried_poi
     event.n_cavity = ids.size() / 3;
   }
   const std::int64_t ia = mesh_.id(a), ib = mesh_.id(b);
+  const int input_edge = edge2input_[static_cast<std::size_t>(mesh_.edge_handle(h).idx())];
   const bool shrunk = inserter_.shrunk();
   const VertexHandle v = inserter_.insert(p);
   ++n_boundary_splits_;
+  after_split(v, a, b, input_edge);
   if (observer_) {
     event.kind = OperationKind::BoundarySplit;
     event.vertices = {ia, ib, mesh_.id(v), -1};
@@ -177,41 +337,51 @@ StepStatus Enricher::split_boundary_edge(HalfedgeHandle h, const Vec3* tried_poi
   return StepStatus::Applied;
 }
 
+// The split a triangle's point asks for, at the constrained edge of h. Cluster rule 3: not for a
+// triangle refined for shape alone when the edge is on a side of an apex and its half would be
+// shorter than the triangle's shortest edge. The triangle is queued again only when the split was
+// made (a refused split leaves everything as it was: queueing it again would loop).
+StepStatus Enricher::split_for_face(FaceHandle f, HalfedgeHandle h, const Vec3& p, double radius, double shortest, bool for_shape_only) {
+  const VertexHandle a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h);
+  if (for_shape_only && on_apex_side(a, b) && 0.5 * (mesh_.point(b) - mesh_.point(a)).norm() < shortest)
+    return refuse(OperationKind::BoundarySplit, Refusal::TooSmall, p, radius, mesh_.id(a), mesh_.id(b), -1);
+  const StepStatus s = split_boundary_edge(h, &p, radius);
+  if (s == StepStatus::Applied) push_face(f);
+  return s;
+}
+
 StepStatus Enricher::refine_face(FaceHandle f, double radius, double shortest) {
   auto h0 = mesh_.halfedge_handle(f);
   const VertexHandle a = mesh_.from_vertex_handle(h0), b = mesh_.to_vertex_handle(h0), c = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h0));
-  const HalfedgeHandle front = options_.method == PlacementMethod::VoronoiSegment && size_marked(f) ? front_edge(f) : HalfedgeHandle();
+  const double rho = (mesh_.rho(a) + mesh_.rho(b) + mesh_.rho(c)) / 3.0;
+  const bool sized = radius > options_.size_factor * rho / std::sqrt(3.0);
+  const HalfedgeHandle front = options_.method == PlacementMethod::VoronoiSegment && sized ? front_edge(f) : HalfedgeHandle();
   const Vec3 p = refinement_point(mesh_, f, front, options_.off_centers && radius / shortest > shape_bound_, shape_bound_);
   const Location loc = locate_point(mesh_, p, f, walk_seed_++, WalkLimit::Constraints);
   if (loc.kind == LocationKind::Outside) {
     if (!loc.halfedge.is_valid()) return refuse(OperationKind::Insertion, Refusal::OutsideDomain, p, radius, mesh_.id(a), mesh_.id(b), mesh_.id(c));
-    const StepStatus s = split_boundary_edge(loc.halfedge, &p, radius);
-    push_face(f);
-    return s;
+    return split_for_face(f, loc.halfedge, p, radius, shortest, !sized);
   }
   if (loc.kind == LocationKind::OnVertex) return refuse(OperationKind::Insertion, Refusal::TooSmall, p, radius, mesh_.id(a), mesh_.id(b), mesh_.id(c));
-  if (loc.kind == LocationKind::OnEdge && mesh_.is_constrained(mesh_.edge_handle(loc.halfedge))) {
-    const StepStatus s = split_boundary_edge(loc.halfedge, &p, radius);
-    push_face(f);
-    return s;
-  }
+  if (loc.kind == LocationKind::OnEdge && mesh_.is_constrained(mesh_.edge_handle(loc.halfedge)))
+    return split_for_face(f, loc.halfedge, p, radius, shortest, !sized);
   const Refusal why = inserter_.find_cavity(p, loc.face);
   if (why != Refusal::None) return refuse(OperationKind::Insertion, why, p, radius, mesh_.id(a), mesh_.id(b), mesh_.id(c));
   const HalfedgeHandle encroached = inserter_.encroached_boundary_edge(p);
-  if (encroached.is_valid()) {
-    const StepStatus s = split_boundary_edge(encroached, &p, radius);
-    push_face(f);
-    return s;
-  }
-  // Termination guard: no point closer than the guard to a vertex of its cavity.
+  if (encroached.is_valid()) return split_for_face(f, encroached, p, radius, shortest, !sized);
+  // The floor (protection 1): no point closer than the floor to a vertex of its cavity; the new
+  // point's lfs, 1-Lipschitz from the cavity's vertices.
+  double lfs = std::numeric_limits<double>::infinity();
   {
-    double nearest = std::numeric_limits<double>::infinity(), rho = 0;
+    double nearest = std::numeric_limits<double>::infinity(), floor = 0;
     for (HalfedgeHandle h : inserter_.cavity_boundary()) {
       const VertexHandle u = mesh_.from_vertex_handle(h);
       const double d = (mesh_.point(u) - p).norm();
-      if (d < nearest) { nearest = d; rho = mesh_.rho(u); }
+      const double lu = lfs_[static_cast<std::size_t>(u.idx())];
+      if (d < nearest) { nearest = d; floor = floor_length(mesh_.rho(u), lu); }
+      if (track_lfs_) lfs = std::min(lfs, lu + d);
     }
-    if (nearest < options_.guard_fraction * rho) return refuse(OperationKind::Insertion, Refusal::TooSmall, p, radius, mesh_.id(a), mesh_.id(b), mesh_.id(c));
+    if (nearest < floor) return refuse(OperationKind::Insertion, Refusal::TooSmall, p, radius, mesh_.id(a), mesh_.id(b), mesh_.id(c));
   }
   OperationEvent event;
   if (observer_) {
@@ -222,6 +392,8 @@ StepStatus Enricher::refine_face(FaceHandle f, double radius, double shortest) {
   const bool shrunk = inserter_.shrunk();
   const VertexHandle v = inserter_.insert(p);
   ++n_insertions_;
+  grow_vertex_arrays(v);
+  if (lfs < kFeatureCounts * mesh_.rho(v)) lfs_[static_cast<std::size_t>(v.idx())] = lfs;
   if (observer_) {
     event.kind = OperationKind::Insertion;
     event.vertices = {mesh_.id(v), -1, -1, -1};
@@ -323,29 +495,60 @@ void Enricher::sort_batch() {
 
 StepStatus Enricher::step() {
   Entry entry;
-  while (n_insertions_ + n_boundary_splits_ < options_.max_insertions && next_entry(&entry)) {
-    if (entry.boundary_edge) {
-      const EdgeHandle e(entry.element);
-      if (mesh_.status(e).deleted() || !mesh_.is_constrained(e)) continue;
-      HalfedgeHandle h = mesh_.halfedge_handle(e, 0);
-      if (mesh_.is_boundary(h)) h = mesh_.opposite_halfedge_handle(h);
-      const int a = mesh_.from_vertex_handle(h).idx(), b = mesh_.to_vertex_handle(h).idx();
-      if (!((a == entry.v0 && b == entry.v1) || (a == entry.v1 && b == entry.v0))) continue;
-      return split_boundary_edge(h, nullptr, 0.0);
+  for (;;) {
+    while (next_entry(&entry)) {
+      StepStatus s;
+      if (entry.boundary_edge) {
+        const EdgeHandle e(entry.element);
+        if (mesh_.status(e).deleted() || !mesh_.is_constrained(e)) continue;
+        HalfedgeHandle h = mesh_.halfedge_handle(e, 0);
+        if (mesh_.is_boundary(h)) h = mesh_.opposite_halfedge_handle(h);
+        const int a = mesh_.from_vertex_handle(h).idx(), b = mesh_.to_vertex_handle(h).idx();
+        if (!((a == entry.v0 && b == entry.v1) || (a == entry.v1 && b == entry.v0))) continue;
+        if (n_insertions_ + n_boundary_splits_ >= work_bound_) return exhaust();
+        s = split_boundary_edge(h, nullptr, 0.0);
+      } else {
+        const FaceHandle f(entry.element);
+        if (mesh_.status(f).deleted()) continue;
+        auto h = mesh_.halfedge_handle(f);
+        const int v[3] = {mesh_.from_vertex_handle(h).idx(), mesh_.to_vertex_handle(h).idx(), mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h)).idx()};
+        bool same = false;
+        for (int k = 0; k < 3; ++k)
+          if (v[k] == entry.v0 && v[(k + 1) % 3] == entry.v1 && v[(k + 2) % 3] == entry.v2) same = true;
+        if (!same) continue;
+        double radius, shortest;
+        if (!(face_priority(f, &radius, &shortest) > 1.0)) continue;
+        if (n_insertions_ + n_boundary_splits_ >= work_bound_) return exhaust();
+        s = refine_face(f, radius, shortest);
+      }
+      // A refusal that a change elsewhere can lift (no valid cavity, a walk that left the domain)
+      // is tried again once the queue is empty, if something was inserted since; the others are
+      // final while the element stands (see the header).
+      if (s == StepStatus::Refused && (last_refusal_ == Refusal::NoCavity || last_refusal_ == Refusal::OutsideDomain)) deferred_.push_back(entry);
+      return s;
     }
-    const FaceHandle f(entry.element);
-    if (mesh_.status(f).deleted()) continue;
-    auto h = mesh_.halfedge_handle(f);
-    const int v[3] = {mesh_.from_vertex_handle(h).idx(), mesh_.to_vertex_handle(h).idx(), mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h)).idx()};
-    bool same = false;
-    for (int s = 0; s < 3; ++s)
-      if (v[s] == entry.v0 && v[(s + 1) % 3] == entry.v1 && v[(s + 2) % 3] == entry.v2) same = true;
-    if (!same) continue;
-    double radius, shortest;
-    if (!(face_priority(f, &radius, &shortest) > 1.0)) continue;
-    return refine_face(f, radius, shortest);
+    const std::size_t done = n_insertions_ + n_boundary_splits_;
+    if (deferred_.empty() || done == retry_mark_) return StepStatus::Done;
+    retry_mark_ = done;
+    for (const Entry& e : deferred_) push(e);
+    deferred_.clear();
   }
-  return StepStatus::Done;
+}
+
+// The work bound (protection 4): one refusal says why the pass ends, then it is over.
+StepStatus Enricher::exhaust() {
+  exhausted_ = true;
+  clear_queue();
+  deferred_.clear();
+  return refuse(OperationKind::Insertion, Refusal::Exhausted, Vec3(0, 0, 0), 0.0, -1, -1, -1);
+}
+
+void Enricher::clear_queue() {
+  queue_ = std::priority_queue<Entry>();
+  for (std::vector<Entry>& bucket : buckets_) bucket.clear();
+  top_level_ = -1;
+  batch_.clear();
+  batch_next_ = 0;
 }
 
 void Enricher::run() {
