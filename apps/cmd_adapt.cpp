@@ -11,6 +11,7 @@
 #include "core2d/static_adaptation.h"
 #include "core3d/static_adaptation.h"
 
+#include <cmath>
 #include <iostream>
 
 namespace evomesh::app {
@@ -18,16 +19,22 @@ namespace evomesh::app {
 namespace {
 
 template <class Mesh>
-void adapt(const Args& args, Mesh& m, const StaticAdaptationOptions<Mesh>& options) {
+void adapt(const Args& args, Mesh& m, const StaticAdaptationOptions<Mesh>& options, OutputFiles& outputs) {
   const int field = m.find_field(args.get("error"));
   if (field < 0 || m.field_info(field).components != 1)
     throw InputError(args.positional()[0], 0, "no scalar vertex field '" + args.get("error") + "' for the error estimator" + field_list(m));
   Report report;
   report.set_initial(mesh_info_of(m));
   auto t = std::chrono::steady_clock::now();
-  const LengthDensityOptions rho = size_options(args, m.tag_names(), m.has_rho());
+  const LengthDensityOptions rho = size_options(args, m);
   compute_density(m, rho);
-  guard_size(args, m);  // on the base rho (each pass then divides it by at most 1 + alpha)
+  // The size guard on the base rho divided by 1 + alpha everywhere: no pass refines further (eqs 1-2
+  // divide the base rho by at most 1 + alpha, never compounded).
+  try {
+    require_estimate_within(estimated_elements(m) * std::pow(1.0 + options.parameters.alpha, Mesh::dim), max_elements(args, Mesh::dim), Mesh::dim);
+  } catch (const RequestError& e) {
+    throw_size_refusal(e);
+  }
   report.root()["rho"] = to_string(rho.source);
   report.seconds("rho", seconds_since(t));
   t = std::chrono::steady_clock::now();
@@ -45,7 +52,7 @@ void adapt(const Args& args, Mesh& m, const StaticAdaptationOptions<Mesh>& optio
   const MeshInfo info = mesh_info_of(m);
   if (!info.valid) throw InternalError("the result is not a valid mesh: " + info.problems.front());
   report.set_final(info);
-  report.write(args.get("report"));
+  report.write(outputs, args.get("report"));
 }
 
 }  // namespace
@@ -74,7 +81,7 @@ Command adapt_command() {
                   {"reorient", false, "reverse a consistently inverted input mesh"}};
   for (const auto& specs : {size_option_specs(), hausdorff_option_specs()}) spec.options.insert(spec.options.end(), specs.begin(), specs.end());
   spec.min_positional = spec.max_positional = 2;
-  const auto apply = [](const Args& args, AnyMesh& mesh) {
+  const auto apply = [](const Args& args, AnyMesh& mesh, OutputFiles& outputs) {
             if (!args.has("error")) throw UsageError("adapt: --error NAME is required");
             StaticAdaptationOptions<core2d::TriMesh> options;
             options.parameters.lambda = args.get_double("lambda", 1.0);
@@ -94,9 +101,9 @@ Command adapt_command() {
               options3.parameters = options.parameters;
               options3.passes = options.passes;
               set_hausdorff_options(args, options3.coarsening.collapse);
-              return adapt(args, mesh.tet, options3);
+              return adapt(args, mesh.tet, options3, outputs);
             }
-            adapt(args, mesh.tri, options);
+            adapt(args, mesh.tri, options, outputs);
           };
   return {spec, file_command(apply), apply};
 }

@@ -32,6 +32,8 @@ Command deformation_command() {
             std::string out_path = args.get("out");
             if (args.has("out") && format_from_path(out_path) != MeshFormat::Vtu)
               throw UsageError("deformation: --out must name a .vtu file");
+            OutputFiles outputs;
+            declare_files(outputs, args, 2, -1, false);
             // The reference must be a valid mesh (building it checks); the moved one only has to parse
             // and have the same connectivity: inverted elements are what this command measures.
             std::vector<std::string> warnings;
@@ -78,7 +80,11 @@ Command deformation_command() {
             }
             if (args.has("out")) {
               moved.cell_fields = {smin, smax, det};
-              write_mesh(out_path, moved);
+              try {
+                write_mesh(outputs.stage(out_path), moved);
+              } catch (const InputError& e) {  // the writer names its temporary; the user named --out
+                throw InputError(out_path, 0, e.problem());
+              }
             }
             if (args.json()) {
               Json j = Json::object();
@@ -94,6 +100,7 @@ Command deformation_command() {
               std::printf("elements           %zu\nsigma_min          %.6g\nsigma_max          %.6g\ninverted           %zu\nsigma_min < %-6g %zu\n",
                           ref_raw.n_elements(), lo, hi, inverted, threshold, below);
             }
+            outputs.commit();
             return 0;
           }};
 }

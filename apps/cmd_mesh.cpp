@@ -53,12 +53,14 @@ double domain_area(const core2d::PlanarDomain& domain) {
 int mesh_3d(const Args& args) {
   const core3d::SolidDomain domain = core3d::builtin_domain(args.positional()[0]);
   const std::string out = args.positional()[1];
-  format_from_path(out);
+  OutputFiles outputs;
+  declare_files(outputs, args, 0, 1, false);
   if (args.get("method", "cpi") != "cpi")
     throw UsageError("mesh: --method " + args.get("method") + " is planar only: tetrahedra are refined by circumcenter insertion (cpi)");
   core3d::MesherOptions options;
   options.size = args.get_double("size", domain.default_size);
   if (!(options.size > 0)) throw UsageError("mesh: --size must be positive");
+  require_usable_size(options.size, "--size");
   guard_domain_size(args, domain.volume, options.size, 3);
   options.enrichment.remove_slivers = false;  // run below, to report before and after
   const auto t0 = std::chrono::steady_clock::now();
@@ -87,11 +89,12 @@ int mesh_3d(const Args& args) {
   const MeshInfo info = core3d::mesh_info(mesh.tet);
   if (!info.valid) throw InternalError("the mesher produced an invalid mesh: " + info.problems.front());
   report.set_final(info);
-  save_mesh(out, mesh, args);
-  report.write(args.get("report"));
+  save_mesh(outputs, out, mesh, write_options(args));
+  report.write(outputs, args.get("report"));
   if (!args.quiet())
     std::cout << domain.name << " at H = " << options.size << ": " << info.elements << " tetrahedra, " << info.vertices << " vertices, dihedral angles "
               << info.min_dihedral_deg << " to " << info.max_dihedral_deg << " degrees, " << seconds << " s -> " << out << "\n";
+  outputs.commit();
   return 0;
 }
 
@@ -127,10 +130,12 @@ Command mesh_command() {
             if (std::find(solids.begin(), solids.end(), args.positional()[0]) != solids.end()) return mesh_3d(args);
             const core2d::PlanarDomain domain = core2d::builtin_domain(args.positional()[0]);
             const std::string out = args.positional()[1];
-            format_from_path(out);
+            OutputFiles outputs;
+            declare_files(outputs, args, 0, 1, false);
             core2d::MesherOptions options;
             options.size = args.get_double("size", domain.default_size);
             if (!(options.size > 0)) throw UsageError("mesh: --size must be positive");
+  require_usable_size(options.size, "--size");
             guard_domain_size(args, domain_area(domain), options.size, 2);
             options.enrichment.method = placement_method(args);
             OperationCounter counter;
@@ -141,7 +146,7 @@ Command mesh_command() {
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             const MeshInfo info = core2d::mesh_info(mesh.tri);
             if (!info.valid) throw InternalError("the mesher produced an invalid mesh: " + info.problems.front());
-            save_mesh(out, mesh, args);
+            save_mesh(outputs, out, mesh, write_options(args));
             if (args.has("report")) {
               Json report = Json::object();
               report["ok"] = true;
@@ -156,11 +161,12 @@ Command mesh_command() {
               Json stages = Json::object();
               stages["mesh"] = seconds;
               report["stage_seconds"] = stages;
-              write_report_text(args.get("report"), report.dump() + "\n");
+              outputs.write_text(args.get("report"), report.dump() + "\n");
             }
             if (!args.quiet())
               std::cout << domain.name << " at H = " << options.size << ": " << info.elements << " triangles, " << info.vertices
                         << " vertices, angles " << info.min_angle_deg << " to " << info.max_angle_deg << " degrees, " << seconds << " s -> " << out << "\n";
+            outputs.commit();
             return 0;
           }};
 }

@@ -58,15 +58,44 @@ std::vector<double> numbers(const std::string& option, const std::string& text, 
   return out;
 }
 
+// The coordinates evomesh reads and writes lie within [-1e40, 1e40] (io/format_support.h): a motion
+// that takes the mesh beyond them, or a rotation whose angle is not a finite number of radians,
+// cannot be honoured (exit 2, naming the option) rather than ending in NaN coordinates.
+constexpr double kCoordinateLimit = 1e40;
+void require_in_range(const std::vector<double>& values, const std::string& option, const std::string& what) {
+  for (double x : values)
+    if (!(std::fabs(x) <= kCoordinateLimit))
+      throw UsageError("--" + option + ": " + what + " beyond the coordinate range [-1e40, 1e40] evomesh reads and writes");
+}
+double rotation_radians(const Args& args, double cycles) {
+  const double degrees = args.get_double("rotate", 0);
+  const double radians = degrees * (M_PI / 180.0) / cycles;
+  // Beyond 1e9 degrees a double no longer knows the angle to a millionth of a degree (its ulp there
+  // is 1.2e-7), and beyond ~1e306 its radians are not finite (the NaN coordinates of issue 27).
+  if (!std::isfinite(radians) || !(std::fabs(degrees) <= 1e9))
+    throw UsageError("--rotate: " + args.get("rotate") + " degrees is not a rotation evomesh can follow (at most 1e9 degrees: beyond, the angle is not known to a millionth of a degree)");
+  return radians;
+}
+// --displacement FIELD: every displacement within the coordinate range.
+template <class Mesh>
+void require_displacements_in_range(const Mesh& m, int field, const std::string& name) {
+  for (int v = 0; v < static_cast<int>(m.n_vertex_slots()); ++v)
+    if (m.is_vertex_live(v))
+      for (int c = 0; c < m.field_info(field).components; ++c)
+        if (!(std::fabs(m.field(v, field, c)) <= kCoordinateLimit))
+          throw UsageError("--displacement " + name + ": the displacement of vertex " + std::to_string(m.id(v)) +
+                           " moves it beyond the coordinate range [-1e40, 1e40] evomesh reads and writes");
+}
+
 // The tags of --sliding (not the moving one).
-std::vector<int> sliding_tags(const Args& args, const std::map<int, std::string>& tag_names, int moving) {
+std::vector<int> sliding_tags(const Args& args, const std::map<int, std::string>& mesh_tags, int moving) {
   std::vector<int> tags;
   if (!args.has("sliding")) return tags;
   const std::string list = args.get("sliding");
   std::size_t start = 0;
   while (start <= list.size()) {
     const std::size_t comma = list.find(',', start);
-    const int t = resolve_tag(tag_names, list.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    const int t = resolve_tag(mesh_tags, list.substr(start, comma == std::string::npos ? std::string::npos : comma - start), "--sliding");
     if (t == moving) throw UsageError("move: the moving tag cannot also be sliding");
     tags.push_back(t);
     if (comma == std::string::npos) break;
@@ -79,20 +108,21 @@ std::vector<int> sliding_tags(const Args& args, const std::map<int, std::string>
 // deformation monitor, sub-steps, never an inverted mesh), each monitored against the cycle's start:
 // the mesh keeps its vertices and elements, so a user can follow them by index.
 template <class Mesh>
-void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& boundary, int cycles) {
+void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& boundary, int cycles, OutputFiles& outputs) {
   const MeshMotionOptions motion_options = cycle_options(args).motion;
   const std::string out = args.get("out");
   std::string report_path = args.get("report");
   std::vector<std::pair<double, std::string>> frames;
+  std::string staged;  // the frames' temporary folder inside --out (moved into it at the commit)
   const auto write_frame = [&](double time) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%04zu.vtu", frames.size());
-    save_mesh(out + "/" + name, mesh, WriteOptions{});
+    write_mesh(staged + "/" + name, mesh_data_with_quality(mesh), WriteOptions{});
     frames.emplace_back(time, name);
   };
   if (!out.empty()) {
-    std::filesystem::create_directories(out);
-    if (report_path.empty()) report_path = out + "/report.json";
+    staged = outputs.stage_folder(out);
+    if (report_path.empty()) report_path = staged + "/report.json";
     write_frame(0.0);
   }
   Report report;
@@ -103,11 +133,13 @@ void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& b
     std::printf("%5s %9s %8s %8s %9s %9s %9s %9s\n", "cycle", Mesh::dim == 3 ? "tets" : "triangles", Mesh::dim == 3 ? "min dih" : "min ang", Mesh::dim == 3 ? "max dih" : "max ang", "sigma_min", "reached", "substeps", "refused");
   Json per_cycle = Json::array();
   bool failed = false;
+  double last_reached = 0.0;  // the fraction of its motion the last cycle reached
   for (int cycle = 1; cycle <= cycles && !failed; ++cycle) {
     // The movement stage of this cycle, monitored against the cycle's start (common/mesh_motion.h).
     MeshMover<Mesh> mover(m, boundary, motion_options);
     mover.run();
     failed = mover.failed();
+    last_reached = mover.reached();
     const MeshInfo info = mesh_info_of(m);
     if (!out.empty()) write_frame(cycle - 1 + mover.reached());
     Json j = info.to_json();
@@ -123,15 +155,20 @@ void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& b
       std::printf("%5d %9zu %8.2f %8.2f %9.3f %9.4f %9zu %9zu%s\n", cycle, info.elements, info.smallest_angle_deg(), info.largest_angle_deg(), mover.min_sigma(),
                   mover.reached(), mover.n_substeps(), mover.n_attempts() - mover.n_substeps(), failed ? "  MOVE FAILED" : "");
   }
-  if (!frames.empty()) write_pvd(out + "/move.pvd", frames);
+  if (!frames.empty()) write_pvd(staged + "/move.pvd", frames);
   report.root()["cycles"] = per_cycle;
   report.root()["ok"] = !failed;
   if (failed)
     report.root()["why"] = "the movement stage exhausted its halvings (sigma_min < limit or inversion): the mesh is the last valid state";
   report.set_final(mesh_info_of(m));
-  report.write(report_path);
+  report.write(outputs, report_path);
   if (!args.quiet() && !out.empty()) std::cout << "wrote " << frames.size() << " frames, move.pvd and report.json to " << out << "\n";
-  if (failed) throw Incomplete("the movement stage failed in cycle " + std::to_string(per_cycle.size()) + ": the mesh is the last valid state");
+  if (failed) {
+    char reached[32];
+    std::snprintf(reached, sizeof reached, "%.4g", last_reached);
+    throw Incomplete("the movement stage failed in cycle " + std::to_string(per_cycle.size()) + ", having reached " + reached +
+                     " of its motion (sigma_min below its limit or an inversion after every halving); nothing was written");
+  }
 }
 
 }  // namespace
@@ -148,33 +185,36 @@ int move_cycles(const Args& args) {
 
 CycleRequest<core2d::TriMesh> move_request(const Args& args, core2d::TriMesh& m, int cycles) {
   if (args.has("axis")) throw UsageError("move: --axis is for 3D meshes (a 2D rotation turns about z)");
-  const int tag = resolve_tag(m.tag_names(), args.get("tag"));
+  const int tag = resolve_tag(facet_tags(m), args.get("tag"), "--tag");
   const double k = static_cast<double>(cycles);
   TagMotion motion;
   if (args.has("translate")) {
     const auto d = numbers("translate", args.get("translate"), 2);
+    require_in_range(d, "translate", "a translation of " + args.get("translate") + " moves the mesh");
     motion = TagMotion::translation_by(d[0] / k, d[1] / k);
   } else if (args.has("rotate")) {
-    const double degrees = args.get_double("rotate", 0);
+    const double radians = rotation_radians(args, k);
     const auto c = numbers("about", args.get("about"), 2);
-    motion = TagMotion::rotation_by(degrees * M_PI / 180.0 / k, {c[0], c[1], 0});
+    require_in_range(c, "about", "the centre " + args.get("about") + " lies");
+    motion = TagMotion::rotation_by(radians, {c[0], c[1], 0});
   } else {
     const std::string field = args.get("displacement");
     const int f = m.find_field(field);
     if (f < 0 || m.field_info(f).components < 2)
       throw InputError(args.positional()[0], 0, "no vector vertex field '" + field + "' for --displacement" + field_list(m));
+    require_displacements_in_range(m, f, field);
     motion = TagMotion::from_field(field);
     motion.scale = 1.0 / k;
   }
   BoundaryMotion boundary;
   boundary.set(tag, motion);
   // A sliding wall takes the tangential part of the same motion (core2d/boundary_motion.h, rule 2).
-  for (int t : sliding_tags(args, m.tag_names(), tag)) boundary.set(t, motion.slide());
+  for (int t : sliding_tags(args, facet_tags(m), tag)) boundary.set(t, motion.slide());
   CycleRequest<core2d::TriMesh> request{boundary, {}, cycles};
   if (args.has("move-only")) return request;
   request.options = cycle_options(args);
   set_velocity_options(args, request.options);
-  request.options.rho = size_options(args, m.tag_names(), m.has_rho());
+  request.options.rho = size_options(args, m);
   request.options.max_elements = max_elements(args, 2);  // the size guard, inside the cycle
   set_hausdorff_options(args, request.options.coarsening.collapse);
   return request;
@@ -182,12 +222,12 @@ CycleRequest<core2d::TriMesh> move_request(const Args& args, core2d::TriMesh& m,
 
 namespace {
 
-void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
+void move_2d(const Args& args, AnyMesh& mesh, int cycles, OutputFiles& outputs) {
   core2d::TriMesh& m = mesh.tri;
   const CycleRequest<core2d::TriMesh> request = move_request(args, m, cycles);
-  if (args.has("move-only")) return move_only(args, mesh, m, request.motion, cycles);
+  if (args.has("move-only")) return move_only(args, mesh, m, request.motion, cycles, outputs);
   try {
-    run_cycles(m, request.motion, cycles, request.options, "move", args.get("out"), args.get("report"), args);
+    run_cycles(m, request.motion, cycles, request.options, "move", args.get("out"), args.get("report"), args, outputs);
   } catch (const RequestError& e) {  // the size guard (no other request of the cycle is refused)
     throw_size_refusal(e);
   }
@@ -197,7 +237,7 @@ void move_2d(const Args& args, AnyMesh& mesh, int cycles) {
 
 CycleRequest<core3d::TetMesh> move_request(const Args& args, core3d::TetMesh& m, int cycles) {
   if (args.get("method", "cpi") != "cpi") throw UsageError("move: --method " + args.get("method") + " is planar only (3D: cpi)");
-  const int tag = resolve_tag(m.tag_names(), args.get("tag"));
+  const int tag = resolve_tag(facet_tags(m), args.get("tag"), "--tag");
   if (std::none_of(m.boundary_faces().begin(), m.boundary_faces().end(), [&](const core3d::BoundaryFace& f) { return f.tag == tag; }))
     throw UsageError("move: no boundary face is tagged " + std::to_string(tag));
   if (args.has("axis") && !args.has("rotate")) throw UsageError("move: --axis goes with --rotate");
@@ -205,31 +245,35 @@ CycleRequest<core3d::TetMesh> move_request(const Args& args, core3d::TetMesh& m,
   TagMotion motion;
   if (args.has("translate")) {
     const auto d = numbers("translate", args.get("translate"), 3);
+    require_in_range(d, "translate", "a translation of " + args.get("translate") + " moves the mesh");
     motion = TagMotion::translation_by(d[0] / k, d[1] / k, d[2] / k);
   } else if (args.has("rotate")) {
-    const double degrees = args.get_double("rotate", 0);
+    const double radians = rotation_radians(args, k);
     const auto c = numbers("about", args.get("about"), 3);
+    require_in_range(c, "about", "the centre " + args.get("about") + " lies");
     const auto a = args.has("axis") ? numbers("axis", args.get("axis"), 3) : std::vector<double>{0, 0, 1};
     if (a[0] == 0 && a[1] == 0 && a[2] == 0) throw UsageError("move: --axis must not be the zero vector");
-    motion = TagMotion::rotation_by(degrees * M_PI / 180.0 / k, {c[0], c[1], c[2]}, {a[0], a[1], a[2]});
+    require_in_range(a, "axis", "the axis " + args.get("axis") + " has a component");
+    motion = TagMotion::rotation_by(radians, {c[0], c[1], c[2]}, {a[0], a[1], a[2]});
   } else {
     const std::string field = args.get("displacement");
     const int f = m.find_field(field);
     if (f < 0 || m.field_info(f).components < 2 || m.field_info(f).components > 3)
       throw InputError(args.positional()[0], 0, "no vector vertex field '" + field + "' for --displacement" + field_list(m));
+    require_displacements_in_range(m, f, field);
     motion = TagMotion::from_field(field);
     motion.scale = 1.0 / k;
   }
   BoundaryMotion boundary;
   boundary.set(tag, motion);
   // A sliding wall takes the tangential part of the same motion (core3d/boundary_motion.h, rule 2).
-  for (int t : sliding_tags(args, m.tag_names(), tag)) boundary.set(t, motion.slide());
+  for (int t : sliding_tags(args, facet_tags(m), tag)) boundary.set(t, motion.slide());
   CycleRequest<core3d::TetMesh> request{boundary, {}, cycles};
   if (args.has("move-only")) return request;
   request.options.motion = cycle_options(args).motion;
   request.options.settle_rounds = settle_rounds(args);
   set_velocity_options(args, request.options);
-  request.options.rho = size_options(args, m.tag_names(), m.has_rho());
+  request.options.rho = size_options(args, m);
   request.options.max_elements = max_elements(args, 3);
   set_hausdorff_options(args, request.options.coarsening.collapse);
   return request;
@@ -237,12 +281,12 @@ CycleRequest<core3d::TetMesh> move_request(const Args& args, core3d::TetMesh& m,
 
 namespace {
 
-void move_3d(const Args& args, AnyMesh& mesh, int cycles) {
+void move_3d(const Args& args, AnyMesh& mesh, int cycles, OutputFiles& outputs) {
   core3d::TetMesh& m = mesh.tet;
   const CycleRequest<core3d::TetMesh> request = move_request(args, m, cycles);
-  if (args.has("move-only")) return move_only(args, mesh, m, request.motion, cycles);
+  if (args.has("move-only")) return move_only(args, mesh, m, request.motion, cycles, outputs);
   try {
-    run_cycles_3d(m, request.motion, cycles, request.options, "move", args.get("out"), args.get("report"), args, Json::object());
+    run_cycles_3d(m, request.motion, cycles, request.options, "move", args.get("out"), args.get("report"), args, Json::object(), outputs);
   } catch (const RequestError& e) {  // the size guard
     throw_size_refusal(e);
   }
@@ -293,14 +337,14 @@ Command move_command() {
                   {"reorient", false, "reverse a consistently inverted input mesh"}};
   for (const auto& specs : {size_option_specs(), hausdorff_option_specs()}) spec.options.insert(spec.options.end(), specs.begin(), specs.end());
   spec.min_positional = spec.max_positional = 2;
-  const auto apply = [](const Args& args, AnyMesh& mesh) {
+  const auto apply = [](const Args& args, AnyMesh& mesh, OutputFiles& outputs) {
             const int cycles = move_cycles(args);
             drop_element_fields(mesh, args.positional()[0], args.quiet());
             set_field_rules(mesh, args.get("field"), args.positional()[0]);
             if (mesh.dim == 2)
-              move_2d(args, mesh, cycles);
+              move_2d(args, mesh, cycles, outputs);
             else
-              move_3d(args, mesh, cycles);
+              move_3d(args, mesh, cycles, outputs);
           };
   return {spec, file_command(apply, false), apply};
 }

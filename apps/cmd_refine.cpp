@@ -26,13 +26,13 @@ const std::vector<OptionSpec> kCommonFileOptions = {
 
 // Runs the pipeline on the mesh of either dimension and writes the report.
 template <class Mesh>
-void run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Mesh> options, bool collapses, bool insertions) {
+void run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Mesh> options, bool collapses, bool insertions, OutputFiles& outputs) {
   drop_element_fields(any, args.positional()[0], args.quiet());
   set_field_rules(any, args.get("field"), args.positional()[0]);
   Report report;
   report.set_initial(mesh_info_of(mesh));
   set_hausdorff_options(args, options.coarsening.collapse);
-  options.rho = size_options(args, mesh.tag_names(), mesh.has_rho());
+  options.rho = size_options(args, mesh);
   if (insertions) {
     report.root()["rho"] = to_string(options.rho.source);
     options.max_elements = max_elements(args, Mesh::dim);
@@ -51,7 +51,7 @@ void run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Me
   const MeshInfo info = mesh_info_of(mesh);
   if (!info.valid) throw InternalError("the result is not a valid mesh: " + info.problems.front());
   report.set_final(info);
-  report.write(args.get("report"));
+  report.write(outputs, args.get("report"));
 }
 
 }  // namespace
@@ -88,15 +88,15 @@ Command refine_command() {
   for (const OptionSpec& o : hausdorff_option_specs()) spec.options.push_back(o);
   spec.options.insert(spec.options.end(), kCommonFileOptions.begin(), kCommonFileOptions.end());
   spec.min_positional = spec.max_positional = 2;
-  const auto apply = [](const Args& args, AnyMesh& mesh) {
+  const auto apply = [](const Args& args, AnyMesh& mesh, OutputFiles& outputs) {
     if (mesh.dim == 3) {
       if (args.get("method", "cpi") != "cpi")
         throw UsageError("refine: --method " + args.get("method") + " is planar only: tetrahedra are refined by circumcenter insertion (cpi)");
-      return run_pipeline(args, mesh, mesh.tet, refine_pipeline<core3d::TetMesh>(), false, true);
+      return run_pipeline(args, mesh, mesh.tet, refine_pipeline<core3d::TetMesh>(), false, true, outputs);
     }
     PipelineOptions<core2d::TriMesh> options = refine_pipeline<core2d::TriMesh>();
     options.enrichment.method = placement_method(args);
-    run_pipeline(args, mesh, mesh.tri, options, true, true);
+    run_pipeline(args, mesh, mesh.tri, options, true, true, outputs);
   };
   return {spec, file_command(apply), apply};
 }
@@ -118,14 +118,14 @@ Command coarsen_command() {
   for (const OptionSpec& o : hausdorff_option_specs()) spec.options.push_back(o);
   spec.options.insert(spec.options.end(), kCommonFileOptions.begin(), kCommonFileOptions.end());
   spec.min_positional = spec.max_positional = 2;
-  const auto apply = [](const Args& args, AnyMesh& mesh) {
+  const auto apply = [](const Args& args, AnyMesh& mesh, OutputFiles& outputs) {
     if (!args.has("size") && !args.has("size-field")) throw UsageError("coarsen: --size H or --size-field NAME is required");
     const auto without_swaps = [&](auto options) {
       if (args.has("no-swap")) options.stages.pop_back();
       return options;
     };
-    if (mesh.dim == 3) return run_pipeline(args, mesh, mesh.tet, without_swaps(coarsen_pipeline<core3d::TetMesh>()), true, false);
-    run_pipeline(args, mesh, mesh.tri, without_swaps(coarsen_pipeline<core2d::TriMesh>()), true, false);
+    if (mesh.dim == 3) return run_pipeline(args, mesh, mesh.tet, without_swaps(coarsen_pipeline<core3d::TetMesh>()), true, false, outputs);
+    run_pipeline(args, mesh, mesh.tri, without_swaps(coarsen_pipeline<core2d::TriMesh>()), true, false, outputs);
   };
   return {spec, file_command(apply), apply};
 }
@@ -143,9 +143,9 @@ Command swap_command() {
   spec.options = kCommonFileOptions;
   spec.options.push_back(field_option_spec());
   spec.min_positional = spec.max_positional = 2;
-  const auto apply = [](const Args& args, AnyMesh& mesh) {
-    if (mesh.dim == 3) return run_pipeline(args, mesh, mesh.tet, swap_pipeline<core3d::TetMesh>(), false, false);
-    run_pipeline(args, mesh, mesh.tri, swap_pipeline<core2d::TriMesh>(), false, false);
+  const auto apply = [](const Args& args, AnyMesh& mesh, OutputFiles& outputs) {
+    if (mesh.dim == 3) return run_pipeline(args, mesh, mesh.tet, swap_pipeline<core3d::TetMesh>(), false, false, outputs);
+    run_pipeline(args, mesh, mesh.tri, swap_pipeline<core2d::TriMesh>(), false, false, outputs);
   };
   return {spec, file_command(apply), apply};
 }

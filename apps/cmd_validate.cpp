@@ -21,10 +21,13 @@ int run_surface_diffusion(const Args& args) {
   const auto start = std::chrono::steady_clock::now();
   const SurfaceDiffusionValidationOptions options = args.has("quick") ? SurfaceDiffusionValidationOptions::quick() : SurfaceDiffusionValidationOptions::full();
   const physics::SurfaceDiffusionValidation v = physics::validate_surface_diffusion(options);
+  OutputFiles outputs;
+  outputs.output(args.get("report"), "--report");
   const std::string report = args.get("report", "");
-  if (!report.empty()) write_report_text(report, physics::to_json(v).dump() + "\n");
+  if (!report.empty()) outputs.write_text(report, physics::to_json(v).dump() + "\n");
   if (args.json()) {
     std::cout << physics::to_json(v).dump() << "\n";
+    outputs.commit();
     return 0;
   }
   std::printf("surface diffusion, %s run: B = %g, gamma = %g, E = %g, nu = %g, sigma = %.6f\n", args.has("quick") ? "quick" : "full", v.mobility,
@@ -37,6 +40,7 @@ int run_surface_diffusion(const Args& args) {
   for (const physics::RateRow& r : v.atg) std::printf("%10.4f %+14.6f %+14.6f %9.5f\n", r.k, r.measured, r.analytic, r.measured / r.analytic);
   std::printf("k_c: measured %.6f, analytic %.6f (ratio %.5f)\n%.1f s\n", v.k_c_measured, v.k_c_analytic, v.k_c_measured / v.k_c_analytic,
               seconds_since(start));
+  outputs.commit();
   return 0;
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "apps/args.h"
+#include "apps/output_files.h"
 #include "core2d/dynamic_cycle.h"
 #include "core2d/enrichment.h"
 #include "core3d/dynamic_cycle.h"
@@ -32,13 +33,15 @@ struct Command {
   /// For the commands that change a mesh (refine, coarsen, swap, adapt, move): the work on a mesh in
   /// memory, everything but reading IN and writing OUT (the field rules, the run, the report to
   /// --report). `run` is then file_command(apply): read, apply, write. The Python module calls it
-  /// (apps/in_place.h).
-  std::function<void(const Args&, AnyMesh&)> apply;
+  /// (apps/in_place.h). What it writes (the report, frames) it stages in `outputs`
+  /// (apps/output_files.h), which the caller commits when everything succeeded.
+  std::function<void(const Args&, AnyMesh&, OutputFiles&)> apply;
 };
 
-/// The `run` of a command that changes a mesh: reads IN (refusing an unknown OUT type before any
-/// work), applies, writes OUT, and prints a line about it unless --quiet.
-std::function<int(const Args&)> file_command(std::function<void(const Args&, AnyMesh&)> apply, bool summary = true);
+/// The `run` of a command that changes a mesh: declares its files (declare_files: an unknown OUT
+/// type, an output that is an input, refused before any work), reads IN, applies, stages OUT, prints
+/// a line about it unless --quiet, and commits: a failure anywhere leaves no file.
+std::function<int(const Args&)> file_command(std::function<void(const Args&, AnyMesh&, OutputFiles&)> apply, bool summary = true);
 
 /// Every command, in the order of `evomesh`'s overview.
 std::vector<Command> all_commands();
@@ -81,14 +84,15 @@ CycleRequest<core3d::TetMesh> move_request(const Args& args, core3d::TetMesh& me
 /// --method and --settle applied.
 DynamicCycleOptions<core2d::TriMesh> cycle_options(const Args& args, DynamicCycleOptions<core2d::TriMesh> options = {});
 /// Runs `cycles` dynamic cycles, printing a row per cycle; with `out`, frames, .pvd and SVGs there;
-/// the report to `report_path` (default OUT/report.json). Throws Incomplete when a move fails.
+/// the report to `report_path` (default OUT/report.json); all staged in `outputs` (the caller
+/// commits). Throws Incomplete when a move fails.
 void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles, const DynamicCycleOptions<core2d::TriMesh>& options,
-                const std::string& name, const std::string& out, std::string report_path, const Args& args);
+                const std::string& name, const std::string& out, std::string report_path, const Args& args, OutputFiles& outputs);
 int run_rotating_ellipse_demo(const Args& args);
 int run_sphere_in_box_demo(const Args& args);
 /// The 3D run_cycles (apps/demo_sphere_in_box.cpp): `extra` members go into the report's root.
 void run_cycles_3d(core3d::TetMesh& mesh, const BoundaryMotion& motion, int cycles, const DynamicCycleOptions<core3d::TetMesh>& options,
-                   const std::string& name, const std::string& out, std::string report_path, const Args& args, Json extra);
+                   const std::string& name, const std::string& out, std::string report_path, const Args& args, Json extra, OutputFiles& outputs);
 
 /// --method cpi|voronoi (UsageError otherwise).
 core2d::PlacementMethod placement_method(const Args& args);

@@ -168,7 +168,9 @@ int run_crack_nucleation_demo(const Args& args) {
   const std::string out = args.get("out", "out/crack-nucleation");
   const auto start = std::chrono::steady_clock::now();
 
-  FrameWriter frames(out, "crack-nucleation");
+  OutputFiles outputs;
+  outputs.folder(out, "--out");
+  FrameWriter frames(outputs, out, "crack-nucleation");
   Progress progress(args, "crack-nucleation");
   physics::CrackNucleation run(options, progress.observer());
   Report report;
@@ -240,7 +242,7 @@ int run_crack_nucleation_demo(const Args& args) {
   if (run.stop() == physics::CrackStop::MoveFailed)
     report.root()["why"] = "the movement stage exhausted its halvings (sigma_min < limit or inversion): the mesh is the last valid state";
   report.set_final(core2d::mesh_info(run.mesh()));
-  report.write(frames.path("report.json"));
+  report.write(outputs, frames.path("report.json"));
   if (!args.quiet()) {
     std::printf("stopped at t = %.3f after %zu steps (%s): depth %.4f -> %.4f (x%.2f), tip radius %.4g, %zu triangles, tip density %.1fx the far "
                 "field, %.1f s\n",
@@ -249,7 +251,8 @@ int run_crack_nucleation_demo(const Args& args) {
     std::cout << "wrote " << frames.n_frames() << " frames, crack-nucleation.pvd, step_XXXX.svg, tip_XXXX.svg and report.json to " << out << "\n";
   }
   if (run.stop() == physics::CrackStop::MoveFailed)
-    throw Incomplete("the movement stage failed in step " + std::to_string(run.records().size()) + ": the mesh is the last valid state");
+    throw Incomplete("the movement stage failed in step " + std::to_string(run.records().size()) + " (sigma_min below its limit or an inversion after every halving); nothing was written");
+  outputs.commit();
   return 0;
 }
 

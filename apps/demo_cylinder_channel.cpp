@@ -51,7 +51,9 @@ int run_cylinder_channel_demo(const Args& args) {
   const demos::CylinderChannel demo(static_cast<int>(steps));
   core2d::TriMesh mesh = demo.initial_mesh();
   const int error_field = mesh.add_field(FieldInfo{"vorticity", 1, TransferRule::Recompute});
-  FrameWriter frames(out, "cylinder-channel");
+  OutputFiles outputs;
+  outputs.folder(out, "--out");
+  FrameWriter frames(outputs, out, "cylinder-channel");
   Report report;
   report.root()["demo"] = "cylinder-channel";
   report.root()["base_size"] = kBaseSize;
@@ -114,8 +116,9 @@ int run_cylinder_channel_demo(const Args& args) {
   frames.write_series();
   report.root()["steps"] = per_step;
   report.set_final(core2d::mesh_info(mesh));
-  report.write(frames.path("report.json"));
+  report.write(outputs, frames.path("report.json"));
   if (!args.quiet()) std::cout << "wrote " << frames.n_frames() << " frames, cylinder-channel.pvd, step_XX.svg and report.json to " << out << "\n";
+  outputs.commit();
   return 0;
 }
 

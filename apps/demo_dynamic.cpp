@@ -73,8 +73,8 @@ private:
 // Runs the cycle and prints one row per cycle; with `out`, writes frames, the .pvd and the SVGs
 // there; writes the report to `report_path` (default OUT/report.json when out is given).
 void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles, const DynamicCycleOptions<core2d::TriMesh>& options,
-                const std::string& name, const std::string& out, std::string report_path, const Args& args) {
-  std::unique_ptr<FrameWriter> frames = out.empty() ? nullptr : std::make_unique<FrameWriter>(out, name);
+                const std::string& name, const std::string& out, std::string report_path, const Args& args, OutputFiles& outputs) {
+  std::unique_ptr<FrameWriter> frames = out.empty() ? nullptr : std::make_unique<FrameWriter>(outputs, out, name);
   if (frames) {
     frames->write_frame(mesh, 0.0);
     if (report_path.empty()) report_path = frames->path("report.json");
@@ -122,10 +122,10 @@ void run_cycles(core2d::TriMesh& mesh, const BoundaryMotion& motion, int cycles,
   report.root()["ok"] = !cycle.failed();
   if (cycle.failed()) report.root()["why"] = "the movement stage exhausted its halvings (sigma_min < limit or inversion): the mesh is the last valid state";
   report.set_final(core2d::mesh_info(mesh));
-  report.write(report_path);
+  report.write(outputs, report_path);
   if (!args.quiet() && frames)
     std::cout << "wrote " << frames->n_frames() << " frames, " << name << ".pvd, cycle_XX.svg and report.json to " << out << "\n";
-  if (cycle.failed()) throw Incomplete("the movement stage failed in cycle " + std::to_string(cycle.records().size()) + ": the mesh is the last valid state");
+  if (cycle.failed()) throw Incomplete("the movement stage failed in cycle " + std::to_string(cycle.records().size()) + " (sigma_min below its limit or an inversion after every halving); nothing was written");
 }
 
 DynamicCycleOptions<core2d::TriMesh> cycle_options(const Args& args, DynamicCycleOptions<core2d::TriMesh> options) {
@@ -139,7 +139,11 @@ int run_disk_in_duct_demo(const Args& args) {
   const long cycles = args.get_int("cycles", 7);
   if (cycles < 0 || cycles > 100) throw UsageError("demo disk-in-duct: --cycles must be between 0 and 100");
   demos::DynamicDemo<core2d::TriMesh> demo = demos::disk_in_duct();  // paper figures 7-11 (demos/demos.h)
-  run_cycles(demo.mesh, demo.motion, static_cast<int>(cycles), cycle_options(args, demo.options), "disk-in-duct", args.get("out", "out/disk-in-duct"), "", args);
+  OutputFiles outputs;
+  const std::string out = args.get("out", "out/disk-in-duct");
+  outputs.folder(out, "--out");
+  run_cycles(demo.mesh, demo.motion, static_cast<int>(cycles), cycle_options(args, demo.options), "disk-in-duct", out, "", args, outputs);
+  outputs.commit();
   return 0;
 }
 
@@ -147,7 +151,11 @@ int run_rotating_ellipse_demo(const Args& args) {
   const long cycles = args.get_int("cycles", 6);
   if (cycles < 1 || cycles > 100) throw UsageError("demo rotating-ellipse: --cycles must be between 1 and 100");
   demos::DynamicDemo<core2d::TriMesh> demo = demos::rotating_ellipse(static_cast<int>(cycles));  // demos/demos.h
-  run_cycles(demo.mesh, demo.motion, static_cast<int>(cycles), cycle_options(args, demo.options), "rotating-ellipse", args.get("out", "out/rotating-ellipse"), "", args);
+  OutputFiles outputs;
+  const std::string out = args.get("out", "out/rotating-ellipse");
+  outputs.folder(out, "--out");
+  run_cycles(demo.mesh, demo.motion, static_cast<int>(cycles), cycle_options(args, demo.options), "rotating-ellipse", out, "", args, outputs);
+  outputs.commit();
   return 0;
 }
 

@@ -46,11 +46,8 @@ Json cycle_record_json(const CycleRecord& r, const MeshInfo& info) {
   return j;
 }
 
-FrameWriter::FrameWriter(std::string directory, std::string name) : directory_(std::move(directory)), name_(std::move(name)) {
-  std::error_code ec;
-  std::filesystem::create_directories(directory_, ec);
-  if (ec || !std::filesystem::is_directory(directory_)) throw InputError(directory_, 0, "cannot create the output directory: " + ec.message());
-}
+FrameWriter::FrameWriter(OutputFiles& outputs, std::string directory, std::string name)
+    : directory_(std::move(directory)), staged_(outputs.stage_folder(directory_)), name_(std::move(name)) {}
 
 void FrameWriter::write_frame(const core2d::TriMesh& mesh, double time) {
   char file[32];

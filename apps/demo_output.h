@@ -1,8 +1,11 @@
 // What every demo writes: numbered frames (.vtu), a ParaView time series (.pvd) and SVG figures, in
-// an output directory made on demand.
+// an output directory made on demand. They are written into a temporary folder inside it
+// (OutputFiles::stage_folder) and moved into it when the run commits: a failed run leaves nothing,
+// and the folder's other files are kept.
 #pragma once
 
 #include "apps/args.h"
+#include "apps/output_files.h"
 #include "common/cycle_stage.h"
 #include "io/json.h"
 #include "io/mesh_info.h"
@@ -27,20 +30,23 @@ Json cycle_record_json(const CycleRecord& record, const MeshInfo& info);
 
 class FrameWriter {
 public:
-  /// Creates `directory` (and parents) if needed; `name` names the .pvd file.
-  FrameWriter(std::string directory, std::string name);
+  /// Stages the frames folder `directory` in `outputs` (created, with its parents, if needed; the
+  /// caller has declared it: OutputFiles::folder); `name` names the .pvd file.
+  FrameWriter(OutputFiles& outputs, std::string directory, std::string name);
   /// Writes DIR/frame_XXXX.vtu (quality as cell data, rho and fields as point data) at `time`.
   void write_frame(const core2d::TriMesh& mesh, double time);
   /// The same for a tetrahedral mesh (dihedral angles as cell data).
   void write_frame(const core3d::TetMesh& mesh, double time);
   /// Rewrites DIR/NAME.pvd listing every frame so far.
   void write_series() const;
+  /// The folder the user named.
   const std::string& directory() const { return directory_; }
-  std::string path(const std::string& file) const { return directory_ + "/" + file; }
+  /// Where to write `file` of the folder now: in its temporary folder, moved at the commit.
+  std::string path(const std::string& file) const { return staged_ + "/" + file; }
   std::size_t n_frames() const { return frames_.size(); }
 
 private:
-  std::string directory_, name_;
+  std::string directory_, staged_, name_;
   std::vector<std::pair<double, std::string>> frames_;
 };
 

@@ -7,6 +7,8 @@
 #include "apps/demo_output.h"
 #include "apps/progress.h"
 #include "apps/report.h"
+#include "apps/size_options.h"
+#include "core3d/mesh_traits.h"
 #include "common/error.h"
 #include "core3d/dynamic_cycle.h"
 #include "core3d/mesh_info.h"
@@ -56,8 +58,8 @@ private:
 }  // namespace
 
 void run_cycles_3d(core3d::TetMesh& mesh, const BoundaryMotion& motion, int cycles, const DynamicCycleOptions<core3d::TetMesh>& options,
-                   const std::string& name, const std::string& out, std::string report_path, const Args& args, Json extra) {
-  std::unique_ptr<FrameWriter> frames = out.empty() ? nullptr : std::make_unique<FrameWriter>(out, name);
+                   const std::string& name, const std::string& out, std::string report_path, const Args& args, Json extra, OutputFiles& outputs) {
+  std::unique_ptr<FrameWriter> frames = out.empty() ? nullptr : std::make_unique<FrameWriter>(outputs, out, name);
   if (frames) {
     frames->write_frame(mesh, 0.0);
     if (report_path.empty()) report_path = frames->path("report.json");
@@ -100,9 +102,9 @@ void run_cycles_3d(core3d::TetMesh& mesh, const BoundaryMotion& motion, int cycl
   report.set_final(core3d::mesh_info(mesh));
   for (const auto& [tag, shape] : mesh.surfaces())
     if (shape.kind == core3d::SurfaceKind::Sphere) report.root()["sphere_center_x"] = shape.point[0];
-  report.write(report_path);
+  report.write(outputs, report_path);
   if (!args.quiet() && frames) std::cout << "wrote " << frames->n_frames() << " frames, " << name << ".pvd and report.json to " << out << "\n";
-  if (cycle.failed()) throw Incomplete("the movement stage failed in cycle " + std::to_string(cycle.records().size()) + ": the mesh is the last valid state");
+  if (cycle.failed()) throw Incomplete("the movement stage failed in cycle " + std::to_string(cycle.records().size()) + " (sigma_min below its limit or an inversion after every halving); nothing was written");
 }
 
 int run_sphere_in_box_demo(const Args& args) {
@@ -110,6 +112,14 @@ int run_sphere_in_box_demo(const Args& args) {
   if (cycles < 0 || cycles > 5) throw UsageError("demo sphere-in-box: --cycles must be between 0 and 5 (the sphere reaches x = 3.25)");
   const double h = args.get_double("size", 0.2);
   if (!(h > 0)) throw UsageError("demo sphere-in-box: --size must be positive");
+  require_usable_size(h, "--size");
+  // The size guard before the mesh is built: the box [0,4] x [0,1]^2 at H (the sphere's finer 0.4 H
+  // covers a small part of it), the constant of estimated_elements (common/length_density.h).
+  try {
+    require_estimate_within(core3d::kElementsPerDensityUnit3 * 4.0 / (h * h * h), max_elements(args, 3), 3);
+  } catch (const RequestError& e) {
+    throw_size_refusal(e);
+  }
   if (args.get("method", "cpi") != "cpi") throw UsageError("demo sphere-in-box: --method voronoi is planar only");
   demos::DynamicDemo<core3d::TetMesh> demo = demos::sphere_in_box(h);  // demos/demos.h
   demo.options.motion.scheme = motion_scheme(args);
@@ -117,7 +127,11 @@ int run_sphere_in_box_demo(const Args& args) {
   extra["size"] = h;
   extra["sphere_size"] = 0.4 * h;
   extra["sphere_shift_per_cycle"] = 0.5;
-  run_cycles_3d(demo.mesh, demo.motion, static_cast<int>(cycles), demo.options, "sphere-in-box", args.get("out", "out/sphere-in-box"), "", args, extra);
+  OutputFiles outputs;
+  const std::string out = args.get("out", "out/sphere-in-box");
+  outputs.folder(out, "--out");
+  run_cycles_3d(demo.mesh, demo.motion, static_cast<int>(cycles), demo.options, "sphere-in-box", out, "", args, extra, outputs);
+  outputs.commit();
   return 0;
 }
 

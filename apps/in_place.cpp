@@ -65,7 +65,12 @@ std::vector<std::string> in_place_commands() { return {"refine", "coarsen", "swa
 
 void apply_command(const std::string& name, AnyMesh& mesh, const std::vector<std::string>& options, const std::string& source) {
   const Command command = command_named(name);
-  command.apply(parse_options(command, source, options), mesh);  // OUT is never written
+  const Args args = parse_options(command, source, options);
+  OutputFiles outputs;  // the report and frames: written when the command succeeded, else none
+  outputs.output(args.get("report"), "--report");
+  if (args.has("out")) outputs.folder(args.get("out"), "--out");
+  command.apply(args, mesh, outputs);  // OUT is never written
+  outputs.commit();
 }
 
 }  // namespace evomesh::app

@@ -1,9 +1,12 @@
 // evomesh: the command line. Parses the subcommand, runs it, and is the one place where errors
-// become messages and exit statuses: 0 ok; 1 bad input (the library's InputError); 2 bad usage (the
-// library's RequestError, of which the command's own UsageError is one kind); 3 incomplete (the
-// command's Incomplete, thrown when a driver reports that it could not complete); 4 internal error
-// (the library's InternalError, a bug).
+// become messages and exit statuses: 0 ok; 1 bad input (the library's InputError; a file or standard
+// output that cannot be written); 2 bad usage (the library's RequestError, of which the command's own
+// UsageError is one kind; out of memory); 3 incomplete (the command's Incomplete, thrown when a
+// driver reports that it could not complete); 4 internal error (the library's InternalError, a bug).
+// A command stages its files (apps/output_files.h) and commits them last: whatever the status but 0,
+// the run leaves no file.
 #include "apps/commands.h"
+#include "apps/output_files.h"
 #include "apps/report.h"
 #include "common/error.h"
 
@@ -22,7 +25,7 @@ void print_overview(std::ostream& out) {
     name.resize(16, ' ');
     out << name << c.spec.usage << "\n";
   }
-  out << "\n`evomesh help COMMAND` (or `evomesh COMMAND --help`) tells more. Exit status: 0 ok, 1 bad input, 2 bad usage, 3 incomplete.\n";
+  out << "\n`evomesh help COMMAND` (or `evomesh COMMAND --help`) tells more. Exit status: 0 ok, 1 bad input, 2 bad usage, 3 incomplete, 4 internal error; a failed run leaves no file.\n";
 }
 
 }  // namespace
@@ -40,15 +43,18 @@ int main(int argc, char** argv) {
         for (const Command& c : all_commands())
           if (c.spec.name == argv[2]) {
             std::cout << help_text(c.spec);
+            check_standard_output();
             return 0;
           }
         throw UsageError(std::string("help: unknown command '") + argv[2] + "' (evomesh help lists them)");
       }
       print_overview(std::cout);
+      check_standard_output();
       return 0;
     }
     if (name == "--version") {
       std::cout << "evomesh " << version() << "\n";
+      check_standard_output();
       return 0;
     }
     for (const Command& c : all_commands()) {
@@ -56,15 +62,19 @@ int main(int argc, char** argv) {
       const Args args = Args::parse(c.spec, argc, argv, 2);
       if (args.help()) {
         std::cout << help_text(c.spec);
+        check_standard_output();
         return 0;
       }
       if (args.has("version")) {
         std::cout << "evomesh " << version() << "\n";
+        check_standard_output();
         return 0;
       }
       if (args.has("report") && args.get("report") == "-") reserve_stdout_for_report();
       try {
-        return c.run(args);
+        const int status = c.run(args);
+        check_standard_output();  // what it printed is part of its result: a write error is exit 1
+        return status;
       } catch (const InputError& e) {
         // The library names no file for what it finds in a mesh (a missing field, a bad value):
         // the command's input is the file it came from.
@@ -86,8 +96,9 @@ int main(int argc, char** argv) {
     std::cerr << "evomesh: internal error (a bug, please report it): " << e.what() << "\n";
     return 4;
   } catch (const std::bad_alloc&) {
-    std::cerr << "evomesh: out of memory\n";
-    return 1;
+    // The size guard's estimate fell short of what this machine holds: a request it cannot honour.
+    std::cerr << "evomesh: out of memory: the run needs more memory than this machine gives it (smaller sizes, fewer elements: see --max-elements); nothing was written\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "evomesh: " << e.what() << "\n";
     return 1;

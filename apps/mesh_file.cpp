@@ -5,13 +5,16 @@
 #include "common/element_quality.h"
 #include "common/error.h"
 #include "common/field_set.h"
+#include "core2d/check.h"
 #include "core2d/mesh_info.h"
+#include "core3d/check.h"
 #include "core3d/mesh_info.h"
 #include "io/medit.h"
 
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <stdexcept>
 
 namespace evomesh::app {
 
@@ -73,8 +76,7 @@ AnyMesh build_mesh(MeshData data, bool reorient, std::vector<std::string>& warni
   return mesh;
 }
 
-AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet, const std::string& size_file) {
-  std::vector<std::string> warnings;
+MeshData read_mesh_file(const std::string& path, bool quiet, const std::string& size_file, std::vector<std::string>& warnings) {
   MeshData data = read_mesh(path, warnings);
   data.source = path;
   if (!size_file.empty()) {
@@ -87,6 +89,12 @@ AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet, const std:
       if (!quiet) std::cerr << "evomesh: the sizes of " << sol << " are the mesh's rho\n";
     }
   }
+  return data;
+}
+
+AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet, const std::string& size_file) {
+  std::vector<std::string> warnings;
+  MeshData data = read_mesh_file(path, quiet, size_file, warnings);
   AnyMesh mesh;
   try {
     mesh = build_mesh(std::move(data), reorient, warnings);
@@ -176,33 +184,93 @@ WriteOptions write_options(const Args& args) {
   return options;
 }
 
-void save_mesh(const std::string& path, const AnyMesh& mesh, const Args& args) { save_mesh(path, mesh, write_options(args)); }
-
-void save_mesh(const std::string& path, const AnyMesh& mesh, const WriteOptions& options) {
+void save_mesh(OutputFiles& outputs, const std::string& path, const AnyMesh& mesh, const WriteOptions& options) {
   const bool vtu = format_from_path(path) == MeshFormat::Vtu;
   MeshData data = vtu ? mesh_data_with_quality(mesh) : (mesh.dim == 2 ? mesh.tri.to_data() : mesh.tet.to_data());
   for (const CellField& f : mesh.element_fields)  // kept only by a command that keeps the elements
     if (f.values.size() == data.n_elements() * static_cast<std::size_t>(f.components)) data.cell_fields.push_back(f);
-  write_mesh(path, data, options);
-  if (format_from_path(path) == MeshFormat::Medit)  // rho goes to OUT.sol beside it (MMG's convention)
-    for (const PointField& f : data.point_fields)
-      if (f.name == "rho" && f.components == 1) write_medit_sol(with_extension(path, ".sol"), data.dim, f.values);
+  // The writers name the file they write, a temporary: the messages name the user's path.
+  std::string temporary;
+  const auto named = [&](std::string message) {
+    for (std::size_t at; !temporary.empty() && (at = message.find(temporary)) != std::string::npos;) message.replace(at, temporary.size(), path);
+    const std::string prefix = path + ": ";
+    return message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message;
+  };
+  try {
+    temporary = outputs.stage(path);
+    write_mesh(temporary, data, options);
+    if (format_from_path(path) == MeshFormat::Medit)  // rho goes to OUT.sol beside it (MMG's convention)
+      for (const PointField& f : data.point_fields)
+        if (f.name == "rho" && f.components == 1) {
+          temporary = outputs.stage(with_extension(path, ".sol"));
+          write_medit_sol(temporary, data.dim, f.values);
+        }
+  } catch (const InputError& e) {
+    throw InputError(path, 0, named(e.problem()));
+  } catch (const std::invalid_argument& e) {  // check_writable: what the formats cannot hold (a name with a quote)
+    throw InputError(path, 0, named(e.what()));
+  }
+}
+
+void save_mesh(const std::string& path, const AnyMesh& mesh, const Args& args) { save_mesh(path, mesh, write_options(args)); }
+
+void save_mesh(const std::string& path, const AnyMesh& mesh, const WriteOptions& options) {
+  OutputFiles outputs;
+  outputs.output(path, "the output");
+  save_mesh(outputs, path, mesh, options);
+  outputs.commit();
+}
+
+void declare_files(OutputFiles& outputs, const Args& args, std::size_t positional_inputs, int out_position, bool out_folder) {
+  for (std::size_t i = 0; i < positional_inputs && i < args.positional().size(); ++i) {
+    const std::string& in = args.positional()[i];
+    outputs.input(in, positional_inputs == 1 ? "the input" : "input " + std::to_string(i + 1));
+    if (!args.has("size-file") && format_from_path(in) == MeshFormat::Medit && std::ifstream(with_extension(in, ".sol")).good())
+      outputs.input(with_extension(in, ".sol"), "the input's sizes");
+  }
+  outputs.input(args.get("size-file"), "--size-file");
+  if (out_position >= 0 && args.positional().size() > static_cast<std::size_t>(out_position)) {
+    const std::string& out = args.positional()[static_cast<std::size_t>(out_position)];
+    format_from_path(out);  // refuse an unknown output type before any work
+    outputs.output(out, "the output");
+    if (format_from_path(out) == MeshFormat::Medit) outputs.output(with_extension(out, ".sol"), "the output's sizes");
+  }
+  outputs.output(args.get("report"), "--report");
+  if (args.has("out")) {
+    if (out_folder) outputs.folder(args.get("out"), "--out");
+    else outputs.output(args.get("out"), "--out");
+  }
+}
+
+void require_valid_input(const AnyMesh& mesh, const std::string& path) {
+  // The checker on input (core2d/check.h, core3d/check.h: overlaps, boundaries that cross or touch,
+  // slits, elements too flat for the operators' floating-point measures): an operator is never
+  // handed a mesh it could fail on. `info` reports these problems instead (its "valid": false).
+  const CheckReport report = mesh.dim == 2 ? core2d::check_mesh(mesh.tri, core2d::CheckOptions::input())
+                                           : core3d::check_mesh(mesh.tet, core3d::CheckOptions::input());
+  if (report.ok()) return;
+  std::string problem = "not a valid mesh: " + report.problems.front();
+  if (report.problems.size() > 1) problem += " (and " + std::to_string(report.problems.size() - 1) + " more problems; evomesh info lists them)";
+  throw InputError(path, 0, problem);
 }
 
 MeshInfo info_of(const AnyMesh& mesh) { return mesh.dim == 2 ? core2d::mesh_info(mesh.tri) : core3d::mesh_info(mesh.tet); }
 
-std::function<int(const Args&)> file_command(std::function<void(const Args&, AnyMesh&)> apply, bool summary) {
+std::function<int(const Args&)> file_command(std::function<void(const Args&, AnyMesh&, OutputFiles&)> apply, bool summary) {
   return [apply, summary](const Args& args) {
+    OutputFiles outputs;
+    declare_files(outputs, args, 1, 1, args.has("out"));
     AnyMesh mesh = load_mesh(args.positional()[0], args.has("reorient"), args.quiet(), args.get("size-file"));
-    format_from_path(args.positional()[1]);  // refuse an unknown output type before any work
-    apply(args, mesh);
-    save_mesh(args.positional()[1], mesh, args);
+    require_valid_input(mesh, args.positional()[0]);
+    apply(args, mesh, outputs);
+    save_mesh(outputs, args.positional()[1], mesh, write_options(args));
     if (summary && !args.quiet()) {
       const MeshInfo info = info_of(mesh);
       std::cout << args.positional()[1] << ": " << info.elements << (mesh.dim == 3 ? " tetrahedra, " : " triangles, ") << info.vertices
                 << (mesh.dim == 3 ? " vertices, dihedral angles " : " vertices, angles ") << info.smallest_angle_deg() << " to "
                 << info.largest_angle_deg() << " degrees\n";
     }
+    outputs.commit();
     return 0;
   };
 }

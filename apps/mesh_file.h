@@ -3,6 +3,7 @@
 #pragma once
 
 #include "apps/args.h"
+#include "apps/output_files.h"
 #include "io/mesh_info.h"
 #include "io/mesh_io.h"
 #include "core2d/tri_mesh.h"
@@ -48,13 +49,29 @@ AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet, const std:
 /// The neutral data of the mesh with the quality measures as cell data (for .vtu).
 MeshData mesh_data_with_quality(const AnyMesh& mesh);
 
+/// The neutral data of a mesh file as load_mesh reads it (with `size_file`'s sizes, or IN.sol
+/// beside a .mesh), before any core builds it; warnings are appended.
+MeshData read_mesh_file(const std::string& path, bool quiet, const std::string& size_file, std::vector<std::string>& warnings);
+
 /// The file options of a command: --msh22, --binary, --ascii (UsageError for both of the last two).
 WriteOptions write_options(const Args& args);
-/// Writes by extension, with the command's file options (write_options); a .mesh gets its rho in
-/// the .sol of the same name beside it.
+/// Writes by extension into the run's `outputs` (apps/output_files.h: staged beside PATH, renamed at
+/// its commit), with the file options; a .mesh gets its rho in the .sol of the same name beside it.
+void save_mesh(OutputFiles& outputs, const std::string& path, const AnyMesh& mesh, const WriteOptions& options);
+/// The same as a transaction of its own (written when it returns): for a single file.
 void save_mesh(const std::string& path, const AnyMesh& mesh, const Args& args);
 void save_mesh(const std::string& path, const AnyMesh& mesh, const WriteOptions& options);
 
+/// The files of a run of `command`, declared before it runs (OutputFiles: an output that is an input,
+/// or two outputs on one path, are refused with exit 2): the inputs (the first `positional_inputs`
+/// positional arguments), --size-file and IN.sol beside a .mesh; the outputs OUT (the positional
+/// argument at `out_position`, none when -1; an unknown type refused) and its .sol, --report, and
+/// --out (a frames folder when `out_folder`, else a file).
+void declare_files(OutputFiles& outputs, const Args& args, std::size_t positional_inputs, int out_position, bool out_folder);
+
+/// InputError(path, 0, "not a valid mesh: ...") unless the mesh passes the checker's input rules
+/// (check_mesh with CheckOptions::input(), both dimensions): what every command but info asks of its input.
+void require_valid_input(const AnyMesh& mesh, const std::string& path);
 MeshInfo info_of(const AnyMesh& mesh);
 
 /// Prints warnings to stderr ("evomesh: warning: ...") unless quiet.

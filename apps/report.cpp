@@ -1,6 +1,9 @@
 #include "apps/report.h"
 
-#include "io/format_support.h"
+#include "common/error.h"
+
+#include <cerrno>
+#include <cstring>
 
 #include <cstdio>
 #include <iostream>
@@ -22,24 +25,21 @@ void reserve_stdout_for_report() {
   report_fd = saved;
 }
 
-void write_report_text(const std::string& path, const std::string& text) {
-  if (path != "-") {
-    io_detail::write_file_atomically(path, text);
-    return;
-  }
+void write_standard_report(const std::string& text) {
   std::cout.flush();
   std::fflush(stdout);
   std::size_t done = 0;
   while (done < text.size()) {
     const ssize_t n = ::write(report_fd, text.data() + done, text.size() - done);
-    if (n <= 0) throw std::runtime_error("--report -: cannot write the report to standard output");
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw InputError("standard output", 0, std::string("--report -: cannot write the report: ") + std::strerror(n < 0 ? errno : EIO));
     done += static_cast<std::size_t>(n);
   }
 }
 
-void Report::write(const std::string& path) const {
+void Report::write(OutputFiles& outputs, const std::string& path) const {
   if (path.empty()) return;
-  write_report_text(path, root_.dump() + "\n");
+  outputs.write_text(path, root_.dump() + "\n");
 }
 
 }  // namespace evomesh::app

@@ -7,6 +7,7 @@
 
 #include "io/json.h"
 #include "io/mesh_info.h"
+#include "apps/output_files.h"
 
 #include <chrono>
 #include <string>
@@ -21,18 +22,19 @@ public:
   void count(const std::string& name, std::size_t n) { root_["counts"][name] = n; }
   void seconds(const std::string& stage, double s) { root_["stage_seconds"][stage] = s; }
   Json& root() { return root_; }
-  /// Writes the report (temporary + rename) when `path` is not empty; "-": standard output.
-  void write(const std::string& path) const;
+  /// Stages the report for `path` in `outputs` (apps/output_files.h: renamed into place when the whole
+  /// run succeeded) when `path` is not empty; "-": standard output, at the same moment.
+  void write(OutputFiles& outputs, const std::string& path) const;
 
 private:
   Json root_;
 };
 
-/// From here on, what the command prints on standard output goes to standard error, and "-" in
-/// write_report_text names the original standard output.
+/// From here on, what the command prints on standard output goes to standard error, and
+/// write_standard_report writes to the original standard output.
 void reserve_stdout_for_report();
-/// `text` to `path` (temporary + rename), or to standard output for "-".
-void write_report_text(const std::string& path, const std::string& text);
+/// `text` to the original standard output (the report of "--report -"); InputError when it cannot.
+void write_standard_report(const std::string& text);
 
 /// Seconds since `start`.
 inline double seconds_since(std::chrono::steady_clock::time_point start) {

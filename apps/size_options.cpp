@@ -1,9 +1,13 @@
 #include "apps/size_options.h"
 
 #include <charconv>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <stdexcept>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 namespace evomesh::app {
@@ -25,14 +29,27 @@ std::vector<OptionSpec> size_option_specs() {
           {"max-elements", true, "N  refuse (exit 2, before any insertion) when the sizes ask for more elements (default: half the memory, see the README)"}};
 }
 
-double default_max_elements(int dim) {
-  // Half the machine's memory at the peak bytes per element measured (README, "Sizes and memory").
+double usable_memory_bytes() {
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-  const double memory = pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 8.0 * (1ull << 30);
-  return 0.5 * memory / (dim == 3 ? kBytesPerTetrahedron : kBytesPerTriangle);
+  double memory = pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 8.0 * (1ull << 30);
+  struct rlimit limit {};
+  if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) memory = std::min(memory, static_cast<double>(limit.rlim_cur));
+  std::ifstream cgroup("/sys/fs/cgroup/memory.max");  // cgroup v2; "max" when unlimited
+  double bytes = 0;
+  if (cgroup >> bytes && bytes > 0) memory = std::min(memory, bytes);
+  return memory;
 }
 
-void throw_size_refusal(const RequestError& e) { throw RequestError(std::string(e.what()) + " (--max-elements N raises the limit)"); }
+double default_max_elements(int dim) {
+  // Half the machine's memory at the peak bytes per element measured (README, "Sizes and memory").
+  return 0.5 * usable_memory_bytes() / (dim == 3 ? kBytesPerTetrahedron : kBytesPerTriangle);
+}
+
+double memory_max_elements(int dim) { return usable_memory_bytes() / (dim == 3 ? kBytesPerTetrahedron : kBytesPerTriangle); }
+
+void throw_size_refusal(const RequestError& e) {
+  throw RequestError(std::string(e.what()) + " (--max-elements N raises the limit, up to what this machine's memory holds)");
+}
 
 double max_elements(const Args& args, int dim) {
   if (!args.has("max-elements")) return default_max_elements(dim);
@@ -41,7 +58,16 @@ double max_elements(const Args& args, int dim) {
   auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
   if (ec != std::errc() || end != text.data() + text.size() || !(n >= 1) || !std::isfinite(n))
     throw UsageError("--max-elements must be a positive count, not '" + text + "'");
-  return n;
+  return std::min(n, memory_max_elements(dim));  // beyond the memory, the run would only end out of memory
+}
+
+void require_usable_size(double h, const std::string& what, std::int64_t vertex) {
+  if (usable_size(h)) return;
+  const std::string at = vertex >= 0 ? " at vertex " + std::to_string(vertex) : std::string();
+  char value[40];
+  std::snprintf(value, sizeof value, "%.17g", h);
+  const char* why = !std::isfinite(h) ? "not finite" : !(h > 0) ? "not positive" : "subnormal (below 2.2e-308)";
+  throw UsageError(what + ": the size" + at + " is " + value + ", " + why + ": a size must be positive, finite and normal");
 }
 
 std::vector<OptionSpec> hausdorff_option_specs() {
@@ -49,15 +75,18 @@ std::vector<OptionSpec> hausdorff_option_specs() {
           {"hausdorff-ratio", true, "R  ... and by at most R times the new boundary edge's length (default 0.1; 0: straight runs only)"}};
 }
 
-int resolve_tag(const std::map<int, std::string>& tag_names, const std::string& text) {
+int resolve_tag(const std::map<int, std::string>& tags, const std::string& text, const std::string& option) {
   int tag = 0;
   auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), tag);
-  if (ec == std::errc() && end == text.data() + text.size()) return tag;
-  for (const auto& [t, name] : tag_names)
-    if (name == text) return t;
+  const bool number = ec == std::errc() && end == text.data() + text.size();
+  if (number && tags.count(tag)) return tag;
+  if (!number)
+    for (const auto& [t, name] : tags)
+      if (name == text) return t;
   std::string known;
-  for (const auto& [t, name] : tag_names) known += (known.empty() ? "" : ", ") + std::to_string(t) + " " + name;
-  throw UsageError("no boundary tag named '" + text + "' in the mesh (" + (known.empty() ? std::string("it has no tag names") : "tags: " + known) + ")");
+  for (const auto& [t, name] : tags) known += (known.empty() ? "" : ", ") + std::to_string(t) + (name.empty() ? "" : " " + name);
+  throw UsageError(option + ": the mesh has no boundary or interface tag " + (number ? text : "named '" + text + "'") + " (" +
+                   (known.empty() ? std::string("it has no tagged facets") : "its tags: " + known) + ")");
 }
 
 namespace {
@@ -65,11 +94,12 @@ namespace {
 std::map<int, double> parse_tag_sizes(const std::string& list, const std::map<int, std::string>& tag_names) {
   std::map<int, double> sizes;
   for (const auto& [key, value] : key_value_list(list, "tag-size", "TAG=SIZE")) {
-    const int tag = resolve_tag(tag_names, key);
+    const int tag = resolve_tag(tag_names, key, "--tag-size");
     double h = 0;
     auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), h);
     if (ec != std::errc() || end != value.data() + value.size() || !(h > 0) || !std::isfinite(h))
       throw UsageError("--tag-size: the size of tag " + key + " is '" + value + "', not a positive number");
+    require_usable_size(h, "--tag-size " + key);
     sizes[tag] = h;
   }
   return sizes;
@@ -89,6 +119,7 @@ LengthDensityOptions size_options(const Args& args, const std::map<int, std::str
     rho.source = DensitySource::Uniform;
     rho.uniform_length = args.get_double("size", 0);
     if (!(rho.uniform_length > 0)) throw UsageError("--size must be positive");
+    require_usable_size(rho.uniform_length, "--size");
   } else if (args.has("size-field")) {
     rho.source = DensitySource::Field;
     rho.field_name = args.get("size-field");
@@ -109,6 +140,8 @@ LengthDensityOptions size_options(const Args& args, const std::map<int, std::str
   rho.hgrad = args.get_double("hgrad", 0.0);
   if (args.has("hmin") && !(rho.hmin > 0)) throw UsageError("--hmin must be positive");
   if (args.has("hmax") && !(rho.hmax > 0)) throw UsageError("--hmax must be positive");
+  if (args.has("hmin")) require_usable_size(rho.hmin, "--hmin");
+  if (args.has("hmax")) require_usable_size(rho.hmax, "--hmax");
   if (args.has("hgrad") && !(rho.hgrad > 1)) throw UsageError("--hgrad must be above 1");
   try {
     validate_density_options(rho);

@@ -26,6 +26,8 @@
 #include "apps/args.h"
 #include "common/length_density.h"
 
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -38,16 +40,59 @@ OptionSpec field_option_spec();
 std::vector<OptionSpec> size_option_specs();
 std::vector<OptionSpec> hausdorff_option_specs();
 
-/// The size options of `args` (UsageError for an impossible one, naming it): the source from
-/// --size, --size-field, --size-from (input when none is given: Carried when `mesh_has_rho`, else
-/// Input), then the controls.
-LengthDensityOptions size_options(const Args& args, const std::map<int, std::string>& tag_names, bool mesh_has_rho);
+/// The size options of `args` (UsageError for an impossible one, naming it: a size that is not
+/// finite, not positive or subnormal): the source from --size, --size-field, --size-from (input when
+/// none is given: Carried when `mesh_has_rho`, else Input), then the controls. `tags`: the tags the
+/// mesh has (facet_tags), for --tag-size.
+LengthDensityOptions size_options(const Args& args, const std::map<int, std::string>& tags, bool mesh_has_rho);
+
+/// The tags of the mesh's boundary and interface facets (the constrained facets: what --tag,
+/// --sliding and --tag-size name), each with its name ("" when it has none).
+template <class Mesh>
+std::map<int, std::string> facet_tags(const Mesh& mesh) {
+  std::map<int, std::string> tags;
+  mesh.for_each_constrained_facet([&](const auto&, int tag) { tags.emplace(tag, std::string()); });
+  for (auto& [tag, name] : tags) {
+    const auto it = mesh.tag_names().find(tag);
+    if (it != mesh.tag_names().end()) name = it->second;
+  }
+  return tags;
+}
+
+/// A size of the mesh's vertices as a length density must be: positive, finite and normal (a
+/// subnormal size, below 2.2e-308, would ask for more elements than any estimate can count).
+inline bool usable_size(double h) { return h >= std::numeric_limits<double>::min() && h <= std::numeric_limits<double>::max(); }
+/// UsageError naming `what` (an option or a field) and the vertex (its stable id) unless `h` is usable.
+void require_usable_size(double h, const std::string& what, std::int64_t vertex = -1);
+
+/// size_options for `mesh`, with the sizes the mesh carries checked first: the field of
+/// --size-field, or the rho read with the mesh (the file's rho, --size-file), each value usable
+/// (UsageError naming the field and the vertex otherwise).
+template <class Mesh>
+LengthDensityOptions size_options(const Args& args, const Mesh& mesh) {
+  const LengthDensityOptions rho = size_options(args, facet_tags(mesh), mesh.has_rho());
+  const bool field = rho.source == DensitySource::Field, carried = rho.source == DensitySource::Carried;
+  const int f = field ? mesh.find_field(rho.field_name) : -1;
+  if (field && (f < 0 || mesh.field_info(f).components != 1)) return rho;  // the density stage names the fields there are
+  if (!field && !carried) return rho;
+  const std::string what = field ? "--size-field " + rho.field_name
+                                 : args.has("size-file") ? "--size-file " + args.get("size-file") : std::string("the input's rho (its vertex field 'rho')");
+  for (int v = 0; v < static_cast<int>(mesh.n_vertex_slots()); ++v)
+    if (mesh.is_vertex_live(v)) require_usable_size(field ? mesh.field(v, f, 0) : mesh.rho(v), what, mesh.id(v));
+  return rho;
+}
 
 /// The size guard's limit: --max-elements N, else half the machine's memory at the peak bytes per
 /// element evomesh was measured to need (refine to 1.25e6 triangles: 309 MB, 1.5e6 tetrahedra: 223
-/// MB, the output file's text included).
+/// MB, the output file's text included); and never more than the whole memory holds
+/// (memory_max_elements), whatever --max-elements says.
 constexpr double kBytesPerTriangle = 250.0, kBytesPerTetrahedron = 150.0;
+/// The memory the process may use: the least of the physical memory, the address-space limit
+/// (ulimit -v) and the cgroup's memory.max.
+double usable_memory_bytes();
 double default_max_elements(int dim);
+/// The elements of `dim` the whole usable memory holds.
+double memory_max_elements(int dim);
 double max_elements(const Args& args, int dim);
 /// The guard's RequestError again, naming the option that raises the limit.
 [[noreturn]] void throw_size_refusal(const RequestError& e);
@@ -62,8 +107,9 @@ void guard_size(const Args& args, const Mesh& mesh) {
   }
 }
 
-/// A tag given by number or by name (UsageError when no tag has that name).
-int resolve_tag(const std::map<int, std::string>& tag_names, const std::string& text);
+/// A tag given by number or by name among `tags` (facet_tags: the tags the mesh has); UsageError
+/// naming `option` and listing the mesh's tags when it has no such tag.
+int resolve_tag(const std::map<int, std::string>& tags, const std::string& text, const std::string& option = "--tag");
 
 /// --hausdorff and --hausdorff-ratio into a collapse's options (either dimension's).
 template <class CollapseOptions>

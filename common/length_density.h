@@ -304,17 +304,27 @@ void set_density(Mesh& mesh, const std::function<double(const Point3&)>& rho_of_
 }
 
 /// About how many elements enrichment to the mesh's rho makes: the integral over the live elements
-/// of MeshTraits<Mesh>::kElementsPerDensityUnit / rho^dim (rho on each element the mean of its
-/// vertices'), measured on meshes refined to their rho (within a factor 1.5 of what refine makes).
-/// The size guard of the commands and of PipelineOptions::max_elements. Precondition: has_rho.
+/// of MeshTraits<Mesh>::kElementsPerDensityUnit / rho^dim, the density 1 / rho^dim on each element
+/// the mean of its vertices' (so that one vertex of a tiny rho, a --tag-size of 1e-12 on a wall,
+/// weighs as the elements it will make there, where the mean of the rho would hide it), measured on
+/// meshes refined to their rho (within a factor 1.5 of what refine makes at uniform sizes). +inf
+/// when a rho is 0 or so small that its density overflows. The size guard of the commands and of
+/// PipelineOptions::max_elements. Precondition: has_rho.
 template <class Mesh>
 double estimated_elements(const Mesh& mesh) {
+  const double smallest = std::pow(std::numeric_limits<double>::max(), -1.0 / Mesh::dim);  // below: 1 / rho^dim overflows
   double n = 0.0;
   for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e) {
     if (!mesh.is_element_live(e)) continue;
-    double rho = 0.0;
-    for (int v : mesh.element_vertices(e)) rho += mesh.rho(v) / (Mesh::dim + 1);
-    n += std::fabs(mesh.element_measure(e)) / std::pow(rho, Mesh::dim);
+    const double measure = std::fabs(mesh.element_measure(e));
+    if (!(measure > 0.0)) continue;
+    double density = 0.0;
+    for (int v : mesh.element_vertices(e)) {
+      const double rho = mesh.rho(v);
+      if (!(rho >= smallest)) return std::numeric_limits<double>::infinity();  // 0, subnormal, NaN: no count holds it
+      density += 1.0 / std::pow(rho, Mesh::dim);
+    }
+    n += measure * (density / (Mesh::dim + 1));
   }
   return MeshTraits<Mesh>::kElementsPerDensityUnit * n;
 }

@@ -10,6 +10,10 @@
 #include <limits>
 #include <stdexcept>
 #include <utility>
+#include <random>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include "common/error.h"
 
@@ -317,8 +321,13 @@ void check_writable(const MeshData& mesh, const std::string& path) {
   for (std::int32_t v : mesh.facets)
     if (v < 0 || static_cast<std::size_t>(v) >= np) bad("a facet names point " + std::to_string(v));
   for (std::size_t i = 0; i < np; ++i) {
-    for (double x : mesh.points[i])
+    for (double x : mesh.points[i]) {
       if (!std::isfinite(x)) bad("point " + std::to_string(i) + " has a non-finite coordinate");
+      // What the readers refuse is never written: a coordinate below 1e-40 in magnitude (a construction
+      // near an axis of a mesh at the scale of 1e-39) would make a file evomesh itself cannot read.
+      if (!coordinate_in_range(x))
+        bad("point " + std::to_string(i) + " has a " + coordinate_range_problem(x) + " (0 is allowed; scale the mesh)");
+    }
     if (mesh.dim == 2 && mesh.points[i][2] != 0) bad("point " + std::to_string(i) + " of a 2D mesh has z != 0");
   }
   for (const PointField& f : mesh.point_fields) {
@@ -373,22 +382,61 @@ std::string xml_escape(std::string_view s) {
   return out;
 }
 
+namespace {
+
+// The folder of `path` ("." when it names none), with its trailing slash.
+std::string folder_of(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
+// Writes all of `content` to `fd`; errno on failure.
+bool write_all(int fd, const std::string& content) {
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (n == 0) errno = EIO;
+      return false;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string create_unique_file(const std::string& folder, const std::string& suffix, int& fd) {
+  // mkstemp's method with the mode of an ordinary file (0666 less the umask; mkstemp's is 0600): a
+  // random name, created with O_EXCL so that no two processes ever share it, retried on a clash.
+  static const char letters[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+  std::random_device device;
+  std::uint64_t state = (static_cast<std::uint64_t>(device()) << 32) ^ device() ^ static_cast<std::uint64_t>(::getpid()) << 16;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    std::string name = folder + ".evomesh-";
+    for (int k = 0; k < 8; ++k) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      name += letters[(state >> 33) % (sizeof letters - 1)];
+    }
+    name += suffix;
+    fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) return name;
+    if (errno != EEXIST) return std::string();
+  }
+  errno = EEXIST;
+  return std::string();
+}
+
 void write_file_atomically(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw InputError(path, 0, "cannot create " + tmp + ": " + std::strerror(errno));
-  const std::size_t written = std::fwrite(content.data(), 1, content.size(), f);
-  bool ok = written == content.size();
+  // A temporary of its own in the target's folder (so that the rename is atomic and no other run
+  // shares it), with a short name (so that a target name of 255 bytes still has a temporary).
+  int fd = -1;
+  const std::string tmp = create_unique_file(folder_of(path), "", fd);
+  if (tmp.empty()) throw InputError(path, 0, std::string("cannot create a temporary file beside it: ") + std::strerror(errno));
+  bool ok = write_all(fd, content);
   int err = ok ? 0 : errno;
-  if (std::fflush(f) != 0 && ok) {
-    ok = false;
-    err = errno;
-  }
-  if (std::ferror(f) && ok) {
-    ok = false;
-    err = errno;
-  }
-  if (std::fclose(f) != 0 && ok) {
+  if (::close(fd) != 0 && ok) {
     ok = false;
     err = errno;
   }
@@ -397,7 +445,7 @@ void write_file_atomically(const std::string& path, const std::string& content) 
     err = errno;
   }
   if (!ok) {
-    std::remove(tmp.c_str());
+    ::unlink(tmp.c_str());
     throw InputError(path, 0, std::string("cannot write: ") + std::strerror(err));
   }
 }

@@ -17,7 +17,8 @@
 //
 // Writing: the writers build the whole file in a std::string (numbers with std::to_chars: locale
 // independent, doubles with 17 significant digits, the same bytes for the same mesh), then
-// `write_file_atomically` writes PATH.tmp and renames it over PATH, removing PATH.tmp on failure.
+// `write_file_atomically` writes a temporary of its own beside PATH and renames it over PATH,
+// removing the temporary on failure.
 #pragma once
 
 #include <array>
@@ -114,9 +115,15 @@ void append_int(std::string& out, std::int64_t v);
 /// Escapes & < > " ' for an XML attribute value.
 std::string xml_escape(std::string_view s);
 
-/// Writes `content` to PATH.tmp, flushes, renames over PATH; removes PATH.tmp and throws InputError
-/// naming the path on any failure.
+/// Writes `content` to a temporary of its own in PATH's folder (create_unique_file: a short random
+/// name, never shared with another run, never a user's file), checks every write and the close, and
+/// renames it over PATH; removes the temporary and throws InputError naming the path on any failure.
 void write_file_atomically(const std::string& path, const std::string& content);
+
+/// Creates a new file `folder` + ".evomesh-XXXXXXXX" + `suffix` (folder "" or ending in '/'; eight
+/// random letters; O_CREAT | O_EXCL, mode 0666 less the umask, as mkstemp but for the mode) and
+/// returns its name with `fd` open for writing; "" with errno set when it cannot.
+std::string create_unique_file(const std::string& folder, const std::string& suffix, int& fd);
 
 /// Components written for a field: 2 is padded to 3 (Gmsh views and ParaView want 3-vectors).
 int padded_components(int components);

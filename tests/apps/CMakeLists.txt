@@ -16,3 +16,11 @@ target_link_libraries(test_apps_physics PRIVATE Catch2::Catch2WithMain)
 target_compile_definitions(test_apps_physics PRIVATE EVOMESH_BIN="$<TARGET_FILE:evomesh>")
 add_dependencies(test_apps_physics evomesh)
 catch_discover_tests(test_apps_physics TEST_PREFIX "apps: ")
+
+# The failure paths (issue 27): what a failed run leaves on disk (nothing), the exit statuses, the
+# refusals before a run (an output that is an input, sizes beyond the memory, unknown tags).
+add_executable(test_failure_paths ${CMAKE_CURRENT_SOURCE_DIR}/failure_paths_test.cpp)
+target_link_libraries(test_failure_paths PRIVATE Catch2::Catch2WithMain)
+target_compile_definitions(test_failure_paths PRIVATE EVOMESH_BIN="$<TARGET_FILE:evomesh>")
+add_dependencies(test_failure_paths evomesh)
+catch_discover_tests(test_failure_paths TEST_PREFIX "apps: ")

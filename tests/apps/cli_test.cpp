@@ -578,7 +578,7 @@ TEST_CASE("info --json prints exactly one object with the documented keys and wa
   CHECK(box.files() == std::vector<std::string>{"grid.msh", "tets.msh"});
 }
 
-TEST_CASE("info on a file that is not a valid mesh exits 1 with FILE:LINE and no JSON", "[apps][cli]") {
+TEST_CASE("info on a file that is not a valid mesh exits 1 with FILE:LINE and the report with valid false", "[apps][cli]") {
   Sandbox box;
   const std::string clockwise = box.write("one_clockwise.msh", square_msh("1", "1 4 3"));
   const std::string inverted = box.write("one_inverted.msh", two_tets_msh(1.0, true));
@@ -593,7 +593,13 @@ TEST_CASE("info on a file that is not a valid mesh exits 1 with FILE:LINE and no
       CHECK(r.status == 1);
       CHECK(contains(r.err, where));
       CHECK(names_file_and_line(r.err, file));
-      if (json) CHECK(r.out.empty());
+      if (json) {  // the README's promise (issue 27): the report, valid false, its problem
+        const JsonValue report = parse_json(r.out);
+        CHECK_FALSE(report.at("valid").boolean);
+        CHECK(report.num("elements") == 2);
+        REQUIRE(report.at("problems").items.size() == 1);
+        CHECK(contains(report.at("problems").items[0].text, where));
+      }
     }
   }
 }
@@ -704,7 +710,9 @@ TEST_CASE("bad input exits 1 naming the file and the line and leaves no output f
     const RunResult info = box.run({"info", in, "--json"});
     INFO(bad.name << "\n" << info);
     CHECK(info.status == 1);
-    CHECK(info.out.empty());
+    // A file that does not parse prints nothing on stdout; one that parses but is not a valid mesh
+    // (clockwise, overlapping) prints its report with valid false (issue 27, the README's promise).
+    if (!info.out.empty()) CHECK_FALSE(parse_json(info.out).at("valid").boolean);
     CHECK(contains(info.err, bad.where));
     fs::remove(in);
   }
@@ -1263,15 +1271,20 @@ TEST_CASE("move in 3D: translation, rotation, sliding walls, exit 3 past the wal
     CHECK(insertions > 0);
   }
 
-  SECTION("pushed through the outer wall: exit 3, no output mesh, the report says why") {
+  SECTION("pushed through the outer wall: exit 3, no output mesh, no report; the message says how far it got") {
     const RunResult r = box.run({"move", mesh, "far.msh", "--tag", "body", "--translate", "0.5,0,0", "--report", "report.json", "--move-only"});
     INFO(r);
     CHECK(r.status == 3);
     CHECK(contains(r.err, "movement stage failed"));
     CHECK_FALSE(box.exists("far.msh"));
-    const JsonValue report = parse_json(box.read("report.json"));
-    CHECK_FALSE(report.at("ok").boolean);
-    const double reached = report.at("cycles").items.at(0).num("reached");
+    CHECK_FALSE(box.exists("report.json"));  // a failed run leaves nothing (issue 27)
+    const std::smatch reached_text = [&] {
+      std::smatch m;
+      std::regex_search(r.err, m, std::regex("having reached ([0-9.eE+-]+) of its motion"));
+      return m;
+    }();
+    REQUIRE(reached_text.size() == 2);
+    const double reached = std::stod(reached_text[1].str());
     CHECK(reached > 0.0);
     CHECK(reached < 2.0 / 3.0);  // the gap is 1/3 of the push
   }

@@ -1,0 +1,529 @@
+// Every failure path of the evomesh command is safe (issue 27): a run that fails leaves no file (the
+// output, the report, frames, temporaries), never touches its input or a user's file, gives the exit
+// status the README promises, and refuses before it runs what it cannot do (an output that is an
+// input, sizes beyond the memory, tags the mesh does not have). Each test spawns the built binary
+// (EVOMESH_BIN) in a fresh directory, lists that directory before and after, and checks the status.
+// Regressions are named after the attack that found them.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#ifndef EVOMESH_BIN
+#error "EVOMESH_BIN must name the evomesh executable"
+#endif
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool contains(const std::string& haystack, const std::string& needle) { return haystack.find(needle) != std::string::npos; }
+
+struct RunResult {
+  int status = -1;  // the exit status; 128 + signal when killed by a signal
+  std::string out, err;
+  double seconds = 0;
+};
+
+std::ostream& operator<<(std::ostream& os, const RunResult& r) {
+  return os << "exit " << r.status << " after " << r.seconds << " s\n--- stdout ---\n" << r.out << "\n--- stderr ---\n" << r.err;
+}
+
+// How to run: stdout to a file of the sandbox (default) or to a path such as /dev/full; an
+// address-space limit (ulimit -v) in bytes, 0 for none.
+struct RunOptions {
+  std::string stdout_path;
+  rlim_t address_space = 0;
+};
+
+/// A fresh directory: `work/` is the command's working directory and holds its files; stdout and
+/// stderr are captured beside it, so that listing `work/` (recursively) shows exactly what a run left.
+class Sandbox {
+public:
+  Sandbox() {
+    static int counter = 0;
+    root_ = fs::temp_directory_path() / ("evomesh_failure_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    fs::remove_all(root_);
+    fs::create_directories(root_ / "work");
+  }
+  ~Sandbox() {
+    std::error_code ec;
+    fs::remove_all(root_, ec);
+  }
+  Sandbox(const Sandbox&) = delete;
+  Sandbox& operator=(const Sandbox&) = delete;
+
+  std::string path(const std::string& name) const { return (root_ / "work" / name).string(); }
+  std::string write(const std::string& name, const std::string& content) const {
+    std::ofstream(path(name), std::ios::binary) << content;
+    return path(name);
+  }
+  std::string read(const std::string& name) const { return slurp(path(name)); }
+  bool exists(const std::string& name) const { return fs::exists(path(name)); }
+
+  /// Every file and folder under work/ with its size (folders -1), sorted: what a run left.
+  std::map<std::string, long long> listing() const {
+    std::map<std::string, long long> entries;
+    for (const auto& e : fs::recursive_directory_iterator(root_ / "work")) {
+      const std::string name = fs::relative(e.path(), root_ / "work").string();
+      entries[name] = e.is_regular_file() ? static_cast<long long>(e.file_size()) : -1;
+    }
+    return entries;
+  }
+
+  /// Starts `evomesh ARGS...` in work/ with stdin from /dev/null; returns its pid.
+  pid_t start(const std::vector<std::string>& args, const RunOptions& options = {}, int slot = 0) const {
+    const std::string out_path = options.stdout_path.empty() ? (root_ / ("stdout" + std::to_string(slot))).string() : options.stdout_path;
+    const std::string err_path = (root_ / ("stderr" + std::to_string(slot))).string();
+    const std::string work = (root_ / "work").string();
+    std::vector<std::string> words{EVOMESH_BIN};
+    words.insert(words.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error("fork failed");
+    if (pid == 0) {
+      const int in = ::open("/dev/null", O_RDONLY), out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644),
+                err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (in < 0 || out < 0 || err < 0 || ::dup2(in, 0) < 0 || ::dup2(out, 1) < 0 || ::dup2(err, 2) < 0 || ::chdir(work.c_str()) != 0) ::_exit(127);
+      if (options.address_space > 0) {
+        struct rlimit limit {options.address_space, options.address_space};
+        ::setrlimit(RLIMIT_AS, &limit);
+      }
+      ::execv(EVOMESH_BIN, argv.data());
+      ::_exit(127);
+    }
+    return pid;
+  }
+  RunResult wait(pid_t pid, const RunOptions& options = {}, int slot = 0) const {
+    int wstatus = 0;
+    while (::waitpid(pid, &wstatus, 0) < 0) {
+    }
+    RunResult r;
+    r.status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
+    if (options.stdout_path.empty()) r.out = slurp(root_ / ("stdout" + std::to_string(slot)));
+    r.err = slurp(root_ / ("stderr" + std::to_string(slot)));
+    return r;
+  }
+  RunResult run(const std::vector<std::string>& args, const RunOptions& options = {}) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    RunResult r = wait(start(args, options), options);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  }
+
+private:
+  fs::path root_;
+};
+
+/// A unit square of the built-in domain (tags 1 left, 2 right, 3 walls), in the sandbox.
+std::string square(const Sandbox& box, const std::string& name = "square.msh", const std::string& size = "0.25") {
+  const RunResult r = box.run({"mesh", "square", name, "--size", size, "--quiet"});
+  REQUIRE(r.status == 0);
+  return name;
+}
+
+/// Runs `args`, which must fail with `status`, and checks that the sandbox holds exactly what it
+/// held before (the same names, the same sizes: nothing written, nothing removed).
+RunResult fails_leaving_nothing(const Sandbox& box, const std::vector<std::string>& args, int status, const RunOptions& options = {}) {
+  const auto before = box.listing();
+  const RunResult r = box.run(args, options);
+  INFO(r);
+  CHECK(r.status == status);
+  CHECK(box.listing() == before);
+  return r;
+}
+
+// A Gmsh 2.2 file of the unit square in two triangles, `clockwise` ones when asked (every element
+// inverted), with an optional scalar vertex field "h".
+std::string two_triangles(bool clockwise, const std::vector<double>& h = {}) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n$EndNodes\n$Elements\n6\n";
+  s << "1 1 2 1 1 1 2\n2 1 2 2 2 2 3\n3 1 2 3 3 3 4\n4 1 2 3 3 4 1\n";
+  if (clockwise) s << "5 2 2 0 1 1 3 2\n6 2 2 0 1 1 4 3\n";
+  else s << "5 2 2 0 1 1 2 3\n6 2 2 0 1 1 3 4\n";
+  s << "$EndElements\n";
+  if (!h.empty()) {
+    s << "$NodeData\n1\n\"h\"\n1\n0.0\n3\n0\n1\n4\n";
+    for (std::size_t i = 0; i < 4; ++i) s << i + 1 << " " << h[i] << "\n";
+    s << "$EndNodeData\n";
+  }
+  return s.str();
+}
+
+}  // namespace
+
+// ---- outputs written on failure, the input destroyed ----------------------------------------------
+
+TEST_CASE("issue 27: refine with --report in a missing folder writes no OUT", "[apps][failure]") {
+  Sandbox box;
+  const std::string in = square(box);
+  const RunResult r = fails_leaving_nothing(box, {"refine", in, "out.msh", "--size", "0.2", "--report", "nodir/r.json"}, 1);
+  CHECK(contains(r.err, "nodir/r.json"));
+  CHECK(!box.exists("out.msh"));
+  // The same with the mesh in a missing folder and the report where it could go.
+  fails_leaving_nothing(box, {"refine", in, "nodir/out.msh", "--size", "0.2", "--report", "r.json"}, 1);
+  CHECK(!box.exists("r.json"));
+}
+
+TEST_CASE("issue 27: --report naming the input is refused before the run, the input kept", "[apps][failure]") {
+  Sandbox box;
+  const std::string in = square(box);
+  const std::string original = box.read(in);
+  for (const std::string command : {"refine", "coarsen", "swap"}) {
+    std::vector<std::string> args = {command, in, "out.msh", "--report", in};
+    if (command != "swap") args.insert(args.end(), {"--size", "0.3"});
+    const RunResult r = fails_leaving_nothing(box, args, 2);
+    CHECK(contains(r.err, "--report"));
+    CHECK(box.read(in) == original);
+  }
+  // Through a symlink, a hard link, and a path spelled differently.
+  fs::create_symlink(box.path(in), box.path("link.msh"));
+  fs::create_hard_link(box.path(in), box.path("hard.msh"));
+  fs::create_directories(box.path("sub"));
+  for (const std::string& report : std::vector<std::string>{"link.msh", "hard.msh", "./sub/../square.msh", box.path(in)}) {
+    INFO(report);
+    fails_leaving_nothing(box, {"refine", in, "out.msh", "--size", "0.3", "--report", report}, 2);
+    CHECK(box.read(in) == original);
+  }
+}
+
+TEST_CASE("issue 27: OUT equal to the input, or to the report, is refused before the run", "[apps][failure]") {
+  Sandbox box;
+  const std::string in = square(box);
+  const std::string original = box.read(in);
+  fs::create_symlink(box.path(in), box.path("link.msh"));
+  // OUT is the input (itself, through a symlink), OUT is the report, the report is OUT's .sol.
+  fails_leaving_nothing(box, {"refine", in, in, "--size", "0.3"}, 2);
+  fails_leaving_nothing(box, {"refine", in, "link.msh", "--size", "0.3"}, 2);
+  fails_leaving_nothing(box, {"convert", in, "link.msh"}, 2);
+  fails_leaving_nothing(box, {"refine", "link.msh", in, "--size", "0.3"}, 2);
+  const RunResult same = fails_leaving_nothing(box, {"refine", in, "out.msh", "--size", "0.3", "--report", "out.msh"}, 2);
+  CHECK(contains(same.err, "same file"));
+  fails_leaving_nothing(box, {"refine", in, "out.mesh", "--size", "0.3", "--report", "out.sol"}, 2);
+  fails_leaving_nothing(box, {"mesh", "square", "m.msh", "--report", "m.msh"}, 2);
+  fails_leaving_nothing(box, {"deformation", in, in, "--out", "link.msh"}, 2);
+  CHECK(box.read(in) == original);
+}
+
+TEST_CASE("issue 27: a move whose --out folder holds the input is refused, the input kept", "[apps][failure]") {
+  Sandbox box;
+  fs::create_directories(box.path("frames"));
+  const std::string in = square(box, "frames/frame_0000.vtu");
+  const std::string original = box.read(in);
+  const RunResult r = fails_leaving_nothing(box, {"move", in, "moved.msh", "--tag", "1", "--translate", "0.05,0", "--out", "frames"}, 2);
+  CHECK(contains(r.err, "--out"));
+  CHECK(box.read(in) == original);
+  // Its parent folder holds it too; so does '.'.
+  fails_leaving_nothing(box, {"move", in, "moved.msh", "--tag", "1", "--translate", "0.05,0", "--out", "."}, 2);
+  // OUT under a name the frames folder receives.
+  const std::string other = square(box, "other.msh");
+  fails_leaving_nothing(box, {"move", other, "frames/frame_0001.vtu", "--tag", "1", "--translate", "0.05,0", "--out", "frames"}, 2);
+  fails_leaving_nothing(box, {"move", other, "moved.msh", "--tag", "1", "--translate", "0.05,0", "--out", "frames", "--report", "frames/report.json"}, 2);
+  fails_leaving_nothing(box, {"move", other, "moved.msh", "--tag", "1", "--translate", "0.05,0", "--out", "frames", "--report", "frames/move.pvd"}, 2);
+  CHECK(box.read(in) == original);
+}
+
+TEST_CASE("issue 27: a move that exits 3 leaves no frames, SVG, .pvd, report or OUT", "[apps][failure]") {
+  Sandbox box;
+  REQUIRE(box.run({"mesh", "disk-in-duct", "duct.msh", "--size", "0.25", "--quiet"}).status == 0);
+  // The disk pushed through the outflow wall: the movement stage exhausts its halvings.
+  const std::vector<std::string> move = {"move", "duct.msh", "moved.msh", "--tag", "body", "--translate", "12,0", "--settle", "0", "--quiet"};
+  std::vector<std::string> with_out = move;
+  with_out.insert(with_out.end(), {"--out", "frames", "--report", "r.json"});
+  const RunResult r = fails_leaving_nothing(box, with_out, 3);
+  CHECK(!box.exists("frames"));
+  // A folder that exists with a user's file: the file stays, nothing else appears.
+  fs::create_directories(box.path("mine"));
+  box.write("mine/notes.txt", "my notes");
+  std::vector<std::string> into_mine = move;
+  into_mine.insert(into_mine.end(), {"--out", "mine"});
+  fails_leaving_nothing(box, into_mine, 3);
+  CHECK(box.read("mine/notes.txt") == "my notes");
+  // --move-only fails the same way, and leaves nothing either.
+  std::vector<std::string> only = into_mine;
+  only.push_back("--move-only");
+  fails_leaving_nothing(box, only, 3);
+  // A run that succeeds into that folder adds its frames beside the user's file.
+  const RunResult ok = box.run({"move", "duct.msh", "moved.msh", "--tag", "body", "--translate", "0.2,0", "--out", "mine", "--quiet"});
+  INFO(ok);
+  REQUIRE(ok.status == 0);
+  CHECK(box.read("mine/notes.txt") == "my notes");
+  CHECK(box.exists("mine/frame_0000.vtu"));
+  CHECK(box.exists("mine/move.pvd"));
+  CHECK(box.exists("mine/report.json"));
+  CHECK(box.exists("moved.msh"));
+  for (const auto& [name, size] : box.listing()) CHECK(!contains(name, ".evomesh-"));
+}
+
+TEST_CASE("issue 27: a demo that is refused leaves no folder", "[apps][failure]") {
+  Sandbox box;
+  const RunResult r = fails_leaving_nothing(box, {"demo", "sphere-in-box", "--size", "1e-9", "--out", "out"}, 2);
+  CHECK(contains(r.err, "tetrahedra"));
+  fails_leaving_nothing(box, {"demo", "sphere-in-box", "--size", "4.9e-324", "--out", "out"}, 2);
+}
+
+// ---- temporaries: unique, short, never a user's -------------------------------------------------
+
+TEST_CASE("issue 27: a user's own OUT.tmp survives a run that writes OUT", "[apps][failure]") {
+  Sandbox box;
+  const std::string in = square(box);
+  box.write("out.msh.tmp", "mine");
+  box.write("r.json.tmp", "mine too");
+  const RunResult r = box.run({"refine", in, "out.msh", "--size", "0.3", "--report", "r.json", "--quiet"});
+  INFO(r);
+  REQUIRE(r.status == 0);
+  CHECK(box.read("out.msh.tmp") == "mine");
+  CHECK(box.read("r.json.tmp") == "mine too");
+  CHECK(box.run({"info", "out.msh", "--quiet"}).status == 0);
+  // And a failing run leaves it too.
+  fails_leaving_nothing(box, {"refine", in, "out.msh", "--size", "0.3", "--report", "nodir/r.json"}, 1);
+  CHECK(box.read("out.msh.tmp") == "mine");
+}
+
+TEST_CASE("issue 27: an output name of 255 bytes is written (its temporary is short)", "[apps][failure]") {
+  Sandbox box;
+  const std::string in = square(box);
+  const std::string name = std::string(251, 'a') + ".msh", report = std::string(250, 'r') + ".json";
+  REQUIRE(name.size() == 255);
+  const RunResult r = box.run({"refine", in, name, "--size", "0.3", "--report", report, "--quiet"});
+  INFO(r);
+  CHECK(r.status == 0);
+  CHECK(box.exists(name));
+  CHECK(box.exists(report));
+  CHECK(box.run({"info", name, "--quiet"}).status == 0);
+  for (const auto& [entry, size] : box.listing()) CHECK(!contains(entry, ".evomesh-"));
+  // A name of 256 bytes is the file system's refusal: exit 1, nothing written.
+  fails_leaving_nothing(box, {"refine", in, std::string(252, 'b') + ".msh", "--size", "0.3"}, 1);
+}
+
+TEST_CASE("issue 27: two runs writing one output at once: the file is always one complete output", "[apps][failure]") {
+  Sandbox box;
+  const std::string in = square(box, "square.msh", "0.1");
+  // The two outputs, apart: each run's own bytes (the output is deterministic).
+  REQUIRE(box.run({"refine", in, "a.msh", "--size", "0.05", "--quiet"}).status == 0);
+  REQUIRE(box.run({"refine", in, "b.msh", "--size", "0.07", "--quiet"}).status == 0);
+  const std::string a = box.read("a.msh"), b = box.read("b.msh");
+  REQUIRE(a != b);
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const pid_t first = box.start({"refine", in, "out.msh", "--size", "0.05", "--report", "r.json", "--quiet"}, {}, 1);
+    const pid_t second = box.start({"refine", in, "out.msh", "--size", "0.07", "--report", "r.json", "--quiet"}, {}, 2);
+    const RunResult r1 = box.wait(first, {}, 1), r2 = box.wait(second, {}, 2);
+    INFO("attempt " << attempt << "\n" << r1 << "\n" << r2);
+    CHECK(r1.status == 0);
+    CHECK(r2.status == 0);
+    const std::string out = box.read("out.msh");
+    CHECK((out == a || out == b));
+    const std::string report = box.read("r.json");
+    CHECK(report.rfind("{", 0) == 0);
+    CHECK(report.size() > 2);
+    CHECK(report.compare(report.size() - 2, 2, "}\n") == 0);
+    CHECK(contains(report, "\"final\""));
+    for (const auto& [entry, size] : box.listing()) CHECK(!contains(entry, ".evomesh-"));
+  }
+}
+
+// ---- lost errors and wrong codes --------------------------------------------------------------------
+
+TEST_CASE("issue 27: a write error on standard output is exit 1, and renames nothing", "[apps][failure]") {
+  Sandbox box;
+  const std::string in = square(box);
+  RunOptions full;
+  full.stdout_path = "/dev/full";
+  CHECK(box.run({"info", in, "--json"}, full).status == 1);
+  CHECK(box.run({"info", in}, full).status == 1);
+  CHECK(box.run({"--version"}, full).status == 1);
+  CHECK(box.run({"help", "refine"}, full).status == 1);
+  // The summary line of refine, the report to "-": their loss fails the run before OUT is renamed.
+  const RunResult summary = fails_leaving_nothing(box, {"refine", in, "out.msh", "--size", "0.3"}, 1, full);
+  CHECK(contains(summary.err, "standard output"));
+  fails_leaving_nothing(box, {"refine", in, "out.msh", "--size", "0.3", "--report", "-"}, 1, full);
+  fails_leaving_nothing(box, {"mesh", "square", "m.msh"}, 1, full);
+  // --quiet prints nothing: the run succeeds.
+  CHECK(box.run({"refine", in, "out.msh", "--size", "0.3", "--quiet"}, full).status == 0);
+}
+
+TEST_CASE("issue 27: info --json on an inverted mesh prints the report with valid false, exit 1", "[apps][failure]") {
+  Sandbox box;
+  box.write("inverted.msh", two_triangles(true));
+  const RunResult r = box.run({"info", "inverted.msh", "--json"});
+  INFO(r);
+  CHECK(r.status == 1);
+  CHECK(contains(r.out, "\"valid\": false"));
+  CHECK(contains(r.out, "\"elements\": 2"));
+  CHECK(contains(r.out, "--reorient"));
+  CHECK(r.out.rfind("{", 0) == 0);  // one JSON object, alone on stdout
+  CHECK(r.out.size() > 2);
+  CHECK(r.out.compare(r.out.size() - 2, 2, "}\n") == 0);
+  CHECK(contains(r.err, "consistently reversed"));
+  const RunResult text = box.run({"info", "inverted.msh"});
+  CHECK(text.status == 1);
+  CHECK(contains(text.out, "inverted.msh"));
+  // --reorient makes it valid; a file that does not parse stays an error without a report.
+  CHECK(box.run({"info", "inverted.msh", "--json", "--reorient"}).status == 0);
+  box.write("broken.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n2\n1 0 0\n");
+  const RunResult broken = box.run({"info", "broken.msh", "--json"});
+  CHECK(broken.status == 1);
+  CHECK(broken.out.empty());
+}
+
+TEST_CASE("issue 27: a rotation of 1e308 degrees is refused naming --rotate (exit 2)", "[apps][failure]") {
+  Sandbox box;
+  const std::string in = square(box);
+  const RunResult r = fails_leaving_nothing(box, {"move", in, "out.msh", "--tag", "1", "--rotate", "1e308", "--about", "0,0"}, 2);
+  CHECK(contains(r.err, "--rotate"));
+  fails_leaving_nothing(box, {"move", in, "out.msh", "--tag", "1", "--rotate", "-1e20", "--about", "0,0", "--cycles", "3"}, 2);
+  const RunResult far = fails_leaving_nothing(box, {"move", in, "out.msh", "--tag", "1", "--translate", "1e300,0"}, 2);
+  CHECK(contains(far.err, "--translate"));
+  fails_leaving_nothing(box, {"move", in, "out.msh", "--tag", "1", "--rotate", "10", "--about", "1e300,0"}, 2);
+}
+
+TEST_CASE("issue 27: tags the mesh does not have exit 2 naming the tags it has", "[apps][failure]") {
+  Sandbox box;
+  const std::string in = square(box);
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"move", in, "out.msh", "--tag", "99", "--translate", "0.1,0"},
+        std::vector<std::string>{"move", in, "out.msh", "--tag", "nosuch", "--translate", "0.1,0"},
+        std::vector<std::string>{"move", in, "out.msh", "--tag", "1", "--sliding", "99", "--translate", "0.1,0"},
+        std::vector<std::string>{"move", in, "out.msh", "--tag", "left", "--sliding", "walls,nosuch", "--translate", "0.1,0"},
+        std::vector<std::string>{"move", in, "out.msh", "--tag", "1", "--translate", "0.1,0", "--move-only", "--sliding", "7"},
+        std::vector<std::string>{"refine", in, "out.msh", "--tag-size", "99=0.1"},
+        std::vector<std::string>{"refine", in, "out.msh", "--tag-size", "nosuch=0.1"}}) {
+    const RunResult r = fails_leaving_nothing(box, args, 2);
+    CHECK(contains(r.err, "1 left, 2 right, 3 walls"));
+  }
+  // By number and by name, the tags it has are taken.
+  CHECK(box.run({"move", in, "out.msh", "--tag", "left", "--sliding", "3", "--translate", "0.02,0", "--quiet"}).status == 0);
+}
+
+// ---- no bound on size or memory -----------------------------------------------------------------------
+
+TEST_CASE("issue 27: sizes beyond the memory are refused at once, whatever --max-elements says", "[apps][failure]") {
+  Sandbox box;
+  const std::string in = square(box);
+  box.write("field.msh", two_triangles(false, {0.5, 0.5, 0.25, 0.5}));
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"refine", in, "out.msh", "--size", "1e-12"},
+        std::vector<std::string>{"refine", in, "out.msh", "--size", "1e-12", "--max-elements", "1e30"},
+        std::vector<std::string>{"refine", in, "out.msh", "--tag-size", "1=1e-12"},
+        std::vector<std::string>{"refine", in, "out.msh", "--tag-size", "1=1e-12", "--max-elements", "1e300"},
+        std::vector<std::string>{"move", in, "out.msh", "--tag", "1", "--translate", "0.01,0", "--size", "1e-12", "--max-elements", "1e30"},
+        std::vector<std::string>{"adapt", "field.msh", "out.msh", "--error", "h", "--size", "1e-12", "--max-elements", "1e30"},
+        std::vector<std::string>{"adapt", "field.msh", "out.msh", "--error", "h", "--alpha", "1e150"},
+        std::vector<std::string>{"mesh", "sphere-in-box", "s.msh", "--size", "1e-9", "--max-elements", "1e40"},
+        std::vector<std::string>{"mesh", "square", "s.msh", "--size", "1e-12", "--max-elements", "1e40"}}) {
+    const RunResult r = fails_leaving_nothing(box, args, 2);
+    CHECK(contains(r.err, "the sizes ask for about"));
+    CHECK(r.seconds < 5.0);
+  }
+  // Under an address-space limit of 400 MB the default limit follows it: refused, not out of memory.
+  RunOptions limited;
+  limited.address_space = 400ull << 20;
+  const RunResult r = fails_leaving_nothing(box, {"refine", in, "out.msh", "--size", "0.0005"}, 2, limited);
+  CHECK(contains(r.err, "the sizes ask for about"));
+}
+
+TEST_CASE("issue 27: sizes that are subnormal, zero, negative or not finite exit 2 naming the option or field", "[apps][failure]") {
+  Sandbox box;
+  const std::string in = square(box);
+  for (const std::string option : {"--size", "--hmin", "--hmax"}) {
+    const RunResult r = fails_leaving_nothing(box, {"refine", in, "out.msh", option, "4.9e-324"}, 2);
+    CHECK(contains(r.err, option));
+  }
+  fails_leaving_nothing(box, {"refine", in, "out.msh", "--tag-size", "1=4.9e-324"}, 2);
+  fails_leaving_nothing(box, {"mesh", "square", "m.msh", "--size", "4.9e-324"}, 2);
+  fails_leaving_nothing(box, {"refine", in, "out.msh", "--size", "nan"}, 2);
+  fails_leaving_nothing(box, {"refine", in, "out.msh", "--size", "inf"}, 2);
+  fails_leaving_nothing(box, {"refine", in, "out.msh", "--size", "-1"}, 2);
+  // A vertex field of sizes with one subnormal value: refused at once, naming the field.
+  box.write("field.msh", two_triangles(false, {0.5, 0.5, 4.9e-324, 0.5}));
+  const RunResult field = fails_leaving_nothing(box, {"refine", "field.msh", "out.msh", "--size-field", "h"}, 2);
+  CHECK(contains(field.err, "--size-field h"));
+  CHECK(field.seconds < 5.0);
+  fails_leaving_nothing(box, {"move", "field.msh", "out.msh", "--tag", "1", "--translate", "0.01,0", "--size-field", "h"}, 2);
+  fails_leaving_nothing(box, {"adapt", "field.msh", "out.msh", "--error", "h", "--size-field", "h"}, 2);
+  // The same field with usable sizes is taken.
+  box.write("good.msh", two_triangles(false, {0.5, 0.5, 0.25, 0.5}));
+  CHECK(box.run({"refine", "good.msh", "out.msh", "--size-field", "h", "--quiet"}).status == 0);
+}
+
+// ---- the coordinate range ----------------------------------------------------------------------------
+
+namespace {
+// The unit square of `square` scaled by `factor`, as Gmsh 2.2 (its nodes' lines "id x y z").
+std::string scaled_square(const Sandbox& box, double factor) {
+  REQUIRE(box.run({"mesh", "square", "unit.msh", "--size", "0.25", "--msh22", "--quiet"}).status == 0);
+  std::istringstream in(box.read("unit.msh"));
+  std::ostringstream out;
+  out.precision(17);
+  std::string line;
+  bool nodes = false;
+  long count = -1;
+  while (std::getline(in, line)) {
+    if (line == "$Nodes") {
+      nodes = true;
+      out << line << "\n";
+      continue;
+    }
+    if (line == "$EndNodes") nodes = false;
+    if (nodes && count < 0) {
+      count = std::stol(line);
+    } else if (nodes) {
+      std::istringstream fields(line);
+      long id = 0;
+      double x = 0, y = 0, z = 0;
+      fields >> id >> x >> y >> z;
+      out << id << " " << x * factor << " " << y * factor << " " << z * factor << "\n";
+      continue;
+    }
+    out << line << "\n";
+  }
+  fs::remove(box.path("unit.msh"));
+  return out.str();
+}
+}  // namespace
+
+TEST_CASE("issue 27: refine of a mesh scaled near the coordinate range writes nothing it could not read", "[apps][failure]") {
+  // The square scaled to [0, 1e-39]: every coordinate of the input is 0 or at least 1e-40, the
+  // readers' smallest magnitude (io/format_support.h, coordinate_in_range: the exact predicates'
+  // supported range). Refined at 5e-41 it gets vertices nearer the walls x = 0 and y = 0 than 1e-40
+  // (exact midpoints such as 6.25e-41), which evomesh's own readers refuse. The writer refuses them
+  // too: exit 1 naming the point and the range, and no file (before, the file was written and could
+  // not be read back).
+  Sandbox box;
+  box.write("tiny.msh", scaled_square(box, 1e-39));
+  REQUIRE(box.run({"info", "tiny.msh", "--quiet"}).status == 0);
+  const auto before = box.listing();
+  const RunResult r = box.run({"refine", "tiny.msh", "out.msh", "--size", "5e-41", "--quiet"});
+  INFO(r);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("outside the supported range [1e-40, 1e40]") != std::string::npos);
+  CHECK(box.listing() == before);
+  // At a scale the range holds (the same square at 1e-30, refined to 5e-32) the output reads back.
+  box.write("small.msh", scaled_square(box, 1e-30));
+  REQUIRE(box.run({"refine", "small.msh", "small_out.msh", "--size", "5e-32", "--quiet"}).status == 0);
+  CHECK(box.run({"info", "small_out.msh", "--quiet"}).status == 0);
+}
