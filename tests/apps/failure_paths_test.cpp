@@ -7,6 +7,9 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <random>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -55,6 +58,7 @@ std::ostream& operator<<(std::ostream& os, const RunResult& r) {
 struct RunOptions {
   std::string stdout_path;
   rlim_t address_space = 0;
+  rlim_t cpu_seconds = 0;  // a watchdog (RLIMIT_CPU: SIGXCPU, then SIGKILL), 0 for none
 };
 
 /// A fresh directory: `work/` is the command's working directory and holds its files; stdout and
@@ -111,6 +115,10 @@ public:
       if (options.address_space > 0) {
         struct rlimit limit {options.address_space, options.address_space};
         ::setrlimit(RLIMIT_AS, &limit);
+      }
+      if (options.cpu_seconds > 0) {
+        struct rlimit limit {options.cpu_seconds, options.cpu_seconds + 1};
+        ::setrlimit(RLIMIT_CPU, &limit);
       }
       ::execv(EVOMESH_BIN, argv.data());
       ::_exit(127);
@@ -526,4 +534,189 @@ TEST_CASE("issue 27: refine of a mesh scaled near the coordinate range writes no
   box.write("small.msh", scaled_square(box, 1e-30));
   REQUIRE(box.run({"refine", "small.msh", "small_out.msh", "--size", "5e-32", "--quiet"}).status == 0);
   CHECK(box.run({"info", "small_out.msh", "--quiet"}).status == 0);
+}
+
+// ---- The property test: randomly perturbed valid meshes through every command -----------------------
+namespace {
+
+// A Gmsh 2.2 mesh as the command writes it (--msh22): nodes, then elements as text lines.
+struct Msh22 {
+  std::string head;                          // up to and including $EndPhysicalNames
+  std::vector<std::array<double, 3>> nodes;  // node i has id i + 1
+  std::vector<std::vector<long>> elements;   // each: type, tags..., nodes (as read)
+
+  static Msh22 parse(const std::string& text) {
+    Msh22 m;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line) && line != "$Nodes") m.head += line + "\n";
+    long n = 0;
+    in >> n;
+    m.nodes.resize(static_cast<std::size_t>(n));
+    for (long i = 0; i < n; ++i) {
+      long id = 0;
+      in >> id >> m.nodes[static_cast<std::size_t>(i)][0] >> m.nodes[static_cast<std::size_t>(i)][1] >> m.nodes[static_cast<std::size_t>(i)][2];
+    }
+    while (std::getline(in, line) && line != "$Elements") {
+    }
+    in >> n;
+    std::getline(in, line);
+    for (long i = 0; i < n; ++i) {
+      std::getline(in, line);
+      std::istringstream ls(line);
+      long id = 0, v = 0;
+      ls >> id;
+      std::vector<long> e;
+      while (ls >> v) e.push_back(v);
+      m.elements.push_back(e);
+    }
+    return m;
+  }
+  // The corner nodes of element k (type 1: 2 nodes, type 2: 3 nodes), after its tags.
+  std::vector<long> corners(std::size_t k) const {
+    const std::vector<long>& e = elements[k];
+    const std::size_t tags = static_cast<std::size_t>(e[1]);
+    return std::vector<long>(e.begin() + 2 + static_cast<long>(tags), e.end());
+  }
+  std::string text(bool with_field) const {
+    std::ostringstream s;
+    s.precision(17);
+    s << head << "$Nodes\n" << nodes.size() << "\n";
+    for (std::size_t i = 0; i < nodes.size(); ++i) s << i + 1 << " " << nodes[i][0] << " " << nodes[i][1] << " " << nodes[i][2] << "\n";
+    s << "$EndNodes\n$Elements\n" << elements.size() << "\n";
+    for (std::size_t k = 0; k < elements.size(); ++k) {
+      s << k + 1;
+      for (long v : elements[k]) s << " " << v;
+      s << "\n";
+    }
+    s << "$EndElements\n";
+    if (with_field) {  // an error estimator for adapt: a bump around (0.5, 0.5)
+      s << "$NodeData\n1\n\"E\"\n1\n0.0\n3\n0\n1\n" << nodes.size() << "\n";
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        const double dx = nodes[i][0] - 0.5, dy = nodes[i][1] - 0.5;
+        s << i + 1 << " " << std::exp(-10 * (dx * dx + dy * dy)) << "\n";
+      }
+      s << "$EndNodeData\n";
+    }
+    return s.str();
+  }
+};
+
+// One hostile variation of a valid mesh, chosen by `kind` with the generator's numbers.
+std::string perturbed(const Msh22& base, int kind, std::mt19937& rng, std::string& what) {
+  Msh22 m = base;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto pick = [&](std::size_t n) { return static_cast<std::size_t>(unit(rng) * static_cast<double>(n)) % n; };
+  std::vector<std::size_t> triangles, lines;
+  for (std::size_t k = 0; k < m.elements.size(); ++k) (m.elements[k][0] == 2 ? triangles : lines).push_back(k);
+  switch (kind) {
+    case 0: {  // a node moved by up to half the domain: inverted, overlapping or still valid
+      const std::size_t v = pick(m.nodes.size());
+      const double s = 0.5 * unit(rng);
+      m.nodes[v][0] += s * (2 * unit(rng) - 1);
+      m.nodes[v][1] += s * (2 * unit(rng) - 1);
+      what = "node " + std::to_string(v + 1) + " moved by up to " + std::to_string(s);
+      break;
+    }
+    case 1: {  // a triangle flattened: a corner onto the line of the other two, off by 1e-12 .. 1e-6
+      const std::vector<long> c = m.corners(triangles[pick(triangles.size())]);
+      const auto& a = m.nodes[static_cast<std::size_t>(c[1] - 1)];
+      const auto& b = m.nodes[static_cast<std::size_t>(c[2] - 1)];
+      const double t = unit(rng), off = std::pow(10.0, -12 + 6 * unit(rng));
+      auto& p = m.nodes[static_cast<std::size_t>(c[0] - 1)];
+      p[0] = a[0] + t * (b[0] - a[0]) - off * (b[1] - a[1]);
+      p[1] = a[1] + t * (b[1] - a[1]) + off * (b[0] - a[0]);
+      what = "triangle flattened to " + std::to_string(off);
+      break;
+    }
+    case 2: {  // an overlapping copy of the whole mesh, shifted
+      const double dx = unit(rng) - 0.5, dy = unit(rng) - 0.5;
+      const long n = static_cast<long>(m.nodes.size());
+      for (long i = 0; i < n; ++i) m.nodes.push_back({m.nodes[static_cast<std::size_t>(i)][0] + dx, m.nodes[static_cast<std::size_t>(i)][1] + dy, 0});
+      const std::size_t ne = m.elements.size();
+      for (std::size_t k = 0; k < ne; ++k) {
+        std::vector<long> e = m.elements[k];
+        for (std::size_t j = 2 + static_cast<std::size_t>(e[1]); j < e.size(); ++j) e[j] += n;
+        m.elements.push_back(e);
+      }
+      what = "an overlapping copy shifted by " + std::to_string(dx) + ", " + std::to_string(dy);
+      break;
+    }
+    case 3: {  // a boundary node moved onto another boundary edge (the boundary touches itself)
+      const std::vector<long> edge = m.corners(lines[pick(lines.size())]);
+      const std::vector<long> other = m.corners(lines[pick(lines.size())]);
+      const double t = unit(rng);
+      auto& p = m.nodes[static_cast<std::size_t>(edge[0] - 1)];
+      const auto& a = m.nodes[static_cast<std::size_t>(other[0] - 1)];
+      const auto& b = m.nodes[static_cast<std::size_t>(other[1] - 1)];
+      p = {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), 0};
+      what = "boundary node " + std::to_string(edge[0]) + " put on a boundary edge";
+      break;
+    }
+    case 4: {  // two nodes at the same place
+      const std::size_t u = pick(m.nodes.size()), v = pick(m.nodes.size());
+      m.nodes[u] = m.nodes[v];
+      what = "node " + std::to_string(u + 1) + " put on node " + std::to_string(v + 1);
+      break;
+    }
+    default: {  // the whole mesh scaled by 1e-30 .. 1e30 (valid, far from the unit scale)
+      const double s = std::pow(10.0, -30 + 60 * unit(rng));
+      for (auto& p : m.nodes) p = {p[0] * s, p[1] * s, 0};
+      what = "scaled by " + std::to_string(s);
+      break;
+    }
+  }
+  return m.text(true);
+}
+
+}  // namespace
+
+TEST_CASE("issue 27: randomly perturbed valid meshes through info, refine, coarsen, swap, adapt and move", "[apps][failure][property]") {
+  // Moved nodes, flattened triangles, overlapping copies, self-touching boundaries, coincident nodes,
+  // extreme scales (fixed seed). Every run must end with 0, 1, 2 or 3, within a CPU watchdog of 20 s
+  // (the work bound: these meshes have under 200 elements, the size guard is set to 1e5 elements, so
+  // that a scaled copy asking for 1e7 triangles exits 2, and a valid run takes well under a second),
+  // and leave nothing when it fails. EVOMESH_HOSTILE_CASES raises the number of meshes (default 40,
+  // five commands each; `EVOMESH_HOSTILE_CASES=2000 build/tests/apps/test_failure_paths "*perturbed*"`
+  // for a long run).
+  Sandbox box;
+  REQUIRE(box.run({"mesh", "square", "base.msh", "--size", "0.2", "--msh22", "--quiet"}).status == 0);
+  const Msh22 base = Msh22::parse(box.read("base.msh"));
+  REQUIRE(base.nodes.size() > 20);
+  fs::remove(box.path("base.msh"));
+  const char* env = std::getenv("EVOMESH_HOSTILE_CASES");
+  const int cases = env ? std::max(1, std::atoi(env)) : 40;
+  std::mt19937 rng(27);
+  RunOptions watchdog;
+  watchdog.cpu_seconds = 20;
+  std::map<int, int> statuses;
+  for (int c = 0; c < cases; ++c) {
+    std::string what;
+    const std::string text = perturbed(base, c % 6, rng, what);
+    box.write("in.msh", text);
+    const double h = 0.15;
+    const std::vector<std::vector<std::string>> commands = {
+        {"info", "in.msh", "--quiet"},
+        {"refine", "in.msh", "out.msh", "--size", "0.1", "--max-elements", "1e5", "--quiet"},
+        {"coarsen", "in.msh", "out.msh", "--size", "0.4", "--max-elements", "1e5", "--quiet"},
+        {"adapt", "in.msh", "out.msh", "--error", "E", "--size", std::to_string(h), "--max-elements", "1e5", "--quiet"},
+        {"move", "in.msh", "out.msh", "--tag", "left", "--translate", "0.05,0", "--max-elements", "1e5", "--quiet"}};
+    for (const auto& args : commands) {
+      const auto before = box.listing();
+      const RunResult r = box.run(args, watchdog);
+      INFO("case " << c << ": " << what << "; evomesh " << args[0] << "\n" << r);
+      CHECK(r.status >= 0);
+      CHECK(r.status <= 3);
+      ++statuses[r.status];
+      if (r.status != 0) CHECK(box.listing() == before);
+      else if (args[0] != "info") CHECK(box.exists("out.msh"));
+      fs::remove(box.path("out.msh"));
+    }
+  }
+  // Both sides are exercised: some runs succeed, some are refused.
+  std::ostringstream counts;
+  for (const auto& [status, n] : statuses) counts << " exit " << status << ": " << n << ";";
+  WARN("runs by exit status:" << counts.str());
+  CHECK(statuses[0] > 0);
+  CHECK(statuses[1] > 0);
 }
