@@ -20,7 +20,7 @@
 //      None       light grey triangles and no colour bar.
 //  - Output is deterministic: the same mesh and options give the same bytes (faces and edges in
 //    index order, pixel coordinates written as %.2f, no time stamp). The file is written through
-//    io_detail::write_file_atomically (PATH.tmp renamed over PATH): InputError naming the path when
+//    io_detail::write_file_atomically (a unique temporary beside PATH renamed over it): InputError naming the path when
 //    it cannot be written, nothing left behind.
 #pragma once
 

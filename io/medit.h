@@ -47,7 +47,7 @@
 //  supported") or any other type, other SolAt* blocks and unknown keywords, a missing End.
 //  Writing: exactly that layout, one size per line with 17 significant digits; a dim other than 2 or 3
 //  or a size that is not positive and finite is std::invalid_argument. write_medit_sol writes
-//  atomically (PATH.tmp renamed over PATH), like write_medit.
+//  atomically (a unique temporary beside PATH, created with O_EXCL, renamed over it), like write_medit.
 #pragma once
 
 #include <string>

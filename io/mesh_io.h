@@ -11,7 +11,7 @@
 //    warnings) in format_support.h.
 //  - write_mesh: by extension; .msh is written as MSH 4.1 unless WriteOptions::msh22; the encoding
 //    by WriteOptions::encoding. Writers build the
-//    file in memory and write it atomically (PATH.tmp renamed over PATH); on failure nothing is left
+//    file in memory and write it atomically (a unique temporary beside PATH, created with O_EXCL, renamed over it); on failure nothing is left
 //    behind and an InputError names the path. The same MeshData always gives the same bytes.
 //
 // Warnings (unused nodes dropped, untagged boundary elements, point elements ignored...) are appended

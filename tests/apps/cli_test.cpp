@@ -5,6 +5,8 @@
 // mirrored) of a mesh is one line of arithmetic.
 #include <catch2/catch.hpp>
 
+#include "sandbox.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -22,7 +24,6 @@
 #include <vector>
 
 #include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -40,13 +41,6 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string data_file(const std::string& name) { return std::string(EVOMESH_TEST_DATA) + "/io/" + name; }
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // ---- a minimal JSON reader: enough to prove that stdout is exactly one object ----------------------
 
@@ -228,82 +222,14 @@ JsonValue parse_json(const std::string& text) { return JsonParser(text).parse_do
 
 // ---- running the command -------------------------------------------------------------------------
 
-struct RunResult {
-  int status = -1;  // the exit status; 128 + signal when killed by a signal
-  std::string out;
-  std::string err;
+using evomesh_test::RunResult;
+
+/// A fresh directory for one test (tests/apps/sandbox.h).
+struct Sandbox : evomesh_test::Sandbox {
+  Sandbox() : evomesh_test::Sandbox("evomesh_cli_test_") {}
 };
 
-std::ostream& operator<<(std::ostream& os, const RunResult& r) {
-  return os << "exit " << r.status << "\n--- stdout ---\n" << r.out << "\n--- stderr ---\n" << r.err;
-}
-
-/// A fresh directory for one test: `work/` is the command's working directory and holds its files;
-/// stdout and stderr are captured beside it, so that listing `work/` shows exactly what a run left.
-class Sandbox {
-public:
-  Sandbox() {
-    static int counter = 0;
-    root_ = fs::temp_directory_path() / ("evomesh_cli_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(root_);
-    fs::create_directories(root_ / "work");
-  }
-  ~Sandbox() {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
-  Sandbox(const Sandbox&) = delete;
-  Sandbox& operator=(const Sandbox&) = delete;
-
-  std::string path(const std::string& name) const { return (root_ / "work" / name).string(); }
-  std::string write(const std::string& name, const std::string& content) const {
-    std::ofstream(path(name), std::ios::binary) << content;
-    return path(name);
-  }
-  std::string read(const std::string& name) const { return slurp(path(name)); }
-  bool exists(const std::string& name) const { return fs::exists(path(name)); }
-  /// The names in work/, sorted.
-  std::vector<std::string> files() const {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(root_ / "work")) names.push_back(entry.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-  }
-
-  /// Runs `evomesh ARGS...` in work/ with stdin from /dev/null.
-  RunResult run(const std::vector<std::string>& args) const {
-    const std::string out_path = (root_ / "stdout").string(), err_path = (root_ / "stderr").string();
-    const std::string work = (root_ / "work").string();
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addchdir_np(&actions, work.c_str());
-    std::vector<std::string> argv_strings{EVOMESH_BIN};
-    argv_strings.insert(argv_strings.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& a : argv_strings) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    const int spawned = posix_spawn(&pid, EVOMESH_BIN, &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (spawned != 0) throw std::runtime_error(std::string("cannot run ") + EVOMESH_BIN);
-    int wstatus = 0;
-    while (waitpid(pid, &wstatus, 0) < 0) {
-    }
-    RunResult r;
-    r.status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
-    r.out = slurp(out_path);
-    r.err = slurp(err_path);
-    return r;
-  }
-
-private:
-  fs::path root_;
-};
-
-bool contains(const std::string& haystack, const std::string& needle) { return haystack.find(needle) != std::string::npos; }
+using evomesh_test::contains;
 
 /// Every line of stderr is a warning ("evomesh: warning: ...").
 bool only_warnings(const std::string& err) {
