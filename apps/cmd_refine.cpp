@@ -47,6 +47,11 @@ void run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Me
     throw_size_refusal(e);
   }
   progress.finish();
+  for (const PipelineRecord& r : pipeline.records())
+    if (r.exhausted)
+      throw Incomplete("the enrichment reached its work bound (" + std::to_string(r.insertions + r.boundary_splits) +
+                       " insertions and splits) with triangles still to refine: features far below the size make the mesh "
+                       "grow without end (core2d/enrichment.h); nothing was written");
   listener.write_counts(collapses, insertions);
   const MeshInfo info = mesh_info_of(mesh);
   if (!info.valid) throw InternalError("the result is not a valid mesh: " + info.problems.front());

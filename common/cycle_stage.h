@@ -15,6 +15,7 @@ const char* to_string(CycleStage stage);
 /// removal that ends it: its swaps, its insertions and its refusals).
 struct EnrichmentCounts {
   std::size_t insertions = 0, boundary_splits = 0, swaps = 0, refused = 0;
+  bool exhausted = false;  // the pass ended at its work bound with elements still to refine (2D)
 };
 
 /// What one cycle did (the per-cycle entry of the report).

@@ -67,6 +67,8 @@ struct PipelineRecord {
   PipelineStage stage = PipelineStage::Swap;
   double seconds = 0.0;
   std::size_t collapses = 0, swaps = 0, insertions = 0, boundary_splits = 0, refused = 0;
+  bool exhausted = false;  // Enrich: the pass ended at its work bound (core2d/enrichment.h), the mesh
+                           // valid but not refined to rho everywhere
   std::vector<std::pair<std::string, std::size_t>> details;  // the dimension's own counts (3D sliver removal)
 };
 

@@ -57,6 +57,7 @@ void Pipeline<Mesh>::end_stage() {
       current_.boundary_splits = c.boundary_splits;
       current_.swaps = c.swaps;
       current_.refused = c.refused;
+      current_.exhausted = c.exhausted;
       enricher_.reset();
       break;
     }

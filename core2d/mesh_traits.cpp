@@ -56,7 +56,7 @@ std::unique_ptr<Traits2::Enricher> Traits2::make_enricher(Mesh& mesh, const Enri
 }
 
 EnrichmentCounts Traits2::enrichment_counts(const Enricher& enricher) {
-  return {enricher.n_insertions(), enricher.n_boundary_splits(), enricher.n_swaps(), enricher.n_refused()};
+  return {enricher.n_insertions(), enricher.n_boundary_splits(), enricher.n_swaps(), enricher.n_refused(), enricher.exhausted()};
 }
 
 ElementSnapshot<2> Traits2::snapshot(const Mesh& mesh, int f) {

@@ -347,3 +347,25 @@ TEST_CASE("issue 27: a triangle flat to 1e-12 against an interface ends the Voro
     }
   }
 }
+
+TEST_CASE("issue 27: a pass that reaches its work bound says so in the pipeline's record, the mesh valid", "[enrichment][small-features]") {
+  // A work bound far too small for the notch (work_factor 0.01): the pass must end at it with
+  // Refusal::Exhausted, exhausted() in the Enrich record (the command turns it into exit 3), and a
+  // valid mesh; with the default factor the same refinement is never exhausted.
+  evomesh_test::FloatingPointTrap trap;
+  std::vector<std::string> warnings;
+  const MeshData data = read_gmsh_file(std::string(EVOMESH_TEST_DATA) + "/core2d/notch_1e-3.msh", warnings);
+  for (const double factor : {0.01, 8.0}) {
+    TriMesh mesh = TriMesh::from_data(data, warnings);
+    PipelineOptions<TriMesh> options = refine_pipeline<TriMesh>();
+    options.rho.source = DensitySource::Uniform;
+    options.rho.uniform_length = 0.02;
+    options.enrichment.work_factor = factor;
+    Pipeline<TriMesh> pipeline(mesh, options);
+    pipeline.run();
+    bool exhausted = false;
+    for (const PipelineRecord& r : pipeline.records()) exhausted = exhausted || r.exhausted;
+    CHECK(exhausted == (factor < 1));
+    require_ok(mesh, "after the pass");
+  }
+}
