@@ -102,7 +102,8 @@ Command deformation_command() {
             }
             outputs.commit();
             return 0;
-          }};
+          },
+          {}};
 }
 
 }  // namespace evomesh::app

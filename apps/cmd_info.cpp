@@ -98,7 +98,8 @@ Command info_command() {
             if (args.json()) std::cout << info.to_json().dump() << "\n";
             else if (!args.quiet()) std::cout << path << "\n" << info.to_text();
             return info.valid ? 0 : 1;
-          }};
+          },
+          {}};
 }
 
 Command convert_command() {
@@ -128,7 +129,8 @@ Command convert_command() {
             outputs.commit();
             if (args.verbose()) std::cerr << "wrote " << args.positional()[1] << "\n";
             return 0;
-          }};
+          },
+          {}};
 }
 
 }  // namespace evomesh::app

@@ -168,7 +168,8 @@ Command mesh_command() {
                         << " vertices, angles " << info.min_angle_deg << " to " << info.max_angle_deg << " degrees, " << seconds << " s -> " << out << "\n";
             outputs.commit();
             return 0;
-          }};
+          },
+          {}};
 }
 
 }  // namespace evomesh::app
