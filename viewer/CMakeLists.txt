@@ -6,9 +6,15 @@ find_package(glfw3 REQUIRED)
 find_package(OpenGL REQUIRED)
 
 # The logic, testable without a window: stepping, colouring, the event history, camera, script.
-add_library(evomesh_viewer_logic STATIC app.cpp batch.cpp camera.cpp drivers.cpp runs.cpp scene3d.cpp step_script.cpp)
+# A file's actions are the command's (viewer/actions.h): its option tables, its size options and its
+# reading and writing of meshes come from the command's library, evomesh_cli (as for the Python module).
+if(NOT TARGET evomesh_cli)
+  message(WARNING "the viewer needs the command's library (EVOMESH_BUILD_APPS=ON): the viewer is not built")
+  return()
+endif()
+add_library(evomesh_viewer_logic STATIC actions.cpp app.cpp batch.cpp camera.cpp drivers.cpp layout.cpp runs.cpp scene3d.cpp step_script.cpp)
 target_include_directories(evomesh_viewer_logic PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(evomesh_viewer_logic PUBLIC evomesh_demos evomesh_core2d evomesh_core3d)
+target_link_libraries(evomesh_viewer_logic PUBLIC evomesh_cli evomesh_demos evomesh_core2d evomesh_core3d)
 
 add_executable(evomesh-viewer main.cpp renderer.cpp ui.cpp)
 target_link_libraries(evomesh-viewer PRIVATE evomesh_viewer_logic PkgConfig::IMGUI glfw OpenGL::GL ${CMAKE_DL_LIBS})

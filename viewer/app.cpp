@@ -3,12 +3,16 @@
 #include "common/element_quality.h"
 #include "core2d/mesh_info.h"
 #include "core3d/mesh_info.h"
+#include "apps/mesh_file.h"
+#include "viewer/actions.h"
 #include "viewer/runs.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <set>
 #include <unordered_map>
 
 namespace evomesh::viewer {
@@ -38,6 +42,8 @@ const char* to_string(ColorBy c) {
     case ColorBy::SigmaMin: return "sigma_min of the last move";
     case ColorBy::Rho: return "rho";
     case ColorBy::Field: return "user field";
+    case ColorBy::Region: return "region";
+    case ColorBy::Tag: return "boundary tag";
   }
   return "?";
 }
@@ -54,6 +60,20 @@ Rgb tag_color(int tag) {
   return palette[i];
 }
 
+Rgb category_color(int rank) {
+  static const Rgb palette[10] = {{0.12f, 0.47f, 0.71f}, {1.00f, 0.50f, 0.05f}, {0.17f, 0.63f, 0.17f}, {0.84f, 0.15f, 0.16f},
+                                  {0.55f, 0.34f, 0.29f}, {0.09f, 0.75f, 0.81f}, {0.58f, 0.40f, 0.74f}, {0.74f, 0.74f, 0.13f},
+                                  {0.40f, 0.76f, 0.98f}, {0.99f, 0.75f, 0.44f}};
+  return palette[((rank % 10) + 10) % 10];
+}
+
+std::string LegendEntry::label() const { return name.empty() ? std::to_string(number) : std::to_string(number) + " " + name; }
+
+const std::vector<std::string>& action_names() {
+  static const std::vector<std::string> names = {"view", "swap", "coarsen", "refine", "adapt", "move"};
+  return names;
+}
+
 const char* paper_section(OperationKind kind) {
   switch (kind) {
     case OperationKind::Swap: return "section 2";
@@ -68,6 +88,38 @@ const char* paper_section(OperationKind kind) {
 
 std::string RecordedEvent::describe() const {
   std::string s = to_string(kind);
+  s += applied() ? " applied" : std::string(" refused: ") + to_string(refusal);
+  s += " (";
+  s += paper_section(kind);
+  s += ")";
+  return s;
+}
+
+std::string RecordedEvent::operation_name(int dim) const {
+  const bool sliver_stage = stage == "sliver" || stage == "slivers";
+  if (dim == 3) {
+    switch (kind) {
+      case OperationKind::Swap: return vertices[2] >= 0 ? "sliver removal: 2-3 face swap" : "sliver removal: edge removal";
+      case OperationKind::Insertion: return sliver_stage ? "sliver removal: insertion" : "insertion";
+      case OperationKind::Smooth: return "sliver removal: smoothing";
+      case OperationKind::Collapse: return "edge collapse";
+      case OperationKind::BoundarySplit: return "boundary split";
+      case OperationKind::MoveSubstep: return "movement sub-step";
+    }
+  }
+  switch (kind) {
+    case OperationKind::Swap: return "Delaunay swap";
+    case OperationKind::Collapse: return "edge collapse";
+    case OperationKind::Insertion: return "insertion";
+    case OperationKind::BoundarySplit: return "boundary split";
+    case OperationKind::MoveSubstep: return "movement sub-step";
+    case OperationKind::Smooth: return "smoothing";
+  }
+  return to_string(kind);
+}
+
+std::string RecordedEvent::describe(int dim) const {
+  std::string s = operation_name(dim);
   s += applied() ? " applied" : std::string(" refused: ") + to_string(refusal);
   s += " (";
   s += paper_section(kind);
@@ -113,17 +165,26 @@ bool App::load_demo(const std::string& name) {
   }
   demo = name;
   file.clear();
-  return restart();
+  if (!restart()) return false;
+  if (auto_view && demo == "sphere-in-box") {  // the moving body is inside the box: cut through it
+    view3d.clip = true;
+    view3d.clip_axis = 1;
+    view3d.clip_fraction = 0.5;
+  }
+  return true;
 }
 
-bool App::load_file(const std::string& path) {
+bool App::load_file(const std::string& path, const std::string& action_name, const std::vector<std::string>& options) {
   demo.clear();
   file = path;
+  action = action_name;
+  action_options = options;
   return restart();
 }
 
 bool App::restart() {
   error.clear();
+  error_status = 0;
   driver.reset();
   mesh.reset();
   mesh3d.reset();
@@ -137,8 +198,14 @@ bool App::restart() {
   ++mesh_version;
   try {
     build_run(*this);
+  } catch (const InputError& e) {
+    error = e.what();
+    error_status = 1;
   } catch (const std::exception& e) {
     error = e.what();
+    error_status = demo.empty() ? 1 : 2;
+  }
+  if (!error.empty()) {
     driver.reset();
     mesh.reset();
     mesh3d.reset();
@@ -147,7 +214,137 @@ bool App::restart() {
   refresh_info();
   if (mesh3d) record_cycle_stat(*mesh3d, 0);
   else record_cycle_stat(*mesh, 0);
+  if (!demo.empty()) return true;
+  done = action == "view";
+  return action == "view" || start_action(action, action_options);
+}
+
+bool App::start_action(const std::string& name, const std::vector<std::string>& options) {
+  if (!mesh && !mesh3d) {
+    error = "no mesh is loaded";
+    error_status = 1;
+    return false;
+  }
+  std::unique_ptr<Driver> next;
+  try {
+    if (name == "view") next = std::make_unique<ViewDriver>();
+    else next = make_action_driver(*this, name, options);
+  } catch (const InputError& e) {
+    error = e.what();
+    error_status = 1;
+    return false;
+  } catch (const std::exception& e) {
+    error = e.what();
+    error_status = 2;
+    return false;
+  }
+  error.clear();
+  error_status = 0;
+  driver = std::move(next);
+  if (demo.empty()) {
+    action = name;
+    action_options = options;
+  }
+  id2vertex3d_.clear();
+  vertices_mapped3d_ = 0;
+  per_cycle.clear();
+  done = name == "view";
+  running = false;
+  steps = 0;
+  ++mesh_version;
+  refresh_info();
+  if (mesh3d) record_cycle_stat(*mesh3d, 0);
+  else record_cycle_stat(*mesh, 0);
+  if (auto_view && mesh3d && name == "move") {
+    // the moving tag's faces: the clipping plane through their middle, normal to y
+    const int tag = [&] {
+      for (std::size_t i = 0; i + 1 < options.size(); ++i)
+        if (options[i] == "--tag")
+          for (const int t : facet_tags())
+            if (std::to_string(t) == options[i + 1] || tag_name(t) == options[i + 1]) return t;
+      return -1;
+    }();
+    double lo = 1e300, hi = -1e300;
+    for (const core3d::BoundaryFace& f : mesh3d->boundary_faces())
+      if (f.tag == tag && f.tet >= 0 && !mesh3d->is_deleted(f.tet))
+        for (int v : f.v) {
+          lo = std::min(lo, mesh3d->point(v)[1]);
+          hi = std::max(hi, mesh3d->point(v)[1]);
+        }
+    const double extent = bbox_hi[1] - bbox_lo[1];
+    if (lo <= hi && extent > 0) {
+      view3d.clip = true;
+      view3d.clip_axis = 1;
+      view3d.clip_fraction = std::clamp((0.5 * (lo + hi) - bbox_lo[1]) / extent, 0.0, 1.0);
+    }
+  }
   return true;
+}
+
+bool App::save(const std::string& path) {
+  if (!mesh && !mesh3d) {
+    error = "nothing to save: no mesh is loaded";
+    return false;
+  }
+  try {
+    app::AnyMesh any;
+    any.dim = dim();
+    if (mesh3d) any.tet = *mesh3d;
+    else any.tri = *mesh;
+    app::save_mesh(path, any, WriteOptions{});
+  } catch (const std::exception& e) {
+    error = std::string("cannot save ") + path + ": " + e.what();
+    return false;
+  }
+  return true;
+}
+
+std::vector<int> App::regions() const {
+  std::set<int> r;
+  if (mesh)
+    for (core2d::FaceHandle f : mesh->faces()) r.insert(mesh->region(f));
+  if (mesh3d)
+    for (int t = 0; t < static_cast<int>(mesh3d->n_tet_slots()); ++t)
+      if (!mesh3d->is_deleted(t)) r.insert(mesh3d->region(t));
+  return {r.begin(), r.end()};
+}
+
+std::vector<int> App::facet_tags() const {
+  std::set<int> tags;
+  if (mesh) mesh->for_each_constrained_facet([&](const auto&, int tag) { tags.insert(tag); });
+  if (mesh3d) mesh3d->for_each_constrained_facet([&](const auto&, int tag) { tags.insert(tag); });
+  return {tags.begin(), tags.end()};
+}
+
+std::string App::tag_name(int number) const {
+  const std::map<int, std::string>* names = mesh ? &mesh->tag_names() : mesh3d ? &mesh3d->tag_names() : nullptr;
+  if (!names) return "";
+  const auto it = names->find(number);
+  return it == names->end() ? "" : it->second;
+}
+
+std::vector<LegendEntry> App::legend() const {
+  std::vector<LegendEntry> entries;
+  if (!mesh && !mesh3d) return entries;
+  if (color_by == ColorBy::Region || (mesh3d && color_by == ColorBy::Tag)) {
+    std::map<int, std::size_t> count;
+    if (mesh)
+      for (core2d::FaceHandle f : mesh->faces()) ++count[mesh->region(f)];
+    if (mesh3d)
+      for (int t = 0; t < static_cast<int>(mesh3d->n_tet_slots()); ++t)
+        if (!mesh3d->is_deleted(t)) ++count[mesh3d->region(t)];
+    int rank = 0;
+    for (const auto& [r, n] : count) entries.push_back(LegendEntry{true, r, tag_name(r), category_color(rank++), n});
+  }
+  const bool tags = color_by == ColorBy::Tag || (mesh3d && view3d.surface_by_tag && color_by != ColorBy::Region);
+  if (tags) {
+    std::map<int, std::size_t> count;
+    if (mesh) mesh->for_each_constrained_facet([&](const auto&, int tag) { ++count[tag]; });
+    if (mesh3d) mesh3d->for_each_constrained_facet([&](const auto&, int tag) { ++count[tag]; });
+    int rank = 0;
+    for (const auto& [t, n] : count) entries.push_back(LegendEntry{false, t, tag_name(t), mesh3d ? tag_color(t) : category_color(rank++), n});
+  }
+  return entries;
 }
 
 void App::record_cycle_stat(const TriMesh& m, int cycle) {
@@ -369,11 +566,22 @@ const RecordedEvent* App::last_event() const {
 
 std::string App::status_line() const {
   if (!driver) return error.empty() ? "nothing loaded" : error;
-  char buf[512];
+  char buf[768];
   const RecordedEvent* e = last_event();
-  const std::string what = e ? ("#" + std::to_string(e->index) + " " + e->describe() + " [" + e->stage + "]") : "no operation yet";
-  std::snprintf(buf, sizeof buf, "%s\ncycle %d/%d, stage %s%s | swaps %zu, collapses %zu, insertions %zu, boundary splits %zu, sub-steps %zu, refused %zu",
-                what.c_str(), std::min(driver->cycle() + 1, driver->n_cycles()), driver->n_cycles(), driver->stage_name().c_str(),
+  if (!e && action == "view" && demo.empty()) {
+    std::snprintf(buf, sizeof buf, "%s as it is: %zu %s, %zu vertices, %zu regions, %zu tags\n"
+                  "view mode: nothing changes until an action is chosen (the panel, or --action swap|coarsen|refine|adapt|move)",
+                  file.c_str(), info.elements, dim() == 3 ? "tetrahedra" : "triangles", info.vertices, regions().size(), facet_tags().size());
+    return buf;
+  }
+  // The operation shown and its own stage; the stage the driver goes on with when it differs (a
+  // core driver crosses into its next stage within the call that ends one).
+  const std::string what = e ? ("#" + std::to_string(e->index) + " " + e->describe(dim()) + " [stage " + e->stage + "]") : "no operation yet";
+  const std::string next = driver->stage_name();
+  const std::string stage = !e ? "stage " + next : next == e->stage ? "stage " + next : "next: stage " + next;
+  std::snprintf(buf, sizeof buf, "%s\n%s%scycle %d/%d, %s%s | swaps %zu, collapses %zu, insertions %zu, boundary splits %zu, sub-steps %zu, refused %zu",
+                what.c_str(), demo.empty() ? action.c_str() : "", demo.empty() ? ": " : "", std::min(driver->cycle() + 1, std::max(1, driver->n_cycles())),
+                std::max(1, driver->n_cycles()), stage.c_str(),
                 driver->failed() ? " (move FAILED)" : "", history->applied(OperationKind::Swap),
                 history->applied(OperationKind::Collapse), history->applied(OperationKind::Insertion),
                 history->applied(OperationKind::BoundarySplit), history->applied(OperationKind::MoveSubstep), history->n_refused());
@@ -464,6 +672,8 @@ double App::tet_value(int t) const {
       return (sigma && i < sigma->size()) ? (*sigma)[i] : 1.0;
     }
     case ColorBy::Rho: return 0.25 * (m.rho(tv[0]) + m.rho(tv[1]) + m.rho(tv[2]) + m.rho(tv[3]));
+    case ColorBy::Region:
+    case ColorBy::Tag: return m.region(t);
     case ColorBy::Field: {
       const FieldChoice f = chosen_field();
       if (!f.valid()) return nan;
@@ -496,7 +706,9 @@ void App::value_range(double& lo, double& hi) const {
   switch (color_by) {
     case ColorBy::MinAngle: hi = 70.5287793655; return;  // the regular tetrahedron's dihedral angle, acos(1/3)
     case ColorBy::Shape:
-    case ColorBy::SigmaMin: return;
+    case ColorBy::SigmaMin:
+    case ColorBy::Region:
+    case ColorBy::Tag: return;
     case ColorBy::Rho:
     case ColorBy::Field: break;
   }
@@ -560,6 +772,8 @@ std::vector<double> App::face_values(double& lo, double& hi) const {
       }
       case ColorBy::Rho: value = rho; break;
       case ColorBy::Field: value = !field.valid() ? nan : field.element ? element_field_value(*mesh, f.idx(), field) : fv; break;
+      case ColorBy::Region:
+      case ColorBy::Tag: value = mesh->region(f); break;
     }
     values[static_cast<std::size_t>(f.idx())] = value;
     if (value == value) {
@@ -570,7 +784,9 @@ std::vector<double> App::face_values(double& lo, double& hi) const {
   switch (color_by) {
     case ColorBy::MinAngle: lo = 0; hi = 60; break;
     case ColorBy::Shape:
-    case ColorBy::SigmaMin: lo = 0; hi = 1; break;
+    case ColorBy::SigmaMin:
+    case ColorBy::Region:
+    case ColorBy::Tag: lo = 0; hi = 1; break;
     case ColorBy::Rho:
     case ColorBy::Field:
       if (vmin <= vmax) {

@@ -38,13 +38,25 @@ Rgb colormap(double t);
 /// tetrahedron) each element its own value; a vector field (2 or 3 components) is shown by its
 /// magnitude. Either way the colour is constant per element (the renderer draws every element
 /// with its own copies of its corners).
-enum class ColorBy { MinAngle, Shape, SigmaMin, Rho, Field };
+///
+/// Region and Tag are categorical: Region colours every element by its region (its physical tag,
+/// category_color of the region's rank among the mesh's regions); Tag draws the boundary and
+/// interface edges (2D) thick in the colour of their tag, over light elements (in 3D: Region colours
+/// the surface and the cut by region; Tag the surface by tag and the cut by region; otherwise the
+/// surface follows View3D::surface_by_tag). Both come with a legend (legend()).
+enum class ColorBy { MinAngle, Shape, SigmaMin, Rho, Field, Region, Tag };
 const char* to_string(ColorBy c);
 const char* to_string(ColorBy c, int dim);
 
 /// A colour per boundary tag for the 3D surface (soft, distinct for tags 0..7, then repeating;
 /// never grey, never magenta).
 Rgb tag_color(int tag);
+
+/// A strong categorical colour for entry `rank` of a legend (distinct for 0..9, then repeating; never
+/// grey, never magenta, none a colour of the viridis map).
+Rgb category_color(int rank);
+/// The light colour of the elements when the boundary tags are shown (ColorBy::Tag, 2D).
+constexpr Rgb kTagBackground{0.93f, 0.93f, 0.90f};
 
 /// The paper's section for an operation kind ("§2", ...).
 const char* paper_section(OperationKind kind);
@@ -70,11 +82,9 @@ struct Parameters {
   double elastic_nu = 0.3;          // Poisson's ratio, [0, 0.5)
   double coarsen_sigma = 0.5;       // dynamic cycle: coarsen where sigma_min < this
   double coarsen_angle_deg = 20.0;  // ... or the minimum angle < this
-  double file_rho_scale = 0.25;     // a file without rho: rho = this times the boundary density
   // 3D
   int box_cells = 4;                // box3d: the unit cube in box_cells^3 Kuhn cells (6 tetrahedra each)
   double box_rho = 0.15;            // box3d: the uniform target edge length of the enrichment
-  double file_rho_scale_3d = 0.6;   // a tetrahedral file without rho: this times the boundary density
   double max_radius_edge = 2.0;     // 3D enrichment: shape bound on circumradius / shortest edge
   double sliver_max_dihedral = 120; // sliver removal: a candidate has a dihedral angle above this ...
   double sliver_min_dihedral = 10;  // ... or below this
@@ -118,6 +128,12 @@ struct RecordedEvent {
   bool applied() const { return refusal == Refusal::None; }
   /// "swap applied (section 2)" / "insertion refused: encroachment (section 3)".
   std::string describe() const;
+  /// The operation as the paper names it in dimension `dim`: in 3D every swap is a step of sliver
+  /// removal ("sliver removal: edge removal" / "2-3 face swap"), and so are the insertions and
+  /// smoothings of the sliver stage; in 2D "Delaunay swap", "edge collapse", ...
+  std::string operation_name(int dim) const;
+  /// describe() with operation_name(dim): "sliver removal: edge removal applied (section 2)".
+  std::string describe(int dim) const;
 };
 
 /// The observer the viewer gives to the drivers: keeps the last `capacity` events and counts all.
@@ -153,6 +169,16 @@ public:
   virtual bool failed() const { return false; }
 };
 
+/// The action "view": the mesh as it is; step() changes nothing and is Done.
+class ViewDriver : public Driver {
+public:
+  StepStatus step() override { return StepStatus::Done; }
+  std::string stage_name() const override { return "view"; }
+  int cycle() const override { return 0; }
+  int n_cycles() const override { return 0; }
+  long stages_ended() const override { return 0; }
+};
+
 struct CycleStat {
   int cycle = 0;
   double min_angle_deg = 0, max_angle_deg = 0;  // dihedral angles in 3D
@@ -160,6 +186,23 @@ struct CycleStat {
 };
 
 const std::vector<std::string>& demo_names();
+
+/// One entry of the legend of a categorical colouring: a region or a boundary / interface tag, its
+/// number, its name in the mesh (gmsh's physical names, a .vtu's FieldData, Medit's comments; empty
+/// when it has none), its colour, and how many elements (regions) or facets (tags) carry it.
+struct LegendEntry {
+  bool region = false;  // a region (of elements), else a tag (of boundary or interface facets)
+  int number = 0;
+  std::string name;
+  Rgb color;
+  std::size_t count = 0;
+  /// "10 upstream" or "3" (no name).
+  std::string label() const;
+};
+
+/// The actions a file can be given (`--action`, the panel): view (nothing changes), and the
+/// commands that change a mesh, by their names: swap, coarsen, refine, adapt, move.
+const std::vector<std::string>& action_names();
 
 struct App {
   // --- what is loaded -----------------------------------------------------------------------------
@@ -174,6 +217,10 @@ struct App {
   MeshInfo info;                     // of the current mesh, refreshed after steps
   std::array<double, 3> bbox_lo{{0, 0, 0}}, bbox_hi{{1, 1, 1}};  // of the mesh's points, refreshed with info
   std::string error;                 // the last load error
+  int error_status = 0;              // of the last error: 1 bad input (a file), 2 bad usage (an option)
+  std::string action = "view";       // a file's action (action_names()); "view" for none
+  std::vector<std::string> action_options;  // its options, as on the command line
+  bool auto_view = true;             // 3D: put the clipping plane through the moving body on load
   bool done = false;
   long steps = 0;                    // driver step() calls since restart
   long mesh_version = 0;             // incremented whenever the mesh may have changed
@@ -190,11 +237,32 @@ struct App {
 
   /// 2 or 3 for the model loaded, 0 when none is.
   int dim() const { return mesh3d ? 3 : (mesh ? 2 : 0); }
-  /// Loads a demo by name or a mesh file; false (and `error`) when it cannot.
+  /// Loads a demo by name or a mesh file; false (and `error`) when it cannot. A file opens as it is
+  /// (the action "view": no driver steps it, nothing changes) unless `action` names another action,
+  /// which then starts on it with `options` (start_action).
   bool load_demo(const std::string& name);
-  bool load_file(const std::string& path);
-  /// Rebuilds the mesh and the driver from the source with the current parameters.
+  bool load_file(const std::string& path, const std::string& action = "view", const std::vector<std::string>& options = {});
+  /// Rebuilds the mesh and the driver from the source with the current parameters (a file: read
+  /// again, then its action started afresh).
   bool restart();
+  /// Starts `action` (action_names()) on the current mesh with `options` as on the command line of
+  /// `evomesh ACTION` (`--size 0.1`, `--tag body --translate 1,0 --cycles 2`): the core driver the
+  /// command runs, built as the command builds it (viewer/actions.h), to be stepped. The events so
+  /// far are kept. False, with `error` (and error_status 2 for a bad option, 1 for bad input), when
+  /// the command would refuse it; the mesh and the driver are then unchanged.
+  bool start_action(const std::string& action, const std::vector<std::string>& options);
+  /// Writes the current mesh to `path` by its extension (.msh, .vtu, .mesh), as the command writes
+  /// its output (the io library's writers). False, with `error`, when it cannot.
+  bool save(const std::string& path);
+  /// The legend of the colouring: the regions (ColorBy::Region; in 3D also ColorBy::Tag, whose cut
+  /// is by region) and the tags (ColorBy::Tag; in 3D also whenever the surface is coloured by tag,
+  /// not by region), in increasing number. Empty for a colour map (2D) without tags.
+  std::vector<LegendEntry> legend() const;
+  /// The regions of the live elements and the tags of the constrained facets, in increasing order.
+  std::vector<int> regions() const;
+  std::vector<int> facet_tags() const;
+  /// The name of a tag or region in the mesh ("" when it has none).
+  std::string tag_name(int number) const;
 
   /// One elementary attempt (with skip_refused: attempts until one is applied or the driver is done).
   StepStatus step_op();
@@ -208,7 +276,9 @@ struct App {
   void frame();
 
   const RecordedEvent* last_event() const;
-  /// The status (two lines): the last operation and its section; the cycle, the stage, the counts.
+  /// The status (two lines): the last operation as the paper names it, its section and the stage it
+  /// belongs to; the cycle, the stage the next step will be in, the counts. In view mode: the file,
+  /// its counts, and that nothing changes until an action is chosen.
   std::string status_line() const;
   /// Per live face (by face idx; deleted faces NaN) the value coloured, and the range of the bar (2D).
   std::vector<double> face_values(double& lo, double& hi) const;

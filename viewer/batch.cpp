@@ -1,6 +1,7 @@
 #include "viewer/batch.h"
 
 #include <cmath>
+#include <map>
 #include <vector>
 
 namespace evomesh::viewer {
@@ -68,11 +69,23 @@ void build_batches(const App& app, const Camera2D& cam, Batch& faces, Batch& edg
   const core2d::TriMesh& m = *app.mesh;
   double lo = 0, hi = 1;
   const std::vector<double> values = app.face_values(lo, hi);
+  // the categorical colourings: each region, each tag, its legend entry's colour
+  std::map<int, Rgb> region_color, tag_color_2d;
+  if (app.color_by == ColorBy::Region || app.color_by == ColorBy::Tag)
+    for (const LegendEntry& entry : app.legend()) (entry.region ? region_color : tag_color_2d)[entry.number] = entry.color;
   for (core2d::FaceHandle f : m.faces()) {
     const double v = values[static_cast<std::size_t>(f.idx())];
-    const Rgb c = colormap((v - lo) / (hi - lo));
+    Rgb c = colormap((v - lo) / (hi - lo));
+    if (app.color_by == ColorBy::Region) c = region_color[m.region(f)];
+    if (app.color_by == ColorBy::Tag) c = kTagBackground;
     for (core2d::VertexHandle u : m.fv_range(f)) faces.vertex(m.point(u)[0], m.point(u)[1], c);
   }
+  if (app.color_by == ColorBy::Tag)  // the boundary and interface edges in their tag's colour, over the edges
+    m.for_each_constrained_facet([&](const std::array<int, 2>& v, int tag) {
+      const auto& a = m.point(core2d::VertexHandle(v[0]));
+      const auto& b = m.point(core2d::VertexHandle(v[1]));
+      highlight.thick_line({a[0], a[1]}, {b[0], b[1]}, 4.0, cam, tag_color_2d[tag]);
+    });
   if (app.show_edges)
     for (core2d::EdgeHandle e : m.edges()) {
       const core2d::HalfedgeHandle h = m.halfedge_handle(e, 0);

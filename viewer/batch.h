@@ -44,7 +44,9 @@ struct Batch3D {
 /// the colour map at the App's face_values() over the bar's range (so a per-element quantity, an
 /// element field included, is drawn flat; a vertex field is shown by its mean over the corners);
 /// `edges` (GL_LINES) every edge in kEdgeColor when show_edges; `highlight` (triangles) the last
-/// operation when show_highlight. Empty without a 2D mesh.
+/// operation when show_highlight. Empty without a 2D mesh. ColorBy::Region colours each triangle
+/// by its region's legend colour; ColorBy::Tag draws the triangles in kTagBackground and the
+/// boundary and interface edges 4 pixels wide in their tag's legend colour (first in `highlight`).
 void build_batches(const App& app, const Camera2D& cam, Batch& faces, Batch& edges, Batch& highlight);
 
 }  // namespace evomesh::viewer

@@ -9,7 +9,9 @@
 //   StaticAdaptationDriver<Mesh>  common/static_adaptation.h (cylinder-channel): per time step (a
 //                                 viewer cycle) the StaticAdaptation the source makes, then the
 //                                 source's bookkeeping after the step (the vorticity recorded);
-//   PipelineDriver<Mesh>          common/pipeline.h (a mesh file, box3d): one Pipeline, one cycle.
+//   PipelineDriver<Mesh>          common/pipeline.h (a file's refine, coarsen, swap; box3d): one
+//                                 Pipeline, one cycle;
+//   (ViewDriver, app.h: a file as it is, the action "view": nothing to step.)
 //
 // Every step() is one elementary attempt of the core driver, except the call that ends a cycle of
 // the dynamic and static drivers: it stops there (Applied, no event), so that "cycle" leaves the

@@ -3,7 +3,7 @@
 #include "core3d/box_mesh.h"
 #include "core3d/length_density.h"
 #include "demos/demos.h"
-#include "io/mesh_io.h"
+#include "apps/mesh_file.h"
 #include "viewer/drivers.h"
 
 #include <memory>
@@ -41,21 +41,6 @@ std::unique_ptr<Driver> cylinder_channel(App& app) {
 
 }  // namespace
 
-PipelineOptions<core2d::TriMesh> file_pipeline_options(const Parameters& params) {
-  PipelineOptions<core2d::TriMesh> options = refine_pipeline<core2d::TriMesh>();
-  options.keep_rho = true;
-  options.rho_scale = params.file_rho_scale;
-  return options;
-}
-
-PipelineOptions<core3d::TetMesh> file_pipeline_options_3d(const Parameters& params) {
-  PipelineOptions<core3d::TetMesh> options = refine_pipeline<core3d::TetMesh>();
-  options.keep_rho = true;
-  options.rho_scale = params.file_rho_scale_3d;
-  apply_3d_bounds(options, params);
-  return options;
-}
-
 PipelineOptions<core3d::TetMesh> box3d_pipeline_options(const Parameters& params) {
   PipelineOptions<core3d::TetMesh> options = refine_pipeline<core3d::TetMesh>();
   options.stages = {PipelineStage::Enrich, PipelineStage::Slivers};  // rho: the box's, uniform
@@ -91,16 +76,12 @@ void build_run(App& app) {
     app.mesh3d = std::make_unique<core3d::TetMesh>(make_box3d(params));
     app.driver = std::make_unique<PipelineDriver<core3d::TetMesh>>(app, *app.mesh3d, box3d_pipeline_options(params), observer);
   } else if (!app.file.empty()) {
-    std::vector<std::string> warnings;
-    MeshData data = read_mesh(app.file, warnings);
-    data.source = app.file;
-    if (data.dim == 3) {
-      app.mesh3d = std::make_unique<core3d::TetMesh>(core3d::TetMesh::from_data(data, warnings));
-      app.driver = std::make_unique<PipelineDriver<core3d::TetMesh>>(app, *app.mesh3d, file_pipeline_options_3d(params), observer);
-    } else {
-      app.mesh = std::make_unique<core2d::TriMesh>(core2d::TriMesh::from_data(data, warnings));
-      app.driver = std::make_unique<PipelineDriver<core2d::TriMesh>>(app, *app.mesh, file_pipeline_options(params), observer);
-    }
+    // As the command reads its input (the warnings are the command's, on stderr).
+    app::AnyMesh any = app::load_mesh(app.file, false, false);
+    app::require_valid_input(any, app.file);
+    if (any.dim == 3) app.mesh3d = std::make_unique<core3d::TetMesh>(std::move(any.tet));
+    else app.mesh = std::make_unique<core2d::TriMesh>(std::move(any.tri));
+    app.driver = std::make_unique<ViewDriver>();
   } else {
     throw std::invalid_argument("nothing to show: give a demo name or a mesh file");
   }

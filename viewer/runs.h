@@ -12,10 +12,10 @@
 //   cylinder-channel                 demos::CylinderChannel: per time step its adaptation() (two
 //                                    passes, the base rho restored first), then record_vorticity()
 //                                    (the field "vorticity"), StaticAdaptationDriver<TriMesh>
-//   a 2D or 3D mesh file             refine_pipeline<Mesh>() as `evomesh refine FILE` (rho from the
-//                                    boundary), with keep_rho (a file's rho is kept) and rho_scale
-//                                    params.file_rho_scale (2D) or file_rho_scale_3d (3D), in 3D the
-//                                    panel's enrichment and sliver bounds, PipelineDriver<Mesh>
+//   a 2D or 3D mesh file             read and checked as the command reads its input
+//                                    (apps/mesh_file.h load_mesh, require_valid_input), shown as it
+//                                    is (ViewDriver); App::start_action then runs the file's action
+//                                    (viewer/actions.h)
 //   box3d                            the unit cube in Kuhn cells (core3d/box_mesh.h) with a uniform rho,
 //                                    a Pipeline of the stages enrich and sliver (the 3D refine recipe
 //                                    without its rho stage), PipelineDriver<TetMesh>
@@ -29,13 +29,9 @@
 namespace evomesh::viewer {
 
 /// Builds app.mesh or app.mesh3d and app.driver for app.demo (or app.file when demo is empty) with
-/// app.params, the events to app.history. Throws std::exception (with the reason) when it cannot.
+/// app.params, the events to app.history; a file gets the ViewDriver (its action is started by the
+/// App). Throws std::exception (with the reason: InputError for a file) when it cannot.
 void build_run(App& app);
-
-/// A mesh file's pipeline: refine_pipeline<Mesh>() with keep_rho and the panel's rho scale; in 3D
-/// the panel's radius-edge bound (enrichment) and sliver bounds (the sliver stage).
-PipelineOptions<core2d::TriMesh> file_pipeline_options(const Parameters& params);
-PipelineOptions<core3d::TetMesh> file_pipeline_options_3d(const Parameters& params);
 
 /// box3d's pipeline: enrich (without its own sliver removal), then sliver, with the panel's bounds.
 PipelineOptions<core3d::TetMesh> box3d_pipeline_options(const Parameters& params);

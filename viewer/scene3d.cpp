@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <unordered_set>
 
 namespace evomesh::viewer {
@@ -46,7 +47,12 @@ void build_scene_3d(const App& app, Scene3D& scene) {
   const double c = app.clip_value();
   double lo = 0, hi = 1;
   app.value_range(lo, hi);
-  auto measure_color = [&](int t) { return colormap((app.tet_value(t) - lo) / (hi - lo)); };
+  std::map<int, Rgb> region_color;
+  const bool by_region = app.color_by == ColorBy::Region || app.color_by == ColorBy::Tag;
+  if (by_region)
+    for (const LegendEntry& entry : app.legend())
+      if (entry.region) region_color[entry.number] = entry.color;
+  auto measure_color = [&](int t) { return by_region ? region_color[m.region(t)] : colormap((app.tet_value(t) - lo) / (hi - lo)); };
 
   // Which tetrahedra the plane cuts (by slot), and which lie wholly behind it.
   std::vector<char> cut, behind;
@@ -74,7 +80,9 @@ void build_scene_3d(const App& app, Scene3D& scene) {
   for (const core3d::BoundaryFace& bf : m.boundary_faces()) {
     if (bf.tet < 0 || m.is_deleted(bf.tet)) continue;
     if (view.clip && !behind[static_cast<std::size_t>(bf.tet)]) continue;
-    const Rgb col = view.surface_by_tag ? tag_color(bf.tag) : measure_color(bf.tet);
+    // by region the surface too shows the regions; by tag always the tags
+    const bool by_tag = app.color_by == ColorBy::Tag || (view.surface_by_tag && app.color_by != ColorBy::Region);
+    const Rgb col = by_tag ? tag_color(bf.tag) : measure_color(bf.tet);
     scene.faces.triangle(m.point(bf.v[0]), m.point(bf.v[1]), m.point(bf.v[2]), col);
     if (app.show_edges) add_edges(bf.v[0], bf.v[1], bf.v[2]);
     ++scene.n_surface_faces;

@@ -36,7 +36,7 @@ function(viewer_shot name source script)
   endif()
   add_test(NAME "viewer: headless ${name}"
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:evomesh-viewer> ${what} --steps ${script}
-            --screenshot ${shots}/${name}.png --size 1000x600 ${ARGN})
+            --screenshot ${shots}/${name}.png --window 1000x600 ${ARGN})
   set_tests_properties("viewer: headless ${name}" PROPERTIES FIXTURES_SETUP shot_${name} TIMEOUT 60)
 endfunction()
 function(viewer_check name)
@@ -46,7 +46,7 @@ endfunction()
 
 viewer_shot(duct_op disk-in-duct "stage,op")
 viewer_shot(square_start ${PROJECT_SOURCE_DIR}/tests/data/io/medit_square.mesh "op*0")
-viewer_shot(square_refined ${PROJECT_SOURCE_DIR}/tests/data/io/medit_square.mesh "cycle")
+viewer_shot(square_refined ${PROJECT_SOURCE_DIR}/tests/data/io/medit_square.mesh "cycle" --action refine --size 0.1)
 viewer_shot(channel_step cylinder-channel "cycle,op")
 
 set(fixtures shot_duct_op)
@@ -68,7 +68,7 @@ viewer_shot(box_refined box3d "stage")
 # a tetrahedral file with no script at all: `evomesh-viewer FILE --screenshot OUT.png`
 add_test(NAME "viewer: headless slab_file"
   COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:evomesh-viewer> ${PROJECT_SOURCE_DIR}/tests/data/viewer/slab_tets.mesh
-          --screenshot ${shots}/slab_file.png --size 1000x600)
+          --screenshot ${shots}/slab_file.png --window 1000x600)
 set_tests_properties("viewer: headless slab_file" PROPERTIES FIXTURES_SETUP shot_slab_file TIMEOUT 60)
 set(fixtures shot_box_start)
 viewer_check(box_not_blank --distinct 50 ${shots}/box_start.png)
@@ -131,7 +131,7 @@ set_tests_properties("viewer: element fields file 3d" PROPERTIES FIXTURES_SETUP 
 function(viewer_field_shot name file fixture)
   add_test(NAME "viewer: headless ${name}"
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:evomesh-viewer> ${file} --steps "op*0"
-            --screenshot ${shots}/${name}.png --size 1000x600 ${ARGN})
+            --screenshot ${shots}/${name}.png --window 1000x600 ${ARGN})
   set_tests_properties("viewer: headless ${name}" PROPERTIES FIXTURES_REQUIRED ${fixture} FIXTURES_SETUP shot_${name} TIMEOUT 60)
 endfunction()
 viewer_field_shot(squares_region ${shots}/two_squares_fields.vtu element_fields_2d --field region)
@@ -152,3 +152,71 @@ add_test(NAME "viewer: --field with another --color exit 2"
 
 add_test(NAME "viewer: bad --scheme exit 2"
   COMMAND sh -c "\"$0\" --demo sphere-in-box --scheme euler --screenshot x.png; test $? -eq 2" $<TARGET_FILE:evomesh-viewer>)
+
+# Issue 26: a user's own mesh. The file opens as it is (view mode: --save without --steps writes the
+# input unchanged, and needs no display), a move of its tag by the command's options, the regions
+# and the tags coloured with a legend naming them (gmsh's physical names), the 3D default view
+# through the sphere. The legend's swatches are in the right column's top corner: the box
+# [W - 258, W - 8) x [0, 150); the region colours are category_color(0) (31,120,181) and (1)
+# (255,128,13); the sphere's tag colour tag_color(4) (242,153,115), shaded.
+set(data ${PROJECT_SOURCE_DIR}/tests/data)
+viewer_shot(graded_view ${data}/core2d/graded.msh "op*0")
+viewer_shot(graded_view_cycle ${data}/core2d/graded.msh "cycle*3")
+viewer_shot(graded_move ${data}/core2d/graded.msh "cycle" --action move --tag body --rotate 30 --about 1.5,1 --cycles 2)
+viewer_shot(graded_tags ${data}/core2d/graded.msh "op*0" --color tag)
+viewer_shot(regions ${data}/core2d/two_regions.msh "op*0" --color region)
+viewer_shot(volumes_regions ${data}/core3d/two_volumes.msh "op*0" --color region --clip y:0.5)
+viewer_shot(sphere_default sphere-in-box "op*0")
+viewer_shot(sphere_old_orbit sphere-in-box "op*0" --clip y:0.5 --orbit 35,25)
+viewer_shot(volumes_move ${data}/core3d/two_volumes.msh "stage" --action move --tag interface --translate 0.25,0,0)
+set(fixtures shot_graded_view)
+viewer_check(graded_view_not_blank --distinct 50 ${shots}/graded_view.png)
+viewer_check(graded_view_no_highlight --no-magenta ${shots}/graded_view.png)
+set(fixtures shot_graded_view shot_graded_view_cycle)
+# view mode: stepping changes nothing (the same image after three cycles)
+add_test(NAME "viewer: check graded_view_unchanged" COMMAND sh -c "cmp \"$0\" \"$1\"" ${shots}/graded_view.png ${shots}/graded_view_cycle.png)
+set_tests_properties("viewer: check graded_view_unchanged" PROPERTIES FIXTURES_REQUIRED "${fixtures}" TIMEOUT 20)
+set(fixtures shot_graded_move shot_graded_view)
+viewer_check(graded_move_not_blank --distinct 50 ${shots}/graded_move.png)
+viewer_check(graded_move_changes_image --differ 5000 ${shots}/graded_view.png ${shots}/graded_move.png)
+viewer_check(graded_move_highlight --magenta 20 ${shots}/graded_move.png)
+set(fixtures shot_graded_tags)
+viewer_check(graded_tags_legend --near-box -258,0,-8,150 31,120,181 100 ${shots}/graded_tags.png)
+viewer_check(graded_tags_edges --near 214,39,41 300 ${shots}/graded_tags.png)
+set(fixtures shot_regions)
+viewer_check(regions_legend_first --near-box -258,0,-8,150 31,120,181 100 ${shots}/regions.png)
+viewer_check(regions_legend_second --near-box -258,0,-8,150 255,128,13 100 ${shots}/regions.png)
+viewer_check(regions_first_colour --near 31,120,181 5000 ${shots}/regions.png)
+viewer_check(regions_second_colour --near 255,128,13 5000 ${shots}/regions.png)
+set(fixtures shot_volumes_regions)
+viewer_check(volumes_regions_shaded --shaded 20000 ${shots}/volumes_regions.png)
+viewer_check(volumes_regions_first --hue 31,120,181 2000 ${shots}/volumes_regions.png 360,0,-266,-60)
+viewer_check(volumes_regions_second --hue 255,128,13 200 ${shots}/volumes_regions.png 360,0,-266,-60)
+viewer_check(volumes_regions_legend --near-box -258,0,-8,200 31,120,181 100 ${shots}/volumes_regions.png)
+set(fixtures shot_sphere_default shot_sphere_old_orbit)
+viewer_check(sphere_default_visible --hue 242,153,115 400 ${shots}/sphere_default.png 360,0,-266,-60)
+viewer_check(sphere_default_legend --near-box -258,0,-8,150 242,153,115 100 ${shots}/sphere_default.png)
+viewer_check(sphere_default_shaded --shaded 20000 ${shots}/sphere_default.png)
+set(fixtures shot_volumes_move)
+viewer_check(volumes_move_highlight --magenta 20 ${shots}/volumes_move.png)
+
+# --save: headless without a display; the input as it is without --steps (saved twice: the same
+# bytes), and the mesh after the script with it
+add_test(NAME "viewer: --save as it is"
+  COMMAND sh -c "env -u DISPLAY -u WAYLAND_DISPLAY \"$0\" \"$1\" --save \"$2/saved_a.msh\" && env -u DISPLAY \"$0\" \"$2/saved_a.msh\" --save \"$2/saved_b.msh\" && cmp \"$2/saved_a.msh\" \"$2/saved_b.msh\""
+          $<TARGET_FILE:evomesh-viewer> ${data}/core2d/graded.msh ${shots})
+add_test(NAME "viewer: --save after a move"
+  COMMAND sh -c "env -u DISPLAY \"$0\" \"$1\" --action move --tag body --translate 0.5,0 --steps cycle --save \"$2/moved.vtu\" && test -s \"$2/moved.vtu\""
+          $<TARGET_FILE:evomesh-viewer> ${data}/core2d/graded.msh ${shots})
+# bad input: a clear message, a non-zero exit, never a crash
+function(viewer_refuses name status)
+  add_test(NAME "viewer: ${name} exit ${status}"
+    COMMAND sh -c "\"$0\" \"$@\" --save x.msh; test $? -eq ${status}" $<TARGET_FILE:evomesh-viewer> ${ARGN})
+endfunction()
+viewer_refuses("unknown --action" 2 ${data}/core2d/graded.msh --action jump)
+viewer_refuses("move without --tag" 2 ${data}/core2d/graded.msh --action move --translate 1,0)
+viewer_refuses("a tag not in the mesh" 2 ${data}/core2d/graded.msh --action move --tag nozzle --translate 1,0)
+viewer_refuses("an option without --action" 2 ${data}/core2d/graded.msh --tag body)
+viewer_refuses("--size WxH" 2 ${data}/core2d/graded.msh --action refine --size 1000x600)
+viewer_refuses("unreadable file" 1 /nonexistent/mesh.msh)
+viewer_refuses("adapt without the field" 1 ${data}/core2d/graded.msh --action adapt --error pressure)

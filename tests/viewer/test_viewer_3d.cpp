@@ -1,6 +1,7 @@
 // The 3D view's logic without a window: the orbit camera, stepping a tetrahedral mesh through the
 // 3D enrichment, the events' resolution, the clipping plane's cut and the highlight, element fields
 // coloured per tetrahedron.
+#include "apps/in_place.h"
 #include "core3d/check.h"
 #include "io/mesh_io.h"
 #include "tests/support/floating_point_trap.h"
@@ -293,42 +294,42 @@ TEST_CASE("3D highlight: the operation's tetrahedra in the scene, magenta in the
   CHECK(m[5] * 0 + m[13] == Approx(-1.0));
 }
 
-TEST_CASE("a tetrahedral file: the viewer, op by op, makes the mesh of the 3D refine pipeline", "[viewer][3d]") {
+TEST_CASE("a tetrahedral file: the viewer's refine, op by op, makes the mesh of evomesh refine", "[viewer][3d]") {
   evomesh_test::FloatingPointTrap trap;
   const std::string path = std::string(EVOMESH_TEST_DATA) + "/viewer/slab_tets.mesh";
+  const std::vector<std::string> options = {"--size", "0.35"};
   App app;
-  REQUIRE(app.load_file(path));
+  REQUIRE(app.load_file(path, "refine", options));
   while (!app.done) app.step_op();
   const auto* driver = dynamic_cast<const PipelineDriver<core3d::TetMesh>*>(app.driver.get());
   REQUIRE(driver != nullptr);
   std::vector<PipelineStage> stages;
   for (const PipelineRecord& r : driver->pipeline().records()) stages.push_back(r.stage);
   CHECK(stages == std::vector<PipelineStage>{PipelineStage::Rho, PipelineStage::Enrich, PipelineStage::Slivers});
-  // evomesh refine FILE, with the panel's rho scale (0.6) and its enrichment and sliver bounds (the defaults)
-  std::vector<std::string> warnings;
-  core3d::TetMesh mesh = core3d::TetMesh::from_data(read_mesh(path, warnings), warnings);
-  PipelineOptions<core3d::TetMesh> options = refine_pipeline<core3d::TetMesh>();
-  options.keep_rho = true;
-  options.rho_scale = 0.6;
-  Pipeline<core3d::TetMesh>(mesh, options).run();
-  CHECK(mesh_difference(*app.mesh3d, mesh) == "");
+  // `evomesh refine FILE OUT --size 0.35`, in memory
+  app::AnyMesh mesh = app::load_mesh(path, false, true);
+  app::apply_command("refine", mesh, options, path);
+  CHECK(mesh_difference(*app.mesh3d, mesh.tet) == "");
   CHECK(app.info.valid);
 }
 
-TEST_CASE("a tetrahedral file: rho from the boundary, enriched, a 2D file still 2D", "[viewer][3d]") {
+TEST_CASE("a tetrahedral file opens as it is; refine then sets rho and enriches; a 2D file is 2D", "[viewer][3d]") {
   evomesh_test::FloatingPointTrap trap;
   App app;
   REQUIRE(app.load_file(std::string(EVOMESH_TEST_DATA) + "/viewer/slab_tets.mesh"));
   CHECK(app.dim() == 3);
   CHECK(app.mesh3d->n_tets() == 6u * 4 * 2 * 2);
   CHECK_FALSE(app.mesh3d->has_rho());
+  CHECK(app.driver->stage_name() == "view");
+  CHECK(app.done);
+  CHECK(app.step_op() == StepStatus::Done);  // view: nothing changes
+  CHECK(app.mesh3d->n_tets() == 96u);
+  REQUIRE(app.start_action("refine", {"--size", "0.35"}));
   CHECK(app.driver->stage_name() == "rho");
   app.step_op();  // the refine pipeline's rho stage: one attempt, no event
   CHECK(app.history->total() == 0);
   REQUIRE(app.mesh3d->has_rho());
-  const double rho = app.mesh3d->rho(0);
-  CHECK(rho > 0.2);
-  CHECK(rho < 0.6);
+  CHECK(app.mesh3d->rho(0) == Approx(0.35));
   app.step_cycle();
   CHECK(app.done);
   CHECK(app.info.valid);
