@@ -13,6 +13,7 @@
 #include "common/error.h"
 #include "common/field_set.h"
 #include "io/vtu.h"
+#include "core2d/boundary_curve.h"
 #include "core2d/length_density.h"
 #include "core3d/boundary_motion.h"
 #include "core3d/mesh_info.h"
@@ -24,7 +25,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
+#include <map>
 #include <memory>
+#include <set>
 #include <utility>
 
 namespace evomesh::app {
@@ -110,7 +114,9 @@ std::vector<int> sliding_tags(const Args& args, const std::map<int, std::string>
 template <class Mesh>
 void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& boundary, int cycles, OutputFiles& outputs) {
   const MeshMotionOptions motion_options = cycle_options(args).motion;
-  const std::string out = args.get("out");
+  const long reverse_every = back_and_forth(args);
+  const BoundaryMotion backward = reversed(boundary);
+  const std::string out = frame_mode(args, cycles) == FrameMode::None ? std::string() : args.get("out");
   std::string report_path = args.get("report");
   std::vector<std::pair<double, std::string>> frames;
   std::string staged;  // the frames' temporary folder inside --out (moved into it at the commit)
@@ -122,9 +128,9 @@ void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& b
   };
   if (!out.empty()) {
     staged = outputs.stage_folder(out);
-    if (report_path.empty()) report_path = staged + "/report.json";
     write_frame(0.0);
   }
+  if (report_path.empty() && args.has("out")) report_path = (staged.empty() ? outputs.stage_folder(args.get("out")) : staged) + "/report.json";
   Report report;
   report.root()["command"] = "move";
   report.root()["scheme"] = to_string(motion_options.scheme);
@@ -136,7 +142,7 @@ void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& b
   double last_reached = 0.0;  // the fraction of its motion the last cycle reached
   for (int cycle = 1; cycle <= cycles && !failed; ++cycle) {
     // The movement stage of this cycle, monitored against the cycle's start (common/mesh_motion.h).
-    MeshMover<Mesh> mover(m, boundary, motion_options);
+    MeshMover<Mesh> mover(m, cycle_direction(cycle, reverse_every) > 0 ? boundary : backward, motion_options);
     mover.run();
     failed = mover.failed();
     last_reached = mover.reached();
@@ -179,7 +185,7 @@ int move_cycles(const Args& args) {
   if (kinds != 1) throw UsageError("move: give exactly one of --translate, --rotate, --displacement");
   if (args.has("rotate") != args.has("about")) throw UsageError("move: --rotate and --about go together");
   const long cycles = args.get_int("cycles", 1);
-  if (cycles < 1 || cycles > 1000) throw UsageError("move: --cycles must be between 1 and 1000");
+  if (cycles < 1 || cycles > kMaxCycles) throw UsageError("move: --cycles must be between 1 and " + std::to_string(kMaxCycles));
   return static_cast<int>(cycles);
 }
 
@@ -222,12 +228,98 @@ CycleRequest<core2d::TriMesh> move_request(const Args& args, core2d::TriMesh& m,
 
 namespace {
 
+// The distance of p from the polyline `segments` (pairs of points).
+double polyline_distance(const std::vector<std::array<Point3, 2>>& segments, const Point3& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [a, b] : segments) {
+    const Point3 ab = sub(b, a);
+    const double l2 = dot(ab, ab), t = l2 > 0 ? std::clamp(dot(sub(p, a), ab) / l2, 0.0, 1.0) : 0.0;
+    best = std::min(best, squared_distance(p, add(a, times(t, ab))));
+  }
+  return std::sqrt(best);
+}
+
+// The moving body's drift probe: its boundary as the input has it, moved rigidly by the net motion
+// after each cycle (a pure rotation or a pure translation; other motions: no distance).
+DriftProbe move_probe(const core2d::TriMesh& m, const BoundaryMotion& motion, long reverse_every) {
+  DriftProbe probe;
+  for (const auto& [t, tm] : motion.tags)  // the moving tag (the sliding ones follow it)
+    if (!tm.sliding) probe.tag = t;
+  if (probe.tag < 0) return probe;
+  const TagMotion moving = motion.tags.at(probe.tag);
+  auto segments = std::make_shared<std::vector<std::array<Point3, 2>>>();
+  for (core2d::HalfedgeHandle h : m.halfedges())
+    if (m.is_boundary(h) && m.tag(m.edge_handle(h)) == probe.tag)
+      segments->push_back({m.position(m.from_vertex_handle(h).idx()), m.position(m.to_vertex_handle(h).idx())});
+  if (moving.kind != TagMotionKind::Rigid) return probe;
+  const bool rotation = moving.translation == Point3{0, 0, 0}, translation = moving.angle == 0.0;
+  if (!rotation && !translation) return probe;
+  probe.distance = [segments, moving, reverse_every, rotation](const Point3& p, long cycle) {
+    const double n = static_cast<double>(net_cycles(cycle, reverse_every));
+    Point3 back = sub(p, times(n, moving.translation));
+    if (rotation) {  // turned back by -n angle about the centre (the plane's z axis)
+      const double c = std::cos(-n * moving.angle), s = std::sin(-n * moving.angle);
+      const Point3 d = sub(p, moving.center);
+      back = {moving.center[0] + c * d[0] - s * d[1], moving.center[1] + s * d[0] + c * d[1], 0.0};
+    }
+    return polyline_distance(*segments, back);
+  };
+  return probe;
+}
+
+// --back-and-forth K: the motion given is one leg, split over K cycles, reversed every K cycles, for
+// --cycles cycles; otherwise split over the cycles.
+int motion_divisor(const Args& args, int cycles) {
+  const long legs = back_and_forth(args);
+  return legs > 0 ? static_cast<int>(legs) : cycles;
+}
+
+// --back-and-forth: a body that returns to where it started keeps its input boundary as its shape.
+// Each curve of a rigidly moving tag that has no exact shape (a Polyline) takes its input vertices as
+// samples (core2d/boundary_curve.h), moved with the body: split points are projected onto them.
+// Without samples each generation of Hermite split points is interpolated from the last, and over
+// thousands of cycles the body drifts (a NACA 0012 pitched 10,000 times: its area 1.2% smaller, its
+// boundary 8.9e-3 off).
+void keep_input_shapes(core2d::TriMesh& m, const BoundaryMotion& motion) {
+  for (int c = 0; c < static_cast<int>(m.curves().size()); ++c) {
+    core2d::BoundaryCurve& curve = m.curves()[static_cast<std::size_t>(c)];
+    const TagMotion* tag_motion = motion.find(curve.tag);
+    if (curve.kind != core2d::CurveKind::Polyline || !curve.points.empty() || tag_motion == nullptr ||
+        tag_motion->kind != TagMotionKind::Rigid || tag_motion->sliding)
+      continue;
+    std::map<int, int> next;  // the curve's boundary halfedges: from vertex -> to vertex
+    std::set<int> targets;
+    for (core2d::HalfedgeHandle h : m.halfedges())
+      if (m.is_boundary(h) && m.curve(m.edge_handle(h)) == c) {
+        next[m.from_vertex_handle(h).idx()] = m.to_vertex_handle(h).idx();
+        targets.insert(m.to_vertex_handle(h).idx());
+      }
+    if (next.empty()) continue;
+    int start = next.begin()->first;  // an open chain starts where no edge arrives
+    for (const auto& [from, to] : next)
+      if (!targets.count(from)) start = from;
+    std::vector<core2d::Vec3> points{m.point(core2d::VertexHandle(start))};
+    for (int v = start, steps = 0; next.count(v) && steps < static_cast<int>(next.size()); ++steps) {
+      v = next[v];
+      points.push_back(m.point(core2d::VertexHandle(v)));
+      if (v == start) break;
+    }
+    curve.points = std::move(points);
+  }
+}
+
 void move_2d(const Args& args, AnyMesh& mesh, int cycles, OutputFiles& outputs) {
   core2d::TriMesh& m = mesh.tri;
-  const CycleRequest<core2d::TriMesh> request = move_request(args, m, cycles);
+  const CycleRequest<core2d::TriMesh> request = move_request(args, m, motion_divisor(args, cycles));
   if (args.has("move-only")) return move_only(args, mesh, m, request.motion, cycles, outputs);
+  if (back_and_forth(args) > 0) keep_input_shapes(m, request.motion);
+  DynamicRun run;
+  run.name = "move";
+  run.out = args.get("out");
+  run.report_path = args.get("report");
+  run.probe = move_probe(m, request.motion, back_and_forth(args));
   try {
-    run_cycles(m, request.motion, cycles, request.options, "move", args.get("out"), args.get("report"), args, outputs);
+    run_dynamic_cycles(m, request.motion, cycles, request.options, run, args, outputs);
   } catch (const RequestError& e) {  // the size guard (no other request of the cycle is refused)
     throw_size_refusal(e);
   }
@@ -283,10 +375,16 @@ namespace {
 
 void move_3d(const Args& args, AnyMesh& mesh, int cycles, OutputFiles& outputs) {
   core3d::TetMesh& m = mesh.tet;
-  const CycleRequest<core3d::TetMesh> request = move_request(args, m, cycles);
+  const CycleRequest<core3d::TetMesh> request = move_request(args, m, motion_divisor(args, cycles));
   if (args.has("move-only")) return move_only(args, mesh, m, request.motion, cycles, outputs);
+  DynamicRun run;
+  run.name = "move";
+  run.out = args.get("out");
+  run.report_path = args.get("report");
+  for (const auto& [tag, motion] : request.motion.tags)
+    if (!motion.sliding) run.probe.tag = tag;
   try {
-    run_cycles_3d(m, request.motion, cycles, request.options, "move", args.get("out"), args.get("report"), args, Json::object(), outputs);
+    run_dynamic_cycles(m, request.motion, cycles, request.options, run, args, outputs);
   } catch (const RequestError& e) {  // the size guard
     throw_size_refusal(e);
   }
@@ -299,7 +397,8 @@ Command move_command() {
   spec.name = "move";
   spec.usage =
       "evomesh move IN OUT --tag T (--translate DX,DY[,DZ] | --rotate DEG --about X,Y[,Z] [--axis AX,AY,AZ] | --displacement FIELD)\n"
-      "       [--cycles K] [--scheme jacobi|laplace|elastic] [--sliding TAGS] [--settle K] [--move-only] [--out DIR] [--report FILE]\n"
+      "       [--cycles K] [--back-and-forth K] [--scheme jacobi|laplace|elastic] [--sliding TAGS] [--settle K] [--move-only]\n"
+      "       [--out DIR] [--frames none|cycle|stage] [--report FILE] [--report-every K]\n"
       "       [--size H | --size-field NAME | --size-from input|edges|boundary] [--tag-size T=H,...] [--hmin H] [--hmax H] [--hgrad G]\n"
       "       [--hausdorff D] [--hausdorff-ratio R]";
   spec.summary =
@@ -315,7 +414,14 @@ Command move_command() {
       "three numbers for --translate and --about, and --axis (default 0,0,1) for --rotate. --sliding lists\n"
       "tags whose vertices take the tangential part of the same motion along their walls (the corners, and in\n"
       "3D the lines where a sliding wall meets a fixed one, stay).\n"
-      "--out writes frames and a .pvd (and SVGs in 2D).\n"
+      "--out writes frames and a .pvd (and SVGs in 2D): by default a frame after every stage up to 20 cycles, one\n"
+      "per cycle above (--frames none|cycle|stage). --back-and-forth K makes the motion one leg of K cycles,\n"
+      "reversed every K cycles for --cycles cycles (at most 100000: a pitching or oscillating body); the moving\n"
+      "body's curves then keep its input vertices as their shape (2D: split points are projected onto them).\n"
+      "Over thousands of cycles the carried input grading drifts up near the body: --size-from boundary does not.\n"
+      "The report's cycles carry each cycle's whole INFO up to 100 cycles, compact figures above (elements,\n"
+      "angles, validity, the body's area, its distance from its rigidly moved input shape, edge length / rho,\n"
+      "resident memory), every K-th with --report-every K; its \"drift\" summary covers every cycle.\n"
       "Exit 3 when a movement stage fails (no output mesh).";
   spec.options = {{"tag", true, "T  the moving boundary (tag number or name)"},
                   {"translate", true, "DX,DY[,DZ]  a translation (over all the cycles)"},
@@ -323,7 +429,10 @@ Command move_command() {
                   {"about", true, "X,Y[,Z]  the centre of the rotation (a point of its axis in 3D)"},
                   {"axis", true, "AX,AY,AZ  3D: the direction of the rotation axis (default 0,0,1)"},
                   {"displacement", true, "FIELD  a vector vertex field of the mesh: each vertex's displacement"},
-                  {"cycles", true, "K  cycles to split the motion over (default 1)"},
+                  {"cycles", true, "K  cycles to split the motion over (default 1; at most 100000)"},
+                  {"back-and-forth", true, "K  the motion is one leg of K cycles, reversed every K cycles (default 0: one way)"},
+                  {"frames", true, "none|cycle|stage  with --out: a frame after every stage (default up to 20 cycles), one per cycle (above), or none"},
+                  {"report-every", true, "K  the report's cycles list every K-th cycle (default 1)"},
                   {"scheme", true, "jacobi|laplace|elastic  the movement scheme (default jacobi)"},
                   {"sliding", true, "TAGS  comma-separated tags whose vertices slide along their walls"},
                   {"method", true, "cpi|voronoi  point placement (2D)"},

@@ -1,6 +1,8 @@
 #include "core2d/boundary_curve.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace evomesh::core2d {
 
@@ -30,7 +32,25 @@ Vec3 project_to_curve(const BoundaryCurve& curve, const Vec3& p) {
       q[2] = 0.0;
       return q;
     }
-    case CurveKind::Polyline: break;
+    case CurveKind::Polyline: {
+      if (curve.points.size() < 2) break;
+      Vec3 best = p;
+      double best_d2 = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i + 1 < curve.points.size(); ++i) {
+        const Vec3& a = curve.points[i];
+        const Vec3 d = curve.points[i + 1] - a;
+        const double l2 = d | d;
+        const double t = l2 > 0.0 ? std::clamp(((p - a) | d) / l2, 0.0, 1.0) : 0.0;
+        const Vec3 q = a + t * d;
+        const double d2 = (q - p).sqrnorm();
+        if (d2 < best_d2) {
+          best_d2 = d2;
+          best = q;
+        }
+      }
+      best[2] = 0.0;
+      return best;
+    }
   }
   return p;
 }
@@ -76,7 +96,7 @@ Vec3 curve_midpoint(const BoundaryCurve& curve, const Vec3& x0, const Vec3& x1, 
       if ((mid - curve.center).norm() == 0.0) return hermite_midpoint(x0, x1, n0, n1);
       return project_to_curve(curve, mid);
     }
-    case CurveKind::Polyline: return hermite_midpoint(x0, x1, n0, n1);
+    case CurveKind::Polyline: return project_to_curve(curve, hermite_midpoint(x0, x1, n0, n1));
   }
   return mid;
 }

@@ -9,7 +9,12 @@
 //             on the circle, on the side of the chord the two end points bulge towards.
 //   Polyline  no exact shape is known (a mesh read from a file): the curve is its own vertices with
 //             their normals, and a new point at an edge's midpoint is placed by cubic Hermite
-//             interpolation, the planar form of the paper's eqs (12)-(13) (section 7).
+//             interpolation, the planar form of the paper's eqs (12)-(13) (section 7). When the
+//             curve was given densely sampled (`points`: a built-in domain's PlanarDomain samples),
+//             the Hermite point is projected onto those samples: without them every generation of
+//             split points is interpolated from the previous one, and a body remeshed for thousands
+//             of cycles drifts from its shape (the rotating ellipse: its area 1% larger, its
+//             boundary 0.009 off after 300 cycles of 15 degrees, issue 24).
 //
 // Conventions: 2D points are OpenMesh::Vec3d with z = 0; normals are unit outward normals of the
 // domain (pointing out of the meshed region).
@@ -18,6 +23,7 @@
 #include <OpenMesh/Core/Geometry/VectorT.hh>
 
 #include <string>
+#include <vector>
 
 namespace evomesh::core2d {
 
@@ -32,8 +38,11 @@ struct BoundaryCurve {
   Vec3 b{0, 0, 0};
   Vec3 center{0, 0, 0};   // Circle
   double radius = 0.0;
+  std::vector<Vec3> points;  // Polyline: the exact curve densely sampled, in order (empty: unknown)
 
-  static BoundaryCurve polyline(int tag) { BoundaryCurve c; c.tag = tag; return c; }
+  static BoundaryCurve polyline(int tag, std::vector<Vec3> points = {}) {
+    BoundaryCurve c; c.tag = tag; c.points = std::move(points); return c;
+  }
   static BoundaryCurve segment(int tag, Vec3 a, Vec3 b) {
     BoundaryCurve c; c.tag = tag; c.kind = CurveKind::Segment; c.a = a; c.b = b; return c;
   }
@@ -45,7 +54,8 @@ struct BoundaryCurve {
 const char* to_string(CurveKind kind);
 
 /// The closest point of an exact curve to p (Segment: orthogonal projection on the line; Circle:
-/// radial projection). For a Polyline, p itself.
+/// radial projection; a sampled Polyline: the closest point of its samples' polygon). For a
+/// Polyline without samples, p itself.
 Vec3 project_to_curve(const BoundaryCurve& curve, const Vec3& p);
 
 /// Planar Hermite interpolation at the midpoint of the boundary edge x0-x1 (paper eqs 12-13 with the
@@ -59,7 +69,8 @@ Vec3 project_to_curve(const BoundaryCurve& curve, const Vec3& p);
 Vec3 hermite_midpoint(const Vec3& x0, const Vec3& x1, const Vec3& n0, const Vec3& n1);
 
 /// Where a new boundary point goes when the edge x0-x1 of `curve` is split at its middle: on the
-/// exact curve where one is known, else by hermite_midpoint with the vertex normals.
+/// exact curve where one is known, else by hermite_midpoint with the vertex normals (projected onto
+/// a Polyline's samples when it has them).
 Vec3 curve_midpoint(const BoundaryCurve& curve, const Vec3& x0, const Vec3& x1, const Vec3& n0, const Vec3& n1);
 
 }  // namespace evomesh::core2d

@@ -173,10 +173,12 @@ void ResolvedBoundaryMotion::displacement(const TriMesh& mesh, double s, const s
 }
 
 BoundaryCurve moved_curve(const BoundaryCurve& curve, const TagMotion* motion, double s) {
-  if (motion == nullptr || !motion->moves() || motion->sliding || curve.kind == CurveKind::Polyline) return curve;
+  if (motion == nullptr || !motion->moves() || motion->sliding || (curve.kind == CurveKind::Polyline && curve.points.empty())) return curve;
   if (motion->kind != TagMotionKind::Rigid) return BoundaryCurve::polyline(curve.tag);
   BoundaryCurve moved = curve;
-  if (curve.kind == CurveKind::Segment) {
+  if (curve.kind == CurveKind::Polyline) {  // its samples move with the body
+    for (Vec3& p : moved.points) p = to_vec3(rigid_map(*motion, to_point3(p), s));
+  } else if (curve.kind == CurveKind::Segment) {
     moved.a = to_vec3(rigid_map(*motion, to_point3(curve.a), s));
     moved.b = to_vec3(rigid_map(*motion, to_point3(curve.b), s));
   } else {

@@ -69,8 +69,9 @@ private:
 };
 
 /// `curve` carried by `motion` to parameter s (see the header essay): moved by a non-sliding Rigid
-/// motion, unchanged for Fixed or sliding motions and for Polylines, a Polyline for a non-sliding
-/// Field or Callback motion of an exact curve. `motion` may be nullptr (a fixed tag).
+/// motion (a sampled Polyline's samples too), unchanged for Fixed or sliding motions and for
+/// Polylines without samples, a Polyline without samples for a non-sliding Field or Callback motion
+/// of an exact or sampled curve. `motion` may be nullptr (a fixed tag).
 BoundaryCurve moved_curve(const BoundaryCurve& curve, const TagMotion* motion, double s);
 
 /// Moves every curve of mesh.curves() with the motion of its tag to parameter s (moved_curve). Call

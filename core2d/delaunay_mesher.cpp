@@ -212,7 +212,7 @@ TriMesh triangulate_boundary(const PlanarDomain& domain, double h, const std::ma
     switch (piece->kind) {
       case CurveKind::Segment: mesh.curves().push_back(BoundaryCurve::segment(piece->tag, piece->a, piece->b)); break;
       case CurveKind::Circle: mesh.curves().push_back(BoundaryCurve::circle(piece->tag, piece->center, piece->radius)); break;
-      case CurveKind::Polyline: mesh.curves().push_back(BoundaryCurve::polyline(piece->tag)); break;
+      case CurveKind::Polyline: mesh.curves().push_back(BoundaryCurve::polyline(piece->tag, piece->samples)); break;
     }
   }
   for (VertexHandle v : mesh.vertices()) mesh.set_rho(v, h);

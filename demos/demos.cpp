@@ -22,13 +22,14 @@ DynamicDemo<core2d::TriMesh> disk_in_duct() {
   return demo;
 }
 
-DynamicDemo<core2d::TriMesh> rotating_ellipse(int cycles) {
+DynamicDemo<core2d::TriMesh> rotating_ellipse(int cycles, double degrees_per_cycle) {
   EVOMESH_ASSERT(cycles >= 1);
   core2d::MesherOptions mesher(0.2, 0.2);
   mesher.tag_size = {{4, 0.04}};
   mesher.rho_from_boundary = true;
   DynamicDemo<core2d::TriMesh> demo{core2d::mesh_domain(core2d::builtin_domain("rotating-ellipse"), mesher), {}, cycles, {}};
-  demo.motion.set(4, TagMotion::rotation_by(M_PI / 2.0 / static_cast<double>(cycles), {0, 0, 0}));
+  const double angle = degrees_per_cycle != 0.0 ? degrees_per_cycle * M_PI / 180.0 : M_PI / 2.0 / static_cast<double>(cycles);
+  demo.motion.set(4, TagMotion::rotation_by(angle, {0, 0, 0}));
   demo.options.rho.source = DensitySource::Boundary;  // the paper's rho, carried with the boundary
   return demo;
 }

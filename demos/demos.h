@@ -42,8 +42,9 @@ struct DynamicDemo {
 
 /// Figures 7-11.
 DynamicDemo<core2d::TriMesh> disk_in_duct();
-/// The ellipse turned 90 degrees in `cycles` cycles.
-DynamicDemo<core2d::TriMesh> rotating_ellipse(int cycles = 6);
+/// The ellipse turned 90 degrees in `cycles` cycles, or `degrees_per_cycle` degrees per cycle when
+/// it is not 0 (the command's --angle).
+DynamicDemo<core2d::TriMesh> rotating_ellipse(int cycles = 6, double degrees_per_cycle = 0.0);
 /// The 3D cycle with the box's edge length H (the sphere's: 0.4 H).
 DynamicDemo<core3d::TetMesh> sphere_in_box(double h = 0.2);
 /// The sphere-in-box spacings by tag for the box size H (the sphere, tag 4: 0.4 H).

@@ -11,3 +11,6 @@ add_test(NAME "demos: sphere-in-box, 5 cycles of the 3D cycle"
 add_test(NAME "demos: no drift: rotating-ellipse 30 cycles, disk-in-duct 7"
          COMMAND ${CMAKE_COMMAND} -DEVOMESH=$<TARGET_FILE:evomesh> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/no-drift
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_drift.cmake)
+add_test(NAME "demos: endurance: rotating-ellipse 300 cycles back and forth within the soak's bounds"
+         COMMAND ${CMAKE_COMMAND} -DEVOMESH=$<TARGET_FILE:evomesh> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/soak -DCYCLES=300
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_soak.cmake)
