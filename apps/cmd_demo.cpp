@@ -1,4 +1,5 @@
 #include "apps/commands.h"
+#include "apps/demo_output.h"
 #include "common/error.h"
 #include "core2d/mesh_info.h"
 #include "core2d/rectangle_mesh.h"
@@ -29,26 +30,36 @@ Command demo_command() {
       "                    (default 60), --steps N (default 5000) or the tip's radius below 4 of its edges:\n"
       "                    DIR/frame_XXXX.vtu (every 0.5 in time or 5% of depth), crack-nucleation.pvd, step_XXXX.svg and\n"
       "                    tip_XXXX.svg (every 5 frames), report.json\n"
+      "  vortex-shedding   section 4, figs 1-6, computed: Navier-Stokes past the cylinder at Re = 100 (Schafer-Turek\n"
+      "                    2D-2, Taylor-Hood P2-P1, BDF2), the mesh adapted to |vorticity| (eqs 1-4) every --adapt-every\n"
+      "                    steps (default 10); from rest at dt 0.01 to --spinup (default 3), then --dt (default 0.0025) to\n"
+      "                    --time (default spin-up + 1.5), then to a lift maximum and half a period on: DIR/frame_XXXX.vtu\n"
+      "                    (vorticity, velocity, pressure), vortex-shedding.pvd, fig1-fig5 SVGs, report.json\n"
       "The dynamic demos write DIR/frame_XXXX.vtu (frame 0 the initial mesh, then one per stage of every cycle),\n"
       "DIR/NAME.pvd, DIR/cycle_XX.svg and DIR/report.json, print one row per cycle, and exit 3 if a movement\n"
       "stage fails (the mesh is never left inverted).";
   spec.options = {{"json", false, "sample: print the report as JSON"},
                   {"steps", true, "N  cylinder-channel: time steps (default 20); crack-nucleation: at most N time steps (default 5000)"},
-                  {"time", true, "T  crack-nucleation: the end time (default 60, in 1 / (B gamma k_c^4))"},
+                  {"time", true, "T  crack-nucleation: the end time (default 60, in 1 / (B gamma k_c^4)); vortex-shedding: the run's end (default spin-up + 1.5)"},
                   {"resolution", true, "R  crack-nucleation: every mesh size divided by R (default 1)"},
-                  {"dt", true, "DT  crack-nucleation: the longest time step (default 0.1)"},
+                  {"dt", true, "DT  crack-nucleation: the longest time step (default 0.1); vortex-shedding: the time step after the spin-up (default 0.0025)"},
+                  {"spinup", true, "T  vortex-shedding: the spin-up from rest at dt 0.01 (default 3)"},
+                  {"adapt-every", true, "N  vortex-shedding: time steps between adaptations (default 10)"},
+                  {"estimator", true, "vorticity|total-pressure  vortex-shedding: the error estimator E (default vorticity)"},
+                  {"frame-every", true, "N  vortex-shedding: a frame every N time steps (default 20)"},
                   {"step-ratio", true, "S  crack-nucleation: the largest surface move per step over its edge (default 0.1)"},
                   {"frame-time", true, "T  crack-nucleation: a frame whenever the time has advanced by T (default 0.5) or the depth by 5%"},
                   {"svg-every", true, "N  crack-nucleation: an SVG pair (the bar, the tip) every N frames (default 5)"},
                   {"cycles", true, "N  dynamic demos: cycles (disk-in-duct 7, rotating-ellipse 6, sphere-in-box 5)"},
-                  {"size", true, "H  sphere-in-box: the target edge length away from the sphere (default 0.2)"},
+                  {"size", true, "H  sphere-in-box: the target edge length away from the sphere (default 0.2); vortex-shedding: the base mesh's size (default 0.04)"},
                   {"scheme", true, "jacobi|laplace|elastic  dynamic demos: the movement scheme (default jacobi)"},
                   {"method", true, "cpi|voronoi  point placement"},
                   {"settle", true, "K  dynamic demos: settling rounds per cycle (coarsen and enrich again, nothing moved; default 2)"},
                   {"out", true, "DIR  output directory (default out/NAME)"},
-                  {"lambda", true, "L  eq (1) threshold (default 1)"},
-                  {"mu", true, "M  eq (3) threshold (default 1)"},
+                  {"lambda", true, "L  eq (1) threshold (default 1; vortex-shedding 0)"},
+                  {"mu", true, "M  eq (3) threshold (default 1; vortex-shedding 0)"},
                   {"alpha", true, "A  eqs (2), (4) strength (default 1)"}};
+  for (OptionSpec& o : endurance_option_specs()) spec.options.push_back(std::move(o));  // --frames, --angle, ... (long runs)
   spec.min_positional = 0;
   spec.max_positional = 1;
   return {spec, [](const Args& args) {
@@ -58,14 +69,16 @@ Command demo_command() {
             if (name == "rotating-ellipse") return run_rotating_ellipse_demo(args);
             if (name == "sphere-in-box") return run_sphere_in_box_demo(args);
             if (name == "crack-nucleation") return run_crack_nucleation_demo(args);
+            if (name == "vortex-shedding") return run_vortex_shedding_demo(args);
             if (name != "sample")
-              throw UsageError("demo: unknown demo '" + name + "' (available: sample, cylinder-channel, disk-in-duct, rotating-ellipse, sphere-in-box, crack-nucleation)");
+              throw UsageError("demo: unknown demo '" + name + "' (available: sample, cylinder-channel, disk-in-duct, rotating-ellipse, sphere-in-box, crack-nucleation, vortex-shedding)");
             const core2d::TriMesh mesh = core2d::make_rectangle_mesh();
             const MeshInfo info = core2d::mesh_info(mesh);
             if (args.json()) std::cout << info.to_json().dump() << "\n";
             else std::cout << "sample mesh: the unit square, 8 x 8 cells, union-jack diagonals\n" << info.to_text();
             return info.valid ? 0 : 1;
-          }};
+          },
+          {}};
 }
 
 }  // namespace evomesh::app

@@ -62,6 +62,8 @@ int run_cylinder_channel_demo(const Args& args);
 int run_disk_in_duct_demo(const Args& args);
 /// demo crack-nucleation (apps/demo_crack_nucleation.cpp, physics/crack_nucleation.h).
 int run_crack_nucleation_demo(const Args& args);
+/// demo vortex-shedding (apps/demo_vortex_shedding.cpp, physics/vortex_shedding.h).
+int run_vortex_shedding_demo(const Args& args);
 /// `evomesh validate NAME`: the physics measured against its theory (apps/cmd_validate.cpp).
 Command validate_command();
 Command move_command();

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <map>
 
 namespace evomesh::core2d {
@@ -126,6 +127,27 @@ std::string svg_text(const TriMesh& mesh, const SvgOptions& options) {
     xmin = ymin = 0.0;
     xmax = ymax = 1.0;
   }
+  const std::array<double, 4>& window = options.window;
+  const bool windowed = !std::isnan(window[0]);
+  if (windowed) {
+    EVOMESH_ASSERT_MSG(window[2] > window[0] && window[3] > window[1], "an SVG window has xmin < xmax and ymin < ymax");
+    xmin = window[0];
+    ymin = window[1];
+    xmax = window[2];
+    ymax = window[3];
+  }
+  // Whether the box of points lies wholly outside the window (never without one).
+  auto outside = [&](std::initializer_list<Point3> points) {
+    if (!windowed) return false;
+    double lx = std::numeric_limits<double>::infinity(), ly = lx, hx = -lx, hy = -lx;
+    for (const Point3& q : points) {
+      lx = std::min(lx, q[0]);
+      hx = std::max(hx, q[0]);
+      ly = std::min(ly, q[1]);
+      hy = std::max(hy, q[1]);
+    }
+    return hx < xmin || lx > xmax || hy < ymin || ly > ymax;
+  };
   double box_w = xmax - xmin, box_h = ymax - ymin;
   if (!(box_w > 0)) box_w = box_h > 0 ? box_h : 1.0;
 
@@ -179,6 +201,11 @@ std::string svg_text(const TriMesh& mesh, const SvgOptions& options) {
   if (!options.title.empty())
     s += "<text x=\"" + px(W / 2) + "\" y=\"" + px(m + 18.0) + "\" font-size=\"16\" text-anchor=\"middle\">" + text(options.title) + "</text>\n";
 
+  // The window's clip (only with one: the default figure is unchanged).
+  if (windowed) {
+    s += "<clipPath id=\"window\"><rect x=\"" + px(plot_x0) + "\" y=\"" + px(plot_y0) + "\" width=\"" + px(plot_w) + "\" height=\"" +
+         px(plot_h) + "\"/></clipPath>\n<g clip-path=\"url(#window)\">\n";
+  }
   // Triangles.
   s += "<g class=\"triangles\" stroke=\"" + std::string(kStrokeColour) + "\" stroke-width=\"" + px(options.stroke_width_px) +
        "\" stroke-linejoin=\"round\">\n";
@@ -189,6 +216,7 @@ std::string svg_text(const TriMesh& mesh, const SvgOptions& options) {
       const auto& q = mesh.point(v);
       p[k++] = {q[0], q[1], 0.0};
     }
+    if (outside({p[0], p[1], p[2]})) continue;
     std::string fill;
     if (options.colouring == SvgColouring::None) {
       fill = kNoneFill;
@@ -211,10 +239,12 @@ std::string svg_text(const TriMesh& mesh, const SvgOptions& options) {
       const HalfedgeHandle h = mesh.halfedge_handle(e, 0);
       const auto& a = mesh.point(mesh.from_vertex_handle(h));
       const auto& b = mesh.point(mesh.to_vertex_handle(h));
+      if (outside({Point3{a[0], a[1], 0.0}, Point3{b[0], b[1], 0.0}})) continue;
       s += "<line x1=\"" + px(X(a[0])) + "\" y1=\"" + px(Y(a[1])) + "\" x2=\"" + px(X(b[0])) + "\" y2=\"" + px(Y(b[1])) + "\"/>\n";
     }
     s += "</g>\n";
   }
+  if (windowed) s += "</g>\n";
 
   if (!legend.empty()) {
     s += "<g class=\"legend\" font-size=\"11\">\n";

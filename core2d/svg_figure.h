@@ -49,6 +49,11 @@ struct SvgOptions {
   bool colour_bar = true;                     // draw the colour bar (never with None)
   bool tag_legend = true;                     // draw the legend of boundary tags below the mesh
   std::string title;                          // drawn above the mesh when not empty
+  // The part of the plane drawn: {xmin, ymin, xmax, ymax} (NaN: the live vertices' bounding box).
+  // Triangles and boundary edges wholly outside it are left out, the rest clipped to it (a
+  // <clipPath> rectangle): a zoom on the near wake, the paper's figures 3-6.
+  std::array<double, 4> window{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+                               std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   double margin_px = 12.0;                    // empty border around everything
 };
 

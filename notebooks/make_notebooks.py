@@ -1109,6 +1109,140 @@ print("ok: depth x%.2f, tip density %.1fx the far field, angles %.2f-%.2f over %
 ]
 
 # ---------------------------------------------------------------------------------------------------
+NOTEBOOKS["08-vortex-shedding.ipynb"] = [
+    ("md", """\
+# 8. Vortex shedding: static adaptation to a computed flow (section 4, figures 1-6)
+
+The paper's example of static adaptation is Lin's computation of laminar flow past a cylinder: as the
+vortices are shed and carried downstream, the mesh is adapted to the vorticity "with no time lag
+between the adapted mesh and the computed solution". evomesh computes that flow (`physics/`, a library
+beside the adaptation core): incompressible Navier-Stokes with Taylor-Hood P2-P1 triangles (curved at
+the cylinder), BDF2 in time, Eigen's sparse LU. It is checked against the standard benchmark of this
+flow, Schäfer and Turek (1996): the channel [0, 2.2] x [0, 0.41], a cylinder of diameter 0.1 at
+(0.2, 0.2), nu = 1e-3, a parabolic inflow of maximum U_m.
+
+The coupling (`physics/vortex_shedding.h`): every N time steps the estimator E = |vorticity| drives
+eqs 1-4 (rho divided by up to 1 + alpha where E is above its mean, multiplied where below, always from
+the initial mesh's rho), the mesh is coarsened, swapped and enriched to the new rho, and the flow (the
+current and the previous state, for BDF2) is interpolated onto it."""),
+    ("code", SETUP),
+    ("md", """\
+## 2D-1: the steady flow at Re = 20
+
+`evomesh validate schaefer-turek --case 2D-1` solves the steady equations by Newton's method, adapts
+the mesh to the solution's vorticity, and solves again from the interpolated solution, three times. The
+benchmark's reference intervals: c_D in [5.57, 5.59], c_L in [0.0104, 0.0110], delta p in
+[0.1172, 0.1176]. Below, the adapted runs from two base sizes against the unadapted meshes of the same
+family (sides at H, cylinder at H/10, near wake at H/2, graded between them)."""),
+    ("code", """\
+W = em.workdir("08")
+runs = {}
+for label, opts in [("unadapted H = 0.08", {"uniform": 0.08}), ("unadapted H = 0.05", {"uniform": 0.05}),
+                    ("unadapted H = 0.04", {"uniform": 0.04}), ("unadapted H = 0.03", {"uniform": 0.03}),
+                    ("adapted from 0.08", {"size": 0.08}), ("adapted from 0.05", {"size": 0.05}),
+                    ("adapted from 0.04", {"size": 0.04})]:
+    report = W / (label.replace(" ", "_").replace("=", "") + ".json")
+    evomesh.command("validate", "schaefer-turek", case="2D-1", report=report, quiet=True, **opts)
+    runs[label] = json.loads(report.read_text())
+print("%-20s %9s %10s %10s %10s  %s" % ("", "vertices", "c_D", "c_L", "delta p", "all inside"))
+for label, r in runs.items():
+    print("%-20s %9d %10.5f %10.6f %10.5f  %s" % (label, r["vertices"], r["c_D"], r["c_L"], r["delta_p"], r["inside"]))
+# the reference values (John 2004, on meshes of millions of unknowns)
+ref = {"c_D": 5.57953523384, "c_L": 0.010618948146, "delta_p": 0.11752016697}
+fig, axs = plt.subplots(1, 3, figsize=(13, 3.2))
+for ax, key in zip(axs, ("c_D", "c_L", "delta_p")):
+    for kind, marker in (("unadapted", "o-"), ("adapted", "s-")):
+        pts = sorted((r["vertices"], abs(r[key] - ref[key]) / ref[key]) for l, r in runs.items() if l.startswith(kind))
+        ax.loglog(*zip(*pts), marker, label=kind)
+    ax.set_xlabel("vertices"); ax.set_title("relative error of " + key); ax.legend(fontsize=8)
+plt.tight_layout()"""),
+    ("md", """\
+On the steady flow the mesh family is already graded to where the flow changes (the cylinder's
+boundary layer, the near wake), and the benchmark's intervals are wide against the errors at these
+sizes: the values wander within them from one size to the next (delta p falls just outside at
+H = 0.04, inside at 0.05 and 0.03). Adaptation from a coarse base reaches the intervals too (from 0.05
+and 0.04), and from 0.08 it brings c_L from 26% off to within 0.1%, but it saves no vertices on this
+flow. Its point is the time-dependent flow, where what needs resolution moves: 2D-2 below and the
+README's table."""),
+    ("code", """\
+assert runs["adapted from 0.05"]["inside"] and runs["adapted from 0.04"]["inside"]
+assert abs(runs["adapted from 0.08"]["c_D"] - 5.58) < 0.01 * 5.58
+assert abs(runs["adapted from 0.08"]["c_L"] - ref["c_L"]) < 0.01 * ref["c_L"] < abs(runs["unadapted H = 0.08"]["c_L"] - ref["c_L"])
+for label, r in runs.items():
+    if label != "adapted from 0.08" and label != "unadapted H = 0.08":
+        assert abs(r["c_D"] - ref["c_D"]) < 2e-3 * ref["c_D"], (label, r["c_D"])
+print("ok: adapted from 0.05 inside every interval with %d vertices" % runs["adapted from 0.05"]["vertices"])"""),
+    ("md", """\
+## 2D-2: vortex shedding at Re = 100
+
+`evomesh demo vortex-shedding` starts the flow from rest (U_m = 1.5), at dt = 0.01 until the shedding
+has set in, then at a smaller step, adapting every 10 steps; then it steps on to a maximum of the lift
+and half a period further, the paper's two instants. Here a coarse base (0.08) and dt = 0.005 keep it to
+about a minute; `./run validate` runs the benchmark at the full size (the README has its table)."""),
+    ("code", """\
+out = W / "shedding"
+evomesh.command("demo", "vortex-shedding", out=out, size=0.08, dt=0.005, spinup=3, time=4.5, quiet=True)
+rep = json.loads((out / "report.json").read_text())
+m = rep["measures"]
+print({k: round(v, 4) if isinstance(v, float) else v for k, v in m.items()})
+print("adaptation: %d times, %.3f s each against %.3f s per time step (%.1f%% of the time)" %
+      (rep["adaptations"], rep["adapt_seconds"], rep["step_seconds"], 100 * rep["adaptation_share"]))
+steps = rep["steps"]
+t = np.array([s["t"] for s in steps])
+fig, axs = plt.subplots(3, 1, figsize=(11, 6), sharex=True)
+axs[0].plot(t, [s["c_D"] for s in steps], lw=0.8); axs[0].set_ylabel("c_D"); axs[0].set_ylim(2.8, 3.4)
+axs[1].plot(t, [s["c_L"] for s in steps], lw=0.8, color="C1"); axs[1].set_ylabel("c_L")
+axs[2].plot(t, [s["vertices"] for s in steps], lw=0.8, color="C3"); axs[2].set_ylabel("vertices"); axs[2].set_xlabel("t")
+for sn in rep["snapshots"]:
+    for ax in axs: ax.axvline(sn["t"], color="0.5", ls=":", lw=1)
+plt.tight_layout()"""),
+    ("md", """\
+The drag oscillates at twice the lift's frequency; the dotted lines are the two instants drawn below.
+Even on this coarse base the Strouhal number is within a few percent of the benchmark's 0.295-0.305.
+
+## The paper's figures
+
+Figure 1 is the unadapted mesh; figures 2-4 the mesh adapted to the vorticity at an instant t and the
+vorticity there; figures 5-6 the same half a period later. The frames are the demo's `.vtu` files
+(vorticity, velocity and pressure as point data; `vortex-shedding.pvd` for ParaView)."""),
+    ("code", """\
+frames = em.pvd_frames(out / "vortex-shedding.pvd")
+first = evomesh.read(frames[0][1])
+def nearest(time):
+    return evomesh.read(min(frames, key=lambda f: abs(f[0] - time))[1])
+at_t, at_half = (nearest(sn["t"]) for sn in rep["snapshots"])
+fig, axs = plt.subplots(3, 2, figsize=(14, 8.5))
+em.plot_mesh(first, axs[0, 0], color=None, lw=0.25, xlim=(0.05, 0.6), ylim=(0.0, 0.41), title="figure 1: the unadapted mesh")
+em.plot_mesh(at_t, axs[0, 1], color=None, lw=0.25, xlim=(0.05, 0.6), ylim=(0.0, 0.41),
+             title="figure 2: adapted to the vorticity, t = %.3f" % rep["snapshots"][0]["t"])
+for row, (mesh, label) in enumerate(((at_t, "t"), (at_half, "t + T/2")), start=1):
+    em.plot_mesh(mesh, axs[row, 0], color=None, lw=0.25, xlim=(0.1, 1.3), ylim=(0.0, 0.41), title="the near wake's mesh at " + label)
+    em.plot_mesh(mesh, axs[row, 1], color="vorticity", cmap="RdBu_r", vmin=-40, vmax=40, edges=False, shading="gouraud",
+                 xlim=(0.1, 1.3), ylim=(0.0, 0.41), title="vorticity at " + label)
+plt.tight_layout()"""),
+    ("md", """\
+The refinement sits on the shear layers and the vortices, and half a period later on the vortices'
+new positions: the mesh follows them. The checks: the flow is periodic, St within 5% of 0.3, every
+mesh valid, and the adaptation costs less than the flow."""),
+    ("code", """\
+assert m["periodic"] and abs(m["St"] - 0.3) < 0.05 * 0.3, m
+assert rep["final"]["valid"]
+assert rep["adaptation_share"] < 0.5, rep["adaptation_share"]
+assert len(rep["snapshots"]) == 2 and abs(rep["snapshots"][1]["t"] - rep["snapshots"][0]["t"] - m["period"] / 2) < 0.01
+print("ok: St %.4f, c_D,max %.4f, c_L,max %.4f, %d vertices on average" % (m["St"], m["c_D_max"], m["c_L_max"], m["vertices"]))"""),
+    ("md", """\
+## Try it with your parameters
+
+The adaptation's options are the command's: `estimator` (`vorticity` or `total-pressure`, Lin's),
+`lambda`, `mu`, `alpha` (eqs 1-4), `passes`, and for 2D-2 `adapt_every`, `dt`. The cell adapts 2D-1 to the
+total pressure loss instead of the vorticity."""),
+    ("code", """\
+evomesh.command("validate", "schaefer-turek", case="2D-1", size=0.04, estimator="total-pressure", report=W / "mine.json", quiet=True)
+mine = json.loads((W / "mine.json").read_text())
+print({k: mine[k] for k in ("c_D", "c_L", "delta_p", "vertices", "inside")})"""),
+]
+
+# ---------------------------------------------------------------------------------------------------
 # "Try it on your mesh": the last cells of each notebook, the same operation on a file of the user's.
 # They run on a mesh of tests/data when EVOMESH_MY_MESH is not set (so the tests execute them too).
 

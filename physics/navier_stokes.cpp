@@ -187,6 +187,8 @@ struct NavierStokes::Impl {
     bool newton = false;                  // linearise (u.grad)u fully; else convect with `convecting`
     const std::vector<Point3>* convecting = nullptr;  // per node, when not newton
     double time = 0.0;
+    bool viscosity = true;                // false: no viscous term (the L2 projection)
+    bool loads = true;                    // false: no body force, no traction (the L2 projection)
   };
 
   Point3 node_value(const FlowState& s, int n) const {
@@ -210,7 +212,7 @@ struct NavierStokes::Impl {
   void evaluate(const FlowState& s, const CellPoint& where, Point3* u, double* p) const;
   // Assembles, factorises and applies the correction of the free unknowns to s, repeatedly until the
   // correction is below the tolerance (once when `linear`); then the residual of the final state.
-  NewtonReport iterate(FlowState& s, const NavierStokesOptions& options, const Terms& terms, bool linear, SolverCost& cost);
+  NewtonReport iterate(FlowState& s, const NavierStokesOptions& options, const Terms& terms, bool linear, SolverCost& cost, bool reuse_factorization = false);
   double free_residual() const;
 };
 
@@ -355,7 +357,7 @@ void NavierStokes::Impl::impose_velocity(FlowState& s, const NavierStokesOptions
 }
 
 void NavierStokes::Impl::assemble(const FlowState& s, const NavierStokesOptions& options, const Terms& terms, bool with_matrix) {
-  const double nu = options.viscosity;
+  const double nu = terms.viscosity ? options.viscosity : 0.0;
   std::fill(residual.begin(), residual.end(), 0.0);
   double* values = matrix.valuePtr();
   if (with_matrix) std::fill(values, values + matrix.nonZeros(), 0.0);
@@ -388,7 +390,7 @@ void NavierStokes::Impl::assemble(const FlowState& s, const NavierStokesOptions&
       for (int b = 0; b < 3; ++b) pq += S.linear[at(b)] * p[at(b)];
       if (terms.newton) { wq[0] = uq[0]; wq[1] = uq[1]; }
       double fq[2] = {0, 0};
-      if (options.body_force) {
+      if (terms.loads && options.body_force) {
         const Point3 f = options.body_force(map_point(c.x, S), terms.time);
         fq[0] = f[0];
         fq[1] = f[1];
@@ -440,6 +442,7 @@ void NavierStokes::Impl::assemble(const FlowState& s, const NavierStokesOptions&
   static const double gauss_s[3] = {0.5 - std::sqrt(0.15), 0.5, 0.5 + std::sqrt(0.15)};
   static const double gauss_w[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
   for (const TractionEdge& t : traction_edges) {
+    if (!terms.loads) break;
     const FlowBoundaryCondition& c = options.boundary.at(t.tag);
     for (int g = 0; g < 3; ++g) {
       const double sg = gauss_s[g];
@@ -628,13 +631,13 @@ void NavierStokes::set_state(const FlowState& state, const FlowState* previous, 
 
 
 NewtonReport NavierStokes::Impl::iterate(FlowState& s, const NavierStokesOptions& options, const Terms& terms, bool linear,
-                                         SolverCost& cost) {
+                                         SolverCost& cost, bool reuse_factorization) {
   NewtonReport report;
   const int n_unknowns = static_cast<int>(matrix.rows());
   const int iterations = linear ? 1 : std::max(1, options.max_newton_iterations);
   for (int iteration = 0; iteration < iterations; ++iteration) {
     auto start = std::chrono::steady_clock::now();
-    assemble(s, options, terms, true);
+    assemble(s, options, terms, !reuse_factorization);
     cost.assemble_seconds += seconds_since(start);
     Eigen::VectorXd rhs(n_unknowns);
     for (int n = 0; n < n_nodes; ++n)
@@ -652,10 +655,12 @@ NewtonReport NavierStokes::Impl::iterate(FlowState& s, const NavierStokesOptions
       cost.analyze_seconds += seconds_since(start);
       start = std::chrono::steady_clock::now();
     }
-    lu.factorize(matrix);
-    cost.factorize_seconds += seconds_since(start);
-    ++cost.n_factorizations;
-    EVOMESH_ASSERT_MSG(lu.info() == Eigen::Success, "the saddle matrix is singular: is every cell's pressure held?");
+    if (!reuse_factorization) {  // (reuse: the caller knows the matrix is the last one factorised)
+      lu.factorize(matrix);
+      cost.factorize_seconds += seconds_since(start);
+      ++cost.n_factorizations;
+      EVOMESH_ASSERT_MSG(lu.info() == Eigen::Success, "the saddle matrix is singular: is every cell's pressure held?");
+    }
     start = std::chrono::steady_clock::now();
     const Eigen::VectorXd delta = lu.solve(rhs);
     cost.solve_seconds += seconds_since(start);
@@ -715,6 +720,34 @@ NewtonReport NavierStokes::solve_steady() {
   const NewtonReport report = impl_->iterate(state_, options_, terms, !options_.convection, cost_);
   has_previous_ = false;
   return report;
+}
+
+FlowState NavierStokes::project_divergence_free(const FlowState& state) { return project(state, false); }
+
+std::pair<FlowState, FlowState> NavierStokes::project_divergence_free(const FlowState& a, const FlowState& b) {
+  FlowState pa = project(a, false);
+  return {std::move(pa), project(b, true)};  // the same matrix: factorised once
+}
+
+FlowState NavierStokes::project(const FlowState& state, bool reuse) {
+  EVOMESH_ASSERT(state.vertex_velocity.size() == mesh_.n_vertices() && state.edge_velocity.size() == mesh_.n_edges() &&
+                 state.vertex_pressure.size() == mesh_.n_vertices());
+  // min ||u - u*||_L2 subject to (q, div u) = 0 for every P1 q and u = u_D on the Velocity tags:
+  // the saddle system [M -B^T; -B 0] [u; lambda] = [M u*; 0], one linear "step" with the mass term
+  // alone (sigma = 1, h = u*), no viscosity, no convection, no loads.
+  FlowState out = state;
+  impl_->impose_velocity(out, options_, out.time);
+  const std::vector<Point3> target = impl_->node_values(state);
+  Impl::Terms terms;
+  terms.mass = 1.0;
+  terms.history = &target;
+  terms.viscosity = false;
+  terms.loads = false;
+  terms.time = out.time;
+  impl_->iterate(out, options_, terms, true, cost_, reuse);
+  out.vertex_pressure = state.vertex_pressure;  // lambda is no pressure: the state's is kept
+  impl_->has_residual = false;
+  return out;
 }
 
 FlowStepReport NavierStokes::step(double dt) {

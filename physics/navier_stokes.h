@@ -79,6 +79,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace evomesh::physics {
@@ -193,7 +194,19 @@ public:
   /// Replaces the state (sizes must match the mesh's slots), e.g. from transfer(). With `previous`
   /// and its step `previous_dt` the next step is BDF2; without, BDF1.
   void set_state(const FlowState& state, const FlowState* previous = nullptr, double previous_dt = 0.0);
+  /// The state before the last step and that step's length (for BDF2 on a new mesh: transfer both
+  /// and pass them to set_state); null before a step.
+  const FlowState* previous_state() const { return has_previous_ ? &previous_ : nullptr; }
+  double previous_dt() const { return previous_dt_; }
 
+  /// The L2 projection of a state's velocity onto the discretely divergence-free fields of this
+  /// mesh ((q, div u) = 0 for every P1 q) with the Velocity values at state.time: what a velocity
+  /// interpolated from another mesh (transfer()) needs before it enters BDF's time derivative, whose
+  /// 1/dt would otherwise turn the interpolation's divergence into a pressure (and force) spike at the
+  /// next step. One factorisation; the pressure is kept; the forces are cleared until the next solve.
+  FlowState project_divergence_free(const FlowState& state);
+  /// Two states (the current and the previous, for BDF2) with one factorisation.
+  std::pair<FlowState, FlowState> project_divergence_free(const FlowState& a, const FlowState& b);
   /// The steady equations by Newton's method from the current state (with the Velocity values at
   /// state().time). Dirichlet values are imposed first; the state holds the last iterate.
   NewtonReport solve_steady();
@@ -224,6 +237,7 @@ public:
   int n_unknowns() const { return cost_.n_unknowns; }
 
 private:
+  FlowState project(const FlowState& state, bool reuse_factorization);
   friend FlowState transfer(const NavierStokes&, const FlowState&, const core2d::TriMesh&, bool, TransferReport*);
   struct Impl;
   core2d::TriMesh mesh_;

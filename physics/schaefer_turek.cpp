@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace evomesh::physics {
 
@@ -98,9 +99,44 @@ std::vector<std::pair<double, double>> refined_maxima(const std::vector<Shedding
 SheddingMeasures measure_shedding(const std::vector<SheddingSample>& samples, double max_inflow, int periods) {
   SheddingMeasures out;
   EVOMESH_ASSERT(periods >= 1);
-  std::vector<std::pair<double, double>> lift;  // the lift's positive maxima
-  for (const auto& m : refined_maxima(samples, [](const SheddingSample& s) { return s.lift_coefficient; }))
-    if (m.second > 0.0) lift.push_back(m);
+  // The lift's maxima, one per oscillation: the series is cut at its upward crossings of the mean
+  // (with a hysteresis of a quarter of the amplitude, so that the small jumps an adaptation puts in
+  // the forces make no crossing), and the largest local maximum of each piece is the period's.
+  std::vector<std::pair<double, double>> lift;
+  if (samples.size() >= 3) {
+    double low = samples.front().lift_coefficient, high = low, sum = 0.0;
+    for (const SheddingSample& s : samples) {
+      low = std::min(low, s.lift_coefficient);
+      high = std::max(high, s.lift_coefficient);
+      sum += s.lift_coefficient;
+    }
+    const double mean = sum / static_cast<double>(samples.size()), band = 0.25 * 0.5 * (high - low);
+    const std::vector<std::pair<double, double>> maxima =
+        refined_maxima(samples, [](const SheddingSample& s) { return s.lift_coefficient; });
+    std::vector<double> crossings;  // the times of the upward crossings
+    bool below = false;
+    for (std::size_t k = 1; k < samples.size(); ++k) {
+      if (samples[k - 1].lift_coefficient < mean - band) below = true;
+      if (below && samples[k].lift_coefficient >= mean + band) {
+        crossings.push_back(samples[k].time);
+        below = false;
+      }
+    }
+    for (std::size_t c = 0; c + 1 < crossings.size(); ++c) {
+      std::pair<double, double> best{0.0, -std::numeric_limits<double>::infinity()};
+      for (const auto& m : maxima)
+        if (m.first >= crossings[c] && m.first < crossings[c + 1] && m.second > best.second) best = m;
+      if (std::isfinite(best.second)) lift.push_back(best);
+    }
+    // The oscillation after the last crossing, when its maximum has been passed (the lift back
+    // below the mean since).
+    if (!crossings.empty()) {
+      std::pair<double, double> best{0.0, -std::numeric_limits<double>::infinity()};
+      for (const auto& m : maxima)
+        if (m.first >= crossings.back() && m.second > best.second) best = m;
+      if (std::isfinite(best.second) && samples.back().lift_coefficient < mean && samples.back().time > best.first) lift.push_back(best);
+    }
+  }
   if (static_cast<int>(lift.size()) < periods + 1) return out;
   out.periodic = true;
   const std::size_t last = lift.size() - 1;

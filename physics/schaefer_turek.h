@@ -68,7 +68,10 @@ struct SchaeferTurekMeasures {
 SchaeferTurekMeasures measure_schaefer_turek(const NavierStokes& solver, double max_inflow);
 
 /// 2D-2: the periodic state's measures from a time series of (t, c_D, c_L, Delta p). The local
-/// maxima are refined by the parabola through the three samples around them; the period is the
+/// maxima are refined by the parabola through the three samples around them; the lift's maximum of
+/// each oscillation is the largest between two upward crossings of its mean (a hysteresis of a
+/// quarter of the amplitude: the small jumps of the forces at an adaptation are no oscillation);
+/// the period is the
 /// mean distance of the last `periods` + 1 lift maxima, c_L,max the last maximum's value, c_D,max
 /// the largest drag maximum between the last two lift maxima, Delta p interpolated half a period
 /// after the second last lift maximum.

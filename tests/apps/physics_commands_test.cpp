@@ -256,3 +256,67 @@ TEST_CASE("demo crack-nucleation --steps 3: frames, .pvd, SVGs and a report with
   CHECK(report.at("final").num("elements") == steps.back().num("elements"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("validate schaefer-turek --case 2D-1 --json: the documented keys and the coarse adapted c_D within 1%", "[apps][physics]") {
+  const fs::path dir = fresh_directory("schaefer_turek");
+  const Run r = run(dir, "validate schaefer-turek --case 2D-1 --size 0.08 --cycles 2 --json --report st.json");
+  INFO("exit " << r.status << "\n" << r.out << "\n" << r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.empty());  // --json: no progress lines
+  const Json j = parse(r.out);
+  for (const char* key : {"case", "c_D", "c_L", "delta_p", "vertices", "seconds", "intervals", "inside", "adaptation"}) CHECK(j.has(key));
+  CHECK(j.at("case").text == "2D-1");
+  CHECK(j.num("c_D") == Approx(5.58).epsilon(0.01));
+  CHECK(j.num("delta_p") == Approx(0.1174).epsilon(0.01));
+  for (const char* key : {"c_D", "c_L", "delta_p"}) CHECK(j.at("intervals").at(key).has("inside"));
+  CHECK(parse(slurp(dir / "st.json")).num("c_D") == j.num("c_D"));
+  // The unadapted mesh of the same size: no adaptation object.
+  const Run u = run(dir, "validate schaefer-turek --case 2D-1 --uniform 0.08 --json");
+  REQUIRE(u.status == 0);
+  CHECK_FALSE(parse(u.out).has("adaptation"));
+  // Bad options exit 2, naming the option.
+  for (const char* bad : {"--case 3D-1", "--uniform 0", "--alpha -1", "--estimator pressure", "--case 2D-2 --dt 1"}) {
+    const Run b = run(dir, std::string("validate schaefer-turek --json ") + bad);
+    CHECK(b.status == 2);
+    CHECK(b.err.find("validate schaefer-turek") != std::string::npos);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("validate schaefer-turek --case 2D-2, a few steps: the series in the report, the adaptations counted", "[apps][physics]") {
+  const fs::path dir = fresh_directory("schaefer_turek_2d2");
+  const Run r = run(dir, "validate schaefer-turek --case 2D-2 --size 0.08 --spinup 0.05 --end 0.6 --dt 0.01 --json --report st.json");
+  INFO("exit " << r.status << "\n" << r.out << "\n" << r.err);
+  REQUIRE(r.status == 0);
+  const Json j = parse(r.out);
+  for (const char* key : {"case", "c_D_max", "c_L_max", "St", "delta_p", "vertices", "seconds", "periodic", "adaptations", "step_seconds",
+                          "adapt_seconds", "adaptation_share"})
+    CHECK(j.has(key));
+  CHECK_FALSE(j.at("periodic").boolean);  // 0.6 s from rest: no shedding yet
+  CHECK(j.num("adaptations") == 6);       // before steps 1, 11, ..., 51 of 60
+  const Json rep = parse(slurp(dir / "st.json"));
+  REQUIRE(rep.at("series").items.size() == 60);
+  CHECK(rep.at("series").items.back().items.size() == 5);  // t, c_D, c_L, delta p, vertices
+  CHECK(rep.at("series").items.back().items[0].number == Approx(0.6));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("demo vortex-shedding, short: the figures, frames, .pvd and the report's documented keys", "[apps][physics]") {
+  const fs::path dir = fresh_directory("vortex_shedding");
+  // Too short to shed: the run is written, says so and exits 3 (incomplete).
+  const Run r = run(dir, "demo vortex-shedding --size 0.08 --spinup 0.05 --time 0.3 --dt 0.01 --frame-every 10 --quiet --out out");
+  INFO("exit " << r.status << "\n" << r.out << "\n" << r.err);
+  REQUIRE(r.status == 3);
+  CHECK(r.err.find("periodic") != std::string::npos);
+  for (const char* file : {"fig1_unadapted_mesh.svg", "frame_0000.vtu", "frame_0001.vtu", "vortex-shedding.pvd", "report.json"})
+    CHECK(fs::exists(dir / "out" / file));
+  const Json report = parse(slurp(dir / "out" / "report.json"));
+  CHECK(report.at("demo").text == "vortex-shedding");
+  for (const char* key : {"setup", "measures", "steps", "adaptations", "step_seconds", "adapt_seconds", "adaptation_share", "snapshots", "final"})
+    CHECK(report.has(key));
+  const auto& steps = report.at("steps").items;
+  REQUIRE(steps.size() == 30);
+  for (const char* key : {"t", "c_D", "c_L", "delta_p", "vertices", "step_seconds", "adapt_seconds", "adaptation_share"}) CHECK(steps[0].has(key));
+  CHECK(report.at("final").at("valid").boolean);
+  fs::remove_all(dir);
+}

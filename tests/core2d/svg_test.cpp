@@ -236,3 +236,29 @@ TEST_CASE("SVG geometry: one scale for x and y and y pointing up", "[svg]") {
   CHECK(top[1][1] == top[2][1]);  // the base is horizontal
   CHECK(top[0][0] == Approx((top[1][0] + top[2][0]) / 2));
 }
+
+TEST_CASE("SVG window: a zoom draws the triangles it meets, clipped, at the window's scale", "[svg]") {
+  evomesh_test::FloatingPointTrap trap;
+  RectangleOptions o;
+  o.x1 = 2.0;
+  o.nx = 8;
+  o.ny = 4;
+  const TriMesh mesh = make_rectangle_mesh(o);  // [0, 2] x [0, 1], cells 0.25 x 0.25
+  SvgOptions options;
+  options.width_px = 500;
+  options.colour_bar = false;
+  options.window = {0.0, 0.0, 0.5, 0.5};
+  const std::string svg = svg_text(mesh, options);
+  // The 2 x 2 cells inside and the ring of cells touching the window's sides (bounding boxes that
+  // meet the window): x < 0.75 and y < 0.75, 3 x 3 cells of 2 triangles.
+  const auto points = polygon_points(svg);
+  REQUIRE(points.size() == 3 * 18);
+  REQUIRE(count(svg, "<clipPath id=\"window\">") == 1);
+  REQUIRE(count(svg, "clip-path=\"url(#window)\"") == 1);
+  // The window's width fills the plot: x = 0.5 lands at the plot's right edge (500 - 2 margins).
+  double xmax = 0;
+  for (const auto& p : points) xmax = std::max(xmax, p[0]);
+  CHECK(xmax == Approx(12.0 + (500.0 - 24.0) * 0.75 / 0.5).epsilon(1e-6));
+  // Without a window nothing changes: no clip.
+  REQUIRE(count(svg_text(mesh), "clipPath") == 0);
+}

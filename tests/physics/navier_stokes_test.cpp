@@ -363,17 +363,27 @@ TEST_CASE("transfer: a quadratic velocity and a linear pressure move exactly bet
   REQUIRE(max_nodal_error(finer, onto_finer, smooth, p).first < 2e-4);
 }
 
-TEST_CASE("the shedding measures of a known periodic series", "[physics][schaefer-turek]") {
-  FloatingPointTrap trap;
-  // c_L = 1.02 sin(2 pi t / T) with T = 1/3 (St = 0.1 / (T U_mean) = 0.3 at U_m = 1.5), c_D = 3.2 +
-  // 0.02 cos(4 pi t / T), Delta p = 2.48 - 0.1 sin(2 pi t / T) (2.48 + 0.1 half a period after a
-  // lift maximum); sampled every T / 37.
+namespace {
+
+// c_L = 1.02 sin(2 pi t / T) with T = 1/3 (St = 0.1 / (T U_mean) = 0.3 at U_m = 1.5), c_D = 3.2 +
+// 0.02 cos(4 pi t / T), Delta p = 2.48 - 0.1 sin(2 pi t / T) (2.48 + 0.1 half a period after a
+// lift maximum); sampled every T / 37, six periods; c_L raised by `jump` at every 10th sample.
+std::vector<SheddingSample> synthetic_shedding(double jump) {
   const double T = 1.0 / 3.0;
   std::vector<SheddingSample> samples;
   for (int k = 0; k <= 37 * 6; ++k) {
     const double t = 1.0 + k * T / 37.0, phase = 2 * M_PI * t / T;
-    samples.push_back({t, 3.2 + 0.02 * std::cos(2 * phase), 1.02 * std::sin(phase), 2.48 - 0.1 * std::sin(phase)});
+    samples.push_back({t, 3.2 + 0.02 * std::cos(2 * phase), 1.02 * std::sin(phase) + (k % 10 == 0 ? jump : 0.0), 2.48 - 0.1 * std::sin(phase)});
   }
+  return samples;
+}
+
+}  // namespace
+
+TEST_CASE("the shedding measures of a known periodic series", "[physics][schaefer-turek]") {
+  FloatingPointTrap trap;
+  const double T = 1.0 / 3.0;
+  const std::vector<SheddingSample> samples = synthetic_shedding(0.0);
   const SheddingMeasures m = measure_shedding(samples, 1.5);
   REQUIRE(m.periodic);
   REQUIRE(m.period == Approx(T).epsilon(1e-4));
@@ -517,4 +527,17 @@ TEST_CASE("Schäfer-Turek 2D-2: BDF2 from rest to periodic shedding", "[.][shedd
               fine.state().time, sm.strouhal, sm.max_drag_coefficient, sm.max_lift_coefficient, sm.pressure_difference,
               seconds_since(start), fine.cost().factorize_seconds / fine.cost().n_factorizations);
   REQUIRE(sm.periodic);
+}
+
+TEST_CASE("the shedding measures ignore the small jumps an adaptation puts in the forces", "[physics][schaefer-turek]") {
+  FloatingPointTrap trap;
+  // The series of the test above with a jump of 0.01 in c_L every 10 samples (an adaptation every
+  // 10 steps): local maxima at every jump, one oscillation per period all the same.
+  const double T = 1.0 / 3.0;
+  const std::vector<SheddingSample> samples = synthetic_shedding(0.01);
+  const SheddingMeasures m = measure_shedding(samples, 1.5);
+  REQUIRE(m.periodic);
+  REQUIRE(m.period == Approx(T).epsilon(2e-2));
+  REQUIRE(m.strouhal == Approx(0.3).epsilon(2e-2));
+  REQUIRE(m.max_lift_coefficient == Approx(1.02).epsilon(1.5e-2));
 }
