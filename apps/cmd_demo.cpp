@@ -51,7 +51,7 @@ Command demo_command() {
                   {"frame-time", true, "T  crack-nucleation: a frame whenever the time has advanced by T (default 0.5) or the depth by 5%"},
                   {"svg-every", true, "N  crack-nucleation: an SVG pair (the bar, the tip) every N frames (default 5)"},
                   {"cycles", true, "N  dynamic demos: cycles (disk-in-duct 7, rotating-ellipse 6, sphere-in-box 5)"},
-                  {"size", true, "H  sphere-in-box: the target edge length away from the sphere (default 0.2); vortex-shedding: the base mesh's size (default 0.04)"},
+                  {"size", true, "H  sphere-in-box: the target edge length away from the sphere (default 0.2); vortex-shedding: the base mesh's size (default 0.06)"},
                   {"scheme", true, "jacobi|laplace|elastic  dynamic demos: the movement scheme (default jacobi)"},
                   {"method", true, "cpi|voronoi  point placement"},
                   {"settle", true, "K  dynamic demos: settling rounds per cycle (coarsen and enrich again, nothing moved; default 2)"},

@@ -12,6 +12,7 @@
 #include "physics/surface_diffusion_validation.h"
 #include "physics/vortex_shedding.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -96,7 +97,7 @@ int run_schaefer_turek(const Args& args) {
   const std::string which = args.get("case", "2D-1");
   if (which != "2D-1" && which != "2D-2") throw UsageError("validate schaefer-turek: --case must be 2D-1 or 2D-2, not '" + which + "'");
   const bool uniform = args.has("uniform");
-  const double size = uniform ? positive_option(args, "uniform", 0.0, 0.005, 0.2) : positive_option(args, "size", which == "2D-1" ? 0.04 : 0.04, 0.005, 0.2);
+  const double size = uniform ? positive_option(args, "uniform", 0.0, 0.005, 0.2) : positive_option(args, "size", which == "2D-1" ? 0.04 : 0.06, 0.005, 0.2);
   const physics::FlowAdaptationOptions adaptation = adaptation_options(args);
   OutputFiles outputs;
   outputs.output(args.get("report"), "--report");
@@ -168,7 +169,20 @@ int run_schaefer_turek(const Args& args) {
     j["adaptation_share"] = r.adapt_seconds / std::max(1e-300, r.adapt_seconds + r.step_seconds);
     double mesh_seconds = 0.0;  // of the adaptations: the estimator and the mesh (the rest: the new solver, transfer, projection)
     for (const physics::FlowAdaptationRecord& a : driver.adaptations()) mesh_seconds += a.mesh_seconds;
-    j["adapt_mesh_seconds"] = driver.adaptations().empty() ? 0.0 : mesh_seconds / static_cast<double>(driver.adaptations().size());
+    double transfer_seconds = 0.0, projection_seconds = 0.0, divergence = 0.0, projected = 0.0;
+    for (const physics::FlowAdaptationRecord& a : driver.adaptations()) {
+      transfer_seconds += a.transfer_seconds;
+      projection_seconds += a.projection_seconds;
+      divergence = std::max(divergence, a.divergence / std::max(1e-300, a.divergence_before));
+      projected = std::max(projected, a.divergence_projected / std::max(1e-300, a.divergence_before));
+    }
+    const double n_adaptations = std::max<double>(1.0, static_cast<double>(driver.adaptations().size()));
+    j["adapt_mesh_seconds"] = mesh_seconds / n_adaptations;
+    j["adapt_transfer_seconds"] = transfer_seconds / n_adaptations;
+    j["adapt_projection_seconds"] = projection_seconds / n_adaptations;
+    // ||div u|| / ||grad u|| after the transfer and after the projection, over the old mesh's: the worst
+    j["transfer_divergence_ratio"] = divergence;
+    j["projected_divergence_ratio"] = projected;
     Json within = Json::object();
     within["c_D_max"] = interval_json(kDrag2, m.max_drag_coefficient);
     within["c_L_max"] = interval_json(kLift2, m.max_lift_coefficient);
@@ -241,7 +255,7 @@ Command validate_command() {
                   {"report", true, "write the JSON object to this file"},
                   {"case", true, "2D-1|2D-2  schaefer-turek: the benchmark case (default 2D-1)"},
                   {"uniform", true, "H  schaefer-turek: the unadapted mesh of size H instead of the adapted run"},
-                  {"size", true, "H  schaefer-turek: the base mesh size of the adapted run (default 0.04)"},
+                  {"size", true, "H  schaefer-turek: the base mesh size of the adapted run (default 0.04 for 2D-1, 0.06 for 2D-2)"},
                   {"cycles", true, "K  schaefer-turek 2D-1: adaptations of the steady solution (default 3)"},
                   {"dt", true, "DT  schaefer-turek 2D-2: the time step after the spin-up (default 0.0025)"},
                   {"spinup", true, "T  schaefer-turek 2D-2: the spin-up's end (default 3)"},

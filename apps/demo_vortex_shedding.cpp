@@ -101,7 +101,7 @@ int run_vortex_shedding_demo(const Args& args) {
   const auto start = std::chrono::steady_clock::now();
   const std::string out = args.get("out", "out/vortex-shedding");
   physics::SheddingRunOptions run;
-  const double size = args.get_double("size", 0.04);
+  const double size = args.get_double("size", 0.06);
   if (!(size >= 0.01 && size <= 0.2)) throw UsageError("demo vortex-shedding: --size must be between 0.01 and 0.2");
   run.flow.mesh = physics::shedding_mesh_family(size);
   run.flow.dt = args.get_double("dt", 0.0025);

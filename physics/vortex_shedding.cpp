@@ -149,19 +149,27 @@ const FlowAdaptationRecord& VortexShedding::adapt_now() {
   const auto t0 = std::chrono::steady_clock::now();
   FlowAdaptationRecord record;
   TriMesh mesh = adapt_to_flow(*solver_, options_.adaptation, &record);
+  auto t1 = std::chrono::steady_clock::now();
   auto next = std::make_unique<NavierStokes>(mesh, solver_->options());
   const FlowState now = transfer(*solver_, solver_->state(), next->mesh());
-  next->set_state(now);
-  record.divergence_before = divergence_ratio(*solver_);
-  record.divergence = divergence_ratio(*next);
+  const FlowState* before = solver_->previous_state();
+  const FlowState previous = before ? transfer(*solver_, *before, next->mesh()) : FlowState{};
+  record.transfer_seconds = seconds_since(t1);
+  if (options_.measure_divergence) {
+    next->set_state(now);
+    record.divergence_before = divergence_ratio(*solver_);
+    record.divergence = divergence_ratio(*next);
+  }
   // Step 4's projection: both states discretely divergence-free on the new mesh.
-  if (const FlowState* before = solver_->previous_state()) {
-    const auto [projected, previous] = next->project_divergence_free(now, transfer(*solver_, *before, next->mesh()));
-    next->set_state(projected, &previous, solver_->previous_dt());
+  t1 = std::chrono::steady_clock::now();
+  if (before) {
+    const auto [p_now, p_previous] = next->project_divergence_free(now, previous);
+    next->set_state(p_now, &p_previous, solver_->previous_dt());
   } else {
     next->set_state(next->project_divergence_free(now));
   }
-  record.divergence_projected = divergence_ratio(*next);
+  record.projection_seconds = seconds_since(t1);
+  if (options_.measure_divergence) record.divergence_projected = divergence_ratio(*next);
   solver_ = std::move(next);
   record.seconds = seconds_since(t0);
   adaptations_.push_back(record);

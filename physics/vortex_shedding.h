@@ -80,6 +80,8 @@ struct FlowAdaptationRecord {
   double divergence_projected = 0.0; // the same after the projection (2D-2; 0 in adapt_steady)
   double seconds = 0.0;              // steps 1-4 (estimate, adapt, new solver, transfer)
   double mesh_seconds = 0.0;         // of them steps 1-3: the estimator and the mesh's adaptation
+  double transfer_seconds = 0.0;     // the new solver's numbering and the interpolation of both states
+  double projection_seconds = 0.0;   // the projection (with the new pattern's symbolic analysis)
 };
 
 /// Adapts the solver's mesh to its state (steps 1-3 of the essay) and returns the new mesh, with
@@ -112,6 +114,7 @@ struct VortexSheddingOptions {
   int adapt_every = 10;                // N: the steps between adaptations
   FlowAdaptationOptions adaptation;
   ConvectionTreatment convection = ConvectionTreatment::Extrapolated;
+  bool measure_divergence = true;      // FlowAdaptationRecord's divergence ratios (three quadratures)
 };
 
 /// One time step's record.
