@@ -1508,7 +1508,7 @@ TEST_CASE("the size guard: refine refuses sizes that would not fit before insert
   CHECK_FALSE(box.exists("s.msh"));
 }
 
-TEST_CASE("a report on stdout (--report -), the rest on stderr; help COMMAND; messages list what exists", "[apps][cli]") {
+TEST_CASE("a report on stdout (--report -), the rest on stderr, help COMMAND, messages list what exists", "[apps][cli]") {
   Sandbox box;
   const std::string input = std::string(EVOMESH_TEST_DATA) + "/core2d/inclusion.msh";
   const RunResult r = box.run({"refine", input, "out.msh", "--size", "0.1", "--report", "-"});
@@ -1528,12 +1528,12 @@ TEST_CASE("a report on stdout (--report -), the rest on stderr; help COMMAND; me
   CHECK(contains(field.err, "inclusion.msh: no scalar field 'sol' (the mesh has no vertex fields)"));
   const RunResult tag = box.run({"move", input, "out.msh", "--tag", "nosuch", "--translate", "0.1,0"});
   CHECK(tag.status == 2);
-  CHECK(contains(tag.err, "(tags: 1 outer, 5 interface, 10 matrix, 11 inclusion)"));
+  CHECK(contains(tag.err, "(its tags: 1 outer, 5 interface)"));
   CHECK(box.run({"convert", input, "x.vtu", "--binary", "--ascii"}).status == 2);
   // --field NAME=RULE: an unknown field names the file and lists the fields; an unknown rule is usage.
   const RunResult no_field = box.run({"move", input, "out.msh", "--tag", "interface", "--translate", "0.1,0", "--field", "u=move-with-vertex"});
   CHECK(no_field.status == 1);
-  CHECK(contains(no_field.err, "inclusion.msh: --field: no vertex field 'u' (the mesh has no vertex fields)"));
+  CHECK(contains(no_field.err, "inclusion.msh: --field: no vertex or element field 'u' (the mesh has no vertex fields)"));
   REQUIRE(box.run({"move", input, "v.vtu", "--tag", "interface", "--translate", "0.1,0", "--mesh-velocity", "w", "--quiet"}).status == 0);
   const RunResult rule = box.run({"refine", "v.vtu", "out.msh", "--field", "w=conserve"});
   CHECK(rule.status == 2);

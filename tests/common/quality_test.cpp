@@ -189,7 +189,7 @@ TEST_CASE("degenerate triangles give no NaN", "[quality][degenerate]") {
   }
 }
 
-TEST_CASE("random triangles: bounds on angles, R/r and shape; both circumcenters are equidistant", "[quality]") {
+TEST_CASE("random triangles: bounds on angles, R/r and shape, both circumcenters are equidistant", "[quality]") {
   FloatingPointTrap trap;
   Random random;
   for (int trial = 0; trial < 200; ++trial) {
@@ -331,7 +331,7 @@ TEST_CASE("degenerate tetrahedra give no NaN", "[quality][degenerate]") {
   }
 }
 
-TEST_CASE("tetrahedron circumcenter is equidistant; R/r >= 3", "[quality]") {
+TEST_CASE("tetrahedron circumcenter is equidistant, R/r >= 3", "[quality]") {
   FloatingPointTrap trap;
   Random random;
   for (int trial = 0; trial < 200; ++trial) {

@@ -121,7 +121,7 @@ TEST_CASE("a strip wound over itself is refused although every triangle is posit
   CHECK(reports(report, " cross: the mesh overlaps itself"));
 }
 
-TEST_CASE("a disk component inside a square component is refused; inside a hole it is valid", "[check][global]") {
+TEST_CASE("a disk component inside a square component is refused, inside a hole it is valid", "[check][global]") {
   evomesh_test::FloatingPointTrap trap;
   SECTION("nested: covered twice") {
     MeshData d = empty_2d();

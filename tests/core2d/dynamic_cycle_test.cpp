@@ -95,7 +95,7 @@ TEST_CASE("the 2D cycle spends the deformation budget: a round that stops short 
   evomesh_test::check_cycle_spends_budget(mesh, motion, 2, options, &validating);
 }
 
-TEST_CASE("movement alone over the same 3.5 fails, leaving a valid mesh; the cycle does not", "[cycle]") {
+TEST_CASE("movement alone over the same 3.5 fails, leaving a valid mesh, the cycle does not", "[cycle]") {
   evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = disk_in_duct();
   BoundaryMotion motion;

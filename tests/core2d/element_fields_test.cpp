@@ -195,7 +195,7 @@ TEST_CASE("20 cycles of a moving inclusion keep the total of a conserved element
   CHECK(hi < 7.8 * 1.3);
 }
 
-TEST_CASE("the movement keeps each element's integral of a conserved field; inject fields keep their values", "[fields][elements][motion]") {
+TEST_CASE("the movement keeps each element's integral of a conserved field, inject fields keep their values", "[fields][elements][motion]") {
   evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = evomesh_test::read_test_mesh("inclusion.msh");
   const int density = mesh.add_element_field({"density", 1, ElementRule::Conserve});

@@ -20,7 +20,7 @@ namespace {
 double linear(const Vec3& p) { return 1.0 + 2.0 * p[0] - 3.0 * p[1]; }
 }
 
-TEST_CASE("insertion interpolates linearly; collapse keeps the survivor's values", "[fields]") {
+TEST_CASE("insertion interpolates linearly, collapse keeps the survivor's values", "[fields]") {
   evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = mesh_domain(builtin_domain("square"), MesherOptions{0.2, 0, true, {}});
   const int lin = mesh.add_field(FieldInfo{"linear", 1, TransferRule::Interpolate});

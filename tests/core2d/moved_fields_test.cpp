@@ -33,7 +33,7 @@ double linear_error(const TriMesh& mesh, int field) {
 
 }  // namespace
 
-TEST_CASE("movement resamples Interpolate fields exactly for a linear field; MoveWithVertex keeps values", "[fields][motion]") {
+TEST_CASE("movement resamples Interpolate fields exactly for a linear field, MoveWithVertex keeps values", "[fields][motion]") {
   evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = evomesh_test::read_test_mesh("inclusion.msh");
   const int u = mesh.add_field(FieldInfo{"u", 1, TransferRule::Interpolate});

@@ -738,7 +738,7 @@ TEST_CASE("a surface point that would invert a tetrahedron moves part way, or st
   }
 }
 
-TEST_CASE("BoundaryEnricher: stepping and running give the same mesh; the ratio rule alone", "[core3d][boundary_enrichment]") {
+TEST_CASE("BoundaryEnricher: stepping and running give the same mesh, the ratio rule alone", "[core3d][boundary_enrichment]") {
   evomesh_test::FloatingPointTrap trap;
   TetMesh a = icosphere_ball(1), b = icosphere_ball(1);
   set_uniform_density(a, 0.25);

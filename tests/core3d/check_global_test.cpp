@@ -113,7 +113,7 @@ TEST_CASE("3D: two tetrahedra sharing one vertex only are refused (non-manifold 
   CHECK(reports(report, "vertex #0 is not manifold: tetrahedra 0 and 1 hold it but are not connected through the faces around it"));
 }
 
-TEST_CASE("3D: a box inside another box is refused; a box in a cavity is valid", "[check][global]") {
+TEST_CASE("3D: a box inside another box is refused, a box in a cavity is valid", "[check][global]") {
   evomesh_test::FloatingPointTrap trap;
   MeshData d = box(0.0, 0.0, 0.0, 3.0, 3);
   append(d, box(1.2, 1.2, 1.2, 0.6, 1));

@@ -245,7 +245,7 @@ TEST_CASE("the inclusion moved by its interface's tag for 5 cycles stays a spher
   CHECK(static_cast<double>(mesh.n_tets()) < 1.25 * static_cast<double>(n0));
 }
 
-TEST_CASE("a linear Interpolate field stays exact through 3 cycles of the moving inclusion; MoveWithVertex survivors keep theirs", "[interface][fields]") {
+TEST_CASE("a linear Interpolate field stays exact through 3 cycles of the moving inclusion, MoveWithVertex survivors keep theirs", "[interface][fields]") {
   evomesh_test::FloatingPointTrap trap;
   TetMesh mesh = two_volumes();
   const int u = mesh.add_field(FieldInfo{"u", 1, TransferRule::Interpolate});
@@ -301,7 +301,7 @@ TEST_CASE("transfer_vertex_fields between two tetrahedral meshes: linear fields 
   CHECK_THROWS_AS(transfer_vertex_fields(coarse, fine, {"nosuch"}), std::invalid_argument);
 }
 
-TEST_CASE("a flat interface's 2-2 swap changes both sides at once; a curved or mixed one is refused", "[interface]") {
+TEST_CASE("a flat interface's 2-2 swap changes both sides at once, a curved or mixed one is refused", "[interface]") {
   evomesh_test::FloatingPointTrap trap;
   // tests/data/core3d/two_halves.msh (gmsh; two_halves.geo beside it): the box cut at x = 1.
   std::vector<std::string> warnings;

@@ -3,9 +3,9 @@
 # (default 300) with --frames none, within the soak's bounds against its first cycle: the element
 # count within 10%, the minimum angle at most 1 degree lower, the ellipse's area within 1e-3
 # relative, on average over the cycles at least 90% of the edges within [0.7, 1.4] of rho (a single
-# cycle dips to 88%, the mesh as meshed has 90.2%: a fluctuation, not a drift), the resident set flat
-# within 5% after cycle 10, every mesh valid; and the ellipse's boundary within 1e-3 of the exact
-# ellipse turned by the net angle.
+# cycle dips to 88%, the mesh as meshed has 90.2%: a fluctuation, not a drift), the resident set
+# flat within 5% (its largest after the first tenth of the run over its largest within it), every
+# mesh valid; and the ellipse's boundary within 1e-3 of the exact ellipse turned by the net angle.
 if(NOT CYCLES)
   set(CYCLES 300)
 endif()

@@ -104,7 +104,7 @@ TEST_CASE("medit: tag names are comments at the dimension where the tag is used"
   REQUIRE(tp.find("\n0 0 0\n") != std::string::npos);
 }
 
-TEST_CASE("medit: vertex refs follow the vertices kept; all 0 gives no point_tags", "[medit]") {
+TEST_CASE("medit: vertex refs follow the vertices kept, all 0 gives no point_tags", "[medit]") {
   FloatingPointTrap trap;
   // Vertex 3 is used by no triangle: dropped, and its ref with it.
   const std::string text =

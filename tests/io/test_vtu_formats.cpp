@@ -149,7 +149,7 @@ TEST_CASE("3D mesh round trips through every .vtu encoding", "[vtu]") {
   require_round_trip(mesh_3d());
 }
 
-TEST_CASE("ASCII .vtu output is the old output; names in FieldData only when there are names", "[vtu]") {
+TEST_CASE("ASCII .vtu output is the old output, names in FieldData only when there are names", "[vtu]") {
   MeshData m = square_2d();
   REQUIRE(vtu_text(m) == vtu_text(m, VtuWriteOptions{}));
   REQUIRE(vtu_text(m) == vtu_text(m, VtuWriteOptions{VtuEncoding::Ascii, true}));

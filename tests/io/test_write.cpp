@@ -31,7 +31,7 @@ TEST_CASE("a failed write leaves no file") {
   REQUIRE(std::filesystem::is_directory(dir.file("busy.msh")));
 }
 
-TEST_CASE("writing replaces an existing file; an inconsistent mesh leaves it untouched") {
+TEST_CASE("writing replaces an existing file, an inconsistent mesh leaves it untouched") {
   FloatingPointTrap trap;
   TempDir dir;
   const std::string p = dir.write("old.msh", "old content");

@@ -152,7 +152,7 @@ TEST_CASE("box3d: one op is one attempt of the 3D enricher, events resolved to p
   CHECK(app.status_line().find("section") != std::string::npos);
 }
 
-TEST_CASE("box3d: stage enrich then sliver; the cycle ends valid, finer and with better dihedrals", "[viewer][3d]") {
+TEST_CASE("box3d: stage enrich then sliver, the cycle ends valid, finer and with better dihedrals", "[viewer][3d]") {
   evomesh_test::FloatingPointTrap trap;
   App app;
   REQUIRE(app.load_demo("box3d"));
@@ -313,7 +313,7 @@ TEST_CASE("a tetrahedral file: the viewer's refine, op by op, makes the mesh of 
   CHECK(app.info.valid);
 }
 
-TEST_CASE("a tetrahedral file opens as it is; refine then sets rho and enriches; a 2D file is 2D", "[viewer][3d]") {
+TEST_CASE("a tetrahedral file opens as it is, refine then sets rho and enriches, a 2D file is 2D", "[viewer][3d]") {
   evomesh_test::FloatingPointTrap trap;
   App app;
   REQUIRE(app.load_file(std::string(EVOMESH_TEST_DATA) + "/viewer/slab_tets.mesh"));

@@ -221,7 +221,7 @@ TEST_CASE("bad sources are refused with a message") {
   CHECK(app.step_op() == StepStatus::Done);
 }
 
-TEST_CASE("running: ops_per_frame attempts per frame; colour by sigma_min of the last move") {
+TEST_CASE("running: ops_per_frame attempts per frame, colour by sigma_min of the last move") {
   evomesh_test::FloatingPointTrap trap;
   App app;
   REQUIRE(app.load_demo("rotating-ellipse"));
@@ -652,7 +652,7 @@ TEST_CASE("issue 26: the legend names the regions and the tags (gmsh physical na
     for (int j = 0; j < i; ++j) CHECK(rgb(category_color(i)) != rgb(category_color(j)));
 }
 
-TEST_CASE("issue 26: framing fills the free area; ticks are round values; the 3D view faces the cut") {
+TEST_CASE("issue 26: framing fills the free area, ticks are round values, the 3D view faces the cut") {
   // 2D: a 4 x 1 box in a 1000 x 600 viewport with panels 356 left, 266 right, 48 at the bottom
   const Margins m{356, 266, 0, 48};
   const Camera2D cam = frame_2d(0, 0, 4, 1, 1000, 600, m);
