@@ -40,3 +40,5 @@ add_test(NAME "architecture: the include arrows (core3d, io and common never inc
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
 add_test(NAME "architecture: the library's messages name no command-line flag"
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_messages.cmake)
+add_test(NAME "architecture: no test case's name holds a semicolon (CTest would split it and run nothing)"
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
