@@ -221,7 +221,7 @@ int run_schaefer_turek(const Args& args) {
   }
   if (args.json()) {
     std::cout << j.dump() << "\n";
-  } else {
+  } else if (!args.quiet()) {
     std::printf("Schäfer-Turek %s, %s mesh (size %g): %s\n", which.c_str(), uniform ? "unadapted" : "adapted", size, j.dump().c_str());
   }
   outputs.commit();

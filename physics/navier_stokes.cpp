@@ -480,6 +480,11 @@ CellPoint NavierStokes::Impl::invert(const Cell& c, const Point3& p) const {
   double xi = ((p[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (p[1] - a[1])) / det;
   double eta = ((b[0] - a[0]) * (p[1] - a[1]) - (p[0] - a[0]) * (b[1] - a[1])) / det;
   if (c.curved) {
+    // Newton converges from the affine start for a point in or near the cell. For a point far from
+    // it the quadratic map's extension may have no preimage there, and the iterates wander: one of
+    // them can land inside the reference triangle. Only an iterate that maps to p counts; otherwise
+    // the affine coordinates say how far outside the point is.
+    const double affine_xi = xi, affine_eta = eta;
     for (int iteration = 0; iteration < 20; ++iteration) {
       const ReferenceShape S(xi, eta);
       const CellJacobian J(c.x, S);
@@ -489,6 +494,11 @@ CellPoint NavierStokes::Impl::invert(const Cell& c, const Point3& p) const {
       xi += dxi;
       eta += deta;
       if (std::abs(dxi) + std::abs(deta) < 1e-14) break;
+    }
+    const double size = std::sqrt(std::abs(det));
+    if (!(norm(sub(p, map_point(c.x, ReferenceShape(xi, eta)))) <= 1e-9 * size)) {
+      xi = affine_xi;
+      eta = affine_eta;
     }
   }
   CellPoint out;

@@ -172,3 +172,17 @@ TEST_CASE("2D-2 at dt 0.0025 with an adaptation every 5 steps: no force spike af
   std::printf("largest relative change of c_D between steps 20-40: %.4f\n", worst);
   REQUIRE(worst < 0.02);  // without the projection the step after an adaptation jumped 7% (t = 3.5, this base)
 }
+
+TEST_CASE("a point beside a curved cell is never located in it: delta p after three adaptations to the total pressure", "[physics][vortex-shedding]") {
+  FloatingPointTrap trap;
+  // The walk to p(0.25, 0.2) starts in the cell of p(0.15, 0.2), across the cylinder; Newton on that
+  // curved cell's map wandered into its reference triangle without reaching the point, which was then
+  // "located" there: delta p came out 0.0008 after the third adaptation.
+  FlowAdaptationOptions o;
+  o.estimator = FlowEstimator::TotalPressure;
+  const SteadyAdaptationResult r = adapt_steady(shedding_mesh_family(0.04), 0.3, 3, o);
+  for (std::size_t k = 0; k < r.history.size(); ++k) {
+    CAPTURE(k);
+    REQUIRE(std::abs(r.history[k].pressure_difference - 0.1175) < 0.02 * 0.1175);
+  }
+}
