@@ -19,7 +19,7 @@ Command demo_command() {
       "                    DIR/frame_XXXX.vtu, cylinder-channel.pvd, step_XX.svg, report.json\n"
       "  disk-in-duct      the dynamic cycle (move, coarsen, swap, boundary, rho, enrich; sections 5-8, figs 7-11):\n"
       "                    the disk moved one diameter (0.5) to the right per cycle, 7 cycles by default\n"
-      "  rotating-ellipse  an ellipse turned 90 degrees in 6 cycles inside a box\n"
+      "  rotating-ellipse  an ellipse turned 15 degrees per cycle (--angle D) inside a box, 6 cycles by default\n"
       "  sphere-in-box     the 3D cycle: a sphere (radius 0.25) moved one diameter along x per cycle through the box\n"
       "                    [0,4] x [0,1] x [0,1], 5 cycles by default (x = 0.75 to 3.25); --size H the box's edge length\n"
       "                    (default 0.2; the sphere's 0.4 H)\n"
@@ -37,7 +37,13 @@ Command demo_command() {
       "                    (vorticity, velocity, pressure), vortex-shedding.pvd, fig1-fig5 SVGs, report.json\n"
       "The dynamic demos write DIR/frame_XXXX.vtu (frame 0 the initial mesh, then one per stage of every cycle),\n"
       "DIR/NAME.pvd, DIR/cycle_XX.svg and DIR/report.json, print one row per cycle, and exit 3 if a movement\n"
-      "stage fails (the mesh is never left inverted).";
+      "stage fails (the mesh is never left inverted). Above 20 cycles they write one frame and one SVG per cycle\n"
+      "(--frames cycle), with --frames none only the report (to --report FILE, or DIR/report.json when --out is\n"
+      "given). --back-and-forth K reverses the motion every K cycles (sphere-in-box: K at most 5, then any number\n"
+      "of cycles). The report's cycles carry each cycle's whole INFO up to 100 cycles, compact figures above\n"
+      "(elements, angles, validity, the body's area or volume and distance from its exact shape, edge length /\n"
+      "rho, resident memory), every K-th with --report-every K; its \"drift\" summary covers every cycle.\n"
+      "--frames, --angle, --back-and-forth, --report-every and --report belong to the dynamic demos: the others refuse them.";
   spec.options = {{"json", false, "sample: print the report as JSON"},
                   {"steps", true, "N  cylinder-channel: time steps (default 20); crack-nucleation: at most N time steps (default 5000)"},
                   {"time", true, "T  crack-nucleation: the end time (default 60, in 1 / (B gamma k_c^4)); vortex-shedding: the run's end (default spin-up + 1.5)"},
@@ -50,7 +56,7 @@ Command demo_command() {
                   {"step-ratio", true, "S  crack-nucleation: the largest surface move per step over its edge (default 0.1)"},
                   {"frame-time", true, "T  crack-nucleation: a frame whenever the time has advanced by T (default 0.5) or the depth by 5%"},
                   {"svg-every", true, "N  crack-nucleation: an SVG pair (the bar, the tip) every N frames (default 5)"},
-                  {"cycles", true, "N  dynamic demos: cycles (disk-in-duct 7, rotating-ellipse 6, sphere-in-box 5)"},
+                  {"cycles", true, "N  dynamic demos: cycles (disk-in-duct 7, rotating-ellipse 6, sphere-in-box 5; at most 100000)"},
                   {"size", true, "H  sphere-in-box: the target edge length away from the sphere (default 0.2); vortex-shedding: the base mesh's size (default 0.06)"},
                   {"scheme", true, "jacobi|laplace|elastic  dynamic demos: the movement scheme (default jacobi)"},
                   {"method", true, "cpi|voronoi  point placement"},
@@ -64,6 +70,11 @@ Command demo_command() {
   spec.max_positional = 1;
   return {spec, [](const Args& args) {
             const std::string name = args.positional().empty() ? "sample" : args.positional()[0];
+            const bool dynamic = name == "disk-in-duct" || name == "rotating-ellipse" || name == "sphere-in-box";
+            for (const OptionSpec& o : endurance_option_specs())
+              if (!dynamic && args.has(o.name))
+                throw UsageError("demo " + name + ": --" + o.name + " is an option of the dynamic demos (disk-in-duct, rotating-ellipse, sphere-in-box)");
+            if (name != "rotating-ellipse" && args.has("angle")) throw UsageError("demo " + name + ": --angle is rotating-ellipse's");
             if (name == "cylinder-channel") return run_cylinder_channel_demo(args);
             if (name == "disk-in-duct") return run_disk_in_duct_demo(args);
             if (name == "rotating-ellipse") return run_rotating_ellipse_demo(args);
