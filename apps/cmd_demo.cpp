@@ -32,8 +32,8 @@ Command demo_command() {
       "                    tip_XXXX.svg (every 5 frames), report.json\n"
       "  vortex-shedding   section 4, figs 1-6, computed: Navier-Stokes past the cylinder at Re = 100 (Schafer-Turek\n"
       "                    2D-2, Taylor-Hood P2-P1, BDF2), the mesh adapted to |vorticity| (eqs 1-4) every --adapt-every\n"
-      "                    steps (default 10); from rest at dt 0.01 to --spinup (default 3), then --dt (default 0.0025) to\n"
-      "                    --time (default spin-up + 1.5), then to a lift maximum and half a period on: DIR/frame_XXXX.vtu\n"
+      "                    steps (default 10); from rest at dt 0.01 to --spinup (default 5), then --dt (default 0.0025) to\n"
+      "                    --time (default spin-up + 3), then to a lift maximum and half a period on: DIR/frame_XXXX.vtu\n"
       "                    (vorticity, velocity, pressure), vortex-shedding.pvd, fig1-fig5 SVGs, report.json\n"
       "The dynamic demos write DIR/frame_XXXX.vtu (frame 0 the initial mesh, then one per stage of every cycle),\n"
       "DIR/NAME.pvd, DIR/cycle_XX.svg and DIR/report.json, print one row per cycle, and exit 3 if a movement\n"
@@ -46,10 +46,10 @@ Command demo_command() {
       "--frames, --angle, --back-and-forth, --report-every and --report belong to the dynamic demos: the others refuse them.";
   spec.options = {{"json", false, "sample: print the report as JSON"},
                   {"steps", true, "N  cylinder-channel: time steps (default 20); crack-nucleation: at most N time steps (default 5000)"},
-                  {"time", true, "T  crack-nucleation: the end time (default 60, in 1 / (B gamma k_c^4)); vortex-shedding: the run's end (default spin-up + 1.5)"},
+                  {"time", true, "T  crack-nucleation: the end time (default 60, in 1 / (B gamma k_c^4)); vortex-shedding: the run's end (default spin-up + 3)"},
                   {"resolution", true, "R  crack-nucleation: every mesh size divided by R (default 1)"},
                   {"dt", true, "DT  crack-nucleation: the longest time step (default 0.1); vortex-shedding: the time step after the spin-up (default 0.0025)"},
-                  {"spinup", true, "T  vortex-shedding: the spin-up from rest at dt 0.01 (default 3)"},
+                  {"spinup", true, "T  vortex-shedding: the spin-up from rest at dt 0.01 (default 5)"},
                   {"adapt-every", true, "N  vortex-shedding: time steps between adaptations (default 10)"},
                   {"estimator", true, "vorticity|total-pressure  vortex-shedding: the error estimator E (default vorticity)"},
                   {"frame-every", true, "N  vortex-shedding: a frame every N time steps (default 20)"},

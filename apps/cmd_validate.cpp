@@ -139,8 +139,8 @@ int run_schaefer_turek(const Args& args) {
     run.flow.adapt_every = static_cast<int>(args.get_int("adapt-every", 10));
     if (run.flow.adapt_every < 1) throw UsageError("validate schaefer-turek: --adapt-every must be at least 1");
     run.spinup_dt = positive_option(args, "spinup-dt", 0.01, 1e-4, 0.05);
-    run.spinup_time = positive_option(args, "spinup", 3.0, 0.0, 100.0);
-    run.end_time = positive_option(args, "end", run.spinup_time + 1.5, run.spinup_time + 0.5, 200.0);
+    run.spinup_time = positive_option(args, "spinup", 5.0, 0.0, 100.0);
+    run.end_time = positive_option(args, "end", run.spinup_time + 3.0, run.spinup_time + 0.5, 200.0);
     physics::VortexShedding driver(run.flow);
     auto every = std::chrono::steady_clock::now();
     const physics::SheddingRunResult r = physics::run_shedding(driver, run, [&](const physics::VortexShedding& d, const physics::SheddingStep& s) {
@@ -153,6 +153,7 @@ int run_schaefer_turek(const Args& args) {
     });
     const physics::SheddingMeasures& m = r.measures;
     j["periodic"] = m.periodic;
+    j["lift_drift"] = m.drift;  // the relative change of the last two lift maxima: how settled the run is
     j["c_D_max"] = m.max_drag_coefficient;
     j["c_L_max"] = m.max_lift_coefficient;
     j["St"] = m.strouhal;
@@ -258,9 +259,9 @@ Command validate_command() {
                   {"size", true, "H  schaefer-turek: the base mesh size of the adapted run (default 0.04 for 2D-1, 0.06 for 2D-2)"},
                   {"cycles", true, "K  schaefer-turek 2D-1: adaptations of the steady solution (default 3)"},
                   {"dt", true, "DT  schaefer-turek 2D-2: the time step after the spin-up (default 0.0025)"},
-                  {"spinup", true, "T  schaefer-turek 2D-2: the spin-up's end (default 3)"},
+                  {"spinup", true, "T  schaefer-turek 2D-2: the spin-up's end (default 5)"},
                   {"spinup-dt", true, "DT  schaefer-turek 2D-2: the spin-up's time step (default 0.01)"},
-                  {"end", true, "T  schaefer-turek 2D-2: the run's end (default spin-up + 1.5)"},
+                  {"end", true, "T  schaefer-turek 2D-2: the run's end (default spin-up + 3)"},
                   {"adapt-every", true, "N  schaefer-turek 2D-2: time steps between adaptations (default 10)"},
                   {"estimator", true, "vorticity|total-pressure  schaefer-turek: the error estimator E (default vorticity)"},
                   {"lambda", true, "L  eq (1): refine where E > mean + L sigma (default 0)"},

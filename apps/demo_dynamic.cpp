@@ -105,7 +105,7 @@ void run_dynamic(Mesh& mesh, const BoundaryMotion& motion, long cycles, const Dy
   report.set_initial(initial);
 
   const BoundaryMotion backward = reversed(motion);
-  DriftSummary summary(Mesh::dim, run.probe.exact_measure);
+  DriftSummary summary(Mesh::dim, run.probe.exact_measure, cycles);
   summary.set_initial(measure_drift(mesh, initial, run.probe, 0));
   // The reported cycles' figures, allocated and touched before the run: the resident set measured
   // after each cycle is the run's, not the report's growing (10,000 cycles: 1.4 MB).

@@ -235,11 +235,6 @@ void add_drift_json(Json& j, const CycleDrift& d) {
   j["peak_rss_kb"] = d.peak_rss_kb;
 }
 
-namespace {
-// The resident set is compared from this cycle on: the first cycles allocate the run's working memory.
-constexpr long kRssSettleCycles = 10;
-}  // namespace
-
 void DriftSummary::add(const CycleDrift& d) {
   if (cycles_++ == 0) {
     first_ = d;
@@ -263,9 +258,11 @@ void DriftSummary::add(const CycleDrift& d) {
   median_min_ = std::min(median_min_, d.size_ratio_median);
   median_max_ = std::max(median_max_, d.size_ratio_median);
   valid_ = valid_ && d.valid;
-  if (cycles_ == 1 || cycles_ == kRssSettleCycles) rss_settled_ = rss_min_ = rss_max_ = d.rss_kb;
-  rss_min_ = std::min(rss_min_, d.rss_kb);
-  rss_max_ = std::max(rss_max_, d.rss_kb);
+  // A leak grows the resident set; allocation and release (the elastic scheme's factorisation, each
+  // cycle) make it fluctuate: the largest value after the early window is compared with the
+  // largest within it.
+  if (cycles_ <= window_) rss_early_max_ = std::max(rss_early_max_, d.rss_kb);
+  else rss_late_max_ = std::max(rss_late_max_, d.rss_kb);
 }
 
 Json DriftSummary::to_json() const {
@@ -307,10 +304,10 @@ Json DriftSummary::to_json() const {
   j["size_ratio_share_mean"] = share_sum_ / static_cast<double>(cycles_);
   j["size_ratio_median_min"] = median_min_;
   j["size_ratio_median_max"] = median_max_;
-  j["rss_reference_kb"] = rss_settled_;
-  j["rss_reference_cycle"] = std::min(kRssSettleCycles, cycles_);
-  j["rss_max_kb"] = rss_max_;
-  j["rss_growth"] = relative(static_cast<double>(rss_max_), static_cast<double>(rss_settled_));
+  j["rss_window_cycles"] = std::min(window_, cycles_);
+  j["rss_window_max_kb"] = rss_early_max_;
+  j["rss_after_max_kb"] = rss_late_max_;
+  j["rss_growth"] = cycles_ > window_ ? relative(static_cast<double>(rss_late_max_), static_cast<double>(rss_early_max_)) : 0.0;
   j["peak_rss_kb"] = last_.peak_rss_kb;
   j["valid"] = valid_;
   return j;

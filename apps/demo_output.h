@@ -17,6 +17,7 @@
 #include "core3d/dynamic_cycle.h"
 #include "core3d/tet_mesh.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -100,7 +101,8 @@ void add_drift_json(Json& entry, const CycleDrift& drift);
 /// The whole run's drift against its first cycle (the bounds of the endurance soak), over every cycle.
 class DriftSummary {
 public:
-  explicit DriftSummary(int dim, double exact_measure) : dim_(dim), exact_measure_(exact_measure) {}
+  /// `cycles`: how many the run will have (the resident set's early window is its first tenth, at least 10).
+  DriftSummary(int dim, double exact_measure, long cycles) : dim_(dim), exact_measure_(exact_measure), window_(std::max(10L, cycles / 10)) {}
   /// The mesh before the first cycle (reported beside the bounds, not compared).
   void set_initial(const CycleDrift& drift) { initial_ = drift; }
   void add(const CycleDrift& drift);
@@ -114,7 +116,8 @@ private:
   std::size_t elements_min_ = 0, elements_max_ = 0;
   double min_angle_ = 0, max_angle_ = 0, measure_min_ = 0, measure_max_ = 0, distance_max_ = -1;
   double share_min_ = 1, share_sum_ = 0, median_min_ = 0, median_max_ = 0;
-  long rss_settled_ = 0, rss_min_ = 0, rss_max_ = 0;  // after the first cycles (kSettleCycles)
+  long window_;
+  long rss_early_max_ = 0, rss_late_max_ = 0;  // the largest resident set in the early window and after it
   bool valid_ = true;
 };
 

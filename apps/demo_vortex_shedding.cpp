@@ -116,8 +116,8 @@ int run_vortex_shedding_demo(const Args& args) {
   const std::string estimator = args.get("estimator", "vorticity");
   if (estimator == "total-pressure") run.flow.adaptation.estimator = physics::FlowEstimator::TotalPressure;
   else if (estimator != "vorticity") throw UsageError("demo vortex-shedding: --estimator must be vorticity or total-pressure, not '" + estimator + "'");
-  run.spinup_time = args.get_double("spinup", 3.0);
-  run.end_time = args.get_double("time", run.spinup_time + 1.5);
+  run.spinup_time = args.get_double("spinup", 5.0);
+  run.end_time = args.get_double("time", run.spinup_time + 3.0);
   if (!(run.spinup_time >= 0.0 && run.end_time > run.spinup_time + 0.1 && run.end_time <= 100.0))
     throw UsageError("demo vortex-shedding: --spinup S and --time T need 0 <= S < T - 0.1 and T <= 100");
   const long frame_every = args.get_int("frame-every", 20);

@@ -169,8 +169,8 @@ SchaeferTurekMeshOptions shedding_mesh_family(double size);
 struct SheddingRunOptions {
   VortexSheddingOptions flow;
   double spinup_dt = 0.01;
-  double spinup_time = 3.0;  // from rest the shedding is periodic by t = 2.5 on every base tried
-  double end_time = 5.5;
+  double spinup_time = 5.0;  // from rest the lift oscillates from t = 1, its maxima grow by 1.5% a period at t = 4
+  double end_time = 8.0;   // after the change of dt the lift maxima settle over some 3 s
   int measure_periods = 2;
 };
 struct SheddingRunResult {
