@@ -22,7 +22,10 @@
 # most 1 degree below the first cycle's (3D: minimum dihedral at most 2 degrees below), the body's
 # area (3D: volume) within 1e-3 relative of the first cycle's, on average over the cycles at least 90%
 # of the edges within [0.7, 1.4] of rho (the lowest cycle is reported), the resident set flat within
-# 5% after cycle 10, every mesh valid.
+# 5% (its largest after the run's first tenth over its largest within it), every mesh valid. The
+# smallest angle is compared with the first cycle's or evomesh's own floor, 30 degrees (3D: 10
+# dihedral), when the input was better (scripts/soak_check.py). Measured here (2 cores, shared):
+# each 2D case 2-2.5 minutes, the sphere 300 cycles 18 minutes (1000: about an hour).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 EVOMESH=${EVOMESH:-$ROOT/build/apps/evomesh}

@@ -35,7 +35,14 @@ def check(folder, case):
     except (OSError, ValueError) as e:
         record.update(ok=False, failed=["no report: %s" % e])
         return record
-    drift = report.get("drift", {})
+    drift = dict(report.get("drift", {}))
+    # The resident set's growth from the cycles listed (as the report computes it over every cycle):
+    # the largest after the first tenth (at least 10 cycles) over the largest within it.
+    window = max(10, drift.get("cycles", 0) // 10)
+    early = [e["rss_kb"] for e in report.get("cycles", []) if e["cycle"] <= window]
+    late = [e["rss_kb"] for e in report.get("cycles", []) if e["cycle"] > window]
+    if early and late:
+        drift["rss_growth"] = max(late) / max(early) - 1.0
     record["cycles"] = drift.get("cycles", 0)
     record["dim"] = report.get("initial", {}).get("dim", 2)
     record["drift"] = drift
