@@ -1221,9 +1221,13 @@ for row, (mesh, label) in enumerate(((at_t, "t"), (at_half, "t + T/2")), start=1
                  xlim=(0.1, 1.3), ylim=(0.0, 0.41), title="vorticity at " + label)
 plt.tight_layout()"""),
     ("md", """\
-The refinement sits on the shear layers and the vortices, and half a period later on the vortices'
-new positions: the mesh follows them. The checks: the flow is periodic, St within 5% of 0.3, every
-mesh valid, and the adaptation costs less than the flow."""),
+The refinement sits on the cylinder's boundary layer and on the shear layers of the near wake, which
+flap from one side to the other with the shedding. The vortices further downstream are refined much
+less: eqs 1-4 compare E with its mean and standard deviation over the domain, and the boundary layer's
+vorticity (hundreds) sets sigma, so a shed vortex (tens) exceeds the mean by a fraction of sigma only.
+(A larger alpha or an estimator that compresses the range, log |omega|, would refine them more; the
+paper's figures show the near wake.) The checks: the flow is periodic, St within 5% of 0.3, every mesh
+valid, and the adaptation costs less than the flow."""),
     ("code", """\
 assert m["periodic"] and abs(m["St"] - 0.3) < 0.05 * 0.3, m
 assert rep["final"]["valid"]
