@@ -28,6 +28,18 @@ double divergence_ratio(const NavierStokes& solver) {
   return norms.velocity_h1 > 0 ? norms.divergence_l2 / norms.velocity_h1 : 0.0;
 }
 
+// A solver on `mesh` (same options as `old`) holding `old`'s state interpolated onto it, not yet
+// projected; the divergence ratios before and after in `record` when `measure`.
+std::unique_ptr<NavierStokes> transferred(const NavierStokes& old, const TriMesh& mesh, FlowAdaptationRecord& record, bool measure) {
+  auto next = std::make_unique<NavierStokes>(mesh, old.options());
+  next->set_state(transfer(old, old.state(), next->mesh()));
+  if (measure) {
+    record.divergence_before = divergence_ratio(old);
+    record.divergence = divergence_ratio(*next);
+  }
+  return next;
+}
+
 }  // namespace
 
 const char* to_string(FlowEstimator estimator) {
@@ -116,13 +128,8 @@ SteadyAdaptationResult adapt_steady(const SchaeferTurekMeshOptions& base, double
   for (int c = 0; adapt && c < cycles; ++c) {
     FlowAdaptationRecord record;
     const auto t0 = std::chrono::steady_clock::now();
-    TriMesh mesh = adapt_to_flow(*solver, options, &record);
-    auto next = std::make_unique<NavierStokes>(mesh, schaefer_turek_options(max_inflow));
-    next->set_state(transfer(*solver, solver->state(), next->mesh()));
-    record.divergence_before = divergence_ratio(*solver);
-    record.divergence = divergence_ratio(*next);
+    solver = transferred(*solver, adapt_to_flow(*solver, options, &record), record, true);
     record.seconds = seconds_since(t0);
-    solver = std::move(next);
     newton = solver->solve_steady();
     out.adaptations.push_back(record);
     out.history.push_back(measure_schaefer_turek(*solver, max_inflow));
@@ -150,16 +157,11 @@ const FlowAdaptationRecord& VortexShedding::adapt_now() {
   FlowAdaptationRecord record;
   TriMesh mesh = adapt_to_flow(*solver_, options_.adaptation, &record);
   auto t1 = std::chrono::steady_clock::now();
-  auto next = std::make_unique<NavierStokes>(mesh, solver_->options());
-  const FlowState now = transfer(*solver_, solver_->state(), next->mesh());
+  std::unique_ptr<NavierStokes> next = transferred(*solver_, mesh, record, options_.measure_divergence);
+  const FlowState now = next->state();
   const FlowState* before = solver_->previous_state();
   const FlowState previous = before ? transfer(*solver_, *before, next->mesh()) : FlowState{};
   record.transfer_seconds = seconds_since(t1);
-  if (options_.measure_divergence) {
-    next->set_state(now);
-    record.divergence_before = divergence_ratio(*solver_);
-    record.divergence = divergence_ratio(*next);
-  }
   // Step 4's projection: both states discretely divergence-free on the new mesh.
   t1 = std::chrono::steady_clock::now();
   if (before) {
@@ -174,14 +176,13 @@ const FlowAdaptationRecord& VortexShedding::adapt_now() {
   record.seconds = seconds_since(t0);
   adaptations_.push_back(record);
   steps_since_adaptation_ = 0;
-  adapted_once_ = true;
   return adaptations_.back();
 }
 
 const SheddingStep& VortexShedding::step(double dt) {
   if (!(dt > 0.0)) dt = options_.dt;
   SheddingStep s;
-  if (options_.adapt && (!adapted_once_ || steps_since_adaptation_ >= options_.adapt_every)) {
+  if (options_.adapt && (adaptations_.empty() || steps_since_adaptation_ >= options_.adapt_every)) {
     s.adapt_seconds = adapt_now().seconds;
     s.adapted = true;
   }

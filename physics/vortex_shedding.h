@@ -155,7 +155,6 @@ private:
   std::vector<SheddingStep> history_;
   std::vector<FlowAdaptationRecord> adaptations_;
   int steps_since_adaptation_ = 0;
-  bool adapted_once_ = false;
 };
 
 /// The mesh family of the benchmark by one size H: the channel's sides at H, the cylinder at H / 10,
