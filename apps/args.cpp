@@ -39,6 +39,7 @@ Args Args::parse(const CommandSpec& spec, int argc, char** argv, int first) {
         throw UsageError(spec.name + ": option --" + name + " takes no value");
       }
       args.values_[name] = value;
+      args.all_values_[name].push_back(value);
     } else if (a == "-h") {
       args.values_["help"] = "";
     } else {
@@ -52,6 +53,11 @@ Args Args::parse(const CommandSpec& spec, int argc, char** argv, int first) {
                                                                  : std::to_string(spec.min_positional) + " to " + std::to_string(spec.max_positional)) +
                      " arguments, got " + std::to_string(args.positional_.size()) + "\nusage: " + spec.usage);
   return args;
+}
+
+std::vector<std::string> Args::get_all(const std::string& name) const {
+  const auto it = all_values_.find(name);
+  return it == all_values_.end() ? std::vector<std::string>() : it->second;
 }
 
 std::string Args::get(const std::string& name, const std::string& fallback) const {

@@ -47,6 +47,8 @@ public:
   const std::vector<std::string>& positional() const { return positional_; }
   bool has(const std::string& name) const { return values_.count(name) > 0; }
   std::string get(const std::string& name, const std::string& fallback = "") const;
+  /// Every value given to a repeatable option, in order (get() is the last).
+  std::vector<std::string> get_all(const std::string& name) const;
   /// A finite number; UsageError naming the option otherwise.
   double get_double(const std::string& name, double fallback) const;
   long get_int(const std::string& name, long fallback) const;
@@ -58,6 +60,7 @@ public:
 private:
   std::vector<std::string> positional_;
   std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> all_values_;
 };
 
 /// The help text of a command: usage, summary, options.

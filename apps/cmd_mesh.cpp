@@ -103,7 +103,10 @@ int mesh_3d(const Args& args) {
 Command mesh_command() {
   CommandSpec spec;
   spec.name = "mesh";
-  spec.usage = "evomesh mesh DOMAIN OUT [--size H] [--method cpi|voronoi] [--report FILE] [--msh22]";
+  spec.usage =
+      "evomesh mesh DOMAIN OUT [--size H] [--method cpi|voronoi] [--report FILE] [--msh22]\n"
+      "       evomesh mesh FILE OUT [--size H | --size-from boundary|edges] [--tag-size T=H,...] [--hmin H] [--hmax H]\n"
+      "       [--hgrad G] [--hole X,Y[,Z]]... [--region X,Y[,Z]:TAG]... [--curved] [--method cpi|voronoi] [--report FILE]";
   std::string names;
   for (const std::string& n : core2d::builtin_domain_names()) names += (names.empty() ? "" : ", ") + n;
   std::string names3;
@@ -118,16 +121,37 @@ Command mesh_command() {
       "of hexahedra around the sphere, 12 tetrahedra each), enriched to H by circumcenter insertion through the\n"
       "constrained Delaunay cavity with boundary splits on the exact surfaces, then sliver removal (edge\n"
       "removal, face swaps, 2-2 boundary swaps, point insertion, vertex smoothing). --method voronoi is planar\n"
-      "only.";
-  spec.options = {{"size", true, "H  target edge length (> 0)"},
-                  {"report", true, "FILE  write a JSON report (initial/final INFO, counts, stage seconds)"},
-                  {"method", true, "cpi|voronoi  point placement: circumcenters (default) or Rebay's Voronoi segments"},
-                  {"max-elements", true, "N  refuse (exit 2) when H asks for more elements (default: half the memory, see the README)"},
-                  {"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"}, {"binary", false, "write binary files: .msh binary, .vtu appended raw zlib-compressed data (the default above 100000 cells)"}, {"ascii", false, "write ASCII files whatever the size"}};
+      "only.\n"
+      "A FILE instead of a domain is a user's boundary: segments (2D: .msh or Medit lines, Triangle's .poly) or a\n"
+      "closed triangulated surface (3D: .msh or Medit triangles, STL, TetGen's .poly or .smesh), with their tags.\n"
+      "It is triangulated (constrained Delaunay in 2D; conforming Delaunay in 3D, input facets split by Steiner\n"
+      "points where they must be, never lost), holes and regions decided by the seeds (the .poly lists, --hole,\n"
+      "--region) or else by nesting (a component inside an odd number of boundaries is kept, an even number a\n"
+      "hole), segments between two kept regions becoming interfaces; then refined without coarsening, so every\n"
+      "input vertex stays: by default to the paper's rho from the boundary spacing, or to --size and the size\n"
+      "options of refine. New boundary points lie on the input's segments or facets, or with --curved on the\n"
+      "Hermite curve or surface through them (paper eqs 12-13).";
+  for (const OptionSpec& o : size_option_specs())
+    if (o.name != "size-field" && o.name != "size-file" && o.name != "field") spec.options.push_back(o);
+  spec.options.insert(spec.options.end(),
+                      {{"report", true, "FILE  write a JSON report (initial/final INFO, counts, stage seconds)"},
+                       {"method", true, "cpi|voronoi  point placement: circumcenters (default) or Rebay's Voronoi segments"},
+                       {"hole", true, "X,Y[,Z]  FILE: the component holding this point is a hole (repeatable)"},
+                       {"region", true, "X,Y[,Z]:TAG  FILE: the component holding this point is kept as region TAG (repeatable)"},
+                       {"curved", false, "FILE: new boundary points on the Hermite curve or surface through the input's (eqs 12-13), not on its segments or facets"},
+                       {"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"},
+                       {"binary", false, "write binary files: .msh binary, .vtu appended raw zlib-compressed data (the default above 100000 cells)"},
+                       {"ascii", false, "write ASCII files whatever the size"}});
   spec.min_positional = spec.max_positional = 2;
   return {spec, [](const Args& args) {
-            const std::vector<std::string> solids = core3d::builtin_domain_names();
-            if (std::find(solids.begin(), solids.end(), args.positional()[0]) != solids.end()) return mesh_3d(args);
+            const std::vector<std::string> solids = core3d::builtin_domain_names(), planar = core2d::builtin_domain_names();
+            const std::string& what = args.positional()[0];
+            const bool builtin = std::find(solids.begin(), solids.end(), what) != solids.end() || std::find(planar.begin(), planar.end(), what) != planar.end();
+            if (!builtin && (what.find('.') != std::string::npos || what.find('/') != std::string::npos)) return run_mesh_file(args);
+            for (const char* option : {"size-from", "tag-size", "hmin", "hmax", "hgrad", "hole", "region", "curved"})
+              if (args.has(option))
+                throw UsageError(std::string("mesh: --") + option + " is for a user's boundary file, not a built-in domain (" + what + ")");
+            if (std::find(solids.begin(), solids.end(), what) != solids.end()) return mesh_3d(args);
             const core2d::PlanarDomain domain = core2d::builtin_domain(args.positional()[0]);
             const std::string out = args.positional()[1];
             OutputFiles outputs;

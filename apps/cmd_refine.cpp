@@ -3,6 +3,7 @@
 #include "apps/commands.h"
 #include "apps/mesh_file.h"
 #include "apps/pipeline_report.h"
+#include "apps/run_pipeline.h"
 #include "apps/progress.h"
 #include "apps/report.h"
 #include "apps/size_options.h"
@@ -23,41 +24,6 @@ const std::vector<OptionSpec> kCommonFileOptions = {
     {"report", true, "FILE  write a JSON report (initial/final INFO, counts, stage seconds)"},
     {"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"}, {"binary", false, "write binary files: .msh binary, .vtu appended raw zlib-compressed data (the default above 100000 cells)"}, {"ascii", false, "write ASCII files whatever the size"},
     {"reorient", false, "reverse a consistently inverted input mesh instead of refusing it"}};
-
-// Runs the pipeline on the mesh of either dimension and writes the report.
-template <class Mesh>
-void run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Mesh> options, bool collapses, bool insertions, OutputFiles& outputs) {
-  drop_element_fields(any, args.positional()[0], args.quiet());
-  set_field_rules(any, args.get("field"), args.positional()[0]);
-  Report report;
-  report.set_initial(mesh_info_of(mesh));
-  set_hausdorff_options(args, options.coarsening.collapse);
-  options.rho = size_options(args, mesh);
-  if (insertions) {
-    report.root()["rho"] = to_string(options.rho.source);
-    options.max_elements = max_elements(args, Mesh::dim);
-  }
-  PipelineReport<Mesh> listener(report, args.verbose() && !args.quiet());
-  Progress progress(args, insertions ? "refine" : collapses ? "coarsen" : "swap");
-  Pipeline<Mesh> pipeline(mesh, options, progress.observer(), &listener);
-  try {
-    pipeline.run();
-  } catch (const RequestError& e) {  // the size guard, before any insertion
-    progress.finish();
-    throw_size_refusal(e);
-  }
-  progress.finish();
-  for (const PipelineRecord& r : pipeline.records())
-    if (r.exhausted)
-      throw Incomplete("the enrichment reached its work bound (" + std::to_string(r.insertions + r.boundary_splits) +
-                       " insertions and splits) with triangles still to refine: features far below the size make the mesh "
-                       "grow without end (core2d/enrichment.h); nothing was written");
-  listener.write_counts(collapses, insertions);
-  const MeshInfo info = mesh_info_of(mesh);
-  if (!info.valid) throw InternalError("the result is not a valid mesh: " + info.problems.front());
-  report.set_final(info);
-  report.write(outputs, args.get("report"));
-}
 
 }  // namespace
 

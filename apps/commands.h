@@ -51,6 +51,8 @@ Command convert_command();
 Command deformation_command();
 Command demo_command();
 Command mesh_command();
+/// `evomesh mesh FILE OUT`: a user's boundary meshed (apps/cmd_mesh_file.cpp).
+int run_mesh_file(const Args& args);
 Command refine_command();
 Command coarsen_command();
 Command swap_command();

@@ -4,6 +4,8 @@
 //   bench_cgal refine-square   --size H [--target N]   W1: Delaunay_mesher_2 on the unit square
 //   bench_cgal refine-duct     --size H [--target N]   W2: the same on disk-in-duct (disk as a hole)
 //   bench_cgal delaunay-points --points N              W3: Delaunay_triangulation_2, range insert
+//   bench_cgal mesh-boundary   --size H [--target N]   W7: the mesher on a user's boundary of 1e4
+//                                                      segments (bench/hilbert_sort.h: gear_boundary)
 //
 // Meshing criteria: Delaunay_mesh_size_criteria_2(0.125, S): B = 0.125 is CGAL's default shape bound
 // (sin^2 of the smallest angle, about 20.6 degrees); S bounds the edge length. S starts at 1.25 H;
@@ -12,6 +14,7 @@
 // reported. The disk of disk-in-duct is a polygon with edges of about H (evomesh meshes the exact
 // circle). Angles are computed here for the faces in the domain.
 #include "bench/bench_common.h"
+#include "bench/boundaries.h"
 #include "bench/hilbert_sort.h"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
@@ -63,7 +66,7 @@ Record refine(const std::string& workload, const Args& a, long rss0) {
   const double h = a.num("size", 0.05);
   const double target = a.num("target", 0);
   const int runs = static_cast<int>(a.num("runs", 3));
-  const bool duct = workload == "refine-duct";
+  const bool duct = workload == "refine-duct", gear = workload == "mesh-boundary";
   double s = 1.25 * h;
   double elements = 0;
   Angles angles;
@@ -71,7 +74,14 @@ Record refine(const std::string& workload, const Args& a, long rss0) {
     CDT cdt;
     std::list<Point> seeds;
     const Timed t0 = Timed::now();
-    if (!duct) {
+    if (gear) {
+      for (const auto& loop : gear_boundary(static_cast<int>(a.num("outer", 8000)), static_cast<int>(a.num("hole", 2000)))) {
+        std::vector<Point> poly;
+        for (const auto& p : loop) poly.emplace_back(p.first, p.second);
+        insert_polygon(cdt, poly);
+      }
+      seeds.push_back(Point(0, 0));  // the hole
+    } else if (!duct) {
       insert_polygon(cdt, {Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1)});
     } else {
       insert_polygon(cdt, {Point(0, 0), Point(8, 0), Point(8, 2), Point(0, 2)});
@@ -145,10 +155,10 @@ int main(int argc, char** argv) {
   const long rss0 = status_kb("VmRSS");
   const Args a(argc, argv);
   Record r;
-  if (a.workload == "refine-square" || a.workload == "refine-duct") r = refine(a.workload, a, rss0);
+  if (a.workload == "refine-square" || a.workload == "refine-duct" || a.workload == "mesh-boundary") r = refine(a.workload, a, rss0);
   else if (a.workload == "delaunay-points") r = delaunay_points(a, rss0);
   else {
-    std::fprintf(stderr, "usage: bench_cgal refine-square|refine-duct|delaunay-points [--size H] [--target N] [--points N] [--runs N] [--no-warmup]\n");
+    std::fprintf(stderr, "usage: bench_cgal refine-square|refine-duct|delaunay-points|mesh-boundary [--size H] [--target N] [--points N] [--runs N] [--no-warmup]\n");
     return 2;
   }
   std::cout << r.json() << std::endl;

@@ -17,17 +17,26 @@
 //   bench_evomesh read-vtu        --size H            the W1 mesh at H written as .vtu in ASCII and in
 //                                 appended raw + zlib (write_mesh with Encoding::Binary), then
 //                                 read_vtu_file timed on each (the files in the page cache)
+//   bench_evomesh mesh-boundary   --size H            W7, `evomesh mesh FILE` on a boundary of 1e4
+//                                 segments (gear_boundary): triangulate_segments, from_data, the
+//                                 refine pipeline without coarsening at rho = H
+//   bench_evomesh mesh-surface    --size H            W8, `evomesh mesh FILE` on a closed surface of ~8e4
+//                                 triangles (icosphere level 6): tetrahedralize_surface, from_data, the
+//                                 3D refine pipeline (rho = H, enrichment, sliver removal)
 // Common: --runs N (timed runs, default 3), --no-warmup. Benchmarks, not tests: nothing is asserted.
 #include "bench/bench_common.h"
+#include "bench/boundaries.h"
 #include "bench/hilbert_sort.h"
 
 #include "common/element_quality.h"
 #include "core2d/boundary_motion.h"
+#include "core2d/boundary_triangulation.h"
 #include "core2d/delaunay_mesher.h"
 #include "core2d/dynamic_cycle.h"
 #include "core2d/mesh_motion.h"
 #include "core2d/length_density.h"
 #include "core2d/mesh_info.h"
+#include "core2d/pipeline.h"
 #include "core2d/planar_domain.h"
 #include "core2d/point_location.h"
 #include "core2d/vertex_insert.h"
@@ -36,7 +45,9 @@
 #include "core3d/length_density.h"
 #include "core3d/mesh_info.h"
 #include "core3d/sliver_removal.h"
+#include "core3d/pipeline.h"
 #include "core3d/solid_domain.h"
+#include "core3d/surface_tetrahedralization.h"
 #include "core3d/tet_mesher.h"
 #include "io/mesh_io.h"
 #include "io/vtu.h"
@@ -85,6 +96,44 @@ Record refine(const std::string& workload, const std::string& domain, const Args
   });
   Record r;
   r.str("workload", workload).str("tool", "evomesh").str("domain", domain).num("size", h);
+  return finish(r, q, seconds, rss0);
+}
+
+// W7: what `evomesh mesh FILE --size H` does after reading the file (apps/cmd_mesh_file.cpp).
+Record mesh_boundary(const Args& a, long rss0) {
+  const double h = a.num("size", 0.0026);
+  const int runs = static_cast<int>(a.num("runs", 3));
+  MeshData boundary;
+  boundary.dim = 2;
+  boundary.source = "gear";
+  for (const auto& loop : gear_boundary(static_cast<int>(a.num("outer", 8000)), static_cast<int>(a.num("hole", 2000)))) {
+    const auto first = static_cast<std::int32_t>(boundary.points.size());
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      boundary.points.push_back({loop[i].first, loop[i].second, 0});
+      boundary.facets.push_back(first + static_cast<std::int32_t>(i));
+      boundary.facets.push_back(first + static_cast<std::int32_t>((i + 1) % loop.size()));
+      boundary.facet_tags.push_back(first == 0 ? 1 : 2);
+    }
+  }
+  const RegionSeeds seeds{{{0, 0, 0}, true, 0, "the hole"}};
+  Quality q;
+  int left = runs + (a.has("no-warmup") ? 0 : 1);
+  const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
+    const Timed t0 = Timed::now();
+    std::vector<std::string> warnings;
+    core2d::TriMesh mesh = core2d::TriMesh::from_data(core2d::triangulate_segments(boundary, seeds, warnings), warnings);
+    core2d::keep_curves_on_polylines(mesh);
+    PipelineOptions<core2d::TriMesh> options = refine_pipeline<core2d::TriMesh>();
+    options.stages = {PipelineStage::Rho, PipelineStage::Swap, PipelineStage::Enrich};
+    options.rho.source = DensitySource::Uniform;
+    options.rho.uniform_length = h;
+    Pipeline<core2d::TriMesh>(mesh, options).run();
+    const Timed t = Timed::now() - t0;
+    if (--left == 0) q = quality_of(mesh);
+    return t;
+  });
+  Record r;
+  r.str("workload", "mesh-boundary").str("tool", "evomesh").num("size", h).num("boundary_segments", static_cast<double>(boundary.n_facets()));
   return finish(r, q, seconds, rss0);
 }
 
@@ -268,6 +317,50 @@ Record refine_cube(const Args& a, long rss0) {
   r.num("vertices", static_cast<double>(info.vertices)).num("insertions", insertions).num("boundary_splits", splits).num("refused", refused);
   r.num("refinement_seconds", refinement_seconds).num("sliver_removal_seconds", (seconds.back().wall - refinement_seconds));
   r.str("method", "core3d::make_box_mesh (4x4x4 Kuhn cells) + set_uniform_density(H) + core3d::Enricher (refinement, then sliver removal) + compact");
+  return r;
+}
+
+// W8: what `evomesh mesh FILE --size H` does in 3D after reading the file (apps/cmd_mesh_file.cpp).
+Record mesh_surface(const Args& a, long rss0) {
+  const double h = a.num("size", 0.03);
+  const int runs = static_cast<int>(a.num("runs", 3));
+  const Surface sphere = icosphere(static_cast<int>(a.num("level", 6)));
+  MeshData surface;
+  surface.dim = 3;
+  surface.source = "icosphere";
+  surface.points = sphere.points;
+  for (const auto& t : sphere.triangles) {
+    surface.facets.insert(surface.facets.end(), t.begin(), t.end());
+    surface.facet_tags.push_back(1);
+  }
+  MeshInfo info;
+  double tetrahedralization_seconds = 0, steiner = 0;
+  int left = runs + (a.has("no-warmup") ? 0 : 1);
+  const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
+    const Timed t0 = Timed::now();
+    std::vector<std::string> warnings;
+    core3d::SurfaceTetrahedralizationReport report;
+    const MeshData cells = core3d::tetrahedralize_surface(surface, {}, warnings, {}, &report);
+    const double t_cells = now_seconds() - t0.wall;
+    core3d::TetMesh mesh = core3d::TetMesh::from_data(cells, warnings);
+    core3d::set_faceted_surfaces(mesh);
+    PipelineOptions<core3d::TetMesh> options = refine_pipeline<core3d::TetMesh>();
+    options.rho.source = DensitySource::Uniform;
+    options.rho.uniform_length = h;
+    Pipeline<core3d::TetMesh>(mesh, options).run();
+    const Timed t = Timed::now() - t0;
+    if (--left == 0) {
+      info = core3d::mesh_info(mesh);
+      tetrahedralization_seconds = t_cells;
+      steiner = static_cast<double>(report.n_steiner_points);
+    }
+    return t;
+  });
+  Record r;
+  r.str("workload", "mesh-surface").str("tool", "evomesh").num("size", h).num("surface_triangles", static_cast<double>(surface.n_facets()));
+  r.timing(static_cast<double>(info.elements), seconds, rss0);
+  r.num("min_dihedral_deg", info.min_dihedral_deg).num("max_dihedral_deg", info.max_dihedral_deg).raw("valid", info.valid ? "true" : "false");
+  r.num("vertices", static_cast<double>(info.vertices)).num("tetrahedralization_seconds", tetrahedralization_seconds).num("steiner_points", steiner);
   return r;
 }
 
@@ -466,6 +559,8 @@ int main(int argc, char** argv) {
     if (a.workload == "refine-square") r = refine(a.str("name", "refine-square"), "square", a, rss0);
     else if (a.workload == "refine-duct") r = refine("refine-duct", "disk-in-duct", a, rss0);
     else if (a.workload == "delaunay-points") r = delaunay_points(a, rss0);
+    else if (a.workload == "mesh-boundary") r = mesh_boundary(a, rss0);
+    else if (a.workload == "mesh-surface") r = mesh_surface(a, rss0);
     else if (a.workload == "cycle-duct") r = cycle_duct(a, rss0);
     else if (a.workload == "motion-jacobi") r = motion("jacobi", a, rss0);
     else if (a.workload == "motion-laplace") r = motion("laplace", a, rss0);
@@ -474,7 +569,7 @@ int main(int argc, char** argv) {
     else if (a.workload == "sliver-removal") r = sliver_removal(a, rss0);
     else if (a.workload == "read-vtu") r = read_vtu(a, rss0);
     else {
-      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|cycle-duct|motion-jacobi|motion-laplace|refine-cube|rho-duct|sliver-removal|read-vtu [--size H] [--points N] [--scheme S] [--max-sweeps N] [--budget-sigma B] [--solver auto|multigrid] [--domain D] [--x1 X] [--runs N] [--no-warmup]\n");
+      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|mesh-boundary|mesh-surface|cycle-duct|motion-jacobi|motion-laplace|refine-cube|rho-duct|sliver-removal|read-vtu [--size H] [--points N] [--scheme S] [--max-sweeps N] [--budget-sigma B] [--solver auto|multigrid] [--domain D] [--x1 X] [--runs N] [--no-warmup]\n");
       return 2;
     }
     std::cout << r.json() << std::endl;

@@ -2,6 +2,8 @@
 // (never to evomesh): the library does not depend on its peers.
 //
 //   bench_tetgen refine-cube --size H [--target N]   W6: the unit cube refined to about N tetrahedra
+//   bench_tetgen mesh-surface --size H [--target N]  W8: the icosphere's surface (bench/boundaries.h) as
+//                                                    a PLC of triangles, meshed the same way
 //
 // The input is the cube as a piecewise linear complex (8 points, 6 square facets, tetgenio), meshed
 // by tetrahedralize("pqQa<V>"): p the PLC, q TetGen's quality refinement with its default bound
@@ -14,6 +16,7 @@
 #include <tetgen.h>
 
 #include "bench/bench_common.h"
+#include "bench/boundaries.h"
 
 #include <array>
 #include <cmath>
@@ -71,8 +74,33 @@ void make_cube(tetgenio& in) {
   }
 }
 
+// W8's surface as a PLC: one triangular facet per triangle, marker 1.
+void make_surface(tetgenio& in, const Surface& s) {
+  in.firstnumber = 0;
+  in.numberofpoints = static_cast<int>(s.points.size());
+  in.pointlist = new REAL[3 * s.points.size()];
+  for (std::size_t i = 0; i < s.points.size(); ++i)
+    for (int c = 0; c < 3; ++c) in.pointlist[3 * i + static_cast<std::size_t>(c)] = s.points[i][static_cast<std::size_t>(c)];
+  in.numberoffacets = static_cast<int>(s.triangles.size());
+  in.facetlist = new tetgenio::facet[s.triangles.size()];
+  in.facetmarkerlist = new int[s.triangles.size()];
+  for (std::size_t f = 0; f < s.triangles.size(); ++f) {
+    tetgenio::facet& facet = in.facetlist[f];
+    tetgenio::init(&facet);
+    facet.numberofpolygons = 1;
+    facet.polygonlist = new tetgenio::polygon[1];
+    tetgenio::init(&facet.polygonlist[0]);
+    facet.polygonlist[0].numberofvertices = 3;
+    facet.polygonlist[0].vertexlist = new int[3];
+    for (int k = 0; k < 3; ++k) facet.polygonlist[0].vertexlist[k] = s.triangles[f][static_cast<std::size_t>(k)];
+    in.facetmarkerlist[f] = 1;
+  }
+}
+
 Record refine_cube(const Args& a, long rss0) {
-  const double h = a.num("size", 0.022);
+  const bool surface = a.workload == "mesh-surface";
+  const Surface sphere = surface ? icosphere(static_cast<int>(a.num("level", 6))) : Surface();
+  const double h = a.num("size", surface ? 0.03 : 0.022);
   const double target = a.num("target", 0);
   const int runs = static_cast<int>(a.num("runs", 3));
   double volume = h * h * h / (6.0 * std::sqrt(2.0));
@@ -81,7 +109,8 @@ Record refine_cube(const Args& a, long rss0) {
   std::string switches;
   auto run = [&](bool measure) {
     tetgenio in, out;
-    make_cube(in);
+    if (surface) make_surface(in, sphere);
+    else make_cube(in);
     char buffer[64];
     std::snprintf(buffer, sizeof buffer, "pqQa%.10g", volume);
     switches = buffer;
@@ -117,9 +146,10 @@ Record refine_cube(const Args& a, long rss0) {
   }
   for (int i = 0; i < runs; ++i) seconds.push_back(run(i == runs - 1));
   Record r;
-  r.str("workload", "refine-cube").str("tool", "tetgen").num("size", h);
+  r.str("workload", a.workload).str("tool", "tetgen").num("size", h);
   r.timing(elements, seconds, rss0).num("min_dihedral_deg", dihedrals.min).num("max_dihedral_deg", dihedrals.max);
-  r.num("vertices", vertices).str("method", "TetGen 1.5 tetrahedralize(\\\"" + switches + "\\\") of the cube's PLC (8 points, 6 facets)");
+  r.num("vertices", vertices).str("method", "TetGen 1.5 tetrahedralize(\\\"" + switches + "\\\") of the " +
+                                              (surface ? "icosphere's PLC (" + std::to_string(sphere.triangles.size()) + " triangles)" : std::string("cube's PLC (8 points, 6 facets)")));
   r.num("volume_bound", volume).num("calibration_volume_bound", v0).num("calibration_elements", n0).num("target_elements", target);
   return r;
 }
@@ -129,8 +159,8 @@ Record refine_cube(const Args& a, long rss0) {
 int main(int argc, char** argv) {
   const long rss0 = status_kb("VmRSS");
   const Args a(argc, argv);
-  if (a.workload != "refine-cube") {
-    std::fprintf(stderr, "usage: bench_tetgen refine-cube [--size H] [--target N] [--runs N] [--no-warmup]\n");
+  if (a.workload != "refine-cube" && a.workload != "mesh-surface") {
+    std::fprintf(stderr, "usage: bench_tetgen refine-cube|mesh-surface [--size H] [--target N] [--level L] [--runs N] [--no-warmup]\n");
     return 2;
   }
   try {

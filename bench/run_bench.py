@@ -4,7 +4,7 @@ VmHWM is the workload's own peak; collects the JSON objects, prints the table, w
 OUT/results.json (the list of records), OUT/summary.json (ratios, the scaling fit) and
 OUT/table.txt. Benchmarks, not tests: nothing is asserted, a failed workload is reported and skipped.
 
-usage: run_bench.py BUILD_BENCH_DIR OUT_DIR [--quick] [--only W1,W2,...]   (W1 W2 W3 W4 W5 W6 scaling read-vtu)
+usage: run_bench.py BUILD_BENCH_DIR OUT_DIR [--quick] [--only W1,W2,...]   (W1 W2 W3 W4 W5 W6 W7 W8 scaling read-vtu)
 """
 import json
 import math
@@ -41,6 +41,12 @@ READ_VTU = 0.0034 if quick else 0.0015
 # Sizes. Triangles ~ 2.25 area / H^2 for the uniform H of the mesher.
 # W6: tetrahedra ~ 0.105 / H^3 for the unit cube (1.05e6 at H = 0.022).
 W6 = 0.05 if quick else 0.022
+# W7: `evomesh mesh FILE` on a gear-shaped boundary of 1e4 segments with a hole (area ~2.86):
+# ~1.1e6 triangles at H = 0.0026, ~1.2e5 at 0.008.
+W7 = 0.008 if quick else 0.0026
+# W8: `evomesh mesh FILE` on the icosphere's 81920 triangles (level 6): ~1e6 tetrahedra at H = 0.036;
+# level 4 (5120 triangles) at H = 0.08 in --quick.
+W8, W8_LEVEL = (0.08, 4) if quick else (0.036, 6)
 if quick:
     W1, W2, W3, W4 = 0.005, 0.04, 100000, 0.03
     W4_ELASTIC = 0.03
@@ -103,6 +109,14 @@ if want("W3"):
     run("W3 evomesh", [EVO, "delaunay-points", "--points", str(W3)] + TIMING)
     if have_cgal:
         run("W3 cgal", [CGAL, "delaunay-points", "--points", str(W3)] + TIMING)
+if want("W7"):
+    e = run("W7 evomesh", [EVO, "mesh-boundary", "--size", str(W7)] + TIMING)
+    if have_cgal:
+        run("W7 cgal", [CGAL, "mesh-boundary", "--size", str(W7), "--target", str(int(e["elements"]) if e else 0)] + TIMING)
+if want("W8"):
+    e = run("W8 evomesh", [EVO, "mesh-surface", "--size", str(W8), "--level", str(W8_LEVEL)] + TIMING)
+    if have_tetgen:
+        run("W8 tetgen", [TETGEN, "mesh-surface", "--size", str(W8), "--level", str(W8_LEVEL), "--target", str(int(e["elements"]) if e else 0)] + TIMING)
 if want("W6"):
     e = run("W6 evomesh", [EVO, "refine-cube", "--size", str(W6)] + TIMING)
     if have_tetgen:

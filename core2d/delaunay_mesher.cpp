@@ -81,6 +81,21 @@ bool recover_edge(TriMesh& mesh, VertexHandle u, VertexHandle v) {
   return mesh.find_halfedge(u, v).is_valid();
 }
 
+std::array<VertexHandle, 3> add_enclosing_triangle(TriMesh& mesh, const double lo[2], const double hi[2]) {
+  const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]);
+  const double s = std::max(hi[0] - lo[0], hi[1] - lo[1]) * 20.0 + 1.0;
+  if (!std::isfinite(s * 4.0) || !std::isfinite(cx) || !std::isfinite(cy))
+    throw RequestError("the points span more than the range of doubles allows (an enclosing triangle 20 times their extent)");
+  const std::array<VertexHandle, 3> v = {mesh.new_vertex(Vec3(cx - s, cy - s, 0)), mesh.new_vertex(Vec3(cx + s, cy - s, 0)),
+                                         mesh.new_vertex(Vec3(cx, cy + s, 0))};
+  TriMeshEditor(mesh).add_face(v[0], v[1], v[2]);
+  for (EdgeHandle e : mesh.edges()) {
+    mesh.set_tag(e, 0);
+    mesh.set_curve(e, -1);
+  }
+  return v;
+}
+
 TriMesh triangulate_boundary(const PlanarDomain& domain, double h, const std::map<int, double>& tag_size) {
   EVOMESH_ASSERT(h > 0 && std::isfinite(h));
   EVOMESH_ASSERT(!domain.loops.empty());
@@ -117,14 +132,10 @@ TriMesh triangulate_boundary(const PlanarDomain& domain, double h, const std::ma
 
   // The enclosing triangle.
   TriMesh mesh;
-  const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]);
-  const double s = std::max(hi[0] - lo[0], hi[1] - lo[1]) * 20.0 + 1.0;
-  const VertexHandle s0 = mesh.new_vertex(Vec3(cx - s, cy - s, 0));
-  const VertexHandle s1 = mesh.new_vertex(Vec3(cx + s, cy - s, 0));
-  const VertexHandle s2 = mesh.new_vertex(Vec3(cx, cy + s, 0));
-  FaceHandle last = TriMeshEditor(mesh).add_face(s0, s1, s2);
+  const std::array<VertexHandle, 3> enclosing = add_enclosing_triangle(mesh, lo, hi);
+  const VertexHandle s0 = enclosing[0], s1 = enclosing[1], s2 = enclosing[2];
+  FaceHandle last = *mesh.faces().begin();
   for (VertexHandle v : {s0, s1, s2}) mesh.set_rho(v, h);
-  for (EdgeHandle e : mesh.edges()) { mesh.set_tag(e, 0); mesh.set_curve(e, -1); }
 
   // Insert the boundary points (Delaunay) in the BRIO order (spatial_sort.h), each located by a walk
   // from the last insertion: in boundary order the points of a straight side come in a line, and the

@@ -22,6 +22,7 @@
 #include "core2d/planar_domain.h"
 #include "core2d/tri_mesh.h"
 
+#include <array>
 #include <functional>
 #include <map>
 
@@ -45,6 +46,11 @@ TriMesh triangulate_boundary(const PlanarDomain& domain, double boundary_size, c
 
 /// The whole mesher (steps 1-6): rho = size everywhere, enriched.
 TriMesh mesh_domain(const PlanarDomain& domain, const MesherOptions& options = {}, OperationObserver* observer = nullptr);
+
+/// Step 2's start: the triangle that encloses the box [lo, hi] with a margin of 20 times its extent,
+/// added to an empty mesh (its edges untagged, on no curve); returns its vertices. RequestError when
+/// the triangle's coordinates would overflow.
+std::array<VertexHandle, 3> add_enclosing_triangle(TriMesh& mesh, const double lo[2], const double hi[2]);
 
 /// Forces the segment u-v into the mesh by flips (step 3). Returns false when it cannot (the
 /// segment passes through a vertex, or a flip is impossible), leaving a valid mesh.

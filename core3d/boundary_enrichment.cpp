@@ -219,7 +219,8 @@ bool distance_gradient(const SurfaceShape& s, const Point3& x, Point3* g) {
       *g = normalized(sub(d, scale(dot(d, s.axis), s.axis)));
       return norm(*g) > 0;
     }
-    case SurfaceKind::None: break;
+    case SurfaceKind::None:
+    case SurfaceKind::Faceted: break;
   }
   return false;
 }
@@ -257,6 +258,7 @@ const char* to_string(NormalWeighting weighting) {
 
 const char* to_string(SplitPlacement placement) {
   switch (placement) {
+    case SplitPlacement::Faceted: return "faceted";
     case SplitPlacement::ExactSurface: return "exact surface";
     case SplitPlacement::ShapeIntersection: return "shape intersection";
     case SplitPlacement::Flat: return "flat";
@@ -375,7 +377,8 @@ SplitPoint hermite_edge_point(const TetMesh& mesh, int t, int edge, const Surfac
 
 Point3 shape_intersection_point(const SurfaceShape& a, const SurfaceShape& b, const Point3& near, bool* ok) {
   *ok = false;
-  if (a.kind == SurfaceKind::None || b.kind == SurfaceKind::None) return near;
+  for (const SurfaceShape* s : {&a, &b})
+    if (s->kind == SurfaceKind::None || s->kind == SurfaceKind::Faceted) return near;
   Point3 out = near;
   if (a.kind == SurfaceKind::Plane && b.kind == SurfaceKind::Plane) {
     // Both ends of the edge are on both planes, so the chord midpoint is too.
@@ -437,6 +440,8 @@ SplitPoint surface_split_point(const TetMesh& mesh, int t, int edge, const Surfa
   const Point3 mid = midpoint(mesh.point(tv[at(tet_edge_vertices[edge][0])]), mesh.point(tv[at(tet_edge_vertices[edge][1])]));
   const int tag_a = mesh.boundary_face(fa).tag, tag_b = mesh.boundary_face(fb).tag;
   const SurfaceShape shape_a = mesh.surface(tag_a), shape_b = mesh.surface(tag_b);
+  // Case 0: the edge lies in a face of a Faceted tag, so the chord midpoint lies on it.
+  if (shape_a.kind == SurfaceKind::Faceted || shape_b.kind == SurfaceKind::Faceted) return {mid, SplitPlacement::Faceted};
   const bool known_a = shape_a.kind != SurfaceKind::None, known_b = shape_b.kind != SurfaceKind::None;
   SplitPoint sp;
   bool done = false;
@@ -483,7 +488,7 @@ std::size_t snap_to_exact_surfaces(TetMesh& mesh, double floor_deg) {
     const int t = tag[static_cast<std::size_t>(v)];
     if (t < 0) continue;
     const SurfaceShape& shape = mesh.surface(t);
-    if (shape.kind == SurfaceKind::None) continue;
+    if (shape.kind == SurfaceKind::None || shape.kind == SurfaceKind::Faceted) continue;
     const Point3 x = mesh.point(v);
     const Point3 p = snap_tiny(project_to_surface(shape, x));
     if (norm(sub(p, x)) <= 1e-12 * std::max(1.0, norm(x))) continue;

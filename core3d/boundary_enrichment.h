@@ -16,6 +16,9 @@
 //    sphere). Averaging per sector keeps one side of a crease from bending the other.
 //
 // Where the new point Q of edge x0-x1 goes (surface_split_point), in order:
+//   0. either face carries a Faceted tag (the input's polyhedral surface kept, boundary_surface.h):
+//      the chord midpoint, which lies on that face (and on the other face too: both hold the edge),
+//      whatever the other tag is;
 //   1. both faces carry the same tag and the tag an exact shape (TetMesh::surface, boundary_surface.h):
 //      the chord midpoint projected on it;
 //   2. the tags differ and both carry a shape: the point of their intersection nearest the chord
@@ -100,6 +103,7 @@ struct SurfacePointOptions {
 
 /// How a boundary split point was placed (surface_split_point), in the order tried.
 enum class SplitPlacement {
+  Faceted,            // the chord midpoint: a face on the edge has a Faceted tag
   ExactSurface,       // the chord midpoint projected on the tag's exact shape
   ShapeIntersection,  // on both exact shapes of the two tags meeting at the edge
   Flat,               // the chord midpoint: the faces around both ends are exactly coplanar (or two
@@ -111,9 +115,9 @@ enum class SplitPlacement {
                       // from the chord midpoint to it, the largest that does not
   ChordInversion,     // even 1/8 of the way would: the chord midpoint
 };
-constexpr std::size_t kSplitPlacements = 8;  // the number of SplitPlacement values
+constexpr std::size_t kSplitPlacements = 9;  // the number of SplitPlacement values
 
-/// "exact surface", "shape intersection", "flat", "hermite", "hermite crease", "chord: tangent too
+/// "faceted", "exact surface", "shape intersection", "flat", "hermite", "hermite crease", "chord: tangent too
 /// steep", "part way: would invert", "chord: would invert" (static strings, for
 /// OperationEvent::detail).
 const char* to_string(SplitPlacement placement);
@@ -164,10 +168,10 @@ Point3 hermite_midpoint(const Point3& x0, const Point3& x1, const Point3& n0, co
 SplitPoint hermite_edge_point(const TetMesh& mesh, int t, int edge, const SurfacePointOptions& options = {}, int prefer_face = -1);
 
 /// The point of both surfaces a and b nearest `near` (case 2 of the essay); *ok false (near returned)
-/// when a shape is None, the surfaces do not meet near there, or Gauss-Newton does not converge.
+/// when a shape is None or Faceted (no geometry to intersect), the surfaces do not meet near there, or Gauss-Newton does not converge.
 Point3 shape_intersection_point(const SurfaceShape& a, const SurfaceShape& b, const Point3& near, bool* ok);
 
-/// Where the new vertex goes when boundary edge k of t is split (the header essay, cases 1-4). Changes
+/// Where the new vertex goes when boundary edge k of t is split (the header essay, cases 0-4). Changes
 /// nothing. The point is a legal split point (can_split_edge == None) unless even the chord
 /// midpoint is not (a tetrahedron around the edge already flat to rounding): callers check. Precondition
 /// (asserted): a boundary edge.
@@ -197,7 +201,8 @@ bool is_marked_face(const TetMesh& mesh, int f, const BoundaryEnrichmentOptions&
 /// tetrahedron, PartInversion / ChordInversion): it moves to project_to_surface when every
 /// tetrahedron of its star stays Positive by the exact orient3d and the star's worst dihedral score
 /// (vertex_smoothing.h: min(smallest, (180 - largest) / 2)) stays at least min(before, floor_deg).
-/// Vertices on two tags, on tags without a shape, or within 1e-12 of the shape are left alone. Run
+/// Vertices on two tags, on tags without a shape or Faceted, or within 1e-12 of the shape are left
+/// alone. Run
 /// after the volume around them was refined or reshaped (the 3D cycle does after its enrichment),
 /// when the move that was refused at the split may have become valid. Returns the vertices moved.
 std::size_t snap_to_exact_surfaces(TetMesh& mesh, double floor_deg = 10.0);

@@ -185,9 +185,12 @@ ResolvedBoundaryMotion::ResolvedBoundaryMotion(const TetMesh& mesh, const Bounda
             break;
           }
         }
-        if (wall == nullptr) {  // within the feature angle of a wall: a faceted smooth wall
+        // Within the feature angle of a wall: a faceted smooth wall (not on a Faceted tag, whose
+        // folds are kept: a vertex sliding off its facets would leave the input's polyhedron).
+        if (wall == nullptr && shape.kind != SurfaceKind::Faceted) {
           for (Wall& w : walls) {
-            if (w.curved || dot(w.reference_normal, normal) < cos_feature) continue;
+            const bool kept = mesh.surface(mesh.boundary_face(w.reference_face).tag).kind == SurfaceKind::Faceted;
+            if (w.curved || kept || dot(w.reference_normal, normal) < cos_feature) continue;
             wall = &w;
             wall->exact = false;
             break;
@@ -259,7 +262,8 @@ void ResolvedBoundaryMotion::displacement(const TetMesh& mesh, double s, const s
 }
 
 SurfaceShape moved_surface(const SurfaceShape& shape, const TagMotion* motion, double s) {
-  if (motion == nullptr || !motion->moves() || motion->sliding || shape.kind == SurfaceKind::None) return shape;
+  if (motion == nullptr || !motion->moves() || motion->sliding || shape.kind == SurfaceKind::None || shape.kind == SurfaceKind::Faceted)
+    return shape;
   if (motion->kind != TagMotionKind::Rigid) return SurfaceShape{};
   // x -> R (x - c) + c + s t = R x + (c - R c + s t).
   const std::array<double, 9> R = rotation_matrix(*motion, s);

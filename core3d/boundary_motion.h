@@ -19,8 +19,9 @@
 //                      vertex on the edge between two sliding planes slides along that edge;
 //        three or more the vertex is a corner: fixed.
 //      Faces form one wall when they are exactly coplanar, or when their normals are within
-//      BoundaryMotion::feature_angle of each other (a faceted smooth surface), or when their tags have
-//      one and the same Sphere or Cylinder shape.
+//      BoundaryMotion::feature_angle of each other (a faceted smooth surface; never on a Faceted tag,
+//      core3d/boundary_surface.h, whose folds are kept: there only exactly coplanar faces are one
+//      wall), or when their tags have one and the same Sphere or Cylinder shape.
 //   3. Otherwise the vertex is fixed: where a sliding wall meets a fixed one, the line stays put.
 //  An axis-parallel plane keeps its constant coordinate bit for bit (its normal is a unit axis, so
 //  d - (d . n) n has an exact zero there), and so does an axis-parallel edge for its two coordinates.
@@ -29,7 +30,9 @@
 // point and normal, a Sphere's centre, a Cylinder's axis are moved by the same rigid map, so a later
 // boundary split puts its point on the moved body. The shape of a sliding or fixed tag stays where
 // it is (a sliding wall's plane does not move). An exact shape moved by a Field or a Callback has no
-// known exact image: it becomes None (Hermite reconstruction from then on, paper section 7).
+// known exact image: it becomes None (Hermite reconstruction from then on, paper section 7). A
+// Faceted tag has no geometry to move: it stays Faceted under every motion (its faces, moved with
+// their vertices, are its surface).
 #pragma once
 
 #include "common/boundary_motion.h"

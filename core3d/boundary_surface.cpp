@@ -19,6 +19,7 @@ Point3 radial(const SurfaceShape& s, const Point3& p) {
 Point3 project_to_surface(const SurfaceShape& s, const Point3& p) {
   switch (s.kind) {
     case SurfaceKind::None:
+    case SurfaceKind::Faceted:
       return p;
     case SurfaceKind::Plane: {
       const double d = dot(sub(p, s.point), s.axis);
@@ -45,6 +46,7 @@ Point3 project_to_surface(const SurfaceShape& s, const Point3& p) {
 double surface_distance(const SurfaceShape& s, const Point3& p) {
   switch (s.kind) {
     case SurfaceKind::None:
+    case SurfaceKind::Faceted:
       return 0.0;
     case SurfaceKind::Plane:
       return dot(sub(p, s.point), s.axis);

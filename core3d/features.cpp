@@ -73,10 +73,19 @@ BoundaryFeatures::BoundaryFeatures(const TetMesh& mesh, const FeatureOptions& op
       const BoundaryFace& other = mesh.boundary_face(it->second);
       // Within one tag whose exact shape is known (a plane, sphere or cylinder: smooth) the surface
       // does not bend sharply, whatever its facets do: a cluster of badly shaped faces on a sphere
-      // must not pin its vertices as corners. The angle decides only for tags without a shape.
-      const bool smooth = bf.tag == other.tag && mesh.surface(bf.tag).kind != SurfaceKind::None;
-      const bool feature =
-          bf.tag != other.tag || (!smooth && angle_deg(face_normal(mesh, bf), face_normal(mesh, other)) > options.feature_angle_deg);
+      // must not pin its vertices as corners. On a Faceted tag every fold of the input's facets is a
+      // feature; the angle decides only for tags without a shape.
+      bool feature = bf.tag != other.tag;
+      if (!feature) {
+        const double angle = angle_deg(face_normal(mesh, bf), face_normal(mesh, other));
+        switch (mesh.surface(bf.tag).kind) {
+          case SurfaceKind::Plane:
+          case SurfaceKind::Sphere:
+          case SurfaceKind::Cylinder: break;
+          case SurfaceKind::Faceted: feature = angle > options.faceted_angle_deg; break;
+          case SurfaceKind::None: feature = angle > options.feature_angle_deg; break;
+        }
+      }
       if (!feature || !feature_edges_.insert(key(a, b)).second) continue;  // an interface edge: once for both sides
       ++n_feature_[at(a)];
       ++n_feature_[at(b)];

@@ -6,7 +6,9 @@
 //   feature edge     a boundary edge whose two faces have different tags, or whose outward normals
 //                    differ by more than feature_angle_deg (the surface bends sharply there) on a
 //                    tag without an exact shape (TetMesh::surface: planes, spheres and cylinders
-//                    are smooth, so their facets' angles never make a feature);
+//                    are smooth, so their facets' angles never make a feature), or by more than
+//                    faceted_angle_deg, rounding, on a Faceted tag (the input's polyhedron: each
+//                    of its folds is kept, so no collapse moves the surface off its facets);
 //   corner vertex    a boundary vertex with exactly 1 or at least 3 feature edges, or where at least
 //                    3 tags meet: it never moves and never goes;
 //   feature vertex   a boundary vertex with exactly 2 feature edges: it may move only along them;
@@ -37,6 +39,8 @@ namespace evomesh::core3d {
 
 struct FeatureOptions {
   double feature_angle_deg = 30.0;  // a boundary edge whose face normals differ by more is a feature
+  double faceted_angle_deg = 1e-8;  // ... by more than this on a Faceted tag (faces of one input
+                                    // facet differ by rounding only)
 };
 
 enum class VertexKind { Interior, Surface, Feature, Corner };

@@ -74,8 +74,9 @@ struct BoundaryFace {
   int twin = -1;           // on an interface: the other side's face (-1 on the outer boundary)
 };
 
-/// The exact shape a boundary tag lies on (core3d/boundary_surface.h has the projections).
-enum class SurfaceKind { None, Plane, Sphere, Cylinder };
+/// The exact shape a boundary tag lies on (core3d/boundary_surface.h has the projections). Faceted
+/// has no geometry of its own: the tag's surface is its faces as they are (the input's facets).
+enum class SurfaceKind { None, Plane, Sphere, Cylinder, Faceted };
 struct SurfaceShape {
   SurfaceKind kind = SurfaceKind::None;
   Point3 point{0, 0, 0};  // Plane: a point of it; Sphere: the centre; Cylinder: a point of the axis
@@ -84,6 +85,7 @@ struct SurfaceShape {
   static SurfaceShape plane(const Point3& p, const Point3& n) { SurfaceShape s; s.kind = SurfaceKind::Plane; s.point = p; s.axis = n; return s; }
   static SurfaceShape sphere(const Point3& c, double r) { SurfaceShape s; s.kind = SurfaceKind::Sphere; s.point = c; s.radius = r; return s; }
   static SurfaceShape cylinder(const Point3& p, const Point3& a, double r) { SurfaceShape s; s.kind = SurfaceKind::Cylinder; s.point = p; s.axis = a; s.radius = r; return s; }
+  static SurfaceShape faceted() { SurfaceShape s; s.kind = SurfaceKind::Faceted; return s; }
 };
 
 struct BuildOptions {

@@ -1,5 +1,6 @@
 #include "core3d/vertex_smoothing.h"
 
+#include "common/element_quality.h"
 #include "common/element_transfer.h"
 #include "common/error.h"
 #include "common/predicates.h"
@@ -17,6 +18,9 @@ namespace {
 
 constexpr double kRadiansToDegrees = 57.295779513082320876798154814105;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// 6V / l_max^3 at most this (0.707 for the regular tetrahedron): flat in doubles, its barycentric
+// coordinates mostly rounding.
+constexpr double kFlatVolume = 1e-10;
 
 Point3 scaled(const Point3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
 Point3 moved(const Point3& p, const Point3& d, double h) { return {p[0] + h * d[0], p[1] + h * d[1], p[2] + h * d[2]}; }
@@ -289,13 +293,22 @@ void VertexSmoother::smooth(TetMesh& mesh, int v) {
 
   // rho and the Interpolate fields: linear in the old tetrahedron holding p (the one where the
   // smallest barycentric coordinate is largest: p lies in the star, so that one is >= 0 up to
-  // rounding).
+  // rounding). A tetrahedron flat in doubles (6V / l_max^3 at most kFlatVolume: positive by the exact
+  // orient3d only through the rounding of its coordinates, as four cocircular points of a tilted
+  // facet leave) has no meaningful coordinates and is never the holder; when every one is, the
+  // vertex keeps its values.
   int holder = -1;
   double holder_min = -kInfinity;
   std::array<double, 4> holder_lambda{};
   for (int s : star_) {
     const auto x = mesh.tet_points(s);
     const double volume = orient3d_value(x[0], x[1], x[2], x[3]);
+    double longest = 0;  // squared
+    for (const auto& e : tet_edge_vertices) {
+      const Point3 d = sub(x[at(e[1])], x[at(e[0])]);
+      longest = std::max(longest, dot(d, d));
+    }
+    if (!(volume > kFlatVolume * longest * std::sqrt(longest))) continue;
     std::array<double, 4> lambda{};
     double least = kInfinity;
     for (int m = 0; m < 4; ++m) {
@@ -310,16 +323,18 @@ void VertexSmoother::smooth(TetMesh& mesh, int v) {
       holder_lambda = lambda;
     }
   }
-  const auto& hv = mesh.tet(holder);
-  double rho = 0;
-  for (int m = 0; m < 4; ++m) rho += holder_lambda[at(m)] * mesh.rho(hv[at(m)]);
-  mesh.set_rho(v, rho);
-  for (int f = 0; f < mesh.n_fields(); ++f) {
-    if (mesh.field_info(f).rule != TransferRule::Interpolate) continue;
-    for (int c = 0; c < mesh.field_info(f).components; ++c) {
-      double value = 0;
-      for (int m = 0; m < 4; ++m) value += holder_lambda[at(m)] * mesh.field(hv[at(m)], f, c);
-      mesh.field(v, f, c) = value;
+  if (holder >= 0) {
+    const auto& hv = mesh.tet(holder);
+    double rho = 0;
+    for (int m = 0; m < 4; ++m) rho += holder_lambda[at(m)] * mesh.rho(hv[at(m)]);
+    mesh.set_rho(v, rho);
+    for (int f = 0; f < mesh.n_fields(); ++f) {
+      if (mesh.field_info(f).rule != TransferRule::Interpolate) continue;
+      for (int c = 0; c < mesh.field_info(f).components; ++c) {
+        double value = 0;
+        for (int m = 0; m < 4; ++m) value += holder_lambda[at(m)] * mesh.field(hv[at(m)], f, c);
+        mesh.field(v, f, c) = value;
+      }
     }
   }
   mesh.set_point(v, p);

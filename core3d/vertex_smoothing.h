@@ -24,7 +24,10 @@
 // that shape. When the plane is a coordinate plane (every such vertex shares one coordinate exactly)
 // that coordinate is kept, so every position is exactly coplanar; on another plane a position counts only when orient3d says it is exactly coplanar (rare
 // in doubles: such vertices are in practice refused, Quality). A vertex on an edge or corner of the
-// boundary (faces of two planes or two tags) is refused (Boundary).
+// boundary (faces of two planes or two tags) is refused (Boundary). This is what keeps a Faceted tag
+// (core3d/boundary_surface.h: the input's polyhedral surface) on its facets: the vertex moves only
+// inside an exactly coplanar fan, within the polygon its link bounds (the star stays positive), so
+// the surface as a set does not change.
 //
 // Curved boundary vertices (options.move_curved_boundary): when the one tag of the boundary faces
 // at the vertex has an exact Sphere or Cylinder shape (TetMesh::surface) and the vertex lies on it
@@ -37,9 +40,10 @@
 // the exact shape, as boundary enrichment makes it (core3d/boundary_surface.h).
 //
 // Attributes (STYLE rule 9): rho and the Interpolate fields are sampled at the new position, linear
-// in the tetrahedron of the old star that holds it (barycentric coordinates); KeepSurvivor,
-// MoveWithVertex and Recompute fields keep the vertex's values (Recompute stays stale for its
-// owner). No tetrahedron changes, so regions, neighbours and boundary faces stay as they are.
+// in the tetrahedron of the old star that holds it (barycentric coordinates; a tetrahedron flat in
+// doubles, 6V / l_max^3 <= 1e-10, is never the holder, so nothing is divided by a volume that is
+// rounding, and when all are the vertex keeps its values); KeepSurvivor, MoveWithVertex and
+// Recompute fields keep the vertex's values (Recompute stays stale for its owner). No tetrahedron changes, so regions, neighbours and boundary faces stay as they are.
 //
 // The smoother keeps its scratch arrays (the star, the link) between calls: a search allocates
 // nothing once warm.

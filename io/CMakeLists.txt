@@ -1,5 +1,7 @@
 # evomesh_io: the neutral element list (MeshData) and the file formats that read and write it (Gmsh
-# .msh 2.2/4.1, VTK .vtu/.pvd, Medit .mesh), JSON, and the mesh summary (MeshInfo) and its renderings.
+# .msh 2.2/4.1, VTK .vtu/.pvd, Medit .mesh), the boundary descriptions that `evomesh mesh` meshes
+# (io/boundary_input.h: .msh, .mesh, Triangle/TetGen .poly, .smesh, STL), JSON, and the mesh summary
+# (MeshInfo) and its renderings.
 # It knows neither TriMesh nor TetMesh: each core builds its own mesh from a MeshData.
 file(GLOB EVOMESH_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(evomesh_io ${EVOMESH_IO_SOURCES})

@@ -2,6 +2,7 @@
 #include "io/format_support.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -50,6 +51,12 @@ const char* cell_word(int dim) {
     case 2: return "triangle";
     default: return "tetrahedron";
   }
+}
+
+std::string lower_case(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
 }
 
 std::int32_t RawMesh::add_node(const TextReader& r, std::int64_t id, const std::array<double, 3>& xyz,
@@ -117,6 +124,32 @@ void RawMesh::add_point_field(RawPointField f, std::vector<std::string>& warning
   point_fields.push_back(std::move(f));
 }
 
+namespace {
+
+// Names tag n.tag n.name; on a clash the later name wins, with a warning.
+void keep_name(MeshData& m, const RawName& n, std::vector<std::string>& warnings) {
+  const auto it = m.tag_names.find(n.tag);
+  if (it != m.tag_names.end() && it->second != n.name)
+    warnings.push_back(warning_text(m.source, n.line,
+                                    "physical tag " + std::to_string(n.tag) + " is named both '" + it->second +
+                                        "' and '" + n.name + "'; keeping '" + n.name + "'"));
+  m.tag_names[n.tag] = n.name;
+}
+
+void warn_untagged(const std::string& src, std::size_t n_untagged, std::int64_t first_line,
+                   std::vector<std::string>& warnings) {
+  if (n_untagged > 0)
+    warnings.push_back(warning_text(src, first_line,
+                                    std::to_string(n_untagged) + " boundary elements have no physical tag (tag 0)"));
+}
+
+void warn_ignored_points(const RawMesh& raw, std::vector<std::string>& warnings) {
+  if (raw.n_points > 0)
+    warnings.push_back(warning_text(raw.source, raw.first_point_line, std::to_string(raw.n_points) + " point elements ignored"));
+}
+
+}  // namespace
+
 MeshData assemble(RawMesh&& raw, std::vector<std::string>& warnings) {
   const std::string& src = raw.source;
   const int dim = !raw.cells[3].tags.empty() ? 3 : !raw.cells[2].tags.empty() ? 2 : 0;
@@ -128,8 +161,7 @@ MeshData assemble(RawMesh&& raw, std::vector<std::string>& warnings) {
                      "the mesh has boundary elements only (" + std::to_string(n_lines) + " lines, " +
                          std::to_string(raw.n_points) + " points) and no triangles or tetrahedra");
   }
-  if (raw.n_points > 0)
-    warnings.push_back(warning_text(src, raw.first_point_line, std::to_string(raw.n_points) + " point elements ignored"));
+  warn_ignored_points(raw, warnings);
   if (dim == 3 && !raw.cells[1].tags.empty())
     warnings.push_back(warning_text(src, raw.cells[1].lines.front(),
                                     std::to_string(raw.cells[1].tags.size()) +
@@ -222,22 +254,14 @@ MeshData assemble(RawMesh&& raw, std::vector<std::string>& warnings) {
     m.facet_lines.push_back(F.lines[f]);
     if (F.tags[f] == 0 && n_untagged++ == 0) first_untagged_line = F.lines[f];
   }
-  if (n_untagged > 0)
-    warnings.push_back(warning_text(src, first_untagged_line,
-                                    std::to_string(n_untagged) + " boundary elements have no physical tag (tag 0)"));
+  warn_untagged(src, n_untagged, first_untagged_line, warnings);
 
   // Names: those of the element and facet dimensions; on a clash the facet name wins.
   for (int pass = 0; pass < 2; ++pass) {
     for (const RawName& n : raw.names) {
       const bool facet_dim = n.dim == dim - 1;
       const bool wanted = pass == 0 ? (n.dim == dim || n.dim == -1) : facet_dim;
-      if (!wanted) continue;
-      const auto it = m.tag_names.find(n.tag);
-      if (it != m.tag_names.end() && it->second != n.name)
-        warnings.push_back(warning_text(src, n.line,
-                                        "physical tag " + std::to_string(n.tag) + " is named both '" + it->second +
-                                            "' and '" + n.name + "'; keeping '" + n.name + "'"));
-      m.tag_names[n.tag] = n.name;
+      if (wanted) keep_name(m, n, warnings);
     }
   }
 
@@ -298,6 +322,64 @@ MeshData assemble(RawMesh&& raw, std::vector<std::string>& warnings) {
     }
     m.cell_fields.push_back(std::move(g));
   }
+  return m;
+}
+
+MeshData assemble_boundary(RawMesh&& raw, std::vector<std::string>& warnings) {
+  const std::string& src = raw.source;
+  const std::size_t n_tets = raw.cells[3].tags.size(), n_triangles = raw.cells[2].tags.size();
+  const std::string refine = ": use `evomesh refine`";
+  if (n_tets > 0) throw InputError(src, 0, "already a tetrahedral mesh (" + std::to_string(n_tets) + " tetrahedra)" + refine);
+  bool planar = true;
+  for (std::int32_t v : raw.cells[2].nodes)
+    if (raw.coords[static_cast<std::size_t>(v)][2] != 0) planar = false;
+  if (n_triangles > 0 && planar)
+    throw InputError(src, 0, "already a triangle mesh (" + std::to_string(n_triangles) + " triangles)" + refine);
+  const int cell_dim = n_triangles > 0 ? 2 : 1;
+  RawCells& F = raw.cells[cell_dim];
+  if (F.tags.empty())
+    throw InputError(src, raw.end_line, "no boundary elements (no lines or triangles)" +
+                                            std::string(raw.n_points > 0 ? ", only points" : ""));
+  warn_ignored_points(raw, warnings);
+  if (cell_dim == 2 && !raw.cells[1].tags.empty())
+    warnings.push_back(warning_text(src, raw.cells[1].lines.front(),
+                                    std::to_string(raw.cells[1].tags.size()) +
+                                        " line elements ignored (a 3D boundary is made of triangles)"));
+  if (!raw.point_fields.empty() || !raw.cell_fields.empty())
+    warnings.push_back(warning_text(src, 0, "fields ignored (a boundary carries none)"));
+
+  const std::size_t n_nodes = raw.coords.size();
+  std::vector<char> used(n_nodes, 0);
+  for (std::int32_t v : F.nodes) used[static_cast<std::size_t>(v)] = 1;
+  std::size_t n_unused = 0, first_unused = 0;
+  for (std::size_t i = 0; i < n_nodes; ++i) {
+    if (cell_dim == 1 && raw.coords[i][2] != 0)
+      throw InputError(src, raw.node_lines[i],
+                       "node " + std::to_string(raw.node_ids[i]) + ": z = " + number_text(raw.coords[i][2]) +
+                           " in a 2D boundary (a file of lines only must lie in the plane z = 0)");
+    if (!used[i] && n_unused++ == 0) first_unused = i;
+  }
+  if (n_unused > 0)
+    warnings.push_back(warning_text(src, raw.node_lines[first_unused],
+                                    std::to_string(n_unused) + " nodes used by no boundary element are kept as mesh vertices "
+                                    "(the first is node " + std::to_string(raw.node_ids[first_unused]) + ")"));
+
+  MeshData m;
+  m.dim = cell_dim + 1;
+  m.source = src;
+  m.points = std::move(raw.coords);
+  m.point_lines = std::move(raw.node_lines);
+  m.point_file_ids = std::move(raw.node_ids);
+  m.facets = std::move(F.nodes);
+  m.facet_tags = std::move(F.tags);
+  m.facet_lines = std::move(F.lines);
+  std::size_t n_untagged = 0;
+  std::int64_t first_untagged_line = 0;
+  for (std::size_t f = 0; f < m.facet_tags.size(); ++f)
+    if (m.facet_tags[f] == 0 && n_untagged++ == 0) first_untagged_line = m.facet_lines[f];
+  warn_untagged(src, n_untagged, first_untagged_line, warnings);
+  for (const RawName& n : raw.names)
+    if (n.dim == cell_dim || n.dim == -1) keep_name(m, n, warnings);
   return m;
 }
 

@@ -91,6 +91,30 @@ struct RawMesh {
 /// The checks and renumbering described above.
 MeshData assemble(RawMesh&& raw, std::vector<std::string>& warnings);
 
+/// The boundary-only reading (io/boundary_input.h: a user's boundary for `evomesh mesh`): the cells of
+/// the highest dimension ARE the boundary, and the result has facets and no elements.
+///  - any tetrahedron: InputError "FILE: already a tetrahedral mesh (N tetrahedra): use `evomesh refine`";
+///  - triangles: a 3D surface (dim 3, the triangles are the facets; lines and points ignored with a
+///    warning) when some node of a triangle leaves the plane z = 0; when every one lies in it, the file
+///    is already a triangle mesh: InputError "FILE: already a triangle mesh (N triangles): use `evomesh
+///    refine`" (whether or not it has lines too);
+///  - lines only: dim 2 (the lines are the facets; points ignored with a warning); every node must lie
+///    in z = 0 (InputError naming the first that does not);
+///  - no line and no triangle: InputError "no boundary elements".
+/// Every node is kept, in file order (a node no facet uses becomes a mesh vertex: a warning says how
+/// many); names are those of the facet dimension; node and cell fields are ignored with a warning.
+MeshData assemble_boundary(RawMesh&& raw, std::vector<std::string>& warnings);
+
+/// Which assembly a reader ends with: the mesh (`assemble`) or the boundary (`assemble_boundary`).
+enum class Assembly { Mesh, Boundary };
+
+/// The .msh and .mesh readers with the assembly chosen (read_gmsh and read_medit are these with
+/// Assembly::Mesh); defined in gmsh.cpp and medit.cpp.
+MeshData read_gmsh_as(std::string_view text, const std::string& source, std::vector<std::string>& warnings,
+                      Assembly assembly);
+MeshData read_medit_as(std::string_view text, const std::string& source, std::vector<std::string>& warnings,
+                       Assembly assembly);
+
 /// "FILE:LINE: text" (or "FILE: text" when line is 0), like InputError::what().
 std::string warning_text(const std::string& file, std::int64_t line, const std::string& text);
 
@@ -104,6 +128,9 @@ int repeated_entry(const std::int64_t* ids, int n);
 
 /// Name of a cell dimension: "point", "line", "triangle", "tetrahedron".
 const char* cell_word(int dim);
+
+/// `s` with ASCII upper-case letters made lower-case (case-insensitive keywords and extensions).
+std::string lower_case(std::string_view s);
 
 // ---- writing ----
 

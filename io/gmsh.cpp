@@ -161,8 +161,9 @@ private:
 
 class GmshReader {
 public:
-  GmshReader(std::string_view text, const std::string& source, std::vector<std::string>& warnings)
-      : text_(text), source_(source), r_(source, text), warnings_(warnings) {
+  GmshReader(std::string_view text, const std::string& source, std::vector<std::string>& warnings,
+             io_detail::Assembly assembly)
+      : text_(text), source_(source), r_(source, text), warnings_(warnings), assembly_(assembly) {
     raw_.source = source;
   }
 
@@ -211,6 +212,7 @@ public:
     }
     if (!have_nodes_) r_.fail("no $Nodes section");
     if (!have_elements_) r_.fail("no $Elements section");
+    if (assembly_ == io_detail::Assembly::Boundary) return io_detail::assemble_boundary(std::move(raw_), warnings_);
     return io_detail::assemble(std::move(raw_), warnings_);
   }
 
@@ -1135,6 +1137,7 @@ private:
   std::size_t base_ = 0;           // offset of r_'s text in text_
   std::int64_t binary_line_ = 1;   // line where the current binary data starts
   std::vector<std::string>& warnings_;
+  io_detail::Assembly assembly_;
   RawMesh raw_;
   bool v41_ = false, binary_ = false;
   int size_bytes_ = 8;
@@ -1561,9 +1564,14 @@ std::string gmsh_bytes(const MeshData& m, const GmshWriteOptions& opt, const std
 
 }  // namespace
 
-MeshData read_gmsh(std::string_view text, const std::string& source, std::vector<std::string>& warnings) {
-  GmshReader reader(text, source, warnings);
+MeshData io_detail::read_gmsh_as(std::string_view text, const std::string& source, std::vector<std::string>& warnings,
+                                 io_detail::Assembly assembly) {
+  GmshReader reader(text, source, warnings, assembly);
   return reader.read();
+}
+
+MeshData read_gmsh(std::string_view text, const std::string& source, std::vector<std::string>& warnings) {
+  return io_detail::read_gmsh_as(text, source, warnings, io_detail::Assembly::Mesh);
 }
 
 MeshData read_gmsh_file(const std::string& path, std::vector<std::string>& warnings) {

@@ -16,16 +16,13 @@ namespace evomesh {
 
 namespace {
 
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
+using io_detail::lower_case;
 
 class MeditReader {
 public:
-  MeditReader(std::string_view text, const std::string& source, std::vector<std::string>& warnings)
-      : r_(source, text), warnings_(warnings) {
+  MeditReader(std::string_view text, const std::string& source, std::vector<std::string>& warnings,
+              io_detail::Assembly assembly)
+      : r_(source, text), warnings_(warnings), assembly_(assembly) {
     raw_.source = source;
     r_.set_comment_char('#');
   }
@@ -33,7 +30,7 @@ public:
   MeshData read(std::string_view text) {
     if (r_.at_end()) r_.fail_at(1, "empty file (expected MeshVersionFormatted)");
     const std::string_view first = r_.token("MeshVersionFormatted");
-    if (lower(first) != "meshversionformatted")
+    if (lower_case(first) != "meshversionformatted")
       r_.fail("not a Medit .mesh file: expected MeshVersionFormatted, found " + quote_token(first));
     const std::string_view version = r_.token("the mesh version");
     std::int64_t v = 0;
@@ -44,7 +41,7 @@ public:
     bool ended = false;
     while (!r_.at_end()) {
       const std::string_view kw = r_.token("a keyword");
-      const std::string k = lower(kw);
+      const std::string k = lower_case(kw);
       const std::int64_t line = r_.line();
       if (k == "end") {
         ended = true;
@@ -90,7 +87,8 @@ public:
     if (!have_vertices_) r_.fail_at(raw_.end_line, "no Vertices");
     check_deferred_references();
     read_name_comments(text);
-    MeshData m = io_detail::assemble(std::move(raw_), warnings_);
+    MeshData m = assembly_ == io_detail::Assembly::Boundary ? io_detail::assemble_boundary(std::move(raw_), warnings_)
+                                                            : io_detail::assemble(std::move(raw_), warnings_);
     // Vertex refs follow the points that assemble kept: a Medit vertex's file id is its 1-based rank.
     bool any = false;
     for (std::int64_t id : m.point_file_ids)
@@ -285,6 +283,7 @@ private:
 
   TextReader r_;
   std::vector<std::string>& warnings_;
+  io_detail::Assembly assembly_;
   io_detail::RawMesh raw_;
   std::vector<int> vertex_refs_;  // one per vertex of the file
   bool seen_[6] = {false, false, false, false, false, false};  // per Target: the block was read
@@ -341,9 +340,14 @@ void append_name_comments(std::string& out, const MeshData& m) {
 
 }  // namespace
 
-MeshData read_medit(std::string_view text, const std::string& source, std::vector<std::string>& warnings) {
-  MeditReader reader(text, source, warnings);
+MeshData io_detail::read_medit_as(std::string_view text, const std::string& source, std::vector<std::string>& warnings,
+                                  io_detail::Assembly assembly) {
+  MeditReader reader(text, source, warnings, assembly);
   return reader.read(text);
+}
+
+MeshData read_medit(std::string_view text, const std::string& source, std::vector<std::string>& warnings) {
+  return io_detail::read_medit_as(text, source, warnings, io_detail::Assembly::Mesh);
 }
 
 MeshData read_medit_file(const std::string& path, std::vector<std::string>& warnings) {
@@ -411,7 +415,7 @@ public:
   std::vector<double> read() {
     if (r_.at_end()) r_.fail_at(1, "empty file (expected MeshVersionFormatted)");
     const std::string_view first = r_.token("MeshVersionFormatted");
-    if (lower(first) != "meshversionformatted")
+    if (lower_case(first) != "meshversionformatted")
       r_.fail("not a Medit .sol file: expected MeshVersionFormatted, found " + quote_token(first));
     const std::string_view version = r_.token("the file version");
     std::int64_t v = 0;
@@ -423,7 +427,7 @@ public:
     std::int64_t end_line = 0;
     while (!r_.at_end()) {
       const std::string_view kw = r_.token("a keyword");
-      const std::string k = lower(kw);
+      const std::string k = lower_case(kw);
       if (k == "end") {
         ended = true;
         end_line = r_.line();
@@ -469,7 +473,7 @@ private:
       const std::string_view t = r_.token("a size");
       double x = 0;
       if (!TextReader::parse_real(t, x)) {
-        if (is_keyword_like(t) && lower(t) != "nan" && lower(t) != "inf" && lower(t) != "infinity")
+        if (is_keyword_like(t) && lower_case(t) != "nan" && lower_case(t) != "inf" && lower_case(t) != "infinity")
           r_.fail(declared() + "found " + std::to_string(i) + " before " + quote_token(t));
         r_.fail("vertex " + std::to_string(i + 1) + ": expected a size, found " + quote_token(t));
       }

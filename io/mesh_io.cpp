@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "common/error.h"
+#include "io/format_support.h"
 #include "io/gmsh.h"
 #include "io/medit.h"
 #include "io/vtu.h"
@@ -69,8 +70,10 @@ MeshFormat format_from_path(const std::string& path) {
                    "unknown mesh file type '" + ext + "' (evomesh reads and writes .msh, .vtu and .mesh)");
 }
 
-MeshData read_mesh(const std::string& path, std::vector<std::string>& warnings, const ReadOptions&) {
+MeshData read_mesh(const std::string& path, std::vector<std::string>& warnings, const ReadOptions& options) {
   const MeshFormat format = format_from_path(path);
+  if (options.boundary_only && format == MeshFormat::Vtu)
+    throw InputError(path, 0, "a boundary is read from .msh or .mesh files, not .vtu");
   const FileText file = read_file_text(path);
   const std::string_view text = file.view();
   const std::string kind = sniff(text);
@@ -78,10 +81,11 @@ MeshData read_mesh(const std::string& path, std::vector<std::string>& warnings, 
   // Empty files and unrecognised content go to the reader, whose first check says what it expected.
   if (!kind.empty() && kind != expected && !(expected == "vtu" && kind == "xml"))
     throw InputError(path, 1, std::string("the file content is ") + describe(kind) + ", not what its extension says");
+  const io_detail::Assembly assembly = options.boundary_only ? io_detail::Assembly::Boundary : io_detail::Assembly::Mesh;
   switch (format) {
     case MeshFormat::Vtu: return read_vtu(text, path, warnings);
-    case MeshFormat::Medit: return read_medit(text, path, warnings);
-    default: return read_gmsh(text, path, warnings);
+    case MeshFormat::Medit: return io_detail::read_medit_as(text, path, warnings, assembly);
+    default: return io_detail::read_gmsh_as(text, path, warnings, assembly);
   }
 }
 

@@ -27,7 +27,13 @@ namespace evomesh {
 
 enum class MeshFormat { Msh22, Msh41, Vtu, Medit };
 
-struct ReadOptions {};  // room for later
+struct ReadOptions {
+  /// false (default): the file is a mesh (triangles or tetrahedra). true: the file is a boundary to be
+  /// meshed (io/boundary_input.h): its lines or surface triangles are returned as facets, with no
+  /// elements, every node kept (io_detail::assemble_boundary says what is refused); .msh and .mesh
+  /// only (a .vtu is an InputError).
+  bool boundary_only = false;
+};
 
 /// How a file is encoded: Auto is ASCII for .msh and .mesh, and for .vtu ASCII below kBinaryVtuCells
 /// cells, appended raw zlib-compressed binary from there on (a tenth of the size: io/vtu.h).

@@ -23,6 +23,8 @@ import os
 import tempfile
 from collections.abc import MutableMapping
 
+import numpy as np
+
 from ._evomesh import AlgorithmError, InputError, TetMesh, TriMesh, UsageError, __version__  # noqa: F401
 from . import _evomesh
 
@@ -147,6 +149,55 @@ def mesh_domain(name, size=None, **options):
         path = os.path.join(work, "mesh.msh")
         command("mesh", name, path, size=size, binary=True, quiet=True, **options)
         return read(path)
+
+
+def _seed_words(holes, regions):
+    """--hole and --region words: holes a list of points, regions a list of (point, tag)."""
+    words = []
+    for p in holes:
+        words += ["--hole", ",".join(repr(float(x)) for x in p)]
+    for p, tag in regions:
+        words += ["--region", ",".join(repr(float(x)) for x in p) + ":%d" % int(tag)]
+    return words
+
+
+def mesh_file(path, size=None, holes=(), regions=(), **options):
+    """`evomesh mesh FILE`: a user's boundary meshed and refined (segments in 2D: .msh or Medit lines,
+    Triangle's .poly; a closed surface in 3D: .msh or Medit triangles, STL, TetGen's .poly/.smesh).
+    `holes`: points of components to remove; `regions`: (point, tag) pairs of components to keep with
+    that region tag; the other components by nesting. `size` H, or the size options as keywords
+    (hmax=..., tag_size={...}); curved=True for Hermite boundary points. Returns the mesh."""
+    with tempfile.TemporaryDirectory(prefix="evomesh-") as work:
+        out = os.path.join(work, "mesh.msh")
+        words = ["mesh", os.fspath(path), out] + _option_words(dict(options, size=size, binary=True, quiet=True)) + _seed_words(holes, regions)
+        _evomesh._run_command(words)
+        return read(out)
+
+
+def mesh_boundary(points, facets, tags=None, holes=(), regions=(), size=None, **options):
+    """mesh_file on a boundary given as arrays: `points` (n x 2, or n x 3 for a surface), `facets` (m x 2
+    segments, or m x 3 triangles) of point indices from 0, `tags` (m ints, default 1). The arrays are
+    written to a Triangle .poly (2D) or a TetGen .smesh (3D) with every coordinate's 17 digits."""
+    points = np.asarray(points, dtype=float)
+    facets = np.asarray(facets, dtype=np.int64)
+    tags = np.ones(len(facets), dtype=np.int64) if tags is None else np.asarray(tags, dtype=np.int64)
+    if points.ndim != 2 or points.shape[1] not in (2, 3) or facets.ndim != 2 or facets.shape[1] not in (2, 3) or len(tags) != len(facets):
+        raise ValueError("mesh_boundary: points must be n x 2 or n x 3, facets m x 2 or m x 3, tags m values")
+    dim = facets.shape[1]
+    lines = ["%d %d 0 0" % (len(points), dim)]
+    lines += ["%d %s" % (i, " ".join(repr(float(x)) for x in p[:dim])) for i, p in enumerate(points)]
+    if dim == 2:
+        lines.append("%d 1" % len(facets))
+        lines += ["%d %d %d %d" % (i, f[0], f[1], t) for i, (f, t) in enumerate(zip(facets, tags))]
+    else:
+        lines.append("%d 1" % len(facets))
+        lines += ["3 %d %d %d %d" % (f[0], f[1], f[2], t) for f, t in zip(facets, tags)]
+    lines += ["0", "0"]
+    with tempfile.TemporaryDirectory(prefix="evomesh-") as work:
+        path = os.path.join(work, "boundary.poly" if dim == 2 else "boundary.smesh")
+        with open(path, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        return mesh_file(path, size=size, holes=holes, regions=regions, **options)
 
 
 class FieldMap(MutableMapping):

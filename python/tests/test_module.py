@@ -261,3 +261,25 @@ def test_move_by_a_displacement_array_or_callable():
     assert len(b) == pytest.approx(len(a), rel=0.05) and b.check() == []
     with pytest.raises(evomesh.InputError, match="displacement must have shape"):
         c.move(tag=5, displacement=np.zeros((3, 2)))
+
+
+def test_mesh_a_users_boundary_from_a_file_or_arrays():
+    plate = evomesh.mesh_file(os.path.join(DATA, "apps", "mesh", "plate.msh"), size=0.05, regions=[((1.5, 0.5), 7)])
+    assert isinstance(plate, evomesh.TriMesh) and plate.check() == []
+    assert set(plate.regions.tolist()) == {7, 8}
+    # The square with a square hole as arrays: the hole by the nesting rule, or kept as region 3.
+    points = [(0, 0), (1, 0), (1, 1), (0, 1), (0.4, 0.4), (0.6, 0.4), (0.6, 0.6), (0.4, 0.6)]
+    segments = [(0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4)]
+    ring = evomesh.mesh_boundary(points, segments, tags=[1, 1, 1, 1, 2, 2, 2, 2], size=0.05)
+    assert ring.check() == [] and set(ring.facet_tags.tolist()) == {1, 2}
+    assert ring.info()["region_measures"]["0"] == pytest.approx(0.96, rel=1e-12)
+    both = evomesh.mesh_boundary(points, segments, size=0.05, regions=[((0.5, 0.5), 3)])
+    assert set(both.regions.tolist()) == {3, 4}  # the ring above the tags (1) and the seed (3)
+    # The unit cube as 12 triangles.
+    corners = [(i & 1, (i >> 1) & 1, (i >> 2) & 1) for i in range(8)]
+    triangles = [(0, 2, 3), (0, 3, 1), (4, 5, 7), (4, 7, 6), (0, 1, 5), (0, 5, 4), (2, 6, 7), (2, 7, 3), (0, 4, 6), (0, 6, 2), (1, 3, 7), (1, 7, 5)]
+    cube = evomesh.mesh_boundary(corners, triangles, size=0.3)
+    assert isinstance(cube, evomesh.TetMesh) and cube.check() == []
+    assert cube.info()["region_measures"]["0"] == pytest.approx(1.0, rel=1e-12)
+    with pytest.raises(evomesh.InputError, match="not closed"):
+        evomesh.mesh_boundary(corners, triangles[:-1], size=0.3)

@@ -1700,3 +1700,161 @@ TEST_CASE("element fields: convert keeps them in order, the commands that change
   CHECK(contains(no_field.err, "no vertex or element field 'mass'"));
   CHECK(contains(no_field.err, "(element fields: density (1))"));
 }
+
+// `evomesh mesh FILE` (issue 28): a user's boundary. tests/data/apps/mesh/plate.msh (gmsh -1 of
+// plate.geo beside it): a plate with a V notch, a circular hole and a circular inclusion, four
+// physical curves, graded (fine at the hole and the notch).
+TEST_CASE("mesh FILE meshes a user's boundary from gmsh, Medit and Triangle files", "[apps][cli][user]") {
+  Sandbox box;
+  const std::string plate = std::string(EVOMESH_TEST_DATA) + "/apps/mesh/plate.msh";
+  RunResult r = box.run({"mesh", plate, "plate.vtu", "--report", "r.json"});
+  INFO(r);
+  REQUIRE(r.status == 0);
+  JsonValue j = info_json(box, "plate.vtu");
+  CHECK(j.at("valid").boolean);
+  CHECK(j.num("min_angle_deg") >= 30.0 - 1e-9);
+  Counts c = counts_of(j);
+  CHECK(c.tags.size() == 4);  // by the nesting rule the inclusion is a second hole, tag 4 its boundary
+  CHECK(c.tags.count("1"));
+  CHECK(c.tags.count("4"));
+  CHECK(j.at("tag_names").at("2").text == "notch");
+  const JsonValue report = parse_json(box.read("r.json"));
+  CHECK(report.at("input").num("segments") > 100);
+  CHECK(report.at("triangulation").num("regions") == 1);
+  CHECK(report.at("rho").text == "boundary");
+
+  // The inclusion kept as region 7 by a seed: its circle becomes an interface; at H = 0.05 on the
+  // polygon, or on the Hermite curve through its vertices with --curved (closer to the circle's area).
+  r = box.run({"mesh", plate, "flat.msh", "--region", "1.5,0.5:7", "--size", "0.05", "--quiet"});
+  REQUIRE(r.status == 0);
+  CHECK(r.out.empty());
+  j = info_json(box, "flat.msh");
+  CHECK(j.at("valid").boolean);
+  CHECK(j.num("interface_facets") > 0);
+  CHECK(j.at("interface_tags").find("4"));
+  const double flat = j.at("region_measures").num("7");
+  REQUIRE(box.run({"mesh", plate, "curved.msh", "--region", "1.5,0.5:7", "--size", "0.05", "--curved", "--quiet"}).status == 0);
+  const double curved = info_json(box, "curved.msh").at("region_measures").num("7");
+  const double disk = M_PI * 0.25 * 0.25;
+  CHECK(std::fabs(curved - disk) < 0.5 * std::fabs(flat - disk));
+  CHECK(flat < disk);
+
+  // MMG's kind of input (Medit with Edges only, like MMG's carretest.mesh) and Triangle's .poly with a
+  // hole seed: the square with a square hole.
+  box.write("carre.mesh",
+            "MeshVersionFormatted 2\nDimension 2\nVertices\n8\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n0.4 0.4 2\n0.6 0.4 2\n0.6 0.6 2\n0.4 0.6 2\n"
+            "Edges\n8\n1 2 1\n2 3 1\n3 4 1\n4 1 1\n5 6 2\n6 7 2\n7 8 2\n8 5 2\nEnd\n");
+  box.write("sq.poly",
+            "# the square with a square hole\n8 2 0 1\n1 0 0 1\n2 1 0 1\n3 1 1 1\n4 0 1 1\n5 0.4 0.4 2\n6 0.6 0.4 2\n7 0.6 0.6 2\n8 0.4 0.6 2\n"
+            "8 1\n1 1 2 1\n2 2 3 1\n3 3 4 1\n4 4 1 1\n5 5 6 2\n6 6 7 2\n7 7 8 2\n8 8 5 2\n1\n1 0.5 0.5\n");
+  for (const char* in : {"carre.mesh", "sq.poly"}) {
+    r = box.run({"mesh", in, "sq.vtu", "--size", "0.05", "--quiet"});
+    INFO(in << "\n" << r);
+    REQUIRE(r.status == 0);
+    j = info_json(box, "sq.vtu");
+    CHECK(j.at("valid").boolean);
+    CHECK(j.at("region_measures").num("0") == Approx(0.96).epsilon(1e-12));
+    CHECK(j.num("min_angle_deg") >= 30.0 - 1e-9);
+    c = counts_of(j);
+    CHECK(c.tags.size() == 2);
+  }
+}
+
+TEST_CASE("mesh FILE refuses bad boundaries with exit 1 naming them, bad seeds with exit 2, and writes nothing", "[apps][cli][user]") {
+  Sandbox box;
+  const auto poly = [](const std::string& points, const std::string& segments) {
+    return "# test\n" + points + segments + "0\n";
+  };
+  const std::string square = "4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n";
+  box.write("open.poly", poly(square, "3 0\n1 1 2\n2 2 3\n3 3 4\n"));
+  box.write("cross.poly", poly("4 2 0 0\n1 0 0\n2 1 0\n3 0 1\n4 1 1\n", "4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n"));
+  box.write("square.poly", poly(square, "4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n"));
+  const std::map<std::string, std::string> expected = {{"open.poly", "the boundary is not closed: node 1"},
+                                                       {"cross.poly", "the boundary meets itself: segment 2"}};
+  for (const auto& [file, words] : expected) {
+    const RunResult r = box.run({"mesh", file, "out.vtu", "--report", "r.json"});
+    INFO(r);
+    CHECK(r.status == 1);
+    CHECK(contains(r.err, file));
+    CHECK(contains(r.err, words));
+    CHECK_FALSE(box.exists("out.vtu"));
+    CHECK_FALSE(box.exists("r.json"));
+  }
+  RunResult r = box.run({"mesh", "square.poly", "out.vtu", "--hole", "2,2"});
+  CHECK(r.status == 1);
+  CHECK(contains(r.err, "the hole seed --hole 2,2 lies outside every boundary"));
+  r = box.run({"mesh", "square.poly", "out.vtu", "--region", "0.5,0.5"});
+  CHECK(r.status == 2);
+  CHECK(contains(r.err, "X,Y:TAG"));
+  r = box.run({"mesh", "square.poly", "out.vtu", "--hole", "0.5,0.5,0.5"});
+  CHECK(r.status == 2);
+  r = box.run({"mesh", "square", "out.vtu", "--hole", "0.5,0.5"});
+  CHECK(r.status == 2);
+  CHECK(contains(r.err, "not a built-in domain"));
+  box.write("edges.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 1\n1 0 1\n0 1 1\nEdges\n3\n1 2 1\n2 3 1\n3 1 1\nEnd\n");
+  const std::string before = box.read("edges.mesh");
+  r = box.run({"mesh", "edges.mesh", "edges.mesh"});
+  CHECK(r.status == 2);  // the output is the input
+  CHECK(box.read("edges.mesh") == before);
+  CHECK_FALSE(box.exists("out.vtu"));
+  r = box.run({"mesh", "square.poly", "out.vtu", "--size", "0.1", "--hole", "0.5,0.5"});
+  CHECK(r.status == 1);
+  CHECK(contains(r.err, "encloses no region"));
+}
+
+// tests/data/apps/mesh/sphere_hole.msh and .stl (gmsh -2 of sphere_hole.geo beside them): the box
+// [0,2]^3 less a ball of radius 0.5, its surface as 1130 triangles (box 1, sphere 2); and TetGen's
+// cube of quadrilateral facets with a region (tests/data/io/boundary/cube_quads.poly).
+TEST_CASE("mesh FILE tetrahedralizes a user's closed surface from gmsh, STL and TetGen files", "[apps][cli][user][3d]") {
+  Sandbox box;
+  const std::string data = std::string(EVOMESH_TEST_DATA);
+  for (const std::string in : {"/apps/mesh/sphere_hole.msh", "/apps/mesh/sphere_hole.stl"}) {
+    const RunResult r = box.run({"mesh", data + in, "out.vtu", "--size", "0.2", "--report", "r.json"});
+    INFO(in << "\n" << r);
+    REQUIRE(r.status == 0);
+    const JsonValue j = info_json(box, "out.vtu");
+    CHECK(j.num("dim") == 3);
+    CHECK(j.at("valid").boolean);
+    CHECK(j.num("min_dihedral_deg") >= 10.0);
+    const double volume = j.at("region_measures").num("0");
+    CHECK(volume > 8 - 4.0 / 3.0 * M_PI * 0.125);  // the ball's polyhedron is inside the ball
+    CHECK(volume < 8 - 0.45);
+    const Counts c = counts_of(j);
+    CHECK(c.tags.size() == (in.find(".msh") != std::string::npos ? 2u : 1u));
+    const JsonValue report = parse_json(box.read("r.json"));
+    CHECK(report.at("input").num("triangles") == 1130);
+    CHECK(report.at("triangulation").num("tetrahedra") > 0);
+    // New boundary points on the input's facets: the volume is the polyhedron's whatever the size;
+    // with --curved the sphere's points go onto the Hermite surface, towards the ball.
+    REQUIRE(box.run({"mesh", data + in, "coarse.vtu", "--size", "0.35", "--quiet"}).status == 0);
+    CHECK(info_json(box, "coarse.vtu").at("region_measures").num("0") == Approx(volume).epsilon(1e-12));
+    REQUIRE(box.run({"mesh", data + in, "curved.vtu", "--size", "0.2", "--curved", "--quiet"}).status == 0);
+    CHECK(info_json(box, "curved.vtu").at("region_measures").num("0") < volume - 1e-3);
+  }
+  RunResult r = box.run({"mesh", data + "/io/boundary/cube_quads.poly", "cube.msh", "--size", "0.25", "--quiet"});
+  INFO(r);
+  REQUIRE(r.status == 0);
+  const JsonValue j = info_json(box, "cube.msh");
+  CHECK(j.at("region_measures").num("5") == Approx(1.0).epsilon(1e-12));  // the .poly's region, the cube's exact volume
+  CHECK(counts_of(j).tags.size() == 6);
+
+  // A surface with a hole in it (one triangle of a cube left out): exit 1 naming the open edge.
+  std::string stl = "solid open\n";
+  const int corners[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                              {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  for (int f = 0; f < 11; ++f) {
+    stl += "facet normal 0 0 0\nouter loop\n";
+    for (const int v : corners[f]) stl += "vertex " + std::to_string(v & 1) + " " + std::to_string((v >> 1) & 1) + " " + std::to_string((v >> 2) & 1) + "\n";
+    stl += "endloop\nendfacet\n";
+  }
+  box.write("open.stl", stl + "endsolid open\n");
+  r = box.run({"mesh", "open.stl", "bad.vtu"});
+  CHECK(r.status == 1);
+  CHECK(contains(r.err, "open.stl"));
+  CHECK(contains(r.err, "not closed"));
+  r = box.run({"mesh", data + "/apps/mesh/sphere_hole.msh", "bad.vtu", "--method", "voronoi"});
+  CHECK(r.status == 2);
+  r = box.run({"mesh", data + "/apps/mesh/sphere_hole.msh", "bad.vtu", "--hole", "1,1"});
+  CHECK(r.status == 2);
+  CHECK_FALSE(box.exists("bad.vtu"));
+}
