@@ -3,6 +3,7 @@
 #include "common/error.h"
 #include "common/facet_intersection.h"
 #include "common/predicates.h"
+#include "core2d/check.h"
 #include "core2d/delaunay_mesher.h"
 #include "core2d/point_location.h"
 #include "core2d/spatial_sort.h"
@@ -145,6 +146,27 @@ TriMesh delaunay_of_points(const MeshData& data, const Names& names, std::vector
     last = inserter.new_faces().front();
   }
   return mesh;
+}
+
+// A kept triangle as flat as the checker's floor (core2d/check.h: 2A / l_max^2 below
+// kMinNormalizedArea) comes from the input: a point that close to a segment or to the line of two
+// others forces it, and no operator could work on it. Refused, naming the three points.
+void refuse_flat_triangle(const TriMesh& mesh, FaceHandle f, const std::vector<std::size_t>& point_of, const MeshData& data, const Names& names) {
+  std::array<std::size_t, 3> p{};
+  std::array<Vec3, 3> x;
+  int k = 0;
+  for (VertexHandle v : mesh.fv_range(f)) {
+    p[static_cast<std::size_t>(k)] = point_of[static_cast<std::size_t>(v.idx())];
+    x[static_cast<std::size_t>(k++)] = mesh.point(v);
+  }
+  const double twice_area = (x[1][0] - x[0][0]) * (x[2][1] - x[0][1]) - (x[1][1] - x[0][1]) * (x[2][0] - x[0][0]);
+  const double l2 = std::max({(x[1] - x[0]).sqrnorm(), (x[2] - x[1]).sqrnorm(), (x[0] - x[2]).sqrnorm()});
+  if (twice_area >= kMinNormalizedArea * l2) return;
+  throw InputError(data.source, names.point_line(p[1]),
+                   names.point(p[0]) + ", " + names.point(p[1]) + " and " + names.point(p[2]) +
+                       " are so nearly on one line (2A / l^2 = " + std::to_string(twice_area / l2) +
+                       ", below 1e-10) that the triangle between them cannot be meshed: a point this close to a segment or to the line of "
+                       "two others is a feature below the precision the operators need; move it onto the line or away from it");
 }
 
 }  // namespace
@@ -294,6 +316,7 @@ MeshData triangulate_segments(const MeshData& boundary, const RegionSeeds& seeds
   for (FaceHandle f : mesh.faces()) {
     const auto c = static_cast<std::size_t>(component[static_cast<std::size_t>(f.idx())]);
     if (!kept[c]) continue;
+    refuse_flat_triangle(mesh, f, point_of, data, names);
     for (VertexHandle v : mesh.fv_range(f)) out.elements.push_back(out_index(v));
     out.element_tags.push_back(region[c]);
   }

@@ -32,7 +32,9 @@
 //      internal curves inside one region), each with its tag and line. A segment with no kept
 //      triangle on either side is dropped with a warning; one of those that ends at a point of no
 //      other segment (an open chain: a loop that does not close) is an InputError naming the point,
-//      and so is a result with no triangle at all.
+//      and so is a result with no triangle at all, and a kept triangle flatter than the checker's
+//      floor (core2d/check.h: a point nearly on a segment or on the line of two others, which no
+//      operator could refine), naming its three points.
 // Point and facet lines and the file's point ids go through, so TriMesh::from_data's messages
 // still name the file's lines.
 //

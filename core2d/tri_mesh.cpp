@@ -339,7 +339,10 @@ TriMesh TriMesh::from_data(const MeshData& data, std::vector<std::string>& warni
       if (data.points[static_cast<std::size_t>(order[i])] == data.points[static_cast<std::size_t>(order[i - 1])]) {
         const std::int32_t a = std::min(order[i], order[i - 1]), b = std::max(order[i], order[i - 1]);
         at_line(data.point_lines, static_cast<std::size_t>(b), &line);
-        throw InputError(file, line, "nodes " + node_name(data, a) + " and " + node_name(data, b) + " are duplicates (same coordinates)");
+        throw InputError(file, line, "nodes " + node_name(data, a) + " and " + node_name(data, b) +
+                                         " are duplicates (same coordinates): a slit (a crack whose two sides have their own nodes) or parts "
+                                         "not merged are not supported; merge the nodes (gmsh: Coherence Mesh), or give a crack as an internal "
+                                         "curve (a tagged line element inside the domain)");
       }
     }
   }

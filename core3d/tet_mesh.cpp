@@ -100,7 +100,10 @@ TetMesh TetMesh::from_data(const MeshData& data, std::vector<std::string>& warni
       if (data.points[static_cast<std::size_t>(order[i])] == data.points[static_cast<std::size_t>(order[i - 1])]) {
         const int a = std::min(order[i], order[i - 1]), b = std::max(order[i], order[i - 1]);
         throw InputError(file, line_of(data.point_lines, static_cast<std::size_t>(b)),
-                         "nodes " + node_name(data, a) + " and " + node_name(data, b) + " are duplicates (same coordinates)");
+                         "nodes " + node_name(data, a) + " and " + node_name(data, b) +
+                             " are duplicates (same coordinates): a slit (a crack whose two sides have their own nodes) or parts not "
+                             "merged are not supported; merge the nodes (gmsh: Coherence Mesh), or give a crack surface as an "
+                             "interface between two volumes");
       }
   }
 

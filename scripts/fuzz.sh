@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Fuzzes the three file readers (Gmsh, VTU, Medit) with libFuzzer, ASan and UBSan.
+# Fuzzes the file readers (Gmsh, VTU, Medit) and the boundary readers with the triangulators behind
+# them (`evomesh mesh FILE`: tests/fuzz/fuzz_boundary.cpp) with libFuzzer, ASan and UBSan.
 #
-#   scripts/fuzz.sh [TARGET...]     TARGET: gmsh, vtu, medit (default: all three)
+#   scripts/fuzz.sh [TARGET...]     TARGET: gmsh, vtu, medit, boundary (default: all four)
 #
 # Configures its own build directory (build-fuzz, or EVOMESH_FUZZ_BUILD_DIR) with clang and
-# -DEVOMESH_FUZZ=ON, builds fuzz_gmsh, fuzz_vtu and fuzz_medit, and runs each for FUZZ_SECONDS seconds
+# -DEVOMESH_FUZZ=ON, builds fuzz_gmsh, fuzz_vtu, fuzz_medit and fuzz_boundary, and runs each for FUZZ_SECONDS seconds
 # (default 60), seeded from tests/data/io. The growing corpus stays in BUILD/corpus/TARGET between runs;
 # crashes, leaks, timeouts and out-of-memory inputs go to BUILD/artifacts/TARGET/ and the log to
 # BUILD/logs/TARGET.log. Exits 1 when any target found a problem (the log and the input are named), 2 on
@@ -18,9 +19,9 @@ JOBS=${FUZZ_BUILD_JOBS:-$(nproc 2>/dev/null || echo 2)}
 
 case "$SECONDS_EACH" in '' | *[!0-9]*) echo "fuzz: FUZZ_SECONDS must be a whole number of seconds" >&2; exit 2 ;; esac
 TARGETS=("$@")
-[ ${#TARGETS[@]} -eq 0 ] && TARGETS=(gmsh vtu medit)
+[ ${#TARGETS[@]} -eq 0 ] && TARGETS=(gmsh vtu medit boundary)
 for t in "${TARGETS[@]}"; do
-  case "$t" in gmsh | vtu | medit) ;; *) echo "fuzz: unknown target '$t' (gmsh, vtu, medit)" >&2; exit 2 ;; esac
+  case "$t" in gmsh | vtu | medit | boundary) ;; *) echo "fuzz: unknown target '$t' (gmsh, vtu, medit, boundary)" >&2; exit 2 ;; esac
 done
 
 install_packages() {
@@ -52,6 +53,15 @@ for t in "${TARGETS[@]}"; do BUILD_TARGETS+=("fuzz_$t"); done
 cmake --build "$BUILD_DIR" -j "$JOBS" --target "${BUILD_TARGETS[@]}"
 
 declare -A SEEDS=([gmsh]="*.msh" [vtu]="*.vtu" [medit]="*.mesh")
+# The boundary target's seeds: its files with the kind byte in front (0 .poly, 1 .smesh, 2 .stl,
+# 3 .msh, 4 .mesh: tests/fuzz/fuzz_boundary.cpp).
+boundary_seeds() {
+  local f kind
+  for f in "$ROOT"/tests/data/io/boundary/* "$ROOT"/tests/data/apps/mesh/*.msh "$ROOT"/tests/data/apps/mesh/*.stl; do
+    case "$f" in *.poly) kind='\x00' ;; *.smesh) kind='\x01' ;; *.stl) kind='\x02' ;; *.msh) kind='\x03' ;; *.mesh) kind='\x04' ;; *) continue ;; esac
+    { printf "$kind"; cat "$f"; } >"$1/$(basename "$f")"
+  done
+}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 failed=()
@@ -59,10 +69,12 @@ for t in "${TARGETS[@]}"; do
   corpus=$BUILD_DIR/corpus/$t seeds=$BUILD_DIR/seeds/$t artifacts=$BUILD_DIR/artifacts/$t log=$BUILD_DIR/logs/$t.log
   mkdir -p "$corpus" "$seeds" "$artifacts" "$(dirname "$log")"
   # shellcheck disable=SC2086  # the glob is meant to expand
-  cp -f "$ROOT"/tests/data/io/${SEEDS[$t]} "$seeds"/
+  if [ "$t" = boundary ]; then boundary_seeds "$seeds"; else cp -f "$ROOT"/tests/data/io/${SEEDS[$t]} "$seeds"/; fi
   echo "fuzz: $t for ${SECONDS_EACH} s (corpus $corpus, log $log)"
   status=0
-  "$BUILD_DIR/tests/fuzz/fuzz_$t" "$corpus" "$seeds" -dict="$ROOT/tests/fuzz/$t.dict" \
+  dict=()
+  [ -f "$ROOT/tests/fuzz/$t.dict" ] && dict=(-dict="$ROOT/tests/fuzz/$t.dict")
+  "$BUILD_DIR/tests/fuzz/fuzz_$t" "$corpus" "$seeds" "${dict[@]}" \
     -max_total_time="$SECONDS_EACH" -timeout=25 -rss_limit_mb=2048 -max_len=16384 \
     -artifact_prefix="$artifacts/" -print_final_stats=1 >"$log" 2>&1 || status=$?
   grep -E '^(Done [0-9]+ runs|stat::new_units_added|stat::peak_rss_mb)' "$log" | sed "s/^/fuzz: $t: /" || true

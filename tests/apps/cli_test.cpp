@@ -1858,3 +1858,21 @@ TEST_CASE("mesh FILE tetrahedralizes a user's closed surface from gmsh, STL and 
   CHECK(r.status == 2);
   CHECK_FALSE(box.exists("bad.vtu"));
 }
+
+// Issue 27's slit: a crack whose two sides have their own nodes (here the slit y = 0.5, x in [0, 1],
+// of a 2 x 1 plate: nodes 7 and 8 at its mouth) is refused at input, naming the nodes and the remedy.
+TEST_CASE("a slit read from a file is refused naming its duplicated nodes and the internal-curve remedy", "[apps][cli][user]") {
+  Sandbox box;
+  box.write("slit.msh",
+            "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n10\n1 0 0 0\n2 1 0 0\n3 2 0 0\n4 2 1 0\n5 1 1 0\n6 0 1 0\n7 0 0.5 0\n"
+            "8 0 0.5 0\n9 1 0.5 0\n10 2 0.5 0\n$EndNodes\n$Elements\n8\n1 2 2 10 1 1 2 9\n2 2 2 10 1 1 9 7\n3 2 2 10 1 2 3 10\n"
+            "4 2 2 10 1 2 10 9\n5 2 2 10 1 9 10 4\n6 2 2 10 1 9 4 5\n7 2 2 10 1 8 9 5\n8 2 2 10 1 8 5 6\n$EndElements\n");
+  for (const std::vector<std::string>& words : {std::vector<std::string>{"info", "slit.msh"}, {"refine", "slit.msh", "out.msh"}}) {
+    const RunResult r = box.run(words);
+    INFO(r);
+    CHECK(r.status == 1);
+    CHECK(contains(r.err + r.out, "slit.msh:13: nodes 7 and 8 are duplicates (same coordinates): a slit"));
+    CHECK(contains(r.err + r.out, "internal curve"));
+    CHECK_FALSE(box.exists("out.msh"));
+  }
+}

@@ -287,6 +287,14 @@ TEST_CASE("Bad boundary graphs are refused naming the segments, points or seeds"
     g.point(0.5, 0);
     CHECK(refusal(g.data).find("passes through") != std::string::npos);
   }
+  SECTION("a point 1e-12 from a segment it is not on (found by fuzz_boundary)") {
+    Graph g;
+    g.square(0, 0, 1, 1);
+    g.point(0.5, 1e-12);
+    const std::string why = refusal(g.data);
+    CHECK(why.find("so nearly on one line") != std::string::npos);
+    CHECK(why.find("node 5") != std::string::npos);
+  }
   SECTION("seeds on a segment, outside, or disagreeing") {
     Graph g;
     g.square(0, 0, 1, 1);

@@ -10,7 +10,7 @@ foreach(library evomesh_common evomesh_io evomesh_core2d evomesh_core3d)
   target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link,${EVOMESH_FUZZ_SANITIZERS} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 endforeach()
 
-foreach(format gmsh vtu medit)
+foreach(format gmsh vtu medit boundary)
   add_executable(fuzz_${format} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${format}.cpp)
   target_include_directories(fuzz_${format} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(fuzz_${format} PRIVATE evomesh_core3d evomesh_core2d)
