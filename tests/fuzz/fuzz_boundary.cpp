@@ -5,7 +5,8 @@
 //   1. read_boundary refuses with an InputError or returns facets only, of dim 2 or 3, every index
 //      in range;
 //   2. the triangulator of that dimension (core2d::triangulate_segments with the file's seeds,
-//      core3d::tetrahedralize_surface with at most 2000 Steiner points) refuses with an InputError or
+//      core3d::tetrahedralize_surface with at most 200 Steiner points: the refusal at the bound is
+//      what is tested, not the scale) refuses with an InputError or
 //      returns cells that the mesh builder accepts and the full validity checker passes: a boundary
 //      accepted is a mesh made, never an internal error.
 #include "core2d/boundary_triangulation.h"
@@ -52,7 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       cells = evomesh::core2d::triangulate_segments(b, input.seeds, warnings);
     } else {
       evomesh::core3d::SurfaceTetrahedralizationOptions options;
-      options.max_steiner_points = 2000;
+      options.max_steiner_points = 200;  // refusal, not scale: a bound of 2487 took 28 s under ASan
       cells = evomesh::core3d::tetrahedralize_surface(b, input.seeds, warnings, options);
     }
   } catch (const evomesh::InputError&) {
