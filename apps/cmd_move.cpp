@@ -221,7 +221,7 @@ CycleRequest<core2d::TriMesh> move_request(const Args& args, core2d::TriMesh& m,
   request.options = cycle_options(args);
   set_velocity_options(args, request.options);
   request.options.rho = size_options(args, m);
-  request.options.max_elements = max_elements(args, 2);  // the size guard, inside the cycle
+  request.options.max_elements = max_elements(args, 2, kMoveBytesPerTriangle);  // the size guard, inside the cycle
   set_hausdorff_options(args, request.options.coarsening.collapse);
   return request;
 }
@@ -366,7 +366,7 @@ CycleRequest<core3d::TetMesh> move_request(const Args& args, core3d::TetMesh& m,
   request.options.settle_rounds = settle_rounds(args);
   set_velocity_options(args, request.options);
   request.options.rho = size_options(args, m);
-  request.options.max_elements = max_elements(args, 3);
+  request.options.max_elements = max_elements(args, 3, kMoveBytesPerTetrahedron);
   set_hausdorff_options(args, request.options.coarsening.collapse);
   return request;
 }

@@ -40,25 +40,31 @@ double usable_memory_bytes() {
   return memory;
 }
 
-double default_max_elements(int dim) {
-  // Half the machine's memory at the peak bytes per element measured (README, "Sizes and memory").
-  return 0.5 * usable_memory_bytes() / (dim == 3 ? kBytesPerTetrahedron : kBytesPerTriangle);
+namespace {
+double bytes_per(int dim, double bytes_per_element) {
+  return bytes_per_element > 0 ? bytes_per_element : dim == 3 ? kBytesPerTetrahedron : kBytesPerTriangle;
+}
+}  // namespace
+
+double default_max_elements(int dim, double bytes_per_element) {
+  // Half the machine's memory at the peak bytes per element measured (README, "Memory").
+  return 0.5 * usable_memory_bytes() / bytes_per(dim, bytes_per_element);
 }
 
-double memory_max_elements(int dim) { return usable_memory_bytes() / (dim == 3 ? kBytesPerTetrahedron : kBytesPerTriangle); }
+double memory_max_elements(int dim, double bytes_per_element) { return usable_memory_bytes() / bytes_per(dim, bytes_per_element); }
 
 void throw_size_refusal(const RequestError& e) {
   throw RequestError(std::string(e.what()) + " (--max-elements N raises the limit, up to what this machine's memory holds)");
 }
 
-double max_elements(const Args& args, int dim) {
-  if (!args.has("max-elements")) return default_max_elements(dim);
+double max_elements(const Args& args, int dim, double bytes_per_element) {
+  if (!args.has("max-elements")) return default_max_elements(dim, bytes_per_element);
   const std::string text = args.get("max-elements");
   double n = 0;
   auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
   if (ec != std::errc() || end != text.data() + text.size() || !(n >= 1) || !std::isfinite(n))
     throw UsageError("--max-elements must be a positive count, not '" + text + "'");
-  return std::min(n, memory_max_elements(dim));  // beyond the memory, the run would only end out of memory
+  return std::min(n, memory_max_elements(dim, bytes_per_element));  // beyond the memory, the run would only end out of memory
 }
 
 void require_usable_size(double h, const std::string& what, std::int64_t vertex) {

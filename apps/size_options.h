@@ -83,17 +83,21 @@ LengthDensityOptions size_options(const Args& args, const Mesh& mesh) {
 }
 
 /// The size guard's limit: --max-elements N, else half the machine's memory at the peak bytes per
-/// element evomesh was measured to need (refine to 1.25e6 triangles: 309 MB, 1.5e6 tetrahedra: 223
-/// MB, the output file's text included); and never more than the whole memory holds
-/// (memory_max_elements), whatever --max-elements says.
-constexpr double kBytesPerTriangle = 250.0, kBytesPerTetrahedron = 150.0;
+/// element of the command (bench/memory_budget.py, `./run bench` workload `memory`: each command on
+/// ~1e6 elements, file reading and writing included; README, "Memory"); and never more than the
+/// whole memory holds (memory_max_elements), whatever --max-elements says. Measured 2026-12-24:
+/// mesh, refine, coarsen, swap, adapt at most 354 bytes per triangle and 290 per tetrahedron; move
+/// (two meshes and the motion's solver) 699 and 497.
+constexpr double kBytesPerTriangle = 360.0, kBytesPerTetrahedron = 300.0;
+constexpr double kMoveBytesPerTriangle = 750.0, kMoveBytesPerTetrahedron = 550.0;
 /// The memory the process may use: the least of the physical memory, the address-space limit
 /// (ulimit -v) and the cgroup's memory.max.
 double usable_memory_bytes();
-double default_max_elements(int dim);
+/// `bytes_per_element` 0: the dimension's kBytesPer* above.
+double default_max_elements(int dim, double bytes_per_element = 0);
 /// The elements of `dim` the whole usable memory holds.
-double memory_max_elements(int dim);
-double max_elements(const Args& args, int dim);
+double memory_max_elements(int dim, double bytes_per_element = 0);
+double max_elements(const Args& args, int dim, double bytes_per_element = 0);
 /// The guard's RequestError again, naming the option that raises the limit.
 [[noreturn]] void throw_size_refusal(const RequestError& e);
 

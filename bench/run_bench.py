@@ -4,7 +4,7 @@ VmHWM is the workload's own peak; collects the JSON objects, prints the table, w
 OUT/results.json (the list of records), OUT/summary.json (ratios, the scaling fit) and
 OUT/table.txt. Benchmarks, not tests: nothing is asserted, a failed workload is reported and skipped.
 
-usage: run_bench.py BUILD_BENCH_DIR OUT_DIR [--quick] [--only W1,W2,...]   (W1 W2 W3 W4 W5 W6 W7 W8 scaling read-vtu)
+usage: run_bench.py BUILD_BENCH_DIR OUT_DIR [--quick] [--only W1,W2,...]   (W1 W2 W3 W4 W5 W6 W7 W8 scaling read-vtu memory)
 """
 import json
 import math
@@ -128,6 +128,23 @@ if want("read-vtu"):
     # The file reads are short: always a warm-up (it also puts the files in the page cache) and the
     # median of 3, even in --quick.
     run("read-vtu", [EVO, "read-vtu", "--size", str(READ_VTU), "--runs", "3"], timeout=600)
+if want("memory"):
+    # The memory budget of every command (bench/memory_budget.py): peak bytes per triangle and per
+    # tetrahedron, each command in its own process on ~1e6 elements (~1e5 in --quick).
+    cli = os.path.join(build, "apps", "evomesh")
+    if os.path.exists(cli):
+        cmd = [sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)), "memory_budget.py"), cli, out] + (["--quick"] if quick else [])
+        print("bench: memory: " + " ".join(cmd[1:]), file=sys.stderr, flush=True)
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=3600, env=ENV)
+        if p.returncode == 0:
+            with open(os.path.join(out, "memory.json")) as fh:
+                for r in json.load(fh):
+                    r.update(elements_per_s=r["elements"] / r["seconds"] if r["seconds"] > 0 else 0, cpu_seconds=0, huge_pages=HUGEPAGES)
+                    records.append(r)
+        else:
+            failures.append({"label": "memory", "error": p.stderr.strip()[-500:], "status": p.returncode})
+    else:
+        failures.append({"label": "memory", "error": f"{cli} not built"})
 scaling = []
 if want("scaling"):
     for h, nominal in SCALING:
@@ -198,6 +215,8 @@ for r in records:
     w = r["workload"] + (f" [{r['scheme']}]" if "scheme" in r else "") + (f" [{r['kernel']}]" if "kernel" in r else "")
     if r["workload"] == "refine-square-scaling":
         w += f" {r.get('nominal_elements', '')}"
+    if r["workload"] == "memory":
+        w += f" [{r['command']} {r['dim']}D]"
     if "min_dihedral_deg" in r:  # 3D: dihedral angles
         ang = f"{r['min_dihedral_deg']:.1f}-{r['max_dihedral_deg']:.1f}d"
     else:

@@ -18,7 +18,7 @@ BUILD_DIR=${EVOMESH_BENCH_DIR:-$ROOT/build-bench}
 OUT_DIR=${EVOMESH_BENCH_OUT:-$ROOT/out/bench}
 JOBS=$(nproc 2>/dev/null || echo 2)
 
-PACKAGES=(cmake g++ pkg-config ninja-build libopenmesh-dev libeigen3-dev python3
+PACKAGES=(cmake g++ pkg-config ninja-build libopenmesh-dev libeigen3-dev python3 zlib1g-dev
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libtet1.5-dev)
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -39,8 +39,8 @@ fi
 generator=()
 if [ ! -f "$BUILD_DIR/CMakeCache.txt" ] && command -v ninja >/dev/null 2>&1; then generator=(-G Ninja); fi
 cmake -S "$ROOT" -B "$BUILD_DIR" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DEVOMESH_BUILD_BENCH=ON -DEVOMESH_BENCH_PEERS=ON \
-  -DEVOMESH_BUILD_TESTS=OFF -DEVOMESH_BUILD_VIEWER=OFF -DEVOMESH_BUILD_EXAMPLES=OFF -DEVOMESH_BUILD_APPS=OFF >/dev/null
-targets=(bench_evomesh)
+  -DEVOMESH_BUILD_TESTS=OFF -DEVOMESH_BUILD_VIEWER=OFF -DEVOMESH_BUILD_EXAMPLES=OFF -DEVOMESH_BUILD_APPS=ON >/dev/null
+targets=(bench_evomesh evomesh)  # the command: the memory budget of every command (bench/memory_budget.py)
 for peer in bench_cgal bench_tetgen; do
   if grep -q "$peer" "$BUILD_DIR/build.ninja" "$BUILD_DIR/Makefile" 2>/dev/null; then targets+=("$peer"); fi
 done

@@ -7,8 +7,8 @@
 //   2. the triangulator of that dimension (core2d::triangulate_segments with the file's seeds,
 //      core3d::tetrahedralize_surface with at most 200 Steiner points: the refusal at the bound is
 //      what is tested, not the scale) refuses with an InputError or
-//      returns cells that the mesh builder accepts and the full validity checker passes: a boundary
-//      accepted is a mesh made, never an internal error.
+//      returns cells that the mesh builder accepts and the command's input check (the full checker
+//      with the flatness floor) passes: a boundary accepted is a mesh made, never an internal error.
 #include "core2d/boundary_triangulation.h"
 #include "core3d/surface_tetrahedralization.h"
 #include "io/boundary_input.h"
@@ -59,8 +59,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const evomesh::InputError&) {
     return 0;
   }
+  // The mesh builder must accept the cells, and the command's input check (the flatness floor
+  // included) must pass: `mesh FILE` hands them to the refine pipeline through it.
   try {
-    evomesh_fuzz::build_and_check(cells);
+    std::vector<std::string> more;
+    if (cells.dim == 2) {
+      const auto mesh = evomesh::core2d::TriMesh::from_data(cells, more);
+      const auto report = evomesh::core2d::check_mesh(mesh, evomesh::core2d::CheckOptions::input());
+      if (!report.ok()) evomesh_fuzz::oracle_failed("a triangulated boundary fails the input check: " + report.to_string());
+    } else {
+      const auto mesh = evomesh::core3d::TetMesh::from_data(cells, more);
+      const auto report = evomesh::core3d::check_mesh(mesh, evomesh::core3d::CheckOptions::input());
+      if (!report.ok()) evomesh_fuzz::oracle_failed("a tetrahedralized surface fails the input check: " + report.to_string());
+    }
   } catch (const evomesh::InputError& e) {
     evomesh_fuzz::oracle_failed(std::string("the mesh builder refused a triangulated boundary: ") + e.what());
   }

@@ -46,7 +46,10 @@ inline evomesh::MeshData build_and_check(const evomesh::MeshData& data) {
   std::vector<std::string> warnings;
   if (data.dim == 2) {
     const evomesh::core2d::TriMesh mesh = evomesh::core2d::TriMesh::from_data(data, warnings);
-    const evomesh::core2d::CheckReport report = evomesh::core2d::check_mesh(mesh);
+    // from_data promises a valid mesh with exactly positive elements; the floor on flatness
+    // (kMinNormalizedArea) is the commands' input rule (CheckOptions::input, apps/mesh_file.h), not
+    // the builder's: `info` reads such a mesh and reports it invalid.
+    const evomesh::core2d::CheckReport report = evomesh::core2d::check_mesh(mesh, evomesh::core2d::CheckOptions{-1.0});
     if (!report.ok()) oracle_failed("TriMesh::from_data accepted an invalid mesh: " + report.to_string());
     return mesh.to_data();
   }
