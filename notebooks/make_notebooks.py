@@ -1247,6 +1247,120 @@ print({k: mine[k] for k in ("c_D", "c_L", "delta_p", "vertices", "inside")})""")
 ]
 
 # ---------------------------------------------------------------------------------------------------
+NOTEBOOKS["09-meshing-your-geometry.ipynb"] = [
+    ("md", """\
+# 9. Meshing your own geometry: `evomesh mesh FILE`
+
+Every operation of the paper starts from a mesh. When what you have is a boundary (a polygon from a
+drawing, the lines of a Gmsh geometry, MMG's Medit files of edges, Triangle's `.poly`, a closed surface
+as STL or TetGen's `.poly`), `evomesh mesh FILE OUT` makes the mesh, with the guarantees of the built-in
+domains (`apps/cmd_mesh_file.cpp`):
+
+1. **read** the segments (2D) or triangles (3D) with their tags (`io/boundary_input.h`);
+2. **triangulate** them with every input facet kept: the constrained Delaunay triangulation of the
+   segments (`core2d/boundary_triangulation.h`), or a conforming Delaunay tetrahedralization of the
+   surface, with Steiner points where a facet is missing (`core3d/surface_tetrahedralization.h`);
+3. decide **holes and regions**: seeds (`--hole`, `--region`, or the file's own lists) decide the
+   component they lie in; the others follow nesting (inside an odd number of boundaries: kept);
+4. **refine** with the paper's enrichment (section 3) but no coarsening, so no input vertex goes: by
+   default to rho from the boundary's own spacing (section 3's rule: the mean boundary edge at each
+   boundary vertex, Laplace's equation inside), or to a size."""),
+    ("code", SETUP),
+    ("md", """\
+## A plate with a notch, a hole and an inclusion (a Gmsh file of lines)
+
+`tests/data/apps/mesh/plate.geo` gives four physical curves: the outer boundary, a V notch, a circular
+hole and a circular inclusion; `gmsh -1` made `plate.msh` from it, finer at the hole and the notch.
+By nesting the inclusion is a second hole; a region seed keeps it as region 7, and its circle becomes
+an interface."""),
+    ("code", """\
+plate = em.data_file("apps/mesh/plate.msh")
+graded = evomesh.mesh_file(plate)                                  # rho from the boundary's spacing
+uniform = evomesh.mesh_file(plate, size=0.03, regions=[((1.5, 0.5), 7)])
+fig, axs = plt.subplots(1, 2, figsize=(13, 3.6))
+em.plot_mesh(graded, ax=axs[0], title="default: graded like the boundary (%d triangles)" % len(graded), colorbar=False)
+em.plot_mesh(uniform, ax=axs[1], color=uniform.regions.astype(float), cmap="coolwarm", colorbar=False,
+             title="--size 0.03, the inclusion kept as region 7 (%d triangles)" % len(uniform))
+plt.show()
+for name, m in [("graded", graded), ("uniform", uniform)]:
+    a = em.angles(m)
+    print("%-8s %6d triangles, angles %.2f to %.2f degrees, regions %s" % (name, len(m), a.min(), a.max(), sorted(set(m.regions.tolist()))))
+    assert m.check() == [] and a.min() >= 30.0 - 1e-9     # 30 degrees wherever the input's own angles allow it
+assert sorted(set(uniform.regions.tolist())) == [7, 8]"""),
+    ("md", """\
+## On the polygon, or on the curve through it (`--curved`, eq 13)
+
+The file knows the circles only as polygons. By default every new boundary point lies on the input's
+segments, so the inclusion stays the polygon it was given as; with `--curved` new points go onto the
+Hermite curve through the input's vertices and their normals (the planar eq 13), and the area comes
+close to the circle's."""),
+    ("code", """\
+curved = evomesh.mesh_file(plate, size=0.03, regions=[((1.5, 0.5), 7)], curved=True)
+circle = np.pi * 0.25 ** 2
+flat_area, curved_area = uniform.info()["region_measures"]["7"], curved.info()["region_measures"]["7"]
+print("inclusion: polygon %.5f, --curved %.5f, circle %.5f" % (flat_area, curved_area, circle))
+assert abs(curved_area - circle) < 0.1 * abs(flat_area - circle)"""),
+    ("md", """\
+## A boundary from arrays: the nesting rule and seeds
+
+`evomesh.mesh_boundary(points, segments, tags)` writes the arrays as a Triangle `.poly` and runs the same
+command. A square inside a square inside a square: by nesting the middle ring is a hole; a region seed in
+it keeps it, and the two boundaries between regions become interfaces."""),
+    ("code", """\
+def square(x0, side):
+    return [(x0, x0), (x0 + side, x0), (x0 + side, x0 + side), (x0, x0 + side)]
+points = square(0, 1) + square(0.2, 0.6) + square(0.4, 0.2)
+segments = [(4 * k + i, 4 * k + (i + 1) % 4) for k in range(3) for i in range(4)]
+tags = [1] * 4 + [2] * 4 + [3] * 4
+nested = evomesh.mesh_boundary(points, segments, tags, size=0.04)
+seeded = evomesh.mesh_boundary(points, segments, tags, size=0.04, regions=[((0.3, 0.3), 5)])
+fig, axs = plt.subplots(1, 2, figsize=(9, 4.2))
+em.plot_mesh(nested, ax=axs[0], color=nested.regions.astype(float), cmap="Set2", colorbar=False, title="nesting: the middle ring a hole")
+em.plot_mesh(seeded, ax=axs[1], color=seeded.regions.astype(float), cmap="Set2", colorbar=False, title="a region seed in the middle ring")
+plt.show()
+print("nesting:", nested.info()["region_measures"], " seeded:", seeded.info()["region_measures"])
+assert abs(sum(seeded.info()["region_measures"].values()) - 1.0) < 1e-12"""),
+    ("md", """\
+## A closed surface in 3D
+
+`tests/data/apps/mesh/sphere_hole.msh` is the surface `gmsh -2` made of the box [0,2]^3 less a ball of
+radius 0.5: 1130 triangles. The tetrahedralization keeps every one of them (split, never lost); then
+the 3D enrichment and sliver removal refine it. Without `--curved` the split points stay on the input's
+facets, so the volume is the polyhedron's at any size; with it the sphere's points go onto the Hermite
+surface (eqs 12-13)."""),
+    ("code", """\
+surface = em.data_file("apps/mesh/sphere_hole.msh")
+solid = {}
+for label, opts in [("H = 0.3", dict(size=0.3)), ("H = 0.2", dict(size=0.2)), ("H = 0.2, curved", dict(size=0.2, curved=True))]:
+    m = evomesh.mesh_file(surface, **opts)
+    d = em.dihedral_angles(m)
+    solid[label] = m
+    print("%-16s %6d tetrahedra, dihedral angles %.1f to %.1f, volume %.6f" % (label, len(m), d.min(), d.max(), m.info()["region_measures"]["0"]))
+    assert m.check() == [] and d.min() >= 10.0
+v = {k: m.info()["region_measures"]["0"] for k, m in solid.items()}
+assert abs(v["H = 0.3"] - v["H = 0.2"]) < 1e-12 * v["H = 0.2"]   # on the facets: the polyhedron's volume
+assert v["H = 0.2, curved"] < v["H = 0.2"]                        # closer to the ball: a bigger hole
+em.plot_dihedral_histograms(solid)
+plt.show()"""),
+    ("md", """\
+## Try it on your boundary
+
+Set `MY_BOUNDARY` to your own file: Gmsh lines (`gmsh -1 your.geo`) or surface triangles (`gmsh -2`),
+Medit `Edges` or `Triangles`, Triangle's or TetGen's `.poly`, TetGen's `.smesh`, STL; or the environment
+variable `EVOMESH_MY_BOUNDARY` before starting Jupyter. Add `holes=[(x, y)]` or `regions=[((x, y), tag)]`
+for what nesting does not decide. Without one, the cell uses `tests/data/apps/mesh/plate.msh`."""),
+    ("code", """\
+import os
+MY_BOUNDARY = os.environ.get("EVOMESH_MY_BOUNDARY") or em.data_file("apps/mesh/plate.msh")
+mine = evomesh.mesh_file(MY_BOUNDARY)
+print(MY_BOUNDARY, "->", mine.info()["elements"], "elements, valid:", mine.check() == [])
+if mine.dim == 2:
+    em.plot_mesh(mine)
+else:
+    em.plot_dihedral_histograms({"your mesh": mine})
+plt.show()"""),
+]
+
 # "Try it on your mesh": the last cells of each notebook, the same operation on a file of the user's.
 # They run on a mesh of tests/data when EVOMESH_MY_MESH is not set (so the tests execute them too).
 
