@@ -294,6 +294,28 @@ MeshData triangulate_segments(const MeshData& boundary, const RegionSeeds& seeds
     if (kept[k] && decision[k] == Decision::Open) region[k] = number_them ? next_tag++ : 0;
   }
 
+  // A point where the kept triangles around it fall into two or more separate fans (two regions, or
+  // a region and a hole, touching only there) is refused: no planar mesh holds it.
+  std::vector<char> ring;
+  for (VertexHandle v : mesh.vertices()) {
+    ring.clear();
+    for (HalfedgeHandle h : mesh.voh_range(v)) {  // the faces around v, in order
+      const FaceHandle f = mesh.face_handle(h);
+      ring.push_back(f.is_valid() && kept[static_cast<std::size_t>(component[static_cast<std::size_t>(f.idx())])]);
+    }
+    int runs = 0;  // the kept fans: a kept face after one that is not, cyclically
+    for (std::size_t k = 0; k < ring.size(); ++k) runs += ring[k] && !ring[(k + ring.size() - 1) % ring.size()];
+    if (runs > 1) {
+      std::size_t i = 0;
+      for (std::size_t k = 0; k < vertex.size(); ++k)
+        if (vertex[k] == v) i = k;
+      throw InputError(data.source, names.point_line(i),
+                       "the domain pinches at " + names.point(i) +
+                           ": two parts of it (or a part and a hole) touch only at this point, which no mesh can hold; move them apart or "
+                           "join them along a segment");
+    }
+  }
+
   // Step 6: the kept triangles and the segments beside them.
   MeshData out;
   out.dim = 2;

@@ -165,14 +165,13 @@ int gnomonic_compare(const Point3& v, const Point3& a, const Point3& b) {
   return sign(orient2d(Planar{v[0], v[2]}, Planar{a[0], a[2]}, Planar{b[0], b[2]}));
 }
 
-// Items 7 to 9 (check.h): every vertex manifold, the outer boundary faces a disjoint union of
-// embedded closed surfaces, and the mesh covering the inner side of each once.
-void check_manifold_and_embedding(const TetMesh& m, CheckReport& report) {
+}  // namespace
+
+// Item 7a: the tetrahedra around each vertex are connected through faces, inner ones or
+// interface pairs (a union-find over the corners: corner k of t is node 4 t + k).
+void check_vertex_manifold(const TetMesh& m, CheckReport& report) {
   const int slots = static_cast<int>(m.n_tet_slots());
   const std::size_t n_vertices = m.n_vertices();
-
-  // Item 7a: the tetrahedra around each vertex are connected through faces, inner ones or
-  // interface pairs (a union-find over the corners: corner k of t is node 4 t + k).
   {
     std::vector<int> parent(4 * static_cast<std::size_t>(slots));
     std::iota(parent.begin(), parent.end(), 0);
@@ -209,6 +208,17 @@ void check_manifold_and_embedding(const TetMesh& m, CheckReport& report) {
       }
     }
   }
+}
+
+namespace {
+
+// Items 7 to 9 (check.h): every vertex manifold, the outer boundary faces a disjoint union of
+// embedded closed surfaces, and the mesh covering the inner side of each once.
+void check_manifold_and_embedding(const TetMesh& m, CheckReport& report) {
+  const int slots = static_cast<int>(m.n_tet_slots());
+  const std::size_t n_vertices = m.n_vertices();
+
+  check_vertex_manifold(m, report);  // item 7a
   if (!report.ok()) return;
 
   // Item 7b: the outer boundary faces around each vertex form one fan, closed: as the link edges

@@ -92,6 +92,10 @@ struct CheckOptions {
 };
 
 CheckReport check_mesh(const TetMesh& mesh, const CheckOptions& options = {});
+/// Item 7a alone: the tetrahedra around every vertex connected through faces (a vertex where
+/// tetrahedra touch only at that point is not manifold), appended to `report`. TetMesh::from_data
+/// refuses such a mesh with it.
+void check_vertex_manifold(const TetMesh& mesh, CheckReport& report);
 CheckReport check_local(const TetMesh& mesh, const std::vector<int>& tets);
 
 }  // namespace evomesh::core3d

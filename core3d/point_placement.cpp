@@ -1,5 +1,7 @@
 #include "core3d/point_placement.h"
 
+#include "common/predicates.h"
+
 #include <cmath>
 
 namespace evomesh::core3d {
@@ -11,7 +13,7 @@ Point3 tetrahedron_centroid(const std::array<Point3, 4>& x) {
 
 Point3 snap_tiny(Point3 p) {
   for (double& c : p)
-    if (std::abs(c) < 1e-30) c = 0.0;
+    if (std::abs(c) < kMinCoordinate) c = 0.0;
   return p;
 }
 

@@ -37,7 +37,9 @@ namespace evomesh::core3d {
 /// The centroid g of the tetrahedron x (placement 2), per coordinate (x0 + x1 + x2 + x3) / 4.
 Point3 tetrahedron_centroid(const std::array<Point3, 4>& x);
 
-/// p with every coordinate of magnitude below 1e-30 set to 0 (see the header essay).
+/// p with every coordinate of magnitude below kMinCoordinate (1e-40) set to 0 (see the header essay).
+/// It was 1e-30, which flattened a mesh at the scale of 1e-30 (found by fuzz_structure: the boundary
+/// points of a move cycle lost coordinates the size of the mesh).
 Point3 snap_tiny(Point3 p);
 
 }  // namespace evomesh::core3d

@@ -1,5 +1,7 @@
 #include "core3d/tet_mesh.h"
 
+#include "core3d/check.h"
+
 #include "common/element_quality.h"
 #include "common/element_transfer.h"
 #include "common/error.h"
@@ -307,6 +309,11 @@ TetMesh TetMesh::from_data(const MeshData& data, std::vector<std::string>& warni
       for (int c = 0; c < cf.components; ++c) mesh.element_field(static_cast<int>(t), fi, c) = cf.values[t * at(cf.components) + at(c)];
   }
   mesh.rebuild_vertex_tets();
+  // Tetrahedra that touch at a vertex only (the 3D bow-tie, which 2D refuses above as a
+  // non-manifold node): no operator can work around such a vertex.
+  CheckReport manifold;
+  check_vertex_manifold(mesh, manifold);
+  if (!manifold.ok()) throw InputError(file, 0, manifold.problems.front());
   return mesh;
 }
 

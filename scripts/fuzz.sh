@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
 # Fuzzes the file readers (Gmsh, VTU, Medit) and the boundary readers with the triangulators behind
-# them (`evomesh mesh FILE`: tests/fuzz/fuzz_boundary.cpp) with libFuzzer, ASan and UBSan.
+# them (`evomesh mesh FILE`: tests/fuzz/fuzz_boundary.cpp), and valid meshes structurally mutated
+# through info, refine and move (tests/fuzz/fuzz_structure.cpp) with libFuzzer, ASan and UBSan.
 #
-#   scripts/fuzz.sh [TARGET...]     TARGET: gmsh, vtu, medit, boundary (default: all four)
+#   scripts/fuzz.sh [TARGET...]     TARGET: gmsh, vtu, medit, boundary, structure (default: all five)
 #
 # Configures its own build directory (build-fuzz, or EVOMESH_FUZZ_BUILD_DIR) with clang and
-# -DEVOMESH_FUZZ=ON, builds fuzz_gmsh, fuzz_vtu, fuzz_medit and fuzz_boundary, and runs each for FUZZ_SECONDS seconds
-# (default 60), seeded from tests/data/io. The growing corpus stays in BUILD/corpus/TARGET between runs;
-# crashes, leaks, timeouts and out-of-memory inputs go to BUILD/artifacts/TARGET/ and the log to
-# BUILD/logs/TARGET.log. Exits 1 when any target found a problem (the log and the input are named), 2 on
-# bad usage. Installs clang and libclang-rt-14-dev with apt-get when missing.
+# -DEVOMESH_FUZZ=ON, builds fuzz_gmsh, fuzz_vtu, fuzz_medit, fuzz_boundary and fuzz_structure, and runs
+# each for FUZZ_SECONDS seconds (default 60), seeded from tests/data/io (structure: the Gmsh meshes of
+# tests/data/io, tests/data/core2d and tests/data/core3d of at most 64 KiB, its longest input). The
+# growing corpus stays in BUILD/corpus/TARGET between runs; crashes, leaks, timeouts and out-of-memory
+# inputs go to BUILD/artifacts/TARGET/ and the log to BUILD/logs/TARGET.log. Exits 1 when any target
+# found a problem (the log and the input are named), 2 on bad usage. Installs clang and
+# libclang-rt-14-dev with apt-get when missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -19,9 +22,9 @@ JOBS=${FUZZ_BUILD_JOBS:-$(nproc 2>/dev/null || echo 2)}
 
 case "$SECONDS_EACH" in '' | *[!0-9]*) echo "fuzz: FUZZ_SECONDS must be a whole number of seconds" >&2; exit 2 ;; esac
 TARGETS=("$@")
-[ ${#TARGETS[@]} -eq 0 ] && TARGETS=(gmsh vtu medit boundary)
+[ ${#TARGETS[@]} -eq 0 ] && TARGETS=(gmsh vtu medit boundary structure)
 for t in "${TARGETS[@]}"; do
-  case "$t" in gmsh | vtu | medit | boundary) ;; *) echo "fuzz: unknown target '$t' (gmsh, vtu, medit, boundary)" >&2; exit 2 ;; esac
+  case "$t" in gmsh | vtu | medit | boundary | structure) ;; *) echo "fuzz: unknown target '$t' (gmsh, vtu, medit, boundary, structure)" >&2; exit 2 ;; esac
 done
 
 install_packages() {
@@ -62,6 +65,15 @@ boundary_seeds() {
     { printf "$kind"; cat "$f"; } >"$1/$(basename "$f")"
   done
 }
+# The structure target's seeds: valid Gmsh meshes that fit in its longest input (a longer one would be
+# cut, and no longer parse).
+structure_seeds() {
+  local f
+  for f in "$ROOT"/tests/data/io/*.msh "$ROOT"/tests/data/core2d/*.msh "$ROOT"/tests/data/core3d/*.msh; do
+    [ -f "$f" ] && [ "$(wc -c <"$f")" -le 65536 ] && cp -f "$f" "$1/$(basename "$(dirname "$f")")_$(basename "$f")"
+  done
+  return 0
+}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 failed=()
@@ -69,13 +81,19 @@ for t in "${TARGETS[@]}"; do
   corpus=$BUILD_DIR/corpus/$t seeds=$BUILD_DIR/seeds/$t artifacts=$BUILD_DIR/artifacts/$t log=$BUILD_DIR/logs/$t.log
   mkdir -p "$corpus" "$seeds" "$artifacts" "$(dirname "$log")"
   # shellcheck disable=SC2086  # the glob is meant to expand
-  if [ "$t" = boundary ]; then boundary_seeds "$seeds"; else cp -f "$ROOT"/tests/data/io/${SEEDS[$t]} "$seeds"/; fi
+  case "$t" in
+    boundary) boundary_seeds "$seeds" ;;
+    structure) structure_seeds "$seeds" ;;
+    *) cp -f "$ROOT"/tests/data/io/${SEEDS[$t]} "$seeds"/ ;;
+  esac
+  max_len=16384
+  [ "$t" = structure ] && max_len=65536  # whole meshes, not fragments of syntax
   echo "fuzz: $t for ${SECONDS_EACH} s (corpus $corpus, log $log)"
   status=0
   dict=()
   [ -f "$ROOT/tests/fuzz/$t.dict" ] && dict=(-dict="$ROOT/tests/fuzz/$t.dict")
   "$BUILD_DIR/tests/fuzz/fuzz_$t" "$corpus" "$seeds" "${dict[@]}" \
-    -max_total_time="$SECONDS_EACH" -timeout=25 -rss_limit_mb=2048 -max_len=16384 \
+    -max_total_time="$SECONDS_EACH" -timeout=25 -rss_limit_mb=2048 -max_len="$max_len" \
     -artifact_prefix="$artifacts/" -print_final_stats=1 >"$log" 2>&1 || status=$?
   grep -E '^(Done [0-9]+ runs|stat::new_units_added|stat::peak_rss_mb)' "$log" | sed "s/^/fuzz: $t: /" || true
   if [ "$status" -ne 0 ]; then

@@ -1876,3 +1876,17 @@ TEST_CASE("a slit read from a file is refused naming its duplicated nodes and th
     CHECK_FALSE(box.exists("out.msh"));
   }
 }
+
+// fuzz_structure's find: one tetrahedron at the scale of 1e-30 moved by a cycle. New boundary points
+// lost their coordinates below 1e-30 (snapped to 0, core3d/point_placement.h) and the boundary folded
+// onto itself; coordinates down to 1e-40 are the predicates' range and are kept now.
+TEST_CASE("a tetrahedron at the scale of 1e-30 moved by a cycle stays valid", "[apps][cli][3d]") {
+  Sandbox box;
+  box.write("tiny.msh",
+            "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 -1.226026466743285e-30 8.3501130968573896e-32 1.2262316987674962e-29\n"
+            "3 1.0000000000000001e-30 0 0\n4 0 0 1.0000000000000001e-30\n$EndNodes\n$Elements\n1\n1 4 2 7 1 1 3 2 4\n$EndElements\n");
+  const RunResult r = box.run({"move", "tiny.msh", "out.msh", "--tag", "0", "--translate", "1e-31,0,0", "--cycles", "1", "--scheme", "jacobi", "--quiet"});
+  INFO(r);
+  REQUIRE(r.status == 0);
+  CHECK(info_json(box, "out.msh").at("valid").boolean);
+}

@@ -295,6 +295,13 @@ TEST_CASE("Bad boundary graphs are refused naming the segments, points or seeds"
     CHECK(why.find("so nearly on one line") != std::string::npos);
     CHECK(why.find("node 5") != std::string::npos);
   }
+  SECTION("two squares that touch at one corner (found by fuzz_boundary)") {
+    Graph g;
+    const int a = g.point(0, 0), b = g.point(1, 0), c = g.point(1, 1), d = g.point(0, 1), e = g.point(2, 1), f = g.point(2, 2), h = g.point(1, 2);
+    for (const auto& [p, q] : std::vector<std::pair<int, int>>{{a, b}, {b, c}, {c, d}, {d, a}, {c, e}, {e, f}, {f, h}, {h, c}}) g.segment(p, q, 1);
+    const std::string why = refusal(g.data);
+    CHECK(why.find("the domain pinches at node 3") != std::string::npos);
+  }
   SECTION("seeds on a segment, outside, or disagreeing") {
     Graph g;
     g.square(0, 0, 1, 1);

@@ -106,11 +106,16 @@ TEST_CASE("3D: two tetrahedra sharing one vertex only are refused (non-manifold 
   // (0, -x, -z, -y): positive
   for (int v : {0, 4, 6, 5}) d.elements.push_back(v);
   d.element_tags.push_back(0);
-  const TetMesh mesh = build(d);
-  const CheckReport report = check_mesh(mesh);
-  INFO(report.to_string());
-  REQUIRE(report.problems.size() == 1);
-  CHECK(reports(report, "vertex #0 is not manifold: tetrahedra 0 and 1 hold it but are not connected through the faces around it"));
+  // The builder refuses it (as 2D refuses the bow-tie: found by fuzz_medit, which had the checker
+  // refuse what from_data had built), with the checker's item 7a.
+  std::vector<std::string> warnings;
+  try {
+    TetMesh::from_data(d, warnings);
+    FAIL("from_data accepted two tetrahedra touching at one vertex");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("vertex #0 is not manifold: tetrahedra 0 and 1 hold it but are not connected through the faces around it") !=
+          std::string::npos);
+  }
 }
 
 TEST_CASE("3D: a box inside another box is refused, a box in a cavity is valid", "[check][global]") {

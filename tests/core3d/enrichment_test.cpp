@@ -81,8 +81,12 @@ TEST_CASE("point placement in a tetrahedron: the centroid, and tiny coordinates 
   evomesh_test::FloatingPointTrap trap;
   const std::array<Point3, 4> x = {Point3{0, 0, 0}, Point3{1, 0, 0}, Point3{0, 2, 0}, Point3{0, 0, 4}};
   CHECK(tetrahedron_centroid(x) == Point3{0.25, 0.5, 1.0});
-  const Point3 snapped = snap_tiny({1e-120, -1e-31, 1e-29});
-  CHECK(snapped == Point3{0.0, 0.0, 1e-29});
+  // Below the predicates' range (kMinCoordinate = 1e-40) to 0; a mesh at the scale of 1e-31 keeps
+  // its coordinates (found by fuzz_structure: the snap at 1e-30 flattened such a mesh's new points).
+  const Point3 snapped = snap_tiny({1e-120, -1e-41, 1e-31});
+  CHECK(snapped[0] == 0.0);
+  CHECK(snapped[1] == 0.0);
+  CHECK(snapped[2] == 1e-31);
 }
 
 TEST_CASE("split_edge bisects a boundary edge, its two boundary faces and its star", "[core3d][edge_split]") {

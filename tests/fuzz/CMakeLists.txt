@@ -1,4 +1,5 @@
-# libFuzzer targets for the file readers: configured only with clang and -DEVOMESH_FUZZ=ON (as
+# libFuzzer targets for the file readers and for structurally mutated meshes through info, refine
+# and move (fuzz_structure.cpp): configured only with clang and -DEVOMESH_FUZZ=ON (as
 # scripts/fuzz.sh does, in its own build directory); never part of the normal build or of CTest.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "EVOMESH_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++): libFuzzer is part of clang")
@@ -10,7 +11,7 @@ foreach(library evomesh_common evomesh_io evomesh_core2d evomesh_core3d)
   target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link,${EVOMESH_FUZZ_SANITIZERS} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 endforeach()
 
-foreach(format gmsh vtu medit boundary)
+foreach(format gmsh vtu medit boundary structure)
   add_executable(fuzz_${format} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${format}.cpp)
   target_include_directories(fuzz_${format} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(fuzz_${format} PRIVATE evomesh_core3d evomesh_core2d)
