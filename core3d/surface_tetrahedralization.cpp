@@ -1,5 +1,7 @@
 #include "core3d/surface_tetrahedralization.h"
 
+#include "core3d/check.h"
+
 #include "common/error.h"
 #include "common/facet_intersection.h"
 #include "common/predicates.h"
@@ -976,6 +978,19 @@ MeshData Tetrahedralizer::classify_and_write(const RegionSeeds& seeds, std::vect
   std::set<int> region_tags;
   for (std::size_t t = 0; t < n_slots; ++t) {
     if (component[t] < 0 || !kept[at(component[t])]) continue;
+    // A kept tetrahedron as flat as the checker's floor (core3d/check.h, kMinNormalizedVolume) that
+    // nothing above could remove comes from the surface: facets that nearly touch or fold at a very
+    // small angle. Refused, naming its corners (found by fuzz_boundary).
+    const double flat = normalized_volume(mesh_.tet_points(static_cast<int>(t)));
+    if (flat < kMinNormalizedVolume) {
+      std::string corners;
+      for (int v : mesh_.tet(static_cast<int>(t)))
+        corners += (corners.empty() ? "" : ", ") +
+                   (vertex2node_[at(v)] != kNoNode ? "node " + node_name(surface_, vertex2node_[at(v)]) : std::string("a Steiner point"));
+      throw InputError(surface_.source, 0,
+                       "the surface cannot be tetrahedralized: the tetrahedron between " + corners + " stays flat (6V / l^3 = " +
+                           std::to_string(flat) + ", below 1e-10): facets that nearly touch, or meet at a very small angle, there");
+    }
     for (int v : mesh_.tet(static_cast<int>(t))) out.elements.push_back(vertex2out[at(v)]);
     out.element_tags.push_back(tag[at(component[t])]);
     region_tags.insert(tag[at(component[t])]);

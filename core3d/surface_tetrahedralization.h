@@ -58,8 +58,11 @@
 //      subsegment, by splitting that subsegment, then recovering again and starting over (the four
 //      cocircular corners of a tilted square side, the flat tetrahedron lying on its two subfacets
 //      with nothing to swap it with: the new point on its edge puts it in the cavity). One still
-//      left (no subsegment edge, or the Steiner bound reached) is reported (n_flat_left). The
-//      tetrahedralization is then no longer Delaunay (nothing after needs it).
+//      left (no subsegment edge, or the Steiner bound reached) is reported (n_flat_left); if it is
+//      one of the kept tetrahedra and flatter than the checker's floor (core3d/check.h,
+//      kMinNormalizedVolume), the surface is refused with an InputError naming its corners (facets
+//      that nearly touch or meet at a tiny angle there): the result always passes the commands'
+//      input check. The tetrahedralization is then no longer Delaunay (nothing after needs it).
 //   4. Classification: the tetrahedra are flooded across every face that is not a subfacet; the
 //      component holding the box's corners is outside. A seed (common/region_seeds.h) is located
 //      exactly (every tetrahedron whose closed set holds it); one on the surface or outside the

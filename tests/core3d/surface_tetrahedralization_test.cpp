@@ -14,6 +14,7 @@
 #include "core3d/mesh_info.h"
 #include "core3d/pipeline.h"
 #include "core3d/tet_mesh.h"
+#include "io/boundary_input.h"
 #include "tests/support/floating_point_trap.h"
 
 #include <catch2/catch.hpp>
@@ -563,5 +564,29 @@ TEST_CASE("tetrahedralize_surface: speed on an icosphere of level 5 in a box", "
     const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     CHECK(check_mesh(mesh).ok());
     WARN("from_data " << build << " s");
+  }
+}
+
+// fuzz_boundary's find (tests/data/core3d/fuzz_flat_surface.msh, a mutated sphere-in-box surface
+// with facets that nearly touch): with a small Steiner bound the recovery stopped with a tetrahedron
+// flatter than the checker's floor among the kept ones, which the command's input check then
+// refused as "not a valid mesh". Now the tetrahedralization refuses it itself, naming its corners, or
+// reaches the bound and names the facets.
+TEST_CASE("a surface whose facets nearly touch is refused, never handed on with a flat tetrahedron", "[surface]") {
+  evomesh_test::FloatingPointTrap trap;
+  std::vector<std::string> warnings;
+  const BoundaryInput input = read_boundary(std::string(EVOMESH_TEST_DATA) + "/core3d/fuzz_flat_surface.msh", warnings);
+  for (const std::size_t bound : {std::size_t(200), std::size_t(0)}) {
+    SurfaceTetrahedralizationOptions options;
+    options.max_steiner_points = bound;
+    try {
+      const MeshData cells = tetrahedralize_surface(input.data, input.seeds, warnings, options);
+      const TetMesh mesh = TetMesh::from_data(cells, warnings);
+      CHECK(check_mesh(mesh, CheckOptions::input()).ok());  // if it is accepted, it is a valid input
+    } catch (const InputError& e) {
+      const std::string why = e.what();
+      INFO(why);
+      CHECK((why.find("cannot be tetrahedralized") != std::string::npos || why.find("cannot recover facet") != std::string::npos));
+    }
   }
 }
