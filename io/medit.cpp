@@ -269,8 +269,9 @@ private:
       return;
     }
     if (i < l.size()) ++i;  // the one blank between TAG and NAME
-    if (l.substr(i).find('"') != std::string_view::npos) {  // no format evomesh writes can hold it
-      warnings_.push_back(io_detail::warning_text(raw_.source, line, "evomesh-name comment ignored: a tag name may not contain a quote"));
+    if (l.substr(i).find_first_of("\"\r\n") != std::string_view::npos) {  // no format evomesh writes can hold it (fuzz_medit: a bare CR)
+      warnings_.push_back(io_detail::warning_text(raw_.source, line,
+                                                  "evomesh-name comment ignored: a tag name may not contain a quote or a line break"));
       return;
     }
     io_detail::RawName n;

@@ -82,3 +82,19 @@ TEST_CASE("fuzz regression: a quote in a Medit evomesh-name comment is ignored w
   CHECK(warned);
   CHECK_NOTHROW(medit_text(m));
 }
+
+TEST_CASE("fuzz regression: a carriage return inside a Medit evomesh-name comment is ignored with a warning, and the mesh writes back", "[io][regression]") {
+  evomesh_test::FloatingPointTrap trap;
+  // Found by scripts/fuzz.sh medit (2026-12-24): a CR in the middle of the line (only a trailing one
+  // is a Windows line end) went into the name, and no writer could write the result.
+  const std::string text =
+      "MeshVersionFormatted 2\nDimension 2\n# evomesh-name 2 1 a\rb\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
+      "Triangles\n1\n1 2 3 1\nEnd\n";
+  std::vector<std::string> warnings;
+  const MeshData m = read_medit(text, "names.mesh", warnings);
+  CHECK(m.tag_names.count(1) == 0);
+  bool warned = false;
+  for (const std::string& w : warnings) warned = warned || (w.find("names.mesh:3:") != std::string::npos && w.find("line break") != std::string::npos);
+  CHECK(warned);
+  CHECK_NOTHROW(medit_text(m));
+}
