@@ -405,8 +405,10 @@ int Tetrahedralizer::insert_point(const Point3& p, int start) {
   const PointLocation location = locate_point(mesh_, p, start);
   if (location.where == Location::OnVertex) return -1;
   EVOMESH_ASSERT_MSG(location.where != Location::Outside, "a point outside the enclosing box");
-  const Refusal cavity = inserter_.find_cavity(p, location.tet);
-  EVOMESH_ASSERT_MSG(cavity == Refusal::None, "no Delaunay cavity");
+  // After remove_flat_tets' swaps the tetrahedralization is no longer Delaunay, and a Steiner point
+  // may find no valid cavity (found by fuzz_boundary: an internal error). The callers refuse the
+  // surface then, naming the facets not recovered.
+  if (inserter_.find_cavity(p, location.tet) != Refusal::None) return -1;
   const int v = inserter_.insert(p);
   vertex2node_.push_back(kNoNode);
   if (dirty_next_.size() < mesh_.n_vertices()) dirty_next_.resize(mesh_.n_vertices() + mesh_.n_vertices() / 2, 0);

@@ -575,8 +575,9 @@ TEST_CASE("tetrahedralize_surface: speed on an icosphere of level 5 in a box", "
 TEST_CASE("a surface whose facets nearly touch is refused, never handed on with a flat tetrahedron", "[surface]") {
   evomesh_test::FloatingPointTrap trap;
   std::vector<std::string> warnings;
-  const BoundaryInput input = read_boundary(std::string(EVOMESH_TEST_DATA) + "/core3d/fuzz_flat_surface.msh", warnings);
-  for (const std::size_t bound : {std::size_t(200), std::size_t(0)}) {
+  for (const char* file : {"fuzz_flat_surface.msh", "fuzz_no_cavity_surface.msh"})  // the second: a Steiner point with no
+    for (const std::size_t bound : {std::size_t(200), std::size_t(0)}) {          // cavity after the flat-tet swaps
+    const BoundaryInput input = read_boundary(std::string(EVOMESH_TEST_DATA) + "/core3d/" + file, warnings);
     SurfaceTetrahedralizationOptions options;
     options.max_steiner_points = bound;
     try {
