@@ -32,8 +32,7 @@ void run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Me
   report.set_initial(mesh_info_of(mesh));
   set_hausdorff_options(args, options.coarsening.collapse);
   options.rho = size_options(args, mesh);
-  if (boundary_by_default && !args.has("size") && !args.has("size-field") && !args.has("size-from") && !args.has("size-file"))
-    options.rho.source = DensitySource::Boundary;
+  if (boundary_by_default && size_sources(args) == 0) options.rho.source = DensitySource::Boundary;
   if (insertions) {
     report.root()["rho"] = to_string(options.rho.source);
     options.max_elements = max_elements(args, Mesh::dim);

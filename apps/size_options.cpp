@@ -113,9 +113,12 @@ std::map<int, double> parse_tag_sizes(const std::string& list, const std::map<in
 
 }  // namespace
 
+int size_sources(const Args& args) {
+  return args.has("size") + args.has("size-field") + args.has("size-from") + args.has("size-file");
+}
+
 LengthDensityOptions size_options(const Args& args, const std::map<int, std::string>& tag_names, bool mesh_has_rho) {
-  const int sources = args.has("size") + args.has("size-field") + args.has("size-from") + args.has("size-file");
-  if (sources > 1) throw UsageError("--size, --size-field, --size-file and --size-from exclude each other");
+  if (size_sources(args) > 1) throw UsageError("--size, --size-field, --size-file and --size-from exclude each other");
   // --size-file: load_mesh put the file's sizes in the mesh as its rho (Carried, below).
   if (args.has("size-file") && !mesh_has_rho) throw UsageError("--size-file: the sizes were not loaded");
   LengthDensityOptions rho;

@@ -45,6 +45,9 @@ std::vector<OptionSpec> hausdorff_option_specs();
 /// none is given: Carried when `mesh_has_rho`, else Input), then the controls. `tags`: the tags the
 /// mesh has (facet_tags), for --tag-size.
 LengthDensityOptions size_options(const Args& args, const std::map<int, std::string>& tags, bool mesh_has_rho);
+/// How many of the options that choose rho's source (--size, --size-field, --size-from, --size-file)
+/// `args` has (size_options refuses more than one; 0: the command's default source).
+int size_sources(const Args& args);
 
 /// The tags of the mesh's boundary and interface facets (the constrained facets: what --tag,
 /// --sliding and --tag-size name), each with its name ("" when it has none).

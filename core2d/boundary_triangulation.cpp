@@ -294,6 +294,10 @@ MeshData triangulate_segments(const MeshData& boundary, const RegionSeeds& seeds
     if (kept[k] && decision[k] == Decision::Open) region[k] = number_them ? next_tag++ : 0;
   }
 
+  // The input point of each vertex (the enclosing triangle's are never named: no kept face has them).
+  std::vector<std::size_t> point_of(mesh.n_vertices(), 0);
+  for (std::size_t i = 0; i < vertex.size(); ++i) point_of[static_cast<std::size_t>(vertex[i].idx())] = i;
+
   // A point where the kept triangles around it fall into two or more separate fans (two regions, or
   // a region and a hole, touching only there) is refused: no planar mesh holds it.
   std::vector<char> ring;
@@ -306,9 +310,7 @@ MeshData triangulate_segments(const MeshData& boundary, const RegionSeeds& seeds
     int runs = 0;  // the kept fans: a kept face after one that is not, cyclically
     for (std::size_t k = 0; k < ring.size(); ++k) runs += ring[k] && !ring[(k + ring.size() - 1) % ring.size()];
     if (runs > 1) {
-      std::size_t i = 0;
-      for (std::size_t k = 0; k < vertex.size(); ++k)
-        if (vertex[k] == v) i = k;
+      const std::size_t i = point_of[static_cast<std::size_t>(v.idx())];
       throw InputError(data.source, names.point_line(i),
                        "the domain pinches at " + names.point(i) +
                            ": two parts of it (or a part and a hole) touch only at this point, which no mesh can hold; move them apart or "
@@ -322,8 +324,6 @@ MeshData triangulate_segments(const MeshData& boundary, const RegionSeeds& seeds
   out.source = data.source;
   out.tag_names = data.tag_names;
   std::vector<std::int32_t> index(mesh.n_vertices(), -1);
-  std::vector<std::size_t> point_of(mesh.n_vertices(), 0);
-  for (std::size_t i = 0; i < vertex.size(); ++i) point_of[static_cast<std::size_t>(vertex[i].idx())] = i;
   const auto out_index = [&](VertexHandle v) {
     std::int32_t& k = index[static_cast<std::size_t>(v.idx())];
     if (k < 0) {
