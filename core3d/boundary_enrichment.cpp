@@ -121,15 +121,17 @@ bool fitted_normal(const Point3& x, const Point3* q, int n, const Point3& n0, Po
       for (int k = 0; k < 3; ++k) m[j][k] += row[j] * row[k];
     }
   }
-  // Cramer's rule on the 3 x 3 normal equations, the kappa column scaled by the fan's size so that
-  // the determinant test does not depend on units.
+  // Cramer's rule on the 3 x 3 normal equations, the kappa row and column divided by the fan's size
+  // s (the unknown becomes kappa s, dimensionless) so that every entry is O(s^2) and the determinant
+  // test does not depend on units. (Multiplying instead made the test scale as s^4: fans smaller
+  // than about 3e-3 never got a fitted normal, found by fuzz_structure on a needle at 1e-14.)
   const double s = std::sqrt(scale2);
   if (!(s > 0)) return false;
   for (int j = 0; j < 3; ++j) {
-    m[j][2] *= s;
-    m[2][j] *= s;
+    m[j][2] /= s;
+    m[2][j] /= s;
   }
-  r[2] *= s;
+  r[2] /= s;
   auto det3 = [](const double a[3][3]) {
     return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
            a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);

@@ -88,7 +88,7 @@ SliverRemover::SliverRemover(TetMesh& mesh, const SliverRemovalOptions& options,
       inserter_(mesh),
       smoother_(options.smoothing),
       edge_remover_(options.edge_removal) {
-  EVOMESH_ASSERT(options.max_attempts > 0 && options.max_passes >= 1 && options.guard_fraction >= 0);
+  EVOMESH_ASSERT(options.max_attempts > 0 && options.max_passes >= 1 && options.max_attempts_per_tet >= 0 && options.guard_fraction >= 0);
   for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t)
     if (!mesh.is_deleted(t)) push(t);
 }
@@ -281,9 +281,11 @@ bool SliverRemover::try_smoothing(int t, Refusal* why, Point3* tried) {
   const std::array<int, 4> tv = mesh_.tet(t);
   int best = -1;
   double best_gain = 0;
+  VertexSmoothing best_plan;
   *why = Refusal::Quality;
   for (int v : tv) {
     const VertexSmoothing& plan = smoother_.find_position(mesh_, v);
+    ++n_smoothing_searches_;
     if (plan.refusal != Refusal::None) {
       if (best < 0 && plan.refusal != Refusal::Quality) *why = plan.refusal;
       continue;
@@ -292,13 +294,13 @@ bool SliverRemover::try_smoothing(int t, Refusal* why, Point3* tried) {
     if (best < 0 || gain > best_gain) {
       best = v;
       best_gain = gain;
+      best_plan = plan;
     }
   }
   *tried = mesh_.point(tv[0]);
   if (best < 0) return false;
-  const VertexSmoothing& plan = smoother_.find_position(mesh_, best);  // the search is deterministic: the same plan
-  EVOMESH_ASSERT(plan.refusal == Refusal::None);
-  const Point3 p = plan.point;
+  smoother_.adopt_position(mesh_, best_plan);  // the best corner's star again, without a second search
+  const Point3 p = best_plan.point;
   touched_ = smoother_.star();
   ring_ids_.clear();
   if (observer_)
@@ -373,6 +375,7 @@ StepStatus SliverRemover::attempt(int t) {
 // smooth_below_deg queued again (the swaps and moves of the pass before changed their neighbourhood:
 // a corner whose smoothing was refused may move now).
 void SliverRemover::start_pass() {
+  attempts_in_pass_ = 0;
   ++n_passes_;
   applied_in_pass_ = 0;
   std::fill(attempts_.begin(), attempts_.end(), AttemptSlot{});
@@ -397,6 +400,14 @@ StepStatus SliverRemover::step() {
 
 StepStatus SliverRemover::next_attempt() {
   while (!queue_.empty()) {
+    // The work bound: a pass makes at most max_attempts_per_tet attempts per live tetrahedron (the
+    // mesh grows only by insertions, which the guard and max_insertions bound).
+    const double budget = options_.max_attempts_per_tet * static_cast<double>(mesh_.n_tets()) + options_.max_attempts;
+    if (static_cast<double>(attempts_in_pass_) >= budget) {
+      queue_ = std::priority_queue<Entry>();
+      ++n_passes_cut_;
+      break;
+    }
     const Entry entry = queue_.top();
     queue_.pop();
     if (mesh_.is_deleted(entry.tet) || mesh_.tet(entry.tet) != entry.v) continue;
@@ -404,6 +415,8 @@ StepStatus SliverRemover::next_attempt() {
     AttemptSlot& slot = attempt_slot(sorted(entry.v));
     if (slot.count >= options_.max_attempts) continue;
     ++slot.count;
+    ++attempts_in_pass_;
+    ++n_attempts_;
     return attempt(entry.tet);
   }
   return StepStatus::Done;

@@ -36,12 +36,27 @@
 // set), there are at most max_passes passes, no point is inserted closer than
 // guard_fraction * rho to a vertex of its cavity, max_insertions caps the insertions and every
 // smoothing raises a star's worst score.
+// The work bound: those alone bound the attempts by nothing that scales with the mesh, since the
+// operators raise different measures (edge removal and the swaps the worst mean ratio of their ring,
+// smoothing the worst dihedral score of a star) and where no operator can reach the bound (a domain
+// whose own dihedral angles are out of bounds: each tetrahedron at such an edge inherits one) they
+// undo each other's work, every swap making new vertex sets with fresh attempt counts (issue 24: a
+// needle tetrahedron refined to 521 tetrahedra took 10498 attempts, 5721 smoothings). So a pass also
+// ends, its queue dropped, once it has made max_attempts_per_tet * n_tets() + max_attempts attempts
+// (n_tets() the live tetrahedra then; the mesh grows only by the insertions bounded above): at most
+// max_passes * (max_attempts_per_tet * (most tetrahedra) + max_attempts) attempts in all, each of
+// bounded work (four vertex searches of bounded polls, core3d/vertex_smoothing.h). The test meshes
+// (tests/core3d) use at most 0.6 attempts per tetrahedron in a pass, so the default 2 leaves them
+// as they were. Nothing in the driver depends on the mesh's scale (angles, ratios, rho), so neither
+// does its work: a mesh scaled by a power of 2 sees the same operations.
 //
 // Cost: every tetrahedron is tested once when queued, by the cosines of its dihedral angles (no
 // trigonometry); the full quality (for the priority) only for candidates. Edge removal plans once
 // (core3d/edge_swap.h EdgeRemover) and the attempts are counted in an open-addressing table: once
 // the buffers are warm an attempt allocates nothing but the queue's growth and the table's doubling.
 // A further pass scans every tetrahedron once more (by the cosines) and queues only the few bad ones.
+// A smoothing attempt searches the candidate's four corners once each and moves the best without
+// searching it again (VertexSmoother::adopt_position).
 //
 // step() makes one attempt on one candidate and reports it as one event: the operation done (an
 // edge removal, 2-2 or 2-3 swap: OperationKind::Swap; a point insertion: Insertion; a vertex move:
@@ -71,6 +86,9 @@ struct SliverRemovalOptions {
   int max_passes = 4;               // passes: the first over every candidate, then re-scans for the
                                     // tetrahedra of dihedral score below smooth_below_deg while the
                                     // pass before changed the mesh
+  double max_attempts_per_tet = 2.0;  // the work bound of a pass: it ends after
+                                    // max_attempts_per_tet * (live tetrahedra) + max_attempts attempts
+                                    // (see Termination; the meshes of tests/core3d use at most 0.6)
   double guard_fraction = 0.05;     // no point closer than guard_fraction * rho to a cavity vertex
   std::size_t max_insertions = 1000000;  // cap on point insertions
   EdgeRemovalOptions edge_removal;  // ring size bound and required improvement of edge removal
@@ -94,6 +112,12 @@ public:
   std::size_t n_insertions() const { return n_insertions_; }
   std::size_t n_smoothings() const { return n_smoothings_; }
   std::size_t n_refused() const { return n_refused_; }
+  /// Attempts so far, over every pass (one per step() that did not return Done; each reports one event).
+  std::size_t n_attempts() const { return n_attempts_; }
+  /// Vertex searches (VertexSmoother::find_position) so far: at most 4 per attempt.
+  std::size_t n_smoothing_searches() const { return n_smoothing_searches_; }
+  /// Passes that ended at the work bound (max_attempts_per_tet) with candidates still queued.
+  int n_passes_cut() const { return n_passes_cut_; }
   /// Passes started so far (1 during the first; see SliverRemovalOptions::max_passes).
   int n_passes() const { return n_passes_; }
   /// The tetrahedra the last applied step created or reshaped (for local checks; empty after a
@@ -145,6 +169,10 @@ private:
   std::size_t n_refused_ = 0;
   int n_passes_ = 1;
   std::size_t applied_in_pass_ = 0;
+  std::size_t attempts_in_pass_ = 0;
+  std::size_t n_attempts_ = 0;
+  std::size_t n_smoothing_searches_ = 0;
+  int n_passes_cut_ = 0;
 };
 
 }  // namespace evomesh::core3d

@@ -25,31 +25,49 @@ constexpr double kFlatVolume = 1e-10;
 Point3 scaled(const Point3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
 Point3 moved(const Point3& p, const Point3& d, double h) { return {p[0] + h * d[0], p[1] + h * d[1], p[2] + h * d[2]}; }
 
-}  // namespace
-
-double dihedral_score(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
-  // Interior dihedral at edge (i j) = 180 - the angle between the normals of the two faces holding
-  // it, the faces opposite the other two corners k, l: cos = -n_k . n_l (unit normals, all outward
-  // or all inward).
-  const Point3* p[4] = {&a, &b, &c, &d};
+// The cosines of the smallest and the largest dihedral angle of tetrahedron (p[0], p[1], p[2], p[3]);
+// false when a face has zero area. The interior dihedral at edge (i j) is 180 - the angle between the
+// normals of the two faces holding it, the faces opposite the other two corners k, l: cos = -n_k . n_l
+// (unit normals, all outward or all inward).
+bool dihedral_cosines(const Point3* const p[4], double* cos_smallest, double* cos_largest) {
   Point3 normal[4];
   for (int m = 0; m < 4; ++m) {
     const Point3& x0 = *p[kFaceVertices[m][0]];
     normal[m] = cross(sub(*p[kFaceVertices[m][1]], x0), sub(*p[kFaceVertices[m][2]], x0));
     const double length = norm(normal[m]);
-    if (!(length > 0)) return 0.0;
+    if (!(length > 0)) return false;
     normal[m] = scaled(normal[m], 1.0 / length);
   }
-  double cos_min_angle = -1.0, cos_max_angle = 1.0;  // cosines of the smallest and largest dihedral
+  double cos_min_angle = -1.0, cos_max_angle = 1.0;
   for (int m = 0; m < 4; ++m)  // every pair of faces meets at one edge
     for (int n = m + 1; n < 4; ++n) {
       const double cosine = -dot(normal[m], normal[n]);
       cos_min_angle = std::max(cos_min_angle, cosine);
       cos_max_angle = std::min(cos_max_angle, cosine);
     }
-  const double smallest = std::acos(std::min(1.0, std::max(-1.0, cos_min_angle))) * kRadiansToDegrees;
-  const double largest = std::acos(std::min(1.0, std::max(-1.0, cos_max_angle))) * kRadiansToDegrees;
+  *cos_smallest = cos_min_angle;
+  *cos_largest = cos_max_angle;
+  return true;
+}
+
+double score_of_cosines(double cos_smallest, double cos_largest) {
+  const double smallest = std::acos(std::min(1.0, std::max(-1.0, cos_smallest))) * kRadiansToDegrees;
+  const double largest = std::acos(std::min(1.0, std::max(-1.0, cos_largest))) * kRadiansToDegrees;
   return std::min(smallest, 0.5 * (180.0 - largest));
+}
+
+// worst_score skips a tetrahedron by its cosines only when they clear the worst score's by this much:
+// far above the rounding of cos and acos (1e-16), so a skipped one could not have lowered the
+// minimum and the result is that of scoring every tetrahedron.
+constexpr double kCosineMargin = 1e-12;
+
+}  // namespace
+
+double dihedral_score(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  const Point3* const p[4] = {&a, &b, &c, &d};
+  double cos_smallest = 0, cos_largest = 0;
+  if (!dihedral_cosines(p, &cos_smallest, &cos_largest)) return 0.0;
+  return score_of_cosines(cos_smallest, cos_largest);
 }
 
 VertexSmoother::VertexSmoother(const SmoothingOptions& options) : options_(options) {
@@ -174,11 +192,27 @@ Point3 VertexSmoother::in_plane(const Point3& p) const {
 }
 
 double VertexSmoother::worst_score(const TetMesh& mesh, const Point3& p, double bound) const {
+  // The minimum of dihedral_score over the star, but the two acos of a tetrahedron (most of a
+  // search's time) only for the tetrahedra that may lower the minimum so far: a score is at least
+  // `worst` when the smallest dihedral is above worst and the largest below 180 - 2 worst, which the
+  // cosines tell (cos_smallest < cos(worst), cos_largest > cos(180 - 2 worst)), with kCosineMargin.
   double worst = kInfinity;
+  double cos_low = -kInfinity, cos_high = kInfinity;  // nothing is skipped until a score is known
   for (std::size_t k = 0; k < star_.size(); ++k) {
     auto x = mesh.tet_points(star_[k]);
     x[at(star_local_[k])] = p;
-    worst = std::min(worst, dihedral_score(x[0], x[1], x[2], x[3]));
+    const Point3* const corners[4] = {&x[0], &x[1], &x[2], &x[3]};
+    double cos_smallest = 0, cos_largest = 0;
+    double score = 0.0;
+    if (dihedral_cosines(corners, &cos_smallest, &cos_largest)) {
+      if (cos_smallest < cos_low && cos_largest > cos_high) continue;  // its score is above worst
+      score = score_of_cosines(cos_smallest, cos_largest);
+    }
+    if (score < worst) {
+      worst = score;
+      cos_low = std::cos(worst / kRadiansToDegrees) - kCosineMargin;
+      cos_high = std::cos((180.0 - 2.0 * worst) / kRadiansToDegrees) + kCosineMargin;
+    }
     if (worst <= bound) return worst;
   }
   return worst;
@@ -279,6 +313,17 @@ const VertexSmoothing& VertexSmoother::find_position(const TetMesh& mesh, int v)
   result_.new_quality = best;
   result_.point = best_point;
   if (!(best > old_quality + options_.min_improvement)) result_.refusal = Refusal::Quality;
+  return result_;
+}
+
+const VertexSmoothing& VertexSmoother::adopt_position(const TetMesh& mesh, const VertexSmoothing& plan) {
+  EVOMESH_ASSERT_MSG(plan.refusal == Refusal::None && plan.vertex >= 0 && at(plan.vertex) < mesh.n_vertices(),
+                     "adopt_position of a plan that is not a legal position");
+  result_ = plan;
+  const bool collected = collect_star(mesh, plan.vertex);
+  const bool classified = collected && classify_boundary(mesh, plan.vertex);
+  EVOMESH_ASSERT_MSG(classified && static_cast<int>(star_.size()) == plan.n_star && !boundary_link_.empty() == plan.on_boundary,
+                     "adopt_position: the star changed since the position was found");
   return result_;
 }
 

@@ -46,7 +46,11 @@
 // Recompute fields keep the vertex's values (Recompute stays stale for its owner). No tetrahedron changes, so regions, neighbours and boundary faces stay as they are.
 //
 // The smoother keeps its scratch arrays (the star, the link) between calls: a search allocates
-// nothing once warm.
+// nothing once warm. A search scores at most 1 + 14 max_iterations positions (a constant, whatever
+// the mesh's scale: every step is relative to the shortest edge at the vertex), each over the star,
+// and stops scoring a position at the first tetrahedron at or below the best so far; a tetrahedron
+// is scored (two acos) only when its dihedral cosines say it may lower the worst score so far
+// (the result is the plain minimum; the margin is far above rounding).
 #pragma once
 
 #include "common/operation_log.h"
@@ -99,6 +103,11 @@ public:
   /// the mesh has not changed since; asserted, the star's orientation exactly re-checked) and
   /// transfers its attributes.
   void smooth(TetMesh& mesh, int v);
+  /// Makes `plan`, a legal result of an earlier find_position on this mesh unchanged since, the
+  /// position found again without searching (its vertex's star collected anew), so that
+  /// smooth(mesh, plan.vertex) may follow: the caller that searched several vertices moves the best
+  /// without a second search. Asserts that the star is the one the plan was found on.
+  const VertexSmoothing& adopt_position(const TetMesh& mesh, const VertexSmoothing& plan);
   /// The tetrahedra of the last vertex's star (valid until the next call).
   const std::vector<int>& star() const { return star_; }
   const SmoothingOptions& options() const { return options_; }

@@ -16,6 +16,7 @@
 #include "core3d/enrichment.h"
 #include "core3d/face_swap.h"
 #include "core3d/length_density.h"
+#include "core3d/pipeline.h"
 #include "core3d/sliver_removal.h"
 #include "core3d/solid_domain.h"
 #include "core3d/tet_mesh.h"
@@ -30,6 +31,7 @@
 #include <map>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <random>
 #include <set>
 #include <sstream>
@@ -1015,4 +1017,116 @@ TEST_CASE("smoothing on the exact wall of the Gmsh cylinder: vertices move on th
   INFO(moved << " wall vertices moved by the remover, farthest off the cylinder " << off);
   CHECK(off <= 1e-15);
   CHECK(wall_sides() == sides);
+}
+
+namespace {
+
+// The sliver-removal attempts of a run (one event per attempt, applied or refused: stage "sliver")
+// and the most tetrahedra the mesh had at any of them.
+class SliverWork : public OperationObserver {
+public:
+  explicit SliverWork(const TetMesh& mesh) : mesh_(mesh) {}
+  void on_operation(const OperationEvent& event) override {
+    if (std::strcmp(event.stage, "sliver") != 0) return;
+    ++attempts;
+    if (event.kind == OperationKind::Smooth) ++smoothing_attempts;
+    peak_tets = std::max(peak_tets, mesh_.n_tets());
+  }
+  std::size_t attempts = 0, smoothing_attempts = 0, peak_tets = 0;
+
+private:
+  const TetMesh& mesh_;
+};
+
+double mean_edge_length(const MeshData& data) {
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t e = 0; e < data.n_elements(); ++e)
+    for (std::size_t i = 0; i < 4; ++i)
+      for (std::size_t j = i + 1; j < 4; ++j) {
+        const auto& a = data.points[static_cast<std::size_t>(data.elements[4 * e + i])];
+        const auto& b = data.points[static_cast<std::size_t>(data.elements[4 * e + j])];
+        sum += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+        ++count;
+      }
+  return sum / static_cast<double>(count);
+}
+
+}  // namespace
+
+// Issue 24, fuzz_structure's slow unit (tests/data/core3d/fuzz_slow_needle.msh): one needle
+// tetrahedron at the scale of 1e-14 (its edges 2.5e-15 to 1.7e-13, dihedral angles 0.53-160.6),
+// refined as the harness does (the refine pipeline at a uniform rho of 0.7 times the mean edge, the
+// size guard at 20000 elements). The domain's own edge of 0.53 degrees leaves slivers no operator can
+// remove, and swaps, insertions and moves undid each other's work: 10498 sliver-removal attempts
+// (5721 smoothings, 26208 vertex searches) for 521 tetrahedra, 3.8 s in Release (14.6 s in the fuzz
+// build). The work bound of a pass (SliverRemovalOptions::max_attempts_per_tet) ends it: 614
+// attempts, 123 tetrahedra, the same 0.48 degrees. Sliver removal is scale-invariant: the enriched
+// mesh scaled by 2^47 (exactly) sees the same operations.
+TEST_CASE("issue 24: a needle tetrahedron at 1e-14 refined as fuzz_structure does has its sliver removal bounded by the tetrahedra",
+          "[core3d][sliver][regression]") {
+  evomesh_test::FloatingPointTrap trap;
+  std::vector<std::string> warnings;
+  const MeshData data = read_mesh(std::string(EVOMESH_TEST_DATA) + "/core3d/fuzz_slow_needle.msh", warnings);
+  const TetMesh built = TetMesh::from_data(data, warnings);
+  REQUIRE(built.n_tets() == 1);
+  REQUIRE(check_mesh(built, CheckOptions::input()).ok());
+  const double rho = 0.7 * mean_edge_length(data);
+  REQUIRE(rho == Approx(7.2457e-14).epsilon(1e-4));
+  constexpr double kGuard = 20000;
+
+  SliverRemovalOptions defaults;
+  {
+    TetMesh mesh = built;
+    PipelineOptions<TetMesh> options = refine_pipeline<TetMesh>();
+    options.rho.source = DensitySource::Uniform;
+    options.rho.uniform_length = rho;
+    options.max_elements = kGuard;
+    SliverWork work(mesh);
+    Pipeline<TetMesh>(mesh, options, &work).run();
+    const CheckReport report = check_mesh(mesh);
+    INFO(report.to_string());
+    CHECK(report.ok());
+    CHECK(static_cast<double>(mesh.n_tets()) <= kGuard);
+    const DihedralStats after = dihedral_stats(mesh);
+    INFO(describe(after) << "; " << work.attempts << " sliver-removal attempts (" << work.smoothing_attempts << " ending in smoothing), at most "
+                         << work.peak_tets << " tetrahedra");
+    // The work bound: a pass makes at most max_attempts_per_tet attempts per tetrahedron plus
+    // max_attempts, and there are at most max_passes of them; 12 per tetrahedron covers it (it was 20).
+    CHECK(static_cast<double>(work.attempts) <=
+          defaults.max_passes * (defaults.max_attempts_per_tet * static_cast<double>(work.peak_tets) + defaults.max_attempts));
+    CHECK(work.attempts <= 12 * work.peak_tets);
+  }
+  {
+    // The sliver-removal stage alone, at the file's scale and scaled by 2^47 (exact: every decision
+    // the same, so every count the same), and its own counters.
+    TetMesh mesh = built;
+    PipelineOptions<TetMesh> options = refine_pipeline<TetMesh>();
+    options.rho.source = DensitySource::Uniform;
+    options.rho.uniform_length = rho;
+    options.max_elements = kGuard;
+    options.stages = {PipelineStage::Rho, PipelineStage::Enrich};
+    Pipeline<TetMesh>(mesh, options).run();
+    TetMesh scaled = mesh;
+    for (int v = 0; v < static_cast<int>(scaled.n_vertices()); ++v) {
+      Point3 p = scaled.point(v);
+      for (double& c : p) c = std::ldexp(c, 47);
+      scaled.set_point(v, p);
+      scaled.set_rho(v, std::ldexp(scaled.rho(v), 47));
+    }
+    SliverRemover small(mesh, options.swaps), unit(scaled, options.swaps);
+    small.run();
+    unit.run();
+    require_valid(mesh);
+    require_valid(scaled);
+    INFO(describe(small) << "; " << small.n_attempts() << " attempts, " << small.n_smoothing_searches() << " vertex searches, "
+                         << small.n_passes_cut() << " passes cut");
+    CHECK(small.n_attempts() <= 12 * mesh.n_tets());
+    CHECK(small.n_smoothing_searches() <= 4 * small.n_attempts());
+    CHECK(unit.n_attempts() == small.n_attempts());
+    CHECK(unit.n_smoothings() == small.n_smoothings());
+    CHECK(unit.n_insertions() == small.n_insertions());
+    CHECK(unit.n_edge_removals() == small.n_edge_removals());
+    CHECK(scaled.n_tets() == mesh.n_tets());
+  }
 }
