@@ -125,6 +125,7 @@ void run_dynamic(Mesh& mesh, const BoundaryMotion& motion, long cycles, const Dy
       listener.cycle = c;
       DynamicCycle<Mesh> cycle(mesh, cycle_direction(c, reverse_every) > 0 ? motion : backward, 1, cycle_options, progress.observer(), &listener);
       cycle.run();
+      cycle_options.input_reference = cycle.input_reference();  // Input: the first cycle's reference
       failed = cycle.failed();
       CycleRecord record = cycle.records().empty() ? CycleRecord{} : cycle.records().back();
       record.cycle = static_cast<int>(c);

@@ -55,6 +55,7 @@
 #include "common/mesh_motion.h"
 #include "common/motion_common.h"
 #include "common/operation_log.h"
+#include "common/reference_grading.h"
 #include "common/simplex_mesh.h"
 
 #include <chrono>
@@ -92,7 +93,13 @@ struct DynamicCycleOptions {
                                      // vertices, Laplace inside at every rho stage, best when a body
                                      // travels far; the built-in demos use it), so rho does not
                                      // drift; Uniform, Analytic and Field are evaluated at every rho
-                                     // stage; Carried is the caller's rho.
+                                     // stage; Carried is the caller's rho. Input is
+                                     // transported with the boundary from the mesh the first
+                                     // cycle started with (common/reference_grading.h), so it does
+                                     // not drift either.
+  std::shared_ptr<const ReferenceGrading<Mesh>> input_reference;  // with rho_continues and Input:
+                                     // the reference of the cycle this one continues (its
+                                     // input_reference()); null: this cycle's mesh is the reference
   bool rho_continues = false;        // true: this cycle continues another on the same mesh (a viewer
                                      // stepping one cycle at a time): the mesh's rho is already the
                                      // carried reference, not taken again from the mesh as it is now
@@ -149,6 +156,9 @@ public:
   const Options& options() const { return options_; }
   /// The current movement driver during the move stage (nullptr otherwise), for sigma_min views.
   const MeshMover<Mesh>* mover() const { return mover_.get(); }
+  /// With DensitySource::Input: the reference grading this cycle evaluates rho from (pass it on in
+  /// the options of a cycle that continues this one); null with the other sources.
+  const std::shared_ptr<const ReferenceGrading<Mesh>>& input_reference() const { return options_.input_reference; }
 
 private:
   void begin_stage();
@@ -176,6 +186,7 @@ private:
   CycleCoarseningMarker<Mesh> marker_;
   typename Traits::BoundaryReference boundary_reference_;  // the boundary when the move began
   std::unique_ptr<MeshMover<Mesh>> mover_;
+  std::vector<Point3> reference_positions_;  // kept across the move stage (common/reference_grading.h)
   std::unique_ptr<Coarsener<Mesh>> coarsener_;
   std::unique_ptr<typename Traits::Swapper> swapper_;
   std::unique_ptr<typename Traits::BoundaryEnricher> boundary_;

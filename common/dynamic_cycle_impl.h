@@ -33,6 +33,18 @@ DynamicCycle<Mesh>::DynamicCycle(Mesh& mesh, const BoundaryMotion& motion, int n
         for (int v : mesh.element_vertices(e))
           EVOMESH_ASSERT_MSG(mesh.rho(v) > 0, "the cycle needs rho > 0 with DensitySource::Carried");
   if (!options_.rho_continues) compute_density(mesh_, options_.rho);  // Boundary, Input: the reference carried
+  if (options_.rho.source != DensitySource::Input) {
+    options_.input_reference.reset();
+  } else if (!options_.rho_continues || !options_.input_reference) {
+    // Input: this mesh, with its rho, is the reference, and each vertex's reference position is
+    // where it is now (common/reference_grading.h).
+    auto reference = std::make_shared<const ReferenceGrading<Mesh>>(mesh_);
+    reference->attach(mesh_);
+    options_.input_reference = std::move(reference);
+  } else {
+    EVOMESH_ASSERT_MSG(mesh_.find_field(kReferencePositionField) >= 0,
+                       "DynamicCycleOptions::input_reference needs the mesh of the cycle it came from (its reference positions)");
+  }
   if (options_.max_elements > 0.0) require_size_within(mesh_, options_.max_elements);
 }
 
@@ -47,7 +59,11 @@ void DynamicCycle<Mesh>::update_rho() {
       solve_laplace_interior(mesh_, options_.rho.laplace);
       apply_size_bounds(mesh_, options_.rho);
       break;
-    case DensitySource::Input:  // carried everywhere
+    case DensitySource::Input:  // the reference grading, transported with the boundary
+      options_.input_reference->evaluate(mesh_, options_.rho.laplace);
+      apply_tag_sizes(mesh_, options_.rho.tag_size);
+      apply_size_bounds(mesh_, options_.rho);
+      break;
     case DensitySource::Carried:
       apply_tag_sizes(mesh_, options_.rho.tag_size);
       apply_size_bounds(mesh_, options_.rho);
@@ -71,6 +87,7 @@ void DynamicCycle<Mesh>::begin_stage() {
       }
       ++records_.back().rounds;
       boundary_reference_ = Traits::boundary_reference(mesh_);
+      reference_positions_ = ReferenceGrading<Mesh>::save(mesh_);  // a vertex moved keeps its own
       mover_ = std::make_unique<MeshMover<Mesh>>(mesh_, round_motion_, options_.motion, observer_);
       break;
     case CycleStage::Coarsen:
@@ -103,6 +120,7 @@ void DynamicCycle<Mesh>::end_stage() {
       }
       marker_.record_move(mesh_, mover_->sigma_min());
       if (!options_.velocity_field.empty()) add_velocity(mover_->start_positions());
+      ReferenceGrading<Mesh>::restore(mesh_, reference_positions_);  // undo the mover's resampling
       mover_.reset();
       break;
     case CycleStage::Coarsen:

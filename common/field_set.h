@@ -40,6 +40,9 @@ struct FieldInfo {
   std::string name;
   int components = 1;  // 1 (scalar), 2 or 3 (vector; 2D vectors are stored with 3 components, z = 0)
   TransferRule rule = TransferRule::Interpolate;
+  bool internal = false;  // the library's own (the dynamic cycle's reference positions,
+                          // common/reference_grading.h): it travels by its rule like any field but
+                          // is never written to a file, listed by info or shown to Python
 };
 
 /// How an element (cell) field travels through an operator that replaces a patch of elements (a

@@ -565,6 +565,7 @@ MeshData TriMesh::to_data() const {
     data.point_fields.push_back(std::move(rho_field));
   }
   for (const Field& f : fields_) {
+    if (f.info.internal) continue;  // the library's own (common/field_set.h)
     PointField pf{f.info.name, f.info.components, {}};
     pf.values.reserve(data.points.size() * static_cast<std::size_t>(f.info.components));
     for (VertexHandle v : vertices())

@@ -666,6 +666,7 @@ MeshData TetMesh::to_data() const {
     data.point_fields.push_back(std::move(pf));
   }
   for (std::size_t i = 0; i < fields_.size(); ++i) {
+    if (fields_[i].internal) continue;  // the library's own (common/field_set.h)
     PointField pf{fields_[i].name, fields_[i].components, {}};
     for (std::size_t v = 0; v < points_.size(); ++v) {
       if (!live(v)) continue;

@@ -123,6 +123,7 @@ MeshInfo mesh_counts(const Mesh& mesh) {
     return s;
   };
   for (int f = 0; f < mesh.n_fields(); ++f) {
+    if (mesh.field_info(f).internal) continue;  // the library's own (common/field_set.h)
     FieldSummary s = summary(mesh.field_info(f).name, false, mesh.field_info(f).components, to_string(mesh.field_info(f).rule));
     for (int v = 0; v < static_cast<int>(mesh.n_vertex_slots()); ++v)
       if (mesh.is_vertex_live(v))

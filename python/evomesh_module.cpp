@@ -278,7 +278,8 @@ void bind_mesh(py::module_& m, const char* name, const char* doc) {
       // --- fields ---
       .def("_vertex_field_names", [](const M& self) {
         std::vector<std::string> names;
-        for (int f = 0; f < core(self).n_fields(); ++f) names.push_back(core(self).field_info(f).name);
+        for (int f = 0; f < core(self).n_fields(); ++f)
+          if (!core(self).field_info(f).internal) names.push_back(core(self).field_info(f).name);
         return names;
       })
       .def("_element_field_names", [](const M& self) {

@@ -48,6 +48,7 @@ StepStatus DynamicCycleDriver<Mesh>::step() {
       // the panel read at each cycle's start.
       DynamicCycleOptions<Mesh> o = dynamic_cycle_options(demo_options_, app_.params);
       o.rho_continues = cycle_ > 0;
+      o.input_reference = input_reference_;  // Input: the first cycle's reference grading
       scheme_ = o.motion.scheme;
       current_ = std::make_unique<DynamicCycle<Mesh>>(mesh_, motion_, 1, o, observer_, this);
     }
@@ -56,6 +57,7 @@ StepStatus DynamicCycleDriver<Mesh>::step() {
     if (const auto* m = current_->mover()) move_sigma_ = m->sigma_min();
     const StepStatus s = current_->step();
     if (s != StepStatus::Done) return s;
+    input_reference_ = current_->input_reference();
     records_.insert(records_.end(), current_->records().begin(), current_->records().end());
     records_.back().cycle = cycle_ + 1;
     if (current_->failed()) {

@@ -88,6 +88,7 @@ private:
   DynamicCycleOptions<Mesh> demo_options_;
   OperationObserver* observer_;
   std::unique_ptr<DynamicCycle<Mesh>> current_;
+  std::shared_ptr<const ReferenceGrading<Mesh>> input_reference_;  // from the first cycle (Input rho)
   std::vector<CycleRecord> records_;
   MotionScheme scheme_ = MotionScheme::Jacobi;
   int cycle_ = 0;
