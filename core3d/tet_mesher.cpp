@@ -3,6 +3,7 @@
 #include "common/error.h"
 #include "common/predicates.h"
 #include "core3d/box_mesh.h"
+#include "core3d/pipeline.h"
 
 #include <algorithm>
 #include <array>
@@ -277,6 +278,18 @@ TetMesh mesh_domain(const SolidDomain& domain, const MesherOptions& options, Ope
       local.n_sliver_insertions = slivers->n_insertions();
     }
     mesh.compact();
+    if (options.coarsen_to_rho) {  // step 5: the mesh at rho where the initial grid was finer
+      PipelineOptions<TetMesh> again;
+      again.stages = {PipelineStage::Coarsen, PipelineStage::Swap, PipelineStage::Enrich};
+      again.enrichment = options.enrichment;
+      Pipeline<TetMesh> pipeline(mesh, again, observer);
+      pipeline.run();
+      const PipelineRecord totals = pipeline.totals();
+      local.n_collapses = totals.collapses;
+      local.n_insertions += totals.insertions;
+      local.n_boundary_splits += totals.boundary_splits;
+      local.n_refused += totals.refused;
+    }
   }
   if (report) *report = local;
   return mesh;

@@ -16,6 +16,13 @@
 //      requested spacing, so the requested spacing itself is the Dirichlet data.
 //   4. Enrich to rho (core3d/enrichment.h: boundary edge splits, circumcenter insertion through the
 //      constrained cavity, then sliver removal as its last stage), and compact.
+//   5. With coarsen_to_rho: the refine pipeline's coarsen, swap and enrich stages at the same rho
+//      (common/pipeline.h). The SphereInBox grid's N x N cube face grid is also the walls' y-z grid
+//      (below): with a sphere spacing below H (tag_size) the walls start at the sphere's resolution,
+//      which enrichment cannot undo. The dynamic demo's sphere at 0.4 H (H = 0.2): 67,902 tetrahedra
+//      with edges at 0.45 of rho (median) after step 4, which its first cycle coarsened to 16,123;
+//      20,835 at 0.69 of rho after step 5 (its first cycle: 17,688). Vertices of the initial mesh may
+//      then be removed (MesherReport::n_initial_vertices holds only without it).
 //
 // The SphereInBox grid: the ball of radius r centred at c inside the box. It requires the box's y and
 // z extents equal (2a), c at their middle, r < a, and the cube [cx - a, cx + a] strictly inside the
@@ -83,6 +90,9 @@ struct MesherOptions {
   double sphere_edge_factor = 1.15;  // every side and diagonal of the initial sphere grid at most this
                                      // times the sphere's spacing (below enrichment's boundary_factor
                                      // 1.35: no sphere edge needs a split for its length)
+  bool coarsen_to_rho = false;       // step 5: after enrichment, coarsen where the mesh is finer than
+                                     // rho, swap, enrich again (the initial grid carries a small
+                                     // tag_size across the walls; see the header essay)
   int sphere_layers = 0;             // O-grid layers between the sphere and the cube (0: the radial
                                      // gap at a face centre over the sphere's spacing, rounded, >= 1)
 };
@@ -90,7 +100,8 @@ struct MesherOptions {
 /// What mesh_domain did.
 struct MesherReport {
   std::size_t n_initial_vertices = 0;  // vertices [0, n_initial_vertices) are the initial mesh's,
-                                       // placed exactly on their surfaces (no operator deletes one)
+                                       // placed exactly on their surfaces (no operator deletes one
+                                       // unless coarsen_to_rho)
   std::size_t n_initial_tets = 0;
   std::size_t n_insertions = 0;        // Enricher counts
   std::size_t n_boundary_splits = 0;
@@ -98,6 +109,7 @@ struct MesherReport {
   std::size_t n_sliver_edge_removals = 0;  // SliverRemover counts (0 without sliver removal)
   std::size_t n_sliver_face_swaps = 0;
   std::size_t n_sliver_insertions = 0;
+  std::size_t n_collapses = 0;         // step 5 (coarsen_to_rho)
   LaplaceReport laplace;               // the interior solve (empty without rho_from_boundary)
 };
 
