@@ -120,10 +120,11 @@ void transfer_on_collapse(Mesh& mesh, int removed, int survivor, const Point3& p
 /// vertex fields)"; each name with its number of components.
 template <class Mesh>
 std::string field_list(const Mesh& mesh) {
-  if (mesh.n_fields() == 0) return mesh.has_rho() ? " (the mesh has no vertex fields but rho)" : " (the mesh has no vertex fields)";
   std::string list;
   for (int i = 0; i < mesh.n_fields(); ++i)
-    list += (i ? ", " : "") + mesh.field_info(i).name + " (" + std::to_string(mesh.field_info(i).components) + ")";
+    if (!mesh.field_info(i).internal)
+      list += (list.empty() ? "" : ", ") + mesh.field_info(i).name + " (" + std::to_string(mesh.field_info(i).components) + ")";
+  if (list.empty()) return mesh.has_rho() ? " (the mesh has no vertex fields but rho)" : " (the mesh has no vertex fields)";
   return " (fields: " + list + (mesh.has_rho() ? ", and rho" : "") + ")";
 }
 

@@ -98,7 +98,8 @@ std::unique_ptr<Driver> adapt_of(App& app, Mesh& mesh, const app::Args& args, co
   const int field = mesh.find_field(args.get("error"));
   if (field < 0 || mesh.field_info(field).components != 1) {
     std::string list;
-    for (int i = 0; i < mesh.n_fields(); ++i) list += (list.empty() ? "" : ", ") + mesh.field_info(i).name;
+    for (int i = 0; i < mesh.n_fields(); ++i)
+      if (!mesh.field_info(i).internal) list += (list.empty() ? "" : ", ") + mesh.field_info(i).name;
     throw InputError(source_name, 0, "no scalar vertex field '" + args.get("error") + "' for the error estimator (vertex fields: " +
                                          (list.empty() ? "none" : list) + ")");
   }

@@ -610,19 +610,30 @@ double element_field_value(const Mesh& m, int e, const FieldChoice& f) {
   return shown_value(f.components, [&](int c) { return m.element_field(e, f.index, c); });
 }
 
+// The vertex fields a user sees: all but the library's own (FieldInfo::internal, the cycle's
+// reference positions), in the mesh's order.
+template <class Mesh>
+std::vector<int> shown_vertex_fields(const Mesh& m) {
+  std::vector<int> shown;
+  for (int i = 0; i < m.n_fields(); ++i)
+    if (!m.field_info(i).internal) shown.push_back(i);
+  return shown;
+}
+
 template <class Mesh>
 void append_field_names(const Mesh& m, std::vector<std::string>& names) {
-  for (int i = 0; i < m.n_fields(); ++i) names.push_back(m.field_info(i).name);
+  for (int i : shown_vertex_fields(m)) names.push_back(m.field_info(i).name);
   for (int i = 0; i < m.n_element_fields(); ++i) names.push_back(m.element_field_info(i).name + kElementFieldMark);
 }
 
 template <class Mesh>
 FieldChoice field_choice(const Mesh& m, int entry) {
   FieldChoice f;
-  const int n_vertex = m.n_fields(), n_element = m.n_element_fields();
+  const std::vector<int> shown = shown_vertex_fields(m);
+  const int n_vertex = static_cast<int>(shown.size()), n_element = m.n_element_fields();
   if (entry >= 0 && entry < n_vertex) {
-    f.index = entry;
-    f.components = m.field_info(entry).components;
+    f.index = shown[static_cast<std::size_t>(entry)];
+    f.components = m.field_info(f.index).components;
   } else if (entry >= n_vertex && entry < n_vertex + n_element) {
     f.element = true;
     f.index = entry - n_vertex;
