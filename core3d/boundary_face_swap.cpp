@@ -1,4 +1,5 @@
 #include "core3d/boundary_face_swap.h"
+#include "core3d/check.h"
 
 #include "common/element_quality.h"
 #include "common/element_transfer.h"
@@ -107,7 +108,9 @@ Refusal check_one(const TetMesh& mesh, const Config& s) {
   if (orient3d(mesh.point(s.a), mesh.point(s.b), mesh.point(s.c), mesh.point(s.d)) != Orientation::Zero) return Refusal::Boundary;
   const auto& tv = mesh.tet(s.t1);
   for (const auto& nv : {replaced(tv, s.b, s.d), replaced(tv, s.a, s.d)})
-    if (orient3d(mesh.point(nv[0]), mesh.point(nv[1]), mesh.point(nv[2]), mesh.point(nv[3])) != Orientation::Positive) return Refusal::NotConvex;
+    if (orient3d(mesh.point(nv[0]), mesh.point(nv[1]), mesh.point(nv[2]), mesh.point(nv[3])) != Orientation::Positive ||
+        !usable_tetrahedron(mesh.point(nv[0]), mesh.point(nv[1]), mesh.point(nv[2]), mesh.point(nv[3])))  // core3d/check.h
+      return Refusal::NotConvex;
   return Refusal::None;
 }
 

@@ -5,6 +5,7 @@
 #include "common/predicates.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -62,13 +63,14 @@ bool same_cycle(const std::array<int, 3>& x, const std::array<int, 3>& y) {
 
 // Item 6: six times the volume as the operators compute it (the double triple product of three
 // edge vectors, from each corner in turn), and the normalised volume 6V / l_max^3 against `floor`.
-void check_tet_measure(const TetMesh& m, int t, double floor, CheckReport& report) {
-  const auto& v = m.tet(t);
+// Six times the volume of x as the operators compute it (the double triple product of the edge
+// vectors from a corner; the smallest over the corners when it is small), its corner, and l_max^3.
+double smallest_triple_product(const std::array<Point3, 4>& x, int& corner, double& cube) {
   auto product_from = [&](int i, double& longest) {
-    const Point3& o = m.point(v[static_cast<std::size_t>(i)]);
+    const Point3& o = x[static_cast<std::size_t>(i)];
     Point3 e[3];
     for (int k = 0; k < 3; ++k) {
-      e[k] = sub(m.point(v[static_cast<std::size_t>(kFaceVertices[i][k])]), o);
+      e[k] = sub(x[static_cast<std::size_t>(kFaceVertices[i][k])], o);
       longest = std::max(longest, dot(e[k], e[k]));
     }
     // From the corner opposite face i, its outward order makes the product positive.
@@ -76,10 +78,10 @@ void check_tet_measure(const TetMesh& m, int t, double floor, CheckReport& repor
   };
   double longest = 0.0;
   double six_volume = product_from(0, longest);
-  const Point3 last = sub(m.point(v[3]), m.point(v[1])), middle = sub(m.point(v[2]), m.point(v[1])), across = sub(m.point(v[3]), m.point(v[2]));
+  const Point3 last = sub(x[3], x[1]), middle = sub(x[2], x[1]), across = sub(x[3], x[2]);
   longest = std::max({longest, dot(last, last), dot(middle, middle), dot(across, across)});
-  const double cube = longest * std::sqrt(longest);
-  int corner = 0;
+  cube = longest * std::sqrt(longest);
+  corner = 0;
   // The products from the other corners differ from this one by their rounding, less than 2e-14
   // l_max^3 (ten roundings of at most 6 l_max^3); past 1e-12 l_max^3 they are all positive.
   if (!(six_volume > 1e-12 * cube))
@@ -88,6 +90,15 @@ void check_tet_measure(const TetMesh& m, int t, double floor, CheckReport& repor
       const double product = product_from(i, unused);
       if (!(product >= six_volume)) { six_volume = product; corner = i; }
     }
+  return six_volume;
+}
+
+void check_tet_measure(const TetMesh& m, int t, double floor, CheckReport& report) {
+  const auto& v = m.tet(t);
+  const std::array<Point3, 4> x = {m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3])};
+  int corner = 0;
+  double cube = 0.0;
+  const double six_volume = smallest_triple_product(x, corner, cube);
   if (!(six_volume > 0.0)) {
     add(report, tname(m, t) + ": its volume is positive (exactly) but " + number(six_volume / 6.0) + " in double precision (from vertex " +
                     vname(m, v[static_cast<std::size_t>(corner)]) + "): too flat for the operators' arithmetic");
@@ -430,6 +441,13 @@ CheckReport check_local(const TetMesh& m, const std::vector<int>& tets) {
     if (!m.is_deleted(t)) check_tet(m, t, -1.0, report);
   }
   return report;
+}
+
+bool usable_tetrahedron(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  int corner = 0;
+  double cube = 0.0;
+  const double six_volume = smallest_triple_product({a, b, c, d}, corner, cube);
+  return six_volume > 0.0 && six_volume >= kMinNormalizedVolume * cube;
 }
 
 }  // namespace evomesh::core3d

@@ -29,13 +29,14 @@
 //      constructed point is rounded by eps |x|, which moves a tetrahedron of size l by eps |x| / l
 //      relative to its size, and the floor keeps a margin of about 50 for |x| / l up to 1e4. A
 //      boundary layer tetrahedron of aspect ratio 1e6 (edges 1, 1, 1e-6: 6V / l_max^3 about
-//      3.5e-7) is 3500 times above it. Why only on input: the operators leave such elements
-//      today, and the tests check the whole mesh after them: the insertion of enrichment leaves
-//      a sliver of 6V / l_max^3 = 2e-16 inside the moving-inclusion cycle of
-//      tests/core3d/element_fields_test.cpp (the sliver removal takes it away), and the 2-2 swaps
-//      on the faces of a Kuhn box of side 1/3 (tests/core3d/sliver_test.cpp) make a tetrahedron
-//      whose exact volume is positive only through the rounding of 1/3 and whose double triple
-//      product is 0, which stays to the end; a file's mesh has no later step to fix it;
+//      3.5e-7) is 3500 times above it. It holds after every operator too (issue 27): each refuses
+//      to make a tetrahedron below it (usable_tetrahedron: the cavity of an insertion shrinks, a
+//      swap, collapse, split or smoothing move is refused), so the default check has the floor. It
+//      used to be checked on input only: the insertion of enrichment left a sliver of 6V / l_max^3 =
+//      2e-16 inside the moving-inclusion cycle of tests/core3d/element_fields_test.cpp, and the 2-2
+//      swaps on the faces of a Kuhn box of side 1/3 (tests/core3d/sliver_test.cpp) made a
+//      tetrahedron whose exact volume is positive only through the rounding of 1/3 and whose double
+//      triple product is 0, which stayed to the end;
 //   7. every vertex is manifold: (a) the tetrahedra holding it are connected through the faces
 //      around it, an interface pair counting as a face (the star walks of the operators cross
 //      interfaces the same way), so two tetrahedra touching at one vertex only, the 3D bow-tie, are
@@ -85,13 +86,17 @@ constexpr double kMinNormalizedVolume = 1e-10;
 
 struct CheckOptions {
   /// Item 6: below 0 not checked; 0: the double-precision volume must be positive; above 0: and
-  /// 6V / l_max^3 must reach this floor.
-  double min_normalized_volume = -1.0;
+  /// 6V / l_max^3 must reach this floor (by default the input's: every operator keeps it).
+  double min_normalized_volume = kMinNormalizedVolume;
   /// The check of a mesh read from a file: the floor kMinNormalizedVolume.
   static CheckOptions input() { return CheckOptions{kMinNormalizedVolume}; }
 };
 
 CheckReport check_mesh(const TetMesh& mesh, const CheckOptions& options = {});
+/// Item 6 for one tetrahedron (a, b, c, d), positive by orient3d: its double triple product positive
+/// from every corner and 6V / l_max^3 at least kMinNormalizedVolume. Every operator refuses to make a
+/// tetrahedron that fails it, so a mesh that passes the input check passes it after every operator.
+bool usable_tetrahedron(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
 /// Item 7a alone: the tetrahedra around every vertex connected through faces (a vertex where
 /// tetrahedra touch only at that point is not manifold), appended to `report`. TetMesh::from_data
 /// refuses such a mesh with it.

@@ -1,4 +1,5 @@
 #include "core3d/edge_collapse.h"
+#include "core3d/check.h"
 
 #include "core3d/edge_split.h"
 
@@ -333,14 +334,14 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
     const auto& tv = mesh.tet(t);
     if (holds(tv, v1)) continue;
     const auto x = points_with(mesh, tv, local_of(tv, v0), p);
-    if (orient3d(x[0], x[1], x[2], x[3]) != Orientation::Positive) return Refusal::Inversion;
+    if (orient3d(x[0], x[1], x[2], x[3]) != Orientation::Positive || !usable_tetrahedron(x[0], x[1], x[2], x[3])) return Refusal::Inversion;
   }
   if (!at_survivor)
     for (int t : s.star1) {
       const auto& tv = mesh.tet(t);
       if (holds(tv, v0)) continue;
       const auto x = points_with(mesh, tv, local_of(tv, v1), p);
-      if (orient3d(x[0], x[1], x[2], x[3]) != Orientation::Positive) return Refusal::Inversion;
+      if (orient3d(x[0], x[1], x[2], x[3]) != Orientation::Positive || !usable_tetrahedron(x[0], x[1], x[2], x[3])) return Refusal::Inversion;
     }
 
   // Quality: the changed tetrahedra after, against what they replace (themselves and the ring).

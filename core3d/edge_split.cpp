@@ -1,4 +1,5 @@
 #include "core3d/edge_split.h"
+#include "core3d/check.h"
 
 #include "common/element_quality.h"
 #include "common/element_transfer.h"
@@ -27,7 +28,7 @@ Point3 split_point(const TetMesh& mesh, int a, int b, const Point3* point) {
 bool positive_with(const TetMesh& mesh, const std::array<int, 4>& tv, int replaced, const Point3& p) {
   std::array<Point3, 4> x = {mesh.point(tv[0]), mesh.point(tv[1]), mesh.point(tv[2]), mesh.point(tv[3])};
   x[at(replaced)] = p;
-  return orient3d(x[0], x[1], x[2], x[3]) == Orientation::Positive;
+  return orient3d(x[0], x[1], x[2], x[3]) == Orientation::Positive && usable_tetrahedron(x[0], x[1], x[2], x[3]);  // core3d/check.h
 }
 
 }  // namespace

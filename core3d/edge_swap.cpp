@@ -1,4 +1,5 @@
 #include "core3d/edge_swap.h"
+#include "core3d/check.h"
 
 #include "common/element_quality.h"
 #include "common/error.h"
@@ -21,6 +22,12 @@ Orientation orient(const TetMesh& mesh, const std::array<int, 4>& v) {
   return orient3d(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
 }
 
+// A tetrahedron a swap may make: positive (exact orient3d) and usable by the operators' arithmetic
+// (core3d/check.h, usable_tetrahedron: the input check's floor holds after every operator).
+bool makeable(const TetMesh& mesh, const std::array<int, 4>& v) {
+  return orient(mesh, v) == Orientation::Positive && usable_tetrahedron(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
+}
+
 struct Swap32 {
   Refusal refusal = Refusal::None;
   std::array<int, 3> old_tets{};
@@ -41,7 +48,7 @@ Swap32 plan(const TetMesh& mesh, int t, int edge) {
   if (side_a == Orientation::Zero) { s.refusal = Refusal::NotConvex; return s; }
   if (side_a == Orientation::Positive) s.tets = {{{r0, r1, r2, a}, {r0, r2, r1, b}}};
   else s.tets = {{{r0, r2, r1, a}, {r0, r1, r2, b}}};
-  if (orient(mesh, s.tets[1]) != Orientation::Positive) { s.refusal = Refusal::NotConvex; return s; }
+  if (!makeable(mesh, s.tets[0]) || !makeable(mesh, s.tets[1])) { s.refusal = Refusal::NotConvex; return s; }
   for (int k = 0; k < 3; ++k) s.old_tets[static_cast<std::size_t>(k)] = ring_tets[static_cast<std::size_t>(k)];
   return s;
 }
@@ -135,7 +142,7 @@ const EdgeRemoval& EdgeRemover::plan(const TetMesh& mesh, int t, int edge) {
     stack_.push_back(j);
   }
   for (const auto& x : new_tets_)
-    if (orient(mesh, x) != Orientation::Positive) {
+    if (!makeable(mesh, x)) {
       result_.refusal = Refusal::Inversion;
       return result_;
     }

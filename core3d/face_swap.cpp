@@ -1,4 +1,5 @@
 #include "core3d/face_swap.h"
+#include "core3d/check.h"
 
 #include "common/error.h"
 #include "common/predicates.h"
@@ -37,7 +38,9 @@ Refusal can_swap_23(const TetMesh& mesh, int t, int face) {
   const Swap23 s = plan(mesh, t, face);
   if (!is_tet(s.n)) return Refusal::Boundary;
   for (const auto& v : s.tets)
-    if (orient3d(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3])) != Orientation::Positive) return Refusal::NotConvex;
+    if (orient3d(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3])) != Orientation::Positive ||
+        !usable_tetrahedron(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3])))  // core3d/check.h
+      return Refusal::NotConvex;
   return Refusal::None;
 }
 

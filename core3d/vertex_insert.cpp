@@ -1,4 +1,5 @@
 #include "core3d/vertex_insert.h"
+#include "core3d/check.h"
 
 #include "common/element_transfer.h"
 #include "common/error.h"
@@ -146,7 +147,10 @@ bool CavityInserter::find_violations() {
   edges_.assign(size, EdgeSlot{0, 0, -1});
   const std::size_t mask = size - 1;
   for (const CavityFace& f : boundary_) {
-    if (orient(with_corner(mesh_, f.tet, f.local, point_)) != Orientation::Positive) remove_.push_back(f.tet);
+    {  // the new tetrahedron on this face must be positive and usable (core3d/check.h), else shrink
+      const std::array<Point3, 4> x = with_corner(mesh_, f.tet, f.local, point_);
+      if (orient(x) != Orientation::Positive || !usable_tetrahedron(x[0], x[1], x[2], x[3])) remove_.push_back(f.tet);
+    }
     const auto& v = mesh_.tet(f.tet);
     for (int k = 0; k < 3; ++k) {
       const int a = v[static_cast<std::size_t>(kFaceVertices[f.local][k])];

@@ -1,4 +1,5 @@
 #include "core3d/vertex_smoothing.h"
+#include "core3d/check.h"
 
 #include "common/element_quality.h"
 #include "common/element_transfer.h"
@@ -223,7 +224,7 @@ bool VertexSmoother::admissible(const TetMesh& mesh, const Point3& p) const {
   for (std::size_t k = 0; k < star_.size(); ++k) {
     auto x = mesh.tet_points(star_[k]);
     x[at(star_local_[k])] = p;
-    if (orient3d(x[0], x[1], x[2], x[3]) != Orientation::Positive) return false;
+    if (orient3d(x[0], x[1], x[2], x[3]) != Orientation::Positive || !usable_tetrahedron(x[0], x[1], x[2], x[3])) return false;
   }
   if (result_.on_boundary && curved_)
     for (std::size_t k = 0; k < boundary_faces_.size(); ++k) {

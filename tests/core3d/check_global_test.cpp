@@ -152,10 +152,13 @@ TEST_CASE("3D: a slit (duplicated nodes on the boundary) is refused as such", "[
   CHECK(reports(report, "and both lie on the boundary: a slit (a zero-width crack"));
 }
 
-TEST_CASE("3D: a tetrahedron below the floor of 6V / l^3 is refused on input, not inside a stage", "[check][global]") {
+TEST_CASE("3D: a tetrahedron below the floor of 6V / l^3 is refused, on input and by default", "[check][global]") {
   evomesh_test::FloatingPointTrap trap;
   const TetMesh flat = build(tets({{Point3{0, 0, 0}, Point3{1, 0, 0}, Point3{0, 1, 0}, Point3{0.3, 0.3, 1e-12}}}));
-  CHECK(check_mesh(flat).ok());  // by default (inside a run) item 6 is not held
+  CHECK(check_mesh(flat, CheckOptions{0.0}).ok());  // without the floor: positive in double precision
+  CHECK_FALSE(check_mesh(flat).ok());  // the default holds the floor: every operator keeps it
+  CHECK_FALSE(usable_tetrahedron(Point3{0, 0, 0}, Point3{1, 0, 0}, Point3{0, 1, 0}, Point3{0.3, 0.3, 1e-12}));
+  CHECK(usable_tetrahedron(Point3{0, 0, 0}, Point3{1, 0, 0}, Point3{0, 1, 0}, Point3{0.3, 0.3, 1e-9}));
   const CheckReport report = check_mesh(flat, CheckOptions::input());
   INFO(report.to_string());
   REQUIRE(report.problems.size() == 1);

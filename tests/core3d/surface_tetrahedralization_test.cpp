@@ -474,8 +474,10 @@ TEST_CASE("tetrahedralize_surface: rotated cubes (tilted facets and tetrahedra f
     SurfaceTetrahedralizationReport report;
     const MeshData out = tetrahedralize_surface(s, {}, warnings, {}, &report);
     INFO("flat tetrahedra: " << report.n_flat_removed << " removed, " << report.n_flat_split << " by a subsegment split, " << report.n_flat_left << " left");
+    // Since the cavity of an insertion shrinks away from a tetrahedron the operators could not use
+    // (core3d/check.h, usable_tetrahedron), none is made: nothing to remove, nothing left.
     CHECK(report.n_flat_left == 0);
-    CHECK(report.n_flat_split > 0);
+    CHECK(report.n_flat_removed + report.n_flat_split == 0);
     CHECK(check_cover(s, out, all_facets(s)) == 24);
     TetMesh mesh = build_valid(out);
     const auto volumes = region_volumes(mesh);
