@@ -47,6 +47,7 @@ RegionSeeds option_seeds(const Args& args, int dim) {
       RegionSeed seed;
       seed.hole = hole;
       seed.origin = option;
+      seed.option = true;  // a bad one is an impossible option: exit 2 (common/region_seeds.h)
       if (!hole) {
         const auto colon = value.rfind(':');
         if (colon == std::string::npos) throw UsageError(option + ": expected X,Y" + (dim == 3 ? ",Z" : "") + ":TAG");

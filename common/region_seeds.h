@@ -10,6 +10,7 @@
 // square is a hole unless a region seed keeps it).
 #pragma once
 
+#include "common/error.h"
 #include "common/point.h"
 
 #include <string>
@@ -22,8 +23,17 @@ struct RegionSeed {
   bool hole = false;   // true: the component is removed; false: kept with `tag` as its region
   int tag = 0;         // the region's tag (ignored for a hole)
   std::string origin;  // where the seed came from, for messages: "FILE:LINE", or the command's option and value
+  bool option = false; // given by the caller (a command's --hole or --region), not read from the file
 };
 
 using RegionSeeds = std::vector<RegionSeed>;
+
+/// A seed that cannot be used: the file's fault (InputError, exit 1) when every seed involved came
+/// from it, the caller's (RequestError, exit 2: an impossible option) when one was given as an option.
+[[noreturn]] inline void refuse_seeds(const std::string& file, const std::string& problem, const RegionSeed& seed,
+                                      const RegionSeed* other = nullptr) {
+  if (seed.option || (other && other->option)) throw RequestError((file.empty() ? std::string("<input>") : file) + ": " + problem);
+  throw InputError(file, 0, problem);
+}
 
 }  // namespace evomesh

@@ -231,21 +231,22 @@ MeshData triangulate_segments(const MeshData& boundary, const RegionSeeds& seeds
   FaceHandle start = *mesh.faces().begin();
   for (const RegionSeed& seed : seeds) {
     const Vec3 p(seed.p[0], seed.p[1], 0);
-    if (!std::isfinite(p[0]) || !std::isfinite(p[1])) throw InputError(data.source, 0, "the seed " + seed.origin + " is not a finite point");
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1])) refuse_seeds(data.source, "the seed " + seed.origin + " is not a finite point", seed);
     const Location loc = locate_point(mesh, p, start);
     const char* what = seed.hole ? "hole seed " : "region seed ";
     if (loc.kind == LocationKind::Outside || loc.kind == LocationKind::OnVertex ||
         (loc.kind == LocationKind::OnEdge && segment_of[static_cast<std::size_t>(mesh.edge_handle(loc.halfedge).idx())] >= 0))
-      throw InputError(data.source, 0,
-                       std::string("the ") + what + seed.origin + (loc.kind == LocationKind::OnVertex ? " lies on a point of the boundary" :
-                                                                   loc.kind == LocationKind::OnEdge   ? " lies on a boundary segment" :
-                                                                                                        " lies outside every boundary"));
+      refuse_seeds(data.source,
+                   std::string("the ") + what + seed.origin + (loc.kind == LocationKind::OnVertex ? " lies on a point of the boundary" :
+                                                               loc.kind == LocationKind::OnEdge   ? " lies on a boundary segment" :
+                                                                                                    " lies outside every boundary"),
+                   seed);
     const int c = component[static_cast<std::size_t>(loc.face.idx())];
-    if (c == 0) throw InputError(data.source, 0, std::string("the ") + what + seed.origin + " lies outside every boundary");
+    if (c == 0) refuse_seeds(data.source, std::string("the ") + what + seed.origin + " lies outside every boundary", seed);
     const Decision d = seed.hole ? Decision::Hole : Decision::Region;
     const RegionSeed* before = decided_by[static_cast<std::size_t>(c)];
     if (before && (before->hole != seed.hole || (!seed.hole && before->tag != seed.tag)))
-      throw InputError(data.source, 0, "the seeds " + before->origin + " and " + seed.origin + " lie in one region and disagree on it");
+      refuse_seeds(data.source, "the seeds " + before->origin + " and " + seed.origin + " lie in one region and disagree on it", seed, before);
     decision[static_cast<std::size_t>(c)] = d;
     region[static_cast<std::size_t>(c)] = seed.tag;
     decided_by[static_cast<std::size_t>(c)] = &seed;

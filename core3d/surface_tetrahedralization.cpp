@@ -875,7 +875,7 @@ MeshData Tetrahedralizer::classify_and_write(const RegionSeeds& seeds, std::vect
     const RegionSeed& seed = seeds[si];
     bool in_box = true;
     for (int k = 0; k < 3; ++k) in_box = in_box && seed.p[at(k)] >= lo_[at(k)] && seed.p[at(k)] <= hi_[at(k)];
-    if (!in_box) throw InputError(file, 0, "the seed " + seed.origin + " lies outside the surface's bounding box");
+    if (!in_box) refuse_seeds(file, "the seed " + seed.origin + " lies outside the surface's bounding box", seed);
     const PointLocation location = locate_point(mesh_, seed.p, last_tet_);
     EVOMESH_ASSERT(location.where != Location::Outside);
     std::vector<int> holding{location.tet};
@@ -892,22 +892,24 @@ MeshData Tetrahedralizer::classify_and_write(const RegionSeeds& seeds, std::vect
             const int n = mesh_.neighbours(u)[at(i)];
             if (face_facet[4 * at(u) + at(i)] >= 0 && is_tet(n) && seen.count(n) && classify_point(n, seed.p) >= 0) on = face_facet[4 * at(u) + at(i)];
           }
-        throw InputError(file, 0, "the seed " + seed.origin + " lies on the surface" + (on >= 0 ? " (on " + facet_name(surface_, on) + ")" : std::string()));
+        refuse_seeds(file, "the seed " + seed.origin + " lies on the surface" + (on >= 0 ? " (on " + facet_name(surface_, on) + ")" : std::string()), seed);
       }
     if (c == outside) {
       if (seed.hole) {
         warnings.push_back(file_prefix(surface_) + ": the hole seed " + seed.origin + " lies outside the surface: ignored");
         continue;
       }
-      throw InputError(file, 0, "the region seed " + seed.origin + " lies outside the surface");
+      refuse_seeds(file, "the region seed " + seed.origin + " lies outside the surface", seed);
     }
     const int previous = seed_of[at(c)];
     if (previous >= 0) {
       const RegionSeed& other = seeds[at(previous)];
       if (other.hole != seed.hole || (!seed.hole && other.tag != seed.tag))
-        throw InputError(file, 0, "the seeds " + other.origin + " and " + seed.origin + " lie in the same part of the volume but disagree (" +
-                                      (other.hole ? std::string("hole") : "region " + std::to_string(other.tag)) + ", " +
-                                      (seed.hole ? std::string("hole") : "region " + std::to_string(seed.tag)) + ")");
+        refuse_seeds(file,
+                     "the seeds " + other.origin + " and " + seed.origin + " lie in the same part of the volume but disagree (" +
+                         (other.hole ? std::string("hole") : "region " + std::to_string(other.tag)) + ", " +
+                         (seed.hole ? std::string("hole") : "region " + std::to_string(seed.tag)) + ")",
+                     seed, &other);
       continue;
     }
     seed_of[at(c)] = static_cast<int>(si);

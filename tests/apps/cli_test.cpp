@@ -1783,8 +1783,9 @@ TEST_CASE("mesh FILE refuses bad boundaries with exit 1 naming them, bad seeds w
     CHECK_FALSE(box.exists("r.json"));
   }
   RunResult r = box.run({"mesh", "square.poly", "out.vtu", "--hole", "2,2"});
-  CHECK(r.status == 1);
-  CHECK(contains(r.err, "the hole seed --hole 2,2 lies outside every boundary"));
+  CHECK(r.status == 2);  // an impossible option, not a bad file (a seed of the file's own exits 1)
+  CHECK(contains(r.err, "square.poly: the hole seed --hole 2,2 lies outside every boundary"));
+  CHECK_FALSE(box.exists("out.vtu"));
   r = box.run({"mesh", "square.poly", "out.vtu", "--region", "0.5,0.5"});
   CHECK(r.status == 2);
   CHECK(contains(r.err, "X,Y:TAG"));
