@@ -31,8 +31,9 @@
 //    length of the edges at v (each edge once), divided by MeshTraits<Mesh>::kMeanEdgePerRho, the
 //    mean edge a mesh refined to rho has (2D 1.0; 3D 0.75, see core3d/mesh_traits.h), so that a
 //    mesh at rho reads back as rho. MMG derives its size map from the input the same way when none
-//    is given. The drivers take it once, from the mesh they start with, and carry it
-//    with the vertices (interpolated where a vertex is inserted, kept by a collapse's survivor).
+//    is given. The static drivers take it once, from the mesh they start with, and carry it
+//    with the vertices (interpolated where a vertex is inserted, kept by a collapse's survivor);
+//    the dynamic cycle transports it with the boundary (common/reference_grading.h).
 //  - Uniform: one length everywhere. Analytic: a callback of the position. Field: a scalar user field
 //    of the mesh (read from a file). Carried: the rho the mesh already has (set by the caller).
 //
@@ -51,9 +52,12 @@
 // Drift (the dynamic cycle, common/dynamic_cycle.h). A rho taken from the current edge lengths at
 // every cycle ratchets: a boundary split by a passing body lowers the mean of its edges, so rho
 // there falls, and nothing ever raises it. So the cycle takes Input and Boundary ONCE, from the mesh
-// it starts with, and then carries them: Input everywhere; Boundary on the constrained vertices only
-// (the reference spacing, moved with them and interpolated along a split facet), with the interior
-// solved again by Laplace in every rho stage, where the boundary has moved.
+// it starts with, and then carries them: Boundary on the constrained vertices only (the reference
+// spacing, moved with them and interpolated along a split facet), with the interior solved again by
+// Laplace in every rho stage, where the boundary has moved; Input in the reference configuration
+// (the mesh the cycle started with, reached through the harmonic extension of the boundary's
+// reference positions: common/reference_grading.h), since a grading carried on the vertices
+// diffuses as they wander over thousands of cycles.
 //
 // The discrete Laplace problem
 //  - P1 finite elements on the current mesh: K is the stiffness matrix of linear elements (in 2D the
