@@ -20,7 +20,7 @@ Command demo_command() {
       "  disk-in-duct      the dynamic cycle (move, coarsen, swap, boundary, rho, enrich; sections 5-8, figs 7-11):\n"
       "                    the disk moved one diameter (0.5) to the right per cycle, 7 cycles by default\n"
       "  rotating-ellipse  an ellipse turned 15 degrees per cycle (--angle D) inside a box, 6 cycles by default\n"
-      "  sphere-in-box     the 3D cycle: a sphere (radius 0.25) moved one diameter along x per cycle through the box\n"
+      "  sphere-in-box     the 3D cycle: a sphere (radius 0.25) moved one diameter (--shift D) along x per cycle through the box\n"
       "                    [0,4] x [0,1] x [0,1], 5 cycles by default (x = 0.75 to 3.25); --size H the box's edge length\n"
       "                    (default 0.2; the sphere's 0.4 H)\n"
       "  crack-nucleation  section 9, figs 14-15, driven by its physics: a bar [0,32] x [0,8] under lateral tension\n"
@@ -75,6 +75,7 @@ Command demo_command() {
               if (!dynamic && args.has(o.name))
                 throw UsageError("demo " + name + ": --" + o.name + " is an option of the dynamic demos (disk-in-duct, rotating-ellipse, sphere-in-box)");
             if (name != "rotating-ellipse" && args.has("angle")) throw UsageError("demo " + name + ": --angle is rotating-ellipse's");
+            if (name != "sphere-in-box" && args.has("shift")) throw UsageError("demo " + name + ": --shift is sphere-in-box's");
             if (name == "cylinder-channel") return run_cylinder_channel_demo(args);
             if (name == "disk-in-duct") return run_disk_in_duct_demo(args);
             if (name == "rotating-ellipse") return run_rotating_ellipse_demo(args);

@@ -75,6 +75,7 @@ long report_every(const Args& args) {
 std::vector<OptionSpec> endurance_option_specs() {
   return {{"frames", true, "none|cycle|stage  dynamic demos: a frame after every stage (stage, the default up to 20 cycles), one frame and SVG per cycle (cycle, the default above), or none (only report.json)"},
           {"angle", true, "D  rotating-ellipse: degrees the ellipse turns per cycle (default 15)"},
+          {"shift", true, "D  sphere-in-box: how far the sphere moves along x per cycle (default 0.5, a diameter; its travel is 2.5)"},
           {"back-and-forth", true, "K  dynamic demos: the motion reverses every K cycles (default 0: never)"},
           {"report-every", true, "K  dynamic demos: the report's cycles list every K-th cycle (default 1; the drift summary covers every cycle)"},
           {"report", true, "FILE  dynamic demos: the report there (default DIR/report.json; with --frames none only when given)"}};

@@ -1893,3 +1893,29 @@ TEST_CASE("a tetrahedron at the scale of 1e-30 moved by a cycle stays valid", "[
   REQUIRE(r.status == 0);
   CHECK(info_json(box, "out.msh").at("valid").boolean);
 }
+
+TEST_CASE("demo sphere-in-box --shift D moves the sphere D per cycle, back and forth within the box", "[apps][cli][3d]") {
+  Sandbox box;
+  // 0.25 per cycle, reversed every 4 cycles: x = 0.75 -> 1.75 -> 0.75 after 8.
+  const RunResult r = box.run({"demo", "sphere-in-box", "--shift", "0.25", "--cycles", "6", "--back-and-forth", "4", "--frames", "none",
+                               "--report", "r.json", "--quiet"});
+  INFO(r);
+  REQUIRE(r.status == 0);
+  const JsonValue report = parse_json(box.read("r.json"));
+  CHECK(report.at("ok").boolean);
+  CHECK(report.num("sphere_shift_per_cycle") == 0.25);
+  CHECK(report.num("sphere_center_x") == Approx(1.25).margin(1e-12));  // 4 forth, 2 back
+  CHECK(report.at("drift").num("boundary_distance_max") <= 1e-9);     // the sphere where the probe says
+  CHECK(report.at("cycles").items.size() == 6);
+  // Impossible shifts and legs: exit 2, nothing written.
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"demo", "sphere-in-box", "--shift", "0", "--frames", "none"},
+           {"demo", "sphere-in-box", "--shift", "3", "--frames", "none"},
+           {"demo", "sphere-in-box", "--shift", "0.5", "--cycles", "6", "--frames", "none"},
+           {"demo", "sphere-in-box", "--shift", "1", "--back-and-forth", "3", "--cycles", "6", "--frames", "none"},
+           {"demo", "disk-in-duct", "--shift", "0.2", "--frames", "none"}}) {
+    const RunResult bad = box.run(args);
+    INFO(bad);
+    CHECK(bad.status == 2);
+  }
+}
