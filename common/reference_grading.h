@@ -88,45 +88,24 @@ public:
   }
 
   /// The rho stage: X inside from the boundary's (harmonic extension), then rho = rho_ref(X) at
-  /// every live vertex; where the map folds or distorts an element beyond kFoldRatio, every vertex
-  /// keeps its carried rho instead (see the header). Returns how many vertices kept theirs (0 or
-  /// every slot).
-  std::size_t evaluate(Mesh& mesh, const LaplaceOptions& laplace) const {
+  /// every live vertex. Where the map folds or distorts an element beyond kFoldRatio, every vertex
+  /// keeps its carried rho instead (see the header) and the result is false.
+  bool evaluate(Mesh& mesh, const LaplaceOptions& laplace) const {
     const int f = mesh.find_field(kReferencePositionField), g = mesh.find_field(kReferenceElementField);
     EVOMESH_ASSERT_MSG(f >= 0 && g >= 0, "ReferenceGrading::evaluate: the mesh has no reference positions");
+    int e = walker_.any_element();
+    if (e < 0) return false;  // an empty reference: nothing to take rho from
     const std::size_t n = mesh.n_vertex_slots();
-    std::vector<double> carried(n, 0.0);
+    std::vector<double> carried(n, 0.0);  // extend_inside solves in rho
     for (std::size_t v = 0; v < n; ++v)
       if (mesh.is_vertex_live(static_cast<int>(v))) carried[v] = mesh.rho(static_cast<int>(v));
     extend_inside(mesh, f, laplace);
-
-    // Is the map one-to-one with bounded distortion: every element's reference measure within
-    // [1/kFoldRatio, kFoldRatio] of its own?
-    std::size_t kept = 0;
-    for (int e = 0; e < static_cast<int>(mesh.n_element_slots()) && kept == 0; ++e) {
-      if (!mesh.is_element_live(e)) continue;
-      const auto ev = mesh.element_vertices(e);
-      std::array<Point3, kNodes> x, r;
-      const Point3* px[kNodes];
-      const Point3* pr[kNodes];
-      for (int i = 0; i < kNodes; ++i) {
-        const int v = ev[static_cast<std::size_t>(i)];
-        x[static_cast<std::size_t>(i)] = mesh.position(v);
-        r[static_cast<std::size_t>(i)] = {mesh.field(v, f, 0), mesh.field(v, f, 1), mesh.field(v, f, 2)};
-        px[i] = &x[static_cast<std::size_t>(i)];
-        pr[i] = &r[static_cast<std::size_t>(i)];
-      }
-      const double now = Simplex<Mesh::dim>::signed_measure(px), then = Simplex<Mesh::dim>::signed_measure(pr);
-      if (!(then > now / kFoldRatio && then < now * kFoldRatio)) kept = 1;
-    }
-    if (kept > 0) {  // the map is folded or distorted somewhere: every vertex keeps its carried rho
+    if (folded(mesh, f)) {
       for (std::size_t v = 0; v < n; ++v)
         if (mesh.is_vertex_live(static_cast<int>(v))) mesh.set_rho(static_cast<int>(v), carried[v]);
-      return n;
+      return false;
     }
     const int n_reference = static_cast<int>(mesh_.n_element_slots());
-    int e = walker_.any_element();
-    if (e < 0) return 0;
     std::array<double, kNodes> lambda{};
     for (int v = 0; v < static_cast<int>(n); ++v) {
       if (!mesh.is_vertex_live(v)) continue;
@@ -149,7 +128,7 @@ public:
       }
       mesh.set_rho(v, std::clamp(value, low, high));  // off the reference's chords: its nearest element's range
     }
-    return 0;
+    return true;
   }
 
   /// The reference positions of every vertex slot, kept across a move stage (the mover resamples
@@ -174,18 +153,37 @@ public:
 private:
   static constexpr double kOutsideTolerance = 0.25;  // a point of a curved boundary off the chord
 
+  // Whether the map is folded or distorted somewhere: an element whose measure in the reference
+  // (its corners at their X) is not within [1/kFoldRatio, kFoldRatio] times its own.
+  static bool folded(const Mesh& mesh, int f) {
+    for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e) {
+      if (!mesh.is_element_live(e)) continue;
+      const auto ev = mesh.element_vertices(e);
+      std::array<Point3, kNodes> x, r;
+      const Point3* px[kNodes];
+      const Point3* pr[kNodes];
+      for (int i = 0; i < kNodes; ++i) {
+        const int v = ev[static_cast<std::size_t>(i)];
+        x[static_cast<std::size_t>(i)] = mesh.position(v);
+        r[static_cast<std::size_t>(i)] = {mesh.field(v, f, 0), mesh.field(v, f, 1), mesh.field(v, f, 2)};
+        px[i] = &x[static_cast<std::size_t>(i)];
+        pr[i] = &r[static_cast<std::size_t>(i)];
+      }
+      const double now = Simplex<Mesh::dim>::signed_measure(px), then = Simplex<Mesh::dim>::signed_measure(pr);
+      if (!(then > now / kFoldRatio && then < now * kFoldRatio)) return true;
+    }
+    return false;
+  }
+
   // X at the interior vertices: per coordinate, the P1 Laplace solution with the constrained
-  // vertices' X as Dirichlet data, solved by the density solver (rho as its scratch, shifted to be
-  // positive, then restored).
+  // vertices' X as Dirichlet data, solved by the density solver with rho as its scratch (shifted to
+  // be positive; the caller saves rho and sets it afterwards).
   static void extend_inside(Mesh& mesh, int f, const LaplaceOptions& laplace) {
     const std::size_t n = mesh.n_vertex_slots();
     std::vector<std::uint8_t> on_boundary(n, 0);
     mesh.for_each_constrained_facet([&](const auto& facet, int) {
       for (int v : facet) on_boundary[static_cast<std::size_t>(v)] = 1;
     });
-    std::vector<double> rho(n, 0.0);
-    for (std::size_t v = 0; v < n; ++v)
-      if (mesh.is_vertex_live(static_cast<int>(v))) rho[v] = mesh.rho(static_cast<int>(v));
     for (int c = 0; c < Mesh::dim; ++c) {
       double low = std::numeric_limits<double>::infinity(), high = -low;
       for (std::size_t v = 0; v < n; ++v)
@@ -201,8 +199,6 @@ private:
       for (std::size_t v = 0; v < n; ++v)
         if (mesh.is_vertex_live(static_cast<int>(v)) && !on_boundary[v]) mesh.field(static_cast<int>(v), f, c) = mesh.rho(static_cast<int>(v)) - shift;
     }
-    for (std::size_t v = 0; v < n; ++v)
-      if (mesh.is_vertex_live(static_cast<int>(v))) mesh.set_rho(static_cast<int>(v), rho[v]);
   }
 
   int scan(const Point3& x, std::array<double, kNodes>& lambda) const {

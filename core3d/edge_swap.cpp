@@ -24,9 +24,10 @@ Orientation orient(const TetMesh& mesh, const std::array<int, 4>& v) {
 
 // A tetrahedron a swap may make: positive (exact orient3d) and usable by the operators' arithmetic
 // (core3d/check.h, usable_tetrahedron: the input check's floor holds after every operator).
-bool makeable(const TetMesh& mesh, const std::array<int, 4>& v) {
-  return orient(mesh, v) == Orientation::Positive && usable_tetrahedron(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
+bool usable(const TetMesh& mesh, const std::array<int, 4>& v) {
+  return usable_tetrahedron(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
 }
+bool makeable(const TetMesh& mesh, const std::array<int, 4>& v) { return orient(mesh, v) == Orientation::Positive && usable(mesh, v); }
 
 struct Swap32 {
   Refusal refusal = Refusal::None;
@@ -48,7 +49,8 @@ Swap32 plan(const TetMesh& mesh, int t, int edge) {
   if (side_a == Orientation::Zero) { s.refusal = Refusal::NotConvex; return s; }
   if (side_a == Orientation::Positive) s.tets = {{{r0, r1, r2, a}, {r0, r2, r1, b}}};
   else s.tets = {{{r0, r2, r1, a}, {r0, r1, r2, b}}};
-  if (!makeable(mesh, s.tets[0]) || !makeable(mesh, s.tets[1])) { s.refusal = Refusal::NotConvex; return s; }
+  // tets[0] is positive by side_a; both must be usable (core3d/check.h).
+  if (!makeable(mesh, s.tets[1]) || !usable(mesh, s.tets[0])) { s.refusal = Refusal::NotConvex; return s; }
   for (int k = 0; k < 3; ++k) s.old_tets[static_cast<std::size_t>(k)] = ring_tets[static_cast<std::size_t>(k)];
   return s;
 }

@@ -29,7 +29,7 @@ TEST_CASE("the reference grading gives back the reference mesh's rho at its own 
   std::vector<double> before;
   for (VertexHandle v : mesh.vertices()) before.push_back(mesh.rho(v));
   for (VertexHandle v : mesh.vertices()) mesh.set_rho(v, 1.0);  // the carried values: none kept
-  CHECK(reference.evaluate(mesh, LaplaceOptions{}) == 0);
+  CHECK(reference.evaluate(mesh, LaplaceOptions{}));  // transported: the map is the identity
   double worst = 0;
   for (VertexHandle v : mesh.vertices())
     worst = std::max(worst, std::fabs(mesh.rho(v) - before[static_cast<std::size_t>(v.idx())]) / before[static_cast<std::size_t>(v.idx())]);

@@ -67,14 +67,23 @@ double max_abs_coordinate(const MeshData& mesh) {
   return m;
 }
 
-bool move_node(MeshData& mesh, Random& random) {
+// Two distinct corners of a random element, as their slots in mesh.elements; false for no element.
+bool pick_corner_pair(const MeshData& mesh, Random& random, std::size_t& a, std::size_t& b) {
   const std::size_t n = mesh.n_elements();
   if (n == 0) return false;
   const std::size_t corners = static_cast<std::size_t>(mesh.dim + 1);
   const std::size_t e = pick(random, n);
   const std::size_t i = pick(random, corners), j = (i + 1 + pick(random, corners - 1)) % corners;
-  const auto v = static_cast<std::size_t>(mesh.elements[e * corners + i]);
-  const auto w = static_cast<std::size_t>(mesh.elements[e * corners + j]);
+  a = e * corners + i;
+  b = e * corners + j;
+  return true;
+}
+
+bool move_node(MeshData& mesh, Random& random) {
+  std::size_t a = 0, b = 0;
+  if (!pick_corner_pair(mesh, random, a, b)) return false;
+  const auto v = static_cast<std::size_t>(mesh.elements[a]);
+  const auto w = static_cast<std::size_t>(mesh.elements[b]);
   static const double kFactors[] = {1e-12, 1e-3, 0.3, 1.0, 3.0};
   const double length = distance(mesh.points[v], mesh.points[w]) * kFactors[pick(random, 5)];
   std::normal_distribution<double> normal;
@@ -86,12 +95,9 @@ bool move_node(MeshData& mesh, Random& random) {
 }
 
 bool flip_element(MeshData& mesh, Random& random) {
-  const std::size_t n = mesh.n_elements();
-  if (n == 0) return false;
-  const std::size_t corners = static_cast<std::size_t>(mesh.dim + 1);
-  const std::size_t e = pick(random, n);
-  const std::size_t i = pick(random, corners), j = (i + 1 + pick(random, corners - 1)) % corners;
-  std::swap(mesh.elements[e * corners + i], mesh.elements[e * corners + j]);
+  std::size_t a = 0, b = 0;
+  if (!pick_corner_pair(mesh, random, a, b)) return false;
+  std::swap(mesh.elements[a], mesh.elements[b]);
   return true;
 }
 

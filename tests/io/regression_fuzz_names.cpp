@@ -68,33 +68,29 @@ TEST_CASE("fuzz regression: a line break in a VTU DataArray name is refused", "[
   CHECK(e.find("Name") != std::string::npos);
 }
 
-TEST_CASE("fuzz regression: a quote in a Medit evomesh-name comment is ignored with a warning, and the mesh writes back", "[io][regression]") {
-  evomesh_test::FloatingPointTrap trap;
-  // Found by scripts/fuzz.sh medit: the name was read, and no writer could write the result.
-  const std::string text =
-      "MeshVersionFormatted 2\nDimension 2\n# evomesh-name 2 1 a\"b\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
-      "Triangles\n1\n1 2 3 1\nEnd\n";
+// A Medit file whose evomesh-name comment (line 3) names tag 1 with `name`: the reader ignores the
+// name with a warning on that line that says `why`, and the mesh writes back.
+void check_medit_name_ignored(const std::string& name, const std::string& why) {
+  const std::string text = "MeshVersionFormatted 2\nDimension 2\n# evomesh-name 2 1 " + name +
+                           "\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\nTriangles\n1\n1 2 3 1\nEnd\n";
   std::vector<std::string> warnings;
   const MeshData m = read_medit(text, "names.mesh", warnings);
   CHECK(m.tag_names.count(1) == 0);
   bool warned = false;
-  for (const std::string& w : warnings) warned = warned || (w.find("names.mesh:3:") != std::string::npos && w.find("quote") != std::string::npos);
+  for (const std::string& w : warnings) warned = warned || (w.find("names.mesh:3:") != std::string::npos && w.find(why) != std::string::npos);
   CHECK(warned);
   CHECK_NOTHROW(medit_text(m));
+}
+
+TEST_CASE("fuzz regression: a quote in a Medit evomesh-name comment is ignored with a warning, and the mesh writes back", "[io][regression]") {
+  evomesh_test::FloatingPointTrap trap;
+  // Found by scripts/fuzz.sh medit: the name was read, and no writer could write the result.
+  check_medit_name_ignored("a\"b", "quote");
 }
 
 TEST_CASE("fuzz regression: a carriage return inside a Medit evomesh-name comment is ignored with a warning, and the mesh writes back", "[io][regression]") {
   evomesh_test::FloatingPointTrap trap;
   // Found by scripts/fuzz.sh medit (2026-12-24): a CR in the middle of the line (only a trailing one
   // is a Windows line end) went into the name, and no writer could write the result.
-  const std::string text =
-      "MeshVersionFormatted 2\nDimension 2\n# evomesh-name 2 1 a\rb\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
-      "Triangles\n1\n1 2 3 1\nEnd\n";
-  std::vector<std::string> warnings;
-  const MeshData m = read_medit(text, "names.mesh", warnings);
-  CHECK(m.tag_names.count(1) == 0);
-  bool warned = false;
-  for (const std::string& w : warnings) warned = warned || (w.find("names.mesh:3:") != std::string::npos && w.find("line break") != std::string::npos);
-  CHECK(warned);
-  CHECK_NOTHROW(medit_text(m));
+  check_medit_name_ignored("a\rb", "line break");
 }
