@@ -59,6 +59,7 @@ Command demo_command() {
                   {"cycles", true, "N  dynamic demos: cycles (disk-in-duct 7, rotating-ellipse 6, sphere-in-box 5; at most 100000)"},
                   {"size", true, "H  sphere-in-box: the target edge length away from the sphere (default 0.2); vortex-shedding: the base mesh's size (default 0.06)"},
                   {"scheme", true, "jacobi|laplace|elastic  dynamic demos: the movement scheme (default jacobi)"},
+                  {"jacobi-solver", true, "auto|sweeps|multigrid  the Jacobi scheme's solver: eq (11)'s sweeps, or its fixed point by multigrid CG (default auto: sweeps up to 1e5 interior vertices)"},
                   {"method", true, "cpi|voronoi  point placement"},
                   {"settle", true, "K  dynamic demos: settling rounds per cycle (coarsen and enrich again, nothing moved; default 2)"},
                   {"out", true, "DIR  output directory (default out/NAME)"},

@@ -434,6 +434,7 @@ Command move_command() {
                   {"frames", true, "none|cycle|stage  with --out: a frame after every stage (default up to 20 cycles), one per cycle (above), or none"},
                   {"report-every", true, "K  the report's cycles list every K-th cycle (default 1)"},
                   {"scheme", true, "jacobi|laplace|elastic  the movement scheme (default jacobi)"},
+                  {"jacobi-solver", true, "auto|sweeps|multigrid  the Jacobi scheme's solver: eq (11)'s sweeps, or its fixed point by multigrid CG (default auto: sweeps up to 1e5 interior vertices)"},
                   {"sliding", true, "TAGS  comma-separated tags whose vertices slide along their walls"},
                   {"method", true, "cpi|voronoi  point placement (2D)"},
                   {"settle", true, "K  settling rounds per cycle: coarsen and enrich again with nothing moved (default 2)"},

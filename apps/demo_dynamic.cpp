@@ -92,6 +92,7 @@ void run_dynamic(Mesh& mesh, const BoundaryMotion& motion, long cycles, const Dy
     Json motion_options = Json::object();
     motion_options["jacobi_eps"] = options.motion.jacobi.relaxation;
     motion_options["jacobi_max_sweeps"] = options.motion.jacobi.max_sweeps;
+    motion_options["jacobi_solver"] = to_string(options.motion.jacobi.solver);
     motion_options["jacobi_tolerance"] = options.motion.jacobi.tolerance;
     motion_options["sigma_min_limit"] = options.motion.sigma_min_limit;
     motion_options["max_halvings"] = options.motion.max_halvings;
@@ -270,6 +271,7 @@ void run_cycles_3d(core3d::TetMesh& mesh, const BoundaryMotion& motion, int cycl
 
 DynamicCycleOptions<core2d::TriMesh> cycle_options(const Args& args, DynamicCycleOptions<core2d::TriMesh> options) {
   options.motion.scheme = motion_scheme(args);
+  options.motion.jacobi.solver = jacobi_solver(args);
   options.enrichment.method = placement_method(args);
   options.settle_rounds = settle_rounds(args);
   return options;

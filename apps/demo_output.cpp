@@ -30,6 +30,14 @@ MotionScheme motion_scheme(const Args& args) {
   throw UsageError("unknown --scheme '" + s + "' (available: jacobi, laplace, elastic)");
 }
 
+JacobiSolver jacobi_solver(const Args& args) {
+  const std::string s = args.get("jacobi-solver", "auto");
+  if (s == "auto") return JacobiSolver::Auto;
+  if (s == "sweeps") return JacobiSolver::Sweeps;
+  if (s == "multigrid") return JacobiSolver::Multigrid;
+  throw UsageError("unknown --jacobi-solver '" + s + "' (available: auto, sweeps, multigrid)");
+}
+
 Json cycle_record_json(const CycleRecord& r, const MeshInfo& info) {
   Json j = info.to_json();
   j["cycle"] = r.cycle;

@@ -28,6 +28,8 @@ namespace evomesh::app {
 
 /// --scheme jacobi|laplace|elastic (default jacobi) of the dynamic demos and `move`; UsageError otherwise.
 MotionScheme motion_scheme(const Args& args);
+/// --jacobi-solver auto|sweeps|multigrid (default auto: common/motion_common.h); UsageError otherwise.
+JacobiSolver jacobi_solver(const Args& args);
 /// --settle K: the dynamic cycle's settling rounds per cycle (0-10; UsageError otherwise).
 int settle_rounds(const Args& args);
 

@@ -55,6 +55,7 @@ int run_sphere_in_box_demo(const Args& args) {
   if (args.get("method", "cpi") != "cpi") throw UsageError("demo sphere-in-box: --method voronoi is planar only");
   demos::DynamicDemo<core3d::TetMesh> demo = demos::sphere_in_box(h);  // demos/demos.h
   demo.options.motion.scheme = motion_scheme(args);
+  demo.options.motion.jacobi.solver = jacobi_solver(args);
   demo.motion.set(4, TagMotion::translation_by(shift, 0.0, 0.0));
   OutputFiles outputs;
   DynamicRun run;

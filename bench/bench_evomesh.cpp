@@ -5,7 +5,8 @@
 //   bench_evomesh refine-duct     --size H            W2
 //   bench_evomesh delaunay-points --points N          W3 (Hilbert-sorted cavity insertion)
 //   bench_evomesh cycle-duct      --size H --scheme S W4 (S: jacobi, laplace, elastic; for experiments:
-//                                 --max-sweeps N, --budget-sigma B, --solver auto|multigrid)
+//                                 --max-sweeps N, --budget-sigma B, --solver auto|multigrid,
+//                                 --jacobi-solver auto|sweeps|multigrid)
 //   bench_evomesh motion-jacobi   --size H            W5, one Jacobi sweep on the W1 mesh
 //   bench_evomesh motion-laplace  --size H            W5, one variable-diffusivity Laplace solve
 //   bench_evomesh refine-cube     --size H            W6, the built-in box (unit cube) to rho = H
@@ -204,6 +205,8 @@ Record cycle_duct(const Args& a, long rss0) {
   motion.set(4, TagMotion::translation_by(0.5, 0.0));  // the disk, one diameter
   DynamicCycleOptions<core2d::TriMesh> options;
   options.motion.scheme = scheme_of(scheme);
+  if (a.str("jacobi-solver", "auto") == "multigrid") options.motion.jacobi.solver = JacobiSolver::Multigrid;
+  if (a.str("jacobi-solver", "auto") == "sweeps") options.motion.jacobi.solver = JacobiSolver::Sweeps;
   if (a.has("max-sweeps")) options.motion.jacobi.max_sweeps = static_cast<int>(a.num("max-sweeps", 500));
   if (a.has("budget-sigma")) options.motion.budget_sigma = a.num("budget-sigma", 0.15);
   if (a.str("solver", "auto") == "multigrid") options.motion.elastic.solver = options.motion.laplace.solver = MotionLinearSolver::ConjugateGradientMultigrid;

@@ -2,12 +2,18 @@
 
 #include "common/error.h"
 #include "common/jacobi_sweeps.h"
+#include "common/sparse_motion_solver.h"
 
 #include <algorithm>
 #include <cmath>
 #include <utility>
 
 namespace evomesh {
+
+JacobiSolver resolved_jacobi_solver(JacobiSolver solver, std::size_t n_unknowns) {
+  if (solver != JacobiSolver::Auto) return solver;
+  return n_unknowns <= kJacobiSweepsLimit ? JacobiSolver::Sweeps : JacobiSolver::Multigrid;
+}
 
 template <int Dim>
 struct JacobiMotion<Dim>::Impl {
@@ -23,13 +29,67 @@ struct JacobiMotion<Dim>::Impl {
   std::vector<double> values;         // the iterate: Dim components of every vertex, interleaved
   JacobiWorkspace workspace;          // the rings (common/jacobi_sweeps.h)
   std::vector<char> moving;           // per vertex: a Dirichlet vertex whose displacement is not zero
+  // JacobiSolver::Multigrid: the edge-weighted system of eq (10) on the P1 pattern of the topology.
+  SparseMotionSolver system;
+  std::vector<double> dirichlet_value;  // -sigma_0k of each Dirichlet entry
+  std::vector<double> rhs, x;
+
+  bool multigrid() const { return options.solver == JacobiSolver::Multigrid; }
+
+  // An element with diffusivity tau adds tau to sigma_0k of each of its edges (eq 10), so to the row
+  // of its corner i: Dim tau on the diagonal (S_0 gets tau from each of the Dim edges at i) and
+  // -tau for every other corner j. The matrix is the weighted graph Laplacian of the edges with the
+  // Dirichlet columns moved to the right-hand side: symmetric (sigma_0k = sigma_k0), diagonally
+  // dominant, positive definite as soon as one vertex is Dirichlet.
+  void assemble() {
+    const MotionTopology<Dim>& t = topology;
+    double* value = system.values();
+    std::fill(value, value + t.coupled_unknown.size(), 0.0);
+    std::fill(dirichlet_value.begin(), dirichlet_value.end(), 0.0);
+    for (std::size_t k = 0; k < t.n_elements(); ++k) {
+      const int* entry = &t.element2entry[kNodes * kNodes * k];
+      for (int i = 0; i < kNodes; ++i) {
+        if (entry[kNodes * i] == -1) continue;  // vertex i is not an unknown
+        for (int j = 0; j < kNodes; ++j) {
+          const int e = entry[kNodes * i + j];
+          const double a = i == j ? Dim * tau[k] : -tau[k];
+          if (e >= 0)
+            value[e] += a;
+          else
+            dirichlet_value[static_cast<std::size_t>(-2 - e)] += a;
+        }
+      }
+    }
+  }
+
+  void solve_system(std::vector<Point3>& displacement, JacobiMotionReport& report) {
+    const MotionTopology<Dim>& t = topology;
+    LinearMotionReport linear;
+    for (std::size_t c = 0; c < static_cast<std::size_t>(Dim); ++c) {
+      for (std::size_t r = 0; r < t.n_unknowns(); ++r) {
+        double b = 0.0;
+        for (int e = t.dirichlet_start[r]; e < t.dirichlet_start[r + 1]; ++e)
+          b -= dirichlet_value[static_cast<std::size_t>(e)] *
+               displacement[static_cast<std::size_t>(t.dirichlet_vertex[static_cast<std::size_t>(e)])][c];
+        rhs[r] = b;
+        x[r] = displacement[static_cast<std::size_t>(t.unknown2vertex[r])][c];
+      }
+      linear.cg_iterations = 0;
+      system.solve(rhs.data(), x.data(), linear);
+      report.cg_iterations += linear.cg_iterations;
+      for (std::size_t r = 0; r < t.n_unknowns(); ++r) displacement[static_cast<std::size_t>(t.unknown2vertex[r])][c] = x[r];
+    }
+    report.evaluations = static_cast<std::size_t>(report.cg_iterations) * t.n_unknowns();
+    report.residual = linear.residual * report.scale;  // relative to |b|: in the tolerance's length unit
+    report.converged = linear.converged;
+  }
 };
 
 template <int Dim>
 JacobiMotion<Dim>::JacobiMotion(MotionTopology<Dim> topology, const std::vector<Point3>& points, const JacobiMotionOptions& options)
     : impl_(std::make_unique<Impl>()) {
   EVOMESH_ASSERT_MSG(options.relaxation > 0.0 && options.relaxation <= 1.0, "eq (11) needs 0 < eps <= 1");
-  EVOMESH_ASSERT(options.tolerance >= 0.0 && options.max_sweeps >= 1);
+  EVOMESH_ASSERT(options.tolerance >= 0.0 && options.max_sweeps >= 1 && options.cg_tolerance > 0.0);
   EVOMESH_ASSERT_MSG(options.active_drop >= 0.0 && options.active_drop <= 1.0 / 3.0,
                      "active_drop is at most a third of the stopping threshold (common/jacobi_sweeps.h)");
   constexpr int kNodes = Impl::kNodes;
@@ -39,6 +99,16 @@ JacobiMotion<Dim>::JacobiMotion(MotionTopology<Dim> topology, const std::vector<
   const MotionTopology<Dim>& t = s.topology;
   const std::size_t n_unknowns = t.n_unknowns();
 
+  s.options.solver = resolved_jacobi_solver(options.solver, n_unknowns);
+  if (s.multigrid()) {
+    s.system.set_pattern(n_unknowns, t.coupled_start, t.coupled_unknown, MotionLinearSolver::ConjugateGradientMultigrid,
+                         options.cg_tolerance, options.max_sweeps);
+    s.dirichlet_value.assign(t.dirichlet_vertex.size(), 0.0);
+    s.rhs.assign(n_unknowns, 0.0);
+    s.x.assign(n_unknowns, 0.0);
+    update_geometry(points);
+    return;
+  }
   // The rows without the diagonal: coupled entries minus the unknown itself, then the Dirichlet ones.
   std::vector<int> coupled2entry(t.coupled_unknown.size(), -1), dirichlet2entry(t.dirichlet_vertex.size(), -1);
   s.row_start.assign(n_unknowns + 1, 0);
@@ -94,6 +164,11 @@ void JacobiMotion<Dim>::update_geometry(const std::vector<Point3>& points) {
     element_diffusivity(t, points, s.tau);
   else
     s.tau.assign(t.n_elements(), 1.0);
+  if (s.multigrid()) {
+    s.assemble();
+    s.system.factorize();
+    return;
+  }
   // sigma_0k: the tau of the elements incident to the edge (eq 10), summed in element order.
   std::fill(s.weight.begin(), s.weight.end(), 0.0);
   for (std::size_t k = 0; k < t.n_elements(); ++k)
@@ -120,6 +195,10 @@ JacobiMotionReport JacobiMotion<Dim>::solve(std::vector<Point3>& displacement) {
   report.scale = scale;
   if (scale == 0.0) {  // the exact solution is zero
     for (int v : t.unknown2vertex) displacement[static_cast<std::size_t>(v)] = {0, 0, 0};
+    return report;
+  }
+  if (s.multigrid()) {
+    s.solve_system(displacement, report);
     return report;
   }
   double* values = s.values.data();

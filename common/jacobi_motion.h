@@ -35,6 +35,20 @@
 //    around the moving boundary and is zero beyond: a cheap, local movement, which is what the
 //    dynamic cycle wants. `converged` is then false, but the field is still a valid Jacobi iterate.
 //
+// The multigrid solver (JacobiSolver::Multigrid; Auto above kJacobiSweepsLimit interior vertices)
+//  The sweeps' reach grows as the square root of their number, so on a large mesh a move of one body
+//  diameter needs many rounds of the dynamic cycle (W4, 1.1e6 triangles: six rounds, 66 s). The
+//  fixed point of (11) does not depend on eps: it is (10) = 0 at every interior vertex,
+//        S_0 phi_0 - sum_k sigma_0k phi_k = 0,
+//  a linear system whose matrix is the sigma-weighted graph Laplacian of the edges (each element adds
+//  Dim tau to the diagonal of each corner and -tau between two corners), symmetric and diagonally
+//  dominant: an M-matrix, which smoothed aggregation multigrid (common/multigrid.h) was made for.
+//  CG with its V-cycle, warm-started from the previous sub-step's displacement, solves every
+//  component to cg_tolerance in about seven iterations at any size, so the whole mesh takes the
+//  boundary's displacement in one solve, as the fully converged Jacobi iteration would: the same
+//  scheme (the same weights, the same answer), not its capped band. The set-up is kept across the
+//  sub-steps of a stage (common/sparse_motion_solver.h), the matrix refreshed on each geometry.
+//
 // Residual: r = max over interior vertices and every component of |1/S_0 sum_k sigma_0k (phi_k -
 //  phi_0)| (eq 10, in length units) on the iterate a sweep starts from; the iteration stops after the
 //  first sweep whose r is <= tolerance * (largest boundary displacement component).

@@ -38,6 +38,15 @@ const char* to_string(MotionLinearSolver solver) {
   return "?";
 }
 
+const char* to_string(JacobiSolver solver) {
+  switch (solver) {
+    case JacobiSolver::Auto: return "auto";
+    case JacobiSolver::Sweeps: return "sweeps";
+    case JacobiSolver::Multigrid: return "multigrid";
+  }
+  return "?";
+}
+
 MeshMotionOptions cycle_motion_options() {
   MeshMotionOptions options;
   options.budget_sigma = 0.15;

@@ -39,12 +39,32 @@ enum class MotionLinearSolver {
 
 const char* to_string(MotionLinearSolver solver);
 
+/// How the Jacobi scheme reaches the fixed point of eq (11) (the essay in common/jacobi_motion.h).
+enum class JacobiSolver {
+  Auto,       // Sweeps up to kJacobiSweepsLimit unknowns, Multigrid above (where capped sweeps reach
+              // only a band around the moving boundary and the move takes many rounds: W4)
+  Sweeps,     // eq (11) itself, capped at max_sweeps: one edge per sweep, so a solve reaches about
+              // sqrt(max_sweeps) rings around the moving boundary (the paper's scheme)
+  Multigrid,  // the same fixed point, eq (10) = 0 at every interior vertex, as the linear system
+              // S_0 phi_0 - sum_k sigma_0k phi_k = 0 solved by CG with the smoothed-aggregation
+              // V-cycle (common/multigrid.h): the whole mesh in one solve of about ten iterations
+};
+
+const char* to_string(JacobiSolver solver);
+
+/// Interior vertices up to which JacobiSolver::Auto sweeps (2e5 triangles, 1e5 tetrahedra).
+inline constexpr std::size_t kJacobiSweepsLimit = 100000;
+/// What Auto means for a system of n_unknowns interior vertices.
+JacobiSolver resolved_jacobi_solver(JacobiSolver solver, std::size_t n_unknowns);
+
 struct JacobiMotionOptions {
+  JacobiSolver solver = JacobiSolver::Auto;
   double relaxation = 1.0;          // eps of eq (11), in (0, 1]: see core2d/jacobi_motion.h for the choice
   double tolerance = 1e-6;          // stop when the residual is <= this times the largest boundary
                                     // displacement component (relative; a length when scaled)
   int max_sweeps = 500;             // sweep cap (>= 1): bounds the cost and the reach of the movement
   bool variable_diffusivity = true; // tau of eq (5) in sigma_0k; false: tau = 1
+  double cg_tolerance = 1e-8;       // Multigrid: CG's relative residual (max_sweeps caps its iterations)
   double active_drop = 1e-2;        // in [0, 1/3]: the band of swept rings stops where the updates stay
                                     // below this times the stopping threshold (common/jacobi_sweeps.h); 0
                                     // makes the banded sweeps bit-identical to full sweeps of eq (11)
@@ -56,6 +76,7 @@ struct JacobiMotionReport {
   double scale = 0.0;      // the largest boundary displacement component (the tolerance's unit)
   bool converged = true;   // false when max_sweeps was reached before the tolerance
   std::size_t evaluations = 0;  // vertex updates computed over all sweeps (full sweeps: sweeps x unknowns)
+  int cg_iterations = 0;   // Multigrid: CG iterations, summed over the components (sweeps stays 0)
 };
 
 struct LaplaceMotionOptions {

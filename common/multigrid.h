@@ -21,6 +21,7 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -33,6 +34,7 @@ class MultigridPreconditioner {
 public:
   bool setup(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& a) {
     levels_.clear();
+    levels_.reserve(25);  // no reallocation: a Level (Eigen matrices) would be copied, not moved
     levels_.push_back(Level{a, {}, {}, {}, {}, {}, {}});
     double theta = 0.08;
     while (levels_.back().a.rows() > kMultigridCoarseSize && levels_.size() < 25) {
@@ -64,6 +66,25 @@ public:
   }
 
   std::size_t n_levels() const { return levels_.size(); }
+
+  /// A new matrix on the pattern of the finest level's, its coarser levels kept: the smoother then
+  /// works on `a` and the coarse correction on the old Galerkin matrices, which still make one
+  /// symmetric positive definite V-cycle, a slightly weaker preconditioner of `a` (the movement
+  /// stage's geometries differ by one sub-step). False (nothing changed) when there is no coarser
+  /// level to keep, the pattern differs or a diagonal is not positive: set up again.
+  bool refresh_finest(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& a) {
+    if (levels_.size() < 2) return false;
+    Level& fine = levels_.front();
+    if (a.rows() != fine.a.rows() || a.nonZeros() != fine.a.nonZeros() ||
+        !std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), fine.a.innerIndexPtr()) ||
+        !std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1, fine.a.outerIndexPtr()))
+      return false;
+    for (Eigen::Index i = 0; i < a.rows(); ++i)
+      if (!(a.coeff(i, i) > 0.0)) return false;
+    std::copy(a.valuePtr(), a.valuePtr() + a.nonZeros(), fine.a.valuePtr());
+    for (Eigen::Index i = 0; i < a.rows(); ++i) fine.inverse_diagonal[i] = 1.0 / fine.a.coeff(i, i);
+    return true;
+  }
 
   /// z = M^-1 r: one V-cycle from a zero guess.
   void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {

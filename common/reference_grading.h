@@ -184,6 +184,9 @@ private:
     mesh.for_each_constrained_facet([&](const auto& facet, int) {
       for (int v : facet) on_boundary[static_cast<std::size_t>(v)] = 1;
     });
+    // The Dim components share one matrix: its set-up is done once (LaplaceSolverCache).
+    LaplaceOptions options = laplace;
+    if (!options.cache) options.cache = std::make_shared<LaplaceSolverCache>();
     for (int c = 0; c < Mesh::dim; ++c) {
       double low = std::numeric_limits<double>::infinity(), high = -low;
       for (std::size_t v = 0; v < n; ++v)
@@ -195,7 +198,7 @@ private:
       const double shift = 1.0 + (high - low) - low;  // values in [1 + (high - low), 1 + 2 (high - low)]
       for (std::size_t v = 0; v < n; ++v)
         if (mesh.is_vertex_live(static_cast<int>(v))) mesh.set_rho(static_cast<int>(v), mesh.field(static_cast<int>(v), f, c) + shift);
-      MeshTraits<Mesh>::solve_density_interior(mesh, on_boundary, laplace);
+      MeshTraits<Mesh>::solve_density_interior(mesh, on_boundary, options);
       for (std::size_t v = 0; v < n; ++v)
         if (mesh.is_vertex_live(static_cast<int>(v)) && !on_boundary[v]) mesh.field(static_cast<int>(v), f, c) = mesh.rho(static_cast<int>(v)) - shift;
     }

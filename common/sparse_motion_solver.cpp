@@ -44,6 +44,19 @@ struct SparseMotionSolver::Impl {
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>>
       cg_diagonal;
   MultigridPreconditioner multigrid;
+  // The hierarchy is set up again only when CG needs it: a new geometry of the same pattern keeps
+  // the coarse levels (MultigridPreconditioner::refresh_finest) until a solve takes more than twice
+  // the iterations of the first solve after the last set-up, or fails to converge.
+  bool rebuild = true;         // the next factorize sets the hierarchy up from scratch
+  bool stale = false;          // the coarse levels are those of an earlier matrix
+  int fresh_iterations = -1;   // CG iterations of the first solve after the last set-up
+
+  bool setup_multigrid() {
+    rebuild = false;
+    stale = false;
+    fresh_iterations = -1;
+    return multigrid.setup(matrix);
+  }
 };
 
 SparseMotionSolver::SparseMotionSolver() : impl_(std::make_unique<Impl>()) {}
@@ -95,7 +108,13 @@ bool SparseMotionSolver::factorize() {
       s.cg_ic.factorize(s.matrix);
       s.factor_ok = s.cg_ic.info() == Eigen::Success;
       break;
-    case MotionLinearSolver::ConjugateGradientMultigrid: s.factor_ok = s.multigrid.setup(s.matrix); break;
+    case MotionLinearSolver::ConjugateGradientMultigrid:
+      if (!s.rebuild && s.factor_ok && s.multigrid.refresh_finest(s.matrix)) {
+        s.stale = true;
+      } else {
+        s.factor_ok = s.setup_multigrid();
+      }
+      break;
     default:
       s.cg_diagonal.factorize(s.matrix);
       s.factor_ok = s.cg_diagonal.info() == Eigen::Success;
@@ -147,7 +166,16 @@ void SparseMotionSolver::solve(const double* b_data, double* x_data, LinearMotio
       break;
     case MotionLinearSolver::ConjugateGradientMultigrid: {
       Eigen::VectorXd guess = x;
-      const MultigridCgResult r = multigrid_cg(s.multigrid, s.matrix, Eigen::VectorXd(b), guess, s.tolerance, s.max_iterations);
+      MultigridCgResult r = multigrid_cg(s.multigrid, s.matrix, Eigen::VectorXd(b), guess, s.tolerance, s.max_iterations);
+      if (s.stale && (!r.converged || r.iterations > 2 * s.fresh_iterations + 2)) {
+        if (!r.converged) {  // the kept levels did not do: set up on this matrix and solve again
+          guess = x;
+          if (s.setup_multigrid()) r = multigrid_cg(s.multigrid, s.matrix, Eigen::VectorXd(b), guess, s.tolerance, s.max_iterations);
+        } else {
+          s.rebuild = true;  // the next geometry sets up from scratch
+        }
+      }
+      if (s.fresh_iterations < 0) s.fresh_iterations = r.iterations;
       x = guess;
       report.cg_iterations = r.iterations;
       if (!r.converged) report.converged = false;

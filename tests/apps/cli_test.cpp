@@ -1919,3 +1919,20 @@ TEST_CASE("demo sphere-in-box --shift D moves the sphere D per cycle, back and f
     CHECK(bad.status == 2);
   }
 }
+
+TEST_CASE("demo disk-in-duct --jacobi-solver multigrid moves the disk in one round and says so in the report", "[apps][cli]") {
+  Sandbox box;
+  const RunResult r = box.run({"demo", "disk-in-duct", "--cycles", "2", "--jacobi-solver", "multigrid", "--frames", "none", "--report", "r.json", "--quiet"});
+  INFO(r);
+  REQUIRE(r.status == 0);
+  const JsonValue report = parse_json(box.read("r.json"));
+  CHECK(report.at("ok").boolean);
+  CHECK(report.at("motion").at("jacobi_solver").text == "multigrid");
+  REQUIRE(report.at("cycles").items.size() == 2);
+  for (const JsonValue& cycle : report.at("cycles").items) CHECK(cycle.at("counts").num("rounds") == 1);
+  const RunResult bad = box.run({"demo", "disk-in-duct", "--cycles", "1", "--jacobi-solver", "chebyshev", "--frames", "none"});
+  INFO(bad);
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("--jacobi-solver 'chebyshev'") != std::string::npos);
+  CHECK(bad.err.find("auto, sweeps, multigrid") != std::string::npos);
+}

@@ -146,3 +146,33 @@ TEST_CASE("stepping the cycle and running it give the same mesh", "[cycle]") {
   CHECK(steps > 10);
   CHECK(evomesh_test::mesh_difference(a, b) == "");
 }
+
+TEST_CASE("Jacobi by multigrid moves the disk one diameter in one round where short sweeps need two", "[cycle]") {
+  evomesh_test::FloatingPointTrap trap;
+  // A sweep cap of 10 reaches about three rings per solve, as 500 sweeps do on W4's 1.1e6
+  // triangles (bench/README.md): the band runs out and the cycle needs more rounds (measured: 2
+  // rounds of 3 sub-steps, sigma_min 0.130; by multigrid one sub-step, sigma_min 0.450).
+  for (JacobiSolver solver : {JacobiSolver::Sweeps, JacobiSolver::Multigrid}) {
+    DYNAMIC_SECTION(to_string(solver)) {
+      TriMesh mesh = disk_in_duct();
+      BoundaryMotion motion;
+      motion.set(4, TagMotion::translation_by(0.5, 0.0));
+      DynamicCycleOptions<TriMesh> options;
+      options.motion.jacobi.solver = solver;
+      options.motion.jacobi.max_sweeps = 10;
+      ValidatingListener listener;
+      DynamicCycle cycle(mesh, motion, 1, options, nullptr, &listener);
+      REQUIRE(cycle.run());
+      const CycleRecord& r = cycle.records().front();
+      INFO("rounds " << r.rounds << ", sub-steps " << r.substeps << ", sigma_min " << r.sigma_min);
+      if (solver == JacobiSolver::Multigrid) {
+        CHECK(r.rounds == 1);
+        CHECK(r.sigma_min > 0.4);
+      } else {
+        CHECK(r.rounds >= 2);
+        CHECK(r.sigma_min < 0.15);  // the round stopped on the budget (cycle_motion_options)
+      }
+      CHECK(listener.min_angle_at_cycle_end >= 30.0 - 1e-9);
+    }
+  }
+}

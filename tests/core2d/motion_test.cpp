@@ -346,6 +346,60 @@ TEST_CASE("Jacobi reaches its tolerance, is exact for a translation but not for 
   }
 }
 
+TEST_CASE("Jacobi by multigrid gives the fixed point of eq (11) in one solve of a few iterations", "[motion]") {
+  FloatingPointTrap trap;
+  RectangleOptions o;
+  o.nx = o.ny = 60;  // 3481 unknowns: a hierarchy of two levels (common/multigrid.h)
+  TriMesh jiggled = make_rectangle_mesh(o);
+  jiggle_interior(jiggled, 1.0 / 60, 0.25, 11);
+  for (bool variable : {false, true}) {
+    JacobiMotionOptions sweeps;
+    sweeps.solver = JacobiSolver::Sweeps;
+    sweeps.variable_diffusivity = variable;
+    sweeps.tolerance = 1e-13;
+    sweeps.max_sweeps = 200000;
+    sweeps.active_drop = 0.0;
+    std::vector<Point3> by_sweeps = linear_boundary_data(jiggled);
+    const JacobiMotionReport swept = solve_jacobi_motion(jiggled, by_sweeps, sweeps);
+    REQUIRE(swept.converged);
+    JacobiMotionOptions multigrid = sweeps;
+    multigrid.solver = JacobiSolver::Multigrid;
+    multigrid.cg_tolerance = 1e-12;
+    std::vector<Point3> by_multigrid = linear_boundary_data(jiggled);
+    const JacobiMotionReport solved = solve_jacobi_motion(jiggled, by_multigrid, multigrid);
+    CHECK(solved.converged);
+    CHECK(solved.sweeps == 0);
+    CHECK(solved.cg_iterations > 0);
+    CHECK(solved.cg_iterations <= 2 * 15);  // both components, against the sweeps' thousands
+    CHECK(swept.sweeps > 1000);
+    double difference = 0.0;
+    for (std::size_t v = 0; v < by_sweeps.size(); ++v) difference = std::max(difference, norm(sub(by_sweeps[v], by_multigrid[v])));
+    CHECK(difference < 1e-9 * swept.scale);
+  }
+
+  SECTION("a translation stays exactly the translation, a zero boundary gives zero") {
+    const Point3 t{0.125, -0.0625, 0.0};
+    JacobiMotionOptions multigrid;
+    multigrid.solver = JacobiSolver::Multigrid;
+    std::vector<Point3> d(jiggled.n_vertices(), t);
+    const JacobiMotionReport report = solve_jacobi_motion(jiggled, d, multigrid);
+    CHECK(report.cg_iterations == 0);
+    for (const Point3& u : d) CHECK(u == t);
+    std::vector<Point3> zero(jiggled.n_vertices(), Point3{1, 1, 0});
+    for (VertexHandle v : jiggled.vertices())
+      if (jiggled.is_boundary(v)) zero[static_cast<std::size_t>(v.idx())] = Point3{0, 0, 0};
+    CHECK(solve_jacobi_motion(jiggled, zero, multigrid).cg_iterations == 0);
+    for (const Point3& u : zero) CHECK(u == Point3{0, 0, 0});
+  }
+
+  SECTION("Auto sweeps up to kJacobiSweepsLimit interior vertices, solves by multigrid above") {
+    CHECK(resolved_jacobi_solver(JacobiSolver::Auto, kJacobiSweepsLimit) == JacobiSolver::Sweeps);
+    CHECK(resolved_jacobi_solver(JacobiSolver::Auto, kJacobiSweepsLimit + 1) == JacobiSolver::Multigrid);
+    CHECK(resolved_jacobi_solver(JacobiSolver::Sweeps, 10 * kJacobiSweepsLimit) == JacobiSolver::Sweeps);
+    CHECK(resolved_jacobi_solver(JacobiSolver::Multigrid, 10) == JacobiSolver::Multigrid);
+  }
+}
+
 // --- the prescribed boundary displacement -------------------------------------------------------------
 
 TEST_CASE("Boundary displacement: per-tag motions, the corner rule, fields, callbacks, curves", "[motion]") {

@@ -411,6 +411,32 @@ TEST_CASE("3D Jacobi converges to the affine field on the Kuhn box, is exact for
   }
 }
 
+TEST_CASE("3D Jacobi by multigrid gives the fixed point of eq (11) in one solve", "[core3d][motion]") {
+  FloatingPointTrap trap;
+  TetMesh jiggled = make_box_mesh(BoxOptions{0, 0, 0, 1, 1, 1, 14, 14, 14});  // 2197 unknowns: two levels
+  jiggle_interior(jiggled, 1.0 / 14, 0.25, 13);
+  JacobiMotionOptions sweeps;
+  sweeps.solver = JacobiSolver::Sweeps;
+  sweeps.tolerance = 1e-13;
+  sweeps.max_sweeps = 200000;
+  sweeps.active_drop = 0.0;
+  std::vector<Point3> by_sweeps = affine_boundary_data(jiggled);
+  const JacobiMotionReport swept = solve_jacobi_motion(jiggled, by_sweeps, sweeps);
+  REQUIRE(swept.converged);
+  JacobiMotionOptions multigrid = sweeps;
+  multigrid.solver = JacobiSolver::Multigrid;
+  multigrid.cg_tolerance = 1e-12;
+  std::vector<Point3> by_multigrid = affine_boundary_data(jiggled);
+  const JacobiMotionReport solved = solve_jacobi_motion(jiggled, by_multigrid, multigrid);
+  CHECK(solved.converged);
+  CHECK(solved.cg_iterations > 0);
+  CHECK(solved.cg_iterations <= 3 * 15);
+  CHECK(swept.sweeps > 100);
+  double difference = 0.0;
+  for (std::size_t v = 0; v < by_sweeps.size(); ++v) difference = std::max(difference, norm(sub(by_sweeps[v], by_multigrid[v])));
+  CHECK(difference < 1e-9 * swept.scale);
+}
+
 // --- the prescribed boundary displacement -------------------------------------------------------------
 
 TEST_CASE("3D boundary displacement: per-tag motions, walls, edges and corners, fields, callbacks, shapes",
