@@ -9,13 +9,20 @@
 
 namespace evomesh {
 
+namespace {
+// 2D Auto: LDLT up to 1e5 unknowns (5e4 vertices), CG with the rigid-body multigrid above (W4 at
+// 1.1e6 triangles: the LDLT of 2.3e6 unknowns took 64 s and 2 GB; bench/README.md).
+constexpr std::size_t kElasticDirectLimit2d = 100000;
+}  // namespace
+
 template <>
-MotionLinearSolver resolved_elastic_solver<2>(MotionLinearSolver solver) {
-  return solver == MotionLinearSolver::Auto ? MotionLinearSolver::SparseCholesky : solver;
+MotionLinearSolver resolved_elastic_solver<2>(MotionLinearSolver solver, std::size_t n_unknowns) {
+  if (solver != MotionLinearSolver::Auto) return solver;
+  return n_unknowns <= kElasticDirectLimit2d ? MotionLinearSolver::SparseCholesky : MotionLinearSolver::ConjugateGradientMultigrid;
 }
 
 template <>
-MotionLinearSolver resolved_elastic_solver<3>(MotionLinearSolver solver) {
+MotionLinearSolver resolved_elastic_solver<3>(MotionLinearSolver solver, std::size_t) {
   return solver == MotionLinearSolver::Auto ? MotionLinearSolver::ConjugateGradientIncompleteCholesky : solver;
 }
 
@@ -30,6 +37,7 @@ struct ElasticMotion<Dim>::Impl {
   std::vector<double> dirichlet_block;  // Dim^2 per Dirichlet entry: K_IB blocks, row-major (a, c)
   std::vector<double> tau;
   std::vector<double> rhs, x;  // Dim per unknown, interleaved
+  MotionLinearSolver kind = MotionLinearSolver::Auto;  // resolved
 
   // The value index of K[Dim r + a][Dim u + c] for coupled entry e of row r: column Dim r + a of the
   // (symmetric) matrix holds, for each coupled entry of row r in order, the rows Dim u .. Dim u + Dim - 1.
@@ -91,8 +99,8 @@ ElasticMotion<Dim>::ElasticMotion(MotionTopology<Dim> topology, const std::vecto
       column_start[Dim * r + static_cast<std::size_t>(a) + 1] = static_cast<int>(position);
     }
   }
-  s.solver.set_pattern(Dim * n, column_start, row_index, resolved_elastic_solver<Dim>(options.solver), options.tolerance,
-                       options.max_iterations);
+  s.kind = resolved_elastic_solver<Dim>(options.solver, Dim * n);
+  s.solver.set_pattern(Dim * n, column_start, row_index, s.kind, options.tolerance, options.max_iterations);
   s.dirichlet_block.assign(kBlock * t.dirichlet_vertex.size(), 0.0);
   s.rhs.assign(Dim * n, 0.0);
   s.x.assign(Dim * n, 0.0);
@@ -120,6 +128,12 @@ void ElasticMotion<Dim>::update_geometry(const std::vector<Point3>& points) {
   else
     s.tau.assign(s.topology.n_elements(), 1.0);
   s.assemble(points);
+  if (s.kind == MotionLinearSolver::ConjugateGradientMultigrid) {  // the rigid-body modes of this geometry
+    std::vector<double> nodes(Dim * s.topology.n_unknowns());
+    for (std::size_t r = 0; r < s.topology.n_unknowns(); ++r)
+      for (std::size_t c = 0; c < static_cast<std::size_t>(Dim); ++c) nodes[Dim * r + c] = points[static_cast<std::size_t>(s.topology.unknown2vertex[r])][c];
+    s.solver.set_rigid_body_nodes(Dim, std::move(nodes));
+  }
   s.solver.factorize();
 }
 
@@ -131,7 +145,7 @@ LinearMotionReport ElasticMotion<Dim>::solve(std::vector<Point3>& displacement) 
   EVOMESH_ASSERT(displacement.size() == t.n_vertices);
   LinearMotionReport report;
   report.n_unknowns = Dim * t.n_unknowns();
-  report.solver = resolved_elastic_solver<Dim>(s.options.solver);
+  report.solver = s.kind;
   if (t.n_unknowns() == 0) return report;
   for (std::size_t r = 0; r < t.n_unknowns(); ++r) {
     double b[Dim] = {};

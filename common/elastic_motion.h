@@ -42,9 +42,10 @@
 
 namespace evomesh {
 
-/// What Auto means for elasticity in dimension Dim: 2D SparseCholesky, 3D CG with incomplete Cholesky.
+/// What Auto means for elasticity in dimension Dim with n_unknowns scalar unknowns: 2D SparseCholesky
+/// up to 1e5, CG with the rigid-body multigrid above; 3D CG with incomplete Cholesky.
 template <int Dim>
-MotionLinearSolver resolved_elastic_solver(MotionLinearSolver solver);
+MotionLinearSolver resolved_elastic_solver(MotionLinearSolver solver, std::size_t n_unknowns);
 
 /// The elastic scheme for one movement stage (the protocol of laplace_motion.h).
 template <int Dim>

@@ -18,6 +18,7 @@
 // number, ~ 1/h).
 #pragma once
 
+#include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
@@ -29,14 +30,58 @@ namespace evomesh {
 
 inline constexpr Eigen::Index kMultigridCoarseSize = 1500;  // unknowns of the factorized coarsest level
 
+/// The near null space of a matrix whose unknowns come in blocks of `block` consecutive ones (the
+/// Dim displacement components of a vertex, interleaved): column c of `modes` is mode c at every
+/// unknown. Empty: a scalar problem whose near null space is the constants.
+struct NearNullSpace {
+  int block = 1;
+  Eigen::MatrixXd modes;
+};
+
+/// The rigid-body modes of linear elasticity at the nodes `points` (x, y[, z] each; dim unknowns per
+/// node, interleaved), about the nodes' centroid and divided by their extent so that every mode is
+/// of order one: 2D the two translations and the rotation (-y, x); 3D three translations and three
+/// rotations. A rigid motion strains nothing, so K times each mode is zero up to the Dirichlet rows.
+NearNullSpace rigid_body_modes(int dim, const std::vector<double>& points);
+
+/// Smoothed aggregation for blocked unknowns with a given near null space (Vanek, Mandel, Brezina
+/// 1996, section 3): the strength of node J for node I from the Frobenius norms of the blocks,
+/// |A_IJ| >= theta sqrt(|A_II| |A_JJ|); the same three aggregation passes on the nodes; the tentative
+/// prolongation T from a QR factorisation of each aggregate's rows of the modes (T's block the
+/// orthonormal Q, the coarse modes the R; a mode that depends on the others there, a rotation seen
+/// by a single node, is dropped, so coarse nodes have 1 to m unknowns); P = (I - omega D^-1 A) T.
+/// `node_start` holds each node's first unknown (n_nodes + 1 entries); on return `coarse_start` and
+/// `coarse_modes` describe the next level. Returns P.
+Eigen::SparseMatrix<double, Eigen::ColMajor, int> block_prolongation(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& a,
+                                                                     const Eigen::VectorXd& inverse_diagonal, double theta,
+                                                                     const std::vector<int>& node_start, const Eigen::MatrixXd& modes,
+                                                                     std::vector<int>& coarse_start, Eigen::MatrixXd& coarse_modes);
+
+/// The greedy aggregation of the essay's three passes on a graph of n nodes in compressed rows
+/// (node i's neighbours neighbour[start[i] .. start[i + 1]), entry k strong when strong[k]): the
+/// aggregate of every node in `aggregate`, numbered from 0; returns their number.
+int aggregate_nodes(Eigen::Index n, const int* start, const int* neighbour, const std::vector<char>& strong, std::vector<int>& aggregate);
+
 /// The hierarchy of one matrix and its V-cycle (see the essay above).
 class MultigridPreconditioner {
 public:
-  bool setup(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& a) {
+  /// The scalar hierarchy (near null space: the constants) or, with `near_null_space` modes, the
+  /// blocked one (elasticity: common/elastic_motion.h).
+  bool setup(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& a, const NearNullSpace& near_null_space = {}) {
     levels_.clear();
     levels_.reserve(25);  // no reallocation: a Level (Eigen matrices) would be copied, not moved
     levels_.push_back(Level{a, {}, {}, {}, {}, {}, {}});
     double theta = 0.08;
+    const bool blocked = near_null_space.modes.size() > 0;
+    std::vector<int> node_start;
+    Eigen::MatrixXd modes;
+    if (blocked) {
+      const int b = near_null_space.block;
+      if (b < 1 || a.rows() % b != 0 || near_null_space.modes.rows() != a.rows()) return false;
+      node_start.resize(static_cast<std::size_t>(a.rows() / b) + 1);
+      for (std::size_t i = 0; i < node_start.size(); ++i) node_start[i] = b * static_cast<int>(i);
+      modes = near_null_space.modes;
+    }
     while (levels_.back().a.rows() > kMultigridCoarseSize && levels_.size() < 25) {
       Level& fine = levels_.back();
       const Eigen::Index n = fine.a.rows();
@@ -46,7 +91,16 @@ public:
         if (!(d > 0.0)) return false;
         fine.inverse_diagonal[i] = 1.0 / d;
       }
-      Eigen::SparseMatrix<double, Eigen::ColMajor, int> r = restriction(fine.a, fine.inverse_diagonal, theta);
+      Eigen::SparseMatrix<double, Eigen::ColMajor, int> r;
+      if (blocked) {
+        std::vector<int> coarse_start;
+        Eigen::MatrixXd coarse_modes;
+        r = block_prolongation(fine.a, fine.inverse_diagonal, theta, node_start, modes, coarse_start, coarse_modes).transpose();
+        node_start = std::move(coarse_start);
+        modes = std::move(coarse_modes);
+      } else {
+        r = restriction(fine.a, fine.inverse_diagonal, theta);
+      }
       if (r.rows() == 0 || r.rows() > (9 * n) / 10) break;  // coarsening stalled: factorize this level
       fine.p = r.transpose();
       Eigen::SparseMatrix<double, Eigen::ColMajor, int> ap = fine.a * fine.p;
@@ -107,43 +161,14 @@ private:
     const int* start = a.outerIndexPtr();
     const int* row = a.innerIndexPtr();
     const double* value = a.valuePtr();
-    auto strong = [&](Eigen::Index i, int k) {
-      const Eigen::Index j = row[k];
-      return j != i && std::abs(value[k]) >= theta * std::sqrt(1.0 / (inverse_diagonal[i] * inverse_diagonal[j]));
-    };
-    constexpr int kFree = -1;
-    std::vector<int> aggregate(static_cast<std::size_t>(n), kFree);
-    int n_aggregates = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {  // pass 1: roots whose strong neighbours are all free
-      if (aggregate[static_cast<std::size_t>(i)] != kFree) continue;
-      bool all_free = true, any = false;
-      for (int k = start[i]; k < start[i + 1] && all_free; ++k)
-        if (strong(i, k)) {
-          any = true;
-          all_free = aggregate[static_cast<std::size_t>(row[k])] == kFree;
-        }
-      if (!all_free || !any) continue;
-      aggregate[static_cast<std::size_t>(i)] = n_aggregates;
-      for (int k = start[i]; k < start[i + 1]; ++k)
-        if (strong(i, k)) aggregate[static_cast<std::size_t>(row[k])] = n_aggregates;
-      ++n_aggregates;
-    }
-    std::vector<int> first_pass = aggregate;
-    for (Eigen::Index i = 0; i < n; ++i) {  // pass 2: join a strong neighbour's first-pass aggregate
-      if (aggregate[static_cast<std::size_t>(i)] != kFree) continue;
-      for (int k = start[i]; k < start[i + 1]; ++k)
-        if (strong(i, k) && first_pass[static_cast<std::size_t>(row[k])] != kFree) {
-          aggregate[static_cast<std::size_t>(i)] = first_pass[static_cast<std::size_t>(row[k])];
-          break;
-        }
-    }
-    for (Eigen::Index i = 0; i < n; ++i) {  // pass 3: the rest, with their free strong neighbours
-      if (aggregate[static_cast<std::size_t>(i)] != kFree) continue;
-      aggregate[static_cast<std::size_t>(i)] = n_aggregates;
-      for (int k = start[i]; k < start[i + 1]; ++k)
-        if (strong(i, k) && aggregate[static_cast<std::size_t>(row[k])] == kFree) aggregate[static_cast<std::size_t>(row[k])] = n_aggregates;
-      ++n_aggregates;
-    }
+    std::vector<char> strong(static_cast<std::size_t>(a.nonZeros()), 0);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (int k = start[i]; k < start[i + 1]; ++k) {
+        const Eigen::Index j = row[k];
+        strong[static_cast<std::size_t>(k)] = j != i && std::abs(value[k]) >= theta * std::sqrt(1.0 / (inverse_diagonal[i] * inverse_diagonal[j]));
+      }
+    std::vector<int> aggregate;
+    const int n_aggregates = aggregate_nodes(n, start, row, strong, aggregate);
     // P = T - omega D^-1 A T, built as its transpose R = P^T in compressed columns: column i of R is
     // row i of P, whose entries sum -omega a_ij / a_ii over the aggregates of the neighbours j (plus 1
     // at i's own aggregate), so each column is assembled from column i of A alone.
@@ -185,18 +210,21 @@ private:
   }
 
   // Gauss-Seidel on level l, forward or backward: x_i <- (b_i - sum_{j != i} a_ij x_j) / a_ii, the
-  // row of i read from its column (the matrix is symmetric).
+  // row of i read from its column (the matrix is symmetric), written as the correction
+  // x_i += (b_i - sum_j a_ij x_j) / a_ii so that the inner loop has no branch.
   void gauss_seidel(Level& level, bool forward) {
     const Eigen::Index n = level.a.rows();
     const int* start = level.a.outerIndexPtr();
     const int* row = level.a.innerIndexPtr();
     const double* value = level.a.valuePtr();
+    double* x = level.x.data();
+    const double* b = level.b.data();
+    const double* inverse_diagonal = level.inverse_diagonal.data();
     for (Eigen::Index step = 0; step < n; ++step) {
       const Eigen::Index i = forward ? step : n - 1 - step;
-      double sum = level.b[i];
-      for (int k = start[i]; k < start[i + 1]; ++k)
-        if (row[k] != i) sum -= value[k] * level.x[row[k]];
-      level.x[i] = sum * level.inverse_diagonal[i];
+      double sum = b[i];
+      for (int k = start[i]; k < start[i + 1]; ++k) sum -= value[k] * x[row[k]];
+      x[i] += sum * inverse_diagonal[i];
     }
   }
 

@@ -51,11 +51,15 @@ struct SparseMotionSolver::Impl {
   bool stale = false;          // the coarse levels are those of an earlier matrix
   int fresh_iterations = -1;   // CG iterations of the first solve after the last set-up
 
+  int block = 0;                   // set_rigid_body_nodes: unknowns per node, 0 for a scalar system
+  std::vector<double> node_points;  // their points
+
   bool setup_multigrid() {
     rebuild = false;
     stale = false;
     fresh_iterations = -1;
-    return multigrid.setup(matrix);
+    if (block == 0) return multigrid.setup(matrix);
+    return multigrid.setup(matrix, rigid_body_modes(block, node_points));
   }
 };
 
@@ -89,6 +93,13 @@ void SparseMotionSolver::set_pattern(std::size_t n, const std::vector<int>& colu
     case MotionLinearSolver::ConjugateGradientMultigrid: break;  // the hierarchy depends on the values
     default: s.cg_diagonal.analyzePattern(s.matrix); break;
   }
+}
+
+void SparseMotionSolver::set_rigid_body_nodes(int block, std::vector<double> points) {
+  EVOMESH_ASSERT(block == 2 || block == 3);
+  EVOMESH_ASSERT(points.size() == static_cast<std::size_t>(impl_->matrix.rows()));
+  impl_->block = block;
+  impl_->node_points = std::move(points);
 }
 
 std::size_t SparseMotionSolver::n() const { return static_cast<std::size_t>(impl_->matrix.cols()); }

@@ -27,6 +27,10 @@ public:
   void set_pattern(std::size_t n, const std::vector<int>& column_start, const std::vector<int>& row_index,
                    MotionLinearSolver solver, double tolerance, int max_iterations);
   std::size_t n() const;
+  /// ConjugateGradientMultigrid on a blocked system (elasticity): the nodes' points, block values
+  /// each (x, y[, z]), from which the next set-up of the hierarchy takes the rigid-body modes
+  /// (common/multigrid.h). Without them the hierarchy is the scalar one.
+  void set_rigid_body_nodes(int block, std::vector<double> points);
   /// The values, in the order of the pattern: write them, then factorize().
   double* values();
   /// Factorises (direct) or prepares the preconditioner (CG). Returns false when it fails (the

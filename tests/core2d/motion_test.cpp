@@ -270,6 +270,46 @@ TEST_CASE("Elasticity with constant coefficients reproduces a linear displacemen
   }
 }
 
+TEST_CASE("Elasticity by CG with the rigid-body multigrid: the direct solver's answer in a few dozen iterations", "[motion]") {
+  FloatingPointTrap trap;
+  RectangleOptions big;
+  big.nx = big.ny = 71;  // 9,800 unknowns: a hierarchy of at least two levels (the coarsest at 1,500)
+  TriMesh fine = make_rectangle_mesh(big);
+  jiggle_interior(fine, 1.0 / 71, 0.2, 17);
+  CHECK(resolved_elastic_solver<2>(MotionLinearSolver::Auto, 100000) == MotionLinearSolver::SparseCholesky);
+  CHECK(resolved_elastic_solver<2>(MotionLinearSolver::Auto, 100001) == MotionLinearSolver::ConjugateGradientMultigrid);
+  for (double nu : {0.0, 0.3, 0.45}) {
+    // Constant coefficients: the linear field, exactly.
+    ElasticMotionOptions options;
+    options.poisson_ratio = nu;
+    options.variable_diffusivity = false;
+    options.solver = MotionLinearSolver::ConjugateGradientMultigrid;
+    options.tolerance = 1e-13;
+    std::vector<Point3> d = linear_boundary_data(fine);
+    const LinearMotionReport r = solve_elastic_motion(fine, d, options);
+    INFO("nu " << nu << ": " << r.cg_iterations << " iterations");
+    CHECK(r.converged);
+    CHECK(r.solver == MotionLinearSolver::ConjugateGradientMultigrid);
+    CHECK(r.cg_iterations > 1);
+    CHECK(r.cg_iterations < 60);
+    CHECK(max_interior_error(fine, d) < 1e-10);
+    // Eq (5)'s diffusivity (stiffness over orders of magnitude): the LDLT answer.
+    options.variable_diffusivity = true;
+    options.tolerance = 1e-12;
+    ElasticMotionOptions direct = options;
+    direct.solver = MotionLinearSolver::SparseCholesky;
+    std::vector<Point3> a = linear_boundary_data(fine), b = a;
+    const LinearMotionReport rv = solve_elastic_motion(fine, a, options);
+    solve_elastic_motion(fine, b, direct);
+    INFO("variable diffusivity: " << rv.cg_iterations << " iterations");
+    CHECK(rv.converged);
+    CHECK(rv.cg_iterations < 80);
+    double difference = 0.0;
+    for (std::size_t v = 0; v < a.size(); ++v) difference = std::max(difference, norm(sub(a[v], b[v])));
+    CHECK(difference < 1e-9);
+  }
+}
+
 // --- the Jacobi scheme (eqs 10-11) -----------------------------------------------------------------
 
 TEST_CASE("Jacobi reaches its tolerance, is exact for a translation but not for a linear field", "[motion]") {

@@ -335,6 +335,33 @@ TEST_CASE("3D elasticity with constant coefficients reproduces an affine displac
   CHECK(max_interior_error(holed, d) < 1e-10);
 }
 
+TEST_CASE("3D elasticity by CG with the rigid-body multigrid: CG with incomplete Cholesky's answer", "[core3d][motion]") {
+  FloatingPointTrap trap;
+  TetMesh jiggled = make_box_mesh(BoxOptions{0, 0, 0, 1, 1, 1, 12, 12, 12});  // 3,993 unknowns: two levels
+  jiggle_interior(jiggled, 1.0 / 12, 0.2, 19);
+  ElasticMotionOptions options;
+  options.variable_diffusivity = false;
+  options.solver = MotionLinearSolver::ConjugateGradientMultigrid;
+  options.tolerance = 1e-13;
+  std::vector<Point3> d = affine_boundary_data(jiggled);
+  const LinearMotionReport r = solve_elastic_motion(jiggled, d, options);
+  INFO(r.cg_iterations << " iterations");
+  CHECK(r.converged);
+  CHECK(r.cg_iterations > 1);
+  CHECK(r.cg_iterations < 60);
+  CHECK(max_interior_error(jiggled, d) < 1e-10);
+  options.variable_diffusivity = true;
+  options.tolerance = 1e-12;
+  ElasticMotionOptions ic = options;
+  ic.solver = MotionLinearSolver::ConjugateGradientIncompleteCholesky;
+  std::vector<Point3> a = affine_boundary_data(jiggled), b = a;
+  CHECK(solve_elastic_motion(jiggled, a, options).converged);
+  CHECK(solve_elastic_motion(jiggled, b, ic).converged);
+  double difference = 0.0;
+  for (std::size_t v = 0; v < a.size(); ++v) difference = std::max(difference, norm(sub(a[v], b[v])));
+  CHECK(difference < 1e-9);
+}
+
 // --- the Jacobi scheme (eqs 10-11) -----------------------------------------------------------------
 
 TEST_CASE("3D Jacobi converges to the affine field on the Kuhn box, is exact for a translation", "[core3d][motion]") {
