@@ -35,12 +35,14 @@
 // drifted upwards: the NACA 0012 gained 10% in 10,000 cycles). The Boundary source is the one for a
 // body that travels (common/dynamic_cycle.h).
 //
-// Cost: the reference mesh (a copy of the input, once); per rho stage dim Laplace solves (as the
-// Boundary source's one) and one short walk per vertex.
+// Cost: the reference mesh (a copy of the input, once); per rho stage one assembly and set-up of
+// the P1 Laplacian and a solve per coordinate (LaplaceMotion with tau = 1), and one short walk per
+// vertex.
 #pragma once
 
 #include "common/error.h"
 #include "common/field_set.h"
+#include "common/laplace_motion.h"
 #include "common/length_density.h"
 #include "common/moved_fields.h"
 #include "common/point.h"
@@ -96,15 +98,8 @@ public:
     int e = walker_.any_element();
     if (e < 0) return false;  // an empty reference: nothing to take rho from
     const std::size_t n = mesh.n_vertex_slots();
-    std::vector<double> carried(n, 0.0);  // extend_inside solves in rho
-    for (std::size_t v = 0; v < n; ++v)
-      if (mesh.is_vertex_live(static_cast<int>(v))) carried[v] = mesh.rho(static_cast<int>(v));
     extend_inside(mesh, f, laplace);
-    if (folded(mesh, f)) {
-      for (std::size_t v = 0; v < n; ++v)
-        if (mesh.is_vertex_live(static_cast<int>(v))) mesh.set_rho(static_cast<int>(v), carried[v]);
-      return false;
-    }
+    if (folded(mesh, f)) return false;  // every vertex keeps its carried rho
     const int n_reference = static_cast<int>(mesh_.n_element_slots());
     std::array<double, kNodes> lambda{};
     for (int v = 0; v < static_cast<int>(n); ++v) {
@@ -178,30 +173,22 @@ private:
   // X at the interior vertices: per coordinate, the P1 Laplace solution with the constrained
   // vertices' X as Dirichlet data, solved by the density solver with rho as its scratch (shifted to
   // be positive; the caller saves rho and sets it afterwards).
+  // X inside: the harmonic extension of the constrained vertices' X, all Dim coordinates on one
+  // matrix: the P1 Laplacian (tau = 1; in 2D the cotangent weights of the Boundary source's solve),
+  // assembled and set up once, by LaplaceMotion, whose Dirichlet vertices are these constrained ones.
   static void extend_inside(Mesh& mesh, int f, const LaplaceOptions& laplace) {
-    const std::size_t n = mesh.n_vertex_slots();
-    std::vector<std::uint8_t> on_boundary(n, 0);
-    mesh.for_each_constrained_facet([&](const auto& facet, int) {
-      for (int v : facet) on_boundary[static_cast<std::size_t>(v)] = 1;
-    });
-    // The Dim components share one matrix: its set-up is done once (LaplaceSolverCache).
-    LaplaceOptions options = laplace;
-    if (!options.cache) options.cache = std::make_shared<LaplaceSolverCache>();
-    for (int c = 0; c < Mesh::dim; ++c) {
-      double low = std::numeric_limits<double>::infinity(), high = -low;
-      for (std::size_t v = 0; v < n; ++v)
-        if (on_boundary[v]) {
-          low = std::min(low, mesh.field(static_cast<int>(v), f, c));
-          high = std::max(high, mesh.field(static_cast<int>(v), f, c));
-        }
-      if (!(low <= high)) return;  // no boundary: nothing to extend
-      const double shift = 1.0 + (high - low) - low;  // values in [1 + (high - low), 1 + 2 (high - low)]
-      for (std::size_t v = 0; v < n; ++v)
-        if (mesh.is_vertex_live(static_cast<int>(v))) mesh.set_rho(static_cast<int>(v), mesh.field(static_cast<int>(v), f, c) + shift);
-      MeshTraits<Mesh>::solve_density_interior(mesh, on_boundary, options);
-      for (std::size_t v = 0; v < n; ++v)
-        if (mesh.is_vertex_live(static_cast<int>(v)) && !on_boundary[v]) mesh.field(static_cast<int>(v), f, c) = mesh.rho(static_cast<int>(v)) - shift;
-    }
+    LaplaceMotionOptions options;
+    options.variable_diffusivity = false;
+    options.tolerance = laplace.tolerance;
+    options.max_iterations = laplace.max_iterations;
+    LaplaceMotion<Mesh::dim> extension(mesh, options);
+    std::vector<Point3> x(mesh.n_vertex_slots(), Point3{0, 0, 0});
+    for (std::size_t v = 0; v < x.size(); ++v)
+      if (mesh.is_vertex_live(static_cast<int>(v)))
+        for (int c = 0; c < 3; ++c) x[v][static_cast<std::size_t>(c)] = mesh.field(static_cast<int>(v), f, c);
+    extension.solve(x);
+    for (int v : extension.topology().unknown2vertex)
+      for (int c = 0; c < Mesh::dim; ++c) mesh.field(v, f, c) = x[static_cast<std::size_t>(v)][static_cast<std::size_t>(c)];
   }
 
   int scan(const Point3& x, std::array<double, kNodes>& lambda) const {
