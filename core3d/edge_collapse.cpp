@@ -262,6 +262,7 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
     if (s.cache_valid) {
       s.cached0 = v0;
       s.cached1 = v1;
+      s.cached_link = -1;
     }
   }
   s.ring.clear();
@@ -302,7 +303,10 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
       for (int x : s.link_vertices1)
         if (too_long(x)) return Refusal::Quality;
   }
-  if (!link_condition(mesh, v0, v1, s)) return Refusal::Topology;
+  // The link condition is the edge's, whichever way it collapses: once per pair while cached.
+  const bool link = s.cache_valid && s.cached_link >= 0 ? s.cached_link == 1 : link_condition(mesh, v0, v1, s);
+  if (s.cache_valid) s.cached_link = link ? 1 : 0;
+  if (!link) return Refusal::Topology;
 
   // Boundary shape: the changed boundary faces (those of v0 off the edge) get v1 for v0.
   if (b0) {
@@ -344,22 +348,27 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
       if (orient3d(x[0], x[1], x[2], x[3]) != Orientation::Positive || !usable_tetrahedron(x[0], x[1], x[2], x[3])) return Refusal::Inversion;
     }
 
-  // Quality: the changed tetrahedra after, against what they replace (themselves and the ring).
-  CollapseQuality before{180.0, 0.0}, result{180.0, 0.0};
+  // Quality: the changed tetrahedra after, against what they replace (themselves and the ring); the
+  // tetrahedra before are measured only when the result misses a bound (most collapses do not).
+  CollapseQuality result{180.0, 0.0};
   for (int t : s.star0) {
     const auto& tv = mesh.tet(t);
-    worsen(before, points_with(mesh, tv, -1, p));
     if (!holds(tv, v1)) worsen(result, points_with(mesh, tv, local_of(tv, v0), p));
   }
   if (!at_survivor)
     for (int t : s.star1) {
       const auto& tv = mesh.tet(t);
-      if (holds(tv, v0)) continue;
-      worsen(before, points_with(mesh, tv, -1, p));
-      worsen(result, points_with(mesh, tv, local_of(tv, v1), p));
+      if (!holds(tv, v0)) worsen(result, points_with(mesh, tv, local_of(tv, v1), p));
     }
-  if (result.min_dihedral_deg < options.min_dihedral_deg && result.min_dihedral_deg < before.min_dihedral_deg) return Refusal::Quality;
-  if (result.max_radius_ratio > options.max_radius_ratio && result.max_radius_ratio > before.max_radius_ratio) return Refusal::Quality;
+  if (result.min_dihedral_deg < options.min_dihedral_deg || result.max_radius_ratio > options.max_radius_ratio) {
+    CollapseQuality before{180.0, 0.0};
+    for (int t : s.star0) worsen(before, points_with(mesh, mesh.tet(t), -1, p));
+    if (!at_survivor)
+      for (int t : s.star1)
+        if (!holds(mesh.tet(t), v0)) worsen(before, points_with(mesh, mesh.tet(t), -1, p));
+    if (result.min_dihedral_deg < options.min_dihedral_deg && result.min_dihedral_deg < before.min_dihedral_deg) return Refusal::Quality;
+    if (result.max_radius_ratio > options.max_radius_ratio && result.max_radius_ratio > before.max_radius_ratio) return Refusal::Quality;
+  }
   if (after) *after = result;
   return Refusal::None;
 }
@@ -395,6 +404,7 @@ Refusal plan_collapse(const TetMesh& mesh, const BoundaryFeatures& features, int
   } scope{s};
   s.cache_valid = true;
   s.cached0 = s.cached1 = -1;
+  s.cached_link = -1;
   consider(a, b, pb);
   consider(b, a, pa);
   if (options.allow_midpoint && features.kind(a) == VertexKind::Interior && features.kind(b) == VertexKind::Interior)
@@ -426,7 +436,7 @@ int collapse_edge(TetMesh& mesh, BoundaryFeatures& features, const CollapsePlan&
     if (!holds(mesh.tet(t), v1)) s.changed_tets.push_back(t);
   }
   if (moves) {
-    vertex_star(mesh, v1, s.star_survivor);
+    vertex_star(mesh, v1, s.star_survivor, nullptr, &s);
     for (int t : s.star_survivor)
       if (!holds(mesh.tet(t), v0)) {
         patch.add_old(t);

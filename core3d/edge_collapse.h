@@ -116,6 +116,7 @@ struct CollapseScratch {
   // of the pair (cached0, cached1) stay valid while `cache_valid` (set and cleared there only).
   bool cache_valid = false;
   int cached0 = -1, cached1 = -1;
+  int cached_link = -1;  // the link condition of the cached pair (symmetric): -1 not yet tested, 0 fails, 1 holds
 };
 
 /// The tetrahedra holding vertex v (its star), found from its seed across the faces holding v and
