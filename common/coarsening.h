@@ -108,6 +108,47 @@ private:
   };
   void push(int element);
 
+  // An edge refused while the stars of both its ends are as they were is refused again: the plan
+  // depends on nothing else (the ends' stars, positions, rho and boundary kinds). Each vertex has a
+  // version, bumped for every vertex of the elements a collapse changes; a refusal is remembered
+  // with the versions of its two ends, in an open-addressing table (no allocation per check). An
+  // edge is shared by several marked elements (about five tetrahedra in 3D), which each tried it.
+  struct RefusedEdge {
+    std::uint64_t key = 0;  // (min << 32 | max) + 1; 0: empty
+    std::uint32_t version_a = 0, version_b = 0;
+    Refusal why = Refusal::None;
+  };
+  static std::uint64_t edge_key(int a, int b) {
+    const auto lo = static_cast<std::uint64_t>(std::min(a, b)), hi = static_cast<std::uint64_t>(std::max(a, b));
+    return ((lo << 32) | hi) + 1;
+  }
+  RefusedEdge* find_refused(std::uint64_t key) {
+    if (refused_.empty()) return nullptr;
+    const std::size_t mask = refused_.size() - 1;
+    for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> 20 & mask;; i = (i + 1) & mask) {
+      if (refused_[i].key == key) return &refused_[i];
+      if (refused_[i].key == 0) return nullptr;
+    }
+  }
+  void remember_refused(std::uint64_t key, std::uint32_t va, std::uint32_t vb, Refusal why) {
+    if (RefusedEdge* r = find_refused(key)) {
+      *r = RefusedEdge{key, va, vb, why};
+      return;
+    }
+    if (2 * (n_refused_edges_ + 1) > refused_.size()) {  // keep the load at most 1/2
+      std::vector<RefusedEdge> old(std::max<std::size_t>(1024, 2 * refused_.size()));
+      old.swap(refused_);
+      n_refused_edges_ = 0;
+      for (const RefusedEdge& r : old)
+        if (r.key != 0) remember_refused(r.key, r.version_a, r.version_b, r.why);
+    }
+    const std::size_t mask = refused_.size() - 1;
+    std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> 20 & mask;
+    while (refused_[i].key != 0) i = (i + 1) & mask;
+    refused_[i] = RefusedEdge{key, va, vb, why};
+    ++n_refused_edges_;
+  }
+
   Mesh& mesh_;
   Options options_;
   OperationObserver* observer_;
@@ -117,6 +158,9 @@ private:
   std::priority_queue<Entry> queue_;
   std::vector<int> changed_;
   std::vector<std::int64_t> ring_ids_;
+  std::vector<std::uint32_t> version_;  // per vertex slot (see RefusedEdge)
+  std::vector<RefusedEdge> refused_;
+  std::size_t n_refused_edges_ = 0;
   std::size_t n_collapses_ = 0;
   std::size_t n_refused_ = 0;
 };

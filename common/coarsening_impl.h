@@ -17,7 +17,8 @@ Coarsener<Mesh>::Coarsener(Mesh& mesh, const Options& options, OperationObserver
       observer_(observer),
       stage_(stage),
       marker_(marker ? std::move(marker) : Traits::size_marker(options.size_factor)),
-      collapser_(mesh, options_) {
+      collapser_(mesh, options_),
+      version_(mesh.n_vertex_slots(), 0) {
   for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e) push(e);
 }
 
@@ -51,10 +52,19 @@ StepStatus Coarsener<Mesh>::step() {
     std::stable_sort(order, order + kEdges, [&](int a, int b) { return length2[a] < length2[b]; });
     Refusal first_refusal = Refusal::None;
     for (int k : order) {
+      const std::array<int, 2> ends = collapser_.edge(e, k);
+      const std::uint64_t key = edge_key(ends[0], ends[1]);
+      const std::uint32_t va = version_[static_cast<std::size_t>(std::min(ends[0], ends[1]))];
+      const std::uint32_t vb = version_[static_cast<std::size_t>(std::max(ends[0], ends[1]))];
+      if (const RefusedEdge* known = find_refused(key); known && known->version_a == va && known->version_b == vb) {
+        if (first_refusal == Refusal::None) first_refusal = known->why;
+        continue;
+      }
       typename Traits::EdgeCollapser::Plan plan;
       const Refusal why = collapser_.plan(e, k, &plan);
       if (why != Refusal::None) {
         if (first_refusal == Refusal::None) first_refusal = why;
+        remember_refused(key, va, vb, why);
         continue;
       }
       const std::int64_t removed_id = mesh_.id(collapser_.removed(plan)), survivor_id = mesh_.id(collapser_.survivor(plan));
@@ -74,6 +84,9 @@ StepStatus Coarsener<Mesh>::step() {
         event.stage = stage_;
         observer_->on_operation(event);
       }
+      for (int c : changed_)
+        if (mesh_.is_element_live(c))
+          for (int v : mesh_.element_vertices(c)) ++version_[static_cast<std::size_t>(v)];
       for (int c : changed_) push(c);
       return StepStatus::Applied;
     }
