@@ -7,6 +7,8 @@
 //   bench_evomesh cycle-duct      --size H --scheme S W4 (S: jacobi, laplace, elastic; for experiments:
 //                                 --max-sweeps N, --budget-sigma B, --solver auto|multigrid,
 //                                 --jacobi-solver auto|sweeps|multigrid)
+//   bench_evomesh cycle-sphere    --size H --scheme S W9, one 3D DynamicCycle of sphere-in-box (the
+//                                 demo's mesh and rho at H), the sphere moved 0.5
 //   bench_evomesh motion-jacobi   --size H            W5, one Jacobi sweep on the W1 mesh
 //   bench_evomesh motion-laplace  --size H            W5, one variable-diffusivity Laplace solve
 //   bench_evomesh refine-cube     --size H            W6, the built-in box (unit cube) to rho = H
@@ -42,6 +44,7 @@
 #include "core2d/point_location.h"
 #include "core2d/vertex_insert.h"
 #include "core3d/box_mesh.h"
+#include "core3d/dynamic_cycle.h"
 #include "core3d/enrichment.h"
 #include "core3d/length_density.h"
 #include "core3d/mesh_info.h"
@@ -193,6 +196,20 @@ MotionScheme scheme_of(const std::string& s) {
   return MotionScheme::Jacobi;
 }
 
+// The stage split and counts of a cycle record (W4 and the 3D cycle).
+void cycle_details(Record& r, const CycleRecord& rec, double initial_elements, double mesh_s, bool failed) {
+  std::string st = "{";
+  for (int s = 0; s < kCycleStages; ++s) {
+    char b[96];
+    std::snprintf(b, sizeof b, "%s\"%s\": %.6g", s ? ", " : "", to_string(static_cast<CycleStage>(s)), rec.stage_seconds[static_cast<std::size_t>(s)]);
+    st += b;
+  }
+  r.raw("stage_seconds", st + "}").num("adaptation_share", rec.adaptation_share());
+  r.num("initial_elements", initial_elements).num("initial_mesh_seconds", mesh_s).num("substeps", static_cast<double>(rec.substeps));
+  r.num("rounds", rec.rounds).num("collapses", static_cast<double>(rec.collapses)).num("insertions", static_cast<double>(rec.insertions));
+  r.num("sigma_min", rec.sigma_min).raw("move_failed", failed ? "true" : "false");
+}
+
 Record cycle_duct(const Args& a, long rss0) {
   const double h = a.num("size", 0.006);
   const std::string scheme = a.str("scheme", "jacobi");
@@ -230,16 +247,53 @@ Record cycle_duct(const Args& a, long rss0) {
   Record r;
   r.str("workload", "cycle-duct").str("tool", "evomesh").str("scheme", scheme).num("size", h);
   finish(r, q, seconds, rss0);
-  std::string st = "{";
-  for (int s = 0; s < kCycleStages; ++s) {
-    char b[96];
-    std::snprintf(b, sizeof b, "%s\"%s\": %.6g", s ? ", " : "", to_string(static_cast<CycleStage>(s)), rec.stage_seconds[static_cast<std::size_t>(s)]);
-    st += b;
-  }
-  r.raw("stage_seconds", st + "}").num("adaptation_share", rec.adaptation_share());
-  r.num("initial_elements", initial_elements).num("initial_mesh_seconds", mesh_s).num("substeps", static_cast<double>(rec.substeps));
-  r.num("rounds", rec.rounds).num("collapses", static_cast<double>(rec.collapses)).num("insertions", static_cast<double>(rec.insertions));
-  r.num("sigma_min", rec.sigma_min).raw("move_failed", failed ? "true" : "false");
+  cycle_details(r, rec, initial_elements, mesh_s, failed);
+  return r;
+}
+
+// The 3D cycle: one DynamicCycle of sphere-in-box (the demo's mesh and rho, built here as
+// demos/demos.cpp does: the bench links the core only), the sphere moved 0.5 (one diameter).
+Record cycle_sphere(const Args& a, long rss0) {
+  const double h = a.num("size", 0.055);
+  const std::string scheme = a.str("scheme", "jacobi");
+  const int runs = static_cast<int>(a.num("runs", 3));
+  const double t_mesh0 = now_seconds();
+  core3d::MesherOptions mesher(h, h);
+  mesher.tag_size = {{4, 0.4 * h}};
+  mesher.rho_from_boundary = true;
+  mesher.coarsen_to_rho = true;
+  const core3d::TetMesh initial = core3d::mesh_domain(core3d::builtin_domain("sphere-in-box"), mesher);
+  const double mesh_s = now_seconds() - t_mesh0;
+  const double initial_elements = static_cast<double>(initial.n_tets());
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::translation_by(0.5, 0.0, 0.0));
+  DynamicCycleOptions<core3d::TetMesh> options;
+  options.motion.scheme = scheme_of(scheme);
+  options.rho.source = DensitySource::Uniform;
+  options.rho.uniform_length = h;
+  options.rho.tag_size = mesher.tag_size;
+  MeshInfo info;
+  CycleRecord rec;
+  bool failed = false;
+  int left = runs + (a.has("no-warmup") ? 0 : 1);
+  const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
+    core3d::TetMesh mesh = initial;
+    const Timed t0 = Timed::now();
+    DynamicCycle<core3d::TetMesh> cycle(mesh, motion, 1, options);
+    const bool ok = cycle.run();
+    const Timed t = Timed::now() - t0;
+    if (--left == 0) {
+      info = core3d::mesh_info(mesh);
+      if (!cycle.records().empty()) rec = cycle.records().front();
+      failed = !ok;
+    }
+    return t;
+  });
+  Record r;
+  r.str("workload", "cycle-sphere").str("tool", "evomesh").str("scheme", scheme).num("size", h);
+  r.timing(static_cast<double>(info.elements), seconds, rss0);
+  r.num("min_dihedral_deg", info.min_dihedral_deg).num("max_dihedral_deg", info.max_dihedral_deg).raw("valid", info.valid ? "true" : "false");
+  cycle_details(r, rec, initial_elements, mesh_s, failed);
   return r;
 }
 
@@ -565,6 +619,7 @@ int main(int argc, char** argv) {
     else if (a.workload == "mesh-boundary") r = mesh_boundary(a, rss0);
     else if (a.workload == "mesh-surface") r = mesh_surface(a, rss0);
     else if (a.workload == "cycle-duct") r = cycle_duct(a, rss0);
+    else if (a.workload == "cycle-sphere") r = cycle_sphere(a, rss0);
     else if (a.workload == "motion-jacobi") r = motion("jacobi", a, rss0);
     else if (a.workload == "motion-laplace") r = motion("laplace", a, rss0);
     else if (a.workload == "refine-cube") r = refine_cube(a, rss0);
@@ -572,7 +627,7 @@ int main(int argc, char** argv) {
     else if (a.workload == "sliver-removal") r = sliver_removal(a, rss0);
     else if (a.workload == "read-vtu") r = read_vtu(a, rss0);
     else {
-      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|mesh-boundary|mesh-surface|cycle-duct|motion-jacobi|motion-laplace|refine-cube|rho-duct|sliver-removal|read-vtu [--size H] [--points N] [--scheme S] [--max-sweeps N] [--budget-sigma B] [--solver auto|multigrid] [--domain D] [--x1 X] [--runs N] [--no-warmup]\n");
+      std::fprintf(stderr, "usage: bench_evomesh refine-square|refine-duct|delaunay-points|mesh-boundary|mesh-surface|cycle-duct|cycle-sphere|motion-jacobi|motion-laplace|refine-cube|rho-duct|sliver-removal|read-vtu [--size H] [--points N] [--scheme S] [--max-sweeps N] [--budget-sigma B] [--solver auto|multigrid] [--domain D] [--x1 X] [--runs N] [--no-warmup]\n");
       return 2;
     }
     std::cout << r.json() << std::endl;

@@ -4,7 +4,7 @@ VmHWM is the workload's own peak; collects the JSON objects, prints the table, w
 OUT/results.json (the list of records), OUT/summary.json (ratios, the scaling fit) and
 OUT/table.txt. Benchmarks, not tests: nothing is asserted, a failed workload is reported and skipped.
 
-usage: run_bench.py BUILD_BENCH_DIR OUT_DIR [--quick] [--only W1,W2,...]   (W1 W2 W3 W4 W5 W6 W7 W8 scaling read-vtu memory)
+usage: run_bench.py BUILD_BENCH_DIR OUT_DIR [--quick] [--only W1,W2,...]   (W1 W2 W3 W4 W5 W6 W7 W8 W9 scaling read-vtu memory)
 """
 import json
 import math
@@ -47,6 +47,11 @@ W7 = 0.008 if quick else 0.0026
 # W8: `evomesh mesh FILE` on the icosphere's 81920 triangles (level 6): ~1e6 tetrahedra at H = 0.036;
 # level 4 (5120 triangles) at H = 0.08 in --quick.
 W8, W8_LEVEL = (0.08, 4) if quick else (0.036, 6)
+# W9: one 3D cycle of sphere-in-box per scheme (the mesh and rho of `evomesh demo sphere-in-box
+# --size H`): ~1e6 tetrahedra at H = 0.055 (meshing them takes minutes, so one run, no warm-up),
+# ~2e4 at 0.2 in --quick.
+W9 = 0.2 if quick else float(os.environ.get("EVOMESH_BENCH_W9_SIZE", "0.055"))
+W9_TIMING = ["--runs", "1", "--no-warmup"]
 if quick:
     W1, W2, W3, W4 = 0.005, 0.04, 100000, 0.03
     W4_ELASTIC = 0.03
@@ -172,6 +177,12 @@ if want("W4"):
             r["size_note"] = (f"run at H = {h} instead of {W4}: " + ("EVOMESH_BENCH_ELASTIC_SIZE"
                               if scheme == "elastic" and h == W4_ELASTIC else f"the run at H = {W4} did not finish within {W4_TIMEOUT} s"))
 
+if want("W9"):
+    for scheme in ["jacobi", "laplace", "elastic"]:
+        r = run(f"W9 {scheme}", [EVO, "cycle-sphere", "--size", str(W9), "--scheme", scheme] + W9_TIMING, timeout=3600)
+        if r:
+            r["runs_note"] = "1 run, no warm-up"
+
 # The ratios: evomesh against its peer on the same workload, per element (the counts differ a little).
 summary = {"quick": quick, "huge_pages": HUGEPAGES, "ratios": [], "failures": failures}
 for r in records:
@@ -233,9 +244,9 @@ notes = ["evomesh/peer: evomesh seconds per element over the peer's (above 1: ev
          "seconds: " + ("ONE run, no warm-up (--quick)" if quick else "median of 3 runs after one warm-up"),
          "malloc: " + ("transparent huge pages for every tool (GLIBC_TUNABLES=glibc.malloc.hugetlb=1; EVOMESH_BENCH_HUGEPAGES=0: glibc defaults)" if HUGEPAGES else "glibc defaults (EVOMESH_BENCH_HUGEPAGES=0)")]
 for r in records:
-    if r["workload"] == "cycle-duct":
+    if r["workload"] in ("cycle-duct", "cycle-sphere"):
         st = r["stage_seconds"]
-        notes.append(f"cycle-duct [{r['scheme']}] H={r['size']}: adaptation share {100 * r['adaptation_share']:.1f}%, stages "
+        notes.append(f"{r['workload']} [{r['scheme']}] H={r['size']}: adaptation share {100 * r['adaptation_share']:.1f}%, stages "
                      + ", ".join(f"{k} {v:.2f}s" for k, v in st.items()) + f", {r['substeps']:.0f} substeps, {r['rounds']:.0f} rounds"
                      + (f" ({r['size_note']})" if "size_note" in r else ""))
     if r["tool"] == "cgal" and r["workload"].startswith("refine"):
