@@ -269,6 +269,7 @@ Record cycle_sphere(const Args& a, long rss0) {
   motion.set(4, TagMotion::translation_by(0.5, 0.0, 0.0));
   DynamicCycleOptions<core3d::TetMesh> options;
   options.motion.scheme = scheme_of(scheme);
+  if (a.str("solver", "auto") == "multigrid") options.motion.elastic.solver = options.motion.laplace.solver = MotionLinearSolver::ConjugateGradientMultigrid;
   options.rho.source = DensitySource::Uniform;
   options.rho.uniform_length = h;
   options.rho.tag_size = mesher.tag_size;

@@ -257,8 +257,7 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
   } else if (!cached) {
     vertex_star(mesh, v0, s.star0, &s.faces0, &s);
     vertex_star(mesh, v1, s.star1, &s.faces1, &s);
-    build_link_vertices(mesh, v0, s.star0, s.faces0, s.link_vertices0);
-    build_link_vertices(mesh, v1, s.star1, s.faces1, s.link_vertices1);
+    s.links_built = false;
     if (s.cache_valid) {
       s.cached0 = v0;
       s.cached1 = v1;
@@ -297,14 +296,33 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
     auto too_long = [&](int x) {
       return x != kGhost && x != v0 && x != v1 && distance(p, mesh.point(x)) > options.max_edge_factor * 0.5 * (rho1 + mesh.rho(x));
     };
-    for (int x : s.link_vertices0)
-      if ((!at_survivor || !std::binary_search(s.link_vertices1.begin(), s.link_vertices1.end(), x)) && too_long(x)) return Refusal::Quality;
+    // The link vertices from the stars directly (a vertex may be tested more than once): at the
+    // survivor, those of v0's link that are not in v1's (marked first).
+    if (s.vertex_stamp.size() < mesh.n_vertices()) s.vertex_stamp.resize(mesh.n_vertices(), 0u);
+    if (++s.vertex_current == 0) {
+      std::fill(s.vertex_stamp.begin(), s.vertex_stamp.end(), 0u);
+      s.vertex_current = 1;
+    }
+    const unsigned in_link1 = s.vertex_current;
+    if (at_survivor)
+      for (int t : s.star1)
+        for (int x : mesh.tet(t)) s.vertex_stamp[at(x)] = in_link1;
+    for (int t : s.star0)
+      for (int x : mesh.tet(t))
+        if ((!at_survivor || s.vertex_stamp[at(x)] != in_link1) && too_long(x)) return Refusal::Quality;
     if (!at_survivor)
-      for (int x : s.link_vertices1)
-        if (too_long(x)) return Refusal::Quality;
+      for (int t : s.star1)
+        for (int x : mesh.tet(t))
+          if (too_long(x)) return Refusal::Quality;
   }
   // The link condition is the edge's, whichever way it collapses: once per pair while cached.
-  const bool link = s.cache_valid && s.cached_link >= 0 ? s.cached_link == 1 : link_condition(mesh, v0, v1, s);
+  const bool known = s.cache_valid && s.cached_link >= 0;
+  if (!known && !s.links_built) {
+    build_link_vertices(mesh, v0, s.star0, s.faces0, s.link_vertices0);
+    build_link_vertices(mesh, v1, s.star1, s.faces1, s.link_vertices1);
+    s.links_built = s.cache_valid;
+  }
+  const bool link = known ? s.cached_link == 1 : link_condition(mesh, v0, v1, s);
   if (s.cache_valid) s.cached_link = link ? 1 : 0;
   if (!link) return Refusal::Topology;
 

@@ -117,6 +117,9 @@ struct CollapseScratch {
   bool cache_valid = false;
   int cached0 = -1, cached1 = -1;
   int cached_link = -1;  // the link condition of the cached pair (symmetric): -1 not yet tested, 0 fails, 1 holds
+  bool links_built = false;  // link_vertices0/1 are those of star0/1 (built only for the link condition)
+  std::vector<unsigned> vertex_stamp;  // per vertex slot: the length test's marks
+  unsigned vertex_current = 0;
 };
 
 /// The tetrahedra holding vertex v (its star), found from its seed across the faces holding v and
