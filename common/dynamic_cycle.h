@@ -183,7 +183,6 @@ private:
   bool partial_ = false;  // the current round's move stopped short: another round follows
   int settled_ = 0;       // settling rounds done in this cycle
   bool rho_done_ = false;
-  bool extension_current_ = false;  // Input: the reference positions inside were extended since the last move
   CycleCoarseningMarker<Mesh> marker_;
   typename Traits::BoundaryReference boundary_reference_;  // the boundary when the move began
   std::unique_ptr<MeshMover<Mesh>> mover_;

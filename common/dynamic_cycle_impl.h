@@ -60,10 +60,10 @@ void DynamicCycle<Mesh>::update_rho() {
       apply_size_bounds(mesh_, options_.rho);
       break;
     case DensitySource::Input:  // the reference grading, transported with the boundary
-      // A settling round moved nothing: X inside is still the extension of the boundary's, its
-      // new vertices interpolated (the next move's rho stage extends it again, from the boundary).
-      options_.input_reference->evaluate(mesh_, options_.rho.laplace, !extension_current_);
-      extension_current_ = true;
+      // Every rho stage extends X again, the settling rounds' too: taking their interior X as
+      // interpolated at the new vertices (they move nothing) saved two of W4's four extensions
+      // but let the NACA 0012 soak creep to 10.1% (9.0% with every stage extended).
+      options_.input_reference->evaluate(mesh_, options_.rho.laplace);
       apply_tag_sizes(mesh_, options_.rho.tag_size);
       apply_size_bounds(mesh_, options_.rho);
       break;
@@ -124,7 +124,6 @@ void DynamicCycle<Mesh>::end_stage() {
       marker_.record_move(mesh_, mover_->sigma_min());
       if (!options_.velocity_field.empty()) add_velocity(mover_->start_positions());
       ReferenceGrading<Mesh>::restore(mesh_, reference_positions_);  // undo the mover's resampling
-      extension_current_ = false;
       mover_.reset();
       break;
     case CycleStage::Coarsen:

@@ -92,15 +92,13 @@ public:
   /// The rho stage: X inside from the boundary's (harmonic extension), then rho = rho_ref(X) at
   /// every live vertex. Where the map folds or distorts an element beyond kFoldRatio, every vertex
   /// keeps its carried rho instead (see the header) and the result is false.
-  /// With `extend` false the interior's X is taken as it is (interpolated at new vertices): the
-  /// dynamic cycle's settling rounds, which move nothing.
-  bool evaluate(Mesh& mesh, const LaplaceOptions& laplace, bool extend = true) const {
+  bool evaluate(Mesh& mesh, const LaplaceOptions& laplace) const {
     const int f = mesh.find_field(kReferencePositionField), g = mesh.find_field(kReferenceElementField);
     EVOMESH_ASSERT_MSG(f >= 0 && g >= 0, "ReferenceGrading::evaluate: the mesh has no reference positions");
     int e = walker_.any_element();
     if (e < 0) return false;  // an empty reference: nothing to take rho from
     const std::size_t n = mesh.n_vertex_slots();
-    if (extend) extend_inside(mesh, f, laplace);
+    extend_inside(mesh, f, laplace);
     if (folded(mesh, f)) return false;  // every vertex keeps its carried rho
     const int n_reference = static_cast<int>(mesh_.n_element_slots());
     std::array<double, kNodes> lambda{};
