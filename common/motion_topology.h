@@ -99,13 +99,16 @@ MotionTopology<Mesh::dim> build_motion_topology(const Mesh& mesh) {
   t.coupled_start.assign(n_unknowns + 1, 0);
   t.dirichlet_start.assign(n_unknowns + 1, 0);
   t.coupled_unknown.reserve((Mesh::dim == 2 ? 7 : 16) * n_unknowns);
+  t.element2entry.assign(kNodes * kNodes * t.elements.size(), -1);
   std::vector<int> coupled, dirichlet;
   std::vector<int> stamp(n, -1);  // stamp[w] == r: w already listed in row r
+  std::vector<int> entry_of(n);   // ... and its entry of row r (element2entry's code)
   for (std::size_t r = 0; r < n_unknowns; ++r) {
     coupled.clear();
     dirichlet.clear();
     const int v = t.unknown2vertex[r];
-    for (int e = element_start[static_cast<std::size_t>(v)]; e < element_start[static_cast<std::size_t>(v) + 1]; ++e) {
+    const int first = element_start[static_cast<std::size_t>(v)], last = element_start[static_cast<std::size_t>(v) + 1];
+    for (int e = first; e < last; ++e) {
       const std::size_t k = static_cast<std::size_t>(vertex2element[static_cast<std::size_t>(e)]);
       for (int i = 0; i < kNodes; ++i) {
         const int w = t.element2vertex[kNodes * k + static_cast<std::size_t>(i)];
@@ -120,36 +123,22 @@ MotionTopology<Mesh::dim> build_motion_topology(const Mesh& mesh) {
     }
     std::sort(coupled.begin(), coupled.end());
     std::sort(dirichlet.begin(), dirichlet.end());
+    const int coupled_base = static_cast<int>(t.coupled_unknown.size()), dirichlet_base = static_cast<int>(t.dirichlet_vertex.size());
+    for (std::size_t q = 0; q < coupled.size(); ++q)
+      entry_of[static_cast<std::size_t>(t.unknown2vertex[static_cast<std::size_t>(coupled[q])])] = coupled_base + static_cast<int>(q);
+    for (std::size_t q = 0; q < dirichlet.size(); ++q) entry_of[static_cast<std::size_t>(dirichlet[q])] = -2 - (dirichlet_base + static_cast<int>(q));
     t.coupled_unknown.insert(t.coupled_unknown.end(), coupled.begin(), coupled.end());
     t.dirichlet_vertex.insert(t.dirichlet_vertex.end(), dirichlet.begin(), dirichlet.end());
     t.coupled_start[r + 1] = static_cast<int>(t.coupled_unknown.size());
     t.dirichlet_start[r + 1] = static_cast<int>(t.dirichlet_vertex.size());
-  }
-
-  t.element2entry.assign(kNodes * kNodes * t.elements.size(), -1);
-  for (std::size_t k = 0; k < t.elements.size(); ++k) {
-    for (int i = 0; i < kNodes; ++i) {
-      const int r = t.vertex2unknown[static_cast<std::size_t>(t.element2vertex[kNodes * k + static_cast<std::size_t>(i)])];
-      if (r < 0) continue;
-      for (int j = 0; j < kNodes; ++j) {
-        const int w = t.element2vertex[kNodes * k + static_cast<std::size_t>(j)];
-        const int u = t.vertex2unknown[static_cast<std::size_t>(w)];
-        int entry;
-        if (u >= 0) {
-          const auto first = t.coupled_unknown.begin() + t.coupled_start[static_cast<std::size_t>(r)];
-          const auto last = t.coupled_unknown.begin() + t.coupled_start[static_cast<std::size_t>(r) + 1];
-          const auto it = std::lower_bound(first, last, u);
-          EVOMESH_ASSERT(it != last && *it == u);
-          entry = static_cast<int>(it - t.coupled_unknown.begin());
-        } else {
-          const auto first = t.dirichlet_vertex.begin() + t.dirichlet_start[static_cast<std::size_t>(r)];
-          const auto last = t.dirichlet_vertex.begin() + t.dirichlet_start[static_cast<std::size_t>(r) + 1];
-          const auto it = std::lower_bound(first, last, w);
-          EVOMESH_ASSERT(it != last && *it == w);
-          entry = -2 - static_cast<int>(it - t.dirichlet_vertex.begin());
-        }
-        t.element2entry[kNodes * kNodes * k + kNodes * static_cast<std::size_t>(i) + static_cast<std::size_t>(j)] = entry;
-      }
+    // Row r of every element around v: the entries of its corners, looked up (no search).
+    for (int e = first; e < last; ++e) {
+      const std::size_t k = static_cast<std::size_t>(vertex2element[static_cast<std::size_t>(e)]);
+      int i = 0;
+      while (t.element2vertex[kNodes * k + static_cast<std::size_t>(i)] != v) ++i;
+      for (int j = 0; j < kNodes; ++j)
+        t.element2entry[kNodes * kNodes * k + kNodes * static_cast<std::size_t>(i) + static_cast<std::size_t>(j)] =
+            entry_of[static_cast<std::size_t>(t.element2vertex[kNodes * k + static_cast<std::size_t>(j)])];
     }
   }
   return t;
