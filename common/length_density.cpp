@@ -146,51 +146,17 @@ using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 // natural ordering (the mesh's own): with AMD ordering it was five times slower in 2D.
 constexpr std::size_t kDirectLimit2d = 100000;  // unknowns: LDLT up to this, CG+multigrid above
 
-}  // namespace
-
-struct LaplaceSolverCache::Impl {
-  SparseMatrix matrix;            // the matrix the set-up below is for
-  LaplaceSolver solver = LaplaceSolver::Auto;
-  bool ready = false;             // the set-up of `matrix` is done (and succeeded)
-  int reuses = 0;
-  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
-  MultigridPreconditioner multigrid;
-
-  // Keeps the set-up when `a` is bit for bit `matrix` (and the solver the same); forgets it otherwise.
-  void meet(const SparseMatrix& a, LaplaceSolver kind) {
-    const auto same = [](const auto* x, const auto* y, Eigen::Index n) { return n == 0 || std::equal(x, x + n, y); };
-    if (ready && kind == solver && a.rows() == matrix.rows() && a.nonZeros() == matrix.nonZeros() &&
-        same(a.outerIndexPtr(), matrix.outerIndexPtr(), a.outerSize() + 1) &&
-        same(a.innerIndexPtr(), matrix.innerIndexPtr(), a.nonZeros()) &&
-        same(a.valuePtr(), matrix.valuePtr(), a.nonZeros())) {
-      ++reuses;
-      return;
-    }
-    ready = false;
-    solver = kind;
-    matrix = a;
-  }
-};
-
-LaplaceSolverCache::LaplaceSolverCache() : impl(std::make_unique<Impl>()) {}
-LaplaceSolverCache::~LaplaceSolverCache() = default;
-int LaplaceSolverCache::reuses() const { return impl->reuses; }
-
-namespace {
-
 LaplaceSolver choose_solver(LaplaceSolver asked, int dimension, std::size_t n) {
   if (asked != LaplaceSolver::Auto) return asked;
   if (dimension == 3) return LaplaceSolver::ConjugateGradientDiagonal;
   return n <= kDirectLimit2d ? LaplaceSolver::SparseCholesky : LaplaceSolver::ConjugateGradientMultigrid;
 }
 
-// The hierarchy (or the cached one of the same matrix), then preconditioned CG (common/multigrid.h).
+// The hierarchy, then preconditioned CG (common/multigrid.h).
 bool run_multigrid_cg(const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, const LaplaceOptions& options,
-                      LaplaceReport& report, LaplaceSolverCache::Impl* cache) {
-  MultigridPreconditioner local;
-  MultigridPreconditioner& m = cache ? cache->multigrid : local;
-  if (!(cache && cache->ready) && !m.setup(a)) return false;
-  if (cache) cache->ready = true;
+                      LaplaceReport& report) {
+  MultigridPreconditioner m;
+  if (!m.setup(a)) return false;
   const MultigridCgResult r = multigrid_cg(m, a, b, x, options.tolerance, options.max_iterations);
   report.iterations = r.iterations;
   report.converged = r.converged;
@@ -234,25 +200,14 @@ LaplaceReport solve_laplace_system(const LaplaceSystem& system, std::vector<doub
   const Eigen::Map<const Eigen::VectorXd> b(system.rhs.data(), n);
   Eigen::VectorXd solution = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
 
-  LaplaceSolverCache::Impl* cache = nullptr;
-  if (options.cache && (report.solver == LaplaceSolver::SparseCholesky || report.solver == LaplaceSolver::ConjugateGradientMultigrid)) {
-    cache = options.cache->impl.get();
-    cache->meet(matrix, report.solver);
-  }
   if (report.solver == LaplaceSolver::SparseCholesky) {
-    Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> local;
-    auto& ldlt = cache ? cache->ldlt : local;
-    if (!(cache && cache->ready)) ldlt.compute(matrix);
-    if (ldlt.info() == Eigen::Success) {
-      if (cache) cache->ready = true;
-      solution = ldlt.solve(b);
-    } else {
-      report.solver = LaplaceSolver::ConjugateGradientDiagonal;  // not SPD: a degenerate mesh
-    }
+    Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(matrix);
+    if (ldlt.info() == Eigen::Success) solution = ldlt.solve(b);
+    else report.solver = LaplaceSolver::ConjugateGradientDiagonal;  // not SPD: a degenerate mesh
   }
   if (report.solver == LaplaceSolver::ConjugateGradientMultigrid) {
     // A hierarchy that cannot be built (a zero diagonal, a singular coarse matrix): fall back.
-    if (!run_multigrid_cg(matrix, b, solution, options, report, cache)) report.solver = LaplaceSolver::ConjugateGradientDiagonal;
+    if (!run_multigrid_cg(matrix, b, solution, options, report)) report.solver = LaplaceSolver::ConjugateGradientDiagonal;
   }
   if (report.solver == LaplaceSolver::ConjugateGradientIncompleteCholesky) {
     Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper,

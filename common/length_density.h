@@ -88,7 +88,6 @@
 #include <functional>
 #include <limits>
 #include <map>
-#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -115,28 +114,11 @@ enum class LaplaceSolver {
 
 const char* to_string(LaplaceSolver solver);
 
-/// The factorisation (SparseCholesky) or multigrid hierarchy of the last matrix solve_laplace_system
-/// was given, kept for the next solve when its matrix is bit for bit the same: the components of a
-/// harmonic extension share one matrix (common/reference_grading.h solves Dim of them per rho
-/// stage), and the set-up is most of a solve (5.8e5 unknowns: the hierarchy 0.6 s, CG 0.3 s). One
-/// cache per sequence of solves; not for concurrent use.
-class LaplaceSolverCache {
-public:
-  LaplaceSolverCache();
-  ~LaplaceSolverCache();
-  LaplaceSolverCache(const LaplaceSolverCache&) = delete;
-  LaplaceSolverCache& operator=(const LaplaceSolverCache&) = delete;
-  int reuses() const;  // solves that found their matrix here
-  struct Impl;
-  std::unique_ptr<Impl> impl;
-};
-
 struct LaplaceOptions {
   LaplaceSolver solver = LaplaceSolver::Auto;  // see LaplaceSolver
   double tolerance = 1e-10;  // CG: stop when |b - K x| <= tolerance |b| (a density needs no more)
   int max_iterations = 0;    // CG: iteration cap; 0 means Eigen's default, twice the unknowns
                              // (CG+multigrid: twice the unknowns, at most 1000)
-  std::shared_ptr<LaplaceSolverCache> cache;  // not null: reuse the set-up of an identical matrix
 };
 
 /// What a Laplace solve did. A CG that stops before its tolerance is a value here, not an error:
