@@ -61,15 +61,18 @@ Eigen::SparseMatrix<double, Eigen::ColMajor, int> block_prolongation(const Eigen
 
   // The node graph: |A_IJ|_F^2 gathered over the columns of node I (the matrix is symmetric).
   std::vector<double> norm2(static_cast<std::size_t>(n_nodes), 0.0), diagonal(static_cast<std::size_t>(n_nodes), 0.0);
-  std::vector<int> touched, graph_start(1, 0), graph;
+  std::vector<int> touched, graph_start(1, 0), graph, seen(static_cast<std::size_t>(n_nodes), -1);  // seen[j] == i: in touched
   std::vector<double> graph_norm;
   for (Eigen::Index i = 0; i < n_nodes; ++i) {
     touched.clear();
     for (int d = node_start[static_cast<std::size_t>(i)]; d < node_start[static_cast<std::size_t>(i) + 1]; ++d)
       for (int k = start[d]; k < start[d + 1]; ++k) {
         const std::size_t j = static_cast<std::size_t>(node_of[static_cast<std::size_t>(row[k])]);
-        if (norm2[j] == 0.0) touched.push_back(static_cast<int>(j));
-        norm2[j] += value[k] * value[k] + 1e-300;  // nonzero once touched, even for an explicit zero
+        if (seen[j] != static_cast<int>(i)) {
+          seen[j] = static_cast<int>(i);
+          touched.push_back(static_cast<int>(j));
+        }
+        norm2[j] += value[k] * value[k];
       }
     std::sort(touched.begin(), touched.end());
     for (int j : touched) {
