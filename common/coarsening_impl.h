@@ -40,6 +40,7 @@ StepStatus Coarsener<Mesh>::step() {
     const int e = entry.element;
     if (!mesh_.is_element_live(e) || !Traits::same_element(mesh_.element_vertices(e), entry.vertices)) continue;
     if (!(marker_(mesh_, e) > 0.0)) continue;
+    collapser_.begin_element();
 
     // Edges shortest first.
     double length2[kEdges];

@@ -85,6 +85,7 @@ public:
   EdgeCollapser(TriMesh& mesh, const CoarseningOptions& options) : mesh_(mesh), options_(options.collapse) {}
   /// The end vertices of local edge k of face f: (from, to) of its halfedge.
   std::array<int, 2> edge(int f, int k) const;
+  void begin_element() {}  // the 3D collapser keeps the element's stars; a planar one needs nothing
   Refusal plan(int f, int k, Plan* plan) const;
   int removed(const Plan& plan) const { return mesh_.from_vertex_handle(plan.halfedge).idx(); }
   int survivor(const Plan& plan) const { return mesh_.to_vertex_handle(plan.halfedge).idx(); }

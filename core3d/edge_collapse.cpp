@@ -234,6 +234,26 @@ bool vertex_star(const TetMesh& mesh, int v, std::vector<int>& star, std::vector
   return boundary;
 }
 
+namespace {
+// v's star and boundary faces, from the element's cache when it is on (CollapseScratch::star_cache).
+void cached_star(const TetMesh& mesh, int v, std::vector<int>& star, std::vector<int>& faces, CollapseScratch& s) {
+  if (s.star_cache_on)
+    for (int i = 0; i < s.n_star_cache; ++i)
+      if (s.star_cache[at(i)].vertex == v) {
+        star = s.star_cache[at(i)].star;
+        faces = s.star_cache[at(i)].faces;
+        return;
+      }
+  vertex_star(mesh, v, star, &faces, &s);
+  if (s.star_cache_on && s.n_star_cache < static_cast<int>(s.star_cache.size())) {
+    CollapseScratch::CachedStar& c = s.star_cache[at(s.n_star_cache++)];
+    c.vertex = v;
+    c.star = star;
+    c.faces = faces;
+  }
+}
+}  // namespace
+
 Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features, int v0, int v1, const Point3& p, const CollapseOptions& options,
                           CollapseQuality* after, CollapseScratch* scratch) {
   CollapseScratch local;
@@ -255,8 +275,8 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
     std::swap(s.link_vertices0, s.link_vertices1);
     std::swap(s.cached0, s.cached1);
   } else if (!cached) {
-    vertex_star(mesh, v0, s.star0, &s.faces0, &s);
-    vertex_star(mesh, v1, s.star1, &s.faces1, &s);
+    cached_star(mesh, v0, s.star0, s.faces0, s);
+    cached_star(mesh, v1, s.star1, s.faces1, s);
     s.links_built = false;
     if (s.cache_valid) {
       s.cached0 = v0;
@@ -544,6 +564,8 @@ std::array<int, 2> EdgeCollapser::edge(int t, int k) const {
 }
 
 void EdgeCollapser::apply(int t, int k, const Plan& plan, std::vector<int>& changed, std::vector<std::int64_t>* ring_ids) {
+  scratch_.star_cache_on = false;  // the mesh changes: the element's stars are stale
+  scratch_.n_star_cache = 0;
   if (ring_ids) {
     edge_star(mesh_, t, k, ring_);
     ring_ids->clear();

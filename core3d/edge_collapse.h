@@ -118,6 +118,15 @@ struct CollapseScratch {
   int cached0 = -1, cached1 = -1;
   int cached_link = -1;  // the link condition of the cached pair (symmetric): -1 not yet tested, 0 fails, 1 holds
   bool links_built = false;  // link_vertices0/1 are those of star0/1 (built only for the link condition)
+  // The stars of the vertices of one element, kept while the Coarsener plans its edges (its six
+  // edges share four vertices): on between EdgeCollapser::begin_element and the next apply.
+  struct CachedStar {
+    int vertex = -1;
+    std::vector<int> star, faces;
+  };
+  std::array<CachedStar, 4> star_cache;
+  int n_star_cache = 0;
+  bool star_cache_on = false;
   std::vector<unsigned> vertex_stamp;  // per vertex slot: the length test's marks
   unsigned vertex_current = 0;
 };
@@ -160,6 +169,12 @@ public:
   EdgeCollapser(TetMesh& mesh, const CoarseningOptions& options)
       : mesh_(mesh), options_(options.collapse), features_(mesh, options.features) {}
   std::array<int, 2> edge(int t, int k) const;
+  /// The plans that follow, until apply, are of the edges of one element on an unchanged mesh: they
+  /// share its vertices' stars.
+  void begin_element() {
+    scratch_.n_star_cache = 0;
+    scratch_.star_cache_on = true;
+  }
   Refusal plan(int t, int k, Plan* plan) { return plan_collapse(mesh_, features_, t, k, options_, plan, &scratch_); }
   int removed(const Plan& plan) const { return plan.removed; }
   int survivor(const Plan& plan) const { return plan.survivor; }
