@@ -122,10 +122,11 @@ private:
     const auto lo = static_cast<std::uint64_t>(std::min(a, b)), hi = static_cast<std::uint64_t>(std::max(a, b));
     return ((lo << 32) | hi) + 1;
   }
+  std::size_t first_slot(std::uint64_t key) const { return (key * 0x9E3779B97F4A7C15ull) >> 20 & (refused_.size() - 1); }
   RefusedEdge* find_refused(std::uint64_t key) {
     if (refused_.empty()) return nullptr;
     const std::size_t mask = refused_.size() - 1;
-    for (std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> 20 & mask;; i = (i + 1) & mask) {
+    for (std::size_t i = first_slot(key);; i = (i + 1) & mask) {
       if (refused_[i].key == key) return &refused_[i];
       if (refused_[i].key == 0) return nullptr;
     }
@@ -143,7 +144,7 @@ private:
         if (r.key != 0) remember_refused(r.key, r.version_a, r.version_b, r.why);
     }
     const std::size_t mask = refused_.size() - 1;
-    std::size_t i = (key * 0x9E3779B97F4A7C15ull) >> 20 & mask;
+    std::size_t i = first_slot(key);
     while (refused_[i].key != 0) i = (i + 1) & mask;
     refused_[i] = RefusedEdge{key, va, vb, why};
     ++n_refused_edges_;

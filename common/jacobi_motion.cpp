@@ -46,19 +46,11 @@ struct JacobiMotion<Dim>::Impl {
     double* value = system.values();
     std::fill(value, value + t.coupled_unknown.size(), 0.0);
     std::fill(dirichlet_value.begin(), dirichlet_value.end(), 0.0);
+    double m[kNodes][kNodes];
     for (std::size_t k = 0; k < t.n_elements(); ++k) {
-      const int* entry = &t.element2entry[kNodes * kNodes * k];
-      for (int i = 0; i < kNodes; ++i) {
-        if (entry[kNodes * i] == -1) continue;  // vertex i is not an unknown
-        for (int j = 0; j < kNodes; ++j) {
-          const int e = entry[kNodes * i + j];
-          const double a = i == j ? Dim * tau[k] : -tau[k];
-          if (e >= 0)
-            value[e] += a;
-          else
-            dirichlet_value[static_cast<std::size_t>(-2 - e)] += a;
-        }
-      }
+      for (int i = 0; i < kNodes; ++i)
+        for (int j = 0; j < kNodes; ++j) m[i][j] = i == j ? Dim * tau[k] : -tau[k];
+      t.add_element_matrix(k, m, value, dirichlet_value.data());
     }
   }
 
@@ -66,18 +58,11 @@ struct JacobiMotion<Dim>::Impl {
     const MotionTopology<Dim>& t = topology;
     LinearMotionReport linear;
     for (std::size_t c = 0; c < static_cast<std::size_t>(Dim); ++c) {
-      for (std::size_t r = 0; r < t.n_unknowns(); ++r) {
-        double b = 0.0;
-        for (int e = t.dirichlet_start[r]; e < t.dirichlet_start[r + 1]; ++e)
-          b -= dirichlet_value[static_cast<std::size_t>(e)] *
-               displacement[static_cast<std::size_t>(t.dirichlet_vertex[static_cast<std::size_t>(e)])][c];
-        rhs[r] = b;
-        x[r] = displacement[static_cast<std::size_t>(t.unknown2vertex[r])][c];
-      }
+      t.component_system(dirichlet_value, displacement, c, rhs.data(), x.data());
       linear.cg_iterations = 0;
       system.solve(rhs.data(), x.data(), linear);
       report.cg_iterations += linear.cg_iterations;
-      for (std::size_t r = 0; r < t.n_unknowns(); ++r) displacement[static_cast<std::size_t>(t.unknown2vertex[r])][c] = x[r];
+      t.set_component(x.data(), c, displacement);
     }
     report.evaluations = static_cast<std::size_t>(report.cg_iterations) * t.n_unknowns();
     report.residual = linear.residual * report.scale;  // relative to |b|: in the tolerance's length unit

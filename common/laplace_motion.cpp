@@ -51,17 +51,7 @@ struct LaplaceMotion<Dim>::Impl {
       t.corners(points, k, p);
       EVOMESH_ASSERT_MSG(Simplex<Dim>::laplace_stiffness(p, element_tau[k], k_element),
                          "degenerate or inverted element " + std::to_string(t.elements[k]));
-      const int* entry = &t.element2entry[kNodes * kNodes * k];
-      for (int i = 0; i < kNodes; ++i) {
-        if (entry[kNodes * i] == -1) continue;  // vertex i is not an unknown
-        for (int j = 0; j < kNodes; ++j) {
-          const int e = entry[kNodes * i + j];
-          if (e >= 0)
-            value[e] += k_element[i][j];
-          else
-            dirichlet_value[static_cast<std::size_t>(-2 - e)] += k_element[i][j];
-        }
-      }
+      t.add_element_matrix(k, k_element, value, dirichlet_value.data());
     }
   }
 
@@ -131,16 +121,9 @@ LinearMotionReport LaplaceMotion<Dim>::solve(std::vector<Point3>& displacement) 
     }
     report.residual = 0.0;
     for (std::size_t c = 0; c < static_cast<std::size_t>(Dim); ++c) {
-      for (std::size_t r = 0; r < t.n_unknowns(); ++r) {
-        double b = 0.0;
-        for (int e = t.dirichlet_start[r]; e < t.dirichlet_start[r + 1]; ++e)
-          b -= s.dirichlet_value[static_cast<std::size_t>(e)] *
-               displacement[static_cast<std::size_t>(t.dirichlet_vertex[static_cast<std::size_t>(e)])][c];
-        s.rhs[r] = b;
-        s.x[r] = displacement[static_cast<std::size_t>(t.unknown2vertex[r])][c];
-      }
+      t.component_system(s.dirichlet_value, displacement, c, s.rhs.data(), s.x.data());
       s.solver.solve(s.rhs.data(), s.x.data(), report);
-      for (std::size_t r = 0; r < t.n_unknowns(); ++r) displacement[static_cast<std::size_t>(t.unknown2vertex[r])][c] = s.x[r];
+      t.set_component(s.x.data(), c, displacement);
     }
     report.iterations = iteration + 1;
     if (iteration + 1 < iterations) {

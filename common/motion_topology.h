@@ -48,6 +48,36 @@ struct MotionTopology {
   void corners(const std::vector<Point3>& points, std::size_t k, const Point3* (&p)[kNodes]) const {
     for (int i = 0; i < kNodes; ++i) p[i] = &points[static_cast<std::size_t>(element2vertex[kNodes * k + static_cast<std::size_t>(i)])];
   }
+  /// Adds the scalar element matrix m of element k (local vertex order) to a system on this
+  /// topology: `value` in the order of coupled_unknown, `dirichlet` by Dirichlet entry.
+  void add_element_matrix(std::size_t k, const double (&m)[kNodes][kNodes], double* value, double* dirichlet) const {
+    const int* entry = &element2entry[kNodes * kNodes * k];
+    for (int i = 0; i < kNodes; ++i) {
+      if (entry[kNodes * i] == -1) continue;  // vertex i is not an unknown
+      for (int j = 0; j < kNodes; ++j) {
+        const int e = entry[kNodes * i + j];
+        if (e >= 0)
+          value[e] += m[i][j];
+        else
+          dirichlet[-2 - e] += m[i][j];
+      }
+    }
+  }
+  /// Component c of a scalar system per component: rhs = -K_IB u_B from the Dirichlet couplings and
+  /// the boundary values of `u`, x = the interior values of `u` (CG's first guess).
+  void component_system(const std::vector<double>& dirichlet, const std::vector<Point3>& u, std::size_t c, double* rhs, double* x) const {
+    for (std::size_t r = 0; r < n_unknowns(); ++r) {
+      double b = 0.0;
+      for (int e = dirichlet_start[r]; e < dirichlet_start[r + 1]; ++e)
+        b -= dirichlet[static_cast<std::size_t>(e)] * u[static_cast<std::size_t>(dirichlet_vertex[static_cast<std::size_t>(e)])][c];
+      rhs[r] = b;
+      x[r] = u[static_cast<std::size_t>(unknown2vertex[r])][c];
+    }
+  }
+  /// Writes component c of the interior solution x back into `u`.
+  void set_component(const double* x, std::size_t c, std::vector<Point3>& u) const {
+    for (std::size_t r = 0; r < n_unknowns(); ++r) u[static_cast<std::size_t>(unknown2vertex[r])][c] = x[r];
+  }
 };
 
 /// Builds the connectivity of `mesh` (one pass over its elements and boundary facets; no circulator).

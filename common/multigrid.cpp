@@ -6,6 +6,18 @@
 
 namespace evomesh {
 
+double smoothing_weight(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& a, const Eigen::VectorXd& inverse_diagonal) {
+  const int* start = a.outerIndexPtr();
+  const double* value = a.valuePtr();
+  double rho = 0.0;
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    double sum = 0.0;
+    for (int k = start[i]; k < start[i + 1]; ++k) sum += std::abs(value[k]);
+    rho = std::max(rho, sum * inverse_diagonal[i]);
+  }
+  return 4.0 / (3.0 * rho);
+}
+
 int aggregate_nodes(Eigen::Index n, const int* start, const int* neighbour, const std::vector<char>& strong, std::vector<int>& aggregate) {
   constexpr int kFree = -1;
   aggregate.assign(static_cast<std::size_t>(n), kFree);
@@ -144,14 +156,8 @@ Eigen::SparseMatrix<double, Eigen::ColMajor, int> block_prolongation(const Eigen
   SparseMatrix t(n, n_coarse);
   t.setFromTriplets(t_entries.begin(), t_entries.end());
 
-  // P = T - omega D^-1 A T, omega = 4 / (3 rho), rho the Gershgorin bound of D^-1 A.
-  double rho = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double sum = 0.0;
-    for (int k = start[i]; k < start[i + 1]; ++k) sum += std::abs(value[k]);
-    rho = std::max(rho, sum * inverse_diagonal[i]);
-  }
-  const Eigen::VectorXd damping = (4.0 / (3.0 * rho)) * inverse_diagonal;
+  // P = T - omega D^-1 A T.
+  const Eigen::VectorXd damping = smoothing_weight(a, inverse_diagonal) * inverse_diagonal;
   SparseMatrix at = a * t;
   at = damping.asDiagonal() * at;
   SparseMatrix p = t - at;

@@ -57,6 +57,9 @@ Eigen::SparseMatrix<double, Eigen::ColMajor, int> block_prolongation(const Eigen
                                                                      const std::vector<int>& node_start, const Eigen::MatrixXd& modes,
                                                                      std::vector<int>& coarse_start, Eigen::MatrixXd& coarse_modes);
 
+/// omega = 4 / (3 rho) of the prolongation smoother, rho the Gershgorin bound of D^-1 A.
+double smoothing_weight(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& a, const Eigen::VectorXd& inverse_diagonal);
+
 /// The greedy aggregation of the essay's three passes on a graph of n nodes in compressed rows
 /// (node i's neighbours neighbour[start[i] .. start[i + 1]), entry k strong when strong[k]): the
 /// aggregate of every node in `aggregate`, numbered from 0; returns their number.
@@ -172,13 +175,7 @@ private:
     // P = T - omega D^-1 A T, built as its transpose R = P^T in compressed columns: column i of R is
     // row i of P, whose entries sum -omega a_ij / a_ii over the aggregates of the neighbours j (plus 1
     // at i's own aggregate), so each column is assembled from column i of A alone.
-    double rho = 0.0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double sum = 0.0;
-      for (int k = start[i]; k < start[i + 1]; ++k) sum += std::abs(value[k]);
-      rho = std::max(rho, sum * inverse_diagonal[i]);
-    }
-    const double omega = 4.0 / (3.0 * rho);
+    const double omega = smoothing_weight(a, inverse_diagonal);
     Eigen::SparseMatrix<double, Eigen::ColMajor, int> r(n_aggregates, n);
     r.resizeNonZeros(a.nonZeros());
     int* r_start = r.outerIndexPtr();
