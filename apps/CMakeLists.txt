@@ -8,6 +8,11 @@ set_target_properties(evomesh_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # evomesh_physics: the crack nucleation demo and `evomesh validate` (it is outside the core; the
 # command may use it, the core never does).
 target_link_libraries(evomesh_cli PUBLIC evomesh_demos evomesh_physics evomesh_core3d evomesh_core2d)
+if(EVOMESH_HAVE_MPI)
+  # `mpirun -np P evomesh refine ...` (apps/distributed_run.h)
+  target_link_libraries(evomesh_cli PUBLIC evomesh_distributed)
+  target_compile_definitions(evomesh_cli PRIVATE EVOMESH_WITH_MPI=1)
+endif()
 add_executable(evomesh main.cpp)
 target_link_libraries(evomesh PRIVATE evomesh_cli)
 install(TARGETS evomesh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

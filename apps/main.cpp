@@ -6,6 +6,7 @@
 // A command stages its files (apps/output_files.h) and commits them last: whatever the status but 0,
 // the run leaves no file.
 #include "apps/commands.h"
+#include "apps/distributed_run.h"
 #include "apps/output_files.h"
 #include "apps/report.h"
 #include "common/error.h"
@@ -30,7 +31,28 @@ void print_overview(std::ostream& out) {
 
 }  // namespace
 
+namespace {
+
+int run_command(int argc, char** argv);
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  // Under mpirun with more than one rank (apps/distributed_run.h): rank 0 runs the command, the
+  // others serve it.
+  if (start_mpi(&argc, &argv)) {
+    const int status = run_worker();
+    finish_mpi(status);
+    return status;
+  }
+  const int status = run_command(argc, argv);
+  finish_mpi(status);
+  return status;
+}
+
+namespace {
+
+int run_command(int argc, char** argv) {
   try {
     if (argc < 2) {
       print_overview(std::cerr);
@@ -104,3 +126,5 @@ int main(int argc, char** argv) {
     return 1;
   }
 }
+
+}  // namespace

@@ -14,11 +14,22 @@
 
 namespace evomesh::app {
 
+/// The number of ranks of this run (1 without MPI: apps/distributed_run.h).
+int partitions_in_run();
+
 class Report {
 public:
-  Report() : root_(Json::object()) { root_["ok"] = true; }
+  /// Every report says how many ranks made it ("partitions") and, once the final mesh is set, how
+  /// many elements each held at the end ("partition_elements": one entry in a serial run).
+  Report() : root_(Json::object()) {
+    root_["ok"] = true;
+    root_["partitions"] = partitions_in_run();
+  }
   void set_initial(const MeshInfo& info) { root_["initial"] = info.to_json(); }
-  void set_final(const MeshInfo& info) { root_["final"] = info.to_json(); }
+  void set_final(const MeshInfo& info) {
+    root_["final"] = info.to_json();
+    if (!root_.find("partition_elements")) root_["partition_elements"].push_back(info.elements);
+  }
   void count(const std::string& name, std::size_t n) { root_["counts"][name] = n; }
   void seconds(const std::string& stage, double s) { root_["stage_seconds"][stage] = s; }
   Json& root() { return root_; }

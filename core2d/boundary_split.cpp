@@ -36,6 +36,8 @@ Refusal find_boundary_split(const TriMesh& mesh, CavityInserter& inserter, Halfe
 }
 
 Refusal find_boundary_split(const TriMesh& mesh, CavityInserter& inserter, HalfedgeHandle h, Vec3* point, const Vec3* at) {
+  // A constrained edge between two frozen vertices (a partition interface) is never split.
+  if (mesh.is_frozen(mesh.from_vertex_handle(h)) && mesh.is_frozen(mesh.to_vertex_handle(h))) return Refusal::Boundary;
   const Vec3 chord_mid = 0.5 * (mesh.point(mesh.from_vertex_handle(h)) + mesh.point(mesh.to_vertex_handle(h)));
   *point = at ? *at : boundary_split_point(mesh, h);
   Refusal why = inserter.find_cavity(*point, mesh.face_handle(h), h);

@@ -49,6 +49,9 @@ Refusal can_collapse_edge(const TriMesh& mesh, HalfedgeHandle h, const Vec3& pos
   const bool b0 = mesh.is_constrained(v0), b1 = mesh.is_constrained(v1);
   const bool boundary_edge = mesh.is_constrained(e);
 
+  // A kept (or frozen) vertex is never removed and never moved.
+  if (mesh.is_kept(v0)) return Refusal::Boundary;
+  if (mesh.is_kept(v1) && !(position == mesh.point(v1))) return Refusal::Boundary;
   // Boundary rules (the same for interfaces).
   if (b0) {
     if (mesh.is_corner(v0)) return Refusal::Boundary;                     // a corner never goes

@@ -36,6 +36,7 @@ TriMesh::TriMesh() {
   add_property(tag_, "evomesh:tag");
   add_property(curve_, "evomesh:curve");
   add_property(corner_, "evomesh:corner");
+  add_property(frozen_, "evomesh:frozen");
   add_property(vertex_curve_, "evomesh:vertex_curve");
   add_property(rho_, "evomesh:rho");
   add_property(id_, "evomesh:id");
@@ -47,6 +48,7 @@ VertexHandle TriMesh::new_vertex(const Vec3& p) {
   const VertexHandle v = add_vertex(p);
   property(id_, v) = next_id_++;
   property(corner_, v) = 0;
+  property(frozen_, v) = 0;
   property(vertex_curve_, v) = -1;
   property(rho_, v) = 0.0;
   for (const Field& f : fields_) property(f.handle, v) = Vec3(0, 0, 0);

@@ -51,6 +51,7 @@
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <map>
@@ -196,6 +197,15 @@ public:
   void set_vertex_curve(VertexHandle v, int c) { property(vertex_curve_, v) = c; }
   int region(FaceHandle f) const { return property(region_, f); }
   void set_region(FaceHandle f, int r) { property(region_, f) = r; }
+  /// A kept vertex is never removed and never moved: no collapse removes it or moves it. A frozen
+  /// vertex is kept, and no split falls on a constrained edge between two frozen vertices. The
+  /// distributed layer freezes the interface between two ranks' parts
+  /// (distributed/distributed_adaptation.h) so that both sides keep it bit for bit, and keeps the
+  /// vertices it adapted already; neither by default.
+  bool is_kept(VertexHandle v) const { return property(frozen_, v) != 0; }
+  bool is_frozen(VertexHandle v) const { return property(frozen_, v) == 2; }
+  void set_kept(VertexHandle v, bool k) { property(frozen_, v) = k ? std::max<std::uint8_t>(property(frozen_, v), 1) : 0; }
+  void set_frozen(VertexHandle v, bool f) { property(frozen_, v) = f ? 2 : 0; }
 
   const std::vector<BoundaryCurve>& curves() const { return curves_; }
   std::vector<BoundaryCurve>& curves() { return curves_; }
@@ -341,6 +351,7 @@ private:
   OpenMesh::EPropHandleT<int> tag_;
   OpenMesh::EPropHandleT<int> curve_;
   OpenMesh::VPropHandleT<std::uint8_t> corner_;
+  OpenMesh::VPropHandleT<std::uint8_t> frozen_;  // 0, 1 kept, 2 frozen
   OpenMesh::VPropHandleT<int> vertex_curve_;
   OpenMesh::VPropHandleT<double> rho_;
   OpenMesh::VPropHandleT<std::int64_t> id_;

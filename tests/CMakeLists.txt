@@ -23,6 +23,22 @@ evomesh_test_family(core3d evomesh_core3d)
 evomesh_test_family(io evomesh_io)
 evomesh_test_family(physics evomesh_physics)
 add_subdirectory(architecture)
+# The distributed layer under mpirun with 1, 2 and 4 ranks (--oversubscribe: the machine has 2 cores;
+# --allow-run-as-root: CI runs as root).
+if(EVOMESH_HAVE_MPI)
+  add_executable(test_distributed distributed/distributed_test.cpp)
+  target_link_libraries(test_distributed PRIVATE Catch2::Catch2 evomesh_distributed evomesh_io)
+  target_compile_definitions(test_distributed PRIVATE EVOMESH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  foreach(np 1 2 4)
+    add_test(NAME "distributed: the layer's tests on ${np} ranks"
+             COMMAND ${EVOMESH_MPIEXEC} --allow-run-as-root --oversubscribe -np ${np} $<TARGET_FILE:test_distributed>)
+  endforeach()
+  if(TARGET evomesh)
+    add_test(NAME "distributed: mpirun -np 2 evomesh refine, its report, and failures on rank 0"
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/distributed/cli_mpi_test.sh $<TARGET_FILE:evomesh> ${EVOMESH_MPIEXEC}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  endif()
+endif()
 if(TARGET evomesh)
   add_subdirectory(demos)
   add_subdirectory(notebooks)

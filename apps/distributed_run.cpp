@@ -1,0 +1,221 @@
+#include "apps/distributed_run.h"
+
+#include "apps/commands.h"
+#include "common/error.h"
+#include "core2d/pipeline.h"
+
+#include <cstdlib>
+#include <iostream>
+#include <type_traits>
+
+#ifdef EVOMESH_WITH_MPI
+#include "distributed/bytes.h"
+#include "distributed/communicator.h"
+#include "distributed/distributed_adaptation.h"
+
+#include <mpi.h>
+#endif
+
+namespace evomesh::app {
+
+namespace {
+
+int launcher_size() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
+    const char* value = std::getenv(name);
+    if (value && *value) return std::atoi(value);
+  }
+  return 1;
+}
+
+enum Task : std::int32_t { kStop = 0, kPipeline2D = 1 };
+bool g_running = false;      // MPI started by start_mpi
+bool g_dispatched = false;   // rank 0 sent a task (or the stop)
+bool g_in_task = false;      // a distributed task is under way on this rank
+
+#ifdef EVOMESH_WITH_MPI
+// The options every rank runs the parts with (rho stays on the mesh, and the parts keep it).
+using Options2D = PipelineOptions<core2d::TriMesh>;
+static_assert(std::is_trivially_copyable_v<decltype(Options2D::coarsening)>);
+static_assert(std::is_trivially_copyable_v<decltype(Options2D::swaps)>);
+static_assert(std::is_trivially_copyable_v<decltype(Options2D::enrichment)>);
+
+std::vector<char> pack_task(const Options2D& options, const distributed::DistributedOptions& d) {
+  std::vector<char> bytes;
+  distributed::ByteWriter w(bytes);
+  w.put<std::int32_t>(kPipeline2D);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(options.stages.size()));
+  for (PipelineStage s : options.stages) w.put<std::int32_t>(static_cast<std::int32_t>(s));
+  w.put(options.coarsening);
+  w.put(options.swaps);
+  w.put(options.enrichment);
+  w.put(d);
+  return bytes;
+}
+
+void unpack_task(const std::vector<char>& bytes, Options2D* options, distributed::DistributedOptions* d) {
+  distributed::ByteReader r(bytes);
+  r.get<std::int32_t>();
+  options->stages.resize(r.get<std::uint32_t>());
+  for (PipelineStage& s : options->stages) s = static_cast<PipelineStage>(r.get<std::int32_t>());
+  options->coarsening = r.get<decltype(options->coarsening)>();
+  options->swaps = r.get<decltype(options->swaps)>();
+  options->enrichment = r.get<decltype(options->enrichment)>();
+  *d = r.get<distributed::DistributedOptions>();
+}
+static_assert(std::is_trivially_copyable_v<distributed::DistributedOptions>);
+
+Json round_json(const distributed::DistributedRound& r) {
+  Json j = Json::object();
+  j["elements_before"] = Json::array();
+  for (std::int64_t n : r.elements_before) j["elements_before"].push_back(n);
+  j["elements_after"] = Json::array();
+  for (std::int64_t n : r.elements_after) j["elements_after"].push_back(n);
+  j["migrated_elements"] = r.migrated_elements;
+  j["unfinished"] = r.unfinished;
+  j["interface_vertex_copies"] = r.interface_vertex_copies;
+  j["vertex_copies"] = r.vertex_copies;
+  j["interface_fraction"] = r.vertex_copies > 0 ? static_cast<double>(r.interface_vertex_copies) / static_cast<double>(r.vertex_copies) : 0.0;
+  j["collapses"] = r.collapses;
+  j["swaps"] = r.swaps;
+  j["insertions"] = r.insertions;
+  j["boundary_splits"] = r.boundary_splits;
+  j["seconds"] = r.seconds;
+  j["adapt_seconds_max"] = r.adapt_seconds_max;
+  return j;
+}
+#endif
+
+}  // namespace
+
+bool start_mpi(int* argc, char*** argv) {
+#ifdef EVOMESH_WITH_MPI
+  if (launcher_size() <= 1) return false;
+  MPI_Init(argc, argv);
+  g_running = true;
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank != 0;
+#else
+  (void)argc;
+  (void)argv;
+  if (launcher_size() > 1)
+    std::cerr << "evomesh: started by an MPI launcher with " << launcher_size()
+              << " ranks, but this build has no MPI (install libopenmpi-dev and libmetis-dev, then rebuild): every rank runs the serial command\n";
+  return false;
+#endif
+}
+
+int partitions_in_run() {
+#ifdef EVOMESH_WITH_MPI
+  if (g_running) {
+    int size = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    return size;
+  }
+#endif
+  return 1;
+}
+
+int run_worker() {
+#ifdef EVOMESH_WITH_MPI
+  try {
+    const distributed::Communicator comm;
+    std::vector<char> task;
+    comm.broadcast(task, 0);
+    g_dispatched = true;
+    distributed::ByteReader r(task);
+    const std::int32_t kind = task.empty() ? kStop : r.get<std::int32_t>();
+    if (kind == kStop) return 0;
+    g_in_task = true;
+    Options2D options;
+    distributed::DistributedOptions d;
+    unpack_task(task, &options, &d);
+    distributed::Part part = distributed::distribute(MeshData{}, d, comm);
+    part = distributed::adapt_distributed<core2d::TriMesh>(std::move(part), options, d, comm, nullptr);
+    distributed::gather(part, comm, 0);
+    g_in_task = false;
+    return 0;
+  } catch (const std::exception& e) {
+    int rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    std::cerr << "evomesh (rank " << rank << "): " << e.what() << "\n";
+    MPI_Abort(MPI_COMM_WORLD, 4);
+    return 4;
+  }
+#else
+  return 0;
+#endif
+}
+
+void finish_mpi(int status) {
+#ifdef EVOMESH_WITH_MPI
+  if (!g_running) return;
+  if (g_in_task && status != 0) MPI_Abort(MPI_COMM_WORLD, status);
+  if (!g_dispatched) {  // rank 0 never got to a distributed task: the workers are told to stop
+    std::vector<char> stop;
+    distributed::ByteWriter(stop).put<std::int32_t>(kStop);
+    distributed::Communicator().broadcast(stop, 0);
+    g_dispatched = true;
+  }
+  MPI_Finalize();
+  g_running = false;
+#else
+  (void)status;
+#endif
+}
+
+void run_pipeline_distributed(core2d::TriMesh& mesh, PipelineOptions<core2d::TriMesh> options, Report& report) {
+#ifdef EVOMESH_WITH_MPI
+  EVOMESH_ASSERT(g_running && !g_dispatched);
+  const distributed::Communicator comm;
+  // rho on the whole mesh (the parts keep it), with the size guard; the Hausdorff bound from the
+  // whole domain.
+  {
+    PipelineOptions<core2d::TriMesh> rho_only = options;
+    rho_only.stages = {PipelineStage::Rho};
+    Pipeline<core2d::TriMesh>(mesh, rho_only).run();
+  }
+  options.coarsening = resolve_coarsening_options(mesh, options.coarsening);
+  options.stages.erase(std::remove(options.stages.begin(), options.stages.end(), PipelineStage::Rho), options.stages.end());
+  distributed::DistributedOptions d;
+  std::vector<char> task = pack_task(options, d);
+  comm.broadcast(task, 0);
+  g_dispatched = true;
+  g_in_task = true;
+  distributed::DistributedReport dist;
+  distributed::Part part = distributed::distribute(mesh.to_data(), d, comm);
+  part = distributed::adapt_distributed<core2d::TriMesh>(std::move(part), options, d, comm, &dist);
+  distributed::Part whole = distributed::gather(part, comm, 0);
+  g_in_task = false;
+  for (const distributed::DistributedRound& r : dist.rounds)
+    if (r.exhausted)
+      throw Incomplete("a part's enrichment reached its work bound with triangles still to refine: features far below the size make the mesh grow without end; nothing was written");
+  whole.data.source = "the gathered parts";
+  std::vector<std::string> warnings;
+  mesh = core2d::TriMesh::from_data(whole.data, warnings);
+  report.root()["partitions"] = dist.partitions;
+  Json& pe = report.root()["partition_elements"] = Json::array();
+  for (std::int64_t n : dist.partition_elements) pe.push_back(n);
+  Json& rounds = report.root()["distributed"]["rounds"] = Json::array();
+  for (const distributed::DistributedRound& r : dist.rounds) rounds.push_back(round_json(r));
+  std::size_t collapses = 0, swaps = 0, insertions = 0, splits = 0;
+  for (const distributed::DistributedRound& r : dist.rounds) {
+    collapses += r.collapses;
+    swaps += r.swaps;
+    insertions += r.insertions;
+    splits += r.boundary_splits;
+  }
+  report.count("collapses", collapses);
+  report.count("swaps", swaps);
+  report.count("insertions", insertions);
+  report.count("boundary_splits", splits);
+#else
+  (void)mesh;
+  (void)options;
+  (void)report;
+  throw InternalError("a distributed run in a build without MPI");
+#endif
+}
+
+}  // namespace evomesh::app

@@ -1,0 +1,146 @@
+#include "distributed/communicator.h"
+
+#include "common/error.h"
+
+#include <limits>
+#include <numeric>
+#include <string>
+
+namespace evomesh::distributed {
+
+namespace {
+
+int checked_count(std::size_t bytes) {
+  if (bytes > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw RequestError("a message of " + std::to_string(bytes) + " bytes between ranks exceeds MPI's 2 GiB count: use more ranks");
+  return static_cast<int>(bytes);
+}
+
+void check(int status, const char* what) {
+  if (status != MPI_SUCCESS) throw InternalError(std::string("MPI: ") + what + " failed");
+}
+
+}  // namespace
+
+Communicator::Communicator(MPI_Comm comm) : comm_(comm) {
+  check(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
+  check(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
+}
+
+std::vector<std::vector<char>> Communicator::exchange(const std::vector<std::vector<char>>& send) const {
+  EVOMESH_ASSERT(static_cast<int>(send.size()) == size_);
+  std::vector<int> send_counts(static_cast<std::size_t>(size_)), recv_counts(static_cast<std::size_t>(size_));
+  std::vector<int> send_offsets(static_cast<std::size_t>(size_), 0), recv_offsets(static_cast<std::size_t>(size_), 0);
+  std::size_t total_send = 0;
+  for (int r = 0; r < size_; ++r) {
+    send_counts[static_cast<std::size_t>(r)] = checked_count(send[static_cast<std::size_t>(r)].size());
+    send_offsets[static_cast<std::size_t>(r)] = checked_count(total_send);
+    total_send += send[static_cast<std::size_t>(r)].size();
+  }
+  checked_count(total_send);
+  check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm_), "MPI_Alltoall");
+  std::size_t total_recv = 0;
+  for (int r = 0; r < size_; ++r) {
+    recv_offsets[static_cast<std::size_t>(r)] = checked_count(total_recv);
+    total_recv += static_cast<std::size_t>(recv_counts[static_cast<std::size_t>(r)]);
+  }
+  checked_count(total_recv);
+  std::vector<char> out(total_send), in(total_recv);
+  for (int r = 0; r < size_; ++r)
+    std::copy(send[static_cast<std::size_t>(r)].begin(), send[static_cast<std::size_t>(r)].end(), out.begin() + send_offsets[static_cast<std::size_t>(r)]);
+  check(MPI_Alltoallv(out.data(), send_counts.data(), send_offsets.data(), MPI_BYTE, in.data(), recv_counts.data(), recv_offsets.data(), MPI_BYTE, comm_),
+        "MPI_Alltoallv");
+  std::vector<std::vector<char>> received(static_cast<std::size_t>(size_));
+  for (int r = 0; r < size_; ++r) {
+    const auto begin = in.begin() + recv_offsets[static_cast<std::size_t>(r)];
+    received[static_cast<std::size_t>(r)].assign(begin, begin + recv_counts[static_cast<std::size_t>(r)]);
+  }
+  return received;
+}
+
+std::vector<std::vector<char>> Communicator::gather(const std::vector<char>& send, int root) const {
+  const int count = checked_count(send.size());
+  std::vector<int> counts(static_cast<std::size_t>(size_), 0), offsets(static_cast<std::size_t>(size_), 0);
+  check(MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm_), "MPI_Gather");
+  std::size_t total = 0;
+  if (rank_ == root)
+    for (int r = 0; r < size_; ++r) {
+      offsets[static_cast<std::size_t>(r)] = checked_count(total);
+      total += static_cast<std::size_t>(counts[static_cast<std::size_t>(r)]);
+    }
+  checked_count(total);
+  std::vector<char> in(total);
+  check(MPI_Gatherv(send.data(), count, MPI_BYTE, in.data(), counts.data(), offsets.data(), MPI_BYTE, root, comm_), "MPI_Gatherv");
+  std::vector<std::vector<char>> received;
+  if (rank_ != root) return received;
+  received.resize(static_cast<std::size_t>(size_));
+  for (int r = 0; r < size_; ++r) {
+    const auto begin = in.begin() + offsets[static_cast<std::size_t>(r)];
+    received[static_cast<std::size_t>(r)].assign(begin, begin + counts[static_cast<std::size_t>(r)]);
+  }
+  return received;
+}
+
+std::vector<char> Communicator::scatter(const std::vector<std::vector<char>>& send, int root) const {
+  std::vector<int> counts(static_cast<std::size_t>(size_), 0), offsets(static_cast<std::size_t>(size_), 0);
+  std::vector<char> out;
+  if (rank_ == root) {
+    EVOMESH_ASSERT(static_cast<int>(send.size()) == size_);
+    std::size_t total = 0;
+    for (int r = 0; r < size_; ++r) {
+      counts[static_cast<std::size_t>(r)] = checked_count(send[static_cast<std::size_t>(r)].size());
+      offsets[static_cast<std::size_t>(r)] = checked_count(total);
+      total += send[static_cast<std::size_t>(r)].size();
+    }
+    checked_count(total);
+    out.reserve(total);
+    for (const auto& s : send) out.insert(out.end(), s.begin(), s.end());
+  }
+  int count = 0;
+  check(MPI_Scatter(counts.data(), 1, MPI_INT, &count, 1, MPI_INT, root, comm_), "MPI_Scatter");
+  std::vector<char> in(static_cast<std::size_t>(count));
+  check(MPI_Scatterv(out.data(), counts.data(), offsets.data(), MPI_BYTE, in.data(), count, MPI_BYTE, root, comm_), "MPI_Scatterv");
+  return in;
+}
+
+void Communicator::broadcast(std::vector<char>& bytes, int root) const {
+  std::int64_t n = static_cast<std::int64_t>(bytes.size());
+  check(MPI_Bcast(&n, 1, MPI_INT64_T, root, comm_), "MPI_Bcast");
+  bytes.resize(static_cast<std::size_t>(n));
+  check(MPI_Bcast(bytes.data(), checked_count(bytes.size()), MPI_BYTE, root, comm_), "MPI_Bcast");
+}
+
+std::int64_t Communicator::sum(std::int64_t value) const {
+  std::int64_t out = 0;
+  check(MPI_Allreduce(&value, &out, 1, MPI_INT64_T, MPI_SUM, comm_), "MPI_Allreduce");
+  return out;
+}
+
+std::int64_t Communicator::max(std::int64_t value) const {
+  std::int64_t out = 0;
+  check(MPI_Allreduce(&value, &out, 1, MPI_INT64_T, MPI_MAX, comm_), "MPI_Allreduce");
+  return out;
+}
+
+std::int64_t Communicator::exclusive_prefix_sum(std::int64_t value) const {
+  std::int64_t out = 0;
+  check(MPI_Exscan(&value, &out, 1, MPI_INT64_T, MPI_SUM, comm_), "MPI_Exscan");
+  return rank_ == 0 ? 0 : out;  // (MPI leaves rank 0's result undefined)
+}
+
+std::vector<std::int64_t> Communicator::all_gather(std::int64_t value) const {
+  std::vector<std::int64_t> out(static_cast<std::size_t>(size_));
+  check(MPI_Allgather(&value, 1, MPI_INT64_T, out.data(), 1, MPI_INT64_T, comm_), "MPI_Allgather");
+  return out;
+}
+
+void Communicator::barrier() const { check(MPI_Barrier(comm_), "MPI_Barrier"); }
+
+bool mpi_running() {
+  int initialized = 0, finalized = 0;
+  MPI_Initialized(&initialized);
+  MPI_Finalized(&finalized);
+  return initialized && !finalized;
+}
+
+}  // namespace evomesh::distributed
