@@ -3,6 +3,7 @@
 #include "apps/commands.h"
 #include "common/error.h"
 #include "core2d/pipeline.h"
+#include "core3d/pipeline.h"
 
 #include <cstdlib>
 #include <iostream>
@@ -28,22 +29,21 @@ int launcher_size() {
   return 1;
 }
 
-enum Task : std::int32_t { kStop = 0, kPipeline2D = 1 };
+enum Task : std::int32_t { kStop = 0, kPipeline2D = 1, kPipeline3D = 2 };
 bool g_running = false;      // MPI started by start_mpi
 bool g_dispatched = false;   // rank 0 sent a task (or the stop)
 bool g_in_task = false;      // a distributed task is under way on this rank
 
 #ifdef EVOMESH_WITH_MPI
 // The options every rank runs the parts with (rho stays on the mesh, and the parts keep it).
-using Options2D = PipelineOptions<core2d::TriMesh>;
-static_assert(std::is_trivially_copyable_v<decltype(Options2D::coarsening)>);
-static_assert(std::is_trivially_copyable_v<decltype(Options2D::swaps)>);
-static_assert(std::is_trivially_copyable_v<decltype(Options2D::enrichment)>);
-
-std::vector<char> pack_task(const Options2D& options, const distributed::DistributedOptions& d) {
+template <class Mesh>
+std::vector<char> pack_task(const PipelineOptions<Mesh>& options, const distributed::DistributedOptions& d) {
+  static_assert(std::is_trivially_copyable_v<decltype(options.coarsening)>);
+  static_assert(std::is_trivially_copyable_v<decltype(options.swaps)>);
+  static_assert(std::is_trivially_copyable_v<decltype(options.enrichment)>);
   std::vector<char> bytes;
   distributed::ByteWriter w(bytes);
-  w.put<std::int32_t>(kPipeline2D);
+  w.put<std::int32_t>(Mesh::dim == 2 ? kPipeline2D : kPipeline3D);
   w.put<std::uint32_t>(static_cast<std::uint32_t>(options.stages.size()));
   for (PipelineStage s : options.stages) w.put<std::int32_t>(static_cast<std::int32_t>(s));
   w.put(options.coarsening);
@@ -53,7 +53,8 @@ std::vector<char> pack_task(const Options2D& options, const distributed::Distrib
   return bytes;
 }
 
-void unpack_task(const std::vector<char>& bytes, Options2D* options, distributed::DistributedOptions* d) {
+template <class Mesh>
+void unpack_task(const std::vector<char>& bytes, PipelineOptions<Mesh>* options, distributed::DistributedOptions* d) {
   distributed::ByteReader r(bytes);
   r.get<std::int32_t>();
   options->stages.resize(r.get<std::uint32_t>());
@@ -62,6 +63,19 @@ void unpack_task(const std::vector<char>& bytes, Options2D* options, distributed
   options->swaps = r.get<decltype(options->swaps)>();
   options->enrichment = r.get<decltype(options->enrichment)>();
   *d = r.get<distributed::DistributedOptions>();
+}
+
+// A worker's share of a distributed pipeline: its part, adapted, given back.
+template <class Mesh>
+void serve_pipeline(const std::vector<char>& task, const distributed::Communicator& comm) {
+  PipelineOptions<Mesh> options;
+  distributed::DistributedOptions d;
+  unpack_task(task, &options, &d);
+  MeshData none;
+  none.dim = Mesh::dim;
+  distributed::Part part = distributed::distribute(none, d, comm);
+  part = distributed::adapt_distributed<Mesh>(std::move(part), options, d, comm, nullptr);
+  distributed::gather(part, comm, 0);
 }
 static_assert(std::is_trivially_copyable_v<distributed::DistributedOptions>);
 
@@ -128,12 +142,8 @@ int run_worker() {
     const std::int32_t kind = task.empty() ? kStop : r.get<std::int32_t>();
     if (kind == kStop) return 0;
     g_in_task = true;
-    Options2D options;
-    distributed::DistributedOptions d;
-    unpack_task(task, &options, &d);
-    distributed::Part part = distributed::distribute(MeshData{}, d, comm);
-    part = distributed::adapt_distributed<core2d::TriMesh>(std::move(part), options, d, comm, nullptr);
-    distributed::gather(part, comm, 0);
+    if (kind == kPipeline2D) serve_pipeline<core2d::TriMesh>(task, comm);
+    else serve_pipeline<core3d::TetMesh>(task, comm);
     g_in_task = false;
     return 0;
   } catch (const std::exception& e) {
@@ -165,16 +175,20 @@ void finish_mpi(int status) {
 #endif
 }
 
-void run_pipeline_distributed(core2d::TriMesh& mesh, PipelineOptions<core2d::TriMesh> options, Report& report) {
+template <class Mesh>
+void run_pipeline_distributed(Mesh& mesh, PipelineOptions<Mesh> options, Report& report) {
 #ifdef EVOMESH_WITH_MPI
   EVOMESH_ASSERT(g_running && !g_dispatched);
   const distributed::Communicator comm;
+  if (Mesh::dim == 3)
+    std::cerr << "evomesh: warning: distributed refinement of tetrahedral meshes is not yet at the serial figures (more tetrahedra, "
+                 "slivers may stay near the parts' interfaces: README, distributed adaptation)\n";
   // rho on the whole mesh (the parts keep it), with the size guard; the Hausdorff bound from the
   // whole domain.
   {
-    PipelineOptions<core2d::TriMesh> rho_only = options;
+    PipelineOptions<Mesh> rho_only = options;
     rho_only.stages = {PipelineStage::Rho};
-    Pipeline<core2d::TriMesh>(mesh, rho_only).run();
+    Pipeline<Mesh>(mesh, rho_only).run();
   }
   options.coarsening = resolve_coarsening_options(mesh, options.coarsening);
   options.stages.erase(std::remove(options.stages.begin(), options.stages.end(), PipelineStage::Rho), options.stages.end());
@@ -185,15 +199,15 @@ void run_pipeline_distributed(core2d::TriMesh& mesh, PipelineOptions<core2d::Tri
   g_in_task = true;
   distributed::DistributedReport dist;
   distributed::Part part = distributed::distribute(mesh.to_data(), d, comm);
-  part = distributed::adapt_distributed<core2d::TriMesh>(std::move(part), options, d, comm, &dist);
+  part = distributed::adapt_distributed<Mesh>(std::move(part), options, d, comm, &dist);
   distributed::Part whole = distributed::gather(part, comm, 0);
   g_in_task = false;
   for (const distributed::DistributedRound& r : dist.rounds)
     if (r.exhausted)
-      throw Incomplete("a part's enrichment reached its work bound with triangles still to refine: features far below the size make the mesh grow without end; nothing was written");
+      throw Incomplete("a part's enrichment reached its work bound with elements still to refine: features far below the size make the mesh grow without end; nothing was written");
   whole.data.source = "the gathered parts";
   std::vector<std::string> warnings;
-  mesh = core2d::TriMesh::from_data(whole.data, warnings);
+  mesh = Mesh::from_data(whole.data, warnings);
   report.root()["partitions"] = dist.partitions;
   Json& pe = report.root()["partition_elements"] = Json::array();
   for (std::int64_t n : dist.partition_elements) pe.push_back(n);
@@ -217,5 +231,8 @@ void run_pipeline_distributed(core2d::TriMesh& mesh, PipelineOptions<core2d::Tri
   throw InternalError("a distributed run in a build without MPI");
 #endif
 }
+
+template void run_pipeline_distributed(core2d::TriMesh&, PipelineOptions<core2d::TriMesh>, Report&);
+template void run_pipeline_distributed(core3d::TetMesh&, PipelineOptions<core3d::TetMesh>, Report&);
 
 }  // namespace evomesh::app

@@ -1,4 +1,4 @@
-// The command under mpirun: `mpirun -np P evomesh refine|coarsen|swap IN OUT ...` (2D today). MPI is
+// The command under mpirun: `mpirun -np P evomesh refine|coarsen|swap IN OUT ...` in 2D and 3D. MPI is
 // started only when the command was launched by mpirun (or another MPI launcher) with more than one
 // rank, so serial use is unchanged. Rank 0 runs the command as usual (reads the file, computes rho
 // on the whole mesh, writes the files and the report); the other ranks wait for its task, take their
@@ -8,6 +8,7 @@
 #include "apps/report.h"
 #include "common/pipeline.h"
 #include "core2d/tri_mesh.h"
+#include "core3d/tet_mesh.h"
 
 #include <string>
 
@@ -23,10 +24,10 @@ int run_worker();
 /// the others are waiting in a collective, so MPI_Abort.
 void finish_mpi(int status);
 
-/// Rank 0 of a run with more than one rank: refines (the pipeline of `options`) the mesh across the
+/// Rank 0 of a run with more than one rank: runs the pipeline of `options` on the mesh across the
 /// ranks and puts the gathered mesh back in `mesh`; the report gets "partitions",
-/// "partition_elements" and "distributed" (the rounds). Throws UsageError in 3D (not yet
-/// distributed).
-void run_pipeline_distributed(core2d::TriMesh& mesh, PipelineOptions<core2d::TriMesh> options, Report& report);
+/// "partition_elements" and "distributed" (the rounds). core2d::TriMesh or core3d::TetMesh.
+template <class Mesh>
+void run_pipeline_distributed(Mesh& mesh, PipelineOptions<Mesh> options, Report& report);
 
 }  // namespace evomesh::app

@@ -39,17 +39,13 @@ void run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Me
     options.max_elements = max_elements(args, Mesh::dim);
   }
   if (partitions_in_run() > 1) {  // under mpirun (apps/distributed_run.h)
-    if constexpr (Mesh::dim == 2) {
-      run_pipeline_distributed(mesh, options, report);
-      set_field_rules(any, args.get("field"), args.positional()[0]);
-      const MeshInfo info = mesh_info_of(mesh);
-      if (!info.valid) throw InternalError("the gathered mesh is not valid: " + info.problems.front());
-      report.set_final(info);
-      report.write(outputs, args.get("report"));
-      return;
-    } else {
-      throw UsageError("distributed adaptation of tetrahedral meshes is not implemented yet: run this command without mpirun (one rank)");
-    }
+    run_pipeline_distributed(mesh, options, report);
+    set_field_rules(any, args.get("field"), args.positional()[0]);
+    const MeshInfo info = mesh_info_of(mesh);
+    if (!info.valid) throw InternalError("the gathered mesh is not valid: " + info.problems.front());
+    report.set_final(info);
+    report.write(outputs, args.get("report"));
+    return;
   }
   PipelineReport<Mesh> listener(report, args.verbose() && !args.quiet());
   Progress progress(args, insertions ? "refine" : collapses ? "coarsen" : "swap");

@@ -488,7 +488,7 @@ std::size_t snap_to_exact_surfaces(TetMesh& mesh, double floor_deg) {
   CollapseScratch scratch;
   for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {
     const int t = tag[static_cast<std::size_t>(v)];
-    if (t < 0) continue;
+    if (t < 0 || mesh.is_kept(v)) continue;
     const SurfaceShape& shape = mesh.surface(t);
     if (shape.kind == SurfaceKind::None || shape.kind == SurfaceKind::Faceted) continue;
     const Point3 x = mesh.point(v);

@@ -105,6 +105,8 @@ Config other_side(const TetMesh& mesh, const Config& s) {
 Refusal check_one(const TetMesh& mesh, const Config& s) {
   if (!s.ok || mesh.region(s.t1) != mesh.region(s.t2)) return Refusal::Topology;
   if (mesh.boundary_face(s.f1).tag != mesh.boundary_face(s.f2).tag) return Refusal::Boundary;
+  // A face of three frozen vertices (a partition interface: core3d/tet_mesh.h) is never swapped.
+  if (mesh.is_frozen(s.a) + mesh.is_frozen(s.b) + mesh.is_frozen(s.c) + mesh.is_frozen(s.d) >= 3) return Refusal::Boundary;
   if (orient3d(mesh.point(s.a), mesh.point(s.b), mesh.point(s.c), mesh.point(s.d)) != Orientation::Zero) return Refusal::Boundary;
   const auto& tv = mesh.tet(s.t1);
   for (const auto& nv : {replaced(tv, s.b, s.d), replaced(tv, s.a, s.d)})

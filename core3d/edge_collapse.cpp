@@ -264,6 +264,9 @@ Refusal can_collapse_edge(const TetMesh& mesh, const BoundaryFeatures& features,
   const bool b0 = k0 != VertexKind::Interior, b1 = k1 != VertexKind::Interior;
   const bool at_survivor = p == mesh.point(v1);
 
+  // A kept (or frozen) vertex never goes and never moves (core3d/tet_mesh.h).
+  if (mesh.is_kept(v0)) return Refusal::Boundary;
+  if (mesh.is_kept(v1) && !at_survivor) return Refusal::Boundary;
   // Boundary rules that need no star: corners never go, boundary vertices never move.
   if (k0 == VertexKind::Corner) return Refusal::Boundary;
   if ((b0 || b1) && !at_survivor) return Refusal::Boundary;

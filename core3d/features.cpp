@@ -94,7 +94,7 @@ BoundaryFeatures::BoundaryFeatures(const TetMesh& mesh, const FeatureOptions& op
   for (std::size_t v = 0; v < n; ++v) {
     if (kind_[v] == VertexKind::Interior) continue;
     const int k = n_feature_[v];
-    if (k == 1 || k >= 3 || n_tags[v] >= 3) kind_[v] = VertexKind::Corner;
+    if (k == 1 || k >= 3 || n_tags[v] >= 3 || mesh.is_frozen(static_cast<int>(v))) kind_[v] = VertexKind::Corner;
     else if (k == 2) kind_[v] = VertexKind::Feature;
   }
 }

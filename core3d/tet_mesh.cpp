@@ -115,6 +115,7 @@ TetMesh TetMesh::from_data(const MeshData& data, std::vector<std::string>& warni
   std::iota(mesh.vertex_id_.begin(), mesh.vertex_id_.end(), std::int64_t{0});
   mesh.next_id_ = static_cast<std::int64_t>(n_points);
   mesh.rho_.assign(n_points, 0.0);
+  mesh.frozen_.assign(n_points, 0);
   mesh.vertex_deleted_.assign(n_points, 0);
   mesh.tet2vert_.resize(n_tets);
   mesh.tet2tet_.assign(n_tets, {0, 0, 0, 0});
@@ -322,6 +323,7 @@ int TetMesh::add_vertex(const Point3& p) {
   points_.push_back(p);
   vertex_id_.push_back(next_id_++);
   rho_.push_back(0.0);
+  frozen_.push_back(0);
   vertex_tet_.push_back(-1);
   vertex_deleted_.push_back(0);
   for (auto& values : field_values_) values.insert(values.end(), 3, 0.0);
@@ -606,6 +608,7 @@ std::vector<int> TetMesh::compact(std::vector<int>* vertex_old2new) {
       points_[k] = points_[v];
       vertex_id_[k] = vertex_id_[v];
       rho_[k] = rho_[v];
+      frozen_[k] = frozen_[v];
       vertex_tet_[k] = vertex_tet_[v];
       for (auto& values : field_values_)
         for (std::size_t c = 0; c < 3; ++c) values[3 * k + c] = values[3 * v + c];
@@ -614,6 +617,7 @@ std::vector<int> TetMesh::compact(std::vector<int>* vertex_old2new) {
     points_.resize(live_vertices);
     vertex_id_.resize(live_vertices);
     rho_.resize(live_vertices);
+    frozen_.resize(live_vertices);
     vertex_tet_.resize(live_vertices);
     for (auto& values : field_values_) values.resize(3 * live_vertices);
     vertex_deleted_.assign(live_vertices, 0);

@@ -47,6 +47,7 @@
 #include "common/point.h"
 #include "io/mesh_data.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <map>
@@ -135,6 +136,15 @@ public:
 
   // --- attributes -------------------------------------------------------------------------------
   std::int64_t id(int v) const { return vertex_id_[static_cast<std::size_t>(v)]; }
+  /// A kept vertex is never removed and never moved (no collapse removes or moves it, no smoothing or
+  /// projection moves it); a frozen vertex is kept, is a corner of the boundary classification
+  /// (core3d/features.h), and no boundary edge between two frozen vertices is split, no boundary face
+  /// of three is swapped. The distributed layer freezes the interface between two ranks' parts
+  /// (distributed/distributed_adaptation.h); neither by default.
+  bool is_kept(int v) const { return frozen_[static_cast<std::size_t>(v)] != 0; }
+  bool is_frozen(int v) const { return frozen_[static_cast<std::size_t>(v)] == 2; }
+  void set_kept(int v, bool k) { auto& f = frozen_[static_cast<std::size_t>(v)]; f = k ? std::max<std::uint8_t>(f, 1) : 0; }
+  void set_frozen(int v, bool f) { frozen_[static_cast<std::size_t>(v)] = f ? 2 : 0; }
   double rho(int v) const { return rho_[static_cast<std::size_t>(v)]; }
   void set_rho(int v, double r) { rho_[static_cast<std::size_t>(v)] = r; }
   bool has_rho() const { return has_rho_; }
@@ -285,6 +295,7 @@ private:
   std::vector<Point3> points_;
   std::vector<std::int64_t> vertex_id_;
   std::vector<double> rho_;
+  std::vector<std::uint8_t> frozen_;  // 0, 1 kept, 2 frozen
   std::vector<std::array<int, 4>> tet2vert_;
   std::vector<std::array<int, 4>> tet2tet_;
   std::vector<int> tet_region_;

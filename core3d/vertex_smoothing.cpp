@@ -241,6 +241,10 @@ const VertexSmoothing& VertexSmoother::find_position(const TetMesh& mesh, int v)
   result_.vertex = v;
   const Point3 start = mesh.point(v);
   result_.point = start;
+  if (mesh.is_kept(v)) {  // (core3d/tet_mesh.h)
+    result_.refusal = Refusal::Boundary;
+    return result_;
+  }
   if (!collect_star(mesh, v)) {
     result_.refusal = Refusal::Topology;
     return result_;

@@ -16,22 +16,25 @@ public:
   explicit ByteWriter(std::vector<char>& out) : out_(out) {}
   template <class T>
   void put(const T& value) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    const char* p = reinterpret_cast<const char*>(&value);
-    out_.insert(out_.end(), p, p + sizeof(T));
+    put_array(&value, 1);
   }
   template <class T>
   void put_array(const T* values, std::size_t n) {
     static_assert(std::is_trivially_copyable_v<T>);
-    const char* p = reinterpret_cast<const char*>(values);
-    out_.insert(out_.end(), p, p + n * sizeof(T));
+    append(values, n * sizeof(T));
   }
   void put_string(const std::string& s) {
     put<std::uint64_t>(s.size());
-    out_.insert(out_.end(), s.begin(), s.end());
+    append(s.data(), s.size());
   }
 
 private:
+  void append(const void* p, std::size_t n) {
+    if (n == 0) return;
+    const std::size_t at = out_.size();
+    out_.resize(at + n);
+    std::memcpy(out_.data() + at, p, n);
+  }
   std::vector<char>& out_;
 };
 

@@ -3,13 +3,17 @@
 #include "common/error.h"
 #include "core2d/pipeline.h"
 #include "core2d/tri_mesh.h"
+#include "core3d/pipeline.h"
+#include "core3d/tet_mesh.h"
 #include "distributed/bytes.h"
 #include "distributed/communicator.h"
 #include "distributed/partition.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <climits>
+#include <limits>
 #include <cmath>
 #include <numeric>
 #include <unordered_set>
@@ -106,6 +110,9 @@ void partition_gathered(const std::vector<std::vector<char>>& gathered, int dim,
     const std::size_t b = popts.band.size();
     popts.band.resize(b + n);
     r.get_array(&popts.band[b], n);
+    const std::size_t g = popts.regions.size();
+    popts.regions.resize(g + n);
+    r.get_array(&popts.regions[g], n);
   }
   const std::vector<std::int64_t> neighbours = facet_neighbours(dim, elements);
   std::vector<int> part = partition_elements(dim, elements, neighbours, popts);
@@ -126,34 +133,116 @@ void partition_gathered(const std::vector<std::vector<char>>& gathered, int dim,
 constexpr char kOnRegionBorder = 1, kOnInterface = 2;
 constexpr std::uint8_t kRevisit = 0x80;
 
-std::uint64_t edge_key(std::int32_t a, std::int32_t b) {
-  const std::uint64_t x = static_cast<std::uint32_t>(a), y = static_cast<std::uint32_t>(b);
-  return std::min(x, y) << 32 | std::max(x, y);
+// A facet's sorted local vertices (the third -1 in 2D).
+using FacetKey = std::array<std::int32_t, 3>;
+struct FacetKeyHash {
+  std::size_t operator()(const FacetKey& k) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (std::int32_t x : k) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ull;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+FacetKey facet_key(const std::int32_t* v, int n) {
+  FacetKey k{-1, -1, -1};
+  std::copy(v, v + n, k.begin());
+  sort_small(k.data(), n);
+  return k;
+}
+// Facet `skip` of element e of d (its corners but corner skip), in the element's order.
+FacetKey element_facet(const MeshData& d, std::size_t e, int skip, std::int32_t* out) {
+  int n = 0;
+  for (int k = 0; k <= d.dim; ++k)
+    if (k != skip) out[n++] = d.elements[e * static_cast<std::size_t>(d.dim + 1) + static_cast<std::size_t>(k)];
+  return facet_key(out, d.dim);
 }
 
-// A triangle the enrichment would refine (core2d/enrichment.h's bounds): an angle below its shape
-// bound, or a circumradius above size_factor rho / sqrt(3) (rho the mean of its corners').
-bool unfinished_triangle(const MeshData& d, const PointField* rho, std::size_t e, const core2d::EnrichmentOptions& o) {
+using P3 = std::array<double, 3>;
+P3 minus(const P3& a, const P3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double dot3(const P3& a, const P3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+P3 cross3(const P3& a, const P3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+
+double mean_rho(const MeshData& d, const PointField* rho, std::size_t e) {
+  const std::size_t corners = static_cast<std::size_t>(d.dim + 1);
+  double r = 0.0;
+  for (std::size_t k = 0; k < corners; ++k) r += rho->values[static_cast<std::size_t>(d.elements[e * corners + k])];
+  return r / static_cast<double>(corners);
+}
+
+// An element the pipeline would still change (core2d/enrichment.h's, core3d/enrichment.h's and
+// core3d/sliver_removal.h's bounds): a triangle with an angle below its shape bound or a
+// circumradius above size_factor rho / sqrt(3); a tetrahedron with a dihedral angle below the
+// sliver removal's bound or a circumradius above size_factor rho sqrt(6) / 4 (rho the mean of its
+// corners'; a serial run leaves tetrahedra of radius-edge ratio above 2 once sliver removal is done,
+// so that is no criterion).
+bool unfinished_element(const MeshData& d, const PointField* rho, std::size_t e, const core2d::EnrichmentOptions& o) {
   const std::int32_t* c = &d.elements[3 * e];
-  const auto& a = d.points[static_cast<std::size_t>(c[0])];
-  const auto& b = d.points[static_cast<std::size_t>(c[1])];
-  const auto& p = d.points[static_cast<std::size_t>(c[2])];
+  const P3 &a = d.points[static_cast<std::size_t>(c[0])], &b = d.points[static_cast<std::size_t>(c[1])], &p = d.points[static_cast<std::size_t>(c[2])];
   const double ab = std::hypot(b[0] - a[0], b[1] - a[1]), bp = std::hypot(p[0] - b[0], p[1] - b[1]), pa = std::hypot(a[0] - p[0], a[1] - p[1]);
   const double area2 = std::fabs((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]));
   if (!(area2 > 0.0)) return true;
   const double radius = ab * bp * pa / (2.0 * area2);
-  const double shortest = std::min({ab, bp, pa});
   // The shape bound: R / shortest > 1 / (2 sin(min_angle)).
-  if (radius / shortest > (1.0 + 1e-9) / (2.0 * std::sin(o.min_angle_deg * M_PI / 180.0))) return true;
-  if (!rho) return false;
-  const double r = (rho->values[static_cast<std::size_t>(c[0])] + rho->values[static_cast<std::size_t>(c[1])] + rho->values[static_cast<std::size_t>(c[2])]) / 3.0;
-  return radius > (1.0 + 1e-9) * o.size_factor * r / std::sqrt(3.0);
+  if (radius / std::min({ab, bp, pa}) > (1.0 + 1e-9) / (2.0 * std::sin(o.min_angle_deg * M_PI / 180.0))) return true;
+  return rho && radius > (1.0 + 1e-9) * o.size_factor * mean_rho(d, rho, e) / std::sqrt(3.0);
+}
+
+bool unfinished_element(const MeshData& d, const PointField* rho, std::size_t e, const core3d::EnrichmentOptions& o) {
+  const std::int32_t* c = &d.elements[4 * e];
+  const P3* p[4];
+  for (int i = 0; i < 4; ++i) p[i] = &d.points[static_cast<std::size_t>(c[i])];
+  const P3 u = minus(*p[1], *p[0]), v = minus(*p[2], *p[0]), w = minus(*p[3], *p[0]);
+  const double det = dot3(u, cross3(v, w));
+  if (!(std::fabs(det) > 0.0)) return true;
+  // The smallest dihedral angle: between the faces at each edge, pi minus the angle of their
+  // outward normals (face k opposite corner k; its normal points away from corner k).
+  P3 normal[4];
+  for (int k = 0; k < 4; ++k) {
+    const P3 &a = *p[(k + 1) % 4], &b = *p[(k + 2) % 4], &q = *p[(k + 3) % 4];
+    P3 n = cross3(minus(b, a), minus(q, a));
+    if (dot3(n, minus(*p[k], a)) > 0) n = {-n[0], -n[1], -n[2]};
+    const double len = std::sqrt(dot3(n, n));
+    if (!(len > 0.0)) return true;
+    normal[k] = {n[0] / len, n[1] / len, n[2] / len};
+  }
+  double smallest = M_PI;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) smallest = std::min(smallest, M_PI - std::acos(std::clamp(dot3(normal[i], normal[j]), -1.0, 1.0)));
+  if (smallest * 180.0 / M_PI < o.sliver.min_dihedral_deg * (1.0 - 1e-9)) return true;
+  // The circumradius: the circumcentre relative to corner 0 is
+  // (|u|^2 v x w + |v|^2 w x u + |w|^2 u x v) / (2 det).
+  const P3 vw = cross3(v, w), wu = cross3(w, u), uv = cross3(u, v);
+  const double uu = dot3(u, u), vv = dot3(v, v), ww = dot3(w, w);
+  const P3 x = {(uu * vw[0] + vv * wu[0] + ww * uv[0]) / (2 * det), (uu * vw[1] + vv * wu[1] + ww * uv[1]) / (2 * det),
+                (uu * vw[2] + vv * wu[2] + ww * uv[2]) / (2 * det)};
+  return rho && std::sqrt(dot3(x, x)) > (1.0 + 1e-9) * o.size_factor * mean_rho(d, rho, e) * std::sqrt(6.0) / 4.0;
 }
 
 const PointField* rho_field(const MeshData& d) {
   for (const PointField& f : d.point_fields)
     if (f.name == "rho" && f.components == 1) return &f;
   return nullptr;
+}
+
+// How a part's mesh of each dimension is locked and read back.
+void lock(core2d::TriMesh& mesh, int v, bool frozen) {
+  if (frozen) mesh.set_frozen(mesh.vertex_handle(v), true);
+  else mesh.set_kept(mesh.vertex_handle(v), true);
+}
+void lock(core3d::TetMesh& mesh, int v, bool frozen) {
+  if (frozen) mesh.set_frozen(v, true);
+  else mesh.set_kept(v, true);
+}
+// The stable ids of the vertices of a compacted mesh, in to_data's order.
+std::vector<std::int64_t> vertex_ids(const core2d::TriMesh& mesh) {
+  std::vector<std::int64_t> ids;
+  for (core2d::VertexHandle v : mesh.vertices()) ids.push_back(mesh.id(v));
+  return ids;
+}
+std::vector<std::int64_t> vertex_ids(const core3d::TetMesh& mesh) {
+  std::vector<std::int64_t> ids;
+  for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v)
+    if (!mesh.is_vertex_deleted(v)) ids.push_back(mesh.id(v));
+  return ids;
 }
 
 // The elements to adapt in this round: every element in the first; later, those within `layers`
@@ -178,38 +267,42 @@ std::vector<char> region_of(const Part& part, bool first, int layers) {
   }
   std::vector<std::int64_t> elements(part.data.elements.begin(), part.data.elements.end());
   const std::vector<std::int64_t> neighbours = facet_neighbours(part.data.dim, elements);
-  grow_to_manifold(part.data.dim, elements, neighbours, in);
+  const std::vector<int> regions(part.data.element_tags.begin(), part.data.element_tags.end());
+  grow_to_manifold(part.data.dim, elements, neighbours, in, part.data.dim == 3 ? regions : std::vector<int>());
   return in;
 }
 
-// The region of a part adapted (2D): its elements as a mesh of their own, whose border (the
-// interface to the other parts, and the edges to the part's elements outside the region) is tagged
-// and frozen; the pipeline run with the part's rho kept. Returns the adapted region with, per
-// vertex, its global id (-1: a new vertex) in global_ids and whether it was on the frozen border
-// in `frozen` (kOnInterface, kOnRegionBorder or 0).
-Part adapt_region(const Part& part, const std::vector<char>& in_region, bool band_only, const PipelineOptions<core2d::TriMesh>& options,
+// The region of a part adapted: its elements as a mesh of their own, whose border (the interface
+// to the other parts, and the facets to the part's elements outside the region) is tagged and
+// frozen; the pipeline run with the part's rho kept. Returns the adapted region with, per vertex,
+// its global id (-1: a new vertex) in global_ids and whether it was on the frozen border in
+// `frozen` (kOnInterface, kOnRegionBorder or 0).
+template <class Mesh>
+Part adapt_region(const Part& part, const std::vector<char>& in_region, bool band_only, const PipelineOptions<Mesh>& options,
                   std::vector<char>* frozen, DistributedRound* round) {
   const MeshData& whole = part.data;
+  const int dim = whole.dim;
+  const std::size_t corners = static_cast<std::size_t>(dim + 1);
   MeshData data;
-  data.dim = 2;
+  data.dim = dim;
   data.source = "a part";
   data.tag_names = whole.tag_names;
   std::vector<std::int32_t> local(whole.n_points(), -1);
   std::vector<std::int64_t> local_gid;
   std::vector<char> outside_use(whole.n_points(), 0), shared(whole.n_points(), 0), in_band(whole.n_points(), band_only ? 0 : 1);
   for (std::size_t e = 0; e < whole.n_elements(); ++e)
-    for (int k = 0; k < 3; ++k) {
-      const std::int32_t v = whole.elements[3 * e + static_cast<std::size_t>(k)];
+    for (std::size_t k = 0; k < corners; ++k) {
+      const std::int32_t v = whole.elements[corners * e + k];
       if (!in_region[e]) outside_use[static_cast<std::size_t>(v)] = 1;
-      if (band_only && e < part.band.size() && (part.band[e] & (1u << k))) in_band[static_cast<std::size_t>(v)] = 1;
       if (part.masks[e] & (kSharedCorner << k)) shared[static_cast<std::size_t>(v)] = 1;
+      if (band_only && e < part.band.size() && (part.band[e] & (1u << k))) in_band[static_cast<std::size_t>(v)] = 1;
     }
   std::vector<std::size_t> elements;
   for (std::size_t e = 0; e < whole.n_elements(); ++e) {
     if (!in_region[e]) continue;
     elements.push_back(e);
-    for (int k = 0; k < 3; ++k) {
-      const std::int32_t v = whole.elements[3 * e + static_cast<std::size_t>(k)];
+    for (std::size_t k = 0; k < corners; ++k) {
+      const std::int32_t v = whole.elements[corners * e + k];
       if (local[static_cast<std::size_t>(v)] < 0) {
         local[static_cast<std::size_t>(v)] = static_cast<std::int32_t>(data.points.size());
         data.points.push_back(whole.points[static_cast<std::size_t>(v)]);
@@ -221,60 +314,68 @@ Part adapt_region(const Part& part, const std::vector<char>& in_region, bool ban
   }
   for (const PointField& f : whole.point_fields) {
     PointField g{f.name, f.components, {}};
-    g.values.resize(data.points.size() * static_cast<std::size_t>(f.components));
+    const std::size_t nc = static_cast<std::size_t>(f.components);
+    g.values.resize(data.points.size() * nc);
     for (std::size_t v = 0; v < whole.n_points(); ++v)
       if (local[v] >= 0)
-        for (int c = 0; c < f.components; ++c)
-          g.values[static_cast<std::size_t>(local[v]) * static_cast<std::size_t>(f.components) + static_cast<std::size_t>(c)] =
-              f.values[v * static_cast<std::size_t>(f.components) + static_cast<std::size_t>(c)];
+        for (std::size_t c = 0; c < nc; ++c) g.values[static_cast<std::size_t>(local[v]) * nc + c] = f.values[v * nc + c];
     data.point_fields.push_back(std::move(g));
   }
   for (const CellField& f : whole.cell_fields) {
     CellField g{f.name, f.components, {}};
+    const std::size_t nc = static_cast<std::size_t>(f.components);
     for (std::size_t e : elements)
-      for (int c = 0; c < f.components; ++c) g.values.push_back(f.values[e * static_cast<std::size_t>(f.components) + static_cast<std::size_t>(c)]);
+      for (std::size_t c = 0; c < nc; ++c) g.values.push_back(f.values[e * nc + c]);
     data.cell_fields.push_back(std::move(g));
   }
-  // The region's edges, and how many of its triangles use each.
-  std::unordered_map<std::uint64_t, int> uses;
-  uses.reserve(3 * elements.size());
+  // The region's facets, and how many of its elements hold each.
+  std::unordered_map<FacetKey, int, FacetKeyHash> uses;
+  uses.reserve(corners * elements.size());
+  std::int32_t facet[3];
   for (std::size_t t = 0; t < elements.size(); ++t)
-    for (int k = 0; k < 3; ++k) ++uses[edge_key(data.elements[3 * t + static_cast<std::size_t>(k)], data.elements[3 * t + static_cast<std::size_t>((k + 1) % 3)])];
-  // The part's facets that are edges of the region; then the region's border edges that are none.
-  std::unordered_set<std::uint64_t> present;
+    for (int k = 0; k <= dim; ++k) ++uses[element_facet(data, t, k, facet)];
+  // The part's facets that are facets of the region; then the region's border facets that are none.
+  std::unordered_set<FacetKey, FacetKeyHash> present;
   for (std::size_t f = 0; f < whole.n_facets(); ++f) {
-    const std::int32_t a = local[static_cast<std::size_t>(whole.facets[2 * f])], b = local[static_cast<std::size_t>(whole.facets[2 * f + 1])];
-    if (a < 0 || b < 0 || !uses.count(edge_key(a, b))) continue;
-    data.facets.push_back(a);
-    data.facets.push_back(b);
+    bool inside = true;
+    for (int k = 0; k < dim; ++k) {
+      facet[k] = local[static_cast<std::size_t>(whole.facets[f * static_cast<std::size_t>(dim) + static_cast<std::size_t>(k)])];
+      inside = inside && facet[k] >= 0;
+    }
+    if (!inside || !uses.count(facet_key(facet, dim))) continue;
+    data.facets.insert(data.facets.end(), facet, facet + dim);
     data.facet_tags.push_back(f < whole.facet_tags.size() ? whole.facet_tags[f] : 0);
-    present.insert(edge_key(a, b));
+    present.insert(facet_key(facet, dim));
   }
   for (std::size_t t = 0; t < elements.size(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      const std::int32_t a = data.elements[3 * t + static_cast<std::size_t>(k)], b = data.elements[3 * t + static_cast<std::size_t>((k + 1) % 3)];
-      if (uses[edge_key(a, b)] != 1 || !present.insert(edge_key(a, b)).second) continue;
-      // A border edge: of the domain's boundary (always a facet: parts come from to_data), or to
-      // another part, or to the part's elements outside the region.
-      data.facets.push_back(a);
-      data.facets.push_back(b);
+    for (int k = 0; k <= dim; ++k) {
+      // A border facet: of the domain's boundary (always a facet: parts come from to_data), or to
+      // another part, or to the part's elements outside the region. Written outward (3D wants it).
+      const FacetKey key = element_facet(data, t, k, facet);
+      if (uses[key] != 1 || !present.insert(key).second) continue;
+      if (dim == 3) {
+        const std::int32_t* c = &data.elements[4 * t];
+        const int fv[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};  // (core3d/tet_mesh.h: outward)
+        for (int i = 0; i < 3; ++i) facet[i] = c[fv[k][i]];
+      }
+      data.facets.insert(data.facets.end(), facet, facet + dim);
       data.facet_tags.push_back(kInterfaceTag);
     }
   std::vector<std::string> warnings;
-  core2d::TriMesh mesh = core2d::TriMesh::from_data(data, warnings);
-  // A fresh mesh: vertex i is point i, with id i. Frozen: the border (the interface, the edges to
+  Mesh mesh = Mesh::from_data(data, warnings);
+  // A fresh mesh: vertex i is point i, with id i. Frozen: the border (the interface, the facets to
   // the part's elements outside the region); kept, after the first round, every vertex the last
   // round did not freeze (it was adapted then: a collapse now would only trade it again).
   std::vector<char> border(data.points.size(), 0);
   for (std::size_t v = 0; v < whole.n_points(); ++v) {
     if (local[v] < 0) continue;
-    border[static_cast<std::size_t>(local[v])] = shared[v] ? kOnInterface : outside_use[v] ? kOnRegionBorder : 0;
-    if (border[static_cast<std::size_t>(local[v])]) mesh.set_frozen(mesh.vertex_handle(local[v]), true);
-    else if (!in_band[v]) mesh.set_kept(mesh.vertex_handle(local[v]), true);
+    char& b = border[static_cast<std::size_t>(local[v])];
+    b = shared[v] ? kOnInterface : outside_use[v] ? kOnRegionBorder : 0;
+    if (b || !in_band[v]) lock(mesh, local[v], b != 0);
   }
-  PipelineOptions<core2d::TriMesh> run = options;
+  PipelineOptions<Mesh> run = options;
   run.keep_rho = true;
-  Pipeline<core2d::TriMesh> pipeline(mesh, run);
+  Pipeline<Mesh> pipeline(mesh, run);
   pipeline.run();
   const PipelineRecord totals = pipeline.totals();
   round->collapses += totals.collapses;
@@ -287,23 +388,25 @@ Part adapt_region(const Part& part, const std::vector<char>& in_region, bool ban
   Part out;
   out.data = mesh.to_data();
   MeshData& d = out.data;
+  const std::size_t nd = static_cast<std::size_t>(dim);
   std::size_t kept = 0;
   for (std::size_t f = 0; f < d.n_facets(); ++f) {
     if (d.facet_tags[f] == kInterfaceTag) continue;
-    d.facets[2 * kept] = d.facets[2 * f];
-    d.facets[2 * kept + 1] = d.facets[2 * f + 1];
+    std::copy(d.facets.begin() + static_cast<std::ptrdiff_t>(f * nd), d.facets.begin() + static_cast<std::ptrdiff_t>((f + 1) * nd),
+              d.facets.begin() + static_cast<std::ptrdiff_t>(kept * nd));
     d.facet_tags[kept] = d.facet_tags[f];
     ++kept;
   }
-  d.facets.resize(2 * kept);
+  d.facets.resize(nd * kept);
   d.facet_tags.resize(kept);
   d.facet_lines.clear();
   frozen->clear();
-  for (core2d::VertexHandle v : mesh.vertices()) {
-    const std::int64_t id = mesh.id(v);
-    out.global_ids.push_back(id < static_cast<std::int64_t>(local_gid.size()) ? local_gid[static_cast<std::size_t>(id)] : -1);
-    frozen->push_back(id < static_cast<std::int64_t>(border.size()) ? border[static_cast<std::size_t>(id)] : 0);
+  for (std::int64_t id : vertex_ids(mesh)) {
+    const bool old = id < static_cast<std::int64_t>(local_gid.size());
+    out.global_ids.push_back(old ? local_gid[static_cast<std::size_t>(id)] : -1);
+    frozen->push_back(old ? border[static_cast<std::size_t>(id)] : 0);
   }
+  EVOMESH_ASSERT(out.global_ids.size() == d.n_points());
   return out;
 }
 
@@ -312,8 +415,9 @@ Part adapt_region(const Part& part, const std::vector<char>& in_region, bool ban
 // in this round, with bit k for its corner k on the interface (a vertex the next round may remove)
 // and kRevisit when it touches a region's border (the next round may refine it, but the vertex was
 // adapted already and stays).
+template <class Enrichment>
 Part reassemble(const Part& part, const std::vector<char>& in_region, const Part& region, const std::vector<char>& frozen,
-                const core2d::EnrichmentOptions* enrichment, std::int64_t* unfinished) {
+                const Enrichment* enrichment, std::int64_t* unfinished) {
   std::vector<std::int64_t> outside;
   for (std::size_t e = 0; e < part.n_elements(); ++e)
     if (!in_region[e]) outside.push_back(static_cast<std::int64_t>(e));
@@ -346,8 +450,22 @@ Part reassemble(const Part& part, const std::vector<char>& in_region, const Part
   const PointField* rho = rho_field(merged.data);
   *unfinished = 0;
   for (std::size_t e = 0; e < merged.n_elements(); ++e)
-    if (enrichment && merged.band[e] && unfinished_triangle(merged.data, rho, e, *enrichment)) ++*unfinished;
+    if (enrichment && merged.band[e] && unfinished_element(merged.data, rho, e, *enrichment)) ++*unfinished;
   return merged;
+}
+
+// The options of the rounds after the first. 2D: no collapse may leave an angle below the
+// enrichment's shape bound (at a region's frozen border the enrichment could not repair it). 3D: the
+// enrichment refines to size only (its radius-edge bound would refine again what the first round's
+// sliver removal accepted: a serial run leaves such tetrahedra too), the sliver removal repairs
+// shape.
+void later_round_options(PipelineOptions<core2d::TriMesh>& o) {
+  o.coarsening.collapse.min_angle_deg = std::max(o.coarsening.collapse.min_angle_deg, o.enrichment.min_angle_deg);
+}
+void later_round_options(PipelineOptions<core3d::TetMesh>& o) {
+  o.enrichment.max_radius_edge = std::numeric_limits<double>::infinity();
+  o.enrichment.sliver.max_dihedral_deg = 180.0;
+  o.swaps.max_dihedral_deg = 180.0;
 }
 
 // Gives the new vertices (-1 in ids) global ids above every id in use, numbered by rank. Collective.
@@ -395,6 +513,8 @@ Part distribute(const MeshData& whole, const DistributedOptions& options, const 
     popts.parts = comm.size();
     popts.band_weight = options.band_weight;
     popts.element_weights = element_weights(whole);
+    popts.regions.assign(whole.element_tags.begin(), whole.element_tags.end());
+    popts.regions.resize(whole.n_elements(), 0);
     destination = partition_elements(whole.dim, elements, neighbours, popts);
     masks = interface_masks(whole.dim, elements, neighbours, destination);
   }
@@ -430,6 +550,9 @@ Part repartition(const Part& part, const DistributedOptions& options, const Comm
     std::vector<std::uint8_t> band(n, 0);
     for (std::size_t e = 0; e < n && e < part.band.size(); ++e) band[e] = part.band[e];
     w.put_array(band.data(), band.size());
+    std::vector<std::int32_t> regions(n, 0);
+    for (std::size_t e = 0; e < n && e < part.data.element_tags.size(); ++e) regions[e] = part.data.element_tags[e];
+    w.put_array(regions.data(), regions.size());
   }
   const int dim = static_cast<int>(comm.max(part.data.dim));
   const std::vector<std::vector<char>> gathered = comm.gather(bytes, 0);
@@ -449,9 +572,9 @@ Part repartition(const Part& part, const DistributedOptions& options, const Comm
   return migrate(part, destination, masks, comm);
 }
 
-template <>
-Part adapt_distributed<core2d::TriMesh>(Part part, const PipelineOptions<core2d::TriMesh>& options, const DistributedOptions& distributed,
-                                         const Communicator& comm, DistributedReport* report) {
+template <class Mesh>
+Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const DistributedOptions& distributed, const Communicator& comm,
+                       DistributedReport* report) {
   DistributedReport local_report;
   DistributedReport& rep = report ? *report : local_report;
   rep.partitions = comm.size();
@@ -469,11 +592,8 @@ Part adapt_distributed<core2d::TriMesh>(Part part, const PipelineOptions<core2d:
     Part region;
     std::vector<char> frozen;
     const bool any = std::find(in_region.begin(), in_region.end(), 1) != in_region.end();
-    // After the first round, no collapse may leave an angle below the enrichment's bound: at a
-    // region's frozen border the enrichment could not repair it.
-    PipelineOptions<core2d::TriMesh> round_options = options;
-    if (round_index > 0)
-      round_options.coarsening.collapse.min_angle_deg = std::max(round_options.coarsening.collapse.min_angle_deg, options.enrichment.min_angle_deg);
+    PipelineOptions<Mesh> round_options = options;
+    if (round_index > 0) later_round_options(round_options);
     if (any) region = adapt_region(part, in_region, round_index > 0, round_options, &frozen, &round);
     number_new_vertices(region.global_ids, next_id, comm);
     std::int64_t unfinished = 0;
@@ -495,5 +615,10 @@ Part adapt_distributed<core2d::TriMesh>(Part part, const PipelineOptions<core2d:
   rep.partition_elements = comm.all_gather(static_cast<std::int64_t>(part.n_elements()));
   return part;
 }
+
+template Part adapt_distributed<core2d::TriMesh>(Part, const PipelineOptions<core2d::TriMesh>&, const DistributedOptions&, const Communicator&,
+                                                DistributedReport*);
+template Part adapt_distributed<core3d::TetMesh>(Part, const PipelineOptions<core3d::TetMesh>&, const DistributedOptions&, const Communicator&,
+                                                DistributedReport*);
 
 }  // namespace evomesh::distributed

@@ -62,7 +62,7 @@ std::vector<std::pair<int, int>>& best_scratch() {
 // largest. `in_centre(e, k)` says whether facet k of element e contains the centre.
 template <class InCentre>
 std::size_t repair_star(int dim, const std::vector<std::int64_t>& neighbours, const std::vector<std::int64_t>& star, std::vector<int>& part,
-                        UnionFind& uf, const InCentre& in_centre) {
+                        UnionFind& uf, const InCentre& in_centre, bool apply = true) {
   const std::size_t n = star.size();
   uf.reset(n);
   const auto local = [&](std::int64_t e) {
@@ -93,6 +93,7 @@ std::size_t repair_star(int dim, const std::vector<std::int64_t>& neighbours, co
   }
   const std::size_t groups = static_cast<std::size_t>(std::count_if(size.begin(), size.end(), [](int s) { return s > 0; }));
   if (groups == best.size()) return 0;  // one group per part: nothing to move
+  if (!apply) return 1;                 // (the question only: is the star not manifold?)
   std::size_t moved = 0;
   for (std::size_t r = 0; r < n; ++r) {
     if (size[r] == 0) continue;
@@ -186,14 +187,15 @@ std::vector<int> partition_elements(int dim, const std::vector<std::int64_t>& el
                                          adjwgt.empty() ? nullptr : adjwgt.data(), &nparts, nullptr, nullptr, metis_options, &objval, result.data());
   if (status != METIS_OK) throw InternalError("METIS_PartGraphKway failed (status " + std::to_string(status) + ") on " + std::to_string(n) + " elements");
   for (std::size_t e = 0; e < n; ++e) part[e] = static_cast<int>(result[e]);
-  repair_manifold_parts(dim, elements, neighbours, part);
+  repair_manifold_parts(dim, elements, neighbours, part, 50, options.regions);
   return part;
 }
 
 namespace {
 
-// The stars of a mesh's vertices (and, in 3D, edges): for_each(f) calls f(star, in_centre) for each,
-// star the sorted elements around it, in_centre(e, k) whether facet k of element e contains it.
+// The stars of a mesh's vertices (and, in 3D, edges): for_each(f) calls f(star, is_edge, in_centre)
+// for each, star the sorted elements around it, in_centre(e, k) whether facet k of element e
+// contains its centre.
 class Stars {
 public:
   Stars(int dim, const std::vector<std::int64_t>& elements) : corners_(static_cast<std::size_t>(dim + 1)) {
@@ -223,14 +225,14 @@ public:
     std::size_t sum = 0;
     for (std::size_t v = 0; v < n_vertices_; ++v) {
       star_.assign(stars_.begin() + first_[v], stars_.begin() + first_[v + 1]);
-      sum += f(star_, [&](std::int64_t e, int k) { return corner(e, k) != static_cast<std::int32_t>(v); });
+      sum += f(star_, false, [&](std::int64_t e, int k) { return corner(e, k) != static_cast<std::int32_t>(v); });
     }
     for (std::size_t i = 0; i < edge_uses_.size();) {
       std::size_t j = i;
       star_.clear();
       while (j < edge_uses_.size() && edge_uses_[j].first == edge_uses_[i].first) star_.push_back(edge_uses_[j++].second);
       const std::int32_t a = static_cast<std::int32_t>(edge_uses_[i].first >> 32), b = static_cast<std::int32_t>(edge_uses_[i].first & 0xffffffffu);
-      sum += f(star_, [&](std::int64_t e, int k) {
+      sum += f(star_, true, [&](std::int64_t e, int k) {
         const std::int32_t c = corner(e, k);
         return c != a && c != b;
       });
@@ -251,26 +253,57 @@ private:
 }  // namespace
 
 std::size_t repair_manifold_parts(int dim, const std::vector<std::int64_t>& elements, const std::vector<std::int64_t>& neighbours,
-                                  std::vector<int>& part, int max_passes) {
+                                  std::vector<int>& part, int max_passes, const std::vector<int>& regions) {
   Stars stars(dim, elements);
+  const std::vector<std::int64_t> cut = cut_at_regions(dim, neighbours, regions);
   UnionFind uf;
   std::size_t total = 0;
   for (int pass = 0; pass < max_passes; ++pass) {
-    const std::size_t moved = stars.for_each([&](const std::vector<std::int64_t>& star, const auto& in_centre) {
-      return repair_star(dim, neighbours, star, part, uf, in_centre);
+    const std::size_t moved = stars.for_each([&](const std::vector<std::int64_t>& star, bool is_edge, const auto& in_centre) {
+      return repair_star(dim, is_edge ? cut : neighbours, star, part, uf, in_centre);
     });
     total += moved;
-    if (moved == 0) break;
+    if (moved == 0) return total;
   }
-  return total;
+  // The passes can trade a group back and forth between two parts. Then each star that is still
+  // not manifold goes whole to the smallest part number it holds: every move lowers a number, so
+  // this ends, and it ends with every star manifold.
+  for (;;) {
+    const std::size_t moved = stars.for_each([&](const std::vector<std::int64_t>& star, bool is_edge, const auto& in_centre) {
+      if (repair_star(dim, is_edge ? cut : neighbours, star, part, uf, in_centre, false) == 0) return std::size_t{0};
+      int lowest = part[static_cast<std::size_t>(star.front())];
+      for (std::int64_t e : star) lowest = std::min(lowest, part[static_cast<std::size_t>(e)]);
+      std::size_t n = 0;
+      for (std::int64_t e : star)
+        if (part[static_cast<std::size_t>(e)] != lowest) {
+          part[static_cast<std::size_t>(e)] = lowest;
+          ++n;
+        }
+      return n;
+    });
+    total += moved;
+    if (moved == 0) return total;
+  }
+}
+
+std::vector<std::int64_t> cut_at_regions(int dim, std::vector<std::int64_t> neighbours, const std::vector<int>& regions) {
+  if (regions.empty()) return neighbours;
+  const std::size_t corners = static_cast<std::size_t>(dim + 1);
+  for (std::size_t s = 0; s < neighbours.size(); ++s) {
+    const std::int64_t f = neighbours[s];
+    if (f >= 0 && regions[static_cast<std::size_t>(f)] != regions[s / corners]) neighbours[s] = -1;
+  }
+  return neighbours;
 }
 
 std::size_t grow_to_manifold(int dim, const std::vector<std::int64_t>& elements, const std::vector<std::int64_t>& neighbours,
-                             std::vector<char>& in) {
+                             std::vector<char>& in, const std::vector<int>& regions) {
   Stars stars(dim, elements);
+  const std::vector<std::int64_t> cut = cut_at_regions(dim, neighbours, regions);
   UnionFind uf;
   // The groups of selected elements in a star; when more than one, the star joins.
-  const auto close = [&](const std::vector<std::int64_t>& star, const auto& in_centre) {
+  const auto close = [&](const std::vector<std::int64_t>& star, bool is_edge, const auto& in_centre) {
+    const std::vector<std::int64_t>& nb = is_edge ? cut : neighbours;
     uf.reset(star.size());
     std::size_t selected = 0;
     for (std::size_t i = 0; i < star.size(); ++i) {
@@ -279,7 +312,7 @@ std::size_t grow_to_manifold(int dim, const std::vector<std::int64_t>& elements,
       ++selected;
       for (int k = 0; k <= dim; ++k) {
         if (!in_centre(e, k)) continue;
-        const std::int64_t f = neighbours[static_cast<std::size_t>(e * (dim + 1) + k)];
+        const std::int64_t f = nb[static_cast<std::size_t>(e * (dim + 1) + k)];
         if (f < 0 || !in[static_cast<std::size_t>(f)]) continue;
         const auto it = std::lower_bound(star.begin(), star.end(), f);
         if (it != star.end() && *it == f) uf.unite(static_cast<int>(i), static_cast<int>(it - star.begin()));

@@ -26,7 +26,14 @@ struct PartitionOptions {
                                               // elsewhere): METIS cuts elsewhere, so the old
                                               // interface moves into a part's interior
   std::int32_t seed = 1;                      // METIS's seed: a given input gives a given partition
+  std::vector<int> regions;                   // one per element (its region), or empty: in 3D the
+                                              // mesh is cut between regions (core3d/tet_mesh.h), so
+                                              // each region's side of a part must be manifold
 };
+
+/// The neighbours with the facets between elements of two regions cut (-1), as a tetrahedral mesh
+/// is (its interfaces are twin boundary faces). `regions` empty: the neighbours as they are.
+std::vector<std::int64_t> cut_at_regions(int dim, std::vector<std::int64_t> neighbours, const std::vector<int>& regions);
 
 /// The part of each element: METIS's k-way partition of the dual graph (minimal edge cut, element
 /// weights balanced within 3%), then repair_manifold_parts. One part: all 0.
@@ -36,15 +43,17 @@ std::vector<int> partition_elements(int dim, const std::vector<std::int64_t>& el
 /// Makes every part manifold at every vertex (and, in 3D, at every edge): where the elements of one
 /// part around a vertex fall into several groups that do not share a facet through it, the groups
 /// other than the largest go to the part across their facets. Repeated until nothing changes (at
-/// most `max_passes` passes). Returns the number of elements moved.
+/// most `max_passes` passes). Returns the number of elements moved. In 3D with `regions`, as a
+/// tetrahedral mesh wants it (core3d/check.h, TetMesh::from_data): a vertex's star connected
+/// across regions, an edge's within each region (its side of an interface is a surface of its own).
 std::size_t repair_manifold_parts(int dim, const std::vector<std::int64_t>& elements, const std::vector<std::int64_t>& neighbours,
-                                  std::vector<int>& part, int max_passes = 50);
+                                  std::vector<int>& part, int max_passes = 50, const std::vector<int>& regions = {});
 
 /// Makes a selection of elements (in[e] != 0) manifold by growing it: where the selected elements
-/// around a vertex (in 3D, an edge) fall into several groups, the whole star joins. Monotone, so it
-/// ends. Returns the number of elements added.
+/// around a vertex (in 3D, an edge; with `regions` as above) fall into several groups, the whole
+/// star joins. Monotone, so it ends. Returns the number of elements added.
 std::size_t grow_to_manifold(int dim, const std::vector<std::int64_t>& elements, const std::vector<std::int64_t>& neighbours,
-                             std::vector<char>& in);
+                             std::vector<char>& in, const std::vector<int>& regions = {});
 
 /// Per element, what the partition makes of it: bit k (k <= dim) when its corner k belongs to an
 /// element of another part too (a shared vertex: frozen while the parts adapt), bit 4 + k when its
@@ -57,10 +66,11 @@ constexpr std::uint8_t kSharedCorner = 1, kInterfaceFacet = 16;
 
 namespace evomesh::distributed {
 /// Sorts n <= 4 values in place (a facet's ids: insertion sort).
-inline void sort_small(std::int64_t* v, int n) {
+template <class T>
+void sort_small(T* v, int n) {
   for (int i = 1; i < n; ++i)
     for (int j = i; j > 0 && v[j - 1] > v[j]; --j) {
-      const std::int64_t t = v[j];
+      const T t = v[j];
       v[j] = v[j - 1];
       v[j - 1] = t;
     }

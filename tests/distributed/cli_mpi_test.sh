@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `mpirun -np 2 evomesh refine` as a user runs it: the gathered mesh and the report's "partitions"
 # and "partition_elements"; the serial command's report says 1; a failure on rank 0 (a missing file,
-# a 3D mesh) ends every rank with rank 0's status and leaves no file.
+# a refused option) ends every rank with rank 0's status and leaves no file; a tetrahedral mesh on 3
+# ranks.
 # usage: cli_mpi_test.sh EVOMESH MPIRUN DATA_DIR
 set -euo pipefail
 E=$1 MPIRUN=$2 DATA=$3
@@ -39,6 +40,16 @@ expect_failure() {
 }
 # A missing input: rank 0's exit status 1, the workers released, no file.
 expect_failure 1 "missing.msh" "$T/never.msh" refine "$T/missing.msh" "$T/never.msh" --size 0.03
-# A tetrahedral mesh is not distributed yet: exit 2 with the reason, no file.
-expect_failure 2 "not implemented yet" "$T/never3.msh" refine "$DATA/core3d/two_halves.msh" "$T/never3.msh" --size 0.3
+# A request refused on rank 0 before any distributed work (Voronoi points in 3D): exit 2, no file.
+expect_failure 2 "planar only" "$T/never3.msh" refine "$DATA/core3d/two_halves.msh" "$T/never3.msh" --size 0.3 --method voronoi
+
+# A tetrahedral mesh of two volumes on 3 ranks: valid, both regions, the report.
+run -np 3 "$E" refine "$DATA/core3d/two_volumes.msh" "$T/out3.msh" --size 0.15 --report "$T/r3.json" --quiet
+python3 - "$T/r3.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["partitions"] == 3 and len(r["partition_elements"]) == 3
+assert r["final"]["valid"] and r["final"]["min_dihedral_deg"] >= 9, r["final"]["min_dihedral_deg"]
+assert sorted(r["final"]["regions"]) == ["10", "11"], r["final"]["regions"]
+PY
 echo ok

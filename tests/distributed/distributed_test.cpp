@@ -12,6 +12,10 @@
 #include "core2d/pipeline.h"
 #include "core2d/rectangle_mesh.h"
 #include "core2d/tri_mesh.h"
+#include "core3d/check.h"
+#include "core3d/mesh_info.h"
+#include "core3d/pipeline.h"
+#include "core3d/tet_mesh.h"
 #include "distributed/bytes.h"
 #include "distributed/communicator.h"
 #include "distributed/distributed_adaptation.h"
@@ -56,6 +60,13 @@ std::vector<double> to_vector(const std::vector<char>& bytes) {
   r.get_array(v.data(), v.size());
   return v;
 }
+
+MeshInfo core2d_info(const core2d::TriMesh& m) { return core2d::mesh_info(m); }
+MeshInfo core2d_info(const core3d::TetMesh&) { return {}; }
+MeshInfo core3d_info(const core3d::TetMesh& m) { return core3d::mesh_info(m); }
+MeshInfo core3d_info(const core2d::TriMesh&) { return {}; }
+bool check(const core2d::TriMesh& m) { return core2d::check_mesh(m).ok(); }
+bool check(const core3d::TetMesh& m) { return core3d::check_mesh(m).ok(); }
 
 }  // namespace
 
@@ -163,32 +174,59 @@ TEST_CASE("packed elements unpack to the same part: vertices merged by global id
   CHECK_THROWS_AS(unpack_parts(2, {first, pack_elements(moved, {1})}, {}), InternalError);
 }
 
-TEST_CASE("distributed refinement of a two-region channel: one conforming mesh, the serial guarantees, balanced, deterministic") {
-  evomesh_test::FloatingPointTrap trap;
+namespace {
+
+// What a distributed refinement gave, computed at the root and sent to every rank.
+struct Outcome {
+  double valid = 0, min_angle = 0, max_angle = 0, count_ratio = 0, region_ratio = 0, field_error = 0, deterministic = 0, unique_ids = 0;
+  DistributedReport report;
+};
+
+double field_value(const core2d::TriMesh& m, core2d::VertexHandle v) { return m.field(v, m.find_field("f"))[0]; }
+double field_value(const core3d::TetMesh& m, int v) { return m.field(v, m.find_field("f"), 0); }
+void set_field(core2d::TriMesh& m, core2d::VertexHandle v, int f, double x) { m.field(v, f) = core2d::Vec3(x, 0, 0); }
+void set_field(core3d::TetMesh& m, int v, int f, double x) { m.field(v, f, 0) = x; }
+Point3 position(const core2d::TriMesh& m, core2d::VertexHandle v) { return {m.point(v)[0], m.point(v)[1], m.point(v)[2]}; }
+Point3 position(const core3d::TetMesh& m, int v) { return m.point(v); }
+std::vector<core2d::VertexHandle> live_vertices(const core2d::TriMesh& m) {
+  std::vector<core2d::VertexHandle> v;
+  for (core2d::VertexHandle h : m.vertices()) v.push_back(h);
+  return v;
+}
+std::vector<int> live_vertices(const core3d::TetMesh& m) {
+  std::vector<int> v;
+  for (int i = 0; i < static_cast<int>(m.n_vertices()); ++i)
+    if (!m.is_vertex_deleted(i)) v.push_back(i);
+  return v;
+}
+double linear(const Point3& p) { return 2 * p[0] - p[1] + 0.5 * p[2]; }
+
+// Refines the file at uniform rho = size, serially at the root and across the ranks (twice, for
+// determinism), with a linear user field "f" on it, and compares.
+template <class Mesh>
+Outcome refine_both_ways(const std::string& file, double size, int region) {
   const Communicator comm;
-  const int P = comm.size();
-  // Rank 0 reads the file and sets rho (uniform 0.03); the serial reference runs there too.
   MeshData whole;
-  double serial_elements = 0.0, serial_upstream = 0.0;
-  const double size = 0.03;
-  PipelineOptions<core2d::TriMesh> options = refine_pipeline<core2d::TriMesh>();
+  double serial_elements = 0.0, serial_region = 0.0;
+  PipelineOptions<Mesh> options = refine_pipeline<Mesh>();
   if (comm.rank() == 0) {
     std::vector<std::string> warnings;
-    core2d::TriMesh mesh = core2d::TriMesh::from_data(read_gmsh_file(std::string(EVOMESH_TEST_DATA) + "/core2d/two_regions.msh", warnings), warnings);
-    for (core2d::VertexHandle v : mesh.vertices()) mesh.set_rho(v, size);
-    mesh.set_has_rho(true);
-    // A linear user field: any interpolation keeps it exact, so it says whether fields travel.
+    Mesh mesh = Mesh::from_data(read_gmsh_file(std::string(EVOMESH_TEST_DATA) + file, warnings), warnings);
     const int f = mesh.add_field(FieldInfo{"f", 1, TransferRule::Interpolate});
-    for (core2d::VertexHandle v : mesh.vertices()) mesh.field(v, f) = core2d::Vec3(2 * mesh.point(v)[0] - mesh.point(v)[1], 0, 0);
+    for (const auto v : live_vertices(mesh)) {
+      mesh.set_rho(v, size);
+      set_field(mesh, v, f, linear(position(mesh, v)));
+    }
+    mesh.set_has_rho(true);
     options.coarsening = resolve_coarsening_options(mesh, options.coarsening);
     whole = mesh.to_data();
-    core2d::TriMesh serial = mesh;
-    PipelineOptions<core2d::TriMesh> s = options;
+    Mesh serial = mesh;
+    PipelineOptions<Mesh> s = options;
     s.keep_rho = true;
-    Pipeline<core2d::TriMesh>(serial, s).run();
-    const MeshInfo info = core2d::mesh_info(serial);
+    Pipeline<Mesh>(serial, s).run();
+    const MeshInfo info = Mesh::dim == 2 ? core2d_info(serial) : core3d_info(serial);
     serial_elements = static_cast<double>(info.elements);
-    serial_upstream = info.region_measures.at(10);
+    serial_region = info.region_measures.at(region);
   }
   options.stages.erase(std::remove(options.stages.begin(), options.stages.end(), PipelineStage::Rho), options.stages.end());
   // (The options are the same on every rank: the Hausdorff bound is the root's, sent.)
@@ -200,58 +238,82 @@ TEST_CASE("distributed refinement of a two-region channel: one conforming mesh, 
   const DistributedOptions d;
   const auto run = [&](DistributedReport* report) {
     Part part = distribute(whole, d, comm);
-    part = adapt_distributed<core2d::TriMesh>(std::move(part), options, d, comm, report);
+    part = adapt_distributed<Mesh>(std::move(part), options, d, comm, report);
     return gather(part, comm, 0);
   };
-  DistributedReport report;
-  const Part gathered = run(&report);
+  Outcome out;
+  const Part gathered = run(&out.report);
   const Part again = run(nullptr);
-
-  // The figures, computed at the root and sent to every rank.
   std::vector<double> figures(8, 0.0);
   if (comm.rank() == 0) {
     std::vector<std::string> warnings;
     MeshData data = gathered.data;
     data.source = "gathered";
-    const core2d::TriMesh mesh = core2d::TriMesh::from_data(data, warnings);  // conforming, or it throws
-    const CheckReport check = core2d::check_mesh(mesh);
-    const MeshInfo info = core2d::mesh_info(mesh);
+    const Mesh mesh = Mesh::from_data(data, warnings);  // conforming, or it throws
+    const MeshInfo info = Mesh::dim == 2 ? core2d_info(mesh) : core3d_info(mesh);
     double worst_field = 0.0;
-    const int f = mesh.find_field("f");
-    for (core2d::VertexHandle v : mesh.vertices())
-      worst_field = std::max(worst_field, std::fabs(mesh.field(v, f)[0] - (2 * mesh.point(v)[0] - mesh.point(v)[1])));
-    figures = {check.ok() ? 1.0 : 0.0,
-               info.min_angle_deg,
+    for (const auto v : live_vertices(mesh)) worst_field = std::max(worst_field, std::fabs(field_value(mesh, v) - linear(position(mesh, v))));
+    figures = {check(mesh) ? 1.0 : 0.0,
+               Mesh::dim == 2 ? info.min_angle_deg : info.min_dihedral_deg,
+               Mesh::dim == 2 ? info.max_angle_deg : info.max_dihedral_deg,
                static_cast<double>(info.elements) / serial_elements,
-               info.region_measures.at(10) / serial_upstream,
+               info.region_measures.at(region) / serial_region,
                worst_field,
                gathered.data.points == again.data.points && gathered.data.elements == again.data.elements ? 1.0 : 0.0,
-               static_cast<double>(gathered.global_ids.size()),
-               static_cast<double>(std::set<std::int64_t>(gathered.global_ids.begin(), gathered.global_ids.end()).size())};
+               std::set<std::int64_t>(gathered.global_ids.begin(), gathered.global_ids.end()).size() == gathered.global_ids.size() ? 1.0 : 0.0};
   }
-  {
-    std::vector<char> b;
-    ByteWriter(b).put_array(figures.data(), figures.size());
-    comm.broadcast(b, 0);
-    figures = to_vector(b);
-  }
-  INFO("ranks " << P << ", elements / serial " << figures[2] << ", min angle " << figures[1]);
-  CHECK(figures[0] == 1.0);             // the validity checker passes
-  CHECK(figures[1] >= 30.0 - 1e-9);     // the serial refinement's angle bound
-  CHECK(std::fabs(figures[2] - 1.0) <= 0.03);  // the element count within 3% of the serial run
-  CHECK(std::fabs(figures[3] - 1.0) <= 1e-3);  // the region's area (its boundary and interface kept)
-  CHECK(figures[4] <= 1e-12);           // the linear field exact at every vertex
-  CHECK(figures[5] == 1.0);             // the same mesh twice
-  CHECK(figures[6] == figures[7]);      // global ids unique
-  // Every rank between half and one and a half times the mean.
+  std::vector<char> b;
+  ByteWriter(b).put_array(figures.data(), figures.size());
+  comm.broadcast(b, 0);
+  figures = to_vector(b);
+  out.valid = figures[0], out.min_angle = figures[1], out.max_angle = figures[2], out.count_ratio = figures[3];
+  out.region_ratio = figures[4], out.field_error = figures[5], out.deterministic = figures[6], out.unique_ids = figures[7];
+  return out;
+}
+
+void check_balance(const DistributedReport& report, int P) {
   const double total = std::accumulate(report.partition_elements.begin(), report.partition_elements.end(), 0.0);
   for (std::int64_t n : report.partition_elements) {
     CHECK(static_cast<double>(n) >= 0.5 * total / P);
     CHECK(static_cast<double>(n) <= 1.5 * total / P);
   }
   CHECK(report.partitions == P);
-  CHECK(report.rounds.size() >= 1);
-  if (P > 1) CHECK(report.rounds.back().unfinished == 0);
+}
+
+}  // namespace
+
+TEST_CASE("distributed refinement of a two-region channel: one conforming mesh, the serial guarantees, balanced, deterministic") {
+  evomesh_test::FloatingPointTrap trap;
+  const int P = Communicator().size();
+  const Outcome o = refine_both_ways<core2d::TriMesh>("/core2d/two_regions.msh", 0.03, 10);
+  INFO("ranks " << P << ", elements / serial " << o.count_ratio << ", angles " << o.min_angle << "-" << o.max_angle);
+  CHECK(o.valid == 1.0);                          // the validity checker passes
+  CHECK(o.min_angle >= 30.0 - 1e-9);              // the serial refinement's angle bound
+  CHECK(std::fabs(o.count_ratio - 1.0) <= 0.03);  // the element count within 3% of the serial run
+  CHECK(std::fabs(o.region_ratio - 1.0) <= 1e-3); // the region's area (its boundary and interface kept)
+  CHECK(o.field_error <= 1e-12);                  // the linear field exact at every vertex
+  CHECK(o.deterministic == 1.0);                  // the same mesh twice
+  CHECK(o.unique_ids == 1.0);                     // global ids unique
+  check_balance(o.report, P);
+  if (P > 1) CHECK(o.report.rounds.back().unfinished == 0);
+}
+
+TEST_CASE("3D distributed refinement of two volumes: one conforming mesh, regions and fields kept, balanced, deterministic") {
+  evomesh_test::FloatingPointTrap trap;
+  const int P = Communicator().size();
+  const Outcome o = refine_both_ways<core3d::TetMesh>("/core3d/two_volumes.msh", 0.15, 11);
+  INFO("ranks " << P << ", elements / serial " << o.count_ratio << ", dihedrals " << o.min_angle << "-" << o.max_angle);
+  CHECK(o.valid == 1.0);
+  CHECK(std::fabs(o.region_ratio - 1.0) <= 1e-9);  // the inner volume: its surface never left its facets
+  CHECK(o.field_error <= 1e-12);
+  CHECK(o.deterministic == 1.0);
+  CHECK(o.unique_ids == 1.0);
+  check_balance(o.report, P);
+  // Not yet the serial figures (README, distributed adaptation): a few more tetrahedra, and the
+  // sliver bound of 10 degrees held to within a degree.
+  CHECK(o.count_ratio >= 0.97);
+  CHECK(o.count_ratio <= 1.15);
+  CHECK(o.min_angle >= 9.0);
 }
 
 int main(int argc, char** argv) {
