@@ -6,6 +6,7 @@
 #include "apps/pipeline_report.h"
 #include "apps/report.h"
 #include "apps/size_options.h"
+#include "apps/distributed_run.h"
 #include "common/error.h"
 #include "common/field_set.h"
 #include "core2d/static_adaptation.h"
@@ -41,7 +42,8 @@ void adapt(const Args& args, Mesh& m, const StaticAdaptationOptions<Mesh>& optio
   ErrorSource source;
   source.field = args.get("error");
   Progress progress(args, "adapt");
-  const AdaptationCounts counts = adapt_to_error(m, source, options, progress.observer());
+  const AdaptationCounts counts = partitions_in_run() > 1 ? adapt_distributed_passes(m, source.field, options, report)  // under mpirun
+                                                          : adapt_to_error(m, source, options, progress.observer());
   progress.finish();
   report.seconds("adapt", seconds_since(t));
   report.count("collapses", counts.collapses);

@@ -4,7 +4,10 @@
 #include "common/error.h"
 #include "core2d/pipeline.h"
 #include "core3d/pipeline.h"
+#include "core2d/static_adaptation.h"
+#include "core3d/static_adaptation.h"
 
+#include <chrono>
 #include <cstdlib>
 #include <iostream>
 #include <type_traits>
@@ -29,7 +32,7 @@ int launcher_size() {
   return 1;
 }
 
-enum Task : std::int32_t { kStop = 0, kPipeline2D = 1, kPipeline3D = 2 };
+enum Task : std::int32_t { kStop = 0, kPipeline2D = 1, kPipeline3D = 2, kAdapt2D = 3, kAdapt3D = 4 };
 bool g_running = false;      // MPI started by start_mpi
 bool g_dispatched = false;   // rank 0 sent a task (or the stop)
 bool g_in_task = false;      // a distributed task is under way on this rank
@@ -65,6 +68,42 @@ void unpack_task(const std::vector<char>& bytes, PipelineOptions<Mesh>* options,
   *d = r.get<distributed::DistributedOptions>();
 }
 
+// Static adaptation's task: its options (the serial driver's), the error field's name.
+template <class Mesh>
+std::vector<char> pack_adapt_task(const StaticAdaptationOptions<Mesh>& options, const std::string& error, const distributed::DistributedOptions& d) {
+  static_assert(std::is_trivially_copyable_v<AdaptationParameters>);
+  std::vector<char> bytes;
+  distributed::ByteWriter w(bytes);
+  w.put<std::int32_t>(Mesh::dim == 2 ? kAdapt2D : kAdapt3D);
+  w.put(options.parameters);
+  w.put<std::int32_t>(options.passes);
+  w.put(options.coarsening);
+  w.put(options.swaps);
+  w.put(options.enrichment);
+  w.put_string(error);
+  w.put(d);
+  return bytes;
+}
+
+template <class Mesh>
+void serve_adapt(const std::vector<char>& task, const distributed::Communicator& comm) {
+  distributed::ByteReader r(task);
+  r.get<std::int32_t>();
+  StaticAdaptationOptions<Mesh> options;
+  options.parameters = r.get<AdaptationParameters>();
+  options.passes = r.get<std::int32_t>();
+  options.coarsening = r.get<decltype(options.coarsening)>();
+  options.swaps = r.get<decltype(options.swaps)>();
+  options.enrichment = r.get<decltype(options.enrichment)>();
+  const std::string error = r.get_string();
+  const distributed::DistributedOptions d = r.get<distributed::DistributedOptions>();
+  MeshData none;
+  none.dim = Mesh::dim;
+  distributed::Part part = distributed::distribute(none, d, comm);
+  part = distributed::adapt_to_error_distributed<Mesh>(std::move(part), error, options, d, comm, nullptr);
+  distributed::gather(part, comm, 0);
+}
+
 // A worker's share of a distributed pipeline: its part, adapted, given back.
 template <class Mesh>
 void serve_pipeline(const std::vector<char>& task, const distributed::Communicator& comm) {
@@ -96,6 +135,8 @@ Json round_json(const distributed::DistributedRound& r) {
   j["boundary_splits"] = r.boundary_splits;
   j["seconds"] = r.seconds;
   j["adapt_seconds_max"] = r.adapt_seconds_max;
+  j["partition_seconds"] = r.partition_seconds;
+  j["bytes_sent"] = r.bytes_sent;
   return j;
 }
 #endif
@@ -135,17 +176,24 @@ int run_worker() {
 #ifdef EVOMESH_WITH_MPI
   try {
     const distributed::Communicator comm;
-    std::vector<char> task;
-    comm.broadcast(task, 0);
-    g_dispatched = true;
-    distributed::ByteReader r(task);
-    const std::int32_t kind = task.empty() ? kStop : r.get<std::int32_t>();
-    if (kind == kStop) return 0;
-    g_in_task = true;
-    if (kind == kPipeline2D) serve_pipeline<core2d::TriMesh>(task, comm);
-    else serve_pipeline<core3d::TetMesh>(task, comm);
-    g_in_task = false;
-    return 0;
+    for (;;) {  // rank 0's tasks, until it says stop (a command may send several: adapt's passes)
+      std::vector<char> task;
+      comm.broadcast(task, 0);
+      distributed::ByteReader r(task);
+      const std::int32_t kind = task.empty() ? kStop : r.get<std::int32_t>();
+      if (kind == kStop) {
+        g_dispatched = true;
+        return 0;
+      }
+      g_in_task = true;
+      switch (kind) {
+        case kPipeline2D: serve_pipeline<core2d::TriMesh>(task, comm); break;
+        case kPipeline3D: serve_pipeline<core3d::TetMesh>(task, comm); break;
+        case kAdapt2D: serve_adapt<core2d::TriMesh>(task, comm); break;
+        default: serve_adapt<core3d::TetMesh>(task, comm); break;
+      }
+      g_in_task = false;
+    }
   } catch (const std::exception& e) {
     int rank = 0;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -162,7 +210,7 @@ void finish_mpi(int status) {
 #ifdef EVOMESH_WITH_MPI
   if (!g_running) return;
   if (g_in_task && status != 0) MPI_Abort(MPI_COMM_WORLD, status);
-  if (!g_dispatched) {  // rank 0 never got to a distributed task: the workers are told to stop
+  if (!g_dispatched) {  // rank 0: the workers are told to stop (they wait for another task)
     std::vector<char> stop;
     distributed::ByteWriter(stop).put<std::int32_t>(kStop);
     distributed::Communicator().broadcast(stop, 0);
@@ -175,14 +223,73 @@ void finish_mpi(int status) {
 #endif
 }
 
+#ifdef EVOMESH_WITH_MPI
+// One distributed task from rank 0: the options sent, the mesh distributed, adapted, gathered back
+// into `mesh`; the figures added to `report` (rounds appended to "distributed"'s list, counts
+// summed).
+template <class Mesh, class Adapt>
+void run_task(Mesh& mesh, std::vector<char> task, const Adapt& adapt, Report& report) {
+  const distributed::Communicator comm;
+  const distributed::DistributedOptions d;
+  comm.broadcast(task, 0);
+  g_in_task = true;
+  distributed::DistributedReport dist;
+  auto clock = std::chrono::steady_clock::now();
+  const std::int64_t bytes0 = comm.bytes_sent();
+  distributed::Part part = distributed::distribute(mesh.to_data(), d, comm);
+  const double distribute_seconds = seconds_since(clock);
+  const std::int64_t distribute_bytes = comm.bytes_sent() - bytes0;
+  part = adapt(std::move(part), d, comm, &dist);
+  clock = std::chrono::steady_clock::now();
+  distributed::Part whole = distributed::gather(part, comm, 0);
+  const double gather_seconds = seconds_since(clock);
+  g_in_task = false;
+  for (const distributed::DistributedRound& r : dist.rounds)
+    if (r.exhausted)
+      throw Incomplete("a part's enrichment reached its work bound with elements still to refine: features far below the size make the mesh grow without end; nothing was written");
+  whole.data.source = "the gathered parts";
+  std::vector<std::string> warnings;
+  mesh = Mesh::from_data(whole.data, warnings);
+  Json& root = report.root();
+  root["partitions"] = dist.partitions;
+  Json& pe = root["partition_elements"] = Json::array();
+  for (std::int64_t n : dist.partition_elements) pe.push_back(n);
+  Json& summary = root["distributed"];
+  const auto add = [&](const char* key, double x) {
+    const Json* was = summary.find(key);
+    summary[key] = (was ? was->as_number() : 0.0) + x;
+  };
+  add("distribute_seconds", distribute_seconds);
+  add("distribute_bytes", static_cast<double>(distribute_bytes));  // (the root's sends)
+  add("gather_seconds", gather_seconds);
+  Json& rounds = summary["rounds"];
+  if (rounds.type() != Json::Type::Array) rounds = Json::array();
+  for (const distributed::DistributedRound& r : dist.rounds) rounds.push_back(round_json(r));
+  const auto count = [&](const char* key, std::size_t n) {
+    const Json* was = root.find("counts") ? root.find("counts")->find(key) : nullptr;
+    report.count(key, (was ? static_cast<std::size_t>(was->as_integer()) : 0) + n);
+  };
+  for (const distributed::DistributedRound& r : dist.rounds) {
+    count("collapses", r.collapses);
+    count("swaps", r.swaps);
+    count("insertions", r.insertions);
+    count("boundary_splits", r.boundary_splits);
+  }
+}
+
+template <class Mesh>
+void warn_3d() {
+  if (Mesh::dim == 3)
+    std::cerr << "evomesh: warning: distributed adaptation of tetrahedral meshes is not yet at the serial figures (more tetrahedra, "
+                 "slivers may stay near the parts' interfaces: README, distributed adaptation)\n";
+}
+#endif
+
 template <class Mesh>
 void run_pipeline_distributed(Mesh& mesh, PipelineOptions<Mesh> options, Report& report) {
 #ifdef EVOMESH_WITH_MPI
   EVOMESH_ASSERT(g_running && !g_dispatched);
-  const distributed::Communicator comm;
-  if (Mesh::dim == 3)
-    std::cerr << "evomesh: warning: distributed refinement of tetrahedral meshes is not yet at the serial figures (more tetrahedra, "
-                 "slivers may stay near the parts' interfaces: README, distributed adaptation)\n";
+  warn_3d<Mesh>();
   // rho on the whole mesh (the parts keep it), with the size guard; the Hausdorff bound from the
   // whole domain.
   {
@@ -192,38 +299,9 @@ void run_pipeline_distributed(Mesh& mesh, PipelineOptions<Mesh> options, Report&
   }
   options.coarsening = resolve_coarsening_options(mesh, options.coarsening);
   options.stages.erase(std::remove(options.stages.begin(), options.stages.end(), PipelineStage::Rho), options.stages.end());
-  distributed::DistributedOptions d;
-  std::vector<char> task = pack_task(options, d);
-  comm.broadcast(task, 0);
-  g_dispatched = true;
-  g_in_task = true;
-  distributed::DistributedReport dist;
-  distributed::Part part = distributed::distribute(mesh.to_data(), d, comm);
-  part = distributed::adapt_distributed<Mesh>(std::move(part), options, d, comm, &dist);
-  distributed::Part whole = distributed::gather(part, comm, 0);
-  g_in_task = false;
-  for (const distributed::DistributedRound& r : dist.rounds)
-    if (r.exhausted)
-      throw Incomplete("a part's enrichment reached its work bound with elements still to refine: features far below the size make the mesh grow without end; nothing was written");
-  whole.data.source = "the gathered parts";
-  std::vector<std::string> warnings;
-  mesh = Mesh::from_data(whole.data, warnings);
-  report.root()["partitions"] = dist.partitions;
-  Json& pe = report.root()["partition_elements"] = Json::array();
-  for (std::int64_t n : dist.partition_elements) pe.push_back(n);
-  Json& rounds = report.root()["distributed"]["rounds"] = Json::array();
-  for (const distributed::DistributedRound& r : dist.rounds) rounds.push_back(round_json(r));
-  std::size_t collapses = 0, swaps = 0, insertions = 0, splits = 0;
-  for (const distributed::DistributedRound& r : dist.rounds) {
-    collapses += r.collapses;
-    swaps += r.swaps;
-    insertions += r.insertions;
-    splits += r.boundary_splits;
-  }
-  report.count("collapses", collapses);
-  report.count("swaps", swaps);
-  report.count("insertions", insertions);
-  report.count("boundary_splits", splits);
+  run_task(mesh, pack_task(options, distributed::DistributedOptions{}), [&](distributed::Part part, const auto& d, const auto& comm, auto* dist) {
+    return distributed::adapt_distributed<Mesh>(std::move(part), options, d, comm, dist);
+  }, report);
 #else
   (void)mesh;
   (void)options;
@@ -232,7 +310,38 @@ void run_pipeline_distributed(Mesh& mesh, PipelineOptions<Mesh> options, Report&
 #endif
 }
 
+template <class Mesh>
+AdaptationCounts adapt_distributed_passes(Mesh& mesh, const std::string& error_field, const StaticAdaptationOptions<Mesh>& options, Report& report) {
+#ifdef EVOMESH_WITH_MPI
+  EVOMESH_ASSERT(g_running && !g_dispatched);
+  warn_3d<Mesh>();
+  StaticAdaptationOptions<Mesh> resolved = options;
+  resolved.coarsening = resolve_coarsening_options(mesh, options.coarsening);  // (the whole domain's bound)
+  mesh.set_has_rho(true);
+  run_task(mesh, pack_adapt_task(resolved, error_field, distributed::DistributedOptions{}), [&](distributed::Part part, const auto& d, const auto& comm, auto* dist) {
+    return distributed::adapt_to_error_distributed<Mesh>(std::move(part), error_field, resolved, d, comm, dist);
+  }, report);
+  AdaptationCounts counts;
+  if (const Json* c = report.root().find("counts")) {
+    const auto get = [&](const char* key) { const Json* x = c->find(key); return x ? static_cast<std::size_t>(x->as_integer()) : std::size_t{0}; };
+    counts.collapses = get("collapses");
+    counts.swaps = get("swaps");
+    counts.insertions = get("insertions");
+    counts.boundary_splits = get("boundary_splits");
+  }
+  return counts;
+#else
+  (void)mesh;
+  (void)error_field;
+  (void)options;
+  (void)report;
+  throw InternalError("a distributed run in a build without MPI");
+#endif
+}
+
 template void run_pipeline_distributed(core2d::TriMesh&, PipelineOptions<core2d::TriMesh>, Report&);
 template void run_pipeline_distributed(core3d::TetMesh&, PipelineOptions<core3d::TetMesh>, Report&);
+template AdaptationCounts adapt_distributed_passes(core2d::TriMesh&, const std::string&, const StaticAdaptationOptions<core2d::TriMesh>&, Report&);
+template AdaptationCounts adapt_distributed_passes(core3d::TetMesh&, const std::string&, const StaticAdaptationOptions<core3d::TetMesh>&, Report&);
 
 }  // namespace evomesh::app

@@ -7,6 +7,7 @@
 
 #include "apps/report.h"
 #include "common/pipeline.h"
+#include "common/static_adaptation.h"
 #include "core2d/tri_mesh.h"
 #include "core3d/tet_mesh.h"
 
@@ -29,5 +30,13 @@ void finish_mpi(int status);
 /// "partition_elements" and "distributed" (the rounds). core2d::TriMesh or core3d::TetMesh.
 template <class Mesh>
 void run_pipeline_distributed(Mesh& mesh, PipelineOptions<Mesh> options, Report& report);
+
+/// Rank 0: static adaptation (paper section 4) across the ranks
+/// (distributed::adapt_to_error_distributed: E from the vertex field `error_field`, its statistics
+/// reduced over the ranks, eqs 1-4 on the base rho, the mesh's rho when called; coarsen, swap and
+/// enrich distributed; `options.passes` times, distributed once and gathered once). The report as
+/// run_pipeline_distributed's, the rounds of every pass in one list.
+template <class Mesh>
+AdaptationCounts adapt_distributed_passes(Mesh& mesh, const std::string& error_field, const StaticAdaptationOptions<Mesh>& options, Report& report);
 
 }  // namespace evomesh::app

@@ -38,6 +38,7 @@ std::vector<std::vector<char>> Communicator::exchange(const std::vector<std::vec
     total_send += send[static_cast<std::size_t>(r)].size();
   }
   checked_count(total_send);
+  bytes_sent_ += static_cast<std::int64_t>(total_send - send[static_cast<std::size_t>(rank_)].size());
   check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm_), "MPI_Alltoall");
   std::size_t total_recv = 0;
   for (int r = 0; r < size_; ++r) {
@@ -60,6 +61,7 @@ std::vector<std::vector<char>> Communicator::exchange(const std::vector<std::vec
 
 std::vector<std::vector<char>> Communicator::gather(const std::vector<char>& send, int root) const {
   const int count = checked_count(send.size());
+  if (rank_ != root) bytes_sent_ += count;
   std::vector<int> counts(static_cast<std::size_t>(size_), 0), offsets(static_cast<std::size_t>(size_), 0);
   check(MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm_), "MPI_Gather");
   std::size_t total = 0;
@@ -93,6 +95,7 @@ std::vector<char> Communicator::scatter(const std::vector<std::vector<char>>& se
       total += send[static_cast<std::size_t>(r)].size();
     }
     checked_count(total);
+    bytes_sent_ += static_cast<std::int64_t>(total - send[static_cast<std::size_t>(rank_)].size());
     out.reserve(total);
     for (const auto& s : send) out.insert(out.end(), s.begin(), s.end());
   }
@@ -107,12 +110,19 @@ void Communicator::broadcast(std::vector<char>& bytes, int root) const {
   std::int64_t n = static_cast<std::int64_t>(bytes.size());
   check(MPI_Bcast(&n, 1, MPI_INT64_T, root, comm_), "MPI_Bcast");
   bytes.resize(static_cast<std::size_t>(n));
+  if (rank_ == root) bytes_sent_ += n * (size_ - 1);
   check(MPI_Bcast(bytes.data(), checked_count(bytes.size()), MPI_BYTE, root, comm_), "MPI_Bcast");
 }
 
 std::int64_t Communicator::sum(std::int64_t value) const {
   std::int64_t out = 0;
   check(MPI_Allreduce(&value, &out, 1, MPI_INT64_T, MPI_SUM, comm_), "MPI_Allreduce");
+  return out;
+}
+
+std::vector<double> Communicator::sum(const std::vector<double>& values) const {
+  std::vector<double> out(values.size());
+  check(MPI_Allreduce(values.data(), out.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
   return out;
 }
 

@@ -27,14 +27,20 @@ public:
   void broadcast(std::vector<char>& bytes, int root = 0) const;
   std::int64_t sum(std::int64_t value) const;
   std::int64_t max(std::int64_t value) const;
+  /// Element-wise sums over the ranks (the same vector length on every rank).
+  std::vector<double> sum(const std::vector<double>& values) const;
   /// The sum of the values of the ranks below this one (0 on rank 0).
   std::int64_t exclusive_prefix_sum(std::int64_t value) const;
   /// Every rank's value, by rank.
   std::vector<std::int64_t> all_gather(std::int64_t value) const;
   void barrier() const;
+  /// The bytes this rank has sent through this communicator (exchange, gather, scatter from the
+  /// root, broadcast from the root), for the reports' communication volumes.
+  std::int64_t bytes_sent() const { return bytes_sent_; }
 
 private:
   MPI_Comm comm_;
+  mutable std::int64_t bytes_sent_ = 0;
   int rank_ = 0, size_ = 1;
 };
 

@@ -4,6 +4,8 @@
 #include "core2d/pipeline.h"
 #include "core2d/tri_mesh.h"
 #include "core3d/pipeline.h"
+#include "core2d/static_adaptation.h"
+#include "core3d/static_adaptation.h"
 #include "core3d/tet_mesh.h"
 #include "distributed/bytes.h"
 #include "distributed/communicator.h"
@@ -29,6 +31,19 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+// The measure of element e of d (area or volume).
+double element_measure(const MeshData& d, std::size_t e) {
+  const std::int32_t* c = &d.elements[e * static_cast<std::size_t>(d.dim + 1)];
+  const auto& a = d.points[static_cast<std::size_t>(c[0])];
+  const auto& b = d.points[static_cast<std::size_t>(c[1])];
+  const auto& p = d.points[static_cast<std::size_t>(c[2])];
+  if (d.dim == 2) return 0.5 * std::fabs((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]));
+  const auto& q = d.points[static_cast<std::size_t>(c[3])];
+  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]},
+               w[3] = {q[0] - a[0], q[1] - a[1], q[2] - a[2]};
+  return std::fabs(u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0])) / 6.0;
+}
+
 // The elements rho asks for in each element of the part: its measure over the measure of the
 // regular element of edge rho (the mean of its corners'), at least 1; 1 everywhere without rho.
 std::vector<std::int32_t> element_weights(const MeshData& d) {
@@ -44,20 +59,8 @@ std::vector<std::int32_t> element_weights(const MeshData& d) {
     double r = 0.0;
     for (std::size_t k = 0; k < corners; ++k) r += rho->values[static_cast<std::size_t>(c[k])];
     r /= static_cast<double>(corners);
-    const auto& a = d.points[static_cast<std::size_t>(c[0])];
-    const auto& b = d.points[static_cast<std::size_t>(c[1])];
-    const auto& p = d.points[static_cast<std::size_t>(c[2])];
-    double measure = 0.0, ideal = 0.0;
-    if (d.dim == 2) {
-      measure = 0.5 * std::fabs((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]));
-      ideal = std::sqrt(3.0) / 4.0 * r * r;
-    } else {
-      const auto& q = d.points[static_cast<std::size_t>(c[3])];
-      const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]},
-                   w[3] = {q[0] - a[0], q[1] - a[1], q[2] - a[2]};
-      measure = std::fabs(u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0])) / 6.0;
-      ideal = r * r * r / (6.0 * std::sqrt(2.0));
-    }
+    const double measure = element_measure(d, e);
+    const double ideal = d.dim == 2 ? std::sqrt(3.0) / 4.0 * r * r : r * r * r / (6.0 * std::sqrt(2.0));
     const double estimate = ideal > 0.0 ? measure / ideal : 1.0;
     weights[e] = static_cast<std::int32_t>(std::clamp(std::llround(estimate), 1LL, 1000000LL));
   }
@@ -537,7 +540,41 @@ Part distribute(const MeshData& whole, const DistributedOptions& options, const 
   return migrate(part, destination, masks, comm);
 }
 
-Part repartition(const Part& part, const DistributedOptions& options, const Communicator& comm, std::int64_t* migrated) {
+void refresh_interface(Part& part, const Communicator& comm) {
+  const std::size_t n = part.n_elements();
+  std::vector<char> bytes;
+  const std::vector<std::int64_t> mine = part.global_elements();
+  ByteWriter(bytes).put_array(mine.data(), mine.size());
+  const int dim = static_cast<int>(comm.max(part.data.dim));
+  const std::vector<std::vector<char>> gathered = comm.gather(bytes, 0);
+  std::vector<std::vector<char>> replies;
+  if (comm.rank() == 0) {
+    const std::size_t corners = static_cast<std::size_t>(dim + 1);
+    std::vector<std::int64_t> elements;
+    std::vector<int> owner;
+    std::vector<std::size_t> counts;
+    for (std::size_t r = 0; r < gathered.size(); ++r) {
+      const std::size_t m = gathered[r].size() / sizeof(std::int64_t) / corners;
+      counts.push_back(m);
+      const std::size_t at = elements.size();
+      elements.resize(at + m * corners);
+      ByteReader(gathered[r]).get_array(elements.data() + at, m * corners);
+      owner.insert(owner.end(), m, static_cast<int>(r));
+    }
+    const std::vector<std::uint8_t> masks = interface_masks(dim, elements, facet_neighbours(dim, elements), owner);
+    std::size_t at = 0;
+    for (std::size_t r = 0; r < gathered.size(); ++r) {
+      replies.emplace_back();
+      ByteWriter(replies.back()).put_array(masks.data() + at, counts[r]);
+      at += counts[r];
+    }
+  }
+  const std::vector<char> reply = comm.scatter(replies, 0);
+  part.masks.resize(n);
+  ByteReader(reply).get_array(part.masks.data(), n);
+}
+
+Part repartition(const Part& part, const DistributedOptions& options, const Communicator& comm, std::int64_t* migrated, double* root_seconds) {
   const std::size_t n = part.n_elements();
   std::vector<char> bytes;
   {
@@ -557,7 +594,9 @@ Part repartition(const Part& part, const DistributedOptions& options, const Comm
   const int dim = static_cast<int>(comm.max(part.data.dim));
   const std::vector<std::vector<char>> gathered = comm.gather(bytes, 0);
   std::vector<std::vector<char>> replies;
+  const auto start = std::chrono::steady_clock::now();
   if (comm.rank() == 0) partition_gathered(gathered, dim, options, comm.size(), &replies);
+  if (root_seconds) *root_seconds = seconds_since(start);
   const std::vector<char> reply = comm.scatter(replies, 0);
   ByteReader r(reply);
   std::vector<int> destination(n);
@@ -583,7 +622,9 @@ Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const Di
   for (int round_index = 0; round_index < distributed.max_iterations; ++round_index) {
     const auto start = std::chrono::steady_clock::now();
     DistributedRound round;
-    if (round_index > 0) part = repartition(part, distributed, comm, &round.migrated_elements);
+    const std::int64_t bytes_before = comm.bytes_sent();
+    if (round_index > 0) part = repartition(part, distributed, comm, &round.migrated_elements, &round.partition_seconds);
+    else refresh_interface(part, comm);  // (a part adapted before has no interface masks)
     round.elements_before = comm.all_gather(static_cast<std::int64_t>(part.n_elements()));
     count_vertices(part, comm, &round);
     const std::int64_t next_id = next_global_id(part, comm);
@@ -607,6 +648,7 @@ Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const Di
     round.exhausted = comm.max(round.exhausted ? 1 : 0) != 0;
     round.elements_after = comm.all_gather(static_cast<std::int64_t>(part.n_elements()));
     round.adapt_seconds_max = static_cast<double>(comm.max(std::llround(adapt_seconds * 1e6))) * 1e-6;
+    round.bytes_sent = comm.sum(comm.bytes_sent() - bytes_before);
     round.seconds = seconds_since(start);
     const bool finished = round.unfinished == 0 && round_index + 1 >= distributed.iterations;
     rep.rounds.push_back(std::move(round));
@@ -616,9 +658,78 @@ Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const Di
   return part;
 }
 
+namespace {
+
+PointField* point_field(MeshData& d, const std::string& name) {
+  for (PointField& f : d.point_fields)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+}  // namespace
+
+template <class Mesh>
+Part adapt_to_error_distributed(Part part, const std::string& error, const StaticAdaptationOptions<Mesh>& options,
+                                const DistributedOptions& distributed, const Communicator& comm, DistributedReport* report) {
+  const std::string base_name = "evomesh_base_rho";
+  if (part.data.n_points() > 0) {
+    const PointField* rho = point_field(part.data, "rho");
+    if (!rho) throw RequestError("distributed adaptation needs rho on the mesh");
+    if (point_field(part.data, base_name)) throw RequestError("the mesh has a field named " + base_name + ", which distributed adaptation uses");
+    PointField base = *rho;
+    base.name = base_name;
+    part.data.point_fields.push_back(std::move(base));
+  }
+  PipelineOptions<Mesh> pass;
+  pass.stages = {PipelineStage::Coarsen, PipelineStage::Swap, PipelineStage::Enrich};
+  pass.coarsening = options.coarsening;
+  pass.swaps = options.swaps;
+  pass.enrichment = options.enrichment;
+  DistributedReport all;
+  all.partitions = comm.size();
+  for (int k = 0; k < options.passes; ++k) {
+    // The estimate: the dual-measure sums over this rank's elements, reduced.
+    MeshData& d = part.data;
+    const std::size_t corners = static_cast<std::size_t>(d.dim + 1);
+    PointField* e = point_field(d, error);
+    PointField* base = point_field(d, base_name);
+    PointField* rho = point_field(d, "rho");
+    if (d.n_points() > 0 && (!e || e->components != 1)) throw RequestError("no scalar vertex field '" + error + "' for the error estimator");
+    std::vector<double> sums(3, 0.0);
+    for (std::size_t t = 0; t < d.n_elements(); ++t) {
+      const double share = element_measure(d, t) / static_cast<double>(corners);
+      for (std::size_t c = 0; c < corners; ++c) {
+        const double x = e->values[static_cast<std::size_t>(d.elements[t * corners + c])];
+        sums[0] += share;
+        sums[1] += share * x;
+        sums[2] += share * x * x;
+      }
+    }
+    sums = comm.sum(sums);
+    ErrorStatistics stats;
+    if (sums[0] > 0) {
+      stats.mean = sums[1] / sums[0];
+      stats.sigma = std::sqrt(std::max(0.0, sums[2] / sums[0] - stats.mean * stats.mean));
+    }
+    for (std::size_t v = 0; v < d.n_points(); ++v) rho->values[v] = adapted_density(base->values[v], e->values[v], stats, options.parameters);
+    DistributedReport r;
+    part = adapt_distributed<Mesh>(std::move(part), pass, distributed, comm, &r);
+    all.rounds.insert(all.rounds.end(), r.rounds.begin(), r.rounds.end());
+    all.partition_elements = r.partition_elements;
+  }
+  auto& fields = part.data.point_fields;
+  fields.erase(std::remove_if(fields.begin(), fields.end(), [&](const PointField& f) { return f.name == base_name; }), fields.end());
+  if (report) *report = std::move(all);
+  return part;
+}
+
 template Part adapt_distributed<core2d::TriMesh>(Part, const PipelineOptions<core2d::TriMesh>&, const DistributedOptions&, const Communicator&,
                                                 DistributedReport*);
 template Part adapt_distributed<core3d::TetMesh>(Part, const PipelineOptions<core3d::TetMesh>&, const DistributedOptions&, const Communicator&,
                                                 DistributedReport*);
+template Part adapt_to_error_distributed<core2d::TriMesh>(Part, const std::string&, const StaticAdaptationOptions<core2d::TriMesh>&,
+                                                         const DistributedOptions&, const Communicator&, DistributedReport*);
+template Part adapt_to_error_distributed<core3d::TetMesh>(Part, const std::string&, const StaticAdaptationOptions<core3d::TetMesh>&,
+                                                         const DistributedOptions&, const Communicator&, DistributedReport*);
 
 }  // namespace evomesh::distributed

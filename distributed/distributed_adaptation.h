@@ -18,6 +18,7 @@
 #pragma once
 
 #include "common/pipeline.h"
+#include "common/static_adaptation.h"
 #include "distributed/distributed_mesh.h"
 
 #include <cstdint>
@@ -48,6 +49,9 @@ struct DistributedRound {
                                               // round's end (too large or below the shape bound)
   std::int64_t migrated_elements = 0;         // elements that changed rank at the round's start
   double seconds = 0.0, adapt_seconds_max = 0.0;  // the round; the slowest rank's adaptation
+  double partition_seconds = 0.0;             // the root's METIS and repair (0 in the first round:
+                                              // distribute() partitions)
+  std::int64_t bytes_sent = 0;                // the round's communication, all ranks' sends summed
   std::size_t collapses = 0, swaps = 0, insertions = 0, boundary_splits = 0;
 };
 
@@ -67,8 +71,24 @@ template <class Mesh>
 Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const DistributedOptions& distributed, const Communicator& comm,
                        DistributedReport* report);
 
+/// Static adaptation (paper section 4) across the ranks, the serial driver's passes: per pass, E
+/// from the parts' point field `error`, its dual-measure mean and sigma reduced over the ranks (each
+/// element gives a (dim+1)th of its measure to each of its corners, so the sums do not depend on the
+/// partition), rho from eqs (1)-(4) on the base rho (the parts' rho when called, carried through
+/// the passes as the point field "evomesh_base_rho" and removed at the end), then the rounds of
+/// adapt_distributed with coarsening, swaps and enrichment (`options.coarsening` resolved on the
+/// whole mesh, as for adapt_distributed). Collective; the rounds of every pass in `report`.
+template <class Mesh>
+Part adapt_to_error_distributed(Part part, const std::string& error, const StaticAdaptationOptions<Mesh>& options,
+                                const DistributedOptions& distributed, const Communicator& comm, DistributedReport* report);
+
+/// Sets part.masks from the ranks' current parts (partition.h's interface_masks, each rank's
+/// elements one part): which corners and facets lie on the interface. Collective.
+void refresh_interface(Part& part, const Communicator& comm);
+
 /// Repartitions the distributed mesh by METIS (the band of elements at the interface of `part.masks`
 /// weighted), and migrates it; the new masks are the new partition's. Collective.
-Part repartition(const Part& part, const DistributedOptions& options, const Communicator& comm, std::int64_t* migrated = nullptr);
+Part repartition(const Part& part, const DistributedOptions& options, const Communicator& comm, std::int64_t* migrated = nullptr,
+                 double* root_seconds = nullptr);
 
 }  // namespace evomesh::distributed

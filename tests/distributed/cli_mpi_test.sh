@@ -2,7 +2,7 @@
 # `mpirun -np 2 evomesh refine` as a user runs it: the gathered mesh and the report's "partitions"
 # and "partition_elements"; the serial command's report says 1; a failure on rank 0 (a missing file,
 # a refused option) ends every rank with rank 0's status and leaves no file; a tetrahedral mesh on 3
-# ranks.
+# ranks; adapt on 2 ranks.
 # usage: cli_mpi_test.sh EVOMESH MPIRUN DATA_DIR
 set -euo pipefail
 E=$1 MPIRUN=$2 DATA=$3
@@ -52,4 +52,26 @@ assert r["partitions"] == 3 and len(r["partition_elements"]) == 3
 assert r["final"]["valid"] and r["final"]["min_dihedral_deg"] >= 9, r["final"]["min_dihedral_deg"]
 assert sorted(r["final"]["regions"]) == ["10", "11"], r["final"]["regions"]
 PY
+# adapt under mpirun: an error field made with meshio (Debian's, /usr/bin/python3), eqs 1-4 across the
+# ranks, the serial pass's count within 3%, 30 degrees, E carried, nothing of the base rho left.
+if /usr/bin/python3 -c "import meshio" 2> /dev/null; then
+  "$E" refine "$DATA/core2d/two_regions.msh" "$T/base.vtu" --size 0.05 --quiet
+  /usr/bin/python3 - "$T/base.vtu" "$T/withE.vtu" <<'PY'
+import sys, meshio, numpy as np
+m = meshio.read(sys.argv[1])
+x, y = m.points[:, 0], m.points[:, 1]
+m.point_data["E"] = np.exp(-((x - 1.3) ** 2 + (y - 0.5) ** 2) / 0.05)
+m.write(sys.argv[2])
+PY
+  "$E" adapt "$T/withE.vtu" "$T/as.vtu" --error E --report "$T/as.json" --quiet
+  run -np 2 "$E" adapt "$T/withE.vtu" "$T/am.vtu" --error E --report "$T/am.json" --quiet
+  python3 - "$T/as.json" "$T/am.json" <<'PY'
+import json, sys
+s, m = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert m["partitions"] == 2 and len(m["partition_elements"]) == 2
+assert abs(m["final"]["elements"] / s["final"]["elements"] - 1) <= 0.03, (m["final"]["elements"], s["final"]["elements"])
+assert m["final"]["valid"] and m["final"]["min_angle_deg"] >= 30 - 1e-9
+assert [f["name"] for f in m["final"]["fields"]] == ["E"], m["final"]["fields"]
+PY
+fi
 echo ok

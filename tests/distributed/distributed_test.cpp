@@ -12,6 +12,7 @@
 #include "core2d/pipeline.h"
 #include "core2d/rectangle_mesh.h"
 #include "core2d/tri_mesh.h"
+#include "core2d/static_adaptation.h"
 #include "core3d/check.h"
 #include "core3d/mesh_info.h"
 #include "core3d/pipeline.h"
@@ -314,6 +315,76 @@ TEST_CASE("3D distributed refinement of two volumes: one conforming mesh, region
   CHECK(o.count_ratio >= 0.97);
   CHECK(o.count_ratio <= 1.15);
   CHECK(o.min_angle >= 9.0);
+}
+
+namespace {
+
+// Static adaptation to a Gaussian bump of E, serially at the root and across the ranks.
+template <class Mesh>
+Outcome adapt_both_ways(const std::string& file, double size) {
+  const Communicator comm;
+  MeshData whole;
+  double serial_elements = 0.0, serial_min = 0.0;
+  StaticAdaptationOptions<Mesh> options;
+  if (comm.rank() == 0) {
+    std::vector<std::string> warnings;
+    Mesh mesh = Mesh::from_data(read_gmsh_file(std::string(EVOMESH_TEST_DATA) + file, warnings), warnings);
+    const int f = mesh.add_field(FieldInfo{"E", 1, TransferRule::Interpolate});
+    for (const auto v : live_vertices(mesh)) {
+      mesh.set_rho(v, size);
+      const Point3 p = position(mesh, v);
+      set_field(mesh, v, f, std::exp(-((p[0] - 1.3) * (p[0] - 1.3) + (p[1] - 0.5) * (p[1] - 0.5) + p[2] * p[2]) / 0.05));
+    }
+    mesh.set_has_rho(true);
+    options.coarsening = resolve_coarsening_options(mesh, options.coarsening);
+    whole = mesh.to_data();
+    Mesh serial = mesh;
+    adapt_to_error(serial, ErrorSource{"E", {}}, options);
+    const MeshInfo info = Mesh::dim == 2 ? core2d_info(serial) : core3d_info(serial);
+    serial_elements = static_cast<double>(info.elements);
+    serial_min = Mesh::dim == 2 ? info.min_angle_deg : info.min_dihedral_deg;
+  }
+  std::vector<char> bytes;
+  ByteWriter(bytes).put(options.coarsening);
+  comm.broadcast(bytes, 0);
+  options.coarsening = ByteReader(bytes).get<decltype(options.coarsening)>();
+  const DistributedOptions d;
+  Outcome out;
+  Part part = distribute(whole, d, comm);
+  part = adapt_to_error_distributed<Mesh>(std::move(part), "E", options, d, comm, &out.report);
+  const Part gathered = gather(part, comm, 0);
+  std::vector<double> figures(4, 0.0);
+  if (comm.rank() == 0) {
+    std::vector<std::string> warnings;
+    MeshData data = gathered.data;
+    data.source = "gathered";
+    const Mesh mesh = Mesh::from_data(data, warnings);
+    const MeshInfo info = Mesh::dim == 2 ? core2d_info(mesh) : core3d_info(mesh);
+    bool base_gone = true;
+    for (const PointField& pf : gathered.data.point_fields) base_gone = base_gone && pf.name != "evomesh_base_rho";
+    figures = {check(mesh) && base_gone ? 1.0 : 0.0, (Mesh::dim == 2 ? info.min_angle_deg : info.min_dihedral_deg) - serial_min,
+               static_cast<double>(info.elements) / serial_elements, Mesh::dim == 2 ? info.min_angle_deg : info.min_dihedral_deg};
+  }
+  std::vector<char> b;
+  ByteWriter(b).put_array(figures.data(), figures.size());
+  comm.broadcast(b, 0);
+  figures = to_vector(b);
+  out.valid = figures[0], out.field_error = figures[1], out.count_ratio = figures[2], out.min_angle = figures[3];
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("distributed static adaptation (eqs 1-4) of the channel: the serial passes' mesh within 3%, its angle bound") {
+  evomesh_test::FloatingPointTrap trap;
+  const int P = Communicator().size();
+  const Outcome o = adapt_both_ways<core2d::TriMesh>("/core2d/two_regions.msh", 0.05);
+  INFO("ranks " << P << ", elements / serial " << o.count_ratio << ", min angle " << o.min_angle << " (serial + " << o.field_error << ")");
+  CHECK(o.valid == 1.0);                           // valid, and the base rho's carrier field removed
+  CHECK(std::fabs(o.count_ratio - 1.0) <= 0.03);
+  CHECK(o.field_error >= -1e-9);                   // no smaller angle than the serial run's
+  check_balance(o.report, P);
+  CHECK(static_cast<int>(o.report.rounds.size()) >= StaticAdaptationOptions<core2d::TriMesh>().passes);
 }
 
 int main(int argc, char** argv) {
