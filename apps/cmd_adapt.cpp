@@ -42,6 +42,7 @@ void adapt(const Args& args, Mesh& m, const StaticAdaptationOptions<Mesh>& optio
   ErrorSource source;
   source.field = args.get("error");
   Progress progress(args, "adapt");
+  if (partitions_in_run() > 1) require_distributed_dimension(args, Mesh::dim);
   const AdaptationCounts counts = partitions_in_run() > 1 ? adapt_distributed_passes(m, source.field, options, report)  // under mpirun
                                                           : adapt_to_error(m, source, options, progress.observer());
   progress.finish();
@@ -82,6 +83,7 @@ Command adapt_command() {
                   {"msh22", false, "write .msh files as Gmsh 2.2"}, {"binary", false, "write binary files: .msh binary, .vtu appended raw zlib-compressed data (the default above 100000 cells)"}, {"ascii", false, "write ASCII files whatever the size"},
                   {"reorient", false, "reverse a consistently inverted input mesh"}};
   for (const auto& specs : {size_option_specs(), hausdorff_option_specs()}) spec.options.insert(spec.options.end(), specs.begin(), specs.end());
+  spec.options.push_back(experimental_3d_option_spec());
   spec.min_positional = spec.max_positional = 2;
   const auto apply = [](const Args& args, AnyMesh& mesh, OutputFiles& outputs) {
             if (!args.has("error")) throw UsageError("adapt: --error NAME is required");

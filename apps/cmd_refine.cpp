@@ -1,6 +1,7 @@
 // refine, coarsen and swap: the static pipelines of the paper's sections 2 and 3 on a mesh file, run
 // by the core (common/pipeline.h) in either dimension; here only the options and the report.
 #include "apps/commands.h"
+#include "apps/distributed_run.h"
 #include "apps/mesh_file.h"
 #include "apps/pipeline_report.h"
 #include "apps/run_pipeline.h"
@@ -23,7 +24,8 @@ namespace {
 const std::vector<OptionSpec> kCommonFileOptions = {
     {"report", true, "FILE  write a JSON report (initial/final INFO, counts, stage seconds)"},
     {"msh22", false, "write .msh files as Gmsh 2.2 instead of 4.1"}, {"binary", false, "write binary files: .msh binary, .vtu appended raw zlib-compressed data (the default above 100000 cells)"}, {"ascii", false, "write ASCII files whatever the size"},
-    {"reorient", false, "reverse a consistently inverted input mesh instead of refusing it"}};
+    {"reorient", false, "reverse a consistently inverted input mesh instead of refusing it"},
+    experimental_3d_option_spec()};
 
 }  // namespace
 

@@ -143,6 +143,18 @@ Json round_json(const distributed::DistributedRound& r) {
 
 }  // namespace
 
+OptionSpec experimental_3d_option_spec() {
+  return {"experimental-distributed-3d", false,
+          "under mpirun, adapt a tetrahedral mesh across the ranks although the result is not yet at the serial figures (README)"};
+}
+
+void require_distributed_dimension(const Args& args, int dim) {
+  if (dim == 3 && !args.has("experimental-distributed-3d"))
+    throw UsageError("distributed adaptation of tetrahedral meshes is experimental: more tetrahedra than a serial run, slivers may stay at the "
+                     "parts' interfaces, and large meshes can take far longer (README, distributed adaptation); run without mpirun, or "
+                     "add --experimental-distributed-3d");
+}
+
 bool start_mpi(int* argc, char*** argv) {
 #ifdef EVOMESH_WITH_MPI
   if (launcher_size() <= 1) return false;

@@ -5,6 +5,7 @@
 // part (distributed/distributed_adaptation.h) and give it back, and leave no file.
 #pragma once
 
+#include "apps/args.h"
 #include "apps/report.h"
 #include "common/pipeline.h"
 #include "common/static_adaptation.h"
@@ -24,6 +25,12 @@ int run_worker();
 /// Ends MPI (rank 0 first tells idle workers to stop). `status` != 0 while a distributed task runs:
 /// the others are waiting in a collective, so MPI_Abort.
 void finish_mpi(int status);
+
+/// The option that lets a tetrahedral mesh be adapted across ranks (`--experimental-distributed-3d`).
+OptionSpec experimental_3d_option_spec();
+/// Under mpirun: a tetrahedral mesh without that option is refused (UsageError, exit 2): the
+/// distributed 3D refinement is not yet at the serial figures (README) and can be far slower.
+void require_distributed_dimension(const Args& args, int dim);
 
 /// Rank 0 of a run with more than one rank: runs the pipeline of `options` on the mesh across the
 /// ranks and puts the gathered mesh back in `mesh`; the report gets "partitions",

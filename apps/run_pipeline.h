@@ -39,6 +39,7 @@ void run_pipeline(const Args& args, AnyMesh& any, Mesh& mesh, PipelineOptions<Me
     options.max_elements = max_elements(args, Mesh::dim);
   }
   if (partitions_in_run() > 1) {  // under mpirun (apps/distributed_run.h)
+    require_distributed_dimension(args, Mesh::dim);
     run_pipeline_distributed(mesh, options, report);
     set_field_rules(any, args.get("field"), args.positional()[0]);
     const MeshInfo info = mesh_info_of(mesh);

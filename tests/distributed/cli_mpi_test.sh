@@ -43,8 +43,10 @@ expect_failure 1 "missing.msh" "$T/never.msh" refine "$T/missing.msh" "$T/never.
 # A request refused on rank 0 before any distributed work (Voronoi points in 3D): exit 2, no file.
 expect_failure 2 "planar only" "$T/never3.msh" refine "$DATA/core3d/two_halves.msh" "$T/never3.msh" --size 0.3 --method voronoi
 
-# A tetrahedral mesh of two volumes on 3 ranks: valid, both regions, the report.
-run -np 3 "$E" refine "$DATA/core3d/two_volumes.msh" "$T/out3.msh" --size 0.15 --report "$T/r3.json" --quiet
+# A tetrahedral mesh of two volumes: refused without --experimental-distributed-3d (exit 2, no file);
+# with it, on 3 ranks: valid, both regions, the report.
+expect_failure 2 "experimental" "$T/never3.msh" refine "$DATA/core3d/two_volumes.msh" "$T/never3.msh" --size 0.15
+run -np 3 "$E" refine "$DATA/core3d/two_volumes.msh" "$T/out3.msh" --size 0.15 --report "$T/r3.json" --quiet --experimental-distributed-3d
 python3 - "$T/r3.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
