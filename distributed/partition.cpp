@@ -26,11 +26,27 @@ Facet facet_of(int dim, const std::int64_t* corners, int k) {
 
 // The dense index of each global id of the elements (sorted order), and how many there are.
 std::vector<std::int32_t> dense_vertices(const std::vector<std::int64_t>& elements, std::size_t* n_vertices) {
+  std::vector<std::int32_t> dense(elements.size());
+  *n_vertices = 0;
+  if (elements.empty()) return dense;
+  const auto [low, high] = std::minmax_element(elements.begin(), elements.end());
+  const std::uint64_t span = static_cast<std::uint64_t>(*high - *low) + 1;
+  if (span <= 4 * static_cast<std::uint64_t>(elements.size()) + 1024) {
+    // Ids are dense enough (global ids are handed out in order): a table over their range, numbered
+    // in increasing id, as the sort below numbers them, in linear time.
+    std::vector<std::int32_t> index(static_cast<std::size_t>(span), -1);
+    for (std::int64_t id : elements) index[static_cast<std::size_t>(id - *low)] = 0;
+    std::int32_t n = 0;
+    for (std::int32_t& i : index)
+      if (i == 0) i = n++;
+    *n_vertices = static_cast<std::size_t>(n);
+    for (std::size_t i = 0; i < elements.size(); ++i) dense[i] = index[static_cast<std::size_t>(elements[i] - *low)];
+    return dense;
+  }
   std::vector<std::int64_t> ids(elements);
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
   *n_vertices = ids.size();
-  std::vector<std::int32_t> dense(elements.size());
   for (std::size_t i = 0; i < elements.size(); ++i)
     dense[i] = static_cast<std::int32_t>(std::lower_bound(ids.begin(), ids.end(), elements[i]) - ids.begin());
   return dense;
