@@ -31,6 +31,18 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+// The point field `name` of d, or nullptr; rho is the scalar "rho".
+const PointField* point_field(const MeshData& d, const std::string& name) {
+  for (const PointField& f : d.point_fields)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+PointField* point_field(MeshData& d, const std::string& name) { return const_cast<PointField*>(point_field(static_cast<const MeshData&>(d), name)); }
+const PointField* rho_field(const MeshData& d) {
+  const PointField* f = point_field(d, "rho");
+  return f && f->components == 1 ? f : nullptr;
+}
+
 // The measure of element e of d (area or volume).
 double element_measure(const MeshData& d, std::size_t e) {
   const std::int32_t* c = &d.elements[e * static_cast<std::size_t>(d.dim + 1)];
@@ -50,9 +62,7 @@ std::vector<std::int32_t> element_weights(const MeshData& d) {
   const std::size_t corners = static_cast<std::size_t>(d.dim + 1);
   const std::size_t n = d.n_elements();
   std::vector<std::int32_t> weights(n, 1);
-  const PointField* rho = nullptr;
-  for (const PointField& f : d.point_fields)
-    if (f.name == "rho" && f.components == 1) rho = &f;
+  const PointField* rho = rho_field(d);
   if (!rho) return weights;
   for (std::size_t e = 0; e < n; ++e) {
     const std::int32_t* c = &d.elements[e * corners];
@@ -136,23 +146,8 @@ void partition_gathered(const std::vector<std::vector<char>>& gathered, int dim,
 constexpr char kOnRegionBorder = 1, kOnInterface = 2;
 constexpr std::uint8_t kRevisit = 0x80;
 
-// A facet's sorted local vertices (the third -1 in 2D).
-using FacetKey = std::array<std::int32_t, 3>;
-struct FacetKeyHash {
-  std::size_t operator()(const FacetKey& k) const {
-    std::uint64_t h = 1469598103934665603ull;
-    for (std::int32_t x : k) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ull;
-    return static_cast<std::size_t>(h ^ (h >> 29));
-  }
-};
-FacetKey facet_key(const std::int32_t* v, int n) {
-  FacetKey k{-1, -1, -1};
-  std::copy(v, v + n, k.begin());
-  sort_small(k.data(), n);
-  return k;
-}
-// Facet `skip` of element e of d (its corners but corner skip), in the element's order.
-FacetKey element_facet(const MeshData& d, std::size_t e, int skip, std::int32_t* out) {
+// Facet `skip` of element e of d (its corners but corner skip), in the element's order; its key.
+FacetKey<std::int32_t> element_facet(const MeshData& d, std::size_t e, int skip, std::int32_t* out) {
   int n = 0;
   for (int k = 0; k <= d.dim; ++k)
     if (k != skip) out[n++] = d.elements[e * static_cast<std::size_t>(d.dim + 1) + static_cast<std::size_t>(k)];
@@ -218,12 +213,6 @@ bool unfinished_element(const MeshData& d, const PointField* rho, std::size_t e,
   const P3 x = {(uu * vw[0] + vv * wu[0] + ww * uv[0]) / (2 * det), (uu * vw[1] + vv * wu[1] + ww * uv[1]) / (2 * det),
                 (uu * vw[2] + vv * wu[2] + ww * uv[2]) / (2 * det)};
   return rho && std::sqrt(dot3(x, x)) > (1.0 + 1e-9) * o.size_factor * mean_rho(d, rho, e) * std::sqrt(6.0) / 4.0;
-}
-
-const PointField* rho_field(const MeshData& d) {
-  for (const PointField& f : d.point_fields)
-    if (f.name == "rho" && f.components == 1) return &f;
-  return nullptr;
 }
 
 // How a part's mesh of each dimension is locked and read back.
@@ -332,13 +321,13 @@ Part adapt_region(const Part& part, const std::vector<char>& in_region, bool ban
     data.cell_fields.push_back(std::move(g));
   }
   // The region's facets, and how many of its elements hold each.
-  std::unordered_map<FacetKey, int, FacetKeyHash> uses;
+  std::unordered_map<FacetKey<std::int32_t>, int, FacetKeyHash> uses;
   uses.reserve(corners * elements.size());
   std::int32_t facet[3];
   for (std::size_t t = 0; t < elements.size(); ++t)
     for (int k = 0; k <= dim; ++k) ++uses[element_facet(data, t, k, facet)];
   // The part's facets that are facets of the region; then the region's border facets that are none.
-  std::unordered_set<FacetKey, FacetKeyHash> present;
+  std::unordered_set<FacetKey<std::int32_t>, FacetKeyHash> present;
   for (std::size_t f = 0; f < whole.n_facets(); ++f) {
     bool inside = true;
     for (int k = 0; k < dim; ++k) {
@@ -354,7 +343,7 @@ Part adapt_region(const Part& part, const std::vector<char>& in_region, bool ban
     for (int k = 0; k <= dim; ++k) {
       // A border facet: of the domain's boundary (always a facet: parts come from to_data), or to
       // another part, or to the part's elements outside the region. Written outward (3D wants it).
-      const FacetKey key = element_facet(data, t, k, facet);
+      const FacetKey<std::int32_t> key = element_facet(data, t, k, facet);
       if (uses[key] != 1 || !present.insert(key).second) continue;
       if (dim == 3) {
         const std::int32_t* c = &data.elements[4 * t];
@@ -624,7 +613,6 @@ Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const Di
     DistributedRound round;
     const std::int64_t bytes_before = comm.bytes_sent();
     if (round_index > 0) part = repartition(part, distributed, comm, &round.migrated_elements, &round.partition_seconds);
-    else refresh_interface(part, comm);  // (a part adapted before has no interface masks)
     round.elements_before = comm.all_gather(static_cast<std::int64_t>(part.n_elements()));
     count_vertices(part, comm, &round);
     const std::int64_t next_id = next_global_id(part, comm);
@@ -657,16 +645,6 @@ Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const Di
   rep.partition_elements = comm.all_gather(static_cast<std::int64_t>(part.n_elements()));
   return part;
 }
-
-namespace {
-
-PointField* point_field(MeshData& d, const std::string& name) {
-  for (PointField& f : d.point_fields)
-    if (f.name == name) return &f;
-  return nullptr;
-}
-
-}  // namespace
 
 template <class Mesh>
 Part adapt_to_error_distributed(Part part, const std::string& error, const StaticAdaptationOptions<Mesh>& options,
@@ -713,6 +691,7 @@ Part adapt_to_error_distributed(Part part, const std::string& error, const Stati
     }
     for (std::size_t v = 0; v < d.n_points(); ++v) rho->values[v] = adapted_density(base->values[v], e->values[v], stats, options.parameters);
     DistributedReport r;
+    if (k > 0) refresh_interface(part, comm);  // (adapt_distributed leaves no interface masks)
     part = adapt_distributed<Mesh>(std::move(part), pass, distributed, comm, &r);
     all.rounds.insert(all.rounds.end(), r.rounds.begin(), r.rounds.end());
     all.partition_elements = r.partition_elements;

@@ -66,7 +66,9 @@ struct DistributedReport {
 Part distribute(const MeshData& whole, const DistributedOptions& options, const Communicator& comm);
 
 /// The rounds of adaptation (see above) on the distributed mesh; returns this rank's final part.
-/// `options.stages` is the pipeline of each part (for example refine_pipeline's). Collective.
+/// `options.stages` is the pipeline of each part (for example refine_pipeline's). part.masks must
+/// describe the current interface (distribute, repartition and refresh_interface give them); the
+/// result's are cleared, so a part adapted again goes through refresh_interface first. Collective.
 template <class Mesh>
 Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const DistributedOptions& distributed, const Communicator& comm,
                        DistributedReport* report);

@@ -15,22 +15,9 @@ namespace evomesh::distributed {
 
 namespace {
 
-using Key = std::array<std::int64_t, 3>;  // a facet's sorted global ids (the third -1 in 2D)
-
-struct KeyHash {
-  std::size_t operator()(const Key& k) const {
-    std::uint64_t h = 1469598103934665603ull;
-    for (std::int64_t x : k) h = (h ^ static_cast<std::uint64_t>(x)) * 1099511628211ull;
-    return static_cast<std::size_t>(h ^ (h >> 29));
-  }
-};
-
-Key sorted_key(const std::int64_t* ids, int n) {
-  Key k{-1, -1, -1};
-  std::copy(ids, ids + n, k.begin());
-  sort_small(k.data(), n);
-  return k;
-}
+using Key = FacetKey<std::int64_t>;  // a facet's sorted global ids
+using KeyHash = FacetKeyHash;
+Key sorted_key(const std::int64_t* ids, int n) { return facet_key(ids, n); }
 
 constexpr std::uint32_t kMagic = 0x45564d31;  // "EVM1"
 

@@ -8,6 +8,7 @@
 // opposite its corner k.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -62,9 +63,7 @@ std::vector<std::uint8_t> interface_masks(int dim, const std::vector<std::int64_
                                           const std::vector<int>& part);
 constexpr std::uint8_t kSharedCorner = 1, kInterfaceFacet = 16;
 
-}  // namespace evomesh::distributed
 
-namespace evomesh::distributed {
 /// Sorts n <= 4 values in place (a facet's ids: insertion sort).
 template <class T>
 void sort_small(T* v, int n) {
@@ -75,4 +74,25 @@ void sort_small(T* v, int n) {
       v[j - 1] = t;
     }
 }
+
+/// A facet's vertices sorted (the third -1 in 2D), and its hash: the key of facet tables.
+template <class T>
+using FacetKey = std::array<T, 3>;
+template <class T>
+FacetKey<T> facet_key(const T* ids, int n) {
+  FacetKey<T> k{-1, -1, -1};
+  for (int i = 0; i < n; ++i) k[static_cast<std::size_t>(i)] = ids[i];
+  sort_small(k.data(), n);
+  return k;
+}
+struct FacetKeyHash {
+  template <class T>
+  std::size_t operator()(const FacetKey<T>& k) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (T x : k) h = (h ^ static_cast<std::uint64_t>(static_cast<std::int64_t>(x))) * 1099511628211ull;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
 }  // namespace evomesh::distributed
+
