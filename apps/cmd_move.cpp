@@ -6,6 +6,7 @@
 // Exit 3 (no output mesh) when a movement stage exhausts its halvings before its motion is done.
 #include "apps/commands.h"
 #include "apps/demo_output.h"
+#include "apps/distributed_run.h"
 #include "apps/mesh_file.h"
 #include "apps/pipeline_report.h"
 #include "apps/report.h"
@@ -177,6 +178,36 @@ void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& b
   }
 }
 
+// Under mpirun (apps/distributed_run.h): the cycles across the ranks, the gathered mesh in `m`, the
+// report written. What a distributed run does not do yet is refused (exit 2) before anything runs.
+template <class Mesh>
+void move_distributed(const Args& args, Mesh& m, const CycleRequest<Mesh>& request, int cycles, OutputFiles& outputs) {
+  require_distributed_dimension(args, Mesh::dim);
+  for (const char* option : {"move-only", "out", "back-and-forth", "mesh-velocity", "report-every"})
+    if (args.has(option))
+      throw UsageError(std::string("move: --") + option + " is not available under mpirun yet (README, distributed adaptation)");
+  if (args.get("jacobi-solver", "sweeps") == "multigrid")
+    throw UsageError("move: under mpirun the Jacobi scheme is solved by its sweeps (the multigrid solver is serial)");
+  for (const auto& [tag, motion] : request.motion.tags)
+    if (motion.kind == TagMotionKind::Field) throw UsageError("move: --displacement is not available under mpirun yet (a rigid motion is)");
+  Report report;
+  report.root()["command"] = "move";
+  report.root()["scheme"] = to_string(request.options.motion.scheme);
+  report.set_initial(mesh_info_of(m));
+  try {
+    run_cycles_distributed(m, request.motion, cycles, request.options, report);
+  } catch (const RequestError& e) {  // the size guard
+    throw_size_refusal(e);
+  }
+  const MeshInfo info = mesh_info_of(m);
+  if (!info.valid) throw InternalError("the gathered mesh is not valid: " + info.problems.front());
+  report.set_final(info);
+  report.write(outputs, args.get("report"));
+  if (!args.quiet())
+    std::printf("%d cycles on %d ranks: %zu %s, angles %.2f-%.2f\n", cycles, partitions_in_run(), info.elements,
+                Mesh::dim == 3 ? "tetrahedra" : "triangles", info.smallest_angle_deg(), info.largest_angle_deg());
+}
+
 }  // namespace
 
 int move_cycles(const Args& args) {
@@ -311,6 +342,7 @@ void keep_input_shapes(core2d::TriMesh& m, const BoundaryMotion& motion) {
 void move_2d(const Args& args, AnyMesh& mesh, int cycles, OutputFiles& outputs) {
   core2d::TriMesh& m = mesh.tri;
   const CycleRequest<core2d::TriMesh> request = move_request(args, m, motion_divisor(args, cycles));
+  if (partitions_in_run() > 1) return move_distributed(args, m, request, cycles, outputs);
   if (args.has("move-only")) return move_only(args, mesh, m, request.motion, cycles, outputs);
   if (back_and_forth(args) > 0) keep_input_shapes(m, request.motion);
   DynamicRun run;
@@ -376,6 +408,7 @@ namespace {
 void move_3d(const Args& args, AnyMesh& mesh, int cycles, OutputFiles& outputs) {
   core3d::TetMesh& m = mesh.tet;
   const CycleRequest<core3d::TetMesh> request = move_request(args, m, motion_divisor(args, cycles));
+  if (partitions_in_run() > 1) return move_distributed(args, m, request, cycles, outputs);
   if (args.has("move-only")) return move_only(args, mesh, m, request.motion, cycles, outputs);
   DynamicRun run;
   run.name = "move";
@@ -444,7 +477,7 @@ Command move_command() {
                   {"out", true, "DIR  write frames, a .pvd and (2D) SVGs"},
                   {"report", true, "FILE  write the cycle report (JSON)"},
                   {"msh22", false, "write .msh files as Gmsh 2.2"}, {"binary", false, "write binary files: .msh binary, .vtu appended raw zlib-compressed data (the default above 100000 cells)"}, {"ascii", false, "write ASCII files whatever the size"},
-                  {"reorient", false, "reverse a consistently inverted input mesh"}};
+                  {"reorient", false, "reverse a consistently inverted input mesh"}, experimental_3d_option_spec()};
   for (const auto& specs : {size_option_specs(), hausdorff_option_specs()}) spec.options.insert(spec.options.end(), specs.begin(), specs.end());
   spec.min_positional = spec.max_positional = 2;
   const auto apply = [](const Args& args, AnyMesh& mesh, OutputFiles& outputs) {

@@ -16,6 +16,9 @@
 #include "distributed/bytes.h"
 #include "distributed/communicator.h"
 #include "distributed/distributed_adaptation.h"
+#include "distributed/distributed_cycle.h"
+#include "core2d/dynamic_cycle.h"
+#include "core3d/dynamic_cycle.h"
 
 #include <mpi.h>
 #endif
@@ -32,7 +35,7 @@ int launcher_size() {
   return 1;
 }
 
-enum Task : std::int32_t { kStop = 0, kPipeline2D = 1, kPipeline3D = 2, kAdapt2D = 3, kAdapt3D = 4 };
+enum Task : std::int32_t { kStop = 0, kPipeline2D = 1, kPipeline3D = 2, kAdapt2D = 3, kAdapt3D = 4, kCycle2D = 5, kCycle3D = 6 };
 bool g_running = false;      // MPI started by start_mpi
 bool g_dispatched = false;   // rank 0 sent a task (or the stop)
 bool g_in_task = false;      // a distributed task is under way on this rank
@@ -116,6 +119,100 @@ void serve_pipeline(const std::vector<char>& task, const distributed::Communicat
   part = distributed::adapt_distributed<Mesh>(std::move(part), options, d, comm, nullptr);
   distributed::gather(part, comm, 0);
 }
+// The dynamic cycle's task: the motion of one cycle (rigid or by a field: callbacks do not travel),
+// the cycle count, the options every part runs its cycle with (rho carried: the root computed it).
+template <class Mesh>
+std::vector<char> pack_cycle_task(const BoundaryMotion& motion, int cycles, const DynamicCycleOptions<Mesh>& o, const distributed::DistributedOptions& d) {
+  static_assert(std::is_trivially_copyable_v<MeshMotionOptions>);
+  static_assert(std::is_trivially_copyable_v<decltype(o.coarsening)>);
+  static_assert(std::is_trivially_copyable_v<decltype(o.swaps)>);
+  static_assert(std::is_trivially_copyable_v<decltype(o.boundary)>);
+  static_assert(std::is_trivially_copyable_v<decltype(o.enrichment)>);
+  std::vector<char> bytes;
+  distributed::ByteWriter w(bytes);
+  w.put<std::int32_t>(Mesh::dim == 2 ? kCycle2D : kCycle3D);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(motion.tags.size()));
+  for (const auto& [tag, m] : motion.tags) {
+    if (m.kind == TagMotionKind::Callback) throw InternalError("a callback motion cannot be sent to the ranks");
+    w.put<std::int32_t>(tag);
+    w.put<std::int32_t>(static_cast<std::int32_t>(m.kind));
+    w.put(m.translation);
+    w.put(m.angle);
+    w.put(m.center);
+    w.put(m.axis);
+    w.put(m.scale);
+    w.put<std::int32_t>(m.sliding ? 1 : 0);
+    w.put_string(m.field_name);
+  }
+  w.put(motion.feature_angle);
+  w.put<std::int32_t>(cycles);
+  w.put(o.motion);
+  w.put(o.coarsen_sigma);
+  w.put(o.coarsen_angle_deg);
+  w.put(o.coarsening);
+  w.put(o.swaps);
+  w.put(o.boundary);
+  w.put(o.enrichment);
+  w.put(o.rho.hmin);
+  w.put(o.rho.hmax);
+  w.put<std::int32_t>(o.max_rounds);
+  w.put<std::int32_t>(o.settle_rounds);
+  w.put(o.max_elements);
+  w.put(d);
+  return bytes;
+}
+
+template <class Mesh>
+void unpack_cycle_task(const std::vector<char>& bytes, BoundaryMotion* motion, int* cycles, DynamicCycleOptions<Mesh>* o, distributed::DistributedOptions* d) {
+  distributed::ByteReader r(bytes);
+  r.get<std::int32_t>();
+  const std::uint32_t n = r.get<std::uint32_t>();
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const int tag = r.get<std::int32_t>();
+    TagMotion m;
+    m.kind = static_cast<TagMotionKind>(r.get<std::int32_t>());
+    m.translation = r.get<Point3>();
+    m.angle = r.get<double>();
+    m.center = r.get<Point3>();
+    m.axis = r.get<Point3>();
+    m.scale = r.get<double>();
+    m.sliding = r.get<std::int32_t>() != 0;
+    m.field_name = r.get_string();
+    motion->set(tag, m);
+  }
+  motion->feature_angle = r.get<double>();
+  *cycles = r.get<std::int32_t>();
+  o->motion = r.get<MeshMotionOptions>();
+  o->coarsen_sigma = r.get<double>();
+  o->coarsen_angle_deg = r.get<double>();
+  o->coarsening = r.get<decltype(o->coarsening)>();
+  o->swaps = r.get<decltype(o->swaps)>();
+  o->boundary = r.get<decltype(o->boundary)>();
+  o->enrichment = r.get<decltype(o->enrichment)>();
+  o->rho = LengthDensityOptions{};
+  o->rho.source = DensitySource::Carried;
+  o->rho.hmin = r.get<double>();
+  o->rho.hmax = r.get<double>();
+  o->max_rounds = r.get<std::int32_t>();
+  o->settle_rounds = r.get<std::int32_t>();
+  o->max_elements = r.get<double>();
+  *d = r.get<distributed::DistributedOptions>();
+}
+
+template <class Mesh>
+void serve_cycle(const std::vector<char>& task, const distributed::Communicator& comm) {
+  BoundaryMotion motion;
+  int cycles = 1;
+  DynamicCycleOptions<Mesh> options;
+  distributed::DistributedOptions d;
+  unpack_cycle_task(task, &motion, &cycles, &options, &d);
+  MeshData none;
+  none.dim = Mesh::dim;
+  distributed::Part part = distributed::distribute(none, d, comm);
+  part = distributed::cycle_distributed<Mesh>(std::move(part), motion, cycles, options, d, comm, nullptr);
+  distributed::gather(part, comm, 0);
+}
+
 static_assert(std::is_trivially_copyable_v<distributed::DistributedOptions>);
 
 Json round_json(const distributed::DistributedRound& r) {
@@ -202,7 +299,9 @@ int run_worker() {
         case kPipeline2D: serve_pipeline<core2d::TriMesh>(task, comm); break;
         case kPipeline3D: serve_pipeline<core3d::TetMesh>(task, comm); break;
         case kAdapt2D: serve_adapt<core2d::TriMesh>(task, comm); break;
-        default: serve_adapt<core3d::TetMesh>(task, comm); break;
+        case kAdapt3D: serve_adapt<core3d::TetMesh>(task, comm); break;
+        case kCycle2D: serve_cycle<core2d::TriMesh>(task, comm); break;
+        default: serve_cycle<core3d::TetMesh>(task, comm); break;
       }
       g_in_task = false;
     }
@@ -351,6 +450,72 @@ AdaptationCounts adapt_distributed_passes(Mesh& mesh, const std::string& error_f
 #endif
 }
 
+template <class Mesh>
+void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles, DynamicCycleOptions<Mesh> options, Report& report) {
+#ifdef EVOMESH_WITH_MPI
+  EVOMESH_ASSERT(g_running && !g_dispatched);
+  warn_3d<Mesh>();
+  if (options.motion.scheme != MotionScheme::Jacobi)
+    throw UsageError("move: under mpirun the movement is the Jacobi edge scheme's (--scheme jacobi): Laplace and elasticity are serial so far");
+  // rho on the whole mesh, once, then carried with the vertices; the size guard on it; the
+  // Hausdorff bound from the whole domain.
+  validate_density_options(options.rho);
+  compute_density(mesh, options.rho);
+  mesh.set_has_rho(true);
+  if (options.max_elements > 0.0) require_size_within(mesh, options.max_elements);
+  options.coarsening = resolve_coarsening_options(mesh, options.coarsening);
+  options.motion.jacobi.solver = JacobiSolver::Sweeps;
+  report.root()["rho"] = std::string(to_string(options.rho.source)) + ", then carried with the vertices";
+  std::vector<distributed::DistributedCycleRecord> records;
+  run_task(mesh, pack_cycle_task(motion, cycles, options, distributed::DistributedOptions{}), [&](distributed::Part part, const auto& d, const auto& comm, auto* dist) {
+    DynamicCycleOptions<Mesh> o = options;
+    o.rho = LengthDensityOptions{};
+    o.rho.source = DensitySource::Carried;
+    o.rho.hmin = options.rho.hmin;
+    o.rho.hmax = options.rho.hmax;
+    part = distributed::cycle_distributed<Mesh>(std::move(part), motion, cycles, o, d, comm, &records);
+    dist->partitions = comm.size();
+    for (const distributed::DistributedCycleRecord& r : records) {
+      dist->rounds.insert(dist->rounds.end(), r.adaptation.rounds.begin(), r.adaptation.rounds.end());
+      dist->partition_elements = r.adaptation.partition_elements;
+    }
+    return part;
+  }, report);
+  Json per_cycle = Json::array();
+  bool failed = false;
+  for (const distributed::DistributedCycleRecord& r : records) {
+    Json j = Json::object();
+    j["cycle"] = r.serial.cycle;
+    std::int64_t elements = 0;
+    for (std::int64_t n : r.adaptation.partition_elements) elements += n;
+    j["elements"] = elements;
+    j["substeps"] = r.serial.substeps;
+    j["rounds"] = r.serial.rounds;
+    j["sigma_min"] = r.serial.sigma_min;
+    j["move_failed"] = r.serial.move_failed;
+    j["shared_vertices"] = r.shared_vertices;
+    j["halo_bytes"] = r.halo_bytes;
+    j["adaptation_rounds"] = static_cast<std::int64_t>(r.adaptation.rounds.size());
+    j["seconds"] = r.seconds;
+    per_cycle.push_back(j);
+    failed = failed || r.serial.move_failed;
+  }
+  report.root()["cycles"] = per_cycle;
+  if (failed)
+    throw Incomplete("the movement stage failed in cycle " + std::to_string(records.size()) +
+                     " (sigma_min below its limit or an inversion after every halving); nothing was written");
+#else
+  (void)mesh;
+  (void)motion;
+  (void)cycles;
+  (void)options;
+  (void)report;
+  throw InternalError("a distributed run in a build without MPI");
+#endif
+}
+
+template void run_cycles_distributed(core2d::TriMesh&, const BoundaryMotion&, int, DynamicCycleOptions<core2d::TriMesh>, Report&);
+template void run_cycles_distributed(core3d::TetMesh&, const BoundaryMotion&, int, DynamicCycleOptions<core3d::TetMesh>, Report&);
 template void run_pipeline_distributed(core2d::TriMesh&, PipelineOptions<core2d::TriMesh>, Report&);
 template void run_pipeline_distributed(core3d::TetMesh&, PipelineOptions<core3d::TetMesh>, Report&);
 template AdaptationCounts adapt_distributed_passes(core2d::TriMesh&, const std::string&, const StaticAdaptationOptions<core2d::TriMesh>&, Report&);

@@ -7,6 +7,7 @@
 
 #include "apps/args.h"
 #include "apps/report.h"
+#include "common/dynamic_cycle.h"
 #include "common/pipeline.h"
 #include "common/static_adaptation.h"
 #include "core2d/tri_mesh.h"
@@ -45,5 +46,13 @@ void run_pipeline_distributed(Mesh& mesh, PipelineOptions<Mesh> options, Report&
 /// run_pipeline_distributed's, the rounds of every pass in one list.
 template <class Mesh>
 AdaptationCounts adapt_distributed_passes(Mesh& mesh, const std::string& error_field, const StaticAdaptationOptions<Mesh>& options, Report& report);
+
+/// Rank 0: `cycles` dynamic cycles of `motion` across the ranks (distributed/distributed_cycle.h:
+/// the Jacobi movement with its halo exchange, the adaptation as distributed adaptation's rounds):
+/// rho computed once on the whole mesh from options.rho (and the size guard), then carried with the
+/// vertices; the gathered mesh back in `mesh`; the report as run_pipeline_distributed's with a
+/// "cycles" list. Incomplete (exit 3) when a cycle's move failed.
+template <class Mesh>
+void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles, DynamicCycleOptions<Mesh> options, Report& report);
 
 }  // namespace evomesh::app

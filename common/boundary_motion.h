@@ -85,6 +85,12 @@ struct BoundaryMotion {
                                               // coplanar faces always do (2D: the walls are the
                                               // mesh's curves between corners)
 
+  int cut_tag = kNoCutTag;                     // a part of a distributed mesh (common/motion_exchange.h):
+                                              // the tag of its facets to the other parts, which the
+                                              // dimension's rule does not count as boundary (MeshMover
+                                              // sets it from its exchange)
+  static constexpr int kNoCutTag = -2147483647 - 1;
+
   BoundaryMotion& set(int tag, const TagMotion& motion) { tags[tag] = motion; return *this; }
   /// The motion of `tag`, or nullptr when the tag is not named (fixed).
   const TagMotion* find(int tag) const;

@@ -104,6 +104,10 @@ struct DynamicCycleOptions {
                                      // stepping one cycle at a time): the mesh's rho is already the
                                      // carried reference, not taken again from the mesh as it is now
   int max_rounds = 8;                // rounds of the six stages per cycle when a move stops short
+  bool one_round = false;            // true: a cycle whose move stops short ends after that round's
+                                     // six stages, the rest of its motion left to the caller
+                                     // (motion_left(), unfinished_motion()): the distributed cycle
+                                     // repartitions between rounds (distributed/distributed_cycle.h)
   int settle_rounds = 2;             // after the cycle's motion is done, rounds of the five stages
                                      // after the move with nothing moved: each brings the region a
                                      // body has left nearer to rho (one coarsen-enrich pass leaves
@@ -150,6 +154,10 @@ public:
   /// Runs everything; false when a move failed (the mesh is valid, as it was before that sub-step).
   bool run();
   bool failed() const { return failed_; }
+  /// With options.one_round: true when the cycle ended with part of its motion still to be done,
+  /// which is then unfinished_motion().
+  bool motion_left() const { return finished_ && partial_; }
+  const BoundaryMotion& unfinished_motion() const { return round_motion_; }
   int cycle() const { return cycle_; }
   CycleStage stage() const { return stage_; }
   const std::vector<CycleRecord>& records() const { return records_; }

@@ -114,7 +114,7 @@ void DynamicCycle<Mesh>::end_stage() {
       r.substeps += mover_->n_substeps();
       r.sigma_min = std::min(r.sigma_min, mover_->min_sigma());
       // Partial progress: the rest is moved in another round; no progress at all fails the cycle.
-      if (mover_->failed() && mover_->reached() > 0.0 && r.rounds < options_.max_rounds) {
+      if (mover_->failed() && mover_->reached() > 0.0 && (options_.one_round || r.rounds < options_.max_rounds)) {
         round_motion_ = remaining_motion(round_motion_, mover_->reached());
         partial_ = true;
       } else {
@@ -197,6 +197,10 @@ StepStatus DynamicCycle<Mesh>::step() {
     }
     if (stage_ == CycleStage::Enrich) {
       stage_ = CycleStage::Move;
+      if (partial_ && options_.one_round) {  // the caller moves the rest (motion_left())
+        finished_ = true;
+        break;
+      }
       if (partial_) continue;  // another round of this cycle moves the rest
       if (settled_ < options_.settle_rounds) {
         // A settling round: coarsen, swap, boundary, rho, enrich again, with nothing moved (the

@@ -33,6 +33,44 @@ struct JacobiMotion<Dim>::Impl {
   SparseMotionSolver system;
   std::vector<double> dirichlet_value;  // -sigma_0k of each Dirichlet entry
   std::vector<double> rhs, x;
+  // With an exchange (a part of a distributed mesh): per vertex slot, S_0 while it is summed, then
+  // the updates of a sweep (Dim per slot).
+  MotionExchange* exchange = nullptr;
+  std::vector<double> row_sum, update;
+
+  // A distributed solve (common/motion_exchange.h): full sweeps of eq (11), every update computed
+  // from the iterate the sweep started from, the shared vertices' partial sums added over the parts
+  // before any is applied, the residual the largest over the parts.
+  void solve_shared(double scale, JacobiMotionReport& report) {
+    const MotionTopology<Dim>& t = topology;
+    const double threshold = options.tolerance * scale;
+    double* phi = values.data();
+    for (int sweep = 1; sweep <= options.max_sweeps; ++sweep) {
+      for (std::size_t r = 0; r < t.n_unknowns(); ++r) {
+        const std::size_t v = static_cast<std::size_t>(t.unknown2vertex[r]);
+        double d[Dim] = {};
+        for (int e = row_start[r]; e < row_start[r + 1]; ++e) {
+          const std::size_t w = static_cast<std::size_t>(neighbour[static_cast<std::size_t>(e)]);
+          for (int c = 0; c < Dim; ++c) d[c] += weight[static_cast<std::size_t>(e)] * (phi[Dim * w + c] - phi[Dim * v + c]);
+        }
+        for (int c = 0; c < Dim; ++c) update[Dim * v + c] = d[c];
+      }
+      exchange->sum_shared(update.data(), t.n_vertices, Dim);
+      double residual = 0.0;
+      for (int v : t.unknown2vertex)
+        for (int c = 0; c < Dim; ++c) {
+          const std::size_t i = static_cast<std::size_t>(Dim * v + c);
+          residual = std::max(residual, std::abs(update[i]));
+          phi[i] += update[i];
+        }
+      residual = exchange->max(residual) / options.relaxation;
+      report.sweeps = sweep;
+      report.residual = residual;
+      report.evaluations += t.n_unknowns();
+      if (residual <= threshold) return;
+    }
+    report.converged = false;
+  }
 
   bool multigrid() const { return options.solver == JacobiSolver::Multigrid; }
 
@@ -71,7 +109,8 @@ struct JacobiMotion<Dim>::Impl {
 };
 
 template <int Dim>
-JacobiMotion<Dim>::JacobiMotion(MotionTopology<Dim> topology, const std::vector<Point3>& points, const JacobiMotionOptions& options)
+JacobiMotion<Dim>::JacobiMotion(MotionTopology<Dim> topology, const std::vector<Point3>& points, const JacobiMotionOptions& options,
+                                MotionExchange* exchange)
     : impl_(std::make_unique<Impl>()) {
   EVOMESH_ASSERT_MSG(options.relaxation > 0.0 && options.relaxation <= 1.0, "eq (11) needs 0 < eps <= 1");
   EVOMESH_ASSERT(options.tolerance >= 0.0 && options.max_sweeps >= 1 && options.cg_tolerance > 0.0);
@@ -84,7 +123,12 @@ JacobiMotion<Dim>::JacobiMotion(MotionTopology<Dim> topology, const std::vector<
   const MotionTopology<Dim>& t = s.topology;
   const std::size_t n_unknowns = t.n_unknowns();
 
-  s.options.solver = resolved_jacobi_solver(options.solver, n_unknowns);
+  s.exchange = exchange;
+  s.options.solver = exchange ? JacobiSolver::Sweeps : resolved_jacobi_solver(options.solver, n_unknowns);
+  if (exchange) {
+    s.row_sum.assign(t.n_vertices, 0.0);
+    s.update.assign(Dim * t.n_vertices, 0.0);
+  }
   if (s.multigrid()) {
     s.system.set_pattern(n_unknowns, t.coupled_start, t.coupled_unknown, MotionLinearSolver::ConjugateGradientMultigrid,
                          options.cg_tolerance, options.max_sweeps);
@@ -146,7 +190,7 @@ void JacobiMotion<Dim>::update_geometry(const std::vector<Point3>& points) {
   const MotionTopology<Dim>& t = s.topology;
   EVOMESH_ASSERT(points.size() == t.n_vertices);
   if (s.options.variable_diffusivity)
-    element_diffusivity(t, points, s.tau);
+    element_diffusivity(t, points, s.tau, s.exchange);  // (eq 5's V_min, V_max: the whole mesh's)
   else
     s.tau.assign(t.n_elements(), 1.0);
   if (s.multigrid()) {
@@ -160,9 +204,18 @@ void JacobiMotion<Dim>::update_geometry(const std::vector<Point3>& points) {
     for (std::size_t q = kBlock * k; q < kBlock * k + kBlock; ++q)
       if (s.element_entry[q] >= 0) s.weight[static_cast<std::size_t>(s.element_entry[q])] += s.tau[k];
   const double eps = s.options.relaxation;
+  if (s.exchange) {  // S_0 of a shared vertex: its parts' sums added
+    for (std::size_t r = 0; r < t.n_unknowns(); ++r) {
+      double sum = 0.0;
+      for (int e = s.row_start[r]; e < s.row_start[r + 1]; ++e) sum += s.weight[static_cast<std::size_t>(e)];
+      s.row_sum[static_cast<std::size_t>(t.unknown2vertex[r])] = sum;
+    }
+    s.exchange->sum_shared(s.row_sum.data(), t.n_vertices, 1);
+  }
   for (std::size_t r = 0; r < t.n_unknowns(); ++r) {
     double sum = 0.0;  // S_0
     for (int e = s.row_start[r]; e < s.row_start[r + 1]; ++e) sum += s.weight[static_cast<std::size_t>(e)];
+    if (s.exchange) sum = s.row_sum[static_cast<std::size_t>(t.unknown2vertex[r])];
     const double factor = eps / sum;
     for (int e = s.row_start[r]; e < s.row_start[r + 1]; ++e) s.weight[static_cast<std::size_t>(e)] *= factor;
   }
@@ -177,6 +230,7 @@ JacobiMotionReport JacobiMotion<Dim>::solve(std::vector<Point3>& displacement) {
   double scale = 0.0;
   for (int v : t.boundary_vertices)
     for (int c = 0; c < Dim; ++c) scale = std::max(scale, std::abs(displacement[static_cast<std::size_t>(v)][static_cast<std::size_t>(c)]));
+  if (s.exchange) scale = s.exchange->max(scale);
   report.scale = scale;
   if (scale == 0.0) {  // the exact solution is zero
     for (int v : t.unknown2vertex) displacement[static_cast<std::size_t>(v)] = {0, 0, 0};
@@ -190,8 +244,12 @@ JacobiMotionReport JacobiMotion<Dim>::solve(std::vector<Point3>& displacement) {
   for (const std::vector<int>* list : {&t.boundary_vertices, &t.unknown2vertex})
     for (int v : *list)
       for (int c = 0; c < Dim; ++c) values[Dim * v + c] = displacement[static_cast<std::size_t>(v)][static_cast<std::size_t>(c)];
-  const JacobiRows rows = jacobi_rows(s.row_start, s.neighbour, s.weight, t.unknown2vertex, t.vertex2unknown);
-  solve_jacobi_rows<Dim>(rows, t.boundary_vertices, s.options, scale, values, s.moving, s.workspace, report);
+  if (s.exchange) {
+    s.solve_shared(scale, report);
+  } else {
+    const JacobiRows rows = jacobi_rows(s.row_start, s.neighbour, s.weight, t.unknown2vertex, t.vertex2unknown);
+    solve_jacobi_rows<Dim>(rows, t.boundary_vertices, s.options, scale, values, s.moving, s.workspace, report);
+  }
   for (int v : t.unknown2vertex) {
     Point3& d = displacement[static_cast<std::size_t>(v)];
     d = {0, 0, 0};

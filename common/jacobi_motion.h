@@ -91,7 +91,12 @@ namespace evomesh {
 template <int Dim>
 class JacobiMotion {
 public:
-  JacobiMotion(MotionTopology<Dim> topology, const std::vector<Point3>& points, const JacobiMotionOptions& options = {});
+  /// With an exchange (a part of a distributed mesh, common/motion_exchange.h; the topology built
+  /// with it) the scheme is the serial one across the parts: S_0 and the updates of eq (11) at the
+  /// shared vertices are summed over the parts, every sweep is a full sweep (the sweeps form; the
+  /// multigrid solver is serial), and the scale and residual are reduced. Collective then.
+  JacobiMotion(MotionTopology<Dim> topology, const std::vector<Point3>& points, const JacobiMotionOptions& options = {},
+               MotionExchange* exchange = nullptr);
   /// On the connectivity and points of `mesh` (any mesh of common/simplex_mesh.h of dimension Dim).
   template <class Mesh>
   explicit JacobiMotion(const Mesh& mesh, const JacobiMotionOptions& options = {})

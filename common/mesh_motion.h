@@ -154,6 +154,7 @@ private:
     int worst_element = -1;  // element k of the offending (or smallest sigma) element
   };
   Check check_attempt();
+  Check check_everywhere();  // check_attempt, its verdict reduced over the parts (with an exchange)
   void solve_interior();
   void update_scheme();
   void emit(Refusal refusal, double fraction, double s_try, const Check& check);

@@ -6,6 +6,7 @@
 #include "common/deformation.h"
 #include "common/error.h"
 #include "common/mesh_motion.h"
+#include "common/motion_exchange.h"
 #include "common/moved_fields.h"
 
 #include <algorithm>
@@ -14,12 +15,23 @@
 
 namespace evomesh {
 
+/// The motion with the part's cut named (common/motion_exchange.h), for the boundary rule.
+inline BoundaryMotion with_cut(const BoundaryMotion& motion, const MotionExchange* exchange) {
+  BoundaryMotion out = motion;
+  if (exchange) out.cut_tag = exchange->interface_tag();
+  return out;
+}
+
 template <class Mesh>
 MeshMover<Mesh>::MeshMover(Mesh& mesh, const BoundaryMotion& motion, const MeshMotionOptions& options, OperationObserver* observer)
-    : mesh_(mesh), motion_(motion), resolved_(mesh, motion), options_(options), observer_(observer), control_(options) {
+    : mesh_(mesh), motion_(motion), resolved_(mesh, with_cut(motion, options.exchange)), options_(options), observer_(observer),
+      control_(options) {
   start_ = positions(mesh);
+  MotionExchange* exchange = options.exchange;
+  if (exchange && options.scheme != MotionScheme::Jacobi)
+    throw RequestError("the movement of a distributed mesh is the Jacobi edge scheme's (Laplace and elasticity are serial so far)");
   switch (options.scheme) {
-    case MotionScheme::Jacobi: jacobi_ = std::make_unique<JacobiMotion<dim>>(build_motion_topology(mesh), start_, options.jacobi); break;
+    case MotionScheme::Jacobi: jacobi_ = std::make_unique<JacobiMotion<dim>>(build_motion_topology(mesh, exchange), start_, options.jacobi, exchange); break;
     case MotionScheme::Laplace: laplace_ = std::make_unique<LaplaceMotion<dim>>(build_motion_topology(mesh), start_, options.laplace); break;
     case MotionScheme::Elastic: elastic_ = std::make_unique<ElasticMotion<dim>>(build_motion_topology(mesh), start_, options.elastic); break;
   }
@@ -101,6 +113,20 @@ typename MeshMover<Mesh>::Check MeshMover<Mesh>::check_attempt() {
 }
 
 template <class Mesh>
+typename MeshMover<Mesh>::Check MeshMover<Mesh>::check_everywhere() {
+  Check check = check_attempt();
+  MotionExchange* exchange = options_.exchange;
+  if (exchange == nullptr) return check;
+  // Every part takes the same verdict (the offending element is named where it is).
+  const bool inverted = exchange->max(check.inverted ? 1.0 : 0.0) > 0.0;
+  const double min_sigma = inverted ? 0.0 : exchange->min(check.min_sigma);
+  if (inverted != check.inverted || min_sigma != check.min_sigma) check.worst_element = -1;
+  check.inverted = inverted;
+  check.min_sigma = min_sigma;
+  return check;
+}
+
+template <class Mesh>
 void MeshMover<Mesh>::emit(Refusal refusal, double fraction, double s_try, const Check& check) {
   if (observer_ == nullptr) return;
   OperationEvent event;
@@ -131,6 +157,22 @@ StepStatus MeshMover<Mesh>::step() {
 
   // The boundary at s' (exactly on the prescribed path), the interior by the scheme.
   resolved_.displacement(mesh_, s_try, start_, boundary_);
+  if (options_.exchange) {
+    // A shared boundary vertex moves as the parts that move it say: one that holds no boundary facet
+    // there (borrowed), or whose rule leaves it fixed (its moving facet may be across the cut), has
+    // no say; when none has, it stays.
+    constexpr double kNoSay = -std::numeric_limits<double>::infinity();
+    for (int v : t.boundary_vertices) {
+      Point3& d = boundary_[static_cast<std::size_t>(v)];
+      if (d[0] == 0.0 && d[1] == 0.0 && d[2] == 0.0) d = {kNoSay, kNoSay, kNoSay};
+    }
+    for (int v : t.borrowed_vertices) boundary_[static_cast<std::size_t>(v)] = {kNoSay, kNoSay, kNoSay};
+    options_.exchange->max_shared(boundary_[0].data(), boundary_.size(), 3);
+    for (int v : t.boundary_vertices) {
+      Point3& d = boundary_[static_cast<std::size_t>(v)];
+      if (d[0] == kNoSay) d = {0, 0, 0};
+    }
+  }
   const double guess_scale = previous_step_ > 0.0 ? step / previous_step_ : 0.0;
   for (int v : t.boundary_vertices) {
     const std::size_t i = static_cast<std::size_t>(v);
@@ -153,7 +195,7 @@ StepStatus MeshMover<Mesh>::step() {
   std::swap(previous_, displacement_);
   previous_step_ = step;
 
-  const Check check = check_attempt();
+  const Check check = check_everywhere();
   if (check.inverted || check.min_sigma < options_.sigma_min_limit) {
     last_refusal_ = check.inverted ? Refusal::Inversion : Refusal::Quality;
     if (!control_.refused(check.inverted, min_sigma_, check.min_sigma)) {

@@ -1,4 +1,5 @@
 #include "common/motion_common.h"
+#include "common/motion_exchange.h"
 
 #include "common/error.h"
 
@@ -93,10 +94,11 @@ double lame_ratio(double poisson_ratio) {
   return 2.0 * poisson_ratio / (1.0 - 2.0 * poisson_ratio);  // eq (9) solved for lambda / mu
 }
 
-void diffusivity_from_measures(std::vector<double>& measure) {
+void diffusivity_from_measures(std::vector<double>& measure, MotionExchange* exchange) {
   double smallest_positive = std::numeric_limits<double>::infinity();
   for (double v : measure)
     if (v > 0.0) smallest_positive = std::min(smallest_positive, v);
+  if (exchange) smallest_positive = exchange->min(smallest_positive);
   if (!std::isfinite(smallest_positive)) {  // no positive element at all: no scale to compare with
     std::fill(measure.begin(), measure.end(), 1.0);
     return;
@@ -107,6 +109,10 @@ void diffusivity_from_measures(std::vector<double>& measure) {
     if (!(v > 0.0)) v = floor;
     v_min = std::min(v_min, v);
     v_max = std::max(v_max, v);
+  }
+  if (exchange) {
+    v_min = exchange->min(v_min);
+    v_max = exchange->max(v_max);
   }
   const double spread = v_max - v_min;
   for (double& v : measure) v = 1.0 + spread / v;  // eq (5)

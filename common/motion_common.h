@@ -11,6 +11,8 @@
 
 namespace evomesh {
 
+class MotionExchange;  // common/motion_exchange.h
+
 /// How the vertices of one boundary tag move (core2d/boundary_motion.h, core3d/boundary_motion.h).
 enum class TagMotionKind { Fixed, Rigid, Field, Callback };
 
@@ -126,6 +128,9 @@ struct MeshMotionOptions {
                                  // state's smallest sigma_min is below this, its deformation budget
                                  // spent (the dynamic cycle's default: coarsening repairs, the next
                                  // round moves on); 0: move until the halvings run out
+  MotionExchange* exchange = nullptr;  // not null: the mesh is one part of a distributed mesh
+                                 // (common/motion_exchange.h, not owned): the stage is collective, the
+                                 // scheme the Jacobi edge scheme's sweeps (the others are serial)
 };
 
 /// The movement options of the dynamic cycles (core2d/dynamic_cycle.h, core3d/dynamic_cycle.h): the
@@ -170,7 +175,8 @@ private:
 /// entry and tau = 1 + (V_max - V_min) / V on exit. An element whose measure is not positive (an
 /// element inverted by a previous solve of the iterated Laplace scheme) is given a hundredth of the
 /// smallest positive measure first, which makes it the stiffest; with no positive measure at all
-/// every tau is 1.
-void diffusivity_from_measures(std::vector<double>& measure);
+/// every tau is 1. With an exchange (a part of a distributed mesh) V_min, V_max and the smallest
+/// positive measure are the whole mesh's (collective).
+void diffusivity_from_measures(std::vector<double>& measure, MotionExchange* exchange = nullptr);
 
 }  // namespace evomesh

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "common/motion_common.h"
+#include "common/motion_exchange.h"
 #include "common/point.h"
 #include "common/simplex.h"
 #include "common/simplex_mesh.h"
@@ -31,6 +32,8 @@ struct MotionTopology {
   std::vector<int> unknown2vertex;    // the interior vertices, increasing index
   std::vector<int> vertex2unknown;    // the inverse; -1 for Dirichlet, isolated and deleted vertices
   std::vector<int> boundary_vertices; // the Dirichlet vertices, increasing index
+  std::vector<int> borrowed_vertices; // with an exchange: the Dirichlet vertices whose boundary facet
+                                      // is in another part (their displacement comes from there)
   // Row r (unknown r) of the edge graph, in compressed rows, split in two parts:
   //  coupled: r itself and its interior neighbours, sorted by unknown (the pattern of K_II);
   std::vector<int> coupled_start;     // n_unknowns() + 1 entries
@@ -81,8 +84,12 @@ struct MotionTopology {
 };
 
 /// Builds the connectivity of `mesh` (one pass over its elements and boundary facets; no circulator).
+/// With an exchange (a part of a distributed mesh, common/motion_exchange.h) the facets of its
+/// interface tag are no boundary: their vertices are unknowns unless a boundary facet holds them in
+/// some part (a part that holds such a vertex without the facet lists it in borrowed_vertices, and
+/// takes its displacement from the part that has it). Binds the exchange to the mesh. Collective.
 template <class Mesh>
-MotionTopology<Mesh::dim> build_motion_topology(const Mesh& mesh) {
+MotionTopology<Mesh::dim> build_motion_topology(const Mesh& mesh, MotionExchange* exchange = nullptr) {
   constexpr int kNodes = Mesh::dim + 1;
   MotionTopology<Mesh::dim> t;
   const std::size_t n = mesh.n_vertex_slots();
@@ -101,14 +108,27 @@ MotionTopology<Mesh::dim> build_motion_topology(const Mesh& mesh) {
       ++element_start[static_cast<std::size_t>(v) + 1];
     }
   }
-  mesh.for_each_constrained_facet([&](const auto& facet, int) {
+  const bool cut = exchange != nullptr;
+  const int interface_tag = cut ? exchange->interface_tag() : 0;
+  mesh.for_each_constrained_facet([&](const auto& facet, int tag) {
+    if (cut && tag == interface_tag) return;
     for (int v : facet) on_boundary[static_cast<std::size_t>(v)] = 1;
   });
+  std::vector<std::uint8_t> borrowed(n, 0);
+  if (cut) {
+    exchange->bind(vertex_slot_ids(mesh));
+    std::vector<double> flag(n);
+    for (std::size_t v = 0; v < n; ++v) flag[v] = on_boundary[v] ? 1.0 : 0.0;
+    exchange->max_shared(flag.data(), n, 1);
+    for (std::size_t v = 0; v < n; ++v)
+      if (!on_boundary[v] && flag[v] > 0.0) on_boundary[v] = borrowed[v] = 1;
+  }
   t.vertex2unknown.assign(n, -1);
   for (std::size_t v = 0; v < n; ++v) {
     if (!in_element[v] || !mesh.is_vertex_live(static_cast<int>(v))) continue;
     if (on_boundary[v]) {
       t.boundary_vertices.push_back(static_cast<int>(v));
+      if (borrowed[v]) t.borrowed_vertices.push_back(static_cast<int>(v));
     } else {
       t.vertex2unknown[v] = static_cast<int>(t.unknown2vertex.size());
       t.unknown2vertex.push_back(static_cast<int>(v));
@@ -178,7 +198,8 @@ MotionTopology<Mesh::dim> build_motion_topology(const Mesh& mesh) {
 /// for element k, tau = 1 + (V_max - V_min) / V. An element whose measure is not positive gets the
 /// floor of diffusivity_from_measures (on a valid mesh this never happens). `tau` is resized.
 template <int Dim>
-void element_diffusivity(const MotionTopology<Dim>& topology, const std::vector<Point3>& points, std::vector<double>& tau) {
+void element_diffusivity(const MotionTopology<Dim>& topology, const std::vector<Point3>& points, std::vector<double>& tau,
+                         MotionExchange* exchange = nullptr) {
   const std::size_t n = topology.n_elements();
   tau.resize(n);
   const Point3* p[Dim + 1];
@@ -186,7 +207,7 @@ void element_diffusivity(const MotionTopology<Dim>& topology, const std::vector<
     topology.corners(points, k, p);
     tau[k] = Simplex<Dim>::signed_measure(p);
   }
-  diffusivity_from_measures(tau);
+  diffusivity_from_measures(tau, exchange);
 }
 
 /// eq (5) for every element of the mesh, by element slot (0 for deleted slots).

@@ -100,13 +100,16 @@ ResolvedBoundaryMotion::ResolvedBoundaryMotion(const TriMesh& mesh, const Bounda
     const VertexHandle v = mesh.to_vertex_handle(in);
     const EdgeHandle e_in = mesh.edge_handle(in);
     const int tag_in = mesh.tag(e_in), tag_out = mesh.tag(mesh.edge_handle(outgoing));
-    const int m_in = find(tag_in), m_out = find(tag_out);
+    // A part's cut (motion.cut_tag) is no boundary: a vertex between two cut edges is the interface
+    // loop's below; a cut edge's tag is no say in the rule (the part across the cut has its own).
+    if (tag_in == motion.cut_tag && tag_out == motion.cut_tag) continue;
+    const int m_in = tag_in == motion.cut_tag ? -1 : find(tag_in), m_out = tag_out == motion.cut_tag ? -1 : find(tag_out);
     int chosen = -1, curve = -1;
     // Rule 1: a moving, non-sliding tag wins; between two, the smaller tag number.
     if (pushes(m_in)) chosen = m_in;
     if (pushes(m_out) && (chosen < 0 || tag_out < tag_in)) chosen = m_out;
     // Rule 2: a non-corner vertex inside one sliding wall.
-    if (chosen < 0 && !mesh.is_corner(v) && tag_in == tag_out && m_in >= 0 &&
+    if (chosen < 0 && !mesh.is_corner(v) && tag_in == tag_out && tag_in != motion.cut_tag && m_in >= 0 &&
         motions_[m_in].moves()) {
       curve = mesh.vertex_curve(v);
       if (curve < 0) curve = mesh.curve(e_in);
@@ -120,8 +123,15 @@ ResolvedBoundaryMotion::ResolvedBoundaryMotion(const TriMesh& mesh, const Bounda
   }
   // The vertices of the interfaces inside the domain, by the same rule on their interface edges (a
   // junction or the end of an internal curve is a corner: it moves only with a moving tag).
+  const auto between_cuts = [&](VertexHandle v) {  // every boundary edge at v is a cut edge
+    for (HalfedgeHandle h : mesh.voh_range(v)) {
+      const EdgeHandle e = mesh.edge_handle(h);
+      if (mesh.is_boundary(e) && mesh.tag(e) != motion.cut_tag) return false;
+    }
+    return true;
+  };
   for (VertexHandle v : mesh.vertices()) {
-    if (mesh.is_boundary(v) || !mesh.is_constrained(v)) continue;
+    if ((mesh.is_boundary(v) && (motion.cut_tag == BoundaryMotion::kNoCutTag || !between_cuts(v))) || !mesh.is_constrained(v)) continue;
     int chosen = -1, chosen_tag = 0, curve = -1, n = 0;
     int tags[2] = {0, 0};
     VertexHandle ends[2];

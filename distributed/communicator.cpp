@@ -144,6 +144,53 @@ std::vector<std::int64_t> Communicator::all_gather(std::int64_t value) const {
   return out;
 }
 
+std::vector<std::vector<char>> Communicator::all_gather(const std::vector<char>& send) const {
+  const int count = checked_count(send.size());
+  std::vector<int> counts(static_cast<std::size_t>(size_)), offsets(static_cast<std::size_t>(size_), 0);
+  check(MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_), "MPI_Allgather");
+  std::size_t total = 0;
+  for (int r = 0; r < size_; ++r) {
+    offsets[static_cast<std::size_t>(r)] = checked_count(total);
+    total += static_cast<std::size_t>(counts[static_cast<std::size_t>(r)]);
+  }
+  checked_count(total);
+  bytes_sent_ += static_cast<std::int64_t>(send.size()) * (size_ - 1);
+  std::vector<char> in(total);
+  check(MPI_Allgatherv(send.data(), count, MPI_BYTE, in.data(), counts.data(), offsets.data(), MPI_BYTE, comm_), "MPI_Allgatherv");
+  std::vector<std::vector<char>> out(static_cast<std::size_t>(size_));
+  for (int r = 0; r < size_; ++r) {
+    const auto begin = in.begin() + offsets[static_cast<std::size_t>(r)];
+    out[static_cast<std::size_t>(r)].assign(begin, begin + counts[static_cast<std::size_t>(r)]);
+  }
+  return out;
+}
+
+void Communicator::neighbour_exchange(const std::vector<int>& ranks, const std::vector<std::vector<double>>& send,
+                                      std::vector<std::vector<double>>& receive) const {
+  EVOMESH_ASSERT(send.size() == ranks.size() && receive.size() == ranks.size());
+  std::vector<MPI_Request> requests(2 * ranks.size());
+  constexpr int kTag = 7;
+  for (std::size_t i = 0; i < ranks.size(); ++i)
+    check(MPI_Irecv(receive[i].data(), checked_count(receive[i].size()), MPI_DOUBLE, ranks[i], kTag, comm_, &requests[i]), "MPI_Irecv");
+  for (std::size_t i = 0; i < ranks.size(); ++i) {
+    bytes_sent_ += static_cast<std::int64_t>(send[i].size() * sizeof(double));
+    check(MPI_Isend(send[i].data(), checked_count(send[i].size()), MPI_DOUBLE, ranks[i], kTag, comm_, &requests[ranks.size() + i]), "MPI_Isend");
+  }
+  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
+}
+
+double Communicator::max_real(double value) const {
+  double out = 0.0;
+  check(MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
+  return out;
+}
+
+double Communicator::min_real(double value) const {
+  double out = 0.0;
+  check(MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MIN, comm_), "MPI_Allreduce");
+  return out;
+}
+
 void Communicator::barrier() const { check(MPI_Barrier(comm_), "MPI_Barrier"); }
 
 bool mpi_running() {

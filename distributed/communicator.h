@@ -25,6 +25,15 @@ public:
   std::vector<char> scatter(const std::vector<std::vector<char>>& send, int root = 0) const;
   /// The root's bytes on every rank.
   void broadcast(std::vector<char>& bytes, int root = 0) const;
+  /// Every rank's buffer on every rank, by source.
+  std::vector<std::vector<char>> all_gather(const std::vector<char>& send) const;
+  /// Point to point with a few neighbours (the halo of a distributed scheme): send[i] goes to
+  /// ranks[i], receive[i] (sized by the caller: both sides know the counts) comes from it. Every
+  /// neighbour must call it with this rank in its list.
+  void neighbour_exchange(const std::vector<int>& ranks, const std::vector<std::vector<double>>& send,
+                          std::vector<std::vector<double>>& receive) const;
+  double max_real(double value) const;  // (named apart: an int would be ambiguous)
+  double min_real(double value) const;
   std::int64_t sum(std::int64_t value) const;
   std::int64_t max(std::int64_t value) const;
   /// Element-wise sums over the ranks (the same vector length on every rank).

@@ -24,8 +24,7 @@ namespace evomesh::distributed {
 
 namespace {
 
-// The tag a part gives its interface facets while it adapts (never a user's: they are dropped after).
-constexpr int kInterfaceTag = INT_MAX - 17;
+constexpr int kInterfaceTag = kPartInterfaceTag;
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -271,7 +270,7 @@ std::vector<char> region_of(const Part& part, bool first, int layers) {
 // `frozen` (kOnInterface, kOnRegionBorder or 0).
 template <class Mesh>
 Part adapt_region(const Part& part, const std::vector<char>& in_region, bool band_only, const PipelineOptions<Mesh>& options,
-                  std::vector<char>* frozen, DistributedRound* round) {
+                  const FirstRound<Mesh>* run_first, std::vector<char>* frozen, DistributedRound* round) {
   const MeshData& whole = part.data;
   const int dim = whole.dim;
   const std::size_t corners = static_cast<std::size_t>(dim + 1);
@@ -365,17 +364,23 @@ Part adapt_region(const Part& part, const std::vector<char>& in_region, bool ban
     b = shared[v] ? kOnInterface : outside_use[v] ? kOnRegionBorder : 0;
     if (b || !in_band[v]) lock(mesh, local[v], b != 0);
   }
-  PipelineOptions<Mesh> run = options;
-  run.keep_rho = true;
-  Pipeline<Mesh> pipeline(mesh, run);
-  pipeline.run();
-  const PipelineRecord totals = pipeline.totals();
-  round->collapses += totals.collapses;
-  round->swaps += totals.swaps;
-  round->insertions += totals.insertions;
-  round->boundary_splits += totals.boundary_splits;
-  for (const PipelineRecord& r : pipeline.records())
-    if (r.exhausted) round->exhausted = true;
+  if (run_first) {
+    std::vector<char> on_interface(border.size());
+    for (std::size_t v = 0; v < border.size(); ++v) on_interface[v] = border[v] == kOnInterface;
+    (*run_first)(mesh, local_gid, on_interface, round);
+  } else {
+    PipelineOptions<Mesh> run = options;
+    run.keep_rho = true;
+    Pipeline<Mesh> pipeline(mesh, run);
+    pipeline.run();
+    const PipelineRecord totals = pipeline.totals();
+    round->collapses += totals.collapses;
+    round->swaps += totals.swaps;
+    round->insertions += totals.insertions;
+    round->boundary_splits += totals.boundary_splits;
+    for (const PipelineRecord& r : pipeline.records())
+      if (r.exhausted) round->exhausted = true;
+  }
 
   Part out;
   out.data = mesh.to_data();
@@ -602,7 +607,7 @@ Part repartition(const Part& part, const DistributedOptions& options, const Comm
 
 template <class Mesh>
 Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const DistributedOptions& distributed, const Communicator& comm,
-                       DistributedReport* report) {
+                       DistributedReport* report, const FirstRound<Mesh>& first) {
   DistributedReport local_report;
   DistributedReport& rep = report ? *report : local_report;
   rep.partitions = comm.size();
@@ -623,7 +628,10 @@ Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const Di
     const bool any = std::find(in_region.begin(), in_region.end(), 1) != in_region.end();
     PipelineOptions<Mesh> round_options = options;
     if (round_index > 0) later_round_options(round_options);
-    if (any) region = adapt_region(part, in_region, round_index > 0, round_options, &frozen, &round);
+    const FirstRound<Mesh>* run_first = round_index == 0 && first ? &first : nullptr;
+    if (round_index == 0 && first && comm.min_real(any ? 1.0 : 0.0) == 0.0)
+      throw RequestError("a part holds no element: the first round's work is collective (use fewer ranks)");
+    if (any) region = adapt_region(part, in_region, round_index > 0, round_options, run_first, &frozen, &round);
     number_new_vertices(region.global_ids, next_id, comm);
     std::int64_t unfinished = 0;
     if (any) part = reassemble(part, in_region, region, frozen, enriches ? &options.enrichment : nullptr, &unfinished);
@@ -703,9 +711,9 @@ Part adapt_to_error_distributed(Part part, const std::string& error, const Stati
 }
 
 template Part adapt_distributed<core2d::TriMesh>(Part, const PipelineOptions<core2d::TriMesh>&, const DistributedOptions&, const Communicator&,
-                                                DistributedReport*);
+                                                DistributedReport*, const FirstRound<core2d::TriMesh>&);
 template Part adapt_distributed<core3d::TetMesh>(Part, const PipelineOptions<core3d::TetMesh>&, const DistributedOptions&, const Communicator&,
-                                                DistributedReport*);
+                                                DistributedReport*, const FirstRound<core3d::TetMesh>&);
 template Part adapt_to_error_distributed<core2d::TriMesh>(Part, const std::string&, const StaticAdaptationOptions<core2d::TriMesh>&,
                                                          const DistributedOptions&, const Communicator&, DistributedReport*);
 template Part adapt_to_error_distributed<core3d::TetMesh>(Part, const std::string&, const StaticAdaptationOptions<core3d::TetMesh>&,

@@ -21,7 +21,9 @@
 #include "common/static_adaptation.h"
 #include "distributed/distributed_mesh.h"
 
+#include <climits>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace evomesh::distributed {
@@ -65,13 +67,27 @@ struct DistributedReport {
 /// the elements rho asks for there; the other ranks pass an empty MeshData. Collective.
 Part distribute(const MeshData& whole, const DistributedOptions& options, const Communicator& comm);
 
+/// The tag a part's mesh gives the facets where it meets another part while it adapts (never a
+/// user's: they are dropped after).
+constexpr int kPartInterfaceTag = INT_MAX - 17;
+
+/// A first round's own work on a part's mesh instead of the pipeline (the distributed cycle's move
+/// and adaptation, distributed_cycle.h): the mesh is the part's, its interface facets tagged
+/// kPartInterfaceTag and their vertices frozen; the vertex of stable id i has global id
+/// global_ids[i] and is on the interface when on_interface[i]. It may add to the round's counts.
+template <class Mesh>
+using FirstRound = std::function<void(Mesh& mesh, const std::vector<std::int64_t>& global_ids, const std::vector<char>& on_interface,
+                                      DistributedRound* round)>;
+
 /// The rounds of adaptation (see above) on the distributed mesh; returns this rank's final part.
 /// `options.stages` is the pipeline of each part (for example refine_pipeline's). part.masks must
 /// describe the current interface (distribute, repartition and refresh_interface give them); the
-/// result's are cleared, so a part adapted again goes through refresh_interface first. Collective.
+/// result's are cleared, so a part adapted again goes through refresh_interface first. With
+/// `first`, the first round runs it instead of the pipeline (every part must hold an element: it is
+/// collective). Collective.
 template <class Mesh>
 Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const DistributedOptions& distributed, const Communicator& comm,
-                       DistributedReport* report);
+                       DistributedReport* report, const FirstRound<Mesh>& first = {});
 
 /// Static adaptation (paper section 4) across the ranks, the serial driver's passes: per pass, E
 /// from the parts' point field `error`, its dual-measure mean and sigma reduced over the ranks (each

@@ -34,7 +34,7 @@ if(EVOMESH_HAVE_MPI)
              COMMAND ${EVOMESH_MPIEXEC} --allow-run-as-root --oversubscribe -np ${np} $<TARGET_FILE:test_distributed>)
   endforeach()
   if(TARGET evomesh)
-    add_test(NAME "distributed: mpirun evomesh refine in 2D and 3D and adapt, its report, and failures on rank 0"
+    add_test(NAME "distributed: mpirun evomesh refine in 2D and 3D, adapt and move, the report, and failures on rank 0"
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/distributed/cli_mpi_test.sh $<TARGET_FILE:evomesh> ${EVOMESH_MPIEXEC}
                      ${CMAKE_CURRENT_SOURCE_DIR}/data)
   endif()

@@ -76,4 +76,24 @@ assert m["final"]["valid"] and m["final"]["min_angle_deg"] >= 30 - 1e-9
 assert [f["name"] for f in m["final"]["fields"]] == ["E"], m["final"]["fields"]
 PY
 fi
+
+# move under mpirun: an inclusion moved 3 cycles with the Jacobi scheme across 2 ranks: the report's
+# cycles, the serial command's count within 3%, 30 degrees; what a distributed move does not do yet
+# is refused (exit 2, no file).
+run -np 2 "$E" move "$DATA/core2d/inclusion.msh" "$T/moved.msh" --tag 5 --translate 0.3,0 --cycles 3 --size 0.03 --report "$T/m.json" --quiet
+"$E" move "$DATA/core2d/inclusion.msh" "$T/moved_serial.msh" --tag 5 --translate 0.3,0 --cycles 3 --size 0.03 --report "$T/ms.json" --quiet
+python3 - "$T/m.json" "$T/ms.json" <<'PY'
+import json, sys
+r, s = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert r["partitions"] == 2 and len(r["partition_elements"]) == 2, r["partition_elements"]
+assert [c["cycle"] for c in r["cycles"]] == [1, 2, 3] and not any(c["move_failed"] for c in r["cycles"])
+assert r["cycles"][-1]["elements"] == r["final"]["elements"]
+assert r["final"]["valid"] and r["final"]["min_angle_deg"] >= 30 - 1e-9, r["final"]["min_angle_deg"]
+assert abs(r["final"]["elements"] / s["final"]["elements"] - 1) <= 0.03, (r["final"]["elements"], s["final"]["elements"])
+assert sorted(r["final"]["regions"]) == ["10", "11"], r["final"]["regions"]
+PY
+"$E" info "$T/moved.msh" > /dev/null
+expect_failure 2 "laplace\|Laplace" "$T/never4.msh" move "$DATA/core2d/inclusion.msh" "$T/never4.msh" --tag 5 --translate 0.3,0 --scheme laplace
+expect_failure 2 "not available under mpirun" "$T/never5.msh" move "$DATA/core2d/inclusion.msh" "$T/never5.msh" --tag 5 --translate 0.3,0 --out "$T/frames"
+[ ! -e "$T/frames" ]
 echo ok

@@ -20,6 +20,12 @@
 #include "distributed/bytes.h"
 #include "distributed/communicator.h"
 #include "distributed/distributed_adaptation.h"
+#include "distributed/distributed_cycle.h"
+#include "distributed/interface_exchange.h"
+#include "core2d/mesh_motion.h"
+#include "core3d/mesh_motion.h"
+#include "core2d/dynamic_cycle.h"
+#include "core3d/dynamic_cycle.h"
 #include "distributed/partition.h"
 #include "io/gmsh.h"
 
@@ -202,6 +208,50 @@ std::vector<int> live_vertices(const core3d::TetMesh& m) {
 }
 double linear(const Point3& p) { return 2 * p[0] - p[1] + 0.5 * p[2]; }
 
+// The test file as a mesh with uniform rho = size and the linear field "f" (Interpolate).
+template <class Mesh>
+Mesh test_mesh(const std::string& file, double size) {
+  std::vector<std::string> warnings;
+  Mesh mesh = Mesh::from_data(read_gmsh_file(std::string(EVOMESH_TEST_DATA) + file, warnings), warnings);
+  const int f = mesh.add_field(FieldInfo{"f", 1, TransferRule::Interpolate});
+  for (const auto v : live_vertices(mesh)) {
+    mesh.set_rho(v, size);
+    set_field(mesh, v, f, linear(position(mesh, v)));
+  }
+  mesh.set_has_rho(true);
+  return mesh;
+}
+
+// The figures of a gathered mesh (at the root, then broadcast): valid, smallest and largest angle
+// (dihedral in 3D), elements and region measure over the serial run's, the worst error of the linear
+// field "f", the same as `again`, global ids unique.
+template <class Mesh>
+std::vector<double> gathered_figures(const Part& gathered, const Part& again, double serial_elements, double serial_region, int region) {
+  const Communicator comm;
+  std::vector<double> figures(8, 0.0);
+  if (comm.rank() == 0) {
+    std::vector<std::string> warnings;
+    MeshData data = gathered.data;
+    data.source = "gathered";
+    const Mesh mesh = Mesh::from_data(data, warnings);  // conforming, or it throws
+    const MeshInfo info = Mesh::dim == 2 ? core2d_info(mesh) : core3d_info(mesh);
+    double worst_field = 0.0;
+    for (const auto v : live_vertices(mesh)) worst_field = std::max(worst_field, std::fabs(field_value(mesh, v) - linear(position(mesh, v))));
+    figures = {check(mesh) ? 1.0 : 0.0,
+               Mesh::dim == 2 ? info.min_angle_deg : info.min_dihedral_deg,
+               Mesh::dim == 2 ? info.max_angle_deg : info.max_dihedral_deg,
+               static_cast<double>(info.elements) / serial_elements,
+               info.region_measures.at(region) / serial_region,
+               worst_field,
+               gathered.data.points == again.data.points && gathered.data.elements == again.data.elements ? 1.0 : 0.0,
+               std::set<std::int64_t>(gathered.global_ids.begin(), gathered.global_ids.end()).size() == gathered.global_ids.size() ? 1.0 : 0.0};
+  }
+  std::vector<char> b;
+  ByteWriter(b).put_array(figures.data(), figures.size());
+  comm.broadcast(b, 0);
+  return to_vector(b);
+}
+
 // Refines the file at uniform rho = size, serially at the root and across the ranks (twice, for
 // determinism), with a linear user field "f" on it, and compares.
 template <class Mesh>
@@ -211,14 +261,7 @@ Outcome refine_both_ways(const std::string& file, double size, int region) {
   double serial_elements = 0.0, serial_region = 0.0;
   PipelineOptions<Mesh> options = refine_pipeline<Mesh>();
   if (comm.rank() == 0) {
-    std::vector<std::string> warnings;
-    Mesh mesh = Mesh::from_data(read_gmsh_file(std::string(EVOMESH_TEST_DATA) + file, warnings), warnings);
-    const int f = mesh.add_field(FieldInfo{"f", 1, TransferRule::Interpolate});
-    for (const auto v : live_vertices(mesh)) {
-      mesh.set_rho(v, size);
-      set_field(mesh, v, f, linear(position(mesh, v)));
-    }
-    mesh.set_has_rho(true);
+    Mesh mesh = test_mesh<Mesh>(file, size);
     options.coarsening = resolve_coarsening_options(mesh, options.coarsening);
     whole = mesh.to_data();
     Mesh serial = mesh;
@@ -245,28 +288,7 @@ Outcome refine_both_ways(const std::string& file, double size, int region) {
   Outcome out;
   const Part gathered = run(&out.report);
   const Part again = run(nullptr);
-  std::vector<double> figures(8, 0.0);
-  if (comm.rank() == 0) {
-    std::vector<std::string> warnings;
-    MeshData data = gathered.data;
-    data.source = "gathered";
-    const Mesh mesh = Mesh::from_data(data, warnings);  // conforming, or it throws
-    const MeshInfo info = Mesh::dim == 2 ? core2d_info(mesh) : core3d_info(mesh);
-    double worst_field = 0.0;
-    for (const auto v : live_vertices(mesh)) worst_field = std::max(worst_field, std::fabs(field_value(mesh, v) - linear(position(mesh, v))));
-    figures = {check(mesh) ? 1.0 : 0.0,
-               Mesh::dim == 2 ? info.min_angle_deg : info.min_dihedral_deg,
-               Mesh::dim == 2 ? info.max_angle_deg : info.max_dihedral_deg,
-               static_cast<double>(info.elements) / serial_elements,
-               info.region_measures.at(region) / serial_region,
-               worst_field,
-               gathered.data.points == again.data.points && gathered.data.elements == again.data.elements ? 1.0 : 0.0,
-               std::set<std::int64_t>(gathered.global_ids.begin(), gathered.global_ids.end()).size() == gathered.global_ids.size() ? 1.0 : 0.0};
-  }
-  std::vector<char> b;
-  ByteWriter(b).put_array(figures.data(), figures.size());
-  comm.broadcast(b, 0);
-  figures = to_vector(b);
+  const std::vector<double> figures = gathered_figures<Mesh>(gathered, again, serial_elements, serial_region, region);
   out.valid = figures[0], out.min_angle = figures[1], out.max_angle = figures[2], out.count_ratio = figures[3];
   out.region_ratio = figures[4], out.field_error = figures[5], out.deterministic = figures[6], out.unique_ids = figures[7];
   return out;
@@ -386,6 +408,163 @@ TEST_CASE("distributed static adaptation (eqs 1-4) of the channel: the serial pa
   check_balance(o.report, P);
   CHECK(static_cast<int>(o.report.rounds.size()) >= StaticAdaptationOptions<core2d::TriMesh>().passes);
 }
+
+namespace {
+
+// One movement stage of `file`'s body `tag` translated by dx: serially (full sweeps, so the serial
+// scheme is the plain point Jacobi iteration) and across the ranks; the largest distance between a
+// vertex's two positions, the sub-steps of both.
+template <class Mesh>
+std::vector<double> move_both_ways(const std::string& file, int tag, double dx) {
+  const Communicator comm;
+  MeshData whole;
+  MeshMotionOptions options = cycle_motion_options();
+  options.jacobi.solver = JacobiSolver::Sweeps;
+  options.jacobi.active_drop = 0.0;
+  BoundaryMotion motion;
+  motion.set(tag, TagMotion::translation_by(dx, 0.0));
+  std::vector<Point3> serial_points;
+  double serial_substeps = 0, serial_reached = 0;
+  if (comm.rank() == 0) {
+    std::vector<std::string> warnings;
+    Mesh mesh = Mesh::from_data(read_gmsh_file(std::string(EVOMESH_TEST_DATA) + file, warnings), warnings);
+    whole = mesh.to_data();
+    MeshMover<Mesh> mover(mesh, motion, options);
+    mover.run();
+    serial_substeps = static_cast<double>(mover.n_substeps());
+    serial_reached = mover.reached();
+    serial_points = positions(mesh);
+  }
+  DistributedOptions d;
+  d.iterations = d.max_iterations = 1;
+  double substeps = 0, reached = 0;
+  const FirstRound<Mesh> first = [&](Mesh& mesh, const std::vector<std::int64_t>& global_ids, const std::vector<char>& on_interface,
+                                     DistributedRound*) {
+    InterfaceExchange exchange = InterfaceExchange::of_part(global_ids, on_interface, kPartInterfaceTag, comm);
+    MeshMotionOptions o = options;
+    o.exchange = &exchange;
+    MeshMover<Mesh> mover(mesh, motion, o);
+    mover.run();
+    substeps = static_cast<double>(mover.n_substeps());
+    reached = mover.reached();
+  };
+  PipelineOptions<Mesh> none;
+  Part part = distribute(whole, d, comm);
+  part = adapt_distributed<Mesh>(std::move(part), none, d, comm, nullptr, first);  // (migration would refuse parted copies)
+  const Part gathered = gather(part, comm, 0);
+  double worst = 0.0;
+  if (comm.rank() == 0)
+    for (std::size_t v = 0; v < gathered.data.n_points(); ++v) {
+      const Point3& a = gathered.data.points[v];
+      const Point3& b = serial_points[static_cast<std::size_t>(gathered.global_ids[v])];
+      worst = std::max(worst, std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]));
+    }
+  std::vector<double> figures = {worst, substeps, serial_substeps, reached, serial_reached};
+  std::vector<char> b;
+  ByteWriter(b).put_array(figures.data(), figures.size());
+  comm.broadcast(b, 0);
+  return to_vector(b);
+}
+
+}  // namespace
+
+TEST_CASE("the distributed Jacobi movement is the serial scheme: the same sub-steps, the same points to rounding") {
+  evomesh_test::FloatingPointTrap trap;
+  const std::vector<double> f = move_both_ways<core2d::TriMesh>("/core2d/inclusion.msh", 5, 0.15);
+  INFO("largest distance " << f[0] << ", substeps " << f[1] << " (serial " << f[2] << "), reached " << f[3] << " (serial " << f[4] << ")");
+  CHECK(f[0] <= 1e-12);
+  CHECK(f[1] == f[2]);
+  CHECK(f[3] == f[4]);
+}
+
+namespace {
+
+struct CycleOutcome {
+  double valid = 0, min_angle = 0, serial_min_angle = 0, count_ratio = 0, region_ratio = 0, field_error = 0, deterministic = 0;
+  double substeps = 0, serial_substeps = 0, serial_region = 0;
+  std::vector<DistributedCycleRecord> records;
+};
+
+// `cycles` dynamic cycles of the body `tag` translated by `dx` each, rho carried (uniform `size`),
+// a linear field "f" on the mesh: serially at the root, then across the ranks twice.
+template <class Mesh>
+CycleOutcome cycle_both_ways(const std::string& file, double size, int tag, double dx, int cycles, int region) {
+  const Communicator comm;
+  MeshData whole;
+  DynamicCycleOptions<Mesh> options;
+  options.rho.source = DensitySource::Carried;
+  options.motion.jacobi.solver = JacobiSolver::Sweeps;
+  BoundaryMotion motion;
+  motion.set(tag, TagMotion::translation_by(dx, 0.0));
+  std::vector<double> serial(4, 0.0);
+  if (comm.rank() == 0) {
+    Mesh mesh = test_mesh<Mesh>(file, size);
+    whole = mesh.to_data();
+    DynamicCycle<Mesh> cycle(mesh, motion, cycles, options);
+    cycle.run();
+    const MeshInfo info = Mesh::dim == 2 ? core2d_info(mesh) : core3d_info(mesh);
+    std::size_t substeps = 0;
+    for (const CycleRecord& r : cycle.records()) substeps += r.substeps;
+    serial = {static_cast<double>(info.elements), Mesh::dim == 2 ? info.min_angle_deg : info.min_dihedral_deg, info.region_measures.at(region),
+              static_cast<double>(substeps)};
+  }
+  std::vector<char> sb;
+  ByteWriter(sb).put_array(serial.data(), serial.size());
+  comm.broadcast(sb, 0);
+  serial = to_vector(sb);
+  const DistributedOptions d;
+  CycleOutcome out;
+  const auto run = [&](std::vector<DistributedCycleRecord>* records) {
+    Part part = distribute(whole, d, comm);
+    part = cycle_distributed<Mesh>(std::move(part), motion, cycles, options, d, comm, records);
+    return gather(part, comm, 0);
+  };
+  const Part gathered = run(&out.records);
+  const Part again = run(nullptr);
+  const std::vector<double> figures = gathered_figures<Mesh>(gathered, again, serial[0], serial[2], region);
+  out.valid = figures[0], out.min_angle = figures[1], out.count_ratio = figures[3], out.region_ratio = figures[4];
+  out.field_error = figures[5], out.deterministic = figures[6], out.serial_min_angle = serial[1], out.serial_substeps = serial[3];
+  out.serial_region = serial[2];
+  for (const DistributedCycleRecord& r : out.records) out.substeps += static_cast<double>(r.serial.substeps);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the distributed dynamic cycle: an inclusion moved three cycles, one conforming mesh at the serial cycle's figures") {
+  evomesh_test::FloatingPointTrap trap;
+  const int P = Communicator().size();
+  const CycleOutcome o = cycle_both_ways<core2d::TriMesh>("/core2d/inclusion.msh", 0.05, 5, 0.1, 3, 11);
+  INFO("ranks " << P << ", elements / serial " << o.count_ratio << ", min angle " << o.min_angle << " (serial " << o.serial_min_angle
+                << "), substeps " << o.substeps << " (serial " << o.serial_substeps << "), inclusion area / serial " << o.region_ratio
+                << " (serial " << o.serial_region << ", the disk " << M_PI * 0.04 << ")"
+                << ", field error " << o.field_error);
+  REQUIRE(o.records.size() == 3u);
+  CHECK(o.valid == 1.0);
+  CHECK(std::fabs(o.count_ratio - 1.0) <= 0.03);
+  CHECK(o.min_angle >= 30.0 - 1e-9);  // the serial cycle's enrichment bound
+  // The inclusion's area: no further from the disk's than the serial cycle's (the circle is a
+  // polyline from the file, refined at Hermite midpoints), to 1e-3 of it.
+  const double disk = M_PI * 0.04;
+  CHECK(std::fabs(o.region_ratio * o.serial_region - disk) <= std::fabs(o.serial_region - disk) + 1e-3 * disk);
+  CHECK(o.field_error <= 1e-9);
+  CHECK(o.deterministic == 1.0);
+  for (const DistributedCycleRecord& r : o.records) {
+    CHECK_FALSE(r.serial.move_failed);
+    check_balance(r.adaptation, P);
+  }
+}
+
+TEST_CASE("the distributed Jacobi movement in 3D is the serial scheme: a sphere moved in its box") {
+  evomesh_test::FloatingPointTrap trap;
+  const std::vector<double> f = move_both_ways<core3d::TetMesh>("/core3d/sphere_hole.msh", 4, 0.1);
+  INFO("largest distance " << f[0] << ", substeps " << f[1] << " (serial " << f[2] << "), reached " << f[3] << " (serial " << f[4] << ")");
+  CHECK(f[0] <= 1e-12);
+  CHECK(f[1] == f[2]);
+  CHECK(f[3] == f[4]);
+}
+// (The 3D distributed cycle runs, but its sliver removal in the parts is far slower than serial and
+// the count above it: README, distributed adaptation; not yet a test.)
 
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
