@@ -9,6 +9,7 @@
 #include "core3d/tet_mesh.h"
 #include "distributed/bytes.h"
 #include "distributed/communicator.h"
+#include "distributed/interface_split.h"
 #include "distributed/partition.h"
 
 #include <algorithm>
@@ -263,6 +264,34 @@ std::vector<char> region_of(const Part& part, bool first, int layers) {
   return in;
 }
 
+// Global ids for vertices that several ranks created at the same positions (split_interface_edges'
+// midpoints): every rank's positions gathered, sorted and numbered from next_id, so the copies of a
+// vertex get one id. Returns this rank's ids; *total the number given out. Collective.
+std::vector<std::int64_t> number_by_position(const std::vector<Point3>& mine, std::int64_t next_id, const Communicator& comm, std::int64_t* total) {
+  std::vector<char> bytes;
+  ByteWriter(bytes).put_array(mine.data(), mine.size());
+  std::vector<Point3> all;
+  for (const std::vector<char>& b : comm.all_gather(bytes)) {
+    const std::size_t at = all.size();
+    all.resize(at + b.size() / sizeof(Point3));
+    ByteReader(b).get_array(all.data() + at, all.size() - at);
+  }
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  *total = static_cast<std::int64_t>(all.size());
+  std::vector<std::int64_t> ids;
+  for (const Point3& p : mine) ids.push_back(next_id + (std::lower_bound(all.begin(), all.end(), p) - all.begin()));
+  return ids;
+}
+
+// The interface faces of the region (facets of its elements shared with another part), by the
+// region mesh's vertex indices; 3D splits their long edges before the part adapts
+// (interface_split.h), 2D leaves them.
+std::vector<int> split_interface(core2d::TriMesh&, const std::vector<std::array<int, 3>>&) { return {}; }
+std::vector<int> split_interface(core3d::TetMesh& mesh, const std::vector<std::array<int, 3>>& faces) { return split_interface_edges(mesh, faces); }
+Point3 point_of(const core2d::TriMesh& mesh, int v) { return mesh.position(v); }
+Point3 point_of(const core3d::TetMesh& mesh, int v) { return mesh.point(v); }
+
 // The region of a part adapted: its elements as a mesh of their own, whose border (the interface
 // to the other parts, and the facets to the part's elements outside the region) is tagged and
 // frozen; the pipeline run with the part's rho kept. Returns the adapted region with, per vertex,
@@ -270,7 +299,8 @@ std::vector<char> region_of(const Part& part, bool first, int layers) {
 // `frozen` (kOnInterface, kOnRegionBorder or 0).
 template <class Mesh>
 Part adapt_region(const Part& part, const std::vector<char>& in_region, bool band_only, const PipelineOptions<Mesh>& options,
-                  const FirstRound<Mesh>* run_first, std::vector<char>* frozen, DistributedRound* round) {
+                  const FirstRound<Mesh>* run_first, std::int64_t next_id, const Communicator& comm, std::int64_t* numbered,
+                  std::vector<char>* frozen, DistributedRound* round) {
   const MeshData& whole = part.data;
   const int dim = whole.dim;
   const std::size_t corners = static_cast<std::size_t>(dim + 1);
@@ -357,12 +387,39 @@ Part adapt_region(const Part& part, const std::vector<char>& in_region, bool ban
   // A fresh mesh: vertex i is point i, with id i. Frozen: the border (the interface, the facets to
   // the part's elements outside the region); kept, after the first round, every vertex the last
   // round did not freeze (it was adapted then: a collapse now would only trade it again).
+  // The interface faces' long edges split the same way on both sides (before any lock), the new
+  // vertices numbered by position (collective, below) and frozen with the interface.
+  // Only in the first round, where every element is in a region: later, a face's two sides may not
+  // both be in their part's region.
+  std::vector<std::array<int, 3>> cut;
+  if (dim == 3 && !band_only)
+    for (std::size_t e = 0; e < whole.n_elements(); ++e)
+      for (int k = 0; k <= dim && in_region[e]; ++k) {
+        if (!(part.masks[e] & (kInterfaceFacet << k))) continue;
+        std::array<int, 3> f{};
+        int n = 0;
+        for (int i = 0; i <= dim; ++i)
+          if (i != k) f[static_cast<std::size_t>(n++)] = local[static_cast<std::size_t>(whole.elements[corners * e + static_cast<std::size_t>(i)])];
+        cut.push_back(f);
+      }
+  const std::vector<int> made = split_interface(mesh, cut);
   std::vector<char> border(data.points.size(), 0);
   for (std::size_t v = 0; v < whole.n_points(); ++v) {
     if (local[v] < 0) continue;
     char& b = border[static_cast<std::size_t>(local[v])];
     b = shared[v] ? kOnInterface : outside_use[v] ? kOnRegionBorder : 0;
     if (b || !in_band[v]) lock(mesh, local[v], b != 0);
+  }
+  std::vector<Point3> made_points;
+  for (int m : made) made_points.push_back(point_of(mesh, m));
+  const std::vector<std::int64_t> made_ids = number_by_position(made_points, next_id, comm, numbered);
+  for (std::size_t j = 0; j < made.size(); ++j) {
+    const std::size_t id = static_cast<std::size_t>(mesh.id(made[j]));
+    if (border.size() <= id) border.resize(id + 1, 0);
+    if (local_gid.size() <= id) local_gid.resize(id + 1, -1);
+    border[id] = kOnInterface;
+    local_gid[id] = made_ids[j];
+    lock(mesh, made[j], true);
   }
   if (run_first) {
     std::vector<char> on_interface(border.size());
@@ -631,8 +688,12 @@ Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const Di
     const FirstRound<Mesh>* run_first = round_index == 0 && first ? &first : nullptr;
     if (round_index == 0 && first && comm.min_real(any ? 1.0 : 0.0) == 0.0)
       throw RequestError("a part holds no element: the first round's work is collective (use fewer ranks)");
-    if (any) region = adapt_region(part, in_region, round_index > 0, round_options, run_first, &frozen, &round);
-    number_new_vertices(region.global_ids, next_id, comm);
+    std::int64_t numbered = 0;  // the interface's new vertices (adapt_region)
+    if (any)
+      region = adapt_region(part, in_region, round_index > 0, round_options, run_first, next_id, comm, &numbered, &frozen, &round);
+    else
+      number_by_position({}, next_id, comm, &numbered);
+    number_new_vertices(region.global_ids, next_id + numbered, comm);
     std::int64_t unfinished = 0;
     if (any) part = reassemble(part, in_region, region, frozen, enriches ? &options.enrichment : nullptr, &unfinished);
     round.unfinished = comm.sum(unfinished);

@@ -563,8 +563,30 @@ TEST_CASE("the distributed Jacobi movement in 3D is the serial scheme: a sphere 
   CHECK(f[1] == f[2]);
   CHECK(f[3] == f[4]);
 }
-// (The 3D distributed cycle runs, but its sliver removal in the parts is far slower than serial and
-// the count above it: README, distributed adaptation; not yet a test.)
+TEST_CASE("the distributed dynamic cycle in 3D: a sphere moved three cycles in its box, one conforming mesh") {
+  evomesh_test::FloatingPointTrap trap;
+  const int P = Communicator().size();
+  const CycleOutcome o = cycle_both_ways<core3d::TetMesh>("/core3d/sphere_hole.msh", 0.12, 4, 0.1, 3, 10);
+  INFO("ranks " << P << ", elements / serial " << o.count_ratio << ", min dihedral " << o.min_angle << " (serial " << o.serial_min_angle
+                << "), substeps " << o.substeps << " (serial " << o.serial_substeps << "), volume / serial " << o.region_ratio
+                << ", field error " << o.field_error);
+  REQUIRE(o.records.size() == 3u);
+  CHECK(o.valid == 1.0);
+  // The box less the sphere, moved rigidly: within 1e-4 of the serial volume (where the interface
+  // reaches the sphere its edges are split at chord midpoints, README).
+  CHECK(std::fabs(o.region_ratio - 1.0) <= 1e-4);
+  CHECK(o.field_error <= 1e-6);                    // (a moved vertex near the interface interpolates in its part)
+  CHECK(o.deterministic == 1.0);
+  for (const DistributedCycleRecord& r : o.records) {
+    CHECK_FALSE(r.serial.move_failed);
+    check_balance(r.adaptation, P);
+  }
+  // Not yet the serial figures (README, distributed adaptation): the count within 0.97-1.15 of the
+  // serial cycle's, and on 4 ranks a dihedral of 8.5 degrees left below the sliver bound of 10.
+  CHECK(o.count_ratio >= 0.97);
+  CHECK(o.count_ratio <= 1.15);
+  CHECK(o.min_angle >= 8.0);
+}
 
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
