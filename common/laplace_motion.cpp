@@ -1,9 +1,11 @@
 #include "common/laplace_motion.h"
 
 #include "common/error.h"
+#include "common/motion_exchange.h"
 #include "common/sparse_motion_solver.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -38,6 +40,90 @@ struct LaplaceMotion<Dim>::Impl {
   std::vector<double> tau, tau_moved;
   std::vector<double> rhs, x;
   bool factor_is_reference = false;  // the factorisation is that of update_geometry's tau
+  // With an exchange (a part of a distributed mesh): per vertex slot, the work vectors of the
+  // distributed CG, and each vertex's share of a dot product (1 / the parts holding it).
+  MotionExchange* exchange = nullptr;
+  std::vector<double> share, diagonal, r, z, p, q;
+
+  // y = K x on the unknowns, summed over the parts (x and y per vertex slot).
+  void product(const std::vector<double>& x, std::vector<double>& y) {
+    const MotionTopology<Dim>& t = topology;
+    const double* value = solver.values();
+    for (std::size_t u = 0; u < t.n_unknowns(); ++u) {
+      double sum = 0.0;
+      for (int e = t.coupled_start[u]; e < t.coupled_start[u + 1]; ++e)
+        sum += value[e] * x[static_cast<std::size_t>(t.unknown2vertex[static_cast<std::size_t>(t.coupled_unknown[static_cast<std::size_t>(e)])])];
+      y[static_cast<std::size_t>(t.unknown2vertex[u])] = sum;
+    }
+    exchange->sum_shared(y.data(), y.size(), 1);
+  }
+  double dot(const std::vector<double>& a, const std::vector<double>& b) {
+    double sum = 0.0;
+    for (int v : topology.unknown2vertex) sum += share[static_cast<std::size_t>(v)] * a[static_cast<std::size_t>(v)] * b[static_cast<std::size_t>(v)];
+    return exchange->sum(sum);
+  }
+  // Set up once per stage: the shares and the diagonal (of the current matrix).
+  void prepare_shared() {
+    const MotionTopology<Dim>& t = topology;
+    const std::size_t n = t.n_vertices;
+    share.assign(n, 0.0);
+    diagonal.assign(n, 0.0);
+    r.assign(n, 0.0);
+    z.assign(n, 0.0);
+    p.assign(n, 0.0);
+    q.assign(n, 0.0);
+    for (int v : t.unknown2vertex) share[static_cast<std::size_t>(v)] = 1.0;
+    exchange->sum_shared(share.data(), n, 1);
+    for (int v : t.unknown2vertex) share[static_cast<std::size_t>(v)] = 1.0 / share[static_cast<std::size_t>(v)];
+    const double* value = solver.values();
+    for (std::size_t u = 0; u < t.n_unknowns(); ++u)
+      for (int e = t.coupled_start[u]; e < t.coupled_start[u + 1]; ++e)
+        if (t.coupled_unknown[static_cast<std::size_t>(e)] == static_cast<int>(u)) diagonal[static_cast<std::size_t>(t.unknown2vertex[u])] = value[e];
+    exchange->sum_shared(diagonal.data(), n, 1);
+  }
+  // Component c of the displacement: K_II u_I = -K_IB u_B across the parts, from the current u_I.
+  void solve_shared(std::vector<Point3>& u, std::size_t c, LinearMotionReport& report) {
+    const MotionTopology<Dim>& t = topology;
+    const std::size_t n = t.n_vertices;
+    std::vector<double> b(n, 0.0), xi(n, 0.0);
+    for (std::size_t k = 0; k < t.n_unknowns(); ++k) {
+      double sum = 0.0;
+      for (int e = t.dirichlet_start[k]; e < t.dirichlet_start[k + 1]; ++e)
+        sum -= dirichlet_value[static_cast<std::size_t>(e)] * u[static_cast<std::size_t>(t.dirichlet_vertex[static_cast<std::size_t>(e)])][c];
+      b[static_cast<std::size_t>(t.unknown2vertex[k])] = sum;
+      xi[static_cast<std::size_t>(t.unknown2vertex[k])] = u[static_cast<std::size_t>(t.unknown2vertex[k])][c];
+    }
+    exchange->sum_shared(b.data(), n, 1);
+    product(xi, q);
+    for (int v : t.unknown2vertex) r[static_cast<std::size_t>(v)] = b[static_cast<std::size_t>(v)] - q[static_cast<std::size_t>(v)];
+    const double norm_b = std::sqrt(dot(b, b));
+    const int cap = options.max_iterations > 0 ? options.max_iterations : static_cast<int>(2 * exchange->sum(static_cast<double>(t.n_unknowns())) + 10);
+    double residual = norm_b > 0.0 ? std::sqrt(dot(r, r)) / norm_b : 0.0;
+    for (int v : t.unknown2vertex) z[static_cast<std::size_t>(v)] = r[static_cast<std::size_t>(v)] / diagonal[static_cast<std::size_t>(v)];
+    p = z;
+    double rz = dot(r, z);
+    int iteration = 0;
+    while (residual > options.tolerance && iteration < cap) {
+      product(p, q);
+      const double alpha = rz / dot(p, q);
+      for (int v : t.unknown2vertex) {
+        const std::size_t i = static_cast<std::size_t>(v);
+        xi[i] += alpha * p[i];
+        r[i] -= alpha * q[i];
+      }
+      residual = std::sqrt(dot(r, r)) / norm_b;
+      for (int v : t.unknown2vertex) z[static_cast<std::size_t>(v)] = r[static_cast<std::size_t>(v)] / diagonal[static_cast<std::size_t>(v)];
+      const double rz_next = dot(r, z);
+      const double beta = rz_next / rz;
+      rz = rz_next;
+      for (int v : t.unknown2vertex) p[static_cast<std::size_t>(v)] = z[static_cast<std::size_t>(v)] + beta * p[static_cast<std::size_t>(v)];
+      ++iteration;
+    }
+    for (int v : t.unknown2vertex) u[static_cast<std::size_t>(v)][c] = xi[static_cast<std::size_t>(v)];
+    report.cg_iterations = iteration;
+    report.residual = std::max(report.residual, residual);
+    report.converged = report.converged && residual <= options.tolerance;
+  }
 
   // P1 stiffness on `points`, eq (5) tau per element (common/simplex.h has the element matrices).
   void assemble(const std::vector<Point3>& points, const std::vector<double>& element_tau) {
@@ -57,18 +143,20 @@ struct LaplaceMotion<Dim>::Impl {
 
   void reference_tau() {
     if (options.variable_diffusivity)
-      element_diffusivity(topology, reference, tau);
+      element_diffusivity(topology, reference, tau, exchange);
     else
       tau.assign(topology.n_elements(), 1.0);
   }
 };
 
 template <int Dim>
-LaplaceMotion<Dim>::LaplaceMotion(MotionTopology<Dim> topology, const std::vector<Point3>& points, const LaplaceMotionOptions& options)
+LaplaceMotion<Dim>::LaplaceMotion(MotionTopology<Dim> topology, const std::vector<Point3>& points, const LaplaceMotionOptions& options,
+                                  MotionExchange* exchange)
     : impl_(std::make_unique<Impl>()) {
   EVOMESH_ASSERT(options.iterations >= 1);
   Impl& s = *impl_;
   s.options = options;
+  s.exchange = exchange;
   s.topology = std::move(topology);
   s.solver.set_pattern(s.topology.n_unknowns(), s.topology.coupled_start, s.topology.coupled_unknown,
                        resolved_laplace_solver<Dim>(options.solver, s.topology.n_unknowns()), options.tolerance,
@@ -98,7 +186,10 @@ void LaplaceMotion<Dim>::update_geometry(const std::vector<Point3>& points) {
   s.reference = points;
   s.reference_tau();
   s.assemble(s.reference, s.tau);
-  s.solver.factorize();
+  if (s.exchange)
+    s.prepare_shared();
+  else
+    s.solver.factorize();
   s.factor_is_reference = true;
 }
 
@@ -116,11 +207,18 @@ LinearMotionReport LaplaceMotion<Dim>::solve(std::vector<Point3>& displacement) 
   for (int iteration = 0; iteration < iterations; ++iteration) {
     if (iteration == 0 && !s.factor_is_reference) {
       s.assemble(s.reference, s.tau);
-      s.solver.factorize();
+      if (s.exchange)
+        s.prepare_shared();
+      else
+        s.solver.factorize();
       s.factor_is_reference = true;
     }
     report.residual = 0.0;
     for (std::size_t c = 0; c < static_cast<std::size_t>(Dim); ++c) {
+      if (s.exchange) {
+        s.solve_shared(displacement, c, report);
+        continue;
+      }
       t.component_system(s.dirichlet_value, displacement, c, s.rhs.data(), s.x.data());
       s.solver.solve(s.rhs.data(), s.x.data(), report);
       t.set_component(s.x.data(), c, displacement);
@@ -131,9 +229,12 @@ LinearMotionReport LaplaceMotion<Dim>::solve(std::vector<Point3>& displacement) 
       s.moved.resize(t.n_vertices);
       for (std::size_t v = 0; v < t.n_vertices; ++v)
         for (std::size_t c = 0; c < 3; ++c) s.moved[v][c] = s.reference[v][c] + displacement[v][c];
-      element_diffusivity(t, s.moved, s.tau_moved);
+      element_diffusivity(t, s.moved, s.tau_moved, s.exchange);
       s.assemble(s.reference, s.tau_moved);
-      s.solver.factorize();
+      if (s.exchange)
+        s.prepare_shared();
+      else
+        s.solver.factorize();
       s.factor_is_reference = false;
     }
   }

@@ -74,7 +74,13 @@ template <int Dim>
 class LaplaceMotion {
 public:
   /// Analyses the pattern of `topology`, assembles and factorises on `points` (indexed by vertex).
-  LaplaceMotion(MotionTopology<Dim> topology, const std::vector<Point3>& points, const LaplaceMotionOptions& options = {});
+  /// With an exchange (a part of a distributed mesh, common/motion_exchange.h; the topology built
+  /// with it): the system is the whole mesh's, solved by CG preconditioned by its diagonal across
+  /// the parts (the matrix-vector product and the diagonal summed at the shared vertices, the dot
+  /// products over the parts with each shared vertex counted once), to options.tolerance.
+  /// Collective then.
+  LaplaceMotion(MotionTopology<Dim> topology, const std::vector<Point3>& points, const LaplaceMotionOptions& options = {},
+                MotionExchange* exchange = nullptr);
   template <class Mesh>
   explicit LaplaceMotion(const Mesh& mesh, const LaplaceMotionOptions& options = {})
       : LaplaceMotion(build_motion_topology(mesh), positions(mesh), options) {}

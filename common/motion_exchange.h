@@ -38,6 +38,7 @@ public:
   virtual void max_shared(double* values, std::size_t n_slots, int stride) = 0;
   virtual double max(double value) = 0;  // over the parts
   virtual double min(double value) = 0;
+  virtual double sum(double value) = 0;  // the same bits on every part
 };
 
 /// The stable ids of a mesh's vertex slots, for MotionExchange::bind.

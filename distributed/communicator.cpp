@@ -185,6 +185,13 @@ double Communicator::max_real(double value) const {
   return out;
 }
 
+double Communicator::sum_real(double value) const {
+  double out = 0.0;
+  check(MPI_Reduce(&value, &out, 1, MPI_DOUBLE, MPI_SUM, 0, comm_), "MPI_Reduce");
+  check(MPI_Bcast(&out, 1, MPI_DOUBLE, 0, comm_), "MPI_Bcast");
+  return out;
+}
+
 double Communicator::min_real(double value) const {
   double out = 0.0;
   check(MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MIN, comm_), "MPI_Allreduce");

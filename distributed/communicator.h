@@ -34,6 +34,8 @@ public:
                           std::vector<std::vector<double>>& receive) const;
   double max_real(double value) const;  // (named apart: an int would be ambiguous)
   double min_real(double value) const;
+  /// The sum over the ranks, added at rank 0 and broadcast: the same bits on every rank.
+  double sum_real(double value) const;
   std::int64_t sum(std::int64_t value) const;
   std::int64_t max(std::int64_t value) const;
   /// Element-wise sums over the ranks (the same vector length on every rank).

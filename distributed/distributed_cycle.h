@@ -18,8 +18,10 @@
 //  set on the whole mesh before it was distributed, as for distributed refinement); the cycle's
 //  controls (hmin, hmax, hgrad) apply.
 //
-// Not distributed yet: Laplace and elasticity (their solvers are serial: MeshMover refuses them with
-// an exchange), the cycle's Input and Boundary densities (a reference mesh, a Laplace solve of rho).
+// Laplace (eq 5) moves the same way: its system is the whole mesh's, solved by CG preconditioned by
+// its diagonal across the ranks (common/laplace_motion.h). Not distributed yet: elasticity (MeshMover
+// refuses it with an exchange), the cycle's Input and Boundary densities (a reference mesh, a Laplace
+// solve of rho).
 #pragma once
 
 #include "common/dynamic_cycle.h"
@@ -43,8 +45,8 @@ struct DistributedCycleRecord {
 };
 
 /// `n_cycles` cycles of `motion` (one cycle's boundary displacement) on the distributed mesh; the
-/// options as the serial cycle's (options.rho.source must be Carried, options.motion.scheme Jacobi:
-/// RequestError otherwise). Stops after a cycle whose move failed (records().back().serial.move_failed;
+/// options as the serial cycle's (options.rho.source must be Carried, options.motion.scheme Jacobi or
+/// Laplace: RequestError otherwise). Stops after a cycle whose move failed (records().back().serial.move_failed;
 /// the mesh valid, as the serial cycle leaves it). part.masks must describe the current interface
 /// (distribute gives them). Collective.
 template <class Mesh>

@@ -117,5 +117,6 @@ void InterfaceExchange::max_shared(double* values, std::size_t n_slots, int stri
 
 double InterfaceExchange::max(double value) { return comm_.max_real(value); }
 double InterfaceExchange::min(double value) { return comm_.min_real(value); }
+double InterfaceExchange::sum(double value) { return comm_.sum_real(value); }
 
 }  // namespace evomesh::distributed

@@ -39,6 +39,7 @@ public:
   void max_shared(double* values, std::size_t n_slots, int stride) override;
   double max(double value) override;
   double min(double value) override;
+  double sum(double value) override;
 
   /// The ranks this part shares vertices with, ascending.
   const std::vector<int>& neighbours() const { return ranks_; }

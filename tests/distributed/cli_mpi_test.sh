@@ -93,7 +93,15 @@ assert abs(r["final"]["elements"] / s["final"]["elements"] - 1) <= 0.03, (r["fin
 assert sorted(r["final"]["regions"]) == ["10", "11"], r["final"]["regions"]
 PY
 "$E" info "$T/moved.msh" > /dev/null
-expect_failure 2 "laplace\|Laplace" "$T/never4.msh" move "$DATA/core2d/inclusion.msh" "$T/never4.msh" --tag 5 --translate 0.3,0 --scheme laplace
+expect_failure 2 "elasticity" "$T/never4.msh" move "$DATA/core2d/inclusion.msh" "$T/never4.msh" --tag 5 --translate 0.3,0 --scheme elastic
+# Laplace across the ranks (CG over MPI): valid, 30 degrees.
+run -np 2 "$E" move "$DATA/core2d/inclusion.msh" "$T/moved_laplace.msh" --tag 5 --translate 0.3,0 --cycles 3 --size 0.03 --scheme laplace --report "$T/ml.json" --quiet
+python3 - "$T/ml.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["scheme"] == "laplace" and r["partitions"] == 2 and len(r["cycles"]) == 3
+assert r["final"]["valid"] and r["final"]["min_angle_deg"] >= 30 - 1e-9, r["final"]["min_angle_deg"]
+PY
 expect_failure 2 "not available under mpirun" "$T/never5.msh" move "$DATA/core2d/inclusion.msh" "$T/never5.msh" --tag 5 --translate 0.3,0 --out "$T/frames"
 [ ! -e "$T/frames" ]
 echo ok

@@ -415,10 +415,11 @@ namespace {
 // scheme is the plain point Jacobi iteration) and across the ranks; the largest distance between a
 // vertex's two positions, the sub-steps of both.
 template <class Mesh>
-std::vector<double> move_both_ways(const std::string& file, int tag, double dx) {
+std::vector<double> move_both_ways(const std::string& file, int tag, double dx, MotionScheme scheme = MotionScheme::Jacobi) {
   const Communicator comm;
   MeshData whole;
   MeshMotionOptions options = cycle_motion_options();
+  options.scheme = scheme;
   options.jacobi.solver = JacobiSolver::Sweeps;
   options.jacobi.active_drop = 0.0;
   BoundaryMotion motion;
@@ -552,6 +553,19 @@ TEST_CASE("the distributed dynamic cycle: an inclusion moved three cycles, one c
   for (const DistributedCycleRecord& r : o.records) {
     CHECK_FALSE(r.serial.move_failed);
     check_balance(r.adaptation, P);
+  }
+}
+
+TEST_CASE("the distributed Laplace movement (eq 5, CG across the ranks) is the serial solve to its tolerance, in 2D and 3D") {
+  evomesh_test::FloatingPointTrap trap;
+  for (const bool three : {false, true}) {
+    const std::vector<double> f = three ? move_both_ways<core3d::TetMesh>("/core3d/sphere_hole.msh", 4, 0.1, MotionScheme::Laplace)
+                                        : move_both_ways<core2d::TriMesh>("/core2d/inclusion.msh", 5, 0.15, MotionScheme::Laplace);
+    INFO((three ? "3D" : "2D") << ": largest distance " << f[0] << ", substeps " << f[1] << " (serial " << f[2] << "), reached " << f[3]
+                                << " (serial " << f[4] << ")");
+    CHECK(f[0] <= 1e-8);  // (CG to a relative residual of 1e-10 against the serial direct solve)
+    CHECK(f[1] == f[2]);
+    CHECK(f[3] == f[4]);
   }
 }
 
