@@ -455,8 +455,6 @@ void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles
 #ifdef EVOMESH_WITH_MPI
   EVOMESH_ASSERT(g_running && !g_dispatched);
   warn_3d<Mesh>();
-  if (options.motion.scheme == MotionScheme::Elastic)
-    throw UsageError("move: under mpirun the movement is the Jacobi edge scheme's or Laplace's (--scheme jacobi|laplace): elasticity is serial so far");
   // rho on the whole mesh, once, then carried with the vertices; the size guard on it; the
   // Hausdorff bound from the whole domain.
   validate_density_options(options.rho);

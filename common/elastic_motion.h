@@ -51,7 +51,11 @@ MotionLinearSolver resolved_elastic_solver(MotionLinearSolver solver, std::size_
 template <int Dim>
 class ElasticMotion {
 public:
-  ElasticMotion(MotionTopology<Dim> topology, const std::vector<Point3>& points, const ElasticMotionOptions& options = {});
+  /// With an exchange (a part of a distributed mesh, common/motion_exchange.h; the topology built
+  /// with it): the whole mesh's system, by CG preconditioned by the inverse of each vertex's
+  /// Dim x Dim diagonal block across the parts (as LaplaceMotion's, with blocks). Collective then.
+  ElasticMotion(MotionTopology<Dim> topology, const std::vector<Point3>& points, const ElasticMotionOptions& options = {},
+                MotionExchange* exchange = nullptr);
   template <class Mesh>
   explicit ElasticMotion(const Mesh& mesh, const ElasticMotionOptions& options = {})
       : ElasticMotion(build_motion_topology(mesh), positions(mesh), options) {}

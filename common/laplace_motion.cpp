@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "common/motion_exchange.h"
+#include "common/shared_cg.h"
 #include "common/sparse_motion_solver.h"
 
 #include <algorithm>
@@ -43,7 +44,8 @@ struct LaplaceMotion<Dim>::Impl {
   // With an exchange (a part of a distributed mesh): per vertex slot, the work vectors of the
   // distributed CG, and each vertex's share of a dot product (1 / the parts holding it).
   MotionExchange* exchange = nullptr;
-  std::vector<double> share, diagonal, r, z, p, q;
+  std::vector<double> share, diagonal, b, xi;
+  SharedCgWork work;
 
   // y = K x on the unknowns, summed over the parts (x and y per vertex slot).
   void product(const std::vector<double>& x, std::vector<double>& y) {
@@ -57,24 +59,15 @@ struct LaplaceMotion<Dim>::Impl {
     }
     exchange->sum_shared(y.data(), y.size(), 1);
   }
-  double dot(const std::vector<double>& a, const std::vector<double>& b) {
-    double sum = 0.0;
-    for (int v : topology.unknown2vertex) sum += share[static_cast<std::size_t>(v)] * a[static_cast<std::size_t>(v)] * b[static_cast<std::size_t>(v)];
-    return exchange->sum(sum);
-  }
   // Set up once per stage: the shares and the diagonal (of the current matrix).
   void prepare_shared() {
     const MotionTopology<Dim>& t = topology;
     const std::size_t n = t.n_vertices;
-    share.assign(n, 0.0);
+    share = dot_shares(t.unknown2vertex, n, *exchange);
     diagonal.assign(n, 0.0);
-    r.assign(n, 0.0);
-    z.assign(n, 0.0);
-    p.assign(n, 0.0);
-    q.assign(n, 0.0);
-    for (int v : t.unknown2vertex) share[static_cast<std::size_t>(v)] = 1.0;
-    exchange->sum_shared(share.data(), n, 1);
-    for (int v : t.unknown2vertex) share[static_cast<std::size_t>(v)] = 1.0 / share[static_cast<std::size_t>(v)];
+    b.assign(n, 0.0);
+    xi.assign(n, 0.0);
+    work.resize(n);
     const double* value = solver.values();
     for (std::size_t u = 0; u < t.n_unknowns(); ++u)
       for (int e = t.coupled_start[u]; e < t.coupled_start[u + 1]; ++e)
@@ -85,7 +78,6 @@ struct LaplaceMotion<Dim>::Impl {
   void solve_shared(std::vector<Point3>& u, std::size_t c, LinearMotionReport& report) {
     const MotionTopology<Dim>& t = topology;
     const std::size_t n = t.n_vertices;
-    std::vector<double> b(n, 0.0), xi(n, 0.0);
     for (std::size_t k = 0; k < t.n_unknowns(); ++k) {
       double sum = 0.0;
       for (int e = t.dirichlet_start[k]; e < t.dirichlet_start[k + 1]; ++e)
@@ -94,35 +86,17 @@ struct LaplaceMotion<Dim>::Impl {
       xi[static_cast<std::size_t>(t.unknown2vertex[k])] = u[static_cast<std::size_t>(t.unknown2vertex[k])][c];
     }
     exchange->sum_shared(b.data(), n, 1);
-    product(xi, q);
-    for (int v : t.unknown2vertex) r[static_cast<std::size_t>(v)] = b[static_cast<std::size_t>(v)] - q[static_cast<std::size_t>(v)];
-    const double norm_b = std::sqrt(dot(b, b));
     const int cap = options.max_iterations > 0 ? options.max_iterations : static_cast<int>(2 * exchange->sum(static_cast<double>(t.n_unknowns())) + 10);
-    double residual = norm_b > 0.0 ? std::sqrt(dot(r, r)) / norm_b : 0.0;
-    for (int v : t.unknown2vertex) z[static_cast<std::size_t>(v)] = r[static_cast<std::size_t>(v)] / diagonal[static_cast<std::size_t>(v)];
-    p = z;
-    double rz = dot(r, z);
-    int iteration = 0;
-    while (residual > options.tolerance && iteration < cap) {
-      product(p, q);
-      const double alpha = rz / dot(p, q);
-      for (int v : t.unknown2vertex) {
-        const std::size_t i = static_cast<std::size_t>(v);
-        xi[i] += alpha * p[i];
-        r[i] -= alpha * q[i];
-      }
-      residual = std::sqrt(dot(r, r)) / norm_b;
-      for (int v : t.unknown2vertex) z[static_cast<std::size_t>(v)] = r[static_cast<std::size_t>(v)] / diagonal[static_cast<std::size_t>(v)];
-      const double rz_next = dot(r, z);
-      const double beta = rz_next / rz;
-      rz = rz_next;
-      for (int v : t.unknown2vertex) p[static_cast<std::size_t>(v)] = z[static_cast<std::size_t>(v)] + beta * p[static_cast<std::size_t>(v)];
-      ++iteration;
-    }
+    const SharedCgResult result = shared_cg(
+        t.unknown2vertex, 1, share, *exchange, b, xi, work, [&](const std::vector<double>& x, std::vector<double>& y) { product(x, y); },
+        [&](const std::vector<double>& r, std::vector<double>& z) {
+          for (int v : t.unknown2vertex) z[static_cast<std::size_t>(v)] = r[static_cast<std::size_t>(v)] / diagonal[static_cast<std::size_t>(v)];
+        },
+        options.tolerance, cap);
     for (int v : t.unknown2vertex) u[static_cast<std::size_t>(v)][c] = xi[static_cast<std::size_t>(v)];
-    report.cg_iterations = iteration;
-    report.residual = std::max(report.residual, residual);
-    report.converged = report.converged && residual <= options.tolerance;
+    report.cg_iterations = result.iterations;
+    report.residual = std::max(report.residual, result.residual);
+    report.converged = report.converged && result.residual <= options.tolerance;
   }
 
   // P1 stiffness on `points`, eq (5) tau per element (common/simplex.h has the element matrices).
@@ -158,8 +132,9 @@ LaplaceMotion<Dim>::LaplaceMotion(MotionTopology<Dim> topology, const std::vecto
   s.options = options;
   s.exchange = exchange;
   s.topology = std::move(topology);
+  // (across the parts: CG with the diagonal, whatever was asked)
   s.solver.set_pattern(s.topology.n_unknowns(), s.topology.coupled_start, s.topology.coupled_unknown,
-                       resolved_laplace_solver<Dim>(options.solver, s.topology.n_unknowns()), options.tolerance,
+                       exchange ? MotionLinearSolver::ConjugateGradientDiagonal : resolved_laplace_solver<Dim>(options.solver, s.topology.n_unknowns()), options.tolerance,
                        options.max_iterations);
   s.dirichlet_value.assign(s.topology.dirichlet_vertex.size(), 0.0);
   s.rhs.assign(s.topology.n_unknowns(), 0.0);
@@ -200,8 +175,8 @@ LinearMotionReport LaplaceMotion<Dim>::solve(std::vector<Point3>& displacement) 
   EVOMESH_ASSERT(displacement.size() == t.n_vertices);
   LinearMotionReport report;
   report.n_unknowns = t.n_unknowns();
-  report.solver = resolved_laplace_solver<Dim>(s.options.solver, t.n_unknowns());
-  if (t.n_unknowns() == 0) return report;
+  report.solver = s.exchange ? MotionLinearSolver::ConjugateGradientDiagonal : resolved_laplace_solver<Dim>(s.options.solver, t.n_unknowns());
+  if (t.n_unknowns() == 0 && !s.exchange) return report;  // (a part's CG is collective)
   // With tau = 1 the coefficients do not depend on the moved mesh: one solve is the answer.
   const int iterations = s.options.variable_diffusivity ? s.options.iterations : 1;
   for (int iteration = 0; iteration < iterations; ++iteration) {

@@ -28,12 +28,10 @@ MeshMover<Mesh>::MeshMover(Mesh& mesh, const BoundaryMotion& motion, const MeshM
       control_(options) {
   start_ = positions(mesh);
   MotionExchange* exchange = options.exchange;
-  if (exchange && options.scheme == MotionScheme::Elastic)
-    throw RequestError("the movement of a distributed mesh is the Jacobi edge scheme's or Laplace's (elasticity is serial so far)");
   switch (options.scheme) {
     case MotionScheme::Jacobi: jacobi_ = std::make_unique<JacobiMotion<dim>>(build_motion_topology(mesh, exchange), start_, options.jacobi, exchange); break;
     case MotionScheme::Laplace: laplace_ = std::make_unique<LaplaceMotion<dim>>(build_motion_topology(mesh, exchange), start_, options.laplace, exchange); break;
-    case MotionScheme::Elastic: elastic_ = std::make_unique<ElasticMotion<dim>>(build_motion_topology(mesh), start_, options.elastic); break;
+    case MotionScheme::Elastic: elastic_ = std::make_unique<ElasticMotion<dim>>(build_motion_topology(mesh, exchange), start_, options.elastic, exchange); break;
   }
   const MotionTopology<dim>& t = topology();
   current_ = start_;

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace evomesh {
@@ -122,6 +123,22 @@ MotionTopology<Mesh::dim> build_motion_topology(const Mesh& mesh, MotionExchange
     exchange->max_shared(flag.data(), n, 1);
     for (std::size_t v = 0; v < n; ++v)
       if (!on_boundary[v] && flag[v] > 0.0) on_boundary[v] = borrowed[v] = 1;
+    // An interface between regions that no facet names (2D: implied by the regions, as in the
+    // serial mesh) may run along the cut, one region on each side: no part sees it. A shared vertex
+    // whose star holds two regions, over all its copies, lies on such an interface (an interior
+    // vertex's star is connected, so two regions meet at a facet through it): Dirichlet, as serially.
+    std::vector<double> region_range(2 * n, -std::numeric_limits<double>::infinity());
+    for (std::size_t k = 0; k < t.elements.size(); ++k) {
+      const double region = static_cast<double>(mesh.element_region(t.elements[k]));
+      for (int i = 0; i < kNodes; ++i) {
+        const std::size_t v = static_cast<std::size_t>(t.element2vertex[kNodes * k + static_cast<std::size_t>(i)]);
+        region_range[2 * v] = std::max(region_range[2 * v], region);
+        region_range[2 * v + 1] = std::max(region_range[2 * v + 1], -region);
+      }
+    }
+    exchange->max_shared(region_range.data(), n, 2);
+    for (std::size_t v = 0; v < n; ++v)
+      if (!on_boundary[v] && in_element[v] && region_range[2 * v] != -region_range[2 * v + 1]) on_boundary[v] = borrowed[v] = 1;
   }
   t.vertex2unknown.assign(n, -1);
   for (std::size_t v = 0; v < n; ++v) {

@@ -16,8 +16,6 @@ Part cycle_distributed(Part part, const BoundaryMotion& motion, int n_cycles, co
                        const DistributedOptions& distributed, const Communicator& comm, std::vector<DistributedCycleRecord>* records) {
   if (options.rho.source != DensitySource::Carried)
     throw RequestError("the distributed cycle carries rho with the vertices (DensitySource::Carried): the input's grading and the boundary's are serial so far");
-  if (options.motion.scheme == MotionScheme::Elastic)
-    throw RequestError("the distributed cycle moves by the Jacobi edge scheme or Laplace's (elasticity is serial so far)");
   // The later rounds: the cycle's adaptation stages as a pipeline.
   PipelineOptions<Mesh> later;
   later.stages = {PipelineStage::Coarsen, PipelineStage::Swap, PipelineStage::Enrich};

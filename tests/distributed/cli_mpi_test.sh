@@ -93,15 +93,18 @@ assert abs(r["final"]["elements"] / s["final"]["elements"] - 1) <= 0.03, (r["fin
 assert sorted(r["final"]["regions"]) == ["10", "11"], r["final"]["regions"]
 PY
 "$E" info "$T/moved.msh" > /dev/null
-expect_failure 2 "elasticity" "$T/never4.msh" move "$DATA/core2d/inclusion.msh" "$T/never4.msh" --tag 5 --translate 0.3,0 --scheme elastic
-# Laplace across the ranks (CG over MPI): valid, 30 degrees.
-run -np 2 "$E" move "$DATA/core2d/inclusion.msh" "$T/moved_laplace.msh" --tag 5 --translate 0.3,0 --cycles 3 --size 0.03 --scheme laplace --report "$T/ml.json" --quiet
-python3 - "$T/ml.json" <<'PY'
+# Laplace and elasticity across the ranks (CG over MPI): valid, 30 degrees, both regions.
+for scheme in laplace elastic; do
+  run -np 2 "$E" move "$DATA/core2d/inclusion.msh" "$T/moved_$scheme.msh" --tag 5 --translate 0.3,0 --cycles 3 --size 0.03 --scheme $scheme --report "$T/m_$scheme.json" --quiet
+  python3 - "$T/m_$scheme.json" $scheme <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
-assert r["scheme"] == "laplace" and r["partitions"] == 2 and len(r["cycles"]) == 3
+assert r["scheme"] == sys.argv[2] and r["partitions"] == 2 and len(r["cycles"]) == 3
+assert not any(c["move_failed"] for c in r["cycles"])
 assert r["final"]["valid"] and r["final"]["min_angle_deg"] >= 30 - 1e-9, r["final"]["min_angle_deg"]
+assert sorted(r["final"]["regions"]) == ["10", "11"], r["final"]["regions"]
 PY
+done
 expect_failure 2 "not available under mpirun" "$T/never5.msh" move "$DATA/core2d/inclusion.msh" "$T/never5.msh" --tag 5 --translate 0.3,0 --out "$T/frames"
 [ ! -e "$T/frames" ]
 echo ok

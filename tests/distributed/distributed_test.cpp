@@ -556,17 +556,112 @@ TEST_CASE("the distributed dynamic cycle: an inclusion moved three cycles, one c
   }
 }
 
-TEST_CASE("the distributed Laplace movement (eq 5, CG across the ranks) is the serial solve to its tolerance, in 2D and 3D") {
+// The inclusion's matrix split at x = 1.5 into two regions by element centroid: their interface is
+// named by no facet (the regions imply it, as a gmsh file of two surfaces without a physical curve
+// between them does). The parts are cut along it: the elements right of it go to the last rank,
+// the others are partitioned among the rest (one part on 1 rank: no cut).
+TEST_CASE("the distributed dynamic cycle: an untagged interface between regions that runs along a part's cut stays where it is") {
   evomesh_test::FloatingPointTrap trap;
-  for (const bool three : {false, true}) {
-    const std::vector<double> f = three ? move_both_ways<core3d::TetMesh>("/core3d/sphere_hole.msh", 4, 0.1, MotionScheme::Laplace)
-                                        : move_both_ways<core2d::TriMesh>("/core2d/inclusion.msh", 5, 0.15, MotionScheme::Laplace);
-    INFO((three ? "3D" : "2D") << ": largest distance " << f[0] << ", substeps " << f[1] << " (serial " << f[2] << "), reached " << f[3]
-                                << " (serial " << f[4] << ")");
-    CHECK(f[0] <= 1e-8);  // (CG to a relative residual of 1e-10 against the serial direct solve)
-    CHECK(f[1] == f[2]);
-    CHECK(f[3] == f[4]);
+  using core2d::TriMesh;
+  const Communicator comm;
+  const int P = comm.size();
+  constexpr int kRight = 12;
+  DynamicCycleOptions<TriMesh> options;
+  options.rho.source = DensitySource::Carried;
+  options.motion.jacobi.solver = JacobiSolver::Sweeps;
+  BoundaryMotion motion;
+  motion.set(5, TagMotion::translation_by(0.1, 0.0));
+  Part whole;
+  std::vector<int> destination;
+  std::vector<std::uint8_t> masks;
+  std::vector<double> serial(3, 0.0);  // the right region's area before and after the serial cycle, elements
+  if (comm.rank() == 0) {
+    TriMesh mesh = test_mesh<TriMesh>("/core2d/inclusion.msh", 0.04);
+    whole.data = mesh.to_data();
+    MeshData& d = whole.data;
+    for (std::size_t e = 0; e < d.n_elements(); ++e) {
+      double x = 0.0;
+      for (int k = 0; k < 3; ++k) x += d.points[static_cast<std::size_t>(d.elements[3 * e + static_cast<std::size_t>(k)])][0] / 3.0;
+      if (d.element_tags[e] == 10 && x > 1.5) d.element_tags[e] = kRight;
+    }
+    std::vector<std::string> warnings;
+    TriMesh relabelled = TriMesh::from_data(d, warnings);
+    serial[0] = core2d_info(relabelled).region_measures.at(kRight);
+    DynamicCycle<TriMesh> cycle(relabelled, motion, 3, options);
+    cycle.run();
+    serial[1] = core2d_info(relabelled).region_measures.at(kRight);
+    serial[2] = static_cast<double>(relabelled.n_live_faces());
+    whole.global_ids.resize(d.n_points());
+    std::iota(whole.global_ids.begin(), whole.global_ids.end(), std::int64_t{0});
+    whole.masks.assign(d.n_elements(), 0);
+    const std::vector<std::int64_t> elements = whole.global_elements();
+    const std::vector<std::int64_t> neighbours = facet_neighbours(2, elements);
+    std::vector<std::int64_t> left_elements;
+    std::vector<std::size_t> left;
+    for (std::size_t e = 0; e < d.n_elements(); ++e)
+      if (d.element_tags[e] != kRight) {
+        left.push_back(e);
+        left_elements.insert(left_elements.end(), &elements[3 * e], &elements[3 * e] + 3);
+      }
+    PartitionOptions popts;
+    popts.parts = std::max(1, P - 1);
+    const std::vector<int> left_part = partition_elements(2, left_elements, facet_neighbours(2, left_elements), popts);
+    destination.assign(d.n_elements(), P - 1);
+    for (std::size_t i = 0; i < left.size(); ++i) destination[left[i]] = left_part[i];
+    repair_manifold_parts(2, elements, neighbours, destination);
+    masks = interface_masks(2, elements, neighbours, destination);
+  } else {
+    whole.data.dim = 2;
   }
+  std::vector<char> sb;
+  ByteWriter(sb).put_array(serial.data(), serial.size());
+  comm.broadcast(sb, 0);
+  serial = to_vector(sb);
+  Part part = migrate(whole, destination.empty() ? std::vector<int>(whole.n_elements(), 0) : destination, masks, comm);
+  std::vector<DistributedCycleRecord> records;
+  part = cycle_distributed<TriMesh>(std::move(part), motion, 3, options, DistributedOptions{}, comm, &records);
+  const Part gathered = gather(part, comm, 0);
+  std::vector<double> figures(4, 0.0);  // valid, min angle, the right region's area, elements
+  if (comm.rank() == 0) {
+    std::vector<std::string> warnings;
+    MeshData data = gathered.data;
+    data.source = "gathered";
+    const TriMesh mesh = TriMesh::from_data(data, warnings);
+    const MeshInfo info = core2d_info(mesh);
+    figures = {check(mesh) ? 1.0 : 0.0, info.min_angle_deg, info.region_measures.at(kRight), static_cast<double>(info.elements)};
+  }
+  std::vector<char> fb;
+  ByteWriter(fb).put_array(figures.data(), figures.size());
+  comm.broadcast(fb, 0);
+  figures = to_vector(fb);
+  INFO("ranks " << P << ": the right region's area " << figures[2] << " (before " << serial[0] << ", serial after " << serial[1]
+                << "), elements " << figures[3] << " (serial " << serial[2] << ")");
+  REQUIRE(records.size() == 3u);
+  for (const DistributedCycleRecord& r : records) CHECK_FALSE(r.serial.move_failed);
+  CHECK(figures[0] == 1.0);
+  CHECK(figures[1] >= 30.0 - 1e-9);
+  // The interface stays where it is, up to its zigzag polyline's refinement at Hermite midpoints
+  // (serially 3e-5 of the area; across 1-4 ranks, where other edges split, up to 1.2e-4). Moved as
+  // the parts' interior, as it was before (the bug this test keeps fixed): 1.7e-2 less.
+  CHECK(std::fabs(serial[1] - serial[0]) <= 1e-4 * serial[0]);
+  CHECK(std::fabs(figures[2] - serial[0]) <= 2e-4 * serial[0]);
+  CHECK(std::fabs(figures[3] / serial[2] - 1.0) <= 0.03);
+}
+
+TEST_CASE("the distributed Laplace (eq 5) and elastic (eqs 6-9) movements, CG across the ranks, are the serial solves to their tolerance, in 2D and 3D") {
+  evomesh_test::FloatingPointTrap trap;
+  for (const MotionScheme scheme : {MotionScheme::Laplace, MotionScheme::Elastic})
+    for (const bool three : {false, true}) {
+      const std::vector<double> f = three ? move_both_ways<core3d::TetMesh>("/core3d/sphere_hole.msh", 4, 0.1, scheme)
+                                          : move_both_ways<core2d::TriMesh>("/core2d/inclusion.msh", 5, 0.15, scheme);
+      INFO((scheme == MotionScheme::Laplace ? "Laplace " : "elasticity ") << (three ? "3D" : "2D") << ": largest distance " << f[0] << ", substeps "
+                                                                           << f[1] << " (serial " << f[2] << "), reached " << f[3] << " (serial " << f[4] << ")");
+      // (CG to a relative residual of 1e-10 against the serial direct solve in 2D, CG with
+      // incomplete Cholesky to the same residual in 3D)
+      CHECK(f[0] <= 1e-8);
+      CHECK(f[1] == f[2]);
+      CHECK(f[3] == f[4]);
+    }
 }
 
 TEST_CASE("the distributed Jacobi movement in 3D is the serial scheme: a sphere moved in its box") {
