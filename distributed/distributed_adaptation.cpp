@@ -212,7 +212,10 @@ bool unfinished_element(const MeshData& d, const PointField* rho, std::size_t e,
   const double uu = dot3(u, u), vv = dot3(v, v), ww = dot3(w, w);
   const P3 x = {(uu * vw[0] + vv * wu[0] + ww * uv[0]) / (2 * det), (uu * vw[1] + vv * wu[1] + ww * uv[1]) / (2 * det),
                 (uu * vw[2] + vv * wu[2] + ww * uv[2]) / (2 * det)};
-  return rho && std::sqrt(dot3(x, x)) > (1.0 + 1e-9) * o.size_factor * mean_rho(d, rho, e) * std::sqrt(6.0) / 4.0;
+  if (!rho) return false;
+  const double bound = (1.0 + 1e-9) * o.size_factor * mean_rho(d, rho, e);
+  if (!(std::sqrt(dot3(x, x)) > bound * std::sqrt(6.0) / 4.0)) return false;
+  return true;
 }
 
 // How a part's mesh of each dimension is locked and read back.
@@ -508,16 +511,26 @@ Part reassemble(const Part& part, const std::vector<char>& in_region, const Part
   return merged;
 }
 
-// The options of the rounds after the first. 2D: no collapse may leave an angle below the
-// enrichment's shape bound (at a region's frozen border the enrichment could not repair it). 3D: the
-// enrichment refines to size only (its radius-edge bound would refine again what the first round's
-// sliver removal accepted: a serial run leaves such tetrahedra too), the sliver removal repairs
-// shape.
+// The options of the rounds after the first, and what is counted unfinished at a round's end. 2D:
+// no collapse may leave an angle below the enrichment's shape bound (at a region's frozen border the
+// enrichment could not repair it). 3D: the enrichment refines to size only (its radius-edge bound
+// would refine again what the first round's sliver removal accepted: a serial run leaves such
+// tetrahedra too), the sliver removal repairs shape, and "too large" has a slack: the serial
+// refinement leaves tetrahedra above its size bound after its sliver removal (the sphere in its box
+// at rho 0.12: 976 of 34,046, 10 above 1.3 times), and refined again round after round they added
+// 13% (38,567 tetrahedra on 2 ranks: every round's insertions made slivers whose removal left
+// others); with the slack the later rounds refine what the first left coarse beside the frozen
+// interface and little else (README, distributed adaptation, has the counts). Only where the rounds
+// refine without coarsening: where they coarsen too (adapt, the dynamic cycle) the collapses take
+// back what a round refined twice, and the slack would leave the mesh coarse (the sphere moved 3
+// cycles on 4 ranks: 0.918 of the serial count with it, 0.984 without).
+constexpr double kLaterRoundSizeSlack = 1.25;
 void later_round_options(PipelineOptions<core2d::TriMesh>& o) {
   o.coarsening.collapse.min_angle_deg = std::max(o.coarsening.collapse.min_angle_deg, o.enrichment.min_angle_deg);
 }
 void later_round_options(PipelineOptions<core3d::TetMesh>& o) {
   o.enrichment.max_radius_edge = std::numeric_limits<double>::infinity();
+  if (std::find(o.stages.begin(), o.stages.end(), PipelineStage::Coarsen) == o.stages.end()) o.enrichment.size_factor *= kLaterRoundSizeSlack;
   o.enrichment.sliver.max_dihedral_deg = 180.0;
   o.swaps.max_dihedral_deg = 180.0;
 }
@@ -670,6 +683,8 @@ Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const Di
   rep.partitions = comm.size();
   rep.rounds.clear();
   const bool enriches = std::find(options.stages.begin(), options.stages.end(), PipelineStage::Enrich) != options.stages.end();
+  PipelineOptions<Mesh> later = options;  // what the later rounds refine is what is left unfinished
+  later_round_options(later);
   for (int round_index = 0; round_index < distributed.max_iterations; ++round_index) {
     const auto start = std::chrono::steady_clock::now();
     DistributedRound round;
@@ -684,7 +699,7 @@ Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const Di
     std::vector<char> frozen;
     const bool any = std::find(in_region.begin(), in_region.end(), 1) != in_region.end();
     PipelineOptions<Mesh> round_options = options;
-    if (round_index > 0) later_round_options(round_options);
+    if (round_index > 0) round_options = later;
     const FirstRound<Mesh>* run_first = round_index == 0 && first ? &first : nullptr;
     if (round_index == 0 && first && comm.min_real(any ? 1.0 : 0.0) == 0.0)
       throw RequestError("a part holds no element: the first round's work is collective (use fewer ranks)");
@@ -695,7 +710,7 @@ Part adapt_distributed(Part part, const PipelineOptions<Mesh>& options, const Di
       number_by_position({}, next_id, comm, &numbered);
     number_new_vertices(region.global_ids, next_id + numbered, comm);
     std::int64_t unfinished = 0;
-    if (any) part = reassemble(part, in_region, region, frozen, enriches ? &options.enrichment : nullptr, &unfinished);
+    if (any) part = reassemble(part, in_region, region, frozen, enriches ? &later.enrichment : nullptr, &unfinished);
     round.unfinished = comm.sum(unfinished);
     const double adapt_seconds = seconds_since(adapt_start);
     round.collapses = static_cast<std::size_t>(comm.sum(static_cast<std::int64_t>(round.collapses)));

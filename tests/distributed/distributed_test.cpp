@@ -332,11 +332,29 @@ TEST_CASE("3D distributed refinement of two volumes: one conforming mesh, region
   CHECK(o.deterministic == 1.0);
   CHECK(o.unique_ids == 1.0);
   check_balance(o.report, P);
-  // Not yet the serial figures (README, distributed adaptation): a few more tetrahedra, and the
-  // sliver bound of 10 degrees held to within a degree.
-  CHECK(o.count_ratio >= 0.97);
-  CHECK(o.count_ratio <= 1.15);
+  // Not yet the serial figures (README, distributed adaptation): a few tetrahedra fewer (0.971 and
+  // 0.960 on 2 and 4 ranks: the first round leaves the frozen interface's neighbours a little
+  // coarse), the sliver bound of 10 degrees held to within a degree.
+  CHECK(o.count_ratio >= 0.95);
+  CHECK(o.count_ratio <= 1.03);
   CHECK(o.min_angle >= 9.0);
+}
+
+TEST_CASE("3D distributed refinement of the sphere in its box: the serial count within 3%, the sliver bound held") {
+  evomesh_test::FloatingPointTrap trap;
+  const int P = Communicator().size();
+  const Outcome o = refine_both_ways<core3d::TetMesh>("/core3d/sphere_hole.msh", 0.12, 10);
+  INFO("ranks " << P << ", elements / serial " << o.count_ratio << ", dihedrals " << o.min_angle << "-" << o.max_angle);
+  CHECK(o.valid == 1.0);
+  CHECK(o.field_error <= 1e-12);
+  CHECK(o.deterministic == 1.0);
+  CHECK(o.unique_ids == 1.0);
+  check_balance(o.report, P);
+  // The later rounds refine with a slack (distributed_adaptation.cpp): without it 1.13 of the serial
+  // count on 2 ranks, every round adding tetrahedra; with it 1.008 and 0.994 on 2 and 4 ranks.
+  CHECK(std::fabs(o.count_ratio - 1.0) <= 0.03);
+  CHECK(o.min_angle >= 10.0 - 1e-6);
+  CHECK(std::fabs(o.region_ratio - 1.0) <= 1e-4);  // (the sphere: the interface's chord midpoints)
 }
 
 namespace {
