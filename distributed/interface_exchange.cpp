@@ -24,23 +24,62 @@ InterfaceExchange::InterfaceExchange(const std::vector<std::int64_t>& global_ids
     sorted[i] = global_ids[order[i]];
     stable_[i] = stable_ids[order[i]];
   }
-  std::vector<char> bytes;
-  ByteWriter(bytes).put_array(sorted.data(), sorted.size());
-  const std::vector<std::vector<char>> all = comm.all_gather(bytes);
-  for (int q = 0; q < comm.size(); ++q) {
-    if (q == comm.rank()) continue;
-    const std::vector<char>& theirs = all[static_cast<std::size_t>(q)];
-    std::vector<std::int64_t> other(theirs.size() / sizeof(std::int64_t));
-    ByteReader(theirs).get_array(other.data(), other.size());
-    std::vector<std::size_t> common;
-    for (std::size_t i = 0, j = 0; i < sorted.size() && j < other.size();) {  // both ascending
-      if (sorted[i] < other[j]) ++i;
-      else if (other[j] < sorted[i]) ++j;
-      else { common.push_back(i); ++i; ++j; }
+  // Who else holds each shared vertex, by a rendezvous (no all-gather: the messages are the size of
+  // this rank's interface, whatever the number of ranks): each global id has a home rank (id mod
+  // P), which hears from every holder and tells each the others.
+  const int P = comm.size();
+  const auto home = [P](std::int64_t gid) { return static_cast<int>(gid % P); };
+  std::vector<std::vector<std::int64_t>> to_home(static_cast<std::size_t>(P));
+  for (std::int64_t gid : sorted) to_home[static_cast<std::size_t>(home(gid))].push_back(gid);  // ascending per home
+  std::vector<std::vector<char>> send(static_cast<std::size_t>(P));
+  for (int q = 0; q < P; ++q)
+    if (!to_home[static_cast<std::size_t>(q)].empty())
+      ByteWriter(send[static_cast<std::size_t>(q)]).put_array(to_home[static_cast<std::size_t>(q)].data(), to_home[static_cast<std::size_t>(q)].size());
+  const std::vector<std::vector<char>> heard = comm.exchange(send);
+  // At the home: the holders of each id, in rank order; then to each holder, per id it sent (in its
+  // order), the number of other holders and their ranks.
+  std::vector<std::vector<std::int64_t>> sent_by(static_cast<std::size_t>(P));
+  std::unordered_map<std::int64_t, std::vector<int>> holders;
+  for (int q = 0; q < P; ++q) {
+    const std::vector<char>& b = heard[static_cast<std::size_t>(q)];
+    std::vector<std::int64_t>& ids = sent_by[static_cast<std::size_t>(q)];
+    ids.resize(b.size() / sizeof(std::int64_t));
+    if (!ids.empty()) ByteReader(b).get_array(ids.data(), ids.size());
+    for (std::int64_t gid : ids) holders[gid].push_back(q);
+  }
+  std::vector<std::vector<char>> reply(static_cast<std::size_t>(P));
+  for (int q = 0; q < P; ++q) {
+    if (sent_by[static_cast<std::size_t>(q)].empty()) continue;
+    ByteWriter w(reply[static_cast<std::size_t>(q)]);
+    for (std::int64_t gid : sent_by[static_cast<std::size_t>(q)]) {
+      const std::vector<int>& h = holders[gid];
+      w.put<std::int32_t>(static_cast<std::int32_t>(h.size() - 1));
+      for (int r : h)
+        if (r != q) w.put<std::int32_t>(r);
     }
-    if (common.empty()) continue;
+  }
+  const std::vector<std::vector<char>> told = comm.exchange(reply);
+  // This rank's shared ids, by index into `sorted`, per other holder.
+  std::unordered_map<std::int64_t, std::size_t> index;
+  index.reserve(sorted.size());
+  for (std::size_t i = 0; i < sorted.size(); ++i) index.emplace(sorted[i], i);
+  std::vector<std::vector<std::size_t>> common(static_cast<std::size_t>(P));
+  for (int q = 0; q < P; ++q) {
+    const std::vector<std::int64_t>& ids = to_home[static_cast<std::size_t>(q)];
+    if (ids.empty()) continue;
+    ByteReader r(told[static_cast<std::size_t>(q)]);
+    for (std::int64_t gid : ids) {
+      const std::int32_t n = r.get<std::int32_t>();
+      for (std::int32_t k = 0; k < n; ++k) common[static_cast<std::size_t>(r.get<std::int32_t>())].push_back(index.at(gid));
+    }
+    EVOMESH_ASSERT_MSG(r.done(), "an interface reply with trailing bytes");
+  }
+  for (int q = 0; q < P; ++q) {
+    std::vector<std::size_t>& c = common[static_cast<std::size_t>(q)];
+    if (c.empty()) continue;
+    std::sort(c.begin(), c.end());  // ascending id, as the neighbour lists it
     ranks_.push_back(q);
-    lists_.push_back(std::move(common));
+    lists_.push_back(std::move(c));
   }
   send_.resize(ranks_.size());
   receive_.resize(ranks_.size());

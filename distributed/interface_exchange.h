@@ -7,9 +7,11 @@
 // holder computes the same sum with the same roundings: the copies of a vertex moved by the
 // distributed Jacobi scheme agree bit for bit (migration checks it).
 //
-// Which ranks share a vertex is found once per exchange, by an all-gather of every part's shared
-// global ids (a few percent of its vertices: distributed_adaptation's interface share); at
-// thousands of ranks that list would come from the partitioner instead.
+// Which ranks share a vertex is found once per exchange by a rendezvous: every holder sends the
+// vertex's global id to its home rank (the id modulo the number of ranks), which answers each
+// holder with the others (two all-to-all exchanges whose messages are the size of a rank's own
+// interface, a few percent of its vertices: distributed_adaptation's interface share, whatever
+// the number of ranks; it was an all-gather of every rank's shared ids, P times that).
 #pragma once
 
 #include "common/motion_exchange.h"
