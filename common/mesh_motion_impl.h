@@ -148,7 +148,7 @@ StepStatus MeshMover<Mesh>::step() {
   const double step = s_try - reached_;
   if (!(step > 0.0)) {  // no representable progress left: as good as exhausted
     done_ = failed_ = true;
-    carry_fields_through_move(mesh_, start_);
+    carry_fields_through_move(mesh_, start_, options_.exchange);
     return StepStatus::Done;
   }
   ++n_attempts_;
@@ -198,7 +198,7 @@ StepStatus MeshMover<Mesh>::step() {
     last_refusal_ = check.inverted ? Refusal::Inversion : Refusal::Quality;
     if (!control_.refused(check.inverted, min_sigma_, check.min_sigma)) {
       done_ = failed_ = true;
-      carry_fields_through_move(mesh_, start_);
+      carry_fields_through_move(mesh_, start_, options_.exchange);
       emit(Refusal::Exhausted, fraction, s_try, check);
     } else {
       emit(last_refusal_, fraction, s_try, check);
@@ -227,7 +227,7 @@ StepStatus MeshMover<Mesh>::step() {
     done_ = failed_ = budget_spent_ = true;  // the deformation budget is spent: stop here
   }
   if (done_) {
-    carry_fields_through_move(mesh_, start_);  // the fields of space, at the stage's end (common/moved_fields.h)
+    carry_fields_through_move(mesh_, start_, options_.exchange);  // the fields of space, at the stage's end (common/moved_fields.h)
   } else {
     update_scheme();
   }

@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace evomesh {
@@ -39,6 +40,18 @@ public:
   virtual double max(double value) = 0;  // over the parts
   virtual double min(double value) = 0;
   virtual double sum(double value) = 0;  // the same bits on every part
+  /// A shared vertex's key, the same on every part that holds it (after bind; -1 for a slot that is
+  /// not shared), and the slot of a key on this part (-1 when it does not hold that vertex).
+  virtual double key_of(std::size_t slot) const = 0;
+  virtual std::int64_t slot_of(double key) const = 0;
+  /// Questions for the other parts about points this part cannot answer for (a vertex moved out of
+  /// its elements through the cut): `queries` holds query_stride values per question, the first the
+  /// key of a shared vertex near the point; every other part that holds that vertex answers with
+  /// `answer(question, out)` (true when it can, writing answer_stride values). `answers` gets per
+  /// question a flag (1: answered) and answer_stride values: the answer of the part of the lowest
+  /// rank that could, so every part reading the same question gets the same bits.
+  virtual void ask_other_parts(const std::vector<double>& queries, int query_stride, int answer_stride,
+                               const std::function<bool(const double* question, double* out)>& answer, std::vector<double>& answers) = 0;
 };
 
 /// The stable ids of a mesh's vertex slots, for MotionExchange::bind.

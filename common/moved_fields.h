@@ -19,6 +19,7 @@
 
 #include "common/element_transfer.h"
 #include "common/field_set.h"
+#include "common/motion_exchange.h"
 #include "common/point.h"
 #include "common/simplex.h"
 #include "common/simplex_mesh.h"
@@ -143,8 +144,12 @@ private:
 /// The Interpolate fields of `mesh` resampled at the vertices' current positions in the mesh at
 /// `start` (the positions before the move, by vertex slot; the connectivity unchanged). Returns the
 /// number of vertices whose new position lay outside the old mesh (linear extension used).
+/// With an exchange (a part of a distributed mesh, bound to it): a shared vertex that moved across
+/// the cut lies outside its own part's old elements but inside another's; every copy takes the mean
+/// of the values of the copies that found it inside (of all copies where none did), summed in the
+/// exchange's fixed order, so the copies agree bit for bit and hold the serial value. Collective.
 template <class Mesh>
-std::size_t resample_moved_fields(Mesh& mesh, const std::vector<Point3>& start) {
+std::size_t resample_moved_fields(Mesh& mesh, const std::vector<Point3>& start, MotionExchange* exchange = nullptr) {
   constexpr int kNodes = Mesh::dim + 1;
   std::vector<int> fields;
   for (int f = 0; f < mesh.n_fields(); ++f)
@@ -154,6 +159,10 @@ std::size_t resample_moved_fields(Mesh& mesh, const std::vector<Point3>& start) 
   IncidenceWalker<Mesh> walker(mesh, start);
   std::vector<double> values(n * fields.size() * 3, 0.0);  // the new values, per (vertex, field, component)
   std::vector<char> moved(n, 0);
+  std::vector<double> inside_weight;  // with an exchange: 1 for a copy that found its vertex inside
+  std::vector<double> questions;      // ... and (key of a shared vertex, point) for those that left
+  std::vector<std::size_t> asking;    //     through the cut, by vertex
+  if (exchange) inside_weight.assign(n, 0.0);
   std::size_t outside = 0;
   for (std::size_t v = 0; v < n; ++v) {
     const int seed = walker.element_of(static_cast<int>(v));
@@ -165,12 +174,71 @@ std::size_t resample_moved_fields(Mesh& mesh, const std::vector<Point3>& start) 
     const int e = walker.locate(p, seed, lambda);
     outside += walker.outside() ? 1 : 0;
     const auto& ev = mesh.element_vertices(e);
+    if (exchange && !walker.outside()) inside_weight[v] = 1.0;
+    if (exchange && walker.outside()) {
+      // Left through the facet of the most negative coordinate: when that facet has a shared vertex
+      // (the cut), the part across may hold the point; it is asked below.
+      int worst = 0;
+      for (int i = 1; i < kNodes; ++i)
+        if (lambda[static_cast<std::size_t>(i)] < lambda[static_cast<std::size_t>(worst)]) worst = i;
+      for (int i = 0; i < kNodes; ++i) {
+        if (i == worst) continue;
+        const double key = exchange->key_of(static_cast<std::size_t>(ev[static_cast<std::size_t>(i)]));
+        if (key < 0) continue;
+        questions.insert(questions.end(), {key, p[0], p[1], p[2]});
+        asking.push_back(v);
+        break;
+      }
+    }
     for (std::size_t k = 0; k < fields.size(); ++k)
       for (int c = 0; c < 3; ++c) {
         double sum = 0;
         for (int i = 0; i < kNodes; ++i) sum += lambda[static_cast<std::size_t>(i)] * mesh.field(ev[static_cast<std::size_t>(i)], fields[k], c);
         values[(v * fields.size() + k) * 3 + static_cast<std::size_t>(c)] = sum;
       }
+  }
+  if (exchange) {
+    const std::size_t stride = fields.size() * 3;
+    std::vector<double> answers;
+    exchange->ask_other_parts(
+        questions, 4, static_cast<int>(stride),
+        [&](const double* q, double* out) {
+          const int seed = walker.element_of(static_cast<int>(exchange->slot_of(q[0])));
+          if (seed < 0) return false;
+          std::array<double, kNodes> lambda{};
+          const int e = walker.locate(Point3{q[1], q[2], q[3]}, seed, lambda);
+          if (walker.outside()) return false;
+          const auto& ev = mesh.element_vertices(e);
+          for (std::size_t k = 0; k < fields.size(); ++k)
+            for (int c = 0; c < 3; ++c) {
+              double sum = 0;
+              for (int i = 0; i < kNodes; ++i) sum += lambda[static_cast<std::size_t>(i)] * mesh.field(ev[static_cast<std::size_t>(i)], fields[k], c);
+              out[k * 3 + static_cast<std::size_t>(c)] = sum;
+            }
+          return true;
+        },
+        answers);
+    for (std::size_t a = 0; a < asking.size(); ++a) {
+      if (answers[a * (stride + 1)] != 1.0) continue;
+      const std::size_t v = asking[a];
+      inside_weight[v] = 1.0;
+      --outside;
+      for (std::size_t j = 0; j < stride; ++j) values[v * stride + j] = answers[a * (stride + 1) + 1 + j];
+    }
+    std::vector<double> weight(n), inside_sum(values.size()), count(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      weight[v] = inside_weight[v];
+      count[v] = moved[v] ? 1.0 : 0.0;
+      for (std::size_t j = 0; j < stride; ++j) inside_sum[v * stride + j] = inside_weight[v] * values[v * stride + j];
+    }
+    exchange->sum_shared(weight.data(), n, 1);
+    exchange->sum_shared(inside_sum.data(), n, static_cast<int>(stride));
+    exchange->sum_shared(count.data(), n, 1);
+    exchange->sum_shared(values.data(), n, static_cast<int>(stride));
+    for (std::size_t v = 0; v < n; ++v)
+      if (moved[v])
+        for (std::size_t j = 0; j < stride; ++j)
+          values[v * stride + j] = weight[v] > 0.0 ? inside_sum[v * stride + j] / weight[v] : values[v * stride + j] / count[v];
   }
   for (std::size_t v = 0; v < n; ++v)
     if (moved[v])
@@ -388,8 +456,8 @@ ElementTransferReport transfer_element_fields(const Mesh& from, Mesh& to, const 
 /// (resample_moved_fields), the conserved element fields keeping each element's integral
 /// (keep_moved_element_integrals, common/element_transfer.h).
 template <class Mesh>
-void carry_fields_through_move(Mesh& mesh, const std::vector<Point3>& start) {
-  resample_moved_fields(mesh, start);
+void carry_fields_through_move(Mesh& mesh, const std::vector<Point3>& start, MotionExchange* exchange = nullptr) {
+  resample_moved_fields(mesh, start, exchange);
   keep_moved_element_integrals(mesh, start);
 }
 

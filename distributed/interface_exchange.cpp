@@ -18,7 +18,8 @@ InterfaceExchange::InterfaceExchange(const std::vector<std::int64_t>& global_ids
   std::vector<std::size_t> order(global_ids.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return global_ids[a] < global_ids[b]; });
-  std::vector<std::int64_t> sorted(order.size());
+  std::vector<std::int64_t>& sorted = gids_;
+  sorted.resize(order.size());
   stable_.resize(order.size());
   for (std::size_t i = 0; i < order.size(); ++i) {
     sorted[i] = global_ids[order[i]];
@@ -110,6 +111,62 @@ void InterfaceExchange::bind(const std::vector<std::int64_t>& vertex_ids) {
   // A shared vertex is frozen (never removed): every one is in the mesh.
   for (std::int64_t slot : slot_)
     if (slot < 0) throw InternalError("a shared vertex of a part is missing from its mesh");
+  gid_to_slot_.clear();
+  slot_to_gid_.clear();
+  for (std::size_t i = 0; i < slot_.size(); ++i) {
+    gid_to_slot_.emplace(gids_[i], slot_[i]);
+    slot_to_gid_.emplace(slot_[i], gids_[i]);
+  }
+}
+
+double InterfaceExchange::key_of(std::size_t slot) const {
+  const auto it = slot_to_gid_.find(static_cast<std::int64_t>(slot));
+  return it == slot_to_gid_.end() ? -1.0 : static_cast<double>(it->second);
+}
+
+std::int64_t InterfaceExchange::slot_of(double key) const {
+  const auto it = gid_to_slot_.find(static_cast<std::int64_t>(key));
+  return it == gid_to_slot_.end() ? -1 : it->second;
+}
+
+void InterfaceExchange::ask_other_parts(const std::vector<double>& queries, int query_stride, int answer_stride,
+                                        const std::function<bool(const double* question, double* out)>& answer, std::vector<double>& answers) {
+  const std::size_t qs = static_cast<std::size_t>(query_stride), as = static_cast<std::size_t>(answer_stride);
+  const std::size_t n = queries.size() / qs;
+  // Every question to every neighbour (a part that does not hold the key says no).
+  const int P = comm_.size();
+  std::vector<std::vector<char>> send(static_cast<std::size_t>(P));
+  if (n > 0)
+    for (int q : ranks_) ByteWriter(send[static_cast<std::size_t>(q)]).put_array(queries.data(), queries.size());
+  const std::vector<std::vector<char>> asked = comm_.exchange(send);
+  std::vector<std::vector<char>> reply(static_cast<std::size_t>(P));
+  std::vector<double> question(qs), out(as);
+  for (int q = 0; q < P; ++q) {
+    const std::vector<char>& b = asked[static_cast<std::size_t>(q)];
+    if (b.empty()) continue;
+    const std::size_t m = b.size() / (sizeof(double) * qs);
+    ByteReader r(b);
+    ByteWriter w(reply[static_cast<std::size_t>(q)]);
+    for (std::size_t k = 0; k < m; ++k) {
+      r.get_array(question.data(), qs);
+      std::fill(out.begin(), out.end(), 0.0);
+      const bool ok = slot_of(question[0]) >= 0 && answer(question.data(), out.data());
+      w.put<double>(ok ? 1.0 : 0.0);
+      w.put_array(out.data(), as);
+    }
+  }
+  const std::vector<std::vector<char>> replies = comm_.exchange(reply);
+  answers.assign(n * (as + 1), 0.0);
+  std::vector<double> got(as + 1);
+  for (int q : ranks_) {  // ascending: the lowest rank that answered wins
+    const std::vector<char>& b = replies[static_cast<std::size_t>(q)];
+    if (b.empty()) continue;
+    ByteReader r(b);
+    for (std::size_t k = 0; k < n; ++k) {
+      r.get_array(got.data(), as + 1);
+      if (got[0] == 1.0 && answers[k * (as + 1)] == 0.0) std::copy(got.begin(), got.end(), answers.begin() + static_cast<std::ptrdiff_t>(k * (as + 1)));
+    }
+  }
 }
 
 template <class Combine>

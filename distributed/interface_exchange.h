@@ -17,6 +17,7 @@
 #include "common/motion_exchange.h"
 
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace evomesh::distributed {
@@ -42,6 +43,10 @@ public:
   double max(double value) override;
   double min(double value) override;
   double sum(double value) override;
+  double key_of(std::size_t slot) const override;
+  std::int64_t slot_of(double key) const override;
+  void ask_other_parts(const std::vector<double>& queries, int query_stride, int answer_stride,
+                       const std::function<bool(const double* question, double* out)>& answer, std::vector<double>& answers) override;
 
   /// The ranks this part shares vertices with, ascending.
   const std::vector<int>& neighbours() const { return ranks_; }
@@ -53,12 +58,14 @@ private:
 
   const Communicator& comm_;
   int interface_tag_;
+  std::vector<std::int64_t> gids_;           // per shared vertex i: its global id, ascending
   std::vector<std::int64_t> stable_;         // per shared vertex i (by global id): its stable id
   std::vector<std::int64_t> slot_;           // per shared vertex: its slot after bind, -1 if absent
   std::vector<int> ranks_;                   // the neighbours, ascending
   std::vector<std::vector<std::size_t>> lists_;  // per neighbour: the shared vertices i it holds, by global id
   std::vector<std::vector<double>> send_, receive_;
   std::vector<double> combined_;
+  std::unordered_map<std::int64_t, std::int64_t> gid_to_slot_, slot_to_gid_;  // after bind
 };
 
 }  // namespace evomesh::distributed

@@ -207,6 +207,8 @@ std::vector<int> live_vertices(const core3d::TetMesh& m) {
   return v;
 }
 double linear(const Point3& p) { return 2 * p[0] - p[1] + 0.5 * p[2]; }
+double field_of(const core2d::TriMesh& m, core2d::VertexHandle v, int f) { return m.field(v, f)[0]; }
+double field_of(const core3d::TetMesh& m, int v, int f) { return m.field(v, f, 0); }
 
 // The test file as a mesh with uniform rho = size and the linear field "f" (Interpolate).
 template <class Mesh>
@@ -443,16 +445,23 @@ std::vector<double> move_both_ways(const std::string& file, int tag, double dx, 
   BoundaryMotion motion;
   motion.set(tag, TagMotion::translation_by(dx, 0.0));
   std::vector<Point3> serial_points;
+  std::vector<double> serial_field;  // "g", a field of space that is not linear
   double serial_substeps = 0, serial_reached = 0;
   if (comm.rank() == 0) {
     std::vector<std::string> warnings;
     Mesh mesh = Mesh::from_data(read_gmsh_file(std::string(EVOMESH_TEST_DATA) + file, warnings), warnings);
+    const int g = mesh.add_field(FieldInfo{"g", 1, TransferRule::Interpolate});
+    for (const auto v : live_vertices(mesh)) {
+      const Point3 p = position(mesh, v);
+      set_field(mesh, v, g, p[0] * p[0] + 3 * p[1] * p[1] + p[2] * p[2]);
+    }
     whole = mesh.to_data();
     MeshMover<Mesh> mover(mesh, motion, options);
     mover.run();
     serial_substeps = static_cast<double>(mover.n_substeps());
     serial_reached = mover.reached();
     serial_points = positions(mesh);
+    for (const auto v : live_vertices(mesh)) serial_field.push_back(field_of(mesh, v, g));
   }
   DistributedOptions d;
   d.iterations = d.max_iterations = 1;
@@ -471,14 +480,31 @@ std::vector<double> move_both_ways(const std::string& file, int tag, double dx, 
   Part part = distribute(whole, d, comm);
   part = adapt_distributed<Mesh>(std::move(part), none, d, comm, nullptr, first);  // (migration would refuse parted copies)
   const Part gathered = gather(part, comm, 0);
-  double worst = 0.0;
-  if (comm.rank() == 0)
-    for (std::size_t v = 0; v < gathered.data.n_points(); ++v) {
+  double worst = 0.0, worst_field = 0.0, n_off = 0.0, n_compared = 0.0;
+  if (comm.rank() == 0) {
+    const PointField* g = nullptr;
+    for (const PointField& f : gathered.data.point_fields)
+      if (f.name == "g") g = &f;
+    if (!g) worst_field = std::numeric_limits<double>::infinity();
+    // (a vertex of the moving body's boundary leaves the old mesh: its value is the linear extension
+    // of whichever element its walk ended in, serially too; those are not compared)
+    std::vector<char> on_body(gathered.data.n_points(), 0);
+    for (std::size_t f = 0; f < gathered.data.n_facets(); ++f)
+      if (gathered.data.facet_tags[f] == tag)
+        for (int k = 0; k < Mesh::dim; ++k) on_body[static_cast<std::size_t>(gathered.data.facets[f * Mesh::dim + static_cast<std::size_t>(k)])] = 1;
+    for (std::size_t v = 0; g && v < gathered.data.n_points(); ++v) {
       const Point3& a = gathered.data.points[v];
-      const Point3& b = serial_points[static_cast<std::size_t>(gathered.global_ids[v])];
+      const std::size_t id = static_cast<std::size_t>(gathered.global_ids[v]);
+      const Point3& b = serial_points[id];
       worst = std::max(worst, std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]));
+      const double dd = std::fabs(g->values[v * static_cast<std::size_t>(g->components)] - serial_field[id]);
+      if (on_body[v]) continue;
+      worst_field = std::max(worst_field, dd);
+      n_compared += 1.0;
+      n_off += dd > 1e-9 ? 1.0 : 0.0;
     }
-  std::vector<double> figures = {worst, substeps, serial_substeps, reached, serial_reached};
+  }
+  std::vector<double> figures = {worst, substeps, serial_substeps, reached, serial_reached, worst_field, n_off / std::max(1.0, n_compared)};
   std::vector<char> b;
   ByteWriter(b).put_array(figures.data(), figures.size());
   comm.broadcast(b, 0);
@@ -490,10 +516,16 @@ std::vector<double> move_both_ways(const std::string& file, int tag, double dx, 
 TEST_CASE("the distributed Jacobi movement is the serial scheme: the same sub-steps, the same points to rounding") {
   evomesh_test::FloatingPointTrap trap;
   const std::vector<double> f = move_both_ways<core2d::TriMesh>("/core2d/inclusion.msh", 5, 0.15);
-  INFO("largest distance " << f[0] << ", substeps " << f[1] << " (serial " << f[2] << "), reached " << f[3] << " (serial " << f[4] << ")");
+  INFO("largest distance " << f[0] << ", substeps " << f[1] << " (serial " << f[2] << "), reached " << f[3] << " (serial " << f[4]
+                            << "), field g off by " << f[5] << " at a share " << f[6] << " of the vertices");
   CHECK(f[0] <= 1e-12);
   CHECK(f[1] == f[2]);
   CHECK(f[3] == f[4]);
+  // A field of space that is not linear: a vertex that moved across the cut takes the value of the
+  // part whose old elements hold it (extrapolated from its own side: 2e-3 to 1.4e-2 off before). On
+  // 4 ranks a few vertices cross a whole part (0.8% at most), and keep their own part's extension.
+  if (Communicator().size() <= 2) CHECK(f[5] <= 1e-12);
+  CHECK(f[6] <= 0.01);
 }
 
 namespace {
@@ -673,22 +705,32 @@ TEST_CASE("the distributed Laplace (eq 5) and elastic (eqs 6-9) movements, CG ac
       const std::vector<double> f = three ? move_both_ways<core3d::TetMesh>("/core3d/sphere_hole.msh", 4, 0.1, scheme)
                                           : move_both_ways<core2d::TriMesh>("/core2d/inclusion.msh", 5, 0.15, scheme);
       INFO((scheme == MotionScheme::Laplace ? "Laplace " : "elasticity ") << (three ? "3D" : "2D") << ": largest distance " << f[0] << ", substeps "
-                                                                           << f[1] << " (serial " << f[2] << "), reached " << f[3] << " (serial " << f[4] << ")");
+                                                                           << f[1] << " (serial " << f[2] << "), reached " << f[3] << " (serial " << f[4] << "), field g off by " << f[5] << " at a share " << f[6] << " of the vertices");
       // (CG to a relative residual of 1e-10 against the serial direct solve in 2D, CG with
       // incomplete Cholesky to the same residual in 3D)
       CHECK(f[0] <= 1e-8);
       CHECK(f[1] == f[2]);
       CHECK(f[3] == f[4]);
+      // The field g: at points 1e-8 apart on one rank; across the ranks a walk that the sphere's hole
+      // stops (3D: the serial walk from another element goes round it) or that crosses a whole part
+      // keeps its part's extension (0.2% of the vertices on 2 ranks, 0.8% on 4).
+      if (Communicator().size() == 1) CHECK(f[5] <= 1e-7);
+      CHECK(f[6] <= 0.01);
     }
 }
 
 TEST_CASE("the distributed Jacobi movement in 3D is the serial scheme: a sphere moved in its box") {
   evomesh_test::FloatingPointTrap trap;
   const std::vector<double> f = move_both_ways<core3d::TetMesh>("/core3d/sphere_hole.msh", 4, 0.1);
-  INFO("largest distance " << f[0] << ", substeps " << f[1] << " (serial " << f[2] << "), reached " << f[3] << " (serial " << f[4] << ")");
+  INFO("largest distance " << f[0] << ", substeps " << f[1] << " (serial " << f[2] << "), reached " << f[3] << " (serial " << f[4]
+                            << "), field g off by " << f[5] << " at a share " << f[6] << " of the vertices");
   CHECK(f[0] <= 1e-12);
   CHECK(f[1] == f[2]);
   CHECK(f[3] == f[4]);
+  // The field g as in 2D; a walk the sphere's hole stops keeps its part's extension (the serial
+  // walk, from another element, goes round it): one vertex on 2 ranks.
+  if (Communicator().size() == 1) CHECK(f[5] <= 1e-12);
+  CHECK(f[6] <= 0.01);
 }
 TEST_CASE("the distributed dynamic cycle in 3D: a sphere moved three cycles in its box, one conforming mesh") {
   evomesh_test::FloatingPointTrap trap;
