@@ -142,10 +142,9 @@ struct ElasticMotion<Dim>::Impl {
       }
     }
     exchange->sum_shared(b.data(), n, Dim);
-    const int cap = options.max_iterations > 0 ? options.max_iterations : static_cast<int>(2 * exchange->sum(static_cast<double>(Dim * t.n_unknowns())) + 10);
     const SharedCgResult result = shared_cg(
         t.unknown2vertex, Dim, share, *exchange, b, xi, work, [&](const std::vector<double>& x, std::vector<double>& y) { product(x, y); },
-        [&](const std::vector<double>& r, std::vector<double>& z) { precondition(r, z); }, options.tolerance, cap);
+        [&](const std::vector<double>& r, std::vector<double>& z) { precondition(r, z); }, options.tolerance, options.max_iterations);
     for (std::size_t k = 0; k < t.n_unknowns(); ++k) {
       const std::size_t v = static_cast<std::size_t>(t.unknown2vertex[k]);
       for (std::size_t a = 0; a < static_cast<std::size_t>(Dim); ++a) x[Dim * k + a] = xi[Dim * v + a];

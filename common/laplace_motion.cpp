@@ -86,13 +86,12 @@ struct LaplaceMotion<Dim>::Impl {
       xi[static_cast<std::size_t>(t.unknown2vertex[k])] = u[static_cast<std::size_t>(t.unknown2vertex[k])][c];
     }
     exchange->sum_shared(b.data(), n, 1);
-    const int cap = options.max_iterations > 0 ? options.max_iterations : static_cast<int>(2 * exchange->sum(static_cast<double>(t.n_unknowns())) + 10);
     const SharedCgResult result = shared_cg(
         t.unknown2vertex, 1, share, *exchange, b, xi, work, [&](const std::vector<double>& x, std::vector<double>& y) { product(x, y); },
         [&](const std::vector<double>& r, std::vector<double>& z) {
           for (int v : t.unknown2vertex) z[static_cast<std::size_t>(v)] = r[static_cast<std::size_t>(v)] / diagonal[static_cast<std::size_t>(v)];
         },
-        options.tolerance, cap);
+        options.tolerance, options.max_iterations);
     for (int v : t.unknown2vertex) u[static_cast<std::size_t>(v)][c] = xi[static_cast<std::size_t>(v)];
     report.cg_iterations = result.iterations;
     report.residual = std::max(report.residual, result.residual);

@@ -144,10 +144,11 @@ private:
 /// The Interpolate fields of `mesh` resampled at the vertices' current positions in the mesh at
 /// `start` (the positions before the move, by vertex slot; the connectivity unchanged). Returns the
 /// number of vertices whose new position lay outside the old mesh (linear extension used).
-/// With an exchange (a part of a distributed mesh, bound to it): a shared vertex that moved across
-/// the cut lies outside its own part's old elements but inside another's; every copy takes the mean
-/// of the values of the copies that found it inside (of all copies where none did), summed in the
-/// exchange's fixed order, so the copies agree bit for bit and hold the serial value. Collective.
+/// With an exchange (a part of a distributed mesh, bound to it): a vertex whose walk left its part's
+/// old elements through the cut is placed by the part across (MotionExchange::ask_other_parts, from
+/// the shared vertex of the facet it left by); then every copy of a shared vertex takes the mean of
+/// the values of the copies that placed it inside (of all copies where none did), summed in the
+/// exchange's fixed order, so the copies agree bit for bit. Collective.
 template <class Mesh>
 std::size_t resample_moved_fields(Mesh& mesh, const std::vector<Point3>& start, MotionExchange* exchange = nullptr) {
   constexpr int kNodes = Mesh::dim + 1;
@@ -156,8 +157,19 @@ std::size_t resample_moved_fields(Mesh& mesh, const std::vector<Point3>& start, 
     if (mesh.field_info(f).rule == TransferRule::Interpolate) fields.push_back(f);
   if (fields.empty()) return 0;
   const std::size_t n = mesh.n_vertex_slots();
+  const std::size_t stride = fields.size() * 3;
   IncidenceWalker<Mesh> walker(mesh, start);
-  std::vector<double> values(n * fields.size() * 3, 0.0);  // the new values, per (vertex, field, component)
+  std::vector<double> values(n * stride, 0.0);  // the new values, per (vertex, field, component)
+  // The old fields at a point of element e (weights lambda), into out[stride].
+  const auto interpolate = [&](int e, const std::array<double, kNodes>& lambda, double* out) {
+    const auto& ev = mesh.element_vertices(e);
+    for (std::size_t k = 0; k < fields.size(); ++k)
+      for (int c = 0; c < 3; ++c) {
+        double sum = 0;
+        for (int i = 0; i < kNodes; ++i) sum += lambda[static_cast<std::size_t>(i)] * mesh.field(ev[static_cast<std::size_t>(i)], fields[k], c);
+        out[k * 3 + static_cast<std::size_t>(c)] = sum;
+      }
+  };
   std::vector<char> moved(n, 0);
   std::vector<double> inside_weight;  // with an exchange: 1 for a copy that found its vertex inside
   std::vector<double> questions;      // ... and (key of a shared vertex, point) for those that left
@@ -173,9 +185,10 @@ std::size_t resample_moved_fields(Mesh& mesh, const std::vector<Point3>& start, 
     std::array<double, kNodes> lambda{};
     const int e = walker.locate(p, seed, lambda);
     outside += walker.outside() ? 1 : 0;
-    const auto& ev = mesh.element_vertices(e);
+    interpolate(e, lambda, &values[v * stride]);
     if (exchange && !walker.outside()) inside_weight[v] = 1.0;
     if (exchange && walker.outside()) {
+      const auto& ev = mesh.element_vertices(e);
       // Left through the facet of the most negative coordinate: when that facet has a shared vertex
       // (the cut), the part across may hold the point; it is asked below.
       int worst = 0;
@@ -190,15 +203,8 @@ std::size_t resample_moved_fields(Mesh& mesh, const std::vector<Point3>& start, 
         break;
       }
     }
-    for (std::size_t k = 0; k < fields.size(); ++k)
-      for (int c = 0; c < 3; ++c) {
-        double sum = 0;
-        for (int i = 0; i < kNodes; ++i) sum += lambda[static_cast<std::size_t>(i)] * mesh.field(ev[static_cast<std::size_t>(i)], fields[k], c);
-        values[(v * fields.size() + k) * 3 + static_cast<std::size_t>(c)] = sum;
-      }
   }
   if (exchange) {
-    const std::size_t stride = fields.size() * 3;
     std::vector<double> answers;
     exchange->ask_other_parts(
         questions, 4, static_cast<int>(stride),
@@ -208,13 +214,7 @@ std::size_t resample_moved_fields(Mesh& mesh, const std::vector<Point3>& start, 
           std::array<double, kNodes> lambda{};
           const int e = walker.locate(Point3{q[1], q[2], q[3]}, seed, lambda);
           if (walker.outside()) return false;
-          const auto& ev = mesh.element_vertices(e);
-          for (std::size_t k = 0; k < fields.size(); ++k)
-            for (int c = 0; c < 3; ++c) {
-              double sum = 0;
-              for (int i = 0; i < kNodes; ++i) sum += lambda[static_cast<std::size_t>(i)] * mesh.field(ev[static_cast<std::size_t>(i)], fields[k], c);
-              out[k * 3 + static_cast<std::size_t>(c)] = sum;
-            }
+          interpolate(e, lambda, out);
           return true;
         },
         answers);
@@ -225,25 +225,29 @@ std::size_t resample_moved_fields(Mesh& mesh, const std::vector<Point3>& start, 
       --outside;
       for (std::size_t j = 0; j < stride; ++j) values[v * stride + j] = answers[a * (stride + 1) + 1 + j];
     }
-    std::vector<double> weight(n), inside_sum(values.size()), count(n);
+    // Per vertex: (copies inside, copies, their values' sums inside, all their values' sums).
+    const std::size_t row = 2 + 2 * stride;
+    std::vector<double> sums(n * row);
     for (std::size_t v = 0; v < n; ++v) {
-      weight[v] = inside_weight[v];
-      count[v] = moved[v] ? 1.0 : 0.0;
-      for (std::size_t j = 0; j < stride; ++j) inside_sum[v * stride + j] = inside_weight[v] * values[v * stride + j];
+      double* s = &sums[v * row];
+      s[0] = inside_weight[v];
+      s[1] = moved[v] ? 1.0 : 0.0;
+      for (std::size_t j = 0; j < stride; ++j) {
+        s[2 + j] = inside_weight[v] * values[v * stride + j];
+        s[2 + stride + j] = values[v * stride + j];
+      }
     }
-    exchange->sum_shared(weight.data(), n, 1);
-    exchange->sum_shared(inside_sum.data(), n, static_cast<int>(stride));
-    exchange->sum_shared(count.data(), n, 1);
-    exchange->sum_shared(values.data(), n, static_cast<int>(stride));
-    for (std::size_t v = 0; v < n; ++v)
-      if (moved[v])
-        for (std::size_t j = 0; j < stride; ++j)
-          values[v * stride + j] = weight[v] > 0.0 ? inside_sum[v * stride + j] / weight[v] : values[v * stride + j] / count[v];
+    exchange->sum_shared(sums.data(), n, static_cast<int>(row));
+    for (std::size_t v = 0; v < n; ++v) {
+      if (!moved[v]) continue;
+      const double* s = &sums[v * row];
+      for (std::size_t j = 0; j < stride; ++j) values[v * stride + j] = s[0] > 0.0 ? s[2 + j] / s[0] : s[2 + stride + j] / s[1];
+    }
   }
   for (std::size_t v = 0; v < n; ++v)
     if (moved[v])
       for (std::size_t k = 0; k < fields.size(); ++k)
-        for (int c = 0; c < 3; ++c) mesh.field(static_cast<int>(v), fields[k], c) = values[(v * fields.size() + k) * 3 + static_cast<std::size_t>(c)];
+        for (int c = 0; c < 3; ++c) mesh.field(static_cast<int>(v), fields[k], c) = values[v * stride + k * 3 + static_cast<std::size_t>(c)];
   return outside;
 }
 

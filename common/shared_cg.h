@@ -49,12 +49,14 @@ inline double shared_dot(const std::vector<int>& unknowns, std::size_t stride, c
   return exchange.sum(sum);
 }
 
-/// Solves K x = b from the x given, to the relative residual `tolerance` or `cap` iterations.
-/// product(x, y): y = K x summed over the parts; precondition(r, z): z = M^-1 r on the unknowns.
+/// Solves K x = b from the x given, to the relative residual `tolerance` or `max_iterations`
+/// iterations (0: twice the whole mesh's unknowns, plus 10). product(x, y): y = K x summed over the
+/// parts; precondition(r, z): z = M^-1 r on the unknowns.
 template <class Product, class Precondition>
 SharedCgResult shared_cg(const std::vector<int>& unknowns, std::size_t stride, const std::vector<double>& share, MotionExchange& exchange,
                          const std::vector<double>& b, std::vector<double>& x, SharedCgWork& w, Product&& product,
-                         Precondition&& precondition, double tolerance, int cap) {
+                         Precondition&& precondition, double tolerance, int max_iterations) {
+  const int cap = max_iterations > 0 ? max_iterations : static_cast<int>(2 * exchange.sum(static_cast<double>(stride * unknowns.size())) + 10);
   const auto dot = [&](const std::vector<double>& u, const std::vector<double>& v) { return shared_dot(unknowns, stride, share, exchange, u, v); };
   const auto each = [&](auto&& f) {
     for (int v : unknowns)

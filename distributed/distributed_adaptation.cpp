@@ -212,10 +212,7 @@ bool unfinished_element(const MeshData& d, const PointField* rho, std::size_t e,
   const double uu = dot3(u, u), vv = dot3(v, v), ww = dot3(w, w);
   const P3 x = {(uu * vw[0] + vv * wu[0] + ww * uv[0]) / (2 * det), (uu * vw[1] + vv * wu[1] + ww * uv[1]) / (2 * det),
                 (uu * vw[2] + vv * wu[2] + ww * uv[2]) / (2 * det)};
-  if (!rho) return false;
-  const double bound = (1.0 + 1e-9) * o.size_factor * mean_rho(d, rho, e);
-  if (!(std::sqrt(dot3(x, x)) > bound * std::sqrt(6.0) / 4.0)) return false;
-  return true;
+  return rho && std::sqrt(dot3(x, x)) > (1.0 + 1e-9) * o.size_factor * mean_rho(d, rho, e) * std::sqrt(6.0) / 4.0;
 }
 
 // How a part's mesh of each dimension is locked and read back.
