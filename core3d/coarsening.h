@@ -13,10 +13,11 @@
 // What stops coarsening in 3D is the length bound of the collapse rather than the marker: no collapse
 // creates an edge longer than max_edge_factor = 1.3 rho (CollapseOptions), so the Enricher (which
 // splits boundary edges above 1.35 rho and refines tetrahedra larger than the regular one of edge
-// 1.2 rho) does not undo it. Without the bound (2D's rule alone, size_factor 0.9), coarsening the box
+// 1.2 rho with an edge above 1.44 rho) does not undo it. Without the bound (2D's rule alone, size_factor 0.9), coarsening the box
 // enriched at rho 0.25 to the same rho and enriching again took it from 1570 to 2366 tetrahedra; with
 // it, three such passes stay within 1384-1747. The marker is correspondingly wide (1.1): the box
-// refined at rho 0.1 coarsened to 0.25 ends with a mean edge of 0.218 (0.195 at size_factor 0.9).
+// refined at rho 0.1 coarsened to 0.25 ends with a mean edge of 0.215 (0.218 when the enrichment
+// refined by the circumradius alone; 0.195 at size_factor 0.9).
 //
 // The collapse of each edge (both directions and, for two interior vertices, the midpoint), its
 // legality and the boundary classification it keeps (core3d/features.h) are core3d/edge_collapse.h.

@@ -22,11 +22,23 @@ double distance(const Point3& p, const Point3& q) {
   return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
 }
 
+double mean_rho(const TetMesh& mesh, int t) {
+  double rho = 0;
+  for (int v : mesh.tet(t)) rho += 0.25 * mesh.rho(v);
+  return rho;
+}
+
+// The size test (enrichment.h): above 1 when both the circumradius and the longest edge are too large.
+double size_ratio_of(const TetrahedronQuality& q, double rho, const EnrichmentOptions& o) {
+  if (o.size_edge_factor == 0) return q.circumradius / (o.size_factor * rho * kRegularRadius);
+  return std::min(q.circumradius / (o.size_factor * rho * kRegularRadius), q.longest_edge / (o.size_edge_factor * o.size_factor * rho));
+}
+
 }  // namespace
 
 Enricher::Enricher(TetMesh& mesh, const EnrichmentOptions& options, OperationObserver* observer, const char* stage)
     : mesh_(mesh), options_(options), observer_(observer), stage_(stage), inserter_(mesh) {
-  EVOMESH_ASSERT(options.size_factor > 0 && options.boundary_factor > 0 && options.max_radius_edge > 0);
+  EVOMESH_ASSERT(options.size_factor > 0 && options.size_edge_factor >= 0 && options.boundary_factor > 0 && options.max_radius_edge > 0);
   for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t) {
     if (mesh.is_deleted(t)) continue;
     for (int v : mesh.tet(t)) EVOMESH_ASSERT_MSG(mesh.rho(v) > 0, "enrichment needs rho > 0 at every vertex");
@@ -36,19 +48,20 @@ Enricher::Enricher(TetMesh& mesh, const EnrichmentOptions& options, OperationObs
     if (!mesh.is_deleted(t)) push_tet(t);
 }
 
-double Enricher::size_bound(int t) const {
-  double rho = 0;
-  for (int v : mesh_.tet(t)) rho += 0.25 * mesh_.rho(v);
-  return options_.size_factor * rho * kRegularRadius;
+double Enricher::size_bound(int t) const { return options_.size_factor * mean_rho(mesh_, t) * kRegularRadius; }
+
+double Enricher::size_ratio(int t) const {
+  const auto x = mesh_.tet_points(t);
+  const TetrahedronQuality q = tetrahedron_quality(x[0], x[1], x[2], x[3]);
+  return size_ratio_of(q, mean_rho(mesh_, t), options_);
 }
 
 double Enricher::tet_priority(int t, double* circumradius) const {
   const auto x = mesh_.tet_points(t);
   const TetrahedronQuality q = tetrahedron_quality(x[0], x[1], x[2], x[3]);
   *circumradius = q.circumradius;
-  double rho = 0;
-  for (int v : mesh_.tet(t)) rho += 0.25 * mesh_.rho(v);
-  const double size_ratio = q.circumradius / size_bound(t);
+  const double rho = mean_rho(mesh_, t);
+  const double size_ratio = size_ratio_of(q, rho, options_);
   double shape_ratio = q.radius_edge_ratio / options_.max_radius_edge;
   if (q.shortest_edge < options_.guard_fraction * rho) shape_ratio = 0.0;  // termination guard
   const double priority = std::max(size_ratio, shape_ratio);

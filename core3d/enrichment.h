@@ -10,7 +10,12 @@
 //     core3d/boundary_enrichment.h, whose placement each event's detail names);
 //   - a tetrahedron is too large when its circumradius exceeds size_factor * rho * sqrt(6) / 4
 //     (rho sqrt(6)/4 is the circumradius of the regular tetrahedron of edge rho; rho here is the mean
-//     of its four vertices);
+//     of its four vertices) and its longest edge exceeds size_edge_factor * size_factor * rho: a
+//     tetrahedron large by its circumradius only (edges near rho, a flattened shape) is a question of
+//     shape, left to the radius-edge bound and the sliver remover; refined for size, its circumcenter
+//     lands beside vertices already at spacing rho, and the cycle's coarsening takes it out again
+//     (without the edge test a zero-motion 3D cycle collapsed ~8,000 edges and inserted ~6,000 points
+//     per cycle on the sphere in its box, with it ~20; see the README's endurance section);
 //   - a tetrahedron is badly shaped when circumradius / shortest edge exceeds max_radius_edge
 //     (default 2, Shewchuk's bound for 3D Delaunay refinement).
 // How a tetrahedron is refined (the placements: core3d/point_placement.h): its circumcenter c is
@@ -56,6 +61,8 @@ namespace evomesh::core3d {
 
 struct EnrichmentOptions {
   double size_factor = 1.2;       // too large when R > size_factor * rho * sqrt(6) / 4
+  double size_edge_factor = 1.2;  // ... and the longest edge > size_edge_factor * size_factor * rho
+                                  // (0: the circumradius alone, the rule before)
   double boundary_factor = 1.35;  // a boundary edge longer than boundary_factor * rho is split
   double max_radius_edge = 2.0;   // shape bound: R / shortest edge > this (Shewchuk)
   double guard_fraction = 0.05;   // termination guard, relative to rho (see above)
@@ -88,6 +95,9 @@ public:
   const SliverRemover* sliver_remover() const { return slivers_.get(); }
   /// The size bound of tetrahedron t: size_factor * (mean rho) * sqrt(6) / 4.
   double size_bound(int t) const;
+  /// How far tetrahedron t is above its size: the smaller of circumradius / size_bound(t) and
+  /// longest edge / (size_edge_factor * size_factor * mean rho); too large when above 1.
+  double size_ratio(int t) const;
 
 private:
   struct Entry {

@@ -68,13 +68,15 @@ struct MeshTraits<core3d::TetMesh> {
   static constexpr double kCoarseningSizeFactor = 1.1;
   // DensitySource::Input: rho = (mean length of a vertex's edges) / this, so that a mesh made to rho
   // reads back as rho, or near. A tetrahedral mesh refined to a uniform rho has a mean edge of
-  // 0.84 rho (evomesh's box at 0.2), but what the 3D cycle keeps depends on more than the mean: it
-  // also refines for shape and splits the boundary, so the value is the one at which a user's
-  // gmsh mesh keeps its count under the cycle: tests/data/core3d/sphere_hole.msh (5753 tetrahedra)
-  // moved 0.25 a cycle has 6707 after 3 cycles and 6417 after 5 (at 0.75: +36% and +46%; the mean
-  // edge itself would ask for 3 times the tetrahedra). evomesh's own meshes carry their rho in the
-  // file, which the commands keep (`--size-from edges` re-derives it: 30% fewer after a cycle).
-  static constexpr double kMeanEdgePerRho = 0.68;
+  // 0.94-0.96 rho (sphere_hole.msh refined at 0.12 and 0.08), and a user's gmsh mesh read with 0.9
+  // keeps its count through a cycle: tests/data/core3d/sphere_hole.msh (5753 tetrahedra) moved 0.25
+  // has 5740 after one cycle (the later cycles grow, 6554 after 3 and 7395 after 5: the grading is
+  // transported with the boundary, and the gap behind the sphere, 0.5 wide in the input, maps onto
+  // its fine rho as it widens). Until the enrichment's size test asked for a long edge too
+  // (core3d/enrichment.h) the value was 0.68: the cycle's coarsening and re-enrichment kept edges
+  // at 0.65 rho (0.42 of them within [0.7, 1.4] rho; now 0.82). evomesh's own meshes carry their
+  // rho in the file, which the commands keep (`--size-from edges` re-derives it).
+  static constexpr double kMeanEdgePerRho = 0.9;
   // estimated_elements (common/length_density.h): tetrahedra per unit of volume / rho^3 in a mesh
   // refined to rho (the regular tetrahedron's 6 sqrt(2) = 8.5 would be an exact tiling; refine makes
   // 11.9-15.6 at uniform sizes: gmsh's two volumes at 0.1 and 0.06, sphere_hole at 0.1, the two

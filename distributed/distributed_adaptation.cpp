@@ -169,8 +169,8 @@ double mean_rho(const MeshData& d, const PointField* rho, std::size_t e) {
 // An element the pipeline would still change (core2d/enrichment.h's, core3d/enrichment.h's and
 // core3d/sliver_removal.h's bounds): a triangle with an angle below its shape bound or a
 // circumradius above size_factor rho / sqrt(3); a tetrahedron with a dihedral angle below the
-// sliver removal's bound or a circumradius above size_factor rho sqrt(6) / 4 (rho the mean of its
-// corners'; a serial run leaves tetrahedra of radius-edge ratio above 2 once sliver removal is done,
+// sliver removal's bound or a circumradius above size_factor rho sqrt(6) / 4 with its longest edge
+// above size_edge_factor size_factor rho (rho the mean of its corners'; a serial run leaves tetrahedra of radius-edge ratio above 2 once sliver removal is done,
 // so that is no criterion).
 bool unfinished_element(const MeshData& d, const PointField* rho, std::size_t e, const core2d::EnrichmentOptions& o) {
   const std::int32_t* c = &d.elements[3 * e];
@@ -212,7 +212,16 @@ bool unfinished_element(const MeshData& d, const PointField* rho, std::size_t e,
   const double uu = dot3(u, u), vv = dot3(v, v), ww = dot3(w, w);
   const P3 x = {(uu * vw[0] + vv * wu[0] + ww * uv[0]) / (2 * det), (uu * vw[1] + vv * wu[1] + ww * uv[1]) / (2 * det),
                 (uu * vw[2] + vv * wu[2] + ww * uv[2]) / (2 * det)};
-  return rho && std::sqrt(dot3(x, x)) > (1.0 + 1e-9) * o.size_factor * mean_rho(d, rho, e) * std::sqrt(6.0) / 4.0;
+  if (!rho) return false;
+  const double r = mean_rho(d, rho, e);
+  double longest2 = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      const P3 ij = minus(*p[j], *p[i]);
+      longest2 = std::max(longest2, dot3(ij, ij));
+    }
+  return std::sqrt(dot3(x, x)) > (1.0 + 1e-9) * o.size_factor * r * std::sqrt(6.0) / 4.0 &&
+         std::sqrt(longest2) > (1.0 + 1e-9) * o.size_edge_factor * o.size_factor * r;
 }
 
 // How a part's mesh of each dimension is locked and read back.

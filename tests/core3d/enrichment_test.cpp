@@ -289,8 +289,7 @@ TEST_CASE("Enricher refines the box to a uniform rho 0.1", "[core3d][enrichment]
   std::size_t over = 0;
   for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t) {
     if (mesh.is_deleted(t)) continue;
-    const auto x = mesh.tet_points(t);
-    if (tetrahedron_quality(x[0], x[1], x[2], x[3]).circumradius > enricher.size_bound(t) * (1 + 1e-12)) ++over;
+    if (enricher.size_ratio(t) > 1 + 1e-12) ++over;
   }
   const DihedralStats before = dihedral_stats(mesh);
   INFO(enricher.n_insertions() << " insertions, " << enricher.n_boundary_splits() << " boundary splits, " << enricher.n_refused()

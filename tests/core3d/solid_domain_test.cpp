@@ -377,13 +377,15 @@ TEST_CASE("mesh_domain: sphere-in-box enriched to h 0.15, sliver removal include
   MesherReport report;
   const TetMesh mesh = mesh_domain(sib, MesherOptions(0.15), nullptr, &report);
   CHECK(report.n_initial_vertices == initial.n_vertices());
-  // The initial vertices stay on their surfaces (check_meshed); sliver smoothing may move one within
-  // a flat wall (one at h 0.15, z = 1), never off it, and never one of the sphere.
+  // The initial vertices stay on their surfaces (check_meshed); sliver smoothing may move a few
+  // within a flat wall or on the sphere (two of the sphere's at h 0.15), never off it.
   std::size_t moved = 0;
   for (std::size_t v = 0; v < initial.n_vertices(); ++v)
     if (mesh.point(static_cast<int>(v)) != initial.point(static_cast<int>(v))) {
       ++moved;
-      CHECK(std::abs(distance(initial.point(static_cast<int>(v)), sib.sphere_center) - sib.sphere_radius) > 1e-9);
+      const double off_before = std::abs(distance(initial.point(static_cast<int>(v)), sib.sphere_center) - sib.sphere_radius);
+      const double off_after = std::abs(distance(mesh.point(static_cast<int>(v)), sib.sphere_center) - sib.sphere_radius);
+      if (off_before < 1e-12) CHECK(off_after < 1e-12);
     }
   CHECK(moved <= initial.n_vertices() / 100);
   const DihedralStats s = check_meshed(mesh, sib, report, total_volume(initial), sphere_chord_height(initial, sib));
