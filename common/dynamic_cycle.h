@@ -84,7 +84,7 @@ struct DynamicCycleOptions {
   CoarseningOptions<Mesh> coarsening;  // ... or the element is smaller than rho
                                      // (size_factor), and the collapse rules
   typename Traits::SwapOptions swaps;  // the swap stage (3D: sliver removal, insertion forced off)
-  typename Traits::BoundaryEnrichmentOptions boundary;  // the boundary stage
+  typename Traits::BoundaryEnrichmentOptions boundary = Traits::cycle_boundary_options();  // the boundary stage
   LengthDensityOptions rho = input_grading();  // the rho stage (common/length_density.h): the
                                      // source and the user's controls (tag_size, hmin, hmax, hgrad).
                                      // Input (the default: the mesh's own grading, from its edges)

@@ -44,6 +44,10 @@ void Traits2::swap_recipe(PipelineOptions<Mesh>& options) { options.stages = {Pi
 
 Traits2::BoundaryReference Traits2::boundary_reference(const Mesh& mesh) { return BoundaryEnricher::reference(mesh); }
 
+Traits2::BoundaryEnrichmentOptions Traits2::cycle_boundary_options() {
+  return {};
+}
+
 std::unique_ptr<Traits2::BoundaryEnricher> Traits2::make_boundary_enricher(Mesh& mesh, const BoundaryEnrichmentOptions& options,
                                                                            const BoundaryReference& before, OperationObserver* observer,
                                                                            const char* stage) {

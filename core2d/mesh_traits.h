@@ -109,6 +109,8 @@ struct MeshTraits<core2d::TriMesh> {
   static std::unique_ptr<BoundaryEnricher> make_boundary_enricher(Mesh& mesh, const BoundaryEnrichmentOptions& options,
                                                                   const BoundaryReference& before, OperationObserver* observer,
                                                                   const char* stage);
+  /// The cycle's boundary stage options: the defaults.
+  static BoundaryEnrichmentOptions cycle_boundary_options();
   /// The enrich stage: CPI or Voronoi-segment insertion (core2d/enrichment.h).
   using EnrichmentOptions = core2d::EnrichmentOptions;
   using Enricher = core2d::Enricher;

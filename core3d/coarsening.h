@@ -6,7 +6,11 @@
 // SliverRemover's edge removals and face swaps, without insertions).
 //
 // Marking (the default, "coarsening to rho"): a tetrahedron is too small when even its longest edge
-// is shorter than size_factor * rho, rho the mean of its four vertices'. The dynamic cycle passes its
+// is shorter than size_factor * rho, rho the mean of its four vertices', or when its shortest edge is
+// shorter than kShortEdgeFactor = 0.7 rho (the lower end of the band [0.7, 1.4] rho that a mesh at
+// rho keeps its edges in: a tetrahedron with one long edge otherwise keeps a short one for ever; the
+// sphere moved 0.1 a cycle for 30 cycles held 8,377-9,063 tetrahedra with it, 8,544-9,582
+// without). The dynamic cycle passes its
 // own marker (a combined deformation and quality rule, paper section 8): any function of the mesh and
 // a tetrahedron returning a priority, > 0 when marked, larger first.
 //
@@ -37,7 +41,9 @@ namespace evomesh::core3d {
 /// The collapse options of coarsening: CollapseOptions{} with max_edge_factor = 1.3 (see above).
 CollapseOptions default_collapse();
 
-/// The default marker: size_factor * rho / (longest edge) when that exceeds 1.
+/// The default marker: the larger of size_factor * rho / (longest edge) and kShortEdgeFactor * rho /
+/// (shortest edge), when that exceeds 1.
+constexpr double kShortEdgeFactor = 0.7;
 CoarseningMarker<TetMesh> size_marker(double size_factor);
 
 }  // namespace evomesh::core3d

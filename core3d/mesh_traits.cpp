@@ -50,6 +50,12 @@ void Traits3::swap_recipe(PipelineOptions<Mesh>& options) {
   options.keep_rho = true;  // the insertion guard is not used: swaps only
 }
 
+Traits3::BoundaryEnrichmentOptions Traits3::cycle_boundary_options() {
+  BoundaryEnrichmentOptions options;
+  options.ratio_passes = 0;
+  return options;
+}
+
 std::unique_ptr<Traits3::BoundaryEnricher> Traits3::make_boundary_enricher(Mesh& mesh, const BoundaryEnrichmentOptions& options,
                                                                            const BoundaryReference&, OperationObserver* observer,
                                                                            const char* stage) {

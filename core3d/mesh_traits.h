@@ -116,6 +116,13 @@ struct MeshTraits<core3d::TetMesh> {
   static std::unique_ptr<BoundaryEnricher> make_boundary_enricher(Mesh& mesh, const BoundaryEnrichmentOptions& options,
                                                                   const BoundaryReference& before, OperationObserver* observer,
                                                                   const char* stage);
+  /// The cycle's boundary stage options: the size rule alone (ratio_passes 0). The paper's rule
+  /// (a face whose longest edge is twice its shortest, section 7, "future developments will seek to
+  /// enrich the boundary surface based on" its sizes) bisects long edges of stretched faces whatever
+  /// their length, and the halves are then short for rho: the sphere moved 0.1 a cycle for 30
+  /// cycles kept 9,582-8,544 tetrahedra without it against 10,310-8,723, and 0.81 of its edges within
+  /// [0.7, 1.4] rho against 0.79 (scripts/soak.sh's sphere case).
+  static BoundaryEnrichmentOptions cycle_boundary_options();
   /// The enrich stage: circumcenter insertion, then sliver removal (core3d/enrichment.h).
   using EnrichmentOptions = core3d::EnrichmentOptions;
   using Enricher = core3d::Enricher;

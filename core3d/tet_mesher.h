@@ -87,9 +87,12 @@ struct MesherOptions {
                                    // (section 3) instead of H: a graded mesh
   LaplaceOptions laplace;          // that solve
   double initial_cell_factor = 3.0;  // initial box cells about this many H on a side
-  double sphere_edge_factor = 1.15;  // every side and diagonal of the initial sphere grid at most this
-                                     // times the sphere's spacing (below enrichment's boundary_factor
-                                     // 1.35: no sphere edge needs a split for its length)
+  double sphere_edge_factor = 1.35;  // every side and diagonal of the initial sphere grid at most this
+                                     // times the sphere's spacing (enrichment's boundary_factor: no
+                                     // sphere edge needs a split for its length; at 1.15 the sides
+                                     // were 0.70 of the spacing on the median, and the cycle's
+                                     // coarsening, held by the sphere's Hausdorff bound, kept them:
+                                     // 0.40 of the sphere's edges within [0.7, 1.4] rho, now 0.89)
   bool coarsen_to_rho = false;       // step 5: after enrichment, coarsen where the mesh is finer than
                                      // rho, swap, enrich again (the initial grid carries a small
                                      // tag_size across the walls; see the header essay)

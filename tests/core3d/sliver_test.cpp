@@ -909,7 +909,8 @@ TEST_CASE("sliver removal: sphere-in-box near the sphere at H 0.05 ends within 5
   // --size 0.05 --x1 1.5, bench/README.md.)
   MesherOptions options(0.05);
   options.enrichment.remove_slivers = false;
-  options.enrichment.size_edge_factor = 0;  // the circumradius alone: the regression's mesh
+  options.enrichment.size_edge_factor = 0;  // the circumradius alone, and the sphere's finer grid
+  options.sphere_edge_factor = 1.15;         // of before: the regression's mesh
   TetMesh mesh = mesh_domain(sib, options);
   const SurfaceShape sphere = mesh.surface(4);
   REQUIRE(sphere.kind == SurfaceKind::Sphere);

@@ -254,9 +254,10 @@ TEST_CASE("the initial sphere-in-box mesh: O-grid around the sphere, exact surfa
     const TetMesh mesh = mesh_domain(sib, options);
     require_valid(mesh);
     // The grid: N x N per cube face (the smallest N with every sphere quadrilateral side and diagonal
-    // at most 1.15 h), L = round(0.25 / h) layers, box cells of max(3 h, 1 / N) along x.
+    // at most 1.35 h, MesherOptions::sphere_edge_factor), L = round(0.25 / h) layers, box cells of
+    // max(3 h, 1 / N) along x.
     const int n = static_cast<int>(std::lround(std::sqrt(tag_counts(mesh).at(4) / 12.0)));
-    CHECK(n == (h == 0.2 ? 3 : h == 0.1 ? 6 : 11));
+    CHECK(n == (h == 0.2 ? 2 : h == 0.1 ? 5 : 9));
     const int layers = static_cast<int>(std::lround(0.25 / h));
     const double cell = std::max(3 * h, 1.0 / n);
     const int n_left = static_cast<int>(std::ceil(0.25 / cell - 1e-9)), n_right = static_cast<int>(std::ceil(2.75 / cell - 1e-9));
@@ -282,7 +283,7 @@ TEST_CASE("the initial sphere-in-box mesh: O-grid around the sphere, exact surfa
         shortest = std::min(shortest, length);
       }
     }
-    CHECK(longest <= 1.15 * h);
+    CHECK(longest <= 1.35 * h);
     CHECK(shortest >= 0.4 * h);
     // Volume: the polyhedron inscribed in the sphere leaves out at most the shell of the chord height.
     const double chord = sphere_chord_height(mesh, sib);
