@@ -26,7 +26,7 @@
 # 5% (its largest after the run's first tenth over its largest within it), every mesh valid. The
 # smallest angle is compared with the first cycle's or evomesh's own floor, 30 degrees (3D: 10
 # dihedral), when the input was better (scripts/soak_check.py). Measured here (2 cores, shared):
-# each 2D case 2-5 minutes, the sphere 1000 cycles 34 minutes.
+# each 2D case 2-5 minutes, the sphere 1000 cycles 2.3 minutes (moved a diameter: 8 minutes).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 EVOMESH=${EVOMESH:-$ROOT/build/apps/evomesh}
