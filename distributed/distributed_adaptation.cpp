@@ -510,10 +510,21 @@ Part reassemble(const Part& part, const std::vector<char>& in_region, const Part
     }
   // The elements the enrichment would still refine, where a frozen vertex stopped it (elsewhere it
   // stopped by its own rules, as it does in a serial run); none for a pipeline without enrichment.
+  // And an element below the shape bound anywhere (3D: a sliver the sliver removal left, which a
+  // serial run does not leave): its corners are marked as if frozen, so that the next round adapts
+  // around it with its vertices free to move (a sliver beside the frozen interface, one ring off
+  // it, was left by the first round and its vertices kept by the next: 5.9 degrees on 4 ranks).
   const PointField* rho = rho_field(merged.data);
   *unfinished = 0;
-  for (std::size_t e = 0; e < merged.n_elements(); ++e)
-    if (enrichment && merged.band[e] && unfinished_element(merged.data, rho, e, *enrichment)) ++*unfinished;
+  const std::uint8_t all_corners = static_cast<std::uint8_t>((1u << corners) - 1u);
+  for (std::size_t e = 0; e < merged.n_elements() && enrichment; ++e) {
+    if (merged.band[e]) {
+      if (unfinished_element(merged.data, rho, e, *enrichment)) ++*unfinished;
+    } else if (unfinished_element(merged.data, nullptr, e, *enrichment)) {  // the shape test alone
+      merged.band[e] |= all_corners;
+      ++*unfinished;
+    }
+  }
   return merged;
 }
 

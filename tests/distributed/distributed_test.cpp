@@ -355,11 +355,12 @@ TEST_CASE("3D distributed refinement of the sphere in its box: the serial count 
   // The later rounds refine with a slack (distributed_adaptation.cpp): without it 1.11 of the serial
   // count on 2 ranks, every round adding tetrahedra; with it 1.046, 0.992 and 1.023 on 2, 3 and 4
   // ranks (1.008 and 0.994 on 2 and 4 before the enrichment's long-edge test, when the serial
-  // refinement made 34,046 tetrahedra from 11.8 degrees; now 27,342 from 14.5). Not yet the
-  // sliver bound everywhere: on 4 ranks a cluster of five tetrahedra of 5.9-9 degrees is left where
-  // the first round's cut meets the wall z = 0 (README, distributed adaptation).
+  // refinement made 34,046 tetrahedra from 11.8 degrees; now 27,342 from 14.5). The sliver bound:
+  // on 4 ranks the first round left five tetrahedra of 5.9-9 degrees one ring off the frozen
+  // interface where it meets the wall z = 0, and the next round kept their vertices; a sliver
+  // anywhere now frees its corners for the next round (reassemble).
   CHECK(std::fabs(o.count_ratio - 1.0) <= 0.05);
-  CHECK(o.min_angle >= (P == 4 ? 5.0 : 10.0 - 1e-6));
+  CHECK(o.min_angle >= 10.0 - 1e-6);
   CHECK(std::fabs(o.region_ratio - 1.0) <= 1e-4);  // (the sphere: the interface's chord midpoints)
 }
 
@@ -755,10 +756,11 @@ TEST_CASE("the distributed dynamic cycle in 3D: a sphere moved three cycles in i
     check_balance(r.adaptation, P);
   }
   // Not yet the serial figures (README, distributed adaptation): the count within 0.97-1.15 of the
-  // serial cycle's, and on 4 ranks a dihedral of 8.5 degrees left below the sliver bound of 10.
+  // serial cycle's (0.993 and 1.013 on 2 and 4 ranks); the sliver bound of 10 degrees held since a
+  // sliver anywhere frees its corners for the next round (8.5 degrees on 4 ranks before).
   CHECK(o.count_ratio >= 0.97);
   CHECK(o.count_ratio <= 1.15);
-  CHECK(o.min_angle >= 8.0);
+  CHECK(o.min_angle >= 10.0 - 1e-6);
 }
 
 int main(int argc, char** argv) {
