@@ -3,6 +3,7 @@
 #include "core3d/dynamic_cycle.h"
 #include "core3d/mesh_info.h"
 #include "core3d/mesh_motion.h"
+#include "core3d/pipeline.h"
 #include "core3d/tet_mesher.h"
 #include "io/mesh_io.h"
 #include "tests/support/floating_point_trap.h"
@@ -190,6 +191,44 @@ TEST_CASE("Facets of a tag with an exact smooth shape make no feature edge and s
   for (int u = 0; u < static_cast<int>(mesh.n_vertices()); ++u)
     if (u != v) CHECK(inward.point(u) == mesh.point(u));
   CHECK(snap_to_exact_surfaces(inward) == 0);  // nothing left off its shape
+}
+
+TEST_CASE("a 3D cycle that moves nothing leaves a mesh refined to its rho nearly as it is", "[cycle][user]") {
+  evomesh_test::FloatingPointTrap trap;
+  // The balance of the cycle's coarsening (a tetrahedron whose longest edge is below 1.1 rho or its
+  // shortest below 0.7 rho; no collapse makes an edge above 1.3 rho) and its enrichment (a
+  // circumradius above that of the regular tetrahedron of edge 1.2 rho with an edge above 1.44 rho):
+  // when enrichment refined by the circumradius alone, such a cycle on this mesh collapsed about
+  // 8,000 edges and inserted 6,000 points every cycle, 42,000-45,700 tetrahedra.
+  std::vector<std::string> warnings;
+  TetMesh mesh = TetMesh::from_data(read_mesh(std::string(EVOMESH_TEST_DATA) + "/core3d/sphere_hole.msh", warnings), warnings);
+  PipelineOptions<TetMesh> refine = refine_pipeline<TetMesh>();
+  refine.rho.source = DensitySource::Uniform;
+  refine.rho.uniform_length = 0.12;
+  Pipeline<TetMesh>(mesh, refine).run();
+  const double n0 = static_cast<double>(mesh.n_tets());
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::translation_by(0.0, 0.0, 0.0));
+  DynamicCycleOptions<TetMesh> options;
+  options.rho.source = DensitySource::Uniform;
+  options.rho.uniform_length = 0.12;
+  ValidatingListener listener;
+  DynamicCycle<TetMesh> cycle(mesh, motion, 4, options, nullptr, &listener);
+  REQUIRE(cycle.run());
+  const MeshInfo info = mesh_info(mesh);
+  INFO("refined " << n0 << ", after 4 cycles " << info.elements);
+  CHECK(info.valid);
+  // 27,342 -> 25,829: the first cycles coarsen what the refinement left below 0.7 rho (1,403, 280,
+  // 74 and 65 collapses; 793, 153, 40 and 41 insertions), then the mesh settles.
+  CHECK(std::abs(static_cast<double>(info.elements) - n0) < 0.08 * n0);
+  CHECK(info.min_dihedral_deg >= 10.0 - 1e-6);
+  REQUIRE(cycle.records().size() == 4);
+  for (const CycleRecord& r : cycle.records()) {
+    INFO("cycle " << r.cycle << ": " << r.collapses << " collapses, " << r.insertions << " insertions, " << r.boundary_splits << " boundary splits");
+    if (r.cycle < 3) continue;
+    CHECK(static_cast<double>(r.collapses) < 0.005 * n0);
+    CHECK(static_cast<double>(r.insertions + r.boundary_splits) < 0.005 * n0);
+  }
 }
 
 TEST_CASE("the 3D cycle with default options on a user's gmsh mesh keeps sizes near the input's", "[cycle][user]") {
