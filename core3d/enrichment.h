@@ -15,7 +15,8 @@
 //     shape, left to the radius-edge bound and the sliver remover; refined for size, its circumcenter
 //     lands beside vertices already at spacing rho, and the cycle's coarsening takes it out again
 //     (without the edge test a zero-motion 3D cycle collapsed ~8,000 edges and inserted ~6,000 points
-//     per cycle on the sphere in its box, with it ~20; see the README's endurance section);
+//     per cycle on the sphere in its box; with it, and the coarsening's short-edge mark, 65 and 41
+//     once settled: tests/core3d/dynamic_cycle_test.cpp, and the README's endurance section);
 //   - a tetrahedron is badly shaped when circumradius / shortest edge exceeds max_radius_edge
 //     (default 2, Shewchuk's bound for 3D Delaunay refinement).
 // How a tetrahedron is refined (the placements: core3d/point_placement.h): its circumcenter c is

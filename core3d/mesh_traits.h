@@ -70,11 +70,11 @@ struct MeshTraits<core3d::TetMesh> {
   // reads back as rho, or near. A tetrahedral mesh refined to a uniform rho has a mean edge of
   // 0.94-0.96 rho (sphere_hole.msh refined at 0.12 and 0.08), and a user's gmsh mesh read with 0.9
   // keeps its count through a cycle: tests/data/core3d/sphere_hole.msh (5753 tetrahedra) moved 0.25
-  // has 5740 after one cycle (the later cycles grow, 6554 after 3 and 7395 after 5: the grading is
+  // has 5420 after one cycle (the later cycles grow, 6399 after 3 and 7329 after 5: the grading is
   // transported with the boundary, and the gap behind the sphere, 0.5 wide in the input, maps onto
   // its fine rho as it widens). Until the enrichment's size test asked for a long edge too
   // (core3d/enrichment.h) the value was 0.68: the cycle's coarsening and re-enrichment kept edges
-  // at 0.65 rho (0.42 of them within [0.7, 1.4] rho; now 0.82). evomesh's own meshes carry their
+  // at 0.65 rho (0.42 of them within [0.7, 1.4] rho; now 0.85). evomesh's own meshes carry their
   // rho in the file, which the commands keep (`--size-from edges` re-derives it).
   static constexpr double kMeanEdgePerRho = 0.9;
   // estimated_elements (common/length_density.h): tetrahedra per unit of volume / rho^3 in a mesh

@@ -1302,7 +1302,7 @@ TEST_CASE("a 3D sphere-in-box read from a file: move adapts and keeps its count"
     CHECK(info.at("valid").boolean);
     CHECK(info.num("min_dihedral_deg") >= 5.0);
     CHECK(info.num("max_dihedral_deg") <= 175.0);
-    // 5740 after the first cycle; then the count grows (6554 after 3, 7395 after 5): the grading is
+    // 5420 after the first cycle; then the count grows (6399 after 3, 7329 after 5): the grading is
     // transported with the boundary (common/reference_grading.h) and the gap behind the sphere, 0.5
     // wide in the input, keeps its fine rho as it widens.
     CHECK(info.num("elements") >= 0.75 * n0);
