@@ -28,13 +28,13 @@ double mean_rho(const TetMesh& mesh, int t) {
   return rho;
 }
 
-// The size test (enrichment.h): above 1 when both the circumradius and the longest edge are too large.
-double size_ratio_of(const TetrahedronQuality& q, double rho, const EnrichmentOptions& o) {
-  if (o.size_edge_factor == 0) return q.circumradius / (o.size_factor * rho * kRegularRadius);
-  return std::min(q.circumradius / (o.size_factor * rho * kRegularRadius), q.longest_edge / (o.size_edge_factor * o.size_factor * rho));
-}
-
 }  // namespace
+
+double tetrahedron_size_ratio(const TetrahedronQuality& q, double rho, const EnrichmentOptions& o) {
+  const double by_radius = q.circumradius / (o.size_factor * rho * kRegularRadius);
+  if (o.size_edge_factor == 0) return by_radius;
+  return std::min(by_radius, q.longest_edge / (o.size_edge_factor * o.size_factor * rho));
+}
 
 Enricher::Enricher(TetMesh& mesh, const EnrichmentOptions& options, OperationObserver* observer, const char* stage)
     : mesh_(mesh), options_(options), observer_(observer), stage_(stage), inserter_(mesh) {
@@ -53,7 +53,7 @@ double Enricher::size_bound(int t) const { return options_.size_factor * mean_rh
 double Enricher::size_ratio(int t) const {
   const auto x = mesh_.tet_points(t);
   const TetrahedronQuality q = tetrahedron_quality(x[0], x[1], x[2], x[3]);
-  return size_ratio_of(q, mean_rho(mesh_, t), options_);
+  return tetrahedron_size_ratio(q, mean_rho(mesh_, t), options_);
 }
 
 double Enricher::tet_priority(int t, double* circumradius) const {
@@ -61,7 +61,7 @@ double Enricher::tet_priority(int t, double* circumradius) const {
   const TetrahedronQuality q = tetrahedron_quality(x[0], x[1], x[2], x[3]);
   *circumradius = q.circumradius;
   const double rho = mean_rho(mesh_, t);
-  const double size_ratio = size_ratio_of(q, rho, options_);
+  const double size_ratio = tetrahedron_size_ratio(q, rho, options_);
   double shape_ratio = q.radius_edge_ratio / options_.max_radius_edge;
   if (q.shortest_edge < options_.guard_fraction * rho) shape_ratio = 0.0;  // termination guard
   const double priority = std::max(size_ratio, shape_ratio);

@@ -45,6 +45,7 @@
 // loops over step(): enrichment, then sliver removal.
 #pragma once
 
+#include "common/element_quality.h"
 #include "common/operation_log.h"
 #include "core3d/boundary_enrichment.h"
 #include "core3d/sliver_removal.h"
@@ -79,6 +80,11 @@ struct EnrichmentOptions {
   SurfacePointOptions surface;    // where a boundary split puts its point (boundary_enrichment.h)
 };
 
+/// The size test of a tetrahedron of quality q whose corners' mean rho is rho: the smaller of
+/// circumradius / (size_factor rho sqrt(6) / 4) and longest edge / (size_edge_factor size_factor
+/// rho) (the circumradius alone when size_edge_factor is 0); too large when above 1.
+double tetrahedron_size_ratio(const TetrahedronQuality& q, double rho, const EnrichmentOptions& options);
+
 class Enricher {
 public:
   /// rho must be set on every vertex (TetMesh::set_rho) and positive.
@@ -96,8 +102,7 @@ public:
   const SliverRemover* sliver_remover() const { return slivers_.get(); }
   /// The size bound of tetrahedron t: size_factor * (mean rho) * sqrt(6) / 4.
   double size_bound(int t) const;
-  /// How far tetrahedron t is above its size: the smaller of circumradius / size_bound(t) and
-  /// longest edge / (size_edge_factor * size_factor * mean rho); too large when above 1.
+  /// tetrahedron_size_ratio of tetrahedron t.
   double size_ratio(int t) const;
 
 private:

@@ -1,5 +1,6 @@
 #include "distributed/distributed_adaptation.h"
 
+#include "common/element_quality.h"
 #include "common/error.h"
 #include "core2d/pipeline.h"
 #include "core2d/tri_mesh.h"
@@ -154,10 +155,6 @@ FacetKey<std::int32_t> element_facet(const MeshData& d, std::size_t e, int skip,
   return facet_key(out, d.dim);
 }
 
-using P3 = std::array<double, 3>;
-P3 minus(const P3& a, const P3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot3(const P3& a, const P3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-P3 cross3(const P3& a, const P3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
 
 double mean_rho(const MeshData& d, const PointField* rho, std::size_t e) {
   const std::size_t corners = static_cast<std::size_t>(d.dim + 1);
@@ -169,12 +166,12 @@ double mean_rho(const MeshData& d, const PointField* rho, std::size_t e) {
 // An element the pipeline would still change (core2d/enrichment.h's, core3d/enrichment.h's and
 // core3d/sliver_removal.h's bounds): a triangle with an angle below its shape bound or a
 // circumradius above size_factor rho / sqrt(3); a tetrahedron with a dihedral angle below the
-// sliver removal's bound or a circumradius above size_factor rho sqrt(6) / 4 with its longest edge
-// above size_edge_factor size_factor rho (rho the mean of its corners'; a serial run leaves tetrahedra of radius-edge ratio above 2 once sliver removal is done,
-// so that is no criterion).
+// sliver removal's bound or above the enrichment's size test (core3d::tetrahedron_size_ratio; rho
+// the mean of its corners'; a serial run leaves tetrahedra of radius-edge ratio above 2 once sliver
+// removal is done, so that is no criterion). Without rho, the shape test alone.
 bool unfinished_element(const MeshData& d, const PointField* rho, std::size_t e, const core2d::EnrichmentOptions& o) {
   const std::int32_t* c = &d.elements[3 * e];
-  const P3 &a = d.points[static_cast<std::size_t>(c[0])], &b = d.points[static_cast<std::size_t>(c[1])], &p = d.points[static_cast<std::size_t>(c[2])];
+  const Point3 &a = d.points[static_cast<std::size_t>(c[0])], &b = d.points[static_cast<std::size_t>(c[1])], &p = d.points[static_cast<std::size_t>(c[2])];
   const double ab = std::hypot(b[0] - a[0], b[1] - a[1]), bp = std::hypot(p[0] - b[0], p[1] - b[1]), pa = std::hypot(a[0] - p[0], a[1] - p[1]);
   const double area2 = std::fabs((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]));
   if (!(area2 > 0.0)) return true;
@@ -186,42 +183,11 @@ bool unfinished_element(const MeshData& d, const PointField* rho, std::size_t e,
 
 bool unfinished_element(const MeshData& d, const PointField* rho, std::size_t e, const core3d::EnrichmentOptions& o) {
   const std::int32_t* c = &d.elements[4 * e];
-  const P3* p[4];
-  for (int i = 0; i < 4; ++i) p[i] = &d.points[static_cast<std::size_t>(c[i])];
-  const P3 u = minus(*p[1], *p[0]), v = minus(*p[2], *p[0]), w = minus(*p[3], *p[0]);
-  const double det = dot3(u, cross3(v, w));
-  if (!(std::fabs(det) > 0.0)) return true;
-  // The smallest dihedral angle: between the faces at each edge, pi minus the angle of their
-  // outward normals (face k opposite corner k; its normal points away from corner k).
-  P3 normal[4];
-  for (int k = 0; k < 4; ++k) {
-    const P3 &a = *p[(k + 1) % 4], &b = *p[(k + 2) % 4], &q = *p[(k + 3) % 4];
-    P3 n = cross3(minus(b, a), minus(q, a));
-    if (dot3(n, minus(*p[k], a)) > 0) n = {-n[0], -n[1], -n[2]};
-    const double len = std::sqrt(dot3(n, n));
-    if (!(len > 0.0)) return true;
-    normal[k] = {n[0] / len, n[1] / len, n[2] / len};
-  }
-  double smallest = M_PI;
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j) smallest = std::min(smallest, M_PI - std::acos(std::clamp(dot3(normal[i], normal[j]), -1.0, 1.0)));
-  if (smallest * 180.0 / M_PI < o.sliver.min_dihedral_deg * (1.0 - 1e-9)) return true;
-  // The circumradius: the circumcentre relative to corner 0 is
-  // (|u|^2 v x w + |v|^2 w x u + |w|^2 u x v) / (2 det).
-  const P3 vw = cross3(v, w), wu = cross3(w, u), uv = cross3(u, v);
-  const double uu = dot3(u, u), vv = dot3(v, v), ww = dot3(w, w);
-  const P3 x = {(uu * vw[0] + vv * wu[0] + ww * uv[0]) / (2 * det), (uu * vw[1] + vv * wu[1] + ww * uv[1]) / (2 * det),
-                (uu * vw[2] + vv * wu[2] + ww * uv[2]) / (2 * det)};
-  if (!rho) return false;
-  const double r = mean_rho(d, rho, e);
-  double longest2 = 0;
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j) {
-      const P3 ij = minus(*p[j], *p[i]);
-      longest2 = std::max(longest2, dot3(ij, ij));
-    }
-  return std::sqrt(dot3(x, x)) > (1.0 + 1e-9) * o.size_factor * r * std::sqrt(6.0) / 4.0 &&
-         std::sqrt(longest2) > (1.0 + 1e-9) * o.size_edge_factor * o.size_factor * r;
+  const TetrahedronQuality q = tetrahedron_quality(d.points[static_cast<std::size_t>(c[0])], d.points[static_cast<std::size_t>(c[1])],
+                                                   d.points[static_cast<std::size_t>(c[2])], d.points[static_cast<std::size_t>(c[3])]);
+  if (!(std::fabs(q.signed_volume) > 0.0)) return true;
+  if (q.min_dihedral_deg < o.sliver.min_dihedral_deg * (1.0 - 1e-9)) return true;
+  return rho && core3d::tetrahedron_size_ratio(q, mean_rho(d, rho, e), o) > 1.0 + 1e-9;
 }
 
 // How a part's mesh of each dimension is locked and read back.
@@ -516,8 +482,9 @@ Part reassemble(const Part& part, const std::vector<char>& in_region, const Part
   // it, was left by the first round and its vertices kept by the next: 5.9 degrees on 4 ranks).
   const PointField* rho = rho_field(merged.data);
   *unfinished = 0;
+  if (!enrichment) return merged;
   const std::uint8_t all_corners = static_cast<std::uint8_t>((1u << corners) - 1u);
-  for (std::size_t e = 0; e < merged.n_elements() && enrichment; ++e) {
+  for (std::size_t e = 0; e < merged.n_elements(); ++e) {
     if (merged.band[e]) {
       if (unfinished_element(merged.data, rho, e, *enrichment)) ++*unfinished;
     } else if (unfinished_element(merged.data, nullptr, e, *enrichment)) {  // the shape test alone

@@ -305,6 +305,16 @@ void check_balance(const DistributedReport& report, int P) {
   CHECK(report.partitions == P);
 }
 
+// What every distributed refinement must be: valid, its field exact, the same mesh twice, global ids
+// unique, the ranks balanced.
+void check_one_mesh(const Outcome& o, int P) {
+  CHECK(o.valid == 1.0);          // the validity checker passes
+  CHECK(o.field_error <= 1e-12);  // the linear field exact at every vertex
+  CHECK(o.deterministic == 1.0);  // the same mesh twice
+  CHECK(o.unique_ids == 1.0);     // global ids unique
+  check_balance(o.report, P);
+}
+
 }  // namespace
 
 TEST_CASE("distributed refinement of a two-region channel: one conforming mesh, the serial guarantees, balanced, deterministic") {
@@ -312,14 +322,10 @@ TEST_CASE("distributed refinement of a two-region channel: one conforming mesh, 
   const int P = Communicator().size();
   const Outcome o = refine_both_ways<core2d::TriMesh>("/core2d/two_regions.msh", 0.03, 10);
   INFO("ranks " << P << ", elements / serial " << o.count_ratio << ", angles " << o.min_angle << "-" << o.max_angle);
-  CHECK(o.valid == 1.0);                          // the validity checker passes
+  check_one_mesh(o, P);
   CHECK(o.min_angle >= 30.0 - 1e-9);              // the serial refinement's angle bound
   CHECK(std::fabs(o.count_ratio - 1.0) <= 0.03);  // the element count within 3% of the serial run
   CHECK(std::fabs(o.region_ratio - 1.0) <= 1e-3); // the region's area (its boundary and interface kept)
-  CHECK(o.field_error <= 1e-12);                  // the linear field exact at every vertex
-  CHECK(o.deterministic == 1.0);                  // the same mesh twice
-  CHECK(o.unique_ids == 1.0);                     // global ids unique
-  check_balance(o.report, P);
   if (P > 1) CHECK(o.report.rounds.back().unfinished == 0);
 }
 
@@ -328,30 +334,22 @@ TEST_CASE("3D distributed refinement of two volumes: one conforming mesh, region
   const int P = Communicator().size();
   const Outcome o = refine_both_ways<core3d::TetMesh>("/core3d/two_volumes.msh", 0.15, 11);
   INFO("ranks " << P << ", elements / serial " << o.count_ratio << ", dihedrals " << o.min_angle << "-" << o.max_angle);
-  CHECK(o.valid == 1.0);
+  check_one_mesh(o, P);
   CHECK(std::fabs(o.region_ratio - 1.0) <= 1e-9);  // the inner volume: its surface never left its facets
-  CHECK(o.field_error <= 1e-12);
-  CHECK(o.deterministic == 1.0);
-  CHECK(o.unique_ids == 1.0);
-  check_balance(o.report, P);
-  // Not yet the serial figures (README, distributed adaptation): a few tetrahedra fewer (0.971 and
-  // 0.960 on 2 and 4 ranks: the first round leaves the frozen interface's neighbours a little
-  // coarse), the sliver bound of 10 degrees held to within a degree.
+  // Not yet the serial figures (README, distributed adaptation): a few tetrahedra fewer (0.981 and
+  // 0.966 on 2 and 4 ranks: the first round leaves the frozen interface's neighbours a little
+  // coarse); the sliver bound of 10 degrees held.
   CHECK(o.count_ratio >= 0.95);
   CHECK(o.count_ratio <= 1.03);
-  CHECK(o.min_angle >= 9.0);
+  CHECK(o.min_angle >= 10.0 - 1e-6);
 }
 
-TEST_CASE("3D distributed refinement of the sphere in its box: the serial count within 3%, the sliver bound held") {
+TEST_CASE("3D distributed refinement of the sphere in its box: the serial count within 5%, the sliver bound held") {
   evomesh_test::FloatingPointTrap trap;
   const int P = Communicator().size();
   const Outcome o = refine_both_ways<core3d::TetMesh>("/core3d/sphere_hole.msh", 0.12, 10);
   INFO("ranks " << P << ", elements / serial " << o.count_ratio << ", dihedrals " << o.min_angle << "-" << o.max_angle);
-  CHECK(o.valid == 1.0);
-  CHECK(o.field_error <= 1e-12);
-  CHECK(o.deterministic == 1.0);
-  CHECK(o.unique_ids == 1.0);
-  check_balance(o.report, P);
+  check_one_mesh(o, P);
   // The later rounds refine with a slack (distributed_adaptation.cpp): without it 1.11 of the serial
   // count on 2 ranks, every round adding tetrahedra; with it 1.046, 0.992 and 1.023 on 2, 3 and 4
   // ranks (1.008 and 0.994 on 2 and 4 before the enrichment's long-edge test, when the serial
