@@ -70,7 +70,7 @@ Command info_command() {
   spec.name = "info";
   spec.usage = "evomesh info MESH [--json] [--reorient]";
   spec.summary =
-      "Reads a 2D or 3D mesh (.msh 2.2/4.1, .vtu, .mesh) and reports its dimension, counts (per boundary tag),\n"
+      "Reads a 2D or 3D mesh (.msh 2.2/4.1, .vtu, .pvtu, .mesh) and reports its dimension, counts (per boundary tag),\n"
       "quality (2D: triangle angles; 3D: dihedral angles; histograms) and validity. A file that parses but is\n"
       "not a valid mesh gives the report with valid = false and exit status 1.";
   spec.options = {{"json", false, "print one JSON object (keys: dim, vertices, elements, boundary_facets, tags, valid, problems, min/max angles)"},

@@ -1,6 +1,8 @@
 #include "apps/distributed_run.h"
 
 #include "apps/commands.h"
+#include "apps/mesh_file.h"
+#include "io/pvtu.h"
 #include "common/error.h"
 #include "core2d/pipeline.h"
 #include "core3d/pipeline.h"
@@ -9,6 +11,8 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
+#include <memory>
 #include <iostream>
 #include <type_traits>
 
@@ -35,12 +39,57 @@ int launcher_size() {
   return 1;
 }
 
-enum Task : std::int32_t { kStop = 0, kPipeline2D = 1, kPipeline3D = 2, kAdapt2D = 3, kAdapt3D = 4, kCycle2D = 5, kCycle3D = 6 };
+enum Task : std::int32_t { kStop = 0, kPipeline2D = 1, kPipeline3D = 2, kAdapt2D = 3, kAdapt3D = 4, kCycle2D = 5, kCycle3D = 6, kWritePieces = 7 };
 bool g_running = false;      // MPI started by start_mpi
 bool g_dispatched = false;   // rank 0 sent a task (or the stop)
 bool g_in_task = false;      // a distributed task is under way on this rank
 
 #ifdef EVOMESH_WITH_MPI
+// This rank's part after the last task: its piece of a .pvtu (write_distributed_pieces).
+std::unique_ptr<distributed::Part> g_part;
+
+void keep_part(distributed::Part part) { g_part = std::make_unique<distributed::Part>(std::move(part)); }
+
+// Writing the pieces: the staged folder, the index's path, the encoding.
+std::vector<char> pack_pieces_task(const std::string& folder, const std::string& pvtu_path, const VtuWriteOptions& options) {
+  static_assert(std::is_trivially_copyable_v<VtuWriteOptions>);
+  std::vector<char> bytes;
+  distributed::ByteWriter w(bytes);
+  w.put<std::int32_t>(kWritePieces);
+  w.put_string(folder);
+  w.put_string(pvtu_path);
+  w.put(options);
+  return bytes;
+}
+
+// This rank's piece: its part with the quality measures and its global vertex ids. The error (empty
+// when it was written) goes to the root, which names it.
+MeshData write_piece(const std::vector<char>& task, const distributed::Communicator& comm) {
+  distributed::ByteReader r(task);
+  r.get<std::int32_t>();
+  const std::string folder = r.get_string();
+  const std::string pvtu_path = r.get_string();
+  const VtuWriteOptions options = r.get<VtuWriteOptions>();
+  MeshData piece;
+  std::string error;
+  try {
+    if (!g_part) throw InternalError("no part to write");
+    piece = g_part->data;
+    add_quality_measures(piece);
+    set_global_node_ids(piece, g_part->global_ids);
+    write_vtu(folder + "/" + pvtu_piece_file_name(pvtu_path, comm.rank()), piece, options);
+  } catch (const std::exception& e) {
+    error = e.what();
+    if (error.empty()) error = "cannot write";
+  }
+  const std::vector<std::vector<char>> errors = comm.gather(std::vector<char>(error.begin(), error.end()), 0);
+  for (std::size_t k = 0; k < errors.size(); ++k)
+    if (!errors[k].empty())
+      throw InputError(pvtu_piece_folder(pvtu_path) + "/" + pvtu_piece_file_name(pvtu_path, static_cast<int>(k)), 0,
+                       "rank " + std::to_string(k) + " could not write its piece: " + std::string(errors[k].begin(), errors[k].end()));
+  return piece;
+}
+
 // The options every rank runs the parts with (rho stays on the mesh, and the parts keep it).
 template <class Mesh>
 std::vector<char> pack_task(const PipelineOptions<Mesh>& options, const distributed::DistributedOptions& d) {
@@ -105,6 +154,7 @@ void serve_adapt(const std::vector<char>& task, const distributed::Communicator&
   distributed::Part part = distributed::distribute(none, d, comm);
   part = distributed::adapt_to_error_distributed<Mesh>(std::move(part), error, options, d, comm, nullptr);
   distributed::gather(part, comm, 0);
+  keep_part(std::move(part));
 }
 
 // A worker's share of a distributed pipeline: its part, adapted, given back.
@@ -118,6 +168,7 @@ void serve_pipeline(const std::vector<char>& task, const distributed::Communicat
   distributed::Part part = distributed::distribute(none, d, comm);
   part = distributed::adapt_distributed<Mesh>(std::move(part), options, d, comm, nullptr);
   distributed::gather(part, comm, 0);
+  keep_part(std::move(part));
 }
 // The dynamic cycle's task: the motion of one cycle (rigid or by a field: callbacks do not travel),
 // the cycle count, the options every part runs its cycle with (rho carried: the root computed it).
@@ -211,6 +262,7 @@ void serve_cycle(const std::vector<char>& task, const distributed::Communicator&
   distributed::Part part = distributed::distribute(none, d, comm);
   part = distributed::cycle_distributed<Mesh>(std::move(part), motion, cycles, options, d, comm, nullptr);
   distributed::gather(part, comm, 0);
+  keep_part(std::move(part));
 }
 
 static_assert(std::is_trivially_copyable_v<distributed::DistributedOptions>);
@@ -301,6 +353,12 @@ int run_worker() {
         case kAdapt2D: serve_adapt<core2d::TriMesh>(task, comm); break;
         case kAdapt3D: serve_adapt<core3d::TetMesh>(task, comm); break;
         case kCycle2D: serve_cycle<core2d::TriMesh>(task, comm); break;
+        case kWritePieces:
+          try {
+            write_piece(task, comm);
+          } catch (const InputError&) {  // (the root reports it)
+          }
+          break;
         default: serve_cycle<core3d::TetMesh>(task, comm); break;
       }
       g_in_task = false;
@@ -354,6 +412,7 @@ void run_task(Mesh& mesh, std::vector<char> task, const Adapt& adapt, Report& re
   clock = std::chrono::steady_clock::now();
   distributed::Part whole = distributed::gather(part, comm, 0);
   const double gather_seconds = seconds_since(clock);
+  keep_part(std::move(part));
   g_in_task = false;
   for (const distributed::DistributedRound& r : dist.rounds)
     if (r.exhausted)
@@ -393,6 +452,31 @@ void warn_3d() {
   if (Mesh::dim == 3)
     std::cerr << "evomesh: warning: distributed adaptation of tetrahedral meshes is not yet at the serial figures (more tetrahedra, "
                  "slivers may stay near the parts' interfaces: README, distributed adaptation)\n";
+}
+#endif
+
+#ifdef EVOMESH_WITH_MPI
+bool distributed_parts_held() { return g_running && g_part != nullptr; }
+
+int write_distributed_pieces(const std::string& folder, const std::string& pvtu_path, const VtuWriteOptions& options, MeshData& layout) {
+  EVOMESH_ASSERT(distributed_parts_held());
+  const distributed::Communicator comm;
+  std::vector<char> task = pack_pieces_task(folder, pvtu_path, options);
+  comm.broadcast(task, 0);
+  layout = write_piece(task, comm);
+  for (int k = 0; k < comm.size(); ++k) {
+    const std::string piece = folder + "/" + pvtu_piece_file_name(pvtu_path, k);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(piece, ec))
+      throw InputError(pvtu_piece_folder(pvtu_path) + "/" + pvtu_piece_file_name(pvtu_path, k), 0,
+                       "rank " + std::to_string(k) + " wrote its piece, but rank 0 does not see it: a .pvtu needs a folder that every rank shares");
+  }
+  return comm.size();
+}
+#else
+bool distributed_parts_held() { return false; }
+int write_distributed_pieces(const std::string&, const std::string&, const VtuWriteOptions&, MeshData&) {
+  throw InternalError("distributed pieces in a build without MPI");
 }
 #endif
 

@@ -12,6 +12,7 @@
 #include "common/static_adaptation.h"
 #include "core2d/tri_mesh.h"
 #include "core3d/tet_mesh.h"
+#include "io/vtu.h"
 
 #include <string>
 
@@ -32,6 +33,17 @@ OptionSpec experimental_3d_option_spec();
 /// Under mpirun: a tetrahedral mesh without that option is refused (UsageError, exit 2): the
 /// distributed 3D refinement is not yet at the serial figures (README) and can be far slower.
 void require_distributed_dimension(const Args& args, int dim);
+
+/// Rank 0 after a distributed task: every rank still holds its part of the result (the pieces of a
+/// .pvtu). False in a serial run.
+bool distributed_parts_held();
+/// Rank 0, when distributed_parts_held(): every rank writes its part as piece `rank` of the .pvtu
+/// `pvtu_path` (io/pvtu.h: NAME_rank.vtu, its global vertex ids as GlobalNodeId, the quality
+/// measures as cell data) into `folder` (the staged folder of the pieces, on a file system every rank
+/// sees); `layout` gets rank 0's piece (the arrays the index declares). Returns the number of pieces.
+/// A rank that cannot write is an InputError naming its piece; a piece rank 0 cannot see afterwards
+/// too (the ranks do not share the folder). Collective.
+int write_distributed_pieces(const std::string& folder, const std::string& pvtu_path, const VtuWriteOptions& options, MeshData& layout);
 
 /// Rank 0 of a run with more than one rank: runs the pipeline of `options` on the mesh across the
 /// ranks and puts the gathered mesh back in `mesh`; the report gets "partitions",

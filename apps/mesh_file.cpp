@@ -1,6 +1,7 @@
 #include "apps/mesh_file.h"
 
 #include "apps/commands.h"
+#include "apps/distributed_run.h"
 
 #include "common/element_quality.h"
 #include "common/error.h"
@@ -9,7 +10,10 @@
 #include "core2d/mesh_info.h"
 #include "core3d/check.h"
 #include "core3d/mesh_info.h"
+#include "io/format_support.h"
 #include "io/medit.h"
+#include "io/pvtu.h"
+#include "io/vtu.h"
 
 #include <fstream>
 #include <iostream>
@@ -64,6 +68,9 @@ AnyMesh build_mesh(MeshData data, bool reorient, std::vector<std::string>& warni
     else mesh.element_fields.push_back(std::move(f));
   }
   data.cell_fields = std::move(carried);
+  // A .vtu piece's global ids (io/pvtu.h) number the vertices of that piece only: not a field to carry.
+  data.point_fields.erase(std::remove_if(data.point_fields.begin(), data.point_fields.end(), [](const PointField& f) { return f.name == kGlobalNodeIds; }),
+                          data.point_fields.end());
   if (data.dim == 2) {
     core2d::BuildOptions options;
     options.reorient = reorient;
@@ -144,35 +151,36 @@ void drop_element_fields(AnyMesh& mesh, const std::string& path, bool quiet) {
   mesh.element_fields.clear();
 }
 
-MeshData mesh_data_with_quality(const AnyMesh& mesh) {
-  if (mesh.dim == 2) {
-    MeshData data = mesh.tri.to_data();
-    CellField min_angle{"min_angle_deg", 1, {}}, max_angle{"max_angle_deg", 1, {}}, shape{"shape", 1, {}}, ratio{"radius_ratio", 1, {}};
-    for (std::size_t e = 0; e < data.n_elements(); ++e) {
-      const auto& a = data.points[static_cast<std::size_t>(data.elements[3 * e])];
-      const auto& b = data.points[static_cast<std::size_t>(data.elements[3 * e + 1])];
-      const auto& c = data.points[static_cast<std::size_t>(data.elements[3 * e + 2])];
-      const TriangleQuality q = triangle_quality(a, b, c);
-      min_angle.values.push_back(q.min_angle_deg);
-      max_angle.values.push_back(q.max_angle_deg);
+void add_quality_measures(MeshData& data) {
+  const auto& p = data.points;
+  const auto at = [&](std::size_t e, std::size_t k) -> const std::array<double, 3>& {
+    return p[static_cast<std::size_t>(data.elements[static_cast<std::size_t>(data.dim + 1) * e + k])];
+  };
+  const bool planar = data.dim == 2;
+  CellField min_a{planar ? "min_angle_deg" : "min_dihedral_deg", 1, {}}, max_a{planar ? "max_angle_deg" : "max_dihedral_deg", 1, {}};
+  CellField shape{"shape", 1, {}}, ratio{"radius_ratio", 1, {}};
+  for (CellField* f : {&min_a, &max_a, &shape, &ratio}) f->values.reserve(data.n_elements());
+  for (std::size_t e = 0; e < data.n_elements(); ++e) {
+    if (planar) {
+      const TriangleQuality q = triangle_quality(at(e, 0), at(e, 1), at(e, 2));
+      min_a.values.push_back(q.min_angle_deg);
+      max_a.values.push_back(q.max_angle_deg);
+      shape.values.push_back(q.shape);
+      ratio.values.push_back(q.radius_ratio);
+    } else {
+      const TetrahedronQuality q = tetrahedron_quality(at(e, 0), at(e, 1), at(e, 2), at(e, 3));
+      min_a.values.push_back(q.min_dihedral_deg);
+      max_a.values.push_back(q.max_dihedral_deg);
       shape.values.push_back(q.shape);
       ratio.values.push_back(q.radius_ratio);
     }
-    for (CellField* f : {&min_angle, &max_angle, &shape, &ratio}) data.cell_fields.push_back(std::move(*f));
-    return data;
   }
-  MeshData data = mesh.tet.to_data();
-  CellField min_d{"min_dihedral_deg", 1, {}}, max_d{"max_dihedral_deg", 1, {}}, shape{"shape", 1, {}}, ratio{"radius_ratio", 1, {}};
-  for (std::size_t e = 0; e < data.n_elements(); ++e) {
-    const auto& p = data.points;
-    const TetrahedronQuality q = tetrahedron_quality(p[static_cast<std::size_t>(data.elements[4 * e])], p[static_cast<std::size_t>(data.elements[4 * e + 1])],
-                                                     p[static_cast<std::size_t>(data.elements[4 * e + 2])], p[static_cast<std::size_t>(data.elements[4 * e + 3])]);
-    min_d.values.push_back(q.min_dihedral_deg);
-    max_d.values.push_back(q.max_dihedral_deg);
-    shape.values.push_back(q.shape);
-    ratio.values.push_back(q.radius_ratio);
-  }
-  for (CellField* f : {&min_d, &max_d, &shape, &ratio}) data.cell_fields.push_back(std::move(*f));
+  for (CellField* f : {&min_a, &max_a, &shape, &ratio}) data.cell_fields.push_back(std::move(*f));
+}
+
+MeshData mesh_data_with_quality(const AnyMesh& mesh) {
+  MeshData data = mesh.dim == 2 ? mesh.tri.to_data() : mesh.tet.to_data();
+  add_quality_measures(data);
   return data;
 }
 
@@ -184,7 +192,53 @@ WriteOptions write_options(const Args& args) {
   return options;
 }
 
+namespace {
+void write_pvtu_pieces(const std::string& index, const std::string& folder, const std::string& path, const AnyMesh& mesh, const WriteOptions& options) {
+  MeshData layout;
+  int pieces = 1;
+  if (distributed_parts_held()) {
+    const std::size_t cells = mesh.dim == 2 ? mesh.tri.n_elements() : mesh.tet.n_elements();
+    pieces = write_distributed_pieces(folder, path, vtu_write_options(options, cells), layout);
+  } else {
+    layout = mesh_data_with_quality(mesh);
+    for (const CellField& f : mesh.element_fields)  // kept only by a command that keeps the elements (convert)
+      if (f.values.size() == layout.n_elements() * static_cast<std::size_t>(f.components)) layout.cell_fields.push_back(f);
+    std::vector<std::int64_t> ids(layout.n_points());
+    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(i);
+    set_global_node_ids(layout, ids);
+    write_vtu(folder + "/" + pvtu_piece_file_name(path, 0), layout, vtu_write_options(options, layout.n_elements() + layout.n_facets()));
+  }
+  std::vector<std::string> sources;
+  for (int k = 0; k < pieces; ++k) sources.push_back(pvtu_piece_source(path, k));
+  io_detail::write_file_atomically(index, pvtu_text(layout, sources));
+}
+
+// A .pvtu: the index staged at PATH, its pieces in the staged folder NAME/ beside it: one piece per
+// rank after a distributed run (each rank writes its own part), one piece otherwise.
+void save_pvtu(OutputFiles& outputs, const std::string& path, const AnyMesh& mesh, const WriteOptions& options) {
+  const std::string index = outputs.stage(path);
+  const std::string folder = outputs.stage_folder(pvtu_piece_folder(path));
+  const auto named = [&](std::string message) {  // the user's names for the temporaries
+    for (const auto& [from, to] : {std::pair<std::string, std::string>{index, path}, {folder, pvtu_piece_folder(path)}})
+      for (std::size_t at; (at = message.find(from)) != std::string::npos;) message.replace(at, from.size(), to);
+    return message;
+  };
+  try {
+    write_pvtu_pieces(index, folder, path, mesh, options);
+  } catch (const InputError& e) {
+    throw InputError(named(e.file()), e.line(), named(e.problem()));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path, 0, named(e.what()));
+  }
+}
+
+}  // namespace
+
 void save_mesh(OutputFiles& outputs, const std::string& path, const AnyMesh& mesh, const WriteOptions& options) {
+  if (format_from_path(path) == MeshFormat::Pvtu) {
+    save_pvtu(outputs, path, mesh, options);
+    return;
+  }
   const bool vtu = format_from_path(path) == MeshFormat::Vtu;
   MeshData data = vtu ? mesh_data_with_quality(mesh) : (mesh.dim == 2 ? mesh.tri.to_data() : mesh.tet.to_data());
   for (const CellField& f : mesh.element_fields)  // kept only by a command that keeps the elements
@@ -234,6 +288,7 @@ void declare_files(OutputFiles& outputs, const Args& args, std::size_t positiona
     format_from_path(out);  // refuse an unknown output type before any work
     outputs.output(out, "the output");
     if (format_from_path(out) == MeshFormat::Medit) outputs.output(with_extension(out, ".sol"), "the output's sizes");
+    if (format_from_path(out) == MeshFormat::Pvtu) outputs.folder(pvtu_piece_folder(out), "the folder of the output's pieces");
   }
   outputs.output(args.get("report"), "--report");
   if (args.has("out")) {

@@ -46,8 +46,11 @@ AnyMesh build_mesh(MeshData data, bool reorient, std::vector<std::string>& warni
 /// .sol of the same name beside it when there is one (MMG's convention), saying so unless quiet.
 AnyMesh load_mesh(const std::string& path, bool reorient, bool quiet, const std::string& size_file = "");
 
-/// The neutral data of the mesh with the quality measures as cell data (for .vtu).
+/// The neutral data of the mesh with the quality measures as cell data (for .vtu and .pvtu).
 MeshData mesh_data_with_quality(const AnyMesh& mesh);
+/// The quality measures of the elements of `data` appended as cell data (min and max angle, or
+/// dihedral in 3D, shape, radius ratio).
+void add_quality_measures(MeshData& data);
 
 /// The neutral data of a mesh file as load_mesh reads it (with `size_file`'s sizes, or IN.sol
 /// beside a .mesh), before any core builds it; warnings are appended.

@@ -1,5 +1,5 @@
 # evomesh_io: the neutral element list (MeshData) and the file formats that read and write it (Gmsh
-# .msh 2.2/4.1, VTK .vtu/.pvd, Medit .mesh), the boundary descriptions that `evomesh mesh` meshes
+# .msh 2.2/4.1, VTK .vtu/.pvd/.pvtu, Medit .mesh), the boundary descriptions that `evomesh mesh` meshes
 # (io/boundary_input.h: .msh, .mesh, Triangle/TetGen .poly, .smesh, STL), JSON, and the mesh summary
 # (MeshInfo) and its renderings.
 # It knows neither TriMesh nor TetMesh: each core builds its own mesh from a MeshData.

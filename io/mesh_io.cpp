@@ -8,6 +8,7 @@
 #include "io/format_support.h"
 #include "io/gmsh.h"
 #include "io/medit.h"
+#include "io/pvtu.h"
 #include "io/vtu.h"
 #include "io/text_reader.h"
 
@@ -65,43 +66,45 @@ MeshFormat format_from_path(const std::string& path) {
   const std::string ext = lower_extension(path);
   if (ext == ".msh") return MeshFormat::Msh41;
   if (ext == ".vtu") return MeshFormat::Vtu;
+  if (ext == ".pvtu") return MeshFormat::Pvtu;
   if (ext == ".mesh") return MeshFormat::Medit;
   throw InputError(path, 0,
-                   "unknown mesh file type '" + ext + "' (evomesh reads and writes .msh, .vtu and .mesh)");
+                   "unknown mesh file type '" + ext + "' (evomesh reads and writes .msh, .vtu, .pvtu and .mesh)");
 }
 
 MeshData read_mesh(const std::string& path, std::vector<std::string>& warnings, const ReadOptions& options) {
   const MeshFormat format = format_from_path(path);
-  if (options.boundary_only && format == MeshFormat::Vtu)
-    throw InputError(path, 0, "a boundary is read from .msh or .mesh files, not .vtu");
+  if (options.boundary_only && (format == MeshFormat::Vtu || format == MeshFormat::Pvtu))
+    throw InputError(path, 0, "a boundary is read from .msh or .mesh files, not .vtu or .pvtu");
   const FileText file = read_file_text(path);
   const std::string_view text = file.view();
   const std::string kind = sniff(text);
-  const std::string expected = format == MeshFormat::Vtu ? "vtu" : format == MeshFormat::Medit ? "medit" : "msh";
+  const std::string expected = format == MeshFormat::Vtu || format == MeshFormat::Pvtu ? "vtu" : format == MeshFormat::Medit ? "medit" : "msh";
   // Empty files and unrecognised content go to the reader, whose first check says what it expected.
   if (!kind.empty() && kind != expected && !(expected == "vtu" && kind == "xml"))
     throw InputError(path, 1, std::string("the file content is ") + describe(kind) + ", not what its extension says");
   const io_detail::Assembly assembly = options.boundary_only ? io_detail::Assembly::Boundary : io_detail::Assembly::Mesh;
   switch (format) {
     case MeshFormat::Vtu: return read_vtu(text, path, warnings);
+    case MeshFormat::Pvtu: return read_pvtu(text, path, warnings);
     case MeshFormat::Medit: return io_detail::read_medit_as(text, path, warnings, assembly);
     default: return io_detail::read_gmsh_as(text, path, warnings, assembly);
   }
 }
 
+VtuWriteOptions vtu_write_options(const WriteOptions& options, std::size_t cells) {
+  VtuWriteOptions vtu;
+  if (options.encoding == Encoding::Binary || (options.encoding == Encoding::Auto && cells >= kBinaryVtuCells)) {
+    vtu.encoding = VtuEncoding::Appended;
+    vtu.compress = true;
+  }
+  return vtu;
+}
+
 void write_mesh(const std::string& path, const MeshData& mesh, const WriteOptions& options) {
   switch (format_from_path(path)) {
-    case MeshFormat::Vtu: {
-      const bool binary = options.encoding == Encoding::Binary ||
-                          (options.encoding == Encoding::Auto && mesh.n_elements() + mesh.n_facets() >= kBinaryVtuCells);
-      VtuWriteOptions vtu;
-      if (binary) {
-        vtu.encoding = VtuEncoding::Appended;
-        vtu.compress = true;
-      }
-      write_vtu(path, mesh, vtu);
-      break;
-    }
+    case MeshFormat::Vtu: write_vtu(path, mesh, vtu_write_options(options, mesh.n_elements() + mesh.n_facets())); break;
+    case MeshFormat::Pvtu: write_pvtu(path, mesh, vtu_write_options(options, mesh.n_elements() + mesh.n_facets())); break;
     case MeshFormat::Medit:
       if (options.encoding == Encoding::Binary)
         throw RequestError(path + ": a Medit .mesh is written in ASCII only (the binary .meshb is not supported)");

@@ -1,7 +1,8 @@
 // Mesh file input/output: one entry point that picks the format.
 //
 //  - format_from_path: by extension, case-insensitive: ".msh" (Gmsh; Msh41, the default version to
-//    write), ".vtu" (VTK XML UnstructuredGrid), ".mesh" (Medit); anything else is an InputError.
+//    write), ".vtu" (VTK XML UnstructuredGrid), ".pvtu" (its parallel index of pieces, io/pvtu.h),
+//    ".mesh" (Medit); anything else is an InputError.
 //  - read_mesh: only regular files (a directory, FIFO, socket or device is an InputError "is not a
 //    regular file", refused before it is opened for reading); by extension AND content: a .msh must
 //    start with $MeshFormat, a .vtu with an XML
@@ -25,7 +26,7 @@
 
 namespace evomesh {
 
-enum class MeshFormat { Msh22, Msh41, Vtu, Medit };
+enum class MeshFormat { Msh22, Msh41, Vtu, Medit, Pvtu };
 
 struct ReadOptions {
   /// false (default): the file is a mesh (triangles or tetrahedra). true: the file is a boundary to be
@@ -46,10 +47,14 @@ struct WriteOptions {
                                        // no binary form here (MMG's .meshb): a RequestError
 };
 
-/// By extension (.msh -> Msh41, .vtu, .mesh); InputError(path, 0, ...) on an unknown extension.
+/// By extension (.msh -> Msh41, .vtu, .pvtu, .mesh); InputError(path, 0, ...) on an unknown extension.
 MeshFormat format_from_path(const std::string& path);
 
 MeshData read_mesh(const std::string& path, std::vector<std::string>& warnings, const ReadOptions& = {});
 void write_mesh(const std::string& path, const MeshData& mesh, const WriteOptions& = {});
+
+/// The .vtu encoding WriteOptions give a mesh of `cells` cells (Auto: ASCII below kBinaryVtuCells).
+struct VtuWriteOptions;
+VtuWriteOptions vtu_write_options(const WriteOptions& options, std::size_t cells);
 
 }  // namespace evomesh

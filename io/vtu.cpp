@@ -124,7 +124,8 @@ bool stored_element(const XmlNode* parent, std::string_view name, bool& single) 
   single = false;
   if (!parent) return true;
   const std::string_view p = parent->name;
-  if (p == "VTKFile") return single = name == "UnstructuredGrid";
+  if (p == "VTKFile") return single = name == "UnstructuredGrid" || name == "PUnstructuredGrid";
+  if (p == "PUnstructuredGrid") return name == "Piece";  // a .pvtu's pieces: only their Source is read
   if (p == "UnstructuredGrid") {
     single = true;
     return name == "Piece" || name == "FieldData";
@@ -141,7 +142,7 @@ bool stored_element(const XmlNode* parent, std::string_view name, bool& single) 
 bool stored_attribute(std::string_view key) {
   static constexpr std::string_view kKeys[] = {"type", "Name", "NumberOfComponents", "format", "offset",
                                                "NumberOfTuples", "NumberOfPoints", "NumberOfCells", "header_type",
-                                               "compressor", "byte_order", "encoding"};
+                                               "compressor", "byte_order", "encoding", "Source"};
   for (std::string_view k : kKeys)
     if (k == key) return true;
   return false;
@@ -581,6 +582,8 @@ public:
     if (root.name != "VTKFile") fail(root.line, "not a VTK XML file (root element <" + std::string(root.name) + ">)");
     const std::string* type = root.attr("type");
     if (!type) fail(root.line, "VTKFile has no type attribute");
+    if (*type == "PUnstructuredGrid")
+      fail(root.line, "VTKFile type=\"PUnstructuredGrid\" is a parallel index of .vtu pieces: give it a .pvtu name to read its pieces");
     if (*type != "UnstructuredGrid")
       fail(root.line, "VTKFile type=\"" + *type + "\" is not supported (evomesh reads UnstructuredGrid .vtu files)");
     root_ = &root;
@@ -1361,8 +1364,10 @@ private:
   std::vector<Extent> extents_;
 };
 
-void append_array_open(std::string& out, const char* type, const std::string& name, int comps) {
-  out += "        <DataArray type=\"";
+// `<ELEMENT type="TYPE" Name="NAME"` and NumberOfComponents when not 1; the tag left open.
+void append_array_head(std::string& out, const char* element, const char* type, const std::string& name, int comps) {
+  out += element;
+  out += " type=\"";
   out += type;
   out += "\" Name=\"" + io_detail::xml_escape(name) + "\"";
   if (comps != 1) {
@@ -1370,10 +1375,30 @@ void append_array_open(std::string& out, const char* type, const std::string& na
     io_detail::append_int(out, comps);
     out += "\"";
   }
+}
+
+void append_array_open(std::string& out, const char* type, const std::string& name, int comps) {
+  append_array_head(out, "        <DataArray", type, name, comps);
   out += " format=\"ascii\">\n";
 }
 
 const char* const array_close = "        </DataArray>\n";
+
+// A point field named GlobalNodeId (kGlobalNodeIds) of whole numbers, one component: a piece's global
+// vertex ids, written as VTK's global ids (Int64, named by <PointData GlobalIds="...">, which
+// ParaView's ghost-cell and redistribution filters read). Any other field is written as Float64.
+bool is_global_ids(const PointField& f) {
+  if (f.name != kGlobalNodeIds || f.components != 1) return false;
+  for (double v : f.values)
+    if (!(v == std::floor(v) && std::fabs(v) <= 9007199254740992.0)) return false;  // (2^53: exact as a double)
+  return true;
+}
+
+std::string point_data_open(const MeshData& m) {
+  for (const PointField& f : m.point_fields)
+    if (is_global_ids(f)) return std::string("      <PointData GlobalIds=\"") + kGlobalNodeIds + "\">\n";
+  return "      <PointData>\n";
+}
 
 // Tag names as field data: one Int32 array per distinct name holding (tag, dimension) pairs.
 std::vector<std::pair<std::string, std::vector<std::int32_t>>> name_arrays(const MeshData& m) {
@@ -1456,8 +1481,15 @@ public:
     io_detail::append_int(out_, static_cast<std::int64_t>(ne + nb));
     out_ += "\">\n";
 
-    out_ += "      <PointData>\n";
+    out_ += point_data_open(m_);
     for (const PointField& f : m_.point_fields) {
+      if (is_global_ids(f)) {
+        std::string b;
+        b.reserve(np * 8);
+        for (double v : f.values) put_le(b, static_cast<std::int64_t>(v));
+        array("        ", "Int64", f.name, 1, -1, b);
+        continue;
+      }
       const int c = io_detail::padded_components(f.components);
       std::string b;
       b.reserve(np * static_cast<std::size_t>(c) * 8);
@@ -1549,14 +1581,7 @@ private:
   void array(const char* indent, const char* type, const std::string& name, int comps, std::int64_t tuples,
              const std::string& bytes) {
     out_ += indent;
-    out_ += "<DataArray type=\"";
-    out_ += type;
-    out_ += "\" Name=\"" + io_detail::xml_escape(name) + "\"";
-    if (comps != 1) {
-      out_ += " NumberOfComponents=\"";
-      io_detail::append_int(out_, comps);
-      out_ += "\"";
-    }
+    append_array_head(out_, "<DataArray", type, name, comps);
     if (tuples >= 0) {
       out_ += " NumberOfTuples=\"";
       io_detail::append_int(out_, tuples);
@@ -1624,8 +1649,18 @@ std::string vtu_text(const MeshData& m, const VtuWriteOptions& options, const st
   io_detail::append_int(out, static_cast<std::int64_t>(ne + nb));
   out += "\">\n";
 
-  out += "      <PointData>\n";
+  out += point_data_open(m);
   for (const PointField& f : m.point_fields) {
+    if (is_global_ids(f)) {
+      append_array_open(out, "Int64", f.name, 1);
+      for (double v : f.values) {
+        out += "          ";
+        io_detail::append_int(out, static_cast<std::int64_t>(v));
+        out += '\n';
+      }
+      out += array_close;
+      continue;
+    }
     const int c = io_detail::padded_components(f.components);
     append_array_open(out, "Float64", f.name, c);
     for (std::size_t i = 0; i < np; ++i) {
@@ -1730,6 +1765,59 @@ void write_vtu(const std::string& path, const MeshData& mesh) {
 void write_vtu(const std::string& path, const MeshData& mesh, const VtuWriteOptions& options) {
   io_detail::write_file_atomically(path, vtu_text(mesh, options, path));
 }
+
+std::string pvtu_text(const MeshData& layout, const std::vector<std::string>& sources) {
+  std::string out = "<?xml version=\"1.0\"?>\n";
+  out += "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  out += "  <PUnstructuredGrid GhostLevel=\"0\">\n";
+  const auto declare = [&](const char* type, const std::string& name, int comps) {
+    append_array_head(out, "      <PDataArray", type, name, comps);
+    out += "/>\n";
+  };
+  // The arrays of the pieces, as the writers above write them.
+  std::string open = point_data_open(layout);
+  out += "    <PPointData" + open.substr(open.find("<PointData") + 10);
+  for (const PointField& f : layout.point_fields) {
+    if (is_global_ids(f)) declare("Int64", f.name, 1);
+    else declare("Float64", f.name, io_detail::padded_components(f.components));
+  }
+  out += "    </PPointData>\n    <PCellData>\n";
+  declare("Int32", "tag", 1);
+  for (const CellField& f : layout.cell_fields) declare("Float64", f.name, f.components);
+  out += "    </PCellData>\n    <PPoints>\n";
+  declare("Float64", "Points", 3);
+  out += "    </PPoints>\n";
+  for (const std::string& source : sources) out += "    <Piece Source=\"" + io_detail::xml_escape(source) + "\"/>\n";
+  out += "  </PUnstructuredGrid>\n</VTKFile>\n";
+  return out;
+}
+
+namespace io_detail {
+
+std::vector<std::pair<std::string, std::int64_t>> pvtu_sources(std::string_view text, const std::string& source) {
+  if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) throw InputError(source, 1, "empty file (expected an XML VTKFile)");
+  XmlParser parser(text, source);
+  const XmlNode& root = parser.document();
+  if (root.name != "VTKFile") throw InputError(source, root.line, "not a VTK XML file (root element <" + std::string(root.name) + ">)");
+  const std::string* type = root.attr("type");
+  if (!type) throw InputError(source, root.line, "VTKFile has no type attribute");
+  if (*type != "PUnstructuredGrid")
+    throw InputError(source, root.line, "VTKFile type=\"" + *type + "\" is not a parallel UnstructuredGrid (a .pvtu index has type=\"PUnstructuredGrid\")");
+  const XmlNode* grid = nullptr;
+  for (const XmlNode& c : root.children())
+    if (c.name == "PUnstructuredGrid") grid = &c;
+  if (!grid) throw InputError(source, root.line, "VTKFile has no <PUnstructuredGrid>");
+  std::vector<std::pair<std::string, std::int64_t>> sources;
+  for (const XmlNode& c : grid->children()) {
+    const std::string* file = c.attr("Source");
+    if (!file || file->empty()) throw InputError(source, c.line, "<Piece> has no Source attribute (the file of the piece)");
+    sources.emplace_back(*file, c.line);
+  }
+  if (sources.empty()) throw InputError(source, grid->line, "<PUnstructuredGrid> has no <Piece>");
+  return sources;
+}
+
+}  // namespace io_detail
 
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& time_and_file) {
   std::string out = "<?xml version=\"1.0\"?>\n";

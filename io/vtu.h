@@ -1,5 +1,5 @@
 // VTK XML UnstructuredGrid files (.vtu): read and write, with data arrays in ASCII, inline base64 or
-// appended binary, compressed with zlib or not; ParaView .pvd collections: write.
+// appended binary, compressed with zlib or not; ParaView .pvd collections: write; .pvtu: io/pvtu.h.
 //
 // Reading: a small XML parser (elements, attributes with the five predefined entities and numeric
 // character references, comments, processing instructions; no DTD, no CDATA) builds a tree whose data
@@ -104,6 +104,22 @@ std::string vtu_text(const MeshData& mesh, const std::string& path_for_messages 
 std::string vtu_text(const MeshData& mesh, const VtuWriteOptions& options, const std::string& path_for_messages = "<vtu>");
 void write_vtu(const std::string& path, const MeshData& mesh);
 void write_vtu(const std::string& path, const MeshData& mesh, const VtuWriteOptions& options);
+
+/// The name of the point field that holds a piece's global vertex ids: written as VTK's global ids
+/// (Int64, <PointData GlobalIds="GlobalNodeId">) when its values are whole numbers, read back as a
+/// point field; io/pvtu.h merges the pieces of a .pvtu by it.
+inline constexpr const char* kGlobalNodeIds = "GlobalNodeId";
+
+/// The text of a .pvtu index (VTKFile type="PUnstructuredGrid") for pieces written by write_vtu from
+/// meshes with the arrays of `layout` (its point and cell fields; the points and cells themselves are
+/// not read), one <Piece Source="..."> per entry of `sources` (paths relative to the index).
+std::string pvtu_text(const MeshData& layout, const std::vector<std::string>& sources);
+
+namespace io_detail {
+/// The Source of every <Piece> of a .pvtu index, with its line; InputError (naming `source` and the
+/// line) for anything but a well-formed VTKFile type="PUnstructuredGrid" with at least one piece.
+std::vector<std::pair<std::string, std::int64_t>> pvtu_sources(std::string_view text, const std::string& source);
+}  // namespace io_detail
 
 /// Writes a ParaView collection: one DataSet per (time, file), files as given (relative to the .pvd).
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& time_and_file);

@@ -37,6 +37,9 @@ if(EVOMESH_HAVE_MPI)
     add_test(NAME "distributed: mpirun evomesh refine in 2D and 3D, adapt and move, the report, and failures on rank 0"
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/distributed/cli_mpi_test.sh $<TARGET_FILE:evomesh> ${EVOMESH_MPIEXEC}
                      ${CMAKE_CURRENT_SOURCE_DIR}/data)
+    add_test(NAME "distributed: mpirun evomesh refine and move to .pvtu, one piece per rank, opened by VTK's parallel reader and read back"
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/distributed/pvtu_mpi_test.sh $<TARGET_FILE:evomesh> ${EVOMESH_MPIEXEC}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/data)
   endif()
 endif()
 if(TARGET evomesh)

@@ -45,7 +45,7 @@ int usage(const std::string& msg) {
                "      --tag T --translate DX,DY | --rotate DEG --about X,Y, --cycles K, --scheme S, --error NAME, ...\n"
                "  SCRIPT: comma-separated op, stage, cycle, each with an optional *N (e.g. cycle,stage,op*10)\n"
                "  --screenshot: headless, the window after the script as PNG; --save: the mesh after the script (by\n"
-               "      extension: .msh, .vtu, .mesh; without --steps the input as it is); --save alone needs no display\n"
+               "      extension: .msh, .vtu, .pvtu, .mesh; without --steps the input as it is); --save alone needs no display\n"
                "  --window: the window's size in pixels (default 1280x800)\n"
                "  --field: colour by the mesh's vertex or element field NAME (an element field flat per element,\n"
                "      a vector by its magnitude; \"NAME (element)\" when both kinds have NAME); --color field alone: the\n"
@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
     } else if (a == "--screenshot") {
       if (!value(screenshot)) return usage("--screenshot needs a file name");
     } else if (a == "--save") {
-      if (!value(save) || save.empty()) return usage("--save needs a file name (.msh, .vtu or .mesh)");
+      if (!value(save) || save.empty()) return usage("--save needs a file name (.msh, .vtu, .pvtu or .mesh)");
     } else if (a == "--color") {
       if (!value(color)) return usage("--color needs angle, shape, sigma, rho, field, region or tag");
     } else if (a == "--field") {

@@ -32,7 +32,7 @@ __all__ = ["TriMesh", "TetMesh", "Cycle", "read", "command", "mesh_domain", "fro
 
 
 def read(path, reorient=False):
-    """Reads a mesh file (.msh 2.2/4.1 ASCII or binary, .vtu in every encoding, .mesh): a TriMesh or a
+    """Reads a mesh file (.msh 2.2/4.1 ASCII or binary, .vtu in every encoding, .pvtu, .mesh): a TriMesh or a
     TetMesh with its tags, regions and fields (a file's vertex fields start as "interpolate", its
     element fields as "conserve")."""
     return _evomesh._read(os.fspath(path), reorient)
@@ -255,7 +255,7 @@ def _check(self):
 
 
 def _write(self, path, binary=False, ascii=False, msh22=False):
-    """Writes by extension (.msh, .vtu, .mesh): binary / ascii choose the encoding (default: binary
+    """Writes by extension (.msh, .vtu, .pvtu, .mesh): binary / ascii choose the encoding (default: binary
     above 100000 cells), msh22 writes Gmsh 2.2. Fields and tags are written with the mesh."""
     self._write(os.fspath(path), binary, ascii, msh22)
 
