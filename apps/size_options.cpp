@@ -132,6 +132,9 @@ LengthDensityOptions size_options(const Args& args, const std::map<int, std::str
   } else if (args.has("size-field")) {
     rho.source = DensitySource::Field;
     rho.field_name = args.get("size-field");
+    // A file's "rho" point array is the mesh's own rho (from_data takes it), not one of its fields:
+    // --size-field rho means that rho.
+    if (rho.field_name == "rho" && mesh_has_rho) rho.source = DensitySource::Carried;
   } else if (args.has("size-from")) {
     const std::string from = args.get("size-from");
     if (from == "input")

@@ -1531,6 +1531,13 @@ TEST_CASE("a report on stdout (--report -), the rest on stderr, help COMMAND, me
   const RunResult field = box.run({"refine", input, "out.msh", "--size-field", "sol"});
   CHECK(field.status == 1);
   CHECK(contains(field.err, "inclusion.msh: no scalar field 'sol' (the mesh has no vertex fields)"));
+  // --size-field rho: a file's rho array is the mesh's own rho (an output of evomesh read back).
+  REQUIRE(box.run({"refine", input, "r.vtu", "--size", "0.1", "--quiet"}).status == 0);
+  const RunResult by_rho = box.run({"refine", "r.vtu", "again.vtu", "--size-field", "rho", "--report", "rho.json", "--quiet"});
+  INFO(by_rho);
+  CHECK(by_rho.status == 0);
+  CHECK(parse_json(box.read("rho.json")).at("rho").text == "carried");
+  CHECK(box.run({"refine", input, "out.msh", "--size-field", "rho"}).status == 1);  // (inclusion.msh has no rho)
   const RunResult tag = box.run({"move", input, "out.msh", "--tag", "nosuch", "--translate", "0.1,0"});
   CHECK(tag.status == 2);
   CHECK(contains(tag.err, "(its tags: 1 outer, 5 interface)"));
