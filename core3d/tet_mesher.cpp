@@ -282,13 +282,17 @@ TetMesh mesh_domain(const SolidDomain& domain, const MesherOptions& options, Ope
       PipelineOptions<TetMesh> again;
       again.stages = {PipelineStage::Coarsen, PipelineStage::Swap, PipelineStage::Enrich};
       again.enrichment = options.enrichment;
-      Pipeline<TetMesh> pipeline(mesh, again, observer);
-      pipeline.run();
-      const PipelineRecord totals = pipeline.totals();
-      local.n_collapses = totals.collapses;
-      local.n_insertions += totals.insertions;
-      local.n_boundary_splits += totals.boundary_splits;
-      local.n_refused += totals.refused;
+      for (int pass = 0; pass < std::max(1, options.coarsen_passes); ++pass) {
+        const double before = static_cast<double>(mesh.n_tets());
+        Pipeline<TetMesh> pipeline(mesh, again, observer);
+        pipeline.run();
+        const PipelineRecord totals = pipeline.totals();
+        local.n_collapses += totals.collapses;
+        local.n_insertions += totals.insertions;
+        local.n_boundary_splits += totals.boundary_splits;
+        local.n_refused += totals.refused;
+        if (std::abs(static_cast<double>(mesh.n_tets()) - before) < 0.02 * before) break;
+      }
     }
   }
   if (report) *report = local;

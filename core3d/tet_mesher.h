@@ -22,7 +22,10 @@
 //      which enrichment cannot undo. The dynamic demo's sphere at 0.4 H (H = 0.2): 67,902 tetrahedra
 //      with edges at 0.45 of rho (median) after step 4, which its first cycle coarsened to 16,123;
 //      20,835 at 0.69 of rho after step 5 (its first cycle: 17,688). Vertices of the initial mesh may
-//      then be removed (MesherReport::n_initial_vertices holds only without it).
+//      then be removed (MesherReport::n_initial_vertices holds only without it). One pass leaves
+//      collapses that its own swaps made possible: with coarsen_passes the step is repeated until a
+//      pass changes the count by less than 2% (the demo's figures above are of older versions of the
+//      grid and enrichment; today one pass gives 11,869 and four 9,129, coarsen_passes below).
 //
 // The SphereInBox grid: the ball of radius r centred at c inside the box. It requires the box's y and
 // z extents equal (2a), c at their middle, r < a, and the cube [cx - a, cx + a] strictly inside the
@@ -96,6 +99,12 @@ struct MesherOptions {
   bool coarsen_to_rho = false;       // step 5: after enrichment, coarsen where the mesh is finer than
                                      // rho, swap, enrich again (the initial grid carries a small
                                      // tag_size across the walls; see the header essay)
+  int coarsen_passes = 1;            // step 5 repeated up to this many times, until a pass changes
+                                     // the tetrahedra's count by less than 2% (one pass leaves
+                                     // collapses that its swaps made possible: the sphere in its box
+                                     // at H 0.2 has 11,869 tetrahedra after one pass, 0.73 of its
+                                     // edges within [0.7, 1.4] rho, and 9,129 after four, 0.84;
+                                     // demos::sphere_in_box takes four)
   int sphere_layers = 0;             // O-grid layers between the sphere and the cube (0: the radial
                                      // gap at a face centre over the sphere's spacing, rounded, >= 1)
 };

@@ -42,6 +42,7 @@ DynamicDemo<core3d::TetMesh> sphere_in_box(double h) {
   mesher.tag_size = sphere_in_box_tag_size(h);
   mesher.rho_from_boundary = true;
   mesher.coarsen_to_rho = true;  // the walls at H, not at the sphere's grid (core3d/tet_mesher.h)
+  mesher.coarsen_passes = 4;
   DynamicDemo<core3d::TetMesh> demo{core3d::mesh_domain(core3d::builtin_domain("sphere-in-box"), mesher), {}, 5, {}};
   demo.motion.set(4, TagMotion::translation_by(0.5, 0.0, 0.0));  // one diameter per cycle
   demo.options.rho.source = DensitySource::Uniform;  // rho: the sphere's spacing on it, H on the walls,

@@ -429,6 +429,51 @@ TEST_CASE("mesh_domain: per-tag sizes, graded by the Laplace solve", "[core3d][s
   }
 }
 
+namespace {
+// The share of the mesh's edges whose length over the mean rho of their ends is within [0.7, 1.4].
+double share_within_band(const TetMesh& mesh) {
+  std::set<std::pair<int, int>> edges;
+  for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t) {
+    if (mesh.is_deleted(t)) continue;
+    const auto v = mesh.tet(t);
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) edges.insert(std::minmax(v[at(i)], v[at(j)]));
+  }
+  std::size_t in = 0;
+  for (const auto& [a, b] : edges) {
+    const double r = distance(mesh.point(a), mesh.point(b)) / (0.5 * (mesh.rho(a) + mesh.rho(b)));
+    in += r >= 0.7 && r <= 1.4;
+  }
+  return static_cast<double>(in) / static_cast<double>(edges.size());
+}
+}  // namespace
+
+TEST_CASE("mesh_domain: coarsening to rho repeated until it settles (the sphere-in-box demo's mesh)", "[core3d][solid_domain][enrichment]") {
+  evomesh_test::FloatingPointTrap trap;
+  const SolidDomain sib = builtin_domain("sphere-in-box");
+  MesherOptions options(0.2, 0.2);  // as demos::sphere_in_box at its H: the sphere at 0.4 H, rho from the boundary
+  options.tag_size[4] = 0.08;
+  options.rho_from_boundary = true;
+  options.coarsen_to_rho = true;
+  MesherReport one_report, settled_report;
+  const TetMesh one = mesh_domain(sib, options, nullptr, &one_report);
+  options.coarsen_passes = 4;
+  const TetMesh settled = mesh_domain(sib, options, nullptr, &settled_report);
+  require_valid(one);
+  require_valid(settled);
+  const double one_share = share_within_band(one), settled_share = share_within_band(settled);
+  const DihedralStats s = dihedral_stats(settled);
+  INFO(one.n_tets() << " tetrahedra after one pass (" << one_share << " of the edges in the band), " << settled.n_tets() << " after up to four ("
+                    << settled_share << "), " << one_report.n_collapses << " and " << settled_report.n_collapses << " collapses; " << describe(s));
+  // Measured: 11,869 (0.73 of the edges within [0.7, 1.4] rho) against 9,129 (0.84).
+  CHECK(settled.n_tets() < 0.8 * one.n_tets());
+  CHECK(settled_share > one_share + 0.08);
+  CHECK(settled_share > 0.8);
+  CHECK(settled_report.n_collapses > one_report.n_collapses);
+  CHECK(s.min_deg >= 10.0);
+  CHECK(s.max_deg <= 170.0);
+}
+
 TEST_CASE("mesher density: uniform, per-tag spacings on the boundary, Laplace inside", "[core3d][solid_domain]") {
   evomesh_test::FloatingPointTrap trap;
   const SolidDomain sib = builtin_domain("sphere-in-box");

@@ -1,6 +1,8 @@
 # demo sphere-in-box (the 3D cycle, paper sections 5-8 in three dimensions) at --size 0.3 with the
 # Jacobi scheme: 5 cycles complete, the sphere moved 2.5, the final minimum dihedral at least the
-# initial minus 3 degrees, and no cycle ends with a dihedral under 5 or over 170 degrees.
+# initial minus 3 degrees or 9.5 degrees, whichever is lower (the sliver remover's floor is 10: an
+# initial mesh better than 12.5 is not held to more), and no cycle ends with a dihedral under 5 or
+# over 170 degrees.
 set(out ${WORK}/jacobi)
 file(REMOVE_RECURSE ${out})
 execute_process(COMMAND ${EVOMESH} demo sphere-in-box --size 0.3 --out ${out} --quiet RESULT_VARIABLE rc)
@@ -27,6 +29,9 @@ string(JSON min1 GET "${report}" final min_dihedral_deg)
 millis(${min0} min0_m)
 millis(${min1} min1_m)
 math(EXPR low "${min0_m} - 3000")
+if(low GREATER 9500)
+  set(low 9500)
+endif()
 if(min1_m LESS low)
   message(FATAL_ERROR "minimum dihedral ${min0} -> ${min1}")
 endif()
