@@ -183,7 +183,7 @@ void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& b
 template <class Mesh>
 void move_distributed(const Args& args, Mesh& m, const CycleRequest<Mesh>& request, int cycles, OutputFiles& outputs) {
   require_distributed_dimension(args, Mesh::dim);
-  for (const char* option : {"move-only", "out", "back-and-forth", "mesh-velocity", "report-every"})
+  for (const char* option : {"move-only", "out", "back-and-forth", "mesh-velocity", "report-every", "keep-surfaces"})
     if (args.has(option))
       throw UsageError(std::string("move: --") + option + " is not available under mpirun yet (README, distributed adaptation)");
   if (args.get("jacobi-solver", "sweeps") == "multigrid")
@@ -250,6 +250,7 @@ CycleRequest<core2d::TriMesh> move_request(const Args& args, core2d::TriMesh& m,
   CycleRequest<core2d::TriMesh> request{boundary, {}, cycles};
   if (args.has("move-only")) return request;
   request.options = cycle_options(args);
+  request.options.keep_rigid_surfaces = args.has("keep-surfaces");
   set_velocity_options(args, request.options);
   request.options.rho = size_options(args, m);
   request.options.max_elements = max_elements(args, 2, kMoveBytesPerTriangle);  // the size guard, inside the cycle
@@ -396,6 +397,7 @@ CycleRequest<core3d::TetMesh> move_request(const Args& args, core3d::TetMesh& m,
   if (args.has("move-only")) return request;
   request.options.motion = cycle_options(args).motion;
   request.options.settle_rounds = settle_rounds(args);
+  request.options.keep_rigid_surfaces = args.has("keep-surfaces");
   set_velocity_options(args, request.options);
   request.options.rho = size_options(args, m);
   request.options.max_elements = max_elements(args, 3, kMoveBytesPerTetrahedron);
@@ -469,6 +471,7 @@ Command move_command() {
                   {"scheme", true, "jacobi|laplace|elastic  the movement scheme (default jacobi)"},
                   {"jacobi-solver", true, "auto|sweeps|multigrid  the Jacobi scheme's solver: eq (11)'s sweeps, or its fixed point by multigrid CG (default auto: sweeps up to 1e5 interior vertices)"},
                   {"sliding", true, "TAGS  comma-separated tags whose vertices slide along their walls"},
+                  {"keep-surfaces", false, "a rigidly moved tag keeps its surface mesh through the adaptation (no collapse, split or swap on it: its area or volume to rounding; in 2D the 30-degree bound may not hold beside it)"},
                   {"method", true, "cpi|voronoi  point placement (2D)"},
                   {"settle", true, "K  settling rounds per cycle: coarsen and enrich again with nothing moved (default 2)"},
                   {"mesh-velocity", true, "NAME  write each cycle's mesh velocity (displacement / --time-step) as the vertex field NAME (the last cycle's in OUT)"},

@@ -103,6 +103,20 @@ struct DynamicCycleOptions {
   bool rho_continues = false;        // true: this cycle continues another on the same mesh (a viewer
                                      // stepping one cycle at a time): the mesh's rho is already the
                                      // carried reference, not taken again from the mesh as it is now
+  bool keep_rigid_surfaces = false;  // true: the boundary (or interface) of a tag moved rigidly
+                                     // keeps its vertices through the cycle's adaptation stages (from
+                                     // the end of the move to the end of the cycle's last settling
+                                     // round: none collapsed or moved, no edge between two of them
+                                     // split; in 3D its faces may still be swapped 2-2 where they
+                                     // are coplanar), as a solver's rigid-body patch: the body's area
+                                     // or volume to rounding. The price: in 2D a triangle whose
+                                     // circumcentre encroaches on the kept boundary is not refined by
+                                     // splitting it (the 30-degree bound may fail beside it: 24.0
+                                     // degrees measured); in 3D a sliver whose four corners are on a
+                                     // kept curved surface has no operation left to remove it (the
+                                     // sphere moved 1,000 cycles: 1.95 degrees at the end of 2 of
+                                     // them, 10.05 without). Off by default and in the demos;
+                                     // `evomesh move --keep-surfaces`
   int max_rounds = 8;                // rounds of the six stages per cycle when a move stops short
   bool one_round = false;            // true: a cycle whose move stops short ends after that round's
                                      // six stages, the rest of its motion left to the caller
@@ -195,6 +209,9 @@ private:
   typename Traits::BoundaryReference boundary_reference_;  // the boundary when the move began
   std::unique_ptr<MeshMover<Mesh>> mover_;
   std::vector<Point3> reference_positions_;  // kept across the move stage (common/reference_grading.h)
+  std::vector<std::int64_t> frozen_ids_;     // keep_rigid_surfaces: the vertices the cycle froze
+  void freeze_rigid_surfaces();
+  void thaw_rigid_surfaces();
   std::unique_ptr<Coarsener<Mesh>> coarsener_;
   std::unique_ptr<typename Traits::Swapper> swapper_;
   std::unique_ptr<typename Traits::BoundaryEnricher> boundary_;

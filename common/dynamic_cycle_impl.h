@@ -125,6 +125,7 @@ void DynamicCycle<Mesh>::end_stage() {
       if (!options_.velocity_field.empty()) add_velocity(mover_->start_positions());
       ReferenceGrading<Mesh>::restore(mesh_, reference_positions_);  // undo the mover's resampling
       mover_.reset();
+      if (options_.keep_rigid_surfaces) freeze_rigid_surfaces();
       break;
     case CycleStage::Coarsen:
       r.collapses += coarsener_->n_collapses();
@@ -191,6 +192,7 @@ StepStatus DynamicCycle<Mesh>::step() {
     const bool move_failed = stage_ == CycleStage::Move && records_.back().move_failed;
     stage_started_ = false;
     if (move_failed) {
+      thaw_rigid_surfaces();
       failed_ = true;
       finished_ = true;
       break;
@@ -198,10 +200,14 @@ StepStatus DynamicCycle<Mesh>::step() {
     if (stage_ == CycleStage::Enrich) {
       stage_ = CycleStage::Move;
       if (partial_ && options_.one_round) {  // the caller moves the rest (motion_left())
+        thaw_rigid_surfaces();
         finished_ = true;
         break;
       }
-      if (partial_) continue;  // another round of this cycle moves the rest
+      if (partial_) {  // another round of this cycle moves the rest
+        thaw_rigid_surfaces();
+        continue;
+      }
       if (settled_ < options_.settle_rounds) {
         // A settling round: coarsen, swap, boundary, rho, enrich again, with nothing moved (the
         // marker judges quality and size alone).
@@ -211,6 +217,7 @@ StepStatus DynamicCycle<Mesh>::step() {
         stage_ = CycleStage::Coarsen;
         continue;
       }
+      thaw_rigid_surfaces();  // (frozen through the settling rounds too)
       settled_ = 0;
       if (++cycle_ >= n_cycles_) finished_ = true;
     } else {
@@ -225,6 +232,33 @@ bool DynamicCycle<Mesh>::run() {
   while (step() != StepStatus::Done) {
   }
   return !failed_;
+}
+
+template <class Mesh>
+void DynamicCycle<Mesh>::freeze_rigid_surfaces() {
+  std::vector<std::uint8_t> rigid_tag;
+  for (const auto& [tag, m] : motion_.tags)
+    if (m.kind == TagMotionKind::Rigid && tag >= 0) {
+      if (rigid_tag.size() <= static_cast<std::size_t>(tag)) rigid_tag.resize(static_cast<std::size_t>(tag) + 1, 0);
+      rigid_tag[static_cast<std::size_t>(tag)] = 1;
+    }
+  mesh_.for_each_constrained_facet([&](const auto& vertices, int tag) {  // (the boundary and the interfaces)
+    if (tag < 0 || static_cast<std::size_t>(tag) >= rigid_tag.size() || !rigid_tag[static_cast<std::size_t>(tag)]) return;
+    for (int v : vertices)
+      if (!Traits::is_kept(mesh_, v)) {
+        Traits::set_surface_kept(mesh_, v, true);
+        frozen_ids_.push_back(mesh_.id(v));
+      }
+  });
+}
+
+template <class Mesh>
+void DynamicCycle<Mesh>::thaw_rigid_surfaces() {
+  if (frozen_ids_.empty()) return;
+  std::sort(frozen_ids_.begin(), frozen_ids_.end());
+  for (int v = 0; v < static_cast<int>(mesh_.n_vertex_slots()); ++v)
+    if (mesh_.is_vertex_live(v) && std::binary_search(frozen_ids_.begin(), frozen_ids_.end(), mesh_.id(v))) Traits::set_surface_kept(mesh_, v, false);
+  frozen_ids_.clear();
 }
 
 template <class Mesh>

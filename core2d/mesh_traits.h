@@ -85,6 +85,11 @@ struct MeshTraits<core2d::TriMesh> {
   static constexpr double kCoarsenAngleDeg = 20.0;  // the marker's quality bound: the smallest angle
   /// Where the drivers compact (see common/dynamic_cycle.h): the cycle after coarsening (and after
   /// enrichment), static adaptation after each pass only.
+  /// Whether vertex v is locked (kept or frozen: core2d/tri_mesh.h).
+  static bool is_kept(const Mesh& mesh, int v) { return mesh.is_kept(mesh.vertex_handle(v)); }
+  /// A vertex of a rigid boundary the cycle keeps (keep_rigid_surfaces): frozen (a boundary edge is
+  /// never swapped in 2D; frozen ends are never split).
+  static void set_surface_kept(Mesh& mesh, int v, bool kept) { mesh.set_frozen(mesh.vertex_handle(v), kept); }
   static constexpr bool kCycleCompactsAfterCoarsening = true;
   static constexpr bool kAdaptationCompactsBeforeEnrichment = false;
   /// The swap stage: Delaunay swaps (nothing to choose).

@@ -76,8 +76,9 @@ Refusal can_split_edge(const TetMesh& mesh, int t, int edge, const Point3* point
   const bool boundary = edge_star(mesh, t, edge, star);
   const auto& tv = mesh.tet(t);
   const int a = tv[at(tet_edge_vertices[edge][0])], b = tv[at(tet_edge_vertices[edge][1])];
-  // A boundary edge between two frozen vertices (a partition interface) is never split.
-  if (boundary && mesh.is_frozen(a) && mesh.is_frozen(b)) return Refusal::Boundary;
+  // A boundary edge between two frozen vertices (a partition interface) or pinned ones (a rigid
+  // surface the cycle keeps) is never split.
+  if (boundary && mesh.is_pinned(a) && mesh.is_pinned(b)) return Refusal::Boundary;
   const Point3 p = split_point(mesh, a, b, point);
   for (int s : star) {
     const auto& sv = mesh.tet(s);

@@ -92,6 +92,11 @@ struct MeshTraits<core3d::TetMesh> {
   /// Where the drivers compact (see common/dynamic_cycle.h): the cycle after the swaps (and after
   /// enrichment), static adaptation at its start and before enrichment (the enricher needs every
   /// slot live) and after each pass.
+  /// Whether vertex v is locked (kept, frozen or pinned: core3d/tet_mesh.h).
+  static bool is_kept(const Mesh& mesh, int v) { return mesh.is_kept(v); }
+  /// A vertex of a rigid surface the cycle keeps (keep_rigid_surfaces): pinned, so that its
+  /// coplanar faces may still be swapped to remove a sliver on them.
+  static void set_surface_kept(Mesh& mesh, int v, bool kept) { mesh.set_pinned(v, kept); }
   static constexpr bool kCycleCompactsAfterCoarsening = false;
   static constexpr bool kAdaptationCompactsBeforeEnrichment = true;
   /// The swap stage: sliver removal by swaps only (core3d/sliver_removal.h; insertion forced off).

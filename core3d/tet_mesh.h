@@ -141,8 +141,13 @@ public:
   /// (core3d/features.h), and no boundary edge between two frozen vertices is split, no boundary face
   /// of three is swapped. The distributed layer freezes the interface between two ranks' parts
   /// (distributed/distributed_adaptation.h); neither by default.
+  /// A pinned vertex is kept, and no boundary edge between two pinned (or frozen) vertices is split,
+  /// but its boundary faces may be swapped where they are coplanar (the dynamic cycle's rigid
+  /// surfaces, DynamicCycleOptions::keep_rigid_surfaces: a sliver on a flat face stays removable).
   bool is_kept(int v) const { return frozen_[static_cast<std::size_t>(v)] != 0; }
   bool is_frozen(int v) const { return frozen_[static_cast<std::size_t>(v)] == 2; }
+  bool is_pinned(int v) const { return frozen_[static_cast<std::size_t>(v)] >= 2; }
+  void set_pinned(int v, bool p) { frozen_[static_cast<std::size_t>(v)] = p ? 3 : 0; }
   void set_kept(int v, bool k) { auto& f = frozen_[static_cast<std::size_t>(v)]; f = k ? std::max<std::uint8_t>(f, 1) : 0; }
   void set_frozen(int v, bool f) { frozen_[static_cast<std::size_t>(v)] = f ? 2 : 0; }
   double rho(int v) const { return rho_[static_cast<std::size_t>(v)]; }

@@ -1318,6 +1318,15 @@ TEST_CASE("a 3D sphere-in-box read from a file: move adapts and keeps its count"
     CHECK(collapses > 0);  // it adapted: coarsened and enriched between the moves
     CHECK(insertions > 0);
   }
+  // --keep-surfaces: the body keeps its 506 triangles (and its volume), the rest adapts.
+  const RunResult kept = box.run({"move", input, "kept.msh", "--tag", "body", "--translate", "0.75,0,0", "--cycles", "3", "--keep-surfaces", "--quiet"});
+  INFO(kept);
+  REQUIRE(kept.status == 0);
+  const JsonValue kept_info = info_json(box, "kept.msh");
+  CHECK(kept_info.at("valid").boolean);
+  CHECK(kept_info.at("tags").num("4") == info_json(box, input).at("tags").num("4"));
+  CHECK(kept_info.num("min_dihedral_deg") >= 5.0);
+  CHECK(kept_info.num("elements") != n0);
 }
 
 TEST_CASE("a tetrahedral mesh of two volumes through refine, coarsen, swap and move: regions and interface kept", "[apps][cli][3d][user]") {

@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <set>
 
 using namespace evomesh;
 using namespace evomesh::core2d;
@@ -22,6 +23,13 @@ TriMesh disk_in_duct() {
   mesher.tag_size = {{4, 0.05}};
   mesher.rho_from_boundary = true;
   return mesh_domain(builtin_domain("disk-in-duct"), mesher);
+}
+
+TriMesh rotating_ellipse() {
+  MesherOptions mesher(0.2, 0.2);
+  mesher.tag_size = {{4, 0.04}};
+  mesher.rho_from_boundary = true;
+  return mesh_domain(builtin_domain("rotating-ellipse"), mesher);
 }
 
 // Runs the full validity checker after every stage and keeps the worst angles seen at cycle ends.
@@ -112,10 +120,7 @@ TEST_CASE("movement alone over the same 3.5 fails, leaving a valid mesh, the cyc
 
 TEST_CASE("the rotating ellipse turns 90 degrees with every state valid", "[cycle]") {
   evomesh_test::FloatingPointTrap trap;
-  MesherOptions mesher(0.2, 0.2);
-  mesher.tag_size = {{4, 0.04}};
-  mesher.rho_from_boundary = true;
-  TriMesh mesh = mesh_domain(builtin_domain("rotating-ellipse"), mesher);
+  TriMesh mesh = rotating_ellipse();
   BoundaryMotion motion;
   motion.set(4, TagMotion::rotation_by(M_PI / 12.0, {0, 0, 0}));
   ValidatingListener listener;
@@ -130,6 +135,39 @@ TEST_CASE("the rotating ellipse turns 90 degrees with every state valid", "[cycl
   }
   INFO("largest relative distance of an ellipse vertex from the rotated ellipse: " << worst);
   CHECK(worst < 0.02);
+}
+
+TEST_CASE("keep_rigid_surfaces: the turning ellipse keeps its boundary edges, its area to rounding", "[cycle]") {
+  evomesh_test::FloatingPointTrap trap;
+  TriMesh mesh = rotating_ellipse();
+  const auto ellipse = [](const TriMesh& m, std::set<std::pair<std::int64_t, std::int64_t>>* edges) {
+    double area = 0;
+    for (EdgeHandle e : m.edges()) {
+      if (!m.is_boundary(e) || m.tag(e) != 4) continue;
+      const HalfedgeHandle h = m.halfedge_handle(e, 0);
+      const VertexHandle a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+      edges->insert(std::minmax(m.id(a), m.id(b)));
+      area += m.point(a)[0] * m.point(b)[1] - m.point(b)[0] * m.point(a)[1];
+    }
+    return std::fabs(area) / 2;
+  };
+  std::set<std::pair<std::int64_t, std::int64_t>> before, after;
+  const double area0 = ellipse(mesh, &before);
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::rotation_by(M_PI / 12.0, {0, 0, 0}));
+  DynamicCycleOptions<TriMesh> options;
+  options.keep_rigid_surfaces = true;
+  ValidatingListener listener;
+  DynamicCycle cycle(mesh, motion, 6, options, nullptr, &listener);
+  REQUIRE(cycle.run());
+  const double area1 = ellipse(mesh, &after);
+  INFO(before.size() << " ellipse edges, area " << area0 << " -> " << area1);
+  CHECK(after == before);
+  CHECK(std::fabs(area1 - area0) < 1e-13 * area0);
+  // The price: a triangle whose circumcenter encroaches on a kept edge is not refined by splitting
+  // it, so the 30-degree bound does not hold beside the body (measured 24.0 degrees; 30.0 without).
+  CHECK(listener.min_angle_at_cycle_end >= 20.0);
+  for (VertexHandle v : mesh.vertices()) CHECK_FALSE(mesh.is_kept(v));
 }
 
 TEST_CASE("stepping the cycle and running it give the same mesh", "[cycle]") {

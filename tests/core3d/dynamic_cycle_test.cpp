@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 
 using namespace evomesh;
 using namespace evomesh::core3d;
@@ -119,6 +120,58 @@ TEST_CASE("five cycles move the sphere 2.5 with every state valid and the dihedr
     CHECK(r.adaptation_share() > 0.0);
     CHECK(r.adaptation_share() < 1.0);
   }
+}
+
+TEST_CASE("keep_rigid_surfaces: the sphere moved 3 cycles keeps its surface mesh, its volume to rounding", "[cycle3d]") {
+  evomesh_test::FloatingPointTrap trap;
+  DynamicCycleOptions<TetMesh> options;
+  TetMesh mesh = sphere_in_box(&options);
+  options.keep_rigid_surfaces = true;
+  // The sphere's surface: its vertices by stable id, its faces as id triples; its volume.
+  const auto surface = [](const TetMesh& m, std::map<std::int64_t, Point3>* points, std::set<std::array<std::int64_t, 3>>* faces) {
+    double volume = 0;
+    for (const BoundaryFace& f : m.boundary_faces()) {
+      if (f.tag != 4) continue;
+      std::array<std::int64_t, 3> ids{};
+      for (int i = 0; i < 3; ++i) {
+        ids[static_cast<std::size_t>(i)] = m.id(f.v[static_cast<std::size_t>(i)]);
+        (*points)[m.id(f.v[static_cast<std::size_t>(i)])] = m.point(f.v[static_cast<std::size_t>(i)]);
+      }
+      std::sort(ids.begin(), ids.end());
+      faces->insert(ids);
+      const Point3 &a = m.point(f.v[0]), &b = m.point(f.v[1]), &c = m.point(f.v[2]);
+      volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0;
+    }
+    return std::fabs(volume);
+  };
+  std::map<std::int64_t, Point3> before_points, after_points;
+  std::set<std::array<std::int64_t, 3>> before_faces, after_faces;
+  const double before_volume = surface(mesh, &before_points, &before_faces);
+  BoundaryMotion motion;
+  motion.set(4, TagMotion::translation_by(0.5, 0.0, 0.0));
+  ValidatingListener listener;
+  DynamicCycle cycle(mesh, motion, 3, options, nullptr, &listener);
+  REQUIRE(cycle.run());
+  const double after_volume = surface(mesh, &after_points, &after_faces);
+  INFO(before_faces.size() << " sphere faces, volume " << before_volume << " -> " << after_volume);
+  CHECK(after_faces == before_faces);
+  REQUIRE(after_points.size() == before_points.size());
+  for (const auto& [id, p] : before_points) {
+    const Point3& q = after_points.at(id);
+    CHECK(std::fabs(q[0] - (p[0] + 1.5)) < 1e-12);
+    CHECK(std::fabs(q[1] - p[1]) < 1e-12);
+    CHECK(std::fabs(q[2] - p[2]) < 1e-12);
+  }
+  CHECK(std::fabs(after_volume - before_volume) < 1e-13 * before_volume);
+  // The rest of the mesh adapted as usual, and no vertex is left locked.
+  for (const CycleRecord& r : cycle.records()) {
+    CHECK(r.collapses > 0);
+    CHECK(r.insertions > 0);
+  }
+  for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v)
+    if (mesh.is_vertex_live(v)) CHECK_FALSE(mesh.is_kept(v));
+  CHECK(listener.min_dihedral_at_cycle_end >= 5.0);
+  CHECK(listener.max_dihedral_at_cycle_end <= 170.0);
 }
 
 TEST_CASE("the 3D cycle spends the deformation budget: a round that stops short ends at sigma_min below 0.15", "[cycle3d]") {
