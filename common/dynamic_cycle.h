@@ -113,9 +113,9 @@ struct DynamicCycleOptions {
                                      // circumcentre encroaches on the kept boundary is not refined by
                                      // splitting it (the 30-degree bound may fail beside it: 24.0
                                      // degrees measured); in 3D a sliver whose four corners are on a
-                                     // kept curved surface has no operation left to remove it (the
-                                     // sphere moved 1,000 cycles: 1.95 degrees at the end of 2 of
-                                     // them, 10.05 without). Off by default and in the demos;
+                                     // kept curved surface is a boundary ear, removed at the end of
+                                     // the cycle (core3d/boundary_ear.h: the volume changes by the
+                                     // sliver's). Off by default; the sphere-in-box demo sets it;
                                      // `evomesh move --keep-surfaces`
   int max_rounds = 8;                // rounds of the six stages per cycle when a move stops short
   bool one_round = false;            // true: a cycle whose move stops short ends after that round's

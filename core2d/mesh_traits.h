@@ -90,6 +90,8 @@ struct MeshTraits<core2d::TriMesh> {
   /// A vertex of a rigid boundary the cycle keeps (keep_rigid_surfaces): frozen (a boundary edge is
   /// never swapped in 2D; frozen ends are never split).
   static void set_surface_kept(Mesh& mesh, int v, bool kept) { mesh.set_frozen(mesh.vertex_handle(v), kept); }
+  /// 3D removes the slivers left on a kept surface; a triangle with three kept corners has none.
+  static std::size_t remove_kept_surface_slivers(Mesh&, double) { return 0; }
   static constexpr bool kCycleCompactsAfterCoarsening = true;
   static constexpr bool kAdaptationCompactsBeforeEnrichment = false;
   /// The swap stage: Delaunay swaps (nothing to choose).

@@ -4,6 +4,7 @@
 
 #include "common/element_quality.h"
 #include "core3d/boundary_enrichment.h"
+#include "core3d/boundary_ear.h"
 #include "core3d/coarsening.h"
 #include "core3d/enrichment.h"
 #include "core3d/length_density.h"
@@ -78,6 +79,20 @@ EnrichmentCounts Traits3::enrichment_counts(const Enricher& enricher) {
 }
 
 void Traits3::after_enrichment(Mesh& mesh) { core3d::snap_to_exact_surfaces(mesh); }
+
+std::size_t Traits3::remove_kept_surface_slivers(Mesh& mesh, double min_angle_deg) {
+  std::size_t removed = 0;
+  for (int t = 0; t < static_cast<int>(mesh.n_tet_slots()); ++t) {
+    if (mesh.is_deleted(t)) continue;
+    const auto& v = mesh.tet(t);
+    if (!(mesh.is_pinned(v[0]) && mesh.is_pinned(v[1]) && mesh.is_pinned(v[2]) && mesh.is_pinned(v[3]))) continue;
+    if (!(Traits3::min_angle_deg(mesh, t) < min_angle_deg)) continue;
+    if (core3d::can_remove_ear(mesh, t) != Refusal::None) continue;
+    core3d::remove_ear(mesh, t);
+    ++removed;
+  }
+  return removed;
+}
 
 ElementSnapshot<3> Traits3::snapshot(const Mesh& mesh, int t) {
   ElementSnapshot<3> s;

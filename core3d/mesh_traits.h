@@ -97,6 +97,9 @@ struct MeshTraits<core3d::TetMesh> {
   /// A vertex of a rigid surface the cycle keeps (keep_rigid_surfaces): pinned, so that its
   /// coplanar faces may still be swapped to remove a sliver on them.
   static void set_surface_kept(Mesh& mesh, int v, bool kept) { mesh.set_pinned(v, kept); }
+  /// Removes the slivers (a dihedral below `min_angle_deg`) whose four corners are all pinned and
+  /// that are boundary ears (core3d/boundary_ear.h): nothing else may remove them. Returns how many.
+  static std::size_t remove_kept_surface_slivers(Mesh& mesh, double min_angle_deg);
   static constexpr bool kCycleCompactsAfterCoarsening = false;
   static constexpr bool kAdaptationCompactsBeforeEnrichment = true;
   /// The swap stage: sliver removal by swaps only (core3d/sliver_removal.h; insertion forced off).

@@ -48,6 +48,7 @@ DynamicDemo<core3d::TetMesh> sphere_in_box(double h) {
   demo.options.rho.source = DensitySource::Uniform;  // rho: the sphere's spacing on it, H on the walls,
   demo.options.rho.uniform_length = h;               // Laplace between (as meshed)
   demo.options.rho.tag_size = mesher.tag_size;
+  demo.options.keep_rigid_surfaces = true;  // the sphere keeps its surface mesh (common/dynamic_cycle.h)
   return demo;
 }
 
