@@ -194,20 +194,16 @@ WriteOptions write_options(const Args& args) {
 
 namespace {
 void write_pvtu_pieces(const std::string& index, const std::string& folder, const std::string& path, const AnyMesh& mesh, const WriteOptions& options) {
-  MeshData layout;
-  int pieces = 1;
-  if (distributed_parts_held()) {
-    const std::size_t cells = mesh.dim == 2 ? mesh.tri.n_elements() : mesh.tet.n_elements();
-    pieces = write_distributed_pieces(folder, path, vtu_write_options(options, cells), layout);
-  } else {
-    layout = mesh_data_with_quality(mesh);
+  if (!distributed_parts_held()) {
+    MeshData data = mesh_data_with_quality(mesh);
     for (const CellField& f : mesh.element_fields)  // kept only by a command that keeps the elements (convert)
-      if (f.values.size() == layout.n_elements() * static_cast<std::size_t>(f.components)) layout.cell_fields.push_back(f);
-    std::vector<std::int64_t> ids(layout.n_points());
-    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(i);
-    set_global_node_ids(layout, ids);
-    write_vtu(folder + "/" + pvtu_piece_file_name(path, 0), layout, vtu_write_options(options, layout.n_elements() + layout.n_facets()));
+      if (f.values.size() == data.n_elements() * static_cast<std::size_t>(f.components)) data.cell_fields.push_back(f);
+    write_pvtu_staged(index, folder, path, data, vtu_write_options(options, data.n_elements() + data.n_facets()));
+    return;
   }
+  MeshData layout;
+  const std::size_t cells = mesh.dim == 2 ? mesh.tri.n_elements() : mesh.tet.n_elements();
+  const int pieces = write_distributed_pieces(folder, path, vtu_write_options(options, cells), layout);
   std::vector<std::string> sources;
   for (int k = 0; k < pieces; ++k) sources.push_back(pvtu_piece_source(path, k));
   io_detail::write_file_atomically(index, pvtu_text(layout, sources));

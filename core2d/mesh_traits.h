@@ -83,8 +83,6 @@ struct MeshTraits<core2d::TriMesh> {
 
   // --- the dynamic cycle (common/dynamic_cycle.h) and static adaptation (common/static_adaptation.h) ---
   static constexpr double kCoarsenAngleDeg = 20.0;  // the marker's quality bound: the smallest angle
-  /// Where the drivers compact (see common/dynamic_cycle.h): the cycle after coarsening (and after
-  /// enrichment), static adaptation after each pass only.
   /// Whether vertex v is locked (kept or frozen: core2d/tri_mesh.h).
   static bool is_kept(const Mesh& mesh, int v) { return mesh.is_kept(mesh.vertex_handle(v)); }
   /// A vertex of a rigid boundary the cycle keeps (keep_rigid_surfaces): frozen (a boundary edge is
@@ -92,6 +90,8 @@ struct MeshTraits<core2d::TriMesh> {
   static void set_surface_kept(Mesh& mesh, int v, bool kept) { mesh.set_frozen(mesh.vertex_handle(v), kept); }
   /// 3D removes the slivers left on a kept surface; a triangle with three kept corners has none.
   static std::size_t remove_kept_surface_slivers(Mesh&, double) { return 0; }
+  /// Where the drivers compact (see common/dynamic_cycle.h): the cycle after coarsening (and after
+  /// enrichment), static adaptation after each pass only.
   static constexpr bool kCycleCompactsAfterCoarsening = true;
   static constexpr bool kAdaptationCompactsBeforeEnrichment = false;
   /// The swap stage: Delaunay swaps (nothing to choose).

@@ -33,13 +33,6 @@ Ear classify(const TetMesh& mesh, int t) {
   return ear;
 }
 
-int back_of(const TetMesh& mesh, int n, int t) {
-  const auto& nb = mesh.neighbours(n);
-  for (int i = 0; i < 4; ++i)
-    if (nb[static_cast<std::size_t>(i)] == t) return i;
-  return -1;
-}
-
 }  // namespace
 
 Refusal can_remove_ear(const TetMesh& mesh, int t) {
@@ -52,7 +45,7 @@ Refusal can_remove_ear(const TetMesh& mesh, int t) {
   if (mesh.is_interface_face(f0) || mesh.is_interface_face(f1)) return Refusal::Boundary;
   if (mesh.boundary_face(f0).tag != mesh.boundary_face(f1).tag) return Refusal::Boundary;
   const int n0 = nb[static_cast<std::size_t>(ear.inner[0])], n1 = nb[static_cast<std::size_t>(ear.inner[1])];
-  if (n0 == n1 || back_of(mesh, n0, t) < 0 || back_of(mesh, n1, t) < 0) return Refusal::Topology;
+  if (n0 == n1 || mesh.face_towards(n0, t) < 0 || mesh.face_towards(n1, t) < 0) return Refusal::Topology;
   // x and y: the corners opposite the boundary faces (each boundary face misses one of them).
   const auto& v = mesh.tet(t);
   const int x = v[static_cast<std::size_t>(ear.boundary[0])], y = v[static_cast<std::size_t>(ear.boundary[1])];
@@ -73,7 +66,7 @@ void remove_ear(TetMesh& mesh, int t) {
   for (int k = 0; k < 2; ++k) {
     faces[k] = boundary_face_of(nb[static_cast<std::size_t>(ear.boundary[k])]);
     tets[k] = nb[static_cast<std::size_t>(ear.inner[k])];
-    backs[k] = back_of(mesh, tets[k], t);
+    backs[k] = mesh.face_towards(tets[k], t);
   }
   // The tetrahedron behind inner face k sees it with the opposite orientation of t's: its outward
   // face is t's face reversed, which is kFaceVertices of its own local `back` (its outward face).

@@ -32,10 +32,9 @@ std::array<int, 3> replaced(std::array<int, 3> fv, int from, int to) {
 
 // The face of neighbour n that faces t (n a tetrahedron).
 int back_of(const TetMesh& mesh, int n, int t) {
-  for (int j = 0; j < 4; ++j)
-    if (mesh.neighbours(n)[at(j)] == t) return j;
-  EVOMESH_ASSERT_MSG(false, "a neighbour does not name its tetrahedron back");
-  return -1;
+  const int j = mesh.face_towards(n, t);
+  EVOMESH_ASSERT_MSG(j >= 0, "a neighbour does not name its tetrahedron back");
+  return j;
 }
 
 // The configuration around the edge: t1 = (a b c x) with boundary face f1 on (a b c), t2 = (a b d x)

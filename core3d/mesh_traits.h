@@ -89,9 +89,6 @@ struct MeshTraits<core3d::TetMesh> {
 
   // --- the dynamic cycle (common/dynamic_cycle.h) and static adaptation (common/static_adaptation.h) ---
   static constexpr double kCoarsenAngleDeg = 10.0;  // the marker's quality bound: the smallest dihedral angle
-  /// Where the drivers compact (see common/dynamic_cycle.h): the cycle after the swaps (and after
-  /// enrichment), static adaptation at its start and before enrichment (the enricher needs every
-  /// slot live) and after each pass.
   /// Whether vertex v is locked (kept, frozen or pinned: core3d/tet_mesh.h).
   static bool is_kept(const Mesh& mesh, int v) { return mesh.is_kept(v); }
   /// A vertex of a rigid surface the cycle keeps (keep_rigid_surfaces): pinned, so that its
@@ -100,6 +97,9 @@ struct MeshTraits<core3d::TetMesh> {
   /// Removes the slivers (a dihedral below `min_angle_deg`) whose four corners are all pinned and
   /// that are boundary ears (core3d/boundary_ear.h): nothing else may remove them. Returns how many.
   static std::size_t remove_kept_surface_slivers(Mesh& mesh, double min_angle_deg);
+  /// Where the drivers compact (see common/dynamic_cycle.h): the cycle after the swaps (and after
+  /// enrichment), static adaptation at its start and before enrichment (the enricher needs every
+  /// slot live) and after each pass.
   static constexpr bool kCycleCompactsAfterCoarsening = false;
   static constexpr bool kAdaptationCompactsBeforeEnrichment = true;
   /// The swap stage: sliver removal by swaps only (core3d/sliver_removal.h; insertion forced off).

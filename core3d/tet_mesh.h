@@ -253,6 +253,12 @@ public:
   /// Sets the value across face `local` of t (a tetrahedron index, encode_boundary_face(f) or
   /// kNoNeighbour), on t's side only.
   void set_neighbour(int t, int local, int neighbour) { tet2tet_[static_cast<std::size_t>(t)][static_cast<std::size_t>(local)] = neighbour; }
+  /// The face (local index) of tetrahedron n whose neighbour is t; -1 when n does not name t.
+  int face_towards(int n, int t) const {
+    for (int j = 0; j < 4; ++j)
+      if (tet2tet_[static_cast<std::size_t>(n)][static_cast<std::size_t>(j)] == t) return j;
+    return -1;
+  }
   /// Links face la of a and face lb of b both ways.
   void link_faces(int a, int la, int b, int lb) {
     set_neighbour(a, la, b);

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "io/mesh_data.h"
+#include "io/vtu.h"
 
 namespace evomesh {
 
@@ -54,7 +55,6 @@ MeshData read_mesh(const std::string& path, std::vector<std::string>& warnings, 
 void write_mesh(const std::string& path, const MeshData& mesh, const WriteOptions& = {});
 
 /// The .vtu encoding WriteOptions give a mesh of `cells` cells (Auto: ASCII below kBinaryVtuCells).
-struct VtuWriteOptions;
 VtuWriteOptions vtu_write_options(const WriteOptions& options, std::size_t cells);
 
 }  // namespace evomesh

@@ -129,14 +129,14 @@ MeshData read_pvtu(std::string_view text, const std::string& path, std::vector<s
     const auto refuse = [&](const std::string& problem) { throw InputError(piece_path, 0, problem + which); };
     if (k == 0) {
       out.dim = piece.dim;
-      with_ids = !ids.empty() || piece.n_points() == 0;
+      with_ids = !ids.empty();
       for (const PointField& f : piece.point_fields) out.point_fields.push_back(PointField{f.name, f.components, {}});
       for (const CellField& f : piece.cell_fields) out.cell_fields.push_back(CellField{f.name, f.components, {}});
       differing.assign(out.point_fields.size(), 0);
     }
     if (piece.dim != out.dim)
       refuse("a mesh of dimension " + std::to_string(piece.dim) + " among pieces of dimension " + std::to_string(out.dim));
-    if (with_ids != (!ids.empty() || piece.n_points() == 0))
+    if (with_ids != !ids.empty())
       refuse(std::string(with_ids ? "no " : "a ") + kGlobalNodeIds + " point array, unlike piece 0: the pieces cannot be merged consistently");
     // The fields of this piece in the order of the merged ones.
     const auto matching = [&](const auto& merged, const auto& own, const char* kind) {
@@ -222,17 +222,22 @@ MeshData read_pvtu(std::string_view text, const std::string& path, std::vector<s
   return out;
 }
 
-void write_pvtu(const std::string& path, const MeshData& mesh, const VtuWriteOptions& options) {
+void write_pvtu_staged(const std::string& index_file, const std::string& piece_folder, const std::string& path, const MeshData& mesh,
+                       const VtuWriteOptions& options) {
   MeshData piece = mesh;
   std::vector<std::int64_t> ids(mesh.n_points());
   for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(i);
   set_global_node_ids(piece, ids);
+  write_vtu(piece_folder + "/" + pvtu_piece_file_name(path, 0), piece, options);
+  io_detail::write_file_atomically(index_file, pvtu_text(piece, {pvtu_piece_source(path, 0)}));
+}
+
+void write_pvtu(const std::string& path, const MeshData& mesh, const VtuWriteOptions& options) {
   const std::string folder = pvtu_piece_folder(path);
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec) throw InputError(folder, 0, "cannot create the folder of the pieces: " + ec.message());
-  write_vtu(folder + "/" + pvtu_piece_file_name(path, 0), piece, options);
-  io_detail::write_file_atomically(path, pvtu_text(piece, {pvtu_piece_source(path, 0)}));
+  write_pvtu_staged(path, folder, path, mesh, options);
 }
 
 }  // namespace evomesh

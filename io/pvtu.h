@@ -51,5 +51,10 @@ MeshData read_pvtu(std::string_view text, const std::string& path, std::vector<s
 
 /// `mesh` as a .pvtu of one piece: NAME/NAME_0.vtu (the folder made when missing), then the index.
 void write_pvtu(const std::string& path, const MeshData& mesh, const VtuWriteOptions& options);
+/// The same into files named apart from the .pvtu `path` they make (a caller staging its outputs):
+/// the index into `index_file`, the piece into folder `piece_folder` under its name, the index
+/// naming it as `path` would.
+void write_pvtu_staged(const std::string& index_file, const std::string& piece_folder, const std::string& path, const MeshData& mesh,
+                       const VtuWriteOptions& options);
 
 }  // namespace evomesh

@@ -167,6 +167,7 @@ TEST_CASE("keep_rigid_surfaces: the turning ellipse keeps its boundary edges, it
   // The price: a triangle whose circumcenter encroaches on a kept edge is not refined by splitting
   // it, so the 30-degree bound does not hold beside the body (measured 24.0 degrees; 30.0 without).
   CHECK(listener.min_angle_at_cycle_end >= 20.0);
+  CHECK(check_mesh(mesh).ok());
   for (VertexHandle v : mesh.vertices()) CHECK_FALSE(mesh.is_kept(v));
 }
 

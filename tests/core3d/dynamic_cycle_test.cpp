@@ -163,6 +163,10 @@ TEST_CASE("keep_rigid_surfaces: the sphere moved 3 cycles keeps its surface mesh
     CHECK(std::fabs(q[2] - p[2]) < 1e-12);
   }
   CHECK(std::fabs(after_volume - before_volume) < 1e-13 * before_volume);
+  // The ears removed after the last stage the listener checked: the final mesh checked here.
+  const CheckReport final_check = check_mesh(mesh);
+  INFO(final_check.to_string());
+  CHECK(final_check.ok());
   // The rest of the mesh adapted as usual, and no vertex is left locked.
   for (const CycleRecord& r : cycle.records()) {
     CHECK(r.collapses > 0);
