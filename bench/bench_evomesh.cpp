@@ -341,22 +341,29 @@ Record motion(const std::string& kernel, const Args& a, long rss0) {
 }
 
 // W6: the built-in box (the unit cube as 4 x 4 x 4 Kuhn cells, core3d/box_mesh.h) refined to the
-// uniform rho = H by core3d::Enricher with its defaults (Delaunay refinement, then sliver removal).
-// Timed: the box, rho, the enrichment and the sliver removal, and the compaction.
+// uniform rho = H by core3d::Enricher with its defaults (Delaunay refinement, then sliver removal,
+// then smoothing to rho; `--smooth-to-rho 0` leaves the last out). Timed: the box, rho, the
+// enrichment, the sliver removal and the smoothing, and the compaction. size_share: the share of the
+// tetrahedra's edges within [0.7, 1.4] H (an edge once per tetrahedron holding it).
 Record refine_cube(const Args& a, long rss0) {
   const double h = a.num("size", 0.022);
   const int runs = static_cast<int>(a.num("runs", 3));
+  core3d::EnrichmentOptions options;
+  options.smooth_to_rho = a.num("smooth-to-rho", 1) != 0;
   MeshInfo info;
-  double insertions = 0, splits = 0, refused = 0, refinement_seconds = 0;
+  double insertions = 0, splits = 0, refused = 0, refinement_seconds = 0, size_seconds = 0, size_moves = 0, share = 0;
   int left = runs + (a.has("no-warmup") ? 0 : 1);
   const auto seconds = repeat(runs, !a.has("no-warmup"), [&]() {
     const Timed t0 = Timed::now();
     core3d::TetMesh mesh = core3d::make_box_mesh();
     set_uniform_density(mesh, h);
-    core3d::Enricher enricher(mesh);
-    double t_slivers = 0;
-    while (enricher.step() != StepStatus::Done)
+    core3d::Enricher enricher(mesh, options);
+    double t_slivers = 0, t_sizes = 0;
+    while (enricher.step() != StepStatus::Done) {
       if (enricher.removing_slivers() && t_slivers == 0) t_slivers = now_seconds();
+      if (enricher.smoothing_to_rho() && t_sizes == 0) t_sizes = now_seconds();
+    }
+    const double t_end = now_seconds();
     mesh.compact();
     const Timed t = Timed::now() - t0;
     if (--left == 0) {
@@ -365,6 +372,20 @@ Record refine_cube(const Args& a, long rss0) {
       splits = static_cast<double>(enricher.n_boundary_splits());
       refused = static_cast<double>(enricher.n_refused());
       refinement_seconds = t_slivers > 0 ? t_slivers - t0.wall : t.wall;
+      size_seconds = t_sizes > 0 ? t_end - t_sizes : 0.0;
+      size_moves = static_cast<double>(enricher.n_size_moves());
+      std::size_t in = 0, all = 0;
+      for (int k = 0; k < static_cast<int>(mesh.n_tet_slots()); ++k) {
+        const auto x = mesh.tet_points(k);
+        for (const auto& e : tet_edge_vertices) {
+          const Point3& p = x[static_cast<std::size_t>(e[0])];
+          const Point3& q = x[static_cast<std::size_t>(e[1])];
+          const double r = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2])) / h;
+          ++all;
+          in += r >= 0.7 && r <= 1.4;
+        }
+      }
+      share = static_cast<double>(in) / static_cast<double>(all);
     }
     return t;
   });
@@ -373,8 +394,10 @@ Record refine_cube(const Args& a, long rss0) {
   r.timing(static_cast<double>(info.elements), seconds, rss0);
   r.num("min_dihedral_deg", info.min_dihedral_deg).num("max_dihedral_deg", info.max_dihedral_deg).raw("valid", info.valid ? "true" : "false");
   r.num("vertices", static_cast<double>(info.vertices)).num("insertions", insertions).num("boundary_splits", splits).num("refused", refused);
-  r.num("refinement_seconds", refinement_seconds).num("sliver_removal_seconds", (seconds.back().wall - refinement_seconds));
-  r.str("method", "core3d::make_box_mesh (4x4x4 Kuhn cells) + set_uniform_density(H) + core3d::Enricher (refinement, then sliver removal) + compact");
+  r.num("refinement_seconds", refinement_seconds).num("sliver_removal_seconds", (seconds.back().wall - refinement_seconds - size_seconds));
+  r.num("size_smoothing_seconds", size_seconds).num("size_moves", size_moves).num("size_share", share);
+  r.str("method", options.smooth_to_rho ? "core3d::make_box_mesh (4x4x4 Kuhn cells) + set_uniform_density(H) + core3d::Enricher (refinement, sliver removal, smoothing to rho) + compact"
+                                        : "core3d::make_box_mesh (4x4x4 Kuhn cells) + set_uniform_density(H) + core3d::Enricher (refinement, then sliver removal; no smoothing to rho) + compact");
   return r;
 }
 

@@ -152,6 +152,8 @@ void DynamicCycle<Mesh>::end_stage() {
       r.swaps += counts.swaps;
       r.refused += counts.refused;
       enricher_.reset();
+      // A sliver on a kept surface is removed before anyone sees the stage's mesh (see thaw).
+      if (!frozen_ids_.empty()) r.swaps += Traits::remove_kept_surface_slivers(mesh_, Traits::kCoarsenAngleDeg);
       mesh_.compact();
       Traits::after_enrichment(mesh_);
       break;

@@ -259,7 +259,13 @@ StepStatus Enricher::refine_at(int t, const Point3& p_in, bool centroid) {
 }
 
 StepStatus Enricher::step() {
-  if (slivers_) return slivers_->step();
+  if (sizes_) return sizes_->step();
+  if (slivers_) {
+    const StepStatus status = slivers_->step();
+    if (status != StepStatus::Done || !options_.smooth_to_rho) return status;
+    sizes_ = std::make_unique<SizeSmoother>(mesh_, options_.size, observer_, "size");
+    return sizes_->step();
+  }
   while (!queue_.empty() && n_insertions_ + n_boundary_splits_ < options_.max_insertions) {
     const Entry entry = queue_.top();
     queue_.pop();

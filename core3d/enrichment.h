@@ -38,16 +38,19 @@
 // guard_fraction * rho is split. max_insertions caps insertions plus splits.
 //
 // Delaunay refinement leaves slivers (flat tetrahedra of good radius-edge ratio); when the queue is
-// empty the driver runs a SliverRemover on the mesh (unless remove_slivers is false).
+// empty the driver runs a SliverRemover on the mesh (unless remove_slivers is false), then moves the
+// vertices whose edges are far from rho nearer it (core3d/size_smoothing.h, unless smooth_to_rho is
+// false).
 //
 // The driver is resumable: step() makes exactly one elementary attempt (an insertion, a boundary
 // split, or one sliver-removal attempt, applied or refused) and reports it to the observer; run()
-// loops over step(): enrichment, then sliver removal.
+// loops over step(): enrichment, then sliver removal, then smoothing to rho.
 #pragma once
 
 #include "common/element_quality.h"
 #include "common/operation_log.h"
 #include "core3d/boundary_enrichment.h"
+#include "core3d/size_smoothing.h"
 #include "core3d/sliver_removal.h"
 #include "core3d/length_density.h"
 #include "core3d/tet_mesh.h"
@@ -77,6 +80,8 @@ struct EnrichmentOptions {
                                   // circumcenter is refused (outside, encroaching) gets its centroid
   bool remove_slivers = true;     // run the SliverRemover when refinement is done
   SliverRemovalOptions sliver;    // its options
+  bool smooth_to_rho = true;      // then the SizeSmoother (core3d/size_smoothing.h)
+  SizeSmoothingOptions size;      // its options
   SurfacePointOptions surface;    // where a boundary split puts its point (boundary_enrichment.h)
 };
 
@@ -100,6 +105,10 @@ public:
   std::size_t n_placed(SplitPlacement placement) const { return placed_[static_cast<std::size_t>(placement)]; }
   /// The sliver remover (null before sliver removal began).
   const SliverRemover* sliver_remover() const { return slivers_.get(); }
+  /// Whether sliver removal is over and the smoothing to rho has begun.
+  bool smoothing_to_rho() const { return sizes_ != nullptr; }
+  /// Vertices moved by the smoothing to rho so far.
+  std::size_t n_size_moves() const { return sizes_ ? sizes_->n_moves() : 0; }
   /// The size bound of tetrahedron t: size_factor * (mean rho) * sqrt(6) / 4.
   double size_bound(int t) const;
   /// tetrahedron_size_ratio of tetrahedron t.
@@ -131,6 +140,7 @@ private:
   CavityInserter inserter_;
   std::priority_queue<Entry> queue_;
   std::unique_ptr<SliverRemover> slivers_;
+  std::unique_ptr<SizeSmoother> sizes_;
   std::vector<int> new_tets_;
   std::size_t n_insertions_ = 0;
   std::size_t n_boundary_splits_ = 0;

@@ -264,18 +264,65 @@ const VertexSmoothing& VertexSmoother::find_position(const TetMesh& mesh, int v)
 
   const double old_quality = worst_score(mesh, start, -kInfinity);
   result_.old_quality = old_quality;
-  double best = old_quality;
+  const bool by_size = options_.objective == SmoothingObjective::Size;
+  EVOMESH_ASSERT_MSG(!by_size || mesh.has_rho(), "size smoothing needs rho");
+  // Size: the cost of v at q (its rho kept: smooth() re-samples it at the new place), and its
+  // longest edge over rho.
+  auto size_cost = [&](const Point3& q, double* longest) {
+    double cost = 0;
+    *longest = 0;
+    for (int y : link_) {
+      const double r = norm(sub(mesh.point(y), q)) / (0.5 * (mesh.rho(v) + mesh.rho(y)));
+      const double l = std::log(r);
+      cost += l * l;
+      *longest = std::max(*longest, r);
+    }
+    return cost;
+  };
+  const double floor = std::min(old_quality, options_.size_quality_floor);
+  double start_longest = 0;
+  double best = by_size ? size_cost(start, &start_longest) : old_quality;
+  const double longest_bound = std::max(options_.size_max_ratio, start_longest);
+  result_.old_size_cost = by_size ? best : 0.0;
+  double best_quality = old_quality;
   Point3 best_point = start;
   auto consider = [&](const Point3& raw) {
     const Point3 q = in_plane(raw);
     if (q == best_point) return false;
-    const double score = worst_score(mesh, q, best);
-    if (!(score > best) || !admissible(mesh, q)) return false;
-    best = score;
+    if (by_size) {
+      double longest = 0;
+      const double cost = size_cost(q, &longest);
+      if (!(cost < best) || longest > longest_bound) return false;
+      // (the bound just below the floor: a tetrahedron at the floor exactly does not end the scan)
+      const double score = worst_score(mesh, q, std::nextafter(floor, -kInfinity));
+      if (score < floor || !admissible(mesh, q)) return false;
+      best = cost;
+      best_quality = score;
+    } else {
+      const double score = worst_score(mesh, q, best);
+      if (!(score > best) || !admissible(mesh, q)) return false;
+      best = best_quality = score;
+    }
     best_point = q;
     return true;
   };
-  consider(centroid);
+  if (by_size) {
+    // The spring position first, every edge pulled towards its rho, from the best position so far,
+    // while it improves (at most size_spring_steps times).
+    for (int k = 0; k < options_.size_spring_steps; ++k) {
+      const Point3 from = best_point;
+      Point3 spring = from;
+      for (int y : link_) {
+        const Point3 d = sub(mesh.point(y), from);
+        const double length = norm(d);
+        const double target = 0.5 * (mesh.rho(v) + mesh.rho(y));
+        if (length > 0) spring = moved(spring, d, (1.0 - target / length) / static_cast<double>(link_.size()));
+      }
+      if (!consider(spring)) break;
+    }
+  } else {
+    consider(centroid);
+  }
 
   // The poll directions: in space the 6 axes and the 8 cube diagonals; in a plane 8 directions.
   Point3 directions[14];
@@ -315,9 +362,14 @@ const VertexSmoothing& VertexSmoother::find_position(const TetMesh& mesh, int v)
     for (int k = 0; k < n_directions; ++k) improved = consider(moved(center, directions[k], h)) || improved;
     if (!improved) h *= 0.5;
   }
-  result_.new_quality = best;
+  result_.new_quality = best_quality;
   result_.point = best_point;
-  if (!(best > old_quality + options_.min_improvement)) result_.refusal = Refusal::Quality;
+  if (by_size) {
+    result_.new_size_cost = best;
+    if (!(best < (1.0 - options_.size_min_gain) * result_.old_size_cost)) result_.refusal = Refusal::Quality;
+  } else if (!(best > old_quality + options_.min_improvement)) {
+    result_.refusal = Refusal::Quality;
+  }
   return result_;
 }
 

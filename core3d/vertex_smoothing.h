@@ -64,7 +64,19 @@
 
 namespace evomesh::core3d {
 
+/// What a smoothing search improves: the star's worst dihedral score (Quality, the sliver
+/// remover's), or how far its edges are from rho (Size: the sum over the vertex's edges of
+/// log(length / rho)^2, rho the mean of the edge's ends), with the star's worst score kept at least
+/// min(its score before, size_quality_floor) and no edge of the vertex made longer than
+/// size_max_ratio rho (nor its longest longer than it was).
+enum class SmoothingObjective { Quality, Size };
+
 struct SmoothingOptions {
+  SmoothingObjective objective = SmoothingObjective::Quality;
+  double size_quality_floor = 25.0;  // Size: the worst score may drop to this, never below it or below the start's
+  double size_max_ratio = 1.3;       // Size: no edge made longer than this times rho
+  double size_min_gain = 0.01;       // Size: the move is done when the cost falls by more than this share
+  int size_spring_steps = 3;         // Size: spring positions tried first (each from the best so far)
   bool move_boundary = true;      // a vertex on one flat boundary face (one tag, one plane) moves in it
   bool move_curved_boundary = true;  // ... and a vertex on one Sphere or Cylinder tag moves on it
   int max_iterations = 60;        // compass-search polls at most
@@ -89,6 +101,8 @@ struct VertexSmoothing {
   bool on_boundary = false;  // the vertex moves within its boundary plane (or on its curved shape)
   double old_quality = 0.0;  // worst dihedral score of the star at the current position
   double new_quality = 0.0;  // at `point` (== old_quality when nothing better was found)
+  double old_size_cost = 0.0;  // Size: the cost at the current position ...
+  double new_size_cost = 0.0;  // ... and at `point`
   Point3 point{0, 0, 0};     // the best position found
 };
 

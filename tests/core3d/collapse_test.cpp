@@ -117,11 +117,14 @@ std::map<int, double> area_per_tag(const TetMesh& mesh) {
 
 double linear(const Point3& p) { return 1.0 + 2.0 * p[0] - 3.0 * p[1] + 0.5 * p[2]; }
 
-// The box refined by the Enricher to a uniform rho (with sliver removal).
-TetMesh refined_box(double rho) {
+// The box refined by the Enricher to a uniform rho (with sliver removal; smooth_to_rho false: the
+// grid's vertices stay where the box put them, e.g. the centre of a side).
+TetMesh refined_box(double rho, bool smooth_to_rho = true) {
   TetMesh mesh = unit_box(2);
   set_uniform_density(mesh, rho);
-  Enricher enricher(mesh);
+  EnrichmentOptions options;
+  options.smooth_to_rho = smooth_to_rho;
+  Enricher enricher(mesh, options);
   enricher.run();
   mesh.compact();
   return mesh;
@@ -441,8 +444,8 @@ TEST_CASE("the quality bound refuses a collapse that makes its tetrahedra worse 
 TEST_CASE("the surface deviation bound: normals turn and the removed vertex's distance", "[core3d][collapse]") {
   evomesh_test::FloatingPointTrap trap;
   // The side z = 1 of a refined box bent into a bump z = 1 + h sin(pi x) sin(pi y): a surface vertex
-  // of the bump collapsing along it moves the surface.
-  TetMesh mesh = refined_box(0.3);
+  // of the bump collapsing along it moves the surface. The side's centre stays a vertex, the crest.
+  TetMesh mesh = refined_box(0.3, false);
   TetMesh flat = mesh;
   const double h = 0.2;
   for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {

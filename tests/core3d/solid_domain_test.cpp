@@ -378,17 +378,23 @@ TEST_CASE("mesh_domain: sphere-in-box enriched to h 0.15, sliver removal include
   MesherReport report;
   const TetMesh mesh = mesh_domain(sib, MesherOptions(0.15), nullptr, &report);
   CHECK(report.n_initial_vertices == initial.n_vertices());
-  // The initial vertices stay on their surfaces (check_meshed); sliver smoothing may move a few
-  // within a flat wall or on the sphere (two of the sphere's at h 0.15), never off it.
-  std::size_t moved = 0;
-  for (std::size_t v = 0; v < initial.n_vertices(); ++v)
-    if (mesh.point(static_cast<int>(v)) != initial.point(static_cast<int>(v))) {
-      ++moved;
-      const double off_before = std::abs(distance(initial.point(static_cast<int>(v)), sib.sphere_center) - sib.sphere_radius);
-      const double off_after = std::abs(distance(mesh.point(static_cast<int>(v)), sib.sphere_center) - sib.sphere_radius);
-      if (off_before < 1e-12) CHECK(off_after < 1e-12);
+  // The initial vertices stay on their surfaces (check_meshed): sliver smoothing may move a few on
+  // the sphere (two of the sphere's at h 0.15), never off it; smoothing to rho moves those of the
+  // flat walls within their wall (the coordinate of the wall kept exactly) and the interior's.
+  std::size_t moved_on_sphere = 0, on_sphere = 0;
+  for (std::size_t v = 0; v < initial.n_vertices(); ++v) {
+    const Point3 before = initial.point(static_cast<int>(v)), after = mesh.point(static_cast<int>(v));
+    const bool sphere = std::abs(distance(before, sib.sphere_center) - sib.sphere_radius) < 1e-12;
+    on_sphere += sphere;
+    if (after == before) continue;
+    if (sphere) {
+      ++moved_on_sphere;
+      CHECK(std::abs(distance(after, sib.sphere_center) - sib.sphere_radius) < 1e-12);
     }
-  CHECK(moved <= initial.n_vertices() / 100);
+    for (int c = 0; c < 3; ++c)
+      if (before[at(c)] == sib.lo[at(c)] || before[at(c)] == sib.hi[at(c)]) CHECK(after[at(c)] == before[at(c)]);
+  }
+  CHECK(moved_on_sphere <= on_sphere / 50);
   const DihedralStats s = check_meshed(mesh, sib, report, total_volume(initial), sphere_chord_height(initial, sib));
   INFO(describe(s) << "; " << report.n_insertions << " insertions, " << report.n_boundary_splits << " boundary splits, volume "
                    << total_volume(mesh) << " (exact " << sib.volume << ")");
