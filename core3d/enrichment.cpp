@@ -236,6 +236,13 @@ StepStatus Enricher::refine_at(int t, const Point3& p_in, bool centroid) {
       }
     }
   if (nearest < options_.guard_fraction * rho) return refuse(OperationKind::Insertion, Refusal::TooSmall, p, radius, ids);
+  // Where the mesh is not Delaunay (the cycle's moves, collapses and smoothing leave it so), a
+  // circumcenter may lie close to a vertex of its cavity; in a Delaunay mesh every one is at least
+  // the circumradius away. Such a point is refused (the tetrahedron is left to the sliver removal):
+  // inserted, its short edges make new tetrahedra bad by their radius-edge ratio, whose circumcenters
+  // do the same (a cycle of the sphere moved a diameter: 435 insertions in one region, edges down to
+  // 0.06 rho).
+  if (!centroid && nearest < options_.delaunay_guard * radius) return refuse(OperationKind::Insertion, Refusal::TooSmall, p, radius, ids);
   OperationEvent event;
   if (observer_) {
     const auto& cavity = inserter_.cavity_ids();

@@ -71,6 +71,8 @@ struct EnrichmentOptions {
   double boundary_factor = 1.35;  // a boundary edge longer than boundary_factor * rho is split
   double max_radius_edge = 2.0;   // shape bound: R / shortest edge > this (Shewchuk)
   double guard_fraction = 0.05;   // termination guard, relative to rho (see above)
+  double delaunay_guard = 0.5;    // a circumcenter closer than this times its circumradius to a
+                                  // vertex of its cavity is refused (the mesh is not Delaunay there)
   double outside_split_fraction = 0.9;  // for a point outside, split the face's longest edge only
                                         // when it is longer than this times rho (else OutsideDomain)
   std::size_t max_insertions = 100000000;  // hard cap on insertions plus boundary splits

@@ -18,6 +18,12 @@
 //   3. a position counts only when every tetrahedron of the star is Positive there by the exact
 //      orient3d; the move is done only when the worst score rises by more than min_improvement.
 //
+// The same search serves the smoothing to rho (core3d/size_smoothing.h) with objective Size: the
+// sum of log(length / rho)^2 over the vertex's edges minimized instead, spring positions (every edge
+// pulled towards rho) tried first, a position counting only when the star's worst score stays at
+// least min(its score at the start, size_quality_floor) and no edge exceeds max(size_max_ratio rho,
+// the longest at the start); the move is done when the cost falls by more than size_min_gain.
+//
 // Boundary vertices (options.move_boundary): a vertex on the boundary moves only when all its
 // boundary faces have one tag and lie in one plane (exact orient3d == Zero for every vertex of them
 // against one of them) or on one curved exact shape (below), and then only within that plane or on
