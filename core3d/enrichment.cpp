@@ -202,6 +202,11 @@ StepStatus Enricher::refine_at(int t, const Point3& p_in, bool centroid) {
     return s;
   }
   if (loc.where == Location::OnVertex) return refuse(OperationKind::Insertion, Refusal::TooSmall, p, radius, ids);
+  // The Delaunay guard (below) first on the tetrahedron holding p, which is in the cavity: most
+  // such points are refused before the cavity is searched.
+  if (!centroid)
+    for (int v : mesh_.tet(loc.tet))
+      if (distance(mesh_.point(v), p) < options_.delaunay_guard * radius) return refuse(OperationKind::Insertion, Refusal::TooSmall, p, radius, ids);
   const Refusal why = inserter_.find_cavity(p, loc.tet);
   if (why != Refusal::None) return refuse(OperationKind::Insertion, why, p, radius, ids);
   // Encroachment (Shewchuk): p inside the diametral ball of a boundary face of its cavity would make

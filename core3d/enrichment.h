@@ -28,7 +28,10 @@
 // diametral ball of a boundary face of its cavity (it encroaches on it, Shewchuk), that face's
 // longest edge is split instead (same length rule, else Encroachment); else c is inserted, unless
 // it would be closer than guard_fraction * rho to a vertex of its cavity (the termination guard,
-// refused as TooSmall). A too-large tetrahedron whose circumcenter is refused as OutsideDomain or
+// refused as TooSmall), or closer than delaunay_guard (0.5) times the circumradius to one (TooSmall:
+// in a Delaunay mesh every vertex of the cavity is at least the circumradius away; the cycle's
+// meshes are not Delaunay after their moves, collapses and smoothing, and such points cascaded). A
+// too-large tetrahedron whose circumcenter is refused as OutsideDomain or
 // Encroachment gets its centroid instead (centroid_fallback) when its longest edge exceeds
 // size_factor * rho (a flat one, large only by its circumradius, is left to sliver removal: its
 // centroid would make flatter ones). A circumcenter farther than 1e4 edge lengths from its
