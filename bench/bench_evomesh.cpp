@@ -507,6 +507,7 @@ Record sliver_removal(const Args& a, long rss0) {
     const Timed t0 = Timed::now();
     core3d::EnrichmentOptions options;
     options.remove_slivers = false;
+    options.smooth_to_rho = false;  // the refinement alone
     core3d::Enricher enricher(mesh, options);
     enricher.run();
     const Timed t1 = Timed::now();

@@ -294,7 +294,11 @@ StepStatus Enricher::step() {
     if (!(tet_priority(entry.element, &radius) > 1.0)) continue;
     return refine_tet(entry.element);
   }
-  if (!options_.remove_slivers) return StepStatus::Done;
+  if (!options_.remove_slivers) {  // (the caller removes them: the smoothing comes first)
+    if (!options_.smooth_to_rho) return StepStatus::Done;
+    sizes_ = std::make_unique<SizeSmoother>(mesh_, options_.size, observer_, "size");
+    return sizes_->step();
+  }
   slivers_ = std::make_unique<SliverRemover>(mesh_, options_.sliver, observer_, "sliver");
   return slivers_->step();
 }

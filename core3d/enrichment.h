@@ -43,7 +43,8 @@
 // Delaunay refinement leaves slivers (flat tetrahedra of good radius-edge ratio); when the queue is
 // empty the driver runs a SliverRemover on the mesh (unless remove_slivers is false), then moves the
 // vertices whose edges are far from rho nearer it (core3d/size_smoothing.h, unless smooth_to_rho is
-// false).
+// false; without the sliver removal right after the refinement: the 3D refine recipe removes the
+// slivers in a stage of its own, after it).
 //
 // The driver is resumable: step() makes exactly one elementary attempt (an insertion, a boundary
 // split, or one sliver-removal attempt, applied or refused) and reports it to the observer; run()

@@ -19,6 +19,7 @@
 #   sphere        demo sphere-in-box (3D), moved 0.1 per cycle (a solver's step: about one spacing of
 #                 the sphere's 0.08) back and forth every 25 cycles, 1000 cycles
 #   sphere-diameter  the same moved one diameter (0.5) per cycle, back and forth every 5 cycles
+#   sphere-laplace, sphere-elastic  `sphere` with the Laplace and the elasticity scheme
 # Bounds (scripts/soak_check.py): element count within 10% of the first cycle's, minimum angle at
 # most 1 degree below the first cycle's (3D: minimum dihedral at most 2 degrees below), the body's
 # area (3D: volume) within 1e-3 relative of the first cycle's, on average over the cycles at least 90%
@@ -35,7 +36,7 @@ QUICK=0
 [ "${1:-}" = --quick ] && QUICK=1
 if [ $QUICK -eq 1 ]; then N2=300; N3=300; EVERY=1; else N2=10000; N3=1000; EVERY=10; fi
 N2=${SOAK_CYCLES:-$N2}; N3=${SOAK_CYCLES_3D:-$N3}  # overrides (SOAK_CASES: a subset of the cases)
-CASES=${SOAK_CASES:-ellipse-jacobi ellipse-laplace ellipse-elastic naca0012 naca0012-input sphere sphere-diameter}
+CASES=${SOAK_CASES:-ellipse-jacobi ellipse-laplace ellipse-elastic naca0012 naca0012-input sphere sphere-diameter sphere-laplace sphere-elastic}
 mkdir -p "$OUT"
 [ -x "$EVOMESH" ] || { echo "soak: $EVOMESH is not built (./run soak builds it)" >&2; exit 1; }
 
@@ -67,10 +68,12 @@ for c in $CASES; do
       [ "$c" = naca0012-input ] && sizes=()
       timed "$c" "$EVOMESH" move "$OUT/naca0012.msh" "$OUT/$c-moved.msh" --tag airfoil --rotate 10 --about 0.25,0 \
         --back-and-forth 10 --cycles $N2 "${sizes[@]}" --frames none --report-every $EVERY --report "$OUT/$c.json" --quiet ;;
-    sphere|sphere-diameter)
+    sphere|sphere-diameter|sphere-laplace|sphere-elastic)
       shift=(--shift 0.1 --back-and-forth 25)
       [ "$c" = sphere-diameter ] && shift=(--shift 0.5 --back-and-forth 5)
-      timed "$c" "$EVOMESH" demo sphere-in-box --cycles $N3 "${shift[@]}" --frames none --report-every $EVERY \
+      scheme=jacobi
+      case $c in sphere-laplace) scheme=laplace ;; sphere-elastic) scheme=elastic ;; esac
+      timed "$c" "$EVOMESH" demo sphere-in-box --scheme $scheme --cycles $N3 "${shift[@]}" --frames none --report-every $EVERY \
         --report "$OUT/$c.json" --quiet ;;
     *) echo "soak: unknown case $c" >&2; exit 2 ;;
   esac

@@ -509,6 +509,7 @@ TEST_CASE("a sphere with its exact shape: every new boundary point on it", "[cor
   set_uniform_density(ball, 0.3);
   EnrichmentOptions options;
   options.remove_slivers = false;
+  options.smooth_to_rho = false;
   DetailCounter details;
   Enricher volume(ball, options, &details);
   volume.run();

@@ -258,6 +258,7 @@ TEST_CASE("Enricher: refinement with more than 16 fields interpolates every one 
     for (int i = 0; i < kFields; ++i) mesh.field(v, fields[at(i)], 0) = value(i, mesh.point(v));
   EnrichmentOptions options;
   options.remove_slivers = false;  // vertex smoothing moves vertices: only insertions and splits here
+  options.smooth_to_rho = false;
   Enricher enricher(mesh, options);
   enricher.run();
   CHECK(enricher.n_insertions() > 0);
@@ -279,6 +280,7 @@ TEST_CASE("Enricher refines the box to a uniform rho 0.1", "[core3d][enrichment]
   set_uniform_density(mesh, 0.1);
   EnrichmentOptions options;
   options.remove_slivers = false;
+  options.smooth_to_rho = false;
   Enricher enricher(mesh, options);
   enricher.run();
   {

@@ -733,8 +733,8 @@ SliverRun remove_slivers_checked(const std::string& label, TetMesh& mesh, std::s
 // The unit box refined to a uniform rho by the Enricher without its sliver removal (timed apart from
 // the removal by bench_evomesh sliver-removal, bench/README.md).
 // The box refined by the circumradius alone (size_edge_factor 0, the enrichment's rule before the
-// long-edge test) and without the Delaunay guard (delaunay_guard 0: circumcenters near a vertex of
-// their constrained cavity inserted too): more slivers than the default makes, which is what these
+// long-edge test), without the Delaunay guard (delaunay_guard 0: circumcenters near a vertex of
+// their constrained cavity inserted too) and without smoothing to rho: more slivers than the default makes, which is what these
 // tests need (at rho 0.05 the default refinement leaves 7.1 degrees to swaps and insertion alone, no
 // smoothing needed; with the guard too, 9.7).
 TetMesh refined_box(double rho) {
@@ -743,6 +743,7 @@ TetMesh refined_box(double rho) {
   EnrichmentOptions options;
   options.size_edge_factor = 0;
   options.delaunay_guard = 0;
+  options.smooth_to_rho = false;
   options.remove_slivers = false;
   Enricher enricher(mesh, options);
   enricher.run();
@@ -914,6 +915,7 @@ TEST_CASE("sliver removal: sphere-in-box near the sphere at H 0.05 ends within 5
   options.enrichment.remove_slivers = false;
   options.enrichment.size_edge_factor = 0;  // the circumradius alone, no Delaunay guard, and the
   options.enrichment.delaunay_guard = 0;     // sphere's finer grid of before: the regression's mesh
+  options.enrichment.smooth_to_rho = false;
   options.sphere_edge_factor = 1.15;
   TetMesh mesh = mesh_domain(sib, options);
   const SurfaceShape sphere = mesh.surface(4);
