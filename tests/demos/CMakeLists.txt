@@ -14,3 +14,6 @@ add_test(NAME "demos: no drift: rotating-ellipse 30 cycles, disk-in-duct 7"
 add_test(NAME "demos: endurance: rotating-ellipse 300 cycles back and forth within the soak's bounds"
          COMMAND ${CMAKE_COMMAND} -DEVOMESH=$<TARGET_FILE:evomesh> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/soak -DCYCLES=300
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_soak.cmake)
+add_test(NAME "demos: endurance: sphere-in-box 50 cycles there and back within the soak's bounds (3D)"
+         COMMAND ${CMAKE_COMMAND} -DEVOMESH=$<TARGET_FILE:evomesh> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/soak3d -DCYCLES=50
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_soak_3d.cmake)
