@@ -152,7 +152,10 @@ void DynamicCycle<Mesh>::end_stage() {
       r.swaps += counts.swaps;
       r.refused += counts.refused;
       enricher_.reset();
-      // A sliver on a kept surface is removed before anyone sees the stage's mesh (see thaw).
+      // A sliver whose corners are all on a kept surface: nothing of the cycle could remove it (3D:
+      // a boundary ear, removed by flipping the surface's diagonal under it, core3d/boundary_ear.h),
+      // so it goes here, before anyone sees the stage's mesh (and before the thaw, which always
+      // follows an enrich stage or a failed move, which makes no tetrahedron).
       if (!frozen_ids_.empty()) r.swaps += Traits::remove_kept_surface_slivers(mesh_, Traits::kCoarsenAngleDeg);
       mesh_.compact();
       Traits::after_enrichment(mesh_);
@@ -257,9 +260,6 @@ void DynamicCycle<Mesh>::freeze_rigid_surfaces() {
 template <class Mesh>
 void DynamicCycle<Mesh>::thaw_rigid_surfaces() {
   if (frozen_ids_.empty()) return;
-  // A sliver whose corners are all on the kept surface: nothing of the cycle could remove it (3D:
-  // a boundary ear, removed by flipping the surface's diagonal under it, core3d/boundary_ear.h).
-  if (!records_.empty()) records_.back().swaps += Traits::remove_kept_surface_slivers(mesh_, Traits::kCoarsenAngleDeg);
   std::sort(frozen_ids_.begin(), frozen_ids_.end());
   for (int v = 0; v < static_cast<int>(mesh_.n_vertex_slots()); ++v)
     if (mesh_.is_vertex_live(v) && std::binary_search(frozen_ids_.begin(), frozen_ids_.end(), mesh_.id(v))) Traits::set_surface_kept(mesh_, v, false);

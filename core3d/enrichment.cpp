@@ -271,12 +271,16 @@ StepStatus Enricher::refine_at(int t, const Point3& p_in, bool centroid) {
 }
 
 StepStatus Enricher::step() {
+  // The phases: refinement, then sliver removal (unless the caller does it), then smoothing to rho.
+  const auto smooth_to_rho = [this] {
+    if (!options_.smooth_to_rho) return StepStatus::Done;
+    sizes_ = std::make_unique<SizeSmoother>(mesh_, options_.size, observer_, "size");
+    return sizes_->step();
+  };
   if (sizes_) return sizes_->step();
   if (slivers_) {
     const StepStatus status = slivers_->step();
-    if (status != StepStatus::Done || !options_.smooth_to_rho) return status;
-    sizes_ = std::make_unique<SizeSmoother>(mesh_, options_.size, observer_, "size");
-    return sizes_->step();
+    return status == StepStatus::Done ? smooth_to_rho() : status;
   }
   while (!queue_.empty() && n_insertions_ + n_boundary_splits_ < options_.max_insertions) {
     const Entry entry = queue_.top();
@@ -294,11 +298,7 @@ StepStatus Enricher::step() {
     if (!(tet_priority(entry.element, &radius) > 1.0)) continue;
     return refine_tet(entry.element);
   }
-  if (!options_.remove_slivers) {  // (the caller removes them: the smoothing comes first)
-    if (!options_.smooth_to_rho) return StepStatus::Done;
-    sizes_ = std::make_unique<SizeSmoother>(mesh_, options_.size, observer_, "size");
-    return sizes_->step();
-  }
+  if (!options_.remove_slivers) return smooth_to_rho();  // (the caller removes them, after)
   slivers_ = std::make_unique<SliverRemover>(mesh_, options_.sliver, observer_, "sliver");
   return slivers_->step();
 }

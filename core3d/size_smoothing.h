@@ -22,14 +22,15 @@
 // vertices fell back towards the chord, 0.015 off the sphere; none when they are left alone).
 //
 // Measured on the sphere in its box moved 0.1 per cycle for 20 cycles (`evomesh demo sphere-in-box
-// --cycles 20 --shift 0.1 --back-and-forth 5 --frames cycle --report-every 1`, the report's drift):
-// the share of edges within [0.7, 1.4] rho 85.5% on average without the pass, 93.6% with it (the
-// lowest cycle 84.5% -> 91.6%), the element count within 3.7% of the first cycle's (3.1%), the lowest
-// dihedral over the cycles 13.6 degrees (12.0 without); after the 20th cycle the interior's edges
-// below 0.7 rho 4-5% (12-13% without), the walls' 14% (22%); the 20 cycles in 4.1 s (3.5 s).
-// The box refined at H 0.035 (bench W6's workload, 2.4e5 tetrahedra): 97.9% of its edges within
-// [0.7, 1.4] H (94.5%), the lowest dihedral 14.2 degrees (11.6), 0.46 s of smoothing after 1.07 s
-// of refinement and sliver removal (`bench_evomesh refine-cube --size 0.035 --smooth-to-rho 0|1`).
+// --cycles 20 --shift 0.1 --back-and-forth 5 --frames cycle --report-every 1`, the report's drift),
+// with the enrichment's Delaunay guard (core3d/enrichment.h): 94.6% of the edges within [0.7, 1.4]
+// rho on average (93.8% in the lowest cycle), the count within 2.6% of the first cycle's, the lowest
+// dihedral 14.5 degrees; before the pass and the guard 85.5% (84.5%), 3.1%, 12.0. After the 20th
+// cycle the interior's edges below 0.7 rho 3% (12-13% before), the walls' 11% (22%).
+// The box refined at H 0.035 (bench W6's workload, 2.4e5 tetrahedra, `bench_evomesh refine-cube
+// --size 0.035 --smooth-to-rho 0|1`): 98.8% of its edges within [0.7, 1.4] H (95.8% unsmoothed),
+// the lowest dihedral 15.4 degrees (14.95), 0.40 s of smoothing after 0.90 s of refinement and
+// sliver removal.
 //
 // The driver is resumable: step() makes one vertex attempt (a move, or a refusal) and reports it
 // (OperationKind::Smooth, detail "to rho"). Attributes move as the smoother moves them (rho and the

@@ -156,3 +156,21 @@ TEST_CASE("the Enricher ends with smoothing to rho: the box at rho 0.2 has more 
   CHECK(share_in_band(smoothed) > share_in_band(plain) + 0.03);
   CHECK(worst_score(smoothed) >= std::min(worst_score(plain), SmoothingOptions{}.size_quality_floor) - 1e-12);
 }
+
+TEST_CASE("smoothing to rho refuses a mesh without rho and options it cannot honour, naming them", "[core3d][size_smoothing]") {
+  BoxOptions box;
+  box.nx = box.ny = box.nz = 1;
+  TetMesh mesh = make_box_mesh(box);
+  REQUIRE_FALSE(mesh.has_rho());
+  CHECK_THROWS_WITH(SizeSmoother(mesh), Catch::Contains("smoothing to rho needs rho"));
+  set_uniform_density(mesh, 0.5);
+  SizeSmoothingOptions quality;
+  quality.vertex.objective = SmoothingObjective::Quality;
+  CHECK_THROWS_WITH(SizeSmoother(mesh, quality), Catch::Contains("objective"));
+  SizeSmoothingOptions band;
+  band.high = band.low;
+  CHECK_THROWS_WITH(SizeSmoother(mesh, band), Catch::Contains("options.high > options.low"));
+  const TetMesh before = mesh;
+  SizeSmoother ok(mesh);  // a valid request changes nothing before it steps
+  for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) CHECK(mesh.point(v) == before.point(v));
+}
