@@ -183,19 +183,17 @@ void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& b
 template <class Mesh>
 void move_distributed(const Args& args, Mesh& m, const CycleRequest<Mesh>& request, int cycles, OutputFiles& outputs) {
   require_distributed_dimension(args, Mesh::dim);
-  for (const char* option : {"move-only", "out", "back-and-forth", "mesh-velocity", "report-every", "keep-surfaces"})
+  for (const char* option : {"move-only", "out", "keep-surfaces"})
     if (args.has(option))
       throw UsageError(std::string("move: --") + option + " is not available under mpirun yet (README, distributed adaptation)");
   if (args.get("jacobi-solver", "sweeps") == "multigrid")
     throw UsageError("move: under mpirun the Jacobi scheme is solved by its sweeps (the multigrid solver is serial)");
-  for (const auto& [tag, motion] : request.motion.tags)
-    if (motion.kind == TagMotionKind::Field) throw UsageError("move: --displacement is not available under mpirun yet (a rigid motion is)");
   Report report;
   report.root()["command"] = "move";
   report.root()["scheme"] = to_string(request.options.motion.scheme);
   report.set_initial(mesh_info_of(m));
   try {
-    run_cycles_distributed(m, request.motion, cycles, request.options, report);
+    run_cycles_distributed(m, request.motion, cycles, back_and_forth(args), report_every(args), request.options, report);
   } catch (const RequestError& e) {  // the size guard
     throw_size_refusal(e);
   }

@@ -1,6 +1,7 @@
 #include "apps/distributed_run.h"
 
 #include "apps/commands.h"
+#include "apps/demo_output.h"
 #include "apps/mesh_file.h"
 #include "io/pvtu.h"
 #include "common/error.h"
@@ -173,7 +174,8 @@ void serve_pipeline(const std::vector<char>& task, const distributed::Communicat
 // The dynamic cycle's task: the motion of one cycle (rigid or by a field: callbacks do not travel),
 // the cycle count, the options every part runs its cycle with (rho carried: the root computed it).
 template <class Mesh>
-std::vector<char> pack_cycle_task(const BoundaryMotion& motion, int cycles, const DynamicCycleOptions<Mesh>& o, const distributed::DistributedOptions& d) {
+std::vector<char> pack_cycle_task(const BoundaryMotion& motion, int cycles, long reverse_every, const DynamicCycleOptions<Mesh>& o,
+                                  const distributed::DistributedOptions& d) {
   static_assert(std::is_trivially_copyable_v<MeshMotionOptions>);
   static_assert(std::is_trivially_copyable_v<decltype(o.coarsening)>);
   static_assert(std::is_trivially_copyable_v<decltype(o.swaps)>);
@@ -197,6 +199,9 @@ std::vector<char> pack_cycle_task(const BoundaryMotion& motion, int cycles, cons
   }
   w.put(motion.feature_angle);
   w.put<std::int32_t>(cycles);
+  w.put<std::int64_t>(reverse_every);
+  w.put_string(o.velocity_field);
+  w.put(o.time_step);
   w.put(o.motion);
   w.put(o.coarsen_sigma);
   w.put(o.coarsen_angle_deg);
@@ -214,7 +219,8 @@ std::vector<char> pack_cycle_task(const BoundaryMotion& motion, int cycles, cons
 }
 
 template <class Mesh>
-void unpack_cycle_task(const std::vector<char>& bytes, BoundaryMotion* motion, int* cycles, DynamicCycleOptions<Mesh>* o, distributed::DistributedOptions* d) {
+void unpack_cycle_task(const std::vector<char>& bytes, BoundaryMotion* motion, int* cycles, long* reverse_every, DynamicCycleOptions<Mesh>* o,
+                       distributed::DistributedOptions* d) {
   distributed::ByteReader r(bytes);
   r.get<std::int32_t>();
   const std::uint32_t n = r.get<std::uint32_t>();
@@ -233,6 +239,9 @@ void unpack_cycle_task(const std::vector<char>& bytes, BoundaryMotion* motion, i
   }
   motion->feature_angle = r.get<double>();
   *cycles = r.get<std::int32_t>();
+  *reverse_every = static_cast<long>(r.get<std::int64_t>());
+  o->velocity_field = r.get_string();
+  o->time_step = r.get<double>();
   o->motion = r.get<MeshMotionOptions>();
   o->coarsen_sigma = r.get<double>();
   o->coarsen_angle_deg = r.get<double>();
@@ -250,17 +259,42 @@ void unpack_cycle_task(const std::vector<char>& bytes, BoundaryMotion* motion, i
   *d = r.get<distributed::DistributedOptions>();
 }
 
+// `cycles` cycles of `motion` reversed every `reverse_every` cycles (0: never), one leg at a time
+// (the same on every rank); the records of every cycle, numbered from 1, in `records`. Collective.
+template <class Mesh>
+distributed::Part cycle_legs(distributed::Part part, const BoundaryMotion& motion, int cycles, long reverse_every,
+                             const DynamicCycleOptions<Mesh>& options, const distributed::DistributedOptions& d,
+                             const distributed::Communicator& comm, std::vector<distributed::DistributedCycleRecord>* records) {
+  records->clear();
+  const BoundaryMotion back = reversed(motion);
+  for (int done = 0; done < cycles;) {
+    const int leg = reverse_every > 0 ? static_cast<int>(std::min<long>(reverse_every, cycles - done)) : cycles - done;
+    std::vector<distributed::DistributedCycleRecord> these;
+    if (done > 0) distributed::refresh_interface(part, comm);  // the last leg's adaptation cleared the masks
+    part = distributed::cycle_distributed<Mesh>(std::move(part), cycle_direction(done + 1, reverse_every) > 0 ? motion : back, leg, options, d,
+                                                comm, &these);
+    for (distributed::DistributedCycleRecord& r : these) {
+      r.serial.cycle = ++done;
+      records->push_back(std::move(r));
+    }
+    if (static_cast<int>(these.size()) < leg || records->back().serial.move_failed) break;  // a failed move ends the run
+  }
+  return part;
+}
+
 template <class Mesh>
 void serve_cycle(const std::vector<char>& task, const distributed::Communicator& comm) {
   BoundaryMotion motion;
   int cycles = 1;
+  long reverse_every = 0;
   DynamicCycleOptions<Mesh> options;
   distributed::DistributedOptions d;
-  unpack_cycle_task(task, &motion, &cycles, &options, &d);
+  unpack_cycle_task(task, &motion, &cycles, &reverse_every, &options, &d);
   MeshData none;
   none.dim = Mesh::dim;
   distributed::Part part = distributed::distribute(none, d, comm);
-  part = distributed::cycle_distributed<Mesh>(std::move(part), motion, cycles, options, d, comm, nullptr);
+  std::vector<distributed::DistributedCycleRecord> records;
+  part = cycle_legs<Mesh>(std::move(part), motion, cycles, reverse_every, options, d, comm, &records);
   distributed::gather(part, comm, 0);
   keep_part(std::move(part));
 }
@@ -535,7 +569,8 @@ AdaptationCounts adapt_distributed_passes(Mesh& mesh, const std::string& error_f
 }
 
 template <class Mesh>
-void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles, DynamicCycleOptions<Mesh> options, Report& report) {
+void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles, long reverse_every, long report_every,
+                            DynamicCycleOptions<Mesh> options, Report& report) {
 #ifdef EVOMESH_WITH_MPI
   EVOMESH_ASSERT(g_running && !g_dispatched);
   warn_3d<Mesh>();
@@ -549,13 +584,13 @@ void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles
   options.motion.jacobi.solver = JacobiSolver::Sweeps;
   report.root()["rho"] = std::string(to_string(options.rho.source)) + ", then carried with the vertices";
   std::vector<distributed::DistributedCycleRecord> records;
-  run_task(mesh, pack_cycle_task(motion, cycles, options, distributed::DistributedOptions{}), [&](distributed::Part part, const auto& d, const auto& comm, auto* dist) {
+  run_task(mesh, pack_cycle_task(motion, cycles, reverse_every, options, distributed::DistributedOptions{}), [&](distributed::Part part, const auto& d, const auto& comm, auto* dist) {
     DynamicCycleOptions<Mesh> o = options;
     o.rho = LengthDensityOptions{};
     o.rho.source = DensitySource::Carried;
     o.rho.hmin = options.rho.hmin;
     o.rho.hmax = options.rho.hmax;
-    part = distributed::cycle_distributed<Mesh>(std::move(part), motion, cycles, o, d, comm, &records);
+    part = cycle_legs<Mesh>(std::move(part), motion, cycles, reverse_every, o, d, comm, &records);
     dist->partitions = comm.size();
     for (const distributed::DistributedCycleRecord& r : records) {
       dist->rounds.insert(dist->rounds.end(), r.adaptation.rounds.begin(), r.adaptation.rounds.end());
@@ -566,6 +601,8 @@ void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles
   Json per_cycle = Json::array();
   bool failed = false;
   for (const distributed::DistributedCycleRecord& r : records) {
+    failed = failed || r.serial.move_failed;
+    if (report_every > 1 && r.serial.cycle % report_every != 0 && r.serial.cycle != 1 && &r != &records.back()) continue;
     Json j = Json::object();
     j["cycle"] = r.serial.cycle;
     std::int64_t elements = 0;
@@ -580,7 +617,6 @@ void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles
     j["adaptation_rounds"] = static_cast<std::int64_t>(r.adaptation.rounds.size());
     j["seconds"] = r.seconds;
     per_cycle.push_back(j);
-    failed = failed || r.serial.move_failed;
   }
   report.root()["cycles"] = per_cycle;
   if (failed)
@@ -590,14 +626,16 @@ void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles
   (void)mesh;
   (void)motion;
   (void)cycles;
+  (void)reverse_every;
+  (void)report_every;
   (void)options;
   (void)report;
   throw InternalError("a distributed run in a build without MPI");
 #endif
 }
 
-template void run_cycles_distributed(core2d::TriMesh&, const BoundaryMotion&, int, DynamicCycleOptions<core2d::TriMesh>, Report&);
-template void run_cycles_distributed(core3d::TetMesh&, const BoundaryMotion&, int, DynamicCycleOptions<core3d::TetMesh>, Report&);
+template void run_cycles_distributed(core2d::TriMesh&, const BoundaryMotion&, int, long, long, DynamicCycleOptions<core2d::TriMesh>, Report&);
+template void run_cycles_distributed(core3d::TetMesh&, const BoundaryMotion&, int, long, long, DynamicCycleOptions<core3d::TetMesh>, Report&);
 template void run_pipeline_distributed(core2d::TriMesh&, PipelineOptions<core2d::TriMesh>, Report&);
 template void run_pipeline_distributed(core3d::TetMesh&, PipelineOptions<core3d::TetMesh>, Report&);
 template AdaptationCounts adapt_distributed_passes(core2d::TriMesh&, const std::string&, const StaticAdaptationOptions<core2d::TriMesh>&, Report&);

@@ -62,9 +62,11 @@ AdaptationCounts adapt_distributed_passes(Mesh& mesh, const std::string& error_f
 /// Rank 0: `cycles` dynamic cycles of `motion` across the ranks (distributed/distributed_cycle.h:
 /// the Jacobi movement with its halo exchange, the adaptation as distributed adaptation's rounds):
 /// rho computed once on the whole mesh from options.rho (and the size guard), then carried with the
-/// vertices; the gathered mesh back in `mesh`; the report as run_pipeline_distributed's with a
-/// "cycles" list. Incomplete (exit 3) when a cycle's move failed.
+/// vertices; the motion reversed every `reverse_every` cycles (0: never, as --back-and-forth); the
+/// gathered mesh back in `mesh`; the report as run_pipeline_distributed's with a "cycles" list of
+/// every `report_every`-th cycle (and the last). Incomplete (exit 3) when a cycle's move failed.
 template <class Mesh>
-void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles, DynamicCycleOptions<Mesh> options, Report& report);
+void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles, long reverse_every, long report_every,
+                            DynamicCycleOptions<Mesh> options, Report& report);
 
 }  // namespace evomesh::app

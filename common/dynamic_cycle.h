@@ -136,6 +136,9 @@ struct DynamicCycleOptions {
                                      // cycle divided by time_step, reset at each cycle's start. An
                                      // ALE solver reads it after the cycle.
   double time_step = 1.0;            // the solver's time step that the cycle's motion spans (> 0)
+  bool velocity_continues = false;   // true: the velocity field is not reset when this cycle
+                                     // starts (it continues a cycle whose rounds its caller runs one
+                                     // at a time, as the distributed cycle does between repartitions)
   double max_elements = 0.0;         // > 0: the size guard (common/length_density.h,
                                      // require_size_within) on the cycle's first rho, in the
                                      // constructor, and at every rho stage, before enrichment: a

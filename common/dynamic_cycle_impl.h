@@ -86,7 +86,7 @@ void DynamicCycle<Mesh>::begin_stage() {
         records_.push_back(CycleRecord{});
         records_.back().cycle = cycle_ + 1;
         round_motion_ = motion_;
-        if (!options_.velocity_field.empty()) reset_velocity();
+        if (!options_.velocity_field.empty() && !options_.velocity_continues) reset_velocity();
       }
       ++records_.back().rounds;
       boundary_reference_ = Traits::boundary_reference(mesh_);

@@ -95,6 +95,15 @@ struct ElementFieldInfo {
   ElementRule rule = ElementRule::Conserve;
 };
 
+/// A rule carried as an int (io/mesh_data.h's PointField::rule, CellField::rule): -1, the default,
+/// is Interpolate for a vertex field and Conserve for an element field.
+inline TransferRule transfer_rule_or_default(int rule) {
+  return rule >= 0 && rule <= static_cast<int>(TransferRule::MoveWithVertex) ? static_cast<TransferRule>(rule) : TransferRule::Interpolate;
+}
+inline ElementRule element_rule_or_default(int rule) {
+  return rule >= 0 && rule <= static_cast<int>(ElementRule::Recompute) ? static_cast<ElementRule>(rule) : ElementRule::Conserve;
+}
+
 /// Whether an element field's total (value times measure) is kept by its rule.
 inline bool is_conserved(ElementRule rule) { return rule == ElementRule::Conserve || rule == ElementRule::ConserveLinear; }
 

@@ -509,7 +509,7 @@ TriMesh TriMesh::from_data(const MeshData& data, std::vector<std::string>& warni
       continue;
     }
     if (mesh.find_field(pf.name) >= 0) throw InputError(file, 0, "point field '" + pf.name + "' appears twice");
-    const int fi = mesh.add_field(FieldInfo{pf.name, pf.components, TransferRule::Interpolate});
+    const int fi = mesh.add_field(FieldInfo{pf.name, pf.components, transfer_rule_or_default(pf.rule)});
     for (std::size_t i = 0; i < n_points; ++i) {
       Vec3 value(0, 0, 0);
       for (int c = 0; c < pf.components; ++c) value[c] = pf.values[i * static_cast<std::size_t>(pf.components) + static_cast<std::size_t>(c)];
@@ -519,7 +519,7 @@ TriMesh TriMesh::from_data(const MeshData& data, std::vector<std::string>& warni
   for (const CellField& cf : data.cell_fields) {
     check_element_field(cf, n_tri, file);
     if (mesh.find_element_field(cf.name) >= 0) throw InputError(file, 0, "element field '" + cf.name + "' appears twice");
-    const int fi = mesh.add_element_field(ElementFieldInfo{cf.name, cf.components, ElementRule::Conserve});
+    const int fi = mesh.add_element_field(ElementFieldInfo{cf.name, cf.components, element_rule_or_default(cf.rule)});
     int e = 0;
     for (FaceHandle f : mesh.faces()) {  // the faces in file order (none deleted yet)
       for (int c = 0; c < cf.components; ++c) mesh.element_field(f.idx(), fi, c) = cf.values[at(e) * at(cf.components) + at(c)];
@@ -568,14 +568,14 @@ MeshData TriMesh::to_data() const {
   }
   for (const Field& f : fields_) {
     if (f.info.internal) continue;  // the library's own (common/field_set.h)
-    PointField pf{f.info.name, f.info.components, {}};
+    PointField pf{f.info.name, f.info.components, {}, static_cast<int>(f.info.rule)};
     pf.values.reserve(data.points.size() * static_cast<std::size_t>(f.info.components));
     for (VertexHandle v : vertices())
       for (int c = 0; c < f.info.components; ++c) pf.values.push_back(property(f.handle, v)[c]);
     data.point_fields.push_back(std::move(pf));
   }
   for (const ElementField& f : element_fields_) {
-    CellField cf{f.info.name, f.info.components, {}};
+    CellField cf{f.info.name, f.info.components, {}, static_cast<int>(f.info.rule)};
     cf.values.reserve(data.n_elements() * at(f.info.components));
     for (FaceHandle face : faces())
       for (int c = 0; c < f.info.components; ++c) cf.values.push_back(property(f.handle, face)[c]);

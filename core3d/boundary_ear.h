@@ -6,9 +6,9 @@
 //      the surface before: the ear's          the surface after: the faces
 //      faces (p q x) and (q p y)              behind it, (p x y) and (q y x)
 //                x                                      x
-//              /   \                                  / | \
+//              /   \                                  / | \   .
 //             p-----q           remove the ear       p  |  q
-//              \   /            -------------->      \ | /
+//              \   /            -------------->      \ | /  .
 //                y                                      y
 //      (the quadrilateral p x q y: its diagonal p-q becomes x-y; the same four vertices)
 //

@@ -226,7 +226,6 @@ namespace {
 // Items 7 to 9 (check.h): every vertex manifold, the outer boundary faces a disjoint union of
 // embedded closed surfaces, and the mesh covering the inner side of each once.
 void check_manifold_and_embedding(const TetMesh& m, CheckReport& report) {
-  const int slots = static_cast<int>(m.n_tet_slots());
   const std::size_t n_vertices = m.n_vertices();
 
   check_vertex_manifold(m, report);  // item 7a

@@ -297,7 +297,7 @@ TetMesh TetMesh::from_data(const MeshData& data, std::vector<std::string>& warni
       continue;
     }
     if (mesh.find_field(pf.name) >= 0) throw InputError(file, 0, "point field '" + pf.name + "' appears twice");
-    const int fi = mesh.add_field(FieldInfo{pf.name, pf.components, TransferRule::Interpolate});
+    const int fi = mesh.add_field(FieldInfo{pf.name, pf.components, transfer_rule_or_default(pf.rule)});
     for (std::size_t i = 0; i < n_points; ++i)
       for (int c = 0; c < pf.components; ++c)
         mesh.field(static_cast<int>(i), fi, c) = pf.values[i * static_cast<std::size_t>(pf.components) + static_cast<std::size_t>(c)];
@@ -305,7 +305,7 @@ TetMesh TetMesh::from_data(const MeshData& data, std::vector<std::string>& warni
   for (const CellField& cf : data.cell_fields) {
     check_element_field(cf, n_tets, file);
     if (mesh.find_element_field(cf.name) >= 0) throw InputError(file, 0, "element field '" + cf.name + "' appears twice");
-    const int fi = mesh.add_element_field(ElementFieldInfo{cf.name, cf.components, ElementRule::Conserve});
+    const int fi = mesh.add_element_field(ElementFieldInfo{cf.name, cf.components, element_rule_or_default(cf.rule)});
     for (std::size_t t = 0; t < n_tets; ++t)
       for (int c = 0; c < cf.components; ++c) mesh.element_field(static_cast<int>(t), fi, c) = cf.values[t * at(cf.components) + at(c)];
   }
@@ -671,7 +671,7 @@ MeshData TetMesh::to_data() const {
   }
   for (std::size_t i = 0; i < fields_.size(); ++i) {
     if (fields_[i].internal) continue;  // the library's own (common/field_set.h)
-    PointField pf{fields_[i].name, fields_[i].components, {}};
+    PointField pf{fields_[i].name, fields_[i].components, {}, static_cast<int>(fields_[i].rule)};
     for (std::size_t v = 0; v < points_.size(); ++v) {
       if (!live(v)) continue;
       for (int c = 0; c < fields_[i].components; ++c) pf.values.push_back(field_values_[i][3 * v + static_cast<std::size_t>(c)]);
@@ -679,7 +679,7 @@ MeshData TetMesh::to_data() const {
     data.point_fields.push_back(std::move(pf));
   }
   for (std::size_t i = 0; i < element_fields_.size(); ++i) {
-    CellField cf{element_fields_[i].name, element_fields_[i].components, {}};
+    CellField cf{element_fields_[i].name, element_fields_[i].components, {}, static_cast<int>(element_fields_[i].rule)};
     for (std::size_t t = 0; t < tet2vert_.size(); ++t) {
       if (tet2vert_[t][0] < 0) continue;
       for (int c = 0; c < element_fields_[i].components; ++c) cf.values.push_back(element_values_[i][3 * t + static_cast<std::size_t>(c)]);

@@ -309,7 +309,7 @@ Part adapt_region(const Part& part, const std::vector<char>& in_region, bool ban
     data.element_tags.push_back(e < whole.element_tags.size() ? whole.element_tags[e] : 0);
   }
   for (const PointField& f : whole.point_fields) {
-    PointField g{f.name, f.components, {}};
+    PointField g{f.name, f.components, {}, f.rule};
     const std::size_t nc = static_cast<std::size_t>(f.components);
     g.values.resize(data.points.size() * nc);
     for (std::size_t v = 0; v < whole.n_points(); ++v)
@@ -318,7 +318,7 @@ Part adapt_region(const Part& part, const std::vector<char>& in_region, bool ban
     data.point_fields.push_back(std::move(g));
   }
   for (const CellField& f : whole.cell_fields) {
-    CellField g{f.name, f.components, {}};
+    CellField g{f.name, f.components, {}, f.rule};
     const std::size_t nc = static_cast<std::size_t>(f.components);
     for (std::size_t e : elements)
       for (std::size_t c = 0; c < nc; ++c) g.values.push_back(f.values[e * nc + c]);

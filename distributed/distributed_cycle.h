@@ -14,6 +14,8 @@
 //     band weighted, migrate, adapt the region around the old interface with coarsening, swaps and
 //     enrichment) until no element the enrichment would refine touches a frozen vertex. Each
 //     repartition is the rebalance: the parts are within METIS's tolerance after every cycle.
+//  The mesh velocity (options.velocity_field) is the sum of the cycle's rounds, as in the serial
+//  cycle: a vertex field that travels with its vertices through the migrations.
 //  rho is carried with the vertices (DensitySource::Carried: the point field "rho" of the parts,
 //  set on the whole mesh before it was distributed, as for distributed refinement); the cycle's
 //  controls (hmin, hmax, hgrad) apply.

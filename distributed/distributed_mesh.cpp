@@ -40,11 +40,13 @@ std::vector<char> pack_elements(const Part& part, const std::vector<std::int64_t
   for (const PointField& f : d.point_fields) {
     w.put_string(f.name);
     w.put<std::int32_t>(f.components);
+    w.put<std::int32_t>(f.rule);
   }
   w.put<std::uint32_t>(static_cast<std::uint32_t>(d.cell_fields.size()));
   for (const CellField& f : d.cell_fields) {
     w.put_string(f.name);
     w.put<std::int32_t>(f.components);
+    w.put<std::int32_t>(f.rule);
   }
   // The vertices the elements use, in order of first use.
   std::vector<std::int32_t> points;
@@ -125,11 +127,13 @@ Part unpack_parts(int dim, const std::vector<std::vector<char>>& buffers, const 
     for (PointField& f : point_layout) {
       f.name = r.get_string();
       f.components = r.get<std::int32_t>();
+      f.rule = r.get<std::int32_t>();
     }
     std::vector<CellField> cell_layout(r.get<std::uint32_t>());
     for (CellField& f : cell_layout) {
       f.name = r.get_string();
       f.components = r.get<std::int32_t>();
+      f.rule = r.get<std::int32_t>();
     }
     const std::uint64_t n_points = r.get<std::uint64_t>();
     if (n_points == 0) continue;
@@ -140,9 +144,11 @@ Part unpack_parts(int dim, const std::vector<std::vector<char>>& buffers, const 
     } else {
       bool same = point_layout.size() == d.point_fields.size() && cell_layout.size() == d.cell_fields.size();
       for (std::size_t i = 0; same && i < point_layout.size(); ++i)
-        same = point_layout[i].name == d.point_fields[i].name && point_layout[i].components == d.point_fields[i].components;
+        same = point_layout[i].name == d.point_fields[i].name && point_layout[i].components == d.point_fields[i].components &&
+               point_layout[i].rule == d.point_fields[i].rule;
       for (std::size_t i = 0; same && i < cell_layout.size(); ++i)
-        same = cell_layout[i].name == d.cell_fields[i].name && cell_layout[i].components == d.cell_fields[i].components;
+        same = cell_layout[i].name == d.cell_fields[i].name && cell_layout[i].components == d.cell_fields[i].components &&
+               cell_layout[i].rule == d.cell_fields[i].rule;
       if (!same) throw InternalError("two ranks' parts carry different fields");
     }
     std::vector<double> values(3);

@@ -29,6 +29,9 @@ struct PointField {
   std::string name;
   int components = 1;
   std::vector<double> values;  // size n_points * components, point-major
+  int rule = -1;  // a mesh's transfer rule for it (common/field_set.h, TransferRule as int), so that
+                  // a mesh taken apart and built again (distributed parts) keeps it; -1: the
+                  // default, interpolate (readers set none; writers ignore it)
 };
 
 /// A named per-element field (quality measures written as VTK cell data).
@@ -36,6 +39,7 @@ struct CellField {
   std::string name;
   int components = 1;
   std::vector<double> values;  // size n_elements * components
+  int rule = -1;  // as PointField::rule (ElementRule as int); -1: the default, conserve
 };
 
 struct MeshData {

@@ -130,8 +130,8 @@ MeshData read_pvtu(std::string_view text, const std::string& path, std::vector<s
     if (k == 0) {
       out.dim = piece.dim;
       with_ids = !ids.empty();
-      for (const PointField& f : piece.point_fields) out.point_fields.push_back(PointField{f.name, f.components, {}});
-      for (const CellField& f : piece.cell_fields) out.cell_fields.push_back(CellField{f.name, f.components, {}});
+      for (const PointField& f : piece.point_fields) out.point_fields.push_back(PointField{f.name, f.components, {}, f.rule});
+      for (const CellField& f : piece.cell_fields) out.cell_fields.push_back(CellField{f.name, f.components, {}, f.rule});
       differing.assign(out.point_fields.size(), 0);
     }
     if (piece.dim != out.dim)

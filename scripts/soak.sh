@@ -16,6 +16,8 @@
 #                 `evomesh move`: 1 degree per cycle, back and forth every 10 cycles, 10000 cycles, with
 #                 the paper's rho (--size-from boundary)
 #   naca0012-input  the same with move's default rho, the input's grading carried with the vertices
+#   naca0012-laplace, naca0012-elastic, naca0012-input-laplace, naca0012-input-elastic
+#                 the two above with the Laplace and the elasticity scheme (the others: Jacobi)
 #   sphere        demo sphere-in-box (3D), moved 0.1 per cycle (a solver's step: about one spacing of
 #                 the sphere's 0.08) back and forth every 25 cycles, 1000 cycles
 #   sphere-diameter  the same moved one diameter (0.5) per cycle, back and forth every 5 cycles
@@ -36,7 +38,7 @@ QUICK=0
 [ "${1:-}" = --quick ] && QUICK=1
 if [ $QUICK -eq 1 ]; then N2=300; N3=300; EVERY=1; else N2=10000; N3=1000; EVERY=10; fi
 N2=${SOAK_CYCLES:-$N2}; N3=${SOAK_CYCLES_3D:-$N3}  # overrides (SOAK_CASES: a subset of the cases)
-CASES=${SOAK_CASES:-ellipse-jacobi ellipse-laplace ellipse-elastic naca0012 naca0012-input sphere sphere-diameter sphere-laplace sphere-elastic}
+CASES=${SOAK_CASES:-ellipse-jacobi ellipse-laplace ellipse-elastic naca0012 naca0012-input naca0012-laplace naca0012-elastic naca0012-input-laplace naca0012-input-elastic sphere sphere-diameter sphere-laplace sphere-elastic}
 mkdir -p "$OUT"
 [ -x "$EVOMESH" ] || { echo "soak: $EVOMESH is not built (./run soak builds it)" >&2; exit 1; }
 
@@ -57,7 +59,7 @@ for c in $CASES; do
     ellipse-*)
       timed "$c" "$EVOMESH" demo rotating-ellipse --scheme "${c#ellipse-}" --cycles $N2 --angle 15 --back-and-forth 12 \
         --frames none --report-every $EVERY --report "$OUT/$c.json" --quiet ;;
-    naca0012|naca0012-input)
+    naca0012|naca0012-input|naca0012-laplace|naca0012-elastic|naca0012-input-laplace|naca0012-input-elastic)
       if [ ! -f "$OUT/naca0012.msh" ] || [ "$OUT/naca0012.msh" -ot "$ROOT/scripts/naca0012.py" ]; then
         python3 "$ROOT/scripts/naca0012.py" "$OUT/naca0012.geo"
         gmsh -2 -format msh41 "$OUT/naca0012.geo" -o "$OUT/naca0012.msh" > "$OUT/naca0012.gmsh.log" 2>&1
@@ -65,9 +67,11 @@ for c in $CASES; do
       # naca0012: the paper's rho (the boundary's spacing carried with it, Laplace inside);
       # naca0012-input: move's default, the input's grading carried with the vertices.
       sizes=(--size-from boundary)
-      [ "$c" = naca0012-input ] && sizes=()
+      case $c in naca0012-input*) sizes=() ;; esac
+      scheme=jacobi
+      case $c in *-laplace) scheme=laplace ;; *-elastic) scheme=elastic ;; esac
       timed "$c" "$EVOMESH" move "$OUT/naca0012.msh" "$OUT/$c-moved.msh" --tag airfoil --rotate 10 --about 0.25,0 \
-        --back-and-forth 10 --cycles $N2 "${sizes[@]}" --frames none --report-every $EVERY --report "$OUT/$c.json" --quiet ;;
+        --scheme $scheme --back-and-forth 10 --cycles $N2 "${sizes[@]}" --frames none --report-every $EVERY --report "$OUT/$c.json" --quiet ;;
     sphere|sphere-diameter|sphere-laplace|sphere-elastic)
       shift=(--shift 0.1 --back-and-forth 25)
       [ "$c" = sphere-diameter ] && shift=(--shift 0.5 --back-and-forth 5)

@@ -194,6 +194,16 @@ TEST_CASE("from_data builds tags, names and fields, and to_data gives them back"
   std::vector<std::string> w2;
   const TriMesh again = TriMesh::from_data(back, w2);
   CHECK(mesh_info(again).tags == mesh_info(mesh).tags);
+  // A field's rule survives the round trip (distributed parts are built this way); a reader's -1 is
+  // the default.
+  CHECK(again.field_info(0).rule == TransferRule::Interpolate);
+  TriMesh ruled = again;
+  ruled.set_field_rule(0, TransferRule::MoveWithVertex);
+  const int q = ruled.add_element_field(ElementFieldInfo{"q", 1, ElementRule::Inject});
+  const MeshData ruled_data = ruled.to_data();
+  const TriMesh rebuilt = TriMesh::from_data(ruled_data, w2);
+  CHECK(rebuilt.field_info(0).rule == TransferRule::MoveWithVertex);
+  CHECK(rebuilt.element_field_info(q).rule == ElementRule::Inject);
 }
 
 TEST_CASE("untagged boundary edges get tag 0 with a warning", "[tri_mesh]") {

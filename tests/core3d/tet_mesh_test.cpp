@@ -98,6 +98,15 @@ TEST_CASE("a single tetrahedron: untagged faces warn, to_data round-trips", "[te
   const MeshData back = mesh.to_data();
   CHECK(back.n_facets() == 4);
   CHECK(back.point_fields.at(0).values == d.point_fields[0].values);
+  CHECK(back.point_fields.at(0).rule == static_cast<int>(TransferRule::Interpolate));
+  // A field's rule survives the round trip (distributed parts are built this way).
+  MeshData ruled = back;
+  ruled.point_fields.at(0).rule = static_cast<int>(TransferRule::MoveWithVertex);
+  ruled.cell_fields.push_back({"q", 1, {2.0}, static_cast<int>(ElementRule::ConserveLinear)});
+  const TetMesh rebuilt = TetMesh::from_data(ruled, warnings);
+  CHECK(rebuilt.field_info(0).rule == TransferRule::MoveWithVertex);
+  CHECK(rebuilt.element_field_info(0).rule == ElementRule::ConserveLinear);
+  CHECK(rebuilt.to_data().cell_fields.at(0).rule == static_cast<int>(ElementRule::ConserveLinear));
 }
 
 TEST_CASE("bad tetrahedral meshes are refused with file, line and element", "[tet_mesh][bad-input]") {

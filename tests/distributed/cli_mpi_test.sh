@@ -105,6 +105,63 @@ assert r["final"]["valid"] and r["final"]["min_angle_deg"] >= 30 - 1e-9, r["fina
 assert sorted(r["final"]["regions"]) == ["10", "11"], r["final"]["regions"]
 PY
 done
+# move under mpirun as a solver drives it. (1) The mesh velocity, the motion back and forth, every
+# second cycle reported: the report's cycles 1, 2, 4; the inclusion's vertices all at the body's
+# velocity to the Jacobi solve's tolerance (-0.1 per cycle over a time step of 0.5: a material quantity on every rank, its rule kept
+# through the migrations); the serial command's count within 3%, the inclusion back where it began.
+# (2) A displacement field made with meshio: the inclusion where the serial command puts it.
+if /usr/bin/python3 -c "import meshio" 2> /dev/null; then
+  cat > "$T/inclusion.py" <<'PY'
+import meshio, numpy as np
+def inclusion(name):  # the mesh, the vertices of region 11 and its centroid
+    m = meshio.read(name)
+    k = [i for i, c in enumerate(m.cells) if c.type == "triangle"][0]
+    tri, region = m.cells[k].data, np.asarray(m.cell_data["tag"][k]).ravel()
+    p = m.points[:, :2]
+    a = 0.5 * np.abs(np.cross(p[tri[:, 1]] - p[tri[:, 0]], p[tri[:, 2]] - p[tri[:, 0]]))
+    inner = region == 11
+    return m, np.unique(tri[inner]), (p[tri[inner]].mean(axis=1) * a[inner, None]).sum(0) / a[inner].sum()
+PY
+  for np in 1 2; do
+    if [ $np = 1 ]; then launch=("$E"); else launch=(run -np 2 "$E"); fi
+    "${launch[@]}" move "$DATA/core2d/inclusion.msh" "$T/v$np.vtu" --tag 5 --translate 0.2,0 --cycles 4 --back-and-forth 2 --size 0.03 \
+      --mesh-velocity v --time-step 0.5 --report-every 2 --report "$T/v$np.json" --quiet
+  done
+  /usr/bin/python3 - "$T" <<'PY'
+import json, sys, numpy as np
+t = sys.argv[1]
+sys.path.insert(0, t)
+from inclusion import inclusion
+serial, parallel = json.load(open(t + "/v1.json")), json.load(open(t + "/v2.json"))
+assert parallel["partitions"] == 2 and [c["cycle"] for c in parallel["cycles"]] == [1, 2, 4], parallel["cycles"]
+assert abs(parallel["final"]["elements"] / serial["final"]["elements"] - 1) <= 0.03
+assert parallel["final"]["valid"] and parallel["final"]["min_angle_deg"] >= 30 - 1e-9
+m, inner, centre = inclusion(t + "/v2.vtu")
+v = m.point_data["v"]
+assert np.abs(v[inner, 0] + 0.2).max() < 1e-6 and np.abs(v[inner, 1]).max() < 1e-6, np.abs(v[inner, 0] + 0.2).max()
+assert np.abs(centre - inclusion(t + "/v1.vtu")[2]).max() < 1e-3, centre
+PY
+  "$E" refine "$DATA/core2d/inclusion.msh" "$T/inc.vtu" --size 0.05 --quiet
+  /usr/bin/python3 - "$T/inc.vtu" "$T/incd.vtu" <<'PY'
+import sys, meshio, numpy as np
+m = meshio.read(sys.argv[1])
+x, y = m.points[:, 0], m.points[:, 1]
+m.point_data["d"] = np.stack([0.25 + 0.1 * (y - 0.5), 0.05 * np.sin(3 * x)], axis=1)
+m.write(sys.argv[2])
+PY
+  "$E" move "$T/incd.vtu" "$T/d1.vtu" --tag 5 --displacement d --cycles 3 --size 0.05 --quiet
+  run -np 2 "$E" move "$T/incd.vtu" "$T/d2.vtu" --tag 5 --displacement d --cycles 3 --size 0.05 --report "$T/d2.json" --quiet
+  /usr/bin/python3 - "$T" <<'PY'
+import json, sys, numpy as np
+t = sys.argv[1]
+sys.path.insert(0, t)
+from inclusion import inclusion
+r = json.load(open(t + "/d2.json"))
+assert r["partitions"] == 2 and len(r["cycles"]) == 3 and r["final"]["valid"] and r["final"]["min_angle_deg"] >= 30 - 1e-9
+c1, c2 = inclusion(t + "/d1.vtu")[2], inclusion(t + "/d2.vtu")[2]
+assert abs(c1[0] - 0.95) < 0.01 and np.abs(c1 - c2).max() < 1e-3, (c1, c2)
+PY
+fi
 expect_failure 2 "not available under mpirun" "$T/never5.msh" move "$DATA/core2d/inclusion.msh" "$T/never5.msh" --tag 5 --translate 0.3,0 --out "$T/frames"
 [ ! -e "$T/frames" ]
 echo ok

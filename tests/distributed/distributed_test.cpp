@@ -153,7 +153,8 @@ TEST_CASE("packed elements unpack to the same part: vertices merged by global id
   part.data.facets = {0, 1, 1, 2};
   part.data.facet_tags = {7, 8};
   part.data.point_fields.push_back(PointField{"rho", 1, {0.1, 0.2, 0.3, 0.4}});
-  part.data.cell_fields.push_back(CellField{"q", 1, {1.5, 2.5}});
+  part.data.point_fields.push_back(PointField{"v", 1, {1, 2, 3, 4}, static_cast<int>(TransferRule::MoveWithVertex)});
+  part.data.cell_fields.push_back(CellField{"q", 1, {1.5, 2.5}, static_cast<int>(ElementRule::Inject)});
   part.global_ids = {10, 11, 12, 13};
   part.masks = {3, 0};
   part.band = {1, 0};
@@ -173,6 +174,10 @@ TEST_CASE("packed elements unpack to the same part: vertices merged by global id
   CHECK(facets == expected);
   CHECK(merged.data.point_fields[0].values == part.data.point_fields[0].values);
   CHECK(merged.data.cell_fields[0].values == part.data.cell_fields[0].values);
+  // The fields' rules travel with them (a mesh velocity stays a material quantity on every rank).
+  CHECK(merged.data.point_fields[0].rule == -1);
+  CHECK(merged.data.point_fields[1].rule == static_cast<int>(TransferRule::MoveWithVertex));
+  CHECK(merged.data.cell_fields[0].rule == static_cast<int>(ElementRule::Inject));
   CHECK(merged.masks == part.masks);
   CHECK(merged.band == part.band);
   // One vertex at two positions: the interface moved, a bug.
