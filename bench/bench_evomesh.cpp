@@ -343,7 +343,8 @@ Record motion(const std::string& kernel, const Args& a, long rss0) {
 // W6: the built-in box (the unit cube as 4 x 4 x 4 Kuhn cells, core3d/box_mesh.h) refined to the
 // uniform rho = H by core3d::Enricher with its defaults (Delaunay refinement, then sliver removal,
 // then smoothing to rho; `--smooth-to-rho 0` leaves the last out, `--delaunay-guard G` sets
-// EnrichmentOptions::delaunay_guard). Timed: the box, rho, the
+// EnrichmentOptions::delaunay_guard, `--size-sweeps N` and `--size-iterations K` the smoothing's
+// sweeps and compass iterations). Timed: the box, rho, the
 // enrichment, the sliver removal and the smoothing, and the compaction. size_share: the share of the
 // tetrahedra's edges within [0.7, 1.4] H (an edge once per tetrahedron holding it).
 Record refine_cube(const Args& a, long rss0) {
@@ -352,6 +353,8 @@ Record refine_cube(const Args& a, long rss0) {
   core3d::EnrichmentOptions options;
   options.smooth_to_rho = a.num("smooth-to-rho", 1) != 0;
   options.delaunay_guard = a.num("delaunay-guard", options.delaunay_guard);
+  options.size.sweeps = static_cast<int>(a.num("size-sweeps", options.size.sweeps));
+  options.size.vertex.max_iterations = static_cast<int>(a.num("size-iterations", options.size.vertex.max_iterations));
   MeshInfo info;
   double insertions = 0, splits = 0, refused = 0, refinement_seconds = 0, size_seconds = 0, size_moves = 0, share = 0;
   int left = runs + (a.has("no-warmup") ? 0 : 1);
