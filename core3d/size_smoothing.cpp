@@ -10,9 +10,9 @@ SmoothingOptions SizeSmoothingOptions::default_vertex() {
   SmoothingOptions o;
   o.objective = SmoothingObjective::Size;
   o.move_curved_boundary = false;
-  o.max_iterations = 2;  // after the spring steps: the box at H 0.035 (before the Delaunay guard),
-                         // 98.0% of its edges in the band in 0.46 s (20: 98.1% in 1.05 s; none:
-                         // 97.3% in 0.25 s)
+  o.max_iterations = 0;  // no compass search after the spring steps: W6 at 1e6 tetrahedra, 98.3% of
+                         // its edges in the band with the smoothing's 1.00 s, 98.6% with 2
+                         // iterations in 1.67 s, the lowest dihedral the same (bench/README.md)
   o.initial_step = 0.1;
   o.final_step = 0.01;
   return o;

@@ -9,7 +9,8 @@
 //
 // The pass: `sweeps` times, every vertex with an edge outside [low, high] rho (rho the mean of the
 // edge's ends) is searched for a position by the VertexSmoother with the Size objective
-// (core3d/vertex_smoothing.h): the sum of log(length / rho)^2 over its edges lowered by more than
+// (core3d/vertex_smoothing.h; by default its size_spring_steps spring positions only, no compass
+// search after them: default_vertex()): the sum of log(length / rho)^2 over its edges lowered by more than
 // size_min_gain, no edge made longer than size_max_ratio rho (the enrichment's split lengths are
 // 1.35 rho on the boundary, 1.44 rho inside: no edge is lengthened into a split), the star's worst
 // dihedral score kept at min(its score, size_quality_floor) (so the mesh's worst score does not

@@ -471,8 +471,9 @@ TEST_CASE("mesh_domain: coarsening to rho repeated until it settles (the sphere-
   const DihedralStats s = dihedral_stats(settled);
   INFO(one.n_tets() << " tetrahedra after one pass (" << one_share << " of the edges in the band), " << settled.n_tets() << " after up to four ("
                     << settled_share << "), " << one_report.n_collapses << " and " << settled_report.n_collapses << " collapses; " << describe(s));
-  // Measured: 11,869 (0.73 of the edges within [0.7, 1.4] rho) against 9,129 (0.84).
-  CHECK(settled.n_tets() < 0.8 * one.n_tets());
+  // Measured: 11,869 (0.73 of the edges within [0.7, 1.4] rho) against 9,129 (0.84); since the
+  // smoothing to rho (its spring steps only) 10,210 (0.84) against 8,181 (0.92).
+  CHECK(settled.n_tets() < 0.85 * one.n_tets());
   CHECK(settled_share > one_share + 0.08);
   CHECK(settled_share > 0.8);
   CHECK(settled_report.n_collapses > one_report.n_collapses);
