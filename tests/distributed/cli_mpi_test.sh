@@ -161,6 +161,25 @@ assert r["partitions"] == 2 and len(r["cycles"]) == 3 and r["final"]["valid"] an
 c1, c2 = inclusion(t + "/d1.vtu")[2], inclusion(t + "/d2.vtu")[2]
 assert abs(c1[0] - 0.95) < 0.01 and np.abs(c1 - c2).max() < 1e-3, (c1, c2)
 PY
+  # (3) The same in 3D: the two volumes' inclusion moved back and forth with its mesh velocity on 2
+  # ranks: the serial count within 3%, 10 degrees, every vertex of the inclusion at the body's
+  # velocity (-0.1 per cycle, a time step of 1).
+  "$E" move "$DATA/core3d/two_volumes.msh" "$T/t1.vtu" --tag 5 --translate 0.2,0,0 --cycles 4 --back-and-forth 2 --size 0.15 --mesh-velocity v \
+    --report "$T/t1.json" --quiet
+  run -np 2 "$E" move "$DATA/core3d/two_volumes.msh" "$T/t2.vtu" --tag 5 --translate 0.2,0,0 --cycles 4 --back-and-forth 2 --size 0.15 \
+    --mesh-velocity v --report "$T/t2.json" --quiet --experimental-distributed-3d
+  /usr/bin/python3 - "$T" <<'PY'
+import json, sys, meshio, numpy as np
+t = sys.argv[1]
+s, r = json.load(open(t + "/t1.json")), json.load(open(t + "/t2.json"))
+assert r["partitions"] == 2 and len(r["cycles"]) == 4 and r["final"]["valid"] and r["final"]["min_dihedral_deg"] >= 10
+assert abs(r["final"]["elements"] / s["final"]["elements"] - 1) <= 0.03, (r["final"]["elements"], s["final"]["elements"])
+m = meshio.read(t + "/t2.vtu")
+k = [i for i, c in enumerate(m.cells) if c.type == "tetra"][0]
+inner = np.unique(m.cells[k].data[np.asarray(m.cell_data["tag"][k]).ravel() == 11])
+v = m.point_data["v"]
+assert len(inner) > 20 and np.abs(v[inner, 0] + 0.1).max() < 1e-9 and np.abs(v[inner, 1:]).max() < 1e-9
+PY
 fi
 expect_failure 2 "not available under mpirun" "$T/never5.msh" move "$DATA/core2d/inclusion.msh" "$T/never5.msh" --tag 5 --translate 0.3,0 --out "$T/frames"
 [ ! -e "$T/frames" ]
