@@ -145,7 +145,7 @@ void run_dynamic(Mesh& mesh, const BoundaryMotion& motion, long cycles, const Dy
         ++completed;
         summary.add(drift);
       }
-      if (c % every == 0 || c == cycles || failed || c == 1) {
+      if (reported_cycle(c, every, cycles) || failed) {
         rows[n_rows++] = drift;
         if (full_records) {
           Json entry = cycle_record_json(record, info);

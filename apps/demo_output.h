@@ -54,6 +54,9 @@ FrameMode frame_mode(const Args& args, long cycles);
 long back_and_forth(const Args& args);
 /// --report-every K: the report's cycles hold every K-th cycle (and the last; default 1); UsageError unless 1 <= K.
 long report_every(const Args& args);
+/// Whether the report lists cycle `cycle` (1-based) of `cycles` with --report-every `every`: every
+/// every-th, the first and the last.
+inline bool reported_cycle(long cycle, long every, long cycles) { return cycle % every == 0 || cycle == 1 || cycle == cycles; }
 /// The options of long dynamic runs, for the demos' command spec: --frames, --angle, --back-and-forth,
 /// --report-every, --report.
 std::vector<OptionSpec> endurance_option_specs();

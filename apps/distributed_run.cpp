@@ -602,7 +602,7 @@ void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles
   bool failed = false;
   for (const distributed::DistributedCycleRecord& r : records) {
     failed = failed || r.serial.move_failed;
-    if (report_every > 1 && r.serial.cycle % report_every != 0 && r.serial.cycle != 1 && &r != &records.back()) continue;
+    if (!reported_cycle(r.serial.cycle, report_every, cycles) && !r.serial.move_failed) continue;
     Json j = Json::object();
     j["cycle"] = r.serial.cycle;
     std::int64_t elements = 0;

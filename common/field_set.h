@@ -16,6 +16,7 @@
 // rho travels as an Interpolate field. Swaps change no vertex, so no rule applies.
 #pragma once
 
+#include "common/error.h"
 #include "common/point.h"
 
 #include <algorithm>
@@ -97,11 +98,14 @@ struct ElementFieldInfo {
 
 /// A rule carried as an int (io/mesh_data.h's PointField::rule, CellField::rule): -1, the default,
 /// is Interpolate for a vertex field and Conserve for an element field.
+/// Any other value is a bug (only the library sets one).
 inline TransferRule transfer_rule_or_default(int rule) {
-  return rule >= 0 && rule <= static_cast<int>(TransferRule::MoveWithVertex) ? static_cast<TransferRule>(rule) : TransferRule::Interpolate;
+  EVOMESH_ASSERT(rule >= -1 && rule <= static_cast<int>(TransferRule::MoveWithVertex));
+  return rule < 0 ? TransferRule::Interpolate : static_cast<TransferRule>(rule);
 }
 inline ElementRule element_rule_or_default(int rule) {
-  return rule >= 0 && rule <= static_cast<int>(ElementRule::Recompute) ? static_cast<ElementRule>(rule) : ElementRule::Conserve;
+  EVOMESH_ASSERT(rule >= -1 && rule <= static_cast<int>(ElementRule::Recompute));
+  return rule < 0 ? ElementRule::Conserve : static_cast<ElementRule>(rule);
 }
 
 /// Whether an element field's total (value times measure) is kept by its rule.
