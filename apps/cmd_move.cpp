@@ -183,7 +183,7 @@ void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& b
 template <class Mesh>
 void move_distributed(const Args& args, Mesh& m, const CycleRequest<Mesh>& request, int cycles, OutputFiles& outputs) {
   require_distributed_dimension(args, Mesh::dim);
-  for (const char* option : {"move-only", "out", "keep-surfaces"})
+  for (const char* option : {"move-only", "out"})
     if (args.has(option))
       throw UsageError(std::string("move: --") + option + " is not available under mpirun yet (README, distributed adaptation)");
   if (args.get("jacobi-solver", "sweeps") == "multigrid")

@@ -213,6 +213,7 @@ std::vector<char> pack_cycle_task(const BoundaryMotion& motion, int cycles, long
   w.put(o.rho.hmax);
   w.put<std::int32_t>(o.max_rounds);
   w.put<std::int32_t>(o.settle_rounds);
+  w.put<std::int32_t>(o.keep_rigid_surfaces ? 1 : 0);
   w.put(o.max_elements);
   w.put(d);
   return bytes;
@@ -255,6 +256,7 @@ void unpack_cycle_task(const std::vector<char>& bytes, BoundaryMotion* motion, i
   o->rho.hmax = r.get<double>();
   o->max_rounds = r.get<std::int32_t>();
   o->settle_rounds = r.get<std::int32_t>();
+  o->keep_rigid_surfaces = r.get<std::int32_t>() != 0;
   o->max_elements = r.get<double>();
   *d = r.get<distributed::DistributedOptions>();
 }

@@ -46,6 +46,13 @@ TagMotion TagMotion::from_callback(DisplacementCallback callback) {
   return m;
 }
 
+std::vector<int> BoundaryMotion::rigid_tags() const {
+  std::vector<int> rigid;
+  for (const auto& [tag, m] : tags)
+    if (m.kind == TagMotionKind::Rigid && tag >= 0) rigid.push_back(tag);
+  return rigid;
+}
+
 const TagMotion* BoundaryMotion::find(int tag) const {
   const auto it = tags.find(tag);
   return it == tags.end() ? nullptr : &it->second;

@@ -94,6 +94,8 @@ struct BoundaryMotion {
   BoundaryMotion& set(int tag, const TagMotion& motion) { tags[tag] = motion; return *this; }
   /// The motion of `tag`, or nullptr when the tag is not named (fixed).
   const TagMotion* find(int tag) const;
+  /// The tags moved rigidly (TagMotionKind::Rigid, sliding or not), ascending.
+  std::vector<int> rigid_tags() const;
 };
 
 /// The named motions of a BoundaryMotion checked against a mesh (the part of resolving a motion that

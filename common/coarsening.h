@@ -49,8 +49,15 @@ template <class Mesh>
 struct CoarseningOptions {
   using Traits = MeshTraits<Mesh>;
   double size_factor = Traits::kCoarseningSizeFactor;  // the size marker: too small when the longest
-                               // edge < size_factor * rho (2D 0.9, 3D 1.1: core2d/coarsening.h and
-                               // core3d/coarsening.h say why)
+                               // edge < size_factor * rho (2D 0.9, 3D 1.1; the 2D cycle's 0.8:
+                               // core2d/coarsening.h and core3d/coarsening.h say why)
+  double short_edge_factor = 0.0;  // > 0: an edge shorter than this times rho (the mean of its
+                               // ends) marks its elements too (3D marks below 0.7 rho always); the
+                               // dynamic cycle's default is 0.7 (cycle_coarsening_options)
+  double quality_angle_deg = 0.0;  // > 0: an element whose smallest angle (3D: dihedral) is below
+                               // this is marked too, as the dynamic cycle's marker marks it
+                               // (common/coarsening_marker.h); the later rounds of a distributed
+                               // cycle, which run the stages without that marker, set it
   typename Traits::CollapseOptions collapse = Traits::default_collapse();  // validity and quality of
                                // each collapse (core2d/edge_collapse.h, core3d/edge_collapse.h)
   typename Traits::FeatureOptions features;  // 3D: the boundary classification the collapses keep
@@ -63,6 +70,17 @@ struct CoarseningOptions {
                                // (the relative bound, collapse.hausdorff_ratio, alone lets a circle
                                // of 21 edges lose half of them and 5% of its area); 0: no bound
 };
+
+/// The dynamic cycle's coarsening: the size marker at the cycle's own factor (2D 0.8, 3D as static
+/// coarsening's 1.1) and short edges (below 0.7 rho, the band's lower end) marking their elements, in
+/// 2D as in 3D (core2d/coarsening.h says why).
+template <class Mesh>
+CoarseningOptions<Mesh> cycle_coarsening_options() {
+  CoarseningOptions<Mesh> options;
+  options.size_factor = MeshTraits<Mesh>::kCycleCoarseningSizeFactor;
+  options.short_edge_factor = 0.7;
+  return options;
+}
 
 /// The options a Coarsener runs with: collapse.hausdorff resolved from hausdorff_fraction (above).
 template <class Mesh>

@@ -14,7 +14,8 @@
 //   quality      coarsen_angle_deg / its smallest angle (2D: the smallest angle of the triangle;
 //                3D: the smallest dihedral angle of the tetrahedron).
 //   size         the size marker of coarsening to rho (the element is smaller than rho: the region
-//                a moving body compresses ahead of it; core2d/coarsening.h, core3d/coarsening.h).
+//                a moving body compresses ahead of it), with the cycle's short-edge rule
+//                (CoarseningOptions::short_edge_factor; core2d/coarsening.h, core3d/coarsening.h).
 #pragma once
 
 #include "common/coarsening.h"
@@ -40,8 +41,8 @@ public:
   using Traits = MeshTraits<Mesh>;
   using Snapshot = ElementSnapshot<Mesh::dim>;
 
-  CycleCoarseningMarker(double coarsen_sigma, double coarsen_angle_deg, double size_factor)
-      : coarsen_sigma_(coarsen_sigma), coarsen_angle_deg_(coarsen_angle_deg), size_(Traits::size_marker(size_factor)) {}
+  CycleCoarseningMarker(double coarsen_sigma, double coarsen_angle_deg, double size_factor, double short_edge_factor)
+      : coarsen_sigma_(coarsen_sigma), coarsen_angle_deg_(coarsen_angle_deg), size_(Traits::size_marker(size_factor, short_edge_factor)) {}
 
   /// Records the move's deformation (sigma_min by element slot, MeshMover::sigma_min()) and every
   /// element slot as the move left it.

@@ -52,6 +52,7 @@
 #include "common/coarsening_marker.h"
 #include "common/length_density.h"
 #include "common/cycle_stage.h"
+#include "common/kept_surfaces.h"
 #include "common/mesh_motion.h"
 #include "common/motion_common.h"
 #include "common/operation_log.h"
@@ -81,8 +82,9 @@ struct DynamicCycleOptions {
   double coarsen_sigma = 0.5;        // coarsen where sigma_min of the move fell below this
   double coarsen_angle_deg = Traits::kCoarsenAngleDeg;  // ... or the smallest angle (2D, 20) or
                                      // dihedral angle (3D, 10) fell below this
-  CoarseningOptions<Mesh> coarsening;  // ... or the element is smaller than rho
-                                     // (size_factor), and the collapse rules
+  CoarseningOptions<Mesh> coarsening = cycle_coarsening_options<Mesh>();  // ... or the element is
+                                     // smaller than rho (size_factor, 2D 0.8) or has an edge below
+                                     // 0.7 rho (short_edge_factor), and the collapse rules
   typename Traits::SwapOptions swaps;  // the swap stage (3D: sliver removal, insertion forced off)
   typename Traits::BoundaryEnrichmentOptions boundary = Traits::cycle_boundary_options();  // the boundary stage
   LengthDensityOptions rho = input_grading();  // the rho stage (common/length_density.h): the
@@ -212,9 +214,7 @@ private:
   typename Traits::BoundaryReference boundary_reference_;  // the boundary when the move began
   std::unique_ptr<MeshMover<Mesh>> mover_;
   std::vector<Point3> reference_positions_;  // kept across the move stage (common/reference_grading.h)
-  std::vector<std::int64_t> frozen_ids_;     // keep_rigid_surfaces: the vertices the cycle froze
-  void freeze_rigid_surfaces();
-  void thaw_rigid_surfaces();
+  KeptSurfaces<Mesh> kept_;                  // keep_rigid_surfaces: what the cycle froze
   std::unique_ptr<Coarsener<Mesh>> coarsener_;
   std::unique_ptr<typename Traits::Swapper> swapper_;
   std::unique_ptr<typename Traits::BoundaryEnricher> boundary_;

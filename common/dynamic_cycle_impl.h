@@ -21,7 +21,7 @@ DynamicCycle<Mesh>::DynamicCycle(Mesh& mesh, const BoundaryMotion& motion, int n
       options_(options),
       observer_(observer),
       listener_(listener),
-      marker_(options.coarsen_sigma, options.coarsen_angle_deg, options.coarsening.size_factor) {
+      marker_(options.coarsen_sigma, options.coarsen_angle_deg, options.coarsening.size_factor, options.coarsening.short_edge_factor) {
   EVOMESH_ASSERT(n_cycles >= 0);
   finished_ = n_cycles == 0;
   validate_density_options(options_.rho);
@@ -125,7 +125,7 @@ void DynamicCycle<Mesh>::end_stage() {
       if (!options_.velocity_field.empty()) add_velocity(mover_->start_positions());
       ReferenceGrading<Mesh>::restore(mesh_, reference_positions_);  // undo the mover's resampling
       mover_.reset();
-      if (options_.keep_rigid_surfaces) freeze_rigid_surfaces();
+      if (options_.keep_rigid_surfaces) kept_.freeze(mesh_, motion_.rigid_tags());
       break;
     case CycleStage::Coarsen:
       r.collapses += coarsener_->n_collapses();
@@ -156,7 +156,7 @@ void DynamicCycle<Mesh>::end_stage() {
       // a boundary ear, removed by flipping the surface's diagonal under it, core3d/boundary_ear.h),
       // so it goes here, before anyone sees the stage's mesh (and before the thaw, which always
       // follows an enrich stage or a failed move, which makes no tetrahedron).
-      if (!frozen_ids_.empty()) r.swaps += Traits::remove_kept_surface_slivers(mesh_, Traits::kCoarsenAngleDeg);
+      if (!kept_.empty()) r.swaps += Traits::remove_kept_surface_slivers(mesh_, Traits::kCoarsenAngleDeg);
       mesh_.compact();
       Traits::after_enrichment(mesh_);
       break;
@@ -197,7 +197,7 @@ StepStatus DynamicCycle<Mesh>::step() {
     const bool move_failed = stage_ == CycleStage::Move && records_.back().move_failed;
     stage_started_ = false;
     if (move_failed) {
-      thaw_rigid_surfaces();
+      kept_.thaw(mesh_);
       failed_ = true;
       finished_ = true;
       break;
@@ -205,12 +205,12 @@ StepStatus DynamicCycle<Mesh>::step() {
     if (stage_ == CycleStage::Enrich) {
       stage_ = CycleStage::Move;
       if (partial_ && options_.one_round) {  // the caller moves the rest (motion_left())
-        thaw_rigid_surfaces();
+        kept_.thaw(mesh_);
         finished_ = true;
         break;
       }
       if (partial_) {  // another round of this cycle moves the rest
-        thaw_rigid_surfaces();
+        kept_.thaw(mesh_);
         continue;
       }
       if (settled_ < options_.settle_rounds) {
@@ -222,7 +222,7 @@ StepStatus DynamicCycle<Mesh>::step() {
         stage_ = CycleStage::Coarsen;
         continue;
       }
-      thaw_rigid_surfaces();  // (frozen through the settling rounds too)
+      kept_.thaw(mesh_);  // (frozen through the settling rounds too)
       settled_ = 0;
       if (++cycle_ >= n_cycles_) finished_ = true;
     } else {
@@ -237,33 +237,6 @@ bool DynamicCycle<Mesh>::run() {
   while (step() != StepStatus::Done) {
   }
   return !failed_;
-}
-
-template <class Mesh>
-void DynamicCycle<Mesh>::freeze_rigid_surfaces() {
-  std::vector<std::uint8_t> rigid_tag;
-  for (const auto& [tag, m] : motion_.tags)
-    if (m.kind == TagMotionKind::Rigid && tag >= 0) {
-      if (rigid_tag.size() <= static_cast<std::size_t>(tag)) rigid_tag.resize(static_cast<std::size_t>(tag) + 1, 0);
-      rigid_tag[static_cast<std::size_t>(tag)] = 1;
-    }
-  mesh_.for_each_constrained_facet([&](const auto& vertices, int tag) {  // (the boundary and the interfaces)
-    if (tag < 0 || static_cast<std::size_t>(tag) >= rigid_tag.size() || !rigid_tag[static_cast<std::size_t>(tag)]) return;
-    for (int v : vertices)
-      if (!Traits::is_kept(mesh_, v)) {
-        Traits::set_surface_kept(mesh_, v, true);
-        frozen_ids_.push_back(mesh_.id(v));
-      }
-  });
-}
-
-template <class Mesh>
-void DynamicCycle<Mesh>::thaw_rigid_surfaces() {
-  if (frozen_ids_.empty()) return;
-  std::sort(frozen_ids_.begin(), frozen_ids_.end());
-  for (int v = 0; v < static_cast<int>(mesh_.n_vertex_slots()); ++v)
-    if (mesh_.is_vertex_live(v) && std::binary_search(frozen_ids_.begin(), frozen_ids_.end(), mesh_.id(v))) Traits::set_surface_kept(mesh_, v, false);
-  frozen_ids_.clear();
 }
 
 template <class Mesh>

@@ -44,6 +44,13 @@ struct FieldInfo {
   bool internal = false;  // the library's own (the dynamic cycle's reference positions,
                           // common/reference_grading.h): it travels by its rule like any field but
                           // is never written to a file, listed by info or shown to Python
+  bool boundary_map = false;  // an Interpolate field that is a map of the constrained vertices (the
+                          // reference positions): a split of a constrained edge takes the
+                          // similarity that carries the edge's two ends to their values, applied
+                          // to the split point (exact when the edge moved rigidly, wherever the
+                          // point lies off the chord), not the linear extension of the triangle
+                          // beside the edge, whose third vertex the map does not hold exactly
+                          // (2D; in 3D the linear extension)
 };
 
 /// How an element (cell) field travels through an operator that replaces a patch of elements (a

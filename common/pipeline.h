@@ -30,6 +30,7 @@
 #pragma once
 
 #include "common/coarsening.h"
+#include "common/kept_surfaces.h"
 #include "common/length_density.h"
 #include "common/operation_log.h"
 #include "common/simplex_mesh.h"
@@ -56,6 +57,10 @@ struct PipelineOptions {
   CoarseningOptions<Mesh> coarsening;             // the coarsen stage
   typename Traits::SwapOptions swaps;             // the swap and slivers stages (3D)
   typename Traits::EnrichmentOptions enrichment;  // the enrich stage
+  std::vector<int> kept_tags;                     // the constrained facets of these tags keep their
+                                                  // mesh through the stages (common/kept_surfaces.h;
+                                                  // 3D: a sliver with every corner on them is removed
+                                                  // after the enrich stage, as in the dynamic cycle)
   double max_elements = 0.0;                      // > 0: the size guard: right after the rho stage,
                                                   // a RequestError (nothing inserted) when
                                                   // estimated_elements (common/length_density.h)
@@ -133,6 +138,7 @@ private:
   std::unique_ptr<Coarsener<Mesh>> coarsener_;
   std::unique_ptr<typename Traits::Swapper> swapper_;
   std::unique_ptr<typename Traits::Enricher> enricher_;
+  KeptSurfaces<Mesh> kept_;
   PipelineRecord current_;
   std::vector<PipelineRecord> records_;
   std::chrono::steady_clock::time_point clock_;

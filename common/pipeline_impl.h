@@ -21,6 +21,7 @@ Pipeline<Mesh>::~Pipeline() = default;
 template <class Mesh>
 void Pipeline<Mesh>::begin_stage() {
   const PipelineStage stage = options_.stages[index_];
+  if (index_ == 0 && !options_.kept_tags.empty()) kept_.freeze(mesh_, options_.kept_tags);
   if (listener_) listener_->on_stage_begin(stage, mesh_);
   clock_ = std::chrono::steady_clock::now();
   current_ = PipelineRecord{};
@@ -59,6 +60,7 @@ void Pipeline<Mesh>::end_stage() {
       current_.refused = c.refused;
       current_.exhausted = c.exhausted;
       enricher_.reset();
+      if (!kept_.empty()) current_.swaps += Traits::remove_kept_surface_slivers(mesh_, Traits::kCoarsenAngleDeg);
       break;
     }
   }
@@ -98,6 +100,7 @@ StepStatus Pipeline<Mesh>::step() {
     end_stage();
     started_ = false;
     if (++index_ == options_.stages.size()) {
+      kept_.thaw(mesh_);
       mesh_.compact();
       done_ = true;
     }

@@ -14,8 +14,11 @@
 // Input rho) and, at every rho stage, the map from the current domain back to it:
 //   - on the constrained vertices (boundary, interfaces) the map is known: each carries its
 //     reference position X, kept through every move (a wall stays, a body's vertex moves with the
-//     body) and interpolated where a split adds a vertex (exact for a rigid body's linear map up to
-//     the split point's offset from the chord). It is the internal vertex field
+//     body) and, where a split adds a vertex, the similarity of the split edge's two ends applied
+//     to the new point (FieldInfo::boundary_map; exact for a rigid body wherever the point lies
+//     off the chord: the linear extension of the triangle beside the edge, a field of space's
+//     rule, took the harmonic X of its third vertex and left the body's new vertices 8e-4 off
+//     once coarsening beside it brought splits). It is the internal vertex field
 //     kReferencePositionField (FieldInfo::internal: never written, listed or shown);
 //   - inside, X is the harmonic extension of the boundary's (a P1 Laplace solve per coordinate,
 //     the solver of the Boundary source): it depends only on where the boundary is, not on the
@@ -80,7 +83,7 @@ public:
   /// position (= its position) and its own reference element as the first walk's start.
   void attach(Mesh& mesh) const {
     EVOMESH_ASSERT(mesh.n_vertex_slots() == mesh_.n_vertex_slots());
-    const int f = internal_field(mesh, kReferencePositionField, 3, TransferRule::Interpolate);
+    const int f = internal_field(mesh, kReferencePositionField, 3, TransferRule::Interpolate, /*boundary_map=*/true);
     const int g = internal_field(mesh, kReferenceElementField, 1, TransferRule::KeepSurvivor);
     for (int v = 0; v < static_cast<int>(mesh.n_vertex_slots()); ++v) {
       const Point3 p = mesh.position(v);
@@ -210,11 +213,12 @@ private:
     return best;
   }
 
-  static int internal_field(Mesh& mesh, const char* name, int components, TransferRule rule) {
+  static int internal_field(Mesh& mesh, const char* name, int components, TransferRule rule, bool boundary_map = false) {
     const int f = mesh.find_field(name);
     if (f >= 0) return f;
     FieldInfo info{name, components, rule};
     info.internal = true;
+    info.boundary_map = boundary_map;
     return mesh.add_field(info);
   }
 

@@ -25,7 +25,9 @@ LaplaceReport Traits2::solve_density_interior(Mesh& mesh, const std::vector<std:
 
 Traits2::CollapseOptions Traits2::default_collapse() { return {}; }
 
-CoarseningMarker<core2d::TriMesh> Traits2::size_marker(double size_factor) { return core2d::size_marker(size_factor); }
+CoarseningMarker<core2d::TriMesh> Traits2::size_marker(double size_factor, double short_edge_factor) {
+  return core2d::size_marker(size_factor, short_edge_factor);
+}
 
 std::unique_ptr<Traits2::Swapper> Traits2::make_swapper(Mesh& mesh, const SwapOptions&, OperationObserver* observer, const char* stage,
                                                         bool) {

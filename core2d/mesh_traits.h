@@ -64,6 +64,7 @@ struct MeshTraits<core2d::TriMesh> {
   static CollapseOptions default_collapse();
   struct FeatureOptions {};  // the planar boundary classification is the mesh's own (corners, curves)
   static constexpr double kCoarseningSizeFactor = 0.9;
+  static constexpr double kCycleCoarseningSizeFactor = 0.8;  // (core2d/coarsening.h)
   // DensitySource::Input: rho = (mean length of a vertex's edges) / this, so that a mesh made to rho
   // reads back as rho: a triangle mesh refined to a uniform rho has a mean edge length of 0.98 rho (the square at 0.05).
   static constexpr double kMeanEdgePerRho = 1.0;
@@ -72,7 +73,7 @@ struct MeshTraits<core2d::TriMesh> {
   // makes 2.4-2.7: gmsh's graded channel at its own rho and at 0.02, the inclusion at 0.01).
   static constexpr double kElementsPerDensityUnit = core2d::kElementsPerDensityUnit2;
   using EdgeCollapser = core2d::EdgeCollapser;
-  static CoarseningMarker<Mesh> size_marker(double size_factor);
+  static CoarseningMarker<Mesh> size_marker(double size_factor, double short_edge_factor);
   /// A queued triangle is the same when its vertices are, in the same cyclic order (OpenMesh may
   /// start a face at another halfedge after a collapse nearby).
   static bool same_element(const std::array<int, 3>& a, const std::array<int, 3>& b) {
@@ -88,6 +89,8 @@ struct MeshTraits<core2d::TriMesh> {
   /// A vertex of a rigid boundary the cycle keeps (keep_rigid_surfaces): frozen (a boundary edge is
   /// never swapped in 2D; frozen ends are never split).
   static void set_surface_kept(Mesh& mesh, int v, bool kept) { mesh.set_frozen(mesh.vertex_handle(v), kept); }
+  static bool is_surface_kept(const Mesh& mesh, int v) { return mesh.is_frozen(mesh.vertex_handle(v)); }
+  static void set_kept(Mesh& mesh, int v) { mesh.set_kept(mesh.vertex_handle(v), true); }
   /// 3D removes the slivers left on a kept surface; a triangle with three kept corners has none.
   static std::size_t remove_kept_surface_slivers(Mesh&, double) { return 0; }
   /// Where the drivers compact (see common/dynamic_cycle.h): the cycle after coarsening (and after

@@ -329,6 +329,24 @@ void CavityInserter::retriangulate(VertexHandle v) {
   }
 }
 
+namespace {
+
+// The image of p under the similarity of the plane (a rotation, a scaling, a translation) that
+// carries the ends a and b of a split edge to their values of vertex field i (FieldInfo::
+// boundary_map): in complex numbers X(p) = X_a + (X_b - X_a) / (b - a) (p - a). It is the chord's
+// interpolation on the chord and exact for any rigid motion of the edge off it; z along the chord.
+Vec3 similar_image(const TriMesh& mesh, VertexHandle a, VertexHandle b, const Vec3& p, int i) {
+  const Vec3 &xa = mesh.point(a), &xb = mesh.point(b), Xa = mesh.field(a, i), Xb = mesh.field(b, i);
+  const double dx = xb[0] - xa[0], dy = xb[1] - xa[1], dX = Xb[0] - Xa[0], dY = Xb[1] - Xa[1];
+  const double length2 = dx * dx + dy * dy;  // > 0: an edge of the mesh
+  const double re = (dX * dx + dY * dy) / length2, im = (dY * dx - dX * dy) / length2;
+  const double qx = p[0] - xa[0], qy = p[1] - xa[1];
+  const double t = std::clamp((qx * dx + qy * dy) / length2, 0.0, 1.0);
+  return Vec3(Xa[0] + re * qx - im * qy, Xa[1] + im * qx + re * qy, Xa[2] + t * (Xb[2] - Xa[2]));
+}
+
+}  // namespace
+
 VertexHandle CavityInserter::insert(const Vec3& p) {
   EVOMESH_ASSERT_MSG(found_ && p == point_, "insert() needs a successful find_cavity() for the same point");
   found_ = false;
@@ -404,6 +422,7 @@ VertexHandle CavityInserter::insert(const Vec3& p) {
       case TransferRule::Interpolate: {  // a field of space: its value at p
         Vec3 x(0, 0, 0);
         for (int k = 0; k < n_fw; ++k) x += fw[k] * mesh_.field(fv[k], i);
+        if (along.is_valid() && mesh_.field_info(i).boundary_map) x = similar_image(mesh_, wv[0], wv[1], p, i);
         mesh_.field(v, i) = x;
         break;
       }

@@ -23,8 +23,9 @@ CollapseOptions default_collapse() {
   return options;
 }
 
-CoarseningMarker<TetMesh> size_marker(double size_factor) {
-  return [size_factor](const TetMesh& m, int t) {
+CoarseningMarker<TetMesh> size_marker(double size_factor, double short_edge_factor) {
+  const double short_factor = std::max(kShortEdgeFactor, short_edge_factor);
+  return [size_factor, short_factor](const TetMesh& m, int t) {
     const auto& tv = m.tet(t);
     double longest2 = 0.0, shortest2 = std::numeric_limits<double>::infinity(), rho = 0.0;
     for (int k = 0; k < 6; ++k) {
@@ -34,7 +35,7 @@ CoarseningMarker<TetMesh> size_marker(double size_factor) {
     }
     for (int v : tv) rho += 0.25 * m.rho(v);
     if (!(longest2 > 0.0)) return 0.0;
-    const double ratio = std::max(size_factor * rho / std::sqrt(longest2), kShortEdgeFactor * rho / std::sqrt(shortest2));
+    const double ratio = std::max(size_factor * rho / std::sqrt(longest2), short_factor * rho / std::sqrt(shortest2));
     return ratio > 1.0 ? ratio : 0.0;
   };
 }

@@ -44,7 +44,7 @@ CollapseOptions default_collapse();
 /// The default marker: the larger of size_factor * rho / (longest edge) and kShortEdgeFactor * rho /
 /// (shortest edge), when that exceeds 1.
 constexpr double kShortEdgeFactor = 0.7;
-CoarseningMarker<TetMesh> size_marker(double size_factor);
+CoarseningMarker<TetMesh> size_marker(double size_factor, double short_edge_factor = kShortEdgeFactor);
 
 }  // namespace evomesh::core3d
 

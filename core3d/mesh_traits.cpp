@@ -24,7 +24,9 @@ LaplaceReport Traits3::solve_density_interior(Mesh& mesh, const std::vector<std:
 
 Traits3::CollapseOptions Traits3::default_collapse() { return core3d::default_collapse(); }
 
-CoarseningMarker<core3d::TetMesh> Traits3::size_marker(double size_factor) { return core3d::size_marker(size_factor); }
+CoarseningMarker<core3d::TetMesh> Traits3::size_marker(double size_factor, double short_edge_factor) {
+  return core3d::size_marker(size_factor, short_edge_factor);
+}
 
 std::unique_ptr<Traits3::Swapper> Traits3::make_swapper(Mesh& mesh, const SwapOptions& options, OperationObserver* observer,
                                                         const char* stage, bool allow_insertion) {

@@ -66,6 +66,7 @@ struct MeshTraits<core3d::TetMesh> {
   static CollapseOptions default_collapse();
   using FeatureOptions = core3d::FeatureOptions;
   static constexpr double kCoarseningSizeFactor = 1.1;
+  static constexpr double kCycleCoarseningSizeFactor = kCoarseningSizeFactor;
   // DensitySource::Input: rho = (mean length of a vertex's edges) / this, so that a mesh made to rho
   // reads back as rho, or near. A tetrahedral mesh refined to a uniform rho has a mean edge of
   // 0.94-0.96 rho (sphere_hole.msh refined at 0.12 and 0.08), and a user's gmsh mesh read with 0.9
@@ -83,7 +84,7 @@ struct MeshTraits<core3d::TetMesh> {
   // halves at 0.05).
   static constexpr double kElementsPerDensityUnit = core3d::kElementsPerDensityUnit3;
   using EdgeCollapser = core3d::EdgeCollapser;
-  static CoarseningMarker<Mesh> size_marker(double size_factor);
+  static CoarseningMarker<Mesh> size_marker(double size_factor, double short_edge_factor);
   /// A queued tetrahedron is the same when its slot holds the same four vertices in the same order.
   static bool same_element(const std::array<int, 4>& a, const std::array<int, 4>& b) { return a == b; }
 
@@ -94,6 +95,8 @@ struct MeshTraits<core3d::TetMesh> {
   /// A vertex of a rigid surface the cycle keeps (keep_rigid_surfaces): pinned, so that its
   /// coplanar faces may still be swapped to remove a sliver on them.
   static void set_surface_kept(Mesh& mesh, int v, bool kept) { mesh.set_pinned(v, kept); }
+  static bool is_surface_kept(const Mesh& mesh, int v) { return mesh.is_pinned(v); }  // (or frozen)
+  static void set_kept(Mesh& mesh, int v) { mesh.set_kept(v, true); }
   /// Removes the slivers (a dihedral below `min_angle_deg`) whose four corners are all pinned and
   /// that are boundary ears (core3d/boundary_ear.h): nothing else may remove them. Returns how many.
   static std::size_t remove_kept_surface_slivers(Mesh& mesh, double min_angle_deg);

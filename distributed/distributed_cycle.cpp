@@ -20,8 +20,10 @@ Part cycle_distributed(Part part, const BoundaryMotion& motion, int n_cycles, co
   PipelineOptions<Mesh> later;
   later.stages = {PipelineStage::Coarsen, PipelineStage::Swap, PipelineStage::Enrich};
   later.coarsening = options.coarsening;
+  later.coarsening.quality_angle_deg = options.coarsen_angle_deg;  // (the cycle's marker's quality rule)
   later.swaps = options.swaps;
   later.enrichment = options.enrichment;
+  if (options.keep_rigid_surfaces) later.kept_tags = motion.rigid_tags();  // (the first round's cycle keeps them itself)
   std::vector<DistributedCycleRecord> local;
   std::vector<DistributedCycleRecord>& out = records ? *records : local;
   out.clear();

@@ -159,3 +159,44 @@ TEST_CASE("coarsening to 4x the size divides the triangle count by about 16, kee
   // The hole survives: two boundary loops (Euler characteristic checked by check_mesh).
   CHECK(info_after.tags.at(4) >= 8);
 }
+
+TEST_CASE("the cycle's size rule marks a short edge among long ones; the quality rule a flat triangle the size rule leaves", "[coarsening]") {
+  evomesh_test::FloatingPointTrap trap;
+  const auto make = [](double shift) {
+    // An 8 x 8 union jack at rho = its spacing 0.125, the vertex at (0.5, 0.5) moved right by
+    // `shift`: its edge to (0.625, 0.5) is 0.125 - shift long, the triangles beside it keep a long
+    // longest edge (0.125 or more).
+    TriMesh mesh = make_rectangle_mesh({0, 0, 1, 1, 8, 8, true});
+    for (VertexHandle v : mesh.vertices()) {
+      mesh.set_rho(v, 0.125);
+      if (mesh.point(v) == Vec3(0.5, 0.5, 0)) mesh.set_point(v, Vec3(0.5 + shift, 0.5, 0));
+    }
+    mesh.set_has_rho(true);
+    return mesh;
+  };
+  const auto marked = [](const TriMesh& mesh, const CoarseningMarker<TriMesh>& marker) {
+    int n = 0;
+    for (FaceHandle f : mesh.faces()) n += marker(mesh, f.idx()) > 0.0 ? 1 : 0;
+    return n;
+  };
+  const CoarseningOptions<TriMesh> cycle = cycle_coarsening_options<TriMesh>();
+  CHECK(cycle.size_factor == 0.8);
+  CHECK(cycle.short_edge_factor == 0.7);
+  {
+    const TriMesh mesh = make(0.07);  // an edge of 0.055 < 0.7 rho; the angle opposite it 23.7 degrees
+    CHECK(marked(mesh, size_marker(0.9)) == 0);  // static coarsening's rule: the longest edges are long
+    CHECK(marked(mesh, size_marker(cycle.size_factor, cycle.short_edge_factor)) == 2);  // the two beside the short edge
+  }
+  {
+    TriMesh mesh = make(0.07);
+    CoarseningOptions<TriMesh> options;  // the static rule, which leaves it ...
+    Coarsener<TriMesh>(mesh, options).run();
+    CHECK(mesh.n_faces() == 128);
+    options.quality_angle_deg = 25.0;  // ... and the cycle's quality rule, which does not
+    Coarsener<TriMesh> coarsener(mesh, options);
+    coarsener.run();
+    CHECK(coarsener.n_collapses() >= 1);
+    require_ok(mesh);
+    CHECK(mesh_info(mesh).min_angle_deg > 23.8);
+  }
+}

@@ -173,6 +173,47 @@ TEST_CASE("cavity insertion relinks the cavity in place: 2 faces and 3 edges mor
   for (EdgeHandle e : mesh.all_edges()) CHECK_FALSE(mesh.status(e).deleted());
 }
 
+TEST_CASE("a boundary split gives a boundary_map field the rigid map of its edge, off the chord", "[insertion][fields]") {
+  evomesh_test::FloatingPointTrap trap;
+  TriMesh mesh = mesh_domain(builtin_domain("disk-in-duct"), MesherOptions{0.4, 0.4, false, {}});
+  // X and Y hold the same values: on the body a rigid map (turned 30 degrees, moved), elsewhere
+  // the same map perturbed (as the harmonic extension of the reference positions is not the body's
+  // rigid map). X is a map of the boundary (the reference positions' rule), Y a field of space.
+  FieldInfo map_info{"X", 3, TransferRule::Interpolate};
+  map_info.boundary_map = true;
+  const int x_field = mesh.add_field(map_info), y_field = mesh.add_field(FieldInfo{"Y", 3, TransferRule::Interpolate});
+  const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+  auto rigid = [&](const Vec3& p) { return Vec3(c * p[0] - s * p[1] + 0.3, s * p[0] + c * p[1] - 0.2, 0.0); };
+  std::vector<HalfedgeHandle> body;
+  std::vector<char> on_body(mesh.n_vertices(), 0);
+  for (HalfedgeHandle h : mesh.halfedges())
+    if (mesh.face_handle(h).is_valid() && mesh.is_boundary(mesh.edge_handle(h)) && mesh.tag(mesh.edge_handle(h)) == 4) {
+      body.push_back(h);
+      on_body[static_cast<std::size_t>(mesh.from_vertex_handle(h).idx())] = 1;
+    }
+  REQUIRE(body.size() >= 6);
+  for (VertexHandle v : mesh.vertices()) {
+    Vec3 value = rigid(mesh.point(v));
+    if (!on_body[static_cast<std::size_t>(v.idx())]) value += Vec3(0.01 * std::sin(7 * mesh.point(v)[0]), 0.01 * std::cos(5 * mesh.point(v)[1]), 0.0);
+    mesh.field(v, x_field) = mesh.field(v, y_field) = value;
+  }
+  CavityInserter inserter(mesh);
+  double worst_map = 0, worst_space = 0;
+  for (HalfedgeHandle h : body) {
+    const BoundaryCurve& curve = mesh.curves()[static_cast<std::size_t>(mesh.curve(mesh.edge_handle(h)))];
+    const Vec3 p = curve_midpoint(curve, mesh.point(mesh.from_vertex_handle(h)), mesh.point(mesh.to_vertex_handle(h)), Vec3(0, 0, 0), Vec3(0, 0, 0));
+    REQUIRE(inserter.find_cavity(p, mesh.face_handle(h), h) == Refusal::None);
+    const VertexHandle v = inserter.insert(p);
+    require_local_ok(mesh, inserter.new_faces());
+    worst_map = std::max(worst_map, (mesh.field(v, x_field) - rigid(p)).norm());
+    worst_space = std::max(worst_space, (mesh.field(v, y_field) - rigid(p)).norm());
+  }
+  require_ok(mesh);
+  INFO("the map's error " << worst_map << ", the field of space's " << worst_space);
+  CHECK(worst_map < 1e-14);    // the rigid map at the point on the circle (measured 2.5e-16)
+  CHECK(worst_space > 1e-4);   // the triangle beside brought the interior's perturbation in
+}
+
 TEST_CASE("a boundary split puts the new point on the exact curve and keeps tags", "[insertion]") {
   evomesh_test::FloatingPointTrap trap;
   TriMesh mesh = mesh_domain(builtin_domain("disk-in-duct"), MesherOptions{0.4, 0.4, false, {}});

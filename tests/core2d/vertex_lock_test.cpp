@@ -88,3 +88,46 @@ TEST_CASE("kept vertices: coarsening far above their spacing removes none and mo
   CHECK(mesh.n_faces() == 128);
   CHECK(check_mesh(mesh).ok());
 }
+
+TEST_CASE("a pipeline's kept tags: the left side keeps its edges through refinement, a vertex kept before is kept (not frozen) after, every step valid") {
+  evomesh_test::FloatingPointTrap trap;
+  TriMesh mesh = make_rectangle_mesh({0, 0, 1, 1, 8, 8, true});
+  std::map<std::int64_t, Vec3> left, right;
+  VertexHandle corner;  // the left side's vertex at (0, 0.5), kept before (as a later round of
+                        // distributed adaptation keeps the vertices outside its band)
+  for (VertexHandle v : mesh.vertices()) {
+    mesh.set_rho(v, 0.04);
+    const Vec3 p = mesh.point(v);
+    if (p[0] == 0.0) left[mesh.id(v)] = p;
+    if (p[0] == 1.0) right[mesh.id(v)] = p;
+    if (p[0] == 0.0 && p[1] == 0.5) corner = v;
+  }
+  REQUIRE(corner.is_valid());
+  mesh.set_kept(corner, true);
+  const std::int64_t corner_id = mesh.id(corner);  // (the handle is stale after compaction)
+  mesh.set_has_rho(true);
+  PipelineOptions<TriMesh> options = refine_pipeline<TriMesh>();
+  options.keep_rho = true;
+  options.kept_tags = {1};  // "left"
+  CheckEveryOperation observer(mesh);
+  Pipeline<TriMesh>(mesh, options, &observer).run();
+  CHECK(observer.invalid == 0);
+  CHECK(mesh.n_faces() > 4 * 128);
+  std::map<std::int64_t, Vec3> left_after, right_after;
+  std::size_t left_edges = 0;
+  for (VertexHandle v : mesh.vertices()) {
+    const Vec3 p = mesh.point(v);
+    if (p[0] == 0.0) left_after[mesh.id(v)] = p;
+    if (p[0] == 1.0) right_after[mesh.id(v)] = p;
+    if (mesh.id(v) == corner_id) {
+      CHECK(mesh.is_kept(v));
+      CHECK_FALSE(mesh.is_frozen(v));
+    } else {
+      CHECK_FALSE(mesh.is_kept(v));  // the thaw left no other lock
+    }
+  }
+  for (EdgeHandle e : mesh.edges()) left_edges += mesh.is_boundary(e) && mesh.tag(e) == 1 ? 1 : 0;
+  CHECK(left_edges == 8);           // not split
+  CHECK(left_after == left);        // not moved
+  CHECK(right_after.size() > right.size());  // the right side, not kept, was split (rho 0.04 < 1/8)
+}

@@ -181,6 +181,33 @@ v = m.point_data["v"]
 assert len(inner) > 20 and np.abs(v[inner, 0] + 0.1).max() < 1e-9 and np.abs(v[inner, 1:]).max() < 1e-9
 PY
 fi
+# --keep-surfaces under mpirun: the inclusion's interface keeps its 21 edges (2D, on 2 and 4 ranks) or
+# its 154 triangles (3D, 2 ranks) and the inclusion its area or volume to rounding, as serially;
+# the rest adapts (the count within 3% of the serial run's). Without it the later rounds split the
+# interface where a round kept it outside its band (2D, 3 cycles: 38 and 42 edges).
+"$E" move "$DATA/core2d/inclusion.msh" "$T/k1.msh" --tag 5 --translate 0.3,0 --cycles 3 --size 0.03 --keep-surfaces --report "$T/k1.json" --quiet
+for np in 2 4; do
+  run -np $np "$E" move "$DATA/core2d/inclusion.msh" "$T/k$np.msh" --tag 5 --translate 0.3,0 --cycles 3 --size 0.03 --keep-surfaces --report "$T/k$np.json" --quiet
+done
+run -np 2 "$E" move "$DATA/core3d/two_volumes.msh" "$T/kt2.msh" --tag 5 --translate 0.2,0,0 --cycles 3 --keep-surfaces --report "$T/kt2.json" \
+  --quiet --experimental-distributed-3d 2> /dev/null
+python3 - "$T" <<'PY'
+import json, sys
+t = sys.argv[1]
+s = json.load(open(t + "/k1.json"))
+for name, tags, region, measure in (("k2", 21, "11", 0.1237971732525799), ("k4", 21, "11", 0.1237971732525799),
+                                    ("kt2", 154, "11", 0.06076295002662215)):
+    r = json.load(open(t + "/" + name + ".json"))
+    f = r["final"]
+    assert r["partitions"] == int(name[-1]) and f["valid"], name
+    assert f["interface_tags"]["5"] == tags, (name, f["interface_tags"])
+    assert abs(f["region_measures"][region] - measure) < 1e-12, (name, f["region_measures"])
+    if name != "kt2":
+        assert abs(f["elements"] / s["final"]["elements"] - 1) <= 0.03, (name, f["elements"], s["final"]["elements"])
+        assert f["min_angle_deg"] >= 15, (name, f["min_angle_deg"])  # (serially 21.6: no 30-degree bound beside a kept surface)
+    else:
+        assert f["min_dihedral_deg"] >= 10, f["min_dihedral_deg"]
+PY
 expect_failure 2 "not available under mpirun" "$T/never5.msh" move "$DATA/core2d/inclusion.msh" "$T/never5.msh" --tag 5 --translate 0.3,0 --out "$T/frames"
 [ ! -e "$T/frames" ]
 echo ok
