@@ -179,31 +179,58 @@ void move_only(const Args& args, AnyMesh& mesh, Mesh& m, const BoundaryMotion& b
 }
 
 // Under mpirun (apps/distributed_run.h): the cycles across the ranks, the gathered mesh in `m`, the
-// report written. What a distributed run does not do yet is refused (exit 2) before anything runs.
+// report written; with --out, a frame per cycle as a .pvtu of one piece per rank (frame 0 the
+// distributed input), move.pvd and report.json; --move-only: the movement stages alone, the mesh
+// keeping its vertices and elements. What a distributed run does not do yet is refused (exit 2)
+// before anything runs.
 template <class Mesh>
 void move_distributed(const Args& args, Mesh& m, const CycleRequest<Mesh>& request, int cycles, OutputFiles& outputs) {
   require_distributed_dimension(args, Mesh::dim);
-  for (const char* option : {"move-only", "out"})
-    if (args.has(option))
-      throw UsageError(std::string("move: --") + option + " is not available under mpirun yet (README, distributed adaptation)");
+  const bool move_only = args.has("move-only");
+  const MeshMotionOptions motion_options = move_only ? cycle_options(args).motion : request.options.motion;
+  if (args.has("frames") && frame_mode(args, cycles) == FrameMode::Stage)
+    throw UsageError("move: under mpirun the frames are one per cycle (--frames cycle or none): a stage's mesh is in pieces between its rounds");
   if (args.get("jacobi-solver", "sweeps") == "multigrid")
     throw UsageError("move: under mpirun the Jacobi scheme is solved by its sweeps (the multigrid solver is serial)");
+  DistributedFrames frames;
+  std::string report_path = args.get("report");
+  if (args.has("out")) {
+    const std::string staged = outputs.stage_folder(args.get("out"));
+    if (!args.has("frames") || frame_mode(args, cycles) != FrameMode::None) frames = {staged, args.get("out")};
+    if (report_path.empty()) report_path = staged + "/report.json";
+  }
   Report report;
   report.root()["command"] = "move";
-  report.root()["scheme"] = to_string(request.options.motion.scheme);
+  report.root()["scheme"] = to_string(motion_options.scheme);
   report.set_initial(mesh_info_of(m));
   try {
-    run_cycles_distributed(m, request.motion, cycles, back_and_forth(args), report_every(args), request.options, report);
+    if (move_only)
+      run_move_only_distributed(m, request.motion, cycles, back_and_forth(args), report_every(args), motion_options, report, frames);
+    else
+      run_cycles_distributed(m, request.motion, cycles, back_and_forth(args), report_every(args), request.options, report, frames);
   } catch (const RequestError& e) {  // the size guard
     throw_size_refusal(e);
   }
   const MeshInfo info = mesh_info_of(m);
   if (!info.valid) throw InternalError("the gathered mesh is not valid: " + info.problems.front());
   report.set_final(info);
-  report.write(outputs, args.get("report"));
-  if (!args.quiet())
+  report.write(outputs, report_path);
+  if (!frames.staged.empty()) {
+    std::vector<std::pair<double, std::string>> series;
+    for (int k = 0; k <= cycles; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%04d.pvtu", k);
+      series.emplace_back(static_cast<double>(k), name);
+    }
+    write_pvd(frames.staged + "/move.pvd", series);
+  }
+  if (!args.quiet()) {
     std::printf("%d cycles on %d ranks: %zu %s, angles %.2f-%.2f\n", cycles, partitions_in_run(), info.elements,
                 Mesh::dim == 3 ? "tetrahedra" : "triangles", info.smallest_angle_deg(), info.largest_angle_deg());
+    if (args.has("out"))
+      std::cout << "wrote " << (frames.staged.empty() ? 0 : cycles + 1) << " frames (.pvtu, one piece per rank), "
+                << (frames.staged.empty() ? "" : "move.pvd, ") << "report.json to " << args.get("out") << "\n";
+  }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include "apps/commands.h"
 #include "apps/demo_output.h"
 #include "apps/mesh_file.h"
+#include "io/format_support.h"
 #include "io/pvtu.h"
 #include "common/error.h"
 #include "core2d/pipeline.h"
@@ -22,6 +23,7 @@
 #include "distributed/communicator.h"
 #include "distributed/distributed_adaptation.h"
 #include "distributed/distributed_cycle.h"
+#include "distributed/distributed_move.h"
 #include "core2d/dynamic_cycle.h"
 #include "core3d/dynamic_cycle.h"
 
@@ -29,6 +31,16 @@
 #endif
 
 namespace evomesh::app {
+
+namespace {
+
+// A distributed entry point in a build without MPI: a bug (partitions_in_run() is 1 there).
+template <class... Unused>
+[[noreturn]] void no_mpi(const Unused&...) {
+  throw InternalError("a distributed run in a build without MPI");
+}
+
+}  // namespace
 
 namespace {
 
@@ -63,21 +75,19 @@ std::vector<char> pack_pieces_task(const std::string& folder, const std::string&
   return bytes;
 }
 
-// This rank's piece: its part with the quality measures and its global vertex ids. The error (empty
-// when it was written) goes to the root, which names it.
-MeshData write_piece(const std::vector<char>& task, const distributed::Communicator& comm) {
-  distributed::ByteReader r(task);
-  r.get<std::int32_t>();
-  const std::string folder = r.get_string();
-  const std::string pvtu_path = r.get_string();
-  const VtuWriteOptions options = r.get<VtuWriteOptions>();
+// This rank's part as piece `rank` of the .pvtu `pvtu_path` (the user's name, for the messages), in
+// `folder` (the staged folder of the pieces): the quality measures as cell data, its global vertex
+// ids. A rank that cannot write is an InputError at the root naming its piece. Returns the piece.
+// Collective.
+MeshData write_part_piece(const distributed::Part* part, const std::string& folder, const std::string& pvtu_path, const VtuWriteOptions& options,
+                          const distributed::Communicator& comm) {
   MeshData piece;
   std::string error;
   try {
-    if (!g_part) throw InternalError("no part to write");
-    piece = g_part->data;
+    if (!part) throw InternalError("no part to write");
+    piece = part->data;
     add_quality_measures(piece);
-    set_global_node_ids(piece, g_part->global_ids);
+    set_global_node_ids(piece, part->global_ids);
     write_vtu(folder + "/" + pvtu_piece_file_name(pvtu_path, comm.rank()), piece, options);
   } catch (const std::exception& e) {
     error = e.what();
@@ -89,6 +99,30 @@ MeshData write_piece(const std::vector<char>& task, const distributed::Communica
       throw InputError(pvtu_piece_folder(pvtu_path) + "/" + pvtu_piece_file_name(pvtu_path, static_cast<int>(k)), 0,
                        "rank " + std::to_string(k) + " could not write its piece: " + std::string(errors[k].begin(), errors[k].end()));
   return piece;
+}
+
+MeshData write_piece(const std::vector<char>& task, const distributed::Communicator& comm) {
+  distributed::ByteReader r(task);
+  r.get<std::int32_t>();
+  const std::string folder = r.get_string();
+  const std::string pvtu_path = r.get_string();
+  const VtuWriteOptions options = r.get<VtuWriteOptions>();
+  return write_part_piece(g_part.get(), folder, pvtu_path, options, comm);
+}
+
+// --out under mpirun: frame k (0 before the first cycle, then one per cycle) as frame_k.pvtu in the
+// frames folder, one piece per rank in frame_k/, the index written by rank 0. Collective.
+void write_frame(const distributed::Part& part, const DistributedFrames& frames, int k, const distributed::Communicator& comm) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%04d.pvtu", k);
+  const std::string index = frames.staged + "/" + name, shown = frames.shown + "/" + name;
+  std::error_code ec;
+  std::filesystem::create_directories(pvtu_piece_folder(index), ec);  // (every rank: the first to come makes it)
+  const MeshData layout = write_part_piece(&part, pvtu_piece_folder(index), shown, VtuWriteOptions{}, comm);
+  if (comm.rank() != 0) return;
+  std::vector<std::string> sources;
+  for (int r = 0; r < comm.size(); ++r) sources.push_back(pvtu_piece_source(index, r));
+  io_detail::write_file_atomically(index, pvtu_text(layout, sources));
 }
 
 // The options every rank runs the parts with (rho stays on the mesh, and the parts keep it).
@@ -175,7 +209,7 @@ void serve_pipeline(const std::vector<char>& task, const distributed::Communicat
 // the cycle count, the options every part runs its cycle with (rho carried: the root computed it).
 template <class Mesh>
 std::vector<char> pack_cycle_task(const BoundaryMotion& motion, int cycles, long reverse_every, const DynamicCycleOptions<Mesh>& o,
-                                  const distributed::DistributedOptions& d) {
+                                  const distributed::DistributedOptions& d, const DistributedFrames& frames, bool move_only) {
   static_assert(std::is_trivially_copyable_v<MeshMotionOptions>);
   static_assert(std::is_trivially_copyable_v<decltype(o.coarsening)>);
   static_assert(std::is_trivially_copyable_v<decltype(o.swaps)>);
@@ -216,12 +250,15 @@ std::vector<char> pack_cycle_task(const BoundaryMotion& motion, int cycles, long
   w.put<std::int32_t>(o.keep_rigid_surfaces ? 1 : 0);
   w.put(o.max_elements);
   w.put(d);
+  w.put_string(frames.staged);
+  w.put_string(frames.shown);
+  w.put<std::int32_t>(move_only ? 1 : 0);
   return bytes;
 }
 
 template <class Mesh>
 void unpack_cycle_task(const std::vector<char>& bytes, BoundaryMotion* motion, int* cycles, long* reverse_every, DynamicCycleOptions<Mesh>* o,
-                       distributed::DistributedOptions* d) {
+                       distributed::DistributedOptions* d, DistributedFrames* frames, bool* move_only) {
   distributed::ByteReader r(bytes);
   r.get<std::int32_t>();
   const std::uint32_t n = r.get<std::uint32_t>();
@@ -259,22 +296,42 @@ void unpack_cycle_task(const std::vector<char>& bytes, BoundaryMotion* motion, i
   o->keep_rigid_surfaces = r.get<std::int32_t>() != 0;
   o->max_elements = r.get<double>();
   *d = r.get<distributed::DistributedOptions>();
+  frames->staged = r.get_string();
+  frames->shown = r.get_string();
+  *move_only = r.get<std::int32_t>() != 0;
 }
 
 // `cycles` cycles of `motion` reversed every `reverse_every` cycles (0: never), one leg at a time
-// (the same on every rank); the records of every cycle, numbered from 1, in `records`. Collective.
+// (the same on every rank); the records of every cycle, numbered from 1, in `records`, or with
+// `moves` (--move-only) the movement stages alone and their records there; with a frames folder,
+// frame 0 before the first cycle and one after each. Collective.
 template <class Mesh>
 distributed::Part cycle_legs(distributed::Part part, const BoundaryMotion& motion, int cycles, long reverse_every,
                              const DynamicCycleOptions<Mesh>& options, const distributed::DistributedOptions& d,
-                             const distributed::Communicator& comm, std::vector<distributed::DistributedCycleRecord>* records) {
+                             const distributed::Communicator& comm, std::vector<distributed::DistributedCycleRecord>* records,
+                             const DistributedFrames& frames, std::vector<distributed::DistributedMoveRecord>* moves = nullptr) {
   records->clear();
+  if (moves) moves->clear();
   const BoundaryMotion back = reversed(motion);
+  if (!frames.staged.empty()) write_frame(part, frames, 0, comm);
   for (int done = 0; done < cycles;) {
     const int leg = reverse_every > 0 ? static_cast<int>(std::min<long>(reverse_every, cycles - done)) : cycles - done;
     std::vector<distributed::DistributedCycleRecord> these;
     if (done > 0) distributed::refresh_interface(part, comm);  // the last leg's adaptation cleared the masks
-    part = distributed::cycle_distributed<Mesh>(std::move(part), cycle_direction(done + 1, reverse_every) > 0 ? motion : back, leg, options, d,
-                                                comm, &these);
+    std::function<void(const distributed::Part&, int)> after_cycle;
+    if (!frames.staged.empty()) after_cycle = [&, done](const distributed::Part& p, int c) { write_frame(p, frames, done + c, comm); };
+    const BoundaryMotion& legs_motion = cycle_direction(done + 1, reverse_every) > 0 ? motion : back;
+    if (moves) {
+      std::vector<distributed::DistributedMoveRecord> moved;
+      part = distributed::move_distributed<Mesh>(std::move(part), legs_motion, leg, options.motion, comm, &moved, after_cycle);
+      for (distributed::DistributedMoveRecord& m : moved) {
+        m.cycle = ++done;
+        moves->push_back(m);
+      }
+      if (static_cast<int>(moved.size()) < leg || moves->back().failed) break;
+      continue;
+    }
+    part = distributed::cycle_distributed<Mesh>(std::move(part), legs_motion, leg, options, d, comm, &these, after_cycle);
     for (distributed::DistributedCycleRecord& r : these) {
       r.serial.cycle = ++done;
       records->push_back(std::move(r));
@@ -291,12 +348,15 @@ void serve_cycle(const std::vector<char>& task, const distributed::Communicator&
   long reverse_every = 0;
   DynamicCycleOptions<Mesh> options;
   distributed::DistributedOptions d;
-  unpack_cycle_task(task, &motion, &cycles, &reverse_every, &options, &d);
+  DistributedFrames frames;
+  bool move_only = false;
+  unpack_cycle_task(task, &motion, &cycles, &reverse_every, &options, &d, &frames, &move_only);
   MeshData none;
   none.dim = Mesh::dim;
   distributed::Part part = distributed::distribute(none, d, comm);
   std::vector<distributed::DistributedCycleRecord> records;
-  part = cycle_legs<Mesh>(std::move(part), motion, cycles, reverse_every, options, d, comm, &records);
+  std::vector<distributed::DistributedMoveRecord> moves;
+  part = cycle_legs<Mesh>(std::move(part), motion, cycles, reverse_every, options, d, comm, &records, frames, move_only ? &moves : nullptr);
   distributed::gather(part, comm, 0);
   keep_part(std::move(part));
 }
@@ -433,7 +493,7 @@ void finish_mpi(int status) {
 // into `mesh`; the figures added to `report` (rounds appended to "distributed"'s list, counts
 // summed).
 template <class Mesh, class Adapt>
-void run_task(Mesh& mesh, std::vector<char> task, const Adapt& adapt, Report& report) {
+void run_task(Mesh& mesh, std::vector<char> task, const Adapt& adapt, Report& report, bool positions_only = false) {
   const distributed::Communicator comm;
   const distributed::DistributedOptions d;
   comm.broadcast(task, 0);
@@ -455,7 +515,12 @@ void run_task(Mesh& mesh, std::vector<char> task, const Adapt& adapt, Report& re
       throw Incomplete("a part's enrichment reached its work bound with elements still to refine: features far below the size make the mesh grow without end; nothing was written");
   whole.data.source = "the gathered parts";
   std::vector<std::string> warnings;
-  mesh = Mesh::from_data(whole.data, warnings);
+  if (positions_only) {  // the mesh keeps its vertices and elements (a global id is a vertex's index)
+    EVOMESH_ASSERT(whole.global_ids.size() == mesh.n_vertex_slots() && whole.data.n_elements() == mesh.n_element_slots());
+    for (std::size_t i = 0; i < whole.global_ids.size(); ++i) mesh.set_position(static_cast<int>(whole.global_ids[i]), whole.data.points[i]);
+  } else {
+    mesh = Mesh::from_data(whole.data, warnings);
+  }
   Json& root = report.root();
   root["partitions"] = dist.partitions;
   Json& pe = root["partition_elements"] = Json::array();
@@ -534,10 +599,7 @@ void run_pipeline_distributed(Mesh& mesh, PipelineOptions<Mesh> options, Report&
     return distributed::adapt_distributed<Mesh>(std::move(part), options, d, comm, dist);
   }, report);
 #else
-  (void)mesh;
-  (void)options;
-  (void)report;
-  throw InternalError("a distributed run in a build without MPI");
+  no_mpi(mesh, options, report);
 #endif
 }
 
@@ -562,17 +624,13 @@ AdaptationCounts adapt_distributed_passes(Mesh& mesh, const std::string& error_f
   }
   return counts;
 #else
-  (void)mesh;
-  (void)error_field;
-  (void)options;
-  (void)report;
-  throw InternalError("a distributed run in a build without MPI");
+  no_mpi(mesh, error_field, options, report);
 #endif
 }
 
 template <class Mesh>
 void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles, long reverse_every, long report_every,
-                            DynamicCycleOptions<Mesh> options, Report& report) {
+                            DynamicCycleOptions<Mesh> options, Report& report, const DistributedFrames& frames) {
 #ifdef EVOMESH_WITH_MPI
   EVOMESH_ASSERT(g_running && !g_dispatched);
   warn_3d<Mesh>();
@@ -586,13 +644,13 @@ void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles
   options.motion.jacobi.solver = JacobiSolver::Sweeps;
   report.root()["rho"] = std::string(to_string(options.rho.source)) + ", then carried with the vertices";
   std::vector<distributed::DistributedCycleRecord> records;
-  run_task(mesh, pack_cycle_task(motion, cycles, reverse_every, options, distributed::DistributedOptions{}), [&](distributed::Part part, const auto& d, const auto& comm, auto* dist) {
+  run_task(mesh, pack_cycle_task(motion, cycles, reverse_every, options, distributed::DistributedOptions{}, frames, false), [&](distributed::Part part, const auto& d, const auto& comm, auto* dist) {
     DynamicCycleOptions<Mesh> o = options;
     o.rho = LengthDensityOptions{};
     o.rho.source = DensitySource::Carried;
     o.rho.hmin = options.rho.hmin;
     o.rho.hmax = options.rho.hmax;
-    part = cycle_legs<Mesh>(std::move(part), motion, cycles, reverse_every, o, d, comm, &records);
+    part = cycle_legs<Mesh>(std::move(part), motion, cycles, reverse_every, o, d, comm, &records, frames);
     dist->partitions = comm.size();
     for (const distributed::DistributedCycleRecord& r : records) {
       dist->rounds.insert(dist->rounds.end(), r.adaptation.rounds.begin(), r.adaptation.rounds.end());
@@ -625,19 +683,70 @@ void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles
     throw Incomplete("the movement stage failed in cycle " + std::to_string(records.size()) +
                      " (sigma_min below its limit or an inversion after every halving); nothing was written");
 #else
-  (void)mesh;
-  (void)motion;
-  (void)cycles;
-  (void)reverse_every;
-  (void)report_every;
-  (void)options;
-  (void)report;
-  throw InternalError("a distributed run in a build without MPI");
+  no_mpi(mesh, motion, cycles, reverse_every, report_every, options, report, frames);
 #endif
 }
 
-template void run_cycles_distributed(core2d::TriMesh&, const BoundaryMotion&, int, long, long, DynamicCycleOptions<core2d::TriMesh>, Report&);
-template void run_cycles_distributed(core3d::TetMesh&, const BoundaryMotion&, int, long, long, DynamicCycleOptions<core3d::TetMesh>, Report&);
+template <class Mesh>
+void run_move_only_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles, long reverse_every, long report_every,
+                               MeshMotionOptions options, Report& report, const DistributedFrames& frames) {
+#ifdef EVOMESH_WITH_MPI
+  EVOMESH_ASSERT(g_running && !g_dispatched);
+  options.jacobi.solver = JacobiSolver::Sweeps;
+  DynamicCycleOptions<Mesh> sent;  // the task's options: the motion's alone are read
+  sent.motion = options;
+  sent.rho.source = DensitySource::Carried;
+  std::vector<distributed::DistributedCycleRecord> records;
+  std::vector<distributed::DistributedMoveRecord> moves;
+  run_task(mesh, pack_cycle_task(motion, cycles, reverse_every, sent, distributed::DistributedOptions{}, frames, true),
+           [&](distributed::Part part, const auto& d, const auto& comm, auto* dist) {
+             part = cycle_legs<Mesh>(std::move(part), motion, cycles, reverse_every, sent, d, comm, &records, frames, &moves);
+             dist->partitions = comm.size();
+             if (!moves.empty()) dist->partition_elements = moves.back().partition_elements;
+             return part;
+           },
+           report, /*positions_only=*/true);
+  Json per_cycle = Json::array();
+  bool failed = false;
+  double reached = 0.0;
+  for (const distributed::DistributedMoveRecord& r : moves) {
+    failed = failed || r.failed;
+    reached = r.reached;
+    if (!reported_cycle(r.cycle, report_every, cycles) && !r.failed) continue;
+    Json j = Json::object();
+    j["cycle"] = r.cycle;
+    j["elements"] = static_cast<std::int64_t>(mesh.n_element_slots());
+    j[Mesh::dim == 3 ? "min_dihedral_deg" : "min_angle_deg"] = r.min_angle_deg;
+    j[Mesh::dim == 3 ? "max_dihedral_deg" : "max_angle_deg"] = r.max_angle_deg;
+    Json counts = Json::object();
+    counts["substeps"] = static_cast<std::int64_t>(r.substeps);
+    counts["refused"] = static_cast<std::int64_t>(r.attempts - r.substeps);
+    j["counts"] = counts;
+    j["sigma_min"] = r.sigma_min;
+    j["reached"] = r.reached;
+    per_cycle.push_back(j);
+  }
+  report.root()["cycles"] = per_cycle;
+  report.root()["ok"] = !failed;
+  if (failed) {
+    char fraction[32];
+    std::snprintf(fraction, sizeof fraction, "%.4g", reached);
+    throw Incomplete("the movement stage failed in cycle " + std::to_string(moves.size()) + ", having reached " + fraction +
+                     " of its motion (sigma_min below its limit or an inversion after every halving); nothing was written");
+  }
+#else
+  no_mpi(mesh, motion, cycles, reverse_every, report_every, options, report, frames);
+#endif
+}
+
+template void run_cycles_distributed(core2d::TriMesh&, const BoundaryMotion&, int, long, long, DynamicCycleOptions<core2d::TriMesh>, Report&,
+                                     const DistributedFrames&);
+template void run_cycles_distributed(core3d::TetMesh&, const BoundaryMotion&, int, long, long, DynamicCycleOptions<core3d::TetMesh>, Report&,
+                                     const DistributedFrames&);
+template void run_move_only_distributed(core2d::TriMesh&, const BoundaryMotion&, int, long, long, MeshMotionOptions, Report&,
+                                        const DistributedFrames&);
+template void run_move_only_distributed(core3d::TetMesh&, const BoundaryMotion&, int, long, long, MeshMotionOptions, Report&,
+                                        const DistributedFrames&);
 template void run_pipeline_distributed(core2d::TriMesh&, PipelineOptions<core2d::TriMesh>, Report&);
 template void run_pipeline_distributed(core3d::TetMesh&, PipelineOptions<core3d::TetMesh>, Report&);
 template AdaptationCounts adapt_distributed_passes(core2d::TriMesh&, const std::string&, const StaticAdaptationOptions<core2d::TriMesh>&, Report&);

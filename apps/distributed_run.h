@@ -59,14 +59,32 @@ void run_pipeline_distributed(Mesh& mesh, PipelineOptions<Mesh> options, Report&
 template <class Mesh>
 AdaptationCounts adapt_distributed_passes(Mesh& mesh, const std::string& error_field, const StaticAdaptationOptions<Mesh>& options, Report& report);
 
+/// --out under mpirun: the folder the frames are staged in (empty: no frames) and the name the
+/// user gave it (for the messages). Frame k is frame_k.pvtu there, one piece per rank in frame_k/.
+struct DistributedFrames {
+  std::string staged, shown;
+};
+
 /// Rank 0: `cycles` dynamic cycles of `motion` across the ranks (distributed/distributed_cycle.h:
 /// the Jacobi movement with its halo exchange, the adaptation as distributed adaptation's rounds):
 /// rho computed once on the whole mesh from options.rho (and the size guard), then carried with the
 /// vertices; the motion reversed every `reverse_every` cycles (0: never, as --back-and-forth); the
 /// gathered mesh back in `mesh`; the report as run_pipeline_distributed's with a "cycles" list of
-/// every `report_every`-th cycle (and the last). Incomplete (exit 3) when a cycle's move failed.
+/// every `report_every`-th cycle (and the last); with `frames`, frame 0 before the first cycle and
+/// one after each cycle whose move did not fail, every rank writing its piece. Incomplete (exit 3)
+/// when a cycle's move failed.
 template <class Mesh>
 void run_cycles_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles, long reverse_every, long report_every,
-                            DynamicCycleOptions<Mesh> options, Report& report);
+                            DynamicCycleOptions<Mesh> options, Report& report, const DistributedFrames& frames = {});
+
+/// Rank 0: `cycles` movement stages alone (--move-only) across the ranks
+/// (distributed/distributed_move.h), the motion reversed every `reverse_every` cycles: the moved
+/// positions put back into `mesh`, which keeps its vertices and elements in their order; the report
+/// as run_cycles_distributed's, its "cycles" (every `report_every`-th and the last) with the
+/// angles, sub-steps, refusals, sigma_min and the fraction reached; the frames as there.
+/// Incomplete (exit 3) when a cycle's move failed.
+template <class Mesh>
+void run_move_only_distributed(Mesh& mesh, const BoundaryMotion& motion, int cycles, long reverse_every, long report_every,
+                               MeshMotionOptions options, Report& report, const DistributedFrames& frames = {});
 
 }  // namespace evomesh::app

@@ -7,5 +7,5 @@ target_include_directories(evomesh_partition PRIVATE ${METIS_INCLUDE_DIR})
 target_link_libraries(evomesh_partition PUBLIC evomesh_common PRIVATE ${METIS_LIBRARY})
 
 add_library(evomesh_distributed communicator.cpp distributed_mesh.cpp distributed_adaptation.cpp interface_exchange.cpp
-            distributed_cycle.cpp interface_split.cpp)
+            distributed_cycle.cpp distributed_move.cpp interface_split.cpp)
 target_link_libraries(evomesh_distributed PUBLIC evomesh_partition evomesh_core2d evomesh_core3d MPI::MPI_CXX)

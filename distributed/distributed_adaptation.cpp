@@ -156,6 +156,48 @@ FacetKey<std::int32_t> element_facet(const MeshData& d, std::size_t e, int skip,
 }
 
 
+// Completes the facets of `data` (elements of `source`, its points mapped by `local`, -1 where
+// absent): the facets of `source` that are facets of data's elements, with their tags; then every
+// facet of one element only that is none of them (the border to another part, or to the part's
+// elements outside a region), tagged kInterfaceTag.
+void append_facets(MeshData& data, const MeshData& whole, const std::vector<std::int32_t>& local) {
+  const int dim = data.dim;
+  const std::size_t n_elements = data.n_elements();
+  // The elements' facets, and how many of the elements hold each.
+  std::unordered_map<FacetKey<std::int32_t>, int, FacetKeyHash> uses;
+  uses.reserve(static_cast<std::size_t>(dim + 1) * n_elements);
+  std::int32_t facet[3];
+  for (std::size_t t = 0; t < n_elements; ++t)
+    for (int k = 0; k <= dim; ++k) ++uses[element_facet(data, t, k, facet)];
+  // The source's facets that are facets of the elements; then the border facets that are none.
+  std::unordered_set<FacetKey<std::int32_t>, FacetKeyHash> present;
+  for (std::size_t f = 0; f < whole.n_facets(); ++f) {
+    bool inside = true;
+    for (int k = 0; k < dim; ++k) {
+      facet[k] = local[static_cast<std::size_t>(whole.facets[f * static_cast<std::size_t>(dim) + static_cast<std::size_t>(k)])];
+      inside = inside && facet[k] >= 0;
+    }
+    if (!inside || !uses.count(facet_key(facet, dim))) continue;
+    data.facets.insert(data.facets.end(), facet, facet + dim);
+    data.facet_tags.push_back(f < whole.facet_tags.size() ? whole.facet_tags[f] : 0);
+    present.insert(facet_key(facet, dim));
+  }
+  for (std::size_t t = 0; t < n_elements; ++t)
+    for (int k = 0; k <= dim; ++k) {
+      // A border facet: of the domain's boundary (always a facet: parts come from to_data), or to
+      // another part, or to the part's elements outside the region. Written outward (3D wants it).
+      const FacetKey<std::int32_t> key = element_facet(data, t, k, facet);
+      if (uses[key] != 1 || !present.insert(key).second) continue;
+      if (dim == 3) {
+        const std::int32_t* c = &data.elements[4 * t];
+        const int fv[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};  // (core3d/tet_mesh.h: outward)
+        for (int i = 0; i < 3; ++i) facet[i] = c[fv[k][i]];
+      }
+      data.facets.insert(data.facets.end(), facet, facet + dim);
+      data.facet_tags.push_back(kInterfaceTag);
+    }
+}
+
 double mean_rho(const MeshData& d, const PointField* rho, std::size_t e) {
   const std::size_t corners = static_cast<std::size_t>(d.dim + 1);
   double r = 0.0;
@@ -324,39 +366,7 @@ Part adapt_region(const Part& part, const std::vector<char>& in_region, bool ban
       for (std::size_t c = 0; c < nc; ++c) g.values.push_back(f.values[e * nc + c]);
     data.cell_fields.push_back(std::move(g));
   }
-  // The region's facets, and how many of its elements hold each.
-  std::unordered_map<FacetKey<std::int32_t>, int, FacetKeyHash> uses;
-  uses.reserve(corners * elements.size());
-  std::int32_t facet[3];
-  for (std::size_t t = 0; t < elements.size(); ++t)
-    for (int k = 0; k <= dim; ++k) ++uses[element_facet(data, t, k, facet)];
-  // The part's facets that are facets of the region; then the region's border facets that are none.
-  std::unordered_set<FacetKey<std::int32_t>, FacetKeyHash> present;
-  for (std::size_t f = 0; f < whole.n_facets(); ++f) {
-    bool inside = true;
-    for (int k = 0; k < dim; ++k) {
-      facet[k] = local[static_cast<std::size_t>(whole.facets[f * static_cast<std::size_t>(dim) + static_cast<std::size_t>(k)])];
-      inside = inside && facet[k] >= 0;
-    }
-    if (!inside || !uses.count(facet_key(facet, dim))) continue;
-    data.facets.insert(data.facets.end(), facet, facet + dim);
-    data.facet_tags.push_back(f < whole.facet_tags.size() ? whole.facet_tags[f] : 0);
-    present.insert(facet_key(facet, dim));
-  }
-  for (std::size_t t = 0; t < elements.size(); ++t)
-    for (int k = 0; k <= dim; ++k) {
-      // A border facet: of the domain's boundary (always a facet: parts come from to_data), or to
-      // another part, or to the part's elements outside the region. Written outward (3D wants it).
-      const FacetKey<std::int32_t> key = element_facet(data, t, k, facet);
-      if (uses[key] != 1 || !present.insert(key).second) continue;
-      if (dim == 3) {
-        const std::int32_t* c = &data.elements[4 * t];
-        const int fv[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};  // (core3d/tet_mesh.h: outward)
-        for (int i = 0; i < 3; ++i) facet[i] = c[fv[k][i]];
-      }
-      data.facets.insert(data.facets.end(), facet, facet + dim);
-      data.facet_tags.push_back(kInterfaceTag);
-    }
+  append_facets(data, whole, local);
   std::vector<std::string> warnings;
   Mesh mesh = Mesh::from_data(data, warnings);
   // A fresh mesh: vertex i is point i, with id i. Frozen: the border (the interface, the facets to
@@ -548,6 +558,17 @@ void count_vertices(const Part& part, const Communicator& comm, DistributedRound
 }
 
 }  // namespace
+
+MeshData part_with_border(const Part& part) {
+  MeshData data = part.data;
+  data.facets.clear();
+  data.facet_tags.clear();
+  data.facet_lines.clear();
+  std::vector<std::int32_t> local(part.data.n_points());
+  for (std::size_t v = 0; v < local.size(); ++v) local[v] = static_cast<std::int32_t>(v);
+  append_facets(data, part.data, local);
+  return data;
+}
 
 Part distribute(const MeshData& whole, const DistributedOptions& options, const Communicator& comm) {
   Part part;

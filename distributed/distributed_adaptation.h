@@ -104,6 +104,10 @@ Part adapt_to_error_distributed(Part part, const std::string& error, const Stati
 /// elements one part): which corners and facets lie on the interface. Collective.
 void refresh_interface(Part& part, const Communicator& comm);
 
+/// The part's mesh as a mesh of its own: its elements and facets, and its border to the other parts
+/// as facets tagged kPartInterfaceTag (the cut a movement's exchange names; 3D: written outward).
+MeshData part_with_border(const Part& part);
+
 /// Repartitions the distributed mesh by METIS (the band of elements at the interface of `part.masks`
 /// weighted), and migrates it; the new masks are the new partition's. Collective.
 Part repartition(const Part& part, const DistributedOptions& options, const Communicator& comm, std::int64_t* migrated = nullptr,

@@ -13,7 +13,8 @@ namespace evomesh::distributed {
 
 template <class Mesh>
 Part cycle_distributed(Part part, const BoundaryMotion& motion, int n_cycles, const DynamicCycleOptions<Mesh>& options,
-                       const DistributedOptions& distributed, const Communicator& comm, std::vector<DistributedCycleRecord>* records) {
+                       const DistributedOptions& distributed, const Communicator& comm, std::vector<DistributedCycleRecord>* records,
+                       const std::function<void(const Part&, int cycle)>& after_cycle) {
   if (options.rho.source != DensitySource::Carried)
     throw RequestError("the distributed cycle carries rho with the vertices (DensitySource::Carried): the input's grading and the boundary's are serial so far");
   // The later rounds: the cycle's adaptation stages as a pipeline.
@@ -84,13 +85,16 @@ Part cycle_distributed(Part part, const BoundaryMotion& motion, int n_cycles, co
     const bool failed = record.serial.move_failed;
     out.push_back(std::move(record));
     if (failed) break;
+    if (after_cycle) after_cycle(part, cycle + 1);
   }
   return part;
 }
 
 template Part cycle_distributed<core2d::TriMesh>(Part, const BoundaryMotion&, int, const DynamicCycleOptions<core2d::TriMesh>&,
-                                                const DistributedOptions&, const Communicator&, std::vector<DistributedCycleRecord>*);
+                                                const DistributedOptions&, const Communicator&, std::vector<DistributedCycleRecord>*,
+                                                const std::function<void(const Part&, int)>&);
 template Part cycle_distributed<core3d::TetMesh>(Part, const BoundaryMotion&, int, const DynamicCycleOptions<core3d::TetMesh>&,
-                                                const DistributedOptions&, const Communicator&, std::vector<DistributedCycleRecord>*);
+                                                const DistributedOptions&, const Communicator&, std::vector<DistributedCycleRecord>*,
+                                                const std::function<void(const Part&, int)>&);
 
 }  // namespace evomesh::distributed

@@ -20,16 +20,17 @@
 //  set on the whole mesh before it was distributed, as for distributed refinement); the cycle's
 //  controls (hmin, hmax, hgrad) apply.
 //
-// Laplace (eq 5) moves the same way: its system is the whole mesh's, solved by CG preconditioned by
-// its diagonal across the ranks (common/laplace_motion.h). Not distributed yet: elasticity (MeshMover
-// refuses it with an exchange), the cycle's Input and Boundary densities (a reference mesh, a Laplace
-// solve of rho).
+// Laplace (eq 5) and elasticity (eqs 6-9) move the same way: their systems are the whole mesh's,
+// solved by CG across the ranks (common/shared_cg.h), preconditioned by the diagonal (Laplace) or
+// the vertices' diagonal blocks (elasticity). Not distributed yet: the cycle's Input and Boundary
+// densities (a reference mesh, a Laplace solve of rho).
 #pragma once
 
 #include "common/dynamic_cycle.h"
 #include "distributed/distributed_adaptation.h"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace evomesh::distributed {
@@ -50,9 +51,12 @@ struct DistributedCycleRecord {
 /// options as the serial cycle's (options.rho.source must be Carried, options.motion.scheme Jacobi or
 /// Laplace: RequestError otherwise). Stops after a cycle whose move failed (records().back().serial.move_failed;
 /// the mesh valid, as the serial cycle leaves it). part.masks must describe the current interface
-/// (distribute gives them). Collective.
+/// (distribute gives them). `after_cycle`, when given, is called on every rank after each cycle
+/// whose move did not fail, with the part and the cycle's number from 1 (the command writes its
+/// frames there). Collective.
 template <class Mesh>
 Part cycle_distributed(Part part, const BoundaryMotion& motion, int n_cycles, const DynamicCycleOptions<Mesh>& options,
-                       const DistributedOptions& distributed, const Communicator& comm, std::vector<DistributedCycleRecord>* records);
+                       const DistributedOptions& distributed, const Communicator& comm, std::vector<DistributedCycleRecord>* records,
+                       const std::function<void(const Part&, int cycle)>& after_cycle = {});
 
 }  // namespace evomesh::distributed

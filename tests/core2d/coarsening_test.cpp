@@ -160,7 +160,7 @@ TEST_CASE("coarsening to 4x the size divides the triangle count by about 16, kee
   CHECK(info_after.tags.at(4) >= 8);
 }
 
-TEST_CASE("the cycle's size rule marks a short edge among long ones; the quality rule a flat triangle the size rule leaves", "[coarsening]") {
+TEST_CASE("the cycle's size rule marks a short edge among long ones, and the quality rule a flat triangle the size rule leaves", "[coarsening]") {
   evomesh_test::FloatingPointTrap trap;
   const auto make = [](double shift) {
     // An 8 x 8 union jack at rho = its spacing 0.125, the vertex at (0.5, 0.5) moved right by

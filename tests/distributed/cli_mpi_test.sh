@@ -208,6 +208,39 @@ for name, tags, region, measure in (("k2", 21, "11", 0.1237971732525799), ("k4",
     else:
         assert f["min_dihedral_deg"] >= 10, f["min_dihedral_deg"]
 PY
-expect_failure 2 "not available under mpirun" "$T/never5.msh" move "$DATA/core2d/inclusion.msh" "$T/never5.msh" --tag 5 --translate 0.3,0 --out "$T/frames"
+# --move-only under mpirun: the movement stages alone, the mesh the input's with its vertices and
+# elements in their order, the points within 1e-10 of the serial command's (Jacobi in 2D on 2 and 4
+# ranks, Laplace on 2; elasticity in 3D on 3), the report's figures the serial ones. A move that
+# cannot be made: exit 3 and no file, as serially.
+"$E" move "$DATA/core2d/inclusion.msh" "$T/o1.msh" --tag 5 --translate 0.05,0 --cycles 2 --move-only --report "$T/o1.json" --quiet
+"$E" move "$DATA/core2d/inclusion.msh" "$T/ol1.msh" --tag 5 --translate 0.05,0 --cycles 2 --move-only --scheme laplace --quiet
+"$E" move "$DATA/core3d/two_volumes.msh" "$T/oe1.msh" --tag 5 --translate 0.05,0,0 --cycles 2 --move-only --scheme elastic --quiet
+for np in 2 4; do
+  run -np $np "$E" move "$DATA/core2d/inclusion.msh" "$T/o$np.msh" --tag 5 --translate 0.05,0 --cycles 2 --move-only --report "$T/o$np.json" --quiet
+done
+run -np 2 "$E" move "$DATA/core2d/inclusion.msh" "$T/ol2.msh" --tag 5 --translate 0.05,0 --cycles 2 --move-only --scheme laplace --quiet
+run -np 3 "$E" move "$DATA/core3d/two_volumes.msh" "$T/oe3.msh" --tag 5 --translate 0.05,0,0 --cycles 2 --move-only --scheme elastic --quiet \
+  --experimental-distributed-3d 2> /dev/null
+/usr/bin/python3 - "$T" <<'PY'
+import json, sys, meshio, numpy as np
+t = sys.argv[1]
+def cells(m, kind):
+    return np.vstack([c.data for c in m.cells if c.type == kind])
+for serial, parallel, kind in (("o1", "o2", "triangle"), ("o1", "o4", "triangle"), ("ol1", "ol2", "triangle"), ("oe1", "oe3", "tetra")):
+    a, b = meshio.read(t + "/" + serial + ".msh"), meshio.read(t + "/" + parallel + ".msh")
+    assert np.array_equal(cells(a, kind), cells(b, kind)), parallel
+    assert np.abs(a.points - b.points).max() < 1e-10, (parallel, np.abs(a.points - b.points).max())
+s = json.load(open(t + "/o1.json"))
+for n in (2, 4):
+    r = json.load(open(t + "/o%d.json" % n))
+    assert r["partitions"] == n and len(r["partition_elements"]) == n and sum(r["partition_elements"]) == r["final"]["elements"]
+    assert r["ok"] and len(r["cycles"]) == 2
+    for p, q in zip(r["cycles"], s["cycles"]):
+        assert p["counts"] == q["counts"] and abs(p["sigma_min"] - q["sigma_min"]) < 1e-9 and p["reached"] == q["reached"], (p, q)
+        assert abs(p["min_angle_deg"] - q["min_angle_deg"]) < 1e-9, (p, q)
+PY
+expect_failure 3 "movement stage failed" "$T/never5.msh" move "$DATA/core2d/inclusion.msh" "$T/never5.msh" --tag 5 --translate 2,0 --move-only
+expect_failure 2 "multigrid solver is serial" "$T/never6.msh" move "$DATA/core2d/inclusion.msh" "$T/never6.msh" --tag 5 --translate 0.3,0 \
+  --jacobi-solver multigrid --out "$T/frames"
 [ ! -e "$T/frames" ]
 echo ok

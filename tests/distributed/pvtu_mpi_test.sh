@@ -3,7 +3,8 @@
 # piece per rank (OUT/OUT_r.vtu, each rank its own part, with GlobalNodeId), the index names them; the
 # pieces hold the report's partition_elements; merged they are the mesh the same run writes gathered
 # into a .vtu (`evomesh info` prints the same); VTK's own parallel reader (the one ParaView uses)
-# opens the index with every piece and the global ids; meshio reads every piece; a serial run writes
+# opens the index with every piece and the global ids; meshio reads every piece; `move --out` writes a
+# .pvtu frame per cycle; a serial run writes
 # one piece and reads .pvtu input; a failed run leaves neither the index nor the pieces' folder.
 # usage: pvtu_mpi_test.sh EVOMESH MPIRUN DATA_DIR
 set -euo pipefail
@@ -61,8 +62,25 @@ check_pieces vol.pvtu r3.json 2
 run -np 2 "$E" move "$DATA/core2d/inclusion.msh" moved.pvtu --tag 5 --translate 0.1,0 --cycles 2 --report rm.json --quiet
 check_pieces moved.pvtu rm.json 2
 
+# --out frames under mpirun: frame_k.pvtu per cycle (frame 0 the distributed input), one piece per
+# rank, move.pvd naming them, report.json; the last frame is the mesh the run writes, its pieces the
+# report's partition_elements; --frames none leaves only the report; --frames stage is refused.
+run -np 2 "$E" move "$DATA/core2d/inclusion.msh" framed.vtu --tag 5 --translate 0.1,0 --cycles 2 --out frames --quiet
+[ -f frames/move.pvd ] && [ -f frames/report.json ] && [ -f frames/frame_0001/frame_0001_1.vtu ] && [ ! -e frames/frame_0003.pvtu ]
+[ "$(grep -c 'file="frame_000[0-2].pvtu"' frames/move.pvd)" -eq 3 ]
+same_info frames/frame_0002.pvtu framed.vtu
+check_pieces frames/frame_0002.pvtu frames/report.json 2
+[ "$("$E" info frames/frame_0000.pvtu | grep triangles)" = "$("$E" info "$DATA/core2d/inclusion.msh" | grep triangles)" ]
+run -np 2 "$E" move "$DATA/core2d/inclusion.msh" bare.vtu --tag 5 --translate 0.1,0 --cycles 2 --out bare --frames none --quiet
+[ "$(ls bare)" = "report.json" ]
+set +e
+run -np 2 "$E" move "$DATA/core2d/inclusion.msh" staged.vtu --tag 5 --translate 0.1,0 --cycles 2 --out staged --frames stage > log 2>&1
+status=$?
+set -e
+[ "$status" -eq 2 ] && grep -q "one per cycle" log && [ ! -e staged ] && [ ! -e staged.vtu ]
+
 # VTK's XML parallel reader (ParaView's): every piece, the cells, the arrays, the global ids.
-/usr/bin/python3 - out.pvtu vol.pvtu moved.pvtu <<'PY'
+/usr/bin/python3 - out.pvtu vol.pvtu moved.pvtu frames/frame_0001.pvtu <<'PY'
 import sys
 from vtkmodules.vtkIOXML import vtkXMLPUnstructuredGridReader
 from vtkmodules.util.numpy_support import vtk_to_numpy
