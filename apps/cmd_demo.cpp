@@ -61,7 +61,7 @@ Command demo_command() {
                   {"scheme", true, "jacobi|laplace|elastic  dynamic demos: the movement scheme (default jacobi)"},
                   {"jacobi-solver", true, "auto|sweeps|multigrid  the Jacobi scheme's solver: eq (11)'s sweeps, or its fixed point by multigrid CG (default auto: sweeps up to 1e5 interior vertices)"},
                   {"method", true, "cpi|voronoi  point placement"},
-                  {"settle", true, "K  dynamic demos: settling rounds per cycle (coarsen and enrich again, nothing moved; default 2)"},
+                  {"settle", true, "K  dynamic demos: settling rounds per cycle (coarsen and enrich again, nothing moved; default 2; the first cycle of a 2D run at least 6)"},
                   {"out", true, "DIR  output directory (default out/NAME)"},
                   {"lambda", true, "L  eq (1) threshold (default 1; vortex-shedding 0)"},
                   {"mu", true, "M  eq (3) threshold (default 1; vortex-shedding 0)"},

@@ -498,7 +498,7 @@ Command move_command() {
                   {"sliding", true, "TAGS  comma-separated tags whose vertices slide along their walls"},
                   {"keep-surfaces", false, "a rigidly moved tag keeps its surface mesh through the adaptation (no collapse, split or swap on it: its area or volume to rounding; in 2D the 30-degree bound may not hold beside it)"},
                   {"method", true, "cpi|voronoi  point placement (2D)"},
-                  {"settle", true, "K  settling rounds per cycle: coarsen and enrich again with nothing moved (default 2)"},
+                  {"settle", true, "K  settling rounds per cycle: coarsen and enrich again with nothing moved (default 2; the first cycle of a 2D run at least 6)"},
                   {"mesh-velocity", true, "NAME  write each cycle's mesh velocity (displacement / --time-step) as the vertex field NAME (the last cycle's in OUT)"},
                   {"time-step", true, "DT  the time one cycle's motion spans, for --mesh-velocity (default 1)"},
                   {"move-only", false, "movement only, no adaptation: the mesh keeps its vertices and elements (followed by index)"},

@@ -247,6 +247,7 @@ std::vector<char> pack_cycle_task(const BoundaryMotion& motion, int cycles, long
   w.put(o.rho.hmax);
   w.put<std::int32_t>(o.max_rounds);
   w.put<std::int32_t>(o.settle_rounds);
+  w.put<std::int32_t>(o.first_settle_rounds);
   w.put<std::int32_t>(o.keep_rigid_surfaces ? 1 : 0);
   w.put(o.max_elements);
   w.put(d);
@@ -293,6 +294,7 @@ void unpack_cycle_task(const std::vector<char>& bytes, BoundaryMotion* motion, i
   o->rho.hmax = r.get<double>();
   o->max_rounds = r.get<std::int32_t>();
   o->settle_rounds = r.get<std::int32_t>();
+  o->first_settle_rounds = r.get<std::int32_t>();
   o->keep_rigid_surfaces = r.get<std::int32_t>() != 0;
   o->max_elements = r.get<double>();
   *d = r.get<distributed::DistributedOptions>();
@@ -331,7 +333,9 @@ distributed::Part cycle_legs(distributed::Part part, const BoundaryMotion& motio
       if (static_cast<int>(moved.size()) < leg || moves->back().failed) break;
       continue;
     }
-    part = distributed::cycle_distributed<Mesh>(std::move(part), legs_motion, leg, options, d, comm, &these, after_cycle);
+    DynamicCycleOptions<Mesh> leg_options = options;
+    if (done > 0) leg_options.first_settle_rounds = 0;  // (the run's first cycle settles more, once)
+    part = distributed::cycle_distributed<Mesh>(std::move(part), legs_motion, leg, leg_options, d, comm, &these, after_cycle);
     for (distributed::DistributedCycleRecord& r : these) {
       r.serial.cycle = ++done;
       records->push_back(std::move(r));

@@ -222,6 +222,9 @@ Record cycle_duct(const Args& a, long rss0) {
   motion.set(4, TagMotion::translation_by(0.5, 0.0));  // the disk, one diameter
   DynamicCycleOptions<core2d::TriMesh> options;
   options.motion.scheme = scheme_of(scheme);
+  // A cycle of a run, not its first: the first cycle of a 2D run settles six rounds to bring a mesh
+  // the cycle did not make to the cycle's density (common/dynamic_cycle.h), which W4 does not time.
+  options.first_settle_rounds = 0;
   if (a.str("jacobi-solver", "auto") == "multigrid") options.motion.jacobi.solver = JacobiSolver::Multigrid;
   if (a.str("jacobi-solver", "auto") == "sweeps") options.motion.jacobi.solver = JacobiSolver::Sweeps;
   if (a.has("max-sweeps")) options.motion.jacobi.max_sweeps = static_cast<int>(a.num("max-sweeps", 500));

@@ -130,6 +130,16 @@ struct DynamicCycleOptions {
                                      // it at the fine end of what enrichment accepts; disk-in-duct
                                      // after 7 cycles: 1602 triangles, 1502 with 1, 1439 with 2,
                                      // 1413 meshed there from scratch), at that much more work
+  int first_settle_rounds = Traits::kFirstCycleSettleRounds;  // the first cycle of a run (the
+                                     // first of this cycle's, without rho_continues) settles this
+                                     // many rounds if more: a user's mesh not at the cycle's rho
+                                     // (gmsh's NACA 0012 at the paper's rho: median edge 0.95 rho)
+                                     // otherwise goes on settling for dozens of cycles, and the
+                                     // first cycle's count, the reference of the drift, is off
+                                     // their mean (2D 6: 1840 against a mean of 1776 over 500
+                                     // cycles, with 2 1900 against 1752; 3D 0, none beyond
+                                     // settle_rounds: its meshes are settled by the mesher's coarsen
+                                     // passes, core3d/tet_mesher.h, and more was not measured)
   typename Traits::EnrichmentOptions enrichment;  // the enrich stage (CPI by default)
   std::string velocity_field;        // not empty: the mesh velocity of each cycle, a vertex field of
                                      // this name (dim components, MoveWithVertex: it travels with

@@ -213,7 +213,8 @@ StepStatus DynamicCycle<Mesh>::step() {
         kept_.thaw(mesh_);
         continue;
       }
-      if (settled_ < options_.settle_rounds) {
+      const bool first = cycle_ == 0 && !options_.rho_continues;
+      if (settled_ < (first ? std::max(options_.settle_rounds, options_.first_settle_rounds) : options_.settle_rounds)) {
         // A settling round: coarsen, swap, boundary, rho, enrich again, with nothing moved (the
         // marker judges quality and size alone).
         ++settled_;

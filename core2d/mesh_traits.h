@@ -65,6 +65,7 @@ struct MeshTraits<core2d::TriMesh> {
   struct FeatureOptions {};  // the planar boundary classification is the mesh's own (corners, curves)
   static constexpr double kCoarseningSizeFactor = 0.9;
   static constexpr double kCycleCoarseningSizeFactor = 0.8;  // (core2d/coarsening.h)
+  static constexpr int kFirstCycleSettleRounds = 6;  // (common/dynamic_cycle.h)
   // DensitySource::Input: rho = (mean length of a vertex's edges) / this, so that a mesh made to rho
   // reads back as rho: a triangle mesh refined to a uniform rho has a mean edge length of 0.98 rho (the square at 0.05).
   static constexpr double kMeanEdgePerRho = 1.0;

@@ -67,6 +67,7 @@ struct MeshTraits<core3d::TetMesh> {
   using FeatureOptions = core3d::FeatureOptions;
   static constexpr double kCoarseningSizeFactor = 1.1;
   static constexpr double kCycleCoarseningSizeFactor = kCoarseningSizeFactor;
+  static constexpr int kFirstCycleSettleRounds = 0;  // none beyond settle_rounds (common/dynamic_cycle.h)
   // DensitySource::Input: rho = (mean length of a vertex's edges) / this, so that a mesh made to rho
   // reads back as rho, or near. A tetrahedral mesh refined to a uniform rho has a mean edge of
   // 0.94-0.96 rho (sphere_hole.msh refined at 0.12 and 0.08), and a user's gmsh mesh read with 0.9

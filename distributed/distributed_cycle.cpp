@@ -46,6 +46,7 @@ Part cycle_distributed(Part part, const BoundaryMotion& motion, int n_cycles, co
         o.motion.exchange = &exchange;
         o.one_round = true;
         o.velocity_continues = options.velocity_continues || round > 0;  // the cycle's mesh velocity sums its rounds
+        if (cycle > 0 || round > 0) o.first_settle_rounds = 0;  // (the run's first cycle settles more, once)
         DynamicCycle<Mesh> serial(mesh, left, 1, o);
         serial.run();
         record.halo_bytes += comm.sum(comm.bytes_sent() - bytes_before);

@@ -60,9 +60,12 @@ TEST_CASE("seven cycles move the disk 3.5 with every state valid and the quality
       ValidatingListener listener;
       DynamicCycle cycle(mesh, motion, 7, options, nullptr, &listener);
       REQUIRE(cycle.run());
-      // Each cycle: the six stages, then each settling round the five after the move.
-      CHECK(listener.stages == static_cast<std::size_t>(7 * (kCycleStages + options.settle_rounds * (kCycleStages - 1))));
-      for (const CycleRecord& r : cycle.records()) CHECK(r.settle_rounds == options.settle_rounds);
+      // Each cycle: the six stages, then each settling round the five after the move; the first
+      // cycle settles first_settle_rounds (6 in 2D) rounds.
+      REQUIRE(options.first_settle_rounds == 6);
+      CHECK(listener.stages ==
+            static_cast<std::size_t>(7 * (kCycleStages + options.settle_rounds * (kCycleStages - 1)) + (6 - options.settle_rounds) * (kCycleStages - 1)));
+      for (const CycleRecord& r : cycle.records()) CHECK(r.settle_rounds == (r.cycle == 1 ? 6 : options.settle_rounds));
       const MeshInfo final_info = mesh_info(mesh);
       INFO("initial angles " << initial.min_angle_deg << ".." << initial.max_angle_deg << ", final " << final_info.min_angle_deg << ".."
                              << final_info.max_angle_deg);

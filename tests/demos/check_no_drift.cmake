@@ -1,11 +1,13 @@
 # No drift in the dynamic cycle (rho from the boundary taken once and carried with it, the boundary
 # coarsened back to rho, two settling rounds per cycle): the rotating ellipse turned 90 degrees in
-# 30 cycles and disk-in-duct after 7 cycles (the disk moved from x = 1 to 4.5) keep their triangle
-# counts, their walls' and their bodies' boundary edges within 10% of the initial. (Meshed from
-# scratch with the disk at 4.5 the duct has 1413 triangles, at 1: 1357.)
+# 30 cycles and disk-in-duct after 7 cycles (the disk moved from x = 1 to 4.5) keep their walls'
+# and their bodies' boundary edges within 10% of the initial, their triangle counts within 10% of
+# the first cycle's (the soak's drift, README Endurance: the first cycle settles the mesher's mesh
+# to the cycle's rules, the ellipse's 2381 triangles to 2177). (Meshed from scratch with the disk at
+# 4.5 the duct has 1413 triangles, at 1: 1357.)
 function(check_within report key tag percent label)
   if(tag STREQUAL "")
-    string(JSON a GET "${report}" initial ${key})
+    string(JSON a GET "${report}" cycles 0 ${key})
     string(JSON b GET "${report}" final ${key})
   else()
     string(JSON a GET "${report}" initial ${key} ${tag})
