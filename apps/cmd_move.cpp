@@ -217,11 +217,7 @@ void move_distributed(const Args& args, Mesh& m, const CycleRequest<Mesh>& reque
   report.write(outputs, report_path);
   if (!frames.staged.empty()) {
     std::vector<std::pair<double, std::string>> series;
-    for (int k = 0; k <= cycles; ++k) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%04d.pvtu", k);
-      series.emplace_back(static_cast<double>(k), name);
-    }
+    for (int k = 0; k <= cycles; ++k) series.emplace_back(static_cast<double>(k), DistributedFrames::file_name(k));
     write_pvd(frames.staged + "/move.pvd", series);
   }
   if (!args.quiet()) {

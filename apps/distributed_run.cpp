@@ -113,8 +113,7 @@ MeshData write_piece(const std::vector<char>& task, const distributed::Communica
 // --out under mpirun: frame k (0 before the first cycle, then one per cycle) as frame_k.pvtu in the
 // frames folder, one piece per rank in frame_k/, the index written by rank 0. Collective.
 void write_frame(const distributed::Part& part, const DistributedFrames& frames, int k, const distributed::Communicator& comm) {
-  char name[32];
-  std::snprintf(name, sizeof name, "frame_%04d.pvtu", k);
+  const std::string name = DistributedFrames::file_name(k);
   const std::string index = frames.staged + "/" + name, shown = frames.shown + "/" + name;
   std::error_code ec;
   std::filesystem::create_directories(pvtu_piece_folder(index), ec);  // (every rank: the first to come makes it)
@@ -391,6 +390,12 @@ Json round_json(const distributed::DistributedRound& r) {
 #endif
 
 }  // namespace
+
+std::string DistributedFrames::file_name(int k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%04d.pvtu", k);
+  return name;
+}
 
 OptionSpec experimental_3d_option_spec() {
   return {"experimental-distributed-3d", false,

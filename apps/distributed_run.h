@@ -63,6 +63,8 @@ AdaptationCounts adapt_distributed_passes(Mesh& mesh, const std::string& error_f
 /// user gave it (for the messages). Frame k is frame_k.pvtu there, one piece per rank in frame_k/.
 struct DistributedFrames {
   std::string staged, shown;
+  /// Frame k's index file name, "frame_kkkk.pvtu".
+  static std::string file_name(int k);
 };
 
 /// Rank 0: `cycles` dynamic cycles of `motion` across the ranks (distributed/distributed_cycle.h:

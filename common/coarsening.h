@@ -82,6 +82,21 @@ CoarseningOptions<Mesh> cycle_coarsening_options() {
   return options;
 }
 
+/// The marker of the options' rules, a Coarsener's when it is given none: the size marker (with the
+/// short-edge rule) and, with quality_angle_deg, an element whose smallest angle is below it, by
+/// quality_angle_deg / angle.
+template <class Mesh>
+CoarseningMarker<Mesh> element_marker(const CoarseningOptions<Mesh>& options) {
+  using Traits = MeshTraits<Mesh>;
+  CoarseningMarker<Mesh> size = Traits::size_marker(options.size_factor, options.short_edge_factor);
+  const double bound = options.quality_angle_deg;
+  if (!(bound > 0.0)) return size;
+  return [size = std::move(size), bound](const Mesh& mesh, int e) {
+    const double angle = Traits::min_angle_deg(mesh, e);
+    return std::max(angle < bound ? bound / std::max(angle, 1e-9) : 0.0, size(mesh, e));
+  };
+}
+
 /// The options a Coarsener runs with: collapse.hausdorff resolved from hausdorff_fraction (above).
 template <class Mesh>
 CoarseningOptions<Mesh> resolve_coarsening_options(const Mesh& mesh, CoarseningOptions<Mesh> options) {

@@ -9,24 +9,6 @@
 
 namespace evomesh {
 
-namespace coarsening_detail {
-
-// The marker of a Coarsener given none: the size marker, with the quality rule when asked.
-template <class Mesh>
-CoarseningMarker<Mesh> default_marker(const CoarseningOptions<Mesh>& options) {
-  using Traits = MeshTraits<Mesh>;
-  CoarseningMarker<Mesh> size = Traits::size_marker(options.size_factor, options.short_edge_factor);
-  const double bound = options.quality_angle_deg;
-  if (!(bound > 0.0)) return size;
-  return [size = std::move(size), bound](const Mesh& mesh, int e) {
-    const double angle = Traits::min_angle_deg(mesh, e);
-    const double q = angle < bound ? bound / std::max(angle, 1e-9) : 0.0;
-    return std::max(q, size(mesh, e));
-  };
-}
-
-}  // namespace coarsening_detail
-
 template <class Mesh>
 Coarsener<Mesh>::Coarsener(Mesh& mesh, const Options& options, OperationObserver* observer, const char* stage,
                            CoarseningMarker<Mesh> marker)
@@ -34,7 +16,7 @@ Coarsener<Mesh>::Coarsener(Mesh& mesh, const Options& options, OperationObserver
       options_(resolve_coarsening_options(mesh, options)),
       observer_(observer),
       stage_(stage),
-      marker_(marker ? std::move(marker) : coarsening_detail::default_marker(options)),
+      marker_(marker ? std::move(marker) : element_marker(options)),
       collapser_(mesh, options_),
       version_(mesh.n_vertex_slots(), 0) {
   for (int e = 0; e < static_cast<int>(mesh.n_element_slots()); ++e) push(e);

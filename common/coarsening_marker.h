@@ -41,8 +41,10 @@ public:
   using Traits = MeshTraits<Mesh>;
   using Snapshot = ElementSnapshot<Mesh::dim>;
 
-  CycleCoarseningMarker(double coarsen_sigma, double coarsen_angle_deg, double size_factor, double short_edge_factor)
-      : coarsen_sigma_(coarsen_sigma), coarsen_angle_deg_(coarsen_angle_deg), size_(Traits::size_marker(size_factor, short_edge_factor)) {}
+  /// `coarsening`: the size rules (size_factor, short_edge_factor); the quality rule at
+  /// coarsen_angle_deg.
+  CycleCoarseningMarker(double coarsen_sigma, double coarsen_angle_deg, const CoarseningOptions<Mesh>& coarsening)
+      : coarsen_sigma_(coarsen_sigma), element_(element_marker(with_quality(coarsening, coarsen_angle_deg))) {}
 
   /// Records the move's deformation (sigma_min by element slot, MeshMover::sigma_min()) and every
   /// element slot as the move left it.
@@ -60,16 +62,18 @@ public:
       const double s = sigma_min_[i];
       if (s < coarsen_sigma_) q = std::max(q, coarsen_sigma_ / std::max(s, 1e-12));
     }
-    const double angle = Traits::min_angle_deg(mesh, e);
-    if (angle < coarsen_angle_deg_) q = std::max(q, coarsen_angle_deg_ / std::max(angle, 1e-9));
-    q = std::max(q, size_(mesh, e));
+    q = std::max(q, element_(mesh, e));  // quality and size
     return q > 1.0 ? q : 0.0;
   }
 
 private:
+  static CoarseningOptions<Mesh> with_quality(CoarseningOptions<Mesh> options, double angle_deg) {
+    options.quality_angle_deg = angle_deg;
+    return options;
+  }
+
   double coarsen_sigma_;
-  double coarsen_angle_deg_;
-  CoarseningMarker<Mesh> size_;
+  CoarseningMarker<Mesh> element_;
   std::vector<double> sigma_min_;
   std::vector<Snapshot> moved_;
 };

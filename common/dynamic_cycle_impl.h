@@ -21,7 +21,7 @@ DynamicCycle<Mesh>::DynamicCycle(Mesh& mesh, const BoundaryMotion& motion, int n
       options_(options),
       observer_(observer),
       listener_(listener),
-      marker_(options.coarsen_sigma, options.coarsen_angle_deg, options.coarsening.size_factor, options.coarsening.short_edge_factor) {
+      marker_(options.coarsen_sigma, options.coarsen_angle_deg, options.coarsening) {
   EVOMESH_ASSERT(n_cycles >= 0);
   finished_ = n_cycles == 0;
   validate_density_options(options_.rho);

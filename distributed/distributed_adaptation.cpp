@@ -160,7 +160,7 @@ FacetKey<std::int32_t> element_facet(const MeshData& d, std::size_t e, int skip,
 // absent): the facets of `source` that are facets of data's elements, with their tags; then every
 // facet of one element only that is none of them (the border to another part, or to the part's
 // elements outside a region), tagged kInterfaceTag.
-void append_facets(MeshData& data, const MeshData& whole, const std::vector<std::int32_t>& local) {
+void append_facets(MeshData& data, const MeshData& source, const std::vector<std::int32_t>& local) {
   const int dim = data.dim;
   const std::size_t n_elements = data.n_elements();
   // The elements' facets, and how many of the elements hold each.
@@ -171,15 +171,15 @@ void append_facets(MeshData& data, const MeshData& whole, const std::vector<std:
     for (int k = 0; k <= dim; ++k) ++uses[element_facet(data, t, k, facet)];
   // The source's facets that are facets of the elements; then the border facets that are none.
   std::unordered_set<FacetKey<std::int32_t>, FacetKeyHash> present;
-  for (std::size_t f = 0; f < whole.n_facets(); ++f) {
+  for (std::size_t f = 0; f < source.n_facets(); ++f) {
     bool inside = true;
     for (int k = 0; k < dim; ++k) {
-      facet[k] = local[static_cast<std::size_t>(whole.facets[f * static_cast<std::size_t>(dim) + static_cast<std::size_t>(k)])];
+      facet[k] = local[static_cast<std::size_t>(source.facets[f * static_cast<std::size_t>(dim) + static_cast<std::size_t>(k)])];
       inside = inside && facet[k] >= 0;
     }
     if (!inside || !uses.count(facet_key(facet, dim))) continue;
     data.facets.insert(data.facets.end(), facet, facet + dim);
-    data.facet_tags.push_back(f < whole.facet_tags.size() ? whole.facet_tags[f] : 0);
+    data.facet_tags.push_back(f < source.facet_tags.size() ? source.facet_tags[f] : 0);
     present.insert(facet_key(facet, dim));
   }
   for (std::size_t t = 0; t < n_elements; ++t)
